@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.25)
+project(cbtreq VERSION 0.1.0 LANGUAGES CXX)
+
+# Every dependency is a Debian 12 package, found here; nothing is vendored or downloaded.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(CBTREQ_WERROR "Treat warnings as errors" OFF)
+option(CBTREQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CBTREQ_BENCH "Build the benchmarks" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(CBTREQ_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(CBTREQ_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(Z3 REQUIRED IMPORTED_TARGET z3)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Threads REQUIRED)
+
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE CBTREQ_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT CBTREQ_GIT_COMMIT)
+  set(CBTREQ_GIT_COMMIT unknown)
+endif()
+
+add_library(cbtcore STATIC
+  core/check.cpp
+  core/plans.cpp
+  core/encoding.cpp
+  core/encode_transition.cpp
+  core/encode_plans.cpp
+  core/smtlib.cpp
+  core/engine_allsat.cpp
+  core/engine_qe.cpp
+  core/minimize.cpp
+  core/formula.cpp
+  core/deadline.cpp
+  core/solve.cpp)
+target_include_directories(cbtcore PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(cbtcore PUBLIC PkgConfig::Z3 Threads::Threads)
+
+add_library(cbtapi STATIC
+  api/json_pointer.cpp
+  api/problem.cpp
+  api/request.cpp
+  api/response.cpp)
+target_link_libraries(cbtapi PUBLIC cbtcore nlohmann_json::nlohmann_json)
+target_compile_definitions(cbtapi PUBLIC
+  CBTREQ_VERSION="${PROJECT_VERSION}" CBTREQ_GIT_COMMIT="${CBTREQ_GIT_COMMIT}")
+
+add_executable(cbtreq server/main.cpp server/cli.cpp server/handlers.cpp)
+target_link_libraries(cbtreq PRIVATE cbtapi spdlog::spdlog PkgConfig::HTTPLIB)
+
+enable_testing()
+add_subdirectory(tests)
+if(CBTREQ_BENCH)
+  add_subdirectory(bench)
+endif()

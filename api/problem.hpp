@@ -1,0 +1,38 @@
+// RFC 9457 problem documents. Each `type` is a stable id (urn:cbtreq:problem:<id>), listed with
+// its status in README.md; `errors` carries one JSON Pointer and sentence per error.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace cbt::api {
+
+struct ProblemError {
+  std::string pointer;  // into the request body; "" is the whole document
+  std::string detail;
+};
+
+struct Problem {
+  std::string id;       // e.g. "invalid-document"; type is "urn:cbtreq:problem:" + id
+  std::string title;
+  int status = 500;
+  std::string detail;
+  std::vector<ProblemError> errors;
+};
+
+// The problem kinds, one constructor each, so that id, title and status never drift apart.
+Problem malformed_json(std::string detail);                        // 400
+Problem invalid_document(std::vector<ProblemError> errors);        // 400
+Problem model_check_failed(std::vector<ProblemError> errors);      // 422
+Problem limit_exceeded(std::string detail, std::string pointer);   // 422
+Problem result_too_large(std::string detail);                      // 422
+Problem timeout(std::string detail);                               // 504
+Problem payload_too_large(std::string detail);                     // 413
+Problem internal_error(std::string detail);                        // 500
+
+nlohmann::json to_json(const Problem& p);
+std::string to_body(const Problem& p);  // the JSON text, newline-terminated
+
+}  // namespace cbt::api

@@ -1,0 +1,357 @@
+// Request parsing: JSON text -> Model + Options, collecting every error with its pointer.
+// Schema errors (wrong shape, unknown field, bad literal) make a 400; when the shape is right,
+// unknown actions and the core model checks make a 422. Limits stop the parse at once (422).
+//
+// The parse never recurses on the document: nesting is bounded while nlohmann parses (its
+// parser is iterative; a callback counts levels and stops past the limit), and the tree is
+// walked with an explicit stack.
+#include "api/request.hpp"
+
+#include <algorithm>
+#include <map>
+#include <regex>
+#include <unordered_map>
+
+#include <nlohmann/json.hpp>
+
+#include "api/json_pointer.hpp"
+
+namespace cbt::api {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+struct LimitHit {
+  Problem problem;
+};
+
+// Tracks the JSON Pointer of the value being parsed, to name where nesting went too deep.
+class NestingGuard {
+ public:
+  NestingGuard(std::size_t max_levels, std::size_t max_depth) : max_(max_levels), depth_(max_depth) {}
+  bool operator()(int, Json::parse_event_t event, Json& parsed) {
+    using E = Json::parse_event_t;
+    switch (event) {
+      case E::object_start:
+      case E::array_start:
+        if (frames_.size() >= max_) throw LimitHit{limit_exceeded(
+            "the document nests deeper than " + std::to_string(max_) + " levels (a tree may be at most " +
+                std::to_string(depth_) + " levels deep)", pointer())};
+        frames_.push_back({event == E::array_start, 0, {}});
+        break;
+      case E::key:
+        frames_.back().key = parsed.get<std::string>();
+        break;
+      case E::object_end:
+      case E::array_end:
+        frames_.pop_back();
+        advance();
+        break;
+      case E::value:
+        advance();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame { bool array; std::size_t index; std::string key; };
+  void advance() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  std::string pointer() const {
+    std::string p;
+    for (const Frame& f : frames_) p = f.array ? pointer_join(p, f.index) : pointer_join(p, f.key);
+    return p;
+  }
+  std::size_t max_, depth_;
+  std::vector<Frame> frames_;
+};
+
+const std::regex& name_syntax() {
+  static const std::regex re("^[A-Za-z_][A-Za-z0-9_]*$");
+  return re;
+}
+
+std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
+
+std::string type_name(const Json& j) { return j.type_name(); }
+
+class Reader {
+ public:
+  explicit Reader(const Limits& limits) : limits_(limits) {}
+
+  Parsed read(const Json& doc) {
+    if (!doc.is_object()) {
+      schema("", "the document must be a JSON object, not " + type_name(doc));
+      return finish();
+    }
+    only_fields(doc, "", {"conditions", "actions", "tree", "goal", "options"});
+    if (auto it = doc.find("conditions"); it != doc.end()) read_conditions(*it, "/conditions");
+    if (auto it = doc.find("actions"); it != doc.end()) read_actions(*it, "/actions");
+    if (auto it = doc.find("tree"); it != doc.end()) read_tree(*it, "/tree");
+    else schema("/tree", "missing required field 'tree'");
+    if (auto it = doc.find("goal"); it != doc.end()) req_.model.goal = read_literals(*it, "/goal");
+    if (auto it = doc.find("options"); it != doc.end()) read_options(*it, "/options");
+    return finish();
+  }
+
+ private:
+  void schema(std::string pointer, std::string detail) { schema_.push_back({std::move(pointer), std::move(detail)}); }
+  void model(std::string pointer, std::string detail) { model_.push_back({std::move(pointer), std::move(detail)}); }
+
+  void only_fields(const Json& obj, const std::string& ptr, std::initializer_list<std::string_view> allowed,
+                   std::string_view owner = "") {
+    for (const auto& [key, value] : obj.items())
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+        schema(pointer_join(ptr, key), "unknown field " + in_quotes(key) + (owner.empty() ? "" : " for " + std::string(owner)));
+  }
+
+  bool valid_name(const std::string& name, const std::string& ptr, const char* what) {
+    if (!std::regex_match(name, name_syntax())) {
+      schema(ptr, in_quotes(name) + " is not a valid " + what + " name (letters, digits and '_', not starting with a digit)");
+      return false;
+    }
+    if (name == "true" || name == "false") {
+      schema(ptr, in_quotes(name) + " is reserved for the formula constants");
+      return false;
+    }
+    return true;
+  }
+
+  CondId intern(const std::string& name, const std::string& ptr) {
+    auto [it, inserted] = conds_.emplace(name, static_cast<CondId>(req_.model.conditions.size()));
+    if (inserted) {
+      if (req_.model.conditions.size() >= limits_.max_conditions)
+        throw LimitHit{limit_exceeded("more than " + std::to_string(limits_.max_conditions) +
+                                          " conditions (the limit)", ptr)};
+      req_.model.conditions.push_back(name);
+    }
+    return it->second;
+  }
+
+  std::optional<Lit> read_literal(const Json& j, const std::string& ptr) {
+    if (!j.is_string()) {
+      schema(ptr, "a literal must be a string such as \"Door\" or \"!Door\", not " + type_name(j));
+      return std::nullopt;
+    }
+    std::string text = j.get<std::string>();
+    bool positive = text.empty() || text[0] != '!';
+    std::string name = positive ? text : text.substr(1);
+    if (!valid_name(name, ptr, "condition")) return std::nullopt;
+    return Lit{intern(name, ptr), positive};
+  }
+
+  std::vector<Lit> read_literals(const Json& j, const std::string& ptr) {
+    std::vector<Lit> out;
+    if (!j.is_array()) {
+      schema(ptr, "must be an array of literals, not " + type_name(j));
+      return out;
+    }
+    for (std::size_t i = 0; i < j.size(); ++i)
+      if (auto l = read_literal(j[i], pointer_join(ptr, i))) out.push_back(*l);
+    return out;
+  }
+
+  void read_conditions(const Json& j, const std::string& ptr) {
+    if (!j.is_array()) return schema(ptr, "must be an array of condition names, not " + type_name(j));
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      std::string p = pointer_join(ptr, i);
+      if (!j[i].is_string()) {
+        schema(p, "a condition name must be a string, not " + type_name(j[i]));
+        continue;
+      }
+      std::string name = j[i].get<std::string>();
+      if (!valid_name(name, p, "condition")) continue;
+      if (conds_.count(name)) schema(p, "condition " + in_quotes(name) + " is declared twice");
+      else intern(name, p);
+    }
+  }
+
+  void read_actions(const Json& j, const std::string& ptr) {
+    if (!j.is_object()) return schema(ptr, "must be an object mapping action names to {pre, post}, not " + type_name(j));
+    for (const auto& [name, def] : j.items()) {
+      std::string p = pointer_join(ptr, name);
+      if (!valid_name(name, p, "action")) continue;
+      if (!def.is_object()) {
+        schema(p, "an action must be an object with optional \"pre\" and \"post\", not " + type_name(def));
+        continue;
+      }
+      only_fields(def, p, {"pre", "post"}, "an action");
+      Action a{name, {}, {}};
+      if (auto it = def.find("pre"); it != def.end()) a.pre = read_literals(*it, p + "/pre");
+      if (auto it = def.find("post"); it != def.end()) a.post = read_literals(*it, p + "/post");
+      actions_.emplace(name, static_cast<ActionId>(req_.model.actions.size()));
+      req_.model.actions.push_back(std::move(a));
+    }
+  }
+
+  ActionId resolve_action(const Json& j, const std::string& ptr) {
+    if (!j.is_string()) {
+      schema(ptr, "must be the name of an action (a string), not " + type_name(j));
+      return 0;
+    }
+    std::string name = j.get<std::string>();
+    if (auto it = actions_.find(name); it != actions_.end()) return it->second;
+    model(ptr, "unknown action " + in_quotes(name));
+    // A stand-in without conditions lets the model checks run and report the rest.
+    auto id = static_cast<ActionId>(req_.model.actions.size());
+    actions_.emplace(name, id);
+    req_.model.actions.push_back({name, {}, {}});
+    return id;
+  }
+
+  void read_tree(const Json& root, const std::string& root_ptr) {
+    static const std::map<std::string, NodeType, std::less<>> types = {
+        {"action", NodeType::action},       {"condition", NodeType::condition},
+        {"sequence", NodeType::sequence},   {"fallback", NodeType::fallback},
+        {"parallel", NodeType::parallel}};
+    struct Todo { const Json* json; std::string ptr; std::optional<NodeId> parent; };
+    std::vector<Todo> stack{{&root, root_ptr, std::nullopt}};
+    Model& m = req_.model;
+    while (!stack.empty()) {
+      Todo todo = std::move(stack.back());
+      stack.pop_back();
+      const Json& j = *todo.json;
+      if (m.nodes.size() >= limits_.max_nodes)
+        throw LimitHit{limit_exceeded("the tree has more than " + std::to_string(limits_.max_nodes) +
+                                          " nodes (the limit)", todo.ptr)};
+      if (!j.is_object()) {
+        schema(todo.ptr, "a node must be an object with a \"type\", not " + type_name(j));
+        continue;
+      }
+      auto type_it = j.find("type");
+      if (type_it == j.end()) {
+        schema(todo.ptr + "/type", "missing required field 'type'");
+        continue;
+      }
+      auto type = type_it->is_string() ? types.find(type_it->get<std::string>()) : types.end();
+      if (type == types.end()) {
+        schema(todo.ptr + "/type", "a node's type must be one of action, condition, sequence, fallback, parallel; not " +
+                                       (type_it->is_string() ? in_quotes(type_it->get<std::string>()) : type_name(*type_it)));
+        continue;
+      }
+      if (auto it = j.find("name"); it != j.end() && !it->is_string())
+        schema(todo.ptr + "/name", "a node's name must be a string, not " + type_name(*it));
+
+      auto id = static_cast<NodeId>(m.nodes.size());
+      m.nodes.push_back({type->second, 0, {}, {}});
+      req_.node_pointers.push_back(todo.ptr);
+      if (todo.parent) m.nodes[*todo.parent].children.push_back(id);
+      Node& n = m.nodes.back();
+      const std::string owner = "a node of type " + in_quotes(type->first);
+      switch (n.type) {
+        case NodeType::action:
+          only_fields(j, todo.ptr, {"type", "name", "action"}, owner);
+          if (auto it = j.find("action"); it != j.end()) n.action = resolve_action(*it, todo.ptr + "/action");
+          else schema(todo.ptr + "/action", "missing required field 'action'");
+          break;
+        case NodeType::condition:
+          only_fields(j, todo.ptr, {"type", "name", "condition"}, owner);
+          if (auto it = j.find("condition"); it != j.end()) {
+            if (auto l = read_literal(*it, todo.ptr + "/condition")) m.nodes[id].lit = *l;
+          } else {
+            schema(todo.ptr + "/condition", "missing required field 'condition'");
+          }
+          break;
+        default: {
+          only_fields(j, todo.ptr, {"type", "name", "children"}, owner);
+          auto it = j.find("children");
+          if (it == j.end()) {
+            schema(todo.ptr + "/children", "missing required field 'children'");
+          } else if (!it->is_array()) {
+            schema(todo.ptr + "/children", "must be an array of nodes, not " + type_name(*it));
+          } else {
+            for (std::size_t k = it->size(); k-- > 0;)  // reversed: the first child is popped first
+              stack.push_back({&(*it)[k], todo.ptr + "/children/" + std::to_string(k), id});
+          }
+        }
+      }
+    }
+  }
+
+  void read_positive(const Json& j, const std::string& ptr, std::uint64_t ceiling, std::uint64_t& out) {
+    if (!j.is_number_integer() || (j.is_number_integer() && !j.is_number_unsigned() && j.get<std::int64_t>() <= 0) ||
+        (j.is_number_unsigned() && j.get<std::uint64_t>() == 0))
+      return schema(ptr, "must be a positive integer");
+    out = std::min(j.get<std::uint64_t>(), ceiling);
+  }
+
+  void read_options(const Json& j, const std::string& ptr) {
+    if (!j.is_object()) return schema(ptr, "must be an object, not " + type_name(j));
+    only_fields(j, ptr, {"engine", "semantics", "timeout_ms", "max_cubes"});
+    Options& o = req_.options;
+    if (auto it = j.find("engine"); it != j.end()) {
+      auto e = it->is_string() ? engine_from_string(it->get<std::string>()) : std::nullopt;
+      if (e) o.engine = *e;
+      else schema(ptr + "/engine", "engine must be \"allsat\" or \"qe\"");
+    }
+    if (auto it = j.find("semantics"); it != j.end()) {
+      auto s = it->is_string() ? semantics_from_string(it->get<std::string>()) : std::nullopt;
+      if (s) o.semantics = *s;
+      else schema(ptr + "/semantics", "semantics must be \"plans\" (the only one so far)");
+    }
+    if (auto it = j.find("timeout_ms"); it != j.end())
+      read_positive(*it, ptr + "/timeout_ms", limits_.max_timeout_ms, o.timeout_ms);
+    if (auto it = j.find("max_cubes"); it != j.end())
+      read_positive(*it, ptr + "/max_cubes", limits_.max_cubes, o.max_cubes);
+  }
+
+  std::string check_pointer(const CheckIssue& issue) const {
+    const Model& m = req_.model;
+    switch (issue.where) {
+      case CheckIssue::Where::action_pre:
+        return pointer_join(pointer_join("/actions", m.actions[issue.id].name) + "/pre", issue.index);
+      case CheckIssue::Where::action_post:
+        return pointer_join(pointer_join("/actions", m.actions[issue.id].name) + "/post", issue.index);
+      case CheckIssue::Where::node_children:
+        return req_.node_pointers[issue.id] + "/children";
+      case CheckIssue::Where::node_child:
+        return pointer_join(req_.node_pointers[issue.id] + "/children", issue.index);
+      case CheckIssue::Where::goal:
+        return pointer_join("/goal", issue.index);
+    }
+    return "";
+  }
+
+  Parsed finish() {
+    if (!schema_.empty()) {
+      schema_.insert(schema_.end(), model_.begin(), model_.end());
+      return {std::nullopt, invalid_document(std::move(schema_))};
+    }
+    std::uint32_t horizon = node_lengths(req_.model)[0];
+    if (horizon > limits_.max_horizon)
+      throw LimitHit{limit_exceeded("the tree's horizon is " + std::to_string(horizon) + " steps, more than " +
+                                        std::to_string(limits_.max_horizon) + " (the limit)", "/tree")};
+    for (const CheckIssue& issue : check(req_.model)) model(check_pointer(issue), issue.detail);
+    if (!model_.empty()) return {std::nullopt, model_check_failed(std::move(model_))};
+    return {std::move(req_), {}};
+  }
+
+  const Limits& limits_;
+  Request req_;
+  std::unordered_map<std::string, CondId> conds_;
+  std::unordered_map<std::string, ActionId> actions_;
+  std::vector<ProblemError> schema_, model_;
+};
+
+}  // namespace
+
+Parsed parse_request(std::string_view body, const Limits& limits) {
+  if (body.size() > limits.max_body_bytes)
+    return {std::nullopt, payload_too_large("the body has " + std::to_string(body.size()) +
+                                                " bytes, more than " + std::to_string(limits.max_body_bytes) +
+                                                " (the limit)")};
+  try {
+    // Node level L sits at nesting 2L (object, children array, object, ...).
+    NestingGuard guard(2 * limits.max_depth + 1, limits.max_depth);
+    Json doc = Json::parse(body.begin(), body.end(), std::ref(guard));
+    return Reader(limits).read(doc);
+  } catch (const LimitHit& hit) {
+    return {std::nullopt, hit.problem};
+  } catch (const Json::parse_error& e) {
+    return {std::nullopt, malformed_json(e.what())};
+  }
+}
+
+}  // namespace cbt::api

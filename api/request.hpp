@@ -1,0 +1,42 @@
+// The wire format of a request (README.md, "Input format"): bytes -> a checked Model and
+// Options, or a problem document with every error of the document, each with its JSON Pointer.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "api/problem.hpp"
+#include "core/core.hpp"
+
+namespace cbt::api {
+
+// Every limit of a request, with its default; the server's flags set them.
+struct Limits {
+  std::size_t max_body_bytes = 1 << 20;   // bytes of the request body (413 above)
+  std::size_t max_nodes = 100'000;        // nodes in the tree
+  std::size_t max_depth = 1'000;          // levels of the tree (the root is level 1)
+  std::size_t max_conditions = 10'000;    // distinct condition names
+  std::uint32_t max_horizon = 10'000;     // N, the length of the root
+  std::uint64_t max_cubes = 100'000;      // ceiling for options.max_cubes
+  std::uint64_t max_timeout_ms = 60'000;  // ceiling for options.timeout_ms
+};
+
+struct Request {
+  Model model;
+  Options options;
+  std::vector<std::string> node_pointers;  // JSON Pointer of every node, by NodeId
+};
+
+// Either a request that passed the schema and the model checks, or the problem.
+struct Parsed {
+  std::optional<Request> request;
+  Problem problem;  // meaningful when !request
+};
+
+// Parses and checks a document. Options above the limits' ceilings are lowered to them.
+Parsed parse_request(std::string_view body, const Limits& limits);
+
+}  // namespace cbt::api

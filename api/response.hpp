@@ -1,0 +1,26 @@
+// The wire format of answers: the 200 document of /requirements, the problem for a solve that
+// stopped early, and the infix rendering of formulas.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "api/problem.hpp"
+#include "api/request.hpp"
+
+namespace cbt::api {
+
+// Infix with `!` over `&` over `|`, parentheses where needed, `true`/`false` for constants.
+std::string render_formula(const Formula& f, const Model& model);
+
+// "Name" or "!Name".
+std::string render_literal(Lit l, const Model& model);
+
+// The response document of a solved request. Requires: result.status == Status::solved.
+nlohmann::ordered_json render_requirements(const Request& request, const Result& result);
+
+// The problem document of a solve that stopped early (timeout: 504, too large: 422).
+Problem problem_for(const Result& result);
+
+}  // namespace cbt::api

@@ -1,0 +1,38 @@
+#include "core/deadline.hpp"
+
+namespace cbt {
+
+void Deadline::throw_if_expired() const {
+  if (expired()) throw TimeoutError();
+}
+
+Watchdog::Watchdog(z3::context& ctx, const Deadline& deadline)
+    : thread_([this, &ctx, end = deadline.end()] {
+        std::unique_lock lock(mu_);
+        if (!cv_.wait_until(lock, end, [this] { return done_; })) ctx.interrupt();
+      }) {}
+
+Watchdog::~Watchdog() {
+  {
+    std::lock_guard lock(mu_);
+    done_ = true;
+  }
+  cv_.notify_one();
+  thread_.join();
+}
+
+z3::check_result checked(z3::check_result r, const z3::solver& s, const Deadline& d) {
+  if (r != z3::unknown) return r;
+  if (d.expired()) throw TimeoutError();
+  throw std::runtime_error("solver returned unknown: " + s.reason_unknown());
+}
+
+z3::solver boolean_solver(z3::context& ctx) {
+  z3::solver s(ctx, "QF_FD");
+  z3::params p(ctx);
+  p.set("ctrl_c", false);
+  s.set(p);
+  return s;
+}
+
+}  // namespace cbt

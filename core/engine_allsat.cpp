@@ -1,0 +1,100 @@
+// The allsat engine: projected model enumeration (the default).
+//
+// Loop: ask the solver for an initial state not yet covered from which some plan runs. The
+// model fixes that plan's actions, and with them the whole trajectory, so the set of initial
+// states from which this very plan runs is a cube: every precondition (and goal literal) that
+// no earlier step of the plan has written must hold at time 0. That cube is what a minimal
+// unsat core over the time-0 literals would be (each of its literals is needed, and together
+// they suffice); computing it by one forward pass over the plan is exact and costs no solver
+// call. Block the cube and repeat until unsat. Each round covers at least one new initial
+// state, so the loop ends, and the blocked cubes together are exactly R.
+#include <algorithm>
+
+#include "core/encode.hpp"
+#include "core/engines.hpp"
+
+namespace cbt {
+namespace {
+
+// The weakest precondition of one plan, as a cube over the time-0 conditions.
+class PlanRequirement {
+ public:
+  explicit PlanRequirement(std::size_t conditions) : written_(conditions, -1), needed_(conditions, -1) {}
+
+  void require(Lit l) {  // l must hold now
+    std::int8_t& w = written_[l.cond];
+    if (w >= 0) {
+      if (bool(w) != l.positive) throw std::logic_error("model runs a plan whose precondition fails");
+      return;
+    }
+    std::int8_t& n = needed_[l.cond];
+    if (n >= 0 && bool(n) != l.positive) throw std::logic_error("plan needs c and !c at time 0");
+    if (n < 0) touched_.push_back(l.cond);
+    n = l.positive;
+  }
+  void write(Lit l) {
+    if (written_[l.cond] < 0 && needed_[l.cond] < 0) touched_.push_back(l.cond);
+    written_[l.cond] = l.positive;
+  }
+  Cube take() {  // the cube, and a clean slate for the next plan
+    Cube cube;
+    for (CondId c : touched_) {
+      if (needed_[c] >= 0) cube.push_back({c, bool(needed_[c])});
+      written_[c] = needed_[c] = -1;
+    }
+    touched_.clear();
+    std::sort(cube.begin(), cube.end());
+    cube.erase(std::unique(cube.begin(), cube.end()), cube.end());
+    return cube;
+  }
+
+ private:
+  std::vector<std::int8_t> written_, needed_;  // -1 unknown, 0 false, 1 true
+  std::vector<CondId> touched_;
+};
+
+}  // namespace
+
+std::vector<Cube> enumerate_allsat(z3::context& ctx, const Model& m, const Deadline& deadline,
+                                   std::uint64_t max_cubes, Stats& stats) {
+  Encoding e = encode_compact(ctx, m);
+  stats.encoding_variables = e.num_variables();
+  stats.encoding_assertions = e.num_assertions();
+  z3::solver s = boolean_solver(ctx);
+  for (const Family& f : e.families())
+    for (unsigned k = 0; k < f.terms.size(); ++k) s.add(f.terms[k]);
+
+  const auto& actions = e.sched().actions;
+  PlanRequirement wp(m.conditions.size());
+  std::vector<ActionId> step;
+  std::vector<Cube> cubes;
+  for (;;) {
+    deadline.throw_if_expired();
+    ++stats.solver_checks;
+    if (checked(s.check(), s, deadline) == z3::unsat) break;
+    z3::model plan = s.get_model();
+    for (std::uint32_t t = 0; t < e.horizon(); ++t) {
+      step.clear();
+      const auto& ids = e.slots(t);
+      for (std::size_t k = 0; k < ids.size(); ++k)
+        if (plan.eval(e.slot_var(t, k), true).is_true()) step.push_back(ids[k]);
+      for (ActionId a : step)  // a parallel's preconditions all hold before any effect
+        for (Lit l : actions[a].pre) wp.require(l);
+      for (ActionId a : step)
+        for (Lit l : actions[a].post) wp.write(l);
+    }
+    for (Lit l : m.goal) wp.require(l);
+    Cube cube = wp.take();
+    if (cube.empty()) return {Cube{}};  // some plan runs from every state: R is true
+    if (cubes.size() >= max_cubes)
+      throw TooLargeError("the requirements need more than " + std::to_string(max_cubes) +
+                          " cubes (max_cubes)");
+    z3::expr_vector block(ctx);
+    for (Lit l : cube) block.push_back(l.positive ? !e.state(l.cond, 0) : e.state(l.cond, 0));
+    s.add(z3::mk_or(block));
+    cubes.push_back(std::move(cube));
+  }
+  return cubes;
+}
+
+}  // namespace cbt

@@ -1,0 +1,96 @@
+// The qe engine: the paper's method as written, the reference the allsat engine is tested
+// against. R = exists (all but the time-0 conditions) . (transition system & plans), handed to
+// Z3's `simplify` then `qe` tactics under try_for (Z3_tactic_apply ignores solver timeouts).
+// `qe` was chosen over `qe2` by measurement (bench/RESULTS.md): qe2 also throws "formula is
+// not hoistable" on some trees, and then this engine retries with qe.
+// qe on Booleans case-splits naively, so this engine is exponential long before allsat is.
+// The quantifier-free result is then covered by cubes: each model of it is shrunk to an
+// implicant with an unsat core against its negation, and blocked.
+#include <unordered_set>
+
+#include "core/encode.hpp"
+#include "core/engines.hpp"
+
+namespace cbt {
+namespace {
+
+z3::expr eliminate(z3::context& ctx, const z3::expr& formula, const Deadline& deadline) {
+  auto remaining = std::chrono::duration_cast<std::chrono::milliseconds>(deadline.end() - Clock::now());
+  if (remaining.count() <= 0) throw TimeoutError();
+  z3::goal g(ctx);
+  g.add(formula);
+  z3::tactic t = z3::try_for(z3::tactic(ctx, "simplify") & z3::tactic(ctx, "qe"),
+                             static_cast<unsigned>(remaining.count()));
+  z3::apply_result r = t(g);
+  z3::expr_vector parts(ctx);
+  for (unsigned i = 0; i < r.size(); ++i) parts.push_back(r[static_cast<int>(i)].as_expr());
+  return z3::mk_or(parts);
+}
+
+}  // namespace
+
+std::vector<Cube> enumerate_qe(z3::context& ctx, const Model& m, const Deadline& deadline,
+                               std::uint64_t max_cubes, Stats& stats) {
+  if (paper_size_estimate(m) > kMaxPaperSize)
+    throw TooLargeError("the tree is too large for the qe engine (its encoding would exceed " +
+                        std::to_string(kMaxPaperSize) + " terms); use the allsat engine");
+  Encoding e = encode_paper(ctx, m, false);
+  stats.encoding_variables = e.num_variables();
+  stats.encoding_assertions = e.num_assertions();
+
+  z3::expr_vector initial(ctx), bound(ctx), body(ctx);
+  for (CondId c = 0; c < m.conditions.size(); ++c) initial.push_back(e.state(c, 0));
+  std::unordered_set<unsigned> initial_ids;
+  for (unsigned c = 0; c < initial.size(); ++c) initial_ids.insert(initial[static_cast<int>(c)].id());
+  for (const z3::expr& v : e.declared())
+    if (!initial_ids.count(v.id())) bound.push_back(v);
+  for (const Family& f : e.families())
+    for (unsigned k = 0; k < f.terms.size(); ++k) body.push_back(f.terms[static_cast<int>(k)]);
+  z3::expr r = z3::mk_and(body);
+  if (!bound.empty()) r = z3::exists(bound, r);
+  r = eliminate(ctx, r, deadline);
+  ++stats.solver_checks;
+
+  // Cover R by cubes: a model of R, shrunk to an implicant via a core against !R, blocked.
+  z3::solver pos = boolean_solver(ctx), neg = boolean_solver(ctx);
+  pos.add(r);
+  neg.add(!r);
+  std::vector<Cube> cubes;
+  for (;;) {
+    deadline.throw_if_expired();
+    ++stats.solver_checks;
+    if (checked(pos.check(), pos, deadline) == z3::unsat) break;
+    z3::model mdl = pos.get_model();
+    z3::expr_vector assumptions(ctx);
+    std::vector<Lit> lits;
+    for (CondId c = 0; c < m.conditions.size(); ++c) {
+      bool value = mdl.eval(initial[static_cast<int>(c)], true).is_true();
+      assumptions.push_back(value ? initial[static_cast<int>(c)] : !initial[static_cast<int>(c)]);
+      lits.push_back({c, value});
+    }
+    ++stats.solver_checks;
+    Cube cube;
+    if (checked(neg.check(assumptions), neg, deadline) == z3::unsat) {
+      z3::expr_vector core = neg.unsat_core();
+      for (unsigned i = 0; i < assumptions.size(); ++i)
+        for (unsigned j = 0; j < core.size(); ++j)
+          if (z3::eq(core[static_cast<int>(j)], assumptions[static_cast<int>(i)])) {
+            cube.push_back(lits[i]);
+            break;
+          }
+    } else {
+      throw std::logic_error("a model of R is not an implicant of R");
+    }
+    if (cube.empty()) return {Cube{}};
+    if (cubes.size() >= max_cubes)
+      throw TooLargeError("the requirements need more than " + std::to_string(max_cubes) +
+                          " cubes (max_cubes)");
+    z3::expr_vector block(ctx);
+    for (Lit l : cube) block.push_back(l.positive ? !initial[static_cast<int>(l.cond)] : initial[static_cast<int>(l.cond)]);
+    pos.add(z3::mk_or(block));
+    cubes.push_back(std::move(cube));
+  }
+  return cubes;
+}
+
+}  // namespace cbt

@@ -1,0 +1,31 @@
+// Internal to core/: the two engines and the minimizer they share. Each engine returns cubes
+// whose disjunction is exactly R; the minimizer turns them into an irredundant prime cover.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <z3++.h>
+
+#include "core/core.hpp"
+#include "core/deadline.hpp"
+#include "core/model.hpp"
+#include "core/requirements.hpp"
+
+namespace cbt {
+
+// engine_allsat.cpp: projected model enumeration over the compact form.
+std::vector<Cube> enumerate_allsat(z3::context& ctx, const Model& model, const Deadline& deadline,
+                                   std::uint64_t max_cubes, Stats& stats);
+
+// engine_qe.cpp: Z3's quantifier elimination over the paper form, then a cube cover of the
+// quantifier-free result.
+std::vector<Cube> enumerate_qe(z3::context& ctx, const Model& model, const Deadline& deadline,
+                               std::uint64_t max_cubes, Stats& stats);
+
+// minimize.cpp: expands every cube to a prime implicant of R (R = the disjunction of `cubes`),
+// drops duplicates and cubes covered by the others. The result is sorted by size, then by literal.
+std::vector<Cube> minimize(z3::context& ctx, std::vector<Cube> cubes, std::size_t num_conditions,
+                           const Deadline& deadline, Stats& stats);
+
+}  // namespace cbt

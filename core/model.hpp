@@ -1,0 +1,62 @@
+// The CBT model as core sees it: dense ids, no JSON, no HTTP.
+//
+// Invariants (established by api/ when it builds a Model, relied on everywhere in core/):
+//  - nodes are numbered in pre-order: every child id is greater than its parent's id, and the
+//    root is node 0. Passes that need children first walk the ids downwards, passes that need
+//    parents first walk them upwards; neither recurses, so tree depth never costs stack.
+//  - every ActionId and CondId is in range.
+// What check() verifies (the paper's assumptions 3-5 and the structural rules: non-empty
+// children, parallel children are leaves) is assumed only by code that runs after it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace cbt {
+
+using CondId = std::uint32_t;
+using ActionId = std::uint32_t;
+using NodeId = std::uint32_t;
+
+// A literal over a state condition: the condition holds (positive) or does not.
+struct Lit {
+  CondId cond = 0;
+  bool positive = true;
+  Lit negated() const { return {cond, !positive}; }
+  friend bool operator==(const Lit&, const Lit&) = default;
+  friend auto operator<=>(const Lit&, const Lit&) = default;
+};
+
+using Cube = std::vector<Lit>;  // a conjunction of literals, sorted by condition, at most one per condition
+
+// An action with its preconditions and postconditions (section 2 of the paper).
+struct Action {
+  std::string name;
+  std::vector<Lit> pre;
+  std::vector<Lit> post;
+};
+
+// The BehaviorTree.CPP vocabulary, restricted to what the paper defines.
+//  action     length 1; executes its action.
+//  condition  length 1; a dummy action with Pre = {lit}, Post = {} (section 2).
+//  sequence   length = sum of its children; child k starts where child k-1 ends.
+//  fallback   length = max of its children; each child is padded in front with NoOps.
+//  parallel   length 1; all its children (actions or conditions) execute at the same step.
+enum class NodeType { action, condition, sequence, fallback, parallel };
+
+struct Node {
+  NodeType type = NodeType::action;
+  ActionId action = 0;          // for NodeType::action
+  Lit lit;                      // for NodeType::condition
+  std::vector<NodeId> children; // for sequence, fallback, parallel
+};
+
+struct Model {
+  std::vector<std::string> conditions;  // name of every CondId
+  std::vector<Action> actions;          // every defined action, used by the tree or not
+  std::vector<Node> nodes;              // nodes[0] is the root
+  std::vector<Lit> goal;                // must hold in the final state; empty: no goal
+};
+
+}  // namespace cbt

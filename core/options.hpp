@@ -1,0 +1,33 @@
+// The options of one solve, with their defaults and ranges: api/ parses "options" against
+// these, the CLI overrides them, the server caps them.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+namespace cbt {
+
+enum class Engine { allsat, qe };
+
+// What a "successful run" of the tree means. Only `plans` exists: some plan of the tree
+// (section 3.3) is executable from the initial state. A tick-by-tick semantics that honours the
+// fallback's "try the next child only on failure" will be a second value here.
+enum class Semantics { plans };
+
+std::string_view to_string(Engine e);
+std::string_view to_string(Semantics s);
+std::optional<Engine> engine_from_string(std::string_view s);
+std::optional<Semantics> semantics_from_string(std::string_view s);
+
+struct Options {
+  Engine engine = Engine::allsat;          // allsat: fast; qe: Z3's quantifier elimination, the reference
+  Semantics semantics = Semantics::plans;
+  std::uint64_t timeout_ms = 10'000;       // wall-clock budget of the whole solve
+  std::uint64_t max_cubes = 10'000;        // most cubes an engine may find before minimization
+};
+
+inline constexpr std::uint64_t kMaxTimeoutMs = 3'600'000;  // ceiling accepted in a document
+inline constexpr std::uint64_t kMaxCubesCeiling = 1'000'000;
+
+}  // namespace cbt

@@ -1,0 +1,63 @@
+// The one entry point: budget, engine, minimizer, and the mapping of every way a solve can
+// stop early onto Status. One Z3 context per call, so concurrent solves share nothing.
+#include "core/core.hpp"
+#include "core/encode.hpp"
+#include "core/engines.hpp"
+
+namespace cbt {
+
+std::string_view to_string(Engine e) { return e == Engine::qe ? "qe" : "allsat"; }
+std::string_view to_string(Semantics) { return "plans"; }
+std::optional<Engine> engine_from_string(std::string_view s) {
+  if (s == "allsat") return Engine::allsat;
+  if (s == "qe") return Engine::qe;
+  return std::nullopt;
+}
+std::optional<Semantics> semantics_from_string(std::string_view s) {
+  if (s == "plans") return Semantics::plans;
+  return std::nullopt;
+}
+
+Result solve(const Model& model, const Options& options) {
+  Result res;
+  Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
+  res.horizon = node_lengths(model)[0];
+  z3::context ctx;
+  try {
+    Watchdog watchdog(ctx, deadline);
+    std::vector<Cube> cubes =
+        options.engine == Engine::qe
+            ? enumerate_qe(ctx, model, deadline, options.max_cubes, res.stats)
+            : enumerate_allsat(ctx, model, deadline, options.max_cubes, res.stats);
+    res.stats.cubes_found = cubes.size();
+    Requirements& r = res.requirements;
+    r.dnf = minimize(ctx, std::move(cubes), model.conditions.size(), deadline, res.stats);
+    r.formula = factor(r.dnf);
+    r.satisfiable = !r.dnf.empty();
+    r.valid = r.dnf.size() == 1 && r.dnf[0].empty();
+    res.stats.cubes_final = r.dnf.size();
+  } catch (const TimeoutError&) {
+    res.status = Status::timeout;
+  } catch (const TooLargeError& e) {
+    res.status = Status::too_large;
+    res.message = e.what();
+  } catch (const z3::exception& e) {
+    if (!deadline.expired()) throw std::runtime_error(std::string("Z3: ") + e.msg());
+    res.status = Status::timeout;
+  }
+  if (res.status == Status::timeout)
+    res.message = "no answer within the time budget of " + std::to_string(options.timeout_ms) + " ms";
+  if (res.status != Status::solved) res.requirements = {};
+  res.stats.time_ms = deadline.elapsed_ms();
+  return res;
+}
+
+SmtlibResult encode_smtlib(const Model& model) {
+  if (paper_size_estimate(model) > kMaxPaperSize)
+    return {false, {}, "the paper form would exceed " + std::to_string(kMaxPaperSize) + " terms"};
+  z3::context ctx;
+  Encoding e = encode_paper(ctx, model, true);
+  return {true, to_smtlib(e), {}};
+}
+
+}  // namespace cbt

@@ -1,0 +1,34 @@
+// One handler per operation, shared by the HTTP routes and the CLI subcommands so that both
+// return the same body for the same input: bytes -> api -> core -> api -> bytes.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "api/request.hpp"
+
+namespace cbt::server {
+
+struct Reply {
+  int status = 200;
+  std::string content_type = "application/json";
+  std::string body;
+  std::string engine;        // for the access log; empty when no solve ran
+  std::int64_t cubes = -1;   // idem
+  std::string summary;       // one readable line for a problem (the CLI prints it on stderr)
+};
+
+// What the CLI flags --engine and --timeout-ms override in a document's options.
+struct Overrides {
+  std::optional<Engine> engine;
+  std::optional<std::uint64_t> timeout_ms;
+};
+
+Reply handle_requirements(std::string_view body, const api::Limits& limits, const Overrides& o = {});
+Reply handle_encode(std::string_view body, const api::Limits& limits);
+
+// The CLI exit code of a reply: 0 success, 2 invalid input, 3 time budget, 1 internal error.
+int exit_code(const Reply& r);
+
+}  // namespace cbt::server

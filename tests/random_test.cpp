@@ -1,0 +1,83 @@
+// Both engines against the brute-force simulator on seeded random trees, and the shape of the
+// answer: every cube prime, the cover irredundant, the formula equivalent to the DNF.
+#include "tests/support.hpp"
+
+namespace cbt::test {
+namespace {
+
+// Checks a solved answer against the truth table of R.
+void expect_exact(const Model& m, const Result& res, const std::vector<bool>& truth, const std::string& what) {
+  ASSERT_EQ(res.status, Status::solved) << what << ": " << res.message;
+  const std::size_t C = m.conditions.size();
+  const auto& dnf = res.requirements.dnf;
+  for (std::uint64_t s = 0; s < truth.size(); ++s) {
+    auto st = state_of(s, C);
+    ASSERT_EQ(evaluate(dnf, st), truth[s]) << what << ": dnf wrong at state " << s;
+    ASSERT_EQ(evaluate(res.requirements.formula, st), truth[s]) << what << ": formula wrong at state " << s;
+  }
+  auto some_state_in = [&](const Cube& cube, auto pred) {
+    for (std::uint64_t s = 0; s < truth.size(); ++s) {
+      bool in = true;
+      for (Lit l : cube) in = in && bool((s >> l.cond) & 1) == l.positive;
+      if (in && pred(s)) return true;
+    }
+    return false;
+  };
+  for (std::size_t i = 0; i < dnf.size(); ++i) {
+    for (std::size_t k = 0; k < dnf[i].size(); ++k) {  // prime: dropping any literal leaves R
+      Cube smaller = dnf[i];
+      smaller.erase(smaller.begin() + static_cast<std::ptrdiff_t>(k));
+      EXPECT_TRUE(some_state_in(smaller, [&](std::uint64_t s) { return !truth[s]; }))
+          << what << ": cube " << i << " is not prime";
+    }
+    EXPECT_TRUE(some_state_in(dnf[i], [&](std::uint64_t s) {  // irredundant: covers a state alone
+      auto st = state_of(s, C);
+      for (std::size_t j = 0; j < dnf.size(); ++j)
+        if (j != i && evaluate(std::vector<Cube>{dnf[j]}, st)) return false;
+      return true;
+    })) << what << ": cube " << i << " is redundant";
+  }
+  bool all = std::all_of(truth.begin(), truth.end(), [](bool b) { return b; });
+  bool any = std::any_of(truth.begin(), truth.end(), [](bool b) { return b; });
+  EXPECT_EQ(res.requirements.valid, all) << what;
+  EXPECT_EQ(res.requirements.satisfiable, any) << what;
+}
+
+TEST(Random, BothEnginesEqualTheSimulatorOn500Trees) {
+  RandomCbt gen(20261213);
+  int solved = 0, nontrivial = 0;
+  for (int i = 0; i < 500; ++i) {
+    Model m = gen.make(10, 4, 3);
+    ASSERT_TRUE(check(m).empty()) << "generator made an invalid tree, seed index " << i;
+    std::vector<bool> truth = simulate(m);
+    for (Engine e : {Engine::allsat, Engine::qe}) {
+      Options o;
+      o.engine = e;
+      o.timeout_ms = 60'000;
+      Result res = solve(m, o);
+      expect_exact(m, res, truth, "tree " + std::to_string(i) + " engine " + std::string(to_string(e)));
+      if (HasFatalFailure()) return;
+      ++solved;
+      if (res.requirements.satisfiable && !res.requirements.valid) ++nontrivial;
+    }
+  }
+  EXPECT_EQ(solved, 1000);
+  EXPECT_GT(nontrivial, 300);  // the generator must not make only trivial trees
+}
+
+TEST(Random, LargerTreesAllsatEqualsSimulator) {
+  RandomCbt gen(7);
+  for (int i = 0; i < 60; ++i) {
+    Model m = gen.make(8, 6, 4);
+    std::vector<Plan> plans = plans_of(m, 0, 20'001);
+    if (plans.size() > 20'000) continue;  // too many plans for the simulator; not for the engine
+    std::vector<bool> truth = simulate(m);
+    Options o;
+    o.timeout_ms = 60'000;
+    expect_exact(m, solve(m, o), truth, "tree " + std::to_string(i));
+    if (HasFatalFailure()) return;
+  }
+}
+
+}  // namespace
+}  // namespace cbt::test
