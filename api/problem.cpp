@@ -44,13 +44,13 @@ Problem internal_error(std::string detail) {
   return make("internal-error", "Internal error", 500, std::move(detail));
 }
 
-nlohmann::json to_json(const Problem& p) {
-  nlohmann::json j = {{"type", "urn:cbtreq:problem:" + p.id},
+nlohmann::ordered_json to_json(const Problem& p) {
+  nlohmann::ordered_json j = {{"type", "urn:cbtreq:problem:" + p.id},
                       {"title", p.title},
                       {"status", p.status},
                       {"detail", p.detail}};
   if (!p.errors.empty()) {
-    j["errors"] = nlohmann::json::array();
+    j["errors"] = nlohmann::ordered_json::array();
     for (const ProblemError& e : p.errors) j["errors"].push_back({{"pointer", e.pointer}, {"detail", e.detail}});
   }
   return j;

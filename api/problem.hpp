@@ -32,7 +32,7 @@ Problem timeout(std::string detail);                               // 504
 Problem payload_too_large(std::string detail);                     // 413
 Problem internal_error(std::string detail);                        // 500
 
-nlohmann::json to_json(const Problem& p);
+nlohmann::ordered_json to_json(const Problem& p);
 std::string to_body(const Problem& p);  // the JSON text, newline-terminated
 
 }  // namespace cbt::api

@@ -3,7 +3,7 @@
 // unknown actions and the core model checks make a 422. Limits stop the parse at once (422).
 //
 // The parse never recurses on the document: nesting is bounded while nlohmann parses (its
-// parser is iterative; a callback counts levels and stops past the limit), and the tree is
+// parser is iterative; a SAX handler counts levels and stops past the limit), and the tree is
 // walked with an explicit stack.
 #include "api/request.hpp"
 
@@ -25,45 +25,58 @@ struct LimitHit {
   Problem problem;
 };
 
-// Tracks the JSON Pointer of the value being parsed, to name where nesting went too deep.
-class NestingGuard {
+// Builds the document like nlohmann's own DOM parser, while tracking the JSON Pointer of the
+// value being parsed so that nesting past the limit is refused where it happens. (nlohmann's
+// callback parser would do for the limit but is quadratic in the length of an array.)
+class GuardedDomParser {
  public:
-  NestingGuard(std::size_t max_levels, std::size_t max_depth) : max_(max_levels), depth_(max_depth) {}
-  bool operator()(int, Json::parse_event_t event, Json& parsed) {
-    using E = Json::parse_event_t;
-    switch (event) {
-      case E::object_start:
-      case E::array_start:
-        if (frames_.size() >= max_) throw LimitHit{limit_exceeded(
-            "the document nests deeper than " + std::to_string(max_) + " levels (a tree may be at most " +
-                std::to_string(depth_) + " levels deep)", pointer())};
-        frames_.push_back({event == E::array_start, 0, {}});
-        break;
-      case E::key:
-        frames_.back().key = parsed.get<std::string>();
-        break;
-      case E::object_end:
-      case E::array_end:
-        frames_.pop_back();
-        advance();
-        break;
-      case E::value:
-        advance();
-        break;
-    }
-    return true;
+  GuardedDomParser(Json& doc, std::size_t max_levels, std::size_t max_depth)
+      : dom_(doc), max_(max_levels), depth_(max_depth) {}
+
+  bool null() { return value(dom_.null()); }
+  bool boolean(bool v) { return value(dom_.boolean(v)); }
+  bool number_integer(Json::number_integer_t v) { return value(dom_.number_integer(v)); }
+  bool number_unsigned(Json::number_unsigned_t v) { return value(dom_.number_unsigned(v)); }
+  bool number_float(Json::number_float_t v, const std::string& s) { return value(dom_.number_float(v, s)); }
+  bool string(Json::string_t& v) { return value(dom_.string(v)); }
+  bool binary(Json::binary_t& v) { return value(dom_.binary(v)); }
+  bool start_object(std::size_t n) { return enter(false) && dom_.start_object(n); }
+  bool start_array(std::size_t n) { return enter(true) && dom_.start_array(n); }
+  bool key(Json::string_t& k) {
+    frames_.back().key = k;
+    return dom_.key(k);
+  }
+  bool end_object() { return leave() && dom_.end_object(); }
+  bool end_array() { return leave() && dom_.end_array(); }
+  bool parse_error(std::size_t pos, const std::string& token, const nlohmann::detail::exception& ex) {
+    return dom_.parse_error(pos, token, ex);  // throws the parse_error
   }
 
  private:
   struct Frame { bool array; std::size_t index; std::string key; };
-  void advance() {
+  bool value(bool ok) {
     if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return ok;
+  }
+  bool enter(bool array) {
+    if (frames_.size() >= max_)
+      throw LimitHit{limit_exceeded("the document nests deeper than " + std::to_string(max_) +
+                                        " levels (a tree may be at most " + std::to_string(depth_) +
+                                        " levels deep)",
+                                    pointer())};
+    frames_.push_back({array, 0, {}});
+    return true;
+  }
+  bool leave() {
+    frames_.pop_back();
+    return value(true);
   }
   std::string pointer() const {
     std::string p;
     for (const Frame& f : frames_) p = f.array ? pointer_join(p, f.index) : pointer_join(p, f.key);
     return p;
   }
+  nlohmann::detail::json_sax_dom_parser<Json> dom_;
   std::size_t max_, depth_;
   std::vector<Frame> frames_;
 };
@@ -344,12 +357,13 @@ Parsed parse_request(std::string_view body, const Limits& limits) {
                                                 " (the limit)")};
   try {
     // Node level L sits at nesting 2L (object, children array, object, ...).
-    NestingGuard guard(2 * limits.max_depth + 1, limits.max_depth);
-    Json doc = Json::parse(body.begin(), body.end(), std::ref(guard));
+    Json doc;
+    GuardedDomParser parser(doc, 2 * limits.max_depth + 1, limits.max_depth);
+    Json::sax_parse(body.begin(), body.end(), &parser);
     return Reader(limits).read(doc);
   } catch (const LimitHit& hit) {
     return {std::nullopt, hit.problem};
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // the DOM parser rethrows parse errors as their base class
     return {std::nullopt, malformed_json(e.what())};
   }
 }

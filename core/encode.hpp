@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -50,7 +51,7 @@ class Encoding {
   z3::expr slot_var(std::uint32_t t, std::size_t k) const { return slot_var_[t][static_cast<int>(k)]; }
 
   bool full_state() const { return full_state_; }  // every condition has a variable per step
-  const std::vector<Family>& families() const { return families_; }
+  const std::deque<Family>& families() const { return families_; }
   std::size_t num_assertions() const;
   std::size_t num_variables() const { return num_variables_; }
   const std::vector<z3::expr>& declared() const { return declared_; }  // every variable, in order
@@ -72,11 +73,16 @@ class Encoding {
   std::vector<z3::expr_vector> slot_var_;           // per step, aligned with slot_action_
   std::vector<std::vector<std::uint32_t>> since_;   // per condition, steps where a new variable starts
   std::vector<z3::expr_vector> version_;            // per condition, aligned with since_
-  std::vector<Family> families_;
+  std::deque<Family> families_;  // deque: family() hands out references that must stay valid
   std::vector<z3::expr> declared_;
   std::size_t num_variables_ = 0;
   bool full_state_ = false;
 };
+
+// n-ary connectives that print as SMT-LIB even with zero or one operand (Z3 would print an
+// empty `or` as the bare symbol `or`).
+z3::expr disjunction(z3::context& ctx, const z3::expr_vector& v);
+z3::expr conjunction(z3::context& ctx, const z3::expr_vector& v);
 
 // encode_transition.cpp: formulas (1)-(4) over the encoding's slots and state versions.
 void encode_preconditions(Encoding& e);   // (1) a_i -> /\ {c_i | c in Pre_a}

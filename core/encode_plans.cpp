@@ -24,7 +24,7 @@ void encode_plans_paper(Encoding& e) {
       bool in = std::binary_search(set.begin(), set.end(), b);
       lits.push_back(in ? e.action(b, t) : !e.action(b, t));
     }
-    z3::expr term = z3::mk_and(lits);
+    z3::expr term = conjunction(e.ctx(), lits);
     exactly_cache.emplace(std::move(key), term);
     return term;
   };
@@ -50,7 +50,7 @@ void encode_plans_paper(Encoding& e) {
       }
       case NodeType::sequence:
         for (NodeId c : n.children) parts.push_back(f[c]);
-        f[i] = z3::mk_and(parts);
+        f[i] = conjunction(e.ctx(), parts);
         break;
       case NodeType::fallback:
         for (NodeId c : n.children) {
@@ -58,9 +58,9 @@ void encode_plans_paper(Encoding& e) {
           z3::expr_vector padded(e.ctx());
           for (std::uint32_t p = t; p < s.start[c]; ++p) padded.push_back(exactly(p, {s.noop}));
           padded.push_back(f[c]);
-          parts.push_back(z3::mk_and(padded));
+          parts.push_back(conjunction(e.ctx(), padded));
         }
-        f[i] = z3::mk_or(parts);
+        f[i] = disjunction(e.ctx(), parts);
         break;
     }
   }
@@ -110,7 +110,7 @@ void encode_plans_selectors(Encoding& e) {
             choice.push_back(sel[c]);
             fam.terms.push_back(z3::implies(sel[c], sel[id]));
           }
-          fam.terms.push_back(z3::implies(sel[id], z3::mk_or(choice)));
+          fam.terms.push_back(z3::implies(sel[id], disjunction(e.ctx(), choice)));
           fam.terms.push_back(z3::atmost(choice, 1));
         }
         for (NodeId c : n.children)
@@ -124,7 +124,7 @@ void encode_plans_selectors(Encoding& e) {
   for (const auto& [key, why] : puts) slots[key.first].push_back(key.second);  // sorted by map order
   for (std::uint32_t t = 0; t < e.horizon(); ++t) e.add_slots(t, std::move(slots[t]));
   for (const auto& [key, why] : puts)
-    fam.terms.push_back(e.action(key.second, key.first) == z3::mk_or(why));
+    fam.terms.push_back(e.action(key.second, key.first) == disjunction(e.ctx(), why));
 }
 
 }  // namespace cbt

@@ -13,10 +13,10 @@ void add(Encoding& e, Family& f, const z3::expr& term, const std::string& label)
   if (e.named()) f.labels.push_back(label);
 }
 
-z3::expr conjunction(Encoding& e, const std::vector<Lit>& lits, std::uint32_t t) {
+z3::expr literals_at(Encoding& e, const std::vector<Lit>& lits, std::uint32_t t) {
   z3::expr_vector v(e.ctx());
   for (Lit l : lits) v.push_back(e.state(l, t));
-  return z3::mk_and(v);
+  return conjunction(e.ctx(), v);
 }
 
 // (1) and (2) share their shape: a slot implies a literal set at step t + shift.
@@ -27,7 +27,7 @@ void encode_implications(Encoding& e, Family& f, bool effects) {
       const Action& a = e.sched().actions[ids[k]];
       const auto& lits = effects ? a.post : a.pre;
       if (lits.empty()) continue;
-      add(e, f, z3::implies(e.slot_var(t, k), conjunction(e, lits, effects ? t + 1 : t)),
+      add(e, f, z3::implies(e.slot_var(t, k), literals_at(e, lits, effects ? t + 1 : t)),
           at(a.name, t));
     }
   }
@@ -69,8 +69,8 @@ void encode_frame_axioms(Encoding& e) {
       z3::expr now = e.state(c, t), next = e.state(c, t + 1);
       if (z3::eq(now, next)) continue;  // no new variable: the frame axioms are c_t <-> c_t
       const std::string& name = e.model().conditions[c];
-      add(e, del, z3::implies(now && !next, z3::mk_or(makes_false[c])), at(name, t));
-      add(e, addf, z3::implies(!now && next, z3::mk_or(makes_true[c])), at(name, t));
+      add(e, del, z3::implies(now && !next, disjunction(e.ctx(), makes_false[c])), at(name, t));
+      add(e, addf, z3::implies(!now && next, disjunction(e.ctx(), makes_true[c])), at(name, t));
     }
     for (CondId c : touched) {
       makes_true[c].resize(0);
@@ -82,7 +82,7 @@ void encode_frame_axioms(Encoding& e) {
 void encode_goal(Encoding& e) {
   if (e.model().goal.empty()) return;
   Family& f = e.family("goal", "the goal literals hold at step N");
-  add(e, f, conjunction(e, e.model().goal, e.horizon()), "goal");
+  add(e, f, literals_at(e, e.model().goal, e.horizon()), "goal");
 }
 
 }  // namespace cbt

@@ -5,6 +5,16 @@
 
 namespace cbt {
 
+z3::expr disjunction(z3::context& ctx, const z3::expr_vector& v) {
+  if (v.empty()) return ctx.bool_val(false);
+  return v.size() == 1 ? v[0] : z3::mk_or(v);
+}
+
+z3::expr conjunction(z3::context& ctx, const z3::expr_vector& v) {
+  if (v.empty()) return ctx.bool_val(true);
+  return v.size() == 1 ? v[0] : z3::mk_and(v);
+}
+
 Encoding::Encoding(z3::context& ctx, const Model& model, Schedule sched)
     : ctx_(&ctx), model_(&model), sched_(std::move(sched)) {
   slot_action_.resize(sched_.horizon);

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <unordered_map>
 
+#include "core/encode.hpp"
 #include "core/engines.hpp"
 
 namespace cbt {
@@ -32,7 +33,7 @@ class CubeSolver {
     z3::expr_vector clause(ctx_);
     for (Lit l : cube)
       if (!std::binary_search(except.begin(), except.end(), l)) clause.push_back(!lit(l));
-    return z3::mk_or(clause);
+    return disjunction(ctx_, clause);
   }
   z3::context& ctx() const { return ctx_; }
 

@@ -2,6 +2,13 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(cbtreq_tests
+  cases_test.cpp
+  check_test.cpp
+  cli_test.cpp
+  request_test.cpp
   random_test.cpp)
 target_link_libraries(cbtreq_tests PRIVATE cbtapi GTest::gtest_main)
+target_compile_definitions(cbtreq_tests PRIVATE
+  CBTREQ_BIN="$<TARGET_FILE:cbtreq>" CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(cbtreq_tests cbtreq)
 gtest_discover_tests(cbtreq_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

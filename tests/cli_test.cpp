@@ -1,0 +1,163 @@
+// The cbtreq binary as a user runs it: examples/*.json against their *.expected.json, the exit
+// codes, and the SMT-LIB encoding re-checked by the z3 command-line tool.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support.hpp"
+
+namespace cbt::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int exit_code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Runs a shell command line, capturing stdout and stderr.
+Outcome run(const std::string& command_line) {
+  static int counter = 0;
+  fs::path err = fs::temp_directory_path() / ("cbtreq-cli-test-" + std::to_string(::getpid()) + "-" +
+                                             std::to_string(counter++) + ".err");
+  std::string full = command_line + " 2>" + err.string();
+  FILE* pipe = ::popen(full.c_str(), "r");
+  EXPECT_NE(pipe, nullptr);
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  int status = ::pclose(pipe);
+  Outcome r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, slurp(err)};
+  fs::remove(err);
+  return r;
+}
+
+const std::string kBin = CBTREQ_BIN;
+const fs::path kExamples = fs::path(CBTREQ_SOURCE_DIR) / "examples";
+
+TEST(Cli, ExamplesGiveTheirExpectedAnswer) {
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(kExamples)) {
+    const fs::path p = entry.path();
+    if (p.extension() != ".json" || p.stem().extension() == ".expected") continue;
+    fs::path expected = p;
+    expected.replace_extension(".expected.json");
+    ASSERT_TRUE(fs::exists(expected)) << "example without expected answer: " << p;
+    auto want = nlohmann::json::parse(slurp(expected));
+    for (const char* engine : {"allsat", "qe"}) {
+      Outcome r = run(kBin + " solve --engine " + engine + " " + p.string());
+      ASSERT_EQ(r.exit_code, 0) << p << "\n" << r.out << r.err;
+      auto got = nlohmann::json::parse(r.out);
+      for (const auto& [key, value] : want.items()) EXPECT_EQ(got[key], value) << p << " " << key << " " << engine;
+      EXPECT_EQ(got["engine"], engine);
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
+}
+
+TEST(Cli, PaperExampleFromStandardInput) {
+  Outcome r = run(kBin + " solve - < " + (kExamples / "paper.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["requirements"]["formula"], "ObjectFunctioning");
+  EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+TEST(Cli, InvalidInputExitsTwoWithProblemOnStdoutAndOneLineOnStderr) {
+  Outcome r = run("echo '{\"tree\": {\"type\": \"action\", \"action\": \"Pas\"}}' | " + kBin + " solve -");
+  EXPECT_EQ(r.exit_code, 2);
+  auto problem = nlohmann::json::parse(r.out);
+  EXPECT_EQ(problem["status"], 422);
+  EXPECT_EQ(problem["errors"][0]["pointer"], "/tree/action");
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("unknown action 'Pas'"), std::string::npos) << r.err;
+
+  r = run("echo '{' | " + kBin + " solve -");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], 400);
+}
+
+// A chain of k fallbacks in sequence, each "a_i or b_i": R has 2^k cubes.
+std::string chain(int k) {
+  std::string json = R"({"tree": {"type": "sequence", "children": [)";
+  for (int i = 0; i < k; ++i)
+    json += std::string(i ? "," : "") + R"({"type": "fallback", "children": [{"type": "condition", "condition": "a)" +
+            std::to_string(i) + R"("}, {"type": "condition", "condition": "b)" + std::to_string(i) + R"("}]})";
+  return json + "]}}";
+}
+
+TEST(Cli, TimeBudgetExitsThree) {
+  fs::path f = fs::temp_directory_path() / "cbtreq-cli-chain.json";
+  std::ofstream(f) << chain(14);
+  Outcome r = run(kBin + " solve --timeout-ms 1 " + f.string());
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  auto problem = nlohmann::json::parse(r.out);
+  EXPECT_EQ(problem["status"], 504);
+  EXPECT_EQ(problem["type"], "urn:cbtreq:problem:timeout");
+  fs::remove(f);
+}
+
+TEST(Cli, MaxCubesIsItsOwnError) {
+  std::string doc = chain(6);
+  doc.insert(doc.size() - 1, R"(, "options": {"max_cubes": 10})");
+  fs::path f = fs::temp_directory_path() / "cbtreq-cli-max-cubes.json";
+  std::ofstream(f) << doc;
+  Outcome r = run(kBin + " solve " + f.string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  auto problem = nlohmann::json::parse(r.out);
+  EXPECT_EQ(problem["status"], 422);
+  EXPECT_EQ(problem["type"], "urn:cbtreq:problem:result-too-large");
+  fs::remove(f);
+}
+
+TEST(Cli, UsageHelpAndVersion) {
+  EXPECT_EQ(run(kBin).exit_code, 2);
+  EXPECT_EQ(run(kBin + " frobnicate").exit_code, 2);
+  EXPECT_EQ(run(kBin + " solve").exit_code, 2);
+  EXPECT_EQ(run(kBin + " solve --engine bdd x.json").exit_code, 2);
+  EXPECT_EQ(run(kBin + " solve --timeout-ms -3 x.json").exit_code, 2);
+  EXPECT_EQ(run(kBin + " solve /nonexistent/file.json").exit_code, 2);
+  Outcome help = run(kBin + " --help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("solve FILE|-"), std::string::npos);
+  Outcome solve_help = run(kBin + " solve --help");
+  EXPECT_EQ(solve_help.exit_code, 0);
+  EXPECT_NE(solve_help.out.find("--timeout-ms"), std::string::npos);
+  Outcome version = run(kBin + " --version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_NE(version.out.find("Z3 4."), std::string::npos) << version.out;
+}
+
+// The encoding, handed to another solver, has exactly R as its projection on time 0: for the
+// paper's example, R = ObjectFunctioning, so the script is satisfiable with it and not without.
+TEST(Cli, EncodingRecheckedByZ3CommandLine) {
+  Outcome enc = run(kBin + " encode " + (kExamples / "paper.json").string());
+  ASSERT_EQ(enc.exit_code, 0) << enc.err;
+  EXPECT_NE(enc.out.find(":named |plans:plans|"), std::string::npos);
+  EXPECT_NE(enc.out.find(":named |frame_add:ObjectNear@0|"), std::string::npos);
+  fs::path f = fs::temp_directory_path() / "cbtreq-cli-paper.smt2";
+  std::ofstream(f) << enc.out
+                   << "(push 1)\n(assert |c:ObjectFunctioning@0|)\n(check-sat)\n(pop 1)\n"
+                   << "(assert (not |c:ObjectFunctioning@0|))\n(check-sat)\n(get-unsat-core)\n";
+  Outcome z3 = run("z3 -smt2 " + f.string());
+  ASSERT_EQ(z3.exit_code, 0) << "is the z3 package installed?\n" << z3.out << z3.err;
+  EXPECT_EQ(z3.out.substr(0, 14), "sat\nsat\nunsat\n") << z3.out;
+  EXPECT_NE(z3.out.find("plans:plans"), std::string::npos) << z3.out;
+  fs::remove(f);
+}
+
+}  // namespace
+}  // namespace cbt::test

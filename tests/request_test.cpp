@@ -1,0 +1,195 @@
+// The wire format: every parse error with its status and JSON Pointer, and every limit.
+#include "tests/support.hpp"
+
+namespace cbt::test {
+namespace {
+
+void expect_error(const std::string& json, int status, const std::string& pointer, const std::string& says,
+                  const api::Limits& limits = {}) {
+  api::Problem p = parse_fail(json, limits);
+  EXPECT_EQ(p.status, status) << api::to_body(p);
+  if (pointer == "<none>") {
+    EXPECT_TRUE(p.errors.empty());
+    EXPECT_NE(p.detail.find(says), std::string::npos) << p.detail;
+    return;
+  }
+  ASSERT_FALSE(p.errors.empty()) << api::to_body(p);
+  EXPECT_EQ(p.errors[0].pointer, pointer) << api::to_body(p);
+  EXPECT_NE(p.errors[0].detail.find(says), std::string::npos) << p.errors[0].detail;
+}
+
+const std::string kTree = R"("tree": {"type": "condition", "condition": "x"})";
+
+TEST(Request, MalformedJson) {
+  api::Problem p = parse_fail(R"({"tree": )");
+  EXPECT_EQ(p.status, 400);
+  EXPECT_EQ(p.id, "malformed-json");
+  EXPECT_NE(p.detail.find("parse error"), std::string::npos);
+  EXPECT_EQ(api::to_json(p)["type"], "urn:cbtreq:problem:malformed-json");
+}
+
+TEST(Request, SchemaErrors) {
+  expect_error("[1]", 400, "", "must be a JSON object");
+  expect_error("{}", 400, "/tree", "missing required field 'tree'");
+  expect_error("{" + kTree + R"(, "extra": 1})", 400, "/extra", "unknown field 'extra'");
+  expect_error(R"({"conditions": "x", )" + kTree + "}", 400, "/conditions", "must be an array");
+  expect_error(R"({"conditions": [3], )" + kTree + "}", 400, "/conditions/0", "must be a string");
+  expect_error(R"({"conditions": ["x", "x"], )" + kTree + "}", 400, "/conditions/1", "declared twice");
+  expect_error(R"({"conditions": ["1x"], )" + kTree + "}", 400, "/conditions/0", "not a valid condition name");
+  expect_error(R"({"conditions": ["true"], )" + kTree + "}", 400, "/conditions/0", "reserved");
+  expect_error(R"({"actions": [], )" + kTree + "}", 400, "/actions", "must be an object");
+  expect_error(R"({"actions": {"a/b": {}}, )" + kTree + "}", 400, "/actions/a~1b", "not a valid action name");
+  expect_error(R"({"actions": {"A": 1}, )" + kTree + "}", 400, "/actions/A", "must be an object");
+  expect_error(R"({"actions": {"A": {"pre": ["x"], "pots": []}}, )" + kTree + "}", 400, "/actions/A/pots",
+               "unknown field 'pots' for an action");
+  expect_error(R"({"actions": {"A": {"pre": "x"}}, )" + kTree + "}", 400, "/actions/A/pre", "array of literals");
+  expect_error(R"({"actions": {"A": {"post": [true]}}, )" + kTree + "}", 400, "/actions/A/post/0",
+               "a literal must be a string");
+  expect_error(R"({"actions": {"A": {"post": ["!!x"]}}, )" + kTree + "}", 400, "/actions/A/post/0",
+               "'!x' is not a valid condition name");
+  expect_error(R"({"actions": {"A": {"post": ["!"]}}, )" + kTree + "}", 400, "/actions/A/post/0", "not a valid");
+  expect_error(R"({"goal": ["false"], )" + kTree + "}", 400, "/goal/0", "reserved");
+  expect_error(R"({"goal": {}, )" + kTree + "}", 400, "/goal", "array of literals");
+}
+
+TEST(Request, NodeErrors) {
+  expect_error(R"({"tree": 3})", 400, "/tree", "a node must be an object");
+  expect_error(R"({"tree": {}})", 400, "/tree/type", "missing required field 'type'");
+  expect_error(R"({"tree": {"type": "decorator"}})", 400, "/tree/type", "not 'decorator'");
+  expect_error(R"({"tree": {"type": 1}})", 400, "/tree/type", "not number");
+  expect_error(R"({"tree": {"type": "action"}})", 400, "/tree/action", "missing required field 'action'");
+  expect_error(R"({"tree": {"type": "action", "action": 5}})", 400, "/tree/action", "must be the name of an action");
+  expect_error(R"({"tree": {"type": "condition"}})", 400, "/tree/condition", "missing required field 'condition'");
+  expect_error(R"({"tree": {"type": "condition", "condition": "x y"}})", 400, "/tree/condition", "not a valid");
+  expect_error(R"({"tree": {"type": "sequence"}})", 400, "/tree/children", "missing required field 'children'");
+  expect_error(R"({"tree": {"type": "fallback", "children": {}}})", 400, "/tree/children", "must be an array");
+  expect_error(R"({"tree": {"type": "condition", "condition": "x", "children": []}})", 400, "/tree/children",
+               "unknown field 'children' for a node of type 'condition'");
+  expect_error(R"({"tree": {"type": "sequence", "children": [{"type": "condition", "condition": "x", "name": 2}]}})",
+               400, "/tree/children/0/name", "must be a string");
+}
+
+TEST(Request, NodeNamesAreAccepted) {
+  api::Request r = parse_ok(R"({"tree": {"type": "sequence", "name": "root", "children": [
+      {"type": "condition", "condition": "x", "name": "check x"}]}})");
+  EXPECT_EQ(r.model.nodes.size(), 2u);
+  EXPECT_EQ(r.node_pointers[1], "/tree/children/0");
+}
+
+TEST(Request, Options) {
+  expect_error("{" + kTree + R"(, "options": []})", 400, "/options", "must be an object");
+  expect_error("{" + kTree + R"(, "options": {"engine": "bdd"}})", 400, "/options/engine", "\"allsat\" or \"qe\"");
+  expect_error("{" + kTree + R"(, "options": {"semantics": "ticks"}})", 400, "/options/semantics", "plans");
+  expect_error("{" + kTree + R"(, "options": {"timeout_ms": 0}})", 400, "/options/timeout_ms", "positive integer");
+  expect_error("{" + kTree + R"(, "options": {"timeout_ms": -5}})", 400, "/options/timeout_ms", "positive integer");
+  expect_error("{" + kTree + R"(, "options": {"timeout_ms": 1.5}})", 400, "/options/timeout_ms", "positive integer");
+  expect_error("{" + kTree + R"(, "options": {"max_cubes": "9"}})", 400, "/options/max_cubes", "positive integer");
+  expect_error("{" + kTree + R"(, "options": {"timeout": 9}})", 400, "/options/timeout", "unknown field");
+
+  api::Request r = parse_ok("{" + kTree + R"(, "options": {"engine": "qe", "timeout_ms": 99999999, "max_cubes": 7}})");
+  EXPECT_EQ(r.options.engine, Engine::qe);
+  EXPECT_EQ(r.options.timeout_ms, api::Limits{}.max_timeout_ms);  // lowered to the ceiling
+  EXPECT_EQ(r.options.max_cubes, 7u);
+  api::Request d = parse_ok("{" + kTree + "}");
+  EXPECT_EQ(d.options.engine, Engine::allsat);
+  EXPECT_EQ(d.options.timeout_ms, 10'000u);
+}
+
+TEST(Request, AllSchemaErrorsAtOnce) {
+  api::Problem p = parse_fail(R"({"bogus": 1, "actions": {"A": {"pre": [1]}}, "tree": {"type": "sequence",
+      "children": [{"type": "nope"}, {"type": "action", "action": "Missing"}]}})");
+  EXPECT_EQ(p.status, 400);
+  ASSERT_EQ(p.errors.size(), 4u) << api::to_body(p);
+  EXPECT_EQ(p.errors[0].pointer, "/bogus");
+  EXPECT_EQ(p.errors[1].pointer, "/actions/A/pre/0");
+  EXPECT_EQ(p.errors[2].pointer, "/tree/children/0/type");
+  EXPECT_EQ(p.errors[3].pointer, "/tree/children/1/action");  // a model error, listed after
+}
+
+// A chain of sequences `depth` levels deep with a condition at the bottom.
+std::string deep_tree(std::size_t depth) {
+  std::string open, close;
+  for (std::size_t i = 1; i < depth; ++i) {
+    open += R"({"type": "sequence", "children": [)";
+    close += "]}";
+  }
+  return R"({"tree": )" + open + R"({"type": "condition", "condition": "x"})" + close + "}";
+}
+
+TEST(Request, DepthLimit) {
+  api::Limits limits;
+  limits.max_depth = 50;
+  EXPECT_TRUE(api::parse_request(deep_tree(50), limits).request);
+  api::Problem p = parse_fail(deep_tree(51), limits);
+  EXPECT_EQ(p.status, 422);
+  EXPECT_EQ(p.id, "limit-exceeded");
+  ASSERT_EQ(p.errors.size(), 1u);
+  EXPECT_EQ(p.errors[0].pointer.rfind("/tree/children/0/children/0", 0), 0u) << p.errors[0].pointer;
+  EXPECT_NE(p.detail.find("at most 50 levels deep"), std::string::npos) << p.detail;
+}
+
+TEST(Request, HundredThousandLevelsIsAnErrorNotACrash) {
+  api::Limits limits;
+  limits.max_body_bytes = 64 << 20;
+  api::Problem p = parse_fail(deep_tree(100'000), limits);
+  EXPECT_EQ(p.status, 422);
+  EXPECT_EQ(p.id, "limit-exceeded");
+  // Raw nesting of plain arrays is caught the same way.
+  p = parse_fail(std::string(100'000, '[') + std::string(100'000, ']'), limits);
+  EXPECT_EQ(p.status, 422);
+  EXPECT_EQ(p.errors.at(0).pointer.substr(0, 6), "/0/0/0");
+}
+
+std::string wide_tree(std::size_t leaves) {
+  std::string json = R"({"tree": {"type": "fallback", "children": [)";
+  for (std::size_t i = 0; i < leaves; ++i) json += std::string(i ? "," : "") + R"({"type":"condition","condition":"x"})";
+  return json + "]}}";
+}
+
+TEST(Request, NodeLimit) {
+  api::Limits limits;
+  limits.max_nodes = 10;
+  EXPECT_TRUE(api::parse_request(wide_tree(9), limits).request);
+  expect_error(wide_tree(10), 422, "/tree/children/9", "more than 10 nodes", limits);
+}
+
+TEST(Request, MillionNodesIsAnErrorNotACrash) {
+  api::Limits limits;
+  limits.max_body_bytes = 64 << 20;
+  expect_error(wide_tree(1'000'000), 422, "/tree/children/99999", "more than 100000 nodes", limits);
+}
+
+std::string many_conditions(std::size_t n) {
+  std::string json = R"({"conditions": [)";
+  for (std::size_t i = 0; i < n; ++i) json += std::string(i ? "," : "") + "\"c" + std::to_string(i) + "\"";
+  return json + R"(], "tree": {"type": "condition", "condition": "c0"}})";
+}
+
+TEST(Request, ConditionLimit) {
+  api::Limits limits;
+  limits.max_body_bytes = 64 << 20;
+  api::Parsed ok = api::parse_request(many_conditions(10'000), limits);  // the default limit: answered
+  ASSERT_TRUE(ok.request);
+  Result res = solve(ok.request->model, ok.request->options);
+  ASSERT_EQ(res.status, Status::solved);
+  EXPECT_EQ(api::render_formula(res.requirements.formula, ok.request->model), "c0");
+  expect_error(many_conditions(10'001), 422, "/conditions/10000", "more than 10000 conditions", limits);
+}
+
+TEST(Request, HorizonLimit) {
+  api::Limits limits;
+  limits.max_horizon = 3;
+  std::string seq = R"({"tree": {"type": "sequence", "children": [)";
+  for (int i = 0; i < 4; ++i) seq += std::string(i ? "," : "") + R"({"type":"condition","condition":"x"})";
+  seq += "]}}";
+  expect_error(seq, 422, "/tree", "horizon is 4 steps, more than 3", limits);
+}
+
+TEST(Request, BodyLimit) {
+  api::Limits limits;
+  limits.max_body_bytes = 10;
+  expect_error(R"({"tree": {"type": "condition", "condition": "x"}})", 413, "<none>", "more than 10", limits);
+}
+
+}  // namespace
+}  // namespace cbt::test
