@@ -11,7 +11,7 @@ endif()
 
 option(CBTREQ_WERROR "Treat warnings as errors" OFF)
 option(CBTREQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(CBTREQ_BENCH "Build the benchmarks" OFF)
+option(CBTREQ_BENCH "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CBTREQ_WERROR)
@@ -65,6 +65,8 @@ add_executable(cbtreq server/main.cpp server/cli.cpp server/handlers.cpp)
 target_link_libraries(cbtreq PRIVATE cbtapi spdlog::spdlog PkgConfig::HTTPLIB)
 
 enable_testing()
+add_library(cbtbench STATIC bench/generators.cpp)  # the CBT families, for tests and benchmarks
+target_link_libraries(cbtbench PUBLIC cbtcore)
 add_subdirectory(tests)
 if(CBTREQ_BENCH)
   add_subdirectory(bench)

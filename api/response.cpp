@@ -58,6 +58,7 @@ nlohmann::ordered_json render_requirements(const Request& req, const Result& res
   out["semantics"] = std::string(to_string(req.options.semantics));
   out["stats"] = {{"time_ms", std::round(res.stats.time_ms * 1000) / 1000},
                   {"solver_checks", res.stats.solver_checks},
+                  {"cover_checks", res.stats.cover_checks},
                   {"cubes_before_minimization", res.stats.cubes_found},
                   {"cubes_after_minimization", res.stats.cubes_final},
                   {"encoding_variables", res.stats.encoding_variables},

@@ -1,8 +1,10 @@
 // The qe engine: the paper's method as written, the reference the allsat engine is tested
 // against. R = exists (all but the time-0 conditions) . (transition system & plans), handed to
-// Z3's `simplify` then `qe` tactics under try_for (Z3_tactic_apply ignores solver timeouts).
-// `qe` was chosen over `qe2` by measurement (bench/RESULTS.md): qe2 also throws "formula is
-// not hoistable" on some trees, and then this engine retries with qe.
+// Z3's `simplify` then `qe2` tactics under try_for (Z3_tactic_apply ignores solver timeouts).
+// qe2 over qe, by measurement (bench/RESULTS.md): on small random trees qe is about 4x faster,
+// but in Z3 4.8.12 it looks at its interrupt so rarely that a 2 s budget ended after 9.6 s and
+// a 10 s one after 191 s; qe2 stops within milliseconds of the budget. qe2 can throw "formula
+// is not hoistable"; then the engine retries with qe, whose budget is only approximate.
 // qe on Booleans case-splits naively, so this engine is exponential long before allsat is.
 // The quantifier-free result is then covered by cubes: each model of it is shrunk to an
 // implicant with an unsat core against its negation, and blocked.
@@ -14,17 +16,26 @@
 namespace cbt {
 namespace {
 
-z3::expr eliminate(z3::context& ctx, const z3::expr& formula, const Deadline& deadline) {
+z3::expr eliminate_with(z3::context& ctx, const z3::expr& formula, const Deadline& deadline, const char* qe) {
   auto remaining = std::chrono::duration_cast<std::chrono::milliseconds>(deadline.end() - Clock::now());
   if (remaining.count() <= 0) throw TimeoutError();
   z3::goal g(ctx);
   g.add(formula);
-  z3::tactic t = z3::try_for(z3::tactic(ctx, "simplify") & z3::tactic(ctx, "qe"),
+  z3::tactic t = z3::try_for(z3::tactic(ctx, "simplify") & z3::tactic(ctx, qe),
                              static_cast<unsigned>(remaining.count()));
   z3::apply_result r = t(g);
   z3::expr_vector parts(ctx);
   for (unsigned i = 0; i < r.size(); ++i) parts.push_back(r[static_cast<int>(i)].as_expr());
   return z3::mk_or(parts);
+}
+
+z3::expr eliminate(z3::context& ctx, const z3::expr& formula, const Deadline& deadline) {
+  try {
+    return eliminate_with(ctx, formula, deadline, "qe2");
+  } catch (const z3::exception& e) {
+    if (std::string(e.msg()).find("hoistable") == std::string::npos) throw;
+    return eliminate_with(ctx, formula, deadline, "qe");
+  }
 }
 
 }  // namespace

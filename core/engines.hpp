@@ -25,7 +25,6 @@ std::vector<Cube> enumerate_qe(z3::context& ctx, const Model& model, const Deadl
 
 // minimize.cpp: expands every cube to a prime implicant of R (R = the disjunction of `cubes`),
 // drops duplicates and cubes covered by the others. The result is sorted by size, then by literal.
-std::vector<Cube> minimize(z3::context& ctx, std::vector<Cube> cubes, std::size_t num_conditions,
-                           const Deadline& deadline, Stats& stats);
+std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, Stats& stats);
 
 }  // namespace cbt

@@ -1,126 +1,177 @@
 // The minimizer both engines feed: an irredundant cover of R by prime implicants.
 //
 // R is given as the disjunction D of the engine's cubes (exact, since an engine returns only
-// after covering all of R), so "cube -> R" is the propositional check "cube & !D is unsat",
-// made with the cube as assumptions against the clauses of !D. The unsat core of a successful
-// check is itself an implicant and may drop several literals at once.
+// after covering all of R), so "cube q implies R" is "D restricted to q is a tautology". That
+// is decided by Shannon expansion as in two-level logic minimizers: restrict D to q, and while
+// the remaining cubes are not trivially a tautology (an empty cube) or trivially not one (no
+// cube, or no variable occurring in both polarities), split on the binate variable in most
+// cubes. The splits are a worklist, not recursion, so no input size costs stack. Cubes are
+// bit rows over the variables D mentions, so restricting is word operations; a solver call per
+// question was 10-20x slower (bench/RESULTS.md).
 //
 // Expansion. A literal found necessary stays necessary in every smaller implicant (if Q\{l}
 // leaves R, so does any superset of its states), so each literal is tried once.
 // Redundancy. Cubes are tried from the most specific (most literals) down; a cube is dropped
-// when the states it covers are covered by the cubes still kept. Only cubes without a literal
-// contrary to it can help, and they are restricted to it before the check.
+// when the cubes still kept cover it.
 #include <algorithm>
+#include <bit>
 #include <unordered_map>
 
-#include "core/encode.hpp"
 #include "core/engines.hpp"
 
 namespace cbt {
 namespace {
 
-class CubeSolver {
+// A set of cubes as rows of 2W words: W words of positive literals, then W of negative ones.
+class CubeMatrix {
  public:
-  CubeSolver(z3::context& ctx, std::size_t conditions) : ctx_(ctx), vars_(ctx) {
-    for (std::size_t c = 0; c < conditions; ++c)
-      vars_.push_back(ctx.bool_const(("m:" + std::to_string(c)).c_str()));
+  explicit CubeMatrix(std::size_t words) : w_(words) {}
+  std::size_t rows() const { return bits_.size() / (2 * w_); }
+  std::size_t words() const { return w_; }
+  const std::uint64_t* row(std::size_t i) const { return &bits_[i * 2 * w_]; }
+  void add(const std::uint64_t* r) { bits_.insert(bits_.end(), r, r + 2 * w_); }
+
+  // The rows not contradicting the cube `q` (2W words), with q's literals removed; rows
+  // marked in `skip` are left out.
+  CubeMatrix restrict_to(const std::uint64_t* q, const std::vector<bool>* skip = nullptr) const {
+    CubeMatrix out(w_);
+    std::vector<std::uint64_t> r(2 * w_);
+    for (std::size_t i = 0; i < rows(); ++i) {
+      if (skip && (*skip)[i]) continue;
+      const std::uint64_t* x = row(i);
+      bool contradicts = false;
+      for (std::size_t k = 0; k < w_ && !contradicts; ++k)
+        contradicts = (x[k] & q[w_ + k]) || (x[w_ + k] & q[k]);
+      if (contradicts) continue;
+      for (std::size_t k = 0; k < w_; ++k) {
+        r[k] = x[k] & ~q[k];
+        r[w_ + k] = x[w_ + k] & ~q[w_ + k];
+      }
+      out.add(r.data());
+    }
+    return out;
   }
-  z3::expr lit(Lit l) const {
-    z3::expr v = vars_[static_cast<int>(l.cond)];
-    return l.positive ? v : !v;
-  }
-  z3::expr negated(const Cube& cube, const Cube& except = {}) const {  // !cube as a clause
-    z3::expr_vector clause(ctx_);
-    for (Lit l : cube)
-      if (!std::binary_search(except.begin(), except.end(), l)) clause.push_back(!lit(l));
-    return disjunction(ctx_, clause);
-  }
-  z3::context& ctx() const { return ctx_; }
 
  private:
-  z3::context& ctx_;
-  z3::expr_vector vars_;
+  std::size_t w_;
+  std::vector<std::uint64_t> bits_;
 };
 
-bool contrary(const Cube& a, const Cube& b) {  // some literal of a is negated in b
-  for (Lit l : a)
-    if (std::binary_search(b.begin(), b.end(), l.negated())) return true;
-  return false;
-}
-
-Cube expand(const CubeSolver& cs, z3::solver& not_r, Cube cube, const Deadline& deadline, Stats& stats) {
-  std::size_t tested = 0;
-  while (tested < cube.size()) {
-    deadline.throw_if_expired();
-    Cube candidate = cube;
-    candidate.erase(candidate.begin() + static_cast<std::ptrdiff_t>(tested));
-    z3::expr_vector assumptions(cs.ctx());
-    std::unordered_map<unsigned, Lit> by_id;
-    for (Lit l : candidate) {
-      z3::expr a = cs.lit(l);
-      assumptions.push_back(a);
-      by_id.emplace(a.id(), l);
-    }
-    ++stats.solver_checks;
-    if (checked(not_r.check(assumptions), not_r, deadline) == z3::sat) {
-      ++tested;  // cube[tested] is necessary
-      continue;
-    }
-    z3::expr_vector core = not_r.unsat_core();
-    Cube kept;
-    for (unsigned i = 0; i < core.size(); ++i) kept.push_back(by_id.at(core[static_cast<int>(i)].id()));
-    std::sort(kept.begin(), kept.end());
-    cube = std::move(kept);  // the literals already found necessary are all still here
+class Minimizer {
+ public:
+  Minimizer(const std::vector<Cube>& cubes, const Deadline& deadline, Stats& stats)
+      : deadline_(deadline), stats_(stats) {
+    for (const Cube& c : cubes)
+      for (Lit l : c) index_.try_emplace(l.cond, index_.size());
+    w_ = std::max<std::size_t>(1, (index_.size() + 63) / 64);
   }
-  return cube;
-}
+
+  std::vector<std::uint64_t> bits(const Cube& c) const {
+    std::vector<std::uint64_t> b(2 * w_, 0);
+    for (Lit l : c) {
+      auto it = index_.find(l.cond);
+      if (it == index_.end()) continue;  // no cube of D mentions it: irrelevant to coverage
+      b[(l.positive ? 0 : w_) + it->second / 64] |= std::uint64_t(1) << (it->second % 64);
+    }
+    return b;
+  }
+  CubeMatrix matrix(const std::vector<Cube>& cubes) const {
+    CubeMatrix m(w_);
+    for (const Cube& c : cubes) m.add(bits(c).data());
+    return m;
+  }
+
+  // Whether the disjunction of the rows is true in every state.
+  bool tautology(CubeMatrix f) {
+    ++stats_.cover_checks;
+    std::vector<CubeMatrix> work;
+    work.push_back(std::move(f));
+    std::vector<std::uint64_t> any_pos(w_), any_neg(w_), q(2 * w_);
+    std::vector<std::size_t> in_rows(64 * w_);
+    while (!work.empty()) {
+      if ((++steps_ & 255) == 0) deadline_.throw_if_expired();
+      CubeMatrix m = std::move(work.back());
+      work.pop_back();
+      if (m.rows() == 0) return false;
+      std::fill(any_pos.begin(), any_pos.end(), 0);
+      std::fill(any_neg.begin(), any_neg.end(), 0);
+      bool has_empty = false;
+      for (std::size_t i = 0; i < m.rows() && !has_empty; ++i) {
+        const std::uint64_t* r = m.row(i);
+        bool empty = true;
+        for (std::size_t k = 0; k < w_; ++k) {
+          any_pos[k] |= r[k];
+          any_neg[k] |= r[w_ + k];
+          empty = empty && !r[k] && !r[w_ + k];
+        }
+        has_empty = empty;
+      }
+      if (has_empty) continue;  // this branch is covered
+      // No binate variable: the state contrary to every literal falsifies all rows.
+      std::fill(in_rows.begin(), in_rows.end(), 0);
+      bool binate = false;
+      for (std::size_t i = 0; i < m.rows(); ++i)
+        for (std::size_t k = 0; k < w_; ++k)
+          for (std::uint64_t x = (m.row(i)[k] | m.row(i)[w_ + k]) & any_pos[k] & any_neg[k]; x; x &= x - 1) {
+            ++in_rows[64 * k + static_cast<std::size_t>(std::countr_zero(x))];
+            binate = true;
+          }
+      if (!binate) return false;
+      std::size_t v = static_cast<std::size_t>(std::max_element(in_rows.begin(), in_rows.end()) - in_rows.begin());
+      std::fill(q.begin(), q.end(), 0);
+      q[v / 64] = std::uint64_t(1) << (v % 64);
+      work.push_back(m.restrict_to(q.data()));
+      std::swap(q[v / 64], q[w_ + v / 64]);
+      work.push_back(m.restrict_to(q.data()));
+    }
+    return true;
+  }
+
+ private:
+  const Deadline& deadline_;
+  Stats& stats_;
+  std::unordered_map<CondId, std::size_t> index_;  // the variables D mentions -> bit
+  std::size_t w_ = 1;
+  std::size_t steps_ = 0;
+};
 
 }  // namespace
 
-std::vector<Cube> minimize(z3::context& ctx, std::vector<Cube> cubes, std::size_t conditions,
-                           const Deadline& deadline, Stats& stats) {
+std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, Stats& stats) {
   for (const Cube& c : cubes)
     if (c.empty()) return {Cube{}};
-  CubeSolver cs(ctx, conditions);
-  z3::solver not_r = boolean_solver(ctx);
-  for (const Cube& c : cubes) not_r.add(cs.negated(c));
-
+  Minimizer mz(cubes, deadline, stats);
+  const CubeMatrix d = mz.matrix(cubes);
   std::vector<Cube> primes;
-  for (Cube& c : cubes) primes.push_back(expand(cs, not_r, std::move(c), deadline, stats));
+  for (Cube cube : cubes) {
+    for (std::size_t k = 0; k < cube.size();) {
+      Cube candidate = cube;
+      candidate.erase(candidate.begin() + static_cast<std::ptrdiff_t>(k));
+      if (mz.tautology(d.restrict_to(mz.bits(candidate).data()))) cube = std::move(candidate);
+      else ++k;  // cube[k] is necessary
+    }
+    primes.push_back(std::move(cube));
+  }
   std::sort(primes.begin(), primes.end());
   primes.erase(std::unique(primes.begin(), primes.end()), primes.end());
-  for (const Cube& p : primes)
-    if (p.empty()) return {Cube{}};
+  if (!primes.empty() && primes.front().empty()) return {Cube{}};
 
   std::stable_sort(primes.begin(), primes.end(),
                    [](const Cube& a, const Cube& b) { return a.size() > b.size(); });
-  std::vector<bool> kept(primes.size(), true);
-  z3::solver cover = boolean_solver(ctx);
+  const CubeMatrix all = mz.matrix(primes);
+  std::vector<bool> dropped(primes.size(), false);
   for (std::size_t i = 0; i < primes.size(); ++i) {
-    deadline.throw_if_expired();
-    cover.push();
-    bool trivially_covered = false;
-    for (std::size_t j = 0; j < primes.size() && !trivially_covered; ++j) {
-      if (j == i || !kept[j] || contrary(primes[j], primes[i])) continue;
-      z3::expr clause = cs.negated(primes[j], primes[i]);
-      if (clause.is_false()) trivially_covered = true;  // primes[j] is contained in primes[i]
-      cover.add(clause);
-    }
-    bool redundant = trivially_covered;
-    if (!redundant) {
-      ++stats.solver_checks;
-      redundant = checked(cover.check(), cover, deadline) == z3::unsat;
-    }
-    cover.pop();
-    if (redundant) kept[i] = false;
+    dropped[i] = true;  // is it covered by the others still kept?
+    dropped[i] = mz.tautology(all.restrict_to(mz.bits(primes[i]).data(), &dropped));
   }
-  std::vector<Cube> result;
+  std::vector<Cube> cover;
   for (std::size_t i = 0; i < primes.size(); ++i)
-    if (kept[i]) result.push_back(std::move(primes[i]));
-  std::sort(result.begin(), result.end(), [](const Cube& a, const Cube& b) {
+    if (!dropped[i]) cover.push_back(std::move(primes[i]));
+  primes = std::move(cover);
+  std::sort(primes.begin(), primes.end(), [](const Cube& a, const Cube& b) {
     return a.size() != b.size() ? a.size() < b.size() : a < b;
   });
-  return result;
+  return primes;
 }
 
 }  // namespace cbt

@@ -30,7 +30,8 @@ struct Requirements {
 // Counters of one solve, sent as "stats" and reused by bench/.
 struct Stats {
   double time_ms = 0;
-  std::uint64_t solver_checks = 0;     // every check-sat, in the engine and the minimizer
+  std::uint64_t solver_checks = 0;     // Z3 check-sat calls and tactic applications of the engine
+  std::uint64_t cover_checks = 0;      // "is this cube covered?" questions of the minimizer
   std::uint64_t cubes_found = 0;       // cubes the engine produced
   std::uint64_t cubes_final = 0;       // cubes after prime expansion and redundancy removal
   std::uint64_t encoding_variables = 0;

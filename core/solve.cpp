@@ -31,7 +31,7 @@ Result solve(const Model& model, const Options& options) {
             : enumerate_allsat(ctx, model, deadline, options.max_cubes, res.stats);
     res.stats.cubes_found = cubes.size();
     Requirements& r = res.requirements;
-    r.dnf = minimize(ctx, std::move(cubes), model.conditions.size(), deadline, res.stats);
+    r.dnf = minimize(std::move(cubes), deadline, res.stats);
     r.formula = factor(r.dnf);
     r.satisfiable = !r.dnf.empty();
     r.valid = r.dnf.size() == 1 && r.dnf[0].empty();

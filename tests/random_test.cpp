@@ -1,5 +1,6 @@
 // Both engines against the brute-force simulator on seeded random trees, and the shape of the
 // answer: every cube prime, the cover irredundant, the formula equivalent to the DNF.
+#include "bench/generators.hpp"
 #include "tests/support.hpp"
 
 namespace cbt::test {
@@ -44,10 +45,15 @@ void expect_exact(const Model& m, const Result& res, const std::vector<bool>& tr
 }
 
 TEST(Random, BothEnginesEqualTheSimulatorOn500Trees) {
-  RandomCbt gen(20261213);
   int solved = 0, nontrivial = 0;
-  for (int i = 0; i < 500; ++i) {
-    Model m = gen.make(10, 4, 3);
+  for (std::uint32_t i = 0; i < 500; ++i) {
+    bench::RandomParams p;
+    p.conditions = 1 + i % 10;
+    p.actions = 1 + i % 5;
+    p.nodes = 1 + (7 * i) % 14;
+    p.max_children = 3;
+    p.parallel_share = 0.25;
+    Model m = bench::random_tree(20261213 + i, p);
     ASSERT_TRUE(check(m).empty()) << "generator made an invalid tree, seed index " << i;
     std::vector<bool> truth = simulate(m);
     for (Engine e : {Engine::allsat, Engine::qe}) {
@@ -66,9 +72,14 @@ TEST(Random, BothEnginesEqualTheSimulatorOn500Trees) {
 }
 
 TEST(Random, LargerTreesAllsatEqualsSimulator) {
-  RandomCbt gen(7);
-  for (int i = 0; i < 60; ++i) {
-    Model m = gen.make(8, 6, 4);
+  for (std::uint32_t i = 0; i < 60; ++i) {
+    bench::RandomParams p;
+    p.conditions = 8;
+    p.actions = 6;
+    p.nodes = 20 + i;
+    p.max_children = 4;
+    p.parallel_share = 0.5;
+    Model m = bench::random_tree(7 + i, p);
     std::vector<Plan> plans = plans_of(m, 0, 20'001);
     if (plans.size() > 20'000) continue;  // too many plans for the simulator; not for the engine
     std::vector<bool> truth = simulate(m);

@@ -1,9 +1,8 @@
-// Shared by the tests: parsing shortcuts, a brute-force simulator that knows nothing of the
-// encoding, and a seeded generator of random CBTs.
+// Shared by the tests: parsing shortcuts and a brute-force simulator that knows nothing of the
+// encoding. Random trees come from bench/generators.hpp.
 #pragma once
 
 #include <cstdint>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -112,81 +111,5 @@ inline std::vector<bool> state_of(std::uint64_t s, std::size_t C) {
   for (std::size_t c = 0; c < C; ++c) v[c] = (s >> c) & 1;
   return v;
 }
-
-// A random valid CBT: up to `max_conditions` conditions, a few actions with random consistent
-// pre/post, a tree of bounded depth mixing all node kinds, sometimes a goal.
-class RandomCbt {
- public:
-  explicit RandomCbt(std::uint32_t seed) : rng_(seed) {}
-
-  Model make(std::size_t max_conditions, std::size_t max_depth, std::size_t max_children) {
-    Model m;
-    std::size_t C = pick(1, max_conditions);
-    for (std::size_t c = 0; c < C; ++c) m.conditions.push_back("c" + std::to_string(c));
-    std::size_t A = pick(1, 5);
-    for (std::size_t a = 0; a < A; ++a)
-      m.actions.push_back({"a" + std::to_string(a), lits(C, pick(0, 3)), lits(C, pick(0, 2))});
-    node(m, C, 1, max_depth, max_children, false);
-    if (chance(4)) m.goal = lits(C, pick(1, 2));
-    return m;
-  }
-
- private:
-  std::size_t pick(std::size_t lo, std::size_t hi) { return std::uniform_int_distribution<std::size_t>(lo, hi)(rng_); }
-  bool chance(std::size_t one_in) { return pick(1, one_in) == 1; }
-
-  std::vector<Lit> lits(std::size_t C, std::size_t k) {  // consistent: one literal per condition
-    std::vector<Lit> out;
-    for (std::size_t i = 0; i < k; ++i) {
-      auto c = static_cast<CondId>(pick(0, C - 1));
-      bool dup = false;
-      for (Lit l : out) dup = dup || l.cond == c;
-      if (!dup) out.push_back({c, chance(2)});
-    }
-    return out;
-  }
-
-  bool conflicts(const Model& m, const std::vector<ActionId>& used, ActionId a) {
-    for (ActionId b : used)
-      for (Lit x : m.actions[a].post)
-        for (Lit y : m.actions[b].post)
-          if (x.cond == y.cond && x.positive != y.positive) return true;
-    return false;
-  }
-
-  NodeId node(Model& m, std::size_t C, std::size_t depth, std::size_t max_depth, std::size_t max_children, bool leaf_only) {
-    auto id = static_cast<NodeId>(m.nodes.size());
-    m.nodes.push_back({});
-    std::size_t kind = (leaf_only || depth >= max_depth) ? pick(0, 1) : pick(0, 4);
-    if (kind == 0) {
-      m.nodes[id].type = NodeType::action;
-      m.nodes[id].action = static_cast<ActionId>(pick(0, m.actions.size() - 1));
-    } else if (kind == 1) {
-      m.nodes[id].type = NodeType::condition;
-      m.nodes[id].lit = {static_cast<CondId>(pick(0, C - 1)), chance(2)};
-    } else if (kind == 4) {
-      m.nodes[id].type = NodeType::parallel;
-      std::vector<ActionId> used;
-      std::size_t k = pick(1, max_children);
-      for (std::size_t i = 0; i < k; ++i) {
-        NodeId c = node(m, C, depth + 1, max_depth, max_children, true);
-        if (m.nodes[c].type == NodeType::action && conflicts(m, used, m.nodes[c].action))
-          m.nodes[c] = Node{NodeType::condition, 0, {static_cast<CondId>(pick(0, C - 1)), chance(2)}, {}};
-        if (m.nodes[c].type == NodeType::action) used.push_back(m.nodes[c].action);
-        m.nodes[id].children.push_back(c);
-      }
-    } else {
-      m.nodes[id].type = kind == 2 ? NodeType::sequence : NodeType::fallback;
-      std::size_t k = pick(1, max_children);
-      for (std::size_t i = 0; i < k; ++i) {
-        NodeId c = node(m, C, depth + 1, max_depth, max_children, false);
-        m.nodes[id].children.push_back(c);
-      }
-    }
-    return id;
-  }
-
-  std::mt19937 rng_;
-};
 
 }  // namespace cbt::test

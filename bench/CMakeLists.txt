@@ -1,0 +1,2 @@
+add_executable(cbtreq_bench bench_table.cpp)
+target_link_libraries(cbtreq_bench PRIVATE cbtbench)

@@ -1,0 +1,128 @@
+// cbtreq_bench: solves every case of the generator families with both engines and prints one
+// Markdown row per case: family, nodes, conditions, horizon, cubes, and for each engine the
+// wall time of solve() (encoding, engine, minimizer) and the peak resident memory of the
+// process that ran it. Each solve runs in a forked child, so memory figures do not mix.
+//
+//   cbtreq_bench [--quick] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "bench/generators.hpp"
+#include "core/core.hpp"
+
+namespace {
+
+using namespace cbt;
+
+struct Case {
+  std::string family;
+  std::function<Model()> make;
+};
+
+struct Measure {
+  int status = -1;  // Status, or -1 when the child failed
+  double ms = 0;
+  std::uint64_t cubes = 0, found = 0;
+  std::uint32_t horizon = 0;
+  long peak_kib = 0;
+};
+
+Measure run_in_child(const Case& c, Engine engine, std::uint64_t timeout_ms) {
+  int fd[2];
+  if (::pipe(fd) != 0) return {};
+  pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(fd[0]);
+    Model m = c.make();
+    Options o;
+    o.engine = engine;
+    o.timeout_ms = timeout_ms;
+    o.max_cubes = 100'000;
+    Result r = solve(m, o);
+    Measure out{static_cast<int>(r.status), r.stats.time_ms, r.stats.cubes_final, r.stats.cubes_found, r.horizon, 0};
+    if (::write(fd[1], &out, sizeof out) != sizeof out) ::_exit(1);
+    ::_exit(0);
+  }
+  ::close(fd[1]);
+  Measure got;
+  if (::read(fd[0], &got, sizeof got) != sizeof got) got = {};
+  ::close(fd[0]);
+  int wstatus = 0;
+  rusage usage{};
+  ::wait4(pid, &wstatus, 0, &usage);
+  got.peak_kib = usage.ru_maxrss;
+  return got;
+}
+
+std::string cell(const Measure& m) {
+  char buf[64];
+  switch (m.status) {
+    case static_cast<int>(Status::solved): std::snprintf(buf, sizeof buf, "%.1f", m.ms); return buf;
+    case static_cast<int>(Status::timeout): std::snprintf(buf, sizeof buf, "timeout (%.0f)", m.ms); return buf;
+    case static_cast<int>(Status::too_large): return "too large";
+    default: return "failed";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  std::uint64_t qe_timeout = 10'000, allsat_timeout = 60'000;
+  std::uint32_t seeds = 3;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "--quick") quick = true;
+    else if (a == "--qe-timeout-ms" && i + 1 < argc) qe_timeout = std::stoull(argv[++i]);
+    else if (a == "--allsat-timeout-ms" && i + 1 < argc) allsat_timeout = std::stoull(argv[++i]);
+    else if (a == "--seeds" && i + 1 < argc) seeds = static_cast<std::uint32_t>(std::stoul(argv[++i]));
+    else {
+      std::cerr << "usage: cbtreq_bench [--quick] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]\n";
+      return 2;
+    }
+  }
+
+  std::vector<Case> cases;
+  std::vector<std::size_t> random_nodes = quick ? std::vector<std::size_t>{10, 100} : std::vector<std::size_t>{10, 30, 100, 300, 1000};
+  std::vector<std::size_t> random_conds = quick ? std::vector<std::size_t>{8, 64} : std::vector<std::size_t>{8, 16, 32, 64};
+  for (std::size_t n : random_nodes)
+    for (std::size_t c : random_conds)
+      for (std::uint32_t s = 1; s <= (quick ? 1 : seeds); ++s) {
+        bench::RandomParams p;
+        p.nodes = n;
+        p.conditions = c;
+        p.actions = std::max<std::size_t>(4, n / 4);
+        p.max_children = 4;
+        p.parallel_share = 0.5;
+        p.maybe_goal = false;
+        cases.push_back({"random s" + std::to_string(s), [p, s] { return bench::random_tree(s, p); }});
+      }
+  for (std::size_t k : quick ? std::vector<std::size_t>{4, 8} : std::vector<std::size_t>{4, 8, 10, 12, 14})
+    cases.push_back({"fallback chain k=" + std::to_string(k), [k] { return bench::fallback_chain(k); }});
+  for (std::size_t n : quick ? std::vector<std::size_t>{1000} : std::vector<std::size_t>{1000, 3000, 10000})
+    for (std::size_t c : {64, 256})
+      cases.push_back({"wide", [n, c] { return bench::wide_tree(n, c, 1); }});
+  for (std::size_t d : quick ? std::vector<std::size_t>{100} : std::vector<std::size_t>{100, 300, 1000})
+    cases.push_back({"deep", [d] { return bench::deep_tree(d, 64); }});
+
+  std::cout << "| family | nodes | conditions | horizon | cubes (found) | allsat ms | allsat peak MiB | qe ms (cap "
+            << qe_timeout << ") |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const Case& c : cases) {
+    Model m = c.make();
+    Measure a = run_in_child(c, Engine::allsat, allsat_timeout);
+    Measure q = run_in_child(c, Engine::qe, qe_timeout);
+    std::printf("| %s | %zu | %zu | %u | %llu (%llu) | %s | %.1f | %s |\n", c.family.c_str(), m.nodes.size(),
+                m.conditions.size(), a.horizon, static_cast<unsigned long long>(a.cubes),
+                static_cast<unsigned long long>(a.found), cell(a).c_str(), a.peak_kib / 1024.0, cell(q).c_str());
+    std::fflush(stdout);
+  }
+  return 0;
+}

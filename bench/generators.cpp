@@ -1,0 +1,197 @@
+#include "bench/generators.hpp"
+
+#include <algorithm>
+
+namespace cbt::bench {
+namespace {
+
+class Random {
+ public:
+  explicit Random(std::uint32_t seed) : rng_(seed) {}
+  std::size_t pick(std::size_t lo, std::size_t hi) {
+    return std::uniform_int_distribution<std::size_t>(lo, hi)(rng_);
+  }
+  bool chance(double p) { return std::uniform_real_distribution<double>(0, 1)(rng_) < p; }
+
+ private:
+  std::mt19937 rng_;
+};
+
+std::vector<std::string> names(const std::string& prefix, std::size_t n) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < n; ++i) out.push_back(prefix + std::to_string(i));
+  return out;
+}
+
+std::vector<Lit> random_lits(Random& r, std::size_t conditions, std::size_t k) {
+  std::vector<Lit> out;
+  for (std::size_t i = 0; i < k; ++i) {
+    auto c = static_cast<CondId>(r.pick(0, conditions - 1));
+    if (std::none_of(out.begin(), out.end(), [&](Lit l) { return l.cond == c; })) out.push_back({c, r.chance(0.5)});
+  }
+  return out;
+}
+
+bool posts_conflict(const Action& a, const Action& b) {
+  for (Lit x : a.post)
+    for (Lit y : b.post)
+      if (x.cond == y.cond && x.positive != y.positive) return true;
+  return false;
+}
+
+NodeId add(Model& m, Node n) {
+  m.nodes.push_back(std::move(n));
+  return static_cast<NodeId>(m.nodes.size() - 1);
+}
+
+Node leaf_action(ActionId a) { return {NodeType::action, a, {}, {}}; }
+Node leaf_check(Lit l) { return {NodeType::condition, 0, l, {}}; }
+
+class TreeBuilder {
+ public:
+  TreeBuilder(Model& m, Random& r, const RandomParams& p) : m_(m), r_(r), p_(p) {}
+
+  // Builds a subtree of at most `budget` nodes (at least 1) and returns its id.
+  NodeId build(std::size_t budget) {
+    NodeId id = add(m_, {});
+    if (budget <= 1) {
+      m_.nodes[id] = leaf();
+      return id;
+    }
+    // Parallels hold leaves only, so they are drawn where the budget is small; drawing them
+    // with twice the share there makes about `parallel_share` of all inner nodes parallels.
+    if (budget <= p_.max_children + 1 && r_.chance(2 * p_.parallel_share)) {
+      std::size_t k = r_.pick(1, std::min(p_.max_children, budget - 1));
+      std::vector<ActionId> used;
+      std::vector<NodeId> kids;
+      for (std::size_t i = 0; i < k; ++i) {
+        Node n = leaf();
+        if (n.type == NodeType::action) {
+          bool clash = std::any_of(used.begin(), used.end(),
+                                   [&](ActionId b) { return posts_conflict(m_.actions[n.action], m_.actions[b]); });
+          if (clash) n = random_check();
+          else used.push_back(n.action);
+        }
+        kids.push_back(add(m_, std::move(n)));
+      }
+      m_.nodes[id].type = NodeType::parallel;
+      m_.nodes[id].children = std::move(kids);
+      return id;
+    }
+    m_.nodes[id].type = r_.chance(0.5) ? NodeType::sequence : NodeType::fallback;
+    std::size_t k = r_.pick(1, std::min(p_.max_children, budget - 1));
+    std::size_t rest = budget - 1;
+    for (std::size_t i = 0; i < k; ++i) {
+      std::size_t share = i + 1 == k ? rest : r_.pick(1, rest - (k - i - 1));
+      rest -= share;
+      NodeId c = build(share);
+      m_.nodes[id].children.push_back(c);
+    }
+    return id;
+  }
+
+ private:
+  Node random_check() {
+    return leaf_check({static_cast<CondId>(r_.pick(0, m_.conditions.size() - 1)), r_.chance(0.5)});
+  }
+  Node leaf() {
+    if (r_.chance(0.3)) return random_check();
+    return leaf_action(static_cast<ActionId>(r_.pick(0, m_.actions.size() - 1)));
+  }
+  Model& m_;
+  Random& r_;
+  const RandomParams& p_;
+};
+
+}  // namespace
+
+Model random_tree(std::uint32_t seed, const RandomParams& p) {
+  Random r(seed);
+  Model m;
+  m.conditions = names("c", p.conditions);
+  for (std::size_t a = 0; a < p.actions; ++a)
+    m.actions.push_back({"a" + std::to_string(a), random_lits(r, p.conditions, r.pick(0, p.max_pre)),
+                         random_lits(r, p.conditions, r.pick(0, p.max_post))});
+  TreeBuilder(m, r, p).build(p.nodes);
+  if (p.maybe_goal && r.chance(0.25)) m.goal = random_lits(r, p.conditions, r.pick(1, 2));
+  return m;
+}
+
+Model fallback_chain(std::size_t k) {
+  Model m;
+  for (std::size_t i = 0; i < k; ++i) {
+    m.conditions.push_back("a" + std::to_string(i));
+    m.conditions.push_back("b" + std::to_string(i));
+  }
+  NodeId root = add(m, {NodeType::sequence, 0, {}, {}});
+  for (std::size_t i = 0; i < k; ++i) {
+    NodeId f = add(m, {NodeType::fallback, 0, {}, {}});
+    m.nodes[root].children.push_back(f);
+    NodeId a = add(m, leaf_check({static_cast<CondId>(2 * i), true}));
+    NodeId b = add(m, leaf_check({static_cast<CondId>(2 * i + 1), true}));
+    m.nodes[f].children = {a, b};
+  }
+  return m;
+}
+
+Model wide_tree(std::size_t nodes, std::size_t conditions, std::uint32_t seed) {
+  Random r(seed);
+  Model m;
+  const std::size_t gates = 8, pool = conditions - gates;
+  m.conditions = names("gate", gates);
+  for (const std::string& n : names("x", pool)) m.conditions.push_back(n);
+  auto x = [&](std::size_t i) { return static_cast<CondId>(gates + i % pool); };
+  for (std::size_t i = 0; i < pool; ++i) {  // Setup_i makes x_i; Step_i needs x_i and makes x_i+1
+    m.actions.push_back({"Setup" + std::to_string(i), {}, {{x(i), true}}});
+    m.actions.push_back({"Step" + std::to_string(i), {{x(i), true}}, {{x(i + 1), true}}});
+  }
+  const std::size_t per_branch = 20;
+  NodeId root = add(m, {NodeType::fallback, 0, {}, {}});
+  for (std::size_t b = 0; m.nodes.size() + per_branch <= nodes || b == 0; ++b) {
+    NodeId seq = add(m, {NodeType::sequence, 0, {}, {}});
+    m.nodes[root].children.push_back(seq);
+    std::vector<NodeId> kids{add(m, leaf_check({static_cast<CondId>(b % gates), true}))};
+    std::size_t start = r.pick(0, pool - 1);
+    if (r.chance(0.5)) {  // set up in parallel with an unrelated Setup
+      NodeId par = add(m, {NodeType::parallel, 0, {}, {}});
+      NodeId s1 = add(m, leaf_action(static_cast<ActionId>(2 * (start % pool))));
+      NodeId s2 = add(m, leaf_action(static_cast<ActionId>(2 * ((start + pool / 2) % pool))));
+      m.nodes[par].children = {s1, s2};
+      kids.push_back(par);
+    } else {
+      kids.push_back(add(m, leaf_action(static_cast<ActionId>(2 * (start % pool)))));
+    }
+    for (std::size_t j = 0; m.nodes.size() < (b + 1) * per_branch && j + 4 < per_branch; ++j)
+      kids.push_back(add(m, leaf_action(static_cast<ActionId>(2 * ((start + j) % pool) + 1))));
+    m.nodes[seq].children = std::move(kids);
+  }
+  return m;
+}
+
+Model deep_tree(std::size_t depth, std::size_t conditions) {
+  Model m;
+  const std::size_t half = std::max<std::size_t>(conditions / 2, 1);
+  m.conditions = names("g", half);
+  for (const std::string& n : names("p", half)) m.conditions.push_back(n);
+  auto g = [&](std::size_t i) { return static_cast<CondId>(i % half); };
+  auto p = [&](std::size_t i) { return static_cast<CondId>(half + i % half); };
+  for (std::size_t i = 0; i < half; ++i)  // Step_i needs p_i
+    m.actions.push_back({"Step" + std::to_string(i), {{p(i), true}}, {}});
+  // Level i: fallback(check g_i, sequence(Step_i, level i+1)); the last level checks g_depth.
+  // R = g_0 | p_0 & g_1 | p_0 & p_1 & g_2 | ... (conditions repeat modulo `half`).
+  NodeId parent_seq = 0;
+  for (std::size_t i = 0; i < depth; ++i) {
+    NodeId f = add(m, {NodeType::fallback, 0, {}, {}});
+    if (i) m.nodes[parent_seq].children.push_back(f);
+    NodeId check = add(m, leaf_check({g(i), true}));
+    NodeId seq = add(m, {NodeType::sequence, 0, {}, {}});
+    NodeId step = add(m, leaf_action(static_cast<ActionId>(i % half)));
+    m.nodes[f].children = {check, seq};
+    m.nodes[seq].children = {step};
+    parent_seq = seq;
+  }
+  m.nodes[parent_seq].children.push_back(add(m, leaf_check({g(depth), true})));
+  return m;
+}
+
+}  // namespace cbt::bench

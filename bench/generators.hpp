@@ -1,0 +1,38 @@
+// Seeded generators of CBT families, shared by bench/ and tests/. Every generated model passes
+// check(): action literal sets are consistent and a parallel's children never write c and !c.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/model.hpp"
+
+namespace cbt::bench {
+
+struct RandomParams {
+  std::size_t conditions = 8;
+  std::size_t actions = 5;
+  std::size_t nodes = 12;           // budget: the tree has at most this many nodes
+  std::size_t max_children = 3;
+  double parallel_share = 0.25;     // share of inner nodes that are parallels
+  std::size_t max_pre = 3, max_post = 2;
+  bool maybe_goal = true;           // one tree in four gets a goal
+};
+
+// A random tree: actions with random pre/post, inner nodes of every kind.
+Model random_tree(std::uint32_t seed, const RandomParams& p);
+
+// sequence of k fallbacks (a_i | b_i): R = /\ (a_i | b_i), 2^k prime cubes.
+Model fallback_chain(std::size_t k);
+
+// A fallback of branches [check gate, set up, step, step, ...] over `conditions` conditions with
+// 8 gates: about `nodes` nodes, R = gate_0 | ... | gate_7.
+Model wide_tree(std::size_t nodes, std::size_t conditions, std::uint32_t seed);
+
+// `depth` nested levels, each fallback(check g_i, sequence(Step_i, next level)), Step_i needing
+// p_i: R = g_0 | p_0 & g_1 | ... with conditions reused modulo conditions/2.
+Model deep_tree(std::size_t depth, std::size_t conditions);
+
+}  // namespace cbt::bench
