@@ -54,6 +54,7 @@ target_link_libraries(cbtcore PUBLIC PkgConfig::Z3 Threads::Threads)
 
 add_library(cbtapi STATIC
   api/json_pointer.cpp
+  api/openapi.cpp
   api/problem.cpp
   api/request.cpp
   api/response.cpp)
@@ -61,8 +62,12 @@ target_link_libraries(cbtapi PUBLIC cbtcore nlohmann_json::nlohmann_json)
 target_compile_definitions(cbtapi PUBLIC
   CBTREQ_VERSION="${PROJECT_VERSION}" CBTREQ_GIT_COMMIT="${CBTREQ_GIT_COMMIT}")
 
-add_executable(cbtreq server/main.cpp server/cli.cpp server/handlers.cpp)
-target_link_libraries(cbtreq PRIVATE cbtapi spdlog::spdlog PkgConfig::HTTPLIB)
+add_library(cbtserver STATIC server/cli.cpp server/config.cpp server/handlers.cpp server/http_server.cpp
+  server/metrics.cpp)
+target_link_libraries(cbtserver PUBLIC cbtapi spdlog::spdlog PkgConfig::HTTPLIB)
+
+add_executable(cbtreq server/main.cpp)
+target_link_libraries(cbtreq PRIVATE cbtserver)
 
 enable_testing()
 add_library(cbtbench STATIC bench/generators.cpp)  # the CBT families, for tests and benchmarks

@@ -12,7 +12,11 @@
 #include <string>
 #include <vector>
 
+#include <httplib.h>
+
+#include "server/config.hpp"
 #include "server/handlers.hpp"
+#include "server/http_server.hpp"
 
 namespace cbt::server {
 namespace {
@@ -25,7 +29,10 @@ constexpr const char* kUsage =
     "\n"
     "commands:\n"
     "  solve FILE|-     print the requirements document (JSON) of a CBT document\n"
+    "  validate FILE|-  parse and model-check only; print what POST /validate returns\n"
     "  encode FILE|-    print the paper's encoding of a CBT as SMT-LIB2\n"
+    "  serve [flags]    run the HTTP service (cbtreq serve --help lists the flags)\n"
+    "  probe URL        exit 0 when URL/readyz answers 200 (container health checks)\n"
     "\n"
     "options:\n"
     "  --help           this text (also after a command)\n"
@@ -44,6 +51,19 @@ constexpr const char* kSolveUsage =
     "  --timeout-ms N       override options.timeout_ms (default 10000, at most 60000)\n"
     "\n"
     "exit codes: 0 solved, 1 internal error, 2 invalid input, 3 time budget ran out\n";
+
+constexpr const char* kValidateUsage =
+    "usage: cbtreq validate FILE|-\n"
+    "\n"
+    "Parses and model-checks a CBT document and prints {\"valid\": true, \"conditions\", \"actions\",\n"
+    "\"horizon\", \"nodes\"}, or the problem document POST /requirements would give.\n"
+    "\n"
+    "exit codes: 0 valid, 1 internal error, 2 invalid input\n";
+
+constexpr const char* kProbeUsage =
+    "usage: cbtreq probe URL\n"
+    "\n"
+    "GETs URL/readyz (URL like http://127.0.0.1:8080) and exits 0 when it answers 200, 1 otherwise.\n";
 
 constexpr const char* kEncodeUsage =
     "usage: cbtreq encode FILE|-\n"
@@ -83,10 +103,10 @@ std::string version_text() {
          Z3_get_full_version() + ")\n";
 }
 
-// Parses `[flags] FILE` for solve/encode; flags it does not know are usage errors.
+// Parses `[flags] FILE` for solve/validate/encode; flags it does not know are usage errors.
 int run_document_command(const std::string& command, std::vector<std::string> args) {
   const bool solve = command == "solve";
-  const char* usage = solve ? kSolveUsage : kEncodeUsage;
+  const char* usage = solve ? kSolveUsage : command == "validate" ? kValidateUsage : kEncodeUsage;
   Overrides o;
   std::string file;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -127,7 +147,38 @@ int run_document_command(const std::string& command, std::vector<std::string> ar
     return 2;
   }
   api::Limits limits;
-  return emit(solve ? handle_requirements(body, limits, o) : handle_encode(body, limits));
+  if (solve) return emit(handle_requirements(body, limits, o));
+  return emit(command == "validate" ? handle_validate(body, limits) : handle_encode(body, limits));
+}
+
+int run_probe(const std::vector<std::string>& args) {
+  if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) {
+    std::cout << kProbeUsage;
+    return 0;
+  }
+  if (args.size() != 1) return usage_error("probe takes one URL", kProbeUsage);
+  httplib::Client client(args[0]);
+  client.set_connection_timeout(2, 0);
+  client.set_read_timeout(5, 0);
+  auto res = client.Get("/readyz");
+  if (res && res->status == 200) return 0;
+  std::cerr << "cbtreq: probe " << args[0] << "/readyz: "
+            << (res ? "status " + std::to_string(res->status) : httplib::to_string(res.error())) << "\n";
+  return 1;
+}
+
+int run_serve(const std::vector<std::string>& args) {
+  ServeConfig config;
+  std::string message;
+  bool help = false;
+  if (!parse_serve_config(args, config, message, help)) {
+    if (help) {
+      std::cout << message;
+      return 0;
+    }
+    return usage_error(message, serve_help().c_str());
+  }
+  return serve(config);
 }
 
 }  // namespace
@@ -146,7 +197,10 @@ int run_cli(int argc, char** argv) {
       std::cout << version_text();
       return 0;
     }
-    if (command == "solve" || command == "encode") return run_document_command(command, std::move(args));
+    if (command == "solve" || command == "validate" || command == "encode")
+      return run_document_command(command, std::move(args));
+    if (command == "serve") return run_serve(args);
+    if (command == "probe") return run_probe(args);
     return usage_error("unknown command " + command, kUsage);
   } catch (const std::exception& e) {
     std::cerr << "cbtreq: internal error: " << e.what() << "\n";

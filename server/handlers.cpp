@@ -42,6 +42,22 @@ Reply handle_encode(std::string_view body, const api::Limits& limits) try {
   return problem_reply(api::internal_error(e.what()));
 }
 
+Reply handle_validate(std::string_view body, const api::Limits& limits) try {
+  api::Parsed parsed = api::parse_request(body, limits);
+  if (!parsed.request) return problem_reply(parsed.problem);
+  const Model& m = parsed.request->model;
+  nlohmann::ordered_json out;
+  out["valid"] = true;
+  out["conditions"] = m.conditions;
+  out["actions"] = nlohmann::ordered_json::array();
+  for (const Action& a : m.actions) out["actions"].push_back(a.name);
+  out["horizon"] = node_lengths(m)[0];
+  out["nodes"] = m.nodes.size();
+  return {200, "application/json", out.dump(2) + "\n", {}, -1, {}};
+} catch (const std::exception& e) {
+  return problem_reply(api::internal_error(e.what()));
+}
+
 int exit_code(const Reply& r) {
   if (r.status < 300) return 0;
   if (r.status == 504) return 3;

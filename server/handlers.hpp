@@ -27,6 +27,7 @@ struct Overrides {
 
 Reply handle_requirements(std::string_view body, const api::Limits& limits, const Overrides& o = {});
 Reply handle_encode(std::string_view body, const api::Limits& limits);
+Reply handle_validate(std::string_view body, const api::Limits& limits);
 
 // The CLI exit code of a reply: 0 success, 2 invalid input, 3 time budget, 1 internal error.
 int exit_code(const Reply& r);

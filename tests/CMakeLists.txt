@@ -6,8 +6,9 @@ add_executable(cbtreq_tests
   check_test.cpp
   cli_test.cpp
   request_test.cpp
+  server_test.cpp
   random_test.cpp)
-target_link_libraries(cbtreq_tests PRIVATE cbtapi cbtbench GTest::gtest_main)
+target_link_libraries(cbtreq_tests PRIVATE cbtserver cbtbench GTest::gtest_main)
 target_compile_definitions(cbtreq_tests PRIVATE
   CBTREQ_BIN="$<TARGET_FILE:cbtreq>" CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(cbtreq_tests cbtreq)

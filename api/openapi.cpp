@@ -1,0 +1,115 @@
+#include "api/openapi.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace cbt::api {
+namespace {
+
+constexpr const char* kSchema = R"json({
+  "$schema": "https://json-schema.org/draft/2020-12/schema",
+  "title": "CBT document",
+  "type": "object",
+  "required": ["tree"],
+  "additionalProperties": false,
+  "properties": {
+    "conditions": {"type": "array", "items": {"$ref": "#/$defs/name"}},
+    "actions": {"type": "object", "propertyNames": {"$ref": "#/$defs/name"},
+      "additionalProperties": {"type": "object", "additionalProperties": false,
+        "properties": {"pre": {"$ref": "#/$defs/literals"}, "post": {"$ref": "#/$defs/literals"}}}},
+    "tree": {"$ref": "#/$defs/node"},
+    "goal": {"$ref": "#/$defs/literals"},
+    "options": {"type": "object", "additionalProperties": false, "properties": {
+      "engine": {"enum": ["allsat", "qe"], "default": "allsat"},
+      "semantics": {"enum": ["plans"], "default": "plans"},
+      "timeout_ms": {"type": "integer", "minimum": 1, "default": 10000},
+      "max_cubes": {"type": "integer", "minimum": 1, "default": 10000}}}
+  },
+  "$defs": {
+    "name": {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_]*$", "not": {"enum": ["true", "false"]}},
+    "literal": {"type": "string", "pattern": "^!?[A-Za-z_][A-Za-z0-9_]*$"},
+    "literals": {"type": "array", "items": {"$ref": "#/$defs/literal"}},
+    "node": {"type": "object", "required": ["type"], "properties": {"name": {"type": "string"}},
+      "oneOf": [
+        {"properties": {"type": {"const": "action"}, "name": true, "action": {"$ref": "#/$defs/name"}},
+         "required": ["action"], "additionalProperties": false},
+        {"properties": {"type": {"const": "condition"}, "name": true, "condition": {"$ref": "#/$defs/literal"}},
+         "required": ["condition"], "additionalProperties": false},
+        {"properties": {"type": {"enum": ["sequence", "fallback", "parallel"]}, "name": true,
+           "children": {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/node"}}},
+         "required": ["children"], "additionalProperties": false}]}
+  }
+})json";
+
+constexpr const char* kOpenApi = R"json({
+  "openapi": "3.1.0",
+  "info": {"title": "cbtreq", "version": "VERSION",
+    "description": "Initial requirements of Conditioned Behavior Trees. Every error is an RFC 9457 problem document (application/problem+json) with a JSON Pointer per error."},
+  "paths": {
+    "/requirements": {"post": {"summary": "Compute the initial requirements R of a CBT",
+      "requestBody": {"required": true, "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Cbt"}}}},
+      "responses": {
+        "200": {"description": "R as a formula and an irredundant prime DNF", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Requirements"}}}},
+        "400": {"$ref": "#/components/responses/Problem"}, "413": {"$ref": "#/components/responses/Problem"},
+        "415": {"$ref": "#/components/responses/Problem"}, "422": {"$ref": "#/components/responses/Problem"},
+        "503": {"$ref": "#/components/responses/Problem"}, "504": {"$ref": "#/components/responses/Problem"}}}},
+    "/validate": {"post": {"summary": "Parse and model-check a CBT only",
+      "requestBody": {"required": true, "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Cbt"}}}},
+      "responses": {
+        "200": {"description": "The document is valid", "content": {"application/json": {"schema": {"type": "object",
+          "properties": {"valid": {"const": true}, "conditions": {"type": "array", "items": {"type": "string"}},
+            "actions": {"type": "array", "items": {"type": "string"}}, "horizon": {"type": "integer"}, "nodes": {"type": "integer"}}}}}},
+        "400": {"$ref": "#/components/responses/Problem"}, "413": {"$ref": "#/components/responses/Problem"},
+        "415": {"$ref": "#/components/responses/Problem"}, "422": {"$ref": "#/components/responses/Problem"}}}},
+    "/encode": {"post": {"summary": "The paper's encoding of a CBT as SMT-LIB2",
+      "requestBody": {"required": true, "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Cbt"}}}},
+      "responses": {
+        "200": {"description": "SMT-LIB2 script", "content": {"text/plain": {"schema": {"type": "string"}}}},
+        "400": {"$ref": "#/components/responses/Problem"}, "413": {"$ref": "#/components/responses/Problem"},
+        "415": {"$ref": "#/components/responses/Problem"}, "422": {"$ref": "#/components/responses/Problem"},
+        "503": {"$ref": "#/components/responses/Problem"}}}},
+    "/livez": {"get": {"summary": "Liveness", "responses": {"200": {"description": "The process serves HTTP"}}}},
+    "/readyz": {"get": {"summary": "Readiness", "responses": {"200": {"description": "Ready for work"}, "503": {"$ref": "#/components/responses/Problem"}}}},
+    "/healthz": {"get": {"summary": "Alias of /readyz", "responses": {"200": {"description": "Ready for work"}, "503": {"$ref": "#/components/responses/Problem"}}}},
+    "/version": {"get": {"summary": "cbtreq version, git commit, Z3 version", "responses": {"200": {"description": "Versions",
+      "content": {"application/json": {"schema": {"type": "object", "properties": {"version": {"type": "string"}, "commit": {"type": "string"}, "z3": {"type": "string"}}}}}}}}},
+    "/metrics": {"get": {"summary": "Prometheus metrics (text format 0.0.4)", "responses": {"200": {"description": "Metrics", "content": {"text/plain": {"schema": {"type": "string"}}}}}}},
+    "/openapi.json": {"get": {"summary": "This document", "responses": {"200": {"description": "OpenAPI 3.1", "content": {"application/json": {"schema": {"type": "object"}}}}}}}
+  },
+  "components": {
+    "responses": {"Problem": {"description": "RFC 9457 problem document", "headers": {"X-Request-Id": {"schema": {"type": "string"}}},
+      "content": {"application/problem+json": {"schema": {"$ref": "#/components/schemas/Problem"}}}}},
+    "schemas": {
+      "Cbt": "CBT_SCHEMA",
+      "Requirements": {"type": "object", "required": ["requirements", "conditions", "horizon", "engine", "semantics", "stats"],
+        "properties": {
+          "requirements": {"type": "object", "properties": {"formula": {"type": "string"},
+            "dnf": {"type": "array", "items": {"type": "array", "items": {"type": "string"}}},
+            "satisfiable": {"type": "boolean"}, "valid": {"type": "boolean"}}},
+          "conditions": {"type": "array", "items": {"type": "string"}}, "horizon": {"type": "integer"},
+          "engine": {"enum": ["allsat", "qe"]}, "semantics": {"enum": ["plans"]}, "stats": {"type": "object"}}},
+      "Problem": {"type": "object", "required": ["type", "title", "status", "detail"], "properties": {
+        "type": {"type": "string"}, "title": {"type": "string"}, "status": {"type": "integer"}, "detail": {"type": "string"},
+        "errors": {"type": "array", "items": {"type": "object", "properties": {"pointer": {"type": "string"}, "detail": {"type": "string"}}}}}}
+    }
+  }
+})json";
+
+}  // namespace
+
+const std::string& cbt_schema() {
+  static const std::string s = nlohmann::ordered_json::parse(kSchema).dump(2) + "\n";
+  return s;
+}
+
+const std::string& openapi_document() {
+  static const std::string doc = [] {
+    auto j = nlohmann::ordered_json::parse(kOpenApi);
+    j["info"]["version"] = CBTREQ_VERSION;
+    j["components"]["schemas"]["Cbt"] = nlohmann::ordered_json::parse(kSchema);
+    j["components"]["schemas"]["Cbt"].erase("$schema");
+    return j.dump(2) + "\n";
+  }();
+  return doc;
+}
+
+}  // namespace cbt::api

@@ -1,0 +1,146 @@
+#include "server/config.hpp"
+
+#include <cstdlib>
+#include <functional>
+#include <sstream>
+#include <thread>
+
+namespace cbt::server {
+namespace {
+
+struct Setting {
+  const char* flag;
+  const char* env;
+  const char* help;
+  std::function<std::string(const ServeConfig&)> show;
+  std::function<bool(ServeConfig&, const std::string&)> set;  // false: invalid value
+};
+
+bool to_uint(const std::string& s, std::uint64_t lo, std::uint64_t hi, std::uint64_t& out) {
+  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 18) return false;
+  out = std::stoull(s);
+  return out >= lo && out <= hi;
+}
+
+template <class T>
+Setting number(const char* flag, const char* env, const char* help, T ServeConfig::*field, std::uint64_t lo, std::uint64_t hi) {
+  return {flag, env, help, [field](const ServeConfig& c) { return std::to_string(c.*field); },
+          [field, lo, hi](ServeConfig& c, const std::string& v) {
+            std::uint64_t n;
+            if (!to_uint(v, lo, hi, n)) return false;
+            c.*field = static_cast<T>(n);
+            return true;
+          }};
+}
+
+template <class T>
+Setting limit(const char* flag, const char* env, const char* help, T api::Limits::*field, std::uint64_t lo, std::uint64_t hi) {
+  return {flag, env, help, [field](const ServeConfig& c) { return std::to_string(c.limits.*field); },
+          [field, lo, hi](ServeConfig& c, const std::string& v) {
+            std::uint64_t n;
+            if (!to_uint(v, lo, hi, n)) return false;
+            c.limits.*field = static_cast<T>(n);
+            return true;
+          }};
+}
+
+Setting choice(const char* flag, const char* env, const char* help, std::string ServeConfig::*field,
+               std::vector<std::string> allowed) {
+  return {flag, env, help, [field](const ServeConfig& c) { return c.*field; },
+          [field, allowed](ServeConfig& c, const std::string& v) {
+            for (const auto& a : allowed)
+              if (a == v) {
+                c.*field = v;
+                return true;
+              }
+            return false;
+          }};
+}
+
+const std::vector<Setting>& settings() {
+  static const std::vector<Setting> table = {
+      {"--host", "CBTREQ_HOST", "address to bind (the container uses 0.0.0.0)",
+       [](const ServeConfig& c) { return c.host; },
+       [](ServeConfig& c, const std::string& v) { c.host = v; return !v.empty(); }},
+      number("--port", "CBTREQ_PORT", "TCP port (0: any free port)", &ServeConfig::port, 0, 65535),
+      number("--threads", "CBTREQ_THREADS", "solver threads (0: one per core)", &ServeConfig::solver_threads, 0, 1024),
+      number("--queue", "CBTREQ_QUEUE", "solves that may wait for a solver thread; more get 503", &ServeConfig::queue, 0, 100000),
+      number("--http-threads", "CBTREQ_HTTP_THREADS", "connection workers; an idle keep-alive connection holds one",
+             &ServeConfig::http_threads, 4, 4096),
+      number("--keep-alive-timeout-s", "CBTREQ_KEEP_ALIVE_TIMEOUT_S", "idle keep-alive connections are closed after this",
+             &ServeConfig::keep_alive_timeout_s, 1, 3600),
+      number("--keep-alive-max", "CBTREQ_KEEP_ALIVE_MAX", "requests per keep-alive connection", &ServeConfig::keep_alive_max, 1, 1000000),
+      number("--read-timeout-s", "CBTREQ_READ_TIMEOUT_S", "a request's bytes must arrive within this", &ServeConfig::read_timeout_s, 1, 3600),
+      number("--shutdown-grace-ms", "CBTREQ_SHUTDOWN_GRACE_MS", "on SIGTERM/SIGINT, how long in-flight requests may finish",
+             &ServeConfig::shutdown_grace_ms, 0, 3600000),
+      limit("--max-body-bytes", "CBTREQ_MAX_BODY_BYTES", "request body limit (413 above)", &api::Limits::max_body_bytes, 1, 1ull << 32),
+      limit("--max-nodes", "CBTREQ_MAX_NODES", "nodes in a tree", &api::Limits::max_nodes, 1, 10'000'000),
+      limit("--max-depth", "CBTREQ_MAX_DEPTH", "levels of a tree", &api::Limits::max_depth, 1, 10'000),
+      limit("--max-conditions", "CBTREQ_MAX_CONDITIONS", "distinct conditions", &api::Limits::max_conditions, 1, 1'000'000),
+      limit("--max-horizon", "CBTREQ_MAX_HORIZON", "length N of the root", &api::Limits::max_horizon, 1, 1'000'000),
+      limit("--max-cubes", "CBTREQ_MAX_CUBES", "ceiling for options.max_cubes", &api::Limits::max_cubes, 1, kMaxCubesCeiling),
+      limit("--max-timeout-ms", "CBTREQ_MAX_TIMEOUT_MS", "ceiling for options.timeout_ms", &api::Limits::max_timeout_ms, 1, kMaxTimeoutMs),
+      choice("--log-format", "CBTREQ_LOG_FORMAT", "text or json", &ServeConfig::log_format, {"text", "json"}),
+      choice("--log-level", "CBTREQ_LOG_LEVEL", "trace, debug, info, warn, error or off", &ServeConfig::log_level,
+             {"trace", "debug", "info", "warn", "error", "off"}),
+  };
+  return table;
+}
+
+}  // namespace
+
+std::string serve_help() {
+  std::ostringstream out;
+  out << "usage: cbtreq serve [flags]\n\nServes POST /requirements, /validate, /encode and GET /livez, /readyz,\n"
+         "/healthz, /version, /metrics, /openapi.json. Every flag can also be set by its\n"
+         "environment variable; a flag wins over the environment.\n\n";
+  ServeConfig defaults;
+  for (const Setting& s : settings()) {
+    std::string left = std::string("  ") + s.flag + " N";
+    out << left << std::string(left.size() < 26 ? 26 - left.size() : 1, ' ') << s.help << " (default "
+        << s.show(defaults) << "; " << s.env << ")\n";
+  }
+  out << "  --help                  this text\n";
+  return out.str();
+}
+
+bool parse_serve_config(const std::vector<std::string>& args, ServeConfig& config, std::string& out, bool& help) {
+  help = false;
+  for (const Setting& s : settings())
+    if (const char* v = std::getenv(s.env); v && !s.set(config, v)) {
+      out = std::string("invalid value '") + v + "' in " + s.env + " (" + s.help + ")";
+      return false;
+    }
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--help" || args[i] == "-h") {
+      help = true;
+      out = serve_help();
+      return false;
+    }
+    const Setting* match = nullptr;
+    std::string value;
+    for (const Setting& s : settings()) {
+      std::string f = s.flag;
+      if (args[i] == f && i + 1 < args.size()) {
+        match = &s;
+        value = args[++i];
+      } else if (args[i].rfind(f + "=", 0) == 0) {
+        match = &s;
+        value = args[i].substr(f.size() + 1);
+      }
+      if (match) break;
+    }
+    if (!match) {
+      out = "unknown or incomplete flag " + args[i];
+      return false;
+    }
+    if (!match->set(config, value)) {
+      out = "invalid value '" + value + "' for " + match->flag + " (" + match->help + ")";
+      return false;
+    }
+  }
+  if (config.solver_threads == 0) config.solver_threads = std::max(1u, std::thread::hardware_concurrency());
+  return true;
+}
+
+}  // namespace cbt::server

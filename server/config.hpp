@@ -1,0 +1,34 @@
+// The configuration of `cbtreq serve`: one table of settings, each with its flag, environment
+// variable, default and help line. Flags override the environment, which overrides defaults.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "api/request.hpp"
+
+namespace cbt::server {
+
+struct ServeConfig {
+  std::string host = "127.0.0.1";
+  int port = 8080;
+  unsigned solver_threads = 0;        // 0: one per core
+  unsigned queue = 16;                // solves that may wait for a solver thread
+  unsigned http_threads = 128;        // connection workers (idle keep-alive ones hold one each)
+  unsigned keep_alive_timeout_s = 5;
+  unsigned keep_alive_max = 100;
+  unsigned read_timeout_s = 10;
+  unsigned shutdown_grace_ms = 30'000;
+  std::string log_format = "text";    // text | json
+  std::string log_level = "info";     // trace | debug | info | warn | error | off
+  api::Limits limits;
+};
+
+// Parses flags (after `serve`) and CBTREQ_* environment variables. On error or --help, returns
+// false with the message (or help text) in `out`; `help` tells which.
+bool parse_serve_config(const std::vector<std::string>& args, ServeConfig& config, std::string& out, bool& help);
+
+std::string serve_help();
+
+}  // namespace cbt::server

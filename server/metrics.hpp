@@ -1,0 +1,41 @@
+// Prometheus metrics (text format 0.0.4): requests by route and status, request latency and
+// solver time histograms, in-flight gauge, timeouts and rejections. Thread-safe.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <map>
+#include <mutex>
+#include <string>
+
+namespace cbt::server {
+
+class Metrics {
+ public:
+  void request_done(const std::string& route, int status, double seconds);
+  void solve_done(double seconds);
+  void timeout() { ++timeouts_; }
+  void rejection() { ++rejections_; }
+  void in_flight(int delta) { in_flight_ += delta; }
+  std::string render() const;
+
+ private:
+  static constexpr std::array<double, 12> kBuckets = {0.001, 0.0025, 0.005, 0.01, 0.025, 0.05,
+                                                      0.1,   0.25,   0.5,   1,    2.5,   10};
+  struct Histogram {
+    std::array<std::uint64_t, kBuckets.size()> counts{};
+    std::uint64_t count = 0;
+    double sum = 0;
+    void observe(double v);
+  };
+  static void render_histogram(std::string& out, const std::string& name, const std::string& labels, const Histogram& h);
+
+  mutable std::mutex mu_;
+  std::map<std::pair<std::string, int>, std::uint64_t> requests_;
+  std::map<std::string, Histogram> latency_;
+  Histogram solve_;
+  std::atomic<std::uint64_t> timeouts_{0}, rejections_{0};
+  std::atomic<int> in_flight_{0};
+};
+
+}  // namespace cbt::server
