@@ -2,6 +2,7 @@
 // return the same body for the same input: bytes -> api -> core -> api -> bytes.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -28,6 +29,10 @@ struct Overrides {
 Reply handle_requirements(std::string_view body, const api::Limits& limits, const Overrides& o = {});
 Reply handle_encode(std::string_view body, const api::Limits& limits);
 Reply handle_validate(std::string_view body, const api::Limits& limits);
+
+// Runs `work` in a forked child and returns its reply, or a timeout problem (with
+// `timeout_detail`) when it has not answered within budget_ms + 1 s, killing it.
+Reply run_in_child(const std::function<Reply()>& work, std::uint64_t budget_ms, const std::string& timeout_detail);
 
 // The CLI exit code of a reply: 0 success, 2 invalid input, 3 time budget, 1 internal error.
 int exit_code(const Reply& r);

@@ -2,6 +2,7 @@
 // codes, and the SMT-LIB encoding re-checked by the z3 command-line tool.
 #include <sys/wait.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -107,6 +108,30 @@ TEST(Cli, TimeBudgetExitsThree) {
   auto problem = nlohmann::json::parse(r.out);
   EXPECT_EQ(problem["status"], 504);
   EXPECT_EQ(problem["type"], "urn:cbtreq:problem:timeout");
+  fs::remove(f);
+}
+
+// qe's tactics ignore their interrupt for long stretches on larger formulas (a 3 s budget once
+// ended after 18 s), so the qe engine runs in a child process that is killed on time.
+TEST(Cli, QeEngineKeepsItsTimeBudget) {
+  std::string doc = R"({"actions": {)";
+  for (int i = 0; i < 400; ++i)
+    doc += std::string(i ? "," : "") + "\"A" + std::to_string(i) + R"(": {"pre": ["x)" + std::to_string(i % 60) +
+           R"("], "post": ["x)" + std::to_string((i + 1) % 60) + "\"]}";
+  doc += R"(}, "tree": {"type": "fallback", "children": [)";
+  for (int i = 0; i < 400; ++i)
+    doc += std::string(i ? "," : "") + R"({"type": "sequence", "children": [{"type": "condition", "condition": "g)" +
+           std::to_string(i % 8) + R"("}, {"type": "action", "action": "A)" + std::to_string(i) +
+           R"("}, {"type": "action", "action": "A)" + std::to_string((i + 1) % 400) + "\"}]}";
+  doc += "]}}";
+  fs::path f = fs::temp_directory_path() / "cbtreq-cli-qe-budget.json";
+  std::ofstream(f) << doc;
+  auto started = std::chrono::steady_clock::now();
+  Outcome r = run(kBin + " solve --engine qe --timeout-ms 1000 " + f.string());
+  auto took = std::chrono::steady_clock::now() - started;
+  EXPECT_EQ(r.exit_code, 3) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["type"], "urn:cbtreq:problem:timeout");
+  EXPECT_LT(took, std::chrono::seconds(4));  // budget + 1 s grace + start-up, not 18 s
   fs::remove(f);
 }
 

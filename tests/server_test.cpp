@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "server/handlers.hpp"
 #include "server/http_server.hpp"
 #include "tests/support.hpp"
 
@@ -267,6 +268,21 @@ TEST(Server, HealthProbeAnsweredWith64IdleKeepAliveConnections) {
   EXPECT_EQ(probe->status, 200);
   EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(2));
   for (int fd : sockets) ::close(fd);
+}
+
+TEST(Server, ChildProcessIsKilledWhenItsBudgetIsSpent) {
+  auto started = std::chrono::steady_clock::now();
+  server::Reply r = server::run_in_child([] {
+    std::this_thread::sleep_for(std::chrono::seconds(30));  // a tactic that ignores its interrupt
+    return server::Reply{};
+  }, 200, "too slow");
+  EXPECT_EQ(r.status, 504);
+  EXPECT_NE(r.body.find("too slow"), std::string::npos);
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(3));
+  server::Reply ok = server::run_in_child([] { return server::Reply{200, "application/json", "{}", "qe", 3, {}}; }, 200, "");
+  EXPECT_EQ(ok.status, 200);
+  EXPECT_EQ(ok.body, "{}");
+  EXPECT_EQ(ok.cubes, 3);
 }
 
 TEST(Server, GracefulShutdownCompletesTheInFlightRequest) {

@@ -1,0 +1,24 @@
+# Multi-stage build on Debian 12 packages only. The build stage installs exactly the package
+# set of tools/packages.txt (CI checks this); the runtime stage has no compiler.
+FROM debian:12 AS build
+COPY tools/packages.txt /tmp/packages.txt
+RUN apt-get update \
+ && apt-get install -y --no-install-recommends $(grep -v '^#' /tmp/packages.txt) \
+ && rm -rf /var/lib/apt/lists/*
+WORKDIR /src
+COPY . .
+RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCBTREQ_WERROR=ON -DCBTREQ_BENCH=OFF \
+ && cmake --build /build -j"$(nproc)" --target cbtreq
+
+FROM debian:12-slim
+RUN apt-get update \
+ && apt-get install -y --no-install-recommends libz3-4 libcpp-httplib0.11 libspdlog1.10 libfmt9 \
+ && rm -rf /var/lib/apt/lists/* \
+ && useradd --system --uid 10001 --no-create-home cbtreq
+COPY --from=build /build/cbtreq /usr/local/bin/cbtreq
+USER 10001
+ENV CBTREQ_HOST=0.0.0.0 CBTREQ_PORT=8080 CBTREQ_LOG_FORMAT=json
+EXPOSE 8080
+HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 CMD ["cbtreq", "probe", "http://127.0.0.1:8080"]
+ENTRYPOINT ["cbtreq"]
+CMD ["serve"]

@@ -1,0 +1,37 @@
+# docker compose -f docker/docker-compose.yml up -d   then   curl --json @examples/paper.json localhost:8080/requirements
+version: "3.8"
+services:
+  cbtreq:
+    build:
+      context: ..
+      dockerfile: docker/Dockerfile
+    image: cbtreq:latest
+    ports:
+      - "8080:8080"
+    environment:
+      CBTREQ_HOST: 0.0.0.0
+      CBTREQ_PORT: "8080"
+      CBTREQ_THREADS: "2"
+      CBTREQ_QUEUE: "16"
+      CBTREQ_MAX_BODY_BYTES: "1048576"
+      CBTREQ_MAX_TIMEOUT_MS: "60000"
+      CBTREQ_LOG_FORMAT: json
+      CBTREQ_LOG_LEVEL: info
+    healthcheck:
+      test: ["CMD", "cbtreq", "probe", "http://127.0.0.1:8080"]
+      interval: 10s
+      timeout: 3s
+      retries: 3
+      start_period: 5s
+    restart: unless-stopped
+    read_only: true
+    cap_drop:
+      - ALL
+    security_opt:
+      - no-new-privileges:true
+    stop_grace_period: 40s
+    deploy:
+      resources:
+        limits:
+          cpus: "2.0"
+          memory: 1g
