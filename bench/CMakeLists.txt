@@ -1,2 +1,8 @@
 add_executable(cbtreq_bench bench_table.cpp)
 target_link_libraries(cbtreq_bench PRIVATE cbtbench)
+
+add_executable(cbtreq_gen cbt_json.cpp)
+target_link_libraries(cbtreq_gen PRIVATE cbtbench nlohmann_json::nlohmann_json)
+
+add_executable(cbtreq_echo echo_server.cpp)
+target_link_libraries(cbtreq_echo PRIVATE PkgConfig::HTTPLIB Threads::Threads)

@@ -2,6 +2,7 @@
 // Data flows model -> check -> schedule -> encode -> engine -> minimize -> formula.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,11 +12,33 @@
 #include "core/plans.hpp"         // node_lengths(), schedule(): timing of Algorithm 1
 #include "core/requirements.hpp"  // Requirements, Formula, Stats, Result
 
+namespace z3 {
+class context;
+}
+
 namespace cbt {
+
+// solve.cpp: a Z3 context kept between the solves of one thread. A fresh context per solve
+// costs page faults (bench/RESULTS.md: 3.8 ms against 0.8 ms for the paper's example). Not
+// thread-safe: one per thread. After a solve that was interrupted or failed the context is
+// replaced, since a pending interrupt can break the next call.
+class Workspace {
+ public:
+  Workspace();
+  ~Workspace();
+  Workspace(const Workspace&) = delete;
+  Workspace& operator=(const Workspace&) = delete;
+  z3::context& context();  // created on first use
+  void discard();          // the next context() is a new one
+
+ private:
+  std::unique_ptr<z3::context> ctx_;
+};
 
 // solve.cpp: the one entry point. Requires: check(model) is empty.
 // Returns solved with R, or timeout / too_large with a message; never a partial answer.
-Result solve(const Model& model, const Options& options);
+Result solve(const Model& model, const Options& options, Workspace& workspace);
+Result solve(const Model& model, const Options& options);  // with a workspace of its own
 
 // The paper form bigger than this (in variables plus literal occurrences) is refused by the qe
 // engine and by encode_smtlib(): it is quadratic in the tree, and qe case-splits anyway.

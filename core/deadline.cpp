@@ -9,16 +9,19 @@ void Deadline::throw_if_expired() const {
 Watchdog::Watchdog(z3::context& ctx, const Deadline& deadline)
     : thread_([this, &ctx, end = deadline.end()] {
         std::unique_lock lock(mu_);
-        if (!cv_.wait_until(lock, end, [this] { return done_; })) ctx.interrupt();
+        if (!cv_.wait_until(lock, end, [this] { return done_; })) {
+          fired_ = true;
+          ctx.interrupt();
+        }
       }) {}
 
-Watchdog::~Watchdog() {
+void Watchdog::stop() {
   {
     std::lock_guard lock(mu_);
     done_ = true;
   }
   cv_.notify_one();
-  thread_.join();
+  if (thread_.joinable()) thread_.join();
 }
 
 z3::check_result checked(z3::check_result r, const z3::solver& s, const Deadline& d) {

@@ -4,6 +4,7 @@
 // interrupt from reaching anybody else's work.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
@@ -43,7 +44,9 @@ struct TooLargeError : std::runtime_error {
 class Watchdog {
  public:
   Watchdog(z3::context& ctx, const Deadline& deadline);
-  ~Watchdog();  // stops the thread; the context is not interrupted after this returns
+  ~Watchdog() { stop(); }
+  void stop();  // joins the thread; the context is not interrupted after this returns
+  bool fired() const { return fired_; }  // whether it interrupted the context (final after stop)
   Watchdog(const Watchdog&) = delete;
   Watchdog& operator=(const Watchdog&) = delete;
 
@@ -51,6 +54,7 @@ class Watchdog {
   std::mutex mu_;
   std::condition_variable cv_;
   bool done_ = false;
+  std::atomic<bool> fired_{false};
   std::thread thread_;
 };
 

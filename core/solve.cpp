@@ -18,13 +18,29 @@ std::optional<Semantics> semantics_from_string(std::string_view s) {
   return std::nullopt;
 }
 
+Workspace::Workspace() = default;
+Workspace::~Workspace() = default;
+
+z3::context& Workspace::context() {
+  if (!ctx_) ctx_ = std::make_unique<z3::context>();
+  return *ctx_;
+}
+
+void Workspace::discard() { ctx_.reset(); }
+
 Result solve(const Model& model, const Options& options) {
+  Workspace workspace;
+  return solve(model, options, workspace);
+}
+
+Result solve(const Model& model, const Options& options, Workspace& workspace) {
   Result res;
   Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
   res.horizon = node_lengths(model)[0];
-  z3::context ctx;
+  z3::context& ctx = workspace.context();
+  Watchdog watchdog(ctx, deadline);
+  bool clean = false;
   try {
-    Watchdog watchdog(ctx, deadline);
     std::vector<Cube> cubes =
         options.engine == Engine::qe
             ? enumerate_qe(ctx, model, deadline, options.max_cubes, res.stats)
@@ -36,15 +52,20 @@ Result solve(const Model& model, const Options& options) {
     r.satisfiable = !r.dnf.empty();
     r.valid = r.dnf.size() == 1 && r.dnf[0].empty();
     res.stats.cubes_final = r.dnf.size();
+    clean = true;
   } catch (const TimeoutError&) {
     res.status = Status::timeout;
   } catch (const TooLargeError& e) {
     res.status = Status::too_large;
     res.message = e.what();
   } catch (const z3::exception& e) {
+    watchdog.stop();
+    workspace.discard();
     if (!deadline.expired()) throw std::runtime_error(std::string("Z3: ") + e.msg());
     res.status = Status::timeout;
   }
+  watchdog.stop();
+  if (!clean || watchdog.fired()) workspace.discard();
   if (res.status == Status::timeout)
     res.message = "no answer within the time budget of " + std::to_string(options.timeout_ms) + " ms";
   if (res.status != Status::solved) res.requirements = {};

@@ -107,8 +107,10 @@ Reply run_in_child(const std::function<Reply()>& work, std::uint64_t budget_ms, 
 
 namespace {
 
-Reply solve_reply(const api::Request& req) {
-  Result res = solve(req.model, req.options);
+// In-process solves reuse their thread's Z3 context; a forked child makes its own.
+Reply solve_reply(const api::Request& req, bool reuse_context) {
+  thread_local Workspace workspace;
+  Result res = reuse_context ? solve(req.model, req.options, workspace) : solve(req.model, req.options);
   if (res.status != Status::solved) {
     Reply r = problem_reply(api::problem_for(res));
     r.engine = to_string(req.options.engine);
@@ -127,8 +129,8 @@ Reply handle_requirements(std::string_view body, const api::Limits& limits, cons
   api::Request& req = *parsed.request;
   if (o.engine) req.options.engine = *o.engine;
   if (o.timeout_ms) req.options.timeout_ms = std::min(*o.timeout_ms, limits.max_timeout_ms);
-  if (req.options.engine != Engine::qe) return solve_reply(req);
-  Reply r = run_in_child([&] { return solve_reply(req); }, req.options.timeout_ms,
+  if (req.options.engine != Engine::qe) return solve_reply(req, true);
+  Reply r = run_in_child([&] { return solve_reply(req, false); }, req.options.timeout_ms,
                          "no answer within the time budget of " + std::to_string(req.options.timeout_ms) + " ms");
   if (r.engine.empty()) r.engine = "qe";
   return r;

@@ -326,6 +326,8 @@ int serve(const ServeConfig& config) {
   // tunables; keeping freed memory mapped brings it to ~1 ms (measured; see README).
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  // Each of the 128 connection workers would otherwise fault in a malloc arena of its own.
+  mallopt(M_ARENA_MAX, static_cast<int>(std::max(2u, 2 * std::thread::hardware_concurrency())));
 
   // SIGTERM/SIGINT are taken by one thread with sigwait; every other thread blocks them.
   sigset_t signals;

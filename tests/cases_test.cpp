@@ -214,3 +214,36 @@ TEST(Cases, RepairingFallback) {
 
 }  // namespace
 }  // namespace cbt::test
+
+namespace cbt::test {
+namespace {
+
+// A workspace reused across solves gives the same answers, also right after a solve that its
+// watchdog interrupted (the interrupted context is replaced).
+TEST(Workspace, ReusedAcrossSolvesAndAfterATimeout) {
+  Workspace ws;
+  api::Request paper = parse_ok(R"({
+    "actions": {"PassObject": {"pre": ["!ObjectNear"], "post": ["ObjectNear"]},
+                "UseObject": {"pre": ["ObjectNear", "ObjectFunctioning"]}},
+    "tree": {"type": "sequence", "children": [
+      {"type": "fallback", "children": [{"type": "condition", "condition": "ObjectNear"},
+                                        {"type": "action", "action": "PassObject"}]},
+      {"type": "action", "action": "UseObject"}]}})");
+  for (int i = 0; i < 3; ++i) {
+    Result r = solve(paper.model, paper.options, ws);
+    ASSERT_EQ(r.status, Status::solved);
+    EXPECT_EQ(api::render_formula(r.requirements.formula, paper.model), "ObjectFunctioning");
+  }
+  std::string chain = R"({"tree": {"type": "sequence", "children": [)";
+  for (int i = 0; i < 16; ++i)
+    chain += std::string(i ? "," : "") + R"({"type": "fallback", "children": [{"type": "condition", "condition": "a)" +
+             std::to_string(i) + R"("}, {"type": "condition", "condition": "b)" + std::to_string(i) + R"("}]})";
+  api::Request slow = parse_ok(chain + R"(]}, "options": {"timeout_ms": 30, "max_cubes": 100000}})");
+  EXPECT_EQ(solve(slow.model, slow.options, ws).status, Status::timeout);
+  Result after = solve(paper.model, paper.options, ws);
+  ASSERT_EQ(after.status, Status::solved);
+  EXPECT_EQ(api::render_formula(after.requirements.formula, paper.model), "ObjectFunctioning");
+}
+
+}  // namespace
+}  // namespace cbt::test

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "server/config.hpp"
 #include "server/handlers.hpp"
 #include "server/http_server.hpp"
 #include "tests/support.hpp"
@@ -298,6 +299,42 @@ TEST(Server, GracefulShutdownCompletesTheInFlightRequest) {
   s->thread().join();
   EXPECT_EQ(inflight.get(), 200);
   EXPECT_FALSE(s->client().Get("/livez"));  // no longer accepting
+}
+
+}  // namespace
+}  // namespace cbt::test
+
+namespace cbt::test {
+namespace {
+
+TEST(ServeConfig, FlagsEnvironmentAndHelp) {
+  server::ServeConfig c;
+  std::string out;
+  bool help = false;
+  ::setenv("CBTREQ_PORT", "9000", 1);
+  ::setenv("CBTREQ_QUEUE", "3", 1);
+  ASSERT_TRUE(server::parse_serve_config({"--queue", "5", "--max-nodes=77", "--log-format", "json"}, c, out, help)) << out;
+  EXPECT_EQ(c.port, 9000);         // from the environment
+  EXPECT_EQ(c.queue, 5u);          // the flag wins
+  EXPECT_EQ(c.limits.max_nodes, 77u);
+  EXPECT_EQ(c.log_format, "json");
+  EXPECT_GE(c.solver_threads, 1u);  // 0 means one per core
+  ::unsetenv("CBTREQ_QUEUE");
+
+  server::ServeConfig bad;
+  EXPECT_FALSE(server::parse_serve_config({"--port", "99999"}, bad, out, help));
+  EXPECT_NE(out.find("--port"), std::string::npos);
+  EXPECT_FALSE(server::parse_serve_config({"--log-format", "xml"}, bad, out, help));
+  EXPECT_FALSE(server::parse_serve_config({"--frobnicate"}, bad, out, help));
+  ::setenv("CBTREQ_PORT", "eighty", 1);
+  EXPECT_FALSE(server::parse_serve_config({}, bad, out, help));
+  EXPECT_NE(out.find("CBTREQ_PORT"), std::string::npos);
+  ::unsetenv("CBTREQ_PORT");
+
+  EXPECT_FALSE(server::parse_serve_config({"--help"}, bad, out, help));
+  EXPECT_TRUE(help);
+  for (const char* name : {"--max-body-bytes", "CBTREQ_MAX_TIMEOUT_MS", "(default 1048576", "--shutdown-grace-ms"})
+    EXPECT_NE(out.find(name), std::string::npos) << name;
 }
 
 }  // namespace
