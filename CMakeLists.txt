@@ -43,6 +43,7 @@ add_library(cbtcore STATIC
   core/encode_transition.cpp
   core/encode_plans.cpp
   core/smtlib.cpp
+  core/enumerate.cpp
   core/engine_allsat.cpp
   core/engine_qe.cpp
   core/minimize.cpp

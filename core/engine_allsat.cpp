@@ -67,12 +67,9 @@ std::vector<Cube> enumerate_allsat(z3::context& ctx, const Model& m, const Deadl
   const auto& actions = e.sched().actions;
   PlanRequirement wp(m.conditions.size());
   std::vector<ActionId> step;
-  std::vector<Cube> cubes;
-  for (;;) {
-    deadline.throw_if_expired();
-    ++stats.solver_checks;
-    if (checked(s.check(), s, deadline) == z3::unsat) break;
-    z3::model plan = s.get_model();
+  z3::expr_vector initial(ctx);
+  for (CondId c = 0; c < m.conditions.size(); ++c) initial.push_back(e.state(c, 0));
+  return enumerate_cubes(s, initial, [&](const z3::model& plan) {
     for (std::uint32_t t = 0; t < e.horizon(); ++t) {
       step.clear();
       const auto& ids = e.slots(t);
@@ -84,17 +81,8 @@ std::vector<Cube> enumerate_allsat(z3::context& ctx, const Model& m, const Deadl
         for (Lit l : actions[a].post) wp.write(l);
     }
     for (Lit l : m.goal) wp.require(l);
-    Cube cube = wp.take();
-    if (cube.empty()) return {Cube{}};  // some plan runs from every state: R is true
-    if (cubes.size() >= max_cubes)
-      throw TooLargeError("the requirements need more than " + std::to_string(max_cubes) +
-                          " cubes (max_cubes)");
-    z3::expr_vector block(ctx);
-    for (Lit l : cube) block.push_back(l.positive ? !e.state(l.cond, 0) : e.state(l.cond, 0));
-    s.add(z3::mk_or(block));
-    cubes.push_back(std::move(cube));
-  }
-  return cubes;
+    return wp.take();
+  }, deadline, max_cubes, stats);
 }
 
 }  // namespace cbt

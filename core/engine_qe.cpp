@@ -8,6 +8,8 @@
 // qe on Booleans case-splits naively, so this engine is exponential long before allsat is.
 // The quantifier-free result is then covered by cubes: each model of it is shrunk to an
 // implicant with an unsat core against its negation, and blocked.
+#include <algorithm>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "core/encode.hpp"
@@ -66,42 +68,24 @@ std::vector<Cube> enumerate_qe(z3::context& ctx, const Model& m, const Deadline&
   z3::solver pos = boolean_solver(ctx), neg = boolean_solver(ctx);
   pos.add(r);
   neg.add(!r);
-  std::vector<Cube> cubes;
-  for (;;) {
-    deadline.throw_if_expired();
-    ++stats.solver_checks;
-    if (checked(pos.check(), pos, deadline) == z3::unsat) break;
-    z3::model mdl = pos.get_model();
+  return enumerate_cubes(pos, initial, [&](const z3::model& mdl) {
     z3::expr_vector assumptions(ctx);
-    std::vector<Lit> lits;
+    std::unordered_map<unsigned, Lit> by_id;
     for (CondId c = 0; c < m.conditions.size(); ++c) {
       bool value = mdl.eval(initial[static_cast<int>(c)], true).is_true();
-      assumptions.push_back(value ? initial[static_cast<int>(c)] : !initial[static_cast<int>(c)]);
-      lits.push_back({c, value});
+      z3::expr a = value ? initial[static_cast<int>(c)] : !initial[static_cast<int>(c)];
+      assumptions.push_back(a);
+      by_id.emplace(a.id(), Lit{c, value});
     }
     ++stats.solver_checks;
-    Cube cube;
-    if (checked(neg.check(assumptions), neg, deadline) == z3::unsat) {
-      z3::expr_vector core = neg.unsat_core();
-      for (unsigned i = 0; i < assumptions.size(); ++i)
-        for (unsigned j = 0; j < core.size(); ++j)
-          if (z3::eq(core[static_cast<int>(j)], assumptions[static_cast<int>(i)])) {
-            cube.push_back(lits[i]);
-            break;
-          }
-    } else {
+    if (checked(neg.check(assumptions), neg, deadline) != z3::unsat)
       throw std::logic_error("a model of R is not an implicant of R");
-    }
-    if (cube.empty()) return {Cube{}};
-    if (cubes.size() >= max_cubes)
-      throw TooLargeError("the requirements need more than " + std::to_string(max_cubes) +
-                          " cubes (max_cubes)");
-    z3::expr_vector block(ctx);
-    for (Lit l : cube) block.push_back(l.positive ? !initial[static_cast<int>(l.cond)] : initial[static_cast<int>(l.cond)]);
-    pos.add(z3::mk_or(block));
-    cubes.push_back(std::move(cube));
-  }
-  return cubes;
+    z3::expr_vector core = neg.unsat_core();
+    Cube cube;
+    for (unsigned j = 0; j < core.size(); ++j) cube.push_back(by_id.at(core[static_cast<int>(j)].id()));
+    std::sort(cube.begin(), cube.end());
+    return cube;
+  }, deadline, max_cubes, stats);
 }
 
 }  // namespace cbt

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <z3++.h>
@@ -13,6 +14,14 @@
 #include "core/requirements.hpp"
 
 namespace cbt {
+
+// enumerate.cpp: while `s` has a model, `cube_of` turns it into a cube of R that the model
+// satisfies; the cube is kept and blocked over `initial` (the time-0 variable of each
+// condition). Returns the cubes, or {{}} as soon as a cube is empty (R is true). Throws
+// TooLargeError past max_cubes, TimeoutError past the deadline.
+std::vector<Cube> enumerate_cubes(z3::solver& s, const z3::expr_vector& initial,
+                                  const std::function<Cube(const z3::model&)>& cube_of, const Deadline& deadline,
+                                  std::uint64_t max_cubes, Stats& stats);
 
 // engine_allsat.cpp: projected model enumeration over the compact form.
 std::vector<Cube> enumerate_allsat(z3::context& ctx, const Model& model, const Deadline& deadline,
