@@ -25,6 +25,9 @@ z3::expr eliminate_with(z3::context& ctx, const z3::expr& formula, const Deadlin
   g.add(formula);
   z3::tactic t = z3::try_for(z3::tactic(ctx, "simplify") & z3::tactic(ctx, qe),
                              static_cast<unsigned>(remaining.count()));
+  // Z3 4.8.12's tactics reject a ctrl_c parameter ("unknown parameter"), so tactic application
+  // may install Z3's process-global Ctrl-C handler; the service and the CLI therefore run this
+  // engine in a child process of its own (server/handlers.cpp), where no other solve runs.
   z3::apply_result r = t(g);
   z3::expr_vector parts(ctx);
   for (unsigned i = 0; i < r.size(); ++i) parts.push_back(r[static_cast<int>(i)].as_expr());

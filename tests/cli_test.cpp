@@ -148,6 +148,29 @@ TEST(Cli, MaxCubesIsItsOwnError) {
   fs::remove(f);
 }
 
+TEST(Cli, ValidatePrintsWhatPostValidateReturns) {
+  Outcome ok = run(kBin + " validate " + (kExamples / "paper.json").string());
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  auto j = nlohmann::json::parse(ok.out);
+  EXPECT_EQ(j["valid"], true);
+  EXPECT_EQ(j["horizon"], 2);
+  EXPECT_EQ(j["nodes"], 5);
+  Outcome bad = run("echo '{\"tree\": {\"type\": \"parallel\", \"children\": []}}' | " + kBin + " validate -");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(nlohmann::json::parse(bad.out)["errors"][0]["pointer"], "/tree/children");
+}
+
+TEST(Cli, ProbeFailsWhenNothingAnswers) {
+  Outcome r = run(kBin + " probe http://127.0.0.1:1");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("/readyz"), std::string::npos) << r.err;
+  EXPECT_EQ(run(kBin + " probe").exit_code, 2);
+  EXPECT_EQ(run(kBin + " serve --port nope").exit_code, 2);
+  Outcome help = run(kBin + " serve --help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("CBTREQ_PORT"), std::string::npos);
+}
+
 TEST(Cli, UsageHelpAndVersion) {
   EXPECT_EQ(run(kBin).exit_code, 2);
   EXPECT_EQ(run(kBin + " frobnicate").exit_code, 2);
