@@ -1,6 +1,9 @@
 // The cbtreq binary as a user runs it: examples/*.json against their *.expected.json, the exit
 // codes, and the SMT-LIB encoding re-checked by the z3 command-line tool.
+#include <signal.h>
 #include <sys/wait.h>
+
+#include <thread>
 
 #include <chrono>
 #include <cstdio>
@@ -8,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <httplib.h>
 #include <nlohmann/json.hpp>
 
 #include "tests/support.hpp"
@@ -205,6 +209,64 @@ TEST(Cli, EncodingRecheckedByZ3CommandLine) {
   EXPECT_EQ(z3.out.substr(0, 14), "sat\nsat\nunsat\n") << z3.out;
   EXPECT_NE(z3.out.find("plans:plans"), std::string::npos) << z3.out;
   fs::remove(f);
+}
+
+}  // namespace
+}  // namespace cbt::test
+
+namespace cbt::test {
+namespace {
+
+// `cbtreq serve --log-format json`: every line one JSON object; the start-up line names the
+// bound address, and the access line carries id, method, path, status, sizes, duration, engine
+// and cubes, but not the body. SIGTERM ends it with exit 0.
+TEST(CliServe, JsonLogsAndSigterm) {
+  fs::path log = fs::temp_directory_path() / ("cbtreq-serve-" + std::to_string(::getpid()) + ".log");
+  std::string cmd = kBin + " serve --port 0 --log-format json > " + log.string() + " 2>&1 & echo $!";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  int pid = 0;
+  ASSERT_EQ(std::fscanf(p, "%d", &pid), 1);
+  ::pclose(p);
+  std::string address;
+  for (int i = 0; i < 100 && address.empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::ifstream in(log);
+    std::string first;
+    if (std::getline(in, first) && nlohmann::json::accept(first)) address = nlohmann::json::parse(first).value("address", "");
+  }
+  ASSERT_FALSE(address.empty()) << slurp(log);
+  httplib::Client c("http://" + address);
+  auto r = c.Post("/requirements", {{"X-Request-Id", "log-test"}}, slurp(kExamples / "paper.json"), "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  ::kill(pid, SIGTERM);
+  Outcome waited = run("for i in $(seq 1 50); do kill -0 " + std::to_string(pid) + " 2>/dev/null || exit 0; sleep 0.1; done; exit 1");
+  EXPECT_EQ(waited.exit_code, 0) << "cbtreq serve did not stop on SIGTERM";
+  std::ifstream in(log);
+  std::string line;
+  bool access = false, stopped = false;
+  while (std::getline(in, line)) {
+    ASSERT_TRUE(nlohmann::json::accept(line)) << line;
+    auto j = nlohmann::json::parse(line);
+    EXPECT_TRUE(j.contains("time") && j.contains("level") && j.contains("msg")) << line;
+    if (j["msg"] == "access" && j["id"] == "log-test") {
+      access = true;
+      EXPECT_EQ(j["method"], "POST");
+      EXPECT_EQ(j["path"], "/requirements");
+      EXPECT_EQ(j["status"], 200);
+      EXPECT_GT(j["bytes_in"].get<int>(), 100);
+      EXPECT_GT(j["bytes_out"].get<int>(), 100);
+      EXPECT_TRUE(j.contains("duration_ms"));
+      EXPECT_EQ(j["engine"], "allsat");
+      EXPECT_EQ(j["cubes"], 1);
+      EXPECT_EQ(line.find("PassObject"), std::string::npos) << "a body reached the log";
+    }
+    stopped = stopped || j["msg"] == "stopped";
+  }
+  EXPECT_TRUE(access) << slurp(log);
+  EXPECT_TRUE(stopped) << slurp(log);
+  fs::remove(log);
 }
 
 }  // namespace
