@@ -14,25 +14,33 @@
 
 namespace z3 {
 class context;
+class solver;
 }
 
 namespace cbt {
 
-// solve.cpp: a Z3 context kept between the solves of one thread. A fresh context per solve
-// costs page faults (bench/RESULTS.md: 3.8 ms against 0.8 ms for the paper's example). Not
-// thread-safe: one per thread. After a solve that was interrupted or failed the context is
-// replaced, since a pending interrupt can break the next call.
+// solve.cpp: a Z3 context and Boolean solver kept between the solves of one thread. A fresh
+// context per solve costs page faults and a fresh QF_FD solver parameter set-up
+// (bench/RESULTS.md: 3.8 ms against 0.8 ms for the paper's example). Not thread-safe: one per
+// thread. Each solve works inside push/pop. After a solve that was interrupted or failed, and
+// after kRenewAfter solves (popped assertions may leave solver-internal variables behind),
+// both are replaced; a pending interrupt could break the next call.
 class Workspace {
  public:
+  static constexpr unsigned kRenewAfter = 256;
   Workspace();
   ~Workspace();
   Workspace(const Workspace&) = delete;
   Workspace& operator=(const Workspace&) = delete;
   z3::context& context();  // created on first use
+  z3::solver& solver();    // a boolean_solver() of context(), created on first use
   void discard();          // the next context() is a new one
+  void used();             // counts a clean solve; renews after kRenewAfter
 
  private:
+  std::unique_ptr<z3::solver> solver_;  // destroyed before the context it belongs to
   std::unique_ptr<z3::context> ctx_;
+  unsigned uses_ = 0;
 };
 
 // solve.cpp: the one entry point. Requires: check(model) is empty.

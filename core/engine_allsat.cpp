@@ -55,12 +55,24 @@ class PlanRequirement {
 
 }  // namespace
 
-std::vector<Cube> enumerate_allsat(z3::context& ctx, const Model& m, const Deadline& deadline,
+std::vector<Cube> enumerate_allsat(z3::solver& s, const Model& m, const Deadline& deadline,
                                    std::uint64_t max_cubes, Stats& stats) {
+  z3::context& ctx = s.ctx();
   Encoding e = encode_compact(ctx, m);
   stats.encoding_variables = e.num_variables();
   stats.encoding_assertions = e.num_assertions();
-  z3::solver s = boolean_solver(ctx);
+  // The solver is the workspace's: leave it as it was found. A pop that fails (after an
+  // interrupt) needs no handling here: solve() then discards the whole workspace.
+  struct Scope {
+    z3::solver& s;
+    explicit Scope(z3::solver& solver) : s(solver) { s.push(); }
+    ~Scope() {
+      try {
+        s.pop();
+      } catch (const z3::exception&) {
+      }
+    }
+  } scope(s);
   for (const Family& f : e.families())
     for (unsigned k = 0; k < f.terms.size(); ++k) s.add(f.terms[k]);
 

@@ -23,8 +23,9 @@ std::vector<Cube> enumerate_cubes(z3::solver& s, const z3::expr_vector& initial,
                                   const std::function<Cube(const z3::model&)>& cube_of, const Deadline& deadline,
                                   std::uint64_t max_cubes, Stats& stats);
 
-// engine_allsat.cpp: projected model enumeration over the compact form.
-std::vector<Cube> enumerate_allsat(z3::context& ctx, const Model& model, const Deadline& deadline,
+// engine_allsat.cpp: projected model enumeration over the compact form, inside a push/pop of
+// `s` (a boolean_solver() of the context the terms are made in).
+std::vector<Cube> enumerate_allsat(z3::solver& s, const Model& model, const Deadline& deadline,
                                    std::uint64_t max_cubes, Stats& stats);
 
 // engine_qe.cpp: Z3's quantifier elimination over the paper form, then a cube cover of the

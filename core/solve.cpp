@@ -1,5 +1,6 @@
 // The one entry point: budget, engine, minimizer, and the mapping of every way a solve can
-// stop early onto Status. One Z3 context per call, so concurrent solves share nothing.
+// stop early onto Status. One Z3 context per thread (a Workspace), so concurrent solves share
+// nothing.
 #include "core/core.hpp"
 #include "core/encode.hpp"
 #include "core/engines.hpp"
@@ -19,14 +20,27 @@ std::optional<Semantics> semantics_from_string(std::string_view s) {
 }
 
 Workspace::Workspace() = default;
-Workspace::~Workspace() = default;
+Workspace::~Workspace() { discard(); }
 
 z3::context& Workspace::context() {
   if (!ctx_) ctx_ = std::make_unique<z3::context>();
   return *ctx_;
 }
 
-void Workspace::discard() { ctx_.reset(); }
+z3::solver& Workspace::solver() {
+  if (!solver_) solver_ = std::make_unique<z3::solver>(boolean_solver(context()));
+  return *solver_;
+}
+
+void Workspace::discard() {
+  solver_.reset();
+  ctx_.reset();
+  uses_ = 0;
+}
+
+void Workspace::used() {
+  if (++uses_ >= kRenewAfter) discard();
+}
 
 Result solve(const Model& model, const Options& options) {
   Workspace workspace;
@@ -44,7 +58,7 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
     std::vector<Cube> cubes =
         options.engine == Engine::qe
             ? enumerate_qe(ctx, model, deadline, options.max_cubes, res.stats)
-            : enumerate_allsat(ctx, model, deadline, options.max_cubes, res.stats);
+            : enumerate_allsat(workspace.solver(), model, deadline, options.max_cubes, res.stats);
     res.stats.cubes_found = cubes.size();
     Requirements& r = res.requirements;
     r.dnf = minimize(std::move(cubes), deadline, res.stats);
@@ -66,6 +80,7 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
   }
   watchdog.stop();
   if (!clean || watchdog.fired()) workspace.discard();
+  else workspace.used();
   if (res.status == Status::timeout)
     res.message = "no answer within the time budget of " + std::to_string(options.timeout_ms) + " ms";
   if (res.status != Status::solved) res.requirements = {};

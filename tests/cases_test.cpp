@@ -218,8 +218,8 @@ TEST(Cases, RepairingFallback) {
 namespace cbt::test {
 namespace {
 
-// A workspace reused across solves gives the same answers, also right after a solve that its
-// watchdog interrupted (the interrupted context is replaced).
+// A workspace reused across solves gives the same answers, across its periodic renewal and
+// right after a solve that its watchdog interrupted (the interrupted context is replaced).
 TEST(Workspace, ReusedAcrossSolvesAndAfterATimeout) {
   Workspace ws;
   api::Request paper = parse_ok(R"({
@@ -229,7 +229,7 @@ TEST(Workspace, ReusedAcrossSolvesAndAfterATimeout) {
       {"type": "fallback", "children": [{"type": "condition", "condition": "ObjectNear"},
                                         {"type": "action", "action": "PassObject"}]},
       {"type": "action", "action": "UseObject"}]}})");
-  for (int i = 0; i < 3; ++i) {
+  for (unsigned i = 0; i < Workspace::kRenewAfter + 10; ++i) {
     Result r = solve(paper.model, paper.options, ws);
     ASSERT_EQ(r.status, Status::solved);
     EXPECT_EQ(api::render_formula(r.requirements.formula, paper.model), "ObjectFunctioning");
