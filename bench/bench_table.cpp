@@ -3,7 +3,10 @@
 // wall time of solve() (encoding, engine, minimizer) and the peak resident memory of the
 // process that ran it. Each solve runs in a forked child, so memory figures do not mix.
 //
-//   cbtreq_bench [--quick] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]
+// With --warm, the allsat column is instead the mean of 10 solves on a workspace that already
+// solved the case once: the service's path, where each worker thread keeps its Z3 context.
+//
+//   cbtreq_bench [--quick] [--warm] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -35,7 +38,7 @@ struct Measure {
   long peak_kib = 0;
 };
 
-Measure run_in_child(const Case& c, Engine engine, std::uint64_t timeout_ms) {
+Measure run_in_child(const Case& c, Engine engine, std::uint64_t timeout_ms, bool warm) {
   int fd[2];
   if (::pipe(fd) != 0) return {};
   pid_t pid = ::fork();
@@ -46,8 +49,15 @@ Measure run_in_child(const Case& c, Engine engine, std::uint64_t timeout_ms) {
     o.engine = engine;
     o.timeout_ms = timeout_ms;
     o.max_cubes = 100'000;
-    Result r = solve(m, o);
-    Measure out{static_cast<int>(r.status), r.stats.time_ms, r.stats.cubes_final, r.stats.cubes_found, r.horizon, 0};
+    Workspace ws;
+    Result r = solve(m, o, ws);
+    double ms = r.stats.time_ms;
+    if (warm && r.status == Status::solved) {
+      constexpr int kRuns = 10;
+      ms = 0;
+      for (int i = 0; i < kRuns; ++i) ms += solve(m, o, ws).stats.time_ms / kRuns;
+    }
+    Measure out{static_cast<int>(r.status), ms, r.stats.cubes_final, r.stats.cubes_found, r.horizon, 0};
     if (::write(fd[1], &out, sizeof out) != sizeof out) ::_exit(1);
     ::_exit(0);
   }
@@ -75,17 +85,18 @@ std::string cell(const Measure& m) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false;
+  bool quick = false, warm = false;
   std::uint64_t qe_timeout = 10'000, allsat_timeout = 60'000;
   std::uint32_t seeds = 3;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--quick") quick = true;
+    else if (a == "--warm") warm = true;
     else if (a == "--qe-timeout-ms" && i + 1 < argc) qe_timeout = std::stoull(argv[++i]);
     else if (a == "--allsat-timeout-ms" && i + 1 < argc) allsat_timeout = std::stoull(argv[++i]);
     else if (a == "--seeds" && i + 1 < argc) seeds = static_cast<std::uint32_t>(std::stoul(argv[++i]));
     else {
-      std::cerr << "usage: cbtreq_bench [--quick] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]\n";
+      std::cerr << "usage: cbtreq_bench [--quick] [--warm] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]\n";
       return 2;
     }
   }
@@ -113,12 +124,13 @@ int main(int argc, char** argv) {
   for (std::size_t d : quick ? std::vector<std::size_t>{100} : std::vector<std::size_t>{100, 300, 1000})
     cases.push_back({"deep", [d] { return bench::deep_tree(d, 64); }});
 
-  std::cout << "| family | nodes | conditions | horizon | cubes (found) | allsat ms | allsat peak MiB | qe ms (cap "
+  std::cout << "| family | nodes | conditions | horizon | cubes (found) | allsat ms" << (warm ? " (warm)" : "")
+            << " | allsat peak MiB | qe ms (cap "
             << qe_timeout << ") |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Case& c : cases) {
     Model m = c.make();
-    Measure a = run_in_child(c, Engine::allsat, allsat_timeout);
-    Measure q = run_in_child(c, Engine::qe, qe_timeout);
+    Measure a = run_in_child(c, Engine::allsat, allsat_timeout, warm);
+    Measure q = run_in_child(c, Engine::qe, qe_timeout, false);
     std::printf("| %s | %zu | %zu | %u | %llu (%llu) | %s | %.1f | %s |\n", c.family.c_str(), m.nodes.size(),
                 m.conditions.size(), a.horizon, static_cast<unsigned long long>(a.cubes),
                 static_cast<unsigned long long>(a.found), cell(a).c_str(), a.peak_kib / 1024.0, cell(q).c_str());

@@ -22,12 +22,14 @@ namespace cbt {
 // solve.cpp: a Z3 context and Boolean solver kept between the solves of one thread. A fresh
 // context per solve costs page faults and a fresh QF_FD solver parameter set-up
 // (bench/RESULTS.md: 3.8 ms against 0.8 ms for the paper's example). Not thread-safe: one per
-// thread. Each solve works inside push/pop. After a solve that was interrupted or failed, and
-// after kRenewAfter solves (popped assertions may leave solver-internal variables behind),
-// both are replaced; a pending interrupt could break the next call.
+// thread. Each solve works inside push/pop. After a solve that was interrupted or failed both
+// are replaced (a pending interrupt could break the next call), and also after kRenewAfter
+// solves or kRenewVariables encoding variables: popped assertions leave solver-internal
+// variables behind, and a kept solver made the 11th solve of a 4,001-node tree 2x slower.
 class Workspace {
  public:
   static constexpr unsigned kRenewAfter = 256;
+  static constexpr std::uint64_t kRenewVariables = 50'000;
   Workspace();
   ~Workspace();
   Workspace(const Workspace&) = delete;
@@ -35,12 +37,13 @@ class Workspace {
   z3::context& context();  // created on first use
   z3::solver& solver();    // a boolean_solver() of context(), created on first use
   void discard();          // the next context() is a new one
-  void used();             // counts a clean solve; renews after kRenewAfter
+  void used(std::uint64_t variables);  // counts a clean solve and its encoding's size
 
  private:
   std::unique_ptr<z3::solver> solver_;  // destroyed before the context it belongs to
   std::unique_ptr<z3::context> ctx_;
   unsigned uses_ = 0;
+  std::uint64_t variables_ = 0;
 };
 
 // solve.cpp: the one entry point. Requires: check(model) is empty.

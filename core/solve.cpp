@@ -36,10 +36,12 @@ void Workspace::discard() {
   solver_.reset();
   ctx_.reset();
   uses_ = 0;
+  variables_ = 0;
 }
 
-void Workspace::used() {
-  if (++uses_ >= kRenewAfter) discard();
+void Workspace::used(std::uint64_t variables) {
+  variables_ += variables;
+  if (++uses_ >= kRenewAfter || variables_ >= kRenewVariables) discard();
 }
 
 Result solve(const Model& model, const Options& options) {
@@ -80,7 +82,7 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
   }
   watchdog.stop();
   if (!clean || watchdog.fired()) workspace.discard();
-  else workspace.used();
+  else workspace.used(res.stats.encoding_variables);
   if (res.status == Status::timeout)
     res.message = "no answer within the time budget of " + std::to_string(options.timeout_ms) + " ms";
   if (res.status != Status::solved) res.requirements = {};
