@@ -234,11 +234,7 @@ TEST(Workspace, ReusedAcrossSolvesAndAfterATimeout) {
     ASSERT_EQ(r.status, Status::solved);
     EXPECT_EQ(api::render_formula(r.requirements.formula, paper.model), "ObjectFunctioning");
   }
-  std::string chain = R"({"tree": {"type": "sequence", "children": [)";
-  for (int i = 0; i < 16; ++i)
-    chain += std::string(i ? "," : "") + R"({"type": "fallback", "children": [{"type": "condition", "condition": "a)" +
-             std::to_string(i) + R"("}, {"type": "condition", "condition": "b)" + std::to_string(i) + R"("}]})";
-  api::Request slow = parse_ok(chain + R"(]}, "options": {"timeout_ms": 30, "max_cubes": 100000}})");
+  api::Request slow = parse_ok(fallback_chain_document(16, R"({"timeout_ms": 30, "max_cubes": 100000})"));
   EXPECT_EQ(solve(slow.model, slow.options, ws).status, Status::timeout);
   Result after = solve(paper.model, paper.options, ws);
   ASSERT_EQ(after.status, Status::solved);

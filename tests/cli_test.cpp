@@ -95,18 +95,9 @@ TEST(Cli, InvalidInputExitsTwoWithProblemOnStdoutAndOneLineOnStderr) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["status"], 400);
 }
 
-// A chain of k fallbacks in sequence, each "a_i or b_i": R has 2^k cubes.
-std::string chain(int k) {
-  std::string json = R"({"tree": {"type": "sequence", "children": [)";
-  for (int i = 0; i < k; ++i)
-    json += std::string(i ? "," : "") + R"({"type": "fallback", "children": [{"type": "condition", "condition": "a)" +
-            std::to_string(i) + R"("}, {"type": "condition", "condition": "b)" + std::to_string(i) + R"("}]})";
-  return json + "]}}";
-}
-
 TEST(Cli, TimeBudgetExitsThree) {
   fs::path f = fs::temp_directory_path() / "cbtreq-cli-chain.json";
-  std::ofstream(f) << chain(14);
+  std::ofstream(f) << fallback_chain_document(14);
   Outcome r = run(kBin + " solve --timeout-ms 1 " + f.string());
   EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
   auto problem = nlohmann::json::parse(r.out);
@@ -140,8 +131,7 @@ TEST(Cli, QeEngineKeepsItsTimeBudget) {
 }
 
 TEST(Cli, MaxCubesIsItsOwnError) {
-  std::string doc = chain(6);
-  doc.insert(doc.size() - 1, R"(, "options": {"max_cubes": 10})");
+  std::string doc = fallback_chain_document(6, R"({"max_cubes": 10})");
   fs::path f = fs::temp_directory_path() / "cbtreq-cli-max-cubes.json";
   std::ofstream(f) << doc;
   Outcome r = run(kBin + " solve " + f.string());

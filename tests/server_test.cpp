@@ -33,13 +33,8 @@ std::string paper() {
   return ss.str();
 }
 
-// A chain of k fallbacks (a_i | b_i): 2^k cubes, slow on purpose for large k.
 std::string chain(int k, std::uint64_t timeout_ms) {
-  std::string json = R"({"tree": {"type": "sequence", "children": [)";
-  for (int i = 0; i < k; ++i)
-    json += std::string(i ? "," : "") + R"({"type": "fallback", "children": [{"type": "condition", "condition": "a)" +
-            std::to_string(i) + R"("}, {"type": "condition", "condition": "b)" + std::to_string(i) + R"("}]})";
-  return json + R"(]}, "options": {"timeout_ms": )" + std::to_string(timeout_ms) + ", \"max_cubes\": 100000}}";
+  return fallback_chain_document(k, R"({"timeout_ms": )" + std::to_string(timeout_ms) + R"(, "max_cubes": 100000})");
 }
 
 // Starts the server on a free port, waits until it answers, and stops and joins it at the end.
@@ -170,8 +165,8 @@ TEST(Server, EveryErrorStatusWithItsProblemBody) {
             "urn:cbtreq:problem:unsupported-media-type");
   auto unknown = problem_of(c.Post("/requirements", R"({"tree": {"type": "action", "action": "Pas"}})", "application/json"), 422);
   EXPECT_EQ(unknown["errors"][0]["pointer"], "/tree/action");
-  EXPECT_EQ(problem_of(c.Post("/requirements", chain(8, 10000).substr(0, chain(8, 10000).size() - 2) + ", \"max_cubes\": 3}}",
-                              "application/json"), 422)["type"], "urn:cbtreq:problem:result-too-large");
+  EXPECT_EQ(problem_of(c.Post("/requirements", fallback_chain_document(8, R"({"max_cubes": 3})"), "application/json"), 422)["type"],
+            "urn:cbtreq:problem:result-too-large");
   EXPECT_EQ(problem_of(c.Post("/requirements", chain(14, 50), "application/json"), 504)["type"], "urn:cbtreq:problem:timeout");
   auto m = c.Get("/metrics")->body;
   EXPECT_NE(m.find("cbtreq_timeouts_total 1"), std::string::npos) << m;

@@ -106,6 +106,16 @@ inline std::vector<bool> simulate(const Model& m, std::size_t cap = 200'000) {
   return r;
 }
 
+// A document with a chain of k fallbacks (a_i | b_i) in sequence: R has 2^k prime cubes, so a
+// large k is slow on purpose. `options` is the text of the "options" object, or empty.
+inline std::string fallback_chain_document(int k, const std::string& options = "") {
+  std::string json = R"({"tree": {"type": "sequence", "children": [)";
+  for (int i = 0; i < k; ++i)
+    json += std::string(i ? "," : "") + R"({"type": "fallback", "children": [{"type": "condition", "condition": "a)" +
+            std::to_string(i) + R"("}, {"type": "condition", "condition": "b)" + std::to_string(i) + R"("}]})";
+  return json + "]}" + (options.empty() ? "" : ", \"options\": " + options) + "}";
+}
+
 inline std::vector<bool> state_of(std::uint64_t s, std::size_t C) {
   std::vector<bool> v(C);
   for (std::size_t c = 0; c < C; ++c) v[c] = (s >> c) & 1;
