@@ -56,13 +56,15 @@ nlohmann::ordered_json render_requirements(const Request& req, const Result& res
   out["horizon"] = res.horizon;
   out["engine"] = std::string(to_string(req.options.engine));
   out["semantics"] = std::string(to_string(req.options.semantics));
-  out["stats"] = {{"time_ms", std::round(res.stats.time_ms * 1000) / 1000},
+  out["stats"] = {{"method", res.stats.method},
+                  {"time_ms", std::round(res.stats.time_ms * 1000) / 1000},
                   {"solver_checks", res.stats.solver_checks},
                   {"cover_checks", res.stats.cover_checks},
                   {"cubes_before_minimization", res.stats.cubes_found},
                   {"cubes_after_minimization", res.stats.cubes_final},
                   {"encoding_variables", res.stats.encoding_variables},
-                  {"encoding_assertions", res.stats.encoding_assertions}};
+                  {"encoding_assertions", res.stats.encoding_assertions},
+                  {"summary_pairs", res.stats.summary_pairs}};
   return out;
 }
 

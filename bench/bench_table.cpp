@@ -1,10 +1,13 @@
-// cbtreq_bench: solves every case of the generator families with both engines and prints one
-// Markdown row per case: family, nodes, conditions, horizon, cubes, and for each engine the
-// wall time of solve() (encoding, engine, minimizer) and the peak resident memory of the
-// process that ran it. Each solve runs in a forked child, so memory figures do not mix.
+// cbtreq_bench: solves every case of the generator families and prints one Markdown row per
+// case: family, nodes, conditions, horizon, cubes, then the wall time of solve() (encoding,
+// engine, minimizer) three ways: allsat as the service runs it (per-node summaries first,
+// enumeration when a summary outgrows its limit; the path taken and the largest summary are
+// shown), allsat by enumeration alone, and qe; and the peak resident memory of the process
+// that ran the allsat solve. Each solve runs in a forked child, so memory figures do not mix.
 //
-// With --warm, the allsat column is instead the mean of 10 solves on a workspace that already
-// solved the case once: the service's path, where each worker thread keeps its Z3 context.
+// With --warm, the allsat columns are instead the mean of 10 solves on a workspace that
+// already solved the case once: the service's path, where each worker thread keeps its Z3
+// context.
 //
 //   cbtreq_bench [--quick] [--warm] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]
 #include <sys/resource.h>
@@ -35,10 +38,12 @@ struct Measure {
   double ms = 0;
   std::uint64_t cubes = 0, found = 0;
   std::uint32_t horizon = 0;
+  bool summarized = false;
+  std::uint64_t summary_pairs = 0;
   long peak_kib = 0;
 };
 
-Measure run_in_child(const Case& c, Engine engine, std::uint64_t timeout_ms, bool warm) {
+Measure run_in_child(const Case& c, Engine engine, std::size_t summary_limit, std::uint64_t timeout_ms, bool warm) {
   int fd[2];
   if (::pipe(fd) != 0) return {};
   pid_t pid = ::fork();
@@ -49,6 +54,7 @@ Measure run_in_child(const Case& c, Engine engine, std::uint64_t timeout_ms, boo
     o.engine = engine;
     o.timeout_ms = timeout_ms;
     o.max_cubes = 100'000;
+    o.summary_limit = summary_limit;
     Workspace ws;
     Result r = solve(m, o, ws);
     double ms = r.stats.time_ms;
@@ -57,7 +63,8 @@ Measure run_in_child(const Case& c, Engine engine, std::uint64_t timeout_ms, boo
       ms = 0;
       for (int i = 0; i < kRuns; ++i) ms += solve(m, o, ws).stats.time_ms / kRuns;
     }
-    Measure out{static_cast<int>(r.status), ms, r.stats.cubes_final, r.stats.cubes_found, r.horizon, 0};
+    Measure out{static_cast<int>(r.status), ms, r.stats.cubes_final, r.stats.cubes_found, r.horizon,
+                r.stats.method == "summaries", r.stats.summary_pairs, 0};
     if (::write(fd[1], &out, sizeof out) != sizeof out) ::_exit(1);
     ::_exit(0);
   }
@@ -124,16 +131,21 @@ int main(int argc, char** argv) {
   for (std::size_t d : quick ? std::vector<std::size_t>{100} : std::vector<std::size_t>{100, 300, 1000})
     cases.push_back({"deep", [d] { return bench::deep_tree(d, 64); }});
 
-  std::cout << "| family | nodes | conditions | horizon | cubes (found) | allsat ms" << (warm ? " (warm)" : "")
-            << " | allsat peak MiB | qe ms (cap "
-            << qe_timeout << ") |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  const char* w = warm ? " (warm)" : "";
+  std::cout << "| family | nodes | conditions | horizon | cubes (found) | allsat ms" << w
+            << " | path (largest summary) | allsat peak MiB | enumeration alone ms" << w << " | qe ms (cap "
+            << qe_timeout << ") |\n|---|---:|---:|---:|---:|---:|---|---:|---:|---:|\n";
+  const Options defaults;
   for (const Case& c : cases) {
     Model m = c.make();
-    Measure a = run_in_child(c, Engine::allsat, allsat_timeout, warm);
-    Measure q = run_in_child(c, Engine::qe, qe_timeout, false);
-    std::printf("| %s | %zu | %zu | %u | %llu (%llu) | %s | %.1f | %s |\n", c.family.c_str(), m.nodes.size(),
+    Measure a = run_in_child(c, Engine::allsat, defaults.summary_limit, allsat_timeout, warm);
+    Measure e = run_in_child(c, Engine::allsat, 0, allsat_timeout, warm);
+    Measure q = run_in_child(c, Engine::qe, 0, qe_timeout, false);
+    std::string path = (a.summarized ? "summaries (" : "enumeration (") + std::to_string(a.summary_pairs) + ")";
+    std::printf("| %s | %zu | %zu | %u | %llu (%llu) | %s | %s | %.1f | %s | %s |\n", c.family.c_str(), m.nodes.size(),
                 m.conditions.size(), a.horizon, static_cast<unsigned long long>(a.cubes),
-                static_cast<unsigned long long>(a.found), cell(a).c_str(), a.peak_kib / 1024.0, cell(q).c_str());
+                static_cast<unsigned long long>(a.found), cell(a).c_str(), path.c_str(), a.peak_kib / 1024.0,
+                cell(e).c_str(), cell(q).c_str());
     std::fflush(stdout);
   }
   return 0;

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include <z3++.h>
@@ -23,10 +24,18 @@ std::vector<Cube> enumerate_cubes(z3::solver& s, const z3::expr_vector& initial,
                                   const std::function<Cube(const z3::model&)>& cube_of, const Deadline& deadline,
                                   std::uint64_t max_cubes, Stats& stats);
 
+// enumerate.cpp: the error of a result with more than max_cubes cubes (before minimization).
+TooLargeError too_many_cubes(std::uint64_t max_cubes);
+
 // engine_allsat.cpp: projected model enumeration over the compact form, inside a push/pop of
 // `s` (a boolean_solver() of the context the terms are made in).
 std::vector<Cube> enumerate_allsat(z3::solver& s, const Model& model, const Deadline& deadline,
                                    std::uint64_t max_cubes, Stats& stats);
+
+// summaries.cpp: R from per-node summaries composed up the tree, without a solver. Returns
+// nullopt when a summary would hold more than `limit` pairs (then enumeration has to run).
+std::optional<std::vector<Cube>> summarize(const Model& model, const Deadline& deadline, std::size_t limit,
+                                           Stats& stats);
 
 // engine_qe.cpp: Z3's quantifier elimination over the paper form, then a cube cover of the
 // quantifier-free result.

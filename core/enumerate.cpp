@@ -3,6 +3,10 @@
 
 namespace cbt {
 
+TooLargeError too_many_cubes(std::uint64_t max_cubes) {
+  return TooLargeError("the requirements need more than " + std::to_string(max_cubes) + " cubes (max_cubes)");
+}
+
 std::vector<Cube> enumerate_cubes(z3::solver& s, const z3::expr_vector& initial,
                                   const std::function<Cube(const z3::model&)>& cube_of, const Deadline& deadline,
                                   std::uint64_t max_cubes, Stats& stats) {
@@ -13,8 +17,7 @@ std::vector<Cube> enumerate_cubes(z3::solver& s, const z3::expr_vector& initial,
     if (checked(s.check(), s, deadline) == z3::unsat) return cubes;
     Cube cube = cube_of(s.get_model());
     if (cube.empty()) return {Cube{}};  // R is true
-    if (cubes.size() >= max_cubes)
-      throw TooLargeError("the requirements need more than " + std::to_string(max_cubes) + " cubes (max_cubes)");
+    if (cubes.size() >= max_cubes) throw too_many_cubes(max_cubes);
     z3::expr_vector block(s.ctx());
     for (Lit l : cube) {
       z3::expr v = initial[static_cast<int>(l.cond)];

@@ -4,13 +4,15 @@
 // after covering all of R), so "cube q implies R" is "D restricted to q is a tautology". That
 // is decided by Shannon expansion as in two-level logic minimizers: restrict D to q, and while
 // the remaining cubes are not trivially a tautology (an empty cube) or trivially not one (no
-// cube, or no variable occurring in both polarities), split on the binate variable in most
-// cubes. The splits are a worklist, not recursion, so no input size costs stack. Cubes are
+// cube), drop the rows of unate variables (see tautology()), and split on the variable in
+// most cubes. The splits are a worklist, not recursion, so no input size costs stack. Cubes are
 // bit rows over the variables D mentions, so restricting is word operations; a solver call per
 // question was 10-20x slower (bench/RESULTS.md).
 //
 // Expansion. A literal found necessary stays necessary in every smaller implicant (if Q\{l}
-// leaves R, so does any superset of its states), so each literal is tried once.
+// leaves R, so does any superset of its states), so each literal is tried once. Cubes are
+// expanded from the fewest literals up, and a cube inside a prime already found is skipped:
+// the cover needs it no more, so the cost follows the primes, not the engine's cubes.
 // Redundancy. Cubes are tried from the most specific (most literals) down; a cube is dropped
 // when the cubes still kept cover it.
 #include <algorithm>
@@ -35,7 +37,8 @@ class CubeMatrix {
   // marked in `skip` are left out.
   CubeMatrix restrict_to(const std::uint64_t* q, const std::vector<bool>* skip = nullptr) const {
     CubeMatrix out(w_);
-    std::vector<std::uint64_t> r(2 * w_);
+    out.bits_.resize(bits_.size());
+    std::uint64_t* r = out.bits_.data();
     for (std::size_t i = 0; i < rows(); ++i) {
       if (skip && (*skip)[i]) continue;
       const std::uint64_t* x = row(i);
@@ -47,7 +50,21 @@ class CubeMatrix {
         r[k] = x[k] & ~q[k];
         r[w_ + k] = x[w_ + k] & ~q[w_ + k];
       }
-      out.add(r.data());
+      r += 2 * w_;
+    }
+    out.bits_.resize(static_cast<std::size_t>(r - out.bits_.data()));
+    return out;
+  }
+
+  // The rows with no literal in `mask` (2W words).
+  CubeMatrix without(const std::uint64_t* mask) const {
+    CubeMatrix out(w_);
+    out.bits_.reserve(bits_.size());
+    for (std::size_t i = 0; i < rows(); ++i) {
+      const std::uint64_t* x = row(i);
+      bool hit = false;
+      for (std::size_t k = 0; k < 2 * w_ && !hit; ++k) hit = x[k] & mask[k];
+      if (!hit) out.add(x);
     }
     return out;
   }
@@ -107,16 +124,23 @@ class Minimizer {
         has_empty = empty;
       }
       if (has_empty) continue;  // this branch is covered
-      // No binate variable: the state contrary to every literal falsifies all rows.
+      // Unate reduction: for a variable v occurring only positively, F|!v (the rows without v)
+      // implies F|v, so F is a tautology iff the rows without v are; likewise for !v.
+      bool unate = false;
+      for (std::size_t k = 0; k < w_; ++k) {
+        q[k] = any_pos[k] & ~any_neg[k];
+        q[w_ + k] = any_neg[k] & ~any_pos[k];
+        unate = unate || q[k] || q[w_ + k];
+      }
+      if (unate) {
+        work.push_back(m.without(q.data()));
+        continue;
+      }
       std::fill(in_rows.begin(), in_rows.end(), 0);
-      bool binate = false;
       for (std::size_t i = 0; i < m.rows(); ++i)
         for (std::size_t k = 0; k < w_; ++k)
-          for (std::uint64_t x = (m.row(i)[k] | m.row(i)[w_ + k]) & any_pos[k] & any_neg[k]; x; x &= x - 1) {
+          for (std::uint64_t x = m.row(i)[k] | m.row(i)[w_ + k]; x; x &= x - 1)
             ++in_rows[64 * k + static_cast<std::size_t>(std::countr_zero(x))];
-            binate = true;
-          }
-      if (!binate) return false;
       std::size_t v = static_cast<std::size_t>(std::max_element(in_rows.begin(), in_rows.end()) - in_rows.begin());
       std::fill(q.begin(), q.end(), 0);
       q[v / 64] = std::uint64_t(1) << (v % 64);
@@ -141,15 +165,25 @@ std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, St
   for (const Cube& c : cubes)
     if (c.empty()) return {Cube{}};
   Minimizer mz(cubes, deadline, stats);
-  const CubeMatrix d = mz.matrix(cubes);
+  std::sort(cubes.begin(), cubes.end(), [](const Cube& a, const Cube& b) { return a.size() < b.size(); });
+  // D: the cubes, then each prime as it is found; a cube inside a prime found so far is left
+  // out of D (the prime covers its states) and is not expanded itself.
+  CubeMatrix d = mz.matrix(cubes);
+  std::vector<bool> covered(cubes.size(), false);
   std::vector<Cube> primes;
-  for (Cube cube : cubes) {
+  for (std::size_t i = 0; i < cubes.size(); ++i) {
+    if (covered[i]) continue;
+    Cube cube = cubes[i];
     for (std::size_t k = 0; k < cube.size();) {
       Cube candidate = cube;
       candidate.erase(candidate.begin() + static_cast<std::ptrdiff_t>(k));
-      if (mz.tautology(d.restrict_to(mz.bits(candidate).data()))) cube = std::move(candidate);
+      if (mz.tautology(d.restrict_to(mz.bits(candidate).data(), &covered))) cube = std::move(candidate);
       else ++k;  // cube[k] is necessary
     }
+    for (std::size_t j = i; j < cubes.size(); ++j)
+      covered[j] = covered[j] || std::includes(cubes[j].begin(), cubes[j].end(), cube.begin(), cube.end());
+    d.add(mz.bits(cube).data());
+    covered.push_back(false);
     primes.push_back(std::move(cube));
   }
   std::sort(primes.begin(), primes.end());

@@ -2,6 +2,7 @@
 // these, the CLI overrides them, the server caps them.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -25,6 +26,10 @@ struct Options {
   Semantics semantics = Semantics::plans;
   std::uint64_t timeout_ms = 10'000;       // wall-clock budget of the whole solve
   std::uint64_t max_cubes = 10'000;        // most cubes an engine may find before minimization
+  // allsat only: per-node summaries are tried first, and given up for enumeration as soon as
+  // one node's summary holds more pairs than this; 0 means enumeration alone. Not on the
+  // wire: bench/ and tests/ change it to measure and check each path alone.
+  std::size_t summary_limit = 65'536;
 };
 
 inline constexpr std::uint64_t kMaxTimeoutMs = 3'600'000;  // ceiling accepted in a document

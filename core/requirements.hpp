@@ -29,6 +29,9 @@ struct Requirements {
 
 // Counters of one solve, sent as "stats" and reused by bench/.
 struct Stats {
+  // How R was found: "summaries" (per-node summaries, no solver), "enumeration" (allsat's
+  // blocking loop), "elimination" (qe).
+  std::string method;
   double time_ms = 0;
   std::uint64_t solver_checks = 0;     // Z3 check-sat calls and tactic applications of the engine
   std::uint64_t cover_checks = 0;      // "is this cube covered?" questions of the minimizer
@@ -36,6 +39,7 @@ struct Stats {
   std::uint64_t cubes_final = 0;       // cubes after prime expansion and redundancy removal
   std::uint64_t encoding_variables = 0;
   std::uint64_t encoding_assertions = 0;
+  std::uint64_t summary_pairs = 0;     // most pairs one node's summary held (0: not tried)
 };
 
 enum class Status { solved, timeout, too_large };

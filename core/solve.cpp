@@ -49,18 +49,43 @@ Result solve(const Model& model, const Options& options) {
   return solve(model, options, workspace);
 }
 
+namespace {
+
+// R as cubes, by the engine the options name; a Z3 context only when a solver is needed.
+std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspace& workspace,
+                             const Deadline& deadline, Stats& stats) {
+  if (options.engine == Engine::allsat && options.summary_limit > 0) {
+    stats.method = "summaries";
+    if (auto cubes = summarize(model, deadline, options.summary_limit, stats)) return std::move(*cubes);
+  }
+  stats.method = options.engine == Engine::qe ? "elimination" : "enumeration";
+  z3::context& ctx = workspace.context();
+  Watchdog watchdog(ctx, deadline);
+  try {
+    std::vector<Cube> cubes =
+        options.engine == Engine::qe
+            ? enumerate_qe(ctx, model, deadline, options.max_cubes, stats)
+            : enumerate_allsat(workspace.solver(), model, deadline, options.max_cubes, stats);
+    watchdog.stop();
+    if (watchdog.fired()) workspace.discard();
+    else workspace.used(stats.encoding_variables);
+    return cubes;
+  } catch (...) {
+    watchdog.stop();
+    workspace.discard();  // a pending interrupt or a failed pop could break the next solve
+    throw;
+  }
+}
+
+}  // namespace
+
 Result solve(const Model& model, const Options& options, Workspace& workspace) {
   Result res;
   Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
   res.horizon = node_lengths(model)[0];
-  z3::context& ctx = workspace.context();
-  Watchdog watchdog(ctx, deadline);
-  bool clean = false;
   try {
-    std::vector<Cube> cubes =
-        options.engine == Engine::qe
-            ? enumerate_qe(ctx, model, deadline, options.max_cubes, res.stats)
-            : enumerate_allsat(workspace.solver(), model, deadline, options.max_cubes, res.stats);
+    std::vector<Cube> cubes = find_cubes(model, options, workspace, deadline, res.stats);
+    if (cubes.size() > options.max_cubes) throw too_many_cubes(options.max_cubes);
     res.stats.cubes_found = cubes.size();
     Requirements& r = res.requirements;
     r.dnf = minimize(std::move(cubes), deadline, res.stats);
@@ -68,21 +93,15 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
     r.satisfiable = !r.dnf.empty();
     r.valid = r.dnf.size() == 1 && r.dnf[0].empty();
     res.stats.cubes_final = r.dnf.size();
-    clean = true;
   } catch (const TimeoutError&) {
     res.status = Status::timeout;
   } catch (const TooLargeError& e) {
     res.status = Status::too_large;
     res.message = e.what();
   } catch (const z3::exception& e) {
-    watchdog.stop();
-    workspace.discard();
     if (!deadline.expired()) throw std::runtime_error(std::string("Z3: ") + e.msg());
     res.status = Status::timeout;
   }
-  watchdog.stop();
-  if (!clean || watchdog.fired()) workspace.discard();
-  else workspace.used(res.stats.encoding_variables);
   if (res.status == Status::timeout)
     res.message = "no answer within the time budget of " + std::to_string(options.timeout_ms) + " ms";
   if (res.status != Status::solved) res.requirements = {};

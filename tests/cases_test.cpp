@@ -1,5 +1,5 @@
 // Hand-worked trees. Each case states its reasoning; both engines must give the stated
-// formula and DNF (literals are rendered with their names, cubes sorted by size then by
+// formula and DNF by each method (literals are rendered with their names, cubes sorted by size then by
 // condition in declaration order).
 #include "tests/support.hpp"
 
@@ -15,17 +15,17 @@ struct Expected {
 void expect_case(const std::string& json, const Expected& want) {
   api::Request req = parse_ok(json);
   if (req.model.nodes.empty()) return;
-  for (Engine e : {Engine::allsat, Engine::qe}) {
-    req.options.engine = e;
-    Result res = solve(req.model, req.options);
+  for (const Method& method : every_method(req.options)) {
+    Result res = solve(req.model, method.options);
     ASSERT_EQ(res.status, Status::solved) << res.message;
+    EXPECT_EQ(res.stats.method, method.name);
     std::vector<std::vector<std::string>> dnf;
     for (const Cube& c : res.requirements.dnf) {
       dnf.emplace_back();
       for (Lit l : c) dnf.back().push_back(api::render_literal(l, req.model));
     }
-    EXPECT_EQ(api::render_formula(res.requirements.formula, req.model), want.formula) << to_string(e);
-    EXPECT_EQ(dnf, want.dnf) << to_string(e);
+    EXPECT_EQ(api::render_formula(res.requirements.formula, req.model), want.formula) << method.name;
+    EXPECT_EQ(dnf, want.dnf) << method.name;
     EXPECT_EQ(res.horizon, want.horizon);
     // The truth table agrees with the simulator too.
     std::vector<bool> truth = simulate(req.model);

@@ -1,4 +1,4 @@
-// Both engines against the brute-force simulator on seeded random trees, and the shape of the
+// Every method (summaries, enumeration, qe) against the brute-force simulator on seeded random trees, and the shape of the
 // answer: every cube prime, the cover irredundant, the formula equivalent to the DNF.
 #include "bench/generators.hpp"
 #include "tests/support.hpp"
@@ -44,7 +44,7 @@ void expect_exact(const Model& m, const Result& res, const std::vector<bool>& tr
   EXPECT_EQ(res.requirements.satisfiable, any) << what;
 }
 
-TEST(Random, BothEnginesEqualTheSimulatorOn500Trees) {
+TEST(Random, EveryMethodEqualsTheSimulatorOn500Trees) {
   int solved = 0, nontrivial = 0;
   for (std::uint32_t i = 0; i < 500; ++i) {
     bench::RandomParams p;
@@ -56,22 +56,23 @@ TEST(Random, BothEnginesEqualTheSimulatorOn500Trees) {
     Model m = bench::random_tree(20261213 + i, p);
     ASSERT_TRUE(check(m).empty()) << "generator made an invalid tree, seed index " << i;
     std::vector<bool> truth = simulate(m);
-    for (Engine e : {Engine::allsat, Engine::qe}) {
-      Options o;
-      o.engine = e;
-      o.timeout_ms = 60'000;
-      Result res = solve(m, o);
-      expect_exact(m, res, truth, "tree " + std::to_string(i) + " engine " + std::string(to_string(e)));
+    Options o;
+    o.timeout_ms = 60'000;
+    for (const Method& method : every_method(o)) {
+      Result res = solve(m, method.options);
+      EXPECT_EQ(res.stats.method, method.name);  // these summaries stay far below the limit
+      expect_exact(m, res, truth, "tree " + std::to_string(i) + " " + method.name);
       if (HasFatalFailure()) return;
       ++solved;
       if (res.requirements.satisfiable && !res.requirements.valid) ++nontrivial;
     }
   }
-  EXPECT_EQ(solved, 1000);
+  EXPECT_EQ(solved, 1500);
   EXPECT_GT(nontrivial, 300);  // the generator must not make only trivial trees
 }
 
-TEST(Random, LargerTreesAllsatEqualsSimulator) {
+TEST(Random, LargerTreesAllsatEqualsSimulator) {  // summaries and enumeration
+  int summarized = 0;
   for (std::uint32_t i = 0; i < 60; ++i) {
     bench::RandomParams p;
     p.conditions = 8;
@@ -85,9 +86,30 @@ TEST(Random, LargerTreesAllsatEqualsSimulator) {
     std::vector<bool> truth = simulate(m);
     Options o;
     o.timeout_ms = 60'000;
-    expect_exact(m, solve(m, o), truth, "tree " + std::to_string(i));
-    if (HasFatalFailure()) return;
+    for (const Method& method : every_method(o)) {
+      if (method.options.engine == Engine::qe) continue;  // too slow at this size
+      Result res = solve(m, method.options);
+      summarized += res.stats.method == "summaries";
+      expect_exact(m, res, truth, "tree " + std::to_string(i) + " " + method.name);
+      if (HasFatalFailure()) return;
+    }
   }
+  EXPECT_GT(summarized, 30);
+}
+
+// A summary past the limit gives way to enumeration, with the same answer.
+TEST(Random, SummaryLimitFallsBackToEnumeration) {
+  Model m = bench::fallback_chain(4);  // R = /\ (a_i | b_i): the root summary holds 16 pairs
+  Options o;
+  o.summary_limit = 8;
+  Result res = solve(m, o);
+  EXPECT_EQ(res.stats.method, "enumeration");
+  expect_exact(m, res, simulate(m), "chain of 4, limit 8");
+  o.summary_limit = 16;
+  res = solve(m, o);
+  EXPECT_EQ(res.stats.method, "summaries");
+  EXPECT_EQ(res.stats.summary_pairs, 16u);
+  expect_exact(m, res, simulate(m), "chain of 4, limit 16");
 }
 
 }  // namespace

@@ -29,6 +29,20 @@ inline api::Problem parse_fail(const std::string& json, const api::Limits& limit
   return p.problem;
 }
 
+// The three ways to R: allsat by per-node summaries, allsat by enumeration alone (summaries
+// off), and qe. Each is checked on its own by the case and random tests.
+struct Method { std::string name; Options options; };
+inline std::vector<Method> every_method(Options base) {
+  std::vector<Method> out;
+  base.engine = Engine::allsat;
+  out.push_back({"summaries", base});
+  base.summary_limit = 0;
+  out.push_back({"enumeration", base});
+  base.engine = Engine::qe;
+  out.push_back({"elimination", base});
+  return out;
+}
+
 // One step of a plan: the merged preconditions and postconditions of the actions at it.
 struct Step { std::vector<Lit> pre, post; };
 using Plan = std::vector<Step>;
