@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <map>
-#include <regex>
 #include <unordered_map>
 
 #include <nlohmann/json.hpp>
@@ -81,9 +80,11 @@ class GuardedDomParser {
   std::vector<Frame> frames_;
 };
 
-const std::regex& name_syntax() {
-  static const std::regex re("^[A-Za-z_][A-Za-z0-9_]*$");
-  return re;
+// ^[A-Za-z_][A-Za-z0-9_]*$, by hand: std::regex_match was a tenth of a small request's CPU.
+bool name_syntax(std::string_view s) {
+  auto letter = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; };
+  if (s.empty() || !letter(s[0])) return false;
+  return std::all_of(s.begin() + 1, s.end(), [&](char c) { return letter(c) || (c >= '0' && c <= '9'); });
 }
 
 std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
@@ -121,7 +122,7 @@ class Reader {
   }
 
   bool valid_name(const std::string& name, const std::string& ptr, const char* what) {
-    if (!std::regex_match(name, name_syntax())) {
+    if (!name_syntax(name)) {
       schema(ptr, in_quotes(name) + " is not a valid " + what + " name (letters, digits and '_', not starting with a digit)");
       return false;
     }

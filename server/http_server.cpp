@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <condition_variable>
+#include <deque>
 #include <future>
 #include <mutex>
 #include <random>
@@ -19,6 +20,7 @@
 #include <spdlog/spdlog.h>
 
 #include "api/openapi.hpp"
+#include "server/admission.hpp"
 #include "server/handlers.hpp"
 
 namespace cbt::server {
@@ -107,33 +109,6 @@ bool is_json(const httplib::Request& req) {
 
 }  // namespace
 
-// At most `slots` solves at once and `queue` waiting; the rest are refused at once.
-class HttpServer::Admission {
- public:
-  Admission(unsigned slots, unsigned queue) : slots_(slots), queue_(queue) {}
-  bool enter() {
-    std::unique_lock lock(mu_);
-    if (busy_ >= slots_ && waiting_ >= queue_) return false;
-    ++waiting_;
-    cv_.wait(lock, [this] { return busy_ < slots_; });
-    --waiting_;
-    ++busy_;
-    return true;
-  }
-  void leave() {
-    {
-      std::lock_guard lock(mu_);
-      --busy_;
-    }
-    cv_.notify_one();
-  }
-
- private:
-  std::mutex mu_;
-  std::condition_variable cv_;
-  unsigned slots_, queue_, busy_ = 0, waiting_ = 0;
-};
-
 HttpServer::HttpServer(ServeConfig config)
     : config_(std::move(config)),
       http_(std::make_unique<httplib::Server>()),
@@ -198,6 +173,7 @@ void HttpServer::register_hooks() {
   http_->set_logger([this](const httplib::Request& req, const httplib::Response& res) {
     double seconds = std::chrono::duration<double>(Clock::now() - current.start).count();
     metrics_.request_done(current.route, res.status, seconds);
+    if (!spdlog::should_log(spdlog::level::info)) return;  // spare building the line
     nlohmann::ordered_json f = {{"id", current.id},          {"method", req.method},
                                 {"path", req.path},          {"status", res.status},
                                 {"bytes_in", current.bytes_in}, {"bytes_out", res.body.size()},

@@ -23,6 +23,8 @@ class Server;
 
 namespace cbt::server {
 
+class Admission;
+
 class HttpServer {
  public:
   explicit HttpServer(ServeConfig config);
@@ -35,7 +37,6 @@ class HttpServer {
   const Metrics& metrics() const { return metrics_; }
 
  private:
-  class Admission;
   void register_routes();
   void register_hooks();
 

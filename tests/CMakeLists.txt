@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(cbtreq_tests
+  admission_test.cpp
   cases_test.cpp
   check_test.cpp
   cli_test.cpp

@@ -1,0 +1,33 @@
+// Admission of solves: at most `slots` run at once and at most `queue` wait; the rest are
+// refused at once (503) instead of joining httplib's unbounded queue.
+//
+// Waiters are served first come, first served: a freed slot is handed to the oldest waiter,
+// so a request arriving later cannot take it first. With a plain condition variable it could,
+// again and again under load, and that made the latency tail (bench/RESULTS.md).
+#pragma once
+
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <mutex>
+
+namespace cbt::server {
+
+class Admission {
+ public:
+  Admission(unsigned slots, unsigned queue) : slots_(slots), queue_(queue) {}
+  bool enter();         // waits for a slot; false at once when all slots are busy and the queue is full
+  void leave();         // frees the caller's slot, or hands it to the oldest waiter
+  std::size_t waiting();  // how many wait now
+
+ private:
+  struct Waiter {
+    std::condition_variable cv;
+    bool admitted = false;
+  };
+  std::mutex mu_;
+  std::deque<Waiter*> waiters_;
+  unsigned slots_, queue_, busy_ = 0;
+};
+
+}  // namespace cbt::server
