@@ -86,7 +86,13 @@ constexpr const char* kOpenApi = R"json({
             "dnf": {"type": "array", "items": {"type": "array", "items": {"type": "string"}}},
             "satisfiable": {"type": "boolean"}, "valid": {"type": "boolean"}}},
           "conditions": {"type": "array", "items": {"type": "string"}}, "horizon": {"type": "integer"},
-          "engine": {"enum": ["allsat", "qe"]}, "semantics": {"enum": ["plans"]}, "stats": {"type": "object"}}},
+          "engine": {"enum": ["allsat", "qe"]}, "semantics": {"enum": ["plans"]},
+          "stats": {"type": "object", "properties": {
+            "method": {"enum": ["summaries", "enumeration", "elimination"]}, "time_ms": {"type": "number"},
+            "solver_checks": {"type": "integer"}, "cover_checks": {"type": "integer"},
+            "cubes_before_minimization": {"type": "integer"}, "cubes_after_minimization": {"type": "integer"},
+            "encoding_variables": {"type": "integer"}, "encoding_assertions": {"type": "integer"},
+            "summary_pairs": {"type": "integer"}}}}},
       "Problem": {"type": "object", "required": ["type", "title", "status", "detail"], "properties": {
         "type": {"type": "string"}, "title": {"type": "string"}, "status": {"type": "integer"}, "detail": {"type": "string"},
         "errors": {"type": "array", "items": {"type": "object", "properties": {"pointer": {"type": "string"}, "detail": {"type": "string"}}}}}}
