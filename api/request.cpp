@@ -369,4 +369,33 @@ Parsed parse_request(std::string_view body, const Limits& limits) {
   }
 }
 
+std::string canonical_form(const Request& req) {
+  // Names are [A-Za-z_][A-Za-z0-9_]*, so the separators below cannot occur in them.
+  const Model& m = req.model;
+  std::string out = "v1 ";
+  out += to_string(req.options.engine);
+  out += ' ';
+  out += to_string(req.options.semantics);
+  out += ' ' + std::to_string(req.options.max_cubes) + "\nC";
+  for (const std::string& c : m.conditions) out += ' ' + c;
+  auto lits = [&](const std::vector<Lit>& ls) {
+    for (Lit l : ls) out += (l.positive ? " " : " !") + std::to_string(l.cond);
+  };
+  for (const Action& a : m.actions) {
+    out += "\nA " + a.name + " :";
+    lits(a.pre);
+    out += " :";
+    lits(a.post);
+  }
+  for (const Node& n : m.nodes) {
+    out += "\nN" + std::to_string(static_cast<int>(n.type));
+    if (n.type == NodeType::action) out += ' ' + std::to_string(n.action);
+    if (n.type == NodeType::condition) lits({n.lit});
+    for (NodeId c : n.children) out += ' ' + std::to_string(c);
+  }
+  out += "\nG";
+  lits(m.goal);
+  return out;
+}
+
 }  // namespace cbt::api

@@ -39,4 +39,10 @@ struct Parsed {
 // Parses and checks a document. Options above the limits' ceilings are lowered to them.
 Parsed parse_request(std::string_view body, const Limits& limits);
 
+// Everything a solved response depends on, as one string: conditions in order, actions with
+// their literals, the nodes, the goal, engine, semantics and max_cubes. Two documents with the
+// same canonical form get the same answer (node names, whitespace, key order and timeout_ms
+// do not matter); the result cache keys on it.
+std::string canonical_form(const Request& req);
+
 }  // namespace cbt::api

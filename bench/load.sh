@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Load benchmark on loopback, bounded in time: wrk against POST /requirements (the paper's
 # example and a 300-node random tree) and against a plain cpp-httplib JSON echo (the floor of
-# the HTTP layer), in one run. Prints a Markdown table.
+# the HTTP layer), in one run; then the same two documents against a second server with the
+# result cache on (every request after the first is a hit). Prints a Markdown table.
 #   bench/load.sh [BUILD_DIR] [SECONDS]      (needs the Debian package wrk)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -12,8 +13,11 @@ tmp=$(mktemp -d)
 "$build/bench/cbtreq_gen" random 300 16 1 >"$tmp/tree300.json"
 "$build/bench/cbtreq_echo" 18090 & echo_pid=$!
 "$build/cbtreq" serve --port 18091 --log-level warn --queue 64 & srv_pid=$!
-trap 'kill $echo_pid $srv_pid 2>/dev/null; rm -rf "$tmp"' EXIT
-for _ in $(seq 1 100); do "$build/cbtreq" probe http://127.0.0.1:18091 2>/dev/null && break; sleep 0.1; done
+"$build/cbtreq" serve --port 18092 --log-level warn --queue 64 --cache-bytes 67108864 & cached_pid=$!
+trap 'kill $echo_pid $srv_pid $cached_pid 2>/dev/null; rm -rf "$tmp"' EXIT
+for port in 18091 18092; do
+  for _ in $(seq 1 100); do "$build/cbtreq" probe http://127.0.0.1:$port 2>/dev/null && break; sleep 0.1; done
+done
 sleep 0.5
 
 run() {  # name url body connections
@@ -32,3 +36,5 @@ run "echo (cpp-httplib floor), paper body" http://127.0.0.1:18090/echo "$root/ex
 run "echo (cpp-httplib floor), paper body" http://127.0.0.1:18090/echo "$root/examples/paper.json" 16
 run "POST /requirements, paper example" http://127.0.0.1:18091/requirements "$root/examples/paper.json" 16
 run "POST /requirements, 300-node tree" http://127.0.0.1:18091/requirements "$tmp/tree300.json" 16
+run "POST /requirements, paper example, result cache on" http://127.0.0.1:18092/requirements "$root/examples/paper.json" 16
+run "POST /requirements, 300-node tree, result cache on" http://127.0.0.1:18092/requirements "$tmp/tree300.json" 16

@@ -15,6 +15,7 @@ services:
       CBTREQ_QUEUE: "16"
       CBTREQ_MAX_BODY_BYTES: "1048576"
       CBTREQ_MAX_TIMEOUT_MS: "60000"
+      CBTREQ_CACHE_BYTES: "0"  # result cache off; e.g. "67108864" keeps 64 MiB of repeated answers
       CBTREQ_LOG_FORMAT: json
       CBTREQ_LOG_LEVEL: info
     healthcheck:

@@ -73,6 +73,8 @@ const std::vector<Setting>& settings() {
       number("--read-timeout-s", "CBTREQ_READ_TIMEOUT_S", "a request's bytes must arrive within this", &ServeConfig::read_timeout_s, 1, 3600),
       number("--shutdown-grace-ms", "CBTREQ_SHUTDOWN_GRACE_MS", "on SIGTERM/SIGINT, how long in-flight requests may finish",
              &ServeConfig::shutdown_grace_ms, 0, 3600000),
+      number("--cache-bytes", "CBTREQ_CACHE_BYTES", "result cache size in bytes (0: off, every answer computed)",
+             &ServeConfig::cache_bytes, 0, 1ull << 40),
       limit("--max-body-bytes", "CBTREQ_MAX_BODY_BYTES", "request body limit (413 above)", &api::Limits::max_body_bytes, 1, 1ull << 32),
       limit("--max-nodes", "CBTREQ_MAX_NODES", "nodes in a tree", &api::Limits::max_nodes, 1, 10'000'000),
       limit("--max-depth", "CBTREQ_MAX_DEPTH", "levels of a tree", &api::Limits::max_depth, 1, 10'000),

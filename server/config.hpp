@@ -20,6 +20,7 @@ struct ServeConfig {
   unsigned keep_alive_max = 100;
   unsigned read_timeout_s = 10;
   unsigned shutdown_grace_ms = 30'000;
+  std::uint64_t cache_bytes = 0;      // result cache bound; 0: no cache, every answer computed
   std::string log_format = "text";    // text | json
   std::string log_level = "info";     // trace | debug | info | warn | error | off
   api::Limits limits;

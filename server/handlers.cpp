@@ -16,7 +16,7 @@ namespace cbt::server {
 namespace {
 
 Reply problem_reply(const api::Problem& p) {
-  return {p.status, "application/problem+json", api::to_body(p), {}, -1, p.title + ": " + p.detail};
+  return {p.status, "application/problem+json", api::to_body(p), {}, -1, p.title + ": " + p.detail, {}};
 }
 
 void put(std::string& out, const std::string& field) {
@@ -118,21 +118,37 @@ Reply solve_reply(const api::Request& req, bool reuse_context) {
   }
   return {200, "application/json", api::render_requirements(req, res).dump(2) + "\n",
           std::string(to_string(req.options.engine)),
-          static_cast<std::int64_t>(res.requirements.dnf.size()), {}};
+          static_cast<std::int64_t>(res.requirements.dnf.size()), {}, {}};
 }
 
 }  // namespace
 
-Reply handle_requirements(std::string_view body, const api::Limits& limits, const Overrides& o) try {
+Reply handle_requirements(std::string_view body, const api::Limits& limits, const Overrides& o,
+                          ResultCache* cache) try {
   api::Parsed parsed = api::parse_request(body, limits);
   if (!parsed.request) return problem_reply(parsed.problem);
   api::Request& req = *parsed.request;
   if (o.engine) req.options.engine = *o.engine;
   if (o.timeout_ms) req.options.timeout_ms = std::min(*o.timeout_ms, limits.max_timeout_ms);
-  if (req.options.engine != Engine::qe) return solve_reply(req, true);
-  Reply r = run_in_child([&] { return solve_reply(req, false); }, req.options.timeout_ms,
-                         "no answer within the time budget of " + std::to_string(req.options.timeout_ms) + " ms");
-  if (r.engine.empty()) r.engine = "qe";
+  std::string key;
+  if (cache) {
+    key = api::canonical_form(req);
+    if (auto kept = cache->find(key))
+      return {200, "application/json", std::move(kept->body), std::string(to_string(req.options.engine)),
+              kept->cubes, {}, "hit"};
+  }
+  Reply r;
+  if (req.options.engine != Engine::qe) {
+    r = solve_reply(req, true);
+  } else {
+    r = run_in_child([&] { return solve_reply(req, false); }, req.options.timeout_ms,
+                     "no answer within the time budget of " + std::to_string(req.options.timeout_ms) + " ms");
+    if (r.engine.empty()) r.engine = "qe";
+  }
+  if (cache) {
+    r.cache = "miss";
+    if (r.status == 200) cache->insert(key, {r.body, r.cubes});
+  }
   return r;
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));
@@ -143,7 +159,7 @@ Reply handle_encode(std::string_view body, const api::Limits& limits) try {
   if (!parsed.request) return problem_reply(parsed.problem);
   SmtlibResult smt = encode_smtlib(parsed.request->model);
   if (!smt.ok) return problem_reply(api::result_too_large("cannot encode: " + smt.message));
-  return {200, "text/plain; charset=utf-8", std::move(smt.script), {}, -1, {}};
+  return {200, "text/plain; charset=utf-8", std::move(smt.script), {}, -1, {}, {}};
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));
 }
@@ -159,7 +175,7 @@ Reply handle_validate(std::string_view body, const api::Limits& limits) try {
   for (const Action& a : m.actions) out["actions"].push_back(a.name);
   out["horizon"] = node_lengths(m)[0];
   out["nodes"] = m.nodes.size();
-  return {200, "application/json", out.dump(2) + "\n", {}, -1, {}};
+  return {200, "application/json", out.dump(2) + "\n", {}, -1, {}, {}};
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));
 }

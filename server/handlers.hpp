@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "api/request.hpp"
+#include "server/cache.hpp"
 
 namespace cbt::server {
 
@@ -18,6 +19,7 @@ struct Reply {
   std::string engine;        // for the access log; empty when no solve ran
   std::int64_t cubes = -1;   // idem
   std::string summary;       // one readable line for a problem (the CLI prints it on stderr)
+  std::string cache;         // "hit" or "miss" when a result cache was asked; empty otherwise
 };
 
 // What the CLI flags --engine and --timeout-ms override in a document's options.
@@ -26,7 +28,10 @@ struct Overrides {
   std::optional<std::uint64_t> timeout_ms;
 };
 
-Reply handle_requirements(std::string_view body, const api::Limits& limits, const Overrides& o = {});
+// With a cache, a request whose canonical form was solved before gets the kept body, and a
+// new 200 answer is kept.
+Reply handle_requirements(std::string_view body, const api::Limits& limits, const Overrides& o = {},
+                          ResultCache* cache = nullptr);
 Reply handle_encode(std::string_view body, const api::Limits& limits);
 Reply handle_validate(std::string_view body, const api::Limits& limits);
 

@@ -21,6 +21,7 @@
 
 #include "api/openapi.hpp"
 #include "server/admission.hpp"
+#include "server/cache.hpp"
 #include "server/handlers.hpp"
 
 namespace cbt::server {
@@ -112,7 +113,8 @@ bool is_json(const httplib::Request& req) {
 HttpServer::HttpServer(ServeConfig config)
     : config_(std::move(config)),
       http_(std::make_unique<httplib::Server>()),
-      admission_(std::make_unique<Admission>(config_.solver_threads, config_.queue)) {
+      admission_(std::make_unique<Admission>(config_.solver_threads, config_.queue)),
+      cache_(config_.cache_bytes ? std::make_unique<ResultCache>(config_.cache_bytes) : nullptr) {
   const unsigned threads = config_.http_threads;
   http_->new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   http_->set_tcp_nodelay(true);  // without it: 75 requests/s per connection (Nagle + delayed ACK)
@@ -217,6 +219,7 @@ void HttpServer::register_routes() {
   };
   auto send = [](httplib::Response& res, const Reply& r) {
     res.status = r.status;
+    if (!r.cache.empty()) res.set_header("X-Cache", r.cache);
     res.set_content(r.body, r.content_type.c_str());
   };
   // A solve-like route: admission, then the handler; 503 with Retry-After when full.
@@ -251,7 +254,9 @@ void HttpServer::register_routes() {
       send(res, r);
     };
   };
-  http_->Post("/requirements", admitted([limits](const std::string& b) { return handle_requirements(b, limits); }));
+  http_->Post("/requirements", admitted([this, limits](const std::string& b) {
+    return handle_requirements(b, limits, {}, cache_.get());
+  }));
   http_->Post("/encode", admitted([limits](const std::string& b) { return handle_encode(b, limits); }));
   http_->Post("/validate", [read_body, send, limits](const httplib::Request& req, httplib::Response& res,
                                                      const httplib::ContentReader& reader) {
@@ -277,7 +282,8 @@ void HttpServer::register_routes() {
     res.set_content(v.dump(2) + "\n", "application/json");
   });
   http_->Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
-    res.set_content(metrics_.render(), "text/plain; version=0.0.4; charset=utf-8");
+    res.set_content(metrics_.render(cache_ ? std::optional(cache_->counts()) : std::nullopt),
+                    "text/plain; version=0.0.4; charset=utf-8");
   });
   http_->Get("/openapi.json", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(api::openapi_document(), "application/json");

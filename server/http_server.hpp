@@ -6,6 +6,8 @@
 // one expects (a health probe is answered with 64 idle ones open; tested), and idle ones are
 // closed after --keep-alive-timeout-s. Solves are admitted separately: at most --threads run
 // at once, at most --queue wait, and the rest get 503 at once instead of an unbounded queue.
+// With --cache-bytes, repeated /requirements documents are answered from the result cache
+// (server/cache.hpp), marked by an X-Cache header.
 #pragma once
 
 #include <atomic>
@@ -24,6 +26,7 @@ class Server;
 namespace cbt::server {
 
 class Admission;
+class ResultCache;
 
 class HttpServer {
  public:
@@ -43,6 +46,7 @@ class HttpServer {
   ServeConfig config_;
   std::unique_ptr<httplib::Server> http_;
   std::unique_ptr<Admission> admission_;
+  std::unique_ptr<ResultCache> cache_;  // null when --cache-bytes is 0
   Metrics metrics_;
   std::atomic<bool> draining_{false};
 };

@@ -41,7 +41,7 @@ void Metrics::render_histogram(std::string& out, const std::string& name, const 
   out += name + "_count" + braces + " " + std::to_string(h.count) + "\n";
 }
 
-std::string Metrics::render() const {
+std::string Metrics::render(const std::optional<ResultCache::Counts>& cache) const {
   std::lock_guard lock(mu_);
   std::string out;
   out += "# HELP cbtreq_requests_total HTTP requests answered, by route and status.\n"
@@ -61,6 +61,17 @@ std::string Metrics::render() const {
          "cbtreq_timeouts_total " + std::to_string(timeouts_.load()) + "\n";
   out += "# HELP cbtreq_rejections_total Requests refused because every solver thread and queue slot was taken (503).\n"
          "# TYPE cbtreq_rejections_total counter\ncbtreq_rejections_total " + std::to_string(rejections_.load()) + "\n";
+  if (!cache) return out;
+  auto metric = [&](const char* name, const char* type, const char* help, std::uint64_t v) {
+    out += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type + "\n" + name + " " +
+           std::to_string(v) + "\n";
+  };
+  metric("cbtreq_cache_hits_total", "counter", "Requests answered from the result cache.", cache->hits);
+  metric("cbtreq_cache_misses_total", "counter", "Requests looked up in the result cache and solved.", cache->misses);
+  metric("cbtreq_cache_evictions_total", "counter", "Answers dropped from the result cache to stay in its bound.",
+         cache->evictions);
+  metric("cbtreq_cache_entries", "gauge", "Answers in the result cache.", cache->entries);
+  metric("cbtreq_cache_bytes", "gauge", "Bytes of keys and answers in the result cache.", cache->bytes);
   return out;
 }
 

@@ -1,12 +1,16 @@
 // Prometheus metrics (text format 0.0.4): requests by route and status, request latency and
-// solver time histograms, in-flight gauge, timeouts and rejections. Thread-safe.
+// solver time histograms, in-flight gauge, timeouts and rejections, and the result cache's
+// counters when it is on. Thread-safe.
 #pragma once
 
 #include <array>
 #include <atomic>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
+
+#include "server/cache.hpp"
 
 namespace cbt::server {
 
@@ -17,7 +21,7 @@ class Metrics {
   void timeout() { ++timeouts_; }
   void rejection() { ++rejections_; }
   void in_flight(int delta) { in_flight_ += delta; }
-  std::string render() const;
+  std::string render(const std::optional<ResultCache::Counts>& cache) const;  // cache: when one is on
 
  private:
   static constexpr std::array<double, 12> kBuckets = {0.001, 0.0025, 0.005, 0.01, 0.025, 0.05,

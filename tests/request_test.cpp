@@ -193,3 +193,41 @@ TEST(Request, BodyLimit) {
 
 }  // namespace
 }  // namespace cbt::test
+
+namespace cbt::test {
+namespace {
+
+// The result cache's key: what changes the answer changes it, nothing else does.
+TEST(Request, CanonicalFormIgnoresLayoutNamesAndTimeout) {
+  const std::string base = R"({"actions": {"Open": {"pre": ["!Door"], "post": ["Door"]}},
+    "tree": {"type": "fallback", "children": [{"type": "condition", "condition": "Door"},
+                                               {"type": "action", "action": "Open"}]}})";
+  const std::string same = R"({"tree":{"children":[{"condition":"Door","type":"condition","name":"open?"},
+    {"action":"Open","type":"action"}],"type":"fallback"},"options":{"timeout_ms":5},
+    "actions":{"Open":{"post":["Door"],"pre":["!Door"]}}})";
+  const std::string key = api::canonical_form(parse_ok(base));
+  EXPECT_EQ(api::canonical_form(parse_ok(same)), key);
+  for (const char* other : {
+           R"({"actions": {"Open": {"pre": ["!Door"], "post": ["Door"]}}, "goal": ["Door"],
+    "tree": {"type": "fallback", "children": [{"type": "condition", "condition": "Door"},
+                                               {"type": "action", "action": "Open"}]}})",
+           R"({"actions": {"Open": {"pre": ["!Door"], "post": ["Door"]}}, "options": {"engine": "qe"},
+    "tree": {"type": "fallback", "children": [{"type": "condition", "condition": "Door"},
+                                               {"type": "action", "action": "Open"}]}})",
+           R"({"actions": {"Open": {"pre": ["!Door"], "post": ["Door"]}}, "options": {"max_cubes": 3},
+    "tree": {"type": "fallback", "children": [{"type": "condition", "condition": "Door"},
+                                               {"type": "action", "action": "Open"}]}})",
+           R"({"actions": {"Open": {"pre": ["!Door"], "post": ["Door"]}},
+    "tree": {"type": "sequence", "children": [{"type": "condition", "condition": "Door"},
+                                               {"type": "action", "action": "Open"}]}})",
+           R"({"actions": {"Open": {"pre": ["!Door"], "post": ["Door"]}},
+    "tree": {"type": "fallback", "children": [{"type": "condition", "condition": "!Door"},
+                                               {"type": "action", "action": "Open"}]}})",
+           R"({"conditions": ["Light"], "actions": {"Open": {"pre": ["!Door"], "post": ["Door"]}},
+    "tree": {"type": "fallback", "children": [{"type": "condition", "condition": "Door"},
+                                               {"type": "action", "action": "Open"}]}})"})
+    EXPECT_NE(api::canonical_form(parse_ok(other)), key) << other;
+}
+
+}  // namespace
+}  // namespace cbt::test

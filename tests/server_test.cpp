@@ -240,6 +240,44 @@ TEST(Server, AdmissionRefusesWhenSolversAndQueueAreFull) {
   EXPECT_NE(s.client().Get("/metrics")->body.find("cbtreq_rejections_total 1"), std::string::npos);
 }
 
+TEST(Server, ResultCacheServesRepeatsAndSaysSo) {
+  {
+    Running off;  // the default: no cache, no header, no cache metrics
+    auto r = off.client().Post("/requirements", paper(), "application/json");
+    ASSERT_TRUE(r);
+    EXPECT_FALSE(r->has_header("X-Cache"));
+    EXPECT_EQ(off.client().Get("/metrics")->body.find("cbtreq_cache"), std::string::npos);
+  }
+  server::ServeConfig config;
+  config.cache_bytes = 1 << 20;
+  Running s(config);
+  auto first = s.client().Post("/requirements", paper(), "application/json");
+  auto again = s.client().Post("/requirements", paper(), "application/json");
+  ASSERT_TRUE(first && again);
+  EXPECT_EQ(first->get_header_value("X-Cache"), "miss");
+  EXPECT_EQ(again->get_header_value("X-Cache"), "hit");
+  EXPECT_EQ(again->status, 200);
+  EXPECT_EQ(again->body, first->body);
+  json reordered = json::parse(paper());  // same document, other layout: the same key
+  reordered["options"]["timeout_ms"] = 1234;
+  auto third = s.client().Post("/requirements", reordered.dump(), "application/json");
+  EXPECT_EQ(third->get_header_value("X-Cache"), "hit");
+  json qe = json::parse(paper());
+  qe["options"]["engine"] = "qe";
+  auto other = s.client().Post("/requirements", qe.dump(), "application/json");
+  EXPECT_EQ(other->get_header_value("X-Cache"), "miss");
+  EXPECT_EQ(json::parse(other->body)["engine"], "qe");
+  for (int i = 0; i < 2; ++i) {  // a timeout is not kept: it may not repeat with another budget
+    auto slow = s.client().Post("/requirements", chain(14, 50), "application/json");
+    EXPECT_EQ(slow->status, 504);
+    EXPECT_EQ(slow->get_header_value("X-Cache"), "miss");
+  }
+  std::string m = s.client().Get("/metrics")->body;
+  EXPECT_NE(m.find("cbtreq_cache_hits_total 2\n"), std::string::npos) << m;
+  EXPECT_NE(m.find("cbtreq_cache_misses_total 4\n"), std::string::npos) << m;
+  EXPECT_NE(m.find("cbtreq_cache_entries 2\n"), std::string::npos) << m;
+}
+
 TEST(Server, HealthProbeAnsweredWith64IdleKeepAliveConnections) {
   Running s;
   std::vector<int> sockets;
@@ -275,7 +313,7 @@ TEST(Server, ChildProcessIsKilledWhenItsBudgetIsSpent) {
   EXPECT_EQ(r.status, 504);
   EXPECT_NE(r.body.find("too slow"), std::string::npos);
   EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(3));
-  server::Reply ok = server::run_in_child([] { return server::Reply{200, "application/json", "{}", "qe", 3, {}}; }, 200, "");
+  server::Reply ok = server::run_in_child([] { return server::Reply{200, "application/json", "{}", "qe", 3, {}, {}}; }, 200, "");
   EXPECT_EQ(ok.status, 200);
   EXPECT_EQ(ok.body, "{}");
   EXPECT_EQ(ok.cubes, 3);
