@@ -10,6 +10,8 @@
 // context.
 //
 //   cbtreq_bench [--quick] [--warm] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]
+//
+// With --sweep N it prints instead, per random size, how seeds 1..N fare (see run_sweep).
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -89,12 +91,52 @@ std::string cell(const Measure& m) {
   }
 }
 
+// The random family of the table: half the inner nodes parallel, a quarter as many actions as nodes.
+bench::RandomParams random_params(std::size_t nodes, std::size_t conditions) {
+  bench::RandomParams p;
+  p.nodes = nodes;
+  p.conditions = conditions;
+  p.actions = std::max<std::size_t>(4, nodes / 4);
+  p.max_children = 4;
+  p.parallel_share = 0.5;
+  p.maybe_goal = false;
+  return p;
+}
+
+// --sweep N: seeds 1..N of every random size, solved in-process with allsat as served; one row
+// per size with the spread of times and how many trees needed enumeration.
+int run_sweep(std::uint32_t seeds, std::uint64_t timeout_ms) {
+  std::cout << "| nodes (budget) | conditions | trees | by summaries | by enumeration | unsolved | mean ms | "
+               "slowest ms (seed) | over 1 s |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (std::size_t n : {10, 30, 100, 300, 1000})
+    for (std::size_t c : {8, 16, 32, 64}) {
+      double total = 0, worst = 0;
+      std::uint32_t worst_seed = 0, summarized = 0, unsolved = 0, slow = 0;
+      Workspace ws;
+      for (std::uint32_t s = 1; s <= seeds; ++s) {
+        Options o;
+        o.timeout_ms = timeout_ms;
+        o.max_cubes = 100'000;
+        Result r = solve(bench::random_tree(s, random_params(n, c)), o, ws);
+        summarized += r.stats.method == "summaries";
+        unsolved += r.status != Status::solved;
+        slow += r.stats.time_ms > 1000;
+        total += r.stats.time_ms;
+        if (r.stats.time_ms > worst) worst = r.stats.time_ms, worst_seed = s;
+      }
+      std::printf("| %zu | %zu | %u | %u | %u | %u | %.1f | %.1f (%u) | %u |\n", n, c, seeds, summarized,
+                  seeds - summarized, unsolved, total / seeds, worst, worst_seed, slow);
+      std::fflush(stdout);
+    }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   bool quick = false, warm = false;
   std::uint64_t qe_timeout = 10'000, allsat_timeout = 60'000;
-  std::uint32_t seeds = 3;
+  std::uint32_t seeds = 3, sweep = 0;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--quick") quick = true;
@@ -102,25 +144,22 @@ int main(int argc, char** argv) {
     else if (a == "--qe-timeout-ms" && i + 1 < argc) qe_timeout = std::stoull(argv[++i]);
     else if (a == "--allsat-timeout-ms" && i + 1 < argc) allsat_timeout = std::stoull(argv[++i]);
     else if (a == "--seeds" && i + 1 < argc) seeds = static_cast<std::uint32_t>(std::stoul(argv[++i]));
+    else if (a == "--sweep" && i + 1 < argc) sweep = static_cast<std::uint32_t>(std::stoul(argv[++i]));
     else {
-      std::cerr << "usage: cbtreq_bench [--quick] [--warm] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]\n";
+      std::cerr << "usage: cbtreq_bench [--quick] [--warm] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]\n"
+                   "       cbtreq_bench --sweep N [--allsat-timeout-ms N]\n";
       return 2;
     }
   }
 
+  if (sweep) return run_sweep(sweep, allsat_timeout);
   std::vector<Case> cases;
   std::vector<std::size_t> random_nodes = quick ? std::vector<std::size_t>{10, 100} : std::vector<std::size_t>{10, 30, 100, 300, 1000};
   std::vector<std::size_t> random_conds = quick ? std::vector<std::size_t>{8, 64} : std::vector<std::size_t>{8, 16, 32, 64};
   for (std::size_t n : random_nodes)
     for (std::size_t c : random_conds)
       for (std::uint32_t s = 1; s <= (quick ? 1 : seeds); ++s) {
-        bench::RandomParams p;
-        p.nodes = n;
-        p.conditions = c;
-        p.actions = std::max<std::size_t>(4, n / 4);
-        p.max_children = 4;
-        p.parallel_share = 0.5;
-        p.maybe_goal = false;
+        bench::RandomParams p = random_params(n, c);
         cases.push_back({"random s" + std::to_string(s), [p, s] { return bench::random_tree(s, p); }});
       }
   for (std::size_t k : quick ? std::vector<std::size_t>{4, 8} : std::vector<std::size_t>{4, 8, 10, 12, 14})

@@ -9,6 +9,7 @@
 // call. Block the cube and repeat until unsat. Each round covers at least one new initial
 // state, so the loop ends, and the blocked cubes together are exactly R.
 #include <algorithm>
+#include <optional>
 
 #include "core/encode.hpp"
 #include "core/engines.hpp"
@@ -53,26 +54,36 @@ class PlanRequirement {
   std::vector<CondId> touched_;
 };
 
+// Encodings with more variables than this are solved by a solver of their own.
+constexpr unsigned kOwnSolverVariables = 1'000;
+
 }  // namespace
 
-std::vector<Cube> enumerate_allsat(z3::solver& s, const Model& m, const Deadline& deadline,
+std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadline& deadline,
                                    std::uint64_t max_cubes, Stats& stats) {
-  z3::context& ctx = s.ctx();
+  z3::context& ctx = kept.ctx();
   Encoding e = encode_compact(ctx, m);
   stats.encoding_variables = e.num_variables();
   stats.encoding_assertions = e.num_assertions();
-  // The solver is the workspace's: leave it as it was found. A pop that fails (after an
-  // interrupt) needs no handling here: solve() then discards the whole workspace.
+  // The kept solver saves Z3's set-up on small encodings, but inside push/pop large ones ran
+  // up to 2x slower (bench/RESULTS.md), so those get a solver of their own.
+  std::optional<z3::solver> own;
+  if (e.num_variables() > kOwnSolverVariables) own.emplace(boolean_solver(ctx));
+  z3::solver& s = own ? *own : kept;
+  // A kept solver is left as it was found. A pop that fails (after an interrupt) needs no
+  // handling here: solve() then discards the whole workspace.
   struct Scope {
-    z3::solver& s;
-    explicit Scope(z3::solver& solver) : s(solver) { s.push(); }
+    z3::solver* s;
+    explicit Scope(z3::solver* solver) : s(solver) {
+      if (s) s->push();
+    }
     ~Scope() {
       try {
-        s.pop();
+        if (s) s->pop();
       } catch (const z3::exception&) {
       }
     }
-  } scope(s);
+  } scope(own ? nullptr : &kept);
   for (const Family& f : e.families())
     for (unsigned k = 0; k < f.terms.size(); ++k) s.add(f.terms[k]);
 
