@@ -32,13 +32,19 @@ class CubeMatrix {
   std::size_t words() const { return w_; }
   const std::uint64_t* row(std::size_t i) const { return &bits_[i * 2 * w_]; }
   void add(const std::uint64_t* r) { bits_.insert(bits_.end(), r, r + 2 * w_); }
+  // Whether row i holds every literal of the cube `q` (its states lie inside q's).
+  bool row_implies(std::size_t i, const std::uint64_t* q) const {
+    const std::uint64_t* x = row(i);
+    for (std::size_t k = 0; k < 2 * w_; ++k)
+      if (q[k] & ~x[k]) return false;
+    return true;
+  }
 
   // The rows not contradicting the cube `q` (2W words), with q's literals removed; rows
   // marked in `skip` are left out.
   CubeMatrix restrict_to(const std::uint64_t* q, const std::vector<bool>* skip = nullptr) const {
     CubeMatrix out(w_);
-    out.bits_.resize(bits_.size());
-    std::uint64_t* r = out.bits_.data();
+    out.bits_.reserve(bits_.size());
     for (std::size_t i = 0; i < rows(); ++i) {
       if (skip && (*skip)[i]) continue;
       const std::uint64_t* x = row(i);
@@ -46,13 +52,24 @@ class CubeMatrix {
       for (std::size_t k = 0; k < w_ && !contradicts; ++k)
         contradicts = (x[k] & q[w_ + k]) || (x[w_ + k] & q[k]);
       if (contradicts) continue;
-      for (std::size_t k = 0; k < w_; ++k) {
-        r[k] = x[k] & ~q[k];
-        r[w_ + k] = x[w_ + k] & ~q[w_ + k];
-      }
-      r += 2 * w_;
+      for (std::size_t k = 0; k < w_; ++k) out.bits_.push_back(x[k] & ~q[k]);
+      for (std::size_t k = 0; k < w_; ++k) out.bits_.push_back(x[w_ + k] & ~q[w_ + k]);
     }
-    out.bits_.resize(static_cast<std::size_t>(r - out.bits_.data()));
+    return out;
+  }
+
+  // The rows contradicting the cube `q` in at most one literal, unchanged: the only rows that
+  // restricting to q minus one literal can keep.
+  CubeMatrix near(const std::uint64_t* q, const std::vector<bool>* skip) const {
+    CubeMatrix out(w_);
+    for (std::size_t i = 0; i < rows(); ++i) {
+      if (skip && (*skip)[i]) continue;
+      const std::uint64_t* x = row(i);
+      int conflicts = 0;
+      for (std::size_t k = 0; k < w_ && conflicts < 2; ++k)
+        conflicts += std::popcount((x[k] & q[w_ + k]) | (x[w_ + k] & q[k]));
+      if (conflicts < 2) out.add(x);
+    }
     return out;
   }
 
@@ -174,15 +191,21 @@ std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, St
   for (std::size_t i = 0; i < cubes.size(); ++i) {
     if (covered[i]) continue;
     Cube cube = cubes[i];
+    CubeMatrix near = d.near(mz.bits(cube).data(), &covered);
     for (std::size_t k = 0; k < cube.size();) {
       Cube candidate = cube;
       candidate.erase(candidate.begin() + static_cast<std::ptrdiff_t>(k));
-      if (mz.tautology(d.restrict_to(mz.bits(candidate).data(), &covered))) cube = std::move(candidate);
-      else ++k;  // cube[k] is necessary
+      if (mz.tautology(near.restrict_to(mz.bits(candidate).data()))) {
+        cube = std::move(candidate);
+        near = d.near(mz.bits(cube).data(), &covered);
+      } else {
+        ++k;  // cube[k] is necessary
+      }
     }
+    const std::vector<std::uint64_t> p = mz.bits(cube);
     for (std::size_t j = i; j < cubes.size(); ++j)
-      covered[j] = covered[j] || std::includes(cubes[j].begin(), cubes[j].end(), cube.begin(), cube.end());
-    d.add(mz.bits(cube).data());
+      covered[j] = covered[j] || d.row_implies(j, p.data());
+    d.add(p.data());
     covered.push_back(false);
     primes.push_back(std::move(cube));
   }
