@@ -183,13 +183,18 @@ std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, St
     if (c.empty()) return {Cube{}};
   Minimizer mz(cubes, deadline, stats);
   std::sort(cubes.begin(), cubes.end(), [](const Cube& a, const Cube& b) { return a.size() < b.size(); });
-  // D: the cubes, then each prime as it is found; a cube inside a prime found so far is left
-  // out of D (the prime covers its states) and is not expanded itself.
+  // D: the cubes still to expand, then each prime as it is found; a cube inside a prime found
+  // so far is left out of D (the prime covers its states) and is not expanded itself. Once
+  // half of D's rows are left out, D is rebuilt without them.
   CubeMatrix d = mz.matrix(cubes);
   std::vector<bool> covered(cubes.size(), false);
+  std::size_t left_out = 0;
   std::vector<Cube> primes;
-  for (std::size_t i = 0; i < cubes.size(); ++i) {
-    if (covered[i]) continue;
+  for (std::size_t i = 0; i < cubes.size();) {
+    if (covered[i]) {
+      ++i;
+      continue;
+    }
     Cube cube = cubes[i];
     CubeMatrix near = d.near(mz.bits(cube).data(), &covered);
     for (std::size_t k = 0; k < cube.size();) {
@@ -204,10 +209,20 @@ std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, St
     }
     const std::vector<std::uint64_t> p = mz.bits(cube);
     for (std::size_t j = i; j < cubes.size(); ++j)
-      covered[j] = covered[j] || d.row_implies(j, p.data());
+      if (!covered[j] && d.row_implies(j, p.data())) covered[j] = true, ++left_out;
     d.add(p.data());
     covered.push_back(false);
     primes.push_back(std::move(cube));
+    if (2 * left_out <= d.rows()) continue;
+    std::vector<Cube> rest;
+    for (std::size_t j = i; j < cubes.size(); ++j)
+      if (!covered[j]) rest.push_back(std::move(cubes[j]));
+    cubes = std::move(rest);
+    d = mz.matrix(cubes);
+    for (const Cube& q : primes) d.add(mz.bits(q).data());
+    covered.assign(d.rows(), false);
+    left_out = 0;
+    i = 0;
   }
   std::sort(primes.begin(), primes.end());
   primes.erase(std::unique(primes.begin(), primes.end()), primes.end());

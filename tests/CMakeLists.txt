@@ -6,6 +6,7 @@ add_executable(cbtreq_tests
   cache_test.cpp
   cases_test.cpp
   check_test.cpp
+  minimize_test.cpp
   cli_test.cpp
   request_test.cpp
   server_test.cpp
