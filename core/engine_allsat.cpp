@@ -73,17 +73,17 @@ std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadl
   // A kept solver is left as it was found. A pop that fails (after an interrupt) needs no
   // handling here: solve() then discards the whole workspace.
   struct Scope {
-    z3::solver* s;
-    explicit Scope(z3::solver* solver) : s(solver) {
-      if (s) s->push();
-    }
+    z3::solver& s;
+    explicit Scope(z3::solver& solver) : s(solver) { s.push(); }
     ~Scope() {
       try {
-        if (s) s->pop();
+        s.pop();
       } catch (const z3::exception&) {
       }
     }
-  } scope(own ? nullptr : &kept);
+  };
+  std::optional<Scope> scope;
+  if (!own) scope.emplace(kept);
   for (const Family& f : e.families())
     for (unsigned k = 0; k < f.terms.size(); ++k) s.add(f.terms[k]);
 

@@ -8,10 +8,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <cmath>
-#include <condition_variable>
-#include <deque>
 #include <future>
-#include <mutex>
 #include <random>
 #include <thread>
 

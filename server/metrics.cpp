@@ -11,6 +11,12 @@ std::string number(double v) {
   return buf;
 }
 
+// One metric without labels: its HELP and TYPE lines and its value.
+void single(std::string& out, const char* name, const char* type, const char* help, std::uint64_t value) {
+  out += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type + "\n" + name + " " +
+         std::to_string(value) + "\n";
+}
+
 }  // namespace
 
 void Metrics::Histogram::observe(double v) {
@@ -55,23 +61,17 @@ std::string Metrics::render(const std::optional<ResultCache::Counts>& cache) con
   out += "# HELP cbtreq_solve_duration_seconds Time spent in solve (encoding, engine, minimizer).\n"
          "# TYPE cbtreq_solve_duration_seconds histogram\n";
   render_histogram(out, "cbtreq_solve_duration_seconds", "", solve_);
-  out += "# HELP cbtreq_in_flight_requests Requests being handled now.\n# TYPE cbtreq_in_flight_requests gauge\n"
-         "cbtreq_in_flight_requests " + std::to_string(in_flight_.load()) + "\n";
-  out += "# HELP cbtreq_timeouts_total Solves stopped by their time budget (504).\n# TYPE cbtreq_timeouts_total counter\n"
-         "cbtreq_timeouts_total " + std::to_string(timeouts_.load()) + "\n";
-  out += "# HELP cbtreq_rejections_total Requests refused because every solver thread and queue slot was taken (503).\n"
-         "# TYPE cbtreq_rejections_total counter\ncbtreq_rejections_total " + std::to_string(rejections_.load()) + "\n";
+  single(out, "cbtreq_in_flight_requests", "gauge", "Requests being handled now.", static_cast<std::uint64_t>(in_flight_.load()));
+  single(out, "cbtreq_timeouts_total", "counter", "Solves stopped by their time budget (504).", timeouts_.load());
+  single(out, "cbtreq_rejections_total", "counter",
+         "Requests refused because every solver thread and queue slot was taken (503).", rejections_.load());
   if (!cache) return out;
-  auto metric = [&](const char* name, const char* type, const char* help, std::uint64_t v) {
-    out += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type + "\n" + name + " " +
-           std::to_string(v) + "\n";
-  };
-  metric("cbtreq_cache_hits_total", "counter", "Requests answered from the result cache.", cache->hits);
-  metric("cbtreq_cache_misses_total", "counter", "Requests looked up in the result cache and solved.", cache->misses);
-  metric("cbtreq_cache_evictions_total", "counter", "Answers dropped from the result cache to stay in its bound.",
+  single(out, "cbtreq_cache_hits_total", "counter", "Requests answered from the result cache.", cache->hits);
+  single(out, "cbtreq_cache_misses_total", "counter", "Requests looked up in the result cache and solved.", cache->misses);
+  single(out, "cbtreq_cache_evictions_total", "counter", "Answers dropped from the result cache to stay in its bound.",
          cache->evictions);
-  metric("cbtreq_cache_entries", "gauge", "Answers in the result cache.", cache->entries);
-  metric("cbtreq_cache_bytes", "gauge", "Bytes of keys and answers in the result cache.", cache->bytes);
+  single(out, "cbtreq_cache_entries", "gauge", "Answers in the result cache.", cache->entries);
+  single(out, "cbtreq_cache_bytes", "gauge", "Bytes of keys and answers in the result cache.", cache->bytes);
   return out;
 }
 
