@@ -12,7 +12,9 @@
 // Expansion. A literal found necessary stays necessary in every smaller implicant (if Q\{l}
 // leaves R, so does any superset of its states), so each literal is tried once. Cubes are
 // expanded from the fewest literals up, and a cube inside a prime already found is skipped:
-// the cover needs it no more, so the cost follows the primes, not the engine's cubes.
+// the cover needs it no more, so the cost follows the primes, not the engine's cubes. Since the
+// cube is an implicant, dropping l only asks whether the half with l negated is covered, and
+// the rows of D that half does not contradict are found from per-literal columns (Columns).
 // Redundancy. Cubes are tried from the most specific (most literals) down; a cube is dropped
 // when the cubes still kept cover it.
 #include <algorithm>
@@ -32,14 +34,6 @@ class CubeMatrix {
   std::size_t words() const { return w_; }
   const std::uint64_t* row(std::size_t i) const { return &bits_[i * 2 * w_]; }
   void add(const std::uint64_t* r) { bits_.insert(bits_.end(), r, r + 2 * w_); }
-  // Whether row i holds every literal of the cube `q` (its states lie inside q's).
-  bool row_implies(std::size_t i, const std::uint64_t* q) const {
-    const std::uint64_t* x = row(i);
-    for (std::size_t k = 0; k < 2 * w_; ++k)
-      if (q[k] & ~x[k]) return false;
-    return true;
-  }
-
   // The rows not contradicting the cube `q` (2W words), with q's literals removed; rows
   // marked in `skip` are left out.
   CubeMatrix restrict_to(const std::uint64_t* q, const std::vector<bool>* skip = nullptr) const {
@@ -58,18 +52,15 @@ class CubeMatrix {
     return out;
   }
 
-  // The rows contradicting the cube `q` in at most one literal, unchanged: the only rows that
-  // restricting to q minus one literal can keep.
-  CubeMatrix near(const std::uint64_t* q, const std::vector<bool>* skip) const {
+  // The rows whose bit in `blocked` is clear, with the literals of the cube `q` removed.
+  CubeMatrix restrict_rows(const std::vector<std::uint64_t>& blocked, const std::uint64_t* q) const {
     CubeMatrix out(w_);
-    for (std::size_t i = 0; i < rows(); ++i) {
-      if (skip && (*skip)[i]) continue;
-      const std::uint64_t* x = row(i);
-      int conflicts = 0;
-      for (std::size_t k = 0; k < w_ && conflicts < 2; ++k)
-        conflicts += std::popcount((x[k] & q[w_ + k]) | (x[w_ + k] & q[k]));
-      if (conflicts < 2) out.add(x);
-    }
+    for (std::size_t k = 0; k < blocked.size(); ++k)
+      for (std::uint64_t free = ~blocked[k]; free; free &= free - 1) {
+        std::size_t i = 64 * k + static_cast<std::size_t>(std::countr_zero(free));
+        if (i >= rows()) break;
+        for (std::size_t c = 0; c < 2 * w_; ++c) out.bits_.push_back(row(i)[c] & ~q[c]);
+      }
     return out;
   }
 
@@ -91,6 +82,41 @@ class CubeMatrix {
   std::vector<std::uint64_t> bits_;
 };
 
+// The same rows by literal: column l is a bit set over the rows, bit i set when row i holds
+// literal l (literal 64k + b is bit b of word k of a row). Which rows a cube contradicts or
+// implies is then a few ORs and ANDs of columns instead of a pass over every row.
+class Columns {
+ public:
+  explicit Columns(const CubeMatrix& m) : literals_(128 * m.words()) {
+    for (std::size_t i = 0; i < m.rows(); ++i) add(m.row(i));
+  }
+  std::size_t row_words() const { return (rows_ + 63) / 64; }
+  const std::uint64_t* column(std::size_t l) const { return &bits_[l * capacity_]; }
+  void add(const std::uint64_t* row) {
+    if (rows_ == 64 * capacity_) grow();
+    for (std::size_t k = 0; k < literals_ / 64; ++k)
+      for (std::uint64_t x = row[k]; x; x &= x - 1)
+        bits_[(64 * k + static_cast<std::size_t>(std::countr_zero(x))) * capacity_ + rows_ / 64] |=
+            std::uint64_t(1) << (rows_ % 64);
+    ++rows_;
+  }
+
+ private:
+  void grow() {
+    std::size_t capacity = std::max<std::size_t>(1, 2 * capacity_);
+    std::vector<std::uint64_t> bits(literals_ * capacity, 0);
+    for (std::size_t l = 0; l < literals_; ++l)
+      std::copy_n(&bits_[l * capacity_], capacity_, &bits[l * capacity]);
+    bits_ = std::move(bits);
+    capacity_ = capacity;
+  }
+
+  std::size_t literals_;
+  std::size_t rows_ = 0;
+  std::size_t capacity_ = 0;  // words per column
+  std::vector<std::uint64_t> bits_;
+};
+
 class Minimizer {
  public:
   Minimizer(const std::vector<Cube>& cubes, const Deadline& deadline, Stats& stats)
@@ -109,6 +135,8 @@ class Minimizer {
     }
     return b;
   }
+  // The index of a literal in a row (see Columns); only for variables D mentions.
+  std::size_t literal(Lit l) const { return (l.positive ? 0 : 64 * w_) + index_.at(l.cond); }
   CubeMatrix matrix(const std::vector<Cube>& cubes) const {
     CubeMatrix m(w_);
     for (const Cube& c : cubes) m.add(bits(c).data());
@@ -184,43 +212,59 @@ std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, St
   Minimizer mz(cubes, deadline, stats);
   std::sort(cubes.begin(), cubes.end(), [](const Cube& a, const Cube& b) { return a.size() < b.size(); });
   // D: the cubes still to expand, then each prime as it is found; a cube inside a prime found
-  // so far is left out of D (the prime covers its states) and is not expanded itself. Once
-  // half of D's rows are left out, D is rebuilt without them.
+  // so far is marked covered, left out of D (the prime covers its states) and not expanded
+  // itself. Once half of D's rows are covered, D is rebuilt without them.
   CubeMatrix d = mz.matrix(cubes);
-  std::vector<bool> covered(cubes.size(), false);
+  Columns columns(d);
+  std::vector<std::uint64_t> covered(columns.row_words(), 0);
   std::size_t left_out = 0;
   std::vector<Cube> primes;
+  std::vector<std::uint64_t> blocked;
   for (std::size_t i = 0; i < cubes.size();) {
-    if (covered[i]) {
+    if (covered[i / 64] >> (i % 64) & 1) {
       ++i;
       continue;
     }
     Cube cube = cubes[i];
-    CubeMatrix near = d.near(mz.bits(cube).data(), &covered);
     for (std::size_t k = 0; k < cube.size();) {
-      Cube candidate = cube;
-      candidate.erase(candidate.begin() + static_cast<std::ptrdiff_t>(k));
-      if (mz.tautology(near.restrict_to(mz.bits(candidate).data()))) {
-        cube = std::move(candidate);
-        near = d.near(mz.bits(cube).data(), &covered);
+      // cube is an implicant, so cube without cube[k] is one iff its other half, cube with
+      // cube[k] negated, is covered by the rows of D that do not contradict that half.
+      Cube flipped = cube;
+      flipped[k].positive = !flipped[k].positive;
+      blocked = covered;
+      for (Lit l : flipped) {
+        const std::uint64_t* contradicting = columns.column(mz.literal(l.negated()));
+        for (std::size_t w = 0; w < blocked.size(); ++w) blocked[w] |= contradicting[w];
+      }
+      if (mz.tautology(d.restrict_rows(blocked, mz.bits(flipped).data()))) {
+        cube.erase(cube.begin() + static_cast<std::ptrdiff_t>(k));
       } else {
         ++k;  // cube[k] is necessary
       }
     }
-    const std::vector<std::uint64_t> p = mz.bits(cube);
+    // The rows of D inside the prime: all of its literals.
+    std::vector<std::uint64_t> inside(covered.size(), ~std::uint64_t(0));
+    for (Lit l : cube) {
+      const std::uint64_t* holding = columns.column(mz.literal(l));
+      for (std::size_t w = 0; w < inside.size(); ++w) inside[w] &= holding[w];
+    }
     for (std::size_t j = i; j < cubes.size(); ++j)
-      if (!covered[j] && d.row_implies(j, p.data())) covered[j] = true, ++left_out;
+      if (!(covered[j / 64] >> (j % 64) & 1) && (inside[j / 64] >> (j % 64) & 1))
+        covered[j / 64] |= std::uint64_t(1) << (j % 64), ++left_out;
+    const std::vector<std::uint64_t> p = mz.bits(cube);
     d.add(p.data());
-    covered.push_back(false);
+    columns.add(p.data());
+    covered.resize(columns.row_words(), 0);
     primes.push_back(std::move(cube));
     if (2 * left_out <= d.rows()) continue;
     std::vector<Cube> rest;
     for (std::size_t j = i; j < cubes.size(); ++j)
-      if (!covered[j]) rest.push_back(std::move(cubes[j]));
+      if (!(covered[j / 64] >> (j % 64) & 1)) rest.push_back(std::move(cubes[j]));
     cubes = std::move(rest);
     d = mz.matrix(cubes);
     for (const Cube& q : primes) d.add(mz.bits(q).data());
-    covered.assign(d.rows(), false);
+    columns = Columns(d);
+    covered.assign(columns.row_words(), 0);
     left_out = 0;
     i = 0;
   }

@@ -21,8 +21,13 @@
 // Reduction merges (x & v, e1) with (x & !v, e2) into (x, e) when e1 and e2 agree off v and
 // the two together leave v as it was, set it, or clear it (not when they negate it), drops
 // pairs whose r is a superset of another's with the same e, and removes duplicates. Each step
-// keeps the union of the pairs' relations, so R stays exact; a summary past the limit makes
-// the caller fall back to enumeration.
+// keeps the union of the pairs' relations, so R stays exact.
+//
+// A node whose summary would pass the limit gets none, and neither do its ancestors. Their
+// requirements are then carried backwards from the goal instead (requirements()): what must
+// hold before a node is a set of cubes, the pairs' r with e empty, which is usually far smaller
+// than the node's summary because effects no longer tell plans apart. Only when such a set
+// passes the limit too does the caller fall back to enumeration.
 #include <algorithm>
 #include <bit>
 #include <optional>
@@ -106,23 +111,26 @@ class Summarizer {
   Summarizer(const Model& m, const Deadline& deadline, std::size_t limit, Stats& stats)
       : m_(m), deadline_(deadline), limit_(limit), stats_(stats) {}
 
-  // The cubes of R, or nullopt when a summary outgrows the limit.
+  // The cubes of R, or nullopt when a summary or a requirement set outgrows the limit.
   std::optional<std::vector<Cube>> run() {
     index_variables();
     if (m_.nodes.size() * w_ > kMaxLivenessWords) return std::nullopt;
     compute_live_out();
     std::vector<std::optional<PairSet>> summary(m_.nodes.size());
     for (std::size_t id = m_.nodes.size(); id-- > 0;) {
+      const Node& node = m_.nodes[id];
+      bool children_summarized = std::all_of(node.children.begin(), node.children.end(),
+                                             [&](NodeId c) { return summary[c].has_value(); });
+      if (!children_summarized) continue;
       summary[id] = summarize(static_cast<NodeId>(id), summary);
-      if (!summary[id]) return std::nullopt;
-      for (NodeId c : m_.nodes[id].children) summary[c].reset();
+      if (summary[id])
+        for (NodeId c : node.children) summary[c].reset();
     }
     PairSet goal(w_);
     std::vector<Word> g(4 * w_, 0);
     if (!set_lits(g.data(), 0, m_.goal)) return std::vector<Cube>{};
     goal.insert(g.data());
-    std::vector<Word> none(w_, 0);
-    std::optional<PairSet> root = compose(*summary[0], goal, none.data());
+    std::optional<PairSet> root = requirements(summary, std::move(goal));
     if (!root) return std::nullopt;
     std::vector<Cube> cubes;
     for (std::size_t i = 0; i < root->rows(); ++i)
@@ -239,7 +247,7 @@ class Summarizer {
         }
         return reduced(std::move(out));
       case NodeType::sequence: {
-        std::optional<PairSet> acc = std::move(summary[node.children[0]]);
+        std::optional<PairSet> acc = summary[node.children[0]];  // a copy: kept for requirements() if this fails
         for (std::size_t j = 1; j < node.children.size() && acc; ++j) {
           NodeId c = node.children[j];
           acc = compose(*acc, *summary[c], &live_[c * w_]);
@@ -248,6 +256,58 @@ class Summarizer {
       }
     }
     return std::nullopt;
+  }
+
+  // What the state must satisfy before the root so that the rest ends in `goal`: the
+  // requirements are carried backwards from the goal (a set of pairs with empty effects),
+  // through a summarized node by composing its summary in front of them, through a sequence
+  // child by child from the last, through a fallback as the union over its children. Only
+  // the nodes whose summary outgrew the limit (and their ancestors) are walked this way, on an
+  // explicit stack because trees may be deep.
+  std::optional<PairSet> requirements(const std::vector<std::optional<PairSet>>& summary, PairSet goal) {
+    struct Frame {
+      NodeId id;
+      PairSet after;  // what must hold when the node ends (fallback) or the rest of it begins (sequence)
+      PairSet acc;
+      std::size_t done = 0;
+    };
+    std::vector<Word> none(w_, 0);
+    std::vector<Frame> stack;
+    std::optional<PairSet> result;
+    auto enter = [&](NodeId id, PairSet after) {
+      if (summary[id]) {
+        result = compose(*summary[id], after, none.data());
+      } else if (m_.nodes[id].type == NodeType::sequence) {
+        stack.push_back({id, PairSet(w_), std::move(after)});
+      } else {
+        stack.push_back({id, std::move(after), PairSet(w_)});
+      }
+    };
+    enter(0, std::move(goal));
+    while (!stack.empty()) {
+      Frame& f = stack.back();
+      const Node& node = m_.nodes[f.id];
+      const bool sequence = node.type == NodeType::sequence;
+      if (f.done > 0) {
+        if (!result) return std::nullopt;
+        if (sequence) {
+          f.acc = std::move(*result);
+        } else {
+          for (std::size_t i = 0; i < result->rows(); ++i)
+            if (result->alive(i)) f.acc.insert(result->row(i));
+          if (unreduced_too_big(f.acc)) return std::nullopt;
+        }
+      }
+      if (f.done == node.children.size()) {
+        result = sequence ? std::optional<PairSet>(std::move(f.acc)) : reduced(std::move(f.acc));
+        stack.pop_back();
+        continue;
+      }
+      const std::size_t j = f.done++;
+      if (sequence) enter(node.children[node.children.size() - 1 - j], std::move(f.acc));
+      else enter(node.children[j], f.after);
+    }
+    return result;
   }
 
   // (a ; b) for every pair of a and b, normalized against `live`, reduced.
@@ -288,6 +348,7 @@ class Summarizer {
   }
 
   std::optional<PairSet> reduced(PairSet s) {
+    drop_subsumed(s);
     merge(s);
     drop_subsumed(s);
     stats_.summary_pairs = std::max<std::uint64_t>(stats_.summary_pairs, s.live());
@@ -339,48 +400,76 @@ class Summarizer {
     }
   }
 
-  // Drops a pair when another with the same e has an r that is a subset of its r.
+  // Drops a pair when another with the same e has an r that is a subset of its r. Within a
+  // group of equal e, pairs are visited from the smallest r up and each one kept is filed
+  // under the literal of its r that is rarest in the group, so a pair is compared only with
+  // kept pairs filed under one of its own literals.
   void drop_subsumed(PairSet& s) {
     const std::size_t w = w_;
     std::vector<std::size_t> order;
     for (std::size_t i = 0; i < s.rows(); ++i)
       if (s.alive(i)) order.push_back(i);
-    auto size = [&](std::size_t i) {
-      int n = 0;
-      for (std::size_t k = 0; k < 2 * w; ++k) n += std::popcount(s.row(i)[k]);
-      return n;
-    };
     std::vector<int> sizes(s.rows());
-    for (std::size_t i : order) sizes[i] = size(i);
+    for (std::size_t i : order)
+      for (std::size_t k = 0; k < 2 * w; ++k) sizes[i] += std::popcount(s.row(i)[k]);
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
       const Word *x = s.row(a) + 2 * w, *y = s.row(b) + 2 * w;
       auto order = std::lexicographical_compare_three_way(x, x + 2 * w, y, y + 2 * w);
       return order != 0 ? order < 0 : sizes[a] < sizes[b];
     });
+    std::vector<std::uint32_t> frequency(2 * w * 64);
+    std::vector<std::vector<std::uint32_t>> filed(2 * w * 64);
     for (std::size_t g = 0; g < order.size();) {
       std::size_t end = g + 1;
       while (end < order.size() && std::equal(s.row(order[g]) + 2 * w, s.row(order[g]) + 4 * w, s.row(order[end]) + 2 * w))
         ++end;
-      if (end - g <= kMaxSubsumptionGroup)
-        for (std::size_t a = g + 1; a < end; ++a)
-          for (std::size_t b = g; b < a && s.alive(order[a]); ++b) {
-            if (!s.alive(order[b]) || sizes[order[b]] >= sizes[order[a]]) continue;
-            if ((++steps_ & 4095) == 0) deadline_.throw_if_expired();
-            const Word *x = s.row(order[a]), *y = s.row(order[b]);
-            bool subset = true;
-            for (std::size_t k = 0; k < 2 * w && subset; ++k) subset = (y[k] & ~x[k]) == 0;
-            if (subset) s.erase(order[a]);
+      if (end - g > 1 && sizes[order[g]] == 0) {  // an r of no literal: the group's others are inside it
+        for (std::size_t a = g + 1; a < end; ++a) s.erase(order[a]);
+      } else if (end - g > 1) {
+        std::fill(frequency.begin(), frequency.end(), 0);
+        for (std::size_t a = g; a < end; ++a)
+          for_each_literal(s.row(order[a]), [&](std::size_t l) { ++frequency[l]; });
+        for (std::size_t a = g; a < end; ++a) {
+          const std::size_t i = order[a];
+          const Word* x = s.row(i);
+          bool inside = false;
+          for_each_literal(x, [&](std::size_t l) {
+            for (std::size_t k = 0; k < filed[l].size() && !inside; ++k) {
+              if ((++steps_ & 4095) == 0) deadline_.throw_if_expired();
+              const Word* y = s.row(filed[l][k]);
+              bool subset = true;
+              for (std::size_t q = 0; q < 2 * w && subset; ++q) subset = (y[q] & ~x[q]) == 0;
+              inside = subset;
+            }
+          });
+          if (inside) {
+            s.erase(i);
+            continue;
           }
+          std::size_t rarest = 0;
+          std::uint32_t fewest = ~std::uint32_t(0);
+          for_each_literal(x, [&](std::size_t l) {
+            if (frequency[l] < fewest) fewest = frequency[l], rarest = l;
+          });
+          filed[rarest].push_back(static_cast<std::uint32_t>(i));
+        }
+        for (auto& f : filed) f.clear();
+      }
       g = end;
     }
+  }
+
+  // Calls f(l) for each literal of r, l = 64 * (word of r) + bit.
+  template <class F>
+  void for_each_literal(const Word* r, F f) const {
+    for (std::size_t k = 0; k < 2 * w_; ++k)
+      for (Word x = r[k]; x; x &= x - 1) f(64 * k + static_cast<std::size_t>(std::countr_zero(x)));
   }
 
   // A composition may hold this many times the limit before reduction, and never more bytes
   // than kMaxSummaryBytes (rows are 4W words, so many conditions mean fewer pairs).
   static constexpr std::size_t kRawFactor = 4;
   static constexpr std::size_t kMaxSummaryBytes = std::size_t(64) << 20;
-  // Groups of equal effect larger than this skip the quadratic subsumption check.
-  static constexpr std::size_t kMaxSubsumptionGroup = 4096;
 
   const Model& m_;
   const Deadline& deadline_;

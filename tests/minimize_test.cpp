@@ -42,5 +42,14 @@ TEST(Minimize, TautologyAndFalse) {
   EXPECT_EQ(run({}), (std::vector<Cube>{}));
 }
 
+// (c0 & c1) | (c2 & c3) | (c4 & c5) | (c6 & c7) from its 175 minterms: more rows than one word
+// of a column holds, so the column sets grow twice; all four primes are essential.
+TEST(Minimize, ManyMintermsGiveTheFourPairs) {
+  auto f = [](unsigned s) { return (s & 3) == 3 || (s & 12) == 12 || (s & 48) == 48 || (s & 192) == 192; };
+  std::vector<Cube> want;
+  for (CondId v = 0; v < 8; v += 2) want.push_back({{v, true}, {v + 1, true}});
+  EXPECT_EQ(run(minterms(8, f)), want);
+}
+
 }  // namespace
 }  // namespace cbt

@@ -112,5 +112,58 @@ TEST(Random, SummaryLimitFallsBackToEnumeration) {
   expect_exact(m, res, simulate(m), "chain of 4, limit 16");
 }
 
+// The root's summary outgrows the limit, so its requirements are carried backwards from the
+// goal through the children's summaries instead. The prefix F1;F2;F3;F4 has 16 plans classes
+// with different live effects (G reads every x_i and y_i), so with limit 8 it fails; but what G
+// requires is 8 one-literal cubes, which F4 satisfies whichever way it goes, and F1 needs a or
+// b: R = a | b without enumeration.
+TEST(Random, SummaryPastTheLimitIsWalkedBackwards) {
+  std::string actions, fallbacks, checks;
+  for (int i = 1; i <= 4; ++i) {
+    std::string n = std::to_string(i);
+    actions += R"("A)" + n + R"(": {"pre": [)" + (i == 1 ? R"("a")" : "") + R"(], "post": ["x)" + n + R"("]},)";
+    actions += R"("B)" + n + R"(": {"pre": [)" + (i == 1 ? R"("b")" : "") + R"(], "post": ["y)" + n + R"("]},)";
+    fallbacks += R"({"type": "fallback", "children": [{"type": "action", "action": "A)" + n +
+                 R"("}, {"type": "action", "action": "B)" + n + R"("}]},)";
+    checks += std::string(i == 1 ? "" : ",") + R"({"type": "condition", "condition": "x)" + n +
+              R"("}, {"type": "condition", "condition": "y)" + n + R"("})";
+  }
+  actions.pop_back();
+  api::Request req = parse_ok(R"({"actions": {)" + actions + R"(}, "tree": {"type": "sequence", "children": [)" +
+                              fallbacks + R"({"type": "fallback", "children": [)" + checks + "]}]}}");
+  Options o = req.options;
+  o.summary_limit = 8;
+  Result res = solve(req.model, o);
+  EXPECT_EQ(res.stats.method, "summaries");
+  EXPECT_EQ(res.stats.summary_pairs, 16u);  // the root's composition that was given up
+  expect_exact(req.model, res, simulate(req.model), "walked, limit 8");
+  ASSERT_EQ(res.requirements.dnf.size(), 2u);
+  o.summary_limit = 0;
+  expect_exact(req.model, solve(req.model, o), simulate(req.model), "enumeration");
+}
+
+// The same walk on random trees: with a small limit most of them give up some summary, and
+// the answer stays exact whether the walk or the enumeration then finds it.
+TEST(Random, SmallSummaryLimitStaysExact) {
+  int walked = 0;
+  for (std::uint32_t i = 0; i < 60; ++i) {
+    bench::RandomParams p;
+    p.conditions = 8;
+    p.actions = 6;
+    p.nodes = 20 + i;
+    p.max_children = 4;
+    p.parallel_share = 0.5;
+    Model m = bench::random_tree(7 + i, p);
+    if (plans_of(m, 0, 20'001).size() > 20'000) continue;
+    Options o;
+    o.summary_limit = 2;
+    Result res = solve(m, o);
+    walked += res.stats.method == "summaries" && res.stats.summary_pairs > o.summary_limit;
+    expect_exact(m, res, simulate(m), "tree " + std::to_string(i));
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_GT(walked, 15);  // 26 of these 60 at limit 2 when written
+}
+
 }  // namespace
 }  // namespace cbt::test
