@@ -55,12 +55,17 @@ class CubeMatrix {
   // The rows whose bit in `blocked` is clear, with the literals of the cube `q` removed.
   CubeMatrix restrict_rows(const std::vector<std::uint64_t>& blocked, const std::uint64_t* q) const {
     CubeMatrix out(w_);
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < blocked.size(); ++k) n += static_cast<std::size_t>(std::popcount(~blocked[k]));
+    out.bits_.resize(std::min(n, rows()) * 2 * w_);
+    std::uint64_t* to = out.bits_.data();
     for (std::size_t k = 0; k < blocked.size(); ++k)
       for (std::uint64_t free = ~blocked[k]; free; free &= free - 1) {
         std::size_t i = 64 * k + static_cast<std::size_t>(std::countr_zero(free));
         if (i >= rows()) break;
-        for (std::size_t c = 0; c < 2 * w_; ++c) out.bits_.push_back(row(i)[c] & ~q[c]);
+        for (std::size_t c = 0; c < 2 * w_; ++c) *to++ = row(i)[c] & ~q[c];
       }
+    out.bits_.resize(static_cast<std::size_t>(to - out.bits_.data()));
     return out;
   }
 
@@ -91,6 +96,22 @@ class Columns {
     for (std::size_t i = 0; i < m.rows(); ++i) add(m.row(i));
   }
   std::size_t row_words() const { return (rows_ + 63) / 64; }
+  // Whether some row shares a state with `cube` (2W words): holds no negation of its literals.
+  bool meets(const std::uint64_t* cube) const {
+    std::vector<std::uint64_t> apart(row_words(), 0);
+    const std::size_t half = literals_ / 2;
+    for (std::size_t k = 0; k < literals_ / 64; ++k)
+      for (std::uint64_t x = cube[k]; x; x &= x - 1) {
+        std::size_t l = 64 * k + static_cast<std::size_t>(std::countr_zero(x));
+        const std::uint64_t* c = column(l < half ? l + half : l - half);
+        for (std::size_t w = 0; w < apart.size(); ++w) apart[w] |= c[w];
+      }
+    for (std::size_t w = 0; w < apart.size(); ++w) {
+      std::uint64_t rows = rows_ - 64 * w >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << (rows_ - 64 * w)) - 1;
+      if (~apart[w] & rows) return true;
+    }
+    return false;
+  }
   const std::uint64_t* column(std::size_t l) const { return &bits_[l * capacity_]; }
   void add(const std::uint64_t* row) {
     if (rows_ == 64 * capacity_) grow();
@@ -143,18 +164,28 @@ class Minimizer {
     return m;
   }
 
-  // Whether the disjunction of the rows is true in every state.
-  bool tautology(CubeMatrix f) {
+  // Whether the disjunction of the rows is true in every state. When it is not and `witness`
+  // is given, *witness becomes a cube (2W words) that no row meets: the path to the branch
+  // that ran out of rows, with each unate variable set against its rows.
+  bool tautology(CubeMatrix f, std::vector<std::uint64_t>* witness = nullptr) {
     ++stats_.cover_checks;
-    std::vector<CubeMatrix> work;
-    work.push_back(std::move(f));
+    struct Branch {
+      CubeMatrix m;
+      std::vector<std::uint64_t> path;
+    };
+    std::vector<Branch> work;
+    work.push_back({std::move(f), std::vector<std::uint64_t>(2 * w_, 0)});
     std::vector<std::uint64_t> any_pos(w_), any_neg(w_), q(2 * w_);
     std::vector<std::size_t> in_rows(64 * w_);
     while (!work.empty()) {
       if ((++steps_ & 255) == 0) deadline_.throw_if_expired();
-      CubeMatrix m = std::move(work.back());
+      Branch b = std::move(work.back());
       work.pop_back();
-      if (m.rows() == 0) return false;
+      const CubeMatrix& m = b.m;
+      if (m.rows() == 0) {
+        if (witness) *witness = std::move(b.path);
+        return false;
+      }
       std::fill(any_pos.begin(), any_pos.end(), 0);
       std::fill(any_neg.begin(), any_neg.end(), 0);
       bool has_empty = false;
@@ -178,7 +209,8 @@ class Minimizer {
         unate = unate || q[k] || q[w_ + k];
       }
       if (unate) {
-        work.push_back(m.without(q.data()));
+        for (std::size_t k = 0; k < w_; ++k) b.path[k] |= q[w_ + k], b.path[w_ + k] |= q[k];
+        work.push_back({m.without(q.data()), std::move(b.path)});
         continue;
       }
       std::fill(in_rows.begin(), in_rows.end(), 0);
@@ -189,9 +221,12 @@ class Minimizer {
       std::size_t v = static_cast<std::size_t>(std::max_element(in_rows.begin(), in_rows.end()) - in_rows.begin());
       std::fill(q.begin(), q.end(), 0);
       q[v / 64] = std::uint64_t(1) << (v % 64);
-      work.push_back(m.restrict_to(q.data()));
+      std::vector<std::uint64_t> path = b.path;
+      path[v / 64] |= q[v / 64];
+      work.push_back({m.restrict_to(q.data()), std::move(path)});
       std::swap(q[v / 64], q[w_ + v / 64]);
-      work.push_back(m.restrict_to(q.data()));
+      b.path[w_ + v / 64] |= q[w_ + v / 64];
+      work.push_back({m.restrict_to(q.data()), std::move(b.path)});
     }
     return true;
   }
@@ -219,38 +254,58 @@ std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, St
   std::vector<std::uint64_t> covered(columns.row_words(), 0);
   std::size_t left_out = 0;
   std::vector<Cube> primes;
-  std::vector<std::uint64_t> blocked;
+  Columns refuted(mz.matrix({}));  // cubes outside R met on the way: a half meeting one is not covered
   for (std::size_t i = 0; i < cubes.size();) {
     if (covered[i / 64] >> (i % 64) & 1) {
       ++i;
       continue;
     }
     Cube cube = cubes[i];
-    for (std::size_t k = 0; k < cube.size();) {
-      // cube is an implicant, so cube without cube[k] is one iff its other half, cube with
-      // cube[k] negated, is covered by the rows of D that do not contradict that half.
-      Cube flipped = cube;
-      flipped[k].positive = !flipped[k].positive;
-      blocked = covered;
-      for (Lit l : flipped) {
-        const std::uint64_t* contradicting = columns.column(mz.literal(l.negated()));
-        for (std::size_t w = 0; w < blocked.size(); ++w) blocked[w] |= contradicting[w];
-      }
-      if (mz.tautology(d.restrict_rows(blocked, mz.bits(flipped).data()))) {
-        cube.erase(cube.begin() + static_cast<std::ptrdiff_t>(k));
-      } else {
-        ++k;  // cube[k] is necessary
-      }
+    // cube is an implicant, so cube without cube[k] is one iff its other half, cube with
+    // cube[k] negated, is covered by the rows of D that do not contradict that half: rows
+    // holding cube[k] or the negation of another of its literals. `before` ORs the
+    // contradicting columns of the literals kept before k, later[m] those of m and after.
+    const std::size_t rw = covered.size();
+    std::vector<std::uint64_t> later((cube.size() + 1) * rw, 0), before(rw, 0), blocked(rw);
+    for (std::size_t m = cube.size(); m-- > 0;) {
+      const std::uint64_t* c = columns.column(mz.literal(cube[m].negated()));
+      for (std::size_t w = 0; w < rw; ++w) later[m * rw + w] = later[(m + 1) * rw + w] | c[w];
     }
-    // The rows of D inside the prime: all of its literals.
-    std::vector<std::uint64_t> inside(covered.size(), ~std::uint64_t(0));
+    Cube kept;
+    for (std::size_t k = 0; k < cube.size(); ++k) {
+      const std::uint64_t* holding = columns.column(mz.literal(cube[k]));
+      for (std::size_t w = 0; w < rw; ++w) blocked[w] = covered[w] | before[w] | later[(k + 1) * rw + w] | holding[w];
+      Cube flipped = kept;
+      flipped.push_back(cube[k].negated());
+      flipped.insert(flipped.end(), cube.begin() + static_cast<std::ptrdiff_t>(k) + 1, cube.end());
+      std::vector<std::uint64_t> half = mz.bits(flipped);
+      bool necessary = refuted.meets(half.data());
+      if (!necessary) {
+        std::vector<std::uint64_t> witness;
+        necessary = !mz.tautology(d.restrict_rows(blocked, half.data()), &witness);
+        if (necessary) {
+          for (std::size_t w = 0; w < half.size(); ++w) witness[w] |= half[w];
+          refuted.add(witness.data());
+        }
+      }
+      if (!necessary) continue;  // cube[k] goes
+      kept.push_back(cube[k]);  // cube[k] is necessary
+      const std::uint64_t* c = columns.column(mz.literal(cube[k].negated()));
+      for (std::size_t w = 0; w < rw; ++w) before[w] |= c[w];
+    }
+    cube = std::move(kept);
+    // The cubes of the engine inside the prime (all of its literals) leave D.
+    std::vector<std::uint64_t> inside(rw, ~std::uint64_t(0));
     for (Lit l : cube) {
       const std::uint64_t* holding = columns.column(mz.literal(l));
-      for (std::size_t w = 0; w < inside.size(); ++w) inside[w] &= holding[w];
+      for (std::size_t w = 0; w < rw; ++w) inside[w] &= holding[w];
     }
-    for (std::size_t j = i; j < cubes.size(); ++j)
-      if (!(covered[j / 64] >> (j % 64) & 1) && (inside[j / 64] >> (j % 64) & 1))
-        covered[j / 64] |= std::uint64_t(1) << (j % 64), ++left_out;
+    for (std::size_t w = 0; w < rw && 64 * w < cubes.size(); ++w) {
+      std::uint64_t engine_rows = cubes.size() - 64 * w >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << (cubes.size() - 64 * w)) - 1;
+      std::uint64_t leaving = inside[w] & ~covered[w] & engine_rows;
+      left_out += static_cast<std::size_t>(std::popcount(leaving));
+      covered[w] |= leaving;
+    }
     const std::vector<std::uint64_t> p = mz.bits(cube);
     d.add(p.data());
     columns.add(p.data());

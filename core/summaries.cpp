@@ -276,7 +276,8 @@ class Summarizer {
     std::optional<PairSet> result;
     auto enter = [&](NodeId id, PairSet after) {
       if (summary[id]) {
-        result = compose(*summary[id], after, none.data());
+        std::optional<PairSet> s = projected(*summary[id], after);
+        result = s ? compose(*s, after, none.data()) : std::nullopt;
       } else if (m_.nodes[id].type == NodeType::sequence) {
         stack.push_back({id, PairSet(w_), std::move(after)});
       } else {
@@ -308,6 +309,24 @@ class Summarizer {
       else enter(node.children[j], f.after);
     }
     return result;
+  }
+
+  // The summary s with its effects cut down to the variables that `after` reads, reduced:
+  // composed in front of `after` it means the same, and pairs that differed only in effects
+  // nothing reads any more merge.
+  std::optional<PairSet> projected(const PairSet& s, const PairSet& after) {
+    std::vector<Word> read(w_, 0), row(4 * w_);
+    for (std::size_t i = 0; i < after.rows(); ++i)
+      if (after.alive(i))
+        for (std::size_t k = 0; k < w_; ++k) read[k] |= after.row(i)[k] | after.row(i)[w_ + k];
+    PairSet out(w_);
+    for (std::size_t i = 0; i < s.rows(); ++i) {
+      if (!s.alive(i)) continue;
+      std::copy_n(s.row(i), 4 * w_, row.begin());
+      normalize(row.data(), read.data());
+      out.insert(row.data());
+    }
+    return reduced(std::move(out));
   }
 
   // (a ; b) for every pair of a and b, normalized against `live`, reduced.
@@ -466,8 +485,9 @@ class Summarizer {
       for (Word x = r[k]; x; x &= x - 1) f(64 * k + static_cast<std::size_t>(std::countr_zero(x)));
   }
 
-  // A composition may hold this many times the limit before reduction, and never more bytes
-  // than kMaxSummaryBytes (rows are 4W words, so many conditions mean fewer pairs).
+  // A set being built may hold this many times the limit before it is reduced, and never more
+  // bytes than kMaxSummaryBytes (rows are 4W words, so many conditions mean fewer pairs); past
+  // that it is given up.
   static constexpr std::size_t kRawFactor = 4;
   static constexpr std::size_t kMaxSummaryBytes = std::size_t(64) << 20;
 
