@@ -34,13 +34,11 @@ class CubeMatrix {
   std::size_t words() const { return w_; }
   const std::uint64_t* row(std::size_t i) const { return &bits_[i * 2 * w_]; }
   void add(const std::uint64_t* r) { bits_.insert(bits_.end(), r, r + 2 * w_); }
-  // The rows not contradicting the cube `q` (2W words), with q's literals removed; rows
-  // marked in `skip` are left out.
-  CubeMatrix restrict_to(const std::uint64_t* q, const std::vector<bool>* skip = nullptr) const {
+  // The rows not contradicting the cube `q` (2W words), with q's literals removed.
+  CubeMatrix restrict_to(const std::uint64_t* q) const {
     CubeMatrix out(w_);
     out.bits_.reserve(bits_.size());
     for (std::size_t i = 0; i < rows(); ++i) {
-      if (skip && (*skip)[i]) continue;
       const std::uint64_t* x = row(i);
       bool contradicts = false;
       for (std::size_t k = 0; k < w_ && !contradicts; ++k)
@@ -67,6 +65,25 @@ class CubeMatrix {
       }
     out.bits_.resize(static_cast<std::size_t>(to - out.bits_.data()));
     return out;
+  }
+
+  // Drops literals of `cube` (2W words) as long as every row still contradicts it, from the
+  // last literal down; the rows must contradict it to begin with.
+  void loosen(std::vector<std::uint64_t>& cube) const {
+    std::vector<int> against(rows(), 0);  // how many literals of cube each row contradicts
+    for (std::size_t i = 0; i < rows(); ++i)
+      for (std::size_t k = 0; k < w_; ++k)
+        against[i] += std::popcount((row(i)[k] & cube[w_ + k]) | (row(i)[w_ + k] & cube[k]));
+    for (std::size_t k = 2 * w_; k-- > 0;)
+      for (std::uint64_t x = cube[k]; x; x &= x - 1) {
+        const std::uint64_t bit = x & (~x + 1);
+        const std::size_t other = k < w_ ? k + w_ : k - w_;  // rows holding the negation
+        bool needed = false;
+        for (std::size_t i = 0; i < rows() && !needed; ++i) needed = against[i] == 1 && (row(i)[other] & bit);
+        if (needed) continue;
+        cube[k] &= ~bit;
+        for (std::size_t i = 0; i < rows(); ++i) against[i] -= (row(i)[other] & bit) != 0;
+      }
   }
 
   // The rows with no literal in `mask` (2W words).
@@ -96,22 +113,47 @@ class Columns {
     for (std::size_t i = 0; i < m.rows(); ++i) add(m.row(i));
   }
   std::size_t row_words() const { return (rows_ + 63) / 64; }
-  // Whether some row shares a state with `cube` (2W words): holds no negation of its literals.
-  bool meets(const std::uint64_t* cube) const {
-    std::vector<std::uint64_t> apart(row_words(), 0);
-    const std::size_t half = literals_ / 2;
+  // The rows sharing no state with `cube` (2W words): those holding the negation of one of
+  // its literals.
+  std::vector<std::uint64_t> contradicting(const std::uint64_t* cube) const {
+    std::vector<std::uint64_t> out(row_words(), 0);
     for (std::size_t k = 0; k < literals_ / 64; ++k)
       for (std::uint64_t x = cube[k]; x; x &= x - 1) {
-        std::size_t l = 64 * k + static_cast<std::size_t>(std::countr_zero(x));
-        const std::uint64_t* c = column(l < half ? l + half : l - half);
-        for (std::size_t w = 0; w < apart.size(); ++w) apart[w] |= c[w];
+        const std::uint64_t* c = column(negation(64 * k + static_cast<std::size_t>(std::countr_zero(x))));
+        for (std::size_t w = 0; w < out.size(); ++w) out[w] |= c[w];
       }
-    for (std::size_t w = 0; w < apart.size(); ++w) {
-      std::uint64_t rows = rows_ - 64 * w >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << (rows_ - 64 * w)) - 1;
-      if (~apart[w] & rows) return true;
-    }
+    return out;
+  }
+  // Whether some row's bit in `blocked` is clear.
+  bool any_free(const std::vector<std::uint64_t>& blocked) const {
+    for (std::size_t w = 0; w < row_words(); ++w)
+      if (~blocked[w] & row_mask(w)) return true;
     return false;
   }
+  // Unate reduction on the rows not in `blocked`, restricted to `cube`: while a variable
+  // outside the cube occurs in them with one polarity only, its rows are blocked too (the
+  // rest is a tautology iff the rows were).
+  void block_unate(std::vector<std::uint64_t>& blocked, const std::uint64_t* cube) const {
+    const std::size_t half = literals_ / 2;
+    auto occurs = [&](std::size_t l) {
+      const std::uint64_t* c = column(l);
+      for (std::size_t w = 0; w < row_words(); ++w)
+        if (c[w] & ~blocked[w]) return true;
+      return false;
+    };
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (std::size_t v = 0; v < half; ++v) {
+        if ((cube[v / 64] | cube[(v + half) / 64]) >> (v % 64) & 1) continue;
+        bool pos = occurs(v), neg = occurs(v + half);
+        if (pos == neg) continue;
+        const std::uint64_t* c = column(pos ? v : v + half);
+        for (std::size_t w = 0; w < row_words(); ++w) blocked[w] |= c[w];
+        changed = true;
+      }
+    }
+  }
+  std::size_t negation(std::size_t l) const { return l < literals_ / 2 ? l + literals_ / 2 : l - literals_ / 2; }
   const std::uint64_t* column(std::size_t l) const { return &bits_[l * capacity_]; }
   void add(const std::uint64_t* row) {
     if (rows_ == 64 * capacity_) grow();
@@ -130,6 +172,10 @@ class Columns {
       std::copy_n(&bits_[l * capacity_], capacity_, &bits[l * capacity]);
     bits_ = std::move(bits);
     capacity_ = capacity;
+  }
+
+  std::uint64_t row_mask(std::size_t w) const {
+    return rows_ - 64 * w >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << (rows_ - 64 * w)) - 1;
   }
 
   std::size_t literals_;
@@ -279,11 +325,13 @@ std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, St
       flipped.push_back(cube[k].negated());
       flipped.insert(flipped.end(), cube.begin() + static_cast<std::ptrdiff_t>(k) + 1, cube.end());
       std::vector<std::uint64_t> half = mz.bits(flipped);
-      bool necessary = refuted.meets(half.data());
+      bool necessary = refuted.any_free(refuted.contradicting(half.data()));
       if (!necessary) {
         std::vector<std::uint64_t> witness;
-        necessary = !mz.tautology(d.restrict_rows(blocked, half.data()), &witness);
+        CubeMatrix rest = d.restrict_rows(blocked, half.data());
+        necessary = !mz.tautology(rest, &witness);
         if (necessary) {
+          rest.loosen(witness);  // the rows outside `rest` contradict the half already
           for (std::size_t w = 0; w < half.size(); ++w) witness[w] |= half[w];
           refuted.add(witness.data());
         }
@@ -330,14 +378,20 @@ std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, St
   std::stable_sort(primes.begin(), primes.end(),
                    [](const Cube& a, const Cube& b) { return a.size() > b.size(); });
   const CubeMatrix all = mz.matrix(primes);
-  std::vector<bool> dropped(primes.size(), false);
-  for (std::size_t i = 0; i < primes.size(); ++i) {
-    dropped[i] = true;  // is it covered by the others still kept?
-    dropped[i] = mz.tautology(all.restrict_to(mz.bits(primes[i]).data(), &dropped));
+  const Columns all_columns(all);
+  std::vector<std::uint64_t> dropped(all_columns.row_words(), 0);
+  for (std::size_t i = 0; i < primes.size(); ++i) {  // is it covered by the others still kept?
+    const std::vector<std::uint64_t> p = mz.bits(primes[i]);
+    std::vector<std::uint64_t> blocked = all_columns.contradicting(p.data());
+    for (std::size_t w = 0; w < blocked.size(); ++w) blocked[w] |= dropped[w];
+    blocked[i / 64] |= std::uint64_t(1) << (i % 64);
+    all_columns.block_unate(blocked, p.data());
+    if (all_columns.any_free(blocked) && mz.tautology(all.restrict_rows(blocked, p.data())))
+      dropped[i / 64] |= std::uint64_t(1) << (i % 64);
   }
   std::vector<Cube> cover;
   for (std::size_t i = 0; i < primes.size(); ++i)
-    if (!dropped[i]) cover.push_back(std::move(primes[i]));
+    if (!(dropped[i / 64] >> (i % 64) & 1)) cover.push_back(std::move(primes[i]));
   primes = std::move(cover);
   std::sort(primes.begin(), primes.end(), [](const Cube& a, const Cube& b) {
     return a.size() != b.size() ? a.size() < b.size() : a < b;
