@@ -135,14 +135,18 @@ class Columns {
   // rest is a tautology iff the rows were).
   void block_unate(std::vector<std::uint64_t>& blocked, const std::uint64_t* cube) const {
     const std::size_t half = literals_ / 2;
+    std::vector<std::pair<std::size_t, std::uint64_t>> free;  // (word, rows not blocked), nonzero only
     auto occurs = [&](std::size_t l) {
       const std::uint64_t* c = column(l);
-      for (std::size_t w = 0; w < row_words(); ++w)
-        if (c[w] & ~blocked[w]) return true;
+      for (auto [w, rows] : free)
+        if (c[w] & rows) return true;
       return false;
     };
     for (bool changed = true; changed;) {
       changed = false;
+      free.clear();
+      for (std::size_t w = 0; w < row_words(); ++w)
+        if (std::uint64_t rows = ~blocked[w] & row_mask(w)) free.emplace_back(w, rows);
       for (std::size_t v = 0; v < half; ++v) {
         if ((cube[v / 64] | cube[(v + half) / 64]) >> (v % 64) & 1) continue;
         bool pos = occurs(v), neg = occurs(v + half);
