@@ -39,7 +39,7 @@ struct Stats {
   std::uint64_t cubes_final = 0;       // cubes after prime expansion and redundancy removal
   std::uint64_t encoding_variables = 0;
   std::uint64_t encoding_assertions = 0;
-  std::uint64_t summary_pairs = 0;     // most pairs one node's summary held (0: not tried)
+  std::uint64_t summary_pairs = 0;     // most pairs one reduced set of the summaries held, kept or given up (0: not tried)
 };
 
 enum class Status { solved, timeout, too_large };

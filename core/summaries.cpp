@@ -420,9 +420,9 @@ class Summarizer {
   }
 
   // Drops a pair when another with the same e has an r that is a subset of its r. Within a
-  // group of equal e, pairs are visited from the smallest r up and each one kept is filed
-  // under the literal of its r that is rarest in the group, so a pair is compared only with
-  // kept pairs filed under one of its own literals.
+  // group of equal e, pairs are visited from the smallest r up. In a large group each pair
+  // kept is filed under the literal of its r that is rarest in the group, so a pair is compared
+  // only with kept pairs filed under one of its own literals; a small group compares directly.
   void drop_subsumed(PairSet& s) {
     const std::size_t w = w_;
     std::vector<std::size_t> order;
@@ -436,44 +436,52 @@ class Summarizer {
       auto order = std::lexicographical_compare_three_way(x, x + 2 * w, y, y + 2 * w);
       return order != 0 ? order < 0 : sizes[a] < sizes[b];
     });
-    std::vector<std::uint32_t> frequency(2 * w * 64);
-    std::vector<std::vector<std::uint32_t>> filed(2 * w * 64);
+    auto inside = [&](std::size_t small, std::size_t big) {
+      if ((++steps_ & 4095) == 0) deadline_.throw_if_expired();
+      const Word *x = s.row(big), *y = s.row(small);
+      for (std::size_t q = 0; q < 2 * w; ++q)
+        if (y[q] & ~x[q]) return false;
+      return true;
+    };
     for (std::size_t g = 0; g < order.size();) {
       std::size_t end = g + 1;
       while (end < order.size() && std::equal(s.row(order[g]) + 2 * w, s.row(order[g]) + 4 * w, s.row(order[end]) + 2 * w))
         ++end;
-      if (end - g > 1 && sizes[order[g]] == 0) {  // an r of no literal: the group's others are inside it
-        for (std::size_t a = g + 1; a < end; ++a) s.erase(order[a]);
-      } else if (end - g > 1) {
-        std::fill(frequency.begin(), frequency.end(), 0);
-        for (std::size_t a = g; a < end; ++a)
-          for_each_literal(s.row(order[a]), [&](std::size_t l) { ++frequency[l]; });
-        for (std::size_t a = g; a < end; ++a) {
-          const std::size_t i = order[a];
-          const Word* x = s.row(i);
-          bool inside = false;
-          for_each_literal(x, [&](std::size_t l) {
-            for (std::size_t k = 0; k < filed[l].size() && !inside; ++k) {
-              if ((++steps_ & 4095) == 0) deadline_.throw_if_expired();
-              const Word* y = s.row(filed[l][k]);
-              bool subset = true;
-              for (std::size_t q = 0; q < 2 * w && subset; ++q) subset = (y[q] & ~x[q]) == 0;
-              inside = subset;
-            }
-          });
-          if (inside) {
-            s.erase(i);
-            continue;
-          }
-          std::size_t rarest = 0;
-          std::uint32_t fewest = ~std::uint32_t(0);
-          for_each_literal(x, [&](std::size_t l) {
-            if (frequency[l] < fewest) fewest = frequency[l], rarest = l;
-          });
-          filed[rarest].push_back(static_cast<std::uint32_t>(i));
-        }
-        for (auto& f : filed) f.clear();
+      if (end - g <= kDirectGroup) {
+        for (std::size_t a = g + 1; a < end; ++a)
+          for (std::size_t b = g; b < a && s.alive(order[a]); ++b)
+            if (s.alive(order[b]) && inside(order[b], order[a])) s.erase(order[a]);
+        g = end;
+        continue;
       }
+      frequency_.assign(2 * w * 64, 0);
+      filed_.resize(2 * w * 64);
+      for (std::size_t a = g; a < end; ++a)
+        for_each_literal(s.row(order[a]), [&](std::size_t l) { ++frequency_[l]; });
+      std::vector<std::size_t> used;
+      for (std::size_t a = g; a < end; ++a) {
+        const std::size_t i = order[a];
+        bool covered = false;
+        for_each_literal(s.row(i), [&](std::size_t l) {
+          for (std::size_t k = 0; k < filed_[l].size() && !covered; ++k) covered = inside(filed_[l][k], i);
+        });
+        if (covered) {
+          s.erase(i);
+          continue;
+        }
+        std::size_t rarest = 0;
+        std::uint32_t fewest = ~std::uint32_t(0);
+        for_each_literal(s.row(i), [&](std::size_t l) {
+          if (frequency_[l] < fewest) fewest = frequency_[l], rarest = l;
+        });
+        if (sizes[i] == 0) {  // an r of no literal: every later pair of the group is inside it
+          for (std::size_t b = a + 1; b < end; ++b) s.erase(order[b]);
+          break;
+        }
+        if (filed_[rarest].empty()) used.push_back(rarest);
+        filed_[rarest].push_back(static_cast<std::uint32_t>(i));
+      }
+      for (std::size_t l : used) filed_[l].clear();
       g = end;
     }
   }
@@ -490,6 +498,8 @@ class Summarizer {
   // that it is given up.
   static constexpr std::size_t kRawFactor = 4;
   static constexpr std::size_t kMaxSummaryBytes = std::size_t(64) << 20;
+  // drop_subsumed compares groups of equal e up to this size pair by pair.
+  static constexpr std::size_t kDirectGroup = 16;
 
   const Model& m_;
   const Deadline& deadline_;
@@ -500,6 +510,9 @@ class Summarizer {
   std::size_t w_ = 1;
   std::vector<Word> live_;
   std::size_t steps_ = 0;
+  // drop_subsumed's index, kept between calls: literal -> uses in a group, pairs filed under it.
+  std::vector<std::uint32_t> frequency_;
+  std::vector<std::vector<std::uint32_t>> filed_;
 };
 
 }  // namespace
