@@ -32,8 +32,10 @@ TooLargeError too_many_cubes(std::uint64_t max_cubes);
 std::vector<Cube> enumerate_allsat(z3::solver& s, const Model& model, const Deadline& deadline,
                                    std::uint64_t max_cubes, Stats& stats);
 
-// summaries.cpp: R from per-node summaries composed up the tree, without a solver. Returns
-// nullopt when a summary would hold more than `limit` pairs (then enumeration has to run).
+// summaries.cpp: R from per-node summaries composed up the tree and, above the nodes whose
+// summary grew too large, requirements carried back from the goal, without a solver. Returns
+// nullopt when a set of those requirements would hold more than `limit` rows (then
+// enumeration has to run).
 std::optional<std::vector<Cube>> summarize(const Model& model, const Deadline& deadline, std::size_t limit,
                                            Stats& stats);
 

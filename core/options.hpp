@@ -26,9 +26,10 @@ struct Options {
   Semantics semantics = Semantics::plans;
   std::uint64_t timeout_ms = 10'000;       // wall-clock budget of the whole solve
   std::uint64_t max_cubes = 10'000;        // most cubes an engine may find before minimization
-  // allsat only: per-node summaries are tried first, and given up for enumeration as soon as
-  // one node's summary holds more pairs than this; 0 means enumeration alone. Not on the
-  // wire: bench/ and tests/ change it to measure and check each path alone.
+  // allsat only: per-node summaries (a node's own summary capped at 4,096 pairs, or this if
+  // lower) and the backward walk are tried first, and given up for enumeration as soon as a
+  // set of the walk holds more rows than this; 0 means enumeration alone. Not on the wire:
+  // bench/ and tests/ change it to measure and check each path alone.
   std::size_t summary_limit = 65'536;
 };
 

@@ -109,7 +109,7 @@ class PairSet {
 class Summarizer {
  public:
   Summarizer(const Model& m, const Deadline& deadline, std::size_t limit, Stats& stats)
-      : m_(m), deadline_(deadline), limit_(limit), stats_(stats) {}
+      : m_(m), deadline_(deadline), walk_limit_(limit), stats_(stats) {}
 
   // The cubes of R, or nullopt when a summary or a requirement set outgrows the limit.
   std::optional<std::vector<Cube>> run() {
@@ -117,6 +117,7 @@ class Summarizer {
     if (m_.nodes.size() * w_ > kMaxLivenessWords) return std::nullopt;
     compute_live_out();
     std::vector<std::optional<PairSet>> summary(m_.nodes.size());
+    limit_ = std::min(walk_limit_, kNodeLimit);
     for (std::size_t id = m_.nodes.size(); id-- > 0;) {
       const Node& node = m_.nodes[id];
       bool children_summarized = std::all_of(node.children.begin(), node.children.end(),
@@ -130,6 +131,7 @@ class Summarizer {
     std::vector<Word> g(4 * w_, 0);
     if (!set_lits(g.data(), 0, m_.goal)) return std::vector<Cube>{};
     goal.insert(g.data());
+    limit_ = walk_limit_;
     std::optional<PairSet> root = requirements(summary, std::move(goal));
     if (!root) return std::nullopt;
     std::vector<Cube> cubes;
@@ -498,12 +500,19 @@ class Summarizer {
   // that it is given up.
   static constexpr std::size_t kRawFactor = 4;
   static constexpr std::size_t kMaxSummaryBytes = std::size_t(64) << 20;
+  // A node's own summary is given up past this many pairs (or the caller's limit if lower),
+  // well before the walk's sets are: a summary holds every context's effects, the walk only
+  // the requirements of one, so past this size the walk is the cheaper way (1,000-node random
+  // trees over 64 conditions whose R is false: 250-470 ms composing summaries of 30,000-60,000
+  // pairs, 15-80 ms walking).
+  static constexpr std::size_t kNodeLimit = 4096;
   // drop_subsumed compares groups of equal e up to this size pair by pair.
   static constexpr std::size_t kDirectGroup = 16;
 
   const Model& m_;
   const Deadline& deadline_;
-  std::size_t limit_;
+  std::size_t walk_limit_;  // the most rows of a set of requirements in the walk
+  std::size_t limit_ = 0;   // the most rows of any set in the current phase
   Stats& stats_;
   std::unordered_map<CondId, std::uint32_t> bit_;  // condition -> bit
   std::vector<CondId> cond_;                       // bit -> condition

@@ -33,6 +33,8 @@ std::string paper() {
   return ss.str();
 }
 
+// A chain of k fallbacks: R has 2^k prime cubes, so its cost is set by k (on the project's
+// machine k = 14 took ~1.7 s, k = 16 ~28 s): slow solves that need no sleeping handler.
 std::string chain(int k, std::uint64_t timeout_ms) {
   return fallback_chain_document(k, R"({"timeout_ms": )" + std::to_string(timeout_ms) + R"(, "max_cubes": 100000})");
 }
@@ -206,7 +208,7 @@ TEST(Server, SlowRequestTimesOutWhileAQuickOneIsAnswered) {
   Running s;
   auto slow = std::async(std::launch::async, [&] {
     auto started = std::chrono::steady_clock::now();
-    auto r = s.client().Post("/requirements", chain(14, 1500), "application/json");
+    auto r = s.client().Post("/requirements", chain(16, 1500), "application/json");
     return std::make_pair(r ? r->status : -1, std::chrono::steady_clock::now() - started);
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -227,7 +229,7 @@ TEST(Server, AdmissionRefusesWhenSolversAndQueueAreFull) {
   config.queue = 0;
   Running s(config);
   auto slow = std::async(std::launch::async, [&] {
-    auto r = s.client().Post("/requirements", chain(14, 1500), "application/json");
+    auto r = s.client().Post("/requirements", chain(16, 1500), "application/json");
     return r ? r->status : -1;
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -322,7 +324,7 @@ TEST(Server, ChildProcessIsKilledWhenItsBudgetIsSpent) {
 TEST(Server, GracefulShutdownCompletesTheInFlightRequest) {
   auto s = std::make_unique<Running>();
   auto inflight = std::async(std::launch::async, [&] {
-    auto r = s->client().Post("/requirements", chain(10, 30000), "application/json");
+    auto r = s->client().Post("/requirements", chain(14, 60000), "application/json");
     return r ? r->status : -1;
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
