@@ -8,8 +8,11 @@
 #include "api/request.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <map>
+#include <memory>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <nlohmann/json.hpp>
 
@@ -43,6 +46,7 @@ class GuardedDomParser {
   bool start_array(std::size_t n) { return enter(true) && dom_.start_array(n); }
   bool key(Json::string_t& k) {
     frames_.back().key = k;
+    if (repeats(k)) duplicates_.push_back({pointer(), k});
     return dom_.key(k);
   }
   bool end_object() { return leave() && dom_.end_object(); }
@@ -51,8 +55,33 @@ class GuardedDomParser {
     return dom_.parse_error(pos, token, ex);  // throws the parse_error
   }
 
+  // Keys that occurred twice in one object (pointer, key): the DOM keeps only one of the
+  // values, so the document is refused rather than read with a value silently dropped.
+  const std::vector<std::pair<std::string, std::string>>& duplicates() const { return duplicates_; }
+
  private:
-  struct Frame { bool array; std::size_t index; std::string key; };
+  struct Frame {
+    bool array;
+    std::size_t index;
+    std::string key;
+    std::size_t first_key;  // where this object's keys begin in keys_
+    std::unique_ptr<std::unordered_set<std::string>> many;  // its keys, once it has many
+  };
+  // Whether the innermost object has had key k before; remembers it.
+  bool repeats(const std::string& k) {
+    Frame& f = frames_.back();
+    if (f.many) return !f.many->insert(k).second;
+    auto first = keys_.begin() + static_cast<std::ptrdiff_t>(f.first_key);
+    if (std::find(first, keys_.end(), k) != keys_.end()) return true;
+    keys_.push_back(k);
+    if (keys_.size() - f.first_key > 16) {
+      first = keys_.begin() + static_cast<std::ptrdiff_t>(f.first_key);
+      f.many = std::make_unique<std::unordered_set<std::string>>(std::make_move_iterator(first),
+                                                                 std::make_move_iterator(keys_.end()));
+      keys_.erase(first, keys_.end());
+    }
+    return false;
+  }
   bool value(bool ok) {
     if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
     return ok;
@@ -63,10 +92,11 @@ class GuardedDomParser {
                                         " levels (a tree may be at most " + std::to_string(depth_) +
                                         " levels deep)",
                                     pointer())};
-    frames_.push_back({array, 0, {}});
+    frames_.push_back({array, 0, {}, keys_.size(), nullptr});
     return true;
   }
   bool leave() {
+    keys_.resize(frames_.back().first_key);
     frames_.pop_back();
     return value(true);
   }
@@ -78,6 +108,8 @@ class GuardedDomParser {
   nlohmann::detail::json_sax_dom_parser<Json> dom_;
   std::size_t max_, depth_;
   std::vector<Frame> frames_;
+  std::vector<std::string> keys_;  // the keys of the open objects that have few, innermost last
+  std::vector<std::pair<std::string, std::string>> duplicates_;
 };
 
 // ^[A-Za-z_][A-Za-z0-9_]*$, by hand: std::regex_match was a tenth of a small request's CPU.
@@ -95,7 +127,9 @@ class Reader {
  public:
   explicit Reader(const Limits& limits) : limits_(limits) {}
 
-  Parsed read(const Json& doc) {
+  Parsed read(const Json& doc, const std::vector<std::pair<std::string, std::string>>& duplicates) {
+    for (const auto& [pointer, key] : duplicates)
+      schema(pointer, in_quotes(key) + " occurs more than once in this object (only one value would be kept)");
     if (!doc.is_object()) {
       schema("", "the document must be a JSON object, not " + type_name(doc));
       return finish();
@@ -361,7 +395,7 @@ Parsed parse_request(std::string_view body, const Limits& limits) {
     Json doc;
     GuardedDomParser parser(doc, 2 * limits.max_depth + 1, limits.max_depth);
     Json::sax_parse(body.begin(), body.end(), &parser);
-    return Reader(limits).read(doc);
+    return Reader(limits).read(doc, parser.duplicates());
   } catch (const LimitHit& hit) {
     return {std::nullopt, hit.problem};
   } catch (const Json::exception& e) {  // the DOM parser rethrows parse errors as their base class

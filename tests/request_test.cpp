@@ -52,6 +52,24 @@ TEST(Request, SchemaErrors) {
   expect_error(R"({"goal": {}, )" + kTree + "}", 400, "/goal", "array of literals");
 }
 
+// JSON keeps one value per key, so a repeated key would drop a value without a word.
+TEST(Request, RepeatedKeysAreRefused) {
+  expect_error(R"({"actions": {"A": {"pre": ["x"], "pre": []}}, )" + kTree + "}", 400, "/actions/A/pre",
+               "'pre' occurs more than once");
+  expect_error(R"({"actions": {"A": {}, "A": {"post": ["x"]}}, )" + kTree + "}", 400, "/actions/A",
+               "'A' occurs more than once");
+  expect_error("{" + kTree + ", " + kTree + "}", 400, "/tree", "'tree' occurs more than once");
+  expect_error(R"({"tree": {"type": "sequence", "children": [{"type": "condition", "condition": "x", "type": "action"}]}})",
+               400, "/tree/children/0/type", "'type' occurs more than once");
+  std::string many;  // past 16 keys the object's keys are kept in a hash set
+  for (int i = 0; i < 40; ++i) many += "\"A" + std::to_string(i) + "\": {}, ";
+  expect_error(R"({"actions": {)" + many + R"("A7": {}}, )" + kTree + "}", 400, "/actions/A7", "more than once");
+  api::Problem p = parse_fail(R"({"actions": {"A": {}, "B": {}, "A": {}, "B": {}}, )" + kTree + "}");
+  ASSERT_EQ(p.errors.size(), 2u);  // all of them, at once
+  EXPECT_EQ(p.errors[1].pointer, "/actions/B");
+  parse_ok(R"({"actions": {)" + many + R"("B": {}}, )" + kTree + "}");  // distinct keys are fine
+}
+
 TEST(Request, NodeErrors) {
   expect_error(R"({"tree": 3})", 400, "/tree", "a node must be an object");
   expect_error(R"({"tree": {}})", 400, "/tree/type", "missing required field 'type'");
