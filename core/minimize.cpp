@@ -130,30 +130,28 @@ class Columns {
       if (~blocked[w] & row_mask(w)) return true;
     return false;
   }
-  // Unate reduction on the rows not in `blocked`, restricted to `cube`: while a variable
-  // outside the cube occurs in them with one polarity only, its rows are blocked too (the
-  // rest is a tautology iff the rows were).
-  void block_unate(std::vector<std::uint64_t>& blocked, const std::uint64_t* cube) const {
-    const std::size_t half = literals_ / 2;
-    std::vector<std::pair<std::size_t, std::uint64_t>> free;  // (word, rows not blocked), nonzero only
-    auto occurs = [&](std::size_t l) {
-      const std::uint64_t* c = column(l);
-      for (auto [w, rows] : free)
-        if (c[w] & rows) return true;
-      return false;
-    };
+  // Unate reduction on the rows of m (whose columns these are) not in `blocked`, restricted
+  // to `cube`: while a variable outside the cube occurs in them with one polarity only, its
+  // rows are blocked too (the rest is a tautology iff the rows were). The rows left free are
+  // few, so their literals are ORed from the rows themselves.
+  void block_unate(const CubeMatrix& m, std::vector<std::uint64_t>& blocked, const std::uint64_t* cube) const {
+    const std::size_t w = literals_ / 128;
+    std::vector<std::uint64_t> present(2 * w);
     for (bool changed = true; changed;) {
+      std::fill(present.begin(), present.end(), 0);
+      for (std::size_t k = 0; k < row_words(); ++k)
+        for (std::uint64_t free = ~blocked[k] & row_mask(k); free; free &= free - 1) {
+          const std::uint64_t* r = m.row(64 * k + static_cast<std::size_t>(std::countr_zero(free)));
+          for (std::size_t q = 0; q < 2 * w; ++q) present[q] |= r[q];
+        }
       changed = false;
-      free.clear();
-      for (std::size_t w = 0; w < row_words(); ++w)
-        if (std::uint64_t rows = ~blocked[w] & row_mask(w)) free.emplace_back(w, rows);
-      for (std::size_t v = 0; v < half; ++v) {
-        if ((cube[v / 64] | cube[(v + half) / 64]) >> (v % 64) & 1) continue;
-        bool pos = occurs(v), neg = occurs(v + half);
-        if (pos == neg) continue;
-        const std::uint64_t* c = column(pos ? v : v + half);
-        for (std::size_t w = 0; w < row_words(); ++w) blocked[w] |= c[w];
-        changed = true;
+      for (std::size_t q = 0; q < 2 * w; ++q) {
+        const std::size_t other = q < w ? q + w : q - w;
+        for (std::uint64_t x = present[q] & ~present[other] & ~cube[q] & ~cube[other]; x; x &= x - 1) {
+          const std::uint64_t* c = column(64 * q + static_cast<std::size_t>(std::countr_zero(x)));
+          for (std::size_t k = 0; k < row_words(); ++k) blocked[k] |= c[k];
+          changed = true;
+        }
       }
     }
   }
@@ -389,7 +387,7 @@ std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, St
     std::vector<std::uint64_t> blocked = all_columns.contradicting(p.data());
     for (std::size_t w = 0; w < blocked.size(); ++w) blocked[w] |= dropped[w];
     blocked[i / 64] |= std::uint64_t(1) << (i % 64);
-    all_columns.block_unate(blocked, p.data());
+    all_columns.block_unate(all, blocked, p.data());
     if (all_columns.any_free(blocked) && mz.tautology(all.restrict_rows(blocked, p.data())))
       dropped[i / 64] |= std::uint64_t(1) << (i % 64);
   }
