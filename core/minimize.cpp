@@ -156,7 +156,7 @@ class Columns {
     }
   }
   std::size_t negation(std::size_t l) const { return l < literals_ / 2 ? l + literals_ / 2 : l - literals_ / 2; }
-  const std::uint64_t* column(std::size_t l) const { return &bits_[l * capacity_]; }
+  const std::uint64_t* column(std::size_t l) const { return bits_.data() + l * capacity_; }
   void add(const std::uint64_t* row) {
     if (rows_ == 64 * capacity_) grow();
     for (std::size_t k = 0; k < literals_ / 64; ++k)
@@ -171,7 +171,7 @@ class Columns {
     std::size_t capacity = std::max<std::size_t>(1, 2 * capacity_);
     std::vector<std::uint64_t> bits(literals_ * capacity, 0);
     for (std::size_t l = 0; l < literals_; ++l)
-      std::copy_n(&bits_[l * capacity_], capacity_, &bits[l * capacity]);
+      std::copy_n(bits_.data() + l * capacity_, capacity_, bits.data() + l * capacity);
     bits_ = std::move(bits);
     capacity_ = capacity;
   }
