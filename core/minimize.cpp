@@ -71,18 +71,26 @@ class CubeMatrix {
   // last literal down; the rows must contradict it to begin with.
   void loosen(std::vector<std::uint64_t>& cube) const {
     std::vector<int> against(rows(), 0);  // how many literals of cube each row contradicts
-    for (std::size_t i = 0; i < rows(); ++i)
+    std::vector<std::uint64_t> needed(2 * w_, 0);  // literals some row contradicts alone
+    auto sole = [&](std::size_t i) {
+      for (std::size_t k = 0; k < w_; ++k) {
+        needed[k] |= row(i)[w_ + k] & cube[k];
+        needed[w_ + k] |= row(i)[k] & cube[w_ + k];
+      }
+    };
+    for (std::size_t i = 0; i < rows(); ++i) {
       for (std::size_t k = 0; k < w_; ++k)
         against[i] += std::popcount((row(i)[k] & cube[w_ + k]) | (row(i)[w_ + k] & cube[k]));
+      if (against[i] == 1) sole(i);
+    }
     for (std::size_t k = 2 * w_; k-- > 0;)
       for (std::uint64_t x = cube[k]; x; x &= x - 1) {
         const std::uint64_t bit = x & (~x + 1);
-        const std::size_t other = k < w_ ? k + w_ : k - w_;  // rows holding the negation
-        bool needed = false;
-        for (std::size_t i = 0; i < rows() && !needed; ++i) needed = against[i] == 1 && (row(i)[other] & bit);
-        if (needed) continue;
+        if (needed[k] & bit) continue;
         cube[k] &= ~bit;
-        for (std::size_t i = 0; i < rows(); ++i) against[i] -= (row(i)[other] & bit) != 0;
+        const std::size_t other = k < w_ ? k + w_ : k - w_;  // rows holding the negation
+        for (std::size_t i = 0; i < rows(); ++i)
+          if ((row(i)[other] & bit) && --against[i] == 1) sole(i);
       }
   }
 

@@ -39,6 +39,17 @@ std::string chain(int k, std::uint64_t timeout_ms) {
   return fallback_chain_document(k, R"({"timeout_ms": )" + std::to_string(timeout_ms) + R"(, "max_cubes": 100000})");
 }
 
+// The shortest chain whose solve takes at least `at_least` in this build: a sanitizer build is
+// tens of times slower than a release build, so a fixed k is either instant or endless in one.
+int chain_taking(std::chrono::milliseconds at_least) {
+  for (int k = 6;; ++k) {
+    api::Request req = parse_ok(chain(k, 600'000));
+    auto started = std::chrono::steady_clock::now();
+    solve(req.model, req.options);
+    if (k == 16 || std::chrono::steady_clock::now() - started >= at_least) return k;
+  }
+}
+
 // Starts the server on a free port, waits until it answers, and stops and joins it at the end.
 class Running {
  public:
@@ -322,9 +333,10 @@ TEST(Server, ChildProcessIsKilledWhenItsBudgetIsSpent) {
 }
 
 TEST(Server, GracefulShutdownCompletesTheInFlightRequest) {
+  const int k = chain_taking(std::chrono::milliseconds(600));  // still running at the drain below
   auto s = std::make_unique<Running>();
   auto inflight = std::async(std::launch::async, [&] {
-    auto r = s->client().Post("/requirements", chain(14, 60000), "application/json");
+    auto r = s->client().Post("/requirements", chain(k, 600'000), "application/json");
     return r ? r->status : -1;
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
