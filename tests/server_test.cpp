@@ -264,8 +264,12 @@ TEST(Server, ResultCacheServesRepeatsAndSaysSo) {
   server::ServeConfig config;
   config.cache_bytes = 1 << 20;
   Running s(config);
-  auto first = s.client().Post("/requirements", paper(), "application/json");
-  auto again = s.client().Post("/requirements", paper(), "application/json");
+  // One connection throughout: the qe request below forks, and a fork while another thread
+  // tears down a closed connection can leave that thread's allocator lock held in the child
+  // (seen once under ASan; README, "Known limits").
+  auto c = s.client();
+  auto first = c.Post("/requirements", paper(), "application/json");
+  auto again = c.Post("/requirements", paper(), "application/json");
   ASSERT_TRUE(first && again);
   EXPECT_EQ(first->get_header_value("X-Cache"), "miss");
   EXPECT_EQ(again->get_header_value("X-Cache"), "hit");
@@ -273,19 +277,19 @@ TEST(Server, ResultCacheServesRepeatsAndSaysSo) {
   EXPECT_EQ(again->body, first->body);
   json reordered = json::parse(paper());  // same document, other layout: the same key
   reordered["options"]["timeout_ms"] = 1234;
-  auto third = s.client().Post("/requirements", reordered.dump(), "application/json");
+  auto third = c.Post("/requirements", reordered.dump(), "application/json");
   EXPECT_EQ(third->get_header_value("X-Cache"), "hit");
   json qe = json::parse(paper());
   qe["options"]["engine"] = "qe";
-  auto other = s.client().Post("/requirements", qe.dump(), "application/json");
+  auto other = c.Post("/requirements", qe.dump(), "application/json");
   EXPECT_EQ(other->get_header_value("X-Cache"), "miss");
   EXPECT_EQ(json::parse(other->body)["engine"], "qe");
   for (int i = 0; i < 2; ++i) {  // a timeout is not kept: it may not repeat with another budget
-    auto slow = s.client().Post("/requirements", chain(14, 50), "application/json");
+    auto slow = c.Post("/requirements", chain(14, 50), "application/json");
     EXPECT_EQ(slow->status, 504);
     EXPECT_EQ(slow->get_header_value("X-Cache"), "miss");
   }
-  std::string m = s.client().Get("/metrics")->body;
+  std::string m = c.Get("/metrics")->body;
   EXPECT_NE(m.find("cbtreq_cache_hits_total 2\n"), std::string::npos) << m;
   EXPECT_NE(m.find("cbtreq_cache_misses_total 4\n"), std::string::npos) << m;
   EXPECT_NE(m.find("cbtreq_cache_entries 2\n"), std::string::npos) << m;
