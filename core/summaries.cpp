@@ -23,11 +23,12 @@
 // pairs whose r is a superset of another's with the same e, and removes duplicates. Each step
 // keeps the union of the pairs' relations, so R stays exact.
 //
-// A node whose summary would pass the limit gets none, and neither do its ancestors. Their
-// requirements are then carried backwards from the goal instead (requirements()): what must
-// hold before a node is a set of cubes, the pairs' r with e empty, which is usually far smaller
-// than the node's summary because effects no longer tell plans apart. Only when such a set
-// passes the limit too does the caller fall back to enumeration.
+// A node whose summary would pass kNodeLimit pairs gets none, and neither do its ancestors.
+// Their requirements are then carried backwards from the goal instead (requirements()): what
+// must hold before a node is a set of cubes, the pairs' r with e empty, which is usually far
+// smaller than the node's summary because effects no longer tell plans apart. Only when such a
+// set passes the caller's limit does the caller fall back to enumeration (and when the
+// summaries kept for the walk would hold more than kMaxHeldBytes).
 #include <algorithm>
 #include <bit>
 #include <optional>
@@ -75,6 +76,7 @@ class PairSet {
     if (alive_[i]) --live_;
     alive_[i] = false;
   }
+  std::size_t bytes() const { return bits_.capacity() * sizeof(Word) + slots_.capacity() * 4 + alive_.capacity() / 8; }
   PairSet compacted() const {
     PairSet out(w_);
     for (std::size_t i = 0; i < rows(); ++i)
@@ -118,14 +120,20 @@ class Summarizer {
     compute_live_out();
     std::vector<std::optional<PairSet>> summary(m_.nodes.size());
     limit_ = std::min(walk_limit_, kNodeLimit);
+    std::size_t held = 0;  // bytes of the summaries kept: the children of nodes that got none
     for (std::size_t id = m_.nodes.size(); id-- > 0;) {
       const Node& node = m_.nodes[id];
       bool children_summarized = std::all_of(node.children.begin(), node.children.end(),
                                              [&](NodeId c) { return summary[c].has_value(); });
       if (!children_summarized) continue;
       summary[id] = summarize(static_cast<NodeId>(id), summary);
-      if (summary[id])
-        for (NodeId c : node.children) summary[c].reset();
+      if (!summary[id]) continue;
+      held += summary[id]->bytes();
+      for (NodeId c : node.children) {
+        held -= summary[c]->bytes();
+        summary[c].reset();
+      }
+      if (held > kMaxHeldBytes) return std::nullopt;
     }
     PairSet goal(w_);
     std::vector<Word> g(4 * w_, 0);
@@ -506,6 +514,9 @@ class Summarizer {
   // trees over 64 conditions whose R is false: 250-470 ms composing summaries of 30,000-60,000
   // pairs, 15-80 ms walking).
   static constexpr std::size_t kNodeLimit = 4096;
+  // The summaries kept at once: each is bounded, but the children of every node that got none
+  // stay until the walk, and a long spine of such nodes could hold many.
+  static constexpr std::size_t kMaxHeldBytes = std::size_t(256) << 20;
   // drop_subsumed compares groups of equal e up to this size pair by pair.
   static constexpr std::size_t kDirectGroup = 16;
 
