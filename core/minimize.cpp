@@ -26,6 +26,14 @@
 namespace cbt {
 namespace {
 
+// Row sets as bit sets of 64-bit words.
+bool has_row(const std::vector<std::uint64_t>& set, std::size_t i) { return set[i / 64] >> (i % 64) & 1; }
+void add_row(std::vector<std::uint64_t>& set, std::size_t i) { set[i / 64] |= std::uint64_t(1) << (i % 64); }
+// The bits of word w that stand for rows 0..n-1.
+std::uint64_t first_rows(std::size_t n, std::size_t w) {
+  return n - 64 * w >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << (n - 64 * w)) - 1;
+}
+
 // A set of cubes as rows of 2W words: W words of positive literals, then W of negative ones.
 class CubeMatrix {
  public:
@@ -184,9 +192,7 @@ class Columns {
     capacity_ = capacity;
   }
 
-  std::uint64_t row_mask(std::size_t w) const {
-    return rows_ - 64 * w >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << (rows_ - 64 * w)) - 1;
-  }
+  std::uint64_t row_mask(std::size_t w) const { return first_rows(rows_, w); }
 
   std::size_t literals_;
   std::size_t rows_ = 0;
@@ -312,7 +318,7 @@ std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, St
   std::vector<Cube> primes;
   Columns refuted(mz.matrix({}));  // cubes outside R met on the way: a half meeting one is not covered
   for (std::size_t i = 0; i < cubes.size();) {
-    if (covered[i / 64] >> (i % 64) & 1) {
+    if (has_row(covered, i)) {
       ++i;
       continue;
     }
@@ -359,8 +365,7 @@ std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, St
       for (std::size_t w = 0; w < rw; ++w) inside[w] &= holding[w];
     }
     for (std::size_t w = 0; w < rw && 64 * w < cubes.size(); ++w) {
-      std::uint64_t engine_rows = cubes.size() - 64 * w >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << (cubes.size() - 64 * w)) - 1;
-      std::uint64_t leaving = inside[w] & ~covered[w] & engine_rows;
+      std::uint64_t leaving = inside[w] & ~covered[w] & first_rows(cubes.size(), w);
       left_out += static_cast<std::size_t>(std::popcount(leaving));
       covered[w] |= leaving;
     }
@@ -372,7 +377,7 @@ std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, St
     if (2 * left_out <= d.rows()) continue;
     std::vector<Cube> rest;
     for (std::size_t j = i; j < cubes.size(); ++j)
-      if (!(covered[j / 64] >> (j % 64) & 1)) rest.push_back(std::move(cubes[j]));
+      if (!has_row(covered, j)) rest.push_back(std::move(cubes[j]));
     cubes = std::move(rest);
     d = mz.matrix(cubes);
     for (const Cube& q : primes) d.add(mz.bits(q).data());
@@ -394,14 +399,14 @@ std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, St
     const std::vector<std::uint64_t> p = mz.bits(primes[i]);
     std::vector<std::uint64_t> blocked = all_columns.contradicting(p.data());
     for (std::size_t w = 0; w < blocked.size(); ++w) blocked[w] |= dropped[w];
-    blocked[i / 64] |= std::uint64_t(1) << (i % 64);
+    add_row(blocked, i);
     all_columns.block_unate(all, blocked, p.data());
     if (all_columns.any_free(blocked) && mz.tautology(all.restrict_rows(blocked, p.data())))
-      dropped[i / 64] |= std::uint64_t(1) << (i % 64);
+      add_row(dropped, i);
   }
   std::vector<Cube> cover;
   for (std::size_t i = 0; i < primes.size(); ++i)
-    if (!(dropped[i / 64] >> (i % 64) & 1)) cover.push_back(std::move(primes[i]));
+    if (!has_row(dropped, i)) cover.push_back(std::move(primes[i]));
   primes = std::move(cover);
   std::sort(primes.begin(), primes.end(), [](const Cube& a, const Cube& b) {
     return a.size() != b.size() ? a.size() < b.size() : a < b;

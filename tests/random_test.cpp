@@ -71,16 +71,21 @@ TEST(Random, EveryMethodEqualsTheSimulatorOn500Trees) {
   EXPECT_GT(nontrivial, 300);  // the generator must not make only trivial trees
 }
 
+// The i-th of the 60 larger trees: 20 + i nodes over 8 conditions, half the inner nodes parallel.
+Model larger_tree(std::uint32_t i) {
+  bench::RandomParams p;
+  p.conditions = 8;
+  p.actions = 6;
+  p.nodes = 20 + i;
+  p.max_children = 4;
+  p.parallel_share = 0.5;
+  return bench::random_tree(7 + i, p);
+}
+
 TEST(Random, LargerTreesAllsatEqualsSimulator) {  // summaries and enumeration
   int summarized = 0;
   for (std::uint32_t i = 0; i < 60; ++i) {
-    bench::RandomParams p;
-    p.conditions = 8;
-    p.actions = 6;
-    p.nodes = 20 + i;
-    p.max_children = 4;
-    p.parallel_share = 0.5;
-    Model m = bench::random_tree(7 + i, p);
+    Model m = larger_tree(i);
     std::vector<Plan> plans = plans_of(m, 0, 20'001);
     if (plans.size() > 20'000) continue;  // too many plans for the simulator; not for the engine
     std::vector<bool> truth = simulate(m);
@@ -147,14 +152,8 @@ TEST(Random, SummaryPastTheLimitIsWalkedBackwards) {
 TEST(Random, SmallSummaryLimitStaysExact) {
   int walked = 0;
   for (std::uint32_t i = 0; i < 60; ++i) {
-    bench::RandomParams p;
-    p.conditions = 8;
-    p.actions = 6;
-    p.nodes = 20 + i;
-    p.max_children = 4;
-    p.parallel_share = 0.5;
-    Model m = bench::random_tree(7 + i, p);
-    if (plans_of(m, 0, 20'001).size() > 20'000) continue;
+    Model m = larger_tree(i);
+    if (plans_of(m, 0, 20'001).size() > 20'000) continue;  // too many plans for the simulator
     Options o;
     o.summary_limit = 2;
     Result res = solve(m, o);
