@@ -64,7 +64,8 @@ target_link_libraries(cbtapi PUBLIC cbtcore nlohmann_json::nlohmann_json)
 target_compile_definitions(cbtapi PUBLIC
   CBTREQ_VERSION="${PROJECT_VERSION}" CBTREQ_GIT_COMMIT="${CBTREQ_GIT_COMMIT}")
 
-add_library(cbtserver STATIC server/admission.cpp server/cache.cpp server/cli.cpp server/config.cpp server/handlers.cpp server/http_server.cpp
+add_library(cbtserver STATIC server/admission.cpp server/cache.cpp server/cli.cpp server/config.cpp
+  server/connection.cpp server/handlers.cpp server/http_server.cpp server/log.cpp server/qe_child.cpp
   server/metrics.cpp)
 target_link_libraries(cbtserver PUBLIC cbtapi spdlog::spdlog PkgConfig::HTTPLIB)
 

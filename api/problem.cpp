@@ -44,6 +44,45 @@ Problem internal_error(std::string detail) {
   return make("internal-error", "Internal error", 500, std::move(detail));
 }
 
+Problem bad_request(std::string detail) { return make("bad-request", "Bad request", 400, std::move(detail)); }
+Problem not_found() { return make("not-found", "Not found", 404, "no such route; see GET /openapi.json"); }
+Problem method_not_allowed(const std::string& path, const std::string& allowed) {
+  return make("method-not-allowed", "Method not allowed", 405, path + " answers " + allowed + " only");
+}
+Problem request_timeout() {
+  return make("request-timeout", "Request timeout", 408, "the request did not arrive within the read deadline");
+}
+Problem length_required() {
+  return make("length-required", "Length required", 411,
+              "a POST body needs a Content-Length or Transfer-Encoding: chunked");
+}
+Problem uri_too_long() { return make("uri-too-long", "URI too long", 414, "the request line is too long"); }
+Problem unsupported_media_type(const std::string& type) {
+  return make("unsupported-media-type", "Unsupported media type", 415,
+              "the body must be application/json, not " + type);
+}
+Problem headers_too_large(std::size_t limit) {
+  return make("headers-too-large", "Request header fields too large", 431,
+              "the request line and headers are larger than " + std::to_string(limit) + " bytes (the limit)");
+}
+Problem not_implemented(std::string detail) {
+  return make("not-implemented", "Not implemented", 501, std::move(detail));
+}
+Problem overloaded() {
+  return make("overloaded", "Service overloaded", 503,
+              "every solver thread is busy and the wait queue is full; retry shortly");
+}
+Problem too_many_connections() {
+  return make("too-many-connections", "Too many connections", 503,
+              "every connection worker is busy; retry shortly");
+}
+Problem shutting_down() {
+  return make("shutting-down", "Shutting down", 503, "the server is draining and takes no new work");
+}
+Problem http_error(int status) {
+  return make("http-error", "HTTP error", status, "the request failed with HTTP status " + std::to_string(status));
+}
+
 nlohmann::ordered_json to_json(const Problem& p) {
   nlohmann::ordered_json j = {{"type", "urn:cbtreq:problem:" + p.id},
                       {"title", p.title},
@@ -56,6 +95,8 @@ nlohmann::ordered_json to_json(const Problem& p) {
   return j;
 }
 
-std::string to_body(const Problem& p) { return to_json(p).dump(2) + "\n"; }
+std::string to_body(const Problem& p) {
+  return to_json(p).dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+}
 
 }  // namespace cbt::api

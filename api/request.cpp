@@ -8,6 +8,7 @@
 #include "api/request.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <iterator>
 #include <map>
 #include <memory>
@@ -27,90 +28,137 @@ struct LimitHit {
   Problem problem;
 };
 
-// Builds the document like nlohmann's own DOM parser, while tracking the JSON Pointer of the
-// value being parsed so that nesting past the limit is refused where it happens. (nlohmann's
-// callback parser would do for the limit but is quadratic in the length of an array.)
-class GuardedDomParser {
+// A syntax error, with the JSON Pointer of the value being read and the byte offset.
+struct MalformedAt {
+  std::string pointer;
+  std::size_t position;
+  std::string message;
+};
+
+// Builds the document through nlohmann's public SAX interface, in time linear in its size:
+// object members are appended (ordered_json's own insertion searches the object, quadratic in
+// its keys; repeated keys are found here by a hash set instead and refused). It tracks the JSON
+// Pointer of the value being parsed, so that nesting past the limit and syntax errors are
+// reported where they happen.
+class DomBuilder final : public nlohmann::json_sax<Json> {
  public:
-  GuardedDomParser(Json& doc, std::size_t max_levels, std::size_t max_depth)
-      : dom_(doc), max_(max_levels), depth_(max_depth) {}
+  DomBuilder(Json& doc, std::size_t max_levels, std::size_t max_depth)
+      : root_(doc), max_(max_levels), depth_(max_depth) {}
 
-  bool null() { return value(dom_.null()); }
-  bool boolean(bool v) { return value(dom_.boolean(v)); }
-  bool number_integer(Json::number_integer_t v) { return value(dom_.number_integer(v)); }
-  bool number_unsigned(Json::number_unsigned_t v) { return value(dom_.number_unsigned(v)); }
-  bool number_float(Json::number_float_t v, const std::string& s) { return value(dom_.number_float(v, s)); }
-  bool string(Json::string_t& v) { return value(dom_.string(v)); }
-  bool binary(Json::binary_t& v) { return value(dom_.binary(v)); }
-  bool start_object(std::size_t n) { return enter(false) && dom_.start_object(n); }
-  bool start_array(std::size_t n) { return enter(true) && dom_.start_array(n); }
-  bool key(Json::string_t& k) {
-    frames_.back().key = k;
-    if (repeats(k)) duplicates_.push_back({pointer(), k});
-    return dom_.key(k);
+  bool null() override { return put(nullptr); }
+  bool boolean(bool v) override { return put(v); }
+  bool number_integer(number_integer_t v) override { return put(v); }
+  bool number_unsigned(number_unsigned_t v) override { return put(v); }
+  bool number_float(number_float_t v, const string_t&) override { return put(v); }
+  bool string(string_t& v) override { return put(std::move(v)); }
+  bool binary(binary_t& v) override { return put(Json::binary(std::move(v))); }
+  bool start_object(std::size_t) override { return open(Json::object(), false); }
+  bool start_array(std::size_t) override { return open(Json::array(), true); }
+  bool key(string_t& k) override {
+    Frame& f = frames_.back();
+    f.key = k;
+    if (!f.keys.insert(k).second) duplicates_.push_back({pointer(), k});
+    auto& members = static_cast<std::vector<std::pair<const std::string, Json>>&>(f.value->get_ref<Json::object_t&>());
+    members.emplace_back(std::move(k), nullptr);
+    return true;
   }
-  bool end_object() { return leave() && dom_.end_object(); }
-  bool end_array() { return leave() && dom_.end_array(); }
-  bool parse_error(std::size_t pos, const std::string& token, const nlohmann::detail::exception& ex) {
-    return dom_.parse_error(pos, token, ex);  // throws the parse_error
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t position, const std::string&, const Json::exception& ex) override {
+    throw MalformedAt{pointer(), position, ex.what()};
   }
 
-  // Keys that occurred twice in one object (pointer, key): the DOM keeps only one of the
-  // values, so the document is refused rather than read with a value silently dropped.
+  // Keys that occurred twice in one object (pointer, key): a DOM keeps only one of the values,
+  // so the document is refused rather than read with a value silently dropped.
   const std::vector<std::pair<std::string, std::string>>& duplicates() const { return duplicates_; }
 
  private:
   struct Frame {
+    Json* value;
     bool array;
-    std::size_t index;
+    std::size_t index = 0;
     std::string key;
-    std::size_t first_key;  // where this object's keys begin in keys_
-    std::unique_ptr<std::unordered_set<std::string>> many;  // its keys, once it has many
+    std::unordered_set<std::string> keys;  // objects only
   };
-  // Whether the innermost object has had key k before; remembers it.
-  bool repeats(const std::string& k) {
+  // Where the next value goes: the root, the end of the open array, or the open object's
+  // newest member. Only the innermost container grows, so pointers to the others stay valid.
+  Json* slot() {
+    if (frames_.empty()) return &root_;
     Frame& f = frames_.back();
-    if (f.many) return !f.many->insert(k).second;
-    auto first = keys_.begin() + static_cast<std::ptrdiff_t>(f.first_key);
-    if (std::find(first, keys_.end(), k) != keys_.end()) return true;
-    keys_.push_back(k);
-    if (keys_.size() - f.first_key > 16) {
-      first = keys_.begin() + static_cast<std::ptrdiff_t>(f.first_key);
-      f.many = std::make_unique<std::unordered_set<std::string>>(std::make_move_iterator(first),
-                                                                 std::make_move_iterator(keys_.end()));
-      keys_.erase(first, keys_.end());
-    }
-    return false;
+    if (f.array) return &f.value->get_ref<Json::array_t&>().emplace_back();
+    return &f.value->get_ref<Json::object_t&>().back().second;
   }
-  bool value(bool ok) {
+  template <class V>
+  bool put(V&& v) {
+    *slot() = Json(std::forward<V>(v));
     if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
-    return ok;
+    return true;
   }
-  bool enter(bool array) {
+  bool open(Json container, bool array) {
     if (frames_.size() >= max_)
       throw LimitHit{limit_exceeded("the document nests deeper than " + std::to_string(max_) +
                                         " levels (a tree may be at most " + std::to_string(depth_) +
                                         " levels deep)",
                                     pointer())};
-    frames_.push_back({array, 0, {}, keys_.size(), nullptr});
+    Json* at = slot();
+    *at = std::move(container);
+    frames_.push_back({at, array, 0, {}, {}});
     return true;
   }
-  bool leave() {
-    keys_.resize(frames_.back().first_key);
+  bool close() {
     frames_.pop_back();
-    return value(true);
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return true;
   }
   std::string pointer() const {
     std::string p;
     for (const Frame& f : frames_) p = f.array ? pointer_join(p, f.index) : pointer_join(p, f.key);
     return p;
   }
-  nlohmann::detail::json_sax_dom_parser<Json> dom_;
+  Json& root_;
   std::size_t max_, depth_;
   std::vector<Frame> frames_;
-  std::vector<std::string> keys_;  // the keys of the open objects that have few, innermost last
   std::vector<std::pair<std::string, std::string>> duplicates_;
 };
+
+// A parser message for a client: bytes outside printable ASCII as \xNN (the message may
+// quote the body, which is not necessarily UTF-8).
+std::string printable(std::string_view s) {
+  std::string out;
+  for (unsigned char c : s) {
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char buf[5];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    }
+  }
+  return out;
+}
+
+// "line L, column C: what" for the byte at `position` (nlohmann counts the offending byte).
+Problem malformed_at(std::string_view body, std::size_t position, std::string message, std::string pointer) {
+  std::size_t end = std::min(position, body.size());
+  std::size_t line = 1, column = 0;
+  for (std::size_t i = 0; i < end; ++i) {
+    if (body[i] == '\n') {
+      ++line;
+      column = 0;
+    } else {
+      ++column;
+    }
+  }
+  // nlohmann's text: "[json.exception.parse_error.101] parse error at line 1, column 2: what".
+  if (auto at = message.find("] "); at != std::string::npos) message.erase(0, at + 2);
+  if (message.rfind("parse error", 0) == 0)
+    if (auto at = message.find(": "); at != std::string::npos) message.erase(0, at + 2);
+  std::string detail = "line " + std::to_string(line) + ", column " + std::to_string(std::max<std::size_t>(column, 1)) +
+                       ": " + printable(message);
+  Problem p = malformed_json(detail);
+  p.errors.push_back({std::move(pointer), std::move(detail)});
+  return p;
+}
 
 // ^[A-Za-z_][A-Za-z0-9_]*$, by hand: std::regex_match was a tenth of a small request's CPU.
 bool name_syntax(std::string_view s) {
@@ -390,16 +438,22 @@ Parsed parse_request(std::string_view body, const Limits& limits) {
     return {std::nullopt, payload_too_large("the body has " + std::to_string(body.size()) +
                                                 " bytes, more than " + std::to_string(limits.max_body_bytes) +
                                                 " (the limit)")};
+  // The lexer takes a NUL byte for the end of the input, but no JSON text holds one: the text
+  // is refused at the first NUL unless a syntax error comes before it.
+  const std::size_t nul = body.find('\0');
+  auto nul_problem = [&] { return malformed_at(body, nul + 1, "a NUL byte; a JSON text has none", ""); };
   try {
     // Node level L sits at nesting 2L (object, children array, object, ...).
     Json doc;
-    GuardedDomParser parser(doc, 2 * limits.max_depth + 1, limits.max_depth);
-    Json::sax_parse(body.begin(), body.end(), &parser);
-    return Reader(limits).read(doc, parser.duplicates());
+    DomBuilder builder(doc, 2 * limits.max_depth + 1, limits.max_depth);
+    Json::sax_parse(body.begin(), body.end(), &builder);
+    if (nul != std::string_view::npos) return {std::nullopt, nul_problem()};
+    return Reader(limits).read(doc, builder.duplicates());
   } catch (const LimitHit& hit) {
     return {std::nullopt, hit.problem};
-  } catch (const Json::exception& e) {  // the DOM parser rethrows parse errors as their base class
-    return {std::nullopt, malformed_json(e.what())};
+  } catch (const MalformedAt& m) {
+    if (nul != std::string_view::npos && nul < m.position) return {std::nullopt, nul_problem()};
+    return {std::nullopt, malformed_at(body, m.position, m.message, m.pointer)};
   }
 }
 

@@ -73,4 +73,16 @@ Problem problem_for(const Result& res) {
   return result_too_large(res.message);
 }
 
+nlohmann::ordered_json validation_document(const Request& request) {
+  const Model& m = request.model;
+  nlohmann::ordered_json out;
+  out["valid"] = true;
+  out["conditions"] = m.conditions;
+  out["actions"] = nlohmann::ordered_json::array();
+  for (const Action& a : m.actions) out["actions"].push_back(a.name);
+  out["horizon"] = node_lengths(m)[0];
+  out["nodes"] = m.nodes.size();
+  return out;
+}
+
 }  // namespace cbt::api

@@ -20,6 +20,9 @@ std::string render_literal(Lit l, const Model& model);
 // The response document of a solved request. Requires: result.status == Status::solved.
 nlohmann::ordered_json render_requirements(const Request& request, const Result& result);
 
+// The 200 document of /validate: {"valid": true, "conditions", "actions", "horizon", "nodes"}.
+nlohmann::ordered_json validation_document(const Request& request);
+
 // The problem document of a solve that stopped early (timeout: 504, too large: 422).
 Problem problem_for(const Result& result);
 

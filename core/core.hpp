@@ -56,9 +56,10 @@ Result solve(const Model& model, const Options& options);  // with a workspace o
 inline constexpr std::uint64_t kMaxPaperSize = 20'000'000;
 
 // solve.cpp: the paper form of the encoding as SMT-LIB2. Requires: check(model) is empty.
-// Not ok (with a message) when the paper form would exceed kMaxPaperSize.
-struct SmtlibResult { bool ok; std::string script; std::string message; };
-SmtlibResult encode_smtlib(const Model& model);
+// too_large (with a message) when the paper form would exceed kMaxPaperSize or the script
+// max_bytes; timeout when it is not written within timeout_ms. Never a partial script.
+struct SmtlibResult { Status status; std::string script; std::string message; };
+SmtlibResult encode_smtlib(const Model& model, std::uint64_t timeout_ms, std::size_t max_bytes);
 
 // formula.cpp: a factored formula equivalent to an irredundant DNF.
 Formula factor(const std::vector<Cube>& dnf);

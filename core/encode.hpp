@@ -23,6 +23,7 @@
 #include <z3++.h>
 
 #include "core/model.hpp"
+#include "core/deadline.hpp"
 #include "core/plans.hpp"
 
 namespace cbt {
@@ -103,7 +104,8 @@ Encoding encode_compact(z3::context& ctx, const Model& model);
 std::uint64_t paper_size_estimate(const Model& model);
 
 // smtlib.cpp: the paper form as an SMT-LIB2 script (declarations, named assertions per
-// family, check-sat), for re-checking with any solver.
-std::string to_smtlib(const Encoding& paper_form);
+// family, check-sat), for re-checking with any solver. Throws TimeoutError past the deadline
+// and TooLargeError once the script passes max_bytes.
+std::string to_smtlib(const Encoding& paper_form, const Deadline& deadline, std::size_t max_bytes);
 
 }  // namespace cbt

@@ -109,12 +109,20 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
   return res;
 }
 
-SmtlibResult encode_smtlib(const Model& model) {
+SmtlibResult encode_smtlib(const Model& model, std::uint64_t timeout_ms, std::size_t max_bytes) {
   if (paper_size_estimate(model) > kMaxPaperSize)
-    return {false, {}, "the paper form would exceed " + std::to_string(kMaxPaperSize) + " terms"};
-  z3::context ctx;
-  Encoding e = encode_paper(ctx, model, true);
-  return {true, to_smtlib(e), {}};
+    return {Status::too_large, {}, "the paper form would exceed " + std::to_string(kMaxPaperSize) + " terms"};
+  Deadline deadline{std::chrono::milliseconds(timeout_ms)};
+  try {
+    z3::context ctx;
+    Encoding e = encode_paper(ctx, model, true);
+    deadline.throw_if_expired();
+    return {Status::solved, to_smtlib(e, deadline, max_bytes), {}};
+  } catch (const TimeoutError&) {
+    return {Status::timeout, {}, {}};
+  } catch (const TooLargeError& e) {
+    return {Status::too_large, {}, e.what()};
+  }
 }
 
 }  // namespace cbt

@@ -2,28 +2,33 @@
 
 namespace cbt::server {
 
-bool Admission::enter() {
-  std::unique_lock lock(mu_);
-  if (busy_ < slots_ && waiters_.empty()) {
-    ++busy_;
-    return true;
-  }
-  if (waiters_.size() >= queue_) return false;
-  Waiter me;
-  waiters_.push_back(&me);
-  me.cv.wait(lock, [&] { return me.admitted; });
-  return true;
+Admission::Admission(unsigned slots, unsigned queue) : slots_(slots), queue_(queue) {
+  for (unsigned s = slots; s-- > 0;) free_.push_back(s);
 }
 
-void Admission::leave() {
+std::optional<unsigned> Admission::enter() {
+  std::unique_lock lock(mu_);
+  if (!free_.empty() && waiters_.empty()) {
+    unsigned slot = free_.back();
+    free_.pop_back();
+    return slot;
+  }
+  if (waiters_.size() >= queue_) return std::nullopt;
+  Waiter me;
+  waiters_.push_back(&me);
+  me.cv.wait(lock, [&] { return me.slot.has_value(); });
+  return me.slot;
+}
+
+void Admission::leave(unsigned slot) {
   std::lock_guard lock(mu_);
   if (waiters_.empty()) {
-    --busy_;
+    free_.push_back(slot);
     return;
   }
-  Waiter* next = waiters_.front();  // the slot passes on, busy_ stays
+  Waiter* next = waiters_.front();  // the slot passes on
   waiters_.pop_front();
-  next->admitted = true;
+  next->slot = slot;
   next->cv.notify_one();
 }
 

@@ -10,24 +10,29 @@
 #include <cstddef>
 #include <deque>
 #include <mutex>
+#include <optional>
+#include <vector>
 
 namespace cbt::server {
 
 class Admission {
  public:
-  Admission(unsigned slots, unsigned queue) : slots_(slots), queue_(queue) {}
-  bool enter();         // waits for a slot; false at once when all slots are busy and the queue is full
-  void leave();         // frees the caller's slot, or hands it to the oldest waiter
+  Admission(unsigned slots, unsigned queue);
+  // Waits for a slot and returns its number (0..slots-1: the solver workspace that goes with
+  // it); nothing at once when all slots are busy and the queue is full.
+  std::optional<unsigned> enter();
+  void leave(unsigned slot);  // frees the slot, or hands it to the oldest waiter
   std::size_t waiting();  // how many wait now
 
  private:
   struct Waiter {
     std::condition_variable cv;
-    bool admitted = false;
+    std::optional<unsigned> slot;
   };
   std::mutex mu_;
   std::deque<Waiter*> waiters_;
-  unsigned slots_, queue_, busy_ = 0;
+  unsigned slots_, queue_;
+  std::vector<unsigned> free_;  // slots nobody holds
 };
 
 }  // namespace cbt::server

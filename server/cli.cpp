@@ -2,13 +2,17 @@
 // Exit codes: 0 success, 1 internal error, 2 invalid input or usage, 3 time budget ran out.
 #include "server/cli.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <z3.h>
 
+#include <cerrno>
+#include <cstring>
+#include <optional>
+
 #include <cstdio>
-#include <fstream>
 #include <iostream>
-#include <iterator>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -17,6 +21,7 @@
 #include "server/config.hpp"
 #include "server/handlers.hpp"
 #include "server/http_server.hpp"
+#include "server/qe_child.hpp"
 
 namespace cbt::server {
 namespace {
@@ -73,27 +78,59 @@ constexpr const char* kEncodeUsage =
     "\n"
     "exit codes: 0 encoded, 1 internal error, 2 invalid input or too large to encode\n";
 
-int usage_error(const std::string& message, const char* usage) {
-  std::cerr << "cbtreq: " << message << "\n\n" << usage;
+// One line: what is wrong and where the usage is (the whole text only with --help).
+int usage_error(const std::string& message, const std::string& command) {
+  std::cerr << "cbtreq: " << message << " (see cbtreq " << (command.empty() ? "" : command + " ") << "--help)\n";
   return 2;
 }
 
-bool read_input(const std::string& path, std::string& out, std::string& error) {
-  if (path == "-") {
-    out.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
-    return true;
+// Reads FILE or standard input ("-"), at most `limit` bytes: a larger input gives the same 413
+// problem the server would (as a reply), an unreadable one a message.
+struct Input {
+  std::string body;
+  std::optional<Reply> refused;
+  std::string error;
+};
+
+Input read_input(const std::string& path, std::size_t limit) {
+  Input in;
+  int fd = path == "-" ? 0 : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    in.error = "cannot read " + path + ": " + std::strerror(errno);
+    return in;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = "cannot read " + path;
-    return false;
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+    in.error = "cannot read " + path + ": is a directory";
+  } else {
+    char buf[65536];
+    for (;;) {
+      ssize_t n = ::read(fd, buf, sizeof buf);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        in.error = "cannot read " + path + ": " + std::strerror(errno);
+        break;
+      }
+      if (n == 0) break;
+      if (in.body.size() + static_cast<std::size_t>(n) > limit) {
+        in.refused = problem_reply(api::payload_too_large("the input is larger than " + std::to_string(limit) +
+                                                          " bytes (the limit)"));
+        break;
+      }
+      in.body.append(buf, static_cast<std::size_t>(n));
+    }
   }
-  out.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return true;
+  if (fd != 0) ::close(fd);
+  return in;
 }
 
+// Prints the body; a failed write (a full disk, a closed pipe) is an error, not a success.
 int emit(const Reply& r) {
   std::cout << r.body << std::flush;
+  if (!std::cout) {
+    std::cerr << "cbtreq: cannot write the output: " << std::strerror(errno ? errno : EIO) << "\n";
+    return 1;
+  }
   if (!r.summary.empty()) std::cerr << "cbtreq: " << r.summary << "\n";
   return exit_code(r);
 }
@@ -109,6 +146,13 @@ int run_document_command(const std::string& command, std::vector<std::string> ar
   const char* usage = solve ? kSolveUsage : command == "validate" ? kValidateUsage : kEncodeUsage;
   Overrides o;
   std::string file;
+  // --flag=value is --flag value, as for serve.
+  for (std::size_t i = 0; i < args.size(); ++i)
+    if (auto eq = args[i].find('='); args[i].rfind("--", 0) == 0 && eq != std::string::npos) {
+      args.insert(args.begin() + static_cast<std::ptrdiff_t>(i) + 1, args[i].substr(eq + 1));
+      args[i].erase(eq);
+      ++i;
+    }
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> const std::string* { return i + 1 < args.size() ? &args[++i] : nullptr; };
@@ -118,7 +162,7 @@ int run_document_command(const std::string& command, std::vector<std::string> ar
     } else if (solve && a == "--engine") {
       const std::string* v = value();
       auto e = v ? engine_from_string(*v) : std::nullopt;
-      if (!e) return usage_error("--engine takes allsat or qe", usage);
+      if (!e) return usage_error("--engine takes allsat or qe", command);
       o.engine = e;
     } else if (solve && a == "--timeout-ms") {
       const std::string* v = value();
@@ -130,25 +174,26 @@ int run_document_command(const std::string& command, std::vector<std::string> ar
         used = 0;
       }
       if (!v || used != v->size() || n == 0 || (*v)[0] == '-')
-        return usage_error("--timeout-ms takes a positive whole number of milliseconds", usage);
+        return usage_error("--timeout-ms takes a positive whole number of milliseconds", command);
       o.timeout_ms = n;
     } else if (a.size() > 1 && a[0] == '-') {
-      return usage_error("unknown option " + a, usage);
+      return usage_error("unknown option " + a, command);
     } else if (file.empty()) {
       file = a;
     } else {
-      return usage_error("only one FILE, please", usage);
+      return usage_error("only one FILE, please", command);
     }
   }
-  if (file.empty()) return usage_error("missing FILE (or - for standard input)", usage);
-  std::string body, error;
-  if (!read_input(file, body, error)) {
-    std::cerr << "cbtreq: " << error << "\n";
+  if (file.empty()) return usage_error("missing FILE (or - for standard input)", command);
+  api::Limits limits;
+  Input in = read_input(file, limits.max_body_bytes);
+  if (!in.error.empty()) {
+    std::cerr << "cbtreq: " << in.error << "\n";
     return 2;
   }
-  api::Limits limits;
-  if (solve) return emit(handle_requirements(body, limits, o));
-  return emit(command == "validate" ? handle_validate(body, limits) : handle_encode(body, limits));
+  if (in.refused) return emit(*in.refused);
+  if (solve) return emit(handle_requirements(in.body, limits, o));
+  return emit(command == "validate" ? handle_validate(in.body, limits) : handle_encode(in.body, limits));
 }
 
 int run_probe(const std::vector<std::string>& args) {
@@ -156,7 +201,7 @@ int run_probe(const std::vector<std::string>& args) {
     std::cout << kProbeUsage;
     return 0;
   }
-  if (args.size() != 1) return usage_error("probe takes one URL", kProbeUsage);
+  if (args.size() != 1) return usage_error("probe takes one URL", "probe");
   httplib::Client client(args[0]);
   client.set_connection_timeout(2, 0);
   client.set_read_timeout(5, 0);
@@ -176,7 +221,7 @@ int run_serve(const std::vector<std::string>& args) {
       std::cout << message;
       return 0;
     }
-    return usage_error(message, serve_help().c_str());
+    return usage_error(message, "serve");
   }
   return serve(config);
 }
@@ -185,7 +230,7 @@ int run_serve(const std::vector<std::string>& args) {
 
 int run_cli(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty()) return usage_error("missing command", kUsage);
+  if (args.empty()) return usage_error("missing command", "");
   const std::string command = args[0];
   args.erase(args.begin());
   try {
@@ -201,7 +246,8 @@ int run_cli(int argc, char** argv) {
       return run_document_command(command, std::move(args));
     if (command == "serve") return run_serve(args);
     if (command == "probe") return run_probe(args);
-    return usage_error("unknown command " + command, kUsage);
+    if (command == "qe-child" && args.size() == 1) return qe_child_main(args[0]);
+    return usage_error("unknown command " + command, "");
   } catch (const std::exception& e) {
     std::cerr << "cbtreq: internal error: " << e.what() << "\n";
     return 1;

@@ -18,7 +18,9 @@ struct ServeConfig {
   unsigned http_threads = 128;        // connection workers (idle keep-alive ones hold one each)
   unsigned keep_alive_timeout_s = 5;
   unsigned keep_alive_max = 100;
-  unsigned read_timeout_s = 10;
+  unsigned header_timeout_s = 5;      // request line and headers, from the first byte
+  std::size_t max_header_bytes = 65536;
+  unsigned read_timeout_s = 10;       // the body, after the headers; also each write
   unsigned shutdown_grace_ms = 30'000;
   std::uint64_t cache_bytes = 0;      // result cache bound; 0: no cache, every answer computed
   std::string log_format = "text";    // text | json

@@ -1,116 +1,43 @@
 #include "server/handlers.hpp"
 
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <chrono>
-#include <cstring>
-#include <functional>
 
 #include "api/response.hpp"
+#include "server/qe_child.hpp"
 
 namespace cbt::server {
 namespace {
 
-Reply problem_reply(const api::Problem& p) {
-  return {p.status, "application/problem+json", api::to_body(p), {}, -1, p.title + ": " + p.detail, {}};
+using Clock = std::chrono::steady_clock;
+
+std::uint64_t elapsed_ms(Clock::time_point since) {
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - since).count());
 }
 
-void put(std::string& out, const std::string& field) {
-  std::uint64_t n = field.size();
-  out.append(reinterpret_cast<const char*>(&n), sizeof n);
-  out += field;
+std::string budget_detail(std::uint64_t budget_ms) {
+  return "no answer within the time budget of " + std::to_string(budget_ms) + " ms";
 }
 
-bool take(std::string_view& in, std::string& field) {
-  std::uint64_t n = 0;
-  if (in.size() < sizeof n) return false;
-  std::memcpy(&n, in.data(), sizeof n);
-  in.remove_prefix(sizeof n);
-  if (in.size() < n) return false;
-  field.assign(in.substr(0, n));
-  in.remove_prefix(n);
-  return true;
+// What remains of the budget; nothing when it is spent (the caller answers 504).
+std::optional<std::uint64_t> remaining_ms(std::uint64_t budget_ms, Clock::time_point received) {
+  std::uint64_t spent = elapsed_ms(received);
+  if (spent >= budget_ms) return std::nullopt;
+  return budget_ms - spent;
 }
 
-}  // namespace
-
-// Z3 4.8.12's qe and qe2 tactics look at their interrupt so rarely that a 3 s budget ended
-// after 18 s (bench/RESULTS.md). So a qe solve runs in a forked child, which is killed when
-// the budget plus a grace of 1 s is spent; the reply travels back through a pipe. A child that
-// dies any other way is an internal error.
-Reply run_in_child(const std::function<Reply()>& work, std::uint64_t budget_ms, const std::string& timeout_detail) {
-  int fd[2];
-  if (::pipe(fd) != 0) throw std::runtime_error("pipe failed");
-  pid_t pid = ::fork();
-  if (pid < 0) {
-    ::close(fd[0]);
-    ::close(fd[1]);
-    throw std::runtime_error("fork failed");
-  }
-  if (pid == 0) {
-    // The child keeps only the pipe and the standard streams: no listening socket, no client.
-    for (int other = 3; other < 4096; ++other)
-      if (other != fd[1]) ::close(other);
-    Reply r;
-    try {
-      r = work();
-    } catch (const std::exception& e) {
-      r = problem_reply(api::internal_error(e.what()));
-    }
-    std::string out;
-    for (const std::string* f : {&r.body, &r.content_type, &r.engine, &r.summary}) put(out, *f);
-    put(out, std::to_string(r.status));
-    put(out, std::to_string(r.cubes));
-    for (std::size_t done = 0; done < out.size();) {
-      ssize_t n = ::write(fd[1], out.data() + done, out.size() - done);
-      if (n <= 0) ::_exit(1);
-      done += static_cast<std::size_t>(n);
-    }
-    ::_exit(0);
-  }
-  ::close(fd[1]);
-  auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(budget_ms + 1000);
-  std::string data;
-  bool killed = false;
-  for (;;) {
-    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now()).count();
-    if (left <= 0) {
-      ::kill(pid, SIGKILL);
-      killed = true;
-      break;
-    }
-    pollfd p{fd[0], POLLIN, 0};
-    if (::poll(&p, 1, static_cast<int>(std::min<long long>(left, 1000))) <= 0) continue;
-    char buf[65536];
-    ssize_t n = ::read(fd[0], buf, sizeof buf);
-    if (n <= 0) break;
-    data.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fd[0]);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (killed) return problem_reply(api::timeout(timeout_detail));
-  Reply r;
-  std::string_view in = data;
-  std::string code, cubes;
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !take(in, r.body) || !take(in, r.content_type) ||
-      !take(in, r.engine) || !take(in, r.summary) || !take(in, code) || !take(in, cubes))
-    return problem_reply(api::internal_error("the qe engine's process ended abnormally"));
-  r.status = std::stoi(code);
-  r.cubes = std::stoll(cubes);
-  return r;
+Prepared parsed(std::string_view body, const api::Limits& limits, Clock::time_point received) {
+  Prepared p;
+  p.body = body;
+  p.received = received;
+  api::Parsed parsed = api::parse_request(body, limits);
+  if (parsed.request) p.request = std::move(*parsed.request);
+  else p.answer = problem_reply(parsed.problem);
+  return p;
 }
 
-namespace {
-
-// In-process solves reuse their thread's Z3 context; a forked child makes its own.
-Reply solve_reply(const api::Request& req, bool reuse_context) {
-  thread_local Workspace workspace;
-  Result res = reuse_context ? solve(req.model, req.options, workspace) : solve(req.model, req.options);
+// A solve in this thread, on the thread's kept Z3 workspace.
+Reply solve_reply(const api::Request& req, Workspace& workspace) {
+  Result res = solve(req.model, req.options, workspace);
   if (res.status != Status::solved) {
     Reply r = problem_reply(api::problem_for(res));
     r.engine = to_string(req.options.engine);
@@ -123,59 +50,107 @@ Reply solve_reply(const api::Request& req, bool reuse_context) {
 
 }  // namespace
 
-Reply handle_requirements(std::string_view body, const api::Limits& limits, const Overrides& o,
-                          ResultCache* cache) try {
-  api::Parsed parsed = api::parse_request(body, limits);
-  if (!parsed.request) return problem_reply(parsed.problem);
-  api::Request& req = *parsed.request;
+Reply problem_reply(const api::Problem& p) {
+  return {p.status, "application/problem+json", api::to_body(p), {}, -1, p.title + ": " + p.detail, {}};
+}
+
+Prepared prepare_requirements(std::string_view body, const api::Limits& limits, const Overrides& o,
+                              ResultCache* cache, Clock::time_point received) try {
+  Prepared p = parsed(body, limits, received);
+  p.overrides = o;
+  if (p.answer) return p;
+  api::Request& req = p.request;
   if (o.engine) req.options.engine = *o.engine;
   if (o.timeout_ms) req.options.timeout_ms = std::min(*o.timeout_ms, limits.max_timeout_ms);
-  std::string key;
   if (cache) {
-    key = api::canonical_form(req);
-    if (auto kept = cache->find(key))
-      return {200, "application/json", std::move(kept->body), std::string(to_string(req.options.engine)),
-              kept->cubes, {}, "hit"};
+    p.cache_key = api::canonical_form(req);
+    if (auto kept = cache->find(p.cache_key))
+      p.answer = Reply{200, "application/json", std::move(kept->body), std::string(to_string(req.options.engine)),
+                       kept->cubes, {}, "hit"};
   }
+  return p;
+} catch (const std::exception& e) {
+  Prepared p;
+  p.answer = problem_reply(api::internal_error(e.what()));
+  return p;
+}
+
+Reply solve_requirements(Prepared& p, const api::Limits& limits, Workspace& workspace, ResultCache* cache) try {
+  api::Request& req = p.request;
+  const std::uint64_t budget = req.options.timeout_ms;
   Reply r;
-  if (req.options.engine != Engine::qe) {
-    r = solve_reply(req, true);
+  if (auto left = remaining_ms(budget, p.received); !left) {
+    r = problem_reply(api::timeout(budget_detail(budget)));
+    r.engine = to_string(req.options.engine);
+  } else if (req.options.engine != Engine::qe) {
+    req.options.timeout_ms = *left;
+    r = solve_reply(req, workspace);
   } else {
-    r = run_in_child([&] { return solve_reply(req, false); }, req.options.timeout_ms,
-                     "no answer within the time budget of " + std::to_string(req.options.timeout_ms) + " ms");
+    Overrides effective{Engine::qe, *left};
+    r = solve_in_child(p.body, limits, effective, *left, budget_detail(budget));
     if (r.engine.empty()) r.engine = "qe";
+  }
+  req.options.timeout_ms = budget;
+  if (r.status == 504) {  // the message names the budget asked for, not what was left of it
+    std::string engine = std::move(r.engine);
+    r = problem_reply(api::timeout(budget_detail(budget)));
+    r.engine = std::move(engine);
   }
   if (cache) {
     r.cache = "miss";
-    if (r.status == 200) cache->insert(key, {r.body, r.cubes});
+    if (r.status == 200) cache->insert(p.cache_key, {r.body, r.cubes});
   }
   return r;
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));
 }
 
-Reply handle_encode(std::string_view body, const api::Limits& limits) try {
-  api::Parsed parsed = api::parse_request(body, limits);
-  if (!parsed.request) return problem_reply(parsed.problem);
-  SmtlibResult smt = encode_smtlib(parsed.request->model);
-  if (!smt.ok) return problem_reply(api::result_too_large("cannot encode: " + smt.message));
-  return {200, "text/plain; charset=utf-8", std::move(smt.script), {}, -1, {}, {}};
+Reply handle_requirements(std::string_view body, const api::Limits& limits, const Overrides& o, ResultCache* cache) {
+  Prepared p = prepare_requirements(body, limits, o, cache);
+  if (p.answer) return std::move(*p.answer);
+  Workspace workspace;
+  return solve_requirements(p, limits, workspace, cache);
+}
+
+Reply solve_here(const api::Request& req) {
+  Workspace workspace;
+  return solve_reply(req, workspace);
+}
+
+Prepared prepare_encode(std::string_view body, const api::Limits& limits, Clock::time_point received) try {
+  return parsed(body, limits, received);
+} catch (const std::exception& e) {
+  Prepared p;
+  p.answer = problem_reply(api::internal_error(e.what()));
+  return p;
+}
+
+Reply encode(const Prepared& p) try {
+  const std::uint64_t budget = p.request.options.timeout_ms;
+  auto left = remaining_ms(budget, p.received);
+  if (!left) return problem_reply(api::timeout(budget_detail(budget)));
+  SmtlibResult smt = encode_smtlib(p.request.model, *left, kMaxEncodeBytes);
+  switch (smt.status) {
+    case Status::solved: return {200, "text/plain; charset=utf-8", std::move(smt.script), {}, -1, {}, {}};
+    case Status::timeout: return problem_reply(api::timeout("the encoding was not written within the time budget of " +
+                                                            std::to_string(budget) + " ms"));
+    case Status::too_large: break;
+  }
+  return problem_reply(api::result_too_large("cannot encode: " + smt.message));
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));
+}
+
+Reply handle_encode(std::string_view body, const api::Limits& limits) {
+  Prepared p = prepare_encode(body, limits);
+  if (p.answer) return std::move(*p.answer);
+  return encode(p);
 }
 
 Reply handle_validate(std::string_view body, const api::Limits& limits) try {
   api::Parsed parsed = api::parse_request(body, limits);
   if (!parsed.request) return problem_reply(parsed.problem);
-  const Model& m = parsed.request->model;
-  nlohmann::ordered_json out;
-  out["valid"] = true;
-  out["conditions"] = m.conditions;
-  out["actions"] = nlohmann::ordered_json::array();
-  for (const Action& a : m.actions) out["actions"].push_back(a.name);
-  out["horizon"] = node_lengths(m)[0];
-  out["nodes"] = m.nodes.size();
-  return {200, "application/json", out.dump(2) + "\n", {}, -1, {}, {}};
+  return {200, "application/json", api::validation_document(*parsed.request).dump(2) + "\n", {}, -1, {}, {}};
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));
 }

@@ -1,8 +1,10 @@
 // One handler per operation, shared by the HTTP routes and the CLI subcommands so that both
-// return the same body for the same input: bytes -> api -> core -> api -> bytes.
+// return the same body for the same input: bytes -> api -> core -> api -> bytes. Each operation
+// comes in two steps, so that the service gives a solver slot only to the step that needs one:
+// prepare (parse, check, look up the cache) and solve or encode.
 #pragma once
 
-#include <functional>
+#include <chrono>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -28,16 +30,46 @@ struct Overrides {
   std::optional<std::uint64_t> timeout_ms;
 };
 
-// With a cache, a request whose canonical form was solved before gets the kept body, and a
-// new 200 answer is kept.
+// A request after the steps that need no solver: answered already (a problem, a cache hit),
+// or parsed and waiting for a solver. The time budget counts from `received`, so the parse and
+// the wait for a slot are spent from it too.
+struct Prepared {
+  std::optional<Reply> answer;
+  api::Request request;
+  std::string_view body;
+  Overrides overrides;
+  std::string cache_key;  // when a cache was asked
+  std::chrono::steady_clock::time_point received;
+};
+
+Reply problem_reply(const api::Problem& p);
+
+// Parses and checks a /requirements body, applies the overrides and looks up the cache.
+Prepared prepare_requirements(std::string_view body, const api::Limits& limits, const Overrides& o = {},
+                              ResultCache* cache = nullptr,
+                              std::chrono::steady_clock::time_point received = std::chrono::steady_clock::now());
+// Solves a prepared request (Requires: !p.answer) on `workspace` (one user at a time), keeping
+// a new 200 answer in the cache.
+Reply solve_requirements(Prepared& p, const api::Limits& limits, Workspace& workspace, ResultCache* cache = nullptr);
+// Both steps.
 Reply handle_requirements(std::string_view body, const api::Limits& limits, const Overrides& o = {},
                           ResultCache* cache = nullptr);
+
+// The most bytes /encode writes; a larger script is refused (422) with its estimated size.
+inline constexpr std::size_t kMaxEncodeBytes = 64u << 20;
+
+// Parses /encode's body (answer set on error); encode() writes the SMT-LIB2 script within
+// the request's time budget.
+Prepared prepare_encode(std::string_view body, const api::Limits& limits,
+                        std::chrono::steady_clock::time_point received = std::chrono::steady_clock::now());
+Reply encode(const Prepared& p);
 Reply handle_encode(std::string_view body, const api::Limits& limits);
+
+// Parses and checks only; needs no solver.
 Reply handle_validate(std::string_view body, const api::Limits& limits);
 
-// Runs `work` in a forked child and returns its reply, or a timeout problem (with
-// `timeout_detail`) when it has not answered within budget_ms + 1 s, killing it.
-Reply run_in_child(const std::function<Reply()>& work, std::uint64_t budget_ms, const std::string& timeout_detail);
+// Solves in this process (the qe child's side of solve_in_child).
+Reply solve_here(const api::Request& req);
 
 // The CLI exit code of a reply: 0 success, 2 invalid input, 3 time budget, 1 internal error.
 int exit_code(const Reply& r);

@@ -5,59 +5,52 @@
 #include <signal.h>
 #include <z3.h>
 
+#include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
+#include <condition_variable>
+#include <cstdlib>
 #include <future>
+#include <mutex>
 #include <random>
 #include <thread>
 
 #include <httplib.h>
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
 #include "api/openapi.hpp"
 #include "server/admission.hpp"
 #include "server/cache.hpp"
+#include "server/connection.hpp"
 #include "server/handlers.hpp"
+#include "server/log.hpp"
+#include "server/qe_child.hpp"
 
 namespace cbt::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// What the access log needs about the request a worker thread is handling. httplib runs
-// pre-routing, the handler and the logger of one request on one thread, one request at a time.
+// What the access log needs about the request a worker thread is handling. It is reset when
+// the request's first byte arrives (so an error httplib raises before routing is logged as
+// itself), refined by pre-routing, and read by the logger, all on the connection's thread.
 struct RequestContext {
   Clock::time_point start;
   std::string id;
-  std::string route;
+  std::string route = "other";
+  bool routed = false;  // pre-routing saw it: the request line and headers were read
   std::string engine;
   std::int64_t cubes = -1;
   std::size_t bytes_in = 0;
 };
 thread_local RequestContext current;
-bool json_logs = false;
-
-// One log event: `key=value` pairs after the message in text, one JSON object per line in json.
-void log_event(spdlog::level::level_enum level, const std::string& msg, const nlohmann::ordered_json& fields) {
-  if (json_logs) {
-    nlohmann::ordered_json line = {{"msg", msg}};
-    for (const auto& [k, v] : fields.items()) line[k] = v;
-    spdlog::log(level, "{}", line.dump().substr(1));  // the pattern opened the object
-    return;
-  }
-  std::string text = msg;
-  for (const auto& [k, v] : fields.items()) text += " " + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
-  spdlog::log(level, "{}", text);
-}
 
 // The routes and their methods: the 404/405 decision and the OpenAPI test both use this.
-struct Route { const char* path; const char* method; };
+struct Route { const char* path; const char* method; bool work; };  // work: may need a solver
 constexpr Route kRoutes[] = {
-    {"/requirements", "POST"}, {"/validate", "POST"}, {"/encode", "POST"},
-    {"/livez", "GET"},         {"/readyz", "GET"},    {"/healthz", "GET"},
-    {"/version", "GET"},       {"/metrics", "GET"},   {"/openapi.json", "GET"},
+    {"/requirements", "POST", true}, {"/validate", "POST", true}, {"/encode", "POST", true},
+    {"/livez", "GET", false},        {"/readyz", "GET", false},   {"/healthz", "GET", false},
+    {"/version", "GET", false},      {"/metrics", "GET", false},  {"/openapi.json", "GET", false},
 };
 
 const Route* find_route(const std::string& path) {
@@ -86,42 +79,77 @@ void send_problem(httplib::Response& res, const api::Problem& p) {
   res.set_content(api::to_body(p), "application/problem+json");
 }
 
-api::Problem http_problem(int status) {
-  switch (status) {
-    case 400: return {"bad-request", "Bad request", 400, "the HTTP request could not be read", {}};
-    case 404: return {"not-found", "Not found", 404, "no such route; see GET /openapi.json", {}};
-    case 408: return {"request-timeout", "Request timeout", 408, "the request did not arrive in time", {}};
-    case 413: return api::payload_too_large("the body is larger than the limit");
-    case 414: return {"uri-too-long", "URI too long", 414, "the request line is too long", {}};
-    default: return {"http-error", "HTTP error", status, "the request failed with HTTP status " + std::to_string(status), {}};
-  }
+void send(httplib::Response& res, const Reply& r) {
+  res.status = r.status;
+  if (!r.cache.empty()) res.set_header("X-Cache", r.cache);
+  res.set_content(r.body, r.content_type.c_str());
 }
 
+// Closes the connection after this reply: the body is left unread, or the framing is in doubt.
+void close_after(httplib::Response& res) {
+  if (Connection* c = Connection::current()) c->close_after_reply();
+  res.set_header("Connection", "close");
+}
+
+std::string lowercase(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+// application/json or any +json type, case-insensitive (RFC 9110 media types); a body without
+// Content-Type is taken as JSON (curl -d without -H, and friends).
 bool is_json(const httplib::Request& req) {
-  if (!req.has_header("Content-Type")) return true;  // curl -d without -H, and friends
-  std::string type = req.get_header_value("Content-Type");
+  if (!req.has_header("Content-Type")) return true;
+  std::string type = lowercase(req.get_header_value("Content-Type"));
   type = type.substr(0, type.find(';'));
-  while (!type.empty() && type.back() == ' ') type.pop_back();
+  while (!type.empty() && (type.back() == ' ' || type.back() == '\t')) type.pop_back();
   return type == "application/json" || (type.size() > 5 && type.compare(type.size() - 5, 5, "+json") == 0);
+}
+
+// Framing that two parsers could read two ways (RFC 9112 section 6.3) is refused, so that no
+// proxy in front and this server ever disagree about where a request ends.
+std::optional<api::Problem> framing_problem(const httplib::Request& req) {
+  const std::size_t lengths = req.get_header_value_count("Content-Length");
+  const std::size_t encodings = req.get_header_value_count("Transfer-Encoding");
+  if (encodings > 0 && lengths > 0) return api::bad_request("both Content-Length and Transfer-Encoding");
+  if (lengths > 1) return api::bad_request("more than one Content-Length");
+  if (encodings > 1) return api::bad_request("more than one Transfer-Encoding");
+  if (encodings == 1 && lowercase(req.get_header_value("Transfer-Encoding")) != "chunked")
+    return api::not_implemented("the only Transfer-Encoding accepted is chunked");
+  if (lengths == 1) {
+    const std::string v = req.get_header_value("Content-Length");
+    if (v.empty() || v.size() > 18 || v.find_first_not_of("0123456789") != std::string::npos)
+      return api::bad_request("Content-Length is not a number of bytes");
+  }
+  return std::nullopt;
 }
 
 }  // namespace
 
 HttpServer::HttpServer(ServeConfig config)
     : config_(std::move(config)),
-      http_(std::make_unique<httplib::Server>()),
       admission_(std::make_unique<Admission>(config_.solver_threads, config_.queue)),
       cache_(config_.cache_bytes ? std::make_unique<ResultCache>(config_.cache_bytes) : nullptr) {
-  const unsigned threads = config_.http_threads;
-  http_->new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  ConnectionLimits limits;
+  limits.max_connections = config_.http_threads;
+  limits.keep_alive_timeout_s = config_.keep_alive_timeout_s;
+  limits.keep_alive_max = config_.keep_alive_max;
+  limits.header_timeout_s = config_.header_timeout_s;
+  limits.read_timeout_s = config_.read_timeout_s;
+  limits.write_timeout_s = config_.read_timeout_s;
+  limits.max_header_bytes = config_.max_header_bytes;
+  http_ = std::make_unique<ConnectionServer>(limits);
+  http_->set_unanswered_reply([this](int status) { return unanswered_reply(status); });
+  http_->on_request_start([] {
+    current = RequestContext{};
+    current.start = Clock::now();
+    current.id = new_request_id();
+  });
   http_->set_tcp_nodelay(true);  // without it: 75 requests/s per connection (Nagle + delayed ACK)
-  http_->set_keep_alive_timeout(config_.keep_alive_timeout_s);
-  http_->set_keep_alive_max_count(config_.keep_alive_max);
-  http_->set_read_timeout(config_.read_timeout_s, 0);
-  http_->set_write_timeout(config_.read_timeout_s, 0);
   // Enforced by httplib for bodies with Content-Length only; chunked bodies are capped while
   // read (read_body below).
   http_->set_payload_max_length(config_.limits.max_body_bytes);
+  for (unsigned s = 0; s < config_.solver_threads; ++s) workspaces_.push_back(std::make_unique<Workspace>());
   register_hooks();
   register_routes();
 }
@@ -135,26 +163,44 @@ int HttpServer::bind() {
 
 bool HttpServer::run() { return http_->listen_after_bind(); }
 void HttpServer::stop() { http_->stop(); }
-void HttpServer::drain() { draining_ = true; }
+void HttpServer::drain() { http_->drain(); }
 
 void HttpServer::register_hooks() {
-  http_->set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
-    current = {Clock::now(), request_id(req), find_route(req.path) ? req.path : "other", {}, -1, 0};
+  http_->set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    const Route* route = find_route(req.path);
+    current.id = request_id(req);
+    current.route = route ? req.path : "other";
+    current.routed = true;
     res.set_header("X-Request-Id", current.id);
+    if (auto p = framing_problem(req)) {
+      close_after(res);
+      send_problem(res, *p);
+      return httplib::Server::HandlerResponse::Handled;
+    }
     return httplib::Server::HandlerResponse::Unhandled;
   });
   // httplib calls this for every status >= 400, ours included: leave problem bodies alone.
-  http_->set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
+  http_->set_error_handler(httplib::Server::HandlerWithResponse([this](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-    if (!res.has_header("X-Request-Id")) res.set_header("X-Request-Id", current.id.empty() ? new_request_id() : current.id);
+    if (!res.has_header("X-Request-Id")) res.set_header("X-Request-Id", current.id);
+    Connection* conn = Connection::current();
     const Route* route = find_route(req.path);
-    if (res.status == 404 && route) {
-      res.status = 405;
+    if (!current.routed) close_after(res);  // the request could not be read: its end is unknown
+    if (conn && conn->timed_out()) {
+      send_problem(res, api::request_timeout());
+    } else if (conn && conn->headers_too_large()) {
+      send_problem(res, api::headers_too_large(config_.max_header_bytes));
+    } else if (res.status == 404 && route) {
       res.set_header("Allow", route->method);
-      send_problem(res, {"method-not-allowed", "Method not allowed", 405,
-                         std::string(req.path) + " answers " + route->method + " only", {}});
+      send_problem(res, api::method_not_allowed(req.path, route->method));
+    } else if (res.status == 404) {
+      send_problem(res, api::not_found());
+    } else if (res.status == 414) {
+      send_problem(res, api::uri_too_long());
+    } else if (res.status == 400) {
+      send_problem(res, api::bad_request("the HTTP request could not be read"));
     } else {
-      send_problem(res, http_problem(res.status));
+      send_problem(res, api::http_error(res.status));
     }
     return httplib::Server::HandlerResponse::Handled;
   }));
@@ -169,118 +215,187 @@ void HttpServer::register_hooks() {
     log_event(spdlog::level::err, "internal error", {{"id", current.id}, {"error", what}});
     send_problem(res, api::internal_error(what));
   });
+  // Runs after httplib chose between Connection: close and Keep-Alive, before the reply is
+  // written: the last word on both.
+  http_->set_post_routing_handler([this](const httplib::Request&, httplib::Response& res) {
+    Connection* conn = Connection::current();
+    if ((conn && conn->closing()) || http_->stopping()) {
+      res.headers.erase("Keep-Alive");
+      res.headers.erase("Connection");
+      res.set_header("Connection", "close");
+    }
+    if (conn) conn->check_client();
+  });
   http_->set_logger([this](const httplib::Request& req, const httplib::Response& res) {
-    double seconds = std::chrono::duration<double>(Clock::now() - current.start).count();
-    metrics_.request_done(current.route, res.status, seconds);
-    if (!spdlog::should_log(spdlog::level::info)) return;  // spare building the line
-    nlohmann::ordered_json f = {{"id", current.id},          {"method", req.method},
-                                {"path", req.path},          {"status", res.status},
-                                {"bytes_in", current.bytes_in}, {"bytes_out", res.body.size()},
-                                {"duration_ms", std::round(seconds * 1e6) / 1e3}};
-    if (!current.engine.empty()) f["engine"] = current.engine;
-    if (current.cubes >= 0) f["cubes"] = current.cubes;
-    log_event(spdlog::level::info, "access", f);
+    // 499 (nginx's "client closed request"): the client left before the reply was written.
+    Connection* conn = Connection::current();
+    log_access(req.method, req.path, conn && conn->client_gone() ? 499 : res.status, res.body.size());
   });
 }
 
-void HttpServer::register_routes() {
-  const api::Limits limits = config_.limits;
-  // Reads the body, capping it at the limit whether or not it came chunked. False: answered.
-  auto read_body = [limits](const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
-                            std::string& body) {
-    if (!is_json(req)) {
-      res.set_header("Connection", "close");  // the body is left unread
-      send_problem(res, {"unsupported-media-type", "Unsupported media type", 415,
-                         "the body must be application/json, not " + req.get_header_value("Content-Type"), {}});
+void HttpServer::log_access(const std::string& method, const std::string& path, int status, std::size_t bytes_out) {
+  double seconds = std::chrono::duration<double>(Clock::now() - current.start).count();
+  metrics_.request_done(current.route, status, seconds);
+  if (!spdlog::should_log(spdlog::level::info)) return;  // spare building the line
+  nlohmann::ordered_json f = {{"id", current.id},          {"method", method},
+                              {"path", path},              {"status", status},
+                              {"bytes_in", current.bytes_in}, {"bytes_out", bytes_out},
+                              {"duration_ms", std::round(seconds * 1e6) / 1e3}};
+  if (!current.engine.empty()) f["engine"] = current.engine;
+  if (current.cubes >= 0) f["cubes"] = current.cubes;
+  log_event(spdlog::level::info, "access", f);
+}
+
+std::string HttpServer::unanswered_reply(int status) {
+  if (!Connection::current()) {  // the accept thread: no request was read
+    current = RequestContext{};
+    current.start = Clock::now();
+    current.id = new_request_id();
+  }
+  const api::Problem p = status == 408 ? api::request_timeout() : api::too_many_connections();
+  const std::string body = api::to_body(p);
+  log_access("", "", status, body.size());
+  return "HTTP/1.1 " + std::to_string(status) + (status == 408 ? " Request Timeout" : " Service Unavailable") +
+         "\r\nContent-Type: application/problem+json\r\nX-Request-Id: " + current.id +
+         (status == 503 ? "\r\nRetry-After: 1" : "") + "\r\nConnection: close\r\nContent-Length: " +
+         std::to_string(body.size()) + "\r\n\r\n" + body;
+}
+
+bool HttpServer::read_body(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
+                           std::string& body) {
+  if (!receive_body(req, res, reader, body)) return false;
+  if (http_->draining()) {  // the body was read, so the connection can answer what follows
+    res.set_header("Retry-After", "1");
+    send_problem(res, api::shutting_down());
+    return false;
+  }
+  return true;
+}
+
+bool HttpServer::receive_body(const httplib::Request& req, httplib::Response& res,
+                              const httplib::ContentReader& reader, std::string& body) {
+  const std::size_t limit = config_.limits.max_body_bytes;
+  if (!is_json(req)) {
+    close_after(res);
+    send_problem(res, api::unsupported_media_type(req.get_header_value("Content-Type")));
+    return false;
+  }
+  const bool chunked = req.has_header("Transfer-Encoding");  // framing_problem() allowed chunked only
+  if (!chunked && !req.has_header("Content-Length")) {
+    close_after(res);  // whatever follows would otherwise be read as the next request
+    send_problem(res, api::length_required());
+    return false;
+  }
+  // With a Content-Length over the limit httplib hands the reader nothing; answer from the header.
+  bool over = !chunked && std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10) > limit;
+  bool complete = over || reader([&](const char* data, std::size_t n) {
+    if (body.size() + n > limit) {
+      over = true;
       return false;
     }
-    // With a Content-Length over the limit httplib hands the reader nothing; answer from the header.
-    bool over = req.has_header("Content-Length") &&
-                std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10) > limits.max_body_bytes;
-    if (!over) reader([&](const char* data, std::size_t n) {
-      if (body.size() + n > limits.max_body_bytes) {
-        over = true;
-        return false;
-      }
-      body.append(data, n);
-      return true;
-    });
-    current.bytes_in = body.size();
-    if (over) {
-      res.set_header("Connection", "close");
-      send_problem(res, api::payload_too_large("the body is larger than " + std::to_string(limits.max_body_bytes) +
-                                               " bytes (the limit)"));
-      return false;
-    }
+    body.append(data, n);
     return true;
-  };
-  auto send = [](httplib::Response& res, const Reply& r) {
-    res.status = r.status;
-    if (!r.cache.empty()) res.set_header("X-Cache", r.cache);
-    res.set_content(r.body, r.content_type.c_str());
-  };
-  // A solve-like route: admission, then the handler; 503 with Retry-After when full.
-  auto admitted = [this, read_body, send](auto handler) {
-    return [this, read_body, send, handler](const httplib::Request& req, httplib::Response& res,
-                                            const httplib::ContentReader& reader) {
-      std::string body;
-      if (!read_body(req, res, reader, body)) return;
-      if (!admission_->enter()) {
-        metrics_.rejection();
-        res.set_header("Retry-After", "1");
-        send_problem(res, {"overloaded", "Service overloaded", 503,
-                           "every solver thread is busy and the wait queue is full; retry shortly", {}});
-        return;
-      }
-      metrics_.in_flight(1);
-      auto start = Clock::now();
-      Reply r;
-      try {
-        r = handler(body);
-      } catch (...) {
-        metrics_.in_flight(-1);
-        admission_->leave();
-        throw;
-      }
-      metrics_.in_flight(-1);
-      admission_->leave();
-      metrics_.solve_done(std::chrono::duration<double>(Clock::now() - start).count());
-      if (r.status == 504) metrics_.timeout();
-      current.engine = r.engine;
-      current.cubes = r.cubes;
-      send(res, r);
-    };
-  };
-  http_->Post("/requirements", admitted([this, limits](const std::string& b) {
-    return handle_requirements(b, limits, {}, cache_.get());
-  }));
-  http_->Post("/encode", admitted([limits](const std::string& b) { return handle_encode(b, limits); }));
-  http_->Post("/validate", [read_body, send, limits](const httplib::Request& req, httplib::Response& res,
-                                                     const httplib::ContentReader& reader) {
-    std::string body;
-    if (read_body(req, res, reader, body)) send(res, handle_validate(body, limits));
   });
+  current.bytes_in = body.size();
+  if (over) {
+    close_after(res);
+    send_problem(res, api::payload_too_large("the body is larger than " + std::to_string(limit) + " bytes (the limit)"));
+    return false;
+  }
+  if (!complete) {
+    close_after(res);
+    Connection* conn = Connection::current();
+    if (conn && conn->timed_out()) send_problem(res, api::request_timeout());
+    else send_problem(res, api::bad_request("the body ended before its announced length (" + std::to_string(body.size()) +
+                                            " bytes arrived)"));
+    return false;
+  }
+  return true;
+}
+
+template <class Work>
+bool HttpServer::with_solver(httplib::Response& res, Work&& work) {
+  auto slot = admission_->enter();
+  if (!slot) {
+    metrics_.rejection();
+    res.set_header("Retry-After", "1");
+    send_problem(res, api::overloaded());
+    return false;
+  }
+  metrics_.in_flight(1);
+  auto start = Clock::now();
+  Reply r;
+  try {
+    r = work(*workspaces_[*slot]);
+  } catch (...) {
+    metrics_.in_flight(-1);
+    admission_->leave(*slot);
+    throw;
+  }
+  metrics_.in_flight(-1);
+  admission_->leave(*slot);
+  metrics_.solve_done(std::chrono::duration<double>(Clock::now() - start).count());
+  if (r.status == 504) metrics_.timeout();
+  current.engine = r.engine;
+  current.cubes = r.cubes;
+  send(res, r);
+  return true;
+}
+
+void HttpServer::post_requirements(const httplib::Request& req, httplib::Response& res,
+                                   const httplib::ContentReader& reader) {
+  std::string body;
+  if (!read_body(req, res, reader, body)) return;
+  Prepared p = prepare_requirements(body, config_.limits, {}, cache_.get(), current.start);
+  if (p.answer) {
+    current.engine = p.answer->engine;
+    current.cubes = p.answer->cubes;
+    return send(res, *p.answer);
+  }
+  with_solver(res, [&](Workspace& ws) { return solve_requirements(p, config_.limits, ws, cache_.get()); });
+}
+
+void HttpServer::post_encode(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
+  std::string body;
+  if (!read_body(req, res, reader, body)) return;
+  Prepared p = prepare_encode(body, config_.limits, current.start);
+  if (p.answer) return send(res, *p.answer);
+  with_solver(res, [&](Workspace&) { return encode(p); });
+}
+
+void HttpServer::post_validate(const httplib::Request& req, httplib::Response& res,
+                               const httplib::ContentReader& reader) {
+  std::string body;
+  if (read_body(req, res, reader, body)) send(res, handle_validate(body, config_.limits));
+}
+
+void HttpServer::get_ready(const httplib::Request&, httplib::Response& res) {
+  if (http_->draining()) {
+    res.set_header("Retry-After", "1");
+    return send_problem(res, api::shutting_down());
+  }
+  res.set_content("{\"status\": \"ready\"}\n", "application/json");
+}
+
+void HttpServer::get_metrics(const httplib::Request&, httplib::Response& res) {
+  res.set_content(metrics_.render(cache_ ? std::optional(cache_->counts()) : std::nullopt),
+                  "text/plain; version=0.0.4; charset=utf-8");
+}
+
+void HttpServer::register_routes() {
+  using namespace std::placeholders;
+  http_->Post("/requirements", std::bind(&HttpServer::post_requirements, this, _1, _2, _3));
+  http_->Post("/encode", std::bind(&HttpServer::post_encode, this, _1, _2, _3));
+  http_->Post("/validate", std::bind(&HttpServer::post_validate, this, _1, _2, _3));
+  http_->Get("/readyz", std::bind(&HttpServer::get_ready, this, _1, _2));
+  http_->Get("/healthz", std::bind(&HttpServer::get_ready, this, _1, _2));
+  http_->Get("/metrics", std::bind(&HttpServer::get_metrics, this, _1, _2));
   http_->Get("/livez", [](const httplib::Request&, httplib::Response& res) {
     res.set_content("{\"status\": \"alive\"}\n", "application/json");
   });
-  auto ready = [this](const httplib::Request&, httplib::Response& res) {
-    if (draining_) {
-      res.status = 503;
-      res.set_header("Retry-After", "1");
-      send_problem(res, {"shutting-down", "Shutting down", 503, "the server is draining and takes no new work", {}});
-      return;
-    }
-    res.set_content("{\"status\": \"ready\"}\n", "application/json");
-  };
-  http_->Get("/readyz", ready);
-  http_->Get("/healthz", ready);
   http_->Get("/version", [](const httplib::Request&, httplib::Response& res) {
     nlohmann::ordered_json v = {{"version", CBTREQ_VERSION}, {"commit", CBTREQ_GIT_COMMIT}, {"z3", Z3_get_full_version()}};
     res.set_content(v.dump(2) + "\n", "application/json");
-  });
-  http_->Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
-    res.set_content(metrics_.render(cache_ ? std::optional(cache_->counts()) : std::nullopt),
-                    "text/plain; version=0.0.4; charset=utf-8");
   });
   http_->Get("/openapi.json", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(api::openapi_document(), "application/json");
@@ -288,9 +403,9 @@ void HttpServer::register_routes() {
 }
 
 void configure_logging(const ServeConfig& config) {
-  json_logs = config.log_format == "json";
+  set_json_logs(config.log_format == "json");
   spdlog::set_level(spdlog::level::from_str(config.log_level));
-  if (json_logs) spdlog::set_pattern(R"({"time":"%Y-%m-%dT%H:%M:%S.%e%z","level":"%l",%v)");
+  if (json_logs()) spdlog::set_pattern(R"({"time":"%Y-%m-%dT%H:%M:%S.%e%z","level":"%l",%v)");
   else spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e%z %l %v");
 }
 
@@ -300,9 +415,51 @@ std::vector<std::pair<std::string, std::string>> served_routes() {
   return out;
 }
 
+namespace {
+
+// Gives freed memory back to the system once the service has been idle for a moment: the
+// malloc tunables below keep freed memory mapped for speed under load, and without a trim the
+// peak of a burst would stay resident for good.
+class MemoryTrimmer {
+ public:
+  explicit MemoryTrimmer(const Metrics& metrics) : metrics_(metrics), thread_([this] { run(); }) {}
+  ~MemoryTrimmer() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+
+ private:
+  void run() {
+    std::uint64_t trimmed_at = metrics_.requests_total();
+    std::uint64_t last_seen = trimmed_at;
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!cv_.wait_for(lock, std::chrono::seconds(1), [&] { return stop_; })) {
+      const std::uint64_t now = metrics_.requests_total();
+      const bool quiet = now == last_seen;  // no request finished in the last second
+      last_seen = now;
+      if (quiet && now != trimmed_at && metrics_.in_flight_requests() == 0) {
+        malloc_trim(0);
+        trimmed_at = now;
+      }
+    }
+  }
+  const Metrics& metrics_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+}  // namespace
+
 int serve(const ServeConfig& config) {
   // A fresh Z3 context per request costs ~46 ms in page faults with glibc's default malloc
-  // tunables; keeping freed memory mapped brings it to ~1 ms (measured; see README).
+  // tunables; keeping freed memory mapped brings it to ~1 ms (measured; see README). The
+  // MemoryTrimmer gives it back when the load is over.
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
   // Each of the 128 connection workers would otherwise fault in a malloc arena of its own.
@@ -331,6 +488,7 @@ int serve(const ServeConfig& config) {
              {"max_conditions", l.max_conditions}, {"max_horizon", l.max_horizon}, {"max_cubes", l.max_cubes},
              {"max_timeout_ms", l.max_timeout_ms}});
 
+  MemoryTrimmer trimmer(server.metrics());
   std::promise<void> finished;
   std::future<void> done = finished.get_future();
   std::thread listener([&] {
@@ -344,6 +502,7 @@ int serve(const ServeConfig& config) {
   server.stop();
   if (done.wait_for(std::chrono::milliseconds(config.shutdown_grace_ms)) != std::future_status::ready) {
     log_event(spdlog::level::warn, "grace period over with requests in flight; exiting", {});
+    kill_children();
     spdlog::shutdown();
     std::_Exit(0);
   }

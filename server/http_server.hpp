@@ -1,13 +1,10 @@
-// The HTTP service on cpp-httplib: routes, limits, admission, request ids, access logs,
-// metrics and graceful shutdown. Handlers only move bytes to server/handlers.hpp and back.
+// The HTTP service: routes, admission, request ids, access logs, metrics and graceful
+// shutdown, over the connection layer of server/connection.hpp. Routes only move bytes to
+// server/handlers.hpp and back.
 //
-// Threads. httplib gives every connection a worker for its whole keep-alive life, so the
-// connection pool (--http-threads, 128) is sized well above the idle keep-alive connections
-// one expects (a health probe is answered with 64 idle ones open; tested), and idle ones are
-// closed after --keep-alive-timeout-s. Solves are admitted separately: at most --threads run
-// at once, at most --queue wait, and the rest get 503 at once instead of an unbounded queue.
-// With --cache-bytes, repeated /requirements documents are answered from the result cache
-// (server/cache.hpp), marked by an X-Cache header.
+// A request is read and parsed (and looked up in the result cache) by its connection's worker
+// without a solver slot; only a solve or an encoding waits for one of the --threads slots (at
+// most --queue wait, the rest get 503 at once). Each slot keeps its own Z3 workspace.
 #pragma once
 
 #include <atomic>
@@ -20,13 +17,21 @@
 #include "server/metrics.hpp"
 
 namespace httplib {
-class Server;
+struct Request;
+struct Response;
+class ContentReader;
+}  // namespace httplib
+
+namespace cbt {
+class Workspace;
 }
 
 namespace cbt::server {
 
 class Admission;
+class ConnectionServer;
 class ResultCache;
+struct Reply;
 
 class HttpServer {
  public:
@@ -36,19 +41,38 @@ class HttpServer {
   int bind();            // binds host:port (port 0: any); returns the port, or -1
   bool run();            // serves until stop(); false if it could not
   void stop();           // stops accepting; run() returns once in-flight requests are done
-  void drain();          // /readyz answers 503 from now on (first step of a graceful stop)
+  void drain();          // /readyz answers 503 and replies say Connection: close from now on
   const Metrics& metrics() const { return metrics_; }
 
  private:
-  void register_routes();
   void register_hooks();
+  void register_routes();
+  // The routes, one function each.
+  void post_requirements(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader);
+  void post_encode(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader);
+  void post_validate(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader);
+  void get_ready(const httplib::Request& req, httplib::Response& res);
+  void get_metrics(const httplib::Request& req, httplib::Response& res);
+  // Reads a POST body within the limits; false when it answered instead: a problem with the
+  // body (then left unread, and the connection closes), or 503 while draining.
+  bool read_body(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
+                 std::string& body);
+  bool receive_body(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
+                    std::string& body);
+  // One access line and the request metrics, from the thread's request context.
+  void log_access(const std::string& method, const std::string& path, int status, std::size_t bytes_out);
+  // The reply to a request httplib cannot answer (connection layer, set_unanswered_reply).
+  std::string unanswered_reply(int status);
+  // Runs `work` on a solver slot and its workspace, or answers 503 when none is to be had.
+  template <class Work>
+  bool with_solver(httplib::Response& res, Work&& work);
 
   ServeConfig config_;
-  std::unique_ptr<httplib::Server> http_;
+  std::unique_ptr<ConnectionServer> http_;
   std::unique_ptr<Admission> admission_;
+  std::vector<std::unique_ptr<Workspace>> workspaces_;  // one per solver slot
   std::unique_ptr<ResultCache> cache_;  // null when --cache-bytes is 0
   Metrics metrics_;
-  std::atomic<bool> draining_{false};
 };
 
 // Sets spdlog's level and format (text or json) from the configuration.

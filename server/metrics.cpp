@@ -30,6 +30,7 @@ void Metrics::request_done(const std::string& route, int status, double seconds)
   std::lock_guard lock(mu_);
   ++requests_[{route, status}];
   latency_[route].observe(seconds);
+  ++requests_total_;
 }
 
 void Metrics::solve_done(double seconds) {

@@ -21,6 +21,8 @@ class Metrics {
   void timeout() { ++timeouts_; }
   void rejection() { ++rejections_; }
   void in_flight(int delta) { in_flight_ += delta; }
+  std::uint64_t requests_total() const { return requests_total_; }  // every request done so far
+  int in_flight_requests() const { return in_flight_; }
   std::string render(const std::optional<ResultCache::Counts>& cache) const;  // cache: when one is on
 
  private:
@@ -40,6 +42,7 @@ class Metrics {
   Histogram solve_;
   std::atomic<std::uint64_t> timeouts_{0}, rejections_{0};
   std::atomic<int> in_flight_{0};
+  std::atomic<std::uint64_t> requests_total_{0};
 };
 
 }  // namespace cbt::server

@@ -8,6 +8,7 @@ add_executable(cbtreq_tests
   check_test.cpp
   minimize_test.cpp
   cli_test.cpp
+  hostile_test.cpp
   request_test.cpp
   server_test.cpp
   random_test.cpp)

@@ -183,6 +183,29 @@ TEST(Cli, UsageHelpAndVersion) {
   EXPECT_NE(version.out.find("Z3 4."), std::string::npos) << version.out;
 }
 
+// Inputs that are not documents: too large, a directory, an unwritable output, a bad flag.
+TEST(Cli, HostileInputsAndOutputs) {
+  Outcome zero = run("head -c 2000000 /dev/zero | " + kBin + " solve -");
+  EXPECT_EQ(zero.exit_code, 2);
+  EXPECT_EQ(nlohmann::json::parse(zero.out)["type"], "urn:cbtreq:problem:payload-too-large");
+  Outcome dir = run(kBin + " solve " + kExamples.string());
+  EXPECT_EQ(dir.exit_code, 2);
+  EXPECT_NE(dir.err.find("is a directory"), std::string::npos) << dir.err;
+  Outcome full = run(kBin + " solve " + (kExamples / "paper.json").string() + " > /dev/full");
+  EXPECT_EQ(full.exit_code, 1);
+  EXPECT_NE(full.err.find("cannot write the output"), std::string::npos) << full.err;
+  Outcome bad = run(kBin + " solve --frobnicate x.json");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;  // one line, not the usage
+  EXPECT_NE(bad.err.find("--frobnicate"), std::string::npos);
+  Outcome utf = run("printf '{\"tree\": \"\\377\"}' | " + kBin + " solve -");
+  EXPECT_EQ(utf.exit_code, 2) << utf.err;
+  EXPECT_EQ(nlohmann::json::parse(utf.out)["type"], "urn:cbtreq:problem:malformed-json");
+  Outcome eq = run(kBin + " solve --engine=qe --timeout-ms=5000 " + (kExamples / "paper.json").string());
+  EXPECT_EQ(eq.exit_code, 0) << eq.err;
+  EXPECT_EQ(nlohmann::json::parse(eq.out)["engine"], "qe");
+}
+
 // The encoding, handed to another solver, has exactly R as its projection on time 0: for the
 // paper's example, R = ObjectFunctioning, so the script is satisfiable with it and not without.
 TEST(Cli, EncodingRecheckedByZ3CommandLine) {

@@ -24,8 +24,67 @@ TEST(Request, MalformedJson) {
   api::Problem p = parse_fail(R"({"tree": )");
   EXPECT_EQ(p.status, 400);
   EXPECT_EQ(p.id, "malformed-json");
-  EXPECT_NE(p.detail.find("parse error"), std::string::npos);
+  EXPECT_EQ(p.detail.rfind("line 1, column 9: ", 0), 0u) << p.detail;
   EXPECT_EQ(api::to_json(p)["type"], "urn:cbtreq:problem:malformed-json");
+}
+
+// Bytes that are not UTF-8 are a malformed-json 400 at their line and column, and the problem
+// document itself stays valid UTF-8 (its detail quotes them as \xNN).
+TEST(Request, InvalidUtf8IsMalformedJsonWithItsPosition) {
+  const std::string prefix = R"({"tree": {"type": "condition", "condition": ")";
+  for (const std::string& bad : {std::string("\xff"), std::string("\xc0\xaf"), std::string("\xe2\x82"),
+                                std::string("\xed\xa0\x80")}) {
+    api::Problem p = parse_fail(prefix + bad + R"("}})");
+    EXPECT_EQ(p.id, "malformed-json");
+    EXPECT_EQ(p.detail.rfind("line 1, column ", 0), 0u) << p.detail;
+    ASSERT_FALSE(p.errors.empty());
+    EXPECT_EQ(p.errors[0].pointer, "/tree/condition");
+    EXPECT_NO_THROW(nlohmann::json::parse(api::to_body(p)));
+  }
+  const std::string utf16("\xff\xfe{\0}\0", 6);
+  api::Problem p = parse_fail(utf16);
+  EXPECT_EQ(p.id, "malformed-json");
+  EXPECT_NE(p.detail.find("\\xff"), std::string::npos) << p.detail;
+  EXPECT_NO_THROW(nlohmann::json::parse(api::to_body(p)));
+}
+
+TEST(Request, ADocumentFollowedByANulAndGarbageIsRefused) {
+  std::string body = "{" + kTree + "}";
+  const std::size_t at = body.size() + 1;
+  body += std::string("\0garbage", 8);
+  api::Problem p = parse_fail(body);
+  EXPECT_EQ(p.id, "malformed-json");
+  EXPECT_EQ(p.detail, "line 1, column " + std::to_string(at) + ": a NUL byte; a JSON text has none");
+  body = "{" + kTree + "}\n{}";  // two documents
+  EXPECT_EQ(parse_fail(body).id, "malformed-json");
+}
+
+TEST(Request, NumberOverflowHasPointerAndPosition) {
+  api::Problem p = parse_fail("{" + kTree + ",\n \"options\": {\"timeout_ms\": 1e400}}");
+  EXPECT_EQ(p.id, "malformed-json");
+  EXPECT_EQ(p.detail, "line 2, column 32: number overflow parsing '1e400'");
+  ASSERT_EQ(p.errors.size(), 1u);
+  EXPECT_EQ(p.errors[0].pointer, "/options/timeout_ms");
+}
+
+// 120,000 keys in one object: linear to read (ordered_json's own insertion was quadratic and
+// took 30 s here); every action is kept, in order.
+TEST(Request, AnObjectWithManyKeysIsReadWhole) {
+  std::string body = R"({"actions": {)";
+  const int n = 120'000;
+  for (int i = 0; i < n; ++i) body += (i ? "," : "") + std::string("\"a") + std::to_string(i) + "\":{}";
+  body += "}, " + kTree + "}";
+  api::Limits limits;
+  limits.max_body_bytes = body.size();
+  api::Parsed parsed = api::parse_request(body, limits);
+  ASSERT_TRUE(parsed.request) << api::to_body(parsed.problem).substr(0, 400);
+  ASSERT_EQ(parsed.request->model.actions.size(), static_cast<std::size_t>(n));
+  EXPECT_EQ(parsed.request->model.actions[n - 1].name, "a" + std::to_string(n - 1));
+  std::string twice = body;
+  twice.replace(twice.find("\"a7\":{}"), 7, "\"a8\":{}");
+  api::Problem p = parse_fail(twice, limits);
+  EXPECT_EQ(p.errors[0].pointer, "/actions/a8");
+  EXPECT_NE(p.errors[0].detail.find("occurs more than once"), std::string::npos);
 }
 
 TEST(Request, SchemaErrors) {

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <filesystem>
 #include <chrono>
 #include <fstream>
 #include <future>
@@ -19,83 +20,13 @@
 #include "server/config.hpp"
 #include "server/handlers.hpp"
 #include "server/http_server.hpp"
-#include "tests/support.hpp"
+#include "server/qe_child.hpp"
+#include "tests/server_support.hpp"
 
 namespace cbt::test {
 namespace {
 
 using nlohmann::json;
-
-std::string paper() {
-  std::ifstream in(std::string(CBTREQ_SOURCE_DIR) + "/examples/paper.json");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// A chain of k fallbacks: R has 2^k prime cubes, so its cost is set by k (on the project's
-// machine k = 14 took ~1.7 s, k = 16 ~28 s): slow solves that need no sleeping handler.
-std::string chain(int k, std::uint64_t timeout_ms) {
-  return fallback_chain_document(k, R"({"timeout_ms": )" + std::to_string(timeout_ms) + R"(, "max_cubes": 100000})");
-}
-
-// The shortest chain whose solve takes at least `at_least` in this build: a sanitizer build is
-// tens of times slower than a release build, so a fixed k is either instant or endless in one.
-int chain_taking(std::chrono::milliseconds at_least) {
-  for (int k = 6;; ++k) {
-    api::Request req = parse_ok(chain(k, 600'000));
-    auto started = std::chrono::steady_clock::now();
-    solve(req.model, req.options);
-    if (k == 16 || std::chrono::steady_clock::now() - started >= at_least) return k;
-  }
-}
-
-// Starts the server on a free port, waits until it answers, and stops and joins it at the end.
-class Running {
- public:
-  explicit Running(server::ServeConfig config = {}) {
-    config.port = 0;
-    if (config.solver_threads == 0) config.solver_threads = 2;
-    spdlog::set_level(spdlog::level::warn);
-    server_ = std::make_unique<server::HttpServer>(config);
-    port_ = server_->bind();
-    EXPECT_GT(port_, 0);
-    thread_ = std::thread([this] { server_->run(); });
-    for (int i = 0; i < 200; ++i) {
-      if (auto r = client().Get("/livez"); r && r->status == 200) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    ADD_FAILURE() << "server did not come up";
-  }
-  ~Running() {
-    server_->stop();
-    if (thread_.joinable()) thread_.join();
-  }
-  httplib::Client client() const {
-    httplib::Client c("127.0.0.1", port_);
-    c.set_read_timeout(60, 0);
-    return c;
-  }
-  int port() const { return port_; }
-  server::HttpServer& server() { return *server_; }
-  std::thread& thread() { return thread_; }
-
- private:
-  std::unique_ptr<server::HttpServer> server_;
-  int port_ = -1;
-  std::thread thread_;
-};
-
-json problem_of(const httplib::Result& r, int status) {
-  EXPECT_TRUE(r) << httplib::to_string(r.error());
-  if (!r) return {};
-  EXPECT_EQ(r->status, status) << r->body;
-  EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json") << status;
-  EXPECT_TRUE(r->has_header("X-Request-Id"));
-  auto j = json::parse(r->body);
-  EXPECT_EQ(j["status"], status);
-  return j;
-}
 
 TEST(Server, RequirementsOfThePaperExample) {
   Running s;
@@ -321,19 +252,34 @@ TEST(Server, HealthProbeAnsweredWith64IdleKeepAliveConnections) {
   for (int fd : sockets) ::close(fd);
 }
 
-TEST(Server, ChildProcessIsKilledWhenItsBudgetIsSpent) {
+// The qe children of this process still running (their command line is "cbtreq qe-child PID").
+int live_qe_children() {
+  int n = 0;
+  const std::string me = std::to_string(::getpid());
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    std::ifstream in(entry.path() / "cmdline");
+    std::string cmd((std::istreambuf_iterator<char>(in)), {});
+    if (cmd == std::string("cbtreq\0qe-child\0", 16) + me + '\0') ++n;
+  }
+  return n;
+}
+
+TEST(Server, QeChildIsSpawnedAndKilledWhenItsBudgetIsSpent) {
+  server::set_child_executable(CBTREQ_BIN);
+  api::Limits limits;
   auto started = std::chrono::steady_clock::now();
-  server::Reply r = server::run_in_child([] {
-    std::this_thread::sleep_for(std::chrono::seconds(30));  // a tactic that ignores its interrupt
-    return server::Reply{};
-  }, 200, "too slow");
-  EXPECT_EQ(r.status, 504);
+  // The child is told it has ten minutes for a solve that needs minutes (qe on a chain of 14
+  // fallbacks): it must be killed at the caller's budget plus 1 s.
+  server::Reply r = server::solve_in_child(chain(14, 600'000), limits, {Engine::qe, 600'000}, 200, "too slow");
+  EXPECT_EQ(r.status, 504) << r.body;
   EXPECT_NE(r.body.find("too slow"), std::string::npos);
-  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(3));
-  server::Reply ok = server::run_in_child([] { return server::Reply{200, "application/json", "{}", "qe", 3, {}, {}}; }, 200, "");
-  EXPECT_EQ(ok.status, 200);
-  EXPECT_EQ(ok.body, "{}");
-  EXPECT_EQ(ok.cubes, 3);
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(5));
+  EXPECT_EQ(live_qe_children(), 0);
+  server::Reply ok = server::solve_in_child(paper(), limits, {Engine::qe, 10'000}, 10'000, "");
+  EXPECT_EQ(ok.status, 200) << ok.body;
+  EXPECT_EQ(json::parse(ok.body)["requirements"]["formula"], "ObjectFunctioning");
+  EXPECT_EQ(json::parse(ok.body)["engine"], "qe");
+  EXPECT_EQ(ok.cubes, 1);
 }
 
 TEST(Server, GracefulShutdownCompletesTheInFlightRequest) {

@@ -1,0 +1,104 @@
+// The connection layer beneath cpp-httplib's request parser. cbtreq accepts, reads and writes
+// the sockets itself (httplib::Server's per-connection hook is overridden) so that a hostile
+// client cannot hold the service. What it guarantees:
+// - At most `max_connections` connections are served at once. When they are all taken, an idle
+//   keep-alive connection (one with no byte of a next request) is closed to make room; when none
+//   is idle, the new connection gets a 503 and is closed at once.
+// - A request's line and headers must arrive within `header_timeout_s` of its first byte and
+//   hold at most `max_header_bytes` (408 and 431 otherwise); its body must arrive within
+//   `read_timeout_s` of the end of the headers.
+// - One stream per connection, so pipelined requests are all answered, in order.
+// - After a reply marked close_after_reply() (a body left unread, framing in doubt, an error
+//   before routing) the connection is closed, so unread bytes are never parsed as a request;
+//   the socket lingers a moment, discarding input, so the reply is not lost to a TCP reset.
+// - While draining, every reply says `Connection: close`, and requests that were already sent
+//   on a kept connection are still read and answered before it closes.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include <httplib.h>
+
+namespace cbt::server {
+
+struct ConnectionLimits {
+  unsigned max_connections = 128;      // connections served at once (each holds a worker thread)
+  unsigned keep_alive_timeout_s = 5;   // idle time allowed between requests
+  unsigned keep_alive_max = 100;       // requests per connection
+  unsigned header_timeout_s = 5;       // request line and headers, from the request's first byte
+  unsigned read_timeout_s = 10;        // the body, from the end of the headers
+  unsigned write_timeout_s = 10;       // each write of the reply
+  std::size_t max_header_bytes = 65536;
+};
+
+// The connection a request arrived on, as the routes see it: valid on the worker thread from
+// the request's first byte until its access line is logged.
+class Connection {
+ public:
+  // The connection of the request this thread is handling, or nullptr.
+  static Connection* current();
+
+  // The connection is closed after this reply (and the reply says so).
+  void close_after_reply() { close_ = true; }
+  bool closing() const { return close_; }
+  // The request did not arrive within its deadline / its head was larger than the limit.
+  bool timed_out() const { return timed_out_; }
+  bool headers_too_large() const { return headers_too_large_; }
+  // The client had closed its side (FIN) before the reply was written, or a write failed: the
+  // reply may never have reached it.
+  bool client_gone() const { return client_gone_ || write_failed_; }
+  // Looks, without blocking, whether the client has closed its side; remembers it.
+  void check_client();
+
+ private:
+  friend class ConnectionServer;
+  friend class ConnectionStream;
+  int sock_ = -1;
+  bool close_ = false, timed_out_ = false, headers_too_large_ = false;
+  bool client_gone_ = false, write_failed_ = false;
+  bool buffered_ = false;  // bytes of a next request wait in the stream's buffer
+};
+
+class ConnectionServer : public httplib::Server {
+ public:
+  explicit ConnectionServer(ConnectionLimits limits);
+  ~ConnectionServer() override;
+
+  // Called on the worker thread when a request's first byte arrives, before httplib parses it.
+  void on_request_start(std::function<void()> f) { request_start_ = std::move(f); }
+  // The complete HTTP reply for a request httplib cannot answer itself: 503 for a connection
+  // refused for want of a free worker (called on the accept thread), 408 for a request line
+  // that did not arrive in time (on the worker). It also logs and counts the reply.
+  void set_unanswered_reply(std::function<std::string(int status)> f) { unanswered_ = std::move(f); }
+  // From now on every reply says Connection: close and idle connections are closed.
+  void drain() { draining_ = true; }
+  bool draining() const { return draining_; }
+  // Draining, or stop() was called: connections close once the requests already sent are done.
+  bool stopping() const;
+
+  std::uint64_t refused_connections() const { return refused_; }
+  std::uint64_t evicted_connections() const { return evicted_; }
+
+ private:
+  class Workers;
+  class Lingerer;
+  bool process_and_close_socket(socket_t sock) override;  // on the accept thread: hand over
+  void serve(int sock);                                    // on a worker: the connection's life
+  void refuse(int sock);
+
+  ConnectionLimits limits_;
+  std::function<void()> request_start_;
+  std::function<std::string(int)> unanswered_;
+  std::atomic<bool> draining_{false};
+  std::atomic<std::uint64_t> refused_{0}, evicted_{0};
+  std::unique_ptr<Lingerer> lingerer_;
+  Workers* workers_ = nullptr;  // owned by httplib's task queue while listening
+};
+
+}  // namespace cbt::server

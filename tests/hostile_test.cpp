@@ -1,0 +1,372 @@
+// A hostile client against the real server, over raw sockets: every reproducer of the
+// hostile-clients issue (malformed bytes, framing, pipelining, slow and idle connections,
+// shutdown with kept connections, clients that leave) with what the server must do instead.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <future>
+#include <regex>
+#include <sstream>
+
+#include <spdlog/sinks/ostream_sink.h>
+
+#include "api/openapi.hpp"
+#include "tests/server_support.hpp"
+
+namespace cbt::test {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// One TCP connection to the server, spoken to byte by byte.
+class Raw {
+ public:
+  explicit Raw(int port) {
+    fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<std::uint16_t>(port));
+    ::inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
+    connected_ = ::connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+  }
+  ~Raw() { ::close(fd_); }
+  bool connected() const { return connected_; }
+  bool send(const std::string& data) {
+    return ::send(fd_, data.data(), data.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(data.size());
+  }
+  void shutdown_write() { ::shutdown(fd_, SHUT_WR); }
+  // Everything that arrives until the server closes (closed() is then true) or `quiet` passes
+  // without a byte.
+  std::string read(std::chrono::milliseconds quiet = std::chrono::milliseconds(2000)) {
+    std::string out;
+    for (;;) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, static_cast<int>(quiet.count())) <= 0) return out;
+      char buf[65536];
+      ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) {
+        closed_ = true;
+        return out;
+      }
+      out.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+  bool closed() const { return closed_; }
+
+ private:
+  int fd_ = -1;
+  bool connected_ = false, closed_ = false;
+};
+
+// The status codes of the replies in `bytes`, in order.
+std::vector<int> statuses(const std::string& bytes) {
+  std::vector<int> out;
+  static const std::regex status_line("HTTP/1\\.1 (\\d{3}) ");
+  for (auto it = std::sregex_iterator(bytes.begin(), bytes.end(), status_line); it != std::sregex_iterator(); ++it)
+    out.push_back(std::stoi((*it)[1]));
+  return out;
+}
+
+const std::string kLivez = "GET /livez HTTP/1.1\r\nHost: t\r\n\r\n";
+const std::string kHidden = "GET /version HTTP/1.1\r\nHost: t\r\n\r\n";
+
+std::string post(const std::string& path, const std::string& body, const std::string& headers = "") {
+  return "POST " + path + " HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\nContent-Length: " +
+         std::to_string(body.size()) + "\r\n" + headers + "\r\n" + body;
+}
+
+std::string metrics_of(const Running& s) { return s.client().Get("/metrics")->body; }
+
+// spdlog's lines, captured while a test runs, in the format the configuration asks for.
+class CapturedLog {
+ public:
+  explicit CapturedLog(const std::string& format) {
+    auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(out_, true);
+    previous_ = spdlog::default_logger();
+    spdlog::set_default_logger(std::make_shared<spdlog::logger>("captured", sink));
+    server::ServeConfig c;
+    c.log_format = format;
+    server::configure_logging(c);
+  }
+  ~CapturedLog() {
+    spdlog::set_default_logger(previous_);
+    server::ServeConfig c;
+    server::configure_logging(c);
+  }
+  std::vector<std::string> lines() const {
+    std::vector<std::string> out;
+    std::istringstream in(out_.str());
+    for (std::string l; std::getline(in, l);) out.push_back(l);
+    return out;
+  }
+
+ private:
+  std::ostringstream out_;
+  std::shared_ptr<spdlog::logger> previous_;
+};
+
+TEST(Hostile, JsonLogsSurviveInvalidUtf8AndNewlinesInPaths) {
+  CapturedLog log("json");
+  Running s;
+  spdlog::set_level(spdlog::level::info);  // Running lowers it to warn
+  for (const char* path : {"/%ff", "/%c3", "/a%0ab", "/%22%7d"}) {
+    Raw c(s.port());
+    ASSERT_TRUE(c.send(std::string("GET ") + path + " HTTP/1.1\r\nHost: t\r\nConnection: close\r\n\r\n"));
+    EXPECT_EQ(statuses(c.read()), std::vector<int>{404}) << path;
+  }
+  EXPECT_EQ(s.client().Get("/livez")->status, 200);  // still serving
+  std::vector<std::string> access;
+  for (const std::string& l : log.lines()) {
+    auto j = nlohmann::json::parse(l, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << l;
+    if (j["msg"] == "access" && j["path"] != "/livez") access.push_back(j["path"]);
+  }
+  ASSERT_EQ(access.size(), 4u);
+  EXPECT_EQ(access[0], "/\xef\xbf\xbd");  // U+FFFD for the invalid byte
+  EXPECT_EQ(access[2], "/a\nb");
+}
+
+TEST(Hostile, TextLogsCannotBeForgedByANewlineInThePath) {
+  CapturedLog log("text");
+  Running s;
+  spdlog::set_level(spdlog::level::info);
+  Raw c(s.port());
+  ASSERT_TRUE(c.send("GET /x%0a2026-01-01T00:00:00.000+00:00%20info%20access%20status=200 HTTP/1.1\r\nHost: t\r\n"
+                     "Connection: close\r\n\r\n"));
+  EXPECT_EQ(statuses(c.read()), std::vector<int>{404});
+  int forged = 0, escaped = 0;
+  for (const std::string& l : log.lines()) {
+    forged += l.rfind("2026-01-01", 0) == 0;
+    escaped += l.find(" access ") != std::string::npos && l.find("path=\"/x\\n2026-01-01") != std::string::npos;
+  }
+  EXPECT_EQ(forged, 0);
+  EXPECT_EQ(escaped, 1);
+}
+
+TEST(Hostile, PipelinedRequestsAreAllAnsweredInOrder) {
+  Running s;
+  Raw c(s.port());
+  std::string burst;
+  for (int i = 0; i < 5; ++i) burst += kLivez;
+  burst += kHidden;
+  ASSERT_TRUE(c.send(burst));
+  std::string replies = c.read(std::chrono::milliseconds(500));
+  EXPECT_EQ(statuses(replies), std::vector<int>(6, 200));
+  EXPECT_NE(replies.rfind("\"version\""), std::string::npos);
+}
+
+// A body the server did not read must never be parsed as a request of its own.
+TEST(Hostile, AnUnreadBodyIsNeverTakenForTheNextRequest) {
+  server::ServeConfig config;
+  config.limits.max_body_bytes = 4096;
+  Running s(config);
+  {
+    Raw c(s.port());
+    ASSERT_TRUE(c.send("POST /requirements HTTP/1.1\r\nHost: t\r\nContent-Type: text/plain\r\nContent-Length: " +
+                       std::to_string(kHidden.size()) + "\r\n\r\n" + kHidden));
+    std::string r = c.read();
+    EXPECT_EQ(statuses(r), std::vector<int>{415});
+    EXPECT_NE(r.find("Connection: close"), std::string::npos);
+    EXPECT_TRUE(c.closed());
+  }
+  {
+    Raw c(s.port());
+    ASSERT_TRUE(c.send("POST /requirements HTTP/1.1\r\nHost: t\r\nContent-Length: 9999\r\n\r\n" + kHidden));
+    EXPECT_EQ(statuses(c.read()), std::vector<int>{413});
+    EXPECT_TRUE(c.closed());
+  }
+  {
+    Raw c(s.port());  // a POST without any length: what follows cannot be a body
+    ASSERT_TRUE(c.send("POST /validate HTTP/1.1\r\nHost: t\r\n\r\n" + kHidden));
+    EXPECT_EQ(statuses(c.read()), std::vector<int>{411});
+    EXPECT_TRUE(c.closed());
+  }
+}
+
+TEST(Hostile, AmbiguousFramingIsRefusedAndTheConnectionClosed) {
+  Running s;
+  const std::vector<std::pair<std::string, int>> cases = {
+      {"Content-Length: 5\r\nTransfer-Encoding: chunked\r\n\r\n0\r\n\r\n", 400},
+      {"Content-Length: 2\r\nContent-Length: 40\r\n\r\n{}", 400},
+      {"Content-Length: 2\r\nContent-Length: 2\r\n\r\n{}", 400},
+      {"Content-Length: +2\r\n\r\n{}", 400},
+      {"Transfer-Encoding: gzip, chunked\r\n\r\n0\r\n\r\n", 501},
+  };
+  for (const auto& [rest, status] : cases) {
+    Raw c(s.port());
+    ASSERT_TRUE(c.send("POST /validate HTTP/1.1\r\nHost: t\r\n" + rest + kHidden));
+    EXPECT_EQ(statuses(c.read()), std::vector<int>{status}) << rest;
+    EXPECT_TRUE(c.closed()) << rest;
+  }
+}
+
+TEST(Hostile, AShortBodyIsNotSolved) {
+  server::ServeConfig config;
+  config.read_timeout_s = 1;
+  Running s(config);
+  {
+    Raw c(s.port());  // the client gives up: the body ends early
+    ASSERT_TRUE(c.send("POST /requirements HTTP/1.1\r\nHost: t\r\nContent-Length: 100\r\n\r\n{\"tree\": 1}"));
+    c.shutdown_write();
+    std::string r = c.read();
+    EXPECT_EQ(statuses(r), std::vector<int>{400});
+    EXPECT_NE(r.find("the body ended before its announced length"), std::string::npos) << r;
+  }
+  {
+    Raw c(s.port());  // the client waits: the rest never comes
+    auto started = Clock::now();
+    ASSERT_TRUE(c.send("POST /requirements HTTP/1.1\r\nHost: t\r\nContent-Length: 100\r\n\r\n{\"tree\": 1}"));
+    std::string r = c.read(std::chrono::milliseconds(5000));
+    EXPECT_EQ(statuses(r), std::vector<int>{408});
+    EXPECT_TRUE(c.closed());
+    EXPECT_LT(Clock::now() - started, std::chrono::seconds(4));
+  }
+  EXPECT_EQ(metrics_of(s).find("route=\"/requirements\",status=\"200\""), std::string::npos);
+}
+
+TEST(Hostile, HeadersHaveASizeLimitAndADeadline) {
+  server::ServeConfig config;
+  config.header_timeout_s = 1;
+  config.max_header_bytes = 16384;
+  Running s(config);
+  {
+    Raw c(s.port());
+    std::string flood = "GET /livez HTTP/1.1\r\nHost: t\r\n";
+    for (int i = 0; i < 64; ++i) flood += "X-Pad: " + std::string(8000, 'a') + "\r\n";
+    c.send(flood + "\r\n");
+    EXPECT_EQ(statuses(c.read()), std::vector<int>{431});
+  }
+  {
+    Raw c(s.port());  // slowloris: a header byte every 200 ms never finishes within 1 s
+    auto started = Clock::now();
+    std::string head = "GET /livez HTTP/1.1\r\nHost: t\r\nX-Slow: ";
+    std::string got;
+    for (int i = 0; i < 20 && got.empty(); ++i) {
+      c.send(head.substr(0, 1));
+      head.erase(0, 1);
+      if (head.empty()) head = "a";
+      got = c.read(std::chrono::milliseconds(200));
+    }
+    EXPECT_EQ(statuses(got), std::vector<int>{408});
+    EXPECT_LT(Clock::now() - started, std::chrono::milliseconds(2500));
+  }
+}
+
+TEST(Hostile, RangeHeadersDoNotMultiplyAReply) {
+  Running s;
+  Raw c(s.port());
+  std::string ranges = "bytes=0-0";
+  for (int i = 1; i < 200; ++i) ranges += "," + std::to_string(i) + "-" + std::to_string(i);
+  ASSERT_TRUE(c.send("GET /openapi.json HTTP/1.1\r\nHost: t\r\nRange: " + ranges + "\r\nConnection: close\r\n\r\n"));
+  std::string r = c.read();
+  EXPECT_EQ(statuses(r), std::vector<int>{200});
+  EXPECT_EQ(r.find("multipart/byteranges"), std::string::npos);
+  EXPECT_LT(r.size(), api::openapi_document().size() + 1024);
+}
+
+// An error httplib raises before routing is logged and counted as itself, not with the id,
+// route and duration of the request before it on the same thread.
+TEST(Hostile, ErrorsBeforeRoutingAreCountedAsThemselves) {
+  Running s;
+  Raw c(s.port());
+  ASSERT_TRUE(c.send(post("/validate", paper())));
+  std::string first = c.read(std::chrono::milliseconds(300));
+  ASSERT_EQ(statuses(first), std::vector<int>{200});
+  ASSERT_TRUE(c.send("BREW /pot HTCPCP/1.0\r\n\r\n"));
+  std::string second = c.read();
+  EXPECT_EQ(statuses(second), std::vector<int>{400});
+  auto id = [](const std::string& r) { return r.substr(r.find("X-Request-Id: ") + 14, 16); };
+  EXPECT_NE(id(first), id(second));
+  std::string m = metrics_of(s);
+  EXPECT_NE(m.find("cbtreq_requests_total{route=\"other\",status=\"400\"} 1"), std::string::npos) << m;
+  EXPECT_EQ(m.find("cbtreq_requests_total{route=\"/validate\",status=\"400\"}"), std::string::npos) << m;
+}
+
+TEST(Hostile, MediaTypesAreCaseInsensitive) {
+  Running s;
+  for (const char* type : {"Application/JSON", "APPLICATION/JSON; charset=UTF-8", "application/problem+JSON"}) {
+    auto r = s.client().Post("/validate", paper(), type);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200) << type;
+  }
+}
+
+// Connections beyond the workers: an idle keep-alive connection is closed to make room; when
+// every connection is busy, the newcomer gets 503 at once instead of waiting unanswered.
+TEST(Hostile, ConnectionsBeyondTheWorkersAreAnsweredAtOnce) {
+  server::ServeConfig config;
+  config.http_threads = 4;
+  config.header_timeout_s = 3;
+  Running s(config);
+  std::vector<std::unique_ptr<Raw>> idle;
+  for (int i = 0; i < 8; ++i) {  // each served once, then idle on keep-alive
+    idle.push_back(std::make_unique<Raw>(s.port()));
+    ASSERT_TRUE(idle.back()->send(kLivez));
+    EXPECT_EQ(statuses(idle.back()->read(std::chrono::milliseconds(1000))), std::vector<int>{200}) << i;
+  }
+  auto probe = s.client();
+  probe.set_read_timeout(2, 0);
+  EXPECT_EQ(probe.Get("/livez")->status, 200);
+  std::vector<std::unique_ptr<Raw>> busy;  // mid-header, so not idle: nothing to close
+  for (int i = 0; i < 4; ++i) {
+    busy.push_back(std::make_unique<Raw>(s.port()));
+    busy.back()->send("GET /livez HTTP/1.1\r\n");
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  Raw refused(s.port());
+  auto started = Clock::now();
+  std::string r = refused.read(std::chrono::milliseconds(1000));
+  EXPECT_EQ(statuses(r), std::vector<int>{503});
+  EXPECT_NE(r.find("too-many-connections"), std::string::npos);
+  EXPECT_LT(Clock::now() - started, std::chrono::milliseconds(500));
+  busy.clear();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(probe.Get("/livez")->status, 200);
+}
+
+// SIGTERM with keep-alive clients: the in-flight reply says Connection: close, and a request
+// that was sent on a kept connection is answered, not dropped.
+TEST(Hostile, DrainingClosesKeptConnectionsWithoutDroppingRequests) {
+  const int k = chain_taking(std::chrono::milliseconds(500));
+  Running s;
+  Raw inflight(s.port());
+  ASSERT_TRUE(inflight.send(post("/requirements", chain(k, 600'000))));
+  Raw kept(s.port());
+  ASSERT_TRUE(kept.send(kLivez));
+  ASSERT_EQ(statuses(kept.read(std::chrono::milliseconds(500))), std::vector<int>{200});
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  s.server().drain();
+  ASSERT_TRUE(kept.send(post("/requirements", paper()) + kLivez));
+  std::string late = kept.read();
+  EXPECT_EQ(statuses(late), (std::vector<int>{503, 200}));
+  EXPECT_NE(late.find("shutting-down"), std::string::npos);
+  EXPECT_NE(late.find("Connection: close"), std::string::npos);
+  std::string reply = inflight.read(std::chrono::milliseconds(60'000));
+  EXPECT_EQ(statuses(reply), std::vector<int>{200});
+  EXPECT_NE(reply.find("Connection: close"), std::string::npos);
+}
+
+// A client that leaves before its answer is written is counted as 499, not as a 200 it never got.
+TEST(Hostile, AReplyTheClientLeftBeforeIsNotCountedAsDelivered) {
+  const int k = chain_taking(std::chrono::milliseconds(300));
+  Running s;
+  {
+    Raw c(s.port());
+    ASSERT_TRUE(c.send(post("/requirements", chain(k, 600'000))));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    c.shutdown_write();
+  }
+  for (int i = 0; i < 600; ++i) {
+    if (metrics_of(s).find("status=\"499\"") != std::string::npos) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  std::string m = metrics_of(s);
+  EXPECT_NE(m.find("cbtreq_requests_total{route=\"/requirements\",status=\"499\"} 1"), std::string::npos) << m;
+  EXPECT_EQ(m.find("cbtreq_requests_total{route=\"/requirements\",status=\"200\"}"), std::string::npos) << m;
+}
+
+}  // namespace
+}  // namespace cbt::test

@@ -1,0 +1,97 @@
+// The real server for tests: in-process on an ephemeral loopback port, with the documents the
+// server tests send. Shared by server_test.cpp and hostile_test.cpp.
+#pragma once
+
+#include <chrono>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "server/config.hpp"
+#include "server/http_server.hpp"
+#include "server/qe_child.hpp"
+#include "tests/support.hpp"
+
+namespace cbt::test {
+
+using nlohmann::json;
+
+inline std::string paper() {
+  std::ifstream in(std::string(CBTREQ_SOURCE_DIR) + "/examples/paper.json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A chain of k fallbacks: R has 2^k prime cubes, so its cost is set by k (on the project's
+// machine k = 14 took ~1.7 s, k = 16 ~28 s): slow solves that need no sleeping handler.
+inline std::string chain(int k, std::uint64_t timeout_ms) {
+  return fallback_chain_document(k, R"({"timeout_ms": )" + std::to_string(timeout_ms) + R"(, "max_cubes": 100000})");
+}
+
+// The shortest chain whose solve takes at least `at_least` in this build: a sanitizer build is
+// tens of times slower than a release build, so a fixed k is either instant or endless in one.
+inline int chain_taking(std::chrono::milliseconds at_least) {
+  for (int k = 6;; ++k) {
+    api::Request req = parse_ok(chain(k, 600'000));
+    auto started = std::chrono::steady_clock::now();
+    solve(req.model, req.options);
+    if (k == 16 || std::chrono::steady_clock::now() - started >= at_least) return k;
+  }
+}
+
+// Starts the server on a free port, waits until it answers, and stops and joins it at the end.
+class Running {
+ public:
+  explicit Running(server::ServeConfig config = {}) {
+    server::set_child_executable(CBTREQ_BIN);  // qe solves spawn the real binary, not this test
+    config.port = 0;
+    if (config.solver_threads == 0) config.solver_threads = 2;
+    spdlog::set_level(spdlog::level::warn);
+    server_ = std::make_unique<server::HttpServer>(config);
+    port_ = server_->bind();
+    EXPECT_GT(port_, 0);
+    thread_ = std::thread([this] { server_->run(); });
+    for (int i = 0; i < 200; ++i) {
+      if (auto r = client().Get("/livez"); r && r->status == 200) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ADD_FAILURE() << "server did not come up";
+  }
+  ~Running() {
+    server_->stop();
+    if (thread_.joinable()) thread_.join();
+  }
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_read_timeout(60, 0);
+    return c;
+  }
+  int port() const { return port_; }
+  server::HttpServer& server() { return *server_; }
+  std::thread& thread() { return thread_; }
+
+ private:
+  std::unique_ptr<server::HttpServer> server_;
+  int port_ = -1;
+  std::thread thread_;
+};
+
+inline json problem_of(const httplib::Result& r, int status) {
+  EXPECT_TRUE(r) << httplib::to_string(r.error());
+  if (!r) return {};
+  EXPECT_EQ(r->status, status) << r->body;
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json") << status;
+  EXPECT_TRUE(r->has_header("X-Request-Id"));
+  auto j = json::parse(r->body);
+  EXPECT_EQ(j["status"], status);
+  return j;
+}
+
+}  // namespace cbt::test
