@@ -61,8 +61,10 @@ inline constexpr std::uint64_t kMaxPaperSize = 20'000'000;
 struct SmtlibResult { Status status; std::string script; std::string message; };
 SmtlibResult encode_smtlib(const Model& model, std::uint64_t timeout_ms, std::size_t max_bytes);
 
-// formula.cpp: a factored formula equivalent to an irredundant DNF.
-Formula factor(const std::vector<Cube>& dnf);
+// formula.cpp: a factored formula equivalent to an irredundant DNF. Throws TimeoutError past
+// the deadline.
+class Deadline;
+Formula factor(const std::vector<Cube>& dnf, const Deadline& deadline);
 
 // formula.cpp: the value of a formula / DNF under a full assignment of the conditions.
 bool evaluate(const Formula& f, const std::vector<bool>& state);

@@ -3,8 +3,10 @@
 // minimum; equivalent to the DNF by construction (distributivity), and the tests evaluate both.
 #include <algorithm>
 #include <map>
+#include <set>
 
 #include "core/core.hpp"
+#include "core/deadline.hpp"
 
 namespace cbt {
 namespace {
@@ -34,39 +36,55 @@ Formula conjunction(const Cube& cube) {
 
 }  // namespace
 
-Formula factor(const std::vector<Cube>& dnf) {
+// One level: the cubes are split by the most frequent literal (ties: the smallest), the cubes
+// holding it factored under it (recursion as deep as the longest cube), the rest split again
+// in a loop. Literal counts are kept up to date as cubes leave, ordered by (count desc, literal),
+// so each split costs the cubes it moves, not the whole DNF again.
+Formula factor(const std::vector<Cube>& dnf, const Deadline& deadline) {
   if (dnf.empty()) return constant(false);
   if (dnf.size() == 1) return conjunction(dnf[0]);
   for (const Cube& c : dnf)
     if (c.empty()) return constant(true);
   std::map<Lit, std::size_t> count;
-  for (const Cube& c : dnf)
-    for (Lit l : c) ++count[l];
-  auto best = std::max_element(count.begin(), count.end(),
-                               [](const auto& a, const auto& b) { return a.second < b.second; });
-  if (best->second < 2) {
-    std::vector<Formula> parts;
-    for (const Cube& c : dnf) parts.push_back(conjunction(c));
-    return join(Formula::Kind::disjunction, std::move(parts));
-  }
-  const Lit pivot = best->first;
-  std::vector<Cube> with, without;
-  for (const Cube& c : dnf) {
-    if (std::binary_search(c.begin(), c.end(), pivot)) {
-      Cube rest;
-      for (Lit l : c)
-        if (l != pivot) rest.push_back(l);
-      with.push_back(std::move(rest));
-    } else {
-      without.push_back(c);
+  std::map<Lit, std::vector<std::size_t>> holders;  // the cubes holding each literal
+  for (std::size_t i = 0; i < dnf.size(); ++i)
+    for (Lit l : dnf[i]) {
+      ++count[l];
+      holders[l].push_back(i);
     }
+  auto by_count = [](const std::pair<std::size_t, Lit>& a, const std::pair<std::size_t, Lit>& b) {
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  };
+  std::set<std::pair<std::size_t, Lit>, decltype(by_count)> order(by_count);
+  for (const auto& [l, n] : count) order.insert({n, l});
+  std::vector<bool> gone(dnf.size(), false);
+  std::size_t left = dnf.size();
+  std::vector<Formula> parts;
+  while (left > 0 && order.begin()->first >= 2) {
+    deadline.throw_if_expired();
+    const Lit pivot = order.begin()->second;
+    std::vector<Cube> with;
+    for (std::size_t i : holders[pivot]) {
+      if (gone[i]) continue;
+      gone[i] = true;
+      --left;
+      Cube rest;
+      for (Lit l : dnf[i]) {
+        auto& n = count[l];
+        order.erase({n, l});
+        if (--n > 0) order.insert({n, l});
+        if (l != pivot) rest.push_back(l);
+      }
+      with.push_back(std::move(rest));
+    }
+    Formula inner = factor(with, deadline);
+    parts.push_back(inner.kind == Formula::Kind::constant && inner.value
+                        ? literal(pivot)
+                        : join(Formula::Kind::conjunction, {literal(pivot), std::move(inner)}));
   }
-  Formula inner = factor(with);
-  Formula term = inner.kind == Formula::Kind::constant && inner.value
-                     ? literal(pivot)
-                     : join(Formula::Kind::conjunction, {literal(pivot), std::move(inner)});
-  if (without.empty()) return term;
-  return join(Formula::Kind::disjunction, {std::move(term), factor(without)});
+  for (std::size_t i = 0; i < dnf.size(); ++i)
+    if (!gone[i]) parts.push_back(conjunction(dnf[i]));
+  return join(Formula::Kind::disjunction, std::move(parts));
 }
 
 bool evaluate(const Formula& f, const std::vector<bool>& state) {

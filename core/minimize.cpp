@@ -335,6 +335,7 @@ std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, St
     }
     Cube kept;
     for (std::size_t k = 0; k < cube.size(); ++k) {
+      deadline.throw_if_expired();  // each step copies rows: too long to count between checks
       const std::uint64_t* holding = columns.column(mz.literal(cube[k]));
       for (std::size_t w = 0; w < rw; ++w) blocked[w] = covered[w] | before[w] | later[(k + 1) * rw + w] | holding[w];
       Cube flipped = kept;
@@ -396,6 +397,7 @@ std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, St
   const Columns all_columns(all);
   std::vector<std::uint64_t> dropped(all_columns.row_words(), 0);
   for (std::size_t i = 0; i < primes.size(); ++i) {  // is it covered by the others still kept?
+    deadline.throw_if_expired();
     const std::vector<std::uint64_t> p = mz.bits(primes[i]);
     std::vector<std::uint64_t> blocked = all_columns.contradicting(p.data());
     for (std::size_t w = 0; w < blocked.size(); ++w) blocked[w] |= dropped[w];

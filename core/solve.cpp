@@ -89,7 +89,7 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
     res.stats.cubes_found = cubes.size();
     Requirements& r = res.requirements;
     r.dnf = minimize(std::move(cubes), deadline, res.stats);
-    r.formula = factor(r.dnf);
+    r.formula = factor(r.dnf, deadline);
     r.satisfiable = !r.dnf.empty();
     r.valid = r.dnf.size() == 1 && r.dnf[0].empty();
     res.stats.cubes_final = r.dnf.size();

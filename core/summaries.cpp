@@ -77,12 +77,6 @@ class PairSet {
     alive_[i] = false;
   }
   std::size_t bytes() const { return bits_.capacity() * sizeof(Word) + slots_.capacity() * 4 + alive_.capacity() / 8; }
-  PairSet compacted() const {
-    PairSet out(w_);
-    for (std::size_t i = 0; i < rows(); ++i)
-      if (alive_[i]) out.insert(row(i));
-    return out;
-  }
 
  private:
   std::size_t mask() const { return slots_.size() - 1; }
@@ -122,6 +116,7 @@ class Summarizer {
     limit_ = std::min(walk_limit_, kNodeLimit);
     std::size_t held = 0;  // bytes of the summaries kept: the children of nodes that got none
     for (std::size_t id = m_.nodes.size(); id-- > 0;) {
+      deadline_.throw_if_expired();  // a node's summary is small work, but there may be 100,000
       const Node& node = m_.nodes[id];
       bool children_summarized = std::all_of(node.children.begin(), node.children.end(),
                                              [&](NodeId c) { return summary[c].has_value(); });
@@ -251,8 +246,10 @@ class Summarizer {
       case NodeType::fallback:
         for (NodeId c : node.children) {
           const PairSet& s = *summary[c];
-          for (std::size_t i = 0; i < s.rows(); ++i)
+          for (std::size_t i = 0; i < s.rows(); ++i) {
+            tick(8 * w_);
             if (s.alive(i)) out.insert(s.row(i));
+          }
           if (unreduced_too_big(out)) return std::nullopt;
         }
         return reduced(std::move(out));
@@ -326,11 +323,14 @@ class Summarizer {
   // nothing reads any more merge.
   std::optional<PairSet> projected(const PairSet& s, const PairSet& after) {
     std::vector<Word> read(w_, 0), row(4 * w_);
-    for (std::size_t i = 0; i < after.rows(); ++i)
+    for (std::size_t i = 0; i < after.rows(); ++i) {
+      tick(2 * w_);
       if (after.alive(i))
         for (std::size_t k = 0; k < w_; ++k) read[k] |= after.row(i)[k] | after.row(i)[w_ + k];
+    }
     PairSet out(w_);
     for (std::size_t i = 0; i < s.rows(); ++i) {
+      tick(12 * w_);
       if (!s.alive(i)) continue;
       std::copy_n(s.row(i), 4 * w_, row.begin());
       normalize(row.data(), read.data());
@@ -349,7 +349,7 @@ class Summarizer {
       const Word* x = a.row(i);
       for (std::size_t j = 0; j < b.rows(); ++j) {
         if (!b.alive(j)) continue;
-        if ((++steps_ & 4095) == 0) deadline_.throw_if_expired();
+        tick(4 * w_);
         const Word* y = b.row(j);
         bool runs = true;
         for (std::size_t k = 0; k < w && runs; ++k) {
@@ -372,6 +372,17 @@ class Summarizer {
     return reduced(std::move(out));
   }
 
+  // Counts `words` of work and looks at the deadline every kCheckWords of them: a step's cost
+  // grows with the row width (4W words), so counting steps alone let checks drift 100 ms apart
+  // on wide rows.
+  void tick(std::size_t words) {
+    work_ += words;
+    if (work_ < next_check_) return;
+    next_check_ = work_ + kCheckWords;
+    deadline_.throw_if_expired();
+  }
+  static constexpr std::size_t kCheckWords = std::size_t(1) << 14;
+
   bool unreduced_too_big(const PairSet& s) const {
     return s.live() > kRawFactor * limit_ || s.live() * 4 * w_ * sizeof(Word) > kMaxSummaryBytes;
   }
@@ -382,7 +393,12 @@ class Summarizer {
     drop_subsumed(s);
     stats_.summary_pairs = std::max<std::uint64_t>(stats_.summary_pairs, s.live());
     if (s.live() > limit_) return std::nullopt;
-    return s.compacted();
+    PairSet out(w_);
+    for (std::size_t i = 0; i < s.rows(); ++i) {
+      tick(8 * w_);
+      if (s.alive(i)) out.insert(s.row(i));
+    }
+    return out;
   }
 
   // Merges (x & v, e1) with (x & !v, e2) as the header describes, until no pair merges.
@@ -395,12 +411,12 @@ class Summarizer {
       std::size_t i = work.back();
       work.pop_back();
       if (!s.alive(i)) continue;
-      if ((++steps_ & 1023) == 0) deadline_.throw_if_expired();
       const Word* x = s.row(i);
       for (std::size_t k = 0; k < 2 * w && s.alive(i); ++k) {
         // v occurs in r with the polarity of word k; P/N: the offsets of that polarity and the other.
         const std::size_t rP = k < w ? 0 : w, rN = w - rP, word = k % w;
         for (Word bits = x[k]; bits && s.alive(i); bits &= bits - 1) {
+          tick(12 * w);  // a copy and up to two lookups of a row
           Word v = bits & (~bits + 1);
           std::copy_n(x, 4 * w, partner.begin());
           partner[rP + word] ^= v;
@@ -442,12 +458,13 @@ class Summarizer {
     for (std::size_t i : order)
       for (std::size_t k = 0; k < 2 * w; ++k) sizes[i] += std::popcount(s.row(i)[k]);
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      tick(2 * w);
       const Word *x = s.row(a) + 2 * w, *y = s.row(b) + 2 * w;
       auto order = std::lexicographical_compare_three_way(x, x + 2 * w, y, y + 2 * w);
       return order != 0 ? order < 0 : sizes[a] < sizes[b];
     });
     auto inside = [&](std::size_t small, std::size_t big) {
-      if ((++steps_ & 4095) == 0) deadline_.throw_if_expired();
+      tick(2 * w);
       const Word *x = s.row(big), *y = s.row(small);
       for (std::size_t q = 0; q < 2 * w; ++q)
         if (y[q] & ~x[q]) return false;
@@ -529,7 +546,7 @@ class Summarizer {
   std::vector<CondId> cond_;                       // bit -> condition
   std::size_t w_ = 1;
   std::vector<Word> live_;
-  std::size_t steps_ = 0;
+  std::size_t work_ = 0, next_check_ = 0;  // words touched, and when to look at the clock next
   // drop_subsumed's index, kept between calls: literal -> uses in a group, pairs filed under it.
   std::vector<std::uint32_t> frequency_;
   std::vector<std::vector<std::uint32_t>> filed_;
