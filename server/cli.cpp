@@ -8,6 +8,7 @@
 #include <z3.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <optional>
 
@@ -37,7 +38,7 @@ constexpr const char* kUsage =
     "  validate FILE|-  parse and model-check only; print what POST /validate returns\n"
     "  encode FILE|-    print the paper's encoding of a CBT as SMT-LIB2\n"
     "  serve [flags]    run the HTTP service (cbtreq serve --help lists the flags)\n"
-    "  probe URL        exit 0 when URL/readyz answers 200 (container health checks)\n"
+    "  probe [URL]      exit 0 when URL/readyz answers 200 (container health checks)\n"
     "\n"
     "options:\n"
     "  --help           this text (also after a command)\n"
@@ -66,9 +67,10 @@ constexpr const char* kValidateUsage =
     "exit codes: 0 valid, 1 internal error, 2 invalid input\n";
 
 constexpr const char* kProbeUsage =
-    "usage: cbtreq probe URL\n"
+    "usage: cbtreq probe [URL]\n"
     "\n"
-    "GETs URL/readyz (URL like http://127.0.0.1:8080) and exits 0 when it answers 200, 1 otherwise.\n";
+    "GETs URL/readyz (URL like http://127.0.0.1:8080; by default 127.0.0.1 at the port\n"
+    "CBTREQ_PORT names, 8080 without it) and exits 0 when it answers 200, 1 otherwise.\n";
 
 constexpr const char* kEncodeUsage =
     "usage: cbtreq encode FILE|-\n"
@@ -201,13 +203,15 @@ int run_probe(const std::vector<std::string>& args) {
     std::cout << kProbeUsage;
     return 0;
   }
-  if (args.size() != 1) return usage_error("probe takes one URL", "probe");
-  httplib::Client client(args[0]);
+  if (args.size() > 1) return usage_error("probe takes one URL", "probe");
+  const char* port = std::getenv("CBTREQ_PORT");
+  const std::string url = args.empty() ? std::string("http://127.0.0.1:") + (port && *port ? port : "8080") : args[0];
+  httplib::Client client(url);
   client.set_connection_timeout(2, 0);
   client.set_read_timeout(5, 0);
   auto res = client.Get("/readyz");
   if (res && res->status == 200) return 0;
-  std::cerr << "cbtreq: probe " << args[0] << "/readyz: "
+  std::cerr << "cbtreq: probe " << url << "/readyz: "
             << (res ? "status " + std::to_string(res->status) : httplib::to_string(res.error())) << "\n";
   return 1;
 }

@@ -14,6 +14,7 @@
 #include <deque>
 #include <mutex>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 namespace cbt::server {
@@ -261,6 +262,11 @@ class ConnectionServer::Workers final : public httplib::TaskQueue {
     for (auto& t : threads_) t.join();
   }
 
+  std::pair<std::size_t, std::size_t> open_and_idle() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return {busy_ + queue_.size(), idle_};
+  }
+
   // Takes the socket if a worker is free or an idle connection can be closed for it.
   bool submit(int sock) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -357,6 +363,14 @@ ConnectionServer::ConnectionServer(ConnectionLimits limits)
 }
 
 ConnectionServer::~ConnectionServer() = default;
+
+ConnectionServer::Counts ConnectionServer::counts() const {
+  Counts c;
+  if (workers_ && is_running()) std::tie(c.open, c.idle) = workers_->open_and_idle();
+  c.refused = refused_;
+  c.evicted = evicted_;
+  return c;
+}
 
 bool ConnectionServer::stopping() const { return draining_ || svr_sock_ == INVALID_SOCKET; }
 

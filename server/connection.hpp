@@ -82,8 +82,11 @@ class ConnectionServer : public httplib::Server {
   // Draining, or stop() was called: connections close once the requests already sent are done.
   bool stopping() const;
 
-  std::uint64_t refused_connections() const { return refused_; }
-  std::uint64_t evicted_connections() const { return evicted_; }
+  struct Counts {
+    std::size_t open = 0, idle = 0;           // served now; of them, waiting for a next request
+    std::uint64_t refused = 0, evicted = 0;  // since start: 503 at once; idle ones closed for room
+  };
+  Counts counts() const;
 
  private:
   class Workers;

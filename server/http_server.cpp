@@ -161,6 +161,11 @@ int HttpServer::bind() {
   return http_->bind_to_port(config_.host, config_.port) ? config_.port : -1;
 }
 
+std::array<std::uint64_t, 4> HttpServer::connections() const {
+  const ConnectionServer::Counts c = http_->counts();
+  return {c.open, c.idle, c.refused, c.evicted};
+}
+
 bool HttpServer::run() { return http_->listen_after_bind(); }
 void HttpServer::stop() { http_->stop(); }
 void HttpServer::drain() { http_->drain(); }
@@ -378,7 +383,9 @@ void HttpServer::get_ready(const httplib::Request&, httplib::Response& res) {
 }
 
 void HttpServer::get_metrics(const httplib::Request&, httplib::Response& res) {
-  res.set_content(metrics_.render(cache_ ? std::optional(cache_->counts()) : std::nullopt),
+  const ConnectionServer::Counts c = http_->counts();
+  res.set_content(metrics_.render(cache_ ? std::optional(cache_->counts()) : std::nullopt,
+                                  {c.open, c.idle, c.refused, c.evicted}),
                   "text/plain; version=0.0.4; charset=utf-8");
 }
 

@@ -7,7 +7,9 @@
 // most --queue wait, the rest get 503 at once). Each slot keeps its own Z3 workspace.
 #pragma once
 
+#include <array>
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
@@ -43,6 +45,8 @@ class HttpServer {
   void stop();           // stops accepting; run() returns once in-flight requests are done
   void drain();          // /readyz answers 503 and replies say Connection: close from now on
   const Metrics& metrics() const { return metrics_; }
+  // Connections open, idle, refused and evicted (server/connection.hpp).
+  std::array<std::uint64_t, 4> connections() const;
 
  private:
   void register_hooks();

@@ -48,7 +48,7 @@ void Metrics::render_histogram(std::string& out, const std::string& name, const 
   out += name + "_count" + braces + " " + std::to_string(h.count) + "\n";
 }
 
-std::string Metrics::render(const std::optional<ResultCache::Counts>& cache) const {
+std::string Metrics::render(const std::optional<ResultCache::Counts>& cache, const Connections& connections) const {
   std::lock_guard lock(mu_);
   std::string out;
   out += "# HELP cbtreq_requests_total HTTP requests answered, by route and status.\n"
@@ -66,6 +66,13 @@ std::string Metrics::render(const std::optional<ResultCache::Counts>& cache) con
   single(out, "cbtreq_timeouts_total", "counter", "Solves stopped by their time budget (504).", timeouts_.load());
   single(out, "cbtreq_rejections_total", "counter",
          "Requests refused because every solver thread and queue slot was taken (503).", rejections_.load());
+  single(out, "cbtreq_connections", "gauge", "Connections being served now.", connections.open);
+  single(out, "cbtreq_connections_idle", "gauge", "Of them, keep-alive connections waiting for a next request.",
+         connections.idle);
+  single(out, "cbtreq_connections_refused_total", "counter",
+         "Connections answered 503 at once because every connection worker was busy.", connections.refused);
+  single(out, "cbtreq_connections_evicted_total", "counter",
+         "Idle keep-alive connections closed to make room for a new connection.", connections.evicted);
   if (!cache) return out;
   single(out, "cbtreq_cache_hits_total", "counter", "Requests answered from the result cache.", cache->hits);
   single(out, "cbtreq_cache_misses_total", "counter", "Requests looked up in the result cache and solved.", cache->misses);

@@ -23,7 +23,9 @@ class Metrics {
   void in_flight(int delta) { in_flight_ += delta; }
   std::uint64_t requests_total() const { return requests_total_; }  // every request done so far
   int in_flight_requests() const { return in_flight_; }
-  std::string render(const std::optional<ResultCache::Counts>& cache) const;  // cache: when one is on
+  // Connections open, idle, refused and evicted, from the connection layer.
+  struct Connections { std::uint64_t open, idle, refused, evicted; };
+  std::string render(const std::optional<ResultCache::Counts>& cache, const Connections& connections) const;  // cache: when one is on
 
  private:
   static constexpr std::array<double, 12> kBuckets = {0.001, 0.0025, 0.005, 0.01, 0.025, 0.05,

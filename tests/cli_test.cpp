@@ -158,7 +158,10 @@ TEST(Cli, ProbeFailsWhenNothingAnswers) {
   Outcome r = run(kBin + " probe http://127.0.0.1:1");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("/readyz"), std::string::npos) << r.err;
-  EXPECT_EQ(run(kBin + " probe").exit_code, 2);
+  EXPECT_EQ(run(kBin + " probe http://a http://b").exit_code, 2);
+  Outcome by_port = run("CBTREQ_PORT=1 " + kBin + " probe");  // no URL: 127.0.0.1 at CBTREQ_PORT
+  EXPECT_EQ(by_port.exit_code, 1);
+  EXPECT_NE(by_port.err.find("http://127.0.0.1:1/readyz"), std::string::npos) << by_port.err;
   EXPECT_EQ(run(kBin + " serve --port nope").exit_code, 2);
   Outcome help = run(kBin + " serve --help");
   EXPECT_EQ(help.exit_code, 0);

@@ -54,6 +54,9 @@ class Raw {
       out.append(buf, static_cast<std::size_t>(n));
     }
   }
+  // Reads until `n` replies have arrived whole (each ends with its JSON body's newline), the
+  // server closes, or `limit` passes.
+  std::string replies(std::size_t n, std::chrono::milliseconds limit = std::chrono::milliseconds(10'000));
   bool closed() const { return closed_; }
 
  private:
@@ -67,6 +70,17 @@ std::vector<int> statuses(const std::string& bytes) {
   static const std::regex status_line("HTTP/1\\.1 (\\d{3}) ");
   for (auto it = std::sregex_iterator(bytes.begin(), bytes.end(), status_line); it != std::sregex_iterator(); ++it)
     out.push_back(std::stoi((*it)[1]));
+  return out;
+}
+
+std::string Raw::replies(std::size_t n, std::chrono::milliseconds limit) {
+  std::string out;
+  const auto end = Clock::now() + limit;
+  while (Clock::now() < end && !closed_) {
+    if (statuses(out).size() >= n && !out.empty() && out.back() == '\n') break;
+    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now());
+    out += read(std::min(left, std::chrono::milliseconds(50)));
+  }
   return out;
 }
 
@@ -299,13 +313,14 @@ TEST(Hostile, MediaTypesAreCaseInsensitive) {
 TEST(Hostile, ConnectionsBeyondTheWorkersAreAnsweredAtOnce) {
   server::ServeConfig config;
   config.http_threads = 4;
-  config.header_timeout_s = 3;
+  config.header_timeout_s = 20;
+  config.keep_alive_timeout_s = 30;
   Running s(config);
   std::vector<std::unique_ptr<Raw>> idle;
   for (int i = 0; i < 8; ++i) {  // each served once, then idle on keep-alive
     idle.push_back(std::make_unique<Raw>(s.port()));
     ASSERT_TRUE(idle.back()->send(kLivez));
-    EXPECT_EQ(statuses(idle.back()->read(std::chrono::milliseconds(1000))), std::vector<int>{200}) << i;
+    EXPECT_EQ(statuses(idle.back()->replies(1)), std::vector<int>{200}) << i;
   }
   auto probe = s.client();
   probe.set_read_timeout(2, 0);
@@ -315,15 +330,21 @@ TEST(Hostile, ConnectionsBeyondTheWorkersAreAnsweredAtOnce) {
     busy.push_back(std::make_unique<Raw>(s.port()));
     busy.back()->send("GET /livez HTTP/1.1\r\n");
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  for (int i = 0; i < 1000 && s.server().connections() != std::array<std::uint64_t, 4>{4, 0, 0, s.server().connections()[3]}; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(s.server().connections()[0], 4u);
+  ASSERT_EQ(s.server().connections()[1], 0u);
   Raw refused(s.port());
   auto started = Clock::now();
   std::string r = refused.read(std::chrono::milliseconds(1000));
   EXPECT_EQ(statuses(r), std::vector<int>{503});
   EXPECT_NE(r.find("too-many-connections"), std::string::npos);
   EXPECT_LT(Clock::now() - started, std::chrono::milliseconds(500));
+  EXPECT_EQ(s.server().connections()[2], 1u);  // refused
+  EXPECT_GE(s.server().connections()[3], 5u);  // evicted: 4 for the last idle ones, 1 for the probe at least
   busy.clear();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  for (int i = 0; i < 1000 && s.server().connections()[0] != 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_EQ(probe.Get("/livez")->status, 200);
 }
 
