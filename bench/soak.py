@@ -225,26 +225,18 @@ def qe_mix(args):
     qe_body = with_engine(paper, "qe", 5000)
     allsat_body = chain(12, 20000)
 
-    def allsat_client(tally):
+    def client(tally, kind, body):
         def work(stop):
             while time.monotonic() < stop:
                 t = time.monotonic()
-                status, _ = srv.post("/requirements", allsat_body, timeout=120)
-                tally.add("allsat", status, time.monotonic() - t)
-        return work
-
-    def qe_client(tally):
-        def work(stop):
-            while time.monotonic() < stop:
-                t = time.monotonic()
-                status, _ = srv.post("/requirements", qe_body, timeout=120)
-                tally.add("qe", status, time.monotonic() - t)
+                status, _ = srv.post("/requirements", body, timeout=120)
+                tally.add(kind, status, time.monotonic() - t)
         return work
 
     alone = Tally()
-    run_for(min(60, args.minutes * 60 / 4), [allsat_client(alone)] * 4)
+    run_for(min(60, args.minutes * 60 / 4), [client(alone, "allsat", allsat_body)] * 4)
     mixed = Tally()
-    run_for(args.minutes * 60, [allsat_client(mixed)] * 4 + [qe_client(mixed)] * 4)
+    run_for(args.minutes * 60, [client(mixed, "allsat", allsat_body)] * 4 + [client(mixed, "qe", qe_body)] * 4)
     code = srv.stop()
 
     def p(lat, q):
