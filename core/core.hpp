@@ -54,9 +54,14 @@ Result solve(const Model& model, const Options& options);  // with a workspace o
 // The paper form bigger than this (in variables plus literal occurrences) is refused by the qe
 // engine and by encode_smtlib(): it is quadratic in the tree, and qe case-splits anyway.
 inline constexpr std::uint64_t kMaxPaperSize = 20'000'000;
+// encode_smtlib() writes the paper form from Z3 terms it builds first, at about 650 bytes of
+// memory per unit of the estimate (a 2,000-action sequence over 200 conditions took 2.1 GB and
+// a minute), so /encode refuses far earlier: 400,000 units are about 12 MiB of script, 260 MB
+// and 4 s (bench/RESULTS.md).
+inline constexpr std::uint64_t kMaxEncodeSize = 400'000;
 
 // solve.cpp: the paper form of the encoding as SMT-LIB2. Requires: check(model) is empty.
-// too_large (with a message) when the paper form would exceed kMaxPaperSize or the script
+// too_large (with a message) when the paper form would exceed kMaxEncodeSize or the script
 // max_bytes; timeout when it is not written within timeout_ms. Never a partial script.
 struct SmtlibResult { Status status; std::string script; std::string message; };
 SmtlibResult encode_smtlib(const Model& model, std::uint64_t timeout_ms, std::size_t max_bytes);

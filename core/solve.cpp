@@ -110,8 +110,10 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
 }
 
 SmtlibResult encode_smtlib(const Model& model, std::uint64_t timeout_ms, std::size_t max_bytes) {
-  if (paper_size_estimate(model) > kMaxPaperSize)
-    return {Status::too_large, {}, "the paper form would exceed " + std::to_string(kMaxPaperSize) + " terms"};
+  if (const std::uint64_t size = paper_size_estimate(model); size > kMaxEncodeSize)
+    return {Status::too_large, {},
+            "the paper form would have about " + std::to_string(size) + " terms; an encoding is written for at most " +
+                std::to_string(kMaxEncodeSize) + " (about 12 MiB of SMT-LIB2)"};
   Deadline deadline{std::chrono::milliseconds(timeout_ms)};
   try {
     z3::context ctx;

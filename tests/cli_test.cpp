@@ -209,6 +209,42 @@ TEST(Cli, HostileInputsAndOutputs) {
   EXPECT_EQ(nlohmann::json::parse(eq.out)["engine"], "qe");
 }
 
+// The qe child dies with its parent: SIGKILL of `cbtreq solve --engine qe` leaves no qe-child
+// running (PR_SET_PDEATHSIG), where a forked child used to go on at 100% CPU with ppid 1.
+TEST(Cli, TheQeChildDiesWithItsParent) {
+  std::string doc = fallback_chain_document(14, R"({"engine": "qe", "timeout_ms": 60000, "max_cubes": 100000})");
+  fs::path file = fs::temp_directory_path() / ("cbtreq-qe-" + std::to_string(::getpid()) + ".json");
+  std::ofstream(file) << doc;
+  FILE* p = ::popen((kBin + " solve " + file.string() + " >/dev/null 2>&1 & echo $!").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  int parent = 0;
+  ASSERT_EQ(std::fscanf(p, "%d", &parent), 1);
+  ::pclose(p);
+  auto child_of = [](int pid) {
+    for (const auto& entry : fs::directory_iterator("/proc")) {
+      std::ifstream in(entry.path() / "cmdline");
+      std::string cmd((std::istreambuf_iterator<char>(in)), {});
+      if (cmd == std::string("cbtreq\0qe-child\0", 16) + std::to_string(pid) + '\0')
+        return std::atoi(entry.path().filename().c_str());
+    }
+    return 0;
+  };
+  int child = 0;
+  for (int i = 0; i < 200 && !child; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    child = child_of(parent);
+  }
+  ASSERT_GT(child, 0) << "no qe child appeared";
+  ::kill(parent, SIGKILL);
+  bool gone = false;
+  for (int i = 0; i < 200 && !gone; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    gone = ::kill(child, 0) != 0 || slurp(fs::path("/proc") / std::to_string(child) / "stat").find(" Z ") != std::string::npos;
+  }
+  EXPECT_TRUE(gone) << "the qe child outlived its parent";
+  fs::remove(file);
+}
+
 // The encoding, handed to another solver, has exactly R as its projection on time 0: for the
 // paper's example, R = ObjectFunctioning, so the script is satisfiable with it and not without.
 TEST(Cli, EncodingRecheckedByZ3CommandLine) {

@@ -1,0 +1,65 @@
+// Time and size budgets of the phases that have no solver to interrupt: the summaries, the
+// minimizer, the factoring of the formula and the SMT-LIB writer. Each must stop on its own
+// once the budget is spent, with a timeout (or a size error), never a partial answer. The
+// bounds asserted are loose on purpose (machines are shared and noisy; bench/RESULTS.md has
+// the measured lateness): they catch a phase that ignores the clock, not a slow machine.
+#include <chrono>
+
+#include "tests/support.hpp"
+
+namespace cbt::test {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// A fallback of k sequences [x_i, (y_i | z_i)]: 2k prime cubes over 3k conditions, a large
+// answer that the summaries, the minimizer and factor() all have to work through.
+std::string wide_answer(int k, std::uint64_t timeout_ms) {
+  std::string json = R"({"tree": {"type": "fallback", "children": [)";
+  for (int i = 0; i < k; ++i) {
+    const std::string n = std::to_string(i);
+    json += std::string(i ? "," : "") + R"({"type": "sequence", "children": [{"type": "condition", "condition": "x)" + n +
+            R"("}, {"type": "fallback", "children": [{"type": "condition", "condition": "y)" + n +
+            R"("}, {"type": "condition", "condition": "z)" + n + R"("}]}]})";
+  }
+  return json + R"(]}, "options": {"max_cubes": 100000, "timeout_ms": )" + std::to_string(timeout_ms) + "}}";
+}
+
+TEST(Budget, ALargeAnswerStopsAtItsBudget) {
+  api::Request req = parse_ok(wide_answer(1500, 300));
+  auto started = Clock::now();
+  Result res = solve(req.model, req.options);
+  auto took = Clock::now() - started;
+  EXPECT_EQ(res.status, Status::timeout);
+  EXPECT_TRUE(res.requirements.dnf.empty());
+  EXPECT_LT(took, std::chrono::milliseconds(300 + 1000)) << "a phase ignored the clock";
+}
+
+TEST(Budget, ALargeAnswerWithTimeIsExact) {
+  api::Request req = parse_ok(wide_answer(40, 60'000));
+  Result res = solve(req.model, req.options);
+  ASSERT_EQ(res.status, Status::solved) << res.message;
+  EXPECT_EQ(res.requirements.dnf.size(), 80u);
+  for (std::uint64_t s = 0; s < 64; ++s) {
+    std::vector<bool> state(req.model.conditions.size());
+    for (std::size_t c = 0; c < state.size(); ++c) state[c] = ((s * 0x9e3779b97f4a7c15ULL) >> (c % 61)) & 1;
+    EXPECT_EQ(evaluate(res.requirements.formula, state), evaluate(res.requirements.dnf, state));
+  }
+}
+
+TEST(Budget, TheEncodingHasASizeCapAndABudget) {
+  api::Request req = parse_ok(wide_answer(30, 60'000));
+  SmtlibResult small = encode_smtlib(req.model, 60'000, 4096);
+  EXPECT_EQ(small.status, Status::too_large);
+  EXPECT_NE(small.message.find("larger than 4096 bytes"), std::string::npos) << small.message;
+  EXPECT_TRUE(small.script.empty());
+  SmtlibResult whole = encode_smtlib(req.model, 60'000, std::size_t(1) << 30);
+  ASSERT_EQ(whole.status, Status::solved);
+  EXPECT_NE(whole.script.find("(check-sat)"), std::string::npos);
+  SmtlibResult late = encode_smtlib(req.model, 0, std::size_t(1) << 30);
+  EXPECT_EQ(late.status, Status::timeout);
+  EXPECT_TRUE(late.script.empty());
+}
+
+}  // namespace
+}  // namespace cbt::test
