@@ -250,7 +250,10 @@ class ConnectionServer::Workers final : public httplib::TaskQueue {
     evict_fd_ = ::eventfd(0, EFD_SEMAPHORE | EFD_NONBLOCK | EFD_CLOEXEC);
     for (unsigned i = 0; i < count; ++i) threads_.emplace_back([this] { work(); });
   }
-  ~Workers() override { ::close(evict_fd_); }
+  ~Workers() override {
+    server_.workers_ = nullptr;
+    ::close(evict_fd_);
+  }
 
   void enqueue(std::function<void()> fn) override { fn(); }
   void shutdown() override {
@@ -366,7 +369,7 @@ ConnectionServer::~ConnectionServer() = default;
 
 ConnectionServer::Counts ConnectionServer::counts() const {
   Counts c;
-  if (workers_ && is_running()) std::tie(c.open, c.idle) = workers_->open_and_idle();
+  if (Workers* w = workers_; w && is_running()) std::tie(c.open, c.idle) = w->open_and_idle();
   c.refused = refused_;
   c.evicted = evicted_;
   return c;
@@ -375,7 +378,7 @@ ConnectionServer::Counts ConnectionServer::counts() const {
 bool ConnectionServer::stopping() const { return draining_ || svr_sock_ == INVALID_SOCKET; }
 
 bool ConnectionServer::process_and_close_socket(socket_t sock) {
-  if (workers_ && workers_->submit(sock)) return true;
+  if (Workers* w = workers_; w && w->submit(sock)) return true;
   refuse(sock);
   return false;
 }
@@ -394,9 +397,10 @@ void ConnectionServer::serve(int sock) {
   conn.sock_ = sock;
   this_connection = &conn;
   ConnectionStream stream(sock, conn, limits_);
+  Workers& workers = *workers_.load();  // alive: this runs on one of its threads
   const auto keep_alive = std::chrono::seconds(limits_.keep_alive_timeout_s);
   for (unsigned served = 0; served < limits_.keep_alive_max; ++served) {
-    if (!stream.buffered() && !workers_->wait_for_input(sock, stopping() ? Clock::duration(kDrainWindow) : keep_alive))
+    if (!stream.buffered() && !workers.wait_for_input(sock, stopping() ? Clock::duration(kDrainWindow) : keep_alive))
       break;
     conn = Connection{};
     conn.sock_ = sock;

@@ -101,7 +101,7 @@ class ConnectionServer : public httplib::Server {
   std::atomic<bool> draining_{false};
   std::atomic<std::uint64_t> refused_{0}, evicted_{0};
   std::unique_ptr<Lingerer> lingerer_;
-  Workers* workers_ = nullptr;  // owned by httplib's task queue while listening
+  std::atomic<Workers*> workers_{nullptr};  // owned by httplib's task queue while listening
 };
 
 }  // namespace cbt::server
