@@ -12,6 +12,14 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// How late a timeout may be here: a sanitizer build is an unoptimized one, tens of times slower
+// between two looks at the clock.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr std::chrono::milliseconds kSlack{10'000};
+#else
+constexpr std::chrono::milliseconds kSlack{1'000};
+#endif
+
 // A fallback of k sequences [x_i, (y_i | z_i)]: 2k prime cubes over 3k conditions, a large
 // answer that the summaries, the minimizer and factor() all have to work through.
 std::string wide_answer(int k, std::uint64_t timeout_ms) {
@@ -32,7 +40,7 @@ TEST(Budget, ALargeAnswerStopsAtItsBudget) {
   auto took = Clock::now() - started;
   EXPECT_EQ(res.status, Status::timeout);
   EXPECT_TRUE(res.requirements.dnf.empty());
-  EXPECT_LT(took, std::chrono::milliseconds(300 + 1000)) << "a phase ignored the clock";
+  EXPECT_LT(took, std::chrono::milliseconds(300) + kSlack) << "a phase ignored the clock";
 }
 
 TEST(Budget, ALargeAnswerWithTimeIsExact) {
