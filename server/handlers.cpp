@@ -25,13 +25,18 @@ std::optional<std::uint64_t> remaining_ms(std::uint64_t budget_ms, Clock::time_p
   return budget_ms - spent;
 }
 
+// Parses and checks; an exception (out of memory) is an internal-error answer, never thrown on.
 Prepared parsed(std::string_view body, const api::Limits& limits, Clock::time_point received) {
   Prepared p;
   p.body = body;
   p.received = received;
-  api::Parsed parsed = api::parse_request(body, limits);
-  if (parsed.request) p.request = std::move(*parsed.request);
-  else p.answer = problem_reply(parsed.problem);
+  try {
+    api::Parsed parsed = api::parse_request(body, limits);
+    if (parsed.request) p.request = std::move(*parsed.request);
+    else p.answer = problem_reply(parsed.problem);
+  } catch (const std::exception& e) {
+    p.answer = problem_reply(api::internal_error(e.what()));
+  }
   return p;
 }
 
@@ -117,12 +122,8 @@ Reply solve_here(const api::Request& req) {
   return solve_reply(req, workspace);
 }
 
-Prepared prepare_encode(std::string_view body, const api::Limits& limits, Clock::time_point received) try {
+Prepared prepare_encode(std::string_view body, const api::Limits& limits, Clock::time_point received) {
   return parsed(body, limits, received);
-} catch (const std::exception& e) {
-  Prepared p;
-  p.answer = problem_reply(api::internal_error(e.what()));
-  return p;
 }
 
 Reply encode(const Prepared& p) try {

@@ -5,6 +5,7 @@
 // the measured lateness): they catch a phase that ignores the clock, not a slow machine.
 #include <chrono>
 
+#include "core/encode.hpp"
 #include "tests/support.hpp"
 
 namespace cbt::test {
@@ -67,6 +68,26 @@ TEST(Budget, TheEncodingHasASizeCapAndABudget) {
   SmtlibResult late = encode_smtlib(req.model, 0, std::size_t(1) << 30);
   EXPECT_EQ(late.status, Status::timeout);
   EXPECT_TRUE(late.script.empty());
+}
+
+// A tree whose paper form passes kMaxEncodeSize is refused before any term is built (a
+// sequence of 300 actions over 200 conditions: about 842,000 terms, 441 MB and 10 s to build).
+TEST(Budget, AnEncodingTooLargeIsRefusedUpFront) {
+  std::string actions, children;
+  for (int i = 0; i < 300; ++i) {
+    const std::string a = "A" + std::to_string(i);
+    actions += (i ? "," : "") + std::string("\"") + a + R"(": {"pre": ["c)" + std::to_string(i % 200) +
+               R"("], "post": ["!c)" + std::to_string((i + 1) % 200) + R"("]})";
+    children += (i ? "," : "") + std::string(R"({"type": "action", "action": ")") + a + "\"}";
+  }
+  api::Request req = parse_ok(R"({"actions": {)" + actions + R"(}, "tree": {"type": "sequence", "children": [)" +
+                              children + "]}}");
+  ASSERT_GT(paper_size_estimate(req.model), kMaxEncodeSize);
+  auto started = Clock::now();
+  SmtlibResult r = encode_smtlib(req.model, 60'000, std::size_t(1) << 30);
+  EXPECT_EQ(r.status, Status::too_large);
+  EXPECT_NE(r.message.find("at most 400000"), std::string::npos) << r.message;
+  EXPECT_LT(Clock::now() - started, kSlack);
 }
 
 }  // namespace
