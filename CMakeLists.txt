@@ -19,6 +19,11 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(CBTREQ_WERROR)
   add_compile_options(-Werror)
 endif()
+# g++ 12 at -O3 (Release) reports -Wrestrict inside libstdc++'s string concatenation, a known
+# false positive (GCC bug 105329, fixed in 13): kept a warning there, never an error.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-error=restrict)
+endif()
 if(CBTREQ_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -52,6 +57,11 @@ add_library(cbtcore STATIC
   core/enumerate.cpp
   core/engine_allsat.cpp
   core/engine_qe.cpp
+  core/cube_matrix.cpp
+  core/columns.cpp
+  core/tautology.cpp
+  core/expand.cpp
+  core/irredundant.cpp
   core/minimize.cpp
   core/formula.cpp
   core/deadline.cpp

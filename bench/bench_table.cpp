@@ -10,6 +10,7 @@
 // context.
 //
 //   cbtreq_bench [--quick] [--warm] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]
+//                [--only FAMILY-SUBSTRING]
 //
 // With --sweep N it prints instead, per random size, how seeds 1..N fare (see run_sweep).
 #include <sys/resource.h>
@@ -137,6 +138,7 @@ int main(int argc, char** argv) {
   bool quick = false, warm = false;
   std::uint64_t qe_timeout = 10'000, allsat_timeout = 60'000;
   std::uint32_t seeds = 3, sweep = 0;
+  std::string only;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--quick") quick = true;
@@ -145,8 +147,10 @@ int main(int argc, char** argv) {
     else if (a == "--allsat-timeout-ms" && i + 1 < argc) allsat_timeout = std::stoull(argv[++i]);
     else if (a == "--seeds" && i + 1 < argc) seeds = static_cast<std::uint32_t>(std::stoul(argv[++i]));
     else if (a == "--sweep" && i + 1 < argc) sweep = static_cast<std::uint32_t>(std::stoul(argv[++i]));
+    else if (a == "--only" && i + 1 < argc) only = argv[++i];
     else {
       std::cerr << "usage: cbtreq_bench [--quick] [--warm] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]\n"
+                   "                    [--only FAMILY-SUBSTRING]\n"
                    "       cbtreq_bench --sweep N [--allsat-timeout-ms N]\n";
       return 2;
     }
@@ -169,6 +173,10 @@ int main(int argc, char** argv) {
       cases.push_back({"wide", [n, c] { return bench::wide_tree(n, c, 1); }});
   for (std::size_t d : quick ? std::vector<std::size_t>{100} : std::vector<std::size_t>{100, 300, 1000})
     cases.push_back({"deep", [d] { return bench::deep_tree(d, 64); }});
+  for (std::size_t k : quick ? std::vector<std::size_t>{500} : std::vector<std::size_t>{500, 1000, 2000})
+    cases.push_back({"large answer k=" + std::to_string(k), [k] { return bench::large_answer(k); }});
+  if (!only.empty())
+    std::erase_if(cases, [&](const Case& c) { return c.family.find(only) == std::string::npos; });
 
   const char* w = warm ? " (warm)" : "";
   std::cout << "| family | nodes | conditions | horizon | cubes (found) | allsat ms" << w

@@ -1,5 +1,5 @@
 // cbtreq_gen: prints a generated CBT as a request document, for load tests and experiments.
-//   cbtreq_gen random NODES CONDITIONS SEED | chain K | wide NODES CONDITIONS | deep DEPTH CONDITIONS
+//   cbtreq_gen random NODES CONDITIONS SEED | chain K | answers K | wide NODES CONDITIONS | deep DEPTH CONDITIONS
 #include <iostream>
 #include <string>
 
@@ -61,12 +61,14 @@ int main(int argc, char** argv) {
     m = cbt::bench::random_tree(static_cast<std::uint32_t>(arg(4, 1)), p);
   } else if (family == "chain") {
     m = cbt::bench::fallback_chain(arg(2, 8));
+  } else if (family == "answers") {
+    m = cbt::bench::large_answer(arg(2, 2000));
   } else if (family == "wide") {
     m = cbt::bench::wide_tree(arg(2, 1000), arg(3, 64), 1);
   } else if (family == "deep") {
     m = cbt::bench::deep_tree(arg(2, 100), arg(3, 64));
   } else {
-    std::cerr << "usage: cbtreq_gen random NODES CONDITIONS SEED | chain K | wide NODES CONDITIONS | deep DEPTH CONDITIONS\n";
+    std::cerr << "usage: cbtreq_gen random NODES CONDITIONS SEED | chain K | answers K | wide NODES CONDITIONS | deep DEPTH CONDITIONS\n";
     return 2;
   }
   std::cout << to_document(m).dump() << "\n";

@@ -134,6 +134,27 @@ Model fallback_chain(std::size_t k) {
   return m;
 }
 
+Model large_answer(std::size_t k) {
+  Model m;
+  for (const char* v : {"x", "y", "z"})
+    for (const std::string& n : names(v, k)) m.conditions.push_back(n);
+  auto check = [&](std::size_t family, std::size_t i) {
+    return leaf_check({static_cast<CondId>(family * k + i), true});
+  };
+  NodeId root = add(m, {NodeType::fallback, 0, {}, {}});
+  for (std::size_t i = 0; i < k; ++i) {
+    NodeId s = add(m, {NodeType::sequence, 0, {}, {}});
+    m.nodes[root].children.push_back(s);
+    NodeId x = add(m, check(0, i));
+    NodeId f = add(m, {NodeType::fallback, 0, {}, {}});
+    m.nodes[s].children = {x, f};
+    NodeId y = add(m, check(1, i));
+    NodeId z = add(m, check(2, i));
+    m.nodes[f].children = {y, z};
+  }
+  return m;
+}
+
 Model wide_tree(std::size_t nodes, std::size_t conditions, std::uint32_t seed) {
   Random r(seed);
   Model m;

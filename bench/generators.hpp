@@ -27,6 +27,10 @@ Model random_tree(std::uint32_t seed, const RandomParams& p);
 // sequence of k fallbacks (a_i | b_i): R = /\ (a_i | b_i), 2^k prime cubes.
 Model fallback_chain(std::size_t k);
 
+// fallback of k sequences [x_i, (y_i | z_i)] over 3k conditions: R has 2k prime cubes x_i y_i,
+// x_i z_i, each over its own variables (the large-answer family of the minimizer).
+Model large_answer(std::size_t k);
+
 // A fallback of branches [check gate, set up, step, step, ...] over `conditions` conditions with
 // 8 gates: about `nodes` nodes, R = gate_0 | ... | gate_7.
 Model wide_tree(std::size_t nodes, std::size_t conditions, std::uint32_t seed);

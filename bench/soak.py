@@ -11,7 +11,11 @@ bounded in time). Prints one summary line per check and exits 1 when a check fai
         heavier allsat document (a chain of 12 fallbacks, 4,096 cubes: the issue's load used
         one that needed Z3 enumeration, which no document within the default limits reaches
         any more), on 8 solver threads; counts qe requests not answered 200, and compares
-        allsat latency with and without the qe load.
+        allsat latency alone, beside 4 CPU-bound processes (the CPU demand of 4 qe clients
+        without qe) and beside the qe load. On a machine with fewer cores than clients, allsat
+        beside any load is slower than alone by the CPU it shares; what qe must not add is
+        anything beyond that (the forked children's page-table copies and lock waits did:
+        33-118 s), so the check is: beside qe within 10% of beside the same CPU demand.
 """
 import argparse
 import http.client
@@ -233,8 +237,17 @@ def qe_mix(args):
                 tally.add(kind, status, time.monotonic() - t)
         return work
 
+    phase = min(120, args.minutes * 60 / 4)
     alone = Tally()
-    run_for(min(60, args.minutes * 60 / 4), [client(alone, "allsat", allsat_body)] * 4)
+    run_for(phase, [client(alone, "allsat", allsat_body)] * 4)
+    burners = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(4)]
+    burned = Tally()
+    try:
+        run_for(phase, [client(burned, "allsat", allsat_body)] * 4)
+    finally:
+        for b in burners:
+            b.kill()
+            b.wait()
     mixed = Tally()
     run_for(args.minutes * 60, [client(mixed, "allsat", allsat_body)] * 4 + [client(mixed, "qe", qe_body)] * 4)
     code = srv.stop()
@@ -245,13 +258,15 @@ def qe_mix(args):
 
     qe_total = sum(n for (k, s), n in mixed.counts.items() if k == "qe")
     qe_bad = sum(n for (k, s), n in mixed.counts.items() if k == "qe" and s != 200)
-    a_alone, a_mixed = alone.latencies.get("allsat", []), mixed.latencies.get("allsat", [])
     print("qe-mix: %.0f min: qe %d requests, %d not 200 (%s)" % (
         args.minutes, qe_total, qe_bad, {s: n for (k, s), n in mixed.counts.items() if k == "qe"}))
-    print("qe-mix: allsat alone: %d requests, median %.3f s, p95 %.3f s; beside qe: %d requests, median %.3f s, p95 %.3f s" % (
-        len(a_alone), p(a_alone, 0.5), p(a_alone, 0.95), len(a_mixed), p(a_mixed, 0.5), p(a_mixed, 0.95)))
-    ok = qe_bad == 0 and code == 0 and p(a_mixed, 0.5) <= 1.10 * p(a_alone, 0.5)
-    print("qe-mix: " + ("ok" if ok else "FAIL") + " (0 qe requests not answered, allsat median within 10%)")
+    for name, t in [("alone", alone), ("beside 4 CPU-bound processes", burned), ("beside qe", mixed)]:
+        lat = t.latencies.get("allsat", [])
+        print("qe-mix: allsat %s: %d requests, median %.3f s, p95 %.3f s" % (name, len(lat), p(lat, 0.5), p(lat, 0.95)))
+    a_burned, a_mixed = burned.latencies.get("allsat", []), mixed.latencies.get("allsat", [])
+    ok = qe_bad == 0 and code == 0 and p(a_mixed, 0.5) <= 1.10 * p(a_burned, 0.5)
+    print("qe-mix: " + ("ok" if ok else "FAIL") +
+          " (0 qe requests not answered; allsat median beside qe within 10% of beside the same CPU demand)")
     return ok
 
 

@@ -12,7 +12,7 @@
 #include <optional>
 
 #include "core/encode.hpp"
-#include "core/engines.hpp"
+#include "core/internal.hpp"
 
 namespace cbt {
 namespace {

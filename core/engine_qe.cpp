@@ -13,7 +13,7 @@
 #include <unordered_set>
 
 #include "core/encode.hpp"
-#include "core/engines.hpp"
+#include "core/internal.hpp"
 
 namespace cbt {
 namespace {
@@ -45,7 +45,7 @@ z3::expr eliminate(z3::context& ctx, const z3::expr& formula, const Deadline& de
 
 }  // namespace
 
-std::vector<Cube> enumerate_qe(z3::context& ctx, const Model& m, const Deadline& deadline,
+std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& m, const Deadline& deadline,
                                std::uint64_t max_cubes, Stats& stats) {
   if (paper_size_estimate(m) > kMaxPaperSize)
     throw TooLargeError("the tree is too large for the qe engine (its encoding would exceed " +

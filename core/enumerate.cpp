@@ -1,5 +1,5 @@
-// The blocking loop both engines share (see enumerate_cubes in engines.hpp).
-#include "core/engines.hpp"
+// The blocking loop both engines share (see enumerate_cubes in internal.hpp).
+#include "core/internal.hpp"
 
 namespace cbt {
 

@@ -3,7 +3,7 @@
 // nothing.
 #include "core/core.hpp"
 #include "core/encode.hpp"
-#include "core/engines.hpp"
+#include "core/internal.hpp"
 
 namespace cbt {
 
@@ -64,7 +64,7 @@ std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspa
   try {
     std::vector<Cube> cubes =
         options.engine == Engine::qe
-            ? enumerate_qe(ctx, model, deadline, options.max_cubes, stats)
+            ? eliminate_qe(ctx, model, deadline, options.max_cubes, stats)
             : enumerate_allsat(workspace.solver(), model, deadline, options.max_cubes, stats);
     watchdog.stop();
     if (watchdog.fired()) workspace.discard();

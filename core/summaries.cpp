@@ -34,7 +34,7 @@
 #include <optional>
 #include <unordered_map>
 
-#include "core/engines.hpp"
+#include "core/internal.hpp"
 
 namespace cbt {
 namespace {
@@ -56,10 +56,11 @@ class PairSet {
 
   std::size_t find(const Word* r) const {
     if (slots_.empty()) return npos;
-    for (std::size_t h = hash(r) & mask();; h = (h + 1) & mask()) {
+    const std::uint64_t key = hash(r);
+    for (std::size_t h = key & mask();; h = (h + 1) & mask()) {
       std::uint32_t s = slots_[h];
       if (s == 0) return npos;
-      if (alive_[s - 1] && std::equal(r, r + 4 * w_, row(s - 1))) return s - 1;
+      if (hashes_[s - 1] == key && alive_[s - 1] && std::equal(r, r + 4 * w_, row(s - 1))) return s - 1;
     }
   }
   // Adds the row unless an equal live row exists; true when added.
@@ -67,6 +68,7 @@ class PairSet {
     if (find(r) != npos) return false;
     if (2 * (rows() + 1) > slots_.size()) rehash();
     bits_.insert(bits_.end(), r, r + 4 * w_);
+    hashes_.push_back(hash(r));
     alive_.push_back(true);
     ++live_;
     place(rows() - 1);
@@ -76,17 +78,27 @@ class PairSet {
     if (alive_[i]) --live_;
     alive_[i] = false;
   }
-  std::size_t bytes() const { return bits_.capacity() * sizeof(Word) + slots_.capacity() * 4 + alive_.capacity() / 8; }
+  std::size_t bytes() const {
+    return (bits_.capacity() + hashes_.capacity()) * sizeof(Word) + slots_.capacity() * 4 + alive_.capacity() / 8;
+  }
 
  private:
   std::size_t mask() const { return slots_.size() - 1; }
-  std::size_t hash(const Word* r) const {
+  // Every word is mixed in fully (splitmix64's finalizer): rows differ in a bit or two of a
+  // wide row, and a multiply alone leaves high bits out of the slot index.
+  std::uint64_t hash(const Word* r) const {
     Word h = 0x9e3779b97f4a7c15ULL;
-    for (std::size_t k = 0; k < 4 * w_; ++k) h = (h ^ r[k]) * 0xff51afd7ed558ccdULL;
-    return static_cast<std::size_t>(h ^ (h >> 29));
+    for (std::size_t k = 0; k < 4 * w_; ++k) {
+      if (!r[k]) continue;
+      h ^= r[k] + k;
+      h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ULL;
+      h = (h ^ (h >> 27)) * 0x94d049bb133111ebULL;
+      h ^= h >> 31;
+    }
+    return h;
   }
   void place(std::size_t i) {
-    std::size_t h = hash(row(i)) & mask();
+    std::size_t h = hashes_[i] & mask();
     while (slots_[h] != 0) h = (h + 1) & mask();
     slots_[h] = static_cast<std::uint32_t>(i + 1);
   }
@@ -97,6 +109,7 @@ class PairSet {
 
   std::size_t w_;
   std::vector<Word> bits_;
+  std::vector<std::uint64_t> hashes_;  // of each row
   std::vector<bool> alive_;
   std::vector<std::uint32_t> slots_;  // row index + 1, 0 empty
   std::size_t live_ = 0;

@@ -7,6 +7,7 @@ add_executable(cbtreq_tests
   cache_test.cpp
   cases_test.cpp
   check_test.cpp
+  cube_matrix_test.cpp
   minimize_test.cpp
   cli_test.cpp
   hostile_test.cpp

@@ -1,5 +1,6 @@
-// Internal to core/: the two engines and the minimizer they share. Each engine returns cubes
-// whose disjunction is exactly R; the minimizer turns them into an irredundant prime cover.
+// Internal to core/ (solve.cpp and the tests call these; api/ and server/ never do): the two
+// engines, the summaries and the minimizer they share. Each engine returns cubes whose
+// disjunction is exactly R; the minimizer turns them into an irredundant prime cover.
 #pragma once
 
 #include <cstdint>
@@ -41,11 +42,12 @@ std::optional<std::vector<Cube>> summarize(const Model& model, const Deadline& d
 
 // engine_qe.cpp: Z3's quantifier elimination over the paper form, then a cube cover of the
 // quantifier-free result.
-std::vector<Cube> enumerate_qe(z3::context& ctx, const Model& model, const Deadline& deadline,
+std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& model, const Deadline& deadline,
                                std::uint64_t max_cubes, Stats& stats);
 
 // minimize.cpp: expands every cube to a prime implicant of R (R = the disjunction of `cubes`),
-// drops duplicates and cubes covered by the others. The result is sorted by size, then by literal.
+// drops duplicates and cubes covered by the others (core/minimize.hpp: the two phases). The
+// result is sorted by size, then by literal.
 std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, Stats& stats);
 
 }  // namespace cbt

@@ -1,0 +1,50 @@
+// Internal to core/: the minimizer's two phases and the bit numbering they share. minimize()
+// (declared in core/internal.hpp) runs expand_to_primes, then drop_redundant.
+//
+// R is given as the disjunction D of an engine's cubes (exact: an engine returns only after
+// covering all of R), so "cube q implies R" is "D restricted to q is a tautology"
+// (core/tautology.hpp). Cubes become bit cubes over the variables D mentions, so restricting
+// is word operations; a solver call per question was 10-20x slower (bench/RESULTS.md).
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "core/bits.hpp"
+#include "core/cube_matrix.hpp"
+#include "core/deadline.hpp"
+#include "core/model.hpp"
+#include "core/tautology.hpp"
+
+namespace cbt {
+
+// The variables some cube of D mentions, numbered 0..n-1 in order of first mention.
+class BitIndex {
+ public:
+  explicit BitIndex(const std::vector<Cube>& cubes);
+  std::size_t words() const { return w_; }  // W of the bit cubes, at least 1
+  // The bit cube of c; literals of variables D does not mention are left out (they cannot
+  // change whether a cube is covered).
+  std::vector<Word> bits(const Cube& c) const;
+  // The literal number of l (core/bits.hpp). Requires: D mentions l's variable.
+  std::size_t literal(Lit l) const { return (l.positive ? 0 : 64 * w_) + bit_.at(l.cond); }
+  CubeMatrix matrix(const std::vector<Cube>& cubes) const;
+
+ private:
+  std::unordered_map<CondId, std::size_t> bit_;
+  std::size_t w_ = 1;
+};
+
+// Requires: the disjunction of `cubes` is R, no cube is empty, `index` was built from them.
+// Guarantees: prime implicants of R, sorted and without duplicates, whose disjunction is R
+// (every cube given lies inside one of them). The empty cube comes back when R is true.
+std::vector<Cube> expand_to_primes(std::vector<Cube> cubes, const BitIndex& index, TautologyCheck& tautology,
+                                   const Deadline& deadline);
+
+// Requires: `primes` are implicants of R whose disjunction is R, none empty.
+// Guarantees: a subset of them with the same disjunction, none covered by the others.
+std::vector<Cube> drop_redundant(std::vector<Cube> primes, const BitIndex& index, TautologyCheck& tautology,
+                                 const Deadline& deadline);
+
+}  // namespace cbt
