@@ -65,7 +65,10 @@ add_library(cbtcore STATIC
   core/minimize.cpp
   core/formula.cpp
   core/deadline.cpp
-  core/summaries.cpp
+  core/pair_set.cpp
+  core/pair_algebra.cpp
+  core/node_summary.cpp
+  core/walk.cpp
   core/solve.cpp)
 target_include_directories(cbtcore PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(cbtcore PUBLIC PkgConfig::Z3 Threads::Threads)

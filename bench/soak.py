@@ -11,11 +11,12 @@ bounded in time). Prints one summary line per check and exits 1 when a check fai
         heavier allsat document (a chain of 12 fallbacks, 4,096 cubes: the issue's load used
         one that needed Z3 enumeration, which no document within the default limits reaches
         any more), on 8 solver threads; counts qe requests not answered 200, and compares
-        allsat latency alone, beside 4 CPU-bound processes (the CPU demand of 4 qe clients
-        without qe) and beside the qe load. On a machine with fewer cores than clients, allsat
-        beside any load is slower than alone by the CPU it shares; what qe must not add is
-        anything beyond that (the forked children's page-table copies and lock waits did:
-        33-118 s), so the check is: beside qe within 10% of beside the same CPU demand.
+        allsat latency alone with allsat latency beside the qe load. On a machine with fewer
+        cores than busy clients, allsat beside any load is slower by the CPU it shares; what qe
+        must not add is anything beyond that (the forked children's page-table copies and lock
+        waits did: 33-118 s). So the server runs on CPU 0 and each qe child is moved to CPU 1
+        as soon as it appears (checked every 2 ms): allsat has CPU 0 to itself in both phases,
+        and the check is allsat's median beside qe within 10% of alone. Needs 2 CPUs.
 """
 import argparse
 import http.client
@@ -48,11 +49,13 @@ def rss_mb(pid):
 
 
 class Server:
-    def __init__(self, binary, threads):
+    def __init__(self, binary, threads, cpus=None):
         self.port = free_port()
         self.log = open("/tmp/cbtreq-soak-%d.log" % self.port, "w")
+        pin = (lambda: os.sched_setaffinity(0, cpus)) if cpus else None
         self.proc = subprocess.Popen([binary, "serve", "--port", str(self.port), "--threads", str(threads),
-                                      "--queue", "64", "--log-level", "warn"], stdout=self.log, stderr=self.log)
+                                      "--queue", "64", "--log-level", "warn"], stdout=self.log, stderr=self.log,
+                                     preexec_fn=pin)
         for _ in range(100):
             if self.get("/livez", timeout=1)[0] == 200:
                 return
@@ -223,11 +226,41 @@ def soak(args):
     return all(ok for _, ok in checks)
 
 
+def move_children(pid, cpus, stop):
+    """Moves every child of process `pid` to `cpus` as soon as it shows up, until stop is set."""
+    moved = set()
+    while not stop.is_set():
+        try:
+            tasks = os.listdir("/proc/%d/task" % pid)
+        except OSError:
+            return
+        for t in tasks:
+            try:
+                with open("/proc/%d/task/%s/children" % (pid, t)) as f:
+                    children = [int(c) for c in f.read().split()]
+            except OSError:
+                continue
+            for c in children:
+                if c not in moved:
+                    try:
+                        os.sched_setaffinity(c, cpus)
+                        moved.add(c)
+                    except OSError:
+                        pass
+        time.sleep(0.002)
+
+
 def qe_mix(args):
-    srv = Server(args.binary, 8)
+    if len(os.sched_getaffinity(0)) < 2:
+        print("qe-mix: needs 2 CPUs")
+        return False
+    srv = Server(args.binary, 8, cpus={0})
     paper = open(os.path.join(ROOT, "examples", "paper.json"), "rb").read()
     qe_body = with_engine(paper, "qe", 5000)
     allsat_body = chain(12, 20000)
+    stop_moving = threading.Event()
+    mover = threading.Thread(target=move_children, args=(srv.proc.pid, {1}, stop_moving))
+    mover.start()
 
     def client(tally, kind, body):
         def work(stop):
@@ -237,19 +270,12 @@ def qe_mix(args):
                 tally.add(kind, status, time.monotonic() - t)
         return work
 
-    phase = min(120, args.minutes * 60 / 4)
     alone = Tally()
-    run_for(phase, [client(alone, "allsat", allsat_body)] * 4)
-    burners = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(4)]
-    burned = Tally()
-    try:
-        run_for(phase, [client(burned, "allsat", allsat_body)] * 4)
-    finally:
-        for b in burners:
-            b.kill()
-            b.wait()
+    run_for(min(120, args.minutes * 60 / 4), [client(alone, "allsat", allsat_body)] * 4)
     mixed = Tally()
     run_for(args.minutes * 60, [client(mixed, "allsat", allsat_body)] * 4 + [client(mixed, "qe", qe_body)] * 4)
+    stop_moving.set()
+    mover.join()
     code = srv.stop()
 
     def p(lat, q):
@@ -260,13 +286,13 @@ def qe_mix(args):
     qe_bad = sum(n for (k, s), n in mixed.counts.items() if k == "qe" and s != 200)
     print("qe-mix: %.0f min: qe %d requests, %d not 200 (%s)" % (
         args.minutes, qe_total, qe_bad, {s: n for (k, s), n in mixed.counts.items() if k == "qe"}))
-    for name, t in [("alone", alone), ("beside 4 CPU-bound processes", burned), ("beside qe", mixed)]:
+    for name, t in [("alone", alone), ("beside qe", mixed)]:
         lat = t.latencies.get("allsat", [])
         print("qe-mix: allsat %s: %d requests, median %.3f s, p95 %.3f s" % (name, len(lat), p(lat, 0.5), p(lat, 0.95)))
-    a_burned, a_mixed = burned.latencies.get("allsat", []), mixed.latencies.get("allsat", [])
-    ok = qe_bad == 0 and code == 0 and p(a_mixed, 0.5) <= 1.10 * p(a_burned, 0.5)
+    a_alone, a_mixed = alone.latencies.get("allsat", []), mixed.latencies.get("allsat", [])
+    ok = qe_bad == 0 and code == 0 and p(a_mixed, 0.5) <= 1.10 * p(a_alone, 0.5)
     print("qe-mix: " + ("ok" if ok else "FAIL") +
-          " (0 qe requests not answered; allsat median beside qe within 10% of beside the same CPU demand)")
+          " (0 qe requests not answered; allsat median beside qe within 10% of alone, CPU 0 to itself)")
     return ok
 
 

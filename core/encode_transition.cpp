@@ -43,11 +43,28 @@ void encode_effects(Encoding& e) {
   encode_implications(e, e.family("post", "(2) a_i -> /\\ {c_i+1 | c in Post_a}"), true);
 }
 
+namespace {
+
+// The slot variables of step t whose action makes each condition true / false, filled for the
+// conditions step t writes (returned, in order of first write); the caller clears them.
+std::vector<CondId> writers_at(Encoding& e, std::uint32_t t, std::vector<z3::expr_vector>& makes_true,
+                               std::vector<z3::expr_vector>& makes_false) {
+  std::vector<CondId> touched;
+  const auto& ids = e.slots(t);
+  for (std::size_t k = 0; k < ids.size(); ++k)
+    for (Lit l : e.sched().actions[ids[k]].post) {
+      if (makes_true[l.cond].empty() && makes_false[l.cond].empty()) touched.push_back(l.cond);
+      (l.positive ? makes_true : makes_false)[l.cond].push_back(e.slot_var(t, k));
+    }
+  return touched;
+}
+
+}  // namespace
+
 void encode_frame_axioms(Encoding& e) {
   Family& del = e.family("frame_delete", "(3) (c_i & !c_i+1) -> \\/ {a_i | !c in Post_a}");
   Family& addf = e.family("frame_add", "(4) (!c_i & c_i+1) -> \\/ {a_i | c in Post_a}");
   const std::size_t C = e.model().conditions.size();
-  // Per step: the slots that make each condition true / false, gathered in one pass.
   std::vector<z3::expr_vector> makes_true, makes_false;
   for (std::size_t c = 0; c < C; ++c) {
     makes_true.emplace_back(e.ctx());
@@ -58,13 +75,7 @@ void encode_frame_axioms(Encoding& e) {
   if (e.full_state())
     for (CondId c = 0; c < C; ++c) all.push_back(c);
   for (std::uint32_t t = 0; t < e.horizon(); ++t) {
-    std::vector<CondId> touched;
-    const auto& ids = e.slots(t);
-    for (std::size_t k = 0; k < ids.size(); ++k)
-      for (Lit l : e.sched().actions[ids[k]].post) {
-        if (makes_true[l.cond].empty() && makes_false[l.cond].empty()) touched.push_back(l.cond);
-        (l.positive ? makes_true : makes_false)[l.cond].push_back(e.slot_var(t, k));
-      }
+    const std::vector<CondId> touched = writers_at(e, t, makes_true, makes_false);
     for (CondId c : e.full_state() ? all : touched) {
       z3::expr now = e.state(c, t), next = e.state(c, t + 1);
       if (z3::eq(now, next)) continue;  // no new variable: the frame axioms are c_t <-> c_t

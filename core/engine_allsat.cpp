@@ -57,6 +57,51 @@ class PlanRequirement {
 // Encodings with more variables than this are solved by a solver of their own.
 constexpr unsigned kOwnSolverVariables = 1'000;
 
+// Leaves a kept solver as it was found. A pop that fails (after an interrupt) needs no handling
+// here: solve() then discards the whole workspace.
+class SolverScope {
+ public:
+  explicit SolverScope(z3::solver& s) : s_(s) { s_.push(); }
+  ~SolverScope() {
+    try {
+      s_.pop();
+    } catch (const z3::exception&) {
+    }
+  }
+  SolverScope(const SolverScope&) = delete;
+  SolverScope& operator=(const SolverScope&) = delete;
+
+ private:
+  z3::solver& s_;
+};
+
+// The cube of the plan a model of the encoding runs: its weakest precondition over time 0.
+class PlanReader {
+ public:
+  PlanReader(const Encoding& e, const Model& m) : e_(e), m_(m), wp_(m.conditions.size()) {}
+  Cube operator()(const z3::model& plan) {
+    const auto& actions = e_.sched().actions;
+    for (std::uint32_t t = 0; t < e_.horizon(); ++t) {
+      step_.clear();
+      const auto& ids = e_.slots(t);
+      for (std::size_t k = 0; k < ids.size(); ++k)
+        if (plan.eval(e_.slot_var(t, k), true).is_true()) step_.push_back(ids[k]);
+      for (ActionId a : step_)  // a parallel's preconditions all hold before any effect
+        for (Lit l : actions[a].pre) wp_.require(l);
+      for (ActionId a : step_)
+        for (Lit l : actions[a].post) wp_.write(l);
+    }
+    for (Lit l : m_.goal) wp_.require(l);
+    return wp_.take();
+  }
+
+ private:
+  const Encoding& e_;
+  const Model& m_;
+  PlanRequirement wp_;
+  std::vector<ActionId> step_;
+};
+
 }  // namespace
 
 std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadline& deadline,
@@ -70,42 +115,14 @@ std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadl
   std::optional<z3::solver> own;
   if (e.num_variables() > kOwnSolverVariables) own.emplace(boolean_solver(ctx));
   z3::solver& s = own ? *own : kept;
-  // A kept solver is left as it was found. A pop that fails (after an interrupt) needs no
-  // handling here: solve() then discards the whole workspace.
-  struct Scope {
-    z3::solver& s;
-    explicit Scope(z3::solver& solver) : s(solver) { s.push(); }
-    ~Scope() {
-      try {
-        s.pop();
-      } catch (const z3::exception&) {
-      }
-    }
-  };
-  std::optional<Scope> scope;
+  std::optional<SolverScope> scope;
   if (!own) scope.emplace(kept);
   for (const Family& f : e.families())
     for (unsigned k = 0; k < f.terms.size(); ++k) s.add(f.terms[k]);
-
-  const auto& actions = e.sched().actions;
-  PlanRequirement wp(m.conditions.size());
-  std::vector<ActionId> step;
   z3::expr_vector initial(ctx);
   for (CondId c = 0; c < m.conditions.size(); ++c) initial.push_back(e.state(c, 0));
-  return enumerate_cubes(s, initial, [&](const z3::model& plan) {
-    for (std::uint32_t t = 0; t < e.horizon(); ++t) {
-      step.clear();
-      const auto& ids = e.slots(t);
-      for (std::size_t k = 0; k < ids.size(); ++k)
-        if (plan.eval(e.slot_var(t, k), true).is_true()) step.push_back(ids[k]);
-      for (ActionId a : step)  // a parallel's preconditions all hold before any effect
-        for (Lit l : actions[a].pre) wp.require(l);
-      for (ActionId a : step)
-        for (Lit l : actions[a].post) wp.write(l);
-    }
-    for (Lit l : m.goal) wp.require(l);
-    return wp.take();
-  }, deadline, max_cubes, stats);
+  PlanReader read(e, m);
+  return enumerate_cubes(s, initial, [&](const z3::model& plan) { return read(plan); }, deadline, max_cubes, stats);
 }
 
 }  // namespace cbt

@@ -3,6 +3,7 @@
 // minimum; equivalent to the DNF by construction (distributivity), and the tests evaluate both.
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "core/core.hpp"
@@ -34,56 +35,76 @@ Formula conjunction(const Cube& cube) {
   return parts.empty() ? constant(true) : join(Formula::Kind::conjunction, std::move(parts));
 }
 
-}  // namespace
-
-// One level: the cubes are split by the most frequent literal (ties: the smallest), the cubes
-// holding it factored under it (recursion as deep as the longest cube), the rest split again
-// in a loop. Literal counts are kept up to date as cubes leave, ordered by (count desc, literal),
-// so each split costs the cubes it moves, not the whole DNF again.
-Formula factor(const std::vector<Cube>& dnf, const Deadline& deadline) {
-  if (dnf.empty()) return constant(false);
-  if (dnf.size() == 1) return conjunction(dnf[0]);
-  for (const Cube& c : dnf)
-    if (c.empty()) return constant(true);
-  std::map<Lit, std::size_t> count;
-  std::map<Lit, std::vector<std::size_t>> holders;  // the cubes holding each literal
-  for (std::size_t i = 0; i < dnf.size(); ++i)
-    for (Lit l : dnf[i]) {
-      ++count[l];
-      holders[l].push_back(i);
-    }
-  auto by_count = [](const std::pair<std::size_t, Lit>& a, const std::pair<std::size_t, Lit>& b) {
-    return a.first != b.first ? a.first > b.first : a.second < b.second;
-  };
-  std::set<std::pair<std::size_t, Lit>, decltype(by_count)> order(by_count);
-  for (const auto& [l, n] : count) order.insert({n, l});
-  std::vector<bool> gone(dnf.size(), false);
-  std::size_t left = dnf.size();
-  std::vector<Formula> parts;
-  while (left > 0 && order.begin()->first >= 2) {
-    deadline.throw_if_expired();
-    const Lit pivot = order.begin()->second;
-    std::vector<Cube> with;
-    for (std::size_t i : holders[pivot]) {
-      if (gone[i]) continue;
-      gone[i] = true;
-      --left;
-      Cube rest;
+// How many cubes still to be factored hold each literal, ordered by (count desc, literal),
+// kept up to date as cubes leave, so each split costs the cubes it moves, not the whole DNF.
+class LiteralCounts {
+ public:
+  explicit LiteralCounts(const std::vector<Cube>& dnf) : dnf_(dnf), gone_(dnf.size(), false), left_(dnf.size()) {
+    for (std::size_t i = 0; i < dnf.size(); ++i)
       for (Lit l : dnf[i]) {
-        auto& n = count[l];
-        order.erase({n, l});
-        if (--n > 0) order.insert({n, l});
+        ++count_[l];
+        holders_[l].push_back(i);
+      }
+    for (const auto& [l, n] : count_) order_.insert({n, l});
+  }
+  // The most frequent literal (ties: the smallest) when two cubes left share it.
+  std::optional<Lit> pivot() const {
+    if (left_ == 0 || order_.begin()->first < 2) return std::nullopt;
+    return order_.begin()->second;
+  }
+  // Takes the cubes left that hold `pivot`, without it.
+  std::vector<Cube> take_holders(Lit pivot) {
+    std::vector<Cube> with;
+    for (std::size_t i : holders_[pivot]) {
+      if (gone_[i]) continue;
+      gone_[i] = true;
+      --left_;
+      Cube rest;
+      for (Lit l : dnf_[i]) {
+        auto& n = count_[l];
+        order_.erase({n, l});
+        if (--n > 0) order_.insert({n, l});
         if (l != pivot) rest.push_back(l);
       }
       with.push_back(std::move(rest));
     }
-    Formula inner = factor(with, deadline);
+    return with;
+  }
+  bool gone(std::size_t i) const { return gone_[i]; }
+
+ private:
+  struct ByCount {
+    bool operator()(const std::pair<std::size_t, Lit>& a, const std::pair<std::size_t, Lit>& b) const {
+      return a.first != b.first ? a.first > b.first : a.second < b.second;
+    }
+  };
+  const std::vector<Cube>& dnf_;
+  std::map<Lit, std::size_t> count_;
+  std::map<Lit, std::vector<std::size_t>> holders_;  // the cubes holding each literal
+  std::set<std::pair<std::size_t, Lit>, ByCount> order_;
+  std::vector<bool> gone_;
+  std::size_t left_;
+};
+
+}  // namespace
+
+// One level: the cubes are split by the most frequent literal, the cubes holding it factored
+// under it (recursion as deep as the longest cube), the rest split again in a loop.
+Formula factor(const std::vector<Cube>& dnf, const Deadline& deadline) {
+  if (dnf.empty()) return constant(false);
+  if (dnf.size() == 1) return conjunction(dnf[0]);
+  if (std::any_of(dnf.begin(), dnf.end(), [](const Cube& c) { return c.empty(); })) return constant(true);
+  LiteralCounts counts(dnf);
+  std::vector<Formula> parts;
+  while (const std::optional<Lit> pivot = counts.pivot()) {
+    deadline.throw_if_expired();
+    Formula inner = factor(counts.take_holders(*pivot), deadline);
     parts.push_back(inner.kind == Formula::Kind::constant && inner.value
-                        ? literal(pivot)
-                        : join(Formula::Kind::conjunction, {literal(pivot), std::move(inner)}));
+                        ? literal(*pivot)
+                        : join(Formula::Kind::conjunction, {literal(*pivot), std::move(inner)}));
   }
   for (std::size_t i = 0; i < dnf.size(); ++i)
-    if (!gone[i]) parts.push_back(conjunction(dnf[i]));
+    if (!counts.gone(i)) parts.push_back(conjunction(dnf[i]));
   return join(Formula::Kind::disjunction, std::move(parts));
 }
 

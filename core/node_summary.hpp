@@ -1,0 +1,60 @@
+// Per-node summaries: R composed up the tree, without a solver, while the behaviours stay few.
+//
+// The summary of a node is a set of pairs (r, e), one per class of its plans: r is the cube
+// over the state where the node starts from which such a plan runs (its weakest
+// precondition), e the literals it leaves written when it ends. The node's plans from a state
+// s are exactly the pairs with s |= r, each ending in s overridden by e. Then
+//   action a        {(pre(a), post(a))}
+//   condition l     {(l, {})}
+//   parallel        {(union of pres, union of posts)}, or {} when the pres clash
+//   fallback        the union of its children's summaries (NoOp padding changes no state)
+//   sequence        the children composed left to right (PairAlgebra::compose)
+// and R is the disjunction of the r of the root composed with (goal, {}) (core/walk.cpp).
+//
+// Invariants of every pair, which keep summaries small without changing what they denote:
+//  - e holds no literal of r: writing what r already demands changes no state;
+//  - e mentions only variables that some node after this one may read (its live-out set:
+//    the reads of later siblings of every enclosing sequence, and the goal), so effects that
+//    nobody looks at do not split pairs.
+#pragma once
+
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include "core/bits.hpp"
+#include "core/model.hpp"
+#include "core/pair_algebra.hpp"
+#include "core/pair_set.hpp"
+
+namespace cbt {
+
+// The conditions the tree or the goal mentions, numbered 0..n-1 for the bit cubes.
+class SummaryVariables {
+ public:
+  explicit SummaryVariables(const Model& m);
+  std::size_t words() const { return w_; }  // W, at least 1
+  // Sets the literals into the cube at `row` + `at` (0: r, 2W: e); false when they clash.
+  bool set(Word* row, std::size_t at, const std::vector<Lit>& lits) const;
+  std::size_t bit(CondId c) const { return bit_.at(c); }
+  Cube cube_of(const Word* r) const;  // the cube of the bit cube r, sorted
+
+ private:
+  std::unordered_map<CondId, std::uint32_t> bit_;  // condition -> bit
+  std::vector<CondId> cond_;                       // bit -> condition
+  std::size_t w_ = 1;
+};
+
+// live[id * W .. id * W + W): the variables some node may read after node id ends.
+std::vector<Word> live_out(const Model& m, const SummaryVariables& vars);
+
+// The summaries the backward walk needs, children first: summary[id] for every node whose
+// summary stayed within the algebra's limit and whose parent's did not (the root's, when the
+// whole tree did); the others are dropped as soon as their parent has its own. nullopt when
+// the summaries kept at once would hold more than kMaxHeldSummaryBytes.
+inline constexpr std::size_t kMaxHeldSummaryBytes = std::size_t(256) << 20;
+std::optional<std::vector<std::optional<PairSet>>> summarize_nodes(const Model& m, const SummaryVariables& vars,
+                                                                   const std::vector<Word>& live,
+                                                                   PairAlgebra& algebra);
+
+}  // namespace cbt

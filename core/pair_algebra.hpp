@@ -1,0 +1,77 @@
+// The operations on pair sets the summaries are built from (core/node_summary.hpp has the
+// meaning of a pair). Each keeps the union of the pairs' relations, so what a set denotes
+// never changes; reduction only makes it smaller:
+//  - merge (x & v, e1) with (x & !v, e2) into (x, e) when e1 and e2 agree off v and the two
+//    together leave v as it was, set it, or clear it (not when they negate it);
+//  - drop pairs whose r is a superset of another's with the same e, and duplicates.
+// Every operation counts the words it touches and looks at the deadline every kCheckWords;
+// each gives up (nullopt) when a set passes the limit of the current phase.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "core/deadline.hpp"
+#include "core/pair_set.hpp"
+#include "core/requirements.hpp"
+
+namespace cbt {
+
+class PairAlgebra {
+ public:
+  PairAlgebra(std::size_t words, const Deadline& deadline, Stats& stats) : w_(words), deadline_(deadline), stats_(stats) {}
+  std::size_t words() const { return w_; }
+  // The most pairs a reduced set may hold in the current phase; a set being built may hold
+  // kRawFactor times that before it is reduced.
+  void set_limit(std::size_t pairs) { limit_ = pairs; }
+
+  // Drops from e what r already demands and what `live` (a bit set of W words) does not hold.
+  void normalize(Word* row, const Word* live) const;
+  // (a ; b) for every pair of a and b, normalized against `live`, reduced.
+  std::optional<PairSet> compose(const PairSet& a, const PairSet& b, const Word* live);
+  // s with its effects cut down to the variables that `after` reads, reduced: composed in
+  // front of `after` it means the same, and pairs that differed only in effects nothing reads
+  // any more merge.
+  std::optional<PairSet> projected(const PairSet& s, const PairSet& after);
+  // s reduced, or nullopt when it holds more than the limit even so.
+  std::optional<PairSet> reduced(PairSet s);
+  // Whether a set being built is past the raw limit (or kMaxSummaryBytes).
+  bool too_big(const PairSet& s) const;
+  // Counts `words` of work; every kCheckWords of them, throws TimeoutError past the deadline.
+  void tick(std::size_t words);
+  void check_deadline() const { deadline_.throw_if_expired(); }
+
+ private:
+  void merge(PairSet& s);
+  std::size_t merge_once(PairSet& s, std::size_t i);  // the merged row, or npos
+  std::size_t partner(const PairSet& s, const Word* x, std::size_t k, Word v);
+  void drop_subsumed(PairSet& s);
+  std::vector<std::size_t> by_effect(const PairSet& s);
+  void drop_subsumed_directly(PairSet& s, const std::vector<std::size_t>& group);
+  void drop_subsumed_indexed(PairSet& s, const std::vector<std::size_t>& group);
+  bool inside(const PairSet& s, std::size_t small, std::size_t big);
+
+  // A step's cost grows with the row width (4W words), so counting steps alone let checks
+  // drift 100 ms apart on wide rows.
+  static constexpr std::size_t kCheckWords = std::size_t(1) << 14;
+  // A set being built may hold this many times the limit before it is reduced, and never more
+  // bytes than kMaxSummaryBytes (rows are 4W words, so many conditions mean fewer pairs).
+  static constexpr std::size_t kRawFactor = 4;
+  static constexpr std::size_t kMaxSummaryBytes = std::size_t(64) << 20;
+  // drop_subsumed compares groups of equal e up to this size pair by pair.
+  static constexpr std::size_t kDirectGroup = 16;
+
+  std::size_t w_;
+  const Deadline& deadline_;
+  Stats& stats_;
+  std::size_t limit_ = 0;
+  std::size_t work_ = 0, next_check_ = 0;  // words touched, and when to look at the clock next
+  std::vector<Word> partner_;              // merge's scratch row
+  std::vector<int> sizes_;                 // drop_subsumed: literals of each row's r
+  // drop_subsumed's index, kept between calls: literal -> uses in a group, pairs filed under it.
+  std::vector<std::uint32_t> frequency_;
+  std::vector<std::vector<std::uint32_t>> filed_;
+};
+
+}  // namespace cbt

@@ -1,0 +1,54 @@
+#include "core/pair_set.hpp"
+
+#include <algorithm>
+#include <bit>
+
+namespace cbt {
+
+std::size_t PairSet::find(const Word* r) const {
+  if (slots_.empty()) return npos;
+  const std::uint64_t key = hash(r);
+  for (std::size_t h = key & mask();; h = (h + 1) & mask()) {
+    const std::uint32_t s = slots_[h];
+    if (s == 0) return npos;
+    if (hashes_[s - 1] == key && alive_[s - 1] && std::equal(r, r + 4 * w_, row(s - 1))) return s - 1;
+  }
+}
+
+bool PairSet::insert(const Word* r) {
+  if (find(r) != npos) return false;
+  if (2 * (rows() + 1) > slots_.size()) rehash();
+  bits_.insert(bits_.end(), r, r + 4 * w_);
+  hashes_.push_back(hash(r));
+  alive_.push_back(true);
+  ++live_;
+  place(rows() - 1);
+  return true;
+}
+
+// Every nonzero word is mixed in fully (splitmix64's finalizer): rows differ in a bit or two of
+// a wide row, and a multiply alone leaves high bits out of the slot index.
+std::uint64_t PairSet::hash(const Word* r) const {
+  Word h = 0x9e3779b97f4a7c15ULL;
+  for (std::size_t k = 0; k < 4 * w_; ++k) {
+    if (!r[k]) continue;
+    h ^= r[k] + k;
+    h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    h = (h ^ (h >> 27)) * 0x94d049bb133111ebULL;
+    h ^= h >> 31;
+  }
+  return h;
+}
+
+void PairSet::place(std::size_t i) {
+  std::size_t h = hashes_[i] & mask();
+  while (slots_[h] != 0) h = (h + 1) & mask();
+  slots_[h] = static_cast<std::uint32_t>(i + 1);
+}
+
+void PairSet::rehash() {
+  slots_.assign(std::max<std::size_t>(16, 2 * std::bit_ceil(2 * (rows() + 1))), 0);
+  for (std::size_t i = 0; i < rows(); ++i) place(i);
+}
+
+}  // namespace cbt

@@ -1,0 +1,49 @@
+// A set of summary pairs (r, e) (core/node_summary.hpp) as rows of 4W words: the bit cube r
+// (words 0..2W-1, core/bits.hpp), then the bit cube e (2W..4W-1). Rows are appended, erased by
+// a flag, and found by content through open addressing; row indices stay valid until the set
+// is copied into a new one.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/bits.hpp"
+
+namespace cbt {
+
+class PairSet {
+ public:
+  static constexpr std::size_t npos = ~std::size_t(0);
+
+  explicit PairSet(std::size_t w) : w_(w) {}
+  std::size_t words() const { return w_; }
+  std::size_t rows() const { return alive_.size(); }  // live or erased
+  std::size_t live() const { return live_; }
+  bool alive(std::size_t i) const { return alive_[i]; }
+  const Word* row(std::size_t i) const { return &bits_[i * 4 * w_]; }
+
+  std::size_t find(const Word* r) const;  // a live row equal to r, or npos
+  bool insert(const Word* r);             // adds r unless an equal live row exists; true when added
+  void erase(std::size_t i) {
+    if (alive_[i]) --live_;
+    alive_[i] = false;
+  }
+  std::size_t bytes() const {
+    return (bits_.capacity() + hashes_.capacity()) * sizeof(Word) + slots_.capacity() * 4 + alive_.capacity() / 8;
+  }
+
+ private:
+  std::size_t mask() const { return slots_.size() - 1; }
+  std::uint64_t hash(const Word* r) const;
+  void place(std::size_t i);
+  void rehash();
+
+  std::size_t w_;
+  std::vector<Word> bits_;
+  std::vector<std::uint64_t> hashes_;  // of each row
+  std::vector<bool> alive_;
+  std::vector<std::uint32_t> slots_;   // row index + 1, 0 empty
+  std::size_t live_ = 0;
+};
+
+}  // namespace cbt
