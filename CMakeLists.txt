@@ -76,6 +76,7 @@ target_link_libraries(cbtcore PUBLIC PkgConfig::Z3 Threads::Threads)
 add_library(cbtapi STATIC
   api/json_pointer.cpp
   api/openapi.cpp
+  api/option_table.cpp
   api/problem.cpp
   api/request.cpp
   api/response.cpp)

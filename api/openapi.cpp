@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/option_table.hpp"
+
 namespace cbt::api {
 namespace {
 
@@ -18,11 +20,7 @@ constexpr const char* kSchema = R"json({
         "properties": {"pre": {"$ref": "#/$defs/literals"}, "post": {"$ref": "#/$defs/literals"}}}},
     "tree": {"$ref": "#/$defs/node"},
     "goal": {"$ref": "#/$defs/literals"},
-    "options": {"type": "object", "additionalProperties": false, "properties": {
-      "engine": {"enum": ["allsat", "qe"], "default": "allsat"},
-      "semantics": {"enum": ["plans"], "default": "plans"},
-      "timeout_ms": {"type": "integer", "minimum": 1, "default": 10000},
-      "max_cubes": {"type": "integer", "minimum": 1, "default": 10000}}}
+    "options": "from option_specs()"
   },
   "$defs": {
     "name": {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_]*$", "not": {"enum": ["true", "false"]}},
@@ -98,10 +96,16 @@ constexpr const char* kOpenApi = R"json({
   }
 })json";
 
+nlohmann::ordered_json schema_with_options() {
+  auto j = nlohmann::ordered_json::parse(kSchema);
+  j["properties"]["options"] = options_schema();
+  return j;
+}
+
 }  // namespace
 
 const std::string& cbt_schema() {
-  static const std::string s = nlohmann::ordered_json::parse(kSchema).dump(2) + "\n";
+  static const std::string s = schema_with_options().dump(2) + "\n";
   return s;
 }
 
@@ -109,7 +113,7 @@ const std::string& openapi_document() {
   static const std::string doc = [] {
     auto j = nlohmann::ordered_json::parse(kOpenApi);
     j["info"]["version"] = CBTREQ_VERSION;
-    j["components"]["schemas"]["Cbt"] = nlohmann::ordered_json::parse(kSchema);
+    j["components"]["schemas"]["Cbt"] = schema_with_options();
     j["components"]["schemas"]["Cbt"].erase("$schema");
     return j.dump(2) + "\n";
   }();

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/json_pointer.hpp"
+#include "api/option_table.hpp"
 
 namespace cbt::api {
 namespace {
@@ -375,22 +376,17 @@ class Reader {
 
   void read_options(const Json& j, const std::string& ptr) {
     if (!j.is_object()) return schema(ptr, "must be an object, not " + type_name(j));
-    only_fields(j, ptr, {"engine", "semantics", "timeout_ms", "max_cubes"});
-    Options& o = req_.options;
-    if (auto it = j.find("engine"); it != j.end()) {
-      auto e = it->is_string() ? engine_from_string(it->get<std::string>()) : std::nullopt;
-      if (e) o.engine = *e;
-      else schema(ptr + "/engine", "engine must be \"allsat\" or \"qe\"");
+    for (const auto& [key, value] : j.items())
+      if (!find_option(key)) schema(pointer_join(ptr, key), "unknown field " + in_quotes(key));
+    for (const OptionSpec& spec : option_specs()) {
+      auto it = j.find(std::string(spec.name));
+      if (it == j.end()) continue;
+      const std::string at = ptr + "/" + std::string(spec.name);
+      if (spec.kind == OptionSpec::Kind::positive)
+        read_positive(*it, at, limits_.*spec.ceiling, req_.options.*spec.number);
+      else if (!it->is_string() || !spec.set_choice(req_.options, it->get<std::string>()))
+        schema(at, std::string(spec.name) + " must be " + spec.allowed());
     }
-    if (auto it = j.find("semantics"); it != j.end()) {
-      auto s = it->is_string() ? semantics_from_string(it->get<std::string>()) : std::nullopt;
-      if (s) o.semantics = *s;
-      else schema(ptr + "/semantics", "semantics must be \"plans\" (the only one so far)");
-    }
-    if (auto it = j.find("timeout_ms"); it != j.end())
-      read_positive(*it, ptr + "/timeout_ms", limits_.max_timeout_ms, o.timeout_ms);
-    if (auto it = j.find("max_cubes"); it != j.end())
-      read_positive(*it, ptr + "/max_cubes", limits_.max_cubes, o.max_cubes);
   }
 
   std::string check_pointer(const CheckIssue& issue) const {

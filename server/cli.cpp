@@ -46,17 +46,34 @@ constexpr const char* kUsage =
     "\n"
     "exit codes: 0 success, 1 internal error, 2 invalid input or usage, 3 time budget ran out\n";
 
-constexpr const char* kSolveUsage =
-    "usage: cbtreq solve [--engine allsat|qe] [--timeout-ms N] FILE|-\n"
-    "\n"
-    "Reads a CBT document (README.md, \"Input format\") from FILE or standard input and prints\n"
-    "the requirements document on standard output, or a problem document (RFC 9457) with one\n"
-    "readable line on standard error.\n"
-    "\n"
-    "  --engine allsat|qe   override options.engine (default allsat)\n"
-    "  --timeout-ms N       override options.timeout_ms (default 10000, at most 60000)\n"
-    "\n"
-    "exit codes: 0 solved, 1 internal error, 2 invalid input, 3 time budget ran out\n";
+// The flags of solve: one per option of the table (api/option_table.hpp).
+std::string solve_usage() {
+  std::string flags, synopsis;
+  const Options defaults;
+  const api::Limits limits;
+  for (const api::OptionSpec& o : api::option_specs()) {
+    const std::string value = o.kind == api::OptionSpec::Kind::positive ? "N" : [&] {
+      std::string v;
+      for (std::string_view c : o.choices) v += (v.empty() ? "" : "|") + std::string(c);
+      return v;
+    }();
+    const std::string left = "  " + o.flag() + " " + value;
+    synopsis += "[" + o.flag() + " " + value + "] ";
+    flags += left + std::string(left.size() < 24 ? 24 - left.size() : 1, ' ') + "options." + std::string(o.name) +
+             ": " + std::string(o.help) + " (default " + o.show(defaults) +
+             (o.ceiling ? ", at most " + std::to_string(limits.*o.ceiling) : "") + ")\n";
+  }
+  return "usage: cbtreq solve " + synopsis +
+         "FILE|-\n"
+         "\n"
+         "Reads a CBT document (README.md, \"Input format\") from FILE or standard input and prints\n"
+         "the requirements document on standard output, or a problem document (RFC 9457) with one\n"
+         "readable line on standard error. A flag overrides the document's option of that name.\n"
+         "\n" +
+         flags +
+         "\n"
+         "exit codes: 0 solved, 1 internal error, 2 invalid input, 3 time budget ran out\n";
+}
 
 constexpr const char* kValidateUsage =
     "usage: cbtreq validate FILE|-\n"
@@ -143,48 +160,35 @@ std::string version_text() {
 }
 
 // Parses `[flags] FILE` for solve/validate/encode; flags it does not know are usage errors.
-int run_document_command(const std::string& command, std::vector<std::string> args) {
+// A flag's value follows it or an '=' (--engine qe, --engine=qe), as for serve.
+int run_document_command(const std::string& command, const std::vector<std::string>& args) {
   const bool solve = command == "solve";
-  const char* usage = solve ? kSolveUsage : command == "validate" ? kValidateUsage : kEncodeUsage;
+  const std::string usage = solve ? solve_usage() : command == "validate" ? kValidateUsage : kEncodeUsage;
   Overrides o;
   std::string file;
-  // --flag=value is --flag value, as for serve.
-  for (std::size_t i = 0; i < args.size(); ++i)
-    if (auto eq = args[i].find('='); args[i].rfind("--", 0) == 0 && eq != std::string::npos) {
-      args.insert(args.begin() + static_cast<std::ptrdiff_t>(i) + 1, args[i].substr(eq + 1));
-      args[i].erase(eq);
-      ++i;
-    }
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&]() -> const std::string* { return i + 1 < args.size() ? &args[++i] : nullptr; };
     if (a == "--help" || a == "-h") {
       std::cout << usage;
       return 0;
-    } else if (solve && a == "--engine") {
-      const std::string* v = value();
-      auto e = v ? engine_from_string(*v) : std::nullopt;
-      if (!e) return usage_error("--engine takes allsat or qe", command);
-      o.engine = e;
-    } else if (solve && a == "--timeout-ms") {
-      const std::string* v = value();
-      std::uint64_t n = 0;
-      std::size_t used = 0;
-      try {
-        if (v) n = std::stoull(*v, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (!v || used != v->size() || n == 0 || (*v)[0] == '-')
-        return usage_error("--timeout-ms takes a positive whole number of milliseconds", command);
-      o.timeout_ms = n;
-    } else if (a.size() > 1 && a[0] == '-') {
-      return usage_error("unknown option " + a, command);
-    } else if (file.empty()) {
-      file = a;
-    } else {
-      return usage_error("only one FILE, please", command);
     }
+    if (a.size() < 2 || a[0] != '-') {
+      if (!file.empty()) return usage_error("only one FILE, please", command);
+      file = a;
+      continue;
+    }
+    const std::size_t eq = a.find('=');
+    const std::string flag = a.substr(0, eq);
+    const api::OptionSpec* spec = nullptr;
+    for (const api::OptionSpec& s : api::option_specs())
+      if (solve && s.flag() == flag) spec = &s;
+    if (!spec) return usage_error("unknown option " + flag, command);
+    if (eq == std::string::npos && i + 1 == args.size()) return usage_error(flag + " needs a value", command);
+    const std::string value = eq == std::string::npos ? args[++i] : a.substr(eq + 1);
+    Options scratch;
+    if (std::string error = api::set_option(*spec, scratch, value, api::Limits{}); !error.empty())
+      return usage_error(flag + ": " + error, command);
+    o.set(std::string(spec->name), value);
   }
   if (file.empty()) return usage_error("missing FILE (or - for standard input)", command);
   api::Limits limits;

@@ -11,6 +11,7 @@ namespace {
 struct Setting {
   const char* flag;
   const char* env;
+  const char* value;  // what the flag takes, for --help
   const char* help;
   std::function<std::string(const ServeConfig&)> show;
   std::function<bool(ServeConfig&, const std::string&)> set;  // false: invalid value
@@ -24,7 +25,7 @@ bool to_uint(const std::string& s, std::uint64_t lo, std::uint64_t hi, std::uint
 
 template <class T>
 Setting number(const char* flag, const char* env, const char* help, T ServeConfig::*field, std::uint64_t lo, std::uint64_t hi) {
-  return {flag, env, help, [field](const ServeConfig& c) { return std::to_string(c.*field); },
+  return {flag, env, "N", help, [field](const ServeConfig& c) { return std::to_string(c.*field); },
           [field, lo, hi](ServeConfig& c, const std::string& v) {
             std::uint64_t n;
             if (!to_uint(v, lo, hi, n)) return false;
@@ -35,7 +36,7 @@ Setting number(const char* flag, const char* env, const char* help, T ServeConfi
 
 template <class T>
 Setting limit(const char* flag, const char* env, const char* help, T api::Limits::*field, std::uint64_t lo, std::uint64_t hi) {
-  return {flag, env, help, [field](const ServeConfig& c) { return std::to_string(c.limits.*field); },
+  return {flag, env, "N", help, [field](const ServeConfig& c) { return std::to_string(c.limits.*field); },
           [field, lo, hi](ServeConfig& c, const std::string& v) {
             std::uint64_t n;
             if (!to_uint(v, lo, hi, n)) return false;
@@ -44,9 +45,9 @@ Setting limit(const char* flag, const char* env, const char* help, T api::Limits
           }};
 }
 
-Setting choice(const char* flag, const char* env, const char* help, std::string ServeConfig::*field,
-               std::vector<std::string> allowed) {
-  return {flag, env, help, [field](const ServeConfig& c) { return c.*field; },
+Setting choice(const char* flag, const char* env, const char* value, const char* help,
+               std::string ServeConfig::*field, std::vector<std::string> allowed) {
+  return {flag, env, value, help, [field](const ServeConfig& c) { return c.*field; },
           [field, allowed](ServeConfig& c, const std::string& v) {
             for (const auto& a : allowed)
               if (a == v) {
@@ -59,7 +60,7 @@ Setting choice(const char* flag, const char* env, const char* help, std::string 
 
 const std::vector<Setting>& settings() {
   static const std::vector<Setting> table = {
-      {"--host", "CBTREQ_HOST", "address to bind (the container uses 0.0.0.0)",
+      {"--host", "CBTREQ_HOST", "ADDR", "address to bind (the container uses 0.0.0.0)",
        [](const ServeConfig& c) { return c.host; },
        [](ServeConfig& c, const std::string& v) { c.host = v; return !v.empty(); }},
       number("--port", "CBTREQ_PORT", "TCP port (0: any free port)", &ServeConfig::port, 0, 65535),
@@ -88,9 +89,10 @@ const std::vector<Setting>& settings() {
       limit("--max-horizon", "CBTREQ_MAX_HORIZON", "length N of the root", &api::Limits::max_horizon, 1, 1'000'000),
       limit("--max-cubes", "CBTREQ_MAX_CUBES", "ceiling for options.max_cubes", &api::Limits::max_cubes, 1, kMaxCubesCeiling),
       limit("--max-timeout-ms", "CBTREQ_MAX_TIMEOUT_MS", "ceiling for options.timeout_ms", &api::Limits::max_timeout_ms, 1, kMaxTimeoutMs),
-      choice("--log-format", "CBTREQ_LOG_FORMAT", "text or json", &ServeConfig::log_format, {"text", "json"}),
-      choice("--log-level", "CBTREQ_LOG_LEVEL", "trace, debug, info, warn, error or off", &ServeConfig::log_level,
-             {"trace", "debug", "info", "warn", "error", "off"}),
+      choice("--log-format", "CBTREQ_LOG_FORMAT", "text|json", "one line of text or one JSON object per event",
+             &ServeConfig::log_format, {"text", "json"}),
+      choice("--log-level", "CBTREQ_LOG_LEVEL", "LEVEL", "trace, debug, info, warn, error or off",
+             &ServeConfig::log_level, {"trace", "debug", "info", "warn", "error", "off"}),
   };
   return table;
 }
@@ -104,12 +106,19 @@ std::string serve_help() {
          "environment variable; a flag wins over the environment.\n\n";
   ServeConfig defaults;
   for (const Setting& s : settings()) {
-    std::string left = std::string("  ") + s.flag + " N";
+    std::string left = std::string("  ") + s.flag + " " + s.value;
     out << left << std::string(left.size() < 26 ? 26 - left.size() : 1, ' ') << s.help << " (default "
         << s.show(defaults) << "; " << s.env << ")\n";
   }
   out << "  --help                  this text\n";
   return out.str();
+}
+
+std::vector<FlagInfo> serve_flags() {
+  std::vector<FlagInfo> out;
+  const ServeConfig defaults;
+  for (const Setting& s : settings()) out.push_back({s.flag, s.env, s.value, s.help, s.show(defaults)});
+  return out;
 }
 
 bool parse_serve_config(const std::vector<std::string>& args, ServeConfig& config, std::string& out, bool& help) {

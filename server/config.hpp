@@ -34,4 +34,10 @@ bool parse_serve_config(const std::vector<std::string>& args, ServeConfig& confi
 
 std::string serve_help();
 
+// One row of the settings table, as --help and the README show it.
+struct FlagInfo {
+  std::string flag, env, value, help, default_text;
+};
+std::vector<FlagInfo> serve_flags();
+
 }  // namespace cbt::server

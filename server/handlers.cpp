@@ -65,8 +65,10 @@ Prepared prepare_requirements(std::string_view body, const api::Limits& limits, 
   p.overrides = o;
   if (p.answer) return p;
   api::Request& req = p.request;
-  if (o.engine) req.options.engine = *o.engine;
-  if (o.timeout_ms) req.options.timeout_ms = std::min(*o.timeout_ms, limits.max_timeout_ms);
+  if (std::string error = o.apply(req.options, limits); !error.empty()) {
+    p.answer = problem_reply(api::internal_error("an override is invalid: " + error));
+    return p;
+  }
   if (cache) {
     p.cache_key = api::canonical_form(req);
     if (auto kept = cache->find(p.cache_key))
@@ -91,7 +93,9 @@ Reply solve_requirements(Prepared& p, const api::Limits& limits, Workspace& work
     req.options.timeout_ms = *left;
     r = solve_reply(req, workspace);
   } else {
-    Overrides effective{Engine::qe, *left};
+    Overrides effective = p.overrides;
+    effective.set("engine", "qe");
+    effective.set("timeout_ms", std::to_string(*left));
     r = solve_in_child(p.body, limits, effective, *left, budget_detail(budget));
     if (r.engine.empty()) r.engine = "qe";
   }

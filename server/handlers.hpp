@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "api/option_table.hpp"
 #include "api/request.hpp"
 #include "server/cache.hpp"
 
@@ -24,11 +25,8 @@ struct Reply {
   std::string cache;         // "hit" or "miss" when a result cache was asked; empty otherwise
 };
 
-// What the CLI flags --engine and --timeout-ms override in a document's options.
-struct Overrides {
-  std::optional<Engine> engine;
-  std::optional<std::uint64_t> timeout_ms;
-};
+// Options given on the command line (or by the parent of a qe child) over the document's.
+using api::Overrides;
 
 // A request after the steps that need no solver: answered already (a problem, a cache hit),
 // or parsed and waiting for a solver. The time budget counts from `received`, so the parse and

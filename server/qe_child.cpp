@@ -155,8 +155,7 @@ Reply solve_in_child(std::string_view body, const api::Limits& limits, const Ove
   Child c = spawn_child();
   std::string request;
   put(request, limits_text(limits));
-  put(request, overrides.engine ? to_string(*overrides.engine) : "");
-  put(request, overrides.timeout_ms ? std::to_string(*overrides.timeout_ms) : "");
+  put(request, overrides.to_text());
   put(request, body);
   bool sent = write_all(c.in, request);
   ::close(c.in);
@@ -196,14 +195,12 @@ int qe_child_main(const std::string& parent_pid) {
   if (std::to_string(::getppid()) != parent_pid) return 1;  // the parent is gone already
   std::string input(std::istreambuf_iterator<char>(std::cin), {});
   std::string_view in = input;
-  std::string limits_field, engine, timeout, body;
+  std::string limits_field, overrides, body;
   api::Limits limits;
-  if (!take(in, limits_field) || !take(in, engine) || !take(in, timeout) || !take(in, body) ||
-      !limits_from(limits_field, limits))
-    return 1;
   Overrides o;
-  if (!engine.empty()) o.engine = engine_from_string(engine);
-  if (!timeout.empty()) o.timeout_ms = std::stoull(timeout);
+  if (!take(in, limits_field) || !take(in, overrides) || !take(in, body) || !limits_from(limits_field, limits) ||
+      !Overrides::from_text(overrides, o))
+    return 1;
   Reply r;
   try {
     Prepared p = prepare_requirements(body, limits, o);

@@ -12,12 +12,13 @@
 #include <string>
 #include <string_view>
 
+#include "api/option_table.hpp"
 #include "api/request.hpp"
 
 namespace cbt::server {
 
 struct Reply;
-struct Overrides;
+using api::Overrides;
 
 // The binary spawned as the child; by default this process's own (/proc/self/exe). Tests,
 // which are another binary, point it at cbtreq.

@@ -9,6 +9,7 @@ add_executable(cbtreq_tests
   check_test.cpp
   cube_matrix_test.cpp
   minimize_test.cpp
+  option_table_test.cpp
   summaries_test.cpp
   cli_test.cpp
   hostile_test.cpp

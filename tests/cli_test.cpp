@@ -14,6 +14,7 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "api/option_table.hpp"
 #include "tests/support.hpp"
 
 namespace cbt::test {
@@ -207,6 +208,31 @@ TEST(Cli, HostileInputsAndOutputs) {
   Outcome eq = run(kBin + " solve --engine=qe --timeout-ms=5000 " + (kExamples / "paper.json").string());
   EXPECT_EQ(eq.exit_code, 0) << eq.err;
   EXPECT_EQ(nlohmann::json::parse(eq.out)["engine"], "qe");
+}
+
+// solve has one flag per option of the table, each overriding the document's option; the qe
+// child gets them all, not only the engine and the budget.
+TEST(Cli, EveryOptionOfTheTableIsAFlagOfSolve) {
+  Outcome help = run(kBin + " solve --help");
+  for (const api::OptionSpec& s : api::option_specs()) EXPECT_NE(help.out.find(s.flag()), std::string::npos) << s.flag();
+  const fs::path f = fs::temp_directory_path() / ("cbtreq-cli-chain-" + std::to_string(::getpid()) + ".json");
+  std::ofstream(f) << fallback_chain_document(3);  // 8 cubes
+  for (const char* engine : {"allsat", "qe"}) {
+    Outcome few = run(kBin + " solve --engine " + engine + " --max-cubes=2 " + f.string());
+    EXPECT_NE(few.exit_code, 0) << engine;
+    EXPECT_EQ(nlohmann::json::parse(few.out)["type"], "urn:cbtreq:problem:result-too-large") << engine << few.out;
+  }
+  Outcome plans = run(kBin + " solve --semantics plans " + f.string());
+  EXPECT_EQ(plans.exit_code, 0) << plans.err;
+  EXPECT_EQ(nlohmann::json::parse(plans.out)["requirements"]["dnf"].size(), 8u);
+  Outcome bad = run(kBin + " solve --semantics ticks " + f.string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find(R"(semantics must be "plans")"), std::string::npos) << bad.err;
+  EXPECT_EQ(run(kBin + " solve --max-cubes").exit_code, 2);
+  Outcome serve = run(kBin + " serve --help");
+  EXPECT_NE(serve.out.find("--host ADDR"), std::string::npos) << serve.out;
+  EXPECT_NE(serve.out.find("--log-format text|json"), std::string::npos) << serve.out;
+  fs::remove(f);
 }
 
 // The qe child dies with its parent: SIGKILL of `cbtreq solve --engine qe` leaves no qe-child

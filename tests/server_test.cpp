@@ -264,18 +264,25 @@ int live_qe_children() {
   return n;
 }
 
+api::Overrides qe_for(std::uint64_t timeout_ms) {
+  api::Overrides o;
+  o.set("engine", "qe");
+  o.set("timeout_ms", std::to_string(timeout_ms));
+  return o;
+}
+
 TEST(Server, QeChildIsSpawnedAndKilledWhenItsBudgetIsSpent) {
   server::set_child_executable(CBTREQ_BIN);
   api::Limits limits;
   auto started = std::chrono::steady_clock::now();
   // The child is told it has ten minutes for a solve that needs minutes (qe on a chain of 14
   // fallbacks): it must be killed at the caller's budget plus 1 s.
-  server::Reply r = server::solve_in_child(chain(14, 600'000), limits, {Engine::qe, 600'000}, 200, "too slow");
+  server::Reply r = server::solve_in_child(chain(14, 600'000), limits, qe_for(600'000), 200, "too slow");
   EXPECT_EQ(r.status, 504) << r.body;
   EXPECT_NE(r.body.find("too slow"), std::string::npos);
   EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(5));
   EXPECT_EQ(live_qe_children(), 0);
-  server::Reply ok = server::solve_in_child(paper(), limits, {Engine::qe, 10'000}, 10'000, "");
+  server::Reply ok = server::solve_in_child(paper(), limits, qe_for(10'000), 10'000, "");
   EXPECT_EQ(ok.status, 200) << ok.body;
   EXPECT_EQ(json::parse(ok.body)["requirements"]["formula"], "ObjectFunctioning");
   EXPECT_EQ(json::parse(ok.body)["engine"], "qe");

@@ -1,0 +1,121 @@
+#include "api/option_table.hpp"
+
+#include <algorithm>
+#include <charconv>
+
+namespace cbt::api {
+namespace {
+
+template <class E, std::optional<E> (*parse)(std::string_view), E Options::*field>
+bool set_enum(Options& o, std::string_view v) {
+  const std::optional<E> e = parse(v);
+  if (e) o.*field = *e;
+  return e.has_value();
+}
+
+}  // namespace
+
+const std::vector<OptionSpec>& option_specs() {
+  static const std::vector<OptionSpec> table = {
+      {"engine", OptionSpec::Kind::choice,
+       "allsat: summaries, then projected model enumeration (fast); qe: Z3's quantifier elimination (the reference)",
+       {"allsat", "qe"}, set_enum<Engine, engine_from_string, &Options::engine>, nullptr, nullptr,
+       [](const Options& o) { return std::string(to_string(o.engine)); }},
+      {"semantics", OptionSpec::Kind::choice, "plans: some plan of the tree runs (the paper's semantics)", {"plans"},
+       set_enum<Semantics, semantics_from_string, &Options::semantics>, nullptr, nullptr,
+       [](const Options& o) { return std::string(to_string(o.semantics)); }},
+      {"timeout_ms", OptionSpec::Kind::positive, "time budget of the request in milliseconds, from its arrival", {},
+       nullptr, &Options::timeout_ms, &Limits::max_timeout_ms,
+       [](const Options& o) { return std::to_string(o.timeout_ms); }},
+      {"max_cubes", OptionSpec::Kind::positive, "the most cubes the engine may find before minimization", {}, nullptr,
+       &Options::max_cubes, &Limits::max_cubes, [](const Options& o) { return std::to_string(o.max_cubes); }},
+  };
+  return table;
+}
+
+const OptionSpec* find_option(std::string_view name) {
+  for (const OptionSpec& s : option_specs())
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+std::string OptionSpec::flag() const {
+  std::string f = "--" + std::string(name);
+  std::replace(f.begin(), f.end(), '_', '-');
+  return f;
+}
+
+std::string OptionSpec::allowed() const {
+  if (kind == Kind::positive) return "a positive integer";
+  std::string out;
+  for (std::size_t i = 0; i < choices.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + ("\"" + std::string(choices[i]) + "\"");
+  return out;
+}
+
+std::string set_option(const OptionSpec& spec, Options& options, std::string_view text, const Limits& limits) {
+  if (spec.kind == OptionSpec::Kind::choice)
+    return spec.set_choice(options, text) ? "" : std::string(spec.name) + " must be " + spec.allowed();
+  std::uint64_t n = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || n == 0)
+    return std::string(spec.name) + " must be " + spec.allowed();
+  options.*spec.number = std::min(n, limits.*spec.ceiling);
+  return "";
+}
+
+void Overrides::set(std::string name, std::string text) {
+  for (auto& [n, t] : values)
+    if (n == name) {
+      t = std::move(text);
+      return;
+    }
+  values.emplace_back(std::move(name), std::move(text));
+}
+
+std::string Overrides::apply(Options& options, const Limits& limits) const {
+  for (const auto& [name, text] : values) {
+    const OptionSpec* spec = find_option(name);
+    if (!spec) return "unknown option " + name;
+    if (std::string error = set_option(*spec, options, text, limits); !error.empty()) return error;
+  }
+  return "";
+}
+
+std::string Overrides::to_text() const {
+  std::string out;
+  for (const auto& [name, text] : values) out += name + "=" + text + "\n";
+  return out;
+}
+
+bool Overrides::from_text(std::string_view text, Overrides& out) {
+  while (!text.empty()) {
+    const std::size_t nl = text.find('\n'), eq = text.find('=');
+    if (nl == std::string_view::npos || eq > nl) return false;
+    out.set(std::string(text.substr(0, eq)), std::string(text.substr(eq + 1, nl - eq - 1)));
+    text.remove_prefix(nl + 1);
+  }
+  return true;
+}
+
+nlohmann::ordered_json options_schema() {
+  nlohmann::ordered_json properties = nlohmann::ordered_json::object();
+  const Options defaults;
+  for (const OptionSpec& s : option_specs()) {
+    nlohmann::ordered_json p;
+    if (s.kind == OptionSpec::Kind::choice) {
+      p["enum"] = nlohmann::ordered_json::array();
+      for (std::string_view c : s.choices) p["enum"].push_back(std::string(c));
+      p["default"] = s.show(defaults);
+    } else {
+      p["type"] = "integer";
+      p["minimum"] = 1;
+      p["default"] = defaults.*s.number;
+    }
+    p["description"] = std::string(s.help);
+    properties[std::string(s.name)] = std::move(p);
+  }
+  return {{"type", "object"}, {"additionalProperties", false}, {"properties", std::move(properties)}};
+}
+
+}  // namespace cbt::api
