@@ -37,4 +37,9 @@ std::size_t Admission::waiting() {
   return waiters_.size();
 }
 
+std::size_t Admission::running() {
+  std::lock_guard lock(mu_);
+  return slots_ - free_.size();
+}
+
 }  // namespace cbt::server

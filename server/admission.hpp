@@ -23,6 +23,7 @@ class Admission {
   std::optional<unsigned> enter();
   void leave(unsigned slot);  // frees the slot, or hands it to the oldest waiter
   std::size_t waiting();  // how many wait now
+  std::size_t running();  // how many slots are held now
 
  private:
   struct Waiter {

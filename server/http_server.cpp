@@ -385,7 +385,8 @@ void HttpServer::get_ready(const httplib::Request&, httplib::Response& res) {
 void HttpServer::get_metrics(const httplib::Request&, httplib::Response& res) {
   const ConnectionServer::Counts c = http_->counts();
   res.set_content(metrics_.render(cache_ ? std::optional(cache_->counts()) : std::nullopt,
-                                  {c.open, c.idle, c.refused, c.evicted}),
+                                  {c.open, c.idle, c.refused, c.evicted},
+                                  {admission_->running(), admission_->waiting()}),
                   "text/plain; version=0.0.4; charset=utf-8");
 }
 

@@ -48,7 +48,8 @@ void Metrics::render_histogram(std::string& out, const std::string& name, const 
   out += name + "_count" + braces + " " + std::to_string(h.count) + "\n";
 }
 
-std::string Metrics::render(const std::optional<ResultCache::Counts>& cache, const Connections& connections) const {
+std::string Metrics::render(const std::optional<ResultCache::Counts>& cache, const Connections& connections,
+                            const Solvers& solvers) const {
   std::lock_guard lock(mu_);
   std::string out;
   out += "# HELP cbtreq_requests_total HTTP requests answered, by route and status.\n"
@@ -63,6 +64,8 @@ std::string Metrics::render(const std::optional<ResultCache::Counts>& cache, con
          "# TYPE cbtreq_solve_duration_seconds histogram\n";
   render_histogram(out, "cbtreq_solve_duration_seconds", "", solve_);
   single(out, "cbtreq_in_flight_requests", "gauge", "Requests being handled now.", static_cast<std::uint64_t>(in_flight_.load()));
+  single(out, "cbtreq_solves_running", "gauge", "Solves holding a solver thread now.", solvers.running);
+  single(out, "cbtreq_solves_waiting", "gauge", "Solves waiting for a solver thread now.", solvers.waiting);
   single(out, "cbtreq_timeouts_total", "counter", "Solves stopped by their time budget (504).", timeouts_.load());
   single(out, "cbtreq_rejections_total", "counter",
          "Requests refused because every solver thread and queue slot was taken (503).", rejections_.load());

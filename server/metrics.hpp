@@ -25,7 +25,10 @@ class Metrics {
   int in_flight_requests() const { return in_flight_; }
   // Connections open, idle, refused and evicted, from the connection layer.
   struct Connections { std::uint64_t open, idle, refused, evicted; };
-  std::string render(const std::optional<ResultCache::Counts>& cache, const Connections& connections) const;  // cache: when one is on
+  // Solves holding a solver thread, and requests waiting for one, from admission.
+  struct Solvers { std::uint64_t running, waiting; };
+  std::string render(const std::optional<ResultCache::Counts>& cache, const Connections& connections,
+                     const Solvers& solvers) const;  // cache: when one is on
 
  private:
   static constexpr std::array<double, 12> kBuckets = {0.001, 0.0025, 0.005, 0.01, 0.025, 0.05,

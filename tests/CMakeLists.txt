@@ -20,4 +20,10 @@ target_link_libraries(cbtreq_tests PRIVATE cbtserver cbtbench GTest::gtest_main)
 target_compile_definitions(cbtreq_tests PRIVATE
   CBTREQ_BIN="$<TARGET_FILE:cbtreq>" CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(cbtreq_tests cbtreq)
-gtest_discover_tests(cbtreq_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(cbtreq_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The slow suite: `ctest -L slow` runs only it, `ctest -LE slow` everything else.
+add_executable(cbtreq_slow_tests slow_test.cpp)
+target_link_libraries(cbtreq_slow_tests PRIVATE cbtserver cbtbench GTest::gtest_main)
+target_compile_definitions(cbtreq_slow_tests PRIVATE CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(cbtreq_slow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200 LABELS slow)

@@ -358,7 +358,7 @@ TEST(Hostile, DrainingClosesKeptConnectionsWithoutDroppingRequests) {
   Raw kept(s.port());
   ASSERT_TRUE(kept.send(kLivez));
   ASSERT_EQ(statuses(kept.read(std::chrono::milliseconds(500))), std::vector<int>{200});
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  s.wait_for_solves(1);
   s.server().drain();
   ASSERT_TRUE(kept.send(post("/requirements", paper()) + kLivez));
   std::string late = kept.read();
@@ -377,7 +377,7 @@ TEST(Hostile, AReplyTheClientLeftBeforeIsNotCountedAsDelivered) {
   {
     Raw c(s.port());
     ASSERT_TRUE(c.send(post("/requirements", chain(k, 600'000))));
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    s.wait_for_solves(1);
     c.shutdown_write();
   }
   for (int i = 0; i < 600; ++i) {

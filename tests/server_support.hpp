@@ -68,6 +68,19 @@ class Running {
     server_->stop();
     if (thread_.joinable()) thread_.join();
   }
+  // Polls /metrics until `n` solves hold a solver thread: what orders a test's requests, not
+  // a sleep.
+  void wait_for_solves(std::uint64_t n) const {
+    for (int i = 0; i < 3000; ++i) {
+      auto r = client().Get("/metrics");
+      const std::string key = "\ncbtreq_solves_running ";
+      if (r && r->body.find(key) != std::string::npos &&
+          std::stoull(r->body.substr(r->body.find(key) + key.size())) >= n)
+        return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ADD_FAILURE() << "no " << n << " solves running within 30 s";
+  }
   httplib::Client client() const {
     httplib::Client c("127.0.0.1", port_);
     c.set_read_timeout(60, 0);

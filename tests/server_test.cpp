@@ -66,6 +66,8 @@ TEST(Server, ValidateEncodeAndTheGetRoutes) {
   EXPECT_NE(m->body.find("cbtreq_requests_total{route=\"/validate\",status=\"200\"} 1"), std::string::npos) << m->body;
   EXPECT_NE(m->body.find("cbtreq_solve_duration_seconds_count 1"), std::string::npos) << m->body;
   EXPECT_NE(m->body.find("cbtreq_in_flight_requests 0"), std::string::npos);
+  EXPECT_NE(m->body.find("\ncbtreq_solves_running 0\n"), std::string::npos) << m->body;
+  EXPECT_NE(m->body.find("\ncbtreq_solves_waiting 0\n"), std::string::npos) << m->body;
 }
 
 TEST(Server, OpenApiListsExactlyTheServedRoutes) {
@@ -153,7 +155,7 @@ TEST(Server, SlowRequestTimesOutWhileAQuickOneIsAnswered) {
     auto r = s.client().Post("/requirements", chain(16, 1500), "application/json");
     return std::make_pair(r ? r->status : -1, std::chrono::steady_clock::now() - started);
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  s.wait_for_solves(1);
   auto started = std::chrono::steady_clock::now();
   auto quick = s.client().Post("/requirements", paper(), "application/json");
   auto quick_took = std::chrono::steady_clock::now() - started;
@@ -174,7 +176,7 @@ TEST(Server, AdmissionRefusesWhenSolversAndQueueAreFull) {
     auto r = s.client().Post("/requirements", chain(16, 1500), "application/json");
     return r ? r->status : -1;
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  s.wait_for_solves(1);
   auto refused = s.client().Post("/requirements", paper(), "application/json");
   EXPECT_EQ(problem_of(refused, 503)["type"], "urn:cbtreq:problem:overloaded");
   EXPECT_EQ(refused->get_header_value("Retry-After"), "1");
@@ -296,7 +298,7 @@ TEST(Server, GracefulShutdownCompletesTheInFlightRequest) {
     auto r = s->client().Post("/requirements", chain(k, 600'000), "application/json");
     return r ? r->status : -1;
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  s->wait_for_solves(1);
   s->server().drain();
   EXPECT_EQ(s->client().Get("/readyz")->status, 503);
   s->server().stop();          // stops accepting; run() returns after the in-flight request
