@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(cbtreq VERSION 0.1.0 LANGUAGES CXX)
+project(cbtreq VERSION 0.2.0 LANGUAGES CXX)
 
 # Every dependency is a Debian 12 package, found here; nothing is vendored or downloaded.
 set(CMAKE_CXX_STANDARD 20)
@@ -11,18 +11,23 @@ endif()
 
 option(CBTREQ_WERROR "Treat warnings as errors" OFF)
 option(CBTREQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CBTREQ_TSAN "Build with ThreadSanitizer" OFF)
 option(CBTREQ_BENCH "Build the benchmarks" ON)
 option(CBTREQ_TESTS "Build the tests (needs GoogleTest)" ON)
 option(CBTREQ_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang only), with ASan and UBSan" OFF)
 
-add_compile_options(-Wall -Wextra -Wpedantic)
-if(CBTREQ_WERROR)
-  add_compile_options(-Werror)
-endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)  # for clang-tidy (tools/complexity) and editors
+
+# The project's warnings, on every target of its own (not on the dependencies' headers).
+# -Wconversion with g++ only: clang's includes -Wsign-conversion, which the STL's size_t
+# arithmetic would drown in.
+add_library(cbtreq_warnings INTERFACE)
+target_compile_options(cbtreq_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  $<$<CXX_COMPILER_ID:GNU>:-Wconversion> $<$<BOOL:${CBTREQ_WERROR}>:-Werror>)
 # g++ 12 at -O3 (Release) reports -Wrestrict inside libstdc++'s string concatenation, a known
 # false positive (GCC bug 105329, fixed in 13): kept a warning there, never an error.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  add_compile_options(-Wno-error=restrict)
+  target_compile_options(cbtreq_warnings INTERFACE -Wno-error=restrict)
 endif()
 if(CBTREQ_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -32,6 +37,10 @@ if(CBTREQ_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(CBTREQ_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(Z3 REQUIRED IMPORTED_TARGET z3)
@@ -40,12 +49,13 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE CBTREQ_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT CBTREQ_GIT_COMMIT)
-  set(CBTREQ_GIT_COMMIT unknown)
-endif()
+# The version header, written at build time (each build looks at the commit again).
+set(CBTREQ_GENERATED ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(cbtreq_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CBTREQ_GENERATED}/cbtreq_version.h
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${CBTREQ_GENERATED}/cbtreq_version.h
+  COMMENT "cbtreq version header")
 
 add_library(cbtcore STATIC
   core/check.cpp
@@ -71,7 +81,7 @@ add_library(cbtcore STATIC
   core/walk.cpp
   core/solve.cpp)
 target_include_directories(cbtcore PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(cbtcore PUBLIC PkgConfig::Z3 Threads::Threads)
+target_link_libraries(cbtcore PUBLIC PkgConfig::Z3 Threads::Threads PRIVATE cbtreq_warnings)
 
 add_library(cbtapi STATIC
   api/json_pointer.cpp
@@ -79,22 +89,29 @@ add_library(cbtapi STATIC
   api/option_table.cpp
   api/problem.cpp
   api/request.cpp
-  api/response.cpp)
-target_link_libraries(cbtapi PUBLIC cbtcore nlohmann_json::nlohmann_json)
-target_compile_definitions(cbtapi PUBLIC
-  CBTREQ_VERSION="${PROJECT_VERSION}" CBTREQ_GIT_COMMIT="${CBTREQ_GIT_COMMIT}")
+  api/response.cpp
+  api/version.cpp)
+target_link_libraries(cbtapi PUBLIC cbtcore nlohmann_json::nlohmann_json PRIVATE cbtreq_warnings)
+target_include_directories(cbtapi PRIVATE ${CBTREQ_GENERATED})
+add_dependencies(cbtapi cbtreq_version)
 
 add_library(cbtserver STATIC server/admission.cpp server/cache.cpp server/cli.cpp server/config.cpp
   server/connection.cpp server/handlers.cpp server/http_server.cpp server/log.cpp server/qe_child.cpp
   server/metrics.cpp)
-target_link_libraries(cbtserver PUBLIC cbtapi spdlog::spdlog PkgConfig::HTTPLIB)
+target_link_libraries(cbtserver PUBLIC cbtapi spdlog::spdlog PkgConfig::HTTPLIB PRIVATE cbtreq_warnings)
 
 add_executable(cbtreq server/main.cpp)
-target_link_libraries(cbtreq PRIVATE cbtserver)
+target_link_libraries(cbtreq PRIVATE cbtserver cbtreq_warnings)
+
+# `cmake --install BUILD [--prefix P]`: the binary, the examples and the user's documents.
+include(GNUInstallDirs)
+install(TARGETS cbtreq RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cbtreq/examples)
+install(FILES README.md LICENSE CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 enable_testing()
 add_library(cbtbench STATIC bench/generators.cpp)  # the CBT families, for tests and benchmarks
-target_link_libraries(cbtbench PUBLIC cbtcore)
+target_link_libraries(cbtbench PUBLIC cbtcore PRIVATE cbtreq_warnings)
 if(CBTREQ_TESTS)
   add_subdirectory(tests)
 endif()

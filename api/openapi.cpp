@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/option_table.hpp"
+#include "api/version.hpp"
 
 namespace cbt::api {
 namespace {
@@ -112,7 +113,7 @@ const std::string& cbt_schema() {
 const std::string& openapi_document() {
   static const std::string doc = [] {
     auto j = nlohmann::ordered_json::parse(kOpenApi);
-    j["info"]["version"] = CBTREQ_VERSION;
+    j["info"]["version"] = version();
     j["components"]["schemas"]["Cbt"] = schema_with_options();
     j["components"]["schemas"]["Cbt"].erase("$schema");
     return j.dump(2) + "\n";

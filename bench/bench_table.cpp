@@ -191,7 +191,7 @@ int main(int argc, char** argv) {
     std::string path = (a.summarized ? "summaries (" : "enumeration (") + std::to_string(a.summary_pairs) + ")";
     std::printf("| %s | %zu | %zu | %u | %llu (%llu) | %s | %s | %.1f | %s | %s |\n", c.family.c_str(), m.nodes.size(),
                 m.conditions.size(), a.horizon, static_cast<unsigned long long>(a.cubes),
-                static_cast<unsigned long long>(a.found), cell(a).c_str(), path.c_str(), a.peak_kib / 1024.0,
+                static_cast<unsigned long long>(a.found), cell(a).c_str(), path.c_str(), static_cast<double>(a.peak_kib) / 1024.0,
                 cell(e).c_str(), cell(q).c_str());
     std::fflush(stdout);
   }

@@ -173,8 +173,8 @@ std::vector<std::size_t> PairAlgebra::by_effect(const PairSet& s) {
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     tick(2 * w);
     const Word *x = s.row(a) + 2 * w, *y = s.row(b) + 2 * w;
-    auto order = std::lexicographical_compare_three_way(x, x + 2 * w, y, y + 2 * w);
-    return order != 0 ? order < 0 : sizes_[a] < sizes_[b];
+    const auto by_e = std::lexicographical_compare_three_way(x, x + 2 * w, y, y + 2 * w);
+    return by_e != 0 ? by_e < 0 : sizes_[a] < sizes_[b];
   });
   return order;
 }

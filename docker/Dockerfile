@@ -7,15 +7,16 @@ RUN apt-get update \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
-RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCBTREQ_WERROR=ON -DCBTREQ_BENCH=OFF \
- && cmake --build /build -j"$(nproc)" --target cbtreq
+RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCBTREQ_WERROR=ON -DCBTREQ_BENCH=OFF -DCBTREQ_TESTS=OFF \
+ && cmake --build /build -j"$(nproc)" --target cbtreq \
+ && cmake --install /build --prefix /opt/cbtreq
 
 FROM debian:12-slim
 RUN apt-get update \
  && apt-get install -y --no-install-recommends libz3-4 libcpp-httplib0.11 libspdlog1.10 libfmt9 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --no-create-home cbtreq
-COPY --from=build /build/cbtreq /usr/local/bin/cbtreq
+COPY --from=build /opt/cbtreq /usr/local
 USER 10001
 ENV CBTREQ_HOST=0.0.0.0 CBTREQ_PORT=8080 CBTREQ_LOG_FORMAT=json
 EXPOSE 8080

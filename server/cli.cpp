@@ -19,6 +19,7 @@
 
 #include <httplib.h>
 
+#include "api/version.hpp"
 #include "server/config.hpp"
 #include "server/handlers.hpp"
 #include "server/http_server.hpp"
@@ -155,7 +156,7 @@ int emit(const Reply& r) {
 }
 
 std::string version_text() {
-  return std::string("cbtreq ") + CBTREQ_VERSION + " (commit " + CBTREQ_GIT_COMMIT + ", Z3 " +
+  return "cbtreq " + std::string(api::version()) + " (commit " + std::string(api::git_commit()) + ", Z3 " +
          Z3_get_full_version() + ")\n";
 }
 

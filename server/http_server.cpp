@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/openapi.hpp"
+#include "api/version.hpp"
 #include "server/admission.hpp"
 #include "server/cache.hpp"
 #include "server/connection.hpp"
@@ -402,7 +403,7 @@ void HttpServer::register_routes() {
     res.set_content("{\"status\": \"alive\"}\n", "application/json");
   });
   http_->Get("/version", [](const httplib::Request&, httplib::Response& res) {
-    nlohmann::ordered_json v = {{"version", CBTREQ_VERSION}, {"commit", CBTREQ_GIT_COMMIT}, {"z3", Z3_get_full_version()}};
+    nlohmann::ordered_json v = {{"version", api::version()}, {"commit", api::git_commit()}, {"z3", Z3_get_full_version()}};
     res.set_content(v.dump(2) + "\n", "application/json");
   });
   http_->Get("/openapi.json", [](const httplib::Request&, httplib::Response& res) {
@@ -489,7 +490,7 @@ int serve(const ServeConfig& config) {
   }
   const api::Limits& l = config.limits;
   log_event(spdlog::level::info, "started",
-            {{"version", CBTREQ_VERSION}, {"commit", CBTREQ_GIT_COMMIT}, {"z3", Z3_get_full_version()},
+            {{"version", api::version()}, {"commit", api::git_commit()}, {"z3", Z3_get_full_version()},
              {"address", config.host + ":" + std::to_string(port)}, {"solver_threads", config.solver_threads},
              {"queue", config.queue}, {"http_threads", config.http_threads},
              {"max_body_bytes", l.max_body_bytes}, {"max_nodes", l.max_nodes}, {"max_depth", l.max_depth},

@@ -13,10 +13,11 @@ add_executable(cbtreq_tests
   summaries_test.cpp
   cli_test.cpp
   hostile_test.cpp
+  readme_test.cpp
   request_test.cpp
   server_test.cpp
   random_test.cpp)
-target_link_libraries(cbtreq_tests PRIVATE cbtserver cbtbench GTest::gtest_main)
+target_link_libraries(cbtreq_tests PRIVATE cbtserver cbtbench cbtreq_warnings GTest::gtest_main)
 target_compile_definitions(cbtreq_tests PRIVATE
   CBTREQ_BIN="$<TARGET_FILE:cbtreq>" CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(cbtreq_tests cbtreq)
@@ -24,6 +25,6 @@ gtest_discover_tests(cbtreq_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The slow suite: `ctest -L slow` runs only it, `ctest -LE slow` everything else.
 add_executable(cbtreq_slow_tests slow_test.cpp)
-target_link_libraries(cbtreq_slow_tests PRIVATE cbtserver cbtbench GTest::gtest_main)
+target_link_libraries(cbtreq_slow_tests PRIVATE cbtserver cbtbench cbtreq_warnings GTest::gtest_main)
 target_compile_definitions(cbtreq_slow_tests PRIVATE CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(cbtreq_slow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200 LABELS slow)

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/option_table.hpp"
+#include "api/version.hpp"
 #include "tests/support.hpp"
 
 namespace cbt::test {
@@ -185,6 +186,19 @@ TEST(Cli, UsageHelpAndVersion) {
   Outcome version = run(kBin + " --version");
   EXPECT_EQ(version.exit_code, 0);
   EXPECT_NE(version.out.find("Z3 4."), std::string::npos) << version.out;
+}
+
+// The version is written once: project() in CMakeLists.txt, which CHANGELOG.md's first entry
+// must name; --version and /version print it with the commit read at build time.
+TEST(Cli, TheVersionComesFromOnePlace) {
+  const std::string changelog = slurp(fs::path(CBTREQ_SOURCE_DIR) / "CHANGELOG.md");
+  const std::size_t entry = changelog.find("\n## ");
+  ASSERT_NE(entry, std::string::npos);
+  EXPECT_EQ(changelog.substr(entry + 4, api::version().size() + 1), std::string(api::version()) + " ");
+  Outcome v = run(kBin + " --version");
+  EXPECT_EQ(v.out.rfind("cbtreq " + std::string(api::version()) + " (commit " + std::string(api::git_commit()), 0), 0u)
+      << v.out;
+  EXPECT_NE(api::git_commit(), "");
 }
 
 // Inputs that are not documents: too large, a directory, an unwritable output, a bad flag.

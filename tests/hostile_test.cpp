@@ -11,7 +11,7 @@
 #include <regex>
 #include <sstream>
 
-#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/sinks/base_sink.h>
 
 #include "api/openapi.hpp"
 #include "tests/server_support.hpp"
@@ -94,13 +94,33 @@ std::string post(const std::string& path, const std::string& body, const std::st
 
 std::string metrics_of(const Running& s) { return s.client().Get("/metrics")->body; }
 
-// spdlog's lines, captured while a test runs, in the format the configuration asks for.
+// A sink whose text is read under the lock its writers take: the access line of a request is
+// written after its reply is sent, on a worker thread.
+class CaptureSink : public spdlog::sinks::base_sink<std::mutex> {
+ public:
+  std::string text() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return out_;
+  }
+
+ protected:
+  void sink_it_(const spdlog::details::log_msg& msg) override {
+    spdlog::memory_buf_t formatted;
+    formatter_->format(msg, formatted);
+    out_.append(formatted.data(), formatted.size());
+  }
+  void flush_() override {}
+
+ private:
+  std::string out_;
+};
+
+// The default logger, captured for one test, in the server's format.
 class CapturedLog {
  public:
   explicit CapturedLog(const std::string& format) {
-    auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(out_, true);
     previous_ = spdlog::default_logger();
-    spdlog::set_default_logger(std::make_shared<spdlog::logger>("captured", sink));
+    spdlog::set_default_logger(std::make_shared<spdlog::logger>("captured", sink_));
     server::ServeConfig c;
     c.log_format = format;
     server::configure_logging(c);
@@ -112,13 +132,25 @@ class CapturedLog {
   }
   std::vector<std::string> lines() const {
     std::vector<std::string> out;
-    std::istringstream in(out_.str());
+    std::istringstream in(sink_->text());
     for (std::string l; std::getline(in, l);) out.push_back(l);
     return out;
   }
+  // The lines once `n` of them contain `part` (or after 10 s).
+  std::vector<std::string> lines_when(std::size_t n, const std::string& part) const {
+    for (int i = 0; i < 1000; ++i) {
+      std::vector<std::string> all = lines();
+      if (static_cast<std::size_t>(std::count_if(all.begin(), all.end(), [&](const std::string& l) {
+            return l.find(part) != std::string::npos;
+          })) >= n)
+        return all;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return lines();
+  }
 
  private:
-  std::ostringstream out_;
+  std::shared_ptr<CaptureSink> sink_ = std::make_shared<CaptureSink>();
   std::shared_ptr<spdlog::logger> previous_;
 };
 
@@ -133,7 +165,7 @@ TEST(Hostile, JsonLogsSurviveInvalidUtf8AndNewlinesInPaths) {
   }
   EXPECT_EQ(s.client().Get("/livez")->status, 200);  // still serving
   std::vector<std::string> access;
-  for (const std::string& l : log.lines()) {
+  for (const std::string& l : log.lines_when(5, "\"access\"")) {  // the four paths and /livez
     auto j = nlohmann::json::parse(l, nullptr, false);
     ASSERT_FALSE(j.is_discarded()) << l;
     if (j["msg"] == "access" && j["path"] != "/livez") access.push_back(j["path"]);
@@ -152,7 +184,7 @@ TEST(Hostile, TextLogsCannotBeForgedByANewlineInThePath) {
                      "Connection: close\r\n\r\n"));
   EXPECT_EQ(statuses(c.read()), std::vector<int>{404});
   int forged = 0, escaped = 0;
-  for (const std::string& l : log.lines()) {
+  for (const std::string& l : log.lines_when(1, " access ")) {
     forged += l.rfind("2026-01-01", 0) == 0;
     escaped += l.find(" access ") != std::string::npos && l.find("path=\"/x\\n2026-01-01") != std::string::npos;
   }

@@ -1,0 +1,54 @@
+// README.md's samples are what the binary really prints: the input sample, solved by
+// `cbtreq solve`, gives the output sample (all but the measured time).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace cbt::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> json_samples() {
+  std::ifstream in(fs::path(CBTREQ_SOURCE_DIR) / "README.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  std::vector<std::string> out;
+  for (std::size_t at = s.find("```json\n"); at != std::string::npos; at = s.find("```json\n", at)) {
+    at += 8;
+    out.push_back(s.substr(at, s.find("```", at) - at));
+  }
+  return out;
+}
+
+std::string run(const std::string& cmd) {
+  std::string out;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  char buf[4096];
+  for (std::size_t n; p && (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+  if (p) ::pclose(p);
+  return out;
+}
+
+TEST(Readme, TheOutputSampleIsWhatTheInputSampleGives) {
+  const std::vector<std::string> samples = json_samples();
+  ASSERT_EQ(samples.size(), 2u) << "README.md has an input and an output sample";
+  const fs::path input = fs::temp_directory_path() / ("cbtreq-readme-" + std::to_string(::getpid()) + ".json");
+  std::ofstream(input) << samples[0];
+  auto got = nlohmann::json::parse(run(std::string(CBTREQ_BIN) + " solve " + input.string()));
+  auto want = nlohmann::json::parse(samples[1]);
+  fs::remove(input);
+  got["stats"].erase("time_ms");
+  want["stats"].erase("time_ms");
+  EXPECT_EQ(got, want) << got.dump(2);
+}
+
+}  // namespace
+}  // namespace cbt::test
