@@ -7,7 +7,7 @@
 
 namespace cbt::api {
 
-std::string escape_token(std::string_view token);  // '~' -> "~0", '/' -> "~1"
+std::string escape_token(std::string_view token);                           // '~' -> "~0", '/' -> "~1"
 std::string pointer_join(const std::string& base, std::string_view token);  // base + "/" + escaped
 std::string pointer_join(const std::string& base, std::size_t index);
 

@@ -26,8 +26,8 @@ struct OptionSpec {
   std::uint64_t Limits::*ceiling;                  // positive: the server's cap; larger values are lowered to it
   std::string (*show)(const Options&);             // the value as text
 
-  std::string flag() const;         // the command line's flag: --timeout-ms for timeout_ms
-  std::string allowed() const;      // "\"allsat\" or \"qe\"", or "a positive integer"
+  std::string flag() const;     // the command line's flag: --timeout-ms for timeout_ms
+  std::string allowed() const;  // "\"allsat\" or \"qe\"", or "a positive integer"
 };
 
 const std::vector<OptionSpec>& option_specs();
@@ -44,7 +44,7 @@ struct Overrides {
   void set(std::string name, std::string text);
   // Applies every value; the first error, if any (names not in the table are errors).
   std::string apply(Options& options, const Limits& limits) const;
-  std::string to_text() const;                     // name=value lines
+  std::string to_text() const;  // name=value lines
   static bool from_text(std::string_view text, Overrides& out);
 };
 

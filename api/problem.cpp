@@ -3,8 +3,7 @@
 namespace cbt::api {
 namespace {
 
-Problem make(std::string id, std::string title, int status, std::string detail,
-             std::vector<ProblemError> errors = {}) {
+Problem make(std::string id, std::string title, int status, std::string detail, std::vector<ProblemError> errors = {}) {
   return {std::move(id), std::move(title), status, std::move(detail), std::move(errors)};
 }
 
@@ -16,9 +15,7 @@ std::string count_detail(const std::vector<ProblemError>& errors, const char* wh
 
 }  // namespace
 
-Problem malformed_json(std::string detail) {
-  return make("malformed-json", "Malformed JSON", 400, std::move(detail));
-}
+Problem malformed_json(std::string detail) { return make("malformed-json", "Malformed JSON", 400, std::move(detail)); }
 Problem invalid_document(std::vector<ProblemError> errors) {
   std::string d = count_detail(errors, "schema error");
   return make("invalid-document", "Invalid document", 400, std::move(d), std::move(errors));
@@ -34,15 +31,11 @@ Problem limit_exceeded(std::string detail, std::string pointer) {
 Problem result_too_large(std::string detail) {
   return make("result-too-large", "Result too large", 422, std::move(detail));
 }
-Problem timeout(std::string detail) {
-  return make("timeout", "Time budget exceeded", 504, std::move(detail));
-}
+Problem timeout(std::string detail) { return make("timeout", "Time budget exceeded", 504, std::move(detail)); }
 Problem payload_too_large(std::string detail) {
   return make("payload-too-large", "Payload too large", 413, std::move(detail));
 }
-Problem internal_error(std::string detail) {
-  return make("internal-error", "Internal error", 500, std::move(detail));
-}
+Problem internal_error(std::string detail) { return make("internal-error", "Internal error", 500, std::move(detail)); }
 
 Problem bad_request(std::string detail) { return make("bad-request", "Bad request", 400, std::move(detail)); }
 Problem not_found() { return make("not-found", "Not found", 404, "no such route; see GET /openapi.json"); }
@@ -73,8 +66,7 @@ Problem overloaded() {
               "every solver thread is busy and the wait queue is full; retry shortly");
 }
 Problem too_many_connections() {
-  return make("too-many-connections", "Too many connections", 503,
-              "every connection worker is busy; retry shortly");
+  return make("too-many-connections", "Too many connections", 503, "every connection worker is busy; retry shortly");
 }
 Problem shutting_down() {
   return make("shutting-down", "Shutting down", 503, "the server is draining and takes no new work");
@@ -84,10 +76,8 @@ Problem http_error(int status) {
 }
 
 nlohmann::ordered_json to_json(const Problem& p) {
-  nlohmann::ordered_json j = {{"type", "urn:cbtreq:problem:" + p.id},
-                      {"title", p.title},
-                      {"status", p.status},
-                      {"detail", p.detail}};
+  nlohmann::ordered_json j = {
+      {"type", "urn:cbtreq:problem:" + p.id}, {"title", p.title}, {"status", p.status}, {"detail", p.detail}};
   if (!p.errors.empty()) {
     j["errors"] = nlohmann::ordered_json::array();
     for (const ProblemError& e : p.errors) j["errors"].push_back({{"pointer", e.pointer}, {"detail", e.detail}});

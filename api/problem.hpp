@@ -15,7 +15,7 @@ struct ProblemError {
 };
 
 struct Problem {
-  std::string id;       // e.g. "invalid-document"; type is "urn:cbtreq:problem:" + id
+  std::string id;  // e.g. "invalid-document"; type is "urn:cbtreq:problem:" + id
   std::string title;
   int status = 500;
   std::string detail;
@@ -23,29 +23,29 @@ struct Problem {
 };
 
 // The problem kinds, one constructor each, so that id, title and status never drift apart.
-Problem malformed_json(std::string detail);                        // 400
-Problem invalid_document(std::vector<ProblemError> errors);        // 400
-Problem model_check_failed(std::vector<ProblemError> errors);      // 422
-Problem limit_exceeded(std::string detail, std::string pointer);   // 422
-Problem result_too_large(std::string detail);                      // 422
-Problem timeout(std::string detail);                               // 504
-Problem payload_too_large(std::string detail);                     // 413
-Problem internal_error(std::string detail);                        // 500
+Problem malformed_json(std::string detail);                       // 400
+Problem invalid_document(std::vector<ProblemError> errors);       // 400
+Problem model_check_failed(std::vector<ProblemError> errors);     // 422
+Problem limit_exceeded(std::string detail, std::string pointer);  // 422
+Problem result_too_large(std::string detail);                     // 422
+Problem timeout(std::string detail);                              // 504
+Problem payload_too_large(std::string detail);                    // 413
+Problem internal_error(std::string detail);                       // 500
 
 // HTTP-level problems: the request could not be read or routed, or the service takes no work.
-Problem bad_request(std::string detail);                           // 400
-Problem not_found();                                               // 404
+Problem bad_request(std::string detail);                                          // 400
+Problem not_found();                                                              // 404
 Problem method_not_allowed(const std::string& path, const std::string& allowed);  // 405
-Problem request_timeout();                                         // 408
-Problem length_required();                                         // 411
-Problem uri_too_long();                                            // 414
-Problem unsupported_media_type(const std::string& type);           // 415
-Problem headers_too_large(std::size_t limit);                      // 431
-Problem not_implemented(std::string detail);                       // 501
-Problem overloaded();                                              // 503
-Problem too_many_connections();                                    // 503
-Problem shutting_down();                                           // 503
-Problem http_error(int status);                                    // any other status httplib sets
+Problem request_timeout();                                                        // 408
+Problem length_required();                                                        // 411
+Problem uri_too_long();                                                           // 414
+Problem unsupported_media_type(const std::string& type);                          // 415
+Problem headers_too_large(std::size_t limit);                                     // 431
+Problem not_implemented(std::string detail);                                      // 501
+Problem overloaded();                                                             // 503
+Problem too_many_connections();                                                   // 503
+Problem shutting_down();                                                          // 503
+Problem http_error(int status);                                                   // any other status httplib sets
 
 nlohmann::ordered_json to_json(const Problem& p);
 std::string to_body(const Problem& p);  // the JSON text, newline-terminated

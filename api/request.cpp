@@ -98,8 +98,7 @@ class DomBuilder final : public nlohmann::json_sax<Json> {
   bool open(Json container, bool array) {
     if (frames_.size() >= max_)
       throw LimitHit{limit_exceeded("the document nests deeper than " + std::to_string(max_) +
-                                        " levels (a tree may be at most " + std::to_string(depth_) +
-                                        " levels deep)",
+                                        " levels (a tree may be at most " + std::to_string(depth_) + " levels deep)",
                                     pointer())};
     Json* at = slot();
     *at = std::move(container);
@@ -186,8 +185,10 @@ class Reader {
     only_fields(doc, "", {"conditions", "actions", "tree", "goal", "options"});
     if (auto it = doc.find("conditions"); it != doc.end()) read_conditions(*it, "/conditions");
     if (auto it = doc.find("actions"); it != doc.end()) read_actions(*it, "/actions");
-    if (auto it = doc.find("tree"); it != doc.end()) read_tree(*it, "/tree");
-    else schema("/tree", "missing required field 'tree'");
+    if (auto it = doc.find("tree"); it != doc.end())
+      read_tree(*it, "/tree");
+    else
+      schema("/tree", "missing required field 'tree'");
     if (auto it = doc.find("goal"); it != doc.end()) req_.model.goal = read_literals(*it, "/goal");
     if (auto it = doc.find("options"); it != doc.end()) read_options(*it, "/options");
     return finish();
@@ -201,12 +202,14 @@ class Reader {
                    std::string_view owner = "") {
     for (const auto& [key, value] : obj.items())
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-        schema(pointer_join(ptr, key), "unknown field " + in_quotes(key) + (owner.empty() ? "" : " for " + std::string(owner)));
+        schema(pointer_join(ptr, key),
+               "unknown field " + in_quotes(key) + (owner.empty() ? "" : " for " + std::string(owner)));
   }
 
   bool valid_name(const std::string& name, const std::string& ptr, const char* what) {
     if (!name_syntax(name)) {
-      schema(ptr, in_quotes(name) + " is not a valid " + what + " name (letters, digits and '_', not starting with a digit)");
+      schema(ptr, in_quotes(name) + " is not a valid " + what +
+                      " name (letters, digits and '_', not starting with a digit)");
       return false;
     }
     if (name == "true" || name == "false") {
@@ -220,8 +223,8 @@ class Reader {
     auto [it, inserted] = conds_.emplace(name, static_cast<CondId>(req_.model.conditions.size()));
     if (inserted) {
       if (req_.model.conditions.size() >= limits_.max_conditions)
-        throw LimitHit{limit_exceeded("more than " + std::to_string(limits_.max_conditions) +
-                                          " conditions (the limit)", ptr)};
+        throw LimitHit{
+            limit_exceeded("more than " + std::to_string(limits_.max_conditions) + " conditions (the limit)", ptr)};
       req_.model.conditions.push_back(name);
     }
     return it->second;
@@ -260,13 +263,16 @@ class Reader {
       }
       std::string name = j[i].get<std::string>();
       if (!valid_name(name, p, "condition")) continue;
-      if (conds_.count(name)) schema(p, "condition " + in_quotes(name) + " is declared twice");
-      else intern(name, p);
+      if (conds_.count(name))
+        schema(p, "condition " + in_quotes(name) + " is declared twice");
+      else
+        intern(name, p);
     }
   }
 
   void read_actions(const Json& j, const std::string& ptr) {
-    if (!j.is_object()) return schema(ptr, "must be an object mapping action names to {pre, post}, not " + type_name(j));
+    if (!j.is_object())
+      return schema(ptr, "must be an object mapping action names to {pre, post}, not " + type_name(j));
     for (const auto& [name, def] : j.items()) {
       std::string p = pointer_join(ptr, name);
       if (!valid_name(name, p, "action")) continue;
@@ -299,11 +305,16 @@ class Reader {
   }
 
   void read_tree(const Json& root, const std::string& root_ptr) {
-    static const std::map<std::string, NodeType, std::less<>> types = {
-        {"action", NodeType::action},       {"condition", NodeType::condition},
-        {"sequence", NodeType::sequence},   {"fallback", NodeType::fallback},
-        {"parallel", NodeType::parallel}};
-    struct Todo { const Json* json; std::string ptr; std::optional<NodeId> parent; };
+    static const std::map<std::string, NodeType, std::less<>> types = {{"action", NodeType::action},
+                                                                       {"condition", NodeType::condition},
+                                                                       {"sequence", NodeType::sequence},
+                                                                       {"fallback", NodeType::fallback},
+                                                                       {"parallel", NodeType::parallel}};
+    struct Todo {
+      const Json* json;
+      std::string ptr;
+      std::optional<NodeId> parent;
+    };
     std::vector<Todo> stack{{&root, root_ptr, std::nullopt}};
     Model& m = req_.model;
     while (!stack.empty()) {
@@ -311,8 +322,8 @@ class Reader {
       stack.pop_back();
       const Json& j = *todo.json;
       if (m.nodes.size() >= limits_.max_nodes)
-        throw LimitHit{limit_exceeded("the tree has more than " + std::to_string(limits_.max_nodes) +
-                                          " nodes (the limit)", todo.ptr)};
+        throw LimitHit{limit_exceeded(
+            "the tree has more than " + std::to_string(limits_.max_nodes) + " nodes (the limit)", todo.ptr)};
       if (!j.is_object()) {
         schema(todo.ptr, "a node must be an object with a \"type\", not " + type_name(j));
         continue;
@@ -324,8 +335,9 @@ class Reader {
       }
       auto type = type_it->is_string() ? types.find(type_it->get<std::string>()) : types.end();
       if (type == types.end()) {
-        schema(todo.ptr + "/type", "a node's type must be one of action, condition, sequence, fallback, parallel; not " +
-                                       (type_it->is_string() ? in_quotes(type_it->get<std::string>()) : type_name(*type_it)));
+        schema(todo.ptr + "/type",
+               "a node's type must be one of action, condition, sequence, fallback, parallel; not " +
+                   (type_it->is_string() ? in_quotes(type_it->get<std::string>()) : type_name(*type_it)));
         continue;
       }
       if (auto it = j.find("name"); it != j.end() && !it->is_string())
@@ -340,8 +352,10 @@ class Reader {
       switch (n.type) {
         case NodeType::action:
           only_fields(j, todo.ptr, {"type", "name", "action"}, owner);
-          if (auto it = j.find("action"); it != j.end()) n.action = resolve_action(*it, todo.ptr + "/action");
-          else schema(todo.ptr + "/action", "missing required field 'action'");
+          if (auto it = j.find("action"); it != j.end())
+            n.action = resolve_action(*it, todo.ptr + "/action");
+          else
+            schema(todo.ptr + "/action", "missing required field 'action'");
           break;
         case NodeType::condition:
           only_fields(j, todo.ptr, {"type", "name", "condition"}, owner);
@@ -396,12 +410,9 @@ class Reader {
         return pointer_join(pointer_join("/actions", m.actions[issue.id].name) + "/pre", issue.index);
       case CheckIssue::Where::action_post:
         return pointer_join(pointer_join("/actions", m.actions[issue.id].name) + "/post", issue.index);
-      case CheckIssue::Where::node_children:
-        return req_.node_pointers[issue.id] + "/children";
-      case CheckIssue::Where::node_child:
-        return pointer_join(req_.node_pointers[issue.id] + "/children", issue.index);
-      case CheckIssue::Where::goal:
-        return pointer_join("/goal", issue.index);
+      case CheckIssue::Where::node_children: return req_.node_pointers[issue.id] + "/children";
+      case CheckIssue::Where::node_child: return pointer_join(req_.node_pointers[issue.id] + "/children", issue.index);
+      case CheckIssue::Where::goal: return pointer_join("/goal", issue.index);
     }
     return "";
   }
@@ -414,7 +425,8 @@ class Reader {
     std::uint32_t horizon = node_lengths(req_.model)[0];
     if (horizon > limits_.max_horizon)
       throw LimitHit{limit_exceeded("the tree's horizon is " + std::to_string(horizon) + " steps, more than " +
-                                        std::to_string(limits_.max_horizon) + " (the limit)", "/tree")};
+                                        std::to_string(limits_.max_horizon) + " (the limit)",
+                                    "/tree")};
     for (const CheckIssue& issue : check(req_.model)) model(check_pointer(issue), issue.detail);
     if (!model_.empty()) return {std::nullopt, model_check_failed(std::move(model_))};
     return {std::move(req_), {}};
@@ -431,9 +443,8 @@ class Reader {
 
 Parsed parse_request(std::string_view body, const Limits& limits) {
   if (body.size() > limits.max_body_bytes)
-    return {std::nullopt, payload_too_large("the body has " + std::to_string(body.size()) +
-                                                " bytes, more than " + std::to_string(limits.max_body_bytes) +
-                                                " (the limit)")};
+    return {std::nullopt, payload_too_large("the body has " + std::to_string(body.size()) + " bytes, more than " +
+                                            std::to_string(limits.max_body_bytes) + " (the limit)")};
   // The lexer takes a NUL byte for the end of the input, but no JSON text holds one: the text
   // is refused at the first NUL unless a syntax error comes before it.
   const std::size_t nul = body.find('\0');

@@ -7,12 +7,8 @@ namespace {
 
 void render(const Formula& f, const Model& m, bool inside_conjunction, std::string& out) {
   switch (f.kind) {
-    case Formula::Kind::constant:
-      out += f.value ? "true" : "false";
-      return;
-    case Formula::Kind::literal:
-      out += render_literal(f.lit, m);
-      return;
+    case Formula::Kind::constant: out += f.value ? "true" : "false"; return;
+    case Formula::Kind::literal: out += render_literal(f.lit, m); return;
     case Formula::Kind::conjunction:
     case Formula::Kind::disjunction: {
       bool conj = f.kind == Formula::Kind::conjunction;
@@ -29,9 +25,7 @@ void render(const Formula& f, const Model& m, bool inside_conjunction, std::stri
 
 }  // namespace
 
-std::string render_literal(Lit l, const Model& m) {
-  return (l.positive ? "" : "!") + m.conditions[l.cond];
-}
+std::string render_literal(Lit l, const Model& m) { return (l.positive ? "" : "!") + m.conditions[l.cond]; }
 
 std::string render_formula(const Formula& f, const Model& m) {
   std::string out;

@@ -66,8 +66,9 @@ Measure run_in_child(const Case& c, Engine engine, std::size_t summary_limit, st
       ms = 0;
       for (int i = 0; i < kRuns; ++i) ms += solve(m, o, ws).stats.time_ms / kRuns;
     }
-    Measure out{static_cast<int>(r.status), ms, r.stats.cubes_final, r.stats.cubes_found, r.horizon,
-                r.stats.method == "summaries", r.stats.summary_pairs, 0};
+    Measure out{static_cast<int>(r.status), ms,        r.stats.cubes_final,
+                r.stats.cubes_found,        r.horizon, r.stats.method == "summaries",
+                r.stats.summary_pairs,      0};
     if (::write(fd[1], &out, sizeof out) != sizeof out) ::_exit(1);
     ::_exit(0);
   }
@@ -141,13 +142,20 @@ int main(int argc, char** argv) {
   std::string only;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
-    if (a == "--quick") quick = true;
-    else if (a == "--warm") warm = true;
-    else if (a == "--qe-timeout-ms" && i + 1 < argc) qe_timeout = std::stoull(argv[++i]);
-    else if (a == "--allsat-timeout-ms" && i + 1 < argc) allsat_timeout = std::stoull(argv[++i]);
-    else if (a == "--seeds" && i + 1 < argc) seeds = static_cast<std::uint32_t>(std::stoul(argv[++i]));
-    else if (a == "--sweep" && i + 1 < argc) sweep = static_cast<std::uint32_t>(std::stoul(argv[++i]));
-    else if (a == "--only" && i + 1 < argc) only = argv[++i];
+    if (a == "--quick")
+      quick = true;
+    else if (a == "--warm")
+      warm = true;
+    else if (a == "--qe-timeout-ms" && i + 1 < argc)
+      qe_timeout = std::stoull(argv[++i]);
+    else if (a == "--allsat-timeout-ms" && i + 1 < argc)
+      allsat_timeout = std::stoull(argv[++i]);
+    else if (a == "--seeds" && i + 1 < argc)
+      seeds = static_cast<std::uint32_t>(std::stoul(argv[++i]));
+    else if (a == "--sweep" && i + 1 < argc)
+      sweep = static_cast<std::uint32_t>(std::stoul(argv[++i]));
+    else if (a == "--only" && i + 1 < argc)
+      only = argv[++i];
     else {
       std::cerr << "usage: cbtreq_bench [--quick] [--warm] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]\n"
                    "                    [--only FAMILY-SUBSTRING]\n"
@@ -158,8 +166,10 @@ int main(int argc, char** argv) {
 
   if (sweep) return run_sweep(sweep, allsat_timeout);
   std::vector<Case> cases;
-  std::vector<std::size_t> random_nodes = quick ? std::vector<std::size_t>{10, 100} : std::vector<std::size_t>{10, 30, 100, 300, 1000};
-  std::vector<std::size_t> random_conds = quick ? std::vector<std::size_t>{8, 64} : std::vector<std::size_t>{8, 16, 32, 64};
+  std::vector<std::size_t> random_nodes =
+      quick ? std::vector<std::size_t>{10, 100} : std::vector<std::size_t>{10, 30, 100, 300, 1000};
+  std::vector<std::size_t> random_conds =
+      quick ? std::vector<std::size_t>{8, 64} : std::vector<std::size_t>{8, 16, 32, 64};
   for (std::size_t n : random_nodes)
     for (std::size_t c : random_conds)
       for (std::uint32_t s = 1; s <= (quick ? 1 : seeds); ++s) {
@@ -169,14 +179,12 @@ int main(int argc, char** argv) {
   for (std::size_t k : quick ? std::vector<std::size_t>{4, 8} : std::vector<std::size_t>{4, 8, 10, 12, 14})
     cases.push_back({"fallback chain k=" + std::to_string(k), [k] { return bench::fallback_chain(k); }});
   for (std::size_t n : quick ? std::vector<std::size_t>{1000} : std::vector<std::size_t>{1000, 3000, 10000})
-    for (std::size_t c : {64, 256})
-      cases.push_back({"wide", [n, c] { return bench::wide_tree(n, c, 1); }});
+    for (std::size_t c : {64, 256}) cases.push_back({"wide", [n, c] { return bench::wide_tree(n, c, 1); }});
   for (std::size_t d : quick ? std::vector<std::size_t>{100} : std::vector<std::size_t>{100, 300, 1000})
     cases.push_back({"deep", [d] { return bench::deep_tree(d, 64); }});
   for (std::size_t k : quick ? std::vector<std::size_t>{500} : std::vector<std::size_t>{500, 1000, 2000})
     cases.push_back({"large answer k=" + std::to_string(k), [k] { return bench::large_answer(k); }});
-  if (!only.empty())
-    std::erase_if(cases, [&](const Case& c) { return c.family.find(only) == std::string::npos; });
+  if (!only.empty()) std::erase_if(cases, [&](const Case& c) { return c.family.find(only) == std::string::npos; });
 
   const char* w = warm ? " (warm)" : "";
   std::cout << "| family | nodes | conditions | horizon | cubes (found) | allsat ms" << w
@@ -191,8 +199,8 @@ int main(int argc, char** argv) {
     std::string path = (a.summarized ? "summaries (" : "enumeration (") + std::to_string(a.summary_pairs) + ")";
     std::printf("| %s | %zu | %zu | %u | %llu (%llu) | %s | %s | %.1f | %s | %s |\n", c.family.c_str(), m.nodes.size(),
                 m.conditions.size(), a.horizon, static_cast<unsigned long long>(a.cubes),
-                static_cast<unsigned long long>(a.found), cell(a).c_str(), path.c_str(), static_cast<double>(a.peak_kib) / 1024.0,
-                cell(e).c_str(), cell(q).c_str());
+                static_cast<unsigned long long>(a.found), cell(a).c_str(), path.c_str(),
+                static_cast<double>(a.peak_kib) / 1024.0, cell(e).c_str(), cell(q).c_str());
     std::fflush(stdout);
   }
   return 0;

@@ -25,14 +25,17 @@ ordered_json to_document(const Model& m) {
   ordered_json doc;
   doc["conditions"] = m.conditions;
   doc["actions"] = ordered_json::object();
-  for (const cbt::Action& a : m.actions) doc["actions"][a.name] = {{"pre", literals(m, a.pre)}, {"post", literals(m, a.post)}};
+  for (const cbt::Action& a : m.actions)
+    doc["actions"][a.name] = {{"pre", literals(m, a.pre)}, {"post", literals(m, a.post)}};
   std::vector<ordered_json> node(m.nodes.size());
   static const char* kinds[] = {"action", "condition", "sequence", "fallback", "parallel"};
   for (std::size_t i = m.nodes.size(); i-- > 0;) {
     const cbt::Node& n = m.nodes[i];
     ordered_json j = {{"type", kinds[static_cast<int>(n.type)]}};
-    if (n.type == cbt::NodeType::action) j["action"] = m.actions[n.action].name;
-    else if (n.type == cbt::NodeType::condition) j["condition"] = literal(m, n.lit);
+    if (n.type == cbt::NodeType::action)
+      j["action"] = m.actions[n.action].name;
+    else if (n.type == cbt::NodeType::condition)
+      j["condition"] = literal(m, n.lit);
     else {
       j["children"] = ordered_json::array();
       for (cbt::NodeId c : n.children) j["children"].push_back(std::move(node[c]));
@@ -68,7 +71,8 @@ int main(int argc, char** argv) {
   } else if (family == "deep") {
     m = cbt::bench::deep_tree(arg(2, 100), arg(3, 64));
   } else {
-    std::cerr << "usage: cbtreq_gen random NODES CONDITIONS SEED | chain K | answers K | wide NODES CONDITIONS | deep DEPTH CONDITIONS\n";
+    std::cerr << "usage: cbtreq_gen random NODES CONDITIONS SEED | chain K | answers K | wide NODES CONDITIONS | deep "
+                 "DEPTH CONDITIONS\n";
     return 2;
   }
   std::cout << to_document(m).dump() << "\n";

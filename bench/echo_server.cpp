@@ -10,9 +10,8 @@ int main(int argc, char** argv) {
   httplib::Server svr;
   svr.new_task_queue = [] { return new httplib::ThreadPool(128); };
   svr.set_tcp_nodelay(true);
-  svr.Post("/echo", [](const httplib::Request& req, httplib::Response& res) {
-    res.set_content(req.body, "application/json");
-  });
+  svr.Post("/echo",
+           [](const httplib::Request& req, httplib::Response& res) { res.set_content(req.body, "application/json"); });
   if (!svr.listen("127.0.0.1", port)) {
     std::cerr << "echo_server: cannot listen on " << port << "\n";
     return 1;

@@ -8,9 +8,7 @@ namespace {
 class Random {
  public:
   explicit Random(std::uint32_t seed) : rng_(seed) {}
-  std::size_t pick(std::size_t lo, std::size_t hi) {
-    return std::uniform_int_distribution<std::size_t>(lo, hi)(rng_);
-  }
+  std::size_t pick(std::size_t lo, std::size_t hi) { return std::uniform_int_distribution<std::size_t>(lo, hi)(rng_); }
   bool chance(double p) { return std::uniform_real_distribution<double>(0, 1)(rng_) < p; }
 
  private:
@@ -69,8 +67,10 @@ class TreeBuilder {
         if (n.type == NodeType::action) {
           bool clash = std::any_of(used.begin(), used.end(),
                                    [&](ActionId b) { return posts_conflict(m_.actions[n.action], m_.actions[b]); });
-          if (clash) n = random_check();
-          else used.push_back(n.action);
+          if (clash)
+            n = random_check();
+          else
+            used.push_back(n.action);
         }
         kids.push_back(add(m_, std::move(n)));
       }

@@ -14,11 +14,11 @@ namespace cbt::bench {
 struct RandomParams {
   std::size_t conditions = 8;
   std::size_t actions = 5;
-  std::size_t nodes = 12;           // budget: the tree has at most this many nodes
+  std::size_t nodes = 12;  // budget: the tree has at most this many nodes
   std::size_t max_children = 3;
-  double parallel_share = 0.25;     // share of inner nodes that are parallels
+  double parallel_share = 0.25;  // share of inner nodes that are parallels
   std::size_t max_pre = 3, max_post = 2;
-  bool maybe_goal = true;           // one tree in four gets a goal
+  bool maybe_goal = true;  // one tree in four gets a goal
 };
 
 // A random tree: actions with random pre/post, inner nodes of every kind.

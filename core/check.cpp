@@ -7,9 +7,7 @@
 namespace cbt {
 namespace {
 
-std::string lit_text(const Model& m, Lit l) {
-  return (l.positive ? "'" : "'!") + m.conditions[l.cond] + "'";
-}
+std::string lit_text(const Model& m, Lit l) { return (l.positive ? "'" : "'!") + m.conditions[l.cond] + "'"; }
 
 // Assumptions 3 and 4: no literal set holds c and !c. Reports the later of the two.
 template <class Report>
@@ -18,22 +16,23 @@ void check_consistent(const Model& m, const std::vector<Lit>& lits, const char* 
   for (std::size_t i = 0; i < lits.size(); ++i) {
     auto [it, inserted] = first.emplace(lits[i].cond, i);
     if (!inserted && lits[it->second].positive != lits[i].positive)
-      report(i, std::string(what) + " holds both " + lit_text(m, lits[it->second]) + " and " +
-                    lit_text(m, lits[i]));
+      report(i, std::string(what) + " holds both " + lit_text(m, lits[it->second]) + " and " + lit_text(m, lits[i]));
   }
 }
 
 // Assumption 5 and the paper's restriction that a parallel's children are execution nodes.
 void check_parallel(const Model& m, NodeId id, std::vector<CheckIssue>& out) {
   const Node& par = m.nodes[id];
-  struct Writer { std::size_t child; bool positive; };
+  struct Writer {
+    std::size_t child;
+    bool positive;
+  };
   std::unordered_map<CondId, Writer> writers;
   for (std::size_t k = 0; k < par.children.size(); ++k) {
     const Node& child = m.nodes[par.children[k]];
     if (child.type == NodeType::condition) continue;  // Post = {}: writes nothing
     if (child.type != NodeType::action) {
-      out.push_back({CheckIssue::Where::node_child, id, k,
-                     "a parallel's children must be actions or conditions"});
+      out.push_back({CheckIssue::Where::node_child, id, k, "a parallel's children must be actions or conditions"});
       continue;
     }
     const Action& a = m.actions[child.action];
@@ -42,10 +41,9 @@ void check_parallel(const Model& m, NodeId id, std::vector<CheckIssue>& out) {
       if (!inserted && it->second.positive != l.positive) {
         const Action& other = m.actions[m.nodes[par.children[it->second.child]].action];
         out.push_back({CheckIssue::Where::node_child, id, k,
-                       "postcondition " + lit_text(m, l) + " of action '" + a.name +
-                           "' conflicts with " + lit_text(m, l.negated()) + " of action '" +
-                           other.name + "' (child " + std::to_string(it->second.child) +
-                           ") of the same parallel"});
+                       "postcondition " + lit_text(m, l) + " of action '" + a.name + "' conflicts with " +
+                           lit_text(m, l.negated()) + " of action '" + other.name + "' (child " +
+                           std::to_string(it->second.child) + ") of the same parallel"});
       }
     }
   }
@@ -65,8 +63,7 @@ std::vector<CheckIssue> check(const Model& m) {
   }
   for (NodeId id = 0; id < m.nodes.size(); ++id) {
     const Node& n = m.nodes[id];
-    bool inner = n.type == NodeType::sequence || n.type == NodeType::fallback ||
-                 n.type == NodeType::parallel;
+    bool inner = n.type == NodeType::sequence || n.type == NodeType::fallback || n.type == NodeType::parallel;
     if (inner && n.children.empty())
       out.push_back({CheckIssue::Where::node_children, id, 0, "children must not be empty"});
     if (n.type == NodeType::parallel) check_parallel(m, id, out);

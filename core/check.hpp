@@ -12,11 +12,11 @@ namespace cbt {
 // Where a check failed, in model terms; api/ turns it into a JSON Pointer.
 struct CheckIssue {
   enum class Where {
-    action_pre,   // actions[id].pre[index]
-    action_post,  // actions[id].post[index]
-    node_children,// nodes[id].children (the array itself)
-    node_child,   // nodes[id].children[index]
-    goal          // goal[index]
+    action_pre,     // actions[id].pre[index]
+    action_post,    // actions[id].post[index]
+    node_children,  // nodes[id].children (the array itself)
+    node_child,     // nodes[id].children[index]
+    goal            // goal[index]
   };
   Where where;
   std::uint32_t id = 0;

@@ -21,9 +21,7 @@ void Columns::add(const Word* cube) {
   ++rows_;
 }
 
-void Columns::add_literal(std::size_t literal) {
-  bits_[literal * capacity_ + rows_ / 64] |= Word(1) << (rows_ % 64);
-}
+void Columns::add_literal(std::size_t literal) { bits_[literal * capacity_ + rows_ / 64] |= Word(1) << (rows_ % 64); }
 
 std::vector<Word> Columns::clashing(const Word* cube) const {
   std::vector<Word> out(row_words(), 0);

@@ -15,7 +15,7 @@
 namespace z3 {
 class context;
 class solver;
-}
+}  // namespace z3
 
 namespace cbt {
 
@@ -34,9 +34,9 @@ class Workspace {
   ~Workspace();
   Workspace(const Workspace&) = delete;
   Workspace& operator=(const Workspace&) = delete;
-  z3::context& context();  // created on first use
-  z3::solver& solver();    // a boolean_solver() of context(), created on first use
-  void discard();          // the next context() is a new one
+  z3::context& context();              // created on first use
+  z3::solver& solver();                // a boolean_solver() of context(), created on first use
+  void discard();                      // the next context() is a new one
   void used(std::uint64_t variables);  // counts a clean solve and its encoding's size
 
  private:
@@ -63,7 +63,11 @@ inline constexpr std::uint64_t kMaxEncodeSize = 400'000;
 // solve.cpp: the paper form of the encoding as SMT-LIB2. Requires: check(model) is empty.
 // too_large (with a message) when the paper form would exceed kMaxEncodeSize or the script
 // max_bytes; timeout when it is not written within timeout_ms. Never a partial script.
-struct SmtlibResult { Status status; std::string script; std::string message; };
+struct SmtlibResult {
+  Status status;
+  std::string script;
+  std::string message;
+};
 SmtlibResult encode_smtlib(const Model& model, std::uint64_t timeout_ms, std::size_t max_bytes);
 
 // formula.cpp: a factored formula equivalent to an irredundant DNF. Throws TimeoutError past

@@ -108,7 +108,8 @@ void CubeMatrix::loosen(Word* cube) const {
   std::vector<std::uint32_t> next(first.begin(), first.end() - 1);
   each_clash([&](std::size_t l, std::size_t i) { holder[next[l]++] = static_cast<std::uint32_t>(i); });
   auto sole = [&](std::size_t i) {
-    for (const Chunk& c : row(i)) needed[c.word] |= c.neg & cube[c.word], needed[w_ + c.word] |= c.pos & cube[w_ + c.word];
+    for (const Chunk& c : row(i))
+      needed[c.word] |= c.neg & cube[c.word], needed[w_ + c.word] |= c.pos & cube[w_ + c.word];
   };
   for (std::size_t i = 0; i < rows(); ++i) {
     assert(against[i] > 0 && "loosen: every row must clash with the cube");

@@ -22,9 +22,7 @@ class Deadline {
   explicit Deadline(std::chrono::milliseconds budget) : start_(Clock::now()), end_(start_ + budget) {}
   bool expired() const { return Clock::now() >= end_; }
   Clock::time_point end() const { return end_; }
-  double elapsed_ms() const {
-    return std::chrono::duration<double, std::milli>(Clock::now() - start_).count();
-  }
+  double elapsed_ms() const { return std::chrono::duration<double, std::milli>(Clock::now() - start_).count(); }
   void throw_if_expired() const;  // throws TimeoutError
 
  private:
@@ -45,7 +43,7 @@ class Watchdog {
  public:
   Watchdog(z3::context& ctx, const Deadline& deadline);
   ~Watchdog() { stop(); }
-  void stop();  // joins the thread; the context is not interrupted after this returns
+  void stop();                           // joins the thread; the context is not interrupted after this returns
   bool fired() const { return fired_; }  // whether it interrupted the context (final after stop)
   Watchdog(const Watchdog&) = delete;
   Watchdog& operator=(const Watchdog&) = delete;

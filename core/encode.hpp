@@ -22,17 +22,17 @@
 
 #include <z3++.h>
 
-#include "core/model.hpp"
 #include "core/deadline.hpp"
+#include "core/model.hpp"
 #include "core/plans.hpp"
 
 namespace cbt {
 
 // One family of assertions, e.g. formula (1); labels are filled only when names are wanted.
 struct Family {
-  std::string name;                // "pre", "post", "frame_delete", "frame_add", "plans", "goal"
-  std::string description;         // one line, printed as a comment in SMT-LIB
-  std::vector<std::string> labels; // one per term, or empty
+  std::string name;                 // "pre", "post", "frame_delete", "frame_add", "plans", "goal"
+  std::string description;          // one line, printed as a comment in SMT-LIB
+  std::vector<std::string> labels;  // one per term, or empty
   z3::expr_vector terms;
 };
 
@@ -74,7 +74,7 @@ class Encoding {
   std::vector<z3::expr_vector> slot_var_;           // per step, aligned with slot_action_
   std::vector<std::vector<std::uint32_t>> since_;   // per condition, steps where a new variable starts
   std::vector<z3::expr_vector> version_;            // per condition, aligned with since_
-  std::deque<Family> families_;  // deque: family() hands out references that must stay valid
+  std::deque<Family> families_;                     // deque: family() hands out references that must stay valid
   std::vector<z3::expr> declared_;
   std::size_t num_variables_ = 0;
   bool full_state_ = false;
@@ -86,10 +86,10 @@ z3::expr disjunction(z3::context& ctx, const z3::expr_vector& v);
 z3::expr conjunction(z3::context& ctx, const z3::expr_vector& v);
 
 // encode_transition.cpp: formulas (1)-(4) over the encoding's slots and state versions.
-void encode_preconditions(Encoding& e);   // (1) a_i -> /\ {c_i | c in Pre_a}
-void encode_effects(Encoding& e);         // (2) a_i -> /\ {c_i+1 | c in Post_a}
-void encode_frame_axioms(Encoding& e);    // (3) and (4): a condition changes only by an action
-void encode_goal(Encoding& e);            // the goal literals at step N
+void encode_preconditions(Encoding& e);  // (1) a_i -> /\ {c_i | c in Pre_a}
+void encode_effects(Encoding& e);        // (2) a_i -> /\ {c_i+1 | c in Post_a}
+void encode_frame_axioms(Encoding& e);   // (3) and (4): a condition changes only by an action
+void encode_goal(Encoding& e);           // the goal literals at step N
 
 // encode_plans.cpp
 void encode_plans_paper(Encoding& e);      // Algorithm 1 with its timing done right

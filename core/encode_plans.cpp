@@ -38,9 +38,7 @@ void encode_plans_paper(Encoding& e) {
     z3::expr_vector parts(e.ctx());
     switch (n.type) {
       case NodeType::action:
-      case NodeType::condition:
-        f[i] = exactly(t, {s.node_action[i]});
-        break;
+      case NodeType::condition: f[i] = exactly(t, {s.node_action[i]}); break;
       case NodeType::parallel: {
         std::vector<ActionId> set;
         for (NodeId c : n.children) set.push_back(s.node_action[c]);
@@ -93,9 +91,7 @@ void encode_plans_selectors(Encoding& e) {
     const Node& n = m.nodes[id];
     switch (n.type) {
       case NodeType::action:
-      case NodeType::condition:
-        put(s.start[id], s.node_action[id], sel[id]);
-        break;
+      case NodeType::condition: put(s.start[id], s.node_action[id], sel[id]); break;
       case NodeType::sequence:
       case NodeType::parallel:
         for (NodeId c : n.children) sel[c] = sel[id];
@@ -123,8 +119,7 @@ void encode_plans_selectors(Encoding& e) {
   std::vector<std::vector<ActionId>> slots(e.horizon());
   for (const auto& [key, why] : puts) slots[key.first].push_back(key.second);  // sorted by map order
   for (std::uint32_t t = 0; t < e.horizon(); ++t) e.add_slots(t, std::move(slots[t]));
-  for (const auto& [key, why] : puts)
-    fam.terms.push_back(e.action(key.second, key.first) == disjunction(e.ctx(), why));
+  for (const auto& [key, why] : puts) fam.terms.push_back(e.action(key.second, key.first) == disjunction(e.ctx(), why));
 }
 
 }  // namespace cbt

@@ -27,8 +27,7 @@ void encode_implications(Encoding& e, Family& f, bool effects) {
       const Action& a = e.sched().actions[ids[k]];
       const auto& lits = effects ? a.post : a.pre;
       if (lits.empty()) continue;
-      add(e, f, z3::implies(e.slot_var(t, k), literals_at(e, lits, effects ? t + 1 : t)),
-          at(a.name, t));
+      add(e, f, z3::implies(e.slot_var(t, k), literals_at(e, lits, effects ? t + 1 : t)), at(a.name, t));
     }
   }
 }

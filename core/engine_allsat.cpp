@@ -104,8 +104,8 @@ class PlanReader {
 
 }  // namespace
 
-std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadline& deadline,
-                                   std::uint64_t max_cubes, Stats& stats) {
+std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadline& deadline, std::uint64_t max_cubes,
+                                   Stats& stats) {
   z3::context& ctx = kept.ctx();
   Encoding e = encode_compact(ctx, m);
   stats.encoding_variables = e.num_variables();
@@ -122,7 +122,8 @@ std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadl
   z3::expr_vector initial(ctx);
   for (CondId c = 0; c < m.conditions.size(); ++c) initial.push_back(e.state(c, 0));
   PlanReader read(e, m);
-  return enumerate_cubes(s, initial, [&](const z3::model& plan) { return read(plan); }, deadline, max_cubes, stats);
+  return enumerate_cubes(
+      s, initial, [&](const z3::model& plan) { return read(plan); }, deadline, max_cubes, stats);
 }
 
 }  // namespace cbt

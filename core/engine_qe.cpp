@@ -23,8 +23,8 @@ z3::expr eliminate_with(z3::context& ctx, const z3::expr& formula, const Deadlin
   if (remaining.count() <= 0) throw TimeoutError();
   z3::goal g(ctx);
   g.add(formula);
-  z3::tactic t = z3::try_for(z3::tactic(ctx, "simplify") & z3::tactic(ctx, qe),
-                             static_cast<unsigned>(remaining.count()));
+  z3::tactic t =
+      z3::try_for(z3::tactic(ctx, "simplify") & z3::tactic(ctx, qe), static_cast<unsigned>(remaining.count()));
   // Z3 4.8.12's tactics reject a ctrl_c parameter ("unknown parameter"), so tactic application
   // may install Z3's process-global Ctrl-C handler; the service and the CLI therefore run this
   // engine in a child process of its own (server/handlers.cpp), where no other solve runs.
@@ -45,8 +45,8 @@ z3::expr eliminate(z3::context& ctx, const z3::expr& formula, const Deadline& de
 
 }  // namespace
 
-std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& m, const Deadline& deadline,
-                               std::uint64_t max_cubes, Stats& stats) {
+std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& m, const Deadline& deadline, std::uint64_t max_cubes,
+                               Stats& stats) {
   if (paper_size_estimate(m) > kMaxPaperSize)
     throw TooLargeError("the tree is too large for the qe engine (its encoding would exceed " +
                         std::to_string(kMaxPaperSize) + " terms); use the allsat engine");
@@ -71,24 +71,27 @@ std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& m, const Deadline&
   z3::solver pos = boolean_solver(ctx), neg = boolean_solver(ctx);
   pos.add(r);
   neg.add(!r);
-  return enumerate_cubes(pos, initial, [&](const z3::model& mdl) {
-    z3::expr_vector assumptions(ctx);
-    std::unordered_map<unsigned, Lit> by_id;
-    for (CondId c = 0; c < m.conditions.size(); ++c) {
-      bool value = mdl.eval(initial[static_cast<int>(c)], true).is_true();
-      z3::expr a = value ? initial[static_cast<int>(c)] : !initial[static_cast<int>(c)];
-      assumptions.push_back(a);
-      by_id.emplace(a.id(), Lit{c, value});
-    }
-    ++stats.solver_checks;
-    if (checked(neg.check(assumptions), neg, deadline) != z3::unsat)
-      throw std::logic_error("a model of R is not an implicant of R");
-    z3::expr_vector core = neg.unsat_core();
-    Cube cube;
-    for (unsigned j = 0; j < core.size(); ++j) cube.push_back(by_id.at(core[static_cast<int>(j)].id()));
-    std::sort(cube.begin(), cube.end());
-    return cube;
-  }, deadline, max_cubes, stats);
+  return enumerate_cubes(
+      pos, initial,
+      [&](const z3::model& mdl) {
+        z3::expr_vector assumptions(ctx);
+        std::unordered_map<unsigned, Lit> by_id;
+        for (CondId c = 0; c < m.conditions.size(); ++c) {
+          bool value = mdl.eval(initial[static_cast<int>(c)], true).is_true();
+          z3::expr a = value ? initial[static_cast<int>(c)] : !initial[static_cast<int>(c)];
+          assumptions.push_back(a);
+          by_id.emplace(a.id(), Lit{c, value});
+        }
+        ++stats.solver_checks;
+        if (checked(neg.check(assumptions), neg, deadline) != z3::unsat)
+          throw std::logic_error("a model of R is not an implicant of R");
+        z3::expr_vector core = neg.unsat_core();
+        Cube cube;
+        for (unsigned j = 0; j < core.size(); ++j) cube.push_back(by_id.at(core[static_cast<int>(j)].id()));
+        std::sort(cube.begin(), cube.end());
+        return cube;
+      },
+      deadline, max_cubes, stats);
 }
 
 }  // namespace cbt

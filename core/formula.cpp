@@ -113,11 +113,9 @@ bool evaluate(const Formula& f, const std::vector<bool>& state) {
     case Formula::Kind::constant: return f.value;
     case Formula::Kind::literal: return state[f.lit.cond] == f.lit.positive;
     case Formula::Kind::conjunction:
-      return std::all_of(f.children.begin(), f.children.end(),
-                         [&](const Formula& c) { return evaluate(c, state); });
+      return std::all_of(f.children.begin(), f.children.end(), [&](const Formula& c) { return evaluate(c, state); });
     case Formula::Kind::disjunction:
-      return std::any_of(f.children.begin(), f.children.end(),
-                         [&](const Formula& c) { return evaluate(c, state); });
+      return std::any_of(f.children.begin(), f.children.end(), [&](const Formula& c) { return evaluate(c, state); });
   }
   return false;
 }

@@ -30,8 +30,8 @@ TooLargeError too_many_cubes(std::uint64_t max_cubes);
 
 // engine_allsat.cpp: projected model enumeration over the compact form, inside a push/pop of
 // `s` (a boolean_solver() of the context the terms are made in).
-std::vector<Cube> enumerate_allsat(z3::solver& s, const Model& model, const Deadline& deadline,
-                                   std::uint64_t max_cubes, Stats& stats);
+std::vector<Cube> enumerate_allsat(z3::solver& s, const Model& model, const Deadline& deadline, std::uint64_t max_cubes,
+                                   Stats& stats);
 
 // summaries.cpp: R from per-node summaries composed up the tree and, above the nodes whose
 // summary grew too large, requirements carried back from the goal, without a solver. Returns
@@ -42,8 +42,8 @@ std::optional<std::vector<Cube>> summarize(const Model& model, const Deadline& d
 
 // engine_qe.cpp: Z3's quantifier elimination over the paper form, then a cube cover of the
 // quantifier-free result.
-std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& model, const Deadline& deadline,
-                               std::uint64_t max_cubes, Stats& stats);
+std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& model, const Deadline& deadline, std::uint64_t max_cubes,
+                               Stats& stats);
 
 // minimize.cpp: expands every cube to a prime implicant of R (R = the disjunction of `cubes`),
 // drops duplicates and cubes covered by the others (core/minimize.hpp: the two phases). The

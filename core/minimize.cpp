@@ -32,12 +32,13 @@ std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, St
   const BitIndex index(cubes);
   TautologyCheck tautology(index.words(), deadline);
   std::vector<Cube> primes = expand_to_primes(std::move(cubes), index, tautology, deadline);
-  if (primes.empty() || !primes.front().empty()) primes = drop_redundant(std::move(primes), index, tautology, deadline);
-  else primes = {Cube{}};
+  if (primes.empty() || !primes.front().empty())
+    primes = drop_redundant(std::move(primes), index, tautology, deadline);
+  else
+    primes = {Cube{}};
   stats.cover_checks += tautology.calls();
-  std::sort(primes.begin(), primes.end(), [](const Cube& a, const Cube& b) {
-    return a.size() != b.size() ? a.size() < b.size() : a < b;
-  });
+  std::sort(primes.begin(), primes.end(),
+            [](const Cube& a, const Cube& b) { return a.size() != b.size() ? a.size() < b.size() : a < b; });
   return primes;
 }
 

@@ -47,9 +47,9 @@ enum class NodeType { action, condition, sequence, fallback, parallel };
 
 struct Node {
   NodeType type = NodeType::action;
-  ActionId action = 0;          // for NodeType::action
-  Lit lit;                      // for NodeType::condition
-  std::vector<NodeId> children; // for sequence, fallback, parallel
+  ActionId action = 0;           // for NodeType::action
+  Lit lit;                       // for NodeType::condition
+  std::vector<NodeId> children;  // for sequence, fallback, parallel
 };
 
 struct Model {

@@ -75,9 +75,11 @@ PairSet leaf_summary(const Model& m, NodeId id, const SummaryVariables& vars, co
   bool runs = true;
   for (NodeId leaf : leaves) {
     const Node& l = m.nodes[leaf];
-    if (l.type == NodeType::condition) runs = runs && vars.set(row.data(), 0, {l.lit});
-    else runs = runs && vars.set(row.data(), 0, m.actions[l.action].pre) &&
-                vars.set(row.data(), 2 * w, m.actions[l.action].post);
+    if (l.type == NodeType::condition)
+      runs = runs && vars.set(row.data(), 0, {l.lit});
+    else
+      runs = runs && vars.set(row.data(), 0, m.actions[l.action].pre) &&
+             vars.set(row.data(), 2 * w, m.actions[l.action].post);
   }
   PairSet out(w);
   if (runs) {

@@ -54,7 +54,6 @@ std::vector<Word> live_out(const Model& m, const SummaryVariables& vars);
 // the summaries kept at once would hold more than kMaxHeldSummaryBytes.
 inline constexpr std::size_t kMaxHeldSummaryBytes = std::size_t(256) << 20;
 std::optional<std::vector<std::optional<PairSet>>> summarize_nodes(const Model& m, const SummaryVariables& vars,
-                                                                   const std::vector<Word>& live,
-                                                                   PairAlgebra& algebra);
+                                                                   const std::vector<Word>& live, PairAlgebra& algebra);
 
 }  // namespace cbt

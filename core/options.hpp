@@ -22,10 +22,10 @@ std::optional<Engine> engine_from_string(std::string_view s);
 std::optional<Semantics> semantics_from_string(std::string_view s);
 
 struct Options {
-  Engine engine = Engine::allsat;          // allsat: fast; qe: Z3's quantifier elimination, the reference
+  Engine engine = Engine::allsat;  // allsat: fast; qe: Z3's quantifier elimination, the reference
   Semantics semantics = Semantics::plans;
-  std::uint64_t timeout_ms = 10'000;       // wall-clock budget of the whole solve
-  std::uint64_t max_cubes = 10'000;        // most cubes an engine may find before minimization
+  std::uint64_t timeout_ms = 10'000;  // wall-clock budget of the whole solve
+  std::uint64_t max_cubes = 10'000;   // most cubes an engine may find before minimization
   // allsat only: per-node summaries (a node's own summary capped at 4,096 pairs, or this if
   // lower) and the backward walk are tried first, and given up for enumeration as soon as a
   // set of the walk holds more rows than this; 0 means enumeration alone. Not on the wire:

@@ -155,8 +155,10 @@ void PairAlgebra::drop_subsumed(PairSet& s) {
     const Word* e = s.row(order[g]) + 2 * w;
     group.clear();
     for (; g < order.size() && std::equal(e, e + 2 * w, s.row(order[g]) + 2 * w); ++g) group.push_back(order[g]);
-    if (group.size() <= kDirectGroup) drop_subsumed_directly(s, group);
-    else drop_subsumed_indexed(s, group);
+    if (group.size() <= kDirectGroup)
+      drop_subsumed_directly(s, group);
+    else
+      drop_subsumed_indexed(s, group);
   }
 }
 

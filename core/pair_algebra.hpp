@@ -20,7 +20,8 @@ namespace cbt {
 
 class PairAlgebra {
  public:
-  PairAlgebra(std::size_t words, const Deadline& deadline, Stats& stats) : w_(words), deadline_(deadline), stats_(stats) {}
+  PairAlgebra(std::size_t words, const Deadline& deadline, Stats& stats)
+      : w_(words), deadline_(deadline), stats_(stats) {}
   std::size_t words() const { return w_; }
   // The most pairs a reduced set may hold in the current phase; a set being built may hold
   // kRawFactor times that before it is reduced.

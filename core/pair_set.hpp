@@ -42,7 +42,7 @@ class PairSet {
   std::vector<Word> bits_;
   std::vector<std::uint64_t> hashes_;  // of each row
   std::vector<bool> alive_;
-  std::vector<std::uint32_t> slots_;   // row index + 1, 0 empty
+  std::vector<std::uint32_t> slots_;  // row index + 1, 0 empty
   std::size_t live_ = 0;
 };
 

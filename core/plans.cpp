@@ -14,8 +14,7 @@ std::vector<std::uint32_t> node_lengths(const Model& m) {
     if (n.type == NodeType::sequence) {
       std::uint64_t sum = 0;
       for (NodeId c : n.children) sum += len[c];
-      len[i] = static_cast<std::uint32_t>(
-          std::min<std::uint64_t>(sum, std::numeric_limits<std::uint32_t>::max()));
+      len[i] = static_cast<std::uint32_t>(std::min<std::uint64_t>(sum, std::numeric_limits<std::uint32_t>::max()));
     } else if (n.type == NodeType::fallback) {
       std::uint32_t mx = 0;
       for (NodeId c : n.children) mx = std::max(mx, len[c]);
@@ -38,14 +37,12 @@ Schedule schedule(const Model& m) {
   for (NodeId id = 0; id < m.nodes.size(); ++id) {  // parents before children
     const Node& n = m.nodes[id];
     switch (n.type) {
-      case NodeType::action:
-        s.node_action[id] = n.action;
-        break;
+      case NodeType::action: s.node_action[id] = n.action; break;
       case NodeType::condition: {
         auto [it, inserted] = checks.emplace(n.lit, static_cast<ActionId>(s.actions.size()));
-        if (inserted) s.actions.push_back({"(check " + std::string(n.lit.positive ? "" : "!") +
-                                               m.conditions[n.lit.cond] + ")",
-                                           {n.lit}, {}});
+        if (inserted)
+          s.actions.push_back(
+              {"(check " + std::string(n.lit.positive ? "" : "!") + m.conditions[n.lit.cond] + ")", {n.lit}, {}});
         s.node_action[id] = it->second;
         break;
       }

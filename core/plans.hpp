@@ -18,14 +18,14 @@
 namespace cbt {
 
 struct Schedule {
-  std::vector<Action> actions;          // A: the model's actions, then condition checks, then NoOp
-  std::size_t model_actions = 0;        // actions[0 .. model_actions) are the model's
-  ActionId noop = 0;                    // valid when has_noop
-  bool has_noop = false;                // some fallback needs padding
-  std::vector<ActionId> node_action;    // for action and condition nodes: the action it executes
-  std::vector<std::uint32_t> start;     // time step at which each node starts
-  std::vector<std::uint32_t> length;    // number of time steps each node spans
-  std::uint32_t horizon = 0;            // N = length of the root
+  std::vector<Action> actions;        // A: the model's actions, then condition checks, then NoOp
+  std::size_t model_actions = 0;      // actions[0 .. model_actions) are the model's
+  ActionId noop = 0;                  // valid when has_noop
+  bool has_noop = false;              // some fallback needs padding
+  std::vector<ActionId> node_action;  // for action and condition nodes: the action it executes
+  std::vector<std::uint32_t> start;   // time step at which each node starts
+  std::vector<std::uint32_t> length;  // number of time steps each node spans
+  std::uint32_t horizon = 0;          // N = length of the root
 
   bool is_check(ActionId a) const { return a >= model_actions && !(has_noop && a == noop); }
 };

@@ -28,8 +28,8 @@ std::string to_smtlib(const Encoding& e, const Deadline& deadline, std::size_t m
   Z3_set_ast_print_mode(e.ctx(), Z3_PRINT_SMTLIB2_COMPLIANT);
   std::ostringstream out;
   out << "; cbtreq encoding of a conditioned behavior tree (paper form)\n"
-      << "; horizon N = " << e.horizon() << "; conditions at steps 0.." << e.horizon()
-      << ", actions at steps 0.." << (e.horizon() == 0 ? 0 : e.horizon() - 1) << "\n"
+      << "; horizon N = " << e.horizon() << "; conditions at steps 0.." << e.horizon() << ", actions at steps 0.."
+      << (e.horizon() == 0 ? 0 : e.horizon() - 1) << "\n"
       << "; initial requirements R = exists (every variable but the c:*@0) . (all assertions)\n"
       << "(set-option :produce-unsat-cores true)\n(set-logic QF_UF)\n";
   std::size_t lines = 0;

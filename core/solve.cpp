@@ -52,8 +52,8 @@ Result solve(const Model& model, const Options& options) {
 namespace {
 
 // R as cubes, by the engine the options name; a Z3 context only when a solver is needed.
-std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspace& workspace,
-                             const Deadline& deadline, Stats& stats) {
+std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspace& workspace, const Deadline& deadline,
+                             Stats& stats) {
   if (options.engine == Engine::allsat && options.summary_limit > 0) {
     stats.method = "summaries";
     if (auto cubes = summarize(model, deadline, options.summary_limit, stats)) return std::move(*cubes);
@@ -62,13 +62,14 @@ std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspa
   z3::context& ctx = workspace.context();
   Watchdog watchdog(ctx, deadline);
   try {
-    std::vector<Cube> cubes =
-        options.engine == Engine::qe
-            ? eliminate_qe(ctx, model, deadline, options.max_cubes, stats)
-            : enumerate_allsat(workspace.solver(), model, deadline, options.max_cubes, stats);
+    std::vector<Cube> cubes = options.engine == Engine::qe
+                                  ? eliminate_qe(ctx, model, deadline, options.max_cubes, stats)
+                                  : enumerate_allsat(workspace.solver(), model, deadline, options.max_cubes, stats);
     watchdog.stop();
-    if (watchdog.fired()) workspace.discard();
-    else workspace.used(stats.encoding_variables);
+    if (watchdog.fired())
+      workspace.discard();
+    else
+      workspace.used(stats.encoding_variables);
     return cubes;
   } catch (...) {
     watchdog.stop();
@@ -111,7 +112,8 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
 
 SmtlibResult encode_smtlib(const Model& model, std::uint64_t timeout_ms, std::size_t max_bytes) {
   if (const std::uint64_t size = paper_size_estimate(model); size > kMaxEncodeSize)
-    return {Status::too_large, {},
+    return {Status::too_large,
+            {},
             "the paper form would have about " + std::to_string(size) + " terms; an encoding is written for at most " +
                 std::to_string(kMaxEncodeSize) + " (about 12 MiB of SMT-LIB2)"};
   Deadline deadline{std::chrono::milliseconds(timeout_ms)};

@@ -37,8 +37,10 @@ class Walk {
         continue;
       }
       const std::size_t j = f.done++;
-      if (sequence(f)) enter(node.children[node.children.size() - 1 - j], std::move(f.acc));
-      else enter(node.children[j], f.after);
+      if (sequence(f))
+        enter(node.children[node.children.size() - 1 - j], std::move(f.acc));
+      else
+        enter(node.children[j], f.after);
     }
     return std::move(result_);
   }

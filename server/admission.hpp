@@ -22,8 +22,8 @@ class Admission {
   // it); nothing at once when all slots are busy and the queue is full.
   std::optional<unsigned> enter();
   void leave(unsigned slot);  // frees the slot, or hands it to the oldest waiter
-  std::size_t waiting();  // how many wait now
-  std::size_t running();  // how many slots are held now
+  std::size_t waiting();      // how many wait now
+  std::size_t running();      // how many slots are held now
 
  private:
   struct Waiter {

@@ -24,8 +24,8 @@ class ResultCache {
   };
 
   explicit ResultCache(std::size_t max_bytes) : max_bytes_(max_bytes) {}
-  std::optional<Entry> find(const std::string& key);   // counts a hit or a miss
-  void insert(const std::string& key, Entry entry);    // evicts down to max_bytes; bigger ones are not kept
+  std::optional<Entry> find(const std::string& key);  // counts a hit or a miss
+  void insert(const std::string& key, Entry entry);   // evicts down to max_bytes; bigger ones are not kept
   Counts counts() const;
 
  private:
@@ -34,7 +34,7 @@ class ResultCache {
 
   const std::size_t max_bytes_;
   mutable std::mutex mu_;
-  std::list<Item> items_;  // most recently used first
+  std::list<Item> items_;                                                  // most recently used first
   std::unordered_map<std::string_view, std::list<Item>::iterator> index_;  // views into items_' keys
   Counts counts_;
 };

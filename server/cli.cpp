@@ -133,8 +133,8 @@ Input read_input(const std::string& path, std::size_t limit) {
       }
       if (n == 0) break;
       if (in.body.size() + static_cast<std::size_t>(n) > limit) {
-        in.refused = problem_reply(api::payload_too_large("the input is larger than " + std::to_string(limit) +
-                                                          " bytes (the limit)"));
+        in.refused = problem_reply(
+            api::payload_too_large("the input is larger than " + std::to_string(limit) + " bytes (the limit)"));
         break;
       }
       in.body.append(buf, static_cast<std::size_t>(n));
@@ -216,8 +216,8 @@ int run_probe(const std::vector<std::string>& args) {
   client.set_read_timeout(5, 0);
   auto res = client.Get("/readyz");
   if (res && res->status == 200) return 0;
-  std::cerr << "cbtreq: probe " << url << "/readyz: "
-            << (res ? "status " + std::to_string(res->status) : httplib::to_string(res.error())) << "\n";
+  std::cerr << "cbtreq: probe " << url
+            << "/readyz: " << (res ? "status " + std::to_string(res->status) : httplib::to_string(res.error())) << "\n";
   return 1;
 }
 

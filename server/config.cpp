@@ -24,8 +24,13 @@ bool to_uint(const std::string& s, std::uint64_t lo, std::uint64_t hi, std::uint
 }
 
 template <class T>
-Setting number(const char* flag, const char* env, const char* help, T ServeConfig::*field, std::uint64_t lo, std::uint64_t hi) {
-  return {flag, env, "N", help, [field](const ServeConfig& c) { return std::to_string(c.*field); },
+Setting number(const char* flag, const char* env, const char* help, T ServeConfig::*field, std::uint64_t lo,
+               std::uint64_t hi) {
+  return {flag,
+          env,
+          "N",
+          help,
+          [field](const ServeConfig& c) { return std::to_string(c.*field); },
           [field, lo, hi](ServeConfig& c, const std::string& v) {
             std::uint64_t n;
             if (!to_uint(v, lo, hi, n)) return false;
@@ -35,8 +40,13 @@ Setting number(const char* flag, const char* env, const char* help, T ServeConfi
 }
 
 template <class T>
-Setting limit(const char* flag, const char* env, const char* help, T api::Limits::*field, std::uint64_t lo, std::uint64_t hi) {
-  return {flag, env, "N", help, [field](const ServeConfig& c) { return std::to_string(c.limits.*field); },
+Setting limit(const char* flag, const char* env, const char* help, T api::Limits::*field, std::uint64_t lo,
+              std::uint64_t hi) {
+  return {flag,
+          env,
+          "N",
+          help,
+          [field](const ServeConfig& c) { return std::to_string(c.limits.*field); },
           [field, lo, hi](ServeConfig& c, const std::string& v) {
             std::uint64_t n;
             if (!to_uint(v, lo, hi, n)) return false;
@@ -45,9 +55,13 @@ Setting limit(const char* flag, const char* env, const char* help, T api::Limits
           }};
 }
 
-Setting choice(const char* flag, const char* env, const char* value, const char* help,
-               std::string ServeConfig::*field, std::vector<std::string> allowed) {
-  return {flag, env, value, help, [field](const ServeConfig& c) { return c.*field; },
+Setting choice(const char* flag, const char* env, const char* value, const char* help, std::string ServeConfig::*field,
+               std::vector<std::string> allowed) {
+  return {flag,
+          env,
+          value,
+          help,
+          [field](const ServeConfig& c) { return c.*field; },
           [field, allowed](ServeConfig& c, const std::string& v) {
             for (const auto& a : allowed)
               if (a == v) {
@@ -62,33 +76,42 @@ const std::vector<Setting>& settings() {
   static const std::vector<Setting> table = {
       {"--host", "CBTREQ_HOST", "ADDR", "address to bind (the container uses 0.0.0.0)",
        [](const ServeConfig& c) { return c.host; },
-       [](ServeConfig& c, const std::string& v) { c.host = v; return !v.empty(); }},
+       [](ServeConfig& c, const std::string& v) {
+         c.host = v;
+         return !v.empty();
+       }},
       number("--port", "CBTREQ_PORT", "TCP port (0: any free port)", &ServeConfig::port, 0, 65535),
       number("--threads", "CBTREQ_THREADS", "solver threads (0: one per core)", &ServeConfig::solver_threads, 0, 1024),
-      number("--queue", "CBTREQ_QUEUE", "solves that may wait for a solver thread; more get 503", &ServeConfig::queue, 0, 100000),
+      number("--queue", "CBTREQ_QUEUE", "solves that may wait for a solver thread; more get 503", &ServeConfig::queue,
+             0, 100000),
       number("--http-threads", "CBTREQ_HTTP_THREADS",
-             "connection workers = most open connections; beyond, idle ones close or 503",
-             &ServeConfig::http_threads, 4, 4096),
-      number("--keep-alive-timeout-s", "CBTREQ_KEEP_ALIVE_TIMEOUT_S", "idle keep-alive connections are closed after this",
-             &ServeConfig::keep_alive_timeout_s, 1, 3600),
-      number("--keep-alive-max", "CBTREQ_KEEP_ALIVE_MAX", "requests per keep-alive connection", &ServeConfig::keep_alive_max, 1, 1000000),
-      number("--header-timeout-s", "CBTREQ_HEADER_TIMEOUT_S", "a request's line and headers must arrive within this (408)",
-             &ServeConfig::header_timeout_s, 1, 3600),
+             "connection workers = most open connections; beyond, idle ones close or 503", &ServeConfig::http_threads,
+             4, 4096),
+      number("--keep-alive-timeout-s", "CBTREQ_KEEP_ALIVE_TIMEOUT_S",
+             "idle keep-alive connections are closed after this", &ServeConfig::keep_alive_timeout_s, 1, 3600),
+      number("--keep-alive-max", "CBTREQ_KEEP_ALIVE_MAX", "requests per keep-alive connection",
+             &ServeConfig::keep_alive_max, 1, 1000000),
+      number("--header-timeout-s", "CBTREQ_HEADER_TIMEOUT_S",
+             "a request's line and headers must arrive within this (408)", &ServeConfig::header_timeout_s, 1, 3600),
       number("--max-header-bytes", "CBTREQ_MAX_HEADER_BYTES", "request line plus headers limit (431 above)",
              &ServeConfig::max_header_bytes, 1024, 1u << 24),
       number("--read-timeout-s", "CBTREQ_READ_TIMEOUT_S", "a request's body must arrive within this (408)",
              &ServeConfig::read_timeout_s, 1, 3600),
-      number("--shutdown-grace-ms", "CBTREQ_SHUTDOWN_GRACE_MS", "on SIGTERM/SIGINT, how long in-flight requests may finish",
-             &ServeConfig::shutdown_grace_ms, 0, 3600000),
+      number("--shutdown-grace-ms", "CBTREQ_SHUTDOWN_GRACE_MS",
+             "on SIGTERM/SIGINT, how long in-flight requests may finish", &ServeConfig::shutdown_grace_ms, 0, 3600000),
       number("--cache-bytes", "CBTREQ_CACHE_BYTES", "result cache size in bytes (0: off, every answer computed)",
              &ServeConfig::cache_bytes, 0, 1ull << 40),
-      limit("--max-body-bytes", "CBTREQ_MAX_BODY_BYTES", "request body limit (413 above)", &api::Limits::max_body_bytes, 1, 1ull << 32),
+      limit("--max-body-bytes", "CBTREQ_MAX_BODY_BYTES", "request body limit (413 above)", &api::Limits::max_body_bytes,
+            1, 1ull << 32),
       limit("--max-nodes", "CBTREQ_MAX_NODES", "nodes in a tree", &api::Limits::max_nodes, 1, 10'000'000),
       limit("--max-depth", "CBTREQ_MAX_DEPTH", "levels of a tree", &api::Limits::max_depth, 1, 10'000),
-      limit("--max-conditions", "CBTREQ_MAX_CONDITIONS", "distinct conditions", &api::Limits::max_conditions, 1, 1'000'000),
+      limit("--max-conditions", "CBTREQ_MAX_CONDITIONS", "distinct conditions", &api::Limits::max_conditions, 1,
+            1'000'000),
       limit("--max-horizon", "CBTREQ_MAX_HORIZON", "length N of the root", &api::Limits::max_horizon, 1, 1'000'000),
-      limit("--max-cubes", "CBTREQ_MAX_CUBES", "ceiling for options.max_cubes", &api::Limits::max_cubes, 1, kMaxCubesCeiling),
-      limit("--max-timeout-ms", "CBTREQ_MAX_TIMEOUT_MS", "ceiling for options.timeout_ms", &api::Limits::max_timeout_ms, 1, kMaxTimeoutMs),
+      limit("--max-cubes", "CBTREQ_MAX_CUBES", "ceiling for options.max_cubes", &api::Limits::max_cubes, 1,
+            kMaxCubesCeiling),
+      limit("--max-timeout-ms", "CBTREQ_MAX_TIMEOUT_MS", "ceiling for options.timeout_ms", &api::Limits::max_timeout_ms,
+            1, kMaxTimeoutMs),
       choice("--log-format", "CBTREQ_LOG_FORMAT", "text|json", "one line of text or one JSON object per event",
              &ServeConfig::log_format, {"text", "json"}),
       choice("--log-level", "CBTREQ_LOG_LEVEL", "LEVEL", "trace, debug, info, warn, error or off",

@@ -13,18 +13,18 @@ namespace cbt::server {
 struct ServeConfig {
   std::string host = "127.0.0.1";
   int port = 8080;
-  unsigned solver_threads = 0;        // 0: one per core
-  unsigned queue = 16;                // solves that may wait for a solver thread
-  unsigned http_threads = 128;        // connection workers (idle keep-alive ones hold one each)
+  unsigned solver_threads = 0;  // 0: one per core
+  unsigned queue = 16;          // solves that may wait for a solver thread
+  unsigned http_threads = 128;  // connection workers (idle keep-alive ones hold one each)
   unsigned keep_alive_timeout_s = 5;
   unsigned keep_alive_max = 100;
-  unsigned header_timeout_s = 5;      // request line and headers, from the first byte
+  unsigned header_timeout_s = 5;  // request line and headers, from the first byte
   std::size_t max_header_bytes = 65536;
-  unsigned read_timeout_s = 10;       // the body, after the headers; also each write
+  unsigned read_timeout_s = 10;  // the body, after the headers; also each write
   unsigned shutdown_grace_ms = 30'000;
-  std::uint64_t cache_bytes = 0;      // result cache bound; 0: no cache, every answer computed
-  std::string log_format = "text";    // text | json
-  std::string log_level = "info";     // trace | debug | info | warn | error | off
+  std::uint64_t cache_bytes = 0;    // result cache bound; 0: no cache, every answer computed
+  std::string log_format = "text";  // text | json
+  std::string log_level = "info";   // trace | debug | info | warn | error | off
   api::Limits limits;
 };
 

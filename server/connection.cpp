@@ -352,8 +352,7 @@ class ConnectionServer::Workers final : public httplib::TaskQueue {
   std::vector<std::thread> threads_;
 };
 
-ConnectionServer::ConnectionServer(ConnectionLimits limits)
-    : limits_(limits), lingerer_(std::make_unique<Lingerer>()) {
+ConnectionServer::ConnectionServer(ConnectionLimits limits) : limits_(limits), lingerer_(std::make_unique<Lingerer>()) {
   new_task_queue = [this] {
     auto* w = new Workers(*this, limits_.max_connections);
     workers_ = w;

@@ -28,12 +28,12 @@
 namespace cbt::server {
 
 struct ConnectionLimits {
-  unsigned max_connections = 128;      // connections served at once (each holds a worker thread)
-  unsigned keep_alive_timeout_s = 5;   // idle time allowed between requests
-  unsigned keep_alive_max = 100;       // requests per connection
-  unsigned header_timeout_s = 5;       // request line and headers, from the request's first byte
-  unsigned read_timeout_s = 10;        // the body, from the end of the headers
-  unsigned write_timeout_s = 10;       // each write of the reply
+  unsigned max_connections = 128;     // connections served at once (each holds a worker thread)
+  unsigned keep_alive_timeout_s = 5;  // idle time allowed between requests
+  unsigned keep_alive_max = 100;      // requests per connection
+  unsigned header_timeout_s = 5;      // request line and headers, from the request's first byte
+  unsigned read_timeout_s = 10;       // the body, from the end of the headers
+  unsigned write_timeout_s = 10;      // each write of the reply
   std::size_t max_header_bytes = 65536;
 };
 
@@ -83,7 +83,7 @@ class ConnectionServer : public httplib::Server {
   bool stopping() const;
 
   struct Counts {
-    std::size_t open = 0, idle = 0;           // served now; of them, waiting for a next request
+    std::size_t open = 0, idle = 0;          // served now; of them, waiting for a next request
     std::uint64_t refused = 0, evicted = 0;  // since start: 503 at once; idle ones closed for room
   };
   Counts counts() const;
@@ -92,7 +92,7 @@ class ConnectionServer : public httplib::Server {
   class Workers;
   class Lingerer;
   bool process_and_close_socket(socket_t sock) override;  // on the accept thread: hand over
-  void serve(int sock);                                    // on a worker: the connection's life
+  void serve(int sock);                                   // on a worker: the connection's life
   void refuse(int sock);
 
   ConnectionLimits limits_;

@@ -11,7 +11,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 std::uint64_t elapsed_ms(Clock::time_point since) {
-  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - since).count());
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - since).count());
 }
 
 std::string budget_detail(std::uint64_t budget_ms) {
@@ -32,8 +33,10 @@ Prepared parsed(std::string_view body, const api::Limits& limits, Clock::time_po
   p.received = received;
   try {
     api::Parsed parsed = api::parse_request(body, limits);
-    if (parsed.request) p.request = std::move(*parsed.request);
-    else p.answer = problem_reply(parsed.problem);
+    if (parsed.request)
+      p.request = std::move(*parsed.request);
+    else
+      p.answer = problem_reply(parsed.problem);
   } catch (const std::exception& e) {
     p.answer = problem_reply(api::internal_error(e.what()));
   }
@@ -48,9 +51,13 @@ Reply solve_reply(const api::Request& req, Workspace& workspace) {
     r.engine = to_string(req.options.engine);
     return r;
   }
-  return {200, "application/json", api::render_requirements(req, res).dump(2) + "\n",
+  return {200,
+          "application/json",
+          api::render_requirements(req, res).dump(2) + "\n",
           std::string(to_string(req.options.engine)),
-          static_cast<std::int64_t>(res.requirements.dnf.size()), {}, {}};
+          static_cast<std::int64_t>(res.requirements.dnf.size()),
+          {},
+          {}};
 }
 
 }  // namespace
@@ -59,8 +66,8 @@ Reply problem_reply(const api::Problem& p) {
   return {p.status, "application/problem+json", api::to_body(p), {}, -1, p.title + ": " + p.detail, {}};
 }
 
-Prepared prepare_requirements(std::string_view body, const api::Limits& limits, const Overrides& o,
-                              ResultCache* cache, Clock::time_point received) try {
+Prepared prepare_requirements(std::string_view body, const api::Limits& limits, const Overrides& o, ResultCache* cache,
+                              Clock::time_point received) try {
   Prepared p = parsed(body, limits, received);
   p.overrides = o;
   if (p.answer) return p;
@@ -72,8 +79,9 @@ Prepared prepare_requirements(std::string_view body, const api::Limits& limits, 
   if (cache) {
     p.cache_key = api::canonical_form(req);
     if (auto kept = cache->find(p.cache_key))
-      p.answer = Reply{200, "application/json", std::move(kept->body), std::string(to_string(req.options.engine)),
-                       kept->cubes, {}, "hit"};
+      p.answer = Reply{
+          200,  "application/json", std::move(kept->body), std::string(to_string(req.options.engine)), kept->cubes, {},
+          "hit"};
   }
   return p;
 } catch (const std::exception& e) {
@@ -137,8 +145,9 @@ Reply encode(const Prepared& p) try {
   SmtlibResult smt = encode_smtlib(p.request.model, *left, kMaxEncodeBytes);
   switch (smt.status) {
     case Status::solved: return {200, "text/plain; charset=utf-8", std::move(smt.script), {}, -1, {}, {}};
-    case Status::timeout: return problem_reply(api::timeout("the encoding was not written within the time budget of " +
-                                                            std::to_string(budget) + " ms"));
+    case Status::timeout:
+      return problem_reply(
+          api::timeout("the encoding was not written within the time budget of " + std::to_string(budget) + " ms"));
     case Status::too_large: break;
   }
   return problem_reply(api::result_too_large("cannot encode: " + smt.message));

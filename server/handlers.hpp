@@ -19,10 +19,10 @@ struct Reply {
   int status = 200;
   std::string content_type = "application/json";
   std::string body;
-  std::string engine;        // for the access log; empty when no solve ran
-  std::int64_t cubes = -1;   // idem
-  std::string summary;       // one readable line for a problem (the CLI prints it on stderr)
-  std::string cache;         // "hit" or "miss" when a result cache was asked; empty otherwise
+  std::string engine;       // for the access log; empty when no solve ran
+  std::int64_t cubes = -1;  // idem
+  std::string summary;      // one readable line for a problem (the CLI prints it on stderr)
+  std::string cache;        // "hit" or "miss" when a result cache was asked; empty otherwise
 };
 
 // Options given on the command line (or by the parent of a qe child) over the document's.

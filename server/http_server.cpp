@@ -47,7 +47,11 @@ struct RequestContext {
 thread_local RequestContext current;
 
 // The routes and their methods: the 404/405 decision and the OpenAPI test both use this.
-struct Route { const char* path; const char* method; bool work; };  // work: may need a solver
+struct Route {
+  const char* path;
+  const char* method;
+  bool work;
+};  // work: may need a solver
 constexpr Route kRoutes[] = {
     {"/requirements", "POST", true}, {"/validate", "POST", true}, {"/encode", "POST", true},
     {"/livez", "GET", false},        {"/readyz", "GET", false},   {"/healthz", "GET", false},
@@ -186,30 +190,31 @@ void HttpServer::register_hooks() {
     return httplib::Server::HandlerResponse::Unhandled;
   });
   // httplib calls this for every status >= 400, ours included: leave problem bodies alone.
-  http_->set_error_handler(httplib::Server::HandlerWithResponse([this](const httplib::Request& req, httplib::Response& res) {
-    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-    if (!res.has_header("X-Request-Id")) res.set_header("X-Request-Id", current.id);
-    Connection* conn = Connection::current();
-    const Route* route = find_route(req.path);
-    if (!current.routed) close_after(res);  // the request could not be read: its end is unknown
-    if (conn && conn->timed_out()) {
-      send_problem(res, api::request_timeout());
-    } else if (conn && conn->headers_too_large()) {
-      send_problem(res, api::headers_too_large(config_.max_header_bytes));
-    } else if (res.status == 404 && route) {
-      res.set_header("Allow", route->method);
-      send_problem(res, api::method_not_allowed(req.path, route->method));
-    } else if (res.status == 404) {
-      send_problem(res, api::not_found());
-    } else if (res.status == 414) {
-      send_problem(res, api::uri_too_long());
-    } else if (res.status == 400) {
-      send_problem(res, api::bad_request("the HTTP request could not be read"));
-    } else {
-      send_problem(res, api::http_error(res.status));
-    }
-    return httplib::Server::HandlerResponse::Handled;
-  }));
+  http_->set_error_handler(
+      httplib::Server::HandlerWithResponse([this](const httplib::Request& req, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        if (!res.has_header("X-Request-Id")) res.set_header("X-Request-Id", current.id);
+        Connection* conn = Connection::current();
+        const Route* route = find_route(req.path);
+        if (!current.routed) close_after(res);  // the request could not be read: its end is unknown
+        if (conn && conn->timed_out()) {
+          send_problem(res, api::request_timeout());
+        } else if (conn && conn->headers_too_large()) {
+          send_problem(res, api::headers_too_large(config_.max_header_bytes));
+        } else if (res.status == 404 && route) {
+          res.set_header("Allow", route->method);
+          send_problem(res, api::method_not_allowed(req.path, route->method));
+        } else if (res.status == 404) {
+          send_problem(res, api::not_found());
+        } else if (res.status == 414) {
+          send_problem(res, api::uri_too_long());
+        } else if (res.status == 400) {
+          send_problem(res, api::bad_request("the HTTP request could not be read"));
+        } else {
+          send_problem(res, api::http_error(res.status));
+        }
+        return httplib::Server::HandlerResponse::Handled;
+      }));
   http_->set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
     std::string what = "unknown exception";
     try {
@@ -243,9 +248,12 @@ void HttpServer::log_access(const std::string& method, const std::string& path, 
   double seconds = std::chrono::duration<double>(Clock::now() - current.start).count();
   metrics_.request_done(current.route, status, seconds);
   if (!spdlog::should_log(spdlog::level::info)) return;  // spare building the line
-  nlohmann::ordered_json f = {{"id", current.id},          {"method", method},
-                              {"path", path},              {"status", status},
-                              {"bytes_in", current.bytes_in}, {"bytes_out", bytes_out},
+  nlohmann::ordered_json f = {{"id", current.id},
+                              {"method", method},
+                              {"path", path},
+                              {"status", status},
+                              {"bytes_in", current.bytes_in},
+                              {"bytes_out", bytes_out},
                               {"duration_ms", std::round(seconds * 1e6) / 1e3}};
   if (!current.engine.empty()) f["engine"] = current.engine;
   if (current.cubes >= 0) f["cubes"] = current.cubes;
@@ -263,8 +271,8 @@ std::string HttpServer::unanswered_reply(int status) {
   log_access("", "", status, body.size());
   return "HTTP/1.1 " + std::to_string(status) + (status == 408 ? " Request Timeout" : " Service Unavailable") +
          "\r\nContent-Type: application/problem+json\r\nX-Request-Id: " + current.id +
-         (status == 503 ? "\r\nRetry-After: 1" : "") + "\r\nConnection: close\r\nContent-Length: " +
-         std::to_string(body.size()) + "\r\n\r\n" + body;
+         (status == 503 ? "\r\nRetry-After: 1" : "") +
+         "\r\nConnection: close\r\nContent-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
 }
 
 bool HttpServer::read_body(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
@@ -278,8 +286,8 @@ bool HttpServer::read_body(const httplib::Request& req, httplib::Response& res, 
   return true;
 }
 
-bool HttpServer::receive_body(const httplib::Request& req, httplib::Response& res,
-                              const httplib::ContentReader& reader, std::string& body) {
+bool HttpServer::receive_body(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
+                              std::string& body) {
   const std::size_t limit = config_.limits.max_body_bytes;
   if (!is_json(req)) {
     close_after(res);
@@ -295,25 +303,28 @@ bool HttpServer::receive_body(const httplib::Request& req, httplib::Response& re
   // With a Content-Length over the limit httplib hands the reader nothing; answer from the header.
   bool over = !chunked && std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10) > limit;
   bool complete = over || reader([&](const char* data, std::size_t n) {
-    if (body.size() + n > limit) {
-      over = true;
-      return false;
-    }
-    body.append(data, n);
-    return true;
-  });
+                    if (body.size() + n > limit) {
+                      over = true;
+                      return false;
+                    }
+                    body.append(data, n);
+                    return true;
+                  });
   current.bytes_in = body.size();
   if (over) {
     close_after(res);
-    send_problem(res, api::payload_too_large("the body is larger than " + std::to_string(limit) + " bytes (the limit)"));
+    send_problem(res,
+                 api::payload_too_large("the body is larger than " + std::to_string(limit) + " bytes (the limit)"));
     return false;
   }
   if (!complete) {
     close_after(res);
     Connection* conn = Connection::current();
-    if (conn && conn->timed_out()) send_problem(res, api::request_timeout());
-    else send_problem(res, api::bad_request("the body ended before its announced length (" + std::to_string(body.size()) +
-                                            " bytes arrived)"));
+    if (conn && conn->timed_out())
+      send_problem(res, api::request_timeout());
+    else
+      send_problem(res, api::bad_request("the body ended before its announced length (" + std::to_string(body.size()) +
+                                         " bytes arrived)"));
     return false;
   }
   return true;
@@ -361,7 +372,8 @@ void HttpServer::post_requirements(const httplib::Request& req, httplib::Respons
   with_solver(res, [&](Workspace& ws) { return solve_requirements(p, config_.limits, ws, cache_.get()); });
 }
 
-void HttpServer::post_encode(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
+void HttpServer::post_encode(const httplib::Request& req, httplib::Response& res,
+                             const httplib::ContentReader& reader) {
   std::string body;
   if (!read_body(req, res, reader, body)) return;
   Prepared p = prepare_encode(body, config_.limits, current.start);
@@ -385,10 +397,10 @@ void HttpServer::get_ready(const httplib::Request&, httplib::Response& res) {
 
 void HttpServer::get_metrics(const httplib::Request&, httplib::Response& res) {
   const ConnectionServer::Counts c = http_->counts();
-  res.set_content(metrics_.render(cache_ ? std::optional(cache_->counts()) : std::nullopt,
-                                  {c.open, c.idle, c.refused, c.evicted},
-                                  {admission_->running(), admission_->waiting()}),
-                  "text/plain; version=0.0.4; charset=utf-8");
+  res.set_content(
+      metrics_.render(cache_ ? std::optional(cache_->counts()) : std::nullopt, {c.open, c.idle, c.refused, c.evicted},
+                      {admission_->running(), admission_->waiting()}),
+      "text/plain; version=0.0.4; charset=utf-8");
 }
 
 void HttpServer::register_routes() {
@@ -403,7 +415,8 @@ void HttpServer::register_routes() {
     res.set_content("{\"status\": \"alive\"}\n", "application/json");
   });
   http_->Get("/version", [](const httplib::Request&, httplib::Response& res) {
-    nlohmann::ordered_json v = {{"version", api::version()}, {"commit", api::git_commit()}, {"z3", Z3_get_full_version()}};
+    nlohmann::ordered_json v = {
+        {"version", api::version()}, {"commit", api::git_commit()}, {"z3", Z3_get_full_version()}};
     res.set_content(v.dump(2) + "\n", "application/json");
   });
   http_->Get("/openapi.json", [](const httplib::Request&, httplib::Response& res) {
@@ -414,8 +427,10 @@ void HttpServer::register_routes() {
 void configure_logging(const ServeConfig& config) {
   set_json_logs(config.log_format == "json");
   spdlog::set_level(spdlog::level::from_str(config.log_level));
-  if (json_logs()) spdlog::set_pattern(R"({"time":"%Y-%m-%dT%H:%M:%S.%e%z","level":"%l",%v)");
-  else spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e%z %l %v");
+  if (json_logs())
+    spdlog::set_pattern(R"({"time":"%Y-%m-%dT%H:%M:%S.%e%z","level":"%l",%v)");
+  else
+    spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e%z %l %v");
 }
 
 std::vector<std::pair<std::string, std::string>> served_routes() {
@@ -490,11 +505,19 @@ int serve(const ServeConfig& config) {
   }
   const api::Limits& l = config.limits;
   log_event(spdlog::level::info, "started",
-            {{"version", api::version()}, {"commit", api::git_commit()}, {"z3", Z3_get_full_version()},
-             {"address", config.host + ":" + std::to_string(port)}, {"solver_threads", config.solver_threads},
-             {"queue", config.queue}, {"http_threads", config.http_threads},
-             {"max_body_bytes", l.max_body_bytes}, {"max_nodes", l.max_nodes}, {"max_depth", l.max_depth},
-             {"max_conditions", l.max_conditions}, {"max_horizon", l.max_horizon}, {"max_cubes", l.max_cubes},
+            {{"version", api::version()},
+             {"commit", api::git_commit()},
+             {"z3", Z3_get_full_version()},
+             {"address", config.host + ":" + std::to_string(port)},
+             {"solver_threads", config.solver_threads},
+             {"queue", config.queue},
+             {"http_threads", config.http_threads},
+             {"max_body_bytes", l.max_body_bytes},
+             {"max_nodes", l.max_nodes},
+             {"max_depth", l.max_depth},
+             {"max_conditions", l.max_conditions},
+             {"max_horizon", l.max_horizon},
+             {"max_cubes", l.max_cubes},
              {"max_timeout_ms", l.max_timeout_ms}});
 
   MemoryTrimmer trimmer(server.metrics());

@@ -40,10 +40,10 @@ class HttpServer {
   explicit HttpServer(ServeConfig config);
   ~HttpServer();
 
-  int bind();            // binds host:port (port 0: any); returns the port, or -1
-  bool run();            // serves until stop(); false if it could not
-  void stop();           // stops accepting; run() returns once in-flight requests are done
-  void drain();          // /readyz answers 503 and replies say Connection: close from now on
+  int bind();    // binds host:port (port 0: any); returns the port, or -1
+  bool run();    // serves until stop(); false if it could not
+  void stop();   // stops accepting; run() returns once in-flight requests are done
+  void drain();  // /readyz answers 503 and replies say Connection: close from now on
   const Metrics& metrics() const { return metrics_; }
   // Connections open, idle, refused and evicted (server/connection.hpp).
   std::array<std::uint64_t, 4> connections() const;
@@ -75,7 +75,7 @@ class HttpServer {
   std::unique_ptr<ConnectionServer> http_;
   std::unique_ptr<Admission> admission_;
   std::vector<std::unique_ptr<Workspace>> workspaces_;  // one per solver slot
-  std::unique_ptr<ResultCache> cache_;  // null when --cache-bytes is 0
+  std::unique_ptr<ResultCache> cache_;                  // null when --cache-bytes is 0
   Metrics metrics_;
 };
 

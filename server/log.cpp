@@ -9,9 +9,7 @@ std::atomic<bool> json_format{false};
 
 using Json = nlohmann::ordered_json;
 
-std::string dump_safe(const Json& j, bool ascii) {
-  return j.dump(-1, ' ', ascii, Json::error_handler_t::replace);
-}
+std::string dump_safe(const Json& j, bool ascii) { return j.dump(-1, ' ', ascii, Json::error_handler_t::replace); }
 
 bool plain(const std::string& s) {
   if (s.empty()) return false;

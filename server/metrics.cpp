@@ -38,7 +38,8 @@ void Metrics::solve_done(double seconds) {
   solve_.observe(seconds);
 }
 
-void Metrics::render_histogram(std::string& out, const std::string& name, const std::string& labels, const Histogram& h) {
+void Metrics::render_histogram(std::string& out, const std::string& name, const std::string& labels,
+                               const Histogram& h) {
   std::string sep = labels.empty() ? "" : labels + ",";
   for (std::size_t i = 0; i < kBuckets.size(); ++i)
     out += name + "_bucket{" + sep + "le=\"" + number(kBuckets[i]) + "\"} " + std::to_string(h.counts[i]) + "\n";
@@ -52,18 +53,23 @@ std::string Metrics::render(const std::optional<ResultCache::Counts>& cache, con
                             const Solvers& solvers) const {
   std::lock_guard lock(mu_);
   std::string out;
-  out += "# HELP cbtreq_requests_total HTTP requests answered, by route and status.\n"
-         "# TYPE cbtreq_requests_total counter\n";
+  out +=
+      "# HELP cbtreq_requests_total HTTP requests answered, by route and status.\n"
+      "# TYPE cbtreq_requests_total counter\n";
   for (const auto& [key, n] : requests_)
     out += "cbtreq_requests_total{route=\"" + key.first + "\",status=\"" + std::to_string(key.second) + "\"} " +
            std::to_string(n) + "\n";
-  out += "# HELP cbtreq_request_duration_seconds Time from request to response, by route.\n"
-         "# TYPE cbtreq_request_duration_seconds histogram\n";
-  for (const auto& [route, h] : latency_) render_histogram(out, "cbtreq_request_duration_seconds", "route=\"" + route + "\"", h);
-  out += "# HELP cbtreq_solve_duration_seconds Time spent in solve (encoding, engine, minimizer).\n"
-         "# TYPE cbtreq_solve_duration_seconds histogram\n";
+  out +=
+      "# HELP cbtreq_request_duration_seconds Time from request to response, by route.\n"
+      "# TYPE cbtreq_request_duration_seconds histogram\n";
+  for (const auto& [route, h] : latency_)
+    render_histogram(out, "cbtreq_request_duration_seconds", "route=\"" + route + "\"", h);
+  out +=
+      "# HELP cbtreq_solve_duration_seconds Time spent in solve (encoding, engine, minimizer).\n"
+      "# TYPE cbtreq_solve_duration_seconds histogram\n";
   render_histogram(out, "cbtreq_solve_duration_seconds", "", solve_);
-  single(out, "cbtreq_in_flight_requests", "gauge", "Requests being handled now.", static_cast<std::uint64_t>(in_flight_.load()));
+  single(out, "cbtreq_in_flight_requests", "gauge", "Requests being handled now.",
+         static_cast<std::uint64_t>(in_flight_.load()));
   single(out, "cbtreq_solves_running", "gauge", "Solves holding a solver thread now.", solvers.running);
   single(out, "cbtreq_solves_waiting", "gauge", "Solves waiting for a solver thread now.", solvers.waiting);
   single(out, "cbtreq_timeouts_total", "counter", "Solves stopped by their time budget (504).", timeouts_.load());
@@ -78,7 +84,8 @@ std::string Metrics::render(const std::optional<ResultCache::Counts>& cache, con
          "Idle keep-alive connections closed to make room for a new connection.", connections.evicted);
   if (!cache) return out;
   single(out, "cbtreq_cache_hits_total", "counter", "Requests answered from the result cache.", cache->hits);
-  single(out, "cbtreq_cache_misses_total", "counter", "Requests looked up in the result cache and solved.", cache->misses);
+  single(out, "cbtreq_cache_misses_total", "counter", "Requests looked up in the result cache and solved.",
+         cache->misses);
   single(out, "cbtreq_cache_evictions_total", "counter", "Answers dropped from the result cache to stay in its bound.",
          cache->evictions);
   single(out, "cbtreq_cache_entries", "gauge", "Answers in the result cache.", cache->entries);

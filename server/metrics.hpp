@@ -24,9 +24,13 @@ class Metrics {
   std::uint64_t requests_total() const { return requests_total_; }  // every request done so far
   int in_flight_requests() const { return in_flight_; }
   // Connections open, idle, refused and evicted, from the connection layer.
-  struct Connections { std::uint64_t open, idle, refused, evicted; };
+  struct Connections {
+    std::uint64_t open, idle, refused, evicted;
+  };
   // Solves holding a solver thread, and requests waiting for one, from admission.
-  struct Solvers { std::uint64_t running, waiting; };
+  struct Solvers {
+    std::uint64_t running, waiting;
+  };
   std::string render(const std::optional<ResultCache::Counts>& cache, const Connections& connections,
                      const Solvers& solvers) const;  // cache: when one is on
 
@@ -39,7 +43,8 @@ class Metrics {
     double sum = 0;
     void observe(double v);
   };
-  static void render_histogram(std::string& out, const std::string& name, const std::string& labels, const Histogram& h);
+  static void render_histogram(std::string& out, const std::string& name, const std::string& labels,
+                               const Histogram& h);
 
   mutable std::mutex mu_;
   std::map<std::pair<std::string, int>, std::uint64_t> requests_;

@@ -57,7 +57,8 @@ std::string limits_text(const api::Limits& l) {
 
 bool limits_from(const std::string& text, api::Limits& l) {
   unsigned long long v[7];
-  if (std::sscanf(text.c_str(), "%llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6]) != 7)
+  if (std::sscanf(text.c_str(), "%llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5],
+                  &v[6]) != 7)
     return false;
   l = {v[0], v[1], v[2], v[3], static_cast<std::uint32_t>(v[4]), v[5], v[6]};
   return true;
@@ -103,7 +104,7 @@ Child spawn_child() {
   sigset_t none, all;
   sigemptyset(&none);
   sigfillset(&all);
-  posix_spawnattr_setsigmask(&attr, &none);   // the service blocks SIGTERM in its threads
+  posix_spawnattr_setsigmask(&attr, &none);  // the service blocks SIGTERM in its threads
   posix_spawnattr_setsigdefault(&attr, &all);
   posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
   std::string parent = std::to_string(::getpid());

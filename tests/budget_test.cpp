@@ -27,8 +27,8 @@ std::string wide_answer(int k, std::uint64_t timeout_ms) {
   std::string json = R"({"tree": {"type": "fallback", "children": [)";
   for (int i = 0; i < k; ++i) {
     const std::string n = std::to_string(i);
-    json += std::string(i ? "," : "") + R"({"type": "sequence", "children": [{"type": "condition", "condition": "x)" + n +
-            R"("}, {"type": "fallback", "children": [{"type": "condition", "condition": "y)" + n +
+    json += std::string(i ? "," : "") + R"({"type": "sequence", "children": [{"type": "condition", "condition": "x)" +
+            n + R"("}, {"type": "fallback", "children": [{"type": "condition", "condition": "y)" + n +
             R"("}, {"type": "condition", "condition": "z)" + n + R"("}]}]})";
   }
   return json + R"(]}, "options": {"max_cubes": 100000, "timeout_ms": )" + std::to_string(timeout_ms) + "}}";
@@ -80,8 +80,8 @@ TEST(Budget, AnEncodingTooLargeIsRefusedUpFront) {
                R"("], "post": ["!c)" + std::to_string((i + 1) % 200) + R"("]})";
     children += (i ? "," : "") + std::string(R"({"type": "action", "action": ")") + a + "\"}";
   }
-  api::Request req = parse_ok(R"({"actions": {)" + actions + R"(}, "tree": {"type": "sequence", "children": [)" +
-                              children + "]}}");
+  api::Request req =
+      parse_ok(R"({"actions": {)" + actions + R"(}, "tree": {"type": "sequence", "children": [)" + children + "]}}");
   ASSERT_GT(paper_size_estimate(req.model), kMaxEncodeSize);
   auto started = Clock::now();
   SmtlibResult r = encode_smtlib(req.model, 60'000, std::size_t(1) << 30);

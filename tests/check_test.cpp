@@ -16,13 +16,13 @@ void expect_model_error(const std::string& json, const std::string& pointer, con
 const std::string kLeaf = R"("tree": {"type": "action", "action": "A"})";
 
 TEST(Check, PreconditionHoldsBothLiterals) {  // assumption 3, even for an unused action
-  expect_model_error(R"({"actions": {"A": {}, "Bad": {"pre": ["c", "d", "!c"]}}, )" + kLeaf + "}",
-                     "/actions/Bad/pre/2", "pre holds both 'c' and '!c'");
+  expect_model_error(R"({"actions": {"A": {}, "Bad": {"pre": ["c", "d", "!c"]}}, )" + kLeaf + "}", "/actions/Bad/pre/2",
+                     "pre holds both 'c' and '!c'");
 }
 
 TEST(Check, PostconditionHoldsBothLiterals) {  // assumption 4
-  expect_model_error(R"({"actions": {"A": {"post": ["!x", "x"]}}, )" + kLeaf + "}",
-                     "/actions/A/post/1", "post holds both '!x' and 'x'");
+  expect_model_error(R"({"actions": {"A": {"post": ["!x", "x"]}}, )" + kLeaf + "}", "/actions/A/post/1",
+                     "post holds both '!x' and 'x'");
 }
 
 TEST(Check, ParallelChildrenWithConflictingPosts) {  // assumption 5
@@ -66,8 +66,8 @@ TEST(Check, AllErrorsAtOnce) {
   std::vector<std::string> pointers;
   for (auto& e : p.errors) pointers.push_back(e.pointer);
   std::sort(pointers.begin(), pointers.end());
-  EXPECT_EQ(pointers, (std::vector<std::string>{"/actions/A/post/1", "/actions/A/pre/1",
-                                                "/tree/children/0/action", "/tree/children/1/children"}));
+  EXPECT_EQ(pointers, (std::vector<std::string>{"/actions/A/post/1", "/actions/A/pre/1", "/tree/children/0/action",
+                                                "/tree/children/1/children"}));
 }
 
 }  // namespace

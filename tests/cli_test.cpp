@@ -38,8 +38,8 @@ std::string slurp(const fs::path& p) {
 // Runs a shell command line, capturing stdout and stderr.
 Outcome run(const std::string& command_line) {
   static int counter = 0;
-  fs::path err = fs::temp_directory_path() / ("cbtreq-cli-test-" + std::to_string(::getpid()) + "-" +
-                                             std::to_string(counter++) + ".err");
+  fs::path err = fs::temp_directory_path() /
+                 ("cbtreq-cli-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".err");
   std::string full = command_line + " 2>" + err.string();
   FILE* pipe = ::popen(full.c_str(), "r");
   EXPECT_NE(pipe, nullptr);
@@ -228,7 +228,8 @@ TEST(Cli, HostileInputsAndOutputs) {
 // child gets them all, not only the engine and the budget.
 TEST(Cli, EveryOptionOfTheTableIsAFlagOfSolve) {
   Outcome help = run(kBin + " solve --help");
-  for (const api::OptionSpec& s : api::option_specs()) EXPECT_NE(help.out.find(s.flag()), std::string::npos) << s.flag();
+  for (const api::OptionSpec& s : api::option_specs())
+    EXPECT_NE(help.out.find(s.flag()), std::string::npos) << s.flag();
   const fs::path f = fs::temp_directory_path() / ("cbtreq-cli-chain-" + std::to_string(::getpid()) + ".json");
   std::ofstream(f) << fallback_chain_document(3);  // 8 cubes
   for (const char* engine : {"allsat", "qe"}) {
@@ -279,7 +280,8 @@ TEST(Cli, TheQeChildDiesWithItsParent) {
   bool gone = false;
   for (int i = 0; i < 200 && !gone; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    gone = ::kill(child, 0) != 0 || slurp(fs::path("/proc") / std::to_string(child) / "stat").find(" Z ") != std::string::npos;
+    gone = ::kill(child, 0) != 0 ||
+           slurp(fs::path("/proc") / std::to_string(child) / "stat").find(" Z ") != std::string::npos;
   }
   EXPECT_TRUE(gone) << "the qe child outlived its parent";
   fs::remove(file);
@@ -293,8 +295,7 @@ TEST(Cli, EncodingRecheckedByZ3CommandLine) {
   EXPECT_NE(enc.out.find(":named |plans:plans|"), std::string::npos);
   EXPECT_NE(enc.out.find(":named |frame_add:ObjectNear@0|"), std::string::npos);
   fs::path f = fs::temp_directory_path() / "cbtreq-cli-paper.smt2";
-  std::ofstream(f) << enc.out
-                   << "(push 1)\n(assert |c:ObjectFunctioning@0|)\n(check-sat)\n(pop 1)\n"
+  std::ofstream(f) << enc.out << "(push 1)\n(assert |c:ObjectFunctioning@0|)\n(check-sat)\n(pop 1)\n"
                    << "(assert (not |c:ObjectFunctioning@0|))\n(check-sat)\n(get-unsat-core)\n";
   Outcome z3 = run("z3 -smt2 " + f.string());
   ASSERT_EQ(z3.exit_code, 0) << "is the z3 package installed?\n" << z3.out << z3.err;
@@ -325,7 +326,8 @@ TEST(CliServe, JsonLogsAndSigterm) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     std::ifstream in(log);
     std::string first;
-    if (std::getline(in, first) && nlohmann::json::accept(first)) address = nlohmann::json::parse(first).value("address", "");
+    if (std::getline(in, first) && nlohmann::json::accept(first))
+      address = nlohmann::json::parse(first).value("address", "");
   }
   ASSERT_FALSE(address.empty()) << slurp(log);
   httplib::Client c("http://" + address);
@@ -333,7 +335,8 @@ TEST(CliServe, JsonLogsAndSigterm) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
   ::kill(pid, SIGTERM);
-  Outcome waited = run("for i in $(seq 1 50); do kill -0 " + std::to_string(pid) + " 2>/dev/null || exit 0; sleep 0.1; done; exit 1");
+  Outcome waited = run("for i in $(seq 1 50); do kill -0 " + std::to_string(pid) +
+                       " 2>/dev/null || exit 0; sleep 0.1; done; exit 1");
   EXPECT_EQ(waited.exit_code, 0) << "cbtreq serve did not stop on SIGTERM";
   std::ifstream in(log);
   std::string line;

@@ -35,12 +35,14 @@ inline void expect_exact(const Model& m, const Result& res, const std::vector<bo
       EXPECT_TRUE(some_state_in(smaller, [&](std::uint64_t s) { return !truth[s]; }))
           << what << ": cube " << i << " is not prime";
     }
-    EXPECT_TRUE(some_state_in(dnf[i], [&](std::uint64_t s) {  // irredundant: covers a state alone
-      auto st = state_of(s, C);
-      for (std::size_t j = 0; j < dnf.size(); ++j)
-        if (j != i && evaluate(std::vector<Cube>{dnf[j]}, st)) return false;
-      return true;
-    })) << what << ": cube " << i << " is redundant";
+    EXPECT_TRUE(some_state_in(dnf[i],
+                              [&](std::uint64_t s) {  // irredundant: covers a state alone
+                                auto st = state_of(s, C);
+                                for (std::size_t j = 0; j < dnf.size(); ++j)
+                                  if (j != i && evaluate(std::vector<Cube>{dnf[j]}, st)) return false;
+                                return true;
+                              }))
+        << what << ": cube " << i << " is redundant";
   }
   bool all = std::all_of(truth.begin(), truth.end(), [](bool b) { return b; });
   bool any = std::any_of(truth.begin(), truth.end(), [](bool b) { return b; });

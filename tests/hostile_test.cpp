@@ -88,8 +88,9 @@ const std::string kLivez = "GET /livez HTTP/1.1\r\nHost: t\r\n\r\n";
 const std::string kHidden = "GET /version HTTP/1.1\r\nHost: t\r\n\r\n";
 
 std::string post(const std::string& path, const std::string& body, const std::string& headers = "") {
-  return "POST " + path + " HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\nContent-Length: " +
-         std::to_string(body.size()) + "\r\n" + headers + "\r\n" + body;
+  return "POST " + path +
+         " HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
+         "\r\n" + headers + "\r\n" + body;
 }
 
 std::string metrics_of(const Running& s) { return s.client().Get("/metrics")->body; }
@@ -140,9 +141,8 @@ class CapturedLog {
   std::vector<std::string> lines_when(std::size_t n, const std::string& part) const {
     for (int i = 0; i < 1000; ++i) {
       std::vector<std::string> all = lines();
-      if (static_cast<std::size_t>(std::count_if(all.begin(), all.end(), [&](const std::string& l) {
-            return l.find(part) != std::string::npos;
-          })) >= n)
+      if (static_cast<std::size_t>(std::count_if(
+              all.begin(), all.end(), [&](const std::string& l) { return l.find(part) != std::string::npos; })) >= n)
         return all;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
@@ -180,8 +180,9 @@ TEST(Hostile, TextLogsCannotBeForgedByANewlineInThePath) {
   Running s;
   spdlog::set_level(spdlog::level::info);
   Raw c(s.port());
-  ASSERT_TRUE(c.send("GET /x%0a2026-01-01T00:00:00.000+00:00%20info%20access%20status=200 HTTP/1.1\r\nHost: t\r\n"
-                     "Connection: close\r\n\r\n"));
+  ASSERT_TRUE(
+      c.send("GET /x%0a2026-01-01T00:00:00.000+00:00%20info%20access%20status=200 HTTP/1.1\r\nHost: t\r\n"
+             "Connection: close\r\n\r\n"));
   EXPECT_EQ(statuses(c.read()), std::vector<int>{404});
   int forged = 0, escaped = 0;
   for (const std::string& l : log.lines_when(1, " access ")) {
@@ -362,7 +363,8 @@ TEST(Hostile, ConnectionsBeyondTheWorkersAreAnsweredAtOnce) {
     busy.push_back(std::make_unique<Raw>(s.port()));
     busy.back()->send("GET /livez HTTP/1.1\r\n");
   }
-  for (int i = 0; i < 1000 && s.server().connections() != std::array<std::uint64_t, 4>{4, 0, 0, s.server().connections()[3]}; ++i)
+  for (int i = 0;
+       i < 1000 && s.server().connections() != std::array<std::uint64_t, 4>{4, 0, 0, s.server().connections()[3]}; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_EQ(s.server().connections()[0], 4u);
   ASSERT_EQ(s.server().connections()[1], 0u);

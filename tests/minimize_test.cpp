@@ -103,9 +103,8 @@ TEST(ExpandToPrimes, GivesPrimesOfTheSameFunctionEachCubeInsideOne) {
       }
     }
     for (const Cube& c : d)
-      EXPECT_TRUE(std::any_of(primes.begin(), primes.end(), [&](const Cube& p) {
-        return std::includes(c.begin(), c.end(), p.begin(), p.end());
-      }));
+      EXPECT_TRUE(std::any_of(primes.begin(), primes.end(),
+                              [&](const Cube& p) { return std::includes(c.begin(), c.end(), p.begin(), p.end()); }));
     EXPECT_TRUE(std::is_sorted(primes.begin(), primes.end()));
     EXPECT_EQ(std::adjacent_find(primes.begin(), primes.end()), primes.end());
   }

@@ -1,5 +1,5 @@
-// Every method (summaries, enumeration, qe) against the brute-force simulator on seeded random trees, and the shape of the
-// answer: every cube prime, the cover irredundant, the formula equivalent to the DNF.
+// Every method (summaries, enumeration, qe) against the brute-force simulator on seeded random trees, and the shape of
+// the answer: every cube prime, the cover irredundant, the formula equivalent to the DNF.
 #include "bench/generators.hpp"
 #include "tests/exactness.hpp"
 #include "tests/support.hpp"

@@ -32,8 +32,8 @@ TEST(Request, MalformedJson) {
 // document itself stays valid UTF-8 (its detail quotes them as \xNN).
 TEST(Request, InvalidUtf8IsMalformedJsonWithItsPosition) {
   const std::string prefix = R"({"tree": {"type": "condition", "condition": ")";
-  for (const std::string& bad : {std::string("\xff"), std::string("\xc0\xaf"), std::string("\xe2\x82"),
-                                std::string("\xed\xa0\x80")}) {
+  for (const std::string& bad :
+       {std::string("\xff"), std::string("\xc0\xaf"), std::string("\xe2\x82"), std::string("\xed\xa0\x80")}) {
     api::Problem p = parse_fail(prefix + bad + R"("}})");
     EXPECT_EQ(p.id, "malformed-json");
     EXPECT_EQ(p.detail.rfind("line 1, column ", 0), 0u) << p.detail;
@@ -118,8 +118,9 @@ TEST(Request, RepeatedKeysAreRefused) {
   expect_error(R"({"actions": {"A": {}, "A": {"post": ["x"]}}, )" + kTree + "}", 400, "/actions/A",
                "'A' occurs more than once");
   expect_error("{" + kTree + ", " + kTree + "}", 400, "/tree", "'tree' occurs more than once");
-  expect_error(R"({"tree": {"type": "sequence", "children": [{"type": "condition", "condition": "x", "type": "action"}]}})",
-               400, "/tree/children/0/type", "'type' occurs more than once");
+  expect_error(
+      R"({"tree": {"type": "sequence", "children": [{"type": "condition", "condition": "x", "type": "action"}]}})", 400,
+      "/tree/children/0/type", "'type' occurs more than once");
   std::string many;  // past 16 keys the object's keys are kept in a hash set
   for (int i = 0; i < 40; ++i) many += "\"A" + std::to_string(i) + "\": {}, ";
   expect_error(R"({"actions": {)" + many + R"("A7": {}}, )" + kTree + "}", 400, "/actions/A7", "more than once");
@@ -219,7 +220,8 @@ TEST(Request, HundredThousandLevelsIsAnErrorNotACrash) {
 
 std::string wide_tree(std::size_t leaves) {
   std::string json = R"({"tree": {"type": "fallback", "children": [)";
-  for (std::size_t i = 0; i < leaves; ++i) json += std::string(i ? "," : "") + R"({"type":"condition","condition":"x"})";
+  for (std::size_t i = 0; i < leaves; ++i)
+    json += std::string(i ? "," : "") + R"({"type":"condition","condition":"x"})";
   return json + "]}}";
 }
 

@@ -1,12 +1,12 @@
 // The real server, in-process on an ephemeral loopback port, spoken to over HTTP.
-#include <sys/socket.h>
-#include <netinet/in.h>
 #include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <atomic>
-#include <filesystem>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <future>
 #include <set>
@@ -14,8 +14,8 @@
 #include <thread>
 
 #include <httplib.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "server/config.hpp"
 #include "server/handlers.hpp"
@@ -90,8 +90,10 @@ TEST(Server, EveryErrorStatusWithItsProblemBody) {
   config.limits.max_body_bytes = 4096;
   Running s(config);
   auto c = s.client();
-  EXPECT_EQ(problem_of(c.Post("/requirements", "{", "application/json"), 400)["type"], "urn:cbtreq:problem:malformed-json");
-  EXPECT_EQ(problem_of(c.Post("/requirements", R"({"tree": 1})", "application/json"), 400)["errors"][0]["pointer"], "/tree");
+  EXPECT_EQ(problem_of(c.Post("/requirements", "{", "application/json"), 400)["type"],
+            "urn:cbtreq:problem:malformed-json");
+  EXPECT_EQ(problem_of(c.Post("/requirements", R"({"tree": 1})", "application/json"), 400)["errors"][0]["pointer"],
+            "/tree");
   EXPECT_EQ(problem_of(c.Get("/nowhere"), 404)["type"], "urn:cbtreq:problem:not-found");
   auto wrong = c.Get("/requirements");
   problem_of(wrong, 405);
@@ -101,19 +103,25 @@ TEST(Server, EveryErrorStatusWithItsProblemBody) {
   big = "{\"tree\": {\"type\": \"condition\", \"condition\": \"x\"}}" + big;
   problem_of(c.Post("/requirements", big, "application/json"), 413);
   // Chunked: no Content-Length, so httplib's own limit does not apply; ours does.
-  auto chunked = s.client().Post("/validate", [&](std::size_t, httplib::DataSink& sink) {
-    sink.write(big.data(), big.size());
-    sink.done();
-    return true;
-  }, "application/json");
+  auto chunked = s.client().Post(
+      "/validate",
+      [&](std::size_t, httplib::DataSink& sink) {
+        sink.write(big.data(), big.size());
+        sink.done();
+        return true;
+      },
+      "application/json");
   EXPECT_EQ(problem_of(chunked, 413)["type"], "urn:cbtreq:problem:payload-too-large");
   EXPECT_EQ(problem_of(s.client().Post("/requirements", "tree", "text/plain"), 415)["type"],
             "urn:cbtreq:problem:unsupported-media-type");
-  auto unknown = problem_of(c.Post("/requirements", R"({"tree": {"type": "action", "action": "Pas"}})", "application/json"), 422);
+  auto unknown =
+      problem_of(c.Post("/requirements", R"({"tree": {"type": "action", "action": "Pas"}})", "application/json"), 422);
   EXPECT_EQ(unknown["errors"][0]["pointer"], "/tree/action");
-  EXPECT_EQ(problem_of(c.Post("/requirements", fallback_chain_document(8, R"({"max_cubes": 3})"), "application/json"), 422)["type"],
+  EXPECT_EQ(problem_of(c.Post("/requirements", fallback_chain_document(8, R"({"max_cubes": 3})"), "application/json"),
+                       422)["type"],
             "urn:cbtreq:problem:result-too-large");
-  EXPECT_EQ(problem_of(c.Post("/requirements", chain(14, 50), "application/json"), 504)["type"], "urn:cbtreq:problem:timeout");
+  EXPECT_EQ(problem_of(c.Post("/requirements", chain(14, 50), "application/json"), 504)["type"],
+            "urn:cbtreq:problem:timeout");
   auto m = c.Get("/metrics")->body;
   EXPECT_NE(m.find("cbtreq_timeouts_total 1"), std::string::npos) << m;
 }
@@ -301,7 +309,7 @@ TEST(Server, GracefulShutdownCompletesTheInFlightRequest) {
   s->wait_for_solves(1);
   s->server().drain();
   EXPECT_EQ(s->client().Get("/readyz")->status, 503);
-  s->server().stop();          // stops accepting; run() returns after the in-flight request
+  s->server().stop();  // stops accepting; run() returns after the in-flight request
   s->thread().join();
   EXPECT_EQ(inflight.get(), 200);
   EXPECT_FALSE(s->client().Get("/livez"));  // no longer accepting
@@ -319,9 +327,10 @@ TEST(ServeConfig, FlagsEnvironmentAndHelp) {
   bool help = false;
   ::setenv("CBTREQ_PORT", "9000", 1);
   ::setenv("CBTREQ_QUEUE", "3", 1);
-  ASSERT_TRUE(server::parse_serve_config({"--queue", "5", "--max-nodes=77", "--log-format", "json"}, c, out, help)) << out;
-  EXPECT_EQ(c.port, 9000);         // from the environment
-  EXPECT_EQ(c.queue, 5u);          // the flag wins
+  ASSERT_TRUE(server::parse_serve_config({"--queue", "5", "--max-nodes=77", "--log-format", "json"}, c, out, help))
+      << out;
+  EXPECT_EQ(c.port, 9000);  // from the environment
+  EXPECT_EQ(c.queue, 5u);   // the flag wins
   EXPECT_EQ(c.limits.max_nodes, 77u);
   EXPECT_EQ(c.log_format, "json");
   EXPECT_GE(c.solver_threads, 1u);  // 0 means one per core

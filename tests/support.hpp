@@ -31,7 +31,10 @@ inline api::Problem parse_fail(const std::string& json, const api::Limits& limit
 
 // The three ways to R: allsat by per-node summaries, allsat by enumeration alone (summaries
 // off), and qe. Each is checked on its own by the case and random tests.
-struct Method { std::string name; Options options; };
+struct Method {
+  std::string name;
+  Options options;
+};
 inline std::vector<Method> every_method(Options base) {
   std::vector<Method> out;
   base.engine = Engine::allsat;
@@ -44,7 +47,9 @@ inline std::vector<Method> every_method(Options base) {
 }
 
 // One step of a plan: the merged preconditions and postconditions of the actions at it.
-struct Step { std::vector<Lit> pre, post; };
+struct Step {
+  std::vector<Lit> pre, post;
+};
 using Plan = std::vector<Step>;
 
 // Every plan of the subtree at `id`, straight from the node rules of section 1 of the paper
@@ -53,10 +58,8 @@ using Plan = std::vector<Step>;
 inline std::vector<Plan> plans_of(const Model& m, NodeId id, std::size_t cap) {
   const Node& n = m.nodes[id];
   switch (n.type) {
-    case NodeType::action:
-      return {{Step{m.actions[n.action].pre, m.actions[n.action].post}}};
-    case NodeType::condition:
-      return {{Step{{n.lit}, {}}}};
+    case NodeType::action: return {{Step{m.actions[n.action].pre, m.actions[n.action].post}}};
+    case NodeType::condition: return {{Step{{n.lit}, {}}}};
     case NodeType::parallel: {
       Step s;
       for (NodeId c : n.children) {
