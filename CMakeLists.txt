@@ -59,7 +59,7 @@ add_custom_target(cbtreq_version
 
 add_library(cbtcore STATIC
   core/check.cpp
-  core/plans.cpp
+  core/schedule.cpp
   core/encoding.cpp
   core/encode_transition.cpp
   core/encode_plans.cpp

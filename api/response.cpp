@@ -50,7 +50,7 @@ nlohmann::ordered_json render_requirements(const Request& req, const Result& res
   out["horizon"] = res.horizon;
   out["engine"] = std::string(to_string(req.options.engine));
   out["semantics"] = std::string(to_string(req.options.semantics));
-  out["stats"] = {{"method", res.stats.method},
+  out["stats"] = {{"method", std::string(to_string(res.stats.path))},
                   {"time_ms", std::round(res.stats.time_ms * 1000) / 1000},
                   {"solver_checks", res.stats.solver_checks},
                   {"cover_checks", res.stats.cover_checks},

@@ -67,7 +67,7 @@ Measure run_in_child(const Case& c, Engine engine, std::size_t summary_limit, st
       for (int i = 0; i < kRuns; ++i) ms += solve(m, o, ws).stats.time_ms / kRuns;
     }
     Measure out{static_cast<int>(r.status), ms,        r.stats.cubes_final,
-                r.stats.cubes_found,        r.horizon, r.stats.method == "summaries",
+                r.stats.cubes_found,        r.horizon, r.stats.path == Path::summaries,
                 r.stats.summary_pairs,      0};
     if (::write(fd[1], &out, sizeof out) != sizeof out) ::_exit(1);
     ::_exit(0);
@@ -120,7 +120,7 @@ int run_sweep(std::uint32_t seeds, std::uint64_t timeout_ms) {
         o.timeout_ms = timeout_ms;
         o.max_cubes = 100'000;
         Result r = solve(bench::random_tree(s, random_params(n, c)), o, ws);
-        summarized += r.stats.method == "summaries";
+        summarized += r.stats.path == Path::summaries;
         unsolved += r.status != Status::solved;
         slow += r.stats.time_ms > 1000;
         total += r.stats.time_ms;

@@ -9,8 +9,8 @@
 #include "core/check.hpp"         // check(): assumptions 3-5, structural rules
 #include "core/model.hpp"         // Model, Node, Action, Lit, Cube
 #include "core/options.hpp"       // Options, Engine, Semantics
-#include "core/plans.hpp"         // node_lengths(), schedule(): timing of Algorithm 1
 #include "core/requirements.hpp"  // Requirements, Formula, Stats, Result
+#include "core/schedule.hpp"      // node_lengths(), schedule(): timing of Algorithm 1
 
 namespace z3 {
 class context;

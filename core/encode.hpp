@@ -24,7 +24,7 @@
 
 #include "core/deadline.hpp"
 #include "core/model.hpp"
-#include "core/plans.hpp"
+#include "core/schedule.hpp"
 
 namespace cbt {
 

@@ -1,5 +1,5 @@
 // The plans of a CBT (section 3.3), in the paper's form and in the compact selector form.
-// Both rely on the static timing of plans.hpp: every node has one start step, so the formula
+// Both rely on the static timing of schedule.hpp: every node has one start step, so the formula
 // of a node depends on the node alone and is built bottom-up (children have larger ids).
 #include <algorithm>
 #include <map>

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/model.hpp"
@@ -27,11 +28,14 @@ struct Requirements {
   bool valid = false;
 };
 
+// The path a solve took to R (the engine is what was asked; this is what ran): the per-node
+// summaries and the backward walk (no solver), allsat's blocking loop, or qe.
+enum class Path { none, summaries, enumeration, elimination };
+std::string_view to_string(Path p);
+
 // Counters of one solve, sent as "stats" and reused by bench/.
 struct Stats {
-  // How R was found: "summaries" (per-node summaries, no solver), "enumeration" (allsat's
-  // blocking loop), "elimination" (qe).
-  std::string method;
+  Path path = Path::none;  // sent as "method"
   double time_ms = 0;
   std::uint64_t solver_checks = 0;  // Z3 check-sat calls and tactic applications of the engine
   std::uint64_t cover_checks = 0;   // "is this cube covered?" questions of the minimizer

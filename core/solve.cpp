@@ -1,6 +1,8 @@
 // The one entry point: budget, engine, minimizer, and the mapping of every way a solve can
 // stop early onto Status. One Z3 context per thread (a Workspace), so concurrent solves share
 // nothing.
+#include <cassert>
+
 #include "core/core.hpp"
 #include "core/encode.hpp"
 #include "core/internal.hpp"
@@ -8,6 +10,15 @@
 namespace cbt {
 
 std::string_view to_string(Engine e) { return e == Engine::qe ? "qe" : "allsat"; }
+std::string_view to_string(Path p) {
+  switch (p) {
+    case Path::none: return "none";
+    case Path::summaries: return "summaries";
+    case Path::enumeration: return "enumeration";
+    case Path::elimination: return "elimination";
+  }
+  return "none";
+}
 std::string_view to_string(Semantics) { return "plans"; }
 std::optional<Engine> engine_from_string(std::string_view s) {
   if (s == "allsat") return Engine::allsat;
@@ -55,10 +66,10 @@ namespace {
 std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspace& workspace, const Deadline& deadline,
                              Stats& stats) {
   if (options.engine == Engine::allsat && options.summary_limit > 0) {
-    stats.method = "summaries";
+    stats.path = Path::summaries;
     if (auto cubes = summarize(model, deadline, options.summary_limit, stats)) return std::move(*cubes);
   }
-  stats.method = options.engine == Engine::qe ? "elimination" : "enumeration";
+  stats.path = options.engine == Engine::qe ? Path::elimination : Path::enumeration;
   z3::context& ctx = workspace.context();
   Watchdog watchdog(ctx, deadline);
   try {
@@ -78,9 +89,24 @@ std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspa
   }
 }
 
+// The invariants of core/model.hpp: node 0 is the root, children come after their parent
+// (pre-order ids), every id is in range.
+[[maybe_unused]] bool well_formed(const Model& m) {
+  if (m.nodes.empty()) return false;
+  for (std::size_t id = 0; id < m.nodes.size(); ++id) {
+    const Node& n = m.nodes[id];
+    if (n.type == NodeType::action && n.action >= m.actions.size()) return false;
+    if (n.type == NodeType::condition && n.lit.cond >= m.conditions.size()) return false;
+    for (NodeId c : n.children)
+      if (c <= id || c >= m.nodes.size()) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 Result solve(const Model& model, const Options& options, Workspace& workspace) {
+  assert(well_formed(model) && check(model).empty());
   Result res;
   Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
   res.horizon = node_lengths(model)[0];

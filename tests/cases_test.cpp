@@ -18,7 +18,7 @@ void expect_case(const std::string& json, const Expected& want) {
   for (const Method& method : every_method(req.options)) {
     Result res = solve(req.model, method.options);
     ASSERT_EQ(res.status, Status::solved) << res.message;
-    EXPECT_EQ(res.stats.method, method.name);
+    EXPECT_EQ(to_string(res.stats.path), method.name);
     std::vector<std::vector<std::string>> dnf;
     for (const Cube& c : res.requirements.dnf) {
       dnf.emplace_back();

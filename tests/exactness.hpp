@@ -69,7 +69,7 @@ inline void method_equals_the_simulator(const std::string& name, std::uint32_t t
     for (const Method& method : every_method(o)) {
       if (method.name != name) continue;
       Result res = solve(m, method.options);
-      EXPECT_EQ(res.stats.method, method.name);  // these summaries stay far below the limit
+      EXPECT_EQ(to_string(res.stats.path), method.name);  // these summaries stay far below the limit
       expect_exact(m, res, truth, "tree " + std::to_string(i) + " " + method.name);
       if (::testing::Test::HasFatalFailure()) return;
       ++solved;

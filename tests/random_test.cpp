@@ -35,7 +35,7 @@ TEST(Random, LargerTreesAllsatEqualsSimulator) {  // summaries and enumeration
     for (const Method& method : every_method(o)) {
       if (method.options.engine == Engine::qe) continue;  // too slow at this size
       Result res = solve(m, method.options);
-      summarized += res.stats.method == "summaries";
+      summarized += res.stats.path == Path::summaries;
       expect_exact(m, res, truth, "tree " + std::to_string(i) + " " + method.name);
       if (HasFatalFailure()) return;
     }
@@ -49,11 +49,11 @@ TEST(Random, SummaryLimitFallsBackToEnumeration) {
   Options o;
   o.summary_limit = 8;
   Result res = solve(m, o);
-  EXPECT_EQ(res.stats.method, "enumeration");
+  EXPECT_EQ(res.stats.path, Path::enumeration);
   expect_exact(m, res, simulate(m), "chain of 4, limit 8");
   o.summary_limit = 16;
   res = solve(m, o);
-  EXPECT_EQ(res.stats.method, "summaries");
+  EXPECT_EQ(res.stats.path, Path::summaries);
   EXPECT_EQ(res.stats.summary_pairs, 16u);
   expect_exact(m, res, simulate(m), "chain of 4, limit 16");
 }
@@ -80,7 +80,7 @@ TEST(Random, SummaryPastTheLimitIsWalkedBackwards) {
   Options o = req.options;
   o.summary_limit = 8;
   Result res = solve(req.model, o);
-  EXPECT_EQ(res.stats.method, "summaries");
+  EXPECT_EQ(res.stats.path, Path::summaries);
   EXPECT_EQ(res.stats.summary_pairs, 16u);  // the root's composition that was given up
   expect_exact(req.model, res, simulate(req.model), "walked, limit 8");
   ASSERT_EQ(res.requirements.dnf.size(), 2u);
@@ -98,7 +98,7 @@ TEST(Random, SmallSummaryLimitStaysExact) {
     Options o;
     o.summary_limit = 2;
     Result res = solve(m, o);
-    walked += res.stats.method == "summaries" && res.stats.summary_pairs > o.summary_limit;
+    walked += res.stats.path == Path::summaries && res.stats.summary_pairs > o.summary_limit;
     expect_exact(m, res, simulate(m), "tree " + std::to_string(i));
     if (HasFatalFailure()) return;
   }

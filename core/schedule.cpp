@@ -1,4 +1,4 @@
-#include "core/plans.hpp"
+#include "core/schedule.hpp"
 
 #include <algorithm>
 #include <limits>
