@@ -358,6 +358,11 @@ TEST(Hostile, ConnectionsBeyondTheWorkersAreAnsweredAtOnce) {
   auto probe = s.client();
   probe.set_read_timeout(2, 0);
   EXPECT_EQ(probe.Get("/livez")->status, 200);
+  // Until the probe's worker has seen it close, that worker is neither idle nor free, and a
+  // newcomer would be refused: wait until every open connection is an idle one (slow builds
+  // such as ThreadSanitizer's take long enough here to matter).
+  for (int i = 0; i < 1000 && s.server().connections()[0] != s.server().connections()[1]; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::vector<std::unique_ptr<Raw>> busy;  // mid-header, so not idle: nothing to close
   for (int i = 0; i < 4; ++i) {
     busy.push_back(std::make_unique<Raw>(s.port()));
