@@ -11,11 +11,6 @@ void CubeMatrix::add(const Word* cube) {
   start_.push_back(static_cast<std::uint32_t>(chunks_.size()));
 }
 
-void CubeMatrix::add(std::span<const Chunk> row) {
-  chunks_.insert(chunks_.end(), row.begin(), row.end());
-  start_.push_back(static_cast<std::uint32_t>(chunks_.size()));
-}
-
 // The rows for which keep(i, row) holds, with the literals of q removed (q may be null).
 template <class Keep>
 CubeMatrix CubeMatrix::filtered(const Word* q, Keep keep) const {

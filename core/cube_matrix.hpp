@@ -29,7 +29,6 @@ class CubeMatrix {
     return {chunks_.data() + start_[i], chunks_.data() + start_[i + 1]};
   }
   void add(const Word* cube);  // a dense cube of 2W words
-  void add(std::span<const Chunk> row);
 
   // The rows not clashing with the cube q, with q's literals removed.
   CubeMatrix restrict_to(const Word* q) const;
