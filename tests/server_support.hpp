@@ -2,6 +2,7 @@
 // server tests send. Shared by server_test.cpp and hostile_test.cpp.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <memory>
@@ -37,12 +38,19 @@ inline std::string chain(int k, std::uint64_t timeout_ms) {
 
 // The shortest chain whose solve takes at least `at_least` in this build: a sanitizer build is
 // tens of times slower than a release build, so a fixed k is either instant or endless in one.
+// Each k is timed twice and the faster run counts, after one warm-up solve: on a fresh machine
+// the process's first Z3 solve pays for loading the library, which once made k = 6 look slow
+// enough and left a test waiting for a solve that had long finished.
 inline int chain_taking(std::chrono::milliseconds at_least) {
-  for (int k = 6;; ++k) {
-    api::Request req = parse_ok(chain(k, 600'000));
+  auto time_of = [](const api::Request& req) {
     auto started = std::chrono::steady_clock::now();
     solve(req.model, req.options);
-    if (k == 16 || std::chrono::steady_clock::now() - started >= at_least) return k;
+    return std::chrono::steady_clock::now() - started;
+  };
+  time_of(parse_ok(chain(2, 600'000)));
+  for (int k = 6;; ++k) {
+    api::Request req = parse_ok(chain(k, 600'000));
+    if (k == 16 || std::min(time_of(req), time_of(req)) >= at_least) return k;
   }
 }
 
