@@ -95,10 +95,14 @@ target_link_libraries(cbtapi PUBLIC cbtcore nlohmann_json::nlohmann_json PRIVATE
 target_include_directories(cbtapi PRIVATE ${CBTREQ_GENERATED})
 add_dependencies(cbtapi cbtreq_version)
 
+add_library(cbtsubprocess STATIC server/subprocess.cpp)  # spawned children, for the qe child and the bench
+target_include_directories(cbtsubprocess PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(cbtsubprocess PRIVATE cbtreq_warnings)
+
 add_library(cbtserver STATIC server/admission.cpp server/cache.cpp server/cli.cpp server/config.cpp
   server/connection.cpp server/handlers.cpp server/http_server.cpp server/log.cpp server/qe_child.cpp
   server/metrics.cpp)
-target_link_libraries(cbtserver PUBLIC cbtapi spdlog::spdlog PkgConfig::HTTPLIB PRIVATE cbtreq_warnings)
+target_link_libraries(cbtserver PUBLIC cbtapi cbtsubprocess spdlog::spdlog PkgConfig::HTTPLIB PRIVATE cbtreq_warnings)
 
 add_executable(cbtreq server/main.cpp)
 target_link_libraries(cbtreq PRIVATE cbtserver cbtreq_warnings)

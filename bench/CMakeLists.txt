@@ -1,5 +1,5 @@
 add_executable(cbtreq_bench bench_table.cpp)
-target_link_libraries(cbtreq_bench PRIVATE cbtbench cbtreq_warnings)
+target_link_libraries(cbtreq_bench PRIVATE cbtbench cbtsubprocess cbtreq_warnings)
 
 add_executable(cbtreq_gen cbt_json.cpp)
 target_link_libraries(cbtreq_gen PRIVATE cbtbench cbtreq_warnings nlohmann_json::nlohmann_json)

@@ -3,7 +3,8 @@
 // engine, minimizer) three ways: allsat as the service runs it (per-node summaries first,
 // enumeration when a summary outgrows its limit; the path taken and the largest summary are
 // shown), allsat by enumeration alone, and qe; and the peak resident memory of the process
-// that ran the allsat solve. Each solve runs in a forked child, so memory figures do not mix.
+// that ran the allsat solve. Each solve runs in a child of its own (this binary spawned again
+// with --child), so memory figures do not mix.
 //
 // With --warm, the allsat columns are instead the mean of 10 solves on a workspace that
 // already solved the case once: the service's path, where each worker thread keeps its Z3
@@ -13,10 +14,6 @@
 //                [--only FAMILY-SUBSTRING]
 //
 // With --sweep N it prints instead, per random size, how seeds 1..N fare (see run_sweep).
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <cstring>
 #include <functional>
@@ -26,6 +23,7 @@
 
 #include "bench/generators.hpp"
 #include "core/core.hpp"
+#include "server/subprocess.hpp"
 
 namespace {
 
@@ -46,40 +44,84 @@ struct Measure {
   long peak_kib = 0;
 };
 
-Measure run_in_child(const Case& c, Engine engine, std::size_t summary_limit, std::uint64_t timeout_ms, bool warm) {
-  int fd[2];
-  if (::pipe(fd) != 0) return {};
-  pid_t pid = ::fork();
-  if (pid == 0) {
-    ::close(fd[0]);
-    Model m = c.make();
-    Options o;
-    o.engine = engine;
-    o.timeout_ms = timeout_ms;
-    o.max_cubes = 100'000;
-    o.summary_limit = summary_limit;
-    Workspace ws;
-    Result r = solve(m, o, ws);
-    double ms = r.stats.time_ms;
-    if (warm && r.status == Status::solved) {
-      constexpr int kRuns = 10;
-      ms = 0;
-      for (int i = 0; i < kRuns; ++i) ms += solve(m, o, ws).stats.time_ms / kRuns;
-    }
-    Measure out{static_cast<int>(r.status), ms,        r.stats.cubes_final,
-                r.stats.cubes_found,        r.horizon, r.stats.path == Path::summaries,
-                r.stats.summary_pairs,      0};
-    if (::write(fd[1], &out, sizeof out) != sizeof out) ::_exit(1);
-    ::_exit(0);
+// What selects the cases: the same flags give the same list, in the parent and in a child.
+struct Selection {
+  bool quick = false;
+  std::uint32_t seeds = 3;
+  std::string only;
+};
+
+// One solve to measure, as a child gets it on its command line.
+struct Job {
+  std::size_t index = 0;  // into cases(selection)
+  Engine engine = Engine::allsat;
+  std::size_t summary_limit = 0;
+  std::uint64_t timeout_ms = 0;
+  bool warm = false;
+};
+
+Measure measure(const Case& c, const Job& job) {
+  Model m = c.make();
+  Options o;
+  o.engine = job.engine;
+  o.timeout_ms = job.timeout_ms;
+  o.max_cubes = 100'000;
+  o.summary_limit = job.summary_limit;
+  Workspace ws;
+  Result r = solve(m, o, ws);
+  double ms = r.stats.time_ms;
+  if (job.warm && r.status == Status::solved) {
+    constexpr int kRuns = 10;
+    ms = 0;
+    for (int i = 0; i < kRuns; ++i) ms += solve(m, o, ws).stats.time_ms / kRuns;
   }
-  ::close(fd[1]);
-  Measure got;
-  if (::read(fd[0], &got, sizeof got) != sizeof got) got = {};
-  ::close(fd[0]);
-  int wstatus = 0;
-  rusage usage{};
-  ::wait4(pid, &wstatus, 0, &usage);
-  got.peak_kib = usage.ru_maxrss;
+  return {static_cast<int>(r.status), ms,        r.stats.cubes_final,
+          r.stats.cubes_found,        r.horizon, r.stats.path == Path::summaries,
+          r.stats.summary_pairs,      0};
+}
+
+// The child's line on standard output, read back by run_in_child.
+std::string to_line(const Measure& m) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%d %.6f %llu %llu %u %d %llu\n", m.status, m.ms,
+                static_cast<unsigned long long>(m.cubes), static_cast<unsigned long long>(m.found), m.horizon,
+                m.summarized ? 1 : 0, static_cast<unsigned long long>(m.summary_pairs));
+  return buf;
+}
+
+Measure from_line(const std::string& line) {
+  Measure m;
+  unsigned long long cubes = 0, found = 0, pairs = 0;
+  int summarized = 0;
+  if (std::sscanf(line.c_str(), "%d %lf %llu %llu %u %d %llu", &m.status, &m.ms, &cubes, &found, &m.horizon,
+                  &summarized, &pairs) != 7)
+    return {};
+  m.cubes = cubes;
+  m.found = found;
+  m.summarized = summarized != 0;
+  m.summary_pairs = pairs;
+  return m;
+}
+
+std::vector<std::string> child_arguments(const Selection& s, const Job& job) {
+  std::vector<std::string> a = {"cbtreq_bench", "--seeds", std::to_string(s.seeds)};
+  if (s.quick) a.push_back("--quick");
+  if (!s.only.empty()) a.insert(a.end(), {"--only", s.only});
+  a.insert(a.end(), {"--child", std::to_string(job.index), job.engine == Engine::qe ? "qe" : "allsat",
+                     std::to_string(job.summary_limit), std::to_string(job.timeout_ms), job.warm ? "1" : "0"});
+  return a;
+}
+
+// Runs `job` in a fresh process; a generous wall-clock cap (the budget is the solve's own
+// business) keeps a stuck child from stopping the table.
+Measure run_in_child(const Selection& s, const Job& job) {
+  server::Subprocess child = server::Subprocess::spawn("/proc/self/exe", child_arguments(s, job));
+  std::string line;
+  const auto cap = std::chrono::milliseconds(job.timeout_ms * (job.warm ? 22 : 2) + 60'000);
+  const bool done = child.send_and_close("") && child.read_until(server::Subprocess::Clock::now() + cap, line);
+  const server::Subprocess::Exit exit = child.finish(!done);
+  Measure got = done && exit.exited_zero() ? from_line(line) : Measure{};
+  got.peak_kib = exit.peak_kib;
   return got;
 }
 
@@ -133,38 +175,8 @@ int run_sweep(std::uint32_t seeds, std::uint64_t timeout_ms) {
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  bool quick = false, warm = false;
-  std::uint64_t qe_timeout = 10'000, allsat_timeout = 60'000;
-  std::uint32_t seeds = 3, sweep = 0;
-  std::string only;
-  for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
-    if (a == "--quick")
-      quick = true;
-    else if (a == "--warm")
-      warm = true;
-    else if (a == "--qe-timeout-ms" && i + 1 < argc)
-      qe_timeout = std::stoull(argv[++i]);
-    else if (a == "--allsat-timeout-ms" && i + 1 < argc)
-      allsat_timeout = std::stoull(argv[++i]);
-    else if (a == "--seeds" && i + 1 < argc)
-      seeds = static_cast<std::uint32_t>(std::stoul(argv[++i]));
-    else if (a == "--sweep" && i + 1 < argc)
-      sweep = static_cast<std::uint32_t>(std::stoul(argv[++i]));
-    else if (a == "--only" && i + 1 < argc)
-      only = argv[++i];
-    else {
-      std::cerr << "usage: cbtreq_bench [--quick] [--warm] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]\n"
-                   "                    [--only FAMILY-SUBSTRING]\n"
-                   "       cbtreq_bench --sweep N [--allsat-timeout-ms N]\n";
-      return 2;
-    }
-  }
-
-  if (sweep) return run_sweep(sweep, allsat_timeout);
+std::vector<Case> cases(const Selection& sel) {
+  const bool quick = sel.quick;
   std::vector<Case> cases;
   std::vector<std::size_t> random_nodes =
       quick ? std::vector<std::size_t>{10, 100} : std::vector<std::size_t>{10, 30, 100, 300, 1000};
@@ -172,7 +184,7 @@ int main(int argc, char** argv) {
       quick ? std::vector<std::size_t>{8, 64} : std::vector<std::size_t>{8, 16, 32, 64};
   for (std::size_t n : random_nodes)
     for (std::size_t c : random_conds)
-      for (std::uint32_t s = 1; s <= (quick ? 1 : seeds); ++s) {
+      for (std::uint32_t s = 1; s <= (quick ? 1 : sel.seeds); ++s) {
         bench::RandomParams p = random_params(n, c);
         cases.push_back({"random s" + std::to_string(s), [p, s] { return bench::random_tree(s, p); }});
       }
@@ -184,18 +196,38 @@ int main(int argc, char** argv) {
     cases.push_back({"deep", [d] { return bench::deep_tree(d, 64); }});
   for (std::size_t k : quick ? std::vector<std::size_t>{500} : std::vector<std::size_t>{500, 1000, 2000})
     cases.push_back({"large answer k=" + std::to_string(k), [k] { return bench::large_answer(k); }});
-  if (!only.empty()) std::erase_if(cases, [&](const Case& c) { return c.family.find(only) == std::string::npos; });
+  if (!sel.only.empty())
+    std::erase_if(cases, [&](const Case& c) { return c.family.find(sel.only) == std::string::npos; });
+  return cases;
+}
 
+// --child INDEX ENGINE SUMMARY_LIMIT TIMEOUT_MS WARM: one measurement, printed as a line.
+int run_child(const Selection& sel, char** args) {
+  Job job;
+  job.index = std::stoul(args[0]);
+  job.engine = std::string(args[1]) == "qe" ? Engine::qe : Engine::allsat;
+  job.summary_limit = std::stoul(args[2]);
+  job.timeout_ms = std::stoull(args[3]);
+  job.warm = std::string(args[4]) == "1";
+  std::vector<Case> all = cases(sel);
+  if (job.index >= all.size()) return 2;
+  std::cout << to_line(measure(all[job.index], job)) << std::flush;
+  return 0;
+}
+
+int run_table(const Selection& sel, bool warm, std::uint64_t allsat_timeout, std::uint64_t qe_timeout) {
   const char* w = warm ? " (warm)" : "";
   std::cout << "| family | nodes | conditions | horizon | cubes (found) | allsat ms" << w
             << " | path (largest summary) | allsat peak MiB | enumeration alone ms" << w << " | qe ms (cap "
             << qe_timeout << ") |\n|---|---:|---:|---:|---:|---:|---|---:|---:|---:|\n";
   const Options defaults;
-  for (const Case& c : cases) {
+  const std::vector<Case> all = cases(sel);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const Case& c = all[i];
     Model m = c.make();
-    Measure a = run_in_child(c, Engine::allsat, defaults.summary_limit, allsat_timeout, warm);
-    Measure e = run_in_child(c, Engine::allsat, 0, allsat_timeout, warm);
-    Measure q = run_in_child(c, Engine::qe, 0, qe_timeout, false);
+    Measure a = run_in_child(sel, {i, Engine::allsat, defaults.summary_limit, allsat_timeout, warm});
+    Measure e = run_in_child(sel, {i, Engine::allsat, 0, allsat_timeout, warm});
+    Measure q = run_in_child(sel, {i, Engine::qe, 0, qe_timeout, false});
     std::string path = (a.summarized ? "summaries (" : "enumeration (") + std::to_string(a.summary_pairs) + ")";
     std::printf("| %s | %zu | %zu | %u | %llu (%llu) | %s | %s | %.1f | %s | %s |\n", c.family.c_str(), m.nodes.size(),
                 m.conditions.size(), a.horizon, static_cast<unsigned long long>(a.cubes),
@@ -204,4 +236,40 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Selection sel;
+  bool warm = false;
+  std::uint64_t qe_timeout = 10'000, allsat_timeout = 60'000;
+  std::uint32_t sweep = 0;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "--quick")
+      sel.quick = true;
+    else if (a == "--warm")
+      warm = true;
+    else if (a == "--qe-timeout-ms" && i + 1 < argc)
+      qe_timeout = std::stoull(argv[++i]);
+    else if (a == "--allsat-timeout-ms" && i + 1 < argc)
+      allsat_timeout = std::stoull(argv[++i]);
+    else if (a == "--seeds" && i + 1 < argc)
+      sel.seeds = static_cast<std::uint32_t>(std::stoul(argv[++i]));
+    else if (a == "--sweep" && i + 1 < argc)
+      sweep = static_cast<std::uint32_t>(std::stoul(argv[++i]));
+    else if (a == "--only" && i + 1 < argc)
+      sel.only = argv[++i];
+    else if (a == "--child" && i + 6 == argc)
+      return run_child(sel, argv + i + 1);
+    else {
+      std::cerr << "usage: cbtreq_bench [--quick] [--warm] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]\n"
+                   "                    [--only FAMILY-SUBSTRING]\n"
+                   "       cbtreq_bench --sweep N [--allsat-timeout-ms N]\n";
+      return 2;
+    }
+  }
+  if (sweep) return run_sweep(sweep, allsat_timeout);
+  return run_table(sel, warm, allsat_timeout, qe_timeout);
 }

@@ -26,6 +26,7 @@
 #include "server/handlers.hpp"
 #include "server/log.hpp"
 #include "server/qe_child.hpp"
+#include "server/subprocess.hpp"
 
 namespace cbt::server {
 namespace {
@@ -534,7 +535,7 @@ int serve(const ServeConfig& config) {
   server.stop();
   if (done.wait_for(std::chrono::milliseconds(config.shutdown_grace_ms)) != std::future_status::ready) {
     log_event(spdlog::level::warn, "grace period over with requests in flight; exiting", {});
-    kill_children();
+    Subprocess::kill_all();
     spdlog::shutdown();
     std::_Exit(0);
   }

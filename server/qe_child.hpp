@@ -1,11 +1,9 @@
 // The qe engine in a process of its own. Z3 4.8.12's qe and qe2 tactics look at their interrupt
-// so rarely that a 3 s budget once ended after 18 s (bench/RESULTS.md), so a qe solve cannot be
-// stopped in-process; it runs in a fresh `cbtreq qe-child` that is killed at its budget plus
-// 1 s. Fresh means spawned (posix_spawn of the binary itself), never a bare fork of the
-// multithreaded service: a forked child inherits every lock another thread held at that instant
-// (a qe child once blocked for good in Z3's global memory lock) and copies the page tables of
-// a parent of gigabytes. The child sits in its own process group, dies with the thread that
-// spawned it (PR_SET_PDEATHSIG), and every live child is killed when the service exits.
+// too rarely to keep a budget (bench/RESULTS.md, "Decisions measured along the way": qe or
+// qe2), so a qe solve cannot be stopped in-process; it runs in a `cbtreq qe-child` spawned as a
+// Subprocess (why spawned, never forked: server/subprocess.hpp), killed at its budget plus 1 s.
+// The child dies with the thread that spawned it (PR_SET_PDEATHSIG), and every live child is
+// killed when the service exits.
 #pragma once
 
 #include <cstdint>
@@ -29,9 +27,6 @@ void set_child_executable(std::string path);
 // within budget_ms + 1 s, an internal error when it died otherwise.
 Reply solve_in_child(std::string_view body, const api::Limits& limits, const Overrides& overrides,
                      std::uint64_t budget_ms, const std::string& timeout_detail);
-
-// Kills every child still running (the service exiting past its grace period).
-void kill_children();
 
 // `cbtreq qe-child PARENT_PID`: reads the request from standard input, writes the reply to
 // standard output; exits at once when its parent is not PARENT_PID any more.

@@ -16,6 +16,7 @@ add_executable(cbtreq_tests
   readme_test.cpp
   request_test.cpp
   server_test.cpp
+  subprocess_test.cpp
   random_test.cpp)
 target_link_libraries(cbtreq_tests PRIVATE cbtserver cbtbench cbtreq_warnings GTest::gtest_main)
 target_compile_definitions(cbtreq_tests PRIVATE
