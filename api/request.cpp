@@ -160,7 +160,8 @@ Problem malformed_at(std::string_view body, std::size_t position, std::string me
   return p;
 }
 
-// ^[A-Za-z_][A-Za-z0-9_]*$, by hand: std::regex_match was a tenth of a small request's CPU.
+// ^[A-Za-z_][A-Za-z0-9_]*$, by hand: std::regex_match was costly in the server's profile
+// (bench/RESULTS.md, "HTTP load, session 2").
 bool name_syntax(std::string_view s) {
   auto letter = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; };
   if (s.empty() || !letter(s[0])) return false;

@@ -19,13 +19,13 @@ class solver;
 
 namespace cbt {
 
-// solve.cpp: a Z3 context and Boolean solver kept between the solves of one thread. A fresh
-// context per solve costs page faults and a fresh QF_FD solver parameter set-up
-// (bench/RESULTS.md: 3.8 ms against 0.8 ms for the paper's example). Not thread-safe: one per
+// solve.cpp: a Z3 context and Boolean solver kept between the solves of one thread, because a
+// fresh context per solve pays page faults and the QF_FD solver's parameter set-up each time
+// (measured: bench/RESULTS.md, "Decisions measured along the way"). Not thread-safe: one per
 // thread. Each solve works inside push/pop. After a solve that was interrupted or failed both
 // are replaced (a pending interrupt could break the next call), and also after kRenewAfter
 // solves or kRenewVariables encoding variables: popped assertions leave solver-internal
-// variables behind, and a kept solver made the 11th solve of a 4,001-node tree 2x slower.
+// variables behind, which slow the later solves of large trees.
 class Workspace {
  public:
   static constexpr unsigned kRenewAfter = 256;
@@ -54,10 +54,9 @@ Result solve(const Model& model, const Options& options);  // with a workspace o
 // The paper form bigger than this (in variables plus literal occurrences) is refused by the qe
 // engine and by encode_smtlib(): it is quadratic in the tree, and qe case-splits anyway.
 inline constexpr std::uint64_t kMaxPaperSize = 20'000'000;
-// encode_smtlib() writes the paper form from Z3 terms it builds first, at about 650 bytes of
-// memory per unit of the estimate (a 2,000-action sequence over 200 conditions took 2.1 GB and
-// a minute), so /encode refuses far earlier: 400,000 units are about 12 MiB of script, 260 MB
-// and 4 s (bench/RESULTS.md).
+// encode_smtlib() writes the paper form from Z3 terms it builds first and does not look at the
+// clock, so its cost is bounded by the estimate: /encode refuses far below kMaxPaperSize (the
+// memory and time per unit: bench/RESULTS.md, "Hostile clients and faults (session 4)").
 inline constexpr std::uint64_t kMaxEncodeSize = 400'000;
 
 // solve.cpp: the paper form of the encoding as SMT-LIB2. Requires: check(model) is empty.

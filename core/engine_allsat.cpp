@@ -110,8 +110,9 @@ std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadl
   Encoding e = encode_compact(ctx, m);
   stats.encoding_variables = e.num_variables();
   stats.encoding_assertions = e.num_assertions();
-  // The kept solver saves Z3's set-up on small encodings, but inside push/pop large ones ran
-  // up to 2x slower (bench/RESULTS.md), so those get a solver of their own.
+  // The kept solver saves Z3's set-up on small encodings, but inside push/pop large ones run
+  // slower (bench/RESULTS.md, session 2, "kept solver for large encodings"), so those get a
+  // solver of their own.
   std::optional<z3::solver> own;
   if (e.num_variables() > kOwnSolverVariables) own.emplace(boolean_solver(ctx));
   z3::solver& s = own ? *own : kept;

@@ -1,10 +1,10 @@
 // The qe engine: the paper's method as written, the reference the allsat engine is tested
 // against. R = exists (all but the time-0 conditions) . (transition system & plans), handed to
 // Z3's `simplify` then `qe2` tactics under try_for (Z3_tactic_apply ignores solver timeouts).
-// qe2 over qe, by measurement (bench/RESULTS.md): on small random trees qe is about 4x faster,
-// but in Z3 4.8.12 it looks at its interrupt so rarely that a 2 s budget ended after 9.6 s and
-// a 10 s one after 191 s; qe2 stops within milliseconds of the budget. qe2 can throw "formula
-// is not hoistable"; then the engine retries with qe, whose budget is only approximate.
+// qe2 over qe, by measurement (bench/RESULTS.md, "Decisions measured along the way": qe or
+// qe2): qe is faster on small trees, but in Z3 4.8.12 it looks at its interrupt so rarely that
+// it overruns its budget many times over; qe2 stops close to it. qe2 can throw "formula is not
+// hoistable"; then the engine retries with qe, whose budget is only approximate.
 // qe on Booleans case-splits naively, so this engine is exponential long before allsat is.
 // The quantifier-free result is then covered by cubes: each model of it is shrunk to an
 // implicant with an unsat core against its negation, and blocked.

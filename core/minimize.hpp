@@ -4,7 +4,7 @@
 // R is given as the disjunction D of an engine's cubes (exact: an engine returns only after
 // covering all of R), so "cube q implies R" is "D restricted to q is a tautology"
 // (core/tautology.hpp). Cubes become bit cubes over the variables D mentions, so restricting
-// is word operations; a solver call per question was 10-20x slower (bench/RESULTS.md).
+// is word operations, not solver calls (why: bench/RESULTS.md, "Decisions measured along the way").
 #pragma once
 
 #include <cstdint>

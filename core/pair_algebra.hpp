@@ -53,8 +53,8 @@ class PairAlgebra {
   void drop_subsumed_indexed(PairSet& s, const std::vector<std::size_t>& group);
   bool inside(const PairSet& s, std::size_t small, std::size_t big);
 
-  // A step's cost grows with the row width (4W words), so counting steps alone let checks
-  // drift 100 ms apart on wide rows.
+  // A step's cost grows with the row width (4W words), so the deadline is checked after so many
+  // words of work rather than so many steps, which on wide rows would be far apart in time.
   static constexpr std::size_t kCheckWords = std::size_t(1) << 14;
   // A set being built may hold this many times the limit before it is reduced, and never more
   // bytes than kMaxSummaryBytes (rows are 4W words, so many conditions mean fewer pairs).

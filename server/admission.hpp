@@ -3,7 +3,8 @@
 //
 // Waiters are served first come, first served: a freed slot is handed to the oldest waiter,
 // so a request arriving later cannot take it first. With a plain condition variable it could,
-// again and again under load, and that made the latency tail (bench/RESULTS.md).
+// again and again under load, and that made the latency tail (bench/RESULTS.md, "HTTP load,
+// session 2": first come, first served admission).
 #pragma once
 
 #include <condition_variable>

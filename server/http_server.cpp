@@ -482,9 +482,10 @@ class MemoryTrimmer {
 }  // namespace
 
 int serve(const ServeConfig& config) {
-  // A fresh Z3 context per request costs ~46 ms in page faults with glibc's default malloc
-  // tunables; keeping freed memory mapped brings it to ~1 ms (measured; see README). The
-  // MemoryTrimmer gives it back when the load is over.
+  // With glibc's default malloc tunables a fresh Z3 context pays its memory in page faults
+  // again and again; keeping freed memory mapped avoids that (bench/RESULTS.md, "Decisions
+  // measured along the way": glibc malloc tunables). The MemoryTrimmer gives it back when the
+  // load is over.
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
   // Each of the 128 connection workers would otherwise fault in a malloc arena of its own.
