@@ -7,14 +7,23 @@ add_executable(cbtreq_tests
   cache_test.cpp
   cases_test.cpp
   check_test.cpp
+  columns_test.cpp
   cube_matrix_test.cpp
+  deadline_test.cpp
+  encoding_test.cpp
+  formula_test.cpp
   minimize_test.cpp
+  node_summary_test.cpp
   option_table_test.cpp
-  summaries_test.cpp
+  pair_algebra_test.cpp
+  pair_set_test.cpp
+  tautology_test.cpp
+  walk_test.cpp
   cli_test.cpp
   hostile_test.cpp
   readme_test.cpp
   request_test.cpp
+  schedule_test.cpp
   server_test.cpp
   subprocess_test.cpp
   random_test.cpp)

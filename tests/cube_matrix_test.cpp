@@ -1,34 +1,17 @@
-// CubeMatrix, Columns and TautologyCheck on their own: sparse rows, restriction, unate
-// reduction, loosening, and the tautology decision against brute force.
+// CubeMatrix on its own: sparse rows, restriction, unate reduction, loosening.
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "core/columns.hpp"
 #include "core/cube_matrix.hpp"
-#include "core/tautology.hpp"
+#include "tests/cube_rows.hpp"
 
 namespace cbt {
 namespace {
 
-// A bit cube over w words from literals written as +v / -(v+1).
-std::vector<Word> cube(std::size_t w, std::initializer_list<int> lits) {
-  std::vector<Word> c(2 * w, 0);
-  for (int l : lits) set_bit(c.data(), l >= 0 ? std::size_t(l) : 64 * w + std::size_t(-l - 1));
-  return c;
-}
-
-CubeMatrix matrix(std::size_t w, std::initializer_list<std::initializer_list<int>> rows) {
-  CubeMatrix m(w);
-  for (auto r : rows) m.add(cube(w, r).data());
-  return m;
-}
-
-std::vector<Word> dense(const CubeMatrix& m, std::size_t i) {
-  std::vector<Word> c(2 * m.words(), 0);
-  for (const Chunk& k : m.row(i)) c[k.word] = k.pos, c[m.words() + k.word] = k.neg;
-  return c;
-}
+using test::cube;
+using test::dense;
+using test::matrix;
 
 TEST(CubeMatrix, StoresOnlyTheNonzeroWordsOfARow) {
   CubeMatrix m = matrix(94, {{3, 6000}, {}});
@@ -108,65 +91,6 @@ TEST(CubeMatrix, LoosenKeepsEveryRowClashingAndEveryLiteralNeeded) {
       EXPECT_TRUE(some_row_lost) << "round " << round << ": literal " << l << " could go";
     });
   }
-}
-
-TEST(Columns, ClashingFindsTheRowsHoldingANegationAcrossGrownColumns) {
-  CubeMatrix m(1);
-  for (int i = 0; i < 130; ++i) m.add(cube(1, {i % 2 ? 5 : -6}).data());
-  Columns c(m);
-  EXPECT_EQ(c.rows(), 130u);
-  c.add(cube(1, {-6}).data());
-  std::vector<Word> hit = c.clashing(cube(1, {5}).data());  // rows holding !5: the even ones and 130
-  for (std::size_t i = 0; i <= 130; ++i) EXPECT_EQ(has_bit(hit.data(), i), i % 2 == 0) << i;
-  EXPECT_TRUE(c.any_free(hit));
-  std::vector<Word> all(c.row_words(), ~Word(0));
-  EXPECT_FALSE(c.any_free(all));
-}
-
-TEST(Tautology, DecidesSmallCasesAndAWitnessMeetsNoRow) {
-  Deadline deadline{std::chrono::milliseconds(10'000)};
-  TautologyCheck t(1, deadline);
-  EXPECT_TRUE(t.holds(matrix(1, {{0}, {-1}})));
-  EXPECT_TRUE(t.holds(matrix(1, {{}})));
-  EXPECT_FALSE(t.holds(matrix(1, {})));
-  std::vector<Word> witness;
-  CubeMatrix m = matrix(1, {{0, 1}, {-1}, {-2, 2}});
-  EXPECT_FALSE(t.holds(m, &witness));
-  for (std::size_t i = 0; i < m.rows(); ++i) EXPECT_TRUE(clash(dense(m, i).data(), witness.data(), 1));
-  EXPECT_EQ(t.calls(), 4u);
-}
-
-// Random disjunctions over 6 variables against their truth tables.
-TEST(Tautology, AgreesWithBruteForce) {
-  Deadline deadline{std::chrono::milliseconds(10'000)};
-  TautologyCheck t(1, deadline);
-  std::mt19937 rng(11);
-  int tautologies = 0;
-  for (int round = 0; round < 2000; ++round) {
-    CubeMatrix m(1);
-    std::vector<std::vector<Word>> rows;
-    for (std::size_t r = 0, n = 1 + rng() % 12; r < n; ++r) {
-      std::vector<Word> row(2, 0);
-      for (std::size_t v = 0; v < 6; ++v)
-        if (rng() % 3 == 0) set_bit(row.data(), rng() % 2 ? v : 64 + v);
-      m.add(row.data());
-      rows.push_back(row);
-    }
-    bool every = true;
-    for (unsigned s = 0; s < 64 && every; ++s) {
-      std::vector<Word> state = {Word(s), Word(~s & 63)};
-      bool some = false;
-      for (const auto& row : rows) some |= is_subset(row.data(), state.data(), 2);
-      every = some;
-    }
-    std::vector<Word> witness;
-    ASSERT_EQ(t.holds(m, &witness), every) << "round " << round;
-    if (!every) {
-      for (const auto& row : rows) EXPECT_TRUE(clash(row.data(), witness.data(), 1)) << "round " << round;
-    }
-    tautologies += every;
-  }
-  EXPECT_GT(tautologies, 100);  // both answers are exercised
 }
 
 }  // namespace

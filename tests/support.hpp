@@ -2,7 +2,10 @@
 // encoding. Random trees come from bench/generators.hpp.
 #pragma once
 
+#include <algorithm>
+#include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +14,7 @@
 #include "api/request.hpp"
 #include "api/response.hpp"
 #include "core/core.hpp"
+#include "core/internal.hpp"
 
 namespace cbt::test {
 
@@ -21,6 +25,24 @@ inline api::Request parse_ok(const std::string& json) {
     return {};
   }
   return std::move(*p.request);
+}
+
+inline Model model_of(const std::string& json) { return parse_ok(json).model; }
+
+// The literal of the condition called `name` in `m`.
+inline Lit lit_named(const Model& m, const std::string& name, bool positive = true) {
+  const auto at = std::find(m.conditions.begin(), m.conditions.end(), name) - m.conditions.begin();
+  EXPECT_LT(static_cast<std::size_t>(at), m.conditions.size()) << name;
+  return {static_cast<CondId>(at), positive};
+}
+
+// R by the summaries and the walk (nullopt past `limit`), sorted.
+inline std::optional<std::vector<Cube>> summarized(const Model& m, std::size_t limit = 65'536) {
+  Deadline deadline{std::chrono::milliseconds(10'000)};
+  Stats stats;
+  std::optional<std::vector<Cube>> cubes = summarize(m, deadline, limit, stats);
+  if (cubes) std::sort(cubes->begin(), cubes->end());
+  return cubes;
 }
 
 inline api::Problem parse_fail(const std::string& json, const api::Limits& limits = {}) {
