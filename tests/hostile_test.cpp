@@ -396,7 +396,9 @@ TEST(Hostile, DrainingClosesKeptConnectionsWithoutDroppingRequests) {
   ASSERT_TRUE(inflight.send(post("/requirements", chain(k, 600'000))));
   Raw kept(s.port());
   ASSERT_TRUE(kept.send(kLivez));
-  ASSERT_EQ(statuses(kept.read(std::chrono::milliseconds(500))), std::vector<int>{200});
+  // replies(1) returns as the reply arrives; a read until 500 ms of quiet once let a solve of
+  // about that length finish before wait_for_solves() looked.
+  ASSERT_EQ(statuses(kept.replies(1)), std::vector<int>{200});
   s.wait_for_solves(1);
   s.server().drain();
   ASSERT_TRUE(kept.send(post("/requirements", paper()) + kLivez));

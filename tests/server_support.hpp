@@ -38,9 +38,8 @@ inline std::string chain(int k, std::uint64_t timeout_ms) {
 
 // The shortest chain whose solve takes at least `at_least` in this build: a sanitizer build is
 // tens of times slower than a release build, so a fixed k is either instant or endless in one.
-// Each k is timed twice and the faster run counts, after one warm-up solve: on a fresh machine
-// the process's first Z3 solve pays for loading the library, which once made k = 6 look slow
-// enough and left a test waiting for a solve that had long finished.
+// Each k is timed twice and the faster run counts, after one warm-up solve, so that neither a
+// process's first solve (Z3's pages faulted in) nor a burst of load makes a small k look slow.
 inline int chain_taking(std::chrono::milliseconds at_least) {
   auto time_of = [](const api::Request& req) {
     auto started = std::chrono::steady_clock::now();
