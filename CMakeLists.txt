@@ -63,6 +63,8 @@ add_library(cbtcore STATIC
   core/encoding.cpp
   core/encode_transition.cpp
   core/encode_plans.cpp
+  core/encode_execution.cpp
+  core/tick.cpp
   core/smtlib.cpp
   core/enumerate.cpp
   core/engine_allsat.cpp

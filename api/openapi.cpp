@@ -33,9 +33,24 @@ constexpr const char* kSchema = R"json({
          "required": ["action"], "additionalProperties": false},
         {"properties": {"type": {"const": "condition"}, "name": true, "condition": {"$ref": "#/$defs/literal"}},
          "required": ["condition"], "additionalProperties": false},
-        {"properties": {"type": {"enum": ["sequence", "fallback", "parallel"]}, "name": true,
+        {"properties": {"type": {"enum": ["sequence", "fallback"]}, "name": true,
            "children": {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/node"}}},
-         "required": ["children"], "additionalProperties": false}]}
+         "required": ["children"], "additionalProperties": false},
+        {"properties": {"type": {"const": "parallel"}, "name": true,
+           "children": {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/node"}},
+           "success_threshold": {"type": "integer", "minimum": 1,
+             "description": "children that must succeed (default: all; execution semantics only unless all)"},
+           "failure_threshold": {"type": "integer", "minimum": 1,
+             "description": "failures that end the parallel (default: as soon as success is out of reach; execution semantics only)"}},
+         "required": ["children"], "additionalProperties": false},
+        {"properties": {"type": {"enum": ["inverter", "force_success", "force_failure"]}, "name": true,
+           "child": {"$ref": "#/$defs/node"}},
+         "required": ["child"], "additionalProperties": false,
+         "description": "a decorator (execution semantics only)"},
+        {"properties": {"type": {"enum": ["repeat", "retry"]}, "name": true, "child": {"$ref": "#/$defs/node"},
+           "count": {"type": "integer", "minimum": 1, "description": "most ticks of the child"}},
+         "required": ["child", "count"], "additionalProperties": false,
+         "description": "repeat: until a failure, retry: until a success, at most count ticks (execution semantics only)"}]}
   }
 })json";
 
@@ -83,7 +98,7 @@ constexpr const char* kOpenApi = R"json({
             "dnf": {"type": "array", "items": {"type": "array", "items": {"type": "string"}}},
             "satisfiable": {"type": "boolean"}, "valid": {"type": "boolean"}}},
           "conditions": {"type": "array", "items": {"type": "string"}}, "horizon": {"type": "integer"},
-          "engine": {"enum": ["allsat", "qe"]}, "semantics": {"enum": ["plans"]},
+          "engine": {"enum": ["allsat", "qe"]}, "semantics": {"enum": ["plans", "execution"]},
           "stats": {"type": "object", "properties": {
             "method": {"enum": ["summaries", "enumeration", "elimination"]}, "time_ms": {"type": "number"},
             "solver_checks": {"type": "integer"}, "cover_checks": {"type": "integer"},

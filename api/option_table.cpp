@@ -27,8 +27,9 @@ const std::vector<OptionSpec>& option_specs() {
        [](const Options& o) { return std::string(to_string(o.engine)); }},
       {"semantics",
        OptionSpec::Kind::choice,
-       "plans: some plan of the tree runs (the paper's semantics)",
-       {"plans"},
+       "plans: some plan of the tree runs (the paper's semantics); execution: one tick of the tree, as "
+       "BehaviorTree.CPP runs it, succeeds",
+       {"plans", "execution"},
        set_enum<Semantics, semantics_from_string, &Options::semantics>,
        nullptr,
        nullptr,

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <memory>
 #include <unordered_map>
@@ -306,11 +307,12 @@ class Reader {
   }
 
   void read_tree(const Json& root, const std::string& root_ptr) {
-    static const std::map<std::string, NodeType, std::less<>> types = {{"action", NodeType::action},
-                                                                       {"condition", NodeType::condition},
-                                                                       {"sequence", NodeType::sequence},
-                                                                       {"fallback", NodeType::fallback},
-                                                                       {"parallel", NodeType::parallel}};
+    static const std::map<std::string, NodeType, std::less<>> types = {
+        {"action", NodeType::action},       {"condition", NodeType::condition},
+        {"sequence", NodeType::sequence},   {"fallback", NodeType::fallback},
+        {"parallel", NodeType::parallel},   {"inverter", NodeType::inverter},
+        {"force_success", NodeType::force_success}, {"force_failure", NodeType::force_failure},
+        {"repeat", NodeType::repeat},       {"retry", NodeType::retry}};
     struct Todo {
       const Json* json;
       std::string ptr;
@@ -337,7 +339,8 @@ class Reader {
       auto type = type_it->is_string() ? types.find(type_it->get<std::string>()) : types.end();
       if (type == types.end()) {
         schema(todo.ptr + "/type",
-               "a node's type must be one of action, condition, sequence, fallback, parallel; not " +
+               "a node's type must be one of action, condition, sequence, fallback, parallel, inverter, "
+               "force_success, force_failure, repeat, retry; not " +
                    (type_it->is_string() ? in_quotes(type_it->get<std::string>()) : type_name(*type_it)));
         continue;
       }
@@ -366,20 +369,74 @@ class Reader {
             schema(todo.ptr + "/condition", "missing required field 'condition'");
           }
           break;
-        default: {
+        case NodeType::sequence:
+        case NodeType::fallback:
           only_fields(j, todo.ptr, {"type", "name", "children"}, owner);
-          auto it = j.find("children");
-          if (it == j.end()) {
-            schema(todo.ptr + "/children", "missing required field 'children'");
-          } else if (!it->is_array()) {
-            schema(todo.ptr + "/children", "must be an array of nodes, not " + type_name(*it));
+          push_children(j, todo.ptr, id, stack);
+          break;
+        case NodeType::parallel: {
+          only_fields(j, todo.ptr, {"type", "name", "children", "success_threshold", "failure_threshold"}, owner);
+          const std::size_t k = push_children(j, todo.ptr, id, stack);
+          if (auto it = j.find("success_threshold"); it != j.end())
+            m.nodes[id].success_threshold = read_count(*it, todo.ptr + "/success_threshold", k, 0);
+          if (auto it = j.find("failure_threshold"); it != j.end())
+            m.nodes[id].failure_threshold = read_count(*it, todo.ptr + "/failure_threshold", k, 0);
+          normalize_thresholds(m.nodes[id], k);
+          break;
+        }
+        default: {  // the decorators
+          const bool counted = n.type == NodeType::repeat || n.type == NodeType::retry;
+          if (j.contains("children"))
+            schema(todo.ptr + "/children", "a decorator has one 'child' (a node), not 'children'");
+          if (counted) {
+            only_fields(j, todo.ptr, {"type", "name", "child", "count", "children"}, owner);
+            if (auto it = j.find("count"); it != j.end())
+              m.nodes[id].count = read_count(*it, todo.ptr + "/count", std::numeric_limits<std::uint32_t>::max(), 1);
+            else
+              schema(todo.ptr + "/count", "missing required field 'count'");
           } else {
-            for (std::size_t k = it->size(); k-- > 0;)  // reversed: the first child is popped first
-              stack.push_back({&(*it)[k], todo.ptr + "/children/" + std::to_string(k), id});
+            only_fields(j, todo.ptr, {"type", "name", "child", "children"}, owner);
           }
+          if (auto it = j.find("child"); it != j.end())
+            stack.push_back({&*it, todo.ptr + "/child", id});
+          else if (!j.contains("children"))
+            schema(todo.ptr + "/child", "missing required field 'child'");
         }
       }
     }
+  }
+
+  // Thresholds written out at their default value are stored as the default (0), so that the
+  // document means the same with or without them (the canonical form, the plans-only check).
+  static void normalize_thresholds(Node& n, std::size_t k) {
+    const std::size_t m = n.success_threshold ? n.success_threshold : k;
+    if (n.success_threshold == k) n.success_threshold = 0;
+    if (m <= k && n.failure_threshold == k - m + 1) n.failure_threshold = 0;
+  }
+
+  // Pushes the node's "children" (reversed: the first child is popped first); their number.
+  template <class Stack>
+  std::size_t push_children(const Json& j, const std::string& ptr, NodeId id, Stack& stack) {
+    auto it = j.find("children");
+    if (it == j.end()) {
+      schema(ptr + "/children", "missing required field 'children'");
+      return 0;
+    }
+    if (!it->is_array()) {
+      schema(ptr + "/children", "must be an array of nodes, not " + type_name(*it));
+      return 0;
+    }
+    for (std::size_t k = it->size(); k-- > 0;) stack.push_back({&(*it)[k], ptr + "/children/" + std::to_string(k), id});
+    return it->size();
+  }
+
+  // A count or threshold: an integer from 1 to `most` (a 422 otherwise, as for the model checks;
+  // `stand_in` is kept then, so that the checks do not report it again).
+  std::uint32_t read_count(const Json& j, const std::string& ptr, std::size_t most, std::uint32_t stand_in) {
+    if (j.is_number_unsigned() && j.get<std::uint64_t>() >= 1 && j.get<std::uint64_t>() <= most)
+      return static_cast<std::uint32_t>(j.get<std::uint64_t>());
+    model(ptr, "must be an integer from 1 to " + std::to_string(most) + ", not " + (j.is_number() ? j.dump() : type_name(j)));
+    return stand_in;
   }
 
   void read_positive(const Json& j, const std::string& ptr, std::uint64_t ceiling, std::uint64_t& out) {
@@ -414,6 +471,8 @@ class Reader {
       case CheckIssue::Where::node_children: return req_.node_pointers[issue.id] + "/children";
       case CheckIssue::Where::node_child: return pointer_join(req_.node_pointers[issue.id] + "/children", issue.index);
       case CheckIssue::Where::goal: return pointer_join("/goal", issue.index);
+      case CheckIssue::Where::node: return req_.node_pointers[issue.id];
+      case CheckIssue::Where::node_field: return req_.node_pointers[issue.id] + "/" + issue.field;
     }
     return "";
   }
@@ -423,12 +482,13 @@ class Reader {
       schema_.insert(schema_.end(), model_.begin(), model_.end());
       return {std::nullopt, invalid_document(std::move(schema_))};
     }
-    std::uint32_t horizon = node_lengths(req_.model)[0];
+    std::uint32_t horizon = horizon_of(req_.model, req_.options.semantics);
     if (horizon > limits_.max_horizon)
       throw LimitHit{limit_exceeded("the tree's horizon is " + std::to_string(horizon) + " steps, more than " +
                                         std::to_string(limits_.max_horizon) + " (the limit)",
                                     "/tree")};
-    for (const CheckIssue& issue : check(req_.model)) model(check_pointer(issue), issue.detail);
+    for (const CheckIssue& issue : check(req_.model, req_.options.semantics))
+      model(check_pointer(issue), issue.detail);
     if (!model_.empty()) return {std::nullopt, model_check_failed(std::move(model_))};
     return {std::move(req_), {}};
   }
@@ -487,6 +547,9 @@ std::string canonical_form(const Request& req) {
     out += "\nN" + std::to_string(static_cast<int>(n.type));
     if (n.type == NodeType::action) out += ' ' + std::to_string(n.action);
     if (n.type == NodeType::condition) lits({n.lit});
+    if (n.type == NodeType::repeat || n.type == NodeType::retry) out += " x" + std::to_string(n.count);
+    if (n.type == NodeType::parallel)
+      out += " s" + std::to_string(n.success_threshold) + " f" + std::to_string(n.failure_threshold);
     for (NodeId c : n.children) out += ' ' + std::to_string(c);
   }
   out += "\nG";

@@ -56,6 +56,7 @@ class TreeBuilder {
       m_.nodes[id] = leaf();
       return id;
     }
+    if (p_.decorator_share > 0) return build_execution(id, budget);
     // Parallels hold leaves only, so they are drawn where the budget is small; drawing them
     // with twice the share there makes about `parallel_share` of all inner nodes parallels.
     if (budget <= p_.max_children + 1 && r_.chance(2 * p_.parallel_share)) {
@@ -79,6 +80,13 @@ class TreeBuilder {
       return id;
     }
     m_.nodes[id].type = r_.chance(0.5) ? NodeType::sequence : NodeType::fallback;
+    build_children(id, budget);
+    return id;
+  }
+
+ private:
+  // Between 1 and max_children subtrees sharing budget - 1 nodes.
+  void build_children(NodeId id, std::size_t budget) {
     std::size_t k = r_.pick(1, std::min(p_.max_children, budget - 1));
     std::size_t rest = budget - 1;
     for (std::size_t i = 0; i < k; ++i) {
@@ -87,10 +95,34 @@ class TreeBuilder {
       NodeId c = build(share);
       m_.nodes[id].children.push_back(c);
     }
+  }
+
+  // An inner node for the execution semantics: a decorator, or a sequence, fallback or
+  // parallel (of subtrees, with drawn thresholds).
+  NodeId build_execution(NodeId id, std::size_t budget) {
+    static constexpr NodeType kDecorators[] = {NodeType::inverter, NodeType::force_success, NodeType::force_failure,
+                                               NodeType::repeat, NodeType::retry};
+    Node& n = m_.nodes[id];
+    if (r_.chance(p_.decorator_share)) {
+      n.type = kDecorators[r_.pick(0, 4)];
+      n.count = static_cast<std::uint32_t>(r_.pick(1, 3));
+      NodeId c = build(budget - 1);
+      m_.nodes[id].children.push_back(c);
+      return id;
+    }
+    const double draw = static_cast<double>(r_.pick(0, 999)) / 1000.0;
+    n.type = draw < p_.parallel_share ? NodeType::parallel : draw < 0.5 + p_.parallel_share / 2 ? NodeType::sequence
+                                                                                                : NodeType::fallback;
+    build_children(id, budget);
+    Node& built = m_.nodes[id];
+    if (built.type == NodeType::parallel) {
+      const auto k = static_cast<std::uint32_t>(built.children.size());
+      if (r_.chance(0.5)) built.success_threshold = static_cast<std::uint32_t>(r_.pick(1, k));
+      if (r_.chance(0.5)) built.failure_threshold = static_cast<std::uint32_t>(r_.pick(1, k));
+    }
     return id;
   }
 
- private:
   Node random_check() {
     return leaf_check({static_cast<CondId>(r_.pick(0, m_.conditions.size() - 1)), r_.chance(0.5)});
   }

@@ -19,6 +19,10 @@ struct RandomParams {
   double parallel_share = 0.25;  // share of inner nodes that are parallels
   std::size_t max_pre = 3, max_post = 2;
   bool maybe_goal = true;  // one tree in four gets a goal
+  // For the execution semantics: this share of inner nodes are decorators (repeat and retry
+  // with counts 1-3), and parallels hold subtrees and draw their thresholds. 0 draws exactly
+  // the trees of the plans semantics, seed for seed.
+  double decorator_share = 0;
 };
 
 // A random tree: actions with random pre/post, inner nodes of every kind.

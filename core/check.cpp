@@ -49,9 +49,25 @@ void check_parallel(const Model& m, NodeId id, std::vector<CheckIssue>& out) {
   }
 }
 
+// What only the plans semantics asks: the paper's parallel (leaves that share one step,
+// assumption 5) and no node the paper does not define.
+void check_plans_only(const Model& m, NodeId id, std::vector<CheckIssue>& out) {
+  const Node& n = m.nodes[id];
+  const std::string needs = " needs \"semantics\": \"execution\" (the plans semantics of the paper has no ";
+  if (is_decorator(n.type)) out.push_back({CheckIssue::Where::node, id, 0, "a decorator" + needs + "decorators)"});
+  if (n.type != NodeType::parallel) return;
+  if (n.success_threshold != 0 && n.success_threshold != n.children.size())
+    out.push_back({CheckIssue::Where::node_field, id, 0, "a success threshold below the number of children" + needs +
+                   "thresholds: all children run in one step)", "success_threshold"});
+  if (n.failure_threshold != 0)
+    out.push_back({CheckIssue::Where::node_field, id, 0, "a failure threshold" + needs +
+                   "thresholds: all children run in one step)", "failure_threshold"});
+  check_parallel(m, id, out);
+}
+
 }  // namespace
 
-std::vector<CheckIssue> check(const Model& m) {
+std::vector<CheckIssue> check(const Model& m, Semantics semantics) {
   std::vector<CheckIssue> out;
   for (std::uint32_t a = 0; a < m.actions.size(); ++a) {
     check_consistent(m, m.actions[a].pre, "pre", [&](std::size_t i, std::string d) {
@@ -66,7 +82,17 @@ std::vector<CheckIssue> check(const Model& m) {
     bool inner = n.type == NodeType::sequence || n.type == NodeType::fallback || n.type == NodeType::parallel;
     if (inner && n.children.empty())
       out.push_back({CheckIssue::Where::node_children, id, 0, "children must not be empty"});
-    if (n.type == NodeType::parallel) check_parallel(m, id, out);
+    if (is_decorator(n.type) && n.children.size() != 1)
+      out.push_back({CheckIssue::Where::node, id, 0, "a decorator needs exactly one child"});
+    if ((n.type == NodeType::repeat || n.type == NodeType::retry) && n.count == 0)
+      out.push_back({CheckIssue::Where::node_field, id, 0, "count must be at least 1", "count"});
+    if (n.type == NodeType::parallel)
+      for (auto [value, field] : {std::pair{n.success_threshold, "success_threshold"},
+                                  std::pair{n.failure_threshold, "failure_threshold"}})
+        if (value > n.children.size())
+          out.push_back({CheckIssue::Where::node_field, id, 0,
+                         "must be at most the number of children (" + std::to_string(n.children.size()) + ")", field});
+    if (semantics == Semantics::plans) check_plans_only(m, id, out);
   }
   check_consistent(m, m.goal, "goal", [&](std::size_t i, std::string d) {
     out.push_back({CheckIssue::Where::goal, 0, i, std::move(d)});

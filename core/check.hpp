@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/model.hpp"
+#include "core/options.hpp"
 
 namespace cbt {
 
@@ -16,15 +17,20 @@ struct CheckIssue {
     action_post,    // actions[id].post[index]
     node_children,  // nodes[id].children (the array itself)
     node_child,     // nodes[id].children[index]
-    goal            // goal[index]
+    goal,           // goal[index]
+    node,           // nodes[id] itself
+    node_field      // nodes[id]'s field `field` (count, success_threshold, ...)
   };
   Where where;
   std::uint32_t id = 0;
   std::size_t index = 0;
   std::string detail;
+  std::string field = {};
 };
 
-// Every violation in the model, in document order; empty means the model may be solved.
-std::vector<CheckIssue> check(const Model& model);
+// Every violation in the model under `semantics`, in document order; empty means the model may
+// be solved. The paper's assumption 5 and its leaves-only parallel hold under the plans
+// semantics; decorators and parallel thresholds exist only under the execution semantics.
+std::vector<CheckIssue> check(const Model& model, Semantics semantics = Semantics::plans);
 
 }  // namespace cbt

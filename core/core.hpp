@@ -11,6 +11,7 @@
 #include "core/options.hpp"       // Options, Engine, Semantics
 #include "core/requirements.hpp"  // Requirements, Formula, Stats, Result
 #include "core/schedule.hpp"      // node_lengths(), schedule(): timing of Algorithm 1
+#include "core/tick.hpp"          // tick_lengths(), horizon_of(), tick_from(): the execution semantics
 
 namespace z3 {
 class context;
@@ -59,15 +60,17 @@ inline constexpr std::uint64_t kMaxPaperSize = 20'000'000;
 // memory and time per unit: bench/RESULTS.md, "Hostile clients and faults (session 4)").
 inline constexpr std::uint64_t kMaxEncodeSize = 400'000;
 
-// solve.cpp: the paper form of the encoding as SMT-LIB2. Requires: check(model) is empty.
-// too_large (with a message) when the paper form would exceed kMaxEncodeSize or the script
-// max_bytes; timeout when it is not written within timeout_ms. Never a partial script.
+// solve.cpp: the encoding of `semantics` as SMT-LIB2 (the paper form, or the execution
+// circuit). Requires: check(model, semantics) is empty. too_large (with a message) when the
+// encoding would exceed kMaxEncodeSize or the script max_bytes; timeout when it is not written
+// within timeout_ms. Never a partial script.
 struct SmtlibResult {
   Status status;
   std::string script;
   std::string message;
 };
-SmtlibResult encode_smtlib(const Model& model, std::uint64_t timeout_ms, std::size_t max_bytes);
+SmtlibResult encode_smtlib(const Model& model, std::uint64_t timeout_ms, std::size_t max_bytes,
+                          Semantics semantics = Semantics::plans);
 
 // formula.cpp: a factored formula equivalent to an irredundant DNF. Throws TimeoutError past
 // the deadline.

@@ -60,6 +60,8 @@ void encode_plans_paper(Encoding& e) {
         }
         f[i] = disjunction(e.ctx(), parts);
         break;
+      default:  // the decorators, the execution semantics' only: check() refuses them under plans
+        break;
     }
   }
   Family& fam = e.family("plans", "the plans of the tree (Algorithm 1)");
@@ -113,6 +115,8 @@ void encode_plans_selectors(Encoding& e) {
           for (std::uint32_t p = s.start[id]; p < s.start[c]; ++p) put(p, s.noop, sel[c]);
         break;
       }
+      default:  // the decorators, the execution semantics' only: check() refuses them under plans
+        break;
     }
   }
 

@@ -12,7 +12,9 @@
 #include <optional>
 
 #include "core/encode.hpp"
+#include "core/encode_execution.hpp"
 #include "core/internal.hpp"
+#include "core/tick.hpp"
 
 namespace cbt {
 namespace {
@@ -75,6 +77,26 @@ class SolverScope {
   z3::solver& s_;
 };
 
+// The solver of one solve: the kept one inside a push/pop, or, for an encoding of more than
+// kOwnSolverVariables variables, one of its own. The kept solver saves Z3's set-up on small
+// encodings, but inside push/pop large ones run slower (bench/RESULTS.md, session 2, "kept
+// solver for large encodings").
+class SolverFor {
+ public:
+  SolverFor(z3::solver& kept, std::size_t variables) : kept_(kept) {
+    if (variables > kOwnSolverVariables)
+      own_.emplace(boolean_solver(kept.ctx()));
+    else
+      scope_.emplace(kept);
+  }
+  z3::solver& get() { return own_ ? *own_ : kept_; }
+
+ private:
+  z3::solver& kept_;
+  std::optional<z3::solver> own_;
+  std::optional<SolverScope> scope_;
+};
+
 // The cube of the plan a model of the encoding runs: its weakest precondition over time 0.
 class PlanReader {
  public:
@@ -110,14 +132,8 @@ std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadl
   Encoding e = encode_compact(ctx, m);
   stats.encoding_variables = e.num_variables();
   stats.encoding_assertions = e.num_assertions();
-  // The kept solver saves Z3's set-up on small encodings, but inside push/pop large ones run
-  // slower (bench/RESULTS.md, session 2, "kept solver for large encodings"), so those get a
-  // solver of their own.
-  std::optional<z3::solver> own;
-  if (e.num_variables() > kOwnSolverVariables) own.emplace(boolean_solver(ctx));
-  z3::solver& s = own ? *own : kept;
-  std::optional<SolverScope> scope;
-  if (!own) scope.emplace(kept);
+  SolverFor solver(kept, e.num_variables());
+  z3::solver& s = solver.get();
   for (const Family& f : e.families())
     for (unsigned k = 0; k < f.terms.size(); ++k) s.add(f.terms[k]);
   z3::expr_vector initial(ctx);
@@ -125,6 +141,31 @@ std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadl
   PlanReader read(e, m);
   return enumerate_cubes(
       s, initial, [&](const z3::model& plan) { return read(plan); }, deadline, max_cubes, stats);
+}
+
+// The run from a model's initial state is the only one from it, and tick_from() tells which
+// initial literals it read: every state that agrees on them runs the same way, so they are a
+// cube of R_exec, again without a solver call.
+std::vector<Cube> enumerate_allsat_execution(z3::solver& kept, const Model& m, const Deadline& deadline,
+                                             std::uint64_t max_cubes, Stats& stats) {
+  z3::context& ctx = kept.ctx();
+  ExecutionEncoding e = encode_execution(ctx, m);
+  stats.encoding_variables = m.conditions.size() + e.defined.size();
+  stats.encoding_assertions = e.definitions.size() + 1;
+  SolverFor solver(kept, stats.encoding_variables);
+  z3::solver& s = solver.get();
+  s.add(e.definitions);
+  s.add(e.target);
+  std::vector<bool> initial(m.conditions.size());
+  return enumerate_cubes(
+      s, e.initial,
+      [&](const z3::model& run) {
+        for (CondId c = 0; c < initial.size(); ++c) initial[c] = run.eval(e.initial[static_cast<int>(c)], true).is_true();
+        TickRun tick = tick_from(m, initial);
+        if (!tick.success) throw std::logic_error("a model of the execution circuit is a failing tick");
+        return tick.read;
+      },
+      deadline, max_cubes, stats);
 }
 
 }  // namespace cbt

@@ -13,6 +13,7 @@
 #include <unordered_set>
 
 #include "core/encode.hpp"
+#include "core/encode_execution.hpp"
 #include "core/internal.hpp"
 
 namespace cbt {
@@ -43,31 +44,14 @@ z3::expr eliminate(z3::context& ctx, const z3::expr& formula, const Deadline& de
   }
 }
 
-}  // namespace
-
-std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& m, const Deadline& deadline, std::uint64_t max_cubes,
-                               Stats& stats) {
-  if (paper_size_estimate(m) > kMaxPaperSize)
-    throw TooLargeError("the tree is too large for the qe engine (its encoding would exceed " +
-                        std::to_string(kMaxPaperSize) + " terms); use the allsat engine");
-  Encoding e = encode_paper(ctx, m, false);
-  stats.encoding_variables = e.num_variables();
-  stats.encoding_assertions = e.num_assertions();
-
-  z3::expr_vector initial(ctx), bound(ctx), body(ctx);
-  for (CondId c = 0; c < m.conditions.size(); ++c) initial.push_back(e.state(c, 0));
-  std::unordered_set<unsigned> initial_ids;
-  for (unsigned c = 0; c < initial.size(); ++c) initial_ids.insert(initial[static_cast<int>(c)].id());
-  for (const z3::expr& v : e.declared())
-    if (!initial_ids.count(v.id())) bound.push_back(v);
-  for (const Family& f : e.families())
-    for (unsigned k = 0; k < f.terms.size(); ++k) body.push_back(f.terms[static_cast<int>(k)]);
-  z3::expr r = z3::mk_and(body);
-  if (!bound.empty()) r = z3::exists(bound, r);
+// R = exists bound . body over `initial`, eliminated, then covered by cubes: a model of R,
+// shrunk to an implicant via a core against !R, blocked.
+std::vector<Cube> eliminate_and_cover(z3::context& ctx, const z3::expr_vector& initial, const z3::expr_vector& bound,
+                                      const z3::expr& body, const Deadline& deadline, std::uint64_t max_cubes,
+                                      Stats& stats) {
+  z3::expr r = bound.empty() ? body : z3::exists(bound, body);
   r = eliminate(ctx, r, deadline);
   ++stats.solver_checks;
-
-  // Cover R by cubes: a model of R, shrunk to an implicant via a core against !R, blocked.
   z3::solver pos = boolean_solver(ctx), neg = boolean_solver(ctx);
   pos.add(r);
   neg.add(!r);
@@ -76,7 +60,7 @@ std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& m, const Deadline&
       [&](const z3::model& mdl) {
         z3::expr_vector assumptions(ctx);
         std::unordered_map<unsigned, Lit> by_id;
-        for (CondId c = 0; c < m.conditions.size(); ++c) {
+        for (CondId c = 0; c < initial.size(); ++c) {
           bool value = mdl.eval(initial[static_cast<int>(c)], true).is_true();
           z3::expr a = value ? initial[static_cast<int>(c)] : !initial[static_cast<int>(c)];
           assumptions.push_back(a);
@@ -92,6 +76,36 @@ std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& m, const Deadline&
         return cube;
       },
       deadline, max_cubes, stats);
+}
+
+}  // namespace
+
+std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& m, const Deadline& deadline, std::uint64_t max_cubes,
+                               Stats& stats) {
+  if (paper_size_estimate(m) > kMaxPaperSize)
+    throw TooLargeError("the tree is too large for the qe engine (its encoding would exceed " +
+                        std::to_string(kMaxPaperSize) + " terms); use the allsat engine");
+  Encoding e = encode_paper(ctx, m, false);
+  stats.encoding_variables = e.num_variables();
+  stats.encoding_assertions = e.num_assertions();
+  z3::expr_vector initial(ctx), bound(ctx), body(ctx);
+  for (CondId c = 0; c < m.conditions.size(); ++c) initial.push_back(e.state(c, 0));
+  std::unordered_set<unsigned> initial_ids;
+  for (unsigned c = 0; c < initial.size(); ++c) initial_ids.insert(initial[static_cast<int>(c)].id());
+  for (const z3::expr& v : e.declared())
+    if (!initial_ids.count(v.id())) bound.push_back(v);
+  for (const Family& f : e.families())
+    for (unsigned k = 0; k < f.terms.size(); ++k) body.push_back(f.terms[static_cast<int>(k)]);
+  return eliminate_and_cover(ctx, initial, bound, z3::mk_and(body), deadline, max_cubes, stats);
+}
+
+std::vector<Cube> eliminate_qe_execution(z3::context& ctx, const Model& m, const Deadline& deadline,
+                                         std::uint64_t max_cubes, Stats& stats) {
+  ExecutionEncoding e = encode_execution(ctx, m);
+  stats.encoding_variables = m.conditions.size() + e.defined.size();
+  stats.encoding_assertions = e.definitions.size() + 1;
+  return eliminate_and_cover(ctx, e.initial, e.defined, conjunction(ctx, e.definitions) && e.target, deadline,
+                             max_cubes, stats);
 }
 
 }  // namespace cbt

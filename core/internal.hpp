@@ -32,6 +32,9 @@ TooLargeError too_many_cubes(std::uint64_t max_cubes);
 // `s` (a boolean_solver() of the context the terms are made in).
 std::vector<Cube> enumerate_allsat(z3::solver& s, const Model& model, const Deadline& deadline, std::uint64_t max_cubes,
                                    Stats& stats);
+// engine_allsat.cpp: the same over the execution circuit (core/encode_execution.hpp).
+std::vector<Cube> enumerate_allsat_execution(z3::solver& s, const Model& model, const Deadline& deadline,
+                                             std::uint64_t max_cubes, Stats& stats);
 
 // summaries.cpp: R from per-node summaries composed up the tree and, above the nodes whose
 // summary grew too large, requirements carried back from the goal, without a solver. Returns
@@ -44,6 +47,9 @@ std::optional<std::vector<Cube>> summarize(const Model& model, const Deadline& d
 // quantifier-free result.
 std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& model, const Deadline& deadline, std::uint64_t max_cubes,
                                Stats& stats);
+// engine_qe.cpp: the same over the execution circuit, whose intermediate variables are bound.
+std::vector<Cube> eliminate_qe_execution(z3::context& ctx, const Model& model, const Deadline& deadline,
+                                         std::uint64_t max_cubes, Stats& stats);
 
 // minimize.cpp: expands every cube to a prime implicant of R (R = the disjunction of `cubes`),
 // drops duplicates and cubes covered by the others (core/minimize.hpp: the two phases). The

@@ -37,19 +37,42 @@ struct Action {
   std::vector<Lit> post;
 };
 
-// The BehaviorTree.CPP vocabulary, restricted to what the paper defines.
+// The BehaviorTree.CPP vocabulary. Lengths are the plans semantics' (section 3.3 of the paper);
+// the execution semantics ticks the same nodes (core/tick.hpp).
 //  action     length 1; executes its action.
 //  condition  length 1; a dummy action with Pre = {lit}, Post = {} (section 2).
 //  sequence   length = sum of its children; child k starts where child k-1 ends.
 //  fallback   length = max of its children; each child is padded in front with NoOps.
 //  parallel   length 1; all its children (actions or conditions) execute at the same step.
-enum class NodeType { action, condition, sequence, fallback, parallel };
+//             Under the execution semantics its children are ticked in order until
+//             success_threshold of them succeeded or failure_threshold failed.
+//  inverter, force_success, force_failure, repeat, retry: decorators of exactly one child,
+//             execution semantics only; repeat and retry tick their child up to `count` times.
+enum class NodeType {
+  action,
+  condition,
+  sequence,
+  fallback,
+  parallel,
+  inverter,
+  force_success,
+  force_failure,
+  repeat,
+  retry
+};
+
+inline bool is_decorator(NodeType t) { return t >= NodeType::inverter; }
 
 struct Node {
   NodeType type = NodeType::action;
   ActionId action = 0;           // for NodeType::action
   Lit lit;                       // for NodeType::condition
-  std::vector<NodeId> children;  // for sequence, fallback, parallel
+  std::vector<NodeId> children;  // for sequence, fallback, parallel; a decorator's one child
+  std::uint32_t count = 1;       // for repeat and retry: most ticks of the child
+  // For parallel; 0 means the default: success when all children succeeded, failure as soon as
+  // the success threshold is out of reach.
+  std::uint32_t success_threshold = 0;
+  std::uint32_t failure_threshold = 0;
 };
 
 struct Model {

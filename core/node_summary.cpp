@@ -121,6 +121,7 @@ std::optional<PairSet> node_summary(const Model& m, NodeId id, const SummaryVari
     case NodeType::parallel: return leaf_summary(m, id, vars, &live[id * vars.words()], algebra);
     case NodeType::fallback: return fallback_summary(node, summary, algebra);
     case NodeType::sequence: return sequence_summary(node, summary, live, algebra);
+    default: break;  // the decorators, the execution semantics' only: check() refuses them under plans
   }
   return std::nullopt;
 }

@@ -11,10 +11,10 @@ namespace cbt {
 
 enum class Engine { allsat, qe };
 
-// What a "successful run" of the tree means. Only `plans` exists: some plan of the tree
-// (section 3.3) is executable from the initial state. A tick-by-tick semantics that honours the
-// fallback's "try the next child only on failure" will be a second value here.
-enum class Semantics { plans };
+// What a "successful run" of the tree means. plans: some plan of the tree (section 3.3 of the
+// paper) is executable from the initial state. execution: one tick of the tree, as
+// BehaviorTree.CPP runs it (core/tick.hpp), returns Success.
+enum class Semantics { plans, execution };
 
 std::string_view to_string(Engine e);
 std::string_view to_string(Semantics s);

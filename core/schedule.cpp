@@ -63,6 +63,8 @@ Schedule schedule(const Model& m) {
       case NodeType::parallel:
         for (NodeId c : n.children) s.start[c] = s.start[id];
         break;
+      default:  // the decorators, the execution semantics' only: check() refuses them under plans
+        break;
     }
   }
   if (s.has_noop) {

@@ -5,7 +5,9 @@
 
 #include "core/core.hpp"
 #include "core/encode.hpp"
+#include "core/encode_execution.hpp"
 #include "core/internal.hpp"
+#include "core/tick.hpp"
 
 namespace cbt {
 
@@ -19,7 +21,7 @@ std::string_view to_string(Path p) {
   }
   return "none";
 }
-std::string_view to_string(Semantics) { return "plans"; }
+std::string_view to_string(Semantics s) { return s == Semantics::execution ? "execution" : "plans"; }
 std::optional<Engine> engine_from_string(std::string_view s) {
   if (s == "allsat") return Engine::allsat;
   if (s == "qe") return Engine::qe;
@@ -27,6 +29,7 @@ std::optional<Engine> engine_from_string(std::string_view s) {
 }
 std::optional<Semantics> semantics_from_string(std::string_view s) {
   if (s == "plans") return Semantics::plans;
+  if (s == "execution") return Semantics::execution;
   return std::nullopt;
 }
 
@@ -65,7 +68,8 @@ namespace {
 // R as cubes, by the engine the options name; a Z3 context only when a solver is needed.
 std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspace& workspace, const Deadline& deadline,
                              Stats& stats) {
-  if (options.engine == Engine::allsat && options.summary_limit > 0) {
+  const bool execution = options.semantics == Semantics::execution;
+  if (options.engine == Engine::allsat && options.summary_limit > 0 && !execution) {
     stats.path = Path::summaries;
     if (auto cubes = summarize(model, deadline, options.summary_limit, stats)) return std::move(*cubes);
   }
@@ -73,9 +77,10 @@ std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspa
   z3::context& ctx = workspace.context();
   Watchdog watchdog(ctx, deadline);
   try {
-    std::vector<Cube> cubes = options.engine == Engine::qe
-                                  ? eliminate_qe(ctx, model, deadline, options.max_cubes, stats)
-                                  : enumerate_allsat(workspace.solver(), model, deadline, options.max_cubes, stats);
+    const auto engine = options.engine == Engine::qe ? (execution ? eliminate_qe_execution : eliminate_qe) : nullptr;
+    const auto enumerate = execution ? enumerate_allsat_execution : enumerate_allsat;
+    std::vector<Cube> cubes = engine ? engine(ctx, model, deadline, options.max_cubes, stats)
+                                     : enumerate(workspace.solver(), model, deadline, options.max_cubes, stats);
     watchdog.stop();
     if (watchdog.fired())
       workspace.discard();
@@ -106,10 +111,10 @@ std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspa
 }  // namespace
 
 Result solve(const Model& model, const Options& options, Workspace& workspace) {
-  assert(well_formed(model) && check(model).empty());
+  assert(well_formed(model) && check(model, options.semantics).empty());
   Result res;
   Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
-  res.horizon = node_lengths(model)[0];
+  res.horizon = horizon_of(model, options.semantics);
   try {
     std::vector<Cube> cubes = find_cubes(model, options, workspace, deadline, res.stats);
     if (cubes.size() > options.max_cubes) throw too_many_cubes(options.max_cubes);
@@ -136,15 +141,23 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
   return res;
 }
 
-SmtlibResult encode_smtlib(const Model& model, std::uint64_t timeout_ms, std::size_t max_bytes) {
-  if (const std::uint64_t size = paper_size_estimate(model); size > kMaxEncodeSize)
+SmtlibResult encode_smtlib(const Model& model, std::uint64_t timeout_ms, std::size_t max_bytes, Semantics semantics) {
+  const bool execution = semantics == Semantics::execution;
+  if (const std::uint64_t size = execution ? execution_size_estimate(model) : paper_size_estimate(model);
+      size > kMaxEncodeSize)
     return {Status::too_large,
             {},
-            "the paper form would have about " + std::to_string(size) + " terms; an encoding is written for at most " +
-                std::to_string(kMaxEncodeSize) + " (about 12 MiB of SMT-LIB2)"};
+            std::string(execution ? "the execution circuit" : "the paper form") + " would have about " +
+                std::to_string(size) + " terms; an encoding is written for at most " + std::to_string(kMaxEncodeSize) +
+                " (about 12 MiB of SMT-LIB2)"};
   Deadline deadline{std::chrono::milliseconds(timeout_ms)};
   try {
     z3::context ctx;
+    if (execution) {
+      ExecutionEncoding e = encode_execution(ctx, model);
+      deadline.throw_if_expired();
+      return {Status::solved, to_smtlib(e, deadline, max_bytes), {}};
+    }
     Encoding e = encode_paper(ctx, model, true);
     deadline.throw_if_expired();
     return {Status::solved, to_smtlib(e, deadline, max_bytes), {}};

@@ -142,7 +142,7 @@ Reply encode(const Prepared& p) try {
   const std::uint64_t budget = p.request.options.timeout_ms;
   auto left = remaining_ms(budget, p.received);
   if (!left) return problem_reply(api::timeout(budget_detail(budget)));
-  SmtlibResult smt = encode_smtlib(p.request.model, *left, kMaxEncodeBytes);
+  SmtlibResult smt = encode_smtlib(p.request.model, *left, kMaxEncodeBytes, p.request.options.semantics);
   switch (smt.status) {
     case Status::solved: return {200, "text/plain; charset=utf-8", std::move(smt.script), {}, -1, {}, {}};
     case Status::timeout:

@@ -10,6 +10,7 @@ add_executable(cbtreq_tests
   columns_test.cpp
   cube_matrix_test.cpp
   deadline_test.cpp
+  encode_execution_test.cpp
   encoding_test.cpp
   formula_test.cpp
   minimize_test.cpp
@@ -18,6 +19,7 @@ add_executable(cbtreq_tests
   pair_algebra_test.cpp
   pair_set_test.cpp
   tautology_test.cpp
+  tick_test.cpp
   walk_test.cpp
   cli_test.cpp
   hostile_test.cpp

@@ -51,8 +51,12 @@ inline void expect_exact(const Model& m, const Result& res, const std::vector<bo
 }
 
 // The method named (see every_method) against the simulator on the first `trees` of 500 small
-// random trees; one test per method, so ctest spreads them over the cores.
-inline void method_equals_the_simulator(const std::string& name, std::uint32_t trees) {
+// random trees; one test per method, so ctest spreads them over the cores. Under the execution
+// semantics the trees have decorators and parallels of subtrees with thresholds, and the truth
+// is the tick simulator's; allsat takes the enumeration path there (no summaries yet).
+inline void method_equals_the_simulator(const std::string& name, std::uint32_t trees,
+                                        Semantics semantics = Semantics::plans) {
+  const bool execution = semantics == Semantics::execution;
   int solved = 0, nontrivial = 0;
   for (std::uint32_t i = 0; i < trees; ++i) {
     bench::RandomParams p;
@@ -61,15 +65,18 @@ inline void method_equals_the_simulator(const std::string& name, std::uint32_t t
     p.nodes = 1 + (7 * i) % 14;
     p.max_children = 3;
     p.parallel_share = 0.25;
+    p.decorator_share = execution ? 0.25 : 0;
     Model m = bench::random_tree(20261213 + i, p);
-    ASSERT_TRUE(check(m).empty()) << "generator made an invalid tree, seed index " << i;
-    std::vector<bool> truth = simulate(m);
+    ASSERT_TRUE(check(m, semantics).empty()) << "generator made an invalid tree, seed index " << i;
+    std::vector<bool> truth = execution ? simulate_ticks(m) : simulate(m);
     Options o;
     o.timeout_ms = 60'000;
+    o.semantics = semantics;
     for (const Method& method : every_method(o)) {
       if (method.name != name) continue;
       Result res = solve(m, method.options);
-      EXPECT_EQ(to_string(res.stats.path), method.name);  // these summaries stay far below the limit
+      // these summaries stay far below the limit
+      EXPECT_EQ(to_string(res.stats.path), execution && name == "summaries" ? "enumeration" : method.name);
       expect_exact(m, res, truth, "tree " + std::to_string(i) + " " + method.name);
       if (::testing::Test::HasFatalFailure()) return;
       ++solved;

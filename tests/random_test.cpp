@@ -12,6 +12,14 @@ TEST(Random, EnumerationEqualsTheSimulatorOn500Trees) { method_equals_the_simula
 // qe costs most (tens of ms a tree): 100 trees here, all 500 under the slow label (tests/slow_test.cpp).
 TEST(Random, EliminationEqualsTheSimulatorOn100Trees) { method_equals_the_simulator("elimination", 100); }
 
+// The execution semantics: trees with decorators and thresholds against the tick simulator.
+TEST(RandomExecution, EnumerationEqualsTheTickSimulatorOn500Trees) {
+  method_equals_the_simulator("enumeration", 500, Semantics::execution);
+}
+TEST(RandomExecution, EliminationEqualsTheTickSimulatorOn500Trees) {
+  method_equals_the_simulator("elimination", 500, Semantics::execution);
+}
+
 // The i-th of the 60 larger trees: 20 + i nodes over 8 conditions, half the inner nodes parallel.
 Model larger_tree(std::uint32_t i) {
   bench::RandomParams p;

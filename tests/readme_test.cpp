@@ -37,17 +37,26 @@ std::string run(const std::string& cmd) {
   return out;
 }
 
+// The samples, in order: the input, the execution-semantics example, the output.
 TEST(Readme, TheOutputSampleIsWhatTheInputSampleGives) {
   const std::vector<std::string> samples = json_samples();
-  ASSERT_EQ(samples.size(), 2u) << "README.md has an input and an output sample";
+  ASSERT_EQ(samples.size(), 3u) << "README.md has an input sample, the execution example and an output sample";
   const fs::path input = fs::temp_directory_path() / ("cbtreq-readme-" + std::to_string(::getpid()) + ".json");
   std::ofstream(input) << samples[0];
   auto got = nlohmann::json::parse(run(std::string(CBTREQ_BIN) + " solve " + input.string()));
-  auto want = nlohmann::json::parse(samples[1]);
+  auto want = nlohmann::json::parse(samples[2]);
   fs::remove(input);
   got["stats"].erase("time_ms");
   want["stats"].erase("time_ms");
   EXPECT_EQ(got, want) << got.dump(2);
+}
+
+// The execution example is the one in examples/, whose expected answer the CLI tests check.
+TEST(Readme, TheExecutionExampleIsTheOneInExamples) {
+  const std::vector<std::string> samples = json_samples();
+  ASSERT_EQ(samples.size(), 3u);
+  std::ifstream in(std::string(CBTREQ_SOURCE_DIR) + "/examples/exec_fallback_effects.json");
+  EXPECT_EQ(nlohmann::json::parse(samples[1]), nlohmann::json::parse(in));
 }
 
 }  // namespace

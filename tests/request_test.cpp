@@ -147,6 +147,61 @@ TEST(Request, NodeErrors) {
                400, "/tree/children/0/name", "must be a string");
 }
 
+TEST(Request, DecoratorsAndThresholdsAreRead) {
+  api::Request r = parse_ok(R"({"tree": {"type": "retry", "count": 3, "child":
+      {"type": "parallel", "success_threshold": 1, "failure_threshold": 2, "children": [
+        {"type": "inverter", "child": {"type": "condition", "condition": "x"}},
+        {"type": "sequence", "children": [{"type": "condition", "condition": "y"}]}]}},
+      "options": {"semantics": "execution"}})");
+  ASSERT_EQ(r.model.nodes.size(), 6u);
+  EXPECT_EQ(r.model.nodes[0].type, NodeType::retry);
+  EXPECT_EQ(r.model.nodes[0].count, 3u);
+  EXPECT_EQ(r.model.nodes[0].children, (std::vector<NodeId>{1}));
+  EXPECT_EQ(r.model.nodes[1].success_threshold, 1u);
+  EXPECT_EQ(r.model.nodes[1].failure_threshold, 0u);  // 2 = k - M + 1 is the default, stored as such
+  EXPECT_EQ(r.model.nodes[2].type, NodeType::inverter);
+  EXPECT_EQ(r.node_pointers[2], "/tree/child/children/0");
+  EXPECT_EQ(r.node_pointers[3], "/tree/child/children/0/child");
+}
+
+TEST(Request, DecoratorAndThresholdErrorsNameTheirPointer) {
+  const std::string exec = R"(, "options": {"semantics": "execution"}})";
+  const std::string x = R"({"type": "condition", "condition": "x"})";
+  expect_error(R"({"tree": {"type": "inverter"})" + exec, 400, "/tree/child", "missing required field 'child'");
+  expect_error(R"({"tree": {"type": "force_success", "children": [)" + x + "]}" + exec, 400, "/tree/children",
+               "one 'child'");
+  expect_error(R"({"tree": {"type": "repeat", "child": )" + x + "}" + exec, 400, "/tree/count",
+               "missing required field 'count'");
+  for (const char* count : {"0", "-1", "1.5", R"("2")", "4294967296"})
+    expect_error(R"({"tree": {"type": "repeat", "count": )" + std::string(count) + R"(, "child": )" + x + "}" + exec,
+                 422, "/tree/count", "integer from 1 to");
+  const std::string two = "[" + x + ", " + x + "]";
+  expect_error(R"({"tree": {"type": "parallel", "success_threshold": 3, "children": )" + two + "}" + exec, 422,
+               "/tree/success_threshold", "integer from 1 to 2");
+  expect_error(R"({"tree": {"type": "parallel", "failure_threshold": 0, "children": )" + two + "}" + exec, 422,
+               "/tree/failure_threshold", "integer from 1 to 2");
+}
+
+TEST(Request, ThePlansSemanticsRefusesWhatOnlyATickHas) {
+  const std::string x = R"({"type": "condition", "condition": "x"})";
+  expect_error(R"({"tree": {"type": "sequence", "children": [{"type": "inverter", "child": )" + x + "}]}}", 422,
+               "/tree/children/0", "needs \"semantics\": \"execution\"");
+  expect_error(R"({"tree": {"type": "parallel", "success_threshold": 1, "children": [)" + x + ", " + x + "]}}", 422,
+               "/tree/success_threshold", "execution");
+  expect_error(R"({"tree": {"type": "parallel", "failure_threshold": 2, "children": [)" + x + ", " + x + ", " + x +
+                   "]}}",
+               422, "/tree/failure_threshold", "execution");
+  // failure_threshold 1 of a parallel that needs all its children is the default, written out
+  parse_ok(R"({"tree": {"type": "parallel", "failure_threshold": 1, "children": [)" + x + ", " + x + "]}}");
+  // M = k is the plans semantics' own parallel, written out; so is a subtree under a parallel
+  // under the execution semantics only.
+  parse_ok(R"({"tree": {"type": "parallel", "success_threshold": 2, "children": [)" + x + ", " + x + "]}}");
+  expect_error(R"({"tree": {"type": "parallel", "children": [{"type": "sequence", "children": [)" + x + "]}]}}", 422,
+               "/tree/children/0", "actions or conditions");
+  parse_ok(R"({"tree": {"type": "parallel", "children": [{"type": "sequence", "children": [)" + x +
+           R"(]}]}, "options": {"semantics": "execution"}})");
+}
+
 TEST(Request, NodeNamesAreAccepted) {
   api::Request r = parse_ok(R"({"tree": {"type": "sequence", "name": "root", "children": [
       {"type": "condition", "condition": "x", "name": "check x"}]}})");
@@ -157,7 +212,8 @@ TEST(Request, NodeNamesAreAccepted) {
 TEST(Request, Options) {
   expect_error("{" + kTree + R"(, "options": []})", 400, "/options", "must be an object");
   expect_error("{" + kTree + R"(, "options": {"engine": "bdd"}})", 400, "/options/engine", "\"allsat\" or \"qe\"");
-  expect_error("{" + kTree + R"(, "options": {"semantics": "ticks"}})", 400, "/options/semantics", "plans");
+  expect_error("{" + kTree + R"(, "options": {"semantics": "ticks"}})", 400, "/options/semantics",
+               "\"plans\" or \"execution\"");
   expect_error("{" + kTree + R"(, "options": {"timeout_ms": 0}})", 400, "/options/timeout_ms", "positive integer");
   expect_error("{" + kTree + R"(, "options": {"timeout_ms": -5}})", 400, "/options/timeout_ms", "positive integer");
   expect_error("{" + kTree + R"(, "options": {"timeout_ms": 1.5}})", 400, "/options/timeout_ms", "positive integer");

@@ -116,6 +116,11 @@ inline std::vector<Plan> plans_of(const Model& m, NodeId id, std::size_t cap) {
       }
       return acc;
     }
+    case NodeType::inverter:
+    case NodeType::force_success:
+    case NodeType::force_failure:
+    case NodeType::repeat:
+    case NodeType::retry: break;  // the plans semantics has no decorators
   }
   return {};
 }
@@ -141,6 +146,71 @@ inline std::vector<bool> simulate(const Model& m, std::size_t cap = 200'000) {
         break;
       }
     }
+  }
+  return r;
+}
+
+// One tick from the state `s` (bit c is condition c), written from the rules of the issue that
+// defines the execution semantics and nothing of core/: Success or Failure, `s` updated.
+inline bool tick_brute(const Model& m, NodeId id, std::uint64_t& s) {
+  auto holds = [&](Lit l) { return bool((s >> l.cond) & 1) == l.positive; };
+  const Node& n = m.nodes[id];
+  switch (n.type) {
+    case NodeType::action: {
+      const Action& a = m.actions[n.action];
+      for (Lit l : a.pre)
+        if (!holds(l)) return false;
+      for (Lit l : a.post) s = l.positive ? (s | (1ull << l.cond)) : (s & ~(1ull << l.cond));
+      return true;
+    }
+    case NodeType::condition: return holds(n.lit);
+    case NodeType::sequence:
+      for (NodeId c : n.children)
+        if (!tick_brute(m, c, s)) return false;
+      return true;
+    case NodeType::fallback:
+      for (NodeId c : n.children)
+        if (tick_brute(m, c, s)) return true;
+      return false;
+    case NodeType::parallel: {
+      const std::size_t k = n.children.size();
+      const std::size_t need = n.success_threshold ? n.success_threshold : k;
+      const std::size_t fail = n.failure_threshold ? n.failure_threshold : k - need + 1;
+      std::size_t won = 0, lost = 0;
+      for (NodeId c : n.children) {
+        if (tick_brute(m, c, s))
+          ++won;
+        else
+          ++lost;
+        if (won >= need) return true;
+        if (lost >= fail || k - lost < need) return false;
+      }
+      ADD_FAILURE() << "a parallel ran out of children undecided";
+      return false;
+    }
+    case NodeType::inverter: return !tick_brute(m, n.children[0], s);
+    case NodeType::force_success: tick_brute(m, n.children[0], s); return true;
+    case NodeType::force_failure: tick_brute(m, n.children[0], s); return false;
+    case NodeType::repeat:
+      for (std::uint32_t i = 0; i < n.count; ++i)
+        if (!tick_brute(m, n.children[0], s)) return false;
+      return true;
+    case NodeType::retry:
+      for (std::uint32_t i = 0; i < n.count; ++i)
+        if (tick_brute(m, n.children[0], s)) return true;
+      return false;
+  }
+  return false;
+}
+
+// R_exec as a truth table over the initial states (bit c of the index is condition c).
+inline std::vector<bool> simulate_ticks(const Model& m) {
+  std::vector<bool> r(std::size_t(1) << m.conditions.size(), false);
+  for (std::uint64_t s0 = 0; s0 < r.size(); ++s0) {
+    std::uint64_t s = s0;
+    bool ok = tick_brute(m, 0, s);
+    for (Lit l : m.goal) ok = ok && bool((s >> l.cond) & 1) == l.positive;
+    r[s0] = ok;
   }
   return r;
 }

@@ -1,0 +1,33 @@
+// The circuit of the execution semantics (encode_execution.cpp): what the allsat and qe
+// engines solve when a document asks for "semantics": "execution".
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <z3++.h>
+
+#include "core/encode.hpp"
+#include "core/model.hpp"
+
+namespace cbt {
+
+struct ExecutionEncoding {
+  z3::expr_vector initial;      // the time-0 variable of each condition, by CondId
+  z3::expr_vector defined;      // every intermediate variable
+  z3::expr_vector definitions;  // defined[i] == its term, one per intermediate variable
+  z3::expr target;              // the root's success and the goal in the final state
+};
+
+// Requires: check(model, Semantics::execution) is empty. Throws TooLargeError when
+// execution_size_estimate() passes kMaxPaperSize.
+ExecutionEncoding encode_execution(z3::context& ctx, const Model& model);
+
+// An upper bound on the circuit's size (variables plus literal occurrences), computed without
+// building it, saturating at UINT64_MAX: what encode_smtlib() and the qe engine refuse by.
+std::uint64_t execution_size_estimate(const Model& model);
+
+// smtlib.cpp: the circuit as an SMT-LIB2 script; throws as to_smtlib() of the paper form does.
+std::string to_smtlib(const ExecutionEncoding& e, const Deadline& deadline, std::size_t max_bytes);
+
+}  // namespace cbt
