@@ -81,6 +81,7 @@ add_library(cbtcore STATIC
   core/pair_algebra.cpp
   core/node_summary.cpp
   core/walk.cpp
+  core/compare.cpp
   core/solve.cpp)
 target_include_directories(cbtcore PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(cbtcore PUBLIC PkgConfig::Z3 Threads::Threads PRIVATE cbtreq_warnings)

@@ -28,8 +28,8 @@ const std::vector<OptionSpec>& option_specs() {
       {"semantics",
        OptionSpec::Kind::choice,
        "plans: some plan of the tree runs (the paper's semantics); execution: one tick of the tree, as "
-       "BehaviorTree.CPP runs it, succeeds",
-       {"plans", "execution"},
+       "BehaviorTree.CPP runs it, succeeds; compare: both, and the states where they differ",
+       {"plans", "execution", "compare"},
        set_enum<Semantics, semantics_from_string, &Options::semantics>,
        nullptr,
        nullptr,

@@ -33,32 +33,78 @@ std::string render_formula(const Formula& f, const Model& m) {
   return out;
 }
 
-nlohmann::ordered_json render_requirements(const Request& req, const Result& res) {
-  const Model& m = req.model;
-  nlohmann::ordered_json dnf = nlohmann::ordered_json::array();
-  for (const Cube& cube : res.requirements.dnf) {
+namespace {
+
+nlohmann::ordered_json dnf_array(const std::vector<Cube>& dnf, const Model& m) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const Cube& cube : dnf) {
     nlohmann::ordered_json c = nlohmann::ordered_json::array();
     for (Lit l : cube) c.push_back(render_literal(l, m));
-    dnf.push_back(std::move(c));
+    out.push_back(std::move(c));
   }
+  return out;
+}
+
+nlohmann::ordered_json requirements_object(const Requirements& r, const Model& m) {
+  return {{"formula", render_formula(r.formula, m)},
+          {"dnf", dnf_array(r.dnf, m)},
+          {"satisfiable", r.satisfiable},
+          {"valid", r.valid}};
+}
+
+nlohmann::ordered_json stats_object(const Stats& s) {
+  return {{"method", std::string(to_string(s.path))},
+          {"time_ms", std::round(s.time_ms * 1000) / 1000},
+          {"solver_checks", s.solver_checks},
+          {"cover_checks", s.cover_checks},
+          {"cubes_before_minimization", s.cubes_found},
+          {"cubes_after_minimization", s.cubes_final},
+          {"encoding_variables", s.encoding_variables},
+          {"encoding_assertions", s.encoding_assertions},
+          {"summary_pairs", s.summary_pairs}};
+}
+
+// A difference of the two answers, with one state in it (its first cube, every other condition
+// false), or null for the example when it is empty.
+nlohmann::ordered_json difference_object(const Difference& d, const Model& m) {
+  nlohmann::ordered_json example = nullptr;
+  if (!d.dnf.empty()) {
+    example = nlohmann::ordered_json::object();
+    std::vector<bool> state(m.conditions.size(), false);
+    for (Lit l : d.dnf[0]) state[l.cond] = l.positive;
+    for (CondId c = 0; c < m.conditions.size(); ++c) example[m.conditions[c]] = static_cast<bool>(state[c]);
+  }
+  return {{"formula", render_formula(d.formula, m)}, {"dnf", dnf_array(d.dnf, m)}, {"example", std::move(example)}};
+}
+
+}  // namespace
+
+nlohmann::ordered_json render_requirements(const Request& req, const Result& res) {
+  const Model& m = req.model;
   nlohmann::ordered_json out;
-  out["requirements"] = {{"formula", render_formula(res.requirements.formula, m)},
-                         {"dnf", std::move(dnf)},
-                         {"satisfiable", res.requirements.satisfiable},
-                         {"valid", res.requirements.valid}};
+  out["requirements"] = requirements_object(res.requirements, m);
   out["conditions"] = m.conditions;
   out["horizon"] = res.horizon;
   out["engine"] = std::string(to_string(req.options.engine));
   out["semantics"] = std::string(to_string(req.options.semantics));
-  out["stats"] = {{"method", std::string(to_string(res.stats.path))},
-                  {"time_ms", std::round(res.stats.time_ms * 1000) / 1000},
-                  {"solver_checks", res.stats.solver_checks},
-                  {"cover_checks", res.stats.cover_checks},
-                  {"cubes_before_minimization", res.stats.cubes_found},
-                  {"cubes_after_minimization", res.stats.cubes_final},
-                  {"encoding_variables", res.stats.encoding_variables},
-                  {"encoding_assertions", res.stats.encoding_assertions},
-                  {"summary_pairs", res.stats.summary_pairs}};
+  out["stats"] = stats_object(res.stats);
+  return out;
+}
+
+nlohmann::ordered_json render_comparison(const Request& req, const Comparison& c) {
+  const Model& m = req.model;
+  nlohmann::ordered_json out;
+  out["plans"] = requirements_object(c.plans.requirements, m);
+  out["execution"] = requirements_object(c.execution.requirements, m);
+  out["only_plans"] = difference_object(c.only_plans, m);
+  out["only_execution"] = difference_object(c.only_execution, m);
+  out["conditions"] = m.conditions;
+  out["horizon"] = {{"plans", c.plans.horizon}, {"execution", c.execution.horizon}};
+  out["engine"] = std::string(to_string(req.options.engine));
+  out["semantics"] = "compare";
+  out["stats"] = {{"time_ms", std::round(c.time_ms * 1000) / 1000},
+                  {"plans", stats_object(c.plans.stats)},
+                  {"execution", stats_object(c.execution.stats)}};
   return out;
 }
 
@@ -74,7 +120,7 @@ nlohmann::ordered_json validation_document(const Request& request) {
   out["conditions"] = m.conditions;
   out["actions"] = nlohmann::ordered_json::array();
   for (const Action& a : m.actions) out["actions"].push_back(a.name);
-  out["horizon"] = node_lengths(m)[0];
+  out["horizon"] = horizon_of(m, request.options.semantics);
   out["nodes"] = m.nodes.size();
   return out;
 }

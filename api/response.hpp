@@ -8,6 +8,7 @@
 
 #include "api/problem.hpp"
 #include "api/request.hpp"
+#include "core/compare.hpp"
 
 namespace cbt::api {
 
@@ -19,6 +20,11 @@ std::string render_literal(Lit l, const Model& model);
 
 // The response document of a solved request. Requires: result.status == Status::solved.
 nlohmann::ordered_json render_requirements(const Request& request, const Result& result);
+
+// The response document of a compared request ("semantics": "compare"): both requirement
+// objects, only_plans and only_execution (each a formula, a DNF and an example state or null),
+// both horizons and both solves' stats. Requires: comparison.status == Status::solved.
+nlohmann::ordered_json render_comparison(const Request& request, const Comparison& comparison);
 
 // The 200 document of /validate: {"valid": true, "conditions", "actions", "horizon", "nodes"}.
 nlohmann::ordered_json validation_document(const Request& request);

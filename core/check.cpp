@@ -92,7 +92,7 @@ std::vector<CheckIssue> check(const Model& m, Semantics semantics) {
         if (value > n.children.size())
           out.push_back({CheckIssue::Where::node_field, id, 0,
                          "must be at most the number of children (" + std::to_string(n.children.size()) + ")", field});
-    if (semantics == Semantics::plans) check_plans_only(m, id, out);
+    if (semantics != Semantics::execution) check_plans_only(m, id, out);  // compare solves plans too
   }
   check_consistent(m, m.goal, "goal", [&](std::size_t i, std::string d) {
     out.push_back({CheckIssue::Where::goal, 0, i, std::move(d)});

@@ -31,6 +31,7 @@ struct CheckIssue {
 // Every violation in the model under `semantics`, in document order; empty means the model may
 // be solved. The paper's assumption 5 and its leaves-only parallel hold under the plans
 // semantics; decorators and parallel thresholds exist only under the execution semantics.
+// Under compare both semantics must solve the tree, so the plans rules hold.
 std::vector<CheckIssue> check(const Model& model, Semantics semantics = Semantics::plans);
 
 }  // namespace cbt

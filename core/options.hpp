@@ -13,8 +13,9 @@ enum class Engine { allsat, qe };
 
 // What a "successful run" of the tree means. plans: some plan of the tree (section 3.3 of the
 // paper) is executable from the initial state. execution: one tick of the tree, as
-// BehaviorTree.CPP runs it (core/tick.hpp), returns Success.
-enum class Semantics { plans, execution };
+// BehaviorTree.CPP runs it (core/tick.hpp), returns Success. compare: both, and where they
+// differ (core/compare.hpp); solve() itself takes plans or execution only.
+enum class Semantics { plans, execution, compare };
 
 std::string_view to_string(Engine e);
 std::string_view to_string(Semantics s);

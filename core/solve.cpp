@@ -21,7 +21,14 @@ std::string_view to_string(Path p) {
   }
   return "none";
 }
-std::string_view to_string(Semantics s) { return s == Semantics::execution ? "execution" : "plans"; }
+std::string_view to_string(Semantics s) {
+  switch (s) {
+    case Semantics::plans: return "plans";
+    case Semantics::execution: return "execution";
+    case Semantics::compare: return "compare";
+  }
+  return "plans";
+}
 std::optional<Engine> engine_from_string(std::string_view s) {
   if (s == "allsat") return Engine::allsat;
   if (s == "qe") return Engine::qe;
@@ -30,6 +37,7 @@ std::optional<Engine> engine_from_string(std::string_view s) {
 std::optional<Semantics> semantics_from_string(std::string_view s) {
   if (s == "plans") return Semantics::plans;
   if (s == "execution") return Semantics::execution;
+  if (s == "compare") return Semantics::compare;
   return std::nullopt;
 }
 
@@ -111,7 +119,7 @@ std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspa
 }  // namespace
 
 Result solve(const Model& model, const Options& options, Workspace& workspace) {
-  assert(well_formed(model) && check(model, options.semantics).empty());
+  assert(well_formed(model) && check(model, options.semantics).empty() && options.semantics != Semantics::compare);
   Result res;
   Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
   res.horizon = horizon_of(model, options.semantics);

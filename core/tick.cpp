@@ -113,7 +113,12 @@ std::vector<std::uint32_t> tick_lengths(const Model& m) {
 
 std::uint32_t horizon_of(const Model& m, Semantics semantics) {
   if (m.nodes.empty()) return 0;
-  return semantics == Semantics::execution ? tick_lengths(m)[0] : node_lengths(m)[0];
+  switch (semantics) {
+    case Semantics::plans: return node_lengths(m)[0];
+    case Semantics::execution: return tick_lengths(m)[0];
+    case Semantics::compare: return std::max(node_lengths(m)[0], tick_lengths(m)[0]);
+  }
+  return 0;
 }
 
 TickRun tick_from(const Model& m, const std::vector<bool>& initial) {

@@ -28,7 +28,8 @@ namespace cbt {
 // saturating at UINT32_MAX: the horizon of the execution semantics.
 std::vector<std::uint32_t> tick_lengths(const Model& model);
 
-// The root's length under `semantics`: node_lengths() for plans, tick_lengths() for execution.
+// The root's length under `semantics`: node_lengths() for plans, tick_lengths() for execution,
+// the larger of the two for compare.
 std::uint32_t horizon_of(const Model& model, Semantics semantics);
 
 // The tick from the full state `initial`. `read` is every literal of `initial` the run looked

@@ -44,17 +44,30 @@ Prepared parsed(std::string_view body, const api::Limits& limits, Clock::time_po
 }
 
 // A solve in this thread, on the thread's kept Z3 workspace.
+Reply unsolved_reply(const api::Request& req, Status status, std::string message) {
+  Result res;
+  res.status = status;
+  res.message = std::move(message);
+  Reply r = problem_reply(api::problem_for(res));
+  r.engine = to_string(req.options.engine);
+  return r;
+}
+
 Reply solve_reply(const api::Request& req, Workspace& workspace) {
-  Result res = solve(req.model, req.options, workspace);
-  if (res.status != Status::solved) {
-    Reply r = problem_reply(api::problem_for(res));
-    r.engine = to_string(req.options.engine);
-    return r;
+  const std::string engine(to_string(req.options.engine));
+  if (req.options.semantics == Semantics::compare) {
+    Comparison c = compare(req.model, req.options, workspace);
+    if (c.status != Status::solved) return unsolved_reply(req, c.status, std::move(c.message));
+    const std::size_t cubes = c.plans.requirements.dnf.size() + c.execution.requirements.dnf.size();
+    return {200, "application/json", api::render_comparison(req, c).dump(2) + "\n", engine,
+            static_cast<std::int64_t>(cubes), {}, {}};
   }
+  Result res = solve(req.model, req.options, workspace);
+  if (res.status != Status::solved) return unsolved_reply(req, res.status, std::move(res.message));
   return {200,
           "application/json",
           api::render_requirements(req, res).dump(2) + "\n",
-          std::string(to_string(req.options.engine)),
+          engine,
           static_cast<std::int64_t>(res.requirements.dnf.size()),
           {},
           {}};

@@ -8,6 +8,7 @@ add_executable(cbtreq_tests
   cases_test.cpp
   check_test.cpp
   columns_test.cpp
+  compare_test.cpp
   cube_matrix_test.cpp
   deadline_test.cpp
   encode_execution_test.cpp

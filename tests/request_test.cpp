@@ -213,7 +213,7 @@ TEST(Request, Options) {
   expect_error("{" + kTree + R"(, "options": []})", 400, "/options", "must be an object");
   expect_error("{" + kTree + R"(, "options": {"engine": "bdd"}})", 400, "/options/engine", "\"allsat\" or \"qe\"");
   expect_error("{" + kTree + R"(, "options": {"semantics": "ticks"}})", 400, "/options/semantics",
-               "\"plans\" or \"execution\"");
+               "\"plans\", \"execution\" or \"compare\"");
   expect_error("{" + kTree + R"(, "options": {"timeout_ms": 0}})", 400, "/options/timeout_ms", "positive integer");
   expect_error("{" + kTree + R"(, "options": {"timeout_ms": -5}})", 400, "/options/timeout_ms", "positive integer");
   expect_error("{" + kTree + R"(, "options": {"timeout_ms": 1.5}})", 400, "/options/timeout_ms", "positive integer");

@@ -37,6 +37,48 @@ TEST(Server, RequirementsOfThePaperExample) {
   EXPECT_EQ(json::parse(r->body)["requirements"]["formula"], "ObjectFunctioning");
 }
 
+// The execution semantics over HTTP, with both engines (qe runs in its child process), and the
+// comparison of the two semantics; the cache keeps the three answers apart.
+TEST(Server, ExecutionSemanticsAndCompareOverHttp) {
+  server::ServeConfig config;
+  config.cache_bytes = 1 << 20;
+  Running s(config);
+  std::ifstream in(std::string(CBTREQ_SOURCE_DIR) + "/examples/exec_fallback_effects.json");
+  json doc = json::parse(in);
+  auto c = s.client();
+  for (const char* engine : {"allsat", "qe"}) {
+    doc["options"] = {{"semantics", "execution"}, {"engine", engine}};
+    auto r = c.Post("/requirements", doc.dump(), "application/json");
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+    EXPECT_EQ(json::parse(r->body)["requirements"]["formula"], "!p & r | p & q") << engine;
+    doc["options"]["semantics"] = "compare";
+    r = c.Post("/requirements", doc.dump(), "application/json");
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+    json j = json::parse(r->body);
+    EXPECT_EQ(j["semantics"], "compare");
+    EXPECT_EQ(j["plans"]["formula"], "r | p & q") << engine;
+    EXPECT_EQ(j["execution"]["formula"], "!p & r | p & q") << engine;
+    EXPECT_EQ(j["only_plans"]["formula"], "p & !q & r") << engine;
+    EXPECT_EQ(j["only_plans"]["example"], (json{{"p", true}, {"q", false}, {"r", true}}));
+    EXPECT_EQ(j["only_execution"]["dnf"], json::array());
+    EXPECT_TRUE(j["only_execution"]["example"].is_null());
+    EXPECT_EQ(j["horizon"], (json{{"plans", 2}, {"execution", 3}}));
+  }
+  doc["options"] = {{"semantics", "execution"}};
+  auto e = c.Post("/encode", doc.dump(), "application/json");
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->status, 200);
+  EXPECT_NE(e->body.find("execution semantics"), std::string::npos);
+  doc["tree"] = {{"type", "inverter"}, {"child", {{"type", "action"}, {"action", "A"}}}};
+  doc["options"] = {{"semantics", "compare"}};  // compare solves plans too: no decorators
+  auto bad = c.Post("/requirements", doc.dump(), "application/json");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 422);
+  EXPECT_EQ(problem_of(bad, 422)["errors"][0]["pointer"], "/tree");
+}
+
 TEST(Server, ValidateEncodeAndTheGetRoutes) {
   Running s;
   auto c = s.client();

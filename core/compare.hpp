@@ -1,0 +1,36 @@
+// "semantics": "compare": R under the plans and under the execution semantics, and where they
+// differ: the states from which the paper's R promises success and the tick fails (only_plans),
+// and those from which the tick succeeds although no plan does (only_execution, e.g. when a failed
+// branch's effects enable a later sibling).
+#pragma once
+
+#include <vector>
+
+#include "core/core.hpp"
+
+namespace cbt {
+
+struct Difference {
+  std::vector<Cube> dnf;  // prime, irredundant; {} when the difference is empty
+  Formula formula;        // equivalent to dnf
+};
+
+struct Comparison {
+  Status status = Status::solved;  // of the first solve that did not end solved, else solved
+  std::string message;
+  Result plans, execution;  // each as solve() gives it under that semantics
+  Difference only_plans, only_execution;
+  double time_ms = 0;
+};
+
+// Both solves share options.timeout_ms (the second gets what the first left). Requires:
+// check(model, Semantics::compare) is empty.
+Comparison compare(const Model& model, const Options& options, Workspace& workspace);
+
+// Cubes whose disjunction is (a | ...) & !(b | ...): the sharp product (the pieces cut from one
+// cube of a are pairwise disjoint; pieces of overlapping cubes of a may overlap).
+// Throws TooLargeError past max_cubes cubes, TimeoutError past the deadline.
+std::vector<Cube> difference(const std::vector<Cube>& a, const std::vector<Cube>& b, const Deadline& deadline,
+                             std::uint64_t max_cubes);
+
+}  // namespace cbt
