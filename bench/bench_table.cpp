@@ -11,7 +11,10 @@
 // context.
 //
 //   cbtreq_bench [--quick] [--warm] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]
-//                [--only FAMILY-SUBSTRING]
+//                [--only FAMILY-SUBSTRING] [--semantics plans|execution]
+//
+// With --semantics execution every case is solved as one tick (the plans trees are valid
+// execution trees; the "random+dec" family adds decorators and thresholds).
 //
 // With --sweep N it prints instead, per random size, how seeds 1..N fare (see run_sweep).
 #include <cstdio>
@@ -49,6 +52,7 @@ struct Selection {
   bool quick = false;
   std::uint32_t seeds = 3;
   std::string only;
+  Semantics semantics = Semantics::plans;  // execution: the same trees, solved as one tick
 };
 
 // One solve to measure, as a child gets it on its command line.
@@ -58,6 +62,7 @@ struct Job {
   std::size_t summary_limit = 0;
   std::uint64_t timeout_ms = 0;
   bool warm = false;
+  Semantics semantics = Semantics::plans;
 };
 
 Measure measure(const Case& c, const Job& job) {
@@ -67,6 +72,7 @@ Measure measure(const Case& c, const Job& job) {
   o.timeout_ms = job.timeout_ms;
   o.max_cubes = 100'000;
   o.summary_limit = job.summary_limit;
+  o.semantics = job.semantics;
   Workspace ws;
   Result r = solve(m, o, ws);
   double ms = r.stats.time_ms;
@@ -107,6 +113,7 @@ std::vector<std::string> child_arguments(const Selection& s, const Job& job) {
   std::vector<std::string> a = {"cbtreq_bench", "--seeds", std::to_string(s.seeds)};
   if (s.quick) a.push_back("--quick");
   if (!s.only.empty()) a.insert(a.end(), {"--only", s.only});
+  a.insert(a.end(), {"--semantics", std::string(to_string(job.semantics))});
   a.insert(a.end(), {"--child", std::to_string(job.index), job.engine == Engine::qe ? "qe" : "allsat",
                      std::to_string(job.summary_limit), std::to_string(job.timeout_ms), job.warm ? "1" : "0"});
   return a;
@@ -196,6 +203,14 @@ std::vector<Case> cases(const Selection& sel) {
     cases.push_back({"deep", [d] { return bench::deep_tree(d, 64); }});
   for (std::size_t k : quick ? std::vector<std::size_t>{500} : std::vector<std::size_t>{500, 1000, 2000})
     cases.push_back({"large answer k=" + std::to_string(k), [k] { return bench::large_answer(k); }});
+  if (sel.semantics == Semantics::execution)
+    for (std::size_t n : quick ? std::vector<std::size_t>{100} : std::vector<std::size_t>{10, 100, 1000})
+      for (std::size_t c : {16, 64}) {
+        bench::RandomParams p = random_params(n, c);
+        p.decorator_share = 0.15;
+        p.parallel_share = 0.25;
+        cases.push_back({"random+dec s1", [p] { return bench::random_tree(1, p); }});
+      }
   if (!sel.only.empty())
     std::erase_if(cases, [&](const Case& c) { return c.family.find(sel.only) == std::string::npos; });
   return cases;
@@ -209,6 +224,7 @@ int run_child(const Selection& sel, char** args) {
   job.summary_limit = std::stoul(args[2]);
   job.timeout_ms = std::stoull(args[3]);
   job.warm = std::string(args[4]) == "1";
+  job.semantics = sel.semantics;
   std::vector<Case> all = cases(sel);
   if (job.index >= all.size()) return 2;
   std::cout << to_line(measure(all[job.index], job)) << std::flush;
@@ -225,9 +241,9 @@ int run_table(const Selection& sel, bool warm, std::uint64_t allsat_timeout, std
   for (std::size_t i = 0; i < all.size(); ++i) {
     const Case& c = all[i];
     Model m = c.make();
-    Measure a = run_in_child(sel, {i, Engine::allsat, defaults.summary_limit, allsat_timeout, warm});
-    Measure e = run_in_child(sel, {i, Engine::allsat, 0, allsat_timeout, warm});
-    Measure q = run_in_child(sel, {i, Engine::qe, 0, qe_timeout, false});
+    Measure a = run_in_child(sel, {i, Engine::allsat, defaults.summary_limit, allsat_timeout, warm, sel.semantics});
+    Measure e = run_in_child(sel, {i, Engine::allsat, 0, allsat_timeout, warm, sel.semantics});
+    Measure q = run_in_child(sel, {i, Engine::qe, 0, qe_timeout, false, sel.semantics});
     std::string path = (a.summarized ? "summaries (" : "enumeration (") + std::to_string(a.summary_pairs) + ")";
     std::printf("| %s | %zu | %zu | %u | %llu (%llu) | %s | %s | %.1f | %s | %s |\n", c.family.c_str(), m.nodes.size(),
                 m.conditions.size(), a.horizon, static_cast<unsigned long long>(a.cubes),
@@ -261,11 +277,14 @@ int main(int argc, char** argv) {
       sweep = static_cast<std::uint32_t>(std::stoul(argv[++i]));
     else if (a == "--only" && i + 1 < argc)
       sel.only = argv[++i];
+    else if (a == "--semantics" && i + 1 < argc && semantics_from_string(argv[i + 1]) &&
+             *semantics_from_string(argv[i + 1]) != Semantics::compare)
+      sel.semantics = *semantics_from_string(argv[++i]);
     else if (a == "--child" && i + 6 == argc)
       return run_child(sel, argv + i + 1);
     else {
       std::cerr << "usage: cbtreq_bench [--quick] [--warm] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]\n"
-                   "                    [--only FAMILY-SUBSTRING]\n"
+                   "                    [--only FAMILY-SUBSTRING] [--semantics plans|execution]\n"
                    "       cbtreq_bench --sweep N [--allsat-timeout-ms N]\n";
       return 2;
     }

@@ -124,6 +124,27 @@ class PlanReader {
   std::vector<ActionId> step_;
 };
 
+// The literals of `cube` (an implicant of R) in an unsat core of `s` against `refuted`.
+Cube shrunk(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr& refuted,
+            const Deadline& deadline, Stats& stats) {
+  if (cube.empty()) return cube;
+  z3::expr_vector assumptions(s.ctx());
+  for (Lit l : cube) assumptions.push_back(l.positive ? initial[static_cast<int>(l.cond)] : !initial[static_cast<int>(l.cond)]);
+  assumptions.push_back(refuted);
+  ++stats.solver_checks;
+  if (checked(s.check(assumptions), s, deadline) != z3::unsat)
+    throw std::logic_error("a tick's cube is not an implicant of R_exec");
+  const z3::expr_vector core = s.unsat_core();
+  Cube out;
+  for (std::size_t i = 0; i < cube.size(); ++i)
+    for (unsigned k = 0; k < core.size(); ++k)
+      if (z3::eq(core[static_cast<int>(k)], assumptions[static_cast<int>(i)])) {
+        out.push_back(cube[i]);
+        break;
+      }
+  return out;
+}
+
 }  // namespace
 
 std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadline& deadline, std::uint64_t max_cubes,
@@ -145,17 +166,24 @@ std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadl
 
 // The run from a model's initial state is the only one from it, and tick_from() tells which
 // initial literals it read: every state that agrees on them runs the same way, so they are a
-// cube of R_exec, again without a solver call.
+// cube of R_exec. Such cubes follow the tick's decisions (a fallback's k-th child succeeding
+// reads the k-1 failures before it), so there can be exponentially many of them where R has
+// few primes; the cube is therefore shrunk to an unsat core of it against !target first.
+// `goal` stands for the target: enumeration assumes it, the shrinking its negation. The
+// blocking clauses only remove states of R, so they never take part in a core against !goal.
 std::vector<Cube> enumerate_allsat_execution(z3::solver& kept, const Model& m, const Deadline& deadline,
                                              std::uint64_t max_cubes, Stats& stats) {
   z3::context& ctx = kept.ctx();
   ExecutionEncoding e = encode_execution(ctx, m);
-  stats.encoding_variables = m.conditions.size() + e.defined.size();
+  stats.encoding_variables = m.conditions.size() + e.defined.size() + 1;
   stats.encoding_assertions = e.definitions.size() + 1;
   SolverFor solver(kept, stats.encoding_variables);
   z3::solver& s = solver.get();
   s.add(e.definitions);
-  s.add(e.target);
+  const z3::expr goal = ctx.bool_const("target");
+  s.add(goal == e.target);
+  z3::expr_vector wanted(ctx);
+  wanted.push_back(goal);
   std::vector<bool> initial(m.conditions.size());
   return enumerate_cubes(
       s, e.initial,
@@ -163,9 +191,9 @@ std::vector<Cube> enumerate_allsat_execution(z3::solver& kept, const Model& m, c
         for (CondId c = 0; c < initial.size(); ++c) initial[c] = run.eval(e.initial[static_cast<int>(c)], true).is_true();
         TickRun tick = tick_from(m, initial);
         if (!tick.success) throw std::logic_error("a model of the execution circuit is a failing tick");
-        return tick.read;
+        return shrunk(s, e.initial, tick.read, !goal, deadline, stats);
       },
-      deadline, max_cubes, stats);
+      deadline, max_cubes, stats, &wanted);
 }
 
 }  // namespace cbt

@@ -17,13 +17,13 @@
 
 namespace cbt {
 
-// enumerate.cpp: while `s` has a model, `cube_of` turns it into a cube of R that the model
-// satisfies; the cube is kept and blocked over `initial` (the time-0 variable of each
-// condition). Returns the cubes, or {{}} as soon as a cube is empty (R is true). Throws
+// enumerate.cpp: while `s` has a model (under `assumptions`), `cube_of` turns it into a cube of
+// R that the model satisfies; the cube is kept and blocked over `initial` (the time-0 variable
+// of each condition). Returns the cubes, or {{}} as soon as a cube is empty (R is true). Throws
 // TooLargeError past max_cubes, TimeoutError past the deadline.
 std::vector<Cube> enumerate_cubes(z3::solver& s, const z3::expr_vector& initial,
                                   const std::function<Cube(const z3::model&)>& cube_of, const Deadline& deadline,
-                                  std::uint64_t max_cubes, Stats& stats);
+                                  std::uint64_t max_cubes, Stats& stats, const z3::expr_vector* assumptions = nullptr);
 
 // enumerate.cpp: the error of a result with more than max_cubes cubes (before minimization).
 TooLargeError too_many_cubes(std::uint64_t max_cubes);
