@@ -1,5 +1,6 @@
 // libFuzzer harness: reader, model checks and solve with a small budget, then the rendered
-// answer. Every accepted document must be solved (or time out, or be too large) and render to
+// answer (both answers and their differences under "semantics": "compare"). Every accepted
+// document must be solved (or time out, or be too large) and render to
 // valid JSON whose DNF agrees with its formula on a few states.
 #include <cstddef>
 #include <cstdint>
@@ -24,6 +25,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   req.options.engine = cbt::Engine::allsat;  // qe runs in a child process, out of reach here
   req.options.timeout_ms = 50;
   req.options.max_cubes = 2'000;
+  if (req.options.semantics == cbt::Semantics::compare) {
+    cbt::Workspace ws;
+    const cbt::Comparison c = cbt::compare(req.model, req.options, ws);
+    if (c.status == cbt::Status::solved && !nlohmann::json::accept(cbt::api::render_comparison(req, c).dump()))
+      __builtin_trap();
+    return 0;
+  }
   cbt::Result res = cbt::solve(req.model, req.options);
   if (res.status != cbt::Status::solved) {
     if (!nlohmann::json::accept(cbt::api::to_body(cbt::api::problem_for(res)))) __builtin_trap();
