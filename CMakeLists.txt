@@ -81,6 +81,8 @@ add_library(cbtcore STATIC
   core/pair_algebra.cpp
   core/node_summary.cpp
   core/walk.cpp
+  core/execution_summary.cpp
+  core/execution_walk.cpp
   core/compare.cpp
   core/solve.cpp)
 target_include_directories(cbtcore PUBLIC ${CMAKE_SOURCE_DIR})

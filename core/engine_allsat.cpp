@@ -124,27 +124,6 @@ class PlanReader {
   std::vector<ActionId> step_;
 };
 
-// The literals of `cube` (an implicant of R) in an unsat core of `s` against `refuted`.
-Cube shrunk(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr& refuted,
-            const Deadline& deadline, Stats& stats) {
-  if (cube.empty()) return cube;
-  z3::expr_vector assumptions(s.ctx());
-  for (Lit l : cube) assumptions.push_back(l.positive ? initial[static_cast<int>(l.cond)] : !initial[static_cast<int>(l.cond)]);
-  assumptions.push_back(refuted);
-  ++stats.solver_checks;
-  if (checked(s.check(assumptions), s, deadline) != z3::unsat)
-    throw std::logic_error("a tick's cube is not an implicant of R_exec");
-  const z3::expr_vector core = s.unsat_core();
-  Cube out;
-  for (std::size_t i = 0; i < cube.size(); ++i)
-    for (unsigned k = 0; k < core.size(); ++k)
-      if (z3::eq(core[static_cast<int>(k)], assumptions[static_cast<int>(i)])) {
-        out.push_back(cube[i]);
-        break;
-      }
-  return out;
-}
-
 }  // namespace
 
 std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadline& deadline, std::uint64_t max_cubes,
@@ -168,7 +147,7 @@ std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadl
 // initial literals it read: every state that agrees on them runs the same way, so they are a
 // cube of R_exec. Such cubes follow the tick's decisions (a fallback's k-th child succeeding
 // reads the k-1 failures before it), so there can be exponentially many of them where R has
-// few primes; the cube is therefore shrunk to an unsat core of it against !target first.
+// few primes; the cube is therefore shrunk to a prime implicant against !target first.
 // `goal` stands for the target: enumeration assumes it, the shrinking its negation. The
 // blocking clauses only remove states of R, so they never take part in a core against !goal.
 std::vector<Cube> enumerate_allsat_execution(z3::solver& kept, const Model& m, const Deadline& deadline,
@@ -191,7 +170,8 @@ std::vector<Cube> enumerate_allsat_execution(z3::solver& kept, const Model& m, c
         for (CondId c = 0; c < initial.size(); ++c) initial[c] = run.eval(e.initial[static_cast<int>(c)], true).is_true();
         TickRun tick = tick_from(m, initial);
         if (!tick.success) throw std::logic_error("a model of the execution circuit is a failing tick");
-        return shrunk(s, e.initial, tick.read, !goal, deadline, stats);
+        const z3::expr failing = !goal;
+        return prime_implicant(s, e.initial, tick.read, &failing, deadline, stats);
       },
       deadline, max_cubes, stats, &wanted);
 }

@@ -6,10 +6,9 @@
 // it overruns its budget many times over; qe2 stops close to it. qe2 can throw "formula is not
 // hoistable"; then the engine retries with qe, whose budget is only approximate.
 // qe on Booleans case-splits naively, so this engine is exponential long before allsat is.
-// The quantifier-free result is then covered by cubes: each model of it is shrunk to an
-// implicant with an unsat core against its negation, and blocked.
+// The quantifier-free result is then covered by cubes: each model of it is shrunk to a prime
+// implicant against its negation (an unsat core, then literal by literal), and blocked.
 #include <algorithm>
-#include <unordered_map>
 #include <unordered_set>
 
 #include "core/encode.hpp"
@@ -45,7 +44,7 @@ z3::expr eliminate(z3::context& ctx, const z3::expr& formula, const Deadline& de
 }
 
 // R = exists bound . body over `initial`, eliminated, then covered by cubes: a model of R,
-// shrunk to an implicant via a core against !R, blocked.
+// shrunk to a prime implicant against !R, blocked.
 std::vector<Cube> eliminate_and_cover(z3::context& ctx, const z3::expr_vector& initial, const z3::expr_vector& bound,
                                       const z3::expr& body, const Deadline& deadline, std::uint64_t max_cubes,
                                       Stats& stats) {
@@ -58,22 +57,10 @@ std::vector<Cube> eliminate_and_cover(z3::context& ctx, const z3::expr_vector& i
   return enumerate_cubes(
       pos, initial,
       [&](const z3::model& mdl) {
-        z3::expr_vector assumptions(ctx);
-        std::unordered_map<unsigned, Lit> by_id;
-        for (CondId c = 0; c < initial.size(); ++c) {
-          bool value = mdl.eval(initial[static_cast<int>(c)], true).is_true();
-          z3::expr a = value ? initial[static_cast<int>(c)] : !initial[static_cast<int>(c)];
-          assumptions.push_back(a);
-          by_id.emplace(a.id(), Lit{c, value});
-        }
-        ++stats.solver_checks;
-        if (checked(neg.check(assumptions), neg, deadline) != z3::unsat)
-          throw std::logic_error("a model of R is not an implicant of R");
-        z3::expr_vector core = neg.unsat_core();
-        Cube cube;
-        for (unsigned j = 0; j < core.size(); ++j) cube.push_back(by_id.at(core[static_cast<int>(j)].id()));
-        std::sort(cube.begin(), cube.end());
-        return cube;
+        Cube model;
+        for (CondId c = 0; c < initial.size(); ++c)
+          model.push_back({c, mdl.eval(initial[static_cast<int>(c)], true).is_true()});
+        return prime_implicant(neg, initial, model, nullptr, deadline, stats);
       },
       deadline, max_cubes, stats);
 }

@@ -1,7 +1,52 @@
-// The blocking loop both engines share (see enumerate_cubes in internal.hpp).
+// The blocking loop both engines share, and the shrinking of their cubes (internal.hpp).
 #include "core/internal.hpp"
 
 namespace cbt {
+namespace {
+
+// The literals of `cube` in the unsat core of `s` under them and `refuted`, in cube order;
+// nullopt when that is satisfiable. Skips cube[skip].
+std::optional<Cube> refuted_core(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, std::size_t skip,
+                                 const z3::expr* refuted, const Deadline& deadline, Stats& stats) {
+  z3::expr_vector assumptions(s.ctx());
+  std::vector<std::size_t> of;  // assumption -> index in cube
+  for (std::size_t i = 0; i < cube.size(); ++i) {
+    if (i == skip) continue;
+    const z3::expr v = initial[static_cast<int>(cube[i].cond)];
+    assumptions.push_back(cube[i].positive ? v : !v);
+    of.push_back(i);
+  }
+  if (refuted) assumptions.push_back(*refuted);
+  ++stats.solver_checks;
+  if (checked(s.check(assumptions), s, deadline) != z3::unsat) return std::nullopt;
+  const z3::expr_vector core = s.unsat_core();
+  std::vector<bool> in(cube.size(), false);
+  for (unsigned k = 0; k < core.size(); ++k)
+    for (unsigned a = 0; a < of.size(); ++a)
+      if (z3::eq(core[static_cast<int>(k)], assumptions[static_cast<int>(a)])) in[of[a]] = true;
+  Cube out;
+  for (std::size_t i = 0; i < cube.size(); ++i)
+    if (in[i]) out.push_back(cube[i]);
+  return out;
+}
+
+}  // namespace
+
+Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr* refuted,
+                     const Deadline& deadline, Stats& stats) {
+  std::optional<Cube> out = refuted_core(s, initial, cube, cube.size(), refuted, deadline, stats);
+  if (!out) throw std::logic_error("a cube the engine found is not an implicant of R");
+  // A literal found necessary stays necessary in every smaller implicant, so each core keeps
+  // out[0..i) and drops out[i]: out[i] is the next literal to try.
+  for (std::size_t i = 0; i < out->size();) {
+    std::optional<Cube> smaller = refuted_core(s, initial, *out, i, refuted, deadline, stats);
+    if (smaller)
+      out = std::move(smaller);
+    else
+      ++i;
+  }
+  return std::move(*out);
+}
 
 TooLargeError too_many_cubes(std::uint64_t max_cubes) {
   return TooLargeError("the requirements need more than " + std::to_string(max_cubes) + " cubes (max_cubes)");

@@ -25,6 +25,13 @@ std::vector<Cube> enumerate_cubes(z3::solver& s, const z3::expr_vector& initial,
                                   const std::function<Cube(const z3::model&)>& cube_of, const Deadline& deadline,
                                   std::uint64_t max_cubes, Stats& stats, const z3::expr_vector* assumptions = nullptr);
 
+// enumerate.cpp: a prime implicant of R inside `cube` (an implicant of it), where `s` holds
+// the negation of R under the assumption `refuted` (if given): an unsat core of the cube,
+// then each literal left dropped while the rest still refutes. Throws std::logic_error when
+// `cube` is not an implicant.
+Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr* refuted,
+                     const Deadline& deadline, Stats& stats);
+
 // enumerate.cpp: the error of a result with more than max_cubes cubes (before minimization).
 TooLargeError too_many_cubes(std::uint64_t max_cubes);
 
@@ -36,12 +43,12 @@ std::vector<Cube> enumerate_allsat(z3::solver& s, const Model& model, const Dead
 std::vector<Cube> enumerate_allsat_execution(z3::solver& s, const Model& model, const Deadline& deadline,
                                              std::uint64_t max_cubes, Stats& stats);
 
-// summaries.cpp: R from per-node summaries composed up the tree and, above the nodes whose
-// summary grew too large, requirements carried back from the goal, without a solver. Returns
-// nullopt when a set of those requirements would hold more than `limit` rows (then
-// enumeration has to run).
-std::optional<std::vector<Cube>> summarize(const Model& model, const Deadline& deadline, std::size_t limit,
-                                           Stats& stats);
+// walk.cpp: R from per-node summaries composed up the tree and, above the nodes whose
+// summary grew too large, requirements carried back from the goal, without a solver, under
+// the plans or the execution semantics. Returns nullopt when a set of those requirements
+// would hold more than `limit` rows (then enumeration has to run).
+std::optional<std::vector<Cube>> summarize(const Model& model, Semantics semantics, const Deadline& deadline,
+                                           std::size_t limit, Stats& stats);
 
 // engine_qe.cpp: Z3's quantifier elimination over the paper form, then a cube cover of the
 // quantifier-free result.

@@ -35,28 +35,32 @@ Cube SummaryVariables::cube_of(const Word* r) const {
   return c;
 }
 
-std::vector<Word> live_out(const Model& m, const SummaryVariables& vars) {
+std::vector<Word> live_out(const Model& m, const SummaryVariables& vars, Semantics semantics) {
+  const bool execution = semantics == Semantics::execution;
   const std::size_t n = m.nodes.size(), w = vars.words();
-  // reads[id]: every variable a plan of node id may read
+  // reads[id]: every variable a plan or tick of node id may read
   std::vector<Word> reads(n * w, 0), live(n * w, 0), after(w);
   auto mark = [&](std::vector<Word>& v, std::size_t node, Lit l) { set_bit(&v[node * w], vars.bit(l.cond)); };
+  auto add = [&](Word* into, NodeId c) {
+    for (std::size_t k = 0; k < w; ++k) into[k] |= reads[c * w + k];
+  };
   for (std::size_t id = n; id-- > 0;) {
     const Node& node = m.nodes[id];
     if (node.type == NodeType::condition) mark(reads, id, node.lit);
     if (node.type == NodeType::action)
       for (Lit l : m.actions[node.action].pre) mark(reads, id, l);
-    for (NodeId c : node.children)
-      for (std::size_t k = 0; k < w; ++k) reads[id * w + k] |= reads[c * w + k];
+    for (NodeId c : node.children) add(&reads[id * w], c);
   }
   for (Lit l : m.goal) mark(live, 0, l);
   for (std::size_t id = 0; id < n; ++id) {
     const Node& node = m.nodes[id];
     std::copy_n(&live[id * w], w, after.begin());
+    const bool ticked_again = (node.type == NodeType::repeat || node.type == NodeType::retry) && node.count > 1;
     for (std::size_t j = node.children.size(); j-- > 0;) {
       const NodeId c = node.children[j];
       std::copy_n(after.begin(), w, &live[c * w]);
-      if (node.type == NodeType::sequence)
-        for (std::size_t k = 0; k < w; ++k) after[k] |= reads[c * w + k];
+      if (ticked_again) add(&live[c * w], c);
+      if (execution || node.type == NodeType::sequence) add(after.data(), c);
     }
   }
   return live;
@@ -91,14 +95,8 @@ PairSet leaf_summary(const Model& m, NodeId id, const SummaryVariables& vars, co
 
 std::optional<PairSet> fallback_summary(const Node& node, const Summaries& summary, PairAlgebra& algebra) {
   PairSet out(algebra.words());
-  for (NodeId c : node.children) {
-    const PairSet& s = *summary[c];
-    for (std::size_t i = 0; i < s.rows(); ++i) {
-      algebra.tick(8 * algebra.words());
-      if (s.alive(i)) out.insert(s.row(i));
-    }
-    if (algebra.too_big(out)) return std::nullopt;
-  }
+  for (NodeId c : node.children)
+    if (!algebra.absorb(out, *summary[c])) return std::nullopt;
   return algebra.reduced(std::move(out));
 }
 
@@ -130,23 +128,9 @@ std::optional<PairSet> node_summary(const Model& m, NodeId id, const SummaryVari
 
 std::optional<Summaries> summarize_nodes(const Model& m, const SummaryVariables& vars, const std::vector<Word>& live,
                                          PairAlgebra& algebra) {
-  Summaries summary(m.nodes.size());
-  std::size_t held = 0;  // bytes of the summaries kept: the children of nodes that got none
-  for (std::size_t id = m.nodes.size(); id-- > 0;) {
-    algebra.check_deadline();  // a node's summary is small work, but there may be 100,000
-    const Node& node = m.nodes[id];
-    if (!std::all_of(node.children.begin(), node.children.end(), [&](NodeId c) { return summary[c].has_value(); }))
-      continue;
-    summary[id] = node_summary(m, static_cast<NodeId>(id), vars, live, summary, algebra);
-    if (!summary[id]) continue;
-    held += summary[id]->bytes();
-    for (NodeId c : node.children) {
-      held -= summary[c]->bytes();
-      summary[c].reset();
-    }
-    if (held > kMaxHeldSummaryBytes) return std::nullopt;
-  }
-  return summary;
+  return summarize_bottom_up<PairSet>(m, algebra, [&](NodeId id, const Summaries& summary) {
+    return node_summary(m, id, vars, live, summary, algebra);
+  });
 }
 
 }  // namespace cbt

@@ -18,12 +18,14 @@
 //    nobody looks at do not split pairs.
 #pragma once
 
+#include <algorithm>
 #include <optional>
 #include <unordered_map>
 #include <vector>
 
 #include "core/bits.hpp"
 #include "core/model.hpp"
+#include "core/options.hpp"
 #include "core/pair_algebra.hpp"
 #include "core/pair_set.hpp"
 
@@ -45,8 +47,10 @@ class SummaryVariables {
   std::size_t w_ = 1;
 };
 
-// live[id * W .. id * W + W): the variables some node may read after node id ends.
-std::vector<Word> live_out(const Model& m, const SummaryVariables& vars);
+// live[id * W .. id * W + W): the variables some node may read after node id ends. Under the
+// plans semantics only the later siblings in a sequence run after a node; under the execution
+// semantics every later sibling may be ticked, and the child of a repeat or retry again.
+std::vector<Word> live_out(const Model& m, const SummaryVariables& vars, Semantics semantics = Semantics::plans);
 
 // The summaries the backward walk needs, children first: summary[id] for every node whose
 // summary stayed within the algebra's limit and whose parent's did not (the root's, when the
@@ -55,5 +59,29 @@ std::vector<Word> live_out(const Model& m, const SummaryVariables& vars);
 inline constexpr std::size_t kMaxHeldSummaryBytes = std::size_t(256) << 20;
 std::optional<std::vector<std::optional<PairSet>>> summarize_nodes(const Model& m, const SummaryVariables& vars,
                                                                    const std::vector<Word>& live, PairAlgebra& algebra);
+
+// The loop of summarize_nodes(), for either semantics' Summary (which has bytes()):
+// summarize(id, summaries) gives node id's summary from its children's, or nullopt.
+template <class Summary, class Summarize>
+std::optional<std::vector<std::optional<Summary>>> summarize_bottom_up(const Model& m, const PairAlgebra& algebra,
+                                                                       Summarize summarize) {
+  std::vector<std::optional<Summary>> summary(m.nodes.size());
+  std::size_t held = 0;  // bytes of the summaries kept: the children of nodes that got none
+  for (std::size_t id = m.nodes.size(); id-- > 0;) {
+    algebra.check_deadline();  // a node's summary is small work, but there may be 100,000
+    const Node& node = m.nodes[id];
+    if (!std::all_of(node.children.begin(), node.children.end(), [&](NodeId c) { return summary[c].has_value(); }))
+      continue;
+    summary[id] = summarize(static_cast<NodeId>(id), summary);
+    if (!summary[id]) continue;
+    held += summary[id]->bytes();
+    for (NodeId c : node.children) {
+      held -= summary[c]->bytes();
+      summary[c].reset();
+    }
+    if (held > kMaxHeldSummaryBytes) return std::nullopt;
+  }
+  return summary;
+}
 
 }  // namespace cbt

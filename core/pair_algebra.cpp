@@ -48,21 +48,34 @@ std::optional<PairSet> PairAlgebra::compose(const PairSet& a, const PairSet& b, 
 }
 
 std::optional<PairSet> PairAlgebra::projected(const PairSet& s, const PairSet& after) {
-  std::vector<Word> read(w_, 0), row(4 * w_);
+  std::vector<Word> read(w_, 0);
   for (std::size_t i = 0; i < after.rows(); ++i) {
     tick(2 * w_);
     if (after.alive(i))
       for (std::size_t k = 0; k < w_; ++k) read[k] |= after.row(i)[k] | after.row(i)[w_ + k];
   }
+  return restricted(s, read.data());
+}
+
+std::optional<PairSet> PairAlgebra::restricted(const PairSet& s, const Word* read) {
+  std::vector<Word> row(4 * w_);
   PairSet out(w_);
   for (std::size_t i = 0; i < s.rows(); ++i) {
     tick(12 * w_);
     if (!s.alive(i)) continue;
     std::copy_n(s.row(i), 4 * w_, row.begin());
-    normalize(row.data(), read.data());
+    normalize(row.data(), read);
     out.insert(row.data());
   }
   return reduced(std::move(out));
+}
+
+bool PairAlgebra::absorb(PairSet& into, const PairSet& from) {
+  for (std::size_t i = 0; i < from.rows(); ++i) {
+    tick(8 * w_);
+    if (from.alive(i)) into.insert(from.row(i));
+  }
+  return !too_big(into);
 }
 
 void PairAlgebra::tick(std::size_t words) {
@@ -95,6 +108,10 @@ void PairAlgebra::merge(PairSet& s) {
   std::vector<std::size_t> work(s.rows());
   std::iota(work.begin(), work.end(), std::size_t(0));
   partner_.resize(4 * w_);
+  // a partner has as many literals in r: a row alone with its count has none
+  same_size_.assign(64 * 2 * w_ + 1, 0);
+  for (std::size_t i = 0; i < s.rows(); ++i)
+    if (s.alive(i)) ++same_size_[count_bits(s.row(i), 2 * w_)];
   while (!work.empty()) {
     const std::size_t i = work.back();
     work.pop_back();
@@ -108,6 +125,8 @@ void PairAlgebra::merge(PairSet& s) {
 // (npos when none merged, or when the merged pair was there already).
 std::size_t PairAlgebra::merge_once(PairSet& s, std::size_t i) {
   const Word* x = s.row(i);
+  const std::size_t size = count_bits(x, 2 * w_);
+  if (same_size_[size] < 2) return PairSet::npos;
   for (std::size_t k = 0; k < 2 * w_; ++k)
     for (Word bits = x[k]; bits; bits &= bits - 1) {
       tick(12 * w_);  // a copy and up to two lookups of a row
@@ -121,7 +140,10 @@ std::size_t PairAlgebra::merge_once(PairSet& s, std::size_t i) {
       merged[w_ + k % w_] &= ~v;
       s.erase(i);
       s.erase(j);
-      return s.insert(merged.data()) ? s.rows() - 1 : PairSet::npos;
+      same_size_[size] -= 2;
+      if (!s.insert(merged.data())) return PairSet::npos;
+      ++same_size_[size - 1];
+      return s.rows() - 1;
     }
   return PairSet::npos;
 }

@@ -35,6 +35,10 @@ class PairAlgebra {
   // front of `after` it means the same, and pairs that differed only in effects nothing reads
   // any more merge.
   std::optional<PairSet> projected(const PairSet& s, const PairSet& after);
+  // s with its effects cut down to the variables of `read` (a bit set of W words), reduced.
+  std::optional<PairSet> restricted(const PairSet& s, const Word* read);
+  // Adds the pairs of `from` to `into`; false when `into` is then too_big().
+  bool absorb(PairSet& into, const PairSet& from);
   // s reduced, or nullopt when it holds more than the limit even so.
   std::optional<PairSet> reduced(PairSet s);
   // Whether a set being built is past the raw limit (or kMaxSummaryBytes).
@@ -42,6 +46,7 @@ class PairAlgebra {
   // Counts `words` of work; every kCheckWords of them, throws TimeoutError past the deadline.
   void tick(std::size_t words);
   void check_deadline() const { deadline_.throw_if_expired(); }
+  const Deadline& deadline() const { return deadline_; }
 
  private:
   void merge(PairSet& s);
@@ -69,6 +74,7 @@ class PairAlgebra {
   std::size_t limit_ = 0;
   std::size_t work_ = 0, next_check_ = 0;  // words touched, and when to look at the clock next
   std::vector<Word> partner_;              // merge's scratch row
+  std::vector<std::uint32_t> same_size_;   // merge: live rows by the number of literals of r
   std::vector<int> sizes_;                 // drop_subsumed: literals of each row's r
   // drop_subsumed's index, kept between calls: literal -> uses in a group, pairs filed under it.
   std::vector<std::uint32_t> frequency_;

@@ -26,6 +26,24 @@ bool PairSet::insert(const Word* r) {
   return true;
 }
 
+void PairSet::erase(std::size_t i) {
+  if (!alive_[i]) return;
+  alive_[i] = false;
+  --live_;
+  std::size_t hole = hashes_[i] & mask();
+  while (slots_[hole] != i + 1) hole = (hole + 1) & mask();
+  // Backward shift: a later entry of the probe run moves into the hole unless its home slot
+  // lies cyclically in (hole, j], where a lookup would stop at the hole before reaching it.
+  for (std::size_t j = (hole + 1) & mask(); slots_[j] != 0; j = (j + 1) & mask()) {
+    const std::size_t home = hashes_[slots_[j] - 1] & mask();
+    const bool stays = hole < j ? (home > hole && home <= j) : (home > hole || home <= j);
+    if (stays) continue;
+    slots_[hole] = slots_[j];
+    hole = j;
+  }
+  slots_[hole] = 0;
+}
+
 // Every nonzero word is mixed in fully (splitmix64's finalizer): rows differ in a bit or two of
 // a wide row, and a multiply alone leaves high bits out of the slot index.
 std::uint64_t PairSet::hash(const Word* r) const {
@@ -49,6 +67,20 @@ void PairSet::place(std::size_t i) {
 void PairSet::rehash() {
   slots_.assign(std::max<std::size_t>(16, 2 * std::bit_ceil(2 * (rows() + 1))), 0);
   for (std::size_t i = 0; i < rows(); ++i) place(i);
+}
+
+PairSet identity(std::size_t w) {
+  PairSet s(w);
+  const std::vector<Word> row(4 * w, 0);
+  s.insert(row.data());
+  return s;
+}
+
+bool same_pairs(const PairSet& a, const PairSet& b) {
+  if (a.live() != b.live()) return false;
+  for (std::size_t i = 0; i < a.rows(); ++i)
+    if (a.alive(i) && b.find(a.row(i)) == PairSet::npos) return false;
+  return true;
 }
 
 }  // namespace cbt

@@ -1,7 +1,8 @@
 // A set of summary pairs (r, e) (core/node_summary.hpp) as rows of 4W words: the bit cube r
 // (words 0..2W-1, core/bits.hpp), then the bit cube e (2W..4W-1). Rows are appended, erased by
-// a flag, and found by content through open addressing; row indices stay valid until the set
-// is copied into a new one.
+// a flag, and found by content through open addressing with linear probing (an erased row
+// leaves its slot by backward shifting); row indices stay valid until the set is copied into
+// a new one.
 #pragma once
 
 #include <cstdint>
@@ -24,10 +25,7 @@ class PairSet {
 
   std::size_t find(const Word* r) const;  // a live row equal to r, or npos
   bool insert(const Word* r);             // adds r unless an equal live row exists; true when added
-  void erase(std::size_t i) {
-    if (alive_[i]) --live_;
-    alive_[i] = false;
-  }
+  void erase(std::size_t i);  // its slot is freed, so erased rows never lengthen a lookup
   std::size_t bytes() const {
     return (bits_.capacity() + hashes_.capacity()) * sizeof(Word) + slots_.capacity() * 4 + alive_.capacity() / 8;
   }
@@ -45,5 +43,11 @@ class PairSet {
   std::vector<std::uint32_t> slots_;  // row index + 1, 0 empty
   std::size_t live_ = 0;
 };
+
+// The set of one pair that requires nothing and writes nothing (over w words).
+PairSet identity(std::size_t w);
+
+// Whether a and b hold the same live rows.
+bool same_pairs(const PairSet& a, const PairSet& b);
 
 }  // namespace cbt

@@ -77,9 +77,10 @@ namespace {
 std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspace& workspace, const Deadline& deadline,
                              Stats& stats) {
   const bool execution = options.semantics == Semantics::execution;
-  if (options.engine == Engine::allsat && options.summary_limit > 0 && !execution) {
+  if (options.engine == Engine::allsat && options.summary_limit > 0) {
     stats.path = Path::summaries;
-    if (auto cubes = summarize(model, deadline, options.summary_limit, stats)) return std::move(*cubes);
+    if (auto cubes = summarize(model, options.semantics, deadline, options.summary_limit, stats))
+      return std::move(*cubes);
   }
   stats.path = options.engine == Engine::qe ? Path::elimination : Path::enumeration;
   z3::context& ctx = workspace.context();

@@ -12,7 +12,7 @@
 #include <algorithm>
 
 #include "core/internal.hpp"
-#include "core/node_summary.hpp"
+#include "core/execution_summary.hpp"
 
 namespace cbt {
 namespace {
@@ -76,9 +76,7 @@ class Walk {
       f.acc = std::move(*result_);
       return true;
     }
-    for (std::size_t i = 0; i < result_->rows(); ++i)
-      if (result_->alive(i)) f.acc.insert(result_->row(i));
-    return !algebra_.too_big(f.acc);
+    return algebra_.absorb(f.acc, *result_);
   }
 
   const Model& m_;
@@ -96,25 +94,38 @@ constexpr std::size_t kMaxLivenessWords = 4'000'000;
 // requirements of one, so past this size the walk is the cheaper way (bench/RESULTS.md, the
 // "node limit" row).
 constexpr std::size_t kNodeLimit = 4096;
+// Under the execution semantics a fallback's summary holds the states from which all its
+// children fail, a product that grows with every child, while the walk through a fallback of
+// guarded branches stays linear (core/execution_walk.cpp): the walk takes over sooner
+// (bench/RESULTS.md, "Execution semantics by summaries").
+constexpr std::size_t kExecutionNodeLimit = 256;
 
 }  // namespace
 
-std::optional<std::vector<Cube>> summarize(const Model& model, const Deadline& deadline, std::size_t limit,
-                                           Stats& stats) {
+std::optional<std::vector<Cube>> summarize(const Model& model, Semantics semantics, const Deadline& deadline,
+                                           std::size_t limit, Stats& stats) {
   const SummaryVariables vars(model);
   const std::size_t w = vars.words();
   if (model.nodes.size() * w > kMaxLivenessWords) return std::nullopt;
-  const std::vector<Word> live = live_out(model, vars);
-  PairAlgebra algebra(w, deadline, stats);
-  algebra.set_limit(std::min(limit, kNodeLimit));
-  std::optional<Summaries> summary = summarize_nodes(model, vars, live, algebra);
-  if (!summary) return std::nullopt;
   PairSet goal(w);
   std::vector<Word> g(4 * w, 0);
   if (!vars.set(g.data(), 0, model.goal)) return std::vector<Cube>{};
   goal.insert(g.data());
-  algebra.set_limit(limit);
-  std::optional<PairSet> root = Walk(model, *summary, algebra).requirements(std::move(goal));
+  const std::vector<Word> live = live_out(model, vars, semantics);
+  PairAlgebra algebra(w, deadline, stats);
+  algebra.set_limit(std::min(limit, semantics == Semantics::execution ? kExecutionNodeLimit : kNodeLimit));
+  std::optional<PairSet> root;
+  if (semantics == Semantics::execution) {
+    std::optional<std::vector<std::optional<Outcomes>>> summary = summarize_ticks(model, vars, live, algebra);
+    if (!summary) return std::nullopt;
+    algebra.set_limit(limit);
+    root = tick_requirements(model, *summary, algebra, std::move(goal));
+  } else {
+    std::optional<Summaries> summary = summarize_nodes(model, vars, live, algebra);
+    if (!summary) return std::nullopt;
+    algebra.set_limit(limit);
+    root = Walk(model, *summary, algebra).requirements(std::move(goal));
+  }
   if (!root) return std::nullopt;
   std::vector<Cube> cubes;
   for (std::size_t i = 0; i < root->rows(); ++i)

@@ -53,7 +53,7 @@ inline void expect_exact(const Model& m, const Result& res, const std::vector<bo
 // The method named (see every_method) against the simulator on the first `trees` of 500 small
 // random trees; one test per method, so ctest spreads them over the cores. Under the execution
 // semantics the trees have decorators and parallels of subtrees with thresholds, and the truth
-// is the tick simulator's; allsat takes the enumeration path there (no summaries yet).
+// is the tick simulator's.
 inline void method_equals_the_simulator(const std::string& name, std::uint32_t trees,
                                         Semantics semantics = Semantics::plans) {
   const bool execution = semantics == Semantics::execution;
@@ -76,7 +76,7 @@ inline void method_equals_the_simulator(const std::string& name, std::uint32_t t
       if (method.name != name) continue;
       Result res = solve(m, method.options);
       // these summaries stay far below the limit
-      EXPECT_EQ(to_string(res.stats.path), execution && name == "summaries" ? "enumeration" : method.name);
+      EXPECT_EQ(to_string(res.stats.path), method.name);
       expect_exact(m, res, truth, "tree " + std::to_string(i) + " " + method.name);
       if (::testing::Test::HasFatalFailure()) return;
       ++solved;

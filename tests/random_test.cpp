@@ -1,6 +1,7 @@
 // Every method (summaries, enumeration, qe) against the brute-force simulator on seeded random trees, and the shape of
 // the answer: every cube prime, the cover irredundant, the formula equivalent to the DNF.
 #include "bench/generators.hpp"
+#include "core/execution_summary.hpp"
 #include "tests/exactness.hpp"
 #include "tests/support.hpp"
 
@@ -13,6 +14,9 @@ TEST(Random, EnumerationEqualsTheSimulatorOn500Trees) { method_equals_the_simula
 TEST(Random, EliminationEqualsTheSimulatorOn100Trees) { method_equals_the_simulator("elimination", 100); }
 
 // The execution semantics: trees with decorators and thresholds against the tick simulator.
+TEST(RandomExecution, SummariesEqualTheTickSimulatorOn500Trees) {
+  method_equals_the_simulator("summaries", 500, Semantics::execution);
+}
 TEST(RandomExecution, EnumerationEqualsTheTickSimulatorOn500Trees) {
   method_equals_the_simulator("enumeration", 500, Semantics::execution);
 }
@@ -111,6 +115,88 @@ TEST(Random, SmallSummaryLimitStaysExact) {
     if (HasFatalFailure()) return;
   }
   EXPECT_GT(walked, 15);  // 26 of these 60 at limit 2 when written
+}
+
+// The i-th of 300 execution trees of 10 to 69 nodes over 8 conditions, with decorators and
+// parallels of subtrees.
+Model larger_execution_tree(std::uint32_t i) {
+  bench::RandomParams p;
+  p.conditions = 8;
+  p.actions = 6;
+  p.nodes = 10 + i % 60;
+  p.max_children = 4;
+  p.parallel_share = 0.3;
+  p.decorator_share = 0.3;
+  return bench::random_tree(1207 + i, p);
+}
+
+// R_exec by the walk alone above nodes whose summary passed `node_limit` pairs (the walk's own
+// sets may hold up to 100,000); true when the root had no summary of its own.
+struct Walked {
+  std::vector<Cube> cubes;
+  bool walked = false;
+};
+std::optional<Walked> walk_ticks(const Model& m, std::size_t node_limit) {
+  Deadline deadline{std::chrono::milliseconds(60'000)};
+  Stats stats;
+  const SummaryVariables vars(m);
+  PairAlgebra algebra(vars.words(), deadline, stats);
+  algebra.set_limit(node_limit);
+  auto summary = summarize_ticks(m, vars, live_out(m, vars, Semantics::execution), algebra);
+  if (!summary) return std::nullopt;
+  PairSet goal(vars.words());
+  std::vector<Word> g(4 * vars.words(), 0);
+  if (!vars.set(g.data(), 0, m.goal)) return Walked{};
+  goal.insert(g.data());
+  algebra.set_limit(100'000);
+  std::optional<PairSet> root = tick_requirements(m, *summary, algebra, std::move(goal));
+  if (!root) return std::nullopt;
+  Walked out;
+  out.walked = !(*summary)[0];
+  for (std::size_t i = 0; i < root->rows(); ++i)
+    if (root->alive(i)) out.cubes.push_back(vars.cube_of(root->row(i)));
+  return out;
+}
+
+// Node limits of 1, 2 and 4 pairs leave most inner nodes to the walk: every frame kind
+// (chains, decorators, parallels with thresholds) carries the requirements back, and their
+// union must be R_exec exactly.
+TEST(RandomExecution, TheWalkEqualsTheTickSimulator) {
+  int walked = 0, tried = 0;
+  for (std::uint32_t i = 0; i < 300; ++i) {
+    const Model m = larger_execution_tree(i);
+    const std::vector<bool> truth = simulate_ticks(m);
+    for (const std::size_t limit : {1, 2, 4}) {
+      std::optional<Walked> w = walk_ticks(m, limit);
+      ASSERT_TRUE(w) << "tree " << i << " limit " << limit << ": the walk gave up";
+      ++tried;
+      walked += w->walked;
+      for (std::uint64_t s = 0; s < truth.size(); ++s)
+        ASSERT_EQ(evaluate(w->cubes, state_of(s, m.conditions.size())), truth[s])
+            << "tree " << i << " limit " << limit << " state " << s;
+    }
+  }
+  EXPECT_GT(walked, tried / 2);
+}
+
+// The whole solve on the same trees, by summaries and by enumeration: exact, and the
+// summaries path answers them all.
+TEST(RandomExecution, LargerTreesSummariesEqualTheTickSimulator) {
+  for (std::uint32_t i = 0; i < 300; ++i) {
+    const Model m = larger_execution_tree(i);
+    ASSERT_TRUE(check(m, Semantics::execution).empty()) << "tree " << i;
+    const std::vector<bool> truth = simulate_ticks(m);
+    Options o;
+    o.timeout_ms = 60'000;
+    o.semantics = Semantics::execution;
+    for (const Method& method : every_method(o)) {
+      if (method.options.engine == Engine::qe) continue;
+      Result res = solve(m, method.options);
+      EXPECT_EQ(to_string(res.stats.path), method.name) << "tree " << i;
+      expect_exact(m, res, truth, "tree " + std::to_string(i) + " " + method.name);
+      if (HasFatalFailure()) return;
+    }
+  }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // README.md's samples are what the binary really prints: the input sample, solved by
-// `cbtreq solve`, gives the output sample (all but the measured time).
+// `cbtreq solve`, gives the output sample, and the execution example under
+// `--semantics compare` the comparison sample (all but the measured times).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -37,14 +38,17 @@ std::string run(const std::string& cmd) {
   return out;
 }
 
-// The samples, in order: the input, the execution-semantics example, the output.
+// The samples, in order: the input, the execution-semantics example, the comparison, the output.
+constexpr std::size_t kSamples = 4;
+
 TEST(Readme, TheOutputSampleIsWhatTheInputSampleGives) {
   const std::vector<std::string> samples = json_samples();
-  ASSERT_EQ(samples.size(), 3u) << "README.md has an input sample, the execution example and an output sample";
+  ASSERT_EQ(samples.size(), kSamples)
+      << "README.md has an input sample, the execution example, a comparison and an output sample";
   const fs::path input = fs::temp_directory_path() / ("cbtreq-readme-" + std::to_string(::getpid()) + ".json");
   std::ofstream(input) << samples[0];
   auto got = nlohmann::json::parse(run(std::string(CBTREQ_BIN) + " solve " + input.string()));
-  auto want = nlohmann::json::parse(samples[2]);
+  auto want = nlohmann::json::parse(samples[3]);
   fs::remove(input);
   got["stats"].erase("time_ms");
   want["stats"].erase("time_ms");
@@ -54,9 +58,23 @@ TEST(Readme, TheOutputSampleIsWhatTheInputSampleGives) {
 // The execution example is the one in examples/, whose expected answer the CLI tests check.
 TEST(Readme, TheExecutionExampleIsTheOneInExamples) {
   const std::vector<std::string> samples = json_samples();
-  ASSERT_EQ(samples.size(), 3u);
+  ASSERT_EQ(samples.size(), kSamples);
   std::ifstream in(std::string(CBTREQ_SOURCE_DIR) + "/examples/exec_fallback_effects.json");
   EXPECT_EQ(nlohmann::json::parse(samples[1]), nlohmann::json::parse(in));
+}
+
+TEST(Readme, TheComparisonSampleIsWhatTheExecutionExampleGives) {
+  const std::vector<std::string> samples = json_samples();
+  ASSERT_EQ(samples.size(), kSamples);
+  auto got = nlohmann::json::parse(run(std::string(CBTREQ_BIN) + " solve --semantics compare " + CBTREQ_SOURCE_DIR +
+                                       "/examples/exec_fallback_effects.json"));
+  auto want = nlohmann::json::parse(samples[2]);
+  for (auto* doc : {&got, &want}) {
+    (*doc)["stats"].erase("time_ms");
+    (*doc)["stats"]["plans"].erase("time_ms");
+    (*doc)["stats"]["execution"].erase("time_ms");
+  }
+  EXPECT_EQ(got, want) << got.dump(2);
 }
 
 }  // namespace
