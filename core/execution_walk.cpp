@@ -15,6 +15,7 @@
 #include <array>
 
 #include "core/execution_summary.hpp"
+#include "core/internal.hpp"
 #include "core/tautology.hpp"
 #include "core/tick.hpp"
 
@@ -56,13 +57,14 @@ std::vector<std::array<bool, 2>> may_end(const Model& m) {
 
 class TickWalk {
  public:
-  TickWalk(const Model& m, const Summaries& summary, PairAlgebra& algebra)
+  TickWalk(const Model& m, const Summaries& summary, PairAlgebra& algebra, std::size_t prime_past)
       : m_(m),
         summary_(summary),
         algebra_(algebra),
         none_(algebra.words(), 0),
         tautology_(algebra.words(), algebra.deadline()),
-        may_end_(may_end(m)) {}
+        may_end_(may_end(m)),
+        prime_past_(prime_past) {}
 
   std::optional<PairSet> requirements(PairSet goal) {
     enter(0, std::move(goal), PairSet(algebra_.words()));
@@ -145,7 +147,33 @@ class TickWalk {
         (unchanged && ends_well(after_x.row(i), o.by(!x), good) ? out : cut).insert(after_x.row(i));
     std::optional<PairSet> rest = algebra_.compose(*runs_x, cut, none_.data());
     if (!rest || !algebra_.absorb(out, *rest)) return std::nullopt;
-    return simplified(algebra_.reduced(std::move(out)));
+    return primed(algebra_.reduced(std::move(out)), stack_.empty());
+  }
+
+  // s, or past prime_past_ rows its irredundant prime cover (the minimizer's, core/minimize.hpp):
+  // the cuts of the walk leave many small cubes of what a few large ones say, and every cube
+  // is cut again by each node before this one.
+  // The root's set (`root`) is R, which the caller minimizes anyway.
+  std::optional<PairSet> primed(std::optional<PairSet> s, bool root) {
+    if (!s || s->live() <= prime_past_ || root) return simplified(std::move(s));
+    const std::size_t w = algebra_.words();
+    std::vector<Cube> cubes;
+    for (std::size_t i = 0; i < s->rows(); ++i) {
+      if (!s->alive(i)) continue;
+      Cube c;  // bit b of the rows stands for condition b here, as the minimizer needs no names
+      for_each_bit(s->row(i), 2 * w, [&](std::size_t l) { c.push_back({static_cast<CondId>(l % (64 * w)), l < 64 * w}); });
+      std::sort(c.begin(), c.end());
+      cubes.push_back(std::move(c));
+    }
+    Stats unused;  // the answer's stats count the minimizing of R alone
+    PairSet out(w);
+    std::vector<Word> row(4 * w);
+    for (const Cube& c : minimize(std::move(cubes), algebra_.deadline(), unused)) {
+      std::fill(row.begin(), row.end(), 0);
+      for (Lit l : c) set_bit(row.data() + (l.positive ? 0 : w), l.cond);
+      out.insert(row.data());
+    }
+    return out;
   }
 
   // s, or the one cube `true` when s covers every state: merges and subsumption do not see
@@ -243,7 +271,8 @@ class TickWalk {
 
   std::optional<PairSet> finish(Frame& f) {
     if (m_.nodes[f.id].type == NodeType::parallel) return std::move(f.later[0]);
-    return simplified(algebra_.reduced(std::move(f.acc)));  // passes_through() only added to it
+    // passes_through() only added to acc; the frame is on the stack still
+    return primed(algebra_.reduced(std::move(f.acc)), stack_.size() == 1);
   }
 
   // The parts of a chain up to the first one that can never go on (a fallback's child that
@@ -321,13 +350,14 @@ class TickWalk {
   std::optional<PairSet> result_;
   bool gave_up_ = false;  // a set passed the limit outside an ask
   std::vector<std::array<bool, 2>> may_end_;
+  std::size_t prime_past_;
 };
 
 }  // namespace
 
 std::optional<PairSet> tick_requirements(const Model& m, const Summaries& summary, PairAlgebra& algebra,
-                                         PairSet goal) {
-  return TickWalk(m, summary, algebra).requirements(std::move(goal));
+                                         PairSet goal, std::size_t prime_past) {
+  return TickWalk(m, summary, algebra, prime_past).requirements(std::move(goal));
 }
 
 }  // namespace cbt

@@ -136,7 +136,7 @@ struct Walked {
   std::vector<Cube> cubes;
   bool walked = false;
 };
-std::optional<Walked> walk_ticks(const Model& m, std::size_t node_limit) {
+std::optional<Walked> walk_ticks(const Model& m, std::size_t node_limit, std::size_t prime_past = kPrimePast) {
   Deadline deadline{std::chrono::milliseconds(60'000)};
   Stats stats;
   const SummaryVariables vars(m);
@@ -149,7 +149,7 @@ std::optional<Walked> walk_ticks(const Model& m, std::size_t node_limit) {
   if (!vars.set(g.data(), 0, m.goal)) return Walked{};
   goal.insert(g.data());
   algebra.set_limit(100'000);
-  std::optional<PairSet> root = tick_requirements(m, *summary, algebra, std::move(goal));
+  std::optional<PairSet> root = tick_requirements(m, *summary, algebra, std::move(goal), prime_past);
   if (!root) return std::nullopt;
   Walked out;
   out.walked = !(*summary)[0];
@@ -160,14 +160,15 @@ std::optional<Walked> walk_ticks(const Model& m, std::size_t node_limit) {
 
 // Node limits of 1, 2 and 4 pairs leave most inner nodes to the walk: every frame kind
 // (chains, decorators, parallels with thresholds) carries the requirements back, and their
-// union must be R_exec exactly.
+// union must be R_exec exactly; with limit 2 every set of more than one row is replaced by
+// its prime cover on the way.
 TEST(RandomExecution, TheWalkEqualsTheTickSimulator) {
   int walked = 0, tried = 0;
   for (std::uint32_t i = 0; i < 300; ++i) {
     const Model m = larger_execution_tree(i);
     const std::vector<bool> truth = simulate_ticks(m);
     for (const std::size_t limit : {1, 2, 4}) {
-      std::optional<Walked> w = walk_ticks(m, limit);
+      std::optional<Walked> w = walk_ticks(m, limit, limit == 2 ? 1 : kPrimePast);  // limit 2: primes past 1 row
       ASSERT_TRUE(w) << "tree " << i << " limit " << limit << ": the walk gave up";
       ++tried;
       walked += w->walked;
