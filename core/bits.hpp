@@ -43,6 +43,13 @@ inline bool is_subset(const Word* small, const Word* big, std::size_t words) {
   return true;
 }
 
+// Whether the bit sets a and b share a bit.
+inline bool meets(const Word* a, const Word* b, std::size_t words) {
+  for (std::size_t k = 0; k < words; ++k)
+    if (a[k] & b[k]) return true;
+  return false;
+}
+
 // Whether two bit cubes over w words share no state: one holds the negation of a literal of
 // the other.
 inline bool clash(const Word* a, const Word* b, std::size_t w) {

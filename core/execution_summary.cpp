@@ -1,11 +1,53 @@
 #include "core/execution_summary.hpp"
 
+#include <array>
+
 #include "core/tick.hpp"
 
 namespace cbt {
 namespace {
 
 using Summaries = std::vector<std::optional<Outcomes>>;
+using Ends = std::array<bool, 2>;  // indexed by "succeeded": [0] failure, [1] success
+
+// What a child of n (its j-th part) must be summarized for, when n is needed for `need`.
+Ends child_needs(const Node& n, std::size_t j, Ends need) {
+  const std::uint32_t k = static_cast<std::uint32_t>(n.children.size());
+  const bool sequence_like = n.type == NodeType::parallel && success_threshold(n) == k;
+  const bool fallback_like = n.type == NodeType::parallel && success_threshold(n) == 1 && failure_threshold(n) == k;
+  if (is_chain(n.type) || sequence_like || fallback_like) {
+    const bool on = is_chain(n.type) ? goes_on_success(n.type) : sequence_like;
+    const bool more = j + 1 < parts(n);  // the runs that go on may still end either way
+    Ends child{};
+    child[on] = need[on] || (more && need[!on]);
+    child[!on] = need[!on];
+    return child;
+  }
+  switch (n.type) {
+    case NodeType::inverter: return {need[1], need[0]};
+    case NodeType::force_success: return {need[1], need[1]};
+    case NodeType::force_failure: return {need[0], need[0]};
+    default: return {need[0] || need[1], need[0] || need[1]};  // a parallel counting both
+  }
+}
+
+// needed[id][x]: whether a run of node id that ends with status x may go on to the root's
+// Success, by the shape alone. The root's failures never do, nor a sequence's child's
+// failures below it, ...: their sets are left empty, since most of a tree's failure sets are
+// never read and a failure set spells out a complement (an action fails from one cube per
+// literal of its pre).
+std::vector<Ends> ends_needed(const Model& m) {
+  std::vector<Ends> needed(m.nodes.size(), Ends{});
+  needed[0] = {false, true};
+  for (std::size_t id = 0; id < m.nodes.size(); ++id) {
+    const Node& n = m.nodes[id];
+    for (std::size_t j = 0; j < n.children.size(); ++j) {
+      const Ends c = child_needs(n, j, needed[id]);
+      for (const bool x : {false, true}) needed[n.children[j]][x] = needed[n.children[j]][x] || c[x];
+    }
+  }
+  return needed;
+}
 
 // Both sets reduced, or nullopt past the limit.
 std::optional<Outcomes> reduced(Outcomes o, PairAlgebra& algebra) {
@@ -20,17 +62,19 @@ std::optional<Outcomes> reduced(Outcomes o, PairAlgebra& algebra) {
 // Never past the limit, as a plans leaf is not: one success pair, one failure pair for each
 // literal of the action's pre that can be false.
 Outcomes leaf_outcomes(const Model& m, const Node& node, const SummaryVariables& vars, const Word* live,
-                       PairAlgebra& algebra) {
+                       Ends needed, PairAlgebra& algebra) {
   const std::size_t w = vars.words();
   const bool action = node.type == NodeType::action;
   const std::vector<Lit> pre = action ? m.actions[node.action].pre : std::vector<Lit>{node.lit};
   Outcomes out(w);
   std::vector<Word> row(4 * w, 0);
-  if (vars.set(row.data(), 0, pre) && (!action || vars.set(row.data(), 2 * w, m.actions[node.action].post))) {
+  if (needed[1] && vars.set(row.data(), 0, pre) &&
+      (!action || vars.set(row.data(), 2 * w, m.actions[node.action].post))) {
     algebra.normalize(row.data(), live);
     out.success.insert(row.data());
   }
   for (Lit l : pre) {
+    if (!needed[0]) break;
     std::fill(row.begin(), row.end(), 0);
     vars.set(row.data(), 0, {l.negated()});
     out.failure.insert(row.data());
@@ -38,8 +82,47 @@ Outcomes leaf_outcomes(const Model& m, const Node& node, const SummaryVariables&
   return out;
 }
 
+// Whether some pair of `stopped` that shares a state with the cube r writes, on the variables
+// of `after`, other than e does.
+bool ends_otherwise(const Word* r, const Word* e, const PairSet& stopped, const Word* after) {
+  const std::size_t w = stopped.words();
+  for (std::size_t i = 0; i < stopped.rows(); ++i) {
+    if (!stopped.alive(i) || clash(r, stopped.row(i), w)) continue;
+    const Word* e1 = stopped.row(i) + 2 * w;
+    for (std::size_t k = 0; k < w; ++k)
+      if (((e[k] ^ e1[k]) | (e[w + k] ^ e1[w + k])) & after[k]) return true;
+  }
+  return false;
+}
+
+// The runs of a chain that stop at part c: `going` (the runs that went on through the parts
+// before it) composed with c's runs that stop, `stops`, their effects cut to what is read
+// after the chain (`after`), as nothing in the chain runs after a stop. When the runs that
+// went on wrote nothing, their start states are exactly those from which no earlier part
+// stopped (the `stopped` runs, complete since the chain needs them), so a stopping pair (r, e)
+// of c may stand uncut by them wherever the earlier stops it overlaps end as it does: those
+// states keep their end state either way. Without this a fallback over conditions would spell
+// each child's success out against every earlier child's failure (a | !a & b, not a | b).
+std::optional<PairSet> stops_at(const PairSet& going, const PairSet& stopped, const PairSet& stops, const Word* after,
+                                PairAlgebra& algebra) {
+  const std::size_t w = algebra.words();
+  if (count_bits(written(going).data(), w) > 0) return algebra.compose(going, stops, after);
+  PairSet whole(w), cut(w);
+  std::vector<Word> row(4 * w);
+  for (std::size_t i = 0; i < stops.rows(); ++i) {
+    if (!stops.alive(i)) continue;
+    algebra.tick(4 * w * (stopped.rows() + 1));
+    std::copy_n(stops.row(i), 4 * w, row.begin());
+    algebra.normalize(row.data(), after);
+    (ends_otherwise(row.data(), row.data() + 2 * w, stopped, after) ? cut : whole).insert(row.data());
+  }
+  std::optional<PairSet> rest = algebra.compose(going, cut, after);
+  if (!rest || !algebra.absorb(whole, *rest)) return std::nullopt;
+  return whole;
+}
+
 std::optional<Outcomes> chain_outcomes(const Node& node, const Summaries& summary, const std::vector<Word>& live,
-                                       PairAlgebra& algebra) {
+                                       const Word* after, PairAlgebra& algebra) {
   const std::size_t w = algebra.words();
   const bool on = goes_on_success(node.type);
   const Outcomes& first = *summary[part(node, 0)];
@@ -48,7 +131,7 @@ std::optional<Outcomes> chain_outcomes(const Node& node, const Summaries& summar
   out.by(!on) = first.by(!on);
   for (std::size_t j = 1; j < parts(node) && going.live() > 0; ++j) {
     const NodeId c = part(node, j);
-    std::optional<PairSet> stops = algebra.compose(going, summary[c]->by(!on), &live[c * w]);
+    std::optional<PairSet> stops = stops_at(going, out.by(!on), summary[c]->by(!on), after, algebra);
     if (!stops || !algebra.absorb(out.by(!on), *stops)) return std::nullopt;
     std::optional<PairSet> goes = algebra.compose(going, summary[c]->by(on), &live[c * w]);
     if (!goes) return std::nullopt;
@@ -107,12 +190,12 @@ std::optional<Outcomes> forced_outcomes(const Outcomes& child, bool succeeds, Pa
 }
 
 std::optional<Outcomes> composite_outcomes(const Node& node, const Summaries& summary, const std::vector<Word>& live,
-                                           PairAlgebra& algebra) {
+                                           const Word* after, PairAlgebra& algebra) {
   switch (node.type) {
     case NodeType::sequence:
     case NodeType::fallback:
     case NodeType::repeat:
-    case NodeType::retry: return chain_outcomes(node, summary, live, algebra);
+    case NodeType::retry: return chain_outcomes(node, summary, live, after, algebra);
     case NodeType::parallel: return parallel_outcomes(node, summary, live, algebra);
     case NodeType::inverter: {
       const Outcomes& child = *summary[node.children[0]];
@@ -130,30 +213,23 @@ std::optional<Outcomes> composite_outcomes(const Node& node, const Summaries& su
   return std::nullopt;
 }
 
-// Whether some pair of s writes a variable outside the bit set `live`.
-bool writes_outside(const PairSet& s, const Word* live) {
-  const std::size_t w = s.words();
-  for (std::size_t i = 0; i < s.rows(); ++i)
-    for (std::size_t k = 0; k < w && s.alive(i); ++k)
-      if ((s.row(i)[2 * w + k] | s.row(i)[3 * w + k]) & ~live[k]) return true;
-  return false;
-}
-
 }  // namespace
 
 std::optional<Summaries> summarize_ticks(const Model& m, const SummaryVariables& vars, const std::vector<Word>& live,
                                          PairAlgebra& algebra) {
   const std::size_t w = vars.words();
+  const std::vector<Ends> needed = ends_needed(m);
   return summarize_bottom_up<Outcomes>(m, algebra, [&](NodeId id, const Summaries& summary) -> std::optional<Outcomes> {
     const Node& node = m.nodes[id];
     const Word* after = &live[id * w];
     if (node.type == NodeType::action || node.type == NodeType::condition)
-      return leaf_outcomes(m, node, vars, after, algebra);
-    std::optional<Outcomes> out = composite_outcomes(node, summary, live, algebra);
+      return leaf_outcomes(m, node, vars, after, needed[id], algebra);
+    std::optional<Outcomes> out = composite_outcomes(node, summary, live, after, algebra);
     if (!out) return std::nullopt;
     // the children kept effects that their later siblings read; past this node fewer are read
     for (const bool succeeded : {true, false}) {
-      if (!writes_outside(out->by(succeeded), after)) continue;
+      if (!needed[id][succeeded]) out->by(succeeded) = PairSet(w);
+      if (is_subset(written(out->by(succeeded)).data(), after, w)) continue;
       std::optional<PairSet> cut = algebra.restricted(out->by(succeeded), after);
       if (!cut) return std::nullopt;
       out->by(succeeded) = std::move(*cut);

@@ -3,8 +3,10 @@
 // A tick is deterministic, so a node's summary is its function from start state to (status,
 // end state), kept as two sets of pairs (core/node_summary.hpp has what a pair means): the
 // node succeeds from s iff some pair of `success` has s |= r, and then ends in s overridden by
-// its e; likewise `failure`. Every start state is covered by one of the two sets, never by
-// both, and pairs of one set that cover the same s agree on the end state. Then
+// its e; likewise `failure`. No start state is covered by both sets, and pairs of one set that
+// cover the same s agree on the end state. A set is left empty when no run ending with its
+// status can lead to the root's Success (by the shape: the failures of a sequence's children
+// under the root, say); the walk above asks it with `false` then. Then
 //   action a        success {(pre(a), post(a))}, failure {(!l, {}) : l in pre(a)}
 //   condition l     success {(l, {})}, failure {(!l, {})}
 //   sequence        a chain that goes on while its children succeed: what went on through

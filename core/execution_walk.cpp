@@ -16,6 +16,7 @@
 
 #include "core/execution_summary.hpp"
 #include "core/internal.hpp"
+#include "core/minimize.hpp"
 #include "core/tautology.hpp"
 #include "core/tick.hpp"
 
@@ -118,7 +119,7 @@ class TickWalk {
     Frame f{id, std::move(on_success), std::move(on_failure), PairSet(algebra_.words()), 0, false, false, {}, 0, {}, {}, {}};
     if (is_chain(node.type)) {
       f.acc = goes_on_success(node.type) ? f.on_success : f.on_failure;
-      f.reads = reads_of(f.acc);
+      f.reads = required(f.acc);
       f.parts = tickable_parts(node);
     }
     if (node.type == NodeType::parallel) plan_parallel(node, f);
@@ -128,10 +129,12 @@ class TickWalk {
   // What must hold before a summarized node: its runs of each status composed with what must
   // hold after that status. When the runs of one status X change nothing that X's
   // continuation reads, that part is the continuation's cubes cut to X's start states; a cube
-  // q of it whose runs of the other status Y all end well (q & start(Y) inside good(Y)) is
-  // kept whole instead of cut, since good(Y) holds the rest of q already. Without this, the
-  // requirement before a fallback of k children would spell out in 2^k cubes the states from
-  // which all of them fail.
+  // q of it whose runs of the other status Y all end well (q & start(Y) inside good(Y), i.e.
+  // q inside good(Y) | start(X), as every state starts a run of X or of Y) is kept whole
+  // instead of cut, since good(Y) holds the rest of q already. Without this, the requirement
+  // before a fallback of k children would spell out in 2^k cubes the states from which all of
+  // them fail. The test reads X's runs, not Y's: when nothing is asked after Y, the summary
+  // may hold no runs of Y (execution_summary.hpp).
   std::optional<PairSet> through(const Outcomes& o, const PairSet& on_success, const PairSet& on_failure) {
     const bool x = on_success.live() >= on_failure.live();  // the side with more cubes to keep whole
     const PairSet& after_x = x ? on_success : on_failure;
@@ -140,11 +143,11 @@ class TickWalk {
     std::optional<PairSet> runs_x = algebra_.projected(o.by(x), after_x);
     if (!runs_x) return std::nullopt;
     PairSet out = *good_y, cut(algebra_.words());
-    const bool unchanged = no_effects(*runs_x);
-    const CubeMatrix good = matrix_of(*good_y);
+    const bool unchanged = count_bits(written(*runs_x).data(), algebra_.words()) == 0;
+    CubeMatrix well = matrix_of(*good_y);  // good(Y) | start(X)
+    add_starts(well, o.by(x));
     for (std::size_t i = 0; i < after_x.rows(); ++i)
-      if (after_x.alive(i))
-        (unchanged && ends_well(after_x.row(i), o.by(!x), good) ? out : cut).insert(after_x.row(i));
+      if (after_x.alive(i)) (unchanged && holds_over(well, after_x.row(i)) ? out : cut).insert(after_x.row(i));
     std::optional<PairSet> rest = algebra_.compose(*runs_x, cut, none_.data());
     if (!rest || !algebra_.absorb(out, *rest)) return std::nullopt;
     return primed(algebra_.reduced(std::move(out)), stack_.empty());
@@ -165,10 +168,11 @@ class TickWalk {
       std::sort(c.begin(), c.end());
       cubes.push_back(std::move(c));
     }
-    Stats unused;  // the answer's stats count the minimizing of R alone
+    const BitIndex index(cubes);
+    TautologyCheck check(index.words(), algebra_.deadline());
     PairSet out(w);
     std::vector<Word> row(4 * w);
-    for (const Cube& c : minimize(std::move(cubes), algebra_.deadline(), unused)) {
+    for (const Cube& c : expand_to_primes(std::move(cubes), index, check, algebra_.deadline())) {
       std::fill(row.begin(), row.end(), 0);
       for (Lit l : c) set_bit(row.data() + (l.positive ? 0 : w), l.cond);
       out.insert(row.data());
@@ -192,24 +196,16 @@ class TickWalk {
     return s ? algebra_.compose(*s, after, none_.data()) : std::nullopt;
   }
 
-  bool no_effects(const PairSet& s) const {
-    const std::size_t w = algebra_.words();
-    for (std::size_t i = 0; i < s.rows(); ++i)
-      if (s.alive(i) && count_bits(s.row(i) + 2 * w, 2 * w) > 0) return false;
-    return true;
+  // Whether every state of the cube q satisfies some row of f.
+  bool holds_over(const CubeMatrix& f, const Word* q) {
+    algebra_.tick(2 * algebra_.words() * (f.rows() + 1));
+    return tautology_.holds(f.restrict_to(q));
   }
 
-  // Whether every start state of q that `runs` covers lies in `good`.
-  bool ends_well(const Word* q, const PairSet& runs, const CubeMatrix& good) {
-    const std::size_t w = algebra_.words();
-    std::vector<Word> cube(2 * w);
-    for (std::size_t i = 0; i < runs.rows(); ++i) {
-      if (!runs.alive(i) || clash(q, runs.row(i), w)) continue;
-      algebra_.tick(2 * w * (good.rows() + 1));
-      for (std::size_t k = 0; k < 2 * w; ++k) cube[k] = q[k] | runs.row(i)[k];
-      if (!tautology_.holds(good.restrict_to(cube.data()))) return false;
-    }
-    return true;
+  // Adds the start cubes of the runs to f.
+  static void add_starts(CubeMatrix& f, const PairSet& runs) {
+    for (std::size_t i = 0; i < runs.rows(); ++i)
+      if (runs.alive(i)) f.add(runs.row(i));
   }
 
   void plan_parallel(const Node& node, Frame& f) const {
@@ -260,7 +256,7 @@ class TickWalk {
       const NodeType t = m_.nodes[f.id].type;
       f.settled = (t == NodeType::repeat || t == NodeType::retry) && same_pairs(*result_, f.acc);
       f.acc = std::move(*result_);
-      if (is_chain(t)) f.reads = reads_of(f.acc);
+      if (is_chain(t)) f.reads = required(f.acc);
       return true;
     }
     const auto [j, s] = f.order[f.asked - 1];
@@ -294,19 +290,18 @@ class TickWalk {
   bool passes_through(const Outcomes& o, bool on, Frame& f) {
     const std::size_t w = algebra_.words();
     const PairSet& going = o.by(on);
-    for (std::size_t i = 0; i < going.rows(); ++i)
-      if (going.alive(i))
-        for (std::size_t k = 0; k < w; ++k)
-          if ((going.row(i)[2 * w + k] | going.row(i)[3 * w + k]) & f.reads[k]) return false;
-    const PairSet& stopping = o.by(!on);
-    std::optional<PairSet> good = simplified(runs_into(stopping, on ? f.on_failure : f.on_success));
+    if (meets(written(going).data(), f.reads.data(), w)) return false;
+    std::optional<PairSet> good = simplified(runs_into(o.by(!on), on ? f.on_failure : f.on_success));
     if (!good) {
       gave_up_ = true;
       return false;
     }
-    const CubeMatrix rows = matrix_of(*good);
-    for (std::size_t i = 0; i < stopping.rows(); ++i)
-      if (stopping.alive(i) && !tautology_.holds(rows.restrict_to(stopping.row(i)))) return false;
+    // every state that stops lies in good: good | start(going) is true (with no runs of
+    // going kept, since nothing is asked after them, good must be true alone)
+    CubeMatrix well = matrix_of(*good);
+    add_starts(well, going);
+    algebra_.tick(2 * w * (well.rows() + 1));
+    if (!tautology_.holds(well)) return false;
     const std::size_t before = f.acc.live();
     if (same_pairs(*good, identity(w))) f.acc = PairSet(w);  // true: nothing else is needed
     if (!algebra_.absorb(f.acc, *good)) {
@@ -317,21 +312,11 @@ class TickWalk {
       }
       f.acc = std::move(*r);
     }
-    for (std::size_t i = 0; i < good->rows(); ++i)
-      if (good->alive(i))
-        for (std::size_t k = 0; k < w; ++k) f.reads[k] |= good->row(i)[k] | good->row(i)[w + k];
+    const std::vector<Word> read = required(*good);
+    for (std::size_t k = 0; k < w; ++k) f.reads[k] |= read[k];
     // the same part again added nothing: every later copy adds nothing either
     f.settled = f.acc.live() == before && is_decorator(m_.nodes[f.id].type);
     return true;
-  }
-
-  std::vector<Word> reads_of(const PairSet& s) const {
-    const std::size_t w = algebra_.words();
-    std::vector<Word> read(w, 0);
-    for (std::size_t i = 0; i < s.rows(); ++i)
-      if (s.alive(i))
-        for (std::size_t k = 0; k < w; ++k) read[k] |= s.row(i)[k] | s.row(i)[w + k];
-    return read;
   }
 
   CubeMatrix matrix_of(const PairSet& s) const {

@@ -48,13 +48,8 @@ std::optional<PairSet> PairAlgebra::compose(const PairSet& a, const PairSet& b, 
 }
 
 std::optional<PairSet> PairAlgebra::projected(const PairSet& s, const PairSet& after) {
-  std::vector<Word> read(w_, 0);
-  for (std::size_t i = 0; i < after.rows(); ++i) {
-    tick(2 * w_);
-    if (after.alive(i))
-      for (std::size_t k = 0; k < w_; ++k) read[k] |= after.row(i)[k] | after.row(i)[w_ + k];
-  }
-  return restricted(s, read.data());
+  tick(2 * w_ * after.rows());
+  return restricted(s, required(after).data());
 }
 
 std::optional<PairSet> PairAlgebra::restricted(const PairSet& s, const Word* read) {

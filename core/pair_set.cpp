@@ -76,6 +76,21 @@ PairSet identity(std::size_t w) {
   return s;
 }
 
+namespace {
+// The variables of the cube at offset `at` (0: r, 2W: e) of the live rows of s.
+std::vector<Word> variables_at(const PairSet& s, std::size_t at) {
+  const std::size_t w = s.words();
+  std::vector<Word> vars(w, 0);
+  for (std::size_t i = 0; i < s.rows(); ++i)
+    if (s.alive(i))
+      for (std::size_t k = 0; k < w; ++k) vars[k] |= s.row(i)[at + k] | s.row(i)[at + w + k];
+  return vars;
+}
+}  // namespace
+
+std::vector<Word> required(const PairSet& s) { return variables_at(s, 0); }
+std::vector<Word> written(const PairSet& s) { return variables_at(s, 2 * s.words()); }
+
 bool same_pairs(const PairSet& a, const PairSet& b) {
   if (a.live() != b.live()) return false;
   for (std::size_t i = 0; i < a.rows(); ++i)

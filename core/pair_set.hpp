@@ -47,6 +47,10 @@ class PairSet {
 // The set of one pair that requires nothing and writes nothing (over w words).
 PairSet identity(std::size_t w);
 
+// The variables (W words) that some live row of s requires (its r) or writes (its e).
+std::vector<Word> required(const PairSet& s);
+std::vector<Word> written(const PairSet& s);
+
 // Whether a and b hold the same live rows.
 bool same_pairs(const PairSet& a, const PairSet& b);
 
