@@ -203,6 +203,10 @@ std::vector<Case> cases(const Selection& sel) {
     cases.push_back({"deep", [d] { return bench::deep_tree(d, 64); }});
   for (std::size_t k : quick ? std::vector<std::size_t>{500} : std::vector<std::size_t>{500, 1000, 2000})
     cases.push_back({"large answer k=" + std::to_string(k), [k] { return bench::large_answer(k); }});
+  for (const auto& [k, m] : quick ? std::vector<std::pair<std::size_t, std::size_t>>{{13, 17}}
+                                   : std::vector<std::pair<std::size_t, std::size_t>>{{12, 17}, {13, 16}, {13, 17}, {20, 24}})
+    cases.push_back({"overwrites k=" + std::to_string(k) + " m=" + std::to_string(m),
+                     [k, m] { return bench::overwritten_writes(k, m); }});
   if (sel.semantics == Semantics::execution)
     for (std::size_t n : quick ? std::vector<std::size_t>{100} : std::vector<std::size_t>{10, 100, 1000})
       for (std::size_t c : {16, 64}) {

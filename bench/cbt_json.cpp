@@ -1,5 +1,5 @@
 // cbtreq_gen: prints a generated CBT as a request document, for load tests and experiments.
-//   cbtreq_gen random NODES CONDITIONS SEED | chain K | answers K | wide NODES CONDITIONS | deep DEPTH CONDITIONS
+//   cbtreq_gen random NODES CONDITIONS SEED | chain K | answers K | wide NODES CONDITIONS | deep DEPTH CONDITIONS | overwrites K M
 #include <iostream>
 #include <string>
 
@@ -68,11 +68,13 @@ int main(int argc, char** argv) {
     m = cbt::bench::large_answer(arg(2, 2000));
   } else if (family == "wide") {
     m = cbt::bench::wide_tree(arg(2, 1000), arg(3, 64), 1);
+  } else if (family == "overwrites") {
+    m = cbt::bench::overwritten_writes(arg(2, 13), arg(3, 17));
   } else if (family == "deep") {
     m = cbt::bench::deep_tree(arg(2, 100), arg(3, 64));
   } else {
     std::cerr << "usage: cbtreq_gen random NODES CONDITIONS SEED | chain K | answers K | wide NODES CONDITIONS | deep "
-                 "DEPTH CONDITIONS\n";
+                 "DEPTH CONDITIONS | overwrites K M\n";
     return 2;
   }
   std::cout << to_document(m).dump() << "\n";

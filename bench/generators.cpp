@@ -247,4 +247,36 @@ Model deep_tree(std::size_t depth, std::size_t conditions) {
   return m;
 }
 
+Model overwritten_writes(std::size_t k, std::size_t m) {
+  Model out;
+  const std::size_t n = k + 5;
+  out.conditions = names("g", n);
+  for (const std::string& h : names("h", n)) out.conditions.push_back(h);
+  auto g = [](std::size_t i) { return static_cast<CondId>(i); };
+  auto h = [n](std::size_t i) { return static_cast<CondId>(n + i); };
+  NodeId root = add(out, {NodeType::sequence, 0, {}, {}});
+  for (std::size_t i = 0; i < k; ++i) {
+    out.actions.push_back({"SetG" + std::to_string(i), {}, {{g(i), true}}});
+    out.actions.push_back({"ClearG" + std::to_string(i), {}, {{g(i), false}}});
+    NodeId f = add(out, {NodeType::fallback, 0, {}, {}});
+    out.nodes[root].children.push_back(f);
+    NodeId set = add(out, leaf_action(static_cast<ActionId>(2 * i)));
+    NodeId clear = add(out, leaf_action(static_cast<ActionId>(2 * i + 1)));
+    out.nodes[f].children = {set, clear};
+  }
+  Action mid{"Mid", {}, {}};
+  for (std::size_t i = 0; i < k + 2; ++i) mid.post.push_back({g(i), true});
+  out.actions.push_back(std::move(mid));
+  out.nodes[root].children.push_back(add(out, leaf_action(static_cast<ActionId>(2 * k))));
+  for (std::size_t j = 0; j < m; ++j) {
+    const std::size_t c = (k + 2 + j) % n;
+    NodeId f = add(out, {NodeType::fallback, 0, {}, {}});
+    out.nodes[root].children.push_back(f);
+    NodeId check_g = add(out, leaf_check({g(c), true}));
+    NodeId check_h = add(out, leaf_check({h(c), true}));
+    out.nodes[f].children = {check_g, check_h};
+  }
+  return out;
+}
+
 }  // namespace cbt::bench

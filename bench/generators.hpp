@@ -43,4 +43,11 @@ Model wide_tree(std::size_t nodes, std::size_t conditions, std::uint32_t seed);
 // p_i: R = g_0 | p_0 & g_1 | ... with conditions reused modulo conditions/2.
 Model deep_tree(std::size_t depth, std::size_t conditions);
 
+// A sequence of k fallbacks (SetG_i | ClearG_i), each writing g_i one way or the other, then
+// Mid writing g_0..g_k+1, then m fallbacks (check g_c | check h_c) for c = k+2, k+3, ... modulo
+// k+5, over g_0..g_k+4 and h_0..h_k+4: Mid overwrites every write of the first fallbacks before
+// any read, and R = (g_k+2 | h_k+2) & (g_k+3 | h_k+3) & (g_k+4 | h_k+4) (8 prime cubes) once m >= 3.
+// Liveness that ignored the overwrite kept the 2^k ways the fallbacks can write.
+Model overwritten_writes(std::size_t k, std::size_t m);
+
 }  // namespace cbt::bench

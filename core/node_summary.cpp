@@ -35,23 +35,62 @@ Cube SummaryVariables::cube_of(const Word* r) const {
   return c;
 }
 
+namespace {
+
+// written[id]: the variables every plan (plans) or every run (execution, either status) of node
+// id writes, so that their values before it can never be read after it.
+std::vector<Word> always_written(const Model& m, const SummaryVariables& vars, Semantics semantics) {
+  const std::size_t n = m.nodes.size(), w = vars.words();
+  std::vector<Word> written(n * w, 0);
+  for (std::size_t id = n; id-- > 0;) {
+    const Node& node = m.nodes[id];
+    Word* into = &written[id * w];
+    if (node.type == NodeType::action) {
+      const Action& a = m.actions[node.action];
+      // under execution an action with a pre may fail, and a failing action writes nothing
+      if (semantics == Semantics::plans || a.pre.empty())
+        for (Lit l : a.post) set_bit(into, vars.bit(l.cond));
+    }
+    if (node.children.empty()) continue;
+    if (semantics == Semantics::execution) {  // every run ticks the first child; later ones perhaps not
+      std::copy_n(&written[node.children[0] * w], w, into);
+      continue;
+    }
+    const bool every = node.type == NodeType::fallback;  // a plan runs one child, else all of them
+    std::fill_n(into, w, every ? ~Word(0) : 0);
+    for (NodeId c : node.children)
+      for (std::size_t k = 0; k < w; ++k) into[k] = every ? into[k] & written[c * w + k] : into[k] | written[c * w + k];
+  }
+  return written;
+}
+
+// reads[id]: every variable a plan or tick of node id may read.
+std::vector<Word> node_reads(const Model& m, const SummaryVariables& vars) {
+  const std::size_t n = m.nodes.size(), w = vars.words();
+  std::vector<Word> reads(n * w, 0);
+  for (std::size_t id = n; id-- > 0;) {
+    const Node& node = m.nodes[id];
+    Word* into = &reads[id * w];
+    if (node.type == NodeType::condition) set_bit(into, vars.bit(node.lit.cond));
+    if (node.type == NodeType::action)
+      for (Lit l : m.actions[node.action].pre) set_bit(into, vars.bit(l.cond));
+    for (NodeId c : node.children)
+      for (std::size_t k = 0; k < w; ++k) into[k] |= reads[c * w + k];
+  }
+  return reads;
+}
+
+}  // namespace
+
 std::vector<Word> live_out(const Model& m, const SummaryVariables& vars, Semantics semantics) {
   const bool execution = semantics == Semantics::execution;
   const std::size_t n = m.nodes.size(), w = vars.words();
-  // reads[id]: every variable a plan or tick of node id may read
-  std::vector<Word> reads(n * w, 0), live(n * w, 0), after(w);
-  auto mark = [&](std::vector<Word>& v, std::size_t node, Lit l) { set_bit(&v[node * w], vars.bit(l.cond)); };
+  const std::vector<Word> reads = node_reads(m, vars), written = always_written(m, vars, semantics);
+  std::vector<Word> live(n * w, 0), after(w);
   auto add = [&](Word* into, NodeId c) {
     for (std::size_t k = 0; k < w; ++k) into[k] |= reads[c * w + k];
   };
-  for (std::size_t id = n; id-- > 0;) {
-    const Node& node = m.nodes[id];
-    if (node.type == NodeType::condition) mark(reads, id, node.lit);
-    if (node.type == NodeType::action)
-      for (Lit l : m.actions[node.action].pre) mark(reads, id, l);
-    for (NodeId c : node.children) add(&reads[id * w], c);
-  }
-  for (Lit l : m.goal) mark(live, 0, l);
+  for (Lit l : m.goal) set_bit(&live[0], vars.bit(l.cond));
   for (std::size_t id = 0; id < n; ++id) {
     const Node& node = m.nodes[id];
     std::copy_n(&live[id * w], w, after.begin());
@@ -60,7 +99,13 @@ std::vector<Word> live_out(const Model& m, const SummaryVariables& vars, Semanti
       const NodeId c = node.children[j];
       std::copy_n(after.begin(), w, &live[c * w]);
       if (ticked_again) add(&live[c * w], c);
-      if (execution || node.type == NodeType::sequence) add(after.data(), c);
+      if (!execution && node.type != NodeType::sequence) continue;
+      // before child c: what it reads, and what is read later unless c overwrites it first;
+      // under execution a run may end the parent before c (a fallback's child that succeeds),
+      // so what is read after the parent stays live
+      const Word* parent = &live[id * w];
+      for (std::size_t k = 0; k < w; ++k)
+        after[k] = (after[k] & ~written[c * w + k]) | reads[c * w + k] | (execution ? parent[k] : 0);
     }
   }
   return live;

@@ -13,8 +13,9 @@
 //
 // Invariants of every pair, which keep summaries small without changing what they denote:
 //  - e holds no literal of r: writing what r already demands changes no state;
-//  - e mentions only variables that some node after this one may read (its live-out set:
-//    the reads of later siblings of every enclosing sequence, and the goal), so effects that
+//  - e mentions only variables that some node after this one may read before every plan
+//    overwrites them (its live-out set: the reads of later siblings of every enclosing
+//    sequence, and the goal, less what a sibling in between always writes), so effects that
 //    nobody looks at do not split pairs.
 #pragma once
 
@@ -47,9 +48,10 @@ class SummaryVariables {
   std::size_t w_ = 1;
 };
 
-// live[id * W .. id * W + W): the variables some node may read after node id ends. Under the
-// plans semantics only the later siblings in a sequence run after a node; under the execution
-// semantics every later sibling may be ticked, and the child of a repeat or retry again.
+// live[id * W .. id * W + W): the variables some node may read after node id ends, before
+// anything that always runs in between has overwritten them. Under the plans semantics only the
+// later siblings in a sequence run after a node; under the execution semantics every later
+// sibling may be ticked, and the child of a repeat or retry again.
 std::vector<Word> live_out(const Model& m, const SummaryVariables& vars, Semantics semantics = Semantics::plans);
 
 // The summaries the backward walk needs, children first: summary[id] for every node whose

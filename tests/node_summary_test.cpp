@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "core/internal.hpp"
+#include "bench/generators.hpp"
+#include "core/core.hpp"
 #include "core/node_summary.hpp"
 #include "tests/support.hpp"
 
@@ -51,6 +53,80 @@ TEST(NodeSummary, LivenessHoldsWhatLaterSiblingsAndTheGoalRead) {
   EXPECT_TRUE(is_live(1, "g"));
   EXPECT_FALSE(is_live(2, "x"));
   EXPECT_TRUE(is_live(2, "g"));
+}
+
+// Which variables are live after node `id`, by name.
+std::vector<bool> live_after(const Model& m, NodeId id, Semantics semantics, const std::vector<const char*>& names) {
+  const SummaryVariables vars(m);
+  const std::vector<Word> live = live_out(m, vars, semantics);
+  std::vector<bool> out;
+  for (const char* c : names) out.push_back(has_bit(&live[id * vars.words()], vars.bit(lit_named(m, c).cond)));
+  return out;
+}
+
+// Set (node 1) writes x; Mid (2) writes x again before the condition (3) reads it: Set's write
+// can never be seen, so it is not live after Set (under execution too: Mid has no pre, it
+// always runs); y, which Mid leaves alone, is.
+constexpr const char* kOverwritten = R"({"actions": {"Set": {"post": ["x", "y"]}, "Mid": {"post": ["!x"]}},
+  "tree": {"type": "sequence", "children": [{"type": "action", "action": "Set"}, {"type": "action", "action": "Mid"},
+    {"type": "fallback", "children": [{"type": "condition", "condition": "x"}, {"type": "condition", "condition": "y"}]}]}})";
+
+TEST(NodeSummary, AWriteThatAlwaysComesBetweenEndsLiveness) {
+  const Model m = model_of(kOverwritten);
+  for (const Semantics s : {Semantics::plans, Semantics::execution}) {
+    EXPECT_EQ(live_after(m, 1, s, {"x", "y"}), (std::vector<bool>{false, true}));
+    EXPECT_EQ(live_after(m, 2, s, {"x", "y"}), (std::vector<bool>{true, true}));
+  }
+}
+
+// Under execution a write that may fail to happen (Mid with a pre) or that a run may skip (a
+// later sibling of a fallback's child that succeeds) does not end liveness; under plans a
+// fallback ends it only where every child writes.
+TEST(NodeSummary, AWriteThatMayNotHappenKeepsLiveness) {
+  std::string guarded = kOverwritten;
+  guarded.replace(guarded.find(R"("Mid": {)"), 8, R"("Mid": {"pre": ["z"], )");
+  const Model m = model_of(guarded);
+  EXPECT_EQ(live_after(m, 1, Semantics::plans, {"x"}), (std::vector<bool>{false}));  // every plan runs Mid
+  EXPECT_EQ(live_after(m, 1, Semantics::execution, {"x"}), (std::vector<bool>{true}));  // Mid may fail
+  // Set (1) writes x; the fallback (2) writes it again only when its condition c (3) fails
+  // and Mid (4) runs, so x is live after Set under both semantics, and after c under
+  // execution: when c succeeds the fallback ends without Mid and the last condition reads x.
+  const Model f = model_of(R"({"actions": {"Set": {"post": ["x"]}, "Mid": {"post": ["!x"]}},
+    "tree": {"type": "sequence", "children": [{"type": "action", "action": "Set"},
+      {"type": "fallback", "children": [{"type": "condition", "condition": "c"}, {"type": "action", "action": "Mid"}]},
+      {"type": "condition", "condition": "x"}]}})");
+  for (const Semantics s : {Semantics::plans, Semantics::execution})
+    EXPECT_EQ(live_after(f, 1, s, {"x"}), (std::vector<bool>{true}));
+  EXPECT_EQ(live_after(f, 3, Semantics::execution, {"x"}), (std::vector<bool>{true}));
+}
+
+// The overwrite family of bench/ (issue 11's cliff: 7 s and 65,536 pairs at k = 13, m = 16
+// while liveness ignored overwrites): by summaries of a few pairs under both semantics, and R
+// the three (g_c | h_c) terms whatever k is.
+TEST(NodeSummary, WritesOverwrittenBeforeAnyReadDoNotSplitTheSummaries) {
+  for (const auto& [k, m] : std::vector<std::pair<std::size_t, std::size_t>>{{3, 5}, {13, 16}, {20, 24}}) {
+    const Model model = bench::overwritten_writes(k, m);
+    std::vector<Cube> expected;
+    for (int choice = 0; choice < 8; ++choice) {
+      Cube c;
+      for (std::size_t t = 0; t < 3; ++t)
+        c.push_back({static_cast<CondId>((choice >> t & 1 ? k + 5 : 0) + k + 2 + t), true});
+      std::sort(c.begin(), c.end());
+      expected.push_back(c);
+    }
+    std::sort(expected.begin(), expected.end());
+    for (const Semantics s : {Semantics::plans, Semantics::execution}) {
+      Options o;
+      o.semantics = s;
+      Result r = solve(model, o);
+      ASSERT_EQ(r.status, Status::solved) << k << " " << m;
+      EXPECT_EQ(r.stats.path, Path::summaries);
+      EXPECT_LE(r.stats.summary_pairs, 16u) << "k " << k << " " << to_string(s);
+      std::vector<Cube> got = r.requirements.dnf;
+      std::sort(got.begin(), got.end());
+      EXPECT_EQ(got, expected) << "k " << k << " " << to_string(s);
+    }
+  }
 }
 
 }  // namespace
