@@ -16,7 +16,8 @@
 // With --semantics execution every case is solved as one tick (the plans trees are valid
 // execution trees; the "random+dec" family adds decorators and thresholds).
 //
-// With --sweep N it prints instead, per random size, how seeds 1..N fare (see run_sweep).
+// With --sweep N (allsat) or --qe-sweep N (qe) it prints instead, per random size, how seeds
+// 1..N fare (see run_sweep).
 #include <cstdio>
 #include <cstring>
 #include <functional>
@@ -154,19 +155,29 @@ bench::RandomParams random_params(std::size_t nodes, std::size_t conditions) {
   return p;
 }
 
-// --sweep N: seeds 1..N of every random size, solved in-process with allsat as served; one row
-// per size with the spread of times and how many trees needed enumeration.
-int run_sweep(std::uint32_t seeds, std::uint64_t timeout_ms) {
-  std::cout << "| nodes (budget) | conditions | trees | by summaries | by enumeration | unsolved | mean ms | "
-               "slowest ms (seed) | over 1 s |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  for (std::size_t n : {10, 30, 100, 300, 1000})
-    for (std::size_t c : {8, 16, 32, 64}) {
+// --sweep N (allsat as served, every random size) and --qe-sweep N (qe, the sizes over 12 to 18
+// conditions where elimination used to run out of budget): seeds 1..N of each size, solved
+// in-process; one row per size with the spread of times and the path taken.
+struct Sweep {
+  Engine engine = Engine::allsat;
+  Semantics semantics = Semantics::plans;
+  std::uint64_t timeout_ms = 0;
+  std::vector<std::size_t> nodes, conditions;
+};
+
+int run_sweep(std::uint32_t seeds, const Sweep& sweep) {
+  std::cout << "| nodes (budget) | conditions | trees | by summaries | by " << to_string(sweep.engine == Engine::qe ? Path::elimination : Path::enumeration)
+            << " | unsolved | mean ms | slowest ms (seed) | over 1 s |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (std::size_t n : sweep.nodes)
+    for (std::size_t c : sweep.conditions) {
       double total = 0, worst = 0;
       std::uint32_t worst_seed = 0, summarized = 0, unsolved = 0, slow = 0;
       Workspace ws;
       for (std::uint32_t s = 1; s <= seeds; ++s) {
         Options o;
-        o.timeout_ms = timeout_ms;
+        o.engine = sweep.engine;
+        o.semantics = sweep.semantics;
+        o.timeout_ms = sweep.timeout_ms;
         o.max_cubes = 100'000;
         Result r = solve(bench::random_tree(s, random_params(n, c)), o, ws);
         summarized += r.stats.path == Path::summaries;
@@ -176,7 +187,7 @@ int run_sweep(std::uint32_t seeds, std::uint64_t timeout_ms) {
         if (r.stats.time_ms > worst) worst = r.stats.time_ms, worst_seed = s;
       }
       std::printf("| %zu | %zu | %u | %u | %u | %u | %.1f | %.1f (%u) | %u |\n", n, c, seeds, summarized,
-                  seeds - summarized, unsolved, total / seeds, worst, worst_seed, slow);
+                  seeds - summarized - unsolved, unsolved, total / seeds, worst, worst_seed, slow);
       std::fflush(stdout);
     }
   return 0;
@@ -265,6 +276,7 @@ int main(int argc, char** argv) {
   bool warm = false;
   std::uint64_t qe_timeout = 10'000, allsat_timeout = 60'000;
   std::uint32_t sweep = 0;
+  bool qe_sweep = false;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--quick")
@@ -277,8 +289,10 @@ int main(int argc, char** argv) {
       allsat_timeout = std::stoull(argv[++i]);
     else if (a == "--seeds" && i + 1 < argc)
       sel.seeds = static_cast<std::uint32_t>(std::stoul(argv[++i]));
-    else if (a == "--sweep" && i + 1 < argc)
+    else if ((a == "--sweep" || a == "--qe-sweep") && i + 1 < argc) {
       sweep = static_cast<std::uint32_t>(std::stoul(argv[++i]));
+      qe_sweep = a == "--qe-sweep";
+    }
     else if (a == "--only" && i + 1 < argc)
       sel.only = argv[++i];
     else if (a == "--semantics" && i + 1 < argc && semantics_from_string(argv[i + 1]) &&
@@ -289,10 +303,12 @@ int main(int argc, char** argv) {
     else {
       std::cerr << "usage: cbtreq_bench [--quick] [--warm] [--qe-timeout-ms N] [--allsat-timeout-ms N] [--seeds N]\n"
                    "                    [--only FAMILY-SUBSTRING] [--semantics plans|execution]\n"
-                   "       cbtreq_bench --sweep N [--allsat-timeout-ms N]\n";
+                   "       cbtreq_bench --sweep N [--allsat-timeout-ms N] [--semantics plans|execution]\n"
+                   "       cbtreq_bench --qe-sweep N [--qe-timeout-ms N] [--semantics plans|execution]\n";
       return 2;
     }
   }
-  if (sweep) return run_sweep(sweep, allsat_timeout);
+  if (sweep && qe_sweep) return run_sweep(sweep, {Engine::qe, sel.semantics, qe_timeout, {10, 30, 100}, {12, 15, 18}});
+  if (sweep) return run_sweep(sweep, {Engine::allsat, sel.semantics, allsat_timeout, {10, 30, 100, 300, 1000}, {8, 16, 32, 64}});
   return run_table(sel, warm, allsat_timeout, qe_timeout);
 }

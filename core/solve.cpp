@@ -1,6 +1,7 @@
 // The one entry point: budget, engine, minimizer, and the mapping of every way a solve can
 // stop early onto Status. One Z3 context per thread (a Workspace), so concurrent solves share
 // nothing.
+#include <algorithm>
 #include <cassert>
 
 #include "core/core.hpp"
@@ -73,10 +74,59 @@ Result solve(const Model& model, const Options& options) {
 
 namespace {
 
+// The model over only the conditions something reads (a pre, a condition node, the goal), with
+// the writes of the others dropped, and the id in `model` of each one kept. A condition that
+// nothing reads cannot constrain R (check() has refused clashing posts in a parallel), but every
+// one the solver sees multiplies what qe eliminates and what enumeration may split on.
+struct ReadConditions {
+  Model model;
+  std::vector<CondId> id;
+};
+ReadConditions read_only(const Model& model) {
+  constexpr CondId kUnread = ~CondId(0);
+  std::vector<CondId> to(model.conditions.size(), kUnread);
+  ReadConditions out;
+  auto map = [&](Lit& l) {
+    if (to[l.cond] == kUnread) {
+      to[l.cond] = static_cast<CondId>(out.id.size());
+      out.id.push_back(l.cond);
+    }
+    l.cond = to[l.cond];
+  };
+  out.model = model;
+  for (Node& n : out.model.nodes)
+    if (n.type == NodeType::condition) map(n.lit);
+  for (Action& a : out.model.actions)
+    for (Lit& l : a.pre) map(l);
+  for (Lit& l : out.model.goal) map(l);
+  for (Action& a : out.model.actions) {
+    std::erase_if(a.post, [&](Lit l) { return to[l.cond] == kUnread; });
+    for (Lit& l : a.post) l.cond = to[l.cond];
+  }
+  out.model.conditions.clear();
+  for (CondId c : out.id) out.model.conditions.push_back(model.conditions[c]);
+  return out;
+}
+
+// R as cubes by a solver engine, on the conditions something reads.
+std::vector<Cube> solver_cubes(const Model& model, const Options& options, Workspace& workspace,
+                               const Deadline& deadline, Stats& stats) {
+  const bool execution = options.semantics == Semantics::execution;
+  const ReadConditions m = read_only(model);
+  const auto engine = options.engine == Engine::qe ? (execution ? eliminate_qe_execution : eliminate_qe) : nullptr;
+  const auto enumerate = execution ? enumerate_allsat_execution : enumerate_allsat;
+  std::vector<Cube> cubes = engine ? engine(workspace.context(), m.model, deadline, options.max_cubes, stats)
+                                   : enumerate(workspace.solver(), m.model, deadline, options.max_cubes, stats);
+  for (Cube& c : cubes) {
+    for (Lit& l : c) l.cond = m.id[l.cond];
+    std::sort(c.begin(), c.end());
+  }
+  return cubes;
+}
+
 // R as cubes, by the engine the options name; a Z3 context only when a solver is needed.
 std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspace& workspace, const Deadline& deadline,
                              Stats& stats) {
-  const bool execution = options.semantics == Semantics::execution;
   if (options.engine == Engine::allsat && options.summary_limit > 0) {
     stats.path = Path::summaries;
     if (auto cubes = summarize(model, options.semantics, deadline, options.summary_limit, stats))
@@ -86,10 +136,7 @@ std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspa
   z3::context& ctx = workspace.context();
   Watchdog watchdog(ctx, deadline);
   try {
-    const auto engine = options.engine == Engine::qe ? (execution ? eliminate_qe_execution : eliminate_qe) : nullptr;
-    const auto enumerate = execution ? enumerate_allsat_execution : enumerate_allsat;
-    std::vector<Cube> cubes = engine ? engine(ctx, model, deadline, options.max_cubes, stats)
-                                     : enumerate(workspace.solver(), model, deadline, options.max_cubes, stats);
+    std::vector<Cube> cubes = solver_cubes(model, options, workspace, deadline, stats);
     watchdog.stop();
     if (watchdog.fired())
       workspace.discard();

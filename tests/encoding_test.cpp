@@ -2,8 +2,10 @@
 // transition system and the plans formula force, asked of Z3 directly.
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <string>
 
+#include "core/core.hpp"
 #include "core/encode.hpp"
 #include "tests/support.hpp"
 
@@ -122,6 +124,32 @@ TEST(Encoding, AGoalIsItsOwnFamilyAtTheHorizon) {
   z3::expr_vector not_g(ctx);
   not_g.push_back(!e.state(lit_named(m, "g").cond, 0));
   EXPECT_EQ(s.check(not_g), z3::unsat);  // A does not make g, so g must hold from the start
+}
+
+// A condition nothing reads (declared only, or only written) cannot constrain R, so the solver
+// engines never see it: the same R and the same encoding however many there are (issue 11: 13
+// idle conditions took qe 28 s).
+TEST(Encoding, TheSolverEnginesSeeOnlyConditionsSomethingReads) {
+  auto document = [](std::size_t idle) {
+    std::string conditions = R"("c0", "w")";
+    for (std::size_t i = 1; i <= idle; ++i) conditions += ", \"c" + std::to_string(i) + "\"";
+    return R"({"conditions": [)" + conditions + R"(], "actions": {"A0": {"pre": ["!c0"], "post": ["w"]}},
+      "tree": {"type": "action", "action": "A0"}})";
+  };
+  std::optional<std::uint64_t> variables[2];
+  for (const Engine engine : {Engine::qe, Engine::allsat})
+    for (const std::size_t idle : {0, 64}) {
+      const Model m = model_of(document(idle));
+      Options o;
+      o.engine = engine;
+      o.summary_limit = 0;  // allsat by enumeration
+      const Result r = solve(m, o);
+      ASSERT_EQ(r.status, Status::solved);
+      EXPECT_EQ(r.requirements.dnf, (std::vector<Cube>{{lit_named(m, "c0").negated()}})) << to_string(engine) << idle;
+      auto& seen = variables[engine == Engine::qe];
+      if (!seen) seen = r.stats.encoding_variables;
+      EXPECT_EQ(r.stats.encoding_variables, *seen) << to_string(engine) << " with " << idle << " idle conditions";
+    }
 }
 
 }  // namespace
