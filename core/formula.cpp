@@ -1,10 +1,13 @@
 // A factored form of the prime DNF: the most frequent literal is pulled out of the cubes that
-// share it, recursively (a & b | a & c | d  ->  a & (b | c) | d). Greedy, so short rather than
-// minimum; equivalent to the DNF by construction (distributivity), and the tests evaluate both.
+// share it, recursively (a & b | a & c | d  ->  a & (b | c) | d), and parts that then share
+// what follows their first factor are joined (a & X | b & X  ->  (a | b) & X), so a product
+// of disjunctions reads as one, not as its expansion. Greedy, so short rather than minimum;
+// equivalent to the DNF by construction (distributivity), and the tests evaluate both.
 #include <algorithm>
 #include <map>
 #include <optional>
 #include <set>
+#include <unordered_map>
 
 #include "core/core.hpp"
 #include "core/deadline.hpp"
@@ -86,6 +89,58 @@ class LiteralCounts {
   std::size_t left_;
 };
 
+std::size_t hash_of(const Formula& f) {
+  std::size_t h = static_cast<std::size_t>(f.kind) * 0x9e3779b97f4a7c15ULL ^ f.value;
+  h = h * 31 + (static_cast<std::size_t>(f.lit.cond) << 1 | f.lit.positive);
+  for (const Formula& c : f.children) h = h * 0x100000001b3ULL ^ hash_of(c);
+  return h;
+}
+
+// The parts of a disjunction with l1 & F | l2 & F | ... joined into (l1 | l2 | ...) & F, where
+// l is a conjunction's first child and F the rest; the first of a group keeps its place.
+std::vector<Formula> joined_cofactors(std::vector<Formula> parts) {
+  struct Group {
+    std::vector<Formula> heads;
+    Formula rest;
+  };
+  std::vector<Group> groups;
+  std::unordered_multimap<std::size_t, std::size_t> by_rest;  // hash of rest -> group
+  std::vector<std::optional<Formula>> order;                  // a part kept as it is, or nullopt: groups[i]
+  std::vector<std::size_t> group_at;
+  for (Formula& p : parts) {
+    if (p.kind != Formula::Kind::conjunction) {
+      order.push_back(std::move(p));
+      continue;
+    }
+    Formula head = std::move(p.children[0]);
+    Formula rest = join(Formula::Kind::conjunction, std::vector<Formula>(std::make_move_iterator(p.children.begin() + 1),
+                                                                         std::make_move_iterator(p.children.end())));
+    const std::size_t h = hash_of(rest);
+    auto [from, to] = by_rest.equal_range(h);
+    auto same = std::find_if(from, to, [&](const auto& e) { return groups[e.second].rest == rest; });
+    if (same != to) {
+      groups[same->second].heads.push_back(std::move(head));
+      continue;
+    }
+    by_rest.emplace(h, groups.size());
+    group_at.push_back(groups.size());
+    order.push_back(std::nullopt);
+    groups.push_back({{}, std::move(rest)});
+    groups.back().heads.push_back(std::move(head));
+  }
+  std::vector<Formula> out;
+  std::size_t next_group = 0;
+  for (std::optional<Formula>& o : order) {
+    if (o) {
+      out.push_back(std::move(*o));
+      continue;
+    }
+    Group& g = groups[group_at[next_group++]];
+    out.push_back(join(Formula::Kind::conjunction, {join(Formula::Kind::disjunction, std::move(g.heads)), std::move(g.rest)}));
+  }
+  return out;
+}
+
 }  // namespace
 
 // One level: the cubes are split by the most frequent literal, the cubes holding it factored
@@ -98,14 +153,16 @@ Formula factor(const std::vector<Cube>& dnf, const Deadline& deadline) {
   std::vector<Formula> parts;
   while (const std::optional<Lit> pivot = counts.pivot()) {
     deadline.throw_if_expired();
-    Formula inner = factor(counts.take_holders(*pivot), deadline);
+    std::vector<Cube> holders = counts.take_holders(*pivot);
+    std::sort(holders.begin(), holders.end());  // the same cubes factor the same, whatever their order
+    Formula inner = factor(holders, deadline);
     parts.push_back(inner.kind == Formula::Kind::constant && inner.value
                         ? literal(*pivot)
                         : join(Formula::Kind::conjunction, {literal(*pivot), std::move(inner)}));
   }
   for (std::size_t i = 0; i < dnf.size(); ++i)
     if (!counts.gone(i)) parts.push_back(conjunction(dnf[i]));
-  return join(Formula::Kind::disjunction, std::move(parts));
+  return join(Formula::Kind::disjunction, joined_cofactors(std::move(parts)));
 }
 
 bool evaluate(const Formula& f, const std::vector<bool>& state) {

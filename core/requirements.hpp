@@ -19,6 +19,7 @@ struct Formula {
   bool value = false;             // for constant
   Lit lit;                        // for literal
   std::vector<Formula> children;  // for conjunction and disjunction, at least two
+  friend bool operator==(const Formula&, const Formula&) = default;
 };
 
 struct Requirements {

@@ -197,7 +197,7 @@ TEST(Cases, TwoFallbacksInSequence) {
         {"type": "condition", "condition": "a"}, {"type": "condition", "condition": "b"}]},
       {"type": "fallback", "children": [
         {"type": "condition", "condition": "c"}, {"type": "condition", "condition": "d"}]}]}})",
-              {"a & (c | d) | b & (c | d)", {{"a", "c"}, {"a", "d"}, {"b", "c"}, {"b", "d"}}, 2});
+              {"(a | b) & (c | d)", {{"a", "c"}, {"a", "d"}, {"b", "c"}, {"b", "d"}}, 2});
 }
 
 // Three alternatives, one of which repairs its own precondition: Heat needs !Warm and makes

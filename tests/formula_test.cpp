@@ -2,6 +2,7 @@
 // evaluate() of both forms.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "core/core.hpp"
@@ -43,6 +44,31 @@ TEST(Formula, TheMostFrequentLiteralIsPulledOut) {
   EXPECT_EQ(pulled.children[0].kind, Formula::Kind::literal);
   EXPECT_EQ(pulled.children[0].lit, pos(0));
   EXPECT_EQ(pulled.children[1].kind, Formula::Kind::disjunction);
+}
+
+// The 2^k prime cubes of (a_0 | b_0) & ... & (a_k-1 | b_k-1), the answer of a sequence of
+// fallbacks: the product itself, 2k literals, not its expansion (k 2^k literals before parts
+// sharing what follows their first factor were joined).
+TEST(Formula, AProductOfDisjunctionsIsFactoredAsOne) {
+  for (const std::size_t k : {2, 3, 10}) {
+    std::vector<Cube> dnf;
+    for (std::size_t bits = 0; bits < (std::size_t(1) << k); ++bits) {
+      Cube c;
+      for (std::size_t i = 0; i < k; ++i) c.push_back(pos(static_cast<CondId>(2 * i + (bits >> i & 1))));
+      std::sort(c.begin(), c.end());
+      dnf.push_back(c);
+    }
+    Formula f = factored(dnf);
+    EXPECT_EQ(leaves(f), 2 * k) << k;
+    ASSERT_EQ(f.kind, Formula::Kind::conjunction) << k;
+    EXPECT_EQ(f.children.size(), k);
+    for (const Formula& c : f.children) EXPECT_EQ(c.kind, Formula::Kind::disjunction);
+    for (std::size_t s = 0; s < (std::size_t(1) << (2 * k)) && k < 10; ++s) {
+      std::vector<bool> state(2 * k);
+      for (std::size_t v = 0; v < 2 * k; ++v) state[v] = s >> v & 1;
+      EXPECT_EQ(evaluate(f, state), evaluate(dnf, state));
+    }
+  }
 }
 
 TEST(Formula, ASingleCubeIsAConjunctionAndASingleLiteralItself) {
