@@ -119,8 +119,8 @@ install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cbtreq/examples
 install(FILES README.md LICENSE CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 enable_testing()
-add_library(cbtbench STATIC bench/generators.cpp)  # the CBT families, for tests and benchmarks
-target_link_libraries(cbtbench PUBLIC cbtcore PRIVATE cbtreq_warnings)
+add_library(cbtbench STATIC bench/generators.cpp bench/document.cpp)  # the CBT families, for tests and benchmarks
+target_link_libraries(cbtbench PUBLIC cbtcore PRIVATE cbtreq_warnings nlohmann_json::nlohmann_json)
 if(CBTREQ_TESTS)
   add_subdirectory(tests)
 endif()

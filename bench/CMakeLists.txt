@@ -6,3 +6,9 @@ target_link_libraries(cbtreq_gen PRIVATE cbtbench cbtreq_warnings nlohmann_json:
 
 add_executable(cbtreq_echo echo_server.cpp)
 target_link_libraries(cbtreq_echo PRIVATE PkgConfig::HTTPLIB Threads::Threads cbtreq_warnings)
+
+find_package(benchmark REQUIRED)
+add_executable(cbtreq_parse_bench parse_bench.cpp)
+target_compile_definitions(cbtreq_parse_bench PRIVATE CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(cbtreq_parse_bench PRIVATE cbtapi cbtbench cbtreq_warnings benchmark::benchmark
+  nlohmann_json::nlohmann_json)

@@ -3,65 +3,17 @@
 #include <iostream>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
+#include "bench/document.hpp"
 #include "bench/generators.hpp"
 
-namespace {
-
 using cbt::Model;
-using nlohmann::ordered_json;
-
-std::string literal(const Model& m, cbt::Lit l) { return (l.positive ? "" : "!") + m.conditions[l.cond]; }
-
-ordered_json literals(const Model& m, const std::vector<cbt::Lit>& ls) {
-  ordered_json a = ordered_json::array();
-  for (cbt::Lit l : ls) a.push_back(literal(m, l));
-  return a;
-}
-
-// The tree without recursion: nodes are built children first (children have larger ids).
-ordered_json to_document(const Model& m) {
-  ordered_json doc;
-  doc["conditions"] = m.conditions;
-  doc["actions"] = ordered_json::object();
-  for (const cbt::Action& a : m.actions)
-    doc["actions"][a.name] = {{"pre", literals(m, a.pre)}, {"post", literals(m, a.post)}};
-  std::vector<ordered_json> node(m.nodes.size());
-  static const char* kinds[] = {"action", "condition", "sequence", "fallback", "parallel"};
-  for (std::size_t i = m.nodes.size(); i-- > 0;) {
-    const cbt::Node& n = m.nodes[i];
-    ordered_json j = {{"type", kinds[static_cast<int>(n.type)]}};
-    if (n.type == cbt::NodeType::action)
-      j["action"] = m.actions[n.action].name;
-    else if (n.type == cbt::NodeType::condition)
-      j["condition"] = literal(m, n.lit);
-    else {
-      j["children"] = ordered_json::array();
-      for (cbt::NodeId c : n.children) j["children"].push_back(std::move(node[c]));
-    }
-    node[i] = std::move(j);
-  }
-  doc["tree"] = std::move(node[0]);
-  if (!m.goal.empty()) doc["goal"] = literals(m, m.goal);
-  return doc;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   std::string family = argc > 1 ? argv[1] : "";
   auto arg = [&](int i, std::size_t dflt) { return argc > i ? std::stoul(argv[i]) : dflt; };
   Model m;
   if (family == "random") {
-    cbt::bench::RandomParams p;
-    p.nodes = arg(2, 300);
-    p.conditions = arg(3, 16);
-    p.actions = std::max<std::size_t>(4, p.nodes / 4);
-    p.max_children = 4;
-    p.parallel_share = 0.5;
-    p.maybe_goal = false;
-    m = cbt::bench::random_tree(static_cast<std::uint32_t>(arg(4, 1)), p);
+    m = cbt::bench::random_tree(static_cast<std::uint32_t>(arg(4, 1)), cbt::bench::load_params(arg(2, 300), arg(3, 16)));
   } else if (family == "chain") {
     m = cbt::bench::fallback_chain(arg(2, 8));
   } else if (family == "answers") {
@@ -77,5 +29,5 @@ int main(int argc, char** argv) {
                  "DEPTH CONDITIONS | overwrites K M\n";
     return 2;
   }
-  std::cout << to_document(m).dump() << "\n";
+  std::cout << cbt::bench::request_document(m) << "\n";
 }

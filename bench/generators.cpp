@@ -149,6 +149,17 @@ Model random_tree(std::uint32_t seed, const RandomParams& p) {
   return m;
 }
 
+RandomParams load_params(std::size_t nodes, std::size_t conditions) {
+  RandomParams p;
+  p.nodes = nodes;
+  p.conditions = conditions;
+  p.actions = std::max<std::size_t>(4, nodes / 4);
+  p.max_children = 4;
+  p.parallel_share = 0.5;
+  p.maybe_goal = false;
+  return p;
+}
+
 Model fallback_chain(std::size_t k) {
   Model m;
   for (std::size_t i = 0; i < k; ++i) {

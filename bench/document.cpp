@@ -1,0 +1,61 @@
+#include "bench/document.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace cbt::bench {
+namespace {
+
+using nlohmann::ordered_json;
+
+std::string literal(const Model& m, Lit l) { return (l.positive ? "" : "!") + m.conditions[l.cond]; }
+
+ordered_json literals(const Model& m, const std::vector<Lit>& ls) {
+  ordered_json a = ordered_json::array();
+  for (Lit l : ls) a.push_back(literal(m, l));
+  return a;
+}
+
+const char* type_name(NodeType t) {
+  static const char* names[] = {"action",   "condition", "sequence",      "fallback",      "parallel",
+                                "inverter", "force_success", "force_failure", "repeat", "retry"};
+  return names[static_cast<int>(t)];
+}
+
+// The fields of node `n` other than its children.
+ordered_json node_fields(const Model& m, const Node& n) {
+  ordered_json j = {{"type", type_name(n.type)}};
+  if (n.type == NodeType::action) j["action"] = m.actions[n.action].name;
+  if (n.type == NodeType::condition) j["condition"] = literal(m, n.lit);
+  if (n.type == NodeType::repeat || n.type == NodeType::retry) j["count"] = n.count;
+  if (n.success_threshold) j["success_threshold"] = n.success_threshold;
+  if (n.failure_threshold) j["failure_threshold"] = n.failure_threshold;
+  return j;
+}
+
+}  // namespace
+
+std::string request_document(const Model& m) {
+  ordered_json doc;
+  doc["conditions"] = m.conditions;
+  doc["actions"] = ordered_json::object();
+  for (const Action& a : m.actions) doc["actions"][a.name] = {{"pre", literals(m, a.pre)}, {"post", literals(m, a.post)}};
+  // Without recursion: the generators number children after their parents, so building from
+  // the last node up finds every child complete.
+  std::vector<ordered_json> node(m.nodes.size());
+  for (std::size_t i = m.nodes.size(); i-- > 0;) {
+    const Node& n = m.nodes[i];
+    ordered_json j = node_fields(m, n);
+    if (is_decorator(n.type)) {
+      j["child"] = std::move(node[n.children.at(0)]);
+    } else if (n.type != NodeType::action && n.type != NodeType::condition) {
+      j["children"] = ordered_json::array();
+      for (NodeId c : n.children) j["children"].push_back(std::move(node[c]));
+    }
+    node[i] = std::move(j);
+  }
+  doc["tree"] = std::move(node.at(0));
+  if (!m.goal.empty()) doc["goal"] = literals(m, m.goal);
+  return doc.dump();
+}
+
+}  // namespace cbt::bench

@@ -1,0 +1,92 @@
+// cbtreq_parse_bench: bytes -> checked Request (api::parse_request), in bytes per second, beside
+// the floors of the JSON library it reads with: nlohmann's SAX lexer with a handler that keeps
+// nothing, and nlohmann's DOM. Documents: the paper's example, the load benchmark's 300-node
+// tree (bench/load.sh) and a random tree of about 1 MiB.
+//   build/bench/cbtreq_parse_bench [--benchmark_filter=REGEX] [--benchmark_repetitions=N]
+#include <benchmark/benchmark.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "api/request.hpp"
+#include "bench/document.hpp"
+#include "bench/generators.hpp"
+
+namespace {
+
+std::string paper_document() {
+  std::ifstream in(CBTREQ_SOURCE_DIR "/examples/paper.json");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string random_document(std::size_t nodes, std::size_t conditions) {
+  return cbt::bench::request_document(cbt::bench::random_tree(1, cbt::bench::load_params(nodes, conditions)));
+}
+
+const std::string& document(int which) {
+  static const std::string docs[] = {paper_document(), random_document(300, 16), random_document(25'000, 64)};
+  return docs[which];
+}
+
+void label(benchmark::State& state, const std::string& doc) {
+  static const char* names[] = {"paper", "random 300/16", "random 25000/64"};
+  state.SetLabel(std::string(names[state.range(0)]) + ", " + std::to_string(doc.size()) + " bytes");
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * doc.size()));
+}
+
+void parse_request(benchmark::State& state) {
+  const std::string& doc = document(static_cast<int>(state.range(0)));
+  cbt::api::Limits limits;
+  limits.max_body_bytes = 64 << 20;
+  for (auto _ : state) {
+    cbt::api::Parsed p = cbt::api::parse_request(doc, limits);
+    if (!p.request) state.SkipWithError(p.problem.detail.c_str());
+    benchmark::DoNotOptimize(p);
+  }
+  label(state, doc);
+}
+
+// What nlohmann's lexer costs with a handler that keeps nothing: the floor of any SAX reader.
+struct NullHandler : nlohmann::json_sax<nlohmann::json> {
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t) override { return true; }
+  bool number_unsigned(number_unsigned_t) override { return true; }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_object(std::size_t) override { return true; }
+  bool key(string_t&) override { return true; }
+  bool end_object() override { return true; }
+  bool start_array(std::size_t) override { return true; }
+  bool end_array() override { return true; }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+};
+
+void nlohmann_sax_floor(benchmark::State& state) {
+  const std::string& doc = document(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    NullHandler h;
+    benchmark::DoNotOptimize(nlohmann::json::sax_parse(doc, &h));
+  }
+  label(state, doc);
+}
+
+void nlohmann_dom(benchmark::State& state) {
+  const std::string& doc = document(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(nlohmann::ordered_json::parse(doc));
+  label(state, doc);
+}
+
+BENCHMARK(parse_request)->DenseRange(0, 2);
+BENCHMARK(nlohmann_sax_floor)->DenseRange(0, 2);
+BENCHMARK(nlohmann_dom)->DenseRange(0, 2);
+
+}  // namespace
+
+BENCHMARK_MAIN();
