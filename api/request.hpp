@@ -27,7 +27,6 @@ struct Limits {
 struct Request {
   Model model;
   Options options;
-  std::vector<std::string> node_pointers;  // JSON Pointer of every node, by NodeId
 };
 
 // Either a request that passed the schema and the model checks, or the problem.
@@ -38,6 +37,10 @@ struct Parsed {
 
 // Parses and checks a document. Options above the limits' ceilings are lowered to them.
 Parsed parse_request(std::string_view body, const Limits& limits);
+
+// The JSON Pointer of every node of a parsed request's model, by NodeId ("/tree",
+// "/tree/children/0", "/tree/child", ...).
+std::vector<std::string> node_pointers(const Model& model);
 
 // Everything a solved response depends on, as one string: conditions in order, actions with
 // their literals, the nodes, the goal, engine, semantics and max_cubes. Two documents with the

@@ -34,6 +34,7 @@ echo "| target | connections | requests/s | p50 | p99 | non-2xx |"
 echo "|---|---:|---:|---:|---:|---:|"
 run "echo (cpp-httplib floor), paper body" http://127.0.0.1:18090/echo "$root/examples/paper.json" 8
 run "echo (cpp-httplib floor), paper body" http://127.0.0.1:18090/echo "$root/examples/paper.json" 16
+run "echo (cpp-httplib floor), 300-node body" http://127.0.0.1:18090/echo "$tmp/tree300.json" 16
 run "POST /requirements, paper example" http://127.0.0.1:18091/requirements "$root/examples/paper.json" 16
 run "POST /requirements, 300-node tree" http://127.0.0.1:18091/requirements "$tmp/tree300.json" 16
 run "POST /requirements, paper example, result cache on" http://127.0.0.1:18092/requirements "$root/examples/paper.json" 16

@@ -70,7 +70,9 @@ std::optional<std::vector<std::optional<Summary>>> summarize_bottom_up(const Mod
   std::vector<std::optional<Summary>> summary(m.nodes.size());
   std::size_t held = 0;  // bytes of the summaries kept: the children of nodes that got none
   for (std::size_t id = m.nodes.size(); id-- > 0;) {
-    algebra.check_deadline();  // a node's summary is small work, but there may be 100,000
+    // A node's summary is small work, but there may be 100,000; the clock costs as much as a
+    // small node (its operations tick the deadline themselves).
+    if (id % 256 == 0) algebra.check_deadline();
     const Node& node = m.nodes[id];
     if (!std::all_of(node.children.begin(), node.children.end(), [&](NodeId c) { return summary[c].has_value(); }))
       continue;

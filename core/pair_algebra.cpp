@@ -91,6 +91,7 @@ std::optional<PairSet> PairAlgebra::reduced(PairSet s) {
   stats_.summary_pairs = std::max<std::uint64_t>(stats_.summary_pairs, s.live());
   if (s.live() > limit_) return std::nullopt;
   PairSet out(w_);
+  out.reserve(s.live());
   for (std::size_t i = 0; i < s.rows(); ++i) {
     tick(8 * w_);
     if (s.alive(i)) out.insert(s.row(i));

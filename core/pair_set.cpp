@@ -17,6 +17,9 @@ std::size_t PairSet::find(const Word* r) const {
 
 bool PairSet::insert(const Word* r) {
   if (find(r) != npos) return false;
+  // Most summaries hold a few pairs: growing one row at a time from nothing was a third of
+  // the summaries' time in malloc.
+  if (rows() == 0) reserve(4);
   if (2 * (rows() + 1) > slots_.size()) rehash();
   bits_.insert(bits_.end(), r, r + 4 * w_);
   hashes_.push_back(hash(r));
@@ -56,6 +59,12 @@ std::uint64_t PairSet::hash(const Word* r) const {
     h ^= h >> 31;
   }
   return h;
+}
+
+void PairSet::reserve(std::size_t rows) {
+  bits_.reserve(rows * 4 * w_);
+  hashes_.reserve(rows);
+  alive_.reserve(rows);
 }
 
 void PairSet::place(std::size_t i) {

@@ -26,6 +26,7 @@ class PairSet {
   std::size_t find(const Word* r) const;  // a live row equal to r, or npos
   bool insert(const Word* r);             // adds r unless an equal live row exists; true when added
   void erase(std::size_t i);  // its slot is freed, so erased rows never lengthen a lookup
+  void reserve(std::size_t rows);  // room for that many rows without reallocation
   std::size_t bytes() const {
     return (bits_.capacity() + hashes_.capacity()) * sizeof(Word) + slots_.capacity() * 4 + alive_.capacity() / 8;
   }

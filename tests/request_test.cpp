@@ -1,4 +1,6 @@
 // The wire format: every parse error with its status and JSON Pointer, and every limit.
+#include "bench/document.hpp"
+#include "bench/generators.hpp"
 #include "tests/support.hpp"
 
 namespace cbt::test {
@@ -160,8 +162,8 @@ TEST(Request, DecoratorsAndThresholdsAreRead) {
   EXPECT_EQ(r.model.nodes[1].success_threshold, 1u);
   EXPECT_EQ(r.model.nodes[1].failure_threshold, 0u);  // 2 = k - M + 1 is the default, stored as such
   EXPECT_EQ(r.model.nodes[2].type, NodeType::inverter);
-  EXPECT_EQ(r.node_pointers[2], "/tree/child/children/0");
-  EXPECT_EQ(r.node_pointers[3], "/tree/child/children/0/child");
+  EXPECT_EQ(api::node_pointers(r.model)[2], "/tree/child/children/0");
+  EXPECT_EQ(api::node_pointers(r.model)[3], "/tree/child/children/0/child");
 }
 
 TEST(Request, DecoratorAndThresholdErrorsNameTheirPointer) {
@@ -206,7 +208,7 @@ TEST(Request, NodeNamesAreAccepted) {
   api::Request r = parse_ok(R"({"tree": {"type": "sequence", "name": "root", "children": [
       {"type": "condition", "condition": "x", "name": "check x"}]}})");
   EXPECT_EQ(r.model.nodes.size(), 2u);
-  EXPECT_EQ(r.node_pointers[1], "/tree/children/0");
+  EXPECT_EQ(api::node_pointers(r.model)[1], "/tree/children/0");
 }
 
 TEST(Request, Options) {
@@ -362,6 +364,110 @@ TEST(Request, CanonicalFormIgnoresLayoutNamesAndTimeout) {
     "tree": {"type": "fallback", "children": [{"type": "condition", "condition": "Door"},
                                                {"type": "action", "action": "Open"}]}})"})
     EXPECT_NE(api::canonical_form(parse_ok(other)), key) << other;
+}
+
+}  // namespace
+}  // namespace cbt::test
+
+namespace cbt::test {
+namespace {
+
+// The tree below `id` as text, node ids and fields its type ignores left out: two models that
+// describe the same tree give the same text.
+std::string tree_text(const Model& m, NodeId id) {
+  const Node& n = m.nodes[id];
+  std::string out = "(" + std::to_string(static_cast<int>(n.type));
+  if (n.type == NodeType::action) out += " " + m.actions[n.action].name;
+  if (n.type == NodeType::condition) out += (n.lit.positive ? " " : " !") + m.conditions[n.lit.cond];
+  if (n.type == NodeType::repeat || n.type == NodeType::retry) out += " x" + std::to_string(n.count);
+  if (n.type == NodeType::parallel) {  // the thresholds in effect (0 stands for the default)
+    const std::size_t k = n.children.size(), m_of = n.success_threshold ? n.success_threshold : k;
+    out += " M" + std::to_string(m_of) + " F" + std::to_string(n.failure_threshold ? n.failure_threshold : k - m_of + 1);
+  }
+  for (NodeId c : n.children) out += " " + tree_text(m, c);
+  return out + ")";
+}
+
+// The SAX reader meets the fields in the order the document gives them; what it builds must
+// not depend on that order (conditions and actions are numbered as if read section by section).
+TEST(Request, KeyOrderDoesNotChangeTheModel) {
+  const std::string ordered = R"({"conditions": ["Light"],
+    "actions": {"Open": {"pre": ["!Door", "Key"], "post": ["Door"]}, "Lock": {"pre": ["Door"], "post": ["Bolt"]}},
+    "tree": {"type": "sequence", "children": [
+      {"type": "fallback", "children": [{"type": "condition", "condition": "Door"}, {"type": "action", "action": "Open"}]},
+      {"type": "retry", "count": 2, "child": {"type": "action", "action": "Lock"}}]},
+    "goal": ["Bolt", "Light"], "options": {"semantics": "execution"}})";
+  const std::string reversed = R"({"options": {"semantics": "execution"}, "goal": ["Bolt", "Light"],
+    "tree": {"children": [
+      {"children": [{"condition": "Door", "type": "condition"}, {"action": "Open", "type": "action"}], "type": "fallback"},
+      {"child": {"action": "Lock", "type": "action"}, "count": 2, "type": "retry"}], "type": "sequence"},
+    "actions": {"Open": {"post": ["Door"], "pre": ["!Door", "Key"]}, "Lock": {"post": ["Bolt"], "pre": ["Door"]}},
+    "conditions": ["Light"]})";
+  const api::Request a = parse_ok(ordered), b = parse_ok(reversed);
+  EXPECT_EQ(a.model.conditions, (std::vector<std::string>{"Light", "Door", "Key", "Bolt"}));
+  EXPECT_EQ(b.model.conditions, a.model.conditions);
+  ASSERT_EQ(b.model.actions.size(), 2u);
+  EXPECT_EQ(b.model.actions[0].name, "Open");
+  EXPECT_EQ(tree_text(b.model, 0), tree_text(a.model, 0));
+  EXPECT_EQ(api::canonical_form(b), api::canonical_form(a));
+  EXPECT_EQ(api::node_pointers(b.model)[4], "/tree/children/1");
+  EXPECT_EQ(api::node_pointers(b.model)[5], "/tree/children/1/child");
+}
+
+// Generated trees of every node type, written as documents and read back, are the same trees.
+TEST(Request, GeneratedDocumentsReadBackAsTheirModel) {
+  for (std::uint32_t seed = 1; seed <= 200; ++seed) {
+    bench::RandomParams p;
+    p.nodes = 4 + seed % 60;
+    p.conditions = 3 + seed % 9;
+    p.decorator_share = seed % 2 ? 0.3 : 0;
+    const Model m = bench::random_tree(seed, p);
+    std::string doc = bench::request_document(m);
+    doc.insert(doc.size() - 1, R"(,"options":{"semantics":"execution"})");
+    const api::Request r = parse_ok(doc);
+    EXPECT_EQ(r.model.conditions, m.conditions) << seed;
+    ASSERT_EQ(r.model.actions.size(), m.actions.size()) << seed;
+    for (std::size_t a = 0; a < m.actions.size(); ++a) {
+      EXPECT_EQ(r.model.actions[a].pre, m.actions[a].pre) << seed;
+      EXPECT_EQ(r.model.actions[a].post, m.actions[a].post) << seed;
+    }
+    EXPECT_EQ(r.model.goal, m.goal) << seed;
+    EXPECT_EQ(tree_text(r.model, 0), tree_text(m, 0)) << seed;
+  }
+}
+
+// A node's type may come after its children; its errors still come before theirs, and a node
+// of an unknown type does not hide the errors inside it.
+TEST(Request, ErrorsAreInDocumentOrderWithANodeBeforeItsChildren) {
+  api::Problem p = parse_fail(R"({"tree": {"children": [{"type": "action", "action": 5},
+      {"type": "condition", "condition": "1x"}], "type": "sequnce"}})");
+  ASSERT_EQ(p.errors.size(), 3u) << api::to_body(p);
+  EXPECT_EQ(p.errors[0].pointer, "/tree/type");
+  EXPECT_EQ(p.errors[1].pointer, "/tree/children/0/action");
+  EXPECT_EQ(p.errors[2].pointer, "/tree/children/1/condition");
+  p = parse_fail(R"({"tree": {"children": [{"type": "action", "action": "A", "bogus": 1}],
+      "name": [], "type": "fallback", "extra": {}}, "actions": {"A": {}}})");
+  ASSERT_EQ(p.errors.size(), 3u) << api::to_body(p);
+  EXPECT_EQ(p.errors[0].pointer, "/tree/name");
+  EXPECT_EQ(p.errors[1].pointer, "/tree/extra");
+  EXPECT_EQ(p.errors[2].pointer, "/tree/children/0/bogus");
+  EXPECT_EQ(p.errors[2].detail, "unknown field 'bogus' for a node of type 'action'");
+}
+
+// Actions may be defined after the tree names them; an action that is never defined is named
+// at its first node, once.
+TEST(Request, ActionsMayComeAfterTheTree) {
+  api::Request r = parse_ok(R"({"tree": {"type": "sequence", "children": [{"type": "action", "action": "B"},
+      {"type": "action", "action": "A"}]}, "actions": {"A": {"post": ["x"]}, "B": {"pre": ["x"]}}})");
+  ASSERT_EQ(r.model.actions.size(), 2u);
+  EXPECT_EQ(r.model.actions[0].name, "A");
+  EXPECT_EQ(r.model.actions[r.model.nodes[1].action].name, "B");
+  api::Problem p = parse_fail(R"({"tree": {"type": "sequence", "children": [{"type": "action", "action": "C"},
+      {"type": "action", "action": "C"}]}, "actions": {"A": {}}})");
+  EXPECT_EQ(p.status, 422);
+  ASSERT_EQ(p.errors.size(), 1u) << api::to_body(p);
+  EXPECT_EQ(p.errors[0].pointer, "/tree/children/0/action");
+  EXPECT_EQ(p.errors[0].detail, "unknown action 'C'");
 }
 
 }  // namespace

@@ -1,0 +1,719 @@
+// One pass over nlohmann's SAX events builds the Model. Invariants:
+//  - levels_ holds one Level per open container, so the JSON Pointer of the value being read
+//    is always known (built only when an error needs it), and nesting is bounded before a
+//    container opens;
+//  - a node's fields may come in any order, so a node is checked when its object closes, from
+//    what its Pending frame kept; its errors are inserted where its object began, so that the
+//    errors read in document order with a node before its children;
+//  - conditions and actions get provisional ids as they are met; at the end they are numbered
+//    as if the document were read section by section (conditions, actions with pre before
+//    post, the tree in preorder, the goal), so that key order does not change the Model.
+#include "api/document_reader.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "api/json_pointer.hpp"
+#include "api/name_table.hpp"
+#include "api/option_table.hpp"
+
+namespace cbt::api::detail {
+namespace {
+
+using Json = nlohmann::json;
+
+// The kind of a JSON value, named as the error messages name it.
+enum class Kind : std::uint8_t { null, boolean, number, string, array, object };
+
+const char* kind_name(Kind k) {
+  static const char* names[] = {"null", "boolean", "number", "string", "array", "object"};
+  return names[static_cast<int>(k)];
+}
+
+// A scalar as read (or only the kind of a container), kept until its node's type says what it
+// must be.
+struct Scalar {
+  Kind kind = Kind::null;
+  bool is_count = false;  // a non-negative integer, in `count`
+  std::uint64_t count = 0;
+  std::string_view text;  // a string; a negative or fractional number as written
+};
+
+// A scalar (or the kind of a container) that a node keeps until its type says what it must be.
+struct Kept {
+  Kept() = default;
+  Kept(Kind k, const Scalar* s) : kind(k), present(true) {
+    if (!s) return;
+    is_count = s->is_count;
+    count = s->count;
+    text = s->text;
+  }
+  Kind kind = Kind::null;
+  bool present = false;
+  bool is_count = false;
+  std::uint64_t count = 0;
+  std::string text;
+  // How an error message shows it: a number as written, else its kind.
+  std::string shown() const {
+    if (kind != Kind::number) return kind_name(kind);
+    return is_count ? std::to_string(count) : text;
+  }
+};
+
+// What a container is, by where it stands.
+enum class Place : std::uint8_t { root, conditions, actions, action, literals, options, node, children, skip };
+
+enum RootField : std::uint32_t { r_conditions, r_actions, r_tree, r_goal, r_options };
+constexpr std::string_view root_fields[] = {"conditions", "actions", "tree", "goal", "options"};
+
+enum NodeField : std::uint32_t { n_type, n_name, n_action, n_condition, n_children, n_child, n_count,
+                                 n_success, n_failure, n_fields };
+constexpr std::string_view node_fields[] = {"type",     "name",  "action", "condition",         "children",
+                                            "child",    "count", "success_threshold", "failure_threshold"};
+
+// The literal lists: an action's pre or post, or the goal.
+enum ListPart : std::uint32_t { l_pre, l_post, l_goal };
+constexpr std::string_view action_fields[] = {"pre", "post"};
+
+constexpr std::uint32_t kSkip = std::numeric_limits<std::uint32_t>::max();
+
+struct Level {
+  Place place;
+  bool array;
+  std::uint32_t field = kSkip;  // objects: the current key's field (by place); literals: the part
+  std::uint32_t seen = 0;       // objects: the known fields read, for repeated keys
+  std::uint32_t slot = 0;       // action: its provisional id; literals: the action's
+  std::size_t index = 0;        // arrays: values completed
+  std::string key;              // objects: the current key
+};
+
+// What a node object said, checked when it closes.
+struct Pending {
+  NodeId id = 0;
+  std::size_t schema_mark = 0, model_mark = 0, children_mark = 0;
+  std::uint32_t seen = 0;  // NodeField bits
+  std::optional<NodeType> type;
+  std::string bad_type;  // a type that is none of the node types: quoted, or the JSON kind
+  std::string name_kind;  // a name that is not a string: its kind
+  Kind action_kind = Kind::null;  // the "action" field's, when present
+  ActionId action = 0;             // ... a string: its provisional id
+  Kept condition, count, success, failure;
+  std::string children_kind;  // "children" that is not an array: its kind
+  std::size_t children = 0;
+  std::vector<std::string> unknown;  // keys that are no node field
+};
+
+// Where a condition is first met when the document is read section by section; the final
+// CondIds follow this order.
+struct FirstUse {
+  std::uint32_t section, major, minor;
+  auto operator<=>(const FirstUse&) const = default;
+};
+
+struct ActionInfo {
+  bool keyed = false;    // its key was read in "actions"
+  bool defined = false;  // ... with an object as value
+  std::uint32_t order = 0;
+  NodeId first_node = std::numeric_limits<NodeId>::max();
+  std::string first_pointer;  // of the first node naming it, while it is not defined
+};
+
+
+// ^[A-Za-z_][A-Za-z0-9_]*$, by hand: std::regex_match was costly in the server's profile
+// (bench/RESULTS.md, "HTTP load, session 2").
+bool name_syntax(std::string_view s) {
+  auto letter = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; };
+  if (s.empty() || !letter(s[0])) return false;
+  return std::all_of(s.begin() + 1, s.end(), [&](char c) { return letter(c) || (c >= '0' && c <= '9'); });
+}
+
+std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
+
+template <std::size_t N>
+std::uint32_t field_of(const std::string_view (&fields)[N], std::string_view key) {
+  for (std::uint32_t i = 0; i < N; ++i)
+    if (fields[i] == key) return i;
+  return kSkip;
+}
+
+// Indexed by NodeType.
+constexpr std::string_view node_types[] = {"action",   "condition",     "sequence",      "fallback", "parallel",
+                                           "inverter", "force_success", "force_failure", "repeat",   "retry"};
+
+std::optional<NodeType> node_type(std::string_view s) {
+  const std::uint32_t i = field_of(node_types, s);
+  return i == kSkip ? std::nullopt : std::optional<NodeType>(static_cast<NodeType>(i));
+}
+
+std::string type_name(NodeType t) { return std::string(node_types[static_cast<int>(t)]); }
+
+std::string node_type_list() {
+  std::string out;
+  for (std::string_view t : node_types) out += (out.empty() ? "" : ", ") + std::string(t);
+  return out;
+}
+
+std::uint32_t bit(std::uint32_t field) { return 1u << field; }
+
+std::string repeated(std::string_view key) {
+  return in_quotes(key) + " occurs more than once in this object (only one value would be kept)";
+}
+
+// Thresholds written out at their default value are stored as the default (0), so that the
+// document means the same with or without them (the canonical form, the plans-only check).
+void normalize_thresholds(Node& n, std::size_t k) {
+  const std::size_t m = n.success_threshold ? n.success_threshold : k;
+  if (n.success_threshold == k) n.success_threshold = 0;
+  if (m <= k && n.failure_threshold == k - m + 1) n.failure_threshold = 0;
+}
+
+class Reader final : public nlohmann::json_sax<Json> {
+ public:
+  // A node takes some 40 bytes of text in real documents: reserving for that many spares the
+  // node vector its doublings, each a copy into fresh pages.
+  Reader(const Limits& limits, std::size_t body_bytes) : limits_(limits), max_levels_(2 * limits.max_depth + 1) {
+    read_.request.model.nodes.reserve(std::min(limits.max_nodes, body_bytes / 40));
+  }
+
+  bool null() override { return scalar({Kind::null, false, 0, {}}); }
+  bool boolean(bool) override { return scalar({Kind::boolean, false, 0, {}}); }
+  bool number_integer(number_integer_t v) override {
+    const std::string text = std::to_string(v);
+    return scalar({Kind::number, false, 0, text});
+  }
+  bool number_unsigned(number_unsigned_t v) override { return scalar({Kind::number, true, v, {}}); }
+  bool number_float(number_float_t, const string_t& text) override { return scalar({Kind::number, false, 0, text}); }
+  bool string(string_t& v) override { return scalar({Kind::string, false, 0, v}); }
+  bool binary(binary_t&) override { return scalar({Kind::string, false, 0, {}}); }
+  bool start_object(std::size_t) override { return open(Kind::object); }
+  bool start_array(std::size_t) override { return open(Kind::array); }
+  bool key(string_t& k) override;
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& ex) override {
+    throw MalformedAt{here().str(), position, ex.what()};
+  }
+
+  DocumentRead finish();
+
+ private:
+  // A JSON Pointer, built only when an error names it: that of the value at depth `levels`,
+  // then `tail` ("/type").
+  struct At {
+    const Reader* reader;
+    std::size_t levels;
+    std::string_view tail = {};
+    std::string str() const { return reader->pointer_to(levels) + std::string(tail); }
+    At operator/(std::string_view field) const { return {reader, levels, field}; }
+  };
+  using Errors = std::vector<ProblemError>;
+
+  struct Opened {
+    Place place = Place::skip;
+    std::uint32_t field = kSkip, slot = 0;
+  };
+
+  std::string pointer_to(std::size_t levels) const {
+    std::string p;
+    for (std::size_t i = 0; i < levels; ++i)
+      p = levels_[i].array ? pointer_join(p, levels_[i].index) : pointer_join(p, levels_[i].key);
+    return p;
+  }
+  At here() const { return {this, levels_.size()}; }  // the value being read
+  void schema(std::string detail) { read_.schema.push_back({here().str(), std::move(detail)}); }
+
+  bool scalar(const Scalar& value) {
+    route(value.kind, &value);
+    advance();
+    return true;
+  }
+  void advance() {
+    if (!levels_.empty() && levels_.back().array) ++levels_.back().index;
+  }
+  bool open(Kind kind);
+  bool close();
+
+  Opened route(Kind kind, const Scalar* value);
+  Opened root_value(const Level& top, Kind kind);
+  Opened node_value(Kind kind);
+  Opened node_field(const Level& top, Kind kind, const Scalar* value);
+  Opened action_value(const Level& top, Kind kind);
+  void option_value(const Level& top, const Scalar* value);
+  void literal_item(const Level& top, Kind kind, const Scalar* value);
+  void declare(Kind kind, const Scalar* value);
+
+  void known_key(Level& top, std::uint32_t field, std::string_view owner);
+  void action_name_key(Level& top);
+  void node_key(Level& top);
+
+  void finish_node(std::size_t level);
+  void check_fields(const Pending& p, At at, Errors& errors) const;
+  void read_leaf(const Pending& p, Node& n, At at, Errors& schema);
+  void read_thresholds(const Pending& p, Node& n, At at, Errors& model) const;
+  std::uint32_t read_count(const Kept& s, At at, std::size_t most, std::uint32_t stand_in, Errors& model) const;
+
+  std::optional<Lit> literal(std::string_view text, FirstUse use, At at, Errors& errors);
+  CondId intern(std::string_view name, FirstUse use, At at);
+  ActionId action_id(std::string_view name);
+
+  void number_conditions();
+  void number_actions();
+
+  const Limits& limits_;
+  const std::size_t max_levels_;
+  std::vector<Level> levels_;
+  std::vector<Pending> pending_;  // the open node objects, innermost last
+  std::vector<NodeId> children_;  // the children read so far of the open nodes, from their marks
+  DocumentRead read_;
+  NameTable conds_, actions_;     // provisional ids
+  std::vector<FirstUse> cond_use_;
+  std::vector<bool> declared_;
+  std::vector<ActionInfo> action_info_;
+  std::uint32_t actions_defined_ = 0;
+  bool tree_read_ = false;
+};
+
+bool valid_name(std::string_view name, const std::string& at, const char* what, std::vector<ProblemError>& errors) {
+  if (!name_syntax(name)) {
+    errors.push_back({at, in_quotes(name) + " is not a valid " + what +
+                              " name (letters, digits and '_', not starting with a digit)"});
+    return false;
+  }
+  if (name == "true" || name == "false") {
+    errors.push_back({at, in_quotes(name) + " is reserved for the formula constants"});
+    return false;
+  }
+  return true;
+}
+
+bool Reader::open(Kind kind) {
+  if (levels_.size() >= max_levels_)
+    throw LimitHit{limit_exceeded("the document nests deeper than " + std::to_string(max_levels_) +
+                                      " levels (a tree may be at most " + std::to_string(limits_.max_depth) +
+                                      " levels deep)",
+                                  here().str())};
+  const Opened o = route(kind, nullptr);
+  levels_.push_back({o.place, kind == Kind::array, o.field, 0, o.slot, 0, {}});
+  return true;
+}
+
+bool Reader::close() {
+  const Place place = levels_.back().place;
+  if (place == Place::node) {
+    finish_node(levels_.size() - 1);
+    pending_.pop_back();
+  }
+  if (place == Place::root && !tree_read_) read_.schema.push_back({"/tree", "missing required field 'tree'"});
+  levels_.pop_back();
+  advance();
+  return true;
+}
+
+// A value (a scalar, or a container being opened), by the container it is in; for a container,
+// what it is.
+Reader::Opened Reader::route(Kind kind, const Scalar* value) {
+  if (levels_.empty()) {
+    if (kind == Kind::object) return {Place::root};
+    schema(std::string("the document must be a JSON object, not ") + kind_name(kind));
+    return {};
+  }
+  const Level& top = levels_.back();
+  switch (top.place) {
+    case Place::root: return root_value(top, kind);
+    case Place::conditions: declare(kind, value); return {};
+    case Place::actions: return action_value(top, kind);
+    case Place::action:
+      if (top.field == kSkip) return {};
+      if (kind == Kind::array) return {Place::literals, top.field, top.slot};
+      schema(std::string("must be an array of literals, not ") + kind_name(kind));
+      return {};
+    case Place::literals: literal_item(top, kind, value); return {};
+    case Place::options: option_value(top, value); return {};
+    case Place::node: return node_field(top, kind, value);
+    case Place::children: return node_value(kind);
+    case Place::skip: return {};
+  }
+  return {};
+}
+
+Reader::Opened Reader::root_value(const Level& top, Kind kind) {
+  auto expect = [&](Kind want, Opened o, const char* says) -> Opened {
+    if (kind == want) return o;
+    schema(says + std::string(kind_name(kind)));
+    return {};
+  };
+  switch (top.field) {
+    case r_conditions: return expect(Kind::array, {Place::conditions}, "must be an array of condition names, not ");
+    case r_actions:
+      return expect(Kind::object, {Place::actions}, "must be an object mapping action names to {pre, post}, not ");
+    case r_tree: tree_read_ = true; return node_value(kind);
+    case r_goal: return expect(Kind::array, {Place::literals, l_goal}, "must be an array of literals, not ");
+    case r_options: return expect(Kind::object, {Place::options}, "must be an object, not ");
+    default: return {};
+  }
+}
+
+// A value where a node belongs: "tree", an item of "children", or "child".
+Reader::Opened Reader::node_value(Kind kind) {
+  if (kind != Kind::object) {
+    schema(std::string("a node must be an object with a \"type\", not ") + kind_name(kind));
+    return {};
+  }
+  Model& m = read_.request.model;
+  if (m.nodes.size() >= limits_.max_nodes)
+    throw LimitHit{limit_exceeded("the tree has more than " + std::to_string(limits_.max_nodes) + " nodes (the limit)",
+                                  here().str())};
+  const auto id = static_cast<NodeId>(m.nodes.size());
+  m.nodes.emplace_back();
+  if (!pending_.empty()) {
+    children_.push_back(id);
+    ++pending_.back().children;
+  }
+  Pending& p = pending_.emplace_back();
+  p.id = id;
+  p.schema_mark = read_.schema.size();
+  p.model_mark = read_.model.size();
+  p.children_mark = children_.size();
+  return {Place::node};
+}
+
+Reader::Opened Reader::node_field(const Level& top, Kind kind, const Scalar* value) {
+  Pending& p = pending_.back();
+  auto keep = [&](Kept& into) { into = Kept(kind, value); };
+  switch (top.field) {
+    case n_type:
+      if (kind == Kind::string && (p.type = node_type(value->text))) return {};
+      p.bad_type = kind == Kind::string ? in_quotes(value->text) : kind_name(kind);
+      return {};
+    case n_name:
+      if (kind != Kind::string) p.name_kind = kind_name(kind);
+      return {};
+    case n_action:
+      p.action_kind = kind;
+      if (kind == Kind::string) p.action = action_id(value->text);
+      return {};
+    case n_condition: keep(p.condition); return {};
+    case n_count: keep(p.count); return {};
+    case n_success: keep(p.success); return {};
+    case n_failure: keep(p.failure); return {};
+    case n_children:
+      if (kind == Kind::array) return {Place::children};
+      p.children_kind = kind_name(kind);
+      return {};
+    case n_child: return node_value(kind);
+    default: return {};
+  }
+}
+
+Reader::Opened Reader::action_value(const Level& top, Kind kind) {
+  if (top.field == kSkip) return {};
+  if (kind != Kind::object) {
+    schema(std::string("an action must be an object with optional \"pre\" and \"post\", not ") + kind_name(kind));
+    return {};
+  }
+  ActionInfo& info = action_info_[top.slot];
+  info.defined = true;
+  info.order = actions_defined_++;
+  return {Place::action, kSkip, top.slot};
+}
+
+void Reader::option_value(const Level& top, const Scalar* value) {
+  if (top.field == kSkip) return;
+  const OptionSpec& spec = option_specs()[top.field];
+  if (spec.kind == OptionSpec::Kind::positive) {
+    if (value && value->is_count && value->count > 0)
+      read_.request.options.*spec.number = std::min(value->count, limits_.*spec.ceiling);
+    else
+      schema("must be a positive integer");
+  } else if (!value || value->kind != Kind::string || !spec.set_choice(read_.request.options, value->text)) {
+    schema(std::string(spec.name) + " must be " + spec.allowed());
+  }
+}
+
+void Reader::literal_item(const Level& top, Kind kind, const Scalar* value) {
+  if (kind != Kind::string) {
+    schema(std::string("a literal must be a string such as \"Door\" or \"!Door\", not ") + kind_name(kind));
+    return;
+  }
+  Model& m = read_.request.model;
+  const bool goal = top.field == l_goal;
+  const auto index = static_cast<std::uint32_t>(top.index);
+  const FirstUse use = goal ? FirstUse{3, index, 0} : FirstUse{1, action_info_[top.slot].order, top.field << 31 | index};
+  if (std::optional<Lit> l = literal(value->text, use, here(), read_.schema))
+    (goal ? m.goal : top.field == l_pre ? m.actions[top.slot].pre : m.actions[top.slot].post).push_back(*l);
+}
+
+void Reader::declare(Kind kind, const Scalar* value) {
+  if (kind != Kind::string) {
+    schema(std::string("a condition name must be a string, not ") + kind_name(kind));
+    return;
+  }
+  if (!name_syntax(value->text) || value->text == "true" || value->text == "false") {
+    valid_name(value->text, here().str(), "condition", read_.schema);
+    return;
+  }
+  const CondId id = intern(value->text, {0, static_cast<std::uint32_t>(levels_.back().index), 0}, here());
+  if (declared_[id]) schema("condition " + in_quotes(value->text) + " is declared twice");
+  declared_[id] = true;
+}
+
+bool Reader::key(string_t& k) {
+  Level& top = levels_.back();
+  top.key = k;
+  switch (top.place) {
+    case Place::root: known_key(top, field_of(root_fields, k), ""); break;
+    case Place::action: known_key(top, field_of(action_fields, k), " for an action"); break;
+    case Place::options: {
+      const OptionSpec* spec = find_option(k);
+      known_key(top, spec ? static_cast<std::uint32_t>(spec - option_specs().data()) : kSkip, "");
+      break;
+    }
+    case Place::actions: action_name_key(top); break;
+    case Place::node: node_key(top); break;
+    default: break;
+  }
+  return true;
+}
+
+// A key of an object with a fixed set of fields: unknown and repeated keys are errors, and
+// their values are skipped.
+void Reader::known_key(Level& top, std::uint32_t field, std::string_view owner) {
+  top.field = kSkip;
+  if (field == kSkip) return schema("unknown field " + in_quotes(top.key) + std::string(owner));
+  if (top.seen & bit(field)) return schema(repeated(top.key));
+  top.seen |= bit(field);
+  top.field = field;
+}
+
+void Reader::action_name_key(Level& top) {
+  top.field = kSkip;
+  if (!name_syntax(top.key) || top.key == "true" || top.key == "false") {
+    valid_name(top.key, here().str(), "action", read_.schema);
+    return;
+  }
+  const ActionId id = action_id(top.key);
+  if (action_info_[id].keyed) return schema(repeated(top.key));
+  action_info_[id].keyed = true;
+  top.field = 0;
+  top.slot = id;
+}
+
+// A node's key: what it may be depends on a type perhaps not read yet, so only repeats are
+// errors now; the rest is checked when the node closes.
+void Reader::node_key(Level& top) {
+  Pending& p = pending_.back();
+  top.field = field_of(node_fields, top.key);
+  if (top.field == kSkip) {
+    p.unknown.push_back(top.key);
+  } else if (p.seen & bit(top.field)) {
+    schema(repeated(top.key));
+    top.field = kSkip;
+  } else {
+    p.seen |= bit(top.field);
+  }
+}
+
+// The checks of the node whose object closes; `level` is that object's.
+void Reader::finish_node(std::size_t level) {
+  const Pending& p = pending_.back();
+  const At at{this, level};
+  Node& n = read_.request.model.nodes[p.id];
+  n.children.assign(children_.begin() + static_cast<std::ptrdiff_t>(p.children_mark), children_.end());
+  children_.resize(p.children_mark);
+  Errors schema, model;
+  if (!(p.seen & bit(n_type))) {
+    schema.push_back({(at / "/type").str(), "missing required field 'type'"});
+  } else if (!p.type) {
+    schema.push_back({(at / "/type").str(), "a node's type must be one of " + node_type_list() + "; not " + p.bad_type});
+  } else {
+    n.type = *p.type;
+    if (!p.name_kind.empty())
+      schema.push_back({(at / "/name").str(), "a node's name must be a string, not " + p.name_kind});
+    check_fields(p, at, schema);
+    read_leaf(p, n, at, schema);
+    read_thresholds(p, n, at, model);
+  }
+  auto insert = [](Errors& into, std::size_t mark, const Errors& errors) {
+    into.insert(into.begin() + static_cast<std::ptrdiff_t>(mark), errors.begin(), errors.end());
+  };
+  if (!schema.empty()) insert(read_.schema, p.schema_mark, schema);
+  if (!model.empty()) insert(read_.model, p.model_mark, model);
+}
+
+// The fields a node's type has not, and the required ones it lacks.
+void Reader::check_fields(const Pending& p, At at, Errors& errors) const {
+  const std::uint32_t common = bit(n_type) | bit(n_name);
+  const NodeType t = *p.type;
+  std::uint32_t allowed = common | bit(n_child) | bit(n_children);  // the decorators
+  if (t == NodeType::action) allowed = common | bit(n_action);
+  if (t == NodeType::condition) allowed = common | bit(n_condition);
+  if (t == NodeType::sequence || t == NodeType::fallback) allowed = common | bit(n_children);
+  if (t == NodeType::parallel) allowed = common | bit(n_children) | bit(n_success) | bit(n_failure);
+  if (t == NodeType::repeat || t == NodeType::retry) allowed |= bit(n_count);
+  auto unknown = [&](std::string_view key) {
+    errors.push_back({pointer_join(at.str(), key), "unknown field " + in_quotes(key) + " for a node of type " + in_quotes(type_name(t))});
+  };
+  for (std::uint32_t f = 0; f < n_fields; ++f)
+    if (p.seen & ~allowed & bit(f)) unknown(node_fields[f]);
+  for (const std::string& k : p.unknown) unknown(k);
+  auto missing = [&](const char* field) {
+    errors.push_back({pointer_join(at.str(), field), std::string("missing required field '") + field + "'"});
+  };
+  const bool decorator = is_decorator(t);
+  if (decorator && (p.seen & bit(n_children)))
+    errors.push_back({(at / "/children").str(), "a decorator has one 'child' (a node), not 'children'"});
+  if ((t == NodeType::repeat || t == NodeType::retry) && !(p.seen & bit(n_count))) missing("count");
+  if (decorator && !(p.seen & (bit(n_child) | bit(n_children)))) missing("child");
+  if ((allowed & bit(n_children)) && !decorator && !(p.seen & bit(n_children))) missing("children");
+  if ((allowed & bit(n_children)) && !decorator && !p.children_kind.empty())
+    errors.push_back({(at / "/children").str(), "must be an array of nodes, not " + p.children_kind});
+}
+
+// An action node's action, a condition node's literal.
+void Reader::read_leaf(const Pending& p, Node& n, At at, Errors& schema) {
+  if (n.type == NodeType::action) {
+    if (!(p.seen & bit(n_action))) return schema.push_back({(at / "/action").str(), "missing required field 'action'"});
+    if (p.action_kind != Kind::string)
+      return schema.push_back({(at / "/action").str(),
+                               std::string("must be the name of an action (a string), not ") + kind_name(p.action_kind)});
+    n.action = p.action;
+    if (ActionInfo& info = action_info_[n.action]; !info.defined && p.id < info.first_node) {
+      info.first_node = p.id;
+      info.first_pointer = (at / "/action").str();
+    }
+  }
+  if (n.type == NodeType::condition) {
+    if (!p.condition.present) return schema.push_back({(at / "/condition").str(), "missing required field 'condition'"});
+    if (p.condition.kind != Kind::string)
+      return schema.push_back({(at / "/condition").str(),
+                               std::string("a literal must be a string such as \"Door\" or \"!Door\", not ") +
+                                   kind_name(p.condition.kind)});
+    if (std::optional<Lit> l = literal(p.condition.text, {2, p.id, 0}, at / "/condition", schema)) n.lit = *l;
+  }
+}
+
+// A parallel's thresholds, a repeat's or retry's count.
+void Reader::read_thresholds(const Pending& p, Node& n, At at, Errors& model) const {
+  if (n.type == NodeType::parallel) {
+    if (p.success.present) n.success_threshold = read_count(p.success, at / "/success_threshold", p.children, 0, model);
+    if (p.failure.present) n.failure_threshold = read_count(p.failure, at / "/failure_threshold", p.children, 0, model);
+    normalize_thresholds(n, p.children);
+  }
+  if ((n.type == NodeType::repeat || n.type == NodeType::retry) && p.count.present)
+    n.count = read_count(p.count, at / "/count", std::numeric_limits<std::uint32_t>::max(), 1, model);
+}
+
+// A count or threshold: an integer from 1 to `most` (a 422 otherwise, as for the model checks;
+// `stand_in` is kept then, so that the checks do not report it again).
+std::uint32_t Reader::read_count(const Kept& s, At at, std::size_t most, std::uint32_t stand_in, Errors& model) const {
+  if (s.is_count && s.count >= 1 && s.count <= most) return static_cast<std::uint32_t>(s.count);
+  model.push_back({at.str(), "must be an integer from 1 to " + std::to_string(most) + ", not " + s.shown()});
+  return stand_in;
+}
+
+std::optional<Lit> Reader::literal(std::string_view text, FirstUse use, At at, Errors& errors) {
+  const bool positive = text.empty() || text[0] != '!';
+  const std::string_view name = positive ? text : text.substr(1);
+  if (!name_syntax(name) || name == "true" || name == "false") {
+    valid_name(name, at.str(), "condition", errors);
+    return std::nullopt;
+  }
+  return Lit{intern(name, use, at), positive};
+}
+
+CondId Reader::intern(std::string_view name, FirstUse use, At at) {
+  if (const CondId id = conds_.find(name); id != NameTable::npos) {
+    cond_use_[id] = std::min(cond_use_[id], use);
+    return id;
+  }
+  if (conds_.size() >= limits_.max_conditions)
+    throw LimitHit{limit_exceeded("more than " + std::to_string(limits_.max_conditions) + " conditions (the limit)", at.str())};
+  cond_use_.push_back(use);
+  declared_.push_back(false);
+  return conds_.add(name);
+}
+
+ActionId Reader::action_id(std::string_view name) {
+  if (const ActionId id = actions_.find(name); id != NameTable::npos) return id;
+  read_.request.model.actions.push_back({std::string(name), {}, {}});
+  action_info_.emplace_back();
+  return actions_.add(name);
+}
+
+// Conditions in the order of their first use, section by section.
+void Reader::number_conditions() {
+  std::vector<CondId> order(cond_use_.size());
+  std::iota(order.begin(), order.end(), CondId{0});
+  std::stable_sort(order.begin(), order.end(), [&](CondId a, CondId b) { return cond_use_[a] < cond_use_[b]; });
+  Model& m = read_.request.model;
+  m.conditions.resize(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) m.conditions[i] = conds_.name(order[i]);
+  if (std::is_sorted(order.begin(), order.end())) return;
+  std::vector<CondId> new_id(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) new_id[order[i]] = static_cast<CondId>(i);
+  auto renumber = [&](std::vector<Lit>& lits) {
+    for (Lit& l : lits) l.cond = new_id[l.cond];
+  };
+  for (Action& a : m.actions) {
+    renumber(a.pre);
+    renumber(a.post);
+  }
+  for (Node& n : m.nodes)
+    if (n.type == NodeType::condition) n.lit.cond = new_id[n.lit.cond];
+  renumber(m.goal);
+}
+
+// Defined actions in the order of "actions", then the unknown ones in the tree's order (their
+// stand-ins); a key whose value was no action and that no node names is dropped.
+void Reader::number_actions() {
+  std::vector<ActionId> order;
+  for (ActionId a = 0; a < action_info_.size(); ++a)
+    if (action_info_[a].defined || action_info_[a].first_node != std::numeric_limits<NodeId>::max()) order.push_back(a);
+  auto rank = [&](ActionId a) {
+    const ActionInfo& i = action_info_[a];
+    return i.defined ? std::pair<int, std::uint32_t>{0, i.order} : std::pair<int, std::uint32_t>{1, i.first_node};
+  };
+  std::sort(order.begin(), order.end(), [&](ActionId a, ActionId b) { return rank(a) < rank(b); });
+  Model& m = read_.request.model;
+  if (order.size() == m.actions.size() && std::is_sorted(order.begin(), order.end())) return;
+  std::vector<ActionId> new_id(m.actions.size());
+  std::vector<Action> actions(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    new_id[order[i]] = static_cast<ActionId>(i);
+    actions[i] = std::move(m.actions[order[i]]);
+  }
+  m.actions = std::move(actions);
+  for (Node& n : m.nodes)
+    if (n.type == NodeType::action) n.action = new_id[n.action];
+}
+
+DocumentRead Reader::finish() {
+  std::vector<ActionId> unknown;
+  for (ActionId a = 0; a < action_info_.size(); ++a)
+    if (!action_info_[a].defined && action_info_[a].first_node != std::numeric_limits<NodeId>::max()) unknown.push_back(a);
+  std::sort(unknown.begin(), unknown.end(),
+            [&](ActionId a, ActionId b) { return action_info_[a].first_node < action_info_[b].first_node; });
+  for (ActionId a : unknown)
+    read_.model.push_back({action_info_[a].first_pointer, "unknown action " + in_quotes(read_.request.model.actions[a].name)});
+  // With schema errors the request is refused, and its nodes may not be what their ids say.
+  if (read_.schema.empty()) {
+    number_conditions();
+    number_actions();
+  }
+  return std::move(read_);
+}
+
+}  // namespace
+
+DocumentRead read_document(std::string_view body, const Limits& limits) {
+  Reader reader(limits, body.size());
+  Json::sax_parse(body.begin(), body.end(), &reader);
+  return reader.finish();
+}
+
+}  // namespace cbt::api::detail

@@ -1,0 +1,36 @@
+// The reading half of parse_request (api/request.cpp): request text -> Model and Options in one
+// pass over nlohmann's SAX events, with no document tree in between. Internal to cbtapi.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "api/request.hpp"
+
+namespace cbt::api::detail {
+
+// A limit passed while reading: the read stops at once (a 422).
+struct LimitHit {
+  Problem problem;
+};
+
+// A syntax error: the JSON Pointer of the value being read, the byte offset, nlohmann's words.
+struct MalformedAt {
+  std::string pointer;
+  std::size_t position;
+  std::string message;
+};
+
+// The request as far as the document describes one, and what is wrong with it: schema errors
+// (a 400) and model errors found while reading (a 422 when there is no schema error).
+struct DocumentRead {
+  Request request;
+  std::vector<ProblemError> schema, model;
+};
+
+// Reads `body`; throws LimitHit or MalformedAt. Errors are in document order, a node's own
+// errors before those of its children; unknown actions come after the other model errors.
+DocumentRead read_document(std::string_view body, const Limits& limits);
+
+}  // namespace cbt::api::detail
