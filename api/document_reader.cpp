@@ -1,5 +1,5 @@
 // One pass over nlohmann's SAX events builds the Model. Invariants:
-//  - levels_ holds one Level per open container, so the JSON Pointer of the value being read
+//  - levels_ holds a Level per open container, so the JSON Pointer of the value being read
 //    is always known (built only when an error needs it), and nesting is bounded before a
 //    container opens;
 //  - a node's fields may come in any order, so a node is checked when its object closes, from
@@ -83,8 +83,8 @@ constexpr std::string_view action_fields[] = {"pre", "post"};
 constexpr std::uint32_t kSkip = std::numeric_limits<std::uint32_t>::max();
 
 struct Level {
-  Place place;
-  bool array;
+  Place place = Place::skip;
+  bool array = false;
   std::uint32_t field = kSkip;  // objects: the current key's field (by place); literals: the part
   std::uint32_t seen = 0;       // objects: the known fields read, for repeated keys
   std::uint32_t slot = 0;       // action: its provisional id; literals: the action's
@@ -136,8 +136,8 @@ std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
 
 template <std::size_t N>
 std::uint32_t field_of(const std::string_view (&fields)[N], std::string_view key) {
-  for (std::uint32_t i = 0; i < N; ++i)
-    if (fields[i] == key) return i;
+  for (std::uint32_t i = 0; i < N; ++i)  // the first byte first: most keys differ there
+    if (!key.empty() && fields[i][0] == key[0] && fields[i] == key) return i;
   return kSkip;
 }
 
@@ -224,7 +224,8 @@ class Reader final : public nlohmann::json_sax<Json> {
       p = levels_[i].array ? pointer_join(p, levels_[i].index) : pointer_join(p, levels_[i].key);
     return p;
   }
-  At here() const { return {this, levels_.size()}; }  // the value being read
+  At here() const { return {this, depth_}; }  // the value being read
+  Level& top() { return levels_[depth_ - 1]; }
   void schema(std::string detail) { read_.schema.push_back({here().str(), std::move(detail)}); }
 
   bool scalar(const Scalar& value) {
@@ -233,7 +234,7 @@ class Reader final : public nlohmann::json_sax<Json> {
     return true;
   }
   void advance() {
-    if (!levels_.empty() && levels_.back().array) ++levels_.back().index;
+    if (depth_ > 0 && top().array) ++top().index;
   }
   bool open(Kind kind);
   bool close();
@@ -266,7 +267,9 @@ class Reader final : public nlohmann::json_sax<Json> {
 
   const Limits& limits_;
   const std::size_t max_levels_;
+  // levels_[0, depth_) are the open containers; the rest are kept for their keys' storage.
   std::vector<Level> levels_;
+  std::size_t depth_ = 0;
   std::vector<Pending> pending_;  // the open node objects, innermost last
   std::vector<NodeId> children_;  // the children read so far of the open nodes, from their marks
   DocumentRead read_;
@@ -292,24 +295,32 @@ bool valid_name(std::string_view name, const std::string& at, const char* what, 
 }
 
 bool Reader::open(Kind kind) {
-  if (levels_.size() >= max_levels_)
+  if (depth_ >= max_levels_)
     throw LimitHit{limit_exceeded("the document nests deeper than " + std::to_string(max_levels_) +
                                       " levels (a tree may be at most " + std::to_string(limits_.max_depth) +
                                       " levels deep)",
                                   here().str())};
   const Opened o = route(kind, nullptr);
-  levels_.push_back({o.place, kind == Kind::array, o.field, 0, o.slot, 0, {}});
+  if (depth_ == levels_.size()) levels_.emplace_back();
+  Level& l = levels_[depth_++];
+  l.place = o.place;
+  l.array = kind == Kind::array;
+  l.field = o.field;
+  l.seen = 0;
+  l.slot = o.slot;
+  l.index = 0;
+  l.key.clear();
   return true;
 }
 
 bool Reader::close() {
-  const Place place = levels_.back().place;
+  const Place place = top().place;
   if (place == Place::node) {
-    finish_node(levels_.size() - 1);
+    finish_node(depth_ - 1);
     pending_.pop_back();
   }
   if (place == Place::root && !tree_read_) read_.schema.push_back({"/tree", "missing required field 'tree'"});
-  levels_.pop_back();
+  --depth_;
   advance();
   return true;
 }
@@ -317,12 +328,12 @@ bool Reader::close() {
 // A value (a scalar, or a container being opened), by the container it is in; for a container,
 // what it is.
 Reader::Opened Reader::route(Kind kind, const Scalar* value) {
-  if (levels_.empty()) {
+  if (depth_ == 0) {
     if (kind == Kind::object) return {Place::root};
     schema(std::string("the document must be a JSON object, not ") + kind_name(kind));
     return {};
   }
-  const Level& top = levels_.back();
+  const Level& top = this->top();
   switch (top.place) {
     case Place::root: return root_value(top, kind);
     case Place::conditions: declare(kind, value); return {};
@@ -457,13 +468,13 @@ void Reader::declare(Kind kind, const Scalar* value) {
     valid_name(value->text, here().str(), "condition", read_.schema);
     return;
   }
-  const CondId id = intern(value->text, {0, static_cast<std::uint32_t>(levels_.back().index), 0}, here());
+  const CondId id = intern(value->text, {0, static_cast<std::uint32_t>(top().index), 0}, here());
   if (declared_[id]) schema("condition " + in_quotes(value->text) + " is declared twice");
   declared_[id] = true;
 }
 
 bool Reader::key(string_t& k) {
-  Level& top = levels_.back();
+  Level& top = this->top();
   top.key = k;
   switch (top.place) {
     case Place::root: known_key(top, field_of(root_fields, k), ""); break;
