@@ -272,6 +272,7 @@ class Reader final : public nlohmann::json_sax<Json> {
   std::size_t depth_ = 0;
   std::vector<Pending> pending_;  // the open node objects, innermost last
   std::vector<NodeId> children_;  // the children read so far of the open nodes, from their marks
+  std::vector<Lit> literals_;     // those of the open literal list (lists do not nest)
   DocumentRead read_;
   NameTable conds_, actions_;     // provisional ids
   std::vector<FirstUse> cond_use_;
@@ -315,6 +316,12 @@ bool Reader::open(Kind kind) {
 
 bool Reader::close() {
   const Place place = top().place;
+  if (place == Place::literals) {  // one vector of the right size, where push_back grew it 1, 2, 4
+    Model& m = read_.request.model;
+    const Level& l = top();
+    (l.field == l_goal ? m.goal : l.field == l_pre ? m.actions[l.slot].pre : m.actions[l.slot].post) = literals_;
+    literals_.clear();
+  }
   if (place == Place::node) {
     finish_node(depth_ - 1);
     pending_.pop_back();
@@ -451,12 +458,10 @@ void Reader::literal_item(const Level& top, Kind kind, const Scalar* value) {
     schema(std::string("a literal must be a string such as \"Door\" or \"!Door\", not ") + kind_name(kind));
     return;
   }
-  Model& m = read_.request.model;
   const bool goal = top.field == l_goal;
   const auto index = static_cast<std::uint32_t>(top.index);
   const FirstUse use = goal ? FirstUse{3, index, 0} : FirstUse{1, action_info_[top.slot].order, top.field << 31 | index};
-  if (std::optional<Lit> l = literal(value->text, use, here(), read_.schema))
-    (goal ? m.goal : top.field == l_pre ? m.actions[top.slot].pre : m.actions[top.slot].post).push_back(*l);
+  if (std::optional<Lit> l = literal(value->text, use, here(), read_.schema)) literals_.push_back(*l);
 }
 
 void Reader::declare(Kind kind, const Scalar* value) {

@@ -4,6 +4,8 @@
 # the HTTP layer), in one run; then the same two documents against a second server with the
 # result cache on (every request after the first is a hit). Prints a Markdown table.
 #   bench/load.sh [BUILD_DIR] [SECONDS]      (needs the Debian package wrk)
+# With CBTREQ_REFERENCE=/path/to/an/older/cbtreq, the same two documents against that binary
+# too, in the same run (the previous commit's figure beside this one's).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build}
@@ -14,8 +16,10 @@ tmp=$(mktemp -d)
 "$build/bench/cbtreq_echo" 18090 & echo_pid=$!
 "$build/cbtreq" serve --port 18091 --log-level warn --queue 64 & srv_pid=$!
 "$build/cbtreq" serve --port 18092 --log-level warn --queue 64 --cache-bytes 67108864 & cached_pid=$!
-trap 'kill $echo_pid $srv_pid $cached_pid 2>/dev/null; rm -rf "$tmp"' EXIT
-for port in 18091 18092; do
+ref_pid=
+if [ -n "${CBTREQ_REFERENCE:-}" ]; then "$CBTREQ_REFERENCE" serve --port 18093 --log-level warn --queue 64 & ref_pid=$!; fi
+trap 'kill $echo_pid $srv_pid $cached_pid $ref_pid 2>/dev/null; rm -rf "$tmp"' EXIT
+for port in 18091 18092 ${ref_pid:+18093}; do
   for _ in $(seq 1 100); do "$build/cbtreq" probe http://127.0.0.1:$port 2>/dev/null && break; sleep 0.1; done
 done
 sleep 0.5
@@ -39,3 +43,7 @@ run "POST /requirements, paper example" http://127.0.0.1:18091/requirements "$ro
 run "POST /requirements, 300-node tree" http://127.0.0.1:18091/requirements "$tmp/tree300.json" 16
 run "POST /requirements, paper example, result cache on" http://127.0.0.1:18092/requirements "$root/examples/paper.json" 16
 run "POST /requirements, 300-node tree, result cache on" http://127.0.0.1:18092/requirements "$tmp/tree300.json" 16
+if [ -n "$ref_pid" ]; then
+  run "reference binary: POST /requirements, paper example" http://127.0.0.1:18093/requirements "$root/examples/paper.json" 16
+  run "reference binary: POST /requirements, 300-node tree" http://127.0.0.1:18093/requirements "$tmp/tree300.json" 16
+fi

@@ -1,6 +1,7 @@
 #include "core/node_summary.hpp"
 
 #include <algorithm>
+#include <span>
 
 namespace cbt {
 
@@ -119,7 +120,8 @@ using Summaries = std::vector<std::optional<PairSet>>;
 PairSet leaf_summary(const Model& m, NodeId id, const SummaryVariables& vars, const Word* live, PairAlgebra& algebra) {
   const std::size_t w = vars.words();
   const Node& node = m.nodes[id];
-  const std::vector<NodeId> leaves = node.type == NodeType::parallel ? node.children : std::vector<NodeId>{id};
+  const bool parallel = node.type == NodeType::parallel;
+  const std::span<const NodeId> leaves = parallel ? std::span<const NodeId>(node.children) : std::span<const NodeId>(&id, 1);
   std::vector<Word> row(4 * w, 0);
   bool runs = true;
   for (NodeId leaf : leaves) {

@@ -17,7 +17,8 @@ void PairAlgebra::normalize(Word* row, const Word* live) const {
 // run when r2 reads the negation of what e1 wrote, or contradicts r1 where e1 wrote nothing.
 std::optional<PairSet> PairAlgebra::compose(const PairSet& a, const PairSet& b, const Word* live) {
   PairSet out(w_);
-  std::vector<Word> row(4 * w_);
+  std::vector<Word>& row = row_;
+  row.resize(4 * w_);
   const std::size_t w = w_;
   for (std::size_t i = 0; i < a.rows(); ++i) {
     if (!a.alive(i)) continue;
@@ -90,6 +91,7 @@ std::optional<PairSet> PairAlgebra::reduced(PairSet s) {
   drop_subsumed(s);
   stats_.summary_pairs = std::max<std::uint64_t>(stats_.summary_pairs, s.live());
   if (s.live() > limit_) return std::nullopt;
+  if (s.live() == s.rows()) return s;  // nothing erased: nothing to compact
   PairSet out(w_);
   out.reserve(s.live());
   for (std::size_t i = 0; i < s.rows(); ++i) {
@@ -101,7 +103,8 @@ std::optional<PairSet> PairAlgebra::reduced(PairSet s) {
 
 // Until no pair merges: a merged pair is tried again, the two it replaced are erased.
 void PairAlgebra::merge(PairSet& s) {
-  std::vector<std::size_t> work(s.rows());
+  std::vector<std::size_t>& work = work_rows_;
+  work.resize(s.rows());
   std::iota(work.begin(), work.end(), std::size_t(0));
   partner_.resize(4 * w_);
   // a partner has as many literals in r: a row alone with its count has none
@@ -129,7 +132,8 @@ std::size_t PairAlgebra::merge_once(PairSet& s, std::size_t i) {
       const Word v = bits & (~bits + 1);
       const std::size_t j = partner(s, x, k, v);
       if (j == PairSet::npos || j == i) continue;
-      std::vector<Word> merged(4 * w_);
+      std::vector<Word>& merged = row_;
+      merged.resize(4 * w_);
       const Word* y = s.row(j);
       for (std::size_t q = 0; q < 4 * w_; ++q) merged[q] = x[q] | y[q];
       merged[k % w_] &= ~v;
@@ -166,9 +170,9 @@ std::size_t PairAlgebra::partner(const PairSet& s, const Word* x, std::size_t k,
 // Drops a pair when another with the same e has an r that is a subset of its r. Within a group
 // of equal e, pairs are visited from the smallest r up.
 void PairAlgebra::drop_subsumed(PairSet& s) {
-  const std::vector<std::size_t> order = by_effect(s);
+  const std::vector<std::size_t>& order = by_effect(s);
   const std::size_t w = w_;
-  std::vector<std::size_t> group;
+  std::vector<std::size_t>& group = group_;
   for (std::size_t g = 0; g < order.size();) {
     const Word* e = s.row(order[g]) + 2 * w;
     group.clear();
@@ -181,9 +185,10 @@ void PairAlgebra::drop_subsumed(PairSet& s) {
 }
 
 // The live rows, sorted by e, then by the size of r (kept in sizes_).
-std::vector<std::size_t> PairAlgebra::by_effect(const PairSet& s) {
+const std::vector<std::size_t>& PairAlgebra::by_effect(const PairSet& s) {
   const std::size_t w = w_;
-  std::vector<std::size_t> order;
+  std::vector<std::size_t>& order = order_;
+  order.clear();
   sizes_.assign(s.rows(), 0);
   for (std::size_t i = 0; i < s.rows(); ++i)
     if (s.alive(i)) {

@@ -53,7 +53,7 @@ class PairAlgebra {
   std::size_t merge_once(PairSet& s, std::size_t i);  // the merged row, or npos
   std::size_t partner(const PairSet& s, const Word* x, std::size_t k, Word v);
   void drop_subsumed(PairSet& s);
-  std::vector<std::size_t> by_effect(const PairSet& s);
+  const std::vector<std::size_t>& by_effect(const PairSet& s);  // in order_, until the next call
   void drop_subsumed_directly(PairSet& s, const std::vector<std::size_t>& group);
   void drop_subsumed_indexed(PairSet& s, const std::vector<std::size_t>& group);
   bool inside(const PairSet& s, std::size_t small, std::size_t big);
@@ -74,6 +74,8 @@ class PairAlgebra {
   std::size_t limit_ = 0;
   std::size_t work_ = 0, next_check_ = 0;  // words touched, and when to look at the clock next
   std::vector<Word> partner_;              // merge's scratch row
+  std::vector<Word> row_;                  // compose's and merge_once's row being built
+  std::vector<std::size_t> work_rows_, order_, group_;  // merge's and drop_subsumed's scratch lists
   std::vector<std::uint32_t> same_size_;   // merge: live rows by the number of literals of r
   std::vector<int> sizes_;                 // drop_subsumed: literals of each row's r
   // drop_subsumed's index, kept between calls: literal -> uses in a group, pairs filed under it.

@@ -6,12 +6,17 @@
 namespace cbt {
 
 std::size_t PairSet::find(const Word* r) const {
-  if (slots_.empty()) return npos;
   const std::uint64_t key = hash(r);
+  auto equal = [&](std::size_t i) { return hashes_[i] == key && std::equal(r, r + 4 * w_, row(i)); };
+  if (slots_.empty()) {
+    for (std::size_t i = 0; i < rows(); ++i)
+      if (equal(i)) return i;
+    return npos;
+  }
   for (std::size_t h = key & mask();; h = (h + 1) & mask()) {
     const std::uint32_t s = slots_[h];
     if (s == 0) return npos;
-    if (hashes_[s - 1] == key && alive_[s - 1] && std::equal(r, r + 4 * w_, row(s - 1))) return s - 1;
+    if (equal(s - 1)) return s - 1;
   }
 }
 
@@ -20,20 +25,25 @@ bool PairSet::insert(const Word* r) {
   // Most summaries hold a few pairs: growing one row at a time from nothing was a third of
   // the summaries' time in malloc.
   if (rows() == 0) reserve(4);
-  if (2 * (rows() + 1) > slots_.size()) rehash();
   bits_.insert(bits_.end(), r, r + 4 * w_);
   hashes_.push_back(hash(r));
-  alive_.push_back(true);
   ++live_;
-  place(rows() - 1);
+  if (rows() > kLinearRows) {
+    if (2 * rows() > slots_.size())
+      rehash();
+    else
+      place(rows() - 1);
+  }
   return true;
 }
 
 void PairSet::erase(std::size_t i) {
-  if (!alive_[i]) return;
-  alive_[i] = false;
+  if (!alive(i)) return;
+  const std::uint64_t key = hashes_[i];
+  hashes_[i] = kErased;
   --live_;
-  std::size_t hole = hashes_[i] & mask();
+  if (slots_.empty()) return;
+  std::size_t hole = key & mask();
   while (slots_[hole] != i + 1) hole = (hole + 1) & mask();
   // Backward shift: a later entry of the probe run moves into the hole unless its home slot
   // lies cyclically in (hole, j], where a lookup would stop at the hole before reaching it.
@@ -58,13 +68,12 @@ std::uint64_t PairSet::hash(const Word* r) const {
     h = (h ^ (h >> 27)) * 0x94d049bb133111ebULL;
     h ^= h >> 31;
   }
-  return h;
+  return h == kErased ? 1 : h;
 }
 
 void PairSet::reserve(std::size_t rows) {
   bits_.reserve(rows * 4 * w_);
   hashes_.reserve(rows);
-  alive_.reserve(rows);
 }
 
 void PairSet::place(std::size_t i) {
@@ -74,8 +83,9 @@ void PairSet::place(std::size_t i) {
 }
 
 void PairSet::rehash() {
-  slots_.assign(std::max<std::size_t>(16, 2 * std::bit_ceil(2 * (rows() + 1))), 0);
-  for (std::size_t i = 0; i < rows(); ++i) place(i);
+  slots_.assign(std::max<std::size_t>(32, 2 * std::bit_ceil(2 * rows())), 0);
+  for (std::size_t i = 0; i < rows(); ++i)
+    if (alive(i)) place(i);
 }
 
 PairSet identity(std::size_t w) {

@@ -1,6 +1,7 @@
 // A set of summary pairs (r, e) (core/node_summary.hpp) as rows of 4W words: the bit cube r
 // (words 0..2W-1, core/bits.hpp), then the bit cube e (2W..4W-1). Rows are appended, erased by
-// a flag, and found by content through open addressing with linear probing (an erased row
+// a flag, and found by content: by a scan while the set holds at most kLinearRows rows (most
+// summaries hold a few), then through open addressing with linear probing (an erased row
 // leaves its slot by backward shifting); row indices stay valid until the set is copied into
 // a new one.
 #pragma once
@@ -15,12 +16,13 @@ namespace cbt {
 class PairSet {
  public:
   static constexpr std::size_t npos = ~std::size_t(0);
+  static constexpr std::size_t kLinearRows = 8;
 
   explicit PairSet(std::size_t w) : w_(w) {}
   std::size_t words() const { return w_; }
-  std::size_t rows() const { return alive_.size(); }  // live or erased
+  std::size_t rows() const { return hashes_.size(); }  // live or erased
   std::size_t live() const { return live_; }
-  bool alive(std::size_t i) const { return alive_[i]; }
+  bool alive(std::size_t i) const { return hashes_[i] != kErased; }
   const Word* row(std::size_t i) const { return &bits_[i * 4 * w_]; }
 
   std::size_t find(const Word* r) const;  // a live row equal to r, or npos
@@ -28,7 +30,7 @@ class PairSet {
   void erase(std::size_t i);  // its slot is freed, so erased rows never lengthen a lookup
   void reserve(std::size_t rows);  // room for that many rows without reallocation
   std::size_t bytes() const {
-    return (bits_.capacity() + hashes_.capacity()) * sizeof(Word) + slots_.capacity() * 4 + alive_.capacity() / 8;
+    return (bits_.capacity() + hashes_.capacity()) * sizeof(Word) + slots_.capacity() * 4;
   }
 
  private:
@@ -39,9 +41,9 @@ class PairSet {
 
   std::size_t w_;
   std::vector<Word> bits_;
-  std::vector<std::uint64_t> hashes_;  // of each row
-  std::vector<bool> alive_;
-  std::vector<std::uint32_t> slots_;  // row index + 1, 0 empty
+  static constexpr std::uint64_t kErased = 0;  // the hash of an erased row; no row hashes to it
+  std::vector<std::uint64_t> hashes_;          // of each row
+  std::vector<std::uint32_t> slots_;  // row index + 1, 0 empty; none while rows() <= kLinearRows
   std::size_t live_ = 0;
 };
 
