@@ -65,6 +65,7 @@ add_library(cbtcore STATIC
   core/encode_plans.cpp
   core/encode_execution.cpp
   core/tick.cpp
+  core/state_check.cpp
   core/smtlib.cpp
   core/enumerate.cpp
   core/engine_allsat.cpp

@@ -40,7 +40,7 @@ const char* kind_name(Kind k) {
 struct Scalar {
   Kind kind = Kind::null;
   bool is_count = false;  // a non-negative integer, in `count`
-  std::uint64_t count = 0;
+  std::uint64_t count = 0;  // ... or a boolean's value
   std::string_view text;  // a string; a negative or fractional number as written
 };
 
@@ -66,10 +66,10 @@ struct Kept {
 };
 
 // What a container is, by where it stands.
-enum class Place : std::uint8_t { root, conditions, actions, action, literals, options, node, children, skip };
+enum class Place : std::uint8_t { root, conditions, actions, action, literals, options, state, node, children, skip };
 
-enum RootField : std::uint32_t { r_conditions, r_actions, r_tree, r_goal, r_options };
-constexpr std::string_view root_fields[] = {"conditions", "actions", "tree", "goal", "options"};
+enum RootField : std::uint32_t { r_conditions, r_actions, r_tree, r_goal, r_options, r_state };
+constexpr std::string_view root_fields[] = {"conditions", "actions", "tree", "goal", "options", "initial_state"};
 
 enum NodeField : std::uint32_t { n_type, n_name, n_action, n_condition, n_children, n_child, n_count,
                                  n_success, n_failure, n_fields };
@@ -99,6 +99,7 @@ struct Pending {
   std::uint32_t seen = 0;  // NodeField bits
   std::optional<NodeType> type;
   std::string bad_type;  // a type that is none of the node types: quoted, or the JSON kind
+  std::string name;       // the node's name, if any
   std::string name_kind;  // a name that is not a string: its kind
   Kind action_kind = Kind::null;  // the "action" field's, when present
   ActionId action = 0;             // ... a string: its provisional id
@@ -141,20 +142,16 @@ std::uint32_t field_of(const std::string_view (&fields)[N], std::string_view key
   return kSkip;
 }
 
-// Indexed by NodeType.
-constexpr std::string_view node_types[] = {"action",   "condition",     "sequence",      "fallback", "parallel",
-                                           "inverter", "force_success", "force_failure", "repeat",   "retry"};
-
 std::optional<NodeType> node_type(std::string_view s) {
-  const std::uint32_t i = field_of(node_types, s);
+  const std::uint32_t i = field_of(kNodeTypeNames, s);
   return i == kSkip ? std::nullopt : std::optional<NodeType>(static_cast<NodeType>(i));
 }
 
-std::string type_name(NodeType t) { return std::string(node_types[static_cast<int>(t)]); }
+std::string type_name(NodeType t) { return std::string(to_string(t)); }
 
 std::string node_type_list() {
   std::string out;
-  for (std::string_view t : node_types) out += (out.empty() ? "" : ", ") + std::string(t);
+  for (std::string_view t : kNodeTypeNames) out += (out.empty() ? "" : ", ") + std::string(t);
   return out;
 }
 
@@ -181,7 +178,7 @@ class Reader final : public nlohmann::json_sax<Json> {
   }
 
   bool null() override { return scalar({Kind::null, false, 0, {}}); }
-  bool boolean(bool) override { return scalar({Kind::boolean, false, 0, {}}); }
+  bool boolean(bool v) override { return scalar({Kind::boolean, false, v ? 1u : 0u, {}}); }
   bool number_integer(number_integer_t v) override {
     const std::string text = std::to_string(v);
     return scalar({Kind::number, false, 0, text});
@@ -352,6 +349,12 @@ Reader::Opened Reader::route(Kind kind, const Scalar* value) {
       return {};
     case Place::literals: literal_item(top, kind, value); return {};
     case Place::options: option_value(top, value); return {};
+    case Place::state:
+      if (kind == Kind::boolean)
+        read_.state.push_back({top.key, value->count != 0, here().str()});
+      else
+        schema(std::string("must be true or false, not ") + kind_name(kind));
+      return {};
     case Place::node: return node_field(top, kind, value);
     case Place::children: return node_value(kind);
     case Place::skip: return {};
@@ -372,6 +375,9 @@ Reader::Opened Reader::root_value(const Level& top, Kind kind) {
     case r_tree: tree_read_ = true; return node_value(kind);
     case r_goal: return expect(Kind::array, {Place::literals, l_goal}, "must be an array of literals, not ");
     case r_options: return expect(Kind::object, {Place::options}, "must be an object, not ");
+    case r_state:
+      read_.state_given = true;
+      return expect(Kind::object, {Place::state}, "must be an object mapping condition names to true or false, not ");
     default: return {};
   }
 }
@@ -409,7 +415,10 @@ Reader::Opened Reader::node_field(const Level& top, Kind kind, const Scalar* val
       p.bad_type = kind == Kind::string ? in_quotes(value->text) : kind_name(kind);
       return {};
     case n_name:
-      if (kind != Kind::string) p.name_kind = kind_name(kind);
+      if (kind == Kind::string)
+        p.name = value->text;
+      else
+        p.name_kind = kind_name(kind);
       return {};
     case n_action:
       p.action_kind = kind;
@@ -548,6 +557,11 @@ void Reader::finish_node(std::size_t level) {
     schema.push_back({(at / "/type").str(), "a node's type must be one of " + node_type_list() + "; not " + p.bad_type});
   } else {
     n.type = *p.type;
+    if (!p.name.empty()) {
+      std::vector<std::string>& names = read_.request.node_names;
+      if (names.size() <= p.id) names.resize(p.id + 1);
+      names[p.id] = p.name;
+    }
     if (!p.name_kind.empty())
       schema.push_back({(at / "/name").str(), "a node's name must be a string, not " + p.name_kind});
     check_fields(p, at, schema);
@@ -716,6 +730,7 @@ DocumentRead Reader::finish() {
             [&](ActionId a, ActionId b) { return action_info_[a].first_node < action_info_[b].first_node; });
   for (ActionId a : unknown)
     read_.model.push_back({action_info_[a].first_pointer, "unknown action " + in_quotes(read_.request.model.actions[a].name)});
+  read_.request.node_names.resize(read_.request.model.nodes.size());
   // With schema errors the request is refused, and its nodes may not be what their ids say.
   if (read_.schema.empty()) {
     number_conditions();

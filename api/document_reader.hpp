@@ -27,6 +27,14 @@ struct MalformedAt {
 struct DocumentRead {
   Request request;
   std::vector<ProblemError> schema, model;
+  // "initial_state" as written (names are resolved once every condition is known).
+  struct StateEntry {
+    std::string name;
+    bool value;
+    std::string pointer;
+  };
+  bool state_given = false;
+  std::vector<StateEntry> state;
 };
 
 // Reads `body`; throws LimitHit or MalformedAt. Errors are in document order, a node's own

@@ -21,6 +21,8 @@ constexpr const char* kSchema = R"json({
         "properties": {"pre": {"$ref": "#/$defs/literals"}, "post": {"$ref": "#/$defs/literals"}}}},
     "tree": {"$ref": "#/$defs/node"},
     "goal": {"$ref": "#/$defs/literals"},
+    "initial_state": {"type": "object", "propertyNames": {"$ref": "#/$defs/name"}, "additionalProperties": {"type": "boolean"},
+      "description": "a partial state to check against R (execution semantics): the answer's check"},
     "options": "from option_specs()"
   },
   "$defs": {
@@ -97,7 +99,23 @@ constexpr const char* kOpenApi = R"json({
           "requirements": {"$ref": "#/components/schemas/RequirementSet"},
           "conditions": {"type": "array", "items": {"type": "string"}}, "horizon": {"type": "integer"},
           "engine": {"enum": ["allsat", "qe"]}, "semantics": {"enum": ["plans", "execution"]},
-          "stats": {"$ref": "#/components/schemas/Stats"}}},
+          "stats": {"$ref": "#/components/schemas/Stats"},
+          "check": {"$ref": "#/components/schemas/Check"}}},
+      "Check": {"type": "object", "required": ["state", "holds"], "description": "present when the document has initial_state",
+        "properties": {
+          "state": {"type": "object", "additionalProperties": {"type": "boolean"}},
+          "holds": {"type": "boolean", "description": "every completion of the state is in R"},
+          "runs": {"type": "array", "items": {"$ref": "#/components/schemas/Run"}, "description": "when it holds: the runs, their states a partition of the state"},
+          "more_runs": {"type": "boolean", "description": "more runs than max_witnesses"},
+          "counterexample": {"type": "object", "additionalProperties": {"type": "boolean"}, "description": "when it does not hold: a completion outside R"},
+          "run": {"$ref": "#/components/schemas/Run"}}},
+      "Run": {"type": "object", "required": ["states", "result", "trace"], "properties": {
+        "states": {"type": "array", "items": {"type": "string"}},
+        "result": {"enum": ["success", "failure"]},
+        "false_goal": {"type": "string"},
+        "trace": {"type": "array", "items": {"type": "object", "required": ["pointer", "type", "status"], "properties": {
+          "pointer": {"type": "string"}, "name": {"type": "string"}, "type": {"type": "string"}, "action": {"type": "string"},
+          "status": {"enum": ["success", "failure"]}, "false_literal": {"type": "string"}}}}}},
       "Comparison": {"type": "object", "required": ["plans", "execution", "only_plans", "only_execution", "conditions", "horizon", "engine", "semantics", "stats"],
         "properties": {
           "plans": {"$ref": "#/components/schemas/RequirementSet"}, "execution": {"$ref": "#/components/schemas/RequirementSet"},

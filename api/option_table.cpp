@@ -50,6 +50,14 @@ const std::vector<OptionSpec>& option_specs() {
        &Options::max_cubes,
        &Limits::max_cubes,
        [](const Options& o) { return std::to_string(o.max_cubes); }},
+      {"max_witnesses",
+       OptionSpec::Kind::positive,
+       "the most runs the check of \"initial_state\" lists",
+       {},
+       nullptr,
+       &Options::max_witnesses,
+       &Limits::max_witnesses,
+       [](const Options& o) { return std::to_string(o.max_witnesses); }},
   };
   return table;
 }

@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string_view>
+#include <unordered_map>
 
 #include "api/document_reader.hpp"
 #include "api/json_pointer.hpp"
@@ -60,6 +62,7 @@ class Finisher {
   Finisher(const Limits& limits, detail::DocumentRead read) : limits_(limits), read_(std::move(read)) {}
 
   Parsed finish() {
+    if (read_.state_given) read_state();
     if (!read_.schema.empty()) {
       read_.schema.insert(read_.schema.end(), read_.model.begin(), read_.model.end());
       return {std::nullopt, invalid_document(std::move(read_.schema))};
@@ -70,6 +73,9 @@ class Finisher {
       throw detail::LimitHit{limit_exceeded("the tree's horizon is " + std::to_string(horizon) + " steps, more than " +
                                                 std::to_string(limits_.max_horizon) + " (the limit)",
                                             "/tree")};
+    if (req.initial_state && req.options.semantics != Semantics::execution)
+      return {std::nullopt, not_implemented("\"initial_state\" is checked under \"semantics\": \"execution\" only: "
+                                            "the check of a state against the plans semantics is not built yet")};
     const std::vector<CheckIssue> issues = check(req.model, req.options.semantics);
     if (!issues.empty()) nodes_ = node_pointers(req.model);
     for (const CheckIssue& issue : issues) read_.model.push_back({check_pointer(issue), issue.detail});
@@ -78,6 +84,30 @@ class Finisher {
   }
 
  private:
+  // "initial_state" as a cube, once every condition has its id; names the document does not
+  // know are schema errors at their pointer.
+  void read_state() {
+    const Model& m = read_.request.model;
+    std::unordered_map<std::string_view, CondId> ids;
+    for (CondId c = 0; c < m.conditions.size(); ++c) ids.emplace(m.conditions[c], c);
+    Cube state;
+    std::vector<bool> seen(m.conditions.size(), false);
+    for (const detail::DocumentRead::StateEntry& e : read_.state) {
+      auto it = ids.find(e.name);
+      if (it == ids.end()) {
+        read_.schema.push_back({e.pointer, "unknown condition '" + e.name +
+                                               "' (not declared in \"conditions\" nor used by the document)"});
+      } else if (seen[it->second]) {
+        read_.schema.push_back({e.pointer, "'" + e.name + "' occurs more than once in this object"});
+      } else {
+        seen[it->second] = true;
+        state.push_back({it->second, e.value});
+      }
+    }
+    std::sort(state.begin(), state.end());
+    read_.request.initial_state = std::move(state);
+  }
+
   std::string check_pointer(const CheckIssue& issue) const {
     const Model& m = read_.request.model;
     switch (issue.where) {
@@ -162,6 +192,15 @@ std::string canonical_form(const Request& req) {
   }
   out += "\nG";
   lits(m.goal);
+  if (req.initial_state) {
+    // The check's runs name the nodes: their names change the answer (length-prefixed, as a
+    // name may hold any character).
+    out += "\nS " + std::to_string(req.options.max_witnesses) + " :";
+    lits(*req.initial_state);
+    for (std::size_t id = 0; id < req.node_names.size(); ++id)
+      if (!req.node_names[id].empty())
+        out += " " + std::to_string(id) + "=" + std::to_string(req.node_names[id].size()) + ":" + req.node_names[id];
+  }
   return out;
 }
 

@@ -22,11 +22,14 @@ struct Limits {
   std::uint32_t max_horizon = 10'000;     // N, the length of the root
   std::uint64_t max_cubes = 100'000;      // ceiling for options.max_cubes
   std::uint64_t max_timeout_ms = 60'000;  // ceiling for options.timeout_ms
+  std::uint64_t max_witnesses = 10'000;   // ceiling for options.max_witnesses
 };
 
 struct Request {
   Model model;
   Options options;
+  std::vector<std::string> node_names;  // by NodeId; "" for a node without a name
+  std::optional<Cube> initial_state;    // "initial_state": the partial state to check
 };
 
 // Either a request that passed the schema and the model checks, or the problem.

@@ -108,6 +108,59 @@ nlohmann::ordered_json render_comparison(const Request& req, const Comparison& c
   return out;
 }
 
+namespace {
+
+nlohmann::ordered_json state_object(const std::vector<bool>& state, const Model& m) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  for (CondId c = 0; c < m.conditions.size(); ++c) out[m.conditions[c]] = static_cast<bool>(state[c]);
+  return out;
+}
+
+// A run: the states that take it, what it returned, and the nodes ticked in order.
+nlohmann::ordered_json run_object(const TracedRun& run, const Request& req, const std::vector<std::string>& pointers) {
+  const Model& m = req.model;
+  nlohmann::ordered_json trace = nlohmann::ordered_json::array();
+  for (const TickStep& step : run.trace) {
+    nlohmann::ordered_json s;
+    s["pointer"] = pointers[step.node];
+    if (!req.node_names[step.node].empty()) s["name"] = req.node_names[step.node];
+    s["type"] = std::string(to_string(m.nodes[step.node].type));
+    if (m.nodes[step.node].type == NodeType::action) s["action"] = m.actions[m.nodes[step.node].action].name;
+    s["status"] = step.success ? "success" : "failure";
+    if (step.false_literal) s["false_literal"] = render_literal(*step.false_literal, m);
+    trace.push_back(std::move(s));
+  }
+  nlohmann::ordered_json states = nlohmann::ordered_json::array();
+  for (Lit l : run.states) states.push_back(render_literal(l, m));
+  nlohmann::ordered_json out;
+  out["states"] = std::move(states);
+  out["result"] = run.success ? "success" : "failure";
+  if (run.false_goal) out["false_goal"] = render_literal(*run.false_goal, m);
+  out["trace"] = std::move(trace);
+  return out;
+}
+
+}  // namespace
+
+nlohmann::ordered_json render_check(const Request& req, const StateCheck& check) {
+  const Model& m = req.model;
+  const std::vector<std::string> pointers = node_pointers(m);
+  nlohmann::ordered_json given = nlohmann::ordered_json::object();
+  for (Lit l : *req.initial_state) given[m.conditions[l.cond]] = l.positive;
+  nlohmann::ordered_json out;
+  out["state"] = std::move(given);
+  out["holds"] = check.holds;
+  if (check.holds) {
+    out["runs"] = nlohmann::ordered_json::array();
+    for (const TracedRun& run : check.runs) out["runs"].push_back(run_object(run, req, pointers));
+    out["more_runs"] = check.more_runs;
+  } else {
+    out["counterexample"] = state_object(check.counterexample, m);
+    out["run"] = run_object(*check.failing_run, req, pointers);
+  }
+  return out;
+}
+
 Problem problem_for(const Result& res) {
   if (res.status == Status::timeout) return timeout(res.message);
   return result_too_large(res.message);

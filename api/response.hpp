@@ -9,6 +9,7 @@
 #include "api/problem.hpp"
 #include "api/request.hpp"
 #include "core/compare.hpp"
+#include "core/state_check.hpp"
 
 namespace cbt::api {
 
@@ -28,6 +29,9 @@ nlohmann::ordered_json render_comparison(const Request& request, const Compariso
 
 // The 200 document of /validate: {"valid": true, "conditions", "actions", "horizon", "nodes"}.
 nlohmann::ordered_json validation_document(const Request& request);
+
+// The "check" object of a request with "initial_state" (README.md, "Checking a state").
+nlohmann::ordered_json render_check(const Request& request, const StateCheck& check);
 
 // The problem document of a solve that stopped early (timeout: 504, too large: 422).
 Problem problem_for(const Result& result);

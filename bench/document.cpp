@@ -15,15 +15,9 @@ ordered_json literals(const Model& m, const std::vector<Lit>& ls) {
   return a;
 }
 
-const char* type_name(NodeType t) {
-  static const char* names[] = {"action",   "condition", "sequence",      "fallback",      "parallel",
-                                "inverter", "force_success", "force_failure", "repeat", "retry"};
-  return names[static_cast<int>(t)];
-}
-
 // The fields of node `n` other than its children.
 ordered_json node_fields(const Model& m, const Node& n) {
-  ordered_json j = {{"type", type_name(n.type)}};
+  ordered_json j = {{"type", std::string(to_string(n.type))}};
   if (n.type == NodeType::action) j["action"] = m.actions[n.action].name;
   if (n.type == NodeType::condition) j["condition"] = literal(m, n.lit);
   if (n.type == NodeType::repeat || n.type == NodeType::retry) j["count"] = n.count;

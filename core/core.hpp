@@ -11,7 +11,8 @@
 #include "core/options.hpp"       // Options, Engine, Semantics
 #include "core/requirements.hpp"  // Requirements, Formula, Stats, Result
 #include "core/schedule.hpp"      // node_lengths(), schedule(): timing of Algorithm 1
-#include "core/tick.hpp"          // tick_lengths(), horizon_of(), tick_from(): the execution semantics
+#include "core/state_check.hpp"   // check_state(): a given initial state against R, with its runs
+#include "core/tick.hpp"          // tick_lengths(), horizon_of(), tick_from(), for_each_run(): the execution semantics
 
 namespace z3 {
 class context;

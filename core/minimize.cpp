@@ -10,8 +10,19 @@ namespace cbt {
 
 BitIndex::BitIndex(const std::vector<Cube>& cubes) {
   for (const Cube& c : cubes)
-    for (Lit l : c) bit_.try_emplace(l.cond, bit_.size());
+    for (Lit l : c)
+      if (bit_.try_emplace(l.cond, bit_.size()).second) cond_.push_back(l.cond);
   w_ = std::max<std::size_t>(1, words_for(bit_.size()));
+}
+
+Cube BitIndex::cube(const Word* bits) const {
+  Cube c;
+  for (std::size_t b = 0; b < cond_.size(); ++b) {
+    if (has_bit(bits, b)) c.push_back({cond_[b], true});
+    if (has_bit(bits, 64 * w_ + b)) c.push_back({cond_[b], false});
+  }
+  std::sort(c.begin(), c.end());
+  return c;
 }
 
 std::vector<Word> BitIndex::bits(const Cube& c) const {

@@ -30,9 +30,11 @@ class BitIndex {
   // The literal number of l (core/bits.hpp). Requires: D mentions l's variable.
   std::size_t literal(Lit l) const { return (l.positive ? 0 : 64 * w_) + bit_.at(l.cond); }
   CubeMatrix matrix(const std::vector<Cube>& cubes) const;
+  Cube cube(const Word* bits) const;  // the literals of a bit cube (2W words), sorted
 
  private:
   std::unordered_map<CondId, std::size_t> bit_;
+  std::vector<CondId> cond_;  // by bit
   std::size_t w_ = 1;
 };
 

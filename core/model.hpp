@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace cbt {
@@ -62,6 +63,12 @@ enum class NodeType {
 };
 
 inline bool is_decorator(NodeType t) { return t >= NodeType::inverter; }
+
+// The node types' names in documents, by NodeType.
+inline constexpr std::string_view kNodeTypeNames[] = {"action",   "condition",     "sequence",      "fallback",
+                                                      "parallel", "inverter",      "force_success", "force_failure",
+                                                      "repeat",   "retry"};
+inline std::string_view to_string(NodeType t) { return kNodeTypeNames[static_cast<int>(t)]; }
 
 struct Node {
   NodeType type = NodeType::action;

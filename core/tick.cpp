@@ -12,18 +12,25 @@ std::uint32_t saturated(std::uint64_t v) {
   return static_cast<std::uint32_t>(std::min<std::uint64_t>(v, std::numeric_limits<std::uint32_t>::max()));
 }
 
-// The concrete tick, remembering which conditions of the initial state it read. Recursion as
-// deep as the tree, which api/'s depth limit bounds.
+// The concrete tick, remembering which conditions of the initial state it read. A condition
+// not `fixed` is decided true where the tick first reads it (for_each_run() takes the other
+// value as another run); a trace, when given, gets one step per node ticked. Recursion as deep
+// as the tree, which api/'s depth limit bounds.
 class Ticker {
  public:
-  Ticker(const Model& m, const std::vector<bool>& initial)
-      : m_(m), value_(initial), known_(initial.size(), false) {}
+  Ticker(const Model& m, std::vector<bool> initial, std::vector<bool> fixed, std::vector<TickStep>* trace = nullptr)
+      : m_(m), value_(std::move(initial)), fixed_(std::move(fixed)), known_(value_.size(), false), trace_(trace) {}
 
   bool holds(Lit l) {
     if (!known_[l.cond]) {
       known_[l.cond] = true;
+      if (!fixed_[l.cond]) {
+        value_[l.cond] = true;
+        decided_.push_back(l.cond);
+      }
       read_.push_back({l.cond, value_[l.cond]});
     }
+    if (value_[l.cond] != l.positive) false_literal_ = l;
     return value_[l.cond] == l.positive;
   }
   void write(Lit l) {
@@ -32,6 +39,32 @@ class Ticker {
   }
 
   bool tick(NodeId id) {
+    if (!trace_) return tick_node(id);
+    const std::size_t at = trace_->size();
+    trace_->push_back({id, false, std::nullopt});
+    false_literal_.reset();
+    const bool success = tick_node(id);
+    (*trace_)[at].success = success;
+    const NodeType t = m_.nodes[id].type;
+    if (!success && (t == NodeType::action || t == NodeType::condition)) (*trace_)[at].false_literal = false_literal_;
+    return success;
+  }
+
+  // The first literal of the goal that does not hold, if any.
+  std::optional<Lit> false_goal() {
+    for (Lit l : m_.goal)
+      if (!holds(l)) return l;
+    return std::nullopt;
+  }
+
+  Cube take_read() {
+    std::sort(read_.begin(), read_.end());
+    return std::move(read_);
+  }
+  const std::vector<CondId>& decided() const { return decided_; }  // in the order they were read
+
+ private:
+  bool tick_node(NodeId id) {
     const Node& n = m_.nodes[id];
     switch (n.type) {
       case NodeType::action: {
@@ -73,14 +106,11 @@ class Ticker {
     return false;  // not reached: one of the thresholds is met by the last child
   }
 
-  Cube take_read() {
-    std::sort(read_.begin(), read_.end());
-    return std::move(read_);
-  }
-
- private:
   const Model& m_;
-  std::vector<bool> value_, known_;
+  std::vector<bool> value_, fixed_, known_;
+  std::vector<TickStep>* trace_;
+  std::optional<Lit> false_literal_;  // the last literal read that was false
+  std::vector<CondId> decided_;
   Cube read_;
 };
 
@@ -122,11 +152,43 @@ std::uint32_t horizon_of(const Model& m, Semantics semantics) {
 }
 
 TickRun tick_from(const Model& m, const std::vector<bool>& initial) {
-  Ticker t(m, initial);
+  Ticker t(m, initial, std::vector<bool>(initial.size(), true));
   TickRun run;
-  run.success = t.tick(0) && std::all_of(m.goal.begin(), m.goal.end(), [&](Lit l) { return t.holds(l); });
+  run.success = t.tick(0) && !t.false_goal();
   run.read = t.take_read();
   return run;
+}
+
+void for_each_run(const Model& m, const Cube& cube, const Deadline& deadline,
+                  const std::function<bool(TracedRun&&)>& visit) {
+  std::vector<Cube> pending{cube};  // sub-cubes whose runs are still to take
+  while (!pending.empty()) {
+    deadline.throw_if_expired();
+    Cube states = std::move(pending.back());
+    pending.pop_back();
+    std::vector<bool> value(m.conditions.size(), false), fixed(m.conditions.size(), false);
+    for (Lit l : states) {
+      value[l.cond] = l.positive;
+      fixed[l.cond] = true;
+    }
+    TracedRun run;
+    Ticker t(m, std::move(value), std::move(fixed), &run.trace);
+    run.success = t.tick(0);
+    if (run.success) run.false_goal = t.false_goal();
+    run.success = run.success && !run.false_goal;
+    // The run took `true` for each condition it decided; the states with `false` there (and
+    // the earlier decisions as taken) are runs of their own.
+    for (CondId c : t.decided()) {
+      Cube other = states;
+      other.push_back({c, false});
+      std::sort(other.begin(), other.end());
+      pending.push_back(std::move(other));
+      states.push_back({c, true});
+    }
+    std::sort(states.begin(), states.end());
+    run.states = std::move(states);
+    if (!visit(std::move(run))) return;
+  }
 }
 
 }  // namespace cbt

@@ -17,8 +17,11 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <vector>
 
+#include "core/deadline.hpp"
 #include "core/model.hpp"
 #include "core/options.hpp"
 
@@ -40,6 +43,30 @@ struct TickRun {
   Cube read;             // sorted
 };
 TickRun tick_from(const Model& model, const std::vector<bool>& initial);
+
+// One node's tick in a traced run, in the order the ticks began: what it returned and, for a
+// leaf that failed, the literal that was false (an action's first precondition that fails).
+struct TickStep {
+  NodeId node = 0;
+  bool success = false;
+  std::optional<Lit> false_literal;
+};
+
+// A run of the tick that every state of `states` takes.
+struct TracedRun {
+  Cube states;                    // sorted
+  bool success = false;           // the root succeeded and the goal holds at the end
+  std::optional<Lit> false_goal;  // the root succeeded, but this goal literal is false at the end
+  std::vector<TickStep> trace;
+};
+
+// The runs of the tick from the states of `cube`, one after the other until visit() returns
+// false: each is the run of a sub-cube of `cube`, and the sub-cubes partition it (a condition
+// a run reads that neither `cube` fixes nor the run wrote before splits it in two: true is
+// this run's, false another's). Throws TimeoutError past the deadline. Requires:
+// check(model, Semantics::execution) is empty.
+void for_each_run(const Model& model, const Cube& cube, const Deadline& deadline,
+                  const std::function<bool(TracedRun&&)>& visit);
 
 // The failure threshold a parallel node actually has: its own, lowered to where its success
 // threshold is out of reach.

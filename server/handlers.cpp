@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "api/response.hpp"
+#include "core/deadline.hpp"
 #include "server/qe_child.hpp"
 
 namespace cbt::server {
@@ -64,9 +65,21 @@ Reply solve_reply(const api::Request& req, Workspace& workspace) {
   }
   Result res = solve(req.model, req.options, workspace);
   if (res.status != Status::solved) return unsolved_reply(req, res.status, std::move(res.message));
+  nlohmann::ordered_json doc = api::render_requirements(req, res);
+  if (req.initial_state) {
+    // What the solve left of the budget (at least a millisecond: the deadline then decides).
+    const auto left = static_cast<std::int64_t>(req.options.timeout_ms) - static_cast<std::int64_t>(res.stats.time_ms);
+    try {
+      const Deadline deadline{std::chrono::milliseconds(std::max<std::int64_t>(left, 1))};
+      doc["check"] = api::render_check(
+          req, check_state(req.model, *req.initial_state, res.requirements.dnf, req.options.max_witnesses, deadline));
+    } catch (const TimeoutError&) {
+      return unsolved_reply(req, Status::timeout, "the state's check did not end within the time budget");
+    }
+  }
   return {200,
           "application/json",
-          api::render_requirements(req, res).dump(2) + "\n",
+          doc.dump(2) + "\n",
           engine,
           static_cast<std::int64_t>(res.requirements.dnf.size()),
           {},

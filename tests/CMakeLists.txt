@@ -20,6 +20,7 @@ add_executable(cbtreq_tests
   pair_algebra_test.cpp
   pair_set_test.cpp
   tautology_test.cpp
+  state_check_test.cpp
   tick_test.cpp
   walk_test.cpp
   cli_test.cpp

@@ -1,6 +1,7 @@
 // README.md's samples are what the binary really prints: the input sample, solved by
-// `cbtreq solve`, gives the output sample, and the execution example under
-// `--semantics compare` the comparison sample (all but the measured times).
+// `cbtreq solve`, gives the output sample, the execution example under `--semantics compare`
+// the comparison sample (all but the measured times), and examples/exec_state_check.json the
+// check sample.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -38,17 +39,18 @@ std::string run(const std::string& cmd) {
   return out;
 }
 
-// The samples, in order: the input, the execution-semantics example, the comparison, the output.
-constexpr std::size_t kSamples = 4;
+// The samples, in order: the input, the execution-semantics example, the comparison, the check
+// of a state, the output.
+constexpr std::size_t kSamples = 5;
 
 TEST(Readme, TheOutputSampleIsWhatTheInputSampleGives) {
   const std::vector<std::string> samples = json_samples();
   ASSERT_EQ(samples.size(), kSamples)
-      << "README.md has an input sample, the execution example, a comparison and an output sample";
+      << "README.md has an input sample, the execution example, a comparison, a check and an output sample";
   const fs::path input = fs::temp_directory_path() / ("cbtreq-readme-" + std::to_string(::getpid()) + ".json");
   std::ofstream(input) << samples[0];
   auto got = nlohmann::json::parse(run(std::string(CBTREQ_BIN) + " solve " + input.string()));
-  auto want = nlohmann::json::parse(samples[3]);
+  auto want = nlohmann::json::parse(samples[4]);
   fs::remove(input);
   got["stats"].erase("time_ms");
   want["stats"].erase("time_ms");
@@ -75,6 +77,14 @@ TEST(Readme, TheComparisonSampleIsWhatTheExecutionExampleGives) {
     (*doc)["stats"]["execution"].erase("time_ms");
   }
   EXPECT_EQ(got, want) << got.dump(2);
+}
+
+TEST(Readme, TheCheckSampleIsWhatTheStateCheckExampleGives) {
+  const std::vector<std::string> samples = json_samples();
+  ASSERT_EQ(samples.size(), kSamples);
+  auto got = nlohmann::json::parse(run(std::string(CBTREQ_BIN) + " solve " + CBTREQ_SOURCE_DIR +
+                                       "/examples/exec_state_check.json"));
+  EXPECT_EQ(got["check"], nlohmann::json::parse(samples[3])["check"]) << got["check"].dump(2);
 }
 
 }  // namespace

@@ -472,3 +472,45 @@ TEST(Request, ActionsMayComeAfterTheTree) {
 
 }  // namespace
 }  // namespace cbt::test
+
+namespace cbt::test {
+namespace {
+
+TEST(Request, InitialStateIsReadAsACubeOverTheDocumentsConditions) {
+  const std::string exec = R"(, "options": {"semantics": "execution"}})";
+  api::Request r = parse_ok(R"({"conditions": ["a", "b"], "tree": {"type": "condition", "condition": "c"},
+      "initial_state": {"c": false, "a": true})" + exec);
+  ASSERT_TRUE(r.initial_state);
+  EXPECT_EQ(*r.initial_state, (Cube{lit_named(r.model, "a"), lit_named(r.model, "c", false)}));
+  EXPECT_FALSE(parse_ok("{" + kTree + exec).initial_state);
+  auto doc = [&](const std::string& state) { return R"({"initial_state": )" + state + ", " + kTree + exec; };
+  expect_error(doc(R"({"y": true})"), 400, "/initial_state/y", "unknown condition 'y'");
+  expect_error(doc(R"({"x": 1})"), 400, "/initial_state/x", "must be true or false, not number");
+  expect_error(doc(R"(["x"])"), 400, "/initial_state", "must be an object mapping condition names to true or false");
+  expect_error(doc(R"({"x": true, "x": false})"), 400, "/initial_state/x", "occurs more than once");
+  api::Problem plans = parse_fail(R"({"initial_state": {"x": true}, )" + kTree + "}");
+  EXPECT_EQ(plans.status, 501);
+  EXPECT_NE(plans.detail.find("\"semantics\": \"execution\" only"), std::string::npos) << plans.detail;
+}
+
+// The check's answer depends on the state, max_witnesses and the node names it shows.
+TEST(Request, CanonicalFormHoldsTheStateToCheck) {
+  const std::string base = R"({"tree": {"type": "condition", "condition": "x", "name": "x?"},
+      "options": {"semantics": "execution"}})";
+  const std::string key = api::canonical_form(parse_ok(base));
+  const std::string with = R"({"tree": {"type": "condition", "condition": "x", "name": "x?"},
+      "initial_state": {"x": true}, "options": {"semantics": "execution"}})";
+  EXPECT_NE(api::canonical_form(parse_ok(with)), key);
+  std::string other = with;
+  other.replace(other.find("\"x?\""), 4, "\"y?\"");
+  EXPECT_NE(api::canonical_form(parse_ok(other)), api::canonical_form(parse_ok(with)));
+  std::string fewer = with;
+  fewer.replace(fewer.find("\"execution\"}"), 12, "\"execution\", \"max_witnesses\": 3}");
+  EXPECT_NE(api::canonical_form(parse_ok(fewer)), api::canonical_form(parse_ok(with)));
+  other = base;
+  other.replace(other.find("\"x?\""), 4, "\"y?\"");
+  EXPECT_EQ(api::canonical_form(parse_ok(other)), key);  // without a check, names do not matter
+}
+
+}  // namespace
+}  // namespace cbt::test

@@ -151,9 +151,27 @@ inline std::vector<bool> simulate(const Model& m, std::size_t cap = 200'000) {
   return r;
 }
 
+// A node's tick as tick_brute saw it: the state before it, what it returned.
+struct BruteStep {
+  NodeId node;
+  bool success;
+  std::uint64_t before;
+};
+
+inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::vector<BruteStep>* trace);
+
 // One tick from the state `s` (bit c is condition c), written from the rules of the issue that
-// defines the execution semantics and nothing of core/: Success or Failure, `s` updated.
-inline bool tick_brute(const Model& m, NodeId id, std::uint64_t& s) {
+// defines the execution semantics and nothing of core/: Success or Failure, `s` updated; each
+// node's tick appended to `trace` in the order the ticks begin, when given.
+inline bool tick_brute(const Model& m, NodeId id, std::uint64_t& s, std::vector<BruteStep>* trace = nullptr) {
+  const std::size_t at = trace ? trace->size() : 0;
+  if (trace) trace->push_back({id, false, s});
+  const bool success = tick_brute_node(m, id, s, trace);
+  if (trace) (*trace)[at].success = success;
+  return success;
+}
+
+inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::vector<BruteStep>* trace) {
   auto holds = [&](Lit l) { return bool((s >> l.cond) & 1) == l.positive; };
   const Node& n = m.nodes[id];
   switch (n.type) {
@@ -167,11 +185,11 @@ inline bool tick_brute(const Model& m, NodeId id, std::uint64_t& s) {
     case NodeType::condition: return holds(n.lit);
     case NodeType::sequence:
       for (NodeId c : n.children)
-        if (!tick_brute(m, c, s)) return false;
+        if (!tick_brute(m, c, s, trace)) return false;
       return true;
     case NodeType::fallback:
       for (NodeId c : n.children)
-        if (tick_brute(m, c, s)) return true;
+        if (tick_brute(m, c, s, trace)) return true;
       return false;
     case NodeType::parallel: {
       const std::size_t k = n.children.size();
@@ -179,7 +197,7 @@ inline bool tick_brute(const Model& m, NodeId id, std::uint64_t& s) {
       const std::size_t fail = n.failure_threshold ? n.failure_threshold : k - need + 1;
       std::size_t won = 0, lost = 0;
       for (NodeId c : n.children) {
-        if (tick_brute(m, c, s))
+        if (tick_brute(m, c, s, trace))
           ++won;
         else
           ++lost;
@@ -189,16 +207,16 @@ inline bool tick_brute(const Model& m, NodeId id, std::uint64_t& s) {
       ADD_FAILURE() << "a parallel ran out of children undecided";
       return false;
     }
-    case NodeType::inverter: return !tick_brute(m, n.children[0], s);
-    case NodeType::force_success: tick_brute(m, n.children[0], s); return true;
-    case NodeType::force_failure: tick_brute(m, n.children[0], s); return false;
+    case NodeType::inverter: return !tick_brute(m, n.children[0], s, trace);
+    case NodeType::force_success: tick_brute(m, n.children[0], s, trace); return true;
+    case NodeType::force_failure: tick_brute(m, n.children[0], s, trace); return false;
     case NodeType::repeat:
       for (std::uint32_t i = 0; i < n.count; ++i)
-        if (!tick_brute(m, n.children[0], s)) return false;
+        if (!tick_brute(m, n.children[0], s, trace)) return false;
       return true;
     case NodeType::retry:
       for (std::uint32_t i = 0; i < n.count; ++i)
-        if (tick_brute(m, n.children[0], s)) return true;
+        if (tick_brute(m, n.children[0], s, trace)) return true;
       return false;
   }
   return false;

@@ -1,0 +1,33 @@
+// Checking a given initial state against R (README.md, "Checking a state"): whether every state
+// that agrees with a partial state is in R, the runs that serve it, or one state that fails and
+// the run that fails there. Execution semantics: the runs are ticks (core/tick.hpp).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "core/deadline.hpp"
+#include "core/model.hpp"
+#include "core/tick.hpp"
+
+namespace cbt {
+
+struct StateCheck {
+  bool holds = false;  // every completion of the state is in R
+  // holds: the runs from the state, their sub-cubes a partition of it, at most max_runs of them;
+  // more_runs when there are others.
+  std::vector<TracedRun> runs;
+  bool more_runs = false;
+  // !holds: a completion of the state outside R (the conditions it leaves free and the
+  // counterexample does not need set false) and its run, which fails.
+  std::vector<bool> counterexample;
+  std::optional<TracedRun> failing_run;
+};
+
+// Requires: `dnf` is R's DNF under the execution semantics (Requirements::dnf); `state` a cube;
+// check(model, Semantics::execution) is empty. Throws TimeoutError past the deadline.
+StateCheck check_state(const Model& model, const Cube& state, const std::vector<Cube>& dnf, std::uint64_t max_runs,
+                       const Deadline& deadline);
+
+}  // namespace cbt

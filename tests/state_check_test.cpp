@@ -1,0 +1,157 @@
+// Checking a given state (core/state_check.hpp) and the traced runs under it (for_each_run),
+// held against tick_brute, the tests' own simulator: every run replays, the runs partition the
+// cube, and the check's verdict is membership in R by brute force.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "bench/generators.hpp"
+#include "core/state_check.hpp"
+#include "tests/support.hpp"
+
+namespace cbt {
+namespace {
+
+using test::BruteStep;
+using test::tick_brute;
+
+bool in(const Cube& cube, std::uint64_t s) {
+  return std::all_of(cube.begin(), cube.end(), [&](Lit l) { return bool((s >> l.cond) & 1) == l.positive; });
+}
+
+// What the brute-force tick from `s` says, against the run claimed for it: the result, the
+// nodes in order with their statuses, and for each failed leaf a literal false at that moment
+// (an action's first false precondition).
+void expect_replays(const Model& m, const TracedRun& run, std::uint64_t s, const std::string& where) {
+  std::vector<BruteStep> trace;
+  std::uint64_t end = s;
+  bool success = tick_brute(m, 0, end, &trace);
+  std::optional<Lit> false_goal;
+  for (Lit l : m.goal)
+    if (success && !false_goal && bool((end >> l.cond) & 1) != l.positive) false_goal = l;
+  EXPECT_EQ(run.success, success && !false_goal) << where;
+  EXPECT_EQ(run.false_goal, false_goal) << where;
+  ASSERT_EQ(run.trace.size(), trace.size()) << where;
+  for (std::size_t i = 0; i < trace.size(); ++i) {
+    EXPECT_EQ(run.trace[i].node, trace[i].node) << where << " step " << i;
+    EXPECT_EQ(run.trace[i].success, trace[i].success) << where << " step " << i;
+    const Node& n = m.nodes[trace[i].node];
+    const bool leaf = n.type == NodeType::action || n.type == NodeType::condition;
+    ASSERT_EQ(run.trace[i].false_literal.has_value(), leaf && !trace[i].success) << where << " step " << i;
+    if (!run.trace[i].false_literal) continue;
+    const Lit l = *run.trace[i].false_literal;
+    const std::uint64_t before = trace[i].before;
+    EXPECT_NE(bool((before >> l.cond) & 1), l.positive) << where << " step " << i;
+    if (n.type == NodeType::condition) {
+      EXPECT_EQ(l, n.lit);
+    }
+    if (n.type == NodeType::action) {
+      const std::vector<Lit>& pre = m.actions[n.action].pre;
+      auto first_false = std::find_if(pre.begin(), pre.end(),
+                                      [&](Lit p) { return bool((before >> p.cond) & 1) != p.positive; });
+      ASSERT_NE(first_false, pre.end());
+      EXPECT_EQ(l, *first_false) << where << " step " << i;
+    }
+  }
+}
+
+bench::RandomParams small_trees(std::uint32_t seed) {
+  bench::RandomParams p;
+  p.conditions = 3 + seed % 6;
+  p.nodes = 5 + seed % 40;
+  p.decorator_share = 0.3;
+  return p;
+}
+
+// A random partial state over m's conditions: each condition fixed with probability 1/3.
+Cube random_cube(const Model& m, std::mt19937& rng) {
+  Cube c;
+  for (CondId v = 0; v < m.conditions.size(); ++v)
+    if (rng() % 3 == 0) c.push_back({v, rng() % 2 == 0});
+  return c;
+}
+
+TEST(StateCheck, RunsPartitionTheCubeAndEachReplays) {
+  std::mt19937 rng(7);
+  const Deadline deadline{std::chrono::seconds(60)};
+  for (std::uint32_t seed = 1; seed <= 300; ++seed) {
+    const Model m = bench::random_tree(seed, small_trees(seed));
+    const Cube cube = random_cube(m, rng);
+    std::vector<TracedRun> runs;
+    for_each_run(m, cube, deadline, [&](TracedRun&& r) {
+      runs.push_back(std::move(r));
+      return true;
+    });
+    for (std::uint64_t s = 0; s < (std::uint64_t(1) << m.conditions.size()); ++s) {
+      std::size_t holders = 0;
+      for (const TracedRun& r : runs)
+        if (in(r.states, s)) {
+          ++holders;
+          expect_replays(m, r, s, "seed " + std::to_string(seed) + " state " + std::to_string(s));
+        }
+      EXPECT_EQ(holders, in(cube, s) ? 1u : 0u) << "seed " << seed << " state " << s;
+    }
+  }
+}
+
+TEST(StateCheck, HoldsExactlyWhenEveryCompletionIsInR) {
+  std::mt19937 rng(11);
+  const Deadline deadline{std::chrono::seconds(60)};
+  Options options;
+  options.semantics = Semantics::execution;
+  std::size_t held = 0, failed = 0;
+  for (std::uint32_t seed = 1; seed <= 300; ++seed) {
+    const Model m = bench::random_tree(seed, small_trees(seed));
+    const std::vector<bool> r = test::simulate_ticks(m);
+    const Result res = solve(m, options);
+    ASSERT_EQ(res.status, Status::solved);
+    const Cube state = random_cube(m, rng);
+    const StateCheck check = check_state(m, state, res.requirements.dnf, 1'000, deadline);
+    bool all = true;
+    for (std::uint64_t s = 0; s < r.size(); ++s) all = all && (!in(state, s) || r[s]);
+    ASSERT_EQ(check.holds, all) << "seed " << seed;
+    if (check.holds) {
+      ++held;
+      EXPECT_FALSE(check.more_runs);
+      for (const TracedRun& run : check.runs) EXPECT_TRUE(run.success) << "seed " << seed;
+      continue;
+    }
+    ++failed;
+    std::uint64_t ce = 0;
+    for (CondId c = 0; c < m.conditions.size(); ++c) ce |= std::uint64_t(check.counterexample[c]) << c;
+    EXPECT_TRUE(in(state, ce)) << "seed " << seed;
+    EXPECT_FALSE(r[ce]) << "seed " << seed;
+    ASSERT_TRUE(check.failing_run) << "seed " << seed;
+    EXPECT_FALSE(check.failing_run->success);
+    expect_replays(m, *check.failing_run, ce, "seed " + std::to_string(seed));
+  }
+  EXPECT_GT(held, 20u);  // both verdicts are exercised
+  EXPECT_GT(failed, 20u);
+}
+
+TEST(StateCheck, RunsStopAtTheLimitAndSayThereAreMore) {
+  // force_success over a chain of 4 fallbacks (a_i | b_i): R is every state, and the tick
+  // from a state that fixes nothing splits on each a_i and b_i it reads (more than 5 runs).
+  std::string chain = test::fallback_chain_document(4);
+  chain = R"({"tree": {"type": "force_success", "child": )" + chain.substr(9, chain.size() - 10) +
+          R"(}, "options": {"semantics": "execution"}})";
+  const Model m = test::model_of(chain);
+  Options options;
+  options.semantics = Semantics::execution;
+  const Result res = solve(m, options);
+  ASSERT_EQ(res.requirements.dnf, std::vector<Cube>{Cube{}});
+  const Deadline deadline{std::chrono::seconds(60)};
+  const StateCheck few = check_state(m, {}, res.requirements.dnf, 5, deadline);
+  EXPECT_TRUE(few.holds);
+  EXPECT_EQ(few.runs.size(), 5u);
+  EXPECT_TRUE(few.more_runs);
+  // Without the decorator, the state with every condition false is outside R.
+  const Model bare = test::model_of(test::fallback_chain_document(4, R"({"semantics": "execution"})"));
+  const StateCheck none = check_state(bare, {}, solve(bare, options).requirements.dnf, 5, deadline);
+  EXPECT_FALSE(none.holds);
+  ASSERT_TRUE(none.failing_run);
+  EXPECT_FALSE(none.failing_run->success);
+}
+
+}  // namespace
+}  // namespace cbt
