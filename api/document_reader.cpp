@@ -457,6 +457,9 @@ void Reader::option_value(const Level& top, const Scalar* value) {
       read_.request.options.*spec.number = std::min(value->count, limits_.*spec.ceiling);
     else
       schema("must be a positive integer");
+  } else if (spec.kind == OptionSpec::Kind::flag) {
+    if (!value || value->kind != Kind::boolean || !spec.set_choice(read_.request.options, value->count ? "true" : "false"))
+      schema(std::string(spec.name) + " must be " + spec.allowed());
   } else if (!value || value->kind != Kind::string || !spec.set_choice(read_.request.options, value->text)) {
     schema(std::string(spec.name) + " must be " + spec.allowed());
   }

@@ -13,6 +13,13 @@ bool set_enum(Options& o, std::string_view v) {
   return e.has_value();
 }
 
+template <bool Options::*field>
+bool set_flag(Options& o, std::string_view v) {
+  if (v != "true" && v != "false") return false;
+  o.*field = v == "true";
+  return true;
+}
+
 }  // namespace
 
 const std::vector<OptionSpec>& option_specs() {
@@ -58,6 +65,14 @@ const std::vector<OptionSpec>& option_specs() {
        &Options::max_witnesses,
        &Limits::max_witnesses,
        [](const Options& o) { return std::to_string(o.max_witnesses); }},
+      {"explain",
+       OptionSpec::Kind::flag,
+       "with each cube of R, the runs that serve it (execution semantics)",
+       {"true", "false"},
+       set_flag<&Options::explain>,
+       nullptr,
+       nullptr,
+       [](const Options& o) { return std::string(o.explain ? "true" : "false"); }},
   };
   return table;
 }
@@ -76,6 +91,7 @@ std::string OptionSpec::flag() const {
 
 std::string OptionSpec::allowed() const {
   if (kind == Kind::positive) return "a positive integer";
+  if (kind == Kind::flag) return "true or false";
   std::string out;
   for (std::size_t i = 0; i < choices.size(); ++i)
     out += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + ("\"" + std::string(choices[i]) + "\"");
@@ -83,7 +99,7 @@ std::string OptionSpec::allowed() const {
 }
 
 std::string set_option(const OptionSpec& spec, Options& options, std::string_view text, const Limits& limits) {
-  if (spec.kind == OptionSpec::Kind::choice)
+  if (spec.kind != OptionSpec::Kind::positive)
     return spec.set_choice(options, text) ? "" : std::string(spec.name) + " must be " + spec.allowed();
   std::uint64_t n = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
@@ -132,7 +148,10 @@ nlohmann::ordered_json options_schema() {
   const Options defaults;
   for (const OptionSpec& s : option_specs()) {
     nlohmann::ordered_json p;
-    if (s.kind == OptionSpec::Kind::choice) {
+    if (s.kind == OptionSpec::Kind::flag) {
+      p["type"] = "boolean";
+      p["default"] = s.show(defaults) == "true";
+    } else if (s.kind == OptionSpec::Kind::choice) {
       p["enum"] = nlohmann::ordered_json::array();
       for (std::string_view c : s.choices) p["enum"].push_back(std::string(c));
       p["default"] = s.show(defaults);

@@ -16,12 +16,13 @@
 namespace cbt::api {
 
 struct OptionSpec {
-  enum class Kind { choice, positive };
+  // flag: a JSON boolean in documents, "true" or "false" on the command line (its choices).
+  enum class Kind { choice, positive, flag };
   std::string_view name;  // the member of "options"
   Kind kind;
   std::string_view help;
-  std::vector<std::string_view> choices;           // choice: the values accepted
-  bool (*set_choice)(Options&, std::string_view);  // choice: false when not one of them
+  std::vector<std::string_view> choices;           // choice, flag: the values accepted
+  bool (*set_choice)(Options&, std::string_view);  // choice, flag: false when not one of them
   std::uint64_t Options::*number;                  // positive: the field
   std::uint64_t Limits::*ceiling;                  // positive: the server's cap; larger values are lowered to it
   std::string (*show)(const Options&);             // the value as text

@@ -76,6 +76,9 @@ class Finisher {
     if (req.initial_state && req.options.semantics != Semantics::execution)
       return {std::nullopt, not_implemented("\"initial_state\" is checked under \"semantics\": \"execution\" only: "
                                             "the check of a state against the plans semantics is not built yet")};
+    if (req.options.explain && req.options.semantics != Semantics::execution)
+      return {std::nullopt, not_implemented("\"explain\" is answered under \"semantics\": \"execution\" only: "
+                                            "the plans semantics' witnesses (plans) are not built yet")};
     const std::vector<CheckIssue> issues = check(req.model, req.options.semantics);
     if (!issues.empty()) nodes_ = node_pointers(req.model);
     for (const CheckIssue& issue : issues) read_.model.push_back({check_pointer(issue), issue.detail});
@@ -192,11 +195,11 @@ std::string canonical_form(const Request& req) {
   }
   out += "\nG";
   lits(m.goal);
-  if (req.initial_state) {
-    // The check's runs name the nodes: their names change the answer (length-prefixed, as a
-    // name may hold any character).
-    out += "\nS " + std::to_string(req.options.max_witnesses) + " :";
-    lits(*req.initial_state);
+  if (req.initial_state || req.options.explain) {
+    // The runs name the nodes: their names change the answer (length-prefixed, as a name may
+    // hold any character).
+    out += "\nS " + std::to_string(req.options.max_witnesses) + (req.options.explain ? " explain" : "") + " :";
+    if (req.initial_state) lits(*req.initial_state);
     for (std::size_t id = 0; id < req.node_names.size(); ++id)
       if (!req.node_names[id].empty())
         out += " " + std::to_string(id) + "=" + std::to_string(req.node_names[id].size()) + ":" + req.node_names[id];

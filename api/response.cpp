@@ -161,6 +161,17 @@ nlohmann::ordered_json render_check(const Request& req, const StateCheck& check)
   return out;
 }
 
+nlohmann::ordered_json render_witnesses(const Request& req, const Witnesses& w) {
+  const std::vector<std::string> pointers = node_pointers(req.model);
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const std::vector<TracedRun>& runs : w.runs) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const TracedRun& run : runs) list.push_back(run_object(run, req, pointers));
+    out.push_back(std::move(list));
+  }
+  return out;
+}
+
 Problem problem_for(const Result& res) {
   if (res.status == Status::timeout) return timeout(res.message);
   return result_too_large(res.message);

@@ -6,7 +6,7 @@
 
 namespace cbt::api {
 
-std::string_view version();     // "0.3.2"
+std::string_view version();     // "0.4.0"
 std::string_view git_commit();  // 12 hex digits, "-dirty" when the tree had changes, or "unknown"
 
 }  // namespace cbt::api

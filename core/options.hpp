@@ -27,7 +27,8 @@ struct Options {
   Semantics semantics = Semantics::plans;
   std::uint64_t timeout_ms = 10'000;  // wall-clock budget of the whole solve
   std::uint64_t max_cubes = 10'000;   // most cubes an engine may find before minimization
-  std::uint64_t max_witnesses = 100;  // most runs a state check lists (core/state_check.hpp)
+  std::uint64_t max_witnesses = 100;  // most runs a state check or an explanation lists (core/state_check.hpp)
+  bool explain = false;               // with each cube of R, the runs that serve it
   // allsat only: per-node summaries (a node's own summary capped at 4,096 pairs, or this if
   // lower) and the backward walk are tried first, and given up for enumeration as soon as a
   // set of the walk holds more rows than this; 0 means enumeration alone. Not on the wire:

@@ -56,4 +56,23 @@ StateCheck check_state(const Model& m, const Cube& state, const std::vector<Cube
   return out;
 }
 
+Witnesses witnesses(const Model& m, const std::vector<Cube>& dnf, std::uint64_t max_runs, const Deadline& deadline) {
+  Witnesses out;
+  std::uint64_t listed = 0;
+  for (const Cube& cube : dnf) {
+    std::vector<TracedRun> runs;
+    bool fits = true;
+    for_each_run(m, cube, deadline, [&](TracedRun&& run) {
+      fits = listed + runs.size() < max_runs;
+      if (fits) runs.push_back(std::move(run));
+      return fits;
+    });
+    if (!fits) break;
+    listed += runs.size();
+    out.runs.push_back(std::move(runs));
+  }
+  out.cubes_left_out = dnf.size() - out.runs.size();
+  return out;
+}
+
 }  // namespace cbt

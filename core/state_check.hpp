@@ -1,6 +1,7 @@
-// Checking a given initial state against R (README.md, "Checking a state"): whether every state
-// that agrees with a partial state is in R, the runs that serve it, or one state that fails and
-// the run that fails there. Execution semantics: the runs are ticks (core/tick.hpp).
+// Why, under the execution semantics (README.md, "Checking a state", "Witnesses"): whether every
+// state that agrees with a partial state is in R, the runs that serve it, or one state that
+// fails and the run that fails there; and the runs that serve each cube of R. The runs are
+// ticks (core/tick.hpp).
 #pragma once
 
 #include <cstdint>
@@ -29,5 +30,18 @@ struct StateCheck {
 // check(model, Semantics::execution) is empty. Throws TimeoutError past the deadline.
 StateCheck check_state(const Model& model, const Cube& state, const std::vector<Cube>& dnf, std::uint64_t max_runs,
                        const Deadline& deadline);
+
+// The runs that serve each cube of R (options.explain): for cube i, runs[i] lists the runs of
+// the tick from its states, their sub-cubes a partition of it (all succeed). Cubes are taken in
+// order while their runs fit within max_runs altogether; the rest get none and are counted in
+// cubes_left_out, so every list given is complete.
+struct Witnesses {
+  std::vector<std::vector<TracedRun>> runs;
+  std::size_t cubes_left_out = 0;
+};
+
+// Requires: `dnf` is R's DNF under the execution semantics; check(model, Semantics::execution)
+// is empty. Throws TimeoutError past the deadline.
+Witnesses witnesses(const Model& model, const std::vector<Cube>& dnf, std::uint64_t max_runs, const Deadline& deadline);
 
 }  // namespace cbt

@@ -66,16 +66,21 @@ Reply solve_reply(const api::Request& req, Workspace& workspace) {
   Result res = solve(req.model, req.options, workspace);
   if (res.status != Status::solved) return unsolved_reply(req, res.status, std::move(res.message));
   nlohmann::ordered_json doc = api::render_requirements(req, res);
-  if (req.initial_state) {
-    // What the solve left of the budget (at least a millisecond: the deadline then decides).
-    const auto left = static_cast<std::int64_t>(req.options.timeout_ms) - static_cast<std::int64_t>(res.stats.time_ms);
-    try {
-      const Deadline deadline{std::chrono::milliseconds(std::max<std::int64_t>(left, 1))};
-      doc["check"] = api::render_check(
-          req, check_state(req.model, *req.initial_state, res.requirements.dnf, req.options.max_witnesses, deadline));
-    } catch (const TimeoutError&) {
-      return unsolved_reply(req, Status::timeout, "the state's check did not end within the time budget");
+  // What the solve left of the budget (at least a millisecond: the deadline then decides).
+  const auto left = static_cast<std::int64_t>(req.options.timeout_ms) - static_cast<std::int64_t>(res.stats.time_ms);
+  const Deadline deadline{std::chrono::milliseconds(std::max<std::int64_t>(left, 1))};
+  const std::vector<Cube>& dnf = res.requirements.dnf;
+  try {
+    if (req.options.explain) {
+      const Witnesses w = witnesses(req.model, dnf, req.options.max_witnesses, deadline);
+      doc["witnesses"] = api::render_witnesses(req, w);
+      doc["witnesses_left_out"] = w.cubes_left_out;
     }
+    if (req.initial_state)
+      doc["check"] =
+          api::render_check(req, check_state(req.model, *req.initial_state, dnf, req.options.max_witnesses, deadline));
+  } catch (const TimeoutError&) {
+    return unsolved_reply(req, Status::timeout, "the runs to show did not end within the time budget");
   }
   return {200,
           "application/json",

@@ -77,6 +77,9 @@ TEST(OptionTable, TheOpenApiSchemaTakesItsOptionsFromTheTable) {
     const auto& p = options[std::string(s.name)];
     if (s.number) {
       EXPECT_EQ(p["default"], defaults.*s.number) << s.name;
+    } else if (s.kind == api::OptionSpec::Kind::flag) {
+      EXPECT_EQ(p["type"], "boolean") << s.name;
+      EXPECT_EQ(p["default"], s.show(defaults) == "true") << s.name;
     } else {
       EXPECT_EQ(p["default"], s.show(defaults)) << s.name;
     }

@@ -493,6 +493,15 @@ TEST(Request, InitialStateIsReadAsACubeOverTheDocumentsConditions) {
   EXPECT_NE(plans.detail.find("\"semantics\": \"execution\" only"), std::string::npos) << plans.detail;
 }
 
+TEST(Request, ExplainIsABooleanOfTheExecutionSemantics) {
+  EXPECT_TRUE(parse_ok("{" + kTree + R"(, "options": {"semantics": "execution", "explain": true}})").options.explain);
+  expect_error("{" + kTree + R"(, "options": {"semantics": "execution", "explain": "yes"}})", 400, "/options/explain",
+               "explain must be true or false");
+  api::Problem plans = parse_fail("{" + kTree + R"(, "options": {"explain": true}})");
+  EXPECT_EQ(plans.status, 501);
+  EXPECT_NE(plans.detail.find("\"explain\""), std::string::npos) << plans.detail;
+}
+
 // The check's answer depends on the state, max_witnesses and the node names it shows.
 TEST(Request, CanonicalFormHoldsTheStateToCheck) {
   const std::string base = R"({"tree": {"type": "condition", "condition": "x", "name": "x?"},

@@ -153,5 +153,56 @@ TEST(StateCheck, RunsStopAtTheLimitAndSayThereAreMore) {
   EXPECT_FALSE(none.failing_run->success);
 }
 
+TEST(Witnesses, EveryCubesRunsPartitionItSucceedAndReplay) {
+  const Deadline deadline{std::chrono::seconds(60)};
+  Options options;
+  options.semantics = Semantics::execution;
+  std::size_t runs_seen = 0;
+  for (std::uint32_t seed = 1; seed <= 300; ++seed) {
+    const Model m = bench::random_tree(seed, small_trees(seed));
+    const Result res = solve(m, options);
+    ASSERT_EQ(res.status, Status::solved);
+    const std::vector<Cube>& dnf = res.requirements.dnf;
+    const Witnesses w = witnesses(m, dnf, 100'000, deadline);
+    ASSERT_EQ(w.runs.size(), dnf.size()) << "seed " << seed;
+    EXPECT_EQ(w.cubes_left_out, 0u);
+    for (std::size_t i = 0; i < dnf.size(); ++i)
+      for (std::uint64_t s = 0; s < (std::uint64_t(1) << m.conditions.size()); ++s) {
+        std::size_t holders = 0;
+        for (const TracedRun& run : w.runs[i])
+          if (in(run.states, s)) {
+            ++holders;
+            EXPECT_TRUE(run.success) << "seed " << seed;
+            expect_replays(m, run, s, "seed " + std::to_string(seed) + " cube " + std::to_string(i));
+          }
+        EXPECT_EQ(holders, in(dnf[i], s) ? 1u : 0u) << "seed " << seed << " cube " << i << " state " << s;
+        runs_seen += holders;
+      }
+  }
+  EXPECT_GT(runs_seen, 1'000u);
+}
+
+TEST(Witnesses, CubesPastTheLimitAreLeftOutWhole) {
+  const Model m = test::model_of(test::fallback_chain_document(3, R"({"semantics": "execution"})"));
+  Options options;
+  options.semantics = Semantics::execution;
+  const std::vector<Cube> dnf = solve(m, options).requirements.dnf;  // 8 cubes a_i|b_i, 1 to 3 runs each
+  const Deadline deadline{std::chrono::seconds(60)};
+  const Witnesses all = witnesses(m, dnf, 1'000, deadline);
+  std::size_t total = 0;
+  for (const auto& runs : all.runs) total += runs.size();
+  for (std::uint64_t limit : {std::uint64_t(1), std::uint64_t(3), total - 1, total}) {
+    const Witnesses w = witnesses(m, dnf, limit, deadline);
+    std::size_t listed = 0;
+    for (std::size_t i = 0; i < w.runs.size(); ++i) {
+      EXPECT_EQ(w.runs[i].size(), all.runs[i].size()) << limit;  // a cube's list is whole or absent
+      listed += w.runs[i].size();
+    }
+    EXPECT_LE(listed, limit);
+    EXPECT_EQ(w.runs.size() + w.cubes_left_out, dnf.size());
+    EXPECT_EQ(w.cubes_left_out == 0, limit >= total) << limit;
+  }
+}
+
 }  // namespace
 }  // namespace cbt
