@@ -12,3 +12,6 @@ add_executable(cbtreq_parse_bench parse_bench.cpp)
 target_compile_definitions(cbtreq_parse_bench PRIVATE CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(cbtreq_parse_bench PRIVATE cbtapi cbtbench cbtreq_warnings benchmark::benchmark
   nlohmann_json::nlohmann_json)
+
+add_executable(cbtreq_explain_bench explain_bench.cpp)
+target_link_libraries(cbtreq_explain_bench PRIVATE cbtcore cbtbench cbtreq_warnings benchmark::benchmark)
