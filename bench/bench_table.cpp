@@ -143,18 +143,6 @@ std::string cell(const Measure& m) {
   }
 }
 
-// The random family of the table: half the inner nodes parallel, a quarter as many actions as nodes.
-bench::RandomParams random_params(std::size_t nodes, std::size_t conditions) {
-  bench::RandomParams p;
-  p.nodes = nodes;
-  p.conditions = conditions;
-  p.actions = std::max<std::size_t>(4, nodes / 4);
-  p.max_children = 4;
-  p.parallel_share = 0.5;
-  p.maybe_goal = false;
-  return p;
-}
-
 // --sweep N (allsat as served, every random size) and --qe-sweep N (qe, the sizes over 12 to 18
 // conditions where elimination used to run out of budget): seeds 1..N of each size, solved
 // in-process; one row per size with the spread of times and the path taken.
@@ -179,7 +167,7 @@ int run_sweep(std::uint32_t seeds, const Sweep& sweep) {
         o.semantics = sweep.semantics;
         o.timeout_ms = sweep.timeout_ms;
         o.max_cubes = 100'000;
-        Result r = solve(bench::random_tree(s, random_params(n, c)), o, ws);
+        Result r = solve(bench::random_tree(s, bench::load_params(n, c)), o, ws);
         summarized += r.stats.path == Path::summaries;
         unsolved += r.status != Status::solved;
         slow += r.stats.time_ms > 1000;
@@ -203,7 +191,7 @@ std::vector<Case> cases(const Selection& sel) {
   for (std::size_t n : random_nodes)
     for (std::size_t c : random_conds)
       for (std::uint32_t s = 1; s <= (quick ? 1 : sel.seeds); ++s) {
-        bench::RandomParams p = random_params(n, c);
+        bench::RandomParams p = bench::load_params(n, c);
         cases.push_back({"random s" + std::to_string(s), [p, s] { return bench::random_tree(s, p); }});
       }
   for (std::size_t k : quick ? std::vector<std::size_t>{4, 8} : std::vector<std::size_t>{4, 8, 10, 12, 14})
@@ -221,7 +209,7 @@ std::vector<Case> cases(const Selection& sel) {
   if (sel.semantics == Semantics::execution)
     for (std::size_t n : quick ? std::vector<std::size_t>{100} : std::vector<std::size_t>{10, 100, 1000})
       for (std::size_t c : {16, 64}) {
-        bench::RandomParams p = random_params(n, c);
+        bench::RandomParams p = bench::load_params(n, c);
         p.decorator_share = 0.15;
         p.parallel_share = 0.25;
         cases.push_back({"random+dec s1", [p] { return bench::random_tree(1, p); }});

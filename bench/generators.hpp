@@ -28,7 +28,8 @@ struct RandomParams {
 // A random tree: actions with random pre/post, inner nodes of every kind.
 Model random_tree(std::uint32_t seed, const RandomParams& p);
 
-// The random trees of the load and parse benchmarks (`cbtreq_gen random NODES CONDITIONS SEED`):
+// The random trees of cbtreq_bench's table, the load and parse benchmarks (`cbtreq_gen random
+// NODES CONDITIONS SEED`):
 // nodes/4 actions, up to 4 children, half the inner nodes parallels, no goal.
 RandomParams load_params(std::size_t nodes, std::size_t conditions);
 
