@@ -66,10 +66,13 @@ struct Kept {
 };
 
 // What a container is, by where it stands.
-enum class Place : std::uint8_t { root, conditions, actions, action, literals, options, state, node, children, skip };
+enum class Place : std::uint8_t {
+  root, conditions, actions, action, literals, options, state, clauses, clause, node, children, skip
+};
 
-enum RootField : std::uint32_t { r_conditions, r_actions, r_tree, r_goal, r_options, r_state };
-constexpr std::string_view root_fields[] = {"conditions", "actions", "tree", "goal", "options", "initial_state"};
+enum RootField : std::uint32_t { r_conditions, r_actions, r_tree, r_goal, r_options, r_state, r_assume };
+constexpr std::string_view root_fields[] = {"conditions", "actions", "tree",         "goal",
+                                            "options",    "initial_state", "assume"};
 
 enum NodeField : std::uint32_t { n_type, n_name, n_action, n_condition, n_children, n_child, n_count,
                                  n_success, n_failure, n_fields };
@@ -131,6 +134,16 @@ bool name_syntax(std::string_view s) {
   auto letter = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; };
   if (s.empty() || !letter(s[0])) return false;
   return std::all_of(s.begin() + 1, s.end(), [&](char c) { return letter(c) || (c >= '0' && c <= '9'); });
+}
+
+// A literal's text: "Name" or "!Name".
+struct SignedName {
+  bool positive;
+  std::string_view name;
+};
+SignedName signed_name(std::string_view text) {
+  const bool positive = text.empty() || text[0] != '!';
+  return {positive, positive ? text : text.substr(1)};
 }
 
 std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
@@ -243,6 +256,7 @@ class Reader final : public nlohmann::json_sax<Json> {
   Opened action_value(const Level& top, Kind kind);
   void option_value(const Level& top, const Scalar* value);
   void literal_item(const Level& top, Kind kind, const Scalar* value);
+  void clause_item(Kind kind, const Scalar* value);
   void declare(Kind kind, const Scalar* value);
 
   void known_key(Level& top, std::uint32_t field, std::string_view owner);
@@ -355,6 +369,14 @@ Reader::Opened Reader::route(Kind kind, const Scalar* value) {
       else
         schema(std::string("must be true or false, not ") + kind_name(kind));
       return {};
+    case Place::clauses:
+      if (kind == Kind::array) {
+        read_.assume.push_back({here().str(), 0, {}});
+        return {Place::clause};
+      }
+      schema(std::string("a clause must be an array of literals, not ") + kind_name(kind));
+      return {};
+    case Place::clause: clause_item(kind, value); return {};
     case Place::node: return node_field(top, kind, value);
     case Place::children: return node_value(kind);
     case Place::skip: return {};
@@ -378,6 +400,8 @@ Reader::Opened Reader::root_value(const Level& top, Kind kind) {
     case r_state:
       read_.state_given = true;
       return expect(Kind::object, {Place::state}, "must be an object mapping condition names to true or false, not ");
+    case r_assume:
+      return expect(Kind::array, {Place::clauses}, "must be an array of clauses (arrays of literals), not ");
     default: return {};
   }
 }
@@ -474,6 +498,19 @@ void Reader::literal_item(const Level& top, Kind kind, const Scalar* value) {
   const auto index = static_cast<std::uint32_t>(top.index);
   const FirstUse use = goal ? FirstUse{3, index, 0} : FirstUse{1, action_info_[top.slot].order, top.field << 31 | index};
   if (std::optional<Lit> l = literal(value->text, use, here(), read_.schema)) literals_.push_back(*l);
+}
+
+// A literal of a clause of "assume": its name must be a condition of the document, which is
+// known only at the end (api/request.cpp resolves it).
+void Reader::clause_item(Kind kind, const Scalar* value) {
+  ++read_.assume.back().items;
+  if (kind != Kind::string) {
+    schema(std::string("a literal must be a string such as \"Door\" or \"!Door\", not ") + kind_name(kind));
+    return;
+  }
+  const SignedName l = signed_name(value->text);
+  if (valid_name(l.name, here().str(), "condition", read_.schema))
+    read_.assume.back().literals.push_back({std::string(l.name), l.positive, here().str()});
 }
 
 void Reader::declare(Kind kind, const Scalar* value) {
@@ -650,13 +687,12 @@ std::uint32_t Reader::read_count(const Kept& s, At at, std::size_t most, std::ui
 }
 
 std::optional<Lit> Reader::literal(std::string_view text, FirstUse use, At at, Errors& errors) {
-  const bool positive = text.empty() || text[0] != '!';
-  const std::string_view name = positive ? text : text.substr(1);
-  if (!name_syntax(name) || name == "true" || name == "false") {
-    valid_name(name, at.str(), "condition", errors);
+  const SignedName l = signed_name(text);
+  if (!name_syntax(l.name) || l.name == "true" || l.name == "false") {
+    valid_name(l.name, at.str(), "condition", errors);
     return std::nullopt;
   }
-  return Lit{intern(name, use, at), positive};
+  return Lit{intern(l.name, use, at), l.positive};
 }
 
 CondId Reader::intern(std::string_view name, FirstUse use, At at) {
@@ -734,10 +770,13 @@ DocumentRead Reader::finish() {
   for (ActionId a : unknown)
     read_.model.push_back({action_info_[a].first_pointer, "unknown action " + in_quotes(read_.request.model.actions[a].name)});
   read_.request.node_names.resize(read_.request.model.nodes.size());
-  // With schema errors the request is refused, and its nodes may not be what their ids say.
+  // With schema errors the request is refused, and its nodes may not be what their ids say:
+  // the conditions keep their provisional ids, named for initial_state's and assume's names.
   if (read_.schema.empty()) {
     number_conditions();
     number_actions();
+  } else {
+    for (CondId c = 0; c < conds_.size(); ++c) read_.request.model.conditions.push_back(std::string(conds_.name(c)));
   }
   return std::move(read_);
 }

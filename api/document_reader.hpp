@@ -27,14 +27,21 @@ struct MalformedAt {
 struct DocumentRead {
   Request request;
   std::vector<ProblemError> schema, model;
-  // "initial_state" as written (names are resolved once every condition is known).
-  struct StateEntry {
+  // A condition named in "initial_state" (with its value) or in a clause of "assume" (with
+  // its sign), resolved once every condition is known.
+  struct ConditionRef {
     std::string name;
     bool value;
     std::string pointer;
   };
   bool state_given = false;
-  std::vector<StateEntry> state;
+  std::vector<ConditionRef> state;
+  struct ClauseRead {
+    std::string pointer;
+    std::size_t items = 0;  // values in the array, literals or not
+    std::vector<ConditionRef> literals;
+  };
+  std::vector<ClauseRead> assume;
 };
 
 // Reads `body`; throws LimitHit or MalformedAt. Errors are in document order, a node's own

@@ -23,6 +23,8 @@ constexpr const char* kSchema = R"json({
     "goal": {"$ref": "#/$defs/literals"},
     "initial_state": {"type": "object", "propertyNames": {"$ref": "#/$defs/name"}, "additionalProperties": {"type": "boolean"},
       "description": "a partial state to check against R (execution semantics): the answer's check"},
+    "assume": {"type": "array", "items": {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/literal"}},
+      "description": "domain assumptions as clauses (CNF): states violating one are don't-cares of the answer"},
     "options": "from option_specs()"
   },
   "$defs": {
@@ -100,14 +102,17 @@ constexpr const char* kOpenApi = R"json({
           "conditions": {"type": "array", "items": {"type": "string"}}, "horizon": {"type": "integer"},
           "engine": {"enum": ["allsat", "qe"]}, "semantics": {"enum": ["plans", "execution"]},
           "stats": {"$ref": "#/components/schemas/Stats"},
+          "assume": {"$ref": "#/components/schemas/Clauses"},
           "check": {"$ref": "#/components/schemas/Check"}}},
+      "Clauses": {"type": "array", "items": {"type": "array", "items": {"type": "string"}},
+        "description": "the document's assume as read (sorted, repeats and clauses true everywhere left out); present when not empty"},
       "Check": {"type": "object", "required": ["state", "holds"], "description": "present when the document has initial_state",
         "properties": {
           "state": {"type": "object", "additionalProperties": {"type": "boolean"}},
-          "holds": {"type": "boolean", "description": "every completion of the state is in R"},
+          "holds": {"type": "boolean", "description": "every completion of the state that the assumption allows is in R"},
           "runs": {"type": "array", "items": {"$ref": "#/components/schemas/Run"}, "description": "when it holds: the runs, their states a partition of the state"},
           "more_runs": {"type": "boolean", "description": "more runs than max_witnesses"},
-          "counterexample": {"type": "object", "additionalProperties": {"type": "boolean"}, "description": "when it does not hold: a completion outside R"},
+          "counterexample": {"type": "object", "additionalProperties": {"type": "boolean"}, "description": "when it does not hold: an allowed completion outside R"},
           "run": {"$ref": "#/components/schemas/Run"}}},
       "Run": {"type": "object", "required": ["states", "result", "trace"], "properties": {
         "states": {"type": "array", "items": {"type": "string"}},
@@ -120,6 +125,7 @@ constexpr const char* kOpenApi = R"json({
         "properties": {
           "plans": {"$ref": "#/components/schemas/RequirementSet"}, "execution": {"$ref": "#/components/schemas/RequirementSet"},
           "only_plans": {"$ref": "#/components/schemas/Difference"}, "only_execution": {"$ref": "#/components/schemas/Difference"},
+          "assume": {"$ref": "#/components/schemas/Clauses"},
           "conditions": {"type": "array", "items": {"type": "string"}},
           "horizon": {"type": "object", "properties": {"plans": {"type": "integer"}, "execution": {"type": "integer"}}},
           "engine": {"enum": ["allsat", "qe"]}, "semantics": {"const": "compare"},
@@ -132,7 +138,7 @@ constexpr const char* kOpenApi = R"json({
         "properties": {"formula": {"type": "string"},
           "dnf": {"type": "array", "items": {"type": "array", "items": {"type": "string"}}},
           "example": {"type": ["object", "null"], "additionalProperties": {"type": "boolean"},
-            "description": "one state of the difference (its first cube, other conditions false), null when empty"}}},
+            "description": "one allowed state of the difference's first cube (conditions it need not fix false), null when empty"}}},
       "Stats": {"type": "object", "properties": {
         "method": {"enum": ["summaries", "enumeration", "elimination"]}, "time_ms": {"type": "number"},
         "solver_checks": {"type": "integer"}, "cover_checks": {"type": "integer"},

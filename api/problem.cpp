@@ -28,6 +28,10 @@ Problem limit_exceeded(std::string detail, std::string pointer) {
   std::vector<ProblemError> errors{{std::move(pointer), detail}};
   return make("limit-exceeded", "Limit exceeded", 422, std::move(detail), std::move(errors));
 }
+Problem unsatisfiable_assumption(std::string detail, std::string pointer) {
+  std::vector<ProblemError> errors{{std::move(pointer), detail}};
+  return make("unsatisfiable-assumption", "Unsatisfiable assumption", 422, std::move(detail), std::move(errors));
+}
 Problem result_too_large(std::string detail) {
   return make("result-too-large", "Result too large", 422, std::move(detail));
 }

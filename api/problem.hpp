@@ -28,6 +28,7 @@ Problem invalid_document(std::vector<ProblemError> errors);       // 400
 Problem model_check_failed(std::vector<ProblemError> errors);     // 422
 Problem limit_exceeded(std::string detail, std::string pointer);  // 422
 Problem result_too_large(std::string detail);                     // 422
+Problem unsatisfiable_assumption(std::string detail, std::string pointer);  // 422
 Problem timeout(std::string detail);                              // 504
 Problem payload_too_large(std::string detail);                    // 413
 Problem internal_error(std::string detail);                       // 500

@@ -8,11 +8,13 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <string_view>
 #include <unordered_map>
 
 #include "api/document_reader.hpp"
 #include "api/json_pointer.hpp"
+#include "api/option_table.hpp"
 
 namespace cbt::api {
 namespace {
@@ -61,8 +63,11 @@ class Finisher {
  public:
   Finisher(const Limits& limits, detail::DocumentRead read) : limits_(limits), read_(std::move(read)) {}
 
-  Parsed finish() {
+  Parsed finish(const Overrides& overrides) {
+    if (std::string error = overrides.apply(read_.request.options, limits_); !error.empty())
+      return {std::nullopt, internal_error("an override is invalid: " + error)};
     if (read_.state_given) read_state();
+    read_assume();
     if (!read_.schema.empty()) {
       read_.schema.insert(read_.schema.end(), read_.model.begin(), read_.model.end());
       return {std::nullopt, invalid_document(std::move(read_.schema))};
@@ -87,28 +92,54 @@ class Finisher {
   }
 
  private:
-  // "initial_state" as a cube, once every condition has its id; names the document does not
-  // know are schema errors at their pointer.
-  void read_state() {
+  // The id of the condition `ref` names; a name the document does not know is a schema error
+  // at its pointer.
+  std::optional<CondId> resolve(const detail::DocumentRead::ConditionRef& ref) {
     const Model& m = read_.request.model;
-    std::unordered_map<std::string_view, CondId> ids;
-    for (CondId c = 0; c < m.conditions.size(); ++c) ids.emplace(m.conditions[c], c);
+    if (ids_.empty())
+      for (CondId c = 0; c < m.conditions.size(); ++c) ids_.emplace(m.conditions[c], c);
+    if (auto it = ids_.find(ref.name); it != ids_.end()) return it->second;
+    read_.schema.push_back(
+        {ref.pointer, "unknown condition '" + ref.name + "' (not declared in \"conditions\" nor used by the document)"});
+    return std::nullopt;
+  }
+
+  // "initial_state" as a cube, once every condition has its id.
+  void read_state() {
     Cube state;
-    std::vector<bool> seen(m.conditions.size(), false);
-    for (const detail::DocumentRead::StateEntry& e : read_.state) {
-      auto it = ids.find(e.name);
-      if (it == ids.end()) {
-        read_.schema.push_back({e.pointer, "unknown condition '" + e.name +
-                                               "' (not declared in \"conditions\" nor used by the document)"});
-      } else if (seen[it->second]) {
+    std::vector<bool> seen(read_.request.model.conditions.size(), false);
+    for (const detail::DocumentRead::ConditionRef& e : read_.state) {
+      const std::optional<CondId> id = resolve(e);
+      if (!id) continue;
+      if (seen[*id]) {
         read_.schema.push_back({e.pointer, "'" + e.name + "' occurs more than once in this object"});
       } else {
-        seen[it->second] = true;
-        state.push_back({it->second, e.value});
+        seen[*id] = true;
+        state.push_back({*id, e.value});
       }
     }
     std::sort(state.begin(), state.end());
     read_.request.initial_state = std::move(state);
+  }
+
+  // "assume" as clauses: sorted, a literal written twice kept once, a clause holding c and !c
+  // (true in every state) dropped; an empty clause is a model error (no state satisfies it).
+  void read_assume() {
+    std::vector<Clause>& out = read_.request.model.assume;
+    for (const detail::DocumentRead::ClauseRead& read : read_.assume) {
+      Clause clause;
+      for (const detail::DocumentRead::ConditionRef& e : read.literals)
+        if (const std::optional<CondId> id = resolve(e)) clause.push_back({*id, e.value});
+      if (read.items == 0)
+        read_.model.push_back({read.pointer, "an empty clause is false: no state would satisfy the assumption"});
+      std::sort(clause.begin(), clause.end());
+      clause.erase(std::unique(clause.begin(), clause.end()), clause.end());
+      const bool always_true = std::adjacent_find(clause.begin(), clause.end(),
+                                                  [](Lit a, Lit b) { return a.cond == b.cond; }) != clause.end();
+      if (!clause.empty() && !always_true) out.push_back(std::move(clause));
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
   }
 
   std::string check_pointer(const CheckIssue& issue) const {
@@ -130,11 +161,12 @@ class Finisher {
   const Limits& limits_;
   detail::DocumentRead read_;
   std::vector<std::string> nodes_;  // pointers, when a check names a node
+  std::unordered_map<std::string_view, CondId> ids_;  // condition names, once one is resolved
 };
 
 }  // namespace
 
-Parsed parse_request(std::string_view body, const Limits& limits) {
+Parsed parse_request(std::string_view body, const Limits& limits, const Overrides& overrides) {
   if (body.size() > limits.max_body_bytes)
     return {std::nullopt, payload_too_large("the body has " + std::to_string(body.size()) + " bytes, more than " +
                                             std::to_string(limits.max_body_bytes) + " (the limit)")};
@@ -145,7 +177,7 @@ Parsed parse_request(std::string_view body, const Limits& limits) {
   try {
     detail::DocumentRead read = detail::read_document(body, limits);
     if (nul != std::string_view::npos) return {std::nullopt, nul_problem()};
-    return Finisher(limits, std::move(read)).finish();
+    return Finisher(limits, std::move(read)).finish(overrides);
   } catch (const detail::LimitHit& hit) {
     return {std::nullopt, hit.problem};
   } catch (const detail::MalformedAt& m) {
@@ -153,6 +185,8 @@ Parsed parse_request(std::string_view body, const Limits& limits) {
     return {std::nullopt, malformed_at(body, m.position, m.message, m.pointer)};
   }
 }
+
+Parsed parse_request(std::string_view body, const Limits& limits) { return parse_request(body, limits, Overrides{}); }
 
 std::vector<std::string> node_pointers(const Model& model) {
   std::vector<std::string> out(model.nodes.size());
@@ -195,6 +229,10 @@ std::string canonical_form(const Request& req) {
   }
   out += "\nG";
   lits(m.goal);
+  for (const Clause& c : m.assume) {
+    out += "\nU";
+    lits(c);
+  }
   if (req.initial_state || req.options.explain) {
     // The runs name the nodes: their names change the answer (length-prefixed, as a name may
     // hold any character).

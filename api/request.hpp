@@ -38,15 +38,19 @@ struct Parsed {
   Problem problem;  // meaningful when !request
 };
 
-// Parses and checks a document. Options above the limits' ceilings are lowered to them.
-Parsed parse_request(std::string_view body, const Limits& limits);
+// Parses and checks a document. `overrides` (the command line's or the server's flags) replace
+// the document's options before the checks that depend on them (the semantics). Options above
+// the limits' ceilings are lowered to them.
+struct Overrides;
+Parsed parse_request(std::string_view body, const Limits& limits, const Overrides& overrides);
+Parsed parse_request(std::string_view body, const Limits& limits);  // no overrides
 
 // The JSON Pointer of every node of a parsed request's model, by NodeId ("/tree",
 // "/tree/children/0", "/tree/child", ...).
 std::vector<std::string> node_pointers(const Model& model);
 
 // Everything a solved response depends on, as one string: conditions in order, actions with
-// their literals, the nodes, the goal, engine, semantics and max_cubes. Two documents with the
+// their literals, the nodes, the goal, the assumption, engine, semantics and max_cubes. Two documents with the
 // same canonical form get the same answer (node names, whitespace, key order and timeout_ms
 // do not matter); the result cache keys on it.
 std::string canonical_form(const Request& req);

@@ -35,6 +35,13 @@ std::string render_formula(const Formula& f, const Model& m) {
 
 namespace {
 
+nlohmann::ordered_json state_object(const std::vector<bool>& state, const Model& m) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  for (CondId c = 0; c < m.conditions.size(); ++c) out[m.conditions[c]] = static_cast<bool>(state[c]);
+  return out;
+}
+
+// Cubes (or clauses) as arrays of literals.
 nlohmann::ordered_json dnf_array(const std::vector<Cube>& dnf, const Model& m) {
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (const Cube& cube : dnf) {
@@ -64,17 +71,18 @@ nlohmann::ordered_json stats_object(const Stats& s) {
           {"summary_pairs", s.summary_pairs}};
 }
 
-// A difference of the two answers, with one state in it (its first cube, every other condition
-// false), or null for the example when it is empty.
+// A difference of the two answers, with one state in it, or null for the example when it is
+// empty.
 nlohmann::ordered_json difference_object(const Difference& d, const Model& m) {
   nlohmann::ordered_json example = nullptr;
-  if (!d.dnf.empty()) {
-    example = nlohmann::ordered_json::object();
-    std::vector<bool> state(m.conditions.size(), false);
-    for (Lit l : d.dnf[0]) state[l.cond] = l.positive;
-    for (CondId c = 0; c < m.conditions.size(); ++c) example[m.conditions[c]] = static_cast<bool>(state[c]);
-  }
+  if (d.example) example = state_object(*d.example, m);
   return {{"formula", render_formula(d.formula, m)}, {"dnf", dnf_array(d.dnf, m)}, {"example", std::move(example)}};
+}
+
+// The assumption as read (clauses sorted, repeats and clauses true everywhere left out), when
+// there is one: R is then answered up to it.
+void add_assumption(const Model& m, nlohmann::ordered_json& out) {
+  if (!m.assume.empty()) out["assume"] = dnf_array(m.assume, m);
 }
 
 }  // namespace
@@ -83,6 +91,7 @@ nlohmann::ordered_json render_requirements(const Request& req, const Result& res
   const Model& m = req.model;
   nlohmann::ordered_json out;
   out["requirements"] = requirements_object(res.requirements, m);
+  add_assumption(m, out);
   out["conditions"] = m.conditions;
   out["horizon"] = res.horizon;
   out["engine"] = std::string(to_string(req.options.engine));
@@ -98,6 +107,7 @@ nlohmann::ordered_json render_comparison(const Request& req, const Comparison& c
   out["execution"] = requirements_object(c.execution.requirements, m);
   out["only_plans"] = difference_object(c.only_plans, m);
   out["only_execution"] = difference_object(c.only_execution, m);
+  add_assumption(m, out);
   out["conditions"] = m.conditions;
   out["horizon"] = {{"plans", c.plans.horizon}, {"execution", c.execution.horizon}};
   out["engine"] = std::string(to_string(req.options.engine));
@@ -109,12 +119,6 @@ nlohmann::ordered_json render_comparison(const Request& req, const Comparison& c
 }
 
 namespace {
-
-nlohmann::ordered_json state_object(const std::vector<bool>& state, const Model& m) {
-  nlohmann::ordered_json out = nlohmann::ordered_json::object();
-  for (CondId c = 0; c < m.conditions.size(); ++c) out[m.conditions[c]] = static_cast<bool>(state[c]);
-  return out;
-}
 
 // A run: the states that take it, what it returned, and the nodes ticked in order.
 nlohmann::ordered_json run_object(const TracedRun& run, const Request& req, const std::vector<std::string>& pointers) {
@@ -174,6 +178,7 @@ nlohmann::ordered_json render_witnesses(const Request& req, const Witnesses& w) 
 
 Problem problem_for(const Result& res) {
   if (res.status == Status::timeout) return timeout(res.message);
+  if (res.status == Status::unsatisfiable_assumption) return unsatisfiable_assumption(res.message, "/assume");
   return result_too_large(res.message);
 }
 

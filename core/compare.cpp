@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "core/assumption.hpp"
 #include "core/deadline.hpp"
 #include "core/internal.hpp"
 
@@ -36,11 +37,14 @@ void sharp(const Cube& a, const Cube& b, std::vector<Cube>& out) {
   }
 }
 
-Difference minimal(std::vector<Cube> cubes, const Deadline& deadline) {
+Difference minimal(std::vector<Cube> cubes, const Model& model, const std::vector<Cube>& dont_care,
+                   const Deadline& deadline) {
   Stats ignored;
   Difference d;
-  d.dnf = cubes.empty() ? std::vector<Cube>{} : minimize(std::move(cubes), deadline, ignored);
+  d.dnf = cubes.empty() ? std::vector<Cube>{} : minimize(std::move(cubes), dont_care, deadline, ignored);
   d.formula = factor(d.dnf, deadline);
+  // Irredundant up to the assumption, each cube holds an allowed state.
+  if (!d.dnf.empty()) d.example = uncovered_state(model.conditions.size(), dont_care, {}, d.dnf[0], deadline);
   return d;
 }
 
@@ -79,8 +83,9 @@ Comparison compare(const Model& model, const Options& options, Workspace& worksp
   if (out.status == Status::solved) try {
       const std::vector<Cube>& p = out.plans.requirements.dnf;
       const std::vector<Cube>& e = out.execution.requirements.dnf;
-      out.only_plans = minimal(difference(p, e, deadline, options.max_cubes), deadline);
-      out.only_execution = minimal(difference(e, p, deadline, options.max_cubes), deadline);
+      const std::vector<Cube> dont_care = ruled_out(model);
+      out.only_plans = minimal(difference(p, e, deadline, options.max_cubes), model, dont_care, deadline);
+      out.only_execution = minimal(difference(e, p, deadline, options.max_cubes), model, dont_care, deadline);
     } catch (const TimeoutError&) {
       out.status = Status::timeout;
       out.message = "no answer within the time budget of " + std::to_string(options.timeout_ms) + " ms";

@@ -4,6 +4,7 @@
 // branch's effects enable a later sibling).
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "core/core.hpp"
@@ -11,8 +12,11 @@
 namespace cbt {
 
 struct Difference {
-  std::vector<Cube> dnf;  // prime, irredundant; {} when the difference is empty
+  std::vector<Cube> dnf;  // prime, irredundant (up to the model's assumption); {} when the difference is empty
   Formula formula;        // equivalent to dnf
+  // An allowed state of dnf's first cube, by condition (those it need not fix false); none
+  // when the difference is empty.
+  std::optional<std::vector<bool>> example;
 };
 
 struct Comparison {

@@ -172,7 +172,7 @@ class TickWalk {
     TautologyCheck check(index.words(), algebra_.deadline());
     PairSet out(w);
     std::vector<Word> row(4 * w);
-    for (const Cube& c : expand_to_primes(std::move(cubes), index, check, algebra_.deadline())) {
+    for (const Cube& c : expand_to_primes(std::move(cubes), {}, index, check, algebra_.deadline())) {
       std::fill(row.begin(), row.end(), 0);
       for (Lit l : c) set_bit(row.data() + (l.positive ? 0 : w), l.cond);
       out.insert(row.data());

@@ -19,8 +19,10 @@ namespace {
 
 class Expander {
  public:
-  Expander(std::vector<Cube> cubes, const BitIndex& index, TautologyCheck& tautology, const Deadline& deadline)
+  Expander(std::vector<Cube> cubes, const std::vector<Cube>& dont_care, const BitIndex& index,
+           TautologyCheck& tautology, const Deadline& deadline)
       : cubes_(std::move(cubes)),
+        dont_care_(dont_care),
         index_(index),
         tautology_(tautology),
         deadline_(deadline),
@@ -31,7 +33,7 @@ class Expander {
     rebuild();
   }
 
-  // D holds the cubes still to expand, then each prime as it is found. A cube inside a prime
+  // D holds the cubes still to expand, the don't-cares, then each prime as it is found. A cube inside a prime
   // found so far is marked covered, left out of D (the prime covers its states) and not
   // expanded itself; once half of D's rows are covered, D is rebuilt without them.
   std::vector<Cube> run() {
@@ -127,9 +129,10 @@ class Expander {
     cubes_ = std::move(rest);
   }
 
-  // D from the cubes still to expand and the primes found.
+  // D from the cubes still to expand, the don't-cares and the primes found.
   void rebuild() {
     d_ = index_.matrix(cubes_);
+    for (const Cube& q : dont_care_) d_.add(index_.bits(q).data());
     for (const Cube& q : primes_) d_.add(index_.bits(q).data());
     columns_ = Columns(d_);
     covered_.assign(columns_.row_words(), 0);
@@ -137,6 +140,7 @@ class Expander {
   }
 
   std::vector<Cube> cubes_;
+  const std::vector<Cube>& dont_care_;
   const BitIndex& index_;
   TautologyCheck& tautology_;
   const Deadline& deadline_;
@@ -144,7 +148,7 @@ class Expander {
   Columns columns_;
   std::vector<Word> covered_;  // over D's rows: the cubes to expand that lie inside a prime
   std::size_t left_out_ = 0;   // how many of them
-  Columns refuted_;            // cubes outside R: a half meeting one is not covered
+  Columns refuted_;            // cubes outside R | DC: a half meeting one is not covered
   std::vector<Cube> primes_;
 };
 
@@ -156,11 +160,11 @@ class Expander {
 
 }  // namespace
 
-std::vector<Cube> expand_to_primes(std::vector<Cube> cubes, const BitIndex& index, TautologyCheck& tautology,
-                                   const Deadline& deadline) {
+std::vector<Cube> expand_to_primes(std::vector<Cube> cubes, const std::vector<Cube>& dont_care, const BitIndex& index,
+                                   TautologyCheck& tautology, const Deadline& deadline) {
   assert(std::all_of(cubes.begin(), cubes.end(), [](const Cube& c) { return !c.empty() && well_formed(c); }));
   const std::size_t given = cubes.size();
-  std::vector<Cube> primes = Expander(std::move(cubes), index, tautology, deadline).run();
+  std::vector<Cube> primes = Expander(std::move(cubes), dont_care, index, tautology, deadline).run();
   assert(primes.size() <= given && std::all_of(primes.begin(), primes.end(), well_formed));
   (void)given;
   return primes;

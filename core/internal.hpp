@@ -58,9 +58,11 @@ std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& model, const Deadl
 std::vector<Cube> eliminate_qe_execution(z3::context& ctx, const Model& model, const Deadline& deadline,
                                          std::uint64_t max_cubes, Stats& stats);
 
-// minimize.cpp: expands every cube to a prime implicant of R (R = the disjunction of `cubes`),
-// drops duplicates and cubes covered by the others (core/minimize.hpp: the two phases). The
-// result is sorted by size, then by literal.
-std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, Stats& stats);
+// minimize.cpp: expands every cube to a prime implicant of R | DC (R = the disjunction of
+// `cubes`, DC that of `dont_care`), drops duplicates and cubes covered by the others and DC
+// (core/minimize.hpp: the two phases): a cover that agrees with R outside DC. The result is
+// sorted by size, then by literal.
+std::vector<Cube> minimize(std::vector<Cube> cubes, const std::vector<Cube>& dont_care, const Deadline& deadline,
+                           Stats& stats);
 
 }  // namespace cbt

@@ -1,5 +1,5 @@
 // Redundancy removal: primes are tried from the most specific (most literals) down, and one is
-// dropped when the primes still kept cover it.
+// dropped when the primes still kept and the don't-cares (rows after the primes) cover it.
 #include <algorithm>
 #include <cassert>
 
@@ -8,11 +8,12 @@
 
 namespace cbt {
 
-std::vector<Cube> drop_redundant(std::vector<Cube> primes, const BitIndex& index, TautologyCheck& tautology,
-                                 const Deadline& deadline) {
+std::vector<Cube> drop_redundant(std::vector<Cube> primes, const std::vector<Cube>& dont_care, const BitIndex& index,
+                                 TautologyCheck& tautology, const Deadline& deadline) {
   assert(std::none_of(primes.begin(), primes.end(), [](const Cube& c) { return c.empty(); }));
   std::stable_sort(primes.begin(), primes.end(), [](const Cube& a, const Cube& b) { return a.size() > b.size(); });
-  const CubeMatrix all = index.matrix(primes);
+  CubeMatrix all = index.matrix(primes);
+  for (const Cube& q : dont_care) all.add(index.bits(q).data());
   const Columns columns(all);
   std::vector<Word> dropped(columns.row_words(), 0);
   for (std::size_t i = 0; i < primes.size(); ++i) {  // covered by the others still kept?
@@ -28,7 +29,7 @@ std::vector<Cube> drop_redundant(std::vector<Cube> primes, const BitIndex& index
   std::vector<Cube> cover;
   for (std::size_t i = 0; i < primes.size(); ++i)
     if (!has_bit(dropped.data(), i)) cover.push_back(std::move(primes[i]));
-  assert(cover.empty() == primes.empty());
+  assert(!dont_care.empty() || cover.empty() == primes.empty());
   return cover;
 }
 

@@ -8,10 +8,11 @@
 
 namespace cbt {
 
-BitIndex::BitIndex(const std::vector<Cube>& cubes) {
-  for (const Cube& c : cubes)
-    for (Lit l : c)
-      if (bit_.try_emplace(l.cond, bit_.size()).second) cond_.push_back(l.cond);
+BitIndex::BitIndex(const std::vector<Cube>& cubes, const std::vector<Cube>& also) {
+  for (const std::vector<Cube>* list : {&cubes, &also})
+    for (const Cube& c : *list)
+      for (Lit l : c)
+        if (bit_.try_emplace(l.cond, bit_.size()).second) cond_.push_back(l.cond);
   w_ = std::max<std::size_t>(1, words_for(bit_.size()));
 }
 
@@ -38,13 +39,14 @@ CubeMatrix BitIndex::matrix(const std::vector<Cube>& cubes) const {
   return m;
 }
 
-std::vector<Cube> minimize(std::vector<Cube> cubes, const Deadline& deadline, Stats& stats) {
+std::vector<Cube> minimize(std::vector<Cube> cubes, const std::vector<Cube>& dont_care, const Deadline& deadline,
+                           Stats& stats) {
   if (std::any_of(cubes.begin(), cubes.end(), [](const Cube& c) { return c.empty(); })) return {Cube{}};
-  const BitIndex index(cubes);
+  const BitIndex index(cubes, dont_care);
   TautologyCheck tautology(index.words(), deadline);
-  std::vector<Cube> primes = expand_to_primes(std::move(cubes), index, tautology, deadline);
+  std::vector<Cube> primes = expand_to_primes(std::move(cubes), dont_care, index, tautology, deadline);
   if (primes.empty() || !primes.front().empty())
-    primes = drop_redundant(std::move(primes), index, tautology, deadline);
+    primes = drop_redundant(std::move(primes), dont_care, index, tautology, deadline);
   else
     primes = {Cube{}};
   stats.cover_checks += tautology.calls();

@@ -30,6 +30,7 @@ struct Lit {
 };
 
 using Cube = std::vector<Lit>;  // a conjunction of literals, sorted by condition, at most one per condition
+using Clause = std::vector<Lit>;  // a disjunction of literals, sorted by condition, one per condition, not empty
 
 // An action with its preconditions and postconditions (section 2 of the paper).
 struct Action {
@@ -87,6 +88,9 @@ struct Model {
   std::vector<Action> actions;          // every defined action, used by the tree or not
   std::vector<Node> nodes;              // nodes[0] is the root
   std::vector<Lit> goal;                // must hold in the final state; empty: no goal
+  // The states the domain allows: those satisfying every clause (core/assumption.hpp). The
+  // others are don't-cares of the answer; empty: every state is allowed.
+  std::vector<Clause> assume;
 };
 
 }  // namespace cbt

@@ -22,11 +22,13 @@ struct Formula {
   friend bool operator==(const Formula&, const Formula&) = default;
 };
 
+// R up to the model's assumption: where it holds, the answer is R; elsewhere (don't-cares) it
+// is whatever makes the cover simplest. Without an assumption, R itself.
 struct Requirements {
-  std::vector<Cube> dnf;  // prime implicants of R, none covered by the others; {} is false, {{}} true
+  std::vector<Cube> dnf;  // prime implicants of R | DC, none covered by the others and DC; {} is false, {{}} true
   Formula formula;        // equivalent to dnf
-  bool satisfiable = false;
-  bool valid = false;
+  bool satisfiable = false;  // some allowed state is in R
+  bool valid = false;        // every allowed state is
 };
 
 // The path a solve took to R (the engine is what was asked; this is what ran): the per-node
@@ -47,7 +49,8 @@ struct Stats {
   std::uint64_t summary_pairs = 0;  // most pairs one reduced set of the summaries held, kept or given up (0: not tried)
 };
 
-enum class Status { solved, timeout, too_large };
+// unsatisfiable_assumption: no state satisfies Model::assume, so nothing is asked.
+enum class Status { solved, timeout, too_large, unsatisfiable_assumption };
 
 struct Result {
   Status status = Status::solved;

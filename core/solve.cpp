@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cassert>
 
+#include "core/assumption.hpp"
 #include "core/core.hpp"
 #include "core/encode.hpp"
 #include "core/encode_execution.hpp"
@@ -172,15 +173,21 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
   Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
   res.horizon = horizon_of(model, options.semantics);
   try {
-    std::vector<Cube> cubes = find_cubes(model, options, workspace, deadline, res.stats);
-    if (cubes.size() > options.max_cubes) throw too_many_cubes(options.max_cubes);
-    res.stats.cubes_found = cubes.size();
-    Requirements& r = res.requirements;
-    r.dnf = minimize(std::move(cubes), deadline, res.stats);
-    r.formula = factor(r.dnf, deadline);
-    r.satisfiable = !r.dnf.empty();
-    r.valid = r.dnf.size() == 1 && r.dnf[0].empty();
-    res.stats.cubes_final = r.dnf.size();
+    const std::vector<Cube> dont_care = ruled_out(model);
+    if (allowed_within(dont_care, {}, deadline)) {
+      std::vector<Cube> cubes = find_cubes(model, options, workspace, deadline, res.stats);
+      if (cubes.size() > options.max_cubes) throw too_many_cubes(options.max_cubes);
+      res.stats.cubes_found = cubes.size();
+      Requirements& r = res.requirements;
+      r.dnf = minimize(std::move(cubes), dont_care, deadline, res.stats);
+      r.formula = factor(r.dnf, deadline);
+      r.satisfiable = !r.dnf.empty();
+      r.valid = r.dnf.size() == 1 && r.dnf[0].empty();
+      res.stats.cubes_final = r.dnf.size();
+    } else {
+      res.status = Status::unsatisfiable_assumption;
+      res.message = "no state satisfies every clause of \"assume\"";
+    }
   } catch (const TimeoutError&) {
     res.status = Status::timeout;
   } catch (const TooLargeError& e) {

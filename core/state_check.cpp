@@ -1,32 +1,24 @@
 // Whether a cube q lies inside R is whether R's DNF restricted to q is a tautology, the
-// minimizer's own question (core/minimize.hpp); when it is not, the tautology check's witness
-// is a cube that no cube of R meets, so q with it is a sub-cube outside R: any state there is a
-// counterexample, and the tick from it fails.
+// minimizer's own question; when it is not, any state of q that no cube of R holds is a
+// counterexample, and the tick from it fails (core/assumption.hpp, uncovered_state). Under an
+// assumption the ruled-out cubes join R's: a counterexample is then an allowed state, and runs
+// from ruled-out states only are not listed.
 #include "core/state_check.hpp"
 
 #include <algorithm>
 
-#include "core/minimize.hpp"
-#include "core/tautology.hpp"
+#include "core/assumption.hpp"
 
 namespace cbt {
 namespace {
 
-// A state outside R inside `state`, or nullopt when `state` lies inside R.
-std::optional<std::vector<bool>> outside(const Model& m, const Cube& state, const std::vector<Cube>& dnf,
-                                         const Deadline& deadline) {
-  std::vector<bool> values(m.conditions.size(), false);
-  for (Lit l : state) values[l.cond] = l.positive;
-  if (dnf.empty()) return values;
-  if (std::any_of(dnf.begin(), dnf.end(), [](const Cube& c) { return c.empty(); })) return std::nullopt;
-  const BitIndex index(dnf);
-  const CubeMatrix rows = index.matrix(dnf).restrict_to(index.bits(state).data());
-  TautologyCheck tautology(index.words(), deadline);
-  std::vector<Word> witness;
-  if (tautology.holds(rows, &witness)) return std::nullopt;
-  for (Lit l : index.cube(witness.data())) values[l.cond] = l.positive;
-  for (Lit l : state) values[l.cond] = l.positive;
-  return values;
+// The runs from `cube` whose states are not all ruled out, to `visit` (for_each_run's protocol).
+template <typename Visit>
+void for_each_allowed_run(const Model& m, const Cube& cube, const std::vector<Cube>& dont_care,
+                          const Deadline& deadline, Visit visit) {
+  for_each_run(m, cube, deadline, [&](TracedRun&& run) {
+    return !allowed_within(dont_care, run.states, deadline) || visit(std::move(run));
+  });
 }
 
 }  // namespace
@@ -34,7 +26,12 @@ std::optional<std::vector<bool>> outside(const Model& m, const Cube& state, cons
 StateCheck check_state(const Model& m, const Cube& state, const std::vector<Cube>& dnf, std::uint64_t max_runs,
                        const Deadline& deadline) {
   StateCheck out;
-  if (std::optional<std::vector<bool>> bad = outside(m, state, dnf, deadline)) {
+  const std::vector<Cube> dont_care = ruled_out(m);
+  if (!allowed_within(dont_care, state, deadline)) {
+    out.ruled_out = true;
+    return out;
+  }
+  if (std::optional<std::vector<bool>> bad = uncovered_state(m.conditions.size(), dnf, dont_care, state, deadline)) {
     out.counterexample = std::move(*bad);
     Cube full;
     for (CondId c = 0; c < m.conditions.size(); ++c) full.push_back({c, out.counterexample[c]});
@@ -45,7 +42,7 @@ StateCheck check_state(const Model& m, const Cube& state, const std::vector<Cube
     return out;
   }
   out.holds = true;
-  for_each_run(m, state, deadline, [&](TracedRun&& run) {
+  for_each_allowed_run(m, state, dont_care, deadline, [&](TracedRun&& run) {
     if (out.runs.size() == max_runs) {
       out.more_runs = true;
       return false;
@@ -58,11 +55,12 @@ StateCheck check_state(const Model& m, const Cube& state, const std::vector<Cube
 
 Witnesses witnesses(const Model& m, const std::vector<Cube>& dnf, std::uint64_t max_runs, const Deadline& deadline) {
   Witnesses out;
+  const std::vector<Cube> dont_care = ruled_out(m);
   std::uint64_t listed = 0;
   for (const Cube& cube : dnf) {
     std::vector<TracedRun> runs;
     bool fits = true;
-    for_each_run(m, cube, deadline, [&](TracedRun&& run) {
+    for_each_allowed_run(m, cube, dont_care, deadline, [&](TracedRun&& run) {
       fits = listed + runs.size() < max_runs;
       if (fits) runs.push_back(std::move(run));
       return fits;

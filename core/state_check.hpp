@@ -15,13 +15,14 @@
 namespace cbt {
 
 struct StateCheck {
-  bool holds = false;  // every completion of the state is in R
-  // holds: the runs from the state, their sub-cubes a partition of it, at most max_runs of them;
-  // more_runs when there are others.
+  bool ruled_out = false;  // the assumption rules out every completion of the state (nothing else is set)
+  bool holds = false;      // every allowed completion of the state is in R
+  // holds: the runs from the state, their sub-cubes a partition of it (less those the
+  // assumption rules out entirely), at most max_runs of them; more_runs when there are others.
   std::vector<TracedRun> runs;
   bool more_runs = false;
-  // !holds: a completion of the state outside R (the conditions it leaves free and the
-  // counterexample does not need set false) and its run, which fails.
+  // !holds: an allowed completion of the state outside R (the conditions it leaves free and
+  // the counterexample does not need set false) and its run, which fails.
   std::vector<bool> counterexample;
   std::optional<TracedRun> failing_run;
 };
@@ -32,7 +33,8 @@ StateCheck check_state(const Model& model, const Cube& state, const std::vector<
                        const Deadline& deadline);
 
 // The runs that serve each cube of R (options.explain): for cube i, runs[i] lists the runs of
-// the tick from its states, their sub-cubes a partition of it (all succeed). Cubes are taken in
+// the tick from its states, their sub-cubes a partition of it (less those the assumption
+// rules out entirely; all succeed). Cubes are taken in
 // order while their runs fit within max_runs altogether; the rest get none and are counted in
 // cubes_left_out, so every list given is complete.
 struct Witnesses {

@@ -7,6 +7,7 @@
 #include <unistd.h>
 #include <z3.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include <httplib.h>
+#include <nlohmann/json.hpp>
 
 #include "api/version.hpp"
 #include "server/config.hpp"
@@ -65,13 +67,17 @@ std::string solve_usage() {
              (o.ceiling ? ", at most " + std::to_string(limits.*o.ceiling) : "") + ")\n";
   }
   return "usage: cbtreq solve " + synopsis +
-         "FILE|-\n"
+         "[--state LITERALS] [--assume FILE|CLAUSES] FILE|-\n"
          "\n"
          "Reads a CBT document (README.md, \"Input format\") from FILE or standard input and prints\n"
          "the requirements document on standard output, or a problem document (RFC 9457) with one\n"
-         "readable line on standard error. A flag overrides the document's option of that name.\n"
+         "readable line on standard error. A flag overrides the document's option of that name;\n"
+         "--explain alone means --explain true.\n"
          "\n" +
          flags +
+         "  --state LITERALS      initial_state: 'Door,!Locked' is {\"Door\": true, \"Locked\": false}\n"
+         "  --assume CLAUSES      assume: '!Open|!Locked; Key' is [[\"!Open\", \"!Locked\"], [\"Key\"]];\n"
+         "                        a FILE holds such clauses, one per line or separated by ';'\n"
          "\n"
          "exit codes: 0 solved, 1 internal error, 2 invalid input, 3 time budget ran out\n";
 }
@@ -160,12 +166,56 @@ std::string version_text() {
          Z3_get_full_version() + ")\n";
 }
 
+// The pieces of `text` between separators (any of `separators`), blanks trimmed; empty pieces
+// are left out.
+std::vector<std::string> pieces(std::string_view text, std::string_view separators) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find_first_of(separators, start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view p = text.substr(start, end - start);
+    while (!p.empty() && std::isspace(static_cast<unsigned char>(p.front()))) p.remove_prefix(1);
+    while (!p.empty() && std::isspace(static_cast<unsigned char>(p.back()))) p.remove_suffix(1);
+    if (!p.empty()) out.emplace_back(p);
+    start = end + 1;
+  }
+  return out;
+}
+
+// --state 'Door,!Locked' as "initial_state": {"Door": true, "Locked": false}.
+nlohmann::ordered_json state_of_flag(const std::string& text) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  for (const std::string& l : pieces(text, ",")) out[l[0] == '!' ? l.substr(1) : l] = l[0] != '!';
+  return out;
+}
+
+// --assume '!Open|!Locked; Key' (or a file holding clauses one per line) as "assume":
+// [["!Open", "!Locked"], ["Key"]]. Names are checked by the document's parser, at pointers
+// into the clauses as given.
+nlohmann::ordered_json clauses_of_flag(const std::string& text) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const std::string& clause : pieces(text, ";\n")) out.push_back(pieces(clause, "|"));
+  return out;
+}
+
+// The document with the fields the flags give set (replacing the document's own); a body that
+// is no JSON object is left as it is, for the parser to report.
+std::string with_fields(const std::string& body, const std::vector<std::pair<std::string, nlohmann::ordered_json>>& fields) {
+  if (fields.empty()) return body;
+  nlohmann::ordered_json doc = nlohmann::ordered_json::parse(body, nullptr, false);
+  if (!doc.is_object()) return body;
+  for (const auto& [name, value] : fields) doc[name] = value;
+  return doc.dump();
+}
+
 // Parses `[flags] FILE` for solve/validate/encode; flags it does not know are usage errors.
 // A flag's value follows it or an '=' (--engine qe, --engine=qe), as for serve.
 int run_document_command(const std::string& command, const std::vector<std::string>& args) {
   const bool solve = command == "solve";
   const std::string usage = solve ? solve_usage() : command == "validate" ? kValidateUsage : kEncodeUsage;
   Overrides o;
+  std::vector<std::pair<std::string, nlohmann::ordered_json>> fields;
   std::string file;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -183,9 +233,31 @@ int run_document_command(const std::string& command, const std::vector<std::stri
     const api::OptionSpec* spec = nullptr;
     for (const api::OptionSpec& s : api::option_specs())
       if (solve && s.flag() == flag) spec = &s;
-    if (!spec) return usage_error("unknown option " + flag, command);
+    const bool field = solve && (flag == "--state" || flag == "--assume");
+    if (!spec && !field) return usage_error("unknown option " + flag, command);
+    const bool bare = eq == std::string::npos && (i + 1 == args.size() || (args[i + 1] != "true" && args[i + 1] != "false"));
+    if (spec && spec->kind == api::OptionSpec::Kind::flag && bare) {
+      o.set(std::string(spec->name), "true");
+      continue;
+    }
     if (eq == std::string::npos && i + 1 == args.size()) return usage_error(flag + " needs a value", command);
     const std::string value = eq == std::string::npos ? args[++i] : a.substr(eq + 1);
+    if (flag == "--state") {
+      fields.emplace_back("initial_state", state_of_flag(value));
+      continue;
+    }
+    if (flag == "--assume") {
+      struct stat st {};
+      std::string clauses = value;
+      if (::stat(value.c_str(), &st) == 0) {
+        Input in = read_input(value, api::Limits{}.max_body_bytes);
+        if (!in.error.empty() || in.refused)
+          return usage_error("--assume: " + (in.error.empty() ? value + " is too large" : in.error), command);
+        clauses = in.body;
+      }
+      fields.emplace_back("assume", clauses_of_flag(clauses));
+      continue;
+    }
     Options scratch;
     if (std::string error = api::set_option(*spec, scratch, value, api::Limits{}); !error.empty())
       return usage_error(flag + ": " + error, command);
@@ -199,7 +271,7 @@ int run_document_command(const std::string& command, const std::vector<std::stri
     return 2;
   }
   if (in.refused) return emit(*in.refused);
-  if (solve) return emit(handle_requirements(in.body, limits, o));
+  if (solve) return emit(handle_requirements(with_fields(in.body, fields), limits, o));
   return emit(command == "validate" ? handle_validate(in.body, limits) : handle_encode(in.body, limits));
 }
 

@@ -27,13 +27,15 @@ std::optional<std::uint64_t> remaining_ms(std::uint64_t budget_ms, Clock::time_p
   return budget_ms - spent;
 }
 
-// Parses and checks; an exception (out of memory) is an internal-error answer, never thrown on.
-Prepared parsed(std::string_view body, const api::Limits& limits, Clock::time_point received) {
+// Parses and checks, the overrides applied; an exception (out of memory) is an internal-error
+// answer, never thrown on.
+Prepared parsed(std::string_view body, const api::Limits& limits, const Overrides& o, Clock::time_point received) {
   Prepared p;
   p.body = body;
   p.received = received;
+  p.overrides = o;
   try {
-    api::Parsed parsed = api::parse_request(body, limits);
+    api::Parsed parsed = api::parse_request(body, limits, o);
     if (parsed.request)
       p.request = std::move(*parsed.request);
     else
@@ -76,9 +78,13 @@ Reply solve_reply(const api::Request& req, Workspace& workspace) {
       doc["witnesses"] = api::render_witnesses(req, w);
       doc["witnesses_left_out"] = w.cubes_left_out;
     }
-    if (req.initial_state)
-      doc["check"] =
-          api::render_check(req, check_state(req.model, *req.initial_state, dnf, req.options.max_witnesses, deadline));
+    if (req.initial_state) {
+      const StateCheck check = check_state(req.model, *req.initial_state, dnf, req.options.max_witnesses, deadline);
+      if (check.ruled_out)
+        return problem_reply(api::unsatisfiable_assumption(
+            "\"assume\" rules out every state that agrees with \"initial_state\"", "/initial_state"));
+      doc["check"] = api::render_check(req, check);
+    }
   } catch (const TimeoutError&) {
     return unsolved_reply(req, Status::timeout, "the runs to show did not end within the time budget");
   }
@@ -99,14 +105,9 @@ Reply problem_reply(const api::Problem& p) {
 
 Prepared prepare_requirements(std::string_view body, const api::Limits& limits, const Overrides& o, ResultCache* cache,
                               Clock::time_point received) try {
-  Prepared p = parsed(body, limits, received);
-  p.overrides = o;
+  Prepared p = parsed(body, limits, o, received);
   if (p.answer) return p;
   api::Request& req = p.request;
-  if (std::string error = o.apply(req.options, limits); !error.empty()) {
-    p.answer = problem_reply(api::internal_error("an override is invalid: " + error));
-    return p;
-  }
   if (cache) {
     p.cache_key = api::canonical_form(req);
     if (auto kept = cache->find(p.cache_key))
@@ -166,7 +167,7 @@ Reply solve_here(const api::Request& req) {
 }
 
 Prepared prepare_encode(std::string_view body, const api::Limits& limits, Clock::time_point received) {
-  return parsed(body, limits, received);
+  return parsed(body, limits, {}, received);
 }
 
 Reply encode(const Prepared& p) try {
@@ -179,6 +180,7 @@ Reply encode(const Prepared& p) try {
     case Status::timeout:
       return problem_reply(
           api::timeout("the encoding was not written within the time budget of " + std::to_string(budget) + " ms"));
+    case Status::unsatisfiable_assumption:  // encode_smtlib() does not read the assumption
     case Status::too_large: break;
   }
   return problem_reply(api::result_too_large("cannot encode: " + smt.message));

@@ -21,6 +21,7 @@ add_executable(cbtreq_tests
   pair_set_test.cpp
   tautology_test.cpp
   state_check_test.cpp
+  assumption_test.cpp
   tick_test.cpp
   walk_test.cpp
   cli_test.cpp

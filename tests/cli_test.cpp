@@ -250,6 +250,43 @@ TEST(Cli, EveryOptionOfTheTableIsAFlagOfSolve) {
   fs::remove(f);
 }
 
+TEST(Cli, StateAssumeAndExplainFlagsSetTheDocumentsFields) {
+  const std::string door = (kExamples / "door.json").string();
+  Outcome r = run(kBin + " solve --semantics execution --state 'Inside, !DoorOpen' --assume '!DoorOpen | !DoorLocked; HasKey' " + door);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  nlohmann::json got = nlohmann::json::parse(r.out);
+  EXPECT_EQ(got["check"]["state"], nlohmann::json::parse(R"({"Inside": true, "DoorOpen": false})"));
+  EXPECT_EQ(got["assume"], nlohmann::json::parse(R"([["!DoorOpen", "!DoorLocked"], ["HasKey"]])"));
+  EXPECT_FALSE(got.contains("witnesses"));
+
+  const fs::path clauses = fs::temp_directory_path() / ("cbtreq-cli-assume-" + std::to_string(::getpid()));
+  std::ofstream(clauses) << "!DoorOpen | !DoorLocked\nHasKey\n";
+  r = run(kBin + " solve --assume " + clauses.string() + " --explain --semantics=execution " + door);
+  fs::remove(clauses);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  got = nlohmann::json::parse(r.out);
+  EXPECT_EQ(got["assume"], nlohmann::json::parse(R"([["!DoorOpen", "!DoorLocked"], ["HasKey"]])"));
+  EXPECT_EQ(got["requirements"]["formula"], "true");
+  EXPECT_EQ(got["witnesses"].size(), 1u);
+
+  r = run(kBin + " solve --semantics execution --state 'Nowhere' " + door);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["errors"][0]["pointer"], "/initial_state/Nowhere") << r.out;
+  r = run(kBin + " solve --assume 'HasKey; !HasKey' " + door);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["type"], "urn:cbtreq:problem:unsatisfiable-assumption") << r.out;
+  EXPECT_EQ(run(kBin + " validate --state Inside " + door).exit_code, 2);  // solve's flags only
+}
+
+// A flag's semantics is the one the model checks see: decorators under --semantics plans are
+// refused (they used to pass the checks of the document's execution semantics and reach the
+// plans engines).
+TEST(Cli, TheSemanticsFlagIsCheckedLikeTheDocumentsOwn) {
+  Outcome r = run(kBin + " solve --semantics plans " + (kExamples / "exec_repeat.json").string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["type"], "urn:cbtreq:problem:model-check-failed") << r.out;
+}
+
 // The qe child dies with its parent: SIGKILL of `cbtreq solve --engine qe` leaves no qe-child
 // running (PR_SET_PDEATHSIG), where a forked child used to go on at 100% CPU with ppid 1.
 TEST(Cli, TheQeChildDiesWithItsParent) {

@@ -10,19 +10,24 @@
 
 namespace cbt::test {
 
-// Checks a solved answer against the truth table of R.
-inline void expect_exact(const Model& m, const Result& res, const std::vector<bool>& truth, const std::string& what) {
+// Checks a solved answer against the truth table of R: on the states `allowed` marks (all when
+// not given) the answer is R; every cube is prime and the cover irredundant up to the others
+// (the don't-cares of an assumption).
+inline void expect_exact(const Model& m, const Result& res, const std::vector<bool>& truth, const std::string& what,
+                         const std::vector<bool>* allowed = nullptr) {
   ASSERT_EQ(res.status, Status::solved) << what << ": " << res.message;
   const std::size_t C = m.conditions.size();
   const auto& dnf = res.requirements.dnf;
+  auto is_allowed = [&](std::uint64_t s) { return !allowed || (*allowed)[s]; };
   for (std::uint64_t s = 0; s < truth.size(); ++s) {
+    if (!is_allowed(s)) continue;
     auto st = state_of(s, C);
     ASSERT_EQ(evaluate(dnf, st), truth[s]) << what << ": dnf wrong at state " << s;
     ASSERT_EQ(evaluate(res.requirements.formula, st), truth[s]) << what << ": formula wrong at state " << s;
   }
   auto some_state_in = [&](const Cube& cube, auto pred) {
     for (std::uint64_t s = 0; s < truth.size(); ++s) {
-      bool in = true;
+      bool in = is_allowed(s);
       for (Lit l : cube) in = in && bool((s >> l.cond) & 1) == l.positive;
       if (in && pred(s)) return true;
     }
@@ -44,8 +49,12 @@ inline void expect_exact(const Model& m, const Result& res, const std::vector<bo
                               }))
         << what << ": cube " << i << " is redundant";
   }
-  bool all = std::all_of(truth.begin(), truth.end(), [](bool b) { return b; });
-  bool any = std::any_of(truth.begin(), truth.end(), [](bool b) { return b; });
+  bool all = true, any = false;
+  for (std::uint64_t s = 0; s < truth.size(); ++s)
+    if (is_allowed(s)) {
+      all = all && truth[s];
+      any = any || truth[s];
+    }
   EXPECT_EQ(res.requirements.valid, all) << what;
   EXPECT_EQ(res.requirements.satisfiable, any) << what;
 }

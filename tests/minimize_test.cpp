@@ -24,7 +24,7 @@ std::vector<Cube> minterms(unsigned n, bool (*f)(unsigned)) {
 std::vector<Cube> run(std::vector<Cube> cubes) {
   Deadline deadline{std::chrono::milliseconds(10'000)};
   Stats stats;
-  return minimize(std::move(cubes), deadline, stats);
+  return minimize(std::move(cubes), {}, deadline, stats);
 }
 
 // 32 minterms of c0 over six conditions: the first prime (c0) covers them all, which also
@@ -93,7 +93,7 @@ TEST(ExpandToPrimes, GivesPrimesOfTheSameFunctionEachCubeInsideOne) {
   for (const std::vector<Cube>& d : random_functions(3, 300)) {
     const BitIndex index(d);
     TautologyCheck t(index.words(), deadline);
-    const std::vector<Cube> primes = expand_to_primes(d, index, t, deadline);
+    const std::vector<Cube> primes = expand_to_primes(d, {}, index, t, deadline);
     for (const Cube& p : primes) {
       ASSERT_TRUE(implies(p, d, 7));
       for (std::size_t k = 0; k < p.size(); ++k) {  // no literal can go
@@ -115,9 +115,9 @@ TEST(DropRedundant, KeepsTheFunctionAndNoCubeTheOthersCover) {
   for (const std::vector<Cube>& d : random_functions(5, 300)) {
     const BitIndex index(d);
     TautologyCheck t(index.words(), deadline);
-    std::vector<Cube> primes = expand_to_primes(d, index, t, deadline);
+    std::vector<Cube> primes = expand_to_primes(d, {}, index, t, deadline);
     if (!primes.empty() && primes.front().empty()) continue;  // R is true
-    const std::vector<Cube> cover = drop_redundant(primes, index, t, deadline);
+    const std::vector<Cube> cover = drop_redundant(primes, {}, index, t, deadline);
     for (unsigned s = 0; s < 128; ++s) ASSERT_EQ(holds(cover, s), holds(d, s));
     for (std::size_t i = 0; i < cover.size(); ++i) {
       std::vector<Cube> others = cover;

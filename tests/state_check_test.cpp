@@ -12,48 +12,8 @@
 namespace cbt {
 namespace {
 
-using test::BruteStep;
-using test::tick_brute;
-
-bool in(const Cube& cube, std::uint64_t s) {
-  return std::all_of(cube.begin(), cube.end(), [&](Lit l) { return bool((s >> l.cond) & 1) == l.positive; });
-}
-
-// What the brute-force tick from `s` says, against the run claimed for it: the result, the
-// nodes in order with their statuses, and for each failed leaf a literal false at that moment
-// (an action's first false precondition).
-void expect_replays(const Model& m, const TracedRun& run, std::uint64_t s, const std::string& where) {
-  std::vector<BruteStep> trace;
-  std::uint64_t end = s;
-  bool success = tick_brute(m, 0, end, &trace);
-  std::optional<Lit> false_goal;
-  for (Lit l : m.goal)
-    if (success && !false_goal && bool((end >> l.cond) & 1) != l.positive) false_goal = l;
-  EXPECT_EQ(run.success, success && !false_goal) << where;
-  EXPECT_EQ(run.false_goal, false_goal) << where;
-  ASSERT_EQ(run.trace.size(), trace.size()) << where;
-  for (std::size_t i = 0; i < trace.size(); ++i) {
-    EXPECT_EQ(run.trace[i].node, trace[i].node) << where << " step " << i;
-    EXPECT_EQ(run.trace[i].success, trace[i].success) << where << " step " << i;
-    const Node& n = m.nodes[trace[i].node];
-    const bool leaf = n.type == NodeType::action || n.type == NodeType::condition;
-    ASSERT_EQ(run.trace[i].false_literal.has_value(), leaf && !trace[i].success) << where << " step " << i;
-    if (!run.trace[i].false_literal) continue;
-    const Lit l = *run.trace[i].false_literal;
-    const std::uint64_t before = trace[i].before;
-    EXPECT_NE(bool((before >> l.cond) & 1), l.positive) << where << " step " << i;
-    if (n.type == NodeType::condition) {
-      EXPECT_EQ(l, n.lit);
-    }
-    if (n.type == NodeType::action) {
-      const std::vector<Lit>& pre = m.actions[n.action].pre;
-      auto first_false = std::find_if(pre.begin(), pre.end(),
-                                      [&](Lit p) { return bool((before >> p.cond) & 1) != p.positive; });
-      ASSERT_NE(first_false, pre.end());
-      EXPECT_EQ(l, *first_false) << where << " step " << i;
-    }
-  }
-}
+using test::expect_replays;
+using test::in;
 
 bench::RandomParams small_trees(std::uint32_t seed) {
   bench::RandomParams p;
