@@ -69,6 +69,12 @@ constexpr const char* kOpenApi = R"json({
         "200": {"description": "R as a formula and an irredundant prime DNF; under \"semantics\": \"compare\" both answers and their differences", "content": {"application/json": {"schema": {"oneOf": [{"$ref": "#/components/schemas/Requirements"}, {"$ref": "#/components/schemas/Comparison"}]}}}},
         "400": {"$ref": "#/components/responses/Problem"}, "408": {"$ref": "#/components/responses/Problem"}, "411": {"$ref": "#/components/responses/Problem"}, "413": {"$ref": "#/components/responses/Problem"}, "415": {"$ref": "#/components/responses/Problem"}, "422": {"$ref": "#/components/responses/Problem"},
         "431": {"$ref": "#/components/responses/Problem"}, "503": {"$ref": "#/components/responses/Problem"}, "504": {"$ref": "#/components/responses/Problem"}}}},
+    "/check": {"post": {"summary": "Check the document's initial_state against R (execution semantics), from the runs of the tick from it where they are few, without computing R",
+      "requestBody": {"required": true, "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Cbt"}}}},
+      "responses": {
+        "200": {"description": "The check, as /requirements gives it beside R", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/StandaloneCheck"}}}},
+        "400": {"$ref": "#/components/responses/Problem"}, "408": {"$ref": "#/components/responses/Problem"}, "411": {"$ref": "#/components/responses/Problem"}, "413": {"$ref": "#/components/responses/Problem"}, "415": {"$ref": "#/components/responses/Problem"}, "422": {"$ref": "#/components/responses/Problem"},
+        "431": {"$ref": "#/components/responses/Problem"}, "501": {"$ref": "#/components/responses/Problem"}, "503": {"$ref": "#/components/responses/Problem"}, "504": {"$ref": "#/components/responses/Problem"}}}},
     "/validate": {"post": {"summary": "Parse and model-check a CBT only",
       "requestBody": {"required": true, "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Cbt"}}}},
       "responses": {
@@ -114,6 +120,13 @@ constexpr const char* kOpenApi = R"json({
           "more_runs": {"type": "boolean", "description": "more runs than max_witnesses"},
           "counterexample": {"type": "object", "additionalProperties": {"type": "boolean"}, "description": "when it does not hold: an allowed completion outside R"},
           "run": {"$ref": "#/components/schemas/Run"}}},
+      "StandaloneCheck": {"type": "object", "required": ["check", "conditions", "semantics", "stats"], "properties": {
+        "check": {"$ref": "#/components/schemas/Check"},
+        "assume": {"$ref": "#/components/schemas/Clauses"},
+        "conditions": {"type": "array", "items": {"type": "string"}}, "semantics": {"const": "execution"},
+        "stats": {"type": "object", "properties": {
+          "method": {"enum": ["runs", "requirements"], "description": "runs: decided from the runs alone; requirements: they were too many, R was computed"},
+          "time_ms": {"type": "number"}, "runs_ticked": {"type": "integer"}}}}},
       "Run": {"type": "object", "required": ["states", "result", "trace"], "properties": {
         "states": {"type": "array", "items": {"type": "string"}},
         "result": {"enum": ["success", "failure"]},

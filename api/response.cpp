@@ -165,6 +165,18 @@ nlohmann::ordered_json render_check(const Request& req, const StateCheck& check)
   return out;
 }
 
+nlohmann::ordered_json render_standalone_check(const Request& req, const StandaloneCheck& c) {
+  nlohmann::ordered_json out;
+  out["check"] = render_check(req, c.check);
+  add_assumption(req.model, out);
+  out["conditions"] = req.model.conditions;
+  out["semantics"] = std::string(to_string(req.options.semantics));
+  out["stats"] = {{"method", c.solved_r ? "requirements" : "runs"},
+                  {"time_ms", std::round(c.time_ms * 1000) / 1000},
+                  {"runs_ticked", c.runs}};
+  return out;
+}
+
 nlohmann::ordered_json render_witnesses(const Request& req, const Witnesses& w) {
   const std::vector<std::string> pointers = node_pointers(req.model);
   nlohmann::ordered_json out = nlohmann::ordered_json::array();

@@ -33,6 +33,9 @@ nlohmann::ordered_json validation_document(const Request& request);
 // The "check" object of a request with "initial_state" (README.md, "Checking a state").
 nlohmann::ordered_json render_check(const Request& request, const StateCheck& check);
 
+// The answer of POST /check: the check, the conditions, and how it was decided.
+nlohmann::ordered_json render_standalone_check(const Request& request, const StandaloneCheck& check);
+
 // The "witnesses" array of a request with "explain": element i lists the runs of the DNF's cube
 // i, for the cubes up to where max_witnesses ran out (the rest are "witnesses_left_out").
 nlohmann::ordered_json render_witnesses(const Request& request, const Witnesses& witnesses);

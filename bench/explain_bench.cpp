@@ -1,9 +1,11 @@
 // cbtreq_explain_bench: the execution semantics' answer with and without its witnesses
-// ("explain": the runs of every cube of R) and the check of a state, on generated families.
+// ("explain": the runs of every cube of R) and the check of a state, after R or alone (POST
+// /check), on generated families.
 //   build/bench/cbtreq_explain_bench [--benchmark_filter=REGEX]
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <random>
 
 #include "bench/generators.hpp"
 #include "core/core.hpp"
@@ -34,12 +36,15 @@ Model family(int which) {
     case 0: return with_cubes(bench::load_params(300, 16));
     case 1: return with_cubes(dec);
     case 2: return bench::wide_tree(3000, 64, 1);
-    default: return bench::wide_tree(10000, 64, 1);
+    case 3: return bench::wide_tree(10000, 64, 1);
+    case 4: return bench::random_tree(1, bench::load_params(10000, 64));
+    default: return bench::fallback_chain(3333);
   }
 }
 
 const char* family_name(int which) {
-  static const char* names[] = {"random 300/16", "random+dec 100/16", "wide 3000/64", "wide 10000/64"};
+  static const char* names[] = {"random 300/16",   "random+dec 100/16", "wide 3000/64", "wide 10000/64",
+                                "random 10000/64", "chain 10000/6666"};
   return names[which];
 }
 
@@ -80,7 +85,28 @@ void answer_with_check(benchmark::State& state) {
   state.SetLabel(family_name(static_cast<int>(state.range(0))));
 }
 
+// POST /check's work: the check alone, from a state that fixes every condition (one run), each
+// with probability 1/2 (state.range(1) = 1), or every condition true (2: the chain's tick then
+// runs through all 3,333 fallbacks), the same state every iteration.
+void check_alone(benchmark::State& state) {
+  const Model m = family(static_cast<int>(state.range(0)));
+  std::mt19937 rng(1);
+  Cube given;
+  for (CondId c = 0; c < m.conditions.size(); ++c)
+    if (state.range(1) != 1 || rng() % 2 == 0) given.push_back({c, state.range(1) == 2 || rng() % 2 == 0});
+  Workspace ws;
+  StandaloneCheck c;
+  for (auto _ : state) {
+    c = check_state_alone(m, given, execution(), ws);
+    benchmark::DoNotOptimize(c);
+  }
+  state.SetLabel(std::string(family_name(static_cast<int>(state.range(0)))) + (state.range(1) == 1 ? ", half" : state.range(1) == 2 ? ", true" : ", full") +
+                 " state, " + (c.solved_r ? "through R" : "runs") + ", " + std::to_string(c.runs) + " runs, " +
+                 (c.check.holds ? "holds" : "fails"));
+}
+
 BENCHMARK(answer)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(check_alone)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1}})->Args({5, 2})->Unit(benchmark::kMicrosecond);
 BENCHMARK(answer_with_witnesses)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(answer_with_check)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 

@@ -13,6 +13,9 @@
 
 namespace cbt {
 
+// The message of a Status::unsatisfiable_assumption.
+inline constexpr const char* kUnsatisfiableAssumption = "no state satisfies every clause of \"assume\"";
+
 // The states the assumption rules out, as cubes: the negation of each clause.
 std::vector<Cube> ruled_out(const Model& model);
 

@@ -88,7 +88,7 @@ Comparison compare(const Model& model, const Options& options, Workspace& worksp
       out.only_execution = minimal(difference(e, p, deadline, options.max_cubes), model, dont_care, deadline);
     } catch (const TimeoutError&) {
       out.status = Status::timeout;
-      out.message = "no answer within the time budget of " + std::to_string(options.timeout_ms) + " ms";
+      out.message = budget_message(options.timeout_ms);
     } catch (const TooLargeError& err) {
       out.status = Status::too_large;
       out.message = err.what();

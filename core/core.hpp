@@ -53,6 +53,23 @@ class Workspace {
 Result solve(const Model& model, const Options& options, Workspace& workspace);
 Result solve(const Model& model, const Options& options);  // with a workspace of its own
 
+// state_check.cpp: POST /check, the check of `state` (check_state()) without R when the runs
+// from it are few: they are ticked until one fails from an allowed state (a counterexample:
+// done) or all have succeeded (it holds). Past kCheckSteps trace steps R is solved for after
+// all, and the check reads it. Same budget and statuses as solve(). Requires:
+// check(model, Semantics::execution) is empty, options.semantics is execution.
+struct StandaloneCheck {
+  Status status = Status::solved;
+  std::string message;
+  StateCheck check;      // meaningful only when solved
+  bool solved_r = false;  // the runs were too many, so R was computed
+  std::uint64_t runs = 0;   // runs ticked
+  double time_ms = 0;
+};
+inline constexpr std::uint64_t kCheckSteps = 1'000'000;
+StandaloneCheck check_state_alone(const Model& model, const Cube& state, const Options& options,
+                                  Workspace& workspace);
+
 // The paper form bigger than this (in variables plus literal occurrences) is refused by the qe
 // engine and by encode_smtlib(): it is quadratic in the tree, and qe case-splits anyway.
 inline constexpr std::uint64_t kMaxPaperSize = 20'000'000;

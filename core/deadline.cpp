@@ -2,6 +2,10 @@
 
 namespace cbt {
 
+std::string budget_message(std::uint64_t budget_ms) {
+  return "no answer within the time budget of " + std::to_string(budget_ms) + " ms";
+}
+
 void Deadline::throw_if_expired() const {
   if (expired()) throw TimeoutError();
 }

@@ -8,7 +8,9 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
 #include <z3++.h>
@@ -28,6 +30,9 @@ class Deadline {
  private:
   Clock::time_point start_, end_;
 };
+
+// The message of a Status::timeout: "no answer within the time budget of N ms".
+std::string budget_message(std::uint64_t budget_ms);
 
 // Thrown by engine code when the deadline has passed; solve() turns it into Status::timeout.
 struct TimeoutError : std::runtime_error {

@@ -186,7 +186,7 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
       res.stats.cubes_final = r.dnf.size();
     } else {
       res.status = Status::unsatisfiable_assumption;
-      res.message = "no state satisfies every clause of \"assume\"";
+      res.message = kUnsatisfiableAssumption;
     }
   } catch (const TimeoutError&) {
     res.status = Status::timeout;
@@ -198,7 +198,7 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
     res.status = Status::timeout;
   }
   if (res.status == Status::timeout)
-    res.message = "no answer within the time budget of " + std::to_string(options.timeout_ms) + " ms";
+    res.message = budget_message(options.timeout_ms);
   if (res.status != Status::solved) res.requirements = {};
   res.stats.time_ms = deadline.elapsed_ms();
   return res;

@@ -8,6 +8,7 @@
 #include <algorithm>
 
 #include "core/assumption.hpp"
+#include "core/core.hpp"
 
 namespace cbt {
 namespace {
@@ -19,6 +20,46 @@ void for_each_allowed_run(const Model& m, const Cube& cube, const std::vector<Cu
   for_each_run(m, cube, deadline, [&](TracedRun&& run) {
     return !allowed_within(dont_care, run.states, deadline) || visit(std::move(run));
   });
+}
+
+// The run from the full state `values`.
+TracedRun run_from(const Model& m, const std::vector<bool>& values, const Deadline& deadline) {
+  Cube full;
+  for (CondId c = 0; c < m.conditions.size(); ++c) full.push_back({c, values[c]});
+  TracedRun out;
+  for_each_run(m, full, deadline, [&](TracedRun&& run) {
+    out = std::move(run);
+    return false;
+  });
+  return out;
+}
+
+// The check from the runs alone, or nullopt past kCheckSteps trace steps.
+std::optional<StateCheck> check_by_runs(const Model& m, const Cube& state, const std::vector<Cube>& dont_care,
+                                        std::uint64_t max_runs, const Deadline& deadline, std::uint64_t& ticked) {
+  StateCheck out;
+  out.holds = true;
+  std::uint64_t steps = 0;
+  std::optional<TracedRun> failed;
+  for_each_allowed_run(m, state, dont_care, deadline, [&](TracedRun&& run) {
+    ++ticked;
+    steps += run.trace.size();
+    if (!run.success) failed = std::move(run);
+    if (failed || steps > kCheckSteps) return false;
+    if (out.runs.size() < max_runs)
+      out.runs.push_back(std::move(run));
+    else
+      out.more_runs = true;
+    return true;
+  });
+  if (failed) {
+    out = {};
+    out.counterexample = *uncovered_state(m.conditions.size(), dont_care, {}, failed->states, deadline);
+    out.failing_run = run_from(m, out.counterexample, deadline);
+    return out;
+  }
+  if (steps > kCheckSteps) return std::nullopt;
+  return out;
 }
 
 }  // namespace
@@ -33,12 +74,7 @@ StateCheck check_state(const Model& m, const Cube& state, const std::vector<Cube
   }
   if (std::optional<std::vector<bool>> bad = uncovered_state(m.conditions.size(), dnf, dont_care, state, deadline)) {
     out.counterexample = std::move(*bad);
-    Cube full;
-    for (CondId c = 0; c < m.conditions.size(); ++c) full.push_back({c, out.counterexample[c]});
-    for_each_run(m, full, deadline, [&](TracedRun&& run) {
-      out.failing_run = std::move(run);
-      return false;
-    });
+    out.failing_run = run_from(m, out.counterexample, deadline);
     return out;
   }
   out.holds = true;
@@ -70,6 +106,35 @@ Witnesses witnesses(const Model& m, const std::vector<Cube>& dnf, std::uint64_t 
     out.runs.push_back(std::move(runs));
   }
   out.cubes_left_out = dnf.size() - out.runs.size();
+  return out;
+}
+
+StandaloneCheck check_state_alone(const Model& m, const Cube& state, const Options& options, Workspace& workspace) {
+  StandaloneCheck out;
+  const Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
+  try {
+    const std::vector<Cube> dont_care = ruled_out(m);
+    if (!allowed_within(dont_care, {}, deadline)) {
+      out.status = Status::unsatisfiable_assumption;
+      out.message = kUnsatisfiableAssumption;
+    } else if (!allowed_within(dont_care, state, deadline)) {
+      out.check.ruled_out = true;
+    } else if (std::optional<StateCheck> c = check_by_runs(m, state, dont_care, options.max_witnesses, deadline, out.runs)) {
+      out.check = std::move(*c);
+    } else {
+      out.solved_r = true;
+      Options rest = options;
+      rest.timeout_ms = static_cast<std::uint64_t>(std::max(1.0, static_cast<double>(options.timeout_ms) - deadline.elapsed_ms()));
+      Result r = solve(m, rest, workspace);
+      out.status = r.status;
+      out.message = std::move(r.message);
+      if (r.status == Status::solved) out.check = check_state(m, state, r.requirements.dnf, options.max_witnesses, deadline);
+    }
+  } catch (const TimeoutError&) {
+    out.status = Status::timeout;
+    out.message = budget_message(options.timeout_ms);
+  }
+  out.time_ms = deadline.elapsed_ms();
   return out;
 }
 

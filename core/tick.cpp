@@ -161,11 +161,32 @@ TickRun tick_from(const Model& m, const std::vector<bool>& initial) {
 
 void for_each_run(const Model& m, const Cube& cube, const Deadline& deadline,
                   const std::function<bool(TracedRun&&)>& visit) {
-  std::vector<Cube> pending{cube};  // sub-cubes whose runs are still to take
-  while (!pending.empty()) {
+  // A run took `true` for each condition it decided; the states with `false` at decision k
+  // (and the earlier decisions as taken) are runs of their own: a Split, made into a cube only
+  // when its turn comes, since a visit that stops early never needs most of them (making them
+  // all at once cost a copy of the run's cube per decision).
+  struct Decisions {
+    Cube states;
+    std::vector<CondId> decided;
+  };
+  struct Split {
+    std::size_t of, k;
+  };
+  std::vector<Decisions> runs;
+  std::vector<Split> pending;
+  Cube states = cube;
+  for (bool first = true; first || !pending.empty(); first = false) {
     deadline.throw_if_expired();
-    Cube states = std::move(pending.back());
-    pending.pop_back();
+    if (!first) {
+      const Split split = pending.back();
+      pending.pop_back();
+      Decisions& d = runs[split.of];
+      states = d.states;
+      for (std::size_t i = 0; i < split.k; ++i) states.push_back({d.decided[i], true});
+      states.push_back({d.decided[split.k], false});
+      std::sort(states.begin(), states.end());
+      if (split.k == 0) d = {};  // its last split
+    }
     std::vector<bool> value(m.conditions.size(), false), fixed(m.conditions.size(), false);
     for (Lit l : states) {
       value[l.cond] = l.positive;
@@ -176,16 +197,13 @@ void for_each_run(const Model& m, const Cube& cube, const Deadline& deadline,
     run.success = t.tick(0);
     if (run.success) run.false_goal = t.false_goal();
     run.success = run.success && !run.false_goal;
-    // The run took `true` for each condition it decided; the states with `false` there (and
-    // the earlier decisions as taken) are runs of their own.
-    for (CondId c : t.decided()) {
-      Cube other = states;
-      other.push_back({c, false});
-      std::sort(other.begin(), other.end());
-      pending.push_back(std::move(other));
-      states.push_back({c, true});
+    const std::vector<CondId>& decided = t.decided();
+    if (!decided.empty()) {
+      for (std::size_t k = 0; k < decided.size(); ++k) pending.push_back({runs.size(), k});
+      runs.push_back({states, decided});
+      for (CondId c : decided) states.push_back({c, true});
+      std::sort(states.begin(), states.end());
     }
-    std::sort(states.begin(), states.end());
     run.states = std::move(states);
     if (!visit(std::move(run))) return;
   }

@@ -38,6 +38,7 @@ constexpr const char* kUsage =
     "\n"
     "commands:\n"
     "  solve FILE|-     print the requirements document (JSON) of a CBT document\n"
+    "  check FILE|-     check the document's initial_state alone: what POST /check returns\n"
     "  validate FILE|-  parse and model-check only; print what POST /validate returns\n"
     "  encode FILE|-    print the paper's encoding of a CBT as SMT-LIB2\n"
     "  serve [flags]    run the HTTP service (cbtreq serve --help lists the flags)\n"
@@ -49,8 +50,9 @@ constexpr const char* kUsage =
     "\n"
     "exit codes: 0 success, 1 internal error, 2 invalid input or usage, 3 time budget ran out\n";
 
-// The flags of solve: one per option of the table (api/option_table.hpp).
-std::string solve_usage() {
+// The flags of solve and check: one per option of the table (api/option_table.hpp), and the
+// fields --state and --assume.
+std::string solve_usage(const std::string& command) {
   std::string flags, synopsis;
   const Options defaults;
   const api::Limits limits;
@@ -66,11 +68,16 @@ std::string solve_usage() {
              ": " + std::string(o.help) + " (default " + o.show(defaults) +
              (o.ceiling ? ", at most " + std::to_string(limits.*o.ceiling) : "") + ")\n";
   }
-  return "usage: cbtreq solve " + synopsis +
+  const std::string what = command == "solve"
+                               ? "the requirements document"
+                               : "the check of its initial_state (README.md, \"POST /check\"), decided from\n"
+                                 "the runs of the tick from that state where they are few, without R,";
+  return "usage: cbtreq " + command + " " + synopsis +
          "[--state LITERALS] [--assume FILE|CLAUSES] FILE|-\n"
          "\n"
-         "Reads a CBT document (README.md, \"Input format\") from FILE or standard input and prints\n"
-         "the requirements document on standard output, or a problem document (RFC 9457) with one\n"
+         "Reads a CBT document (README.md, \"Input format\") from FILE or standard input and prints\n" +
+         what +
+         " on standard output, or a problem document (RFC 9457) with one\n"
          "readable line on standard error. A flag overrides the document's option of that name;\n"
          "--explain alone means --explain true.\n"
          "\n" +
@@ -212,8 +219,8 @@ std::string with_fields(const std::string& body, const std::vector<std::pair<std
 // Parses `[flags] FILE` for solve/validate/encode; flags it does not know are usage errors.
 // A flag's value follows it or an '=' (--engine qe, --engine=qe), as for serve.
 int run_document_command(const std::string& command, const std::vector<std::string>& args) {
-  const bool solve = command == "solve";
-  const std::string usage = solve ? solve_usage() : command == "validate" ? kValidateUsage : kEncodeUsage;
+  const bool solve = command == "solve" || command == "check";
+  const std::string usage = solve ? solve_usage(command) : command == "validate" ? kValidateUsage : kEncodeUsage;
   Overrides o;
   std::vector<std::pair<std::string, nlohmann::ordered_json>> fields;
   std::string file;
@@ -271,7 +278,8 @@ int run_document_command(const std::string& command, const std::vector<std::stri
     return 2;
   }
   if (in.refused) return emit(*in.refused);
-  if (solve) return emit(handle_requirements(with_fields(in.body, fields), limits, o));
+  if (command == "solve") return emit(handle_requirements(with_fields(in.body, fields), limits, o));
+  if (command == "check") return emit(handle_check(with_fields(in.body, fields), limits, o));
   return emit(command == "validate" ? handle_validate(in.body, limits) : handle_encode(in.body, limits));
 }
 
@@ -323,7 +331,7 @@ int run_cli(int argc, char** argv) {
       std::cout << version_text();
       return 0;
     }
-    if (command == "solve" || command == "validate" || command == "encode")
+    if (command == "solve" || command == "check" || command == "validate" || command == "encode")
       return run_document_command(command, std::move(args));
     if (command == "serve") return run_serve(args);
     if (command == "probe") return run_probe(args);

@@ -16,10 +16,6 @@ std::uint64_t elapsed_ms(Clock::time_point since) {
       std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - since).count());
 }
 
-std::string budget_detail(std::uint64_t budget_ms) {
-  return "no answer within the time budget of " + std::to_string(budget_ms) + " ms";
-}
-
 // What remains of the budget; nothing when it is spent (the caller answers 504).
 std::optional<std::uint64_t> remaining_ms(std::uint64_t budget_ms, Clock::time_point received) {
   std::uint64_t spent = elapsed_ms(received);
@@ -44,6 +40,11 @@ Prepared parsed(std::string_view body, const api::Limits& limits, const Override
     p.answer = problem_reply(api::internal_error(e.what()));
   }
   return p;
+}
+
+Reply ruled_out_reply() {
+  return problem_reply(
+      api::unsatisfiable_assumption("\"assume\" rules out every state that agrees with \"initial_state\"", "/initial_state"));
 }
 
 // A solve in this thread, on the thread's kept Z3 workspace.
@@ -80,9 +81,7 @@ Reply solve_reply(const api::Request& req, Workspace& workspace) {
     }
     if (req.initial_state) {
       const StateCheck check = check_state(req.model, *req.initial_state, dnf, req.options.max_witnesses, deadline);
-      if (check.ruled_out)
-        return problem_reply(api::unsatisfiable_assumption(
-            "\"assume\" rules out every state that agrees with \"initial_state\"", "/initial_state"));
+      if (check.ruled_out) return ruled_out_reply();
       doc["check"] = api::render_check(req, check);
     }
   } catch (const TimeoutError&) {
@@ -127,7 +126,7 @@ Reply solve_requirements(Prepared& p, const api::Limits& limits, Workspace& work
   const std::uint64_t budget = req.options.timeout_ms;
   Reply r;
   if (auto left = remaining_ms(budget, p.received); !left) {
-    r = problem_reply(api::timeout(budget_detail(budget)));
+    r = problem_reply(api::timeout(budget_message(budget)));
     r.engine = to_string(req.options.engine);
   } else if (req.options.engine != Engine::qe) {
     req.options.timeout_ms = *left;
@@ -136,13 +135,13 @@ Reply solve_requirements(Prepared& p, const api::Limits& limits, Workspace& work
     Overrides effective = p.overrides;
     effective.set("engine", "qe");
     effective.set("timeout_ms", std::to_string(*left));
-    r = solve_in_child(p.body, limits, effective, *left, budget_detail(budget));
+    r = solve_in_child(p.body, limits, effective, *left, budget_message(budget));
     if (r.engine.empty()) r.engine = "qe";
   }
   req.options.timeout_ms = budget;
   if (r.status == 504) {  // the message names the budget asked for, not what was left of it
     std::string engine = std::move(r.engine);
-    r = problem_reply(api::timeout(budget_detail(budget)));
+    r = problem_reply(api::timeout(budget_message(budget)));
     r.engine = std::move(engine);
   }
   if (cache) {
@@ -166,6 +165,37 @@ Reply solve_here(const api::Request& req) {
   return solve_reply(req, workspace);
 }
 
+Prepared prepare_check(std::string_view body, const api::Limits& limits, const Overrides& o, Clock::time_point received) {
+  Prepared p = parsed(body, limits, o, received);
+  if (!p.answer && !p.request.initial_state)
+    p.answer = problem_reply(
+        api::invalid_document({{"/initial_state", "missing required field 'initial_state' (the state POST /check checks)"}}));
+  return p;
+}
+
+Reply check(Prepared& p, Workspace& workspace) try {
+  api::Request& req = p.request;
+  const std::uint64_t budget = req.options.timeout_ms;
+  const auto left = remaining_ms(budget, p.received);
+  if (!left) return problem_reply(api::timeout(budget_message(budget)));
+  Options options = req.options;
+  options.timeout_ms = *left;
+  const StandaloneCheck c = check_state_alone(req.model, *req.initial_state, options, workspace);
+  if (c.status == Status::timeout) return problem_reply(api::timeout(budget_message(budget)));
+  if (c.status != Status::solved) return unsolved_reply(req, c.status, c.message);
+  if (c.check.ruled_out) return ruled_out_reply();
+  return {200, "application/json", api::render_standalone_check(req, c).dump(2) + "\n", {}, -1, {}, {}};
+} catch (const std::exception& e) {
+  return problem_reply(api::internal_error(e.what()));
+}
+
+Reply handle_check(std::string_view body, const api::Limits& limits, const Overrides& o) {
+  Prepared p = prepare_check(body, limits, o);
+  if (p.answer) return std::move(*p.answer);
+  Workspace workspace;
+  return check(p, workspace);
+}
+
 Prepared prepare_encode(std::string_view body, const api::Limits& limits, Clock::time_point received) {
   return parsed(body, limits, {}, received);
 }
@@ -173,7 +203,7 @@ Prepared prepare_encode(std::string_view body, const api::Limits& limits, Clock:
 Reply encode(const Prepared& p) try {
   const std::uint64_t budget = p.request.options.timeout_ms;
   auto left = remaining_ms(budget, p.received);
-  if (!left) return problem_reply(api::timeout(budget_detail(budget)));
+  if (!left) return problem_reply(api::timeout(budget_message(budget)));
   SmtlibResult smt = encode_smtlib(p.request.model, *left, kMaxEncodeBytes, p.request.options.semantics);
   switch (smt.status) {
     case Status::solved: return {200, "text/plain; charset=utf-8", std::move(smt.script), {}, -1, {}, {}};

@@ -53,6 +53,14 @@ Reply solve_requirements(Prepared& p, const api::Limits& limits, Workspace& work
 Reply handle_requirements(std::string_view body, const api::Limits& limits, const Overrides& o = {},
                           ResultCache* cache = nullptr);
 
+// POST /check: parses a body that must hold initial_state (answer set on error); check()
+// decides it from the runs, or from R when they are too many (check_state_alone()), within the
+// request's time budget.
+Prepared prepare_check(std::string_view body, const api::Limits& limits, const Overrides& o = {},
+                       std::chrono::steady_clock::time_point received = std::chrono::steady_clock::now());
+Reply check(Prepared& p, Workspace& workspace);
+Reply handle_check(std::string_view body, const api::Limits& limits, const Overrides& o = {});
+
 // The most bytes /encode writes; a larger script is refused (422) with its estimated size.
 inline constexpr std::size_t kMaxEncodeBytes = 64u << 20;
 

@@ -54,7 +54,8 @@ struct Route {
   bool work;
 };  // work: may need a solver
 constexpr Route kRoutes[] = {
-    {"/requirements", "POST", true}, {"/validate", "POST", true}, {"/encode", "POST", true},
+    {"/requirements", "POST", true}, {"/check", "POST", true},   {"/validate", "POST", true},
+    {"/encode", "POST", true},
     {"/livez", "GET", false},        {"/readyz", "GET", false},   {"/healthz", "GET", false},
     {"/version", "GET", false},      {"/metrics", "GET", false},  {"/openapi.json", "GET", false},
 };
@@ -373,6 +374,14 @@ void HttpServer::post_requirements(const httplib::Request& req, httplib::Respons
   with_solver(res, [&](Workspace& ws) { return solve_requirements(p, config_.limits, ws, cache_.get()); });
 }
 
+void HttpServer::post_check(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
+  std::string body;
+  if (!read_body(req, res, reader, body)) return;
+  Prepared p = prepare_check(body, config_.limits, {}, current.start);
+  if (p.answer) return send(res, *p.answer);
+  with_solver(res, [&](Workspace& ws) { return check(p, ws); });
+}
+
 void HttpServer::post_encode(const httplib::Request& req, httplib::Response& res,
                              const httplib::ContentReader& reader) {
   std::string body;
@@ -407,6 +416,7 @@ void HttpServer::get_metrics(const httplib::Request&, httplib::Response& res) {
 void HttpServer::register_routes() {
   using namespace std::placeholders;
   http_->Post("/requirements", std::bind(&HttpServer::post_requirements, this, _1, _2, _3));
+  http_->Post("/check", std::bind(&HttpServer::post_check, this, _1, _2, _3));
   http_->Post("/encode", std::bind(&HttpServer::post_encode, this, _1, _2, _3));
   http_->Post("/validate", std::bind(&HttpServer::post_validate, this, _1, _2, _3));
   http_->Get("/readyz", std::bind(&HttpServer::get_ready, this, _1, _2));

@@ -53,6 +53,7 @@ class HttpServer {
   void register_routes();
   // The routes, one function each.
   void post_requirements(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader);
+  void post_check(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader);
   void post_encode(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader);
   void post_validate(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader);
   void get_ready(const httplib::Request& req, httplib::Response& res);

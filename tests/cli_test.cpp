@@ -275,7 +275,17 @@ TEST(Cli, StateAssumeAndExplainFlagsSetTheDocumentsFields) {
   r = run(kBin + " solve --assume 'HasKey; !HasKey' " + door);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(nlohmann::json::parse(r.out)["type"], "urn:cbtreq:problem:unsatisfiable-assumption") << r.out;
-  EXPECT_EQ(run(kBin + " validate --state Inside " + door).exit_code, 2);  // solve's flags only
+  EXPECT_EQ(run(kBin + " validate --state Inside " + door).exit_code, 2);  // solve's and check's flags only
+
+  r = run(kBin + " check --semantics execution --state 'DoorLocked' --assume 'HasKey' " + door);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  got = nlohmann::json::parse(r.out);
+  EXPECT_EQ(got["check"]["holds"], true) << r.out;
+  EXPECT_FALSE(got.contains("requirements"));
+  r = run(kBin + " check --semantics execution --state 'DoorLocked' " + door);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["check"]["counterexample"]["HasKey"], false) << r.out;
+  EXPECT_EQ(run(kBin + " check " + door).exit_code, 2);  // no state to check
 }
 
 // A flag's semantics is the one the model checks see: decorators under --semantics plans are

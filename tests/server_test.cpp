@@ -95,6 +95,14 @@ TEST(Server, ValidateEncodeAndTheGetRoutes) {
   EXPECT_EQ(e->status, 200);
   EXPECT_EQ(e->get_header_value("Content-Type").rfind("text/plain", 0), 0u);
   EXPECT_NE(e->body.find("(check-sat)"), std::string::npos);
+  json doc = json::parse(paper());
+  doc["initial_state"] = {{"ObjectFunctioning", false}};
+  doc["options"] = {{"semantics", "execution"}};
+  auto k = c.Post("/check", doc.dump(), "application/json");
+  ASSERT_TRUE(k);
+  EXPECT_EQ(k->status, 200) << k->body;
+  EXPECT_EQ(json::parse(k->body)["check"]["holds"], false) << k->body;
+  EXPECT_EQ(json::parse(k->body)["stats"]["method"], "runs") << k->body;
   for (const char* path : {"/livez", "/readyz", "/healthz", "/version", "/openapi.json"}) {
     auto g = c.Get(path);
     ASSERT_TRUE(g) << path;
@@ -106,7 +114,7 @@ TEST(Server, ValidateEncodeAndTheGetRoutes) {
   ASSERT_TRUE(m);
   EXPECT_EQ(m->get_header_value("Content-Type").rfind("text/plain; version=0.0.4", 0), 0u);
   EXPECT_NE(m->body.find("cbtreq_requests_total{route=\"/validate\",status=\"200\"} 1"), std::string::npos) << m->body;
-  EXPECT_NE(m->body.find("cbtreq_solve_duration_seconds_count 1"), std::string::npos) << m->body;
+  EXPECT_NE(m->body.find("cbtreq_solve_duration_seconds_count 2"), std::string::npos) << m->body;  // /encode, /check
   EXPECT_NE(m->body.find("cbtreq_in_flight_requests 0"), std::string::npos);
   EXPECT_NE(m->body.find("\ncbtreq_solves_running 0\n"), std::string::npos) << m->body;
   EXPECT_NE(m->body.find("\ncbtreq_solves_waiting 0\n"), std::string::npos) << m->body;

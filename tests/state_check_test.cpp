@@ -7,6 +7,7 @@
 
 #include "bench/generators.hpp"
 #include "core/state_check.hpp"
+#include "server/handlers.hpp"
 #include "tests/support.hpp"
 
 namespace cbt {
@@ -29,6 +30,14 @@ Cube random_cube(const Model& m, std::mt19937& rng) {
   for (CondId v = 0; v < m.conditions.size(); ++v)
     if (rng() % 3 == 0) c.push_back({v, rng() % 2 == 0});
   return c;
+}
+
+// force_success over a chain of k fallbacks (a_i | b_i): R is every state, and the tick from a
+// state that fixes nothing splits on each a_i and b_i it reads.
+Model forced_chain(int k) {
+  const std::string chain = test::fallback_chain_document(k);
+  return test::model_of(R"({"tree": {"type": "force_success", "child": )" + chain.substr(9, chain.size() - 10) +
+                        R"(}, "options": {"semantics": "execution"}})");
 }
 
 TEST(StateCheck, RunsPartitionTheCubeAndEachReplays) {
@@ -90,12 +99,8 @@ TEST(StateCheck, HoldsExactlyWhenEveryCompletionIsInR) {
 }
 
 TEST(StateCheck, RunsStopAtTheLimitAndSayThereAreMore) {
-  // force_success over a chain of 4 fallbacks (a_i | b_i): R is every state, and the tick
-  // from a state that fixes nothing splits on each a_i and b_i it reads (more than 5 runs).
-  std::string chain = test::fallback_chain_document(4);
-  chain = R"({"tree": {"type": "force_success", "child": )" + chain.substr(9, chain.size() - 10) +
-          R"(}, "options": {"semantics": "execution"}})";
-  const Model m = test::model_of(chain);
+  // The forced chain of 4 has more than 5 runs from the state that fixes nothing.
+  const Model m = forced_chain(4);
   Options options;
   options.semantics = Semantics::execution;
   const Result res = solve(m, options);
@@ -162,6 +167,87 @@ TEST(Witnesses, CubesPastTheLimitAreLeftOutWhole) {
     EXPECT_EQ(w.runs.size() + w.cubes_left_out, dnf.size());
     EXPECT_EQ(w.cubes_left_out == 0, limit >= total) << limit;
   }
+}
+
+// POST /check's core: the verdict of the runs alone is the verdict through R, on 300 random
+// trees and states; where it holds the runs are the same; a counterexample is outside R and
+// replays.
+TEST(StandaloneCheck, TheRunsAloneGiveTheVerdictOfR) {
+  std::mt19937 rng(31);
+  const Deadline deadline{std::chrono::seconds(60)};
+  Options options;
+  options.semantics = Semantics::execution;
+  Workspace workspace;
+  std::size_t held = 0, failed = 0;
+  for (std::uint32_t seed = 1; seed <= 300; ++seed) {
+    const Model m = bench::random_tree(seed, small_trees(seed));
+    const std::vector<bool> r = test::simulate_ticks(m);
+    const Cube state = random_cube(m, rng);
+    const StandaloneCheck alone = check_state_alone(m, state, options, workspace);
+    ASSERT_EQ(alone.status, Status::solved);
+    EXPECT_FALSE(alone.solved_r);
+    EXPECT_GE(alone.runs, 1u);
+    const StateCheck via_r = check_state(m, state, solve(m, options).requirements.dnf, options.max_witnesses, deadline);
+    const std::string what = "seed " + std::to_string(seed);
+    ASSERT_EQ(alone.check.holds, via_r.holds) << what;
+    if (alone.check.holds) {
+      ++held;
+      ASSERT_EQ(alone.check.runs.size(), via_r.runs.size()) << what;
+      for (std::size_t i = 0; i < via_r.runs.size(); ++i) EXPECT_EQ(alone.check.runs[i].states, via_r.runs[i].states);
+      EXPECT_EQ(alone.check.more_runs, via_r.more_runs);
+      continue;
+    }
+    ++failed;
+    std::uint64_t ce = 0;
+    for (CondId c = 0; c < m.conditions.size(); ++c) ce |= std::uint64_t(alone.check.counterexample[c]) << c;
+    EXPECT_TRUE(in(state, ce)) << what;
+    EXPECT_FALSE(r[ce]) << what;
+    ASSERT_TRUE(alone.check.failing_run) << what;
+    expect_replays(m, *alone.check.failing_run, ce, what);
+  }
+  EXPECT_GT(held, 20u);
+  EXPECT_GT(failed, 20u);
+}
+
+// The forced chain of 16: R is true, but from the state that fixes nothing there are some 2^16
+// runs of up to 50 steps: past kCheckSteps the check reads R instead, and lists max_witnesses runs.
+TEST(StandaloneCheck, TooManyRunsAreDecidedThroughR) {
+  const Model m = forced_chain(16);
+  Options options;
+  options.semantics = Semantics::execution;
+  options.max_witnesses = 7;
+  Workspace workspace;
+  const StandaloneCheck c = check_state_alone(m, {}, options, workspace);
+  ASSERT_EQ(c.status, Status::solved) << c.message;
+  EXPECT_TRUE(c.solved_r);
+  EXPECT_TRUE(c.check.holds);
+  EXPECT_EQ(c.check.runs.size(), 7u);
+  EXPECT_TRUE(c.check.more_runs);
+  // With the first fallback's conditions false the tick fails at once: the first failing run
+  // ends the check long before the budget.
+  const Model bare = test::model_of(test::fallback_chain_document(16));
+  const StandaloneCheck fails = check_state_alone(bare, {}, options, workspace);
+  ASSERT_EQ(fails.status, Status::solved);
+  EXPECT_FALSE(fails.solved_r);
+  EXPECT_FALSE(fails.check.holds);
+  EXPECT_LT(fails.runs, 100u);
+}
+
+TEST(StandaloneCheck, PostCheckNeedsAStateAndTheExecutionSemantics) {
+  const std::string paper = test::fallback_chain_document(2);
+  server::Reply r = server::handle_check(paper, {});
+  EXPECT_EQ(r.status, 400);
+  EXPECT_NE(r.body.find("\"pointer\": \"/initial_state\""), std::string::npos) << r.body;
+  const std::string with_state = paper.substr(0, paper.size() - 1) + R"(, "initial_state": {"a0": true})" + "}";
+  EXPECT_EQ(server::handle_check(with_state, {}).status, 501);
+  server::Overrides o;
+  o.set("semantics", "execution");
+  r = server::handle_check(with_state, {}, o);
+  ASSERT_EQ(r.status, 200) << r.body;
+  const nlohmann::json doc = nlohmann::json::parse(r.body);
+  EXPECT_EQ(doc["check"]["holds"], false);  // b1 and a1 false fail the second fallback
+  EXPECT_EQ(doc["stats"]["method"], "runs");
+  EXPECT_FALSE(doc.contains("requirements"));
 }
 
 }  // namespace
