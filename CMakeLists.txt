@@ -67,6 +67,7 @@ add_library(cbtcore STATIC
   core/tick.cpp
   core/state_check.cpp
   core/assumption.cpp
+  core/diagnose.cpp
   core/smtlib.cpp
   core/enumerate.cpp
   core/engine_allsat.cpp

@@ -772,6 +772,7 @@ DocumentRead Reader::finish() {
   read_.request.node_names.resize(read_.request.model.nodes.size());
   // With schema errors the request is refused, and its nodes may not be what their ids say:
   // the conditions keep their provisional ids, named for initial_state's and assume's names.
+  read_.request.declared_conditions = static_cast<std::size_t>(std::count(declared_.begin(), declared_.end(), true));
   if (read_.schema.empty()) {
     number_conditions();
     number_actions();

@@ -109,7 +109,11 @@ constexpr const char* kOpenApi = R"json({
           "engine": {"enum": ["allsat", "qe"]}, "semantics": {"enum": ["plans", "execution"]},
           "stats": {"$ref": "#/components/schemas/Stats"},
           "assume": {"$ref": "#/components/schemas/Clauses"},
-          "check": {"$ref": "#/components/schemas/Check"}}},
+          "check": {"$ref": "#/components/schemas/Check"},
+          "diagnostics": {"type": "array", "description": "with options.diagnose", "items": {"type": "object", "required": ["pointer", "code", "reason"], "properties": {
+            "pointer": {"type": "string"}, "name": {"type": "string"},
+            "code": {"enum": ["unused-action", "unused-condition", "unreachable-child", "dead-node", "always-fails", "always-succeeds", "goal-unreachable"]},
+            "reason": {"type": "string"}}}}}},
       "Clauses": {"type": "array", "items": {"type": "array", "items": {"type": "string"}},
         "description": "the document's assume as read (sorted, repeats and clauses true everywhere left out); present when not empty"},
       "Check": {"type": "object", "required": ["state", "holds"], "description": "present when the document has initial_state",

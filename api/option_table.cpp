@@ -73,6 +73,14 @@ const std::vector<OptionSpec>& option_specs() {
        nullptr,
        nullptr,
        [](const Options& o) { return std::string(o.explain ? "true" : "false"); }},
+      {"diagnose",
+       OptionSpec::Kind::flag,
+       "findings about the tree: dead and unreachable nodes, tests that test nothing, unused definitions (execution semantics)",
+       {"true", "false"},
+       set_flag<&Options::diagnose>,
+       nullptr,
+       nullptr,
+       [](const Options& o) { return std::string(o.diagnose ? "true" : "false"); }},
   };
   return table;
 }

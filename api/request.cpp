@@ -84,6 +84,9 @@ class Finisher {
     if (req.options.explain && req.options.semantics != Semantics::execution)
       return {std::nullopt, not_implemented("\"explain\" is answered under \"semantics\": \"execution\" only: "
                                             "the plans semantics' witnesses (plans) are not built yet")};
+    if (req.options.diagnose && req.options.semantics != Semantics::execution)
+      return {std::nullopt, not_implemented("\"diagnose\" is answered under \"semantics\": \"execution\" only: "
+                                            "the findings about plans are not built yet")};
     const std::vector<CheckIssue> issues = check(req.model, req.options.semantics);
     if (!issues.empty()) nodes_ = node_pointers(req.model);
     for (const CheckIssue& issue : issues) read_.model.push_back({check_pointer(issue), issue.detail});
@@ -233,7 +236,8 @@ std::string canonical_form(const Request& req) {
     out += "\nU";
     lits(c);
   }
-  if (req.initial_state || req.options.explain) {
+  if (req.options.diagnose) out += "\nD " + std::to_string(req.declared_conditions);
+  if (req.initial_state || req.options.explain || req.options.diagnose) {
     // The runs name the nodes: their names change the answer (length-prefixed, as a name may
     // hold any character).
     out += "\nS " + std::to_string(req.options.max_witnesses) + (req.options.explain ? " explain" : "") + " :";

@@ -1,6 +1,9 @@
 #include "api/response.hpp"
 
+#include <algorithm>
 #include <cmath>
+
+#include "api/json_pointer.hpp"
 
 namespace cbt::api {
 namespace {
@@ -161,6 +164,44 @@ nlohmann::ordered_json render_check(const Request& req, const StateCheck& check)
   } else {
     out["counterexample"] = state_object(check.counterexample, m);
     out["run"] = run_object(*check.failing_run, req, pointers);
+  }
+  return out;
+}
+
+namespace {
+
+// Where a finding points: the node, the action's definition, the condition's declaration (or
+// the first action that mentions it), the goal (or the tree, without one).
+std::string finding_pointer(const Request& req, const Finding& f, const std::vector<std::string>& nodes) {
+  const Model& m = req.model;
+  if (f.node) return nodes[*f.node];
+  switch (f.code) {
+    case Finding::Code::unused_action: return pointer_join("/actions", m.actions[f.item].name);
+    case Finding::Code::unused_condition: {
+      if (f.item < req.declared_conditions) return pointer_join("/conditions", f.item);
+      auto mentions = [&](const std::vector<Lit>& lits) {
+        return std::any_of(lits.begin(), lits.end(), [&](Lit l) { return l.cond == f.item; });
+      };
+      for (const Action& a : m.actions)
+        if (mentions(a.pre) || mentions(a.post)) return pointer_join("/actions", a.name);
+      return "/conditions";
+    }
+    default: return m.goal.empty() ? "/tree" : "/goal";
+  }
+}
+
+}  // namespace
+
+nlohmann::ordered_json render_diagnostics(const Request& req, const std::vector<Finding>& findings) {
+  const std::vector<std::string> nodes = node_pointers(req.model);
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const Finding& f : findings) {
+    nlohmann::ordered_json d;
+    d["pointer"] = finding_pointer(req, f, nodes);
+    if (f.node && !req.node_names[*f.node].empty()) d["name"] = req.node_names[*f.node];
+    d["code"] = std::string(to_string(f.code));
+    d["reason"] = f.reason;
+    out.push_back(std::move(d));
   }
   return out;
 }

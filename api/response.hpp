@@ -9,6 +9,7 @@
 #include "api/problem.hpp"
 #include "api/request.hpp"
 #include "core/compare.hpp"
+#include "core/diagnose.hpp"
 #include "core/state_check.hpp"
 
 namespace cbt::api {
@@ -32,6 +33,10 @@ nlohmann::ordered_json validation_document(const Request& request);
 
 // The "check" object of a request with "initial_state" (README.md, "Checking a state").
 nlohmann::ordered_json render_check(const Request& request, const StateCheck& check);
+
+// The "diagnostics" array (README.md, "Diagnostics"): each finding with its JSON pointer, the
+// node's name when it has one, its code and reason.
+nlohmann::ordered_json render_diagnostics(const Request& request, const std::vector<Finding>& findings);
 
 // The answer of POST /check: the check, the conditions, and how it was decided.
 nlohmann::ordered_json render_standalone_check(const Request& request, const StandaloneCheck& check);

@@ -72,7 +72,7 @@ Comparison compare(const Model& model, const Options& options, Workspace& worksp
   o.semantics = Semantics::plans;
   out.plans = solve(model, o, workspace);
   o.semantics = Semantics::execution;
-  o.timeout_ms = static_cast<std::uint64_t>(std::max(1.0, static_cast<double>(options.timeout_ms) - deadline.elapsed_ms()));
+  o.timeout_ms = deadline.left_ms();
   if (out.plans.status == Status::solved) out.execution = solve(model, o, workspace);
   for (const Result* r : {&out.plans, &out.execution})
     if (r->status != Status::solved) {
@@ -80,19 +80,17 @@ Comparison compare(const Model& model, const Options& options, Workspace& worksp
       out.message = r->message;
       break;
     }
-  if (out.status == Status::solved) try {
-      const std::vector<Cube>& p = out.plans.requirements.dnf;
-      const std::vector<Cube>& e = out.execution.requirements.dnf;
-      const std::vector<Cube> dont_care = ruled_out(model);
-      out.only_plans = minimal(difference(p, e, deadline, options.max_cubes), model, dont_care, deadline);
-      out.only_execution = minimal(difference(e, p, deadline, options.max_cubes), model, dont_care, deadline);
-    } catch (const TimeoutError&) {
-      out.status = Status::timeout;
-      out.message = budget_message(options.timeout_ms);
-    } catch (const TooLargeError& err) {
-      out.status = Status::too_large;
-      out.message = err.what();
-    }
+  if (out.status == Status::solved)
+    out.status = guarded(
+        [&] {
+          const std::vector<Cube>& p = out.plans.requirements.dnf;
+          const std::vector<Cube>& e = out.execution.requirements.dnf;
+          const std::vector<Cube> dont_care = ruled_out(model);
+          out.only_plans = minimal(difference(p, e, deadline, options.max_cubes), model, dont_care, deadline);
+          out.only_execution = minimal(difference(e, p, deadline, options.max_cubes), model, dont_care, deadline);
+          return Status::solved;
+        },
+        deadline, options.timeout_ms, out.message);
   out.time_ms = deadline.elapsed_ms();
   return out;
 }

@@ -6,6 +6,11 @@ std::string budget_message(std::uint64_t budget_ms) {
   return "no answer within the time budget of " + std::to_string(budget_ms) + " ms";
 }
 
+std::uint64_t Deadline::left_ms() const {
+  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end_ - Clock::now()).count();
+  return left < 1 ? 1 : static_cast<std::uint64_t>(left);
+}
+
 void Deadline::throw_if_expired() const {
   if (expired()) throw TimeoutError();
 }

@@ -25,6 +25,9 @@ class Deadline {
   bool expired() const { return Clock::now() >= end_; }
   Clock::time_point end() const { return end_; }
   double elapsed_ms() const { return std::chrono::duration<double, std::milli>(Clock::now() - start_).count(); }
+  // What is left of the budget, at least a millisecond (a budget for the next step, which then
+  // looks at its own deadline).
+  std::uint64_t left_ms() const;
   void throw_if_expired() const;  // throws TimeoutError
 
  private:

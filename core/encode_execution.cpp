@@ -49,6 +49,19 @@ class Circuit {
   }
 
   z3::expr tick(NodeId id, const z3::expr& active) {
+    z3::expr result = tick_node(id, active);
+    if (!out_.ticks.empty()) out_.ticks[id].push_back({active, result});
+    return result;
+  }
+
+  z3::expr final_holds(const std::vector<Lit>& goal) const {
+    z3::expr_vector lits(ctx_);
+    for (Lit l : goal) lits.push_back(holds(l));
+    return conjunction(ctx_, lits);
+  }
+
+ private:
+  z3::expr tick_node(NodeId id, const z3::expr& active) {
     const Node& n = m_.nodes[id];
     switch (n.type) {
       case NodeType::action: return tick_action(m_.actions[n.action], active);
@@ -65,13 +78,6 @@ class Circuit {
     return ctx_.bool_val(false);
   }
 
-  z3::expr final_holds(const std::vector<Lit>& goal) const {
-    z3::expr_vector lits(ctx_);
-    for (Lit l : goal) lits.push_back(holds(l));
-    return conjunction(ctx_, lits);
-  }
-
- private:
   z3::expr tick_action(const Action& a, const z3::expr& active) {
     z3::expr_vector pre(ctx_);
     for (Lit l : a.pre) pre.push_back(holds(l));
@@ -151,14 +157,20 @@ std::uint64_t execution_size_estimate(const Model& m) {
   return add(m.nodes.empty() ? 0 : size[0], 2 * m.conditions.size() + m.goal.size());
 }
 
-ExecutionEncoding encode_execution(z3::context& ctx, const Model& model) {
+ExecutionEncoding encode_execution(z3::context& ctx, const Model& model, bool record_ticks) {
   if (const std::uint64_t size = execution_size_estimate(model); size > kMaxPaperSize)
     throw TooLargeError("the tree's tick would be a circuit of about " + std::to_string(size) +
                         " terms, more than " + std::to_string(kMaxPaperSize) + " (the limit)");
-  ExecutionEncoding e{z3::expr_vector(ctx), z3::expr_vector(ctx), z3::expr_vector(ctx), ctx.bool_val(false)};
+  ExecutionEncoding e{z3::expr_vector(ctx), z3::expr_vector(ctx), z3::expr_vector(ctx), ctx.bool_val(false), {},
+                      ctx.bool_val(false), {}};
+  if (record_ticks) e.ticks.resize(model.nodes.size());
   Circuit circuit(ctx, model, e);
   const z3::expr ok = circuit.tick(0, ctx.bool_val(true));
   e.target = Circuit::both(ok, circuit.final_holds(model.goal));
+  if (record_ticks) {
+    e.root = ok;
+    for (Lit l : model.goal) e.final_goal.push_back(circuit.final_holds({l}));
+  }
   return e;
 }
 

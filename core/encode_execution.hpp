@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <z3++.h>
 
@@ -12,16 +13,27 @@
 
 namespace cbt {
 
+// One tick of a node in the circuit (repeat and retry tick their child several times).
+struct NodeTick {
+  z3::expr ticked;  // the node is ticked here
+  z3::expr result;  // its result, were it ticked
+};
+
 struct ExecutionEncoding {
   z3::expr_vector initial;      // the time-0 variable of each condition, by CondId
   z3::expr_vector defined;      // every intermediate variable
   z3::expr_vector definitions;  // defined[i] == its term, one per intermediate variable
   z3::expr target;              // the root's success and the goal in the final state
+  // Only with encode_execution(..., true): every tick of each node, by NodeId; the root's
+  // result (else false); each goal literal in the final state.
+  std::vector<std::vector<NodeTick>> ticks;
+  z3::expr root;
+  std::vector<z3::expr> final_goal;
 };
 
 // Requires: check(model, Semantics::execution) is empty. Throws TooLargeError when
 // execution_size_estimate() passes kMaxPaperSize.
-ExecutionEncoding encode_execution(z3::context& ctx, const Model& model);
+ExecutionEncoding encode_execution(z3::context& ctx, const Model& model, bool record_ticks = false);
 
 // An upper bound on the circuit's size (variables plus literal occurrences), computed without
 // building it, saturating at UINT64_MAX: what encode_smtlib() and the qe engine refuse by.

@@ -58,6 +58,19 @@ std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& model, const Deadl
 std::vector<Cube> eliminate_qe_execution(z3::context& ctx, const Model& model, const Deadline& deadline,
                                          std::uint64_t max_cubes, Stats& stats);
 
+// solve.cpp: runs work() on the workspace's context under a Watchdog for the deadline. After an
+// interrupt or an exception the context is discarded (a pending interrupt or a failed pop could
+// break the next use); else the workspace counts the variables work() says it encoded.
+void watched(Workspace& workspace, const Deadline& deadline, const std::function<std::uint64_t(z3::context&)>& work);
+
+// solve.cpp: runs `work` and says how it ended: the status it returns (having set `message`
+// unless it is solved), or timeout when a TimeoutError (or a Z3 exception once the deadline
+// has passed: an interrupt) stopped it, too_large for a TooLargeError, with their messages
+// (`budget_ms` names the budget). Another Z3 exception is a bug of cbtreq, thrown on as
+// std::runtime_error.
+Status guarded(const std::function<Status()>& work, const Deadline& deadline, std::uint64_t budget_ms,
+               std::string& message);
+
 // minimize.cpp: expands every cube to a prime implicant of R | DC (R = the disjunction of
 // `cubes`, DC that of `dont_care`), drops duplicates and cubes covered by the others and DC
 // (core/minimize.hpp: the two phases): a cover that agrees with R outside DC. The result is

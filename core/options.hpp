@@ -29,6 +29,7 @@ struct Options {
   std::uint64_t max_cubes = 10'000;   // most cubes an engine may find before minimization
   std::uint64_t max_witnesses = 100;  // most runs a state check or an explanation lists (core/state_check.hpp)
   bool explain = false;               // with each cube of R, the runs that serve it
+  bool diagnose = false;              // with R, the findings about the tree (core/diagnose.hpp)
   // allsat only: per-node summaries (a node's own summary capped at 4,096 pairs, or this if
   // lower) and the backward walk are tried first, and given up for enumeration as soon as a
   // set of the walk holds more rows than this; 0 means enumeration alone. Not on the wire:

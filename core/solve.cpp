@@ -134,21 +134,12 @@ std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspa
       return std::move(*cubes);
   }
   stats.path = options.engine == Engine::qe ? Path::elimination : Path::enumeration;
-  z3::context& ctx = workspace.context();
-  Watchdog watchdog(ctx, deadline);
-  try {
-    std::vector<Cube> cubes = solver_cubes(model, options, workspace, deadline, stats);
-    watchdog.stop();
-    if (watchdog.fired())
-      workspace.discard();
-    else
-      workspace.used(stats.encoding_variables);
-    return cubes;
-  } catch (...) {
-    watchdog.stop();
-    workspace.discard();  // a pending interrupt or a failed pop could break the next solve
-    throw;
-  }
+  std::vector<Cube> cubes;
+  watched(workspace, deadline, [&](z3::context&) {
+    cubes = solver_cubes(model, options, workspace, deadline, stats);
+    return stats.encoding_variables;
+  });
+  return cubes;
 }
 
 // The invariants of core/model.hpp: node 0 is the root, children come after their parent
@@ -167,38 +158,63 @@ std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspa
 
 }  // namespace
 
+void watched(Workspace& workspace, const Deadline& deadline, const std::function<std::uint64_t(z3::context&)>& work) {
+  z3::context& ctx = workspace.context();
+  Watchdog watchdog(ctx, deadline);
+  std::uint64_t variables = 0;
+  try {
+    variables = work(ctx);
+  } catch (...) {
+    watchdog.stop();
+    workspace.discard();
+    throw;
+  }
+  watchdog.stop();
+  if (watchdog.fired())
+    workspace.discard();
+  else
+    workspace.used(variables);
+}
+
+Status guarded(const std::function<Status()>& work, const Deadline& deadline, std::uint64_t budget_ms,
+               std::string& message) {
+  try {
+    return work();
+  } catch (const TimeoutError&) {
+  } catch (const TooLargeError& e) {
+    message = e.what();
+    return Status::too_large;
+  } catch (const z3::exception& e) {
+    if (!deadline.expired()) throw std::runtime_error(std::string("Z3: ") + e.msg());
+  }
+  message = budget_message(budget_ms);
+  return Status::timeout;
+}
+
 Result solve(const Model& model, const Options& options, Workspace& workspace) {
   assert(well_formed(model) && check(model, options.semantics).empty() && options.semantics != Semantics::compare);
   Result res;
   Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
   res.horizon = horizon_of(model, options.semantics);
-  try {
-    const std::vector<Cube> dont_care = ruled_out(model);
-    if (allowed_within(dont_care, {}, deadline)) {
-      std::vector<Cube> cubes = find_cubes(model, options, workspace, deadline, res.stats);
-      if (cubes.size() > options.max_cubes) throw too_many_cubes(options.max_cubes);
-      res.stats.cubes_found = cubes.size();
-      Requirements& r = res.requirements;
-      r.dnf = minimize(std::move(cubes), dont_care, deadline, res.stats);
-      r.formula = factor(r.dnf, deadline);
-      r.satisfiable = !r.dnf.empty();
-      r.valid = r.dnf.size() == 1 && r.dnf[0].empty();
-      res.stats.cubes_final = r.dnf.size();
-    } else {
-      res.status = Status::unsatisfiable_assumption;
-      res.message = kUnsatisfiableAssumption;
-    }
-  } catch (const TimeoutError&) {
-    res.status = Status::timeout;
-  } catch (const TooLargeError& e) {
-    res.status = Status::too_large;
-    res.message = e.what();
-  } catch (const z3::exception& e) {
-    if (!deadline.expired()) throw std::runtime_error(std::string("Z3: ") + e.msg());
-    res.status = Status::timeout;
-  }
-  if (res.status == Status::timeout)
-    res.message = budget_message(options.timeout_ms);
+  res.status = guarded(
+      [&] {
+        const std::vector<Cube> dont_care = ruled_out(model);
+        if (!allowed_within(dont_care, {}, deadline)) {
+          res.message = kUnsatisfiableAssumption;
+          return Status::unsatisfiable_assumption;
+        }
+        std::vector<Cube> cubes = find_cubes(model, options, workspace, deadline, res.stats);
+        if (cubes.size() > options.max_cubes) throw too_many_cubes(options.max_cubes);
+        res.stats.cubes_found = cubes.size();
+        Requirements& r = res.requirements;
+        r.dnf = minimize(std::move(cubes), dont_care, deadline, res.stats);
+        r.formula = factor(r.dnf, deadline);
+        r.satisfiable = !r.dnf.empty();
+        r.valid = r.dnf.size() == 1 && r.dnf[0].empty();
+        res.stats.cubes_final = r.dnf.size();
+        return Status::solved;
+      },
+      deadline, options.timeout_ms, res.message);
   if (res.status != Status::solved) res.requirements = {};
   res.stats.time_ms = deadline.elapsed_ms();
   return res;

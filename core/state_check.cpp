@@ -9,6 +9,7 @@
 
 #include "core/assumption.hpp"
 #include "core/core.hpp"
+#include "core/internal.hpp"
 
 namespace cbt {
 namespace {
@@ -112,28 +113,30 @@ Witnesses witnesses(const Model& m, const std::vector<Cube>& dnf, std::uint64_t 
 StandaloneCheck check_state_alone(const Model& m, const Cube& state, const Options& options, Workspace& workspace) {
   StandaloneCheck out;
   const Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
-  try {
-    const std::vector<Cube> dont_care = ruled_out(m);
-    if (!allowed_within(dont_care, {}, deadline)) {
-      out.status = Status::unsatisfiable_assumption;
-      out.message = kUnsatisfiableAssumption;
-    } else if (!allowed_within(dont_care, state, deadline)) {
-      out.check.ruled_out = true;
-    } else if (std::optional<StateCheck> c = check_by_runs(m, state, dont_care, options.max_witnesses, deadline, out.runs)) {
-      out.check = std::move(*c);
-    } else {
-      out.solved_r = true;
-      Options rest = options;
-      rest.timeout_ms = static_cast<std::uint64_t>(std::max(1.0, static_cast<double>(options.timeout_ms) - deadline.elapsed_ms()));
-      Result r = solve(m, rest, workspace);
-      out.status = r.status;
-      out.message = std::move(r.message);
-      if (r.status == Status::solved) out.check = check_state(m, state, r.requirements.dnf, options.max_witnesses, deadline);
-    }
-  } catch (const TimeoutError&) {
-    out.status = Status::timeout;
-    out.message = budget_message(options.timeout_ms);
-  }
+  out.status = guarded(
+      [&] {
+        const std::vector<Cube> dont_care = ruled_out(m);
+        if (!allowed_within(dont_care, {}, deadline)) {
+          out.message = kUnsatisfiableAssumption;
+          return Status::unsatisfiable_assumption;
+        }
+        if (!allowed_within(dont_care, state, deadline)) {
+          out.check.ruled_out = true;
+          return Status::solved;
+        }
+        if (std::optional<StateCheck> c = check_by_runs(m, state, dont_care, options.max_witnesses, deadline, out.runs)) {
+          out.check = std::move(*c);
+          return Status::solved;
+        }
+        out.solved_r = true;
+        Options rest = options;
+        rest.timeout_ms = deadline.left_ms();
+        Result r = solve(m, rest, workspace);
+        out.message = std::move(r.message);
+        if (r.status == Status::solved) out.check = check_state(m, state, r.requirements.dnf, options.max_witnesses, deadline);
+        return r.status;
+      },
+      deadline, options.timeout_ms, out.message);
   out.time_ms = deadline.elapsed_ms();
   return out;
 }

@@ -41,6 +41,7 @@ constexpr const char* kUsage =
     "  check FILE|-     check the document's initial_state alone: what POST /check returns\n"
     "  validate FILE|-  parse and model-check only; print what POST /validate returns\n"
     "  encode FILE|-    print the paper's encoding of a CBT as SMT-LIB2\n"
+    "  lint FILE|-      findings about the tree: dead and unreachable nodes, tests that test nothing\n"
     "  serve [flags]    run the HTTP service (cbtreq serve --help lists the flags)\n"
     "  probe [URL]      exit 0 when URL/readyz answers 200 (container health checks)\n"
     "\n"
@@ -102,6 +103,18 @@ constexpr const char* kProbeUsage =
     "\n"
     "GETs URL/readyz (URL like http://127.0.0.1:8080; by default 127.0.0.1 at the port\n"
     "CBTREQ_PORT names, 8080 without it) and exits 0 when it answers 200, 1 otherwise.\n";
+
+constexpr const char* kLintUsage =
+    "usage: cbtreq lint [--json] [--assume FILE|CLAUSES] [--timeout-ms N] FILE|-\n"
+    "\n"
+    "Reads a CBT document and prints one line per finding about the tree as it executes (the\n"
+    "execution semantics, whatever the document says; README.md, \"Diagnostics\"):\n"
+    "  FILE: POINTER: CODE: REASON\n"
+    "with CODE one of unused-action, unused-condition, unreachable-child, dead-node,\n"
+    "always-fails, always-succeeds, goal-unreachable; --json prints {\"diagnostics\": [...]} instead.\n"
+    "\n"
+    "exit codes: 0 no findings, 1 findings, 2 invalid input or usage, 3 time budget ran out,\n"
+    "4 internal error\n";
 
 constexpr const char* kEncodeUsage =
     "usage: cbtreq encode FILE|-\n"
@@ -168,6 +181,29 @@ int emit(const Reply& r) {
   return exit_code(r);
 }
 
+// cbtreq lint's output: the reply's findings one per line (or its JSON), or the problem as
+// emit() gives it. Exit 0 without findings, 1 with some; a problem's code, 4 for an internal one.
+int emit_findings(const Reply& r, const std::string& file, bool json) {
+  if (r.status != 200) {
+    const int code = emit(r);
+    return code == 1 ? 4 : code;
+  }
+  if (json) {
+    std::cout << r.body;
+  } else {
+    const nlohmann::json doc = nlohmann::json::parse(r.body);
+    for (const auto& f : doc["diagnostics"])
+      std::cout << file << ": " << f["pointer"].get<std::string>() << ": " << f["code"].get<std::string>() << ": "
+                << f["reason"].get<std::string>() << "\n";
+  }
+  std::cout << std::flush;
+  if (!std::cout) {
+    std::cerr << "cbtreq: cannot write the output: " << std::strerror(errno ? errno : EIO) << "\n";
+    return 4;
+  }
+  return r.cubes > 0 ? 1 : 0;
+}
+
 std::string version_text() {
   return "cbtreq " + std::string(api::version()) + " (commit " + std::string(api::git_commit()) + ", Z3 " +
          Z3_get_full_version() + ")\n";
@@ -220,7 +256,12 @@ std::string with_fields(const std::string& body, const std::vector<std::pair<std
 // A flag's value follows it or an '=' (--engine qe, --engine=qe), as for serve.
 int run_document_command(const std::string& command, const std::vector<std::string>& args) {
   const bool solve = command == "solve" || command == "check";
-  const std::string usage = solve ? solve_usage(command) : command == "validate" ? kValidateUsage : kEncodeUsage;
+  const bool lint = command == "lint";
+  const std::string usage = solve                   ? solve_usage(command)
+                            : lint                  ? kLintUsage
+                            : command == "validate" ? kValidateUsage
+                                                    : kEncodeUsage;
+  bool json = false;
   Overrides o;
   std::vector<std::pair<std::string, nlohmann::ordered_json>> fields;
   std::string file;
@@ -235,12 +276,16 @@ int run_document_command(const std::string& command, const std::vector<std::stri
       file = a;
       continue;
     }
+    if (lint && a == "--json") {
+      json = true;
+      continue;
+    }
     const std::size_t eq = a.find('=');
     const std::string flag = a.substr(0, eq);
     const api::OptionSpec* spec = nullptr;
     for (const api::OptionSpec& s : api::option_specs())
-      if (solve && s.flag() == flag) spec = &s;
-    const bool field = solve && (flag == "--state" || flag == "--assume");
+      if ((solve || (lint && s.name == "timeout_ms")) && s.flag() == flag) spec = &s;
+    const bool field = (solve && flag == "--state") || ((solve || lint) && flag == "--assume");
     if (!spec && !field) return usage_error("unknown option " + flag, command);
     const bool bare = eq == std::string::npos && (i + 1 == args.size() || (args[i + 1] != "true" && args[i + 1] != "false"));
     if (spec && spec->kind == api::OptionSpec::Kind::flag && bare) {
@@ -280,6 +325,7 @@ int run_document_command(const std::string& command, const std::vector<std::stri
   if (in.refused) return emit(*in.refused);
   if (command == "solve") return emit(handle_requirements(with_fields(in.body, fields), limits, o));
   if (command == "check") return emit(handle_check(with_fields(in.body, fields), limits, o));
+  if (lint) return emit_findings(handle_lint(with_fields(in.body, fields), limits, o), file, json);
   return emit(command == "validate" ? handle_validate(in.body, limits) : handle_encode(in.body, limits));
 }
 
@@ -331,7 +377,7 @@ int run_cli(int argc, char** argv) {
       std::cout << version_text();
       return 0;
     }
-    if (command == "solve" || command == "check" || command == "validate" || command == "encode")
+    if (command == "solve" || command == "check" || command == "lint" || command == "validate" || command == "encode")
       return run_document_command(command, std::move(args));
     if (command == "serve") return run_serve(args);
     if (command == "probe") return run_probe(args);

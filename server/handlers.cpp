@@ -1,6 +1,7 @@
 #include "server/handlers.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "api/response.hpp"
 #include "core/deadline.hpp"
@@ -86,6 +87,13 @@ Reply solve_reply(const api::Request& req, Workspace& workspace) {
     }
   } catch (const TimeoutError&) {
     return unsolved_reply(req, Status::timeout, "the runs to show did not end within the time budget");
+  }
+  if (req.options.diagnose) {
+    Options rest = req.options;
+    rest.timeout_ms = deadline.left_ms();
+    const Diagnosis d = diagnose(req.model, rest, workspace);
+    if (d.status != Status::solved) return unsolved_reply(req, d.status, d.message);
+    doc["diagnostics"] = api::render_diagnostics(req, d.findings);
   }
   return {200,
           "application/json",
@@ -173,15 +181,25 @@ Prepared prepare_check(std::string_view body, const api::Limits& limits, const O
   return p;
 }
 
+// The request's options with timeout_ms what is left of its budget since it arrived; none
+// when it is spent.
+std::optional<Options> options_left(const Prepared& p) {
+  const auto left = remaining_ms(p.request.options.timeout_ms, p.received);
+  if (!left) return std::nullopt;
+  Options o = p.request.options;
+  o.timeout_ms = *left;
+  return o;
+}
+
+// A 504 naming the budget the request asked for.
+Reply timeout_reply(const api::Request& req) { return problem_reply(api::timeout(budget_message(req.options.timeout_ms))); }
+
 Reply check(Prepared& p, Workspace& workspace) try {
-  api::Request& req = p.request;
-  const std::uint64_t budget = req.options.timeout_ms;
-  const auto left = remaining_ms(budget, p.received);
-  if (!left) return problem_reply(api::timeout(budget_message(budget)));
-  Options options = req.options;
-  options.timeout_ms = *left;
-  const StandaloneCheck c = check_state_alone(req.model, *req.initial_state, options, workspace);
-  if (c.status == Status::timeout) return problem_reply(api::timeout(budget_message(budget)));
+  const api::Request& req = p.request;
+  const std::optional<Options> options = options_left(p);
+  if (!options) return timeout_reply(req);
+  const StandaloneCheck c = check_state_alone(req.model, *req.initial_state, *options, workspace);
+  if (c.status == Status::timeout) return timeout_reply(req);
   if (c.status != Status::solved) return unsolved_reply(req, c.status, c.message);
   if (c.check.ruled_out) return ruled_out_reply();
   return {200, "application/json", api::render_standalone_check(req, c).dump(2) + "\n", {}, -1, {}, {}};
@@ -194,6 +212,30 @@ Reply handle_check(std::string_view body, const api::Limits& limits, const Overr
   if (p.answer) return std::move(*p.answer);
   Workspace workspace;
   return check(p, workspace);
+}
+
+Reply lint(Prepared& p, Workspace& workspace) try {
+  const api::Request& req = p.request;
+  const std::optional<Options> options = options_left(p);
+  if (!options) return timeout_reply(req);
+  const Diagnosis d = diagnose(req.model, *options, workspace);
+  if (d.status == Status::timeout) return timeout_reply(req);
+  if (d.status != Status::solved) return unsolved_reply(req, d.status, d.message);
+  nlohmann::ordered_json doc;
+  doc["diagnostics"] = api::render_diagnostics(req, d.findings);
+  doc["semantics"] = std::string(to_string(req.options.semantics));
+  doc["stats"] = {{"time_ms", std::round(d.time_ms * 1000) / 1000}};
+  return {200, "application/json", doc.dump(2) + "\n", {}, static_cast<std::int64_t>(d.findings.size()), {}, {}};
+} catch (const std::exception& e) {
+  return problem_reply(api::internal_error(e.what()));
+}
+
+Reply handle_lint(std::string_view body, const api::Limits& limits, Overrides o) {
+  o.set("semantics", "execution");
+  Prepared p = parsed(body, limits, o, Clock::now());
+  if (p.answer) return std::move(*p.answer);
+  Workspace workspace;
+  return lint(p, workspace);
 }
 
 Prepared prepare_encode(std::string_view body, const api::Limits& limits, Clock::time_point received) {

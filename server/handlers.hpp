@@ -61,6 +61,12 @@ Prepared prepare_check(std::string_view body, const api::Limits& limits, const O
 Reply check(Prepared& p, Workspace& workspace);
 Reply handle_check(std::string_view body, const api::Limits& limits, const Overrides& o = {});
 
+// cbtreq lint: the findings about the tree alone (core/diagnose.hpp) under the execution
+// semantics, whatever the document says: {"diagnostics", "semantics", "stats"}; `cubes` of the
+// reply is the number of findings.
+Reply lint(Prepared& p, Workspace& workspace);
+Reply handle_lint(std::string_view body, const api::Limits& limits, Overrides o = {});
+
 // The most bytes /encode writes; a larger script is refused (422) with its estimated size.
 inline constexpr std::size_t kMaxEncodeBytes = 64u << 20;
 

@@ -22,6 +22,7 @@ add_executable(cbtreq_tests
   tautology_test.cpp
   state_check_test.cpp
   assumption_test.cpp
+  diagnose_test.cpp
   tick_test.cpp
   walk_test.cpp
   cli_test.cpp

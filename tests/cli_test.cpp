@@ -288,6 +288,24 @@ TEST(Cli, StateAssumeAndExplainFlagsSetTheDocumentsFields) {
   EXPECT_EQ(run(kBin + " check " + door).exit_code, 2);  // no state to check
 }
 
+TEST(Cli, LintPrintsOneLinePerFindingAndExitsOneWithFindings) {
+  const std::string door = (kExamples / "door.json").string();
+  Outcome r = run(kBin + " lint " + door);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_EQ(r.out, door + ": /actions/SmashDoor: unused-action: action 'SmashDoor' is defined but no node uses it\n");
+  r = run(kBin + " lint --json - < " + door);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["diagnostics"][0]["code"], "unused-action") << r.out;
+  r = run(kBin + " lint " + (kExamples / "paper.json").string());
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.out, "");
+  r = run(kBin + " lint --assume 'HasKey; !HasKey' " + door);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("Unsatisfiable assumption"), std::string::npos) << r.err;
+  EXPECT_EQ(run(kBin + " lint --engine qe " + door).exit_code, 2);  // not a flag of lint
+  EXPECT_NE(run(kBin + " lint --help").out.find("exit codes: 0 no findings, 1 findings"), std::string::npos);
+}
+
 // A flag's semantics is the one the model checks see: decorators under --semantics plans are
 // refused (they used to pass the checks of the document's execution semantics and reach the
 // plans engines).
