@@ -9,6 +9,7 @@
 
 #include "bench/generators.hpp"
 #include "core/core.hpp"
+#include "core/diagnose.hpp"
 
 namespace {
 
@@ -105,7 +106,21 @@ void check_alone(benchmark::State& state) {
                  (c.check.holds ? "holds" : "fails"));
 }
 
+// The findings about the tree alone (cbtreq lint's work), on the workspace a server thread keeps.
+void diagnostics(benchmark::State& state) {
+  const Model m = family(static_cast<int>(state.range(0)));
+  Workspace ws;
+  Diagnosis d;
+  for (auto _ : state) {
+    d = diagnose(m, execution(), ws);
+    benchmark::DoNotOptimize(d);
+  }
+  state.SetLabel(std::string(family_name(static_cast<int>(state.range(0)))) + ", " + std::to_string(d.findings.size()) +
+                 " findings" + (d.status == Status::solved ? "" : ", not solved: " + d.message));
+}
+
 BENCHMARK(answer)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(diagnostics)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 BENCHMARK(check_alone)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1}})->Args({5, 2})->Unit(benchmark::kMicrosecond);
 BENCHMARK(answer_with_witnesses)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(answer_with_check)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);

@@ -63,6 +63,8 @@ class Questions {
       : ctx_(ctx),
         m_(m),
         deadline_(deadline),
+        seen_{std::vector<bool>(m.nodes.size()), std::vector<bool>(m.nodes.size()), std::vector<bool>(m.nodes.size()),
+              std::vector<bool>(m.nodes.size())},
         e_(encode_execution(ctx, m, true)),
         s_(boolean_solver(ctx)),
         target_(name(e_.target)) {
@@ -79,32 +81,26 @@ class Questions {
     std::vector<NodeId> parent(m_.nodes.size(), 0);
     for (NodeId id = 0; id < m_.nodes.size(); ++id)
       for (NodeId c : m_.nodes[id].children) parent[c] = id;
+    sat({target_});  // a successful run, when there is one, answers for every node it ticks
     for (NodeId id = 1; id < m_.nodes.size(); ++id) {  // the root's fate is the goal's finding
       if (flagged[parent[id]]) {
         flagged[id] = true;
         continue;
       }
       deadline_.throw_if_expired();
-      z3::expr_vector ticked(ctx_), won(ctx_), lost(ctx_);
-      for (const NodeTick& t : e_.ticks[id]) {
-        ticked.push_back(t.ticked);
-        won.push_back(t.ticked && t.result);
-        lost.push_back(t.ticked && !t.result);
-      }
-      const z3::expr is_ticked = name(disjunction(ctx_, ticked));
-      if (!sat({is_ticked})) {
+      if (!seen_.ticked[id] && !sat({ticks_where(id, Outcome::any)})) {
         flagged[id] = true;
         out.push_back({Finding::Code::unreachable_child, id, 0, unreachable_reason(m_.nodes[parent[id]].type)});
         continue;
       }
-      if (!sat({is_ticked, target_})) {
+      if (!seen_.in_success[id] && !sat({ticks_where(id, Outcome::any), target_})) {
         flagged[id] = true;
         out.push_back({Finding::Code::dead_node, id, 0,
                        std::string("no run that succeeds") + (m_.goal.empty() ? "" : " and reaches the goal") +
                            " ticks it (nor anything below it)"});
         continue;
       }
-      leaf(id, disjunction(ctx_, won), disjunction(ctx_, lost), out);
+      leaf(id, out);
     }
   }
 
@@ -139,16 +135,40 @@ class Questions {
   // A condition whose test is the same wherever the tick reaches it, an action whose
   // precondition is false wherever it does (one that always holds is what a well-built tree
   // ensures, not a finding).
-  void leaf(NodeId id, const z3::expr& won, const z3::expr& lost, std::vector<Finding>& out) {
+  void leaf(NodeId id, std::vector<Finding>& out) {
     const Node& n = m_.nodes[id];
     const bool condition = n.type == NodeType::condition;
     if (!condition && (n.type != NodeType::action || m_.actions[n.action].pre.empty())) return;
     const std::string what =
         condition ? quoted(literal_name(m_, n.lit)) : "the precondition of " + quoted(m_.actions[n.action].name);
-    if (condition && !sat({name(lost)}))
+    if (condition && !seen_.lost[id] && !sat({ticks_where(id, Outcome::failure)}))
       out.push_back({Finding::Code::always_succeeds, id, 0, what + " holds in every allowed state that ticks it: the test tests nothing"});
-    else if (!sat({name(won)}))
+    else if (!seen_.won[id] && !sat({ticks_where(id, Outcome::success)}))
       out.push_back({Finding::Code::always_fails, id, 0, what + " is false in every allowed state that ticks it"});
+  }
+
+  enum class Outcome { any, success, failure };
+  // A variable true when some tick of node `id` happens (with that outcome).
+  z3::expr ticks_where(NodeId id, Outcome outcome) {
+    z3::expr_vector some(ctx_);
+    for (const NodeTick& t : e_.ticks[id])
+      some.push_back(outcome == Outcome::any ? t.ticked : t.ticked && (outcome == Outcome::success ? t.result : !t.result));
+    return name(disjunction(ctx_, some));
+  }
+
+  // What the run from a model's initial state shows, to spare the questions it answers.
+  void learn(const z3::model& model) {
+    Cube full;
+    for (CondId c = 0; c < m_.conditions.size(); ++c)
+      full.push_back({c, model.eval(e_.initial[static_cast<int>(c)], true).is_true()});
+    for_each_run(m_, full, deadline_, [&](TracedRun&& run) {
+      for (const TickStep& step : run.trace) {
+        seen_.ticked[step.node] = true;
+        seen_.in_success[step.node] = seen_.in_success[step.node] || run.success;
+        (step.success ? seen_.won : seen_.lost)[step.node] = true;
+      }
+      return false;
+    });
   }
 
   // A variable equal to `term`, to assume in a check.
@@ -161,13 +181,20 @@ class Questions {
   bool sat(std::initializer_list<z3::expr> assumed) {
     z3::expr_vector v(ctx_);
     for (const z3::expr& a : assumed) v.push_back(a);
-    return checked(s_.check(v), s_, deadline_) == z3::sat;
+    if (checked(s_.check(v), s_, deadline_) != z3::sat) return false;
+    learn(s_.get_model());
+    return true;
   }
 
   z3::context& ctx_;
   const Model& m_;
   const Deadline& deadline_;
   unsigned names_ = 0;  // before target_, which is named first
+  // What the runs of the models found so far showed, by node: ticked, by a run that succeeded,
+  // with each result.
+  struct Seen {
+    std::vector<bool> ticked, in_success, won, lost;
+  } seen_;
   ExecutionEncoding e_;
   z3::solver s_;
   z3::expr target_;
