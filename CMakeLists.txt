@@ -68,6 +68,7 @@ add_library(cbtcore STATIC
   core/state_check.cpp
   core/assumption.cpp
   core/diagnose.cpp
+  core/plan_witness.cpp
   core/smtlib.cpp
   core/enumerate.cpp
   core/engine_allsat.cpp

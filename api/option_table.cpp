@@ -67,7 +67,7 @@ const std::vector<OptionSpec>& option_specs() {
        [](const Options& o) { return std::to_string(o.max_witnesses); }},
       {"explain",
        OptionSpec::Kind::flag,
-       "with each cube of R, the runs that serve it (execution semantics)",
+       "with each cube of R, the plans or runs that serve it",
        {"true", "false"},
        set_flag<&Options::explain>,
        nullptr,

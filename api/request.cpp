@@ -81,9 +81,9 @@ class Finisher {
     if (req.initial_state && req.options.semantics != Semantics::execution)
       return {std::nullopt, not_implemented("\"initial_state\" is checked under \"semantics\": \"execution\" only: "
                                             "the check of a state against the plans semantics is not built yet")};
-    if (req.options.explain && req.options.semantics != Semantics::execution)
-      return {std::nullopt, not_implemented("\"explain\" is answered under \"semantics\": \"execution\" only: "
-                                            "the plans semantics' witnesses (plans) are not built yet")};
+    if (req.options.explain && req.options.semantics == Semantics::compare)
+      return {std::nullopt, not_implemented("\"explain\" is answered under \"semantics\": \"plans\" or \"execution\", "
+                                            "not under \"compare\"")};
     if (req.options.diagnose && req.options.semantics != Semantics::execution)
       return {std::nullopt, not_implemented("\"diagnose\" is answered under \"semantics\": \"execution\" only: "
                                             "the findings about plans are not built yet")};

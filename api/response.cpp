@@ -206,6 +206,43 @@ nlohmann::ordered_json render_diagnostics(const Request& req, const std::vector<
   return out;
 }
 
+nlohmann::ordered_json render_plan_witnesses(const Request& req, const PlanWitnesses& w) {
+  const Model& m = req.model;
+  const std::vector<std::string> pointers = node_pointers(m);
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const std::vector<PlanWitness>& plans : w.plans) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const PlanWitness& p : plans) {
+      nlohmann::ordered_json steps = nlohmann::ordered_json::array();
+      for (const std::vector<NodeId>& step : p.steps) {
+        if (step.empty()) {
+          steps.push_back({{"noop", true}});
+          continue;
+        }
+        nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
+        for (NodeId id : step) {
+          nlohmann::ordered_json n;
+          n["pointer"] = pointers[id];
+          if (!req.node_names[id].empty()) n["name"] = req.node_names[id];
+          const Node& node = m.nodes[id];
+          n["type"] = std::string(to_string(node.type));
+          if (node.type == NodeType::action)
+            n["action"] = m.actions[node.action].name;
+          else
+            n["condition"] = render_literal(node.lit, m);
+          nodes.push_back(std::move(n));
+        }
+        steps.push_back({{"nodes", std::move(nodes)}});
+      }
+      nlohmann::ordered_json states = nlohmann::ordered_json::array();
+      for (Lit l : p.states) states.push_back(render_literal(l, m));
+      list.push_back({{"states", std::move(states)}, {"plan", std::move(steps)}});
+    }
+    out.push_back(std::move(list));
+  }
+  return out;
+}
+
 nlohmann::ordered_json render_standalone_check(const Request& req, const StandaloneCheck& c) {
   nlohmann::ordered_json out;
   out["check"] = render_check(req, c.check);

@@ -10,6 +10,7 @@
 #include "api/request.hpp"
 #include "core/compare.hpp"
 #include "core/diagnose.hpp"
+#include "core/plan_witness.hpp"
 #include "core/state_check.hpp"
 
 namespace cbt::api {
@@ -37,6 +38,10 @@ nlohmann::ordered_json render_check(const Request& request, const StateCheck& ch
 // The "diagnostics" array (README.md, "Diagnostics"): each finding with its JSON pointer, the
 // node's name when it has one, its code and reason.
 nlohmann::ordered_json render_diagnostics(const Request& request, const std::vector<Finding>& findings);
+
+// The "witnesses" array under the plans semantics: element i lists the plans of the DNF's cube
+// i, each {"states", "plan"}: its steps, a NoOp or the leaves executed there.
+nlohmann::ordered_json render_plan_witnesses(const Request& request, const PlanWitnesses& witnesses);
 
 // The answer of POST /check: the check, the conditions, and how it was decided.
 nlohmann::ordered_json render_standalone_check(const Request& request, const StandaloneCheck& check);

@@ -52,6 +52,9 @@ class Encoding {
   z3::expr slot_var(std::uint32_t t, std::size_t k) const { return slot_var_[t][static_cast<int>(k)]; }
 
   bool full_state() const { return full_state_; }  // every condition has a variable per step
+  // Compact form only: by NodeId, the term saying the node is part of the chosen plan.
+  const std::vector<z3::expr>& selected() const { return selected_; }
+  void set_selected(std::vector<z3::expr> selected) { selected_ = std::move(selected); }
   const std::deque<Family>& families() const { return families_; }
   std::size_t num_assertions() const;
   std::size_t num_variables() const { return num_variables_; }
@@ -76,6 +79,7 @@ class Encoding {
   std::vector<z3::expr_vector> version_;            // per condition, aligned with since_
   std::deque<Family> families_;                     // deque: family() hands out references that must stay valid
   std::vector<z3::expr> declared_;
+  std::vector<z3::expr> selected_;
   std::size_t num_variables_ = 0;
   bool full_state_ = false;
 };

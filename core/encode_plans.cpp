@@ -124,6 +124,7 @@ void encode_plans_selectors(Encoding& e) {
   for (const auto& [key, why] : puts) slots[key.first].push_back(key.second);  // sorted by map order
   for (std::uint32_t t = 0; t < e.horizon(); ++t) e.add_slots(t, std::move(slots[t]));
   for (const auto& [key, why] : puts) fam.terms.push_back(e.action(key.second, key.first) == disjunction(e.ctx(), why));
+  e.set_selected(std::move(sel));
 }
 
 }  // namespace cbt

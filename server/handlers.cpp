@@ -75,7 +75,11 @@ Reply solve_reply(const api::Request& req, Workspace& workspace) {
   const Deadline deadline{std::chrono::milliseconds(std::max<std::int64_t>(left, 1))};
   const std::vector<Cube>& dnf = res.requirements.dnf;
   try {
-    if (req.options.explain) {
+    if (req.options.explain && req.options.semantics == Semantics::plans) {
+      const PlanWitnesses w = plan_witnesses(req.model, dnf, req.options.max_witnesses, deadline, workspace);
+      doc["witnesses"] = api::render_plan_witnesses(req, w);
+      doc["witnesses_left_out"] = w.cubes_left_out;
+    } else if (req.options.explain) {
       const Witnesses w = witnesses(req.model, dnf, req.options.max_witnesses, deadline);
       doc["witnesses"] = api::render_witnesses(req, w);
       doc["witnesses_left_out"] = w.cubes_left_out;

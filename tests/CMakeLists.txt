@@ -23,6 +23,7 @@ add_executable(cbtreq_tests
   state_check_test.cpp
   assumption_test.cpp
   diagnose_test.cpp
+  plan_witness_test.cpp
   tick_test.cpp
   walk_test.cpp
   cli_test.cpp

@@ -493,13 +493,14 @@ TEST(Request, InitialStateIsReadAsACubeOverTheDocumentsConditions) {
   EXPECT_NE(plans.detail.find("\"semantics\": \"execution\" only"), std::string::npos) << plans.detail;
 }
 
-TEST(Request, ExplainIsABooleanOfTheExecutionSemantics) {
+TEST(Request, ExplainIsABooleanOfPlansOrExecution) {
   EXPECT_TRUE(parse_ok("{" + kTree + R"(, "options": {"semantics": "execution", "explain": true}})").options.explain);
+  EXPECT_TRUE(parse_ok("{" + kTree + R"(, "options": {"explain": true}})").options.explain);
   expect_error("{" + kTree + R"(, "options": {"semantics": "execution", "explain": "yes"}})", 400, "/options/explain",
                "explain must be true or false");
-  api::Problem plans = parse_fail("{" + kTree + R"(, "options": {"explain": true}})");
-  EXPECT_EQ(plans.status, 501);
-  EXPECT_NE(plans.detail.find("\"explain\""), std::string::npos) << plans.detail;
+  api::Problem compare = parse_fail("{" + kTree + R"(, "options": {"semantics": "compare", "explain": true}})");
+  EXPECT_EQ(compare.status, 501);
+  EXPECT_NE(compare.detail.find("\"explain\""), std::string::npos) << compare.detail;
 }
 
 // The check's answer depends on the state, max_witnesses and the node names it shows.

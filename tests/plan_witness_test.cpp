@@ -1,0 +1,149 @@
+// The plans that explain each cube of R under the plans semantics (core/plan_witness.hpp),
+// held against the tests' own reading of the paper: every plan is a plan of the tree (one child
+// at each fallback it reaches, every child of a sequence or parallel, each leaf at its step),
+// runs from every state of its `states` to the goal, and the plans of a cube cover its allowed
+// states.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "bench/generators.hpp"
+#include "core/plan_witness.hpp"
+#include "server/handlers.hpp"
+#include "tests/support.hpp"
+
+namespace cbt {
+namespace {
+
+using test::in;
+
+// Whether the leaves `chosen` are one plan of the subtree at `id`.
+bool is_plan(const Model& m, NodeId id, const std::vector<bool>& chosen) {
+  const Node& n = m.nodes[id];
+  if (n.type == NodeType::action || n.type == NodeType::condition) return chosen[id];
+  if (n.type != NodeType::fallback)
+    return std::all_of(n.children.begin(), n.children.end(), [&](NodeId c) { return is_plan(m, c, chosen); });
+  std::vector<bool> any(m.nodes.size(), false);  // some chosen leaf below
+  for (NodeId i = static_cast<NodeId>(m.nodes.size()); i-- > id;) {
+    any[i] = chosen[i];
+    for (NodeId c : m.nodes[i].children) any[i] = any[i] || any[c];
+  }
+  std::size_t runs = 0;
+  for (NodeId c : n.children) {
+    if (!any[c]) continue;
+    ++runs;
+    if (!is_plan(m, c, chosen)) return false;
+  }
+  return runs == 1;
+}
+
+// Runs the plan's steps from state s: every leaf's precondition (a condition's literal) holds at
+// its step before any effect of that step, and the goal at the end.
+bool runs_from(const Model& m, const PlanWitness& w, std::uint64_t s) {
+  auto holds = [&](Lit l) { return bool((s >> l.cond) & 1) == l.positive; };
+  for (const std::vector<NodeId>& step : w.steps) {
+    for (NodeId leaf : step) {
+      const Node& n = m.nodes[leaf];
+      if (n.type == NodeType::condition && !holds(n.lit)) return false;
+      if (n.type == NodeType::action && !std::all_of(m.actions[n.action].pre.begin(), m.actions[n.action].pre.end(), holds))
+        return false;
+    }
+    for (NodeId leaf : step)
+      if (m.nodes[leaf].type == NodeType::action)
+        for (Lit l : m.actions[m.nodes[leaf].action].post) s = l.positive ? (s | (1ull << l.cond)) : (s & ~(1ull << l.cond));
+  }
+  return std::all_of(m.goal.begin(), m.goal.end(), holds);
+}
+
+bool allowed(const Model& m, std::uint64_t s) {
+  return std::all_of(m.assume.begin(), m.assume.end(), [&](const Clause& c) {
+    return std::any_of(c.begin(), c.end(), [&](Lit l) { return bool((s >> l.cond) & 1) == l.positive; });
+  });
+}
+
+TEST(PlanWitnesses, EveryPlanIsOneOfTheTreeAndRunsAndTheyCoverEachCube) {
+  std::mt19937 rng(43);
+  const Deadline deadline{std::chrono::seconds(60)};
+  Options o;
+  o.timeout_ms = 60'000;
+  Workspace workspace;
+  std::size_t plans_seen = 0, several = 0;
+  for (std::uint32_t i = 0; i < 500; ++i) {
+    bench::RandomParams p;
+    p.conditions = 1 + i % 8;
+    p.actions = 1 + i % 5;
+    p.nodes = 1 + (7 * i) % 20;
+    Model m = bench::random_tree(40000 + i, p);
+    if (i % 3 == 0)
+      for (std::size_t k = rng() % 3; k > 0; --k) m.assume.push_back({{static_cast<CondId>(rng() % m.conditions.size()), rng() % 2 == 0}});
+    std::sort(m.assume.begin(), m.assume.end());
+    m.assume.erase(std::unique(m.assume.begin(), m.assume.end()), m.assume.end());
+    const Result res = solve(m, o, workspace);
+    if (res.status == Status::unsatisfiable_assumption) continue;
+    ASSERT_EQ(res.status, Status::solved);
+    const std::vector<Cube>& dnf = res.requirements.dnf;
+    const PlanWitnesses w = plan_witnesses(m, dnf, 100'000, deadline, workspace);
+    ASSERT_EQ(w.plans.size(), dnf.size());
+    const Schedule sched = schedule(m);
+    const std::string what = "tree " + std::to_string(i);
+    for (std::size_t k = 0; k < dnf.size(); ++k) {
+      several += w.plans[k].size() > 1;
+      for (const PlanWitness& plan : w.plans[k]) {
+        ++plans_seen;
+        ASSERT_EQ(plan.steps.size(), sched.horizon) << what;
+        std::vector<bool> chosen(m.nodes.size(), false);
+        for (std::uint32_t t = 0; t < plan.steps.size(); ++t)
+          for (NodeId leaf : plan.steps[t]) {
+            chosen[leaf] = true;
+            EXPECT_EQ(sched.start[leaf], t) << what;
+          }
+        EXPECT_TRUE(is_plan(m, 0, chosen)) << what;
+        EXPECT_TRUE(std::includes(plan.states.begin(), plan.states.end(), dnf[k].begin(), dnf[k].end())) << what;
+      }
+      for (std::uint64_t s = 0; s < (std::uint64_t(1) << m.conditions.size()); ++s) {
+        std::size_t holders = 0;
+        for (const PlanWitness& plan : w.plans[k])
+          if (in(plan.states, s)) {
+            ++holders;
+            EXPECT_TRUE(runs_from(m, plan, s)) << what << " state " << s;
+          }
+        if (in(dnf[k], s) && allowed(m, s)) {
+          EXPECT_GE(holders, 1u) << what << " cube " << k << " state " << s;
+        }
+      }
+    }
+  }
+  EXPECT_GT(plans_seen, 400u);
+  EXPECT_GT(several, 10u);  // cubes that need more than one plan are exercised
+}
+
+TEST(PlanWitnesses, CubesPastTheLimitAreLeftOutWhole) {
+  const Model m = test::model_of(test::fallback_chain_document(3));  // 8 cubes, one plan each
+  Workspace workspace;
+  const std::vector<Cube> dnf = solve(m, Options{}, workspace).requirements.dnf;
+  const Deadline deadline{std::chrono::seconds(60)};
+  const PlanWitnesses w = plan_witnesses(m, dnf, 3, deadline, workspace);
+  EXPECT_EQ(w.plans.size(), 3u);
+  EXPECT_EQ(w.cubes_left_out, 5u);
+}
+
+TEST(PlanWitnesses, TheAnswerShowsStepsNodesAndNoOps) {
+  // Fallback(a?, Sequence(b?, c?)): the plan of a is padded with a NoOp in front.
+  const server::Reply r = server::handle_requirements(R"({"tree": {"type": "fallback", "children": [
+      {"type": "condition", "condition": "a", "name": "a?"},
+      {"type": "sequence", "children": [{"type": "condition", "condition": "b"}, {"type": "condition", "condition": "c"}]}]},
+    "options": {"explain": true}})",
+                                                      {});
+  ASSERT_EQ(r.status, 200) << r.body;
+  const nlohmann::json w = nlohmann::json::parse(r.body)["witnesses"];
+  EXPECT_EQ(w, nlohmann::json::parse(R"([
+    [{"states": ["a"], "plan": [{"noop": true},
+      {"nodes": [{"pointer": "/tree/children/0", "name": "a?", "type": "condition", "condition": "a"}]}]}],
+    [{"states": ["b", "c"], "plan": [
+      {"nodes": [{"pointer": "/tree/children/1/children/0", "type": "condition", "condition": "b"}]},
+      {"nodes": [{"pointer": "/tree/children/1/children/1", "type": "condition", "condition": "c"}]}]}]])"))
+      << w.dump(2);
+}
+
+}  // namespace
+}  // namespace cbt
