@@ -57,11 +57,7 @@ void expect_difference(const Model& m, const Difference& d, const std::vector<bo
 TEST(Compare, EqualsBothSolvesAndTheirExactDifferencesOnRandomTrees) {
   int plans_only = 0, execution_only = 0;
   for (std::uint32_t i = 0; i < 200; ++i) {
-    bench::RandomParams p;
-    p.conditions = 1 + i % 8;
-    p.actions = 1 + i % 5;
-    p.nodes = 1 + (7 * i) % 14;
-    Model m = bench::random_tree(777 + i, p);
+    Model m = test::small_random_tree(777, i, 14);
     ASSERT_TRUE(check(m, Semantics::compare).empty());
     const std::vector<bool> plans = test::simulate(m), ticks = test::simulate_ticks(m);
     for (Engine engine : {Engine::allsat, Engine::qe}) {

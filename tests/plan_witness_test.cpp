@@ -69,11 +69,7 @@ TEST(PlanWitnesses, EveryPlanIsOneOfTheTreeAndRunsAndTheyCoverEachCube) {
   Workspace workspace;
   std::size_t plans_seen = 0, several = 0;
   for (std::uint32_t i = 0; i < 500; ++i) {
-    bench::RandomParams p;
-    p.conditions = 1 + i % 8;
-    p.actions = 1 + i % 5;
-    p.nodes = 1 + (7 * i) % 20;
-    Model m = bench::random_tree(40000 + i, p);
+    Model m = test::small_random_tree(40000, i, 20);
     if (i % 3 == 0)
       for (std::size_t k = rng() % 3; k > 0; --k) m.assume.push_back({{static_cast<CondId>(rng() % m.conditions.size()), rng() % 2 == 0}});
     std::sort(m.assume.begin(), m.assume.end());

@@ -40,17 +40,17 @@ std::string run(const std::string& cmd) {
 }
 
 // The samples, in order: the input, the execution-semantics example, the comparison, the check
-// of a state, the output.
-constexpr std::size_t kSamples = 5;
+// of a state, the plans that explain the paper's example, the output.
+constexpr std::size_t kSamples = 6;
 
 TEST(Readme, TheOutputSampleIsWhatTheInputSampleGives) {
   const std::vector<std::string> samples = json_samples();
   ASSERT_EQ(samples.size(), kSamples)
-      << "README.md has an input sample, the execution example, a comparison, a check and an output sample";
+      << "README.md has an input sample, the execution example, a comparison, a check, plans and an output sample";
   const fs::path input = fs::temp_directory_path() / ("cbtreq-readme-" + std::to_string(::getpid()) + ".json");
   std::ofstream(input) << samples[0];
   auto got = nlohmann::json::parse(run(std::string(CBTREQ_BIN) + " solve " + input.string()));
-  auto want = nlohmann::json::parse(samples[4]);
+  auto want = nlohmann::json::parse(samples[5]);
   fs::remove(input);
   got["stats"].erase("time_ms");
   want["stats"].erase("time_ms");
@@ -85,6 +85,14 @@ TEST(Readme, TheCheckSampleIsWhatTheStateCheckExampleGives) {
   auto got = nlohmann::json::parse(run(std::string(CBTREQ_BIN) + " solve " + CBTREQ_SOURCE_DIR +
                                        "/examples/exec_state_check.json"));
   EXPECT_EQ(got["check"], nlohmann::json::parse(samples[3])["check"]) << got["check"].dump(2);
+}
+
+TEST(Readme, ThePlansSampleIsWhatThePaperExplainExampleGives) {
+  const std::vector<std::string> samples = json_samples();
+  ASSERT_EQ(samples.size(), kSamples);
+  auto got = nlohmann::json::parse(run(std::string(CBTREQ_BIN) + " solve " + CBTREQ_SOURCE_DIR +
+                                       "/examples/paper_explain.json"));
+  EXPECT_EQ(got["witnesses"], nlohmann::json::parse(samples[4])["witnesses"]) << got["witnesses"].dump(2);
 }
 
 }  // namespace

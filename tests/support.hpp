@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "api/request.hpp"
+#include "bench/generators.hpp"
 #include "api/response.hpp"
 #include "core/core.hpp"
 #include "core/internal.hpp"
@@ -283,6 +284,16 @@ inline void expect_replays(const Model& m, const TracedRun& run, std::uint64_t s
       EXPECT_EQ(l, *first_false) << where << " step " << i;
     }
   }
+}
+
+// The i-th small random tree of a test's family (seeds from `first_seed`): 1..8 conditions,
+// 1..5 actions, at most 1..`nodes` nodes, plans-semantics nodes only.
+inline Model small_random_tree(std::uint32_t first_seed, std::uint32_t i, std::size_t nodes) {
+  bench::RandomParams p;
+  p.conditions = 1 + i % 8;
+  p.actions = 1 + i % 5;
+  p.nodes = 1 + (7 * i) % nodes;
+  return bench::random_tree(first_seed + i, p);
 }
 
 inline std::vector<bool> state_of(std::uint64_t s, std::size_t C) {
