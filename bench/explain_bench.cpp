@@ -10,6 +10,7 @@
 #include "bench/generators.hpp"
 #include "core/core.hpp"
 #include "core/diagnose.hpp"
+#include "core/plan_witness.hpp"
 
 namespace {
 
@@ -119,7 +120,36 @@ void diagnostics(benchmark::State& state) {
                  " findings" + (d.status == Status::solved ? "" : ", not solved: " + d.message));
 }
 
+// The plans semantics' answer, and with its witnesses (plans), on the families without
+// decorators.
+void plans_answer(benchmark::State& state) {
+  const Model m = family(static_cast<int>(state.range(0)));
+  Workspace ws;
+  for (auto _ : state) benchmark::DoNotOptimize(solve(m, Options{}, ws));
+  state.SetLabel(family_name(static_cast<int>(state.range(0))));
+}
+
+void plans_answer_with_witnesses(benchmark::State& state) {
+  const Model m = family(static_cast<int>(state.range(0)));
+  Workspace ws;
+  std::size_t plans = 0, left_out = 0, cubes = 0;
+  for (auto _ : state) {
+    const Result r = solve(m, Options{}, ws);
+    const Deadline deadline{std::chrono::seconds(60)};
+    const PlanWitnesses w = plan_witnesses(m, r.requirements.dnf, 100, deadline, ws);
+    plans = 0;
+    for (const auto& list : w.plans) plans += list.size();
+    left_out = w.cubes_left_out;
+    cubes = r.requirements.dnf.size();
+    benchmark::DoNotOptimize(w);
+  }
+  state.SetLabel(std::string(family_name(static_cast<int>(state.range(0)))) + ", " + std::to_string(cubes) +
+                 " cubes, " + std::to_string(plans) + " plans, " + std::to_string(left_out) + " cubes left out");
+}
+
 BENCHMARK(answer)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(plans_answer)->Arg(0)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(plans_answer_with_witnesses)->Arg(0)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(diagnostics)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 BENCHMARK(check_alone)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1}})->Args({5, 2})->Unit(benchmark::kMicrosecond);
 BENCHMARK(answer_with_witnesses)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);

@@ -43,7 +43,7 @@ Model forced_chain(int k) {
 TEST(StateCheck, RunsPartitionTheCubeAndEachReplays) {
   std::mt19937 rng(7);
   const Deadline deadline{std::chrono::seconds(60)};
-  for (std::uint32_t seed = 1; seed <= 300; ++seed) {
+  for (std::uint32_t seed = 1; seed <= 500; ++seed) {
     const Model m = bench::random_tree(seed, small_trees(seed));
     const Cube cube = random_cube(m, rng);
     std::vector<TracedRun> runs;
@@ -69,7 +69,7 @@ TEST(StateCheck, HoldsExactlyWhenEveryCompletionIsInR) {
   Options options;
   options.semantics = Semantics::execution;
   std::size_t held = 0, failed = 0;
-  for (std::uint32_t seed = 1; seed <= 300; ++seed) {
+  for (std::uint32_t seed = 1; seed <= 500; ++seed) {
     const Model m = bench::random_tree(seed, small_trees(seed));
     const std::vector<bool> r = test::simulate_ticks(m);
     const Result res = solve(m, options);
@@ -123,7 +123,7 @@ TEST(Witnesses, EveryCubesRunsPartitionItSucceedAndReplay) {
   Options options;
   options.semantics = Semantics::execution;
   std::size_t runs_seen = 0;
-  for (std::uint32_t seed = 1; seed <= 300; ++seed) {
+  for (std::uint32_t seed = 1; seed <= 500; ++seed) {
     const Model m = bench::random_tree(seed, small_trees(seed));
     const Result res = solve(m, options);
     ASSERT_EQ(res.status, Status::solved);
@@ -179,7 +179,7 @@ TEST(StandaloneCheck, TheRunsAloneGiveTheVerdictOfR) {
   options.semantics = Semantics::execution;
   Workspace workspace;
   std::size_t held = 0, failed = 0;
-  for (std::uint32_t seed = 1; seed <= 300; ++seed) {
+  for (std::uint32_t seed = 1; seed <= 500; ++seed) {
     const Model m = bench::random_tree(seed, small_trees(seed));
     const std::vector<bool> r = test::simulate_ticks(m);
     const Cube state = random_cube(m, rng);
