@@ -1,8 +1,7 @@
 // The plans of a cube Q of R, one at a time: an allowed state of Q that no plan found so far
-// covers (the tautology check's witness, core/assumption.hpp), a plan from it (a model of the
-// compact encoding with the time-0 conditions fixed to that state), and the plan's weakest
-// precondition; Q is covered when the preconditions found, with the ruled-out states, hold it.
-// The plan is read back from the model's selectors: the leaves it chooses, each at its step.
+// covers (the tautology check's witness, core/assumption.hpp), a plan from it (by search, or
+// by the solver where the search gives up), and the plan's weakest precondition; Q is covered
+// when the preconditions found, with the ruled-out states, hold it.
 #include "core/plan_witness.hpp"
 
 #include <algorithm>
@@ -14,6 +13,123 @@
 namespace cbt {
 namespace {
 
+// The steps of the plan that executes `leaves` and the states from which it runs and ends in
+// the goal: the preconditions (a parallel's all before any effect) and goal literals that no
+// earlier step wrote. Throws std::logic_error when `values` is not one of them (a bug).
+PlanWitness witness_of(const Model& m, const Schedule& sched, const std::vector<NodeId>& leaves,
+                       const std::vector<bool>& values) {
+  PlanWitness out;
+  out.steps.resize(sched.horizon);
+  for (NodeId leaf : leaves) out.steps[sched.start[leaf]].push_back(leaf);
+  for (std::vector<NodeId>& step : out.steps) std::sort(step.begin(), step.end());
+  std::vector<std::int8_t> written(m.conditions.size(), -1), needed(m.conditions.size(), -1);
+  auto require = [&](Lit l) {
+    if (written[l.cond] < 0) needed[l.cond] = l.positive;
+  };
+  for (const std::vector<NodeId>& step : out.steps) {
+    for (NodeId leaf : step)
+      for (Lit l : sched.actions[sched.node_action[leaf]].pre) require(l);
+    for (NodeId leaf : step)
+      for (Lit l : sched.actions[sched.node_action[leaf]].post) written[l.cond] = l.positive;
+  }
+  for (Lit l : m.goal) require(l);
+  for (CondId c = 0; c < m.conditions.size(); ++c)
+    if (needed[c] >= 0) out.states.push_back({c, needed[c] == 1});
+  if (!std::all_of(out.states.begin(), out.states.end(), [&](Lit l) { return values[l.cond] == l.positive; }))
+    throw std::logic_error("a plan found from a state does not run from it");
+  return out;
+}
+
+// A plan from a full state by search, no solver: the states each node's plans can end in from
+// a given state (one plan kept per end state), composed along sequences and joined at
+// fallbacks. Gives up (nullopt) past kSearchLeaves leaf executions or kSearchStates end states
+// of one node, where the plans branch too much for a search.
+class PlanSearch {
+ public:
+  static constexpr std::size_t kSearchLeaves = 200'000, kSearchStates = 256;
+  explicit PlanSearch(const Model& m) : m_(m) {}
+
+  std::optional<std::vector<NodeId>> from(const std::vector<bool>& values) {
+    leaves_run_ = 0;
+    try {
+      for (Outcome& o : run(0, {values, {}}))
+        if (std::all_of(m_.goal.begin(), m_.goal.end(), [&](Lit l) { return o.state[l.cond] == l.positive; }))
+          return std::move(o.leaves);
+    } catch (const GiveUp&) {
+      return std::nullopt;
+    }
+    throw std::logic_error("no plan from a state of R");
+  }
+
+ private:
+  struct Outcome {
+    std::vector<bool> state;
+    std::vector<NodeId> leaves;
+  };
+  struct GiveUp {};
+
+  std::vector<Outcome> run(NodeId id, Outcome in) {
+    const Node& n = m_.nodes[id];
+    switch (n.type) {
+      case NodeType::action:
+      case NodeType::condition: return leaves({id}, std::move(in));
+      case NodeType::parallel: return leaves(n.children, std::move(in));
+      case NodeType::fallback: {
+        std::vector<Outcome> out;
+        for (NodeId c : n.children) join(out, run(c, in));
+        return out;
+      }
+      default: {  // a sequence: the decorators are the execution semantics' only
+        std::vector<Outcome> now{std::move(in)};
+        for (NodeId c : n.children) {
+          std::vector<Outcome> next;
+          for (Outcome& o : now) join(next, run(c, std::move(o)));
+          now = std::move(next);
+        }
+        return now;
+      }
+    }
+  }
+
+  // Leaves executed at one step: every precondition before any effect.
+  std::vector<Outcome> leaves(const std::vector<NodeId>& ids, Outcome in) {
+    leaves_run_ += ids.size();
+    if (leaves_run_ > kSearchLeaves) throw GiveUp{};
+    auto holds = [&](Lit l) { return in.state[l.cond] == l.positive; };
+    for (NodeId id : ids) {
+      const Node& n = m_.nodes[id];
+      const bool ok = n.type == NodeType::condition
+                          ? holds(n.lit)
+                          : std::all_of(m_.actions[n.action].pre.begin(), m_.actions[n.action].pre.end(), holds);
+      if (!ok) return {};
+    }
+    for (NodeId id : ids) {
+      const Node& n = m_.nodes[id];
+      if (n.type == NodeType::action)
+        for (Lit l : m_.actions[n.action].post) in.state[l.cond] = l.positive;
+      in.leaves.push_back(id);
+    }
+    std::vector<Outcome> out;
+    out.push_back(std::move(in));
+    return out;
+  }
+
+  // `more` joined to `into`, one outcome per end state.
+  static void join(std::vector<Outcome>& into, std::vector<Outcome> more) {
+    for (Outcome& o : more)
+      if (std::none_of(into.begin(), into.end(), [&](const Outcome& i) { return i.state == o.state; })) {
+        if (into.size() == kSearchStates) throw GiveUp{};
+        into.push_back(std::move(o));
+      }
+  }
+
+  const Model& m_;
+  std::size_t leaves_run_ = 0;
+};
+
+// A plan from a full state by the solver, for when the search gives up: a model of the compact
+// encoding with the time-0 conditions fixed to that state, read back from its selectors (the
+// leaves it chooses).
 class PlanFinder {
  public:
   PlanFinder(z3::context& ctx, const Model& m, const Deadline& deadline)
@@ -24,48 +140,21 @@ class PlanFinder {
 
   std::uint64_t variables() const { return e_.num_variables(); }
 
-  // A plan from the full state `values`, which must be in R.
-  PlanWitness from(const std::vector<bool>& values) {
+  std::vector<NodeId> from(const std::vector<bool>& values) {
     z3::expr_vector fixed(e_.ctx());
     for (CondId c = 0; c < m_.conditions.size(); ++c) fixed.push_back(values[c] ? e_.state(c, 0) : !e_.state(c, 0));
     if (checked(s_.check(fixed), s_, deadline_) != z3::sat) throw std::logic_error("no plan from a state of R");
     const z3::model model = s_.get_model();
-    PlanWitness out;
-    out.steps.resize(e_.horizon());
+    std::vector<NodeId> leaves;
     for (NodeId id = 0; id < m_.nodes.size(); ++id) {
       const NodeType t = m_.nodes[id].type;
       if ((t == NodeType::action || t == NodeType::condition) && model.eval(e_.selected()[id], true).is_true())
-        out.steps[e_.sched().start[id]].push_back(id);
+        leaves.push_back(id);
     }
-    out.states = weakest_precondition(out.steps);
-    if (!std::all_of(out.states.begin(), out.states.end(), [&](Lit l) { return values[l.cond] == l.positive; }))
-      throw std::logic_error("a plan read from a model does not run from the model's state");
-    return out;
+    return leaves;
   }
 
  private:
-
-  // The states from which the plan's steps run and end in the goal: the preconditions (a
-  // parallel's all before any effect) and goal literals that no earlier step wrote.
-  Cube weakest_precondition(const std::vector<std::vector<NodeId>>& steps) const {
-    const std::vector<Action>& actions = e_.sched().actions;
-    std::vector<std::int8_t> written(m_.conditions.size(), -1), needed(m_.conditions.size(), -1);
-    auto require = [&](Lit l) {
-      if (written[l.cond] < 0) needed[l.cond] = l.positive;
-    };
-    for (const std::vector<NodeId>& step : steps) {
-      for (NodeId leaf : step)
-        for (Lit l : actions[e_.sched().node_action[leaf]].pre) require(l);
-      for (NodeId leaf : step)
-        for (Lit l : actions[e_.sched().node_action[leaf]].post) written[l.cond] = l.positive;
-    }
-    for (Lit l : m_.goal) require(l);
-    Cube out;
-    for (CondId c = 0; c < m_.conditions.size(); ++c)
-      if (needed[c] >= 0) out.push_back({c, needed[c] == 1});
-    return out;
-  }
-
   const Model& m_;
   const Deadline& deadline_;
   Encoding e_;
@@ -87,29 +176,39 @@ PlanWitnesses plan_witnesses(const Model& m, const std::vector<Cube>& dnf, std::
                              const Deadline& deadline, Workspace& workspace) {
   PlanWitnesses out;
   const std::vector<Cube> dont_care = ruled_out(m);
-  watched(workspace, deadline, [&](z3::context& ctx) {
-    PlanFinder finder(ctx, m, deadline);
-    std::uint64_t listed = 0;
-    for (const Cube& cube : dnf) {
-      std::vector<PlanWitness> plans;
-      std::vector<Cube> covered;
-      bool fits = true;
-      while (std::optional<std::vector<bool>> state = uncovered_state(m.conditions.size(), covered, dont_care, cube, deadline)) {
-        if (listed + plans.size() == max_plans) {
-          fits = false;
-          break;
-        }
-        PlanWitness w = finder.from(*state);
-        w.states = meet(cube, w.states);
-        covered.push_back(w.states);
-        plans.push_back(std::move(w));
+  const Schedule sched = schedule(m);
+  PlanSearch search(m);
+  std::optional<PlanFinder> finder;  // made when the search first gives up
+  auto plan_from = [&](const std::vector<bool>& values) {
+    if (std::optional<std::vector<NodeId>> leaves = search.from(values)) return witness_of(m, sched, *leaves, values);
+    std::vector<NodeId> leaves;
+    watched(workspace, deadline, [&](z3::context& ctx) {
+      if (!finder) finder.emplace(ctx, m, deadline);
+      leaves = finder->from(values);
+      return finder->variables();
+    });
+    return witness_of(m, sched, leaves, values);
+  };
+  std::uint64_t listed = 0;
+  for (const Cube& cube : dnf) {
+    std::vector<PlanWitness> plans;
+    std::vector<Cube> covered;
+    bool fits = true;
+    while (std::optional<std::vector<bool>> state = uncovered_state(m.conditions.size(), covered, dont_care, cube, deadline)) {
+      if (listed + plans.size() == max_plans) {
+        fits = false;
+        break;
       }
-      if (!fits) break;
-      listed += plans.size();
-      out.plans.push_back(std::move(plans));
+      deadline.throw_if_expired();
+      PlanWitness w = plan_from(*state);
+      w.states = meet(cube, w.states);
+      covered.push_back(w.states);
+      plans.push_back(std::move(w));
     }
-    return finder.variables();
-  });
+    if (!fits) break;
+    listed += plans.size();
+    out.plans.push_back(std::move(plans));
+  }
   out.cubes_left_out = dnf.size() - out.plans.size();
   return out;
 }

@@ -113,6 +113,35 @@ TEST(PlanWitnesses, EveryPlanIsOneOfTheTreeAndRunsAndTheyCoverEachCube) {
   EXPECT_GT(several, 10u);  // cubes that need more than one plan are exercised
 }
 
+// A sequence of 10 fallbacks (SetA_i | SetB_i) with the goal a_0 & ... & a_9: from any state
+// the plans end in 2^10 states, past what the search keeps, so the solver finds the one plan
+// that reaches the goal (every SetA_i).
+TEST(PlanWitnesses, TheSolverFindsThePlanWhereTheSearchGivesUp) {
+  std::string actions, children, goal;
+  for (int i = 0; i < 10; ++i) {
+    const std::string n = std::to_string(i);
+    actions += std::string(i ? ", " : "") + R"("SetA)" + n + R"(": {"post": ["a)" + n + R"("]}, "SetB)" + n +
+               R"(": {"post": ["b)" + n + R"("]})";
+    children += std::string(i ? ", " : "") + R"({"type": "fallback", "children": [{"type": "action", "action": "SetB)" +
+                n + R"("}, {"type": "action", "action": "SetA)" + n + R"("}]})";
+    goal += std::string(i ? ", " : "") + R"("a)" + n + R"(")";
+  }
+  const Model m = test::model_of(R"({"actions": {)" + actions + R"(}, "tree": {"type": "sequence", "children": [)" +
+                                 children + R"(]}, "goal": [)" + goal + "]}");
+  Workspace workspace;
+  const std::vector<Cube> dnf = solve(m, Options{}, workspace).requirements.dnf;
+  ASSERT_EQ(dnf, std::vector<Cube>{Cube{}});
+  const Deadline deadline{std::chrono::seconds(60)};
+  const PlanWitnesses w = plan_witnesses(m, dnf, 10, deadline, workspace);
+  ASSERT_EQ(w.plans.size(), 1u);
+  ASSERT_EQ(w.plans[0].size(), 1u);
+  for (const std::vector<NodeId>& step : w.plans[0][0].steps) {
+    ASSERT_EQ(step.size(), 1u);
+    EXPECT_EQ(m.actions[m.nodes[step[0]].action].name[3], 'A');
+  }
+  EXPECT_TRUE(runs_from(m, w.plans[0][0], 0));
+}
+
 TEST(PlanWitnesses, CubesPastTheLimitAreLeftOutWhole) {
   const Model m = test::model_of(test::fallback_chain_document(3));  // 8 cubes, one plan each
   Workspace workspace;
