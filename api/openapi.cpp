@@ -123,7 +123,20 @@ constexpr const char* kOpenApi = R"json({
           "runs": {"type": "array", "items": {"$ref": "#/components/schemas/Run"}, "description": "when it holds: the runs, their states a partition of the state"},
           "more_runs": {"type": "boolean", "description": "more runs than max_witnesses"},
           "counterexample": {"type": "object", "additionalProperties": {"type": "boolean"}, "description": "when it does not hold: an allowed completion outside R"},
-          "run": {"$ref": "#/components/schemas/Run"}}},
+          "run": {"$ref": "#/components/schemas/Run"},
+          "plans": {"type": "array", "description": "plans semantics, when it holds: plans whose states cover the state's", "items": {"$ref": "#/components/schemas/Plan"}},
+          "more_plans": {"type": "boolean"},
+          "alternatives": {"type": "array", "description": "plans semantics, when it does not hold: how each top-level alternative fails at the counterexample",
+            "items": {"type": "object", "required": ["pointer"], "properties": {
+              "pointer": {"type": "string"}, "name": {"type": "string"}, "explained": {"const": false},
+              "false_goal": {"type": "string"},
+              "fails_at": {"type": "object", "properties": {"pointer": {"type": "string"}, "name": {"type": "string"}, "type": {"type": "string"},
+                "action": {"type": "string"}, "condition": {"type": "string"}, "step": {"type": "integer"}, "false_literal": {"type": "string"}}}}}}}},
+      "Plan": {"type": "object", "required": ["states", "plan"], "properties": {
+        "states": {"type": "array", "items": {"type": "string"}},
+        "plan": {"type": "array", "items": {"type": "object", "properties": {"noop": {"const": true},
+          "nodes": {"type": "array", "items": {"type": "object", "properties": {"pointer": {"type": "string"}, "name": {"type": "string"},
+            "type": {"type": "string"}, "action": {"type": "string"}, "condition": {"type": "string"}}}}}}}}},
       "StandaloneCheck": {"type": "object", "required": ["check", "conditions", "semantics", "stats"], "properties": {
         "check": {"$ref": "#/components/schemas/Check"},
         "assume": {"$ref": "#/components/schemas/Clauses"},

@@ -78,9 +78,9 @@ class Finisher {
       throw detail::LimitHit{limit_exceeded("the tree's horizon is " + std::to_string(horizon) + " steps, more than " +
                                                 std::to_string(limits_.max_horizon) + " (the limit)",
                                             "/tree")};
-    if (req.initial_state && req.options.semantics != Semantics::execution)
-      return {std::nullopt, not_implemented("\"initial_state\" is checked under \"semantics\": \"execution\" only: "
-                                            "the check of a state against the plans semantics is not built yet")};
+    if (req.initial_state && req.options.semantics == Semantics::compare)
+      return {std::nullopt, not_implemented("\"initial_state\" is checked under \"semantics\": \"plans\" or "
+                                            "\"execution\", not under \"compare\"")};
     if (req.options.explain && req.options.semantics == Semantics::compare)
       return {std::nullopt, not_implemented("\"explain\" is answered under \"semantics\": \"plans\" or \"execution\", "
                                             "not under \"compare\"")};

@@ -149,14 +149,24 @@ nlohmann::ordered_json run_object(const TracedRun& run, const Request& req, cons
 
 }  // namespace
 
+namespace {
+
+// The start of a check object: the state as given, and the verdict.
+nlohmann::ordered_json check_head(const Request& req, bool holds) {
+  nlohmann::ordered_json given = nlohmann::ordered_json::object();
+  for (Lit l : *req.initial_state) given[req.model.conditions[l.cond]] = l.positive;
+  nlohmann::ordered_json out;
+  out["state"] = std::move(given);
+  out["holds"] = holds;
+  return out;
+}
+
+}  // namespace
+
 nlohmann::ordered_json render_check(const Request& req, const StateCheck& check) {
   const Model& m = req.model;
   const std::vector<std::string> pointers = node_pointers(m);
-  nlohmann::ordered_json given = nlohmann::ordered_json::object();
-  for (Lit l : *req.initial_state) given[m.conditions[l.cond]] = l.positive;
-  nlohmann::ordered_json out;
-  out["state"] = std::move(given);
-  out["holds"] = check.holds;
+  nlohmann::ordered_json out = check_head(req, check.holds);
   if (check.holds) {
     out["runs"] = nlohmann::ordered_json::array();
     for (const TracedRun& run : check.runs) out["runs"].push_back(run_object(run, req, pointers));
@@ -206,52 +216,97 @@ nlohmann::ordered_json render_diagnostics(const Request& req, const std::vector<
   return out;
 }
 
-nlohmann::ordered_json render_plan_witnesses(const Request& req, const PlanWitnesses& w) {
+namespace {
+
+// A leaf as a plan shows it: pointer, name, type, action or condition.
+nlohmann::ordered_json leaf_object(NodeId id, const Request& req, const std::vector<std::string>& pointers) {
   const Model& m = req.model;
-  const std::vector<std::string> pointers = node_pointers(m);
+  nlohmann::ordered_json n;
+  n["pointer"] = pointers[id];
+  if (!req.node_names[id].empty()) n["name"] = req.node_names[id];
+  const Node& node = m.nodes[id];
+  n["type"] = std::string(to_string(node.type));
+  if (node.type == NodeType::action)
+    n["action"] = m.actions[node.action].name;
+  else
+    n["condition"] = render_literal(node.lit, m);
+  return n;
+}
+
+// A plan: its states and its steps, a NoOp or the leaves executed there.
+nlohmann::ordered_json plan_object(const PlanWitness& p, const Request& req, const std::vector<std::string>& pointers) {
+  nlohmann::ordered_json steps = nlohmann::ordered_json::array();
+  for (const std::vector<NodeId>& step : p.steps) {
+    if (step.empty()) {
+      steps.push_back({{"noop", true}});
+      continue;
+    }
+    nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
+    for (NodeId id : step) nodes.push_back(leaf_object(id, req, pointers));
+    steps.push_back({{"nodes", std::move(nodes)}});
+  }
+  nlohmann::ordered_json states = nlohmann::ordered_json::array();
+  for (Lit l : p.states) states.push_back(render_literal(l, req.model));
+  return {{"states", std::move(states)}, {"plan", std::move(steps)}};
+}
+
+// How one top-level alternative fails from the counterexample.
+nlohmann::ordered_json failure_object(const PlanFailure& f, const Request& req, const std::vector<std::string>& pointers) {
+  nlohmann::ordered_json out;
+  out["pointer"] = pointers[f.alternative];
+  if (!req.node_names[f.alternative].empty()) out["name"] = req.node_names[f.alternative];
+  if (!f.explained) {
+    out["explained"] = false;  // its plans branch past what the search follows
+  } else if (f.false_goal) {
+    out["false_goal"] = render_literal(*f.false_goal, req.model);
+  } else if (f.leaf) {
+    nlohmann::ordered_json at = leaf_object(*f.leaf, req, pointers);
+    at["step"] = f.step;
+    at["false_literal"] = render_literal(*f.false_literal, req.model);
+    out["fails_at"] = std::move(at);
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::ordered_json render_plan_witnesses(const Request& req, const PlanWitnesses& w) {
+  const std::vector<std::string> pointers = node_pointers(req.model);
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (const std::vector<PlanWitness>& plans : w.plans) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const PlanWitness& p : plans) {
-      nlohmann::ordered_json steps = nlohmann::ordered_json::array();
-      for (const std::vector<NodeId>& step : p.steps) {
-        if (step.empty()) {
-          steps.push_back({{"noop", true}});
-          continue;
-        }
-        nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
-        for (NodeId id : step) {
-          nlohmann::ordered_json n;
-          n["pointer"] = pointers[id];
-          if (!req.node_names[id].empty()) n["name"] = req.node_names[id];
-          const Node& node = m.nodes[id];
-          n["type"] = std::string(to_string(node.type));
-          if (node.type == NodeType::action)
-            n["action"] = m.actions[node.action].name;
-          else
-            n["condition"] = render_literal(node.lit, m);
-          nodes.push_back(std::move(n));
-        }
-        steps.push_back({{"nodes", std::move(nodes)}});
-      }
-      nlohmann::ordered_json states = nlohmann::ordered_json::array();
-      for (Lit l : p.states) states.push_back(render_literal(l, m));
-      list.push_back({{"states", std::move(states)}, {"plan", std::move(steps)}});
-    }
+    for (const PlanWitness& p : plans) list.push_back(plan_object(p, req, pointers));
     out.push_back(std::move(list));
   }
   return out;
 }
 
-nlohmann::ordered_json render_standalone_check(const Request& req, const StandaloneCheck& c) {
+nlohmann::ordered_json render_plan_check(const Request& req, const PlanCheck& check) {
+  const Model& m = req.model;
+  const std::vector<std::string> pointers = node_pointers(m);
+  nlohmann::ordered_json out = check_head(req, check.holds);
+  if (check.holds) {
+    out["plans"] = nlohmann::ordered_json::array();
+    for (const PlanWitness& p : check.plans) out["plans"].push_back(plan_object(p, req, pointers));
+    out["more_plans"] = check.more_plans;
+    return out;
+  }
+  out["counterexample"] = state_object(check.counterexample, m);
+  out["alternatives"] = nlohmann::ordered_json::array();
+  for (const PlanFailure& f : check.alternatives) out["alternatives"].push_back(failure_object(f, req, pointers));
+  return out;
+}
+
+nlohmann::ordered_json render_standalone_check(const Request& req, nlohmann::ordered_json check,
+                                               std::string_view method, std::optional<std::uint64_t> runs_ticked,
+                                               double time_ms) {
   nlohmann::ordered_json out;
-  out["check"] = render_check(req, c.check);
+  out["check"] = std::move(check);
   add_assumption(req.model, out);
   out["conditions"] = req.model.conditions;
   out["semantics"] = std::string(to_string(req.options.semantics));
-  out["stats"] = {{"method", c.solved_r ? "requirements" : "runs"},
-                  {"time_ms", std::round(c.time_ms * 1000) / 1000},
-                  {"runs_ticked", c.runs}};
+  out["stats"] = {{"method", std::string(method)}, {"time_ms", std::round(time_ms * 1000) / 1000}};
+  if (runs_ticked) out["stats"]["runs_ticked"] = *runs_ticked;
   return out;
 }
 

@@ -2,7 +2,9 @@
 // stopped early, and the infix rendering of formulas.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -43,8 +45,15 @@ nlohmann::ordered_json render_diagnostics(const Request& request, const std::vec
 // i, each {"states", "plan"}: its steps, a NoOp or the leaves executed there.
 nlohmann::ordered_json render_plan_witnesses(const Request& request, const PlanWitnesses& witnesses);
 
+// The "check" object of a request with "initial_state" under the plans semantics: plans that
+// cover the state, or a counterexample and how each top-level alternative fails there.
+nlohmann::ordered_json render_plan_check(const Request& request, const PlanCheck& check);
+
 // The answer of POST /check: the check, the conditions, and how it was decided.
-nlohmann::ordered_json render_standalone_check(const Request& request, const StandaloneCheck& check);
+// `check` is the rendered check; `method` "runs" or "requirements"; runs_ticked when runs were.
+nlohmann::ordered_json render_standalone_check(const Request& request, nlohmann::ordered_json check,
+                                               std::string_view method, std::optional<std::uint64_t> runs_ticked,
+                                               double time_ms);
 
 // The "witnesses" array of a request with "explain": element i lists the runs of the DNF's cube
 // i, for the cubes up to where max_witnesses ran out (the rest are "witnesses_left_out").

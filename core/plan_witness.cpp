@@ -47,7 +47,32 @@ PlanWitness witness_of(const Model& m, const Schedule& sched, const std::vector<
 class PlanSearch {
  public:
   static constexpr std::size_t kSearchLeaves = 200'000, kSearchStates = 256;
-  explicit PlanSearch(const Model& m) : m_(m) {}
+  PlanSearch(const Model& m, const Schedule& sched) : m_(m), sched_(sched) {}
+
+  // How the plans of the subtree at `id` fail from `values`, none of which may reach the goal:
+  // the false precondition at the latest step any of them reaches, or (when some complete) the
+  // first goal literal false at the end; not `explained` when the search gives up.
+  PlanFailure failure(NodeId id, const std::vector<bool>& values) {
+    leaves_run_ = 0;
+    deepest_ = PlanFailure{id, true, std::nullopt, std::nullopt, 0, std::nullopt};
+    tracking_ = true;
+    try {
+      std::vector<Outcome> ends = run(id, {values, {}});
+      tracking_ = false;
+      if (!ends.empty())
+        for (Lit l : m_.goal)
+          if (ends[0].state[l.cond] != l.positive) {
+            deepest_->leaf.reset();
+            deepest_->false_literal.reset();
+            deepest_->false_goal = l;
+            break;
+          }
+      return *deepest_;
+    } catch (const GiveUp&) {
+      tracking_ = false;
+      return PlanFailure{id, false, std::nullopt, std::nullopt, 0, std::nullopt};
+    }
+  }
 
   std::optional<std::vector<NodeId>> from(const std::vector<bool>& values) {
     leaves_run_ = 0;
@@ -95,13 +120,14 @@ class PlanSearch {
   std::vector<Outcome> leaves(const std::vector<NodeId>& ids, Outcome in) {
     leaves_run_ += ids.size();
     if (leaves_run_ > kSearchLeaves) throw GiveUp{};
-    auto holds = [&](Lit l) { return in.state[l.cond] == l.positive; };
     for (NodeId id : ids) {
-      const Node& n = m_.nodes[id];
-      const bool ok = n.type == NodeType::condition
-                          ? holds(n.lit)
-                          : std::all_of(m_.actions[n.action].pre.begin(), m_.actions[n.action].pre.end(), holds);
-      if (!ok) return {};
+      const std::vector<Lit>& pre = sched_.actions[sched_.node_action[id]].pre;
+      const auto false_literal =
+          std::find_if(pre.begin(), pre.end(), [&](Lit l) { return in.state[l.cond] != l.positive; });
+      if (false_literal == pre.end()) continue;
+      if (tracking_ && (!deepest_->leaf || sched_.start[id] > deepest_->step))
+        *deepest_ = PlanFailure{deepest_->alternative, true, id, *false_literal, sched_.start[id], std::nullopt};
+      return {};
     }
     for (NodeId id : ids) {
       const Node& n = m_.nodes[id];
@@ -124,7 +150,10 @@ class PlanSearch {
   }
 
   const Model& m_;
+  const Schedule& sched_;
   std::size_t leaves_run_ = 0;
+  bool tracking_ = false;
+  std::optional<PlanFailure> deepest_;
 };
 
 // A plan from a full state by the solver, for when the search gives up: a model of the compact
@@ -172,44 +201,87 @@ Cube meet(const Cube& cube, const Cube& more) {
 
 }  // namespace
 
-PlanWitnesses plan_witnesses(const Model& m, const std::vector<Cube>& dnf, std::uint64_t max_plans,
-                             const Deadline& deadline, Workspace& workspace) {
-  PlanWitnesses out;
-  const std::vector<Cube> dont_care = ruled_out(m);
-  const Schedule sched = schedule(m);
-  PlanSearch search(m);
-  std::optional<PlanFinder> finder;  // made when the search first gives up
-  auto plan_from = [&](const std::vector<bool>& values) {
-    if (std::optional<std::vector<NodeId>> leaves = search.from(values)) return witness_of(m, sched, *leaves, values);
-    std::vector<NodeId> leaves;
-    watched(workspace, deadline, [&](z3::context& ctx) {
-      if (!finder) finder.emplace(ctx, m, deadline);
-      leaves = finder->from(values);
-      return finder->variables();
-    });
-    return witness_of(m, sched, leaves, values);
-  };
-  std::uint64_t listed = 0;
-  for (const Cube& cube : dnf) {
-    std::vector<PlanWitness> plans;
+namespace {
+
+// Plans that cover cubes of R, one at a time (see the top of the file), by search or solver.
+class Planner {
+ public:
+  Planner(const Model& m, const Deadline& deadline, Workspace& workspace)
+      : m_(m), deadline_(deadline), workspace_(workspace), dont_care_(ruled_out(m)), sched_(schedule(m)), search_(m, sched_) {}
+
+  // Plans for `cube` (a cube of R, or one that R and the ruled-out states cover) until their
+  // states cover its allowed ones, or until `room` are listed: true when they cover it.
+  bool cover(const Cube& cube, std::uint64_t room, std::vector<PlanWitness>& plans) {
     std::vector<Cube> covered;
-    bool fits = true;
-    while (std::optional<std::vector<bool>> state = uncovered_state(m.conditions.size(), covered, dont_care, cube, deadline)) {
-      if (listed + plans.size() == max_plans) {
-        fits = false;
-        break;
-      }
-      deadline.throw_if_expired();
+    while (std::optional<std::vector<bool>> state = uncovered_state(m_.conditions.size(), covered, dont_care_, cube, deadline_)) {
+      if (plans.size() == room) return false;
+      deadline_.throw_if_expired();
       PlanWitness w = plan_from(*state);
       w.states = meet(cube, w.states);
       covered.push_back(w.states);
       plans.push_back(std::move(w));
     }
-    if (!fits) break;
+    return true;
+  }
+
+  PlanSearch& search() { return search_; }
+  const std::vector<Cube>& dont_care() const { return dont_care_; }
+
+ private:
+  PlanWitness plan_from(const std::vector<bool>& values) {
+    if (std::optional<std::vector<NodeId>> leaves = search_.from(values)) return witness_of(m_, sched_, *leaves, values);
+    std::vector<NodeId> leaves;
+    watched(workspace_, deadline_, [&](z3::context& ctx) {
+      if (!finder_) finder_.emplace(ctx, m_, deadline_);
+      leaves = finder_->from(values);
+      return finder_->variables();
+    });
+    return witness_of(m_, sched_, leaves, values);
+  }
+
+  const Model& m_;
+  const Deadline& deadline_;
+  Workspace& workspace_;
+  const std::vector<Cube> dont_care_;
+  const Schedule sched_;
+  PlanSearch search_;
+  std::optional<PlanFinder> finder_;  // made when the search first gives up
+};
+
+}  // namespace
+
+PlanWitnesses plan_witnesses(const Model& m, const std::vector<Cube>& dnf, std::uint64_t max_plans,
+                             const Deadline& deadline, Workspace& workspace) {
+  PlanWitnesses out;
+  Planner planner(m, deadline, workspace);
+  std::uint64_t listed = 0;
+  for (const Cube& cube : dnf) {
+    std::vector<PlanWitness> plans;
+    if (!planner.cover(cube, max_plans - listed, plans)) break;
     listed += plans.size();
     out.plans.push_back(std::move(plans));
   }
   out.cubes_left_out = dnf.size() - out.plans.size();
+  return out;
+}
+
+PlanCheck check_state_plans(const Model& m, const Cube& state, const std::vector<Cube>& dnf, std::uint64_t max_plans,
+                            const Deadline& deadline, Workspace& workspace) {
+  PlanCheck out;
+  Planner planner(m, deadline, workspace);
+  if (!allowed_within(planner.dont_care(), state, deadline)) {
+    out.ruled_out = true;
+    return out;
+  }
+  if (std::optional<std::vector<bool>> bad = uncovered_state(m.conditions.size(), dnf, planner.dont_care(), state, deadline)) {
+    out.counterexample = std::move(*bad);
+    const Node& root = m.nodes[0];
+    const std::vector<NodeId> alternatives = root.type == NodeType::fallback ? root.children : std::vector<NodeId>{0};
+    for (NodeId a : alternatives) out.alternatives.push_back(planner.search().failure(a, out.counterexample));
+    return out;
+  }
+  out.holds = true;
+  out.more_plans = !planner.cover(state, max_plans, out.plans);
   return out;
 }
 

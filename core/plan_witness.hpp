@@ -29,4 +29,33 @@ struct PlanWitnesses {
 PlanWitnesses plan_witnesses(const Model& model, const std::vector<Cube>& dnf, std::uint64_t max_plans,
                              const Deadline& deadline, Workspace& workspace);
 
+// How the plans of one top-level alternative (a child of a fallback root, or the root) fail
+// from a state outside R: the leaf whose precondition (a condition's literal) is false at the
+// latest step any of its plans reaches, or, when some complete, the goal literal false at the
+// end of the first.
+struct PlanFailure {
+  NodeId alternative = 0;
+  bool explained = true;  // false where the search gave up (the plans branch too much)
+  std::optional<NodeId> leaf;
+  std::optional<Lit> false_literal;
+  std::uint32_t step = 0;  // the leaf's
+  std::optional<Lit> false_goal;
+};
+
+// The check of a partial state under the plans semantics (README.md, "Checking a state").
+struct PlanCheck {
+  bool ruled_out = false;  // the assumption rules out every completion of the state (nothing else is set)
+  bool holds = false;      // every allowed completion is in R
+  std::vector<PlanWitness> plans;  // holds: plans that cover the state's allowed completions, at most max_plans
+  bool more_plans = false;         // ... and more would be needed
+  // !holds: an allowed completion outside R (the conditions it need not fix false), and for
+  // each top-level alternative, in order, how its plans fail there.
+  std::vector<bool> counterexample;
+  std::vector<PlanFailure> alternatives;
+};
+
+// Requires: as plan_witnesses(); `state` a cube.
+PlanCheck check_state_plans(const Model& model, const Cube& state, const std::vector<Cube>& dnf,
+                            std::uint64_t max_plans, const Deadline& deadline, Workspace& workspace);
+
 }  // namespace cbt

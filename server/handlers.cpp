@@ -84,7 +84,12 @@ Reply solve_reply(const api::Request& req, Workspace& workspace) {
       doc["witnesses"] = api::render_witnesses(req, w);
       doc["witnesses_left_out"] = w.cubes_left_out;
     }
-    if (req.initial_state) {
+    if (req.initial_state && req.options.semantics == Semantics::plans) {
+      const PlanCheck check =
+          check_state_plans(req.model, *req.initial_state, dnf, req.options.max_witnesses, deadline, workspace);
+      if (check.ruled_out) return ruled_out_reply();
+      doc["check"] = api::render_plan_check(req, check);
+    } else if (req.initial_state) {
       const StateCheck check = check_state(req.model, *req.initial_state, dnf, req.options.max_witnesses, deadline);
       if (check.ruled_out) return ruled_out_reply();
       doc["check"] = api::render_check(req, check);
@@ -198,15 +203,37 @@ std::optional<Options> options_left(const Prepared& p) {
 // A 504 naming the budget the request asked for.
 Reply timeout_reply(const api::Request& req) { return problem_reply(api::timeout(budget_message(req.options.timeout_ms))); }
 
+// POST /check under the plans semantics: R, then the check against it (there are no runs to
+// tick, and a plan from each state would be a search per state).
+Reply check_plans(const api::Request& req, const Options& options, Workspace& workspace) {
+  const Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
+  const Result r = solve(req.model, options, workspace);
+  if (r.status == Status::timeout) return timeout_reply(req);
+  if (r.status != Status::solved) return unsolved_reply(req, r.status, r.message);
+  try {
+    const PlanCheck c = check_state_plans(req.model, *req.initial_state, r.requirements.dnf, options.max_witnesses,
+                                          deadline, workspace);
+    if (c.ruled_out) return ruled_out_reply();
+    const auto doc = api::render_standalone_check(req, api::render_plan_check(req, c), "requirements", std::nullopt,
+                                                  deadline.elapsed_ms());
+    return {200, "application/json", doc.dump(2) + "\n", {}, -1, {}, {}};
+  } catch (const TimeoutError&) {
+    return timeout_reply(req);
+  }
+}
+
 Reply check(Prepared& p, Workspace& workspace) try {
   const api::Request& req = p.request;
   const std::optional<Options> options = options_left(p);
   if (!options) return timeout_reply(req);
+  if (req.options.semantics == Semantics::plans) return check_plans(req, *options, workspace);
   const StandaloneCheck c = check_state_alone(req.model, *req.initial_state, *options, workspace);
   if (c.status == Status::timeout) return timeout_reply(req);
   if (c.status != Status::solved) return unsolved_reply(req, c.status, c.message);
   if (c.check.ruled_out) return ruled_out_reply();
-  return {200, "application/json", api::render_standalone_check(req, c).dump(2) + "\n", {}, -1, {}, {}};
+  const auto doc = api::render_standalone_check(req, api::render_check(req, c.check),
+                                                c.solved_r ? "requirements" : "runs", c.runs, c.time_ms);
+  return {200, "application/json", doc.dump(2) + "\n", {}, -1, {}, {}};
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));
 }

@@ -170,5 +170,101 @@ TEST(PlanWitnesses, TheAnswerShowsStepsNodesAndNoOps) {
       << w.dump(2);
 }
 
+// Whether `id` lies in the subtree at `top` (children have larger ids than their parents).
+bool below(const Model& m, NodeId top, NodeId id) {
+  std::vector<bool> in_subtree(m.nodes.size(), false);
+  in_subtree[top] = true;
+  for (NodeId i = top; i < m.nodes.size(); ++i)
+    if (in_subtree[i])
+      for (NodeId c : m.nodes[i].children) in_subtree[c] = true;
+  return in_subtree[id];
+}
+
+// The check of a partial state under the plans semantics against brute force: holds iff every
+// allowed completion is in R; its plans run and cover them; a counterexample is allowed and
+// outside R, and each alternative's failure names a leaf of it and one of its preconditions, or
+// a goal literal.
+TEST(PlanCheck, HoldsExactlyWhenEveryAllowedCompletionIsInR) {
+  std::mt19937 rng(47);
+  const Deadline deadline{std::chrono::seconds(60)};
+  Workspace workspace;
+  std::size_t held = 0, failed = 0, failures_named = 0;
+  for (std::uint32_t i = 0; i < 500; ++i) {
+    Model m = test::small_random_tree(50000, i, 20);
+    if (i % 3 == 0) m.assume.push_back({{static_cast<CondId>(rng() % m.conditions.size()), rng() % 2 == 0}});
+    const std::vector<bool> r = test::simulate(m);
+    const Result res = solve(m, Options{}, workspace);
+    ASSERT_EQ(res.status, Status::solved);
+    Cube state;
+    for (CondId c = 0; c < m.conditions.size(); ++c)
+      if (rng() % 3 == 0) state.push_back({c, rng() % 2 == 0});
+    const PlanCheck check = check_state_plans(m, state, res.requirements.dnf, 100'000, deadline, workspace);
+    const std::string what = "tree " + std::to_string(i);
+    bool some = false, all = true;
+    for (std::uint64_t s = 0; s < r.size(); ++s)
+      if (in(state, s) && allowed(m, s)) {
+        some = true;
+        all = all && r[s];
+      }
+    ASSERT_EQ(check.ruled_out, !some) << what;
+    if (!some) continue;
+    ASSERT_EQ(check.holds, all) << what;
+    if (check.holds) {
+      ++held;
+      EXPECT_FALSE(check.more_plans);
+      for (std::uint64_t s = 0; s < r.size(); ++s) {
+        if (!in(state, s) || !allowed(m, s)) continue;
+        EXPECT_TRUE(std::any_of(check.plans.begin(), check.plans.end(),
+                                [&](const PlanWitness& p) { return in(p.states, s) && runs_from(m, p, s); }))
+            << what << " state " << s;
+      }
+      continue;
+    }
+    ++failed;
+    std::uint64_t ce = 0;
+    for (CondId c = 0; c < m.conditions.size(); ++c) ce |= std::uint64_t(check.counterexample[c]) << c;
+    EXPECT_TRUE(in(state, ce) && allowed(m, ce) && !r[ce]) << what;
+    const std::size_t alternatives = m.nodes[0].type == NodeType::fallback ? m.nodes[0].children.size() : 1;
+    ASSERT_EQ(check.alternatives.size(), alternatives) << what;
+    for (const PlanFailure& f : check.alternatives) {
+      ASSERT_TRUE(f.explained) << what;
+      if (f.false_goal) {
+        EXPECT_NE(std::find(m.goal.begin(), m.goal.end(), *f.false_goal), m.goal.end()) << what;
+        continue;
+      }
+      ASSERT_TRUE(f.leaf && f.false_literal) << what;
+      ++failures_named;
+      EXPECT_TRUE(below(m, f.alternative, *f.leaf)) << what;
+      const Node& leaf = m.nodes[*f.leaf];
+      const std::vector<Lit> pre = leaf.type == NodeType::condition ? std::vector<Lit>{leaf.lit} : m.actions[leaf.action].pre;
+      EXPECT_NE(std::find(pre.begin(), pre.end(), *f.false_literal), pre.end()) << what;
+      EXPECT_EQ(schedule(m).start[*f.leaf], f.step) << what;
+    }
+  }
+  EXPECT_GT(held, 20u);
+  EXPECT_GT(failed, 20u);
+  EXPECT_GT(failures_named, 20u);
+}
+
+TEST(PlanCheck, TheAnswerSaysWhereEachAlternativeFails) {
+  // The paper's tree from a state where the object does not work: both plans (the condition,
+  // or PassObject) reach UseObject at step 1, whose precondition ObjectFunctioning is false.
+  const server::Reply r = server::handle_requirements(R"({"actions": {
+      "PassObject": {"pre": ["!ObjectNear"], "post": ["ObjectNear"]},
+      "UseObject": {"pre": ["ObjectNear", "ObjectFunctioning"]}},
+    "tree": {"type": "sequence", "children": [
+      {"type": "fallback", "children": [{"type": "condition", "condition": "ObjectNear"}, {"type": "action", "action": "PassObject"}]},
+      {"type": "action", "action": "UseObject", "name": "use it"}]},
+    "initial_state": {"ObjectFunctioning": false}})",
+                                                      {});
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(nlohmann::json::parse(r.body)["check"], nlohmann::json::parse(R"({
+    "state": {"ObjectFunctioning": false}, "holds": false,
+    "counterexample": {"ObjectNear": false, "ObjectFunctioning": false},
+    "alternatives": [{"pointer": "/tree", "fails_at": {"pointer": "/tree/children/1", "name": "use it",
+      "type": "action", "action": "UseObject", "step": 1, "false_literal": "ObjectFunctioning"}}]})"))
+      << r.body;
+}
+
 }  // namespace
 }  // namespace cbt

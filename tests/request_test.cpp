@@ -488,9 +488,11 @@ TEST(Request, InitialStateIsReadAsACubeOverTheDocumentsConditions) {
   expect_error(doc(R"({"x": 1})"), 400, "/initial_state/x", "must be true or false, not number");
   expect_error(doc(R"(["x"])"), 400, "/initial_state", "must be an object mapping condition names to true or false");
   expect_error(doc(R"({"x": true, "x": false})"), 400, "/initial_state/x", "occurs more than once");
-  api::Problem plans = parse_fail(R"({"initial_state": {"x": true}, )" + kTree + "}");
-  EXPECT_EQ(plans.status, 501);
-  EXPECT_NE(plans.detail.find("\"semantics\": \"execution\" only"), std::string::npos) << plans.detail;
+  EXPECT_TRUE(parse_ok(R"({"initial_state": {"x": true}, )" + kTree + "}").initial_state);  // plans
+  api::Problem compare =
+      parse_fail(R"({"initial_state": {"x": true}, )" + kTree + R"(, "options": {"semantics": "compare"}})");
+  EXPECT_EQ(compare.status, 501);
+  EXPECT_NE(compare.detail.find("not under \"compare\""), std::string::npos) << compare.detail;
 }
 
 TEST(Request, ExplainIsABooleanOfPlansOrExecution) {

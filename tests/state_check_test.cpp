@@ -233,13 +233,17 @@ TEST(StandaloneCheck, TooManyRunsAreDecidedThroughR) {
   EXPECT_LT(fails.runs, 100u);
 }
 
-TEST(StandaloneCheck, PostCheckNeedsAStateAndTheExecutionSemantics) {
+TEST(StandaloneCheck, PostCheckNeedsAStateAndAnswersBothSemantics) {
   const std::string paper = test::fallback_chain_document(2);
   server::Reply r = server::handle_check(paper, {});
   EXPECT_EQ(r.status, 400);
   EXPECT_NE(r.body.find("\"pointer\": \"/initial_state\""), std::string::npos) << r.body;
   const std::string with_state = paper.substr(0, paper.size() - 1) + R"(, "initial_state": {"a0": true})" + "}";
-  EXPECT_EQ(server::handle_check(with_state, {}).status, 501);
+  r = server::handle_check(with_state, {});  // the plans semantics: through R
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(nlohmann::json::parse(r.body)["check"]["holds"], false);
+  EXPECT_EQ(nlohmann::json::parse(r.body)["check"]["alternatives"].size(), 1u);
+  EXPECT_EQ(nlohmann::json::parse(r.body)["stats"]["method"], "requirements");
   server::Overrides o;
   o.set("semantics", "execution");
   r = server::handle_check(with_state, {}, o);
