@@ -224,8 +224,9 @@ Reply check_plans(const api::Request& req, const Options& options, Workspace& wo
 
 Reply check(Prepared& p, Workspace& workspace) try {
   const api::Request& req = p.request;
-  const std::optional<Options> options = options_left(p);
+  std::optional<Options> options = options_left(p);
   if (!options) return timeout_reply(req);
+  options->engine = Engine::allsat;  // qe runs in a child process, for /requirements only
   if (req.options.semantics == Semantics::plans) return check_plans(req, *options, workspace);
   const StandaloneCheck c = check_state_alone(req.model, *req.initial_state, *options, workspace);
   if (c.status == Status::timeout) return timeout_reply(req);

@@ -244,6 +244,11 @@ TEST(StandaloneCheck, PostCheckNeedsAStateAndAnswersBothSemantics) {
   EXPECT_EQ(nlohmann::json::parse(r.body)["check"]["holds"], false);
   EXPECT_EQ(nlohmann::json::parse(r.body)["check"]["alternatives"].size(), 1u);
   EXPECT_EQ(nlohmann::json::parse(r.body)["stats"]["method"], "requirements");
+  server::Overrides qe;
+  qe.set("engine", "qe");  // R by allsat all the same: qe runs in a child, for /requirements only
+  const server::Reply by_qe = server::handle_check(with_state, {}, qe);
+  ASSERT_EQ(by_qe.status, 200) << by_qe.body;
+  EXPECT_EQ(nlohmann::json::parse(by_qe.body)["check"], nlohmann::json::parse(r.body)["check"]);
   server::Overrides o;
   o.set("semantics", "execution");
   r = server::handle_check(with_state, {}, o);
