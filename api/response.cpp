@@ -268,17 +268,23 @@ nlohmann::ordered_json failure_object(const PlanFailure& f, const Request& req, 
   return out;
 }
 
-}  // namespace
-
-nlohmann::ordered_json render_plan_witnesses(const Request& req, const PlanWitnesses& w) {
+// The witnesses of each cube, an array per cube, each witness as `render` gives it.
+template <typename Witness, typename Render>
+nlohmann::ordered_json per_cube(const std::vector<std::vector<Witness>>& lists, const Request& req, Render render) {
   const std::vector<std::string> pointers = node_pointers(req.model);
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (const std::vector<PlanWitness>& plans : w.plans) {
+  for (const std::vector<Witness>& witnesses : lists) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const PlanWitness& p : plans) list.push_back(plan_object(p, req, pointers));
+    for (const Witness& w : witnesses) list.push_back(render(w, req, pointers));
     out.push_back(std::move(list));
   }
   return out;
+}
+
+}  // namespace
+
+nlohmann::ordered_json render_plan_witnesses(const Request& req, const PlanWitnesses& w) {
+  return per_cube(w.plans, req, plan_object);
 }
 
 nlohmann::ordered_json render_plan_check(const Request& req, const PlanCheck& check) {
@@ -311,14 +317,7 @@ nlohmann::ordered_json render_standalone_check(const Request& req, nlohmann::ord
 }
 
 nlohmann::ordered_json render_witnesses(const Request& req, const Witnesses& w) {
-  const std::vector<std::string> pointers = node_pointers(req.model);
-  nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (const std::vector<TracedRun>& runs : w.runs) {
-    nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const TracedRun& run : runs) list.push_back(run_object(run, req, pointers));
-    out.push_back(std::move(list));
-  }
-  return out;
+  return per_cube(w.runs, req, run_object);
 }
 
 Problem problem_for(const Result& res) {
