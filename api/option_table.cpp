@@ -75,7 +75,7 @@ const std::vector<OptionSpec>& option_specs() {
        [](const Options& o) { return std::string(o.explain ? "true" : "false"); }},
       {"diagnose",
        OptionSpec::Kind::flag,
-       "findings about the tree: dead and unreachable nodes, tests that test nothing, unused definitions (execution semantics)",
+       "findings about the tree: dead and unreachable nodes, tests that test nothing, unused definitions (plans or execution semantics)",
        {"true", "false"},
        set_flag<&Options::diagnose>,
        nullptr,

@@ -84,9 +84,9 @@ class Finisher {
     if (req.options.explain && req.options.semantics == Semantics::compare)
       return {std::nullopt, not_implemented("\"explain\" is answered under \"semantics\": \"plans\" or \"execution\", "
                                             "not under \"compare\"")};
-    if (req.options.diagnose && req.options.semantics != Semantics::execution)
-      return {std::nullopt, not_implemented("\"diagnose\" is answered under \"semantics\": \"execution\" only: "
-                                            "the findings about plans are not built yet")};
+    if (req.options.diagnose && req.options.semantics == Semantics::compare)
+      return {std::nullopt, not_implemented("\"diagnose\" is answered under \"semantics\": \"plans\" or "
+                                            "\"execution\", not under \"compare\"")};
     const std::vector<CheckIssue> issues = check(req.model, req.options.semantics);
     if (!issues.empty()) nodes_ = node_pointers(req.model);
     for (const CheckIssue& issue : issues) read_.model.push_back({check_pointer(issue), issue.detail});

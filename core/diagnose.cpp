@@ -1,6 +1,7 @@
 #include "core/diagnose.hpp"
 
 #include <algorithm>
+#include <functional>
 
 #include "core/assumption.hpp"
 #include "core/encode.hpp"
@@ -56,44 +57,112 @@ void unused(const Model& m, std::vector<Finding>& out) {
                          " is mentioned by no node, no action a node uses, the goal nor the assumption"});
 }
 
-// The questions about each node, asked of one solver holding the circuit and the assumption.
-class Questions {
+// One solver that the questions of a diagnosis share: terms named once so that each check
+// assumes a variable, and every model found handed to `learn`, to spare the questions it
+// already answers.
+class Asker {
  public:
-  Questions(z3::context& ctx, const Model& m, const Deadline& deadline)
-      : ctx_(ctx),
-        m_(m),
-        deadline_(deadline),
+  Asker(z3::context& ctx, const Deadline& deadline, std::function<void(const z3::model&)> learn)
+      : ctx_(ctx), deadline_(deadline), s_(boolean_solver(ctx)), learn_(std::move(learn)) {}
+
+  void add(const z3::expr& e) { s_.add(e); }
+  void add(const z3::expr_vector& v) { s_.add(v); }
+
+  // The clauses of the assumption over the time-0 variables of the conditions.
+  void assume(const std::vector<Clause>& clauses, const std::function<z3::expr(CondId)>& initial) {
+    for (const Clause& clause : clauses) {
+      z3::expr_vector lits(ctx_);
+      for (Lit l : clause) lits.push_back(l.positive ? initial(l.cond) : !initial(l.cond));
+      s_.add(disjunction(ctx_, lits));
+    }
+  }
+
+  // A variable equal to `term`, to assume in a check.
+  z3::expr name(const z3::expr& term) {
+    z3::expr v = ctx_.bool_const(("q" + std::to_string(names_++)).c_str());
+    s_.add(v == term);
+    return v;
+  }
+
+  bool sat(std::initializer_list<z3::expr> assumed) {
+    z3::expr_vector v(ctx_);
+    for (const z3::expr& a : assumed) v.push_back(a);
+    if (checked(s_.check(v), s_, deadline_) != z3::sat) return false;
+    learn_(s_.get_model());
+    return true;
+  }
+
+  unsigned names() const { return names_; }
+  z3::context& ctx() const { return ctx_; }
+  const Deadline& deadline() const { return deadline_; }
+
+ private:
+  z3::context& ctx_;
+  const Deadline& deadline_;
+  z3::solver s_;
+  std::function<void(const z3::model&)> learn_;
+  unsigned names_ = 0;
+};
+
+// The parent of every node but the root.
+std::vector<NodeId> parents(const Model& m) {
+  std::vector<NodeId> parent(m.nodes.size(), 0);
+  for (NodeId id = 0; id < m.nodes.size(); ++id)
+    for (NodeId c : m.nodes[id].children) parent[c] = id;
+  return parent;
+}
+
+// goal-unreachable, when `target` (success and the goal) is unsatisfiable: `none` when even
+// `success` is, else the goal literal (each final_goal[i] is goal[i] in the final state) that
+// no `what` ends with, or all of them at once.
+void goal_finding(Asker& ask, const Model& m, const z3::expr& target, const z3::expr& success,
+                  const std::vector<z3::expr>& final_goal, const std::string& none, const std::string& what,
+                  std::vector<Finding>& out) {
+  if (ask.sat({target})) return;
+  std::string reason = "R is false: ";
+  if (!ask.sat({success})) {
+    reason += none;
+  } else {
+    const auto g = std::find_if(final_goal.begin(), final_goal.end(),
+                                [&](const z3::expr& holds) { return !ask.sat({ask.name(success && holds)}); });
+    reason += g == final_goal.end()
+                  ? "no " + what + " ends with every goal literal at once"
+                  : "no " + what + " ends with " +
+                        quoted(literal_name(m, m.goal[static_cast<std::size_t>(g - final_goal.begin())]));
+  }
+  out.push_back({Finding::Code::goal_unreachable, std::nullopt, 0, reason});
+}
+
+// The questions about each node under the execution semantics, over the tick's circuit.
+class RunQuestions {
+ public:
+  RunQuestions(z3::context& ctx, const Model& m, const Deadline& deadline)
+      : m_(m),
         seen_{std::vector<bool>(m.nodes.size()), std::vector<bool>(m.nodes.size()), std::vector<bool>(m.nodes.size()),
               std::vector<bool>(m.nodes.size())},
         e_(encode_execution(ctx, m, true)),
-        s_(boolean_solver(ctx)),
-        target_(name(e_.target)) {
-    s_.add(e_.definitions);
-    for (const Clause& clause : m.assume) {
-      z3::expr_vector lits(ctx);
-      for (Lit l : clause) lits.push_back(l.positive ? e_.initial[static_cast<int>(l.cond)] : !e_.initial[static_cast<int>(l.cond)]);
-      s_.add(disjunction(ctx, lits));
-    }
+        ask_(ctx, deadline, [this](const z3::model& model) { learn(model); }),
+        target_(ask_.name(e_.target)) {
+    ask_.add(e_.definitions);
+    ask_.assume(m.assume, [&](CondId c) { return e_.initial[static_cast<int>(c)]; });
   }
 
   void nodes(std::vector<Finding>& out) {
     std::vector<bool> flagged(m_.nodes.size(), false);  // unreachable or dead, with its subtree
-    std::vector<NodeId> parent(m_.nodes.size(), 0);
-    for (NodeId id = 0; id < m_.nodes.size(); ++id)
-      for (NodeId c : m_.nodes[id].children) parent[c] = id;
-    sat({target_});  // a successful run, when there is one, answers for every node it ticks
+    const std::vector<NodeId> parent = parents(m_);
+    ask_.sat({target_});  // a successful run, when there is one, answers for every node it ticks
     for (NodeId id = 1; id < m_.nodes.size(); ++id) {  // the root's fate is the goal's finding
       if (flagged[parent[id]]) {
         flagged[id] = true;
         continue;
       }
-      deadline_.throw_if_expired();
-      if (!seen_.ticked[id] && !sat({ticks_where(id, Outcome::any)})) {
+      ask_.deadline().throw_if_expired();
+      if (!seen_.ticked[id] && !ask_.sat({ticks_where(id, Outcome::any)})) {
         flagged[id] = true;
         out.push_back({Finding::Code::unreachable_child, id, 0, unreachable_reason(m_.nodes[parent[id]].type)});
         continue;
       }
-      if (!seen_.in_success[id] && !sat({ticks_where(id, Outcome::any), target_})) {
+      if (!seen_.in_success[id] && !ask_.sat({ticks_where(id, Outcome::any), target_})) {
         flagged[id] = true;
         out.push_back({Finding::Code::dead_node, id, 0,
                        std::string("no run that succeeds") + (m_.goal.empty() ? "" : " and reaches the goal") +
@@ -104,22 +173,11 @@ class Questions {
     }
   }
 
-  std::uint64_t variables() const { return m_.conditions.size() + e_.defined.size() + names_; }
+  std::uint64_t variables() const { return m_.conditions.size() + e_.defined.size() + ask_.names(); }
 
   void goal(std::vector<Finding>& out) {
-    if (sat({target_})) return;
-    std::string reason = "R is false: ";
-    if (!sat({name(e_.root)})) {
-      reason += "the tree fails from every allowed initial state";
-    } else {
-      const auto g = std::find_if(e_.final_goal.begin(), e_.final_goal.end(),
-                                  [&](const z3::expr& holds) { return !sat({name(e_.root && holds)}); });
-      reason += g == e_.final_goal.end()
-                    ? "no run that succeeds ends with every goal literal at once"
-                    : "no run that succeeds ends with " +
-                          quoted(literal_name(m_, m_.goal[static_cast<std::size_t>(g - e_.final_goal.begin())]));
-    }
-    out.push_back({Finding::Code::goal_unreachable, std::nullopt, 0, reason});
+    goal_finding(ask_, m_, target_, ask_.name(e_.root), e_.final_goal, "the tree fails from every allowed initial state",
+                 "run that succeeds", out);
   }
 
  private:
@@ -141,27 +199,27 @@ class Questions {
     if (!condition && (n.type != NodeType::action || m_.actions[n.action].pre.empty())) return;
     const std::string what =
         condition ? quoted(literal_name(m_, n.lit)) : "the precondition of " + quoted(m_.actions[n.action].name);
-    if (condition && !seen_.lost[id] && !sat({ticks_where(id, Outcome::failure)}))
+    if (condition && !seen_.lost[id] && !ask_.sat({ticks_where(id, Outcome::failure)}))
       out.push_back({Finding::Code::always_succeeds, id, 0, what + " holds in every allowed state that ticks it: the test tests nothing"});
-    else if (!seen_.won[id] && !sat({ticks_where(id, Outcome::success)}))
+    else if (!seen_.won[id] && !ask_.sat({ticks_where(id, Outcome::success)}))
       out.push_back({Finding::Code::always_fails, id, 0, what + " is false in every allowed state that ticks it"});
   }
 
   enum class Outcome { any, success, failure };
   // A variable true when some tick of node `id` happens (with that outcome).
   z3::expr ticks_where(NodeId id, Outcome outcome) {
-    z3::expr_vector some(ctx_);
+    z3::expr_vector some(ask_.ctx());
     for (const NodeTick& t : e_.ticks[id])
       some.push_back(outcome == Outcome::any ? t.ticked : t.ticked && (outcome == Outcome::success ? t.result : !t.result));
-    return name(disjunction(ctx_, some));
+    return ask_.name(disjunction(ask_.ctx(), some));
   }
 
-  // What the run from a model's initial state shows, to spare the questions it answers.
+  // What the run from a model's initial state shows.
   void learn(const z3::model& model) {
     Cube full;
     for (CondId c = 0; c < m_.conditions.size(); ++c)
       full.push_back({c, model.eval(e_.initial[static_cast<int>(c)], true).is_true()});
-    for_each_run(m_, full, deadline_, [&](TracedRun&& run) {
+    for_each_run(m_, full, ask_.deadline(), [&](TracedRun&& run) {
       for (const TickStep& step : run.trace) {
         seen_.ticked[step.node] = true;
         seen_.in_success[step.node] = seen_.in_success[step.node] || run.success;
@@ -171,34 +229,93 @@ class Questions {
     });
   }
 
-  // A variable equal to `term`, to assume in a check.
-  z3::expr name(const z3::expr& term) {
-    z3::expr v = ctx_.bool_const(("q" + std::to_string(names_++)).c_str());
-    s_.add(v == term);
-    return v;
-  }
-
-  bool sat(std::initializer_list<z3::expr> assumed) {
-    z3::expr_vector v(ctx_);
-    for (const z3::expr& a : assumed) v.push_back(a);
-    if (checked(s_.check(v), s_, deadline_) != z3::sat) return false;
-    learn(s_.get_model());
-    return true;
-  }
-
-  z3::context& ctx_;
   const Model& m_;
-  const Deadline& deadline_;
-  unsigned names_ = 0;  // before target_, which is named first
   // What the runs of the models found so far showed, by node: ticked, by a run that succeeded,
   // with each result.
   struct Seen {
     std::vector<bool> ticked, in_success, won, lost;
   } seen_;
   ExecutionEncoding e_;
-  z3::solver s_;
+  Asker ask_;
   z3::expr target_;
 };
+
+// The questions about each node under the plans semantics, over the compact encoding, whose
+// selectors say which nodes a plan is made of. A plan either runs to success or is no plan
+// at all, so only dead nodes and the goal can be found: which child a tick reaches, what a
+// test returns where it is reached, are notions of the execution semantics.
+class PlanQuestions {
+ public:
+  PlanQuestions(z3::context& ctx, const Model& m, const Deadline& deadline)
+      : m_(m),
+        in_plan_(m.nodes.size(), false),
+        e_(encode_compact(ctx, m)),
+        ask_(ctx, deadline, [this](const z3::model& model) { learn(model); }),
+        target_(ctx.bool_val(true)) {
+    for (const Family& f : e_.families())
+      if (f.name != "goal")
+        for (unsigned k = 0; k < f.terms.size(); ++k) ask_.add(f.terms[k]);
+    ask_.assume(m.assume, [&](CondId c) { return e_.state(c, 0); });
+    z3::expr_vector goal(ctx);
+    for (Lit l : m.goal) {
+      final_goal_.push_back(e_.state(l, e_.horizon()));
+      goal.push_back(final_goal_.back());
+    }
+    target_ = ask_.name(conjunction(ctx, goal));
+  }
+
+  void nodes(std::vector<Finding>& out) {
+    std::vector<bool> flagged(m_.nodes.size(), false);
+    const std::vector<NodeId> parent = parents(m_);
+    ask_.sat({target_});
+    for (NodeId id = 1; id < m_.nodes.size(); ++id) {
+      if (flagged[parent[id]]) {
+        flagged[id] = true;
+        continue;
+      }
+      ask_.deadline().throw_if_expired();
+      if (!in_plan_[id] && !ask_.sat({ask_.name(e_.selected()[id]), target_})) {
+        flagged[id] = true;
+        out.push_back({Finding::Code::dead_node, id, 0,
+                       std::string("no plan that runs") + (m_.goal.empty() ? "" : " and reaches the goal") +
+                           " is made with it (nor with anything below it)"});
+      }
+    }
+  }
+
+  std::uint64_t variables() const { return e_.num_variables() + ask_.names(); }
+
+  void goal(std::vector<Finding>& out) {
+    goal_finding(ask_, m_, target_, ask_.ctx().bool_val(true), final_goal_,
+                 "no plan of the tree runs from any allowed initial state", "plan that runs", out);
+  }
+
+ private:
+  // The nodes of the plan a model chooses, when it reaches the goal.
+  void learn(const z3::model& model) {
+    if (!model.eval(target_, true).is_true()) return;
+    for (NodeId id = 0; id < m_.nodes.size(); ++id)
+      in_plan_[id] = in_plan_[id] || model.eval(e_.selected()[id], true).is_true();
+  }
+
+  const Model& m_;
+  std::vector<bool> in_plan_;  // by node: part of a plan found that runs and reaches the goal
+  Encoding e_;
+  Asker ask_;
+  z3::expr target_;
+  std::vector<z3::expr> final_goal_;
+};
+
+// Asks the questions of `Questions` (RunQuestions, PlanQuestions) in one context.
+template <class Questions>
+void ask(Workspace& workspace, const Model& m, const Deadline& deadline, std::vector<Finding>& out) {
+  watched(workspace, deadline, [&](z3::context& ctx) {
+    Questions q(ctx, m, deadline);
+    q.nodes(out);
+    q.goal(out);
+    return q.variables();
+  });
+}
 
 }  // namespace
 
@@ -212,12 +329,10 @@ Diagnosis diagnose(const Model& m, const Options& options, Workspace& workspace)
           out.message = kUnsatisfiableAssumption;
           return Status::unsatisfiable_assumption;
         }
-        watched(workspace, deadline, [&](z3::context& ctx) {
-          Questions q(ctx, m, deadline);
-          q.nodes(out.findings);
-          q.goal(out.findings);
-          return q.variables();
-        });
+        if (options.semantics == Semantics::execution)
+          ask<RunQuestions>(workspace, m, deadline, out.findings);
+        else
+          ask<PlanQuestions>(workspace, m, deadline, out.findings);
         return Status::solved;
       },
       deadline, options.timeout_ms, out.message);

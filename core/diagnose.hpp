@@ -1,20 +1,22 @@
-// Tree diagnostics (README.md, "Diagnostics"; options.diagnose, cbtreq lint) under the
-// execution semantics: what no run of the tick can use or tell apart. Each finding names a
-// node (or an action, a condition, the goal), a stable code and a one-line reason.
+// Tree diagnostics (README.md, "Diagnostics"; options.diagnose, cbtreq lint): what no run of
+// the tick (execution semantics), or no plan (plans semantics), can use or tell apart. Each
+// finding names a node (or an action, a condition, the goal), a stable code and a one-line
+// reason.
 //  - unused-action: defined, and no node uses it. unused-condition: declared, and neither the
 //    tree (its condition nodes, the actions it uses), the goal nor the assumption mentions it.
-//  - unreachable-child: ticked from no allowed initial state although its parent is (an
-//    earlier fallback child always succeeds there, an earlier sequence child always fails, a
-//    parallel is always decided before it).
-//  - dead-node: ticked, but by no run that succeeds (and reaches the goal).
-//  - always-fails, always-succeeds: a condition, or an action with a precondition, whose
-//    result is the same from every allowed state that ticks it.
-//  - goal-unreachable: R is false: the tree fails from every allowed state, or no successful
-//    run ends with this goal literal, or with all of them at once.
+//  - unreachable-child (execution): ticked from no allowed initial state although its parent
+//    is (an earlier fallback child always succeeds there, an earlier sequence child always
+//    fails, a parallel is always decided before it).
+//  - dead-node: ticked, but by no run that succeeds (and reaches the goal); under plans, part
+//    of no plan that runs from an allowed state (and reaches the goal).
+//  - always-fails, always-succeeds (execution): a condition, or an action with a
+//    precondition, whose result is the same from every allowed state that ticks it.
+//  - goal-unreachable: R is false: the tree fails from every allowed state (no plan runs), or
+//    no successful run (no plan) ends with this goal literal, or with all of them at once.
 // Only the topmost node of an unreachable or dead subtree is named (its descendants are so
 // too), and a node is asked about only when none of its ancestors is flagged. Each question is
-// one satisfiability check over the tick's circuit (core/encode_execution.hpp) with the
-// assumption.
+// one satisfiability check with the assumption, over the tick's circuit
+// (core/encode_execution.hpp) or the compact plans encoding (core/encode.hpp).
 #pragma once
 
 #include <cstdint>
@@ -45,8 +47,9 @@ struct Diagnosis {
   double time_ms = 0;
 };
 
-// Requires: check(model, Semantics::execution) is empty. options.timeout_ms bounds it; one Z3
-// context of `workspace`.
+// Under options.semantics (execution, else plans). Requires:
+// check(model, options.semantics) is empty. options.timeout_ms bounds it; one Z3 context of
+// `workspace`.
 Diagnosis diagnose(const Model& model, const Options& options, Workspace& workspace);
 
 }  // namespace cbt

@@ -105,13 +105,15 @@ constexpr const char* kProbeUsage =
     "CBTREQ_PORT names, 8080 without it) and exits 0 when it answers 200, 1 otherwise.\n";
 
 constexpr const char* kLintUsage =
-    "usage: cbtreq lint [--json] [--assume FILE|CLAUSES] [--timeout-ms N] FILE|-\n"
+    "usage: cbtreq lint [--json] [--assume FILE|CLAUSES] [--semantics execution|plans] [--timeout-ms N] FILE|-\n"
     "\n"
     "Reads a CBT document and prints one line per finding about the tree as it executes (the\n"
-    "execution semantics, whatever the document says; README.md, \"Diagnostics\"):\n"
+    "execution semantics, whatever the document says, unless --semantics plans asks about its\n"
+    "plans; README.md, \"Diagnostics\"):\n"
     "  FILE: POINTER: CODE: REASON\n"
     "with CODE one of unused-action, unused-condition, unreachable-child, dead-node,\n"
-    "always-fails, always-succeeds, goal-unreachable; --json prints {\"diagnostics\": [...]} instead.\n"
+    "always-fails, always-succeeds (these three: execution only), goal-unreachable;\n"
+    "--json prints {\"diagnostics\": [...]} instead.\n"
     "\n"
     "exit codes: 0 no findings, 1 findings, 2 invalid input or usage, 3 time budget ran out,\n"
     "4 internal error\n";
@@ -284,7 +286,7 @@ int run_document_command(const std::string& command, const std::vector<std::stri
     const std::string flag = a.substr(0, eq);
     const api::OptionSpec* spec = nullptr;
     for (const api::OptionSpec& s : api::option_specs())
-      if ((solve || (lint && s.name == "timeout_ms")) && s.flag() == flag) spec = &s;
+      if ((solve || (lint && (s.name == "timeout_ms" || s.name == "semantics"))) && s.flag() == flag) spec = &s;
     const bool field = (solve && flag == "--state") || ((solve || lint) && flag == "--assume");
     if (!spec && !field) return usage_error("unknown option " + flag, command);
     const bool bare = eq == std::string::npos && (i + 1 == args.size() || (args[i + 1] != "true" && args[i + 1] != "false"));

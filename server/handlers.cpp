@@ -262,8 +262,10 @@ Reply lint(Prepared& p, Workspace& workspace) try {
   return problem_reply(api::internal_error(e.what()));
 }
 
-Reply handle_lint(std::string_view body, const api::Limits& limits, Overrides o) {
-  o.set("semantics", "execution");
+Reply handle_lint(std::string_view body, const api::Limits& limits, const Overrides& given) {
+  Overrides o;
+  o.set("semantics", "execution");  // whatever the document says, unless `given` names one
+  for (const auto& [name, text] : given.values) o.set(name, text);
   Prepared p = parsed(body, limits, o, Clock::now());
   if (p.answer) return std::move(*p.answer);
   Workspace workspace;
@@ -309,7 +311,7 @@ Reply handle_validate(std::string_view body, const api::Limits& limits) try {
 int exit_code(const Reply& r) {
   if (r.status < 300) return 0;
   if (r.status == 504) return 3;
-  if (r.status >= 500) return 1;
+  if (r.status >= 500 && r.status != 501) return 1;  // a 501 asks for what is not built: usage
   return 2;
 }
 

@@ -62,10 +62,10 @@ Reply check(Prepared& p, Workspace& workspace);
 Reply handle_check(std::string_view body, const api::Limits& limits, const Overrides& o = {});
 
 // cbtreq lint: the findings about the tree alone (core/diagnose.hpp) under the execution
-// semantics, whatever the document says: {"diagnostics", "semantics", "stats"}; `cubes` of the
-// reply is the number of findings.
+// semantics whatever the document says, unless `given` names one: {"diagnostics",
+// "semantics", "stats"}; `cubes` of the reply is the number of findings.
 Reply lint(Prepared& p, Workspace& workspace);
-Reply handle_lint(std::string_view body, const api::Limits& limits, Overrides o = {});
+Reply handle_lint(std::string_view body, const api::Limits& limits, const Overrides& given = {});
 
 // The most bytes /encode writes; a larger script is refused (422) with its estimated size.
 inline constexpr std::size_t kMaxEncodeBytes = 64u << 20;
@@ -83,7 +83,7 @@ Reply handle_validate(std::string_view body, const api::Limits& limits);
 // Solves in this process (the qe child's side of solve_in_child).
 Reply solve_here(const api::Request& req);
 
-// The CLI exit code of a reply: 0 success, 2 invalid input, 3 time budget, 1 internal error.
+// The CLI exit code of a reply: 0 success, 2 invalid input (or a 501), 3 time budget, 1 internal error.
 int exit_code(const Reply& r);
 
 }  // namespace cbt::server

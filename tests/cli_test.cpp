@@ -303,6 +303,18 @@ TEST(Cli, LintPrintsOneLinePerFindingAndExitsOneWithFindings) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("Unsatisfiable assumption"), std::string::npos) << r.err;
   EXPECT_EQ(run(kBin + " lint --engine qe " + door).exit_code, 2);  // not a flag of lint
+  const std::string dead = (kExamples / "plans_dead_branch.json").string();  // README's lines
+  r = run(kBin + " lint " + dead);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_EQ(r.out, dead + ": /tree/children/0/children/1: always-fails: the precondition of 'NeedX' is false in "
+                          "every allowed state that ticks it\n");
+  r = run(kBin + " lint --semantics plans " + dead);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_EQ(r.out, dead + ": /tree/children/0: dead-node: no plan that runs and reaches the goal is made with it "
+                          "(nor with anything below it)\n");
+  r = run(kBin + " lint --semantics compare " + dead);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;  // a 501: asks for what is not built
+  EXPECT_NE(r.err.find("not under \"compare\""), std::string::npos) << r.err;
   EXPECT_NE(run(kBin + " lint --help").out.find("exit codes: 0 no findings, 1 findings"), std::string::npos);
 }
 

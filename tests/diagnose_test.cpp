@@ -3,6 +3,9 @@
 // every allowed initial state gives; and as documents, the linter and the option show them.
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <map>
+#include <optional>
 #include <random>
 
 #include "bench/generators.hpp"
@@ -20,14 +23,18 @@ struct Seen {
   bool any_success = false;
 };
 
+// Whether state s0 (bit c is condition c) satisfies the model's assumption.
+bool allowed(const Model& m, std::uint64_t s0) {
+  auto holds = [&](Lit l) { return bool((s0 >> l.cond) & 1) == l.positive; };
+  return std::all_of(m.assume.begin(), m.assume.end(),
+                     [&](const Clause& c) { return std::any_of(c.begin(), c.end(), holds); });
+}
+
 Seen simulate_all(const Model& m) {
   const std::size_t n = m.nodes.size();
   Seen out{std::vector<bool>(n), std::vector<bool>(n), std::vector<bool>(n), std::vector<bool>(n)};
   for (std::uint64_t s0 = 0; s0 < (std::uint64_t(1) << m.conditions.size()); ++s0) {
-    auto holds = [&](Lit l) { return bool((s0 >> l.cond) & 1) == l.positive; };
-    if (!std::all_of(m.assume.begin(), m.assume.end(),
-                     [&](const Clause& c) { return std::any_of(c.begin(), c.end(), holds); }))
-      continue;
+    if (!allowed(m, s0)) continue;
     std::vector<test::BruteStep> trace;
     std::uint64_t s = s0;
     bool ok = test::tick_brute(m, 0, s, &trace);
@@ -42,28 +49,28 @@ Seen simulate_all(const Model& m) {
   return out;
 }
 
-// The findings the documentation promises, from brute force: codes and nodes in order.
-std::vector<std::pair<Finding::Code, NodeId>> expected_node_findings(const Model& m) {
-  const Seen seen = simulate_all(m);
-  std::vector<std::pair<Finding::Code, NodeId>> out;
+// Calls `judge` on every node but the root, in preorder, unless it flagged an ancestor (judge
+// returns true to flag a node: what is below it is not asked about).
+void judge_top_down(const Model& m, const std::function<bool(NodeId)>& judge) {
   std::vector<bool> flagged(m.nodes.size(), false);
   std::vector<NodeId> parent(m.nodes.size(), 0);
   for (NodeId id = 0; id < m.nodes.size(); ++id)
     for (NodeId c : m.nodes[id].children) parent[c] = id;
-  for (NodeId id = 1; id < m.nodes.size(); ++id) {
-    if (flagged[parent[id]]) {
-      flagged[id] = true;
-      continue;
-    }
+  for (NodeId id = 1; id < m.nodes.size(); ++id) flagged[id] = flagged[parent[id]] || judge(id);
+}
+
+// The findings the documentation promises, from brute force: codes and nodes in order.
+std::vector<std::pair<Finding::Code, NodeId>> expected_node_findings(const Model& m) {
+  const Seen seen = simulate_all(m);
+  std::vector<std::pair<Finding::Code, NodeId>> out;
+  judge_top_down(m, [&](NodeId id) {
     if (!seen.ticked[id]) {
-      flagged[id] = true;
       out.push_back({Finding::Code::unreachable_child, id});
-      continue;
+      return true;
     }
     if (!seen.in_success[id]) {
-      flagged[id] = true;
       out.push_back({Finding::Code::dead_node, id});
-      continue;
+      return true;
     }
     const Node& n = m.nodes[id];
     const bool condition = n.type == NodeType::condition;
@@ -72,7 +79,8 @@ std::vector<std::pair<Finding::Code, NodeId>> expected_node_findings(const Model
       out.push_back({Finding::Code::always_succeeds, id});
     else if ((condition || action_with_pre) && !seen.won[id])
       out.push_back({Finding::Code::always_fails, id});
-  }
+    return false;
+  });
   if (!seen.any_success) out.push_back({Finding::Code::goal_unreachable, 0});
   return out;
 }
@@ -91,25 +99,52 @@ std::vector<Clause> random_assumption(const Model& m, std::mt19937& rng) {
   return out;
 }
 
-TEST(Diagnose, FindingsAreThoseOfBruteForceOnRandomTrees) {
-  std::mt19937 rng(41);
+// The findings under the plans semantics, from brute force: a node is dead when no plan that
+// runs from an allowed state (and reaches the goal) executes a leaf below it.
+std::vector<std::pair<Finding::Code, NodeId>> expected_plan_findings(const Model& m) {
+  std::vector<bool> in_plan(m.nodes.size(), false);
+  bool any = false;
+  const std::vector<test::Plan> plans = test::plans_of(m, 0, 1'000'000);
+  for (std::uint64_t s0 = 0; s0 < (std::uint64_t(1) << m.conditions.size()); ++s0) {
+    if (!allowed(m, s0)) continue;
+    for (const test::Plan& p : plans)
+      if (test::runs(m, p, s0)) {
+        any = true;
+        for (const test::Step& step : p)
+          for (NodeId leaf : step.leaves) in_plan[leaf] = true;
+      }
+  }
+  for (NodeId id = static_cast<NodeId>(m.nodes.size()); id-- > 0;)  // children after parents
+    for (NodeId c : m.nodes[id].children) in_plan[id] = in_plan[id] || in_plan[c];
+  std::vector<std::pair<Finding::Code, NodeId>> out;
+  judge_top_down(m, [&](NodeId id) {
+    if (in_plan[id]) return false;
+    out.push_back({Finding::Code::dead_node, id});
+    return true;
+  });
+  if (!any) out.push_back({Finding::Code::goal_unreachable, 0});
+  return out;
+}
+
+// Diagnoses 400 trees of `tree(i)` (every odd one under a random assumption) and expects the
+// findings about nodes and the goal that `expected` gives; returns how often each code came.
+std::map<Finding::Code, int> expect_brute_force_findings(
+    Semantics semantics, std::uint32_t seed, const std::function<std::optional<Model>(std::uint32_t)>& tree,
+    const std::function<std::vector<std::pair<Finding::Code, NodeId>>(const Model&)>& expected) {
+  std::mt19937 rng(seed);
   Options o;
-  o.semantics = Semantics::execution;
+  o.semantics = semantics;
   o.timeout_ms = 60'000;
   Workspace workspace;
   std::map<Finding::Code, int> seen_codes;
   for (std::uint32_t i = 0; i < 400; ++i) {
-    bench::RandomParams p;
-    p.conditions = 2 + i % 6;
-    p.actions = 1 + i % 5;
-    p.nodes = 3 + (7 * i) % 25;
-    p.decorator_share = 0.25;
-    Model m = bench::random_tree(30000 + i, p);
-    if (i % 2) m.assume = random_assumption(m, rng);
-    const Diagnosis d = diagnose(m, o, workspace);
+    std::optional<Model> m = tree(i);
+    if (!m) continue;
+    if (i % 2) m->assume = random_assumption(*m, rng);
+    const Diagnosis d = diagnose(*m, o, workspace);
     const std::string what = "tree " + std::to_string(i);
     if (d.status == Status::unsatisfiable_assumption) continue;
-    ASSERT_EQ(d.status, Status::solved) << what << ": " << d.message;
+    EXPECT_EQ(d.status, Status::solved) << what << ": " << d.message;
     std::vector<std::pair<Finding::Code, NodeId>> got;
     for (const Finding& f : d.findings) {
       ++seen_codes[f.code];
@@ -117,12 +152,40 @@ TEST(Diagnose, FindingsAreThoseOfBruteForceOnRandomTrees) {
       if (f.code == Finding::Code::unused_action || f.code == Finding::Code::unused_condition) continue;
       got.push_back({f.code, f.node.value_or(0)});
     }
-    EXPECT_EQ(got, expected_node_findings(m)) << what;
+    EXPECT_EQ(got, expected(*m)) << what;
   }
+  return seen_codes;
+}
+
+TEST(Diagnose, FindingsAreThoseOfBruteForceOnRandomTrees) {
+  std::map<Finding::Code, int> seen_codes = expect_brute_force_findings(
+      Semantics::execution, 41,
+      [](std::uint32_t i) -> std::optional<Model> {
+        bench::RandomParams p;
+        p.conditions = 2 + i % 6;
+        p.actions = 1 + i % 5;
+        p.nodes = 3 + (7 * i) % 25;
+        p.decorator_share = 0.25;
+        return bench::random_tree(30000 + i, p);
+      },
+      expected_node_findings);
   for (Finding::Code c : {Finding::Code::unused_action, Finding::Code::unused_condition,
                           Finding::Code::unreachable_child, Finding::Code::dead_node, Finding::Code::always_fails,
                           Finding::Code::always_succeeds, Finding::Code::goal_unreachable})
     EXPECT_GT(seen_codes[c], 3) << to_string(c);  // every code is exercised
+}
+
+TEST(Diagnose, PlanFindingsAreThoseOfBruteForceOnRandomTrees) {
+  std::map<Finding::Code, int> seen_codes = expect_brute_force_findings(
+      Semantics::plans, 43,
+      [](std::uint32_t i) -> std::optional<Model> {
+        Model m = test::small_random_tree(60000, i, 25);
+        if (!check(m).empty()) return std::nullopt;
+        return m;
+      },
+      expected_plan_findings);
+  for (Finding::Code c : {Finding::Code::dead_node, Finding::Code::goal_unreachable})
+    EXPECT_GT(seen_codes[c], 3) << to_string(c);
 }
 
 TEST(Diagnose, UnusedDefinitionsAreNamed) {
@@ -157,6 +220,43 @@ TEST(Diagnose, TheGoalLiteralNoRunReachesIsNamed) {
   EXPECT_EQ(d.findings[0].reason, "R is false: no run that succeeds ends with 'c'");
 }
 
+TEST(Diagnose, UnderPlansADeadBranchAndTheGoalAreNamed) {
+  // The first branch undoes its own precondition: no plan is made with it. Under the
+  // execution semantics it is ticked and fails, and the fallback goes on (NeedX always fails).
+  const std::string doc = R"({"actions": {"Drop": {"post": ["!x"]}, "NeedX": {"pre": ["x"], "post": ["done"]},
+    "Other": {"pre": ["y"], "post": ["done"]}},
+    "tree": {"type": "fallback", "children": [
+      {"type": "sequence", "name": "hopeless", "children": [{"type": "action", "action": "Drop"},
+                                                           {"type": "action", "action": "NeedX"}]},
+      {"type": "action", "action": "Other"}]}, "goal": ["done"]})";
+  Workspace workspace;
+  Options o;
+  const Model m = test::model_of(doc);
+  Diagnosis d = diagnose(m, o, workspace);
+  ASSERT_EQ(d.status, Status::solved) << d.message;
+  ASSERT_EQ(d.findings.size(), 1u);
+  EXPECT_EQ(d.findings[0].code, Finding::Code::dead_node);
+  EXPECT_EQ(d.findings[0].node, NodeId{1});
+  EXPECT_EQ(d.findings[0].reason, "no plan that runs and reaches the goal is made with it (nor with anything below it)");
+  o.semantics = Semantics::execution;
+  d = diagnose(m, o, workspace);
+  ASSERT_EQ(d.findings.size(), 1u);
+  EXPECT_EQ(d.findings[0].code, Finding::Code::always_fails);
+  EXPECT_EQ(d.findings[0].node, NodeId{3});
+
+  // Go clears c: no plan ends with the goal's c.
+  o.semantics = Semantics::plans;
+  d = diagnose(test::model_of(R"({"actions": {"Go": {"pre": ["a"], "post": ["!c", "d"]}},
+    "tree": {"type": "action", "action": "Go"}, "goal": ["d", "c"]})"), o, workspace);
+  ASSERT_EQ(d.findings.size(), 1u);
+  EXPECT_EQ(d.findings[0].code, Finding::Code::goal_unreachable);
+  EXPECT_EQ(d.findings[0].reason, "R is false: no plan that runs ends with 'c'");
+  d = diagnose(test::model_of(R"({"actions": {"Go": {"pre": ["a", "b"]}}, "tree": {"type": "action", "action": "Go"},
+    "assume": [["!a", "!b"]]})"), o, workspace);
+  ASSERT_EQ(d.findings.size(), 1u);
+  EXPECT_EQ(d.findings[0].reason, "R is false: no plan of the tree runs from any allowed initial state");
+}
+
 const char* kDoor = R"({"conditions": ["Open", "Locked", "Key", "Unused"],
   "actions": {"Unlock": {"pre": ["Locked", "Key"], "post": ["!Locked"]},
               "OpenIt": {"pre": ["!Open", "!Locked"], "post": ["Open"]},
@@ -180,9 +280,16 @@ TEST(Diagnose, TheOptionAddsDiagnosticsWithPointersAndNames) {
     {"pointer": "/tree/children/2", "name": "kick it", "code": "dead-node",
      "reason": "no run that succeeds ticks it (nor anything below it)"}])J"))
       << got.dump(2);
-  std::string plans = kDoor;
+  std::string plans = kDoor;  // a plan may kick an open door: not dead among the plans
   plans = plans.substr(0, plans.size() - 1) + R"(, "options": {"diagnose": true}})";
-  EXPECT_EQ(server::handle_requirements(plans, {}).status, 501);
+  const server::Reply p = server::handle_requirements(plans, {});
+  ASSERT_EQ(p.status, 200) << p.body;
+  EXPECT_EQ(nlohmann::json::parse(p.body)["diagnostics"], nlohmann::json::parse(R"J([
+    {"pointer": "/conditions/3", "code": "unused-condition",
+     "reason": "condition 'Unused' is mentioned by no node, no action a node uses, the goal nor the assumption"}])J"));
+  std::string compared = kDoor;
+  compared = compared.substr(0, compared.size() - 1) + R"(, "options": {"semantics": "compare", "diagnose": true}})";
+  EXPECT_EQ(server::handle_requirements(compared, {}).status, 501);
   const api::Request with = test::parse_ok(doc), without = test::parse_ok(std::string(kDoor));
   EXPECT_NE(api::canonical_form(with), api::canonical_form(without));
 }
@@ -195,6 +302,12 @@ TEST(Diagnose, LintAnswersUnderTheExecutionSemanticsWithoutR) {
   EXPECT_EQ(r.cubes, 2);
   EXPECT_EQ(doc["semantics"], "execution");
   EXPECT_FALSE(doc.contains("requirements"));
+  api::Overrides plans;
+  plans.set("semantics", "plans");
+  const server::Reply p = server::handle_lint(kDoor, {}, plans);
+  ASSERT_EQ(p.status, 200) << p.body;
+  EXPECT_EQ(nlohmann::json::parse(p.body)["semantics"], "plans");
+  EXPECT_EQ(p.cubes, 1);
   std::string assumed = kDoor;
   assumed = assumed.substr(0, assumed.size() - 1) + R"(, "assume": [["Unused"], ["!Unused"]]})";
   EXPECT_EQ(server::handle_lint(assumed, {}).status, 422);

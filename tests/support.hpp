@@ -70,9 +70,11 @@ inline std::vector<Method> every_method(Options base) {
   return out;
 }
 
-// One step of a plan: the merged preconditions and postconditions of the actions at it.
+// One step of a plan: the merged preconditions and postconditions of the actions at it, and
+// the leaves that execute there.
 struct Step {
   std::vector<Lit> pre, post;
+  std::vector<NodeId> leaves;
 };
 using Plan = std::vector<Step>;
 
@@ -82,14 +84,15 @@ using Plan = std::vector<Step>;
 inline std::vector<Plan> plans_of(const Model& m, NodeId id, std::size_t cap) {
   const Node& n = m.nodes[id];
   switch (n.type) {
-    case NodeType::action: return {{Step{m.actions[n.action].pre, m.actions[n.action].post}}};
-    case NodeType::condition: return {{Step{{n.lit}, {}}}};
+    case NodeType::action: return {{Step{m.actions[n.action].pre, m.actions[n.action].post, {id}}}};
+    case NodeType::condition: return {{Step{{n.lit}, {}, {id}}}};
     case NodeType::parallel: {
       Step s;
       for (NodeId c : n.children) {
         Plan p = plans_of(m, c, cap)[0];
         s.pre.insert(s.pre.end(), p[0].pre.begin(), p[0].pre.end());
         s.post.insert(s.post.end(), p[0].post.begin(), p[0].post.end());
+        s.leaves.insert(s.leaves.end(), p[0].leaves.begin(), p[0].leaves.end());
       }
       return {{s}};
     }
@@ -127,28 +130,24 @@ inline std::vector<Plan> plans_of(const Model& m, NodeId id, std::size_t cap) {
   return {};
 }
 
+// Whether plan `p` runs from state s0 (bit c is condition c) and ends in the goal.
+inline bool runs(const Model& m, const Plan& p, std::uint64_t s0) {
+  auto holds = [](std::uint64_t s, Lit l) { return bool((s >> l.cond) & 1) == l.positive; };
+  std::uint64_t s = s0;
+  for (const Step& st : p) {
+    for (Lit l : st.pre)
+      if (!holds(s, l)) return false;
+    for (Lit l : st.post) s = l.positive ? (s | (1ull << l.cond)) : (s & ~(1ull << l.cond));
+  }
+  return std::all_of(m.goal.begin(), m.goal.end(), [&](Lit l) { return holds(s, l); });
+}
+
 // R as a truth table over the initial states (bit c of the index is condition c).
 inline std::vector<bool> simulate(const Model& m, std::size_t cap = 200'000) {
   std::vector<Plan> plans = plans_of(m, 0, cap);
-  const std::size_t C = m.conditions.size();
-  std::vector<bool> r(std::size_t(1) << C, false);
-  auto holds = [](std::uint64_t s, Lit l) { return bool((s >> l.cond) & 1) == l.positive; };
-  for (std::uint64_t s0 = 0; s0 < r.size(); ++s0) {
-    for (const Plan& p : plans) {
-      std::uint64_t s = s0;
-      bool ok = true;
-      for (const Step& st : p) {
-        for (Lit l : st.pre) ok = ok && holds(s, l);
-        if (!ok) break;
-        for (Lit l : st.post) s = l.positive ? (s | (1ull << l.cond)) : (s & ~(1ull << l.cond));
-      }
-      for (Lit l : m.goal) ok = ok && holds(s, l);
-      if (ok) {
-        r[s0] = true;
-        break;
-      }
-    }
-  }
+  std::vector<bool> r(std::size_t(1) << m.conditions.size(), false);
+  for (std::uint64_t s0 = 0; s0 < r.size(); ++s0)
+    r[s0] = std::any_of(plans.begin(), plans.end(), [&](const Plan& p) { return runs(m, p, s0); });
   return r;
 }
 
