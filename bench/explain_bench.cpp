@@ -107,17 +107,20 @@ void check_alone(benchmark::State& state) {
                  (c.check.holds ? "holds" : "fails"));
 }
 
-// The findings about the tree alone (cbtreq lint's work), on the workspace a server thread keeps.
+// The findings about the tree alone (cbtreq lint's work), on the workspace a server thread
+// keeps, under the execution semantics (state.range(1) = 0) or the plans semantics (1).
 void diagnostics(benchmark::State& state) {
   const Model m = family(static_cast<int>(state.range(0)));
+  const Options o = state.range(1) == 0 ? execution() : Options{};
   Workspace ws;
   Diagnosis d;
   for (auto _ : state) {
-    d = diagnose(m, execution(), ws);
+    d = diagnose(m, o, ws);
     benchmark::DoNotOptimize(d);
   }
-  state.SetLabel(std::string(family_name(static_cast<int>(state.range(0)))) + ", " + std::to_string(d.findings.size()) +
-                 " findings" + (d.status == Status::solved ? "" : ", not solved: " + d.message));
+  state.SetLabel(std::string(family_name(static_cast<int>(state.range(0)))) + (state.range(1) == 0 ? ", execution, " : ", plans, ") +
+                 std::to_string(d.findings.size()) + " findings" +
+                 (d.status == Status::solved ? "" : ", not solved: " + d.message));
 }
 
 // The plans semantics' answer, and with its witnesses (plans), on the families without
@@ -150,7 +153,10 @@ void plans_answer_with_witnesses(benchmark::State& state) {
 BENCHMARK(answer)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(plans_answer)->Arg(0)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(plans_answer_with_witnesses)->Arg(0)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
-BENCHMARK(diagnostics)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK(diagnostics)
+    ->ArgsProduct({{0, 1, 2, 3}, {0}})
+    ->ArgsProduct({{0, 2, 3}, {1}})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(check_alone)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1}})->Args({5, 2})->Unit(benchmark::kMicrosecond);
 BENCHMARK(answer_with_witnesses)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(answer_with_check)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);

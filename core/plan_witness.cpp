@@ -5,6 +5,7 @@
 #include "core/plan_witness.hpp"
 
 #include <algorithm>
+#include <span>
 
 #include "core/assumption.hpp"
 #include "core/encode.hpp"
@@ -43,25 +44,27 @@ PlanWitness witness_of(const Model& m, const Schedule& sched, const std::vector<
 // A plan from a full state by search, no solver: the states each node's plans can end in from
 // a given state (one plan kept per end state), composed along sequences and joined at
 // fallbacks. Gives up (nullopt) past kSearchLeaves leaf executions or kSearchStates end states
-// of one node, where the plans branch too much for a search.
+// of one node, where the plans branch too much for a search. The states of one search live in
+// one pool of bit words and the plans in one trail of (leaf, previous entry), so that an
+// outcome is two indices and a fallback's children start from it without copying.
 class PlanSearch {
  public:
   static constexpr std::size_t kSearchLeaves = 200'000, kSearchStates = 256;
-  PlanSearch(const Model& m, const Schedule& sched) : m_(m), sched_(sched) {}
+  PlanSearch(const Model& m, const Schedule& sched) : m_(m), sched_(sched), words_((m.conditions.size() + 63) / 64) {}
 
   // How the plans of the subtree at `id` fail from `values`, none of which may reach the goal:
   // the false precondition at the latest step any of them reaches, or (when some complete) the
   // first goal literal false at the end; not `explained` when the search gives up.
   PlanFailure failure(NodeId id, const std::vector<bool>& values) {
-    leaves_run_ = 0;
     deepest_ = PlanFailure{id, true, std::nullopt, std::nullopt, 0, std::nullopt};
     tracking_ = true;
     try {
-      std::vector<Outcome> ends = run(id, {values, {}});
+      std::vector<Outcome> ends;
+      run(id, start(values), ends);
       tracking_ = false;
       if (!ends.empty())
         for (Lit l : m_.goal)
-          if (ends[0].state[l.cond] != l.positive) {
+          if (!holds(ends[0].state, l)) {
             deepest_->leaf.reset();
             deepest_->false_literal.reset();
             deepest_->false_goal = l;
@@ -75,11 +78,11 @@ class PlanSearch {
   }
 
   std::optional<std::vector<NodeId>> from(const std::vector<bool>& values) {
-    leaves_run_ = 0;
     try {
-      for (Outcome& o : run(0, {values, {}}))
-        if (std::all_of(m_.goal.begin(), m_.goal.end(), [&](Lit l) { return o.state[l.cond] == l.positive; }))
-          return std::move(o.leaves);
+      std::vector<Outcome> ends;
+      run(0, start(values), ends);
+      for (const Outcome& o : ends)
+        if (std::all_of(m_.goal.begin(), m_.goal.end(), [&](Lit l) { return holds(o.state, l); })) return leaves_of(o);
     } catch (const GiveUp&) {
       return std::nullopt;
     }
@@ -88,69 +91,101 @@ class PlanSearch {
 
  private:
   struct Outcome {
-    std::vector<bool> state;
-    std::vector<NodeId> leaves;
+    std::uint32_t state;  // its first word in pool_
+    std::int32_t trail;   // the last leaf of its plan in trail_, -1 for none
   };
   struct GiveUp {};
 
-  std::vector<Outcome> run(NodeId id, Outcome in) {
+  // A fresh search from `values`: the pool holds that one state, the trail nothing.
+  Outcome start(const std::vector<bool>& values) {
+    leaves_run_ = 0;
+    pool_.assign(words_, 0);
+    trail_.clear();
+    for (CondId c = 0; c < values.size(); ++c)
+      if (values[c]) pool_[c / 64] |= std::uint64_t(1) << (c % 64);
+    return {0, -1};
+  }
+
+  bool holds(std::uint32_t state, Lit l) const { return ((pool_[state + l.cond / 64] >> (l.cond % 64)) & 1) == l.positive; }
+
+  std::vector<NodeId> leaves_of(Outcome o) const {
+    std::vector<NodeId> out;
+    for (std::int32_t k = o.trail; k >= 0; k = trail_[static_cast<std::size_t>(k)].second)
+      out.push_back(trail_[static_cast<std::size_t>(k)].first);
+    return out;
+  }
+
+  // Joins to `into` the outcomes of the subtree at `id` from `in`.
+  void run(NodeId id, Outcome in, std::vector<Outcome>& into) {
     const Node& n = m_.nodes[id];
     switch (n.type) {
       case NodeType::action:
-      case NodeType::condition: return leaves({id}, std::move(in));
-      case NodeType::parallel: return leaves(n.children, std::move(in));
-      case NodeType::fallback: {
-        std::vector<Outcome> out;
-        for (NodeId c : n.children) join(out, run(c, in));
-        return out;
-      }
+      case NodeType::condition: return leaves(std::span<const NodeId>(&id, 1), in, into);
+      case NodeType::parallel: return leaves(n.children, in, into);
+      case NodeType::fallback:
+        for (NodeId c : n.children) run(c, in, into);
+        return;
       default: {  // a sequence: the decorators are the execution semantics' only
-        std::vector<Outcome> now{std::move(in)};
+        std::vector<Outcome> now{in}, next;
         for (NodeId c : n.children) {
-          std::vector<Outcome> next;
-          for (Outcome& o : now) join(next, run(c, std::move(o)));
-          now = std::move(next);
+          next.clear();
+          for (Outcome o : now) run(c, o, next);
+          std::swap(now, next);
         }
-        return now;
+        for (Outcome o : now) join(into, o);
       }
     }
   }
 
   // Leaves executed at one step: every precondition before any effect.
-  std::vector<Outcome> leaves(const std::vector<NodeId>& ids, Outcome in) {
+  void leaves(std::span<const NodeId> ids, Outcome in, std::vector<Outcome>& into) {
     leaves_run_ += ids.size();
     if (leaves_run_ > kSearchLeaves) throw GiveUp{};
+    bool writes = false;
     for (NodeId id : ids) {
       const std::vector<Lit>& pre = sched_.actions[sched_.node_action[id]].pre;
-      const auto false_literal =
-          std::find_if(pre.begin(), pre.end(), [&](Lit l) { return in.state[l.cond] != l.positive; });
+      const auto false_literal = std::find_if(pre.begin(), pre.end(), [&](Lit l) { return !holds(in.state, l); });
+      writes = writes || !sched_.actions[sched_.node_action[id]].post.empty();
       if (false_literal == pre.end()) continue;
       if (tracking_ && (!deepest_->leaf || sched_.start[id] > deepest_->step))
         *deepest_ = PlanFailure{deepest_->alternative, true, id, *false_literal, sched_.start[id], std::nullopt};
-      return {};
+      return;
+    }
+    Outcome out = in;
+    if (writes) {  // a new state: a copy of the old one with the effects
+      out.state = static_cast<std::uint32_t>(pool_.size());
+      pool_.resize(pool_.size() + words_);
+      std::copy_n(pool_.begin() + in.state, words_, pool_.begin() + out.state);
+      for (NodeId id : ids)
+        for (Lit l : sched_.actions[sched_.node_action[id]].post) {
+          const std::uint64_t bit = std::uint64_t(1) << (l.cond % 64);
+          std::uint64_t& word = pool_[out.state + l.cond / 64];
+          word = l.positive ? word | bit : word & ~bit;
+        }
     }
     for (NodeId id : ids) {
-      const Node& n = m_.nodes[id];
-      if (n.type == NodeType::action)
-        for (Lit l : m_.actions[n.action].post) in.state[l.cond] = l.positive;
-      in.leaves.push_back(id);
+      trail_.emplace_back(id, out.trail);
+      out.trail = static_cast<std::int32_t>(trail_.size() - 1);
     }
-    std::vector<Outcome> out;
-    out.push_back(std::move(in));
-    return out;
+    join(into, out);
   }
 
-  // `more` joined to `into`, one outcome per end state.
-  static void join(std::vector<Outcome>& into, std::vector<Outcome> more) {
-    for (Outcome& o : more)
-      if (std::none_of(into.begin(), into.end(), [&](const Outcome& i) { return i.state == o.state; })) {
-        if (into.size() == kSearchStates) throw GiveUp{};
-        into.push_back(std::move(o));
-      }
+  bool same_state(std::uint32_t a, std::uint32_t b) const {
+    return a == b || std::equal(pool_.begin() + a, pool_.begin() + a + words_, pool_.begin() + b);
+  }
+
+  // `o` joined to `into`, one outcome per end state.
+  void join(std::vector<Outcome>& into, Outcome o) const {
+    if (std::any_of(into.begin(), into.end(), [&](Outcome i) { return same_state(i.state, o.state); })) return;
+    if (into.size() == kSearchStates) throw GiveUp{};
+    into.push_back(o);
   }
 
   const Model& m_;
   const Schedule& sched_;
+  const std::size_t words_;  // per state
+  std::vector<std::uint64_t> pool_;
+  std::vector<std::pair<NodeId, std::int32_t>> trail_;
   std::size_t leaves_run_ = 0;
   bool tracking_ = false;
   std::optional<PlanFailure> deepest_;
