@@ -41,7 +41,7 @@ std::string request_document(const Model& m) {
     ordered_json j = node_fields(m, n);
     if (is_decorator(n.type)) {
       j["child"] = std::move(node[n.children.at(0)]);
-    } else if (n.type != NodeType::action && n.type != NodeType::condition) {
+    } else if (!n.children.empty()) {
       j["children"] = ordered_json::array();
       for (NodeId c : n.children) j["children"].push_back(std::move(node[c]));
     }

@@ -85,9 +85,9 @@ class TreeBuilder {
   }
 
  private:
-  // Between 1 and max_children subtrees sharing budget - 1 nodes.
-  void build_children(NodeId id, std::size_t budget) {
-    std::size_t k = r_.pick(1, std::min(p_.max_children, budget - 1));
+  // `k` subtrees (between 1 and max_children when 0) sharing budget - 1 nodes.
+  void build_children(NodeId id, std::size_t budget, std::size_t k = 0) {
+    if (k == 0) k = r_.pick(1, std::min(p_.max_children, budget - 1));
     std::size_t rest = budget - 1;
     for (std::size_t i = 0; i < k; ++i) {
       std::size_t share = i + 1 == k ? rest : r_.pick(1, rest - (k - i - 1));
@@ -103,6 +103,11 @@ class TreeBuilder {
     static constexpr NodeType kDecorators[] = {NodeType::inverter, NodeType::force_success, NodeType::force_failure,
                                                NodeType::repeat, NodeType::retry};
     Node& n = m_.nodes[id];
+    if (p_.btcpp_share > 0 && budget >= 3 && r_.chance(p_.btcpp_share)) {
+      m_.nodes[id].type = NodeType::if_then_else;
+      build_children(id, budget, budget >= 4 && r_.chance(0.5) ? 3 : 2);
+      return id;
+    }
     if (r_.chance(p_.decorator_share)) {
       n.type = kDecorators[r_.pick(0, 4)];
       n.count = static_cast<std::uint32_t>(r_.pick(1, 3));
@@ -127,6 +132,8 @@ class TreeBuilder {
     return leaf_check({static_cast<CondId>(r_.pick(0, m_.conditions.size() - 1)), r_.chance(0.5)});
   }
   Node leaf() {
+    if (p_.btcpp_share > 0 && r_.chance(p_.btcpp_share / 2))
+      return {r_.chance(0.5) ? NodeType::always_success : NodeType::always_failure, 0, {}, {}};
     if (r_.chance(0.3)) return random_check();
     return leaf_action(static_cast<ActionId>(r_.pick(0, m_.actions.size() - 1)));
   }

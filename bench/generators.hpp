@@ -23,6 +23,9 @@ struct RandomParams {
   // with counts 1-3), and parallels hold subtrees and draw their thresholds. 0 draws exactly
   // the trees of the plans semantics, seed for seed.
   double decorator_share = 0;
+  // With decorator_share > 0: this share of inner nodes are if_then_else (two or three
+  // children), and of leaves always_success or always_failure. 0 draws the trees of before.
+  double btcpp_share = 0;
 };
 
 // A random tree: actions with random pre/post, inner nodes of every kind.

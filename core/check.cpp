@@ -77,6 +77,8 @@ void check_plans_only(const Model& m, NodeId id, FirstLiterals& writers, std::ve
   const Node& n = m.nodes[id];
   static const std::string needs = " needs \"semantics\": \"execution\" (the plans semantics of the paper has no ";
   if (is_decorator(n.type)) out.push_back({CheckIssue::Where::node, id, 0, "a decorator" + needs + "decorators)"});
+  if (execution_only(n.type) && !is_decorator(n.type))
+    out.push_back({CheckIssue::Where::node, id, 0, "an " + std::string(to_string(n.type)) + needs + "such node)"});
   if (n.type != NodeType::parallel) return;
   if (n.success_threshold != 0 && n.success_threshold != n.children.size())
     out.push_back({CheckIssue::Where::node_field, id, 0, "a success threshold below the number of children" + needs +
@@ -107,6 +109,10 @@ std::vector<CheckIssue> check(const Model& m, Semantics semantics) {
       out.push_back({CheckIssue::Where::node_children, id, 0, "children must not be empty"});
     if (is_decorator(n.type) && n.children.size() != 1)
       out.push_back({CheckIssue::Where::node, id, 0, "a decorator needs exactly one child"});
+    if (n.type == NodeType::if_then_else && (n.children.size() < 2 || n.children.size() > 3))
+      out.push_back({CheckIssue::Where::node_children, id, 0,
+                     "an if_then_else needs two or three children (if, then, else), not " +
+                         std::to_string(n.children.size())});
     if ((n.type == NodeType::repeat || n.type == NodeType::retry) && n.count == 0)
       out.push_back({CheckIssue::Where::node_field, id, 0, "count must be at least 1", "count"});
     if (n.type == NodeType::parallel)

@@ -186,6 +186,7 @@ class RunQuestions {
       case NodeType::fallback: return "never ticked: an earlier child of the fallback succeeds from every state that ticks it";
       case NodeType::sequence: return "never ticked: an earlier child of the sequence fails from every state that ticks it";
       case NodeType::parallel: return "never ticked: the parallel is decided before its turn from every state that ticks it";
+      case NodeType::if_then_else: return "never ticked: the if_then_else's first child takes the other branch from every state that ticks it";
       default: return "never ticked from any allowed initial state";
     }
   }

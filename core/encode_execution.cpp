@@ -74,6 +74,9 @@ class Circuit {
       case NodeType::force_failure: tick(n.children[0], active); return ctx_.bool_val(false);
       case NodeType::repeat: return in_order(std::vector<NodeId>(n.count, n.children[0]), active, true);
       case NodeType::retry: return in_order(std::vector<NodeId>(n.count, n.children[0]), active, false);
+      case NodeType::always_success: return ctx_.bool_val(true);
+      case NodeType::always_failure: return ctx_.bool_val(false);
+      case NodeType::if_then_else: return tick_if_then_else(n, active);
     }
     return ctx_.bool_val(false);
   }
@@ -99,6 +102,15 @@ class Circuit {
       if (k + 1 < ticks.size()) going = define(both(going, all ? ok : !ok));
     }
     return define(all ? conjunction(ctx_, results) : disjunction(ctx_, results));
+  }
+
+  // The branch the first child's result picks; Failure when it fails and there is no else.
+  z3::expr tick_if_then_else(const Node& n, const z3::expr& active) {
+    const z3::expr taken = tick(n.children[0], active);
+    const z3::expr then_ok = tick(n.children[1], define(both(active, taken)));
+    if (n.children.size() == 2) return define(taken && then_ok);
+    const z3::expr else_ok = tick(n.children[2], define(both(active, !taken)));
+    return define(z3::ite(taken, then_ok, else_ok));
   }
 
   // Unary counters: at_least_s[i] says that i children succeeded before the parallel was

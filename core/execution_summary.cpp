@@ -24,6 +24,7 @@ Ends child_needs(const Node& n, std::size_t j, Ends need) {
     return child;
   }
   switch (n.type) {
+    case NodeType::if_then_else: return j > 0 ? need : Ends{need[0] || need[1], need[0] || need[1]};
     case NodeType::inverter: return {need[1], need[0]};
     case NodeType::force_success: return {need[1], need[1]};
     case NodeType::force_failure: return {need[0], need[0]};
@@ -79,6 +80,13 @@ Outcomes leaf_outcomes(const Model& m, const Node& node, const SummaryVariables&
     vars.set(row.data(), 0, {l.negated()});
     out.failure.insert(row.data());
   }
+  return out;
+}
+
+// always_success, always_failure: one run from every state, writing nothing.
+Outcomes constant_outcomes(bool succeeds, Ends needed, std::size_t w) {
+  Outcomes out(w);
+  if (needed[succeeds]) out.by(succeeds) = identity(w);
   return out;
 }
 
@@ -181,6 +189,24 @@ std::optional<Outcomes> parallel_outcomes(const Node& node, const Summaries& sum
   return reduced(std::move(out), algebra);
 }
 
+// The runs of the branch the first child's result picks: its successes composed with the
+// second child's runs, its failures with the third's (or ending in Failure without one).
+std::optional<Outcomes> if_then_else_outcomes(const Node& node, const Summaries& summary, const std::vector<Word>& live,
+                                              PairAlgebra& algebra) {
+  const std::size_t w = algebra.words();
+  const Outcomes& taken = *summary[node.children[0]];
+  Outcomes out(w);
+  if (node.children.size() == 2) out.failure = taken.failure;
+  for (std::size_t j = 1; j < node.children.size(); ++j) {
+    const NodeId branch = node.children[j];
+    for (const bool succeeded : {true, false}) {
+      std::optional<PairSet> runs = algebra.compose(taken.by(j == 1), summary[branch]->by(succeeded), &live[branch * w]);
+      if (!runs || !algebra.absorb(out.by(succeeded), *runs)) return std::nullopt;
+    }
+  }
+  return reduced(std::move(out), algebra);
+}
+
 // force_success, force_failure: every run of the child ends with the one status.
 std::optional<Outcomes> forced_outcomes(const Outcomes& child, bool succeeds, PairAlgebra& algebra) {
   Outcomes out(algebra.words());
@@ -207,8 +233,11 @@ std::optional<Outcomes> composite_outcomes(const Node& node, const Summaries& su
     case NodeType::force_success:
     case NodeType::force_failure:
       return forced_outcomes(*summary[node.children[0]], node.type == NodeType::force_success, algebra);
+    case NodeType::if_then_else: return if_then_else_outcomes(node, summary, live, algebra);
     case NodeType::action:
-    case NodeType::condition: break;
+    case NodeType::condition:
+    case NodeType::always_success:
+    case NodeType::always_failure: break;
   }
   return std::nullopt;
 }
@@ -224,6 +253,8 @@ std::optional<Summaries> summarize_ticks(const Model& m, const SummaryVariables&
     const Word* after = &live[id * w];
     if (node.type == NodeType::action || node.type == NodeType::condition)
       return leaf_outcomes(m, node, vars, after, needed[id], algebra);
+    if (node.type == NodeType::always_success || node.type == NodeType::always_failure)
+      return constant_outcomes(node.type == NodeType::always_success, needed[id], w);
     std::optional<Outcomes> out = composite_outcomes(node, summary, live, after, algebra);
     if (!out) return std::nullopt;
     // the children kept effects that their later siblings read; past this node fewer are read

@@ -15,6 +15,9 @@
 //   repeat, retry   the chains over `count` copies of the child, cut short once what goes on
 //                   stops changing
 //   inverter        the child's sets swapped; force_success, force_failure: both sets as one
+//   always_success  success {(true, {})}; always_failure: failure {(true, {})}
+//   if_then_else    the first child's successes composed with the second child's runs, its
+//                   failures with the third's (or as the node's failures without a third)
 //   parallel        the runs so far grouped by how many children succeeded, each child
 //                   moving a group on by its success or its failure, until a threshold
 // The pairs keep the invariants and reductions of the plans semantics' summaries (core/

@@ -6,6 +6,8 @@
 //   fallback, retry   likewise with the roles of Success and Failure swapped
 //   inverter          (after Failure, after Success); force_success (after Success, twice);
 //                     force_failure (after Failure, twice)
+//   if_then_else      each branch with (after Success, after Failure), then the first child with
+//                     (what the second needs, what the third needs or else after Failure)
 //   parallel          child j, with s of the children before it succeeded, is asked with what
 //                     the parallel needs once s + 1 reaches the success threshold or else what
 //                     child j + 1 needs with s + 1, and likewise for its failure
@@ -51,6 +53,14 @@ std::vector<std::array<bool, 2>> may_end(const Model& m) {
       case NodeType::inverter: may[id] = {successes > 0, failures > 0}; break;
       case NodeType::force_success: may[id] = {false, true}; break;
       case NodeType::force_failure: may[id] = {true, false}; break;
+      case NodeType::always_success: may[id] = {false, true}; break;
+      case NodeType::always_failure: may[id] = {true, false}; break;
+      case NodeType::if_then_else: {
+        const std::array<bool, 2>& then = may[n.children[1]];
+        const std::array<bool, 2>& other = k > 2 ? may[n.children[2]] : std::array<bool, 2>{true, false};
+        may[id] = {then[0] || other[0], then[1] || other[1]};
+        break;
+      }
     }
   }
   return may;
@@ -104,7 +114,8 @@ class TickWalk {
     std::vector<Word> reads;  // chains: the variables acc reads
     std::size_t parts = 0;    // chains: the parts that can be ticked
     // parallel: what child j + 1 needs and what child j needs, by successes before it; the
-    // asks in the order made, (j, s) from the last child back
+    // asks in the order made, (j, s) from the last child back. if_then_else: `now` holds what
+    // each branch needs.
     std::vector<PairSet> later, now;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> order;
   };
@@ -217,26 +228,16 @@ class TickWalk {
     f.now = f.later;
   }
 
+  // The next child frame f asks, and with what; false when f has its answer.
   bool next_ask(Frame& f, Ask& ask) {
     const Node& node = m_.nodes[f.id];
-    if (node.type == NodeType::parallel) {
-      if (f.asked == f.order.size()) return false;
-      const auto [j, s] = f.order[f.asked];
-      const bool succeeds = s + 1 == success_threshold(node), fails = j - s + 1 == failure_threshold(node);
-      ask = {node.children[j], succeeds ? f.on_success : f.later[s + 1], fails ? f.on_failure : f.later[s]};
-      return true;
-    }
-    if (is_chain(node.type)) {
-      const std::size_t n = f.parts;
-      const bool on = goes_on_success(node.type);
-      while (f.asked < n && !f.settled && !gave_up_) {
-        const NodeId c = part(node, n - 1 - f.asked);
-        if (!summary_[c] || !passes_through(*summary_[c], on, f)) break;
-        ++f.asked;
-      }
-      if (f.asked == n || f.settled || gave_up_) return false;
-      const NodeId c = part(node, n - 1 - f.asked);
-      ask = {c, on ? f.acc : f.on_success, on ? f.on_failure : f.acc};
+    if (node.type == NodeType::parallel) return parallel_ask(node, f, ask);
+    if (is_chain(node.type)) return chain_ask(node, f, ask);
+    if (node.type == NodeType::if_then_else) {
+      const std::size_t branches = node.children.size() - 1;
+      if (f.asked > branches) return false;
+      ask = f.asked < branches ? Ask{node.children[1 + f.asked], f.on_success, f.on_failure}
+                               : Ask{node.children[0], f.now[0], branches == 2 ? f.now[1] : f.on_failure};
       return true;
     }
     if (f.asked == 1) return false;
@@ -249,9 +250,36 @@ class TickWalk {
     return true;
   }
 
+  bool parallel_ask(const Node& node, const Frame& f, Ask& ask) const {
+    if (f.asked == f.order.size()) return false;
+    const auto [j, s] = f.order[f.asked];
+    const bool succeeds = s + 1 == success_threshold(node), fails = j - s + 1 == failure_threshold(node);
+    ask = {node.children[j], succeeds ? f.on_success : f.later[s + 1], fails ? f.on_failure : f.later[s]};
+    return true;
+  }
+
+  // The parts from the last one back, those that pass through added to acc in place.
+  bool chain_ask(const Node& node, Frame& f, Ask& ask) {
+    const std::size_t n = f.parts;
+    const bool on = goes_on_success(node.type);
+    while (f.asked < n && !f.settled && !gave_up_) {
+      const NodeId c = part(node, n - 1 - f.asked);
+      if (!summary_[c] || !passes_through(*summary_[c], on, f)) break;
+      ++f.asked;
+    }
+    if (f.asked == n || f.settled || gave_up_) return false;
+    const NodeId c = part(node, n - 1 - f.asked);
+    ask = {c, on ? f.acc : f.on_success, on ? f.on_failure : f.acc};
+    return true;
+  }
+
   // Folds the answer to the last ask into frame f; false when there is none (past the limit).
   bool take_result(Frame& f) {
     if (!result_) return false;
+    if (m_.nodes[f.id].type == NodeType::if_then_else && f.now.size() + 1 < m_.nodes[f.id].children.size()) {
+      f.now.push_back(std::move(*result_));  // a branch's; the first child's answer is acc
+      return true;
+    }
     if (m_.nodes[f.id].type != NodeType::parallel) {
       const NodeType t = m_.nodes[f.id].type;
       f.settled = (t == NodeType::repeat || t == NodeType::retry) && same_pairs(*result_, f.acc);

@@ -50,6 +50,10 @@ struct Action {
 //             success_threshold of them succeeded or failure_threshold failed.
 //  inverter, force_success, force_failure, repeat, retry: decorators of exactly one child,
 //             execution semantics only; repeat and retry tick their child up to `count` times.
+//  always_success, always_failure: leaves that change nothing and return that status
+//             (BehaviorTree.CPP's AlwaysSuccess, AlwaysFailure), execution semantics only.
+//  if_then_else: two or three children: the first is ticked; if it succeeds, the second's
+//             result, else the third's (Failure without one); execution semantics only.
 enum class NodeType {
   action,
   condition,
@@ -60,15 +64,20 @@ enum class NodeType {
   force_success,
   force_failure,
   repeat,
-  retry
+  retry,
+  always_success,
+  always_failure,
+  if_then_else
 };
 
-inline bool is_decorator(NodeType t) { return t >= NodeType::inverter; }
+inline bool is_decorator(NodeType t) { return t >= NodeType::inverter && t <= NodeType::retry; }
+// The types the plans semantics of the paper does not have.
+inline bool execution_only(NodeType t) { return t >= NodeType::inverter; }
 
 // The node types' names in documents, by NodeType.
-inline constexpr std::string_view kNodeTypeNames[] = {"action",   "condition",     "sequence",      "fallback",
-                                                      "parallel", "inverter",      "force_success", "force_failure",
-                                                      "repeat",   "retry"};
+inline constexpr std::string_view kNodeTypeNames[] = {
+    "action", "condition",     "sequence",      "fallback",       "parallel",    "inverter",    "force_success",
+    "force_failure", "repeat", "retry",         "always_success", "always_failure", "if_then_else"};
 inline std::string_view to_string(NodeType t) { return kNodeTypeNames[static_cast<int>(t)]; }
 
 struct Node {

@@ -91,6 +91,11 @@ class Ticker {
         for (std::uint32_t i = 0; i < n.count; ++i)
           if (tick(n.children[0])) return true;
         return false;
+      case NodeType::always_success: return true;
+      case NodeType::always_failure: return false;
+      case NodeType::if_then_else:
+        if (tick(n.children[0])) return tick(n.children[1]);
+        return n.children.size() > 2 && tick(n.children[2]);
     }
     return false;
   }

@@ -166,6 +166,7 @@ TEST(Diagnose, FindingsAreThoseOfBruteForceOnRandomTrees) {
         p.actions = 1 + i % 5;
         p.nodes = 3 + (7 * i) % 25;
         p.decorator_share = 0.25;
+        p.btcpp_share = i % 3 == 0 ? 0.25 : 0;  // if_then_else, always_success, always_failure
         return bench::random_tree(30000 + i, p);
       },
       expected_node_findings);

@@ -18,6 +18,7 @@ TEST(EncodeExecution, OnRandomTreesTheTargetIsTheTicksResultForEveryInitialState
     p.actions = 4;
     p.nodes = 12;
     p.decorator_share = 0.3;
+    p.btcpp_share = seed % 2 ? 0.3 : 0;  // if_then_else, always_success, always_failure
     Model m = bench::random_tree(seed, p);
     ASSERT_TRUE(check(m, Semantics::execution).empty());
     z3::context ctx;

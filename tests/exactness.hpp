@@ -64,7 +64,7 @@ inline void expect_exact(const Model& m, const Result& res, const std::vector<bo
 // semantics the trees have decorators and parallels of subtrees with thresholds, and the truth
 // is the tick simulator's.
 inline void method_equals_the_simulator(const std::string& name, std::uint32_t trees,
-                                        Semantics semantics = Semantics::plans) {
+                                        Semantics semantics = Semantics::plans, double btcpp_share = 0) {
   const bool execution = semantics == Semantics::execution;
   int solved = 0, nontrivial = 0;
   for (std::uint32_t i = 0; i < trees; ++i) {
@@ -75,6 +75,7 @@ inline void method_equals_the_simulator(const std::string& name, std::uint32_t t
     p.max_children = 3;
     p.parallel_share = 0.25;
     p.decorator_share = execution ? 0.25 : 0;
+    p.btcpp_share = btcpp_share;
     Model m = bench::random_tree(20261213 + i, p);
     ASSERT_TRUE(check(m, semantics).empty()) << "generator made an invalid tree, seed index " << i;
     std::vector<bool> truth = execution ? simulate_ticks(m) : simulate(m);

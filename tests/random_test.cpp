@@ -24,6 +24,17 @@ TEST(RandomExecution, EliminationEqualsTheTickSimulatorOn500Trees) {
   method_equals_the_simulator("elimination", 500, Semantics::execution);
 }
 
+// The same with if_then_else nodes and always_success / always_failure leaves.
+TEST(RandomExecution, WithIfThenElseSummariesEqualTheTickSimulatorOn300Trees) {
+  method_equals_the_simulator("summaries", 300, Semantics::execution, 0.3);
+}
+TEST(RandomExecution, WithIfThenElseEnumerationEqualsTheTickSimulatorOn300Trees) {
+  method_equals_the_simulator("enumeration", 300, Semantics::execution, 0.3);
+}
+TEST(RandomExecution, WithIfThenElseEliminationEqualsTheTickSimulatorOn300Trees) {
+  method_equals_the_simulator("elimination", 300, Semantics::execution, 0.3);
+}
+
 // The i-th of the 60 larger trees: 20 + i nodes over 8 conditions, half the inner nodes parallel.
 Model larger_tree(std::uint32_t i) {
   bench::RandomParams p;
@@ -118,7 +129,7 @@ TEST(Random, SmallSummaryLimitStaysExact) {
 }
 
 // The i-th of 300 execution trees of 10 to 69 nodes over 8 conditions, with decorators and
-// parallels of subtrees.
+// parallels of subtrees; every third with if_then_else nodes and always_* leaves too.
 Model larger_execution_tree(std::uint32_t i) {
   bench::RandomParams p;
   p.conditions = 8;
@@ -127,6 +138,7 @@ Model larger_execution_tree(std::uint32_t i) {
   p.max_children = 4;
   p.parallel_share = 0.3;
   p.decorator_share = 0.3;
+  if (i % 3 == 2) p.btcpp_share = 0.25;
   return bench::random_tree(1207 + i, p);
 }
 

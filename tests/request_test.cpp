@@ -184,6 +184,32 @@ TEST(Request, DecoratorAndThresholdErrorsNameTheirPointer) {
                "/tree/failure_threshold", "integer from 1 to 2");
 }
 
+TEST(Request, IfThenElseAndTheConstantLeavesAreReadAndChecked) {
+  const std::string exec = R"(, "options": {"semantics": "execution"}})";
+  const std::string x = R"({"type": "condition", "condition": "x"})";
+  api::Request r = parse_ok(R"({"tree": {"type": "if_then_else", "children": [)" + x +
+                            R"(, {"type": "always_success"}, {"type": "always_failure", "name": "no"}]})" + exec);
+  ASSERT_EQ(r.model.nodes.size(), 4u);
+  EXPECT_EQ(r.model.nodes[0].type, NodeType::if_then_else);
+  EXPECT_EQ(r.model.nodes[0].children, (std::vector<NodeId>{1, 2, 3}));
+  EXPECT_EQ(r.model.nodes[2].type, NodeType::always_success);
+  EXPECT_EQ(r.model.nodes[3].type, NodeType::always_failure);
+  EXPECT_EQ(r.node_names[3], "no");
+  expect_error(R"({"tree": {"type": "if_then_else", "children": [)" + x + "]}" + exec, 422, "/tree/children",
+               "an if_then_else needs two or three children (if, then, else), not 1");
+  expect_error(R"({"tree": {"type": "if_then_else", "children": [)" + x + ", " + x + ", " + x + ", " + x + "]}" + exec,
+               422, "/tree/children", "not 4");
+  expect_error(R"({"tree": {"type": "if_then_else"})" + exec, 400, "/tree/children", "missing required field 'children'");
+  expect_error(R"({"tree": {"type": "if_then_else", "child": )" + x + "}" + exec, 400, "/tree/child", "unknown field");
+  expect_error(R"({"tree": {"type": "always_success", "children": [)" + x + "]}" + exec, 400, "/tree/children",
+               "unknown field 'children' for a node of type 'always_success'");
+  expect_error(R"({"tree": {"type": "always_failure", "action": "A"})" + exec, 400, "/tree/action", "unknown field");
+  expect_error(R"({"tree": {"type": "sequence", "children": [{"type": "always_success"}]}})", 422, "/tree/children/0",
+               "an always_success needs \"semantics\": \"execution\"");
+  expect_error(R"({"tree": {"type": "if_then_else", "children": [)" + x + ", " + x + "]}}", 422, "/tree",
+               "an if_then_else needs \"semantics\": \"execution\"");
+}
+
 TEST(Request, ThePlansSemanticsRefusesWhatOnlyATickHas) {
   const std::string x = R"({"type": "condition", "condition": "x"})";
   expect_error(R"({"tree": {"type": "sequence", "children": [{"type": "inverter", "child": )" + x + "}]}}", 422,

@@ -21,6 +21,7 @@ bench::RandomParams small_trees(std::uint32_t seed) {
   p.conditions = 3 + seed % 6;
   p.nodes = 5 + seed % 40;
   p.decorator_share = 0.3;
+  p.btcpp_share = seed % 3 == 0 ? 0.25 : 0;  // if_then_else, always_success, always_failure
   return p;
 }
 

@@ -125,7 +125,10 @@ inline std::vector<Plan> plans_of(const Model& m, NodeId id, std::size_t cap) {
     case NodeType::force_success:
     case NodeType::force_failure:
     case NodeType::repeat:
-    case NodeType::retry: break;  // the plans semantics has no decorators
+    case NodeType::retry:
+    case NodeType::always_success:
+    case NodeType::always_failure:
+    case NodeType::if_then_else: break;  // the execution semantics' only
   }
   return {};
 }
@@ -218,6 +221,11 @@ inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::ve
       for (std::uint32_t i = 0; i < n.count; ++i)
         if (tick_brute(m, n.children[0], s, trace)) return true;
       return false;
+    case NodeType::always_success: return true;
+    case NodeType::always_failure: return false;
+    case NodeType::if_then_else:
+      if (tick_brute(m, n.children[0], s, trace)) return tick_brute(m, n.children[1], s, trace);
+      return n.children.size() == 3 && tick_brute(m, n.children[2], s, trace);
   }
   return false;
 }
