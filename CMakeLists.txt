@@ -45,6 +45,7 @@ endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(Z3 REQUIRED IMPORTED_TARGET z3)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
@@ -97,10 +98,10 @@ add_library(cbtapi STATIC
   api/openapi.cpp
   api/option_table.cpp
   api/problem.cpp
-  api/request.cpp api/document_reader.cpp
+  api/request.cpp api/document_reader.cpp api/btcpp_xml.cpp
   api/response.cpp
   api/version.cpp)
-target_link_libraries(cbtapi PUBLIC cbtcore nlohmann_json::nlohmann_json PRIVATE cbtreq_warnings)
+target_link_libraries(cbtapi PUBLIC cbtcore nlohmann_json::nlohmann_json PRIVATE PkgConfig::TINYXML2 cbtreq_warnings)
 target_include_directories(cbtapi PRIVATE ${CBTREQ_GENERATED})
 add_dependencies(cbtapi cbtreq_version)
 

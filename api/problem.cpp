@@ -16,6 +16,10 @@ std::string count_detail(const std::vector<ProblemError>& errors, const char* wh
 }  // namespace
 
 Problem malformed_json(std::string detail) { return make("malformed-json", "Malformed JSON", 400, std::move(detail)); }
+Problem malformed_xml(std::string detail, XmlPlace place) {
+  std::vector<ProblemError> errors{{"", detail, std::move(place)}};
+  return make("malformed-xml", "Malformed XML", 400, std::move(detail), std::move(errors));
+}
 Problem invalid_document(std::vector<ProblemError> errors) {
   std::string d = count_detail(errors, "schema error");
   return make("invalid-document", "Invalid document", 400, std::move(d), std::move(errors));
@@ -56,7 +60,7 @@ Problem length_required() {
 Problem uri_too_long() { return make("uri-too-long", "URI too long", 414, "the request line is too long"); }
 Problem unsupported_media_type(const std::string& type) {
   return make("unsupported-media-type", "Unsupported media type", 415,
-              "the body must be application/json, not " + type);
+              "the body must be application/json or application/xml (BehaviorTree.CPP's XML), not " + type);
 }
 Problem headers_too_large(std::size_t limit) {
   return make("headers-too-large", "Request header fields too large", 431,
@@ -84,7 +88,15 @@ nlohmann::ordered_json to_json(const Problem& p) {
       {"type", "urn:cbtreq:problem:" + p.id}, {"title", p.title}, {"status", p.status}, {"detail", p.detail}};
   if (!p.errors.empty()) {
     j["errors"] = nlohmann::ordered_json::array();
-    for (const ProblemError& e : p.errors) j["errors"].push_back({{"pointer", e.pointer}, {"detail", e.detail}});
+    for (const ProblemError& e : p.errors) {
+      nlohmann::ordered_json error = {{"pointer", e.pointer}, {"detail", e.detail}};
+      if (e.place) {
+        error["line"] = e.place->line;
+        error["column"] = e.place->column;
+        error["element"] = e.place->element;
+      }
+      j["errors"].push_back(std::move(error));
+    }
   }
   return j;
 }

@@ -2,6 +2,7 @@
 // its status in README.md; `errors` carries one JSON Pointer and sentence per error.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,9 +10,22 @@
 
 namespace cbt::api {
 
+// Where in an XML body (BehaviorTree.CPP's format) an error is: line and column from 1, and
+// the element's name.
+struct XmlPlace {
+  int line = 0;
+  int column = 0;
+  std::string element;
+};
+
 struct ProblemError {
+  ProblemError() = default;
+  ProblemError(std::string at, std::string what) : pointer(std::move(at)), detail(std::move(what)) {}
+  ProblemError(std::string at, std::string what, XmlPlace where)
+      : pointer(std::move(at)), detail(std::move(what)), place(std::move(where)) {}
   std::string pointer;  // into the request body; "" is the whole document
   std::string detail;
+  std::optional<XmlPlace> place;  // XML input only
 };
 
 struct Problem {
@@ -24,6 +38,7 @@ struct Problem {
 
 // The problem kinds, one constructor each, so that id, title and status never drift apart.
 Problem malformed_json(std::string detail);                       // 400
+Problem malformed_xml(std::string detail, XmlPlace place);        // 400
 Problem invalid_document(std::vector<ProblemError> errors);       // 400
 Problem model_check_failed(std::vector<ProblemError> errors);     // 422
 Problem limit_exceeded(std::string detail, std::string pointer);  // 422

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <unordered_map>
 
+#include "api/btcpp_xml.hpp"
 #include "api/document_reader.hpp"
 #include "api/json_pointer.hpp"
 #include "api/option_table.hpp"
@@ -175,6 +176,7 @@ Parsed parse_request(std::string_view body, const Limits& limits, const Override
                                             std::to_string(limits.max_body_bytes) + " (the limit)")};
   // The lexer takes a NUL byte for the end of the input, but no JSON text holds one: the text
   // is refused at the first NUL unless a syntax error comes before it.
+  if (std::optional<Parsed> xml = parse_embedded_btcpp(body, limits, overrides)) return std::move(*xml);
   const std::size_t nul = body.find('\0');
   auto nul_problem = [&] { return malformed_at(body, nul + 1, "a NUL byte; a JSON text has none", ""); };
   try {

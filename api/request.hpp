@@ -31,6 +31,7 @@ struct Request {
   std::vector<std::string> node_names;  // by NodeId; "" for a node without a name
   std::optional<Cube> initial_state;    // "initial_state": the partial state to check
   std::size_t declared_conditions = 0;  // "conditions" declares CondIds 0..this-1, in its order
+  std::vector<int> node_lines;          // by NodeId, the line of its XML element (XML input only)
 };
 
 // Either a request that passed the schema and the model checks, or the problem.

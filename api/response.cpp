@@ -123,14 +123,20 @@ nlohmann::ordered_json render_comparison(const Request& req, const Comparison& c
 
 namespace {
 
+// A node as answers name it: its pointer, its XML line (XML input), its name when it has one.
+void name_node(nlohmann::ordered_json& j, NodeId id, const Request& req, const std::vector<std::string>& pointers) {
+  j["pointer"] = pointers[id];
+  if (!req.node_lines.empty() && req.node_lines[id] > 0) j["line"] = req.node_lines[id];
+  if (!req.node_names[id].empty()) j["name"] = req.node_names[id];
+}
+
 // A run: the states that take it, what it returned, and the nodes ticked in order.
 nlohmann::ordered_json run_object(const TracedRun& run, const Request& req, const std::vector<std::string>& pointers) {
   const Model& m = req.model;
   nlohmann::ordered_json trace = nlohmann::ordered_json::array();
   for (const TickStep& step : run.trace) {
     nlohmann::ordered_json s;
-    s["pointer"] = pointers[step.node];
-    if (!req.node_names[step.node].empty()) s["name"] = req.node_names[step.node];
+    name_node(s, step.node, req, pointers);
     s["type"] = std::string(to_string(m.nodes[step.node].type));
     if (m.nodes[step.node].type == NodeType::action) s["action"] = m.actions[m.nodes[step.node].action].name;
     s["status"] = step.success ? "success" : "failure";
@@ -180,11 +186,10 @@ nlohmann::ordered_json render_check(const Request& req, const StateCheck& check)
 
 namespace {
 
-// Where a finding points: the node, the action's definition, the condition's declaration (or
+// Where a finding about no node points: the action's definition, the condition's declaration (or
 // the first action that mentions it), the goal (or the tree, without one).
-std::string finding_pointer(const Request& req, const Finding& f, const std::vector<std::string>& nodes) {
+std::string finding_pointer(const Request& req, const Finding& f) {
   const Model& m = req.model;
-  if (f.node) return nodes[*f.node];
   switch (f.code) {
     case Finding::Code::unused_action: return pointer_join("/actions", m.actions[f.item].name);
     case Finding::Code::unused_condition: {
@@ -207,8 +212,10 @@ nlohmann::ordered_json render_diagnostics(const Request& req, const std::vector<
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (const Finding& f : findings) {
     nlohmann::ordered_json d;
-    d["pointer"] = finding_pointer(req, f, nodes);
-    if (f.node && !req.node_names[*f.node].empty()) d["name"] = req.node_names[*f.node];
+    if (f.node)
+      name_node(d, *f.node, req, nodes);
+    else
+      d["pointer"] = finding_pointer(req, f);
     d["code"] = std::string(to_string(f.code));
     d["reason"] = f.reason;
     out.push_back(std::move(d));
@@ -222,8 +229,7 @@ namespace {
 nlohmann::ordered_json leaf_object(NodeId id, const Request& req, const std::vector<std::string>& pointers) {
   const Model& m = req.model;
   nlohmann::ordered_json n;
-  n["pointer"] = pointers[id];
-  if (!req.node_names[id].empty()) n["name"] = req.node_names[id];
+  name_node(n, id, req, pointers);
   const Node& node = m.nodes[id];
   n["type"] = std::string(to_string(node.type));
   if (node.type == NodeType::action)
@@ -253,8 +259,7 @@ nlohmann::ordered_json plan_object(const PlanWitness& p, const Request& req, con
 // How one top-level alternative fails from the counterexample.
 nlohmann::ordered_json failure_object(const PlanFailure& f, const Request& req, const std::vector<std::string>& pointers) {
   nlohmann::ordered_json out;
-  out["pointer"] = pointers[f.alternative];
-  if (!req.node_names[f.alternative].empty()) out["name"] = req.node_names[f.alternative];
+  name_node(out, f.alternative, req, pointers);
   if (!f.explained) {
     out["explained"] = false;  // its plans branch past what the search follows
   } else if (f.false_goal) {

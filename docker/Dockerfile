@@ -13,7 +13,7 @@ RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCBTREQ_WERROR=ON -D
 
 FROM debian:12-slim
 RUN apt-get update \
- && apt-get install -y --no-install-recommends libz3-4 libcpp-httplib0.11 libspdlog1.10 libfmt9 \
+ && apt-get install -y --no-install-recommends libz3-4 libcpp-httplib0.11 libspdlog1.10 libfmt9 libtinyxml2-9 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --no-create-home cbtreq
 COPY --from=build /opt/cbtreq /usr/local

@@ -21,6 +21,7 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "api/btcpp_xml.hpp"
 #include "api/version.hpp"
 #include "server/config.hpp"
 #include "server/handlers.hpp"
@@ -264,6 +265,7 @@ int run_document_command(const std::string& command, const std::vector<std::stri
                             : command == "validate" ? kValidateUsage
                                                     : kEncodeUsage;
   bool json = false;
+  std::string format;  // "json", "btcpp", or by the file's extension
   Overrides o;
   std::vector<std::pair<std::string, nlohmann::ordered_json>> fields;
   std::string file;
@@ -280,6 +282,12 @@ int run_document_command(const std::string& command, const std::vector<std::stri
     }
     if (lint && a == "--json") {
       json = true;
+      continue;
+    }
+    if (a == "--format" || a.rfind("--format=", 0) == 0) {
+      if (a == "--format" && i + 1 == args.size()) return usage_error("--format needs a value", command);
+      format = a == "--format" ? args[++i] : a.substr(9);
+      if (format != "json" && format != "btcpp") return usage_error("--format: json or btcpp, not " + format, command);
       continue;
     }
     const std::size_t eq = a.find('=');
@@ -325,6 +333,15 @@ int run_document_command(const std::string& command, const std::vector<std::stri
     return 2;
   }
   if (in.refused) return emit(*in.refused);
+  if (format == "btcpp" || (format.empty() && file.size() > 4 && file.compare(file.size() - 4, 4, ".xml") == 0)) {
+    api::BtcppBody b = api::btcpp_body(in.body, file == "-" ? "./-" : file, [&](const std::string& path, std::string& error) {
+      Input included = read_input(path, limits.max_body_bytes);
+      error = included.refused ? "larger than the body limit" : included.error;
+      return error.empty() ? std::optional<std::string>(std::move(included.body)) : std::nullopt;
+    });
+    if (b.problem) return emit(problem_reply(*b.problem));
+    in.body = std::move(b.body);
+  }
   if (command == "solve") return emit(handle_requirements(with_fields(in.body, fields), limits, o));
   if (command == "check") return emit(handle_check(with_fields(in.body, fields), limits, o));
   if (lint) return emit_findings(handle_lint(with_fields(in.body, fields), limits, o), file, json);

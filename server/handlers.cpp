@@ -272,8 +272,8 @@ Reply handle_lint(std::string_view body, const api::Limits& limits, const Overri
   return lint(p, workspace);
 }
 
-Prepared prepare_encode(std::string_view body, const api::Limits& limits, Clock::time_point received) {
-  return parsed(body, limits, {}, received);
+Prepared prepare_encode(std::string_view body, const api::Limits& limits, const Overrides& o, Clock::time_point received) {
+  return parsed(body, limits, o, received);
 }
 
 Reply encode(const Prepared& p) try {
@@ -294,14 +294,14 @@ Reply encode(const Prepared& p) try {
   return problem_reply(api::internal_error(e.what()));
 }
 
-Reply handle_encode(std::string_view body, const api::Limits& limits) {
-  Prepared p = prepare_encode(body, limits);
+Reply handle_encode(std::string_view body, const api::Limits& limits, const Overrides& o) {
+  Prepared p = prepare_encode(body, limits, o);
   if (p.answer) return std::move(*p.answer);
   return encode(p);
 }
 
-Reply handle_validate(std::string_view body, const api::Limits& limits) try {
-  api::Parsed parsed = api::parse_request(body, limits);
+Reply handle_validate(std::string_view body, const api::Limits& limits, const Overrides& o) try {
+  api::Parsed parsed = api::parse_request(body, limits, o);
   if (!parsed.request) return problem_reply(parsed.problem);
   return {200, "application/json", api::validation_document(*parsed.request).dump(2) + "\n", {}, -1, {}, {}};
 } catch (const std::exception& e) {

@@ -72,13 +72,13 @@ inline constexpr std::size_t kMaxEncodeBytes = 64u << 20;
 
 // Parses /encode's body (answer set on error); encode() writes the SMT-LIB2 script within
 // the request's time budget.
-Prepared prepare_encode(std::string_view body, const api::Limits& limits,
+Prepared prepare_encode(std::string_view body, const api::Limits& limits, const Overrides& o = {},
                         std::chrono::steady_clock::time_point received = std::chrono::steady_clock::now());
 Reply encode(const Prepared& p);
-Reply handle_encode(std::string_view body, const api::Limits& limits);
+Reply handle_encode(std::string_view body, const api::Limits& limits, const Overrides& o = {});
 
 // Parses and checks only; needs no solver.
-Reply handle_validate(std::string_view body, const api::Limits& limits);
+Reply handle_validate(std::string_view body, const api::Limits& limits, const Overrides& o = {});
 
 // Solves in this process (the qe child's side of solve_in_child).
 Reply solve_here(const api::Request& req);

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/openapi.hpp"
+#include "api/option_table.hpp"
 #include "api/version.hpp"
 #include "server/admission.hpp"
 #include "server/cache.hpp"
@@ -103,14 +104,32 @@ std::string lowercase(std::string s) {
   return s;
 }
 
-// application/json or any +json type, case-insensitive (RFC 9110 media types); a body without
-// Content-Type is taken as JSON (curl -d without -H, and friends).
-bool is_json(const httplib::Request& req) {
-  if (!req.has_header("Content-Type")) return true;
+enum class Media { json, xml, other };
+
+// application/json or any +json type, application/xml or text/xml, case-insensitive (RFC 9110
+// media types); a body without Content-Type is taken as JSON (curl -d without -H, and friends).
+Media media_of(const httplib::Request& req) {
+  if (!req.has_header("Content-Type")) return Media::json;
   std::string type = lowercase(req.get_header_value("Content-Type"));
   type = type.substr(0, type.find(';'));
   while (!type.empty() && (type.back() == ' ' || type.back() == '\t')) type.pop_back();
-  return type == "application/json" || (type.size() > 5 && type.compare(type.size() - 5, 5, "+json") == 0);
+  if (type == "application/json" || (type.size() > 5 && type.compare(type.size() - 5, 5, "+json") == 0))
+    return Media::json;
+  return type == "application/xml" || type == "text/xml" ? Media::xml : Media::other;
+}
+
+// The query parameters as options (?semantics=execution&timeout_ms=500), checked as the
+// command line's flags are; a problem naming the first bad one.
+std::optional<api::Problem> query_options(const httplib::Request& req, const api::Limits& limits, Overrides& o) {
+  for (const auto& [name, value] : req.params) {
+    const api::OptionSpec* spec = api::find_option(name);
+    if (!spec) return api::bad_request("unknown query parameter '" + name + "': the parameters are the document's options");
+    Options scratch;
+    if (std::string error = api::set_option(*spec, scratch, value, limits); !error.empty())
+      return api::bad_request("query parameter " + name + ": " + error);
+    o.set(name, value);
+  }
+  return std::nullopt;
 }
 
 // Framing that two parsers could read two ways (RFC 9112 section 6.3) is refused, so that no
@@ -278,20 +297,26 @@ std::string HttpServer::unanswered_reply(int status) {
 }
 
 bool HttpServer::read_body(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
-                           std::string& body) {
+                           std::string& body, Overrides& o) {
   if (!receive_body(req, res, reader, body)) return false;
   if (http_->draining()) {  // the body was read, so the connection can answer what follows
     res.set_header("Retry-After", "1");
     send_problem(res, api::shutting_down());
     return false;
   }
+  if (std::optional<api::Problem> bad = query_options(req, config_.limits, o)) {
+    send_problem(res, *bad);
+    return false;
+  }
+  if (media_of(req) == Media::xml)
+    body = nlohmann::json{{"btcpp_xml", body}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   return true;
 }
 
 bool HttpServer::receive_body(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
                               std::string& body) {
   const std::size_t limit = config_.limits.max_body_bytes;
-  if (!is_json(req)) {
+  if (media_of(req) == Media::other) {
     close_after(res);
     send_problem(res, api::unsupported_media_type(req.get_header_value("Content-Type")));
     return false;
@@ -364,8 +389,9 @@ bool HttpServer::with_solver(httplib::Response& res, Work&& work) {
 void HttpServer::post_requirements(const httplib::Request& req, httplib::Response& res,
                                    const httplib::ContentReader& reader) {
   std::string body;
-  if (!read_body(req, res, reader, body)) return;
-  Prepared p = prepare_requirements(body, config_.limits, {}, cache_.get(), current.start);
+  Overrides o;
+  if (!read_body(req, res, reader, body, o)) return;
+  Prepared p = prepare_requirements(body, config_.limits, o, cache_.get(), current.start);
   if (p.answer) {
     current.engine = p.answer->engine;
     current.cubes = p.answer->cubes;
@@ -376,8 +402,9 @@ void HttpServer::post_requirements(const httplib::Request& req, httplib::Respons
 
 void HttpServer::post_check(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
   std::string body;
-  if (!read_body(req, res, reader, body)) return;
-  Prepared p = prepare_check(body, config_.limits, {}, current.start);
+  Overrides o;
+  if (!read_body(req, res, reader, body, o)) return;
+  Prepared p = prepare_check(body, config_.limits, o, current.start);
   if (p.answer) return send(res, *p.answer);
   with_solver(res, [&](Workspace& ws) { return check(p, ws); });
 }
@@ -385,8 +412,9 @@ void HttpServer::post_check(const httplib::Request& req, httplib::Response& res,
 void HttpServer::post_encode(const httplib::Request& req, httplib::Response& res,
                              const httplib::ContentReader& reader) {
   std::string body;
-  if (!read_body(req, res, reader, body)) return;
-  Prepared p = prepare_encode(body, config_.limits, current.start);
+  Overrides o;
+  if (!read_body(req, res, reader, body, o)) return;
+  Prepared p = prepare_encode(body, config_.limits, o, current.start);
   if (p.answer) return send(res, *p.answer);
   with_solver(res, [&](Workspace&) { return encode(p); });
 }
@@ -394,7 +422,8 @@ void HttpServer::post_encode(const httplib::Request& req, httplib::Response& res
 void HttpServer::post_validate(const httplib::Request& req, httplib::Response& res,
                                const httplib::ContentReader& reader) {
   std::string body;
-  if (read_body(req, res, reader, body)) send(res, handle_validate(body, config_.limits));
+  Overrides o;
+  if (read_body(req, res, reader, body, o)) send(res, handle_validate(body, config_.limits, o));
 }
 
 void HttpServer::get_ready(const httplib::Request&, httplib::Response& res) {

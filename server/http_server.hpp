@@ -58,10 +58,12 @@ class HttpServer {
   void post_validate(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader);
   void get_ready(const httplib::Request& req, httplib::Response& res);
   void get_metrics(const httplib::Request& req, httplib::Response& res);
-  // Reads a POST body within the limits; false when it answered instead: a problem with the
-  // body (then left unread, and the connection closes), or 503 while draining.
+  // Reads a POST body within the limits, and the query parameters as options over the
+  // document's (`o`); an XML body becomes the JSON document {"btcpp_xml": body}. False when it
+  // answered instead: a problem with the body (then left unread, and the connection closes) or
+  // a parameter, or 503 while draining.
   bool read_body(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
-                 std::string& body);
+                 std::string& body, api::Overrides& o);
   bool receive_body(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
                     std::string& body);
   // One access line and the request metrics, from the thread's request context.

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_executable(cbtreq_tests
   admission_test.cpp
+  btcpp_xml_test.cpp
   budget_test.cpp
   cache_test.cpp
   cases_test.cpp

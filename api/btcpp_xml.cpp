@@ -1,0 +1,737 @@
+#include "api/btcpp_xml.hpp"
+
+#include <algorithm>
+#include <array>
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <set>
+#include <tuple>
+#include <unordered_map>
+
+#include <tinyxml2.h>
+
+#include "api/json_pointer.hpp"
+
+namespace cbt::api {
+namespace {
+
+using tinyxml2::XMLDocument;
+using tinyxml2::XMLElement;
+using Json = nlohmann::ordered_json;
+
+// What a BehaviorTree.CPP node ID means here: a node type of the wire format. A declared
+// `pass` (a custom decorator that ticks its child once and returns its status) is a repeat of
+// count 1.
+using Kind = NodeType;
+
+struct Builtin {
+  std::string_view id;
+  Kind kind;
+  std::array<std::string_view, 3> ports;  // the attributes it reads, "" past the last
+};
+
+// The built-in nodes cbtreq models exactly, v4 names and the v3 ones still met.
+constexpr Builtin kBuiltins[] = {
+    {"Sequence", Kind::sequence, {}},
+    {"SequenceWithMemory", Kind::sequence, {}},
+    {"SequenceStar", Kind::sequence, {}},
+    {"ReactiveSequence", Kind::sequence, {}},
+    {"Fallback", Kind::fallback, {}},
+    {"FallbackStar", Kind::fallback, {}},
+    {"ReactiveFallback", Kind::fallback, {}},
+    {"Parallel", Kind::parallel, {"success_count", "failure_count", "threshold"}},
+    {"Inverter", Kind::inverter, {}},
+    {"ForceSuccess", Kind::force_success, {}},
+    {"ForceFailure", Kind::force_failure, {}},
+    {"Repeat", Kind::repeat, {"num_cycles"}},
+    {"RetryUntilSuccessful", Kind::retry, {"num_attempts"}},
+    {"RetryUntilSuccesful", Kind::retry, {"num_attempts"}},  // v3's spelling
+    {"AlwaysSuccess", Kind::always_success, {}},
+    {"AlwaysFailure", Kind::always_failure, {}},
+    {"IfThenElse", Kind::if_then_else, {}},
+    {"WhileDoElse", Kind::if_then_else, {}},
+};
+
+// The built-in nodes whose meaning is not one atomic tick over the conditions, and why.
+constexpr std::pair<std::string_view, std::string_view> kRefused[] = {
+    {"Timeout", "its child's result depends on a deadline across ticks"},
+    {"Delay", "it waits across ticks before it ticks its child"},
+    {"Sleep", "it returns RUNNING until a time has passed"},
+    {"RunOnce", "it remembers across ticks whether its child ran"},
+    {"KeepRunningUntilFailure", "it returns RUNNING until its child fails, across ticks"},
+    {"ParallelAll", "it ticks every child whatever the others return, which no node type here says yet"},
+    {"Script", "it runs a script over the blackboard"},
+    {"ScriptCondition", "it evaluates a script over the blackboard"},
+    {"Precondition", "it evaluates a script over the blackboard"},
+    {"SetBlackboard", "it writes the blackboard"},
+    {"UnsetBlackboard", "it writes the blackboard"},
+    {"Switch2", "it picks a child by a blackboard value"},
+    {"Switch3", "it picks a child by a blackboard value"},
+    {"Switch4", "it picks a child by a blackboard value"},
+    {"Switch5", "it picks a child by a blackboard value"},
+    {"Switch6", "it picks a child by a blackboard value"},
+    {"TryCatch", "it runs its last child when another fails or is halted, across ticks"},
+    {"LoopInt", "it iterates over a blackboard queue"},
+    {"LoopDouble", "it iterates over a blackboard queue"},
+    {"LoopString", "it iterates over a blackboard queue"},
+    {"LoopBool", "it iterates over a blackboard queue"},
+    {"SkipUnlessUpdated", "it depends on blackboard updates"},
+    {"WaitValueUpdate", "it depends on blackboard updates"},
+    {"WasEntryUpdated", "it depends on blackboard updates"},
+    {"ManualSelector", "a person picks the child"},
+};
+
+// v4's scripting attributes: each changes a node's outcome through the blackboard.
+constexpr std::string_view kScripting[] = {"_skipIf",    "_while",     "_failureIf", "_successIf",
+                                           "_onSuccess", "_onFailure", "_post",      "_onHalted"};
+
+// The kinds a custom control or decorator may be declared as ("kind" in <TreeNodesModel>,
+// "node_kinds" in JSON).
+constexpr std::pair<std::string_view, Kind> kDeclarable[] = {
+    {"sequence", Kind::sequence},           {"fallback", Kind::fallback},
+    {"pass", Kind::repeat},                 {"inverter", Kind::inverter},
+    {"force_success", Kind::force_success}, {"force_failure", Kind::force_failure},
+    {"if_then_else", Kind::if_then_else},
+};
+
+std::string declarable_list() {
+  std::string out;
+  for (const auto& [name, kind] : kDeclarable) out += (out.empty() ? "" : ", ") + std::string(name);
+  return out;
+}
+
+bool one_child(Kind k) { return is_decorator(k); }
+
+// Literals in an attribute, separated by spaces or commas.
+std::vector<std::string> literal_list(const char* text) {
+  std::vector<std::string> out;
+  std::string word;
+  for (const char* p = text; ; ++p) {
+    const bool end = *p == '\0';
+    if (end || *p == ' ' || *p == ',' || *p == '\t' || *p == '\n' || *p == '\r') {
+      if (!word.empty()) out.push_back(std::move(word));
+      word.clear();
+      if (end) return out;
+    } else {
+      word += *p;
+    }
+  }
+}
+
+bool blackboard_value(std::string_view v) { return v.size() >= 2 && v.front() == '{' && v.back() == '}'; }
+
+// An integer attribute as BT.CPP reads it, or nullopt.
+std::optional<long long> integer(const char* text) {
+  const std::string s(text);
+  if (s.empty()) return std::nullopt;
+  std::size_t used = 0;
+  try {
+    const long long v = std::stoll(s, &used);
+    if (used != s.size()) return std::nullopt;
+    return v;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+constexpr int kMaxIncludes = 64;  // files read for one request, a cycle of includes included
+
+struct LimitHit {
+  Problem problem;
+};
+
+// One XML text: the parsed document, and the column of each element, which tinyxml2 does not
+// keep (found on the element's line: the k-th "<Name" there for the k-th such element).
+struct Source {
+  std::string text;
+  XMLDocument doc;
+  std::unordered_map<const XMLElement*, int> columns;
+
+  void find_columns() {
+    std::vector<std::string_view> lines;
+    for (std::size_t at = 0; at <= text.size();) {
+      const std::size_t end = std::min(text.find('\n', at), text.size());
+      lines.emplace_back(text.data() + at, end - at);
+      at = end + 1;
+    }
+    std::map<std::pair<int, std::string>, int> seen;  // (line, name) -> elements met
+    std::vector<const XMLElement*> stack;
+    if (const XMLElement* r = doc.RootElement()) stack.push_back(r);
+    while (!stack.empty()) {  // document order: children pushed last first
+      const XMLElement* e = stack.back();
+      stack.pop_back();
+      const int line = e->GetLineNum();
+      const std::string open = std::string("<") + e->Name();
+      int k = seen[{line, e->Name()}]++;
+      int column = 1;
+      if (line >= 1 && static_cast<std::size_t>(line) <= lines.size()) {
+        const std::string_view l = lines[static_cast<std::size_t>(line - 1)];
+        for (std::size_t at = l.find(open); at != std::string_view::npos; at = l.find(open, at + 1)) {
+          const std::size_t after = at + open.size();
+          const bool whole = after == l.size() || std::string_view(" \t\r/>").find(l[after]) != std::string_view::npos;
+          if (whole && k-- == 0) {
+            column = static_cast<int>(at) + 1;
+            break;
+          }
+        }
+      }
+      columns[e] = column;
+      std::vector<const XMLElement*> kids;
+      for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) kids.push_back(c);
+      for (auto it = kids.rbegin(); it != kids.rend(); ++it) stack.push_back(*it);
+    }
+  }
+};
+
+class XmlReader {
+ public:
+  XmlReader(const nlohmann::ordered_json& extra, const Limits& limits) : extra_(extra), limits_(limits) {}
+
+  XmlDocument read(std::string_view xml) {
+    XmlDocument out;
+    try {
+      if (std::optional<Problem> p = load(std::string(xml), "")) {
+        out.problem = std::move(*p);
+        return out;
+      }
+      read_json_kinds();
+      const XMLElement* main = main_tree();
+      Json tree;
+      if (main) {
+        const std::string id = main->Attribute("ID") ? main->Attribute("ID") : "";
+        expanding_.push_back(id);
+        tree = node(main->FirstChildElement(), "/tree", 1);
+      }
+      report_unmodelled();
+      dedupe(refused_);
+      if (!invalid_.empty()) {
+        out.problem = invalid_document(std::move(invalid_));
+        return out;
+      }
+      if (!refused_.empty()) {
+        out.problem = model_check_failed(std::move(refused_));
+        return out;
+      }
+      out.document = document(std::move(tree));
+      out.places = std::move(places_);
+    } catch (const LimitHit& hit) {
+      out.problem = hit.problem;
+    }
+    return out;
+  }
+
+ private:
+  // Parses one text (the body, or an included file named `origin`) and takes its trees and
+  // models; a problem when it is not well-formed XML.
+  std::optional<Problem> load(std::string text, const std::string& origin) {
+    Source& src = sources_.emplace_back();
+    src.text = std::move(text);
+    if (src.doc.Parse(src.text.c_str(), src.text.size()) != tinyxml2::XML_SUCCESS) {
+      const std::string where = origin.empty() ? "" : origin + ": ";
+      return malformed_xml(where + (src.doc.ErrorStr() ? src.doc.ErrorStr() : "not well-formed XML"),
+                           {src.doc.ErrorLineNum(), 1, ""});
+    }
+    src.find_columns();
+    const XMLElement* root = src.doc.RootElement();
+    if (!root || std::string_view(root->Name()) != "root") {
+      invalid(root, "the document element must be <root> (BehaviorTree.CPP's format)");
+      return std::nullopt;
+    }
+    if (origin.empty()) root_ = root;
+    if (origin.empty() && root->Attribute("main_tree_to_execute")) main_name_ = root->Attribute("main_tree_to_execute");
+    if (origin.empty() && root->Attribute("BTCPP_format")) v3_ = std::string_view(root->Attribute("BTCPP_format")) == "3";
+    for (const XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
+      const std::string_view name = e->Name();
+      if (name == "BehaviorTree") {
+        add_tree(e);
+      } else if (name == "TreeNodesModel") {
+        read_models(e);
+      } else if (name == "include") {
+        if (std::optional<Problem> p = include(e)) return p;
+      } else {
+        invalid(e, "unknown element <" + std::string(name) + "> in <root> (expected <BehaviorTree>, <TreeNodesModel> or <include>)");
+      }
+    }
+    return std::nullopt;
+  }
+
+  std::optional<Problem> include(const XMLElement* e) {
+    const char* path = e->Attribute("path");
+    if (!path) {
+      invalid(e, "<include> needs a path attribute");
+      return std::nullopt;
+    }
+    const Json* files = extra_.is_object() && extra_.contains("btcpp_includes") ? &extra_["btcpp_includes"] : nullptr;
+    if (!files || !files->is_object() || !files->contains(path) || !(*files)[path].is_string()) {
+      refuse(e, std::string("<include path=\"") + path +
+                    "\"> is refused here: the service reads no files (cbtreq solve FILE.xml reads them, or put the "
+                    "included trees in the body)");
+      return std::nullopt;
+    }
+    if (++included_ > kMaxIncludes) {
+      refuse(e, "more than " + std::to_string(kMaxIncludes) + " includes (a cycle of includes?)");
+      return std::nullopt;
+    }
+    return load((*files)[path].get<std::string>(), path);
+  }
+
+  void add_tree(const XMLElement* e) {
+    const std::string id = e->Attribute("ID") ? e->Attribute("ID") : "";
+    if (trees_.count(id)) return invalid(e, "a second <BehaviorTree ID=\"" + id + "\">");
+    const XMLElement* child = e->FirstChildElement();
+    if (!child || child->NextSiblingElement())
+      return invalid(e, "a <BehaviorTree> must hold exactly one node (its root)");
+    trees_[id] = e;
+    tree_order_.push_back(id);
+  }
+
+  // <TreeNodesModel>: actions with pre and post, conditions with their literal, custom
+  // controls and decorators with their kind.
+  void read_models(const XMLElement* models) {
+    for (const XMLElement* e = models->FirstChildElement(); e; e = e->NextSiblingElement()) {
+      const char* id = e->Attribute("ID");
+      if (!id) continue;  // Groot2 writes only entries with an ID; others say nothing about nodes
+      const std::string_view what = e->Name();
+      if (what == "Action" && (e->Attribute("pre") || e->Attribute("post"))) {
+        if (!actions_.count(id)) action_order_.push_back(id);
+        actions_[id] = {literal_list(e->Attribute("pre") ? e->Attribute("pre") : ""),
+                        literal_list(e->Attribute("post") ? e->Attribute("post") : ""), place(e)};
+      } else if (what == "Condition") {
+        conditions_[id] = e->Attribute("literal") ? e->Attribute("literal") : id;
+      } else if ((what == "Control" || what == "Decorator") && e->Attribute("kind")) {
+        declare(id, e->Attribute("kind"), [&](const std::string& message) { refuse(e, message); });
+      }
+    }
+  }
+
+  // "node_kinds" of the JSON: ID -> a kind, or {"condition": literal}; they win over the XML's.
+  void read_json_kinds() {
+    if (!extra_.is_object() || !extra_.contains("node_kinds")) return;
+    const Json& kinds = extra_["node_kinds"];
+    if (!kinds.is_object()) {
+      invalid_.push_back({"/node_kinds", "must be an object: node ID -> kind"});
+      return;
+    }
+    for (const auto& [id, value] : kinds.items()) {
+      const std::string at = pointer_join("/node_kinds", id);
+      if (value.is_object() && value.size() == 1 && value.contains("condition") && value["condition"].is_string()) {
+        conditions_[id] = value["condition"].get<std::string>();
+        kinds_.erase(id);
+      } else if (value.is_string()) {
+        declare(id, value.get<std::string>(), [&](const std::string& message) { invalid_.push_back({at, message}); });
+      } else {
+        invalid_.push_back({at, "must be a kind (" + declarable_list() + ") or {\"condition\": literal}"});
+      }
+    }
+  }
+
+  template <class Report>
+  void declare(const std::string& id, const std::string& kind, Report report) {
+    for (const auto& [name, k] : kDeclarable)
+      if (name == kind) {
+        kinds_[id] = k;
+        return;
+      }
+    report("unknown kind '" + kind + "' for '" + id + "': one of " + declarable_list());
+  }
+
+  const XMLElement* main_tree() {
+    if (!invalid_.empty()) return nullptr;
+    if (trees_.empty()) {
+      invalid(root_, "no <BehaviorTree> in the document");
+      return nullptr;
+    }
+    if (main_name_.empty() && trees_.size() > 1) {
+      invalid(root_, "several <BehaviorTree>s and no main_tree_to_execute attribute on <root> to name one");
+      return nullptr;
+    }
+    const std::string& name = main_name_.empty() ? tree_order_[0] : main_name_;
+    auto it = trees_.find(name);
+    if (it == trees_.end()) {
+      invalid(root_, "main_tree_to_execute names \"" + name + "\", but no <BehaviorTree> has that ID");
+      return nullptr;
+    }
+    return it->second;
+  }
+
+  XmlPlace place(const XMLElement* e) const {
+    if (!e) return {1, 1, ""};
+    for (const Source& s : sources_)
+      if (e->GetDocument() == &s.doc) return {e->GetLineNum(), s.columns.at(e), e->Name()};
+    return {e->GetLineNum(), 1, e->Name()};
+  }
+  void invalid(const XMLElement* e, std::string message) { invalid_.push_back({"", std::move(message), place(e)}); }
+  void refuse(const XMLElement* e, std::string message) { refused_.push_back({"", std::move(message), place(e)}); }
+
+  // The node an element stands for, at `pointer` of the document, `depth` levels down.
+  Json node(const XMLElement* e, const std::string& pointer, std::size_t depth) {
+    if (depth > limits_.max_depth)
+      throw LimitHit{located(limit_exceeded("the tree is deeper than " + std::to_string(limits_.max_depth) +
+                                                " levels (the limit), subtrees expanded", pointer), e)};
+    if (++nodes_ > limits_.max_nodes)
+      throw LimitHit{located(limit_exceeded("the tree has more than " + std::to_string(limits_.max_nodes) +
+                                                " nodes (the limit), counting every copy of a subtree", pointer), e)};
+    const std::string_view tag = e->Name();
+    const bool explicit_form = tag == "Action" || tag == "Condition" || tag == "Control" || tag == "Decorator" ||
+                               tag == "SubTree" || tag == "SubTreePlus";
+    const char* id_attr = explicit_form ? e->Attribute("ID") : e->Name();
+    if (!id_attr) {
+      invalid(e, "<" + std::string(tag) + "> needs an ID attribute");
+      return Json{{"type", "always_success"}};
+    }
+    const std::string id = id_attr;
+    if (tag == "SubTree" || tag == "SubTreePlus") return subtree(e, id, pointer, depth);
+    places_.emplace_back(pointer, place(e));
+    for (std::string_view s : kScripting)
+      if (e->Attribute(std::string(s).c_str()))
+        refuse(e, "the scripting attribute " + std::string(s) + " changes the node's outcome through the blackboard");
+    Json out;
+    if (const char* name = e->Attribute("name")) out["name"] = name;
+    if (auto refused = std::find_if(std::begin(kRefused), std::end(kRefused), [&](const auto& r) { return r.first == id; });
+        refused != std::end(kRefused)) {
+      refuse(e, id + " cannot be modelled exactly: " + std::string(refused->second));
+      out["type"] = "always_success";
+      return out;
+    }
+    const Builtin* builtin = nullptr;
+    for (const Builtin& b : kBuiltins)
+      if (b.id == id) builtin = &b;
+    if (builtin) return inner(e, id, builtin->kind, builtin, pointer, depth, std::move(out));
+    if (auto k = kinds_.find(id); k != kinds_.end()) return inner(e, id, k->second, nullptr, pointer, depth, std::move(out));
+    return leaf(e, id, tag, std::move(out));
+  }
+
+  Json subtree(const XMLElement* e, const std::string& id, const std::string& pointer, std::size_t depth) {
+    auto it = trees_.find(id);
+    if (it == trees_.end()) {
+      refuse(e, "no <BehaviorTree ID=\"" + id + "\"> for this <SubTree>");
+      return Json{{"type", "always_success"}};
+    }
+    if (std::find(expanding_.begin(), expanding_.end(), id) != expanding_.end()) {
+      std::string cycle;
+      for (auto at = std::find(expanding_.begin(), expanding_.end(), id); at != expanding_.end(); ++at) cycle += *at + " -> ";
+      refuse(e, "a cycle of subtrees: " + cycle + id);
+      return Json{{"type", "always_success"}};
+    }
+    --nodes_;  // the SubTree element is no node of its own: its tree's root stands in its place
+    expanding_.push_back(id);
+    Json out = node(it->second->FirstChildElement(), pointer, depth);
+    expanding_.pop_back();
+    return out;
+  }
+
+  // A control or decorator node of kind k (`builtin` when it is one: its ports are checked).
+  Json inner(const XMLElement* e, const std::string& id, Kind k, const Builtin* builtin, const std::string& pointer,
+             std::size_t depth, Json out) {
+    if (builtin) check_ports(e, id, *builtin);
+    out["type"] = std::string(to_string(k));
+    std::vector<const XMLElement*> kids;
+    for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) kids.push_back(c);
+    const bool leafy = k == Kind::always_success || k == Kind::always_failure;
+    const std::size_t least = leafy ? 0 : k == Kind::if_then_else ? 2 : 1;
+    const std::size_t most = leafy ? 0 : k == Kind::if_then_else ? 3 : one_child(k) ? 1 : SIZE_MAX;
+    if (kids.size() < least || kids.size() > most) {
+      const std::string want = leafy ? "no children" : k == Kind::if_then_else ? "two or three children"
+                                     : one_child(k) ? "exactly one child" : "at least one child";
+      refuse(e, id + " takes " + want + ", not " + std::to_string(kids.size()));
+      return Json{{"type", "always_success"}};
+    }
+    if (one_child(k)) {
+      out["child"] = node(kids[0], pointer + "/child", depth + 1);
+    } else if (!leafy) {
+      out["children"] = Json::array();
+      for (std::size_t j = 0; j < kids.size(); ++j)
+        out["children"].push_back(node(kids[j], pointer_join(pointer + "/children", j), depth + 1));
+    }
+    if (k == Kind::repeat || k == Kind::retry)  // a declared one is a pass: once
+      out["count"] = builtin ? count(e, id, k == Kind::repeat ? "num_cycles" : "num_attempts", 1) : 1;
+    if (k == Kind::parallel) thresholds(e, kids.size(), out);
+    return out;
+  }
+
+  // A built-in's attributes: its ports, `name`, the `_`-attributes Groot2 keeps; a port must
+  // hold a value, not a blackboard entry.
+  void check_ports(const XMLElement* e, const std::string& id, const Builtin& b) {
+    for (const tinyxml2::XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+      const std::string_view name = a->Name();
+      if (name == "name" || name == "ID" || name.front() == '_') continue;
+      if (std::find(b.ports.begin(), b.ports.end(), name) == b.ports.end()) {
+        refuse(e, id + " has no port '" + std::string(name) + "'");
+      } else if (blackboard_value(a->Value())) {
+        refuse(e, "the port " + std::string(name) + " of " + id + " takes its value from the blackboard (" + a->Value() +
+                      "): cbtreq needs a number");
+      }
+    }
+  }
+
+  // num_cycles or num_attempts: an integer >= 1 (-1, forever, is no single tick).
+  long long count(const XMLElement* e, const std::string& id, const char* port, long long stand_in) {
+    const char* text = e->Attribute(port);
+    if (!text) {
+      refuse(e, id + " needs " + port);
+      return stand_in;
+    }
+    if (blackboard_value(text)) return stand_in;  // check_ports() said so
+    const std::optional<long long> v = integer(text);
+    if (!v || *v < 1 || *v > 1'000'000) {
+      refuse(e, std::string(port) + " must be an integer from 1 to 1000000, not \"" + text + "\"" +
+                    (v && *v < 0 ? " (a negative count repeats forever: no single tick)" : ""));
+      return stand_in;
+    }
+    return *v;
+  }
+
+  // v4: success_count (default -1: all) and failure_count (default 1), negative ones counted
+  // from the end (k + 1 + v); v3: threshold M, failing once M is out of reach.
+  void thresholds(const XMLElement* e, std::size_t k, Json& out) {
+    const auto kids = static_cast<long long>(k);
+    auto read = [&](const char* port, long long fallback) -> long long {
+      const char* text = e->Attribute(port);
+      if (!text || blackboard_value(text)) return fallback;
+      const std::optional<long long> v = integer(text);
+      const long long resolved = v ? (*v < 0 ? kids + 1 + *v : *v) : 0;
+      if (!v || resolved < 1 || resolved > kids) {
+        refuse(e, std::string(port) + " \"" + text + "\" is no count from 1 to the " + std::to_string(k) +
+                      " children (negative counts from the end)");
+        return fallback;
+      }
+      return resolved;
+    };
+    const bool v3 = e->Attribute("threshold") || (v3_ && !e->Attribute("success_count") && !e->Attribute("failure_count"));
+    if (v3 && (e->Attribute("success_count") || e->Attribute("failure_count")))
+      refuse(e, "threshold (v3) together with success_count or failure_count (v4)");
+    const long long success = v3 ? read("threshold", kids) : read("success_count", kids);
+    const long long failure = v3 ? kids - success + 1 : read("failure_count", 1);
+    out["success_threshold"] = success;
+    out["failure_threshold"] = failure;
+  }
+
+  // An action or a condition, by its model; a leaf without one is listed (all of them at once).
+  Json leaf(const XMLElement* e, const std::string& id, std::string_view tag, Json out) {
+    if (e->FirstChildElement()) {
+      refuse(e, "'" + id + "' has children but is no built-in node: declare what it means with <" +
+                    (tag == "Decorator" ? "Decorator" : "Control") + " ID=\"" + id +
+                    "\" kind=\"...\"/> in <TreeNodesModel> (or in \"node_kinds\"), kind one of " + declarable_list());
+      out["type"] = "always_success";
+      return out;
+    }
+    const bool json_action = extra_.is_object() && extra_.contains("actions") && extra_["actions"].is_object() &&
+                             extra_["actions"].contains(id);
+    if (json_action) {
+      out["type"] = "action";
+      out["action"] = id;
+    } else if (auto c = conditions_.find(id); c != conditions_.end()) {
+      out["type"] = "condition";
+      out["condition"] = c->second;
+    } else if (actions_.count(id)) {
+      out["type"] = "action";
+      out["action"] = id;
+    } else if (tag == "Condition") {
+      out["type"] = "condition";
+      out["condition"] = id;
+    } else {
+      if (!unmodelled_.count(id)) unmodelled_order_.emplace_back(id, place(e));
+      unmodelled_.insert(id);
+      out["type"] = "always_success";
+    }
+    return out;
+  }
+
+  void report_unmodelled() {
+    for (const auto& [id, where] : unmodelled_order_)
+      refused_.push_back({"",
+                          "no model for the leaf '" + id + "': give it <Action ID=\"" + id +
+                              "\" pre=\"...\" post=\"...\"/> or <Condition ID=\"" + id +
+                              "\" literal=\"...\"/> in <TreeNodesModel> (or \"actions\" in JSON)",
+                          where});
+  }
+
+  // The wire-format document: the JSON's own fields, the XML's actions, the tree, and the
+  // execution semantics unless the options name one.
+  Json document(Json tree) {
+    Json doc = Json::object();
+    if (extra_.is_object())
+      for (const auto& [key, value] : extra_.items())
+        if (key != "btcpp_xml" && key != "btcpp_includes" && key != "node_kinds" && key != "actions" && key != "options")
+          doc[key] = value;
+    Json actions = Json::object();
+    const bool json_actions = extra_.is_object() && extra_.contains("actions") && extra_["actions"].is_object();
+    for (const std::string& id : action_order_) {
+      const ActionModel& a = actions_.at(id);
+      if (json_actions && extra_["actions"].contains(id)) continue;  // the JSON's wins
+      actions[id] = {{"pre", a.pre}, {"post", a.post}};
+      places_.emplace_back(pointer_join("/actions", id), a.place);
+    }
+    if (json_actions)
+      for (const auto& [id, a] : extra_["actions"].items()) actions[id] = a;
+    else if (extra_.is_object() && extra_.contains("actions"))
+      doc["actions"] = extra_["actions"];  // not an object: the document reader says so at /actions
+    if (!doc.contains("actions")) doc["actions"] = std::move(actions);
+    doc["tree"] = std::move(tree);
+    Json options = extra_.is_object() && extra_.contains("options") ? Json(extra_["options"]) : Json::object();
+    if (options.is_object() && !options.contains("semantics")) options["semantics"] = "execution";
+    doc["options"] = std::move(options);
+    return doc;
+  }
+
+  // One error per element and message: a subtree expanded many times repeats its errors.
+  static void dedupe(std::vector<ProblemError>& errors) {
+    std::set<std::tuple<int, int, std::string>> seen;
+    std::vector<ProblemError> out;
+    for (ProblemError& e : errors) {
+      const XmlPlace at = e.place.value_or(XmlPlace{});
+      if (seen.insert({at.line, at.column, e.detail}).second) out.push_back(std::move(e));
+    }
+    errors = std::move(out);
+  }
+
+  Problem located(Problem p, const XMLElement* e) const {
+    for (ProblemError& error : p.errors) {
+      error.pointer = "";
+      error.place = place(e);
+    }
+    return p;
+  }
+
+  struct ActionModel {
+    std::vector<std::string> pre, post;
+    XmlPlace place;
+  };
+
+  const nlohmann::ordered_json& extra_;
+  const Limits& limits_;
+  std::deque<Source> sources_;  // deque: elements point into the documents, which must not move
+  std::map<std::string, const XMLElement*> trees_;
+  std::vector<std::string> tree_order_;
+  std::string main_name_;
+  const XMLElement* root_ = nullptr;  // the body's <root>
+  bool v3_ = false;
+  int included_ = 0;
+  std::map<std::string, ActionModel> actions_;
+  std::vector<std::string> action_order_;  // as <TreeNodesModel> lists them
+  std::map<std::string, std::string> conditions_;  // condition ID -> the literal it tests
+  std::map<std::string, Kind> kinds_;              // declared custom controls and decorators
+  std::set<std::string> unmodelled_;
+  std::vector<std::pair<std::string, XmlPlace>> unmodelled_order_;
+  std::vector<std::string> expanding_;  // the subtrees being expanded, outermost first
+  std::size_t nodes_ = 0;
+  std::vector<std::pair<std::string, XmlPlace>> places_;
+  std::vector<ProblemError> invalid_, refused_;  // 400s and 422s
+};
+
+// The place of the node whose pointer is the longest prefix of `pointer`, if any.
+const XmlPlace* place_of(const std::map<std::string, XmlPlace>& places, std::string pointer) {
+  for (;;) {
+    if (auto it = places.find(pointer); it != places.end()) return &it->second;
+    const std::size_t slash = pointer.rfind('/');
+    if (slash == std::string::npos || slash == 0) return nullptr;
+    pointer.resize(slash);
+  }
+}
+
+// "N errors; first at line L, column C (<Element>): detail", or the detail as it was.
+void relocate_detail(Problem& p) {
+  if (p.errors.empty() || !p.errors[0].place) return;
+  const ProblemError& first = p.errors[0];
+  std::string count = std::to_string(p.errors.size()) + (p.errors.size() == 1 ? " error" : " errors");
+  p.detail = count + "; first at line " + std::to_string(first.place->line) + ", column " +
+             std::to_string(first.place->column) +
+             (first.place->element.empty() ? "" : " (<" + first.place->element + ">)") + ": " + first.detail;
+}
+
+// The deepest nesting of arrays and objects in a JSON text (strings skipped), so that a body
+// is parsed into a DOM only when that is cheap.
+std::size_t nesting(std::string_view body) {
+  std::size_t depth = 0, most = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < body.size(); ++i) {
+    const char c = body[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      most = std::max(most, ++depth);
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return most;
+}
+
+}  // namespace
+
+XmlDocument read_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits) {
+  return XmlReader(extra, limits).read(xml);
+}
+
+std::optional<Parsed> parse_embedded_btcpp(std::string_view body, const Limits& limits, const Overrides& overrides) {
+  if (body.find("\"btcpp_xml\"") == std::string_view::npos || nesting(body) > 64) return std::nullopt;
+  const Json doc = Json::parse(body, nullptr, false);
+  if (!doc.is_object() || !doc.contains("btcpp_xml")) return std::nullopt;
+  if (!doc["btcpp_xml"].is_string())
+    return Parsed{std::nullopt, invalid_document({{"/btcpp_xml", "must be the XML text of a BehaviorTree.CPP file (a string)"}})};
+  if (doc.contains("tree"))
+    return Parsed{std::nullopt, invalid_document({{"/tree", "a document with \"btcpp_xml\" takes its tree from the XML"}})};
+  return parse_btcpp(doc["btcpp_xml"].get<std::string>(), doc, limits, overrides);
+}
+
+BtcppBody btcpp_body(const std::string& xml, const std::string& file, const IncludeReader& read) {
+  nlohmann::ordered_json body = {{"btcpp_xml", xml}};
+  nlohmann::ordered_json files = nlohmann::ordered_json::object();
+  std::vector<std::pair<std::string, std::string>> pending{{file, xml}};  // (file, its text)
+  while (!pending.empty()) {
+    const auto [from, text] = std::move(pending.back());
+    pending.pop_back();
+    XMLDocument doc;
+    if (doc.Parse(text.c_str(), text.size()) != tinyxml2::XML_SUCCESS || !doc.RootElement()) continue;  // said later
+    for (const XMLElement* e = doc.RootElement()->FirstChildElement("include"); e; e = e->NextSiblingElement("include")) {
+      const char* path = e->Attribute("path");
+      if (!path || files.contains(path)) continue;
+      if (files.size() >= static_cast<std::size_t>(kMaxIncludes))
+        return {"", bad_request("more than " + std::to_string(kMaxIncludes) + " files included")};
+      const std::filesystem::path written(path);
+      const std::string resolved =
+          written.is_absolute() ? written.string() : (std::filesystem::path(from).parent_path() / written).string();
+      std::string error;
+      std::optional<std::string> included = read(resolved, error);
+      if (!included) return {"", bad_request(from + ": cannot include \"" + path + "\": " + error)};
+      files[path] = *included;
+      pending.emplace_back(resolved, std::move(*included));
+    }
+  }
+  if (!files.empty()) body["btcpp_includes"] = std::move(files);
+  return {body.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace), std::nullopt};
+}
+
+Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits, const Overrides& overrides) {
+  const std::string pointer = "/btcpp_xml";
+  XmlDocument d = read_btcpp(xml, extra, limits);
+  if (d.problem) {
+    for (ProblemError& e : d.problem->errors)
+      if (e.place) e.pointer = pointer;
+    relocate_detail(*d.problem);
+    return {std::nullopt, std::move(*d.problem)};
+  }
+  const std::map<std::string, XmlPlace> places(d.places.begin(), d.places.end());
+  Parsed p = parse_request(d.document.dump(), limits, overrides);
+  if (!p.request) {
+    for (ProblemError& e : p.problem.errors)
+      if (const XmlPlace* at = place_of(places, e.pointer)) {
+        e.place = *at;
+        e.pointer = pointer;
+      }
+    relocate_detail(p.problem);
+    return p;
+  }
+  const std::vector<std::string> pointers = node_pointers(p.request->model);
+  p.request->node_lines.assign(pointers.size(), 0);
+  for (std::size_t id = 0; id < pointers.size(); ++id)
+    if (auto it = places.find(pointers[id]); it != places.end()) p.request->node_lines[id] = it->second.line;
+  return p;
+}
+
+}  // namespace cbt::api

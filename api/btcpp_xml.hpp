@@ -1,0 +1,63 @@
+// BehaviorTree.CPP's XML (v3 and v4) as a request (README.md, "From BehaviorTree.CPP"): the
+// XML becomes the wire-format JSON document it stands for, which parse_request() then reads
+// and checks like any other; every node and model entry of that document remembers the XML
+// element it came from, so that errors and answers name lines instead of pointers nobody wrote.
+//
+// Mapping under the atomic-action model (each node finishes within its tick): the sequence and
+// fallback families -> sequence / fallback (they differ only in how they resume a RUNNING
+// child); Parallel -> parallel with both thresholds written out; the decorators, AlwaysSuccess,
+// AlwaysFailure, IfThenElse and WhileDoElse -> the node types of the same meaning. A node whose
+// meaning depends on time, the blackboard or scripts is refused (422, never approximated), and
+// so is a leaf without a model: the model comes from <TreeNodesModel> attributes (`pre`, `post`,
+// `literal`, `kind`) or from the JSON fields beside "btcpp_xml" (which win for the same ID).
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "api/option_table.hpp"
+#include "api/request.hpp"
+
+namespace cbt::api {
+
+// Reads a file; nullopt with `error` set when it cannot.
+using IncludeReader = std::function<std::optional<std::string>(const std::string& path, std::string& error)>;
+
+struct XmlDocument {
+  nlohmann::ordered_json document;  // the wire-format document the XML stands for
+  // Where each node (by its pointer in `document`) and each model entry came from.
+  std::vector<std::pair<std::string, XmlPlace>> places;
+  std::optional<Problem> problem;  // set instead of the document when the XML cannot be read
+};
+
+// The document an XML text stands for. `extra`: the JSON fields that came with it ("actions",
+// "node_kinds", "conditions", "goal", "assume", "initial_state", "options"), or null; an
+// <include path> is read from its "btcpp_includes" (path -> text) and refused without it: the
+// service reads no files.
+XmlDocument read_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits);
+
+// parse_request() of what an XML text stands for, its errors placed in the XML (with the pointer
+// "/btcpp_xml"), and the request's node_lines set.
+Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits, const Overrides& overrides);
+
+// The JSON request that stands for the XML file `file`: {"btcpp_xml": text}, with
+// "btcpp_includes" holding every file its <include>s name (a relative path from the including
+// file's directory), read by `read`: the command line's way in. A problem when an include
+// cannot be read, or past 64 files.
+struct BtcppBody {
+  std::string body;
+  std::optional<Problem> problem;
+};
+BtcppBody btcpp_body(const std::string& xml, const std::string& file, const IncludeReader& read);
+
+// parse_request()'s way in: the request of a JSON document whose "btcpp_xml" holds the XML
+// (the other fields beside it), or nullopt for any other body.
+std::optional<Parsed> parse_embedded_btcpp(std::string_view body, const Limits& limits, const Overrides& overrides);
+
+}  // namespace cbt::api

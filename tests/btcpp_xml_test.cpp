@@ -1,0 +1,276 @@
+// BehaviorTree.CPP XML in (api/btcpp_xml.hpp): each built-in node and declared kind maps to
+// the JSON document it stands for (same canonical form), every refusal names its line, hostile
+// XML gets a bounded 4xx, and answers name XML nodes by line.
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "api/btcpp_xml.hpp"
+#include "server/handlers.hpp"
+#include "tests/support.hpp"
+
+namespace cbt {
+namespace {
+
+api::Parsed parse_xml(const std::string& xml, const api::Limits& limits = {}) {
+  return api::parse_btcpp(xml, nlohmann::ordered_json(), limits, {});
+}
+
+// The canonical form of what `xml` stands for, next to that of the JSON document `json`.
+void expect_maps_to(const std::string& xml, const std::string& json) {
+  const api::Parsed got = parse_xml(xml);
+  ASSERT_TRUE(got.request) << xml << "\n" << api::to_body(got.problem);
+  EXPECT_EQ(api::canonical_form(*got.request), api::canonical_form(test::parse_ok(json))) << xml;
+}
+
+// A file whose main tree is `body`, with a model for the leaves A, B (actions) and C (a condition).
+std::string file(const std::string& body) {
+  return R"(<root BTCPP_format="4">
+  <BehaviorTree ID="Main">
+    )" + body + R"(
+  </BehaviorTree>
+  <TreeNodesModel>
+    <Action ID="A" pre="a" post="b !c"/>
+    <Action ID="B" pre="" post="c"/>
+    <Condition ID="C" literal="!b"/>
+  </TreeNodesModel>
+</root>)";
+}
+
+// The JSON of the same model around the tree `tree`, under the execution semantics.
+std::string json(const std::string& tree) {
+  return R"({"actions": {"A": {"pre": ["a"], "post": ["b", "!c"]}, "B": {"pre": [], "post": ["c"]}},
+             "tree": )" + tree + R"(, "options": {"semantics": "execution"}})";
+}
+
+const std::string kA = R"({"type": "action", "action": "A"})";
+const std::string kB = R"({"type": "action", "action": "B"})";
+const std::string kC = R"({"type": "condition", "condition": "!b"})";
+
+TEST(BtcppXml, EveryBuiltInNodeMapsToItsJsonNode) {
+  for (const char* seq : {"Sequence", "SequenceWithMemory", "SequenceStar", "ReactiveSequence"})
+    expect_maps_to(file("<" + std::string(seq) + "><A/><C/></" + seq + ">"),
+                   json(R"({"type": "sequence", "children": [)" + kA + "," + kC + "]}"));
+  for (const char* fb : {"Fallback", "ReactiveFallback", "FallbackStar"})
+    expect_maps_to(file("<" + std::string(fb) + "><A/><B/></" + fb + ">"),
+                   json(R"({"type": "fallback", "children": [)" + kA + "," + kB + "]}"));
+  expect_maps_to(file("<Inverter><A/></Inverter>"), json(R"({"type": "inverter", "child": )" + kA + "}"));
+  expect_maps_to(file("<ForceSuccess><A/></ForceSuccess>"), json(R"({"type": "force_success", "child": )" + kA + "}"));
+  expect_maps_to(file("<ForceFailure><A/></ForceFailure>"), json(R"({"type": "force_failure", "child": )" + kA + "}"));
+  expect_maps_to(file(R"(<Repeat num_cycles="3"><A/></Repeat>)"),
+                 json(R"({"type": "repeat", "count": 3, "child": )" + kA + "}"));
+  for (const char* retry : {"RetryUntilSuccessful", "RetryUntilSuccesful"})
+    expect_maps_to(file("<" + std::string(retry) + R"( num_attempts="2"><A/></)" + retry + ">"),
+                   json(R"({"type": "retry", "count": 2, "child": )" + kA + "}"));
+  expect_maps_to(file("<Sequence><AlwaysSuccess/><AlwaysFailure/></Sequence>"),
+                 json(R"({"type": "sequence", "children": [{"type": "always_success"}, {"type": "always_failure"}]})"));
+  for (const char* ite : {"IfThenElse", "WhileDoElse"})
+    expect_maps_to(file("<" + std::string(ite) + "><C/><A/><B/></" + ite + ">"),
+                   json(R"({"type": "if_then_else", "children": [)" + kC + "," + kA + "," + kB + "]}"));
+  // explicit forms, names
+  expect_maps_to(file(R"(<Control ID="Sequence" name="go"><Action ID="A" name="first"/><Condition ID="C"/></Control>)"),
+                 json(R"({"type": "sequence", "children": [)" + kA + "," + kC + "]}"));
+}
+
+TEST(BtcppXml, ParallelThresholdsAreCountedAsBehaviorTreeCppCountsThem) {
+  const std::string kids = "<A/><B/><C/>";
+  auto parallel = [&](int m, int f) {
+    return json(R"({"type": "parallel", "success_threshold": )" + std::to_string(m) + R"(, "failure_threshold": )" +
+                std::to_string(f) + R"(, "children": [)" + kA + "," + kB + "," + kC + "]}");
+  };
+  expect_maps_to(file("<Parallel>" + kids + "</Parallel>"), parallel(3, 1));  // v4 defaults: all, 1
+  expect_maps_to(file(R"(<Parallel success_count="2" failure_count="2">)" + kids + "</Parallel>"), parallel(2, 2));
+  expect_maps_to(file(R"(<Parallel success_count="-1" failure_count="-2">)" + kids + "</Parallel>"), parallel(3, 2));
+  expect_maps_to(file(R"(<Parallel threshold="2">)" + kids + "</Parallel>"), parallel(2, 2));  // v3: fail past k - M
+}
+
+TEST(BtcppXml, DeclaredKindsMapToTheirNodes) {
+  const std::string models = R"(<root main_tree_to_execute="T">
+  <BehaviorTree ID="T">
+    <PipelineSequence><RateController hz="1.0"><A/></RateController><RecoveryNode><B/><A/></RecoveryNode></PipelineSequence>
+  </BehaviorTree>
+  <TreeNodesModel>
+    <Control ID="PipelineSequence" kind="sequence"/>
+    <Decorator ID="RateController" kind="pass"/>
+    <Control ID="RecoveryNode" kind="fallback"/>
+    <Action ID="A" pre="a" post="b !c"/>
+    <Action ID="B" pre="" post="c"/>
+  </TreeNodesModel>
+</root>)";
+  expect_maps_to(models, json(R"({"type": "sequence", "children": [{"type": "repeat", "count": 1, "child": )" + kA +
+                              R"(}, {"type": "fallback", "children": [)" + kB + "," + kA + "]}]}"));
+}
+
+TEST(BtcppXml, TheMainTreeIsNamedOrTheOnlyOneAndSubtreesExpandInPlace) {
+  const std::string xml = R"(<root BTCPP_format="4" main_tree_to_execute="Main">
+  <BehaviorTree ID="Twice"><Sequence><A/><SubTree ID="Leaf" remap="{x}"/></Sequence></BehaviorTree>
+  <BehaviorTree ID="Main"><Fallback><SubTree ID="Twice"/><SubTree ID="Twice"/></Fallback></BehaviorTree>
+  <BehaviorTree ID="Leaf"><B/></BehaviorTree>
+  <TreeNodesModel><Action ID="A" pre="a" post="b !c"/><Action ID="B" pre="" post="c"/></TreeNodesModel>
+</root>)";
+  const std::string twice = R"({"type": "sequence", "children": [)" + kA + "," + kB + "]}";
+  expect_maps_to(xml, json(R"({"type": "fallback", "children": [)" + twice + "," + twice + "]}"));
+}
+
+// The first error's line, column and element, and its text contains `says`.
+void expect_refused(const std::string& xml, int status, int line, const std::string& element, const std::string& says) {
+  const api::Parsed p = parse_xml(xml);
+  ASSERT_FALSE(p.request) << xml;
+  EXPECT_EQ(p.problem.status, status) << api::to_body(p.problem);
+  ASSERT_FALSE(p.problem.errors.empty()) << api::to_body(p.problem);
+  const api::ProblemError& e = p.problem.errors[0];
+  ASSERT_TRUE(e.place) << api::to_body(p.problem);
+  EXPECT_EQ(e.pointer, "/btcpp_xml");
+  EXPECT_EQ(e.place->line, line) << api::to_body(p.problem);
+  EXPECT_EQ(e.place->element, element) << api::to_body(p.problem);
+  EXPECT_NE(e.detail.find(says), std::string::npos) << e.detail;
+  EXPECT_NE(p.problem.detail.find("line " + std::to_string(line)), std::string::npos) << p.problem.detail;
+}
+
+TEST(BtcppXml, EveryRefusalNamesItsLineAndElement) {
+  // file(): the tree's root element is on line 3
+  expect_refused(file(R"(<Timeout msec="10"><A/></Timeout>)"), 422, 3, "Timeout", "depends on a deadline");
+  for (const char* timed : {"Delay", "RunOnce", "KeepRunningUntilFailure"})
+    expect_refused(file("<" + std::string(timed) + "><A/></" + timed + ">"), 422, 3, timed, "cannot be modelled exactly");
+  for (const char* scripted : {"Script", "SetBlackboard", "ParallelAll"})
+    expect_refused(file("<" + std::string(scripted) + "/>"), 422, 3, scripted, "cannot be modelled exactly");
+  expect_refused(file("<Sequence>\n<A _skipIf=\"x > 1\"/></Sequence>"), 422, 4, "A", "_skipIf");
+  expect_refused(file(R"(<Repeat num_cycles="{n}"><A/></Repeat>)"), 422, 3, "Repeat", "from the blackboard");
+  expect_refused(file(R"(<Repeat num_cycles="-1"><A/></Repeat>)"), 422, 3, "Repeat", "forever");
+  expect_refused(file(R"(<Repeat><A/></Repeat>)"), 422, 3, "Repeat", "needs num_cycles");
+  expect_refused(file(R"(<Repeat num_cycles="2" speed="3"><A/></Repeat>)"), 422, 3, "Repeat", "no port 'speed'");
+  expect_refused(file(R"(<Parallel success_count="4"><A/><B/></Parallel>)"), 422, 3, "Parallel", "from 1 to the 2");
+  expect_refused(file(R"(<Parallel threshold="1" success_count="1"><A/><B/></Parallel>)"), 422, 3, "Parallel", "v3");
+  expect_refused(file("<IfThenElse><C/><A/><B/><A/></IfThenElse>"), 422, 3, "IfThenElse", "two or three children, not 4");
+  expect_refused(file("<Inverter><A/><B/></Inverter>"), 422, 3, "Inverter", "exactly one child, not 2");
+  expect_refused(file("<Custom><A/></Custom>"), 422, 3, "Custom", "kind=");
+  expect_refused(file(R"(<SubTree ID="Nowhere"/>)"), 422, 3, "SubTree", "no <BehaviorTree ID=\"Nowhere\">");
+  expect_refused(file("<Sequence><A/>\n<Unknown1/><Unknown2/><Unknown1/></Sequence>"), 422, 4, "Unknown1",
+                 "no model for the leaf 'Unknown1'");
+  const api::Parsed both = parse_xml(file("<Sequence><A/>\n<Unknown1/><Unknown2/><Unknown1/></Sequence>"));
+  EXPECT_EQ(both.problem.errors.size(), 2u) << api::to_body(both.problem);  // every ID once, all at once
+  const api::Parsed bad_literal = parse_xml(R"(<root><BehaviorTree>
+    <Open/></BehaviorTree><TreeNodesModel>
+    <Action ID="Open" pre="1bad"/></TreeNodesModel></root>)");
+  ASSERT_FALSE(bad_literal.request);
+  EXPECT_EQ(bad_literal.problem.errors.at(0).place->line, 3);  // the model entry's
+  EXPECT_EQ(bad_literal.problem.errors.at(0).place->element, "Action");
+}
+
+TEST(BtcppXml, TheDocumentsShapeIsChecked) {
+  expect_refused("<tree/>", 400, 1, "tree", "must be <root>");
+  expect_refused("<root>\n<BehaviorTree ID=\"A\"><A/></BehaviorTree>\n<BehaviorTree ID=\"B\"><A/></BehaviorTree></root>",
+                 400, 1, "root", "several <BehaviorTree>s");
+  expect_refused("<root main_tree_to_execute=\"X\"><BehaviorTree ID=\"A\"><A/></BehaviorTree></root>", 400, 1, "root",
+                 "names \"X\"");
+  expect_refused("<root>\n<BehaviorTree ID=\"A\"><A/><A/></BehaviorTree></root>", 400, 2, "BehaviorTree",
+                 "exactly one node");
+  expect_refused("<root>\n<Extra/></root>", 400, 2, "Extra", "unknown element <Extra>");
+  expect_refused("<root>\n <include path=\"other.xml\"/><BehaviorTree><A/></BehaviorTree></root>", 422, 2, "include",
+                 "reads no files");
+  expect_refused("<root>\n<BehaviorTree ID=\"A\"><Sequence><A/></BehaviorTree></root>", 400, 2, "",
+                 "XML_ERROR_MISMATCHED_ELEMENT");
+}
+
+TEST(BtcppXml, ACycleOfSubtreesIsNamed) {
+  expect_refused(R"(<root main_tree_to_execute="A">
+  <BehaviorTree ID="A"><Sequence><SubTree ID="B"/></Sequence></BehaviorTree>
+  <BehaviorTree ID="B"><SubTree ID="A"/></BehaviorTree>
+</root>)",
+                 422, 3, "SubTree", "a cycle of subtrees: A -> B -> A");
+}
+
+TEST(BtcppXml, HostileXmlGetsABoundedClientError) {
+  auto quick = [](const std::string& xml, int status, const std::string& says) {
+    const auto start = std::chrono::steady_clock::now();
+    const api::Parsed p = parse_xml(xml);
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
+    ASSERT_FALSE(p.request);
+    EXPECT_EQ(p.problem.status, status) << api::to_body(p.problem);
+    EXPECT_NE(api::to_body(p.problem).find(says), std::string::npos) << api::to_body(p.problem);
+  };
+  std::string deep = "<root><BehaviorTree>";
+  for (int i = 0; i < 100'000; ++i) deep += "<Inverter>";
+  quick(deep, 400, "XML_ELEMENT_DEPTH_EXCEEDED");
+  // an entity attack: tinyxml2 expands no DTD entity, so &lol9; stays an unknown entity
+  quick(R"(<?xml version="1.0"?><!DOCTYPE lolz [<!ENTITY lol "lol"><!ENTITY lol2 "&lol;&lol;&lol;&lol;&lol;">
+<!ENTITY lol3 "&lol2;&lol2;&lol2;&lol2;&lol2;">]><root><BehaviorTree><A name="&lol3;"/></BehaviorTree></root>)",
+        422, "no model for the leaf 'A'");
+  quick("<root><BehaviorTree><A name=\"" + std::string(900'000, 'x') + "\"/></BehaviorTree></root>", 422,
+        "no model for the leaf 'A'");
+  // 30 levels of subtrees, each twice the one below: 2^30 leaves
+  std::string doubling = R"(<root main_tree_to_execute="T0">)";
+  for (int i = 0; i < 30; ++i)
+    doubling += "<BehaviorTree ID=\"T" + std::to_string(i) + "\"><Sequence><SubTree ID=\"T" + std::to_string(i + 1) +
+                "\"/><SubTree ID=\"T" + std::to_string(i + 1) + "\"/></Sequence></BehaviorTree>";
+  doubling += R"(<BehaviorTree ID="T30"><AlwaysSuccess/></BehaviorTree></root>)";
+  quick(doubling, 422, "more than 100000 nodes (the limit), counting every copy of a subtree");
+  api::Limits small;
+  small.max_depth = 5;
+  const api::Parsed deep_subtrees = parse_xml(doubling, small);
+  EXPECT_EQ(deep_subtrees.problem.status, 422);
+  EXPECT_NE(deep_subtrees.problem.detail.find("deeper than 5 levels"), std::string::npos) << deep_subtrees.problem.detail;
+}
+
+TEST(BtcppXml, AJsonDocumentCarriesTheXmlAndTheRestAndWins) {
+  nlohmann::ordered_json doc = {
+      {"btcpp_xml", file("<Sequence><A/><Other/><Check/></Sequence>")},
+      {"actions", {{"A", {{"pre", nlohmann::ordered_json::array()}, {"post", {"a"}}}}, {"Other", {{"pre", {"a"}}}}}},
+      {"node_kinds", {{"Check", {{"condition", "b"}}}}},
+      {"goal", {"a"}},
+      {"options", {{"semantics", "plans"}}}};
+  const api::Parsed p = api::parse_request(doc.dump(), {});
+  ASSERT_TRUE(p.request) << api::to_body(p.problem);
+  EXPECT_EQ(p.request->options.semantics, Semantics::plans);  // the document's options name one
+  const Model& m = p.request->model;
+  EXPECT_TRUE(m.actions[0].pre.empty());  // the JSON's A, not the XML's
+  ASSERT_EQ(m.nodes.size(), 4u);
+  EXPECT_EQ(m.nodes[3].type, NodeType::condition);
+  EXPECT_EQ(m.conditions[m.nodes[3].lit.cond], "b");
+  EXPECT_EQ(p.request->node_lines, (std::vector<int>{3, 3, 3, 3}));
+  doc["actions"]["Other"]["pre"] = {"!!a"};
+  const api::Parsed bad = api::parse_request(doc.dump(), {});
+  ASSERT_FALSE(bad.request);
+  EXPECT_EQ(bad.problem.errors.at(0).pointer, "/actions/Other/pre/0");  // the JSON's own field
+  EXPECT_FALSE(bad.problem.errors[0].place);
+  doc["btcpp_xml"] = 3;
+  EXPECT_EQ(api::parse_request(doc.dump(), {}).problem.errors.at(0).pointer, "/btcpp_xml");
+  doc["btcpp_xml"] = file("<A/>");
+  doc["tree"] = nlohmann::ordered_json::parse(kA);
+  EXPECT_EQ(api::parse_request(doc.dump(), {}).problem.errors.at(0).pointer, "/tree");
+}
+
+TEST(BtcppXml, AnswersNameXmlNodesByLine) {
+  const std::string xml = R"(<root>
+  <BehaviorTree>
+    <Fallback name="get in">
+      <IsOpen/>
+      <Sequence>
+        <OpenDoor/>
+        <IsOpen/>
+      </Sequence>
+    </Fallback>
+  </BehaviorTree>
+  <TreeNodesModel>
+    <Condition ID="IsOpen" literal="Open"/>
+    <Action ID="OpenDoor" pre="!Locked" post="Open"/>
+  </TreeNodesModel>
+</root>)";
+  nlohmann::ordered_json doc = {{"btcpp_xml", xml}, {"options", {{"explain", true}, {"diagnose", true}}}};
+  const server::Reply r = server::handle_requirements(doc.dump(), {});
+  ASSERT_EQ(r.status, 200) << r.body;
+  const nlohmann::json answer = nlohmann::json::parse(r.body);
+  EXPECT_EQ(answer["semantics"], "execution");  // XML's default
+  EXPECT_EQ(answer["requirements"]["formula"], "!Locked | Open");
+  std::set<int> lines;
+  for (const auto& cube : answer["witnesses"])
+    for (const auto& w : cube)
+      for (const auto& step : w["trace"]) lines.insert(step["line"].get<int>());
+  EXPECT_EQ(lines, (std::set<int>{3, 4, 5, 6, 7})) << answer["witnesses"].dump(2);
+  ASSERT_FALSE(answer["diagnostics"].empty()) << answer.dump(2);
+  EXPECT_EQ(answer["diagnostics"][0]["line"], 7);  // the second IsOpen always holds after OpenDoor
+  EXPECT_EQ(answer["diagnostics"][0]["code"], "always-succeeds");
+}
+
+}  // namespace
+}  // namespace cbt
