@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <deque>
 #include <filesystem>
 #include <map>
@@ -13,6 +14,7 @@
 #include <tinyxml2.h>
 
 #include "api/json_pointer.hpp"
+#include "api/text.hpp"
 
 namespace cbt::api {
 namespace {
@@ -88,7 +90,7 @@ constexpr std::string_view kScripting[] = {"_skipIf",    "_while",     "_failure
                                            "_onSuccess", "_onFailure", "_post",      "_onHalted"};
 
 // The kinds a custom control or decorator may be declared as ("kind" in <TreeNodesModel>,
-// "node_kinds" in JSON).
+// "node_kinds" in JSON), besides `recovery` (Nav2's RecoveryNode, see recovery()).
 constexpr std::pair<std::string_view, Kind> kDeclarable[] = {
     {"sequence", Kind::sequence},           {"fallback", Kind::fallback},
     {"pass", Kind::repeat},                 {"inverter", Kind::inverter},
@@ -99,26 +101,13 @@ constexpr std::pair<std::string_view, Kind> kDeclarable[] = {
 std::string declarable_list() {
   std::string out;
   for (const auto& [name, kind] : kDeclarable) out += (out.empty() ? "" : ", ") + std::string(name);
-  return out;
+  return out + ", recovery";
 }
 
 bool one_child(Kind k) { return is_decorator(k); }
 
 // Literals in an attribute, separated by spaces or commas.
-std::vector<std::string> literal_list(const char* text) {
-  std::vector<std::string> out;
-  std::string word;
-  for (const char* p = text; ; ++p) {
-    const bool end = *p == '\0';
-    if (end || *p == ' ' || *p == ',' || *p == '\t' || *p == '\n' || *p == '\r') {
-      if (!word.empty()) out.push_back(std::move(word));
-      word.clear();
-      if (end) return out;
-    } else {
-      word += *p;
-    }
-  }
-}
+std::vector<std::string> literal_list(const char* text) { return pieces(text, " ,\t\r\n"); }
 
 bool blackboard_value(std::string_view v) { return v.size() >= 2 && v.front() == '{' && v.back() == '}'; }
 
@@ -201,6 +190,7 @@ class XmlReader {
       Json tree;
       if (main) {
         const std::string id = main->Attribute("ID") ? main->Attribute("ID") : "";
+        main_id_ = id;
         expanding_.push_back(id);
         tree = node(main->FirstChildElement(), "/tree", 1);
       }
@@ -300,6 +290,8 @@ class XmlReader {
                         literal_list(e->Attribute("post") ? e->Attribute("post") : ""), place(e)};
       } else if (what == "Condition") {
         conditions_[id] = e->Attribute("literal") ? e->Attribute("literal") : id;
+      } else if (what == "SubTree") {
+        tree_models_[id] = e;
       } else if ((what == "Control" || what == "Decorator") && e->Attribute("kind")) {
         declare(id, e->Attribute("kind"), [&](const std::string& message) { refuse(e, message); });
       }
@@ -319,6 +311,7 @@ class XmlReader {
       if (value.is_object() && value.size() == 1 && value.contains("condition") && value["condition"].is_string()) {
         conditions_[id] = value["condition"].get<std::string>();
         kinds_.erase(id);
+        recoveries_.erase(id);
       } else if (value.is_string()) {
         declare(id, value.get<std::string>(), [&](const std::string& message) { invalid_.push_back({at, message}); });
       } else {
@@ -329,6 +322,12 @@ class XmlReader {
 
   template <class Report>
   void declare(const std::string& id, const std::string& kind, Report report) {
+    kinds_.erase(id);
+    recoveries_.erase(id);
+    if (kind == "recovery") {
+      recoveries_.insert(id);
+      return;
+    }
     for (const auto& [name, k] : kDeclarable)
       if (name == kind) {
         kinds_[id] = k;
@@ -367,12 +366,7 @@ class XmlReader {
 
   // The node an element stands for, at `pointer` of the document, `depth` levels down.
   Json node(const XMLElement* e, const std::string& pointer, std::size_t depth) {
-    if (depth > limits_.max_depth)
-      throw LimitHit{located(limit_exceeded("the tree is deeper than " + std::to_string(limits_.max_depth) +
-                                                " levels (the limit), subtrees expanded", pointer), e)};
-    if (++nodes_ > limits_.max_nodes)
-      throw LimitHit{located(limit_exceeded("the tree has more than " + std::to_string(limits_.max_nodes) +
-                                                " nodes (the limit), counting every copy of a subtree", pointer), e)};
+    admit(pointer, e, depth);
     const std::string_view tag = e->Name();
     const bool explicit_form = tag == "Action" || tag == "Condition" || tag == "Control" || tag == "Decorator" ||
                                tag == "SubTree" || tag == "SubTreePlus";
@@ -383,7 +377,6 @@ class XmlReader {
     }
     const std::string id = id_attr;
     if (tag == "SubTree" || tag == "SubTreePlus") return subtree(e, id, pointer, depth);
-    places_.emplace_back(pointer, place(e));
     for (std::string_view s : kScripting)
       if (e->Attribute(std::string(s).c_str()))
         refuse(e, "the scripting attribute " + std::string(s) + " changes the node's outcome through the blackboard");
@@ -400,6 +393,7 @@ class XmlReader {
       if (b.id == id) builtin = &b;
     if (builtin) return inner(e, id, builtin->kind, builtin, pointer, depth, std::move(out));
     if (auto k = kinds_.find(id); k != kinds_.end()) return inner(e, id, k->second, nullptr, pointer, depth, std::move(out));
+    if (recoveries_.count(id)) return recovery(e, id, pointer, depth, std::move(out));
     return leaf(e, id, tag, std::move(out));
   }
 
@@ -449,6 +443,61 @@ class XmlReader {
       out["count"] = builtin ? count(e, id, k == Kind::repeat ? "num_cycles" : "num_attempts", 1) : 1;
     if (k == Kind::parallel) thresholds(e, kids.size(), out);
     return out;
+  }
+
+  // Nav2's RecoveryNode(A, R) with number_of_retries n (default 1), one tick with atomic
+  // children: A; if it fails, R; if R fails, Failure, else A again, at most n + 1 times in all.
+  // Exactly Fallback(A, Sequence(R, Fallback(A, Sequence(R, ... A)))), A and R copied.
+  Json recovery(const XMLElement* e, const std::string& id, const std::string& pointer, std::size_t depth, Json out) {
+    std::vector<const XMLElement*> kids;
+    for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) kids.push_back(c);
+    long long retries = 1;
+    if (const char* n = e->Attribute("number_of_retries")) {
+      const std::optional<long long> v = integer(n);
+      if (!v || *v < 0 || *v > 1000) {
+        refuse(e, std::string("number_of_retries must be an integer from 0 to 1000, not \"") + n + "\"");
+        return Json{{"type", "always_success"}};
+      }
+      retries = *v;
+    }
+    if (kids.size() != 2) {
+      refuse(e, id + " (a recovery) takes two children, the action and its recovery, not " + std::to_string(kids.size()));
+      return Json{{"type", "always_success"}};
+    }
+    if (retries == 0) --nodes_;  // A alone stands in its place
+    return recovery_level(e, kids, retries, pointer, depth, std::move(out));
+  }
+
+  // The recovery with `left` retries at `pointer`: A alone when none is left, else
+  // Fallback(A, Sequence(R, the recovery with one less)); the nodes it adds are the element's.
+  Json recovery_level(const XMLElement* e, const std::vector<const XMLElement*>& kids, long long left,
+                      const std::string& pointer, std::size_t depth, Json out) {
+    if (left == 0) {
+      Json only = node(kids[0], pointer, depth);
+      if (out.contains("name") && !only.contains("name")) only["name"] = out["name"];
+      return only;
+    }
+    out["type"] = "fallback";
+    out["children"] = Json::array({node(kids[0], pointer + "/children/0", depth + 1)});
+    const std::string then = pointer + "/children/1", next = then + "/children/1";
+    admit(then, e, depth + 1);
+    Json again = {{"type", "sequence"}, {"children", Json::array({node(kids[1], then + "/children/0", depth + 2)})}};
+    if (left > 1) admit(next, e, depth + 2);
+    again["children"].push_back(recovery_level(e, kids, left - 1, next, depth + 2, Json::object()));
+    out["children"].push_back(std::move(again));
+    return out;
+  }
+
+  // One more node of the document at `pointer`, `depth` levels down, made from element e:
+  // within the limits, or the limit's problem.
+  void admit(const std::string& pointer, const XMLElement* e, std::size_t depth) {
+    if (depth > limits_.max_depth)
+      throw LimitHit{located(limit_exceeded("the tree is deeper than " + std::to_string(limits_.max_depth) +
+                                                " levels (the limit), subtrees expanded", pointer), e)};
+    if (++nodes_ > limits_.max_nodes)
+      throw LimitHit{located(limit_exceeded("the tree has more than " + std::to_string(limits_.max_nodes) +
+                                                " nodes (the limit), counting every copy of a subtree", pointer), e)};
+    places_.emplace_back(pointer, place(e));
   }
 
   // A built-in's attributes: its ports, `name`, the `_`-attributes Groot2 keeps; a port must
@@ -570,6 +619,7 @@ class XmlReader {
       doc["actions"] = extra_["actions"];  // not an object: the document reader says so at /actions
     if (!doc.contains("actions")) doc["actions"] = std::move(actions);
     doc["tree"] = std::move(tree);
+    main_tree_model(doc);
     Json options = extra_.is_object() && extra_.contains("options") ? Json(extra_["options"]) : Json::object();
     if (options.is_object() && !options.contains("semantics")) options["semantics"] = "execution";
     doc["options"] = std::move(options);
@@ -585,6 +635,22 @@ class XmlReader {
       if (seen.insert({at.line, at.column, e.detail}).second) out.push_back(std::move(e));
     }
     errors = std::move(out);
+  }
+
+  // The main tree's <SubTree> model entry: its declared conditions, goal and assumption, where
+  // the JSON says none.
+  void main_tree_model(Json& doc) {
+    auto it = tree_models_.find(main_id_);
+    if (it == tree_models_.end()) return;
+    const XMLElement* e = it->second;
+    auto take = [&](const char* attribute, const char* field, Json value) {
+      if (!e->Attribute(attribute) || doc.contains(field)) return;
+      doc[field] = std::move(value);
+      places_.emplace_back(std::string("/") + field, place(e));
+    };
+    if (const char* c = e->Attribute("conditions")) take("conditions", "conditions", literal_list(c));
+    if (const char* g = e->Attribute("goal")) take("goal", "goal", literal_list(g));
+    if (const char* a = e->Attribute("assume")) take("assume", "assume", clauses_of_text(a));
   }
 
   Problem located(Problem p, const XMLElement* e) const {
@@ -613,6 +679,9 @@ class XmlReader {
   std::vector<std::string> action_order_;  // as <TreeNodesModel> lists them
   std::map<std::string, std::string> conditions_;  // condition ID -> the literal it tests
   std::map<std::string, Kind> kinds_;              // declared custom controls and decorators
+  std::map<std::string, const XMLElement*> tree_models_;  // <SubTree ID> entries of <TreeNodesModel>
+  std::string main_id_;
+  std::set<std::string> recoveries_;  // IDs declared as kind "recovery"
   std::set<std::string> unmodelled_;
   std::vector<std::pair<std::string, XmlPlace>> unmodelled_order_;
   std::vector<std::string> expanding_;  // the subtrees being expanded, outermost first
@@ -663,6 +732,12 @@ std::size_t nesting(std::string_view body) {
 }
 
 }  // namespace
+
+nlohmann::ordered_json clauses_of_text(std::string_view text) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const std::string& clause : pieces(text, ";\n")) out.push_back(pieces(clause, "|"));
+  return out;
+}
 
 XmlDocument read_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits) {
   return XmlReader(extra, limits).read(xml);
@@ -716,7 +791,8 @@ Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, co
     relocate_detail(*d.problem);
     return {std::nullopt, std::move(*d.problem)};
   }
-  const std::map<std::string, XmlPlace> places(d.places.begin(), d.places.end());
+  std::map<std::string, XmlPlace> places;  // the last place given a pointer: a subtree's node over its <SubTree>
+  for (auto& [pointer_of, at] : d.places) places[pointer_of] = std::move(at);
   Parsed p = parse_request(d.document.dump(), limits, overrides);
   if (!p.request) {
     for (ProblemError& e : p.problem.errors)

@@ -31,7 +31,8 @@ using IncludeReader = std::function<std::optional<std::string>(const std::string
 
 struct XmlDocument {
   nlohmann::ordered_json document;  // the wire-format document the XML stands for
-  // Where each node (by its pointer in `document`) and each model entry came from.
+  // Where each node (by its pointer in `document`) and each model entry came from; of two
+  // places of one pointer the later holds (a subtree's root over its <SubTree>).
   std::vector<std::pair<std::string, XmlPlace>> places;
   std::optional<Problem> problem;  // set instead of the document when the XML cannot be read
 };
@@ -55,6 +56,16 @@ struct BtcppBody {
   std::optional<Problem> problem;
 };
 BtcppBody btcpp_body(const std::string& xml, const std::string& file, const IncludeReader& read);
+
+// The wire format of "assume" from text: clauses separated by ';' or newlines, the literals of
+// one by '|' ("!Open | !Locked; Key" -> [["!Open", "!Locked"], ["Key"]]).
+nlohmann::ordered_json clauses_of_text(std::string_view text);
+
+// A request as BehaviorTree.CPP v4 XML (`cbtreq export`): the tree with built-in nodes and
+// explicit <Action>/<Condition> leaves, and a <TreeNodesModel> carrying the model (pre, post,
+// literal; the declared conditions, goal and assumption on the main tree's <SubTree> entry),
+// which read_btcpp() reads back to the same model.
+std::string to_btcpp(const Request& req);
 
 // parse_request()'s way in: the request of a JSON document whose "btcpp_xml" holds the XML
 // (the other fields beside it), or nullopt for any other body.

@@ -16,6 +16,7 @@
 #include "api/document_reader.hpp"
 #include "api/json_pointer.hpp"
 #include "api/option_table.hpp"
+#include "core/tick.hpp"
 
 namespace cbt::api {
 namespace {
@@ -228,8 +229,8 @@ std::string canonical_form(const Request& req) {
     if (n.type == NodeType::action) out += ' ' + std::to_string(n.action);
     if (n.type == NodeType::condition) lits({n.lit});
     if (n.type == NodeType::repeat || n.type == NodeType::retry) out += " x" + std::to_string(n.count);
-    if (n.type == NodeType::parallel)
-      out += " s" + std::to_string(n.success_threshold) + " f" + std::to_string(n.failure_threshold);
+    if (n.type == NodeType::parallel)  // as the tick reads them: F past reach is the default
+      out += " s" + std::to_string(success_threshold(n)) + " f" + std::to_string(failure_threshold(n));
     for (NodeId c : n.children) out += ' ' + std::to_string(c);
   }
   out += "\nG";

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/btcpp_xml.hpp"
+#include "api/text.hpp"
 #include "api/version.hpp"
 #include "server/config.hpp"
 #include "server/handlers.hpp"
@@ -42,6 +43,7 @@ constexpr const char* kUsage =
     "  check FILE|-     check the document's initial_state alone: what POST /check returns\n"
     "  validate FILE|-  parse and model-check only; print what POST /validate returns\n"
     "  encode FILE|-    print the paper's encoding of a CBT as SMT-LIB2\n"
+    "  export FILE|-    print a CBT as BehaviorTree.CPP v4 XML (for Groot2 and BT.CPP)\n"
     "  lint FILE|-      findings about the tree: dead and unreachable nodes, tests that test nothing\n"
     "  serve [flags]    run the HTTP service (cbtreq serve --help lists the flags)\n"
     "  probe [URL]      exit 0 when URL/readyz answers 200 (container health checks)\n"
@@ -119,6 +121,16 @@ constexpr const char* kLintUsage =
     "exit codes: 0 no findings, 1 findings, 2 invalid input or usage, 3 time budget ran out,\n"
     "4 internal error\n";
 
+constexpr const char* kExportUsage =
+    "usage: cbtreq export [--format btcpp] FILE|-\n"
+    "\n"
+    "Prints the tree of a CBT document (JSON, or BehaviorTree.CPP XML for FILE.xml) as\n"
+    "BehaviorTree.CPP v4 XML: built-in nodes, explicit <Action>/<Condition> leaves, and a\n"
+    "<TreeNodesModel> carrying the model (pre, post, literal; the declared conditions, goal and\n"
+    "assumption on the main tree's <SubTree> entry), which cbtreq reads back to the same model.\n"
+    "\n"
+    "exit codes: 0 written, 1 internal error, 2 invalid input\n";
+
 constexpr const char* kEncodeUsage =
     "usage: cbtreq encode FILE|-\n"
     "\n"
@@ -195,9 +207,9 @@ int emit_findings(const Reply& r, const std::string& file, bool json) {
     std::cout << r.body;
   } else {
     const nlohmann::json doc = nlohmann::json::parse(r.body);
-    for (const auto& f : doc["diagnostics"])
-      std::cout << file << ": " << f["pointer"].get<std::string>() << ": " << f["code"].get<std::string>() << ": "
-                << f["reason"].get<std::string>() << "\n";
+    for (const auto& f : doc["diagnostics"])  // an XML node by its line, as compilers do
+      std::cout << file << (f.contains("line") ? ":" + std::to_string(f["line"].get<int>()) : ": " + f["pointer"].get<std::string>())
+                << ": " << f["code"].get<std::string>() << ": " << f["reason"].get<std::string>() << "\n";
   }
   std::cout << std::flush;
   if (!std::cout) {
@@ -212,36 +224,10 @@ std::string version_text() {
          Z3_get_full_version() + ")\n";
 }
 
-// The pieces of `text` between separators (any of `separators`), blanks trimmed; empty pieces
-// are left out.
-std::vector<std::string> pieces(std::string_view text, std::string_view separators) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    std::size_t end = text.find_first_of(separators, start);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view p = text.substr(start, end - start);
-    while (!p.empty() && std::isspace(static_cast<unsigned char>(p.front()))) p.remove_prefix(1);
-    while (!p.empty() && std::isspace(static_cast<unsigned char>(p.back()))) p.remove_suffix(1);
-    if (!p.empty()) out.emplace_back(p);
-    start = end + 1;
-  }
-  return out;
-}
-
 // --state 'Door,!Locked' as "initial_state": {"Door": true, "Locked": false}.
 nlohmann::ordered_json state_of_flag(const std::string& text) {
   nlohmann::ordered_json out = nlohmann::ordered_json::object();
-  for (const std::string& l : pieces(text, ",")) out[l[0] == '!' ? l.substr(1) : l] = l[0] != '!';
-  return out;
-}
-
-// --assume '!Open|!Locked; Key' (or a file holding clauses one per line) as "assume":
-// [["!Open", "!Locked"], ["Key"]]. Names are checked by the document's parser, at pointers
-// into the clauses as given.
-nlohmann::ordered_json clauses_of_flag(const std::string& text) {
-  nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (const std::string& clause : pieces(text, ";\n")) out.push_back(pieces(clause, "|"));
+  for (const std::string& l : api::pieces(text, ",")) out[l[0] == '!' ? l.substr(1) : l] = l[0] != '!';
   return out;
 }
 
@@ -263,6 +249,7 @@ int run_document_command(const std::string& command, const std::vector<std::stri
   const std::string usage = solve                   ? solve_usage(command)
                             : lint                  ? kLintUsage
                             : command == "validate" ? kValidateUsage
+                            : command == "export"   ? kExportUsage
                                                     : kEncodeUsage;
   bool json = false;
   std::string format;  // "json", "btcpp", or by the file's extension
@@ -287,7 +274,9 @@ int run_document_command(const std::string& command, const std::vector<std::stri
     if (a == "--format" || a.rfind("--format=", 0) == 0) {
       if (a == "--format" && i + 1 == args.size()) return usage_error("--format needs a value", command);
       format = a == "--format" ? args[++i] : a.substr(9);
+      if (command == "export" && format != "btcpp") return usage_error("--format: btcpp, not " + format, command);
       if (format != "json" && format != "btcpp") return usage_error("--format: json or btcpp, not " + format, command);
+      if (command == "export") format.clear();  // the output's: the input's is by extension
       continue;
     }
     const std::size_t eq = a.find('=');
@@ -317,7 +306,7 @@ int run_document_command(const std::string& command, const std::vector<std::stri
           return usage_error("--assume: " + (in.error.empty() ? value + " is too large" : in.error), command);
         clauses = in.body;
       }
-      fields.emplace_back("assume", clauses_of_flag(clauses));
+      fields.emplace_back("assume", api::clauses_of_text(clauses));
       continue;
     }
     Options scratch;
@@ -345,6 +334,7 @@ int run_document_command(const std::string& command, const std::vector<std::stri
   if (command == "solve") return emit(handle_requirements(with_fields(in.body, fields), limits, o));
   if (command == "check") return emit(handle_check(with_fields(in.body, fields), limits, o));
   if (lint) return emit_findings(handle_lint(with_fields(in.body, fields), limits, o), file, json);
+  if (command == "export") return emit(handle_export(in.body, limits));
   return emit(command == "validate" ? handle_validate(in.body, limits) : handle_encode(in.body, limits));
 }
 
@@ -396,7 +386,8 @@ int run_cli(int argc, char** argv) {
       std::cout << version_text();
       return 0;
     }
-    if (command == "solve" || command == "check" || command == "lint" || command == "validate" || command == "encode")
+    if (command == "solve" || command == "check" || command == "lint" || command == "validate" || command == "encode" ||
+        command == "export")
       return run_document_command(command, std::move(args));
     if (command == "serve") return run_serve(args);
     if (command == "probe") return run_probe(args);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "api/btcpp_xml.hpp"
 #include "api/response.hpp"
 #include "core/deadline.hpp"
 #include "server/qe_child.hpp"
@@ -298,6 +299,14 @@ Reply handle_encode(std::string_view body, const api::Limits& limits, const Over
   Prepared p = prepare_encode(body, limits, o);
   if (p.answer) return std::move(*p.answer);
   return encode(p);
+}
+
+Reply handle_export(std::string_view body, const api::Limits& limits) try {
+  api::Parsed parsed = api::parse_request(body, limits);
+  if (!parsed.request) return problem_reply(parsed.problem);
+  return {200, "application/xml", api::to_btcpp(*parsed.request), {}, -1, {}, {}};
+} catch (const std::exception& e) {
+  return problem_reply(api::internal_error(e.what()));
 }
 
 Reply handle_validate(std::string_view body, const api::Limits& limits, const Overrides& o) try {

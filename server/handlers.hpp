@@ -77,6 +77,9 @@ Prepared prepare_encode(std::string_view body, const api::Limits& limits, const 
 Reply encode(const Prepared& p);
 Reply handle_encode(std::string_view body, const api::Limits& limits, const Overrides& o = {});
 
+// cbtreq export: the parsed request as BehaviorTree.CPP v4 XML (api::to_btcpp).
+Reply handle_export(std::string_view body, const api::Limits& limits);
+
 // Parses and checks only; needs no solver.
 Reply handle_validate(std::string_view body, const api::Limits& limits, const Overrides& o = {});
 

@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <random>
 
 #include "api/btcpp_xml.hpp"
+#include "bench/document.hpp"
+#include "bench/generators.hpp"
 #include "server/handlers.hpp"
 #include "tests/support.hpp"
 
@@ -110,6 +113,32 @@ TEST(BtcppXml, TheMainTreeIsNamedOrTheOnlyOneAndSubtreesExpandInPlace) {
 </root>)";
   const std::string twice = R"({"type": "sequence", "children": [)" + kA + "," + kB + "]}";
   expect_maps_to(xml, json(R"({"type": "fallback", "children": [)" + twice + "," + twice + "]}"));
+}
+
+// Export, then read back: the same model (the canonical form, options aside, which XML does
+// not carry), on random trees of both semantics with every node type, goals and assumptions.
+TEST(BtcppXml, ExportReadsBackToTheSameModelOn200RandomTrees) {
+  std::mt19937 rng(5);
+  for (std::uint32_t i = 0; i < 200; ++i) {
+    bench::RandomParams p;
+    p.conditions = 1 + i % 9;
+    p.nodes = 1 + (7 * i) % 40;
+    p.decorator_share = i % 2 ? 0.3 : 0;
+    p.btcpp_share = i % 4 == 1 ? 0.3 : 0;
+    Model m = bench::random_tree(70000 + i, p);
+    if (i % 3 == 0 && !m.conditions.empty())
+      m.assume = {{Lit{static_cast<CondId>(rng() % m.conditions.size()), rng() % 2 == 0}}};
+    nlohmann::ordered_json doc = nlohmann::ordered_json::parse(bench::request_document(m));
+    if (!m.assume.empty()) doc["assume"] = {{(m.assume[0][0].positive ? "" : "!") + m.conditions[m.assume[0][0].cond]}};
+    doc["options"] = {{"semantics", i % 2 ? "execution" : "plans"}};
+    const api::Request original = test::parse_ok(doc.dump());
+    const std::string xml = api::to_btcpp(original);
+    api::Overrides same;
+    same.set("semantics", i % 2 ? "execution" : "plans");
+    const api::Parsed back = api::parse_btcpp(xml, nlohmann::ordered_json(), {}, same);
+    ASSERT_TRUE(back.request) << "tree " << i << "\n" << xml << "\n" << api::to_body(back.problem);
+    EXPECT_EQ(api::canonical_form(*back.request), api::canonical_form(original)) << "tree " << i << "\n" << xml;
+  }
 }
 
 // The first error's line, column and element, and its text contains `says`.

@@ -76,6 +76,73 @@ TEST(Cli, ExamplesGiveTheirExpectedAnswer) {
   EXPECT_GE(checked, 3);
 }
 
+// Every examples/NAME.xml of an examples/NAME.json is what `cbtreq export` writes for it (so
+// they stay up to date) and gives NAME.expected.json under the JSON's semantics, both engines;
+// an XML example without a JSON twin has an expected answer of its own.
+TEST(Cli, XmlExamplesAreTheExportOfTheJsonOnesAndGiveTheirExpectedAnswer) {
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(kExamples)) {
+    const fs::path xml = entry.path();
+    if (xml.extension() != ".xml") continue;
+    fs::path twin = xml, expected = xml;
+    twin.replace_extension(".json");
+    expected.replace_extension(".expected.json");
+    ASSERT_TRUE(fs::exists(expected)) << "XML example without expected answer: " << xml;
+    std::string semantics = "execution";
+    if (fs::exists(twin)) {
+      Outcome exported = run(kBin + " export " + twin.string());
+      ASSERT_EQ(exported.exit_code, 0) << twin << exported.err;
+      EXPECT_EQ(exported.out, slurp(xml)) << xml << " is not what `cbtreq export " << twin << "` writes";
+      const nlohmann::json doc = nlohmann::json::parse(slurp(twin));
+      semantics = doc.value("options", nlohmann::json::object()).value("semantics", "plans");
+      if (semantics == "compare") continue;  // its answer has no one requirements document
+    }
+    const nlohmann::json want = nlohmann::json::parse(slurp(expected));
+    for (const char* engine : {"allsat", "qe"}) {
+      Outcome r = run(kBin + " solve --engine " + engine + " --semantics " + semantics + " " + xml.string());
+      ASSERT_EQ(r.exit_code, 0) << xml << "\n" << r.out << r.err;
+      const nlohmann::json got = nlohmann::json::parse(r.out);
+      EXPECT_EQ(got["requirements"], want["requirements"]) << xml << " " << engine;
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 15);
+}
+
+TEST(Cli, XmlFilesAreReadByExtensionOrFlagWithTheirIncludes) {
+  const std::string paper = (kExamples / "paper.xml").string();
+  Outcome r = run(kBin + " solve " + paper);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["semantics"], "execution");
+  r = run(kBin + " solve --format btcpp - < " + paper);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["requirements"]["formula"], "ObjectFunctioning");
+  EXPECT_EQ(run(kBin + " solve --format json - < " + paper).exit_code, 2);  // not JSON
+  EXPECT_EQ(run(kBin + " export --format json " + paper).exit_code, 2);
+  // includes, relative to the including file, nested
+  const fs::path dir = fs::temp_directory_path() / ("cbtreq-include-" + std::to_string(::getpid()));
+  fs::create_directories(dir / "sub");
+  std::ofstream(dir / "main.xml") << R"(<root main_tree_to_execute="Main"><include path="sub/trees.xml"/>
+<BehaviorTree ID="Main"><Sequence><SubTree ID="Fetch"/><Use/></Sequence></BehaviorTree></root>)";
+  std::ofstream(dir / "sub" / "trees.xml") << R"(<root><include path="models.xml"/>
+<BehaviorTree ID="Fetch"><Fallback><Near/><Pass/></Fallback></BehaviorTree></root>)";
+  std::ofstream(dir / "sub" / "models.xml") << R"(<root><TreeNodesModel>
+<Condition ID="Near" literal="ObjectNear"/><Action ID="Pass" pre="!ObjectNear" post="ObjectNear"/>
+<Action ID="Use" pre="ObjectNear ObjectFunctioning" post=""/></TreeNodesModel></root>)";
+  r = run(kBin + " solve " + (dir / "main.xml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["requirements"]["formula"], "ObjectFunctioning");
+  fs::remove(dir / "sub" / "models.xml");
+  r = run(kBin + " solve " + (dir / "main.xml").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cannot include \"models.xml\""), std::string::npos) << r.err;
+  fs::remove_all(dir);
+  r = run(kBin + " lint " + (kExamples / "nav2_navigate.xml").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("nav2_navigate.xml:"), std::string::npos) << r.out;  // FILE:LINE: CODE: REASON
+  EXPECT_EQ(r.out.find(": /tree"), std::string::npos) << r.out;
+}
+
 TEST(Cli, PaperExampleFromStandardInput) {
   Outcome r = run(kBin + " solve - < " + (kExamples / "paper.json").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;

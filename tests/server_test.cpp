@@ -120,6 +120,44 @@ TEST(Server, ValidateEncodeAndTheGetRoutes) {
   EXPECT_NE(m->body.find("\ncbtreq_solves_waiting 0\n"), std::string::npos) << m->body;
 }
 
+// BehaviorTree.CPP XML bodies, with the options as query parameters (any body takes them).
+TEST(Server, XmlBodiesAndQueryParameterOptions) {
+  Running s;
+  auto c = s.client();
+  std::ifstream in(std::string(CBTREQ_SOURCE_DIR) + "/examples/paper.xml");
+  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* type : {"application/xml", "text/xml; charset=utf-8"}) {
+    auto r = c.Post("/requirements", xml, type);
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+    EXPECT_EQ(json::parse(r->body)["semantics"], "execution");  // XML's default
+    EXPECT_EQ(json::parse(r->body)["requirements"]["formula"], "ObjectFunctioning");
+  }
+  auto plans = c.Post("/requirements?semantics=plans&explain=true&timeout_ms=5000", xml, "application/xml");
+  ASSERT_EQ(plans->status, 200) << plans->body;
+  const json answer = json::parse(plans->body);
+  EXPECT_EQ(answer["semantics"], "plans");
+  EXPECT_GT(answer["witnesses"][0][0]["plan"][0]["nodes"][0]["line"].get<int>(), 0) << plans->body;
+  auto json_too = c.Post("/requirements?semantics=execution", paper(), "application/json");
+  EXPECT_EQ(json::parse(json_too->body)["semantics"], "execution");
+  EXPECT_EQ(problem_of(c.Post("/requirements?engine=fast", xml, "application/xml"), 400)["detail"],
+            "query parameter engine: engine must be \"allsat\" or \"qe\"");
+  EXPECT_NE(problem_of(c.Post("/requirements?color=red", xml, "application/xml"), 400)["detail"].get<std::string>().find(
+                "unknown query parameter 'color'"),
+            std::string::npos);
+  auto v = c.Post("/validate", xml, "application/xml");
+  EXPECT_EQ(v->status, 200) << v->body;
+  EXPECT_EQ(c.Post("/encode?semantics=plans", xml, "application/xml")->status, 200);
+  auto bad = problem_of(c.Post("/requirements", "<root><BehaviorTree>\n<Nope/></BehaviorTree></root>", "application/xml"), 422);
+  EXPECT_EQ(bad["errors"][0]["pointer"], "/btcpp_xml");
+  EXPECT_EQ(bad["errors"][0]["line"], 2);
+  EXPECT_EQ(bad["errors"][0]["element"], "Nope");
+  auto include = problem_of(
+      c.Post("/requirements", R"(<root><include path="/etc/passwd"/><BehaviorTree><A/></BehaviorTree></root>)", "application/xml"), 422);
+  EXPECT_NE(include["errors"][0]["detail"].get<std::string>().find("reads no files"), std::string::npos);
+  EXPECT_EQ(problem_of(c.Post("/requirements", "<root", "application/xml"), 400)["type"], "urn:cbtreq:problem:malformed-xml");
+}
+
 TEST(Server, OpenApiListsExactlyTheServedRoutes) {
   Running s;
   auto doc = json::parse(s.client().Get("/openapi.json")->body);
