@@ -12,7 +12,7 @@ constexpr const char* kSchema = R"json({
   "$schema": "https://json-schema.org/draft/2020-12/schema",
   "title": "CBT document",
   "type": "object",
-  "required": ["tree"],
+  "oneOf": [{"required": ["tree"], "not": {"required": ["btcpp_xml"]}}, {"required": ["btcpp_xml"], "not": {"required": ["tree"]}}],
   "additionalProperties": false,
   "properties": {
     "conditions": {"type": "array", "items": {"$ref": "#/$defs/name"}},
@@ -25,6 +25,11 @@ constexpr const char* kSchema = R"json({
       "description": "a partial state to check against R (execution semantics): the answer's check"},
     "assume": {"type": "array", "items": {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/literal"}},
       "description": "domain assumptions as clauses (CNF): states violating one are don't-cares of the answer"},
+    "btcpp_xml": {"type": "string", "description": "the tree as BehaviorTree.CPP v3/v4 XML instead of \"tree\" (README.md, \"From BehaviorTree.CPP\"); the fields beside it win over its <TreeNodesModel>"},
+    "node_kinds": {"type": "object", "description": "with btcpp_xml: custom node ID -> kind (sequence, fallback, pass, inverter, force_success, force_failure, if_then_else, recovery) or {\"condition\": literal}",
+      "additionalProperties": {"oneOf": [{"type": "string"}, {"type": "object", "required": ["condition"], "properties": {"condition": {"$ref": "#/$defs/literal"}}, "additionalProperties": false}]}},
+    "btcpp_includes": {"type": "object", "additionalProperties": {"type": "string"},
+      "description": "with btcpp_xml: the text of each file an <include path> names, by that path (the service reads no files)"},
     "options": "from option_specs()"
   },
   "$defs": {
@@ -184,7 +189,8 @@ constexpr const char* kOpenApi = R"json({
         "summary_pairs": {"type": "integer"}}},
       "Problem": {"type": "object", "required": ["type", "title", "status", "detail"], "properties": {
         "type": {"type": "string"}, "title": {"type": "string"}, "status": {"type": "integer"}, "detail": {"type": "string"},
-        "errors": {"type": "array", "items": {"type": "object", "properties": {"pointer": {"type": "string"}, "detail": {"type": "string"}}}}}}
+        "errors": {"type": "array", "items": {"type": "object", "properties": {"pointer": {"type": "string"}, "detail": {"type": "string"},
+          "line": {"type": "integer", "description": "XML input: the line of the element (from 1)"}, "column": {"type": "integer"}, "element": {"type": "string"}}}}}}
     }
   }
 })json";
@@ -208,6 +214,17 @@ const std::string& openapi_document() {
     j["info"]["version"] = version();
     j["components"]["schemas"]["Cbt"] = schema_with_options();
     j["components"]["schemas"]["Cbt"].erase("$schema");
+    // Every POST route takes BehaviorTree.CPP XML too, and the options as query parameters.
+    const nlohmann::ordered_json options = options_schema()["properties"];
+    for (const char* path : {"/requirements", "/check", "/validate", "/encode"}) {
+      nlohmann::ordered_json& post = j["paths"][path]["post"];
+      post["requestBody"]["content"]["application/xml"] = {
+          {"schema", {{"type", "string"}, {"description", "a BehaviorTree.CPP v3/v4 XML file: the document {\"btcpp_xml\": body}"}}}};
+      post["parameters"] = nlohmann::ordered_json::array();
+      for (const auto& [name, schema] : options.items())
+        post["parameters"].push_back({{"name", name}, {"in", "query"}, {"required", false}, {"schema", schema},
+                                      {"description", "overrides the document's options." + name}});
+    }
     return j.dump(2) + "\n";
   }();
   return doc;

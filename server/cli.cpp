@@ -77,7 +77,7 @@ std::string solve_usage(const std::string& command) {
                                : "the check of its initial_state (README.md, \"POST /check\"), decided from\n"
                                  "the runs of the tick from that state where they are few, without R,";
   return "usage: cbtreq " + command + " " + synopsis +
-         "[--state LITERALS] [--assume FILE|CLAUSES] FILE|-\n"
+         "[--state LITERALS] [--assume FILE|CLAUSES] [--format json|btcpp] FILE|-\n"
          "\n"
          "Reads a CBT document (README.md, \"Input format\") from FILE or standard input and prints\n" +
          what +
@@ -89,12 +89,14 @@ std::string solve_usage(const std::string& command) {
          "  --state LITERALS      initial_state: 'Door,!Locked' is {\"Door\": true, \"Locked\": false}\n"
          "  --assume CLAUSES      assume: '!Open|!Locked; Key' is [[\"!Open\", \"!Locked\"], [\"Key\"]];\n"
          "                        a FILE holds such clauses, one per line or separated by ';'\n"
+         "  --format json|btcpp   the input's format: BehaviorTree.CPP XML (btcpp) for a FILE.xml by\n"
+         "                        default, with its <include>s read relative to it\n"
          "\n"
          "exit codes: 0 solved, 1 internal error, 2 invalid input, 3 time budget ran out\n";
 }
 
 constexpr const char* kValidateUsage =
-    "usage: cbtreq validate FILE|-\n"
+    "usage: cbtreq validate [--format json|btcpp] FILE|-\n"
     "\n"
     "Parses and model-checks a CBT document and prints {\"valid\": true, \"conditions\", \"actions\",\n"
     "\"horizon\", \"nodes\"}, or the problem document POST /requirements would give.\n"
@@ -108,12 +110,14 @@ constexpr const char* kProbeUsage =
     "CBTREQ_PORT names, 8080 without it) and exits 0 when it answers 200, 1 otherwise.\n";
 
 constexpr const char* kLintUsage =
-    "usage: cbtreq lint [--json] [--assume FILE|CLAUSES] [--semantics execution|plans] [--timeout-ms N] FILE|-\n"
+    "usage: cbtreq lint [--json] [--assume FILE|CLAUSES] [--semantics execution|plans] [--timeout-ms N]\n"
+    "                   [--format json|btcpp] FILE|-\n"
     "\n"
     "Reads a CBT document and prints one line per finding about the tree as it executes (the\n"
     "execution semantics, whatever the document says, unless --semantics plans asks about its\n"
     "plans; README.md, \"Diagnostics\"):\n"
     "  FILE: POINTER: CODE: REASON\n"
+    "(FILE:LINE: CODE: REASON for a node of BehaviorTree.CPP XML, read for a FILE.xml or --format btcpp)\n"
     "with CODE one of unused-action, unused-condition, unreachable-child, dead-node,\n"
     "always-fails, always-succeeds (these three: execution only), goal-unreachable;\n"
     "--json prints {\"diagnostics\": [...]} instead.\n"
@@ -132,7 +136,7 @@ constexpr const char* kExportUsage =
     "exit codes: 0 written, 1 internal error, 2 invalid input\n";
 
 constexpr const char* kEncodeUsage =
-    "usage: cbtreq encode FILE|-\n"
+    "usage: cbtreq encode [--format json|btcpp] FILE|-\n"
     "\n"
     "Prints the paper's encoding of the tree (formulas (1)-(4) and the plans of Algorithm 1)\n"
     "as an SMT-LIB2 script with named assertions, for re-checking with any solver.\n"

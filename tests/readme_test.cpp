@@ -40,17 +40,19 @@ std::string run(const std::string& cmd) {
 }
 
 // The samples, in order: the input, the execution-semantics example, the comparison, the check
-// of a state, the plans that explain the paper's example, the output.
-constexpr std::size_t kSamples = 6;
+// of a state, the plans that explain the paper's example, a document carrying BT.CPP XML, the
+// output.
+constexpr std::size_t kSamples = 7;
 
 TEST(Readme, TheOutputSampleIsWhatTheInputSampleGives) {
   const std::vector<std::string> samples = json_samples();
   ASSERT_EQ(samples.size(), kSamples)
-      << "README.md has an input sample, the execution example, a comparison, a check, plans and an output sample";
+      << "README.md has an input sample, the execution example, a comparison, a check, plans, an XML document and an "
+         "output sample";
   const fs::path input = fs::temp_directory_path() / ("cbtreq-readme-" + std::to_string(::getpid()) + ".json");
   std::ofstream(input) << samples[0];
   auto got = nlohmann::json::parse(run(std::string(CBTREQ_BIN) + " solve " + input.string()));
-  auto want = nlohmann::json::parse(samples[5]);
+  auto want = nlohmann::json::parse(samples[6]);
   fs::remove(input);
   got["stats"].erase("time_ms");
   want["stats"].erase("time_ms");
@@ -93,6 +95,16 @@ TEST(Readme, ThePlansSampleIsWhatThePaperExplainExampleGives) {
   auto got = nlohmann::json::parse(run(std::string(CBTREQ_BIN) + " solve " + CBTREQ_SOURCE_DIR +
                                        "/examples/paper_explain.json"));
   EXPECT_EQ(got["witnesses"], nlohmann::json::parse(samples[4])["witnesses"]) << got["witnesses"].dump(2);
+}
+
+TEST(Readme, TheXmlDocumentSampleAnswersWhatTheReadmeSays) {
+  const std::vector<std::string> samples = json_samples();
+  ASSERT_EQ(samples.size(), kSamples);
+  const fs::path input = fs::temp_directory_path() / ("cbtreq-readme-xml-" + std::to_string(::getpid()) + ".json");
+  std::ofstream(input) << samples[5];
+  auto got = nlohmann::json::parse(run(std::string(CBTREQ_BIN) + " solve " + input.string()));
+  fs::remove(input);
+  EXPECT_EQ(got["requirements"]["formula"], "!Locked") << got.dump(2);
 }
 
 }  // namespace
