@@ -89,6 +89,10 @@ class Exporter {
       case NodeType::always_success: e = doc_.NewElement("AlwaysSuccess"); break;
       case NodeType::always_failure: e = doc_.NewElement("AlwaysFailure"); break;
       case NodeType::if_then_else: e = doc_.NewElement("IfThenElse"); break;
+      case NodeType::parallel_all:
+        e = doc_.NewElement("ParallelAll");
+        e->SetAttribute("max_failures", max_failures(n));
+        break;
     }
     if (id < req_.node_names.size() && !req_.node_names[id].empty()) e->SetAttribute("name", req_.node_names[id].c_str());
     return e;

@@ -44,6 +44,7 @@ constexpr Builtin kBuiltins[] = {
     {"FallbackStar", Kind::fallback, {}},
     {"ReactiveFallback", Kind::fallback, {}},
     {"Parallel", Kind::parallel, {"success_count", "failure_count", "threshold"}},
+    {"ParallelAll", Kind::parallel_all, {"max_failures"}},
     {"Inverter", Kind::inverter, {}},
     {"ForceSuccess", Kind::force_success, {}},
     {"ForceFailure", Kind::force_failure, {}},
@@ -63,7 +64,6 @@ constexpr std::pair<std::string_view, std::string_view> kRefused[] = {
     {"Sleep", "it returns RUNNING until a time has passed"},
     {"RunOnce", "it remembers across ticks whether its child ran"},
     {"KeepRunningUntilFailure", "it returns RUNNING until its child fails, across ticks"},
-    {"ParallelAll", "it ticks every child whatever the others return, which no node type here says yet"},
     {"Script", "it runs a script over the blackboard"},
     {"ScriptCondition", "it evaluates a script over the blackboard"},
     {"Precondition", "it evaluates a script over the blackboard"},
@@ -442,6 +442,14 @@ class XmlReader {
     if (k == Kind::repeat || k == Kind::retry)  // a declared one is a pass: once
       out["count"] = builtin ? count(e, id, k == Kind::repeat ? "num_cycles" : "num_attempts", 1) : 1;
     if (k == Kind::parallel) thresholds(e, kids.size(), out);
+    if (k == Kind::parallel_all && e->Attribute("max_failures") && !blackboard_value(e->Attribute("max_failures"))) {
+      const std::optional<long long> v = integer(e->Attribute("max_failures"));
+      if (!v || *v < 1 || *v > static_cast<long long>(kids.size()))
+        refuse(e, std::string("max_failures \"") + e->Attribute("max_failures") + "\" is no count from 1 to the " +
+                      std::to_string(kids.size()) + " children");
+      else
+        out["max_failures"] = *v;
+    }
     return out;
   }
 

@@ -75,9 +75,9 @@ constexpr std::string_view root_fields[] = {"conditions", "actions", "tree",    
                                             "options",    "initial_state", "assume"};
 
 enum NodeField : std::uint32_t { n_type, n_name, n_action, n_condition, n_children, n_child, n_count,
-                                 n_success, n_failure, n_fields };
-constexpr std::string_view node_fields[] = {"type",     "name",  "action", "condition",         "children",
-                                            "child",    "count", "success_threshold", "failure_threshold"};
+                                 n_success, n_failure, n_max_failures, n_fields };
+constexpr std::string_view node_fields[] = {"type",  "name",  "action",            "condition",         "children",
+                                            "child", "count", "success_threshold", "failure_threshold", "max_failures"};
 
 // The literal lists: an action's pre or post, or the goal.
 enum ListPart : std::uint32_t { l_pre, l_post, l_goal };
@@ -451,7 +451,8 @@ Reader::Opened Reader::node_field(const Level& top, Kind kind, const Scalar* val
     case n_condition: keep(p.condition); return {};
     case n_count: keep(p.count); return {};
     case n_success: keep(p.success); return {};
-    case n_failure: keep(p.failure); return {};
+    case n_failure:
+    case n_max_failures: keep(p.failure); return {};  // parallel_all's failure threshold
     case n_children:
       if (kind == Kind::array) return {Place::children};
       p.children_kind = kind_name(kind);
@@ -626,6 +627,7 @@ void Reader::check_fields(const Pending& p, At at, Errors& errors) const {
     allowed = common | bit(n_children);
   if (t == NodeType::always_success || t == NodeType::always_failure) allowed = common;
   if (t == NodeType::parallel) allowed = common | bit(n_children) | bit(n_success) | bit(n_failure);
+  if (t == NodeType::parallel_all) allowed = common | bit(n_children) | bit(n_max_failures);
   if (t == NodeType::repeat || t == NodeType::retry) allowed |= bit(n_count);
   auto unknown = [&](std::string_view key) {
     errors.push_back({pointer_join(at.str(), key), "unknown field " + in_quotes(key) + " for a node of type " + in_quotes(type_name(t))});
@@ -669,12 +671,16 @@ void Reader::read_leaf(const Pending& p, Node& n, At at, Errors& schema) {
   }
 }
 
-// A parallel's thresholds, a repeat's or retry's count.
+// A parallel's thresholds (parallel_all's max_failures), a repeat's or retry's count.
 void Reader::read_thresholds(const Pending& p, Node& n, At at, Errors& model) const {
   if (n.type == NodeType::parallel) {
     if (p.success.present) n.success_threshold = read_count(p.success, at / "/success_threshold", p.children, 0, model);
     if (p.failure.present) n.failure_threshold = read_count(p.failure, at / "/failure_threshold", p.children, 0, model);
     normalize_thresholds(n, p.children);
+  }
+  if (n.type == NodeType::parallel_all && p.failure.present) {
+    n.failure_threshold = read_count(p.failure, at / "/max_failures", p.children, 0, model);
+    if (n.failure_threshold == 1) n.failure_threshold = 0;  // the default, written out
   }
   if ((n.type == NodeType::repeat || n.type == NodeType::retry) && p.count.present)
     n.count = read_count(p.count, at / "/count", std::numeric_limits<std::uint32_t>::max(), 1, model);

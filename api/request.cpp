@@ -231,6 +231,7 @@ std::string canonical_form(const Request& req) {
     if (n.type == NodeType::repeat || n.type == NodeType::retry) out += " x" + std::to_string(n.count);
     if (n.type == NodeType::parallel)  // as the tick reads them: F past reach is the default
       out += " s" + std::to_string(success_threshold(n)) + " f" + std::to_string(failure_threshold(n));
+    if (n.type == NodeType::parallel_all) out += " m" + std::to_string(max_failures(n));
     for (NodeId c : n.children) out += ' ' + std::to_string(c);
   }
   out += "\nG";

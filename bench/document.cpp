@@ -22,7 +22,7 @@ ordered_json node_fields(const Model& m, const Node& n) {
   if (n.type == NodeType::condition) j["condition"] = literal(m, n.lit);
   if (n.type == NodeType::repeat || n.type == NodeType::retry) j["count"] = n.count;
   if (n.success_threshold) j["success_threshold"] = n.success_threshold;
-  if (n.failure_threshold) j["failure_threshold"] = n.failure_threshold;
+  if (n.failure_threshold) j[n.type == NodeType::parallel_all ? "max_failures" : "failure_threshold"] = n.failure_threshold;
   return j;
 }
 

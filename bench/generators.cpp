@@ -104,8 +104,11 @@ class TreeBuilder {
                                                NodeType::repeat, NodeType::retry};
     Node& n = m_.nodes[id];
     if (p_.btcpp_share > 0 && budget >= 3 && r_.chance(p_.btcpp_share)) {
-      m_.nodes[id].type = NodeType::if_then_else;
-      build_children(id, budget, budget >= 4 && r_.chance(0.5) ? 3 : 2);
+      const bool all = r_.chance(0.3);
+      m_.nodes[id].type = all ? NodeType::parallel_all : NodeType::if_then_else;
+      build_children(id, budget, all ? 0 : budget >= 4 && r_.chance(0.5) ? 3 : 2);
+      const auto k = static_cast<std::uint32_t>(m_.nodes[id].children.size());
+      if (all && r_.chance(0.5)) m_.nodes[id].failure_threshold = static_cast<std::uint32_t>(r_.pick(1, k));
       return id;
     }
     if (r_.chance(p_.decorator_share)) {

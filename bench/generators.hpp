@@ -24,7 +24,8 @@ struct RandomParams {
   // the trees of the plans semantics, seed for seed.
   double decorator_share = 0;
   // With decorator_share > 0: this share of inner nodes are if_then_else (two or three
-  // children), and of leaves always_success or always_failure. 0 draws the trees of before.
+  // children) or parallel_all (a third of them), and of leaves always_success or
+  // always_failure. 0 draws the trees of before.
   double btcpp_share = 0;
 };
 

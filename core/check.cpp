@@ -3,6 +3,8 @@
 #include "core/check.hpp"
 
 #include <cstdint>
+#include <string>
+#include <string_view>
 #include <utility>
 
 namespace cbt {
@@ -77,8 +79,11 @@ void check_plans_only(const Model& m, NodeId id, FirstLiterals& writers, std::ve
   const Node& n = m.nodes[id];
   static const std::string needs = " needs \"semantics\": \"execution\" (the plans semantics of the paper has no ";
   if (is_decorator(n.type)) out.push_back({CheckIssue::Where::node, id, 0, "a decorator" + needs + "decorators)"});
-  if (execution_only(n.type) && !is_decorator(n.type))
-    out.push_back({CheckIssue::Where::node, id, 0, "an " + std::string(to_string(n.type)) + needs + "such node)"});
+  if (execution_only(n.type) && !is_decorator(n.type)) {
+    const std::string type(to_string(n.type));
+    const char* article = std::string_view("aeiou").find(type[0]) != std::string_view::npos ? "an " : "a ";
+    out.push_back({CheckIssue::Where::node, id, 0, article + type + needs + "such node)"});
+  }
   if (n.type != NodeType::parallel) return;
   if (n.success_threshold != 0 && n.success_threshold != n.children.size())
     out.push_back({CheckIssue::Where::node_field, id, 0, "a success threshold below the number of children" + needs +
@@ -87,6 +92,32 @@ void check_plans_only(const Model& m, NodeId id, FirstLiterals& writers, std::ve
     out.push_back({CheckIssue::Where::node_field, id, 0, "a failure threshold" + needs +
                    "thresholds: all children run in one step)", "failure_threshold"});
   check_parallel(m, id, writers, out);
+}
+
+// The structural rules: children where a node needs them, counts and thresholds in range.
+void check_shape(const Model& m, NodeId id, std::vector<CheckIssue>& out) {
+  const Node& n = m.nodes[id];
+  const bool inner = n.type == NodeType::sequence || n.type == NodeType::fallback || n.type == NodeType::parallel ||
+                     n.type == NodeType::parallel_all;
+  if (inner && n.children.empty())
+    out.push_back({CheckIssue::Where::node_children, id, 0, "children must not be empty"});
+  if (is_decorator(n.type) && n.children.size() != 1)
+    out.push_back({CheckIssue::Where::node, id, 0, "a decorator needs exactly one child"});
+  if (n.type == NodeType::if_then_else && (n.children.size() < 2 || n.children.size() > 3))
+    out.push_back({CheckIssue::Where::node_children, id, 0,
+                   "an if_then_else needs two or three children (if, then, else), not " +
+                       std::to_string(n.children.size())});
+  if ((n.type == NodeType::repeat || n.type == NodeType::retry) && n.count == 0)
+    out.push_back({CheckIssue::Where::node_field, id, 0, "count must be at least 1", "count"});
+  if (n.type == NodeType::parallel_all && n.failure_threshold > n.children.size())
+    out.push_back({CheckIssue::Where::node_field, id, 0,
+                   "must be at most the number of children (" + std::to_string(n.children.size()) + ")", "max_failures"});
+  if (n.type == NodeType::parallel)
+    for (auto [value, field] : {std::pair{n.success_threshold, "success_threshold"},
+                                std::pair{n.failure_threshold, "failure_threshold"}})
+      if (value > n.children.size())
+        out.push_back({CheckIssue::Where::node_field, id, 0,
+                       "must be at most the number of children (" + std::to_string(n.children.size()) + ")", field});
 }
 
 }  // namespace
@@ -103,24 +134,7 @@ std::vector<CheckIssue> check(const Model& m, Semantics semantics) {
     });
   }
   for (NodeId id = 0; id < m.nodes.size(); ++id) {
-    const Node& n = m.nodes[id];
-    bool inner = n.type == NodeType::sequence || n.type == NodeType::fallback || n.type == NodeType::parallel;
-    if (inner && n.children.empty())
-      out.push_back({CheckIssue::Where::node_children, id, 0, "children must not be empty"});
-    if (is_decorator(n.type) && n.children.size() != 1)
-      out.push_back({CheckIssue::Where::node, id, 0, "a decorator needs exactly one child"});
-    if (n.type == NodeType::if_then_else && (n.children.size() < 2 || n.children.size() > 3))
-      out.push_back({CheckIssue::Where::node_children, id, 0,
-                     "an if_then_else needs two or three children (if, then, else), not " +
-                         std::to_string(n.children.size())});
-    if ((n.type == NodeType::repeat || n.type == NodeType::retry) && n.count == 0)
-      out.push_back({CheckIssue::Where::node_field, id, 0, "count must be at least 1", "count"});
-    if (n.type == NodeType::parallel)
-      for (auto [value, field] : {std::pair{n.success_threshold, "success_threshold"},
-                                  std::pair{n.failure_threshold, "failure_threshold"}})
-        if (value > n.children.size())
-          out.push_back({CheckIssue::Where::node_field, id, 0,
-                         "must be at most the number of children (" + std::to_string(n.children.size()) + ")", field});
+    check_shape(m, id, out);
     if (semantics != Semantics::execution) check_plans_only(m, id, first, out);  // compare solves plans too
   }
   check_consistent(m, m.goal, "goal", first, [&](std::size_t i, std::string d) {

@@ -77,6 +77,7 @@ class Circuit {
       case NodeType::always_success: return ctx_.bool_val(true);
       case NodeType::always_failure: return ctx_.bool_val(false);
       case NodeType::if_then_else: return tick_if_then_else(n, active);
+      case NodeType::parallel_all: return tick_parallel_all(n, active);
     }
     return ctx_.bool_val(false);
   }
@@ -111,6 +112,18 @@ class Circuit {
     if (n.children.size() == 2) return define(taken && then_ok);
     const z3::expr else_ok = tick(n.children[2], define(both(active, !taken)));
     return define(z3::ite(taken, then_ok, else_ok));
+  }
+
+  // Every child ticked; at_least[i] says that i of them failed (i up to max_failures).
+  z3::expr tick_parallel_all(const Node& n, const z3::expr& active) {
+    const std::uint32_t most = max_failures(n);
+    std::vector<z3::expr> at_least(most + 1, ctx_.bool_val(false));
+    at_least[0] = ctx_.bool_val(true);
+    for (NodeId c : n.children) {
+      const z3::expr lost = define(!tick(c, active));
+      for (std::uint32_t i = most; i >= 1; --i) at_least[i] = define(at_least[i] || (lost && at_least[i - 1]));
+    }
+    return define(!at_least[most]);
   }
 
   // Unary counters: at_least_s[i] says that i children succeeded before the parallel was
@@ -161,6 +174,7 @@ std::uint64_t execution_size_estimate(const Model& m) {
         size[i] = add(sum, times(n.children.size(), times(counters, 4)));
         break;
       }
+      case NodeType::parallel_all: size[i] = add(sum, times(n.children.size(), times(max_failures(n) + 2, 4))); break;
       case NodeType::repeat:
       case NodeType::retry: size[i] = times(sum, std::max<std::uint32_t>(n.count, 1)); break;
       default: size[i] = sum;

@@ -1,5 +1,6 @@
 #include "core/execution_summary.hpp"
 
+#include <algorithm>
 #include <array>
 
 #include "core/tick.hpp"
@@ -152,27 +153,37 @@ std::optional<Outcomes> chain_outcomes(const Node& node, const Summaries& summar
   return reduced(std::move(out), algebra);
 }
 
-// One more child of a parallel (the j-th, `child`, whose live-out set is `after`): each group
-// of running[s] moves on by its success and its failure, into out once a threshold is met.
-bool tick_child(std::vector<PairSet>& running, std::size_t j, const Outcomes& child, const Word* after,
-                const Node& node, Outcomes& out, PairAlgebra& algebra) {
-  const std::uint32_t need = success_threshold(node), fail = failure_threshold(node);
-  std::vector<PairSet> next(need, PairSet(algebra.words()));
-  for (std::size_t s = 0; s < need; ++s)
+// Each group of runs moved on by one more child (whose live-out set is `after`): its runs
+// composed with the child's successes and with its failures, into the set `into(group,
+// succeeded, next)` names (a group of `next`, or an end of the node); then `next`, reduced, is
+// the groups.
+template <class Into>
+bool move_groups(std::vector<PairSet>& groups, const Outcomes& child, const Word* after, PairAlgebra& algebra, Into into) {
+  std::vector<PairSet> next(groups.size(), PairSet(algebra.words()));
+  for (std::size_t s = 0; s < groups.size(); ++s)
     for (const bool succeeded : {true, false}) {
-      if (running[s].live() == 0) continue;
-      std::optional<PairSet> moved = algebra.compose(running[s], child.by(succeeded), after);
-      const bool ends = succeeded ? s + 1 == need : j - s + 1 == fail;
-      PairSet& into = ends ? out.by(succeeded) : next[succeeded ? s + 1 : s];
-      if (!moved || !algebra.absorb(into, *moved)) return false;
+      if (groups[s].live() == 0) continue;
+      std::optional<PairSet> moved = algebra.compose(groups[s], child.by(succeeded), after);
+      if (!moved || !algebra.absorb(into(s, succeeded, next), *moved)) return false;
     }
   for (PairSet& group : next) {
     std::optional<PairSet> r = algebra.reduced(std::move(group));
     if (!r) return false;
     group = std::move(*r);
   }
-  running = std::move(next);
+  groups = std::move(next);
   return true;
+}
+
+// One more child of a parallel (the j-th, `child`, whose live-out set is `after`): each group
+// of running[s] moves on by its success and its failure, into out once a threshold is met.
+bool tick_child(std::vector<PairSet>& running, std::size_t j, const Outcomes& child, const Word* after,
+                const Node& node, Outcomes& out, PairAlgebra& algebra) {
+  const std::uint32_t need = success_threshold(node), fail = failure_threshold(node);
+  return move_groups(running, child, after, algebra, [&](std::size_t s, bool succeeded, std::vector<PairSet>& next) -> PairSet& {
+    const bool ends = succeeded ? s + 1 == need : j - s + 1 == fail;
+    return ends ? out.by(succeeded) : next[succeeded ? s + 1 : s];
+  });
 }
 
 std::optional<Outcomes> parallel_outcomes(const Node& node, const Summaries& summary, const std::vector<Word>& live,
@@ -207,6 +218,32 @@ std::optional<Outcomes> if_then_else_outcomes(const Node& node, const Summaries&
   return reduced(std::move(out), algebra);
 }
 
+// One more child of a parallel_all (whose live-out set is `after`): each group of failed[f]
+// moves on by the child's success to f, by its failure to f + 1 (the last group keeps them).
+bool tick_all_child(std::vector<PairSet>& failed, const Outcomes& child, const Word* after, PairAlgebra& algebra) {
+  const std::size_t most = failed.size() - 1;
+  return move_groups(failed, child, after, algebra, [&](std::size_t f, bool succeeded, std::vector<PairSet>& next) -> PairSet& {
+    return next[succeeded ? f : std::min(f + 1, most)];
+  });
+}
+
+// Every child ticked, the runs grouped by how many children failed (up to max_failures, where
+// the node has failed whatever comes after).
+std::optional<Outcomes> parallel_all_outcomes(const Node& node, const Summaries& summary, const std::vector<Word>& live,
+                                              PairAlgebra& algebra) {
+  const std::size_t w = algebra.words();
+  const std::uint32_t most = max_failures(node);
+  std::vector<PairSet> failed(most + 1, PairSet(w));  // by failures so far
+  failed[0] = identity(w);
+  for (NodeId c : node.children)
+    if (!tick_all_child(failed, *summary[c], &live[c * w], algebra)) return std::nullopt;
+  Outcomes out(w);
+  out.failure = std::move(failed[most]);
+  for (std::uint32_t f = 0; f < most; ++f)
+    if (!algebra.absorb(out.success, failed[f])) return std::nullopt;
+  return reduced(std::move(out), algebra);
+}
+
 // force_success, force_failure: every run of the child ends with the one status.
 std::optional<Outcomes> forced_outcomes(const Outcomes& child, bool succeeds, PairAlgebra& algebra) {
   Outcomes out(algebra.words());
@@ -234,6 +271,7 @@ std::optional<Outcomes> composite_outcomes(const Node& node, const Summaries& su
     case NodeType::force_failure:
       return forced_outcomes(*summary[node.children[0]], node.type == NodeType::force_success, algebra);
     case NodeType::if_then_else: return if_then_else_outcomes(node, summary, live, algebra);
+    case NodeType::parallel_all: return parallel_all_outcomes(node, summary, live, algebra);
     case NodeType::action:
     case NodeType::condition:
     case NodeType::always_success:

@@ -18,6 +18,8 @@
 //   always_success  success {(true, {})}; always_failure: failure {(true, {})}
 //   if_then_else    the first child's successes composed with the second child's runs, its
 //                   failures with the third's (or as the node's failures without a third)
+//   parallel_all    the runs grouped by how many children failed so far, each child moving a
+//                   group on by its success or its failure, all children ticked
 //   parallel        the runs so far grouped by how many children succeeded, each child
 //                   moving a group on by its success or its failure, until a threshold
 // The pairs keep the invariants and reductions of the plans semantics' summaries (core/

@@ -8,6 +8,9 @@
 //                     force_failure (after Failure, twice)
 //   if_then_else      each branch with (after Success, after Failure), then the first child with
 //                     (what the second needs, what the third needs or else after Failure)
+//   parallel_all      likewise, by the failures f before child j: its success asks what child
+//                     j + 1 needs with f, its failure with f + 1 (capped at max_failures); past
+//                     the last child, fewer than max_failures is Success
 //   parallel          child j, with s of the children before it succeeded, is asked with what
 //                     the parallel needs once s + 1 reaches the success threshold or else what
 //                     child j + 1 needs with s + 1, and likewise for its failure
@@ -55,6 +58,7 @@ std::vector<std::array<bool, 2>> may_end(const Model& m) {
       case NodeType::force_failure: may[id] = {true, false}; break;
       case NodeType::always_success: may[id] = {false, true}; break;
       case NodeType::always_failure: may[id] = {true, false}; break;
+      case NodeType::parallel_all: may[id] = {failures >= max_failures(n), successes + max_failures(n) > k}; break;
       case NodeType::if_then_else: {
         const std::array<bool, 2>& then = may[n.children[1]];
         const std::array<bool, 2>& other = k > 2 ? may[n.children[2]] : std::array<bool, 2>{true, false};
@@ -133,7 +137,7 @@ class TickWalk {
       f.reads = required(f.acc);
       f.parts = tickable_parts(node);
     }
-    if (node.type == NodeType::parallel) plan_parallel(node, f);
+    if (node.type == NodeType::parallel || node.type == NodeType::parallel_all) plan_parallel(node, f);
     stack_.push_back(std::move(f));
   }
 
@@ -219,8 +223,18 @@ class TickWalk {
       if (runs.alive(i)) f.add(runs.row(i));
   }
 
+  // The asks of a parallel, (j, s) from the last child back: s the successes before child j
+  // (parallel_all: the failures, up to max_failures).
   void plan_parallel(const Node& node, Frame& f) const {
     const auto k = static_cast<std::uint32_t>(node.children.size());
+    if (node.type == NodeType::parallel_all) {
+      const std::uint32_t most = max_failures(node);
+      for (std::uint32_t j = k; j-- > 0;)
+        for (std::uint32_t s = 0; s <= std::min(j, most); ++s) f.order.push_back({j, s});
+      f.later.assign(most + 1, PairSet(algebra_.words()));
+      f.now = f.later;
+      return;
+    }
     const std::uint32_t need = success_threshold(node), fail = failure_threshold(node);
     for (std::uint32_t j = k; j-- > 0;)  // running before child j: s < need successes, j - s < fail failures
       for (std::uint32_t s = j + 1 > fail ? j + 1 - fail : 0; s < need && s <= j; ++s) f.order.push_back({j, s});
@@ -231,7 +245,7 @@ class TickWalk {
   // The next child frame f asks, and with what; false when f has its answer.
   bool next_ask(Frame& f, Ask& ask) {
     const Node& node = m_.nodes[f.id];
-    if (node.type == NodeType::parallel) return parallel_ask(node, f, ask);
+    if (node.type == NodeType::parallel || node.type == NodeType::parallel_all) return parallel_ask(node, f, ask);
     if (is_chain(node.type)) return chain_ask(node, f, ask);
     if (node.type == NodeType::if_then_else) {
       const std::size_t branches = node.children.size() - 1;
@@ -253,6 +267,16 @@ class TickWalk {
   bool parallel_ask(const Node& node, const Frame& f, Ask& ask) const {
     if (f.asked == f.order.size()) return false;
     const auto [j, s] = f.order[f.asked];
+    if (node.type == NodeType::parallel_all) {  // s failures before child j
+      const std::uint32_t most = max_failures(node);
+      const bool last = j + 1 == node.children.size();
+      const std::uint32_t failed = std::min(s + 1, most);
+      auto after = [&](std::uint32_t f_after) -> const PairSet& {
+        return last ? (f_after < most ? f.on_success : f.on_failure) : f.later[f_after];
+      };
+      ask = {node.children[j], after(s), after(failed)};
+      return true;
+    }
     const bool succeeds = s + 1 == success_threshold(node), fails = j - s + 1 == failure_threshold(node);
     ask = {node.children[j], succeeds ? f.on_success : f.later[s + 1], fails ? f.on_failure : f.later[s]};
     return true;
@@ -280,7 +304,7 @@ class TickWalk {
       f.now.push_back(std::move(*result_));  // a branch's; the first child's answer is acc
       return true;
     }
-    if (m_.nodes[f.id].type != NodeType::parallel) {
+    if (m_.nodes[f.id].type != NodeType::parallel && m_.nodes[f.id].type != NodeType::parallel_all) {
       const NodeType t = m_.nodes[f.id].type;
       f.settled = (t == NodeType::repeat || t == NodeType::retry) && same_pairs(*result_, f.acc);
       f.acc = std::move(*result_);
@@ -294,7 +318,8 @@ class TickWalk {
   }
 
   std::optional<PairSet> finish(Frame& f) {
-    if (m_.nodes[f.id].type == NodeType::parallel) return std::move(f.later[0]);
+    if (m_.nodes[f.id].type == NodeType::parallel || m_.nodes[f.id].type == NodeType::parallel_all)
+      return std::move(f.later[0]);
     // passes_through() only added to acc; the frame is on the stack still
     return primed(algebra_.reduced(std::move(f.acc)), stack_.size() == 1);
   }

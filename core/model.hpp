@@ -54,6 +54,9 @@ struct Action {
 //             (BehaviorTree.CPP's AlwaysSuccess, AlwaysFailure), execution semantics only.
 //  if_then_else: two or three children: the first is ticked; if it succeeds, the second's
 //             result, else the third's (Failure without one); execution semantics only.
+//  parallel_all: every child ticked in order whatever the others returned; Success iff fewer
+//             than `max_failures` (failure_threshold, 0 meaning 1) failed (BehaviorTree.CPP's
+//             ParallelAll); execution semantics only.
 enum class NodeType {
   action,
   condition,
@@ -67,7 +70,8 @@ enum class NodeType {
   retry,
   always_success,
   always_failure,
-  if_then_else
+  if_then_else,
+  parallel_all
 };
 
 inline bool is_decorator(NodeType t) { return t >= NodeType::inverter && t <= NodeType::retry; }
@@ -77,7 +81,7 @@ inline bool execution_only(NodeType t) { return t >= NodeType::inverter; }
 // The node types' names in documents, by NodeType.
 inline constexpr std::string_view kNodeTypeNames[] = {
     "action", "condition",     "sequence",      "fallback",       "parallel",    "inverter",    "force_success",
-    "force_failure", "repeat", "retry",         "always_success", "always_failure", "if_then_else"};
+    "force_failure", "repeat", "retry",         "always_success", "always_failure", "if_then_else", "parallel_all"};
 inline std::string_view to_string(NodeType t) { return kNodeTypeNames[static_cast<int>(t)]; }
 
 struct Node {
@@ -87,7 +91,7 @@ struct Node {
   std::vector<NodeId> children;  // for sequence, fallback, parallel; a decorator's one child
   std::uint32_t count = 1;       // for repeat and retry: most ticks of the child
   // For parallel; 0 means the default: success when all children succeeded, failure as soon as
-  // the success threshold is out of reach.
+  // the success threshold is out of reach. parallel_all's max_failures is failure_threshold.
   std::uint32_t success_threshold = 0;
   std::uint32_t failure_threshold = 0;
 };

@@ -83,6 +83,22 @@ std::vector<Word> node_reads(const Model& m, const SummaryVariables& vars) {
 
 }  // namespace
 
+namespace {
+
+// An if_then_else's children: one branch runs after the first child, not both, so the first
+// child's live-out is the node's and what either branch reads; each branch's is the node's.
+void if_then_else_live(const Node& node, const std::vector<Word>& reads, std::size_t w, std::vector<Word>& live,
+                       const std::vector<Word>& after) {
+  Word* first = &live[node.children[0] * w];
+  std::copy_n(after.begin(), w, first);
+  for (std::size_t j = 1; j < node.children.size(); ++j) {
+    std::copy_n(after.begin(), w, &live[node.children[j] * w]);
+    for (std::size_t k = 0; k < w; ++k) first[k] |= reads[node.children[j] * w + k];
+  }
+}
+
+}  // namespace
+
 std::vector<Word> live_out(const Model& m, const SummaryVariables& vars, Semantics semantics) {
   const bool execution = semantics == Semantics::execution;
   const std::size_t n = m.nodes.size(), w = vars.words();
@@ -96,6 +112,10 @@ std::vector<Word> live_out(const Model& m, const SummaryVariables& vars, Semanti
     const Node& node = m.nodes[id];
     std::copy_n(&live[id * w], w, after.begin());
     const bool ticked_again = (node.type == NodeType::repeat || node.type == NodeType::retry) && node.count > 1;
+    if (node.type == NodeType::if_then_else) {
+      if_then_else_live(node, reads, w, live, after);
+      continue;
+    }
     for (std::size_t j = node.children.size(); j-- > 0;) {
       const NodeId c = node.children[j];
       std::copy_n(after.begin(), w, &live[c * w]);

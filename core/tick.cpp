@@ -96,8 +96,15 @@ class Ticker {
       case NodeType::if_then_else:
         if (tick(n.children[0])) return tick(n.children[1]);
         return n.children.size() > 2 && tick(n.children[2]);
+      case NodeType::parallel_all: return tick_parallel_all(n);
     }
     return false;
+  }
+
+  bool tick_parallel_all(const Node& n) {
+    std::uint32_t failed = 0;
+    for (NodeId c : n.children) failed += tick(c) ? 0 : 1;
+    return failed < max_failures(n);
   }
 
   bool tick_parallel(const Node& n) {

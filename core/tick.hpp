@@ -72,5 +72,9 @@ void for_each_run(const Model& model, const Cube& cube, const Deadline& deadline
 // threshold is out of reach.
 std::uint32_t failure_threshold(const Node& parallel);
 std::uint32_t success_threshold(const Node& parallel);
+// parallel_all: the failures at which it fails (1 by default).
+inline std::uint32_t max_failures(const Node& parallel_all) {
+  return parallel_all.failure_threshold ? parallel_all.failure_threshold : 1;
+}
 
 }  // namespace cbt

@@ -70,6 +70,10 @@ TEST(BtcppXml, EveryBuiltInNodeMapsToItsJsonNode) {
   for (const char* ite : {"IfThenElse", "WhileDoElse"})
     expect_maps_to(file("<" + std::string(ite) + "><C/><A/><B/></" + ite + ">"),
                    json(R"({"type": "if_then_else", "children": [)" + kC + "," + kA + "," + kB + "]}"));
+  expect_maps_to(file("<ParallelAll><A/><C/></ParallelAll>"),
+                 json(R"({"type": "parallel_all", "children": [)" + kA + "," + kC + "]}"));
+  expect_maps_to(file(R"(<ParallelAll max_failures="2"><A/><C/></ParallelAll>)"),
+                 json(R"({"type": "parallel_all", "max_failures": 2, "children": [)" + kA + "," + kC + "]}"));
   // explicit forms, names
   expect_maps_to(file(R"(<Control ID="Sequence" name="go"><Action ID="A" name="first"/><Condition ID="C"/></Control>)"),
                  json(R"({"type": "sequence", "children": [)" + kA + "," + kC + "]}"));
@@ -161,7 +165,7 @@ TEST(BtcppXml, EveryRefusalNamesItsLineAndElement) {
   expect_refused(file(R"(<Timeout msec="10"><A/></Timeout>)"), 422, 3, "Timeout", "depends on a deadline");
   for (const char* timed : {"Delay", "RunOnce", "KeepRunningUntilFailure"})
     expect_refused(file("<" + std::string(timed) + "><A/></" + timed + ">"), 422, 3, timed, "cannot be modelled exactly");
-  for (const char* scripted : {"Script", "SetBlackboard", "ParallelAll"})
+  for (const char* scripted : {"Script", "SetBlackboard", "ManualSelector"})
     expect_refused(file("<" + std::string(scripted) + "/>"), 422, 3, scripted, "cannot be modelled exactly");
   expect_refused(file("<Sequence>\n<A _skipIf=\"x > 1\"/></Sequence>"), 422, 4, "A", "_skipIf");
   expect_refused(file(R"(<Repeat num_cycles="{n}"><A/></Repeat>)"), 422, 3, "Repeat", "from the blackboard");
@@ -172,6 +176,7 @@ TEST(BtcppXml, EveryRefusalNamesItsLineAndElement) {
   expect_refused(file(R"(<Parallel threshold="1" success_count="1"><A/><B/></Parallel>)"), 422, 3, "Parallel", "v3");
   expect_refused(file("<IfThenElse><C/><A/><B/><A/></IfThenElse>"), 422, 3, "IfThenElse", "two or three children, not 4");
   expect_refused(file("<Inverter><A/><B/></Inverter>"), 422, 3, "Inverter", "exactly one child, not 2");
+  expect_refused(file(R"(<ParallelAll max_failures="3"><A/><B/></ParallelAll>)"), 422, 3, "ParallelAll", "from 1 to the 2");
   expect_refused(file("<Custom><A/></Custom>"), 422, 3, "Custom", "kind=");
   expect_refused(file(R"(<SubTree ID="Nowhere"/>)"), 422, 3, "SubTree", "no <BehaviorTree ID=\"Nowhere\">");
   expect_refused(file("<Sequence><A/>\n<Unknown1/><Unknown2/><Unknown1/></Sequence>"), 422, 4, "Unknown1",

@@ -35,6 +35,57 @@ TEST(RandomExecution, WithIfThenElseEliminationEqualsTheTickSimulatorOn300Trees)
   method_equals_the_simulator("elimination", 300, Semantics::execution, 0.3);
 }
 
+// Every allsat method (summaries, enumeration) on an execution tree against the tick
+// simulator; with `on_its_path`, each answers by its own method (no fallback).
+void expect_allsat_exact(const Model& m, const std::string& what, bool on_its_path) {
+  ASSERT_TRUE(check(m, Semantics::execution).empty()) << what;
+  const std::vector<bool> truth = simulate_ticks(m);
+  Options o;
+  o.timeout_ms = 60'000;
+  o.semantics = Semantics::execution;
+  for (const Method& method : every_method(o)) {
+    if (method.options.engine == Engine::qe) continue;
+    const Result res = solve(m, method.options);
+    if (on_its_path) {
+      EXPECT_EQ(to_string(res.stats.path), method.name) << what;
+    }
+    expect_exact(m, res, truth, what + " " + method.name);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+}
+
+// After an if_then_else's first child one branch runs, not both: here the first child clears
+// x and the then-branch clears it again, so x looked dead after the first child when its
+// liveness was threaded as if the branches ran in sequence, and the else-branch's test of x
+// read the initial x (R came out x | c).
+TEST(RandomExecution, AfterTheFirstChildOfAnIfThenElseEitherBranchMayRead) {
+  const Model m = test::model_of(R"({"actions": {"ClearX": {"post": ["!x"]}, "W": {"post": ["!x"]}},
+    "tree": {"type": "if_then_else", "children": [
+      {"type": "sequence", "children": [{"type": "action", "action": "ClearX"}, {"type": "condition", "condition": "c"}]},
+      {"type": "action", "action": "W"}, {"type": "condition", "condition": "x"}]},
+    "options": {"semantics": "execution"}})");
+  Options o;
+  o.semantics = Semantics::execution;
+  for (const Method& method : every_method(o)) expect_exact(m, solve(m, method.options), simulate_ticks(m), method.name);
+}
+
+// Trees of 10 to 49 nodes where a third of the inner nodes are if_then_else or parallel_all:
+// the summaries (their liveness: one branch runs after the condition, not both) and
+// enumeration against the tick simulator.
+TEST(RandomExecution, BtcppNodesInLargerTreesEqualTheTickSimulator) {
+  for (std::uint32_t i = 0; i < 400; ++i) {
+    bench::RandomParams p;
+    p.conditions = 2 + i % 5;
+    p.actions = 2 + i % 4;
+    p.max_pre = i % 2;  // actions without pre: what every run writes (liveness cuts by it)
+    p.nodes = 10 + i % 40;
+    p.decorator_share = 0.3;
+    p.btcpp_share = 0.35;
+    expect_allsat_exact(bench::random_tree(9100 + i, p), "tree " + std::to_string(i), false);
+    if (HasFatalFailure()) return;
+  }
+}
+
 // The i-th of the 60 larger trees: 20 + i nodes over 8 conditions, half the inner nodes parallel.
 Model larger_tree(std::uint32_t i) {
   bench::RandomParams p;
@@ -196,19 +247,8 @@ TEST(RandomExecution, TheWalkEqualsTheTickSimulator) {
 // summaries path answers them all.
 TEST(RandomExecution, LargerTreesSummariesEqualTheTickSimulator) {
   for (std::uint32_t i = 0; i < 300; ++i) {
-    const Model m = larger_execution_tree(i);
-    ASSERT_TRUE(check(m, Semantics::execution).empty()) << "tree " << i;
-    const std::vector<bool> truth = simulate_ticks(m);
-    Options o;
-    o.timeout_ms = 60'000;
-    o.semantics = Semantics::execution;
-    for (const Method& method : every_method(o)) {
-      if (method.options.engine == Engine::qe) continue;
-      Result res = solve(m, method.options);
-      EXPECT_EQ(to_string(res.stats.path), method.name) << "tree " << i;
-      expect_exact(m, res, truth, "tree " + std::to_string(i) + " " + method.name);
-      if (HasFatalFailure()) return;
-    }
+    expect_allsat_exact(larger_execution_tree(i), "tree " + std::to_string(i), true);
+    if (HasFatalFailure()) return;
   }
 }
 

@@ -128,7 +128,8 @@ inline std::vector<Plan> plans_of(const Model& m, NodeId id, std::size_t cap) {
     case NodeType::retry:
     case NodeType::always_success:
     case NodeType::always_failure:
-    case NodeType::if_then_else: break;  // the execution semantics' only
+    case NodeType::if_then_else:
+    case NodeType::parallel_all: break;  // the execution semantics' only
   }
   return {};
 }
@@ -226,6 +227,11 @@ inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::ve
     case NodeType::if_then_else:
       if (tick_brute(m, n.children[0], s, trace)) return tick_brute(m, n.children[1], s, trace);
       return n.children.size() == 3 && tick_brute(m, n.children[2], s, trace);
+    case NodeType::parallel_all: {
+      std::uint32_t failed = 0;
+      for (NodeId c : n.children) failed += tick_brute(m, c, s, trace) ? 0 : 1;
+      return failed < (n.failure_threshold ? n.failure_threshold : 1);
+    }
   }
   return false;
 }
