@@ -108,6 +108,40 @@ TEST(BtcppXml, DeclaredKindsMapToTheirNodes) {
                               R"(}, {"type": "fallback", "children": [)" + kB + "," + kA + "]}]}"));
 }
 
+// Every other declarable kind, from <TreeNodesModel> and from "node_kinds" (which wins), and
+// Nav2's RecoveryNode as `recovery`: A, then R and A again, number_of_retries times.
+TEST(BtcppXml, EveryDeclarableKindMapsToItsNodes) {
+  const std::pair<const char*, std::string> kinds[] = {
+      {"inverter", R"({"type": "inverter", "child": )" + kA + "}"},
+      {"force_success", R"({"type": "force_success", "child": )" + kA + "}"},
+      {"force_failure", R"({"type": "force_failure", "child": )" + kA + "}"}};
+  for (const auto& [kind, tree] : kinds)
+    expect_maps_to(R"(<root><BehaviorTree><Custom><A/></Custom></BehaviorTree><TreeNodesModel>
+      <Decorator ID="Custom" kind=")" + std::string(kind) +
+                       R"("/><Action ID="A" pre="a" post="b !c"/><Action ID="B" pre="" post="c"/></TreeNodesModel></root>)",
+                   json(tree));
+  expect_maps_to(R"(<root><BehaviorTree><Choose><C/><A/><B/></Choose></BehaviorTree><TreeNodesModel>
+    <Control ID="Choose" kind="if_then_else"/><Action ID="A" pre="a" post="b !c"/><Action ID="B" pre="" post="c"/>
+    <Condition ID="C" literal="!b"/></TreeNodesModel></root>)",
+                 json(R"({"type": "if_then_else", "children": [)" + kC + "," + kA + "," + kB + "]}"));
+  const std::string recovery = R"(<root><BehaviorTree><RecoveryNode number_of_retries="2"><A/><B/></RecoveryNode></BehaviorTree>
+    <TreeNodesModel><Control ID="RecoveryNode" kind="recovery"/><Action ID="A" pre="a" post="b !c"/>
+    <Action ID="B" pre="" post="c"/></TreeNodesModel></root>)";
+  auto again = [&](const std::string& rest) {
+    return R"({"type": "fallback", "children": [)" + kA + R"(, {"type": "sequence", "children": [)" + kB + "," + rest +
+           "]}]}";
+  };
+  expect_maps_to(recovery, json(again(again(kA))));
+  nlohmann::ordered_json doc = {{"btcpp_xml", recovery}, {"node_kinds", {{"RecoveryNode", "fallback"}}},
+                                {"options", {{"semantics", "execution"}}}};
+  const api::Parsed declared = api::parse_request(doc.dump(), {});
+  ASSERT_TRUE(declared.request) << api::to_body(declared.problem);
+  EXPECT_EQ(api::canonical_form(*declared.request),
+            api::canonical_form(test::parse_ok(json(R"({"type": "fallback", "children": [)" + kA + "," + kB + "]}"))));
+  doc["node_kinds"]["RecoveryNode"] = "loop";
+  EXPECT_EQ(api::parse_request(doc.dump(), {}).problem.errors.at(0).pointer, "/node_kinds/RecoveryNode");
+}
+
 TEST(BtcppXml, TheMainTreeIsNamedOrTheOnlyOneAndSubtreesExpandInPlace) {
   const std::string xml = R"(<root BTCPP_format="4" main_tree_to_execute="Main">
   <BehaviorTree ID="Twice"><Sequence><A/><SubTree ID="Leaf" remap="{x}"/></Sequence></BehaviorTree>
