@@ -405,13 +405,13 @@ TEST(Cli, TheQeChildDiesWithItsParent) {
   int parent = 0;
   ASSERT_EQ(std::fscanf(p, "%d", &parent), 1);
   ::pclose(p);
+  // A process may end between the listing of /proc and the read of its cmdline (the read then
+  // fails with ESRCH, which an istreambuf_iterator throws): slurp() reads what it can.
   auto child_of = [](int pid) {
-    for (const auto& entry : fs::directory_iterator("/proc")) {
-      std::ifstream in(entry.path() / "cmdline");
-      std::string cmd((std::istreambuf_iterator<char>(in)), {});
-      if (cmd == std::string("cbtreq\0qe-child\0", 16) + std::to_string(pid) + '\0')
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator("/proc", ec))
+      if (slurp(entry.path() / "cmdline") == std::string("cbtreq\0qe-child\0", 16) + std::to_string(pid) + '\0')
         return std::atoi(entry.path().filename().c_str());
-    }
     return 0;
   };
   int child = 0;
