@@ -131,40 +131,53 @@ struct LimitHit {
   Problem problem;
 };
 
+// The offsets of the start tags of a well-formed XML text, in order: every '<' but those of
+// end tags, and with comments, CDATA, processing instructions and declarations skipped
+// (a '<' occurs nowhere else in well-formed XML). One pass over the text.
+std::vector<std::size_t> start_tags(std::string_view text) {
+  std::vector<std::size_t> out;
+  for (std::size_t at = text.find('<'); at != std::string_view::npos; at = text.find('<', at + 1)) {
+    const std::string_view rest = text.substr(at);
+    auto skip_to = [&](std::string_view end) {
+      const std::size_t e = text.find(end, at);
+      at = e == std::string_view::npos ? text.size() : e;
+    };
+    if (rest.starts_with("<!--")) skip_to("-->");
+    else if (rest.starts_with("<![CDATA[")) skip_to("]]>");
+    else if (rest.starts_with("<?")) skip_to("?>");
+    else if (rest.starts_with("<!") || rest.starts_with("</")) continue;
+    else out.push_back(at);
+    if (at == text.size()) break;
+  }
+  return out;
+}
+
 // One XML text: the parsed document, and the column of each element, which tinyxml2 does not
-// keep (found on the element's line: the k-th "<Name" there for the k-th such element).
+// keep: the elements in document order are the start tags in textual order.
 struct Source {
   std::string text;
   XMLDocument doc;
   std::unordered_map<const XMLElement*, int> columns;
 
   void find_columns() {
-    std::vector<std::string_view> lines;
-    for (std::size_t at = 0; at <= text.size();) {
-      const std::size_t end = std::min(text.find('\n', at), text.size());
-      lines.emplace_back(text.data() + at, end - at);
-      at = end + 1;
-    }
-    std::map<std::pair<int, std::string>, int> seen;  // (line, name) -> elements met
+    const std::vector<std::size_t> tags = start_tags(text);
+    std::vector<std::size_t> line_starts{0};
+    for (std::size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 1)) line_starts.push_back(at + 1);
+    std::size_t next = 0;
     std::vector<const XMLElement*> stack;
     if (const XMLElement* r = doc.RootElement()) stack.push_back(r);
     while (!stack.empty()) {  // document order: children pushed last first
       const XMLElement* e = stack.back();
       stack.pop_back();
-      const int line = e->GetLineNum();
-      const std::string open = std::string("<") + e->Name();
-      int k = seen[{line, e->Name()}]++;
       int column = 1;
-      if (line >= 1 && static_cast<std::size_t>(line) <= lines.size()) {
-        const std::string_view l = lines[static_cast<std::size_t>(line - 1)];
-        for (std::size_t at = l.find(open); at != std::string_view::npos; at = l.find(open, at + 1)) {
-          const std::size_t after = at + open.size();
-          const bool whole = after == l.size() || std::string_view(" \t\r/>").find(l[after]) != std::string_view::npos;
-          if (whole && k-- == 0) {
-            column = static_cast<int>(at) + 1;
-            break;
-          }
-        }
+      // a tag that is not this element's means the texts disagree: no columns past it
+      if (next < tags.size() && std::string_view(text).substr(tags[next] + 1).starts_with(e->Name())) {
+        const std::size_t line = static_cast<std::size_t>(e->GetLineNum());
+        const std::size_t start = line >= 1 && line <= line_starts.size() ? line_starts[line - 1] : 0;
+        column = static_cast<int>(tags[next] >= start ? tags[next] - start : 0) + 1;
+        ++next;
+      } else {
+        next = tags.size();
       }
       columns[e] = column;
       std::vector<const XMLElement*> kids;
@@ -409,6 +422,9 @@ class XmlReader {
       refuse(e, "a cycle of subtrees: " + cycle + id);
       return Json{{"type", "always_success"}};
     }
+    if (expanding_.size() >= limits_.max_depth)  // a chain of subtrees, each only the next one's SubTree
+      throw LimitHit{located(limit_exceeded("subtrees nested more than " + std::to_string(limits_.max_depth) +
+                                                " deep (the depth limit)", pointer), e)};
     --nodes_;  // the SubTree element is no node of its own: its tree's root stands in its place
     expanding_.push_back(id);
     Json out = node(it->second->FirstChildElement(), pointer, depth);

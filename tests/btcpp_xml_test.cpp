@@ -273,6 +273,16 @@ TEST(BtcppXml, HostileXmlGetsABoundedClientError) {
                 "\"/><SubTree ID=\"T" + std::to_string(i + 1) + "\"/></Sequence></BehaviorTree>";
   doubling += R"(<BehaviorTree ID="T30"><AlwaysSuccess/></BehaviorTree></root>)";
   quick(doubling, 422, "more than 100000 nodes (the limit), counting every copy of a subtree");
+  // a chain of 20,000 subtrees, each only the SubTree of the next: no level of its own
+  std::string chain = R"(<root main_tree_to_execute="T0">)";
+  for (int i = 0; i < 20'000; ++i)
+    chain += "<BehaviorTree ID=\"T" + std::to_string(i) + "\"><SubTree ID=\"T" + std::to_string(i + 1) + "\"/></BehaviorTree>";
+  chain += R"(<BehaviorTree ID="T20000"><AlwaysSuccess/></BehaviorTree></root>)";
+  quick(chain, 422, "subtrees nested more than 1000 deep");
+  // one line of 60,000 elements: the columns are found in one pass
+  std::string line = "<root><BehaviorTree><Sequence>";
+  for (int i = 0; i < 60'000; ++i) line += "<AlwaysSuccess/>";
+  quick(line + "<Nope/></Sequence></BehaviorTree></root>", 422, "\"column\": " + std::to_string(31 + 16 * 60'000));
   api::Limits small;
   small.max_depth = 5;
   const api::Parsed deep_subtrees = parse_xml(doubling, small);
