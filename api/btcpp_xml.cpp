@@ -775,6 +775,10 @@ std::optional<Parsed> parse_embedded_btcpp(std::string_view body, const Limits& 
     return Parsed{std::nullopt, invalid_document({{"/btcpp_xml", "must be the XML text of a BehaviorTree.CPP file (a string)"}})};
   if (doc.contains("tree"))
     return Parsed{std::nullopt, invalid_document({{"/tree", "a document with \"btcpp_xml\" takes its tree from the XML"}})};
+  const std::size_t bytes = doc["btcpp_xml"].get_ref<const std::string&>().size();
+  if (bytes > limits.max_body_bytes)
+    return Parsed{std::nullopt, payload_too_large("the XML has " + std::to_string(bytes) + " bytes, more than " +
+                                                  std::to_string(limits.max_body_bytes) + " (the limit)")};
   return parse_btcpp(doc["btcpp_xml"].get<std::string>(), doc, limits, overrides);
 }
 

@@ -68,7 +68,8 @@ nlohmann::ordered_json clauses_of_text(std::string_view text);
 std::string to_btcpp(const Request& req);
 
 // parse_request()'s way in: the request of a JSON document whose "btcpp_xml" holds the XML
-// (the other fields beside it), or nullopt for any other body.
+// (the other fields beside it), or nullopt for any other body. The body limit applies to the
+// XML text (413 past it), not to the JSON around it, whose escapes make it longer.
 std::optional<Parsed> parse_embedded_btcpp(std::string_view body, const Limits& limits, const Overrides& overrides);
 
 }  // namespace cbt::api

@@ -172,12 +172,13 @@ class Finisher {
 }  // namespace
 
 Parsed parse_request(std::string_view body, const Limits& limits, const Overrides& overrides) {
+  // an XML text wrapped into {"btcpp_xml": ...} grows by its escapes: the limit is the text's
+  if (std::optional<Parsed> xml = parse_embedded_btcpp(body, limits, overrides)) return std::move(*xml);
   if (body.size() > limits.max_body_bytes)
     return {std::nullopt, payload_too_large("the body has " + std::to_string(body.size()) + " bytes, more than " +
                                             std::to_string(limits.max_body_bytes) + " (the limit)")};
   // The lexer takes a NUL byte for the end of the input, but no JSON text holds one: the text
   // is refused at the first NUL unless a syntax error comes before it.
-  if (std::optional<Parsed> xml = parse_embedded_btcpp(body, limits, overrides)) return std::move(*xml);
   const std::size_t nul = body.find('\0');
   auto nul_problem = [&] { return malformed_at(body, nul + 1, "a NUL byte; a JSON text has none", ""); };
   try {

@@ -311,6 +311,17 @@ TEST(BtcppXml, AJsonDocumentCarriesTheXmlAndTheRestAndWins) {
   ASSERT_FALSE(bad.request);
   EXPECT_EQ(bad.problem.errors.at(0).pointer, "/actions/Other/pre/0");  // the JSON's own field
   EXPECT_FALSE(bad.problem.errors[0].place);
+  // the limit is the XML's, not that of the JSON around it (quotes and newlines escaped)
+  api::Limits small;
+  small.max_body_bytes = 2000;
+  std::string quoted = file("<Sequence><A/></Sequence>") + "<!--";
+  while (quoted.size() < 1900) quoted += "\"\n";
+  quoted += "-->";
+  nlohmann::ordered_json escaped = {{"btcpp_xml", quoted}};
+  ASSERT_GT(escaped.dump().size(), small.max_body_bytes);
+  EXPECT_TRUE(api::parse_request(escaped.dump(), small).request) << api::to_body(api::parse_request(escaped.dump(), small).problem);
+  escaped["btcpp_xml"] = quoted + std::string(200, ' ');
+  EXPECT_EQ(api::parse_request(escaped.dump(), small).problem.status, 413);
   doc["btcpp_xml"] = 3;
   EXPECT_EQ(api::parse_request(doc.dump(), {}).problem.errors.at(0).pointer, "/btcpp_xml");
   doc["btcpp_xml"] = file("<A/>");
