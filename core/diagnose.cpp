@@ -104,12 +104,18 @@ class Asker {
   unsigned names_ = 0;
 };
 
-// The parent of every node but the root.
-std::vector<NodeId> parents(const Model& m) {
+// Calls judge(id, parent) on every node but the root (whose fate is the goal's finding), in
+// preorder, unless it flagged an ancestor: judge returns true to flag a node (unreachable or
+// dead), and what is below it is not asked about.
+void top_down(const Model& m, const Deadline& deadline, const std::function<bool(NodeId, NodeId)>& judge) {
   std::vector<NodeId> parent(m.nodes.size(), 0);
   for (NodeId id = 0; id < m.nodes.size(); ++id)
     for (NodeId c : m.nodes[id].children) parent[c] = id;
-  return parent;
+  std::vector<bool> flagged(m.nodes.size(), false);
+  for (NodeId id = 1; id < m.nodes.size(); ++id) {
+    if (!flagged[parent[id]]) deadline.throw_if_expired();
+    flagged[id] = flagged[parent[id]] || judge(id, parent[id]);
+  }
 }
 
 // goal-unreachable, when `target` (success and the goal) is unsatisfiable: `none` when even
@@ -148,29 +154,21 @@ class RunQuestions {
   }
 
   void nodes(std::vector<Finding>& out) {
-    std::vector<bool> flagged(m_.nodes.size(), false);  // unreachable or dead, with its subtree
-    const std::vector<NodeId> parent = parents(m_);
     ask_.sat({target_});  // a successful run, when there is one, answers for every node it ticks
-    for (NodeId id = 1; id < m_.nodes.size(); ++id) {  // the root's fate is the goal's finding
-      if (flagged[parent[id]]) {
-        flagged[id] = true;
-        continue;
-      }
-      ask_.deadline().throw_if_expired();
+    top_down(m_, ask_.deadline(), [&](NodeId id, NodeId parent) {
       if (!seen_.ticked[id] && !ask_.sat({ticks_where(id, Outcome::any)})) {
-        flagged[id] = true;
-        out.push_back({Finding::Code::unreachable_child, id, 0, unreachable_reason(m_.nodes[parent[id]].type)});
-        continue;
+        out.push_back({Finding::Code::unreachable_child, id, 0, unreachable_reason(m_.nodes[parent].type)});
+        return true;
       }
       if (!seen_.in_success[id] && !ask_.sat({ticks_where(id, Outcome::any), target_})) {
-        flagged[id] = true;
         out.push_back({Finding::Code::dead_node, id, 0,
                        std::string("no run that succeeds") + (m_.goal.empty() ? "" : " and reaches the goal") +
                            " ticks it (nor anything below it)"});
-        continue;
+        return true;
       }
       leaf(id, out);
-    }
+      return false;
+    });
   }
 
   std::uint64_t variables() const { return m_.conditions.size() + e_.defined.size() + ask_.names(); }
@@ -266,22 +264,14 @@ class PlanQuestions {
   }
 
   void nodes(std::vector<Finding>& out) {
-    std::vector<bool> flagged(m_.nodes.size(), false);
-    const std::vector<NodeId> parent = parents(m_);
     ask_.sat({target_});
-    for (NodeId id = 1; id < m_.nodes.size(); ++id) {
-      if (flagged[parent[id]]) {
-        flagged[id] = true;
-        continue;
-      }
-      ask_.deadline().throw_if_expired();
-      if (!in_plan_[id] && !ask_.sat({ask_.name(e_.selected()[id]), target_})) {
-        flagged[id] = true;
-        out.push_back({Finding::Code::dead_node, id, 0,
-                       std::string("no plan that runs") + (m_.goal.empty() ? "" : " and reaches the goal") +
-                           " is made with it (nor with anything below it)"});
-      }
-    }
+    top_down(m_, ask_.deadline(), [&](NodeId id, NodeId) {
+      if (in_plan_[id] || ask_.sat({ask_.name(e_.selected()[id]), target_})) return false;
+      out.push_back({Finding::Code::dead_node, id, 0,
+                     std::string("no plan that runs") + (m_.goal.empty() ? "" : " and reaches the goal") +
+                         " is made with it (nor with anything below it)"});
+      return true;
+    });
   }
 
   std::uint64_t variables() const { return e_.num_variables() + ask_.names(); }
