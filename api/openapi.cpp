@@ -97,7 +97,9 @@ constexpr const char* kOpenApi = R"json({
       "responses": {
         "200": {"description": "The document is valid", "content": {"application/json": {"schema": {"type": "object",
           "properties": {"valid": {"const": true}, "conditions": {"type": "array", "items": {"type": "string"}},
-            "actions": {"type": "array", "items": {"type": "string"}}, "horizon": {"type": "integer"}, "nodes": {"type": "integer"}}}}}},
+            "actions": {"type": "array", "items": {"type": "string"}}, "horizon": {"type": "integer"}, "nodes": {"type": "integer"},
+            "semantics": {"enum": ["plans", "execution", "compare"]},
+            "tree": {"$ref": "#/components/schemas/DrawnNode"}}}}}},
         "400": {"$ref": "#/components/responses/Problem"}, "408": {"$ref": "#/components/responses/Problem"}, "411": {"$ref": "#/components/responses/Problem"}, "413": {"$ref": "#/components/responses/Problem"}, "415": {"$ref": "#/components/responses/Problem"}, "422": {"$ref": "#/components/responses/Problem"},
         "431": {"$ref": "#/components/responses/Problem"}, "503": {"$ref": "#/components/responses/Problem"}}}},
     "/encode": {"post": {"summary": "The encoding of a CBT as SMT-LIB2: the paper's form, or the tick circuit under the execution semantics",
@@ -112,12 +114,25 @@ constexpr const char* kOpenApi = R"json({
     "/version": {"get": {"summary": "cbtreq version, git commit, Z3 version", "responses": {"200": {"description": "Versions",
       "content": {"application/json": {"schema": {"type": "object", "properties": {"version": {"type": "string"}, "commit": {"type": "string"}, "z3": {"type": "string"}}}}}}}}},
     "/metrics": {"get": {"summary": "Prometheus metrics (text format 0.0.4)", "responses": {"200": {"description": "Metrics", "content": {"text/plain": {"schema": {"type": "string"}}}}}}},
-    "/openapi.json": {"get": {"summary": "This document", "responses": {"200": {"description": "OpenAPI 3.1", "content": {"application/json": {"schema": {"type": "object"}}}}}}}
+    "/openapi.json": {"get": {"summary": "This document", "responses": {"200": {"description": "OpenAPI 3.1", "content": {"application/json": {"schema": {"type": "object"}}}}}}},
+    "/": {"get": {"summary": "The playground page (or, in a build without Node.js, a page saying how to build it); gzip-compressed when accepted",
+      "responses": {"200": {"description": "HTML", "content": {"text/html": {"schema": {"type": "string"}}}}}}},
+    "/app.js": {"get": {"summary": "The playground's script", "responses": {"200": {"description": "JavaScript", "content": {"text/javascript": {"schema": {"type": "string"}}}},
+      "404": {"$ref": "#/components/responses/Problem"}}}},
+    "/app.css": {"get": {"summary": "The playground's style sheet", "responses": {"200": {"description": "CSS", "content": {"text/css": {"schema": {"type": "string"}}}},
+      "404": {"$ref": "#/components/responses/Problem"}}}}
   },
   "components": {
     "responses": {"Problem": {"description": "RFC 9457 problem document", "headers": {"X-Request-Id": {"schema": {"type": "string"}}},
       "content": {"application/problem+json": {"schema": {"$ref": "#/components/schemas/Problem"}}}}},
     "schemas": {
+      "DrawnNode": {"type": "object", "description": "A node of the tree as the playground draws it", "required": ["pointer", "type"],
+        "properties": {"pointer": {"type": "string"}, "line": {"type": "integer", "description": "its XML element's line (XML input)"},
+          "name": {"type": "string"}, "type": {"type": "string"}, "action": {"type": "string"},
+          "pre": {"type": "array", "items": {"type": "string"}}, "post": {"type": "array", "items": {"type": "string"}},
+          "condition": {"type": "string"}, "count": {"type": "integer"}, "success_threshold": {"type": "integer"},
+          "failure_threshold": {"type": "integer"}, "max_failures": {"type": "integer"},
+          "children": {"type": "array", "items": {"$ref": "#/components/schemas/DrawnNode"}}}},
       "Cbt": "CBT_SCHEMA",
       "Requirements": {"type": "object", "required": ["requirements", "conditions", "horizon", "engine", "semantics", "stats"],
         "properties": {

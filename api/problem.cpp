@@ -46,7 +46,8 @@ Problem payload_too_large(std::string detail) {
 Problem internal_error(std::string detail) { return make("internal-error", "Internal error", 500, std::move(detail)); }
 
 Problem bad_request(std::string detail) { return make("bad-request", "Bad request", 400, std::move(detail)); }
-Problem not_found() { return make("not-found", "Not found", 404, "no such route; see GET /openapi.json"); }
+Problem not_found() { return not_found("no such route; see GET /openapi.json"); }
+Problem not_found(const std::string& detail) { return make("not-found", "Not found", 404, detail); }
 Problem method_not_allowed(const std::string& path, const std::string& allowed) {
   return make("method-not-allowed", "Method not allowed", 405, path + " answers " + allowed + " only");
 }

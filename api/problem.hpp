@@ -51,6 +51,7 @@ Problem internal_error(std::string detail);                       // 500
 // HTTP-level problems: the request could not be read or routed, or the service takes no work.
 Problem bad_request(std::string detail);                                          // 400
 Problem not_found();                                                              // 404
+Problem not_found(const std::string& detail);                                     // 404, saying why
 Problem method_not_allowed(const std::string& path, const std::string& allowed);  // 405
 Problem request_timeout();                                                        // 408
 Problem length_required();                                                        // 411

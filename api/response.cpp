@@ -331,6 +331,54 @@ Problem problem_for(const Result& res) {
   return result_too_large(res.message);
 }
 
+namespace {
+
+nlohmann::ordered_json literal_list(const std::vector<Lit>& lits, const Model& m) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (Lit l : lits) out.push_back(render_literal(l, m));
+  return out;
+}
+
+// One node of the drawn tree: what it is, where it is (pointer, XML line), what an action
+// needs and does; without its children.
+nlohmann::ordered_json drawn_node(NodeId id, const Request& req, const std::vector<std::string>& pointers) {
+  const Model& m = req.model;
+  const Node& n = m.nodes[id];
+  nlohmann::ordered_json j;
+  name_node(j, id, req, pointers);
+  j["type"] = std::string(to_string(n.type));
+  if (n.type == NodeType::action) {
+    const Action& a = m.actions[n.action];
+    j["action"] = a.name;
+    j["pre"] = literal_list(a.pre, m);
+    j["post"] = literal_list(a.post, m);
+  }
+  if (n.type == NodeType::condition) j["condition"] = render_literal(n.lit, m);
+  if (n.type == NodeType::repeat || n.type == NodeType::retry) j["count"] = n.count;
+  if (n.success_threshold) j["success_threshold"] = n.success_threshold;
+  if (n.failure_threshold) j[n.type == NodeType::parallel_all ? "max_failures" : "failure_threshold"] = n.failure_threshold;
+  return j;
+}
+
+}  // namespace
+
+nlohmann::ordered_json drawn_tree(const Request& req) {
+  const Model& m = req.model;
+  const std::vector<std::string> pointers = node_pointers(m);
+  // Without recursion (a tree may be as deep as the depth limit): children have larger ids
+  // than their parent, so building from the last node up finds every child complete.
+  std::vector<nlohmann::ordered_json> built(m.nodes.size());
+  for (std::size_t i = m.nodes.size(); i-- > 0;) {
+    const auto id = static_cast<NodeId>(i);
+    built[i] = drawn_node(id, req, pointers);
+    if (m.nodes[i].children.empty()) continue;
+    nlohmann::ordered_json children = nlohmann::ordered_json::array();
+    for (NodeId c : m.nodes[i].children) children.push_back(std::move(built[c]));
+    built[i]["children"] = std::move(children);
+  }
+  return built.empty() ? nlohmann::ordered_json() : std::move(built[0]);
+}
+
 nlohmann::ordered_json validation_document(const Request& request) {
   const Model& m = request.model;
   nlohmann::ordered_json out;
@@ -340,6 +388,8 @@ nlohmann::ordered_json validation_document(const Request& request) {
   for (const Action& a : m.actions) out["actions"].push_back(a.name);
   out["horizon"] = horizon_of(m, request.options.semantics);
   out["nodes"] = m.nodes.size();
+  out["semantics"] = std::string(to_string(request.options.semantics));
+  out["tree"] = drawn_tree(request);
   return out;
 }
 

@@ -31,7 +31,12 @@ nlohmann::ordered_json render_requirements(const Request& request, const Result&
 // both horizons and both solves' stats. Requires: comparison.status == Status::solved.
 nlohmann::ordered_json render_comparison(const Request& request, const Comparison& comparison);
 
-// The 200 document of /validate: {"valid": true, "conditions", "actions", "horizon", "nodes"}.
+// The tree as the playground draws it: nested nodes with their pointer, name, XML line, type,
+// an action's pre and post, a condition's literal, counts and thresholds.
+nlohmann::ordered_json drawn_tree(const Request& request);
+
+// The 200 document of /validate: {"valid": true, "conditions", "actions", "horizon", "nodes",
+// "semantics", "tree"}.
 nlohmann::ordered_json validation_document(const Request& request);
 
 // The "check" object of a request with "initial_state" (README.md, "Checking a state").

@@ -1,13 +1,16 @@
 # Multi-stage build on Debian 12 packages only. The build stage installs exactly the package
-# set of tools/packages.txt (CI checks this); the runtime stage has no compiler.
+# set of tools/packages.txt (CI checks this), and Debian's Node.js and npm, which bundle the
+# playground page (npm ci of web/package-lock.json) into the binary; the runtime stage has no
+# compiler and no Node.js.
 FROM debian:12 AS build
 COPY tools/packages.txt /tmp/packages.txt
 RUN apt-get update \
  && apt-get install -y --no-install-recommends $(grep -v '^#' /tmp/packages.txt) \
+ && apt-get install -y --no-install-recommends nodejs npm \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
-RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCBTREQ_WERROR=ON -DCBTREQ_BENCH=OFF -DCBTREQ_TESTS=OFF \
+RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCBTREQ_WERROR=ON -DCBTREQ_BENCH=OFF -DCBTREQ_TESTS=OFF -DCBTREQ_WEB=ON \
  && cmake --build /build -j"$(nproc)" --target cbtreq \
  && cmake --install /build --prefix /opt/cbtreq
 

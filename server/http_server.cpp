@@ -28,6 +28,7 @@
 #include "server/log.hpp"
 #include "server/qe_child.hpp"
 #include "server/subprocess.hpp"
+#include "server/web_assets.hpp"
 
 namespace cbt::server {
 namespace {
@@ -59,6 +60,7 @@ constexpr Route kRoutes[] = {
     {"/encode", "POST", true},
     {"/livez", "GET", false},        {"/readyz", "GET", false},   {"/healthz", "GET", false},
     {"/version", "GET", false},      {"/metrics", "GET", false},  {"/openapi.json", "GET", false},
+    {"/", "GET", false},             {"/app.js", "GET", false},   {"/app.css", "GET", false},
 };
 
 const Route* find_route(const std::string& path) {
@@ -148,6 +150,50 @@ std::optional<api::Problem> framing_problem(const httplib::Request& req) {
       return api::bad_request("Content-Length is not a number of bytes");
   }
   return std::nullopt;
+}
+
+// Whether Accept-Encoding takes gzip: a "gzip" (or "*") coding whose weight is not 0 (RFC 9110 12.5.3).
+bool accepts_gzip(const std::string& header) {
+  std::string text = lowercase(header);
+  text.erase(std::remove_if(text.begin(), text.end(), [](char c) { return c == ' ' || c == '\t'; }), text.end());
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find(',', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string item = text.substr(start, end - start);
+    const std::string coding = item.substr(0, item.find(';'));
+    const std::size_t q = item.find(";q=");
+    const bool weighted_zero = q != std::string::npos && std::strtod(item.c_str() + q + 3, nullptr) == 0.0;
+    if ((coding == "gzip" || coding == "*") && !weighted_zero) return true;
+    start = end + 1;
+  }
+  return false;
+}
+
+// The embedded page (server/web_assets.hpp), compressed when the client takes gzip. A build
+// without the playground has "/" only: its other files are 404s that say why.
+void send_asset(const httplib::Request& req, httplib::Response& res) {
+  for (const WebAsset& a : web_assets()) {
+    if (a.route != req.path) continue;
+    const bool gzip = accepts_gzip(req.get_header_value("Accept-Encoding"));
+    const std::string_view body = gzip ? a.gzip : a.body;
+    if (gzip) res.set_header("Content-Encoding", "gzip");
+    res.set_header("Vary", "Accept-Encoding");
+    res.set_header("Cache-Control", "no-cache");
+    res.set_header("X-Content-Type-Options", "nosniff");
+    // Everything the page loads or asks is this server's: no third party sees the document.
+    res.set_header("Content-Security-Policy",
+                   "default-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' data:; "
+                   "frame-ancestors 'none'; base-uri 'none'; form-action 'none'");
+    // A content provider of known length: httplib compresses set_content bodies by itself, and
+    // would compress these compressed bytes again.
+    res.set_content_provider(body.size(), std::string(a.type) + "; charset=utf-8",
+                             [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+                               return sink.write(body.data() + offset, length);
+                             });
+    return;
+  }
+  send_problem(res, api::not_found("this cbtreq was built without the playground (no Node.js): only / is served"));
 }
 
 }  // namespace
@@ -462,6 +508,7 @@ void HttpServer::register_routes() {
   http_->Get("/openapi.json", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(api::openapi_document(), "application/json");
   });
+  for (const char* page : {"/", "/app.js", "/app.css"}) http_->Get(page, send_asset);
 }
 
 void configure_logging(const ServeConfig& config) {

@@ -18,6 +18,7 @@ add_executable(cbtreq_tests
   minimize_test.cpp
   node_summary_test.cpp
   option_table_test.cpp
+  page_test.cpp
   pair_algebra_test.cpp
   pair_set_test.cpp
   tautology_test.cpp
@@ -46,3 +47,17 @@ add_executable(cbtreq_slow_tests slow_test.cpp)
 target_link_libraries(cbtreq_slow_tests PRIVATE cbtserver cbtbench cbtreq_warnings GTest::gtest_main)
 target_compile_definitions(cbtreq_slow_tests PRIVATE CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(cbtreq_slow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200 LABELS slow)
+
+# The playground in headless Chromium (tests/browser/playground.cjs, screenshots under
+# screenshots/): where the page was built and Debian's chromium is found.
+# -DCBTREQ_BROWSER_TEST=ON (tools/test) makes both a requirement, so CI never skips it.
+option(CBTREQ_BROWSER_TEST "Require the browser test of the playground (Node.js, npm, chromium)" OFF)
+find_program(CBTREQ_CHROMIUM chromium)
+if(CBTREQ_PLAYGROUND AND CBTREQ_CHROMIUM)
+  add_test(NAME browser.playground
+    COMMAND ${CBTREQ_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/playground.cjs $<TARGET_FILE:cbtreq> ${CMAKE_BINARY_DIR}/screenshots)
+  set_tests_properties(browser.playground PROPERTIES TIMEOUT 300 LABELS browser
+    ENVIRONMENT "NODE_PATH=${CMAKE_BINARY_DIR}/web/node_modules;CBTREQ_CHROMIUM=${CBTREQ_CHROMIUM}")
+elseif(CBTREQ_BROWSER_TEST)
+  message(FATAL_ERROR "CBTREQ_BROWSER_TEST=ON needs the playground built (node, npm) and chromium (tools/packages-ci.txt)")
+endif()

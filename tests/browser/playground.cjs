@@ -1,0 +1,238 @@
+// The playground in a real browser: starts `cbtreq serve`, opens GET / in headless Chromium
+// (Debian's, driven by playwright-core) and does what a user does: the paper's example drawn
+// with its five nodes and their kinds, R = ObjectFunctioning, a cube clicked and its plan lit
+// step by step, ObjectFunctioning set to false and the failing node marked, broken documents
+// (JSON and XML) shown at their line, diagnostics on the tree, compare, a shared link, and a
+// 1,000-node tree drawn (the time is printed, not asserted). Screenshots of each step go to
+// the directory given.
+//   node playground.cjs CBTREQ_BINARY SCREENSHOT_DIR   (NODE_PATH: the build's web/node_modules)
+'use strict';
+const { spawn } = require('node:child_process');
+const fs = require('node:fs');
+const http = require('node:http');
+const net = require('node:net');
+const os = require('node:os');
+const path = require('node:path');
+const { chromium } = require('playwright-core');
+
+const [binary, shots] = process.argv.slice(2);
+const browserPath = process.env.CBTREQ_CHROMIUM || '/usr/bin/chromium';
+fs.mkdirSync(shots, { recursive: true });
+
+let failures = 0;
+function check(ok, what) {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) failures++;
+}
+
+function freePort() {
+  return new Promise((resolve, reject) => {
+    const s = net.createServer();
+    s.listen(0, '127.0.0.1', () => { const { port } = s.address(); s.close(() => resolve(port)); });
+    s.on('error', reject);
+  });
+}
+
+function get(url, headers) {
+  return new Promise((resolve, reject) => {
+    http.get(url, { headers }, (res) => {
+      const chunks = [];
+      res.on('data', (c) => chunks.push(c));
+      res.on('end', () => resolve({ status: res.statusCode, headers: res.headers, bytes: Buffer.concat(chunks).length }));
+    }).on('error', reject);
+  });
+}
+
+async function waitReady(base) {
+  for (let k = 0; k < 100; k++) {
+    try { if ((await get(`${base}/readyz`)).status === 200) return; } catch { /* not yet */ }
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  throw new Error('cbtreq did not become ready');
+}
+
+// A tree of `count` nodes: sequences and fallbacks three wide, actions at the leaves.
+function bigTree(count) {
+  const conditions = Array.from({ length: 12 }, (_, k) => `c${k}`);
+  const actions = {};
+  conditions.forEach((c, k) => { actions[`A${k}`] = { pre: [c], post: [conditions[(k + 1) % 12]] }; });
+  let made = 1;
+  let leaf = 0;
+  const queue = [];
+  const root = { type: 'fallback', children: [] };
+  queue.push(root);
+  while (queue.length) {
+    const n = queue.shift();
+    for (let k = 0; k < 3 && made < count; k++) {
+      made++;
+      const inner = made + queue.length * 3 < count;
+      const child = inner ? { type: made % 2 ? 'sequence' : 'fallback', children: [] }
+                          : { type: 'action', action: `A${leaf++ % 12}` };
+      n.children.push(child);
+      if (inner) queue.push(child);
+    }
+    if (!n.children.length) { n.type = 'action'; n.action = `A${leaf++ % 12}`; delete n.children; }
+  }
+  return JSON.stringify({ conditions, actions, tree: root, options: { semantics: 'execution' } }, null, 1);
+}
+
+(async () => {
+  const port = await freePort();
+  const base = `http://127.0.0.1:${port}`;
+  const server = spawn(binary, ['serve', '--port', String(port)], { stdio: ['ignore', 'ignore', 'inherit'] });
+  const scratch = fs.mkdtempSync(path.join(os.tmpdir(), 'cbtreq-browser-'));
+  let browser;
+  try {
+    await waitReady(base);
+
+    let compressed = 0;
+    for (const p of ['/', '/app.js', '/app.css']) {
+      const r = await get(base + p, { 'Accept-Encoding': 'gzip' });
+      check(r.status === 200 && r.headers['content-encoding'] === 'gzip', `GET ${p} is served gzip-compressed`);
+      compressed += r.bytes;
+    }
+    console.log(`page size: ${compressed} bytes compressed`);
+    check(compressed < 300 * 1024, 'the page loads in under 300 KB compressed');
+
+    browser = await chromium.launch({
+      executablePath: browserPath,
+      args: ['--headless=new', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+             '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+    });
+    const context = await browser.newContext({ viewport: { width: 1600, height: 900 } });
+    const page = await context.newPage();
+    const foreign = [];
+    page.on('request', (r) => { if (!r.url().startsWith(base) && !r.url().startsWith('data:')) foreign.push(r.url()); });
+    const pageErrors = [];
+    page.on('pageerror', (e) => pageErrors.push(e.message));
+    const shot = (name) => page.screenshot({ path: path.join(shots, `${name}.png`) });
+    const classes = (pointer) => page.$eval(`#tree .node[data-pointer="${pointer}"]`, (g) => [...g.classList]);
+
+    // 1. the paper's example, drawn
+    await page.goto(base + '/');
+    await page.waitForSelector('code.formula');
+    const kinds = await page.$$eval('#tree .node', (gs) => gs.map((g) => `${g.dataset.pointer} ${g.dataset.kind}`));
+    check(kinds.length === 5, `the paper's tree has 5 nodes drawn (${kinds.length})`);
+    check(JSON.stringify(kinds.sort()) === JSON.stringify([
+      '/tree sequence', '/tree/children/0 fallback', '/tree/children/0/children/0 condition',
+      '/tree/children/0/children/1 action', '/tree/children/1 action'].sort()), `with the right kinds: ${kinds.join(', ')}`);
+    const formula = await page.textContent('code.formula');
+    check(formula === 'ObjectFunctioning', `the formula reads ObjectFunctioning (${formula})`);
+    const shapes = await page.$$eval('#tree .node', (gs) => new Set(gs.map((g) => [...g.classList].find((c) => c.startsWith('shape-')))).size);
+    check(shapes === 3, 'controls, actions and conditions are drawn in three different shapes');
+    await shot('01-paper');
+
+    // 2. a cube clicked: its plan lit, step by step
+    await page.click('table.dnf tr[data-cube="0"]');
+    await page.waitForSelector('#witness:not([hidden])');
+    const lit = await page.$$eval('#tree .node.in-witness', (gs) => gs.map((g) => g.dataset.pointer).sort());
+    check(JSON.stringify(lit) === JSON.stringify(['/tree/children/0/children/1', '/tree/children/1']),
+      `the cube's plan is lit: PassObject then UseObject (${lit.join(', ')})`);
+    check((await classes('/tree/children/0/children/1')).includes('current'), 'step 1 is PassObject');
+    await shot('02-cube-step1');
+    await page.click('#step-next');
+    check((await classes('/tree/children/1')).includes('current') &&
+          !(await classes('/tree/children/0/children/1')).includes('current'), 'step 2 is UseObject');
+    await shot('03-cube-step2');
+
+    // 3. ObjectFunctioning false: the verdict fails and the failing node is marked
+    await page.click('.toggle3[data-condition="ObjectFunctioning"] button[data-value="false"]');
+    await page.waitForSelector('#verdict.fails');
+    check((await page.textContent('#verdict')).startsWith('fails'), 'the verdict reads "fails"');
+    check((await classes('/tree/children/1')).includes('failing'), 'UseObject is marked as the failing node');
+    const badge = await page.textContent('#tree .node.failing .badge');
+    check(badge.includes('ObjectFunctioning'), `with its false literal (${badge})`);
+    await shot('04-state-fails');
+    await page.click('.toggle3[data-condition="ObjectFunctioning"] button[data-value="true"]');
+    await page.waitForSelector('#verdict.holds');
+    check(true, 'ObjectFunctioning true: the verdict turns to "holds"');
+
+    // 4. a malformed document: the error at its line in the editor
+    const upload = async (name, content) => {
+      const file = path.join(scratch, name);
+      fs.writeFileSync(file, content);
+      await page.setInputFiles('#upload', file);
+    };
+    const errorLine = () => page.$$eval('.cm-line', (ls) => ls.findIndex((l) => l.querySelector('.cm-lintRange-error')) + 1);
+    await upload('broken.json', '{\n  "conditions": ["a"],\n  "actions": {},\n  "tree": {"type": "action", "action": "A",}\n}\n');
+    await page.waitForSelector('#problem:not([hidden])');
+    const problem = await page.textContent('#problem');
+    check(problem.includes('Malformed JSON') && problem.includes('line 4'), `the problem is shown in words: ${problem.slice(0, 90)}`);
+    check(await errorLine() === 4, `the editor marks line 4 (${await errorLine()})`);
+    await shot('05-malformed-json');
+    await upload('unknown.json', '{\n  "conditions": ["a"],\n  "actions": {"A": {"pre": ["a"], "post": []}},\n  "tree": {"type": "sequence", "children": [\n    {"type": "action", "action": "A"},\n    {"type": "action", "action": "B"}]}\n}\n');
+    await page.waitForFunction(() => document.querySelector('#problem').textContent.includes('/tree/children/1'));
+    check(await errorLine() === 6, `an unknown action is marked at its pointer's line 6 (${await errorLine()})`);
+    await upload('broken.xml', '<root BTCPP_format="4">\n <BehaviorTree ID="Main">\n  <Sequence>\n   <Foo>\n  </Sequence>\n </BehaviorTree>\n</root>\n');
+    await page.waitForFunction(() => document.querySelector('#problem').textContent.includes('Malformed XML'));
+    check(await errorLine() === 4, `malformed XML is marked at line 4, the element left open (${await errorLine()})`);
+    await shot('06-malformed-xml');
+
+    // 5. diagnostics as markers on the tree
+    await page.selectOption('#examples', { label: 'plans_dead_branch.json — dead nodes' });
+    await page.waitForSelector('#diagnostics li');
+    const codes = await page.$$eval('#diagnostics li', (ls) => ls.map((l) => l.dataset.code));
+    const marked = await page.$$eval('#tree .node.finding', (gs) => gs.map((g) => g.dataset.pointer));
+    check(codes.length > 0 && marked.length > 0, `diagnostics listed (${codes.join(', ')}) and marked on the tree (${marked.join(', ')})`);
+    await shot('07-diagnostics');
+
+    // 6. compare shows the two difference sets
+    await page.selectOption('#examples', { label: 'exec_fallback_effects.json — plans vs execution' });
+    await page.selectOption('#semantics', 'compare');
+    await page.waitForSelector('#only_plans');
+    check((await page.textContent('#only_plans code.formula')) === 'p & !q & r', 'compare: only_plans reads p & !q & r');
+    check((await page.textContent('#only_execution code.formula')) === 'false', 'compare: only_execution is false');
+    await shot('08-compare');
+    await page.selectOption('#semantics', '');
+
+    // 7. a shared link opens the same document
+    await page.selectOption('#examples', { label: 'door_assume.json — domain assumptions' });
+    await page.waitForSelector('code.formula');
+    await page.click('#share');
+    await page.waitForFunction(() => location.hash.startsWith('#doc='));
+    const link = await page.evaluate(() => location.href);
+    const original = await page.evaluate(() => window.cbtreqPlayground.page && document.querySelector('.cm-content').innerText);
+    const other = await context.newPage();
+    await other.goto(link);
+    await other.waitForSelector('code.formula');
+    const reopened = await other.evaluate(() => document.querySelector('.cm-content').innerText);
+    check(reopened === original && link.length < 4000, 'the shared link (document in the fragment) opens the same document');
+    await other.close();
+
+    // 8. a 1,000-node tree: drawn collapsed below a level first, then all of it
+    const started = Date.now();
+    await upload('big.json', bigTree(1000));
+    await page.waitForFunction(() => document.querySelector('#tree-info').textContent.startsWith('1000 nodes'), null, { timeout: 60000 });
+    const wall = Date.now() - started;
+    const first = await page.$$eval('#tree .node', (gs) => gs.length);
+    check(first < 1000 && first > 100, `it opens with its deep subtrees collapsed (${first} nodes drawn)`);
+    await shot('09-big-tree');
+    await page.click('#expand');
+    await page.waitForFunction(() => document.querySelectorAll('#tree .node').length === 1000);
+    const drawMs = await page.$eval('#tree', (s) => Number(s.dataset.drawMs));
+    console.log(`1,000-node tree: ${wall} ms from upload to the tree on screen; all 1,000 nodes drawn in ${drawMs.toFixed(1)} ms (layout and SVG)`);
+    check(true, 'expand all draws every node of the 1,000-node tree');
+    await shot('10-big-tree-expanded');
+    // zoomed out, the toggle is a speck under its neighbours: clicked as after zooming in
+    await page.dispatchEvent('#tree .node[data-pointer="/tree/children/0"] .toggle', 'click');
+    const after = await page.$$eval('#tree .node', (gs) => gs.length);
+    check(after < 1000, `collapsing a subtree hides its nodes (${after} drawn)`);
+    await page.mouse.move(800, 400);
+    await page.mouse.wheel(0, -600);
+    const zoomed = await page.$eval('#tree .layer', (g) => g.getAttribute('transform'));
+    check(/scale\((?!0\.3\))/.test(zoomed), `the wheel zooms (${zoomed})`);
+    await shot('11-big-tree-collapsed-zoomed');
+
+    check(foreign.length === 0, `no request leaves this server (${foreign.join(', ')})`);
+    check(pageErrors.length === 0, `no script error (${pageErrors.join('; ')})`);
+  } catch (e) {
+    console.log(`FAIL ${e.stack || e}`);
+    failures++;
+  } finally {
+    if (browser) await browser.close();
+    server.kill('SIGTERM');
+    fs.rmSync(scratch, { recursive: true, force: true });
+  }
+  console.log(failures ? `${failures} check(s) failed; screenshots in ${shots}` : `all checks passed; screenshots in ${shots}`);
+  process.exit(failures ? 1 : 0);
+})();

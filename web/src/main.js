@@ -1,0 +1,431 @@
+// The playground: an editor holding a CBT document (JSON or BehaviorTree.CPP XML), the tree
+// drawn, its initial requirements R (formula and DNF), the witness of a cube highlighted step by
+// step, a state panel checked against R, the diagnostics as markers, and problems shown where
+// they point. Every request goes to the cbtreq that serves this page.
+import { EditorView, basicSetup } from 'codemirror';
+import { Compartment } from '@codemirror/state';
+import { keymap } from '@codemirror/view';
+import { json } from '@codemirror/lang-json';
+import { xml } from '@codemirror/lang-xml';
+import { setDiagnostics } from '@codemirror/lint';
+import './app.css';
+import { post, isXml } from './api.js';
+import { problemMarks } from './locate.js';
+import { TreeView } from './tree.js';
+import { EXAMPLES } from './examples.js';
+import { shareLink, documentOfLink } from './share.js';
+
+const $ = (id) => document.getElementById(id);
+const h = (tag, attrs = {}, ...children) => {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (k.startsWith('on')) e.addEventListener(k.slice(2), v);
+    else if (v !== undefined && v !== null && v !== false) e.setAttribute(k, v);
+  }
+  for (const c of children.flat()) if (c !== null && c !== undefined) e.append(c);
+  return e;
+};
+
+const tree = new TreeView($('tree'), $('tree-info'));
+const page = {
+  conditions: [],
+  answer: null,      // the last /requirements answer
+  semantics: 'plans',
+  findings: new Map(),  // pointer -> marks of the diagnostics
+  witness: null,     // {cube, index, step}
+  check: null,       // the last /check answer
+  state: new Map(),  // condition -> true | false (a free condition is absent)
+  focus: 'none',     // what the tree shows besides the findings: 'cube' or 'state'
+  serial: 0,
+};
+
+// ---- the editor --------------------------------------------------------------------------
+const language = new Compartment();
+let timer = null;
+const editor = new EditorView({
+  parent: $('editor'),
+  extensions: [
+    basicSetup,
+    language.of(json()),
+    keymap.of([{ key: 'Mod-Enter', run: () => { solve(); return true; } }]),
+    EditorView.updateListener.of((u) => {
+      if (!u.docChanged) return;
+      clearTimeout(timer);
+      timer = setTimeout(solve, 700);
+    }),
+  ],
+});
+
+function text() {
+  return editor.state.doc.toString();
+}
+
+function load(content) {
+  editor.dispatch({
+    changes: { from: 0, to: editor.state.doc.length, insert: content },
+    effects: language.reconfigure(isXml(content) ? xml() : json()),
+  });
+  clearTimeout(timer);
+  solve();
+}
+
+// ---- requests ------------------------------------------------------------------------------
+function status(message, kind = '') {
+  $('status').textContent = message;
+  $('status').className = kind;
+}
+
+function chosenSemantics() {
+  return $('semantics').value || undefined;
+}
+
+async function solve() {
+  const serial = ++page.serial;
+  const doc = text();
+  editor.dispatch({ effects: language.reconfigure(isXml(doc) ? xml() : json()) });
+  status('solving…', 'busy');
+  try {
+    const v = await post('/validate', doc, { semantics: chosenSemantics() });
+    if (serial !== page.serial) return;
+    if (!v.ok) return showProblem(v.json, doc);
+    clearProblem();
+    page.semantics = v.json.semantics;
+    page.conditions = v.json.conditions;
+    tree.show(v.json.tree);
+    if (page.answer) {
+      page.answer = null;
+      $('answer').replaceChildren(document.createTextNode('solving…'));
+      $('witness').hidden = true;
+    }
+    const explain = page.semantics !== 'compare';
+    const r = await post('/requirements', doc, {
+      semantics: chosenSemantics(), explain: explain || undefined, diagnose: explain || undefined,
+    });
+    if (serial !== page.serial) return;
+    if (!r.ok) return showProblem(r.json, doc);
+    page.answer = r.json;
+    page.witness = null;
+    page.focus = 'none';
+    renderAnswer();
+    renderFindings();
+    renderStatePanel();
+    status(`solved in ${r.json.stats.time_ms} ms`, 'ok');
+    if (page.state.size) await runCheck();
+    else repaint();
+  } catch (e) {
+    if (serial === page.serial) status(`no answer from cbtreq: ${e.message}`, 'error');
+  }
+}
+
+async function runCheck() {
+  const state = Object.fromEntries(page.state);
+  page.check = null;
+  if (!page.state.size) {
+    renderVerdict();
+    repaint();
+    return;
+  }
+  if (page.semantics === 'compare') {
+    renderVerdict('a state is checked under plans or execution: choose one of them');
+    return;
+  }
+  const serial = page.serial;
+  const r = await post('/check', text(), { semantics: chosenSemantics() }, state);
+  if (serial !== page.serial) return;
+  if (!r.ok) {
+    renderVerdict(`${r.json.title}: ${r.json.detail}`);
+    return;
+  }
+  page.check = r.json.check;
+  page.focus = 'state';
+  $('witness').hidden = true;
+  document.querySelectorAll('table.dnf tr.selected').forEach((row) => row.classList.remove('selected'));
+  renderVerdict();
+  repaint();
+}
+
+// ---- problems ------------------------------------------------------------------------------
+function clearProblem() {
+  $('problem').hidden = true;
+  $('problem').replaceChildren();
+  editor.dispatch(setDiagnostics(editor.state, []));
+}
+
+// The answers of the document before it are gone with it: nothing stale stays on the page.
+function clearAnswer() {
+  page.answer = null;
+  page.check = null;
+  page.witness = null;
+  page.findings = new Map();
+  page.focus = 'none';
+  tree.clear();
+  $('answer').replaceChildren();
+  $('witness').hidden = true;
+  $('diagnostics').replaceChildren();
+  $('state').replaceChildren();
+}
+
+function showProblem(problem, doc) {
+  status(problem.title || 'error', 'error');
+  clearAnswer();
+  const marks = problemMarks(doc, problem);
+  const list = h('ul', {}, (problem.errors || []).map((e, k) =>
+    h('li', {},
+      h('a', { href: '#', class: 'pointer', onclick: (ev) => { ev.preventDefault(); goTo(marks[k]); } },
+        e.line ? `line ${e.line}` : e.pointer || '(document)'),
+      ' ', e.detail)));
+  $('problem').replaceChildren(
+    h('h2', {}, `${problem.status || ''} ${problem.title || 'Error'}`),
+    h('p', { class: 'detail' }, problem.detail || ''),
+    list);
+  $('problem').hidden = false;
+  editor.dispatch(setDiagnostics(editor.state, marks.map((m) => ({
+    from: m.range[0], to: m.range[1], severity: 'error', message: m.message,
+  }))));
+  if (marks.length) goTo(marks[0]);
+}
+
+function goTo(mark) {
+  editor.dispatch({ selection: { anchor: mark.range[0] }, scrollIntoView: true });
+}
+
+// ---- the answer ----------------------------------------------------------------------------
+function dnfTable(dnf, conditions, onPick) {
+  const head = h('tr', {}, h('th', {}, '#'), conditions.map((c) => h('th', {}, c)));
+  const rows = dnf.map((cube, k) => {
+    const value = new Map(cube.map((l) => (l.startsWith('!') ? [l.slice(1), false] : [l, true])));
+    return h('tr', { 'data-cube': k, class: onPick ? 'pick' : '', onclick: onPick ? () => onPick(k) : undefined,
+                     title: onPick ? 'show the witness of this cube on the tree' : undefined },
+      h('td', {}, String(k + 1)),
+      conditions.map((c) => {
+        const v = value.get(c);
+        return h('td', { class: v === undefined ? 'free' : v ? 'true' : 'false' }, v === undefined ? '–' : v ? 'true' : 'false');
+      }));
+  });
+  if (!dnf.length) rows.push(h('tr', {}, h('td', { colspan: conditions.length + 1 }, 'no cube: R is false')));
+  return h('table', { class: 'dnf' }, h('thead', {}, head), h('tbody', {}, rows));
+}
+
+function requirementsBlock(title, req, conditions, onPick) {
+  return h('div', { class: 'requirements' },
+    h('h3', {}, title),
+    h('p', {}, 'R = ', h('code', { class: 'formula' }, req.formula)),
+    req.satisfiable === undefined ? null
+      : h('p', { class: 'facts' }, req.valid ? 'valid: every initial state works' : req.satisfiable ? 'satisfiable, not valid' : 'unsatisfiable: no initial state works'),
+    dnfTable(req.dnf, conditions, onPick));
+}
+
+function renderAnswer() {
+  const a = page.answer;
+  const conditions = a.conditions || page.conditions;
+  const out = [];
+  if (a.semantics === 'compare') {
+    out.push(requirementsBlock('plans', a.plans, conditions));
+    out.push(requirementsBlock('execution', a.execution, conditions));
+    for (const [key, what] of [['only_plans', 'plans promise success, the tick fails'],
+                                ['only_execution', 'the tick succeeds, no plan does']]) {
+      const d = a[key];
+      out.push(h('div', { class: 'difference', id: key },
+        h('h3', {}, `${key}: ${what}`),
+        h('p', {}, h('code', { class: 'formula' }, d.formula)),
+        dnfTable(d.dnf, conditions)));
+    }
+  } else {
+    out.push(requirementsBlock(`initial requirements (${a.semantics})`, a.requirements, conditions,
+      a.witnesses ? (k) => pickCube(k) : null));
+  }
+  out.push(h('details', { class: 'stats' }, h('summary', {}, 'stats'),
+    h('pre', {}, JSON.stringify({ horizon: a.horizon, engine: a.engine, stats: a.stats }, null, 1))));
+  $('answer').replaceChildren(...out);
+  $('witness').hidden = true;
+}
+
+function renderFindings() {
+  page.findings = new Map();
+  const list = page.answer.diagnostics || [];
+  for (const f of list) {
+    if (!f.pointer.startsWith('/tree')) continue;
+    const m = page.findings.get(f.pointer) || { classes: ['finding'], badge: '⚠', note: '' };
+    m.note += (m.note ? '\n' : '') + `${f.code}: ${f.reason}`;
+    page.findings.set(f.pointer, m);
+  }
+  const items = list.map((f) => h('li', { 'data-code': f.code },
+    h('span', { class: 'code' }, f.code), ' ', h('span', { class: 'pointer' }, f.line ? `line ${f.line}` : f.pointer),
+    ' ', f.reason));
+  $('diagnostics').replaceChildren(
+    page.answer.diagnostics === undefined ? '' : h('h3', {}, list.length ? `diagnostics (${list.length})` : 'diagnostics: none'),
+    h('ul', {}, items));
+}
+
+// ---- witnesses -----------------------------------------------------------------------------
+function stepsOf(w) {
+  if (w.plan) return w.plan.map((s) => s.nodes);
+  return w.trace.map((t) => [t]);
+}
+
+function pickCube(k) {
+  page.witness = { cube: k, index: 0, step: 0 };
+  page.focus = 'cube';
+  renderWitness();
+  repaint();
+}
+
+function describe(node) {
+  const what = node.action || node.condition || node.name || node.type;
+  const status = node.status ? ` → ${node.status}` : '';
+  const lit = node.false_literal ? ` (${node.false_literal} is false)` : '';
+  return `${node.type} ${what}${status}${lit}`;
+}
+
+function renderWitness() {
+  const box = $('witness');
+  const wk = page.witness;
+  const all = (page.answer.witnesses || [])[wk.cube] || [];
+  document.querySelectorAll('table.dnf tr.pick').forEach((r) => r.classList.toggle('selected', Number(r.dataset.cube) === wk.cube));
+  if (!all.length) {
+    box.replaceChildren(h('p', {}, 'no witness was given for this cube (max_witnesses)'));
+    box.hidden = false;
+    return;
+  }
+  const w = all[wk.index];
+  const steps = stepsOf(w);
+  const move = (d) => { wk.step = Math.min(Math.max(wk.step + d, 0), steps.length - 1); renderWitness(); repaint(); };
+  const other = (d) => { wk.index = (wk.index + d + all.length) % all.length; wk.step = 0; renderWitness(); repaint(); };
+  box.replaceChildren(
+    h('h3', {}, `cube ${wk.cube + 1}: ${w.plan ? 'plan' : 'run'} ${wk.index + 1} of ${all.length}`),
+    h('p', {}, 'from the states ', h('code', {}, w.states.join(' & ') || 'any'), w.result ? `, the tick returns ${w.result}` : ''),
+    h('div', { class: 'stepper' },
+      h('button', { type: 'button', id: 'step-prev', onclick: () => move(-1) }, '◀'),
+      h('span', { id: 'step-label' }, `step ${wk.step + 1} of ${steps.length}`),
+      h('button', { type: 'button', id: 'step-next', onclick: () => move(1) }, '▶'),
+      all.length > 1 ? h('button', { type: 'button', onclick: () => other(1) }, `next ${w.plan ? 'plan' : 'run'}`) : null),
+    h('ol', { class: 'steps' }, steps.map((nodes, k) =>
+      h('li', { class: k === wk.step ? 'current' : '' }, nodes.map(describe).join(', ')))));
+  box.hidden = false;
+  for (const n of steps[wk.step]) tree.reveal(n.pointer);
+}
+
+// ---- the state panel -----------------------------------------------------------------------
+function renderStatePanel() {
+  for (const c of [...page.state.keys()]) if (!page.conditions.includes(c)) page.state.delete(c);
+  const rows = page.conditions.map((c) => {
+    const v = page.state.has(c) ? String(page.state.get(c)) : 'free';
+    return h('div', { class: 'toggle3', 'data-condition': c },
+      h('span', { class: 'name' }, c),
+      ['true', 'false', 'free'].map((value) => h('button', {
+        type: 'button', 'data-value': value, class: v === value ? 'on' : '', 'aria-pressed': String(v === value),
+        onclick: () => {
+          if (value === 'free') page.state.delete(c);
+          else page.state.set(c, value === 'true');
+          renderStatePanel();
+          runCheck();
+        },
+      }, value)));
+  });
+  $('state').replaceChildren(h('h3', {}, 'check a state'), h('div', { class: 'conditions' }, rows), h('p', { id: 'verdict' }));
+  renderVerdict();
+}
+
+function renderVerdict(message) {
+  const v = $('verdict');
+  if (!v) return;
+  v.className = '';
+  if (message) {
+    v.textContent = message;
+    return;
+  }
+  if (!page.state.size) {
+    v.textContent = 'set some conditions to check a state';
+    return;
+  }
+  if (!page.check) {
+    v.textContent = 'checking…';
+    return;
+  }
+  const c = page.check;
+  v.className = c.holds ? 'holds' : 'fails';
+  const parts = [h('strong', {}, c.holds ? 'holds' : 'fails'),
+    c.holds ? ': every allowed state that agrees with it is in R' : ': a state that agrees with it is outside R'];
+  if (c.counterexample) {
+    parts.push(h('br'), 'counterexample: ', h('code', {},
+      Object.entries(c.counterexample).map(([k, b]) => (b ? k : '!' + k)).join(' & ')));
+  }
+  for (const a of c.alternatives || []) {
+    if (a.fails_at) parts.push(h('br'), `${a.pointer}: fails at ${describe(a.fails_at)} (step ${a.fails_at.step})`);
+    if (a.false_goal) parts.push(h('br'), `${a.pointer}: its plans end with the goal literal ${a.false_goal} false`);
+  }
+  if (c.run && c.run.false_goal) parts.push(h('br'), `the run ends with the goal literal ${c.run.false_goal} false`);
+  v.replaceChildren(...parts);
+}
+
+// ---- what the tree shows -------------------------------------------------------------------
+function addMark(marks, pointer, cls, badge, note) {
+  const m = marks.get(pointer) || { classes: [], badge: '', note: '' };
+  if (cls) m.classes.push(cls);
+  if (badge) { m.badge = badge; m.note = note || ''; }
+  marks.set(pointer, m);
+}
+
+function traceMarks(marks, trace) {
+  for (const t of trace) addMark(marks, t.pointer, 'in-witness');
+  for (const t of trace) addMark(marks, t.pointer, t.status);
+}
+
+function repaint() {
+  const marks = new Map();
+  for (const [p, f] of page.findings) marks.set(p, { classes: [...f.classes], badge: f.badge, note: f.note });
+  if (page.focus === 'cube' && page.witness) {
+    const w = ((page.answer.witnesses || [])[page.witness.cube] || [])[page.witness.index];
+    if (w) {
+      const steps = stepsOf(w);
+      steps.flat().forEach((n) => addMark(marks, n.pointer, 'in-witness'));
+      if (w.trace) w.trace.forEach((t) => addMark(marks, t.pointer, t.status));
+      steps[page.witness.step].forEach((n) => addMark(marks, n.pointer, 'current'));
+    }
+  } else if (page.focus === 'state' && page.check) {
+    const c = page.check;
+    if (c.holds) {
+      if (c.runs && c.runs[0]) traceMarks(marks, c.runs[0].trace);
+      if (c.plans && c.plans[0]) c.plans[0].plan.flatMap((s) => s.nodes).forEach((n) => addMark(marks, n.pointer, 'in-witness'));
+    } else {
+      if (c.run) {
+        traceMarks(marks, c.run.trace);
+        const failed = c.run.trace.filter((t) => t.status === 'failure' && t.false_literal);
+        const last = failed[failed.length - 1];
+        if (last) addMark(marks, last.pointer, 'failing', `✗ ${last.false_literal}`, `fails: ${last.false_literal} is false`);
+        if (c.run.false_goal) addMark(marks, '/tree', 'failing', `goal ✗ ${c.run.false_goal}`, 'the goal literal is false at the end');
+      }
+      for (const a of c.alternatives || []) {
+        if (a.fails_at) addMark(marks, a.fails_at.pointer, 'failing', `✗ ${a.fails_at.false_literal}`, `fails at step ${a.fails_at.step}: ${a.fails_at.false_literal} is false`);
+        if (a.false_goal) addMark(marks, a.pointer, 'failing', `goal ✗ ${a.false_goal}`, 'the goal literal is false at the end');
+      }
+    }
+  }
+  tree.setMarks(marks);
+}
+
+// ---- the page ------------------------------------------------------------------------------
+for (const [k, e] of EXAMPLES.entries()) $('examples').append(h('option', { value: k }, e.name));
+$('examples').addEventListener('change', () => load(EXAMPLES[Number($('examples').value)].text));
+$('upload').addEventListener('change', async () => {
+  const f = $('upload').files[0];
+  if (f) load(await f.text());
+  $('upload').value = '';
+});
+$('share').addEventListener('click', async () => {
+  const link = await shareLink(text());
+  history.replaceState(null, '', link);
+  try {
+    await navigator.clipboard.writeText(link);
+    status('link copied: the document is in its fragment (#…), which browsers never send', 'ok');
+  } catch {
+    status('the link is in the address bar: the document is in its fragment (#…)', 'ok');
+  }
+});
+$('semantics').addEventListener('change', solve);
+$('solve').addEventListener('click', solve);
+$('fit').addEventListener('click', () => tree.fit());
+$('expand').addEventListener('click', () => { tree.expandAll(); repaint(); });
+
+documentOfLink(location.hash).then((shared) => load(shared ?? EXAMPLES[0].text));
+window.cbtreqPlayground = { load, tree, page };  // for the browser test and the console

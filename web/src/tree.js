@@ -1,0 +1,280 @@
+// The tree as SVG: a tidy layout (d3-hierarchy), node kinds drawn in the vocabulary of
+// BehaviorTree.CPP and Groot (-> sequence, ? fallback, parallel, decorators, actions and
+// conditions), subtrees that collapse, pan and zoom. Marks (a witness, a run, a failing node,
+// findings) are classes on a node's group, keyed by the node's JSON Pointer, so they survive a
+// redraw.
+import { hierarchy, tree as tidyTree } from 'd3-hierarchy';
+
+const NS = 'http://www.w3.org/2000/svg';
+const ROW = 74;
+const HEIGHT = 34;
+const GAP = 14;
+const MAX_SHOWN = 400;  // nodes drawn at first; the rest behind collapsed subtrees
+const MIN_FIT = 0.3;    // a wide tree is not shrunk below this to fit: it is panned instead
+
+const CONTROLS = {
+  sequence: '→', fallback: '?', parallel: '⇉', parallel_all: '⇉ all', if_then_else: 'if',
+};
+const DECORATORS = {
+  inverter: '¬ inverter', force_success: 'force success', force_failure: 'force failure',
+  repeat: 'repeat', retry: 'retry',
+};
+
+function shapeOf(type) {
+  if (type in CONTROLS) return 'control';
+  if (type in DECORATORS) return 'decorator';
+  if (type === 'action' || type === 'condition') return type;
+  return 'constant';  // always_success, always_failure
+}
+
+function labelOf(n) {
+  const name = n.name ? ` ${n.name}` : '';
+  if (n.type in CONTROLS) return CONTROLS[n.type] + name;
+  if (n.type === 'repeat' || n.type === 'retry') return `${n.type} ×${n.count}${name}`;
+  if (n.type in DECORATORS) return DECORATORS[n.type] + name;
+  if (n.type === 'action') return n.name && n.name !== n.action ? `${n.name} (${n.action})` : n.action;
+  if (n.type === 'condition') return n.name ? `${n.name} (${n.condition})` : n.condition;
+  return n.type.replace('_', ' ') + name;
+}
+
+function tooltipOf(n) {
+  const lines = [`${n.type}${n.name ? ` "${n.name}"` : ''}`, n.pointer];
+  if (n.line) lines.push(`line ${n.line}`);
+  if (n.type === 'action') {
+    lines.push(`pre: ${n.pre.length ? n.pre.join(', ') : '(none)'}`);
+    lines.push(`post: ${n.post.length ? n.post.join(', ') : '(none)'}`);
+  }
+  if (n.type === 'condition') lines.push(`tests ${n.condition}`);
+  if (n.success_threshold !== undefined) lines.push(`success threshold ${n.success_threshold}`);
+  if (n.failure_threshold !== undefined) lines.push(`failure threshold ${n.failure_threshold}`);
+  if (n.max_failures !== undefined) lines.push(`max failures ${n.max_failures}`);
+  return lines.join('\n');
+}
+
+function el(name, attrs = {}, parent = null) {
+  const e = document.createElementNS(NS, name);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  if (parent) parent.appendChild(e);
+  return e;
+}
+
+function widthOf(label) {
+  return Math.min(Math.max(label.length * 7.2 + 22, 46), 240);
+}
+
+function outline(shape, w, parent) {
+  const h = HEIGHT;
+  if (shape === 'condition') return el('rect', { x: -w / 2, y: 0, width: w, height: h, rx: h / 2 }, parent);
+  if (shape === 'decorator') {
+    const c = 9;
+    const d = `M${-w / 2 + c},0 H${w / 2 - c} L${w / 2},${h / 2} L${w / 2 - c},${h} H${-w / 2 + c} L${-w / 2},${h / 2} Z`;
+    return el('path', { d }, parent);
+  }
+  return el('rect', { x: -w / 2, y: 0, width: w, height: h, rx: shape === 'action' ? 7 : 2 }, parent);
+}
+
+export class TreeView {
+  constructor(svg, info) {
+    this.svg = svg;
+    this.info = info;
+    this.root = null;
+    this.collapsed = new Set();
+    this.marks = new Map();
+    this.groups = new Map();
+    this.view = { x: 0, y: 0, k: 1 };
+    this.layer = el('g', { class: 'layer' }, svg);
+    this.listenPanZoom();
+  }
+
+  // Draws `tree` (the nested nodes of POST /validate's "tree"). A large tree starts collapsed
+  // below the deepest level that keeps it to about MAX_SHOWN nodes; "expand all" draws it all.
+  show(tree) {
+    this.data = tree;
+    this.collapsed.clear();
+    const byDepth = [];
+    const stack = [[tree, 0]];
+    while (stack.length) {
+      const [n, depth] = stack.pop();
+      (byDepth[depth] = byDepth[depth] || []).push(n);
+      for (const c of n.children || []) stack.push([c, depth + 1]);
+    }
+    this.total = byDepth.reduce((sum, level) => sum + level.length, 0);
+    let shown = 0;
+    for (let depth = 0; depth < byDepth.length; depth++) {
+      shown += byDepth[depth].length;
+      if (shown > MAX_SHOWN && depth > 0) {
+        for (const n of byDepth[depth - 1]) if (n.children && n.children.length) this.collapsed.add(n.pointer);
+        break;
+      }
+    }
+    this.draw();
+    this.fit();
+  }
+
+  clear() {
+    this.data = null;
+    this.layer.replaceChildren();
+    this.groups.clear();
+    this.info.textContent = '';
+  }
+
+  expandAll() {
+    this.collapsed.clear();
+    this.draw();
+  }
+
+  toggle(pointer) {
+    if (this.collapsed.has(pointer)) this.collapsed.delete(pointer);
+    else this.collapsed.add(pointer);
+    this.draw();
+  }
+
+  draw() {
+    if (!this.data) return;
+    const started = performance.now();
+    const root = hierarchy(this.data, (n) => (this.collapsed.has(n.pointer) ? null : n.children));
+    root.each((d) => {
+      d.label = labelOf(d.data);
+      d.width = widthOf(d.label);
+    });
+    const unit = 10;
+    tidyTree()
+      .nodeSize([unit, ROW])
+      .separation((a, b) => (a.width / 2 + b.width / 2 + GAP) / unit)(root);
+    this.root = root;
+    const edges = el('g', { class: 'edges' });
+    const nodes = el('g', { class: 'nodes' });
+    this.groups.clear();
+    for (const d of root.descendants()) {
+      if (d.parent) {
+        const y0 = d.parent.y + HEIGHT;
+        const ym = (y0 + d.y) / 2;
+        el('path', { d: `M${d.parent.x},${y0} V${ym} H${d.x} V${d.y}`, 'data-to': d.data.pointer }, edges);
+      }
+      nodes.appendChild(this.nodeGroup(d));
+    }
+    this.layer.replaceChildren(edges, nodes);
+    const shown = root.descendants().length;
+    this.info.textContent = `${this.total} nodes` + (shown < this.total ? `, ${shown} shown` : '');
+    this.applyMarks();
+    this.svg.dataset.drawMs = (performance.now() - started).toFixed(1);  // layout and SVG, for the browser test
+  }
+
+  nodeGroup(d) {
+    const n = d.data;
+    const shape = shapeOf(n.type);
+    const g = el('g', {
+      class: `node shape-${shape} kind-${n.type}`,
+      transform: `translate(${d.x},${d.y})`,
+      'data-pointer': n.pointer,
+      'data-kind': n.type,
+    });
+    el('title', {}, g).textContent = tooltipOf(n);
+    outline(shape, d.width, g);
+    const text = el('text', { x: 0, y: HEIGHT / 2 + 4, 'text-anchor': 'middle' }, g);
+    text.textContent = d.label.length > 32 ? d.label.slice(0, 31) + '…' : d.label;
+    const hidden = n.children && n.children.length && this.collapsed.has(n.pointer);
+    if (n.children && n.children.length) {
+      const t = el('g', { class: 'toggle', transform: `translate(0,${HEIGHT})` }, g);
+      el('circle', { r: 7 }, t);
+      el('text', { y: 4, 'text-anchor': 'middle' }, t).textContent = hidden ? '+' : '−';
+      el('title', {}, t).textContent = hidden ? 'expand this subtree' : 'collapse this subtree';
+      t.addEventListener('click', (ev) => {
+        ev.stopPropagation();
+        this.toggle(n.pointer);
+      });
+    }
+    if (hidden) g.classList.add('collapsed');
+    this.groups.set(n.pointer, g);
+    return g;
+  }
+
+  // marks: Map pointer -> {classes: [..], badge: text, note: text}; replaces the previous ones.
+  setMarks(marks) {
+    this.marks = marks;
+    this.applyMarks();
+  }
+
+  applyMarks() {
+    for (const g of this.groups.values()) {
+      g.classList.remove('in-witness', 'current', 'success', 'failure', 'failing', 'finding', 'holds-mark');
+      g.querySelectorAll('.badge').forEach((b) => b.remove());
+    }
+    for (const [pointer, m] of this.marks) {
+      const g = this.visibleGroup(pointer);
+      if (!g) continue;
+      for (const c of m.classes || []) g.classList.add(c);
+      if (m.badge) {
+        const b = el('g', { class: 'badge', transform: `translate(0,-9)` }, g);
+        const t = el('text', { 'text-anchor': 'middle' }, b);
+        t.textContent = m.badge;
+        if (m.note) el('title', {}, b).textContent = m.note;
+      }
+    }
+  }
+
+  // The group of `pointer`, or of its nearest drawn ancestor when a collapsed subtree hides it.
+  visibleGroup(pointer) {
+    let p = pointer;
+    while (p && !this.groups.has(p)) p = p.slice(0, p.lastIndexOf('/'));
+    return this.groups.get(p);
+  }
+
+  // Expands the collapsed ancestors of `pointer`, so that it is drawn.
+  reveal(pointer) {
+    let changed = false;
+    for (const p of [...this.collapsed]) {
+      if (pointer.startsWith(p + '/')) {
+        this.collapsed.delete(p);
+        changed = true;
+      }
+    }
+    if (changed) this.draw();
+  }
+
+  fit() {
+    if (!this.root) return;
+    const xs = this.root.descendants();
+    const minX = Math.min(...xs.map((d) => d.x - d.width / 2)) - 20;
+    const maxX = Math.max(...xs.map((d) => d.x + d.width / 2)) + 20;
+    const maxY = Math.max(...xs.map((d) => d.y)) + HEIGHT + 30;
+    const box = this.svg.getBoundingClientRect();
+    const k = Math.max(Math.min(box.width / (maxX - minX), box.height / (maxY + 20), 1.6), MIN_FIT) || 1;
+    const wide = (maxX - minX) * k > box.width;
+    this.view = { k, x: wide ? box.width / 2 - this.root.x * k : (box.width - (maxX - minX) * k) / 2 - minX * k, y: 20 };
+    this.applyView();
+  }
+
+  applyView() {
+    const { x, y, k } = this.view;
+    this.layer.setAttribute('transform', `translate(${x},${y}) scale(${k})`);
+  }
+
+  listenPanZoom() {
+    this.svg.addEventListener('wheel', (ev) => {
+      ev.preventDefault();
+      const box = this.svg.getBoundingClientRect();
+      const px = ev.clientX - box.left;
+      const py = ev.clientY - box.top;
+      const f = Math.exp(-ev.deltaY * 0.0015);
+      const k = Math.min(Math.max(this.view.k * f, 0.05), 6);
+      const r = k / this.view.k;
+      this.view = { k, x: px - (px - this.view.x) * r, y: py - (py - this.view.y) * r };
+      this.applyView();
+    }, { passive: false });
+    let drag = null;
+    this.svg.addEventListener('pointerdown', (ev) => {
+      if (ev.target.closest('.toggle')) return;
+      drag = { x: ev.clientX, y: ev.clientY, view: { ...this.view } };
+      this.svg.setPointerCapture(ev.pointerId);
+    });
+    this.svg.addEventListener('pointermove', (ev) => {
+      if (!drag) return;
+      this.view = { ...drag.view, x: drag.view.x + ev.clientX - drag.x, y: drag.view.y + ev.clientY - drag.y };
+      this.applyView();
+    });
+    const end = () => { drag = null; };
+    this.svg.addEventListener('pointerup', end);
+    this.svg.addEventListener('pointercancel', end);
+  }
+}
