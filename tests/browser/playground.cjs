@@ -43,6 +43,16 @@ function get(url, headers) {
   });
 }
 
+// Polls `predicate` in the page: playwright's waitForFunction evaluates a string, which the
+// page's Content-Security-Policy (no 'unsafe-eval') rightly refuses.
+async function waitUntil(page, predicate, timeout = 30000) {
+  const end = Date.now() + timeout;
+  while (!(await page.evaluate(predicate))) {
+    if (Date.now() > end) throw new Error(`timed out waiting for ${predicate}`);
+    await new Promise((r) => setTimeout(r, 50));
+  }
+}
+
 async function waitReady(base) {
   for (let k = 0; k < 100; k++) {
     try { if ((await get(`${base}/readyz`)).status === 200) return; } catch { /* not yet */ }
@@ -105,6 +115,10 @@ function bigTree(count) {
     page.on('request', (r) => { if (!r.url().startsWith(base) && !r.url().startsWith('data:')) foreign.push(r.url()); });
     const pageErrors = [];
     page.on('pageerror', (e) => pageErrors.push(e.message));
+    // CSP violations and failed loads are console errors; the 400s and 422s of the broken documents are expected
+    page.on('console', (m) => {
+      if (m.type() === 'error' && !/status of (400|422) /.test(m.text())) pageErrors.push(`${m.text()} ${m.location().url || ''}`);
+    });
     const shot = (name) => page.screenshot({ path: path.join(shots, `${name}.png`) });
     const classes = (pointer) => page.$eval(`#tree .node[data-pointer="${pointer}"]`, (g) => [...g.classList]);
 
@@ -161,10 +175,10 @@ function bigTree(count) {
     check(await errorLine() === 4, `the editor marks line 4 (${await errorLine()})`);
     await shot('05-malformed-json');
     await upload('unknown.json', '{\n  "conditions": ["a"],\n  "actions": {"A": {"pre": ["a"], "post": []}},\n  "tree": {"type": "sequence", "children": [\n    {"type": "action", "action": "A"},\n    {"type": "action", "action": "B"}]}\n}\n');
-    await page.waitForFunction(() => document.querySelector('#problem').textContent.includes('/tree/children/1'));
+    await waitUntil(page, () => document.querySelector('#problem').textContent.includes('/tree/children/1'));
     check(await errorLine() === 6, `an unknown action is marked at its pointer's line 6 (${await errorLine()})`);
     await upload('broken.xml', '<root BTCPP_format="4">\n <BehaviorTree ID="Main">\n  <Sequence>\n   <Foo>\n  </Sequence>\n </BehaviorTree>\n</root>\n');
-    await page.waitForFunction(() => document.querySelector('#problem').textContent.includes('Malformed XML'));
+    await waitUntil(page, () => document.querySelector('#problem').textContent.includes('Malformed XML'));
     check(await errorLine() === 4, `malformed XML is marked at line 4, the element left open (${await errorLine()})`);
     await shot('06-malformed-xml');
 
@@ -189,7 +203,7 @@ function bigTree(count) {
     await page.selectOption('#examples', { label: 'door_assume.json — domain assumptions' });
     await page.waitForSelector('code.formula');
     await page.click('#share');
-    await page.waitForFunction(() => location.hash.startsWith('#doc='));
+    await waitUntil(page, () => location.hash.startsWith('#doc='));
     const link = await page.evaluate(() => location.href);
     const original = await page.evaluate(() => window.cbtreqPlayground.page && document.querySelector('.cm-content').innerText);
     const other = await context.newPage();
@@ -202,13 +216,13 @@ function bigTree(count) {
     // 8. a 1,000-node tree: drawn collapsed below a level first, then all of it
     const started = Date.now();
     await upload('big.json', bigTree(1000));
-    await page.waitForFunction(() => document.querySelector('#tree-info').textContent.startsWith('1000 nodes'), null, { timeout: 60000 });
+    await waitUntil(page, () => document.querySelector('#tree-info').textContent.startsWith('1000 nodes'), 60000);
     const wall = Date.now() - started;
     const first = await page.$$eval('#tree .node', (gs) => gs.length);
     check(first < 1000 && first > 100, `it opens with its deep subtrees collapsed (${first} nodes drawn)`);
     await shot('09-big-tree');
     await page.click('#expand');
-    await page.waitForFunction(() => document.querySelectorAll('#tree .node').length === 1000);
+    await waitUntil(page, () => document.querySelectorAll('#tree .node').length === 1000);
     const drawMs = await page.$eval('#tree', (s) => Number(s.dataset.drawMs));
     console.log(`1,000-node tree: ${wall} ms from upload to the tree on screen; all 1,000 nodes drawn in ${drawMs.toFixed(1)} ms (layout and SVG)`);
     check(true, 'expand all draws every node of the 1,000-node tree');
@@ -224,7 +238,7 @@ function bigTree(count) {
     await shot('11-big-tree-collapsed-zoomed');
 
     check(foreign.length === 0, `no request leaves this server (${foreign.join(', ')})`);
-    check(pageErrors.length === 0, `no script error (${pageErrors.join('; ')})`);
+    check(pageErrors.length === 0, `no script error, no Content-Security-Policy violation (${pageErrors.join('; ')})`);
   } catch (e) {
     console.log(`FAIL ${e.stack || e}`);
     failures++;
