@@ -7,6 +7,7 @@
 #include <unistd.h>
 #include <z3.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cstdlib>
@@ -45,6 +46,7 @@ constexpr const char* kUsage =
     "  encode FILE|-    print the paper's encoding of a CBT as SMT-LIB2\n"
     "  export FILE|-    print a CBT as BehaviorTree.CPP v4 XML (for Groot2 and BT.CPP)\n"
     "  lint FILE|-      findings about the tree: dead and unreachable nodes, tests that test nothing\n"
+    "  render FILE|-    the tree as SVG or Graphviz DOT, with R, a cube's witness or a state's check\n"
     "  serve [flags]    run the HTTP service (cbtreq serve --help lists the flags)\n"
     "  probe [URL]      exit 0 when URL/readyz answers 200 (container health checks)\n"
     "\n"
@@ -142,6 +144,19 @@ constexpr const char* kEncodeUsage =
     "as an SMT-LIB2 script with named assertions, for re-checking with any solver.\n"
     "\n"
     "exit codes: 0 encoded, 1 internal error, 2 invalid input or too large to encode\n";
+
+constexpr const char* kRenderUsage =
+    "usage: cbtreq render [--format svg|dot] [--cube K | --state LITERALS] [--semantics plans|execution|compare]\n"
+    "                     [--assume FILE|CLAUSES] [--timeout-ms N] [other options of solve] FILE|-\n"
+    "\n"
+    "Prints a picture of the tree (JSON, or BehaviorTree.CPP XML for FILE.xml) for reports and\n"
+    "code review: SVG in the playground's look (the default) or Graphviz DOT (dot -Tpng), with\n"
+    "the requirements R in a caption. --cube K highlights the first witness of R's K-th cube (a\n"
+    "plan or a run, its steps numbered); --state checks that initial state and highlights its\n"
+    "run, or the failing node and its false literal (README.md, \"A picture\").\n"
+    "\n"
+    "exit codes: 0 written, 1 internal error, 2 invalid input or usage (a cube R does not have),\n"
+    "3 time budget ran out\n";
 
 // One line: what is wrong and where the usage is (the whole text only with --help).
 int usage_error(const std::string& message, const std::string& command) {
@@ -248,9 +263,11 @@ std::string with_fields(const std::string& body, const std::vector<std::pair<std
 // Parses `[flags] FILE` for solve/validate/encode; flags it does not know are usage errors.
 // A flag's value follows it or an '=' (--engine qe, --engine=qe), as for serve.
 int run_document_command(const std::string& command, const std::vector<std::string>& args) {
-  const bool solve = command == "solve" || command == "check";
+  const bool render = command == "render";
+  const bool solve = command == "solve" || command == "check" || render;  // render takes solve's flags
   const bool lint = command == "lint";
-  const std::string usage = solve                   ? solve_usage(command)
+  const std::string usage = render                  ? kRenderUsage
+                            : solve                 ? solve_usage(command)
                             : lint                  ? kLintUsage
                             : command == "validate" ? kValidateUsage
                             : command == "export"   ? kExportUsage
@@ -260,6 +277,7 @@ int run_document_command(const std::string& command, const std::vector<std::stri
   Overrides o;
   std::vector<std::pair<std::string, nlohmann::ordered_json>> fields;
   std::string file;
+  api::PictureRequest picture;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
@@ -278,6 +296,12 @@ int run_document_command(const std::string& command, const std::vector<std::stri
     if (a == "--format" || a.rfind("--format=", 0) == 0) {
       if (a == "--format" && i + 1 == args.size()) return usage_error("--format needs a value", command);
       format = a == "--format" ? args[++i] : a.substr(9);
+      if (render) {  // the picture's format; the input's is by the file's extension
+        if (format != "svg" && format != "dot") return usage_error("--format: svg or dot, not " + format, command);
+        picture.format = format == "dot" ? api::PictureFormat::dot : api::PictureFormat::svg;
+        format.clear();
+        continue;
+      }
       if (command == "export" && format != "btcpp") return usage_error("--format: btcpp, not " + format, command);
       if (format != "json" && format != "btcpp") return usage_error("--format: json or btcpp, not " + format, command);
       if (command == "export") format.clear();  // the output's: the input's is by extension
@@ -289,6 +313,14 @@ int run_document_command(const std::string& command, const std::vector<std::stri
     for (const api::OptionSpec& s : api::option_specs())
       if ((solve || (lint && (s.name == "timeout_ms" || s.name == "semantics"))) && s.flag() == flag) spec = &s;
     const bool field = (solve && flag == "--state") || ((solve || lint) && flag == "--assume");
+    if (render && flag == "--cube") {
+      if (eq == std::string::npos && i + 1 == args.size()) return usage_error("--cube needs a value", command);
+      const std::string value = eq == std::string::npos ? args[++i] : a.substr(eq + 1);
+      const unsigned long k = value.find_first_not_of("0123456789") == std::string::npos && value.size() < 10 ? std::stoul(value) : 0;
+      if (k == 0) return usage_error("--cube: a cube's number, 1 for the first, not " + value, command);
+      picture.cube = k - 1;
+      continue;
+    }
     if (!spec && !field) return usage_error("unknown option " + flag, command);
     const bool bare = eq == std::string::npos && (i + 1 == args.size() || (args[i + 1] != "true" && args[i + 1] != "false"));
     if (spec && spec->kind == api::OptionSpec::Kind::flag && bare) {
@@ -319,6 +351,9 @@ int run_document_command(const std::string& command, const std::vector<std::stri
     o.set(std::string(spec->name), value);
   }
   if (file.empty()) return usage_error("missing FILE (or - for standard input)", command);
+  if (render && picture.cube && std::any_of(fields.begin(), fields.end(), [](const auto& f) { return f.first == "initial_state"; }))
+    return usage_error("--cube or --state, not both", command);
+  picture.title = file == "-" ? "" : file;
   api::Limits limits;
   Input in = read_input(file, limits.max_body_bytes);
   if (!in.error.empty()) {
@@ -337,6 +372,7 @@ int run_document_command(const std::string& command, const std::vector<std::stri
   }
   if (command == "solve") return emit(handle_requirements(with_fields(in.body, fields), limits, o));
   if (command == "check") return emit(handle_check(with_fields(in.body, fields), limits, o));
+  if (render) return emit(handle_render(with_fields(in.body, fields), limits, o, picture));
   if (lint) return emit_findings(handle_lint(with_fields(in.body, fields), limits, o), file, json);
   if (command == "export") return emit(handle_export(in.body, limits));
   return emit(command == "validate" ? handle_validate(in.body, limits) : handle_encode(in.body, limits));
@@ -391,7 +427,7 @@ int run_cli(int argc, char** argv) {
       return 0;
     }
     if (command == "solve" || command == "check" || command == "lint" || command == "validate" || command == "encode" ||
-        command == "export")
+        command == "export" || command == "render")
       return run_document_command(command, std::move(args));
     if (command == "serve") return run_serve(args);
     if (command == "probe") return run_probe(args);

@@ -317,6 +317,23 @@ Reply handle_validate(std::string_view body, const api::Limits& limits, const Ov
   return problem_reply(api::internal_error(e.what()));
 }
 
+Reply handle_render(std::string_view body, const api::Limits& limits, const Overrides& o, const api::PictureRequest& picture) try {
+  api::Parsed parsed = api::parse_request(body, limits, o);
+  if (!parsed.request) return problem_reply(parsed.problem);
+  Overrides asked = o;
+  if (picture.cube) asked.set("explain", "true");
+  Reply answer = handle_requirements(body, limits, asked);
+  if (answer.status != 200) return answer;
+  try {
+    std::string text = api::render_picture(api::drawn_tree(*parsed.request), nlohmann::ordered_json::parse(answer.body), picture);
+    return {200, picture.format == api::PictureFormat::dot ? "text/vnd.graphviz" : "image/svg+xml", std::move(text), {}, -1, {}, {}};
+  } catch (const std::invalid_argument& e) {
+    return problem_reply(api::bad_request(e.what()));
+  }
+} catch (const std::exception& e) {
+  return problem_reply(api::internal_error(e.what()));
+}
+
 int exit_code(const Reply& r) {
   if (r.status < 300) return 0;
   if (r.status == 504) return 3;

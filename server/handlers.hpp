@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "api/option_table.hpp"
+#include "api/render.hpp"
 #include "api/request.hpp"
 #include "server/cache.hpp"
 
@@ -82,6 +83,10 @@ Reply handle_export(std::string_view body, const api::Limits& limits);
 
 // Parses and checks only; needs no solver.
 Reply handle_validate(std::string_view body, const api::Limits& limits, const Overrides& o = {});
+
+// `cbtreq render`: the tree as DOT or SVG with R in a caption (api/render.hpp); a cube's
+// witness (explain) or the check of the document's initial_state highlighted.
+Reply handle_render(std::string_view body, const api::Limits& limits, const Overrides& o, const api::PictureRequest& picture);
 
 // Solves in this process (the qe child's side of solve_in_child).
 Reply solve_here(const api::Request& req);

@@ -31,12 +31,13 @@ add_executable(cbtreq_tests
   cli_test.cpp
   hostile_test.cpp
   readme_test.cpp
+  render_test.cpp
   request_test.cpp
   schedule_test.cpp
   server_test.cpp
   subprocess_test.cpp
   random_test.cpp)
-target_link_libraries(cbtreq_tests PRIVATE cbtserver cbtbench cbtreq_warnings GTest::gtest_main)
+target_link_libraries(cbtreq_tests PRIVATE cbtserver cbtbench cbtreq_warnings GTest::gtest_main PkgConfig::TINYXML2)
 target_compile_definitions(cbtreq_tests PRIVATE
   CBTREQ_BIN="$<TARGET_FILE:cbtreq>" CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(cbtreq_tests cbtreq)
@@ -48,16 +49,27 @@ target_link_libraries(cbtreq_slow_tests PRIVATE cbtserver cbtbench cbtreq_warnin
 target_compile_definitions(cbtreq_slow_tests PRIVATE CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(cbtreq_slow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200 LABELS slow)
 
-# The playground in headless Chromium (tests/browser/playground.cjs, screenshots under
-# screenshots/): where the page was built and Debian's chromium is found.
-# -DCBTREQ_BROWSER_TEST=ON (tools/test) makes both a requirement, so CI never skips it.
-option(CBTREQ_BROWSER_TEST "Require the browser test of the playground (Node.js, npm, chromium)" OFF)
+# Tests with tools from outside the build: the playground in headless Chromium
+# (tests/browser/playground.cjs, screenshots under screenshots/), where the page was built and
+# Debian's chromium is found; `cbtreq render --format dot` of every example read by Graphviz's
+# dot. -DCBTREQ_TOOL_TESTS=ON (tools/test) makes the tools a requirement, so CI never skips them.
+option(CBTREQ_TOOL_TESTS "Require the tests that need chromium, Node.js and Graphviz's dot" OFF)
 find_program(CBTREQ_CHROMIUM chromium)
+find_program(CBTREQ_DOT dot)
 if(CBTREQ_PLAYGROUND AND CBTREQ_CHROMIUM)
   add_test(NAME browser.playground
     COMMAND ${CBTREQ_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/playground.cjs $<TARGET_FILE:cbtreq> ${CMAKE_BINARY_DIR}/screenshots)
   set_tests_properties(browser.playground PROPERTIES TIMEOUT 300 LABELS browser
     ENVIRONMENT "NODE_PATH=${CMAKE_BINARY_DIR}/web/node_modules;CBTREQ_CHROMIUM=${CBTREQ_CHROMIUM}")
-elseif(CBTREQ_BROWSER_TEST)
-  message(FATAL_ERROR "CBTREQ_BROWSER_TEST=ON needs the playground built (node, npm) and chromium (tools/packages-ci.txt)")
+elseif(CBTREQ_TOOL_TESTS)
+  message(FATAL_ERROR "CBTREQ_TOOL_TESTS=ON needs the playground built (node, npm) and chromium (tools/packages-ci.txt)")
+endif()
+if(CBTREQ_DOT)
+  add_test(NAME render.dot_reads_every_example
+    COMMAND sh -c "for f in examples/*.json examples/*.xml; do case $f in *.expected.json) continue;; esac; \
+                   picture=$($<TARGET_FILE:cbtreq> render --format dot $f) || { echo \"cbtreq render failed on $f\"; exit 1; }; \
+                   printf '%s' \"$picture\" | ${CBTREQ_DOT} -Tsvg >/dev/null || { echo \"dot refused the picture of $f\"; exit 1; }; done"
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+elseif(CBTREQ_TOOL_TESTS)
+  message(FATAL_ERROR "CBTREQ_TOOL_TESTS=ON needs Graphviz's dot (tools/packages-ci.txt)")
 endif()

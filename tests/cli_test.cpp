@@ -16,41 +16,13 @@
 
 #include "api/option_table.hpp"
 #include "api/version.hpp"
+#include "tests/run_support.hpp"
 #include "tests/support.hpp"
 
 namespace cbt::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Outcome {
-  int exit_code;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Runs a shell command line, capturing stdout and stderr.
-Outcome run(const std::string& command_line) {
-  static int counter = 0;
-  fs::path err = fs::temp_directory_path() /
-                 ("cbtreq-cli-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".err");
-  std::string full = command_line + " 2>" + err.string();
-  FILE* pipe = ::popen(full.c_str(), "r");
-  EXPECT_NE(pipe, nullptr);
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  int status = ::pclose(pipe);
-  Outcome r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, slurp(err)};
-  fs::remove(err);
-  return r;
-}
 
 const std::string kBin = CBTREQ_BIN;
 const fs::path kExamples = fs::path(CBTREQ_SOURCE_DIR) / "examples";

@@ -58,8 +58,16 @@ function el(name, attrs = {}, parent = null) {
   return e;
 }
 
+// Labels are cut to MAX_LABEL characters (with an ellipsis), as in `cbtreq render`'s pictures.
+const MAX_LABEL = 32;
+
+function shownLabel(label) {
+  const chars = [...label];
+  return chars.length <= MAX_LABEL ? label : chars.slice(0, MAX_LABEL - 1).join('') + '…';
+}
+
 function widthOf(label) {
-  return Math.min(Math.max(label.length * 7.2 + 22, 46), 240);
+  return Math.max([...label].length * 7.2 + 22, 46);
 }
 
 function outline(shape, w, parent) {
@@ -134,7 +142,7 @@ export class TreeView {
     const started = performance.now();
     const root = hierarchy(this.data, (n) => (this.collapsed.has(n.pointer) ? null : n.children));
     root.each((d) => {
-      d.label = labelOf(d.data);
+      d.label = shownLabel(labelOf(d.data));
       d.width = widthOf(d.label);
     });
     const unit = 10;
@@ -172,7 +180,7 @@ export class TreeView {
     el('title', {}, g).textContent = tooltipOf(n);
     outline(shape, d.width, g);
     const text = el('text', { x: 0, y: HEIGHT / 2 + 4, 'text-anchor': 'middle' }, g);
-    text.textContent = d.label.length > 32 ? d.label.slice(0, 31) + '…' : d.label;
+    text.textContent = d.label;
     const hidden = n.children && n.children.length && this.collapsed.has(n.pointer);
     if (n.children && n.children.length) {
       const t = el('g', { class: 'toggle', transform: `translate(0,${HEIGHT})` }, g);
