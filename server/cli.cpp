@@ -101,7 +101,8 @@ constexpr const char* kValidateUsage =
     "usage: cbtreq validate [--format json|btcpp] FILE|-\n"
     "\n"
     "Parses and model-checks a CBT document and prints {\"valid\": true, \"conditions\", \"actions\",\n"
-    "\"horizon\", \"nodes\"}, or the problem document POST /requirements would give.\n"
+    "\"horizon\", \"nodes\", \"semantics\", \"tree\"} (tree: the nodes as the playground draws them),\n"
+    "or the problem document POST /requirements would give.\n"
     "\n"
     "exit codes: 0 valid, 1 internal error, 2 invalid input\n";
 
