@@ -181,6 +181,11 @@ function bigTree(count) {
     await waitUntil(page, () => document.querySelector('#problem').textContent.includes('Malformed XML'));
     check(await errorLine() === 4, `malformed XML is marked at line 4, the element left open (${await errorLine()})`);
     await shot('06-malformed-xml');
+    const tooLarge = JSON.parse(fs.readFileSync(path.join(__dirname, '../../examples/exec_explain.json'), 'utf8'));
+    tooLarge.options = { ...tooLarge.options, max_cubes: 1 };
+    await upload('too-large.json', JSON.stringify(tooLarge, null, 2));
+    await waitUntil(page, () => document.querySelector('#problem').textContent.includes('Result too large'));
+    check(await page.$$eval('#tree .node', (gs) => gs.length) > 0, 'a valid tree whose R is over max_cubes stays drawn beside its problem');
 
     // 5. diagnostics as markers on the tree
     await page.selectOption('#examples', { label: 'plans_dead_branch.json — dead nodes' });

@@ -102,7 +102,7 @@ async function solve() {
       semantics: chosenSemantics(), explain: explain || undefined, diagnose: explain || undefined,
     });
     if (serial !== page.serial) return;
-    if (!r.ok) return showProblem(r.json, doc);
+    if (!r.ok) return showProblem(r.json, doc, { keepTree: true });  // valid, but not solved (a limit, the time budget)
     page.answer = r.json;
     page.witness = null;
     page.focus = 'none';
@@ -152,22 +152,23 @@ function clearProblem() {
 }
 
 // The answers of the document before it are gone with it: nothing stale stays on the page.
-function clearAnswer() {
+function clearAnswer(keepTree) {
   page.answer = null;
   page.check = null;
   page.witness = null;
   page.findings = new Map();
   page.focus = 'none';
-  tree.clear();
+  if (keepTree) tree.setMarks(new Map());
+  else tree.clear();
   $('answer').replaceChildren();
   $('witness').hidden = true;
   $('diagnostics').replaceChildren();
   $('state').replaceChildren();
 }
 
-function showProblem(problem, doc) {
+function showProblem(problem, doc, { keepTree = false } = {}) {
   status(problem.title || 'error', 'error');
-  clearAnswer();
+  clearAnswer(keepTree);
   const marks = problemMarks(doc, problem);
   const list = h('ul', {}, (problem.errors || []).map((e, k) =>
     h('li', {},
