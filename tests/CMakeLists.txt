@@ -52,7 +52,8 @@ gtest_discover_tests(cbtreq_slow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1
 # Tests with tools from outside the build: the playground in headless Chromium
 # (tests/browser/playground.cjs, screenshots under screenshots/), where the page was built and
 # Debian's chromium is found; `cbtreq render --format dot` of every example read by Graphviz's
-# dot. -DCBTREQ_TOOL_TESTS=ON (tools/test) makes the tools a requirement, so CI never skips them.
+# dot; the page's modules under Node's test runner. -DCBTREQ_TOOL_TESTS=ON (tools/test) makes
+# the tools a requirement, so CI never skips them.
 option(CBTREQ_TOOL_TESTS "Require the tests that need chromium, Node.js and Graphviz's dot" OFF)
 find_program(CBTREQ_CHROMIUM chromium)
 find_program(CBTREQ_DOT dot)
@@ -63,6 +64,10 @@ if(CBTREQ_PLAYGROUND AND CBTREQ_CHROMIUM)
     ENVIRONMENT "NODE_PATH=${CMAKE_BINARY_DIR}/web/node_modules;CBTREQ_CHROMIUM=${CBTREQ_CHROMIUM}")
 elseif(CBTREQ_TOOL_TESTS)
   message(FATAL_ERROR "CBTREQ_TOOL_TESTS=ON needs the playground built (node, npm) and chromium (tools/packages-ci.txt)")
+endif()
+if(CBTREQ_NODE)  # the page's own modules (web/test/): where a problem is marked, the shared link
+  add_test(NAME web.unit COMMAND ${CBTREQ_NODE} --test web/test/locate.test.js web/test/share.test.js
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endif()
 if(CBTREQ_DOT)
   add_test(NAME render.dot_reads_every_example

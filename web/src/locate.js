@@ -62,9 +62,11 @@ function lineRange(text, line, column) {
   return [at, Math.max(to, at)];
 }
 
-// The editor ranges of a problem document's errors: [{from, to, message}].
+// The editor ranges of a problem document's errors: [{range: [from, to], message}]. A problem
+// without errors (a timeout, an overload) has no place in the text: no marks. An error at the
+// whole document marks its first character.
 export function problemMarks(text, problem) {
-  const errors = problem.errors && problem.errors.length ? problem.errors : [{ pointer: '', detail: problem.detail || '' }];
+  const errors = problem.errors || [];
   const ranges = text.trimStart().startsWith('<') ? null : jsonValueRanges(text);
   return errors.map((e) => {
     const message = `${problem.title || 'Error'}: ${e.detail || problem.detail || ''}`;
@@ -75,7 +77,7 @@ export function problemMarks(text, problem) {
     }
     let p = e.pointer || '';
     while (ranges && p && !ranges.has(p)) p = p.slice(0, p.lastIndexOf('/'));  // an unknown field: its object
-    const r = ranges && ranges.get(p);
+    const r = p && ranges && ranges.get(p);
     return { range: r || [0, Math.min(text.length, 1)], message };
   });
 }
