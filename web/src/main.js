@@ -191,7 +191,7 @@ function goTo(mark) {
 }
 
 // ---- the answer ----------------------------------------------------------------------------
-function dnfTable(dnf, conditions, onPick) {
+function dnfTable(dnf, conditions, onPick, empty = 'no cube: R is false') {
   const head = h('tr', {}, h('th', {}, '#'), conditions.map((c) => h('th', {}, c)));
   const rows = dnf.map((cube, k) => {
     const value = new Map(cube.map((l) => (l.startsWith('!') ? [l.slice(1), false] : [l, true])));
@@ -203,7 +203,7 @@ function dnfTable(dnf, conditions, onPick) {
         return h('td', { class: v === undefined ? 'free' : v ? 'true' : 'false' }, v === undefined ? '–' : v ? 'true' : 'false');
       }));
   });
-  if (!dnf.length) rows.push(h('tr', {}, h('td', { colspan: conditions.length + 1 }, 'no cube: R is false')));
+  if (!dnf.length) rows.push(h('tr', {}, h('td', { colspan: conditions.length + 1 }, empty)));
   return h('table', { class: 'dnf' }, h('thead', {}, head), h('tbody', {}, rows));
 }
 
@@ -229,7 +229,9 @@ function renderAnswer() {
       out.push(h('div', { class: 'difference', id: key },
         h('h3', {}, `${key}: ${what}`),
         h('p', {}, h('code', { class: 'formula' }, d.formula)),
-        dnfTable(d.dnf, conditions)));
+        d.example ? h('p', { class: 'facts' }, 'for example ', h('code', {},
+          Object.entries(d.example).map(([c, v]) => (v ? c : '!' + c)).join(' & '))) : null,
+        dnfTable(d.dnf, conditions, null, 'none: the two agree here')));
     }
   } else {
     out.push(requirementsBlock(`initial requirements (${a.semantics})`, a.requirements, conditions,
