@@ -10,7 +10,10 @@ RUN apt-get update \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
-RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCBTREQ_WERROR=ON -DCBTREQ_BENCH=OFF -DCBTREQ_TESTS=OFF -DCBTREQ_WEB=ON \
+# npm ci (inside the CMake build) trusts the CA certificates of docker/certs/ as well (README there).
+RUN cat docker/certs/*.crt > /tmp/extra-ca.pem 2>/dev/null || true; \
+    export NODE_EXTRA_CA_CERTS=/tmp/extra-ca.pem \
+ && cmake -S . -B /build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCBTREQ_WERROR=ON -DCBTREQ_BENCH=OFF -DCBTREQ_TESTS=OFF -DCBTREQ_WEB=ON \
  && cmake --build /build -j"$(nproc)" --target cbtreq \
  && cmake --install /build --prefix /opt/cbtreq
 
