@@ -181,6 +181,7 @@ void send_asset(const httplib::Request& req, httplib::Response& res) {
     res.set_header("Vary", "Accept-Encoding");
     res.set_header("Cache-Control", "no-cache");
     res.set_header("X-Content-Type-Options", "nosniff");
+    res.set_header("Accept-Ranges", "none");  // Range is ignored (server/connection.cpp); httplib would say bytes
     // Everything the page loads or asks is this server's: no third party sees the document.
     res.set_header("Content-Security-Policy",
                    "default-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' data:; "

@@ -33,6 +33,12 @@ TEST(Page, TheRootServesThePageAsItIsOrGzipped) {
   EXPECT_EQ(plain->body, asset_body("/", false));
   EXPECT_NE(plain->body.find("<title>cbtreq"), std::string::npos);
   EXPECT_EQ(plain->get_header_value("Vary"), "Accept-Encoding");
+  EXPECT_EQ(plain->get_header_value("Accept-Ranges"), "none");  // a Range is ignored, so none is offered
+  httplib::Headers range{{"Range", "bytes=0-9"}};
+  auto ranged = c.Get("/", range);
+  ASSERT_TRUE(ranged);
+  EXPECT_EQ(ranged->status, 200);
+  EXPECT_EQ(ranged->body, asset_body("/", false));
   // nothing the page loads or asks may come from elsewhere
   EXPECT_EQ(plain->get_header_value("Content-Security-Policy").rfind("default-src 'self';", 0), 0u);
 

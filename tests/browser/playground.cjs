@@ -135,6 +135,23 @@ function bigTree(count) {
     const shapes = await page.$$eval('#tree .node', (gs) => new Set(gs.map((g) => [...g.classList].find((c) => c.startsWith('shape-')))).size);
     check(shapes === 3, 'controls, actions and conditions are drawn in three different shapes');
     await shot('01-paper');
+    const selected = () => page.evaluate(() => {
+      const { state } = window.cbtreqPlayground.editor;
+      const { from, to } = state.selection.main;
+      return { text: state.sliceDoc(from, to), line: state.doc.lineAt(from).number };
+    });
+    await page.click('#tree .node[data-pointer="/tree/children/1"]');
+    const picked = await selected();
+    check(picked.text === '{"type": "action", "action": "UseObject"}', `clicking a node selects its value in the document (${picked.text})`);
+
+    await page.selectOption('#examples', { label: 'paper.xml — the same in BT.CPP XML' });
+    await waitUntil(page, () => document.querySelector('#tree-info').textContent === '5 nodes' &&
+                                document.querySelector('.cm-content').textContent.includes('BTCPP_format'));
+    await page.click('#tree .node[data-pointer="/tree/children/1"]');
+    const xmlPicked = await selected();
+    check(xmlPicked.line === 8 && xmlPicked.text.includes('UseObject'), `in XML, its element's line (${xmlPicked.line}: ${xmlPicked.text.trim()})`);
+    await page.selectOption('#examples', { label: 'paper.json — the paper’s example' });
+    await page.waitForSelector('table.dnf tr[data-cube="0"]');
 
     // 2. a cube clicked: its plan lit, step by step
     await page.click('table.dnf tr[data-cube="0"]');

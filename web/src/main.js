@@ -10,7 +10,7 @@ import { xml } from '@codemirror/lang-xml';
 import { setDiagnostics } from '@codemirror/lint';
 import './app.css';
 import { post, isXml } from './api.js';
-import { problemMarks } from './locate.js';
+import { problemMarks, jsonValueRanges } from './locate.js';
 import { TreeView } from './tree.js';
 import { EXAMPLES } from './examples.js';
 import { shareLink, documentOfLink } from './share.js';
@@ -26,7 +26,7 @@ const h = (tag, attrs = {}, ...children) => {
   return e;
 };
 
-const tree = new TreeView($('tree'), $('tree-info'));
+const tree = new TreeView($('tree'), $('tree-info'), (node) => showInEditor(node));
 const page = {
   conditions: [],
   answer: null,      // the last /requirements answer
@@ -188,6 +188,22 @@ function showProblem(problem, doc, { keepTree = false } = {}) {
 
 function goTo(mark) {
   editor.dispatch({ selection: { anchor: mark.range[0] }, scrollIntoView: true });
+}
+
+// A node clicked on the tree: its place in the document selected (its XML element's line, or
+// the JSON value its pointer names).
+function showInEditor(node) {
+  const doc = text();
+  let range = null;
+  if (isXml(doc) && node.line) {
+    const line = editor.state.doc.line(Math.min(node.line, editor.state.doc.lines));
+    range = [line.from, line.to];
+  } else if (!isXml(doc)) {
+    range = jsonValueRanges(doc).get(node.pointer) || null;
+  }
+  if (!range) return;
+  editor.dispatch({ selection: { anchor: range[0], head: range[1] }, scrollIntoView: true });
+  editor.focus();
 }
 
 // ---- the answer ----------------------------------------------------------------------------
@@ -431,4 +447,4 @@ $('fit').addEventListener('click', () => tree.fit());
 $('expand').addEventListener('click', () => { tree.expandAll(); repaint(); });
 
 documentOfLink(location.hash).then((shared) => load(shared ?? EXAMPLES[0].text));
-window.cbtreqPlayground = { load, tree, page };  // for the browser test and the console
+window.cbtreqPlayground = { load, tree, page, editor };  // for the browser test and the console

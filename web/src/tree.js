@@ -82,9 +82,11 @@ function outline(shape, w, parent) {
 }
 
 export class TreeView {
-  constructor(svg, info) {
+  // onPick(node) is called with a node's data when it is clicked (not dragged).
+  constructor(svg, info, onPick = () => {}) {
     this.svg = svg;
     this.info = info;
+    this.onPick = onPick;
     this.root = null;
     this.collapsed = new Set();
     this.marks = new Map();
@@ -193,6 +195,7 @@ export class TreeView {
       });
     }
     if (hidden) g.classList.add('collapsed');
+    g.nodeData = n;
     this.groups.set(n.pointer, g);
     return g;
   }
@@ -281,8 +284,15 @@ export class TreeView {
       this.view = { ...drag.view, x: drag.view.x + ev.clientX - drag.x, y: drag.view.y + ev.clientY - drag.y };
       this.applyView();
     });
-    const end = () => { drag = null; };
-    this.svg.addEventListener('pointerup', end);
-    this.svg.addEventListener('pointercancel', end);
+    // A press that did not move is a click on what lies under it (the capture hides the target).
+    this.svg.addEventListener('pointerup', (ev) => {
+      const still = drag && Math.abs(ev.clientX - drag.x) + Math.abs(ev.clientY - drag.y) < 4;
+      drag = null;
+      if (!still) return;
+      const hit = document.elementFromPoint(ev.clientX, ev.clientY);
+      const g = hit && hit.closest && hit.closest('#tree .node');
+      if (g && g.nodeData) this.onPick(g.nodeData);
+    });
+    this.svg.addEventListener('pointercancel', () => { drag = null; });
   }
 }
