@@ -115,7 +115,7 @@ bool ends_otherwise(const Word* r, const Word* e, const PairSet& stopped, const 
 std::optional<PairSet> stops_at(const PairSet& going, const PairSet& stopped, const PairSet& stops, const Word* after,
                                 PairAlgebra& algebra) {
   const std::size_t w = algebra.words();
-  if (count_bits(written(going).data(), w) > 0) return algebra.compose(going, stops, after);
+  if (writes_outside(going, nullptr)) return algebra.compose(going, stops, after);
   PairSet whole(w), cut(w);
   std::vector<Word> row(4 * w);
   for (std::size_t i = 0; i < stops.rows(); ++i) {
@@ -298,7 +298,7 @@ std::optional<Summaries> summarize_ticks(const Model& m, const SummaryVariables&
     // the children kept effects that their later siblings read; past this node fewer are read
     for (const bool succeeded : {true, false}) {
       if (!needed[id][succeeded]) out->by(succeeded) = PairSet(w);
-      if (is_subset(written(out->by(succeeded)).data(), after, w)) continue;
+      if (!writes_outside(out->by(succeeded), after)) continue;
       std::optional<PairSet> cut = algebra.restricted(out->by(succeeded), after);
       if (!cut) return std::nullopt;
       out->by(succeeded) = std::move(*cut);

@@ -158,7 +158,7 @@ class TickWalk {
     std::optional<PairSet> runs_x = algebra_.projected(o.by(x), after_x);
     if (!runs_x) return std::nullopt;
     PairSet out = *good_y, cut(algebra_.words());
-    const bool unchanged = count_bits(written(*runs_x).data(), algebra_.words()) == 0;
+    const bool unchanged = !writes_outside(*runs_x, nullptr);
     CubeMatrix well = matrix_of(*good_y);  // good(Y) | start(X)
     add_starts(well, o.by(x));
     for (std::size_t i = 0; i < after_x.rows(); ++i)
@@ -343,7 +343,7 @@ class TickWalk {
   bool passes_through(const Outcomes& o, bool on, Frame& f) {
     const std::size_t w = algebra_.words();
     const PairSet& going = o.by(on);
-    if (meets(written(going).data(), f.reads.data(), w)) return false;
+    if (writes_any_of(going, f.reads.data())) return false;
     std::optional<PairSet> good = simplified(runs_into(o.by(!on), on ? f.on_failure : f.on_success));
     if (!good) {
       gave_up_ = true;

@@ -110,6 +110,29 @@ std::vector<Word> variables_at(const PairSet& s, std::size_t at) {
 std::vector<Word> required(const PairSet& s) { return variables_at(s, 0); }
 std::vector<Word> written(const PairSet& s) { return variables_at(s, 2 * s.words()); }
 
+namespace {
+// Whether some live row of s writes, in word k, a variable of mask(k).
+template <class Mask>
+bool some_write_in(const PairSet& s, Mask mask) {
+  const std::size_t w = s.words();
+  for (std::size_t i = 0; i < s.rows(); ++i) {
+    if (!s.alive(i)) continue;
+    const Word* e = s.row(i) + 2 * w;
+    for (std::size_t k = 0; k < w; ++k)
+      if ((e[k] | e[w + k]) & mask(k)) return true;
+  }
+  return false;
+}
+}  // namespace
+
+bool writes_outside(const PairSet& s, const Word* allowed) {
+  return some_write_in(s, [&](std::size_t k) { return allowed ? ~allowed[k] : ~Word(0); });
+}
+
+bool writes_any_of(const PairSet& s, const Word* vars) {
+  return some_write_in(s, [&](std::size_t k) { return vars[k]; });
+}
+
 bool same_pairs(const PairSet& a, const PairSet& b) {
   if (a.live() != b.live()) return false;
   for (std::size_t i = 0; i < a.rows(); ++i)

@@ -54,6 +54,12 @@ PairSet identity(std::size_t w);
 std::vector<Word> required(const PairSet& s);
 std::vector<Word> written(const PairSet& s);
 
+// Whether some live row of s writes a variable outside `allowed` (W words; nullptr: none is
+// allowed), and whether one writes a variable of `vars`: the questions written() answers most
+// often, without building the set (they run once per node and child of the summaries).
+bool writes_outside(const PairSet& s, const Word* allowed);
+bool writes_any_of(const PairSet& s, const Word* vars);
+
 // Whether a and b hold the same live rows.
 bool same_pairs(const PairSet& a, const PairSet& b);
 
