@@ -178,6 +178,22 @@ function bigTree(count) {
     await page.waitForSelector('#verdict.holds');
     check(true, 'ObjectFunctioning true: the verdict turns to "holds"');
 
+    // the same under the execution semantics: a run, each ticked node coloured by its status
+    await page.selectOption('#semantics', 'execution');
+    await waitUntil(page, () => document.querySelector('#answer h3') && document.querySelector('#answer h3').textContent.includes('execution'));
+    await page.click('table.dnf tr[data-cube="0"]');
+    await page.waitForSelector('#witness:not([hidden])');
+    const ran = await page.$$eval('#tree .node.success', (gs) => gs.map((g) => g.dataset.pointer).sort());
+    check(ran.includes('/tree') && ran.includes('/tree/children/1'), `execution: the cube's run is lit, its nodes coloured by what they returned (${ran.join(', ')})`);
+    await page.click('.toggle3[data-condition="ObjectFunctioning"] button[data-value="false"]');
+    await page.waitForSelector('#verdict.fails');
+    check((await classes('/tree/children/1')).includes('failing') && (await classes('/tree')).includes('failure'),
+      'execution: the failing run marks UseObject and the root failed');
+    await shot('04b-execution-state-fails');
+    await page.click('.toggle3[data-condition="ObjectFunctioning"] button[data-value="free"]');
+    await page.selectOption('#semantics', '');
+    await waitUntil(page, () => document.querySelector('#answer h3') && document.querySelector('#answer h3').textContent.includes('plans'));
+
     // 4. a malformed document: the error at its line in the editor
     const upload = async (name, content) => {
       const file = path.join(scratch, name);
