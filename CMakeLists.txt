@@ -127,7 +127,7 @@ install(FILES README.md LICENSE CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR}
 
 enable_testing()
 add_library(cbtbench STATIC bench/generators.cpp bench/document.cpp)  # the CBT families, for tests and benchmarks
-target_link_libraries(cbtbench PUBLIC cbtcore PRIVATE cbtreq_warnings nlohmann_json::nlohmann_json)
+target_link_libraries(cbtbench PUBLIC cbtcore PRIVATE cbtapi cbtreq_warnings nlohmann_json::nlohmann_json)
 if(CBTREQ_TESTS)
   add_subdirectory(tests)
 endif()

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <map>
 #include <stdexcept>
+#include <unordered_map>
 #include <vector>
 
 // Invariant: nodes are visited in preorder (the order of drawn_tree()), so a node's index is
@@ -139,12 +140,6 @@ void layout(std::vector<Drawn>& nodes) {
   }
 }
 
-int index_of(const std::vector<Drawn>& nodes, const std::string& pointer) {
-  for (std::size_t i = 0; i < nodes.size(); ++i)
-    if ((*nodes[i].node)["pointer"] == pointer) return static_cast<int>(i);
-  return -1;
-}
-
 std::string literal_list(const Json& lits, const char* separator, const char* none = "any state") {
   std::string out;
   for (const auto& l : lits) out += (out.empty() ? "" : separator) + l.get<std::string>();
@@ -157,48 +152,74 @@ std::string state_text(const Json& state) {
   return out.empty() ? "any state" : out;
 }
 
-// A run's nodes with their status; the last leaf that failed on a false literal is the failing node.
-void mark_run(std::vector<Drawn>& nodes, const Json& run, bool failing) {
-  int last_failed = -1;
-  std::string literal;
-  int step = 0;
-  for (const auto& t : run["trace"]) {
-    const int i = index_of(nodes, t["pointer"]);
-    if (i < 0) continue;
-    Drawn& d = nodes[static_cast<std::size_t>(i)];
-    d.lit = true;
-    d.status = t["status"];
-    if (d.badge.empty()) d.badge = std::to_string(++step);
-    if (d.status == "failure" && t.contains("false_literal")) {
-      last_failed = i;
-      literal = t["false_literal"];
-    }
+// Marks the drawn nodes that an answer names by pointer (found through one index).
+class Marker {
+ public:
+  explicit Marker(std::vector<Drawn>& nodes) : nodes_(nodes) {
+    for (std::size_t i = 0; i < nodes.size(); ++i) index_[(*nodes[i].node)["pointer"].get<std::string>()] = i;
   }
-  if (failing && last_failed >= 0) {
-    nodes[static_cast<std::size_t>(last_failed)].failing = true;
-    nodes[static_cast<std::size_t>(last_failed)].badge = "✗ " + literal;
-  }
-  if (failing && run.contains("false_goal")) {
-    nodes[0].failing = true;
-    nodes[0].badge = "goal ✗ " + run["false_goal"].get<std::string>();
-  }
-}
 
-void mark_plan(std::vector<Drawn>& nodes, const Json& plan) {
-  int step = 0;
-  for (const auto& s : plan) {
-    ++step;
-    for (const auto& n : s["nodes"]) {
-      const int i = index_of(nodes, n["pointer"]);
-      if (i < 0) continue;
-      nodes[static_cast<std::size_t>(i)].lit = true;
-      nodes[static_cast<std::size_t>(i)].badge = std::to_string(step);
+  // A run's nodes with their status, numbered in tick order; with `failing`, the last leaf that
+  // failed on a false literal (and the root, when the goal ends false) is marked as failing.
+  void run(const Json& run, bool failing) {
+    Drawn* last_failed = nullptr;
+    std::string literal;
+    int step = 0;
+    for (const auto& t : run["trace"]) {
+      Drawn* d = at(t["pointer"]);
+      if (!d) continue;
+      d->lit = true;
+      d->status = t["status"];
+      if (d->badge.empty()) d->badge = std::to_string(++step);
+      if (d->status == "failure" && t.contains("false_literal")) {
+        last_failed = d;
+        literal = t["false_literal"];
+      }
+    }
+    if (failing && last_failed) fail(last_failed, "✗ " + literal);
+    if (failing && run.contains("false_goal")) fail(&nodes_[0], "goal ✗ " + run["false_goal"].get<std::string>());
+  }
+
+  // A plan's nodes, each numbered by its step.
+  void plan(const Json& plan) {
+    int step = 0;
+    for (const auto& s : plan) {
+      ++step;
+      for (const auto& n : s["nodes"]) {
+        if (Drawn* d = at(n["pointer"])) {
+          d->lit = true;
+          d->badge = std::to_string(step);
+        }
+      }
     }
   }
-}
+
+  // How each top-level alternative of a failed check fails: its leaf, or its goal literal.
+  void alternatives(const Json& alternatives) {
+    for (const auto& a : alternatives) {
+      if (a.contains("fails_at")) fail(at(a["fails_at"]["pointer"]), "✗ " + a["fails_at"]["false_literal"].get<std::string>());
+      else if (a.contains("false_goal")) fail(at(a["pointer"]), "goal ✗ " + a["false_goal"].get<std::string>());
+    }
+  }
+
+ private:
+  Drawn* at(const Json& pointer) {
+    auto it = index_.find(pointer.get<std::string>());
+    return it == index_.end() ? nullptr : &nodes_[it->second];
+  }
+  static void fail(Drawn* d, std::string badge) {
+    if (!d) return;
+    d->failing = true;
+    d->badge = std::move(badge);
+  }
+
+  std::vector<Drawn>& nodes_;
+  std::unordered_map<std::string, std::size_t> index_;
+};
 
 // Marks the nodes and returns the caption's lines.
 std::vector<std::string> mark(std::vector<Drawn>& nodes, const Json& answer, const PictureRequest& request) {
+  Marker marker(nodes);
   std::vector<std::string> caption;
   if (!request.title.empty()) caption.push_back(request.title);
   if (answer.contains("requirements")) {
@@ -222,8 +243,8 @@ std::vector<std::string> mark(std::vector<Drawn>& nodes, const Json& answer, con
       const Json& w = witnesses[0];
       line += std::string(" — ") + (w.contains("plan") ? "plan" : "run") + " 1 of " + std::to_string(witnesses.size()) +
               ", from " + literal_list(w["states"], " & ") + ", its steps numbered";
-      if (w.contains("plan")) mark_plan(nodes, w["plan"]);
-      else mark_run(nodes, w, false);
+      if (w.contains("plan")) marker.plan(w["plan"]);
+      else marker.run(w, false);
     }
     caption.push_back(line);
   }
@@ -233,22 +254,10 @@ std::vector<std::string> mark(std::vector<Drawn>& nodes, const Json& answer, con
     std::string line = "state " + state_text(c["state"]) + ": " + (holds ? "holds" : "fails");
     if (c.contains("counterexample")) line += " (counterexample " + state_text(c["counterexample"]) + ")";
     caption.push_back(line);
-    if (holds && c.contains("runs") && !c["runs"].empty()) mark_run(nodes, c["runs"][0], false);
-    if (holds && c.contains("plans") && !c["plans"].empty()) mark_plan(nodes, c["plans"][0]["plan"]);
-    if (!holds && c.contains("run")) mark_run(nodes, c["run"], true);
-    for (const auto& a : c.value("alternatives", Json::array())) {
-      if (a.contains("fails_at")) {
-        const int i = index_of(nodes, a["fails_at"]["pointer"]);
-        if (i < 0) continue;
-        nodes[static_cast<std::size_t>(i)].failing = true;
-        nodes[static_cast<std::size_t>(i)].badge = "✗ " + a["fails_at"]["false_literal"].get<std::string>();
-      } else if (a.contains("false_goal")) {
-        const int i = index_of(nodes, a["pointer"]);
-        if (i < 0) continue;
-        nodes[static_cast<std::size_t>(i)].failing = true;
-        nodes[static_cast<std::size_t>(i)].badge = "goal ✗ " + a["false_goal"].get<std::string>();
-      }
-    }
+    if (holds && c.contains("runs") && !c["runs"].empty()) marker.run(c["runs"][0], false);
+    if (holds && c.contains("plans") && !c["plans"].empty()) marker.plan(c["plans"][0]["plan"]);
+    if (!holds && c.contains("run")) marker.run(c["run"], true);
+    marker.alternatives(c.value("alternatives", Json::array()));
   }
   return caption;
 }

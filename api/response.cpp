@@ -346,21 +346,25 @@ nlohmann::ordered_json drawn_node(NodeId id, const Request& req, const std::vect
   const Node& n = m.nodes[id];
   nlohmann::ordered_json j;
   name_node(j, id, req, pointers);
-  j["type"] = std::string(to_string(n.type));
+  j.update(node_fields(m, n));
   if (n.type == NodeType::action) {
-    const Action& a = m.actions[n.action];
-    j["action"] = a.name;
-    j["pre"] = literal_list(a.pre, m);
-    j["post"] = literal_list(a.post, m);
+    j["pre"] = literal_list(m.actions[n.action].pre, m);
+    j["post"] = literal_list(m.actions[n.action].post, m);
   }
+  return j;
+}
+
+}  // namespace
+
+nlohmann::ordered_json node_fields(const Model& m, const Node& n) {
+  nlohmann::ordered_json j = {{"type", std::string(to_string(n.type))}};
+  if (n.type == NodeType::action) j["action"] = m.actions[n.action].name;
   if (n.type == NodeType::condition) j["condition"] = render_literal(n.lit, m);
   if (n.type == NodeType::repeat || n.type == NodeType::retry) j["count"] = n.count;
   if (n.success_threshold) j["success_threshold"] = n.success_threshold;
   if (n.failure_threshold) j[n.type == NodeType::parallel_all ? "max_failures" : "failure_threshold"] = n.failure_threshold;
   return j;
 }
-
-}  // namespace
 
 nlohmann::ordered_json drawn_tree(const Request& req) {
   const Model& m = req.model;

@@ -31,6 +31,10 @@ nlohmann::ordered_json render_requirements(const Request& request, const Result&
 // both horizons and both solves' stats. Requires: comparison.status == Status::solved.
 nlohmann::ordered_json render_comparison(const Request& request, const Comparison& comparison);
 
+// A node's own fields in the wire format (README, "Input format"), without its children: type,
+// action, condition, count, thresholds.
+nlohmann::ordered_json node_fields(const Model& model, const Node& node);
+
 // The tree as the playground draws it: nested nodes with their pointer, name, XML line, type,
 // an action's pre and post, a condition's literal, counts and thresholds.
 nlohmann::ordered_json drawn_tree(const Request& request);

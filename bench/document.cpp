@@ -2,28 +2,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/response.hpp"
+
 namespace cbt::bench {
 namespace {
 
 using nlohmann::ordered_json;
 
-std::string literal(const Model& m, Lit l) { return (l.positive ? "" : "!") + m.conditions[l.cond]; }
-
 ordered_json literals(const Model& m, const std::vector<Lit>& ls) {
   ordered_json a = ordered_json::array();
-  for (Lit l : ls) a.push_back(literal(m, l));
+  for (Lit l : ls) a.push_back(api::render_literal(l, m));
   return a;
-}
-
-// The fields of node `n` other than its children.
-ordered_json node_fields(const Model& m, const Node& n) {
-  ordered_json j = {{"type", std::string(to_string(n.type))}};
-  if (n.type == NodeType::action) j["action"] = m.actions[n.action].name;
-  if (n.type == NodeType::condition) j["condition"] = literal(m, n.lit);
-  if (n.type == NodeType::repeat || n.type == NodeType::retry) j["count"] = n.count;
-  if (n.success_threshold) j["success_threshold"] = n.success_threshold;
-  if (n.failure_threshold) j[n.type == NodeType::parallel_all ? "max_failures" : "failure_threshold"] = n.failure_threshold;
-  return j;
 }
 
 }  // namespace
@@ -38,7 +27,7 @@ std::string request_document(const Model& m) {
   std::vector<ordered_json> node(m.nodes.size());
   for (std::size_t i = m.nodes.size(); i-- > 0;) {
     const Node& n = m.nodes[i];
-    ordered_json j = node_fields(m, n);
+    ordered_json j = api::node_fields(m, n);
     if (is_decorator(n.type)) {
       j["child"] = std::move(node[n.children.at(0)]);
     } else if (!n.children.empty()) {

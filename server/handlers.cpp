@@ -318,14 +318,15 @@ Reply handle_validate(std::string_view body, const api::Limits& limits, const Ov
 }
 
 Reply handle_render(std::string_view body, const api::Limits& limits, const Overrides& o, const api::PictureRequest& picture) try {
-  api::Parsed parsed = api::parse_request(body, limits, o);
-  if (!parsed.request) return problem_reply(parsed.problem);
   Overrides asked = o;
   if (picture.cube) asked.set("explain", "true");
-  Reply answer = handle_requirements(body, limits, asked);
+  Prepared p = prepare_requirements(body, limits, asked);
+  if (p.answer) return std::move(*p.answer);
+  Workspace workspace;
+  Reply answer = solve_requirements(p, limits, workspace);
   if (answer.status != 200) return answer;
   try {
-    std::string text = api::render_picture(api::drawn_tree(*parsed.request), nlohmann::ordered_json::parse(answer.body), picture);
+    std::string text = api::render_picture(api::drawn_tree(p.request), nlohmann::ordered_json::parse(answer.body), picture);
     return {200, picture.format == api::PictureFormat::dot ? "text/vnd.graphviz" : "image/svg+xml", std::move(text), {}, -1, {}, {}};
   } catch (const std::invalid_argument& e) {
     return problem_reply(api::bad_request(e.what()));
