@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <map>
@@ -768,7 +769,9 @@ XmlDocument read_btcpp(std::string_view xml, const nlohmann::ordered_json& extra
 }
 
 std::optional<Parsed> parse_embedded_btcpp(std::string_view body, const Limits& limits, const Overrides& overrides) {
-  if (body.find("\"btcpp_xml\"") == std::string_view::npos || nesting(body) > 64) return std::nullopt;
+  // memmem, not string_view::find: find stops at every '"' of the body (a tenth of a 1 MiB read)
+  constexpr std::string_view key = "\"btcpp_xml\"";
+  if (!memmem(body.data(), body.size(), key.data(), key.size()) || nesting(body) > 64) return std::nullopt;
   const Json doc = Json::parse(body, nullptr, false);
   if (!doc.is_object() || !doc.contains("btcpp_xml")) return std::nullopt;
   if (!doc["btcpp_xml"].is_string())

@@ -1,4 +1,4 @@
-// One pass over nlohmann's SAX events builds the Model. Invariants:
+// One pass over the JSON parser's events (api/json_events.hpp) builds the Model. Invariants:
 //  - levels_ holds a Level per open container, so the JSON Pointer of the value being read
 //    is always known (built only when an error needs it), and nesting is bounded before a
 //    container opens;
@@ -11,21 +11,19 @@
 #include "api/document_reader.hpp"
 
 #include <algorithm>
+#include <deque>
 #include <functional>
 #include <limits>
 #include <numeric>
 #include <optional>
 
-#include <nlohmann/json.hpp>
-
+#include "api/json_events.hpp"
 #include "api/json_pointer.hpp"
 #include "api/name_table.hpp"
 #include "api/option_table.hpp"
 
 namespace cbt::api::detail {
 namespace {
-
-using Json = nlohmann::json;
 
 // The kind of a JSON value, named as the error messages name it.
 enum class Kind : std::uint8_t { null, boolean, number, string, array, object };
@@ -58,6 +56,12 @@ struct Kept {
   bool is_count = false;
   std::uint64_t count = 0;
   std::string text;
+  void reset() {
+    kind = Kind::null;
+    present = is_count = false;
+    count = 0;
+    text.clear();
+  }
   // How an error message shows it: a number as written, else its kind.
   std::string shown() const {
     if (kind != Kind::number) return kind_name(kind);
@@ -66,7 +70,8 @@ struct Kept {
 };
 
 // What a container is, by where it stands.
-enum class Place : std::uint8_t {
+enum class Place : std::uint32_t {  // 32 bits: an Opened is returned in registers, not stitched in memory
+
   root, conditions, actions, action, literals, options, state, clauses, clause, node, children, skip
 };
 
@@ -92,7 +97,7 @@ struct Level {
   std::uint32_t seen = 0;       // objects: the known fields read, for repeated keys
   std::uint32_t slot = 0;       // action: its provisional id; literals: the action's
   std::size_t index = 0;        // arrays: values completed
-  std::string key;              // objects: the current key
+  std::string_view key;         // objects: the current key, in the body or in escaped_keys_
 };
 
 // What a node object said, checked when it closes.
@@ -110,6 +115,25 @@ struct Pending {
   std::string children_kind;  // "children" that is not an array: its kind
   std::size_t children = 0;
   std::vector<std::string> unknown;  // keys that are no node field
+
+  // For the node `node`, keeping the strings' storage: a node object opens for every 40 bytes.
+  void reset(NodeId node, std::size_t schema_at, std::size_t model_at, std::size_t children_at) {
+    id = node;
+    schema_mark = schema_at;
+    model_mark = model_at;
+    children_mark = children_at;
+    seen = 0;
+    type.reset();
+    bad_type.clear();
+    name.clear();
+    name_kind.clear();
+    action_kind = Kind::null;
+    action = 0;
+    for (Kept* k : {&condition, &count, &success, &failure}) k->reset();
+    children_kind.clear();
+    children = 0;
+    unknown.clear();
+  }
 };
 
 // Where a condition is first met when the document is read section by section; the final
@@ -148,15 +172,43 @@ SignedName signed_name(std::string_view text) {
 
 std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
 
+// A name's first eight bytes as a number, zero-padded: enough to tell the fields of an object
+// apart, compared without a call to memcmp.
+constexpr std::uint64_t prefix_word(std::string_view s) {
+  std::uint64_t w = 0;
+  for (std::size_t i = 0; i < s.size() && i < 8; ++i) w |= std::uint64_t{static_cast<unsigned char>(s[i])} << (8 * i);
+  return w;
+}
+
+// A fixed set of names, with their prefix words.
 template <std::size_t N>
-std::uint32_t field_of(const std::string_view (&fields)[N], std::string_view key) {
-  for (std::uint32_t i = 0; i < N; ++i)  // the first byte first: most keys differ there
-    if (!key.empty() && fields[i][0] == key[0] && fields[i] == key) return i;
+struct NameSet {
+  constexpr explicit NameSet(const std::string_view (&names)[N]) {
+    for (std::size_t i = 0; i < N; ++i) {
+      name[i] = names[i];
+      word[i] = prefix_word(names[i]);
+    }
+  }
+  std::string_view name[N];
+  std::uint64_t word[N] = {};
+};
+
+template <std::size_t N>
+std::uint32_t field_of(const NameSet<N>& fields, std::string_view key) {
+  const std::uint64_t w = prefix_word(key);
+  for (std::uint32_t i = 0; i < N; ++i)
+    if (fields.word[i] == w && fields.name[i].size() == key.size() && (key.size() <= 8 || fields.name[i] == key))
+      return i;
   return kSkip;
 }
 
+constexpr NameSet root_field_set(root_fields);
+constexpr NameSet node_field_set(node_fields);
+constexpr NameSet action_field_set(action_fields);
+constexpr NameSet node_type_set(kNodeTypeNames);
+
 std::optional<NodeType> node_type(std::string_view s) {
-  const std::uint32_t i = field_of(kNodeTypeNames, s);
+  const std::uint32_t i = field_of(node_type_set, s);
   return i == kSkip ? std::nullopt : std::optional<NodeType>(static_cast<NodeType>(i));
 }
 
@@ -182,31 +234,27 @@ void normalize_thresholds(Node& n, std::size_t k) {
   if (m <= k && n.failure_threshold == k - m + 1) n.failure_threshold = 0;
 }
 
-class Reader final : public nlohmann::json_sax<Json> {
+class Reader final {
  public:
   // A node takes some 40 bytes of text in real documents: reserving for that many spares the
   // node vector its doublings, each a copy into fresh pages.
-  Reader(const Limits& limits, std::size_t body_bytes) : limits_(limits), max_levels_(2 * limits.max_depth + 1) {
-    read_.request.model.nodes.reserve(std::min(limits.max_nodes, body_bytes / 40));
+  Reader(const Limits& limits, std::string_view body)
+      : limits_(limits), max_levels_(2 * limits.max_depth + 1), body_(body) {
+    read_.request.model.nodes.reserve(std::min(limits.max_nodes, body.size() / 40));
   }
 
-  bool null() override { return scalar({Kind::null, false, 0, {}}); }
-  bool boolean(bool v) override { return scalar({Kind::boolean, false, v ? 1u : 0u, {}}); }
-  bool number_integer(number_integer_t v) override {
-    const std::string text = std::to_string(v);
-    return scalar({Kind::number, false, 0, text});
-  }
-  bool number_unsigned(number_unsigned_t v) override { return scalar({Kind::number, true, v, {}}); }
-  bool number_float(number_float_t, const string_t& text) override { return scalar({Kind::number, false, 0, text}); }
-  bool string(string_t& v) override { return scalar({Kind::string, false, 0, v}); }
-  bool binary(binary_t&) override { return scalar({Kind::string, false, 0, {}}); }
-  bool start_object(std::size_t) override { return open(Kind::object); }
-  bool start_array(std::size_t) override { return open(Kind::array); }
-  bool key(string_t& k) override;
-  bool end_object() override { return close(); }
-  bool end_array() override { return close(); }
-  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& ex) override {
-    throw MalformedAt{here().str(), position, ex.what()};
+  // The events of api/json_events.hpp.
+  void null() { scalar({Kind::null, false, 0, {}}); }
+  void boolean(bool v) { scalar({Kind::boolean, false, v ? 1u : 0u, {}}); }
+  void number(const JsonNumber& n) { scalar({Kind::number, n.is_count, n.count, n.is_count ? std::string_view() : n.text}); }
+  void string(std::string_view v) { scalar({Kind::string, false, 0, v}); }
+  void start_object() { open(Kind::object); }
+  void start_array() { open(Kind::array); }
+  void key(std::string_view k);
+  void end_object() { close(); }
+  void end_array() { close(); }
+  [[noreturn]] void malformed(std::size_t position, std::string message) {
+    throw MalformedAt{here().str(), position, std::move(message)};
   }
 
   DocumentRead finish();
@@ -238,16 +286,15 @@ class Reader final : public nlohmann::json_sax<Json> {
   Level& top() { return levels_[depth_ - 1]; }
   void schema(std::string detail) { read_.schema.push_back({here().str(), std::move(detail)}); }
 
-  bool scalar(const Scalar& value) {
+  void scalar(const Scalar& value) {
     route(value.kind, &value);
     advance();
-    return true;
   }
   void advance() {
     if (depth_ > 0 && top().array) ++top().index;
   }
-  bool open(Kind kind);
-  bool close();
+  void open(Kind kind);
+  void close();
 
   Opened route(Kind kind, const Scalar* value);
   Opened root_value(const Level& top, Kind kind);
@@ -278,10 +325,16 @@ class Reader final : public nlohmann::json_sax<Json> {
 
   const Limits& limits_;
   const std::size_t max_levels_;
+  const std::string_view body_;
+  std::deque<std::string> escaped_keys_;  // keys that are not in the body as they read (stable)
   // levels_[0, depth_) are the open containers; the rest are kept for their keys' storage.
   std::vector<Level> levels_;
   std::size_t depth_ = 0;
-  std::vector<Pending> pending_;  // the open node objects, innermost last
+  // pending_[0, open_nodes_) are the open node objects, innermost last; the rest are kept for
+  // their strings' storage.
+  std::vector<Pending> pending_;
+  std::size_t open_nodes_ = 0;
+  Pending& innermost() { return pending_[open_nodes_ - 1]; }
   std::vector<NodeId> children_;  // the children read so far of the open nodes, from their marks
   std::vector<Lit> literals_;     // those of the open literal list (lists do not nest)
   DocumentRead read_;
@@ -306,7 +359,7 @@ bool valid_name(std::string_view name, const std::string& at, const char* what, 
   return true;
 }
 
-bool Reader::open(Kind kind) {
+void Reader::open(Kind kind) {
   if (depth_ >= max_levels_)
     throw LimitHit{limit_exceeded("the document nests deeper than " + std::to_string(max_levels_) +
                                       " levels (a tree may be at most " + std::to_string(limits_.max_depth) +
@@ -321,11 +374,10 @@ bool Reader::open(Kind kind) {
   l.seen = 0;
   l.slot = o.slot;
   l.index = 0;
-  l.key.clear();
-  return true;
+  l.key = {};
 }
 
-bool Reader::close() {
+void Reader::close() {
   const Place place = top().place;
   if (place == Place::literals) {  // one vector of the right size, where push_back grew it 1, 2, 4
     Model& m = read_.request.model;
@@ -335,12 +387,11 @@ bool Reader::close() {
   }
   if (place == Place::node) {
     finish_node(depth_ - 1);
-    pending_.pop_back();
+    --open_nodes_;
   }
   if (place == Place::root && !tree_read_) read_.schema.push_back({"/tree", "missing required field 'tree'"});
   --depth_;
   advance();
-  return true;
 }
 
 // A value (a scalar, or a container being opened), by the container it is in; for a container,
@@ -365,7 +416,7 @@ Reader::Opened Reader::route(Kind kind, const Scalar* value) {
     case Place::options: option_value(top, value); return {};
     case Place::state:
       if (kind == Kind::boolean)
-        read_.state.push_back({top.key, value->count != 0, here().str()});
+        read_.state.push_back({std::string(top.key), value->count != 0, here().str()});
       else
         schema(std::string("must be true or false, not ") + kind_name(kind));
       return {};
@@ -418,20 +469,17 @@ Reader::Opened Reader::node_value(Kind kind) {
                                   here().str())};
   const auto id = static_cast<NodeId>(m.nodes.size());
   m.nodes.emplace_back();
-  if (!pending_.empty()) {
+  if (open_nodes_ > 0) {
     children_.push_back(id);
-    ++pending_.back().children;
+    ++innermost().children;
   }
-  Pending& p = pending_.emplace_back();
-  p.id = id;
-  p.schema_mark = read_.schema.size();
-  p.model_mark = read_.model.size();
-  p.children_mark = children_.size();
+  if (open_nodes_ == pending_.size()) pending_.emplace_back();
+  pending_[open_nodes_++].reset(id, read_.schema.size(), read_.model.size(), children_.size());
   return {Place::node};
 }
 
 Reader::Opened Reader::node_field(const Level& top, Kind kind, const Scalar* value) {
-  Pending& p = pending_.back();
+  Pending& p = innermost();
   auto keep = [&](Kept& into) { into = Kept(kind, value); };
   switch (top.field) {
     case n_type:
@@ -528,12 +576,16 @@ void Reader::declare(Kind kind, const Scalar* value) {
   declared_[id] = true;
 }
 
-bool Reader::key(string_t& k) {
+void Reader::key(std::string_view k) {
   Level& top = this->top();
-  top.key = k;
+  if (k.data() >= body_.data() && k.data() + k.size() <= body_.data() + body_.size()) {
+    top.key = k;
+  } else {  // decoded from escapes, into the parser's scratch buffer
+    top.key = escaped_keys_.emplace_back(k);
+  }
   switch (top.place) {
-    case Place::root: known_key(top, field_of(root_fields, k), ""); break;
-    case Place::action: known_key(top, field_of(action_fields, k), " for an action"); break;
+    case Place::root: known_key(top, field_of(root_field_set, k), ""); break;
+    case Place::action: known_key(top, field_of(action_field_set, k), " for an action"); break;
     case Place::options: {
       const OptionSpec* spec = find_option(k);
       known_key(top, spec ? static_cast<std::uint32_t>(spec - option_specs().data()) : kSkip, "");
@@ -543,7 +595,6 @@ bool Reader::key(string_t& k) {
     case Place::node: node_key(top); break;
     default: break;
   }
-  return true;
 }
 
 // A key of an object with a fixed set of fields: unknown and repeated keys are errors, and
@@ -572,10 +623,10 @@ void Reader::action_name_key(Level& top) {
 // A node's key: what it may be depends on a type perhaps not read yet, so only repeats are
 // errors now; the rest is checked when the node closes.
 void Reader::node_key(Level& top) {
-  Pending& p = pending_.back();
-  top.field = field_of(node_fields, top.key);
+  Pending& p = innermost();
+  top.field = field_of(node_field_set, top.key);
   if (top.field == kSkip) {
-    p.unknown.push_back(top.key);
+    p.unknown.emplace_back(top.key);
   } else if (p.seen & bit(top.field)) {
     schema(repeated(top.key));
     top.field = kSkip;
@@ -586,7 +637,7 @@ void Reader::node_key(Level& top) {
 
 // The checks of the node whose object closes; `level` is that object's.
 void Reader::finish_node(std::size_t level) {
-  const Pending& p = pending_.back();
+  const Pending& p = innermost();
   const At at{this, level};
   Node& n = read_.request.model.nodes[p.id];
   n.children.assign(children_.begin() + static_cast<std::ptrdiff_t>(p.children_mark), children_.end());
@@ -755,7 +806,8 @@ void Reader::number_actions() {
     const ActionInfo& i = action_info_[a];
     return i.defined ? std::pair<int, std::uint32_t>{0, i.order} : std::pair<int, std::uint32_t>{1, i.first_node};
   };
-  std::sort(order.begin(), order.end(), [&](ActionId a, ActionId b) { return rank(a) < rank(b); });
+  auto before = [&](ActionId a, ActionId b) { return rank(a) < rank(b); };
+  if (!std::is_sorted(order.begin(), order.end(), before)) std::sort(order.begin(), order.end(), before);
   Model& m = read_.request.model;
   if (order.size() == m.actions.size() && std::is_sorted(order.begin(), order.end())) return;
   std::vector<ActionId> new_id(m.actions.size());
@@ -793,8 +845,8 @@ DocumentRead Reader::finish() {
 }  // namespace
 
 DocumentRead read_document(std::string_view body, const Limits& limits) {
-  Reader reader(limits, body.size());
-  Json::sax_parse(body.begin(), body.end(), &reader);
+  Reader reader(limits, body);
+  parse_json(body, reader);  // a syntax error throws, from Reader::malformed
   return reader.finish();
 }
 

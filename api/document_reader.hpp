@@ -1,5 +1,6 @@
 // The reading half of parse_request (api/request.cpp): request text -> Model and Options in one
-// pass over nlohmann's SAX events, with no document tree in between. Internal to cbtapi.
+// pass over the JSON parser's events (api/json_events.hpp), with no document tree in between.
+// Internal to cbtapi.
 #pragma once
 
 #include <string>
@@ -15,7 +16,8 @@ struct LimitHit {
   Problem problem;
 };
 
-// A syntax error: the JSON Pointer of the value being read, the byte offset, nlohmann's words.
+// A syntax error: the JSON Pointer of the value being read, the offending byte's offset + 1,
+// what is wrong.
 struct MalformedAt {
   std::string pointer;
   std::size_t position;

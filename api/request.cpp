@@ -2,8 +2,9 @@
 // Schema errors (wrong shape, unknown field, bad literal) make a 400; when the shape is right,
 // unknown actions and the core model checks make a 422. Limits stop the parse at once (422).
 //
-// The parse never recurses on the document: nlohmann's parser is iterative, and the model is
-// built from its SAX events as they come (api/document_reader.cpp), nesting bounded on the way.
+// The parse never recurses on the document: the JSON parser (api/json_events.hpp) is
+// iterative, and the model is built from its events as they come (api/document_reader.cpp),
+// nesting bounded on the way.
 #include "api/request.hpp"
 
 #include <algorithm>
@@ -37,7 +38,7 @@ std::string printable(std::string_view s) {
   return out;
 }
 
-// "line L, column C: what" for the byte at `position` (nlohmann counts the offending byte).
+// "line L, column C: what" for the byte at `position` (the offending byte's offset + 1).
 Problem malformed_at(std::string_view body, std::size_t position, std::string message, std::string pointer) {
   std::size_t end = std::min(position, body.size());
   std::size_t line = 1, column = 0;
@@ -49,10 +50,6 @@ Problem malformed_at(std::string_view body, std::size_t position, std::string me
       ++column;
     }
   }
-  // nlohmann's text: "[json.exception.parse_error.101] parse error at line 1, column 2: what".
-  if (auto at = message.find("] "); at != std::string::npos) message.erase(0, at + 2);
-  if (message.rfind("parse error", 0) == 0)
-    if (auto at = message.find(": "); at != std::string::npos) message.erase(0, at + 2);
   std::string detail = "line " + std::to_string(line) + ", column " + std::to_string(std::max<std::size_t>(column, 1)) +
                        ": " + printable(message);
   Problem p = malformed_json(detail);
@@ -177,18 +174,11 @@ Parsed parse_request(std::string_view body, const Limits& limits, const Override
   if (body.size() > limits.max_body_bytes)
     return {std::nullopt, payload_too_large("the body has " + std::to_string(body.size()) + " bytes, more than " +
                                             std::to_string(limits.max_body_bytes) + " (the limit)")};
-  // The lexer takes a NUL byte for the end of the input, but no JSON text holds one: the text
-  // is refused at the first NUL unless a syntax error comes before it.
-  const std::size_t nul = body.find('\0');
-  auto nul_problem = [&] { return malformed_at(body, nul + 1, "a NUL byte; a JSON text has none", ""); };
   try {
-    detail::DocumentRead read = detail::read_document(body, limits);
-    if (nul != std::string_view::npos) return {std::nullopt, nul_problem()};
-    return Finisher(limits, std::move(read)).finish(overrides);
+    return Finisher(limits, detail::read_document(body, limits)).finish(overrides);
   } catch (const detail::LimitHit& hit) {
     return {std::nullopt, hit.problem};
   } catch (const detail::MalformedAt& m) {
-    if (nul != std::string_view::npos && nul < m.position) return {std::nullopt, nul_problem()};
     return {std::nullopt, malformed_at(body, m.position, m.message, m.pointer)};
   }
 }

@@ -1,6 +1,6 @@
 // cbtreq_parse_bench: bytes -> checked Request (api::parse_request), in bytes per second, beside
-// the floors of the JSON library it reads with: nlohmann's SAX lexer with a handler that keeps
-// nothing, and nlohmann's DOM. Documents: the paper's example, the load benchmark's 300-node
+// the floor of its own JSON parser (api/json_events.hpp with a handler that keeps nothing), and
+// for reference nlohmann's SAX lexer with such a handler and nlohmann's DOM. Documents: the paper's example, the load benchmark's 300-node
 // tree (bench/load.sh) and a random tree of about 1 MiB.
 //   build/bench/cbtreq_parse_bench [--benchmark_filter=REGEX] [--benchmark_repetitions=N]
 #include <benchmark/benchmark.h>
@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/json_events.hpp"
 #include "api/request.hpp"
 #include "bench/document.hpp"
 #include "bench/generators.hpp"
@@ -77,6 +78,29 @@ void nlohmann_sax_floor(benchmark::State& state) {
   label(state, doc);
 }
 
+// The request reader's own parser (api/json_events.hpp) with a handler that keeps nothing.
+struct NullEvents {
+  void null() {}
+  void boolean(bool) {}
+  void number(const cbt::api::JsonNumber& n) { benchmark::DoNotOptimize(n.count); }
+  void string(std::string_view s) { benchmark::DoNotOptimize(s.data()); }
+  void key(std::string_view s) { benchmark::DoNotOptimize(s.data()); }
+  void start_object() {}
+  void end_object() {}
+  void start_array() {}
+  void end_array() {}
+  void malformed(std::size_t, std::string) {}
+};
+
+void json_events_floor(benchmark::State& state) {
+  const std::string& doc = document(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    NullEvents h;
+    benchmark::DoNotOptimize(cbt::api::parse_json(doc, h));
+  }
+  label(state, doc);
+}
+
 void nlohmann_dom(benchmark::State& state) {
   const std::string& doc = document(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(nlohmann::ordered_json::parse(doc));
@@ -84,6 +108,7 @@ void nlohmann_dom(benchmark::State& state) {
 }
 
 BENCHMARK(parse_request)->DenseRange(0, 2);
+BENCHMARK(json_events_floor)->DenseRange(0, 2);
 BENCHMARK(nlohmann_sax_floor)->DenseRange(0, 2);
 BENCHMARK(nlohmann_dom)->DenseRange(0, 2);
 

@@ -64,7 +64,7 @@ TEST(Request, ADocumentFollowedByANulAndGarbageIsRefused) {
 TEST(Request, NumberOverflowHasPointerAndPosition) {
   api::Problem p = parse_fail("{" + kTree + ",\n \"options\": {\"timeout_ms\": 1e400}}");
   EXPECT_EQ(p.id, "malformed-json");
-  EXPECT_EQ(p.detail, "line 2, column 32: number overflow parsing '1e400'");
+  EXPECT_EQ(p.detail, "line 2, column 28: number overflow parsing '1e400'");  // where it begins
   ASSERT_EQ(p.errors.size(), 1u);
   EXPECT_EQ(p.errors[0].pointer, "/options/timeout_ms");
 }
