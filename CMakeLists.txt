@@ -116,7 +116,7 @@ add_library(cbtserver STATIC server/admission.cpp server/cache.cpp server/cli.cp
 add_dependencies(cbtserver cbtreq_web_assets)
 target_link_libraries(cbtserver PUBLIC cbtapi cbtsubprocess spdlog::spdlog PkgConfig::HTTPLIB PRIVATE cbtreq_warnings)
 
-add_executable(cbtreq server/main.cpp)
+add_executable(cbtreq server/main.cpp server/malloc_tuning.cpp)
 target_link_libraries(cbtreq PRIVATE cbtserver cbtreq_warnings)
 
 # `cmake --install BUILD [--prefix P]`: the binary, the examples and the user's documents.

@@ -607,7 +607,8 @@ int serve(const ServeConfig& config) {
              {"max_conditions", l.max_conditions},
              {"max_horizon", l.max_horizon},
              {"max_cubes", l.max_cubes},
-             {"max_timeout_ms", l.max_timeout_ms}});
+             {"max_timeout_ms", l.max_timeout_ms},
+             {"glibc_tunables", std::getenv("GLIBC_TUNABLES") ? std::getenv("GLIBC_TUNABLES") : ""}});
 
   MemoryTrimmer trimmer(server.metrics());
   std::promise<void> finished;

@@ -426,25 +426,59 @@ TEST(Cli, EncodingRecheckedByZ3CommandLine) {
 namespace cbt::test {
 namespace {
 
+// Starts `cbtreq serve` on a free port with `environment` (a prefix of its command line),
+// logging JSON to `log`; its pid, or 0.
+int start_serve(const std::string& environment, const fs::path& log) {
+  const std::string cmd = environment + " " + kBin + " serve --port 0 --log-format json > " + log.string() + " 2>&1 & echo $!";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  int pid = 0;
+  if (!p || std::fscanf(p, "%d", &pid) != 1) pid = 0;
+  if (p) ::pclose(p);
+  return pid;
+}
+
+// The first line of a JSON log (the start-up line), once it is there (null after 5 s).
+nlohmann::json first_log_line(const fs::path& log) {
+  for (int i = 0; i < 100; ++i) {
+    std::ifstream in(log);
+    std::string first;
+    if (std::getline(in, first) && nlohmann::json::accept(first)) return nlohmann::json::parse(first);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return nullptr;
+}
+
+// The server runs with glibc's larger per-thread malloc cache (server/malloc_tuning.cpp), added
+// to the tunables it was given, and says so in its start-up line; an operator's own
+// tcache_count is left as it is.
+TEST(CliServe, RunsWithALargerMallocCacheUnlessTheOperatorSetsOne) {
+  struct Case {
+    std::string environment, expected;
+  };
+  const fs::path log = fs::temp_directory_path() / ("cbtreq-tunables-" + std::to_string(::getpid()) + ".log");
+  for (const Case& c : {Case{"env -u GLIBC_TUNABLES", "glibc.malloc.tcache_count=1000"},
+                        Case{"GLIBC_TUNABLES=glibc.malloc.arena_max=4", "glibc.malloc.arena_max=4:glibc.malloc.tcache_count=1000"},
+                        Case{"GLIBC_TUNABLES=glibc.malloc.tcache_count=7", "glibc.malloc.tcache_count=7"}}) {
+    fs::remove(log);
+    const int pid = start_serve(c.environment, log);
+    ASSERT_GT(pid, 0);
+    const nlohmann::json started = first_log_line(log);
+    ::kill(pid, SIGTERM);
+    ASSERT_TRUE(started.is_object()) << slurp(log);
+    EXPECT_EQ(started.value("glibc_tunables", "?"), c.expected) << c.environment;
+  }
+  fs::remove(log);
+}
+
 // `cbtreq serve --log-format json`: every line one JSON object; the start-up line names the
 // bound address, and the access line carries id, method, path, status, sizes, duration, engine
 // and cubes, but not the body. SIGTERM ends it with exit 0.
 TEST(CliServe, JsonLogsAndSigterm) {
   fs::path log = fs::temp_directory_path() / ("cbtreq-serve-" + std::to_string(::getpid()) + ".log");
-  std::string cmd = kBin + " serve --port 0 --log-format json > " + log.string() + " 2>&1 & echo $!";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  int pid = 0;
-  ASSERT_EQ(std::fscanf(p, "%d", &pid), 1);
-  ::pclose(p);
-  std::string address;
-  for (int i = 0; i < 100 && address.empty(); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    std::ifstream in(log);
-    std::string first;
-    if (std::getline(in, first) && nlohmann::json::accept(first))
-      address = nlohmann::json::parse(first).value("address", "");
-  }
+  const int pid = start_serve("", log);
+  ASSERT_GT(pid, 0);
+  const nlohmann::json started = first_log_line(log);
+  const std::string address = started.is_object() ? started.value("address", "") : "";
   ASSERT_FALSE(address.empty()) << slurp(log);
   httplib::Client c("http://" + address);
   auto r = c.Post("/requirements", {{"X-Request-Id", "log-test"}}, slurp(kExamples / "paper.json"), "application/json");
