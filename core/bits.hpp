@@ -30,9 +30,22 @@ void for_each_bit(const Word* set, std::size_t words, F f) {
     for (Word x = set[k]; x; x &= x - 1) f(64 * k + static_cast<std::size_t>(std::countr_zero(x)));
 }
 
+// The set bits of x. Without -mpopcnt (Debian's x86-64 baseline) std::popcount is a call into
+// libgcc, 4% of a summary's instructions; the same sum by halves inlines.
+inline std::size_t popcount(Word x) {
+#ifdef __POPCNT__
+  return static_cast<std::size_t>(std::popcount(x));
+#else
+  x -= (x >> 1) & 0x5555555555555555ULL;
+  x = (x & 0x3333333333333333ULL) + ((x >> 2) & 0x3333333333333333ULL);
+  x = (x + (x >> 4)) & 0x0f0f0f0f0f0f0f0fULL;
+  return static_cast<std::size_t>((x * 0x0101010101010101ULL) >> 56);
+#endif
+}
+
 inline std::size_t count_bits(const Word* set, std::size_t words) {
   std::size_t n = 0;
-  for (std::size_t k = 0; k < words; ++k) n += static_cast<std::size_t>(std::popcount(set[k]));
+  for (std::size_t k = 0; k < words; ++k) n += popcount(set[k]);
   return n;
 }
 

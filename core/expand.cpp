@@ -107,7 +107,7 @@ class Expander {
     }
     for (std::size_t k = 0; k < inside.size() && 64 * k < cubes_.size(); ++k) {
       const Word leaving = inside[k] & ~covered_[k] & low_bits(cubes_.size(), k);
-      left_out_ += static_cast<std::size_t>(std::popcount(leaving));
+      left_out_ += popcount(leaving);
       covered_[k] |= leaving;
     }
   }

@@ -5,9 +5,10 @@
 
 namespace cbt {
 
-std::size_t PairSet::find(const Word* r) const {
-  const std::uint64_t key = hash(r);
-  auto equal = [&](std::size_t i) { return hashes_[i] == key && std::equal(r, r + 4 * w_, row(i)); };
+std::size_t PairSet::find(const Word* r) const { return find(r, hash(r)); }
+
+std::size_t PairSet::find(const Word* r, std::uint64_t key) const {
+  auto equal = [&](std::size_t i) { return hash_of(i) == key && std::equal(r, r + 4 * w_, row(i)); };
   if (slots_.empty()) {
     for (std::size_t i = 0; i < rows(); ++i)
       if (equal(i)) return i;
@@ -21,12 +22,13 @@ std::size_t PairSet::find(const Word* r) const {
 }
 
 bool PairSet::insert(const Word* r) {
-  if (find(r) != npos) return false;
+  const std::uint64_t key = hash(r);
+  if (find(r, key) != npos) return false;
   // Most summaries hold a few pairs: growing one row at a time from nothing was a third of
   // the summaries' time in malloc.
   if (rows() == 0) reserve(4);
-  bits_.insert(bits_.end(), r, r + 4 * w_);
-  hashes_.push_back(hash(r));
+  data_.push_back(key);
+  data_.insert(data_.end(), r, r + 4 * w_);
   ++live_;
   if (rows() > kLinearRows) {
     if (2 * rows() > slots_.size())
@@ -39,8 +41,8 @@ bool PairSet::insert(const Word* r) {
 
 void PairSet::erase(std::size_t i) {
   if (!alive(i)) return;
-  const std::uint64_t key = hashes_[i];
-  hashes_[i] = kErased;
+  const std::uint64_t key = hash_of(i);
+  data_[i * stride()] = kErased;
   --live_;
   if (slots_.empty()) return;
   std::size_t hole = key & mask();
@@ -48,7 +50,7 @@ void PairSet::erase(std::size_t i) {
   // Backward shift: a later entry of the probe run moves into the hole unless its home slot
   // lies cyclically in (hole, j], where a lookup would stop at the hole before reaching it.
   for (std::size_t j = (hole + 1) & mask(); slots_[j] != 0; j = (j + 1) & mask()) {
-    const std::size_t home = hashes_[slots_[j] - 1] & mask();
+    const std::size_t home = hash_of(slots_[j] - 1) & mask();
     const bool stays = hole < j ? (home > hole && home <= j) : (home > hole || home <= j);
     if (stays) continue;
     slots_[hole] = slots_[j];
@@ -71,13 +73,10 @@ std::uint64_t PairSet::hash(const Word* r) const {
   return h == kErased ? 1 : h;
 }
 
-void PairSet::reserve(std::size_t rows) {
-  bits_.reserve(rows * 4 * w_);
-  hashes_.reserve(rows);
-}
+void PairSet::reserve(std::size_t rows) { data_.reserve(rows * stride()); }
 
 void PairSet::place(std::size_t i) {
-  std::size_t h = hashes_[i] & mask();
+  std::size_t h = hash_of(i) & mask();
   while (slots_[h] != 0) h = (h + 1) & mask();
   slots_[h] = static_cast<std::uint32_t>(i + 1);
 }

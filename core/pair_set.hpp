@@ -1,6 +1,7 @@
 // A set of summary pairs (r, e) (core/node_summary.hpp) as rows of 4W words: the bit cube r
-// (words 0..2W-1, core/bits.hpp), then the bit cube e (2W..4W-1). Rows are appended, erased by
-// a flag, and found by content: by a scan while the set holds at most kLinearRows rows (most
+// (words 0..2W-1, core/bits.hpp), then the bit cube e (2W..4W-1). Each row is stored after its
+// hash, all in one buffer (one allocation for a set of a few pairs, and a scan reads a row's
+// hash beside it). Rows are appended, erased by their hash, and found by content: by a scan while the set holds at most kLinearRows rows (most
 // summaries hold a few), then through open addressing with linear probing (an erased row
 // leaves its slot by backward shifting); row indices stay valid until the set is copied into
 // a new one.
@@ -20,29 +21,29 @@ class PairSet {
 
   explicit PairSet(std::size_t w) : w_(w) {}
   std::size_t words() const { return w_; }
-  std::size_t rows() const { return hashes_.size(); }  // live or erased
+  std::size_t rows() const { return data_.size() / stride(); }  // live or erased
   std::size_t live() const { return live_; }
-  bool alive(std::size_t i) const { return hashes_[i] != kErased; }
-  const Word* row(std::size_t i) const { return &bits_[i * 4 * w_]; }
+  bool alive(std::size_t i) const { return hash_of(i) != kErased; }
+  const Word* row(std::size_t i) const { return &data_[i * stride() + 1]; }
 
   std::size_t find(const Word* r) const;  // a live row equal to r, or npos
   bool insert(const Word* r);             // adds r unless an equal live row exists; true when added
   void erase(std::size_t i);  // its slot is freed, so erased rows never lengthen a lookup
   void reserve(std::size_t rows);  // room for that many rows without reallocation
-  std::size_t bytes() const {
-    return (bits_.capacity() + hashes_.capacity()) * sizeof(Word) + slots_.capacity() * 4;
-  }
+  std::size_t bytes() const { return data_.capacity() * sizeof(Word) + slots_.capacity() * 4; }
 
  private:
+  std::size_t stride() const { return 4 * w_ + 1; }
+  std::uint64_t hash_of(std::size_t i) const { return data_[i * stride()]; }
   std::size_t mask() const { return slots_.size() - 1; }
   std::uint64_t hash(const Word* r) const;
+  std::size_t find(const Word* r, std::uint64_t key) const;
   void place(std::size_t i);
   void rehash();
 
   std::size_t w_;
-  std::vector<Word> bits_;
   static constexpr std::uint64_t kErased = 0;  // the hash of an erased row; no row hashes to it
-  std::vector<std::uint64_t> hashes_;          // of each row
+  std::vector<Word> data_;                     // per row: its hash, then its 4W words
   std::vector<std::uint32_t> slots_;  // row index + 1, 0 empty; none while rows() <= kLinearRows
   std::size_t live_ = 0;
 };

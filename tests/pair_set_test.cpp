@@ -1,6 +1,7 @@
 // PairSet: summary pairs as rows found by content, across erasures and growth.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <random>
 #include <set>
 #include <vector>
@@ -9,6 +10,19 @@
 
 namespace cbt {
 namespace {
+
+// The rows' sizes are counted by core/bits.hpp's popcount, inlined without -mpopcnt.
+TEST(Bits, PopcountCountsEverySetBit) {
+  std::mt19937_64 rng(13);
+  std::vector<Word> words = {0, 1, ~Word(0), Word(1) << 63, 0x5555555555555555ULL, 0xaaaaaaaaaaaaaaaaULL};
+  for (int i = 0; i < 1000; ++i) words.push_back(rng() & rng());
+  for (Word x : words) EXPECT_EQ(popcount(x), static_cast<std::size_t>(std::popcount(x))) << x;
+  EXPECT_EQ(count_bits(words.data(), words.size()), [&] {
+    std::size_t n = 0;
+    for (Word x : words) n += static_cast<std::size_t>(std::popcount(x));
+    return n;
+  }());
+}
 
 TEST(PairSet, AnEqualRowIsFoundAndNotAddedTwice) {
   PairSet s(1);
