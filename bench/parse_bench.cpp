@@ -1,7 +1,8 @@
 // cbtreq_parse_bench: bytes -> checked Request (api::parse_request), in bytes per second, beside
 // the floor of its own JSON parser (api/json_events.hpp with a handler that keeps nothing), and
-// for reference nlohmann's SAX lexer with such a handler and nlohmann's DOM. Documents: the paper's example, the load benchmark's 300-node
-// tree (bench/load.sh) and a random tree of about 1 MiB.
+// for reference nlohmann's SAX lexer with such a handler and nlohmann's DOM. Documents: the
+// paper's example, the load benchmark's 300-node tree (bench/load.sh) and a random tree of
+// about 1 MiB.
 //   build/bench/cbtreq_parse_bench [--benchmark_filter=REGEX] [--benchmark_repetitions=N]
 #include <benchmark/benchmark.h>
 

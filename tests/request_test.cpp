@@ -414,7 +414,7 @@ std::string tree_text(const Model& m, NodeId id) {
   return out + ")";
 }
 
-// The SAX reader meets the fields in the order the document gives them; what it builds must
+// The reader meets the fields in the order the document gives them; what it builds must
 // not depend on that order (conditions and actions are numbered as if read section by section).
 TEST(Request, KeyOrderDoesNotChangeTheModel) {
   const std::string ordered = R"({"conditions": ["Light"],
