@@ -206,6 +206,19 @@ std::vector<Case> cases(const Selection& sel) {
                                    : std::vector<std::pair<std::size_t, std::size_t>>{{12, 17}, {13, 16}, {13, 17}, {20, 24}})
     cases.push_back({"overwrites k=" + std::to_string(k) + " m=" + std::to_string(m),
                      [k, m] { return bench::overwritten_writes(k, m); }});
+  // the next cliffs of the kind (bench/generators.hpp): other writers, other overwriters
+  using bench::Overwriter, bench::Writers;
+  const std::pair<const char*, std::pair<Writers, Overwriter>> variants[] = {
+      {"parallels, Mid", {Writers::parallels, Overwriter::action}},
+      {"partial runs, Mid", {Writers::partial_runs, Overwriter::action}},
+      {"actions, sequence", {Writers::actions, Overwriter::sequence}},
+      {"actions, fallback", {Writers::actions, Overwriter::fallback}},
+      {"actions, parallel", {Writers::actions, Overwriter::parallel}},
+      {"partial runs, parallel", {Writers::partial_runs, Overwriter::parallel}}};
+  if (!quick)
+    for (const auto& [name, how] : variants)
+      cases.push_back({std::string("overwrites k=20 m=24 (") + name + ")",
+                       [how] { return bench::overwritten_writes(20, 24, how.first, how.second); }});
   if (sel.semantics == Semantics::execution)
     for (std::size_t n : quick ? std::vector<std::size_t>{100} : std::vector<std::size_t>{10, 100, 1000})
       for (std::size_t c : {16, 64}) {

@@ -1,5 +1,6 @@
 // cbtreq_gen: prints a generated CBT as a request document, for load tests and experiments.
-//   cbtreq_gen random NODES CONDITIONS SEED | chain K | answers K | wide NODES CONDITIONS | deep DEPTH CONDITIONS | overwrites K M
+//   cbtreq_gen random NODES CONDITIONS SEED | chain K | answers K | wide NODES CONDITIONS | deep DEPTH CONDITIONS
+//              | overwrites K M [actions|parallels|partial [action|sequence|fallback|parallel]]
 #include <iostream>
 #include <string>
 
@@ -21,12 +22,21 @@ int main(int argc, char** argv) {
   } else if (family == "wide") {
     m = cbt::bench::wide_tree(arg(2, 1000), arg(3, 64), 1);
   } else if (family == "overwrites") {
-    m = cbt::bench::overwritten_writes(arg(2, 13), arg(3, 17));
+    const std::string writers = argc > 4 ? argv[4] : "actions", over = argc > 5 ? argv[5] : "action";
+    using cbt::bench::Overwriter, cbt::bench::Writers;
+    m = cbt::bench::overwritten_writes(arg(2, 13), arg(3, 17),
+                                       writers == "parallels" ? Writers::parallels
+                                       : writers == "partial" ? Writers::partial_runs
+                                                              : Writers::actions,
+                                       over == "sequence"   ? Overwriter::sequence
+                                       : over == "fallback" ? Overwriter::fallback
+                                       : over == "parallel" ? Overwriter::parallel
+                                                            : Overwriter::action);
   } else if (family == "deep") {
     m = cbt::bench::deep_tree(arg(2, 100), arg(3, 64));
   } else {
     std::cerr << "usage: cbtreq_gen random NODES CONDITIONS SEED | chain K | answers K | wide NODES CONDITIONS | deep "
-                 "DEPTH CONDITIONS | overwrites K M\n";
+                 "DEPTH CONDITIONS | overwrites K M [actions|parallels|partial [action|sequence|fallback|parallel]]\n";
     return 2;
   }
   std::cout << cbt::bench::request_document(m) << "\n";

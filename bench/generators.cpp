@@ -268,27 +268,78 @@ Model deep_tree(std::size_t depth, std::size_t conditions) {
   return m;
 }
 
-Model overwritten_writes(std::size_t k, std::size_t m) {
+namespace {
+
+// The k fallbacks that write g_0..g_k-1 one way or the other, as `writers` says; nodes in
+// preorder, as documents list them.
+void add_writers(Model& out, NodeId root, std::size_t k, Writers writers, CondId first_x, CondId first_h) {
+  auto action = [&](std::string name, std::vector<Lit> post) {
+    out.actions.push_back({std::move(name), {}, std::move(post)});
+    return add(out, leaf_action(static_cast<ActionId>(out.actions.size() - 1)));
+  };
+  auto parent = [&](NodeType type) { return add(out, {type, 0, {}, {}}); };
+  for (std::size_t i = 0; i < k; ++i) {
+    const auto g = static_cast<CondId>(i), x = static_cast<CondId>(first_x + i);
+    const std::string n = std::to_string(i);
+    NodeId f = parent(NodeType::fallback);
+    out.nodes[root].children.push_back(f);
+    if (writers == Writers::parallels) {
+      NodeId both_set = parent(NodeType::parallel);
+      out.nodes[both_set].children = {action("SetG" + n, {{g, true}}), action("SetX" + n, {{x, true}})};
+      NodeId both_clear = parent(NodeType::parallel);
+      out.nodes[both_clear].children = {action("ClearG" + n, {{g, false}}), action("ClearX" + n, {{x, false}})};
+      out.nodes[f].children = {both_set, both_clear};
+    } else if (writers == Writers::partial_runs) {
+      NodeId run = parent(NodeType::sequence);
+      NodeId set = action("SetG" + n, {{g, true}});
+      out.nodes[run].children = {set, add(out, leaf_check({static_cast<CondId>(first_h + i), true}))};
+      out.nodes[f].children = {run, action("ClearG" + n, {{g, false}})};
+    } else {
+      NodeId set = action("SetG" + n, {{g, true}});
+      out.nodes[f].children = {set, action("ClearG" + n, {{g, false}})};
+    }
+  }
+}
+
+// The node that writes g_0..g_k+1 after the writers, as `overwriter` says.
+NodeId add_overwriter(Model& out, std::size_t k, Overwriter overwriter, CondId p) {
+  std::vector<Lit> all;
+  for (std::size_t i = 0; i < k + 2; ++i) all.push_back({static_cast<CondId>(i), true});
+  auto action = [&](std::string name, std::vector<Lit> pre, std::vector<Lit> post) {
+    out.actions.push_back({std::move(name), std::move(pre), std::move(post)});
+    return add(out, leaf_action(static_cast<ActionId>(out.actions.size() - 1)));
+  };
+  if (overwriter == Overwriter::action) return action("Mid", {}, all);
+  const auto half = static_cast<std::ptrdiff_t>(all.size() / 2);
+  NodeId parent = add(out, {overwriter == Overwriter::sequence ? NodeType::sequence
+                            : overwriter == Overwriter::parallel ? NodeType::parallel
+                                                                 : NodeType::fallback,
+                            0, {}, {}});
+  NodeId a = overwriter == Overwriter::fallback ? action("MidIfP", {{p, true}}, all)
+                                                : action("MidA", {}, {all.begin(), all.begin() + half});
+  NodeId b = overwriter == Overwriter::fallback ? action("MidAll", {}, all)
+                                                : action("MidB", {}, {all.begin() + half, all.end()});
+  out.nodes[parent].children = {a, b};
+  return parent;
+}
+
+}  // namespace
+
+Model overwritten_writes(std::size_t k, std::size_t m, Writers writers, Overwriter overwriter) {
   Model out;
   const std::size_t n = k + 5;
   out.conditions = names("g", n);
   for (const std::string& h : names("h", n)) out.conditions.push_back(h);
   auto g = [](std::size_t i) { return static_cast<CondId>(i); };
   auto h = [n](std::size_t i) { return static_cast<CondId>(n + i); };
+  const auto first_x = static_cast<CondId>(out.conditions.size());
+  if (writers == Writers::parallels)
+    for (const std::string& x : names("x", k)) out.conditions.push_back(x);
+  const auto p = static_cast<CondId>(out.conditions.size());
+  if (overwriter == Overwriter::fallback) out.conditions.push_back("p");
   NodeId root = add(out, {NodeType::sequence, 0, {}, {}});
-  for (std::size_t i = 0; i < k; ++i) {
-    out.actions.push_back({"SetG" + std::to_string(i), {}, {{g(i), true}}});
-    out.actions.push_back({"ClearG" + std::to_string(i), {}, {{g(i), false}}});
-    NodeId f = add(out, {NodeType::fallback, 0, {}, {}});
-    out.nodes[root].children.push_back(f);
-    NodeId set = add(out, leaf_action(static_cast<ActionId>(2 * i)));
-    NodeId clear = add(out, leaf_action(static_cast<ActionId>(2 * i + 1)));
-    out.nodes[f].children = {set, clear};
-  }
-  Action mid{"Mid", {}, {}};
-  for (std::size_t i = 0; i < k + 2; ++i) mid.post.push_back({g(i), true});
-  out.actions.push_back(std::move(mid));
-  out.nodes[root].children.push_back(add(out, leaf_action(static_cast<ActionId>(2 * k))));
+  add_writers(out, root, k, writers, first_x, h(0));
+  out.nodes[root].children.push_back(add_overwriter(out, k, overwriter, p));
   for (std::size_t j = 0; j < m; ++j) {
     const std::size_t c = (k + 2 + j) % n;
     NodeId f = add(out, {NodeType::fallback, 0, {}, {}});

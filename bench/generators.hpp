@@ -57,6 +57,13 @@ Model deep_tree(std::size_t depth, std::size_t conditions);
 // k+5, over g_0..g_k+4 and h_0..h_k+4: Mid overwrites every write of the first fallbacks before
 // any read, and R = (g_k+2 | h_k+2) & (g_k+3 | h_k+3) & (g_k+4 | h_k+4) (8 prime cubes) once m >= 3.
 // Liveness that ignored the overwrite kept the 2^k ways the fallbacks can write.
-Model overwritten_writes(std::size_t k, std::size_t m);
+// The variants, the next cliffs of the kind: the writers as fallbacks over parallels
+// (SetG_i & SetX_i | ClearG_i & ClearX_i) or over a partly run sequence (Sequence(SetG_i,
+// check h_i) | ClearG_i), and Mid as a sequence or a parallel of two actions writing half each,
+// or as a fallback of an action needing p and one that needs nothing, both writing all.
+enum class Writers { actions, parallels, partial_runs };
+enum class Overwriter { action, sequence, fallback, parallel };
+Model overwritten_writes(std::size_t k, std::size_t m, Writers writers = Writers::actions,
+                         Overwriter overwriter = Overwriter::action);
 
 }  // namespace cbt::bench

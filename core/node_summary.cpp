@@ -1,7 +1,11 @@
 #include "core/node_summary.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <span>
+
+#include "core/execution_summary.hpp"
+#include "core/tick.hpp"
 
 namespace cbt {
 
@@ -38,25 +42,123 @@ Cube SummaryVariables::cube_of(const Word* r) const {
 
 namespace {
 
+// What every run of a node that ends with a status writes (execution), and whether a run can
+// end with it at all: "cannot" is sure, "can" may be wrong, and a status no run ends with
+// writes everything vacuously.
+struct RunWrites {
+  std::vector<Word> by[2];  // [0]: runs that fail, [1]: runs that succeed
+  bool can[2] = {true, true};
+};
+
+// A chain ticks its parts while they end with `on` (a sequence's success, a fallback's
+// failure): runs ending with `on` ticked every part, and a run ending otherwise stopped at a
+// part j that did, after the parts before j ended with `on`.
+void chain_writes(const std::vector<const RunWrites*>& parts, bool on, RunWrites& out, std::size_t w) {
+  out.by[on].assign(w, 0);
+  out.by[!on].assign(w, ~Word(0));
+  out.can[on] = true;
+  out.can[!on] = false;
+  std::vector<Word> before(w, 0);  // what the parts before j wrote, each ending with `on`
+  for (const RunWrites* p : parts) {
+    if (p->can[!on]) {
+      out.can[!on] = true;
+      for (std::size_t k = 0; k < w; ++k) out.by[!on][k] &= before[k] | p->by[!on][k];
+    }
+    out.can[on] = out.can[on] && p->can[on];
+    for (std::size_t k = 0; k < w; ++k) before[k] |= p->by[on][k];
+  }
+  out.by[on] = before;
+}
+
+// What every run of a node writes whatever its status: the intersection over the statuses
+// it can end with.
+std::vector<Word> either_status(const RunWrites& r, std::size_t w) {
+  std::vector<Word> out(w, ~Word(0));
+  for (const bool s : {false, true})
+    if (r.can[s])
+      for (std::size_t k = 0; k < w; ++k) out[k] &= r.by[s][k];
+  if (!r.can[0] && !r.can[1]) std::fill(out.begin(), out.end(), 0);
+  return out;
+}
+
+// An action's, a condition's or a constant leaf's RunWrites.
+RunWrites leaf_writes(const Model& m, const Node& node, std::size_t w, const SummaryVariables& vars) {
+  RunWrites out;
+  out.by[0].assign(w, 0);
+  out.by[1].assign(w, 0);
+  if (node.type == NodeType::action) {
+    const Action& a = m.actions[node.action];
+    for (Lit l : a.post) set_bit(out.by[1].data(), vars.bit(l.cond));
+    out.can[0] = !a.pre.empty();  // a failing action writes nothing
+  }
+  if (node.type == NodeType::always_success) out.can[0] = false;
+  if (node.type == NodeType::always_failure) out.can[1] = false;
+  return out;
+}
+
+// The status a chain goes on with, when the node is one (a parallel is one when all must
+// succeed and one failure ends it, or one success ends it and all must fail).
+std::optional<bool> chain_goes_on(const Node& node) {
+  if (is_chain(node.type)) return goes_on_success(node.type);
+  if (node.type != NodeType::parallel) return std::nullopt;
+  const std::size_t k = node.children.size();
+  if (success_threshold(node) == k && failure_threshold(node) == 1) return true;
+  if (success_threshold(node) == 1 && failure_threshold(node) == k) return false;
+  return std::nullopt;
+}
+
+// A node's RunWrites from its children's (execution). Nodes whose statuses the rules below do
+// not follow (a parallel with other thresholds, if_then_else) keep what their first child,
+// ticked in every run, writes in either status.
+RunWrites run_writes(const Model& m, const Node& node, const std::vector<RunWrites>& runs, const SummaryVariables& vars) {
+  const std::size_t w = vars.words();
+  if (node.children.empty()) return leaf_writes(m, node, w, vars);
+  RunWrites out;
+  if (const std::optional<bool> on = chain_goes_on(node)) {
+    std::vector<const RunWrites*> p(parts(node), nullptr);
+    for (std::size_t j = 0; j < p.size(); ++j) p[j] = &runs[part(node, j)];
+    chain_writes(p, *on, out, w);
+    return out;
+  }
+  const RunWrites& first = runs[node.children[0]];
+  if (node.type == NodeType::inverter) {
+    out.by[0] = first.by[1];
+    out.by[1] = first.by[0];
+    out.can[0] = first.can[1];
+    out.can[1] = first.can[0];
+    return out;
+  }
+  std::vector<Word> both = either_status(first, w);
+  if (node.type == NodeType::parallel_all)  // every child is ticked
+    for (NodeId c : node.children) {
+      const std::vector<Word> e = either_status(runs[c], w);
+      for (std::size_t k = 0; k < w; ++k) both[k] |= e[k];
+    }
+  out.by[0] = both;
+  out.by[1] = std::move(both);
+  if (node.type == NodeType::force_success) out.can[0] = false;
+  if (node.type == NodeType::force_failure) out.can[1] = false;
+  return out;
+}
+
 // written[id]: the variables every plan (plans) or every run (execution, either status) of node
 // id writes, so that their values before it can never be read after it.
 std::vector<Word> always_written(const Model& m, const SummaryVariables& vars, Semantics semantics) {
   const std::size_t n = m.nodes.size(), w = vars.words();
   std::vector<Word> written(n * w, 0);
+  std::vector<RunWrites> runs(semantics == Semantics::execution ? n : 0);
   for (std::size_t id = n; id-- > 0;) {
     const Node& node = m.nodes[id];
     Word* into = &written[id * w];
-    if (node.type == NodeType::action) {
-      const Action& a = m.actions[node.action];
-      // under execution an action with a pre may fail, and a failing action writes nothing
-      if (semantics == Semantics::plans || a.pre.empty())
-        for (Lit l : a.post) set_bit(into, vars.bit(l.cond));
-    }
-    if (node.children.empty()) continue;
-    if (semantics == Semantics::execution) {  // every run ticks the first child; later ones perhaps not
-      std::copy_n(&written[node.children[0] * w], w, into);
+    if (semantics == Semantics::execution) {
+      runs[id] = run_writes(m, node, runs, vars);
+      const std::vector<Word> either = either_status(runs[id], w);
+      std::copy(either.begin(), either.end(), into);
       continue;
     }
+    if (node.type == NodeType::action)
+      for (Lit l : m.actions[node.action].post) set_bit(into, vars.bit(l.cond));
+    if (node.children.empty()) continue;
     const bool every = node.type == NodeType::fallback;  // a plan runs one child, else all of them
     std::fill_n(into, w, every ? ~Word(0) : 0);
     for (NodeId c : node.children)

@@ -103,9 +103,25 @@ TEST(NodeSummary, AWriteThatMayNotHappenKeepsLiveness) {
 // The overwrite family of bench/ (issue 11's cliff: 7 s and 65,536 pairs at k = 13, m = 16
 // while liveness ignored overwrites): by summaries of a few pairs under both semantics, and R
 // the three (g_c | h_c) terms whatever k is.
+// Also when the writers are fallbacks over parallels or over partly run sequences, and when
+// Mid is a sequence, a fallback or a parallel (under execution, a composite writes for sure
+// what each way a run can take through it writes; before, only its first child counted, and
+// the partly run writers of 20 fallbacks ran out of the 10 s budget).
 TEST(NodeSummary, WritesOverwrittenBeforeAnyReadDoNotSplitTheSummaries) {
-  for (const auto& [k, m] : std::vector<std::pair<std::size_t, std::size_t>>{{3, 5}, {13, 16}, {20, 24}}) {
-    const Model model = bench::overwritten_writes(k, m);
+  using bench::Overwriter, bench::Writers;
+  struct Shape {
+    std::size_t k, m;
+    Writers writers;
+    Overwriter overwriter;
+  };
+  std::vector<Shape> shapes = {{3, 5, Writers::actions, Overwriter::action},
+                               {13, 16, Writers::actions, Overwriter::action},
+                               {20, 24, Writers::actions, Overwriter::action}};
+  for (const Writers wr : {Writers::actions, Writers::parallels, Writers::partial_runs})
+    for (const Overwriter ov : {Overwriter::action, Overwriter::sequence, Overwriter::fallback, Overwriter::parallel})
+      shapes.push_back({20, 24, wr, ov});
+  for (const auto& [k, m, writers, overwriter] : shapes) {
+    const Model model = bench::overwritten_writes(k, m, writers, overwriter);
     std::vector<Cube> expected;
     for (int choice = 0; choice < 8; ++choice) {
       Cube c;
@@ -121,7 +137,8 @@ TEST(NodeSummary, WritesOverwrittenBeforeAnyReadDoNotSplitTheSummaries) {
       Result r = solve(model, o);
       ASSERT_EQ(r.status, Status::solved) << k << " " << m;
       EXPECT_EQ(r.stats.path, Path::summaries);
-      EXPECT_LE(r.stats.summary_pairs, 16u) << "k " << k << " " << to_string(s);
+      EXPECT_LE(r.stats.summary_pairs, 16u) << "k " << k << " " << to_string(s) << " shape "
+                                            << static_cast<int>(writers) << static_cast<int>(overwriter);
       std::vector<Cube> got = r.requirements.dnf;
       std::sort(got.begin(), got.end());
       EXPECT_EQ(got, expected) << "k " << k << " " << to_string(s);
