@@ -214,6 +214,8 @@ std::vector<Case> cases(const Selection& sel) {
       {"actions, sequence", {Writers::actions, Overwriter::sequence}},
       {"actions, fallback", {Writers::actions, Overwriter::fallback}},
       {"actions, parallel", {Writers::actions, Overwriter::parallel}},
+      {"partial runs, sequence", {Writers::partial_runs, Overwriter::sequence}},
+      {"partial runs, fallback", {Writers::partial_runs, Overwriter::fallback}},
       {"partial runs, parallel", {Writers::partial_runs, Overwriter::parallel}}};
   if (!quick)
     for (const auto& [name, how] : variants)
