@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <span>
 
 #include "core/tick.hpp"
 
@@ -67,7 +68,7 @@ Outcomes leaf_outcomes(const Model& m, const Node& node, const SummaryVariables&
                        Ends needed, PairAlgebra& algebra) {
   const std::size_t w = vars.words();
   const bool action = node.type == NodeType::action;
-  const std::vector<Lit> pre = action ? m.actions[node.action].pre : std::vector<Lit>{node.lit};
+  const std::span<const Lit> pre = action ? std::span<const Lit>(m.actions[node.action].pre) : std::span<const Lit>(&node.lit, 1);
   Outcomes out(w);
   std::vector<Word> row(4 * w, 0);
   if (needed[1] && vars.set(row.data(), 0, pre) &&
@@ -78,7 +79,8 @@ Outcomes leaf_outcomes(const Model& m, const Node& node, const SummaryVariables&
   for (Lit l : pre) {
     if (!needed[0]) break;
     std::fill(row.begin(), row.end(), 0);
-    vars.set(row.data(), 0, {l.negated()});
+    const Lit fails = l.negated();
+    vars.set(row.data(), 0, std::span<const Lit>(&fails, 1));
     out.failure.insert(row.data());
   }
   return out;

@@ -23,7 +23,7 @@ SummaryVariables::SummaryVariables(const Model& m) {
   w_ = std::max<std::size_t>(1, words_for(cond_.size()));
 }
 
-bool SummaryVariables::set(Word* row, std::size_t at, const std::vector<Lit>& lits) const {
+bool SummaryVariables::set(Word* row, std::size_t at, std::span<const Lit> lits) const {
   for (Lit l : lits) {
     const std::uint32_t b = bit_.at(l.cond);
     const Word m = Word(1) << (b % 64);
@@ -44,118 +44,116 @@ namespace {
 
 // What every run of a node that ends with a status writes (execution), and whether a run can
 // end with it at all: "cannot" is sure, "can" may be wrong, and a status no run ends with
-// writes everything vacuously.
-struct RunWrites {
-  std::vector<Word> by[2];  // [0]: runs that fail, [1]: runs that succeed
-  bool can[2] = {true, true};
+// writes everything vacuously. Filled bottom-up, in flat arrays (one pass over 10,000 nodes).
+class RunWrites {
+ public:
+  RunWrites(const Model& m, const SummaryVariables& vars)
+      : m_(m), vars_(vars), w_(vars.words()), by_{std::vector<Word>(m.nodes.size() * w_, 0), std::vector<Word>(m.nodes.size() * w_, 0)},
+        can_{std::vector<char>(m.nodes.size(), 1), std::vector<char>(m.nodes.size(), 1)}, before_(w_) {}
+
+  // Node id's, from its children's.
+  void fill(NodeId id) {
+    const Node& node = m_.nodes[id];
+    if (node.children.empty()) return leaf(id, node);
+    if (const std::optional<bool> on = chain_goes_on(node)) return chain(id, node, *on);
+    const NodeId first = node.children[0];
+    if (node.type == NodeType::inverter) {
+      for (const bool s : {false, true}) {
+        std::copy_n(by(first, !s), w_, by(id, s));
+        can_[s][id] = can_[!s][first];
+      }
+      return;
+    }
+    // the first child is ticked in every run; parallel_all ticks every child
+    either(first, by(id, true));
+    if (node.type == NodeType::parallel_all)
+      for (NodeId c : node.children) {
+        either(c, before_.data());
+        for (std::size_t k = 0; k < w_; ++k) by(id, true)[k] |= before_[k];
+      }
+    std::copy_n(by(id, true), w_, by(id, false));
+    if (node.type == NodeType::force_success) can_[0][id] = 0;
+    if (node.type == NodeType::force_failure) can_[1][id] = 0;
+  }
+
+  // What every run of node id writes whatever its status: the intersection over the statuses
+  // it can end with.
+  void either(NodeId id, Word* out) const {
+    std::fill_n(out, w_, ~Word(0));
+    for (const bool s : {false, true})
+      if (can_[s][id])
+        for (std::size_t k = 0; k < w_; ++k) out[k] &= by(id, s)[k];
+  }
+
+ private:
+  Word* by(NodeId id, bool s) { return &by_[s][id * w_]; }
+  const Word* by(NodeId id, bool s) const { return &by_[s][id * w_]; }
+
+  void leaf(NodeId id, const Node& node) {
+    if (node.type == NodeType::action) {
+      const Action& a = m_.actions[node.action];
+      for (Lit l : a.post) set_bit(by(id, true), vars_.bit(l.cond));
+      can_[0][id] = !a.pre.empty();  // a failing action writes nothing
+    }
+    if (node.type == NodeType::always_success) can_[0][id] = 0;
+    if (node.type == NodeType::always_failure) can_[1][id] = 0;
+  }
+
+  // The status a chain goes on with, when the node is one (a parallel is one when all must
+  // succeed and one failure ends it, or one success ends it and all must fail).
+  static std::optional<bool> chain_goes_on(const Node& node) {
+    if (is_chain(node.type)) return goes_on_success(node.type);
+    if (node.type != NodeType::parallel) return std::nullopt;
+    const std::size_t k = node.children.size();
+    if (success_threshold(node) == k && failure_threshold(node) == 1) return true;
+    if (success_threshold(node) == 1 && failure_threshold(node) == k) return false;
+    return std::nullopt;
+  }
+
+  // A chain ticks its parts while they end with `on` (a sequence's success, a fallback's
+  // failure): runs ending with `on` ticked every part, and a run ending otherwise stopped at a
+  // part j that did, after the parts before j ended with `on`.
+  void chain(NodeId id, const Node& node, bool on) {
+    std::fill(before_.begin(), before_.end(), 0);  // what the parts before j wrote, ending with `on`
+    Word* stopped = by(id, !on);
+    std::fill_n(stopped, w_, ~Word(0));
+    can_[!on][id] = 0;
+    for (std::size_t j = 0; j < parts(node); ++j) {
+      const NodeId p = part(node, j);
+      if (can_[!on][p]) {
+        can_[!on][id] = 1;
+        for (std::size_t k = 0; k < w_; ++k) stopped[k] &= before_[k] | by(p, !on)[k];
+      }
+      can_[on][id] = can_[on][id] && can_[on][p];
+      for (std::size_t k = 0; k < w_; ++k) before_[k] |= by(p, on)[k];
+    }
+    std::copy(before_.begin(), before_.end(), by(id, on));
+  }
+
+  const Model& m_;
+  const SummaryVariables& vars_;
+  const std::size_t w_;
+  std::vector<Word> by_[2];  // [0]: runs that fail, [1]: runs that succeed; w words a node
+  std::vector<char> can_[2];
+  std::vector<Word> before_;
 };
-
-// A chain ticks its parts while they end with `on` (a sequence's success, a fallback's
-// failure): runs ending with `on` ticked every part, and a run ending otherwise stopped at a
-// part j that did, after the parts before j ended with `on`.
-void chain_writes(const std::vector<const RunWrites*>& parts, bool on, RunWrites& out, std::size_t w) {
-  out.by[on].assign(w, 0);
-  out.by[!on].assign(w, ~Word(0));
-  out.can[on] = true;
-  out.can[!on] = false;
-  std::vector<Word> before(w, 0);  // what the parts before j wrote, each ending with `on`
-  for (const RunWrites* p : parts) {
-    if (p->can[!on]) {
-      out.can[!on] = true;
-      for (std::size_t k = 0; k < w; ++k) out.by[!on][k] &= before[k] | p->by[!on][k];
-    }
-    out.can[on] = out.can[on] && p->can[on];
-    for (std::size_t k = 0; k < w; ++k) before[k] |= p->by[on][k];
-  }
-  out.by[on] = before;
-}
-
-// What every run of a node writes whatever its status: the intersection over the statuses
-// it can end with.
-std::vector<Word> either_status(const RunWrites& r, std::size_t w) {
-  std::vector<Word> out(w, ~Word(0));
-  for (const bool s : {false, true})
-    if (r.can[s])
-      for (std::size_t k = 0; k < w; ++k) out[k] &= r.by[s][k];
-  if (!r.can[0] && !r.can[1]) std::fill(out.begin(), out.end(), 0);
-  return out;
-}
-
-// An action's, a condition's or a constant leaf's RunWrites.
-RunWrites leaf_writes(const Model& m, const Node& node, std::size_t w, const SummaryVariables& vars) {
-  RunWrites out;
-  out.by[0].assign(w, 0);
-  out.by[1].assign(w, 0);
-  if (node.type == NodeType::action) {
-    const Action& a = m.actions[node.action];
-    for (Lit l : a.post) set_bit(out.by[1].data(), vars.bit(l.cond));
-    out.can[0] = !a.pre.empty();  // a failing action writes nothing
-  }
-  if (node.type == NodeType::always_success) out.can[0] = false;
-  if (node.type == NodeType::always_failure) out.can[1] = false;
-  return out;
-}
-
-// The status a chain goes on with, when the node is one (a parallel is one when all must
-// succeed and one failure ends it, or one success ends it and all must fail).
-std::optional<bool> chain_goes_on(const Node& node) {
-  if (is_chain(node.type)) return goes_on_success(node.type);
-  if (node.type != NodeType::parallel) return std::nullopt;
-  const std::size_t k = node.children.size();
-  if (success_threshold(node) == k && failure_threshold(node) == 1) return true;
-  if (success_threshold(node) == 1 && failure_threshold(node) == k) return false;
-  return std::nullopt;
-}
-
-// A node's RunWrites from its children's (execution). Nodes whose statuses the rules below do
-// not follow (a parallel with other thresholds, if_then_else) keep what their first child,
-// ticked in every run, writes in either status.
-RunWrites run_writes(const Model& m, const Node& node, const std::vector<RunWrites>& runs, const SummaryVariables& vars) {
-  const std::size_t w = vars.words();
-  if (node.children.empty()) return leaf_writes(m, node, w, vars);
-  RunWrites out;
-  if (const std::optional<bool> on = chain_goes_on(node)) {
-    std::vector<const RunWrites*> p(parts(node), nullptr);
-    for (std::size_t j = 0; j < p.size(); ++j) p[j] = &runs[part(node, j)];
-    chain_writes(p, *on, out, w);
-    return out;
-  }
-  const RunWrites& first = runs[node.children[0]];
-  if (node.type == NodeType::inverter) {
-    out.by[0] = first.by[1];
-    out.by[1] = first.by[0];
-    out.can[0] = first.can[1];
-    out.can[1] = first.can[0];
-    return out;
-  }
-  std::vector<Word> both = either_status(first, w);
-  if (node.type == NodeType::parallel_all)  // every child is ticked
-    for (NodeId c : node.children) {
-      const std::vector<Word> e = either_status(runs[c], w);
-      for (std::size_t k = 0; k < w; ++k) both[k] |= e[k];
-    }
-  out.by[0] = both;
-  out.by[1] = std::move(both);
-  if (node.type == NodeType::force_success) out.can[0] = false;
-  if (node.type == NodeType::force_failure) out.can[1] = false;
-  return out;
-}
 
 // written[id]: the variables every plan (plans) or every run (execution, either status) of node
 // id writes, so that their values before it can never be read after it.
 std::vector<Word> always_written(const Model& m, const SummaryVariables& vars, Semantics semantics) {
   const std::size_t n = m.nodes.size(), w = vars.words();
   std::vector<Word> written(n * w, 0);
-  std::vector<RunWrites> runs(semantics == Semantics::execution ? n : 0);
+  if (semantics == Semantics::execution) {
+    RunWrites runs(m, vars);
+    for (std::size_t id = n; id-- > 0;) {
+      runs.fill(static_cast<NodeId>(id));
+      runs.either(static_cast<NodeId>(id), &written[id * w]);
+    }
+    return written;
+  }
   for (std::size_t id = n; id-- > 0;) {
     const Node& node = m.nodes[id];
     Word* into = &written[id * w];
-    if (semantics == Semantics::execution) {
-      runs[id] = run_writes(m, node, runs, vars);
-      const std::vector<Word> either = either_status(runs[id], w);
-      std::copy(either.begin(), either.end(), into);
-      continue;
-    }
     if (node.type == NodeType::action)
       for (Lit l : m.actions[node.action].post) set_bit(into, vars.bit(l.cond));
     if (node.children.empty()) continue;
@@ -249,7 +247,7 @@ PairSet leaf_summary(const Model& m, NodeId id, const SummaryVariables& vars, co
   for (NodeId leaf : leaves) {
     const Node& l = m.nodes[leaf];
     if (l.type == NodeType::condition)
-      runs = runs && vars.set(row.data(), 0, {l.lit});
+      runs = runs && vars.set(row.data(), 0, std::span<const Lit>(&l.lit, 1));
     else
       runs = runs && vars.set(row.data(), 0, m.actions[l.action].pre) &&
              vars.set(row.data(), 2 * w, m.actions[l.action].post);

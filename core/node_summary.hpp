@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <optional>
+#include <span>
 #include <unordered_map>
 #include <vector>
 
@@ -38,7 +39,7 @@ class SummaryVariables {
   explicit SummaryVariables(const Model& m);
   std::size_t words() const { return w_; }  // W, at least 1
   // Sets the literals into the cube at `row` + `at` (0: r, 2W: e); false when they clash.
-  bool set(Word* row, std::size_t at, const std::vector<Lit>& lits) const;
+  bool set(Word* row, std::size_t at, std::span<const Lit> lits) const;
   std::size_t bit(CondId c) const { return bit_.at(c); }
   Cube cube_of(const Word* r) const;  // the cube of the bit cube r, sorted
 
