@@ -83,6 +83,7 @@ add_library(cbtcore STATIC
   core/formula.cpp
   core/deadline.cpp
   core/pair_set.cpp
+  core/word_buffer.cpp
   core/pair_algebra.cpp
   core/node_summary.cpp
   core/walk.cpp

@@ -173,7 +173,7 @@ bool move_groups(std::vector<PairSet>& groups, const Outcomes& child, const Word
     if (!r) return false;
     group = std::move(*r);
   }
-  groups = std::move(next);
+  groups.swap(next);
   return true;
 }
 

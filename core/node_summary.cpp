@@ -9,9 +9,12 @@
 
 namespace cbt {
 
-SummaryVariables::SummaryVariables(const Model& m) {
+SummaryVariables::SummaryVariables(const Model& m) : bit_(m.conditions.size(), kNone) {
   auto add = [&](Lit l) {
-    if (bit_.try_emplace(l.cond, static_cast<std::uint32_t>(cond_.size())).second) cond_.push_back(l.cond);
+    if (l.cond >= bit_.size()) bit_.resize(l.cond + 1, kNone);
+    if (bit_[l.cond] != kNone) return;
+    bit_[l.cond] = static_cast<std::uint32_t>(cond_.size());
+    cond_.push_back(l.cond);
   };
   for (const Node& n : m.nodes) {
     if (n.type == NodeType::condition) add(n.lit);
@@ -25,7 +28,7 @@ SummaryVariables::SummaryVariables(const Model& m) {
 
 bool SummaryVariables::set(Word* row, std::size_t at, std::span<const Lit> lits) const {
   for (Lit l : lits) {
-    const std::uint32_t b = bit_.at(l.cond);
+    const std::uint32_t b = bit_[l.cond];
     const Word m = Word(1) << (b % 64);
     row[at + (l.positive ? 0 : w_) + b / 64] |= m;
     if (row[at + b / 64] & row[at + w_ + b / 64] & m) return false;

@@ -22,7 +22,6 @@
 #include <algorithm>
 #include <optional>
 #include <span>
-#include <unordered_map>
 #include <vector>
 
 #include "core/bits.hpp"
@@ -40,12 +39,15 @@ class SummaryVariables {
   std::size_t words() const { return w_; }  // W, at least 1
   // Sets the literals into the cube at `row` + `at` (0: r, 2W: e); false when they clash.
   bool set(Word* row, std::size_t at, std::span<const Lit> lits) const;
-  std::size_t bit(CondId c) const { return bit_.at(c); }
+  std::size_t bit(CondId c) const { return bit_[c]; }  // c must be one the tree or the goal mentions
   Cube cube_of(const Word* r) const;  // the cube of the bit cube r, sorted
 
  private:
-  std::unordered_map<CondId, std::uint32_t> bit_;  // condition -> bit
-  std::vector<CondId> cond_;                       // bit -> condition
+  static constexpr std::uint32_t kNone = ~std::uint32_t(0);
+  // condition -> bit, kNone when not mentioned: read per literal, where a hash lookup cost as
+  // much as the pair it went into
+  std::vector<std::uint32_t> bit_;
+  std::vector<CondId> cond_;  // bit -> condition
   std::size_t w_ = 1;
 };
 

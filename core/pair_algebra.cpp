@@ -17,6 +17,7 @@ void PairAlgebra::normalize(Word* row, const Word* live) const {
 // run when r2 reads the negation of what e1 wrote, or contradicts r1 where e1 wrote nothing.
 std::optional<PairSet> PairAlgebra::compose(const PairSet& a, const PairSet& b, const Word* live) {
   PairSet out(w_);
+  if (a.live() == 0 || b.live() == 0) return out;  // a failure set no run needs, say
   std::vector<Word>& row = row_;
   row.resize(4 * w_);
   const std::size_t w = w_;
@@ -86,9 +87,11 @@ bool PairAlgebra::too_big(const PairSet& s) const {
 }
 
 std::optional<PairSet> PairAlgebra::reduced(PairSet s) {
-  drop_subsumed(s);
-  merge(s);
-  drop_subsumed(s);
+  if (s.live() > 1) {  // most sets hold one pair or none, which neither merges nor subsumes
+    drop_subsumed(s);
+    merge(s);
+    drop_subsumed(s);
+  }
   stats_.summary_pairs = std::max<std::uint64_t>(stats_.summary_pairs, s.live());
   if (s.live() > limit_) return std::nullopt;
   if (s.live() == s.rows()) return s;  // nothing erased: nothing to compact

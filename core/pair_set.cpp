@@ -24,11 +24,8 @@ std::size_t PairSet::find(const Word* r, std::uint64_t key) const {
 bool PairSet::insert(const Word* r) {
   const std::uint64_t key = hash(r);
   if (find(r, key) != npos) return false;
-  // Most summaries hold a few pairs: growing one row at a time from nothing was a third of
-  // the summaries' time in malloc.
-  if (rows() == 0) reserve(4);
   data_.push_back(key);
-  data_.insert(data_.end(), r, r + 4 * w_);
+  data_.append(r, 4 * w_);
   ++live_;
   if (rows() > kLinearRows) {
     if (2 * rows() > slots_.size())

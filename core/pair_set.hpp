@@ -1,16 +1,17 @@
 // A set of summary pairs (r, e) (core/node_summary.hpp) as rows of 4W words: the bit cube r
 // (words 0..2W-1, core/bits.hpp), then the bit cube e (2W..4W-1). Each row is stored after its
-// hash, all in one buffer (one allocation for a set of a few pairs, and a scan reads a row's
-// hash beside it). Rows are appended, erased by their hash, and found by content: by a scan while the set holds at most kLinearRows rows (most
-// summaries hold a few), then through open addressing with linear probing (an erased row
-// leaves its slot by backward shifting); row indices stay valid until the set is copied into
-// a new one.
+// hash, all in one buffer (none on the heap for a pair or two, and a scan reads a row's hash
+// beside it). Rows are appended, erased by their hash, and found by content: by a scan while
+// the set holds at most kLinearRows rows (most summaries hold a few), then through open
+// addressing with linear probing (an erased row leaves its slot by backward shifting); row
+// indices stay valid until the set is copied into a new one.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
 #include "core/bits.hpp"
+#include "core/word_buffer.hpp"
 
 namespace cbt {
 
@@ -24,7 +25,7 @@ class PairSet {
   std::size_t rows() const { return data_.size() / stride(); }  // live or erased
   std::size_t live() const { return live_; }
   bool alive(std::size_t i) const { return hash_of(i) != kErased; }
-  const Word* row(std::size_t i) const { return &data_[i * stride() + 1]; }
+  const Word* row(std::size_t i) const { return data_.data() + i * stride() + 1; }
 
   std::size_t find(const Word* r) const;  // a live row equal to r, or npos
   bool insert(const Word* r);             // adds r unless an equal live row exists; true when added
@@ -43,7 +44,7 @@ class PairSet {
 
   std::size_t w_;
   static constexpr std::uint64_t kErased = 0;  // the hash of an erased row; no row hashes to it
-  std::vector<Word> data_;                     // per row: its hash, then its 4W words
+  WordBuffer data_;                            // per row: its hash, then its 4W words
   std::vector<std::uint32_t> slots_;  // row index + 1, 0 empty; none while rows() <= kLinearRows
   std::size_t live_ = 0;
 };
