@@ -110,10 +110,11 @@ void PairAlgebra::merge(PairSet& s) {
   work.resize(s.rows());
   std::iota(work.begin(), work.end(), std::size_t(0));
   partner_.resize(4 * w_);
-  // a partner has as many literals in r: a row alone with its count has none
-  same_size_.assign(64 * 2 * w_ + 1, 0);
+  // a partner's r has the same variables, one of them negated: a row whose variables no other
+  // live row has has none (most rows of a large set, where each has up to two lookups a literal)
+  same_vars_.assign(std::bit_ceil(4 * s.rows()), Tally{});
   for (std::size_t i = 0; i < s.rows(); ++i)
-    if (s.alive(i)) ++same_size_[count_bits(s.row(i), 2 * w_)];
+    if (s.alive(i)) ++tally(s.row(i)).rows;
   while (!work.empty()) {
     const std::size_t i = work.back();
     work.pop_back();
@@ -127,8 +128,8 @@ void PairAlgebra::merge(PairSet& s) {
 // (npos when none merged, or when the merged pair was there already).
 std::size_t PairAlgebra::merge_once(PairSet& s, std::size_t i) {
   const Word* x = s.row(i);
-  const std::size_t size = count_bits(x, 2 * w_);
-  if (same_size_[size] < 2) return PairSet::npos;
+  Tally& same = tally(x);
+  if (same.rows < 2) return PairSet::npos;
   for (std::size_t k = 0; k < 2 * w_; ++k)
     for (Word bits = x[k]; bits; bits &= bits - 1) {
       tick(12 * w_);  // a copy and up to two lookups of a row
@@ -143,12 +144,30 @@ std::size_t PairAlgebra::merge_once(PairSet& s, std::size_t i) {
       merged[w_ + k % w_] &= ~v;
       s.erase(i);
       s.erase(j);
-      same_size_[size] -= 2;
+      same.rows -= 2;
       if (!s.insert(merged.data())) return PairSet::npos;
-      ++same_size_[size - 1];
+      ++tally(merged.data()).rows;
       return s.rows() - 1;
     }
   return PairSet::npos;
+}
+
+// The live rows counted under the variables of r's cube (a hash of them: rows that share one
+// by chance are only looked at for nothing). The table holds at most twice as many keys as the
+// set had rows when merge began: each merge adds one.
+PairAlgebra::Tally& PairAlgebra::tally(const Word* r) {
+  Word key = 0x9e3779b97f4a7c15ULL;
+  for (std::size_t k = 0; k < w_; ++k) key = (key ^ (r[k] | r[w_ + k])) * 0xbf58476d1ce4e5b9ULL;
+  key = (key ^ (key >> 31)) | 1;  // never 0, the empty slot's key
+  const std::size_t mask = same_vars_.size() - 1;
+  for (std::size_t h = key & mask;; h = (h + 1) & mask) {
+    Tally& t = same_vars_[h];
+    if (t.key == key) return t;
+    if (t.key == 0) {
+      t.key = key;
+      return t;
+    }
+  }
 }
 
 // The row that (x's r with v, bit v of word k of r, negated; an effect as the header allows)

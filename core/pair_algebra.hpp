@@ -76,7 +76,12 @@ class PairAlgebra {
   std::vector<Word> partner_;              // merge's scratch row
   std::vector<Word> row_;                  // compose's and merge_once's row being built
   std::vector<std::size_t> work_rows_, order_, group_;  // merge's and drop_subsumed's scratch lists
-  std::vector<std::uint32_t> same_size_;   // merge: live rows by the number of literals of r
+  struct Tally {
+    Word key = 0;
+    std::size_t rows = 0;
+  };
+  Tally& tally(const Word* r);
+  std::vector<Tally> same_vars_;  // merge: live rows by the variables of r (open addressing)
   std::vector<int> sizes_;                 // drop_subsumed: literals of each row's r
   // drop_subsumed's index, kept between calls: literal -> uses in a group, pairs filed under it.
   std::vector<std::uint32_t> frequency_;
