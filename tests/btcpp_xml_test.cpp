@@ -252,7 +252,7 @@ TEST(BtcppXml, HostileXmlGetsABoundedClientError) {
   auto quick = [](const std::string& xml, int status, const std::string& says) {
     const auto start = std::chrono::steady_clock::now();
     const api::Parsed p = parse_xml(xml);
-    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
+    EXPECT_LT(std::chrono::steady_clock::now() - start, test::kSlowdown * std::chrono::seconds(20)) << says;
     ASSERT_FALSE(p.request);
     EXPECT_EQ(p.problem.status, status) << api::to_body(p.problem);
     EXPECT_NE(api::to_body(p.problem).find(says), std::string::npos) << api::to_body(p.problem);

@@ -217,6 +217,7 @@ TEST(StandaloneCheck, TooManyRunsAreDecidedThroughR) {
   Options options;
   options.semantics = Semantics::execution;
   options.max_witnesses = 7;
+  options.timeout_ms = 10'000 * test::kSlowdown;  // 62 ms in a release build, 9 s under ThreadSanitizer
   Workspace workspace;
   const StandaloneCheck c = check_state_alone(m, {}, options, workspace);
   ASSERT_EQ(c.status, Status::solved) << c.message;

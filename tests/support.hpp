@@ -19,6 +19,17 @@
 
 namespace cbt::test {
 
+// How many times slower than a release build this build may run (measured: ThreadSanitizer
+// parses the hostile XML documents 50 times slower). A bound on wall time that only guards
+// against a hang or a quadratic pass is scaled by it; the release build keeps it tight.
+#if defined(__SANITIZE_THREAD__)
+inline constexpr int kSlowdown = 50;
+#elif defined(__SANITIZE_ADDRESS__)
+inline constexpr int kSlowdown = 10;
+#else
+inline constexpr int kSlowdown = 1;
+#endif
+
 inline api::Request parse_ok(const std::string& json) {
   api::Parsed p = api::parse_request(json, api::Limits{});
   if (!p.request) {
