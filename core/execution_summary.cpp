@@ -70,18 +70,17 @@ Outcomes leaf_outcomes(const Model& m, const Node& node, const SummaryVariables&
   const bool action = node.type == NodeType::action;
   const std::span<const Lit> pre = action ? std::span<const Lit>(m.actions[node.action].pre) : std::span<const Lit>(&node.lit, 1);
   Outcomes out(w);
-  std::vector<Word> row(4 * w, 0);
-  if (needed[1] && vars.set(row.data(), 0, pre) &&
-      (!action || vars.set(row.data(), 2 * w, m.actions[node.action].post))) {
-    algebra.normalize(row.data(), live);
-    out.success.insert(row.data());
+  Word* row = algebra.blank_row();
+  if (needed[1] && vars.set(row, 0, pre) && (!action || vars.set(row, 2 * w, m.actions[node.action].post))) {
+    algebra.normalize(row, live);
+    out.success.insert(row);
   }
   for (Lit l : pre) {
     if (!needed[0]) break;
-    std::fill(row.begin(), row.end(), 0);
+    row = algebra.blank_row();
     const Lit fails = l.negated();
-    vars.set(row.data(), 0, std::span<const Lit>(&fails, 1));
-    out.failure.insert(row.data());
+    vars.set(row, 0, std::span<const Lit>(&fails, 1));
+    out.failure.insert(row);
   }
   return out;
 }

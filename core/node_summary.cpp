@@ -245,20 +245,19 @@ PairSet leaf_summary(const Model& m, NodeId id, const SummaryVariables& vars, co
   const Node& node = m.nodes[id];
   const bool parallel = node.type == NodeType::parallel;
   const std::span<const NodeId> leaves = parallel ? std::span<const NodeId>(node.children) : std::span<const NodeId>(&id, 1);
-  std::vector<Word> row(4 * w, 0);
+  Word* row = algebra.blank_row();
   bool runs = true;
   for (NodeId leaf : leaves) {
     const Node& l = m.nodes[leaf];
     if (l.type == NodeType::condition)
-      runs = runs && vars.set(row.data(), 0, std::span<const Lit>(&l.lit, 1));
+      runs = runs && vars.set(row, 0, std::span<const Lit>(&l.lit, 1));
     else
-      runs = runs && vars.set(row.data(), 0, m.actions[l.action].pre) &&
-             vars.set(row.data(), 2 * w, m.actions[l.action].post);
+      runs = runs && vars.set(row, 0, m.actions[l.action].pre) && vars.set(row, 2 * w, m.actions[l.action].post);
   }
   PairSet out(w);
   if (runs) {
-    algebra.normalize(row.data(), live);
-    out.insert(row.data());
+    algebra.normalize(row, live);
+    out.insert(row);
   }
   return out;
 }

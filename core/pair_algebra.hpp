@@ -43,6 +43,11 @@ class PairAlgebra {
   std::optional<PairSet> reduced(PairSet s);
   // Whether a set being built is past the raw limit (or kMaxSummaryBytes).
   bool too_big(const PairSet& s) const;
+  // A row of 4W zero words to build a pair in, valid until the next call (a leaf's pairs).
+  Word* blank_row() {
+    blank_.assign(4 * w_, 0);
+    return blank_.data();
+  }
   // Counts `words` of work; every kCheckWords of them, throws TimeoutError past the deadline.
   void tick(std::size_t words);
   void check_deadline() const { deadline_.throw_if_expired(); }
@@ -75,6 +80,7 @@ class PairAlgebra {
   std::size_t work_ = 0, next_check_ = 0;  // words touched, and when to look at the clock next
   std::vector<Word> partner_;              // merge's scratch row
   std::vector<Word> row_;                  // compose's and merge_once's row being built
+  std::vector<Word> blank_;                // blank_row()'s
   std::vector<std::size_t> work_rows_, order_, group_;  // merge's and drop_subsumed's scratch lists
   struct Tally {
     Word key = 0;
