@@ -35,8 +35,8 @@ class WordBuffer {
 
   std::size_t size() const { return size_; }
   std::size_t capacity() const { return capacity_; }
-  Word* data() { return heap_ ? heap_ : inline_; }
-  const Word* data() const { return heap_ ? heap_ : inline_; }
+  Word* data() { return data_; }
+  const Word* data() const { return data_; }
   Word& operator[](std::size_t i) { return data()[i]; }
   Word operator[](std::size_t i) const { return data()[i]; }
 
@@ -58,15 +58,17 @@ class WordBuffer {
   void release() {
     if (heap_) free_heap(heap_);
     heap_ = nullptr;
+    data_ = inline_;
     capacity_ = kInline;
   }
   // Moves other's words here (this holds none on the heap) and leaves other empty.
   void take(WordBuffer& other) {
     size_ = other.size_;
     if (other.heap_) {
-      heap_ = other.heap_;
+      heap_ = data_ = other.heap_;
       capacity_ = other.capacity_;
       other.heap_ = nullptr;
+      other.data_ = other.inline_;
       other.capacity_ = kInline;
     } else {
       std::copy_n(other.inline_, other.size_, inline_);
@@ -76,6 +78,7 @@ class WordBuffer {
 
   Word inline_[kInline];
   Word* heap_ = nullptr;  // owned: new Word[capacity_] once the words outgrow inline_
+  Word* data_ = inline_;  // heap_ or inline_: where a row is read costs one load, not a branch
   std::size_t size_ = 0, capacity_ = kInline;
 };
 
