@@ -89,8 +89,7 @@ bool PairAlgebra::too_big(const PairSet& s) const {
 std::optional<PairSet> PairAlgebra::reduced(PairSet s) {
   if (s.live() > 1) {  // most sets hold one pair or none, which neither merges nor subsumes
     drop_subsumed(s);
-    merge(s);
-    drop_subsumed(s);
+    if (merge(s)) drop_subsumed(s);  // a merged pair may subsume others; unmerged, none is left
   }
   stats_.summary_pairs = std::max<std::uint64_t>(stats_.summary_pairs, s.live());
   if (s.live() > limit_) return std::nullopt;
@@ -104,8 +103,10 @@ std::optional<PairSet> PairAlgebra::reduced(PairSet s) {
   return out;
 }
 
-// Until no pair merges: a merged pair is tried again, the two it replaced are erased.
-void PairAlgebra::merge(PairSet& s) {
+// Until no pair merges: a merged pair is tried again, the two it replaced are erased. Whether
+// any pair merged.
+bool PairAlgebra::merge(PairSet& s) {
+  const std::size_t live = s.live();
   std::vector<std::size_t>& work = work_rows_;
   work.resize(s.rows());
   std::iota(work.begin(), work.end(), std::size_t(0));
@@ -122,6 +123,7 @@ void PairAlgebra::merge(PairSet& s) {
     const std::size_t merged = merge_once(s, i);
     if (merged != PairSet::npos) work.push_back(merged);
   }
+  return s.live() < live;
 }
 
 // Merges row i with the first partner found over a literal of its r; returns the row added

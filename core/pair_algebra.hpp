@@ -54,7 +54,7 @@ class PairAlgebra {
   const Deadline& deadline() const { return deadline_; }
 
  private:
-  void merge(PairSet& s);
+  bool merge(PairSet& s);
   std::size_t merge_once(PairSet& s, std::size_t i);  // the merged row, or npos
   std::size_t partner(const PairSet& s, const Word* x, std::size_t k, Word v);
   void drop_subsumed(PairSet& s);
