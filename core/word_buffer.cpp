@@ -6,7 +6,7 @@ void WordBuffer::grow_to(std::size_t words) {
   Word* bigger = new Word[words];
   std::copy_n(data(), size_, bigger);
   release();
-  heap_ = data_ = bigger;
+  data_ = bigger;
   capacity_ = words;
 }
 

@@ -55,19 +55,18 @@ class WordBuffer {
   // inline words for the pointer freed (a false -Wfree-nonheap-object).
   void grow_to(std::size_t words);
   static void free_heap(Word* heap);
+  bool on_heap() const { return data_ != inline_; }
   void release() {
-    if (heap_) free_heap(heap_);
-    heap_ = nullptr;
+    if (on_heap()) free_heap(data_);
     data_ = inline_;
     capacity_ = kInline;
   }
   // Moves other's words here (this holds none on the heap) and leaves other empty.
   void take(WordBuffer& other) {
     size_ = other.size_;
-    if (other.heap_) {
-      heap_ = data_ = other.heap_;
+    if (other.on_heap()) {
+      data_ = other.data_;
       capacity_ = other.capacity_;
-      other.heap_ = nullptr;
       other.data_ = other.inline_;
       other.capacity_ = kInline;
     } else {
@@ -77,8 +76,9 @@ class WordBuffer {
   }
 
   Word inline_[kInline];
-  Word* heap_ = nullptr;  // owned: new Word[capacity_] once the words outgrow inline_
-  Word* data_ = inline_;  // heap_ or inline_: where a row is read costs one load, not a branch
+  // inline_, or (owned) new Word[capacity_] once the words outgrow it: a row is read with one
+  // load, not a branch on where it lives
+  Word* data_ = inline_;
   std::size_t size_ = 0, capacity_ = kInline;
 };
 

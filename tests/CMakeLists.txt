@@ -22,6 +22,7 @@ add_executable(cbtreq_tests
   page_test.cpp
   pair_algebra_test.cpp
   pair_set_test.cpp
+  word_buffer_test.cpp
   tautology_test.cpp
   state_check_test.cpp
   assumption_test.cpp
