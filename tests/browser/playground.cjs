@@ -53,6 +53,14 @@ async function waitUntil(page, predicate, timeout = 30000) {
   }
 }
 
+// Picks an option of a <select> whose change handler starts a solve at once (it marks #status
+// busy before returning), then waits for that solve to end. Waiting for a selector instead
+// raced: the previous document's tree and answer often match it already.
+async function choose(page, select, option) {
+  await page.selectOption(select, option);
+  await waitUntil(page, () => !document.querySelector('#status').classList.contains('busy'));
+}
+
 async function waitReady(base) {
   for (let k = 0; k < 100; k++) {
     try { if ((await get(`${base}/readyz`)).status === 200) return; } catch { /* not yet */ }
@@ -144,13 +152,13 @@ function bigTree(count) {
     const picked = await selected();
     check(picked.text === '{"type": "action", "action": "UseObject"}', `clicking a node selects its value in the document (${picked.text})`);
 
-    await page.selectOption('#examples', { label: 'paper.xml — the same in BT.CPP XML' });
+    await choose(page, '#examples', { label: 'paper.xml — the same in BT.CPP XML' });
     await waitUntil(page, () => document.querySelector('#tree-info').textContent === '5 nodes' &&
                                 document.querySelector('.cm-content').textContent.includes('BTCPP_format'));
     await page.click('#tree .node[data-pointer="/tree/children/1"]');
     const xmlPicked = await selected();
     check(xmlPicked.line === 8 && xmlPicked.text.includes('UseObject'), `in XML, its element's line (${xmlPicked.line}: ${xmlPicked.text.trim()})`);
-    await page.selectOption('#examples', { label: 'paper.json — the paper’s example' });
+    await choose(page, '#examples', { label: 'paper.json — the paper’s example' });
     await page.waitForSelector('table.dnf tr[data-cube="0"]');
 
     // 2. a cube clicked: its plan lit, step by step
@@ -179,7 +187,7 @@ function bigTree(count) {
     check(true, 'ObjectFunctioning true: the verdict turns to "holds"');
 
     // the same under the execution semantics: a run, each ticked node coloured by its status
-    await page.selectOption('#semantics', 'execution');
+    await choose(page, '#semantics', 'execution');
     await waitUntil(page, () => document.querySelector('#answer h3') && document.querySelector('#answer h3').textContent.includes('execution'));
     await page.click('table.dnf tr[data-cube="0"]');
     await page.waitForSelector('#witness:not([hidden])');
@@ -191,7 +199,7 @@ function bigTree(count) {
       'execution: the failing run marks UseObject and the root failed');
     await shot('04b-execution-state-fails');
     await page.click('.toggle3[data-condition="ObjectFunctioning"] button[data-value="free"]');
-    await page.selectOption('#semantics', '');
+    await choose(page, '#semantics', '');
     await waitUntil(page, () => document.querySelector('#answer h3') && document.querySelector('#answer h3').textContent.includes('plans'));
 
     // 4. a malformed document: the error at its line in the editor
@@ -221,7 +229,7 @@ function bigTree(count) {
     check(await page.$$eval('#tree .node', (gs) => gs.length) > 0, 'a valid tree whose R is over max_cubes stays drawn beside its problem');
 
     // 5. diagnostics as markers on the tree
-    await page.selectOption('#examples', { label: 'plans_dead_branch.json — dead nodes' });
+    await choose(page, '#examples', { label: 'plans_dead_branch.json — dead nodes' });
     await page.waitForSelector('#diagnostics li');
     const codes = await page.$$eval('#diagnostics li', (ls) => ls.map((l) => l.dataset.code));
     const marked = await page.$$eval('#tree .node.finding', (gs) => gs.map((g) => g.dataset.pointer));
@@ -229,16 +237,16 @@ function bigTree(count) {
     await shot('07-diagnostics');
 
     // 6. compare shows the two difference sets
-    await page.selectOption('#examples', { label: 'exec_fallback_effects.json — plans vs execution' });
-    await page.selectOption('#semantics', 'compare');
+    await choose(page, '#examples', { label: 'exec_fallback_effects.json — plans vs execution' });
+    await choose(page, '#semantics', 'compare');
     await page.waitForSelector('#only_plans');
     check((await page.textContent('#only_plans code.formula')) === 'p & !q & r', 'compare: only_plans reads p & !q & r');
     check((await page.textContent('#only_execution code.formula')) === 'false', 'compare: only_execution is false');
     await shot('08-compare');
-    await page.selectOption('#semantics', '');
+    await choose(page, '#semantics', '');
 
     // 7. a shared link opens the same document
-    await page.selectOption('#examples', { label: 'door_assume.json — domain assumptions' });
+    await choose(page, '#examples', { label: 'door_assume.json — domain assumptions' });
     await page.waitForSelector('code.formula');
     await page.click('#share');
     await waitUntil(page, () => location.hash.startsWith('#doc='));
