@@ -172,8 +172,12 @@ class TickWalk {
   // the cuts of the walk leave many small cubes of what a few large ones say, and every cube
   // is cut again by each node before this one.
   // The root's set (`root`) is R, which the caller minimizes anyway.
+  // A set that comes back unchanged from the frames below (a chain whose parts all passed it
+  // through) is the cover made last, and is not covered again.
   std::optional<PairSet> primed(std::optional<PairSet> s, bool root) {
     if (!s || s->live() <= prime_past_ || root) return simplified(std::move(s));
+    algebra_.tick(8 * algebra_.words() * s->live());
+    if (last_cover_ && s->live() == last_cover_->live() && same_pairs(*s, *last_cover_)) return s;
     const std::size_t w = algebra_.words();
     std::vector<Cube> cubes;
     for (std::size_t i = 0; i < s->rows(); ++i) {
@@ -192,6 +196,7 @@ class TickWalk {
       for (Lit l : c) set_bit(row.data() + (l.positive ? 0 : w), l.cond);
       out.insert(row.data());
     }
+    last_cover_ = out;
     return out;
   }
 
@@ -389,6 +394,7 @@ class TickWalk {
   bool gave_up_ = false;  // a set passed the limit outside an ask
   std::vector<std::array<bool, 2>> may_end_;
   std::size_t prime_past_;
+  std::optional<PairSet> last_cover_;  // primed()'s last cover
 };
 
 }  // namespace
