@@ -97,6 +97,26 @@ class SolverFor {
   std::optional<SolverScope> scope_;
 };
 
+// The execution circuit of a model in a solver, `goal` named for its target (a tick that
+// succeeds and ends in the goal), its size in the stats.
+struct ExecutionCircuit {
+  ExecutionCircuit(z3::solver& kept, const Model& m, Stats& stats)
+      : encoding(encode_execution(kept.ctx(), m)),
+        solver(kept, m.conditions.size() + encoding.defined.size() + 1),
+        goal(kept.ctx().bool_const("target")),
+        wanted(kept.ctx()) {
+    wanted.push_back(goal);
+    stats.encoding_variables = m.conditions.size() + encoding.defined.size() + 1;
+    stats.encoding_assertions = encoding.definitions.size() + 1;
+    solver.get().add(encoding.definitions);
+    solver.get().add(goal == encoding.target);
+  }
+  ExecutionEncoding encoding;
+  SolverFor solver;
+  z3::expr goal;
+  z3::expr_vector wanted;  // the assumption that the target holds
+};
+
 // The cube of the plan a model of the encoding runs: its weakest precondition over time 0.
 class PlanReader {
  public:
@@ -152,17 +172,9 @@ std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadl
 // blocking clauses only remove states of R, so they never take part in a core against !goal.
 std::vector<Cube> enumerate_allsat_execution(z3::solver& kept, const Model& m, const Deadline& deadline,
                                              std::uint64_t max_cubes, Stats& stats) {
-  z3::context& ctx = kept.ctx();
-  ExecutionEncoding e = encode_execution(ctx, m);
-  stats.encoding_variables = m.conditions.size() + e.defined.size() + 1;
-  stats.encoding_assertions = e.definitions.size() + 1;
-  SolverFor solver(kept, stats.encoding_variables);
-  z3::solver& s = solver.get();
-  s.add(e.definitions);
-  const z3::expr goal = ctx.bool_const("target");
-  s.add(goal == e.target);
-  z3::expr_vector wanted(ctx);
-  wanted.push_back(goal);
+  ExecutionCircuit circuit(kept, m, stats);
+  const ExecutionEncoding& e = circuit.encoding;
+  z3::solver& s = circuit.solver.get();
   std::vector<bool> initial(m.conditions.size());
   return enumerate_cubes(
       s, e.initial,
@@ -170,10 +182,17 @@ std::vector<Cube> enumerate_allsat_execution(z3::solver& kept, const Model& m, c
         for (CondId c = 0; c < initial.size(); ++c) initial[c] = run.eval(e.initial[static_cast<int>(c)], true).is_true();
         TickRun tick = tick_from(m, initial);
         if (!tick.success) throw std::logic_error("a model of the execution circuit is a failing tick");
-        const z3::expr failing = !goal;
+        const z3::expr failing = !circuit.goal;
         return prime_implicant(s, e.initial, tick.read, &failing, deadline, stats);
       },
-      deadline, max_cubes, stats, &wanted);
+      deadline, max_cubes, stats, &circuit.wanted);
+}
+
+bool execution_satisfiable(z3::solver& kept, const Model& m, const Deadline& deadline, Stats& stats) {
+  ExecutionCircuit circuit(kept, m, stats);
+  z3::solver& s = circuit.solver.get();
+  ++stats.solver_checks;
+  return checked(s.check(circuit.wanted), s, deadline) == z3::sat;
 }
 
 }  // namespace cbt

@@ -42,13 +42,18 @@ std::vector<Cube> enumerate_allsat(z3::solver& s, const Model& model, const Dead
 // engine_allsat.cpp: the same over the execution circuit (core/encode_execution.hpp).
 std::vector<Cube> enumerate_allsat_execution(z3::solver& s, const Model& model, const Deadline& deadline,
                                              std::uint64_t max_cubes, Stats& stats);
+// engine_allsat.cpp: whether some initial state's tick succeeds and ends in the goal, by one
+// check of the execution circuit, likewise inside a push/pop of `s`.
+bool execution_satisfiable(z3::solver& s, const Model& model, const Deadline& deadline, Stats& stats);
 
 // walk.cpp: R from per-node summaries composed up the tree and, above the nodes whose
 // summary grew too large, requirements carried back from the goal, without a solver, under
 // the plans or the execution semantics. Returns nullopt when a set of those requirements
-// would hold more than `limit` rows (then enumeration has to run).
+// would hold more than `limit` rows (then enumeration has to run). Under the execution
+// semantics a walk that has worked about as long as one solver check takes calls
+// `may_succeed` (if given) once, and R is empty when it says no state's tick succeeds.
 std::optional<std::vector<Cube>> summarize(const Model& model, Semantics semantics, const Deadline& deadline,
-                                           std::size_t limit, Stats& stats);
+                                           std::size_t limit, Stats& stats, const std::function<bool()>& may_succeed);
 
 // engine_qe.cpp: Z3's quantifier elimination over the paper form, then a cube cover of the
 // quantifier-free result.

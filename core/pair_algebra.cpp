@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <numeric>
+#include <utility>
 
 namespace cbt {
 
@@ -80,6 +81,7 @@ void PairAlgebra::tick(std::size_t words) {
   if (work_ < next_check_) return;
   next_check_ = work_ + kCheckWords;
   deadline_.throw_if_expired();
+  if (due_ && work_ >= due_at_) std::exchange(due_, nullptr)();
 }
 
 bool PairAlgebra::too_big(const PairSet& s) const {

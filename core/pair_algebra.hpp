@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -26,6 +27,12 @@ class PairAlgebra {
   // The most pairs a reduced set may hold in the current phase; a set being built may hold
   // kRawFactor times that before it is reduced.
   void set_limit(std::size_t pairs) { limit_ = pairs; }
+  // Calls `then` once, when `words` more words of work have been counted (at the next look at
+  // the clock); it may throw to stop the work.
+  void after_work(std::size_t words, std::function<void()> then) {
+    due_at_ = work_ + words;
+    due_ = std::move(then);
+  }
 
   // Drops from e what r already demands and what `live` (a bit set of W words) does not hold.
   void normalize(Word* row, const Word* live) const;
@@ -77,6 +84,8 @@ class PairAlgebra {
   const Deadline& deadline_;
   Stats& stats_;
   std::size_t limit_ = 0;
+  std::size_t due_at_ = 0;     // after_work()'s
+  std::function<void()> due_;
   std::size_t work_ = 0, next_check_ = 0;  // words touched, and when to look at the clock next
   std::vector<Word> partner_;              // merge's scratch row
   std::vector<Word> row_;                  // compose's and merge_once's row being built

@@ -130,7 +130,17 @@ std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspa
                              Stats& stats) {
   if (options.engine == Engine::allsat && options.summary_limit > 0) {
     stats.path = Path::summaries;
-    if (auto cubes = summarize(model, options.semantics, deadline, options.summary_limit, stats))
+    const std::function<bool()> may_succeed = [&] {
+      bool sat = true;
+      watched(workspace, deadline, [&](z3::context&) {
+        sat = execution_satisfiable(workspace.solver(), read_only(model).model, deadline, stats);
+        return stats.encoding_variables;
+      });
+      if (!sat) stats.path = Path::enumeration;  // the solver's one check is the answer
+      return sat;
+    };
+    if (auto cubes = summarize(model, options.semantics, deadline, options.summary_limit, stats,
+                               options.semantics == Semantics::execution ? may_succeed : nullptr))
       return std::move(*cubes);
   }
   stats.path = options.engine == Engine::qe ? Path::elimination : Path::enumeration;

@@ -13,6 +13,7 @@
 
 #include "core/internal.hpp"
 #include "core/execution_summary.hpp"
+#include "core/encode_execution.hpp"
 
 namespace cbt {
 namespace {
@@ -99,11 +100,25 @@ constexpr std::size_t kNodeLimit = 4096;
 // guarded branches stays linear (core/execution_walk.cpp): the walk takes over sooner
 // (bench/RESULTS.md, "Execution semantics by summaries").
 constexpr std::size_t kExecutionNodeLimit = 256;
+// An execution walk that has done about as much work as one solver check of the execution
+// circuit costs stops once to make that check: random trees over many conditions often have an
+// empty R_exec, which the check finds in tens of milliseconds while the walk learns it only
+// after growing to tens of thousands of rows. Spending on the check no more than the walk has
+// spent already bounds what it costs a tree that needed no check. The check's cost in the
+// walk's words of work (PairAlgebra::tick), from both measured on random trees of 1,000 nodes
+// (bench/RESULTS.md, "Session 16"): a set-up, and a share per term of execution_size_estimate().
+constexpr std::size_t kCheckSetupWords = 600'000;
+constexpr std::size_t kCheckWordsPerTerm = 120;
+
+std::size_t check_cost_words(const Model& model) {
+  const std::uint64_t terms = std::min<std::uint64_t>(execution_size_estimate(model), std::uint64_t(1) << 40);
+  return static_cast<std::size_t>(kCheckSetupWords + kCheckWordsPerTerm * terms);
+}
 
 }  // namespace
 
 std::optional<std::vector<Cube>> summarize(const Model& model, Semantics semantics, const Deadline& deadline,
-                                           std::size_t limit, Stats& stats) {
+                                           std::size_t limit, Stats& stats, const std::function<bool()>& may_succeed) {
   const SummaryVariables vars(model);
   const std::size_t w = vars.words();
   if (model.nodes.size() * w > kMaxLivenessWords) return std::nullopt;
@@ -119,7 +134,16 @@ std::optional<std::vector<Cube>> summarize(const Model& model, Semantics semanti
     std::optional<std::vector<std::optional<Outcomes>>> summary = summarize_ticks(model, vars, live, algebra);
     if (!summary) return std::nullopt;
     algebra.set_limit(limit);
-    root = tick_requirements(model, *summary, algebra, std::move(goal));
+    struct NoStateSucceeds {};
+    if (may_succeed)
+      algebra.after_work(check_cost_words(model), [&] {
+        if (!may_succeed()) throw NoStateSucceeds{};
+      });
+    try {
+      root = tick_requirements(model, *summary, algebra, std::move(goal));
+    } catch (const NoStateSucceeds&) {
+      return std::vector<Cube>{};
+    }
   } else {
     std::optional<Summaries> summary = summarize_nodes(model, vars, live, algebra);
     if (!summary) return std::nullopt;

@@ -349,6 +349,9 @@ int run_document_command(const std::string& command, const std::vector<std::stri
     Options scratch;
     if (std::string error = api::set_option(*spec, scratch, value, api::Limits{}); !error.empty())
       return usage_error(flag + ": " + error, command);
+    if (spec->kind == api::OptionSpec::Kind::positive && std::stoull(value) > scratch.*spec->number)
+      std::cerr << "cbtreq: " << flag << " " << value << " is above its ceiling; " << scratch.*spec->number
+                << " is used\n";
     o.set(std::string(spec->name), value);
   }
   if (file.empty()) return usage_error("missing FILE (or - for standard input)", command);

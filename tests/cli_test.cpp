@@ -283,6 +283,11 @@ TEST(Cli, EveryOptionOfTheTableIsAFlagOfSolve) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find(R"(semantics must be "plans")"), std::string::npos) << bad.err;
   EXPECT_EQ(run(kBin + " solve --max-cubes").exit_code, 2);
+  Outcome capped = run(kBin + " solve --timeout-ms 180000 " + f.string());
+  EXPECT_EQ(capped.exit_code, 0) << capped.err;
+  EXPECT_NE(capped.err.find("--timeout-ms 180000 is above its ceiling; 60000 is used"), std::string::npos)
+      << capped.err;
+  EXPECT_TRUE(run(kBin + " solve --timeout-ms 60000 " + f.string()).err.empty());
   Outcome serve = run(kBin + " serve --help");
   EXPECT_NE(serve.out.find("--host ADDR"), std::string::npos) << serve.out;
   EXPECT_NE(serve.out.find("--log-format text|json"), std::string::npos) << serve.out;

@@ -1,6 +1,8 @@
 // The pair algebra of the summaries: composition, reduction.
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 #include "core/pair_algebra.hpp"
 
 namespace cbt {
@@ -43,6 +45,23 @@ TEST(PairAlgebra, ComposeReadsThroughEarlierEffectsAndDropsClashes) {
   ASSERT_TRUE(c);
   ASSERT_EQ(c->live(), 1u);  // x written, so only y is required; !x cannot follow
   EXPECT_EQ(std::vector<Word>(c->row(0), c->row(0) + 4), (std::vector<Word>{0b10, 0, 0b01, 0}));
+}
+
+TEST(PairAlgebra, AfterWorkCallsItsFunctionOnceWhenThatMuchWorkHasBeenCounted) {
+  Deadline deadline{std::chrono::milliseconds(10'000)};
+  Stats stats;
+  PairAlgebra algebra(1, deadline, stats);
+  auto work = [&](int thousands) {
+    for (int i = 0; i < thousands; ++i) algebra.tick(1000);
+  };
+  int calls = 0;
+  algebra.after_work(100'000, [&] { ++calls; });
+  work(90);
+  EXPECT_EQ(calls, 0);
+  work(200);
+  EXPECT_EQ(calls, 1);
+  algebra.after_work(0, [] { throw std::runtime_error("stop"); });
+  EXPECT_THROW(work(100), std::runtime_error);
 }
 
 }  // namespace

@@ -53,7 +53,7 @@ inline std::optional<std::vector<Cube>> summarized(const Model& m, std::size_t l
                                                    Semantics semantics = Semantics::plans) {
   Deadline deadline{std::chrono::milliseconds(10'000)};
   Stats stats;
-  std::optional<std::vector<Cube>> cubes = summarize(m, semantics, deadline, limit, stats);
+  std::optional<std::vector<Cube>> cubes = summarize(m, semantics, deadline, limit, stats, nullptr);
   if (cubes) std::sort(cubes->begin(), cubes->end());
   return cubes;
 }

@@ -1,8 +1,12 @@
 // The backward walk that takes over above a node whose summary outgrew the limit.
 #include <gtest/gtest.h>
 
+#include <random>
+
+#include "bench/generators.hpp"
 #include "core/internal.hpp"
 #include "core/node_summary.hpp"
+#include "core/tick.hpp"
 #include "tests/support.hpp"
 
 namespace cbt {
@@ -57,6 +61,64 @@ TEST(Walk, GivesUpWhenARequirementSetPassesTheLimit) {
   EXPECT_FALSE(summarized(m, 8));
   ASSERT_TRUE(summarized(m, 16));
   EXPECT_EQ(summarized(m, 16)->size(), 16u);
+}
+
+// Under the execution semantics, the answer of solve() on `m` agrees with the tick on random
+// full states (an independent check: tick_from() is neither engine).
+void expect_agrees_with_ticks(const Model& m, const Result& res) {
+  std::mt19937_64 rng(7);
+  std::vector<bool> state(m.conditions.size());
+  for (int i = 0; i < 3000; ++i) {
+    for (std::size_t c = 0; c < state.size(); ++c) state[c] = rng() & 1;
+    ASSERT_EQ(evaluate(res.requirements.dnf, state), tick_from(m, state).success) << "sample " << i;
+  }
+}
+
+Result solved_under_execution(const Model& m) {
+  Options o;
+  o.semantics = Semantics::execution;
+  o.timeout_ms = 60'000;
+  Workspace workspace;
+  return solve(m, o, workspace);
+}
+
+// cbtreq_gen random 1000 64 5: no state's tick succeeds, which the walk alone learns only after
+// its sets have grown to thousands of rows; once it has worked about as long as one solver
+// check takes, that check answers instead.
+TEST(ExecutionWalk, AnEmptyAnswerComesFromOneSolverCheckOnceTheWalkHasWorkedAsLong) {
+  const Model m = bench::random_tree(5, bench::load_params(1000, 64));
+  const Result res = solved_under_execution(m);
+  ASSERT_EQ(res.status, Status::solved) << res.message;
+  EXPECT_TRUE(res.requirements.dnf.empty());
+  EXPECT_EQ(res.stats.path, Path::enumeration);
+  EXPECT_EQ(res.stats.solver_checks, 1u);
+  EXPECT_GT(res.stats.summary_pairs, 256u);  // the walk had grown before the check
+  const std::optional<std::vector<Cube>> walked = summarized(m, 65'536, Semantics::execution);
+  ASSERT_TRUE(walked);
+  EXPECT_TRUE(walked->empty());
+  expect_agrees_with_ticks(m, res);
+}
+
+// cbtreq_gen random 1000 64 25: the check finds a state that succeeds, and the walk goes on to
+// the answer (86 cubes) as if no check had been made.
+TEST(ExecutionWalk, AWalkWhoseCheckFindsASuccessGoesOnToTheAnswer) {
+  const Model m = bench::random_tree(25, bench::load_params(1000, 64));
+  const Result res = solved_under_execution(m);
+  ASSERT_EQ(res.status, Status::solved) << res.message;
+  EXPECT_EQ(res.stats.path, Path::summaries);
+  EXPECT_EQ(res.stats.solver_checks, 1u);
+  EXPECT_FALSE(res.requirements.dnf.empty());
+  expect_agrees_with_ticks(m, res);
+}
+
+// A walk that ends before it has worked as long as the check would take makes no check.
+TEST(ExecutionWalk, AShortWalkMakesNoSolverCheck) {
+  const Model m = bench::random_tree(4, bench::load_params(1000, 64));
+  const Result res = solved_under_execution(m);
+  ASSERT_EQ(res.status, Status::solved) << res.message;
+  EXPECT_EQ(res.stats.path, Path::summaries);
+  EXPECT_EQ(res.stats.solver_checks, 0u);
+  expect_agrees_with_ticks(m, res);
 }
 
 }  // namespace

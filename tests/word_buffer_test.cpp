@@ -10,9 +10,12 @@
 namespace cbt {
 namespace {
 
+// The i-th word the tests append: distinct, and never 0, which a fresh buffer might hold.
+Word word_at(std::size_t i) { return Word(i * 7 + 1); }
+
 WordBuffer filled(std::size_t n) {
   WordBuffer b;
-  for (std::size_t i = 0; i < n; ++i) b.push_back(Word(i * 7 + 1));
+  for (std::size_t i = 0; i < n; ++i) b.push_back(word_at(i));
   return b;
 }
 
@@ -20,7 +23,7 @@ std::vector<Word> words_of(const WordBuffer& b) { return {b.data(), b.data() + b
 
 std::vector<Word> expected(std::size_t n) {
   std::vector<Word> v;
-  for (std::size_t i = 0; i < n; ++i) v.push_back(Word(i * 7 + 1));
+  for (std::size_t i = 0; i < n; ++i) v.push_back(word_at(i));
   return v;
 }
 
