@@ -168,7 +168,7 @@ int run_sweep(std::uint32_t seeds, const Sweep& sweep) {
         o.timeout_ms = sweep.timeout_ms;
         o.max_cubes = 100'000;
         Result r = solve(bench::random_tree(s, bench::load_params(n, c)), o, ws);
-        summarized += r.stats.path == Path::summaries;
+        summarized += r.status == Status::solved && r.stats.path == Path::summaries;  // else unsolved
         unsolved += r.status != Status::solved;
         slow += r.stats.time_ms > 1000;
         total += r.stats.time_ms;
