@@ -74,17 +74,19 @@ void expect_agrees_with_ticks(const Model& m, const Result& res) {
   }
 }
 
-Result solved_under_execution(const Model& m) {
+// `summary_limit` 0: by enumeration alone.
+Result solved_under_execution(const Model& m, std::size_t summary_limit = Options{}.summary_limit) {
   Options o;
   o.semantics = Semantics::execution;
   o.timeout_ms = 60'000;
+  o.summary_limit = summary_limit;
   Workspace workspace;
   return solve(m, o, workspace);
 }
 
 // cbtreq_gen random 1000 64 5: no state's tick succeeds, which the walk alone learns only after
-// its sets have grown to thousands of rows; once it has worked about as long as one solver
-// check takes, that check answers instead.
+// its sets have grown to thousands of rows (0.3 s, against 0.06 s with the check, in a Release
+// build); once it has worked about as long as one solver check takes, that check answers.
 TEST(ExecutionWalk, AnEmptyAnswerComesFromOneSolverCheckOnceTheWalkHasWorkedAsLong) {
   const Model m = bench::random_tree(5, bench::load_params(1000, 64));
   const Result res = solved_under_execution(m);
@@ -93,9 +95,9 @@ TEST(ExecutionWalk, AnEmptyAnswerComesFromOneSolverCheckOnceTheWalkHasWorkedAsLo
   EXPECT_EQ(res.stats.path, Path::enumeration);
   EXPECT_EQ(res.stats.solver_checks, 1u);
   EXPECT_GT(res.stats.summary_pairs, 256u);  // the walk had grown before the check
-  const std::optional<std::vector<Cube>> walked = summarized(m, 65'536, Semantics::execution);
-  ASSERT_TRUE(walked);
-  EXPECT_TRUE(walked->empty());
+  const Result enumerated = solved_under_execution(m, 0);
+  ASSERT_EQ(enumerated.status, Status::solved) << enumerated.message;
+  EXPECT_TRUE(enumerated.requirements.dnf.empty());
   expect_agrees_with_ticks(m, res);
 }
 
