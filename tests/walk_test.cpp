@@ -1,6 +1,7 @@
 // The backward walk that takes over above a node whose summary outgrew the limit.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <random>
 
 #include "bench/generators.hpp"
@@ -101,27 +102,24 @@ TEST(ExecutionWalk, AnEmptyAnswerComesFromOneSolverCheckOnceTheWalkHasWorkedAsLo
   expect_agrees_with_ticks(m, res);
 }
 
-// cbtreq_gen random 1000 64 25: the check finds a state that succeeds, and the walk goes on to
-// the answer (86 cubes) as if no check had been made.
-TEST(ExecutionWalk, AWalkWhoseCheckFindsASuccessGoesOnToTheAnswer) {
-  const Model m = bench::random_tree(25, bench::load_params(1000, 64));
+// Solves cbtreq_gen random 1000 64 `seed` under execution and expects the walk to give a
+// non-empty answer, after `checks` solver checks, that agrees with the tick.
+void expect_walked(std::uint32_t seed, std::uint64_t checks) {
+  const Model m = bench::random_tree(seed, bench::load_params(1000, 64));
   const Result res = solved_under_execution(m);
   ASSERT_EQ(res.status, Status::solved) << res.message;
   EXPECT_EQ(res.stats.path, Path::summaries);
-  EXPECT_EQ(res.stats.solver_checks, 1u);
+  EXPECT_EQ(res.stats.solver_checks, checks);
   EXPECT_FALSE(res.requirements.dnf.empty());
   expect_agrees_with_ticks(m, res);
 }
 
-// A walk that ends before it has worked as long as the check would take makes no check.
-TEST(ExecutionWalk, AShortWalkMakesNoSolverCheck) {
-  const Model m = bench::random_tree(4, bench::load_params(1000, 64));
-  const Result res = solved_under_execution(m);
-  ASSERT_EQ(res.status, Status::solved) << res.message;
-  EXPECT_EQ(res.stats.path, Path::summaries);
-  EXPECT_EQ(res.stats.solver_checks, 0u);
-  expect_agrees_with_ticks(m, res);
-}
+// Seed 25: the check finds a state that succeeds, and the walk goes on to the answer (86 cubes)
+// as if no check had been made.
+TEST(ExecutionWalk, AWalkWhoseCheckFindsASuccessGoesOnToTheAnswer) { expect_walked(25, 1); }
+
+// Seed 4: a walk that ends before it has worked as long as the check would take makes no check.
+TEST(ExecutionWalk, AShortWalkMakesNoSolverCheck) { expect_walked(4, 0); }
 
 }  // namespace
 }  // namespace cbt
