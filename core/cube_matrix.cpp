@@ -1,6 +1,7 @@
 #include "core/cube_matrix.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 
 namespace cbt {
@@ -11,21 +12,24 @@ void CubeMatrix::add(const Word* cube) {
   start_.push_back(static_cast<std::uint32_t>(chunks_.size()));
 }
 
+// Appends row i of `from` to this matrix, with the literals of q removed (q may be null).
+void CubeMatrix::append(const CubeMatrix& from, std::size_t i, const Word* q) {
+  for (const Chunk& c : from.row(i)) {
+    Chunk r = c;
+    if (q) r.pos &= ~q[c.word], r.neg &= ~q[w_ + c.word];
+    if (r.pos | r.neg) chunks_.push_back(r);
+  }
+  start_.push_back(static_cast<std::uint32_t>(chunks_.size()));
+}
+
 // The rows for which keep(i, row) holds, with the literals of q removed (q may be null).
 template <class Keep>
 CubeMatrix CubeMatrix::filtered(const Word* q, Keep keep) const {
   CubeMatrix out(w_);
   out.chunks_.reserve(chunks_.size());
   out.start_.reserve(start_.size());
-  for (std::size_t i = 0; i < rows(); ++i) {
-    if (!keep(i, row(i))) continue;
-    for (const Chunk& c : row(i)) {
-      Chunk r = c;
-      if (q) r.pos &= ~q[c.word], r.neg &= ~q[w_ + c.word];
-      if (r.pos | r.neg) out.chunks_.push_back(r);
-    }
-    out.start_.push_back(static_cast<std::uint32_t>(out.chunks_.size()));
-  }
+  for (std::size_t i = 0; i < rows(); ++i)
+    if (keep(i, row(i))) out.append(*this, i, q);
   return out;
 }
 
@@ -36,8 +40,14 @@ CubeMatrix CubeMatrix::restrict_to(const Word* q) const {
   });
 }
 
+// Most rows are blocked where the minimizer calls this, so the free ones are found a word of
+// the bit set at a time.
 CubeMatrix CubeMatrix::restrict_rows(const Word* blocked, const Word* q) const {
-  return filtered(q, [&](std::size_t i, std::span<const Chunk>) { return !has_bit(blocked, i); });
+  CubeMatrix out(w_);
+  for (std::size_t k = 0; 64 * k < rows(); ++k)
+    for (Word free = ~blocked[k] & low_bits(rows(), k); free; free &= free - 1)
+      out.append(*this, 64 * k + static_cast<std::size_t>(std::countr_zero(free)), q);
+  return out;
 }
 
 CubeMatrix CubeMatrix::without(const Word* mask) const {

@@ -49,6 +49,7 @@ class CubeMatrix {
   void loosen(Word* cube) const;
 
  private:
+  void append(const CubeMatrix& from, std::size_t i, const Word* q);
   template <class Keep>
   CubeMatrix filtered(const Word* q, Keep keep) const;
   std::size_t w_;

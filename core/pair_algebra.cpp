@@ -237,18 +237,30 @@ void PairAlgebra::drop_subsumed_directly(PairSet& s, const std::vector<std::size
 }
 
 // In a large group each pair kept is filed under the literal of its r that is rarest in the
-// group, so a pair is compared only with kept pairs filed under one of its own literals.
+// group, so a pair is compared only with kept pairs filed under one of its own literals. The
+// lists hold copies of the r's, so that a pair's comparisons read memory in order.
 void PairAlgebra::drop_subsumed_indexed(PairSet& s, const std::vector<std::size_t>& group) {
+  const std::size_t rw = 2 * w_;  // the words of an r
   frequency_.assign(128 * w_, 0);
   filed_.resize(128 * w_);
-  for (std::size_t i : group) for_each_bit(s.row(i), 2 * w_, [&](std::size_t l) { ++frequency_[l]; });
+  for (std::size_t i : group) for_each_bit(s.row(i), rw, [&](std::size_t l) { ++frequency_[l]; });
   std::vector<std::size_t> used;
   for (std::size_t a = 0; a < group.size(); ++a) {
     const std::size_t i = group[a];
+    const Word* r = s.row(i);
     bool covered = false;
-    for_each_bit(s.row(i), 2 * w_, [&](std::size_t l) {
-      for (std::size_t k = 0; k < filed_[l].size() && !covered; ++k) covered = inside(s, filed_[l][k], i);
+    std::size_t compared = 0;  // words
+    for_each_bit(r, rw, [&](std::size_t l) {
+      const std::vector<Word>& kept = filed_[l];
+      std::size_t k = 0;
+      if (rw == 2)  // up to 64 conditions, the common case: the comparison in two words
+        for (const Word p = ~r[0], n = ~r[1]; k < kept.size() && !covered; k += 2)
+          covered = ((kept[k] & p) | (kept[k + 1] & n)) == 0;
+      else
+        for (; k < kept.size() && !covered; k += rw) covered = is_subset(kept.data() + k, r, rw);
+      compared += k;
     });
+    tick(compared);
     if (covered) {
       s.erase(i);
       continue;
@@ -259,11 +271,11 @@ void PairAlgebra::drop_subsumed_indexed(PairSet& s, const std::vector<std::size_
     }
     std::size_t rarest = 0;
     std::uint32_t fewest = ~std::uint32_t(0);
-    for_each_bit(s.row(i), 2 * w_, [&](std::size_t l) {
+    for_each_bit(r, rw, [&](std::size_t l) {
       if (frequency_[l] < fewest) fewest = frequency_[l], rarest = l;
     });
     if (filed_[rarest].empty()) used.push_back(rarest);
-    filed_[rarest].push_back(static_cast<std::uint32_t>(i));
+    filed_[rarest].insert(filed_[rarest].end(), r, r + rw);
   }
   for (std::size_t l : used) filed_[l].clear();
 }

@@ -98,9 +98,9 @@ class PairAlgebra {
   Tally& tally(const Word* r);
   std::vector<Tally> same_vars_;  // merge: live rows by the variables of r (open addressing)
   std::vector<int> sizes_;                 // drop_subsumed: literals of each row's r
-  // drop_subsumed's index, kept between calls: literal -> uses in a group, pairs filed under it.
+  // drop_subsumed's index, kept between calls: literal -> uses in a group, the r's filed under it.
   std::vector<std::uint32_t> frequency_;
-  std::vector<std::vector<std::uint32_t>> filed_;
+  std::vector<std::vector<Word>> filed_;
 };
 
 }  // namespace cbt

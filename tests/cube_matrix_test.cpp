@@ -38,6 +38,18 @@ TEST(CubeMatrix, RestrictRowsKeepsTheRowsNotBlocked) {
   EXPECT_EQ(dense(r, 1), cube(1, {3}));
 }
 
+// Over more rows than one word of the blocked set holds: row i is kept iff bit i is clear.
+TEST(CubeMatrix, RestrictRowsReadsEveryWordOfTheBlockedSet) {
+  CubeMatrix m(1);
+  for (int i = 0; i < 150; ++i) m.add(cube(1, {i % 60, 61}).data());
+  std::vector<Word> blocked(words_for(150), 0);
+  for (std::size_t i = 0; i < 150; ++i)
+    if (i % 7 != 3) set_bit(blocked.data(), i);
+  CubeMatrix r = m.restrict_rows(blocked.data(), cube(1, {61}).data());
+  ASSERT_EQ(r.rows(), 21u);  // 3, 10, ..., 143
+  for (std::size_t k = 0; k < r.rows(); ++k) EXPECT_EQ(dense(r, k), cube(1, {int(3 + 7 * k) % 60})) << k;
+}
+
 TEST(CubeMatrix, WithoutDropsRowsHoldingALiteralOfTheMask) {
   CubeMatrix m = matrix(1, {{0, 1}, {-1, 2}, {2}});
   CubeMatrix r = m.without(cube(1, {-1}).data());
