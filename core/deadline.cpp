@@ -43,6 +43,10 @@ z3::solver boolean_solver(z3::context& ctx) {
   z3::solver s(ctx, "QF_FD");
   z3::params p(ctx);
   p.set("ctrl_c", false);
+  // Compacting a model costs a pass over the whole circuit at every get_model(), which the
+  // engines call once per cube: 6.7 ms against 0.7 without it on the execution circuit of
+  // random 1000/64 seed 2 (bench/RESULTS.md, session 17).
+  p.set("model.compact", false);
   s.set(p);
   return s;
 }

@@ -69,7 +69,7 @@ class Watchdog {
 z3::check_result checked(z3::check_result r, const z3::solver& s, const Deadline& d);
 
 // A solver for pure Boolean problems with Z3's Ctrl-C handler off (it is process-global and not
-// thread-safe).
+// thread-safe) and models left uncompacted.
 z3::solver boolean_solver(z3::context& ctx);
 
 }  // namespace cbt

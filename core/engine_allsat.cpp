@@ -9,8 +9,11 @@
 // call. Block the cube and repeat until unsat. Each round covers at least one new initial
 // state, so the loop ends, and the blocked cubes together are exactly R.
 #include <algorithm>
+#include <functional>
 #include <optional>
+#include <random>
 
+#include "core/bits.hpp"
 #include "core/encode.hpp"
 #include "core/encode_execution.hpp"
 #include "core/internal.hpp"
@@ -144,6 +147,63 @@ class PlanReader {
   std::vector<ActionId> step_;
 };
 
+// The outside test of prime_implicant() under the execution semantics: it looks for a state of
+// rest & !dropped from which the tick does not reach the target. A failing tick read only some
+// initial literals, and every state that agrees on them fails the same way, so each failing
+// run found is kept as a cube of such states; a half that meets one of them needs no tick at
+// all. Else it tries the start state of the run being shrunk with `dropped` flipped, then
+// states whose other conditions are drawn at random (a fixed seed: the same document gives the
+// same answer). A tick costs a pass over the tree, far less than a solver check, and most
+// literals of a core are needed.
+class FailingTickSearch {
+ public:
+  FailingTickSearch(const Model& m, const std::vector<bool>& run_start)
+      : m_(m), run_start_(run_start), w_(words_for(m.conditions.size())), state_(m.conditions.size()), half_(2 * w_) {}
+
+  bool operator()(const Cube& rest, Lit dropped) {
+    std::fill(half_.begin(), half_.end(), 0);
+    for (Lit l : rest) set_bit(half_.data(), literal(l));
+    set_bit(half_.data(), literal(dropped.negated()));
+    for (std::size_t f = 0; f < failing_.size(); f += 2 * w_)
+      if (!clashes(failing_.data() + f)) return true;
+    for (std::size_t k = 0; k < kTicks; ++k) {
+      if (k == 0)
+        state_ = run_start_;
+      else
+        for (std::size_t c = 0; c < state_.size(); ++c) state_[c] = rng_() & 1;
+      for (Lit l : rest) state_[l.cond] = l.positive;
+      state_[dropped.cond] = !dropped.positive;
+      TickRun run = tick_from(m_, state_);
+      if (run.success) continue;
+      if (failing_.size() < kMostFailing * 2 * w_) {
+        failing_.resize(failing_.size() + 2 * w_, 0);
+        for (Lit l : run.read) set_bit(failing_.data() + failing_.size() - 2 * w_, literal(l));
+      }
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  static constexpr std::size_t kTicks = 16;
+  static constexpr std::size_t kMostFailing = 1 << 14;  // failing cubes kept
+
+  std::size_t literal(Lit l) const { return (l.positive ? 0 : 64 * w_) + l.cond; }
+  bool clashes(const Word* f) const {
+    for (std::size_t k = 0; k < w_; ++k)
+      if ((f[k] & half_[w_ + k]) | (f[w_ + k] & half_[k])) return true;
+    return false;
+  }
+
+  const Model& m_;
+  const std::vector<bool>& run_start_;
+  std::size_t w_;
+  std::vector<bool> state_;
+  std::vector<Word> half_;     // rest & !dropped, a bit cube of 2W words (core/bits.hpp)
+  std::vector<Word> failing_;  // failing cubes, 2W words each
+  std::mt19937_64 rng_{1};
+};
+
 }  // namespace
 
 std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadline& deadline, std::uint64_t max_cubes,
@@ -176,6 +236,7 @@ std::vector<Cube> enumerate_allsat_execution(z3::solver& kept, const Model& m, c
   const ExecutionEncoding& e = circuit.encoding;
   z3::solver& s = circuit.solver.get();
   std::vector<bool> initial(m.conditions.size());
+  FailingTickSearch fails(m, initial);
   return enumerate_cubes(
       s, e.initial,
       [&](const z3::model& run) {
@@ -183,7 +244,7 @@ std::vector<Cube> enumerate_allsat_execution(z3::solver& kept, const Model& m, c
         TickRun tick = tick_from(m, initial);
         if (!tick.success) throw std::logic_error("a model of the execution circuit is a failing tick");
         const z3::expr failing = !circuit.goal;
-        return prime_implicant(s, e.initial, tick.read, &failing, deadline, stats);
+        return prime_implicant(s, e.initial, tick.read, &failing, deadline, stats, std::ref(fails));
       },
       deadline, max_cubes, stats, &circuit.wanted);
 }

@@ -33,12 +33,21 @@ std::optional<Cube> refuted_core(z3::solver& s, const z3::expr_vector& initial, 
 }  // namespace
 
 Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr* refuted,
-                     const Deadline& deadline, Stats& stats) {
+                     const Deadline& deadline, Stats& stats, const OutsideTest& outside) {
   std::optional<Cube> out = refuted_core(s, initial, cube, cube.size(), refuted, deadline, stats);
   if (!out) throw std::logic_error("a cube the engine found is not an implicant of R");
   // A literal found necessary stays necessary in every smaller implicant, so each core keeps
   // out[0..i) and drops out[i]: out[i] is the next literal to try.
+  Cube rest;
   for (std::size_t i = 0; i < out->size();) {
+    if (outside) {
+      rest = *out;
+      rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
+      if (outside(rest, (*out)[i])) {
+        ++i;
+        continue;
+      }
+    }
     std::optional<Cube> smaller = refuted_core(s, initial, *out, i, refuted, deadline, stats);
     if (smaller)
       out = std::move(smaller);

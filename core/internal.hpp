@@ -27,10 +27,13 @@ std::vector<Cube> enumerate_cubes(z3::solver& s, const z3::expr_vector& initial,
 
 // enumerate.cpp: a prime implicant of R inside `cube` (an implicant of it), where `s` holds
 // the negation of R under the assumption `refuted` (if given): an unsat core of the cube,
-// then each literal left dropped while the rest still refutes. Throws std::logic_error when
-// `cube` is not an implicant.
+// then each literal left dropped while the rest still refutes. `outside` (if given) may answer
+// first, without the solver: outside(rest, l) true means it found a state of rest & !l that is
+// not in R, so l stays; false says nothing. Throws std::logic_error when `cube` is not an
+// implicant.
+using OutsideTest = std::function<bool(const Cube& rest, Lit dropped)>;
 Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr* refuted,
-                     const Deadline& deadline, Stats& stats);
+                     const Deadline& deadline, Stats& stats, const OutsideTest& outside = nullptr);
 
 // enumerate.cpp: the error of a result with more than max_cubes cubes (before minimization).
 TooLargeError too_many_cubes(std::uint64_t max_cubes);

@@ -28,6 +28,7 @@ add_executable(cbtreq_tests
   assumption_test.cpp
   diagnose_test.cpp
   plan_witness_test.cpp
+  prime_implicant_test.cpp
   tick_test.cpp
   walk_test.cpp
   cli_test.cpp

@@ -2,6 +2,7 @@
 // the answer: every cube prime, the cover irredundant, the formula equivalent to the DNF.
 #include "bench/generators.hpp"
 #include "core/execution_summary.hpp"
+#include "core/internal.hpp"
 #include "tests/exactness.hpp"
 #include "tests/support.hpp"
 
@@ -241,6 +242,36 @@ TEST(RandomExecution, TheWalkEqualsTheTickSimulator) {
     }
   }
   EXPECT_GT(walked, tried / 2);
+}
+
+// The enumeration shrinks each run it finds to a prime of R_exec before blocking it, asking the
+// solver only about the literals that no failing tick shows are needed: every cube it returns
+// (before the minimizer) is still an implicant, and prime.
+TEST(RandomExecution, EveryCubeTheEnumerationBlocksIsAPrimeImplicant) {
+  std::size_t cubes = 0;
+  for (std::uint32_t i = 0; i < 300; ++i) {
+    const Model m = larger_execution_tree(i);
+    const std::vector<bool> truth = simulate_ticks(m);
+    auto leaves_r = [&](const Cube& q) {
+      for (std::uint64_t s = 0; s < truth.size(); ++s)
+        if (!truth[s] && evaluate({q}, state_of(s, m.conditions.size()))) return true;
+      return false;
+    };
+    z3::context ctx;
+    z3::solver solver = boolean_solver(ctx);
+    Deadline deadline{std::chrono::milliseconds(60'000)};
+    Stats stats;
+    for (const Cube& q : enumerate_allsat_execution(solver, m, deadline, 10'000, stats)) {
+      ++cubes;
+      ASSERT_FALSE(leaves_r(q)) << "tree " << i << ": a cube holds a state that fails";
+      for (std::size_t k = 0; k < q.size(); ++k) {
+        Cube rest = q;
+        rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(k));
+        ASSERT_TRUE(leaves_r(rest)) << "tree " << i << ": literal " << k << " of a cube is not needed";
+      }
+    }
+  }
+  EXPECT_GT(cubes, 200u);
 }
 
 // The whole solve on the same trees, by summaries and by enumeration: exact, and the

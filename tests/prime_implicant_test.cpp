@@ -1,0 +1,79 @@
+// prime_implicant(): a cube of R shrunk by the solver to a prime, and the outside test that
+// answers for the literals it can show are needed, so the solver is not asked about them.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "core/internal.hpp"
+
+namespace cbt {
+namespace {
+
+// R = x0 & (x1 | x2) over x0..x3, by brute force.
+bool in_r(const std::vector<bool>& s) { return s[0] && (s[1] || s[2]); }
+
+// Whether some state of the cube lies outside R.
+bool leaves_r(const Cube& cube) {
+  for (unsigned bits = 0; bits < 16; ++bits) {
+    std::vector<bool> s(4);
+    for (unsigned c = 0; c < 4; ++c) s[c] = bits >> c & 1;
+    bool inside = true;
+    for (Lit l : cube) inside = inside && s[l.cond] == l.positive;
+    if (inside && !in_r(s)) return true;
+  }
+  return false;
+}
+
+struct Shrunk {
+  Cube prime;
+  std::uint64_t checks;
+};
+
+// x0 & x1 & x2 & x3 shrunk against a solver that holds !R under the assumption `not_r`.
+Shrunk shrink(const OutsideTest& outside) {
+  z3::context ctx;
+  z3::solver s = boolean_solver(ctx);
+  z3::expr_vector x(ctx);
+  for (int c = 0; c < 4; ++c) x.push_back(ctx.bool_const(("x" + std::to_string(c)).c_str()));
+  const z3::expr not_r = ctx.bool_const("not_r");
+  s.add(not_r == !(x[0] && (x[1] || x[2])));
+  Deadline deadline{std::chrono::milliseconds(10'000)};
+  Stats stats;
+  const Cube cube = {{0, true}, {1, true}, {2, true}, {3, true}};
+  Cube prime = prime_implicant(s, x, cube, &not_r, deadline, stats, outside);
+  return {prime, stats.solver_checks};
+}
+
+void expect_prime(const Cube& q) {
+  EXPECT_FALSE(leaves_r(q));
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    Cube rest = q;
+    rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
+    EXPECT_TRUE(leaves_r(rest)) << "literal " << i << " is not needed";
+  }
+}
+
+TEST(PrimeImplicant, AnOutsideTestThatShowsTheNeededLiteralsSparesTheirChecks) {
+  const Shrunk by_solver = shrink(nullptr);
+  expect_prime(by_solver.prime);
+  int asked = 0;
+  const Shrunk tested = shrink([&](const Cube& rest, Lit dropped) {
+    ++asked;
+    Cube half = rest;
+    half.push_back(dropped.negated());
+    return leaves_r(half);
+  });
+  expect_prime(tested.prime);
+  EXPECT_GT(asked, 0);
+  EXPECT_LT(tested.checks, by_solver.checks);
+}
+
+// An outside test that never finds anything leaves the prime to the solver alone.
+TEST(PrimeImplicant, AnOutsideTestThatFindsNothingChangesNothing) {
+  const Shrunk tested = shrink([](const Cube&, Lit) { return false; });
+  expect_prime(tested.prime);
+  EXPECT_EQ(tested.checks, shrink(nullptr).checks);
+}
+
+}  // namespace
+}  // namespace cbt
