@@ -165,7 +165,7 @@ class FailingTickSearch {
     for (Lit l : rest) set_bit(half_.data(), literal(l));
     set_bit(half_.data(), literal(dropped.negated()));
     for (std::size_t f = 0; f < failing_.size(); f += 2 * w_)
-      if (!clashes(failing_.data() + f)) return true;
+      if (!clash(failing_.data() + f, half_.data(), w_)) return true;
     for (std::size_t k = 0; k < kTicks; ++k) {
       if (k == 0)
         state_ = run_start_;
@@ -189,11 +189,6 @@ class FailingTickSearch {
   static constexpr std::size_t kMostFailing = 1 << 14;  // failing cubes kept
 
   std::size_t literal(Lit l) const { return (l.positive ? 0 : 64 * w_) + l.cond; }
-  bool clashes(const Word* f) const {
-    for (std::size_t k = 0; k < w_; ++k)
-      if ((f[k] & half_[w_ + k]) | (f[w_ + k] & half_[k])) return true;
-    return false;
-  }
 
   const Model& m_;
   const std::vector<bool>& run_start_;
