@@ -66,6 +66,7 @@ add_library(cbtcore STATIC
   core/encode_plans.cpp
   core/encode_execution.cpp
   core/tick.cpp
+  core/ternary_tick.cpp
   core/state_check.cpp
   core/assumption.cpp
   core/diagnose.cpp

@@ -17,6 +17,7 @@
 #include "core/encode.hpp"
 #include "core/encode_execution.hpp"
 #include "core/internal.hpp"
+#include "core/ternary_tick.hpp"
 #include "core/tick.hpp"
 
 namespace cbt {
@@ -199,6 +200,72 @@ class FailingTickSearch {
   std::mt19937_64 rng_{1};
 };
 
+// The cubes of R_exec around a successful run the solver found: the prime from its start, then
+// the primes from states next to each prime found (one literal of it flipped in the run's
+// start) whose tick succeeds and which no cube found so far holds, breadth first. A solver
+// check for a new model costs as much as a check of the shrinking; a tick, far less. Where R
+// has many primes, neighbours of a prime often lie in others (bench/RESULTS.md, session 18).
+class NeighbourRuns {
+ public:
+  using Shrink = std::function<Cube(const Cube& read)>;  // a prime of R_exec inside the run's cube
+  NeighbourRuns(const Model& m, std::vector<bool>& start, const Deadline& deadline, std::uint64_t max_cubes,
+                Shrink shrink)
+      : m_(m), start_(start), deadline_(deadline), max_cubes_(max_cubes), shrink_(std::move(shrink)),
+        w_(words_for(m.conditions.size())) {}
+
+  // The cubes from `start` (a state whose tick succeeds) and around it; `start` is the state
+  // the shrinking reads, and changes.
+  std::vector<Cube> operator()(const std::vector<bool>& first) {
+    std::vector<Cube> found;
+    queue_.assign(1, first);
+    for (std::size_t next = 0; next < queue_.size() && found_ < max_cubes_; ++next) {
+      deadline_.throw_if_expired();
+      start_ = queue_[next];
+      if (next > 0 && covered(start_)) continue;
+      TickRun run = tick_from(m_, start_);
+      if (!run.success) {
+        if (next == 0) throw std::logic_error("a model of the execution circuit is a failing tick");
+        continue;
+      }
+      Cube prime = shrink_(run.read);
+      keep(prime);
+      for (Lit l : prime) {
+        queue_.push_back(queue_[next]);
+        queue_.back()[l.cond] = !l.positive;
+      }
+      found.push_back(std::move(prime));
+      if (found.back().empty()) break;
+    }
+    return found;
+  }
+
+ private:
+  // Whether a cube found so far holds the state.
+  bool covered(const std::vector<bool>& state) {
+    std::fill(bits_.begin(), bits_.end(), 0);
+    bits_.resize(2 * w_, 0);
+    for (CondId c = 0; c < state.size(); ++c) set_bit(bits_.data(), (state[c] ? 64 * w_ : 0) + c);  // the state's false literals
+    for (std::size_t f = 0; f < cubes_.size(); f += 2 * w_)
+      if (!meets(cubes_.data() + f, bits_.data(), 2 * w_)) return true;
+    return false;
+  }
+  void keep(const Cube& c) {
+    cubes_.resize(cubes_.size() + 2 * w_, 0);
+    for (Lit l : c) set_bit(cubes_.data() + cubes_.size() - 2 * w_, (l.positive ? 0 : 64 * w_) + l.cond);
+    ++found_;
+  }
+
+  const Model& m_;
+  std::vector<bool>& start_;
+  const Deadline& deadline_;
+  std::uint64_t max_cubes_;
+  Shrink shrink_;
+  std::size_t w_;
+  std::uint64_t found_ = 0;
+  std::vector<std::vector<bool>> queue_;
+  std::vector<Word> cubes_, bits_;  // the cubes found, 2W words each; a state's false literals
+};
+
 }  // namespace
 
 std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadline& deadline, std::uint64_t max_cubes,
@@ -215,7 +282,7 @@ std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadl
   for (CondId c = 0; c < m.conditions.size(); ++c) initial.push_back(e.state(c, 0));
   PlanReader read(e, m);
   return enumerate_cubes(
-      s, initial, [&](const z3::model& plan) { return read(plan); }, deadline, max_cubes, stats);
+      s, initial, [&](const z3::model& plan) { return std::vector<Cube>{read(plan)}; }, deadline, max_cubes, stats);
 }
 
 // The run from a model's initial state is the only one from it, and tick_from() tells which
@@ -230,16 +297,19 @@ std::vector<Cube> enumerate_allsat_execution(z3::solver& kept, const Model& m, c
   ExecutionCircuit circuit(kept, m, stats);
   const ExecutionEncoding& e = circuit.encoding;
   z3::solver& s = circuit.solver.get();
-  std::vector<bool> initial(m.conditions.size());
-  FailingTickSearch fails(m, initial);
+  std::vector<bool> start(m.conditions.size());
+  FailingTickSearch fails(m, start);
+  TernaryTick ternary(m);
+  const z3::expr failing = !circuit.goal;
+  const ImplicantTests tests{std::ref(fails), [&](const Cube& c) { return ternary.surely_succeeds(c); }};
+  NeighbourRuns around(m, start, deadline, max_cubes, [&](const Cube& read) {
+    return prime_implicant(s, e.initial, read, &failing, deadline, stats, tests);
+  });
   return enumerate_cubes(
       s, e.initial,
       [&](const z3::model& run) {
-        for (CondId c = 0; c < initial.size(); ++c) initial[c] = run.eval(e.initial[static_cast<int>(c)], true).is_true();
-        TickRun tick = tick_from(m, initial);
-        if (!tick.success) throw std::logic_error("a model of the execution circuit is a failing tick");
-        const z3::expr failing = !circuit.goal;
-        return prime_implicant(s, e.initial, tick.read, &failing, deadline, stats, std::ref(fails));
+        for (CondId c = 0; c < start.size(); ++c) start[c] = run.eval(e.initial[static_cast<int>(c)], true).is_true();
+        return around(start);
       },
       deadline, max_cubes, stats, &circuit.wanted);
 }

@@ -60,7 +60,7 @@ std::vector<Cube> eliminate_and_cover(z3::context& ctx, const z3::expr_vector& i
         Cube model;
         for (CondId c = 0; c < initial.size(); ++c)
           model.push_back({c, mdl.eval(initial[static_cast<int>(c)], true).is_true()});
-        return prime_implicant(neg, initial, model, nullptr, deadline, stats);
+        return std::vector<Cube>{prime_implicant(neg, initial, model, nullptr, deadline, stats)};
       },
       deadline, max_cubes, stats);
 }

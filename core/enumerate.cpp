@@ -33,20 +33,38 @@ std::optional<Cube> refuted_core(z3::solver& s, const z3::expr_vector& initial, 
 }  // namespace
 
 Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr* refuted,
-                     const Deadline& deadline, Stats& stats, const OutsideTest& outside) {
-  std::optional<Cube> out = refuted_core(s, initial, cube, cube.size(), refuted, deadline, stats);
-  if (!out) throw std::logic_error("a cube the engine found is not an implicant of R");
-  // A literal found necessary stays necessary in every smaller implicant, so each core keeps
-  // out[0..i) and drops out[i]: out[i] is the next literal to try.
-  Cube rest;
-  for (std::size_t i = 0; i < out->size();) {
-    if (outside) {
-      rest = *out;
-      rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
-      if (outside(rest, (*out)[i])) {
+                     const Deadline& deadline, Stats& stats, const ImplicantTests& tests) {
+  Cube start = cube, rest;
+  auto without = [&](const Cube& c, std::size_t i) -> const Cube& {
+    rest = c;
+    rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
+    return rest;
+  };
+  if (tests.inside) {
+    for (std::size_t i = 0; i < start.size();) {
+      if (tests.inside(without(start, i)))
+        start = std::move(rest);
+      else
         ++i;
-        continue;
-      }
+    }
+  }
+  // A literal found necessary stays necessary in every smaller implicant. So when the outside
+  // test finds every literal necessary, start is prime; and when the ones it finds refute
+  // alone, they are.
+  if (tests.outside) {
+    Cube needed;
+    for (std::size_t i = 0; i < start.size(); ++i)
+      if (tests.outside(without(start, i), start[i])) needed.push_back(start[i]);
+    if (needed.size() == start.size() || refuted_core(s, initial, needed, needed.size(), refuted, deadline, stats))
+      return needed;
+  }
+  std::optional<Cube> out = refuted_core(s, initial, start, start.size(), refuted, deadline, stats);
+  if (!out) throw std::logic_error("a cube the engine found is not an implicant of R");
+  // Each core keeps out[0..i) and drops out[i]: out[i] is the next literal to try.
+  for (std::size_t i = 0; i < out->size();) {
+    if (tests.outside && tests.outside(without(*out, i), (*out)[i])) {
+      ++i;
+      continue;
     }
     std::optional<Cube> smaller = refuted_core(s, initial, *out, i, refuted, deadline, stats);
     if (smaller)
@@ -62,23 +80,25 @@ TooLargeError too_many_cubes(std::uint64_t max_cubes) {
 }
 
 std::vector<Cube> enumerate_cubes(z3::solver& s, const z3::expr_vector& initial,
-                                  const std::function<Cube(const z3::model&)>& cube_of, const Deadline& deadline,
-                                  std::uint64_t max_cubes, Stats& stats, const z3::expr_vector* assumptions) {
+                                  const std::function<std::vector<Cube>(const z3::model&)>& cubes_of,
+                                  const Deadline& deadline, std::uint64_t max_cubes, Stats& stats,
+                                  const z3::expr_vector* assumptions) {
   std::vector<Cube> cubes;
   for (;;) {
     deadline.throw_if_expired();
     ++stats.solver_checks;
     if (checked(assumptions ? s.check(*assumptions) : s.check(), s, deadline) == z3::unsat) return cubes;
-    Cube cube = cube_of(s.get_model());
-    if (cube.empty()) return {Cube{}};  // R is true
-    if (cubes.size() >= max_cubes) throw too_many_cubes(max_cubes);
-    z3::expr_vector block(s.ctx());
-    for (Lit l : cube) {
-      z3::expr v = initial[static_cast<int>(l.cond)];
-      block.push_back(l.positive ? !v : v);
+    for (Cube& cube : cubes_of(s.get_model())) {
+      if (cube.empty()) return {Cube{}};  // R is true
+      if (cubes.size() >= max_cubes) throw too_many_cubes(max_cubes);
+      z3::expr_vector block(s.ctx());
+      for (Lit l : cube) {
+        z3::expr v = initial[static_cast<int>(l.cond)];
+        block.push_back(l.positive ? !v : v);
+      }
+      s.add(z3::mk_or(block));
+      cubes.push_back(std::move(cube));
     }
-    s.add(z3::mk_or(block));
-    cubes.push_back(std::move(cube));
   }
 }
 

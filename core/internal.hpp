@@ -17,23 +17,31 @@
 
 namespace cbt {
 
-// enumerate.cpp: while `s` has a model (under `assumptions`), `cube_of` turns it into a cube of
-// R that the model satisfies; the cube is kept and blocked over `initial` (the time-0 variable
-// of each condition). Returns the cubes, or {{}} as soon as a cube is empty (R is true). Throws
-// TooLargeError past max_cubes, TimeoutError past the deadline.
+// enumerate.cpp: while `s` has a model (under `assumptions`), `cubes_of` turns it into cubes
+// of R, the first one satisfied by the model; they are kept and blocked over `initial` (the
+// time-0 variable of each condition). Returns the cubes, or {{}} as soon as a cube is empty
+// (R is true). Throws TooLargeError past max_cubes, TimeoutError past the deadline.
 std::vector<Cube> enumerate_cubes(z3::solver& s, const z3::expr_vector& initial,
-                                  const std::function<Cube(const z3::model&)>& cube_of, const Deadline& deadline,
-                                  std::uint64_t max_cubes, Stats& stats, const z3::expr_vector* assumptions = nullptr);
+                                  const std::function<std::vector<Cube>(const z3::model&)>& cubes_of,
+                                  const Deadline& deadline, std::uint64_t max_cubes, Stats& stats,
+                                  const z3::expr_vector* assumptions = nullptr);
+
+// What prime_implicant() may learn without a solver check, each test optional; false says
+// nothing. outside(rest, l) true: it found a state of rest & !l that is not in R, so l stays.
+// inside(c) true: every state of the cube c is in R.
+struct ImplicantTests {
+  std::function<bool(const Cube& rest, Lit dropped)> outside;
+  std::function<bool(const Cube& cube)> inside;
+};
 
 // enumerate.cpp: a prime implicant of R inside `cube` (an implicant of it), where `s` holds
-// the negation of R under the assumption `refuted` (if given): an unsat core of the cube,
-// then each literal left dropped while the rest still refutes. `outside` (if given) may answer
-// first, without the solver: outside(rest, l) true means it found a state of rest & !l that is
-// not in R, so l stays; false says nothing. Throws std::logic_error when `cube` is not an
+// the negation of R under the assumption `refuted` (if given): the literals `inside` lets go
+// of; then, when the literals `outside` shows needed are all or refute alone, those; else an
+// unsat core of the rest and each literal left dropped while the rest still refutes, unless
+// `outside` shows it needed. Throws std::logic_error when a check shows `cube` is not an
 // implicant.
-using OutsideTest = std::function<bool(const Cube& rest, Lit dropped)>;
 Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr* refuted,
-                     const Deadline& deadline, Stats& stats, const OutsideTest& outside = nullptr);
+                     const Deadline& deadline, Stats& stats, const ImplicantTests& tests = {});
 
 // enumerate.cpp: the error of a result with more than max_cubes cubes (before minimization).
 TooLargeError too_many_cubes(std::uint64_t max_cubes);

@@ -30,6 +30,7 @@ add_executable(cbtreq_tests
   plan_witness_test.cpp
   prime_implicant_test.cpp
   tick_test.cpp
+  ternary_tick_test.cpp
   walk_test.cpp
   cli_test.cpp
   hostile_test.cpp

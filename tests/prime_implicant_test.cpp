@@ -1,5 +1,6 @@
-// prime_implicant(): a cube of R shrunk by the solver to a prime, and the outside test that
-// answers for the literals it can show are needed, so the solver is not asked about them.
+// prime_implicant(): a cube of R shrunk by the solver to a prime, and the tests that answer
+// without it: outside for the literals it can show are needed, inside for the smaller cubes it
+// can show are implicants.
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -30,7 +31,7 @@ struct Shrunk {
 };
 
 // x0 & x1 & x2 & x3 shrunk against a solver that holds !R under the assumption `not_r`.
-Shrunk shrink(const OutsideTest& outside) {
+Shrunk shrink(const ImplicantTests& tests) {
   z3::context ctx;
   z3::solver s = boolean_solver(ctx);
   z3::expr_vector x(ctx);
@@ -40,7 +41,7 @@ Shrunk shrink(const OutsideTest& outside) {
   Deadline deadline{std::chrono::milliseconds(10'000)};
   Stats stats;
   const Cube cube = {{0, true}, {1, true}, {2, true}, {3, true}};
-  Cube prime = prime_implicant(s, x, cube, &not_r, deadline, stats, outside);
+  Cube prime = prime_implicant(s, x, cube, &not_r, deadline, stats, tests);
   return {prime, stats.solver_checks};
 }
 
@@ -53,26 +54,57 @@ void expect_prime(const Cube& q) {
   }
 }
 
+// Exact tests, by brute force.
+bool outside_exactly(const Cube& rest, Lit dropped) {
+  Cube half = rest;
+  half.push_back(dropped.negated());
+  return leaves_r(half);
+}
+bool inside_exactly(const Cube& cube) { return !leaves_r(cube); }
+
 TEST(PrimeImplicant, AnOutsideTestThatShowsTheNeededLiteralsSparesTheirChecks) {
-  const Shrunk by_solver = shrink(nullptr);
+  const Shrunk by_solver = shrink({});
   expect_prime(by_solver.prime);
   int asked = 0;
-  const Shrunk tested = shrink([&](const Cube& rest, Lit dropped) {
-    ++asked;
-    Cube half = rest;
-    half.push_back(dropped.negated());
-    return leaves_r(half);
-  });
+  const Shrunk tested = shrink({[&](const Cube& rest, Lit dropped) {
+                                  ++asked;
+                                  return outside_exactly(rest, dropped);
+                                },
+                                nullptr});
   expect_prime(tested.prime);
   EXPECT_GT(asked, 0);
   EXPECT_LT(tested.checks, by_solver.checks);
 }
 
-// An outside test that never finds anything leaves the prime to the solver alone.
-TEST(PrimeImplicant, AnOutsideTestThatFindsNothingChangesNothing) {
-  const Shrunk tested = shrink([](const Cube&, Lit) { return false; });
+// x0 & x1 & x2 & x3: inside lets go of x1 (x0 & x2 & x3 is inside R), keeps x0 (x1 & x2 & x3
+// is not) and lets go of x3, leaving x0 & x2, whose two literals outside shows needed.
+TEST(PrimeImplicant, ExactInsideAndOutsideTestsNeedNoSolverCheck) {
+  const Shrunk tested = shrink({outside_exactly, inside_exactly});
+  EXPECT_EQ(tested.prime, (Cube{{0, true}, {2, true}}));
+  EXPECT_EQ(tested.checks, 0u);
+}
+
+// Only the inside test: what it leaves is shrunk by the solver, and is prime.
+TEST(PrimeImplicant, AnInsideTestAloneLeavesTheRestToTheSolver) {
+  int asked = 0;
+  const Shrunk tested = shrink({nullptr, [&](const Cube& c) {
+                                  ++asked;
+                                  return inside_exactly(c);
+                                }});
   expect_prime(tested.prime);
-  EXPECT_EQ(tested.checks, shrink(nullptr).checks);
+  EXPECT_EQ(asked, 4);
+  EXPECT_GT(tested.checks, 0u);
+}
+
+// Tests that never find anything leave the prime to the solver alone, at the cost of one
+// check: that of the literals outside found needed (none), which R = x0 & (x1 | x2) refutes
+// not.
+TEST(PrimeImplicant, TestsThatFindNothingChangeNothing) {
+  const Shrunk tested = shrink({[](const Cube&, Lit) { return false; }, [](const Cube&) { return false; }});
+  const Shrunk by_solver = shrink({});
+  expect_prime(tested.prime);
+  EXPECT_EQ(tested.prime, by_solver.prime);
+  EXPECT_EQ(tested.checks, by_solver.checks + 1);
 }
 
 }  // namespace
