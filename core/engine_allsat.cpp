@@ -218,7 +218,9 @@ class NeighbourRuns {
   std::vector<Cube> operator()(const std::vector<bool>& first) {
     std::vector<Cube> found;
     queue_.assign(1, first);
-    for (std::size_t next = 0; next < queue_.size() && found_ < max_cubes_; ++next) {
+    // the model's own prime always: past max_cubes the caller stops, and it needs a cube to
+    // count
+    for (std::size_t next = 0; next < queue_.size() && (next == 0 || found_ < max_cubes_); ++next) {
       deadline_.throw_if_expired();
       start_ = queue_[next];
       if (next > 0 && covered(start_)) continue;

@@ -34,6 +34,19 @@ std::string wide_answer(int k, std::uint64_t timeout_ms) {
   return json + R"(]}, "options": {"max_cubes": 100000, "timeout_ms": )" + std::to_string(timeout_ms) + "}}";
 }
 
+// R of a chain of 4 fallbacks has 16 primes: every engine and path of both semantics stops
+// with the size error at max_cubes 3, none keeps going until the time budget.
+TEST(Budget, EveryPathStopsAtMaxCubes) {
+  for (const char* semantics : {"plans", "execution"}) {
+    const api::Request r = parse_ok(fallback_chain_document(
+        4, std::string(R"({"max_cubes": 3, "timeout_ms": 60000, "semantics": ")") + semantics + "\"}"));
+    for (const Method& method : every_method(r.options)) {
+      const Result res = solve(r.model, method.options);
+      EXPECT_EQ(res.status, Status::too_large) << semantics << " " << method.name << ": " << res.message;
+    }
+  }
+}
+
 TEST(Budget, ALargeAnswerStopsAtItsBudget) {
   api::Request req = parse_ok(wide_answer(1500, 300));
   auto started = Clock::now();
