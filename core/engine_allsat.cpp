@@ -201,60 +201,67 @@ class FailingTickSearch {
 };
 
 // The cubes of R_exec around a successful run the solver found: the prime from its start, then
-// the primes from states next to each prime found (one literal of it flipped in the run's
-// start) whose tick succeeds and which no cube found so far holds, breadth first. A solver
+// the primes from states next to each prime found (its run's start with one literal of it
+// flipped) whose tick succeeds and which no cube found so far holds, breadth first. A solver
 // check for a new model costs as much as a check of the shrinking; a tick, far less. Where R
-// has many primes, neighbours of a prime often lie in others (bench/RESULTS.md, session 18).
+// has many primes, most lie next to others (bench/RESULTS.md, session 18).
 class NeighbourRuns {
  public:
-  using Shrink = std::function<Cube(const Cube& read)>;  // a prime of R_exec inside the run's cube
+  using Shrink = std::function<Cube(const Cube& read)>;  // a prime of R_exec inside a run's cube
+  // `start` is where each run's start state is put before its cube is shrunk (the failing-tick
+  // search starts there).
   NeighbourRuns(const Model& m, std::vector<bool>& start, const Deadline& deadline, std::uint64_t max_cubes,
                 Shrink shrink)
       : m_(m), start_(start), deadline_(deadline), max_cubes_(max_cubes), shrink_(std::move(shrink)),
-        w_(words_for(m.conditions.size())) {}
+        w_(words_for(m.conditions.size())), state_(2 * w_) {}
 
-  // The cubes from `start` (a state whose tick succeeds) and around it; `start` is the state
-  // the shrinking reads, and changes.
+  // The primes from `first` (a state whose tick succeeds) and around it, first's own first;
+  // past max_cubes in all only that one, since the caller stops at the cube past the limit.
   std::vector<Cube> operator()(const std::vector<bool>& first) {
     std::vector<Cube> found;
-    queue_.assign(1, first);
-    // the model's own prime always: past max_cubes the caller stops, and it needs a cube to
-    // count
-    for (std::size_t next = 0; next < queue_.size() && (next == 0 || found_ < max_cubes_); ++next) {
+    starts_.assign(1, first);
+    queue_.clear();
+    start_ = first;
+    const TickRun run = tick_from(m_, start_);
+    if (!run.success) throw std::logic_error("a model of the execution circuit is a failing tick");
+    found.push_back(shrink_and_keep(run.read));
+    for (std::size_t next = 0; next < queue_.size() && found_ < max_cubes_ && !found.back().empty(); ++next) {
       deadline_.throw_if_expired();
-      start_ = queue_[next];
-      if (next > 0 && covered(start_)) continue;
-      TickRun run = tick_from(m_, start_);
-      if (!run.success) {
-        if (next == 0) throw std::logic_error("a model of the execution circuit is a failing tick");
-        continue;
-      }
-      Cube prime = shrink_(run.read);
-      keep(prime);
-      for (Lit l : prime) {
-        queue_.push_back(queue_[next]);
-        queue_.back()[l.cond] = !l.positive;
-      }
-      found.push_back(std::move(prime));
-      if (found.back().empty()) break;
+      start_ = starts_[queue_[next].of];
+      start_[queue_[next].flipped] = !start_[queue_[next].flipped];
+      if (covered(start_)) continue;
+      const TickRun near = tick_from(m_, start_);
+      if (!near.success) continue;
+      starts_.push_back(start_);
+      found.push_back(shrink_and_keep(near.read));
     }
     return found;
   }
 
  private:
-  // Whether a cube found so far holds the state.
-  bool covered(const std::vector<bool>& state) {
-    std::fill(bits_.begin(), bits_.end(), 0);
-    bits_.resize(2 * w_, 0);
-    for (CondId c = 0; c < state.size(); ++c) set_bit(bits_.data(), (state[c] ? 64 * w_ : 0) + c);  // the state's false literals
-    for (std::size_t f = 0; f < cubes_.size(); f += 2 * w_)
-      if (!meets(cubes_.data() + f, bits_.data(), 2 * w_)) return true;
-    return false;
-  }
-  void keep(const Cube& c) {
+  struct Neighbour {
+    std::size_t of;   // in starts_
+    CondId flipped;
+  };
+
+  // The prime in the run's cube, kept, and its neighbours queued (from the last start).
+  Cube shrink_and_keep(const Cube& read) {
+    Cube prime = shrink_(read);
     cubes_.resize(cubes_.size() + 2 * w_, 0);
-    for (Lit l : c) set_bit(cubes_.data() + cubes_.size() - 2 * w_, (l.positive ? 0 : 64 * w_) + l.cond);
+    for (Lit l : prime) {
+      set_bit(cubes_.data() + cubes_.size() - 2 * w_, (l.positive ? 0 : 64 * w_) + l.cond);
+      queue_.push_back({starts_.size() - 1, l.cond});
+    }
     ++found_;
+    return prime;
+  }
+  // Whether a cube found so far holds the state: none of its literals is false there.
+  bool covered(const std::vector<bool>& state) {
+    std::fill(state_.begin(), state_.end(), 0);
+    for (CondId c = 0; c < state.size(); ++c) set_bit(state_.data(), (state[c] ? 64 * w_ : 0) + c);
+    for (std::size_t f = 0; f < cubes_.size(); f += 2 * w_)
+      if (!meets(cubes_.data() + f, state_.data(), 2 * w_)) return true;
+    return false;
   }
 
   const Model& m_;
@@ -264,8 +271,10 @@ class NeighbourRuns {
   Shrink shrink_;
   std::size_t w_;
   std::uint64_t found_ = 0;
-  std::vector<std::vector<bool>> queue_;
-  std::vector<Word> cubes_, bits_;  // the cubes found, 2W words each; a state's false literals
+  std::vector<std::vector<bool>> starts_;  // of this call's primes, in the order found
+  std::vector<Neighbour> queue_;
+  std::vector<Word> cubes_;  // every prime found, 2W words each (core/bits.hpp)
+  std::vector<Word> state_;  // covered()'s: the false literals of a state
 };
 
 }  // namespace

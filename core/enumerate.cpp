@@ -30,6 +30,30 @@ std::optional<Cube> refuted_core(z3::solver& s, const z3::expr_vector& initial, 
   return out;
 }
 
+// `cube` without the literals `inside` lets go of, in order, in blocks that double while
+// they go and fall back to one literal when a block is refused, so a literal stays only where
+// `inside` refused it alone. A run's cube may hold hundreds of literals of which a few are
+// needed (a fallback of many guarded branches), and each test is a pass over the tree: long
+// stretches of literals that can go then cost a test per doubling, not per literal.
+Cube let_go(const Cube& cube, const std::function<bool(const Cube&)>& inside) {
+  Cube kept, rest;
+  std::size_t block = 1;
+  for (std::size_t i = 0; i < cube.size();) {
+    const std::size_t end = std::min(cube.size(), i + block);
+    rest = kept;
+    rest.insert(rest.end(), cube.begin() + static_cast<std::ptrdiff_t>(end), cube.end());
+    if (inside(rest)) {
+      i = end;
+      block *= 2;
+    } else if (block > 1) {
+      block = 1;
+    } else {
+      kept.push_back(cube[i++]);
+    }
+  }
+  return kept;
+}
+
 }  // namespace
 
 Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr* refuted,
@@ -40,14 +64,7 @@ Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& 
     rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
     return rest;
   };
-  if (tests.inside) {
-    for (std::size_t i = 0; i < start.size();) {
-      if (tests.inside(without(start, i)))
-        start = std::move(rest);
-      else
-        ++i;
-    }
-  }
+  if (tests.inside) start = let_go(cube, tests.inside);
   // A literal found necessary stays necessary in every smaller implicant. So when the outside
   // test finds every literal necessary, start is prime; and when the ones it finds refute
   // alone, they are.
