@@ -36,7 +36,7 @@ struct ImplicantTests {
 
 // enumerate.cpp: a prime implicant of R inside `cube` (an implicant of it), where `s` holds
 // the negation of R under the assumption `refuted` (if given): the literals `inside` lets go
-// of; then, when the literals `outside` shows needed are all or refute alone, those; else an
+// of (from an unsat core first, for a cube of more than 64 literals); then, when the literals `outside` shows needed are all or refute alone, those; else an
 // unsat core of the rest and each literal left dropped while the rest still refutes, unless
 // `outside` shows it needed. Throws std::logic_error when a check shows `cube` is not an
 // implicant.

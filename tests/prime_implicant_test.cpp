@@ -97,15 +97,19 @@ TEST(PrimeImplicant, AnInsideTestAloneLeavesTheRestToTheSolver) {
   EXPECT_GT(tested.checks, 0u);
 }
 
-// R = x0 over 64 conditions, from the cube of all 64: after x0 (refused alone), the 63 literals
-// that can go go in blocks of 1, 2, 4, ..., 32, a test each, and what is left is prime with no
-// solver check.
-TEST(PrimeImplicant, TheInsideTestLetsGoOfALongStretchInDoublingBlocks) {
+// R = x0 over n conditions, shrunk from the cube of all n by exact tests; the inside tests
+// asked and the solver checks made.
+struct Asked {
+  Cube prime;
+  int inside;
+  std::uint64_t checks;
+};
+Asked shrink_all_of(CondId n) {
   z3::context ctx;
   z3::solver s = boolean_solver(ctx);
   z3::expr_vector x(ctx);
   Cube cube;
-  for (CondId c = 0; c < 64; ++c) {
+  for (CondId c = 0; c < n; ++c) {
     x.push_back(ctx.bool_const(("x" + std::to_string(c)).c_str()));
     cube.push_back({c, true});
   }
@@ -120,9 +124,22 @@ TEST(PrimeImplicant, TheInsideTestLetsGoOfALongStretchInDoublingBlocks) {
                              }};
   Deadline deadline{std::chrono::milliseconds(10'000)};
   Stats stats;
-  EXPECT_EQ(prime_implicant(s, x, cube, &not_r, deadline, stats, tests), (Cube{{0, true}}));
-  EXPECT_EQ(asked, 7);
-  EXPECT_EQ(stats.solver_checks, 0u);
+  Cube prime = prime_implicant(s, x, cube, &not_r, deadline, stats, tests);
+  return {prime, asked, stats.solver_checks};
+}
+
+// From 64 literals: after x0 (refused alone), the 63 that can go go in blocks of 1, 2, 4, ...,
+// 32, a test each, and what is left is prime with no solver check. From 100, an unsat core
+// cuts the cube first (one check), and the inside test is asked about x0 alone.
+TEST(PrimeImplicant, TheInsideTestLetsGoOfALongStretchInDoublingBlocks) {
+  const Asked from64 = shrink_all_of(64);
+  EXPECT_EQ(from64.prime, (Cube{{0, true}}));
+  EXPECT_EQ(from64.inside, 7);
+  EXPECT_EQ(from64.checks, 0u);
+  const Asked from100 = shrink_all_of(100);
+  EXPECT_EQ(from100.prime, (Cube{{0, true}}));
+  EXPECT_EQ(from100.inside, 1);
+  EXPECT_EQ(from100.checks, 1u);
 }
 
 // Tests that never find anything leave the prime to the solver alone, at the cost of one
