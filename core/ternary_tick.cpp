@@ -64,68 +64,73 @@ TernaryTick::Ends TernaryTick::tick_action(const Action& a, State s) {
   return out;
 }
 
+TernaryTick::Ends TernaryTick::tick_condition(Lit l, State s) {
+  const int v = value(s, l);
+  if (v == 1) return {std::move(s), std::nullopt};
+  if (v == 0) return {std::nullopt, std::move(s)};
+  Ends out{s, std::move(s)};
+  assume(*out.success, l);
+  assume(*out.failure, l.negated());
+  return out;
+}
+
+// The chain goes on while its parts end `on`; each part that may stop it adds its state to
+// the chain's other end.
+TernaryTick::Ends TernaryTick::tick_chain(const Node& n, State s) {
+  const bool on = n.type == NodeType::sequence || n.type == NodeType::repeat;
+  const bool counted = n.type == NodeType::repeat || n.type == NodeType::retry;
+  const std::size_t parts = counted ? n.count : n.children.size();
+  std::optional<State> stopped;
+  for (std::size_t j = 0; j < parts; ++j) {
+    Ends e = tick(n.children[counted ? 0 : j], std::move(s));
+    join(stopped, std::move(on ? e.failure : e.success));
+    std::optional<State>& going = on ? e.success : e.failure;
+    if (!going) return on ? Ends{std::nullopt, std::move(stopped)} : Ends{std::move(stopped), std::nullopt};
+    s = std::move(*going);
+  }
+  return on ? Ends{std::move(s), std::move(stopped)} : Ends{std::move(stopped), std::move(s)};
+}
+
+TernaryTick::Ends TernaryTick::tick_if_then_else(const Node& n, State s) {
+  Ends test = tick(n.children[0], std::move(s));
+  Ends out;
+  if (test.success) out = tick(n.children[1], std::move(*test.success));
+  if (!test.failure) return out;
+  if (n.children.size() < 3) {
+    join(out.failure, std::move(test.failure));
+    return out;
+  }
+  Ends other = tick(n.children[2], std::move(*test.failure));
+  join(out.success, std::move(other.success));
+  join(out.failure, std::move(other.failure));
+  return out;
+}
+
+TernaryTick::Ends TernaryTick::tick_decorator(const Node& n, State s) {
+  Ends e = tick(n.children[0], std::move(s));
+  if (n.type == NodeType::inverter) return {std::move(e.failure), std::move(e.success)};
+  join(e.success, std::move(e.failure));
+  if (n.type == NodeType::force_success) return {std::move(e.success), std::nullopt};
+  return {std::nullopt, std::move(e.success)};  // force_failure
+}
+
 TernaryTick::Ends TernaryTick::tick(NodeId id, State s) {
   const Node& n = m_.nodes[id];
   switch (n.type) {
     case NodeType::action: return tick_action(m_.actions[n.action], std::move(s));
-    case NodeType::condition: {
-      const int v = value(s, n.lit);
-      if (v == 1) return {std::move(s), std::nullopt};
-      if (v == 0) return {std::nullopt, std::move(s)};
-      Ends out{s, std::move(s)};
-      assume(*out.success, n.lit);
-      assume(*out.failure, n.lit.negated());
-      return out;
-    }
+    case NodeType::condition: return tick_condition(n.lit, std::move(s));
     case NodeType::sequence:
     case NodeType::fallback:
     case NodeType::repeat:
-    case NodeType::retry: {
-      // the chain goes on while its parts end `on`; each part that may stop it adds its state
-      // to the chain's other end
-      const bool on = n.type == NodeType::sequence || n.type == NodeType::repeat;
-      const bool counted = n.type == NodeType::repeat || n.type == NodeType::retry;
-      const std::size_t parts = counted ? n.count : n.children.size();
-      std::optional<State> stopped;
-      for (std::size_t j = 0; j < parts; ++j) {
-        Ends e = tick(n.children[counted ? 0 : j], std::move(s));
-        join(stopped, std::move(on ? e.failure : e.success));
-        std::optional<State>& going = on ? e.success : e.failure;
-        if (!going) return on ? Ends{std::nullopt, std::move(stopped)} : Ends{std::move(stopped), std::nullopt};
-        s = std::move(*going);
-      }
-      return on ? Ends{std::move(s), std::move(stopped)} : Ends{std::move(stopped), std::move(s)};
-    }
+    case NodeType::retry: return tick_chain(n, std::move(s));
     case NodeType::parallel: return tick_parallel(n, std::move(s));
     case NodeType::parallel_all: return tick_parallel_all(n, std::move(s));
-    case NodeType::inverter: {
-      Ends e = tick(n.children[0], std::move(s));
-      return {std::move(e.failure), std::move(e.success)};
-    }
+    case NodeType::inverter:
     case NodeType::force_success:
-    case NodeType::force_failure: {
-      Ends e = tick(n.children[0], std::move(s));
-      join(e.success, std::move(e.failure));
-      if (n.type == NodeType::force_success) return {std::move(e.success), std::nullopt};
-      return {std::nullopt, std::move(e.success)};
-    }
+    case NodeType::force_failure: return tick_decorator(n, std::move(s));
     case NodeType::always_success: return {std::move(s), std::nullopt};
     case NodeType::always_failure: return {std::nullopt, std::move(s)};
-    case NodeType::if_then_else: {
-      Ends test = tick(n.children[0], std::move(s));
-      Ends out;
-      if (test.success) out = tick(n.children[1], std::move(*test.success));
-      if (test.failure) {
-        if (n.children.size() > 2) {
-          Ends other = tick(n.children[2], std::move(*test.failure));
-          join(out.success, std::move(other.success));
-          join(out.failure, std::move(other.failure));
-        } else {
-          join(out.failure, std::move(test.failure));
-        }
-      }
-      return out;
-    }
+    case NodeType::if_then_else: return tick_if_then_else(n, std::move(s));
   }
   return {};
 }

@@ -36,6 +36,10 @@ class TernaryTick {
 
   Ends tick(NodeId id, State s);
   Ends tick_action(const Action& a, State s);
+  Ends tick_condition(Lit l, State s);
+  Ends tick_chain(const Node& n, State s);  // sequence, fallback, repeat, retry
+  Ends tick_if_then_else(const Node& n, State s);
+  Ends tick_decorator(const Node& n, State s);  // inverter, force_success, force_failure
   Ends tick_parallel(const Node& n, State s);
   Ends tick_parallel_all(const Node& n, State s);
   // 1 when l is known to hold, 0 when known not to, -1 when unknown.

@@ -180,20 +180,6 @@ TEST(Random, SmallSummaryLimitStaysExact) {
   EXPECT_GT(walked, 15);  // 26 of these 60 at limit 2 when written
 }
 
-// The i-th of 300 execution trees of 10 to 69 nodes over 8 conditions, with decorators and
-// parallels of subtrees; every third with if_then_else nodes and always_* leaves too.
-Model larger_execution_tree(std::uint32_t i) {
-  bench::RandomParams p;
-  p.conditions = 8;
-  p.actions = 6;
-  p.nodes = 10 + i % 60;
-  p.max_children = 4;
-  p.parallel_share = 0.3;
-  p.decorator_share = 0.3;
-  if (i % 3 == 2) p.btcpp_share = 0.25;
-  return bench::random_tree(1207 + i, p);
-}
-
 // R_exec by the walk alone above nodes whose summary passed `node_limit` pairs (the walk's own
 // sets may hold up to 100,000); true when the root had no summary of its own.
 struct Walked {

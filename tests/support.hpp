@@ -320,6 +320,20 @@ inline Model small_random_tree(std::uint32_t first_seed, std::uint32_t i, std::s
   return bench::random_tree(first_seed + i, p);
 }
 
+// The i-th of 300 execution trees of 10 to 69 nodes over 8 conditions, with decorators and
+// parallels of subtrees; every third with if_then_else nodes and always_* leaves too.
+inline Model larger_execution_tree(std::uint32_t i) {
+  bench::RandomParams p;
+  p.conditions = 8;
+  p.actions = 6;
+  p.nodes = 10 + i % 60;
+  p.max_children = 4;
+  p.parallel_share = 0.3;
+  p.decorator_share = 0.3;
+  if (i % 3 == 2) p.btcpp_share = 0.25;
+  return bench::random_tree(1207 + i, p);
+}
+
 inline std::vector<bool> state_of(std::uint64_t s, std::size_t C) {
   std::vector<bool> v(C);
   for (std::size_t c = 0; c < C; ++c) v[c] = (s >> c) & 1;

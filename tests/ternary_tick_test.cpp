@@ -1,12 +1,11 @@
 // TernaryTick, the tick over partly known states: on a full state it is the tick; on a cube it
-// says "surely succeeds" only when every state of the cube succeeds (by the brute-force tick),
-// and it does say so for many cubes with unknown conditions; where the joins lose what shows
-// success it says nothing.
+// says "surely succeeds" only when every state of the cube succeeds (by the brute-force tick,
+// on the random execution trees of tests/support.hpp), and it does say so for many cubes with
+// unknown conditions; where the joins lose what shows success it says nothing.
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "bench/generators.hpp"
 #include "core/ternary_tick.hpp"
 #include "tests/support.hpp"
 
@@ -15,19 +14,6 @@ namespace {
 
 using test::lit_named;
 using test::model_of;
-
-// Execution trees of 10 to 69 nodes over 8 conditions with every kind of node.
-Model execution_tree(std::uint32_t i) {
-  bench::RandomParams p;
-  p.conditions = 8;
-  p.actions = 6;
-  p.nodes = 10 + i % 60;
-  p.max_children = 4;
-  p.parallel_share = 0.3;
-  p.decorator_share = 0.3;
-  if (i % 2 == 1) p.btcpp_share = 0.25;
-  return bench::random_tree(3301 + i, p);
-}
 
 // The cube of the full state s.
 Cube cube_of_state(std::uint64_t s, std::size_t conditions) {
@@ -38,7 +24,7 @@ Cube cube_of_state(std::uint64_t s, std::size_t conditions) {
 
 TEST(TernaryTick, OnAFullStateItIsTheTick) {
   for (std::uint32_t i = 0; i < 200; ++i) {
-    const Model m = execution_tree(i);
+    const Model m = test::larger_execution_tree(i);
     const std::vector<bool> truth = test::simulate_ticks(m);
     TernaryTick ternary(m);
     for (std::uint64_t s = 0; s < truth.size(); ++s)
@@ -52,7 +38,7 @@ TEST(TernaryTick, ACubeThatSurelySucceedsHoldsOnlyStatesThatSucceed) {
   std::mt19937 rng(7);
   std::size_t passed = 0;
   for (std::uint32_t i = 0; i < 200; ++i) {
-    const Model m = execution_tree(i);
+    const Model m = test::larger_execution_tree(i);
     const std::vector<bool> truth = test::simulate_ticks(m);
     TernaryTick ternary(m);
     for (int k = 0; k < 100; ++k) {
@@ -66,7 +52,7 @@ TEST(TernaryTick, ACubeThatSurelySucceedsHoldsOnlyStatesThatSucceed) {
       }
     }
   }
-  EXPECT_GT(passed, 1000u);  // 5,061 of 20,000 when written
+  EXPECT_GT(passed, 1000u);  // 5,116 of 20,000 when written
 }
 
 // A condition or an action with one unknown precondition splits the state: the branch that
