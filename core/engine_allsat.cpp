@@ -151,7 +151,8 @@ class PlanReader {
 // The outside test of prime_implicant() under the execution semantics: it looks for a state of
 // rest & !dropped from which the tick does not reach the target. A failing tick read only some
 // initial literals, and every state that agrees on them fails the same way, so each failing
-// run found is kept as a cube of such states; a half that meets one of them needs no tick at
+// run found is kept as a cube of such states, its own and those of the states outside R that
+// the shrinking's solver checks found (learn); a half that meets one of them needs no tick at
 // all. Else it tries the start state of the run being shrunk with `dropped` flipped, then
 // states whose other conditions are drawn at random (a fixed seed: the same document gives the
 // same answer). A tick costs a pass over the tree, far less than a solver check, and most
@@ -174,15 +175,15 @@ class FailingTickSearch {
         for (std::size_t c = 0; c < state_.size(); ++c) state_[c] = rng_() & 1;
       for (Lit l : rest) state_[l.cond] = l.positive;
       state_[dropped.cond] = !dropped.positive;
-      TickRun run = tick_from(m_, state_);
-      if (run.success) continue;
-      if (failing_.size() < kMostFailing * 2 * w_) {
-        failing_.resize(failing_.size() + 2 * w_, 0);
-        for (Lit l : run.read) set_bit(failing_.data() + failing_.size() - 2 * w_, literal(l));
-      }
-      return true;
+      if (keep_if_failing()) return true;
     }
     return false;
+  }
+
+  // A state outside R a solver check found: its run's cube joins the failing ones.
+  void learn(const z3::model& outside, const z3::expr_vector& initial) {
+    for (CondId c = 0; c < state_.size(); ++c) state_[c] = outside.eval(initial[static_cast<int>(c)], true).is_true();
+    if (!keep_if_failing()) throw std::logic_error("a state outside R_exec whose tick succeeds");
   }
 
  private:
@@ -190,6 +191,17 @@ class FailingTickSearch {
   static constexpr std::size_t kMostFailing = 1 << 14;  // failing cubes kept
 
   std::size_t literal(Lit l) const { return (l.positive ? 0 : 64 * w_) + l.cond; }
+
+  // Whether the tick from state_ fails; if so, the cube of its run is kept (up to kMostFailing).
+  bool keep_if_failing() {
+    const TickRun run = tick_from(m_, state_);
+    if (run.success) return false;
+    if (failing_.size() < kMostFailing * 2 * w_) {
+      failing_.resize(failing_.size() + 2 * w_, 0);
+      for (Lit l : run.read) set_bit(failing_.data() + failing_.size() - 2 * w_, literal(l));
+    }
+    return true;
+  }
 
   const Model& m_;
   const std::vector<bool>& run_start_;
@@ -212,8 +224,13 @@ class NeighbourRuns {
   // search starts there).
   NeighbourRuns(const Model& m, std::vector<bool>& start, const Deadline& deadline, std::uint64_t max_cubes,
                 Shrink shrink)
-      : m_(m), start_(start), deadline_(deadline), max_cubes_(max_cubes), shrink_(std::move(shrink)),
-        w_(words_for(m.conditions.size())), state_(2 * w_) {}
+      : m_(m),
+        start_(start),
+        deadline_(deadline),
+        max_cubes_(max_cubes),
+        shrink_(std::move(shrink)),
+        w_(words_for(m.conditions.size())),
+        state_(2 * w_) {}
 
   // The primes from `first` (a state whose tick succeeds) and around it, first's own first;
   // past max_cubes in all only that one, since the caller stops at the cube past the limit.
@@ -240,7 +257,7 @@ class NeighbourRuns {
 
  private:
   struct Neighbour {
-    std::size_t of;   // in starts_
+    std::size_t of;  // in starts_
     CondId flipped;
   };
 
@@ -312,7 +329,8 @@ std::vector<Cube> enumerate_allsat_execution(z3::solver& kept, const Model& m, c
   FailingTickSearch fails(m, start);
   TernaryTick ternary(m);
   const z3::expr failing = !circuit.goal;
-  const ImplicantTests tests{std::ref(fails), [&](const Cube& c) { return ternary.surely_succeeds(c); }};
+  const ImplicantTests tests{std::ref(fails), [&](const Cube& c) { return ternary.surely_succeeds(c); },
+                             [&](const z3::model& outside) { fails.learn(outside, e.initial); }};
   NeighbourRuns around(m, start, deadline, max_cubes, [&](const Cube& read) {
     return prime_implicant(s, e.initial, read, &failing, deadline, stats, tests);
   });

@@ -5,9 +5,10 @@ namespace cbt {
 namespace {
 
 // The literals of `cube` in the unsat core of `s` under them and `refuted`, in cube order;
-// nullopt when that is satisfiable. Skips cube[skip].
+// nullopt when that is satisfiable, after handing the model to `learn`. Skips cube[skip].
 std::optional<Cube> refuted_core(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, std::size_t skip,
-                                 const z3::expr* refuted, const Deadline& deadline, Stats& stats) {
+                                 const z3::expr* refuted, const Deadline& deadline, Stats& stats,
+                                 const std::function<void(const z3::model&)>& learn = {}) {
   z3::expr_vector assumptions(s.ctx());
   std::vector<std::size_t> of;  // assumption -> index in cube
   for (std::size_t i = 0; i < cube.size(); ++i) {
@@ -18,7 +19,10 @@ std::optional<Cube> refuted_core(z3::solver& s, const z3::expr_vector& initial, 
   }
   if (refuted) assumptions.push_back(*refuted);
   ++stats.solver_checks;
-  if (checked(s.check(assumptions), s, deadline) != z3::unsat) return std::nullopt;
+  if (checked(s.check(assumptions), s, deadline) != z3::unsat) {
+    if (learn) learn(s.get_model());
+    return std::nullopt;
+  }
   const z3::expr_vector core = s.unsat_core();
   std::vector<bool> in(cube.size(), false);
   for (unsigned k = 0; k < core.size(); ++k)
@@ -86,10 +90,14 @@ Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& 
     Cube needed;
     for (std::size_t i = 0; i < start.size(); ++i)
       if (tests.outside(without(start, i), start[i])) needed.push_back(start[i]);
-    if (needed.size() == start.size() || refuted_core(s, initial, needed, needed.size(), refuted, deadline, stats))
+    if (needed.size() == start.size() ||
+        refuted_core(s, initial, needed, needed.size(), refuted, deadline, stats, tests.learn))
       return needed;
   }
-  std::optional<Cube> out = refuted_core(s, initial, start, start.size(), refuted, deadline, stats);
+  // What inside left is an implicant, and its core would rarely be smaller (random 1000/64
+  // seed 16: 16.4 of 16.5 literals): the check is spared.
+  std::optional<Cube> out = tests.inside ? std::optional<Cube>(start)
+                                         : refuted_core(s, initial, start, start.size(), refuted, deadline, stats);
   if (!out) throw std::logic_error("a cube the engine found is not an implicant of R");
   // Each core keeps out[0..i) and drops out[i]: out[i] is the next literal to try.
   for (std::size_t i = 0; i < out->size();) {
@@ -97,7 +105,7 @@ Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& 
       ++i;
       continue;
     }
-    std::optional<Cube> smaller = refuted_core(s, initial, *out, i, refuted, deadline, stats);
+    std::optional<Cube> smaller = refuted_core(s, initial, *out, i, refuted, deadline, stats, tests.learn);
     if (smaller)
       out = std::move(smaller);
     else

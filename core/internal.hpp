@@ -28,18 +28,21 @@ std::vector<Cube> enumerate_cubes(z3::solver& s, const z3::expr_vector& initial,
 
 // What prime_implicant() may learn without a solver check, each test optional; false says
 // nothing. outside(rest, l) true: it found a state of rest & !l that is not in R, so l stays.
-// inside(c) true: every state of the cube c is in R.
+// inside(c) true: every state of the cube c is in R. learn(m) is told of each model m of the
+// negation a check finds (its initial state is outside R), so that outside can find it again.
 struct ImplicantTests {
   std::function<bool(const Cube& rest, Lit dropped)> outside;
   std::function<bool(const Cube& cube)> inside;
+  std::function<void(const z3::model& outside)> learn;
 };
 
 // enumerate.cpp: a prime implicant of R inside `cube` (an implicant of it), where `s` holds
 // the negation of R under the assumption `refuted` (if given): the literals `inside` lets go
-// of (from an unsat core first, for a cube of more than 64 literals); then, when the literals `outside` shows needed are all or refute alone, those; else an
-// unsat core of the rest and each literal left dropped while the rest still refutes, unless
-// `outside` shows it needed. Throws std::logic_error when a check shows `cube` is not an
-// implicant.
+// of (from an unsat core first, for a cube of more than 64 literals); then, when the literals
+// `outside` shows needed are all or refute alone, those; else each literal left dropped while
+// the rest still refutes (a core of it where it does), unless `outside` shows it needed, after
+// a core of the whole cube unless `inside` already showed it is one. Throws std::logic_error when a check shows `cube`
+// is not an implicant.
 Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr* refuted,
                      const Deadline& deadline, Stats& stats, const ImplicantTests& tests = {});
 

@@ -71,7 +71,7 @@ TEST(PrimeImplicant, AnOutsideTestThatShowsTheNeededLiteralsSparesTheirChecks) {
                                   ++asked;
                                   return outside_exactly(rest, dropped);
                                 },
-                                nullptr});
+                                nullptr, nullptr});
   expect_prime(tested.prime);
   EXPECT_GT(asked, 0);
   EXPECT_LT(tested.checks, by_solver.checks);
@@ -80,7 +80,7 @@ TEST(PrimeImplicant, AnOutsideTestThatShowsTheNeededLiteralsSparesTheirChecks) {
 // x0 & x1 & x2 & x3: inside lets go of x1 (x0 & x2 & x3 is inside R), keeps x0 (x1 & x2 & x3
 // is not) and lets go of x3, leaving x0 & x2, whose two literals outside shows needed.
 TEST(PrimeImplicant, ExactInsideAndOutsideTestsNeedNoSolverCheck) {
-  const Shrunk tested = shrink({outside_exactly, inside_exactly});
+  const Shrunk tested = shrink({outside_exactly, inside_exactly, nullptr});
   EXPECT_EQ(tested.prime, (Cube{{0, true}, {2, true}}));
   EXPECT_EQ(tested.checks, 0u);
 }
@@ -88,10 +88,12 @@ TEST(PrimeImplicant, ExactInsideAndOutsideTestsNeedNoSolverCheck) {
 // Only the inside test: what it leaves is shrunk by the solver, and is prime.
 TEST(PrimeImplicant, AnInsideTestAloneLeavesTheRestToTheSolver) {
   int asked = 0;
-  const Shrunk tested = shrink({nullptr, [&](const Cube& c) {
+  const Shrunk tested = shrink({nullptr,
+                                [&](const Cube& c) {
                                   ++asked;
                                   return inside_exactly(c);
-                                }});
+                                },
+                                nullptr});
   expect_prime(tested.prime);
   EXPECT_GT(asked, 0);
   EXPECT_GT(tested.checks, 0u);
@@ -117,11 +119,14 @@ Asked shrink_all_of(CondId n) {
   s.add(not_r == !x[0]);
   auto has_x0 = [](const Cube& c) { return std::find(c.begin(), c.end(), Lit{0, true}) != c.end(); };
   int asked = 0;
-  const ImplicantTests tests{[&](const Cube& rest, Lit dropped) { return !has_x0(rest) && dropped == Lit{0, true}; },
+  const ImplicantTests tests{[&](const Cube& rest, Lit dropped) {
+                               return !has_x0(rest) && dropped == Lit{0, true};
+                             },
                              [&](const Cube& c) {
                                ++asked;
                                return has_x0(c);
-                             }};
+                             },
+                             nullptr};
   Deadline deadline{std::chrono::milliseconds(10'000)};
   Stats stats;
   Cube prime = prime_implicant(s, x, cube, &not_r, deadline, stats, tests);
@@ -142,15 +147,41 @@ TEST(PrimeImplicant, TheInsideTestLetsGoOfALongStretchInDoublingBlocks) {
   EXPECT_EQ(from100.checks, 1u);
 }
 
-// Tests that never find anything leave the prime to the solver alone, at the cost of one
-// check: that of the literals outside found needed (none), which R = x0 & (x1 | x2) refutes
-// not.
-TEST(PrimeImplicant, TestsThatFindNothingChangeNothing) {
-  const Shrunk tested = shrink({[](const Cube&, Lit) { return false; }, [](const Cube&) { return false; }});
-  const Shrunk by_solver = shrink({});
+// Tests that never find anything leave the prime to the solver alone: one check of the
+// literals outside found needed (none), which R = x0 & (x1 | x2) refutes not, then one per
+// literal of the cube at most (inside let go of none), since the cube is known to be inside.
+TEST(PrimeImplicant, TestsThatFindNothingLeaveAPrimeToTheSolver) {
+  const Shrunk tested = shrink({[](const Cube&, Lit) { return false; }, [](const Cube&) { return false; }, nullptr});
   expect_prime(tested.prime);
-  EXPECT_EQ(tested.prime, by_solver.prime);
-  EXPECT_EQ(tested.checks, by_solver.checks + 1);
+  EXPECT_LE(tested.checks, 5u);
+}
+
+// Every check that finds a state outside R hands it to learn, and an outside test that knows
+// those states spares the checks that would find them again: the second shrinking of the same
+// cube needs fewer checks than the first.
+TEST(PrimeImplicant, ChecksThatFindAStateOutsideRTeachTheOutsideTest) {
+  std::vector<std::vector<bool>> learned;
+  auto outside_learned = [&](const Cube& rest, Lit dropped) {
+    return std::any_of(learned.begin(), learned.end(), [&](const std::vector<bool>& s) {
+      bool in_half = s[dropped.cond] != dropped.positive;
+      for (Lit l : rest) in_half = in_half && s[l.cond] == l.positive;
+      return in_half;
+    });
+  };
+  auto never_inside = [](const Cube&) { return false; };
+  auto learn = [&](const z3::model& m) {
+    std::vector<bool> s(4);
+    for (unsigned c = 0; c < 4; ++c)
+      s[c] = m.eval(m.ctx().bool_const(("x" + std::to_string(c)).c_str()), true).is_true();
+    EXPECT_FALSE(in_r(s));
+    learned.push_back(s);
+  };
+  const Shrunk first = shrink({outside_learned, never_inside, learn});
+  expect_prime(first.prime);
+  EXPECT_FALSE(learned.empty());
+  const Shrunk second = shrink({outside_learned, never_inside, learn});
+  expect_prime(second.prime);
+  EXPECT_LT(second.checks, first.checks);
 }
 
 }  // namespace
