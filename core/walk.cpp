@@ -100,6 +100,13 @@ constexpr std::size_t kNodeLimit = 4096;
 // guarded branches stays linear (core/execution_walk.cpp): the walk takes over sooner
 // (bench/RESULTS.md, "Execution semantics by summaries").
 constexpr std::size_t kExecutionNodeLimit = 256;
+// The execution walk's sets are given up past this many rows (or the caller's limit if lower).
+// Their subsumption costs grow faster than their rows: on random trees of 1,000 nodes over 64
+// conditions, of seeds 1-90 five walks worked 10-20 s between 32,768 and 65,536 rows before
+// giving up, while the enumeration then answered in 0.1-22 s, and of the two walks that
+// answered past 32,768 rows one took 4.1 s where the enumeration takes 0.65 s
+// (bench/RESULTS.md, "Session 19").
+constexpr std::size_t kExecutionWalkLimit = 32'768;
 // An execution walk that has done about as much work as one solver check of the execution
 // circuit costs stops once to make that check: random trees over many conditions often have an
 // empty R_exec, which the check finds in tens of milliseconds while the walk learns it only
@@ -133,7 +140,7 @@ std::optional<std::vector<Cube>> summarize(const Model& model, Semantics semanti
   if (semantics == Semantics::execution) {
     std::optional<std::vector<std::optional<Outcomes>>> summary = summarize_ticks(model, vars, live, algebra);
     if (!summary) return std::nullopt;
-    algebra.set_limit(limit);
+    algebra.set_limit(std::min(limit, kExecutionWalkLimit));
     struct NoStateSucceeds {};
     if (may_succeed)
       algebra.after_work(check_cost_words(model), [&] {

@@ -121,5 +121,17 @@ TEST(ExecutionWalk, AWalkWhoseCheckFindsASuccessGoesOnToTheAnswer) { expect_walk
 // Seed 4: a walk that ends before it has worked as long as the check would take makes no check.
 TEST(ExecutionWalk, AShortWalkMakesNoSolverCheck) { expect_walked(4, 0); }
 
+// Seed 46: the walk's sets pass 32,768 rows (it used to answer at 43,930 rows after 4.1 s in a
+// Release build), whatever the caller's limit, and the enumeration answers (72 cubes, 0.65 s).
+TEST(ExecutionWalk, GivesUpPast32768RowsForTheEnumeration) {
+  const Model m = bench::random_tree(46, bench::load_params(1000, 64));
+  const Result res = solved_under_execution(m);
+  ASSERT_EQ(res.status, Status::solved) << res.message;
+  EXPECT_EQ(res.stats.path, Path::enumeration);
+  EXPECT_GT(res.stats.summary_pairs, 256u);  // the walk had grown before it gave up
+  EXPECT_EQ(res.requirements.dnf.size(), 72u);
+  expect_agrees_with_ticks(m, res);
+}
+
 }  // namespace
 }  // namespace cbt
