@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <string>
+#include <unordered_map>
 
 #include "core/core.hpp"
 #include "core/tick.hpp"
@@ -148,6 +149,19 @@ class Circuit {
   std::vector<z3::expr> state_;
 };
 
+// `term` with each variable of `terms` (by AST id) replaced by its term. A definition's term
+// reads earlier variables directly, so the recursion is as deep as one definition's term.
+z3::expr substituted(const z3::expr& term, const std::unordered_map<unsigned, z3::expr>& terms) {
+  if (term.is_const()) {
+    const auto it = terms.find(term.id());
+    return it == terms.end() ? term : it->second;
+  }
+  if (!term.is_app() || term.num_args() == 0) return term;
+  z3::expr_vector args(term.ctx());
+  for (unsigned i = 0; i < term.num_args(); ++i) args.push_back(substituted(term.arg(i), terms));
+  return term.decl()(args);
+}
+
 std::uint64_t add(std::uint64_t a, std::uint64_t b) { return a > UINT64_MAX - b ? UINT64_MAX : a + b; }
 std::uint64_t times(std::uint64_t a, std::uint64_t b) { return b != 0 && a > UINT64_MAX / b ? UINT64_MAX : a * b; }
 
@@ -181,6 +195,15 @@ std::uint64_t execution_size_estimate(const Model& m) {
     }
   }
   return add(m.nodes.empty() ? 0 : size[0], 2 * m.conditions.size() + m.goal.size());
+}
+
+z3::expr inlined_target(const ExecutionEncoding& e) {
+  std::unordered_map<unsigned, z3::expr> terms;
+  for (unsigned i = 0; i < e.definitions.size(); ++i) {
+    const z3::expr definition = e.definitions[static_cast<int>(i)];
+    terms.emplace(definition.arg(0).id(), substituted(definition.arg(1), terms));
+  }
+  return substituted(e.target, terms);
 }
 
 ExecutionEncoding encode_execution(z3::context& ctx, const Model& model, bool record_ticks) {

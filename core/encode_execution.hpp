@@ -35,6 +35,11 @@ struct ExecutionEncoding {
 // execution_size_estimate() passes kMaxPaperSize.
 ExecutionEncoding encode_execution(z3::context& ctx, const Model& model, bool record_ticks = false);
 
+// The target with every intermediate variable replaced by its term: one DAG (Z3 shares equal
+// terms) over the time-0 variables alone. Z3's SAT solver checks it several times faster than
+// the definitions, and its models hold no intermediate variable to rebuild.
+z3::expr inlined_target(const ExecutionEncoding& e);
+
 // An upper bound on the circuit's size (variables plus literal occurrences), computed without
 // building it, saturating at UINT64_MAX: what encode_smtlib() and the qe engine refuse by.
 std::uint64_t execution_size_estimate(const Model& model);

@@ -101,8 +101,9 @@ class SolverFor {
   std::optional<SolverScope> scope_;
 };
 
-// The execution circuit of a model in a solver, `goal` named for its target (a tick that
-// succeeds and ends in the goal), its size in the stats.
+// The execution circuit of a model in a solver, inlined, with `goal` named for its target (a
+// tick that succeeds and ends in the goal). The stats give the size of the encoding with its
+// definitions, as the qe engine and `cbtreq encode` see it.
 struct ExecutionCircuit {
   ExecutionCircuit(z3::solver& kept, const Model& m, Stats& stats)
       : encoding(encode_execution(kept.ctx(), m)),
@@ -112,8 +113,7 @@ struct ExecutionCircuit {
     wanted.push_back(goal);
     stats.encoding_variables = m.conditions.size() + encoding.defined.size() + 1;
     stats.encoding_assertions = encoding.definitions.size() + 1;
-    solver.get().add(encoding.definitions);
-    solver.get().add(goal == encoding.target);
+    solver.get().add(goal == inlined_target(encoding));
   }
   ExecutionEncoding encoding;
   SolverFor solver;

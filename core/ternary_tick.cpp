@@ -35,10 +35,11 @@ void TernaryTick::join(std::optional<State>& into, std::optional<State> from) {
 }
 
 bool TernaryTick::surely_succeeds(const Cube& cube) {
-  State s(2 * w_, 0);
+  State s(2 * w_);
   for (Lit l : cube) assume(s, l);
-  Ends root = tick(0, std::move(s));
-  if (root.failure || !root.success) return false;
+  root_may_fail_ = false;
+  Ends root = tick(0, std::move(s), true);
+  if (root_may_fail_ || root.failure || !root.success) return false;
   return std::all_of(m_.goal.begin(), m_.goal.end(), [&](Lit l) { return value(*root.success, l) == 1; });
 }
 
@@ -76,13 +77,13 @@ TernaryTick::Ends TernaryTick::tick_condition(Lit l, State s) {
 
 // The chain goes on while its parts end `on`; each part that may stop it adds its state to
 // the chain's other end.
-TernaryTick::Ends TernaryTick::tick_chain(const Node& n, State s) {
+TernaryTick::Ends TernaryTick::tick_chain(const Node& n, State s, bool fatal) {
   const bool on = n.type == NodeType::sequence || n.type == NodeType::repeat;
   const bool counted = n.type == NodeType::repeat || n.type == NodeType::retry;
   const std::size_t parts = counted ? n.count : n.children.size();
   std::optional<State> stopped;
   for (std::size_t j = 0; j < parts; ++j) {
-    Ends e = tick(n.children[counted ? 0 : j], std::move(s));
+    Ends e = tick(n.children[counted ? 0 : j], std::move(s), fatal && (on || j + 1 == parts));
     join(stopped, std::move(on ? e.failure : e.success));
     std::optional<State>& going = on ? e.success : e.failure;
     if (!going) return on ? Ends{std::nullopt, std::move(stopped)} : Ends{std::move(stopped), std::nullopt};
@@ -91,38 +92,44 @@ TernaryTick::Ends TernaryTick::tick_chain(const Node& n, State s) {
   return on ? Ends{std::move(s), std::move(stopped)} : Ends{std::move(stopped), std::move(s)};
 }
 
-TernaryTick::Ends TernaryTick::tick_if_then_else(const Node& n, State s) {
-  Ends test = tick(n.children[0], std::move(s));
+TernaryTick::Ends TernaryTick::tick_if_then_else(const Node& n, State s, bool fatal) {
+  Ends test = tick(n.children[0], std::move(s), fatal && n.children.size() < 3);
   Ends out;
-  if (test.success) out = tick(n.children[1], std::move(*test.success));
+  if (test.success) out = tick(n.children[1], std::move(*test.success), fatal);
   if (!test.failure) return out;
   if (n.children.size() < 3) {
     join(out.failure, std::move(test.failure));
     return out;
   }
-  Ends other = tick(n.children[2], std::move(*test.failure));
+  Ends other = tick(n.children[2], std::move(*test.failure), fatal);
   join(out.success, std::move(other.success));
   join(out.failure, std::move(other.failure));
   return out;
 }
 
 TernaryTick::Ends TernaryTick::tick_decorator(const Node& n, State s) {
-  Ends e = tick(n.children[0], std::move(s));
+  Ends e = tick(n.children[0], std::move(s), false);
   if (n.type == NodeType::inverter) return {std::move(e.failure), std::move(e.success)};
   join(e.success, std::move(e.failure));
   if (n.type == NodeType::force_success) return {std::move(e.success), std::nullopt};
   return {std::nullopt, std::move(e.success)};  // force_failure
 }
 
-TernaryTick::Ends TernaryTick::tick(NodeId id, State s) {
-  const Node& n = m_.nodes[id];
+TernaryTick::Ends TernaryTick::tick(NodeId id, State s, bool fatal) {
+  if (root_may_fail_) return {};
+  Ends e = tick_node(m_.nodes[id], std::move(s), fatal);
+  if (fatal && e.failure) root_may_fail_ = true;
+  return e;
+}
+
+TernaryTick::Ends TernaryTick::tick_node(const Node& n, State s, bool fatal) {
   switch (n.type) {
     case NodeType::action: return tick_action(m_.actions[n.action], std::move(s));
     case NodeType::condition: return tick_condition(n.lit, std::move(s));
     case NodeType::sequence:
     case NodeType::fallback:
     case NodeType::repeat:
-    case NodeType::retry: return tick_chain(n, std::move(s));
+    case NodeType::retry: return tick_chain(n, std::move(s), fatal);
     case NodeType::parallel: return tick_parallel(n, std::move(s));
     case NodeType::parallel_all: return tick_parallel_all(n, std::move(s));
     case NodeType::inverter:
@@ -130,7 +137,7 @@ TernaryTick::Ends TernaryTick::tick(NodeId id, State s) {
     case NodeType::force_failure: return tick_decorator(n, std::move(s));
     case NodeType::always_success: return {std::move(s), std::nullopt};
     case NodeType::always_failure: return {std::nullopt, std::move(s)};
-    case NodeType::if_then_else: return tick_if_then_else(n, std::move(s));
+    case NodeType::if_then_else: return tick_if_then_else(n, std::move(s), fatal);
   }
   return {};
 }
@@ -145,7 +152,7 @@ TernaryTick::Ends TernaryTick::tick_parallel(const Node& n, State s) {
   for (std::uint32_t j = 0; j < n.children.size(); ++j) {
     for (std::uint32_t k = 0; k < need; ++k) {
       if (!before[k]) continue;
-      Ends e = tick(n.children[j], std::move(*before[k]));
+      Ends e = tick(n.children[j], std::move(*before[k]), false);
       before[k].reset();
       join(k + 1 == need ? out.success : next[k + 1], std::move(e.success));
       join(j - k + 1 == fail ? out.failure : next[k], std::move(e.failure));
@@ -163,7 +170,7 @@ TernaryTick::Ends TernaryTick::tick_parallel_all(const Node& n, State s) {
   for (NodeId c : n.children) {
     for (std::uint32_t f = 0; f <= most; ++f) {
       if (!before[f]) continue;
-      Ends e = tick(c, std::move(*before[f]));
+      Ends e = tick(c, std::move(*before[f]), false);
       before[f].reset();
       join(next[f], std::move(e.success));
       join(next[std::min(f + 1, most)], std::move(e.failure));

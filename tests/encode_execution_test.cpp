@@ -10,16 +10,22 @@
 namespace cbt {
 namespace {
 
+// A random tree of 12 nodes over 4 conditions, with decorators, and on odd seeds if_then_else,
+// always_success and always_failure.
+Model small_tree(std::uint32_t seed) {
+  bench::RandomParams p;
+  p.conditions = 4;
+  p.actions = 4;
+  p.nodes = 12;
+  p.decorator_share = 0.3;
+  p.btcpp_share = seed % 2 ? 0.3 : 0;
+  return bench::random_tree(seed, p);
+}
+
 TEST(EncodeExecution, OnRandomTreesTheTargetIsTheTicksResultForEveryInitialState) {
   int differ = 0;
   for (std::uint32_t seed = 1; seed <= 60; ++seed) {
-    bench::RandomParams p;
-    p.conditions = 4;
-    p.actions = 4;
-    p.nodes = 12;
-    p.decorator_share = 0.3;
-    p.btcpp_share = seed % 2 ? 0.3 : 0;  // if_then_else, always_success, always_failure
-    Model m = bench::random_tree(seed, p);
+    Model m = small_tree(seed);
     ASSERT_TRUE(check(m, Semantics::execution).empty());
     z3::context ctx;
     ExecutionEncoding e = encode_execution(ctx, m);
@@ -47,6 +53,28 @@ TEST(EncodeExecution, OnRandomTreesTheTargetIsTheTicksResultForEveryInitialState
     }
   }
   EXPECT_GT(differ, 60);  // the trees are not all failing
+}
+
+// What the allsat engine solves: the inlined target under an initial state simplifies to a
+// constant, so it reads no intermediate variable, and that constant is the tick's result.
+TEST(EncodeExecution, TheInlinedTargetReadsTheInitialStateAloneAndIsTheTicksResult) {
+  int succeed = 0;
+  for (std::uint32_t seed = 1; seed <= 60; ++seed) {
+    Model m = small_tree(seed);
+    z3::context ctx;
+    ExecutionEncoding e = encode_execution(ctx, m);
+    z3::expr inlined = inlined_target(e);
+    for (std::uint64_t s0 = 0; s0 < 16; ++s0) {
+      const std::vector<bool> state = test::state_of(s0, 4);
+      z3::expr_vector values(ctx);
+      for (CondId c = 0; c < 4; ++c) values.push_back(ctx.bool_val(state[c]));
+      const z3::expr value = inlined.substitute(e.initial, values).simplify();
+      ASSERT_TRUE(value.is_true() || value.is_false()) << seed << " state " << s0 << ": " << value;
+      EXPECT_EQ(value.is_true(), tick_from(m, state).success) << seed << " state " << s0;
+      succeed += value.is_true();
+    }
+  }
+  EXPECT_GT(succeed, 60);
 }
 
 TEST(EncodeExecution, ACircuitPastTheLimitIsRefusedBeforeItIsBuilt) {

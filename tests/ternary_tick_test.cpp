@@ -111,5 +111,23 @@ TEST(TernaryTick, TheGoalMustBeKnownToHold) {
   EXPECT_FALSE(ternary.surely_succeeds({lit_named(m, "d", false)}));
 }
 
+// Past 256 conditions a state no longer fits in place: the same rules on the heap. A fallback
+// whose first branch reads conditions 0 and 299 and writes 150, and whose second reads 200.
+TEST(TernaryTick, StatesOfManyConditionsTickAsSmallOnes) {
+  std::string conditions;
+  for (int c = 0; c < 300; ++c) conditions += std::string(c ? ", " : "") + "\"c" + std::to_string(c) + "\"";
+  Model m = model_of(R"({"conditions": [)" + conditions + R"(], "actions": {"A": {"pre": ["c0"], "post": ["c150"]}},
+    "tree": {"type": "fallback", "children": [
+      {"type": "sequence", "children": [{"type": "condition", "condition": "c299"}, {"type": "action", "action": "A"}]},
+      {"type": "condition", "condition": "c200"}]},
+    "goal": ["c150"], "options": {"semantics": "execution"}})");
+  TernaryTick ternary(m);
+  EXPECT_TRUE(ternary.surely_succeeds({lit_named(m, "c299"), lit_named(m, "c0")}));
+  EXPECT_FALSE(ternary.surely_succeeds({lit_named(m, "c299")}));
+  EXPECT_TRUE(ternary.surely_succeeds({lit_named(m, "c299", false), lit_named(m, "c200"), lit_named(m, "c150")}));
+  EXPECT_FALSE(ternary.surely_succeeds({lit_named(m, "c299", false), lit_named(m, "c200")}));  // the goal
+  EXPECT_FALSE(ternary.surely_succeeds({lit_named(m, "c299", false), lit_named(m, "c150")}));
+}
+
 }  // namespace
 }  // namespace cbt
