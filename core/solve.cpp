@@ -139,8 +139,13 @@ std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspa
       if (!sat) stats.path = Path::enumeration;  // the solver's one check is the answer
       return sat;
     };
+    const bool execution = options.semantics == Semantics::execution;
+    // Under execution the enumeration's cubes are primes, often far fewer than the walk's rows
+    // (random 1000/64 seed 74: 5,691 against more than 10,000), so a walk past max_cubes
+    // leaves the answer to it rather than to a 422.
     if (auto cubes = summarize(model, options.semantics, deadline, options.summary_limit, stats,
-                               options.semantics == Semantics::execution ? may_succeed : nullptr))
+                               execution ? may_succeed : nullptr);
+        cubes && (!execution || cubes->size() <= options.max_cubes))
       return std::move(*cubes);
   }
   stats.path = options.engine == Engine::qe ? Path::elimination : Path::enumeration;

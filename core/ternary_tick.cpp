@@ -35,7 +35,7 @@ void TernaryTick::join(std::optional<State>& into, std::optional<State> from) {
 }
 
 bool TernaryTick::surely_succeeds(const Cube& cube) {
-  State s(2 * w_);
+  State s(2 * w_, 0);
   for (Lit l : cube) assume(s, l);
   root_may_fail_ = false;
   Ends root = tick(0, std::move(s), true);

@@ -11,9 +11,6 @@
 // telling that costs one pass over the tree instead of a solver check.
 #pragma once
 
-#include <algorithm>
-#include <array>
-#include <memory>
 #include <optional>
 #include <vector>
 
@@ -32,34 +29,7 @@ class TernaryTick {
   bool surely_succeeds(const Cube& cube);
 
  private:
-  // A bit cube of the literals known to hold (core/bits.hpp), in place up to 256 conditions.
-  // The tick copies a state at every node that may end either way; on the heap those copies
-  // were a third of its time (random 1000/64 seed 16).
-  class State {
-   public:
-    explicit State(std::size_t words) : size_(words) {
-      if (words > kInPlace) heap_ = std::make_unique<Word[]>(words);
-      std::fill_n(data(), words, Word(0));
-    }
-    State(const State& o) : State(o.size_) { std::copy_n(o.data(), size_, data()); }
-    State(State&& o) noexcept : size_(o.size_), in_place_(o.in_place_), heap_(std::move(o.heap_)) {}
-    State& operator=(State o) noexcept {
-      size_ = o.size_;
-      in_place_ = o.in_place_;
-      heap_ = std::move(o.heap_);
-      return *this;
-    }
-    Word* data() { return heap_ ? heap_.get() : in_place_.data(); }
-    const Word* data() const { return heap_ ? heap_.get() : in_place_.data(); }
-    Word& operator[](std::size_t k) { return data()[k]; }
-    std::size_t size() const { return size_; }
-
-   private:
-    static constexpr std::size_t kInPlace = 8;
-    std::size_t size_;
-    std::array<Word, kInPlace> in_place_{};
-    std::unique_ptr<Word[]> heap_;
-  };
+  using State = std::vector<Word>;  // a bit cube of the literals known to hold (core/bits.hpp)
   struct Ends {
     std::optional<State> success, failure;
   };

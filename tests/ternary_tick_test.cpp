@@ -111,8 +111,8 @@ TEST(TernaryTick, TheGoalMustBeKnownToHold) {
   EXPECT_FALSE(ternary.surely_succeeds({lit_named(m, "d", false)}));
 }
 
-// Past 256 conditions a state no longer fits in place: the same rules on the heap. A fallback
-// whose first branch reads conditions 0 and 299 and writes 150, and whose second reads 200.
+// A state of several words (300 conditions) follows the same rules. A fallback whose first
+// branch reads conditions 0 and 299 and writes 150, and whose second reads 200.
 TEST(TernaryTick, StatesOfManyConditionsTickAsSmallOnes) {
   std::string conditions;
   for (int c = 0; c < 300; ++c) conditions += std::string(c ? ", " : "") + "\"c" + std::to_string(c) + "\"";

@@ -133,5 +133,31 @@ TEST(ExecutionWalk, GivesUpPast32768RowsForTheEnumeration) {
   expect_agrees_with_ticks(m, res);
 }
 
+// A random tree of 14 nodes over 6 conditions whose walk ends in 7 cubes where R_exec has 2
+// primes: under max_cubes 2 the enumeration answers instead of a 422.
+TEST(ExecutionWalk, AWalkPastMaxCubesLeavesTheAnswerToTheEnumeration) {
+  bench::RandomParams p;
+  p.conditions = 6;
+  p.actions = 5;
+  p.nodes = 14;
+  p.decorator_share = 0.2;
+  const Model m = bench::random_tree(175, p);
+  Options o;
+  o.semantics = Semantics::execution;
+  Workspace workspace;
+  const Result walked = solve(m, o, workspace);
+  ASSERT_EQ(walked.status, Status::solved) << walked.message;
+  ASSERT_EQ(walked.stats.path, Path::summaries);
+  ASSERT_EQ(walked.stats.cubes_found, 7u);
+  o.max_cubes = 2;
+  const Result res = solve(m, o, workspace);
+  ASSERT_EQ(res.status, Status::solved) << res.message;
+  EXPECT_EQ(res.stats.path, Path::enumeration);
+  EXPECT_EQ(res.stats.cubes_found, 2u);
+  EXPECT_EQ(res.requirements.dnf, walked.requirements.dnf);
+  o.max_cubes = 1;
+  EXPECT_EQ(solve(m, o, workspace).status, Status::too_large);
+}
+
 }  // namespace
 }  // namespace cbt
