@@ -149,17 +149,28 @@ class Circuit {
   std::vector<z3::expr> state_;
 };
 
+// A term and the depth of its operators (0 for a variable or a constant).
+struct Inlined {
+  z3::expr term;
+  unsigned depth;
+};
+
 // `term` with each variable of `terms` (by AST id) replaced by its term. A definition's term
 // reads earlier variables directly, so the recursion is as deep as one definition's term.
-z3::expr substituted(const z3::expr& term, const std::unordered_map<unsigned, z3::expr>& terms) {
+Inlined substituted(const z3::expr& term, const std::unordered_map<unsigned, Inlined>& terms) {
   if (term.is_const()) {
     const auto it = terms.find(term.id());
-    return it == terms.end() ? term : it->second;
+    return it == terms.end() ? Inlined{term, 0} : it->second;
   }
-  if (!term.is_app() || term.num_args() == 0) return term;
+  if (!term.is_app() || term.num_args() == 0) return {term, 0};
   z3::expr_vector args(term.ctx());
-  for (unsigned i = 0; i < term.num_args(); ++i) args.push_back(substituted(term.arg(i), terms));
-  return term.decl()(args);
+  unsigned depth = 0;
+  for (unsigned i = 0; i < term.num_args(); ++i) {
+    Inlined arg = substituted(term.arg(i), terms);
+    depth = std::max(depth, arg.depth);
+    args.push_back(arg.term);
+  }
+  return {term.decl()(args), depth + 1};
 }
 
 std::uint64_t add(std::uint64_t a, std::uint64_t b) { return a > UINT64_MAX - b ? UINT64_MAX : a + b; }
@@ -197,13 +208,19 @@ std::uint64_t execution_size_estimate(const Model& m) {
   return add(m.nodes.empty() ? 0 : size[0], 2 * m.conditions.size() + m.goal.size());
 }
 
-z3::expr inlined_target(const ExecutionEncoding& e) {
-  std::unordered_map<unsigned, z3::expr> terms;
+InlinedCircuit inlined(const ExecutionEncoding& e) {
+  InlinedCircuit out{z3::expr_vector(e.target.ctx()), e.target};
+  std::unordered_map<unsigned, Inlined> terms;
   for (unsigned i = 0; i < e.definitions.size(); ++i) {
     const z3::expr definition = e.definitions[static_cast<int>(i)];
-    terms.emplace(definition.arg(0).id(), substituted(definition.arg(1), terms));
+    Inlined term = substituted(definition.arg(1), terms);
+    if (term.depth <= kInlineDepth)
+      terms.emplace(definition.arg(0).id(), std::move(term));
+    else
+      out.definitions.push_back(definition.arg(0) == term.term);
   }
-  return substituted(e.target, terms);
+  out.target = substituted(e.target, terms).term;
+  return out;
 }
 
 ExecutionEncoding encode_execution(z3::context& ctx, const Model& model, bool record_ticks) {

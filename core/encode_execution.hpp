@@ -35,10 +35,18 @@ struct ExecutionEncoding {
 // execution_size_estimate() passes kMaxPaperSize.
 ExecutionEncoding encode_execution(z3::context& ctx, const Model& model, bool record_ticks = false);
 
-// The target with every intermediate variable replaced by its term: one DAG (Z3 shares equal
-// terms) over the time-0 variables alone. Z3's SAT solver checks it several times faster than
-// the definitions, and its models hold no intermediate variable to rebuild.
-z3::expr inlined_target(const ExecutionEncoding& e);
+// The circuit with the intermediate variables replaced by their terms (Z3 shares equal terms),
+// except where a term would pass kInlineDepth: that variable keeps its definition and its
+// term's readers read the variable. Z3's SAT solver checks such a circuit several times
+// faster than the definitions, with fewer intermediate variables in its models to rebuild;
+// but its simplifier revisits shared terms along every path, so an unbounded depth (a state
+// threaded through thousands of nodes) costs it seconds.
+struct InlinedCircuit {
+  z3::expr_vector definitions;  // the variables kept, each == its (inlined) term
+  z3::expr target;              // reads the time-0 variables and the variables kept
+};
+constexpr unsigned kInlineDepth = 32;
+InlinedCircuit inlined(const ExecutionEncoding& e);
 
 // An upper bound on the circuit's size (variables plus literal occurrences), computed without
 // building it, saturating at UINT64_MAX: what encode_smtlib() and the qe engine refuse by.

@@ -101,9 +101,9 @@ class SolverFor {
   std::optional<SolverScope> scope_;
 };
 
-// The execution circuit of a model in a solver, inlined, with `goal` named for its target (a
-// tick that succeeds and ends in the goal). The stats give the size of the encoding with its
-// definitions, as the qe engine and `cbtreq encode` see it.
+// The execution circuit of a model in a solver, inlined (core/encode_execution.hpp), with
+// `goal` named for its target (a tick that succeeds and ends in the goal). The stats give the
+// size of the encoding with all its definitions, as the qe engine and `cbtreq encode` see it.
 struct ExecutionCircuit {
   ExecutionCircuit(z3::solver& kept, const Model& m, Stats& stats)
       : encoding(encode_execution(kept.ctx(), m)),
@@ -113,7 +113,9 @@ struct ExecutionCircuit {
     wanted.push_back(goal);
     stats.encoding_variables = m.conditions.size() + encoding.defined.size() + 1;
     stats.encoding_assertions = encoding.definitions.size() + 1;
-    solver.get().add(goal == inlined_target(encoding));
+    const InlinedCircuit circuit = inlined(encoding);
+    solver.get().add(circuit.definitions);
+    solver.get().add(goal == circuit.target);
   }
   ExecutionEncoding encoding;
   SolverFor solver;
