@@ -107,9 +107,10 @@ TEST(EncodeExecution, TheInlinedCircuitKeepsADefinitionWhereATermWouldPassTheDep
   std::string children;
   for (int i = 0; i < 60; ++i)
     children += std::string(i ? ", " : "") + R"({"type": "action", "action": ")" + (i % 2 ? "Clear" : "Set") + "\"}";
-  const Model m = test::model_of(R"({"actions": {"Set": {"pre": ["a"], "post": ["b"]}, "Clear": {"pre": ["b"], "post": ["!b"]}},
-    "tree": {"type": "fallback", "children": [{"type": "sequence", "children": [)" + children +
-                                 R"(]}, {"type": "condition", "condition": "b"}]}, "options": {"semantics": "execution"}})");
+  const Model m = test::model_of(
+      R"({"actions": {"Set": {"pre": ["a"], "post": ["b"]}, "Clear": {"pre": ["b"], "post": ["!b"]}},
+    "tree": {"type": "fallback", "children": [{"type": "sequence", "children": [)" +
+      children + R"(]}, {"type": "condition", "condition": "b"}]}, "options": {"semantics": "execution"}})");
   z3::context ctx;
   ExecutionEncoding e = encode_execution(ctx, m);
   InlinedCircuit circuit = inlined(e);
