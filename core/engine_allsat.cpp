@@ -214,47 +214,50 @@ class FailingTickSearch {
   std::mt19937_64 rng_{1};
 };
 
-// The cubes of R_exec around a successful run the solver found: the prime from its start, then
-// the primes from states next to each prime found (its run's start with one literal of it
-// flipped) whose tick succeeds and which no cube found so far holds, breadth first. A solver
-// check for a new model costs as much as a check of the shrinking; a tick, far less. Where R
-// has many primes, most lie next to others (bench/RESULTS.md, session 18).
+// The primes of R_exec around a successful run the solver found: the prime from its start,
+// then the primes from states next to each prime found (its run's start with one literal of
+// it flipped) whose tick succeeds and which no prime found so far holds, breadth first. A
+// solver check for a new model costs as much as a check of the shrinking; a tick, far less.
+// Where R has many primes, most lie next to others (bench/RESULTS.md, session 18). The primes
+// come one at a time, so that the enumeration can stop between any two.
 class NeighbourRuns {
  public:
   using Shrink = std::function<Cube(const Cube& read)>;  // a prime of R_exec inside a run's cube
   // `start` is where each run's start state is put before its cube is shrunk (the failing-tick
   // search starts there).
-  NeighbourRuns(const Model& m, std::vector<bool>& start, const Deadline& deadline, std::uint64_t max_cubes,
-                Shrink shrink)
+  NeighbourRuns(const Model& m, std::vector<bool>& start, const Deadline& deadline, Shrink shrink)
       : m_(m),
         start_(start),
         deadline_(deadline),
-        max_cubes_(max_cubes),
         shrink_(std::move(shrink)),
         w_(words_for(m.conditions.size())),
         state_(2 * w_) {}
 
-  // The primes from `first` (a state whose tick succeeds) and around it, first's own first;
-  // past max_cubes in all only that one, since the caller stops at the cube past the limit.
-  std::vector<Cube> operator()(const std::vector<bool>& first) {
-    std::vector<Cube> found;
+  // The prime from `first` (a state whose tick succeeds); the primes around it follow from next().
+  Cube first(const std::vector<bool>& first) {
     starts_.assign(1, first);
     queue_.clear();
+    next_ = 0;
     start_ = first;
     const TickRun run = tick_from(m_, start_);
     if (!run.success) throw std::logic_error("a model of the execution circuit is a failing tick");
-    found.push_back(shrink_and_keep(run.read));
-    for (std::size_t next = 0; next < queue_.size() && found_ < max_cubes_ && !found.back().empty(); ++next) {
+    return shrink_and_keep(run.read);
+  }
+
+  // The next prime around those found since first(), or nullopt when there is none.
+  std::optional<Cube> next() {
+    while (next_ < queue_.size()) {
       deadline_.throw_if_expired();
-      start_ = starts_[queue_[next].of];
-      start_[queue_[next].flipped] = !start_[queue_[next].flipped];
+      const Neighbour n = queue_[next_++];
+      start_ = starts_[n.of];
+      start_[n.flipped] = !start_[n.flipped];
       if (covered(start_)) continue;
       const TickRun near = tick_from(m_, start_);
       if (!near.success) continue;
       starts_.push_back(start_);
-      found.push_back(shrink_and_keep(near.read));
+      return shrink_and_keep(near.read);
     }
-    return found;
+    return std::nullopt;
   }
 
  private:
@@ -271,7 +274,6 @@ class NeighbourRuns {
       set_bit(cubes_.data() + cubes_.size() - 2 * w_, (l.positive ? 0 : 64 * w_) + l.cond);
       queue_.push_back({starts_.size() - 1, l.cond});
     }
-    ++found_;
     return prime;
   }
   // Whether a cube found so far holds the state: none of its literals is false there.
@@ -286,12 +288,11 @@ class NeighbourRuns {
   const Model& m_;
   std::vector<bool>& start_;
   const Deadline& deadline_;
-  std::uint64_t max_cubes_;
   Shrink shrink_;
   std::size_t w_;
-  std::uint64_t found_ = 0;
-  std::vector<std::vector<bool>> starts_;  // of this call's primes, in the order found
+  std::vector<std::vector<bool>> starts_;  // of the primes since first(), in the order found
   std::vector<Neighbour> queue_;
+  std::size_t next_ = 0;     // in queue_
   std::vector<Word> cubes_;  // every prime found, 2W words each (core/bits.hpp)
   std::vector<Word> state_;  // covered()'s: the false literals of a state
 };
@@ -322,34 +323,89 @@ std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadl
 // few primes; the cube is therefore shrunk to a prime implicant against !target first.
 // `goal` stands for the target: enumeration assumes it, the shrinking its negation. The
 // blocking clauses only remove states of R, so they never take part in a core against !goal.
+struct ExecutionEnumeration::Search {
+  Search(z3::solver& kept, const Model& model, const Deadline& d, std::uint64_t most, Stats& st)
+      : m(model),
+        deadline(d),
+        max_cubes(most),
+        stats(st),
+        circuit(kept, model, st),
+        start(model.conditions.size()),
+        fails(model, start),
+        ternary(model),
+        failing(!circuit.goal),
+        tests{std::ref(fails), [this](const Cube& c) { return ternary.surely_succeeds(c); },
+              [this](const z3::model& outside) { fails.learn(outside, circuit.encoding.initial); }},
+        around(model, start, d, [this](const Cube& read) {
+          return prime_implicant(circuit.solver.get(), circuit.encoding.initial, read, &failing, deadline, stats,
+                                 tests);
+        }) {}
+
+  // Until R_exec is complete or `steps` more solver checks and primes have been taken.
+  bool run(std::uint64_t steps) {
+    const std::uint64_t until = taken() + std::min(steps, ~std::uint64_t(0) - taken());
+    while (!complete) {
+      if (taken() >= until) return false;
+      deadline.throw_if_expired();
+      std::optional<Cube> prime = around.next();
+      if (!prime) {
+        z3::solver& s = circuit.solver.get();
+        ++stats.solver_checks;
+        if (checked(s.check(circuit.wanted), s, deadline) == z3::unsat) {
+          complete = true;
+          break;
+        }
+        const z3::model run = s.get_model();
+        for (CondId c = 0; c < start.size(); ++c)
+          start[c] = run.eval(circuit.encoding.initial[static_cast<int>(c)], true).is_true();
+        prime = around.first(start);
+      }
+      keep(std::move(*prime));
+    }
+    return true;
+  }
+
+  std::uint64_t taken() const { return stats.solver_checks + cubes.size(); }
+
+  void keep(Cube prime) {
+    if (prime.empty()) {  // R is true
+      cubes.assign(1, Cube{});
+      complete = true;
+      return;
+    }
+    if (cubes.size() >= max_cubes) throw too_many_cubes(max_cubes);
+    block(circuit.solver.get(), circuit.encoding.initial, prime);
+    cubes.push_back(std::move(prime));
+  }
+
+  const Model& m;
+  const Deadline& deadline;
+  std::uint64_t max_cubes;
+  Stats& stats;
+  ExecutionCircuit circuit;
+  std::vector<bool> start;
+  FailingTickSearch fails;
+  TernaryTick ternary;
+  const z3::expr failing;
+  const ImplicantTests tests;
+  NeighbourRuns around;
+  std::vector<Cube> cubes;
+  bool complete = false;
+};
+
+ExecutionEnumeration::ExecutionEnumeration(z3::solver& s, const Model& model, const Deadline& deadline,
+                                           std::uint64_t max_cubes, Stats& stats)
+    : search_(std::make_unique<Search>(s, model, deadline, max_cubes, stats)) {}
+ExecutionEnumeration::~ExecutionEnumeration() = default;
+bool ExecutionEnumeration::run(std::uint64_t steps) { return search_->run(steps); }
+bool ExecutionEnumeration::complete() const { return search_->complete; }
+std::vector<Cube> ExecutionEnumeration::take() { return std::move(search_->cubes); }
+
 std::vector<Cube> enumerate_allsat_execution(z3::solver& kept, const Model& m, const Deadline& deadline,
                                              std::uint64_t max_cubes, Stats& stats) {
-  ExecutionCircuit circuit(kept, m, stats);
-  const ExecutionEncoding& e = circuit.encoding;
-  z3::solver& s = circuit.solver.get();
-  std::vector<bool> start(m.conditions.size());
-  FailingTickSearch fails(m, start);
-  TernaryTick ternary(m);
-  const z3::expr failing = !circuit.goal;
-  const ImplicantTests tests{std::ref(fails), [&](const Cube& c) { return ternary.surely_succeeds(c); },
-                             [&](const z3::model& outside) { fails.learn(outside, e.initial); }};
-  NeighbourRuns around(m, start, deadline, max_cubes, [&](const Cube& read) {
-    return prime_implicant(s, e.initial, read, &failing, deadline, stats, tests);
-  });
-  return enumerate_cubes(
-      s, e.initial,
-      [&](const z3::model& run) {
-        for (CondId c = 0; c < start.size(); ++c) start[c] = run.eval(e.initial[static_cast<int>(c)], true).is_true();
-        return around(start);
-      },
-      deadline, max_cubes, stats, &circuit.wanted);
-}
-
-bool execution_satisfiable(z3::solver& kept, const Model& m, const Deadline& deadline, Stats& stats) {
-  ExecutionCircuit circuit(kept, m, stats);
-  z3::solver& s = circuit.solver.get();
-  ++stats.solver_checks;
-  return checked(s.check(circuit.wanted), s, deadline) == z3::sat;
+  ExecutionEnumeration enumeration(kept, m, deadline, max_cubes, stats);
+  enumeration.run(~std::uint64_t(0));
+  return enumeration.take();
 }
 
 }  // namespace cbt

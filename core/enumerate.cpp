@@ -118,6 +118,15 @@ TooLargeError too_many_cubes(std::uint64_t max_cubes) {
   return TooLargeError("the requirements need more than " + std::to_string(max_cubes) + " cubes (max_cubes)");
 }
 
+void block(z3::solver& s, const z3::expr_vector& initial, const Cube& cube) {
+  z3::expr_vector clause(s.ctx());
+  for (Lit l : cube) {
+    const z3::expr v = initial[static_cast<int>(l.cond)];
+    clause.push_back(l.positive ? !v : v);
+  }
+  s.add(z3::mk_or(clause));
+}
+
 std::vector<Cube> enumerate_cubes(z3::solver& s, const z3::expr_vector& initial,
                                   const std::function<std::vector<Cube>(const z3::model&)>& cubes_of,
                                   const Deadline& deadline, std::uint64_t max_cubes, Stats& stats,
@@ -130,12 +139,7 @@ std::vector<Cube> enumerate_cubes(z3::solver& s, const z3::expr_vector& initial,
     for (Cube& cube : cubes_of(s.get_model())) {
       if (cube.empty()) return {Cube{}};  // R is true
       if (cubes.size() >= max_cubes) throw too_many_cubes(max_cubes);
-      z3::expr_vector block(s.ctx());
-      for (Lit l : cube) {
-        z3::expr v = initial[static_cast<int>(l.cond)];
-        block.push_back(l.positive ? !v : v);
-      }
-      s.add(z3::mk_or(block));
+      block(s, initial, cube);
       cubes.push_back(std::move(cube));
     }
   }

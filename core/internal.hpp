@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -25,6 +26,9 @@ std::vector<Cube> enumerate_cubes(z3::solver& s, const z3::expr_vector& initial,
                                   const std::function<std::vector<Cube>(const z3::model&)>& cubes_of,
                                   const Deadline& deadline, std::uint64_t max_cubes, Stats& stats,
                                   const z3::expr_vector* assumptions = nullptr);
+
+// enumerate.cpp: adds to `s` the clause that no state of `cube` (over `initial`) is found again.
+void block(z3::solver& s, const z3::expr_vector& initial, const Cube& cube);
 
 // What prime_implicant() may learn without a solver check, each test optional; false says
 // nothing. outside(rest, l) true: it found a state of rest & !l that is not in R, so l stays.
@@ -56,18 +60,38 @@ std::vector<Cube> enumerate_allsat(z3::solver& s, const Model& model, const Dead
 // engine_allsat.cpp: the same over the execution circuit (core/encode_execution.hpp).
 std::vector<Cube> enumerate_allsat_execution(z3::solver& s, const Model& model, const Deadline& deadline,
                                              std::uint64_t max_cubes, Stats& stats);
-// engine_allsat.cpp: whether some initial state's tick succeeds and ends in the goal, by one
-// check of the execution circuit, likewise inside a push/pop of `s`.
-bool execution_satisfiable(z3::solver& s, const Model& model, const Deadline& deadline, Stats& stats);
+
+// engine_allsat.cpp: that enumeration as work that stops and goes on, for the execution walk to
+// take turns with (solve.cpp). Its solver is `s`'s (inside a push/pop of it for a small circuit),
+// and its terms belong to s's context, which must outlive it. Throws TooLargeError past
+// max_cubes and TimeoutError past the deadline.
+class ExecutionEnumeration {
+ public:
+  ExecutionEnumeration(z3::solver& s, const Model& model, const Deadline& deadline, std::uint64_t max_cubes,
+                       Stats& stats);
+  ~ExecutionEnumeration();
+  ExecutionEnumeration(const ExecutionEnumeration&) = delete;
+  ExecutionEnumeration& operator=(const ExecutionEnumeration&) = delete;
+  // Enumerates until R_exec is complete (true) or `steps` more steps, each a solver check or a
+  // prime found, have been taken (false; the next call goes on from there).
+  bool run(std::uint64_t steps);
+  bool complete() const;
+  std::vector<Cube> take();  // R_exec's primes (or {{}} when R is true), once complete()
+
+ private:
+  struct Search;
+  std::unique_ptr<Search> search_;
+};
 
 // walk.cpp: R from per-node summaries composed up the tree and, above the nodes whose
 // summary grew too large, requirements carried back from the goal, without a solver, under
 // the plans or the execution semantics. Returns nullopt when a set of those requirements
 // would hold more than `limit` rows (then enumeration has to run). Under the execution
-// semantics a walk that has worked about as long as one solver check takes calls
-// `may_succeed` (if given) once, and R is empty when it says no state's tick succeeds.
+// semantics, each time the walk has worked about as long as one solver check takes, it calls
+// `meanwhile` (if given), and stops with nullopt as soon as that says the answer came from
+// elsewhere.
 std::optional<std::vector<Cube>> summarize(const Model& model, Semantics semantics, const Deadline& deadline,
-                                           std::size_t limit, Stats& stats, const std::function<bool()>& may_succeed);
+                                           std::size_t limit, Stats& stats, const std::function<bool()>& meanwhile);
 
 // engine_qe.cpp: Z3's quantifier elimination over the paper form, then a cube cover of the
 // quantifier-free result.

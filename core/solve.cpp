@@ -109,6 +109,15 @@ ReadConditions read_only(const Model& model) {
   return out;
 }
 
+// Cubes over the conditions of `read.model` as cubes over those of the model it was read from.
+std::vector<Cube> in_model(std::vector<Cube> cubes, const ReadConditions& read) {
+  for (Cube& c : cubes) {
+    for (Lit& l : c) l.cond = read.id[l.cond];
+    std::sort(c.begin(), c.end());
+  }
+  return cubes;
+}
+
 // R as cubes by a solver engine, on the conditions something reads.
 std::vector<Cube> solver_cubes(const Model& model, const Options& options, Workspace& workspace,
                                const Deadline& deadline, Stats& stats) {
@@ -116,36 +125,53 @@ std::vector<Cube> solver_cubes(const Model& model, const Options& options, Works
   const ReadConditions m = read_only(model);
   const auto engine = options.engine == Engine::qe ? (execution ? eliminate_qe_execution : eliminate_qe) : nullptr;
   const auto enumerate = execution ? enumerate_allsat_execution : enumerate_allsat;
-  std::vector<Cube> cubes = engine ? engine(workspace.context(), m.model, deadline, options.max_cubes, stats)
-                                   : enumerate(workspace.solver(), m.model, deadline, options.max_cubes, stats);
-  for (Cube& c : cubes) {
-    for (Lit& l : c) l.cond = m.id[l.cond];
-    std::sort(c.begin(), c.end());
-  }
-  return cubes;
+  return in_model(engine ? engine(workspace.context(), m.model, deadline, options.max_cubes, stats)
+                         : enumerate(workspace.solver(), m.model, deadline, options.max_cubes, stats),
+                  m);
+}
+
+// Each execution walk's turn hands the enumeration this many steps (solver checks and primes
+// found, each about 1-2 ms on random trees of 1,000 nodes over 64 conditions, against the 6-60
+// ms of walk between two turns).
+constexpr std::uint64_t kTurnSteps = 16;
+
+// R_exec by the walk and the enumeration in turns (walk.cpp), from whichever completes first;
+// the enumeration goes on where it stopped when the walk gives up or ends past max_cubes, and
+// its TooLargeError (past max_cubes primes) ends both. The
+// enumeration's terms live in a context of their own, made at its first turn and gone with it,
+// so that no discard of the request's workspace can come between them; every turn runs under
+// a Watchdog of that context.
+std::vector<Cube> walked_or_enumerated(const Model& model, const Options& options, const Deadline& deadline,
+                                       Stats& stats) {
+  Workspace own;
+  std::optional<ReadConditions> read;
+  std::optional<ExecutionEnumeration> enumeration;
+  const auto turn = [&](std::uint64_t steps) {
+    Watchdog watchdog(own.context(), deadline);
+    if (!enumeration) {
+      read = read_only(model);
+      enumeration.emplace(own.solver(), read->model, deadline, options.max_cubes, stats);
+    }
+    return enumeration->run(steps);
+  };
+  const std::function<bool()> meanwhile = [&] { return turn(kTurnSteps); };
+  stats.path = Path::summaries;
+  if (std::optional<std::vector<Cube>> cubes =
+          summarize(model, Semantics::execution, deadline, options.summary_limit, stats, meanwhile);
+      cubes && cubes->size() <= options.max_cubes)
+    return std::move(*cubes);
+  stats.path = Path::enumeration;
+  if (!enumeration || !enumeration->complete()) turn(~std::uint64_t(0));
+  return in_model(enumeration->take(), *read);
 }
 
 // R as cubes, by the engine the options name; a Z3 context only when a solver is needed.
 std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspace& workspace, const Deadline& deadline,
                              Stats& stats) {
   if (options.engine == Engine::allsat && options.summary_limit > 0) {
+    if (options.semantics == Semantics::execution) return walked_or_enumerated(model, options, deadline, stats);
     stats.path = Path::summaries;
-    const std::function<bool()> may_succeed = [&] {
-      bool sat = true;
-      watched(workspace, deadline, [&](z3::context&) {
-        sat = execution_satisfiable(workspace.solver(), read_only(model).model, deadline, stats);
-        return stats.encoding_variables;
-      });
-      if (!sat) stats.path = Path::enumeration;  // the solver's one check is the answer
-      return sat;
-    };
-    const bool execution = options.semantics == Semantics::execution;
-    // Under execution the enumeration's cubes are primes, often far fewer than the walk's rows
-    // (random 1000/64 seed 74: 5,691 against more than 10,000), so a walk past max_cubes
-    // leaves the answer to it rather than to a 422.
-    if (auto cubes = summarize(model, options.semantics, deadline, options.summary_limit, stats,
-                               execution ? may_succeed : nullptr);
-        cubes && (!execution || cubes->size() <= options.max_cubes))
+    if (auto cubes = summarize(model, options.semantics, deadline, options.summary_limit, stats, nullptr))
       return std::move(*cubes);
   }
   stats.path = options.engine == Engine::qe ? Path::elimination : Path::enumeration;

@@ -107,13 +107,16 @@ constexpr std::size_t kExecutionNodeLimit = 256;
 // answered past 32,768 rows one took 4.1 s where the enumeration takes 0.65 s
 // (bench/RESULTS.md, "Session 19").
 constexpr std::size_t kExecutionWalkLimit = 32'768;
-// An execution walk that has done about as much work as one solver check of the execution
-// circuit costs stops once to make that check: random trees over many conditions often have an
-// empty R_exec, which the check finds in tens of milliseconds while the walk learns it only
-// after growing to tens of thousands of rows. Spending on the check no more than the walk has
-// spent already bounds what it costs a tree that needed no check. The check's cost in the
-// walk's words of work (PairAlgebra::tick), from both measured on random trees of 1,000 nodes
-// (bench/RESULTS.md, "Session 16"): a set-up, and a share per term of execution_size_estimate().
+// An execution walk hands a turn to the enumeration (`meanwhile`) each time it has done about
+// as much work as one solver check of the execution circuit costs. Random trees over many
+// conditions often have an empty R_exec, which the enumeration's first check finds in tens of
+// milliseconds while the walk learns it only after growing to tens of thousands of rows; and
+// where the walk grows long and the answer is small, the enumeration ends first (random
+// 1000/64 seed 52: one prime, 0.02 s by enumeration, 2-3 s of walk). Spending on each turn about
+// what the walk has spent since the last one bounds what it costs a tree that the walk answers.
+// The check's cost in the walk's words of work (PairAlgebra::tick), from both measured on
+// random trees of 1,000 nodes (bench/RESULTS.md, "Session 16"): a set-up, and a share per term
+// of execution_size_estimate().
 constexpr std::size_t kCheckSetupWords = 600'000;
 constexpr std::size_t kCheckWordsPerTerm = 120;
 
@@ -125,7 +128,7 @@ std::size_t check_cost_words(const Model& model) {
 }  // namespace
 
 std::optional<std::vector<Cube>> summarize(const Model& model, Semantics semantics, const Deadline& deadline,
-                                           std::size_t limit, Stats& stats, const std::function<bool()>& may_succeed) {
+                                           std::size_t limit, Stats& stats, const std::function<bool()>& meanwhile) {
   const SummaryVariables vars(model);
   const std::size_t w = vars.words();
   if (model.nodes.size() * w > kMaxLivenessWords) return std::nullopt;
@@ -141,15 +144,17 @@ std::optional<std::vector<Cube>> summarize(const Model& model, Semantics semanti
     std::optional<std::vector<std::optional<Outcomes>>> summary = summarize_ticks(model, vars, live, algebra);
     if (!summary) return std::nullopt;
     algebra.set_limit(std::min(limit, kExecutionWalkLimit));
-    struct NoStateSucceeds {};
-    if (may_succeed)
-      algebra.after_work(check_cost_words(model), [&] {
-        if (!may_succeed()) throw NoStateSucceeds{};
-      });
+    struct AnsweredMeanwhile {};
+    std::function<void()> turn;
+    turn = [&] {
+      if (meanwhile()) throw AnsweredMeanwhile{};
+      algebra.after_work(check_cost_words(model), turn);
+    };
+    if (meanwhile) algebra.after_work(check_cost_words(model), turn);
     try {
       root = tick_requirements(model, *summary, algebra, std::move(goal));
-    } catch (const NoStateSucceeds&) {
-      return std::vector<Cube>{};
+    } catch (const AnsweredMeanwhile&) {
+      return std::nullopt;
     }
   } else {
     std::optional<Summaries> summary = summarize_nodes(model, vars, live, algebra);

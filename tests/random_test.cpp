@@ -260,6 +260,29 @@ TEST(RandomExecution, EveryCubeTheEnumerationBlocksIsAPrimeImplicant) {
   EXPECT_GT(cubes, 200u);
 }
 
+// The enumeration stopped after every step and gone on (as the execution walk's turns run it)
+// takes the same steps as in one go: the same primes, in the same order, with the same checks.
+TEST(RandomExecution, TheEnumerationInStepsIsTheEnumerationInOneGo) {
+  std::size_t paused = 0;
+  for (std::uint32_t i = 0; i < 40; ++i) {
+    const Model m = bench::random_tree(i, bench::load_params(300, 32));
+    Deadline deadline{std::chrono::milliseconds(60'000)};
+    z3::context whole_ctx;
+    z3::solver whole_solver = boolean_solver(whole_ctx);
+    Stats whole_stats;
+    const std::vector<Cube> whole = enumerate_allsat_execution(whole_solver, m, deadline, 10'000, whole_stats);
+    z3::context ctx;
+    z3::solver solver = boolean_solver(ctx);
+    Stats stats;
+    ExecutionEnumeration steps(solver, m, deadline, 10'000, stats);
+    while (!steps.run(1)) ++paused;
+    ASSERT_TRUE(steps.complete());
+    EXPECT_EQ(steps.take(), whole) << "tree " << i;
+    EXPECT_EQ(stats.solver_checks, whole_stats.solver_checks) << "tree " << i;
+  }
+  EXPECT_GT(paused, 300u);
+}
+
 // The whole solve on the same trees, by summaries and by enumeration: exact, and the
 // summaries path answers them all.
 TEST(RandomExecution, LargerTreesSummariesEqualTheTickSimulator) {

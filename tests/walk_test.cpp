@@ -76,8 +76,8 @@ void expect_agrees_with_ticks(const Model& m, const Result& res) {
 }
 
 // `summary_limit` 0: by enumeration alone. The budget is for the sanitizer builds: seed 46's
-// walk to 32,768 rows and enumeration take 0.9 s in Release, 15 s under ASan and about a
-// minute in TSan's Debug build while other tests run beside it.
+// walk to 32,768 rows takes 0.8 s in Release, 15 s under ASan and about a minute in TSan's
+// Debug build while other tests run beside it.
 Result solved_under_execution(const Model& m, std::size_t summary_limit = Options{}.summary_limit) {
   Options o;
   o.semantics = Semantics::execution;
@@ -89,7 +89,8 @@ Result solved_under_execution(const Model& m, std::size_t summary_limit = Option
 
 // cbtreq_gen random 1000 64 5: no state's tick succeeds, which the walk alone learns only after
 // its sets have grown to thousands of rows (0.3 s, against 0.06 s with the check, in a Release
-// build); once it has worked about as long as one solver check takes, that check answers.
+// build); once it has worked about as long as one solver check takes, the enumeration's first
+// turn makes that check, which answers.
 TEST(ExecutionWalk, AnEmptyAnswerComesFromOneSolverCheckOnceTheWalkHasWorkedAsLong) {
   const Model m = bench::random_tree(5, bench::load_params(1000, 64));
   const Result res = solved_under_execution(m);
@@ -105,34 +106,71 @@ TEST(ExecutionWalk, AnEmptyAnswerComesFromOneSolverCheckOnceTheWalkHasWorkedAsLo
 }
 
 // Solves cbtreq_gen random 1000 64 `seed` under execution and expects the walk to give a
-// non-empty answer, after `checks` solver checks, that agrees with the tick.
-void expect_walked(std::uint32_t seed, std::uint64_t checks) {
+// non-empty answer that agrees with the tick.
+Result expect_walked(std::uint32_t seed) {
   const Model m = bench::random_tree(seed, bench::load_params(1000, 64));
-  const Result res = solved_under_execution(m);
-  ASSERT_EQ(res.status, Status::solved) << res.message;
+  Result res = solved_under_execution(m);
+  EXPECT_EQ(res.status, Status::solved) << res.message;
   EXPECT_EQ(res.stats.path, Path::summaries);
-  EXPECT_EQ(res.stats.solver_checks, checks);
   EXPECT_FALSE(res.requirements.dnf.empty());
   expect_agrees_with_ticks(m, res);
+  return res;
 }
 
-// Seed 25: the check finds a state that succeeds, and the walk goes on to the answer (86 cubes)
-// as if no check had been made.
-TEST(ExecutionWalk, AWalkWhoseCheckFindsASuccessGoesOnToTheAnswer) { expect_walked(25, 1); }
+// Seed 89: the walk ends (798 primes, 0.2 s in a Release build) while the enumeration, which
+// would take about 1 s, has had its first turns; the walk's answer stands.
+TEST(ExecutionWalk, AWalkThatEndsFirstAnswersAfterTheEnumerationsTurns) {
+  EXPECT_GT(expect_walked(89).stats.solver_checks, 1u);
+}
 
-// Seed 4: a walk that ends before it has worked as long as the check would take makes no check.
-TEST(ExecutionWalk, AShortWalkMakesNoSolverCheck) { expect_walked(4, 0); }
+// Seed 4: a walk that ends before it has worked as long as one check would take gives the
+// enumeration no turn.
+TEST(ExecutionWalk, AShortWalkMakesNoSolverCheck) { EXPECT_EQ(expect_walked(4).stats.solver_checks, 0u); }
 
-// Seed 46: the walk's sets pass 32,768 rows (it used to answer at 43,930 rows after 4.1 s in a
-// Release build), whatever the caller's limit, and the enumeration answers (72 cubes, 0.65 s).
-TEST(ExecutionWalk, GivesUpPast32768RowsForTheEnumeration) {
-  const Model m = bench::random_tree(46, bench::load_params(1000, 64));
+// Seed 52: R_exec is one prime, which the enumeration finds in its first turns (0.05 s in a
+// Release build), while the walk alone grew past 32,768 rows for 2-3 s before it gave up. The
+// walk stops there, well below its limit, and the same document gives the same answer by the
+// same steps again.
+TEST(ExecutionWalk, TheEnumerationAnswersWhileTheWalkGoesOn) {
+  const Model m = bench::random_tree(52, bench::load_params(1000, 64));
   const Result res = solved_under_execution(m);
   ASSERT_EQ(res.status, Status::solved) << res.message;
   EXPECT_EQ(res.stats.path, Path::enumeration);
-  EXPECT_GT(res.stats.summary_pairs, 256u);  // the walk had grown before it gave up
+  EXPECT_GT(res.stats.summary_pairs, 256u);
+  EXPECT_LT(res.stats.summary_pairs, 32'768u);
+  EXPECT_EQ(res.requirements.dnf.size(), 1u);
+  expect_agrees_with_ticks(m, res);
+  const Result again = solved_under_execution(m);
+  EXPECT_EQ(again.requirements.dnf, res.requirements.dnf);
+  EXPECT_EQ(again.stats.solver_checks, res.stats.solver_checks);
+}
+
+// Seed 46 under a summary_limit of 4,000: the walk gives up after the enumeration has had 8
+// turns, and the enumeration goes on from where it stopped: the same checks and the same
+// answer (72 primes) as the enumeration alone, not a second start.
+TEST(ExecutionWalk, AfterTheWalkGivesUpTheEnumerationGoesOnWhereItStopped) {
+  const Model m = bench::random_tree(46, bench::load_params(1000, 64));
+  const Result res = solved_under_execution(m, 4'000);
+  ASSERT_EQ(res.status, Status::solved) << res.message;
+  EXPECT_EQ(res.stats.path, Path::enumeration);
+  EXPECT_GT(res.stats.summary_pairs, 4'000u);  // the walk gave up
+  const Result alone = solved_under_execution(m, 0);
+  ASSERT_EQ(alone.status, Status::solved) << alone.message;
+  EXPECT_EQ(res.stats.solver_checks, alone.stats.solver_checks);
+  EXPECT_EQ(res.requirements.dnf, alone.requirements.dnf);
   EXPECT_EQ(res.requirements.dnf.size(), 72u);
   expect_agrees_with_ticks(m, res);
+}
+
+// Seed 46's walk alone (no enumeration taking turns) gives up under the default limit of
+// 65,536 rows: the execution walk's own is 32,768 (it used to answer at 43,930 rows after 4.1 s
+// in a Release build).
+TEST(ExecutionWalk, GivesUpPast32768Rows) {
+  const Model m = bench::random_tree(46, bench::load_params(1000, 64));
+  const Deadline deadline{std::chrono::milliseconds(600'000)};
+  Stats stats;
+  EXPECT_FALSE(summarize(m, Semantics::execution, deadline, Options{}.summary_limit, stats, nullptr));
+  EXPECT_GT(stats.summary_pairs, 256u);  // the walk had grown before it gave up
 }
 
 // A random tree of 14 nodes over 6 conditions whose walk ends in 7 cubes where R_exec has 2
