@@ -233,12 +233,12 @@ class NeighbourRuns {
         w_(words_for(m.conditions.size())),
         state_(2 * w_) {}
 
-  // The prime from `first` (a state whose tick succeeds); the primes around it follow from next().
-  Cube first(const std::vector<bool>& first) {
-    starts_.assign(1, first);
+  // The prime from `state` (a state whose tick succeeds); the primes around it follow from next().
+  Cube first(const std::vector<bool>& state) {
+    starts_.assign(1, state);
     queue_.clear();
     next_ = 0;
-    start_ = first;
+    start_ = state;
     const TickRun run = tick_from(m_, start_);
     if (!run.success) throw std::logic_error("a model of the execution circuit is a failing tick");
     return shrink_and_keep(run.read);
@@ -325,8 +325,7 @@ std::vector<Cube> enumerate_allsat(z3::solver& kept, const Model& m, const Deadl
 // blocking clauses only remove states of R, so they never take part in a core against !goal.
 struct ExecutionEnumeration::Search {
   Search(z3::solver& kept, const Model& model, const Deadline& d, std::uint64_t most, Stats& st)
-      : m(model),
-        deadline(d),
+      : deadline(d),
         max_cubes(most),
         stats(st),
         circuit(kept, model, st),
@@ -378,7 +377,6 @@ struct ExecutionEnumeration::Search {
     cubes.push_back(std::move(prime));
   }
 
-  const Model& m;
   const Deadline& deadline;
   std::uint64_t max_cubes;
   Stats& stats;
