@@ -137,10 +137,9 @@ constexpr std::uint64_t kTurnSteps = 16;
 
 // R_exec by the walk and the enumeration in turns (walk.cpp), from whichever completes first;
 // the enumeration goes on where it stopped when the walk gives up or ends past max_cubes, and
-// its TooLargeError (past max_cubes primes) ends both. The
-// enumeration's terms live in a context of their own, made at its first turn and gone with it,
-// so that no discard of the request's workspace can come between them; every turn runs under
-// a Watchdog of that context.
+// its TooLargeError (past max_cubes primes) ends both. The enumeration's terms live in a
+// context of their own, made at its first turn and gone with it, so that no discard of the
+// request's workspace can come between them; every turn runs under a Watchdog of that context.
 std::vector<Cube> walked_or_enumerated(const Model& model, const Options& options, const Deadline& deadline,
                                        Stats& stats) {
   Workspace own;

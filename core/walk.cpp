@@ -145,12 +145,13 @@ std::optional<std::vector<Cube>> summarize(const Model& model, Semantics semanti
     if (!summary) return std::nullopt;
     algebra.set_limit(std::min(limit, kExecutionWalkLimit));
     struct AnsweredMeanwhile {};
+    const std::size_t between_turns = check_cost_words(model);
     std::function<void()> turn;
     turn = [&] {
       if (meanwhile()) throw AnsweredMeanwhile{};
-      algebra.after_work(check_cost_words(model), turn);
+      algebra.after_work(between_turns, turn);
     };
-    if (meanwhile) algebra.after_work(check_cost_words(model), turn);
+    if (meanwhile) algebra.after_work(between_turns, turn);
     try {
       root = tick_requirements(model, *summary, algebra, std::move(goal));
     } catch (const AnsweredMeanwhile&) {
