@@ -66,7 +66,7 @@ void answers_agree_with_r_where_allowed(Semantics semantics) {
     const std::vector<bool> truth = execution ? test::simulate_ticks(m) : test::simulate(m);
     Options o;
     o.semantics = semantics;
-    o.timeout_ms = 60'000;
+    o.timeout_ms = test::kTestBudget.count();
     const Result free = solve(m, o);
     m.assume = random_assumption(m, rng);
     const std::vector<bool> allowed = allowed_states(m);

@@ -17,7 +17,7 @@ using test::state_of;
 
 TEST(Difference, TheSharpProductIsExactAndDisjointWithinEachCube) {
   std::mt19937 rng(17);
-  const Deadline deadline{std::chrono::milliseconds(60'000)};
+  const Deadline deadline{test::kTestBudget};
   auto random_cubes = [&] {
     std::vector<Cube> cubes;
     for (std::size_t k = 0, n = rng() % 5; k < n; ++k) {
@@ -63,7 +63,7 @@ TEST(Compare, EqualsBothSolvesAndTheirExactDifferencesOnRandomTrees) {
     for (Engine engine : {Engine::allsat, Engine::qe}) {
       Options o;
       o.engine = engine;
-      o.timeout_ms = 60'000;
+      o.timeout_ms = test::kTestBudget.count();
       o.semantics = Semantics::compare;
       Workspace ws;
       const Comparison c = compare(m, o, ws);

@@ -134,7 +134,7 @@ std::map<Finding::Code, int> expect_brute_force_findings(
   std::mt19937 rng(seed);
   Options o;
   o.semantics = semantics;
-  o.timeout_ms = 60'000;
+  o.timeout_ms = test::kTestBudget.count();
   Workspace workspace;
   std::map<Finding::Code, int> seen_codes;
   for (std::uint32_t i = 0; i < 400; ++i) {

@@ -80,7 +80,7 @@ inline void method_equals_the_simulator(const std::string& name, std::uint32_t t
     ASSERT_TRUE(check(m, semantics).empty()) << "generator made an invalid tree, seed index " << i;
     std::vector<bool> truth = execution ? simulate_ticks(m) : simulate(m);
     Options o;
-    o.timeout_ms = 60'000;
+    o.timeout_ms = kTestBudget.count();
     o.semantics = semantics;
     for (const Method& method : every_method(o)) {
       if (method.name != name) continue;

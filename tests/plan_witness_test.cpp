@@ -65,7 +65,7 @@ TEST(PlanWitnesses, EveryPlanIsOneOfTheTreeAndRunsAndTheyCoverEachCube) {
   std::mt19937 rng(43);
   const Deadline deadline{std::chrono::seconds(60)};
   Options o;
-  o.timeout_ms = 60'000;
+  o.timeout_ms = test::kTestBudget.count();
   Workspace workspace;
   std::size_t plans_seen = 0, several = 0;
   for (std::uint32_t i = 0; i < 500; ++i) {

@@ -42,7 +42,7 @@ void expect_allsat_exact(const Model& m, const std::string& what, bool on_its_pa
   ASSERT_TRUE(check(m, Semantics::execution).empty()) << what;
   const std::vector<bool> truth = simulate_ticks(m);
   Options o;
-  o.timeout_ms = 60'000;
+  o.timeout_ms = kTestBudget.count();
   o.semantics = Semantics::execution;
   for (const Method& method : every_method(o)) {
     if (method.options.engine == Engine::qe) continue;
@@ -106,7 +106,7 @@ TEST(Random, LargerTreesAllsatEqualsSimulator) {  // summaries and enumeration
     if (plans.size() > 20'000) continue;  // too many plans for the simulator; not for the engine
     std::vector<bool> truth = simulate(m);
     Options o;
-    o.timeout_ms = 60'000;
+    o.timeout_ms = kTestBudget.count();
     for (const Method& method : every_method(o)) {
       if (method.options.engine == Engine::qe) continue;  // too slow at this size
       Result res = solve(m, method.options);
@@ -187,7 +187,7 @@ struct Walked {
   bool walked = false;
 };
 std::optional<Walked> walk_ticks(const Model& m, std::size_t node_limit, std::size_t prime_past = kPrimePast) {
-  Deadline deadline{std::chrono::milliseconds(60'000)};
+  Deadline deadline{kTestBudget};
   Stats stats;
   const SummaryVariables vars(m);
   PairAlgebra algebra(vars.words(), deadline, stats);
@@ -245,7 +245,7 @@ TEST(RandomExecution, EveryCubeTheEnumerationBlocksIsAPrimeImplicant) {
     };
     z3::context ctx;
     z3::solver solver = boolean_solver(ctx);
-    Deadline deadline{std::chrono::milliseconds(60'000)};
+    Deadline deadline{kTestBudget};
     Stats stats;
     for (const Cube& q : enumerate_allsat_execution(solver, m, deadline, 10'000, stats)) {
       ++cubes;
@@ -262,11 +262,13 @@ TEST(RandomExecution, EveryCubeTheEnumerationBlocksIsAPrimeImplicant) {
 
 // The enumeration stopped after every step and gone on (as the execution walk's turns run it)
 // takes the same steps as in one go: the same primes, in the same order, with the same checks.
+// Tree 0 is left out: its 1,016 primes were 40% of the test's time (minutes under
+// ThreadSanitizer), and trees 1-39 pause nearly 800 times.
 TEST(RandomExecution, TheEnumerationInStepsIsTheEnumerationInOneGo) {
   std::size_t paused = 0;
-  for (std::uint32_t i = 0; i < 40; ++i) {
+  for (std::uint32_t i = 1; i < 40; ++i) {
     const Model m = bench::random_tree(i, bench::load_params(300, 32));
-    Deadline deadline{std::chrono::milliseconds(60'000)};
+    Deadline deadline{kTestBudget};
     z3::context whole_ctx;
     z3::solver whole_solver = boolean_solver(whole_ctx);
     Stats whole_stats;

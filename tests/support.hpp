@@ -30,6 +30,10 @@ inline constexpr int kSlowdown = 10;
 inline constexpr int kSlowdown = 1;
 #endif
 
+// The time budget of a solve in a test. It only guards against a hang: no test's answer depends
+// on it, so a slower build (and a slow shared machine) must not run out of it.
+inline constexpr std::chrono::milliseconds kTestBudget{60'000 * kSlowdown};
+
 inline api::Request parse_ok(const std::string& json) {
   api::Parsed p = api::parse_request(json, api::Limits{});
   if (!p.request) {
