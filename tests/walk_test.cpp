@@ -38,7 +38,7 @@ Model writes_then_reads(int k) {
 
 TEST(Walk, TakesOverAboveANodeWhoseSummaryPassedTheLimit) {
   const Model m = writes_then_reads(4);
-  Deadline deadline{std::chrono::milliseconds(10'000)};
+  Deadline deadline{test::kTestBudget};
   Stats stats;
   const SummaryVariables vars(m);
   const std::vector<Word> live = live_out(m, vars);
@@ -167,7 +167,7 @@ TEST(ExecutionWalk, AfterTheWalkGivesUpTheEnumerationGoesOnWhereItStopped) {
 // in a Release build).
 TEST(ExecutionWalk, GivesUpPast32768Rows) {
   const Model m = bench::random_tree(46, bench::load_params(1000, 64));
-  const Deadline deadline{std::chrono::milliseconds(600'000)};
+  const Deadline deadline{test::kTestBudget};
   Stats stats;
   EXPECT_FALSE(summarize(m, Semantics::execution, deadline, Options{}.summary_limit, stats, nullptr));
   EXPECT_GT(stats.summary_pairs, 256u);  // the walk had grown before it gave up
