@@ -262,7 +262,7 @@ TEST(RandomExecution, EveryCubeTheEnumerationBlocksIsAPrimeImplicant) {
 
 // The enumeration stopped after every step and gone on (as the execution walk's turns run it)
 // takes the same steps as in one go: the same primes, in the same order, with the same checks.
-// Tree 0 is left out: its 1,016 primes were 40% of the test's time (minutes under
+// Tree 0 is left out: its 1,016 primes were 40% of the test's time (a minute under
 // ThreadSanitizer), and trees 1-39 pause nearly 800 times.
 TEST(RandomExecution, TheEnumerationInStepsIsTheEnumerationInOneGo) {
   std::size_t paused = 0;

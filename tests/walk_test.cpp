@@ -75,13 +75,13 @@ void expect_agrees_with_ticks(const Model& m, const Result& res) {
   }
 }
 
-// `summary_limit` 0: by enumeration alone. The budget is for the sanitizer builds: seed 46's
-// walk to 32,768 rows takes 0.8 s in Release, 15 s under ASan and about a minute in TSan's
-// Debug build while other tests run beside it.
+// `summary_limit` 0: by enumeration alone. Seed 46's walk to 32,768 rows takes 0.8 s in
+// Release, 15 s under ASan and about a minute in TSan's Debug build while other tests run
+// beside it, within kTestBudget in each.
 Result solved_under_execution(const Model& m, std::size_t summary_limit = Options{}.summary_limit) {
   Options o;
   o.semantics = Semantics::execution;
-  o.timeout_ms = 600'000;
+  o.timeout_ms = test::kTestBudget.count();
   o.summary_limit = summary_limit;
   Workspace workspace;
   return solve(m, o, workspace);
