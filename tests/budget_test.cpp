@@ -47,8 +47,10 @@ TEST(Budget, EveryPathStopsAtMaxCubes) {
   }
 }
 
+// 3,000 sequences are about 1.1 s of work in a Release build, so the 300 ms budget runs out on
+// any machine (1,500 took 0.29 s on an idle one, and sometimes finished within it).
 TEST(Budget, ALargeAnswerStopsAtItsBudget) {
-  api::Request req = parse_ok(wide_answer(1500, 300));
+  api::Request req = parse_ok(wide_answer(3000, 300));
   auto started = Clock::now();
   Result res = solve(req.model, req.options);
   auto took = Clock::now() - started;
