@@ -106,7 +106,7 @@ TEST(Assumption, RuledOutAndAllowedWithin) {
   m.assume = {{{0, false}, {1, false}}, {{2, true}}};  // (!a | !b) & c
   const std::vector<Cube> ruled = ruled_out(m);
   EXPECT_EQ(ruled, (std::vector<Cube>{{{0, true}, {1, true}}, {{2, false}}}));
-  const Deadline deadline{std::chrono::seconds(10)};
+  const Deadline deadline{test::kTestBudget};
   EXPECT_TRUE(allowed_within(ruled, {}, deadline));
   EXPECT_FALSE(allowed_within(ruled, {{0, true}, {1, true}}, deadline));
   EXPECT_FALSE(allowed_within(ruled, {{2, false}}, deadline));
@@ -124,7 +124,7 @@ TEST(Assumption, RuledOutAndAllowedWithin) {
 // ruled out.
 TEST(Assumption, TheCheckOfAStateKeepsToAllowedStates) {
   std::mt19937 rng(17);
-  const Deadline deadline{std::chrono::seconds(60)};
+  const Deadline deadline{test::kTestBudget};
   Options o;
   o.semantics = Semantics::execution;
   std::size_t held = 0, failed = 0, ruled = 0;
@@ -190,7 +190,7 @@ TEST(Assumption, TheCheckOfAStateKeepsToAllowedStates) {
 // Each cube's runs replay, succeed and cover the cube's allowed states exactly.
 TEST(Assumption, WitnessesCoverTheAllowedStatesOfEachCube) {
   std::mt19937 rng(23);
-  const Deadline deadline{std::chrono::seconds(60)};
+  const Deadline deadline{test::kTestBudget};
   Options o;
   o.semantics = Semantics::execution;
   for (std::uint32_t i = 0; i < 300; ++i) {

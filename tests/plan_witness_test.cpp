@@ -63,7 +63,7 @@ bool allowed(const Model& m, std::uint64_t s) {
 
 TEST(PlanWitnesses, EveryPlanIsOneOfTheTreeAndRunsAndTheyCoverEachCube) {
   std::mt19937 rng(43);
-  const Deadline deadline{std::chrono::seconds(60)};
+  const Deadline deadline{test::kTestBudget};
   Options o;
   o.timeout_ms = test::kTestBudget.count();
   Workspace workspace;
@@ -131,7 +131,7 @@ TEST(PlanWitnesses, TheSolverFindsThePlanWhereTheSearchGivesUp) {
   Workspace workspace;
   const std::vector<Cube> dnf = solve(m, Options{}, workspace).requirements.dnf;
   ASSERT_EQ(dnf, std::vector<Cube>{Cube{}});
-  const Deadline deadline{std::chrono::seconds(60)};
+  const Deadline deadline{test::kTestBudget};
   const PlanWitnesses w = plan_witnesses(m, dnf, 10, deadline, workspace);
   ASSERT_EQ(w.plans.size(), 1u);
   ASSERT_EQ(w.plans[0].size(), 1u);
@@ -146,7 +146,7 @@ TEST(PlanWitnesses, CubesPastTheLimitAreLeftOutWhole) {
   const Model m = test::model_of(test::fallback_chain_document(3));  // 8 cubes, one plan each
   Workspace workspace;
   const std::vector<Cube> dnf = solve(m, Options{}, workspace).requirements.dnf;
-  const Deadline deadline{std::chrono::seconds(60)};
+  const Deadline deadline{test::kTestBudget};
   const PlanWitnesses w = plan_witnesses(m, dnf, 3, deadline, workspace);
   EXPECT_EQ(w.plans.size(), 3u);
   EXPECT_EQ(w.cubes_left_out, 5u);
@@ -186,7 +186,7 @@ bool below(const Model& m, NodeId top, NodeId id) {
 // a goal literal.
 TEST(PlanCheck, HoldsExactlyWhenEveryAllowedCompletionIsInR) {
   std::mt19937 rng(47);
-  const Deadline deadline{std::chrono::seconds(60)};
+  const Deadline deadline{test::kTestBudget};
   Workspace workspace;
   std::size_t held = 0, failed = 0, failures_named = 0;
   for (std::uint32_t i = 0; i < 500; ++i) {

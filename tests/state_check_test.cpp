@@ -43,7 +43,7 @@ Model forced_chain(int k) {
 
 TEST(StateCheck, RunsPartitionTheCubeAndEachReplays) {
   std::mt19937 rng(7);
-  const Deadline deadline{std::chrono::seconds(60)};
+  const Deadline deadline{test::kTestBudget};
   for (std::uint32_t seed = 1; seed <= 500; ++seed) {
     const Model m = bench::random_tree(seed, small_trees(seed));
     const Cube cube = random_cube(m, rng);
@@ -66,7 +66,7 @@ TEST(StateCheck, RunsPartitionTheCubeAndEachReplays) {
 
 TEST(StateCheck, HoldsExactlyWhenEveryCompletionIsInR) {
   std::mt19937 rng(11);
-  const Deadline deadline{std::chrono::seconds(60)};
+  const Deadline deadline{test::kTestBudget};
   Options options;
   options.semantics = Semantics::execution;
   std::size_t held = 0, failed = 0;
@@ -106,7 +106,7 @@ TEST(StateCheck, RunsStopAtTheLimitAndSayThereAreMore) {
   options.semantics = Semantics::execution;
   const Result res = solve(m, options);
   ASSERT_EQ(res.requirements.dnf, std::vector<Cube>{Cube{}});
-  const Deadline deadline{std::chrono::seconds(60)};
+  const Deadline deadline{test::kTestBudget};
   const StateCheck few = check_state(m, {}, res.requirements.dnf, 5, deadline);
   EXPECT_TRUE(few.holds);
   EXPECT_EQ(few.runs.size(), 5u);
@@ -120,7 +120,7 @@ TEST(StateCheck, RunsStopAtTheLimitAndSayThereAreMore) {
 }
 
 TEST(Witnesses, EveryCubesRunsPartitionItSucceedAndReplay) {
-  const Deadline deadline{std::chrono::seconds(60)};
+  const Deadline deadline{test::kTestBudget};
   Options options;
   options.semantics = Semantics::execution;
   std::size_t runs_seen = 0;
@@ -153,7 +153,7 @@ TEST(Witnesses, CubesPastTheLimitAreLeftOutWhole) {
   Options options;
   options.semantics = Semantics::execution;
   const std::vector<Cube> dnf = solve(m, options).requirements.dnf;  // 8 cubes a_i|b_i, 1 to 3 runs each
-  const Deadline deadline{std::chrono::seconds(60)};
+  const Deadline deadline{test::kTestBudget};
   const Witnesses all = witnesses(m, dnf, 1'000, deadline);
   std::size_t total = 0;
   for (const auto& runs : all.runs) total += runs.size();
@@ -175,7 +175,7 @@ TEST(Witnesses, CubesPastTheLimitAreLeftOutWhole) {
 // replays.
 TEST(StandaloneCheck, TheRunsAloneGiveTheVerdictOfR) {
   std::mt19937 rng(31);
-  const Deadline deadline{std::chrono::seconds(60)};
+  const Deadline deadline{test::kTestBudget};
   Options options;
   options.semantics = Semantics::execution;
   Workspace workspace;
@@ -217,7 +217,7 @@ TEST(StandaloneCheck, TooManyRunsAreDecidedThroughR) {
   Options options;
   options.semantics = Semantics::execution;
   options.max_witnesses = 7;
-  options.timeout_ms = 10'000 * test::kSlowdown;  // 62 ms in a release build, 9 s under ThreadSanitizer
+  options.timeout_ms = test::kTestBudget.count();  // 62 ms in a release build, 9 s under ThreadSanitizer
   Workspace workspace;
   const StandaloneCheck c = check_state_alone(m, {}, options, workspace);
   ASSERT_EQ(c.status, Status::solved) << c.message;

@@ -55,7 +55,7 @@ inline Lit lit_named(const Model& m, const std::string& name, bool positive = tr
 // R by the summaries and the walk (nullopt past `limit`), sorted.
 inline std::optional<std::vector<Cube>> summarized(const Model& m, std::size_t limit = 65'536,
                                                    Semantics semantics = Semantics::plans) {
-  Deadline deadline{std::chrono::milliseconds(10'000)};
+  Deadline deadline{kTestBudget};
   Stats stats;
   std::optional<std::vector<Cube>> cubes = summarize(m, semantics, deadline, limit, stats, nullptr);
   if (cubes) std::sort(cubes->begin(), cubes->end());
