@@ -230,6 +230,10 @@ class XmlReader {
   // Parses one text (the body, or an included file named `origin`) and takes its trees and
   // models; a problem when it is not well-formed XML.
   std::optional<Problem> load(std::string text, const std::string& origin) {
+    text_bytes_ += text.size();
+    if (text_bytes_ > limits_.max_body_bytes)
+      throw LimitHit{payload_too_large("the XML and the files it includes have " + std::to_string(text_bytes_) +
+                                       " bytes, more than " + std::to_string(limits_.max_body_bytes) + " (the limit)")};
     Source& src = sources_.emplace_back();
     src.text = std::move(text);
     if (src.doc.Parse(src.text.c_str(), src.text.size()) != tinyxml2::XML_SUCCESS) {
@@ -274,11 +278,21 @@ class XmlReader {
                     "included trees in the body)");
       return std::nullopt;
     }
-    if (++included_ > kMaxIncludes) {
-      refuse(e, "more than " + std::to_string(kMaxIncludes) + " includes (a cycle of includes?)");
+    if (std::find(loading_.begin(), loading_.end(), path) != loading_.end()) {
+      refuse(e, std::string("<include path=\"") + path + "\"> includes itself (a cycle of includes)");
       return std::nullopt;
     }
-    return load((*files)[path].get<std::string>(), path);
+    // Parsed once: a second include of a path brings the same trees again, which
+    // BehaviorTree.CPP registers over the first ones.
+    if (!included_.insert(path).second) return std::nullopt;
+    if (included_.size() > static_cast<std::size_t>(kMaxIncludes)) {
+      refuse(e, "more than " + std::to_string(kMaxIncludes) + " files included");
+      return std::nullopt;
+    }
+    loading_.push_back(path);
+    std::optional<Problem> p = load((*files)[path].get<std::string>(), path);
+    loading_.pop_back();
+    return p;
   }
 
   void add_tree(const XMLElement* e) {
@@ -699,7 +713,9 @@ class XmlReader {
   std::string main_name_;
   const XMLElement* root_ = nullptr;  // the body's <root>
   bool v3_ = false;
-  int included_ = 0;
+  std::set<std::string> included_;     // the paths loaded so far
+  std::vector<std::string> loading_;   // the includes being loaded, outermost first
+  std::size_t text_bytes_ = 0;         // the XML texts loaded so far, held to the body limit
   std::map<std::string, ActionModel> actions_;
   std::vector<std::string> action_order_;  // as <TreeNodesModel> lists them
   std::map<std::string, std::string> conditions_;  // condition ID -> the literal it tests

@@ -200,11 +200,12 @@ std::vector<std::string> node_pointers(const Model& model) {
 std::string canonical_form(const Request& req) {
   // Names are [A-Za-z_][A-Za-z0-9_]*, so the separators below cannot occur in them.
   const Model& m = req.model;
-  std::string out = "v1 ";
-  out += to_string(req.options.engine);
-  out += ' ';
-  out += to_string(req.options.semantics);
-  out += ' ' + std::to_string(req.options.max_cubes) + "\nC";
+  std::string out = "v2";
+  // Every option of the table but the budget, by name: an option added to the table splits
+  // entries from the start, never shares them by omission.
+  for (const OptionSpec& spec : option_specs())
+    if (spec.name != "timeout_ms") out += " " + std::string(spec.name) + "=" + spec.show(req.options);
+  out += "\nC";
   for (const std::string& c : m.conditions) out += ' ' + c;
   auto lits = [&](const std::vector<Lit>& ls) {
     for (Lit l : ls) out += (l.positive ? " " : " !") + std::to_string(l.cond);
@@ -231,15 +232,20 @@ std::string canonical_form(const Request& req) {
     out += "\nU";
     lits(c);
   }
+  // An empty "initial_state" is a state to check (the answer has a "check"); no field is none.
+  out += req.initial_state ? "\nS" : "\n-";
+  if (req.initial_state) lits(*req.initial_state);
   if (req.options.diagnose) out += "\nD " + std::to_string(req.declared_conditions);
   if (req.initial_state || req.options.explain || req.options.diagnose) {
-    // The runs name the nodes: their names change the answer (length-prefixed, as a name may
-    // hold any character).
-    out += "\nS " + std::to_string(req.options.max_witnesses) + (req.options.explain ? " explain" : "") + " :";
-    if (req.initial_state) lits(*req.initial_state);
-    for (std::size_t id = 0; id < req.node_names.size(); ++id)
-      if (!req.node_names[id].empty())
-        out += " " + std::to_string(id) + "=" + std::to_string(req.node_names[id].size()) + ":" + req.node_names[id];
+    // Runs and findings name their nodes, by name and (XML input) line: both change the answer
+    // (a name is length-prefixed, as it may hold any character; "@0" is a node without a line).
+    out += "\nL";
+    for (std::size_t id = 0; id < m.nodes.size(); ++id) {
+      const std::string& name = id < req.node_names.size() ? req.node_names[id] : std::string();
+      const int line = id < req.node_lines.size() ? req.node_lines[id] : 0;
+      if (name.empty() && line <= 0) continue;
+      out += " " + std::to_string(id) + "=" + std::to_string(name.size()) + ":" + name + "@" + std::to_string(line);
+    }
   }
   return out;
 }

@@ -51,10 +51,12 @@ Parsed parse_request(std::string_view body, const Limits& limits);  // no overri
 // "/tree/children/0", "/tree/child", ...).
 std::vector<std::string> node_pointers(const Model& model);
 
-// Everything a solved response depends on, as one string: conditions in order, actions with
-// their literals, the nodes, the goal, the assumption, engine, semantics and max_cubes. Two documents with the
-// same canonical form get the same answer (node names, whitespace, key order and timeout_ms
-// do not matter); the result cache keys on it.
+// Everything a solved response depends on, as one string: every option but timeout_ms,
+// conditions in order, actions with their literals, the nodes, the goal, the assumption,
+// whether there is an initial_state and what it is, and, when runs or findings are shown
+// (initial_state, explain, diagnose), each node's name and XML line. Two requests with the same
+// canonical form get the same body, stats aside (whitespace, key order and timeout_ms do not
+// matter, nor names and lines where no run shows them); the result cache keys on it.
 std::string canonical_form(const Request& req);
 
 }  // namespace cbt::api

@@ -578,11 +578,14 @@ int serve(const ServeConfig& config) {
   // Each of the 128 connection workers would otherwise fault in a malloc arena of its own.
   mallopt(M_ARENA_MAX, static_cast<int>(std::max(2u, 2 * std::thread::hardware_concurrency())));
 
-  // SIGTERM/SIGINT are taken by one thread with sigwait; every other thread blocks them.
+  // SIGTERM, SIGINT and SIGHUP are taken by one thread with sigwait; every other thread blocks
+  // them. SIGHUP drains too: a closed terminal or session ends the service as a stop does,
+  // never with requests reset (there is no configuration file to read again).
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGTERM);
   sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   configure_logging(config);

@@ -88,7 +88,7 @@ void configure_logging(const ServeConfig& config);
 // Every (path, method) the server answers; the OpenAPI document must list exactly these.
 std::vector<std::pair<std::string, std::string>> served_routes();
 
-// Runs `cbtreq serve`: logs the start-up line, serves, and on SIGTERM/SIGINT drains, waits up to
+// Runs `cbtreq serve`: logs the start-up line, serves, and on SIGTERM/SIGINT/SIGHUP drains, waits up to
 // --shutdown-grace-ms for in-flight requests, and returns the exit code (0).
 int serve(const ServeConfig& config);
 

@@ -273,21 +273,73 @@ TEST(BtcppXml, HostileXmlGetsABoundedClientError) {
                 "\"/><SubTree ID=\"T" + std::to_string(i + 1) + "\"/></Sequence></BehaviorTree>";
   doubling += R"(<BehaviorTree ID="T30"><AlwaysSuccess/></BehaviorTree></root>)";
   quick(doubling, 422, "more than 100000 nodes (the limit), counting every copy of a subtree");
-  // a chain of 20,000 subtrees, each only the SubTree of the next: no level of its own
+  // a chain of 15,000 subtrees (930 KB), each only the SubTree of the next: no level of its own
   std::string chain = R"(<root main_tree_to_execute="T0">)";
-  for (int i = 0; i < 20'000; ++i)
+  for (int i = 0; i < 15'000; ++i)
     chain += "<BehaviorTree ID=\"T" + std::to_string(i) + "\"><SubTree ID=\"T" + std::to_string(i + 1) + "\"/></BehaviorTree>";
-  chain += R"(<BehaviorTree ID="T20000"><AlwaysSuccess/></BehaviorTree></root>)";
+  chain += R"(<BehaviorTree ID="T15000"><AlwaysSuccess/></BehaviorTree></root>)";
   quick(chain, 422, "subtrees nested more than 1000 deep");
-  // one line of 60,000 elements: the columns are found in one pass
+  // one line of 50,000 elements (800 KB, within the body limit): the columns are found in one pass
   std::string line = "<root><BehaviorTree><Sequence>";
-  for (int i = 0; i < 60'000; ++i) line += "<AlwaysSuccess/>";
-  quick(line + "<Nope/></Sequence></BehaviorTree></root>", 422, "\"column\": " + std::to_string(31 + 16 * 60'000));
+  for (int i = 0; i < 50'000; ++i) line += "<AlwaysSuccess/>";
+  quick(line + "<Nope/></Sequence></BehaviorTree></root>", 422, "\"column\": " + std::to_string(31 + 16 * 50'000));
   api::Limits small;
   small.max_depth = 5;
   const api::Parsed deep_subtrees = parse_xml(doubling, small);
   EXPECT_EQ(deep_subtrees.problem.status, 422);
   EXPECT_NE(deep_subtrees.problem.detail.find("deeper than 5 levels"), std::string::npos) << deep_subtrees.problem.detail;
+}
+
+// <include>s over HTTP: the files come in "btcpp_includes"; a path named many times is parsed
+// once (its trees registered once, as BehaviorTree.CPP registers them again over the first), a
+// path that includes itself is a cycle, and the texts parsed for one request are held to the
+// body limit together.
+TEST(BtcppXml, IncludesAreParsedOnceAndHeldToTheBodyLimit) {
+  const std::string models = R"(<root><BehaviorTree ID="Sub"><A/></BehaviorTree><TreeNodesModel>
+    <Action ID="A" pre="a" post="b"/></TreeNodesModel></root>)";
+  auto with_includes = [](int times, const std::string& path) {
+    std::string xml = R"(<root main_tree_to_execute="Main">)";
+    for (int i = 0; i < times; ++i) xml += "<include path=\"" + path + "\"/>";
+    return xml + R"(<BehaviorTree ID="Main"><SubTree ID="Sub"/></BehaviorTree></root>)";
+  };
+  auto parse = [](const std::string& xml, const nlohmann::ordered_json& files, const api::Limits& limits = {}) {
+    nlohmann::ordered_json doc = {{"btcpp_xml", xml}, {"btcpp_includes", files}};
+    return api::parse_request(doc.dump(), limits);
+  };
+  const api::Parsed once = parse(with_includes(1, "m.xml"), {{"m.xml", models}});
+  ASSERT_TRUE(once.request) << api::to_body(once.problem);
+  for (int times : {2, 64, 500}) {
+    const api::Parsed many = parse(with_includes(times, "m.xml"), {{"m.xml", models}});
+    ASSERT_TRUE(many.request) << times << api::to_body(many.problem);
+    EXPECT_EQ(api::canonical_form(*many.request), api::canonical_form(*once.request)) << times;
+  }
+  // a file that includes itself, and two that include each other
+  const std::string self = R"(<root><include path="m.xml"/></root>)";
+  for (const nlohmann::ordered_json& files :
+       {nlohmann::ordered_json{{"m.xml", self}},
+        nlohmann::ordered_json{{"m.xml", R"(<root><include path="n.xml"/></root>)"}, {"n.xml", self}}}) {
+    const api::Parsed cycle = parse(with_includes(1, "m.xml"), files);
+    ASSERT_FALSE(cycle.request);
+    EXPECT_EQ(cycle.problem.status, 422);
+    EXPECT_NE(api::to_body(cycle.problem).find("includes itself (a cycle of includes)"), std::string::npos)
+        << api::to_body(cycle.problem);
+  }
+  // three different files of 400 bytes each under a body limit of 1,000 (the body holds them
+  // escaped, so the limit here is the texts', not the JSON's)
+  nlohmann::ordered_json files = nlohmann::ordered_json::object();
+  std::string xml = R"(<root main_tree_to_execute="Main">)";
+  for (int i = 0; i < 3; ++i) {
+    const std::string path = "f" + std::to_string(i) + ".xml";
+    files[path] = "<root><!--" + std::string(380, 'x') + "--></root>";
+    xml += "<include path=\"" + path + "\"/>";
+  }
+  xml += R"(<BehaviorTree ID="Main"><AlwaysSuccess/></BehaviorTree></root>)";
+  api::Limits small;
+  small.max_body_bytes = 1'000;
+  const api::Parsed big = parse_btcpp(xml, {{"btcpp_includes", files}}, small, {});
+  ASSERT_FALSE(big.request);
+  EXPECT_EQ(big.problem.status, 413);
+  EXPECT_NE(big.problem.detail.find("the XML and the files it includes have"), std::string::npos) << big.problem.detail;
 }
 
 TEST(BtcppXml, AJsonDocumentCarriesTheXmlAndTheRestAndWins) {

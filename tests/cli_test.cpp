@@ -475,6 +475,31 @@ TEST(CliServe, RunsWithALargerMallocCacheUnlessTheOperatorSetsOne) {
   fs::remove(log);
 }
 
+// SIGHUP drains the server as SIGTERM does: the log says so, in-flight work finishes, it stops.
+TEST(CliServe, SighupDrainsAndStops) {
+  const fs::path log = fs::temp_directory_path() / ("cbtreq-sighup-" + std::to_string(::getpid()) + ".log");
+  fs::remove(log);
+  const int pid = start_serve("", log);
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(first_log_line(log).is_object()) << slurp(log);
+  ::kill(pid, SIGHUP);
+  Outcome waited = run("for i in $(seq 1 50); do kill -0 " + std::to_string(pid) +
+                       " 2>/dev/null || exit 0; sleep 0.1; done; exit 1");
+  EXPECT_EQ(waited.exit_code, 0) << "cbtreq serve did not stop on SIGHUP";
+  std::ifstream in(log);
+  std::string line;
+  bool draining = false, stopped = false;
+  while (std::getline(in, line)) {
+    ASSERT_TRUE(nlohmann::json::accept(line)) << line;
+    const auto j = nlohmann::json::parse(line);
+    draining = draining || (j["msg"] == "draining" && j.value("signal", 0) == SIGHUP);
+    stopped = stopped || j["msg"] == "stopped";
+  }
+  EXPECT_TRUE(draining) << slurp(log);
+  EXPECT_TRUE(stopped) << slurp(log);
+  fs::remove(log);
+}
+
 // `cbtreq serve --log-format json`: every line one JSON object; the start-up line names the
 // bound address, and the access line carries id, method, path, status, sizes, duration, engine
 // and cubes, but not the body. SIGTERM ends it with exit 0.
