@@ -49,6 +49,7 @@ pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)  # request bodies in gzip or deflate (server/content_coding.hpp)
 
 # The version header, written at build time (each build looks at the commit again).
 set(CBTREQ_GENERATED ${CMAKE_BINARY_DIR}/generated)
@@ -113,10 +114,10 @@ target_link_libraries(cbtsubprocess PRIVATE cbtreq_warnings)
 
 include(cmake/web.cmake)
 add_library(cbtserver STATIC server/admission.cpp server/cache.cpp server/cli.cpp server/config.cpp
-  server/connection.cpp server/handlers.cpp server/http_server.cpp server/log.cpp server/qe_child.cpp
+  server/connection.cpp server/content_coding.cpp server/handlers.cpp server/http_server.cpp server/log.cpp server/qe_child.cpp
   server/metrics.cpp ${CBTREQ_GENERATED}/web_assets.cpp)
 add_dependencies(cbtserver cbtreq_web_assets)
-target_link_libraries(cbtserver PUBLIC cbtapi cbtsubprocess spdlog::spdlog PkgConfig::HTTPLIB PRIVATE cbtreq_warnings)
+target_link_libraries(cbtserver PUBLIC cbtapi cbtsubprocess spdlog::spdlog PkgConfig::HTTPLIB PRIVATE ZLIB::ZLIB cbtreq_warnings)
 
 add_executable(cbtreq server/main.cpp server/malloc_tuning.cpp)
 target_link_libraries(cbtreq PRIVATE cbtserver cbtreq_warnings)

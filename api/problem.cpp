@@ -63,6 +63,9 @@ Problem unsupported_media_type(const std::string& type) {
   return make("unsupported-media-type", "Unsupported media type", 415,
               "the body must be application/json or application/xml (BehaviorTree.CPP's XML), not " + type);
 }
+Problem unsupported_encoding(std::string detail) {
+  return make("unsupported-media-type", "Unsupported media type", 415, std::move(detail));
+}
 Problem headers_too_large(std::size_t limit) {
   return make("headers-too-large", "Request header fields too large", 431,
               "the request line and headers are larger than " + std::to_string(limit) + " bytes (the limit)");

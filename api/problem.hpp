@@ -57,6 +57,7 @@ Problem request_timeout();                                                      
 Problem length_required();                                                        // 411
 Problem uri_too_long();                                                           // 414
 Problem unsupported_media_type(const std::string& type);                          // 415
+Problem unsupported_encoding(std::string detail);                                 // 415, a Content-Encoding
 Problem headers_too_large(std::size_t limit);                                     // 431
 Problem not_implemented(std::string detail);                                      // 501
 Problem overloaded();                                                             // 503

@@ -24,6 +24,7 @@
 #include "server/admission.hpp"
 #include "server/cache.hpp"
 #include "server/connection.hpp"
+#include "server/content_coding.hpp"
 #include "server/handlers.hpp"
 #include "server/log.hpp"
 #include "server/qe_child.hpp"
@@ -374,17 +375,49 @@ bool HttpServer::receive_body(const httplib::Request& req, httplib::Response& re
     send_problem(res, api::length_required());
     return false;
   }
+  std::string refused;
+  std::string encodings;
+  for (std::size_t i = 0; i < req.get_header_value_count("Content-Encoding"); ++i)
+    encodings += (i ? "," : "") + req.get_header_value("Content-Encoding", i);
+  const std::optional<Coding> coding = coding_of(encodings, refused);
+  if (!coding) {
+    close_after(res);
+    send_problem(res, api::unsupported_encoding(refused));
+    return false;
+  }
+  // The body is decoded here, not by httplib (which decodes only the exact lower-case names and
+  // reads any other coding as identity): it must see none.
+  const_cast<httplib::Request&>(req).headers.erase("Content-Encoding");
+  std::optional<BodyDecoder> decoder;
+  if (*coding != Coding::identity) decoder.emplace(*coding, limit);
   // With a Content-Length over the limit httplib hands the reader nothing; answer from the header.
   bool over = !chunked && std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10) > limit;
+  bool corrupt = false;
+  std::size_t received = 0;  // the bytes sent, before decoding: held to the limit too
   bool complete = over || reader([&](const char* data, std::size_t n) {
-                    if (body.size() + n > limit) {
+                    received += n;
+                    if (received > limit || (!decoder && body.size() + n > limit)) {
                       over = true;
                       return false;
                     }
-                    body.append(data, n);
-                    return true;
+                    if (!decoder) {
+                      body.append(data, n);
+                      return true;
+                    }
+                    const BodyDecoder::State state = decoder->feed({data, n}, body);
+                    over = state == BodyDecoder::State::too_large;
+                    corrupt = state == BodyDecoder::State::corrupt;
+                    return !over && !corrupt;
                   });
-  current.bytes_in = body.size();
+  current.bytes_in = received;
+  const bool truncated = complete && !over && !corrupt && decoder && !decoder->ended();
+  if (corrupt || truncated) {
+    close_after(res);
+    send_problem(res, api::bad_request("the " + std::string(*coding == Coding::gzip ? "gzip" : "deflate") +
+                                       " body cannot be decoded: " +
+                                       (truncated ? "it ends before its compressed stream does" : decoder->error())));
+    return false;
+  }
   if (over) {
     close_after(res);
     send_problem(res,

@@ -6,6 +6,7 @@
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <future>
 #include <regex>
@@ -338,6 +339,81 @@ TEST(Hostile, MediaTypesAreCaseInsensitive) {
     auto r = s.client().Post("/validate", paper(), type);
     ASSERT_TRUE(r);
     EXPECT_EQ(r->status, 200) << type;
+  }
+}
+
+// `text` compressed as a gzip member (gzip) or a zlib stream (deflate, as RFC 9110 means it).
+std::string compressed(const std::string& text, bool gzip) {
+  z_stream z{};
+  deflateInit2(&z, Z_BEST_COMPRESSION, Z_DEFLATED, gzip ? 16 + MAX_WBITS : MAX_WBITS, 8, Z_DEFAULT_STRATEGY);
+  std::string out(deflateBound(&z, static_cast<uLong>(text.size())), '\0');
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
+  z.avail_in = static_cast<uInt>(text.size());
+  z.next_out = reinterpret_cast<Bytef*>(out.data());
+  z.avail_out = static_cast<uInt>(out.size());
+  deflate(&z, Z_FINISH);
+  out.resize(z.total_out);
+  deflateEnd(&z);
+  return out;
+}
+
+// The request body's Content-Encoding: gzip (x-gzip) and deflate are decoded in any case and
+// with identity entries beside them; a coding not decoded, or two layers, is a 415, never read
+// as identity; a stream that is not one, ends early or has bytes after its end is a 400; what
+// it decodes to is held to the body limit (a 50 MB body in 50 KB is a 413). Every refusal
+// closes the connection, as the body was not read as sent.
+TEST(Hostile, ContentEncodingIsDecodedOrRefused) {
+  Running s;
+  const std::string doc = paper();
+  std::string plain = s.client().Post("/requirements", doc, "application/json")->body;
+  plain = plain.substr(0, plain.find("\"stats\""));  // the answer, without its times
+  auto exchange = [&](const std::string& coding, const std::string& body, bool chunked = false) {
+    Raw c(s.port());
+    std::string head = "POST /requirements HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n";
+    if (!coding.empty()) head += "Content-Encoding: " + coding + "\r\n";
+    std::string framed;
+    if (chunked) {
+      char size[32];
+      std::snprintf(size, sizeof size, "%zx", body.size());
+      framed = head + "Transfer-Encoding: chunked\r\n\r\n" + size + "\r\n" + body + "\r\n0\r\n\r\n";
+    } else {
+      framed = head + "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
+    }
+    EXPECT_TRUE(c.send(framed + kHidden));
+    const std::string reply = c.replies(2);
+    return std::make_pair(reply, c.closed());
+  };
+  const std::string gz = compressed(doc, true), zl = compressed(doc, false);
+  for (const auto& [coding, body] : std::vector<std::pair<std::string, std::string>>{
+           {"gzip", gz}, {"GZIP", gz}, {"Gzip", gz}, {"x-gzip", gz}, {"gzip, identity", gz}, {"identity,GZip", gz},
+           {"deflate", zl}, {"DEFLATE", zl}, {"identity", doc}, {"IDENTITY", doc}}) {
+    for (bool chunked : {false, true}) {
+      const auto [reply, closed] = exchange(coding, body, chunked);
+      EXPECT_EQ(statuses(reply), (std::vector<int>{200, 200})) << coding << reply;
+      EXPECT_NE(reply.find(plain), std::string::npos) << coding;
+    }
+  }
+  for (const char* coding : {"br", "compress", "zstd", "gzip, gzip", "gzip, deflate", "x-unknown", "gzip;q=1"}) {
+    const auto [reply, closed] = exchange(coding, gz);
+    EXPECT_EQ(statuses(reply), std::vector<int>{415}) << coding << reply;
+    EXPECT_NE(reply.find("Content-Encoding"), std::string::npos) << reply;
+    EXPECT_TRUE(closed) << coding;
+  }
+  for (const auto& [what, body] : std::vector<std::pair<std::string, std::string>>{
+           {"ends before its compressed stream does", gz.substr(0, gz.size() - 12)},
+           {"bytes follow the end of the compressed stream", gz + "junk"},
+           {"cannot be decoded", doc}}) {
+    const auto [reply, closed] = exchange("gzip", body);
+    EXPECT_EQ(statuses(reply), std::vector<int>{400}) << what << reply;
+    EXPECT_NE(reply.find(what), std::string::npos) << reply;
+    EXPECT_TRUE(closed) << what;
+  }
+  const std::string bomb = compressed(std::string(50u << 20, ' '), true);
+  ASSERT_LT(bomb.size(), 100'000u);
+  for (bool chunked : {false, true}) {
+    const auto [reply, closed] = exchange("gzip", bomb, chunked);
+    EXPECT_EQ(statuses(reply), std::vector<int>{413}) << reply;
+    EXPECT_TRUE(closed);
   }
 }
 
