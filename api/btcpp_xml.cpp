@@ -536,6 +536,9 @@ class XmlReader {
     if (++nodes_ > limits_.max_nodes)
       throw LimitHit{located(limit_exceeded("the tree has more than " + std::to_string(limits_.max_nodes) +
                                                 " nodes (the limit), counting every copy of a subtree", pointer), e)};
+    pointer_bytes_ += pointer.size();
+    if (pointer_bytes_ > limits_.max_reply_bytes)
+      throw LimitHit{located(limit_exceeded(pointer_bytes_message(pointer_bytes_, limits_.max_reply_bytes), pointer), e)};
     places_.emplace_back(pointer, place(e));
   }
 
@@ -727,6 +730,7 @@ class XmlReader {
   std::vector<std::pair<std::string, XmlPlace>> unmodelled_order_;
   std::vector<std::string> expanding_;  // the subtrees being expanded, outermost first
   std::size_t nodes_ = 0;
+  std::uint64_t pointer_bytes_ = 0;  // of the nodes admitted so far, held to the reply limit
   std::vector<std::pair<std::string, XmlPlace>> places_;
   std::vector<ProblemError> invalid_, refused_;  // 400s and 422s
 };

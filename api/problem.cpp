@@ -39,6 +39,10 @@ Problem unsatisfiable_assumption(std::string detail, std::string pointer) {
 Problem result_too_large(std::string detail) {
   return make("result-too-large", "Result too large", 422, std::move(detail));
 }
+std::string reply_too_large_message(std::uint64_t bytes, std::uint64_t limit) {
+  return "the reply would be " + std::to_string(bytes) + " bytes, more than the reply limit of " +
+         std::to_string(limit) + " bytes (--max-reply-bytes)";
+}
 Problem timeout(std::string detail) { return make("timeout", "Time budget exceeded", 504, std::move(detail)); }
 Problem payload_too_large(std::string detail) {
   return make("payload-too-large", "Payload too large", 413, std::move(detail));

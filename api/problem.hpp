@@ -43,6 +43,8 @@ Problem invalid_document(std::vector<ProblemError> errors);       // 400
 Problem model_check_failed(std::vector<ProblemError> errors);     // 422
 Problem limit_exceeded(std::string detail, std::string pointer);  // 422
 Problem result_too_large(std::string detail);                     // 422
+// A result_too_large detail: the reply would be `bytes` bytes, more than `limit`.
+std::string reply_too_large_message(std::uint64_t bytes, std::uint64_t limit);
 Problem unsatisfiable_assumption(std::string detail, std::string pointer);  // 422
 Problem timeout(std::string detail);                              // 504
 Problem payload_too_large(std::string detail);                    // 413

@@ -87,6 +87,11 @@ class Finisher {
       return {std::nullopt, not_implemented("\"diagnose\" is answered under \"semantics\": \"plans\" or "
                                             "\"execution\", not under \"compare\"")};
     const std::vector<CheckIssue> issues = check(req.model, req.options.semantics);
+    // An answer that names nodes (runs, findings, the issues below) holds their pointers: past
+    // the reply limit, it could not be sent, and building them would take that much memory.
+    if (!issues.empty() || req.initial_state || req.options.explain || req.options.diagnose)
+      if (std::string too_large = pointers_too_large(req.model, limits_.max_reply_bytes); !too_large.empty())
+        throw detail::LimitHit{limit_exceeded(std::move(too_large), "/tree")};
     if (!issues.empty()) nodes_ = node_pointers(req.model);
     for (const CheckIssue& issue : issues) read_.model.push_back({check_pointer(issue), issue.detail});
     if (!read_.model.empty()) return {std::nullopt, model_check_failed(std::move(read_.model))};
@@ -195,6 +200,31 @@ std::vector<std::string> node_pointers(const Model& model) {
       out[n.children[k]] = is_decorator(n.type) && k == 0 ? out[id] + "/child" : pointer_join(out[id] + "/children", k);
   }
   return out;
+}
+
+std::string pointer_bytes_message(std::uint64_t bytes, std::size_t limit) {
+  return "the tree's node pointers take " + std::to_string(bytes) + " bytes, more than the reply limit of " +
+         std::to_string(limit) + " bytes: no answer that names its nodes could be sent (a tree this deep and wide)";
+}
+
+std::string pointers_too_large(const Model& model, std::size_t limit) {
+  const std::uint64_t bytes = node_pointer_bytes(model);
+  return bytes > limit ? pointer_bytes_message(bytes, limit) : std::string();
+}
+
+std::uint64_t node_pointer_bytes(const Model& model) {
+  std::vector<std::uint64_t> length(model.nodes.size(), 0);
+  if (!length.empty()) length[0] = 5;  // "/tree"
+  std::uint64_t total = length.empty() ? 0 : length[0];
+  for (NodeId id = 0; id < model.nodes.size(); ++id) {
+    const Node& n = model.nodes[id];
+    for (std::size_t k = 0; k < n.children.size(); ++k) {
+      length[n.children[k]] =
+          length[id] + (is_decorator(n.type) && k == 0 ? 6 : 10 + std::to_string(k).size());  // "/child", "/children/k"
+      total += length[n.children[k]];
+    }
+  }
+  return total;
 }
 
 std::string canonical_form(const Request& req) {

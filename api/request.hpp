@@ -23,6 +23,7 @@ struct Limits {
   std::uint64_t max_cubes = 100'000;      // ceiling for options.max_cubes
   std::uint64_t max_timeout_ms = 60'000;  // ceiling for options.timeout_ms
   std::uint64_t max_witnesses = 10'000;   // ceiling for options.max_witnesses
+  std::size_t max_reply_bytes = 32u << 20;  // bytes of a reply (422 above), and of the tree's node pointers
 };
 
 struct Request {
@@ -50,6 +51,13 @@ Parsed parse_request(std::string_view body, const Limits& limits);  // no overri
 // The JSON Pointer of every node of a parsed request's model, by NodeId ("/tree",
 // "/tree/children/0", "/tree/child", ...).
 std::vector<std::string> node_pointers(const Model& model);
+// The 422's words for a tree whose pointers pass the reply limit; pointers_too_large() says
+// them when the model's do, and is empty otherwise.
+std::string pointer_bytes_message(std::uint64_t bytes, std::size_t limit);
+std::string pointers_too_large(const Model& model, std::size_t limit);
+// The bytes of all of them together, without building them (linear in the nodes): a deep and
+// wide tree's pointers alone can be far larger than its document.
+std::uint64_t node_pointer_bytes(const Model& model);
 
 // Everything a solved response depends on, as one string: every option but timeout_ms,
 // conditions in order, actions with their literals, the nodes, the goal, the assumption,

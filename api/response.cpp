@@ -383,6 +383,29 @@ nlohmann::ordered_json drawn_tree(const Request& req) {
   return built.empty() ? nlohmann::ordered_json() : std::move(built[0]);
 }
 
+std::uint64_t validation_document_bytes(const Request& request) {
+  const Model& m = request.model;
+  std::uint64_t total = node_pointer_bytes(m) + 200;
+  for (const std::string& c : m.conditions) total += c.size() + 8;
+  for (const Action& a : m.actions) total += a.name.size() + 8;
+  std::vector<std::uint64_t> depth(m.nodes.size(), 0);
+  for (NodeId id = 0; id < m.nodes.size(); ++id) {
+    const Node& n = m.nodes[id];
+    for (NodeId c : n.children) depth[c] = depth[id] + 1;
+    // the members' lines (pointer, type and one more, each literal of pre and post) at an
+    // indent of 4 + 4 x depth, and the two braces
+    std::uint64_t lines = 3, text = 24 + (id < request.node_names.size() ? request.node_names[id].size() : 0);
+    if (n.type == NodeType::action) {
+      const Action& a = m.actions[n.action];
+      lines += 2 + a.pre.size() + a.post.size();
+      for (const std::vector<Lit>* lits : {&a.pre, &a.post})
+        for (Lit l : *lits) text += m.conditions[l.cond].size() + 4;
+    }
+    total += lines * (4 + 4 * depth[id]) + 2 * (2 + 4 * depth[id]) + text;
+  }
+  return total;
+}
+
 nlohmann::ordered_json validation_document(const Request& request) {
   const Model& m = request.model;
   nlohmann::ordered_json out;

@@ -42,6 +42,10 @@ nlohmann::ordered_json drawn_tree(const Request& request);
 // The 200 document of /validate: {"valid": true, "conditions", "actions", "horizon", "nodes",
 // "semantics", "tree"}.
 nlohmann::ordered_json validation_document(const Request& request);
+// At least the bytes of validation_document(request).dump(2), found in one pass over the nodes
+// without building it: a node's lines are indented by its depth, so a deep tree's reply grows
+// with nodes x depth.
+std::uint64_t validation_document_bytes(const Request& request);
 
 // The "check" object of a request with "initial_state" (README.md, "Checking a state").
 nlohmann::ordered_json render_check(const Request& request, const StateCheck& check);

@@ -32,6 +32,7 @@ Prepared parsed(std::string_view body, const api::Limits& limits, const Override
   p.body = body;
   p.received = received;
   p.overrides = o;
+  p.max_reply_bytes = limits.max_reply_bytes;
   try {
     api::Parsed parsed = api::parse_request(body, limits, o);
     if (parsed.request)
@@ -120,6 +121,13 @@ Reply problem_reply(const api::Problem& p) {
   return {p.status, "application/problem+json", api::to_body(p), {}, -1, p.title + ": " + p.detail, {}};
 }
 
+Reply bounded(Reply r, std::size_t limit) {
+  if (r.body.size() <= limit) return r;
+  Reply refused = problem_reply(api::result_too_large(api::reply_too_large_message(r.body.size(), limit)));
+  refused.engine = std::move(r.engine);
+  return refused;
+}
+
 Prepared prepare_requirements(std::string_view body, const api::Limits& limits, const Overrides& o, ResultCache* cache,
                               Clock::time_point received) try {
   Prepared p = parsed(body, limits, o, received);
@@ -162,6 +170,7 @@ Reply solve_requirements(Prepared& p, const api::Limits& limits, Workspace& work
     r = problem_reply(api::timeout(budget_message(budget)));
     r.engine = std::move(engine);
   }
+  r = bounded(std::move(r), p.max_reply_bytes);
   if (cache) {
     r.cache = "miss";
     if (r.status == 200) cache->insert(p.cache_key, {r.body, r.cubes});
@@ -228,14 +237,14 @@ Reply check(Prepared& p, Workspace& workspace) try {
   std::optional<Options> options = options_left(p);
   if (!options) return timeout_reply(req);
   options->engine = Engine::allsat;  // qe runs in a child process, for /requirements only
-  if (req.options.semantics == Semantics::plans) return check_plans(req, *options, workspace);
+  if (req.options.semantics == Semantics::plans) return bounded(check_plans(req, *options, workspace), p.max_reply_bytes);
   const StandaloneCheck c = check_state_alone(req.model, *req.initial_state, *options, workspace);
   if (c.status == Status::timeout) return timeout_reply(req);
   if (c.status != Status::solved) return unsolved_reply(req, c.status, c.message);
   if (c.check.ruled_out) return ruled_out_reply();
   const auto doc = api::render_standalone_check(req, api::render_check(req, c.check),
                                                 c.solved_r ? "requirements" : "runs", c.runs, c.time_ms);
-  return {200, "application/json", doc.dump(2) + "\n", {}, -1, {}, {}};
+  return bounded({200, "application/json", doc.dump(2) + "\n", {}, -1, {}, {}}, p.max_reply_bytes);
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));
 }
@@ -249,6 +258,8 @@ Reply handle_check(std::string_view body, const api::Limits& limits, const Overr
 
 Reply lint(Prepared& p, Workspace& workspace) try {
   const api::Request& req = p.request;
+  if (std::string too_large = api::pointers_too_large(req.model, p.max_reply_bytes); !too_large.empty())
+    return problem_reply(api::limit_exceeded(std::move(too_large), "/tree"));
   const std::optional<Options> options = options_left(p);
   if (!options) return timeout_reply(req);
   const Diagnosis d = diagnose(req.model, *options, workspace);
@@ -258,7 +269,8 @@ Reply lint(Prepared& p, Workspace& workspace) try {
   doc["diagnostics"] = api::render_diagnostics(req, d.findings);
   doc["semantics"] = std::string(to_string(req.options.semantics));
   doc["stats"] = {{"time_ms", std::round(d.time_ms * 1000) / 1000}};
-  return {200, "application/json", doc.dump(2) + "\n", {}, static_cast<std::int64_t>(d.findings.size()), {}, {}};
+  return bounded({200, "application/json", doc.dump(2) + "\n", {}, static_cast<std::int64_t>(d.findings.size()), {}, {}},
+                 p.max_reply_bytes);
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));
 }
@@ -304,17 +316,30 @@ Reply handle_encode(std::string_view body, const api::Limits& limits, const Over
 Reply handle_export(std::string_view body, const api::Limits& limits) try {
   api::Parsed parsed = api::parse_request(body, limits);
   if (!parsed.request) return problem_reply(parsed.problem);
-  return {200, "application/xml", api::to_btcpp(*parsed.request), {}, -1, {}, {}};
+  return bounded({200, "application/xml", api::to_btcpp(*parsed.request), {}, -1, {}, {}}, limits.max_reply_bytes);
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));
 }
 
-Reply handle_validate(std::string_view body, const api::Limits& limits, const Overrides& o) try {
-  api::Parsed parsed = api::parse_request(body, limits, o);
-  if (!parsed.request) return problem_reply(parsed.problem);
-  return {200, "application/json", api::validation_document(*parsed.request).dump(2) + "\n", {}, -1, {}, {}};
+Prepared prepare_validate(std::string_view body, const api::Limits& limits, const Overrides& o,
+                          Clock::time_point received) {
+  return parsed(body, limits, o, received);
+}
+
+Reply validate(const Prepared& p) try {
+  // measured before it is built: a deep tree's reply grows with nodes x depth
+  if (const std::uint64_t bytes = api::validation_document_bytes(p.request); bytes > p.max_reply_bytes)
+    return problem_reply(api::result_too_large(api::reply_too_large_message(bytes, p.max_reply_bytes)));
+  return bounded({200, "application/json", api::validation_document(p.request).dump(2) + "\n", {}, -1, {}, {}},
+                 p.max_reply_bytes);
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));
+}
+
+Reply handle_validate(std::string_view body, const api::Limits& limits, const Overrides& o) {
+  Prepared p = prepare_validate(body, limits, o);
+  if (p.answer) return std::move(*p.answer);
+  return validate(p);
 }
 
 Reply handle_render(std::string_view body, const api::Limits& limits, const Overrides& o, const api::PictureRequest& picture) try {

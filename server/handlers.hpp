@@ -39,9 +39,14 @@ struct Prepared {
   Overrides overrides;
   std::string cache_key;  // when a cache was asked
   std::chrono::steady_clock::time_point received;
+  std::size_t max_reply_bytes = api::Limits{}.max_reply_bytes;  // the limits' bound on the answer
 };
 
 Reply problem_reply(const api::Problem& p);
+
+// `r`, or the 422 saying its body passes `limit` bytes (api::Limits::max_reply_bytes): every
+// answer is bounded, not only the solve that made it.
+Reply bounded(Reply r, std::size_t limit);
 
 // Parses and checks a /requirements body, applies the overrides and looks up the cache.
 Prepared prepare_requirements(std::string_view body, const api::Limits& limits, const Overrides& o = {},
@@ -81,7 +86,12 @@ Reply handle_encode(std::string_view body, const api::Limits& limits, const Over
 // cbtreq export: the parsed request as BehaviorTree.CPP v4 XML (api::to_btcpp).
 Reply handle_export(std::string_view body, const api::Limits& limits);
 
-// Parses and checks only; needs no solver.
+// POST /validate: parses and checks (answer set on error); validate() writes the tree, within
+// the reply limit (measured before the tree is built). The service gives the second step a
+// solver slot, as the reply of a large tree is work.
+Prepared prepare_validate(std::string_view body, const api::Limits& limits, const Overrides& o = {},
+                          std::chrono::steady_clock::time_point received = std::chrono::steady_clock::now());
+Reply validate(const Prepared& p);
 Reply handle_validate(std::string_view body, const api::Limits& limits, const Overrides& o = {});
 
 // `cbtreq render`: the tree as DOT or SVG with R in a caption (api/render.hpp); a cube's

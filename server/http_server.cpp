@@ -503,7 +503,10 @@ void HttpServer::post_validate(const httplib::Request& req, httplib::Response& r
                                const httplib::ContentReader& reader) {
   std::string body;
   Overrides o;
-  if (read_body(req, res, reader, body, o)) send(res, handle_validate(body, config_.limits, o));
+  if (!read_body(req, res, reader, body, o)) return;
+  Prepared p = prepare_validate(body, config_.limits, o, current.start);
+  if (p.answer) return send(res, *p.answer);
+  with_solver(res, [&](Workspace&) { return validate(p); });
 }
 
 void HttpServer::get_ready(const httplib::Request&, httplib::Response& res) {

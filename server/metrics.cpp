@@ -65,7 +65,7 @@ std::string Metrics::render(const std::optional<ResultCache::Counts>& cache, con
   for (const auto& [route, h] : latency_)
     render_histogram(out, "cbtreq_request_duration_seconds", "route=\"" + route + "\"", h);
   out +=
-      "# HELP cbtreq_solve_duration_seconds Time spent in solve (encoding, engine, minimizer).\n"
+      "# HELP cbtreq_solve_duration_seconds Time spent on a solver slot (solve, check, encoding, /validate's tree).\n"
       "# TYPE cbtreq_solve_duration_seconds histogram\n";
   render_histogram(out, "cbtreq_solve_duration_seconds", "", solve_);
   single(out, "cbtreq_in_flight_requests", "gauge", "Requests being handled now.",

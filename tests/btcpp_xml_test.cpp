@@ -249,9 +249,9 @@ TEST(BtcppXml, ACycleOfSubtreesIsNamed) {
 }
 
 TEST(BtcppXml, HostileXmlGetsABoundedClientError) {
-  auto quick = [](const std::string& xml, int status, const std::string& says) {
+  auto quick = [](const std::string& xml, int status, const std::string& says, const api::Limits& limits = {}) {
     const auto start = std::chrono::steady_clock::now();
-    const api::Parsed p = parse_xml(xml);
+    const api::Parsed p = parse_xml(xml, limits);
     EXPECT_LT(std::chrono::steady_clock::now() - start, test::kSlowdown * std::chrono::seconds(20)) << says;
     ASSERT_FALSE(p.request);
     EXPECT_EQ(p.problem.status, status) << api::to_body(p.problem);
@@ -272,7 +272,12 @@ TEST(BtcppXml, HostileXmlGetsABoundedClientError) {
     doubling += "<BehaviorTree ID=\"T" + std::to_string(i) + "\"><Sequence><SubTree ID=\"T" + std::to_string(i + 1) +
                 "\"/><SubTree ID=\"T" + std::to_string(i + 1) + "\"/></Sequence></BehaviorTree>";
   doubling += R"(<BehaviorTree ID="T30"><AlwaysSuccess/></BehaviorTree></root>)";
-  quick(doubling, 422, "more than 100000 nodes (the limit), counting every copy of a subtree");
+  // its node pointers pass the reply limit first (100,000 nodes 30 levels down); past a larger
+  // one, the node limit
+  quick(doubling, 422, "the tree's node pointers take");
+  api::Limits roomy;
+  roomy.max_reply_bytes = 1u << 30;
+  quick(doubling, 422, "more than 100000 nodes (the limit), counting every copy of a subtree", roomy);
   // a chain of 15,000 subtrees (930 KB), each only the SubTree of the next: no level of its own
   std::string chain = R"(<root main_tree_to_execute="T0">)";
   for (int i = 0; i < 15'000; ++i)

@@ -8,6 +8,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <fstream>
 #include <future>
 #include <regex>
 #include <sstream>
@@ -415,6 +416,76 @@ TEST(Hostile, ContentEncodingIsDecodedOrRefused) {
     EXPECT_EQ(statuses(reply), std::vector<int>{413}) << reply;
     EXPECT_TRUE(closed);
   }
+}
+
+// The peak resident memory of this process so far, in bytes (VmHWM).
+std::uint64_t peak_rss() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
+  return 0;
+}
+
+// Trees whose answers grow with nodes x depth: a deep chain of subtrees used many times (80 KB
+// of XML), and a JSON chain with many leaves at its bottom. Their node pointers alone pass the
+// reply limit, so /validate, /requirements with explain and /check refuse them at once (422)
+// instead of building replies of hundreds of MB; a tree under that limit whose /validate reply
+// would still pass it (indentation grows with depth too) is refused before the reply is built,
+// and any other reply past the limit is refused as it is.
+TEST(Hostile, RepliesAreBoundedBeforeTheyAreBuilt) {
+  Running s;
+  // 900 subtrees, each an Inverter over the next: a chain 900 deep, used 100 times by Main
+  std::string xml = R"(<root BTCPP_format="4" main_tree_to_execute="Main">)";
+  for (int i = 0; i < 900; ++i)
+    xml += "<BehaviorTree ID=\"D" + std::to_string(i) + "\"><Inverter><SubTree ID=\"D" + std::to_string(i + 1) +
+           "\"/></Inverter></BehaviorTree>";
+  xml += R"(<BehaviorTree ID="D900"><AlwaysSuccess/></BehaviorTree><BehaviorTree ID="Main"><Sequence>)";
+  for (int i = 0; i < 100; ++i) xml += R"(<SubTree ID="D0"/>)";
+  xml += "</Sequence></BehaviorTree></root>";
+  std::string json = R"({"tree": )";
+  for (int i = 0; i < 999; ++i) json += R"({"type": "sequence", "children": [)";
+  for (int i = 0; i < 5'000; ++i) json += std::string(i ? "," : "") + R"({"type": "condition", "condition": "x"})";
+  for (int i = 0; i < 999; ++i) json += "]}";
+  json += "}";
+  ASSERT_LT(xml.size() + json.size(), 400'000u);  // each well within the body limit
+  const std::uint64_t before = peak_rss();
+  for (const char* path : {"/validate", "/requirements?explain=true", "/check"}) {
+    for (const auto& [body, type] : {std::pair{xml, "application/xml"}, std::pair{json, "application/json"}}) {
+      std::string sent = body;
+      if (std::string_view(path) == "/check" && sent.front() == '{') sent.insert(1, R"("initial_state": {"x": true}, )");
+      auto r = s.client().Post(path, sent, type);
+      ASSERT_TRUE(r) << path;
+      EXPECT_EQ(r->status, 422) << path << " " << type << "\n" << r->body.substr(0, 400);
+      EXPECT_LT(r->body.size(), 10'000u) << path;
+      const bool said = r->body.find("node pointers take") != std::string::npos ||
+                        r->body.find("the reply would be") != std::string::npos;
+      EXPECT_TRUE(said) << path << " " << type << r->body.substr(0, 400);
+    }
+  }
+  EXPECT_LT(peak_rss() - before, 300u << 20) << "the refusals grew the process by more than 300 MB";
+
+  // under the pointer limit, over the limit of /validate's reply: measured before it is built
+  server::ServeConfig small;
+  small.limits.max_reply_bytes = 200'000;
+  Running t(small);
+  std::string medium = R"({"tree": )";
+  for (int i = 0; i < 150; ++i) medium += R"({"type": "sequence", "children": [)";
+  for (int i = 0; i < 40; ++i) medium += std::string(i ? "," : "") + R"({"type": "condition", "condition": "x"})";
+  for (int i = 0; i < 150; ++i) medium += "]}";
+  medium += "}";
+  auto v = t.client().Post("/validate", medium, "application/json");
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->status, 422) << v->body.substr(0, 400);
+  EXPECT_NE(v->body.find("the reply would be"), std::string::npos) << v->body.substr(0, 400);
+  // the paper's explained answer under a limit of 1,024 bytes
+  server::ServeConfig tiny;
+  tiny.limits.max_reply_bytes = 1'024;
+  Running u(tiny);
+  auto e = u.client().Post("/requirements?explain=true", paper(), "application/json");
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->status, 422) << e->body;
+  EXPECT_NE(e->body.find("more than the reply limit of 1024 bytes"), std::string::npos) << e->body;
+  EXPECT_EQ(u.client().Post("/requirements", paper(), "application/json")->status, 200);
 }
 
 // Connections beyond the workers: an idle keep-alive connection is closed to make room; when

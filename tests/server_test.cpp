@@ -114,7 +114,8 @@ TEST(Server, ValidateEncodeAndTheGetRoutes) {
   ASSERT_TRUE(m);
   EXPECT_EQ(m->get_header_value("Content-Type").rfind("text/plain; version=0.0.4", 0), 0u);
   EXPECT_NE(m->body.find("cbtreq_requests_total{route=\"/validate\",status=\"200\"} 1"), std::string::npos) << m->body;
-  EXPECT_NE(m->body.find("cbtreq_solve_duration_seconds_count 2"), std::string::npos) << m->body;  // /encode, /check
+  // the work on a solver slot: /encode, /check and the writing of /validate's tree
+  EXPECT_NE(m->body.find("cbtreq_solve_duration_seconds_count 3"), std::string::npos) << m->body;
   EXPECT_NE(m->body.find("cbtreq_in_flight_requests 0"), std::string::npos);
   EXPECT_NE(m->body.find("\ncbtreq_solves_running 0\n"), std::string::npos) << m->body;
   EXPECT_NE(m->body.find("\ncbtreq_solves_waiting 0\n"), std::string::npos) << m->body;
