@@ -262,9 +262,21 @@ std::vector<std::string> mark(std::vector<Drawn>& nodes, const Json& answer, con
   return caption;
 }
 
+// Text for SVG (XML 1.0): the markup characters as entities, and the control characters XML
+// cannot hold at all, not even as references (C0 but tab, newline and return; DEL, which it may
+// hold, with them), as the Unicode control picture that shows each (U+2400 + c, U+2421): the
+// SVG stays well-formed and the name readable. Newlines stay: tooltips are lines.
 std::string xml_escaped(const std::string& s) {
   std::string out;
   for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if ((u < 0x20 && c != '\t' && c != '\n' && c != '\r') || u == 0x7f) {
+      const unsigned picture = u == 0x7f ? 0x2421 : 0x2400 + u;  // three UTF-8 bytes: E2 90 xx
+      out += static_cast<char>(0xE0 | (picture >> 12));
+      out += static_cast<char>(0x80 | ((picture >> 6) & 0x3F));
+      out += static_cast<char>(0x80 | (picture & 0x3F));
+      continue;
+    }
     switch (c) {
       case '&': out += "&amp;"; break;
       case '<': out += "&lt;"; break;

@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/btcpp_xml.hpp"
+#include "api/json_pointer.hpp"
 #include "api/text.hpp"
 #include "api/version.hpp"
 #include "server/config.hpp"
@@ -173,16 +174,22 @@ struct Input {
   std::string error;
 };
 
-Input read_input(const std::string& path, std::size_t limit) {
+// Reads `path` ("-": standard input) up to `limit` bytes. A regular_only read (an included
+// file, an --assume file) opens without blocking and refuses anything but a regular file: a
+// FIFO or a device named by a document would otherwise block or never end.
+Input read_input(const std::string& path, std::size_t limit, bool regular_only = false) {
   Input in;
-  int fd = path == "-" ? 0 : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  int fd = path == "-" ? 0 : ::open(path.c_str(), O_RDONLY | O_CLOEXEC | (regular_only ? O_NONBLOCK : 0));
   if (fd < 0) {
     in.error = "cannot read " + path + ": " + std::strerror(errno);
     return in;
   }
   struct stat st {};
-  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+  const bool stated = ::fstat(fd, &st) == 0;
+  if (stated && S_ISDIR(st.st_mode)) {
     in.error = "cannot read " + path + ": is a directory";
+  } else if (regular_only && (!stated || !S_ISREG(st.st_mode))) {
+    in.error = "cannot read " + path + ": not a regular file";
   } else {
     char buf[65536];
     for (;;) {
@@ -244,11 +251,18 @@ std::string version_text() {
          Z3_get_full_version() + ")\n";
 }
 
-// --state 'Door,!Locked' as "initial_state": {"Door": true, "Locked": false}.
-nlohmann::ordered_json state_of_flag(const std::string& text) {
-  nlohmann::ordered_json out = nlohmann::ordered_json::object();
-  for (const std::string& l : api::pieces(text, ",")) out[l[0] == '!' ? l.substr(1) : l] = l[0] != '!';
-  return out;
+// --state 'Door,!Locked' as "initial_state": {"Door": true, "Locked": false}; a condition
+// named twice ('A,!A') is the 400 the JSON object with the name twice gets.
+std::optional<api::Problem> state_of_flag(const std::string& text, nlohmann::ordered_json& out) {
+  out = nlohmann::ordered_json::object();
+  for (const std::string& l : api::pieces(text, ",")) {
+    const std::string name = l[0] == '!' ? l.substr(1) : l;
+    if (out.contains(name))
+      return api::invalid_document(
+          {{api::pointer_join("/initial_state", name), "'" + name + "' occurs more than once in this object"}});
+    out[name] = l[0] != '!';
+  }
+  return std::nullopt;
 }
 
 // The document with the fields the flags give set (replacing the document's own); a body that
@@ -331,14 +345,16 @@ int run_document_command(const std::string& command, const std::vector<std::stri
     if (eq == std::string::npos && i + 1 == args.size()) return usage_error(flag + " needs a value", command);
     const std::string value = eq == std::string::npos ? args[++i] : a.substr(eq + 1);
     if (flag == "--state") {
-      fields.emplace_back("initial_state", state_of_flag(value));
+      nlohmann::ordered_json state;
+      if (std::optional<api::Problem> twice = state_of_flag(value, state)) return emit(problem_reply(*twice));
+      fields.emplace_back("initial_state", std::move(state));
       continue;
     }
     if (flag == "--assume") {
       struct stat st {};
       std::string clauses = value;
       if (::stat(value.c_str(), &st) == 0) {
-        Input in = read_input(value, api::Limits{}.max_body_bytes);
+        Input in = read_input(value, api::Limits{}.max_body_bytes, true);
         if (!in.error.empty() || in.refused)
           return usage_error("--assume: " + (in.error.empty() ? value + " is too large" : in.error), command);
         clauses = in.body;
@@ -367,7 +383,7 @@ int run_document_command(const std::string& command, const std::vector<std::stri
   if (in.refused) return emit(*in.refused);
   if (format == "btcpp" || (format.empty() && file.size() > 4 && file.compare(file.size() - 4, 4, ".xml") == 0)) {
     api::BtcppBody b = api::btcpp_body(in.body, file == "-" ? "./-" : file, [&](const std::string& path, std::string& error) {
-      Input included = read_input(path, limits.max_body_bytes);
+      Input included = read_input(path, limits.max_body_bytes, true);
       error = included.refused ? "larger than the body limit" : included.error;
       return error.empty() ? std::optional<std::string>(std::move(included.body)) : std::nullopt;
     });

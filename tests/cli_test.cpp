@@ -108,6 +108,15 @@ TEST(Cli, XmlFilesAreReadByExtensionOrFlagWithTheirIncludes) {
   r = run(kBin + " solve " + (dir / "main.xml").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("cannot include \"models.xml\""), std::string::npos) << r.err;
+  // an include, or an --assume file, that is a FIFO (or any file but a regular one) is refused
+  // at once instead of blocking for a writer that never comes
+  ASSERT_EQ(::mkfifo((dir / "sub" / "models.xml").c_str(), 0600), 0);
+  r = run("timeout 10 " + kBin + " solve " + (dir / "main.xml").string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << r.err;
+  r = run("timeout 10 " + kBin + " solve --assume " + (dir / "sub" / "models.xml").string() + " " + paper);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << r.err;
   fs::remove_all(dir);
   r = run(kBin + " lint " + (kExamples / "nav2_navigate.xml").string());
   EXPECT_EQ(r.exit_code, 1);
@@ -313,6 +322,13 @@ TEST(Cli, StateAssumeAndExplainFlagsSetTheDocumentsFields) {
   EXPECT_EQ(got["requirements"]["formula"], "true");
   EXPECT_EQ(got["witnesses"].size(), 1u);
 
+  // a condition named twice is the 400 of the JSON object that names it twice, not the last
+  for (const char* twice : {"'Inside,!Inside'", "'Inside,Inside'", "'!Inside,Inside'"}) {
+    const Outcome t = run(kBin + " solve --semantics execution --state " + twice + " " + door);
+    EXPECT_EQ(t.exit_code, 2) << twice << t.out;
+    EXPECT_NE(t.out.find("\"/initial_state/Inside\""), std::string::npos) << t.out;
+    EXPECT_NE(t.out.find("occurs more than once"), std::string::npos) << t.out;
+  }
   r = run(kBin + " solve --semantics execution --state 'Nowhere' " + door);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(nlohmann::json::parse(r.out)["errors"][0]["pointer"], "/initial_state/Nowhere") << r.out;

@@ -4,6 +4,8 @@
 #include <tinyxml2.h>
 
 #include <cctype>
+#include <cstdio>
+#include <fstream>
 #include <map>
 
 #include <gtest/gtest.h>
@@ -106,6 +108,25 @@ TEST(Render, DotHasEveryNodeAndEdge) {
   EXPECT_EQ(nodes, req.model.nodes.size());
   EXPECT_EQ(edges, req.model.nodes.size() - 1);
   EXPECT_GT(lit, 0u);
+}
+
+// Names holding characters XML cannot hold (C0 controls but tab, newline, return; and DEL) are
+// drawn as their control pictures: the SVG stays well-formed XML (no such byte in it) and the
+// name readable.
+TEST(Render, ControlCharactersInNamesKeepTheSvgWellFormed) {
+  const std::string doc = R"({"actions": {"Open": {"pre": ["!Door"], "post": ["Door"]}},
+    "tree": {"type": "fallback", "name": "a\u0001b\u001f\u007f\t<&>\"", "children": [
+      {"type": "condition", "condition": "Door", "name": "\u0000nul"}, {"type": "action", "action": "Open"}]}})";
+  const std::string file = testing::TempDir() + "cbtreq-render-controls.json";
+  std::ofstream(file) << doc;
+  const Outcome r = run(kBin + " render " + file);
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  for (unsigned char c : r.out) EXPECT_TRUE(c >= 0x20 || c == '\n' || c == '\t') << "byte " << static_cast<int>(c);
+  EXPECT_EQ(r.out.find('\x7f'), std::string::npos);
+  EXPECT_NE(r.out.find("a\xE2\x90\x81" "b\xE2\x90\x9F\xE2\x90\xA1\t&lt;&amp;&gt;&quot;"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\xE2\x90\x80nul"), std::string::npos);
+  EXPECT_EQ(svg_nodes(r.out).size(), 3u);
+  std::remove(file.c_str());
 }
 
 TEST(Render, UsageErrors) {
