@@ -62,6 +62,9 @@ Problem length_required() {
   return make("length-required", "Length required", 411,
               "a POST body needs a Content-Length or Transfer-Encoding: chunked");
 }
+Problem expectation_failed() {
+  return make("expectation-failed", "Expectation failed", 417, "the only Expect taken is 100-continue");
+}
 Problem uri_too_long() { return make("uri-too-long", "URI too long", 414, "the request line is too long"); }
 Problem unsupported_media_type(const std::string& type) {
   return make("unsupported-media-type", "Unsupported media type", 415,

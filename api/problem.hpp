@@ -57,6 +57,7 @@ Problem not_found(const std::string& detail);                                   
 Problem method_not_allowed(const std::string& path, const std::string& allowed);  // 405
 Problem request_timeout();                                                        // 408
 Problem length_required();                                                        // 411
+Problem expectation_failed();                                                     // 417
 Problem uri_too_long();                                                           // 414
 Problem unsupported_media_type(const std::string& type);                          // 415
 Problem unsupported_encoding(std::string detail);                                 // 415, a Content-Encoding

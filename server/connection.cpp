@@ -1,5 +1,7 @@
 #include "server/connection.hpp"
 
+#include "server/framing.hpp"
+
 #include <netdb.h>
 #include <poll.h>
 #include <sys/eventfd.h>
@@ -13,6 +15,7 @@
 #include <cstring>
 #include <deque>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <tuple>
 #include <vector>
@@ -71,11 +74,15 @@ class ConnectionStream final : public httplib::Stream {
   void begin_request() {
     in_head_ = true;
     head_bytes_ = 0;
+    chunked_.reset();
     deadline_ = Clock::now() + std::chrono::seconds(limits_.header_timeout_s);
   }
-  void end_head() {
+  // The head was read; a chunked body's bytes are followed from here on.
+  void end_head(bool chunked) {
     in_head_ = false;
     deadline_ = Clock::now() + std::chrono::seconds(limits_.read_timeout_s);
+    chunked_.reset();
+    if (chunked) chunked_.emplace();
   }
   bool buffered() const { return off_ < len_; }
   bool at_eof() const { return eof_; }
@@ -99,6 +106,11 @@ class ConnectionStream final : public httplib::Stream {
     std::memcpy(ptr, buf_.data() + off_, n);
     off_ += n;
     conn_.buffered_ = buffered();
+    if (in_head_) conn_.head_.append(ptr, n);
+    if (!in_head_ && chunked_ && !chunked_->feed({ptr, n})) {
+      conn_.framing_error_ = chunked_->error();
+      return -1;
+    }
     return static_cast<ssize_t>(n);
   }
 
@@ -156,6 +168,7 @@ class ConnectionStream final : public httplib::Stream {
   std::size_t off_ = 0, len_ = 0;
   bool in_head_ = false, eof_ = false;
   std::size_t head_bytes_ = 0;
+  std::optional<ChunkedFraming> chunked_;  // a chunked body being read
   Clock::time_point deadline_{};
 };
 
@@ -411,7 +424,7 @@ void ConnectionServer::serve(int sock) {
     bool head_read = false;
     bool written = process_request(stream, last, client_said_close, [&](httplib::Request& req) {
       head_read = true;
-      stream.end_head();
+      stream.end_head(req.has_header("Transfer-Encoding"));
       req.ranges.clear();  // a Range header must not multiply a small reply
     });
     // httplib gives up without a word when the request line itself does not arrive in time.

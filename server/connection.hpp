@@ -22,6 +22,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include <httplib.h>
 
@@ -55,6 +56,10 @@ class Connection {
   bool client_gone() const { return client_gone_ || write_failed_; }
   // Looks, without blocking, whether the client has closed its side; remembers it.
   void check_client();
+  // The request's line and headers as they arrived, bytes untouched (at most max_header_bytes).
+  std::string_view head() const { return head_; }
+  // Why the chunked body broke RFC 9112's framing (server/framing.hpp); empty while it holds.
+  const std::string& framing_error() const { return framing_error_; }
 
  private:
   friend class ConnectionServer;
@@ -63,6 +68,8 @@ class Connection {
   bool close_ = false, timed_out_ = false, headers_too_large_ = false;
   bool client_gone_ = false, write_failed_ = false;
   bool buffered_ = false;  // bytes of a next request wait in the stream's buffer
+  std::string head_;
+  std::string framing_error_;
 };
 
 class ConnectionServer : public httplib::Server {

@@ -25,6 +25,7 @@
 #include "server/cache.hpp"
 #include "server/connection.hpp"
 #include "server/content_coding.hpp"
+#include "server/framing.hpp"
 #include "server/handlers.hpp"
 #include "server/log.hpp"
 #include "server/qe_child.hpp"
@@ -41,6 +42,7 @@ using Clock = std::chrono::steady_clock;
 // itself), refined by pre-routing, and read by the logger, all on the connection's thread.
 struct RequestContext {
   Clock::time_point start;
+  RawHead head;  // the head as sent (server/framing.hpp), read in pre-routing
   std::string id;
   std::string route = "other";
   bool routed = false;  // pre-routing saw it: the request line and headers were read
@@ -109,11 +111,24 @@ std::string lowercase(std::string s) {
 
 enum class Media { json, xml, other };
 
+// The Content-Encoding fields as sent, joined as one list.
+std::string content_encodings() {
+  std::string out;
+  for (std::string_view v : current.head.values("Content-Encoding")) out += (out.empty() ? "" : ",") + std::string(v);
+  return out;
+}
+
+// The first value of a field as sent, not decoded; empty when it is absent.
+std::string as_sent(std::string_view name) {
+  const std::vector<std::string_view> v = current.head.values(name);
+  return v.empty() ? std::string() : std::string(v[0]);
+}
+
 // application/json or any +json type, application/xml or text/xml, case-insensitive (RFC 9110
 // media types); a body without Content-Type is taken as JSON (curl -d without -H, and friends).
-Media media_of(const httplib::Request& req) {
-  if (!req.has_header("Content-Type")) return Media::json;
-  std::string type = lowercase(req.get_header_value("Content-Type"));
+Media media_of() {
+  if (current.head.values("Content-Type").empty()) return Media::json;
+  std::string type = lowercase(as_sent("Content-Type"));
   type = type.substr(0, type.find(';'));
   while (!type.empty() && (type.back() == ' ' || type.back() == '\t')) type.pop_back();
   if (type == "application/json" || (type.size() > 5 && type.compare(type.size() - 5, 5, "+json") == 0))
@@ -136,20 +151,43 @@ std::optional<api::Problem> query_options(const httplib::Request& req, const api
 }
 
 // Framing that two parsers could read two ways (RFC 9112 section 6.3) is refused, so that no
-// proxy in front and this server ever disagree about where a request ends.
-std::optional<api::Problem> framing_problem(const httplib::Request& req) {
-  const std::size_t lengths = req.get_header_value_count("Content-Length");
-  const std::size_t encodings = req.get_header_value_count("Transfer-Encoding");
-  if (encodings > 0 && lengths > 0) return api::bad_request("both Content-Length and Transfer-Encoding");
-  if (lengths > 1) return api::bad_request("more than one Content-Length");
-  if (encodings > 1) return api::bad_request("more than one Transfer-Encoding");
-  if (encodings == 1 && lowercase(req.get_header_value("Transfer-Encoding")) != "chunked")
+// proxy in front and this server ever disagree about where a request ends. The head is read as
+// sent (httplib's view of it percent-decodes values and forgives a space before a colon).
+std::optional<api::Problem> framing_problem(const RawHead& head) {
+  if (!head.problem.empty()) return api::bad_request(head.problem);
+  const std::vector<std::string_view> lengths = head.values("Content-Length");
+  const std::vector<std::string_view> encodings = head.values("Transfer-Encoding");
+  if (!encodings.empty() && !lengths.empty()) return api::bad_request("both Content-Length and Transfer-Encoding");
+  if (lengths.size() > 1) return api::bad_request("more than one Content-Length");
+  if (encodings.size() > 1) return api::bad_request("more than one Transfer-Encoding");
+  if (encodings.size() == 1 && lowercase(std::string(encodings[0])) != "chunked")
     return api::not_implemented("the only Transfer-Encoding accepted is chunked");
-  if (lengths == 1) {
-    const std::string v = req.get_header_value("Content-Length");
-    if (v.empty() || v.size() > 18 || v.find_first_not_of("0123456789") != std::string::npos)
+  if (lengths.size() == 1) {
+    const std::string_view v = lengths[0];
+    if (v.empty() || v.size() > 18 || v.find_first_not_of("0123456789") != std::string_view::npos)
       return api::bad_request("Content-Length is not a number of bytes");
   }
+  const std::vector<std::string_view> expect = head.values("Expect");
+  if (expect.size() > 1 || (expect.size() == 1 && lowercase(std::string(expect[0])) != "100-continue"))
+    return api::expectation_failed();
+  return std::nullopt;
+}
+
+
+api::Problem body_too_large(std::size_t limit) {
+  return api::payload_too_large("the body is larger than " + std::to_string(limit) + " bytes (the limit)");
+}
+
+// What refuses a POST body before a byte of it is read: a media type or a coding not taken
+// (415), no length (411), a Content-Length over the limit (413). The route answers it, or the
+// Expect: 100-continue handler does instead of the 100.
+std::optional<api::Problem> body_problem(const httplib::Request& req, std::size_t limit) {
+  if (media_of() == Media::other) return api::unsupported_media_type(as_sent("Content-Type"));
+  std::string refused;
+  if (!coding_of(content_encodings(), refused)) return api::unsupported_encoding(refused);
+  if (req.has_header("Transfer-Encoding")) return std::nullopt;  // framing_problem() allowed chunked only
+  if (!req.has_header("Content-Length")) return api::length_required();
+  if (std::strtoull(as_sent("Content-Length").c_str(), nullptr, 10) > limit) return body_too_large(limit);
   return std::nullopt;
 }
 
@@ -245,18 +283,39 @@ void HttpServer::stop() { http_->stop(); }
 void HttpServer::drain() { http_->drain(); }
 
 void HttpServer::register_hooks() {
-  http_->set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+  // The head was read: the request's context, and the framing the head decides. Called by the
+  // Expect handler (before routing) and again by pre-routing; both see the same head.
+  auto routed = [](const httplib::Request& req, httplib::Response& res) {
     const Route* route = find_route(req.path);
     current.id = request_id(req);
     current.route = route ? req.path : "other";
     current.routed = true;
     res.set_header("X-Request-Id", current.id);
-    if (auto p = framing_problem(req)) {
-      close_after(res);
+    const Connection* conn = Connection::current();
+    current.head = read_head(conn ? conn->head() : std::string_view());
+    std::optional<api::Problem> p = framing_problem(current.head);
+    if (p) close_after(res);
+    return p;
+  };
+  http_->set_pre_routing_handler([routed](const httplib::Request& req, httplib::Response& res) {
+    if (std::optional<api::Problem> p = routed(req, res)) {
       send_problem(res, *p);
       return httplib::Server::HandlerResponse::Handled;
     }
     return httplib::Server::HandlerResponse::Unhandled;
+  });
+  // Expect: 100-continue. The 100 is sent only when the body will be read: a framing problem,
+  // or a body refused from its head alone (media type, coding, length), is answered instead,
+  // and the connection closes (the client may send the body anyway).
+  http_->set_expect_100_continue_handler([this, routed](const httplib::Request& req, httplib::Response& res) {
+    std::optional<api::Problem> p = routed(req, res);
+    const Route* route = find_route(req.path);
+    if (!p && route && req.method == "POST" && std::string_view(route->method) == "POST")
+      p = body_problem(req, config_.limits.max_body_bytes);
+    if (!p) return 100;
+    close_after(res);
+    send_problem(res, *p);
+    return p->status;
   });
   // httplib calls this for every status >= 400, ours included: leave problem bodies alone.
   http_->set_error_handler(
@@ -356,7 +415,7 @@ bool HttpServer::read_body(const httplib::Request& req, httplib::Response& res, 
     send_problem(res, *bad);
     return false;
   }
-  if (media_of(req) == Media::xml)
+  if (media_of() == Media::xml)
     body = nlohmann::json{{"btcpp_xml", body}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   return true;
 }
@@ -364,37 +423,21 @@ bool HttpServer::read_body(const httplib::Request& req, httplib::Response& res, 
 bool HttpServer::receive_body(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
                               std::string& body) {
   const std::size_t limit = config_.limits.max_body_bytes;
-  if (media_of(req) == Media::other) {
-    close_after(res);
-    send_problem(res, api::unsupported_media_type(req.get_header_value("Content-Type")));
+  if (std::optional<api::Problem> p = body_problem(req, limit)) {
+    close_after(res);  // the body is left unread
+    send_problem(res, *p);
     return false;
   }
-  const bool chunked = req.has_header("Transfer-Encoding");  // framing_problem() allowed chunked only
-  if (!chunked && !req.has_header("Content-Length")) {
-    close_after(res);  // whatever follows would otherwise be read as the next request
-    send_problem(res, api::length_required());
-    return false;
-  }
-  std::string refused;
-  std::string encodings;
-  for (std::size_t i = 0; i < req.get_header_value_count("Content-Encoding"); ++i)
-    encodings += (i ? "," : "") + req.get_header_value("Content-Encoding", i);
-  const std::optional<Coding> coding = coding_of(encodings, refused);
-  if (!coding) {
-    close_after(res);
-    send_problem(res, api::unsupported_encoding(refused));
-    return false;
-  }
+  std::string unused;
+  const Coding coding = *coding_of(content_encodings(), unused);  // body_problem() allowed it
   // The body is decoded here, not by httplib (which decodes only the exact lower-case names and
   // reads any other coding as identity): it must see none.
   const_cast<httplib::Request&>(req).headers.erase("Content-Encoding");
   std::optional<BodyDecoder> decoder;
-  if (*coding != Coding::identity) decoder.emplace(*coding, limit);
-  // With a Content-Length over the limit httplib hands the reader nothing; answer from the header.
-  bool over = !chunked && std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10) > limit;
-  bool corrupt = false;
+  if (coding != Coding::identity) decoder.emplace(coding, limit);
+  bool over = false, corrupt = false;
   std::size_t received = 0;  // the bytes sent, before decoding: held to the limit too
-  bool complete = over || reader([&](const char* data, std::size_t n) {
+  bool complete = reader([&](const char* data, std::size_t n) {
                     received += n;
                     if (received > limit || (!decoder && body.size() + n > limit)) {
                       over = true;
@@ -413,15 +456,14 @@ bool HttpServer::receive_body(const httplib::Request& req, httplib::Response& re
   const bool truncated = complete && !over && !corrupt && decoder && !decoder->ended();
   if (corrupt || truncated) {
     close_after(res);
-    send_problem(res, api::bad_request("the " + std::string(*coding == Coding::gzip ? "gzip" : "deflate") +
+    send_problem(res, api::bad_request("the " + std::string(coding == Coding::gzip ? "gzip" : "deflate") +
                                        " body cannot be decoded: " +
                                        (truncated ? "it ends before its compressed stream does" : decoder->error())));
     return false;
   }
   if (over) {
     close_after(res);
-    send_problem(res,
-                 api::payload_too_large("the body is larger than " + std::to_string(limit) + " bytes (the limit)"));
+    send_problem(res, body_too_large(limit));
     return false;
   }
   if (!complete) {
@@ -429,6 +471,8 @@ bool HttpServer::receive_body(const httplib::Request& req, httplib::Response& re
     Connection* conn = Connection::current();
     if (conn && conn->timed_out())
       send_problem(res, api::request_timeout());
+    else if (conn && !conn->framing_error().empty())
+      send_problem(res, api::bad_request("the chunked body is not framed as RFC 9112 says: " + conn->framing_error()));
     else
       send_problem(res, api::bad_request("the body ended before its announced length (" + std::to_string(body.size()) +
                                          " bytes arrived)"));

@@ -15,6 +15,7 @@ add_executable(cbtreq_tests
   encode_execution_test.cpp
   encoding_test.cpp
   formula_test.cpp
+  framing_test.cpp
   json_events_test.cpp
   minimize_test.cpp
   node_summary_test.cpp

@@ -243,12 +243,77 @@ TEST(Hostile, AmbiguousFramingIsRefusedAndTheConnectionClosed) {
       {"Content-Length: 2\r\nContent-Length: 2\r\n\r\n{}", 400},
       {"Content-Length: +2\r\n\r\n{}", 400},
       {"Transfer-Encoding: gzip, chunked\r\n\r\n0\r\n\r\n", 501},
+      // the head as sent, not as httplib reads it: values are never percent-decoded, a space
+      // before a colon is no field name, nor a folded line
+      {"Content-Length: %32\r\n\r\n{}", 400},
+      {"Content-Length: 2 2\r\n\r\n{}", 400},
+      {"Content-Length : 2\r\n\r\n{}", 400},
+      {"Transfer-Encoding : chunked\r\nContent-Length: 2\r\n\r\n{}", 400},
+      {"Transfer-Encoding: %63hunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n", 501},
+      {"X-Note: a\r\n folded\r\nContent-Length: 2\r\n\r\n{}", 400},
+      {"Bad Name: x\r\nContent-Length: 2\r\n\r\n{}", 400},
+      {"Expect: fancy\r\nContent-Length: 2\r\n\r\n{}", 417},
+      // chunk sizes are hex digits, each chunk's data exactly that long and followed by CRLF
+      {"Transfer-Encoding: chunked\r\n\r\n0x2\r\n{}\r\n0\r\n\r\n", 400},
+      {"Transfer-Encoding: chunked\r\n\r\n+2\r\n{}\r\n0\r\n\r\n", 400},
+      {"Transfer-Encoding: chunked\r\n\r\n-2\r\n{}\r\n0\r\n\r\n", 400},
+      {"Transfer-Encoding: chunked\r\n\r\n2zz\r\n{}\r\n0\r\n\r\n", 400},
+      {"Transfer-Encoding: chunked\r\n\r\n 2\r\n{}\r\n0\r\n\r\n", 400},
+      {"Transfer-Encoding: chunked\r\n\r\n2\n{}\r\n0\r\n\r\n", 400},
+      {"Transfer-Encoding: chunked\r\n\r\n2\r\n{}0\r\n\r\n", 400},
+      {"Transfer-Encoding: chunked\r\n\r\n1\r\n{}\r\n0\r\n\r\n", 400},
+      {"Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\nX-Trailer: 1\r\n\r\n", 400},
   };
   for (const auto& [rest, status] : cases) {
     Raw c(s.port());
     ASSERT_TRUE(c.send("POST /validate HTTP/1.1\r\nHost: t\r\n" + rest + kHidden));
     EXPECT_EQ(statuses(c.read()), std::vector<int>{status}) << rest;
     EXPECT_TRUE(c.closed()) << rest;
+  }
+}
+
+// The strict chunked framing still takes what RFC 9112 allows: upper- and lower-case hex,
+// leading zeros, chunk extensions, several chunks; pipelined after it, the next request.
+TEST(Hostile, WellFramedChunkedBodiesAreRead) {
+  Running s;
+  const std::string doc = R"({"tree": {"type": "condition", "condition": "x"}})";
+  for (const std::string& chunks : {"31\r\n" + doc + "\r\n0\r\n\r\n", "0031;name=value\r\n" + doc + "\r\n0\r\n\r\n",
+                                    "a\r\n" + doc.substr(0, 10) + "\r\n27\r\n" + doc.substr(10) + "\r\n000\r\n\r\n",
+                                    "A\r\n" + doc.substr(0, 10) + "\r\n27 ; x\r\n" + doc.substr(10) + "\r\n0\r\n\r\n"}) {
+    ASSERT_EQ(doc.size(), 0x31u);
+    Raw c(s.port());
+    ASSERT_TRUE(c.send("POST /validate HTTP/1.1\r\nHost: t\r\nTransfer-Encoding: chunked\r\n\r\n" + chunks + kHidden));
+    EXPECT_EQ(statuses(c.replies(2)), (std::vector<int>{200, 200})) << chunks;
+  }
+}
+
+// Expect: 100-continue: the 100 only when the body will be read; a body its head already
+// refuses (413 by its length, 415 by its type or coding, 411 without a length) is answered at
+// once, without a 100, and the connection closes.
+TEST(Hostile, OneHundredContinueOnlyForABodyThatWillBeRead) {
+  Running s;
+  const std::string doc = paper();
+  const std::string head = "POST /requirements HTTP/1.1\r\nHost: t\r\nExpect: 100-continue\r\n";
+  {
+    Raw c(s.port());
+    ASSERT_TRUE(c.send(head + "Content-Type: application/json\r\nContent-Length: " + std::to_string(doc.size()) +
+                       "\r\n\r\n"));
+    const std::string first = c.replies(1, std::chrono::milliseconds(3000));
+    EXPECT_EQ(first.rfind("HTTP/1.1 100 Continue\r\n\r\n", 0), 0u) << first;
+    ASSERT_TRUE(c.send(doc));
+    EXPECT_EQ(statuses(first + c.replies(1)), (std::vector<int>{100, 200}));
+  }
+  for (const auto& [fields, status] : std::vector<std::pair<std::string, int>>{
+           {"Content-Type: application/json\r\nContent-Length: 99999999\r\n", 413},
+           {"Content-Type: text/plain\r\nContent-Length: 5\r\n", 415},
+           {"Content-Type: application/json\r\nContent-Encoding: br\r\nContent-Length: 5\r\n", 415},
+           {"Content-Type: application/json\r\n", 411},
+           {"Content-Type: application/json\r\nContent-Length : 5\r\n", 400}}) {
+    Raw c(s.port());
+    ASSERT_TRUE(c.send(head + fields + "\r\n"));
+    const std::string all = c.read(std::chrono::milliseconds(1000));
+    EXPECT_EQ(statuses(all), std::vector<int>{status}) << fields << all;
+    EXPECT_TRUE(c.closed()) << fields;
   }
 }
 
