@@ -6,6 +6,7 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -844,7 +845,11 @@ Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, co
   }
   std::map<std::string, XmlPlace> places;  // the last place given a pointer: a subtree's node over its <SubTree>
   for (auto& [pointer_of, at] : d.places) places[pointer_of] = std::move(at);
-  Parsed p = parse_request(d.document.dump(), limits, overrides);
+  // The body limit held for the XML text (and its includes); the document it stands for is
+  // bounded by the node limit, not by the bytes the user sent.
+  Limits document_limits = limits;
+  document_limits.max_body_bytes = std::numeric_limits<std::size_t>::max();
+  Parsed p = parse_request(d.document.dump(), document_limits, overrides);
   if (!p.request) {
     for (ProblemError& e : p.problem.errors)
       if (const XmlPlace* at = place_of(places, e.pointer)) {

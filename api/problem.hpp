@@ -64,6 +64,7 @@ Problem unsupported_encoding(std::string detail);                               
 Problem headers_too_large(std::size_t limit);                                     // 431
 Problem not_implemented(std::string detail);                                      // 501
 Problem overloaded();                                                             // 503
+Problem replies_held();                                                           // 503, reply memory
 Problem too_many_connections();                                                   // 503
 Problem shutting_down();                                                          // 503
 Problem http_error(int status);                                                   // any other status httplib sets

@@ -21,6 +21,8 @@ struct ServeConfig {
   unsigned header_timeout_s = 5;  // request line and headers, from the first byte
   std::size_t max_header_bytes = 65536;
   unsigned read_timeout_s = 10;  // the body, after the headers; also each write
+  unsigned reply_timeout_s = 30;  // the whole reply, from its first byte written
+  std::uint64_t max_reply_memory_bytes = 256u << 20;  // reply bodies held for clients at once
   unsigned shutdown_grace_ms = 30'000;
   std::uint64_t cache_bytes = 0;    // result cache bound; 0: no cache, every answer computed
   std::string log_format = "text";  // text | json

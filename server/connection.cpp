@@ -57,6 +57,16 @@ void address_of(int sock, bool peer, std::string& ip, int& port) {
 
 Connection* Connection::current() { return this_connection; }
 
+bool Connection::hold_reply(std::size_t bytes) {
+  if (!held_total_) return true;
+  std::uint64_t now = held_total_->load();
+  do {
+    if (now + bytes > held_limit_) return false;
+  } while (!held_total_->compare_exchange_weak(now, now + bytes));
+  held_ += bytes;
+  return true;
+}
+
 void Connection::check_client() {
   if (buffered_ || client_gone_) return;
   char c;
@@ -75,6 +85,7 @@ class ConnectionStream final : public httplib::Stream {
     in_head_ = true;
     head_bytes_ = 0;
     chunked_.reset();
+    reply_deadline_ = {};
     deadline_ = Clock::now() + std::chrono::seconds(limits_.header_timeout_s);
   }
   // The head was read; a chunked body's bytes are followed from here on.
@@ -97,6 +108,7 @@ class ConnectionStream final : public httplib::Stream {
   }
 
   ssize_t read(char* ptr, std::size_t size) override {
+    reply_deadline_ = {};  // reading: the reply (a 100 Continue aside) has not begun
     if (!buffered() && !fill()) return eof_ ? 0 : -1;
     std::size_t n = std::min(size, len_ - off_);
     if (in_head_ && (head_bytes_ += n) > limits_.max_header_bytes) {
@@ -114,14 +126,23 @@ class ConnectionStream final : public httplib::Stream {
     return static_cast<ssize_t>(n);
   }
 
+  // One deadline for the whole reply, from its first write: a client that takes it slowly
+  // holds the worker that long at most, not a send timeout per piece.
   ssize_t write(const char* ptr, std::size_t size) override {
+    if (reply_deadline_ == Clock::time_point{})
+      reply_deadline_ = Clock::now() + std::chrono::seconds(limits_.reply_timeout_s);
     for (;;) {
-      ssize_t n = ::send(sock_, ptr, size, MSG_NOSIGNAL);  // SO_SNDTIMEO bounds a blocked send
+      if (Clock::now() >= reply_deadline_) break;
+      pollfd p{sock_, POLLOUT, 0};
+      const int r = ::poll(&p, 1, millis_until(reply_deadline_));
+      if (r == 0 || (r < 0 && errno == EINTR)) continue;
+      if (r < 0) break;
+      ssize_t n = ::send(sock_, ptr, size, MSG_NOSIGNAL | MSG_DONTWAIT);
       if (n >= 0) return n;
-      if (errno == EINTR) continue;
-      conn_.write_failed_ = true;
-      return -1;
+      if (errno != EINTR && errno != EAGAIN) break;
     }
+    conn_.write_failed_ = true;
+    return -1;
   }
 
   void write_all(const std::string& data) {
@@ -169,6 +190,7 @@ class ConnectionStream final : public httplib::Stream {
   bool in_head_ = false, eof_ = false;
   std::size_t head_bytes_ = 0;
   std::optional<ChunkedFraming> chunked_;  // a chunked body being read
+  Clock::time_point reply_deadline_{};     // set by the reply's first write
   Clock::time_point deadline_{};
 };
 
@@ -417,6 +439,8 @@ void ConnectionServer::serve(int sock) {
     conn = Connection{};
     conn.sock_ = sock;
     conn.buffered_ = stream.buffered();
+    conn.held_total_ = &reply_bytes_;
+    conn.held_limit_ = limits_.max_reply_memory;
     stream.begin_request();
     if (request_start_) request_start_();
     bool last = served + 1 == limits_.keep_alive_max || stopping();
@@ -427,6 +451,8 @@ void ConnectionServer::serve(int sock) {
       stream.end_head(req.has_header("Transfer-Encoding"));
       req.ranges.clear();  // a Range header must not multiply a small reply
     });
+    reply_bytes_ -= conn.held_;  // the reply is written (or given up): its body is freed
+    conn.held_ = 0;
     // httplib gives up without a word when the request line itself does not arrive in time.
     if (!written && !head_read && conn.timed_out() && !conn.write_failed_ && unanswered_)
       stream.write_all(unanswered_(408));

@@ -35,7 +35,9 @@ struct ConnectionLimits {
   unsigned header_timeout_s = 5;      // request line and headers, from the request's first byte
   unsigned read_timeout_s = 10;       // the body, from the end of the headers
   unsigned write_timeout_s = 10;      // each write of the reply
+  unsigned reply_timeout_s = 30;      // the whole reply, from its first write
   std::size_t max_header_bytes = 65536;
+  std::uint64_t max_reply_memory = 256u << 20;  // bytes of reply bodies held at once, all connections
 };
 
 // The connection a request arrived on, as the routes see it: valid on the worker thread from
@@ -60,6 +62,9 @@ class Connection {
   std::string_view head() const { return head_; }
   // Why the chunked body broke RFC 9112's framing (server/framing.hpp); empty while it holds.
   const std::string& framing_error() const { return framing_error_; }
+  // Counts a reply body of `bytes` toward the bytes all connections hold until their replies
+  // are written (ConnectionLimits::max_reply_memory); false, counting nothing, past it.
+  bool hold_reply(std::size_t bytes);
 
  private:
   friend class ConnectionServer;
@@ -70,6 +75,9 @@ class Connection {
   bool buffered_ = false;  // bytes of a next request wait in the stream's buffer
   std::string head_;
   std::string framing_error_;
+  std::atomic<std::uint64_t>* held_total_ = nullptr;  // the server's count of held reply bytes
+  std::uint64_t held_limit_ = 0;
+  std::uint64_t held_ = 0;  // this request's share of it
 };
 
 class ConnectionServer : public httplib::Server {
@@ -107,6 +115,7 @@ class ConnectionServer : public httplib::Server {
   std::function<std::string(int)> unanswered_;
   std::atomic<bool> draining_{false};
   std::atomic<std::uint64_t> refused_{0}, evicted_{0};
+  std::atomic<std::uint64_t> reply_bytes_{0};  // reply bodies held until written (Connection::hold_reply)
   std::unique_ptr<Lingerer> lingerer_;
   std::atomic<Workers*> workers_{nullptr};  // owned by httplib's task queue while listening
 };

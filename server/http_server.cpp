@@ -92,7 +92,15 @@ void send_problem(httplib::Response& res, const api::Problem& p) {
   res.set_content(api::to_body(p), "application/problem+json");
 }
 
+// The reply, once its body is counted toward the replies held for clients
+// (--max-reply-memory-bytes); past that, a 503: slow readers cannot pin unbounded memory.
 void send(httplib::Response& res, const Reply& r) {
+  if (Connection* c = Connection::current(); c && !c->hold_reply(r.body.size())) {
+    res.status = 503;
+    res.set_header("Retry-After", "1");
+    res.set_content(api::to_body(api::replies_held()), "application/problem+json");
+    return;
+  }
   res.status = r.status;
   if (!r.cache.empty()) res.set_header("X-Cache", r.cache);
   res.set_content(r.body, r.content_type.c_str());
@@ -249,6 +257,8 @@ HttpServer::HttpServer(ServeConfig config)
   limits.header_timeout_s = config_.header_timeout_s;
   limits.read_timeout_s = config_.read_timeout_s;
   limits.write_timeout_s = config_.read_timeout_s;
+  limits.reply_timeout_s = config_.reply_timeout_s;
+  limits.max_reply_memory = config_.max_reply_memory_bytes;
   limits.max_header_bytes = config_.max_header_bytes;
   http_ = std::make_unique<ConnectionServer>(limits);
   http_->set_unanswered_reply([this](int status) { return unanswered_reply(status); });

@@ -347,6 +347,23 @@ TEST(BtcppXml, IncludesAreParsedOnceAndHeldToTheBodyLimit) {
   EXPECT_NE(big.problem.detail.find("the XML and the files it includes have"), std::string::npos) << big.problem.detail;
 }
 
+// The body limit is the XML's: a 3 KB file under a 4,000-byte limit whose subtrees expand to
+// 1,623 nodes (about 60 KB of JSON) is read, not refused for the size of the document it
+// stands for.
+TEST(BtcppXml, TheBodyLimitIsTheXmlsNotTheExpandedDocuments) {
+  std::string xml = R"(<root BTCPP_format="4" main_tree_to_execute="Main"><BehaviorTree ID="Block"><Sequence>)";
+  for (int i = 0; i < 100; ++i) xml += "<AlwaysSuccess/>";
+  xml += R"(</Sequence></BehaviorTree><BehaviorTree ID="Main"><Inverter><Inverter><Fallback>)";
+  for (int i = 0; i < 4; ++i) xml += R"(<Sequence><SubTree ID="Block"/><SubTree ID="Block"/><SubTree ID="Block"/><SubTree ID="Block"/></Sequence>)";
+  xml += "</Fallback></Inverter></Inverter></BehaviorTree></root>";
+  ASSERT_LT(xml.size(), 3'000u);
+  api::Limits limits;
+  limits.max_body_bytes = 4'000;
+  const api::Parsed p = parse_xml(xml, limits);
+  ASSERT_TRUE(p.request) << api::to_body(p.problem);
+  EXPECT_EQ(p.request->model.nodes.size(), 3u + 4u * (1u + 4u * 101u));
+}
+
 TEST(BtcppXml, AJsonDocumentCarriesTheXmlAndTheRestAndWins) {
   nlohmann::ordered_json doc = {
       {"btcpp_xml", file("<Sequence><A/><Other/><Check/></Sequence>")},

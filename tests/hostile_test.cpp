@@ -40,6 +40,11 @@ class Raw {
     return ::send(fd_, data.data(), data.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(data.size());
   }
   void shutdown_write() { ::shutdown(fd_, SHUT_WR); }
+  // Whether a byte arrives within `limit`, without reading it.
+  bool readable(std::chrono::milliseconds limit) {
+    pollfd p{fd_, POLLIN, 0};
+    return ::poll(&p, 1, static_cast<int>(limit.count())) > 0;
+  }
   // Everything that arrives until the server closes (closed() is then true) or `quiet` passes
   // without a byte.
   std::string read(std::chrono::milliseconds quiet = std::chrono::milliseconds(2000)) {
@@ -551,6 +556,63 @@ TEST(Hostile, RepliesAreBoundedBeforeTheyAreBuilt) {
   EXPECT_EQ(e->status, 422) << e->body;
   EXPECT_NE(e->body.find("more than the reply limit of 1024 bytes"), std::string::npos) << e->body;
   EXPECT_EQ(u.client().Post("/requirements", paper(), "application/json")->status, 200);
+}
+
+// A /validate reply of about 16 MB from 2 KB of XML: 5,000 leaves (the horizon), each under 9
+// inverters, through two levels of subtrees.
+std::string wide_xml() {
+  std::string xml = R"(<root BTCPP_format="4" main_tree_to_execute="Main"><BehaviorTree ID="Leaf">)";
+  for (int i = 0; i < 9; ++i) xml += "<Inverter>";
+  xml += "<AlwaysSuccess/>";
+  for (int i = 0; i < 9; ++i) xml += "</Inverter>";
+  xml += R"(</BehaviorTree><BehaviorTree ID="Block"><Sequence>)";
+  for (int i = 0; i < 50; ++i) xml += R"(<SubTree ID="Leaf"/>)";
+  xml += R"(</Sequence></BehaviorTree><BehaviorTree ID="Main"><Sequence>)";
+  for (int i = 0; i < 100; ++i) xml += R"(<SubTree ID="Block"/>)";
+  return xml + "</Sequence></BehaviorTree></root>";
+}
+
+// Clients that read their replies slowly, or not at all: each reply has one deadline
+// (--reply-timeout-s) however it is read, after which the connection closes and its worker is
+// free; and the bodies held for clients are bounded together (--max-reply-memory-bytes), a
+// reply past the bound a 503 at once.
+TEST(Hostile, SlowReadersHoldAWorkerForTheReplyDeadlineAtMost) {
+  server::ServeConfig config;
+  config.http_threads = 4;
+  config.reply_timeout_s = 1;
+  Running s(config);
+  const std::string xml = wide_xml();
+  const std::string request = "POST /validate HTTP/1.1\r\nHost: t\r\nContent-Type: application/xml\r\nContent-Length: " +
+                              std::to_string(xml.size()) + "\r\n\r\n" + xml;
+  std::vector<std::unique_ptr<Raw>> readers;
+  for (int i = 0; i < 4; ++i) {
+    readers.push_back(std::make_unique<Raw>(s.port()));
+    ASSERT_TRUE(readers.back()->send(request));
+  }
+  // the four never read: once their replies began and their deadline is past, their workers
+  // serve others again
+  for (auto& r : readers)
+    ASSERT_TRUE(r->readable(std::chrono::duration_cast<std::chrono::milliseconds>(test::kTestBudget)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  Raw probe(s.port());
+  ASSERT_TRUE(probe.send(kLivez));
+  EXPECT_EQ(statuses(probe.replies(1)), std::vector<int>{200});
+  for (auto& r : readers) {  // each got part of its reply, then the connection closed
+    const std::string got = r->read(std::chrono::milliseconds(500));
+    EXPECT_LT(got.size(), 15u << 20);
+    EXPECT_EQ(got.rfind("HTTP/1.1 200 OK", 0), 0u);
+  }
+
+  server::ServeConfig held;
+  held.max_reply_memory_bytes = 1u << 20;
+  Running t(held);
+  auto big = t.client().Post("/validate", xml, "application/xml");
+  ASSERT_TRUE(big);
+  EXPECT_EQ(big->status, 503) << big->body.substr(0, 300);
+  EXPECT_NE(big->body.find("the replies waiting for their clients"), std::string::npos) << big->body.substr(0, 300);
+  EXPECT_EQ(big->get_header_value("Retry-After"), "1");
+  EXPECT_EQ(t.client().Post("/validate", paper(), "application/json")->status, 200);  // held bytes were given back
+  EXPECT_EQ(t.client().Post("/validate", paper(), "application/json")->status, 200);
 }
 
 // Connections beyond the workers: an idle keep-alive connection is closed to make room; when
