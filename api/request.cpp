@@ -212,18 +212,21 @@ std::string pointers_too_large(const Model& model, std::size_t limit) {
   return bytes > limit ? pointer_bytes_message(bytes, limit) : std::string();
 }
 
-std::uint64_t node_pointer_bytes(const Model& model) {
+std::vector<std::uint64_t> node_pointer_lengths(const Model& model) {
   std::vector<std::uint64_t> length(model.nodes.size(), 0);
   if (!length.empty()) length[0] = 5;  // "/tree"
-  std::uint64_t total = length.empty() ? 0 : length[0];
   for (NodeId id = 0; id < model.nodes.size(); ++id) {
     const Node& n = model.nodes[id];
-    for (std::size_t k = 0; k < n.children.size(); ++k) {
+    for (std::size_t k = 0; k < n.children.size(); ++k)
       length[n.children[k]] =
           length[id] + (is_decorator(n.type) && k == 0 ? 6 : 10 + std::to_string(k).size());  // "/child", "/children/k"
-      total += length[n.children[k]];
-    }
   }
+  return length;
+}
+
+std::uint64_t node_pointer_bytes(const Model& model) {
+  std::uint64_t total = 0;
+  for (std::uint64_t l : node_pointer_lengths(model)) total += l;
   return total;
 }
 

@@ -58,6 +58,7 @@ std::string pointers_too_large(const Model& model, std::size_t limit);
 // The bytes of all of them together, without building them (linear in the nodes): a deep and
 // wide tree's pointers alone can be far larger than its document.
 std::uint64_t node_pointer_bytes(const Model& model);
+std::vector<std::uint64_t> node_pointer_lengths(const Model& model);  // by NodeId
 
 // Everything a solved response depends on, as one string: every option but timeout_ms,
 // conditions in order, actions with their literals, the nodes, the goal, the assumption,

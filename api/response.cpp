@@ -325,6 +325,78 @@ nlohmann::ordered_json render_witnesses(const Request& req, const Witnesses& w) 
   return per_cube(w.runs, req, run_object);
 }
 
+namespace {
+
+// What one step naming `node` costs at most beyond its node's pointer and name: the other
+// fields, their keys and the indentation of their lines (steps sit at a fixed depth).
+constexpr std::uint64_t kStepBytes = 160;
+
+// By NodeId: the bytes of a step that names the node.
+std::vector<std::uint64_t> step_bytes(const Request& req) {
+  std::vector<std::uint64_t> out = node_pointer_lengths(req.model);
+  for (NodeId id = 0; id < out.size(); ++id) {
+    const Node& n = req.model.nodes[id];
+    out[id] += kStepBytes + (id < req.node_names.size() ? req.node_names[id].size() : 0);
+    if (n.type == NodeType::action) out[id] += req.model.actions[n.action].name.size();
+  }
+  return out;
+}
+
+std::uint64_t states_bytes(const Cube& states, const Model& m) {
+  std::uint64_t total = 16;
+  for (Lit l : states) total += m.conditions[l.cond].size() + 12;
+  return total;
+}
+
+std::uint64_t run_bytes(const TracedRun& run, const Model& m, const std::vector<std::uint64_t>& step) {
+  std::uint64_t total = states_bytes(run.states, m) + 64;
+  for (const TickStep& s : run.trace) total += step[s.node];
+  return total;
+}
+
+std::uint64_t plan_bytes(const PlanWitness& p, const Model& m, const std::vector<std::uint64_t>& step) {
+  std::uint64_t total = states_bytes(p.states, m) + 64;
+  for (const std::vector<NodeId>& at : p.steps) {
+    total += 32;
+    for (NodeId id : at) total += step[id];
+  }
+  return total;
+}
+
+}  // namespace
+
+std::uint64_t reply_bytes(const Request& req, const Witnesses& w) {
+  const std::vector<std::uint64_t> step = step_bytes(req);
+  std::uint64_t total = 0;
+  for (const auto& runs : w.runs)
+    for (const TracedRun& r : runs) total += run_bytes(r, req.model, step);
+  return total;
+}
+
+std::uint64_t reply_bytes(const Request& req, const PlanWitnesses& w) {
+  const std::vector<std::uint64_t> step = step_bytes(req);
+  std::uint64_t total = 0;
+  for (const auto& plans : w.plans)
+    for (const PlanWitness& p : plans) total += plan_bytes(p, req.model, step);
+  return total;
+}
+
+std::uint64_t reply_bytes(const Request& req, const StateCheck& c) {
+  const std::vector<std::uint64_t> step = step_bytes(req);
+  std::uint64_t total = 0;
+  for (const TracedRun& r : c.runs) total += run_bytes(r, req.model, step);
+  if (c.failing_run) total += run_bytes(*c.failing_run, req.model, step);
+  return total;
+}
+
+std::uint64_t reply_bytes(const Request& req, const PlanCheck& c) {
+  const std::vector<std::uint64_t> step = step_bytes(req);
+  std::uint64_t total = 0;
+  for (const PlanWitness& p : c.plans) total += plan_bytes(p, req.model, step);
+  for (const PlanFailure& f : c.alternatives) total += 2 * step[f.alternative];
+  return total;
+}
+
 Problem problem_for(const Result& res) {
   if (res.status == Status::timeout) return timeout(res.message);
   if (res.status == Status::unsatisfiable_assumption) return unsatisfiable_assumption(res.message, "/assume");

@@ -72,6 +72,14 @@ nlohmann::ordered_json render_standalone_check(const Request& request, nlohmann:
 // i, for the cubes up to where max_witnesses ran out (the rest are "witnesses_left_out").
 nlohmann::ordered_json render_witnesses(const Request& request, const Witnesses& witnesses);
 
+// At least the bytes the runs or plans of a witness list or a check take in a reply, found in
+// one pass over their steps without rendering them: each step names its node (pointer, name,
+// XML line), so a long run over deep nodes with long names is large.
+std::uint64_t reply_bytes(const Request& request, const Witnesses& witnesses);
+std::uint64_t reply_bytes(const Request& request, const PlanWitnesses& witnesses);
+std::uint64_t reply_bytes(const Request& request, const StateCheck& check);
+std::uint64_t reply_bytes(const Request& request, const PlanCheck& check);
+
 // The problem document of a solve that stopped early (timeout: 504, too large: 422).
 Problem problem_for(const Result& result);
 

@@ -60,7 +60,13 @@ Reply unsolved_reply(const api::Request& req, Status status, std::string message
   return r;
 }
 
-Reply solve_reply(const api::Request& req, Workspace& workspace) {
+// The 422 of runs or plans whose reply would pass the limit, found before they are rendered.
+std::optional<Reply> too_large_to_show(std::uint64_t bytes, std::size_t limit) {
+  if (bytes <= limit) return std::nullopt;
+  return problem_reply(api::result_too_large(api::reply_too_large_message(bytes, limit)));
+}
+
+Reply solve_reply(const api::Request& req, Workspace& workspace, std::size_t max_reply_bytes) {
   const std::string engine(to_string(req.options.engine));
   if (req.options.semantics == Semantics::compare) {
     Comparison c = compare(req.model, req.options, workspace);
@@ -77,25 +83,32 @@ Reply solve_reply(const api::Request& req, Workspace& workspace) {
   const Deadline deadline{std::chrono::milliseconds(std::max<std::int64_t>(left, 1))};
   const std::vector<Cube>& dnf = res.requirements.dnf;
   try {
+    // Each list is measured before it is rendered, and rendering counts against the budget.
     if (req.options.explain && req.options.semantics == Semantics::plans) {
       const PlanWitnesses w = plan_witnesses(req.model, dnf, req.options.max_witnesses, deadline, workspace);
+      if (auto refused = too_large_to_show(api::reply_bytes(req, w), max_reply_bytes)) return *refused;
       doc["witnesses"] = api::render_plan_witnesses(req, w);
       doc["witnesses_left_out"] = w.cubes_left_out;
     } else if (req.options.explain) {
       const Witnesses w = witnesses(req.model, dnf, req.options.max_witnesses, deadline);
+      if (auto refused = too_large_to_show(api::reply_bytes(req, w), max_reply_bytes)) return *refused;
       doc["witnesses"] = api::render_witnesses(req, w);
       doc["witnesses_left_out"] = w.cubes_left_out;
     }
+    deadline.throw_if_expired();
     if (req.initial_state && req.options.semantics == Semantics::plans) {
       const PlanCheck check =
           check_state_plans(req.model, *req.initial_state, dnf, req.options.max_witnesses, deadline, workspace);
       if (check.ruled_out) return ruled_out_reply();
+      if (auto refused = too_large_to_show(api::reply_bytes(req, check), max_reply_bytes)) return *refused;
       doc["check"] = api::render_plan_check(req, check);
     } else if (req.initial_state) {
       const StateCheck check = check_state(req.model, *req.initial_state, dnf, req.options.max_witnesses, deadline);
       if (check.ruled_out) return ruled_out_reply();
+      if (auto refused = too_large_to_show(api::reply_bytes(req, check), max_reply_bytes)) return *refused;
       doc["check"] = api::render_check(req, check);
     }
+    deadline.throw_if_expired();
   } catch (const TimeoutError&) {
     return unsolved_reply(req, Status::timeout, "the runs to show did not end within the time budget");
   }
@@ -106,9 +119,11 @@ Reply solve_reply(const api::Request& req, Workspace& workspace) {
     if (d.status != Status::solved) return unsolved_reply(req, d.status, d.message);
     doc["diagnostics"] = api::render_diagnostics(req, d.findings);
   }
+  std::string body = doc.dump(2) + "\n";
+  if (deadline.expired()) return unsolved_reply(req, Status::timeout, "the answer was not written within the time budget");
   return {200,
           "application/json",
-          doc.dump(2) + "\n",
+          std::move(body),
           engine,
           static_cast<std::int64_t>(res.requirements.dnf.size()),
           {},
@@ -156,7 +171,7 @@ Reply solve_requirements(Prepared& p, const api::Limits& limits, Workspace& work
     r.engine = to_string(req.options.engine);
   } else if (req.options.engine != Engine::qe) {
     req.options.timeout_ms = *left;
-    r = solve_reply(req, workspace);
+    r = solve_reply(req, workspace, p.max_reply_bytes);
   } else {
     Overrides effective = p.overrides;
     effective.set("engine", "qe");
@@ -187,9 +202,9 @@ Reply handle_requirements(std::string_view body, const api::Limits& limits, cons
   return solve_requirements(p, limits, workspace, cache);
 }
 
-Reply solve_here(const api::Request& req) {
+Reply solve_here(const api::Request& req, std::size_t max_reply_bytes) {
   Workspace workspace;
-  return solve_reply(req, workspace);
+  return solve_reply(req, workspace, max_reply_bytes);
 }
 
 Prepared prepare_check(std::string_view body, const api::Limits& limits, const Overrides& o, Clock::time_point received) {
@@ -215,7 +230,7 @@ Reply timeout_reply(const api::Request& req) { return problem_reply(api::timeout
 
 // POST /check under the plans semantics: R, then the check against it (there are no runs to
 // tick, and a plan from each state would be a search per state).
-Reply check_plans(const api::Request& req, const Options& options, Workspace& workspace) {
+Reply check_plans(const api::Request& req, const Options& options, Workspace& workspace, std::size_t max_reply_bytes) {
   const Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
   const Result r = solve(req.model, options, workspace);
   if (r.status == Status::timeout) return timeout_reply(req);
@@ -224,6 +239,7 @@ Reply check_plans(const api::Request& req, const Options& options, Workspace& wo
     const PlanCheck c = check_state_plans(req.model, *req.initial_state, r.requirements.dnf, options.max_witnesses,
                                           deadline, workspace);
     if (c.ruled_out) return ruled_out_reply();
+    if (auto refused = too_large_to_show(api::reply_bytes(req, c), max_reply_bytes)) return *refused;
     const auto doc = api::render_standalone_check(req, api::render_plan_check(req, c), "requirements", std::nullopt,
                                                   deadline.elapsed_ms());
     return {200, "application/json", doc.dump(2) + "\n", {}, -1, {}, {}};
@@ -237,11 +253,12 @@ Reply check(Prepared& p, Workspace& workspace) try {
   std::optional<Options> options = options_left(p);
   if (!options) return timeout_reply(req);
   options->engine = Engine::allsat;  // qe runs in a child process, for /requirements only
-  if (req.options.semantics == Semantics::plans) return bounded(check_plans(req, *options, workspace), p.max_reply_bytes);
+  if (req.options.semantics == Semantics::plans) return bounded(check_plans(req, *options, workspace, p.max_reply_bytes), p.max_reply_bytes);
   const StandaloneCheck c = check_state_alone(req.model, *req.initial_state, *options, workspace);
   if (c.status == Status::timeout) return timeout_reply(req);
   if (c.status != Status::solved) return unsolved_reply(req, c.status, c.message);
   if (c.check.ruled_out) return ruled_out_reply();
+  if (auto refused = too_large_to_show(api::reply_bytes(req, c.check), p.max_reply_bytes)) return *refused;
   const auto doc = api::render_standalone_check(req, api::render_check(req, c.check),
                                                 c.solved_r ? "requirements" : "runs", c.runs, c.time_ms);
   return bounded({200, "application/json", doc.dump(2) + "\n", {}, -1, {}, {}}, p.max_reply_bytes);

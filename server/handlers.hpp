@@ -99,7 +99,7 @@ Reply handle_validate(std::string_view body, const api::Limits& limits, const Ov
 Reply handle_render(std::string_view body, const api::Limits& limits, const Overrides& o, const api::PictureRequest& picture);
 
 // Solves in this process (the qe child's side of solve_in_child).
-Reply solve_here(const api::Request& req);
+Reply solve_here(const api::Request& req, std::size_t max_reply_bytes);
 
 // The CLI exit code of a reply: 0 success, 2 invalid input (or a 501), 3 time budget, 1 internal error.
 int exit_code(const Reply& r);

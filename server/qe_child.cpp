@@ -42,15 +42,16 @@ bool take(std::string_view& in, std::string& field) {
 std::string limits_text(const api::Limits& l) {
   return std::to_string(l.max_body_bytes) + " " + std::to_string(l.max_nodes) + " " + std::to_string(l.max_depth) +
          " " + std::to_string(l.max_conditions) + " " + std::to_string(l.max_horizon) + " " +
-         std::to_string(l.max_cubes) + " " + std::to_string(l.max_timeout_ms);
+         std::to_string(l.max_cubes) + " " + std::to_string(l.max_timeout_ms) + " " + std::to_string(l.max_witnesses) +
+         " " + std::to_string(l.max_reply_bytes);
 }
 
 bool limits_from(const std::string& text, api::Limits& l) {
-  unsigned long long v[7];
-  if (std::sscanf(text.c_str(), "%llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5],
-                  &v[6]) != 7)
+  unsigned long long v[9];
+  if (std::sscanf(text.c_str(), "%llu %llu %llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3], &v[4],
+                  &v[5], &v[6], &v[7], &v[8]) != 9)
     return false;
-  l = {v[0], v[1], v[2], v[3], static_cast<std::uint32_t>(v[4]), v[5], v[6]};
+  l = {v[0], v[1], v[2], v[3], static_cast<std::uint32_t>(v[4]), v[5], v[6], v[7], v[8]};
   return true;
 }
 
@@ -105,7 +106,7 @@ int qe_child_main(const std::string& parent_pid) {
   Reply r;
   try {
     Prepared p = prepare_requirements(body, limits, o);
-    r = p.answer ? std::move(*p.answer) : solve_here(p.request);
+    r = p.answer ? std::move(*p.answer) : solve_here(p.request, p.max_reply_bytes);
   } catch (const std::exception& e) {
     r = problem_reply(api::internal_error(e.what()));
   }

@@ -558,6 +558,35 @@ TEST(Hostile, RepliesAreBoundedBeforeTheyAreBuilt) {
   EXPECT_EQ(u.client().Post("/requirements", paper(), "application/json")->status, 200);
 }
 
+// Runs that name a node with a 900,000-character name hundreds of times: the witnesses and the
+// check are measured before they are rendered, a 422 instead of a reply of hundreds of MB.
+TEST(Hostile, RunsAreMeasuredBeforeTheyAreRendered) {
+  Running s;
+  // a sequence of 8 fallbacks (a_i | !a_i): R is true, and its one cube has 256 runs, which
+  // the check of the empty state lists too
+  std::string doc = R"({"tree": {"type": "sequence", "name": ")" + std::string(900'000, 'n') + R"(", "children": [)";
+  for (int i = 0; i < 8; ++i)
+    doc += std::string(i ? "," : "") + R"({"type": "fallback", "children": [{"type": "condition", "condition": "a)" +
+           std::to_string(i) + R"("}, {"type": "condition", "condition": "!a)" + std::to_string(i) + "\"}]}";
+  doc += R"(]}, "options": {"semantics": "execution", "max_witnesses": 1000})";
+  const std::uint64_t before = peak_rss();
+  for (const auto& [path, body] : {std::pair{"/requirements?explain=true", doc + "}"},
+                                   std::pair{"/check", doc + R"(, "initial_state": {}})"},
+                                   std::pair{"/requirements", doc + R"(, "initial_state": {}})"}}) {
+    auto r = s.client().Post(path, body, "application/json");
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, 422) << path << r->body.substr(0, 300);
+    EXPECT_NE(r->body.find("the reply would be"), std::string::npos) << path << r->body.substr(0, 300);
+  }
+  EXPECT_LT(peak_rss() - before, 150u << 20) << "the refusals grew the process by more than 150 MB";
+  // the same runs with a short name are answered
+  std::string small = doc;
+  small.replace(small.find(std::string(900'000, 'n')), 900'000, "root");
+  auto ok = s.client().Post("/requirements?explain=true", small + "}", "application/json");
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->status, 200) << ok->body.substr(0, 300);
+}
+
 // A /validate reply of about 16 MB from 2 KB of XML: 5,000 leaves (the horizon), each under 9
 // inverters, through two levels of subtrees.
 std::string wide_xml() {
