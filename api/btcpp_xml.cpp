@@ -15,6 +15,7 @@
 
 #include <tinyxml2.h>
 
+#include "api/deep_stack.hpp"
 #include "api/json_pointer.hpp"
 #include "api/text.hpp"
 
@@ -786,7 +787,11 @@ nlohmann::ordered_json clauses_of_text(std::string_view text) {
 }
 
 XmlDocument read_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits) {
-  return XmlReader(extra, limits).read(xml);
+  // The reader expands subtrees recursively, a frame per level of the tree: up to --max-depth
+  // levels, more than a worker thread's stack holds.
+  XmlDocument out;
+  on_deep_stack([&] { out = XmlReader(extra, limits).read(xml); });
+  return out;
 }
 
 std::optional<Parsed> parse_embedded_btcpp(std::string_view body, const Limits& limits, const Overrides& overrides) {

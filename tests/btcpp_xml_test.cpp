@@ -364,6 +364,26 @@ TEST(BtcppXml, TheBodyLimitIsTheXmlsNotTheExpandedDocuments) {
   EXPECT_EQ(p.request->model.nodes.size(), 3u + 4u * (1u + 4u * 101u));
 }
 
+// Subtrees nested nearly as deep as the largest --max-depth allows: the reader's recursion runs
+// on a stack of its own (api/deep_stack.hpp), where a worker's 8 MB overflowed at about 7,900
+// levels and the process died. The sanitizers' frames are several times larger, so 3,000
+// levels load their stack as much (and the chain's pointers, which grow with the square of its
+// depth, stay within their memory).
+TEST(BtcppXml, SubtreesNestedTenThousandDeepAreRead) {
+  constexpr int kLevels = test::kSlowdown == 1 ? 9'500 : 3'000;
+  std::string xml = R"(<root BTCPP_format="4" main_tree_to_execute="D0">)";
+  for (int i = 0; i < kLevels; ++i)
+    xml += "<BehaviorTree ID=\"D" + std::to_string(i) + "\"><Inverter><SubTree ID=\"D" + std::to_string(i + 1) +
+           "\"/></Inverter></BehaviorTree>";
+  xml += "<BehaviorTree ID=\"D" + std::to_string(kLevels) + "\"><AlwaysSuccess/></BehaviorTree></root>";
+  api::Limits limits;
+  limits.max_depth = 10'000;
+  limits.max_reply_bytes = std::size_t{1} << 30;  // the chain's pointers take 270 MB at 9,500 levels
+  const api::Parsed p = parse_xml(xml, limits);
+  ASSERT_TRUE(p.request) << api::to_body(p.problem);
+  EXPECT_EQ(p.request->model.nodes.size(), static_cast<std::size_t>(kLevels) + 1);
+}
+
 TEST(BtcppXml, AJsonDocumentCarriesTheXmlAndTheRestAndWins) {
   nlohmann::ordered_json doc = {
       {"btcpp_xml", file("<Sequence><A/><Other/><Check/></Sequence>")},
