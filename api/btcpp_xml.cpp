@@ -12,6 +12,7 @@
 #include <set>
 #include <tuple>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <tinyxml2.h>
 
@@ -794,12 +795,70 @@ XmlDocument read_btcpp(std::string_view xml, const nlohmann::ordered_json& extra
   return out;
 }
 
+namespace {
+
+// The first key that occurs twice in one object of a JSON text, as a pointer to it (a DOM
+// keeps only the last value, where the document reader refuses the document): linear, a set
+// of keys per open object.
+class RepeatedKeys {
+ public:
+  bool operator()(int, Json::parse_event_t event, Json& parsed) {
+    switch (event) {
+      case Json::parse_event_t::object_start: frames_.emplace_back().array = false; break;
+      case Json::parse_event_t::array_start: frames_.emplace_back().array = true; break;
+      case Json::parse_event_t::object_end:
+      case Json::parse_event_t::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        next_element();
+        break;
+      case Json::parse_event_t::value: next_element(); break;
+      case Json::parse_event_t::key: {
+        Frame& top = frames_.back();
+        top.key = parsed.get<std::string>();
+        if (!top.keys.insert(top.key).second && !found_) {
+          found_ = pointer();
+          name_ = top.key;
+        }
+        break;
+      }
+    }
+    return true;
+  }
+  const std::optional<std::string>& found() const { return found_; }
+  const std::string& name() const { return name_; }
+
+ private:
+  struct Frame {
+    bool array = false;
+    std::size_t index = 0;
+    std::string key;
+    std::unordered_set<std::string> keys;
+  };
+  void next_element() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  std::string pointer() const {
+    std::string out;
+    for (const Frame& f : frames_) out = f.array ? pointer_join(out, f.index) : pointer_join(out, f.key);
+    return out;
+  }
+  std::vector<Frame> frames_;
+  std::optional<std::string> found_;
+  std::string name_;
+};
+
+}  // namespace
+
 std::optional<Parsed> parse_embedded_btcpp(std::string_view body, const Limits& limits, const Overrides& overrides) {
   // memmem, not string_view::find: find stops at every '"' of the body (a tenth of a 1 MiB read)
   constexpr std::string_view key = "\"btcpp_xml\"";
   if (!memmem(body.data(), body.size(), key.data(), key.size()) || nesting(body) > 64) return std::nullopt;
-  const Json doc = Json::parse(body, nullptr, false);
+  RepeatedKeys repeated;
+  const Json doc = Json::parse(body, std::ref(repeated), false);
   if (!doc.is_object() || !doc.contains("btcpp_xml")) return std::nullopt;
+  if (const std::optional<std::string>& at = repeated.found())
+    return Parsed{std::nullopt, invalid_document({{*at, "'" + repeated.name() +
+                                                            "' occurs more than once in this object (only one value would be kept)"}})};
   if (!doc["btcpp_xml"].is_string())
     return Parsed{std::nullopt, invalid_document({{"/btcpp_xml", "must be the XML text of a BehaviorTree.CPP file (a string)"}})};
   if (doc.contains("tree"))

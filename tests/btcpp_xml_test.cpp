@@ -384,6 +384,33 @@ TEST(BtcppXml, SubtreesNestedTenThousandDeepAreRead) {
   EXPECT_EQ(p.request->model.nodes.size(), static_cast<std::size_t>(kLevels) + 1);
 }
 
+// A key twice in one object of a document that carries XML is the 400 the document reader
+// gives any document, at the key's pointer: never the last value silently (here `"pre": []`
+// would turn R from ObjectFunctioning into true).
+TEST(BtcppXml, ARepeatedKeyBesideTheXmlIsRefused) {
+  const std::string xml = file("<Sequence><A/><B/></Sequence>");
+  for (const auto& [fields, pointer] : std::vector<std::pair<std::string, std::string>>{
+           {R"("actions": {"A": {"pre": ["a"], "post": [], "pre": []}})", "/actions/A/pre"},
+           {R"("actions": {"A": {"pre": []}, "A": {"pre": ["a"]}})", "/actions/A"},
+           {R"("goal": ["b"], "goal": [])", "/goal"},
+           {R"("assume": [["a"], ["b"]], "options": {"semantics": "plans", "semantics": "execution"})", "/options/semantics"},
+           {R"("node_kinds": {"C": {"condition": "b", "condition": "!b"}})", "/node_kinds/C/condition"}}) {
+    nlohmann::ordered_json x = xml;
+    const std::string doc = "{\"btcpp_xml\": " + x.dump() + ", " + fields + "}";
+    const api::Parsed p = api::parse_request(doc, {});
+    ASSERT_FALSE(p.request) << fields;
+    EXPECT_EQ(p.problem.status, 400) << fields;
+    ASSERT_FALSE(p.problem.errors.empty()) << fields;
+    EXPECT_EQ(p.problem.errors[0].pointer, pointer) << fields;
+    EXPECT_NE(p.problem.errors[0].detail.find("occurs more than once in this object"), std::string::npos);
+  }
+  // "btcpp_xml" itself twice
+  const nlohmann::ordered_json x = xml;
+  const api::Parsed twice = api::parse_request("{\"btcpp_xml\": " + x.dump() + ", \"btcpp_xml\": " + x.dump() + "}", {});
+  ASSERT_FALSE(twice.request);
+  EXPECT_EQ(twice.problem.errors.at(0).pointer, "/btcpp_xml");
+}
+
 TEST(BtcppXml, AJsonDocumentCarriesTheXmlAndTheRestAndWins) {
   nlohmann::ordered_json doc = {
       {"btcpp_xml", file("<Sequence><A/><Other/><Check/></Sequence>")},
