@@ -365,36 +365,40 @@ std::uint64_t plan_bytes(const PlanWitness& p, const Model& m, const std::vector
 
 }  // namespace
 
+namespace {
+
+// The sum of `cost` over `items`.
+template <typename Items, typename Cost>
+std::uint64_t total_of(const Items& items, Cost cost) {
+  std::uint64_t total = 0;
+  for (const auto& item : items) total += cost(item);
+  return total;
+}
+
+}  // namespace
+
 std::uint64_t reply_bytes(const Request& req, const Witnesses& w) {
   const std::vector<std::uint64_t> step = step_bytes(req);
-  std::uint64_t total = 0;
-  for (const auto& runs : w.runs)
-    for (const TracedRun& r : runs) total += run_bytes(r, req.model, step);
-  return total;
+  auto run = [&](const TracedRun& r) { return run_bytes(r, req.model, step); };
+  return total_of(w.runs, [&](const std::vector<TracedRun>& runs) { return total_of(runs, run); });
 }
 
 std::uint64_t reply_bytes(const Request& req, const PlanWitnesses& w) {
   const std::vector<std::uint64_t> step = step_bytes(req);
-  std::uint64_t total = 0;
-  for (const auto& plans : w.plans)
-    for (const PlanWitness& p : plans) total += plan_bytes(p, req.model, step);
-  return total;
+  auto plan = [&](const PlanWitness& p) { return plan_bytes(p, req.model, step); };
+  return total_of(w.plans, [&](const std::vector<PlanWitness>& plans) { return total_of(plans, plan); });
 }
 
 std::uint64_t reply_bytes(const Request& req, const StateCheck& c) {
   const std::vector<std::uint64_t> step = step_bytes(req);
-  std::uint64_t total = 0;
-  for (const TracedRun& r : c.runs) total += run_bytes(r, req.model, step);
-  if (c.failing_run) total += run_bytes(*c.failing_run, req.model, step);
-  return total;
+  auto run = [&](const TracedRun& r) { return run_bytes(r, req.model, step); };
+  return total_of(c.runs, run) + (c.failing_run ? run(*c.failing_run) : 0);
 }
 
 std::uint64_t reply_bytes(const Request& req, const PlanCheck& c) {
   const std::vector<std::uint64_t> step = step_bytes(req);
-  std::uint64_t total = 0;
-  for (const PlanWitness& p : c.plans) total += plan_bytes(p, req.model, step);
-  for (const PlanFailure& f : c.alternatives) total += 2 * step[f.alternative];
-  return total;
+  return total_of(c.plans, [&](const PlanWitness& p) { return plan_bytes(p, req.model, step); }) +
+         total_of(c.alternatives, [&](const PlanFailure& f) { return 2 * step[f.alternative]; });
 }
 
 Problem problem_for(const Result& res) {

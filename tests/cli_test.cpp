@@ -491,6 +491,20 @@ TEST(CliServe, RunsWithALargerMallocCacheUnlessTheOperatorSetsOne) {
   fs::remove(log);
 }
 
+// The lines of a JSON log, each parsed, once the process `pid` has exited (5 s at most).
+std::vector<nlohmann::json> log_after_exit(int pid, const fs::path& log) {
+  const Outcome waited = run("for i in $(seq 1 50); do kill -0 " + std::to_string(pid) +
+                             " 2>/dev/null || exit 0; sleep 0.1; done; exit 1");
+  EXPECT_EQ(waited.exit_code, 0) << "cbtreq serve did not stop";
+  std::vector<nlohmann::json> out;
+  std::ifstream in(log);
+  for (std::string line; std::getline(in, line);) {
+    EXPECT_TRUE(nlohmann::json::accept(line)) << line;
+    if (nlohmann::json::accept(line)) out.push_back(nlohmann::json::parse(line));
+  }
+  return out;
+}
+
 // SIGHUP drains the server as SIGTERM does: the log says so, in-flight work finishes, it stops.
 TEST(CliServe, SighupDrainsAndStops) {
   const fs::path log = fs::temp_directory_path() / ("cbtreq-sighup-" + std::to_string(::getpid()) + ".log");
@@ -499,15 +513,8 @@ TEST(CliServe, SighupDrainsAndStops) {
   ASSERT_GT(pid, 0);
   ASSERT_TRUE(first_log_line(log).is_object()) << slurp(log);
   ::kill(pid, SIGHUP);
-  Outcome waited = run("for i in $(seq 1 50); do kill -0 " + std::to_string(pid) +
-                       " 2>/dev/null || exit 0; sleep 0.1; done; exit 1");
-  EXPECT_EQ(waited.exit_code, 0) << "cbtreq serve did not stop on SIGHUP";
-  std::ifstream in(log);
-  std::string line;
   bool draining = false, stopped = false;
-  while (std::getline(in, line)) {
-    ASSERT_TRUE(nlohmann::json::accept(line)) << line;
-    const auto j = nlohmann::json::parse(line);
+  for (nlohmann::json j : log_after_exit(pid, log)) {  // a copy: [] on a missing key makes it null
     draining = draining || (j["msg"] == "draining" && j.value("signal", 0) == SIGHUP);
     stopped = stopped || j["msg"] == "stopped";
   }
@@ -531,15 +538,9 @@ TEST(CliServe, JsonLogsAndSigterm) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
   ::kill(pid, SIGTERM);
-  Outcome waited = run("for i in $(seq 1 50); do kill -0 " + std::to_string(pid) +
-                       " 2>/dev/null || exit 0; sleep 0.1; done; exit 1");
-  EXPECT_EQ(waited.exit_code, 0) << "cbtreq serve did not stop on SIGTERM";
-  std::ifstream in(log);
-  std::string line;
   bool access = false, stopped = false;
-  while (std::getline(in, line)) {
-    ASSERT_TRUE(nlohmann::json::accept(line)) << line;
-    auto j = nlohmann::json::parse(line);
+  for (nlohmann::json j : log_after_exit(pid, log)) {  // a copy: [] on a missing key makes it null
+    const std::string line = j.dump();
     EXPECT_TRUE(j.contains("time") && j.contains("level") && j.contains("msg")) << line;
     if (j["msg"] == "access" && j["id"] == "log-test") {
       access = true;
