@@ -17,6 +17,7 @@
 #include <tinyxml2.h>
 
 #include "api/deep_stack.hpp"
+#include "api/json_events.hpp"
 #include "api/json_pointer.hpp"
 #include "api/text.hpp"
 
@@ -156,6 +157,73 @@ std::vector<std::size_t> start_tags(std::string_view text) {
   return out;
 }
 
+// The offset of the first character reference (&#N; or &#xH;) of a text that names no
+// character XML 1.0 allows (Char: tab, newline, return, U+0020-U+D7FF, U+E000-U+FFFD,
+// U+10000-U+10FFFF): tinyxml2 writes surrogates and code points past U+10FFFF as bytes that
+// are not UTF-8, which no answer can hold. Comments, CDATA and processing instructions hold
+// no references. One pass.
+std::optional<std::size_t> bad_character_reference(std::string_view text) {
+  for (std::size_t at = 0; at < text.size(); ++at) {
+    if (text[at] == '<') {
+      const std::string_view rest = text.substr(at);
+      std::string_view end;
+      if (rest.starts_with("<!--")) end = "-->";
+      else if (rest.starts_with("<![CDATA[")) end = "]]>";
+      else if (rest.starts_with("<?")) end = "?>";
+      if (!end.empty()) {
+        const std::size_t e = text.find(end, at);
+        if (e == std::string_view::npos) return std::nullopt;  // not well-formed: tinyxml2 says so
+        at = e;
+      }
+      continue;
+    }
+    if (text[at] != '&' || at + 2 >= text.size() || text[at + 1] != '#') continue;
+    const bool hex = text[at + 2] == 'x';
+    std::size_t i = at + (hex ? 3 : 2);
+    std::uint64_t cp = 0;
+    for (; i < text.size() && cp <= 0x10FFFF; ++i) {
+      const auto c = static_cast<unsigned char>(text[i]);
+      if (hex && std::isxdigit(c)) cp = cp * 16 + static_cast<std::uint64_t>(std::isdigit(c) ? c - '0' : std::tolower(c) - 'a' + 10);
+      else if (!hex && std::isdigit(c)) cp = cp * 10 + (c - '0');
+      else break;
+    }
+    const bool allowed = cp == 0x9 || cp == 0xA || cp == 0xD || (cp >= 0x20 && cp <= 0xD7FF) ||
+                         (cp >= 0xE000 && cp <= 0xFFFD) || (cp >= 0x10000 && cp <= 0x10FFFF);
+    if (!allowed) return at;
+  }
+  return std::nullopt;
+}
+
+// The offset of the first byte of a text that is not well-formed UTF-8 (the service and the
+// command line replace such bytes before; a caller of the reader may not).
+std::optional<std::size_t> bad_utf8(std::string_view text) {
+  const char* const begin = text.data();
+  const char* const end = begin + text.size();
+  for (const char* p = begin; p < end;) {
+    if (static_cast<unsigned char>(*p) < 0x80) {
+      ++p;
+      continue;
+    }
+    const char* bad = nullptr;
+    const std::size_t n = json_detail::utf8_sequence(p, end, bad);
+    if (n == 0) return static_cast<std::size_t>(p - begin);  // the sequence that breaks
+    p += n;
+  }
+  return std::nullopt;
+}
+
+// Line and column (from 1) of the byte at `offset`.
+std::pair<int, int> line_and_column(std::string_view text, std::size_t offset) {
+  int line = 1;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i)
+    if (text[i] == '\n') {
+      ++line;
+      start = i + 1;
+    }
+  return {line, static_cast<int>(offset - start) + 1};
+}
+
 // One XML text: the parsed document, and the column of each element, which tinyxml2 does not
 // keep: the elements in document order are the start tags in textual order.
 struct Source {
@@ -237,6 +305,20 @@ class XmlReader {
     if (text_bytes_ > limits_.max_body_bytes)
       throw LimitHit{payload_too_large("the XML and the files it includes have " + std::to_string(text_bytes_) +
                                        " bytes, more than " + std::to_string(limits_.max_body_bytes) + " (the limit)")};
+    if (const std::optional<std::size_t> bad = bad_utf8(text)) {
+      const auto [line, column] = line_and_column(text, *bad);
+      return malformed_xml((origin.empty() ? "" : origin + ": ") + std::string("a byte that is not UTF-8"),
+                           {line, column, ""});
+    }
+    if (const std::optional<std::size_t> bad = bad_character_reference(text)) {
+      const auto [line, column] = line_and_column(text, *bad);
+      const std::size_t semicolon = text.find(';', *bad);
+      const std::string_view ref =
+          std::string_view(text).substr(*bad, semicolon == std::string::npos ? 16 : std::min<std::size_t>(semicolon - *bad + 1, 16));
+      return malformed_xml((origin.empty() ? "" : origin + ": ") + std::string("the character reference ") +
+                               std::string(ref) + " names no character XML allows",
+                           {line, column, ""});
+    }
     Source& src = sources_.emplace_back();
     src.text = std::move(text);
     if (src.doc.Parse(src.text.c_str(), src.text.size()) != tinyxml2::XML_SUCCESS) {

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "api/btcpp_xml.hpp"
+#include "api/response.hpp"
 #include "bench/document.hpp"
 #include "bench/generators.hpp"
 #include "server/handlers.hpp"
@@ -409,6 +410,35 @@ TEST(BtcppXml, ARepeatedKeyBesideTheXmlIsRefused) {
   const api::Parsed twice = api::parse_request("{\"btcpp_xml\": " + x.dump() + ", \"btcpp_xml\": " + x.dump() + "}", {});
   ASSERT_FALSE(twice.request);
   EXPECT_EQ(twice.problem.errors.at(0).pointer, "/btcpp_xml");
+}
+
+// Character references to what XML 1.0 holds no character for (surrogates, past U+10FFFF,
+// C0 controls but tab, newline and return), and bytes that are not UTF-8, are a 400 at their
+// line and column: tinyxml2 would decode them into names no answer can hold (a 500 when the
+// answer was written). A reference in a comment is no reference; &#xE9; is é.
+TEST(BtcppXml, CharacterReferencesMustNameCharacters) {
+  auto xml = [](const std::string& name) {
+    return "<root BTCPP_format=\"4\"><BehaviorTree ID=\"Main\">\n  <Sequence name=\"a" + name +
+           "b\"><AlwaysSuccess/></Sequence></BehaviorTree><!-- &#xD800; --></root>";
+  };
+  for (const char* bad : {"&#xD800;", "&#xdfff;", "&#55296;", "&#x110000;", "&#1114112;", "&#x1;", "&#0;", "&#x0B;",
+                          "&#99999999999999999999;", "\xff", "\xed\xa0\x80", "\xc0\xaf"}) {
+    const api::Parsed p = parse_xml(xml(bad));
+    ASSERT_FALSE(p.request) << bad;
+    EXPECT_EQ(p.problem.status, 400) << bad;
+    ASSERT_FALSE(p.problem.errors.empty());
+    ASSERT_TRUE(p.problem.errors[0].place) << bad;
+    EXPECT_EQ(p.problem.errors[0].place->line, 2) << bad;
+    EXPECT_EQ(p.problem.errors[0].place->column, 20) << bad;
+    EXPECT_TRUE(nlohmann::json::accept(api::to_body(p.problem))) << bad;
+  }
+  for (const auto& [ref, name] : std::vector<std::pair<std::string, std::string>>{
+           {"&#xE9;", "a\xc3\xa9" "b"}, {"&#9;", "a\tb"}, {"&#x10FFFF;", "a\xf4\x8f\xbf\xbf" "b"}, {"&#65;", "aAb"}}) {
+    const api::Parsed p = parse_xml(xml(ref));
+    ASSERT_TRUE(p.request) << ref << api::to_body(p.problem);
+    EXPECT_EQ(p.request->node_names.at(0), name) << ref;
+    EXPECT_NO_THROW((void)api::validation_document(*p.request).dump(2)) << ref;
+  }
 }
 
 TEST(BtcppXml, AJsonDocumentCarriesTheXmlAndTheRestAndWins) {

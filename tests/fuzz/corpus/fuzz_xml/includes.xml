@@ -1,0 +1,1 @@
+<root main_tree_to_execute="Main"><include path="b.xml"/><BehaviorTree ID="Main"><SubTree ID="Main"/></BehaviorTree></root>
