@@ -212,6 +212,52 @@ std::optional<std::size_t> bad_utf8(std::string_view text) {
   return std::nullopt;
 }
 
+// The offset of the first start tag with more than kMaxAttributes attributes: tinyxml2 checks
+// each attribute of an element against all earlier ones (143,000 of them in 1 MB took 41-70 s),
+// and BehaviorTree.CPP's nodes have a few ports. One pass: start_tags(), then each tag up to
+// its '>' or the next '<' (which no start tag holds, not even in a value), so tags never overlap.
+constexpr std::size_t kMaxAttributes = 256;
+
+std::optional<std::size_t> too_many_attributes(std::string_view text) {
+  for (std::size_t at : start_tags(text)) {
+    std::size_t attributes = 0;
+    char quote = 0;
+    for (std::size_t i = at + 1; i < text.size(); ++i) {
+      const char c = text[i];
+      if (c == '<') break;  // not well-formed: tinyxml2 says where
+      if (quote) {
+        if (c == quote) quote = 0;
+      } else if (c == '"' || c == '\'') {
+        quote = c;
+      } else if (c == '=') {
+        if (++attributes > kMaxAttributes) return at;
+      } else if (c == '>') {
+        break;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+// What makes a text unreadable before tinyxml2 reads it, and where.
+struct TextProblem {
+  std::size_t offset;
+  std::string what;
+};
+
+std::optional<TextProblem> text_problem(std::string_view text) {
+  if (const std::optional<std::size_t> bad = bad_utf8(text)) return TextProblem{*bad, "a byte that is not UTF-8"};
+  if (const std::optional<std::size_t> bad = bad_character_reference(text)) {
+    const std::size_t semicolon = text.find(';', *bad);
+    const std::size_t length = semicolon == std::string_view::npos ? 16 : std::min<std::size_t>(semicolon - *bad + 1, 16);
+    return TextProblem{*bad, "the character reference " + std::string(text.substr(*bad, length)) +
+                                 " names no character XML allows"};
+  }
+  if (const std::optional<std::size_t> bad = too_many_attributes(text))
+    return TextProblem{*bad, "an element with more than " + std::to_string(kMaxAttributes) + " attributes"};
+  return std::nullopt;
+}
+
 // Line and column (from 1) of the byte at `offset`.
 std::pair<int, int> line_and_column(std::string_view text, std::size_t offset) {
   int line = 1;
@@ -305,19 +351,9 @@ class XmlReader {
     if (text_bytes_ > limits_.max_body_bytes)
       throw LimitHit{payload_too_large("the XML and the files it includes have " + std::to_string(text_bytes_) +
                                        " bytes, more than " + std::to_string(limits_.max_body_bytes) + " (the limit)")};
-    if (const std::optional<std::size_t> bad = bad_utf8(text)) {
-      const auto [line, column] = line_and_column(text, *bad);
-      return malformed_xml((origin.empty() ? "" : origin + ": ") + std::string("a byte that is not UTF-8"),
-                           {line, column, ""});
-    }
-    if (const std::optional<std::size_t> bad = bad_character_reference(text)) {
-      const auto [line, column] = line_and_column(text, *bad);
-      const std::size_t semicolon = text.find(';', *bad);
-      const std::string_view ref =
-          std::string_view(text).substr(*bad, semicolon == std::string::npos ? 16 : std::min<std::size_t>(semicolon - *bad + 1, 16));
-      return malformed_xml((origin.empty() ? "" : origin + ": ") + std::string("the character reference ") +
-                               std::string(ref) + " names no character XML allows",
-                           {line, column, ""});
+    if (const std::optional<TextProblem> bad = text_problem(text)) {
+      const auto [line, column] = line_and_column(text, bad->offset);
+      return malformed_xml((origin.empty() ? "" : origin + ": ") + bad->what, {line, column, ""});
     }
     Source& src = sources_.emplace_back();
     src.text = std::move(text);

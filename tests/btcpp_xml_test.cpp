@@ -441,6 +441,38 @@ TEST(BtcppXml, CharacterReferencesMustNameCharacters) {
   }
 }
 
+// An element of more than 256 attributes is a 400 at its line and column, found in one pass
+// before tinyxml2 (which checks each attribute against the earlier ones: 143,000 in 1 MB took
+// 41-70 s); 256 are read; and a text of unclosed tags costs one pass too, not one per tag.
+TEST(BtcppXml, AttributesPerElementAreBoundedInOnePass) {
+  auto with = [](std::size_t n, const std::string& value) {
+    std::string e = "<AlwaysSuccess";
+    for (std::size_t i = 0; i < n; ++i) e += " a" + std::to_string(i) + "=\"" + value + "\"";
+    return R"(<root BTCPP_format="4"><BehaviorTree ID="Main">)" "\n  <Sequence>" + e + "/></Sequence></BehaviorTree></root>";
+  };
+  const api::Parsed ok = parse_xml(with(256, "v"));
+  EXPECT_TRUE(ok.request || ok.problem.status == 422) << api::to_body(ok.problem);  // AlwaysSuccess has no such ports
+  for (const std::string& value : {std::string("v"), std::string("x=y"), std::string("'>'")}) {
+    const api::Parsed p = parse_xml(with(257, value));
+    ASSERT_FALSE(p.request);
+    EXPECT_EQ(p.problem.status, 400) << value;
+    ASSERT_FALSE(p.problem.errors.empty());
+    EXPECT_NE(p.problem.errors[0].detail.find("more than 256 attributes"), std::string::npos) << p.problem.errors[0].detail;
+    ASSERT_TRUE(p.problem.errors[0].place);
+    EXPECT_EQ(p.problem.errors[0].place->line, 2);
+    EXPECT_EQ(p.problem.errors[0].place->column, 13);
+  }
+  // 90,000 attributes in 1 MB, and 500,000 unclosed tags: each answered, not hung on (the guard
+  // is a hang's, not a speed claim)
+  for (const std::string& hostile : {with(90'000, ""), std::string("<root>") + std::string(500'000, '<')}) {
+    const auto start = std::chrono::steady_clock::now();
+    const api::Parsed p = parse_xml(hostile);
+    EXPECT_FALSE(p.request);
+    EXPECT_EQ(p.problem.status, 400);
+    EXPECT_LT(std::chrono::steady_clock::now() - start, test::kSlowdown * std::chrono::seconds(20));
+  }
+}
+
 TEST(BtcppXml, AJsonDocumentCarriesTheXmlAndTheRestAndWins) {
   nlohmann::ordered_json doc = {
       {"btcpp_xml", file("<Sequence><A/><Other/><Check/></Sequence>")},
