@@ -488,6 +488,11 @@ TEST(Hostile, ContentEncodingIsDecodedOrRefused) {
   }
 }
 
+// How much more memory the sanitizers' builds take for the same work (ASan's redzones and its
+// quarantine of freed blocks, TSan's shadow memory): the bounds below are for what the work
+// builds, which the faults these tests reproduce made gigabytes.
+constexpr std::uint64_t kRssFactor = test::kSlowdown == 50 ? 8 : test::kSlowdown == 10 ? 4 : 1;
+
 // The peak resident memory of this process so far, in bytes (VmHWM).
 std::uint64_t peak_rss() {
   std::ifstream in("/proc/self/status");
@@ -532,7 +537,7 @@ TEST(Hostile, RepliesAreBoundedBeforeTheyAreBuilt) {
       EXPECT_TRUE(said) << path << " " << type << r->body.substr(0, 400);
     }
   }
-  EXPECT_LT(peak_rss() - before, 300u << 20) << "the refusals grew the process by more than 300 MB";
+  EXPECT_LT(peak_rss() - before, kRssFactor * (300u << 20)) << "the refusals grew the process by more than 300 MB";
 
   // under the pointer limit, over the limit of /validate's reply: measured before it is built
   server::ServeConfig small;
@@ -578,7 +583,7 @@ TEST(Hostile, RunsAreMeasuredBeforeTheyAreRendered) {
     EXPECT_EQ(r->status, 422) << path << r->body.substr(0, 300);
     EXPECT_NE(r->body.find("the reply would be"), std::string::npos) << path << r->body.substr(0, 300);
   }
-  EXPECT_LT(peak_rss() - before, 150u << 20) << "the refusals grew the process by more than 150 MB";
+  EXPECT_LT(peak_rss() - before, kRssFactor * (150u << 20)) << "the refusals grew the process by more than 150 MB";
   // the same runs with a short name are answered
   std::string small = doc;
   small.replace(small.find(std::string(900'000, 'n')), 900'000, "root");
