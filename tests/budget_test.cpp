@@ -3,6 +3,7 @@
 // once the budget is spent, with a timeout (or a size error), never a partial answer. The
 // bounds asserted are loose on purpose (machines are shared and noisy; bench/RESULTS.md has
 // the measured lateness): they catch a phase that ignores the clock, not a slow machine.
+#include <algorithm>
 #include <chrono>
 
 #include "core/encode.hpp"
@@ -13,13 +14,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// How late a timeout may be here: a sanitizer build is an unoptimized one, tens of times slower
-// between two looks at the clock.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr std::chrono::milliseconds kSlack{10'000};
-#else
-constexpr std::chrono::milliseconds kSlack{1'000};
-#endif
+// How late a timeout may be here: a sanitizer build is an unoptimized one, many times slower
+// between two looks at the clock (ThreadSanitizer's run on a busy CI machine was 2 ms past a
+// 1 s slack).
+constexpr std::chrono::milliseconds kSlack{1'000 * std::min(kSlowdown, 10)};
 
 // A fallback of k sequences [x_i, (y_i | z_i)]: 2k prime cubes over 3k conditions, a large
 // answer that the summaries, the minimizer and factor() all have to work through.
