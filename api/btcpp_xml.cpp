@@ -17,9 +17,12 @@
 #include <tinyxml2.h>
 
 #include "api/deep_stack.hpp"
+#include "api/document_reader.hpp"
+#include "api/json_dom.hpp"
 #include "api/json_events.hpp"
 #include "api/json_pointer.hpp"
 #include "api/text.hpp"
+#include "core/deadline.hpp"
 
 namespace cbt::api {
 namespace {
@@ -131,6 +134,7 @@ std::optional<long long> integer(const char* text) {
 }
 
 constexpr int kMaxIncludes = 64;  // files read for one request, a cycle of includes included
+constexpr std::size_t kNodesPerLook = 1024;  // nodes admitted between two looks at the clock
 
 struct LimitHit {
   Problem problem;
@@ -307,7 +311,15 @@ struct Source {
 
 class XmlReader {
  public:
-  XmlReader(const nlohmann::ordered_json& extra, const Limits& limits) : extra_(extra), limits_(limits) {}
+  // The JSON fields are looked up once here: an ordered_json finds a key by a linear scan.
+  XmlReader(const nlohmann::ordered_json& extra, const Limits& limits, std::uint64_t budget_ms)
+      : extra_(extra), limits_(limits), budget_ms_(budget_ms), deadline_(std::chrono::milliseconds(budget_ms)) {
+    if (!extra_.is_object()) return;
+    if (auto files = extra_.find("btcpp_includes"); files != extra_.end() && files->is_object())
+      for (const auto& [path, text] : files->items()) include_texts_.emplace(path, &text);
+    if (auto actions = extra_.find("actions"); actions != extra_.end() && actions->is_object())
+      for (const auto& [id, model] : actions->items()) json_actions_.insert(id);
+  }
 
   XmlDocument read(std::string_view xml) {
     XmlDocument out;
@@ -347,6 +359,7 @@ class XmlReader {
   // Parses one text (the body, or an included file named `origin`) and takes its trees and
   // models; a problem when it is not well-formed XML.
   std::optional<Problem> load(std::string text, const std::string& origin) {
+    look_at_the_clock();
     text_bytes_ += text.size();
     if (text_bytes_ > limits_.max_body_bytes)
       throw LimitHit{payload_too_large("the XML and the files it includes have " + std::to_string(text_bytes_) +
@@ -392,8 +405,8 @@ class XmlReader {
       invalid(e, "<include> needs a path attribute");
       return std::nullopt;
     }
-    const Json* files = extra_.is_object() && extra_.contains("btcpp_includes") ? &extra_["btcpp_includes"] : nullptr;
-    if (!files || !files->is_object() || !files->contains(path) || !(*files)[path].is_string()) {
+    const auto file = include_texts_.find(path);
+    if (file == include_texts_.end() || !file->second->is_string()) {
       refuse(e, std::string("<include path=\"") + path +
                     "\"> is refused here: the service reads no files (cbtreq solve FILE.xml reads them, or put the "
                     "included trees in the body)");
@@ -411,7 +424,7 @@ class XmlReader {
       return std::nullopt;
     }
     loading_.push_back(path);
-    std::optional<Problem> p = load((*files)[path].get<std::string>(), path);
+    std::optional<Problem> p = load(file->second->get<std::string>(), path);
     loading_.pop_back();
     return p;
   }
@@ -651,6 +664,7 @@ class XmlReader {
   // One more node of the document at `pointer`, `depth` levels down, made from element e:
   // within the limits, or the limit's problem.
   void admit(const std::string& pointer, const XMLElement* e, std::size_t depth) {
+    if (nodes_ % kNodesPerLook == 0) look_at_the_clock();
     if (depth > limits_.max_depth)
       throw LimitHit{located(limit_exceeded("the tree is deeper than " + std::to_string(limits_.max_depth) +
                                                 " levels (the limit), subtrees expanded", pointer), e)};
@@ -729,9 +743,7 @@ class XmlReader {
       out["type"] = "always_success";
       return out;
     }
-    const bool json_action = extra_.is_object() && extra_.contains("actions") && extra_["actions"].is_object() &&
-                             extra_["actions"].contains(id);
-    if (json_action) {
+    if (json_actions_.count(id)) {
       out["type"] = "action";
       out["action"] = id;
     } else if (auto c = conditions_.find(id); c != conditions_.end()) {
@@ -767,25 +779,28 @@ class XmlReader {
     if (extra_.is_object())
       for (const auto& [key, value] : extra_.items())
         if (key != "btcpp_xml" && key != "btcpp_includes" && key != "node_kinds" && key != "actions" && key != "options")
-          doc[key] = value;
-    Json actions = Json::object();
-    const bool json_actions = extra_.is_object() && extra_.contains("actions") && extra_["actions"].is_object();
-    for (const std::string& id : action_order_) {
-      const ActionModel& a = actions_.at(id);
-      if (json_actions && extra_["actions"].contains(id)) continue;  // the JSON's wins
-      actions[id] = {{"pre", a.pre}, {"post", a.post}};
-      places_.emplace_back(pointer_join("/actions", id), a.place);
+          detail::append_member(doc, key, value);
+    const auto json_actions = extra_.is_object() ? extra_.find("actions") : extra_.end();
+    if (json_actions != extra_.end() && !json_actions->is_object()) {
+      detail::append_member(doc, "actions", *json_actions);  // the document reader says what is wrong at /actions
+    } else {
+      Json actions = Json::object();
+      for (const std::string& id : action_order_) {
+        if (json_actions_.count(id)) continue;  // the JSON's wins
+        const ActionModel& a = actions_.at(id);
+        detail::append_member(actions, id, {{"pre", a.pre}, {"post", a.post}});
+        places_.emplace_back(pointer_join("/actions", id), a.place);
+      }
+      if (json_actions != extra_.end())
+        for (const auto& [id, a] : json_actions->items()) detail::append_member(actions, id, a);
+      detail::append_member(doc, "actions", std::move(actions));
     }
-    if (json_actions)
-      for (const auto& [id, a] : extra_["actions"].items()) actions[id] = a;
-    else if (extra_.is_object() && extra_.contains("actions"))
-      doc["actions"] = extra_["actions"];  // not an object: the document reader says so at /actions
-    if (!doc.contains("actions")) doc["actions"] = std::move(actions);
-    doc["tree"] = std::move(tree);
+    detail::append_member(doc, "tree", std::move(tree));
     main_tree_model(doc);
-    Json options = extra_.is_object() && extra_.contains("options") ? Json(extra_["options"]) : Json::object();
+    const auto given = extra_.is_object() ? extra_.find("options") : extra_.end();
+    Json options = given != extra_.end() ? *given : Json::object();
     if (options.is_object() && !options.contains("semantics")) options["semantics"] = "execution";
-    doc["options"] = std::move(options);
+    detail::append_member(doc, "options", std::move(options));
     return doc;
   }
 
@@ -816,6 +831,12 @@ class XmlReader {
     if (const char* a = e->Attribute("assume")) take("assume", "assume", clauses_of_text(a));
   }
 
+  // Reading the XML spends the request's time budget like its solve (a 504 past it).
+  void look_at_the_clock() const {
+    if (deadline_.expired())
+      throw LimitHit{timeout("the XML was not read within the time budget of " + std::to_string(budget_ms_) + " ms")};
+  }
+
   Problem located(Problem p, const XMLElement* e) const {
     for (ProblemError& error : p.errors) {
       error.pointer = "";
@@ -831,6 +852,10 @@ class XmlReader {
 
   const nlohmann::ordered_json& extra_;
   const Limits& limits_;
+  const std::uint64_t budget_ms_;
+  const Deadline deadline_;
+  std::unordered_map<std::string, const Json*> include_texts_;  // "btcpp_includes": path -> text
+  std::unordered_set<std::string> json_actions_;                 // the IDs of "actions"
   std::deque<Source> sources_;  // deque: elements point into the documents, which must not move
   std::map<std::string, const XMLElement*> trees_;
   std::vector<std::string> tree_order_;
@@ -876,27 +901,6 @@ void relocate_detail(Problem& p) {
              (first.place->element.empty() ? "" : " (<" + first.place->element + ">)") + ": " + first.detail;
 }
 
-// The deepest nesting of arrays and objects in a JSON text (strings skipped), so that a body
-// is parsed into a DOM only when that is cheap.
-std::size_t nesting(std::string_view body) {
-  std::size_t depth = 0, most = 0;
-  bool in_string = false;
-  for (std::size_t i = 0; i < body.size(); ++i) {
-    const char c = body[i];
-    if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
-      most = std::max(most, ++depth);
-    } else if ((c == ']' || c == '}') && depth > 0) {
-      --depth;
-    }
-  }
-  return most;
-}
-
 }  // namespace
 
 nlohmann::ordered_json clauses_of_text(std::string_view text) {
@@ -905,87 +909,50 @@ nlohmann::ordered_json clauses_of_text(std::string_view text) {
   return out;
 }
 
-XmlDocument read_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits) {
+XmlDocument read_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits,
+                       std::uint64_t budget_ms) {
   // The reader expands subtrees recursively, a frame per level of the tree: up to --max-depth
   // levels, more than a worker thread's stack holds.
   XmlDocument out;
-  on_deep_stack([&] { out = XmlReader(extra, limits).read(xml); });
+  on_deep_stack([&] { out = XmlReader(extra, limits, budget_ms).read(xml); });
   return out;
 }
 
-namespace {
-
-// The first key that occurs twice in one object of a JSON text, as a pointer to it (a DOM
-// keeps only the last value, where the document reader refuses the document): linear, a set
-// of keys per open object.
-class RepeatedKeys {
- public:
-  bool operator()(int, Json::parse_event_t event, Json& parsed) {
-    switch (event) {
-      case Json::parse_event_t::object_start: frames_.emplace_back().array = false; break;
-      case Json::parse_event_t::array_start: frames_.emplace_back().array = true; break;
-      case Json::parse_event_t::object_end:
-      case Json::parse_event_t::array_end:
-        if (!frames_.empty()) frames_.pop_back();
-        next_element();
-        break;
-      case Json::parse_event_t::value: next_element(); break;
-      case Json::parse_event_t::key: {
-        Frame& top = frames_.back();
-        top.key = parsed.get<std::string>();
-        if (!top.keys.insert(top.key).second && !found_) {
-          found_ = pointer();
-          name_ = top.key;
-        }
-        break;
-      }
-    }
-    return true;
-  }
-  const std::optional<std::string>& found() const { return found_; }
-  const std::string& name() const { return name_; }
-
- private:
-  struct Frame {
-    bool array = false;
-    std::size_t index = 0;
-    std::string key;
-    std::unordered_set<std::string> keys;
-  };
-  void next_element() {
-    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
-  }
-  std::string pointer() const {
-    std::string out;
-    for (const Frame& f : frames_) out = f.array ? pointer_join(out, f.index) : pointer_join(out, f.key);
-    return out;
-  }
-  std::vector<Frame> frames_;
-  std::optional<std::string> found_;
-  std::string name_;
-};
-
-}  // namespace
+std::uint64_t time_budget(const nlohmann::ordered_json& extra, const Limits& limits, const Overrides& overrides) {
+  const OptionSpec& spec = *find_option("timeout_ms");
+  Options o;
+  o.timeout_ms = std::min(o.timeout_ms, limits.max_timeout_ms);
+  const auto options = extra.is_object() ? extra.find("options") : extra.end();
+  if (options != extra.end() && options->is_object())
+    if (const auto given = options->find("timeout_ms"); given != options->end() && given->is_number_integer())
+      set_option(spec, o, given->dump(), limits);  // a wrong value is the reader's to say
+  for (const auto& [name, text] : overrides.values)
+    if (name == spec.name) set_option(spec, o, text, limits);
+  return o.timeout_ms;
+}
 
 std::optional<Parsed> parse_embedded_btcpp(std::string_view body, const Limits& limits, const Overrides& overrides) {
-  // memmem, not string_view::find: find stops at every '"' of the body (a tenth of a 1 MiB read)
-  constexpr std::string_view key = "\"btcpp_xml\"";
-  if (!memmem(body.data(), body.size(), key.data(), key.size()) || nesting(body) > 64) return std::nullopt;
-  RepeatedKeys repeated;
-  const Json doc = Json::parse(body, std::ref(repeated), false);
-  if (!doc.is_object() || !doc.contains("btcpp_xml")) return std::nullopt;
-  if (const std::optional<std::string>& at = repeated.found())
-    return Parsed{std::nullopt, invalid_document({{*at, "'" + repeated.name() +
-                                                            "' occurs more than once in this object (only one value would be kept)"}})};
-  if (!doc["btcpp_xml"].is_string())
+  detail::DomRead doc;
+  try {
+    doc = detail::read_dom(body, limits);
+  } catch (const detail::LimitHit& hit) {
+    return Parsed{std::nullopt, hit.problem};
+  } catch (const detail::MalformedAt& m) {
+    return Parsed{std::nullopt, detail::malformed_problem(body, m)};
+  }
+  const Json& d = doc.value;
+  const auto xml = d.is_object() ? d.find("btcpp_xml") : d.end();
+  if (xml == d.end()) return std::nullopt;
+  if (doc.repeated) return Parsed{std::nullopt, invalid_document({std::move(*doc.repeated)})};
+  if (!xml->is_string())
     return Parsed{std::nullopt, invalid_document({{"/btcpp_xml", "must be the XML text of a BehaviorTree.CPP file (a string)"}})};
-  if (doc.contains("tree"))
+  if (d.contains("tree"))
     return Parsed{std::nullopt, invalid_document({{"/tree", "a document with \"btcpp_xml\" takes its tree from the XML"}})};
-  const std::size_t bytes = doc["btcpp_xml"].get_ref<const std::string&>().size();
+  const std::size_t bytes = xml->get_ref<const std::string&>().size();
   if (bytes > limits.max_body_bytes)
     return Parsed{std::nullopt, payload_too_large("the XML has " + std::to_string(bytes) + " bytes, more than " +
                                                   std::to_string(limits.max_body_bytes) + " (the limit)")};
-  return parse_btcpp(doc["btcpp_xml"].get<std::string>(), doc, limits, overrides);
+  return parse_btcpp(xml->get_ref<const std::string&>(), d, limits, overrides);
 }
 
 BtcppBody btcpp_body(const std::string& xml, const std::string& file, const IncludeReader& read) {
@@ -1018,7 +985,7 @@ BtcppBody btcpp_body(const std::string& xml, const std::string& file, const Incl
 
 Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits, const Overrides& overrides) {
   const std::string pointer = "/btcpp_xml";
-  XmlDocument d = read_btcpp(xml, extra, limits);
+  XmlDocument d = read_btcpp(xml, extra, limits, time_budget(extra, limits, overrides));
   if (d.problem) {
     for (ProblemError& e : d.problem->errors)
       if (e.place) e.pointer = pointer;

@@ -12,6 +12,7 @@
 // `literal`, `kind`) or from the JSON fields beside "btcpp_xml" (which win for the same ID).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -41,10 +42,17 @@ struct XmlDocument {
 // "node_kinds", "conditions", "goal", "assume", "initial_state", "options"), or null; an
 // <include path> is read from its "btcpp_includes" (path -> text) and refused without it: the
 // service reads no files.
-XmlDocument read_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits);
+// Reading and expanding spend `budget_ms` (a 504 problem past it).
+XmlDocument read_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits,
+                       std::uint64_t budget_ms);
+
+// The time budget of a request whose options are `extra`'s "options" under `overrides`: what
+// the solve will have, the default when neither says (lowered to the ceiling).
+std::uint64_t time_budget(const nlohmann::ordered_json& extra, const Limits& limits, const Overrides& overrides);
 
 // parse_request() of what an XML text stands for, its errors placed in the XML (with the pointer
-// "/btcpp_xml"), and the request's node_lines set.
+// "/btcpp_xml"), and the request's node_lines set; the XML is read within the request's time
+// budget.
 Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits, const Overrides& overrides);
 
 // The JSON request that stands for the XML file `file`: {"btcpp_xml": text}, with
@@ -67,9 +75,11 @@ nlohmann::ordered_json clauses_of_text(std::string_view text);
 // which read_btcpp() reads back to the same model.
 std::string to_btcpp(const Request& req);
 
-// parse_request()'s way in: the request of a JSON document whose "btcpp_xml" holds the XML
-// (the other fields beside it), or nullopt for any other body. The body limit applies to the
-// XML text (413 past it), not to the JSON around it, whose escapes make it longer.
+// parse_request()'s way in: the request of a JSON document whose root's "btcpp_xml" holds the
+// XML (the other fields beside it), or nullopt for any other body. The document is read by the
+// request's own JSON parser (linear, a key repeated in one object a 400, nesting to the depth
+// limit). The body limit applies to the XML text (413 past it), not to the JSON around it,
+// whose escapes make it longer.
 std::optional<Parsed> parse_embedded_btcpp(std::string_view body, const Limits& limits, const Overrides& overrides);
 
 }  // namespace cbt::api

@@ -11,6 +11,7 @@
 #include "api/document_reader.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <deque>
 #include <functional>
 #include <limits>
@@ -239,7 +240,7 @@ class Reader final {
   // A node takes some 40 bytes of text in real documents: reserving for that many spares the
   // node vector its doublings, each a copy into fresh pages.
   Reader(const Limits& limits, std::string_view body)
-      : limits_(limits), max_levels_(2 * limits.max_depth + 1), body_(body) {
+      : limits_(limits), max_levels_(max_levels(limits)), body_(body) {
     read_.request.model.nodes.reserve(std::min(limits.max_nodes, body.size() / 40));
   }
 
@@ -360,11 +361,7 @@ bool valid_name(std::string_view name, const std::string& at, const char* what, 
 }
 
 void Reader::open(Kind kind) {
-  if (depth_ >= max_levels_)
-    throw LimitHit{limit_exceeded("the document nests deeper than " + std::to_string(max_levels_) +
-                                      " levels (a tree may be at most " + std::to_string(limits_.max_depth) +
-                                      " levels deep)",
-                                  here().str())};
+  if (depth_ >= max_levels_) throw too_deep(limits_, here().str());
   const Opened o = route(kind, nullptr);
   if (depth_ == levels_.size()) levels_.emplace_back();
   Level& l = levels_[depth_++];
@@ -584,7 +581,10 @@ void Reader::key(std::string_view k) {
     top.key = escaped_keys_.emplace_back(k);
   }
   switch (top.place) {
-    case Place::root: known_key(top, field_of(root_field_set, k), ""); break;
+    case Place::root:
+      if (k == "btcpp_xml") throw CarriesXml{};
+      known_key(top, field_of(root_field_set, k), "");
+      break;
     case Place::action: known_key(top, field_of(action_field_set, k), " for an action"); break;
     case Place::options: {
       const OptionSpec* spec = find_option(k);
@@ -842,7 +842,49 @@ DocumentRead Reader::finish() {
   return std::move(read_);
 }
 
+// A parser message for a client: bytes outside printable ASCII as \xNN (the message may
+// quote the body, which is not necessarily UTF-8).
+std::string printable(std::string_view s) {
+  std::string out;
+  for (unsigned char c : s) {
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char buf[5];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+Problem malformed_problem(std::string_view body, const MalformedAt& m) {
+  std::size_t end = std::min(m.position, body.size());
+  std::size_t line = 1, column = 0;
+  for (std::size_t i = 0; i < end; ++i) {
+    if (body[i] == '\n') {
+      ++line;
+      column = 0;
+    } else {
+      ++column;
+    }
+  }
+  std::string detail = "line " + std::to_string(line) + ", column " + std::to_string(std::max<std::size_t>(column, 1)) +
+                       ": " + printable(m.message);
+  Problem p = malformed_json(detail);
+  p.errors.push_back({m.pointer, std::move(detail)});
+  return p;
+}
+
+std::size_t max_levels(const Limits& limits) { return 2 * limits.max_depth + 1; }
+
+LimitHit too_deep(const Limits& limits, std::string pointer) {
+  return {limit_exceeded("the document nests deeper than " + std::to_string(max_levels(limits)) +
+                             " levels (a tree may be at most " + std::to_string(limits.max_depth) + " levels deep)",
+                         std::move(pointer))};
+}
 
 DocumentRead read_document(std::string_view body, const Limits& limits) {
   Reader reader(limits, body);

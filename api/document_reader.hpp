@@ -16,6 +16,15 @@ struct LimitHit {
   Problem problem;
 };
 
+// How deep a document may nest (a tree node takes two levels: its object and its children), and
+// the limit's problem at `pointer`.
+std::size_t max_levels(const Limits& limits);
+LimitHit too_deep(const Limits& limits, std::string pointer);
+
+// Thrown when the document's root has a "btcpp_xml" member: it is read as an XML request
+// (api/btcpp_xml.hpp), whose fields beside the XML the reader does not know.
+struct CarriesXml {};
+
 // A syntax error: the JSON Pointer of the value being read, the offending byte's offset + 1,
 // what is wrong.
 struct MalformedAt {
@@ -23,6 +32,9 @@ struct MalformedAt {
   std::size_t position;
   std::string message;
 };
+
+// The problem of a syntax error in `body`: "line L, column C: what" (a 400).
+Problem malformed_problem(std::string_view body, const MalformedAt& m);
 
 // The request as far as the document describes one, and what is wrong with it: schema errors
 // (a 400) and model errors found while reading (a 422 when there is no schema error).

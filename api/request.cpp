@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <optional>
 #include <string_view>
 #include <unordered_map>
@@ -21,41 +22,6 @@
 
 namespace cbt::api {
 namespace {
-
-// A parser message for a client: bytes outside printable ASCII as \xNN (the message may
-// quote the body, which is not necessarily UTF-8).
-std::string printable(std::string_view s) {
-  std::string out;
-  for (unsigned char c : s) {
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      char buf[5];
-      std::snprintf(buf, sizeof buf, "\\x%02x", c);
-      out += buf;
-    }
-  }
-  return out;
-}
-
-// "line L, column C: what" for the byte at `position` (the offending byte's offset + 1).
-Problem malformed_at(std::string_view body, std::size_t position, std::string message, std::string pointer) {
-  std::size_t end = std::min(position, body.size());
-  std::size_t line = 1, column = 0;
-  for (std::size_t i = 0; i < end; ++i) {
-    if (body[i] == '\n') {
-      ++line;
-      column = 0;
-    } else {
-      ++column;
-    }
-  }
-  std::string detail = "line " + std::to_string(line) + ", column " + std::to_string(std::max<std::size_t>(column, 1)) +
-                       ": " + printable(message);
-  Problem p = malformed_json(detail);
-  p.errors.push_back({std::move(pointer), std::move(detail)});
-  return p;
-}
 
 // The checks that need the whole model: the horizon, then core's model checks.
 class Finisher {
@@ -174,17 +140,23 @@ class Finisher {
 }  // namespace
 
 Parsed parse_request(std::string_view body, const Limits& limits, const Overrides& overrides) {
-  // an XML text wrapped into {"btcpp_xml": ...} grows by its escapes: the limit is the text's
-  if (std::optional<Parsed> xml = parse_embedded_btcpp(body, limits, overrides)) return std::move(*xml);
-  if (body.size() > limits.max_body_bytes)
+  if (body.size() > limits.max_body_bytes) {
+    // an XML text wrapped into {"btcpp_xml": ...} grows by its escapes: the limit is the text's
+    // (memmem, not string_view::find: find stops at every '"' of the body)
+    constexpr std::string_view key = "\"btcpp_xml\"";
+    if (memmem(body.data(), body.size(), key.data(), key.size()))
+      if (std::optional<Parsed> xml = parse_embedded_btcpp(body, limits, overrides)) return std::move(*xml);
     return {std::nullopt, payload_too_large("the body has " + std::to_string(body.size()) + " bytes, more than " +
                                             std::to_string(limits.max_body_bytes) + " (the limit)")};
+  }
   try {
     return Finisher(limits, detail::read_document(body, limits)).finish(overrides);
+  } catch (const detail::CarriesXml&) {
+    return parse_embedded_btcpp(body, limits, overrides).value();  // the root has "btcpp_xml"
   } catch (const detail::LimitHit& hit) {
     return {std::nullopt, hit.problem};
   } catch (const detail::MalformedAt& m) {
-    return {std::nullopt, malformed_at(body, m.position, m.message, m.pointer)};
+    return {std::nullopt, detail::malformed_problem(body, m)};
   }
 }
 

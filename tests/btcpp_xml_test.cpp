@@ -412,6 +412,88 @@ TEST(BtcppXml, ARepeatedKeyBesideTheXmlIsRefused) {
   EXPECT_EQ(twice.problem.errors.at(0).pointer, "/btcpp_xml");
 }
 
+// The document beside the XML is read by the request's own JSON reader: a key is a key however
+// it is escaped, nesting is the depth limit's (nlohmann's DOM read stopped at 64 levels and
+// called "btcpp\u005fxml" an unknown field), a syntax error has its line and column, and
+// reading is linear (nlohmann's ordered_map finds each key by a scan: 80,000 actions took 7.5 s).
+TEST(BtcppXml, TheFieldsBesideTheXmlAreReadByTheRequestsReader) {
+  const nlohmann::ordered_json xml = file("<Sequence><A/><B/></Sequence>");
+  const std::string models = R"("actions": {"A": {"pre": ["a"], "post": ["b"]}, "B": {"pre": ["b"], "post": []}})";
+  const api::Parsed plain = api::parse_request("{\"btcpp_xml\": " + xml.dump() + ", " + models + "}", {});
+  ASSERT_TRUE(plain.request) << api::to_body(plain.problem);
+  const api::Parsed escaped = api::parse_request("{" + models + ", \"btcpp\\u005fxml\": " + xml.dump() + "}", {});
+  ASSERT_TRUE(escaped.request) << api::to_body(escaped.problem);
+  EXPECT_EQ(api::canonical_form(*escaped.request), api::canonical_form(*plain.request));
+
+  const std::string deep = std::string(300, '[') + std::string(300, ']');
+  const api::Parsed nested = api::parse_request("{\"btcpp_xml\": " + xml.dump() + ", \"x\": " + deep + "}", {});
+  ASSERT_FALSE(nested.request);
+  EXPECT_EQ(nested.problem.status, 400);
+  EXPECT_EQ(nested.problem.errors.at(0).pointer, "/x");
+  api::Limits shallow;
+  shallow.max_depth = 100;
+  const api::Parsed too_deep = api::parse_request("{\"btcpp_xml\": " + xml.dump() + ", \"x\": " + deep + "}", shallow);
+  ASSERT_FALSE(too_deep.request);
+  EXPECT_EQ(too_deep.problem.status, 422);
+  EXPECT_NE(api::to_body(too_deep.problem).find("nests deeper than 201 levels"), std::string::npos);
+
+  const api::Parsed broken = api::parse_request("{\"btcpp_xml\": " + xml.dump() + ",\n \"goal\": [tru]}", {});
+  ASSERT_FALSE(broken.request);
+  EXPECT_EQ(broken.problem.status, 400);
+  EXPECT_NE(api::to_body(broken.problem).find("line 2, column"), std::string::npos) << api::to_body(broken.problem);
+
+  std::string many = "{\"btcpp_xml\": " + xml.dump() + ", " + models.substr(0, models.size() - 1);
+  for (int i = 0; i < 300'000; ++i) many += ", \"K" + std::to_string(i) + "\": {\"pre\": [], \"post\": []}";
+  api::Limits large;
+  large.max_body_bytes = many.size() + 1;
+  const auto start = std::chrono::steady_clock::now();
+  const api::Parsed wide = api::parse_request(many + "}}", large);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, test::kSlowdown * std::chrono::seconds(20));
+  ASSERT_TRUE(wide.request) << api::to_body(wide.problem);
+  EXPECT_EQ(wide.request->model.actions.size(), 300'002u);
+}
+
+// Reading the XML and expanding its subtrees spend the request's time budget, as the options
+// beside the XML or the overrides set it: 99,000 nodes are read in tens of milliseconds, not
+// within 1 ms, and a 504 says so instead of going on to the end (a 60 KB file of subtrees took
+// 1.4-1.6 s under a 200 ms budget).
+TEST(BtcppXml, ReadingTheXmlSpendsTheTimeBudget) {
+  const std::string leaf = "<Inverter><Inverter><Inverter><Inverter><AlwaysSuccess/></Inverter></Inverter></Inverter></Inverter>";
+  std::string xml = R"(<root BTCPP_format="4" main_tree_to_execute="Main"><BehaviorTree ID="Leaf">)" + leaf +
+                    R"(</BehaviorTree><BehaviorTree ID="Block"><Sequence>)";
+  for (int i = 0; i < 90; ++i) xml += R"(<SubTree ID="Leaf"/>)";
+  xml += R"(</Sequence></BehaviorTree><BehaviorTree ID="Main"><Sequence>)";
+  for (int i = 0; i < 219; ++i) xml += R"(<SubTree ID="Block"/>)";
+  xml += "</Sequence></BehaviorTree></root>";
+  api::Limits limits;
+  limits.max_horizon = 1'000'000;
+  auto parse = [&](std::uint64_t in_document, const std::string& override_ms) {
+    nlohmann::ordered_json extra = {{"options", {{"timeout_ms", in_document}}}};
+    api::Overrides o;
+    if (!override_ms.empty()) o.set("timeout_ms", override_ms);
+    return api::parse_btcpp(xml, extra, limits, o);
+  };
+  const api::Parsed generous = parse(test::kTestBudget.count(), "");
+  ASSERT_TRUE(generous.request) << api::to_body(generous.problem);
+  EXPECT_EQ(generous.request->model.nodes.size(), 1u + 219u * (1u + 90u * 5u));
+  for (const auto& [in_document, override_ms] :
+       std::vector<std::pair<std::uint64_t, std::string>>{{1, ""}, {test::kTestBudget.count(), "1"}}) {
+    const api::Parsed p = parse(in_document, override_ms);
+    ASSERT_FALSE(p.request);
+    EXPECT_EQ(p.problem.status, 504);
+    EXPECT_NE(api::to_body(p.problem).find("the XML was not read within the time budget of 1 ms"), std::string::npos)
+        << api::to_body(p.problem);
+  }
+  const nlohmann::ordered_json none;
+  EXPECT_EQ(api::time_budget(none, limits, {}), Options{}.timeout_ms);
+  EXPECT_EQ(api::time_budget({{"options", {{"timeout_ms", 5000}}}}, limits, {}), 5000u);
+  EXPECT_EQ(api::time_budget({{"options", {{"timeout_ms", 1u << 30}}}}, limits, {}), limits.max_timeout_ms);
+  EXPECT_EQ(api::time_budget({{"options", {{"timeout_ms", "soon"}}}}, limits, {}), Options{}.timeout_ms);
+  api::Overrides o;
+  o.set("timeout_ms", "700");
+  EXPECT_EQ(api::time_budget({{"options", {{"timeout_ms", 5000}}}}, limits, o), 700u);
+}
+
 // Character references to what XML 1.0 holds no character for (surrogates, past U+10FFFF,
 // C0 controls but tab, newline and return), and bytes that are not UTF-8, are a 400 at their
 // line and column: tinyxml2 would decode them into names no answer can hold (a 500 when the
