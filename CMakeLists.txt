@@ -114,7 +114,7 @@ target_link_libraries(cbtsubprocess PRIVATE cbtreq_warnings)
 
 include(cmake/web.cmake)
 add_library(cbtserver STATIC server/admission.cpp server/cache.cpp server/cli.cpp server/config.cpp
-  server/connection.cpp server/content_coding.cpp server/framing.cpp server/handlers.cpp server/http_server.cpp server/log.cpp server/qe_child.cpp
+  server/connection.cpp server/content_coding.cpp server/framing.cpp server/handlers.cpp server/http_server.cpp server/log.cpp server/port_file.cpp server/qe_child.cpp
   server/metrics.cpp ${CBTREQ_GENERATED}/web_assets.cpp)
 add_dependencies(cbtserver cbtreq_web_assets)
 target_link_libraries(cbtserver PUBLIC cbtapi cbtsubprocess spdlog::spdlog PkgConfig::HTTPLIB PRIVATE ZLIB::ZLIB cbtreq_warnings)

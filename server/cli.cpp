@@ -29,6 +29,7 @@
 #include "server/config.hpp"
 #include "server/handlers.hpp"
 #include "server/http_server.hpp"
+#include "server/port_file.hpp"
 #include "server/qe_child.hpp"
 
 namespace cbt::server {
@@ -111,7 +112,8 @@ constexpr const char* kProbeUsage =
     "usage: cbtreq probe [URL]\n"
     "\n"
     "GETs URL/readyz (URL like http://127.0.0.1:8080; by default 127.0.0.1 at the port\n"
-    "CBTREQ_PORT names, 8080 without it) and exits 0 when it answers 200, 1 otherwise.\n";
+    "the file CBTREQ_PORT_FILE names holds, else at CBTREQ_PORT, else 8080) and exits 0\n"
+    "when it answers 200, 1 otherwise.\n";
 
 constexpr const char* kLintUsage =
     "usage: cbtreq lint [--json] [--assume FILE|CLAUSES] [--semantics execution|plans] [--timeout-ms N]\n"
@@ -404,8 +406,22 @@ int run_probe(const std::vector<std::string>& args) {
     return 0;
   }
   if (args.size() > 1) return usage_error("probe takes one URL", "probe");
-  const char* port = std::getenv("CBTREQ_PORT");
-  const std::string url = args.empty() ? std::string("http://127.0.0.1:") + (port && *port ? port : "8080") : args[0];
+  std::string url = args.empty() ? "" : args[0];
+  if (url.empty()) {  // the service of this container or host: its port file, else CBTREQ_PORT
+    const char* file = std::getenv("CBTREQ_PORT_FILE");
+    const char* port = std::getenv("CBTREQ_PORT");
+    std::string port_text = port && *port ? port : "8080";
+    if (file && *file) {
+      std::string error;
+      const std::optional<int> bound = read_port_file(file, error);
+      if (!bound) {
+        std::cerr << "cbtreq: probe: " << error << "\n";
+        return 1;
+      }
+      port_text = std::to_string(*bound);
+    }
+    url = "http://127.0.0.1:" + port_text;
+  }
   httplib::Client client(url);
   client.set_connection_timeout(2, 0);
   client.set_read_timeout(5, 0);

@@ -81,6 +81,15 @@ const std::vector<Setting>& settings() {
          return !v.empty();
        }},
       number("--port", "CBTREQ_PORT", "TCP port (0: any free port)", &ServeConfig::port, 0, 65535),
+      number("--port-tries", "CBTREQ_PORT_TRIES",
+             "ports to try from --port on, the first free one bound (replicas sharing a host's network)",
+             &ServeConfig::port_tries, 1, 1024),
+      {"--port-file", "CBTREQ_PORT_FILE", "PATH", "write the port listened on to PATH (cbtreq probe reads it)",
+       [](const ServeConfig& c) { return c.port_file.empty() ? std::string("none") : c.port_file; },
+       [](ServeConfig& c, const std::string& v) {
+         c.port_file = v;
+         return true;
+       }},
       number("--threads", "CBTREQ_THREADS", "solver threads (0: one per core)", &ServeConfig::solver_threads, 0, 1024),
       number("--queue", "CBTREQ_QUEUE", "solves that may wait for a solver thread; more get 503", &ServeConfig::queue,
              0, 100000),

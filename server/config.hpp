@@ -13,6 +13,8 @@ namespace cbt::server {
 struct ServeConfig {
   std::string host = "127.0.0.1";
   int port = 8080;
+  unsigned port_tries = 1;  // ports port .. port + port_tries - 1, the first free one bound
+  std::string port_file;    // where the bound port is written ("": nowhere)
   unsigned solver_threads = 0;  // 0: one per core
   unsigned queue = 16;          // solves that may wait for a solver thread
   unsigned http_threads = 128;  // connection workers (idle keep-alive ones hold one each)

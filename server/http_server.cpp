@@ -9,7 +9,9 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <future>
 #include <mutex>
 #include <random>
@@ -28,6 +30,7 @@
 #include "server/framing.hpp"
 #include "server/handlers.hpp"
 #include "server/log.hpp"
+#include "server/port_file.hpp"
 #include "server/qe_child.hpp"
 #include "server/subprocess.hpp"
 #include "server/web_assets.hpp"
@@ -267,6 +270,12 @@ HttpServer::HttpServer(ServeConfig config)
     current.start = Clock::now();
     current.id = new_request_id();
   });
+  // SO_REUSEADDR alone: httplib's default adds SO_REUSEPORT, with which a second process binds
+  // a port already taken and the kernel splits the connections between the two, silently.
+  http_->set_socket_options([](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   http_->set_tcp_nodelay(true);  // without it: 75 requests/s per connection (Nagle + delayed ACK)
   // Enforced by httplib for bodies with Content-Length only; chunked bodies are capped while
   // read (read_body below).
@@ -280,7 +289,9 @@ HttpServer::~HttpServer() = default;
 
 int HttpServer::bind() {
   if (config_.port == 0) return http_->bind_to_any_port(config_.host);
-  return http_->bind_to_port(config_.host, config_.port) ? config_.port : -1;
+  for (unsigned k = 0; k < config_.port_tries && config_.port + k <= 65535; ++k)
+    if (http_->bind_to_port(config_.host, static_cast<int>(config_.port + k))) return static_cast<int>(config_.port + k);
+  return -1;
 }
 
 std::array<std::uint64_t, 4> HttpServer::connections() const {
@@ -682,7 +693,12 @@ int serve(const ServeConfig& config) {
   HttpServer server(config);
   int port = server.bind();
   if (port < 0) {
-    log_event(spdlog::level::err, "cannot bind", {{"host", config.host}, {"port", config.port}});
+    log_event(spdlog::level::err, "cannot bind",
+              {{"host", config.host}, {"port", config.port}, {"port_tries", config.port_tries}});
+    return 1;
+  }
+  if (!config.port_file.empty() && !write_port_file(config.port_file, port)) {
+    log_event(spdlog::level::err, "cannot write the port file", {{"path", config.port_file}, {"error", std::strerror(errno)}});
     return 1;
   }
   const api::Limits& l = config.limits;
@@ -722,6 +738,7 @@ int serve(const ServeConfig& config) {
     std::_Exit(0);
   }
   listener.join();
+  if (!config.port_file.empty()) std::remove(config.port_file.c_str());
   log_event(spdlog::level::info, "stopped", {});
   return 0;
 }

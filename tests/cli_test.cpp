@@ -447,10 +447,11 @@ TEST(Cli, EncodingRecheckedByZ3CommandLine) {
 namespace cbt::test {
 namespace {
 
-// Starts `cbtreq serve` on a free port with `environment` (a prefix of its command line),
-// logging JSON to `log`; its pid, or 0.
-int start_serve(const std::string& environment, const fs::path& log) {
-  const std::string cmd = environment + " " + kBin + " serve --port 0 --log-format json > " + log.string() + " 2>&1 & echo $!";
+// Starts `cbtreq serve` on a free port (or as `flags` say) with `environment` (a prefix of its
+// command line), logging JSON to `log`; its pid, or 0.
+int start_serve(const std::string& environment, const fs::path& log, const std::string& flags = "--port 0") {
+  const std::string cmd =
+      environment + " " + kBin + " serve " + flags + " --log-format json > " + log.string() + " 2>&1 & echo $!";
   FILE* p = ::popen(cmd.c_str(), "r");
   int pid = 0;
   if (!p || std::fscanf(p, "%d", &pid) != 1) pid = 0;
@@ -521,6 +522,45 @@ TEST(CliServe, SighupDrainsAndStops) {
   EXPECT_TRUE(draining) << slurp(log);
   EXPECT_TRUE(stopped) << slurp(log);
   fs::remove(log);
+}
+
+// The port file holds the port bound (for `cbtreq probe` where the port is not known
+// beforehand) and is removed at a stop; a port taken by another cbtreq is no port to share
+// (httplib's default SO_REUSEPORT let a second process bind it and take half the connections);
+// --port-tries binds the next free one (replicas on one host's network).
+TEST(CliServe, PortFileProbeAndPortTries) {
+  const std::string tag = std::to_string(::getpid());
+  const fs::path log = fs::temp_directory_path() / ("cbtreq-port-" + tag + ".log");
+  const fs::path file = fs::temp_directory_path() / ("cbtreq-port-" + tag + ".port");
+  const fs::path log2 = fs::temp_directory_path() / ("cbtreq-port2-" + tag + ".log");
+  const fs::path file2 = fs::temp_directory_path() / ("cbtreq-port2-" + tag + ".port");
+  const int pid = start_serve("CBTREQ_PORT_FILE=" + file.string(), log);
+  ASSERT_GT(pid, 0);
+  const nlohmann::json started = first_log_line(log);
+  ASSERT_TRUE(started.is_object()) << slurp(log);
+  const std::string address = started.value("address", "");
+  const std::string port = address.substr(address.rfind(':') + 1);
+  EXPECT_EQ(slurp(file), port + "\n");
+  Outcome probe = run("CBTREQ_PORT=1 CBTREQ_PORT_FILE=" + file.string() + " " + kBin + " probe");
+  EXPECT_EQ(probe.exit_code, 0) << probe.err;
+  Outcome taken = run("timeout 10 " + kBin + " serve --port " + port + " --log-format json");
+  EXPECT_EQ(taken.exit_code, 1) << taken.out << taken.err;
+  EXPECT_NE((taken.out + taken.err).find("cannot bind"), std::string::npos) << taken.out << taken.err;
+  const int next = start_serve("", log2, "--port " + port + " --port-tries 2 --port-file " + file2.string());
+  ASSERT_GT(next, 0);
+  const nlohmann::json started2 = first_log_line(log2);
+  ASSERT_TRUE(started2.is_object()) << slurp(log2);
+  EXPECT_EQ(slurp(file2), std::to_string(std::stoi(port) + 1) + "\n");
+  ::kill(next, SIGTERM);
+  log_after_exit(next, log2);
+  ::kill(pid, SIGTERM);
+  log_after_exit(pid, log);
+  EXPECT_FALSE(fs::exists(file)) << "the port file outlived the service";
+  EXPECT_FALSE(fs::exists(file2));
+  Outcome gone = run("CBTREQ_PORT_FILE=" + file.string() + " " + kBin + " probe");
+  EXPECT_EQ(gone.exit_code, 1);
+  EXPECT_NE(gone.err.find(file.string()), std::string::npos) << gone.err;
+  for (const fs::path& p : {log, log2}) fs::remove(p);
 }
 
 // `cbtreq serve --log-format json`: every line one JSON object; the start-up line names the
