@@ -26,7 +26,8 @@ COPY --from=build /opt/cbtreq /usr/local
 USER 10001
 ENV CBTREQ_HOST=0.0.0.0 CBTREQ_PORT=8080 CBTREQ_LOG_FORMAT=json
 EXPOSE 8080
-# `cbtreq probe` without a URL asks 127.0.0.1 at CBTREQ_PORT, so the check follows the port.
+# `cbtreq probe` without a URL asks 127.0.0.1 at the port CBTREQ_PORT_FILE holds (the compose file
+# sets it), else at CBTREQ_PORT, so the check follows the port.
 HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 CMD ["cbtreq", "probe"]
 ENTRYPOINT ["cbtreq"]
 CMD ["serve"]

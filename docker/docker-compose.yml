@@ -2,6 +2,9 @@
 # curl --json @examples/paper.json http://127.0.0.1:8080/requirements
 # The proxy (nginx, docker/proxy/) is the only published port; cbtreq listens on the internal
 # network only. README, "Security model", says what each of them defends against.
+# Replicas: up -d --scale cbtreq=N runs N of them behind the proxy, which starts once they are
+# healthy and spreads requests over all (it resolves the name "cbtreq" to every replica when it
+# starts: after changing N on a running deployment, restart the proxy).
 version: "3.8"
 services:
   cbtreq:
@@ -15,6 +18,7 @@ services:
     environment:
       CBTREQ_HOST: 0.0.0.0
       CBTREQ_PORT: "8081"
+      CBTREQ_PORT_FILE: /tmp/cbtreq.port  # the health check's probe reads the port bound here
       CBTREQ_THREADS: "2"
       CBTREQ_QUEUE: "16"
       CBTREQ_MAX_BODY_BYTES: "1048576"
@@ -30,6 +34,8 @@ services:
       start_period: 5s
     restart: unless-stopped
     read_only: true
+    tmpfs:
+      - /tmp
     cap_drop:
       - ALL
     security_opt:
@@ -47,7 +53,8 @@ services:
       network: host
     image: cbtreq-proxy:latest
     depends_on:
-      - cbtreq
+      cbtreq:
+        condition: service_healthy
     ports:
       - "8080:8080"
     networks:
