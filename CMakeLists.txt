@@ -45,7 +45,7 @@ endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(Z3 REQUIRED IMPORTED_TARGET z3)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+pkg_check_modules(PUGIXML REQUIRED IMPORTED_TARGET pugixml)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
@@ -104,7 +104,7 @@ add_library(cbtapi STATIC
   api/request.cpp api/document_reader.cpp api/json_dom.cpp api/btcpp_xml.cpp api/btcpp_export.cpp api/deep_stack.cpp api/render.cpp
   api/response.cpp
   api/version.cpp)
-target_link_libraries(cbtapi PUBLIC cbtcore nlohmann_json::nlohmann_json PRIVATE PkgConfig::TINYXML2 cbtreq_warnings)
+target_link_libraries(cbtapi PUBLIC cbtcore nlohmann_json::nlohmann_json PRIVATE PkgConfig::PUGIXML cbtreq_warnings)
 target_include_directories(cbtapi PRIVATE ${CBTREQ_GENERATED})
 add_dependencies(cbtapi cbtreq_version)
 

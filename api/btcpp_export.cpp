@@ -4,8 +4,9 @@
 // against the actions and each other), with its literal in <TreeNodesModel>.
 #include <map>
 #include <set>
+#include <sstream>
 
-#include <tinyxml2.h>
+#include <pugixml.hpp>
 
 #include "api/btcpp_xml.hpp"
 #include "core/tick.hpp"
@@ -13,7 +14,7 @@
 namespace cbt::api {
 namespace {
 
-using tinyxml2::XMLElement;
+using Element = pugi::xml_node;
 
 std::string literals(const Model& m, const std::vector<Lit>& lits, const char* separator = " ") {
   std::string out;
@@ -28,73 +29,72 @@ class Exporter {
   }
 
   std::string write() {
-    XMLElement* root = doc_.NewElement("root");
-    doc_.InsertEndChild(root);
-    root->SetAttribute("BTCPP_format", "4");
-    root->SetAttribute("main_tree_to_execute", "Main");
-    XMLElement* tree = doc_.NewElement("BehaviorTree");
-    tree->SetAttribute("ID", "Main");
-    root->InsertEndChild(tree);
+    Element root = doc_.append_child("root");
+    root.append_attribute("BTCPP_format") = "4";
+    root.append_attribute("main_tree_to_execute") = "Main";
+    Element tree = root.append_child("BehaviorTree");
+    tree.append_attribute("ID") = "Main";
     build(tree);
-    root->InsertEndChild(model());
-    tinyxml2::XMLPrinter printer;
-    doc_.Print(&printer);
-    return printer.CStr();
+    model(root.append_child("TreeNodesModel"));
+    std::ostringstream out;
+    doc_.save(out, "    ", pugi::format_indent | pugi::format_no_declaration, pugi::encoding_utf8);
+    return out.str();
   }
 
  private:
   // The tree under `parent`, without recursion: each node's element is made when its parent's is.
-  void build(XMLElement* parent) {
-    std::vector<std::pair<NodeId, XMLElement*>> stack{{0, parent}};
+  void build(Element parent) {
+    std::vector<std::pair<NodeId, Element>> stack{{0, parent}};
     while (!stack.empty()) {
       const auto [id, into] = stack.back();
       stack.pop_back();
-      XMLElement* e = element(id);
-      into->InsertEndChild(e);
+      Element e = element(id, into);
       const std::vector<NodeId>& kids = m_.nodes[id].children;
       for (auto it = kids.rbegin(); it != kids.rend(); ++it) stack.push_back({*it, e});  // the first child on top
     }
   }
 
-  XMLElement* element(NodeId id) {
+  // The element of node `id`, the last child of `into`.
+  Element element(NodeId id, Element into) {
     const Node& n = m_.nodes[id];
-    XMLElement* e = nullptr;
+    auto make = [&](const char* tag) { return into.append_child(tag); };
+    Element e;
     switch (n.type) {
       case NodeType::action:
-        e = doc_.NewElement("Action");
-        e->SetAttribute("ID", m_.actions[n.action].name.c_str());
+        e = make("Action");
+        e.append_attribute("ID") = m_.actions[n.action].name.c_str();
         break;
       case NodeType::condition:
-        e = doc_.NewElement("Condition");
-        e->SetAttribute("ID", condition_id(n.lit).c_str());
+        e = make("Condition");
+        e.append_attribute("ID") = condition_id(n.lit).c_str();
         break;
-      case NodeType::sequence: e = doc_.NewElement("Sequence"); break;
-      case NodeType::fallback: e = doc_.NewElement("Fallback"); break;
+      case NodeType::sequence: e = make("Sequence"); break;
+      case NodeType::fallback: e = make("Fallback"); break;
       case NodeType::parallel:
-        e = doc_.NewElement("Parallel");
-        e->SetAttribute("success_count", success_threshold(n));
-        e->SetAttribute("failure_count", failure_threshold(n));
+        e = make("Parallel");
+        e.append_attribute("success_count") = success_threshold(n);
+        e.append_attribute("failure_count") = failure_threshold(n);
         break;
-      case NodeType::inverter: e = doc_.NewElement("Inverter"); break;
-      case NodeType::force_success: e = doc_.NewElement("ForceSuccess"); break;
-      case NodeType::force_failure: e = doc_.NewElement("ForceFailure"); break;
+      case NodeType::inverter: e = make("Inverter"); break;
+      case NodeType::force_success: e = make("ForceSuccess"); break;
+      case NodeType::force_failure: e = make("ForceFailure"); break;
       case NodeType::repeat:
-        e = doc_.NewElement("Repeat");
-        e->SetAttribute("num_cycles", n.count);
+        e = make("Repeat");
+        e.append_attribute("num_cycles") = n.count;
         break;
       case NodeType::retry:
-        e = doc_.NewElement("RetryUntilSuccessful");
-        e->SetAttribute("num_attempts", n.count);
+        e = make("RetryUntilSuccessful");
+        e.append_attribute("num_attempts") = n.count;
         break;
-      case NodeType::always_success: e = doc_.NewElement("AlwaysSuccess"); break;
-      case NodeType::always_failure: e = doc_.NewElement("AlwaysFailure"); break;
-      case NodeType::if_then_else: e = doc_.NewElement("IfThenElse"); break;
+      case NodeType::always_success: e = make("AlwaysSuccess"); break;
+      case NodeType::always_failure: e = make("AlwaysFailure"); break;
+      case NodeType::if_then_else: e = make("IfThenElse"); break;
       case NodeType::parallel_all:
-        e = doc_.NewElement("ParallelAll");
-        e->SetAttribute("max_failures", max_failures(n));
+        e = make("ParallelAll");
+        e.append_attribute("max_failures") = max_failures(n);
         break;
     }
-    if (id < req_.node_names.size() && !req_.node_names[id].empty()) e->SetAttribute("name", req_.node_names[id].c_str());
+    if (id < req_.node_names.size() && !req_.node_names[id].empty()) e.append_attribute("name") = req_.node_names[id].c_str();
     return e;
   }
 
@@ -108,41 +108,37 @@ class Exporter {
     return id;
   }
 
-  XMLElement* model() {
-    XMLElement* models = doc_.NewElement("TreeNodesModel");
-    XMLElement* main = doc_.NewElement("SubTree");
-    main->SetAttribute("ID", "Main");
+  // <TreeNodesModel> into `models`: the main tree's entry, the actions, the conditions.
+  void model(Element models) {
+    Element main = models.append_child("SubTree");
+    main.append_attribute("ID") = "Main";
     if (req_.declared_conditions > 0) {
       std::string declared;
       for (std::size_t c = 0; c < req_.declared_conditions; ++c) declared += (c ? " " : "") + m_.conditions[c];
-      main->SetAttribute("conditions", declared.c_str());
+      main.append_attribute("conditions") = declared.c_str();
     }
-    if (!m_.goal.empty()) main->SetAttribute("goal", literals(m_, m_.goal).c_str());
+    if (!m_.goal.empty()) main.append_attribute("goal") = literals(m_, m_.goal).c_str();
     if (!m_.assume.empty()) {
       std::string clauses;
       for (const Clause& c : m_.assume) clauses += (clauses.empty() ? "" : "; ") + literals(m_, c, " | ");
-      main->SetAttribute("assume", clauses.c_str());
+      main.append_attribute("assume") = clauses.c_str();
     }
-    models->InsertEndChild(main);
     for (const Action& a : m_.actions) {
-      XMLElement* e = doc_.NewElement("Action");
-      e->SetAttribute("ID", a.name.c_str());
-      e->SetAttribute("pre", literals(m_, a.pre).c_str());
-      e->SetAttribute("post", literals(m_, a.post).c_str());
-      models->InsertEndChild(e);
+      Element e = models.append_child("Action");
+      e.append_attribute("ID") = a.name.c_str();
+      e.append_attribute("pre") = literals(m_, a.pre).c_str();
+      e.append_attribute("post") = literals(m_, a.post).c_str();
     }
     for (const auto& [lit, id] : condition_ids_) {
-      XMLElement* e = doc_.NewElement("Condition");
-      e->SetAttribute("ID", id.c_str());
-      e->SetAttribute("literal", literals(m_, {lit}).c_str());
-      models->InsertEndChild(e);
+      Element e = models.append_child("Condition");
+      e.append_attribute("ID") = id.c_str();
+      e.append_attribute("literal") = literals(m_, {lit}).c_str();
     }
-    return models;
   }
 
   const Request& req_;
   const Model& m_;
-  tinyxml2::XMLDocument doc_;
+  pugi::xml_document doc_;
   std::set<std::string> taken_;  // node IDs in use
   std::map<Lit, std::string> condition_ids_;
 };

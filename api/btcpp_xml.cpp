@@ -14,7 +14,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include <tinyxml2.h>
+#include <pugixml.hpp>
 
 #include "api/deep_stack.hpp"
 #include "api/document_reader.hpp"
@@ -27,8 +27,7 @@
 namespace cbt::api {
 namespace {
 
-using tinyxml2::XMLDocument;
-using tinyxml2::XMLElement;
+using Node = pugi::xml_node;
 using Json = nlohmann::ordered_json;
 
 // What a BehaviorTree.CPP node ID means here: a node type of the wire format. A declared
@@ -140,31 +139,33 @@ struct LimitHit {
   Problem problem;
 };
 
-// The offsets of the start tags of a well-formed XML text, in order: every '<' but those of
-// end tags, and with comments, CDATA, processing instructions and declarations skipped
-// (a '<' occurs nowhere else in well-formed XML). One pass over the text.
-std::vector<std::size_t> start_tags(std::string_view text) {
-  std::vector<std::size_t> out;
-  for (std::size_t at = text.find('<'); at != std::string_view::npos; at = text.find('<', at + 1)) {
-    const std::string_view rest = text.substr(at);
-    auto skip_to = [&](std::string_view end) {
-      const std::size_t e = text.find(end, at);
-      at = e == std::string_view::npos ? text.size() : e;
-    };
-    if (rest.starts_with("<!--")) skip_to("-->");
-    else if (rest.starts_with("<![CDATA[")) skip_to("]]>");
-    else if (rest.starts_with("<?")) skip_to("?>");
-    else if (rest.starts_with("<!") || rest.starts_with("</")) continue;
-    else out.push_back(at);
-    if (at == text.size()) break;
-  }
+// The element children of an element, and the element after one among its siblings.
+Node first_element(Node e) {
+  Node c = e.first_child();
+  while (c && c.type() != pugi::node_element) c = c.next_sibling();
+  return c;
+}
+Node next_element(Node e) {
+  Node c = e.next_sibling();
+  while (c && c.type() != pugi::node_element) c = c.next_sibling();
+  return c;
+}
+std::vector<Node> elements(Node e) {
+  std::vector<Node> out;
+  for (Node c = first_element(e); c; c = next_element(c)) out.push_back(c);
   return out;
+}
+
+// An attribute's value, or nullptr when the element has none of that name.
+const char* attribute(Node e, const char* name) {
+  const pugi::xml_attribute a = e.attribute(name);
+  return a ? a.value() : nullptr;
 }
 
 // The offset of the first character reference (&#N; or &#xH;) of a text that names no
 // character XML 1.0 allows (Char: tab, newline, return, U+0020-U+D7FF, U+E000-U+FFFD,
-// U+10000-U+10FFFF): tinyxml2 writes surrogates and code points past U+10FFFF as bytes that
-// are not UTF-8, which no answer can hold. Comments, CDATA and processing instructions hold
+// U+10000-U+10FFFF): pugixml writes surrogates and code points past U+10FFFF as bytes that
+// are not UTF-8, which no answer can hold, and &#0; as the end of the string. Comments, CDATA and processing instructions hold
 // no references. One pass.
 std::optional<std::size_t> bad_character_reference(std::string_view text) {
   for (std::size_t at = 0; at < text.size(); ++at) {
@@ -176,7 +177,7 @@ std::optional<std::size_t> bad_character_reference(std::string_view text) {
       else if (rest.starts_with("<?")) end = "?>";
       if (!end.empty()) {
         const std::size_t e = text.find(end, at);
-        if (e == std::string_view::npos) return std::nullopt;  // not well-formed: tinyxml2 says so
+        if (e == std::string_view::npos) return std::nullopt;  // not well-formed: the parser says so
         at = e;
       }
       continue;
@@ -216,34 +217,7 @@ std::optional<std::size_t> bad_utf8(std::string_view text) {
   return std::nullopt;
 }
 
-// The offset of the first start tag with more than kMaxAttributes attributes: tinyxml2 checks
-// each attribute of an element against all earlier ones (143,000 of them in 1 MB took 41-70 s),
-// and BehaviorTree.CPP's nodes have a few ports. One pass: start_tags(), then each tag up to
-// its '>' or the next '<' (which no start tag holds, not even in a value), so tags never overlap.
-constexpr std::size_t kMaxAttributes = 256;
-
-std::optional<std::size_t> too_many_attributes(std::string_view text) {
-  for (std::size_t at : start_tags(text)) {
-    std::size_t attributes = 0;
-    char quote = 0;
-    for (std::size_t i = at + 1; i < text.size(); ++i) {
-      const char c = text[i];
-      if (c == '<') break;  // not well-formed: tinyxml2 says where
-      if (quote) {
-        if (c == quote) quote = 0;
-      } else if (c == '"' || c == '\'') {
-        quote = c;
-      } else if (c == '=') {
-        if (++attributes > kMaxAttributes) return at;
-      } else if (c == '>') {
-        break;
-      }
-    }
-  }
-  return std::nullopt;
-}
-
-// What makes a text unreadable before tinyxml2 reads it, and where.
+// What makes a text unreadable before it is parsed, and where.
 struct TextProblem {
   std::size_t offset;
   std::string what;
@@ -257,55 +231,102 @@ std::optional<TextProblem> text_problem(std::string_view text) {
     return TextProblem{*bad, "the character reference " + std::string(text.substr(*bad, length)) +
                                  " names no character XML allows"};
   }
-  if (const std::optional<std::size_t> bad = too_many_attributes(text))
-    return TextProblem{*bad, "an element with more than " + std::to_string(kMaxAttributes) + " attributes"};
   return std::nullopt;
 }
 
-// Line and column (from 1) of the byte at `offset`.
-std::pair<int, int> line_and_column(std::string_view text, std::size_t offset) {
-  int line = 1;
-  std::size_t start = 0;
-  for (std::size_t i = 0; i < offset && i < text.size(); ++i)
-    if (text[i] == '\n') {
-      ++line;
-      start = i + 1;
+// The first element, in document order, that holds an attribute twice, and its name: XML
+// forbids it, and pugixml keeps both. Linear: a set of names per element, the tree walked
+// without recursion.
+std::optional<std::pair<Node, std::string>> repeated_attribute(const pugi::xml_document& doc) {
+  std::unordered_set<std::string_view> names;
+  for (Node n = doc.first_child(); n;) {
+    if (n.type() == pugi::node_element) {
+      names.clear();
+      for (const pugi::xml_attribute a : n.attributes())
+        if (!names.insert(a.name()).second) return std::pair<Node, std::string>{n, a.name()};
     }
-  return {line, static_cast<int>(offset - start) + 1};
+    if (n.first_child()) {
+      n = n.first_child();
+      continue;
+    }
+    while (n && !n.next_sibling()) n = n.parent();
+    if (n) n = n.next_sibling();
+  }
+  return std::nullopt;
 }
 
-// One XML text: the parsed document, and the column of each element, which tinyxml2 does not
-// keep: the elements in document order are the start tags in textual order.
+// The start tag of the element still open at `upto`, in a text well-formed before it, and its
+// name. One pass; comments, CDATA, processing instructions and declarations skipped.
+std::optional<std::pair<std::size_t, std::string>> open_element(std::string_view text, std::size_t upto) {
+  std::vector<std::size_t> open;
+  for (std::size_t at = text.find('<'); at < upto; at = text.find('<', at + 1)) {
+    const std::string_view rest = text.substr(at);
+    auto skip_to = [&](std::string_view end) {
+      const std::size_t e = text.find(end, at);
+      return e == std::string_view::npos ? text.size() : e;
+    };
+    if (rest.starts_with("<!--")) at = skip_to("-->");
+    else if (rest.starts_with("<![CDATA[")) at = skip_to("]]>");
+    else if (rest.starts_with("<?")) at = skip_to("?>");
+    else if (rest.starts_with("<!")) at = skip_to(rest.find('[') < rest.find('>') ? "]>" : ">");
+    else if (rest.starts_with("</")) {
+      if (!open.empty()) open.pop_back();
+    } else {
+      std::size_t end = at + 1;
+      for (char quote = 0; end < text.size() && (quote || text[end] != '>'); ++end)
+        if (quote ? text[end] == quote : (text[end] == '"' || text[end] == '\'')) quote = quote ? 0 : text[end];
+      if (end >= text.size()) break;
+      if (text[end - 1] != '/') open.push_back(at);
+      at = end;
+    }
+    if (at >= text.size()) break;
+  }
+  if (open.empty()) return std::nullopt;
+  const std::size_t name = open.back() + 1;
+  return std::pair<std::size_t, std::string>{open.back(),
+                                             std::string(text.substr(name, text.find_first_of(" \t\r\n/>", name) - name))};
+}
+
+// A parse error in words, at the place that explains it: for an end tag that does not match,
+// the element left open (with the end tag's line and column in the words); else where pugixml
+// stopped, with its description ("Start-end tags mismatch" -> "start-end tags mismatch").
+struct ParseError {
+  std::string what;
+  std::size_t offset;
+};
+ParseError parse_error(std::string_view text, const pugi::xml_parse_result& r,
+                       const std::function<std::pair<int, int>(std::size_t)>& at) {
+  const std::size_t stopped = std::min(static_cast<std::size_t>(std::max<std::ptrdiff_t>(r.offset, 0)), text.size());
+  std::string what = r.description();
+  if (!what.empty()) what[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(what[0])));
+  if (r.status != pugi::status_end_element_mismatch) return {what, stopped};
+  const bool end_tag = stopped >= 2 && text.substr(stopped - 2, 2) == "</";
+  const std::size_t tag = end_tag ? stopped - 2 : stopped;
+  const auto open = open_element(text, tag);
+  const std::string closing(end_tag ? text.substr(stopped, text.find_first_of(" \t\r\n>", stopped) - stopped) : "");
+  if (!open) return {end_tag ? "the end tag </" + closing + "> closes no open element" : what, tag};
+  if (!end_tag) return {"the text ends before the end tag of <" + open->second + ">", open->first};
+  const auto [line, column] = at(tag);
+  return {"the end tag </" + closing + "> at line " + std::to_string(line) + ", column " + std::to_string(column) +
+              " does not close <" + open->second + ">, left open here",
+          open->first};
+}
+
+// One XML text (the body, or an included file) as sent, its parse (pugixml's copy of it), and
+// where its lines start: pugixml keeps the offset of every element, from which its line and
+// column follow.
 struct Source {
   std::string text;
-  XMLDocument doc;
-  std::unordered_map<const XMLElement*, int> columns;
+  pugi::xml_document doc;
+  std::vector<std::size_t> line_starts;
 
-  void find_columns() {
-    const std::vector<std::size_t> tags = start_tags(text);
-    std::vector<std::size_t> line_starts{0};
+  explicit Source(std::string t) : text(std::move(t)), line_starts{0} {
     for (std::size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 1)) line_starts.push_back(at + 1);
-    std::size_t next = 0;
-    std::vector<const XMLElement*> stack;
-    if (const XMLElement* r = doc.RootElement()) stack.push_back(r);
-    while (!stack.empty()) {  // document order: children pushed last first
-      const XMLElement* e = stack.back();
-      stack.pop_back();
-      int column = 1;
-      // a tag that is not this element's means the texts disagree: no columns past it
-      if (next < tags.size() && std::string_view(text).substr(tags[next] + 1).starts_with(e->Name())) {
-        const std::size_t line = static_cast<std::size_t>(e->GetLineNum());
-        const std::size_t start = line >= 1 && line <= line_starts.size() ? line_starts[line - 1] : 0;
-        column = static_cast<int>(tags[next] >= start ? tags[next] - start : 0) + 1;
-        ++next;
-      } else {
-        next = tags.size();
-      }
-      columns[e] = column;
-      std::vector<const XMLElement*> kids;
-      for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) kids.push_back(c);
-      for (auto it = kids.rbegin(); it != kids.rend(); ++it) stack.push_back(*it);
-    }
+  }
+  // Line and column (from 1) of the byte at `offset`.
+  std::pair<int, int> at(std::size_t offset) const {
+    const auto line = std::upper_bound(line_starts.begin(), line_starts.end(), offset) - 1;
+    return {static_cast<int>(line - line_starts.begin()) + 1, static_cast<int>(offset - *line) + 1};
   }
 };
 
@@ -329,13 +350,13 @@ class XmlReader {
         return out;
       }
       read_json_kinds();
-      const XMLElement* main = main_tree();
+      Node main = main_tree();
       Json tree;
       if (main) {
-        const std::string id = main->Attribute("ID") ? main->Attribute("ID") : "";
+        const std::string id = attribute(main, "ID") ? attribute(main, "ID") : "";
         main_id_ = id;
         expanding_.push_back(id);
-        tree = node(main->FirstChildElement(), "/tree", 1);
+        tree = node(first_element(main), "/tree", 1);
       }
       report_unmodelled();
       dedupe(refused_);
@@ -364,28 +385,34 @@ class XmlReader {
     if (text_bytes_ > limits_.max_body_bytes)
       throw LimitHit{payload_too_large("the XML and the files it includes have " + std::to_string(text_bytes_) +
                                        " bytes, more than " + std::to_string(limits_.max_body_bytes) + " (the limit)")};
-    if (const std::optional<TextProblem> bad = text_problem(text)) {
-      const auto [line, column] = line_and_column(text, bad->offset);
-      return malformed_xml((origin.empty() ? "" : origin + ": ") + bad->what, {line, column, ""});
+    const std::string where = origin.empty() ? "" : origin + ": ";
+    Source& src = sources_.emplace_back(std::move(text));
+    if (const std::optional<TextProblem> bad = text_problem(src.text)) {
+      const auto [line, column] = src.at(bad->offset);
+      return malformed_xml(where + bad->what, {line, column, ""});
     }
-    Source& src = sources_.emplace_back();
-    src.text = std::move(text);
-    if (src.doc.Parse(src.text.c_str(), src.text.size()) != tinyxml2::XML_SUCCESS) {
-      const std::string where = origin.empty() ? "" : origin + ": ";
-      return malformed_xml(where + (src.doc.ErrorStr() ? src.doc.ErrorStr() : "not well-formed XML"),
-                           {src.doc.ErrorLineNum(), 1, ""});
+    const pugi::xml_parse_result parsed =
+        src.doc.load_buffer(src.text.data(), src.text.size(), pugi::parse_default, pugi::encoding_utf8);
+    if (!parsed) {
+      const ParseError error = parse_error(src.text, parsed, [&](std::size_t offset) { return src.at(offset); });
+      const auto [line, column] = src.at(error.offset);
+      return malformed_xml(where + error.what, {line, column, ""});
     }
-    src.find_columns();
-    const XMLElement* root = src.doc.RootElement();
-    if (!root || std::string_view(root->Name()) != "root") {
+    source_of_[src.doc.internal_object()] = &src;
+    if (const auto twice = repeated_attribute(src.doc))
+      return malformed_xml(where + "the attribute " + twice->second + " occurs twice in one element", place(twice->first));
+    const Node root = first_element(src.doc);
+    if (const Node second = next_element(root))
+      return malformed_xml(where + "a second top-level element (a document has one, <root>)", place(second));
+    if (std::string_view(root.name()) != "root") {
       invalid(root, "the document element must be <root> (BehaviorTree.CPP's format)");
       return std::nullopt;
     }
     if (origin.empty()) root_ = root;
-    if (origin.empty() && root->Attribute("main_tree_to_execute")) main_name_ = root->Attribute("main_tree_to_execute");
-    if (origin.empty() && root->Attribute("BTCPP_format")) v3_ = std::string_view(root->Attribute("BTCPP_format")) == "3";
-    for (const XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
-      const std::string_view name = e->Name();
+    if (origin.empty() && attribute(root, "main_tree_to_execute")) main_name_ = attribute(root, "main_tree_to_execute");
+    if (origin.empty() && attribute(root, "BTCPP_format")) v3_ = std::string_view(attribute(root, "BTCPP_format")) == "3";
+    for (Node e = first_element(root); e; e = next_element(e)) {
+      const std::string_view name = e.name();
       if (name == "BehaviorTree") {
         add_tree(e);
       } else if (name == "TreeNodesModel") {
@@ -399,8 +426,8 @@ class XmlReader {
     return std::nullopt;
   }
 
-  std::optional<Problem> include(const XMLElement* e) {
-    const char* path = e->Attribute("path");
+  std::optional<Problem> include(Node e) {
+    const char* path = attribute(e, "path");
     if (!path) {
       invalid(e, "<include> needs a path attribute");
       return std::nullopt;
@@ -429,11 +456,11 @@ class XmlReader {
     return p;
   }
 
-  void add_tree(const XMLElement* e) {
-    const std::string id = e->Attribute("ID") ? e->Attribute("ID") : "";
+  void add_tree(Node e) {
+    const std::string id = attribute(e, "ID") ? attribute(e, "ID") : "";
     if (trees_.count(id)) return invalid(e, "a second <BehaviorTree ID=\"" + id + "\">");
-    const XMLElement* child = e->FirstChildElement();
-    if (!child || child->NextSiblingElement())
+    Node child = first_element(e);
+    if (!child || next_element(child))
       return invalid(e, "a <BehaviorTree> must hold exactly one node (its root)");
     trees_[id] = e;
     tree_order_.push_back(id);
@@ -441,21 +468,21 @@ class XmlReader {
 
   // <TreeNodesModel>: actions with pre and post, conditions with their literal, custom
   // controls and decorators with their kind.
-  void read_models(const XMLElement* models) {
-    for (const XMLElement* e = models->FirstChildElement(); e; e = e->NextSiblingElement()) {
-      const char* id = e->Attribute("ID");
+  void read_models(Node models) {
+    for (Node e = first_element(models); e; e = next_element(e)) {
+      const char* id = attribute(e, "ID");
       if (!id) continue;  // Groot2 writes only entries with an ID; others say nothing about nodes
-      const std::string_view what = e->Name();
-      if (what == "Action" && (e->Attribute("pre") || e->Attribute("post"))) {
+      const std::string_view what = e.name();
+      if (what == "Action" && (attribute(e, "pre") || attribute(e, "post"))) {
         if (!actions_.count(id)) action_order_.push_back(id);
-        actions_[id] = {literal_list(e->Attribute("pre") ? e->Attribute("pre") : ""),
-                        literal_list(e->Attribute("post") ? e->Attribute("post") : ""), place(e)};
+        actions_[id] = {literal_list(attribute(e, "pre") ? attribute(e, "pre") : ""),
+                        literal_list(attribute(e, "post") ? attribute(e, "post") : ""), place(e)};
       } else if (what == "Condition") {
-        conditions_[id] = e->Attribute("literal") ? e->Attribute("literal") : id;
+        conditions_[id] = attribute(e, "literal") ? attribute(e, "literal") : id;
       } else if (what == "SubTree") {
         tree_models_[id] = e;
-      } else if ((what == "Control" || what == "Decorator") && e->Attribute("kind")) {
-        declare(id, e->Attribute("kind"), [&](const std::string& message) { refuse(e, message); });
+      } else if ((what == "Control" || what == "Decorator") && attribute(e, "kind")) {
+        declare(id, attribute(e, "kind"), [&](const std::string& message) { refuse(e, message); });
       }
     }
   }
@@ -498,41 +525,44 @@ class XmlReader {
     report("unknown kind '" + kind + "' for '" + id + "': one of " + declarable_list());
   }
 
-  const XMLElement* main_tree() {
-    if (!invalid_.empty()) return nullptr;
+  Node main_tree() {
+    if (!invalid_.empty()) return Node();
     if (trees_.empty()) {
       invalid(root_, "no <BehaviorTree> in the document");
-      return nullptr;
+      return Node();
     }
     if (main_name_.empty() && trees_.size() > 1) {
       invalid(root_, "several <BehaviorTree>s and no main_tree_to_execute attribute on <root> to name one");
-      return nullptr;
+      return Node();
     }
     const std::string& name = main_name_.empty() ? tree_order_[0] : main_name_;
     auto it = trees_.find(name);
     if (it == trees_.end()) {
       invalid(root_, "main_tree_to_execute names \"" + name + "\", but no <BehaviorTree> has that ID");
-      return nullptr;
+      return Node();
     }
     return it->second;
   }
 
-  XmlPlace place(const XMLElement* e) const {
+  // Where an element's start tag begins ('<' is the byte before its name).
+  XmlPlace place(Node e) const {
     if (!e) return {1, 1, ""};
-    for (const Source& s : sources_)
-      if (e->GetDocument() == &s.doc) return {e->GetLineNum(), s.columns.at(e), e->Name()};
-    return {e->GetLineNum(), 1, e->Name()};
+    const auto src = source_of_.find(e.root().internal_object());
+    const std::ptrdiff_t name_at = e.offset_debug();
+    if (src == source_of_.end() || name_at < 1) return {1, 1, e.name()};
+    const auto [line, column] = src->second->at(static_cast<std::size_t>(name_at - 1));
+    return {line, column, e.name()};
   }
-  void invalid(const XMLElement* e, std::string message) { invalid_.push_back({"", std::move(message), place(e)}); }
-  void refuse(const XMLElement* e, std::string message) { refused_.push_back({"", std::move(message), place(e)}); }
+  void invalid(Node e, std::string message) { invalid_.push_back({"", std::move(message), place(e)}); }
+  void refuse(Node e, std::string message) { refused_.push_back({"", std::move(message), place(e)}); }
 
   // The node an element stands for, at `pointer` of the document, `depth` levels down.
-  Json node(const XMLElement* e, const std::string& pointer, std::size_t depth) {
+  Json node(Node e, const std::string& pointer, std::size_t depth) {
     admit(pointer, e, depth);
-    const std::string_view tag = e->Name();
+    const std::string_view tag = e.name();
     const bool explicit_form = tag == "Action" || tag == "Condition" || tag == "Control" || tag == "Decorator" ||
                                tag == "SubTree" || tag == "SubTreePlus";
-    const char* id_attr = explicit_form ? e->Attribute("ID") : e->Name();
+    const char* id_attr = explicit_form ? attribute(e, "ID") : e.name();
     if (!id_attr) {
       invalid(e, "<" + std::string(tag) + "> needs an ID attribute");
       return Json{{"type", "always_success"}};
@@ -540,10 +570,10 @@ class XmlReader {
     const std::string id = id_attr;
     if (tag == "SubTree" || tag == "SubTreePlus") return subtree(e, id, pointer, depth);
     for (std::string_view s : kScripting)
-      if (e->Attribute(std::string(s).c_str()))
+      if (attribute(e, std::string(s).c_str()))
         refuse(e, "the scripting attribute " + std::string(s) + " changes the node's outcome through the blackboard");
     Json out;
-    if (const char* name = e->Attribute("name")) out["name"] = name;
+    if (const char* name = attribute(e, "name")) out["name"] = name;
     if (auto refused = std::find_if(std::begin(kRefused), std::end(kRefused), [&](const auto& r) { return r.first == id; });
         refused != std::end(kRefused)) {
       refuse(e, id + " cannot be modelled exactly: " + std::string(refused->second));
@@ -559,7 +589,7 @@ class XmlReader {
     return leaf(e, id, tag, std::move(out));
   }
 
-  Json subtree(const XMLElement* e, const std::string& id, const std::string& pointer, std::size_t depth) {
+  Json subtree(Node e, const std::string& id, const std::string& pointer, std::size_t depth) {
     auto it = trees_.find(id);
     if (it == trees_.end()) {
       refuse(e, "no <BehaviorTree ID=\"" + id + "\"> for this <SubTree>");
@@ -576,18 +606,17 @@ class XmlReader {
                                                 " deep (the depth limit)", pointer), e)};
     --nodes_;  // the SubTree element is no node of its own: its tree's root stands in its place
     expanding_.push_back(id);
-    Json out = node(it->second->FirstChildElement(), pointer, depth);
+    Json out = node(first_element(it->second), pointer, depth);
     expanding_.pop_back();
     return out;
   }
 
   // A control or decorator node of kind k (`builtin` when it is one: its ports are checked).
-  Json inner(const XMLElement* e, const std::string& id, Kind k, const Builtin* builtin, const std::string& pointer,
+  Json inner(Node e, const std::string& id, Kind k, const Builtin* builtin, const std::string& pointer,
              std::size_t depth, Json out) {
     if (builtin) check_ports(e, id, *builtin);
     out["type"] = std::string(to_string(k));
-    std::vector<const XMLElement*> kids;
-    for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) kids.push_back(c);
+    const std::vector<Node> kids = elements(e);
     const bool leafy = k == Kind::always_success || k == Kind::always_failure;
     const std::size_t least = leafy ? 0 : k == Kind::if_then_else ? 2 : 1;
     const std::size_t most = leafy ? 0 : k == Kind::if_then_else ? 3 : one_child(k) ? 1 : SIZE_MAX;
@@ -607,10 +636,10 @@ class XmlReader {
     if (k == Kind::repeat || k == Kind::retry)  // a declared one is a pass: once
       out["count"] = builtin ? count(e, id, k == Kind::repeat ? "num_cycles" : "num_attempts", 1) : 1;
     if (k == Kind::parallel) thresholds(e, kids.size(), out);
-    if (k == Kind::parallel_all && e->Attribute("max_failures") && !blackboard_value(e->Attribute("max_failures"))) {
-      const std::optional<long long> v = integer(e->Attribute("max_failures"));
+    if (k == Kind::parallel_all && attribute(e, "max_failures") && !blackboard_value(attribute(e, "max_failures"))) {
+      const std::optional<long long> v = integer(attribute(e, "max_failures"));
       if (!v || *v < 1 || *v > static_cast<long long>(kids.size()))
-        refuse(e, std::string("max_failures \"") + e->Attribute("max_failures") + "\" is no count from 1 to the " +
+        refuse(e, std::string("max_failures \"") + attribute(e, "max_failures") + "\" is no count from 1 to the " +
                       std::to_string(kids.size()) + " children");
       else
         out["max_failures"] = *v;
@@ -621,11 +650,10 @@ class XmlReader {
   // Nav2's RecoveryNode(A, R) with number_of_retries n (default 1), one tick with atomic
   // children: A; if it fails, R; if R fails, Failure, else A again, at most n + 1 times in all.
   // Exactly Fallback(A, Sequence(R, Fallback(A, Sequence(R, ... A)))), A and R copied.
-  Json recovery(const XMLElement* e, const std::string& id, const std::string& pointer, std::size_t depth, Json out) {
-    std::vector<const XMLElement*> kids;
-    for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) kids.push_back(c);
+  Json recovery(Node e, const std::string& id, const std::string& pointer, std::size_t depth, Json out) {
+    const std::vector<Node> kids = elements(e);
     long long retries = 1;
-    if (const char* n = e->Attribute("number_of_retries")) {
+    if (const char* n = attribute(e, "number_of_retries")) {
       const std::optional<long long> v = integer(n);
       if (!v || *v < 0 || *v > 1000) {
         refuse(e, std::string("number_of_retries must be an integer from 0 to 1000, not \"") + n + "\"");
@@ -643,7 +671,7 @@ class XmlReader {
 
   // The recovery with `left` retries at `pointer`: A alone when none is left, else
   // Fallback(A, Sequence(R, the recovery with one less)); the nodes it adds are the element's.
-  Json recovery_level(const XMLElement* e, const std::vector<const XMLElement*>& kids, long long left,
+  Json recovery_level(Node e, const std::vector<Node>& kids, long long left,
                       const std::string& pointer, std::size_t depth, Json out) {
     if (left == 0) {
       Json only = node(kids[0], pointer, depth);
@@ -663,7 +691,7 @@ class XmlReader {
 
   // One more node of the document at `pointer`, `depth` levels down, made from element e:
   // within the limits, or the limit's problem.
-  void admit(const std::string& pointer, const XMLElement* e, std::size_t depth) {
+  void admit(const std::string& pointer, Node e, std::size_t depth) {
     if (nodes_ % kNodesPerLook == 0) look_at_the_clock();
     if (depth > limits_.max_depth)
       throw LimitHit{located(limit_exceeded("the tree is deeper than " + std::to_string(limits_.max_depth) +
@@ -679,22 +707,22 @@ class XmlReader {
 
   // A built-in's attributes: its ports, `name`, the `_`-attributes Groot2 keeps; a port must
   // hold a value, not a blackboard entry.
-  void check_ports(const XMLElement* e, const std::string& id, const Builtin& b) {
-    for (const tinyxml2::XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
-      const std::string_view name = a->Name();
+  void check_ports(Node e, const std::string& id, const Builtin& b) {
+    for (const pugi::xml_attribute a : e.attributes()) {
+      const std::string_view name = a.name();
       if (name == "name" || name == "ID" || name.front() == '_') continue;
       if (std::find(b.ports.begin(), b.ports.end(), name) == b.ports.end()) {
         refuse(e, id + " has no port '" + std::string(name) + "'");
-      } else if (blackboard_value(a->Value())) {
-        refuse(e, "the port " + std::string(name) + " of " + id + " takes its value from the blackboard (" + a->Value() +
+      } else if (blackboard_value(a.value())) {
+        refuse(e, "the port " + std::string(name) + " of " + id + " takes its value from the blackboard (" + a.value() +
                       "): cbtreq needs a number");
       }
     }
   }
 
   // num_cycles or num_attempts: an integer >= 1 (-1, forever, is no single tick).
-  long long count(const XMLElement* e, const std::string& id, const char* port, long long stand_in) {
-    const char* text = e->Attribute(port);
+  long long count(Node e, const std::string& id, const char* port, long long stand_in) {
+    const char* text = attribute(e, port);
     if (!text) {
       refuse(e, id + " needs " + port);
       return stand_in;
@@ -711,10 +739,10 @@ class XmlReader {
 
   // v4: success_count (default -1: all) and failure_count (default 1), negative ones counted
   // from the end (k + 1 + v); v3: threshold M, failing once M is out of reach.
-  void thresholds(const XMLElement* e, std::size_t k, Json& out) {
+  void thresholds(Node e, std::size_t k, Json& out) {
     const auto kids = static_cast<long long>(k);
     auto read = [&](const char* port, long long fallback) -> long long {
-      const char* text = e->Attribute(port);
+      const char* text = attribute(e, port);
       if (!text || blackboard_value(text)) return fallback;
       const std::optional<long long> v = integer(text);
       const long long resolved = v ? (*v < 0 ? kids + 1 + *v : *v) : 0;
@@ -725,8 +753,8 @@ class XmlReader {
       }
       return resolved;
     };
-    const bool v3 = e->Attribute("threshold") || (v3_ && !e->Attribute("success_count") && !e->Attribute("failure_count"));
-    if (v3 && (e->Attribute("success_count") || e->Attribute("failure_count")))
+    const bool v3 = attribute(e, "threshold") || (v3_ && !attribute(e, "success_count") && !attribute(e, "failure_count"));
+    if (v3 && (attribute(e, "success_count") || attribute(e, "failure_count")))
       refuse(e, "threshold (v3) together with success_count or failure_count (v4)");
     const long long success = v3 ? read("threshold", kids) : read("success_count", kids);
     const long long failure = v3 ? kids - success + 1 : read("failure_count", 1);
@@ -735,8 +763,8 @@ class XmlReader {
   }
 
   // An action or a condition, by its model; a leaf without one is listed (all of them at once).
-  Json leaf(const XMLElement* e, const std::string& id, std::string_view tag, Json out) {
-    if (e->FirstChildElement()) {
+  Json leaf(Node e, const std::string& id, std::string_view tag, Json out) {
+    if (first_element(e)) {
       refuse(e, "'" + id + "' has children but is no built-in node: declare what it means with <" +
                     (tag == "Decorator" ? "Decorator" : "Control") + " ID=\"" + id +
                     "\" kind=\"...\"/> in <TreeNodesModel> (or in \"node_kinds\"), kind one of " + declarable_list());
@@ -820,15 +848,15 @@ class XmlReader {
   void main_tree_model(Json& doc) {
     auto it = tree_models_.find(main_id_);
     if (it == tree_models_.end()) return;
-    const XMLElement* e = it->second;
-    auto take = [&](const char* attribute, const char* field, Json value) {
-      if (!e->Attribute(attribute) || doc.contains(field)) return;
+    Node e = it->second;
+    auto take = [&](const char* field, Json value) {
+      if (doc.contains(field)) return;
       doc[field] = std::move(value);
       places_.emplace_back(std::string("/") + field, place(e));
     };
-    if (const char* c = e->Attribute("conditions")) take("conditions", "conditions", literal_list(c));
-    if (const char* g = e->Attribute("goal")) take("goal", "goal", literal_list(g));
-    if (const char* a = e->Attribute("assume")) take("assume", "assume", clauses_of_text(a));
+    if (const char* c = attribute(e, "conditions")) take("conditions", literal_list(c));
+    if (const char* g = attribute(e, "goal")) take("goal", literal_list(g));
+    if (const char* a = attribute(e, "assume")) take("assume", clauses_of_text(a));
   }
 
   // Reading the XML spends the request's time budget like its solve (a 504 past it).
@@ -837,7 +865,7 @@ class XmlReader {
       throw LimitHit{timeout("the XML was not read within the time budget of " + std::to_string(budget_ms_) + " ms")};
   }
 
-  Problem located(Problem p, const XMLElement* e) const {
+  Problem located(Problem p, Node e) const {
     for (ProblemError& error : p.errors) {
       error.pointer = "";
       error.place = place(e);
@@ -857,10 +885,11 @@ class XmlReader {
   std::unordered_map<std::string, const Json*> include_texts_;  // "btcpp_includes": path -> text
   std::unordered_set<std::string> json_actions_;                 // the IDs of "actions"
   std::deque<Source> sources_;  // deque: elements point into the documents, which must not move
-  std::map<std::string, const XMLElement*> trees_;
+  std::unordered_map<const void*, const Source*> source_of_;  // by document node
+  std::map<std::string, Node> trees_;
   std::vector<std::string> tree_order_;
   std::string main_name_;
-  const XMLElement* root_ = nullptr;  // the body's <root>
+  Node root_;  // the body's <root>
   bool v3_ = false;
   std::set<std::string> included_;     // the paths loaded so far
   std::vector<std::string> loading_;   // the includes being loaded, outermost first
@@ -869,7 +898,7 @@ class XmlReader {
   std::vector<std::string> action_order_;  // as <TreeNodesModel> lists them
   std::map<std::string, std::string> conditions_;  // condition ID -> the literal it tests
   std::map<std::string, Kind> kinds_;              // declared custom controls and decorators
-  std::map<std::string, const XMLElement*> tree_models_;  // <SubTree ID> entries of <TreeNodesModel>
+  std::map<std::string, Node> tree_models_;  // <SubTree ID> entries of <TreeNodesModel>
   std::string main_id_;
   std::set<std::string> recoveries_;  // IDs declared as kind "recovery"
   std::set<std::string> unmodelled_;
@@ -962,10 +991,10 @@ BtcppBody btcpp_body(const std::string& xml, const std::string& file, const Incl
   while (!pending.empty()) {
     const auto [from, text] = std::move(pending.back());
     pending.pop_back();
-    XMLDocument doc;
-    if (doc.Parse(text.c_str(), text.size()) != tinyxml2::XML_SUCCESS || !doc.RootElement()) continue;  // said later
-    for (const XMLElement* e = doc.RootElement()->FirstChildElement("include"); e; e = e->NextSiblingElement("include")) {
-      const char* path = e->Attribute("path");
+    pugi::xml_document doc;
+    if (!doc.load_buffer(text.data(), text.size(), pugi::parse_default, pugi::encoding_utf8)) continue;  // said later
+    for (Node e = first_element(doc).child("include"); e; e = e.next_sibling("include")) {
+      const char* path = attribute(e, "path");
       if (!path || files.contains(path)) continue;
       if (files.size() >= static_cast<std::size_t>(kMaxIncludes))
         return {"", bad_request("more than " + std::to_string(kMaxIncludes) + " files included")};

@@ -19,7 +19,7 @@ RUN cat docker/certs/*.crt > /tmp/extra-ca.pem 2>/dev/null || true; \
 
 FROM debian:12-slim
 RUN apt-get update \
- && apt-get install -y --no-install-recommends libz3-4 libcpp-httplib0.11 libspdlog1.10 libfmt9 libtinyxml2-9 \
+ && apt-get install -y --no-install-recommends libz3-4 libcpp-httplib0.11 libspdlog1.10 libfmt9 libpugixml1v5 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --no-create-home cbtreq
 COPY --from=build /opt/cbtreq /usr/local

@@ -2,16 +2,16 @@
     <BehaviorTree ID="Main">
         <Fallback>
             <Sequence>
-                <Action ID="A"/>
-                <Action ID="B"/>
+                <Action ID="A" />
+                <Action ID="B" />
             </Sequence>
-            <Action ID="C"/>
+            <Action ID="C" />
         </Fallback>
     </BehaviorTree>
     <TreeNodesModel>
-        <SubTree ID="Main" conditions="p q r"/>
-        <Action ID="A" pre="p" post="!r"/>
-        <Action ID="B" pre="q" post=""/>
-        <Action ID="C" pre="r" post=""/>
+        <SubTree ID="Main" conditions="p q r" />
+        <Action ID="A" pre="p" post="!r" />
+        <Action ID="B" pre="q" post="" />
+        <Action ID="C" pre="r" post="" />
     </TreeNodesModel>
 </root>

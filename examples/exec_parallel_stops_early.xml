@@ -2,16 +2,16 @@
     <BehaviorTree ID="Main">
         <Sequence>
             <Parallel success_count="1" failure_count="2">
-                <Action ID="A"/>
-                <Action ID="B"/>
+                <Action ID="A" />
+                <Action ID="B" />
             </Parallel>
-            <Condition ID="Isx"/>
+            <Condition ID="Isx" />
         </Sequence>
     </BehaviorTree>
     <TreeNodesModel>
-        <SubTree ID="Main" conditions="a x"/>
-        <Action ID="A" pre="a" post="x"/>
-        <Action ID="B" pre="" post="!x"/>
-        <Condition ID="Isx" literal="x"/>
+        <SubTree ID="Main" conditions="a x" />
+        <Action ID="A" pre="a" post="x" />
+        <Action ID="B" pre="" post="!x" />
+        <Condition ID="Isx" literal="x" />
     </TreeNodesModel>
 </root>

@@ -3,21 +3,21 @@
         <Repeat num_cycles="2">
             <Fallback>
                 <Sequence>
-                    <Condition ID="Nota"/>
-                    <Action ID="SetA"/>
+                    <Condition ID="Nota" />
+                    <Action ID="SetA" />
                 </Sequence>
                 <Sequence>
-                    <Condition ID="Notb"/>
-                    <Action ID="SetB"/>
+                    <Condition ID="Notb" />
+                    <Action ID="SetB" />
                 </Sequence>
             </Fallback>
         </Repeat>
     </BehaviorTree>
     <TreeNodesModel>
-        <SubTree ID="Main" conditions="a b"/>
-        <Action ID="SetA" pre="" post="a"/>
-        <Action ID="SetB" pre="" post="b"/>
-        <Condition ID="Nota" literal="!a"/>
-        <Condition ID="Notb" literal="!b"/>
+        <SubTree ID="Main" conditions="a b" />
+        <Action ID="SetA" pre="" post="a" />
+        <Action ID="SetB" pre="" post="b" />
+        <Condition ID="Nota" literal="!a" />
+        <Condition ID="Notb" literal="!b" />
     </TreeNodesModel>
 </root>

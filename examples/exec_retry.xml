@@ -3,17 +3,17 @@
         <RetryUntilSuccessful num_attempts="2">
             <Sequence>
                 <Fallback>
-                    <Action ID="B"/>
-                    <Action ID="A"/>
+                    <Action ID="B" />
+                    <Action ID="A" />
                 </Fallback>
-                <Condition ID="Isy"/>
+                <Condition ID="Isy" />
             </Sequence>
         </RetryUntilSuccessful>
     </BehaviorTree>
     <TreeNodesModel>
-        <SubTree ID="Main" conditions="x y"/>
-        <Action ID="B" pre="x" post="y"/>
-        <Action ID="A" pre="" post="x"/>
-        <Condition ID="Isy" literal="y"/>
+        <SubTree ID="Main" conditions="x y" />
+        <Action ID="B" pre="x" post="y" />
+        <Action ID="A" pre="" post="x" />
+        <Condition ID="Isy" literal="y" />
     </TreeNodesModel>
 </root>

@@ -2,16 +2,16 @@
     <BehaviorTree ID="Main">
         <Sequence>
             <Fallback>
-                <Condition ID="IsObjectNear"/>
-                <Action ID="PassObject"/>
+                <Condition ID="IsObjectNear" />
+                <Action ID="PassObject" />
             </Fallback>
-            <Action ID="UseObject"/>
+            <Action ID="UseObject" />
         </Sequence>
     </BehaviorTree>
     <TreeNodesModel>
-        <SubTree ID="Main" conditions="ObjectNear ObjectFunctioning"/>
-        <Action ID="PassObject" pre="!ObjectNear" post="ObjectNear"/>
-        <Action ID="UseObject" pre="ObjectNear ObjectFunctioning" post=""/>
-        <Condition ID="IsObjectNear" literal="ObjectNear"/>
+        <SubTree ID="Main" conditions="ObjectNear ObjectFunctioning" />
+        <Action ID="PassObject" pre="!ObjectNear" post="ObjectNear" />
+        <Action ID="UseObject" pre="ObjectNear ObjectFunctioning" post="" />
+        <Condition ID="IsObjectNear" literal="ObjectNear" />
     </TreeNodesModel>
 </root>

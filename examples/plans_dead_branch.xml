@@ -2,16 +2,16 @@
     <BehaviorTree ID="Main">
         <Fallback name="finish">
             <Sequence name="hopeless">
-                <Action ID="Drop"/>
-                <Action ID="NeedX"/>
+                <Action ID="Drop" />
+                <Action ID="NeedX" />
             </Sequence>
-            <Action ID="Other" name="the other way"/>
+            <Action ID="Other" name="the other way" />
         </Fallback>
     </BehaviorTree>
     <TreeNodesModel>
-        <SubTree ID="Main" conditions="x y done" goal="done"/>
-        <Action ID="Drop" pre="" post="!x"/>
-        <Action ID="NeedX" pre="x" post="done"/>
-        <Action ID="Other" pre="y" post="done"/>
+        <SubTree ID="Main" conditions="x y done" goal="done" />
+        <Action ID="Drop" pre="" post="!x" />
+        <Action ID="NeedX" pre="x" post="done" />
+        <Action ID="Other" pre="y" post="done" />
     </TreeNodesModel>
 </root>

@@ -42,7 +42,7 @@ add_executable(cbtreq_tests
   server_test.cpp
   subprocess_test.cpp
   random_test.cpp)
-target_link_libraries(cbtreq_tests PRIVATE cbtserver cbtbench cbtreq_warnings GTest::gtest_main PkgConfig::TINYXML2 ZLIB::ZLIB)
+target_link_libraries(cbtreq_tests PRIVATE cbtserver cbtbench cbtreq_warnings GTest::gtest_main PkgConfig::PUGIXML ZLIB::ZLIB)
 target_compile_definitions(cbtreq_tests PRIVATE
   CBTREQ_BIN="$<TARGET_FILE:cbtreq>" CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(cbtreq_tests cbtreq)

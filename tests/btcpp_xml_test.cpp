@@ -237,8 +237,16 @@ TEST(BtcppXml, TheDocumentsShapeIsChecked) {
   expect_refused("<root>\n<Extra/></root>", 400, 2, "Extra", "unknown element <Extra>");
   expect_refused("<root>\n <include path=\"other.xml\"/><BehaviorTree><A/></BehaviorTree></root>", 422, 2, "include",
                  "reads no files");
-  expect_refused("<root>\n<BehaviorTree ID=\"A\"><Sequence><A/></BehaviorTree></root>", 400, 2, "",
-                 "XML_ERROR_MISMATCHED_ELEMENT");
+  // an end tag that closes no open element: placed at the element left open, the end tag named
+  expect_refused("<root>\n<BehaviorTree ID=\"A\">\n <Sequence><A/>\n</BehaviorTree></root>", 400, 3, "",
+                 "the end tag </BehaviorTree> at line 4, column 1 does not close <Sequence>, left open here");
+  expect_refused("<root>\n<BehaviorTree ID=\"A\"><Sequence a=\">\"><A/><!-- <B> -->", 400, 2, "",
+                 "the text ends before the end tag of <Sequence>");
+  expect_refused("<root>\n<BehaviorTree ID=\"A\"><Sequence><A/></Sequence></BehaviorTree></root>\n</extra>", 400, 3, "",
+                 "the end tag </extra> closes no open element");
+  expect_refused("<root/>\n<root/>", 400, 2, "root", "a second top-level element");
+  expect_refused("<root>\n<BehaviorTree ID=\"A\" ID=\"B\"><A/></BehaviorTree></root>", 400, 2, "BehaviorTree",
+                 "the attribute ID occurs twice in one element");
 }
 
 TEST(BtcppXml, ACycleOfSubtreesIsNamed) {
@@ -258,10 +266,17 @@ TEST(BtcppXml, HostileXmlGetsABoundedClientError) {
     EXPECT_EQ(p.problem.status, status) << api::to_body(p.problem);
     EXPECT_NE(api::to_body(p.problem).find(says), std::string::npos) << api::to_body(p.problem);
   };
+  // 100,000 levels of elements, unclosed: parsed without recursion to the end of the text,
+  // where the end tags are missing; 40,000 closed: parsed, then the depth limit
   std::string deep = "<root><BehaviorTree>";
   for (int i = 0; i < 100'000; ++i) deep += "<Inverter>";
-  quick(deep, 400, "XML_ELEMENT_DEPTH_EXCEEDED");
-  // an entity attack: tinyxml2 expands no DTD entity, so &lol9; stays an unknown entity
+  quick(deep, 400, "first at line 1, column " + std::to_string(deep.size() - 9) + ": the text ends before the end tag of <Inverter>");
+  std::string closed = "<root><BehaviorTree>";
+  for (int i = 0; i < 40'000; ++i) closed += "<Inverter>";
+  closed += "<AlwaysSuccess/>";
+  for (int i = 0; i < 40'000; ++i) closed += "</Inverter>";
+  quick(closed + "</BehaviorTree></root>", 422, "the tree is deeper than 1000 levels");
+  // an entity attack: pugixml expands no DTD entity, so &lol3; stays text
   quick(R"(<?xml version="1.0"?><!DOCTYPE lolz [<!ENTITY lol "lol"><!ENTITY lol2 "&lol;&lol;&lol;&lol;&lol;">
 <!ENTITY lol3 "&lol2;&lol2;&lol2;&lol2;&lol2;">]><root><BehaviorTree><A name="&lol3;"/></BehaviorTree></root>)",
         422, "no model for the leaf 'A'");
@@ -496,7 +511,7 @@ TEST(BtcppXml, ReadingTheXmlSpendsTheTimeBudget) {
 
 // Character references to what XML 1.0 holds no character for (surrogates, past U+10FFFF,
 // C0 controls but tab, newline and return), and bytes that are not UTF-8, are a 400 at their
-// line and column: tinyxml2 would decode them into names no answer can hold (a 500 when the
+// line and column: the parser would decode them into names no answer can hold (a 500 when the
 // answer was written). A reference in a comment is no reference; &#xE9; is é.
 TEST(BtcppXml, CharacterReferencesMustNameCharacters) {
   auto xml = [](const std::string& name) {
@@ -523,30 +538,32 @@ TEST(BtcppXml, CharacterReferencesMustNameCharacters) {
   }
 }
 
-// An element of more than 256 attributes is a 400 at its line and column, found in one pass
-// before tinyxml2 (which checks each attribute against the earlier ones: 143,000 in 1 MB took
-// 41-70 s); 256 are read; and a text of unclosed tags costs one pass too, not one per tag.
-TEST(BtcppXml, AttributesPerElementAreBoundedInOnePass) {
-  auto with = [](std::size_t n, const std::string& value) {
+// An attribute twice in one element is a 400 at the element's line and column, found in one
+// pass (tinyxml2 checked each attribute against the earlier ones: 143,000 in 1 MB took 41-70 s;
+// pugixml keeps both); 90,000 attributes in 1 MB and 500,000 unclosed tags are answered, not
+// hung on (the guard is a hang's, not a speed claim).
+TEST(BtcppXml, AttributesAreReadInOnePass) {
+  auto with = [](std::size_t n, const std::string& last) {
     std::string e = "<AlwaysSuccess";
-    for (std::size_t i = 0; i < n; ++i) e += " a" + std::to_string(i) + "=\"" + value + "\"";
-    return R"(<root BTCPP_format="4"><BehaviorTree ID="Main">)" "\n  <Sequence>" + e + "/></Sequence></BehaviorTree></root>";
+    for (std::size_t i = 0; i < n; ++i) e += " a" + std::to_string(i) + "=\"v\"";
+    return R"(<root BTCPP_format="4"><BehaviorTree ID="Main">)" "\n  <Sequence>" + e + last +
+           "/></Sequence></BehaviorTree></root>";
   };
-  const api::Parsed ok = parse_xml(with(256, "v"));
-  EXPECT_TRUE(ok.request || ok.problem.status == 422) << api::to_body(ok.problem);  // AlwaysSuccess has no such ports
-  for (const std::string& value : {std::string("v"), std::string("x=y"), std::string("'>'")}) {
-    const api::Parsed p = parse_xml(with(257, value));
+  const api::Parsed many = parse_xml(with(300, ""));
+  ASSERT_FALSE(many.request);
+  EXPECT_EQ(many.problem.status, 422);  // read: AlwaysSuccess has no such ports
+  EXPECT_NE(api::to_body(many.problem).find("AlwaysSuccess has no port 'a299'"), std::string::npos);
+  for (const std::string& last : {std::string(" a0=\"w\""), std::string(" a7='>'")}) {
+    const api::Parsed p = parse_xml(with(300, last));
     ASSERT_FALSE(p.request);
-    EXPECT_EQ(p.problem.status, 400) << value;
+    EXPECT_EQ(p.problem.status, 400) << last;
     ASSERT_FALSE(p.problem.errors.empty());
-    EXPECT_NE(p.problem.errors[0].detail.find("more than 256 attributes"), std::string::npos) << p.problem.errors[0].detail;
+    EXPECT_NE(p.problem.errors[0].detail.find("occurs twice in one element"), std::string::npos) << p.problem.errors[0].detail;
     ASSERT_TRUE(p.problem.errors[0].place);
     EXPECT_EQ(p.problem.errors[0].place->line, 2);
     EXPECT_EQ(p.problem.errors[0].place->column, 13);
   }
-  // 90,000 attributes in 1 MB, and 500,000 unclosed tags: each answered, not hung on (the guard
-  // is a hang's, not a speed claim)
-  for (const std::string& hostile : {with(90'000, ""), std::string("<root>") + std::string(500'000, '<')}) {
+  for (const std::string& hostile : {with(90'000, " a1=\"\""), std::string("<root>") + std::string(500'000, '<')}) {
     const auto start = std::chrono::steady_clock::now();
     const api::Parsed p = parse_xml(hostile);
     EXPECT_FALSE(p.request);

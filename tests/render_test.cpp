@@ -1,7 +1,7 @@
 // `cbtreq render`: the pictures of the tree (api/render.hpp), read back as a user's tools read
 // them: the SVG as XML (every node, its box, what is highlighted), the DOT by Graphviz's dot
 // (tests/CMakeLists.txt runs that where dot is found), and README's picture up to date.
-#include <tinyxml2.h>
+#include <pugixml.hpp>
 
 #include <cctype>
 #include <cstdio>
@@ -31,21 +31,21 @@ struct SvgNode {
 
 // The SVG's nodes by pointer: the box, the outline's colours, the badge text.
 std::map<std::string, SvgNode> svg_nodes(const std::string& svg) {
-  tinyxml2::XMLDocument doc;
-  EXPECT_EQ(doc.Parse(svg.c_str(), svg.size()), tinyxml2::XML_SUCCESS) << svg.substr(0, 300);
+  pugi::xml_document doc;
+  const pugi::xml_parse_result parsed = doc.load_buffer(svg.data(), svg.size());
+  EXPECT_TRUE(parsed) << parsed.description() << " at " << parsed.offset << ": " << svg.substr(0, 300);
   std::map<std::string, SvgNode> out;
-  if (!doc.RootElement()) return out;
-  for (auto* g = doc.RootElement()->FirstChildElement("g"); g; g = g->NextSiblingElement("g")) {
-    const char* pointer = g->Attribute("data-pointer");
-    if (!pointer) continue;
+  for (pugi::xml_node g = doc.document_element().child("g"); g; g = g.next_sibling("g")) {
+    const char* pointer = g.attribute("data-pointer").value();
+    if (!*pointer) continue;
     SvgNode n{};
-    EXPECT_EQ(std::sscanf(g->Attribute("data-box"), "%lf %lf", &n.left, &n.width), 2);
-    EXPECT_EQ(std::sscanf(g->Attribute("transform"), "translate(0,%lf)", &n.y), 1);
-    const tinyxml2::XMLElement* outline = g->FirstChildElement("rect") ? g->FirstChildElement("rect") : g->FirstChildElement("path");
-    n.stroke = outline->Attribute("stroke");
-    n.fill = outline->Attribute("fill");
-    const tinyxml2::XMLElement* text = g->FirstChildElement("text");
-    if (text && text->NextSiblingElement("text")) n.badge = text->NextSiblingElement("text")->GetText();
+    EXPECT_EQ(std::sscanf(g.attribute("data-box").value(), "%lf %lf", &n.left, &n.width), 2);
+    EXPECT_EQ(std::sscanf(g.attribute("transform").value(), "translate(0,%lf)", &n.y), 1);
+    const pugi::xml_node outline = g.child("rect") ? g.child("rect") : g.child("path");
+    n.stroke = outline.attribute("stroke").value();
+    n.fill = outline.attribute("fill").value();
+    const pugi::xml_node text = g.child("text");
+    if (text && text.next_sibling("text")) n.badge = text.next_sibling("text").child_value();
     out[pointer] = n;
   }
   return out;
