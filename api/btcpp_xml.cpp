@@ -16,7 +16,6 @@
 
 #include <pugixml.hpp>
 
-#include "api/deep_stack.hpp"
 #include "api/document_reader.hpp"
 #include "api/json_dom.hpp"
 #include "api/json_events.hpp"
@@ -330,11 +329,20 @@ struct Source {
   }
 };
 
+// What the XML reader gives: the document reader's read of the document the XML stands for,
+// where each of its nodes (by pointer) and model entries came from (of two places of one
+// pointer the later holds: a subtree's root over its <SubTree>), or the problem.
+struct XmlRead {
+  std::optional<detail::DocumentRead> read;
+  std::vector<std::pair<std::string, XmlPlace>> places;
+  std::optional<Problem> problem;
+};
+
 class XmlReader {
  public:
   // The JSON fields are looked up once here: an ordered_json finds a key by a linear scan.
   XmlReader(const nlohmann::ordered_json& extra, const Limits& limits, std::uint64_t budget_ms)
-      : extra_(extra), limits_(limits), budget_ms_(budget_ms), deadline_(std::chrono::milliseconds(budget_ms)) {
+      : extra_(extra), limits_(limits), doc_(limits), budget_ms_(budget_ms), deadline_(std::chrono::milliseconds(budget_ms)) {
     if (!extra_.is_object()) return;
     if (auto files = extra_.find("btcpp_includes"); files != extra_.end() && files->is_object())
       for (const auto& [path, text] : files->items()) include_texts_.emplace(path, &text);
@@ -342,21 +350,19 @@ class XmlReader {
       for (const auto& [id, model] : actions->items()) json_actions_.insert(id);
   }
 
-  XmlDocument read(std::string_view xml) {
-    XmlDocument out;
+  // The request the XML stands for, read into the document reader as the tree is expanded;
+  // a problem instead when the XML cannot be read.
+  XmlRead read(std::string_view xml) {
+    XmlRead out;
     try {
       if (std::optional<Problem> p = load(std::string(xml), "")) {
         out.problem = std::move(*p);
         return out;
       }
       read_json_kinds();
-      Node main = main_tree();
-      Json tree;
-      if (main) {
-        const std::string id = attribute(main, "ID") ? attribute(main, "ID") : "";
-        main_id_ = id;
-        expanding_.push_back(id);
-        tree = node(first_element(main), "/tree", 1);
+      if (const Node main = main_tree()) {
+        main_id_ = attribute(main, "ID") ? attribute(main, "ID") : "";
+        document(main);
       }
       report_unmodelled();
       dedupe(refused_);
@@ -368,9 +374,11 @@ class XmlReader {
         out.problem = model_check_failed(std::move(refused_));
         return out;
       }
-      out.document = document(std::move(tree));
+      out.read = doc_.finish();
       out.places = std::move(places_);
     } catch (const LimitHit& hit) {
+      out.problem = hit.problem;
+    } catch (const detail::LimitHit& hit) {
       out.problem = hit.problem;
     }
     return out;
@@ -556,137 +564,211 @@ class XmlReader {
   void invalid(Node e, std::string message) { invalid_.push_back({"", std::move(message), place(e)}); }
   void refuse(Node e, std::string message) { refused_.push_back({"", std::move(message), place(e)}); }
 
-  // The node an element stands for, at `pointer` of the document, `depth` levels down.
-  Json node(Node e, const std::string& pointer, std::size_t depth) {
-    admit(pointer, e, depth);
+  // The expansion, without recursion: a stack of steps, each a node to read from an element or
+  // events to write once everything above it in the stack is written. A node's children are
+  // met one at a time (a Children step holds the next), so the stack grows with the depth of
+  // the tree, not its width.
+  struct Step {
+    enum class Kind { node, children, recovery, sequence, close_object, close_children, end_subtree };
+    Kind kind = Kind::node;
+    Node e{};                // node: its element; children: the next child; recovery, sequence: the recovery's
+    std::string pointer{};   // node, recovery, sequence: where it stands; children: the parent's
+    std::size_t depth = 0;   // of the node (children: of the next child)
+    std::string name{};      // node, recovery: the name it takes when it has none of its own
+    long long index = 0;    // children: the next child's; recovery: retries left
+    bool admit = false;     // recovery: whether it is a node of its own, not yet admitted
+  };
+
+  void expand(Node root) {
+    std::vector<Step> stack;
+    stack.push_back({Step::Kind::node, root, "/tree", 1});
+    while (!stack.empty()) {
+      Step s = std::move(stack.back());
+      stack.pop_back();
+      switch (s.kind) {
+        case Step::Kind::node: node(s, stack); break;
+        case Step::Kind::children:
+          if (!s.e) {
+            close_children();
+            break;
+          }
+          stack.push_back({Step::Kind::children, next_element(s.e), s.pointer, s.depth, "", s.index + 1});
+          stack.push_back({Step::Kind::node, s.e, pointer_join(s.pointer + "/children", static_cast<std::size_t>(s.index)), s.depth});
+          break;
+        case Step::Kind::recovery: recovery_level(s, stack); break;
+        case Step::Kind::sequence:
+          admit(s.pointer, s.e, s.depth);
+          open_node("sequence", "");
+          doc_.key("children");
+          doc_.start_array();
+          break;
+        case Step::Kind::close_object: doc_.end_object(); break;
+        case Step::Kind::close_children: close_children(); break;
+        case Step::Kind::end_subtree: expanding_.pop_back(); break;
+      }
+    }
+  }
+
+  void open_node(std::string_view type, const std::string& name) {
+    doc_.start_object();
+    doc_.key("type");
+    doc_.string(type);
+    if (!name.empty()) {
+      doc_.key("name");
+      doc_.string(name);
+    }
+  }
+  void close_children() {
+    doc_.end_array();
+    doc_.end_object();
+  }
+  // What stands for a node that is refused (the request is refused with it, so any node does).
+  void refused_node() {
+    open_node("always_success", "");
+    doc_.end_object();
+  }
+  // A node's children, the first one next.
+  void children(const Step& s, Node first, std::vector<Step>& stack) {
+    doc_.key("children");
+    doc_.start_array();
+    stack.push_back({Step::Kind::children, first, s.pointer, s.depth + 1});
+  }
+
+  // The node an element stands for.
+  void node(const Step& s, std::vector<Step>& stack) {
+    const Node e = s.e;
+    admit(s.pointer, e, s.depth);
     const std::string_view tag = e.name();
     const bool explicit_form = tag == "Action" || tag == "Condition" || tag == "Control" || tag == "Decorator" ||
                                tag == "SubTree" || tag == "SubTreePlus";
     const char* id_attr = explicit_form ? attribute(e, "ID") : e.name();
     if (!id_attr) {
       invalid(e, "<" + std::string(tag) + "> needs an ID attribute");
-      return Json{{"type", "always_success"}};
+      return refused_node();
     }
     const std::string id = id_attr;
-    if (tag == "SubTree" || tag == "SubTreePlus") return subtree(e, id, pointer, depth);
-    for (std::string_view s : kScripting)
-      if (attribute(e, std::string(s).c_str()))
-        refuse(e, "the scripting attribute " + std::string(s) + " changes the node's outcome through the blackboard");
-    Json out;
-    if (const char* name = attribute(e, "name")) out["name"] = name;
+    if (tag == "SubTree" || tag == "SubTreePlus") return subtree(s, id, stack);
+    for (std::string_view script : kScripting)
+      if (attribute(e, std::string(script).c_str()))
+        refuse(e, "the scripting attribute " + std::string(script) + " changes the node's outcome through the blackboard");
+    const std::string name = attribute(e, "name") ? attribute(e, "name") : s.name;
     if (auto refused = std::find_if(std::begin(kRefused), std::end(kRefused), [&](const auto& r) { return r.first == id; });
         refused != std::end(kRefused)) {
       refuse(e, id + " cannot be modelled exactly: " + std::string(refused->second));
-      out["type"] = "always_success";
-      return out;
+      return refused_node();
     }
-    const Builtin* builtin = nullptr;
     for (const Builtin& b : kBuiltins)
-      if (b.id == id) builtin = &b;
-    if (builtin) return inner(e, id, builtin->kind, builtin, pointer, depth, std::move(out));
-    if (auto k = kinds_.find(id); k != kinds_.end()) return inner(e, id, k->second, nullptr, pointer, depth, std::move(out));
-    if (recoveries_.count(id)) return recovery(e, id, pointer, depth, std::move(out));
-    return leaf(e, id, tag, std::move(out));
+      if (b.id == id) return inner(s, id, b.kind, &b, name, stack);
+    if (auto k = kinds_.find(id); k != kinds_.end()) return inner(s, id, k->second, nullptr, name, stack);
+    if (recoveries_.count(id)) return recovery(s, id, name, stack);
+    leaf(e, id, tag, name);
   }
 
-  Json subtree(Node e, const std::string& id, const std::string& pointer, std::size_t depth) {
+  // A <SubTree>: its tree's root stands in its place (the SubTree element is no node of its own).
+  void subtree(const Step& s, const std::string& id, std::vector<Step>& stack) {
     auto it = trees_.find(id);
     if (it == trees_.end()) {
-      refuse(e, "no <BehaviorTree ID=\"" + id + "\"> for this <SubTree>");
-      return Json{{"type", "always_success"}};
+      refuse(s.e, "no <BehaviorTree ID=\"" + id + "\"> for this <SubTree>");
+      return refused_node();
     }
     if (std::find(expanding_.begin(), expanding_.end(), id) != expanding_.end()) {
       std::string cycle;
       for (auto at = std::find(expanding_.begin(), expanding_.end(), id); at != expanding_.end(); ++at) cycle += *at + " -> ";
-      refuse(e, "a cycle of subtrees: " + cycle + id);
-      return Json{{"type", "always_success"}};
+      refuse(s.e, "a cycle of subtrees: " + cycle + id);
+      return refused_node();
     }
     if (expanding_.size() >= limits_.max_depth)  // a chain of subtrees, each only the next one's SubTree
       throw LimitHit{located(limit_exceeded("subtrees nested more than " + std::to_string(limits_.max_depth) +
-                                                " deep (the depth limit)", pointer), e)};
-    --nodes_;  // the SubTree element is no node of its own: its tree's root stands in its place
+                                                " deep (the depth limit)", s.pointer), s.e)};
+    --nodes_;
     expanding_.push_back(id);
-    Json out = node(first_element(it->second), pointer, depth);
-    expanding_.pop_back();
-    return out;
+    stack.push_back({Step::Kind::end_subtree});
+    stack.push_back({Step::Kind::node, first_element(it->second), s.pointer, s.depth, s.name});
   }
 
   // A control or decorator node of kind k (`builtin` when it is one: its ports are checked).
-  Json inner(Node e, const std::string& id, Kind k, const Builtin* builtin, const std::string& pointer,
-             std::size_t depth, Json out) {
+  void inner(const Step& s, const std::string& id, Kind k, const Builtin* builtin, const std::string& name,
+             std::vector<Step>& stack) {
+    const Node e = s.e;
     if (builtin) check_ports(e, id, *builtin);
-    out["type"] = std::string(to_string(k));
-    const std::vector<Node> kids = elements(e);
+    const std::size_t kids = elements(e).size();
     const bool leafy = k == Kind::always_success || k == Kind::always_failure;
     const std::size_t least = leafy ? 0 : k == Kind::if_then_else ? 2 : 1;
     const std::size_t most = leafy ? 0 : k == Kind::if_then_else ? 3 : one_child(k) ? 1 : SIZE_MAX;
-    if (kids.size() < least || kids.size() > most) {
+    if (kids < least || kids > most) {
       const std::string want = leafy ? "no children" : k == Kind::if_then_else ? "two or three children"
                                      : one_child(k) ? "exactly one child" : "at least one child";
-      refuse(e, id + " takes " + want + ", not " + std::to_string(kids.size()));
-      return Json{{"type", "always_success"}};
+      refuse(e, id + " takes " + want + ", not " + std::to_string(kids));
+      return refused_node();
     }
-    if (one_child(k)) {
-      out["child"] = node(kids[0], pointer + "/child", depth + 1);
-    } else if (!leafy) {
-      out["children"] = Json::array();
-      for (std::size_t j = 0; j < kids.size(); ++j)
-        out["children"].push_back(node(kids[j], pointer_join(pointer + "/children", j), depth + 1));
+    open_node(to_string(k), name);
+    if (k == Kind::repeat || k == Kind::retry) {  // a declared one is a pass: once
+      doc_.key("count");
+      doc_.count(static_cast<std::uint64_t>(builtin ? count(e, id, k == Kind::repeat ? "num_cycles" : "num_attempts", 1) : 1));
     }
-    if (k == Kind::repeat || k == Kind::retry)  // a declared one is a pass: once
-      out["count"] = builtin ? count(e, id, k == Kind::repeat ? "num_cycles" : "num_attempts", 1) : 1;
-    if (k == Kind::parallel) thresholds(e, kids.size(), out);
+    if (k == Kind::parallel) thresholds(e, kids);
     if (k == Kind::parallel_all && attribute(e, "max_failures") && !blackboard_value(attribute(e, "max_failures"))) {
       const std::optional<long long> v = integer(attribute(e, "max_failures"));
-      if (!v || *v < 1 || *v > static_cast<long long>(kids.size()))
+      if (!v || *v < 1 || *v > static_cast<long long>(kids)) {
         refuse(e, std::string("max_failures \"") + attribute(e, "max_failures") + "\" is no count from 1 to the " +
-                      std::to_string(kids.size()) + " children");
-      else
-        out["max_failures"] = *v;
+                      std::to_string(kids) + " children");
+      } else {
+        doc_.key("max_failures");
+        doc_.count(static_cast<std::uint64_t>(*v));
+      }
     }
-    return out;
+    if (one_child(k)) {
+      doc_.key("child");
+      stack.push_back({Step::Kind::close_object});
+      stack.push_back({Step::Kind::node, first_element(e), s.pointer + "/child", s.depth + 1});
+    } else if (!leafy) {
+      children(s, first_element(e), stack);
+    } else {
+      doc_.end_object();
+    }
   }
 
   // Nav2's RecoveryNode(A, R) with number_of_retries n (default 1), one tick with atomic
   // children: A; if it fails, R; if R fails, Failure, else A again, at most n + 1 times in all.
   // Exactly Fallback(A, Sequence(R, Fallback(A, Sequence(R, ... A)))), A and R copied.
-  Json recovery(Node e, const std::string& id, const std::string& pointer, std::size_t depth, Json out) {
-    const std::vector<Node> kids = elements(e);
+  void recovery(const Step& s, const std::string& id, const std::string& name, std::vector<Step>& stack) {
+    const Node e = s.e;
     long long retries = 1;
     if (const char* n = attribute(e, "number_of_retries")) {
       const std::optional<long long> v = integer(n);
       if (!v || *v < 0 || *v > 1000) {
         refuse(e, std::string("number_of_retries must be an integer from 0 to 1000, not \"") + n + "\"");
-        return Json{{"type", "always_success"}};
+        return refused_node();
       }
       retries = *v;
     }
-    if (kids.size() != 2) {
-      refuse(e, id + " (a recovery) takes two children, the action and its recovery, not " + std::to_string(kids.size()));
-      return Json{{"type", "always_success"}};
+    if (const std::size_t kids = elements(e).size(); kids != 2) {
+      refuse(e, id + " (a recovery) takes two children, the action and its recovery, not " + std::to_string(kids));
+      return refused_node();
     }
     if (retries == 0) --nodes_;  // A alone stands in its place
-    return recovery_level(e, kids, retries, pointer, depth, std::move(out));
+    stack.push_back({Step::Kind::recovery, e, s.pointer, s.depth, name, retries});
   }
 
-  // The recovery with `left` retries at `pointer`: A alone when none is left, else
-  // Fallback(A, Sequence(R, the recovery with one less)); the nodes it adds are the element's.
-  Json recovery_level(Node e, const std::vector<Node>& kids, long long left,
-                      const std::string& pointer, std::size_t depth, Json out) {
-    if (left == 0) {
-      Json only = node(kids[0], pointer, depth);
-      if (out.contains("name") && !only.contains("name")) only["name"] = out["name"];
-      return only;
+  // The recovery with `left` retries: A alone when none is left, else Fallback(A, Sequence(R,
+  // the recovery with one less)); the nodes it adds are the element's.
+  void recovery_level(const Step& s, std::vector<Step>& stack) {
+    const std::vector<Node> kids = elements(s.e);  // A and R: recovery() checked
+    if (s.index == 0) {
+      stack.push_back({Step::Kind::node, kids[0], s.pointer, s.depth, s.name});
+      return;
     }
-    out["type"] = "fallback";
-    out["children"] = Json::array({node(kids[0], pointer + "/children/0", depth + 1)});
-    const std::string then = pointer + "/children/1", next = then + "/children/1";
-    admit(then, e, depth + 1);
-    Json again = {{"type", "sequence"}, {"children", Json::array({node(kids[1], then + "/children/0", depth + 2)})}};
-    if (left > 1) admit(next, e, depth + 2);
-    again["children"].push_back(recovery_level(e, kids, left - 1, next, depth + 2, Json::object()));
-    out["children"].push_back(std::move(again));
-    return out;
+    if (s.admit) admit(s.pointer, s.e, s.depth);
+    open_node("fallback", s.name);
+    doc_.key("children");
+    doc_.start_array();
+    const std::string then = s.pointer + "/children/1", next = then + "/children/1";
+    stack.push_back({Step::Kind::close_children});  // the fallback
+    stack.push_back({Step::Kind::close_children});  // the sequence
+    stack.push_back({Step::Kind::recovery, s.e, next, s.depth + 2, "", s.index - 1, s.index > 1});
+    stack.push_back({Step::Kind::node, kids[1], then + "/children/0", s.depth + 2});
+    stack.push_back({Step::Kind::sequence, s.e, then, s.depth + 1});
+    stack.push_back({Step::Kind::node, kids[0], s.pointer + "/children/0", s.depth + 1});
   }
 
   // One more node of the document at `pointer`, `depth` levels down, made from element e:
@@ -739,7 +821,7 @@ class XmlReader {
 
   // v4: success_count (default -1: all) and failure_count (default 1), negative ones counted
   // from the end (k + 1 + v); v3: threshold M, failing once M is out of reach.
-  void thresholds(Node e, std::size_t k, Json& out) {
+  void thresholds(Node e, std::size_t k) {
     const auto kids = static_cast<long long>(k);
     auto read = [&](const char* port, long long fallback) -> long long {
       const char* text = attribute(e, port);
@@ -758,37 +840,33 @@ class XmlReader {
       refuse(e, "threshold (v3) together with success_count or failure_count (v4)");
     const long long success = v3 ? read("threshold", kids) : read("success_count", kids);
     const long long failure = v3 ? kids - success + 1 : read("failure_count", 1);
-    out["success_threshold"] = success;
-    out["failure_threshold"] = failure;
+    doc_.key("success_threshold");
+    doc_.count(static_cast<std::uint64_t>(success));
+    doc_.key("failure_threshold");
+    doc_.count(static_cast<std::uint64_t>(failure));
   }
 
   // An action or a condition, by its model; a leaf without one is listed (all of them at once).
-  Json leaf(Node e, const std::string& id, std::string_view tag, Json out) {
+  void leaf(Node e, const std::string& id, std::string_view tag, const std::string& name) {
     if (first_element(e)) {
       refuse(e, "'" + id + "' has children but is no built-in node: declare what it means with <" +
                     (tag == "Decorator" ? "Decorator" : "Control") + " ID=\"" + id +
                     "\" kind=\"...\"/> in <TreeNodesModel> (or in \"node_kinds\"), kind one of " + declarable_list());
-      out["type"] = "always_success";
-      return out;
+      return refused_node();
     }
-    if (json_actions_.count(id)) {
-      out["type"] = "action";
-      out["action"] = id;
-    } else if (auto c = conditions_.find(id); c != conditions_.end()) {
-      out["type"] = "condition";
-      out["condition"] = c->second;
-    } else if (actions_.count(id)) {
-      out["type"] = "action";
-      out["action"] = id;
-    } else if (tag == "Condition") {
-      out["type"] = "condition";
-      out["condition"] = id;
-    } else {
-      if (!unmodelled_.count(id)) unmodelled_order_.emplace_back(id, place(e));
-      unmodelled_.insert(id);
-      out["type"] = "always_success";
-    }
-    return out;
+    auto emit = [&](std::string_view type, std::string_view field, std::string_view value) {
+      open_node(type, name);
+      doc_.key(field);
+      doc_.string(value);
+      doc_.end_object();
+    };
+    if (json_actions_.count(id)) return emit("action", "action", id);
+    if (auto c = conditions_.find(id); c != conditions_.end()) return emit("condition", "condition", c->second);
+    if (actions_.count(id)) return emit("action", "action", id);
+    if (tag == "Condition") return emit("condition", "condition", id);
+    if (!unmodelled_.count(id)) unmodelled_order_.emplace_back(id, place(e));
+    unmodelled_.insert(id);
+    refused_node();
   }
 
   void report_unmodelled() {
@@ -800,36 +878,61 @@ class XmlReader {
                           where});
   }
 
-  // The wire-format document: the JSON's own fields, the XML's actions, the tree, and the
-  // execution semantics unless the options name one.
-  Json document(Json tree) {
-    Json doc = Json::object();
+  // The wire-format document, as the document reader's events: the JSON's own fields, the
+  // actions (the XML's, then the JSON's, which win for one ID), the tree, the main tree's model
+  // entry where the JSON says nothing, and the options (the execution semantics unless they
+  // name one).
+  void document(Node main) {
+    doc_.start_object();
     if (extra_.is_object())
       for (const auto& [key, value] : extra_.items())
-        if (key != "btcpp_xml" && key != "btcpp_includes" && key != "node_kinds" && key != "actions" && key != "options")
-          detail::append_member(doc, key, value);
-    const auto json_actions = extra_.is_object() ? extra_.find("actions") : extra_.end();
-    if (json_actions != extra_.end() && !json_actions->is_object()) {
-      detail::append_member(doc, "actions", *json_actions);  // the document reader says what is wrong at /actions
-    } else {
-      Json actions = Json::object();
-      for (const std::string& id : action_order_) {
-        if (json_actions_.count(id)) continue;  // the JSON's wins
-        const ActionModel& a = actions_.at(id);
-        detail::append_member(actions, id, {{"pre", a.pre}, {"post", a.post}});
-        places_.emplace_back(pointer_join("/actions", id), a.place);
-      }
-      if (json_actions != extra_.end())
-        for (const auto& [id, a] : json_actions->items()) detail::append_member(actions, id, a);
-      detail::append_member(doc, "actions", std::move(actions));
-    }
-    detail::append_member(doc, "tree", std::move(tree));
-    main_tree_model(doc);
+        if (key != "btcpp_xml" && key != "btcpp_includes" && key != "node_kinds" && key != "actions" && key != "options") {
+          doc_.key(key);
+          doc_.value(value);
+        }
+    actions();
+    doc_.key("tree");
+    expanding_.push_back(main_id_);
+    expand(first_element(main));
+    main_tree_model();
+    doc_.key("options");
     const auto given = extra_.is_object() ? extra_.find("options") : extra_.end();
     Json options = given != extra_.end() ? *given : Json::object();
     if (options.is_object() && !options.contains("semantics")) options["semantics"] = "execution";
-    detail::append_member(doc, "options", std::move(options));
-    return doc;
+    doc_.value(options);
+    doc_.end_object();
+  }
+
+  void actions() {
+    doc_.key("actions");
+    const auto json_actions = extra_.is_object() ? extra_.find("actions") : extra_.end();
+    if (json_actions != extra_.end() && !json_actions->is_object())
+      return doc_.value(*json_actions);  // the document reader says what is wrong at /actions
+    doc_.start_object();
+    for (const std::string& id : action_order_) {
+      if (json_actions_.count(id)) continue;  // the JSON's wins
+      const ActionModel& a = actions_.at(id);
+      doc_.key(id);
+      doc_.start_object();
+      doc_.key("pre");
+      literals(a.pre);
+      doc_.key("post");
+      literals(a.post);
+      doc_.end_object();
+      places_.emplace_back(pointer_join("/actions", id), a.place);
+    }
+    if (json_actions != extra_.end())
+      for (const auto& [id, a] : json_actions->items()) {
+        doc_.key(id);
+        doc_.value(a);
+      }
+    doc_.end_object();
+  }
+
+  void literals(const std::vector<std::string>& list) {
+    doc_.start_array();
+    for (const std::string& l : list) doc_.string(l);
+    doc_.end_array();
   }
 
   // One error per element and message: a subtree expanded many times repeats its errors.
@@ -845,18 +948,21 @@ class XmlReader {
 
   // The main tree's <SubTree> model entry: its declared conditions, goal and assumption, where
   // the JSON says none.
-  void main_tree_model(Json& doc) {
+  void main_tree_model() {
     auto it = tree_models_.find(main_id_);
     if (it == tree_models_.end()) return;
-    Node e = it->second;
-    auto take = [&](const char* field, Json value) {
-      if (doc.contains(field)) return;
-      doc[field] = std::move(value);
+    const Node e = it->second;
+    auto take = [&](const char* field) {
+      const char* text = attribute(e, field);
+      if (!text || (extra_.is_object() && extra_.contains(field))) return;
+      doc_.key(field);
+      if (std::string_view(field) == "assume") doc_.value(clauses_of_text(text));
+      else literals(literal_list(text));
       places_.emplace_back(std::string("/") + field, place(e));
     };
-    if (const char* c = attribute(e, "conditions")) take("conditions", literal_list(c));
-    if (const char* g = attribute(e, "goal")) take("goal", literal_list(g));
-    if (const char* a = attribute(e, "assume")) take("assume", clauses_of_text(a));
+    take("conditions");
+    take("goal");
+    take("assume");
   }
 
   // Reading the XML spends the request's time budget like its solve (a 504 past it).
@@ -880,6 +986,7 @@ class XmlReader {
 
   const nlohmann::ordered_json& extra_;
   const Limits& limits_;
+  detail::DocumentBuilder doc_;  // the document reader, fed as the tree is expanded
   const std::uint64_t budget_ms_;
   const Deadline deadline_;
   std::unordered_map<std::string, const Json*> include_texts_;  // "btcpp_includes": path -> text
@@ -938,13 +1045,10 @@ nlohmann::ordered_json clauses_of_text(std::string_view text) {
   return out;
 }
 
-XmlDocument read_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits,
-                       std::uint64_t budget_ms) {
-  // The reader expands subtrees recursively, a frame per level of the tree: up to --max-depth
-  // levels, more than a worker thread's stack holds.
-  XmlDocument out;
-  on_deep_stack([&] { out = XmlReader(extra, limits, budget_ms).read(xml); });
-  return out;
+// The request an XML text stands for, read and expanded within `budget_ms`.
+XmlRead read_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits,
+                   std::uint64_t budget_ms) {
+  return XmlReader(extra, limits, budget_ms).read(xml);
 }
 
 std::uint64_t time_budget(const nlohmann::ordered_json& extra, const Limits& limits, const Overrides& overrides) {
@@ -1014,7 +1118,7 @@ BtcppBody btcpp_body(const std::string& xml, const std::string& file, const Incl
 
 Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits, const Overrides& overrides) {
   const std::string pointer = "/btcpp_xml";
-  XmlDocument d = read_btcpp(xml, extra, limits, time_budget(extra, limits, overrides));
+  XmlRead d = read_btcpp(xml, extra, limits, time_budget(extra, limits, overrides));
   if (d.problem) {
     for (ProblemError& e : d.problem->errors)
       if (e.place) e.pointer = pointer;
@@ -1023,11 +1127,7 @@ Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, co
   }
   std::map<std::string, XmlPlace> places;  // the last place given a pointer: a subtree's node over its <SubTree>
   for (auto& [pointer_of, at] : d.places) places[pointer_of] = std::move(at);
-  // The body limit held for the XML text (and its includes); the document it stands for is
-  // bounded by the node limit, not by the bytes the user sent.
-  Limits document_limits = limits;
-  document_limits.max_body_bytes = std::numeric_limits<std::size_t>::max();
-  Parsed p = parse_request(d.document.dump(), document_limits, overrides);
+  Parsed p = detail::finish_request(std::move(*d.read), limits, overrides);
   if (!p.request) {
     for (ProblemError& e : p.problem.errors)
       if (const XmlPlace* at = place_of(places, e.pointer)) {

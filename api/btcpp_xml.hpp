@@ -1,7 +1,9 @@
 // BehaviorTree.CPP's XML (v3 and v4) as a request (README.md, "From BehaviorTree.CPP"): the
-// XML becomes the wire-format JSON document it stands for, which parse_request() then reads
-// and checks like any other; every node and model entry of that document remembers the XML
-// element it came from, so that errors and answers name lines instead of pointers nobody wrote.
+// XML is read into the request directly, its tree expanded (subtrees in place, without
+// recursion) into the events of the wire-format document it stands for, which the document
+// reader (api/document_reader.hpp) checks as it checks any JSON text, with no text in between;
+// every node and model entry remembers the XML element it came from, so that errors and
+// answers name lines instead of pointers nobody wrote.
 //
 // Mapping under the atomic-action model (each node finishes within its tick): the sequence and
 // fallback families -> sequence / fallback (they differ only in how they resume a RUNNING
@@ -30,22 +32,6 @@ namespace cbt::api {
 // Reads a file; nullopt with `error` set when it cannot.
 using IncludeReader = std::function<std::optional<std::string>(const std::string& path, std::string& error)>;
 
-struct XmlDocument {
-  nlohmann::ordered_json document;  // the wire-format document the XML stands for
-  // Where each node (by its pointer in `document`) and each model entry came from; of two
-  // places of one pointer the later holds (a subtree's root over its <SubTree>).
-  std::vector<std::pair<std::string, XmlPlace>> places;
-  std::optional<Problem> problem;  // set instead of the document when the XML cannot be read
-};
-
-// The document an XML text stands for. `extra`: the JSON fields that came with it ("actions",
-// "node_kinds", "conditions", "goal", "assume", "initial_state", "options"), or null; an
-// <include path> is read from its "btcpp_includes" (path -> text) and refused without it: the
-// service reads no files.
-// Reading and expanding spend `budget_ms` (a 504 problem past it).
-XmlDocument read_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits,
-                       std::uint64_t budget_ms);
-
 // The time budget of a request whose options are `extra`'s "options" under `overrides`: what
 // the solve will have, the default when neither says (lowered to the ceiling).
 std::uint64_t time_budget(const nlohmann::ordered_json& extra, const Limits& limits, const Overrides& overrides);
@@ -72,7 +58,7 @@ nlohmann::ordered_json clauses_of_text(std::string_view text);
 // A request as BehaviorTree.CPP v4 XML (`cbtreq export`): the tree with built-in nodes and
 // explicit <Action>/<Condition> leaves, and a <TreeNodesModel> carrying the model (pre, post,
 // literal; the declared conditions, goal and assumption on the main tree's <SubTree> entry),
-// which read_btcpp() reads back to the same model.
+// which parse_btcpp() reads back to the same model.
 std::string to_btcpp(const Request& req);
 
 // parse_request()'s way in: the request of a JSON document whose root's "btcpp_xml" holds the

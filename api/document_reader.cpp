@@ -886,6 +886,74 @@ LimitHit too_deep(const Limits& limits, std::string pointer) {
                          std::move(pointer))};
 }
 
+struct DocumentBuilder::Impl {
+  explicit Impl(const Limits& limits) : reader(limits, {}) {}
+  Reader reader;
+};
+
+DocumentBuilder::DocumentBuilder(const Limits& limits) : impl_(std::make_unique<Impl>(limits)) {}
+DocumentBuilder::~DocumentBuilder() = default;
+void DocumentBuilder::null() { impl_->reader.null(); }
+void DocumentBuilder::boolean(bool v) { impl_->reader.boolean(v); }
+void DocumentBuilder::count(std::uint64_t n) { impl_->reader.number({true, n, {}}); }
+void DocumentBuilder::string(std::string_view v) { impl_->reader.string(v); }
+void DocumentBuilder::start_object() { impl_->reader.start_object(); }
+void DocumentBuilder::key(std::string_view k) { impl_->reader.key(k); }
+void DocumentBuilder::end_object() { impl_->reader.end_object(); }
+void DocumentBuilder::start_array() { impl_->reader.start_array(); }
+void DocumentBuilder::end_array() { impl_->reader.end_array(); }
+DocumentRead DocumentBuilder::finish() { return impl_->reader.finish(); }
+
+void DocumentBuilder::value(const nlohmann::ordered_json& v) {
+  using Json = nlohmann::ordered_json;
+  struct Open {
+    const Json* container;
+    Json::const_iterator next;
+  };
+  std::vector<Open> open;
+  const Json* at = &v;
+  for (;;) {
+    switch (at->type()) {
+      case Json::value_t::object:
+        start_object();
+        open.push_back({at, at->begin()});
+        break;
+      case Json::value_t::array:
+        start_array();
+        open.push_back({at, at->begin()});
+        break;
+      case Json::value_t::null: null(); break;
+      case Json::value_t::boolean: boolean(at->get<bool>()); break;
+      case Json::value_t::number_unsigned: count(at->get<std::uint64_t>()); break;
+      case Json::value_t::number_integer:
+        if (at->get<std::int64_t>() >= 0) {
+          count(static_cast<std::uint64_t>(at->get<std::int64_t>()));
+          break;
+        }
+        [[fallthrough]];
+      case Json::value_t::string: string(at->get_ref<const std::string&>()); break;
+      default: {  // a negative or fractional number, as written
+        const std::string text = at->dump();
+        impl_->reader.number({false, 0, text});
+      }
+    }
+    at = nullptr;
+    while (!open.empty() && !at) {
+      Open& top = open.back();
+      if (top.next == top.container->end()) {
+        if (top.container->is_object()) end_object();
+        else end_array();
+        open.pop_back();
+        continue;
+      }
+      if (top.container->is_object()) key(top.next.key());
+      at = &*top.next;
+      ++top.next;
+    }
+    if (!at) return;
+  }
+}
+
 DocumentRead read_document(std::string_view body, const Limits& limits) {
   Reader reader(limits, body);
   parse_json(body, reader);  // a syntax error throws, from Reader::malformed

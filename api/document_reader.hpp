@@ -3,9 +3,13 @@
 // Internal to cbtapi.
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "api/request.hpp"
 
@@ -57,6 +61,38 @@ struct DocumentRead {
   };
   std::vector<ClauseRead> assume;
 };
+
+// The reader fed with events from elsewhere than a JSON text (the XML reader's document, built
+// as it is read): the same checks, errors and Model as read_document(). Throws LimitHit.
+class DocumentBuilder {
+ public:
+  explicit DocumentBuilder(const Limits& limits);
+  ~DocumentBuilder();
+  DocumentBuilder(const DocumentBuilder&) = delete;
+  DocumentBuilder& operator=(const DocumentBuilder&) = delete;
+
+  void null();
+  void boolean(bool v);
+  void count(std::uint64_t n);
+  void string(std::string_view v);
+  void start_object();
+  void key(std::string_view k);
+  void end_object();
+  void start_array();
+  void end_array();
+  // A value of a DOM, as the events its text would give (without recursion).
+  void value(const nlohmann::ordered_json& v);
+
+  DocumentRead finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The request a read describes, with the checks that need the whole model and the overrides
+// applied (api/request.cpp), or its problem.
+Parsed finish_request(DocumentRead read, const Limits& limits, const Overrides& overrides);
 
 // Reads `body`; throws LimitHit or MalformedAt. Errors are in document order, a node's own
 // errors before those of its children; unknown actions come after the other model errors.

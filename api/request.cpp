@@ -139,6 +139,14 @@ class Finisher {
 
 }  // namespace
 
+Parsed detail::finish_request(DocumentRead read, const Limits& limits, const Overrides& overrides) {
+  try {
+    return Finisher(limits, std::move(read)).finish(overrides);
+  } catch (const LimitHit& hit) {
+    return {std::nullopt, hit.problem};
+  }
+}
+
 Parsed parse_request(std::string_view body, const Limits& limits, const Overrides& overrides) {
   if (body.size() > limits.max_body_bytes) {
     // an XML text wrapped into {"btcpp_xml": ...} grows by its escapes: the limit is the text's
@@ -150,7 +158,7 @@ Parsed parse_request(std::string_view body, const Limits& limits, const Override
                                             std::to_string(limits.max_body_bytes) + " (the limit)")};
   }
   try {
-    return Finisher(limits, detail::read_document(body, limits)).finish(overrides);
+    return detail::finish_request(detail::read_document(body, limits), limits, overrides);
   } catch (const detail::CarriesXml&) {
     return parse_embedded_btcpp(body, limits, overrides).value();  // the root has "btcpp_xml"
   } catch (const detail::LimitHit& hit) {

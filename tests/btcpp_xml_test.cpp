@@ -3,6 +3,8 @@
 // XML gets a bounded 4xx, and answers name XML nodes by line.
 #include <gtest/gtest.h>
 
+#include <pthread.h>
+
 #include <chrono>
 #include <random>
 
@@ -380,11 +382,10 @@ TEST(BtcppXml, TheBodyLimitIsTheXmlsNotTheExpandedDocuments) {
   EXPECT_EQ(p.request->model.nodes.size(), 3u + 4u * (1u + 4u * 101u));
 }
 
-// Subtrees nested nearly as deep as the largest --max-depth allows: the reader's recursion runs
-// on a stack of its own (api/deep_stack.hpp), where a worker's 8 MB overflowed at about 7,900
-// levels and the process died. The sanitizers' frames are several times larger, so 3,000
-// levels load their stack as much (and the chain's pointers, which grow with the square of its
-// depth, stay within their memory).
+// Subtrees nested nearly as deep as the largest --max-depth allows are read on a stack of
+// 512 KB: the expansion does not recurse (a recursive one overflowed a worker's 8 MB at about
+// 7,900 levels and the process died). Under the sanitizers, 3,000 levels (the chain's
+// pointers, which grow with the square of its depth, stay within their memory).
 TEST(BtcppXml, SubtreesNestedTenThousandDeepAreRead) {
   constexpr int kLevels = test::kSlowdown == 1 ? 9'500 : 3'000;
   std::string xml = R"(<root BTCPP_format="4" main_tree_to_execute="D0">)";
@@ -395,7 +396,27 @@ TEST(BtcppXml, SubtreesNestedTenThousandDeepAreRead) {
   api::Limits limits;
   limits.max_depth = 10'000;
   limits.max_reply_bytes = std::size_t{1} << 30;  // the chain's pointers take 270 MB at 9,500 levels
-  const api::Parsed p = parse_xml(xml, limits);
+  api::Parsed p;
+  pthread_attr_t attr;
+  pthread_attr_init(&attr);
+  pthread_attr_setstacksize(&attr, 512u << 10);
+  struct Job {
+    const std::string* xml;
+    const api::Limits* limits;
+    api::Parsed* out;
+  } job{&xml, &limits, &p};
+  pthread_t thread;
+  ASSERT_EQ(pthread_create(
+                &thread, &attr,
+                [](void* arg) -> void* {
+                  Job* j = static_cast<Job*>(arg);
+                  *j->out = parse_xml(*j->xml, *j->limits);
+                  return nullptr;
+                },
+                &job),
+            0);
+  pthread_join(thread, nullptr);
+  pthread_attr_destroy(&attr);
   ASSERT_TRUE(p.request) << api::to_body(p.problem);
   EXPECT_EQ(p.request->model.nodes.size(), static_cast<std::size_t>(kLevels) + 1);
 }
