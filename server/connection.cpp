@@ -57,6 +57,11 @@ void address_of(int sock, bool peer, std::string& ip, int& port) {
 
 Connection* Connection::current() { return this_connection; }
 
+void forget_content_encoding(const httplib::Request& req) {
+  // httplib hands handlers a const Request; the headers are its own copy, not yet read by it.
+  const_cast<httplib::Request&>(req).headers.erase("Content-Encoding");
+}
+
 bool Connection::hold_reply(std::size_t bytes) {
   if (!held_total_) return true;
   std::uint64_t now = held_total_->load();

@@ -13,6 +13,26 @@
 //   the socket lingers a moment, discarding input, so the reply is not lost to a TCP reset.
 // - While draining, every reply says `Connection: close`, and requests that were already sent
 //   on a kept connection are still read and answered before it closes.
+//
+// This file pair is the one adapter to cpp-httplib's internals (0.11.4, Debian 12's; CMake
+// refuses another version at configure time). What it relies on, each checked by a test in
+// tests/httplib_test.cpp:
+//  1. `Server::process_and_close_socket(socket_t)`, a private virtual, is what the accept loop
+//     calls with each accepted socket, on the accept thread: overriding it hands the socket to
+//     our workers (which own it from then on).
+//  2. `Server::new_task_queue` is called once per listen and its queue is shut down and
+//     deleted when listening ends: our Workers are that queue.
+//  3. `Server::process_request(Stream&, close_connection, connection_closed, setup)`, protected,
+//     reads one request from the stream (the head through Stream::read), calls `setup` once the
+//     head is parsed, routes, and writes the reply through Stream::write; false when the reply
+//     could not be written. With one stream per connection, pipelined requests survive.
+//  4. `Server::svr_sock_`, protected, is INVALID_SOCKET once stop() has run.
+//  5. httplib's parser percent-decodes header values (`Content-Length: %35` reads as 5): the
+//     framing is read from the raw head instead (Connection::head(), server/framing.hpp).
+//  6. httplib's default socket options set SO_REUSEPORT, with which a second process binds a
+//     port already taken: the server sets its own (server/http_server.cpp).
+//  7. A handler may edit the Request's headers before it reads the body, and httplib decodes
+//     a body only by the Content-Encoding it then finds (forget_content_encoding() below).
 #pragma once
 
 #include <atomic>
@@ -79,6 +99,10 @@ class Connection {
   std::uint64_t held_limit_ = 0;
   std::uint64_t held_ = 0;  // this request's share of it
 };
+
+// Removes Content-Encoding from a request whose body has not been read, so that httplib reads
+// the body as sent (the caller decodes it; assumption 7 above).
+void forget_content_encoding(const httplib::Request& req);
 
 class ConnectionServer : public httplib::Server {
  public:

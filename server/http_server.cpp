@@ -453,7 +453,7 @@ bool HttpServer::receive_body(const httplib::Request& req, httplib::Response& re
   const Coding coding = *coding_of(content_encodings(), unused);  // body_problem() allowed it
   // The body is decoded here, not by httplib (which decodes only the exact lower-case names and
   // reads any other coding as identity): it must see none.
-  const_cast<httplib::Request&>(req).headers.erase("Content-Encoding");
+  forget_content_encoding(req);
   std::optional<BodyDecoder> decoder;
   if (coding != Coding::identity) decoder.emplace(coding, limit);
   bool over = false, corrupt = false;

@@ -16,6 +16,7 @@ add_executable(cbtreq_tests
   encoding_test.cpp
   formula_test.cpp
   framing_test.cpp
+  httplib_test.cpp
   json_events_test.cpp
   minimize_test.cpp
   node_summary_test.cpp
