@@ -245,7 +245,7 @@ int emit_findings(const Reply& r, const std::string& file, bool json) {
     std::cerr << "cbtreq: cannot write the output: " << std::strerror(errno ? errno : EIO) << "\n";
     return 4;
   }
-  return r.cubes > 0 ? 1 : 0;
+  return r.findings > 0 ? 1 : 0;
 }
 
 std::string version_text() {

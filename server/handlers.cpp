@@ -286,8 +286,9 @@ Reply lint(Prepared& p, Workspace& workspace) try {
   doc["diagnostics"] = api::render_diagnostics(req, d.findings);
   doc["semantics"] = std::string(to_string(req.options.semantics));
   doc["stats"] = {{"time_ms", std::round(d.time_ms * 1000) / 1000}};
-  return bounded({200, "application/json", doc.dump(2) + "\n", {}, static_cast<std::int64_t>(d.findings.size()), {}, {}},
-                 p.max_reply_bytes);
+  Reply r{200, "application/json", doc.dump(2) + "\n", {}, -1, {}, {}};
+  r.findings = static_cast<std::int64_t>(d.findings.size());
+  return bounded(std::move(r), p.max_reply_bytes);
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));
 }

@@ -24,6 +24,7 @@ struct Reply {
   std::int64_t cubes = -1;  // idem
   std::string summary;      // one readable line for a problem (the CLI prints it on stderr)
   std::string cache;        // "hit" or "miss" when a result cache was asked; empty otherwise
+  std::int64_t findings = -1;  // lint: the number of findings (the command line's exit code says whether any)
 };
 
 // Options given on the command line (or by the parent of a qe child) over the document's.
@@ -69,7 +70,7 @@ Reply handle_check(std::string_view body, const api::Limits& limits, const Overr
 
 // cbtreq lint: the findings about the tree alone (core/diagnose.hpp) under the execution
 // semantics whatever the document says, unless `given` names one: {"diagnostics",
-// "semantics", "stats"}; `cubes` of the reply is the number of findings.
+// "semantics", "stats"}; `findings` of the reply is their number.
 Reply lint(Prepared& p, Workspace& workspace);
 Reply handle_lint(std::string_view body, const api::Limits& limits, const Overrides& given = {});
 

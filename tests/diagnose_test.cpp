@@ -300,7 +300,7 @@ TEST(Diagnose, LintAnswersUnderTheExecutionSemanticsWithoutR) {
   ASSERT_EQ(r.status, 200) << r.body;
   const nlohmann::json doc = nlohmann::json::parse(r.body);
   EXPECT_EQ(doc["diagnostics"].size(), 2u);
-  EXPECT_EQ(r.cubes, 2);
+  EXPECT_EQ(r.findings, 2);
   EXPECT_EQ(doc["semantics"], "execution");
   EXPECT_FALSE(doc.contains("requirements"));
   api::Overrides plans;
@@ -308,7 +308,7 @@ TEST(Diagnose, LintAnswersUnderTheExecutionSemanticsWithoutR) {
   const server::Reply p = server::handle_lint(kDoor, {}, plans);
   ASSERT_EQ(p.status, 200) << p.body;
   EXPECT_EQ(nlohmann::json::parse(p.body)["semantics"], "plans");
-  EXPECT_EQ(p.cubes, 1);
+  EXPECT_EQ(p.findings, 1);
   std::string assumed = kDoor;
   assumed = assumed.substr(0, assumed.size() - 1) + R"(, "assume": [["Unused"], ["!Unused"]]})";
   EXPECT_EQ(server::handle_lint(assumed, {}).status, 422);
