@@ -33,6 +33,8 @@
 //     port already taken: the server sets its own (server/http_server.cpp).
 //  7. A handler may edit the Request's headers before it reads the body, and httplib decodes
 //     a body only by the Content-Encoding it then finds (forget_content_encoding() below).
+//  8. Server::stop() does nothing before listening has begun: a stop right after the start is
+//     lost, so HttpServer::stop_within() repeats it until the listener returns.
 #pragma once
 
 #include <atomic>

@@ -301,6 +301,15 @@ std::array<std::uint64_t, 4> HttpServer::connections() const {
 
 bool HttpServer::run() { return http_->listen_after_bind(); }
 void HttpServer::stop() { http_->stop(); }
+
+bool HttpServer::stop_within(std::future<void>& listening, std::chrono::milliseconds grace) {
+  const auto end = Clock::now() + grace;
+  do {
+    http_->stop();
+    if (listening.wait_for(std::chrono::milliseconds(10)) == std::future_status::ready) return true;
+  } while (Clock::now() < end);
+  return false;
+}
 void HttpServer::drain() { http_->drain(); }
 
 void HttpServer::register_hooks() {
@@ -730,8 +739,7 @@ int serve(const ServeConfig& config) {
   sigwait(&signals, &sig);
   log_event(spdlog::level::info, "draining", {{"signal", sig}, {"grace_ms", config.shutdown_grace_ms}});
   server.drain();
-  server.stop();
-  if (done.wait_for(std::chrono::milliseconds(config.shutdown_grace_ms)) != std::future_status::ready) {
+  if (!server.stop_within(done, std::chrono::milliseconds(config.shutdown_grace_ms))) {
     log_event(spdlog::level::warn, "grace period over with requests in flight; exiting", {});
     Subprocess::kill_all();
     spdlog::shutdown();

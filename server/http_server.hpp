@@ -9,7 +9,9 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <future>
 #include <memory>
 #include <string>
 #include <utility>
@@ -43,6 +45,10 @@ class HttpServer {
   int bind();    // binds host:port (port 0: any); returns the port, or -1
   bool run();    // serves until stop(); false if it could not
   void stop();   // stops accepting; run() returns once in-flight requests are done
+  // stop(), then waits at most `grace` until `listening` (set when run() returned on its
+  // thread) is ready: true when it was. stop() is repeated while waiting, since one made before
+  // run() has begun to listen is lost (cpp-httplib's stop() does nothing then).
+  bool stop_within(std::future<void>& listening, std::chrono::milliseconds grace);
   void drain();  // /readyz answers 503 and replies say Connection: close from now on
   const Metrics& metrics() const { return metrics_; }
   // Connections open, idle, refused and evicted (server/connection.hpp).

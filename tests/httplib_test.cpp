@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <future>
 #include <string>
 #include <thread>
 
@@ -152,6 +153,36 @@ TEST(Httplib, AHandlerThatForgetsTheContentEncodingReadsTheBodyAsSent) {
   EXPECT_EQ(last_body(post("/forget")), std::to_string(deflated.size()));
   const std::string kept = post("/keep");  // decoded (10000), or refused where httplib has no zlib
   EXPECT_NE(last_body(kept), std::to_string(deflated.size())) << kept;
+}
+
+// 8: a stop() before listening has begun is lost; HttpServer::stop_within() repeats it, so a
+// signal right after the start still stops the service (it once waited out the 30 s grace).
+TEST(Httplib, AStopBeforeListeningIsLostAndStopWithinRepeatsIt) {
+  {
+    httplib::Server plain;
+    ASSERT_GT(plain.bind_to_any_port("127.0.0.1"), 0);
+    plain.stop();
+    std::thread listener([&] { plain.listen_after_bind(); });
+    for (int i = 0; i < 500 && !plain.is_running(); ++i) std::this_thread::sleep_for(milliseconds(5));
+    std::this_thread::sleep_for(milliseconds(100));
+    EXPECT_TRUE(plain.is_running()) << "httplib's stop() before listening is no longer lost";
+    plain.stop();
+    listener.join();
+  }
+  server::ServeConfig config;
+  config.host = "127.0.0.1";
+  config.port = 0;
+  server::HttpServer ours(config);
+  ASSERT_GT(ours.bind(), 0);
+  std::promise<void> returned;
+  std::future<void> listening = returned.get_future();
+  std::thread listener([&] {
+    std::this_thread::sleep_for(milliseconds(300));  // the stop below comes first
+    ours.run();
+    returned.set_value();
+  });
+  EXPECT_TRUE(ours.stop_within(listening, std::chrono::seconds(20)));
+  listener.join();
 }
 
 }  // namespace
