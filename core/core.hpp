@@ -13,6 +13,7 @@
 #include "core/schedule.hpp"      // node_lengths(), schedule(): timing of Algorithm 1
 #include "core/state_check.hpp"   // check_state(): a given initial state against R, with its runs
 #include "core/tick.hpp"          // tick_lengths(), horizon_of(), tick_from(), for_each_run(): the execution semantics
+#include "core/tuning.hpp"        // every constant that trades time or memory for completeness or speed
 
 namespace z3 {
 class context;
@@ -30,8 +31,6 @@ namespace cbt {
 // variables behind, which slow the later solves of large trees.
 class Workspace {
  public:
-  static constexpr unsigned kRenewAfter = 256;
-  static constexpr std::uint64_t kRenewVariables = 50'000;
   Workspace();
   ~Workspace();
   Workspace(const Workspace&) = delete;
@@ -66,17 +65,9 @@ struct StandaloneCheck {
   std::uint64_t runs = 0;   // runs ticked
   double time_ms = 0;
 };
-inline constexpr std::uint64_t kCheckSteps = 1'000'000;
 StandaloneCheck check_state_alone(const Model& model, const Cube& state, const Options& options,
                                   Workspace& workspace);
 
-// The paper form bigger than this (in variables plus literal occurrences) is refused by the qe
-// engine and by encode_smtlib(): it is quadratic in the tree, and qe case-splits anyway.
-inline constexpr std::uint64_t kMaxPaperSize = 20'000'000;
-// encode_smtlib() writes the paper form from Z3 terms it builds first and does not look at the
-// clock, so its cost is bounded by the estimate: /encode refuses far below kMaxPaperSize (the
-// memory and time per unit: bench/RESULTS.md, "Hostile clients and faults (session 4)").
-inline constexpr std::uint64_t kMaxEncodeSize = 400'000;
 
 // solve.cpp: the encoding of `semantics` as SMT-LIB2 (the paper form, or the execution
 // circuit). Requires: check(model, semantics) is empty. too_large (with a message) when the

@@ -10,6 +10,7 @@
 
 #include "core/encode.hpp"
 #include "core/model.hpp"
+#include "core/tuning.hpp"
 
 namespace cbt {
 
@@ -45,7 +46,6 @@ struct InlinedCircuit {
   z3::expr_vector definitions;  // the variables kept, each == its (inlined) term
   z3::expr target;              // reads the time-0 variables and the variables kept
 };
-constexpr unsigned kInlineDepth = 32;
 InlinedCircuit inlined(const ExecutionEncoding& e);
 
 // An upper bound on the circuit's size (variables plus literal occurrences), computed without

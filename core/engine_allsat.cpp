@@ -60,9 +60,6 @@ class PlanRequirement {
   std::vector<CondId> touched_;
 };
 
-// Encodings with more variables than this are solved by a solver of their own.
-constexpr unsigned kOwnSolverVariables = 1'000;
-
 // Leaves a kept solver as it was found. A pop that fails (after an interrupt) needs no handling
 // here: solve() then discards the whole workspace.
 class SolverScope {
@@ -170,7 +167,7 @@ class FailingTickSearch {
     set_bit(half_.data(), literal(dropped.negated()));
     for (std::size_t f = 0; f < failing_.size(); f += 2 * w_)
       if (!clash(failing_.data() + f, half_.data(), w_)) return true;
-    for (std::size_t k = 0; k < kTicks; ++k) {
+    for (std::size_t k = 0; k < kExecutionTicks; ++k) {
       if (k == 0)
         state_ = run_start_;
       else
@@ -189,9 +186,6 @@ class FailingTickSearch {
   }
 
  private:
-  static constexpr std::size_t kTicks = 16;
-  static constexpr std::size_t kMostFailing = 1 << 14;  // failing cubes kept
-
   std::size_t literal(Lit l) const { return (l.positive ? 0 : 64 * w_) + l.cond; }
 
   // Whether the tick from state_ fails; if so, the cube of its run is kept (up to kMostFailing).

@@ -34,12 +34,6 @@ std::optional<Cube> refuted_core(z3::solver& s, const z3::expr_vector& initial, 
   return out;
 }
 
-// A cube of more literals than this is cut by an unsat core before `inside` is asked about
-// its literals: one check against a pass over the tree per doubling block of let_go(), each
-// of them long when most conditions are unknown (a fallback of 500 guarded branches: 4.4 s
-// against 6.2 s by enumeration alone; random 1000/64 seed 16, whose runs read about 35
-// literals, keeps the same checks).
-constexpr std::size_t kLetGoAtOnce = 64;
 
 // `cube` without the literals `inside` lets go of, in order, in blocks that double while
 // they go and fall back to one literal when a block is refused, so a literal stays only where

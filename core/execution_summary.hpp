@@ -64,7 +64,6 @@ std::optional<std::vector<std::optional<Outcomes>>> summarize_ticks(const Model&
 // What must hold before the root so that its tick succeeds and ends in `goal`, from the
 // summaries and the walk above them; nullopt when a set passes the algebra's limit. A set of
 // the walk past `prime_past` rows is replaced by its irredundant prime cover.
-inline constexpr std::size_t kPrimePast = 512;
 std::optional<PairSet> tick_requirements(const Model& m, const std::vector<std::optional<Outcomes>>& summary,
                                          PairAlgebra& algebra, PairSet goal, std::size_t prime_past = kPrimePast);
 

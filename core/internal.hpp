@@ -15,6 +15,7 @@
 #include "core/deadline.hpp"
 #include "core/model.hpp"
 #include "core/requirements.hpp"
+#include "core/tuning.hpp"
 
 namespace cbt {
 

@@ -61,7 +61,6 @@ std::vector<Word> live_out(const Model& m, const SummaryVariables& vars, Semanti
 // summary stayed within the algebra's limit and whose parent's did not (the root's, when the
 // whole tree did); the others are dropped as soon as their parent has its own. nullopt when
 // the summaries kept at once would hold more than kMaxHeldSummaryBytes.
-inline constexpr std::size_t kMaxHeldSummaryBytes = std::size_t(256) << 20;
 std::optional<std::vector<std::optional<PairSet>>> summarize_nodes(const Model& m, const SummaryVariables& vars,
                                                                    const std::vector<Word>& live, PairAlgebra& algebra);
 

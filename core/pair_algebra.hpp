@@ -16,6 +16,7 @@
 #include "core/deadline.hpp"
 #include "core/pair_set.hpp"
 #include "core/requirements.hpp"
+#include "core/tuning.hpp"
 
 namespace cbt {
 
@@ -69,16 +70,6 @@ class PairAlgebra {
   void drop_subsumed_directly(PairSet& s, const std::vector<std::size_t>& group);
   void drop_subsumed_indexed(PairSet& s, const std::vector<std::size_t>& group);
   bool inside(const PairSet& s, std::size_t small, std::size_t big);
-
-  // A step's cost grows with the row width (4W words), so the deadline is checked after so many
-  // words of work rather than so many steps, which on wide rows would be far apart in time.
-  static constexpr std::size_t kCheckWords = std::size_t(1) << 14;
-  // A set being built may hold this many times the limit before it is reduced, and never more
-  // bytes than kMaxSummaryBytes (rows are 4W words, so many conditions mean fewer pairs).
-  static constexpr std::size_t kRawFactor = 4;
-  static constexpr std::size_t kMaxSummaryBytes = std::size_t(64) << 20;
-  // drop_subsumed compares groups of equal e up to this size pair by pair.
-  static constexpr std::size_t kDirectGroup = 16;
 
   std::size_t w_;
   const Deadline& deadline_;

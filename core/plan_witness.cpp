@@ -49,7 +49,6 @@ PlanWitness witness_of(const Model& m, const Schedule& sched, const std::vector<
 // outcome is two indices and a fallback's children start from it without copying.
 class PlanSearch {
  public:
-  static constexpr std::size_t kSearchLeaves = 200'000, kSearchStates = 256;
   PlanSearch(const Model& m, const Schedule& sched) : m_(m), sched_(sched), words_((m.conditions.size() + 63) / 64) {}
 
   // How the plans of the subtree at `id` fail from `values`, none of which may reach the goal:

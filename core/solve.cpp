@@ -130,10 +130,6 @@ std::vector<Cube> solver_cubes(const Model& model, const Options& options, Works
                   m);
 }
 
-// Each execution walk's turn hands the enumeration this many steps (solver checks and primes
-// found, each about 1-2 ms on random trees of 1,000 nodes over 64 conditions, against the 6-60
-// ms of walk between two turns).
-constexpr std::uint64_t kTurnSteps = 16;
 
 // R_exec by the walk and the enumeration in turns (walk.cpp), from whichever completes first;
 // the enumeration goes on where it stopped when the walk gives up or ends past max_cubes, and

@@ -88,37 +88,6 @@ class Walk {
   std::optional<PairSet> result_;
 };
 
-// Liveness needs two bit rows per node; past this many words the summaries are not tried.
-constexpr std::size_t kMaxLivenessWords = 4'000'000;
-// A node's own summary is given up past this many pairs (or the caller's limit if lower), well
-// before the walk's sets are: a summary holds every context's effects, the walk only the
-// requirements of one, so past this size the walk is the cheaper way (bench/RESULTS.md, the
-// "node limit" row).
-constexpr std::size_t kNodeLimit = 4096;
-// Under the execution semantics a fallback's summary holds the states from which all its
-// children fail, a product that grows with every child, while the walk through a fallback of
-// guarded branches stays linear (core/execution_walk.cpp): the walk takes over sooner
-// (bench/RESULTS.md, "Execution semantics by summaries").
-constexpr std::size_t kExecutionNodeLimit = 256;
-// The execution walk's sets are given up past this many rows (or the caller's limit if lower).
-// Their subsumption costs grow faster than their rows: on random trees of 1,000 nodes over 64
-// conditions, of seeds 1-90 five walks worked 10-20 s between 32,768 and 65,536 rows before
-// giving up, while the enumeration then answered in 0.1-22 s, and of the two walks that
-// answered past 32,768 rows one took 4.1 s where the enumeration takes 0.65 s
-// (bench/RESULTS.md, "Session 19").
-constexpr std::size_t kExecutionWalkLimit = 32'768;
-// An execution walk hands a turn to the enumeration (`meanwhile`) each time it has done about
-// as much work as one solver check of the execution circuit costs. Random trees over many
-// conditions often have an empty R_exec, which the enumeration's first check finds in tens of
-// milliseconds while the walk learns it only after growing to tens of thousands of rows; and
-// where the walk grows long and the answer is small, the enumeration ends first (random
-// 1000/64 seed 52: one prime, 0.02 s by enumeration, 2-3 s of walk). Spending on each turn about
-// what the walk has spent since the last one bounds what it costs a tree that the walk answers.
-// The check's cost in the walk's words of work (PairAlgebra::tick), from both measured on
-// random trees of 1,000 nodes (bench/RESULTS.md, "Session 16"): a set-up, and a share per term
-// of execution_size_estimate().
-constexpr std::size_t kCheckSetupWords = 600'000;
-constexpr std::size_t kCheckWordsPerTerm = 120;
 
 std::size_t check_cost_words(const Model& model) {
   const std::uint64_t terms = std::min<std::uint64_t>(execution_size_estimate(model), std::uint64_t(1) << 40);

@@ -229,7 +229,7 @@ TEST(Workspace, ReusedAcrossSolvesAndAfterATimeout) {
       {"type": "fallback", "children": [{"type": "condition", "condition": "ObjectNear"},
                                         {"type": "action", "action": "PassObject"}]},
       {"type": "action", "action": "UseObject"}]}})");
-  for (unsigned i = 0; i < Workspace::kRenewAfter + 10; ++i) {
+  for (unsigned i = 0; i < kRenewAfter + 10; ++i) {
     Result r = solve(paper.model, paper.options, ws);
     ASSERT_EQ(r.status, Status::solved);
     EXPECT_EQ(api::render_formula(r.requirements.formula, paper.model), "ObjectFunctioning");
