@@ -53,16 +53,21 @@ std::string last_body(const std::string& bytes) { return bytes.substr(bytes.rfin
 TEST(Httplib, AcceptedSocketsReachTheOverrideWhoseWorkersAreTheTaskQueue) {
   server::ConnectionLimits limits;
   limits.max_connections = 2;
+  limits.header_timeout_s = 60;  // the two heads below stay unfinished, their workers busy
   Listening<server::ConnectionServer> s(limits);
   s.server.set_unanswered_reply([](int status) {
     return "HTTP/1.1 " + std::to_string(status) + " Refused\r\nContent-Length: 0\r\nConnection: close\r\n\r\n";
   });
+  std::atomic<int> begun{0};  // requests whose first byte a worker has seen: busy, not idle
+  s.server.on_request_start([&] { ++begun; });
   s.server.Get("/n", [](const httplib::Request&, httplib::Response& res) { res.set_content("n", "text/plain"); });
   s.start();
   Raw a(s.port), b(s.port);
-  ASSERT_TRUE(a.send("GET /n HTTP/1.1\r\n") && b.send("GET /n HTTP/1.1\r\n"));  // heads begun: busy
-  for (int i = 0; i < 500 && s.server.counts().open != 2; ++i) std::this_thread::sleep_for(milliseconds(10));
-  EXPECT_EQ(s.server.counts().open, 2u) << "the accepted sockets did not reach ConnectionServer's workers";
+  ASSERT_TRUE(a.send("GET /n HTTP/1.1\r\n") && b.send("GET /n HTTP/1.1\r\n"));  // heads begun, never ended
+  for (int i = 0; i < 1000 && begun != 2; ++i) std::this_thread::sleep_for(milliseconds(10));
+  ASSERT_EQ(begun, 2) << "the accepted sockets did not reach ConnectionServer's workers";
+  EXPECT_EQ(s.server.counts().open, 2u);
+  EXPECT_EQ(s.server.counts().idle, 0u);
   Raw c(s.port);
   EXPECT_EQ(statuses(c.read(milliseconds(2000))), std::vector<int>{503}) << "the override did not refuse";
   EXPECT_EQ(s.server.counts().refused, 1u);
