@@ -49,28 +49,25 @@ std::string get(const std::string& path, const std::string& headers = "") {
 std::string last_body(const std::string& bytes) { return bytes.substr(bytes.rfind("\r\n\r\n") + 4); }
 
 // 1 and 2: every accepted socket reaches the override, and our workers are the task queue:
-// they hold the connections (counted), and one past them is refused by the override.
+// they hold the connections (counted, idle while no byte came), and the override makes room
+// for one past them by closing an idle one (the 503 when none is idle:
+// Hostile.ConnectionsBeyondTheWorkersAreAnsweredAtOnce).
 TEST(Httplib, AcceptedSocketsReachTheOverrideWhoseWorkersAreTheTaskQueue) {
   server::ConnectionLimits limits;
   limits.max_connections = 2;
-  limits.header_timeout_s = 60;  // the two heads below stay unfinished, their workers busy
   Listening<server::ConnectionServer> s(limits);
-  s.server.set_unanswered_reply([](int status) {
-    return "HTTP/1.1 " + std::to_string(status) + " Refused\r\nContent-Length: 0\r\nConnection: close\r\n\r\n";
-  });
-  std::atomic<int> begun{0};  // requests whose first byte a worker has seen: busy, not idle
-  s.server.on_request_start([&] { ++begun; });
-  s.server.Get("/n", [](const httplib::Request&, httplib::Response& res) { res.set_content("n", "text/plain"); });
+  s.server.Get("/n", [](const httplib::Request&, httplib::Response& res) { res.set_content("n\n", "text/plain"); });
   s.start();
   Raw a(s.port), b(s.port);
-  ASSERT_TRUE(a.send("GET /n HTTP/1.1\r\n") && b.send("GET /n HTTP/1.1\r\n"));  // heads begun, never ended
-  for (int i = 0; i < 1000 && begun != 2; ++i) std::this_thread::sleep_for(milliseconds(10));
-  ASSERT_EQ(begun, 2) << "the accepted sockets did not reach ConnectionServer's workers";
-  EXPECT_EQ(s.server.counts().open, 2u);
-  EXPECT_EQ(s.server.counts().idle, 0u);
+  for (int i = 0; i < 1000 && (s.server.counts().open != 2 || s.server.counts().idle != 2); ++i)
+    std::this_thread::sleep_for(milliseconds(10));
+  ASSERT_EQ(s.server.counts().open, 2u) << "the accepted sockets did not reach ConnectionServer's workers";
+  ASSERT_EQ(s.server.counts().idle, 2u);
   Raw c(s.port);
-  EXPECT_EQ(statuses(c.read(milliseconds(2000))), std::vector<int>{503}) << "the override did not refuse";
-  EXPECT_EQ(s.server.counts().refused, 1u);
+  ASSERT_TRUE(c.send(get("/n", "Connection: close\r\n")));
+  EXPECT_EQ(statuses(c.read()), std::vector<int>{200}) << "the override did not make room";
+  EXPECT_EQ(s.server.counts().evicted, 1u);
+  EXPECT_EQ(s.server.counts().refused, 0u);
 }
 
 // 3: process_request() reads one request from our stream and writes its reply to it: three
