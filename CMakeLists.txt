@@ -67,39 +67,19 @@ add_custom_target(cbtreq_version
   BYPRODUCTS ${CBTREQ_GENERATED}/cbtreq_version.h
   COMMENT "cbtreq version header")
 
+# core/, by stage (core/core.hpp is the map).
 add_library(cbtcore STATIC
-  core/check.cpp
-  core/schedule.cpp
-  core/encoding.cpp
-  core/encode_transition.cpp
-  core/encode_plans.cpp
-  core/encode_execution.cpp
-  core/tick.cpp
-  core/ternary_tick.cpp
-  core/state_check.cpp
-  core/assumption.cpp
-  core/diagnose.cpp
-  core/plan_witness.cpp
-  core/smtlib.cpp
-  core/enumerate.cpp
-  core/engine_allsat.cpp
-  core/engine_qe.cpp
-  core/cube_matrix.cpp
-  core/columns.cpp
-  core/tautology.cpp
-  core/expand.cpp
-  core/irredundant.cpp
-  core/minimize.cpp
-  core/formula.cpp
-  core/deadline.cpp
-  core/pair_set.cpp
-  core/word_buffer.cpp
-  core/pair_algebra.cpp
-  core/node_summary.cpp
-  core/walk.cpp
-  core/execution_summary.cpp
-  core/execution_walk.cpp
-  core/compare.cpp
+  core/model/validate.cpp core/model/assumption.cpp core/model/deadline.cpp
+  core/semantics/schedule.cpp core/semantics/tick.cpp core/semantics/ternary_tick.cpp
+  core/encode/encoding.cpp core/encode/transition.cpp core/encode/plans.cpp core/encode/execution.cpp
+  core/encode/smtlib.cpp
+  core/summaries/word_buffer.cpp core/summaries/pair_set.cpp core/summaries/pair_algebra.cpp
+  core/summaries/liveness.cpp core/summaries/plans_summary.cpp core/summaries/plans_walk.cpp
+  core/summaries/execution_summary.cpp core/summaries/execution_walk.cpp core/summaries/summarize.cpp
+  core/engines/enumerate.cpp core/engines/allsat_plans.cpp core/engines/allsat_execution.cpp core/engines/qe.cpp
+  core/minimize/cube_matrix.cpp core/minimize/columns.cpp core/minimize/tautology.cpp core/minimize/expand.cpp
+  core/minimize/irredundant.cpp core/minimize/minimize.cpp core/minimize/formula.cpp
+  core/explain/plan_witness.cpp core/explain/state_check.cpp core/explain/diagnose.cpp core/explain/compare.cpp
   core/solve.cpp)
 target_include_directories(cbtcore PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(cbtcore PUBLIC PkgConfig::Z3 Threads::Threads PRIVATE cbtreq_warnings)

@@ -9,7 +9,7 @@
 #include <pugixml.hpp>
 
 #include "api/btcpp_xml.hpp"
-#include "core/tick.hpp"
+#include "core/semantics/tick.hpp"
 
 namespace cbt::api {
 namespace {
@@ -94,7 +94,8 @@ class Exporter {
         e.append_attribute("max_failures") = max_failures(n);
         break;
     }
-    if (id < req_.node_names.size() && !req_.node_names[id].empty()) e.append_attribute("name") = req_.node_names[id].c_str();
+    if (id < req_.node_names.size() && !req_.node_names[id].empty())
+      e.append_attribute("name") = req_.node_names[id].c_str();
     return e;
   }
 

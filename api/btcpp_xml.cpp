@@ -21,7 +21,7 @@
 #include "api/json_events.hpp"
 #include "api/json_pointer.hpp"
 #include "api/text.hpp"
-#include "core/deadline.hpp"
+#include "core/model/deadline.hpp"
 
 namespace cbt::api {
 namespace {
@@ -98,9 +98,12 @@ constexpr std::string_view kScripting[] = {"_skipIf",    "_while",     "_failure
 // The kinds a custom control or decorator may be declared as ("kind" in <TreeNodesModel>,
 // "node_kinds" in JSON), besides `recovery` (Nav2's RecoveryNode, see recovery()).
 constexpr std::pair<std::string_view, Kind> kDeclarable[] = {
-    {"sequence", Kind::sequence},           {"fallback", Kind::fallback},
-    {"pass", Kind::repeat},                 {"inverter", Kind::inverter},
-    {"force_success", Kind::force_success}, {"force_failure", Kind::force_failure},
+    {"sequence", Kind::sequence},
+    {"fallback", Kind::fallback},
+    {"pass", Kind::repeat},
+    {"inverter", Kind::inverter},
+    {"force_success", Kind::force_success},
+    {"force_failure", Kind::force_failure},
     {"if_then_else", Kind::if_then_else},
 };
 
@@ -131,7 +134,7 @@ std::optional<long long> integer(const char* text) {
   }
 }
 
-constexpr int kMaxIncludes = 64;  // files read for one request, a cycle of includes included
+constexpr int kMaxIncludes = 64;             // files read for one request, a cycle of includes included
 constexpr std::size_t kNodesPerLook = 1024;  // nodes admitted between two looks at the clock
 
 struct LimitHit {
@@ -164,16 +167,19 @@ const char* attribute(Node e, const char* name) {
 // The offset of the first character reference (&#N; or &#xH;) of a text that names no
 // character XML 1.0 allows (Char: tab, newline, return, U+0020-U+D7FF, U+E000-U+FFFD,
 // U+10000-U+10FFFF): pugixml writes surrogates and code points past U+10FFFF as bytes that
-// are not UTF-8, which no answer can hold, and &#0; as the end of the string. Comments, CDATA and processing instructions hold
-// no references. One pass.
+// are not UTF-8, which no answer can hold, and &#0; as the end of the string. Comments, CDATA and processing
+// instructions hold no references. One pass.
 std::optional<std::size_t> bad_character_reference(std::string_view text) {
   for (std::size_t at = 0; at < text.size(); ++at) {
     if (text[at] == '<') {
       const std::string_view rest = text.substr(at);
       std::string_view end;
-      if (rest.starts_with("<!--")) end = "-->";
-      else if (rest.starts_with("<![CDATA[")) end = "]]>";
-      else if (rest.starts_with("<?")) end = "?>";
+      if (rest.starts_with("<!--"))
+        end = "-->";
+      else if (rest.starts_with("<![CDATA["))
+        end = "]]>";
+      else if (rest.starts_with("<?"))
+        end = "?>";
       if (!end.empty()) {
         const std::size_t e = text.find(end, at);
         if (e == std::string_view::npos) return std::nullopt;  // not well-formed: the parser says so
@@ -187,9 +193,12 @@ std::optional<std::size_t> bad_character_reference(std::string_view text) {
     std::uint64_t cp = 0;
     for (; i < text.size() && cp <= 0x10FFFF; ++i) {
       const auto c = static_cast<unsigned char>(text[i]);
-      if (hex && std::isxdigit(c)) cp = cp * 16 + static_cast<std::uint64_t>(std::isdigit(c) ? c - '0' : std::tolower(c) - 'a' + 10);
-      else if (!hex && std::isdigit(c)) cp = cp * 10 + (c - '0');
-      else break;
+      if (hex && std::isxdigit(c))
+        cp = cp * 16 + static_cast<std::uint64_t>(std::isdigit(c) ? c - '0' : std::tolower(c) - 'a' + 10);
+      else if (!hex && std::isdigit(c))
+        cp = cp * 10 + (c - '0');
+      else
+        break;
     }
     const bool allowed = cp == 0x9 || cp == 0xA || cp == 0xD || (cp >= 0x20 && cp <= 0xD7FF) ||
                          (cp >= 0xE000 && cp <= 0xFFFD) || (cp >= 0x10000 && cp <= 0x10FFFF);
@@ -226,9 +235,10 @@ std::optional<TextProblem> text_problem(std::string_view text) {
   if (const std::optional<std::size_t> bad = bad_utf8(text)) return TextProblem{*bad, "a byte that is not UTF-8"};
   if (const std::optional<std::size_t> bad = bad_character_reference(text)) {
     const std::size_t semicolon = text.find(';', *bad);
-    const std::size_t length = semicolon == std::string_view::npos ? 16 : std::min<std::size_t>(semicolon - *bad + 1, 16);
-    return TextProblem{*bad, "the character reference " + std::string(text.substr(*bad, length)) +
-                                 " names no character XML allows"};
+    const std::size_t length =
+        semicolon == std::string_view::npos ? 16 : std::min<std::size_t>(semicolon - *bad + 1, 16);
+    return TextProblem{
+        *bad, "the character reference " + std::string(text.substr(*bad, length)) + " names no character XML allows"};
   }
   return std::nullopt;
 }
@@ -264,10 +274,14 @@ std::optional<std::pair<std::size_t, std::string>> open_element(std::string_view
       const std::size_t e = text.find(end, at);
       return e == std::string_view::npos ? text.size() : e;
     };
-    if (rest.starts_with("<!--")) at = skip_to("-->");
-    else if (rest.starts_with("<![CDATA[")) at = skip_to("]]>");
-    else if (rest.starts_with("<?")) at = skip_to("?>");
-    else if (rest.starts_with("<!")) at = skip_to(rest.find('[') < rest.find('>') ? "]>" : ">");
+    if (rest.starts_with("<!--"))
+      at = skip_to("-->");
+    else if (rest.starts_with("<![CDATA["))
+      at = skip_to("]]>");
+    else if (rest.starts_with("<?"))
+      at = skip_to("?>");
+    else if (rest.starts_with("<!"))
+      at = skip_to(rest.find('[') < rest.find('>') ? "]>" : ">");
     else if (rest.starts_with("</")) {
       if (!open.empty()) open.pop_back();
     } else {
@@ -282,8 +296,8 @@ std::optional<std::pair<std::size_t, std::string>> open_element(std::string_view
   }
   if (open.empty()) return std::nullopt;
   const std::size_t name = open.back() + 1;
-  return std::pair<std::size_t, std::string>{open.back(),
-                                             std::string(text.substr(name, text.find_first_of(" \t\r\n/>", name) - name))};
+  return std::pair<std::size_t, std::string>{
+      open.back(), std::string(text.substr(name, text.find_first_of(" \t\r\n/>", name) - name))};
 }
 
 // A parse error in words, at the place that explains it: for an end tag that does not match,
@@ -320,7 +334,8 @@ struct Source {
   std::vector<std::size_t> line_starts;
 
   explicit Source(std::string t) : text(std::move(t)), line_starts{0} {
-    for (std::size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 1)) line_starts.push_back(at + 1);
+    for (std::size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 1))
+      line_starts.push_back(at + 1);
   }
   // Line and column (from 1) of the byte at `offset`.
   std::pair<int, int> at(std::size_t offset) const {
@@ -342,7 +357,11 @@ class XmlReader {
  public:
   // The JSON fields are looked up once here: an ordered_json finds a key by a linear scan.
   XmlReader(const nlohmann::ordered_json& extra, const Limits& limits, std::uint64_t budget_ms)
-      : extra_(extra), limits_(limits), doc_(limits), budget_ms_(budget_ms), deadline_(std::chrono::milliseconds(budget_ms)) {
+      : extra_(extra),
+        limits_(limits),
+        doc_(limits),
+        budget_ms_(budget_ms),
+        deadline_(std::chrono::milliseconds(budget_ms)) {
     if (!extra_.is_object()) return;
     if (auto files = extra_.find("btcpp_includes"); files != extra_.end() && files->is_object())
       for (const auto& [path, text] : files->items()) include_texts_.emplace(path, &text);
@@ -408,7 +427,8 @@ class XmlReader {
     }
     source_of_[src.doc.internal_object()] = &src;
     if (const auto twice = repeated_attribute(src.doc))
-      return malformed_xml(where + "the attribute " + twice->second + " occurs twice in one element", place(twice->first));
+      return malformed_xml(where + "the attribute " + twice->second + " occurs twice in one element",
+                           place(twice->first));
     const Node root = first_element(src.doc);
     if (const Node second = next_element(root))
       return malformed_xml(where + "a second top-level element (a document has one, <root>)", place(second));
@@ -418,7 +438,8 @@ class XmlReader {
     }
     if (origin.empty()) root_ = root;
     if (origin.empty() && attribute(root, "main_tree_to_execute")) main_name_ = attribute(root, "main_tree_to_execute");
-    if (origin.empty() && attribute(root, "BTCPP_format")) v3_ = std::string_view(attribute(root, "BTCPP_format")) == "3";
+    if (origin.empty() && attribute(root, "BTCPP_format"))
+      v3_ = std::string_view(attribute(root, "BTCPP_format")) == "3";
     for (Node e = first_element(root); e; e = next_element(e)) {
       const std::string_view name = e.name();
       if (name == "BehaviorTree") {
@@ -428,7 +449,8 @@ class XmlReader {
       } else if (name == "include") {
         if (std::optional<Problem> p = include(e)) return p;
       } else {
-        invalid(e, "unknown element <" + std::string(name) + "> in <root> (expected <BehaviorTree>, <TreeNodesModel> or <include>)");
+        invalid(e, "unknown element <" + std::string(name) +
+                       "> in <root> (expected <BehaviorTree>, <TreeNodesModel> or <include>)");
       }
     }
     return std::nullopt;
@@ -468,8 +490,7 @@ class XmlReader {
     const std::string id = attribute(e, "ID") ? attribute(e, "ID") : "";
     if (trees_.count(id)) return invalid(e, "a second <BehaviorTree ID=\"" + id + "\">");
     Node child = first_element(e);
-    if (!child || next_element(child))
-      return invalid(e, "a <BehaviorTree> must hold exactly one node (its root)");
+    if (!child || next_element(child)) return invalid(e, "a <BehaviorTree> must hold exactly one node (its root)");
     trees_[id] = e;
     tree_order_.push_back(id);
   }
@@ -571,10 +592,10 @@ class XmlReader {
   struct Step {
     enum class Kind { node, children, recovery, sequence, close_object, close_children, end_subtree };
     Kind kind = Kind::node;
-    Node e{};                // node: its element; children: the next child; recovery, sequence: the recovery's
-    std::string pointer{};   // node, recovery, sequence: where it stands; children: the parent's
-    std::size_t depth = 0;   // of the node (children: of the next child)
-    std::string name{};      // node, recovery: the name it takes when it has none of its own
+    Node e{};               // node: its element; children: the next child; recovery, sequence: the recovery's
+    std::string pointer{};  // node, recovery, sequence: where it stands; children: the parent's
+    std::size_t depth = 0;  // of the node (children: of the next child)
+    std::string name{};     // node, recovery: the name it takes when it has none of its own
     long long index = 0;    // children: the next child's; recovery: retries left
     bool admit = false;     // recovery: whether it is a node of its own, not yet admitted
   };
@@ -593,7 +614,8 @@ class XmlReader {
             break;
           }
           stack.push_back({Step::Kind::children, next_element(s.e), s.pointer, s.depth, "", s.index + 1});
-          stack.push_back({Step::Kind::node, s.e, pointer_join(s.pointer + "/children", static_cast<std::size_t>(s.index)), s.depth});
+          stack.push_back({Step::Kind::node, s.e,
+                           pointer_join(s.pointer + "/children", static_cast<std::size_t>(s.index)), s.depth});
           break;
         case Step::Kind::recovery: recovery_level(s, stack); break;
         case Step::Kind::sequence:
@@ -650,9 +672,11 @@ class XmlReader {
     if (tag == "SubTree" || tag == "SubTreePlus") return subtree(s, id, stack);
     for (std::string_view script : kScripting)
       if (attribute(e, std::string(script).c_str()))
-        refuse(e, "the scripting attribute " + std::string(script) + " changes the node's outcome through the blackboard");
+        refuse(e,
+               "the scripting attribute " + std::string(script) + " changes the node's outcome through the blackboard");
     const std::string name = attribute(e, "name") ? attribute(e, "name") : s.name;
-    if (auto refused = std::find_if(std::begin(kRefused), std::end(kRefused), [&](const auto& r) { return r.first == id; });
+    if (auto refused =
+            std::find_if(std::begin(kRefused), std::end(kRefused), [&](const auto& r) { return r.first == id; });
         refused != std::end(kRefused)) {
       refuse(e, id + " cannot be modelled exactly: " + std::string(refused->second));
       return refused_node();
@@ -673,13 +697,16 @@ class XmlReader {
     }
     if (std::find(expanding_.begin(), expanding_.end(), id) != expanding_.end()) {
       std::string cycle;
-      for (auto at = std::find(expanding_.begin(), expanding_.end(), id); at != expanding_.end(); ++at) cycle += *at + " -> ";
+      for (auto at = std::find(expanding_.begin(), expanding_.end(), id); at != expanding_.end(); ++at)
+        cycle += *at + " -> ";
       refuse(s.e, "a cycle of subtrees: " + cycle + id);
       return refused_node();
     }
     if (expanding_.size() >= limits_.max_depth)  // a chain of subtrees, each only the next one's SubTree
-      throw LimitHit{located(limit_exceeded("subtrees nested more than " + std::to_string(limits_.max_depth) +
-                                                " deep (the depth limit)", s.pointer), s.e)};
+      throw LimitHit{located(
+          limit_exceeded("subtrees nested more than " + std::to_string(limits_.max_depth) + " deep (the depth limit)",
+                         s.pointer),
+          s.e)};
     --nodes_;
     expanding_.push_back(id);
     stack.push_back({Step::Kind::end_subtree});
@@ -696,15 +723,18 @@ class XmlReader {
     const std::size_t least = leafy ? 0 : k == Kind::if_then_else ? 2 : 1;
     const std::size_t most = leafy ? 0 : k == Kind::if_then_else ? 3 : one_child(k) ? 1 : SIZE_MAX;
     if (kids < least || kids > most) {
-      const std::string want = leafy ? "no children" : k == Kind::if_then_else ? "two or three children"
-                                     : one_child(k) ? "exactly one child" : "at least one child";
+      const std::string want = leafy                     ? "no children"
+                               : k == Kind::if_then_else ? "two or three children"
+                               : one_child(k)            ? "exactly one child"
+                                                         : "at least one child";
       refuse(e, id + " takes " + want + ", not " + std::to_string(kids));
       return refused_node();
     }
     open_node(to_string(k), name);
     if (k == Kind::repeat || k == Kind::retry) {  // a declared one is a pass: once
       doc_.key("count");
-      doc_.count(static_cast<std::uint64_t>(builtin ? count(e, id, k == Kind::repeat ? "num_cycles" : "num_attempts", 1) : 1));
+      doc_.count(
+          static_cast<std::uint64_t>(builtin ? count(e, id, k == Kind::repeat ? "num_cycles" : "num_attempts", 1) : 1));
     }
     if (k == Kind::parallel) thresholds(e, kids);
     if (k == Kind::parallel_all && attribute(e, "max_failures") && !blackboard_value(attribute(e, "max_failures"))) {
@@ -777,13 +807,18 @@ class XmlReader {
     if (nodes_ % kNodesPerLook == 0) look_at_the_clock();
     if (depth > limits_.max_depth)
       throw LimitHit{located(limit_exceeded("the tree is deeper than " + std::to_string(limits_.max_depth) +
-                                                " levels (the limit), subtrees expanded", pointer), e)};
+                                                " levels (the limit), subtrees expanded",
+                                            pointer),
+                             e)};
     if (++nodes_ > limits_.max_nodes)
       throw LimitHit{located(limit_exceeded("the tree has more than " + std::to_string(limits_.max_nodes) +
-                                                " nodes (the limit), counting every copy of a subtree", pointer), e)};
+                                                " nodes (the limit), counting every copy of a subtree",
+                                            pointer),
+                             e)};
     pointer_bytes_ += pointer.size();
     if (pointer_bytes_ > limits_.max_reply_bytes)
-      throw LimitHit{located(limit_exceeded(pointer_bytes_message(pointer_bytes_, limits_.max_reply_bytes), pointer), e)};
+      throw LimitHit{
+          located(limit_exceeded(pointer_bytes_message(pointer_bytes_, limits_.max_reply_bytes), pointer), e)};
     places_.emplace_back(pointer, place(e));
   }
 
@@ -835,7 +870,8 @@ class XmlReader {
       }
       return resolved;
     };
-    const bool v3 = attribute(e, "threshold") || (v3_ && !attribute(e, "success_count") && !attribute(e, "failure_count"));
+    const bool v3 =
+        attribute(e, "threshold") || (v3_ && !attribute(e, "success_count") && !attribute(e, "failure_count"));
     if (v3 && (attribute(e, "success_count") || attribute(e, "failure_count")))
       refuse(e, "threshold (v3) together with success_count or failure_count (v4)");
     const long long success = v3 ? read("threshold", kids) : read("success_count", kids);
@@ -886,7 +922,8 @@ class XmlReader {
     doc_.start_object();
     if (extra_.is_object())
       for (const auto& [key, value] : extra_.items())
-        if (key != "btcpp_xml" && key != "btcpp_includes" && key != "node_kinds" && key != "actions" && key != "options") {
+        if (key != "btcpp_xml" && key != "btcpp_includes" && key != "node_kinds" && key != "actions" &&
+            key != "options") {
           doc_.key(key);
           doc_.value(value);
         }
@@ -956,8 +993,10 @@ class XmlReader {
       const char* text = attribute(e, field);
       if (!text || (extra_.is_object() && extra_.contains(field))) return;
       doc_.key(field);
-      if (std::string_view(field) == "assume") doc_.value(clauses_of_text(text));
-      else literals(literal_list(text));
+      if (std::string_view(field) == "assume")
+        doc_.value(clauses_of_text(text));
+      else
+        literals(literal_list(text));
       places_.emplace_back(std::string("/") + field, place(e));
     };
     take("conditions");
@@ -990,7 +1029,7 @@ class XmlReader {
   const std::uint64_t budget_ms_;
   const Deadline deadline_;
   std::unordered_map<std::string, const Json*> include_texts_;  // "btcpp_includes": path -> text
-  std::unordered_set<std::string> json_actions_;                 // the IDs of "actions"
+  std::unordered_set<std::string> json_actions_;                // the IDs of "actions"
   std::deque<Source> sources_;  // deque: elements point into the documents, which must not move
   std::unordered_map<const void*, const Source*> source_of_;  // by document node
   std::map<std::string, Node> trees_;
@@ -998,14 +1037,14 @@ class XmlReader {
   std::string main_name_;
   Node root_;  // the body's <root>
   bool v3_ = false;
-  std::set<std::string> included_;     // the paths loaded so far
-  std::vector<std::string> loading_;   // the includes being loaded, outermost first
-  std::size_t text_bytes_ = 0;         // the XML texts loaded so far, held to the body limit
+  std::set<std::string> included_;    // the paths loaded so far
+  std::vector<std::string> loading_;  // the includes being loaded, outermost first
+  std::size_t text_bytes_ = 0;        // the XML texts loaded so far, held to the body limit
   std::map<std::string, ActionModel> actions_;
-  std::vector<std::string> action_order_;  // as <TreeNodesModel> lists them
+  std::vector<std::string> action_order_;          // as <TreeNodesModel> lists them
   std::map<std::string, std::string> conditions_;  // condition ID -> the literal it tests
   std::map<std::string, Kind> kinds_;              // declared custom controls and decorators
-  std::map<std::string, Node> tree_models_;  // <SubTree ID> entries of <TreeNodesModel>
+  std::map<std::string, Node> tree_models_;        // <SubTree ID> entries of <TreeNodesModel>
   std::string main_id_;
   std::set<std::string> recoveries_;  // IDs declared as kind "recovery"
   std::set<std::string> unmodelled_;
@@ -1078,9 +1117,11 @@ std::optional<Parsed> parse_embedded_btcpp(std::string_view body, const Limits& 
   if (xml == d.end()) return std::nullopt;
   if (doc.repeated) return Parsed{std::nullopt, invalid_document({std::move(*doc.repeated)})};
   if (!xml->is_string())
-    return Parsed{std::nullopt, invalid_document({{"/btcpp_xml", "must be the XML text of a BehaviorTree.CPP file (a string)"}})};
+    return Parsed{std::nullopt,
+                  invalid_document({{"/btcpp_xml", "must be the XML text of a BehaviorTree.CPP file (a string)"}})};
   if (d.contains("tree"))
-    return Parsed{std::nullopt, invalid_document({{"/tree", "a document with \"btcpp_xml\" takes its tree from the XML"}})};
+    return Parsed{std::nullopt,
+                  invalid_document({{"/tree", "a document with \"btcpp_xml\" takes its tree from the XML"}})};
   const std::size_t bytes = xml->get_ref<const std::string&>().size();
   if (bytes > limits.max_body_bytes)
     return Parsed{std::nullopt, payload_too_large("the XML has " + std::to_string(bytes) + " bytes, more than " +
@@ -1116,7 +1157,8 @@ BtcppBody btcpp_body(const std::string& xml, const std::string& file, const Incl
   return {body.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace), std::nullopt};
 }
 
-Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits, const Overrides& overrides) {
+Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits,
+                   const Overrides& overrides) {
   const std::string pointer = "/btcpp_xml";
   XmlRead d = read_btcpp(xml, extra, limits, time_budget(extra, limits, overrides));
   if (d.problem) {

@@ -38,9 +38,9 @@ const char* kind_name(Kind k) {
 // must be.
 struct Scalar {
   Kind kind = Kind::null;
-  bool is_count = false;  // a non-negative integer, in `count`
+  bool is_count = false;    // a non-negative integer, in `count`
   std::uint64_t count = 0;  // ... or a boolean's value
-  std::string_view text;  // a string; a negative or fractional number as written
+  std::string_view text;    // a string; a negative or fractional number as written
 };
 
 // A scalar (or the kind of a container) that a node keeps until its type says what it must be.
@@ -73,17 +73,47 @@ struct Kept {
 // What a container is, by where it stands.
 enum class Place : std::uint32_t {  // 32 bits: an Opened is returned in registers, not stitched in memory
 
-  root, conditions, actions, action, literals, options, state, clauses, clause, node, children, skip
+  root,
+  conditions,
+  actions,
+  action,
+  literals,
+  options,
+  state,
+  clauses,
+  clause,
+  node,
+  children,
+  skip
 };
 
 enum RootField : std::uint32_t { r_conditions, r_actions, r_tree, r_goal, r_options, r_state, r_assume };
-constexpr std::string_view root_fields[] = {"conditions", "actions", "tree",         "goal",
+constexpr std::string_view root_fields[] = {"conditions", "actions",       "tree",  "goal",
                                             "options",    "initial_state", "assume"};
 
-enum NodeField : std::uint32_t { n_type, n_name, n_action, n_condition, n_children, n_child, n_count,
-                                 n_success, n_failure, n_max_failures, n_fields };
-constexpr std::string_view node_fields[] = {"type",  "name",  "action",            "condition",         "children",
-                                            "child", "count", "success_threshold", "failure_threshold", "max_failures"};
+enum NodeField : std::uint32_t {
+  n_type,
+  n_name,
+  n_action,
+  n_condition,
+  n_children,
+  n_child,
+  n_count,
+  n_success,
+  n_failure,
+  n_max_failures,
+  n_fields
+};
+constexpr std::string_view node_fields[] = {"type",
+                                            "name",
+                                            "action",
+                                            "condition",
+                                            "children",
+                                            "child",
+                                            "count",
+                                            "success_threshold",
+                                            "failure_threshold",
+                                            "max_failures"};
 
 // The literal lists: an action's pre or post, or the goal.
 enum ListPart : std::uint32_t { l_pre, l_post, l_goal };
@@ -107,11 +137,11 @@ struct Pending {
   std::size_t schema_mark = 0, model_mark = 0, children_mark = 0;
   std::uint32_t seen = 0;  // NodeField bits
   std::optional<NodeType> type;
-  std::string bad_type;  // a type that is none of the node types: quoted, or the JSON kind
-  std::string name;       // the node's name, if any
-  std::string name_kind;  // a name that is not a string: its kind
+  std::string bad_type;           // a type that is none of the node types: quoted, or the JSON kind
+  std::string name;               // the node's name, if any
+  std::string name_kind;          // a name that is not a string: its kind
   Kind action_kind = Kind::null;  // the "action" field's, when present
-  ActionId action = 0;             // ... a string: its provisional id
+  ActionId action = 0;            // ... a string: its provisional id
   Kept condition, count, success, failure;
   std::string children_kind;  // "children" that is not an array: its kind
   std::size_t children = 0;
@@ -152,9 +182,8 @@ struct ActionInfo {
   std::string first_pointer;  // of the first node naming it, while it is not defined
 };
 
-
 // ^[A-Za-z_][A-Za-z0-9_]*$, by hand: std::regex_match was costly in the server's profile
-// (bench/RESULTS.md, "HTTP load, session 2").
+// (docs/design.md, "Measured choices").
 bool name_syntax(std::string_view s) {
   auto letter = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; };
   if (s.empty() || !letter(s[0])) return false;
@@ -239,15 +268,16 @@ class Reader final {
  public:
   // A node takes some 40 bytes of text in real documents: reserving for that many spares the
   // node vector its doublings, each a copy into fresh pages.
-  Reader(const Limits& limits, std::string_view body)
-      : limits_(limits), max_levels_(max_levels(limits)), body_(body) {
+  Reader(const Limits& limits, std::string_view body) : limits_(limits), max_levels_(max_levels(limits)), body_(body) {
     read_.request.model.nodes.reserve(std::min(limits.max_nodes, body.size() / 40));
   }
 
   // The events of api/json_events.hpp.
   void null() { scalar({Kind::null, false, 0, {}}); }
   void boolean(bool v) { scalar({Kind::boolean, false, v ? 1u : 0u, {}}); }
-  void number(const JsonNumber& n) { scalar({Kind::number, n.is_count, n.count, n.is_count ? std::string_view() : n.text}); }
+  void number(const JsonNumber& n) {
+    scalar({Kind::number, n.is_count, n.count, n.is_count ? std::string_view() : n.text});
+  }
   void string(std::string_view v) { scalar({Kind::string, false, 0, v}); }
   void start_object() { open(Kind::object); }
   void start_array() { open(Kind::array); }
@@ -339,7 +369,7 @@ class Reader final {
   std::vector<NodeId> children_;  // the children read so far of the open nodes, from their marks
   std::vector<Lit> literals_;     // those of the open literal list (lists do not nest)
   DocumentRead read_;
-  NameTable conds_, actions_;     // provisional ids
+  NameTable conds_, actions_;  // provisional ids
   std::vector<FirstUse> cond_use_;
   std::vector<bool> declared_;
   std::vector<ActionInfo> action_info_;
@@ -528,7 +558,8 @@ void Reader::option_value(const Level& top, const Scalar* value) {
     else
       schema("must be a positive integer");
   } else if (spec.kind == OptionSpec::Kind::flag) {
-    if (!value || value->kind != Kind::boolean || !spec.set_choice(read_.request.options, value->count ? "true" : "false"))
+    if (!value || value->kind != Kind::boolean ||
+        !spec.set_choice(read_.request.options, value->count ? "true" : "false"))
       schema(std::string(spec.name) + " must be " + spec.allowed());
   } else if (!value || value->kind != Kind::string || !spec.set_choice(read_.request.options, value->text)) {
     schema(std::string(spec.name) + " must be " + spec.allowed());
@@ -542,7 +573,8 @@ void Reader::literal_item(const Level& top, Kind kind, const Scalar* value) {
   }
   const bool goal = top.field == l_goal;
   const auto index = static_cast<std::uint32_t>(top.index);
-  const FirstUse use = goal ? FirstUse{3, index, 0} : FirstUse{1, action_info_[top.slot].order, top.field << 31 | index};
+  const FirstUse use =
+      goal ? FirstUse{3, index, 0} : FirstUse{1, action_info_[top.slot].order, top.field << 31 | index};
   if (std::optional<Lit> l = literal(value->text, use, here(), read_.schema)) literals_.push_back(*l);
 }
 
@@ -646,7 +678,8 @@ void Reader::finish_node(std::size_t level) {
   if (!(p.seen & bit(n_type))) {
     schema.push_back({(at / "/type").str(), "missing required field 'type'"});
   } else if (!p.type) {
-    schema.push_back({(at / "/type").str(), "a node's type must be one of " + node_type_list() + "; not " + p.bad_type});
+    schema.push_back(
+        {(at / "/type").str(), "a node's type must be one of " + node_type_list() + "; not " + p.bad_type});
   } else {
     n.type = *p.type;
     if (!p.name.empty()) {
@@ -681,7 +714,8 @@ void Reader::check_fields(const Pending& p, At at, Errors& errors) const {
   if (t == NodeType::parallel_all) allowed = common | bit(n_children) | bit(n_max_failures);
   if (t == NodeType::repeat || t == NodeType::retry) allowed |= bit(n_count);
   auto unknown = [&](std::string_view key) {
-    errors.push_back({pointer_join(at.str(), key), "unknown field " + in_quotes(key) + " for a node of type " + in_quotes(type_name(t))});
+    errors.push_back({pointer_join(at.str(), key),
+                      "unknown field " + in_quotes(key) + " for a node of type " + in_quotes(type_name(t))});
   };
   for (std::uint32_t f = 0; f < n_fields; ++f)
     if (p.seen & ~allowed & bit(f)) unknown(node_fields[f]);
@@ -704,8 +738,8 @@ void Reader::read_leaf(const Pending& p, Node& n, At at, Errors& schema) {
   if (n.type == NodeType::action) {
     if (!(p.seen & bit(n_action))) return schema.push_back({(at / "/action").str(), "missing required field 'action'"});
     if (p.action_kind != Kind::string)
-      return schema.push_back({(at / "/action").str(),
-                               std::string("must be the name of an action (a string), not ") + kind_name(p.action_kind)});
+      return schema.push_back({(at / "/action").str(), std::string("must be the name of an action (a string), not ") +
+                                                           kind_name(p.action_kind)});
     n.action = p.action;
     if (ActionInfo& info = action_info_[n.action]; !info.defined && p.id < info.first_node) {
       info.first_node = p.id;
@@ -713,11 +747,12 @@ void Reader::read_leaf(const Pending& p, Node& n, At at, Errors& schema) {
     }
   }
   if (n.type == NodeType::condition) {
-    if (!p.condition.present) return schema.push_back({(at / "/condition").str(), "missing required field 'condition'"});
+    if (!p.condition.present)
+      return schema.push_back({(at / "/condition").str(), "missing required field 'condition'"});
     if (p.condition.kind != Kind::string)
-      return schema.push_back({(at / "/condition").str(),
-                               std::string("a literal must be a string such as \"Door\" or \"!Door\", not ") +
-                                   kind_name(p.condition.kind)});
+      return schema.push_back(
+          {(at / "/condition").str(), std::string("a literal must be a string such as \"Door\" or \"!Door\", not ") +
+                                          kind_name(p.condition.kind)});
     if (std::optional<Lit> l = literal(p.condition.text, {2, p.id, 0}, at / "/condition", schema)) n.lit = *l;
   }
 }
@@ -760,7 +795,8 @@ CondId Reader::intern(std::string_view name, FirstUse use, At at) {
     return id;
   }
   if (conds_.size() >= limits_.max_conditions)
-    throw LimitHit{limit_exceeded("more than " + std::to_string(limits_.max_conditions) + " conditions (the limit)", at.str())};
+    throw LimitHit{
+        limit_exceeded("more than " + std::to_string(limits_.max_conditions) + " conditions (the limit)", at.str())};
   cond_use_.push_back(use);
   declared_.push_back(false);
   return conds_.add(name);
@@ -824,11 +860,13 @@ void Reader::number_actions() {
 DocumentRead Reader::finish() {
   std::vector<ActionId> unknown;
   for (ActionId a = 0; a < action_info_.size(); ++a)
-    if (!action_info_[a].defined && action_info_[a].first_node != std::numeric_limits<NodeId>::max()) unknown.push_back(a);
+    if (!action_info_[a].defined && action_info_[a].first_node != std::numeric_limits<NodeId>::max())
+      unknown.push_back(a);
   std::sort(unknown.begin(), unknown.end(),
             [&](ActionId a, ActionId b) { return action_info_[a].first_node < action_info_[b].first_node; });
   for (ActionId a : unknown)
-    read_.model.push_back({action_info_[a].first_pointer, "unknown action " + in_quotes(read_.request.model.actions[a].name)});
+    read_.model.push_back(
+        {action_info_[a].first_pointer, "unknown action " + in_quotes(read_.request.model.actions[a].name)});
   read_.request.node_names.resize(read_.request.model.nodes.size());
   // With schema errors the request is refused, and its nodes may not be what their ids say:
   // the conditions keep their provisional ids, named for initial_state's and assume's names.
@@ -941,8 +979,10 @@ void DocumentBuilder::value(const nlohmann::ordered_json& v) {
     while (!open.empty() && !at) {
       Open& top = open.back();
       if (top.next == top.container->end()) {
-        if (top.container->is_object()) end_object();
-        else end_array();
+        if (top.container->is_object())
+          end_object();
+        else
+          end_array();
         open.pop_back();
         continue;
       }

@@ -1,5 +1,5 @@
 // The options of a document's "options" object, each written once: name, values, default
-// (core/options.hpp's Options), the server's ceiling, help. The reader (request.cpp), the
+// (core/model/options.hpp's Options), the server's ceiling, help. The reader (request.cpp), the
 // command line's overrides and --help, the OpenAPI schema and the README check of the tests
 // are all made from this table.
 #pragma once

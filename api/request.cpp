@@ -18,7 +18,7 @@
 #include "api/document_reader.hpp"
 #include "api/json_pointer.hpp"
 #include "api/option_table.hpp"
-#include "core/tick.hpp"
+#include "core/semantics/tick.hpp"
 
 namespace cbt::api {
 namespace {
@@ -52,14 +52,14 @@ class Finisher {
     if (req.options.diagnose && req.options.semantics == Semantics::compare)
       return {std::nullopt, not_implemented("\"diagnose\" is answered under \"semantics\": \"plans\" or "
                                             "\"execution\", not under \"compare\"")};
-    const std::vector<CheckIssue> issues = check(req.model, req.options.semantics);
+    const std::vector<ValidationIssue> issues = validate(req.model, req.options.semantics);
     // An answer that names nodes (runs, findings, the issues below) holds their pointers: past
     // the reply limit, it could not be sent, and building them would take that much memory.
     if (!issues.empty() || req.initial_state || req.options.explain || req.options.diagnose)
       if (std::string too_large = pointers_too_large(req.model, limits_.max_reply_bytes); !too_large.empty())
         throw detail::LimitHit{limit_exceeded(std::move(too_large), "/tree")};
     if (!issues.empty()) nodes_ = node_pointers(req.model);
-    for (const CheckIssue& issue : issues) read_.model.push_back({check_pointer(issue), issue.detail});
+    for (const ValidationIssue& issue : issues) read_.model.push_back({check_pointer(issue), issue.detail});
     if (!read_.model.empty()) return {std::nullopt, model_check_failed(std::move(read_.model))};
     return {std::move(read_.request), {}};
   }
@@ -72,8 +72,8 @@ class Finisher {
     if (ids_.empty())
       for (CondId c = 0; c < m.conditions.size(); ++c) ids_.emplace(m.conditions[c], c);
     if (auto it = ids_.find(ref.name); it != ids_.end()) return it->second;
-    read_.schema.push_back(
-        {ref.pointer, "unknown condition '" + ref.name + "' (not declared in \"conditions\" nor used by the document)"});
+    read_.schema.push_back({ref.pointer, "unknown condition '" + ref.name +
+                                             "' (not declared in \"conditions\" nor used by the document)"});
     return std::nullopt;
   }
 
@@ -115,25 +115,25 @@ class Finisher {
     out.erase(std::unique(out.begin(), out.end()), out.end());
   }
 
-  std::string check_pointer(const CheckIssue& issue) const {
+  std::string check_pointer(const ValidationIssue& issue) const {
     const Model& m = read_.request.model;
     switch (issue.where) {
-      case CheckIssue::Where::action_pre:
+      case ValidationIssue::Where::action_pre:
         return pointer_join(pointer_join("/actions", m.actions[issue.id].name) + "/pre", issue.index);
-      case CheckIssue::Where::action_post:
+      case ValidationIssue::Where::action_post:
         return pointer_join(pointer_join("/actions", m.actions[issue.id].name) + "/post", issue.index);
-      case CheckIssue::Where::node_children: return nodes_[issue.id] + "/children";
-      case CheckIssue::Where::node_child: return pointer_join(nodes_[issue.id] + "/children", issue.index);
-      case CheckIssue::Where::goal: return pointer_join("/goal", issue.index);
-      case CheckIssue::Where::node: return nodes_[issue.id];
-      case CheckIssue::Where::node_field: return nodes_[issue.id] + "/" + issue.field;
+      case ValidationIssue::Where::node_children: return nodes_[issue.id] + "/children";
+      case ValidationIssue::Where::node_child: return pointer_join(nodes_[issue.id] + "/children", issue.index);
+      case ValidationIssue::Where::goal: return pointer_join("/goal", issue.index);
+      case ValidationIssue::Where::node: return nodes_[issue.id];
+      case ValidationIssue::Where::node_field: return nodes_[issue.id] + "/" + issue.field;
     }
     return "";
   }
 
   const Limits& limits_;
   detail::DocumentRead read_;
-  std::vector<std::string> nodes_;  // pointers, when a check names a node
+  std::vector<std::string> nodes_;                    // pointers, when a check names a node
   std::unordered_map<std::string_view, CondId> ids_;  // condition names, once one is resolved
 };
 

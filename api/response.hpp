@@ -10,10 +10,10 @@
 
 #include "api/problem.hpp"
 #include "api/request.hpp"
-#include "core/compare.hpp"
-#include "core/diagnose.hpp"
-#include "core/plan_witness.hpp"
-#include "core/state_check.hpp"
+#include "core/explain/compare.hpp"
+#include "core/explain/diagnose.hpp"
+#include "core/explain/plan_witness.hpp"
+#include "core/explain/state_check.hpp"
 
 namespace cbt::api {
 

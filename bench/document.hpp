@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "core/model.hpp"
+#include "core/model/model.hpp"
 
 namespace cbt::bench {
 

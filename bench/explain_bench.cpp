@@ -9,8 +9,8 @@
 
 #include "bench/generators.hpp"
 #include "core/core.hpp"
-#include "core/diagnose.hpp"
-#include "core/plan_witness.hpp"
+#include "core/explain/diagnose.hpp"
+#include "core/explain/plan_witness.hpp"
 
 namespace {
 
@@ -45,8 +45,8 @@ Model family(int which) {
 }
 
 const char* family_name(int which) {
-  static const char* names[] = {"random 300/16",   "random+dec 100/16", "wide 3000/64", "wide 10000/64",
-                                "random 10000/64", "chain 10000/6666"};
+  static const char* names[] = {"random 300/16", "random+dec 100/16", "wide 3000/64",
+                                "wide 10000/64", "random 10000/64",   "chain 10000/6666"};
   return names[which];
 }
 
@@ -102,7 +102,10 @@ void check_alone(benchmark::State& state) {
     c = check_state_alone(m, given, execution(), ws);
     benchmark::DoNotOptimize(c);
   }
-  state.SetLabel(std::string(family_name(static_cast<int>(state.range(0)))) + (state.range(1) == 1 ? ", half" : state.range(1) == 2 ? ", true" : ", full") +
+  state.SetLabel(std::string(family_name(static_cast<int>(state.range(0)))) +
+                 (state.range(1) == 1   ? ", half"
+                  : state.range(1) == 2 ? ", true"
+                                        : ", full") +
                  " state, " + (c.solved_r ? "through R" : "runs") + ", " + std::to_string(c.runs) + " runs, " +
                  (c.check.holds ? "holds" : "fails"));
 }
@@ -118,9 +121,9 @@ void diagnostics(benchmark::State& state) {
     d = diagnose(m, o, ws);
     benchmark::DoNotOptimize(d);
   }
-  state.SetLabel(std::string(family_name(static_cast<int>(state.range(0)))) + (state.range(1) == 0 ? ", execution, " : ", plans, ") +
-                 std::to_string(d.findings.size()) + " findings" +
-                 (d.status == Status::solved ? "" : ", not solved: " + d.message));
+  state.SetLabel(std::string(family_name(static_cast<int>(state.range(0)))) +
+                 (state.range(1) == 0 ? ", execution, " : ", plans, ") + std::to_string(d.findings.size()) +
+                 " findings" + (d.status == Status::solved ? "" : ", not solved: " + d.message));
 }
 
 // The plans semantics' answer, and with its witnesses (plans), on the families without
@@ -153,10 +156,7 @@ void plans_answer_with_witnesses(benchmark::State& state) {
 BENCHMARK(answer)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(plans_answer)->Arg(0)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(plans_answer_with_witnesses)->Arg(0)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
-BENCHMARK(diagnostics)
-    ->ArgsProduct({{0, 1, 2, 3}, {0}})
-    ->ArgsProduct({{0, 2, 3}, {1}})
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(diagnostics)->ArgsProduct({{0, 1, 2, 3}, {0}})->ArgsProduct({{0, 2, 3}, {1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(check_alone)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1}})->Args({5, 2})->Unit(benchmark::kMicrosecond);
 BENCHMARK(answer_with_witnesses)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(answer_with_check)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);

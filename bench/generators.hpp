@@ -1,5 +1,5 @@
 // Seeded generators of CBT families, shared by bench/ and tests/. Every generated model passes
-// check(): action literal sets are consistent and a parallel's children never write c and !c.
+// validate(): action literal sets are consistent and a parallel's children never write c and !c.
 #pragma once
 
 #include <cstdint>
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/model.hpp"
+#include "core/model/model.hpp"
 
 namespace cbt::bench {
 

@@ -1,19 +1,63 @@
-// The map of core/: everything api/ and server/ may call, grouped by the file that implements it.
-// Data flows model -> check -> schedule -> encode -> engine -> minimize -> formula.
+// The map of core/: what api/ and server/ may call, and where each stage of a solve lives.
+//
+// A request's model goes through the stages in this order. solve() (solve.cpp) takes the
+// summaries first; when they outgrow their limits it falls to an engine; the minimizer
+// turns whatever cubes came back into the answer. The explanations ask the same stages again.
+//
+//   model/       what a solve is given and returns
+//     model.hpp          Model, Node, Action, Lit, Cube: dense ids, children after parents
+//     options.hpp        Options, Engine, Semantics, with defaults and ranges
+//     requirements.hpp   Requirements (prime DNF, formula), Stats, Result, Status
+//     validate.hpp       validate(): the paper's assumptions 3-5 and the structural rules
+//     assumption.hpp     domain assumptions: the states a CNF rules out are don't-cares
+//     deadline.hpp       Deadline, Watchdog: the time budget of one request
+//   semantics/   what a tree means, without a solver
+//     schedule.hpp       plans: the timing of Algorithm 1 (node lengths, step of each leaf)
+//     tick.hpp           execution: one tick as BehaviorTree.CPP runs it, and its runs
+//     ternary_tick.hpp   the tick over partly known states (true, false, unknown)
+//   summaries/   1. R without a solver, while the behaviours stay few
+//     bits.hpp           bit sets and bit cubes, shared with the minimizer
+//     word_buffer.hpp    a word array with inline storage, under the pair sets
+//     pair_set.hpp       a set of (requirement, effect) pairs
+//     pair_algebra.hpp   compose, union, absorb: the operations summaries are built from
+//     liveness.hpp       which variables a later node may read: effects keep only those
+//     plans_summary.hpp  plans: each node's summary bottom-up, then the walk above (plans_walk.cpp)
+//     execution_summary.hpp  execution: success and failure sets, then the walk (execution_walk.cpp)
+//     (summarize.cpp)    summarize(): either semantics, the walk taking turns with the enumeration
+//   encode/      the tree as Z3 terms, for the engines and `cbtreq encode`
+//     encoding.hpp       plans: the time-indexed transition system, paper and compact forms
+//                        (transition.cpp, plans.cpp), SMT-LIB2 (smtlib.cpp)
+//     execution.hpp      execution: the tick as a circuit of definitions
+//   engines/     2. R with a solver, when the summaries gave up (internal.hpp declares them)
+//     (enumerate.cpp)    the blocking loop and the shrinking of cubes to primes, shared
+//     (allsat_plans.cpp, allsat_execution.cpp)  projected AllSAT, the default engine
+//     (qe.cpp)           quantifier elimination, `"engine": "qe"`
+//     solver_for.hpp     the kept solver or one of its own
+//   minimize/    3. the cubes to an irredundant prime cover and a factored formula
+//     minimize.hpp       expand to primes (expand.cpp), drop redundant ones (irredundant.cpp)
+//     cube_matrix.hpp, columns.hpp, tautology.hpp   the rows, their columns, the tautology check
+//     (formula.cpp)      factor(), evaluate()
+//   explain/     why: the answers about an answer
+//     plan_witness.hpp   plans: the plans that serve each cube
+//     state_check.hpp    execution: a state against R, with its runs; the runs of each cube
+//     diagnose.hpp       what no run can use or tell apart (`cbtreq lint`)
+//     compare.hpp        plans against execution: where the two R differ
+//   internal.hpp  the engines, summarize() and minimize() as solve.cpp calls them
+//   tuning.hpp    every constant that trades time or memory for completeness or speed
 #pragma once
 
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "core/check.hpp"         // check(): assumptions 3-5, structural rules
-#include "core/model.hpp"         // Model, Node, Action, Lit, Cube
-#include "core/options.hpp"       // Options, Engine, Semantics
-#include "core/requirements.hpp"  // Requirements, Formula, Stats, Result
-#include "core/schedule.hpp"      // node_lengths(), schedule(): timing of Algorithm 1
-#include "core/state_check.hpp"   // check_state(): a given initial state against R, with its runs
-#include "core/tick.hpp"          // tick_lengths(), horizon_of(), tick_from(), for_each_run(): the execution semantics
-#include "core/tuning.hpp"        // every constant that trades time or memory for completeness or speed
+#include "core/explain/state_check.hpp"
+#include "core/model/model.hpp"
+#include "core/model/options.hpp"
+#include "core/model/requirements.hpp"
+#include "core/model/validate.hpp"
+#include "core/semantics/schedule.hpp"
+#include "core/semantics/tick.hpp"
+#include "core/tuning.hpp"
 
 namespace z3 {
 class context;
@@ -47,7 +91,7 @@ class Workspace {
   std::uint64_t variables_ = 0;
 };
 
-// solve.cpp: the one entry point. Requires: check(model) is empty.
+// solve.cpp: the one entry point. Requires: validate(model) is empty.
 // Returns solved with R, or timeout / too_large with a message; never a partial answer.
 Result solve(const Model& model, const Options& options, Workspace& workspace);
 Result solve(const Model& model, const Options& options);  // with a workspace of its own
@@ -56,21 +100,19 @@ Result solve(const Model& model, const Options& options);  // with a workspace o
 // from it are few: they are ticked until one fails from an allowed state (a counterexample:
 // done) or all have succeeded (it holds). Past kCheckSteps trace steps R is solved for after
 // all, and the check reads it. Same budget and statuses as solve(). Requires:
-// check(model, Semantics::execution) is empty, options.semantics is execution.
+// validate(model, Semantics::execution) is empty, options.semantics is execution.
 struct StandaloneCheck {
   Status status = Status::solved;
   std::string message;
-  StateCheck check;      // meaningful only when solved
-  bool solved_r = false;  // the runs were too many, so R was computed
-  std::uint64_t runs = 0;   // runs ticked
+  StateCheck check;        // meaningful only when solved
+  bool solved_r = false;   // the runs were too many, so R was computed
+  std::uint64_t runs = 0;  // runs ticked
   double time_ms = 0;
 };
-StandaloneCheck check_state_alone(const Model& model, const Cube& state, const Options& options,
-                                  Workspace& workspace);
-
+StandaloneCheck check_state_alone(const Model& model, const Cube& state, const Options& options, Workspace& workspace);
 
 // solve.cpp: the encoding of `semantics` as SMT-LIB2 (the paper form, or the execution
-// circuit). Requires: check(model, semantics) is empty. too_large (with a message) when the
+// circuit). Requires: validate(model, semantics) is empty. too_large (with a message) when the
 // encoding would exceed kMaxEncodeSize or the script max_bytes; timeout when it is not written
 // within timeout_ms. Never a partial script.
 struct SmtlibResult {
@@ -79,7 +121,7 @@ struct SmtlibResult {
   std::string message;
 };
 SmtlibResult encode_smtlib(const Model& model, std::uint64_t timeout_ms, std::size_t max_bytes,
-                          Semantics semantics = Semantics::plans);
+                           Semantics semantics = Semantics::plans);
 
 // formula.cpp: a factored formula equivalent to an irredundant DNF. Throws TimeoutError past
 // the deadline.

@@ -12,9 +12,9 @@
 #include <z3++.h>
 
 #include "core/core.hpp"
-#include "core/deadline.hpp"
-#include "core/model.hpp"
-#include "core/requirements.hpp"
+#include "core/model/deadline.hpp"
+#include "core/model/model.hpp"
+#include "core/model/requirements.hpp"
 #include "core/tuning.hpp"
 
 namespace cbt {
@@ -54,15 +54,15 @@ Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& 
 // enumerate.cpp: the error of a result with more than max_cubes cubes (before minimization).
 TooLargeError too_many_cubes(std::uint64_t max_cubes);
 
-// engine_allsat.cpp: projected model enumeration over the compact form, inside a push/pop of
+// engines/allsat_plans.cpp: projected model enumeration over the compact form, inside a push/pop of
 // `s` (a boolean_solver() of the context the terms are made in).
 std::vector<Cube> enumerate_allsat(z3::solver& s, const Model& model, const Deadline& deadline, std::uint64_t max_cubes,
                                    Stats& stats);
-// engine_allsat.cpp: the same over the execution circuit (core/encode_execution.hpp).
+// engines/allsat_execution.cpp: the same over the execution circuit (core/encode/execution.hpp).
 std::vector<Cube> enumerate_allsat_execution(z3::solver& s, const Model& model, const Deadline& deadline,
                                              std::uint64_t max_cubes, Stats& stats);
 
-// engine_allsat.cpp: that enumeration as work that stops and goes on, for the execution walk to
+// engines/allsat_execution.cpp: that enumeration as work that stops and goes on, for the execution walk to
 // take turns with (solve.cpp). Its solver is `s`'s (inside a push/pop of it for a small circuit),
 // and its terms belong to s's context, which must outlive it. Throws TooLargeError past
 // max_cubes and TimeoutError past the deadline.
@@ -84,7 +84,7 @@ class ExecutionEnumeration {
   std::unique_ptr<Search> search_;
 };
 
-// walk.cpp: R from per-node summaries composed up the tree and, above the nodes whose
+// summaries/summarize.cpp: R from per-node summaries composed up the tree and, above the nodes whose
 // summary grew too large, requirements carried back from the goal, without a solver, under
 // the plans or the execution semantics. Returns nullopt when a set of those requirements
 // would hold more than `limit` rows (then enumeration has to run). Under the execution
@@ -94,11 +94,11 @@ class ExecutionEnumeration {
 std::optional<std::vector<Cube>> summarize(const Model& model, Semantics semantics, const Deadline& deadline,
                                            std::size_t limit, Stats& stats, const std::function<bool()>& meanwhile);
 
-// engine_qe.cpp: Z3's quantifier elimination over the paper form, then a cube cover of the
+// engines/qe.cpp: Z3's quantifier elimination over the paper form, then a cube cover of the
 // quantifier-free result.
 std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& model, const Deadline& deadline, std::uint64_t max_cubes,
                                Stats& stats);
-// engine_qe.cpp: the same over the execution circuit, whose intermediate variables are bound.
+// engines/qe.cpp: the same over the execution circuit, whose intermediate variables are bound.
 std::vector<Cube> eliminate_qe_execution(z3::context& ctx, const Model& model, const Deadline& deadline,
                                          std::uint64_t max_cubes, Stats& stats);
 
@@ -117,7 +117,7 @@ Status guarded(const std::function<Status()>& work, const Deadline& deadline, st
 
 // minimize.cpp: expands every cube to a prime implicant of R | DC (R = the disjunction of
 // `cubes`, DC that of `dont_care`), drops duplicates and cubes covered by the others and DC
-// (core/minimize.hpp: the two phases): a cover that agrees with R outside DC. The result is
+// (core/minimize/minimize.hpp: the two phases): a cover that agrees with R outside DC. The result is
 // sorted by size, then by literal.
 std::vector<Cube> minimize(std::vector<Cube> cubes, const std::vector<Cube>& dont_care, const Deadline& deadline,
                            Stats& stats);

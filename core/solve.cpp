@@ -4,12 +4,12 @@
 #include <algorithm>
 #include <cassert>
 
-#include "core/assumption.hpp"
 #include "core/core.hpp"
-#include "core/encode.hpp"
-#include "core/encode_execution.hpp"
+#include "core/encode/encoding.hpp"
+#include "core/encode/execution.hpp"
 #include "core/internal.hpp"
-#include "core/tick.hpp"
+#include "core/model/assumption.hpp"
+#include "core/semantics/tick.hpp"
 
 namespace cbt {
 
@@ -77,7 +77,7 @@ namespace {
 
 // The model over only the conditions something reads (a pre, a condition node, the goal), with
 // the writes of the others dropped, and the id in `model` of each one kept. A condition that
-// nothing reads cannot constrain R (check() has refused clashing posts in a parallel), but every
+// nothing reads cannot constrain R (validate() has refused clashing posts in a parallel), but every
 // one the solver sees multiplies what qe eliminates and what enumeration may split on.
 struct ReadConditions {
   Model model;
@@ -130,8 +130,7 @@ std::vector<Cube> solver_cubes(const Model& model, const Options& options, Works
                   m);
 }
 
-
-// R_exec by the walk and the enumeration in turns (walk.cpp), from whichever completes first;
+// R_exec by the walk and the enumeration in turns (summaries/summarize.cpp), from whichever completes first;
 // the enumeration goes on where it stopped when the walk gives up or ends past max_cubes, and
 // its TooLargeError (past max_cubes primes) ends both. The enumeration's terms live in a
 // context of their own, made at its first turn and gone with it, so that no discard of the
@@ -178,7 +177,7 @@ std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspa
   return cubes;
 }
 
-// The invariants of core/model.hpp: node 0 is the root, children come after their parent
+// The invariants of core/model/model.hpp: node 0 is the root, children come after their parent
 // (pre-order ids), every id is in range.
 [[maybe_unused]] bool well_formed(const Model& m) {
   if (m.nodes.empty()) return false;
@@ -228,7 +227,7 @@ Status guarded(const std::function<Status()>& work, const Deadline& deadline, st
 }
 
 Result solve(const Model& model, const Options& options, Workspace& workspace) {
-  assert(well_formed(model) && check(model, options.semantics).empty() && options.semantics != Semantics::compare);
+  assert(well_formed(model) && validate(model, options.semantics).empty() && options.semantics != Semantics::compare);
   Result res;
   Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
   res.horizon = horizon_of(model, options.semantics);

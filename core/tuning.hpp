@@ -8,7 +8,9 @@
 
 namespace cbt {
 
-// Z3 and the kept workspace (core.hpp, engine_allsat.cpp, solve.cpp)
+// A table, aligned by hand:
+// clang-format off
+// Z3 and the kept workspace (core.hpp, engines/solver_for.hpp, solve.cpp)
 inline constexpr unsigned kOwnSolverVariables = 1'000;  // encodings past this many variables get a solver of their own
 inline constexpr unsigned kRenewAfter = 256;             // solves before a kept workspace is replaced
 inline constexpr std::uint64_t kRenewVariables = 50'000;  // encoding variables before it is replaced
@@ -17,7 +19,7 @@ inline constexpr std::uint64_t kRenewVariables = 50'000;  // encoding variables 
 inline constexpr std::uint64_t kMaxPaperSize = 20'000'000;  // the paper form's size (qe, SMT-LIB): variables + literals
 inline constexpr std::uint64_t kMaxEncodeSize = 400'000;    // the same for /encode, which does not look at the clock
 
-// The summaries and the walk (walk.cpp, node_summary.hpp, execution_summary.hpp, pair_algebra.hpp)
+// The summaries and the walks (core/summaries/)
 inline constexpr std::size_t kMaxLivenessWords = 4'000'000;  // liveness bit words; past them no summaries are tried
 inline constexpr std::size_t kNodeLimit = 4096;              // pairs of a node's summary (plans) before the walk takes over
 inline constexpr std::size_t kExecutionNodeLimit = 256;      // the same under the execution semantics
@@ -29,20 +31,22 @@ inline constexpr std::size_t kRawFactor = 4;   // a set being built may hold thi
 inline constexpr std::size_t kMaxSummaryBytes = std::size_t(64) << 20;  // and never more bytes than this
 inline constexpr std::size_t kDirectGroup = 16;  // groups of equal effect up to this size are compared pair by pair
 
-// The execution walk's turns with the enumeration (walk.cpp, solve.cpp)
+// The execution walk's turns with the enumeration (summaries/summarize.cpp, solve.cpp)
 inline constexpr std::size_t kCheckSetupWords = 600'000;  // a solver check's cost in walk words: its set-up
 inline constexpr std::size_t kCheckWordsPerTerm = 120;    // and its share per term of the execution circuit
 inline constexpr std::uint64_t kTurnSteps = 16;           // enumeration steps (checks, primes) per turn
 
-// The enumeration (enumerate.cpp, engine_allsat.cpp, encode_execution.hpp)
+// The enumeration (engines/, encode/execution.hpp)
 inline constexpr std::size_t kLetGoAtOnce = 64;     // a cube of more literals is cut by an unsat core before the tree is asked
 inline constexpr std::size_t kExecutionTicks = 16;  // ticks from varied states tried before the solver is asked
 inline constexpr std::size_t kMostFailing = 1 << 14;  // failing cubes kept to answer states without the solver
 inline constexpr unsigned kInlineDepth = 32;          // levels of the execution circuit inlined into one term
 
-// Witnesses and checks (plan_witness.cpp, state_check.cpp)
+// Witnesses and checks (explain/plan_witness.cpp, explain/state_check.cpp)
 inline constexpr std::size_t kSearchLeaves = 200'000;  // leaves a plan search visits before it gives up
 inline constexpr std::size_t kSearchStates = 256;      // states it keeps per leaf
 inline constexpr std::uint64_t kCheckSteps = 1'000'000;  // trace steps of a state check's runs before R is computed instead
+
+// clang-format on
 
 }  // namespace cbt

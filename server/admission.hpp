@@ -3,8 +3,7 @@
 //
 // Waiters are served first come, first served: a freed slot is handed to the oldest waiter,
 // so a request arriving later cannot take it first. With a plain condition variable it could,
-// again and again under load, and that made the latency tail (bench/RESULTS.md, "HTTP load,
-// session 2": first come, first served admission).
+// again and again under load, and that made the latency tail (docs/design.md, "Measured choices").
 #pragma once
 
 #include <condition_variable>

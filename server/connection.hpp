@@ -16,7 +16,7 @@
 //
 // This file pair is the one adapter to cpp-httplib's internals (0.11.4, Debian 12's; CMake
 // refuses another version at configure time). What it relies on, each checked by a test in
-// tests/httplib_test.cpp:
+// tests/server/httplib_test.cpp:
 //  1. `Server::process_and_close_socket(socket_t)`, a private virtual, is what the accept loop
 //     calls with each accepted socket, on the accept thread: overriding it hands the socket to
 //     our workers (which own it from then on).

@@ -5,7 +5,7 @@
 
 #include "api/btcpp_xml.hpp"
 #include "api/response.hpp"
-#include "core/deadline.hpp"
+#include "core/model/deadline.hpp"
 #include "server/qe_child.hpp"
 
 namespace cbt::server {
@@ -46,8 +46,8 @@ Prepared parsed(std::string_view body, const api::Limits& limits, const Override
 }
 
 Reply ruled_out_reply() {
-  return problem_reply(
-      api::unsatisfiable_assumption("\"assume\" rules out every state that agrees with \"initial_state\"", "/initial_state"));
+  return problem_reply(api::unsatisfiable_assumption(
+      "\"assume\" rules out every state that agrees with \"initial_state\"", "/initial_state"));
 }
 
 // A solve in this thread, on the thread's kept Z3 workspace.
@@ -72,8 +72,13 @@ Reply solve_reply(const api::Request& req, Workspace& workspace, std::size_t max
     Comparison c = compare(req.model, req.options, workspace);
     if (c.status != Status::solved) return unsolved_reply(req, c.status, std::move(c.message));
     const std::size_t cubes = c.plans.requirements.dnf.size() + c.execution.requirements.dnf.size();
-    return {200, "application/json", api::render_comparison(req, c).dump(2) + "\n", engine,
-            static_cast<std::int64_t>(cubes), {}, {}};
+    return {200,
+            "application/json",
+            api::render_comparison(req, c).dump(2) + "\n",
+            engine,
+            static_cast<std::int64_t>(cubes),
+            {},
+            {}};
   }
   Result res = solve(req.model, req.options, workspace);
   if (res.status != Status::solved) return unsolved_reply(req, res.status, std::move(res.message));
@@ -120,13 +125,9 @@ Reply solve_reply(const api::Request& req, Workspace& workspace, std::size_t max
     doc["diagnostics"] = api::render_diagnostics(req, d.findings);
   }
   std::string body = doc.dump(2) + "\n";
-  if (deadline.expired()) return unsolved_reply(req, Status::timeout, "the answer was not written within the time budget");
-  return {200,
-          "application/json",
-          std::move(body),
-          engine,
-          static_cast<std::int64_t>(res.requirements.dnf.size()),
-          {},
+  if (deadline.expired())
+    return unsolved_reply(req, Status::timeout, "the answer was not written within the time budget");
+  return {200, "application/json", std::move(body), engine, static_cast<std::int64_t>(res.requirements.dnf.size()), {},
           {}};
 }
 
@@ -207,11 +208,12 @@ Reply solve_here(const api::Request& req, std::size_t max_reply_bytes) {
   return solve_reply(req, workspace, max_reply_bytes);
 }
 
-Prepared prepare_check(std::string_view body, const api::Limits& limits, const Overrides& o, Clock::time_point received) {
+Prepared prepare_check(std::string_view body, const api::Limits& limits, const Overrides& o,
+                       Clock::time_point received) {
   Prepared p = parsed(body, limits, o, received);
   if (!p.answer && !p.request.initial_state)
-    p.answer = problem_reply(
-        api::invalid_document({{"/initial_state", "missing required field 'initial_state' (the state POST /check checks)"}}));
+    p.answer = problem_reply(api::invalid_document(
+        {{"/initial_state", "missing required field 'initial_state' (the state POST /check checks)"}}));
   return p;
 }
 
@@ -226,7 +228,9 @@ std::optional<Options> options_left(const Prepared& p) {
 }
 
 // A 504 naming the budget the request asked for.
-Reply timeout_reply(const api::Request& req) { return problem_reply(api::timeout(budget_message(req.options.timeout_ms))); }
+Reply timeout_reply(const api::Request& req) {
+  return problem_reply(api::timeout(budget_message(req.options.timeout_ms)));
+}
 
 // POST /check under the plans semantics: R, then the check against it (there are no runs to
 // tick, and a plan from each state would be a search per state).
@@ -253,7 +257,8 @@ Reply check(Prepared& p, Workspace& workspace) try {
   std::optional<Options> options = options_left(p);
   if (!options) return timeout_reply(req);
   options->engine = Engine::allsat;  // qe runs in a child process, for /requirements only
-  if (req.options.semantics == Semantics::plans) return bounded(check_plans(req, *options, workspace, p.max_reply_bytes), p.max_reply_bytes);
+  if (req.options.semantics == Semantics::plans)
+    return bounded(check_plans(req, *options, workspace, p.max_reply_bytes), p.max_reply_bytes);
   const StandaloneCheck c = check_state_alone(req.model, *req.initial_state, *options, workspace);
   if (c.status == Status::timeout) return timeout_reply(req);
   if (c.status != Status::solved) return unsolved_reply(req, c.status, c.message);
@@ -303,7 +308,8 @@ Reply handle_lint(std::string_view body, const api::Limits& limits, const Overri
   return lint(p, workspace);
 }
 
-Prepared prepare_encode(std::string_view body, const api::Limits& limits, const Overrides& o, Clock::time_point received) {
+Prepared prepare_encode(std::string_view body, const api::Limits& limits, const Overrides& o,
+                        Clock::time_point received) {
   return parsed(body, limits, o, received);
 }
 
@@ -360,7 +366,8 @@ Reply handle_validate(std::string_view body, const api::Limits& limits, const Ov
   return validate(p);
 }
 
-Reply handle_render(std::string_view body, const api::Limits& limits, const Overrides& o, const api::PictureRequest& picture) try {
+Reply handle_render(std::string_view body, const api::Limits& limits, const Overrides& o,
+                    const api::PictureRequest& picture) try {
   Overrides asked = o;
   if (picture.cube) asked.set("explain", "true");
   Prepared p = prepare_requirements(body, limits, asked);
@@ -369,8 +376,15 @@ Reply handle_render(std::string_view body, const api::Limits& limits, const Over
   Reply answer = solve_requirements(p, limits, workspace);
   if (answer.status != 200) return answer;
   try {
-    std::string text = api::render_picture(api::drawn_tree(p.request), nlohmann::ordered_json::parse(answer.body), picture);
-    return {200, picture.format == api::PictureFormat::dot ? "text/vnd.graphviz" : "image/svg+xml", std::move(text), {}, -1, {}, {}};
+    std::string text =
+        api::render_picture(api::drawn_tree(p.request), nlohmann::ordered_json::parse(answer.body), picture);
+    return {200,
+            picture.format == api::PictureFormat::dot ? "text/vnd.graphviz" : "image/svg+xml",
+            std::move(text),
+            {},
+            -1,
+            {},
+            {}};
   } catch (const std::invalid_argument& e) {
     return problem_reply(api::bad_request(e.what()));
   }

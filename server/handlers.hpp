@@ -20,10 +20,10 @@ struct Reply {
   int status = 200;
   std::string content_type = "application/json";
   std::string body;
-  std::string engine;       // for the access log; empty when no solve ran
-  std::int64_t cubes = -1;  // idem
-  std::string summary;      // one readable line for a problem (the CLI prints it on stderr)
-  std::string cache;        // "hit" or "miss" when a result cache was asked; empty otherwise
+  std::string engine;          // for the access log; empty when no solve ran
+  std::int64_t cubes = -1;     // idem
+  std::string summary;         // one readable line for a problem (the CLI prints it on stderr)
+  std::string cache;           // "hit" or "miss" when a result cache was asked; empty otherwise
   std::int64_t findings = -1;  // lint: the number of findings (the command line's exit code says whether any)
 };
 
@@ -68,7 +68,7 @@ Prepared prepare_check(std::string_view body, const api::Limits& limits, const O
 Reply check(Prepared& p, Workspace& workspace);
 Reply handle_check(std::string_view body, const api::Limits& limits, const Overrides& o = {});
 
-// cbtreq lint: the findings about the tree alone (core/diagnose.hpp) under the execution
+// cbtreq lint: the findings about the tree alone (core/explain/diagnose.hpp) under the execution
 // semantics whatever the document says, unless `given` names one: {"diagnostics",
 // "semantics", "stats"}; `findings` of the reply is their number.
 Reply lint(Prepared& p, Workspace& workspace);
@@ -97,7 +97,8 @@ Reply handle_validate(std::string_view body, const api::Limits& limits, const Ov
 
 // `cbtreq render`: the tree as DOT or SVG with R in a caption (api/render.hpp); a cube's
 // witness (explain) or the check of the document's initial_state highlighted.
-Reply handle_render(std::string_view body, const api::Limits& limits, const Overrides& o, const api::PictureRequest& picture);
+Reply handle_render(std::string_view body, const api::Limits& limits, const Overrides& o,
+                    const api::PictureRequest& picture);
 
 // Solves in this process (the qe child's side of solve_in_child).
 Reply solve_here(const api::Request& req, std::size_t max_reply_bytes);

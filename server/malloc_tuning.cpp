@@ -2,8 +2,7 @@
 // summaries, the answer's JSON). Past glibc's per-thread cache of 7 blocks a size, each free and
 // malloc takes the lock of an arena that the connection threads share, and large requests
 // consolidate the fast bins: about a sixth of the server's time under load went to malloc and
-// free. With 1000 blocks a size the load test's 300-node tree answers about 20% more requests a
-// second, at the same resident memory (bench/RESULTS.md, session 13).
+// free. A larger cache answers more requests a second at the same resident memory (docs/design.md, "Measured choices").
 #include "server/malloc_tuning.hpp"
 
 #include <unistd.h>

@@ -1,48 +1,27 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The folders mirror the code's: tests/core/<stage>/<unit>_test.cpp tests core/<stage>/<unit>.cpp;
+# tests/core/ itself holds the suites across stages (hand-worked trees through solve(), seeded
+# random trees against brute force, budgets); tests/readme_test.cpp the documents' samples.
 add_executable(cbtreq_tests
-  admission_test.cpp
-  btcpp_xml_test.cpp
-  budget_test.cpp
-  cache_test.cpp
-  cases_test.cpp
-  check_test.cpp
-  columns_test.cpp
-  compare_test.cpp
-  cube_matrix_test.cpp
-  deadline_test.cpp
-  encode_execution_test.cpp
-  encoding_test.cpp
-  formula_test.cpp
-  framing_test.cpp
-  httplib_test.cpp
-  json_events_test.cpp
-  minimize_test.cpp
-  node_summary_test.cpp
-  option_table_test.cpp
-  page_test.cpp
-  pair_algebra_test.cpp
-  pair_set_test.cpp
-  word_buffer_test.cpp
-  tautology_test.cpp
-  state_check_test.cpp
-  assumption_test.cpp
-  diagnose_test.cpp
-  plan_witness_test.cpp
-  prime_implicant_test.cpp
-  tick_test.cpp
-  ternary_tick_test.cpp
-  walk_test.cpp
-  cli_test.cpp
-  hostile_test.cpp
-  readme_test.cpp
-  render_test.cpp
-  request_test.cpp
-  schedule_test.cpp
-  server_test.cpp
-  subprocess_test.cpp
-  random_test.cpp)
+  core/model/validate_test.cpp core/model/assumption_test.cpp core/model/deadline_test.cpp
+  core/semantics/schedule_test.cpp core/semantics/tick_test.cpp core/semantics/ternary_tick_test.cpp
+  core/encode/encoding_test.cpp core/encode/execution_test.cpp
+  core/summaries/word_buffer_test.cpp core/summaries/pair_set_test.cpp core/summaries/pair_algebra_test.cpp
+  core/summaries/liveness_test.cpp core/summaries/plans_summary_test.cpp core/summaries/plans_walk_test.cpp
+  core/summaries/execution_walk_test.cpp
+  core/engines/enumerate_test.cpp
+  core/minimize/cube_matrix_test.cpp core/minimize/columns_test.cpp core/minimize/tautology_test.cpp
+  core/minimize/minimize_test.cpp core/minimize/formula_test.cpp
+  core/explain/plan_witness_test.cpp core/explain/state_check_test.cpp core/explain/diagnose_test.cpp
+  core/explain/compare_test.cpp
+  core/solve_test.cpp core/random_test.cpp core/budget_test.cpp
+  api/btcpp_xml_test.cpp api/json_events_test.cpp api/option_table_test.cpp api/render_test.cpp api/request_test.cpp
+  server/admission_test.cpp server/cache_test.cpp server/cli_test.cpp server/framing_test.cpp
+  server/httplib_test.cpp server/server_test.cpp server/subprocess_test.cpp server/hostile_test.cpp
+  server/page_test.cpp
+  readme_test.cpp)
 target_link_libraries(cbtreq_tests PRIVATE cbtserver cbtbench cbtreq_warnings GTest::gtest_main PkgConfig::PUGIXML ZLIB::ZLIB)
 target_compile_definitions(cbtreq_tests PRIVATE
   CBTREQ_BIN="$<TARGET_FILE:cbtreq>" CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

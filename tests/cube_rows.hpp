@@ -4,8 +4,8 @@
 #include <initializer_list>
 #include <vector>
 
-#include "core/bits.hpp"
-#include "core/cube_matrix.hpp"
+#include "core/minimize/cube_matrix.hpp"
+#include "core/summaries/bits.hpp"
 
 namespace cbt::test {
 

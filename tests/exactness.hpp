@@ -77,7 +77,7 @@ inline void method_equals_the_simulator(const std::string& name, std::uint32_t t
     p.decorator_share = execution ? 0.25 : 0;
     p.btcpp_share = btcpp_share;
     Model m = bench::random_tree(20261213 + i, p);
-    ASSERT_TRUE(check(m, semantics).empty()) << "generator made an invalid tree, seed index " << i;
+    ASSERT_TRUE(validate(m, semantics).empty()) << "generator made an invalid tree, seed index " << i;
     std::vector<bool> truth = execution ? simulate_ticks(m) : simulate(m);
     Options o;
     o.timeout_ms = kTestBudget.count();

@@ -1,5 +1,5 @@
 // Two recorders of a JSON text's events, as lines: one for api/json_events.hpp, one for
-// nlohmann's SAX parser, so that the two parsers can be compared (tests/json_events_test.cpp,
+// nlohmann's SAX parser, so that the two parsers can be compared (tests/api/json_events_test.cpp,
 // tests/fuzz/fuzz_json.cpp).
 #pragma once
 
@@ -29,7 +29,8 @@ struct Recorder {
   void null() { events.push_back("null"); }
   void boolean(bool v) { events.push_back(v ? "true" : "false"); }
   void number(const api::JsonNumber& n) {
-    events.push_back(n.is_count ? "u" + std::to_string(n.count) : "d" + shown(std::strtod(std::string(n.text).c_str(), nullptr)));
+    events.push_back(n.is_count ? "u" + std::to_string(n.count)
+                                : "d" + shown(std::strtod(std::string(n.text).c_str(), nullptr)));
   }
   void string(std::string_view s) { events.push_back("s" + std::string(s)); }
   void key(std::string_view s) { events.push_back("k" + std::string(s)); }
@@ -47,7 +48,9 @@ struct NlohmannRecorder : nlohmann::json_sax<nlohmann::json> {
   std::vector<std::string> events;
   bool null() override { return events.push_back("null"), true; }
   bool boolean(bool v) override { return events.push_back(v ? "true" : "false"), true; }
-  bool number_integer(number_integer_t v) override { return events.push_back("d" + shown(static_cast<double>(v))), true; }
+  bool number_integer(number_integer_t v) override {
+    return events.push_back("d" + shown(static_cast<double>(v))), true;
+  }
   bool number_unsigned(number_unsigned_t v) override { return events.push_back("u" + std::to_string(v)), true; }
   bool number_float(number_float_t v, const string_t&) override { return events.push_back("d" + shown(v)), true; }
   bool string(string_t& s) override { return events.push_back("s" + s), true; }

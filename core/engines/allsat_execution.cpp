@@ -1,0 +1,277 @@
+// The allsat engine under the execution semantics: projected model enumeration over the execution
+// circuit (core/encode/execution.hpp), each model's run shrunk to a prime of R_exec.
+//
+// The run from a model's initial state is the only one from it, and tick_from() tells which
+// initial literals it read: every state that agrees on them runs the same way, so they are a
+// cube of R_exec. Such cubes follow the tick's decisions (a fallback's k-th child succeeding
+// reads the k-1 failures before it), so there can be exponentially many of them where R has
+// few primes; the cube is therefore shrunk to a prime implicant against !target first.
+// `goal` stands for the target: enumeration assumes it, the shrinking its negation. The
+// blocking clauses only remove states of R, so they never take part in a core against !goal.
+#include <algorithm>
+#include <functional>
+#include <optional>
+#include <random>
+
+#include "core/encode/execution.hpp"
+#include "core/engines/solver_for.hpp"
+#include "core/internal.hpp"
+#include "core/semantics/ternary_tick.hpp"
+#include "core/semantics/tick.hpp"
+#include "core/summaries/bits.hpp"
+
+namespace cbt {
+namespace {
+
+// The execution circuit of a model in a solver, inlined (core/encode/execution.hpp), with
+// `goal` named for its target (a tick that succeeds and ends in the goal). The stats give the
+// size of the encoding with all its definitions, as the qe engine and `cbtreq encode` see it.
+struct ExecutionCircuit {
+  ExecutionCircuit(z3::solver& kept, const Model& m, Stats& stats)
+      : encoding(encode_execution(kept.ctx(), m)),
+        solver(kept, m.conditions.size() + encoding.defined.size() + 1),
+        goal(kept.ctx().bool_const("target")),
+        wanted(kept.ctx()) {
+    wanted.push_back(goal);
+    stats.encoding_variables = m.conditions.size() + encoding.defined.size() + 1;
+    stats.encoding_assertions = encoding.definitions.size() + 1;
+    const InlinedCircuit circuit = inlined(encoding);
+    solver.get().add(circuit.definitions);
+    solver.get().add(goal == circuit.target);
+  }
+  ExecutionEncoding encoding;
+  SolverFor solver;
+  z3::expr goal;
+  z3::expr_vector wanted;  // the assumption that the target holds
+};
+
+// The outside test of prime_implicant() under the execution semantics: it looks for a state of
+// rest & !dropped from which the tick does not reach the target. A failing tick read only some
+// initial literals, and every state that agrees on them fails the same way, so each failing
+// run found is kept as a cube of such states, its own and those of the states outside R that
+// the shrinking's solver checks found (learn); a half that meets one of them needs no tick at
+// all. Else it tries the start state of the run being shrunk with `dropped` flipped, then
+// states whose other conditions are drawn at random (a fixed seed: the same document gives the
+// same answer). A tick costs a pass over the tree, far less than a solver check, and most
+// literals of a core are needed.
+class FailingTickSearch {
+ public:
+  FailingTickSearch(const Model& m, const std::vector<bool>& run_start)
+      : m_(m), run_start_(run_start), w_(words_for(m.conditions.size())), state_(m.conditions.size()), half_(2 * w_) {}
+
+  bool operator()(const Cube& rest, Lit dropped) {
+    std::fill(half_.begin(), half_.end(), 0);
+    for (Lit l : rest) set_bit(half_.data(), literal(l));
+    set_bit(half_.data(), literal(dropped.negated()));
+    for (std::size_t f = 0; f < failing_.size(); f += 2 * w_)
+      if (!clash(failing_.data() + f, half_.data(), w_)) return true;
+    for (std::size_t k = 0; k < kExecutionTicks; ++k) {
+      if (k == 0)
+        state_ = run_start_;
+      else
+        for (std::size_t c = 0; c < state_.size(); ++c) state_[c] = rng_() & 1;
+      for (Lit l : rest) state_[l.cond] = l.positive;
+      state_[dropped.cond] = !dropped.positive;
+      if (keep_if_failing()) return true;
+    }
+    return false;
+  }
+
+  // A state outside R a solver check found: its run's cube joins the failing ones.
+  void learn(const z3::model& outside, const z3::expr_vector& initial) {
+    for (CondId c = 0; c < state_.size(); ++c) state_[c] = outside.eval(initial[static_cast<int>(c)], true).is_true();
+    if (!keep_if_failing()) throw std::logic_error("a state outside R_exec whose tick succeeds");
+  }
+
+ private:
+  std::size_t literal(Lit l) const { return (l.positive ? 0 : 64 * w_) + l.cond; }
+
+  // Whether the tick from state_ fails; if so, the cube of its run is kept (up to kMostFailing).
+  bool keep_if_failing() {
+    const TickRun run = tick_from(m_, state_);
+    if (run.success) return false;
+    if (failing_.size() < kMostFailing * 2 * w_) {
+      failing_.resize(failing_.size() + 2 * w_, 0);
+      for (Lit l : run.read) set_bit(failing_.data() + failing_.size() - 2 * w_, literal(l));
+    }
+    return true;
+  }
+
+  const Model& m_;
+  const std::vector<bool>& run_start_;
+  std::size_t w_;
+  std::vector<bool> state_;
+  std::vector<Word> half_;     // rest & !dropped, a bit cube of 2W words (core/summaries/bits.hpp)
+  std::vector<Word> failing_;  // failing cubes, 2W words each
+  std::mt19937_64 rng_{1};
+};
+
+// The primes of R_exec around a successful run the solver found: the prime from its start,
+// then the primes from states next to each prime found (its run's start with one literal of
+// it flipped) whose tick succeeds and which no prime found so far holds, breadth first. A
+// solver check for a new model costs as much as a check of the shrinking; a tick, far less.
+// Where R has many primes, most lie next to others (docs/design.md, "Measured choices"). The primes
+// come one at a time, so that the enumeration can stop between any two.
+class NeighbourRuns {
+ public:
+  using Shrink = std::function<Cube(const Cube& read)>;  // a prime of R_exec inside a run's cube
+  // `start` is where each run's start state is put before its cube is shrunk (the failing-tick
+  // search starts there).
+  NeighbourRuns(const Model& m, std::vector<bool>& start, const Deadline& deadline, Shrink shrink)
+      : m_(m),
+        start_(start),
+        deadline_(deadline),
+        shrink_(std::move(shrink)),
+        w_(words_for(m.conditions.size())),
+        state_(2 * w_) {}
+
+  // The prime from `state` (a state whose tick succeeds); the primes around it follow from next().
+  Cube first(const std::vector<bool>& state) {
+    starts_.assign(1, state);
+    queue_.clear();
+    next_ = 0;
+    start_ = state;
+    const TickRun run = tick_from(m_, start_);
+    if (!run.success) throw std::logic_error("a model of the execution circuit is a failing tick");
+    return shrink_and_keep(run.read);
+  }
+
+  // The next prime around those found since first(), or nullopt when there is none.
+  std::optional<Cube> next() {
+    while (next_ < queue_.size()) {
+      deadline_.throw_if_expired();
+      const Neighbour n = queue_[next_++];
+      start_ = starts_[n.of];
+      start_[n.flipped] = !start_[n.flipped];
+      if (covered(start_)) continue;
+      const TickRun near = tick_from(m_, start_);
+      if (!near.success) continue;
+      starts_.push_back(start_);
+      return shrink_and_keep(near.read);
+    }
+    return std::nullopt;
+  }
+
+ private:
+  struct Neighbour {
+    std::size_t of;  // in starts_
+    CondId flipped;
+  };
+
+  // The prime in the run's cube, kept, and its neighbours queued (from the last start).
+  Cube shrink_and_keep(const Cube& read) {
+    Cube prime = shrink_(read);
+    cubes_.resize(cubes_.size() + 2 * w_, 0);
+    for (Lit l : prime) {
+      set_bit(cubes_.data() + cubes_.size() - 2 * w_, (l.positive ? 0 : 64 * w_) + l.cond);
+      queue_.push_back({starts_.size() - 1, l.cond});
+    }
+    return prime;
+  }
+  // Whether a cube found so far holds the state: none of its literals is false there.
+  bool covered(const std::vector<bool>& state) {
+    std::fill(state_.begin(), state_.end(), 0);
+    for (CondId c = 0; c < state.size(); ++c) set_bit(state_.data(), (state[c] ? 64 * w_ : 0) + c);
+    for (std::size_t f = 0; f < cubes_.size(); f += 2 * w_)
+      if (!meets(cubes_.data() + f, state_.data(), 2 * w_)) return true;
+    return false;
+  }
+
+  const Model& m_;
+  std::vector<bool>& start_;
+  const Deadline& deadline_;
+  Shrink shrink_;
+  std::size_t w_;
+  std::vector<std::vector<bool>> starts_;  // of the primes since first(), in the order found
+  std::vector<Neighbour> queue_;
+  std::size_t next_ = 0;     // in queue_
+  std::vector<Word> cubes_;  // every prime found, 2W words each (core/summaries/bits.hpp)
+  std::vector<Word> state_;  // covered()'s: the false literals of a state
+};
+
+}  // namespace
+
+struct ExecutionEnumeration::Search {
+  Search(z3::solver& kept, const Model& model, const Deadline& d, std::uint64_t most, Stats& st)
+      : deadline(d),
+        max_cubes(most),
+        stats(st),
+        circuit(kept, model, st),
+        start(model.conditions.size()),
+        fails(model, start),
+        ternary(model),
+        failing(!circuit.goal),
+        tests{std::ref(fails), [this](const Cube& c) { return ternary.surely_succeeds(c); },
+              [this](const z3::model& outside) { fails.learn(outside, circuit.encoding.initial); }},
+        around(model, start, d, [this](const Cube& read) {
+          return prime_implicant(circuit.solver.get(), circuit.encoding.initial, read, &failing, deadline, stats,
+                                 tests);
+        }) {}
+
+  // Until R_exec is complete or `steps` more solver checks and primes have been taken.
+  bool run(std::uint64_t steps) {
+    const std::uint64_t until = taken() + std::min(steps, ~std::uint64_t(0) - taken());
+    while (!complete) {
+      if (taken() >= until) return false;
+      deadline.throw_if_expired();
+      std::optional<Cube> prime = around.next();
+      if (!prime) {
+        z3::solver& s = circuit.solver.get();
+        ++stats.solver_checks;
+        if (checked(s.check(circuit.wanted), s, deadline) == z3::unsat) {
+          complete = true;
+          break;
+        }
+        const z3::model run = s.get_model();
+        for (CondId c = 0; c < start.size(); ++c)
+          start[c] = run.eval(circuit.encoding.initial[static_cast<int>(c)], true).is_true();
+        prime = around.first(start);
+      }
+      keep(std::move(*prime));
+    }
+    return true;
+  }
+
+  std::uint64_t taken() const { return stats.solver_checks + cubes.size(); }
+
+  void keep(Cube prime) {
+    if (prime.empty()) {  // R is true
+      cubes.assign(1, Cube{});
+      complete = true;
+      return;
+    }
+    if (cubes.size() >= max_cubes) throw too_many_cubes(max_cubes);
+    block(circuit.solver.get(), circuit.encoding.initial, prime);
+    cubes.push_back(std::move(prime));
+  }
+
+  const Deadline& deadline;
+  std::uint64_t max_cubes;
+  Stats& stats;
+  ExecutionCircuit circuit;
+  std::vector<bool> start;
+  FailingTickSearch fails;
+  TernaryTick ternary;
+  const z3::expr failing;
+  const ImplicantTests tests;
+  NeighbourRuns around;
+  std::vector<Cube> cubes;
+  bool complete = false;
+};
+
+ExecutionEnumeration::ExecutionEnumeration(z3::solver& s, const Model& model, const Deadline& deadline,
+                                           std::uint64_t max_cubes, Stats& stats)
+    : search_(std::make_unique<Search>(s, model, deadline, max_cubes, stats)) {}
+ExecutionEnumeration::~ExecutionEnumeration() = default;
+bool ExecutionEnumeration::run(std::uint64_t steps) { return search_->run(steps); }
+bool ExecutionEnumeration::complete() const { return search_->complete; }
+std::vector<Cube> ExecutionEnumeration::take() { return std::move(search_->cubes); }
+
+std::vector<Cube> enumerate_allsat_execution(z3::solver& kept, const Model& m, const Deadline& deadline,
+                                             std::uint64_t max_cubes, Stats& stats) {
+  ExecutionEnumeration enumeration(kept, m, deadline, max_cubes, stats);
+  enumeration.run(~std::uint64_t(0));
+  return enumeration.take();
+}
+
+}  // namespace cbt

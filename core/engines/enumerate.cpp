@@ -1,0 +1,141 @@
+// The blocking loop both engines share, and the shrinking of their cubes (internal.hpp).
+#include "core/internal.hpp"
+
+namespace cbt {
+namespace {
+
+// The literals of `cube` in the unsat core of `s` under them and `refuted`, in cube order;
+// nullopt when that is satisfiable, after handing the model to `learn`. Skips cube[skip].
+std::optional<Cube> refuted_core(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, std::size_t skip,
+                                 const z3::expr* refuted, const Deadline& deadline, Stats& stats,
+                                 const std::function<void(const z3::model&)>& learn = {}) {
+  z3::expr_vector assumptions(s.ctx());
+  std::vector<std::size_t> of;  // assumption -> index in cube
+  for (std::size_t i = 0; i < cube.size(); ++i) {
+    if (i == skip) continue;
+    const z3::expr v = initial[static_cast<int>(cube[i].cond)];
+    assumptions.push_back(cube[i].positive ? v : !v);
+    of.push_back(i);
+  }
+  if (refuted) assumptions.push_back(*refuted);
+  ++stats.solver_checks;
+  if (checked(s.check(assumptions), s, deadline) != z3::unsat) {
+    if (learn) learn(s.get_model());
+    return std::nullopt;
+  }
+  const z3::expr_vector core = s.unsat_core();
+  std::vector<bool> in(cube.size(), false);
+  for (unsigned k = 0; k < core.size(); ++k)
+    for (unsigned a = 0; a < of.size(); ++a)
+      if (z3::eq(core[static_cast<int>(k)], assumptions[static_cast<int>(a)])) in[of[a]] = true;
+  Cube out;
+  for (std::size_t i = 0; i < cube.size(); ++i)
+    if (in[i]) out.push_back(cube[i]);
+  return out;
+}
+
+// `cube` without the literals `inside` lets go of, in order, in blocks that double while
+// they go and fall back to one literal when a block is refused, so a literal stays only where
+// `inside` refused it alone. A run's cube may hold hundreds of literals of which a few are
+// needed (a fallback of many guarded branches), and each test is a pass over the tree: long
+// stretches of literals that can go then cost a test per doubling, not per literal.
+Cube let_go(const Cube& cube, const std::function<bool(const Cube&)>& inside) {
+  Cube kept, rest;
+  std::size_t block = 1;
+  for (std::size_t i = 0; i < cube.size();) {
+    const std::size_t end = std::min(cube.size(), i + block);
+    rest = kept;
+    rest.insert(rest.end(), cube.begin() + static_cast<std::ptrdiff_t>(end), cube.end());
+    if (inside(rest)) {
+      i = end;
+      block *= 2;
+    } else if (block > 1) {
+      block = 1;
+    } else {
+      kept.push_back(cube[i++]);
+    }
+  }
+  return kept;
+}
+
+}  // namespace
+
+Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr* refuted,
+                     const Deadline& deadline, Stats& stats, const ImplicantTests& tests) {
+  Cube start = cube, rest;
+  auto without = [&](const Cube& c, std::size_t i) -> const Cube& {
+    rest = c;
+    rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
+    return rest;
+  };
+  if (tests.inside) {
+    if (cube.size() > kLetGoAtOnce) {
+      std::optional<Cube> core = refuted_core(s, initial, cube, cube.size(), refuted, deadline, stats);
+      if (!core) throw std::logic_error("a cube the engine found is not an implicant of R");
+      start = std::move(*core);
+    }
+    start = let_go(start, tests.inside);
+  }
+  // A literal found necessary stays necessary in every smaller implicant. So when the outside
+  // test finds every literal necessary, start is prime; and when the ones it finds refute
+  // alone, they are.
+  if (tests.outside) {
+    Cube needed;
+    for (std::size_t i = 0; i < start.size(); ++i)
+      if (tests.outside(without(start, i), start[i])) needed.push_back(start[i]);
+    if (needed.size() == start.size() ||
+        refuted_core(s, initial, needed, needed.size(), refuted, deadline, stats, tests.learn))
+      return needed;
+  }
+  // What inside left is an implicant, and its core would rarely be smaller (random 1000/64
+  // seed 16: 16.4 of 16.5 literals): the check is spared.
+  std::optional<Cube> out = tests.inside ? std::optional<Cube>(start)
+                                         : refuted_core(s, initial, start, start.size(), refuted, deadline, stats);
+  if (!out) throw std::logic_error("a cube the engine found is not an implicant of R");
+  // Each core keeps out[0..i) and drops out[i]: out[i] is the next literal to try.
+  for (std::size_t i = 0; i < out->size();) {
+    if (tests.outside && tests.outside(without(*out, i), (*out)[i])) {
+      ++i;
+      continue;
+    }
+    std::optional<Cube> smaller = refuted_core(s, initial, *out, i, refuted, deadline, stats, tests.learn);
+    if (smaller)
+      out = std::move(smaller);
+    else
+      ++i;
+  }
+  return std::move(*out);
+}
+
+TooLargeError too_many_cubes(std::uint64_t max_cubes) {
+  return TooLargeError("the requirements need more than " + std::to_string(max_cubes) + " cubes (max_cubes)");
+}
+
+void block(z3::solver& s, const z3::expr_vector& initial, const Cube& cube) {
+  z3::expr_vector clause(s.ctx());
+  for (Lit l : cube) {
+    const z3::expr v = initial[static_cast<int>(l.cond)];
+    clause.push_back(l.positive ? !v : v);
+  }
+  s.add(z3::mk_or(clause));
+}
+
+std::vector<Cube> enumerate_cubes(z3::solver& s, const z3::expr_vector& initial,
+                                  const std::function<std::vector<Cube>(const z3::model&)>& cubes_of,
+                                  const Deadline& deadline, std::uint64_t max_cubes, Stats& stats,
+                                  const z3::expr_vector* assumptions) {
+  std::vector<Cube> cubes;
+  for (;;) {
+    deadline.throw_if_expired();
+    ++stats.solver_checks;
+    if (checked(assumptions ? s.check(*assumptions) : s.check(), s, deadline) == z3::unsat) return cubes;
+    for (Cube& cube : cubes_of(s.get_model())) {
+      if (cube.empty()) return {Cube{}};  // R is true
+      if (cubes.size() >= max_cubes) throw too_many_cubes(max_cubes);
+      block(s, initial, cube);
+      cubes.push_back(std::move(cube));
+    }
+  }
+}
+
+}  // namespace cbt

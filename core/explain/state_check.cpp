@@ -1,0 +1,146 @@
+// Whether a cube q lies inside R is whether R's DNF restricted to q is a tautology, the
+// minimizer's own question; when it is not, any state of q that no cube of R holds is a
+// counterexample, and the tick from it fails (core/model/assumption.hpp, uncovered_state). Under an
+// assumption the ruled-out cubes join R's: a counterexample is then an allowed state, and runs
+// from ruled-out states only are not listed.
+#include "core/explain/state_check.hpp"
+
+#include <algorithm>
+
+#include "core/core.hpp"
+#include "core/internal.hpp"
+#include "core/model/assumption.hpp"
+
+namespace cbt {
+namespace {
+
+// The runs from `cube` whose states are not all ruled out, to `visit` (for_each_run's protocol).
+template <typename Visit>
+void for_each_allowed_run(const Model& m, const Cube& cube, const std::vector<Cube>& dont_care,
+                          const Deadline& deadline, Visit visit) {
+  for_each_run(m, cube, deadline, [&](TracedRun&& run) {
+    return !allowed_within(dont_care, run.states, deadline) || visit(std::move(run));
+  });
+}
+
+// The run from the full state `values`.
+TracedRun run_from(const Model& m, const std::vector<bool>& values, const Deadline& deadline) {
+  Cube full;
+  for (CondId c = 0; c < m.conditions.size(); ++c) full.push_back({c, values[c]});
+  TracedRun out;
+  for_each_run(m, full, deadline, [&](TracedRun&& run) {
+    out = std::move(run);
+    return false;
+  });
+  return out;
+}
+
+// The check from the runs alone, or nullopt past kCheckSteps trace steps.
+std::optional<StateCheck> check_by_runs(const Model& m, const Cube& state, const std::vector<Cube>& dont_care,
+                                        std::uint64_t max_runs, const Deadline& deadline, std::uint64_t& ticked) {
+  StateCheck out;
+  out.holds = true;
+  std::uint64_t steps = 0;
+  std::optional<TracedRun> failed;
+  for_each_allowed_run(m, state, dont_care, deadline, [&](TracedRun&& run) {
+    ++ticked;
+    steps += run.trace.size();
+    if (!run.success) failed = std::move(run);
+    if (failed || steps > kCheckSteps) return false;
+    if (out.runs.size() < max_runs)
+      out.runs.push_back(std::move(run));
+    else
+      out.more_runs = true;
+    return true;
+  });
+  if (failed) {
+    out = {};
+    out.counterexample = *uncovered_state(m.conditions.size(), dont_care, {}, failed->states, deadline);
+    out.failing_run = run_from(m, out.counterexample, deadline);
+    return out;
+  }
+  if (steps > kCheckSteps) return std::nullopt;
+  return out;
+}
+
+}  // namespace
+
+StateCheck check_state(const Model& m, const Cube& state, const std::vector<Cube>& dnf, std::uint64_t max_runs,
+                       const Deadline& deadline) {
+  StateCheck out;
+  const std::vector<Cube> dont_care = ruled_out(m);
+  if (!allowed_within(dont_care, state, deadline)) {
+    out.ruled_out = true;
+    return out;
+  }
+  if (std::optional<std::vector<bool>> bad = uncovered_state(m.conditions.size(), dnf, dont_care, state, deadline)) {
+    out.counterexample = std::move(*bad);
+    out.failing_run = run_from(m, out.counterexample, deadline);
+    return out;
+  }
+  out.holds = true;
+  for_each_allowed_run(m, state, dont_care, deadline, [&](TracedRun&& run) {
+    if (out.runs.size() == max_runs) {
+      out.more_runs = true;
+      return false;
+    }
+    out.runs.push_back(std::move(run));
+    return true;
+  });
+  return out;
+}
+
+Witnesses witnesses(const Model& m, const std::vector<Cube>& dnf, std::uint64_t max_runs, const Deadline& deadline) {
+  Witnesses out;
+  const std::vector<Cube> dont_care = ruled_out(m);
+  std::uint64_t listed = 0;
+  for (const Cube& cube : dnf) {
+    std::vector<TracedRun> runs;
+    bool fits = true;
+    for_each_allowed_run(m, cube, dont_care, deadline, [&](TracedRun&& run) {
+      fits = listed + runs.size() < max_runs;
+      if (fits) runs.push_back(std::move(run));
+      return fits;
+    });
+    if (!fits) break;
+    listed += runs.size();
+    out.runs.push_back(std::move(runs));
+  }
+  out.cubes_left_out = dnf.size() - out.runs.size();
+  return out;
+}
+
+StandaloneCheck check_state_alone(const Model& m, const Cube& state, const Options& options, Workspace& workspace) {
+  StandaloneCheck out;
+  const Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
+  out.status = guarded(
+      [&] {
+        const std::vector<Cube> dont_care = ruled_out(m);
+        if (!allowed_within(dont_care, {}, deadline)) {
+          out.message = kUnsatisfiableAssumption;
+          return Status::unsatisfiable_assumption;
+        }
+        if (!allowed_within(dont_care, state, deadline)) {
+          out.check.ruled_out = true;
+          return Status::solved;
+        }
+        if (std::optional<StateCheck> c =
+                check_by_runs(m, state, dont_care, options.max_witnesses, deadline, out.runs)) {
+          out.check = std::move(*c);
+          return Status::solved;
+        }
+        out.solved_r = true;
+        Options rest = options;
+        rest.timeout_ms = deadline.left_ms();
+        Result r = solve(m, rest, workspace);
+        out.message = std::move(r.message);
+        if (r.status == Status::solved)
+          out.check = check_state(m, state, r.requirements.dnf, options.max_witnesses, deadline);
+        return r.status;
+      },
+      deadline, options.timeout_ms, out.message);
+  out.time_ms = deadline.elapsed_ms();
+  return out;
+}
+
+}  // namespace cbt

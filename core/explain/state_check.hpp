@@ -1,0 +1,49 @@
+// Why, under the execution semantics (README.md, "Checking a state", "Witnesses"): whether every
+// state that agrees with a partial state is in R, the runs that serve it, or one state that
+// fails and the run that fails there; and the runs that serve each cube of R. The runs are
+// ticks (core/semantics/tick.hpp).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "core/model/deadline.hpp"
+#include "core/model/model.hpp"
+#include "core/semantics/tick.hpp"
+
+namespace cbt {
+
+struct StateCheck {
+  bool ruled_out = false;  // the assumption rules out every completion of the state (nothing else is set)
+  bool holds = false;      // every allowed completion of the state is in R
+  // holds: the runs from the state, their sub-cubes a partition of it (less those the
+  // assumption rules out entirely), at most max_runs of them; more_runs when there are others.
+  std::vector<TracedRun> runs;
+  bool more_runs = false;
+  // !holds: an allowed completion of the state outside R (the conditions it leaves free and
+  // the counterexample does not need set false) and its run, which fails.
+  std::vector<bool> counterexample;
+  std::optional<TracedRun> failing_run;
+};
+
+// Requires: `dnf` is R's DNF under the execution semantics (Requirements::dnf); `state` a cube;
+// validate(model, Semantics::execution) is empty. Throws TimeoutError past the deadline.
+StateCheck check_state(const Model& model, const Cube& state, const std::vector<Cube>& dnf, std::uint64_t max_runs,
+                       const Deadline& deadline);
+
+// The runs that serve each cube of R (options.explain): for cube i, runs[i] lists the runs of
+// the tick from its states, their sub-cubes a partition of it (less those the assumption
+// rules out entirely; all succeed). Cubes are taken in
+// order while their runs fit within max_runs altogether; the rest get none and are counted in
+// cubes_left_out, so every list given is complete.
+struct Witnesses {
+  std::vector<std::vector<TracedRun>> runs;
+  std::size_t cubes_left_out = 0;
+};
+
+// Requires: `dnf` is R's DNF under the execution semantics; validate(model, Semantics::execution)
+// is empty. Throws TimeoutError past the deadline.
+Witnesses witnesses(const Model& model, const std::vector<Cube>& dnf, std::uint64_t max_runs, const Deadline& deadline);
+
+}  // namespace cbt

@@ -1,0 +1,43 @@
+// The options of one solve, with their defaults and ranges: api/ parses "options" against
+// these, the CLI overrides them, the server caps them.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+namespace cbt {
+
+enum class Engine { allsat, qe };
+
+// What a "successful run" of the tree means. plans: some plan of the tree (section 3.3 of the
+// paper) is executable from the initial state. execution: one tick of the tree, as
+// BehaviorTree.CPP runs it (core/semantics/tick.hpp), returns Success. compare: both, and where they
+// differ (core/explain/compare.hpp); solve() itself takes plans or execution only.
+enum class Semantics { plans, execution, compare };
+
+std::string_view to_string(Engine e);
+std::string_view to_string(Semantics s);
+std::optional<Engine> engine_from_string(std::string_view s);
+std::optional<Semantics> semantics_from_string(std::string_view s);
+
+struct Options {
+  Engine engine = Engine::allsat;  // allsat: fast; qe: Z3's quantifier elimination, the reference
+  Semantics semantics = Semantics::plans;
+  std::uint64_t timeout_ms = 10'000;  // wall-clock budget of the whole solve
+  std::uint64_t max_cubes = 10'000;   // most cubes an engine may find before minimization
+  std::uint64_t max_witnesses = 100;  // most runs a state check or an explanation lists (core/explain/state_check.hpp)
+  bool explain = false;               // with each cube of R, the runs that serve it
+  bool diagnose = false;              // with R, the findings about the tree (core/explain/diagnose.hpp)
+  // allsat only: per-node summaries (a node's own summary capped at 4,096 pairs, or this if
+  // lower) and the backward walk are tried first, and given up for enumeration as soon as a
+  // set of the walk holds more rows than this; 0 means enumeration alone. Not on the wire:
+  // bench/ and tests/ change it to measure and check each path alone.
+  std::size_t summary_limit = 65'536;
+};
+
+inline constexpr std::uint64_t kMaxTimeoutMs = 3'600'000;  // ceiling accepted in a document
+inline constexpr std::uint64_t kMaxCubesCeiling = 1'000'000;
+
+}  // namespace cbt

@@ -1,0 +1,63 @@
+// What a solve returns: the initial requirements R as an irredundant prime DNF and a factored
+// formula, plus statistics. Plain values; api/ renders them with the model's names.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/model/model.hpp"
+#include "core/model/options.hpp"
+
+namespace cbt {
+
+// A propositional formula over the time-0 conditions.
+struct Formula {
+  enum class Kind { constant, literal, conjunction, disjunction };
+  Kind kind = Kind::constant;
+  bool value = false;             // for constant
+  Lit lit;                        // for literal
+  std::vector<Formula> children;  // for conjunction and disjunction, at least two
+  friend bool operator==(const Formula&, const Formula&) = default;
+};
+
+// R up to the model's assumption: where it holds, the answer is R; elsewhere (don't-cares) it
+// is whatever makes the cover simplest. Without an assumption, R itself.
+struct Requirements {
+  std::vector<Cube> dnf;     // prime implicants of R | DC, none covered by the others and DC; {} is false, {{}} true
+  Formula formula;           // equivalent to dnf
+  bool satisfiable = false;  // some allowed state is in R
+  bool valid = false;        // every allowed state is
+};
+
+// The path a solve took to R (the engine is what was asked; this is what ran): the per-node
+// summaries and the backward walk (no solver), allsat's blocking loop, or qe.
+enum class Path { none, summaries, enumeration, elimination };
+std::string_view to_string(Path p);
+
+// Counters of one solve, sent as "stats" and reused by bench/.
+struct Stats {
+  Path path = Path::none;  // sent as "method"
+  double time_ms = 0;
+  std::uint64_t solver_checks = 0;  // Z3 check-sat calls and tactic applications of the engine
+  std::uint64_t cover_checks = 0;   // "is this cube covered?" questions of the minimizer
+  std::uint64_t cubes_found = 0;    // cubes the engine produced
+  std::uint64_t cubes_final = 0;    // cubes after prime expansion and redundancy removal
+  std::uint64_t encoding_variables = 0;
+  std::uint64_t encoding_assertions = 0;
+  std::uint64_t summary_pairs = 0;  // most pairs one reduced set of the summaries held, kept or given up (0: not tried)
+};
+
+// unsatisfiable_assumption: no state satisfies Model::assume, so nothing is asked.
+enum class Status { solved, timeout, too_large, unsatisfiable_assumption };
+
+struct Result {
+  Status status = Status::solved;
+  Requirements requirements;  // meaningful only when solved
+  Stats stats;
+  std::uint32_t horizon = 0;
+  std::string message;  // why, when not solved
+};
+
+}  // namespace cbt

@@ -1,0 +1,321 @@
+// Tree diagnostics (core/explain/diagnose.hpp) against the tests' own tick simulator: on random trees
+// with decorators and random assumptions, the findings are exactly those brute force over
+// every allowed initial state gives; and as documents, the linter and the option show them.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <random>
+
+#include "bench/generators.hpp"
+#include "core/explain/diagnose.hpp"
+#include "server/handlers.hpp"
+#include "tests/support.hpp"
+
+namespace cbt {
+namespace {
+
+// What brute force says of each node over the allowed initial states: ticked at all, ticked by
+// a run that succeeds (and reaches the goal), and the results it returned when ticked.
+struct Seen {
+  std::vector<bool> ticked, in_success, won, lost;
+  bool any_success = false;
+};
+
+// Whether state s0 (bit c is condition c) satisfies the model's assumption.
+bool allowed(const Model& m, std::uint64_t s0) {
+  auto holds = [&](Lit l) { return bool((s0 >> l.cond) & 1) == l.positive; };
+  return std::all_of(m.assume.begin(), m.assume.end(),
+                     [&](const Clause& c) { return std::any_of(c.begin(), c.end(), holds); });
+}
+
+Seen simulate_all(const Model& m) {
+  const std::size_t n = m.nodes.size();
+  Seen out{std::vector<bool>(n), std::vector<bool>(n), std::vector<bool>(n), std::vector<bool>(n)};
+  for (std::uint64_t s0 = 0; s0 < (std::uint64_t(1) << m.conditions.size()); ++s0) {
+    if (!allowed(m, s0)) continue;
+    std::vector<test::BruteStep> trace;
+    std::uint64_t s = s0;
+    bool ok = test::tick_brute(m, 0, s, &trace);
+    for (Lit l : m.goal) ok = ok && bool((s >> l.cond) & 1) == l.positive;
+    out.any_success = out.any_success || ok;
+    for (const test::BruteStep& step : trace) {
+      out.ticked[step.node] = true;
+      out.in_success[step.node] = out.in_success[step.node] || ok;
+      (step.success ? out.won : out.lost)[step.node] = true;
+    }
+  }
+  return out;
+}
+
+// Calls `judge` on every node but the root, in preorder, unless it flagged an ancestor (judge
+// returns true to flag a node: what is below it is not asked about).
+void judge_top_down(const Model& m, const std::function<bool(NodeId)>& judge) {
+  std::vector<bool> flagged(m.nodes.size(), false);
+  std::vector<NodeId> parent(m.nodes.size(), 0);
+  for (NodeId id = 0; id < m.nodes.size(); ++id)
+    for (NodeId c : m.nodes[id].children) parent[c] = id;
+  for (NodeId id = 1; id < m.nodes.size(); ++id) flagged[id] = flagged[parent[id]] || judge(id);
+}
+
+// The findings the documentation promises, from brute force: codes and nodes in order.
+std::vector<std::pair<Finding::Code, NodeId>> expected_node_findings(const Model& m) {
+  const Seen seen = simulate_all(m);
+  std::vector<std::pair<Finding::Code, NodeId>> out;
+  judge_top_down(m, [&](NodeId id) {
+    if (!seen.ticked[id]) {
+      out.push_back({Finding::Code::unreachable_child, id});
+      return true;
+    }
+    if (!seen.in_success[id]) {
+      out.push_back({Finding::Code::dead_node, id});
+      return true;
+    }
+    const Node& n = m.nodes[id];
+    const bool condition = n.type == NodeType::condition;
+    const bool action_with_pre = n.type == NodeType::action && !m.actions[n.action].pre.empty();
+    if (condition && !seen.lost[id])
+      out.push_back({Finding::Code::always_succeeds, id});
+    else if ((condition || action_with_pre) && !seen.won[id])
+      out.push_back({Finding::Code::always_fails, id});
+    return false;
+  });
+  if (!seen.any_success) out.push_back({Finding::Code::goal_unreachable, 0});
+  return out;
+}
+
+std::vector<Clause> random_assumption(const Model& m, std::mt19937& rng) {
+  std::vector<Clause> out;
+  for (std::size_t i = rng() % 3; i > 0; --i) {
+    Clause c;
+    for (std::size_t k = 1 + rng() % 2; k > 0; --k) {
+      const Lit l{static_cast<CondId>(rng() % m.conditions.size()), rng() % 2 == 0};
+      if (std::none_of(c.begin(), c.end(), [&](Lit o) { return o.cond == l.cond; })) c.push_back(l);
+    }
+    std::sort(c.begin(), c.end());
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+// The findings under the plans semantics, from brute force: a node is dead when no plan that
+// runs from an allowed state (and reaches the goal) executes a leaf below it.
+std::vector<std::pair<Finding::Code, NodeId>> expected_plan_findings(const Model& m) {
+  std::vector<bool> in_plan(m.nodes.size(), false);
+  bool any = false;
+  const std::vector<test::Plan> plans = test::plans_of(m, 0, 1'000'000);
+  for (std::uint64_t s0 = 0; s0 < (std::uint64_t(1) << m.conditions.size()); ++s0) {
+    if (!allowed(m, s0)) continue;
+    for (const test::Plan& p : plans)
+      if (test::runs(m, p, s0)) {
+        any = true;
+        for (const test::Step& step : p)
+          for (NodeId leaf : step.leaves) in_plan[leaf] = true;
+      }
+  }
+  for (NodeId id = static_cast<NodeId>(m.nodes.size()); id-- > 0;)  // children after parents
+    for (NodeId c : m.nodes[id].children) in_plan[id] = in_plan[id] || in_plan[c];
+  std::vector<std::pair<Finding::Code, NodeId>> out;
+  judge_top_down(m, [&](NodeId id) {
+    if (in_plan[id]) return false;
+    out.push_back({Finding::Code::dead_node, id});
+    return true;
+  });
+  if (!any) out.push_back({Finding::Code::goal_unreachable, 0});
+  return out;
+}
+
+// Diagnoses 400 trees of `tree(i)` (every odd one under a random assumption) and expects the
+// findings about nodes and the goal that `expected` gives; returns how often each code came.
+std::map<Finding::Code, int> expect_brute_force_findings(
+    Semantics semantics, std::uint32_t seed, const std::function<std::optional<Model>(std::uint32_t)>& tree,
+    const std::function<std::vector<std::pair<Finding::Code, NodeId>>(const Model&)>& expected) {
+  std::mt19937 rng(seed);
+  Options o;
+  o.semantics = semantics;
+  o.timeout_ms = test::kTestBudget.count();
+  Workspace workspace;
+  std::map<Finding::Code, int> seen_codes;
+  for (std::uint32_t i = 0; i < 400; ++i) {
+    std::optional<Model> m = tree(i);
+    if (!m) continue;
+    if (i % 2) m->assume = random_assumption(*m, rng);
+    const Diagnosis d = diagnose(*m, o, workspace);
+    const std::string what = "tree " + std::to_string(i);
+    if (d.status == Status::unsatisfiable_assumption) continue;
+    EXPECT_EQ(d.status, Status::solved) << what << ": " << d.message;
+    std::vector<std::pair<Finding::Code, NodeId>> got;
+    for (const Finding& f : d.findings) {
+      ++seen_codes[f.code];
+      EXPECT_FALSE(f.reason.empty());
+      if (f.code == Finding::Code::unused_action || f.code == Finding::Code::unused_condition) continue;
+      got.push_back({f.code, f.node.value_or(0)});
+    }
+    EXPECT_EQ(got, expected(*m)) << what;
+  }
+  return seen_codes;
+}
+
+TEST(Diagnose, FindingsAreThoseOfBruteForceOnRandomTrees) {
+  std::map<Finding::Code, int> seen_codes = expect_brute_force_findings(
+      Semantics::execution, 41,
+      [](std::uint32_t i) -> std::optional<Model> {
+        bench::RandomParams p;
+        p.conditions = 2 + i % 6;
+        p.actions = 1 + i % 5;
+        p.nodes = 3 + (7 * i) % 25;
+        p.decorator_share = 0.25;
+        p.btcpp_share = i % 3 == 0 ? 0.25 : 0;  // if_then_else, always_success, always_failure
+        return bench::random_tree(30000 + i, p);
+      },
+      expected_node_findings);
+  for (Finding::Code c : {Finding::Code::unused_action, Finding::Code::unused_condition,
+                          Finding::Code::unreachable_child, Finding::Code::dead_node, Finding::Code::always_fails,
+                          Finding::Code::always_succeeds, Finding::Code::goal_unreachable})
+    EXPECT_GT(seen_codes[c], 3) << to_string(c);  // every code is exercised
+}
+
+TEST(Diagnose, PlanFindingsAreThoseOfBruteForceOnRandomTrees) {
+  std::map<Finding::Code, int> seen_codes = expect_brute_force_findings(
+      Semantics::plans, 43,
+      [](std::uint32_t i) -> std::optional<Model> {
+        Model m = test::small_random_tree(60000, i, 25);
+        if (!validate(m).empty()) return std::nullopt;
+        return m;
+      },
+      expected_plan_findings);
+  for (Finding::Code c : {Finding::Code::dead_node, Finding::Code::goal_unreachable})
+    EXPECT_GT(seen_codes[c], 3) << to_string(c);
+}
+
+TEST(Diagnose, UnusedDefinitionsAreNamed) {
+  const Model m = test::model_of(R"({"conditions": ["a", "spare"],
+    "actions": {"Used": {"pre": ["a"], "post": ["b"]}, "Idle": {"pre": ["lonely"]}},
+    "tree": {"type": "action", "action": "Used"}})");
+  Options o;
+  o.semantics = Semantics::execution;
+  Workspace workspace;
+  const Diagnosis d = diagnose(m, o, workspace);
+  ASSERT_EQ(d.status, Status::solved);
+  std::vector<std::string> lines;
+  for (const Finding& f : d.findings) lines.push_back(std::string(to_string(f.code)) + " " + f.reason);
+  EXPECT_EQ(lines, (std::vector<std::string>{
+                       "unused-action action 'Idle' is defined but no node uses it",
+                       "unused-condition condition 'spare' is mentioned by no node, no action a node uses, the goal "
+                       "nor the assumption",
+                       "unused-condition condition 'lonely' is mentioned by no node, no action a node uses, the goal "
+                       "nor the assumption"}));
+}
+
+TEST(Diagnose, TheGoalLiteralNoRunReachesIsNamed) {
+  // The sequence succeeds from a, and clears c: the goal c & d fails for c.
+  const Model m = test::model_of(R"({"actions": {"Go": {"pre": ["a"], "post": ["!c", "d"]}},
+    "tree": {"type": "action", "action": "Go"}, "goal": ["d", "c"], "options": {"semantics": "execution"}})");
+  Options o;
+  o.semantics = Semantics::execution;
+  Workspace workspace;
+  const Diagnosis d = diagnose(m, o, workspace);
+  ASSERT_EQ(d.findings.size(), 1u);
+  EXPECT_EQ(d.findings[0].code, Finding::Code::goal_unreachable);
+  EXPECT_EQ(d.findings[0].reason, "R is false: no run that succeeds ends with 'c'");
+}
+
+TEST(Diagnose, UnderPlansADeadBranchAndTheGoalAreNamed) {
+  // The first branch undoes its own precondition: no plan is made with it. Under the
+  // execution semantics it is ticked and fails, and the fallback goes on (NeedX always fails).
+  const std::string doc = R"({"actions": {"Drop": {"post": ["!x"]}, "NeedX": {"pre": ["x"], "post": ["done"]},
+    "Other": {"pre": ["y"], "post": ["done"]}},
+    "tree": {"type": "fallback", "children": [
+      {"type": "sequence", "name": "hopeless", "children": [{"type": "action", "action": "Drop"},
+                                                           {"type": "action", "action": "NeedX"}]},
+      {"type": "action", "action": "Other"}]}, "goal": ["done"]})";
+  Workspace workspace;
+  Options o;
+  const Model m = test::model_of(doc);
+  Diagnosis d = diagnose(m, o, workspace);
+  ASSERT_EQ(d.status, Status::solved) << d.message;
+  ASSERT_EQ(d.findings.size(), 1u);
+  EXPECT_EQ(d.findings[0].code, Finding::Code::dead_node);
+  EXPECT_EQ(d.findings[0].node, NodeId{1});
+  EXPECT_EQ(d.findings[0].reason,
+            "no plan that runs and reaches the goal is made with it (nor with anything below it)");
+  o.semantics = Semantics::execution;
+  d = diagnose(m, o, workspace);
+  ASSERT_EQ(d.findings.size(), 1u);
+  EXPECT_EQ(d.findings[0].code, Finding::Code::always_fails);
+  EXPECT_EQ(d.findings[0].node, NodeId{3});
+
+  // Go clears c: no plan ends with the goal's c.
+  o.semantics = Semantics::plans;
+  d = diagnose(test::model_of(R"({"actions": {"Go": {"pre": ["a"], "post": ["!c", "d"]}},
+    "tree": {"type": "action", "action": "Go"}, "goal": ["d", "c"]})"),
+               o, workspace);
+  ASSERT_EQ(d.findings.size(), 1u);
+  EXPECT_EQ(d.findings[0].code, Finding::Code::goal_unreachable);
+  EXPECT_EQ(d.findings[0].reason, "R is false: no plan that runs ends with 'c'");
+  d = diagnose(test::model_of(R"({"actions": {"Go": {"pre": ["a", "b"]}}, "tree": {"type": "action", "action": "Go"},
+    "assume": [["!a", "!b"]]})"),
+               o, workspace);
+  ASSERT_EQ(d.findings.size(), 1u);
+  EXPECT_EQ(d.findings[0].reason, "R is false: no plan of the tree runs from any allowed initial state");
+}
+
+const char* kDoor = R"({"conditions": ["Open", "Locked", "Key", "Unused"],
+  "actions": {"Unlock": {"pre": ["Locked", "Key"], "post": ["!Locked"]},
+              "OpenIt": {"pre": ["!Open", "!Locked"], "post": ["Open"]},
+              "Kick": {"pre": ["Open"]}},
+  "tree": {"type": "fallback", "name": "get in", "children": [
+    {"type": "condition", "condition": "Open", "name": "open already?"},
+    {"type": "sequence", "children": [
+      {"type": "fallback", "children": [{"type": "condition", "condition": "!Locked"}, {"type": "action", "action": "Unlock"}]},
+      {"type": "action", "action": "OpenIt"}]},
+    {"type": "action", "action": "Kick", "name": "kick it"}]}})";
+
+TEST(Diagnose, TheOptionAddsDiagnosticsWithPointersAndNames) {
+  std::string doc = kDoor;
+  doc = doc.substr(0, doc.size() - 1) + R"(, "options": {"semantics": "execution", "diagnose": true}})";
+  const server::Reply r = server::handle_requirements(doc, {});
+  ASSERT_EQ(r.status, 200) << r.body;
+  const nlohmann::json got = nlohmann::json::parse(r.body)["diagnostics"];
+  EXPECT_EQ(got, nlohmann::json::parse(R"J([
+    {"pointer": "/conditions/3", "code": "unused-condition",
+     "reason": "condition 'Unused' is mentioned by no node, no action a node uses, the goal nor the assumption"},
+    {"pointer": "/tree/children/2", "name": "kick it", "code": "dead-node",
+     "reason": "no run that succeeds ticks it (nor anything below it)"}])J"))
+      << got.dump(2);
+  std::string plans = kDoor;  // a plan may kick an open door: not dead among the plans
+  plans = plans.substr(0, plans.size() - 1) + R"(, "options": {"diagnose": true}})";
+  const server::Reply p = server::handle_requirements(plans, {});
+  ASSERT_EQ(p.status, 200) << p.body;
+  EXPECT_EQ(nlohmann::json::parse(p.body)["diagnostics"], nlohmann::json::parse(R"J([
+    {"pointer": "/conditions/3", "code": "unused-condition",
+     "reason": "condition 'Unused' is mentioned by no node, no action a node uses, the goal nor the assumption"}])J"));
+  std::string compared = kDoor;
+  compared = compared.substr(0, compared.size() - 1) + R"(, "options": {"semantics": "compare", "diagnose": true}})";
+  EXPECT_EQ(server::handle_requirements(compared, {}).status, 501);
+  const api::Request with = test::parse_ok(doc), without = test::parse_ok(std::string(kDoor));
+  EXPECT_NE(api::canonical_form(with), api::canonical_form(without));
+}
+
+TEST(Diagnose, LintAnswersUnderTheExecutionSemanticsWithoutR) {
+  const server::Reply r = server::handle_lint(kDoor, {});  // the document says plans
+  ASSERT_EQ(r.status, 200) << r.body;
+  const nlohmann::json doc = nlohmann::json::parse(r.body);
+  EXPECT_EQ(doc["diagnostics"].size(), 2u);
+  EXPECT_EQ(r.findings, 2);
+  EXPECT_EQ(doc["semantics"], "execution");
+  EXPECT_FALSE(doc.contains("requirements"));
+  api::Overrides plans;
+  plans.set("semantics", "plans");
+  const server::Reply p = server::handle_lint(kDoor, {}, plans);
+  ASSERT_EQ(p.status, 200) << p.body;
+  EXPECT_EQ(nlohmann::json::parse(p.body)["semantics"], "plans");
+  EXPECT_EQ(p.findings, 1);
+  std::string assumed = kDoor;
+  assumed = assumed.substr(0, assumed.size() - 1) + R"(, "assume": [["Unused"], ["!Unused"]]})";
+  EXPECT_EQ(server::handle_lint(assumed, {}).status, 422);
+}
+
+}  // namespace
+}  // namespace cbt
