@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(cbtreq VERSION 0.10.0 LANGUAGES CXX)
+project(cbtreq VERSION 0.11.0 LANGUAGES CXX)
 
 # Every dependency is a Debian 12 package, found here; nothing is vendored or downloaded.
 set(CMAKE_CXX_STANDARD 20)
@@ -28,6 +28,12 @@ target_compile_options(cbtreq_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 # false positive (GCC bug 105329, fixed in 13): kept a warning there, never an error.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(cbtreq_warnings INTERFACE -Wno-error=restrict)
+endif()
+# The sanitizers' instrumentation at -O1 (the asan and tsan presets) makes g++ 12 report
+# -Wmaybe-uninitialized inside libstdc++ (std::regex's std::function moves), false positives
+# the release build at -O2 does not see: there the warning stays an error.
+if((CBTREQ_SANITIZE OR CBTREQ_TSAN) AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(cbtreq_warnings INTERFACE -Wno-maybe-uninitialized)
 endif()
 if(CBTREQ_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

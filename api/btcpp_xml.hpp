@@ -1,4 +1,4 @@
-// BehaviorTree.CPP's XML (v3 and v4) as a request (README.md, "From BehaviorTree.CPP"): the
+// BehaviorTree.CPP's XML (v3 and v4) as a request (docs/btcpp.md, "From BehaviorTree.CPP"): the
 // XML is read into the request directly, its tree expanded (subtrees in place, without
 // recursion) into the events of the wire-format document it stands for, which the document
 // reader (api/document_reader.hpp) checks as it checks any JSON text, with no text in between;

@@ -1,4 +1,4 @@
-// The wire format of a request (README.md, "Input format"): bytes -> a checked Model and
+// The wire format of a request (docs/input-format.md, "Input format"): bytes -> a checked Model and
 // Options, or a problem document with every error of the document, each with its JSON Pointer.
 #pragma once
 

@@ -47,10 +47,10 @@ nlohmann::ordered_json validation_document(const Request& request);
 // with nodes x depth.
 std::uint64_t validation_document_bytes(const Request& request);
 
-// The "check" object of a request with "initial_state" (README.md, "Checking a state").
+// The "check" object of a request with "initial_state" (docs/input-format.md, "Checking a state").
 nlohmann::ordered_json render_check(const Request& request, const StateCheck& check);
 
-// The "diagnostics" array (README.md, "Diagnostics"): each finding with its JSON pointer, the
+// The "diagnostics" array (docs/input-format.md, "Diagnostics"): each finding with its JSON pointer, the
 // node's name when it has one, its code and reason.
 nlohmann::ordered_json render_diagnostics(const Request& request, const std::vector<Finding>& findings);
 

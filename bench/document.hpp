@@ -1,4 +1,4 @@
-// A Model written as a request document (README.md, "Input format"), for cbtreq_gen and the
+// A Model written as a request document (docs/input-format.md, "Input format"), for cbtreq_gen and the
 // parse benchmark: the same bytes a client would POST.
 #pragma once
 

@@ -4,7 +4,10 @@ include(GoogleTest)
 # The folders mirror the code's: tests/core/<stage>/<unit>_test.cpp tests core/<stage>/<unit>.cpp;
 # tests/core/ itself holds the suites across stages (hand-worked trees through solve(), seeded
 # random trees against brute force, budgets); tests/readme_test.cpp the documents' samples.
-add_executable(cbtreq_tests
+# Two binaries, by label: `unit` (core/ and api/: `ctest -L unit` is the quick loop) and
+# `service` (server/ and the documents: sockets, subprocesses, the cbtreq binary).
+set(CBTREQ_TEST_LIBS cbtserver cbtbench cbtreq_warnings GTest::gtest_main PkgConfig::PUGIXML ZLIB::ZLIB)
+add_executable(cbtreq_unit_tests
   core/model/validate_test.cpp core/model/assumption_test.cpp core/model/deadline_test.cpp
   core/semantics/schedule_test.cpp core/semantics/tick_test.cpp core/semantics/ternary_tick_test.cpp
   core/encode/encoding_test.cpp core/encode/execution_test.cpp
@@ -17,16 +20,23 @@ add_executable(cbtreq_tests
   core/explain/plan_witness_test.cpp core/explain/state_check_test.cpp core/explain/diagnose_test.cpp
   core/explain/compare_test.cpp
   core/solve_test.cpp core/random_test.cpp core/budget_test.cpp
-  api/btcpp_xml_test.cpp api/json_events_test.cpp api/option_table_test.cpp api/render_test.cpp api/request_test.cpp
+  api/btcpp_xml_test.cpp api/json_events_test.cpp api/option_table_test.cpp api/render_test.cpp api/request_test.cpp)
+target_link_libraries(cbtreq_unit_tests PRIVATE ${CBTREQ_TEST_LIBS})
+target_compile_definitions(cbtreq_unit_tests PRIVATE
+  CBTREQ_BIN="$<TARGET_FILE:cbtreq>" CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # render_test runs the binary
+add_dependencies(cbtreq_unit_tests cbtreq)
+gtest_discover_tests(cbtreq_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS unit)
+
+add_executable(cbtreq_tests
   server/admission_test.cpp server/cache_test.cpp server/cli_test.cpp server/framing_test.cpp
   server/httplib_test.cpp server/server_test.cpp server/subprocess_test.cpp server/hostile_test.cpp
   server/page_test.cpp
   readme_test.cpp)
-target_link_libraries(cbtreq_tests PRIVATE cbtserver cbtbench cbtreq_warnings GTest::gtest_main PkgConfig::PUGIXML ZLIB::ZLIB)
+target_link_libraries(cbtreq_tests PRIVATE ${CBTREQ_TEST_LIBS})
 target_compile_definitions(cbtreq_tests PRIVATE
   CBTREQ_BIN="$<TARGET_FILE:cbtreq>" CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(cbtreq_tests cbtreq)
-gtest_discover_tests(cbtreq_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(cbtreq_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS service)
 
 # The slow suite: `ctest -L slow` runs only it, `ctest -LE slow` everything else.
 add_executable(cbtreq_slow_tests slow_test.cpp)

@@ -1,4 +1,4 @@
-// Tree diagnostics (README.md, "Diagnostics"; options.diagnose, cbtreq lint): what no run of
+// Tree diagnostics (docs/input-format.md, "Diagnostics"; options.diagnose, cbtreq lint): what no run of
 // the tick (execution semantics), or no plan (plans semantics), can use or tell apart. Each
 // finding names a node (or an action, a condition, the goal), a stable code and a one-line
 // reason.

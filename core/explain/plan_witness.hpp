@@ -1,4 +1,4 @@
-// Why, under the plans semantics (README.md, "Witnesses"): the plans that serve each cube of R.
+// Why, under the plans semantics (docs/input-format.md, "Witnesses"): the plans that serve each cube of R.
 // A plan is one child chosen at each fallback it reaches, all children of a sequence or a
 // parallel; its steps are the paper's time steps 0..N-1 (core/semantics/schedule.hpp), each with the
 // leaves that execute there, or none (a NoOp of a fallback's padding).
@@ -42,7 +42,7 @@ struct PlanFailure {
   std::optional<Lit> false_goal;
 };
 
-// The check of a partial state under the plans semantics (README.md, "Checking a state").
+// The check of a partial state under the plans semantics (docs/input-format.md, "Checking a state").
 struct PlanCheck {
   bool ruled_out = false;          // the assumption rules out every completion of the state (nothing else is set)
   bool holds = false;              // every allowed completion is in R

@@ -1,4 +1,4 @@
-// Why, under the execution semantics (README.md, "Checking a state", "Witnesses"): whether every
+// Why, under the execution semantics (docs/input-format.md, "Checking a state", "Witnesses"): whether every
 // state that agrees with a partial state is in R, the runs that serve it, or one state that
 // fails and the run that fails there; and the runs that serve each cube of R. The runs are
 // ticks (core/semantics/tick.hpp).

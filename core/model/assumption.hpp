@@ -1,4 +1,4 @@
-// Domain assumptions (Model::assume, README.md "Domain assumptions"): the states a CNF rules
+// Domain assumptions (Model::assume, docs/input-format.md "Domain assumptions"): the states a CNF rules
 // out are don't-cares. The minimizer may cover them or not (core/minimize/minimize.hpp); the check of a
 // state, the witnesses and the examples of a comparison keep to allowed states. Ruled-out
 // states are the disjunction of the clauses' negations, so every question about them is the

@@ -18,8 +18,20 @@
 namespace cbt {
 namespace {
 
+// The largest time budget a request may ask for: reading is bounded by it (its own test is
+// ReadingTheXmlSpendsTheTimeBudget), and the default's 10 s is short for the largest documents
+// here under ThreadSanitizer on a loaded machine.
+const api::Overrides& unhurried() {
+  static const api::Overrides o = [] {
+    api::Overrides v;
+    v.set("timeout_ms", std::to_string(api::Limits{}.max_timeout_ms));
+    return v;
+  }();
+  return o;
+}
+
 api::Parsed parse_xml(const std::string& xml, const api::Limits& limits = {}) {
-  return api::parse_btcpp(xml, nlohmann::ordered_json(), limits, {});
+  return api::parse_btcpp(xml, nlohmann::ordered_json(), limits, unhurried());
 }
 
 // The canonical form of what `xml` stands for, next to that of the JSON document `json`.
@@ -473,25 +485,29 @@ TEST(BtcppXml, ARepeatedKeyBesideTheXmlIsRefused) {
 TEST(BtcppXml, TheFieldsBesideTheXmlAreReadByTheRequestsReader) {
   const nlohmann::ordered_json xml = file("<Sequence><A/><B/></Sequence>");
   const std::string models = R"("actions": {"A": {"pre": ["a"], "post": ["b"]}, "B": {"pre": ["b"], "post": []}})";
-  const api::Parsed plain = api::parse_request("{\"btcpp_xml\": " + xml.dump() + ", " + models + "}", {});
+  const api::Parsed plain = api::parse_request("{\"btcpp_xml\": " + xml.dump() + ", " + models + "}", {}, unhurried());
   ASSERT_TRUE(plain.request) << api::to_body(plain.problem);
-  const api::Parsed escaped = api::parse_request("{" + models + ", \"btcpp\\u005fxml\": " + xml.dump() + "}", {});
+  const api::Parsed escaped =
+      api::parse_request("{" + models + ", \"btcpp\\u005fxml\": " + xml.dump() + "}", {}, unhurried());
   ASSERT_TRUE(escaped.request) << api::to_body(escaped.problem);
   EXPECT_EQ(api::canonical_form(*escaped.request), api::canonical_form(*plain.request));
 
   const std::string deep = std::string(300, '[') + std::string(300, ']');
-  const api::Parsed nested = api::parse_request("{\"btcpp_xml\": " + xml.dump() + ", \"x\": " + deep + "}", {});
+  const api::Parsed nested =
+      api::parse_request("{\"btcpp_xml\": " + xml.dump() + ", \"x\": " + deep + "}", {}, unhurried());
   ASSERT_FALSE(nested.request);
   EXPECT_EQ(nested.problem.status, 400);
   EXPECT_EQ(nested.problem.errors.at(0).pointer, "/x");
   api::Limits shallow;
   shallow.max_depth = 100;
-  const api::Parsed too_deep = api::parse_request("{\"btcpp_xml\": " + xml.dump() + ", \"x\": " + deep + "}", shallow);
+  const api::Parsed too_deep =
+      api::parse_request("{\"btcpp_xml\": " + xml.dump() + ", \"x\": " + deep + "}", shallow, unhurried());
   ASSERT_FALSE(too_deep.request);
   EXPECT_EQ(too_deep.problem.status, 422);
   EXPECT_NE(api::to_body(too_deep.problem).find("nests deeper than 201 levels"), std::string::npos);
 
-  const api::Parsed broken = api::parse_request("{\"btcpp_xml\": " + xml.dump() + ",\n \"goal\": [tru]}", {});
+  const api::Parsed broken =
+      api::parse_request("{\"btcpp_xml\": " + xml.dump() + ",\n \"goal\": [tru]}", {}, unhurried());
   ASSERT_FALSE(broken.request);
   EXPECT_EQ(broken.problem.status, 400);
   EXPECT_NE(api::to_body(broken.problem).find("line 2, column"), std::string::npos) << api::to_body(broken.problem);

@@ -1,5 +1,5 @@
 // The one table of options (api/option_table.hpp) and of serve's settings: the reader, the
-// command line, the OpenAPI schema and the README all say what the tables say.
+// command line, the OpenAPI schema and docs/ (input-format.md, http.md) all say what the tables say.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -16,8 +16,8 @@
 namespace cbt::test {
 namespace {
 
-std::string readme() {
-  std::ifstream in(std::string(CBTREQ_SOURCE_DIR) + "/README.md");
+std::string doc(const std::string& path) {
+  std::ifstream in(std::string(CBTREQ_SOURCE_DIR) + "/" + path);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
@@ -28,8 +28,8 @@ std::string unquoted(std::string s) {
   return s;
 }
 
-TEST(OptionTable, TheReadmeTableListsEveryOptionWithItsDefaultAndCeiling) {
-  const std::string all = readme();
+TEST(OptionTable, TheDocumentedTableListsEveryOptionWithItsDefaultAndCeiling) {
+  const std::string all = doc("docs/input-format.md");
   const std::size_t head = all.find("| option | values | default |");
   ASSERT_NE(head, std::string::npos);
   const std::string text = all.substr(head, all.find("\n\n", head) - head);
@@ -41,7 +41,7 @@ TEST(OptionTable, TheReadmeTableListsEveryOptionWithItsDefaultAndCeiling) {
   const api::Limits limits;
   for (const api::OptionSpec& s : api::option_specs()) {
     const std::string name(s.name);
-    ASSERT_TRUE(rows.count(name)) << "README's options table has no row for " << name;
+    ASSERT_TRUE(rows.count(name)) << "docs/input-format.md's options table has no row for " << name;
     EXPECT_EQ(rows[name].second, s.show(defaults)) << name;
     if (s.ceiling) {
       EXPECT_NE(rows[name].first.find(std::to_string(limits.*s.ceiling)), std::string::npos) << name;
@@ -49,23 +49,23 @@ TEST(OptionTable, TheReadmeTableListsEveryOptionWithItsDefaultAndCeiling) {
     for (std::string_view c : s.choices) EXPECT_NE(rows[name].first.find(std::string(c)), std::string::npos) << name;
     rows.erase(name);
   }
-  EXPECT_TRUE(rows.empty()) << "README lists an option the table does not have: " << rows.begin()->first;
+  EXPECT_TRUE(rows.empty()) << "docs/input-format.md lists an option the table does not have: " << rows.begin()->first;
 }
 
-TEST(OptionTable, TheReadmeTableListsEveryServeFlagWithItsVariableAndDefault) {
-  const std::string text = readme();
+TEST(OptionTable, TheDocumentedTableListsEveryServeFlagWithItsVariableAndDefault) {
+  const std::string text = doc("docs/http.md");
   const std::regex row(R"(\n\| `(--[a-z-]+)` \| `(CBTREQ_[A-Z_]+)` \| ([^|\n]*) \|)");
   std::map<std::string, std::pair<std::string, std::string>> rows;
   for (auto it = std::sregex_iterator(text.begin(), text.end(), row); it != std::sregex_iterator(); ++it)
     rows[(*it)[1]] = {(*it)[2], (*it)[3]};
   for (const server::FlagInfo& f : server::serve_flags()) {
-    ASSERT_TRUE(rows.count(f.flag)) << "README's serve table has no row for " << f.flag;
+    ASSERT_TRUE(rows.count(f.flag)) << "docs/http.md's serve table has no row for " << f.flag;
     EXPECT_EQ(rows[f.flag].first, f.env);
     const std::string cell = rows[f.flag].second;
     EXPECT_EQ(cell.substr(0, cell.find(' ')), f.default_text) << f.flag;
     rows.erase(f.flag);
   }
-  EXPECT_TRUE(rows.empty()) << "README lists a flag serve does not have: " << rows.begin()->first;
+  EXPECT_TRUE(rows.empty()) << "docs/http.md lists a flag serve does not have: " << rows.begin()->first;
 }
 
 TEST(OptionTable, TheOpenApiSchemaTakesItsOptionsFromTheTable) {

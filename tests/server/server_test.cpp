@@ -301,7 +301,7 @@ TEST(Server, ResultCacheServesRepeatsAndSaysSo) {
   Running s(config);
   // One connection throughout: the qe request below forks, and a fork while another thread
   // tears down a closed connection can leave that thread's allocator lock held in the child
-  // (seen once under ASan; README, "Known limits").
+  // (seen once under ASan; docs/limits.md, "Known limits").
   auto c = s.client();
   auto first = c.Post("/requirements", paper(), "application/json");
   auto again = c.Post("/requirements", paper(), "application/json");
