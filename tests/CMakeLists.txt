@@ -1,6 +1,40 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# cbtreq_add_gtests(TARGET LABEL TIMEOUT): ctest runs each test of TARGET in a process of its
+# own, or, with -DCBTREQ_CTEST_BY_SUITE=ON (the asan and tsan presets), each suite: a
+# sanitizer's start-up and exit take about half a second a process, which per test was a third
+# of those stages. The suites are read from the sources' TEST( and TEST_F( lines, and the test
+# LABEL.suites checks that they are every suite the binary lists.
+option(CBTREQ_CTEST_BY_SUITE "Register one ctest test per GoogleTest suite instead of per test" OFF)
+function(cbtreq_add_gtests target label timeout)
+  if(NOT CBTREQ_CTEST_BY_SUITE)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout} LABELS ${label})
+    return()
+  endif()
+  get_target_property(sources ${target} SOURCES)
+  set(suites)
+  foreach(source ${sources})
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
+    file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${source} lines REGEX "^TEST(_F)?\\([A-Za-z0-9_]+,")
+    foreach(line ${lines})
+      string(REGEX REPLACE "^TEST(_F)?\\(([A-Za-z0-9_]+),.*" "\\2" suite "${line}")
+      list(APPEND suites ${suite})
+    endforeach()
+  endforeach()
+  list(REMOVE_DUPLICATES suites)
+  list(SORT suites)
+  foreach(suite ${suites})
+    add_test(NAME ${label}.${suite} COMMAND ${target} --gtest_filter=${suite}.*)
+    set_tests_properties(${label}.${suite} PROPERTIES TIMEOUT 1200 LABELS ${label})
+  endforeach()
+  string(JOIN " " expected ${suites})
+  add_test(NAME ${label}.suites COMMAND sh -c
+    "listed=$($<TARGET_FILE:${target}> --gtest_list_tests | sed -n 's/^\\([A-Za-z0-9_]*\\)\\.$/\\1/p' | LC_ALL=C sort | tr '\\n' ' '); \
+     [ \"$listed\" = \"${expected} \" ] || { echo \"the binary lists: $listed\"; echo \"registered: ${expected}\"; exit 1; }")
+  set_tests_properties(${label}.suites PROPERTIES LABELS ${label})
+endfunction()
+
 # The folders mirror the code's: tests/core/<stage>/<unit>_test.cpp tests core/<stage>/<unit>.cpp;
 # tests/core/ itself holds the suites across stages (hand-worked trees through solve(), seeded
 # random trees against brute force, budgets); tests/readme_test.cpp the documents' samples.
@@ -10,13 +44,15 @@ set(CBTREQ_TEST_LIBS cbtserver cbtbench cbtreq_warnings GTest::gtest_main PkgCon
 add_executable(cbtreq_unit_tests
   core/model/validate_test.cpp core/model/assumption_test.cpp core/model/deadline_test.cpp
   core/semantics/schedule_test.cpp core/semantics/tick_test.cpp core/semantics/ternary_tick_test.cpp
-  core/encode/encoding_test.cpp core/encode/execution_test.cpp
+  core/encode/encoding_test.cpp core/encode/execution_test.cpp core/encode/smtlib_test.cpp
   core/summaries/word_buffer_test.cpp core/summaries/pair_set_test.cpp core/summaries/pair_algebra_test.cpp
   core/summaries/liveness_test.cpp core/summaries/plans_summary_test.cpp core/summaries/plans_walk_test.cpp
-  core/summaries/execution_walk_test.cpp
-  core/engines/enumerate_test.cpp
+  core/summaries/execution_summary_test.cpp core/summaries/execution_walk_test.cpp core/summaries/summarize_test.cpp
+  core/engines/enumerate_test.cpp core/engines/allsat_plans_test.cpp core/engines/allsat_execution_test.cpp
+  core/engines/qe_test.cpp
   core/minimize/cube_matrix_test.cpp core/minimize/columns_test.cpp core/minimize/tautology_test.cpp
-  core/minimize/minimize_test.cpp core/minimize/formula_test.cpp
+  core/minimize/minimize_test.cpp core/minimize/expand_test.cpp core/minimize/irredundant_test.cpp
+  core/minimize/formula_test.cpp
   core/explain/plan_witness_test.cpp core/explain/state_check_test.cpp core/explain/diagnose_test.cpp
   core/explain/compare_test.cpp
   core/solve_test.cpp core/random_test.cpp core/budget_test.cpp
@@ -25,7 +61,7 @@ target_link_libraries(cbtreq_unit_tests PRIVATE ${CBTREQ_TEST_LIBS})
 target_compile_definitions(cbtreq_unit_tests PRIVATE
   CBTREQ_BIN="$<TARGET_FILE:cbtreq>" CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # render_test runs the binary
 add_dependencies(cbtreq_unit_tests cbtreq)
-gtest_discover_tests(cbtreq_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS unit)
+cbtreq_add_gtests(cbtreq_unit_tests unit 300)
 
 add_executable(cbtreq_tests
   server/admission_test.cpp server/cache_test.cpp server/cli_test.cpp server/framing_test.cpp
@@ -36,13 +72,13 @@ target_link_libraries(cbtreq_tests PRIVATE ${CBTREQ_TEST_LIBS})
 target_compile_definitions(cbtreq_tests PRIVATE
   CBTREQ_BIN="$<TARGET_FILE:cbtreq>" CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(cbtreq_tests cbtreq)
-gtest_discover_tests(cbtreq_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS service)
+cbtreq_add_gtests(cbtreq_tests service 300)
 
 # The slow suite: `ctest -L slow` runs only it, `ctest -LE slow` everything else.
 add_executable(cbtreq_slow_tests slow_test.cpp)
 target_link_libraries(cbtreq_slow_tests PRIVATE cbtserver cbtbench cbtreq_warnings GTest::gtest_main)
 target_compile_definitions(cbtreq_slow_tests PRIVATE CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-gtest_discover_tests(cbtreq_slow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200 LABELS slow)
+cbtreq_add_gtests(cbtreq_slow_tests slow 1200)
 
 # Tests with tools from outside the build: the playground in headless Chromium
 # (tests/browser/playground.cjs, screenshots under screenshots/), where the page was built and

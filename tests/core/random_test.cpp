@@ -232,61 +232,6 @@ TEST(RandomExecution, TheWalkEqualsTheTickSimulator) {
   EXPECT_GT(walked, tried / 2);
 }
 
-// The enumeration shrinks each run it finds to a prime of R_exec before blocking it, asking the
-// solver only about the literals that no failing tick shows are needed: every cube it returns
-// (before the minimizer) is still an implicant, and prime.
-TEST(RandomExecution, EveryCubeTheEnumerationBlocksIsAPrimeImplicant) {
-  std::size_t cubes = 0;
-  for (std::uint32_t i = 0; i < 300; ++i) {
-    const Model m = larger_execution_tree(i);
-    const std::vector<bool> truth = simulate_ticks(m);
-    auto leaves_r = [&](const Cube& q) {
-      for (std::uint64_t s = 0; s < truth.size(); ++s)
-        if (!truth[s] && evaluate({q}, state_of(s, m.conditions.size()))) return true;
-      return false;
-    };
-    z3::context ctx;
-    z3::solver solver = boolean_solver(ctx);
-    Deadline deadline{kTestBudget};
-    Stats stats;
-    for (const Cube& q : enumerate_allsat_execution(solver, m, deadline, 10'000, stats)) {
-      ++cubes;
-      ASSERT_FALSE(leaves_r(q)) << "tree " << i << ": a cube holds a state that fails";
-      for (std::size_t k = 0; k < q.size(); ++k) {
-        Cube rest = q;
-        rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(k));
-        ASSERT_TRUE(leaves_r(rest)) << "tree " << i << ": literal " << k << " of a cube is not needed";
-      }
-    }
-  }
-  EXPECT_GT(cubes, 200u);
-}
-
-// The enumeration stopped after every step and gone on (as the execution walk's turns run it)
-// takes the same steps as in one go: the same primes, in the same order, with the same checks.
-// Tree 0 is left out: its 1,016 primes were 40% of the test's time (a minute under
-// ThreadSanitizer), and trees 1-39 pause nearly 800 times.
-TEST(RandomExecution, TheEnumerationInStepsIsTheEnumerationInOneGo) {
-  std::size_t paused = 0;
-  for (std::uint32_t i = 1; i < 40; ++i) {
-    const Model m = bench::random_tree(i, bench::load_params(300, 32));
-    Deadline deadline{kTestBudget};
-    z3::context whole_ctx;
-    z3::solver whole_solver = boolean_solver(whole_ctx);
-    Stats whole_stats;
-    const std::vector<Cube> whole = enumerate_allsat_execution(whole_solver, m, deadline, 10'000, whole_stats);
-    z3::context ctx;
-    z3::solver solver = boolean_solver(ctx);
-    Stats stats;
-    ExecutionEnumeration steps(solver, m, deadline, 10'000, stats);
-    while (!steps.run(1)) ++paused;
-    ASSERT_TRUE(steps.complete());
-    EXPECT_EQ(steps.take(), whole) << "tree " << i;
-    EXPECT_EQ(stats.solver_checks, whole_stats.solver_checks) << "tree " << i;
-  }
-  EXPECT_GT(paused, 300u);
-}
-
 // The whole solve on the same trees, by summaries and by enumeration: exact, and the
 // summaries path answers them all.
 TEST(RandomExecution, LargerTreesSummariesEqualTheTickSimulator) {
