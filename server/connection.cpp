@@ -283,7 +283,10 @@ class ConnectionServer::Lingerer {
 // The worker threads, as httplib's task queue: httplib hands each accepted socket to enqueue(),
 // which calls process_and_close_socket() on the accept thread at once; that gives the socket to
 // submit() or refuses it. A worker waiting between two requests of its connection is idle and
-// may be asked, through an eventfd semaphore, to close it for a new connection.
+// may be asked, through an eventfd semaphore, to close it for a new connection. A connection
+// waiting for its first request is not idle: its client may have sent it already, and nothing
+// tells a client to send again on a connection that was never answered (a kept one's client
+// knows to retry).
 class ConnectionServer::Workers final : public httplib::TaskQueue {
  public:
   Workers(ConnectionServer& server, unsigned count) : server_(server), max_(count) {
@@ -325,12 +328,12 @@ class ConnectionServer::Workers final : public httplib::TaskQueue {
     return true;
   }
 
-  // Waits until the socket has input (true), or the wait is over: timeout, eviction, or the
-  // server stopping (then only kDrainWindow more). An idle worker may be evicted meanwhile.
-  bool wait_for_input(int sock, Clock::duration timeout) {
+  // Waits until the socket has input (true), or the wait is over: timeout, eviction (when
+  // `idle`), or the server stopping (then only kDrainWindow more).
+  bool wait_for_input(int sock, Clock::duration timeout, bool idle) {
     auto until = Clock::now() + timeout;
     bool stopping = false;
-    {
+    if (idle) {
       std::lock_guard<std::mutex> lock(mutex_);
       ++idle_;
     }
@@ -339,13 +342,13 @@ class ConnectionServer::Workers final : public httplib::TaskQueue {
         stopping = true;
         until = std::min(until, Clock::now() + kDrainWindow);
       }
-      if (Clock::now() >= until) return leave_idle(false);
+      if (Clock::now() >= until) return leave_idle(idle, false);
       pollfd p[2] = {{sock, POLLIN, 0}, {evict_fd_, POLLIN, 0}};
-      int r = ::poll(p, 2, std::min(millis_until(until), 50));
-      if (r < 0 && errno != EINTR) return leave_idle(false);
-      if (p[0].revents) return leave_idle(true);
+      int r = ::poll(p, idle ? 2 : 1, std::min(millis_until(until), 50));
+      if (r < 0 && errno != EINTR) return leave_idle(idle, false);
+      if (p[0].revents) return leave_idle(idle, true);
       std::uint64_t token = 0;
-      if (p[1].revents && ::read(evict_fd_, &token, sizeof token) == sizeof token) {
+      if (idle && p[1].revents && ::read(evict_fd_, &token, sizeof token) == sizeof token) {
         std::lock_guard<std::mutex> lock(mutex_);
         --idle_;
         --evictions_;
@@ -356,7 +359,8 @@ class ConnectionServer::Workers final : public httplib::TaskQueue {
   }
 
  private:
-  bool leave_idle(bool input) {
+  bool leave_idle(bool idle, bool input) {
+    if (!idle) return input;
     std::lock_guard<std::mutex> lock(mutex_);
     --idle_;
     // An eviction counted on this worker: take its token back, or a later idle one would go.
@@ -439,7 +443,8 @@ void ConnectionServer::serve(int sock) {
   Workers& workers = *workers_.load();  // alive: this runs on one of its threads
   const auto keep_alive = std::chrono::seconds(limits_.keep_alive_timeout_s);
   for (unsigned served = 0; served < limits_.keep_alive_max; ++served) {
-    if (!stream.buffered() && !workers.wait_for_input(sock, stopping() ? Clock::duration(kDrainWindow) : keep_alive))
+    if (!stream.buffered() &&
+        !workers.wait_for_input(sock, stopping() ? Clock::duration(kDrainWindow) : keep_alive, served > 0))
       break;
     conn = Connection{};
     conn.sock_ = sock;

@@ -2,8 +2,9 @@
 // the sockets itself (httplib::Server's per-connection hook is overridden) so that a hostile
 // client cannot hold the service. What it guarantees:
 // - At most `max_connections` connections are served at once. When they are all taken, an idle
-//   keep-alive connection (one with no byte of a next request) is closed to make room; when none
-//   is idle, the new connection gets a 503 and is closed at once.
+//   keep-alive connection (answered, with no byte of a next request) is closed to make room;
+//   when none is idle, the new connection gets a 503 and is closed at once. A connection waiting
+//   for its first request is not idle (its request may be on its way).
 // - A request's line and headers must arrive within `header_timeout_s` of its first byte and
 //   hold at most `max_header_bytes` (408 and 431 otherwise); its body must arrive within
 //   `read_timeout_s` of the end of the headers.

@@ -49,8 +49,8 @@ std::string get(const std::string& path, const std::string& headers = "") {
 std::string last_body(const std::string& bytes) { return bytes.substr(bytes.rfind("\r\n\r\n") + 4); }
 
 // 1 and 2: every accepted socket reaches the override, and our workers are the task queue:
-// they hold the connections (counted, idle while no byte came), and the override makes room
-// for one past them by closing an idle one (the 503 when none is idle:
+// they hold the connections (counted, idle while they wait for a next request), and the
+// override makes room for one past them by closing an idle one (the 503 when none is idle:
 // Hostile.ConnectionsBeyondTheWorkersAreAnsweredAtOnce).
 TEST(Httplib, AcceptedSocketsReachTheOverrideWhoseWorkersAreTheTaskQueue) {
   server::ConnectionLimits limits;
@@ -59,6 +59,10 @@ TEST(Httplib, AcceptedSocketsReachTheOverrideWhoseWorkersAreTheTaskQueue) {
   s.server.Get("/n", [](const httplib::Request&, httplib::Response& res) { res.set_content("n\n", "text/plain"); });
   s.start();
   Raw a(s.port), b(s.port);
+  for (Raw* r : {&a, &b}) {
+    ASSERT_TRUE(r->send(get("/n")));
+    ASSERT_EQ(statuses(r->replies(1)), std::vector<int>{200});
+  }
   for (int i = 0; i < 1000 && (s.server.counts().open != 2 || s.server.counts().idle != 2); ++i)
     std::this_thread::sleep_for(milliseconds(10));
   ASSERT_EQ(s.server.counts().open, 2u) << "the accepted sockets did not reach ConnectionServer's workers";
@@ -68,6 +72,31 @@ TEST(Httplib, AcceptedSocketsReachTheOverrideWhoseWorkersAreTheTaskQueue) {
   EXPECT_EQ(statuses(c.read()), std::vector<int>{200}) << "the override did not make room";
   EXPECT_EQ(s.server.counts().evicted, 1u);
   EXPECT_EQ(s.server.counts().refused, 0u);
+}
+
+// A connection that has not yet sent its first request is not idle: closing it could drop a
+// request already on its way, which its client would not know to send again. A newcomer is
+// then refused (HttpServer's 503; a bare ConnectionServer closes it), and the waiting
+// connections are served.
+TEST(Httplib, ANewConnectionIsNotIdleBeforeItsFirstRequest) {
+  server::ConnectionLimits limits;
+  limits.max_connections = 2;
+  Listening<server::ConnectionServer> s(limits);
+  s.server.Get("/n", [](const httplib::Request&, httplib::Response& res) { res.set_content("n\n", "text/plain"); });
+  s.start();
+  Raw a(s.port), b(s.port);
+  for (int i = 0; i < 1000 && s.server.counts().open != 2; ++i) std::this_thread::sleep_for(milliseconds(10));
+  ASSERT_EQ(s.server.counts().open, 2u);
+  EXPECT_EQ(s.server.counts().idle, 0u);
+  Raw c(s.port);
+  EXPECT_EQ(c.read(milliseconds(1000)), "");
+  EXPECT_TRUE(c.closed());
+  EXPECT_EQ(s.server.counts().refused, 1u);
+  EXPECT_EQ(s.server.counts().evicted, 0u);
+  for (Raw* r : {&a, &b}) {
+    ASSERT_TRUE(r->send(get("/n")));
+    EXPECT_EQ(statuses(r->replies(1)), std::vector<int>{200});
+  }
 }
 
 // 3: process_request() reads one request from our stream and writes its reply to it: three
