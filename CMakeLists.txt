@@ -64,6 +64,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)  # request bodies in gzip or deflate (server/content_coding.hpp)
+find_package(CLI11 2.1 CONFIG REQUIRED)  # the command line (server/cli.cpp), Debian's libcli11-dev
 
 # The version header, written at build time (each build looks at the commit again).
 set(CBTREQ_GENERATED ${CMAKE_BINARY_DIR}/generated)
@@ -107,11 +108,11 @@ target_include_directories(cbtsubprocess PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(cbtsubprocess PRIVATE cbtreq_warnings)
 
 include(cmake/web.cmake)
-add_library(cbtserver STATIC server/admission.cpp server/cache.cpp server/cli.cpp server/config.cpp
+add_library(cbtserver STATIC server/admission.cpp server/cache.cpp server/cli.cpp server/cli_io.cpp server/config.cpp
   server/connection.cpp server/content_coding.cpp server/framing.cpp server/handlers.cpp server/http_server.cpp server/log.cpp server/port_file.cpp server/qe_child.cpp
   server/metrics.cpp ${CBTREQ_GENERATED}/web_assets.cpp)
 add_dependencies(cbtserver cbtreq_web_assets)
-target_link_libraries(cbtserver PUBLIC cbtapi cbtsubprocess spdlog::spdlog PkgConfig::HTTPLIB PRIVATE ZLIB::ZLIB cbtreq_warnings)
+target_link_libraries(cbtserver PUBLIC cbtapi cbtsubprocess spdlog::spdlog PkgConfig::HTTPLIB PRIVATE CLI11::CLI11 ZLIB::ZLIB cbtreq_warnings)
 
 add_executable(cbtreq server/main.cpp server/malloc_tuning.cpp)
 target_link_libraries(cbtreq PRIVATE cbtserver cbtreq_warnings)

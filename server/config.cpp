@@ -1,9 +1,11 @@
 #include "server/config.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <functional>
-#include <sstream>
 #include <thread>
+
+#include <CLI/CLI.hpp>
 
 namespace cbt::server {
 namespace {
@@ -140,21 +142,6 @@ const std::vector<Setting>& settings() {
 
 }  // namespace
 
-std::string serve_help() {
-  std::ostringstream out;
-  out << "usage: cbtreq serve [flags]\n\nServes POST /requirements, /validate, /encode and GET /livez, /readyz,\n"
-         "/healthz, /version, /metrics, /openapi.json. Every flag can also be set by its\n"
-         "environment variable; a flag wins over the environment.\n\n";
-  ServeConfig defaults;
-  for (const Setting& s : settings()) {
-    std::string left = std::string("  ") + s.flag + " " + s.value;
-    out << left << std::string(left.size() < 26 ? 26 - left.size() : 1, ' ') << s.help << " (default "
-        << s.show(defaults) << "; " << s.env << ")\n";
-  }
-  out << "  --help                  this text\n";
-  return out.str();
-}
-
 std::vector<FlagInfo> serve_flags() {
   std::vector<FlagInfo> out;
   const ServeConfig defaults;
@@ -162,42 +149,55 @@ std::vector<FlagInfo> serve_flags() {
   return out;
 }
 
-bool parse_serve_config(const std::vector<std::string>& args, ServeConfig& config, std::string& out, bool& help) {
-  help = false;
-  for (const Setting& s : settings())
-    if (const char* v = std::getenv(s.env); v && !s.set(config, v)) {
-      out = std::string("invalid value '") + v + "' in " + s.env + " (" + s.help + ")";
-      return false;
-    }
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--help" || args[i] == "-h") {
-      help = true;
-      out = serve_help();
-      return false;
-    }
-    const Setting* match = nullptr;
-    std::string value;
-    for (const Setting& s : settings()) {
-      std::string f = s.flag;
-      if (args[i] == f && i + 1 < args.size()) {
-        match = &s;
-        value = args[++i];
-      } else if (args[i].rfind(f + "=", 0) == 0) {
-        match = &s;
-        value = args[i].substr(f.size() + 1);
-      }
-      if (match) break;
-    }
-    if (!match) {
-      out = "unknown or incomplete flag " + args[i];
-      return false;
-    }
-    if (!match->set(config, value)) {
-      out = "invalid value '" + value + "' for " + match->flag + " (" + match->help + ")";
-      return false;
-    }
+void add_serve_flags(CLI::App& serve, ServeConfig& config) {
+  serve.footer(
+      "Serves POST /requirements, /check, /validate, /encode and GET /livez, /readyz,\n"
+      "/healthz, /version, /metrics, /openapi.json. Every flag can also be set by its environment\n"
+      "variable; a flag wins over the environment (and is checked the same way). SIGTERM, SIGINT and\n"
+      "SIGHUP drain the service and stop it (docs/deploy.md).\n\n"
+      "exit codes: 0 stopped by a signal, 1 cannot bind or write the port file, 2 invalid flag or\n"
+      "variable");
+  serve.preparse_callback([&config](std::size_t) {
+    for (const Setting& s : settings())
+      if (const char* v = std::getenv(s.env); v && !s.set(config, v))
+        throw CLI::ValidationError(s.env, std::string("invalid value '") + v + "' (" + s.help + ")");
+  });
+  const ServeConfig defaults;
+  for (const Setting& s : settings()) {
+    const std::string help = std::string(s.help) + " (default " + s.show(defaults) + "; " + s.env + ")";
+    serve
+        .add_option_function<std::string>(
+            s.flag, [&config, &s](const std::string& v) { s.set(config, v); }, help)
+        ->type_name(s.value)
+        ->check(CLI::Validator(
+            [&s](std::string& v) {
+              ServeConfig scratch;
+              return s.set(scratch, v) ? std::string() : "invalid value '" + v + "' (" + s.help + ")";
+            },
+            ""));
   }
+}
+
+void finish_serve_config(ServeConfig& config) {
   if (config.solver_threads == 0) config.solver_threads = std::max(1u, std::thread::hardware_concurrency());
+}
+
+bool parse_serve_config(const std::vector<std::string>& args, ServeConfig& config, std::string& out, bool& help) {
+  CLI::App app("", "cbtreq serve");
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  add_serve_flags(app, config);
+  help = false;
+  try {
+    app.parse(std::vector<std::string>(args.rbegin(), args.rend()));
+  } catch (const CLI::CallForHelp&) {
+    help = true;
+    out = app.help();
+    return false;
+  } catch (const CLI::ParseError& e) {
+    out = e.what();
+    return false;
+  }
+  finish_serve_config(config);
   return true;
 }
 

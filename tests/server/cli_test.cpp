@@ -227,10 +227,28 @@ TEST(Cli, UsageHelpAndVersion) {
   EXPECT_EQ(run(kBin + " solve /nonexistent/file.json").exit_code, 2);
   Outcome help = run(kBin + " --help");
   EXPECT_EQ(help.exit_code, 0);
-  EXPECT_NE(help.out.find("solve FILE|-"), std::string::npos);
+  EXPECT_EQ(run(kBin + " help").out, help.out);
+  EXPECT_EQ(help.out.find("qe-child"), std::string::npos) << "internal";
   Outcome solve_help = run(kBin + " solve --help");
   EXPECT_EQ(solve_help.exit_code, 0);
   EXPECT_NE(solve_help.out.find("--timeout-ms"), std::string::npos);
+  // every command has its --help: its flags, what it prints and its exit codes
+  for (const char* command : {"solve", "check", "validate", "encode", "export", "lint", "render", "serve", "probe"}) {
+    EXPECT_NE(help.out.find(std::string("\n  ") + command + " "), std::string::npos) << command;
+    Outcome h = run(kBin + " " + command + " --help");
+    EXPECT_EQ(h.exit_code, 0) << command;
+    EXPECT_EQ(h.out.rfind("Usage: cbtreq " + std::string(command), h.out.find("Usage:")), h.out.find("Usage:"))
+        << h.out;
+    EXPECT_NE(h.out.find("exit codes: 0"), std::string::npos) << h.out;
+  }
+  // a usage error is one line naming the command's --help
+  Outcome twice = run(kBin + " solve a.json b.json");
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_EQ(std::count(twice.err.begin(), twice.err.end(), '\n'), 1) << twice.err;
+  EXPECT_NE(twice.err.find("(see cbtreq solve --help)"), std::string::npos) << twice.err;
+  EXPECT_EQ(run(kBin + " render --cube 1 --state A x.json").exit_code, 2);  // one or the other
+  EXPECT_EQ(run(kBin + " render --cube 0 x.json").exit_code, 2);
+  EXPECT_EQ(run(kBin + " export --format json x.json").exit_code, 2);
   Outcome version = run(kBin + " --version");
   EXPECT_EQ(version.exit_code, 0);
   EXPECT_NE(version.out.find("Z3 4."), std::string::npos) << version.out;

@@ -1,0 +1,133 @@
+#include "server/cli_io.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "api/btcpp_xml.hpp"
+
+namespace cbt::server {
+namespace {
+
+struct Input {
+  std::string body;
+  std::optional<Reply> refused;  // the 413 the server would send
+  std::string error;             // unreadable
+};
+
+// Reads `path` ("-": standard input) up to `limit` bytes. A regular_only read (an included
+// file, an --assume file) opens without blocking and refuses anything but a regular file: a
+// FIFO or a device named by a document would otherwise block or never end.
+Input read_input(const std::string& path, std::size_t limit, bool regular_only) {
+  Input in;
+  const int fd = path == "-" ? 0 : ::open(path.c_str(), O_RDONLY | O_CLOEXEC | (regular_only ? O_NONBLOCK : 0));
+  if (fd < 0) {
+    in.error = "cannot read " + path + ": " + std::strerror(errno);
+    return in;
+  }
+  struct stat st {};
+  const bool stated = ::fstat(fd, &st) == 0;
+  if (stated && S_ISDIR(st.st_mode))
+    in.error = "cannot read " + path + ": is a directory";
+  else if (regular_only && (!stated || !S_ISREG(st.st_mode)))
+    in.error = "cannot read " + path + ": not a regular file";
+  char buf[65536];
+  while (in.error.empty() && !in.refused) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) in.error = "cannot read " + path + ": " + std::strerror(errno);
+    if (n <= 0) break;
+    if (in.body.size() + static_cast<std::size_t>(n) > limit)
+      in.refused = problem_reply(
+          api::payload_too_large("the input is larger than " + std::to_string(limit) + " bytes (the limit)"));
+    else
+      in.body.append(buf, static_cast<std::size_t>(n));
+  }
+  if (fd != 0) ::close(fd);
+  return in;
+}
+
+bool is_xml(const DocumentFile& file) {
+  const std::string& p = file.path;
+  return file.format == "btcpp" || (file.format.empty() && p.size() > 4 && p.compare(p.size() - 4, 4, ".xml") == 0);
+}
+
+int write_failed(int code) {
+  std::cerr << "cbtreq: cannot write the output: " << std::strerror(errno ? errno : EIO) << "\n";
+  return code;
+}
+
+}  // namespace
+
+int usage_error(const std::string& message, const std::string& command) {
+  std::cerr << "cbtreq: " << message << " (see cbtreq " << (command.empty() ? "" : command + " ") << "--help)\n";
+  return kExitInvalid;
+}
+
+std::optional<std::string> load_document(const DocumentFile& file, const api::Limits& limits, int& exit) {
+  Input in = read_input(file.path, limits.max_body_bytes, false);
+  if (!in.error.empty()) {
+    std::cerr << "cbtreq: " << in.error << "\n";
+    exit = kExitInvalid;
+    return std::nullopt;
+  }
+  if (in.refused) {
+    exit = emit(*in.refused);
+    return std::nullopt;
+  }
+  if (!is_xml(file)) return std::move(in.body);
+  const std::string name = file.path == "-" ? "./-" : file.path;
+  api::BtcppBody b = api::btcpp_body(in.body, name, [&](const std::string& path, std::string& error) {
+    Input included = read_input(path, limits.max_body_bytes, true);
+    error = included.refused ? "larger than the body limit" : included.error;
+    return error.empty() ? std::optional<std::string>(std::move(included.body)) : std::nullopt;
+  });
+  if (b.problem) {
+    exit = emit(problem_reply(*b.problem));
+    return std::nullopt;
+  }
+  return std::move(b.body);
+}
+
+std::optional<std::string> assume_text(const std::string& value, std::string& error) {
+  struct stat st {};
+  if (::stat(value.c_str(), &st) != 0) return value;
+  Input in = read_input(value, api::Limits{}.max_body_bytes, true);
+  error = in.refused ? value + " is too large" : in.error;
+  return error.empty() ? std::optional<std::string>(std::move(in.body)) : std::nullopt;
+}
+
+int emit(const Reply& r) {
+  std::cout << r.body << std::flush;
+  if (!std::cout) return write_failed(kExitInternal);
+  if (!r.summary.empty()) std::cerr << "cbtreq: " << r.summary << "\n";
+  return exit_code(r);
+}
+
+int emit_findings(const Reply& r, const std::string& file, bool json) {
+  if (r.status != 200) {
+    const int code = emit(r);
+    return code == kExitInternal ? 4 : code;
+  }
+  if (json) {
+    std::cout << r.body;
+  } else {
+    const nlohmann::json doc = nlohmann::json::parse(r.body);
+    for (const auto& f : doc["diagnostics"])  // an XML node by its line, as compilers do
+      std::cout << file
+                << (f.contains("line") ? ":" + std::to_string(f["line"].get<int>())
+                                       : ": " + f["pointer"].get<std::string>())
+                << ": " << f["code"].get<std::string>() << ": " << f["reason"].get<std::string>() << "\n";
+  }
+  std::cout << std::flush;
+  if (!std::cout) return write_failed(4);
+  return r.findings > 0 ? 1 : 0;
+}
+
+}  // namespace cbt::server

@@ -1,0 +1,45 @@
+// What the command line reads and writes: a document from a file or standard input (with the
+// includes of BehaviorTree.CPP XML), and a handler's reply on standard output with its exit
+// code. Usage errors are one line on standard error.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "api/request.hpp"
+#include "server/handlers.hpp"
+
+namespace cbt::server {
+
+// Exit codes (README.md, docs/cli.md): what every command but lint returns.
+inline constexpr int kExitOk = 0, kExitInternal = 1, kExitInvalid = 2, kExitTimeout = 3;
+
+// "cbtreq: MESSAGE (see cbtreq COMMAND --help)" on standard error; kExitInvalid.
+int usage_error(const std::string& message, const std::string& command);
+
+// The file a document command reads: FILE ("-": standard input) and its format ("json",
+// "btcpp", or "" for by the extension: BehaviorTree.CPP XML for a FILE.xml).
+struct DocumentFile {
+  std::string path;
+  std::string format;
+};
+
+// The document's text, the JSON the handlers read (an XML file with its includes becomes the
+// body that carries it, api/btcpp_xml.hpp); or nothing, with `exit` the code after the problem
+// document or message was written.
+std::optional<std::string> load_document(const DocumentFile& file, const api::Limits& limits, int& exit);
+
+// The clauses of --assume: a FILE's text when `value` names one, else `value` itself; nothing
+// (with `error`) for a file that cannot be read.
+std::optional<std::string> assume_text(const std::string& value, std::string& error);
+
+// Prints the body (and a problem's summary on standard error); a failed write (a full disk, a
+// closed pipe) is an error, not a success. Returns the reply's exit code.
+int emit(const Reply& r);
+
+// cbtreq lint's output: the findings one per line, FILE: POINTER (or FILE:LINE for a node of
+// XML): CODE: REASON, or the reply's JSON; a problem as emit() gives it. Exit 0 without
+// findings, 1 with some; a problem's code, 4 for an internal one.
+int emit_findings(const Reply& r, const std::string& file, bool json);
+
+}  // namespace cbt::server
