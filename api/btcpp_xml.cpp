@@ -164,45 +164,61 @@ const char* attribute(Node e, const char* name) {
   return a ? a.value() : nullptr;
 }
 
-// The offset of the first character reference (&#N; or &#xH;) of a text that names no
-// character XML 1.0 allows (Char: tab, newline, return, U+0020-U+D7FF, U+E000-U+FFFD,
-// U+10000-U+10FFFF): pugixml writes surrogates and code points past U+10FFFF as bytes that
-// are not UTF-8, which no answer can hold, and &#0; as the end of the string. Comments, CDATA and processing
-// instructions hold no references. One pass.
+// Where the comment, CDATA section, processing instruction or declaration (`<!DOCTYPE ...>`,
+// with its internal subset) that starts at `at` ends: the offset of its closing marker, or
+// text.size() when it is not closed; nothing when `at` starts an element's tag instead. Such
+// markup holds no tags and no character references.
+std::optional<std::size_t> markup_end(std::string_view text, std::size_t at) {
+  const std::string_view rest = text.substr(at);
+  std::string_view end;
+  if (rest.starts_with("<!--"))
+    end = "-->";
+  else if (rest.starts_with("<![CDATA["))
+    end = "]]>";
+  else if (rest.starts_with("<?"))
+    end = "?>";
+  else if (rest.starts_with("<!"))
+    end = rest.find('[') < rest.find('>') ? "]>" : ">";
+  else
+    return std::nullopt;
+  const std::size_t e = text.find(end, at);
+  return e == std::string_view::npos ? text.size() : e;
+}
+
+// The code point of the character reference (&#N; or &#xH;) at `at`, or a value past
+// U+10FFFF when it is larger.
+std::uint64_t referenced_code_point(std::string_view text, std::size_t at) {
+  const bool hex = text[at + 2] == 'x';
+  std::uint64_t cp = 0;
+  for (std::size_t i = at + (hex ? 3 : 2); i < text.size() && cp <= 0x10FFFF; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (hex && std::isxdigit(c))
+      cp = cp * 16 + static_cast<std::uint64_t>(std::isdigit(c) ? c - '0' : std::tolower(c) - 'a' + 10);
+    else if (!hex && std::isdigit(c))
+      cp = cp * 10 + (c - '0');
+    else
+      break;
+  }
+  return cp;
+}
+
+// XML 1.0's Char: tab, newline, return, U+0020-U+D7FF, U+E000-U+FFFD, U+10000-U+10FFFF.
+bool xml_char(std::uint64_t cp) {
+  return cp == 0x9 || cp == 0xA || cp == 0xD || (cp >= 0x20 && cp <= 0xD7FF) || (cp >= 0xE000 && cp <= 0xFFFD) ||
+         (cp >= 0x10000 && cp <= 0x10FFFF);
+}
+
+// The offset of the first character reference of a text that names no character XML allows:
+// pugixml writes surrogates and code points past U+10FFFF as bytes that are not UTF-8, which
+// no answer can hold, and &#0; as the end of the string. One pass.
 std::optional<std::size_t> bad_character_reference(std::string_view text) {
   for (std::size_t at = 0; at < text.size(); ++at) {
     if (text[at] == '<') {
-      const std::string_view rest = text.substr(at);
-      std::string_view end;
-      if (rest.starts_with("<!--"))
-        end = "-->";
-      else if (rest.starts_with("<![CDATA["))
-        end = "]]>";
-      else if (rest.starts_with("<?"))
-        end = "?>";
-      if (!end.empty()) {
-        const std::size_t e = text.find(end, at);
-        if (e == std::string_view::npos) return std::nullopt;  // not well-formed: the parser says so
-        at = e;
-      }
+      if (const std::optional<std::size_t> end = markup_end(text, at)) at = *end;
       continue;
     }
-    if (text[at] != '&' || at + 2 >= text.size() || text[at + 1] != '#') continue;
-    const bool hex = text[at + 2] == 'x';
-    std::size_t i = at + (hex ? 3 : 2);
-    std::uint64_t cp = 0;
-    for (; i < text.size() && cp <= 0x10FFFF; ++i) {
-      const auto c = static_cast<unsigned char>(text[i]);
-      if (hex && std::isxdigit(c))
-        cp = cp * 16 + static_cast<std::uint64_t>(std::isdigit(c) ? c - '0' : std::tolower(c) - 'a' + 10);
-      else if (!hex && std::isdigit(c))
-        cp = cp * 10 + (c - '0');
-      else
-        break;
-    }
-    const bool allowed = cp == 0x9 || cp == 0xA || cp == 0xD || (cp >= 0x20 && cp <= 0xD7FF) ||
-                         (cp >= 0xE000 && cp <= 0xFFFD) || (cp >= 0x10000 && cp <= 0x10FFFF);
-    if (!allowed) return at;
+    if (text[at] == '&' && at + 2 < text.size() && text[at + 1] == '#' && !xml_char(referenced_code_point(text, at)))
+      return at;
   }
   return std::nullopt;
 }
@@ -264,35 +280,30 @@ std::optional<std::pair<Node, std::string>> repeated_attribute(const pugi::xml_d
   return std::nullopt;
 }
 
+// The offset of the '>' that ends the tag starting at `at` (quoted attribute values may hold
+// '>'), or text.size().
+std::size_t tag_end(std::string_view text, std::size_t at) {
+  std::size_t end = at + 1;
+  for (char quote = 0; end < text.size() && (quote || text[end] != '>'); ++end)
+    if (quote ? text[end] == quote : (text[end] == '"' || text[end] == '\'')) quote = quote ? 0 : text[end];
+  return end;
+}
+
 // The start tag of the element still open at `upto`, in a text well-formed before it, and its
 // name. One pass; comments, CDATA, processing instructions and declarations skipped.
 std::optional<std::pair<std::size_t, std::string>> open_element(std::string_view text, std::size_t upto) {
   std::vector<std::size_t> open;
-  for (std::size_t at = text.find('<'); at < upto; at = text.find('<', at + 1)) {
-    const std::string_view rest = text.substr(at);
-    auto skip_to = [&](std::string_view end) {
-      const std::size_t e = text.find(end, at);
-      return e == std::string_view::npos ? text.size() : e;
-    };
-    if (rest.starts_with("<!--"))
-      at = skip_to("-->");
-    else if (rest.starts_with("<![CDATA["))
-      at = skip_to("]]>");
-    else if (rest.starts_with("<?"))
-      at = skip_to("?>");
-    else if (rest.starts_with("<!"))
-      at = skip_to(rest.find('[') < rest.find('>') ? "]>" : ">");
-    else if (rest.starts_with("</")) {
+  for (std::size_t at = text.find('<'); at < upto && at < text.size(); at = text.find('<', at + 1)) {
+    if (const std::optional<std::size_t> skipped = markup_end(text, at)) {
+      at = *skipped;
+    } else if (text.substr(at).starts_with("</")) {
       if (!open.empty()) open.pop_back();
     } else {
-      std::size_t end = at + 1;
-      for (char quote = 0; end < text.size() && (quote || text[end] != '>'); ++end)
-        if (quote ? text[end] == quote : (text[end] == '"' || text[end] == '\'')) quote = quote ? 0 : text[end];
+      const std::size_t end = tag_end(text, at);
       if (end >= text.size()) break;
       if (text[end - 1] != '/') open.push_back(at);
       at = end;
     }
-    if (at >= text.size()) break;
   }
   if (open.empty()) return std::nullopt;
   const std::size_t name = open.back() + 1;
@@ -713,21 +724,41 @@ class XmlReader {
     stack.push_back({Step::Kind::node, first_element(it->second), s.pointer, s.depth, s.name});
   }
 
+  // What is wrong with `kids` children under a node of kind k, if anything.
+  static std::optional<std::string> wrong_arity(Kind k, const std::string& id, std::size_t kids) {
+    const bool leafy = k == Kind::always_success || k == Kind::always_failure;
+    const std::size_t least = leafy ? 0 : k == Kind::if_then_else ? 2 : 1;
+    const std::size_t most = leafy ? 0 : k == Kind::if_then_else ? 3 : one_child(k) ? 1 : SIZE_MAX;
+    if (kids >= least && kids <= most) return std::nullopt;
+    const std::string want = leafy                     ? "no children"
+                             : k == Kind::if_then_else ? "two or three children"
+                             : one_child(k)            ? "exactly one child"
+                                                       : "at least one child";
+    return id + " takes " + want + ", not " + std::to_string(kids);
+  }
+
+  // ParallelAll's max_failures, when given as a number: a count from 1 to the children.
+  void max_failures(Node e, std::size_t kids) {
+    const char* given = attribute(e, "max_failures");
+    if (!given || blackboard_value(given)) return;
+    const std::optional<long long> v = integer(given);
+    if (!v || *v < 1 || *v > static_cast<long long>(kids)) {
+      refuse(e, std::string("max_failures \"") + given + "\" is no count from 1 to the " + std::to_string(kids) +
+                    " children");
+      return;
+    }
+    doc_.key("max_failures");
+    doc_.count(static_cast<std::uint64_t>(*v));
+  }
+
   // A control or decorator node of kind k (`builtin` when it is one: its ports are checked).
   void inner(const Step& s, const std::string& id, Kind k, const Builtin* builtin, const std::string& name,
              std::vector<Step>& stack) {
     const Node e = s.e;
     if (builtin) check_ports(e, id, *builtin);
     const std::size_t kids = elements(e).size();
-    const bool leafy = k == Kind::always_success || k == Kind::always_failure;
-    const std::size_t least = leafy ? 0 : k == Kind::if_then_else ? 2 : 1;
-    const std::size_t most = leafy ? 0 : k == Kind::if_then_else ? 3 : one_child(k) ? 1 : SIZE_MAX;
-    if (kids < least || kids > most) {
-      const std::string want = leafy                     ? "no children"
-                               : k == Kind::if_then_else ? "two or three children"
-                               : one_child(k)            ? "exactly one child"
-                                                         : "at least one child";
-      refuse(e, id + " takes " + want + ", not " + std::to_string(kids));
+    if (std::optional<std::string> wrong = wrong_arity(k, id, kids)) {
+      refuse(e, *wrong);
       return refused_node();
     }
     open_node(to_string(k), name);
@@ -737,21 +768,12 @@ class XmlReader {
           static_cast<std::uint64_t>(builtin ? count(e, id, k == Kind::repeat ? "num_cycles" : "num_attempts", 1) : 1));
     }
     if (k == Kind::parallel) thresholds(e, kids);
-    if (k == Kind::parallel_all && attribute(e, "max_failures") && !blackboard_value(attribute(e, "max_failures"))) {
-      const std::optional<long long> v = integer(attribute(e, "max_failures"));
-      if (!v || *v < 1 || *v > static_cast<long long>(kids)) {
-        refuse(e, std::string("max_failures \"") + attribute(e, "max_failures") + "\" is no count from 1 to the " +
-                      std::to_string(kids) + " children");
-      } else {
-        doc_.key("max_failures");
-        doc_.count(static_cast<std::uint64_t>(*v));
-      }
-    }
+    if (k == Kind::parallel_all) max_failures(e, kids);
     if (one_child(k)) {
       doc_.key("child");
       stack.push_back({Step::Kind::close_object});
       stack.push_back({Step::Kind::node, first_element(e), s.pointer + "/child", s.depth + 1});
-    } else if (!leafy) {
+    } else if (kids > 0) {
       children(s, first_element(e), stack);
     } else {
       doc_.end_object();

@@ -22,6 +22,8 @@ bool set_flag(Options& o, std::string_view v) {
 
 }  // namespace
 
+// A table of rows, one per option: exempt from the function size limit (tools/complexity).
+// NOLINTNEXTLINE(readability-function-size)
 const std::vector<OptionSpec>& option_specs() {
   static const std::vector<OptionSpec> table = {
       {"engine",
@@ -75,7 +77,8 @@ const std::vector<OptionSpec>& option_specs() {
        [](const Options& o) { return std::string(o.explain ? "true" : "false"); }},
       {"diagnose",
        OptionSpec::Kind::flag,
-       "findings about the tree: dead and unreachable nodes, tests that test nothing, unused definitions (plans or execution semantics)",
+       "findings about the tree: dead and unreachable nodes, tests that test nothing, unused definitions (plans or "
+       "execution semantics)",
        {"true", "false"},
        set_flag<&Options::diagnose>,
        nullptr,

@@ -36,9 +36,14 @@ Look look_of(const std::string& type) {
 std::string label_of(const Json& n) {
   const std::string type = n["type"];
   const std::string name = n.contains("name") ? " " + n["name"].get<std::string>() : "";
-  static const std::map<std::string, std::string> symbols = {
-      {"sequence", "→"}, {"fallback", "?"}, {"parallel", "⇉"}, {"parallel_all", "⇉ all"}, {"if_then_else", "if"},
-      {"inverter", "¬ inverter"}, {"force_success", "force success"}, {"force_failure", "force failure"}};
+  static const std::map<std::string, std::string> symbols = {{"sequence", "→"},
+                                                             {"fallback", "?"},
+                                                             {"parallel", "⇉"},
+                                                             {"parallel_all", "⇉ all"},
+                                                             {"if_then_else", "if"},
+                                                             {"inverter", "¬ inverter"},
+                                                             {"force_success", "force success"},
+                                                             {"force_failure", "force failure"}};
   if (type == "repeat" || type == "retry") return type + " ×" + std::to_string(n["count"].get<int>()) + name;
   if (auto s = symbols.find(type); s != symbols.end()) return s->second + name;
   if (type == "action") {
@@ -135,7 +140,9 @@ void layout(std::vector<Drawn>& nodes) {
   for (std::size_t i = nodes.size(); i-- > 0;) {
     Drawn& d = nodes[i];
     if (d.children.empty()) continue;
-    const double over = (nodes[static_cast<std::size_t>(d.children.front())].x + nodes[static_cast<std::size_t>(d.children.back())].x) / 2;
+    const double over =
+        (nodes[static_cast<std::size_t>(d.children.front())].x + nodes[static_cast<std::size_t>(d.children.back())].x) /
+        2;
     d.x = std::clamp(over, left[i] + d.width / 2, left[i] + d.band - d.width / 2);
   }
 }
@@ -148,7 +155,8 @@ std::string literal_list(const Json& lits, const char* separator, const char* no
 
 std::string state_text(const Json& state) {
   std::string out;
-  for (const auto& [k, v] : state.items()) out += (out.empty() ? "" : " & ") + std::string(v.get<bool>() ? "" : "!") + k;
+  for (const auto& [k, v] : state.items())
+    out += (out.empty() ? "" : " & ") + std::string(v.get<bool>() ? "" : "!") + k;
   return out.empty() ? "any state" : out;
 }
 
@@ -197,8 +205,10 @@ class Marker {
   // How each top-level alternative of a failed check fails: its leaf, or its goal literal.
   void alternatives(const Json& alternatives) {
     for (const auto& a : alternatives) {
-      if (a.contains("fails_at")) fail(at(a["fails_at"]["pointer"]), "✗ " + a["fails_at"]["false_literal"].get<std::string>());
-      else if (a.contains("false_goal")) fail(at(a["pointer"]), "goal ✗ " + a["false_goal"].get<std::string>());
+      if (a.contains("fails_at"))
+        fail(at(a["fails_at"]["pointer"]), "✗ " + a["fails_at"]["false_literal"].get<std::string>());
+      else if (a.contains("false_goal"))
+        fail(at(a["pointer"]), "goal ✗ " + a["false_goal"].get<std::string>());
     }
   }
 
@@ -217,48 +227,59 @@ class Marker {
   std::unordered_map<std::string, std::size_t> index_;
 };
 
+// The caption's line of R (both Rs and what differs, for a comparison).
+void requirements_lines(const Json& answer, std::vector<std::string>& caption) {
+  if (answer.contains("requirements")) {
+    caption.push_back("R = " + answer["requirements"]["formula"].get<std::string>() + "  (" +
+                      answer["semantics"].get<std::string>() + " semantics)");
+    return;
+  }
+  caption.push_back("plans: R = " + answer["plans"]["formula"].get<std::string>() +
+                    "   execution: R = " + answer["execution"]["formula"].get<std::string>());
+  caption.push_back("only plans: " + answer["only_plans"]["formula"].get<std::string>() +
+                    "   only execution: " + answer["only_execution"]["formula"].get<std::string>());
+}
+
+// Cube k of R and its first witness, marked; the caption's line for them.
+std::string mark_cube(Marker& marker, const Json& answer, std::size_t k) {
+  const Json& dnf = answer["requirements"]["dnf"];
+  if (k >= dnf.size())
+    throw std::invalid_argument("--cube " + std::to_string(k + 1) + ": R has " + std::to_string(dnf.size()) + " cube" +
+                                (dnf.size() == 1 ? "" : "s"));
+  const Json& witnesses = answer["witnesses"][k];
+  std::string line = "cube " + std::to_string(k + 1) + ": " + literal_list(dnf[k], " & ");
+  if (witnesses.empty()) return line;
+  const Json& w = witnesses[0];
+  line += std::string(" — ") + (w.contains("plan") ? "plan" : "run") + " 1 of " + std::to_string(witnesses.size()) +
+          ", from " + literal_list(w["states"], " & ") + ", its steps numbered";
+  if (w.contains("plan"))
+    marker.plan(w["plan"]);
+  else
+    marker.run(w, false);
+  return line;
+}
+
+// The check of a state: its run or plan when it holds, where it fails otherwise; the caption's
+// line for it.
+std::string mark_check(Marker& marker, const Json& c) {
+  const bool holds = c["holds"];
+  std::string line = "state " + state_text(c["state"]) + ": " + (holds ? "holds" : "fails");
+  if (c.contains("counterexample")) line += " (counterexample " + state_text(c["counterexample"]) + ")";
+  if (holds && c.contains("runs") && !c["runs"].empty()) marker.run(c["runs"][0], false);
+  if (holds && c.contains("plans") && !c["plans"].empty()) marker.plan(c["plans"][0]["plan"]);
+  if (!holds && c.contains("run")) marker.run(c["run"], true);
+  marker.alternatives(c.value("alternatives", Json::array()));
+  return line;
+}
+
 // Marks the nodes and returns the caption's lines.
 std::vector<std::string> mark(std::vector<Drawn>& nodes, const Json& answer, const PictureRequest& request) {
   Marker marker(nodes);
   std::vector<std::string> caption;
   if (!request.title.empty()) caption.push_back(request.title);
-  if (answer.contains("requirements")) {
-    caption.push_back("R = " + answer["requirements"]["formula"].get<std::string>() + "  (" +
-                      answer["semantics"].get<std::string>() + " semantics)");
-  } else {
-    caption.push_back("plans: R = " + answer["plans"]["formula"].get<std::string>() +
-                      "   execution: R = " + answer["execution"]["formula"].get<std::string>());
-    caption.push_back("only plans: " + answer["only_plans"]["formula"].get<std::string>() +
-                      "   only execution: " + answer["only_execution"]["formula"].get<std::string>());
-  }
-  if (request.cube) {
-    const std::size_t k = *request.cube;
-    const Json& dnf = answer["requirements"]["dnf"];
-    if (k >= dnf.size())
-      throw std::invalid_argument("--cube " + std::to_string(k + 1) + ": R has " + std::to_string(dnf.size()) + " cube" +
-                                  (dnf.size() == 1 ? "" : "s"));
-    const Json& witnesses = answer["witnesses"][k];
-    std::string line = "cube " + std::to_string(k + 1) + ": " + literal_list(dnf[k], " & ");
-    if (!witnesses.empty()) {
-      const Json& w = witnesses[0];
-      line += std::string(" — ") + (w.contains("plan") ? "plan" : "run") + " 1 of " + std::to_string(witnesses.size()) +
-              ", from " + literal_list(w["states"], " & ") + ", its steps numbered";
-      if (w.contains("plan")) marker.plan(w["plan"]);
-      else marker.run(w, false);
-    }
-    caption.push_back(line);
-  }
-  if (answer.contains("check")) {
-    const Json& c = answer["check"];
-    const bool holds = c["holds"];
-    std::string line = "state " + state_text(c["state"]) + ": " + (holds ? "holds" : "fails");
-    if (c.contains("counterexample")) line += " (counterexample " + state_text(c["counterexample"]) + ")";
-    caption.push_back(line);
-    if (holds && c.contains("runs") && !c["runs"].empty()) marker.run(c["runs"][0], false);
-    if (holds && c.contains("plans") && !c["plans"].empty()) marker.plan(c["plans"][0]["plan"]);
-    if (!holds && c.contains("run")) marker.run(c["run"], true);
-    marker.alternatives(c.value("alternatives", Json::array()));
-  }
+  requirements_lines(answer, caption);
+  if (request.cube) caption.push_back(mark_cube(marker, answer, *request.cube));
+  if (answer.contains("check")) caption.push_back(mark_check(marker, answer["check"]));
   return caption;
 }
 
@@ -325,11 +346,12 @@ const char* fill_of(const Drawn& d, const Look& look) {
 std::string dot(const std::vector<Drawn>& nodes, const std::vector<std::string>& caption) {
   std::string label;
   for (const std::string& l : caption) label += dot_escaped(l) + "\\l";
-  std::string out = "digraph cbt {\n  graph [fontname=\"Helvetica\", fontsize=12, labelloc=b, labeljust=l, label=\"" + label +
-                    "\"];\n  node [fontname=\"Helvetica\", fontsize=11, style=filled, height=0.45];\n  edge [arrowhead=none, color=\"#9aa5b1\"];\n";
-  static const std::map<std::string, std::string> shapes = {{"control", "box"},       {"decorator", "hexagon"},
-                                                            {"action", "box"},        {"condition", "box"},
-                                                            {"constant", "box"}};
+  std::string out = "digraph cbt {\n  graph [fontname=\"Helvetica\", fontsize=12, labelloc=b, labeljust=l, label=\"" +
+                    label +
+                    "\"];\n  node [fontname=\"Helvetica\", fontsize=11, style=filled, height=0.45];\n  edge "
+                    "[arrowhead=none, color=\"#9aa5b1\"];\n";
+  static const std::map<std::string, std::string> shapes = {
+      {"control", "box"}, {"decorator", "hexagon"}, {"action", "box"}, {"condition", "box"}, {"constant", "box"}};
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const Drawn& d = nodes[i];
     const Look look = look_of((*d.node)["type"]);
@@ -339,8 +361,9 @@ std::string dot(const std::vector<Drawn>& nodes, const std::vector<std::string>&
     const char* stroke = d.failing ? "#c0392b" : d.lit ? "#1f6fd1" : look.stroke.c_str();
     out += "  n" + std::to_string(i) + " [label=\"" + dot_escaped(d.label) + "\", shape=" + shapes.at(look.shape) +
            ", style=\"" + style + "\", fillcolor=\"" + fill_of(d, look) + "\", color=\"" + stroke + "\"" +
-           (d.lit || d.failing ? ", penwidth=3" : "") + (d.badge.empty() ? "" : ", xlabel=\"" + dot_escaped(d.badge) + "\"") +
-           ", tooltip=\"" + dot_escaped(tooltip_of(*d.node)) + "\"];\n";
+           (d.lit || d.failing ? ", penwidth=3" : "") +
+           (d.badge.empty() ? "" : ", xlabel=\"" + dot_escaped(d.badge) + "\"") + ", tooltip=\"" +
+           dot_escaped(tooltip_of(*d.node)) + "\"];\n";
   }
   for (std::size_t i = 0; i < nodes.size(); ++i)
     for (int c : nodes[i].children) out += "  n" + std::to_string(i) + " -> n" + std::to_string(c) + ";\n";
@@ -351,9 +374,9 @@ std::string svg_outline(const Drawn& d, const Look& look) {
   const double w = d.width, x = d.x - w / 2;
   if (look.shape == "decorator") {
     const double c = 9;
-    return "<path d=\"M" + number(x + c) + ",0 H" + number(x + w - c) + " L" + number(x + w) + "," + number(kHeight / 2) +
-           " L" + number(x + w - c) + "," + number(kHeight) + " H" + number(x + c) + " L" + number(x) + "," +
-           number(kHeight / 2) + " Z\"";
+    return "<path d=\"M" + number(x + c) + ",0 H" + number(x + w - c) + " L" + number(x + w) + "," +
+           number(kHeight / 2) + " L" + number(x + w - c) + "," + number(kHeight) + " H" + number(x + c) + " L" +
+           number(x) + "," + number(kHeight / 2) + " Z\"";
   }
   const double rx = look.shape == "condition" ? kHeight / 2 : look.shape == "action" ? 7 : 2;
   return "<rect x=\"" + number(x) + "\" y=\"0\" width=\"" + number(w) + "\" height=\"" + number(kHeight) + "\" rx=\"" +
@@ -368,15 +391,19 @@ std::string svg(const std::vector<Drawn>& nodes, const std::vector<std::string>&
   const double width = std::max({nodes[0].band + 2 * kMargin, static_cast<double>(longest) * 7.4 + 2 * kMargin, 420.0});
   const double tree_height = kMargin + depth * kRow + kHeight + 20;
   const double height = tree_height + kCaptionLine * static_cast<double>(caption.size()) + kMargin;
-  std::string out = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + number(width) + "\" height=\"" + number(height) +
-                    "\" viewBox=\"0 0 " + number(width) + " " + number(height) + "\" font-family=\"Helvetica, Arial, sans-serif\">\n";
-  out += "<rect width=\"100%\" height=\"100%\" fill=\"#fafbfc\"/>\n<g fill=\"none\" stroke=\"#9aa5b1\" stroke-width=\"1.3\">\n";
+  std::string out = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + number(width) + "\" height=\"" +
+                    number(height) + "\" viewBox=\"0 0 " + number(width) + " " + number(height) +
+                    "\" font-family=\"Helvetica, Arial, sans-serif\">\n";
+  out +=
+      "<rect width=\"100%\" height=\"100%\" fill=\"#fafbfc\"/>\n<g fill=\"none\" stroke=\"#9aa5b1\" "
+      "stroke-width=\"1.3\">\n";
   auto y_of = [](const Drawn& d) { return kMargin + d.depth * kRow; };
   for (const Drawn& d : nodes)
     for (int ci : d.children) {
       const Drawn& c = nodes[static_cast<std::size_t>(ci)];
       const double y0 = y_of(d) + kHeight, ym = (y0 + y_of(c)) / 2;
-      out += "<path d=\"M" + number(d.x) + "," + number(y0) + " V" + number(ym) + " H" + number(c.x) + " V" + number(y_of(c)) + "\"/>\n";
+      out += "<path d=\"M" + number(d.x) + "," + number(y0) + " V" + number(ym) + " H" + number(c.x) + " V" +
+             number(y_of(c)) + "\"/>\n";
     }
   out += "</g>\n";
   for (const Drawn& d : nodes) {
@@ -387,18 +414,20 @@ std::string svg(const std::vector<Drawn>& nodes, const std::vector<std::string>&
            "\" data-box=\"" + number(d.x - d.width / 2) + " " + number(d.width) + "\">";
     out += "<title>" + xml_escaped(tooltip_of(*d.node)) + "</title>";
     out += svg_outline(d, look) + " fill=\"" + fill_of(d, look) + "\" stroke=\"" + stroke + "\" stroke-width=\"" +
-           (d.lit || d.failing ? "3" : "1.4") + "\"" + (look.shape == "constant" ? " stroke-dasharray=\"4 3\"" : "") + "/>";
-    out += "<text x=\"" + number(d.x) + "\" y=\"" + number(kHeight / 2 + 4) + "\" text-anchor=\"middle\" font-size=\"12\">" +
-           xml_escaped(d.label) + "</text>";
+           (d.lit || d.failing ? "3" : "1.4") + "\"" + (look.shape == "constant" ? " stroke-dasharray=\"4 3\"" : "") +
+           "/>";
+    out += "<text x=\"" + number(d.x) + "\" y=\"" + number(kHeight / 2 + 4) +
+           "\" text-anchor=\"middle\" font-size=\"12\">" + xml_escaped(d.label) + "</text>";
     if (!d.badge.empty())
-      out += "<text x=\"" + number(d.x) + "\" y=\"-5\" text-anchor=\"middle\" font-size=\"11\" font-weight=\"bold\" fill=\"" +
+      out += "<text x=\"" + number(d.x) +
+             "\" y=\"-5\" text-anchor=\"middle\" font-size=\"11\" font-weight=\"bold\" fill=\"" +
              (d.failing ? "#a93226" : "#1f6fd1") + "\">" + xml_escaped(d.badge) + "</text>";
     out += "</g>\n";
   }
   double y = tree_height + kCaptionLine;
   for (std::size_t i = 0; i < caption.size(); ++i, y += kCaptionLine)
-    out += "<text x=\"" + number(kMargin) + "\" y=\"" + number(y) + "\" font-size=\"13\"" + (i == 0 ? " font-weight=\"bold\"" : "") +
-           ">" + xml_escaped(caption[i]) + "</text>\n";
+    out += "<text x=\"" + number(kMargin) + "\" y=\"" + number(y) + "\" font-size=\"13\"" +
+           (i == 0 ? " font-weight=\"bold\"" : "") + ">" + xml_escaped(caption[i]) + "</text>\n";
   return out + "</svg>\n";
 }
 

@@ -210,8 +210,40 @@ std::uint64_t node_pointer_bytes(const Model& model) {
   return total;
 }
 
+namespace {
+
+// The pieces of the canonical form. Names are [A-Za-z_][A-Za-z0-9_]*, so the separators
+// cannot occur in them.
+void append_lits(std::string& out, const std::vector<Lit>& ls) {
+  for (Lit l : ls) out += (l.positive ? " " : " !") + std::to_string(l.cond);
+}
+
+void append_node(std::string& out, const Node& n) {
+  out += "\nN" + std::to_string(static_cast<int>(n.type));
+  if (n.type == NodeType::action) out += ' ' + std::to_string(n.action);
+  if (n.type == NodeType::condition) append_lits(out, {n.lit});
+  if (n.type == NodeType::repeat || n.type == NodeType::retry) out += " x" + std::to_string(n.count);
+  if (n.type == NodeType::parallel)  // as the tick reads them: F past reach is the default
+    out += " s" + std::to_string(success_threshold(n)) + " f" + std::to_string(failure_threshold(n));
+  if (n.type == NodeType::parallel_all) out += " m" + std::to_string(max_failures(n));
+  for (NodeId c : n.children) out += ' ' + std::to_string(c);
+}
+
+// Runs and findings name their nodes, by name and (XML input) line: both change the answer (a
+// name is length-prefixed, as it may hold any character; "@0" is a node without a line).
+void append_node_names(std::string& out, const Request& req) {
+  out += "\nL";
+  for (std::size_t id = 0; id < req.model.nodes.size(); ++id) {
+    const std::string& name = id < req.node_names.size() ? req.node_names[id] : std::string();
+    const int line = id < req.node_lines.size() ? req.node_lines[id] : 0;
+    if (name.empty() && line <= 0) continue;
+    out += " " + std::to_string(id) + "=" + std::to_string(name.size()) + ":" + name + "@" + std::to_string(line);
+  }
+}
+
+}  // namespace
+
 std::string canonical_form(const Request& req) {
-  // Names are [A-Za-z_][A-Za-z0-9_]*, so the separators below cannot occur in them.
   const Model& m = req.model;
   std::string out = "v2";
   // Every option of the table but the budget, by name: an option added to the table splits
@@ -220,46 +252,24 @@ std::string canonical_form(const Request& req) {
     if (spec.name != "timeout_ms") out += " " + std::string(spec.name) + "=" + spec.show(req.options);
   out += "\nC";
   for (const std::string& c : m.conditions) out += ' ' + c;
-  auto lits = [&](const std::vector<Lit>& ls) {
-    for (Lit l : ls) out += (l.positive ? " " : " !") + std::to_string(l.cond);
-  };
   for (const Action& a : m.actions) {
     out += "\nA " + a.name + " :";
-    lits(a.pre);
+    append_lits(out, a.pre);
     out += " :";
-    lits(a.post);
+    append_lits(out, a.post);
   }
-  for (const Node& n : m.nodes) {
-    out += "\nN" + std::to_string(static_cast<int>(n.type));
-    if (n.type == NodeType::action) out += ' ' + std::to_string(n.action);
-    if (n.type == NodeType::condition) lits({n.lit});
-    if (n.type == NodeType::repeat || n.type == NodeType::retry) out += " x" + std::to_string(n.count);
-    if (n.type == NodeType::parallel)  // as the tick reads them: F past reach is the default
-      out += " s" + std::to_string(success_threshold(n)) + " f" + std::to_string(failure_threshold(n));
-    if (n.type == NodeType::parallel_all) out += " m" + std::to_string(max_failures(n));
-    for (NodeId c : n.children) out += ' ' + std::to_string(c);
-  }
+  for (const Node& n : m.nodes) append_node(out, n);
   out += "\nG";
-  lits(m.goal);
+  append_lits(out, m.goal);
   for (const Clause& c : m.assume) {
     out += "\nU";
-    lits(c);
+    append_lits(out, c);
   }
   // An empty "initial_state" is a state to check (the answer has a "check"); no field is none.
   out += req.initial_state ? "\nS" : "\n-";
-  if (req.initial_state) lits(*req.initial_state);
+  if (req.initial_state) append_lits(out, *req.initial_state);
   if (req.options.diagnose) out += "\nD " + std::to_string(req.declared_conditions);
-  if (req.initial_state || req.options.explain || req.options.diagnose) {
-    // Runs and findings name their nodes, by name and (XML input) line: both change the answer
-    // (a name is length-prefixed, as it may hold any character; "@0" is a node without a line).
-    out += "\nL";
-    for (std::size_t id = 0; id < m.nodes.size(); ++id) {
-      const std::string& name = id < req.node_names.size() ? req.node_names[id] : std::string();
-      const int line = id < req.node_lines.size() ? req.node_lines[id] : 0;
-      if (name.empty() && line <= 0) continue;
-      out += " " + std::to_string(id) + "=" + std::to_string(name.size()) + ":" + name + "@" + std::to_string(line);
-    }
-  }
+  if (req.initial_state || req.options.explain || req.options.diagnose) append_node_names(out, req);
   return out;
 }
 

@@ -74,6 +74,8 @@ Setting choice(const char* flag, const char* env, const char* value, const char*
           }};
 }
 
+// A table of rows, one per option: exempt from the function size limit (tools/complexity).
+// NOLINTNEXTLINE(readability-function-size)
 const std::vector<Setting>& settings() {
   static const std::vector<Setting> table = {
       {"--host", "CBTREQ_HOST", "ADDR", "address to bind (the container uses 0.0.0.0)",
