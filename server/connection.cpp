@@ -237,39 +237,42 @@ class ConnectionServer::Lingerer {
     char c = 1;
     [[maybe_unused]] ssize_t n = ::write(wake_[1], &c, 1);
   }
+  // The wake-up pipe, then each socket still lingering (those past their time closed); an
+  // empty list when the Lingerer stops.
+  std::vector<pollfd> to_watch() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stop_) return {};
+    const auto now = Clock::now();
+    std::erase_if(socks_, [&](const auto& s) {
+      if (s.second > now) return false;
+      ::close(s.first);
+      return true;
+    });
+    std::vector<pollfd> fds{{wake_[0], POLLIN, 0}};
+    for (const auto& s : socks_) fds.push_back({s.first, POLLIN, 0});
+    return fds;
+  }
+  // Input on a lingering socket is discarded; at its end (or an error) the socket is closed.
+  // Requires: mutex_ held.
+  void drain(int sock) {
+    char buf[4096];
+    const ssize_t n = ::recv(sock, buf, sizeof buf, MSG_DONTWAIT);
+    if (n > 0 || (n < 0 && (errno == EAGAIN || errno == EINTR))) return;
+    auto it = std::find_if(socks_.begin(), socks_.end(), [&](const auto& s) { return s.first == sock; });
+    if (it == socks_.end()) return;
+    ::close(it->first);
+    socks_.erase(it);
+  }
   void run() {
-    std::vector<pollfd> fds;
-    for (;;) {
-      fds.clear();
-      fds.push_back({wake_[0], POLLIN, 0});
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (stop_) return;
-        auto now = Clock::now();
-        std::erase_if(socks_, [&](const auto& s) {
-          if (s.second > now) return false;
-          ::close(s.first);
-          return true;
-        });
-        for (const auto& s : socks_) fds.push_back({s.first, POLLIN, 0});
-      }
+    for (std::vector<pollfd> fds = to_watch(); !fds.empty(); fds = to_watch()) {
       ::poll(fds.data(), fds.size(), fds.size() > 1 ? 100 : -1);
       if (fds[0].revents) {
         char buf[64];
         [[maybe_unused]] ssize_t n = ::read(wake_[0], buf, sizeof buf);
       }
       std::lock_guard<std::mutex> lock(mutex_);
-      for (std::size_t i = 1; i < fds.size(); ++i) {
-        if (!fds[i].revents) continue;
-        char buf[4096];
-        ssize_t n = ::recv(fds[i].fd, buf, sizeof buf, MSG_DONTWAIT);
-        if (n > 0 || (n < 0 && (errno == EAGAIN || errno == EINTR))) continue;
-        auto it = std::find_if(socks_.begin(), socks_.end(), [&](const auto& s) { return s.first == fds[i].fd; });
-        if (it != socks_.end()) {
-          ::close(it->first);
-          socks_.erase(it);
-        }
-      }
+      for (std::size_t i = 1; i < fds.size(); ++i)
+        if (fds[i].revents) drain(fds[i].fd);
     }
   }
 

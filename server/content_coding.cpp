@@ -14,7 +14,8 @@ std::optional<Coding> coding_of(std::string_view header, std::string& error) {
     std::size_t end = std::min(header.find(',', start), header.size());
     std::string name(header.substr(start, end - start));
     name.erase(std::remove_if(name.begin(), name.end(), [](char c) { return c == ' ' || c == '\t'; }), name.end());
-    std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(name.begin(), name.end(), name.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     start = end + 1;
     if (name.empty() || name == "identity") continue;
     Coding c;

@@ -42,8 +42,27 @@ class ChunkedFraming {
   const std::string& error() const { return error_; }
 
  private:
-  enum class State { size, extension, size_lf, data, data_cr, data_lf, trailer_start, trailer, trailer_lf, last_lf, done };
+  enum class State {
+    size,
+    extension,
+    size_lf,
+    data,
+    data_cr,
+    data_lf,
+    trailer_start,
+    trailer,
+    trailer_lf,
+    last_lf,
+    done
+  };
   bool fail(std::string why);
+  bool step(unsigned char c);  // one byte outside chunk data
+  bool size_byte(unsigned char c);
+  bool trailer_start_byte(unsigned char c);
+  // A byte of a line that ends with CR (then `next`) and holds no control character but tab.
+  bool line_byte(unsigned char c, State next, const char* why);
+  // `want`, then `next`; anything else fails with `why`.
+  bool expect(unsigned char c, char want, State next, const char* why);
   State state_ = State::size;
   std::uint64_t left_ = 0;  // data bytes still to come in this chunk
   int digits_ = 0;

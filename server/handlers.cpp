@@ -66,53 +66,84 @@ std::optional<Reply> too_large_to_show(std::uint64_t bytes, std::size_t limit) {
   return problem_reply(api::result_too_large(api::reply_too_large_message(bytes, limit)));
 }
 
-Reply solve_reply(const api::Request& req, Workspace& workspace, std::size_t max_reply_bytes) {
-  const std::string engine(to_string(req.options.engine));
-  if (req.options.semantics == Semantics::compare) {
-    Comparison c = compare(req.model, req.options, workspace);
-    if (c.status != Status::solved) return unsolved_reply(req, c.status, std::move(c.message));
-    const std::size_t cubes = c.plans.requirements.dnf.size() + c.execution.requirements.dnf.size();
-    return {200,
-            "application/json",
-            api::render_comparison(req, c).dump(2) + "\n",
-            engine,
-            static_cast<std::int64_t>(cubes),
-            {},
-            {}};
+Reply compare_reply(const api::Request& req, Workspace& workspace) {
+  Comparison c = compare(req.model, req.options, workspace);
+  if (c.status != Status::solved) return unsolved_reply(req, c.status, std::move(c.message));
+  const std::size_t cubes = c.plans.requirements.dnf.size() + c.execution.requirements.dnf.size();
+  return {200,
+          "application/json",
+          api::render_comparison(req, c).dump(2) + "\n",
+          std::string(to_string(req.options.engine)),
+          static_cast<std::int64_t>(cubes),
+          {},
+          {}};
+}
+
+// What explain and initial_state add to the answer `doc`: the witnesses of R's cubes and the
+// check of the state, each measured before it is rendered, within `deadline` (throws
+// TimeoutError). A refusal (too large, the state ruled out) instead, if any.
+class Explanations {
+ public:
+  Explanations(const api::Request& req, const std::vector<Cube>& dnf, const Deadline& deadline, Workspace& workspace,
+               std::size_t max_reply_bytes)
+      : req_(req), dnf_(dnf), deadline_(deadline), workspace_(workspace), max_reply_bytes_(max_reply_bytes) {}
+
+  std::optional<Reply> witnesses(nlohmann::ordered_json& doc) const {
+    const Options& o = req_.options;
+    if (!o.explain) return std::nullopt;
+    if (o.semantics == Semantics::plans) {
+      const PlanWitnesses w = plan_witnesses(req_.model, dnf_, o.max_witnesses, deadline_, workspace_);
+      if (auto refused = too_large_to_show(api::reply_bytes(req_, w), max_reply_bytes_)) return refused;
+      doc["witnesses"] = api::render_plan_witnesses(req_, w);
+      doc["witnesses_left_out"] = w.cubes_left_out;
+      return std::nullopt;
+    }
+    const Witnesses w = cbt::witnesses(req_.model, dnf_, o.max_witnesses, deadline_);
+    if (auto refused = too_large_to_show(api::reply_bytes(req_, w), max_reply_bytes_)) return refused;
+    doc["witnesses"] = api::render_witnesses(req_, w);
+    doc["witnesses_left_out"] = w.cubes_left_out;
+    return std::nullopt;
   }
+
+  std::optional<Reply> check(nlohmann::ordered_json& doc) const {
+    if (!req_.initial_state) return std::nullopt;
+    const Options& o = req_.options;
+    if (o.semantics == Semantics::plans) {
+      const PlanCheck c =
+          check_state_plans(req_.model, *req_.initial_state, dnf_, o.max_witnesses, deadline_, workspace_);
+      if (c.ruled_out) return ruled_out_reply();
+      if (auto refused = too_large_to_show(api::reply_bytes(req_, c), max_reply_bytes_)) return refused;
+      doc["check"] = api::render_plan_check(req_, c);
+      return std::nullopt;
+    }
+    const StateCheck c = check_state(req_.model, *req_.initial_state, dnf_, o.max_witnesses, deadline_);
+    if (c.ruled_out) return ruled_out_reply();
+    if (auto refused = too_large_to_show(api::reply_bytes(req_, c), max_reply_bytes_)) return refused;
+    doc["check"] = api::render_check(req_, c);
+    return std::nullopt;
+  }
+
+ private:
+  const api::Request& req_;
+  const std::vector<Cube>& dnf_;
+  const Deadline& deadline_;
+  Workspace& workspace_;
+  std::size_t max_reply_bytes_;
+};
+
+Reply solve_reply(const api::Request& req, Workspace& workspace, std::size_t max_reply_bytes) {
+  if (req.options.semantics == Semantics::compare) return compare_reply(req, workspace);
   Result res = solve(req.model, req.options, workspace);
   if (res.status != Status::solved) return unsolved_reply(req, res.status, std::move(res.message));
   nlohmann::ordered_json doc = api::render_requirements(req, res);
   // What the solve left of the budget (at least a millisecond: the deadline then decides).
   const auto left = static_cast<std::int64_t>(req.options.timeout_ms) - static_cast<std::int64_t>(res.stats.time_ms);
   const Deadline deadline{std::chrono::milliseconds(std::max<std::int64_t>(left, 1))};
-  const std::vector<Cube>& dnf = res.requirements.dnf;
   try {
-    // Each list is measured before it is rendered, and rendering counts against the budget.
-    if (req.options.explain && req.options.semantics == Semantics::plans) {
-      const PlanWitnesses w = plan_witnesses(req.model, dnf, req.options.max_witnesses, deadline, workspace);
-      if (auto refused = too_large_to_show(api::reply_bytes(req, w), max_reply_bytes)) return *refused;
-      doc["witnesses"] = api::render_plan_witnesses(req, w);
-      doc["witnesses_left_out"] = w.cubes_left_out;
-    } else if (req.options.explain) {
-      const Witnesses w = witnesses(req.model, dnf, req.options.max_witnesses, deadline);
-      if (auto refused = too_large_to_show(api::reply_bytes(req, w), max_reply_bytes)) return *refused;
-      doc["witnesses"] = api::render_witnesses(req, w);
-      doc["witnesses_left_out"] = w.cubes_left_out;
-    }
+    const Explanations explanations(req, res.requirements.dnf, deadline, workspace, max_reply_bytes);
+    if (std::optional<Reply> refused = explanations.witnesses(doc)) return *refused;
     deadline.throw_if_expired();
-    if (req.initial_state && req.options.semantics == Semantics::plans) {
-      const PlanCheck check =
-          check_state_plans(req.model, *req.initial_state, dnf, req.options.max_witnesses, deadline, workspace);
-      if (check.ruled_out) return ruled_out_reply();
-      if (auto refused = too_large_to_show(api::reply_bytes(req, check), max_reply_bytes)) return *refused;
-      doc["check"] = api::render_plan_check(req, check);
-    } else if (req.initial_state) {
-      const StateCheck check = check_state(req.model, *req.initial_state, dnf, req.options.max_witnesses, deadline);
-      if (check.ruled_out) return ruled_out_reply();
-      if (auto refused = too_large_to_show(api::reply_bytes(req, check), max_reply_bytes)) return *refused;
-      doc["check"] = api::render_check(req, check);
-    }
+    if (std::optional<Reply> refused = explanations.check(doc)) return *refused;
     deadline.throw_if_expired();
   } catch (const TimeoutError&) {
     return unsolved_reply(req, Status::timeout, "the runs to show did not end within the time budget");
@@ -127,7 +158,12 @@ Reply solve_reply(const api::Request& req, Workspace& workspace, std::size_t max
   std::string body = doc.dump(2) + "\n";
   if (deadline.expired())
     return unsolved_reply(req, Status::timeout, "the answer was not written within the time budget");
-  return {200, "application/json", std::move(body), engine, static_cast<std::int64_t>(res.requirements.dnf.size()), {},
+  return {200,
+          "application/json",
+          std::move(body),
+          std::string(to_string(req.options.engine)),
+          static_cast<std::int64_t>(res.requirements.dnf.size()),
+          {},
           {}};
 }
 

@@ -63,10 +63,10 @@ struct Route {
 };  // work: may need a solver
 constexpr Route kRoutes[] = {
     {"/requirements", "POST", true}, {"/check", "POST", true},   {"/validate", "POST", true},
-    {"/encode", "POST", true},
-    {"/livez", "GET", false},        {"/readyz", "GET", false},   {"/healthz", "GET", false},
-    {"/version", "GET", false},      {"/metrics", "GET", false},  {"/openapi.json", "GET", false},
-    {"/", "GET", false},             {"/app.js", "GET", false},   {"/app.css", "GET", false},
+    {"/encode", "POST", true},       {"/livez", "GET", false},   {"/readyz", "GET", false},
+    {"/healthz", "GET", false},      {"/version", "GET", false}, {"/metrics", "GET", false},
+    {"/openapi.json", "GET", false}, {"/", "GET", false},        {"/app.js", "GET", false},
+    {"/app.css", "GET", false},
 };
 
 const Route* find_route(const std::string& path) {
@@ -152,7 +152,8 @@ Media media_of() {
 std::optional<api::Problem> query_options(const httplib::Request& req, const api::Limits& limits, Overrides& o) {
   for (const auto& [name, value] : req.params) {
     const api::OptionSpec* spec = api::find_option(name);
-    if (!spec) return api::bad_request("unknown query parameter '" + name + "': the parameters are the document's options");
+    if (!spec)
+      return api::bad_request("unknown query parameter '" + name + "': the parameters are the document's options");
     Options scratch;
     if (std::string error = api::set_option(*spec, scratch, value, limits); !error.empty())
       return api::bad_request("query parameter " + name + ": " + error);
@@ -183,7 +184,6 @@ std::optional<api::Problem> framing_problem(const RawHead& head) {
     return api::expectation_failed();
   return std::nullopt;
 }
-
 
 api::Problem body_too_large(std::size_t limit) {
   return api::payload_too_large("the body is larger than " + std::to_string(limit) + " bytes (the limit)");
@@ -290,7 +290,8 @@ HttpServer::~HttpServer() = default;
 int HttpServer::bind() {
   if (config_.port == 0) return http_->bind_to_any_port(config_.host);
   for (unsigned k = 0; k < config_.port_tries && config_.port + k <= 65535; ++k)
-    if (http_->bind_to_port(config_.host, static_cast<int>(config_.port + k))) return static_cast<int>(config_.port + k);
+    if (http_->bind_to_port(config_.host, static_cast<int>(config_.port + k)))
+      return static_cast<int>(config_.port + k);
   return -1;
 }
 
@@ -312,7 +313,68 @@ bool HttpServer::stop_within(std::future<void>& listening, std::chrono::millisec
 }
 void HttpServer::drain() { http_->drain(); }
 
+// httplib calls the error handler for every status >= 400, ours included: problem bodies are
+// left alone; what httplib found wrong becomes a problem document.
+void HttpServer::answer_error(const httplib::Request& req, httplib::Response& res) const {
+  if (!res.has_header("X-Request-Id")) res.set_header("X-Request-Id", current.id);
+  Connection* conn = Connection::current();
+  const Route* route = find_route(req.path);
+  if (!current.routed) close_after(res);  // the request could not be read: its end is unknown
+  if (conn && conn->timed_out())
+    send_problem(res, api::request_timeout());
+  else if (conn && conn->headers_too_large())
+    send_problem(res, api::headers_too_large(config_.max_header_bytes));
+  else if (res.status == 404 && route) {
+    res.set_header("Allow", route->method);
+    send_problem(res, api::method_not_allowed(req.path, route->method));
+  } else if (res.status == 404)
+    send_problem(res, api::not_found());
+  else if (res.status == 414)
+    send_problem(res, api::uri_too_long());
+  else if (res.status == 400)
+    send_problem(res, api::bad_request("the HTTP request could not be read"));
+  else
+    send_problem(res, api::http_error(res.status));
+}
+
 void HttpServer::register_hooks() {
+  register_head_hooks();
+  http_->set_error_handler(
+      httplib::Server::HandlerWithResponse([this](const httplib::Request& req, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        answer_error(req, res);
+        return httplib::Server::HandlerResponse::Handled;
+      }));
+  http_->set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+    std::string what = "unknown exception";
+    try {
+      std::rethrow_exception(ep);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    log_event(spdlog::level::err, "internal error", {{"id", current.id}, {"error", what}});
+    send_problem(res, api::internal_error(what));
+  });
+  // Runs after httplib chose between Connection: close and Keep-Alive, before the reply is
+  // written: the last word on both.
+  http_->set_post_routing_handler([this](const httplib::Request&, httplib::Response& res) {
+    Connection* conn = Connection::current();
+    if ((conn && conn->closing()) || http_->stopping()) {
+      res.headers.erase("Keep-Alive");
+      res.headers.erase("Connection");
+      res.set_header("Connection", "close");
+    }
+    if (conn) conn->check_client();
+  });
+  http_->set_logger([this](const httplib::Request& req, const httplib::Response& res) {
+    // 499 (nginx's "client closed request"): the client left before the reply was written.
+    Connection* conn = Connection::current();
+    log_access(req.method, req.path, conn && conn->client_gone() ? 499 : res.status, res.body.size());
+  });
+}
+
+void HttpServer::register_head_hooks() {
   // The head was read: the request's context, and the framing the head decides. Called by the
   // Expect handler (before routing) and again by pre-routing; both see the same head.
   auto routed = [](const httplib::Request& req, httplib::Response& res) {
@@ -346,59 +408,6 @@ void HttpServer::register_hooks() {
     close_after(res);
     send_problem(res, *p);
     return p->status;
-  });
-  // httplib calls this for every status >= 400, ours included: leave problem bodies alone.
-  http_->set_error_handler(
-      httplib::Server::HandlerWithResponse([this](const httplib::Request& req, httplib::Response& res) {
-        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-        if (!res.has_header("X-Request-Id")) res.set_header("X-Request-Id", current.id);
-        Connection* conn = Connection::current();
-        const Route* route = find_route(req.path);
-        if (!current.routed) close_after(res);  // the request could not be read: its end is unknown
-        if (conn && conn->timed_out()) {
-          send_problem(res, api::request_timeout());
-        } else if (conn && conn->headers_too_large()) {
-          send_problem(res, api::headers_too_large(config_.max_header_bytes));
-        } else if (res.status == 404 && route) {
-          res.set_header("Allow", route->method);
-          send_problem(res, api::method_not_allowed(req.path, route->method));
-        } else if (res.status == 404) {
-          send_problem(res, api::not_found());
-        } else if (res.status == 414) {
-          send_problem(res, api::uri_too_long());
-        } else if (res.status == 400) {
-          send_problem(res, api::bad_request("the HTTP request could not be read"));
-        } else {
-          send_problem(res, api::http_error(res.status));
-        }
-        return httplib::Server::HandlerResponse::Handled;
-      }));
-  http_->set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
-    std::string what = "unknown exception";
-    try {
-      std::rethrow_exception(ep);
-    } catch (const std::exception& e) {
-      what = e.what();
-    } catch (...) {
-    }
-    log_event(spdlog::level::err, "internal error", {{"id", current.id}, {"error", what}});
-    send_problem(res, api::internal_error(what));
-  });
-  // Runs after httplib chose between Connection: close and Keep-Alive, before the reply is
-  // written: the last word on both.
-  http_->set_post_routing_handler([this](const httplib::Request&, httplib::Response& res) {
-    Connection* conn = Connection::current();
-    if ((conn && conn->closing()) || http_->stopping()) {
-      res.headers.erase("Keep-Alive");
-      res.headers.erase("Connection");
-      res.set_header("Connection", "close");
-    }
-    if (conn) conn->check_client();
-  });
-  http_->set_logger([this](const httplib::Request& req, const httplib::Response& res) {
-    // 499 (nginx's "client closed request"): the client left before the reply was written.
-    Connection* conn = Connection::current();
-    log_access(req.method, req.path, conn && conn->client_gone() ? 499 : res.status, res.body.size());
   });
 }
 
@@ -468,20 +477,20 @@ bool HttpServer::receive_body(const httplib::Request& req, httplib::Response& re
   bool over = false, corrupt = false;
   std::size_t received = 0;  // the bytes sent, before decoding: held to the limit too
   bool complete = reader([&](const char* data, std::size_t n) {
-                    received += n;
-                    if (received > limit || (!decoder && body.size() + n > limit)) {
-                      over = true;
-                      return false;
-                    }
-                    if (!decoder) {
-                      body.append(data, n);
-                      return true;
-                    }
-                    const BodyDecoder::State state = decoder->feed({data, n}, body);
-                    over = state == BodyDecoder::State::too_large;
-                    corrupt = state == BodyDecoder::State::corrupt;
-                    return !over && !corrupt;
-                  });
+    received += n;
+    if (received > limit || (!decoder && body.size() + n > limit)) {
+      over = true;
+      return false;
+    }
+    if (!decoder) {
+      body.append(data, n);
+      return true;
+    }
+    const BodyDecoder::State state = decoder->feed({data, n}, body);
+    over = state == BodyDecoder::State::too_large;
+    corrupt = state == BodyDecoder::State::corrupt;
+    return !over && !corrupt;
+  });
   current.bytes_in = received;
   const bool truncated = complete && !over && !corrupt && decoder && !decoder->ended();
   if (corrupt || truncated) {
@@ -678,38 +687,33 @@ class MemoryTrimmer {
 
 }  // namespace
 
-int serve(const ServeConfig& config) {
-  // With glibc's default malloc tunables a fresh Z3 context pays its memory in page faults
-  // again and again; keeping freed memory mapped avoids that (bench/RESULTS.md, "Decisions
-  // measured along the way": glibc malloc tunables). The MemoryTrimmer gives it back when the
-  // load is over.
+namespace {
+
+// How the service's memory is kept: with glibc's default malloc tunables a fresh Z3 context
+// pays its memory in page faults again and again; keeping freed memory mapped avoids that
+// (bench/RESULTS.md, "Decisions measured along the way": glibc malloc tunables). The
+// MemoryTrimmer gives it back when the load is over.
+void tune_malloc() {
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
   // Each of the 128 connection workers would otherwise fault in a malloc arena of its own.
   mallopt(M_ARENA_MAX, static_cast<int>(std::max(2u, 2 * std::thread::hardware_concurrency())));
+}
 
-  // SIGTERM, SIGINT and SIGHUP are taken by one thread with sigwait; every other thread blocks
-  // them. SIGHUP drains too: a closed terminal or session ends the service as a stop does,
-  // never with requests reset (there is no configuration file to read again).
+// SIGTERM, SIGINT and SIGHUP are taken by one thread with sigwait; every other thread blocks
+// them. SIGHUP drains too: a closed terminal or session ends the service as a stop does,
+// never with requests reset (there is no configuration file to read again).
+sigset_t block_stop_signals() {
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGTERM);
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  return signals;
+}
 
-  configure_logging(config);
-  HttpServer server(config);
-  int port = server.bind();
-  if (port < 0) {
-    log_event(spdlog::level::err, "cannot bind",
-              {{"host", config.host}, {"port", config.port}, {"port_tries", config.port_tries}});
-    return 1;
-  }
-  if (!config.port_file.empty() && !write_port_file(config.port_file, port)) {
-    log_event(spdlog::level::err, "cannot write the port file", {{"path", config.port_file}, {"error", std::strerror(errno)}});
-    return 1;
-  }
+void log_started(const ServeConfig& config, int port) {
   const api::Limits& l = config.limits;
   log_event(spdlog::level::info, "started",
             {{"version", api::version()},
@@ -727,7 +731,27 @@ int serve(const ServeConfig& config) {
              {"max_cubes", l.max_cubes},
              {"max_timeout_ms", l.max_timeout_ms},
              {"glibc_tunables", std::getenv("GLIBC_TUNABLES") ? std::getenv("GLIBC_TUNABLES") : ""}});
+}
 
+}  // namespace
+
+int serve(const ServeConfig& config) {
+  tune_malloc();
+  const sigset_t signals = block_stop_signals();
+  configure_logging(config);
+  HttpServer server(config);
+  int port = server.bind();
+  if (port < 0) {
+    log_event(spdlog::level::err, "cannot bind",
+              {{"host", config.host}, {"port", config.port}, {"port_tries", config.port_tries}});
+    return 1;
+  }
+  if (!config.port_file.empty() && !write_port_file(config.port_file, port)) {
+    log_event(spdlog::level::err, "cannot write the port file",
+              {{"path", config.port_file}, {"error", std::strerror(errno)}});
+    return 1;
+  }
+  log_started(config, port);
   MemoryTrimmer trimmer(server.metrics());
   std::promise<void> finished;
   std::future<void> done = finished.get_future();

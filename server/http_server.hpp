@@ -42,9 +42,9 @@ class HttpServer {
   explicit HttpServer(ServeConfig config);
   ~HttpServer();
 
-  int bind();    // binds host:port (port 0: any); returns the port, or -1
-  bool run();    // serves until stop(); false if it could not
-  void stop();   // stops accepting; run() returns once in-flight requests are done
+  int bind();   // binds host:port (port 0: any); returns the port, or -1
+  bool run();   // serves until stop(); false if it could not
+  void stop();  // stops accepting; run() returns once in-flight requests are done
   // stop(), then waits at most `grace` until `listening` (set when run() returned on its
   // thread) is ready: true when it was. stop() is repeated while waiting, since one made before
   // run() has begun to listen is lost (cpp-httplib's stop() does nothing then).
@@ -56,6 +56,8 @@ class HttpServer {
 
  private:
   void register_hooks();
+  void register_head_hooks();  // pre-routing and Expect: 100-continue: the head read
+  void answer_error(const httplib::Request& req, httplib::Response& res) const;
   void register_routes();
   // The routes, one function each.
   void post_requirements(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader);
