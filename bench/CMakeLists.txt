@@ -10,8 +10,9 @@ target_link_libraries(cbtreq_echo PRIVATE PkgConfig::HTTPLIB Threads::Threads cb
 find_package(benchmark REQUIRED)
 add_executable(cbtreq_parse_bench parse_bench.cpp)
 target_compile_definitions(cbtreq_parse_bench PRIVATE CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+find_package(simdjson CONFIG REQUIRED)  # the floor it would give a reader (parse_bench.cpp)
 target_link_libraries(cbtreq_parse_bench PRIVATE cbtapi cbtbench cbtreq_warnings benchmark::benchmark
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json simdjson::simdjson)
 
 add_executable(cbtreq_explain_bench explain_bench.cpp)
 target_link_libraries(cbtreq_explain_bench PRIVATE cbtcore cbtbench cbtreq_warnings benchmark::benchmark)

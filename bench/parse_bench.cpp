@@ -11,6 +11,7 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <simdjson.h>
 
 #include "api/json_events.hpp"
 #include "api/request.hpp"
@@ -102,6 +103,41 @@ void json_events_floor(benchmark::State& state) {
   label(state, doc);
 }
 
+// simdjson's On Demand API (Debian's libsimdjson-dev) walking every value, keys unescaped and
+// strings read: the floor of a reader built on it (issue 32 asked whether it should replace
+// api/json_events.hpp; bench/RESULTS.md, "Session 27"). The body sits in a padded buffer, as
+// the service would have to read it.
+void walk(simdjson::ondemand::value v, std::size_t& strings) {
+  switch (v.type()) {
+    case simdjson::ondemand::json_type::object:
+      for (auto field : v.get_object()) {
+        strings += field.unescaped_key().value().size();
+        walk(field.value(), strings);
+      }
+      break;
+    case simdjson::ondemand::json_type::array:
+      for (auto element : v.get_array()) walk(element.value(), strings);
+      break;
+    case simdjson::ondemand::json_type::string: strings += v.get_string().value().size(); break;
+    case simdjson::ondemand::json_type::number: strings += v.get_uint64().value() & 1; break;
+    case simdjson::ondemand::json_type::boolean: strings += v.get_bool().value(); break;
+    case simdjson::ondemand::json_type::null: break;
+  }
+}
+
+void simdjson_ondemand_floor(benchmark::State& state) {
+  const std::string& doc = document(static_cast<int>(state.range(0)));
+  const simdjson::padded_string padded(doc);
+  simdjson::ondemand::parser parser;
+  for (auto _ : state) {
+    std::size_t strings = 0;
+    simdjson::ondemand::document d = parser.iterate(padded);
+    walk(d.get_value().value(), strings);
+    benchmark::DoNotOptimize(strings);
+  }
+  label(state, doc);
+}
+
 void nlohmann_dom(benchmark::State& state) {
   const std::string& doc = document(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(nlohmann::ordered_json::parse(doc));
@@ -111,6 +147,7 @@ void nlohmann_dom(benchmark::State& state) {
 BENCHMARK(parse_request)->DenseRange(0, 2);
 BENCHMARK(json_events_floor)->DenseRange(0, 2);
 BENCHMARK(nlohmann_sax_floor)->DenseRange(0, 2);
+BENCHMARK(simdjson_ondemand_floor)->DenseRange(0, 2);
 BENCHMARK(nlohmann_dom)->DenseRange(0, 2);
 
 }  // namespace

@@ -88,6 +88,13 @@ class Running {
     }
     ADD_FAILURE() << "no " << n << " solves running within 30 s";
   }
+  // Waits until every open connection is an idle one: the worker of a connection whose client
+  // just closed (the fixture's own /livez) is neither idle nor free until it has seen the close,
+  // and a test that takes every worker would have its last connection refused meanwhile.
+  void wait_until_connections_idle() const {
+    for (int i = 0; i < 1000 && server_->connections()[0] != server_->connections()[1]; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   httplib::Client client() const {
     httplib::Client c("127.0.0.1", port_);
     c.set_read_timeout(60, 0);

@@ -561,6 +561,7 @@ TEST(Hostile, SlowReadersHoldAWorkerForTheReplyDeadlineAtMost) {
   const std::string request =
       "POST /validate HTTP/1.1\r\nHost: t\r\nContent-Type: application/xml\r\nContent-Length: " +
       std::to_string(xml.size()) + "\r\n\r\n" + xml;
+  s.wait_until_connections_idle();  // the four readers take every worker
   std::vector<std::unique_ptr<Raw>> readers;
   for (int i = 0; i < 4; ++i) {
     readers.push_back(std::make_unique<Raw>(s.port()));
@@ -577,7 +578,7 @@ TEST(Hostile, SlowReadersHoldAWorkerForTheReplyDeadlineAtMost) {
   for (auto& r : readers) {  // each got part of its reply, then the connection closed
     const std::string got = r->read(std::chrono::milliseconds(500));
     EXPECT_LT(got.size(), 15u << 20);
-    EXPECT_EQ(got.rfind("HTTP/1.1 200 OK", 0), 0u);
+    EXPECT_EQ(got.rfind("HTTP/1.1 200 OK", 0), 0u) << got.size() << " bytes: " << got.substr(0, 400);
   }
 
   server::ServeConfig held;
@@ -609,11 +610,7 @@ TEST(Hostile, ConnectionsBeyondTheWorkersAreAnsweredAtOnce) {
   auto probe = s.client();
   probe.set_read_timeout(2, 0);
   EXPECT_EQ(probe.Get("/livez")->status, 200);
-  // Until the probe's worker has seen it close, that worker is neither idle nor free, and a
-  // newcomer would be refused: wait until every open connection is an idle one (slow builds
-  // such as ThreadSanitizer's take long enough here to matter).
-  for (int i = 0; i < 1000 && s.server().connections()[0] != s.server().connections()[1]; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  s.wait_until_connections_idle();         // the probe's worker, once it has seen the probe close
   std::vector<std::unique_ptr<Raw>> busy;  // mid-header, so not idle: nothing to close
   for (int i = 0; i < 4; ++i) {
     busy.push_back(std::make_unique<Raw>(s.port()));
