@@ -35,6 +35,13 @@ endif()
 if((CBTREQ_SANITIZE OR CBTREQ_TSAN) AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(cbtreq_warnings INTERFACE -Wno-maybe-uninitialized)
 endif()
+# A unity build (-DCMAKE_UNITY_BUILD=ON: ./tools/test's builds) compiles the sources in batches,
+# each header parsed once a batch instead of once a file (docs/design.md, "Measured choices").
+# g++ then takes a class that holds a type of its file's anonymous namespace for one in a
+# header (-Wsubobject-linkage), which it is not: each batch is one translation unit.
+if(CMAKE_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(cbtreq_warnings INTERFACE -Wno-subobject-linkage)
+endif()
 if(CBTREQ_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -41,7 +41,11 @@ endfunction()
 # Two binaries, by label: `unit` (core/ and api/: `ctest -L unit` is the quick loop) and
 # `service` (server/ and the documents: sockets, subprocesses, the cbtreq binary).
 set(CBTREQ_TEST_LIBS cbtserver cbtbench cbtreq_warnings GTest::gtest_main PkgConfig::PUGIXML ZLIB::ZLIB)
-add_executable(cbtreq_unit_tests
+# Under ThreadSanitizer (-DCBTREQ_TSAN=ON) the unit binary holds only the suites that start
+# threads: core/ is single-threaded but for the Watchdog that interrupts a solve at its deadline
+# (deadline, budget), so the other suites, and the slow one, would show no race however long
+# they ran; the service tests, where requests meet on threads, all run.
+set(CBTREQ_UNIT_TEST_SOURCES
   core/model/validate_test.cpp core/model/assumption_test.cpp core/model/deadline_test.cpp
   core/semantics/schedule_test.cpp core/semantics/tick_test.cpp core/semantics/ternary_tick_test.cpp
   core/encode/encoding_test.cpp core/encode/execution_test.cpp core/encode/smtlib_test.cpp
@@ -57,6 +61,10 @@ add_executable(cbtreq_unit_tests
   core/explain/compare_test.cpp
   core/solve_test.cpp core/random_test.cpp core/budget_test.cpp
   api/btcpp_xml_test.cpp api/json_events_test.cpp api/option_table_test.cpp api/render_test.cpp api/request_test.cpp)
+if(CBTREQ_TSAN)
+  set(CBTREQ_UNIT_TEST_SOURCES core/model/deadline_test.cpp core/budget_test.cpp)
+endif()
+add_executable(cbtreq_unit_tests ${CBTREQ_UNIT_TEST_SOURCES})
 target_link_libraries(cbtreq_unit_tests PRIVATE ${CBTREQ_TEST_LIBS})
 target_compile_definitions(cbtreq_unit_tests PRIVATE
   CBTREQ_BIN="$<TARGET_FILE:cbtreq>" CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # render_test runs the binary
@@ -75,10 +83,12 @@ add_dependencies(cbtreq_tests cbtreq)
 cbtreq_add_gtests(cbtreq_tests service 300)
 
 # The slow suite: `ctest -L slow` runs only it, `ctest -LE slow` everything else.
-add_executable(cbtreq_slow_tests slow_test.cpp)
-target_link_libraries(cbtreq_slow_tests PRIVATE cbtserver cbtbench cbtreq_warnings GTest::gtest_main)
-target_compile_definitions(cbtreq_slow_tests PRIVATE CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-cbtreq_add_gtests(cbtreq_slow_tests slow 1200)
+if(NOT CBTREQ_TSAN)
+  add_executable(cbtreq_slow_tests slow_test.cpp)
+  target_link_libraries(cbtreq_slow_tests PRIVATE cbtserver cbtbench cbtreq_warnings GTest::gtest_main)
+  target_compile_definitions(cbtreq_slow_tests PRIVATE CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  cbtreq_add_gtests(cbtreq_slow_tests slow 1200)
+endif()
 
 # Tests with tools from outside the build: the playground in headless Chromium
 # (tests/browser/playground.cjs, screenshots under screenshots/), where the page was built and

@@ -12,8 +12,8 @@
 #include <gtest/gtest.h>
 
 #include "api/request.hpp"
-#include "bench/generators.hpp"
 #include "api/response.hpp"
+#include "bench/generators.hpp"
 #include "core/core.hpp"
 #include "core/internal.hpp"
 
@@ -46,6 +46,19 @@ inline api::Request parse_ok(const std::string& json) {
 inline Model model_of(const std::string& json) { return parse_ok(json).model; }
 
 // The literal of the condition called `name` in `m`.
+// Literals of hand-written cubes, condition c true or false: {x(0), nx(2)} is A & !C.
+namespace lits {
+constexpr Lit x(CondId c) { return {c, true}; }
+constexpr Lit nx(CondId c) { return {c, false}; }
+}  // namespace lits
+
+// Whether state s (bit c is condition c) satisfies the model's assumption.
+inline bool allowed(const Model& m, std::uint64_t s) {
+  auto holds = [&](Lit l) { return bool((s >> l.cond) & 1) == l.positive; };
+  return std::all_of(m.assume.begin(), m.assume.end(),
+                     [&](const Clause& c) { return std::any_of(c.begin(), c.end(), holds); });
+}
+
 inline Lit lit_named(const Model& m, const std::string& name, bool positive = true) {
   const auto at = std::find(m.conditions.begin(), m.conditions.end(), name) - m.conditions.begin();
   EXPECT_LT(static_cast<std::size_t>(at), m.conditions.size()) << name;
@@ -306,8 +319,8 @@ inline void expect_replays(const Model& m, const TracedRun& run, std::uint64_t s
     }
     if (n.type == NodeType::action) {
       const std::vector<Lit>& pre = m.actions[n.action].pre;
-      auto first_false = std::find_if(pre.begin(), pre.end(),
-                                      [&](Lit p) { return bool((before >> p.cond) & 1) != p.positive; });
+      auto first_false =
+          std::find_if(pre.begin(), pre.end(), [&](Lit p) { return bool((before >> p.cond) & 1) != p.positive; });
       ASSERT_NE(first_false, pre.end());
       EXPECT_EQ(l, *first_false) << where << " step " << i;
     }

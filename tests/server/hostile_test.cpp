@@ -458,15 +458,15 @@ TEST(Hostile, RepliesAreBoundedBeforeTheyAreBuilt) {
   xml += R"(<BehaviorTree ID="D900"><AlwaysSuccess/></BehaviorTree><BehaviorTree ID="Main"><Sequence>)";
   for (int i = 0; i < 100; ++i) xml += R"(<SubTree ID="D0"/>)";
   xml += "</Sequence></BehaviorTree></root>";
-  std::string json = R"({"tree": )";
-  for (int i = 0; i < 999; ++i) json += R"({"type": "sequence", "children": [)";
-  for (int i = 0; i < 5'000; ++i) json += std::string(i ? "," : "") + R"({"type": "condition", "condition": "x"})";
-  for (int i = 0; i < 999; ++i) json += "]}";
-  json += "}";
-  ASSERT_LT(xml.size() + json.size(), 400'000u);  // each well within the body limit
+  std::string deep = R"({"tree": )";
+  for (int i = 0; i < 999; ++i) deep += R"({"type": "sequence", "children": [)";
+  for (int i = 0; i < 5'000; ++i) deep += std::string(i ? "," : "") + R"({"type": "condition", "condition": "x"})";
+  for (int i = 0; i < 999; ++i) deep += "]}";
+  deep += "}";
+  ASSERT_LT(xml.size() + deep.size(), 400'000u);  // each well within the body limit
   const std::uint64_t before = peak_rss();
   for (const char* path : {"/validate", "/requirements?explain=true", "/check"}) {
-    for (const auto& [body, type] : {std::pair{xml, "application/xml"}, std::pair{json, "application/json"}}) {
+    for (const auto& [body, type] : {std::pair{xml, "application/xml"}, std::pair{deep, "application/json"}}) {
       std::string sent = body;
       if (std::string_view(path) == "/check" && sent.front() == '{')
         sent.insert(1, R"("initial_state": {"x": true}, )");

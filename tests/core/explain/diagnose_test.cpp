@@ -16,19 +16,14 @@
 namespace cbt {
 namespace {
 
+using test::allowed;
+
 // What brute force says of each node over the allowed initial states: ticked at all, ticked by
 // a run that succeeds (and reaches the goal), and the results it returned when ticked.
 struct Seen {
   std::vector<bool> ticked, in_success, won, lost;
   bool any_success = false;
 };
-
-// Whether state s0 (bit c is condition c) satisfies the model's assumption.
-bool allowed(const Model& m, std::uint64_t s0) {
-  auto holds = [&](Lit l) { return bool((s0 >> l.cond) & 1) == l.positive; };
-  return std::all_of(m.assume.begin(), m.assume.end(),
-                     [&](const Clause& c) { return std::any_of(c.begin(), c.end(), holds); });
-}
 
 Seen simulate_all(const Model& m) {
   const std::size_t n = m.nodes.size();

@@ -15,6 +15,7 @@
 namespace cbt {
 namespace {
 
+using test::allowed;
 using test::in;
 
 // Whether the leaves `chosen` are one plan of the subtree at `id`.
@@ -55,12 +56,6 @@ bool runs_from(const Model& m, const PlanWitness& w, std::uint64_t s) {
           s = l.positive ? (s | (1ull << l.cond)) : (s & ~(1ull << l.cond));
   }
   return std::all_of(m.goal.begin(), m.goal.end(), holds);
-}
-
-bool allowed(const Model& m, std::uint64_t s) {
-  return std::all_of(m.assume.begin(), m.assume.end(), [&](const Clause& c) {
-    return std::any_of(c.begin(), c.end(), [&](Lit l) { return bool((s >> l.cond) & 1) == l.positive; });
-  });
 }
 
 TEST(PlanWitnesses, EveryPlanIsOneOfTheTreeAndRunsAndTheyCoverEachCube) {

@@ -7,8 +7,8 @@
 namespace cbt::test {
 namespace {
 
-constexpr Lit x(CondId c) { return {c, true}; }
-constexpr Lit nx(CondId c) { return {c, false}; }
+using lits::nx;
+using lits::x;
 
 std::vector<Cube> kept(const std::vector<Cube>& primes, const std::vector<Cube>& dont_care = {}) {
   Deadline deadline{kTestBudget};
