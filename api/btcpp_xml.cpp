@@ -1016,7 +1016,7 @@ class XmlReader {
       if (!text || (extra_.is_object() && extra_.contains(field))) return;
       doc_.key(field);
       if (std::string_view(field) == "assume")
-        doc_.value(clauses_of_text(text));
+        doc_.value(nlohmann::ordered_json(clauses_of_text(text)));
       else
         literals(literal_list(text));
       places_.emplace_back(std::string("/") + field, place(e));
@@ -1100,8 +1100,8 @@ void relocate_detail(Problem& p) {
 
 }  // namespace
 
-nlohmann::ordered_json clauses_of_text(std::string_view text) {
-  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+std::vector<std::vector<std::string>> clauses_of_text(std::string_view text) {
+  std::vector<std::vector<std::string>> out;
   for (const std::string& clause : pieces(text, ";\n")) out.push_back(pieces(clause, "|"));
   return out;
 }

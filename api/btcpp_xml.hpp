@@ -39,7 +39,8 @@ std::uint64_t time_budget(const nlohmann::ordered_json& extra, const Limits& lim
 // parse_request() of what an XML text stands for, its errors placed in the XML (with the pointer
 // "/btcpp_xml"), and the request's node_lines set; the XML is read within the request's time
 // budget.
-Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits, const Overrides& overrides);
+Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits,
+                   const Overrides& overrides);
 
 // The JSON request that stands for the XML file `file`: {"btcpp_xml": text}, with
 // "btcpp_includes" holding every file its <include>s name (a relative path from the including
@@ -51,9 +52,9 @@ struct BtcppBody {
 };
 BtcppBody btcpp_body(const std::string& xml, const std::string& file, const IncludeReader& read);
 
-// The wire format of "assume" from text: clauses separated by ';' or newlines, the literals of
-// one by '|' ("!Open | !Locked; Key" -> [["!Open", "!Locked"], ["Key"]]).
-nlohmann::ordered_json clauses_of_text(std::string_view text);
+// "assume" from text: clauses separated by ';' or newlines, the literals of one by '|'
+// ("!Open | !Locked; Key" -> [["!Open", "!Locked"], ["Key"]]).
+std::vector<std::vector<std::string>> clauses_of_text(std::string_view text);
 
 // A request as BehaviorTree.CPP v4 XML (`cbtreq export`): the tree with built-in nodes and
 // explicit <Action>/<Condition> leaves, and a <TreeNodesModel> carrying the model (pre, post,

@@ -1000,4 +1000,40 @@ DocumentRead read_document(std::string_view body, const Limits& limits) {
   return reader.finish();
 }
 
+namespace {
+
+// Drops the errors of the document's own `field` (a pointer), which a replacement stands for.
+void drop_errors_under(std::vector<ProblemError>& errors, const std::string& field) {
+  std::erase_if(errors, [&](const ProblemError& e) {
+    return e.pointer == field || std::string_view(e.pointer).starts_with(field + "/");
+  });
+}
+
+}  // namespace
+
+void replace_state(DocumentRead& read, const std::vector<std::string>& literals) {
+  drop_errors_under(read.schema, "/initial_state");
+  read.state_given = true;
+  read.state.clear();
+  for (const std::string& text : literals) {
+    const SignedName l = signed_name(text);
+    read.state.push_back({std::string(l.name), l.positive, pointer_join("/initial_state", l.name)});
+  }
+}
+
+void replace_assume(DocumentRead& read, const std::vector<std::vector<std::string>>& clauses) {
+  drop_errors_under(read.schema, "/assume");
+  read.assume.clear();
+  for (std::size_t i = 0; i < clauses.size(); ++i) {
+    DocumentRead::ClauseRead clause{pointer_join("/assume", i), clauses[i].size(), {}};
+    for (std::size_t j = 0; j < clauses[i].size(); ++j) {
+      const std::string at = pointer_join(clause.pointer, j);
+      const SignedName l = signed_name(clauses[i][j]);
+      if (valid_name(l.name, at, "condition", read.schema))
+        clause.literals.push_back({std::string(l.name), l.positive, at});
+    }
+    read.assume.push_back(std::move(clause));
+  }
+}
+
 }  // namespace cbt::api::detail

@@ -90,6 +90,12 @@ class DocumentBuilder {
   std::unique_ptr<Impl> impl_;
 };
 
+// The document's "initial_state" or "assume" replaced by the ones given outside it
+// (Overrides): the document's own and its errors dropped, the literals read at the pointers the
+// field would give them ("/initial_state/Door", "/assume/0/1").
+void replace_state(DocumentRead& read, const std::vector<std::string>& literals);
+void replace_assume(DocumentRead& read, const std::vector<std::vector<std::string>>& clauses);
+
 // The request a read describes, with the checks that need the whole model and the overrides
 // applied (api/request.cpp), or its problem.
 Parsed finish_request(DocumentRead read, const Limits& limits, const Overrides& overrides);

@@ -31,7 +31,8 @@ class Builder {
     Frame& top = open_.back();
     top.key.assign(k);
     if (!top.keys.insert(top.key).second && !out_.repeated)
-      out_.repeated = ProblemError{pointer(), "'" + top.key + "' occurs more than once in this object (only one value would be kept)"};
+      out_.repeated = ProblemError{
+          pointer(), "'" + top.key + "' occurs more than once in this object (only one value would be kept)"};
   }
   void end_object() { open_.pop_back(); }
   void end_array() { open_.pop_back(); }
@@ -56,7 +57,7 @@ class Builder {
 
   struct Frame {
     Json* value;
-    std::string key;                     // objects: the current key
+    std::string key;                       // objects: the current key
     std::unordered_set<std::string> keys;  // objects: the keys so far
   };
 
@@ -82,7 +83,8 @@ class Builder {
   std::string pointer() const {
     std::string out;
     for (const Frame& f : open_)
-      out = f.value->is_array() ? (f.value->empty() ? out : pointer_join(out, f.value->size() - 1)) : pointer_join(out, f.key);
+      out = f.value->is_array() ? (f.value->empty() ? out : pointer_join(out, f.value->size() - 1))
+                                : pointer_join(out, f.key);
     return out;
   }
 

@@ -57,8 +57,8 @@ inline const char* plain_run(const char* p, const char* end) {
     std::uint64_t x;
     std::memcpy(&x, p, 8);
     const std::uint64_t quote = x ^ (ones * '"'), backslash = x ^ (ones * '\\');
-    const std::uint64_t special = ((quote - ones) & ~quote) | ((backslash - ones) & ~backslash) |
-                                  ((x - ones * 0x20) & ~x) | x;
+    const std::uint64_t special =
+        ((quote - ones) & ~quote) | ((backslash - ones) & ~backslash) | ((x - ones * 0x20) & ~x) | x;
     if (const std::uint64_t hit = special & highs) return p + (__builtin_ctzll(hit) >> 3);
   }
   while (p != end && kByteClasses.of[static_cast<unsigned char>(*p)] == k_plain) ++p;
@@ -278,8 +278,7 @@ class Parser {
     // a value a double cannot hold is refused, as every JSON library that reads into doubles does
     if (!integer || !fits) {
       const std::string copy(n.text);
-      if (std::isinf(std::strtod(copy.c_str(), nullptr)))
-        return fail(start, "number overflow parsing '" + copy + "'");
+      if (std::isinf(std::strtod(copy.c_str(), nullptr))) return fail(start, "number overflow parsing '" + copy + "'");
     }
     handler_.number(n);
     return true;
@@ -334,8 +333,8 @@ class Parser {
   [[gnu::noinline, gnu::cold]] bool control(const char* at) {
     static const char* hex = "0123456789ABCDEF";
     const auto c = static_cast<unsigned char>(*at);
-    return fail(at, std::string("invalid string: control character U+00") + hex[c >> 4] + hex[c & 15] +
-                        " must be escaped");
+    return fail(at,
+                std::string("invalid string: control character U+00") + hex[c >> 4] + hex[c & 15] + " must be escaped");
   }
 
   [[gnu::noinline]] bool utf8() {

@@ -239,10 +239,15 @@ const std::string& openapi_document() {
     for (const char* path : {"/requirements", "/check", "/validate", "/encode"}) {
       nlohmann::ordered_json& post = j["paths"][path]["post"];
       post["requestBody"]["content"]["application/xml"] = {
-          {"schema", {{"type", "string"}, {"description", "a BehaviorTree.CPP v3/v4 XML file: the document {\"btcpp_xml\": body}"}}}};
+          {"schema",
+           {{"type", "string"},
+            {"description", "a BehaviorTree.CPP v3/v4 XML file: the document {\"btcpp_xml\": body}"}}}};
       post["parameters"] = nlohmann::ordered_json::array();
       for (const auto& [name, schema] : options.items())
-        post["parameters"].push_back({{"name", name}, {"in", "query"}, {"required", false}, {"schema", schema},
+        post["parameters"].push_back({{"name", name},
+                                      {"in", "query"},
+                                      {"required", false},
+                                      {"schema", schema},
                                       {"description", "overrides the document's options." + name}});
     }
     return j.dump(2) + "\n";

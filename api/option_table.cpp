@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <charconv>
 
+#include "api/text.hpp"
+
 namespace cbt::api {
 namespace {
 
@@ -141,6 +143,17 @@ std::string Overrides::apply(Options& options, const Limits& limits) const {
 std::string Overrides::to_text() const {
   std::string out;
   for (const auto& [name, text] : values) out += name + "=" + text + "\n";
+  auto joined = [](const std::vector<std::string>& items, const char* separator) {
+    std::string text;
+    for (const std::string& item : items) text += (text.empty() ? "" : separator) + item;
+    return text;
+  };
+  if (initial_state) out += "initial_state=" + joined(*initial_state, ",") + "\n";
+  if (assume) {
+    std::vector<std::string> clauses;
+    for (const std::vector<std::string>& c : *assume) clauses.push_back(joined(c, "|"));
+    out += "assume=" + joined(clauses, ";") + "\n";
+  }
   return out;
 }
 
@@ -148,7 +161,15 @@ bool Overrides::from_text(std::string_view text, Overrides& out) {
   while (!text.empty()) {
     const std::size_t nl = text.find('\n'), eq = text.find('=');
     if (nl == std::string_view::npos || eq > nl) return false;
-    out.set(std::string(text.substr(0, eq)), std::string(text.substr(eq + 1, nl - eq - 1)));
+    const std::string_view name = text.substr(0, eq), value = text.substr(eq + 1, nl - eq - 1);
+    if (name == "initial_state") {
+      out.initial_state = pieces(value, ",");
+    } else if (name == "assume") {
+      out.assume.emplace();
+      for (const std::string& clause : pieces(value, ";")) out.assume->push_back(pieces(clause, "|"));
+    } else {
+      out.set(std::string(name), std::string(value));
+    }
     text.remove_prefix(nl + 1);
   }
   return true;

@@ -4,6 +4,7 @@
 // are all made from this table.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -40,12 +41,19 @@ std::string set_option(const OptionSpec& spec, Options& options, std::string_vie
 
 // Options given outside the document (the command line, the qe child's effective budget),
 // applied over what the document says: (name, text) pairs, the last one of a name winning.
+// And the fields "initial_state" and "assume" given outside it (--state, --assume), in place
+// of the document's own: read as if the document held them, errors at the pointers they would
+// have there (`/initial_state/Door`, `/assume/0/1`).
 struct Overrides {
   std::vector<std::pair<std::string, std::string>> values;
+  std::optional<std::vector<std::string>> initial_state;        // literals: "Door", "!Locked"
+  std::optional<std::vector<std::vector<std::string>>> assume;  // clauses of literals
   void set(std::string name, std::string text);
   // Applies every value; the first error, if any (names not in the table are errors).
   std::string apply(Options& options, const Limits& limits) const;
-  std::string to_text() const;  // name=value lines
+  // name=value lines; the fields as "initial_state=A,!B" and "assume=A|!B;C". For the qe
+  // child, after the parent read them: their literals are names, which hold none of ",|;=".
+  std::string to_text() const;
   static bool from_text(std::string_view text, Overrides& out);
 };
 

@@ -81,8 +81,9 @@ Problem not_implemented(std::string detail) {
   return make("not-implemented", "Not implemented", 501, std::move(detail));
 }
 Problem replies_held() {
-  return make("overloaded", "Service overloaded", 503,
-              "the replies waiting for their clients to read them hold the memory set aside for replies; retry shortly");
+  return make(
+      "overloaded", "Service overloaded", 503,
+      "the replies waiting for their clients to read them hold the memory set aside for replies; retry shortly");
 }
 Problem overloaded() {
   return make("overloaded", "Service overloaded", 503,

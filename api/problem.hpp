@@ -46,9 +46,9 @@ Problem result_too_large(std::string detail);                     // 422
 // A result_too_large detail: the reply would be `bytes` bytes, more than `limit`.
 std::string reply_too_large_message(std::uint64_t bytes, std::uint64_t limit);
 Problem unsatisfiable_assumption(std::string detail, std::string pointer);  // 422
-Problem timeout(std::string detail);                              // 504
-Problem payload_too_large(std::string detail);                    // 413
-Problem internal_error(std::string detail);                       // 500
+Problem timeout(std::string detail);                                        // 504
+Problem payload_too_large(std::string detail);                              // 413
+Problem internal_error(std::string detail);                                 // 500
 
 // HTTP-level problems: the request could not be read or routed, or the service takes no work.
 Problem bad_request(std::string detail);                                          // 400

@@ -31,6 +31,8 @@ class Finisher {
   Parsed finish(const Overrides& overrides) {
     if (std::string error = overrides.apply(read_.request.options, limits_); !error.empty())
       return {std::nullopt, internal_error("an override is invalid: " + error)};
+    if (overrides.initial_state) detail::replace_state(read_, *overrides.initial_state);
+    if (overrides.assume) detail::replace_assume(read_, *overrides.assume);
     if (read_.state_given) read_state();
     read_assume();
     if (!read_.schema.empty()) {

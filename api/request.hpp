@@ -15,14 +15,14 @@ namespace cbt::api {
 
 // Every limit of a request, with its default; the server's flags set them.
 struct Limits {
-  std::size_t max_body_bytes = 1 << 20;   // bytes of the request body (413 above)
-  std::size_t max_nodes = 100'000;        // nodes in the tree
-  std::size_t max_depth = 1'000;          // levels of the tree (the root is level 1)
-  std::size_t max_conditions = 10'000;    // distinct condition names
-  std::uint32_t max_horizon = 10'000;     // N, the length of the root
-  std::uint64_t max_cubes = 100'000;      // ceiling for options.max_cubes
-  std::uint64_t max_timeout_ms = 60'000;  // ceiling for options.timeout_ms
-  std::uint64_t max_witnesses = 10'000;   // ceiling for options.max_witnesses
+  std::size_t max_body_bytes = 1 << 20;     // bytes of the request body (413 above)
+  std::size_t max_nodes = 100'000;          // nodes in the tree
+  std::size_t max_depth = 1'000;            // levels of the tree (the root is level 1)
+  std::size_t max_conditions = 10'000;      // distinct condition names
+  std::uint32_t max_horizon = 10'000;       // N, the length of the root
+  std::uint64_t max_cubes = 100'000;        // ceiling for options.max_cubes
+  std::uint64_t max_timeout_ms = 60'000;    // ceiling for options.timeout_ms
+  std::uint64_t max_witnesses = 10'000;     // ceiling for options.max_witnesses
   std::size_t max_reply_bytes = 32u << 20;  // bytes of a reply (422 above), and of the tree's node pointers
 };
 

@@ -257,7 +257,8 @@ nlohmann::ordered_json plan_object(const PlanWitness& p, const Request& req, con
 }
 
 // How one top-level alternative fails from the counterexample.
-nlohmann::ordered_json failure_object(const PlanFailure& f, const Request& req, const std::vector<std::string>& pointers) {
+nlohmann::ordered_json failure_object(const PlanFailure& f, const Request& req,
+                                      const std::vector<std::string>& pointers) {
   nlohmann::ordered_json out;
   name_node(out, f.alternative, req, pointers);
   if (!f.explained) {
@@ -438,7 +439,8 @@ nlohmann::ordered_json node_fields(const Model& m, const Node& n) {
   if (n.type == NodeType::condition) j["condition"] = render_literal(n.lit, m);
   if (n.type == NodeType::repeat || n.type == NodeType::retry) j["count"] = n.count;
   if (n.success_threshold) j["success_threshold"] = n.success_threshold;
-  if (n.failure_threshold) j[n.type == NodeType::parallel_all ? "max_failures" : "failure_threshold"] = n.failure_threshold;
+  if (n.failure_threshold)
+    j[n.type == NodeType::parallel_all ? "max_failures" : "failure_threshold"] = n.failure_threshold;
   return j;
 }
 

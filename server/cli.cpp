@@ -16,10 +16,8 @@
 
 #include <httplib.h>
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "api/btcpp_xml.hpp"
-#include "api/json_pointer.hpp"
 #include "api/text.hpp"
 #include "api/version.hpp"
 #include "server/cli_io.hpp"
@@ -30,8 +28,6 @@
 
 namespace cbt::server {
 namespace {
-
-using Fields = std::vector<std::pair<std::string, nlohmann::ordered_json>>;
 
 constexpr const char* kExitCodes =
     "exit codes: 0 success, 1 internal error, 2 invalid input or usage, 3 time budget ran out";
@@ -139,44 +135,22 @@ struct FieldFlags {
                       ->type_name("FILE|CLAUSES");
   }
 
-  // The fields, or the exit code after the problem or message was written.
-  std::optional<Fields> fields(const std::string& command, int& exit) const {
-    Fields out;
-    if (state_flag && state_flag->count() > 0) {
-      nlohmann::ordered_json value = nlohmann::ordered_json::object();
-      for (const std::string& l : api::pieces(state, ",")) {  // 'A,!A' is the 400 of an object naming A twice
-        const std::string name = l[0] == '!' ? l.substr(1) : l;
-        if (value.contains(name)) {
-          exit = emit(problem_reply(api::invalid_document(
-              {{api::pointer_join("/initial_state", name), "'" + name + "' occurs more than once in this object"}})));
-          return std::nullopt;
-        }
-        value[name] = l[0] != '!';
-      }
-      out.emplace_back("initial_state", std::move(value));
-    }
+  // Sets the fields given in `o` (in place of the document's); false, with the exit code
+  // after the message was written, when --assume names a file that cannot be read.
+  bool apply(const std::string& command, Overrides& o, int& exit) const {
+    if (state_flag && state_flag->count() > 0) o.initial_state = api::pieces(state, ",");
     if (assume_flag && assume_flag->count() > 0) {
       std::string error;
       const std::optional<std::string> clauses = assume_text(assume, error);
       if (!clauses) {
         exit = usage_error("--assume: " + error, command);
-        return std::nullopt;
+        return false;
       }
-      out.emplace_back("assume", api::clauses_of_text(*clauses));
+      o.assume = api::clauses_of_text(*clauses);
     }
-    return out;
+    return true;
   }
 };
-
-// The document with the fields the flags give set (replacing the document's own); a body that
-// is no JSON object is left as it is, for the parser to report.
-std::string with_fields(std::string body, const Fields& fields) {
-  if (fields.empty()) return body;
-  nlohmann::ordered_json doc = nlohmann::ordered_json::parse(body, nullptr, false);
-  if (!doc.is_object()) return body;
-  for (const auto& [name, value] : fields) doc[name] = value;
-  return doc.dump();
-}
 
 // What a subcommand does once its flags are parsed: the exit code.
 using Action = std::function<int()>;
@@ -208,13 +182,11 @@ Command solve_command(CLI::App& app, const char* name) {
   return {c, [=, name = std::string(name)] {
             int exit = 0;
             const api::Limits limits;
-            const std::optional<Fields> f = fields->fields(name, exit);
-            if (!f) return exit;
-            std::optional<std::string> body = load_document(*file, limits, exit);
+            Overrides o = options->overrides();
+            if (!fields->apply(name, o, exit)) return exit;
+            const std::optional<std::string> body = load_document(*file, limits, exit);
             if (!body) return exit;
-            const std::string doc = with_fields(std::move(*body), *f);
-            return emit(check ? handle_check(doc, limits, options->overrides())
-                              : handle_requirements(doc, limits, options->overrides()));
+            return emit(check ? handle_check(*body, limits, o) : handle_requirements(*body, limits, o));
           }};
 }
 
@@ -250,15 +222,15 @@ Command render_command(CLI::App& app) {
   return {c, [=] {
             int exit = 0;
             const api::Limits limits;
-            const std::optional<Fields> f = fields->fields("render", exit);
-            if (!f) return exit;
-            std::optional<std::string> body = load_document(*file, limits, exit);
+            Overrides o = options->overrides();
+            if (!fields->apply("render", o, exit)) return exit;
+            const std::optional<std::string> body = load_document(*file, limits, exit);
             if (!body) return exit;
             api::PictureRequest asked = *picture;
             asked.format = *picture_format == "dot" ? api::PictureFormat::dot : api::PictureFormat::svg;
             if (*cube > 0) asked.cube = *cube - 1;
             asked.title = file->path == "-" ? "" : file->path;
-            return emit(handle_render(with_fields(std::move(*body), *f), limits, options->overrides(), asked));
+            return emit(handle_render(*body, limits, o, asked));
           }};
 }
 
@@ -286,12 +258,10 @@ Command lint_command(CLI::App& app) {
   return {c, [=] {
             int exit = 0;
             const api::Limits limits;
-            const std::optional<Fields> f = fields->fields("lint", exit);
-            if (!f) return exit;
-            std::optional<std::string> body = load_document(*file, limits, exit);
-            if (!body) return exit;
-            return emit_findings(handle_lint(with_fields(std::move(*body), *f), limits, options->overrides()),
-                                 file->path, *json);
+            Overrides o = options->overrides();
+            if (!fields->apply("lint", o, exit)) return exit;
+            const std::optional<std::string> body = load_document(*file, limits, exit);
+            return body ? emit_findings(handle_lint(*body, limits, o), file->path, *json) : exit;
           }};
 }
 

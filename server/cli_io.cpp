@@ -118,8 +118,7 @@ int emit_findings(const Reply& r, const std::string& file, bool json) {
   if (json) {
     std::cout << r.body;
   } else {
-    const nlohmann::json doc = nlohmann::json::parse(r.body);
-    for (const auto& f : doc["diagnostics"])  // an XML node by its line, as compilers do
+    for (const auto& f : r.document->at("diagnostics"))  // an XML node by its line, as compilers do
       std::cout << file
                 << (f.contains("line") ? ":" + std::to_string(f["line"].get<int>())
                                        : ": " + f["pointer"].get<std::string>())

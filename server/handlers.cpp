@@ -18,6 +18,14 @@ std::uint64_t elapsed_ms(Clock::time_point since) {
       std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - since).count());
 }
 
+// A 200 of `body`.
+Reply text_reply(std::string content_type, std::string body) {
+  Reply r;
+  r.content_type = std::move(content_type);
+  r.body = std::move(body);
+  return r;
+}
+
 // What remains of the budget; nothing when it is spent (the caller answers 504).
 std::optional<std::uint64_t> remaining_ms(std::uint64_t budget_ms, Clock::time_point received) {
   std::uint64_t spent = elapsed_ms(received);
@@ -66,17 +74,21 @@ std::optional<Reply> too_large_to_show(std::uint64_t bytes, std::size_t limit) {
   return problem_reply(api::result_too_large(api::reply_too_large_message(bytes, limit)));
 }
 
-Reply compare_reply(const api::Request& req, Workspace& workspace) {
+// The 200 of a JSON document, the document kept beside its text when `keep`.
+Reply json_reply(nlohmann::ordered_json doc, const api::Request& req, std::size_t cubes, bool keep) {
+  Reply r;
+  r.body = doc.dump(2) + "\n";
+  r.engine = to_string(req.options.engine);
+  r.cubes = static_cast<std::int64_t>(cubes);
+  if (keep) r.document = std::make_shared<const nlohmann::ordered_json>(std::move(doc));
+  return r;
+}
+
+Reply compare_reply(const api::Request& req, Workspace& workspace, bool keep) {
   Comparison c = compare(req.model, req.options, workspace);
   if (c.status != Status::solved) return unsolved_reply(req, c.status, std::move(c.message));
   const std::size_t cubes = c.plans.requirements.dnf.size() + c.execution.requirements.dnf.size();
-  return {200,
-          "application/json",
-          api::render_comparison(req, c).dump(2) + "\n",
-          std::string(to_string(req.options.engine)),
-          static_cast<std::int64_t>(cubes),
-          {},
-          {}};
+  return json_reply(api::render_comparison(req, c), req, cubes, keep);
 }
 
 // What explain and initial_state add to the answer `doc`: the witnesses of R's cubes and the
@@ -131,8 +143,8 @@ class Explanations {
   std::size_t max_reply_bytes_;
 };
 
-Reply solve_reply(const api::Request& req, Workspace& workspace, std::size_t max_reply_bytes) {
-  if (req.options.semantics == Semantics::compare) return compare_reply(req, workspace);
+Reply solve_reply(const api::Request& req, Workspace& workspace, std::size_t max_reply_bytes, bool keep) {
+  if (req.options.semantics == Semantics::compare) return compare_reply(req, workspace, keep);
   Result res = solve(req.model, req.options, workspace);
   if (res.status != Status::solved) return unsolved_reply(req, res.status, std::move(res.message));
   nlohmann::ordered_json doc = api::render_requirements(req, res);
@@ -155,22 +167,19 @@ Reply solve_reply(const api::Request& req, Workspace& workspace, std::size_t max
     if (d.status != Status::solved) return unsolved_reply(req, d.status, d.message);
     doc["diagnostics"] = api::render_diagnostics(req, d.findings);
   }
-  std::string body = doc.dump(2) + "\n";
+  Reply r = json_reply(std::move(doc), req, res.requirements.dnf.size(), keep);
   if (deadline.expired())
     return unsolved_reply(req, Status::timeout, "the answer was not written within the time budget");
-  return {200,
-          "application/json",
-          std::move(body),
-          std::string(to_string(req.options.engine)),
-          static_cast<std::int64_t>(res.requirements.dnf.size()),
-          {},
-          {}};
+  return r;
 }
 
 }  // namespace
 
 Reply problem_reply(const api::Problem& p) {
-  return {p.status, "application/problem+json", api::to_body(p), {}, -1, p.title + ": " + p.detail, {}};
+  Reply r = text_reply("application/problem+json", api::to_body(p));
+  r.status = p.status;
+  r.summary = p.title + ": " + p.detail;
+  return r;
 }
 
 Reply bounded(Reply r, std::size_t limit) {
@@ -187,10 +196,12 @@ Prepared prepare_requirements(std::string_view body, const api::Limits& limits, 
   api::Request& req = p.request;
   if (cache) {
     p.cache_key = api::canonical_form(req);
-    if (auto kept = cache->find(p.cache_key))
-      p.answer = Reply{
-          200,  "application/json", std::move(kept->body), std::string(to_string(req.options.engine)), kept->cubes, {},
-          "hit"};
+    if (auto kept = cache->find(p.cache_key)) {
+      p.answer = text_reply("application/json", std::move(kept->body));
+      p.answer->engine = to_string(req.options.engine);
+      p.answer->cubes = kept->cubes;
+      p.answer->cache = "hit";
+    }
   }
   return p;
 } catch (const std::exception& e) {
@@ -208,7 +219,7 @@ Reply solve_requirements(Prepared& p, const api::Limits& limits, Workspace& work
     r.engine = to_string(req.options.engine);
   } else if (req.options.engine != Engine::qe) {
     req.options.timeout_ms = *left;
-    r = solve_reply(req, workspace, p.max_reply_bytes);
+    r = solve_reply(req, workspace, p.max_reply_bytes, p.keep_document);
   } else {
     Overrides effective = p.overrides;
     effective.set("engine", "qe");
@@ -241,7 +252,7 @@ Reply handle_requirements(std::string_view body, const api::Limits& limits, cons
 
 Reply solve_here(const api::Request& req, std::size_t max_reply_bytes) {
   Workspace workspace;
-  return solve_reply(req, workspace, max_reply_bytes);
+  return solve_reply(req, workspace, max_reply_bytes, false);
 }
 
 Prepared prepare_check(std::string_view body, const api::Limits& limits, const Overrides& o,
@@ -282,7 +293,7 @@ Reply check_plans(const api::Request& req, const Options& options, Workspace& wo
     if (auto refused = too_large_to_show(api::reply_bytes(req, c), max_reply_bytes)) return *refused;
     const auto doc = api::render_standalone_check(req, api::render_plan_check(req, c), "requirements", std::nullopt,
                                                   deadline.elapsed_ms());
-    return {200, "application/json", doc.dump(2) + "\n", {}, -1, {}, {}};
+    return text_reply("application/json", doc.dump(2) + "\n");
   } catch (const TimeoutError&) {
     return timeout_reply(req);
   }
@@ -302,7 +313,7 @@ Reply check(Prepared& p, Workspace& workspace) try {
   if (auto refused = too_large_to_show(api::reply_bytes(req, c.check), p.max_reply_bytes)) return *refused;
   const auto doc = api::render_standalone_check(req, api::render_check(req, c.check),
                                                 c.solved_r ? "requirements" : "runs", c.runs, c.time_ms);
-  return bounded({200, "application/json", doc.dump(2) + "\n", {}, -1, {}, {}}, p.max_reply_bytes);
+  return bounded(text_reply("application/json", doc.dump(2) + "\n"), p.max_reply_bytes);
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));
 }
@@ -327,7 +338,9 @@ Reply lint(Prepared& p, Workspace& workspace) try {
   doc["diagnostics"] = api::render_diagnostics(req, d.findings);
   doc["semantics"] = std::string(to_string(req.options.semantics));
   doc["stats"] = {{"time_ms", std::round(d.time_ms * 1000) / 1000}};
-  Reply r{200, "application/json", doc.dump(2) + "\n", {}, -1, {}, {}};
+  Reply r = json_reply(std::move(doc), req, 0, true);
+  r.engine.clear();  // no solve ran
+  r.cubes = -1;
   r.findings = static_cast<std::int64_t>(d.findings.size());
   return bounded(std::move(r), p.max_reply_bytes);
 } catch (const std::exception& e) {
@@ -335,7 +348,8 @@ Reply lint(Prepared& p, Workspace& workspace) try {
 }
 
 Reply handle_lint(std::string_view body, const api::Limits& limits, const Overrides& given) {
-  Overrides o;
+  Overrides o = given;
+  o.values.clear();
   o.set("semantics", "execution");  // whatever the document says, unless `given` names one
   for (const auto& [name, text] : given.values) o.set(name, text);
   Prepared p = parsed(body, limits, o, Clock::now());
@@ -355,7 +369,7 @@ Reply encode(const Prepared& p) try {
   if (!left) return problem_reply(api::timeout(budget_message(budget)));
   SmtlibResult smt = encode_smtlib(p.request.model, *left, kMaxEncodeBytes, p.request.options.semantics);
   switch (smt.status) {
-    case Status::solved: return {200, "text/plain; charset=utf-8", std::move(smt.script), {}, -1, {}, {}};
+    case Status::solved: return text_reply("text/plain; charset=utf-8", std::move(smt.script));
     case Status::timeout:
       return problem_reply(
           api::timeout("the encoding was not written within the time budget of " + std::to_string(budget) + " ms"));
@@ -376,7 +390,7 @@ Reply handle_encode(std::string_view body, const api::Limits& limits, const Over
 Reply handle_export(std::string_view body, const api::Limits& limits) try {
   api::Parsed parsed = api::parse_request(body, limits);
   if (!parsed.request) return problem_reply(parsed.problem);
-  return bounded({200, "application/xml", api::to_btcpp(*parsed.request), {}, -1, {}, {}}, limits.max_reply_bytes);
+  return bounded(text_reply("application/xml", api::to_btcpp(*parsed.request)), limits.max_reply_bytes);
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));
 }
@@ -390,8 +404,7 @@ Reply validate(const Prepared& p) try {
   // measured before it is built: a deep tree's reply grows with nodes x depth
   if (const std::uint64_t bytes = api::validation_document_bytes(p.request); bytes > p.max_reply_bytes)
     return problem_reply(api::result_too_large(api::reply_too_large_message(bytes, p.max_reply_bytes)));
-  return bounded({200, "application/json", api::validation_document(p.request).dump(2) + "\n", {}, -1, {}, {}},
-                 p.max_reply_bytes);
+  return bounded(text_reply("application/json", api::validation_document(p.request).dump(2) + "\n"), p.max_reply_bytes);
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));
 }
@@ -408,19 +421,16 @@ Reply handle_render(std::string_view body, const api::Limits& limits, const Over
   if (picture.cube) asked.set("explain", "true");
   Prepared p = prepare_requirements(body, limits, asked);
   if (p.answer) return std::move(*p.answer);
+  p.keep_document = true;
   Workspace workspace;
   Reply answer = solve_requirements(p, limits, workspace);
   if (answer.status != 200) return answer;
+  if (!answer.document)  // a qe child's answer comes as text
+    answer.document = std::make_shared<const nlohmann::ordered_json>(nlohmann::ordered_json::parse(answer.body));
   try {
-    std::string text =
-        api::render_picture(api::drawn_tree(p.request), nlohmann::ordered_json::parse(answer.body), picture);
-    return {200,
-            picture.format == api::PictureFormat::dot ? "text/vnd.graphviz" : "image/svg+xml",
-            std::move(text),
-            {},
-            -1,
-            {},
-            {}};
+    std::string text = api::render_picture(api::drawn_tree(p.request), *answer.document, picture);
+    return text_reply(picture.format == api::PictureFormat::dot ? "text/vnd.graphviz" : "image/svg+xml",
+                      std::move(text));
   } catch (const std::invalid_argument& e) {
     return problem_reply(api::bad_request(e.what()));
   }

@@ -5,9 +5,12 @@
 #pragma once
 
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+
+#include <nlohmann/json.hpp>
 
 #include "api/option_table.hpp"
 #include "api/render.hpp"
@@ -25,6 +28,9 @@ struct Reply {
   std::string summary;         // one readable line for a problem (the CLI prints it on stderr)
   std::string cache;           // "hit" or "miss" when a result cache was asked; empty otherwise
   std::int64_t findings = -1;  // lint: the number of findings (the command line's exit code says whether any)
+  // The body as a value, when the caller asked to keep it (Prepared::keep_document; lint
+  // always): render and lint read it instead of parsing the text just written.
+  std::shared_ptr<const nlohmann::ordered_json> document;
 };
 
 // Options given on the command line (or by the parent of a qe child) over the document's.
@@ -41,6 +47,7 @@ struct Prepared {
   std::string cache_key;  // when a cache was asked
   std::chrono::steady_clock::time_point received;
   std::size_t max_reply_bytes = api::Limits{}.max_reply_bytes;  // the limits' bound on the answer
+  bool keep_document = false;  // the answer keeps its document (Reply::document) beside its body
 };
 
 Reply problem_reply(const api::Problem& p);

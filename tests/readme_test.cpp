@@ -5,8 +5,10 @@
 // it too; the execution example is examples/exec_fallback_effects.json, and under
 // `--semantics compare` it gives the comparison sample; examples/exec_state_check.json gives
 // the check sample, examples/paper_explain.json the plans sample; the XML document answers
-// what docs/btcpp.md says.
+// what docs/btcpp.md says. Every shell block is a sample too, and runs as written
+// (EveryShellSampleRunsAsWritten).
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -16,6 +18,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -32,8 +35,8 @@ struct Sample {
   std::string text;
 };
 
-const std::set<std::string> kTested = {"input",      "output", "curl",  "execution",
-                                       "comparison", "check",  "plans", "xml-document"};
+const std::set<std::string> kTested = {"input", "output",       "curl",        "execution",  "comparison", "check",
+                                       "plans", "xml-document", "btcpp-calls", "http-calls", "compose"};
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);
@@ -50,8 +53,8 @@ std::vector<std::string> documents() {
   return out;
 }
 
-// Every fenced block of every document; the marked ones by name, the unmarked JSON ones listed
-// in `unmarked` as FILE:LINE.
+// Every fenced block of every document; the marked ones by name, the unmarked JSON and shell
+// ones listed in `unmarked` as FILE:LINE.
 std::map<std::string, Sample> samples(std::vector<std::string>* unmarked = nullptr) {
   std::map<std::string, Sample> out;
   const std::regex marker(R"(^<!-- sample: ([a-z-]+) -->$)");
@@ -71,7 +74,7 @@ std::map<std::string, Sample> samples(std::vector<std::string>* unmarked = nullp
       ++number;
       if (marked) {
         EXPECT_TRUE(out.emplace(m[1], s).second) << "sample " << m[1] << " twice, again in " << file;
-      } else if (s.lang == "json" && unmarked) {
+      } else if ((s.lang == "json" || s.lang == "sh") && unmarked) {
         unmarked->push_back(file + ":" + std::to_string(opened));
       }
     }
@@ -110,7 +113,8 @@ fs::path written(const std::string& name, const std::string& text) {
 TEST(Readme, EveryJsonBlockIsAMarkedSampleAndEveryMarkIsTested) {
   std::vector<std::string> unmarked;
   const std::map<std::string, Sample> all = samples(&unmarked);
-  EXPECT_TRUE(unmarked.empty()) << "a JSON block without <!-- sample: NAME --> before it: " << unmarked.front();
+  EXPECT_TRUE(unmarked.empty()) << "a JSON or shell block without <!-- sample: NAME --> before it: "
+                                << unmarked.front();
   for (const auto& [name, s] : all) EXPECT_TRUE(kTested.count(name)) << name << " (" << s.file << ") has no test";
   for (const std::string& name : kTested) EXPECT_TRUE(all.count(name)) << "the sample " << name << " is gone";
 }
@@ -161,6 +165,63 @@ TEST(Readme, ThePlansSampleIsWhatThePaperExplainExampleGives) {
   auto got = nlohmann::json::parse(
       run(std::string(CBTREQ_BIN) + " solve " + CBTREQ_SOURCE_DIR + "/examples/paper_explain.json"));
   EXPECT_EQ(got["witnesses"], nlohmann::json::parse(sample("plans").text)["witnesses"]) << got["witnesses"].dump(2);
+}
+
+// The commands of a shell sample: its lines, one ending in a backslash joined with the next,
+// comments dropped.
+std::vector<std::string> commands(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  std::string command;
+  for (std::string line; std::getline(in, line);) {
+    if (const std::size_t hash = line.find("  #"); hash != std::string::npos) line.erase(hash);
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    const bool continued = !line.empty() && line.back() == '\\';
+    command += continued ? line.substr(0, line.size() - 1) : line;
+    if (!continued && !command.empty()) out.push_back(std::exchange(command, ""));
+  }
+  return out;
+}
+
+// Every command of the shell samples runs as written, in a scratch directory holding the
+// examples, with `cbtreq` the built binary and http://127.0.0.1:8080 a service started here:
+// each exits 0 (cbtreq lint 1, as it does with findings), and a curl call gets R. The compose
+// sample needs a Docker engine of its own: tools/container-test brings that compose file up
+// (its services moved onto loopback) and posts the examples; here its curl call runs as the
+// others do, and its command is the one Debian 12's docker-compose takes.
+TEST(Readme, EveryShellSampleRunsAsWritten) {
+  Running server;
+  const fs::path dir = fs::temp_directory_path() / ("cbtreq-readme-sh-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  fs::create_directory_symlink(fs::path(CBTREQ_SOURCE_DIR) / "examples", dir / "examples");
+  const std::string url = "http://127.0.0.1:8080";
+  for (const char* name : {"curl", "btcpp-calls", "http-calls", "compose"}) {
+    for (std::string command : commands(sample(name).text)) {
+      if (command.starts_with("docker-compose ")) {
+        EXPECT_EQ(command, "docker-compose -f docker/docker-compose.yml up -d") << name;
+        EXPECT_TRUE(fs::exists(fs::path(CBTREQ_SOURCE_DIR) / "docker/docker-compose.yml"));
+        continue;
+      }
+      const bool lint = command.starts_with("cbtreq lint ");
+      if (command.starts_with("cbtreq ")) command.replace(0, 6, CBTREQ_BIN);
+      for (std::size_t at; (at = command.find(url)) != std::string::npos;)
+        command.replace(at, url.size(), "http://127.0.0.1:" + std::to_string(server.port()));
+      const std::string full = "cd " + dir.string() + " && " + command;
+      std::string out;
+      FILE* p = ::popen(full.c_str(), "r");
+      ASSERT_NE(p, nullptr);
+      char buf[4096];
+      for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+      const int status = ::pclose(p);
+      ASSERT_TRUE(WIFEXITED(status)) << command;
+      EXPECT_EQ(WEXITSTATUS(status), lint ? 1 : 0) << name << ": " << command << "\n" << out;
+      if (command.starts_with("curl ")) {
+        ASSERT_TRUE(nlohmann::json::accept(out)) << command << "\n" << out;
+        EXPECT_TRUE(nlohmann::json::parse(out).contains("requirements")) << command << "\n" << out;
+      }
+    }
+  }
+  fs::remove_all(dir);
 }
 
 TEST(Readme, TheXmlDocumentSampleAnswersWhatTheDocumentSays) {

@@ -115,5 +115,47 @@ TEST(OptionTable, OverridesApplyLastWinsAndTravelAsText) {
   EXPECT_FALSE(api::Overrides::from_text("engine", back));
 }
 
+// The fields given outside the document (cbtreq's --state and --assume) stand in for the
+// document's own, errors and all, and reach the qe child as text.
+TEST(OptionTable, FieldOverridesStandForTheDocumentsFields) {
+  using Clauses = std::vector<std::vector<std::string>>;
+  const std::string doc = R"({"conditions": ["A", "B"], "tree": {"type": "condition", "condition": "A"},
+                              "initial_state": 3, "assume": [["A", "B"], "nope"]})";
+  EXPECT_FALSE(api::parse_request(doc, api::Limits{}).request);  // the document's own fields are wrong
+  api::Overrides o;
+  o.initial_state = {"A", "!B"};
+  o.assume = Clauses{{"A", "!B"}, {"B"}};
+  api::Parsed p = api::parse_request(doc, api::Limits{}, o);
+  ASSERT_TRUE(p.request) << api::to_body(p.problem);
+  EXPECT_EQ(*p.request->initial_state, (Cube{{0, true}, {1, false}}));
+  EXPECT_EQ(p.request->model.assume, (std::vector<Clause>{{{0, true}, {1, false}}, {{1, true}}}));
+
+  api::Overrides back;
+  ASSERT_TRUE(api::Overrides::from_text(o.to_text(), back));
+  EXPECT_EQ(back.initial_state, o.initial_state);
+  EXPECT_EQ(back.assume, o.assume);
+
+  // errors at the pointers the fields would give them
+  auto first_error = [&](const api::Overrides& given) {
+    const api::Parsed bad = api::parse_request(doc, api::Limits{}, given);
+    EXPECT_FALSE(bad.request);
+    return bad.problem.errors.empty() ? std::pair<std::string, std::string>{}
+                                      : std::pair{bad.problem.errors[0].pointer, bad.problem.errors[0].detail};
+  };
+  api::Overrides twice;
+  twice.initial_state = {"A", "!A"};
+  twice.assume = Clauses{{"A"}};
+  EXPECT_EQ(first_error(twice),
+            (std::pair<std::string, std::string>{"/initial_state/A", "'A' occurs more than once in this object"}));
+  api::Overrides unknown;
+  unknown.initial_state = {"Nowhere"};
+  unknown.assume = Clauses{{"A"}};
+  EXPECT_EQ(first_error(unknown).first, "/initial_state/Nowhere");
+  api::Overrides bad_literal;
+  bad_literal.assume = Clauses{{"A", "no-name"}};
+  bad_literal.initial_state = std::vector<std::string>{};
+  EXPECT_EQ(first_error(bad_literal).first, "/assume/0/1");
+}
+
 }  // namespace
 }  // namespace cbt::test
