@@ -6,12 +6,9 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
-#include <mutex>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #include <z3++.h>
 
@@ -47,21 +44,26 @@ struct TooLargeError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Interrupts `ctx` when the deadline passes, unless stopped before. One timer thread of the
+// process serves every Watchdog, earliest deadline first (a thread per solve cost a thread's
+// start and end each time, which under AddressSanitizer was a third of a suite's time).
 class Watchdog {
  public:
   Watchdog(z3::context& ctx, const Deadline& deadline);
   ~Watchdog() { stop(); }
-  void stop();                           // joins the thread; the context is not interrupted after this returns
+  void stop();                           // the context is not interrupted after this returns
   bool fired() const { return fired_; }  // whether it interrupted the context (final after stop)
   Watchdog(const Watchdog&) = delete;
   Watchdog& operator=(const Watchdog&) = delete;
 
  private:
-  std::mutex mu_;
-  std::condition_variable cv_;
-  bool done_ = false;
+  // In this order: the timer may fire it as soon as id_ is given, so the rest is set before.
+  z3::context& ctx_;
+  Clock::time_point end_;
   std::atomic<bool> fired_{false};
-  std::thread thread_;
+  bool armed_ = true;          // until stop()
+  std::uint64_t id_;           // its place among the armed ones, with end_
+  friend class WatchdogTimer;  // deadline.cpp: fires it
 };
 
 // Runs a solver check and maps "unknown" to TimeoutError when the deadline has passed (an

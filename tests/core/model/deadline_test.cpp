@@ -2,8 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <filesystem>
+#include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "core/model/deadline.hpp"
 
@@ -63,6 +66,45 @@ TEST(Watchdog, StoppedInTimeItLeavesTheContextAlone) {
   }
   s.add(!ctx.bool_const("x"));
   EXPECT_EQ(checked(s.check(), s, d), z3::unsat);
+}
+
+// The threads of this process, from /proc.
+std::size_t threads() {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator("/proc/self/task")) ++n;
+  return n;
+}
+
+// One timer thread serves every watchdog: many at once, each with its own deadline, each fires
+// at its own and not before, those stopped in time never; and they start no thread of their own.
+TEST(Watchdog, ManyAtOnceEachFiresAtItsOwnDeadline) {
+  {  // the timer thread exists from the first watchdog on
+    z3::context ctx;
+    Watchdog started(ctx, Deadline(60s));
+  }
+  const std::size_t before = threads();
+  std::vector<std::unique_ptr<z3::context>> contexts;
+  std::vector<std::unique_ptr<Watchdog>> dogs;
+  std::vector<Deadline> deadlines;
+  for (int i = 0; i < 40; ++i) deadlines.emplace_back(std::chrono::milliseconds(i % 2 ? 60'000 : 20 + 10 * i));
+  for (int i = 0; i < 40; ++i) {
+    contexts.push_back(std::make_unique<z3::context>());
+    dogs.push_back(std::make_unique<Watchdog>(*contexts.back(), deadlines[i]));
+  }
+  EXPECT_EQ(threads(), before);
+  for (int i = 0; i < 40; i += 2) {  // the even ones pass their deadlines in turn
+    while (!deadlines[i].expired()) std::this_thread::sleep_for(1ms);
+    for (int tries = 0; tries < 1000 && !dogs[i]->fired(); ++tries) std::this_thread::sleep_for(1ms);
+    EXPECT_TRUE(dogs[i]->fired()) << i;
+    for (int j = i + 2; j < 40; j += 2) {
+      const bool fired = dogs[j]->fired();  // read first: a watchdog fires only past its deadline
+      EXPECT_TRUE(!fired || deadlines[j].expired()) << j << " fired before its deadline";
+    }
+  }
+  for (int i = 1; i < 40; i += 2) {
+    dogs[i]->stop();
+    EXPECT_FALSE(dogs[i]->fired()) << i;
+  }
 }
 
 TEST(Checked, AnUnknownBeforeTheDeadlineIsAnErrorWithZ3sReason) {
