@@ -57,9 +57,10 @@ class WatchdogTimer {
     while (!stop_) {
       if (armed_.empty()) {
         cv_.wait(lock);
-      } else if (const auto first = armed_.begin(); Clock::now() < first->first.first) {
-        cv_.wait_until(lock, first->first.first);
+      } else if (const Clock::time_point until = armed_.begin()->first.first; Clock::now() < until) {
+        cv_.wait_until(lock, until);  // a copy: the entry may be disarmed while the lock is let go
       } else {
+        const auto first = armed_.begin();
         first->second->fired_ = true;
         first->second->ctx_.interrupt();
         armed_.erase(first);
