@@ -45,8 +45,7 @@ struct TooLargeError : std::runtime_error {
 };
 
 // Interrupts `ctx` when the deadline passes, unless stopped before. One timer thread of the
-// process serves every Watchdog, earliest deadline first (a thread per solve cost a thread's
-// start and end each time, which under AddressSanitizer was a third of a suite's time).
+// process serves every Watchdog, earliest deadline first, so a solve starts no thread.
 class Watchdog {
  public:
   Watchdog(z3::context& ctx, const Deadline& deadline);
