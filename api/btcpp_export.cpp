@@ -89,6 +89,10 @@ class Exporter {
       case NodeType::always_success: e = make("AlwaysSuccess"); break;
       case NodeType::always_failure: e = make("AlwaysFailure"); break;
       case NodeType::if_then_else: e = make("IfThenElse"); break;
+      case NodeType::while_do_else: e = make("WhileDoElse"); break;
+      case NodeType::reactive_sequence: e = make("ReactiveSequence"); break;
+      case NodeType::reactive_fallback: e = make("ReactiveFallback"); break;
+      case NodeType::sequence_with_memory: e = make("SequenceWithMemory"); break;
       case NodeType::parallel_all:
         e = make("ParallelAll");
         e.append_attribute("max_failures") = max_failures(n);

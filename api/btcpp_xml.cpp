@@ -43,12 +43,12 @@ struct Builtin {
 // The built-in nodes cbtreq models exactly, v4 names and the v3 ones still met.
 constexpr Builtin kBuiltins[] = {
     {"Sequence", Kind::sequence, {}},
-    {"SequenceWithMemory", Kind::sequence, {}},
-    {"SequenceStar", Kind::sequence, {}},
-    {"ReactiveSequence", Kind::sequence, {}},
+    {"SequenceWithMemory", Kind::sequence_with_memory, {}},
+    {"SequenceStar", Kind::sequence_with_memory, {}},
+    {"ReactiveSequence", Kind::reactive_sequence, {}},
     {"Fallback", Kind::fallback, {}},
     {"FallbackStar", Kind::fallback, {}},
-    {"ReactiveFallback", Kind::fallback, {}},
+    {"ReactiveFallback", Kind::reactive_fallback, {}},
     {"Parallel", Kind::parallel, {"success_count", "failure_count", "threshold"}},
     {"ParallelAll", Kind::parallel_all, {"max_failures"}},
     {"Inverter", Kind::inverter, {}},
@@ -60,7 +60,7 @@ constexpr Builtin kBuiltins[] = {
     {"AlwaysSuccess", Kind::always_success, {}},
     {"AlwaysFailure", Kind::always_failure, {}},
     {"IfThenElse", Kind::if_then_else, {}},
-    {"WhileDoElse", Kind::if_then_else, {}},
+    {"WhileDoElse", Kind::while_do_else, {}},
 };
 
 // The built-in nodes whose meaning is not one atomic tick over the conditions, and why.
@@ -105,6 +105,10 @@ constexpr std::pair<std::string_view, Kind> kDeclarable[] = {
     {"force_success", Kind::force_success},
     {"force_failure", Kind::force_failure},
     {"if_then_else", Kind::if_then_else},
+    {"reactive_sequence", Kind::reactive_sequence},
+    {"reactive_fallback", Kind::reactive_fallback},
+    {"sequence_with_memory", Kind::sequence_with_memory},
+    {"while_do_else", Kind::while_do_else},
 };
 
 std::string declarable_list() {

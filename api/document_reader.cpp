@@ -707,7 +707,8 @@ void Reader::check_fields(const Pending& p, At at, Errors& errors) const {
   std::uint32_t allowed = common | bit(n_child) | bit(n_children);  // the decorators
   if (t == NodeType::action) allowed = common | bit(n_action);
   if (t == NodeType::condition) allowed = common | bit(n_condition);
-  if (t == NodeType::sequence || t == NodeType::fallback || t == NodeType::if_then_else)
+  const NodeType base = base_type(t);
+  if (base == NodeType::sequence || base == NodeType::fallback || base == NodeType::if_then_else)
     allowed = common | bit(n_children);
   if (t == NodeType::always_success || t == NodeType::always_failure) allowed = common;
   if (t == NodeType::parallel) allowed = common | bit(n_children) | bit(n_success) | bit(n_failure);

@@ -178,11 +178,12 @@ constexpr const char* kOpenApi = R"json({
           "time_ms": {"type": "number"}, "runs_ticked": {"type": "integer"}}}}},
       "Run": {"type": "object", "required": ["states", "result", "trace"], "properties": {
         "states": {"type": "array", "items": {"type": "string"}},
-        "result": {"enum": ["success", "failure"]},
+        "result": {"enum": ["success", "failure", "never_returns"], "description": "never_returns: the root returns RUNNING forever (BehaviorTree.CPP's tickWhileRunning() would not return)"},
         "false_goal": {"type": "string"},
         "trace": {"type": "array", "items": {"type": "object", "required": ["pointer", "type", "status"], "properties": {
           "pointer": {"type": "string"}, "name": {"type": "string"}, "type": {"type": "string"}, "action": {"type": "string"},
-          "status": {"enum": ["success", "failure"]}, "false_literal": {"type": "string"}}}}}},
+          "status": {"enum": ["success", "failure", "running"]}, "tick": {"type": "integer", "minimum": 1, "description": "the tick of the root this step belongs to (from 1), in a run whose root returned RUNNING and was ticked again"},
+          "false_literal": {"type": "string"}}}}}},
       "Comparison": {"type": "object", "required": ["plans", "execution", "only_plans", "only_execution", "conditions", "horizon", "engine", "semantics", "stats"],
         "properties": {
           "plans": {"$ref": "#/components/schemas/RequirementSet"}, "execution": {"$ref": "#/components/schemas/RequirementSet"},
@@ -202,7 +203,7 @@ constexpr const char* kOpenApi = R"json({
           "example": {"type": ["object", "null"], "additionalProperties": {"type": "boolean"},
             "description": "one allowed state of the difference's first cube (conditions it need not fix false), null when empty"}}},
       "Stats": {"type": "object", "properties": {
-        "method": {"enum": ["summaries", "enumeration", "elimination"]}, "time_ms": {"type": "number"},
+        "method": {"enum": ["summaries", "enumeration", "elimination", "runs"]}, "time_ms": {"type": "number"},
         "solver_checks": {"type": "integer"}, "cover_checks": {"type": "integer"},
         "cubes_before_minimization": {"type": "integer"}, "cubes_after_minimization": {"type": "integer"},
         "encoding_variables": {"type": "integer"}, "encoding_assertions": {"type": "integer"},

@@ -134,12 +134,14 @@ void name_node(nlohmann::ordered_json& j, NodeId id, const Request& req, const s
 nlohmann::ordered_json run_object(const TracedRun& run, const Request& req, const std::vector<std::string>& pointers) {
   const Model& m = req.model;
   nlohmann::ordered_json trace = nlohmann::ordered_json::array();
+  const bool reticked = !run.trace.empty() && run.trace.back().root_tick > 0;
   for (const TickStep& step : run.trace) {
     nlohmann::ordered_json s;
     name_node(s, step.node, req, pointers);
     s["type"] = std::string(to_string(m.nodes[step.node].type));
     if (m.nodes[step.node].type == NodeType::action) s["action"] = m.actions[m.nodes[step.node].action].name;
-    s["status"] = step.success ? "success" : "failure";
+    s["status"] = step.status == TickStatus::running ? "running" : step.success() ? "success" : "failure";
+    if (reticked) s["tick"] = step.root_tick + 1;
     if (step.false_literal) s["false_literal"] = render_literal(*step.false_literal, m);
     trace.push_back(std::move(s));
   }
@@ -147,7 +149,7 @@ nlohmann::ordered_json run_object(const TracedRun& run, const Request& req, cons
   for (Lit l : run.states) states.push_back(render_literal(l, m));
   nlohmann::ordered_json out;
   out["states"] = std::move(states);
-  out["result"] = run.success ? "success" : "failure";
+  out["result"] = run.success ? "success" : run.never_returns ? "never_returns" : "failure";
   if (run.false_goal) out["false_goal"] = render_literal(*run.false_goal, m);
   out["trace"] = std::move(trace);
   return out;

@@ -20,6 +20,7 @@ std::string_view to_string(Path p) {
     case Path::summaries: return "summaries";
     case Path::enumeration: return "enumeration";
     case Path::elimination: return "elimination";
+    case Path::runs: return "runs";
   }
   return "none";
 }
@@ -159,9 +160,29 @@ std::vector<Cube> walked_or_enumerated(const Model& model, const Options& option
   return in_model(enumeration->take(), *read);
 }
 
+// R_exec from the runs themselves: each successful run's cube, the runs split where they read
+// a condition (for_each_run()), for a tree whose runs the circuit and the summaries do not follow.
+std::vector<Cube> run_cubes(const Model& model, const Deadline& deadline, Stats& stats) {
+  stats.path = Path::runs;
+  std::vector<Cube> cubes;
+  for_each_run(
+      model, {}, deadline,
+      [&](TracedRun&& run) {
+        if (!run.success) return true;
+        if (cubes.size() == kMostRunCubes)
+          throw TooLargeError("the tree's runs that succeed are more than " + std::to_string(kMostRunCubes) +
+                              " (the limit of the runs path, which trees whose nodes return RUNNING take)");
+        cubes.push_back(std::move(run.states));
+        return true;
+      },
+      false);
+  return cubes;
+}
+
 // R as cubes, by the engine the options name; a Z3 context only when a solver is needed.
 std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspace& workspace, const Deadline& deadline,
                              Stats& stats) {
+  if (options.semantics == Semantics::execution && !one_tick_exact(model)) return run_cubes(model, deadline, stats);
   if (options.engine == Engine::allsat && options.summary_limit > 0) {
     if (options.semantics == Semantics::execution) return walked_or_enumerated(model, options, deadline, stats);
     stats.path = Path::summaries;

@@ -47,6 +47,9 @@ inline constexpr std::size_t kSearchLeaves = 200'000;  // leaves a plan search v
 inline constexpr std::size_t kSearchStates = 256;      // states it keeps per leaf
 inline constexpr std::uint64_t kCheckSteps = 1'000'000;  // trace steps of a state check's runs before R is computed instead
 
+// The runs path (solve.cpp)
+inline constexpr std::size_t kMostRunCubes = 1 << 18;  // successful runs kept before the answer is refused as too large
+
 // clang-format on
 
 }  // namespace cbt

@@ -77,6 +77,7 @@ inline void method_equals_the_simulator(const std::string& name, std::uint32_t t
     p.decorator_share = execution ? 0.25 : 0;
     p.btcpp_share = btcpp_share;
     Model m = bench::random_tree(20261213 + i, p);
+    if (i % 2) m.btcpp_version = 3;  // one tick without RUNNING: the engines answer it, not the runs
     ASSERT_TRUE(validate(m, semantics).empty()) << "generator made an invalid tree, seed index " << i;
     std::vector<bool> truth = execution ? simulate_ticks(m) : simulate(m);
     Options o;
@@ -85,8 +86,9 @@ inline void method_equals_the_simulator(const std::string& name, std::uint32_t t
     for (const Method& method : every_method(o)) {
       if (method.name != name) continue;
       Result res = solve(m, method.options);
-      // these summaries stay far below the limit
-      EXPECT_EQ(to_string(res.stats.path), method.name);
+      // these summaries stay far below the limit; a run that is more than one tick without
+      // RUNNING is solved from the runs
+      EXPECT_EQ(to_string(res.stats.path), !execution || one_tick_exact(m) ? method.name : "runs");
       expect_exact(m, res, truth, "tree " + std::to_string(i) + " " + method.name);
       if (::testing::Test::HasFatalFailure()) return;
       ++solved;

@@ -111,7 +111,7 @@ using Plan = std::vector<Step>;
 // in one step). No time indices, no padding: NoOps change nothing. Stops at `cap` plans.
 inline std::vector<Plan> plans_of(const Model& m, NodeId id, std::size_t cap) {
   const Node& n = m.nodes[id];
-  switch (n.type) {
+  switch (base_type(n.type)) {
     case NodeType::action: return {{Step{m.actions[n.action].pre, m.actions[n.action].post, {id}}}};
     case NodeType::condition: return {{Step{{n.lit}, {}, {id}}}};
     case NodeType::parallel: {
@@ -157,7 +157,8 @@ inline std::vector<Plan> plans_of(const Model& m, NodeId id, std::size_t cap) {
     case NodeType::always_success:
     case NodeType::always_failure:
     case NodeType::if_then_else:
-    case NodeType::parallel_all: break;  // the execution semantics' only
+    case NodeType::parallel_all:
+    default: break;  // the execution semantics' only; base_type() gives none of the others
   }
   return {};
 }
@@ -206,7 +207,7 @@ inline bool tick_brute(const Model& m, NodeId id, std::uint64_t& s, std::vector<
 inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::vector<BruteStep>* trace) {
   auto holds = [&](Lit l) { return bool((s >> l.cond) & 1) == l.positive; };
   const Node& n = m.nodes[id];
-  switch (n.type) {
+  switch (base_type(n.type)) {  // one tick without RUNNING (core/model/model.hpp)
     case NodeType::action: {
       const Action& a = m.actions[n.action];
       for (Lit l : a.pre)
@@ -260,20 +261,63 @@ inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::ve
       for (NodeId c : n.children) failed += tick_brute(m, c, s, trace) ? 0 : 1;
       return failed < (n.failure_threshold ? n.failure_threshold : 1);
     }
+    default: break;  // base_type() gives none of the others
   }
   return false;
 }
 
-// R_exec as a truth table over the initial states (bit c of the index is condition c).
+// The model as BehaviorTree.CPP 3.x runs it: nothing returns RUNNING, so where no
+// sequence_with_memory is ticked again its runs are one tick (one_tick_exact()) and the circuit,
+// the summaries and the ternary tick answer it; the tests of those use it.
+inline Model under_v3(Model m) {
+  m.btcpp_version = 3;
+  return m;
+}
+
+inline std::vector<bool> state_of(std::uint64_t s, std::size_t C) {
+  std::vector<bool> v(C);
+  for (std::size_t c = 0; c < C; ++c) v[c] = (s >> c) & 1;
+  return v;
+}
+
+// R_exec as a truth table over the initial states (bit c of the index is condition c): by the
+// brute-force tick where one run is one tick without RUNNING (one_tick_exact()), else by
+// core's tick_from(), which tests/conformance/ holds against BehaviorTree.CPP itself.
 inline std::vector<bool> simulate_ticks(const Model& m) {
   std::vector<bool> r(std::size_t(1) << m.conditions.size(), false);
+  const bool one_tick = one_tick_exact(m);
   for (std::uint64_t s0 = 0; s0 < r.size(); ++s0) {
+    if (!one_tick) {
+      r[s0] = tick_from(m, state_of(s0, m.conditions.size())).success;
+      continue;
+    }
     std::uint64_t s = s0;
     bool ok = tick_brute(m, 0, s);
     for (Lit l : m.goal) ok = ok && bool((s >> l.cond) & 1) == l.positive;
     r[s0] = ok;
   }
   return r;
+}
+
+// A run's trace with each node's ticks that resumed it from RUNNING merged into the tick that
+// started it, which takes the status of the last: where one_tick_exact() holds, what one tick
+// without RUNNING would have traced.
+inline std::vector<TickStep> merged_resumptions(const std::vector<TickStep>& trace) {
+  std::vector<TickStep> out;
+  std::vector<std::pair<NodeId, std::size_t>> open;  // node, its step in `out`, while RUNNING
+  for (const TickStep& step : trace) {
+    auto it = std::find_if(open.begin(), open.end(), [&](const auto& o) { return o.first == step.node; });
+    std::size_t at = out.size();
+    if (it == open.end()) {
+      out.push_back(step);
+    } else {
+      at = it->second;
+      out[at].status = step.status;
+      open.erase(it);
+    }
+    if (step.status == TickStatus::running) open.push_back({step.node, at});
+  }
+  return out;
 }
 
 // A document with a chain of k fallbacks (a_i | b_i) in sequence: R has 2^k prime cubes, so a
@@ -295,6 +339,27 @@ inline bool in(const Cube& cube, std::uint64_t s) {
 // nodes in order with their statuses, and for each failed leaf a literal false at that moment
 // (an action's first false precondition).
 inline void expect_replays(const Model& m, const TracedRun& run, std::uint64_t s, const std::string& where) {
+  if (!one_tick_exact(m)) {  // the run from the full state s, to which the cube's run must be equal
+    Cube full;
+    for (CondId c = 0; c < m.conditions.size(); ++c) full.push_back({c, bool((s >> c) & 1)});
+    Deadline deadline{kTestBudget};
+    TracedRun own;
+    for_each_run(m, full, deadline, [&](TracedRun&& r) {
+      own = std::move(r);
+      return false;
+    });
+    EXPECT_EQ(run.success, own.success) << where;
+    EXPECT_EQ(run.never_returns, own.never_returns) << where;
+    EXPECT_EQ(run.false_goal, own.false_goal) << where;
+    ASSERT_EQ(run.trace.size(), own.trace.size()) << where;
+    for (std::size_t i = 0; i < own.trace.size(); ++i) {
+      EXPECT_EQ(run.trace[i].node, own.trace[i].node) << where << " step " << i;
+      EXPECT_EQ(run.trace[i].status, own.trace[i].status) << where << " step " << i;
+      EXPECT_EQ(run.trace[i].false_literal, own.trace[i].false_literal) << where << " step " << i;
+    }
+    return;
+  }
+  const std::vector<TickStep> merged = merged_resumptions(run.trace);
   std::vector<BruteStep> trace;
   std::uint64_t end = s;
   bool success = tick_brute(m, 0, end, &trace);
@@ -303,15 +368,15 @@ inline void expect_replays(const Model& m, const TracedRun& run, std::uint64_t s
     if (success && !false_goal && bool((end >> l.cond) & 1) != l.positive) false_goal = l;
   EXPECT_EQ(run.success, success && !false_goal) << where;
   EXPECT_EQ(run.false_goal, false_goal) << where;
-  ASSERT_EQ(run.trace.size(), trace.size()) << where;
+  ASSERT_EQ(merged.size(), trace.size()) << where;
   for (std::size_t i = 0; i < trace.size(); ++i) {
-    EXPECT_EQ(run.trace[i].node, trace[i].node) << where << " step " << i;
-    EXPECT_EQ(run.trace[i].success, trace[i].success) << where << " step " << i;
+    EXPECT_EQ(merged[i].node, trace[i].node) << where << " step " << i;
+    EXPECT_EQ(merged[i].success(), trace[i].success) << where << " step " << i;
     const Node& n = m.nodes[trace[i].node];
     const bool leaf = n.type == NodeType::action || n.type == NodeType::condition;
-    ASSERT_EQ(run.trace[i].false_literal.has_value(), leaf && !trace[i].success) << where << " step " << i;
-    if (!run.trace[i].false_literal) continue;
-    const Lit l = *run.trace[i].false_literal;
+    ASSERT_EQ(merged[i].false_literal.has_value(), leaf && !trace[i].success) << where << " step " << i;
+    if (!merged[i].false_literal) continue;
+    const Lit l = *merged[i].false_literal;
     const std::uint64_t before = trace[i].before;
     EXPECT_NE(bool((before >> l.cond) & 1), l.positive) << where << " step " << i;
     if (n.type == NodeType::condition) {
@@ -349,12 +414,6 @@ inline Model larger_execution_tree(std::uint32_t i) {
   p.decorator_share = 0.3;
   if (i % 3 == 2) p.btcpp_share = 0.25;
   return bench::random_tree(1207 + i, p);
-}
-
-inline std::vector<bool> state_of(std::uint64_t s, std::size_t C) {
-  std::vector<bool> v(C);
-  for (std::size_t c = 0; c < C; ++c) v[c] = (s >> c) & 1;
-  return v;
 }
 
 }  // namespace cbt::test

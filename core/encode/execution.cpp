@@ -64,7 +64,7 @@ class Circuit {
  private:
   z3::expr tick_node(NodeId id, const z3::expr& active) {
     const Node& n = m_.nodes[id];
-    switch (n.type) {
+    switch (base_type(n.type)) {
       case NodeType::action: return tick_action(m_.actions[n.action], active);
       case NodeType::condition: return holds(n.lit);
       case NodeType::sequence: return in_order(n.children, active, true);
@@ -79,6 +79,7 @@ class Circuit {
       case NodeType::always_failure: return ctx_.bool_val(false);
       case NodeType::if_then_else: return tick_if_then_else(n, active);
       case NodeType::parallel_all: return tick_parallel_all(n, active);
+      default: break;  // base_type() gives none of the others
     }
     return ctx_.bool_val(false);
   }
@@ -187,7 +188,7 @@ std::uint64_t execution_size_estimate(const Model& m) {
     const Node& n = m.nodes[i];
     std::uint64_t sum = 0;
     for (NodeId c : n.children) sum = add(sum, add(size[c], 8));
-    switch (n.type) {
+    switch (base_type(n.type)) {
       case NodeType::action: {
         const Action& a = m.actions[n.action];
         size[i] = 4 + a.pre.size() + 4 * a.post.size();

@@ -36,7 +36,7 @@ void encode_plans_paper(Encoding& e) {
     const Node& n = m.nodes[i];
     const std::uint32_t t = s.start[i];
     z3::expr_vector parts(e.ctx());
-    switch (n.type) {
+    switch (base_type(n.type)) {
       case NodeType::action:
       case NodeType::condition: f[i] = exactly(t, {s.node_action[i]}); break;
       case NodeType::parallel: {
@@ -91,7 +91,7 @@ void encode_plans_selectors(Encoding& e) {
 
   for (NodeId id = 0; id < m.nodes.size(); ++id) {  // parents before children
     const Node& n = m.nodes[id];
-    switch (n.type) {
+    switch (base_type(n.type)) {
       case NodeType::action:
       case NodeType::condition: put(s.start[id], s.node_action[id], sel[id]); break;
       case NodeType::sequence:

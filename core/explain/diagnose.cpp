@@ -228,7 +228,7 @@ class RunQuestions {
       for (const TickStep& step : run.trace) {
         seen_.ticked[step.node] = true;
         seen_.in_success[step.node] = seen_.in_success[step.node] || run.success;
-        (step.success ? seen_.won : seen_.lost)[step.node] = true;
+        (step.success() ? seen_.won : seen_.lost)[step.node] = true;
       }
       return false;
     });
@@ -314,6 +314,12 @@ void ask(Workspace& workspace, const Model& m, const Deadline& deadline, std::ve
   });
 }
 
+constexpr const char* kNotOneTick =
+    "the diagnostics of the execution semantics ask the tick's circuit, which does not yet follow a tree whose "
+    "nodes return RUNNING between the root's ticks (a repeat, retry or sequence_with_memory under a parallel, "
+    "parallel_all, reactive node or while_do_else, or a sequence_with_memory ticked again after a Failure); "
+    "its requirements, checks and runs are exact";
+
 }  // namespace
 
 Diagnosis diagnose(const Model& m, const Options& options, Workspace& workspace) {
@@ -325,6 +331,10 @@ Diagnosis diagnose(const Model& m, const Options& options, Workspace& workspace)
         if (!allowed_within(ruled_out(m), {}, deadline)) {
           out.message = kUnsatisfiableAssumption;
           return Status::unsatisfiable_assumption;
+        }
+        if (options.semantics == Semantics::execution && !one_tick_exact(m)) {
+          out.message = kNotOneTick;
+          return Status::too_large;
         }
         if (options.semantics == Semantics::execution)
           ask<RunQuestions>(workspace, m, deadline, out.findings);

@@ -119,7 +119,7 @@ class PlanSearch {
   // Joins to `into` the outcomes of the subtree at `id` from `in`.
   void run(NodeId id, Outcome in, std::vector<Outcome>& into) {
     const Node& n = m_.nodes[id];
-    switch (n.type) {
+    switch (base_type(n.type)) {
       case NodeType::action:
       case NodeType::condition: return leaves(std::span<const NodeId>(&id, 1), in, into);
       case NodeType::parallel: return leaves(n.children, in, into);
@@ -320,7 +320,8 @@ PlanCheck check_state_plans(const Model& m, const Cube& state, const std::vector
           uncovered_state(m.conditions.size(), dnf, planner.dont_care(), state, deadline)) {
     out.counterexample = std::move(*bad);
     const Node& root = m.nodes[0];
-    const std::vector<NodeId> alternatives = root.type == NodeType::fallback ? root.children : std::vector<NodeId>{0};
+    const std::vector<NodeId> alternatives =
+        base_type(root.type) == NodeType::fallback ? root.children : std::vector<NodeId>{0};
     for (NodeId a : alternatives) out.alternatives.push_back(planner.search().failure(a, out.counterexample));
     return out;
   }

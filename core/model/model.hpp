@@ -57,6 +57,11 @@ struct Action {
 //  parallel_all: every child ticked in order whatever the others returned; Success iff fewer
 //             than `max_failures` (failure_threshold, 0 meaning 1) failed (BehaviorTree.CPP's
 //             ParallelAll); execution semantics only.
+//  reactive_sequence, reactive_fallback, sequence_with_memory: BehaviorTree.CPP's nodes of
+//             those names; the plans semantics reads them as sequence, fallback, sequence.
+//  while_do_else: BehaviorTree.CPP's WhileDoElse, two or three children; execution only.
+// Within one tick, when nothing returns RUNNING, the last four tick as base_type() says; they
+// differ in what they do across the root's re-ticks (core/semantics/tick.hpp).
 enum class NodeType {
   action,
   condition,
@@ -71,17 +76,48 @@ enum class NodeType {
   always_success,
   always_failure,
   if_then_else,
-  parallel_all
+  parallel_all,
+  reactive_sequence,
+  reactive_fallback,
+  sequence_with_memory,
+  while_do_else
 };
 
 inline bool is_decorator(NodeType t) { return t >= NodeType::inverter && t <= NodeType::retry; }
+
+// The type whose rules `t` follows within one tick in which no node returns RUNNING.
+inline NodeType base_type(NodeType t) {
+  switch (t) {
+    case NodeType::reactive_sequence:
+    case NodeType::sequence_with_memory: return NodeType::sequence;
+    case NodeType::reactive_fallback: return NodeType::fallback;
+    case NodeType::while_do_else: return NodeType::if_then_else;
+    default: return t;
+  }
+}
+
 // The types the plans semantics of the paper does not have.
-inline bool execution_only(NodeType t) { return t >= NodeType::inverter; }
+inline bool execution_only(NodeType t) { return base_type(t) >= NodeType::inverter; }
 
 // The node types' names in documents, by NodeType.
-inline constexpr std::string_view kNodeTypeNames[] = {
-    "action",        "condition", "sequence", "fallback",       "parallel",       "inverter",     "force_success",
-    "force_failure", "repeat",    "retry",    "always_success", "always_failure", "if_then_else", "parallel_all"};
+inline constexpr std::string_view kNodeTypeNames[] = {"action",
+                                                      "condition",
+                                                      "sequence",
+                                                      "fallback",
+                                                      "parallel",
+                                                      "inverter",
+                                                      "force_success",
+                                                      "force_failure",
+                                                      "repeat",
+                                                      "retry",
+                                                      "always_success",
+                                                      "always_failure",
+                                                      "if_then_else",
+                                                      "parallel_all",
+                                                      "reactive_sequence",
+                                                      "reactive_fallback",
+                                                      "sequence_with_memory",
+                                                      "while_do_else"};
 inline std::string_view to_string(NodeType t) { return kNodeTypeNames[static_cast<int>(t)]; }
 
 struct Node {
@@ -104,6 +140,10 @@ struct Model {
   // The states the domain allows: those satisfying every clause (core/model/assumption.hpp). The
   // others are don't-cares of the answer; empty: every state is allowed.
   std::vector<Clause> assume;
+  // The BehaviorTree.CPP major version whose runtime ticks the tree under the execution
+  // semantics: 4 (Repeat, RetryUntilSuccessful and SequenceWithMemory return RUNNING between
+  // iterations and the root is ticked again) or 3 (they loop within one tick).
+  std::uint8_t btcpp_version = 4;
 };
 
 }  // namespace cbt

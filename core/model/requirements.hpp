@@ -32,8 +32,10 @@ struct Requirements {
 };
 
 // The path a solve took to R (the engine is what was asked; this is what ran): the per-node
-// summaries and the backward walk (no solver), allsat's blocking loop, or qe.
-enum class Path { none, summaries, enumeration, elimination };
+// summaries and the backward walk (no solver), allsat's blocking loop, qe, or the runs of the
+// execution semantics themselves, one per decision (for trees whose nodes return RUNNING
+// where one_tick_exact() does not hold, which the circuit does not model).
+enum class Path { none, summaries, enumeration, elimination, runs };
 std::string_view to_string(Path p);
 
 // Counters of one solve, sent as "stats" and reused by bench/.

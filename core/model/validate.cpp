@@ -99,13 +99,14 @@ void check_plans_only(const Model& m, NodeId id, FirstLiterals& writers, std::ve
 // The structural rules: children where a node needs them, counts and thresholds in range.
 void check_shape(const Model& m, NodeId id, std::vector<ValidationIssue>& out) {
   const Node& n = m.nodes[id];
-  const bool inner = n.type == NodeType::sequence || n.type == NodeType::fallback || n.type == NodeType::parallel ||
-                     n.type == NodeType::parallel_all;
+  const NodeType t = base_type(n.type);
+  const bool inner =
+      t == NodeType::sequence || t == NodeType::fallback || t == NodeType::parallel || t == NodeType::parallel_all;
   if (inner && n.children.empty())
     out.push_back({ValidationIssue::Where::node_children, id, 0, "children must not be empty"});
   if (is_decorator(n.type) && n.children.size() != 1)
     out.push_back({ValidationIssue::Where::node, id, 0, "a decorator needs exactly one child"});
-  if (n.type == NodeType::if_then_else && (n.children.size() < 2 || n.children.size() > 3))
+  if (t == NodeType::if_then_else && (n.children.size() < 2 || n.children.size() > 3))
     out.push_back(
         {ValidationIssue::Where::node_children, id, 0,
          "an if_then_else needs two or three children (if, then, else), not " + std::to_string(n.children.size())});

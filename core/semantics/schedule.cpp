@@ -11,11 +11,11 @@ std::vector<std::uint32_t> node_lengths(const Model& m) {
   // Children have larger ids than their parent: walking down the ids sees children first.
   for (std::size_t i = m.nodes.size(); i-- > 0;) {
     const Node& n = m.nodes[i];
-    if (n.type == NodeType::sequence) {
+    if (base_type(n.type) == NodeType::sequence) {
       std::uint64_t sum = 0;
       for (NodeId c : n.children) sum += len[c];
       len[i] = static_cast<std::uint32_t>(std::min<std::uint64_t>(sum, std::numeric_limits<std::uint32_t>::max()));
-    } else if (n.type == NodeType::fallback) {
+    } else if (base_type(n.type) == NodeType::fallback) {
       std::uint32_t mx = 0;
       for (NodeId c : n.children) mx = std::max(mx, len[c]);
       len[i] = std::max<std::uint32_t>(mx, 1);
@@ -36,7 +36,7 @@ Schedule schedule(const Model& m) {
   std::map<Lit, ActionId> checks;
   for (NodeId id = 0; id < m.nodes.size(); ++id) {  // parents before children
     const Node& n = m.nodes[id];
-    switch (n.type) {
+    switch (base_type(n.type)) {
       case NodeType::action: s.node_action[id] = n.action; break;
       case NodeType::condition: {
         auto [it, inserted] = checks.emplace(n.lit, static_cast<ActionId>(s.actions.size()));

@@ -78,7 +78,7 @@ TernaryTick::Ends TernaryTick::tick_condition(Lit l, State s) {
 // The chain goes on while its parts end `on`; each part that may stop it adds its state to
 // the chain's other end.
 TernaryTick::Ends TernaryTick::tick_chain(const Node& n, State s, bool fatal) {
-  const bool on = n.type == NodeType::sequence || n.type == NodeType::repeat;
+  const bool on = base_type(n.type) == NodeType::sequence || n.type == NodeType::repeat;
   const bool counted = n.type == NodeType::repeat || n.type == NodeType::retry;
   const std::size_t parts = counted ? n.count : n.children.size();
   std::optional<State> stopped;
@@ -123,7 +123,7 @@ TernaryTick::Ends TernaryTick::tick(NodeId id, State s, bool fatal) {
 }
 
 TernaryTick::Ends TernaryTick::tick_node(const Node& n, State s, bool fatal) {
-  switch (n.type) {
+  switch (base_type(n.type)) {
     case NodeType::action: return tick_action(m_.actions[n.action], std::move(s));
     case NodeType::condition: return tick_condition(n.lit, std::move(s));
     case NodeType::sequence:
@@ -138,6 +138,7 @@ TernaryTick::Ends TernaryTick::tick_node(const Node& n, State s, bool fatal) {
     case NodeType::always_success: return {std::move(s), std::nullopt};
     case NodeType::always_failure: return {std::nullopt, std::move(s)};
     case NodeType::if_then_else: return tick_if_then_else(n, std::move(s), fatal);
+    default: break;  // base_type() gives none of the others
   }
   return {};
 }

@@ -12,14 +12,68 @@ std::uint32_t saturated(std::uint64_t v) {
   return static_cast<std::uint32_t>(std::min<std::uint64_t>(v, std::numeric_limits<std::uint32_t>::max()));
 }
 
-// The concrete tick, remembering which conditions of the initial state it read. A condition
-// not `fixed` is decided true where the tick first reads it (for_each_run() takes the other
-// value as another run); a trace, when given, gets one step per node ticked. Recursion as deep
-// as the tree, which api/'s depth limit bounds.
-class Ticker {
+// The run as BehaviorTree.CPP 4.10 makes it (tick.hpp), each node's memory as its source keeps
+// it, remembering which conditions of the initial state it read. A condition not `fixed` is
+// decided true where the run first reads it (for_each_run() takes the other value as another
+// run); a trace, when given, gets one step per node ticked. Recursion as deep as the tree,
+// which api/'s depth limit bounds.
+class Machine {
  public:
-  Ticker(const Model& m, std::vector<bool> initial, std::vector<bool> fixed, std::vector<TickStep>* trace = nullptr)
-      : m_(m), value_(std::move(initial)), fixed_(std::move(fixed)), known_(value_.size(), false), trace_(trace) {}
+  Machine(const Model& m, std::vector<bool> initial, std::vector<bool> fixed, std::vector<TickStep>* trace = nullptr,
+          const Deadline* deadline = nullptr)
+      : m_(m),
+        pauses_(m.btcpp_version >= 4),
+        value_(std::move(initial)),
+        fixed_(std::move(fixed)),
+        known_(value_.size(), false),
+        mem_(m.nodes.size()),
+        trace_(trace),
+        deadline_(deadline) {}
+
+  // tickWhileRunning(): the root ticked until it returns something but RUNNING.
+  Ending run() {
+    for (root_tick_ = 0;; ++root_tick_) {
+      const TickStatus s = execute(0);
+      if (s != TickStatus::running) {
+        mem_[0].status = TickStatus::idle;
+        ++root_tick_;
+        return s == TickStatus::success ? Ending::success : Ending::failure;
+      }
+      if (came_back()) return Ending::never;
+    }
+  }
+  std::uint32_t root_ticks() const { return root_tick_; }
+
+  // The first literal of the goal that does not hold, if any.
+  std::optional<Lit> false_goal() {
+    for (Lit l : m_.goal)
+      if (!holds(l)) return l;
+    return std::nullopt;
+  }
+
+  Cube take_read() {
+    std::sort(read_.begin(), read_.end());
+    return std::move(read_);
+  }
+  std::vector<bool> take_state() { return std::move(value_); }
+  const std::vector<CondId>& decided() const { return decided_; }  // in the order they were read
+
+ private:
+  // What BehaviorTree.CPP keeps of a node between its ticks: its status; `at`, the index of a
+  // sequence, fallback or sequence_with_memory, the branch of an if_then_else (0: the
+  // condition's turn), the count of a repeat or retry; a parallel's tallies; and `done`, that
+  // this child finished in its parallel or parallel_all.
+  struct Memory {
+    TickStatus status = TickStatus::idle;
+    bool done = false;
+    std::uint32_t at = 0, successes = 0, failures = 0;
+    friend bool operator==(const Memory&, const Memory&) = default;
+  };
+  struct Configuration {
+    std::vector<bool> value, known;
+    std::vector<Memory> mem;
+    friend bool operator==(const Configuration&, const Configuration&) = default;
+  };
 
   bool holds(Lit l) {
     if (!known_[l.cond]) {
@@ -37,90 +91,280 @@ class Ticker {
     known_[l.cond] = true;
     value_[l.cond] = l.positive;
   }
+  static TickStatus status_of(bool success) { return success ? TickStatus::success : TickStatus::failure; }
 
-  bool tick(NodeId id) {
-    if (!trace_) return tick_node(id);
-    const std::size_t at = trace_->size();
-    trace_->push_back({id, false, std::nullopt});
-    false_literal_.reset();
-    const bool success = tick_node(id);
-    (*trace_)[at].success = success;
-    const NodeType t = m_.nodes[id].type;
-    if (!success && (t == NodeType::action || t == NodeType::condition)) (*trace_)[at].false_literal = false_literal_;
-    return success;
-  }
-
-  // The first literal of the goal that does not hold, if any.
-  std::optional<Lit> false_goal() {
-    for (Lit l : m_.goal)
-      if (!holds(l)) return l;
-    return std::nullopt;
-  }
-
-  Cube take_read() {
-    std::sort(read_.begin(), read_.end());
-    return std::move(read_);
-  }
-  const std::vector<CondId>& decided() const { return decided_; }  // in the order they were read
-
- private:
-  bool tick_node(NodeId id) {
-    const Node& n = m_.nodes[id];
-    switch (n.type) {
-      case NodeType::action: {
-        const Action& a = m_.actions[n.action];
-        for (Lit l : a.pre)
-          if (!holds(l)) return false;  // the first literal that fails is all the run reads
-        for (Lit l : a.post) write(l);
-        return true;
-      }
-      case NodeType::condition: return holds(n.lit);
-      case NodeType::sequence:
-        return std::all_of(n.children.begin(), n.children.end(), [&](NodeId c) { return tick(c); });
-      case NodeType::fallback:
-        return std::any_of(n.children.begin(), n.children.end(), [&](NodeId c) { return tick(c); });
-      case NodeType::parallel: return tick_parallel(n);
-      case NodeType::inverter: return !tick(n.children[0]);
-      case NodeType::force_success:
-      case NodeType::force_failure: tick(n.children[0]); return n.type == NodeType::force_success;
-      case NodeType::repeat:
-        for (std::uint32_t i = 0; i < n.count; ++i)
-          if (!tick(n.children[0])) return false;
-        return true;
-      case NodeType::retry:
-        for (std::uint32_t i = 0; i < n.count; ++i)
-          if (tick(n.children[0])) return true;
-        return false;
-      case NodeType::always_success: return true;
-      case NodeType::always_failure: return false;
-      case NodeType::if_then_else:
-        if (tick(n.children[0])) return tick(n.children[1]);
-        return n.children.size() > 2 && tick(n.children[2]);
-      case NodeType::parallel_all: return tick_parallel_all(n);
+  // Whether the configuration after this root tick was seen before (Brent's cycle detection:
+  // one saved configuration, replaced at powers of two). The run is deterministic, so one that
+  // comes back never returns.
+  bool came_back() {
+    if (deadline_ && (root_tick_ & 1023) == 1023) deadline_->throw_if_expired();
+    Configuration now{value_, known_, mem_};
+    if (saved_ && *saved_ == now) return true;
+    if (++since_saved_ == saved_every_) {
+      saved_ = std::move(now);
+      saved_every_ *= 2;
+      since_saved_ = 0;
     }
     return false;
   }
 
-  bool tick_parallel_all(const Node& n) {
-    std::uint32_t failed = 0;
-    for (NodeId c : n.children) failed += tick(c) ? 0 : 1;
-    return failed < max_failures(n);
+  // TreeNode::executeTick(), with DecoratorNode's reset of a child that finished.
+  TickStatus execute(NodeId id) {
+    const std::size_t at = trace_ ? trace_->size() : 0;
+    if (trace_) {
+      trace_->push_back({id, TickStatus::running, root_tick_, std::nullopt});
+      false_literal_.reset();
+    }
+    const Node& n = m_.nodes[id];
+    const TickStatus s = tick_node(id, n);
+    if (is_decorator(n.type)) {
+      Memory& child = mem_[n.children[0]];
+      if (child.status == TickStatus::success || child.status == TickStatus::failure) child.status = TickStatus::idle;
+    }
+    mem_[id].status = s;
+    if (trace_) {
+      (*trace_)[at].status = s;
+      if (s == TickStatus::failure && (n.type == NodeType::action || n.type == NodeType::condition))
+        (*trace_)[at].false_literal = false_literal_;
+    }
+    return s;
   }
 
-  bool tick_parallel(const Node& n) {
-    const std::uint32_t need = success_threshold(n), fail = failure_threshold(n);
-    std::uint32_t succeeded = 0, failed = 0;
-    for (NodeId c : n.children) {
-      (tick(c) ? succeeded : failed) += 1;
-      if (succeeded >= need) return true;
-      if (failed >= fail) return false;
+  TickStatus tick_node(NodeId id, const Node& n) {
+    switch (n.type) {
+      case NodeType::action: {
+        const Action& a = m_.actions[n.action];
+        for (Lit l : a.pre)
+          if (!holds(l)) return TickStatus::failure;  // the first literal that fails is all the run reads
+        for (Lit l : a.post) write(l);
+        return TickStatus::success;
+      }
+      case NodeType::condition: return status_of(holds(n.lit));
+      case NodeType::always_success: return TickStatus::success;
+      case NodeType::always_failure: return TickStatus::failure;
+      case NodeType::sequence: return tick_chain(id, n, true);
+      case NodeType::fallback: return tick_chain(id, n, false);
+      case NodeType::sequence_with_memory: return tick_with_memory(id, n);
+      case NodeType::reactive_sequence: return tick_reactive(id, n, true);
+      case NodeType::reactive_fallback: return tick_reactive(id, n, false);
+      case NodeType::parallel: return tick_parallel(id, n);
+      case NodeType::parallel_all: return tick_parallel_all(id, n);
+      case NodeType::if_then_else: return tick_if_then_else(id, n);
+      case NodeType::while_do_else: return tick_while_do_else(id, n);
+      case NodeType::inverter:
+      case NodeType::force_success:
+      case NodeType::force_failure: return tick_decorator(id, n);
+      case NodeType::repeat: return tick_loop(id, n, true);
+      case NodeType::retry: return tick_loop(id, n, false);
     }
-    return false;  // not reached: one of the thresholds is met by the last child
+    return TickStatus::failure;
+  }
+
+  // Sequence (`all`) and Fallback: resume at `at`; the first Failure (Success) ends it.
+  TickStatus tick_chain(NodeId id, const Node& n, bool all) {
+    Memory& me = mem_[id];
+    while (me.at < n.children.size()) {
+      const TickStatus s = execute(n.children[me.at]);
+      if (s == TickStatus::running) return s;
+      if ((s == TickStatus::success) != all) {
+        reset_children(n);
+        me.at = 0;
+        return s;
+      }
+      ++me.at;
+    }
+    reset_children(n);
+    me.at = 0;
+    return status_of(all);
+  }
+
+  // SequenceWithMemory: a Failure leaves `at` where it is; a child that succeeded from IDLE
+  // pauses it (RUNNING) when more children follow.
+  TickStatus tick_with_memory(NodeId id, const Node& n) {
+    Memory& me = mem_[id];
+    while (me.at < n.children.size()) {
+      const NodeId child = n.children[me.at];
+      const TickStatus before = mem_[child].status;
+      const TickStatus s = execute(child);
+      if (s == TickStatus::running) return s;
+      if (s == TickStatus::failure) {
+        for (std::size_t i = me.at; i < n.children.size(); ++i) reset(n.children[i]);
+        return s;
+      }
+      ++me.at;
+      if (pauses_ && before == TickStatus::idle && me.at < n.children.size()) return TickStatus::running;
+    }
+    reset_children(n);
+    me.at = 0;
+    return TickStatus::success;
+  }
+
+  // ReactiveSequence (`all`) and ReactiveFallback: every child from the first at each tick;
+  // a RUNNING child halts all the others.
+  TickStatus tick_reactive(NodeId, const Node& n, bool all) {
+    for (std::size_t i = 0; i < n.children.size(); ++i) {
+      const TickStatus s = execute(n.children[i]);
+      if (s == TickStatus::running) {
+        for (std::size_t j = 0; j < n.children.size(); ++j)
+          if (j != i) reset(n.children[j]);
+        return s;
+      }
+      if ((s == TickStatus::success) != all) {
+        reset_children(n);
+        return s;
+      }
+    }
+    reset_children(n);
+    return status_of(all);
+  }
+
+  // Parallel: the children not done, in order, the thresholds checked after each.
+  TickStatus tick_parallel(NodeId id, const Node& n) {
+    Memory& me = mem_[id];
+    const std::uint32_t need = success_threshold(n), fail = failure_threshold(n);
+    for (NodeId c : n.children) {
+      if (!mem_[c].done) {
+        const TickStatus s = execute(c);
+        if (s != TickStatus::running) {
+          mem_[c].done = true;
+          ++(s == TickStatus::success ? me.successes : me.failures);
+        }
+      }
+      if (me.successes >= need || me.failures >= fail) {
+        const bool won = me.successes >= need;
+        clear(id, n);
+        reset_children(n);
+        return status_of(won);
+      }
+    }
+    return TickStatus::running;
+  }
+
+  // ParallelAll: every child not done; once all are, Success iff fewer than max_failures failed.
+  TickStatus tick_parallel_all(NodeId id, const Node& n) {
+    Memory& me = mem_[id];
+    std::size_t done = 0;
+    for (NodeId c : n.children) {
+      if (!mem_[c].done) {
+        const TickStatus s = execute(c);
+        if (s != TickStatus::running) mem_[c].done = true;
+        if (s == TickStatus::failure) ++me.failures;
+      }
+      done += mem_[c].done ? 1 : 0;
+    }
+    if (done < n.children.size()) return TickStatus::running;
+    reset_children(n);
+    const bool won = me.failures < max_failures(n);
+    clear(id, n);
+    return status_of(won);
+  }
+
+  TickStatus tick_if_then_else(NodeId id, const Node& n) {
+    Memory& me = mem_[id];
+    if (me.at == 0) {
+      const TickStatus s = execute(n.children[0]);
+      if (s == TickStatus::running) return s;
+      if (s == TickStatus::success)
+        me.at = 1;
+      else if (n.children.size() == 3)
+        me.at = 2;
+      else
+        return s;  // as IfThenElseNode: the condition keeps its status
+    }
+    const TickStatus s = execute(n.children[me.at]);
+    if (s == TickStatus::running) return s;
+    reset_children(n);
+    me.at = 0;
+    return s;
+  }
+
+  TickStatus tick_while_do_else(NodeId, const Node& n) {
+    const TickStatus condition = execute(n.children[0]);
+    if (condition == TickStatus::running) return condition;
+    TickStatus s = TickStatus::failure;
+    if (condition == TickStatus::success) {
+      if (n.children.size() == 3) reset(n.children[2]);
+      s = execute(n.children[1]);
+    } else if (n.children.size() == 3) {
+      reset(n.children[1]);
+      s = execute(n.children[2]);
+    }
+    if (s == TickStatus::running) return s;
+    reset_children(n);
+    return s;
+  }
+
+  // Inverter, ForceSuccess, ForceFailure.
+  TickStatus tick_decorator(NodeId, const Node& n) {
+    const TickStatus s = execute(n.children[0]);
+    if (s == TickStatus::running) return s;
+    reset(n.children[0]);
+    if (n.type == NodeType::inverter) return status_of(s == TickStatus::failure);
+    return status_of(n.type == NodeType::force_success);
+  }
+
+  // Repeat (`on_success`: goes on while the child succeeds) and RetryUntilSuccessful.
+  TickStatus tick_loop(NodeId id, const Node& n, bool on_success) {
+    Memory& me = mem_[id];
+    const NodeId child = n.children[0];
+    while (me.at < n.count) {
+      const TickStatus before = mem_[child].status;
+      const TickStatus s = execute(child);
+      if (s == TickStatus::running) return s;
+      reset(child);
+      if ((s == TickStatus::success) != on_success) {
+        me.at = 0;
+        return s;
+      }
+      ++me.at;
+      if (pauses_ && before == TickStatus::idle && me.at < n.count) return TickStatus::running;
+    }
+    me.at = 0;
+    return status_of(on_success);
+  }
+
+  // A parallel's or parallel_all's tallies and its children's `done`.
+  void clear(NodeId id, const Node& n) {
+    mem_[id].successes = mem_[id].failures = 0;
+    for (NodeId c : n.children) mem_[c].done = false;
+  }
+
+  // ControlNode::haltChild(): halt the child if RUNNING, then its status is IDLE.
+  void reset(NodeId id) {
+    if (mem_[id].status == TickStatus::running) halt(id);
+    mem_[id].status = TickStatus::idle;
+  }
+  void reset_children(const Node& n) {
+    for (NodeId c : n.children) reset(c);
+  }
+
+  // haltNode(): what each node's halt() forgets (sequence_with_memory keeps its index), then
+  // its children halted and its status IDLE.
+  void halt(NodeId id) {
+    const Node& n = m_.nodes[id];
+    switch (n.type) {
+      case NodeType::sequence:
+      case NodeType::fallback:
+      case NodeType::if_then_else:
+      case NodeType::repeat:
+      case NodeType::retry: mem_[id].at = 0; break;
+      case NodeType::parallel:
+      case NodeType::parallel_all: clear(id, n); break;
+      default: break;
+    }
+    reset_children(n);
+    mem_[id].status = TickStatus::idle;
   }
 
   const Model& m_;
+  const bool pauses_;  // btcpp_version 4: repeat, retry and sequence_with_memory pause
   std::vector<bool> value_, fixed_, known_;
+  std::vector<Memory> mem_;
   std::vector<TickStep>* trace_;
+  const Deadline* deadline_;
+  std::uint32_t root_tick_ = 0;
+  std::optional<Configuration> saved_;
+  std::uint64_t saved_every_ = 1, since_saved_ = 0;
   std::optional<Lit> false_literal_;  // the last literal read that was false
   std::vector<CondId> decided_;
   Cube read_;
@@ -153,6 +397,28 @@ std::vector<std::uint32_t> tick_lengths(const Model& m) {
   return len;
 }
 
+bool one_tick_exact(const Model& m) {
+  const bool pauses = m.btcpp_version >= 4;
+  auto loops = [](const Node& n) { return (n.type == NodeType::repeat || n.type == NodeType::retry) && n.count >= 2; };
+  auto sensitive = [](NodeType t) {
+    return t == NodeType::parallel || t == NodeType::parallel_all || t == NodeType::reactive_sequence ||
+           t == NodeType::reactive_fallback || t == NodeType::while_do_else;
+  };
+  // Parents first: under[id] says a sensitive node is above id, looped[id] a loop of count 2 or more.
+  std::vector<std::uint8_t> under(m.nodes.size(), 0), looped(m.nodes.size(), 0);
+  for (std::size_t id = 0; id < m.nodes.size(); ++id) {
+    const Node& n = m.nodes[id];
+    const bool memory = n.type == NodeType::sequence_with_memory && n.children.size() >= 2;
+    if (looped[id] && memory) return false;
+    if (pauses && under[id] && (memory || loops(n))) return false;
+    for (NodeId c : n.children) {
+      under[c] = under[id] || sensitive(n.type);
+      looped[c] = looped[id] || loops(n);
+    }
+  }
+  return true;
+}
+
 std::uint32_t horizon_of(const Model& m, Semantics semantics) {
   if (m.nodes.empty()) return 0;
   switch (semantics) {
@@ -164,15 +430,18 @@ std::uint32_t horizon_of(const Model& m, Semantics semantics) {
 }
 
 TickRun tick_from(const Model& m, const std::vector<bool>& initial) {
-  Ticker t(m, initial, std::vector<bool>(initial.size(), true));
+  Machine t(m, initial, std::vector<bool>(initial.size(), true));
   TickRun run;
-  run.success = t.tick(0) && !t.false_goal();
+  run.ending = t.run();
+  run.success = run.ending == Ending::success && !t.false_goal();
+  run.root_ticks = t.root_ticks();
   run.read = t.take_read();
+  run.final_state = t.take_state();
   return run;
 }
 
 void for_each_run(const Model& m, const Cube& cube, const Deadline& deadline,
-                  const std::function<bool(TracedRun&&)>& visit) {
+                  const std::function<bool(TracedRun&&)>& visit, bool traced) {
   // A run took `true` for each condition it decided; the states with `false` at decision k
   // (and the earlier decisions as taken) are runs of their own: a Split, made into a cube only
   // when its turn comes, since a visit that stops early never needs most of them (making them
@@ -205,8 +474,10 @@ void for_each_run(const Model& m, const Cube& cube, const Deadline& deadline,
       fixed[l.cond] = true;
     }
     TracedRun run;
-    Ticker t(m, std::move(value), std::move(fixed), &run.trace);
-    run.success = t.tick(0);
+    Machine t(m, std::move(value), std::move(fixed), traced ? &run.trace : nullptr, &deadline);
+    const Ending ending = t.run();
+    run.success = ending == Ending::success;
+    run.never_returns = ending == Ending::never;
     if (run.success) run.false_goal = t.false_goal();
     run.success = run.success && !run.false_goal;
     const std::vector<CondId>& decided = t.decided();

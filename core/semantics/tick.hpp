@@ -1,19 +1,35 @@
-// The execution semantics: one tick of the tree as BehaviorTree.CPP runs it, every action
-// atomic (it finishes within the tick; there is no Running status), on one state threaded
-// through the tick:
+// The execution semantics: the tree as an application runs it with BehaviorTree.CPP's
+// tickWhileRunning(), every leaf synchronous (it finishes within its tick), on one state
+// threaded through the run. Each node is what its source in BehaviorTree.CPP 4.10 does
+// (tests/conformance/ ticks the runtime itself and compares, state by state):
 //  - action: Success and its post applied if every literal of its pre holds, else Failure and
-//    the state unchanged; condition: Success iff its literal holds.
-//  - sequence: the children in order, Failure at the first Failure (earlier effects stay),
-//    else Success; fallback: in order, Success at the first Success, else Failure.
-//  - parallel: the children in order, Success as soon as success_threshold of them succeeded
-//    (the rest are not ticked), Failure as soon as failure_threshold failed or the success
-//    threshold is out of reach. Defaults: all children; k - M + 1.
+//    the state unchanged; condition: Success iff its literal holds; always_success and
+//    always_failure return that.
+//  - sequence / fallback: the children in order from where a RUNNING child left it, Failure
+//    (Success) at the first Failure (Success), else Success (Failure); earlier effects stay.
+//  - sequence_with_memory: a sequence that, after a child's Failure, resumes at that child the
+//    next time it is ticked; reactive_sequence / reactive_fallback: from the first child at
+//    every tick, halting the others when one returns RUNNING.
+//  - parallel: the children not yet finished, in order, Success as soon as success_threshold
+//    of them succeeded, Failure as soon as failure_threshold failed or the success threshold
+//    is out of reach (defaults: all children; k - M + 1), RUNNING when neither; parallel_all:
+//    every child to its end, Success iff fewer than max_failures failed.
+//  - if_then_else: the first child; its Success picks the second, its Failure the third
+//    (Failure without one); while_do_else: the same, but the first child is ticked again at
+//    every tick and a change of branch halts the other one.
 //  - inverter swaps Success and Failure; force_success / force_failure tick the child and
 //    return Success / Failure; repeat ticks the child up to `count` times, Failure at the first
 //    Failure; retry up to `count` times, Success at the first Success.
-// R_exec is the set of initial states from which the tick returns Success and the goal holds
-// in the final state. Both the circuit (core/encode/execution.cpp) and tick_from() below follow these
-// rules; the tests hold them against a simulator of their own.
+// Under btcpp_version 4, repeat, retry and sequence_with_memory return RUNNING after each
+// iteration (child) but the last that started from IDLE (every node of a tree gets the wake-up
+// signal in Tree::initialize()), and the root is ticked again while it returns RUNNING; a
+// halted node keeps what BehaviorTree.CPP keeps (sequence_with_memory its index). Under 3 they
+// loop within the tick. A run whose root returns RUNNING forever (its node memory and state
+// come back) never returns: it does not succeed.
+// R_exec is the set of initial states from which the run returns Success and the goal holds
+// in the final state. tick_from() and for_each_run() below run exactly that; the circuit
+// (core/encode/execution.cpp), the summaries and the ternary tick follow the rules of one tick
+// without RUNNING (base_type()), which are the same wherever one_tick_exact() holds.
 #pragma once
 
 #include <cstdint>
@@ -35,27 +51,48 @@ std::vector<std::uint32_t> tick_lengths(const Model& model);
 // the larger of the two for compare.
 std::uint32_t horizon_of(const Model& model, Semantics semantics);
 
-// The tick from the full state `initial`. `read` is every literal of `initial` the run looked
+// Whether every run of the model is the run of one tick without RUNNING under base_type()'s
+// rules: nothing that can return RUNNING (a repeat or retry of count 2 or more, a
+// sequence_with_memory of two children or more, under btcpp_version 4) has a parallel,
+// parallel_all, reactive node or while_do_else above it, and no sequence_with_memory can be
+// ticked again after a Failure (a repeat or retry of count 2 or more above it). Sufficient,
+// not necessary: where it fails, only tick_from() and for_each_run() answer.
+bool one_tick_exact(const Model& model);
+
+// A node's status as BehaviorTree.CPP keeps it.
+enum class TickStatus : std::uint8_t { idle, running, success, failure };
+
+// How the root's run ended: Success, Failure, or RUNNING forever (its configuration repeats).
+enum class Ending : std::uint8_t { success, failure, never };
+
+// The run from the full state `initial`. `read` is every literal of `initial` the run looked
 // at before writing its condition, so every state that agrees with it takes the same run: a
 // cube of R_exec when `success`. Requires: validate(model, Semantics::execution) is empty.
 struct TickRun {
   bool success = false;  // the root succeeded and the goal holds at the end
-  Cube read;             // sorted
+  Ending ending = Ending::failure;
+  Cube read;                      // sorted
+  std::vector<bool> final_state;  // when the run returned
+  std::uint32_t root_ticks = 0;   // how many times the root was ticked
 };
 TickRun tick_from(const Model& model, const std::vector<bool>& initial);
 
-// One node's tick in a traced run, in the order the ticks began: what it returned and, for a
-// leaf that failed, the literal that was false (an action's first precondition that fails).
+// One node's tick in a traced run, in the order the ticks began: what it returned, in which
+// tick of the root (from 0), and, for a leaf that failed, the literal that was false (an
+// action's first precondition that fails).
 struct TickStep {
   NodeId node = 0;
-  bool success = false;
+  TickStatus status = TickStatus::failure;
+  std::uint32_t root_tick = 0;
   std::optional<Lit> false_literal;
+  bool success() const { return status == TickStatus::success; }
 };
 
-// A run of the tick that every state of `states` takes.
+// A run that every state of `states` takes.
 struct TracedRun {
   Cube states;                    // sorted
   bool success = false;           // the root succeeded and the goal holds at the end
+  bool never_returns = false;     // the root returns RUNNING forever
   std::optional<Lit> false_goal;  // the root succeeded, but this goal literal is false at the end
   std::vector<TickStep> trace;
 };
@@ -63,10 +100,10 @@ struct TracedRun {
 // The runs of the tick from the states of `cube`, one after the other until visit() returns
 // false: each is the run of a sub-cube of `cube`, and the sub-cubes partition it (a condition
 // a run reads that neither `cube` fixes nor the run wrote before splits it in two: true is
-// this run's, false another's). Throws TimeoutError past the deadline. Requires:
-// validate(model, Semantics::execution) is empty.
+// this run's, false another's). Throws TimeoutError past the deadline, also within a run. Requires:
+// validate(model, Semantics::execution) is empty. Without `traced`, the runs' traces stay empty.
 void for_each_run(const Model& model, const Cube& cube, const Deadline& deadline,
-                  const std::function<bool(TracedRun&&)>& visit);
+                  const std::function<bool(TracedRun&&)>& visit, bool traced = true);
 
 // The failure threshold a parallel node actually has: its own, lowered to where its success
 // threshold is out of reach.

@@ -24,7 +24,7 @@ Ends child_needs(const Node& n, std::size_t j, Ends need) {
     child[!on] = need[!on];
     return child;
   }
-  switch (n.type) {
+  switch (base_type(n.type)) {
     case NodeType::if_then_else: return j > 0 ? need : Ends{need[0] || need[1], need[0] || need[1]};
     case NodeType::inverter: return {need[1], need[0]};
     case NodeType::force_success: return {need[1], need[1]};
@@ -259,7 +259,7 @@ std::optional<Outcomes> forced_outcomes(const Outcomes& child, bool succeeds, Pa
 
 std::optional<Outcomes> composite_outcomes(const Node& node, const TickSummaries& summary,
                                            const std::vector<Word>& live, const Word* after, PairAlgebra& algebra) {
-  switch (node.type) {
+  switch (base_type(node.type)) {
     case NodeType::sequence:
     case NodeType::fallback:
     case NodeType::repeat:
@@ -281,6 +281,7 @@ std::optional<Outcomes> composite_outcomes(const Node& node, const TickSummaries
     case NodeType::condition:
     case NodeType::always_success:
     case NodeType::always_failure: break;
+    default: break;  // base_type() gives none of the others
   }
   return std::nullopt;
 }

@@ -48,10 +48,11 @@ struct Outcomes {
 // A chain ticks its parts in order while they end with one status: a sequence's or fallback's
 // children, or `count` copies of the child of a repeat or retry. A sequence and a repeat go on
 // while their parts succeed, a fallback and a retry while they fail.
-inline bool is_chain(NodeType t) {
+inline bool is_chain(NodeType type) {
+  const NodeType t = base_type(type);
   return t == NodeType::sequence || t == NodeType::fallback || t == NodeType::repeat || t == NodeType::retry;
 }
-inline bool goes_on_success(NodeType t) { return t == NodeType::sequence || t == NodeType::repeat; }
+inline bool goes_on_success(NodeType t) { return base_type(t) == NodeType::sequence || t == NodeType::repeat; }
 inline std::size_t parts(const Node& n) { return is_decorator(n.type) ? n.count : n.children.size(); }
 inline NodeId part(const Node& n, std::size_t j) { return is_decorator(n.type) ? n.children[0] : n.children[j]; }
 

@@ -41,7 +41,7 @@ std::vector<std::array<bool, 2>> may_end(const Model& m) {
     };
     const auto k = static_cast<std::uint32_t>(n.children.size());
     const std::uint32_t successes = count(true), failures = count(false);
-    switch (n.type) {
+    switch (base_type(n.type)) {
       case NodeType::action: may[id] = {!m.actions[n.action].pre.empty(), true}; break;
       case NodeType::condition: may[id] = {true, true}; break;
       case NodeType::sequence:
@@ -61,6 +61,7 @@ std::vector<std::array<bool, 2>> may_end(const Model& m) {
         may[id] = {then[0] || other[0], then[1] || other[1]};
         break;
       }
+      default: break;  // base_type() gives none of the others
     }
   }
   return may;
@@ -251,7 +252,7 @@ class TickWalk {
     const Node& node = m_.nodes[f.id];
     if (node.type == NodeType::parallel || node.type == NodeType::parallel_all) return parallel_ask(node, f, ask);
     if (is_chain(node.type)) return chain_ask(node, f, ask);
-    if (node.type == NodeType::if_then_else) {
+    if (base_type(node.type) == NodeType::if_then_else) {
       const std::size_t branches = node.children.size() - 1;
       if (f.asked > branches) return false;
       ask = f.asked < branches ? Ask{node.children[1 + f.asked], f.on_success, f.on_failure}
@@ -260,7 +261,7 @@ class TickWalk {
     }
     if (f.asked == 1) return false;
     const NodeId c = node.children[0];
-    switch (node.type) {
+    switch (base_type(node.type)) {
       case NodeType::inverter: ask = {c, f.on_failure, f.on_success}; break;
       case NodeType::force_success: ask = {c, f.on_success, f.on_success}; break;
       default: ask = {c, f.on_failure, f.on_failure}; break;  // force_failure
@@ -304,7 +305,7 @@ class TickWalk {
   // Folds the answer to the last ask into frame f; false when there is none (past the limit).
   bool take_result(Frame& f) {
     if (!result_) return false;
-    if (m_.nodes[f.id].type == NodeType::if_then_else && f.now.size() + 1 < m_.nodes[f.id].children.size()) {
+    if (base_type(m_.nodes[f.id].type) == NodeType::if_then_else && f.now.size() + 1 < m_.nodes[f.id].children.size()) {
       f.now.push_back(std::move(*result_));  // a branch's; the first child's answer is acc
       return true;
     }

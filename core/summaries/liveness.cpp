@@ -131,7 +131,7 @@ std::vector<Word> always_written(const Model& m, const SummaryVariables& vars, S
     if (node.type == NodeType::action)
       for (Lit l : m.actions[node.action].post) set_bit(into, vars.bit(l.cond));
     if (node.children.empty()) continue;
-    const bool every = node.type == NodeType::fallback;  // a plan runs one child, else all of them
+    const bool every = base_type(node.type) == NodeType::fallback;  // a plan runs one child, else all of them
     std::fill_n(into, w, every ? ~Word(0) : 0);
     for (NodeId c : node.children)
       for (std::size_t k = 0; k < w; ++k) into[k] = every ? into[k] & written[c * w + k] : into[k] | written[c * w + k];
@@ -186,7 +186,7 @@ std::vector<Word> live_out(const Model& m, const SummaryVariables& vars, Semanti
     const Node& node = m.nodes[id];
     std::copy_n(&live[id * w], w, after.begin());
     const bool ticked_again = (node.type == NodeType::repeat || node.type == NodeType::retry) && node.count > 1;
-    if (node.type == NodeType::if_then_else) {
+    if (base_type(node.type) == NodeType::if_then_else) {
       if_then_else_live(node, reads, w, live, after);
       continue;
     }
@@ -194,7 +194,7 @@ std::vector<Word> live_out(const Model& m, const SummaryVariables& vars, Semanti
       const NodeId c = node.children[j];
       std::copy_n(after.begin(), w, &live[c * w]);
       if (ticked_again) add(&live[c * w], c);
-      if (!execution && node.type != NodeType::sequence) continue;
+      if (!execution && base_type(node.type) != NodeType::sequence) continue;
       // before child c: what it reads, and what is read later unless c overwrites it first;
       // under execution a run may end the parent before c (a fallback's child that succeeds),
       // so what is read after the parent stays live

@@ -89,7 +89,7 @@ std::optional<PairSet> sequence_summary(const Node& node, const Summaries& summa
 std::optional<PairSet> node_summary(const Model& m, NodeId id, const SummaryVariables& vars,
                                     const std::vector<Word>& live, const Summaries& summary, PairAlgebra& algebra) {
   const Node& node = m.nodes[id];
-  switch (node.type) {
+  switch (base_type(node.type)) {
     case NodeType::action:
     case NodeType::condition:
     case NodeType::parallel: return leaf_summary(m, id, vars, &live[id * vars.words()], algebra);

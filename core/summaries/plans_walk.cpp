@@ -50,7 +50,7 @@ class Walk {
     std::size_t done = 0;
   };
 
-  bool sequence(const Frame& f) const { return m_.nodes[f.id].type == NodeType::sequence; }
+  bool sequence(const Frame& f) const { return base_type(m_.nodes[f.id].type) == NodeType::sequence; }
 
   // Starts node id with `after` to hold when it ends: at once through its summary, or a frame.
   void enter(NodeId id, PairSet after) {
@@ -58,7 +58,7 @@ class Walk {
     if (summary_[id]) {
       std::optional<PairSet> s = algebra_.projected(*summary_[id], after);
       result_ = s ? algebra_.compose(*s, after, none_.data()) : std::nullopt;
-    } else if (m_.nodes[id].type == NodeType::sequence) {
+    } else if (base_type(m_.nodes[id].type) == NodeType::sequence) {
       stack_.push_back({id, PairSet(w), std::move(after)});
     } else {
       stack_.push_back({id, std::move(after), PairSet(w)});

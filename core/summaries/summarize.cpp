@@ -21,6 +21,7 @@ std::size_t check_cost_words(const Model& model) {
 
 std::optional<std::vector<Cube>> summarize(const Model& model, Semantics semantics, const Deadline& deadline,
                                            std::size_t limit, Stats& stats, const std::function<bool()>& meanwhile) {
+  if (semantics == Semantics::execution && !one_tick_exact(model)) return std::nullopt;  // their runs are not one tick
   const SummaryVariables vars(model);
   const std::size_t w = vars.words();
   if (model.nodes.size() * w > kMaxLivenessWords) return std::nullopt;

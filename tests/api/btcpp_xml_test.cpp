@@ -68,12 +68,15 @@ const std::string kB = R"({"type": "action", "action": "B"})";
 const std::string kC = R"({"type": "condition", "condition": "!b"})";
 
 TEST(BtcppXml, EveryBuiltInNodeMapsToItsJsonNode) {
-  for (const char* seq : {"Sequence", "SequenceWithMemory", "SequenceStar", "ReactiveSequence"})
-    expect_maps_to(file("<" + std::string(seq) + "><A/><C/></" + seq + ">"),
-                   json(R"({"type": "sequence", "children": [)" + kA + "," + kC + "]}"));
-  for (const char* fb : {"Fallback", "ReactiveFallback", "FallbackStar"})
-    expect_maps_to(file("<" + std::string(fb) + "><A/><B/></" + fb + ">"),
-                   json(R"({"type": "fallback", "children": [)" + kA + "," + kB + "]}"));
+  for (auto [id, type] : {std::pair{"Sequence", "sequence"},
+                          {"SequenceWithMemory", "sequence_with_memory"},
+                          {"SequenceStar", "sequence_with_memory"},
+                          {"ReactiveSequence", "reactive_sequence"},
+                          {"Fallback", "fallback"},
+                          {"FallbackStar", "fallback"},
+                          {"ReactiveFallback", "reactive_fallback"}})
+    expect_maps_to(file("<" + std::string(id) + "><A/><C/></" + id + ">"),
+                   json(R"({"type": ")" + std::string(type) + R"(", "children": [)" + kA + "," + kC + "]}"));
   expect_maps_to(file("<Inverter><A/></Inverter>"), json(R"({"type": "inverter", "child": )" + kA + "}"));
   expect_maps_to(file("<ForceSuccess><A/></ForceSuccess>"), json(R"({"type": "force_success", "child": )" + kA + "}"));
   expect_maps_to(file("<ForceFailure><A/></ForceFailure>"), json(R"({"type": "force_failure", "child": )" + kA + "}"));
@@ -84,9 +87,9 @@ TEST(BtcppXml, EveryBuiltInNodeMapsToItsJsonNode) {
                    json(R"({"type": "retry", "count": 2, "child": )" + kA + "}"));
   expect_maps_to(file("<Sequence><AlwaysSuccess/><AlwaysFailure/></Sequence>"),
                  json(R"({"type": "sequence", "children": [{"type": "always_success"}, {"type": "always_failure"}]})"));
-  for (const char* ite : {"IfThenElse", "WhileDoElse"})
-    expect_maps_to(file("<" + std::string(ite) + "><C/><A/><B/></" + ite + ">"),
-                   json(R"({"type": "if_then_else", "children": [)" + kC + "," + kA + "," + kB + "]}"));
+  for (auto [id, type] : {std::pair{"IfThenElse", "if_then_else"}, {"WhileDoElse", "while_do_else"}})
+    expect_maps_to(file("<" + std::string(id) + "><C/><A/><B/></" + id + ">"),
+                   json(R"({"type": ")" + std::string(type) + R"(", "children": [)" + kC + "," + kA + "," + kB + "]}"));
   expect_maps_to(file("<ParallelAll><A/><C/></ParallelAll>"),
                  json(R"({"type": "parallel_all", "children": [)" + kA + "," + kC + "]}"));
   expect_maps_to(file(R"(<ParallelAll max_failures="2"><A/><C/></ParallelAll>)"),

@@ -49,7 +49,7 @@ void expect_allsat_exact(const Model& m, const std::string& what, bool on_its_pa
     if (method.options.engine == Engine::qe) continue;
     const Result res = solve(m, method.options);
     if (on_its_path) {
-      EXPECT_EQ(to_string(res.stats.path), method.name) << what;
+      EXPECT_EQ(to_string(res.stats.path), one_tick_exact(m) ? method.name : "runs") << what;
     }
     expect_exact(m, res, truth, what + " " + method.name);
     if (::testing::Test::HasFatalFailure()) return;
@@ -217,7 +217,7 @@ std::optional<Walked> walk_ticks(const Model& m, std::size_t node_limit, std::si
 TEST(RandomExecution, TheWalkEqualsTheTickSimulator) {
   int walked = 0, tried = 0;
   for (std::uint32_t i = 0; i < 300; ++i) {
-    const Model m = larger_execution_tree(i);
+    const Model m = under_v3(larger_execution_tree(i));
     const std::vector<bool> truth = simulate_ticks(m);
     for (const std::size_t limit : {1, 2, 4}) {
       std::optional<Walked> w = walk_ticks(m, limit, limit == 2 ? 1 : kPrimePast);  // limit 2: primes past 1 row

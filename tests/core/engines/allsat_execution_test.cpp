@@ -15,7 +15,7 @@ namespace {
 TEST(AllsatExecution, EveryCubeTheEnumerationBlocksIsAPrimeImplicant) {
   std::size_t cubes = 0;
   for (std::uint32_t i = 0; i < 300; ++i) {
-    const Model m = larger_execution_tree(i);
+    const Model m = under_v3(larger_execution_tree(i));
     const std::vector<bool> truth = simulate_ticks(m);
     auto leaves_r = [&](const Cube& q) {
       for (std::uint64_t s = 0; s < truth.size(); ++s)
@@ -67,7 +67,7 @@ TEST(AllsatExecution, TheEnumerationInStepsIsTheEnumerationInOneGo) {
 // Their disjunction is R_exec on random trees with decorators, thresholds and if_then_else.
 TEST(AllsatExecution, TheCubesTogetherAreRExec) {
   for (std::uint32_t i = 0; i < 60; ++i) {
-    const Model m = larger_execution_tree(i);
+    const Model m = under_v3(larger_execution_tree(i));
     const std::vector<bool> truth = simulate_ticks(m);
     z3::context ctx;
     z3::solver solver = boolean_solver(ctx);

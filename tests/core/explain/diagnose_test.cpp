@@ -161,8 +161,8 @@ TEST(Diagnose, FindingsAreThoseOfBruteForceOnRandomTrees) {
         p.actions = 1 + i % 5;
         p.nodes = 3 + (7 * i) % 25;
         p.decorator_share = 0.25;
-        p.btcpp_share = i % 3 == 0 ? 0.25 : 0;  // if_then_else, always_success, always_failure
-        return bench::random_tree(30000 + i, p);
+        p.btcpp_share = i % 3 == 0 ? 0.25 : 0;                    // if_then_else, always_success, always_failure
+        return test::under_v3(bench::random_tree(30000 + i, p));  // the circuit's questions: one tick
       },
       expected_node_findings);
   for (Finding::Code c : {Finding::Code::unused_action, Finding::Code::unused_condition,

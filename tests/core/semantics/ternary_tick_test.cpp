@@ -24,7 +24,7 @@ Cube cube_of_state(std::uint64_t s, std::size_t conditions) {
 
 TEST(TernaryTick, OnAFullStateItIsTheTick) {
   for (std::uint32_t i = 0; i < 200; ++i) {
-    const Model m = test::larger_execution_tree(i);
+    const Model m = test::under_v3(test::larger_execution_tree(i));
     const std::vector<bool> truth = test::simulate_ticks(m);
     TernaryTick ternary(m);
     for (std::uint64_t s = 0; s < truth.size(); ++s)
@@ -39,7 +39,7 @@ TEST(TernaryTick, ACubeThatSurelySucceedsHoldsOnlyStatesThatSucceed) {
   std::mt19937 rng(7);
   std::size_t passed = 0;
   for (std::uint32_t i = 0; i < 200; ++i) {
-    const Model m = test::larger_execution_tree(i);
+    const Model m = test::under_v3(test::larger_execution_tree(i));
     const std::vector<bool> truth = test::simulate_ticks(m);
     TernaryTick ternary(m);
     for (int k = 0; k < 100; ++k) {

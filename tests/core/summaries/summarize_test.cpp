@@ -22,7 +22,7 @@ TEST(Summarize, EitherSemanticsAnswersExactly) {
     const std::vector<bool> planned = simulate(plans);
     for (std::uint64_t s = 0; s < planned.size(); ++s)
       ASSERT_EQ(evaluate(*r, state_of(s, plans.conditions.size())), bool(planned[s])) << "tree " << i;
-    const Model ticks = larger_execution_tree(i);
+    const Model ticks = under_v3(larger_execution_tree(i));
     const auto e = summarized_under(ticks, Semantics::execution, 65'536);
     ASSERT_TRUE(e) << "tree " << i;
     const std::vector<bool> truth = simulate_ticks(ticks);
