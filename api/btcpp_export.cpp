@@ -60,14 +60,8 @@ class Exporter {
     auto make = [&](const char* tag) { return into.append_child(tag); };
     Element e;
     switch (n.type) {
-      case NodeType::action:
-        e = make("Action");
-        e.append_attribute("ID") = m_.actions[n.action].name.c_str();
-        break;
-      case NodeType::condition:
-        e = make("Condition");
-        e.append_attribute("ID") = condition_id(n.lit).c_str();
-        break;
+      case NodeType::action: e = leaf(into, "Action", m_.actions[n.action].name); break;
+      case NodeType::condition: e = leaf(into, "Condition", condition_id(n.lit)); break;
       case NodeType::sequence: e = make("Sequence"); break;
       case NodeType::fallback: e = make("Fallback"); break;
       case NodeType::parallel:
@@ -100,6 +94,16 @@ class Exporter {
     }
     if (id < req_.node_names.size() && !req_.node_names[id].empty())
       e.append_attribute("name") = req_.node_names[id].c_str();
+    return e;
+  }
+
+  // A leaf in the explicit form, but under a ReactiveSequence in the compact one where its ID
+  // names no built-in node: BehaviorTree.CPP 4.10 looks a ReactiveSequence's children up by
+  // element name and refuses <Action ID="..."/> there.
+  static Element leaf(Element into, const char* tag, const std::string& id) {
+    if (std::string_view(into.name()) == "ReactiveSequence" && !builtin_id(id)) return into.append_child(id.c_str());
+    Element e = into.append_child(tag);
+    e.append_attribute("ID") = id.c_str();
     return e;
   }
 

@@ -91,6 +91,18 @@ constexpr std::pair<std::string_view, std::string_view> kRefused[] = {
     {"ManualSelector", "a person picks the child"},
 };
 
+}  // namespace
+
+bool builtin_id(std::string_view id) {
+  static constexpr std::string_view kStructural[] = {
+      "Action", "Condition", "Control", "Decorator", "SubTree", "BehaviorTree", "TreeNodesModel", "root", "include"};
+  return std::any_of(std::begin(kBuiltins), std::end(kBuiltins), [&](const Builtin& b) { return b.id == id; }) ||
+         std::any_of(std::begin(kRefused), std::end(kRefused), [&](const auto& r) { return r.first == id; }) ||
+         std::find(std::begin(kStructural), std::end(kStructural), id) != std::end(kStructural);
+}
+
+namespace {
+
 // v4's scripting attributes: each changes a node's outcome through the blackboard.
 constexpr std::string_view kScripting[] = {"_skipIf",    "_while",     "_failureIf", "_successIf",
                                            "_onSuccess", "_onFailure", "_post",      "_onHalted"};
@@ -741,18 +753,20 @@ class XmlReader {
     return id + " takes " + want + ", not " + std::to_string(kids);
   }
 
-  // ParallelAll's max_failures, when given as a number: a count from 1 to the children.
+  // ParallelAll's max_failures, when given as a number: a count from 1 to the children, a
+  // negative one counted from the end (k + 1 + v, as ParallelAllNode::setFailureThreshold()).
   void max_failures(Node e, std::size_t kids) {
     const char* given = attribute(e, "max_failures");
     if (!given || blackboard_value(given)) return;
     const std::optional<long long> v = integer(given);
-    if (!v || *v < 1 || *v > static_cast<long long>(kids)) {
+    const long long resolved = v ? (*v < 0 ? static_cast<long long>(kids) + 1 + *v : *v) : 0;
+    if (resolved < 1 || resolved > static_cast<long long>(kids)) {
       refuse(e, std::string("max_failures \"") + given + "\" is no count from 1 to the " + std::to_string(kids) +
-                    " children");
+                    " children (nor from -" + std::to_string(kids) + " to -1, counted from the end)");
       return;
     }
     doc_.key("max_failures");
-    doc_.count(static_cast<std::uint64_t>(*v));
+    doc_.count(static_cast<std::uint64_t>(resolved));
   }
 
   // A control or decorator node of kind k (`builtin` when it is one: its ports are checked).

@@ -56,6 +56,10 @@ BtcppBody btcpp_body(const std::string& xml, const std::string& file, const Incl
 // ("!Open | !Locked; Key" -> [["!Open", "!Locked"], ["Key"]]).
 std::vector<std::vector<std::string>> clauses_of_text(std::string_view text);
 
+// Whether `id` is an element name the XML reader gives a meaning of its own (a built-in node,
+// a refused one, a structural tag), so that a leaf of that ID needs the explicit form.
+bool builtin_id(std::string_view id);
+
 // A request as BehaviorTree.CPP v4 XML (`cbtreq export`): the tree with built-in nodes and
 // explicit <Action>/<Condition> leaves, and a <TreeNodesModel> carrying the model (pre, post,
 // literal; the declared conditions, goal and assumption on the main tree's <SubTree> entry),

@@ -107,6 +107,7 @@ class TreeBuilder {
       const bool all = r_.chance(0.3);
       m_.nodes[id].type = all ? NodeType::parallel_all : NodeType::if_then_else;
       build_children(id, budget, all ? 0 : budget >= 4 && r_.chance(0.5) ? 3 : 2);
+      if (!all) with_memory(m_.nodes[id]);
       const auto k = static_cast<std::uint32_t>(m_.nodes[id].children.size());
       if (all && r_.chance(0.5)) m_.nodes[id].failure_threshold = static_cast<std::uint32_t>(r_.pick(1, k));
       return id;
@@ -119,16 +120,30 @@ class TreeBuilder {
       return id;
     }
     const double draw = static_cast<double>(r_.pick(0, 999)) / 1000.0;
-    n.type = draw < p_.parallel_share ? NodeType::parallel : draw < 0.5 + p_.parallel_share / 2 ? NodeType::sequence
-                                                                                                : NodeType::fallback;
+    n.type = draw < p_.parallel_share             ? NodeType::parallel
+             : draw < 0.5 + p_.parallel_share / 2 ? NodeType::sequence
+                                                  : NodeType::fallback;
     build_children(id, budget);
     Node& built = m_.nodes[id];
+    with_memory(built);
     if (built.type == NodeType::parallel) {
       const auto k = static_cast<std::uint32_t>(built.children.size());
       if (r_.chance(0.5)) built.success_threshold = static_cast<std::uint32_t>(r_.pick(1, k));
       if (r_.chance(0.5)) built.failure_threshold = static_cast<std::uint32_t>(r_.pick(1, k));
     }
     return id;
+  }
+
+  // A sequence, fallback or if_then_else made, at memory_share, one of BehaviorTree.CPP's
+  // variants of it that differ across the root's ticks.
+  void with_memory(Node& n) {
+    if (p_.memory_share <= 0 || !r_.chance(p_.memory_share)) return;
+    if (n.type == NodeType::sequence)
+      n.type = r_.chance(0.5) ? NodeType::reactive_sequence : NodeType::sequence_with_memory;
+    else if (n.type == NodeType::fallback)
+      n.type = NodeType::reactive_fallback;
+    else if (n.type == NodeType::if_then_else)
+      n.type = NodeType::while_do_else;
   }
 
   Node random_check() {
@@ -311,10 +326,12 @@ NodeId add_overwriter(Model& out, std::size_t k, Overwriter overwriter, CondId p
   };
   if (overwriter == Overwriter::action) return action("Mid", {}, all);
   const auto half = static_cast<std::ptrdiff_t>(all.size() / 2);
-  NodeId parent = add(out, {overwriter == Overwriter::sequence ? NodeType::sequence
+  NodeId parent = add(out, {overwriter == Overwriter::sequence   ? NodeType::sequence
                             : overwriter == Overwriter::parallel ? NodeType::parallel
                                                                  : NodeType::fallback,
-                            0, {}, {}});
+                            0,
+                            {},
+                            {}});
   NodeId a = overwriter == Overwriter::fallback ? action("MidIfP", {{p, true}}, all)
                                                 : action("MidA", {}, {all.begin(), all.begin() + half});
   NodeId b = overwriter == Overwriter::fallback ? action("MidAll", {}, all)

@@ -27,6 +27,10 @@ struct RandomParams {
   // children) or parallel_all (a third of them), and of leaves always_success or
   // always_failure. 0 draws the trees of before.
   double btcpp_share = 0;
+  // With decorator_share > 0: this share of the sequences become reactive_sequence or
+  // sequence_with_memory, of the fallbacks reactive_fallback, of the if_then_else
+  // while_do_else. 0 draws the trees of before.
+  double memory_share = 0;
 };
 
 // A random tree: actions with random pre/post, inner nodes of every kind.

@@ -90,6 +90,12 @@ if(NOT CBTREQ_TSAN)
   cbtreq_add_gtests(cbtreq_slow_tests slow 1200)
 endif()
 
+# The conformance suite against BehaviorTree.CPP itself, when -DCBTREQ_BTCPP_SOURCE names its
+# source (tools/test points it at ../shared/conformance/); release builds only.
+if(NOT CBTREQ_TSAN AND NOT CBTREQ_SANITIZE)
+  add_subdirectory(conformance)
+endif()
+
 # Tests with tools from outside the build: the playground in headless Chromium
 # (tests/browser/playground.cjs, screenshots under screenshots/), where the page was built and
 # Debian's chromium is found; `cbtreq render --format dot` of every example read by Graphviz's

@@ -1,0 +1,172 @@
+// The conformance suite: cbtreq's execution semantics against BehaviorTree.CPP 4.10.0 itself.
+//
+// Each tree is written as the BehaviorTree.CPP XML cbtreq reads (to_btcpp(), then rewritten the
+// ways real files differ: thresholds counted from the end, parts of the tree moved into
+// <SubTree>s), read back by cbtreq (parse_btcpp()) and by BehaviorTree.CPP's factory, whose
+// leaves are synchronous and follow the <TreeNodesModel> entries cbtreq read: an action
+// succeeds and applies `post` when every literal of `pre` holds, else fails; a condition
+// succeeds iff its literal holds. From every initial state a fresh tree is ticked as an
+// application does (tickExactlyOnce() while the root returns RUNNING: tickWhileRunning()
+// without its sleep, so that a tree that never returns can be cut off), and the status, the
+// final state and whether the state is in R are compared with cbtreq's run (tick_from()) and
+// with the answer of every way to R (summaries, enumeration, elimination).
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <pugixml.hpp>
+
+#include "api/btcpp_xml.hpp"
+#include "bench/generators.hpp"
+#include "core/core.hpp"
+#include "tests/conformance/runtime.hpp"
+#include "tests/support.hpp"
+
+namespace cbt::test {
+namespace {
+
+// The XML rewritten as real files differ: each Parallel threshold and ParallelAll max_failures
+// counted from the end at random (-1 is the last child), and inner nodes moved at random into
+// a <BehaviorTree> of their own that a <SubTree> names.
+std::string rewritten(const std::string& xml, std::mt19937& rng) {
+  pugi::xml_document doc;
+  doc.load_string(xml.c_str());
+  pugi::xml_node root = doc.child("root");
+  std::vector<pugi::xml_node> inner;
+  std::vector<pugi::xml_node> stack{root.child("BehaviorTree").first_child()};
+  while (!stack.empty()) {
+    pugi::xml_node n = stack.back();
+    stack.pop_back();
+    const auto k = static_cast<int>(std::distance(n.children().begin(), n.children().end()));
+    for (const char* count : {"success_count", "failure_count", "max_failures"})
+      if (pugi::xml_attribute a = n.attribute(count); a && rng() % 2) a = a.as_int() - k - 1;
+    if (k > 0 && n != root.child("BehaviorTree").first_child()) inner.push_back(n);
+    for (pugi::xml_node c : n.children()) stack.push_back(c);
+  }
+  int made = 0;
+  for (pugi::xml_node n : inner) {
+    if (rng() % 4) continue;
+    const std::string id = "Part" + std::to_string(made++);
+    pugi::xml_node tree = root.insert_child_after("BehaviorTree", root.child("BehaviorTree"));
+    tree.append_attribute("ID") = id.c_str();
+    pugi::xml_node call = n.parent().insert_child_before("SubTree", n);
+    call.append_attribute("ID") = id.c_str();
+    tree.append_move(n);
+  }
+  std::ostringstream out;
+  doc.save(out, "  ");
+  return out.str();
+}
+
+// `xml` ticked in BehaviorTree.CPP from every state, against cbtreq's reading of it.
+void expect_conforms(const std::string& xml, const std::string& what) {
+  const api::Parsed parsed = api::parse_btcpp(xml, {{"options", {{"semantics", "execution"}}}}, api::Limits{}, {});
+  ASSERT_TRUE(parsed.request) << what << ": " << api::to_body(parsed.problem) << "\n" << xml;
+  const Model& m = parsed.request->model;
+  ASSERT_LE(m.conditions.size(), 10u) << what;
+  std::optional<Runtime> made;
+  try {
+    made.emplace(m, xml);
+  } catch (const std::exception& e) {
+    FAIL() << what << ": BehaviorTree.CPP refused it: " << e.what() << "\n" << xml;
+  }
+  Runtime& runtime = *made;
+  std::vector<Result> answers;
+  Options o;
+  o.timeout_ms = kTestBudget.count();
+  o.semantics = Semantics::execution;
+  for (const Method& method : every_method(o)) {
+    answers.push_back(solve(m, method.options));
+    ASSERT_EQ(answers.back().status, Status::solved) << what << " " << method.name;
+  }
+  for (std::uint64_t s = 0; s < (std::uint64_t(1) << m.conditions.size()); ++s) {
+    const std::vector<bool> initial = state_of(s, m.conditions.size());
+    const Runtime::Run real = runtime.run(initial);
+    const TickRun ours = tick_from(m, initial);
+    const std::string at = what + " state " + std::to_string(s);
+    ASSERT_EQ(static_cast<int>(ours.ending), static_cast<int>(real.ending)) << at << "\n" << xml;
+    if (real.ending != Ending::never) {
+      ASSERT_EQ(ours.final_state, real.final_state) << at << "\n" << xml;
+    }
+    bool in_r = real.ending == Ending::success;
+    for (Lit l : m.goal) in_r = in_r && real.final_state[l.cond] == l.positive;
+    if (!allowed(m, s)) continue;  // a don't-care of the answers
+    for (std::size_t i = 0; i < answers.size(); ++i)
+      ASSERT_EQ(evaluate(answers[i].requirements.dnf, initial), in_r)
+          << at << " " << to_string(answers[i].stats.path) << "\n"
+          << xml;
+  }
+}
+
+// The i-th random tree of the suite: every node type cbtreq maps, 1 to 6 conditions.
+Model suite_tree(std::uint32_t i) {
+  bench::RandomParams p;
+  p.conditions = 1 + i % 6;
+  p.actions = 1 + i % 5;
+  p.nodes = 2 + (7 * i) % 24;
+  p.max_children = 3;
+  p.parallel_share = 0.3;
+  p.decorator_share = 0.3;
+  p.btcpp_share = 0.25;
+  p.memory_share = 0.4;
+  return bench::random_tree(33000 + i, p);
+}
+
+std::uint32_t suite_trees() {
+  const char* n = std::getenv("CBTREQ_CONFORMANCE_TREES");
+  return n ? static_cast<std::uint32_t>(std::stoul(n)) : 600;
+}
+
+TEST(Conformance, RandomTreesRunAsInBehaviorTreeCpp) {
+  std::mt19937 rng(33);
+  const std::uint32_t trees = suite_trees();
+  for (std::uint32_t i = 0; i < trees; ++i) {
+    api::Request req;
+    req.model = suite_tree(i);
+    req.node_names.resize(req.model.nodes.size());
+    expect_conforms(rewritten(api::to_btcpp(req), rng), "tree " + std::to_string(i));
+    if (HasFatalFailure()) return;
+  }
+}
+
+// The issue's two trees, with BehaviorTree.CPP's answers.
+TEST(Conformance, APausedRepeatLetsTheParallelAndTheReactiveSequenceGoOn) {
+  const std::string model =
+      R"(<TreeNodesModel><Action ID="Dock" pre="" post=""/><Action ID="OpenDoor" pre="" post="!B"/>
+    <Action ID="SetX" pre="" post="x"/><Condition ID="NotX" literal="!x"/><Condition ID="IsB" literal="B"/>
+    <SubTree ID="Main" conditions="B x"/></TreeNodesModel>)";
+  expect_conforms(R"(<root BTCPP_format="4" main_tree_to_execute="Main"><BehaviorTree ID="Main">
+    <Parallel success_count="1" failure_count="1"><Repeat num_cycles="2"><Dock/></Repeat><OpenDoor/></Parallel>
+    </BehaviorTree>)" +
+                      model + "</root>",
+                  "parallel");
+  expect_conforms(R"(<root BTCPP_format="4" main_tree_to_execute="Main"><BehaviorTree ID="Main">
+    <ReactiveSequence><NotX/><Repeat num_cycles="2"><SetX/></Repeat></ReactiveSequence>
+    </BehaviorTree>)" +
+                      model + "</root>",
+                  "reactive");
+}
+
+// Every example of examples/ that the execution semantics takes, as XML.
+TEST(Conformance, EveryExampleRunsAsInBehaviorTreeCpp) {
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(CBTREQ_SOURCE_DIR "/examples")) {
+    const std::string path = entry.path().string();
+    if (entry.path().extension() != ".json" || path.find(".expected.") != std::string::npos) continue;
+    std::ifstream in(path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    api::Parsed p = api::parse_request(text, api::Limits{});
+    if (!p.request || p.request->model.conditions.size() > 10 ||
+        !validate(p.request->model, Semantics::execution).empty())
+      continue;
+    expect_conforms(api::to_btcpp(*p.request), path);
+    if (HasFatalFailure()) return;
+    ++checked;
+  }
+  EXPECT_GT(checked, 10);
+}
+
+}  // namespace
+}  // namespace cbt::test

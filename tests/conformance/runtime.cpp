@@ -1,0 +1,71 @@
+#include "tests/conformance/runtime.hpp"
+
+#include <behaviortree_cpp/bt_factory.h>
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+#include <pugixml.hpp>
+
+namespace cbt::test {
+
+struct Runtime::Impl {
+  const Model& m;
+  std::vector<bool> world;
+  BT::BehaviorTreeFactory factory;
+
+  std::vector<Lit> literals(const std::string& text) const {
+    std::vector<Lit> out;
+    std::istringstream words(text);
+    for (std::string w; words >> w;) {
+      const bool positive = w[0] != '!';
+      const std::string name = positive ? w : w.substr(1);
+      const auto at = std::find(m.conditions.begin(), m.conditions.end(), name) - m.conditions.begin();
+      if (static_cast<std::size_t>(at) == m.conditions.size()) throw std::runtime_error("no condition " + name);
+      out.push_back({static_cast<CondId>(at), positive});
+    }
+    return out;
+  }
+};
+
+Runtime::Runtime(const Model& m, const std::string& xml)
+    : impl_(new Impl{m, std::vector<bool>(m.conditions.size()), {}}) {
+  pugi::xml_document doc;
+  if (!doc.load_string(xml.c_str())) throw std::runtime_error("the XML does not parse");
+  Impl& r = *impl_;
+  for (pugi::xml_node e : doc.child("root").child("TreeNodesModel").children()) {
+    const std::string tag = e.name(), id = e.attribute("ID").value();
+    if (tag == "Action") {
+      const std::vector<Lit> pre = r.literals(e.attribute("pre").value()),
+                             post = r.literals(e.attribute("post").value());
+      r.factory.registerSimpleAction(id, [&r, pre, post](BT::TreeNode&) {
+        for (Lit l : pre)
+          if (r.world[l.cond] != l.positive) return BT::NodeStatus::FAILURE;
+        for (Lit l : post) r.world[l.cond] = l.positive;
+        return BT::NodeStatus::SUCCESS;
+      });
+    } else if (tag == "Condition") {
+      const Lit l = r.literals(e.attribute("literal").value()).at(0);
+      r.factory.registerSimpleCondition(id, [&r, l](BT::TreeNode&) {
+        return r.world[l.cond] == l.positive ? BT::NodeStatus::SUCCESS : BT::NodeStatus::FAILURE;
+      });
+    }
+  }
+  r.factory.registerBehaviorTreeFromText(xml);
+}
+
+Runtime::~Runtime() = default;
+
+Runtime::Run Runtime::run(const std::vector<bool>& initial) {
+  impl_->world = initial;
+  BT::Tree tree = impl_->factory.createTree("Main");
+  BT::NodeStatus status = tree.tickExactlyOnce();
+  for (std::uint32_t ticks = 1; status == BT::NodeStatus::RUNNING; ++ticks) {
+    if (ticks == kMostRootTicks) return {Ending::never, {}};
+    status = tree.tickExactlyOnce();
+  }
+  return {status == BT::NodeStatus::SUCCESS ? Ending::success : Ending::failure, impl_->world};
+}
+
+}  // namespace cbt::test

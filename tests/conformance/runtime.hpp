@@ -1,0 +1,40 @@
+// BehaviorTree.CPP 4.10.0 with synchronous leaves from a cbtreq model: its own translation
+// unit (runtime.cpp), since BehaviorTree.CPP carries a nlohmann::json of another version than
+// the one api/ is built with.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/model/model.hpp"
+#include "core/semantics/tick.hpp"
+
+namespace cbt::test {
+
+// The leaves of an XML document's <TreeNodesModel> (Action `pre`/`post`, Condition `literal`,
+// over the conditions of `m`) registered in a factory of their own over one world of
+// conditions, and the document's trees: an action succeeds and applies `post` when every
+// literal of `pre` holds, else fails; a condition succeeds iff its literal holds.
+class Runtime {
+ public:
+  Runtime(const Model& m, const std::string& xml);
+  ~Runtime();
+
+  // A fresh tree "Main" ticked from `initial` as tickWhileRunning() does (tickExactlyOnce()
+  // while the root returns RUNNING, without the sleep), cut off as never returning after
+  // kMostRootTicks ticks of the root.
+  struct Run {
+    Ending ending = Ending::failure;
+    std::vector<bool> final_state;
+  };
+  Run run(const std::vector<bool>& initial);
+
+  static constexpr std::uint32_t kMostRootTicks = 20'000;  // far more than any run of the suite that returns
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cbt::test
