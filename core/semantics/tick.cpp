@@ -440,6 +440,28 @@ TickRun tick_from(const Model& m, const std::vector<bool>& initial) {
   return run;
 }
 
+namespace {
+
+// A Machine whose conditions of `states` are fixed to their values, the others decided where read.
+Machine machine_on(const Model& m, const Cube& states, std::vector<TickStep>* trace, const Deadline& deadline) {
+  std::vector<bool> value(m.conditions.size(), false), fixed(m.conditions.size(), false);
+  for (Lit l : states) {
+    value[l.cond] = l.positive;
+    fixed[l.cond] = true;
+  }
+  return Machine(m, std::move(value), std::move(fixed), trace, &deadline);
+}
+
+// How the run ended, with the goal read at its end when the root succeeded.
+void ended(Machine& t, Ending ending, TracedRun& run) {
+  run.success = ending == Ending::success;
+  run.never_returns = ending == Ending::never;
+  if (run.success) run.false_goal = t.false_goal();
+  run.success = run.success && !run.false_goal;
+}
+
+}  // namespace
+
 void for_each_run(const Model& m, const Cube& cube, const Deadline& deadline,
                   const std::function<bool(TracedRun&&)>& visit, bool traced) {
   // A run took `true` for each condition it decided; the states with `false` at decision k
@@ -468,18 +490,9 @@ void for_each_run(const Model& m, const Cube& cube, const Deadline& deadline,
       std::sort(states.begin(), states.end());
       if (split.k == 0) d = {};  // its last split
     }
-    std::vector<bool> value(m.conditions.size(), false), fixed(m.conditions.size(), false);
-    for (Lit l : states) {
-      value[l.cond] = l.positive;
-      fixed[l.cond] = true;
-    }
     TracedRun run;
-    Machine t(m, std::move(value), std::move(fixed), traced ? &run.trace : nullptr, &deadline);
-    const Ending ending = t.run();
-    run.success = ending == Ending::success;
-    run.never_returns = ending == Ending::never;
-    if (run.success) run.false_goal = t.false_goal();
-    run.success = run.success && !run.false_goal;
+    Machine t = machine_on(m, states, traced ? &run.trace : nullptr, deadline);
+    ended(t, t.run(), run);
     const std::vector<CondId>& decided = t.decided();
     if (!decided.empty()) {
       for (std::size_t k = 0; k < decided.size(); ++k) pending.push_back({runs.size(), k});
