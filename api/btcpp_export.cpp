@@ -30,7 +30,7 @@ class Exporter {
 
   std::string write() {
     Element root = doc_.append_child("root");
-    root.append_attribute("BTCPP_format") = "4";
+    root.append_attribute("BTCPP_format") = m_.btcpp_version == 3 ? "3" : "4";
     root.append_attribute("main_tree_to_execute") = "Main";
     Element tree = root.append_child("BehaviorTree");
     tree.append_attribute("ID") = "Main";

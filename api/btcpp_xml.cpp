@@ -976,6 +976,7 @@ class XmlReader {
     const auto given = extra_.is_object() ? extra_.find("options") : extra_.end();
     Json options = given != extra_.end() ? *given : Json::object();
     if (options.is_object() && !options.contains("semantics")) options["semantics"] = "execution";
+    if (options.is_object() && !options.contains("btcpp_version")) options["btcpp_version"] = v3_ ? "3" : "4";
     doc_.value(options);
     doc_.end_object();
   }

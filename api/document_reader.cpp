@@ -561,6 +561,9 @@ void Reader::option_value(const Level& top, const Scalar* value) {
     if (!value || value->kind != Kind::boolean ||
         !spec.set_choice(read_.request.options, value->count ? "true" : "false"))
       schema(std::string(spec.name) + " must be " + spec.allowed());
+  } else if (value && value->is_count) {  // a choice of numbers (btcpp_version) taken as an integer
+    if (!spec.set_choice(read_.request.options, std::to_string(value->count)))
+      schema(std::string(spec.name) + " must be " + spec.allowed());
   } else if (!value || value->kind != Kind::string || !spec.set_choice(read_.request.options, value->text)) {
     schema(std::string(spec.name) + " must be " + spec.allowed());
   }

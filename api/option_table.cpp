@@ -22,6 +22,12 @@ bool set_flag(Options& o, std::string_view v) {
   return true;
 }
 
+bool set_version(Options& o, std::string_view v) {
+  if (v != "3" && v != "4") return false;
+  o.btcpp_version = v == "3" ? 3 : 4;
+  return true;
+}
+
 }  // namespace
 
 // A table of rows, one per option: exempt from the function size limit (tools/complexity).
@@ -86,6 +92,16 @@ const std::vector<OptionSpec>& option_specs() {
        nullptr,
        nullptr,
        [](const Options& o) { return std::string(o.diagnose ? "true" : "false"); }},
+      {"btcpp_version",
+       OptionSpec::Kind::choice,
+       "execution semantics: the BehaviorTree.CPP major version whose runtime ticks the tree: 4 (Repeat, "
+       "RetryUntilSuccessful and SequenceWithMemory return RUNNING between iterations and the root is ticked "
+       "again) or 3 (they loop within one tick); XML: its BTCPP_format unless given",
+       {"4", "3"},
+       set_version,
+       nullptr,
+       nullptr,
+       [](const Options& o) { return std::to_string(o.btcpp_version); }},
   };
   return table;
 }
@@ -186,6 +202,9 @@ nlohmann::ordered_json options_schema() {
     } else if (s.kind == OptionSpec::Kind::choice) {
       p["enum"] = nlohmann::ordered_json::array();
       for (std::string_view c : s.choices) p["enum"].push_back(std::string(c));
+      for (std::string_view c : s.choices)  // a choice of numbers is also taken as a JSON integer
+        if (std::all_of(c.begin(), c.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
+          p["enum"].push_back(std::stoi(std::string(c)));
       p["default"] = s.show(defaults);
     } else {
       p["type"] = "integer";

@@ -39,6 +39,7 @@ class Finisher {
       read_.schema.insert(read_.schema.end(), read_.model.begin(), read_.model.end());
       return {std::nullopt, invalid_document(std::move(read_.schema))};
     }
+    read_.request.model.btcpp_version = read_.request.options.btcpp_version;
     const Request& req = read_.request;
     std::uint32_t horizon = horizon_of(req.model, req.options.semantics);
     if (horizon > limits_.max_horizon)

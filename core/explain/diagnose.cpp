@@ -19,6 +19,7 @@ std::string_view to_string(Finding::Code code) {
     case Finding::Code::always_fails: return "always-fails";
     case Finding::Code::always_succeeds: return "always-succeeds";
     case Finding::Code::goal_unreachable: return "goal-unreachable";
+    case Finding::Code::never_returns: return "never-returns";
   }
   return "";
 }
@@ -118,25 +119,81 @@ void top_down(const Model& m, const Deadline& deadline, const std::function<bool
   }
 }
 
-// goal-unreachable, when `target` (success and the goal) is unsatisfiable: `none` when even
-// `success` is, else the goal literal (each final_goal[i] is goal[i] in the final state) that
-// no `what` ends with, or all of them at once.
+// goal-unreachable, when no `what` succeeds and ends in the goal (`reaches()` false): `none`
+// when none even succeeds (`succeeds()` false), else the goal literal that no `what` ends with
+// (`ends_with(i)` false for goal[i]), or all of them at once.
+template <class Reaches, class Succeeds, class EndsWith>
+void goal_finding(const Model& m, Reaches reaches, Succeeds succeeds, EndsWith ends_with, const std::string& none,
+                  const std::string& what, std::vector<Finding>& out) {
+  if (reaches()) return;
+  std::string reason = "R is false: ";
+  if (!succeeds()) {
+    reason += none;
+  } else {
+    std::size_t g = 0;
+    while (g < m.goal.size() && ends_with(g)) ++g;
+    reason += g == m.goal.size() ? "no " + what + " ends with every goal literal at once"
+                                 : "no " + what + " ends with " + quoted(literal_name(m, m.goal[g]));
+  }
+  out.push_back({Finding::Code::goal_unreachable, std::nullopt, 0, reason});
+}
+
+// The same over a solver: `target` success and the goal, each final_goal[i] goal[i] at the end.
 void goal_finding(Asker& ask, const Model& m, const z3::expr& target, const z3::expr& success,
                   const std::vector<z3::expr>& final_goal, const std::string& none, const std::string& what,
                   std::vector<Finding>& out) {
-  if (ask.sat({target})) return;
-  std::string reason = "R is false: ";
-  if (!ask.sat({success})) {
-    reason += none;
-  } else {
-    const auto g = std::find_if(final_goal.begin(), final_goal.end(),
-                                [&](const z3::expr& holds) { return !ask.sat({ask.name(success && holds)}); });
-    reason += g == final_goal.end()
-                  ? "no " + what + " ends with every goal literal at once"
-                  : "no " + what + " ends with " +
-                        quoted(literal_name(m, m.goal[static_cast<std::size_t>(g - final_goal.begin())]));
+  goal_finding(
+      m, [&] { return ask.sat({target}); }, [&] { return ask.sat({success}); },
+      [&](std::size_t i) { return ask.sat({ask.name(success && final_goal[i])}); }, none, what, out);
+}
+
+std::string unreachable_reason(NodeType parent) {
+  switch (base_type(parent)) {
+    case NodeType::fallback:
+      return "never ticked: an earlier child of the fallback succeeds from every state that ticks it";
+    case NodeType::sequence:
+      return "never ticked: an earlier child of the sequence fails from every state that ticks it";
+    case NodeType::parallel:
+      return "never ticked: the parallel is decided before its turn from every state that ticks it";
+    case NodeType::if_then_else:
+      return "never ticked: the if_then_else's first child takes the other branch from every state that ticks it";
+    default: return "never ticked from any allowed initial state";
   }
-  out.push_back({Finding::Code::goal_unreachable, std::nullopt, 0, reason});
+}
+
+// The node findings of the execution semantics, top down, from four questions about node id:
+// whether some allowed run ticks it, some successful one (reaching the goal) does, some tick
+// of it fails, some succeeds.
+struct NodeQuestions {
+  std::function<bool(NodeId)> ticked, in_success, fails, succeeds;
+};
+void node_findings(const Model& m, const Deadline& deadline, const NodeQuestions& q, std::vector<Finding>& out) {
+  top_down(m, deadline, [&](NodeId id, NodeId parent) {
+    if (!q.ticked(id)) {
+      out.push_back({Finding::Code::unreachable_child, id, 0, unreachable_reason(m.nodes[parent].type)});
+      return true;
+    }
+    if (!q.in_success(id)) {
+      out.push_back({Finding::Code::dead_node, id, 0,
+                     std::string("no run that succeeds") + (m.goal.empty() ? "" : " and reaches the goal") +
+                         " ticks it (nor anything below it)"});
+      return true;
+    }
+    // A condition whose test is the same wherever the run reaches it, an action whose
+    // precondition is false wherever it does (one that always holds is what a well-built tree
+    // ensures, not a finding).
+    const Node& n = m.nodes[id];
+    const bool condition = n.type == NodeType::condition;
+    if (!condition && (n.type != NodeType::action || m.actions[n.action].pre.empty())) return false;
+    const std::string what =
+        condition ? quoted(literal_name(m, n.lit)) : "the precondition of " + quoted(m.actions[n.action].name);
+    if (condition && !q.fails(id))
+      out.push_back({Finding::Code::always_succeeds, id, 0,
+                     what + " holds in every allowed state that ticks it: the test tests nothing"});
+    else if (!q.succeeds(id))
+      out.push_back({Finding::Code::always_fails, id, 0, what + " is false in every allowed state that ticks it"});
+    return false;
+  });
 }
 
 // The questions about each node under the execution semantics, over the tick's circuit.
@@ -155,20 +212,14 @@ class RunQuestions {
 
   void nodes(std::vector<Finding>& out) {
     ask_.sat({target_});  // a successful run, when there is one, answers for every node it ticks
-    top_down(m_, ask_.deadline(), [&](NodeId id, NodeId parent) {
-      if (!seen_.ticked[id] && !ask_.sat({ticks_where(id, Outcome::any)})) {
-        out.push_back({Finding::Code::unreachable_child, id, 0, unreachable_reason(m_.nodes[parent].type)});
-        return true;
-      }
-      if (!seen_.in_success[id] && !ask_.sat({ticks_where(id, Outcome::any), target_})) {
-        out.push_back({Finding::Code::dead_node, id, 0,
-                       std::string("no run that succeeds") + (m_.goal.empty() ? "" : " and reaches the goal") +
-                           " ticks it (nor anything below it)"});
-        return true;
-      }
-      leaf(id, out);
-      return false;
-    });
+    node_findings(m_, ask_.deadline(),
+                  {[&](NodeId id) { return seen_.ticked[id] || ask_.sat({ticks_where(id, Outcome::any)}); },
+                   [&](NodeId id) {
+                     return seen_.in_success[id] || ask_.sat({ticks_where(id, Outcome::any), target_});
+                   },
+                   [&](NodeId id) { return seen_.lost[id] || ask_.sat({ticks_where(id, Outcome::failure)}); },
+                   [&](NodeId id) { return seen_.won[id] || ask_.sat({ticks_where(id, Outcome::success)}); }},
+                  out);
   }
 
   std::uint64_t variables() const { return m_.conditions.size() + e_.defined.size() + ask_.names(); }
@@ -179,36 +230,6 @@ class RunQuestions {
   }
 
  private:
-  static std::string unreachable_reason(NodeType parent) {
-    switch (parent) {
-      case NodeType::fallback:
-        return "never ticked: an earlier child of the fallback succeeds from every state that ticks it";
-      case NodeType::sequence:
-        return "never ticked: an earlier child of the sequence fails from every state that ticks it";
-      case NodeType::parallel:
-        return "never ticked: the parallel is decided before its turn from every state that ticks it";
-      case NodeType::if_then_else:
-        return "never ticked: the if_then_else's first child takes the other branch from every state that ticks it";
-      default: return "never ticked from any allowed initial state";
-    }
-  }
-
-  // A condition whose test is the same wherever the tick reaches it, an action whose
-  // precondition is false wherever it does (one that always holds is what a well-built tree
-  // ensures, not a finding).
-  void leaf(NodeId id, std::vector<Finding>& out) {
-    const Node& n = m_.nodes[id];
-    const bool condition = n.type == NodeType::condition;
-    if (!condition && (n.type != NodeType::action || m_.actions[n.action].pre.empty())) return;
-    const std::string what =
-        condition ? quoted(literal_name(m_, n.lit)) : "the precondition of " + quoted(m_.actions[n.action].name);
-    if (condition && !seen_.lost[id] && !ask_.sat({ticks_where(id, Outcome::failure)}))
-      out.push_back({Finding::Code::always_succeeds, id, 0,
-                     what + " holds in every allowed state that ticks it: the test tests nothing"});
-    else if (!seen_.won[id] && !ask_.sat({ticks_where(id, Outcome::success)}))
-      out.push_back({Finding::Code::always_fails, id, 0, what + " is false in every allowed state that ticks it"});
-  }
-
   enum class Outcome { any, success, failure };
   // A variable true when some tick of node `id` happens (with that outcome).
   z3::expr ticks_where(NodeId id, Outcome outcome) {
@@ -243,6 +264,75 @@ class RunQuestions {
   ExecutionEncoding e_;
   Asker ask_;
   z3::expr target_;
+};
+
+// The same questions for a tree whose runs are not one tick, from all of its runs from allowed
+// states: exact, without a solver.
+class RunsAlone {
+ public:
+  RunsAlone(const Model& m, const Deadline& deadline)
+      : m_(m),
+        deadline_(deadline),
+        dont_care_(ruled_out(m)),
+        ticked_(m.nodes.size()),
+        in_success_(m.nodes.size()),
+        won_(m.nodes.size()),
+        lost_(m.nodes.size()) {
+    for_each_allowed(m_, [&](TracedRun&& run) {
+      reaches_ = reaches_ || run.success;
+      succeeds_ = succeeds_ || run.success || run.false_goal;
+      if (run.never_returns && !never_) never_ = run.states;
+      for (const TickStep& step : run.trace) {
+        ticked_[step.node] = true;
+        in_success_[step.node] = in_success_[step.node] || run.success;
+        if (step.status == TickStatus::success) won_[step.node] = true;
+        if (step.status == TickStatus::failure) lost_[step.node] = true;
+      }
+    });
+  }
+
+  void nodes(std::vector<Finding>& out) {
+    auto of = [](const std::vector<bool>& seen) { return [&seen](NodeId id) { return bool(seen[id]); }; };
+    node_findings(m_, deadline_, {of(ticked_), of(in_success_), of(lost_), of(won_)}, out);
+  }
+
+  void goal(std::vector<Finding>& out) {
+    if (never_) {
+      std::string states;
+      for (Lit l : *never_) states += (states.empty() ? "" : " & ") + literal_name(m_, l);
+      out.push_back({Finding::Code::never_returns, NodeId{0}, 0,
+                     "from the allowed states " + (states.empty() ? std::string("true") : states) +
+                         " the root returns RUNNING forever (tickWhileRunning() would not return): they are not in R"});
+    }
+    goal_finding(
+        m_, [&] { return reaches_; }, [&] { return succeeds_; }, [&](std::size_t i) { return ends_with(i); },
+        "the tree fails from every allowed initial state", "run that succeeds", out);
+  }
+
+ private:
+  template <class Visit>
+  void for_each_allowed(const Model& m, Visit visit) {
+    for_each_run(m, {}, deadline_, [&](TracedRun&& run) {
+      if (allowed_within(dont_care_, run.states, deadline_)) visit(std::move(run));
+      return true;
+    });
+  }
+
+  // Whether some allowed run succeeds and ends with goal[i], the other goal literals aside.
+  bool ends_with(std::size_t i) {
+    Model one = m_;
+    one.goal = {m_.goal[i]};
+    bool some = false;
+    for_each_allowed(one, [&](TracedRun&& run) { some = some || run.success; });
+    return some;
+  }
+
+  const Model& m_;
+  const Deadline& deadline_;
+  std::vector<Cube> dont_care_;
+  std::vector<bool> ticked_, in_success_, won_, lost_;
+  bool reaches_ = false, succeeds_ = false;
+  std::optional<Cube> never_;  // the states of a run that never returns
 };
 
 // The questions about each node under the plans semantics, over the compact encoding, whose
@@ -314,12 +404,6 @@ void ask(Workspace& workspace, const Model& m, const Deadline& deadline, std::ve
   });
 }
 
-constexpr const char* kNotOneTick =
-    "the diagnostics of the execution semantics ask the tick's circuit, which does not yet follow a tree whose "
-    "nodes return RUNNING between the root's ticks (a repeat, retry or sequence_with_memory under a parallel, "
-    "parallel_all, reactive node or while_do_else, or a sequence_with_memory ticked again after a Failure); "
-    "its requirements, checks and runs are exact";
-
 }  // namespace
 
 Diagnosis diagnose(const Model& m, const Options& options, Workspace& workspace) {
@@ -333,10 +417,10 @@ Diagnosis diagnose(const Model& m, const Options& options, Workspace& workspace)
           return Status::unsatisfiable_assumption;
         }
         if (options.semantics == Semantics::execution && !one_tick_exact(m)) {
-          out.message = kNotOneTick;
-          return Status::too_large;
-        }
-        if (options.semantics == Semantics::execution)
+          RunsAlone runs(m, deadline);
+          runs.nodes(out.findings);
+          runs.goal(out.findings);
+        } else if (options.semantics == Semantics::execution)
           ask<RunQuestions>(workspace, m, deadline, out.findings);
         else
           ask<PlanQuestions>(workspace, m, deadline, out.findings);

@@ -13,10 +13,14 @@
 //    precondition, whose result is the same from every allowed state that ticks it.
 //  - goal-unreachable: R is false: the tree fails from every allowed state (no plan runs), or
 //    no successful run (no plan) ends with this goal literal, or with all of them at once.
+//  - never-returns (execution): from some allowed states the root returns RUNNING forever
+//    (BehaviorTree.CPP's tickWhileRunning() would not return): those states are not in R.
 // Only the topmost node of an unreachable or dead subtree is named (its descendants are so
 // too), and a node is asked about only when none of its ancestors is flagged. Each question is
 // one satisfiability check with the assumption, over the tick's circuit
-// (core/encode/execution.hpp) or the compact plans encoding (core/encode/encoding.hpp).
+// (core/encode/execution.hpp) or the compact plans encoding (core/encode/encoding.hpp); for a
+// tree whose runs are not one tick (one_tick_exact() false), which the circuit does not
+// follow, the answers come from every run from an allowed state instead (for_each_run()).
 #pragma once
 
 #include <cstdint>
@@ -37,7 +41,8 @@ struct Finding {
     dead_node,
     always_fails,
     always_succeeds,
-    goal_unreachable
+    goal_unreachable,
+    never_returns
   };
   Code code;
   std::optional<NodeId> node;  // the node it is about, for the codes about nodes

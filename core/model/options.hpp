@@ -30,6 +30,11 @@ struct Options {
   std::uint64_t max_witnesses = 100;  // most runs a state check or an explanation lists (core/explain/state_check.hpp)
   bool explain = false;               // with each cube of R, the runs that serve it
   bool diagnose = false;              // with R, the findings about the tree (core/explain/diagnose.hpp)
+  // The BehaviorTree.CPP major version whose runtime ticks the tree under the execution
+  // semantics (core/semantics/tick.hpp): 4, or 3 (nothing pauses between iterations). A
+  // document's XML says it by BTCPP_format unless the option is given; api/ copies it into the
+  // model (Model::btcpp_version).
+  std::uint8_t btcpp_version = 4;
   // allsat only: per-node summaries (a node's own summary capped at 4,096 pairs, or this if
   // lower) and the backward walk are tried first, and given up for enumeration as soon as a
   // set of the walk holds more rows than this; 0 means enumeration alone. Not on the wire:

@@ -1,4 +1,5 @@
 // The wire format: every parse error with its status and JSON Pointer, and every limit.
+#include "api/btcpp_xml.hpp"
 #include "bench/document.hpp"
 #include "bench/generators.hpp"
 #include "tests/support.hpp"
@@ -551,6 +552,52 @@ TEST(Request, CanonicalFormHoldsTheStateToCheck) {
   other = base;
   other.replace(other.find("\"x?\""), 4, "\"y?\"");
   EXPECT_EQ(api::canonical_form(parse_ok(other)), key);  // without a check, names do not matter
+}
+
+// The issue's two trees: BehaviorTree.CPP 4's answer by default, 3's under "btcpp_version": 3
+// (a string or an integer), in JSON and in XML (BTCPP_format, the option over it); the
+// version is part of the cache key.
+std::string formula_of(const api::Request& req) {
+  Options o = req.options;
+  o.timeout_ms = kTestBudget.count();
+  const Result r = solve(req.model, o);
+  EXPECT_EQ(r.status, Status::solved);
+  return api::render_formula(r.requirements.formula, req.model);
+}
+
+TEST(Request, BtcppVersionPicksTheRuntimeAndIsPartOfTheKey) {
+  const std::string parallel = R"({"actions": {"Dock": {}, "OpenDoor": {"post": ["!B"]}}, "conditions": ["B"],
+    "tree": {"type": "parallel", "success_threshold": 1, "children": [
+      {"type": "repeat", "count": 2, "child": {"type": "action", "action": "Dock"}},
+      {"type": "action", "action": "OpenDoor"}]}, "goal": ["!B"], "options": {"semantics": "execution")";
+  const std::string reactive = R"({"actions": {"SetX": {"post": ["x"]}},
+    "tree": {"type": "reactive_sequence", "children": [{"type": "condition", "condition": "!x"},
+      {"type": "repeat", "count": 2, "child": {"type": "action", "action": "SetX"}}]},
+    "options": {"semantics": "execution")";
+  EXPECT_EQ(formula_of(parse_ok(parallel + "}}")), "true");
+  EXPECT_EQ(formula_of(parse_ok(parallel + R"(, "btcpp_version": 3}})")), "!B");
+  EXPECT_EQ(formula_of(parse_ok(reactive + R"(, "btcpp_version": "4"}})")), "false");
+  EXPECT_EQ(formula_of(parse_ok(reactive + R"(, "btcpp_version": "3"}})")), "!x");
+  EXPECT_NE(api::canonical_form(parse_ok(reactive + "}}")),
+            api::canonical_form(parse_ok(reactive + R"(, "btcpp_version": 3}})")));
+  EXPECT_EQ(parse_fail(reactive + R"(, "btcpp_version": 5}})").errors.at(0).pointer, "/options/btcpp_version");
+
+  const std::string xml = R"(<root BTCPP_format="F" main_tree_to_execute="Main"><BehaviorTree ID="Main">
+    <ReactiveSequence><NotX/><Repeat num_cycles="2"><SetX/></Repeat></ReactiveSequence></BehaviorTree>
+    <TreeNodesModel><Action ID="SetX" pre="" post="x"/><Condition ID="NotX" literal="!x"/></TreeNodesModel></root>)";
+  auto from_xml = [&](const char* format, const nlohmann::ordered_json& options) {
+    std::string text = xml;
+    text.replace(text.find('F'), 1, format);
+    nlohmann::ordered_json extra = nlohmann::ordered_json::object();
+    if (!options.empty()) extra["options"] = options;
+    api::Parsed p = api::parse_btcpp(text, extra, api::Limits{}, {});
+    EXPECT_TRUE(p.request) << api::to_body(p.problem);
+    return p.request ? formula_of(*p.request) : std::string();
+  };
+  EXPECT_EQ(from_xml("4", {}), "false");
+  EXPECT_EQ(from_xml("3", {}), "!x");
+  EXPECT_EQ(from_xml("3", {{"btcpp_version", 4}}), "false");
+  EXPECT_EQ(from_xml("4", {{"btcpp_version", "3"}}), "!x");
 }
 
 }  // namespace

@@ -44,6 +44,31 @@ Seen simulate_all(const Model& m) {
   return out;
 }
 
+// The same from the runs of a tree whose runs are not one tick: core's run from each allowed
+// full state (held against BehaviorTree.CPP by tests/conformance/), and whether one never returns.
+Seen simulate_all_runs(const Model& m, bool& never) {
+  const std::size_t n = m.nodes.size();
+  Seen out{std::vector<bool>(n), std::vector<bool>(n), std::vector<bool>(n), std::vector<bool>(n)};
+  Deadline deadline{test::kTestBudget};
+  for (std::uint64_t s0 = 0; s0 < (std::uint64_t(1) << m.conditions.size()); ++s0) {
+    if (!allowed(m, s0)) continue;
+    Cube full;
+    for (CondId c = 0; c < m.conditions.size(); ++c) full.push_back({c, bool((s0 >> c) & 1)});
+    for_each_run(m, full, deadline, [&](TracedRun&& run) {
+      out.any_success = out.any_success || run.success;
+      never = never || run.never_returns;
+      for (const TickStep& step : run.trace) {
+        out.ticked[step.node] = true;
+        out.in_success[step.node] = out.in_success[step.node] || run.success;
+        if (step.status == TickStatus::success) out.won[step.node] = true;
+        if (step.status == TickStatus::failure) out.lost[step.node] = true;
+      }
+      return false;
+    });
+  }
+  return out;
+}
+
 // Calls `judge` on every node but the root, in preorder, unless it flagged an ancestor (judge
 // returns true to flag a node: what is below it is not asked about).
 void judge_top_down(const Model& m, const std::function<bool(NodeId)>& judge) {
@@ -56,7 +81,8 @@ void judge_top_down(const Model& m, const std::function<bool(NodeId)>& judge) {
 
 // The findings the documentation promises, from brute force: codes and nodes in order.
 std::vector<std::pair<Finding::Code, NodeId>> expected_node_findings(const Model& m) {
-  const Seen seen = simulate_all(m);
+  bool never = false;
+  const Seen seen = one_tick_exact(m) ? simulate_all(m) : simulate_all_runs(m, never);
   std::vector<std::pair<Finding::Code, NodeId>> out;
   judge_top_down(m, [&](NodeId id) {
     if (!seen.ticked[id]) {
@@ -76,6 +102,7 @@ std::vector<std::pair<Finding::Code, NodeId>> expected_node_findings(const Model
       out.push_back({Finding::Code::always_fails, id});
     return false;
   });
+  if (never) out.push_back({Finding::Code::never_returns, 0});
   if (!seen.any_success) out.push_back({Finding::Code::goal_unreachable, 0});
   return out;
 }
@@ -169,6 +196,32 @@ TEST(Diagnose, FindingsAreThoseOfBruteForceOnRandomTrees) {
                           Finding::Code::unreachable_child, Finding::Code::dead_node, Finding::Code::always_fails,
                           Finding::Code::always_succeeds, Finding::Code::goal_unreachable})
     EXPECT_GT(seen_codes[c], 3) << to_string(c);  // every code is exercised
+}
+
+// Trees whose runs are not one tick (BehaviorTree.CPP 4's pauses under parallels and reactive
+// nodes, a sequence_with_memory ticked again): the findings come from their runs.
+TEST(Diagnose, TreesWhoseRunsAreNotOneTickAreDiagnosedFromTheirRuns) {
+  int trees = 0;
+  std::map<Finding::Code, int> seen_codes = expect_brute_force_findings(
+      Semantics::execution, 47,
+      [&](std::uint32_t i) -> std::optional<Model> {
+        bench::RandomParams p;
+        p.conditions = 2 + i % 5;
+        p.actions = 1 + i % 4;
+        p.nodes = 4 + (7 * i) % 22;
+        p.decorator_share = 0.3;
+        p.btcpp_share = 0.25;
+        p.memory_share = 0.5;
+        Model m = bench::random_tree(46000 + i, p);
+        if (one_tick_exact(m)) return std::nullopt;
+        ++trees;
+        return m;
+      },
+      expected_node_findings);
+  EXPECT_GT(trees, 100);
+  for (Finding::Code c : {Finding::Code::unreachable_child, Finding::Code::dead_node, Finding::Code::always_fails,
+                          Finding::Code::never_returns, Finding::Code::goal_unreachable})
+    EXPECT_GT(seen_codes[c], 2) << to_string(c);
 }
 
 TEST(Diagnose, PlanFindingsAreThoseOfBruteForceOnRandomTrees) {
