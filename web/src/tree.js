@@ -14,6 +14,7 @@ const MIN_FIT = 0.3;    // a wide tree is not shrunk below this to fit: it is pa
 
 const CONTROLS = {
   sequence: '→', fallback: '?', parallel: '⇉', parallel_all: '⇉ all', if_then_else: 'if',
+  reactive_sequence: '⟳→', reactive_fallback: '⟳?', sequence_with_memory: '→*', while_do_else: 'while',
 };
 const DECORATORS = {
   inverter: '¬ inverter', force_success: 'force success', force_failure: 'force failure',
