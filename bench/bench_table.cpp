@@ -43,7 +43,7 @@ struct Measure {
   double ms = 0;
   std::uint64_t cubes = 0, found = 0;
   std::uint32_t horizon = 0;
-  bool summarized = false;
+  Path path = Path::none;
   std::uint64_t summary_pairs = 0;
   long peak_kib = 0;
 };
@@ -82,8 +82,7 @@ Measure measure(const Case& c, const Job& job) {
     ms = 0;
     for (int i = 0; i < kRuns; ++i) ms += solve(m, o, ws).stats.time_ms / kRuns;
   }
-  return {static_cast<int>(r.status), ms,        r.stats.cubes_final,
-          r.stats.cubes_found,        r.horizon, r.stats.path == Path::summaries,
+  return {static_cast<int>(r.status), ms, r.stats.cubes_final, r.stats.cubes_found, r.horizon, r.stats.path,
           r.stats.summary_pairs,      0};
 }
 
@@ -92,20 +91,20 @@ std::string to_line(const Measure& m) {
   char buf[256];
   std::snprintf(buf, sizeof buf, "%d %.6f %llu %llu %u %d %llu\n", m.status, m.ms,
                 static_cast<unsigned long long>(m.cubes), static_cast<unsigned long long>(m.found), m.horizon,
-                m.summarized ? 1 : 0, static_cast<unsigned long long>(m.summary_pairs));
+                static_cast<int>(m.path), static_cast<unsigned long long>(m.summary_pairs));
   return buf;
 }
 
 Measure from_line(const std::string& line) {
   Measure m;
   unsigned long long cubes = 0, found = 0, pairs = 0;
-  int summarized = 0;
-  if (std::sscanf(line.c_str(), "%d %lf %llu %llu %u %d %llu", &m.status, &m.ms, &cubes, &found, &m.horizon,
-                  &summarized, &pairs) != 7)
+  int path = 0;
+  if (std::sscanf(line.c_str(), "%d %lf %llu %llu %u %d %llu", &m.status, &m.ms, &cubes, &found, &m.horizon, &path,
+                  &pairs) != 7)
     return {};
   m.cubes = cubes;
   m.found = found;
-  m.summarized = summarized != 0;
+  m.path = static_cast<Path>(path);
   m.summary_pairs = pairs;
   return m;
 }
@@ -154,8 +153,10 @@ struct Sweep {
 };
 
 int run_sweep(std::uint32_t seeds, const Sweep& sweep) {
-  std::cout << "| nodes (budget) | conditions | trees | by summaries | by " << to_string(sweep.engine == Engine::qe ? Path::elimination : Path::enumeration)
-            << " | unsolved | mean ms | slowest ms (seed) | over 1 s |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  std::cout
+      << "| nodes (budget) | conditions | trees | by summaries | by "
+      << to_string(sweep.engine == Engine::qe ? Path::elimination : Path::enumeration)
+      << " | unsolved | mean ms | slowest ms (seed) | over 1 s |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (std::size_t n : sweep.nodes)
     for (std::size_t c : sweep.conditions) {
       double total = 0, worst = 0;
@@ -202,8 +203,9 @@ std::vector<Case> cases(const Selection& sel) {
     cases.push_back({"deep", [d] { return bench::deep_tree(d, 64); }});
   for (std::size_t k : quick ? std::vector<std::size_t>{500} : std::vector<std::size_t>{500, 1000, 2000})
     cases.push_back({"large answer k=" + std::to_string(k), [k] { return bench::large_answer(k); }});
-  for (const auto& [k, m] : quick ? std::vector<std::pair<std::size_t, std::size_t>>{{13, 17}}
-                                   : std::vector<std::pair<std::size_t, std::size_t>>{{12, 17}, {13, 16}, {13, 17}, {20, 24}})
+  for (const auto& [k, m] :
+       quick ? std::vector<std::pair<std::size_t, std::size_t>>{{13, 17}}
+             : std::vector<std::pair<std::size_t, std::size_t>>{{12, 17}, {13, 16}, {13, 17}, {20, 24}})
     cases.push_back({"overwrites k=" + std::to_string(k) + " m=" + std::to_string(m),
                      [k, m] { return bench::overwritten_writes(k, m); }});
   // the next cliffs of the kind (bench/generators.hpp): other writers, other overwriters
@@ -262,7 +264,7 @@ int run_table(const Selection& sel, bool warm, std::uint64_t allsat_timeout, std
     Measure a = run_in_child(sel, {i, Engine::allsat, defaults.summary_limit, allsat_timeout, warm, sel.semantics});
     Measure e = run_in_child(sel, {i, Engine::allsat, 0, allsat_timeout, warm, sel.semantics});
     Measure q = run_in_child(sel, {i, Engine::qe, 0, qe_timeout, false, sel.semantics});
-    std::string path = (a.summarized ? "summaries (" : "enumeration (") + std::to_string(a.summary_pairs) + ")";
+    std::string path = std::string(to_string(a.path)) + " (" + std::to_string(a.summary_pairs) + ")";
     std::printf("| %s | %zu | %zu | %u | %llu (%llu) | %s | %s | %.1f | %s | %s |\n", c.family.c_str(), m.nodes.size(),
                 m.conditions.size(), a.horizon, static_cast<unsigned long long>(a.cubes),
                 static_cast<unsigned long long>(a.found), cell(a).c_str(), path.c_str(),
@@ -295,8 +297,7 @@ int main(int argc, char** argv) {
     else if ((a == "--sweep" || a == "--qe-sweep") && i + 1 < argc) {
       sweep = static_cast<std::uint32_t>(std::stoul(argv[++i]));
       qe_sweep = a == "--qe-sweep";
-    }
-    else if (a == "--only" && i + 1 < argc)
+    } else if (a == "--only" && i + 1 < argc)
       sel.only = argv[++i];
     else if (a == "--semantics" && i + 1 < argc && semantics_from_string(argv[i + 1]) &&
              *semantics_from_string(argv[i + 1]) != Semantics::compare)
@@ -312,6 +313,7 @@ int main(int argc, char** argv) {
     }
   }
   if (sweep && qe_sweep) return run_sweep(sweep, {Engine::qe, sel.semantics, qe_timeout, {10, 30, 100}, {12, 15, 18}});
-  if (sweep) return run_sweep(sweep, {Engine::allsat, sel.semantics, allsat_timeout, {10, 30, 100, 300, 1000}, {8, 16, 32, 64}});
+  if (sweep)
+    return run_sweep(sweep, {Engine::allsat, sel.semantics, allsat_timeout, {10, 30, 100, 300, 1000}, {8, 16, 32, 64}});
   return run_table(sel, warm, allsat_timeout, qe_timeout);
 }
