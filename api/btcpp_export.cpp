@@ -91,6 +91,15 @@ class Exporter {
         e = make("ParallelAll");
         e.append_attribute("max_failures") = max_failures(n);
         break;
+      case NodeType::recovery:
+        e = make(nav2_id(n.type).c_str());
+        e.append_attribute("number_of_retries") = n.count;
+        break;
+      case NodeType::pipeline_sequence: e = make(nav2_id(n.type).c_str()); break;
+      case NodeType::round_robin:
+        e = make(nav2_id(n.type).c_str());
+        if (n.wrap_around) e.append_attribute("wrap_around") = "true";
+        break;
     }
     if (id < req_.node_names.size() && !req_.node_names[id].empty())
       e.append_attribute("name") = req_.node_names[id].c_str();
@@ -117,7 +126,20 @@ class Exporter {
     return id;
   }
 
-  // <TreeNodesModel> into `models`: the main tree's entry, the actions, the conditions.
+  // The ID of a Nav2 control node, declared in <TreeNodesModel> with its kind: Nav2's own name
+  // (RecoveryNode, PipelineSequence, RoundRobin), made unique against the actions.
+  const std::string& nav2_id(NodeType t) {
+    auto [it, fresh] = nav2_ids_.try_emplace(t);
+    if (!fresh) return it->second;
+    std::string id = t == NodeType::recovery      ? "RecoveryNode"
+                     : t == NodeType::round_robin ? "RoundRobin"
+                                                  : "PipelineSequence";
+    while (!taken_.insert(id).second) id += "_";
+    return it->second = id;
+  }
+
+  // <TreeNodesModel> into `models`: the main tree's entry, the actions, the conditions, the
+  // Nav2 control nodes.
   void model(Element models) {
     Element main = models.append_child("SubTree");
     main.append_attribute("ID") = "Main";
@@ -143,6 +165,11 @@ class Exporter {
       e.append_attribute("ID") = id.c_str();
       e.append_attribute("literal") = literals(m_, {lit}).c_str();
     }
+    for (const auto& [type, id] : nav2_ids_) {
+      Element e = models.append_child("Control");
+      e.append_attribute("ID") = id.c_str();
+      e.append_attribute("kind") = std::string(to_string(type)).c_str();
+    }
   }
 
   const Request& req_;
@@ -150,6 +177,7 @@ class Exporter {
   pugi::xml_document doc_;
   std::set<std::string> taken_;  // node IDs in use
   std::map<Lit, std::string> condition_ids_;
+  std::map<NodeType, std::string> nav2_ids_;
 };
 
 }  // namespace

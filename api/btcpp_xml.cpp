@@ -108,7 +108,7 @@ constexpr std::string_view kScripting[] = {"_skipIf",    "_while",     "_failure
                                            "_onSuccess", "_onFailure", "_post",      "_onHalted"};
 
 // The kinds a custom control or decorator may be declared as ("kind" in <TreeNodesModel>,
-// "node_kinds" in JSON), besides `recovery` (Nav2's RecoveryNode, see recovery()).
+// "node_kinds" in JSON); the last three are Nav2's, with their ports (nav2_ports()).
 constexpr std::pair<std::string_view, Kind> kDeclarable[] = {
     {"sequence", Kind::sequence},
     {"fallback", Kind::fallback},
@@ -121,12 +121,15 @@ constexpr std::pair<std::string_view, Kind> kDeclarable[] = {
     {"reactive_fallback", Kind::reactive_fallback},
     {"sequence_with_memory", Kind::sequence_with_memory},
     {"while_do_else", Kind::while_do_else},
+    {"recovery", Kind::recovery},
+    {"pipeline_sequence", Kind::pipeline_sequence},
+    {"round_robin", Kind::round_robin},
 };
 
 std::string declarable_list() {
   std::string out;
   for (const auto& [name, kind] : kDeclarable) out += (out.empty() ? "" : ", ") + std::string(name);
-  return out + ", recovery";
+  return out;
 }
 
 bool one_child(Kind k) { return is_decorator(k); }
@@ -556,7 +559,6 @@ class XmlReader {
       if (value.is_object() && value.size() == 1 && value.contains("condition") && value["condition"].is_string()) {
         conditions_[id] = value["condition"].get<std::string>();
         kinds_.erase(id);
-        recoveries_.erase(id);
       } else if (value.is_string()) {
         declare(id, value.get<std::string>(), [&](const std::string& message) { invalid_.push_back({at, message}); });
       } else {
@@ -568,11 +570,6 @@ class XmlReader {
   template <class Report>
   void declare(const std::string& id, const std::string& kind, Report report) {
     kinds_.erase(id);
-    recoveries_.erase(id);
-    if (kind == "recovery") {
-      recoveries_.insert(id);
-      return;
-    }
     for (const auto& [name, k] : kDeclarable)
       if (name == kind) {
         kinds_[id] = k;
@@ -617,14 +614,13 @@ class XmlReader {
   // met one at a time (a Children step holds the next), so the stack grows with the depth of
   // the tree, not its width.
   struct Step {
-    enum class Kind { node, children, recovery, sequence, close_object, close_children, end_subtree };
+    enum class Kind { node, children, close_object, close_children, end_subtree };
     Kind kind = Kind::node;
-    Node e{};               // node: its element; children: the next child; recovery, sequence: the recovery's
-    std::string pointer{};  // node, recovery, sequence: where it stands; children: the parent's
+    Node e{};               // node: its element; children: the next child
+    std::string pointer{};  // node: where it stands; children: the parent's
     std::size_t depth = 0;  // of the node (children: of the next child)
-    std::string name{};     // node, recovery: the name it takes when it has none of its own
-    long long index = 0;    // children: the next child's; recovery: retries left
-    bool admit = false;     // recovery: whether it is a node of its own, not yet admitted
+    std::string name{};     // node: the name it takes when it has none of its own
+    long long index = 0;    // children: the next child's
   };
 
   void expand(Node root) {
@@ -643,13 +639,6 @@ class XmlReader {
           stack.push_back({Step::Kind::children, next_element(s.e), s.pointer, s.depth, "", s.index + 1});
           stack.push_back({Step::Kind::node, s.e,
                            pointer_join(s.pointer + "/children", static_cast<std::size_t>(s.index)), s.depth});
-          break;
-        case Step::Kind::recovery: recovery_level(s, stack); break;
-        case Step::Kind::sequence:
-          admit(s.pointer, s.e, s.depth);
-          open_node("sequence", "");
-          doc_.key("children");
-          doc_.start_array();
           break;
         case Step::Kind::close_object: doc_.end_object(); break;
         case Step::Kind::close_children: close_children(); break;
@@ -711,7 +700,6 @@ class XmlReader {
     for (const Builtin& b : kBuiltins)
       if (b.id == id) return inner(s, id, b.kind, &b, name, stack);
     if (auto k = kinds_.find(id); k != kinds_.end()) return inner(s, id, k->second, nullptr, name, stack);
-    if (recoveries_.count(id)) return recovery(s, id, name, stack);
     leaf(e, id, tag, name);
   }
 
@@ -743,13 +731,15 @@ class XmlReader {
   // What is wrong with `kids` children under a node of kind k, if anything.
   static std::optional<std::string> wrong_arity(Kind k, const std::string& id, std::size_t kids) {
     const bool leafy = k == Kind::always_success || k == Kind::always_failure;
-    const std::size_t least = leafy ? 0 : k == Kind::if_then_else ? 2 : 1;
-    const std::size_t most = leafy ? 0 : k == Kind::if_then_else ? 3 : one_child(k) ? 1 : SIZE_MAX;
+    const bool branches = base_type(k) == Kind::if_then_else;
+    const std::size_t least = leafy ? 0 : branches || k == Kind::recovery ? 2 : 1;
+    const std::size_t most = leafy ? 0 : branches ? 3 : k == Kind::recovery ? 2 : one_child(k) ? 1 : SIZE_MAX;
     if (kids >= least && kids <= most) return std::nullopt;
-    const std::string want = leafy                     ? "no children"
-                             : k == Kind::if_then_else ? "two or three children"
-                             : one_child(k)            ? "exactly one child"
-                                                       : "at least one child";
+    const std::string want = leafy                 ? "no children"
+                             : branches            ? "two or three children"
+                             : k == Kind::recovery ? "two children, the action and its recovery,"
+                             : one_child(k)        ? "exactly one child"
+                                                   : "at least one child";
     return id + " takes " + want + ", not " + std::to_string(kids);
   }
 
@@ -787,6 +777,7 @@ class XmlReader {
     }
     if (k == Kind::parallel) thresholds(e, kids);
     if (k == Kind::parallel_all) max_failures(e, kids);
+    nav2_ports(e, k);
     if (one_child(k)) {
       doc_.key("child");
       stack.push_back({Step::Kind::close_object});
@@ -798,47 +789,28 @@ class XmlReader {
     }
   }
 
-  // Nav2's RecoveryNode(A, R) with number_of_retries n (default 1), one tick with atomic
-  // children: A; if it fails, R; if R fails, Failure, else A again, at most n + 1 times in all.
-  // Exactly Fallback(A, Sequence(R, Fallback(A, Sequence(R, ... A)))), A and R copied.
-  void recovery(const Step& s, const std::string& id, const std::string& name, std::vector<Step>& stack) {
-    const Node e = s.e;
-    long long retries = 1;
-    if (const char* n = attribute(e, "number_of_retries")) {
-      const std::optional<long long> v = integer(n);
-      if (!v || *v < 0 || *v > 1000) {
-        refuse(e, std::string("number_of_retries must be an integer from 0 to 1000, not \"") + n + "\"");
-        return refused_node();
-      }
-      retries = *v;
-    }
-    if (const std::size_t kids = elements(e).size(); kids != 2) {
-      refuse(e, id + " (a recovery) takes two children, the action and its recovery, not " + std::to_string(kids));
-      return refused_node();
-    }
-    if (retries == 0) --nodes_;  // A alone stands in its place
-    stack.push_back({Step::Kind::recovery, e, s.pointer, s.depth, name, retries});
-  }
-
-  // The recovery with `left` retries: A alone when none is left, else Fallback(A, Sequence(R,
-  // the recovery with one less)); the nodes it adds are the element's.
-  void recovery_level(const Step& s, std::vector<Step>& stack) {
-    const std::vector<Node> kids = elements(s.e);  // A and R: recovery() checked
-    if (s.index == 0) {
-      stack.push_back({Step::Kind::node, kids[0], s.pointer, s.depth, s.name});
+  // The ports of Nav2's RecoveryNode (number_of_retries, an int, default 1) and RoundRobin
+  // (wrap_around, a bool BehaviorTree.CPP reads as true/false/1/0, default false).
+  void nav2_ports(Node e, Kind k) {
+    const char* port = k == Kind::recovery ? "number_of_retries" : k == Kind::round_robin ? "wrap_around" : nullptr;
+    const char* text = port ? attribute(e, port) : nullptr;
+    if (!text) return;
+    if (blackboard_value(text))
+      return refuse(e, std::string(port) + " holds a blackboard entry, which cbtreq does not read");
+    if (k == Kind::round_robin) {
+      const std::string_view v = text;
+      const bool on = v == "true" || v == "True" || v == "TRUE" || v == "1";
+      if (!on && v != "false" && v != "False" && v != "FALSE" && v != "0")
+        return refuse(e, std::string("wrap_around must be true or false, not \"") + text + "\"");
+      doc_.key("wrap_around");
+      doc_.boolean(on);
       return;
     }
-    if (s.admit) admit(s.pointer, s.e, s.depth);
-    open_node("fallback", s.name);
-    doc_.key("children");
-    doc_.start_array();
-    const std::string then = s.pointer + "/children/1", next = then + "/children/1";
-    stack.push_back({Step::Kind::close_children});  // the fallback
-    stack.push_back({Step::Kind::close_children});  // the sequence
-    stack.push_back({Step::Kind::recovery, s.e, next, s.depth + 2, "", s.index - 1, s.index > 1});
-    stack.push_back({Step::Kind::node, kids[1], then + "/children/0", s.depth + 2});
-    stack.push_back({Step::Kind::sequence, s.e, then, s.depth + 1});
-    stack.push_back({Step::Kind::node, kids[0], s.pointer + "/children/0", s.depth + 1});
+    const std::optional<long long> v = integer(text);
+    if (!v || *v < 0 || *v > std::numeric_limits<std::int32_t>::max())
+      return refuse(e, std::string("number_of_retries must be an integer from 0 to 2147483647, not \"") + text + "\"");
+    doc_.key("number_of_retries");
+    doc_.count(static_cast<std::uint64_t>(*v));
   }
 
   // One more node of the document at `pointer`, `depth` levels down, made from element e:
@@ -1087,7 +1059,6 @@ class XmlReader {
   std::map<std::string, Kind> kinds_;              // declared custom controls and decorators
   std::map<std::string, Node> tree_models_;        // <SubTree ID> entries of <TreeNodesModel>
   std::string main_id_;
-  std::set<std::string> recoveries_;  // IDs declared as kind "recovery"
   std::set<std::string> unmodelled_;
   std::vector<std::pair<std::string, XmlPlace>> unmodelled_order_;
   std::vector<std::string> expanding_;  // the subtrees being expanded, outermost first

@@ -5,10 +5,12 @@
 // every node and model entry remembers the XML element it came from, so that errors and
 // answers name lines instead of pointers nobody wrote.
 //
-// Mapping under the atomic-action model (each node finishes within its tick): the sequence and
-// fallback families -> sequence / fallback (they differ only in how they resume a RUNNING
-// child); Parallel -> parallel with both thresholds written out; the decorators, AlwaysSuccess,
-// AlwaysFailure, IfThenElse and WhileDoElse -> the node types of the same meaning. A node whose
+// Mapping under the atomic-action model (each node finishes within its tick): Sequence,
+// Fallback and their reactive and memory variants -> the node types of those names (they
+// differ in what they do across the root's ticks); Parallel -> parallel with both thresholds
+// written out; the decorators, AlwaysSuccess,
+// AlwaysFailure, IfThenElse and WhileDoElse -> the node types of the same meaning; Nav2's
+// RecoveryNode, PipelineSequence and RoundRobin, declared by kind, -> theirs. A node whose
 // meaning depends on time, the blackboard or scripts is refused (422, never approximated), and
 // so is a leaf without a model: the model comes from <TreeNodesModel> attributes (`pre`, `post`,
 // `literal`, `kind`) or from the JSON fields beside "btcpp_xml" (which win for the same ID).

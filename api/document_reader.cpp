@@ -102,6 +102,8 @@ enum NodeField : std::uint32_t {
   n_success,
   n_failure,
   n_max_failures,
+  n_retries,
+  n_wrap_around,
   n_fields
 };
 constexpr std::string_view node_fields[] = {"type",
@@ -113,7 +115,9 @@ constexpr std::string_view node_fields[] = {"type",
                                             "count",
                                             "success_threshold",
                                             "failure_threshold",
-                                            "max_failures"};
+                                            "max_failures",
+                                            "number_of_retries",
+                                            "wrap_around"};
 
 // The literal lists: an action's pre or post, or the goal.
 enum ListPart : std::uint32_t { l_pre, l_post, l_goal };
@@ -142,7 +146,7 @@ struct Pending {
   std::string name_kind;          // a name that is not a string: its kind
   Kind action_kind = Kind::null;  // the "action" field's, when present
   ActionId action = 0;            // ... a string: its provisional id
-  Kept condition, count, success, failure;
+  Kept condition, count, success, failure, retries, wrap_around;
   std::string children_kind;  // "children" that is not an array: its kind
   std::size_t children = 0;
   std::vector<std::string> unknown;  // keys that are no node field
@@ -160,7 +164,7 @@ struct Pending {
     name_kind.clear();
     action_kind = Kind::null;
     action = 0;
-    for (Kept* k : {&condition, &count, &success, &failure}) k->reset();
+    for (Kept* k : {&condition, &count, &success, &failure, &retries, &wrap_around}) k->reset();
     children_kind.clear();
     children = 0;
     unknown.clear();
@@ -528,6 +532,8 @@ Reader::Opened Reader::node_field(const Level& top, Kind kind, const Scalar* val
     case n_success: keep(p.success); return {};
     case n_failure:
     case n_max_failures: keep(p.failure); return {};  // parallel_all's failure threshold
+    case n_retries: keep(p.retries); return {};
+    case n_wrap_around: keep(p.wrap_around); return {};
     case n_children:
       if (kind == Kind::array) return {Place::children};
       p.children_kind = kind_name(kind);
@@ -717,6 +723,8 @@ void Reader::check_fields(const Pending& p, At at, Errors& errors) const {
   if (t == NodeType::parallel) allowed = common | bit(n_children) | bit(n_success) | bit(n_failure);
   if (t == NodeType::parallel_all) allowed = common | bit(n_children) | bit(n_max_failures);
   if (t == NodeType::repeat || t == NodeType::retry) allowed |= bit(n_count);
+  if (t == NodeType::recovery) allowed = common | bit(n_children) | bit(n_retries);
+  if (t == NodeType::round_robin) allowed = common | bit(n_children) | bit(n_wrap_around);
   auto unknown = [&](std::string_view key) {
     errors.push_back({pointer_join(at.str(), key),
                       "unknown field " + in_quotes(key) + " for a node of type " + in_quotes(type_name(t))});
@@ -774,6 +782,21 @@ void Reader::read_thresholds(const Pending& p, Node& n, At at, Errors& model) co
   }
   if ((n.type == NodeType::repeat || n.type == NodeType::retry) && p.count.present)
     n.count = read_count(p.count, at / "/count", std::numeric_limits<std::uint32_t>::max(), 1, model);
+  if (n.type == NodeType::recovery) {  // Nav2's default: one retry; none is allowed
+    constexpr std::uint64_t most = std::numeric_limits<std::int32_t>::max();  // Nav2 reads an int
+    n.count = 1;
+    if (p.retries.present && p.retries.is_count && p.retries.count <= most)
+      n.count = static_cast<std::uint32_t>(p.retries.count);
+    else if (p.retries.present)
+      model.push_back({(at / "/number_of_retries").str(),
+                       "must be an integer from 0 to " + std::to_string(most) + ", not " + p.retries.shown()});
+  }
+  if (n.type == NodeType::round_robin && p.wrap_around.present) {
+    if (p.wrap_around.kind == Kind::boolean)
+      n.wrap_around = p.wrap_around.count != 0;
+    else
+      model.push_back({(at / "/wrap_around").str(), "must be true or false, not " + p.wrap_around.shown()});
+  }
 }
 
 // A count or threshold: an integer from 1 to `most` (a 422 otherwise, as for the model checks;

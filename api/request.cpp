@@ -225,7 +225,9 @@ void append_node(std::string& out, const Node& n) {
   out += "\nN" + std::to_string(static_cast<int>(n.type));
   if (n.type == NodeType::action) out += ' ' + std::to_string(n.action);
   if (n.type == NodeType::condition) append_lits(out, {n.lit});
-  if (n.type == NodeType::repeat || n.type == NodeType::retry) out += " x" + std::to_string(n.count);
+  if (n.type == NodeType::repeat || n.type == NodeType::retry || n.type == NodeType::recovery)
+    out += " x" + std::to_string(n.count);
+  if (n.type == NodeType::round_robin && n.wrap_around) out += " w";
   if (n.type == NodeType::parallel)  // as the tick reads them: F past reach is the default
     out += " s" + std::to_string(success_threshold(n)) + " f" + std::to_string(failure_threshold(n));
   if (n.type == NodeType::parallel_all) out += " m" + std::to_string(max_failures(n));

@@ -440,6 +440,8 @@ nlohmann::ordered_json node_fields(const Model& m, const Node& n) {
   if (n.type == NodeType::action) j["action"] = m.actions[n.action].name;
   if (n.type == NodeType::condition) j["condition"] = render_literal(n.lit, m);
   if (n.type == NodeType::repeat || n.type == NodeType::retry) j["count"] = n.count;
+  if (n.type == NodeType::recovery) j["number_of_retries"] = n.count;
+  if (n.type == NodeType::round_robin) j["wrap_around"] = n.wrap_around;
   if (n.success_threshold) j["success_threshold"] = n.success_threshold;
   if (n.failure_threshold)
     j[n.type == NodeType::parallel_all ? "max_failures" : "failure_threshold"] = n.failure_threshold;

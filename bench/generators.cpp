@@ -103,6 +103,14 @@ class TreeBuilder {
     static constexpr NodeType kDecorators[] = {NodeType::inverter, NodeType::force_success, NodeType::force_failure,
                                                NodeType::repeat, NodeType::retry};
     Node& n = m_.nodes[id];
+    if (p_.nav2_share > 0 && budget >= 3 && r_.chance(p_.nav2_share)) {
+      static constexpr NodeType kNav2[] = {NodeType::recovery, NodeType::pipeline_sequence, NodeType::round_robin};
+      n.type = kNav2[r_.pick(0, 2)];
+      n.count = static_cast<std::uint32_t>(r_.pick(0, 2));
+      n.wrap_around = r_.chance(0.5);
+      build_children(id, budget, n.type == NodeType::recovery ? 2 : 0);
+      return id;
+    }
     if (p_.btcpp_share > 0 && budget >= 3 && r_.chance(p_.btcpp_share)) {
       const bool all = r_.chance(0.3);
       m_.nodes[id].type = all ? NodeType::parallel_all : NodeType::if_then_else;

@@ -31,6 +31,9 @@ struct RandomParams {
   // sequence_with_memory, of the fallbacks reactive_fallback, of the if_then_else
   // while_do_else. 0 draws the trees of before.
   double memory_share = 0;
+  // With decorator_share > 0: this share of inner nodes are Nav2's recovery (0-2 retries),
+  // pipeline_sequence or round_robin (wrap_around half the time). 0 draws the trees of before.
+  double nav2_share = 0;
 };
 
 // A random tree: actions with random pre/post, inner nodes of every kind.

@@ -114,11 +114,14 @@ StandaloneCheck check_state_alone(const Model& model, const Cube& state, const O
 // solve.cpp: the encoding of `semantics` as SMT-LIB2 (the paper form, or the execution
 // circuit). Requires: validate(model, semantics) is empty. too_large (with a message) when the
 // encoding would exceed kMaxEncodeSize or the script max_bytes; timeout when it is not written
-// within timeout_ms. Never a partial script.
+// within timeout_ms; `unmodelled` (with a message, status too_large) for an execution tree whose
+// runs are not one tick (one_tick_exact()), which the circuit does not follow. Never a partial
+// script.
 struct SmtlibResult {
   Status status;
   std::string script;
   std::string message;
+  bool unmodelled = false;
 };
 SmtlibResult encode_smtlib(const Model& model, std::uint64_t timeout_ms, std::size_t max_bytes,
                            Semantics semantics = Semantics::plans);

@@ -90,7 +90,8 @@ class ExecutionEnumeration {
 // would hold more than `limit` rows (then enumeration has to run). Under the execution
 // semantics, each time the walk has worked about as long as one solver check takes, it calls
 // `meanwhile` (if given), and stops with nullopt as soon as that says the answer came from
-// elsewhere.
+// elsewhere. Requires under the execution semantics: one_tick_exact(model), and no node that
+// one_tick_form() rewrites (core/semantics/tick.hpp), as find_cubes() gives it.
 std::optional<std::vector<Cube>> summarize(const Model& model, Semantics semantics, const Deadline& deadline,
                                            std::size_t limit, Stats& stats, const std::function<bool()>& meanwhile);
 

@@ -179,10 +179,10 @@ std::vector<Cube> run_cubes(const Model& model, const Deadline& deadline, Stats&
   return cubes;
 }
 
-// R as cubes, by the engine the options name; a Z3 context only when a solver is needed.
-std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspace& workspace, const Deadline& deadline,
-                             Stats& stats) {
-  if (options.semantics == Semantics::execution && !one_tick_exact(model)) return run_cubes(model, deadline, stats);
+// R as cubes, by the engine the options name, of a tree whose runs are one tick each; a Z3
+// context only when a solver is needed.
+std::vector<Cube> one_tick_cubes(const Model& model, const Options& options, Workspace& workspace,
+                                 const Deadline& deadline, Stats& stats) {
   if (options.engine == Engine::allsat && options.summary_limit > 0) {
     if (options.semantics == Semantics::execution) return walked_or_enumerated(model, options, deadline, stats);
     stats.path = Path::summaries;
@@ -196,6 +196,18 @@ std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspa
     return stats.encoding_variables;
   });
   return cubes;
+}
+
+// R as cubes: by the runs where they are not one tick each, else by one_tick_cubes(), on the
+// one-tick form where the model has one.
+std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspace& workspace, const Deadline& deadline,
+                             Stats& stats) {
+  if (options.semantics != Semantics::execution) return one_tick_cubes(model, options, workspace, deadline, stats);
+  if (!one_tick_exact(model)) return run_cubes(model, deadline, stats);
+  if (!has_one_tick_form(model)) return one_tick_cubes(model, options, workspace, deadline, stats);
+  if (std::optional<Model> form = one_tick_form(model))
+    return one_tick_cubes(*form, options, workspace, deadline, stats);
+  return run_cubes(model, deadline, stats);
 }
 
 // The invariants of core/model/model.hpp: node 0 is the root, children come after their parent
@@ -285,11 +297,24 @@ SmtlibResult encode_smtlib(const Model& model, std::uint64_t timeout_ms, std::si
             std::string(execution ? "the execution circuit" : "the paper form") + " would have about " +
                 std::to_string(size) + " terms; an encoding is written for at most " + std::to_string(kMaxEncodeSize) +
                 " (about 12 MiB of SMT-LIB2)"};
+  if (execution && !one_tick_exact(model))
+    return {Status::too_large,
+            {},
+            "the execution circuit follows one tick without RUNNING; this tree has a node that returns RUNNING "
+            "under a node that ticks it again or goes on without it, or a node with memory ticked twice "
+            "(POST /requirements answers it from its runs)",
+            true};
   Deadline deadline{std::chrono::milliseconds(timeout_ms)};
   try {
     z3::context ctx;
     if (execution) {
-      ExecutionEncoding e = encode_execution(ctx, model);
+      std::optional<Model> form = has_one_tick_form(model) ? one_tick_form(model) : std::nullopt;
+      if (has_one_tick_form(model) && !form)
+        return {Status::too_large,
+                {},
+                "the one-tick form of the tree's recoveries would have more than " + std::to_string(kMostOneTickNodes) +
+                    " nodes"};
+      ExecutionEncoding e = encode_execution(ctx, form ? *form : model);
       deadline.throw_if_expired();
       return {Status::solved, to_smtlib(e, deadline, max_bytes), {}};
     }

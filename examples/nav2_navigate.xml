@@ -4,25 +4,25 @@
   (clearing the global costmap once if planning fails), follow it (clearing the local costmap
   once if following fails), and when navigation fails, recover unless the goal was updated.
 
-  Nav2's own control and decorator nodes are declared in <TreeNodesModel>:
-  PipelineSequence ticks its children in order (a sequence, with atomic children);
-  RateController ticks its child on the first tick (a pass, for one tick); RecoveryNode
-  (number_of_retries n) ticks its first child, and when it fails the second (the recovery),
-  and if that succeeds the first again, at most n + 1 times in all (kind recovery);
-  RoundRobin tries its children in order on its first tick until one succeeds (a fallback).
+  Nav2's own control and decorator nodes are declared in <TreeNodesModel>: PipelineSequence,
+  RecoveryNode and RoundRobin by their kinds (pipeline_sequence, recovery, round_robin: each
+  as its source in Nav2 does); RateController ticks its child on the first tick (a pass).
+  RecoveryNode (number_of_retries n) ticks its first child, and when it fails the second (the
+  recovery), and if that succeeds the first again, at most n + 1 times in all; RoundRobin goes
+  on, at each of its ticks, with the child after the one that returned last.
 
-  Worked by hand, one tick from an initial state:
+  Worked by hand, from an initial state (nothing returns RUNNING):
   - ComputePathToPose needs MapClear and gives HavePath; if MapClear is false, its recovery
     ClearEntireCostmap (no precondition) makes MapClear and the planner runs again. So the
     planning branch always succeeds and leaves HavePath and MapClear.
   - FollowPath needs HavePath, MapClear and !Blocked and gives AtGoal; its recovery clears the
     costmap again, which does not unblock: FollowPath succeeds iff !Blocked.
   - So NavigateWithReplanning succeeds iff !Blocked. When it fails (Blocked), the recovery
-    fallback: GoalUpdated? succeeds iff GoalUpdated, which makes the outer RecoveryNode fail
-    (its recovery succeeded, so it retries navigation, Blocked still, and the recovery succeeds
-    again, ... until the retries are spent: Failure); if !GoalUpdated, the RoundRobin's first
-    child ClearingActions succeeds (it clears only), navigation is retried, and still blocked;
-    its second child is never reached in one tick. Either way Blocked fails.
+    fallback: GoalUpdated? succeeds iff GoalUpdated, which makes the outer RecoveryNode retry
+    navigation, Blocked still, until the two retries are spent: Failure; if !GoalUpdated, the
+    RoundRobin's first child ClearingActions succeeds at the first retry and Spin at the second
+    (it keeps its index), neither unblocks, and navigation fails twice more. Either way
+    Blocked fails.
   - R_exec = !Blocked, and the goal AtGoal holds then.
 -->
 <root BTCPP_format="4" main_tree_to_execute="NavigateToPose">
@@ -56,10 +56,10 @@
   </BehaviorTree>
   <TreeNodesModel>
     <SubTree ID="NavigateToPose" goal="AtGoal"/>
-    <Control ID="PipelineSequence" kind="sequence"/>
+    <Control ID="PipelineSequence" kind="pipeline_sequence"/>
     <Decorator ID="RateController" kind="pass"/>
     <Control ID="RecoveryNode" kind="recovery"/>
-    <Control ID="RoundRobin" kind="fallback"/>
+    <Control ID="RoundRobin" kind="round_robin"/>
     <Action ID="ComputePathToPose" pre="MapClear" post="HavePath"/>
     <Action ID="ClearEntireCostmap" pre="" post="MapClear"/>
     <Action ID="FollowPath" pre="HavePath MapClear !Blocked" post="AtGoal"/>

@@ -368,6 +368,7 @@ Reply encode(const Prepared& p) try {
   auto left = remaining_ms(budget, p.received);
   if (!left) return problem_reply(api::timeout(budget_message(budget)));
   SmtlibResult smt = encode_smtlib(p.request.model, *left, kMaxEncodeBytes, p.request.options.semantics);
+  if (smt.unmodelled) return problem_reply(api::not_implemented("cannot encode: " + smt.message));
   switch (smt.status) {
     case Status::solved: return text_reply("text/plain; charset=utf-8", std::move(smt.script));
     case Status::timeout:

@@ -253,6 +253,17 @@ inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::ve
       return false;
     case NodeType::always_success: return true;
     case NodeType::always_failure: return false;
+    case NodeType::recovery:  // one tick of Nav2's RecoveryNode, children without memory
+      if (tick_brute(m, n.children[0], s, trace)) return true;
+      for (std::uint32_t i = 0; i < n.count; ++i) {
+        if (!tick_brute(m, n.children[1], s, trace)) return false;
+        if (tick_brute(m, n.children[0], s, trace)) return true;
+      }
+      return false;
+    case NodeType::round_robin:  // its first tick: from the first child
+      for (std::size_t i = 0; i < n.children.size(); ++i)
+        if (tick_brute(m, n.children[i], s, trace)) return n.wrap_around || i + 1 < n.children.size();
+      return false;
     case NodeType::if_then_else:
       if (tick_brute(m, n.children[0], s, trace)) return tick_brute(m, n.children[1], s, trace);
       return n.children.size() == 3 && tick_brute(m, n.children[2], s, trace);
@@ -273,6 +284,10 @@ inline Model under_v3(Model m) {
   m.btcpp_version = 3;
   return m;
 }
+
+// What the circuit, the summaries and the ternary tick are given for `m`: its one-tick form
+// (core/semantics/tick.hpp) where it has one, as solve() gives them.
+inline Model circuit_form(const Model& m) { return has_one_tick_form(m) ? one_tick_form(m).value() : m; }
 
 inline std::vector<bool> state_of(std::uint64_t s, std::size_t C) {
   std::vector<bool> v(C);
@@ -413,6 +428,7 @@ inline Model larger_execution_tree(std::uint32_t i) {
   p.parallel_share = 0.3;
   p.decorator_share = 0.3;
   if (i % 3 == 2) p.btcpp_share = 0.25;
+  if (i % 4 == 3) p.nav2_share = 0.2;
   return bench::random_tree(1207 + i, p);
 }
 

@@ -79,7 +79,7 @@ class Circuit {
       case NodeType::always_failure: return ctx_.bool_val(false);
       case NodeType::if_then_else: return tick_if_then_else(n, active);
       case NodeType::parallel_all: return tick_parallel_all(n, active);
-      default: break;  // base_type() gives none of the others
+      default: break;  // none of the others: base_type() and one_tick_form() leave none
     }
     return ctx_.bool_val(false);
   }

@@ -416,7 +416,7 @@ Diagnosis diagnose(const Model& m, const Options& options, Workspace& workspace)
           out.message = kUnsatisfiableAssumption;
           return Status::unsatisfiable_assumption;
         }
-        if (options.semantics == Semantics::execution && !one_tick_exact(m)) {
+        if (options.semantics == Semantics::execution && (!one_tick_exact(m) || has_one_tick_form(m))) {
           RunsAlone runs(m, deadline);
           runs.nodes(out.findings);
           runs.goal(out.findings);

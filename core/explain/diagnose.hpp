@@ -20,7 +20,9 @@
 // one satisfiability check with the assumption, over the tick's circuit
 // (core/encode/execution.hpp) or the compact plans encoding (core/encode/encoding.hpp); for a
 // tree whose runs are not one tick (one_tick_exact() false), which the circuit does not
-// follow, the answers come from every run from an allowed state instead (for_each_run()).
+// follow, or with a node that the circuit knows only by its one-tick form (has_one_tick_form():
+// a recovery, a round_robin, whose nodes the form copies), the answers come from every run from
+// an allowed state instead (for_each_run()).
 #pragma once
 
 #include <cstdint>

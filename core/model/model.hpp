@@ -60,8 +60,12 @@ struct Action {
 //  reactive_sequence, reactive_fallback, sequence_with_memory: BehaviorTree.CPP's nodes of
 //             those names; the plans semantics reads them as sequence, fallback, sequence.
 //  while_do_else: BehaviorTree.CPP's WhileDoElse, two or three children; execution only.
-// Within one tick, when nothing returns RUNNING, the last four tick as base_type() says; they
-// differ in what they do across the root's re-ticks (core/semantics/tick.hpp).
+//  recovery, pipeline_sequence, round_robin: Nav2's RecoveryNode (two children, `count` its
+//             number_of_retries), PipelineSequence and RoundRobin (`wrap_around`); the plans
+//             semantics reads pipeline_sequence as sequence and has no recovery or round_robin.
+// Within one tick, when nothing returns RUNNING, the reactive nodes, sequence_with_memory,
+// while_do_else and pipeline_sequence tick as base_type() says; they differ in what they do
+// across the root's re-ticks (core/semantics/tick.hpp).
 enum class NodeType {
   action,
   condition,
@@ -80,7 +84,10 @@ enum class NodeType {
   reactive_sequence,
   reactive_fallback,
   sequence_with_memory,
-  while_do_else
+  while_do_else,
+  recovery,
+  pipeline_sequence,
+  round_robin
 };
 
 inline bool is_decorator(NodeType t) { return t >= NodeType::inverter && t <= NodeType::retry; }
@@ -89,7 +96,8 @@ inline bool is_decorator(NodeType t) { return t >= NodeType::inverter && t <= No
 inline NodeType base_type(NodeType t) {
   switch (t) {
     case NodeType::reactive_sequence:
-    case NodeType::sequence_with_memory: return NodeType::sequence;
+    case NodeType::sequence_with_memory:
+    case NodeType::pipeline_sequence: return NodeType::sequence;
     case NodeType::reactive_fallback: return NodeType::fallback;
     case NodeType::while_do_else: return NodeType::if_then_else;
     default: return t;
@@ -117,7 +125,10 @@ inline constexpr std::string_view kNodeTypeNames[] = {"action",
                                                       "reactive_sequence",
                                                       "reactive_fallback",
                                                       "sequence_with_memory",
-                                                      "while_do_else"};
+                                                      "while_do_else",
+                                                      "recovery",
+                                                      "pipeline_sequence",
+                                                      "round_robin"};
 inline std::string_view to_string(NodeType t) { return kNodeTypeNames[static_cast<int>(t)]; }
 
 struct Node {
@@ -125,7 +136,8 @@ struct Node {
   ActionId action = 0;           // for NodeType::action
   Lit lit;                       // for NodeType::condition
   std::vector<NodeId> children;  // for sequence, fallback, parallel; a decorator's one child
-  std::uint32_t count = 1;       // for repeat and retry: most ticks of the child
+  std::uint32_t count = 1;       // for repeat and retry: most ticks of the child; recovery: retries
+  bool wrap_around = false;      // for round_robin
   // For parallel; 0 means the default: success when all children succeeded, failure as soon as
   // the success threshold is out of reach. parallel_all's max_failures is failure_threshold.
   std::uint32_t success_threshold = 0;

@@ -100,8 +100,8 @@ void check_plans_only(const Model& m, NodeId id, FirstLiterals& writers, std::ve
 void check_shape(const Model& m, NodeId id, std::vector<ValidationIssue>& out) {
   const Node& n = m.nodes[id];
   const NodeType t = base_type(n.type);
-  const bool inner =
-      t == NodeType::sequence || t == NodeType::fallback || t == NodeType::parallel || t == NodeType::parallel_all;
+  const bool inner = t == NodeType::sequence || t == NodeType::fallback || t == NodeType::parallel ||
+                     t == NodeType::parallel_all || t == NodeType::round_robin;
   if (inner && n.children.empty())
     out.push_back({ValidationIssue::Where::node_children, id, 0, "children must not be empty"});
   if (is_decorator(n.type) && n.children.size() != 1)
@@ -110,6 +110,10 @@ void check_shape(const Model& m, NodeId id, std::vector<ValidationIssue>& out) {
     out.push_back(
         {ValidationIssue::Where::node_children, id, 0,
          "an if_then_else needs two or three children (if, then, else), not " + std::to_string(n.children.size())});
+  if (t == NodeType::recovery && n.children.size() != 2)
+    out.push_back(
+        {ValidationIssue::Where::node_children, id, 0,
+         "a recovery needs two children (the action and its recovery), not " + std::to_string(n.children.size())});
   if ((n.type == NodeType::repeat || n.type == NodeType::retry) && n.count == 0)
     out.push_back({ValidationIssue::Where::node_field, id, 0, "count must be at least 1", "count"});
   if (n.type == NodeType::parallel_all && n.failure_threshold > n.children.size())

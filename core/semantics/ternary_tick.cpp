@@ -138,7 +138,7 @@ TernaryTick::Ends TernaryTick::tick_node(const Node& n, State s, bool fatal) {
     case NodeType::always_success: return {std::move(s), std::nullopt};
     case NodeType::always_failure: return {std::nullopt, std::move(s)};
     case NodeType::if_then_else: return tick_if_then_else(n, std::move(s), fatal);
-    default: break;  // base_type() gives none of the others
+    default: break;  // none of the others: base_type() and one_tick_form() leave none
   }
   return {};
 }

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "core/semantics/schedule.hpp"
+#include "core/tuning.hpp"
 
 namespace cbt {
 namespace {
@@ -60,9 +61,10 @@ class Machine {
 
  private:
   // What BehaviorTree.CPP keeps of a node between its ticks: its status; `at`, the index of a
-  // sequence, fallback or sequence_with_memory, the branch of an if_then_else (0: the
-  // condition's turn), the count of a repeat or retry; a parallel's tallies; and `done`, that
-  // this child finished in its parallel or parallel_all.
+  // sequence, fallback, sequence_with_memory, pipeline_sequence, round_robin or recovery, the
+  // branch of an if_then_else (0: the condition's turn), the count of a repeat or retry; a
+  // parallel's tallies (a round_robin's failures, a recovery's retries in `successes`); and
+  // `done`, that this child finished in its parallel or parallel_all.
   struct Memory {
     TickStatus status = TickStatus::idle;
     bool done = false;
@@ -156,6 +158,9 @@ class Machine {
       case NodeType::force_failure: return tick_decorator(id, n);
       case NodeType::repeat: return tick_loop(id, n, true);
       case NodeType::retry: return tick_loop(id, n, false);
+      case NodeType::recovery: return tick_recovery(id, n);
+      case NodeType::pipeline_sequence: return tick_pipeline(id, n);
+      case NodeType::round_robin: return tick_round_robin(id, n);
     }
     return TickStatus::failure;
   }
@@ -323,6 +328,72 @@ class Machine {
     return status_of(on_success);
   }
 
+  // Nav2's RecoveryNode: child 0; on its Failure, while retries are left, child 1, and on that
+  // one's Success child 0 again. `at` is the child whose turn it is, `successes` the retries
+  // made; the children are only reset between turns, so a child with memory resumes.
+  TickStatus tick_recovery(NodeId id, const Node& n) {
+    Memory& me = mem_[id];
+    for (;;) {
+      const TickStatus s = execute(n.children[me.at]);
+      if (s == TickStatus::running) return s;
+      const bool retry = me.at == 0 ? s == TickStatus::failure && me.successes < n.count : s == TickStatus::success;
+      if (!retry) {
+        forget(id, n);
+        return s;
+      }
+      reset(n.children[me.at]);
+      me.successes += me.at;
+      me.at = 1 - me.at;
+    }
+  }
+
+  // Nav2's PipelineSequence: every child from the first at each tick, going past a RUNNING one
+  // before `at`, the furthest child that returned RUNNING.
+  TickStatus tick_pipeline(NodeId id, const Node& n) {
+    Memory& me = mem_[id];
+    for (std::uint32_t i = 0; i < n.children.size(); ++i) {
+      const TickStatus s = execute(n.children[i]);
+      if (s == TickStatus::failure) {
+        forget(id, n);
+        return s;
+      }
+      if (s == TickStatus::running && i >= me.at) {
+        me.at = i;
+        return s;
+      }
+    }
+    forget(id, n);
+    return TickStatus::success;
+  }
+
+  // Nav2's RoundRobin: from `at`, the child after the last one that finished, Success at the
+  // first Success (keeping `at`), Failure once every child failed since (`failures`) or, without
+  // wrap_around, once the last child finished, whatever it returned.
+  TickStatus tick_round_robin(NodeId id, const Node& n) {
+    Memory& me = mem_[id];
+    const auto k = static_cast<std::uint32_t>(n.children.size());
+    while (me.failures < k) {
+      const TickStatus s = execute(n.children[me.at]);
+      if (s == TickStatus::running) return s;
+      if (++me.at == k && !n.wrap_around) break;
+      me.at %= k;
+      if (s == TickStatus::success) {
+        me.failures = 0;
+        reset_children(n);
+        return s;
+      }
+      ++me.failures;
+    }
+    forget(id, n);
+    return TickStatus::failure;
+  }
+
+  // The halt() a Nav2 node calls on itself when it finishes: its children reset, its memory gone.
+  void forget(NodeId id, const Node& n) {
+    reset_children(n);
+    mem_[id] = {mem_[id].status, mem_[id].done};
+  }
+
   // A parallel's or parallel_all's tallies and its children's `done`.
   void clear(NodeId id, const Node& n) {
     mem_[id].successes = mem_[id].failures = 0;
@@ -348,6 +419,9 @@ class Machine {
       case NodeType::if_then_else:
       case NodeType::repeat:
       case NodeType::retry: mem_[id].at = 0; break;
+      case NodeType::recovery:
+      case NodeType::pipeline_sequence:
+      case NodeType::round_robin: mem_[id] = {mem_[id].status, mem_[id].done}; break;
       case NodeType::parallel:
       case NodeType::parallel_all: clear(id, n); break;
       default: break;
@@ -390,27 +464,36 @@ std::vector<std::uint32_t> tick_lengths(const Model& m) {
     std::uint64_t sum = 0;
     for (NodeId c : n.children) sum += len[c];
     const bool counted = n.type == NodeType::repeat || n.type == NodeType::retry;
-    const std::uint64_t times = counted ? std::max<std::uint32_t>(n.count, 1) : 1;
-    const std::uint64_t most = std::numeric_limits<std::uint32_t>::max();
-    len[i] = saturated(sum > most / times ? most : sum * times);
+    std::uint64_t times = counted ? std::max<std::uint32_t>(n.count, 1) : 1, once = 0;
+    if (n.type == NodeType::recovery) {  // its first child once more than its second
+      times = n.count;
+      once = len[n.children[0]];
+    }
+    len[i] = saturated(saturated(sum) * times + once);  // below 2^64: (2^32 - 1)^2 + 2^32 - 1
   }
   return len;
 }
 
 bool one_tick_exact(const Model& m) {
   const bool pauses = m.btcpp_version >= 4;
-  auto loops = [](const Node& n) { return (n.type == NodeType::repeat || n.type == NodeType::retry) && n.count >= 2; };
+  auto loops = [](const Node& n) {
+    return ((n.type == NodeType::repeat || n.type == NodeType::retry) && n.count >= 2) ||
+           (n.type == NodeType::recovery && n.count >= 1);
+  };
   auto sensitive = [](NodeType t) {
     return t == NodeType::parallel || t == NodeType::parallel_all || t == NodeType::reactive_sequence ||
-           t == NodeType::reactive_fallback || t == NodeType::while_do_else;
+           t == NodeType::reactive_fallback || t == NodeType::while_do_else || t == NodeType::pipeline_sequence;
   };
-  // Parents first: under[id] says a sensitive node is above id, looped[id] a loop of count 2 or more.
+  // Parents first: under[id] says a sensitive node is above id, looped[id] a loop.
   std::vector<std::uint8_t> under(m.nodes.size(), 0), looped(m.nodes.size(), 0);
   for (std::size_t id = 0; id < m.nodes.size(); ++id) {
     const Node& n = m.nodes[id];
-    const bool memory = n.type == NodeType::sequence_with_memory && n.children.size() >= 2;
+    const bool memory =
+        n.children.size() >= 2 && (n.type == NodeType::sequence_with_memory || n.type == NodeType::round_robin);
+    const bool pausing = (n.type == NodeType::sequence_with_memory && n.children.size() >= 2) ||
+                         ((n.type == NodeType::repeat || n.type == NodeType::retry) && n.count >= 2);
     if (looped[id] && memory) return false;
-    if (pauses && under[id] && (memory || loops(n))) return false;
+    if (pauses && under[id] && pausing) return false;
     for (NodeId c : n.children) {
       under[c] = under[id] || sensitive(n.type);
       looped[c] = looped[id] || loops(n);
@@ -418,6 +501,92 @@ bool one_tick_exact(const Model& m) {
   }
   return true;
 }
+
+namespace {
+
+// one_tick_form()'s rewriting, parents first with an explicit stack (no recursion): each task
+// makes one node of the new model, in pre-order, and pushes the tasks of its children.
+class OneTickForm {
+ public:
+  explicit OneTickForm(const Model& m) : m_(m) {
+    out_ = m;
+    out_.nodes.clear();
+  }
+
+  std::optional<Model> run() {
+    todo_.push_back({Task::node, 0, 0, kNone});
+    while (!todo_.empty()) {
+      const Task t = todo_.back();
+      todo_.pop_back();
+      if (out_.nodes.size() >= kMostOneTickNodes) return std::nullopt;
+      make(t);
+    }
+    return std::move(out_);
+  }
+
+ private:
+  static constexpr NodeId kNone = ~NodeId(0);
+  // node: a copy of `of`; level: recovery `of` with `left` retries; retry: its second child,
+  // then the level below; last: ForceFailure over round_robin's last child `of`.
+  struct Task {
+    enum Kind : std::uint8_t { node, level, retry, last } kind;
+    NodeId of;
+    std::uint32_t left;
+    NodeId parent;
+  };
+
+  NodeId add(NodeType type, NodeId parent) {
+    Node n;
+    n.type = type;
+    return add(std::move(n), parent);
+  }
+  NodeId add(Node n, NodeId parent) {
+    const auto id = static_cast<NodeId>(out_.nodes.size());
+    n.children.clear();
+    out_.nodes.push_back(std::move(n));
+    if (parent != kNone) out_.nodes[parent].children.push_back(id);
+    return id;
+  }
+  // The tasks of `kids`, pushed so that the first is made first.
+  void then(std::initializer_list<Task> kids) { todo_.insert(todo_.end(), std::rbegin(kids), std::rend(kids)); }
+
+  void make(const Task& t) {
+    const Node& n = m_.nodes[t.of];
+    if (t.kind == Task::last) {
+      then({{Task::node, t.of, 0, add(NodeType::force_failure, t.parent)}});
+    } else if (t.kind == Task::retry) {
+      const NodeId seq = add(NodeType::sequence, t.parent);
+      then({{Task::node, n.children[1], 0, seq}, {Task::level, t.of, t.left - 1, seq}});
+    } else if (n.type == NodeType::recovery && (t.kind == Task::node ? n.count : t.left) == 0) {
+      then({{Task::node, n.children[0], 0, t.parent}});
+    } else if (n.type == NodeType::recovery) {
+      const NodeId fb = add(NodeType::fallback, t.parent);
+      then({{Task::node, n.children[0], 0, fb}, {Task::retry, t.of, t.kind == Task::node ? n.count : t.left, fb}});
+    } else {
+      Node copy = n;
+      if (n.type == NodeType::round_robin) copy.type = NodeType::fallback;
+      const NodeId id = add(std::move(copy), t.parent);
+      const std::size_t k = n.children.size();
+      for (std::size_t i = k; i-- > 0;) {
+        const bool last = i + 1 == k && n.type == NodeType::round_robin && !n.wrap_around;
+        todo_.push_back({last ? Task::last : Task::node, n.children[i], 0, id});
+      }
+    }
+  }
+
+  const Model& m_;
+  Model out_;
+  std::vector<Task> todo_;
+};
+
+}  // namespace
+
+bool has_one_tick_form(const Model& m) {
+  return std::any_of(m.nodes.begin(), m.nodes.end(),
+                     [](const Node& n) { return n.type == NodeType::recovery || n.type == NodeType::round_robin; });
+}
+
+std::optional<Model> one_tick_form(const Model& m) { return OneTickForm(m).run(); }
 
 std::uint32_t horizon_of(const Model& m, Semantics semantics) {
   if (m.nodes.empty()) return 0;

@@ -20,6 +20,14 @@
 //  - inverter swaps Success and Failure; force_success / force_failure tick the child and
 //    return Success / Failure; repeat ticks the child up to `count` times, Failure at the first
 //    Failure; retry up to `count` times, Success at the first Success.
+//  - Nav2's nodes, as their sources in Nav2 for BehaviorTree.CPP 4: recovery ticks its first
+//    child, on its Failure (while fewer than `count` retries were made) the second, and on that
+//    one's Success the first again, resetting only the status of a child between turns, so a
+//    child with memory resumes; pipeline_sequence ticks every child from the first at each tick,
+//    going past a RUNNING one before the furthest child that returned RUNNING; round_robin goes
+//    on from the child after the one that returned last, Success at the first Success (keeping
+//    its place), Failure once every child failed or, without wrap_around, once its last child
+//    returned, whatever that returned.
 // Under btcpp_version 4, repeat, retry and sequence_with_memory return RUNNING after each
 // iteration (child) but the last that started from IDLE (every node of a tree gets the wake-up
 // signal in Tree::initialize()), and the root is ticked again while it returns RUNNING; a
@@ -54,10 +62,21 @@ std::uint32_t horizon_of(const Model& model, Semantics semantics);
 // Whether every run of the model is the run of one tick without RUNNING under base_type()'s
 // rules: nothing that can return RUNNING (a repeat or retry of count 2 or more, a
 // sequence_with_memory of two children or more, under btcpp_version 4) has a parallel,
-// parallel_all, reactive node or while_do_else above it, and no sequence_with_memory can be
-// ticked again after a Failure (a repeat or retry of count 2 or more above it). Sufficient,
-// not necessary: where it fails, only tick_from() and for_each_run() answer.
+// parallel_all, reactive node, while_do_else or pipeline_sequence above it, and no
+// sequence_with_memory or round_robin of two children or more can be ticked again after it
+// finished (a repeat or retry of count 2 or more, or a recovery with a retry, above it).
+// Sufficient, not necessary: where it fails, only tick_from() and for_each_run() answer.
 bool one_tick_exact(const Model& model);
+
+// The model with each recovery and round_robin written as the nodes one tick of it ticks in
+// turn, which the circuit, the summaries and the ternary tick know: recovery(A, R) with n
+// retries as Fallback(A, Sequence(R, ... Fallback(A, Sequence(R, A)))), A n + 1 times;
+// round_robin as Fallback, its last child under ForceFailure without wrap_around. Where
+// one_tick_exact() holds, nothing ticks either of them twice with memory left, so the run of
+// every state is the same; has_one_tick_form() says whether the model has either. nullopt when
+// the form would have more than kMostOneTickNodes nodes (core/tuning.hpp).
+bool has_one_tick_form(const Model& model);
+std::optional<Model> one_tick_form(const Model& model);
 
 // A node's status as BehaviorTree.CPP keeps it.
 enum class TickStatus : std::uint8_t { idle, running, success, failure };

@@ -281,7 +281,7 @@ std::optional<Outcomes> composite_outcomes(const Node& node, const TickSummaries
     case NodeType::condition:
     case NodeType::always_success:
     case NodeType::always_failure: break;
-    default: break;  // base_type() gives none of the others
+    default: break;  // none of the others: base_type() and one_tick_form() leave none
   }
   return std::nullopt;
 }

@@ -61,7 +61,7 @@ std::vector<std::array<bool, 2>> may_end(const Model& m) {
         may[id] = {then[0] || other[0], then[1] || other[1]};
         break;
       }
-      default: break;  // base_type() gives none of the others
+      default: break;  // none of the others: base_type() and one_tick_form() leave none
     }
   }
   return may;

@@ -3,6 +3,7 @@
 // grew too large (plans_walk.cpp, execution_walk.cpp). Under the execution semantics the walk
 // calls `meanwhile` between turns of work (the enumeration's turn) and gives up once it answers.
 #include <algorithm>
+#include <cassert>
 
 #include "core/encode/execution.hpp"
 #include "core/internal.hpp"
@@ -21,7 +22,7 @@ std::size_t check_cost_words(const Model& model) {
 
 std::optional<std::vector<Cube>> summarize(const Model& model, Semantics semantics, const Deadline& deadline,
                                            std::size_t limit, Stats& stats, const std::function<bool()>& meanwhile) {
-  if (semantics == Semantics::execution && !one_tick_exact(model)) return std::nullopt;  // their runs are not one tick
+  assert(semantics != Semantics::execution || (one_tick_exact(model) && !has_one_tick_form(model)));
   const SummaryVariables vars(model);
   const std::size_t w = vars.words();
   if (model.nodes.size() * w > kMaxLivenessWords) return std::nullopt;

@@ -129,7 +129,8 @@ TEST(BtcppXml, DeclaredKindsMapToTheirNodes) {
 }
 
 // Every other declarable kind, from <TreeNodesModel> and from "node_kinds" (which wins), and
-// Nav2's RecoveryNode as `recovery`: A, then R and A again, number_of_retries times.
+// Nav2's RecoveryNode, PipelineSequence and RoundRobin, declared by kind, map to the node types
+// of those names with their ports; a port cbtreq cannot read is refused at its line.
 TEST(BtcppXml, EveryDeclarableKindMapsToItsNodes) {
   const std::pair<const char*, std::string> kinds[] = {
       {"inverter", R"({"type": "inverter", "child": )" + kA + "}"},
@@ -146,22 +147,36 @@ TEST(BtcppXml, EveryDeclarableKindMapsToItsNodes) {
     <Control ID="Choose" kind="if_then_else"/><Action ID="A" pre="a" post="b !c"/><Action ID="B" pre="" post="c"/>
     <Condition ID="C" literal="!b"/></TreeNodesModel></root>)",
                  json(R"({"type": "if_then_else", "children": [)" + kC + "," + kA + "," + kB + "]}"));
-  const std::string recovery =
-      R"(<root><BehaviorTree><RecoveryNode number_of_retries="2"><A/><B/></RecoveryNode></BehaviorTree>
-    <TreeNodesModel><Control ID="RecoveryNode" kind="recovery"/><Action ID="A" pre="a" post="b !c"/>
+  const std::string nav2 =
+      R"(<root><BehaviorTree><RecoveryNode number_of_retries="2"><PipelineSequence><A/></PipelineSequence>
+    <RoundRobin wrap_around="true"><B/><A/></RoundRobin></RecoveryNode></BehaviorTree>
+    <TreeNodesModel><Control ID="RecoveryNode" kind="recovery"/><Control ID="PipelineSequence" kind="pipeline_sequence"/>
+    <Control ID="RoundRobin" kind="round_robin"/><Action ID="A" pre="a" post="b !c"/>
     <Action ID="B" pre="" post="c"/></TreeNodesModel></root>)";
-  auto again = [&](const std::string& rest) {
-    return R"({"type": "fallback", "children": [)" + kA + R"(, {"type": "sequence", "children": [)" + kB + "," + rest +
-           "]}]}";
+  expect_maps_to(nav2, json(R"({"type": "recovery", "number_of_retries": 2, "children": [
+      {"type": "pipeline_sequence", "children": [)" +
+                            kA + R"(]},
+      {"type": "round_robin", "wrap_around": true, "children": [)" +
+                            kB + "," + kA + "]}]}"));
+  struct Bad {
+    const char *from, *to;
+    int line;
   };
-  expect_maps_to(recovery, json(again(again(kA))));
-  nlohmann::ordered_json doc = {{"btcpp_xml", recovery},
-                                {"node_kinds", {{"RecoveryNode", "fallback"}}},
-                                {"options", {{"semantics", "execution"}}}};
+  for (const auto& [from, to, line] : {Bad{"number_of_retries=\"2\"", "number_of_retries=\"-1\"", 1},
+                                       Bad{"wrap_around=\"true\"", "wrap_around=\"yes\"", 2},
+                                       Bad{"number_of_retries=\"2\"", "number_of_retries=\"{n}\"", 1}}) {
+    std::string bad = nav2;
+    bad.replace(bad.find(from), std::string_view(from).size(), to);
+    const api::Parsed refused = parse_xml(bad);
+    ASSERT_FALSE(refused.request) << bad;
+    ASSERT_TRUE(refused.problem.errors.at(0).place) << to;
+    EXPECT_EQ(refused.problem.errors.at(0).place->line, line) << to;
+  }
+  nlohmann::ordered_json doc = {
+      {"btcpp_xml", nav2}, {"node_kinds", {{"RecoveryNode", "fallback"}}}, {"options", {{"semantics", "execution"}}}};
   const api::Parsed declared = api::parse_request(doc.dump(), {});
   ASSERT_TRUE(declared.request) << api::to_body(declared.problem);
-  EXPECT_EQ(api::canonical_form(*declared.request),
-            api::canonical_form(test::parse_ok(json(R"({"type": "fallback", "children": [)" + kA + "," + kB + "]}"))));
+  EXPECT_EQ(declared.request->model.nodes[0].type, NodeType::fallback);
   doc["node_kinds"]["RecoveryNode"] = "loop";
   EXPECT_EQ(api::parse_request(doc.dump(), {}).problem.errors.at(0).pointer, "/node_kinds/RecoveryNode");
 }

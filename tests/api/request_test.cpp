@@ -232,6 +232,39 @@ TEST(Request, ThePlansSemanticsRefusesWhatOnlyATickHas) {
            R"(]}]}, "options": {"semantics": "execution"}})");
 }
 
+// Nav2's nodes: their fields, their defaults, what is wrong with them at its pointer, and the
+// plans semantics, which has no recovery or round_robin (pipeline_sequence is a sequence there).
+TEST(Request, Nav2NodesTakeTheirPortsAsFields) {
+  const std::string x = R"({"type": "condition", "condition": "x"})",
+                    exec = R"(, "options": {"semantics": "execution"}})";
+  api::Request r = parse_ok(R"({"tree": {"type": "recovery", "children": [)" + x + R"(, {"type": "round_robin",
+      "children": [)" + x + "]}]}" +
+                            exec);
+  EXPECT_EQ(r.model.nodes[0].type, NodeType::recovery);
+  EXPECT_EQ(r.model.nodes[0].count, 1u);  // Nav2's default
+  EXPECT_FALSE(r.model.nodes[2].wrap_around);
+  r = parse_ok(R"({"tree": {"type": "recovery", "number_of_retries": 0, "children": [)" + x +
+               R"(, {"type": "round_robin",
+      "wrap_around": true, "children": [)" +
+               x + "]}]}" + exec);
+  EXPECT_EQ(r.model.nodes[0].count, 0u);
+  EXPECT_TRUE(r.model.nodes[2].wrap_around);
+  expect_error(R"({"tree": {"type": "recovery", "number_of_retries": -1, "children": [)" + x + ", " + x + "]}" + exec,
+               422, "/tree/number_of_retries", "must be an integer from 0 to 2147483647, not -1");
+  expect_error(R"({"tree": {"type": "round_robin", "wrap_around": "yes", "children": [)" + x + "]}" + exec, 422,
+               "/tree/wrap_around", "must be true or false");
+  expect_error(R"({"tree": {"type": "recovery", "children": [)" + x + "]}" + exec, 422, "/tree/children",
+               "a recovery needs two children");
+  expect_error(R"({"tree": {"type": "round_robin", "count": 2, "children": [)" + x + "]}" + exec, 400, "/tree/count",
+               "unknown field 'count' for a node of type 'round_robin'");
+  expect_error(R"({"tree": {"type": "recovery", "children": [)" + x + ", " + x + "]}}", 422, "/tree",
+               "a recovery needs \"semantics\": \"execution\"");
+  expect_error(R"({"tree": {"type": "round_robin", "children": [)" + x + "]}}", 422, "/tree",
+               "a round_robin needs \"semantics\": \"execution\"");
+  EXPECT_EQ(parse_ok(R"({"tree": {"type": "pipeline_sequence", "children": [)" + x + "]}}").model.nodes[0].type,
+            NodeType::pipeline_sequence);
+}
+
 TEST(Request, NodeNamesAreAccepted) {
   api::Request r = parse_ok(R"({"tree": {"type": "sequence", "name": "root", "children": [
       {"type": "condition", "condition": "x", "name": "check x"}]}})");

@@ -1,7 +1,10 @@
 # The conformance suite (conformance_test.cpp), linked against BehaviorTree.CPP 4.10.0 built
 # from the source that CBTREQ_BTCPP_SOURCE names (its release tarball or an unpacked folder,
 # as ../shared/conformance/ holds it; nothing is fetched). Without it the suite is one test
-# that says why it was skipped.
+# that says why it was skipped. CBTREQ_NAV2_SOURCE names Nav2's three control nodes (the folder
+# ../shared/conformance/nav2-control-nodes holds, include/ and src/): compiled in, they tick the
+# trees with recovery, pipeline_sequence and round_robin; without it those trees are skipped.
+set(CBTREQ_NAV2_SOURCE "" CACHE PATH "Nav2's RecoveryNode, PipelineSequence and RoundRobin (include/, src/)")
 set(CBTREQ_BTCPP_SOURCE "" CACHE PATH "BehaviorTree.CPP 4.10.0's source (tarball or folder): builds the conformance suite")
 if(NOT CBTREQ_BTCPP_SOURCE)
   message(STATUS "conformance suite: skipped (no -DCBTREQ_BTCPP_SOURCE=<BehaviorTree.CPP-4.10.0.tar.gz>)")
@@ -29,9 +32,24 @@ ExternalProject_Add(btcpp
                    ${btcpp_build}/3rdparty/minitrace/libminitrace.a)
 ExternalProject_Get_Property(btcpp SOURCE_DIR)
 
-add_executable(cbtreq_conformance_tests conformance_test.cpp runtime.cpp)
+set(nav2_sources "")
+if(CBTREQ_NAV2_SOURCE)
+  set(nav2_sources ${CBTREQ_NAV2_SOURCE}/src/recovery_node.cpp ${CBTREQ_NAV2_SOURCE}/src/pipeline_sequence.cpp
+                   ${CBTREQ_NAV2_SOURCE}/src/round_robin_node.cpp)
+  # their code as Nav2 ships it: its warnings are not ours (BT_REGISTER_NODES is an unused static)
+  set_source_files_properties(${nav2_sources} PROPERTIES
+    COMPILE_OPTIONS "-w;-isystem;${SOURCE_DIR}/include;-isystem;${CBTREQ_NAV2_SOURCE}/include" SKIP_UNITY_BUILD_INCLUSION ON)
+else()
+  message(STATUS "conformance suite: Nav2's control nodes skipped (no -DCBTREQ_NAV2_SOURCE=<nav2-control-nodes>)")
+endif()
+add_executable(cbtreq_conformance_tests conformance_test.cpp runtime.cpp ${nav2_sources})
 add_dependencies(cbtreq_conformance_tests btcpp)
-set_source_files_properties(runtime.cpp PROPERTIES COMPILE_OPTIONS "-isystem;${SOURCE_DIR}/include" SKIP_UNITY_BUILD_INCLUSION ON)
+set(runtime_options "-isystem;${SOURCE_DIR}/include")
+if(CBTREQ_NAV2_SOURCE)
+  set(runtime_options "${runtime_options};-isystem;${CBTREQ_NAV2_SOURCE}/include;-DCBTREQ_NAV2=1")
+  target_compile_definitions(cbtreq_conformance_tests PRIVATE CBTREQ_NAV2=1)
+endif()
+set_source_files_properties(runtime.cpp PROPERTIES COMPILE_OPTIONS "${runtime_options}" SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(cbtreq_conformance_tests PRIVATE ${CBTREQ_TEST_LIBS}
   ${btcpp_build}/libbehaviortree_cpp.a ${btcpp_build}/3rdparty/tinyxml2/libtinyxml2.a
   ${btcpp_build}/3rdparty/minitrace/libminitrace.a Threads::Threads ${CMAKE_DL_LIBS})

@@ -100,8 +100,9 @@ void expect_conforms(const std::string& xml, const std::string& what) {
   }
 }
 
-// The i-th random tree of the suite: every node type cbtreq maps, 1 to 6 conditions.
-Model suite_tree(std::uint32_t i) {
+// The i-th random tree of the suite: every node type cbtreq maps, 1 to 6 conditions; with
+// `nav2`, Nav2's three control nodes too.
+Model suite_tree(std::uint32_t i, bool nav2 = false) {
   bench::RandomParams p;
   p.conditions = 1 + i % 6;
   p.actions = 1 + i % 5;
@@ -111,24 +112,75 @@ Model suite_tree(std::uint32_t i) {
   p.decorator_share = 0.3;
   p.btcpp_share = 0.25;
   p.memory_share = 0.4;
-  return bench::random_tree(33000 + i, p);
+  p.nav2_share = nav2 ? 0.3 : 0;
+  return bench::random_tree((nav2 ? 44000 : 33000) + i, p);
 }
+
+#ifdef CBTREQ_NAV2
+constexpr bool kNav2 = true;
+#else
+constexpr bool kNav2 = false;
+#endif
+#define SKIP_WITHOUT_NAV2() \
+  if (!kNav2) GTEST_SKIP() << "Nav2's control nodes are not compiled in: configure with -DCBTREQ_NAV2_SOURCE"
 
 std::uint32_t suite_trees() {
   const char* n = std::getenv("CBTREQ_CONFORMANCE_TREES");
   return n ? static_cast<std::uint32_t>(std::stoul(n)) : 600;
 }
 
-TEST(Conformance, RandomTreesRunAsInBehaviorTreeCpp) {
-  std::mt19937 rng(33);
+// The random trees of the suite as XML, rewritten, each ticked in BehaviorTree.CPP.
+void expect_random_trees_conform(bool nav2) {
+  std::mt19937 rng(nav2 ? 44 : 33);
   const std::uint32_t trees = suite_trees();
   for (std::uint32_t i = 0; i < trees; ++i) {
     api::Request req;
-    req.model = suite_tree(i);
+    req.model = suite_tree(i, nav2);
     req.node_names.resize(req.model.nodes.size());
     expect_conforms(rewritten(api::to_btcpp(req), rng), "tree " + std::to_string(i));
-    if (HasFatalFailure()) return;
+    if (::testing::Test::HasFatalFailure()) return;
   }
+}
+
+TEST(Conformance, RandomTreesRunAsInBehaviorTreeCpp) { expect_random_trees_conform(false); }
+
+// The same with Nav2's RecoveryNode, PipelineSequence and RoundRobin compiled in.
+TEST(Conformance, RandomTreesWithNav2NodesRunAsInNav2) {
+  SKIP_WITHOUT_NAV2();
+  expect_random_trees_conform(true);
+}
+
+// What the random trees meet only by chance: a RoundRobin keeps its index across a
+// RecoveryNode's retries and after its parent halts it (it had succeeded, so only its status is
+// reset); without wrap_around it fails when its last child succeeds; a SequenceWithMemory that
+// failed under a RecoveryNode resumes at the failed child on the retry; a PipelineSequence
+// ticks its earlier children again while a later one is RUNNING.
+TEST(Conformance, Nav2NodesKeepTheirMemoryAsTheirSourcesSay) {
+  SKIP_WITHOUT_NAV2();
+  const std::string model = R"(<TreeNodesModel><Control ID="RecoveryNode" kind="recovery"/>
+    <Control ID="RoundRobin" kind="round_robin"/><Control ID="PipelineSequence" kind="pipeline_sequence"/>
+    <Action ID="FollowPath" pre="MapClear !Blocked" post="AtGoal"/><Action ID="ClearCostmap" pre="" post="MapClear"/>
+    <Action ID="Spin" pre="" post=""/><Action ID="BackUp" pre="" post="!Blocked"/><Action ID="Flip" pre="" post="!x"/>
+    <Condition ID="IsX" literal="x"/><Condition ID="IsB" literal="Blocked"/>
+    <SubTree ID="Main" conditions="MapClear Blocked AtGoal x"/></TreeNodesModel>)";
+  const std::string trees[] = {
+      R"(<RecoveryNode number_of_retries="3"><FollowPath/>
+         <RoundRobin><ClearCostmap/><Spin/><BackUp/></RoundRobin></RecoveryNode>)",
+      R"(<RecoveryNode number_of_retries="3"><FollowPath/>
+         <RoundRobin wrap_around="true"><Spin/><BackUp/></RoundRobin></RecoveryNode>)",
+      R"(<Repeat num_cycles="2"><Sequence><RoundRobin><IsX/><BackUp/></RoundRobin><Flip/></Sequence></Repeat>)",
+      R"(<RecoveryNode number_of_retries="2"><SequenceWithMemory><BackUp/><IsX/><FollowPath/></SequenceWithMemory>
+         <Flip/></RecoveryNode>)",
+      R"(<RecoveryNode number_of_retries="1"><SequenceWithMemory><IsX/><Spin/></SequenceWithMemory>
+         <ClearCostmap/></RecoveryNode>)",
+      R"(<PipelineSequence><IsX/><Repeat num_cycles="3"><Flip/></Repeat><FollowPath/></PipelineSequence>)",
+      R"(<PipelineSequence><Inverter><IsB/></Inverter><Repeat num_cycles="2"><BackUp/></Repeat></PipelineSequence>)",
+  };
+  int k = 0;
+  for (const std::string& tree : trees)
+    expect_conforms(R"(<root BTCPP_format="4" main_tree_to_execute="Main"><BehaviorTree ID="Main">)" + tree +
+                        "</BehaviorTree>" + model + "</root>",
+                    "nav2 tree " + std::to_string(k++));
 }
 
 // The issue's two trees, with BehaviorTree.CPP's answers.
@@ -149,7 +201,9 @@ TEST(Conformance, APausedRepeatLetsTheParallelAndTheReactiveSequenceGoOn) {
                   "reactive");
 }
 
-// Every example of examples/ that the execution semantics takes, as XML.
+// Every example of examples/ that the execution semantics takes, as XML (examples/NAME.xml is
+// that XML: tests/server/cli_test.cpp keeps them so). nav2_navigate.xml, XML only, is not
+// ticked: its RateController is no node of the suite's runtime.
 TEST(Conformance, EveryExampleRunsAsInBehaviorTreeCpp) {
   int checked = 0;
   for (const auto& entry : std::filesystem::directory_iterator(CBTREQ_SOURCE_DIR "/examples")) {
@@ -161,6 +215,12 @@ TEST(Conformance, EveryExampleRunsAsInBehaviorTreeCpp) {
     if (!p.request || p.request->model.conditions.size() > 10 ||
         !validate(p.request->model, Semantics::execution).empty())
       continue;
+    const std::vector<Node>& nodes = p.request->model.nodes;
+    if (!kNav2 && std::any_of(nodes.begin(), nodes.end(), [](const Node& n) {
+          return n.type == NodeType::recovery || n.type == NodeType::pipeline_sequence ||
+                 n.type == NodeType::round_robin;
+        }))
+      continue;  // Nav2's nodes are not compiled in
     expect_conforms(api::to_btcpp(*p.request), path);
     if (HasFatalFailure()) return;
     ++checked;

@@ -1,6 +1,11 @@
 #include "tests/conformance/runtime.hpp"
 
 #include <behaviortree_cpp/bt_factory.h>
+#ifdef CBTREQ_NAV2
+#include <nav2_behavior_tree/plugins/control/pipeline_sequence.hpp>
+#include <nav2_behavior_tree/plugins/control/recovery_node.hpp>
+#include <nav2_behavior_tree/plugins/control/round_robin_node.hpp>
+#endif
 
 #include <algorithm>
 #include <sstream>
@@ -9,6 +14,24 @@
 #include <pugixml.hpp>
 
 namespace cbt::test {
+
+namespace {
+
+// Nav2's node of kind `kind` under the ID `id`: registered by hand, as its BT_REGISTER_NODES is
+// a static function without BT_PLUGIN_EXPORT.
+void register_nav2(BT::BehaviorTreeFactory& factory, const std::string& id, const std::string& kind) {
+#ifdef CBTREQ_NAV2
+  if (kind == "recovery") return factory.registerNodeType<nav2_behavior_tree::RecoveryNode>(id);
+  if (kind == "pipeline_sequence") return factory.registerNodeType<nav2_behavior_tree::PipelineSequence>(id);
+  if (kind == "round_robin") return factory.registerNodeType<nav2_behavior_tree::RoundRobinNode>(id);
+#else
+  (void)factory;
+  (void)id;
+#endif
+  throw std::runtime_error("no node of kind " + kind + " is compiled in (CBTREQ_NAV2_SOURCE)");
+}
+
+}  // namespace
 
 struct Runtime::Impl {
   const Model& m;
@@ -50,6 +73,8 @@ Runtime::Runtime(const Model& m, const std::string& xml)
       r.factory.registerSimpleCondition(id, [&r, l](BT::TreeNode&) {
         return r.world[l.cond] == l.positive ? BT::NodeStatus::SUCCESS : BT::NodeStatus::FAILURE;
       });
+    } else if (tag == "Control") {
+      register_nav2(r.factory, id, e.attribute("kind").value());
     }
   }
   r.factory.registerBehaviorTreeFromText(xml);

@@ -218,9 +218,10 @@ TEST(RandomExecution, TheWalkEqualsTheTickSimulator) {
   int walked = 0, tried = 0;
   for (std::uint32_t i = 0; i < 300; ++i) {
     const Model m = under_v3(larger_execution_tree(i));
+    const Model form = circuit_form(m);
     const std::vector<bool> truth = simulate_ticks(m);
     for (const std::size_t limit : {1, 2, 4}) {
-      std::optional<Walked> w = walk_ticks(m, limit, limit == 2 ? 1 : kPrimePast);  // limit 2: primes past 1 row
+      std::optional<Walked> w = walk_ticks(form, limit, limit == 2 ? 1 : kPrimePast);  // limit 2: primes past 1 row
       ASSERT_TRUE(w) << "tree " << i << " limit " << limit << ": the walk gave up";
       ++tried;
       walked += w->walked;

@@ -15,6 +15,7 @@ const MIN_FIT = 0.3;    // a wide tree is not shrunk below this to fit: it is pa
 const CONTROLS = {
   sequence: '→', fallback: '?', parallel: '⇉', parallel_all: '⇉ all', if_then_else: 'if',
   reactive_sequence: '⟳→', reactive_fallback: '⟳?', sequence_with_memory: '→*', while_do_else: 'while',
+  recovery: 'recovery', pipeline_sequence: '⟳→ pipeline', round_robin: 'round robin',
 };
 const DECORATORS = {
   inverter: '¬ inverter', force_success: 'force success', force_failure: 'force failure',
@@ -30,6 +31,7 @@ function shapeOf(type) {
 
 function labelOf(n) {
   const name = n.name ? ` ${n.name}` : '';
+  if (n.type === 'recovery') return `${CONTROLS.recovery} ×${n.number_of_retries}${name}`;
   if (n.type in CONTROLS) return CONTROLS[n.type] + name;
   if (n.type === 'repeat' || n.type === 'retry') return `${n.type} ×${n.count}${name}`;
   if (n.type in DECORATORS) return DECORATORS[n.type] + name;
@@ -49,6 +51,8 @@ function tooltipOf(n) {
   if (n.success_threshold !== undefined) lines.push(`success threshold ${n.success_threshold}`);
   if (n.failure_threshold !== undefined) lines.push(`failure threshold ${n.failure_threshold}`);
   if (n.max_failures !== undefined) lines.push(`max failures ${n.max_failures}`);
+  if (n.number_of_retries !== undefined) lines.push(`retries ${n.number_of_retries}`);
+  if (n.wrap_around !== undefined) lines.push(`wrap around: ${n.wrap_around}`);
   return lines.join('\n');
 }
 

@@ -43,13 +43,30 @@ TEST(Smtlib, ThePaperFormHoldsForExactlyTheStatesOfR) {
 
 TEST(Smtlib, TheExecutionCircuitHoldsForExactlyTheStatesOfRExec) {
   for (std::uint32_t i = 0; i < 20; ++i) {
-    const Model m = larger_execution_tree(i);
+    const Model m = under_v3(larger_execution_tree(i));
     EXPECT_EQ(satisfying_states(m, script_of(m, Semantics::execution)), simulate_ticks(m)) << "tree " << i;
   }
 }
 
+// A tree whose runs are more than one tick is refused, never written as a circuit that does
+// not follow them; the model with no node pausing is written.
+TEST(Smtlib, TheCircuitIsRefusedForRunsOfSeveralTicks) {
+  std::uint32_t refused = 0;
+  for (std::uint32_t i = 0; i < 20; ++i) {
+    const Model m = larger_execution_tree(i);
+    const SmtlibResult r = encode_smtlib(m, 60'000, std::size_t(64) << 20, Semantics::execution);
+    EXPECT_EQ(r.unmodelled, !one_tick_exact(m)) << "tree " << i;
+    if (r.unmodelled) {
+      ++refused;
+      EXPECT_TRUE(r.script.empty());
+      EXPECT_NE(r.message.find("one tick without RUNNING"), std::string::npos) << r.message;
+    }
+  }
+  EXPECT_GT(refused, 0u);
+}
+
 TEST(Smtlib, AScriptPastMaxBytesIsRefusedWhole) {
-  const Model m = larger_execution_tree(5);
+  const Model m = under_v3(larger_execution_tree(5));
   for (Semantics semantics : {Semantics::plans, Semantics::execution}) {
     const SmtlibResult r = encode_smtlib(m, 60'000, 2'000, semantics);
     EXPECT_EQ(r.status, Status::too_large);

@@ -16,6 +16,7 @@ TEST(AllsatExecution, EveryCubeTheEnumerationBlocksIsAPrimeImplicant) {
   std::size_t cubes = 0;
   for (std::uint32_t i = 0; i < 300; ++i) {
     const Model m = under_v3(larger_execution_tree(i));
+    const Model form = circuit_form(m);
     const std::vector<bool> truth = simulate_ticks(m);
     auto leaves_r = [&](const Cube& q) {
       for (std::uint64_t s = 0; s < truth.size(); ++s)
@@ -26,7 +27,7 @@ TEST(AllsatExecution, EveryCubeTheEnumerationBlocksIsAPrimeImplicant) {
     z3::solver solver = boolean_solver(ctx);
     Deadline deadline{kTestBudget};
     Stats stats;
-    for (const Cube& q : enumerate_allsat_execution(solver, m, deadline, 10'000, stats)) {
+    for (const Cube& q : enumerate_allsat_execution(solver, form, deadline, 10'000, stats)) {
       ++cubes;
       ASSERT_FALSE(leaves_r(q)) << "tree " << i << ": a cube holds a state that fails";
       for (std::size_t k = 0; k < q.size(); ++k) {
@@ -68,12 +69,13 @@ TEST(AllsatExecution, TheEnumerationInStepsIsTheEnumerationInOneGo) {
 TEST(AllsatExecution, TheCubesTogetherAreRExec) {
   for (std::uint32_t i = 0; i < 60; ++i) {
     const Model m = under_v3(larger_execution_tree(i));
+    const Model form = circuit_form(m);
     const std::vector<bool> truth = simulate_ticks(m);
     z3::context ctx;
     z3::solver solver = boolean_solver(ctx);
     Deadline deadline{kTestBudget};
     Stats stats;
-    const std::vector<Cube> cubes = enumerate_allsat_execution(solver, m, deadline, 10'000, stats);
+    const std::vector<Cube> cubes = enumerate_allsat_execution(solver, form, deadline, 10'000, stats);
     for (std::uint64_t s = 0; s < truth.size(); ++s)
       ASSERT_EQ(evaluate(cubes, state_of(s, m.conditions.size())), truth[s]) << "tree " << i << ", state " << s;
   }

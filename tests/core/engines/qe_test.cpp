@@ -31,7 +31,7 @@ TEST(Qe, ThePaperFormEliminatesToR) {
 TEST(Qe, TheExecutionCircuitEliminatesToRExec) {
   for (std::uint32_t i = 0; i < 40; ++i) {
     const Model m = under_v3(larger_execution_tree(i));
-    expect_truth(m, eliminated(m, Semantics::execution), simulate_ticks(m), "tree " + std::to_string(i));
+    expect_truth(m, eliminated(circuit_form(m), Semantics::execution), simulate_ticks(m), "tree " + std::to_string(i));
   }
 }
 

@@ -26,7 +26,8 @@ TEST(TernaryTick, OnAFullStateItIsTheTick) {
   for (std::uint32_t i = 0; i < 200; ++i) {
     const Model m = test::under_v3(test::larger_execution_tree(i));
     const std::vector<bool> truth = test::simulate_ticks(m);
-    TernaryTick ternary(m);
+    const Model form = test::circuit_form(m);
+    TernaryTick ternary(form);
     for (std::uint64_t s = 0; s < truth.size(); ++s)
       ASSERT_EQ(ternary.surely_succeeds(cube_of_state(s, m.conditions.size())), truth[s])
           << "tree " << i << " state " << s;
@@ -41,7 +42,8 @@ TEST(TernaryTick, ACubeThatSurelySucceedsHoldsOnlyStatesThatSucceed) {
   for (std::uint32_t i = 0; i < 200; ++i) {
     const Model m = test::under_v3(test::larger_execution_tree(i));
     const std::vector<bool> truth = test::simulate_ticks(m);
-    TernaryTick ternary(m);
+    const Model form = test::circuit_form(m);
+    TernaryTick ternary(form);
     for (int k = 0; k < 100; ++k) {
       Cube q;
       for (CondId c = 0; c < m.conditions.size(); ++c)

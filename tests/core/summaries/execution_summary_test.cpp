@@ -13,7 +13,7 @@ namespace {
 TEST(ExecutionSummary, TheRootsSuccessesAreTheTicksThatSucceedAndTheirEffectsTheGoalsEnd) {
   std::size_t checked = 0;
   for (std::uint32_t i = 0; i < 150; ++i) {
-    const Model m = larger_execution_tree(i);
+    const Model m = circuit_form(larger_execution_tree(i));
     const SummaryVariables vars(m);
     const std::size_t w = vars.words();
     const std::vector<Word> live = live_out(m, vars, Semantics::execution);

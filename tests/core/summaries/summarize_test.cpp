@@ -23,7 +23,7 @@ TEST(Summarize, EitherSemanticsAnswersExactly) {
     for (std::uint64_t s = 0; s < planned.size(); ++s)
       ASSERT_EQ(evaluate(*r, state_of(s, plans.conditions.size())), bool(planned[s])) << "tree " << i;
     const Model ticks = under_v3(larger_execution_tree(i));
-    const auto e = summarized_under(ticks, Semantics::execution, 65'536);
+    const auto e = summarized_under(circuit_form(ticks), Semantics::execution, 65'536);
     ASSERT_TRUE(e) << "tree " << i;
     const std::vector<bool> truth = simulate_ticks(ticks);
     for (std::uint64_t s = 0; s < truth.size(); ++s)
@@ -42,7 +42,7 @@ TEST(Summarize, PastTheLimitThereIsNoAnswer) {
 
 TEST(Summarize, AMeanwhileThatNeverAnswersChangesNothing) {
   for (std::uint32_t i = 0; i < 40; ++i) {
-    const Model m = larger_execution_tree(i);
+    const Model m = circuit_form(under_v3(larger_execution_tree(i)));
     int turns = 0;
     const auto with = summarized_under(m, Semantics::execution, 65'536, [&] {
       ++turns;
