@@ -61,10 +61,11 @@ inline void expect_exact(const Model& m, const Result& res, const std::vector<bo
 
 // The method named (see every_method) against the simulator on the first `trees` of 500 small
 // random trees; one test per method, so ctest spreads them over the cores. Under the execution
-// semantics the trees have decorators and parallels of subtrees with thresholds, and the truth
-// is the tick simulator's.
+// semantics the trees have decorators and parallels of subtrees with thresholds (and, at
+// `btcpp_share` and `nav2_share`, the nodes those draw), and the truth is the tick simulator's.
 inline void method_equals_the_simulator(const std::string& name, std::uint32_t trees,
-                                        Semantics semantics = Semantics::plans, double btcpp_share = 0) {
+                                        Semantics semantics = Semantics::plans, double btcpp_share = 0,
+                                        double nav2_share = 0) {
   const bool execution = semantics == Semantics::execution;
   int solved = 0, nontrivial = 0;
   for (std::uint32_t i = 0; i < trees; ++i) {
@@ -76,6 +77,7 @@ inline void method_equals_the_simulator(const std::string& name, std::uint32_t t
     p.parallel_share = 0.25;
     p.decorator_share = execution ? 0.25 : 0;
     p.btcpp_share = btcpp_share;
+    p.nav2_share = nav2_share;
     Model m = bench::random_tree(20261213 + i, p);
     if (i % 2) m.btcpp_version = 3;  // one tick without RUNNING: the engines answer it, not the runs
     ASSERT_TRUE(validate(m, semantics).empty()) << "generator made an invalid tree, seed index " << i;

@@ -74,7 +74,6 @@ class Machine {
   struct Configuration {
     std::vector<bool> value, known;
     std::vector<Memory> mem;
-    friend bool operator==(const Configuration&, const Configuration&) = default;
   };
 
   bool holds(Lit l) {
@@ -100,10 +99,9 @@ class Machine {
   // comes back never returns.
   bool came_back() {
     if (deadline_ && (root_tick_ & 1023) == 1023) deadline_->throw_if_expired();
-    Configuration now{value_, known_, mem_};
-    if (saved_ && *saved_ == now) return true;
-    if (++since_saved_ == saved_every_) {
-      saved_ = std::move(now);
+    if (saved_ && saved_->value == value_ && saved_->known == known_ && saved_->mem == mem_) return true;
+    if (++since_saved_ == saved_every_) {  // a copy only here, at powers of two
+      saved_ = Configuration{value_, known_, mem_};
       saved_every_ *= 2;
       since_saved_ = 0;
     }
@@ -147,15 +145,15 @@ class Machine {
       case NodeType::sequence: return tick_chain(id, n, true);
       case NodeType::fallback: return tick_chain(id, n, false);
       case NodeType::sequence_with_memory: return tick_with_memory(id, n);
-      case NodeType::reactive_sequence: return tick_reactive(id, n, true);
-      case NodeType::reactive_fallback: return tick_reactive(id, n, false);
+      case NodeType::reactive_sequence: return tick_reactive(n, true);
+      case NodeType::reactive_fallback: return tick_reactive(n, false);
       case NodeType::parallel: return tick_parallel(id, n);
       case NodeType::parallel_all: return tick_parallel_all(id, n);
       case NodeType::if_then_else: return tick_if_then_else(id, n);
-      case NodeType::while_do_else: return tick_while_do_else(id, n);
+      case NodeType::while_do_else: return tick_while_do_else(n);
       case NodeType::inverter:
       case NodeType::force_success:
-      case NodeType::force_failure: return tick_decorator(id, n);
+      case NodeType::force_failure: return tick_decorator(n);
       case NodeType::repeat: return tick_loop(id, n, true);
       case NodeType::retry: return tick_loop(id, n, false);
       case NodeType::recovery: return tick_recovery(id, n);
@@ -206,7 +204,7 @@ class Machine {
 
   // ReactiveSequence (`all`) and ReactiveFallback: every child from the first at each tick;
   // a RUNNING child halts all the others.
-  TickStatus tick_reactive(NodeId, const Node& n, bool all) {
+  TickStatus tick_reactive(const Node& n, bool all) {
     for (std::size_t i = 0; i < n.children.size(); ++i) {
       const TickStatus s = execute(n.children[i]);
       if (s == TickStatus::running) {
@@ -283,7 +281,7 @@ class Machine {
     return s;
   }
 
-  TickStatus tick_while_do_else(NodeId, const Node& n) {
+  TickStatus tick_while_do_else(const Node& n) {
     const TickStatus condition = execute(n.children[0]);
     if (condition == TickStatus::running) return condition;
     TickStatus s = TickStatus::failure;
@@ -300,7 +298,7 @@ class Machine {
   }
 
   // Inverter, ForceSuccess, ForceFailure.
-  TickStatus tick_decorator(NodeId, const Node& n) {
+  TickStatus tick_decorator(const Node& n) {
     const TickStatus s = execute(n.children[0]);
     if (s == TickStatus::running) return s;
     reset(n.children[0]);
@@ -391,8 +389,10 @@ class Machine {
   // The halt() a Nav2 node calls on itself when it finishes: its children reset, its memory gone.
   void forget(NodeId id, const Node& n) {
     reset_children(n);
-    mem_[id] = {mem_[id].status, mem_[id].done};
+    forget_memory(id);
   }
+  // Its index and tallies, keeping its status and `done`.
+  void forget_memory(NodeId id) { mem_[id] = {mem_[id].status, mem_[id].done}; }
 
   // A parallel's or parallel_all's tallies and its children's `done`.
   void clear(NodeId id, const Node& n) {
@@ -421,7 +421,7 @@ class Machine {
       case NodeType::retry: mem_[id].at = 0; break;
       case NodeType::recovery:
       case NodeType::pipeline_sequence:
-      case NodeType::round_robin: mem_[id] = {mem_[id].status, mem_[id].done}; break;
+      case NodeType::round_robin: forget_memory(id); break;
       case NodeType::parallel:
       case NodeType::parallel_all: clear(id, n); break;
       default: break;

@@ -37,6 +37,18 @@ TEST(RandomExecution, WithIfThenElseEliminationEqualsTheTickSimulatorOn300Trees)
   method_equals_the_simulator("elimination", 300, Semantics::execution, 0.3);
 }
 
+// The same with Nav2's recovery, pipeline_sequence and round_robin: where their runs are one
+// tick, each method answers on the one-tick form.
+TEST(RandomExecution, WithNav2NodesSummariesEqualTheTickSimulatorOn300Trees) {
+  method_equals_the_simulator("summaries", 300, Semantics::execution, 0.2, 0.3);
+}
+TEST(RandomExecution, WithNav2NodesEnumerationEqualsTheTickSimulatorOn300Trees) {
+  method_equals_the_simulator("enumeration", 300, Semantics::execution, 0.2, 0.3);
+}
+TEST(RandomExecution, WithNav2NodesEliminationEqualsTheTickSimulatorOn300Trees) {
+  method_equals_the_simulator("elimination", 300, Semantics::execution, 0.2, 0.3);
+}
+
 // Every allsat method (summaries, enumeration) on an execution tree against the tick
 // simulator; with `on_its_path`, each answers by its own method (no fallback).
 void expect_allsat_exact(const Model& m, const std::string& what, bool on_its_path) {

@@ -199,8 +199,10 @@ TEST(Diagnose, FindingsAreThoseOfBruteForceOnRandomTrees) {
 }
 
 // Trees whose runs are not one tick (BehaviorTree.CPP 4's pauses under parallels and reactive
-// nodes, a sequence_with_memory ticked again): the findings come from their runs.
-TEST(Diagnose, TreesWhoseRunsAreNotOneTickAreDiagnosedFromTheirRuns) {
+// nodes, a sequence_with_memory ticked again) and, with `nav2`, trees with Nav2's nodes
+// (recovery and round_robin have a one-tick form whose copies are not the tree's nodes): the
+// findings come from their runs. Returns how often each code was found.
+std::map<Finding::Code, int> findings_from_runs(std::uint32_t seed, bool nav2) {
   int trees = 0;
   std::map<Finding::Code, int> seen_codes = expect_brute_force_findings(
       Semantics::execution, 47,
@@ -212,15 +214,28 @@ TEST(Diagnose, TreesWhoseRunsAreNotOneTickAreDiagnosedFromTheirRuns) {
         p.decorator_share = 0.3;
         p.btcpp_share = 0.25;
         p.memory_share = 0.5;
-        Model m = bench::random_tree(46000 + i, p);
-        if (one_tick_exact(m)) return std::nullopt;
+        p.nav2_share = nav2 ? 0.4 : 0;
+        Model m = bench::random_tree(seed + i, p);
+        if (one_tick_exact(m) && !has_one_tick_form(m)) return std::nullopt;
         ++trees;
         return m;
       },
       expected_node_findings);
   EXPECT_GT(trees, 100);
+  return seen_codes;
+}
+
+TEST(Diagnose, TreesWhoseRunsAreNotOneTickAreDiagnosedFromTheirRuns) {
+  std::map<Finding::Code, int> seen_codes = findings_from_runs(46000, false);
   for (Finding::Code c : {Finding::Code::unreachable_child, Finding::Code::dead_node, Finding::Code::always_fails,
                           Finding::Code::never_returns, Finding::Code::goal_unreachable})
+    EXPECT_GT(seen_codes[c], 2) << to_string(c);
+}
+
+TEST(Diagnose, TreesWithNav2NodesAreDiagnosedFromTheirRuns) {
+  std::map<Finding::Code, int> seen_codes = findings_from_runs(47000, true);
+  for (Finding::Code c : {Finding::Code::unreachable_child, Finding::Code::dead_node, Finding::Code::always_fails,
+                          Finding::Code::goal_unreachable})
     EXPECT_GT(seen_codes[c], 2) << to_string(c);
 }
 
