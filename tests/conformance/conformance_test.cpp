@@ -29,7 +29,7 @@ namespace {
 
 // The XML rewritten as real files differ: each Parallel threshold and ParallelAll max_failures
 // counted from the end at random (-1 is the last child), and inner nodes moved at random into
-// a <BehaviorTree> of their own that a <SubTree> names.
+// a <BehaviorTree> of their own that a <SubTree> names, with a port remapped or _autoremap.
 std::string rewritten(const std::string& xml, std::mt19937& rng) {
   pugi::xml_document doc;
   doc.load_string(xml.c_str());
@@ -53,6 +53,8 @@ std::string rewritten(const std::string& xml, std::mt19937& rng) {
     tree.append_attribute("ID") = id.c_str();
     pugi::xml_node call = n.parent().insert_child_before("SubTree", n);
     call.append_attribute("ID") = id.c_str();
+    if (rng() % 2) call.append_attribute("target") = "{goal}";  // a port remapped: the leaves read none
+    if (rng() % 3 == 0) call.append_attribute("_autoremap") = "true";
     tree.append_move(n);
   }
   std::ostringstream out;
