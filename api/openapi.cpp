@@ -157,7 +157,7 @@ constexpr const char* kOpenApi = R"json({
           "check": {"$ref": "#/components/schemas/Check"},
           "diagnostics": {"type": "array", "description": "with options.diagnose", "items": {"type": "object", "required": ["pointer", "code", "reason"], "properties": {
             "pointer": {"type": "string"}, "name": {"type": "string"},
-            "code": {"enum": ["unused-action", "unused-condition", "unreachable-child", "dead-node", "always-fails", "always-succeeds", "goal-unreachable", "never-returns"]},
+            "code": {"enum": ["unused-action", "unused-condition", "unreachable-child", "dead-node", "always-fails", "always-succeeds", "goal-unreachable", "never-returns", "round-robin-last-succeeds"]},
             "reason": {"type": "string"}}}}}},
       "Clauses": {"type": "array", "items": {"type": "array", "items": {"type": "string"}},
         "description": "the document's assume as read (sorted, repeats and clauses true everywhere left out); present when not empty"},

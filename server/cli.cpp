@@ -252,7 +252,7 @@ Command lint_command(CLI::App& app) {
       "  FILE: POINTER: CODE: REASON\n"
       "(FILE:LINE: CODE: REASON for a node of BehaviorTree.CPP XML) with CODE one of unused-action,\n"
       "unused-condition, unreachable-child, dead-node, always-fails, always-succeeds (these three:\n"
-      "execution only), goal-unreachable, never-returns (execution).\n\n"
+      "execution only), goal-unreachable, never-returns, round-robin-last-succeeds (execution).\n\n"
       "exit codes: 0 no findings, 1 findings, 2 invalid input or usage, 3 time budget ran out,\n"
       "4 internal error");
   return {c, [=] {

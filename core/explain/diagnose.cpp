@@ -20,6 +20,7 @@ std::string_view to_string(Finding::Code code) {
     case Finding::Code::always_succeeds: return "always-succeeds";
     case Finding::Code::goal_unreachable: return "goal-unreachable";
     case Finding::Code::never_returns: return "never-returns";
+    case Finding::Code::round_robin_last_succeeds: return "round-robin-last-succeeds";
   }
   return "";
 }
@@ -183,6 +184,10 @@ void node_findings(const Model& m, const Deadline& deadline, const NodeQuestions
     // precondition is false wherever it does (one that always holds is what a well-built tree
     // ensures, not a finding).
     const Node& n = m.nodes[id];
+    if (n.type == NodeType::round_robin && !n.wrap_around && q.succeeds(n.children.back()))
+      out.push_back({Finding::Code::round_robin_last_succeeds, id, 0,
+                     "its last child succeeds from some allowed state, and then the round_robin returns Failure "
+                     "(without wrap_around, Nav2's RoundRobin fails once its last child has returned)"});
     const bool condition = n.type == NodeType::condition;
     if (!condition && (n.type != NodeType::action || m.actions[n.action].pre.empty())) return false;
     const std::string what =

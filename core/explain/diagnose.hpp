@@ -13,6 +13,9 @@
 //    precondition, whose result is the same from every allowed state that ticks it.
 //  - goal-unreachable: R is false: the tree fails from every allowed state (no plan runs), or
 //    no successful run (no plan) ends with this goal literal, or with all of them at once.
+//  - round-robin-last-succeeds (execution): a round_robin without wrap_around whose last child
+//    succeeds from some allowed state: Nav2's RoundRobin then returns Failure
+//    (round_robin_node.cpp), which reads as a success of the recovery it runs.
 //  - never-returns (execution): from some allowed states the root returns RUNNING forever
 //    (BehaviorTree.CPP's tickWhileRunning() would not return): those states are not in R.
 // Only the topmost node of an unreachable or dead subtree is named (its descendants are so
@@ -44,7 +47,8 @@ struct Finding {
     always_fails,
     always_succeeds,
     goal_unreachable,
-    never_returns
+    never_returns,
+    round_robin_last_succeeds
   };
   Code code;
   std::optional<NodeId> node;  // the node it is about, for the codes about nodes

@@ -94,6 +94,8 @@ std::vector<std::pair<Finding::Code, NodeId>> expected_node_findings(const Model
       return true;
     }
     const Node& n = m.nodes[id];
+    if (n.type == NodeType::round_robin && !n.wrap_around && seen.won[n.children.back()])
+      out.push_back({Finding::Code::round_robin_last_succeeds, id});
     const bool condition = n.type == NodeType::condition;
     const bool action_with_pre = n.type == NodeType::action && !m.actions[n.action].pre.empty();
     if (condition && !seen.lost[id])
@@ -235,7 +237,7 @@ TEST(Diagnose, TreesWhoseRunsAreNotOneTickAreDiagnosedFromTheirRuns) {
 TEST(Diagnose, TreesWithNav2NodesAreDiagnosedFromTheirRuns) {
   std::map<Finding::Code, int> seen_codes = findings_from_runs(47000, true);
   for (Finding::Code c : {Finding::Code::unreachable_child, Finding::Code::dead_node, Finding::Code::always_fails,
-                          Finding::Code::goal_unreachable})
+                          Finding::Code::goal_unreachable, Finding::Code::round_robin_last_succeeds})
     EXPECT_GT(seen_codes[c], 2) << to_string(c);
 }
 
@@ -282,6 +284,33 @@ TEST(Diagnose, TheGoalLiteralNoRunReachesIsNamed) {
   ASSERT_EQ(d.findings.size(), 1u);
   EXPECT_EQ(d.findings[0].code, Finding::Code::goal_unreachable);
   EXPECT_EQ(d.findings[0].reason, "R is false: no run that succeeds ends with 'c'");
+}
+
+// Nav2's recovery actions in a RoundRobin without wrap_around: BackUp, the last, succeeds, and
+// the RoundRobin returns Failure; with wrap_around it is no finding.
+TEST(Diagnose, ARoundRobinWhoseLastChildSucceedsIsNamed) {
+  const std::string doc =
+      R"({"actions": {"FollowPath": {"pre": ["MapClear", "!Blocked"]}, "Clear": {"post": ["MapClear"]},
+    "BackUp": {"post": ["!Blocked"]}},
+    "tree": {"type": "recovery", "number_of_retries": 2, "children": [{"type": "action", "action": "FollowPath"},
+      {"type": "round_robin", WRAP "children": [{"type": "action", "action": "Clear"}, {"type": "action", "action": "BackUp"}]}]},
+    "options": {"semantics": "execution"}})";
+  Options o;
+  o.semantics = Semantics::execution;
+  Workspace workspace;
+  for (const bool wrap : {false, true}) {
+    std::string text = doc;
+    text.replace(text.find("WRAP"), 4, wrap ? R"("wrap_around": true,)" : "");
+    const Diagnosis d = diagnose(test::model_of(text), o, workspace);
+    const auto found = std::find_if(d.findings.begin(), d.findings.end(), [](const Finding& f) {
+      return f.code == Finding::Code::round_robin_last_succeeds;
+    });
+    ASSERT_EQ(found != d.findings.end(), !wrap);
+    if (!wrap) {
+      EXPECT_EQ(found->node, NodeId{2});
+      EXPECT_NE(found->reason.find("returns Failure"), std::string::npos) << found->reason;
+    }
+  }
 }
 
 TEST(Diagnose, UnderPlansADeadBranchAndTheGoalAreNamed) {
