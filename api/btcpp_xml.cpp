@@ -728,19 +728,24 @@ class XmlReader {
     stack.push_back({Step::Kind::node, first_element(it->second), s.pointer, s.depth, s.name});
   }
 
+  // How many children a node of kind k takes, in words for the error.
+  struct Arity {
+    std::size_t least, most;
+    const char* want;
+  };
+  static Arity arity_of(Kind k) {
+    if (k == Kind::always_success || k == Kind::always_failure) return {0, 0, "no children"};
+    if (base_type(k) == Kind::if_then_else) return {2, 3, "two or three children"};
+    if (k == Kind::recovery) return {2, 2, "two children, the action and its recovery,"};
+    if (one_child(k)) return {1, 1, "exactly one child"};
+    return {1, SIZE_MAX, "at least one child"};
+  }
+
   // What is wrong with `kids` children under a node of kind k, if anything.
   static std::optional<std::string> wrong_arity(Kind k, const std::string& id, std::size_t kids) {
-    const bool leafy = k == Kind::always_success || k == Kind::always_failure;
-    const bool branches = base_type(k) == Kind::if_then_else;
-    const std::size_t least = leafy ? 0 : branches || k == Kind::recovery ? 2 : 1;
-    const std::size_t most = leafy ? 0 : branches ? 3 : k == Kind::recovery ? 2 : one_child(k) ? 1 : SIZE_MAX;
-    if (kids >= least && kids <= most) return std::nullopt;
-    const std::string want = leafy                 ? "no children"
-                             : branches            ? "two or three children"
-                             : k == Kind::recovery ? "two children, the action and its recovery,"
-                             : one_child(k)        ? "exactly one child"
-                                                   : "at least one child";
-    return id + " takes " + want + ", not " + std::to_string(kids);
+    const Arity a = arity_of(k);
+    if (kids >= a.least && kids <= a.most) return std::nullopt;
+    return id + " takes " + a.want + ", not " + std::to_string(kids);
   }
 
   // ParallelAll's max_failures, when given as a number: a count from 1 to the children, a

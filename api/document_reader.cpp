@@ -709,22 +709,26 @@ void Reader::finish_node(std::size_t level) {
   if (!model.empty()) insert(read_.model, p.model_mark, model);
 }
 
+// The NodeField bits a node of type t may have.
+std::uint32_t allowed_fields(NodeType t) {
+  const std::uint32_t common = bit(n_type) | bit(n_name), inner = common | bit(n_children);
+  const NodeType base = base_type(t);
+  if (t == NodeType::action) return common | bit(n_action);
+  if (t == NodeType::condition) return common | bit(n_condition);
+  if (base == NodeType::sequence || base == NodeType::fallback || base == NodeType::if_then_else) return inner;
+  if (t == NodeType::always_success || t == NodeType::always_failure) return common;
+  if (t == NodeType::parallel) return inner | bit(n_success) | bit(n_failure);
+  if (t == NodeType::parallel_all) return inner | bit(n_max_failures);
+  if (t == NodeType::recovery) return inner | bit(n_retries);
+  if (t == NodeType::round_robin) return inner | bit(n_wrap_around);
+  const std::uint32_t decorator = inner | bit(n_child);
+  return t == NodeType::repeat || t == NodeType::retry ? decorator | bit(n_count) : decorator;
+}
+
 // The fields a node's type has not, and the required ones it lacks.
 void Reader::check_fields(const Pending& p, At at, Errors& errors) const {
-  const std::uint32_t common = bit(n_type) | bit(n_name);
   const NodeType t = *p.type;
-  std::uint32_t allowed = common | bit(n_child) | bit(n_children);  // the decorators
-  if (t == NodeType::action) allowed = common | bit(n_action);
-  if (t == NodeType::condition) allowed = common | bit(n_condition);
-  const NodeType base = base_type(t);
-  if (base == NodeType::sequence || base == NodeType::fallback || base == NodeType::if_then_else)
-    allowed = common | bit(n_children);
-  if (t == NodeType::always_success || t == NodeType::always_failure) allowed = common;
-  if (t == NodeType::parallel) allowed = common | bit(n_children) | bit(n_success) | bit(n_failure);
-  if (t == NodeType::parallel_all) allowed = common | bit(n_children) | bit(n_max_failures);
-  if (t == NodeType::repeat || t == NodeType::retry) allowed |= bit(n_count);
-  if (t == NodeType::recovery) allowed = common | bit(n_children) | bit(n_retries);
-  if (t == NodeType::round_robin) allowed = common | bit(n_children) | bit(n_wrap_around);
+  const std::uint32_t allowed = allowed_fields(t);
   auto unknown = [&](std::string_view key) {
     errors.push_back({pointer_join(at.str(), key),
                       "unknown field " + in_quotes(key) + " for a node of type " + in_quotes(type_name(t))});

@@ -224,13 +224,13 @@ Command render_command(CLI::App& app) {
             const api::Limits limits;
             Overrides o = options->overrides();
             if (!fields->apply("render", o, exit)) return exit;
-            const std::optional<std::string> body = load_document(*file, limits, exit);
+            const std::optional<std::string> body = load_document(*file, limits, exit, true);
             if (!body) return exit;
             api::PictureRequest asked = *picture;
             asked.format = *picture_format == "dot" ? api::PictureFormat::dot : api::PictureFormat::svg;
             if (*cube > 0) asked.cube = *cube - 1;
             asked.title = file->path == "-" ? "" : file->path;
-            return emit(handle_render(*body, limits, o, asked));
+            return emit_artifact(handle_render(*body, limits, o, asked));
           }};
 }
 
@@ -280,8 +280,10 @@ Command plain_command(CLI::App& app, const char* name, const char* what, const c
             const api::Limits limits;
             DocumentFile input = *file;
             if (input.format == "btcpp" && std::string(name) == "export") input.format.clear();
-            std::optional<std::string> body = load_document(input, limits, exit);
-            return body ? emit(handle(*body, limits)) : exit;
+            const bool artifact = std::string(name) != "validate";
+            std::optional<std::string> body = load_document(input, limits, exit, artifact);
+            if (!body) return exit;
+            return artifact ? emit_artifact(handle(*body, limits)) : emit(handle(*body, limits));
           }};
 }
 

@@ -70,7 +70,9 @@ int usage_error(const std::string& message, const std::string& command) {
   return kExitInvalid;
 }
 
-std::optional<std::string> load_document(const DocumentFile& file, const api::Limits& limits, int& exit) {
+std::optional<std::string> load_document(const DocumentFile& file, const api::Limits& limits, int& exit,
+                                         bool artifact) {
+  const auto give = [artifact](const Reply& r) { return artifact ? emit_artifact(r) : emit(r); };
   Input in = read_input(file.path, limits.max_body_bytes, false);
   if (!in.error.empty()) {
     std::cerr << "cbtreq: " << in.error << "\n";
@@ -78,7 +80,7 @@ std::optional<std::string> load_document(const DocumentFile& file, const api::Li
     return std::nullopt;
   }
   if (in.refused) {
-    exit = emit(*in.refused);
+    exit = give(*in.refused);
     return std::nullopt;
   }
   if (!is_xml(file)) return std::move(in.body);
@@ -89,7 +91,7 @@ std::optional<std::string> load_document(const DocumentFile& file, const api::Li
     return error.empty() ? std::optional<std::string>(std::move(included.body)) : std::nullopt;
   });
   if (b.problem) {
-    exit = emit(problem_reply(*b.problem));
+    exit = give(problem_reply(*b.problem));
     return std::nullopt;
   }
   return std::move(b.body);
@@ -107,6 +109,14 @@ int emit(const Reply& r) {
   std::cout << r.body << std::flush;
   if (!std::cout) return write_failed(kExitInternal);
   if (!r.summary.empty()) std::cerr << "cbtreq: " << r.summary << "\n";
+  return exit_code(r);
+}
+
+int emit_artifact(const Reply& r) {
+  if (r.status == 200) return emit(r);
+  std::cerr << r.body;
+  if (!r.summary.empty()) std::cerr << "cbtreq: " << r.summary << "\n";
+  std::cerr << std::flush;
   return exit_code(r);
 }
 

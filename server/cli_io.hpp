@@ -27,7 +27,9 @@ struct DocumentFile {
 // The document's text, the JSON the handlers read (an XML file with its includes becomes the
 // body that carries it, api/btcpp_xml.hpp); or nothing, with `exit` the code after the problem
 // document or message was written.
-std::optional<std::string> load_document(const DocumentFile& file, const api::Limits& limits, int& exit);
+// With `artifact`, a problem is given as emit_artifact() gives it (render, encode, export).
+std::optional<std::string> load_document(const DocumentFile& file, const api::Limits& limits, int& exit,
+                                         bool artifact = false);
 
 // The clauses of --assume: a FILE's text when `value` names one, else `value` itself; nothing
 // (with `error`) for a file that cannot be read.
@@ -36,6 +38,11 @@ std::optional<std::string> assume_text(const std::string& value, std::string& er
 // Prints the body (and a problem's summary on standard error); a failed write (a full disk, a
 // closed pipe) is an error, not a success. Returns the reply's exit code.
 int emit(const Reply& r);
+
+// emit() for render, encode and export, whose output is a file (SVG, DOT, SMT-LIB2, XML): a
+// problem goes to standard error whole, and standard output stays empty, so that `> tree.svg`
+// never holds a problem document.
+int emit_artifact(const Reply& r);
 
 // cbtreq lint's output: the findings one per line, FILE: POINTER (or FILE:LINE for a node of
 // XML): CODE: REASON, or the reply's JSON; a problem as emit() gives it. Exit 0 without

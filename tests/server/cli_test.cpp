@@ -145,6 +145,29 @@ TEST(Cli, InvalidInputExitsTwoWithProblemOnStdoutAndOneLineOnStderr) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["status"], 400);
 }
 
+// render, encode and export write a file: on a problem standard output stays empty, and the
+// problem document goes to standard error (`> tree.svg` never holds JSON); an XML include that
+// cannot be read is such a problem too.
+TEST(Cli, RenderEncodeAndExportWriteNothingOnAProblem) {
+  const std::string bad = "echo '{\"tree\": {\"type\": \"action\", \"action\": \"Pas\"}}' | ";
+  for (const char* command : {"render", "encode", "export"}) {
+    Outcome r = run(bad + kBin + " " + command + " -");
+    EXPECT_EQ(r.exit_code, 2) << command;
+    EXPECT_TRUE(r.out.empty()) << command << ": " << r.out;
+    EXPECT_NE(r.err.find("\"status\": 422"), std::string::npos) << command << ": " << r.err;
+    EXPECT_NE(r.err.find("cbtreq: "), std::string::npos) << command << ": " << r.err;
+  }
+  const fs::path dir = fs::temp_directory_path() / ("cbtreq-artifact-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "main.xml") << R"(<root><include path="missing.xml"/><BehaviorTree><A/></BehaviorTree></root>)";
+  Outcome r = run(kBin + " render " + (dir / "main.xml").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("missing.xml"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+  EXPECT_EQ(run(bad + kBin + " validate -").out.empty(), false);  // validate's answer is the problem
+}
+
 TEST(Cli, TimeBudgetExitsThree) {
   fs::path f = fs::temp_directory_path() / "cbtreq-cli-chain.json";
   std::ofstream(f) << fallback_chain_document(14);
