@@ -290,13 +290,6 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
 
 SmtlibResult encode_smtlib(const Model& model, std::uint64_t timeout_ms, std::size_t max_bytes, Semantics semantics) {
   const bool execution = semantics == Semantics::execution;
-  if (const std::uint64_t size = execution ? execution_size_estimate(model) : paper_size_estimate(model);
-      size > kMaxEncodeSize)
-    return {Status::too_large,
-            {},
-            std::string(execution ? "the execution circuit" : "the paper form") + " would have about " +
-                std::to_string(size) + " terms; an encoding is written for at most " + std::to_string(kMaxEncodeSize) +
-                " (about 12 MiB of SMT-LIB2)"};
   if (execution && !one_tick_exact(model))
     return {Status::too_large,
             {},
@@ -304,17 +297,27 @@ SmtlibResult encode_smtlib(const Model& model, std::uint64_t timeout_ms, std::si
             "under a node that ticks it again or goes on without it, or a node with memory ticked twice "
             "(POST /requirements answers it from its runs)",
             true};
+  // The circuit is of the one-tick form where there is one: the size limit is the form's.
+  const bool rewritten = execution && has_one_tick_form(model);
+  const std::optional<Model> form = rewritten ? one_tick_form(model) : std::nullopt;
+  if (rewritten && !form)
+    return {Status::too_large,
+            {},
+            "the one-tick form of the tree's recoveries would have more than " + std::to_string(kMostOneTickNodes) +
+                " nodes"};
+  const Model& encoded = form ? *form : model;
+  if (const std::uint64_t size = execution ? execution_size_estimate(encoded) : paper_size_estimate(model);
+      size > kMaxEncodeSize)
+    return {Status::too_large,
+            {},
+            std::string(execution ? "the execution circuit" : "the paper form") + " would have about " +
+                std::to_string(size) + " terms; an encoding is written for at most " + std::to_string(kMaxEncodeSize) +
+                " (about 12 MiB of SMT-LIB2)"};
   Deadline deadline{std::chrono::milliseconds(timeout_ms)};
   try {
     z3::context ctx;
     if (execution) {
-      std::optional<Model> form = has_one_tick_form(model) ? one_tick_form(model) : std::nullopt;
-      if (has_one_tick_form(model) && !form)
-        return {Status::too_large,
-                {},
-                "the one-tick form of the tree's recoveries would have more than " + std::to_string(kMostOneTickNodes) +
-                    " nodes"};
-      ExecutionEncoding e = encode_execution(ctx, form ? *form : model);
+      ExecutionEncoding e = encode_execution(ctx, encoded);
       deadline.throw_if_expired();
       return {Status::solved, to_smtlib(e, deadline, max_bytes), {}};
     }
