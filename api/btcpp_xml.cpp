@@ -21,12 +21,18 @@
 #include "api/json_events.hpp"
 #include "api/json_pointer.hpp"
 #include "api/text.hpp"
+#include "api/xml_text.hpp"
 #include "core/model/deadline.hpp"
 
 namespace cbt::api {
 namespace {
 
-using Node = pugi::xml_node;
+using xml::attribute;
+using xml::elements;
+using xml::first_element;
+using xml::next_element;
+using xml::Node;
+using xml::Source;
 using Json = nlohmann::ordered_json;
 
 // What a BehaviorTree.CPP node ID means here: a node type of the wire format. A declared
@@ -160,220 +166,6 @@ struct LimitHit {
   Problem problem;
 };
 
-// The element children of an element, and the element after one among its siblings.
-Node first_element(Node e) {
-  Node c = e.first_child();
-  while (c && c.type() != pugi::node_element) c = c.next_sibling();
-  return c;
-}
-Node next_element(Node e) {
-  Node c = e.next_sibling();
-  while (c && c.type() != pugi::node_element) c = c.next_sibling();
-  return c;
-}
-std::vector<Node> elements(Node e) {
-  std::vector<Node> out;
-  for (Node c = first_element(e); c; c = next_element(c)) out.push_back(c);
-  return out;
-}
-
-// An attribute's value, or nullptr when the element has none of that name.
-const char* attribute(Node e, const char* name) {
-  const pugi::xml_attribute a = e.attribute(name);
-  return a ? a.value() : nullptr;
-}
-
-// Where the comment, CDATA section, processing instruction or declaration (`<!DOCTYPE ...>`,
-// with its internal subset) that starts at `at` ends: the offset of its closing marker, or
-// text.size() when it is not closed; nothing when `at` starts an element's tag instead. Such
-// markup holds no tags and no character references.
-std::optional<std::size_t> markup_end(std::string_view text, std::size_t at) {
-  const std::string_view rest = text.substr(at);
-  std::string_view end;
-  if (rest.starts_with("<!--"))
-    end = "-->";
-  else if (rest.starts_with("<![CDATA["))
-    end = "]]>";
-  else if (rest.starts_with("<?"))
-    end = "?>";
-  else if (rest.starts_with("<!"))
-    end = rest.find('[') < rest.find('>') ? "]>" : ">";
-  else
-    return std::nullopt;
-  const std::size_t e = text.find(end, at);
-  return e == std::string_view::npos ? text.size() : e;
-}
-
-// The code point of the character reference (&#N; or &#xH;) at `at`, or a value past
-// U+10FFFF when it is larger.
-std::uint64_t referenced_code_point(std::string_view text, std::size_t at) {
-  const bool hex = text[at + 2] == 'x';
-  std::uint64_t cp = 0;
-  for (std::size_t i = at + (hex ? 3 : 2); i < text.size() && cp <= 0x10FFFF; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (hex && std::isxdigit(c))
-      cp = cp * 16 + static_cast<std::uint64_t>(std::isdigit(c) ? c - '0' : std::tolower(c) - 'a' + 10);
-    else if (!hex && std::isdigit(c))
-      cp = cp * 10 + (c - '0');
-    else
-      break;
-  }
-  return cp;
-}
-
-// XML 1.0's Char: tab, newline, return, U+0020-U+D7FF, U+E000-U+FFFD, U+10000-U+10FFFF.
-bool xml_char(std::uint64_t cp) {
-  return cp == 0x9 || cp == 0xA || cp == 0xD || (cp >= 0x20 && cp <= 0xD7FF) || (cp >= 0xE000 && cp <= 0xFFFD) ||
-         (cp >= 0x10000 && cp <= 0x10FFFF);
-}
-
-// The offset of the first character reference of a text that names no character XML allows:
-// pugixml writes surrogates and code points past U+10FFFF as bytes that are not UTF-8, which
-// no answer can hold, and &#0; as the end of the string. One pass.
-std::optional<std::size_t> bad_character_reference(std::string_view text) {
-  for (std::size_t at = 0; at < text.size(); ++at) {
-    if (text[at] == '<') {
-      if (const std::optional<std::size_t> end = markup_end(text, at)) at = *end;
-      continue;
-    }
-    if (text[at] == '&' && at + 2 < text.size() && text[at + 1] == '#' && !xml_char(referenced_code_point(text, at)))
-      return at;
-  }
-  return std::nullopt;
-}
-
-// The offset of the first byte of a text that is not well-formed UTF-8 (the service and the
-// command line replace such bytes before; a caller of the reader may not).
-std::optional<std::size_t> bad_utf8(std::string_view text) {
-  const char* const begin = text.data();
-  const char* const end = begin + text.size();
-  for (const char* p = begin; p < end;) {
-    if (static_cast<unsigned char>(*p) < 0x80) {
-      ++p;
-      continue;
-    }
-    const char* bad = nullptr;
-    const std::size_t n = json_detail::utf8_sequence(p, end, bad);
-    if (n == 0) return static_cast<std::size_t>(p - begin);  // the sequence that breaks
-    p += n;
-  }
-  return std::nullopt;
-}
-
-// What makes a text unreadable before it is parsed, and where.
-struct TextProblem {
-  std::size_t offset;
-  std::string what;
-};
-
-std::optional<TextProblem> text_problem(std::string_view text) {
-  if (const std::optional<std::size_t> bad = bad_utf8(text)) return TextProblem{*bad, "a byte that is not UTF-8"};
-  if (const std::optional<std::size_t> bad = bad_character_reference(text)) {
-    const std::size_t semicolon = text.find(';', *bad);
-    const std::size_t length =
-        semicolon == std::string_view::npos ? 16 : std::min<std::size_t>(semicolon - *bad + 1, 16);
-    return TextProblem{
-        *bad, "the character reference " + std::string(text.substr(*bad, length)) + " names no character XML allows"};
-  }
-  return std::nullopt;
-}
-
-// The first element, in document order, that holds an attribute twice, and its name: XML
-// forbids it, and pugixml keeps both. Linear: a set of names per element, the tree walked
-// without recursion.
-std::optional<std::pair<Node, std::string>> repeated_attribute(const pugi::xml_document& doc) {
-  std::unordered_set<std::string_view> names;
-  for (Node n = doc.first_child(); n;) {
-    if (n.type() == pugi::node_element) {
-      names.clear();
-      for (const pugi::xml_attribute a : n.attributes())
-        if (!names.insert(a.name()).second) return std::pair<Node, std::string>{n, a.name()};
-    }
-    if (n.first_child()) {
-      n = n.first_child();
-      continue;
-    }
-    while (n && !n.next_sibling()) n = n.parent();
-    if (n) n = n.next_sibling();
-  }
-  return std::nullopt;
-}
-
-// The offset of the '>' that ends the tag starting at `at` (quoted attribute values may hold
-// '>'), or text.size().
-std::size_t tag_end(std::string_view text, std::size_t at) {
-  std::size_t end = at + 1;
-  for (char quote = 0; end < text.size() && (quote || text[end] != '>'); ++end)
-    if (quote ? text[end] == quote : (text[end] == '"' || text[end] == '\'')) quote = quote ? 0 : text[end];
-  return end;
-}
-
-// The start tag of the element still open at `upto`, in a text well-formed before it, and its
-// name. One pass; comments, CDATA, processing instructions and declarations skipped.
-std::optional<std::pair<std::size_t, std::string>> open_element(std::string_view text, std::size_t upto) {
-  std::vector<std::size_t> open;
-  for (std::size_t at = text.find('<'); at < upto && at < text.size(); at = text.find('<', at + 1)) {
-    if (const std::optional<std::size_t> skipped = markup_end(text, at)) {
-      at = *skipped;
-    } else if (text.substr(at).starts_with("</")) {
-      if (!open.empty()) open.pop_back();
-    } else {
-      const std::size_t end = tag_end(text, at);
-      if (end >= text.size()) break;
-      if (text[end - 1] != '/') open.push_back(at);
-      at = end;
-    }
-  }
-  if (open.empty()) return std::nullopt;
-  const std::size_t name = open.back() + 1;
-  return std::pair<std::size_t, std::string>{
-      open.back(), std::string(text.substr(name, text.find_first_of(" \t\r\n/>", name) - name))};
-}
-
-// A parse error in words, at the place that explains it: for an end tag that does not match,
-// the element left open (with the end tag's line and column in the words); else where pugixml
-// stopped, with its description ("Start-end tags mismatch" -> "start-end tags mismatch").
-struct ParseError {
-  std::string what;
-  std::size_t offset;
-};
-ParseError parse_error(std::string_view text, const pugi::xml_parse_result& r,
-                       const std::function<std::pair<int, int>(std::size_t)>& at) {
-  const std::size_t stopped = std::min(static_cast<std::size_t>(std::max<std::ptrdiff_t>(r.offset, 0)), text.size());
-  std::string what = r.description();
-  if (!what.empty()) what[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(what[0])));
-  if (r.status != pugi::status_end_element_mismatch) return {what, stopped};
-  const bool end_tag = stopped >= 2 && text.substr(stopped - 2, 2) == "</";
-  const std::size_t tag = end_tag ? stopped - 2 : stopped;
-  const auto open = open_element(text, tag);
-  const std::string closing(end_tag ? text.substr(stopped, text.find_first_of(" \t\r\n>", stopped) - stopped) : "");
-  if (!open) return {end_tag ? "the end tag </" + closing + "> closes no open element" : what, tag};
-  if (!end_tag) return {"the text ends before the end tag of <" + open->second + ">", open->first};
-  const auto [line, column] = at(tag);
-  return {"the end tag </" + closing + "> at line " + std::to_string(line) + ", column " + std::to_string(column) +
-              " does not close <" + open->second + ">, left open here",
-          open->first};
-}
-
-// One XML text (the body, or an included file) as sent, its parse (pugixml's copy of it), and
-// where its lines start: pugixml keeps the offset of every element, from which its line and
-// column follow.
-struct Source {
-  std::string text;
-  pugi::xml_document doc;
-  std::vector<std::size_t> line_starts;
-
-  explicit Source(std::string t) : text(std::move(t)), line_starts{0} {
-    for (std::size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 1))
-      line_starts.push_back(at + 1);
-  }
-  // Line and column (from 1) of the byte at `offset`.
-  std::pair<int, int> at(std::size_t offset) const {
-    const auto line = std::upper_bound(line_starts.begin(), line_starts.end(), offset) - 1;
-    return {static_cast<int>(line - line_starts.begin()) + 1, static_cast<int>(offset - *line) + 1};
-  }
-};
-
 // What the XML reader gives: the document reader's read of the document the XML stands for,
 // where each of its nodes (by pointer) and model entries came from (of two places of one
 // pointer the later holds: a subtree's root over its <SubTree>), or the problem.
@@ -419,12 +211,9 @@ class XmlReader {
         out.problem = invalid_document(std::move(invalid_));
         return out;
       }
-      if (!refused_.empty()) {
-        out.problem = model_check_failed(std::move(refused_));
-        return out;
-      }
       out.read = doc_.finish();
       out.places = std::move(places_);
+      if (!refused_.empty()) out.problem = model_check_failed(std::move(refused_));
     } catch (const LimitHit& hit) {
       out.problem = hit.problem;
     } catch (const detail::LimitHit& hit) {
@@ -442,26 +231,10 @@ class XmlReader {
     if (text_bytes_ > limits_.max_body_bytes)
       throw LimitHit{payload_too_large("the XML and the files it includes have " + std::to_string(text_bytes_) +
                                        " bytes, more than " + std::to_string(limits_.max_body_bytes) + " (the limit)")};
-    const std::string where = origin.empty() ? "" : origin + ": ";
-    Source& src = sources_.emplace_back(std::move(text));
-    if (const std::optional<TextProblem> bad = text_problem(src.text)) {
-      const auto [line, column] = src.at(bad->offset);
-      return malformed_xml(where + bad->what, {line, column, ""});
-    }
-    const pugi::xml_parse_result parsed =
-        src.doc.load_buffer(src.text.data(), src.text.size(), pugi::parse_default, pugi::encoding_utf8);
-    if (!parsed) {
-      const ParseError error = parse_error(src.text, parsed, [&](std::size_t offset) { return src.at(offset); });
-      const auto [line, column] = src.at(error.offset);
-      return malformed_xml(where + error.what, {line, column, ""});
-    }
+    Source& src = sources_.emplace_back(std::move(text), origin);
+    if (std::optional<Problem> p = src.parse()) return p;
     source_of_[src.doc.internal_object()] = &src;
-    if (const auto twice = repeated_attribute(src.doc))
-      return malformed_xml(where + "the attribute " + twice->second + " occurs twice in one element",
-                           place(twice->first));
     const Node root = first_element(src.doc);
-    if (const Node second = next_element(root))
-      return malformed_xml(where + "a second top-level element (a document has one, <root>)", place(second));
     if (std::string_view(root.name()) != "root") {
       invalid(root, "the document element must be <root> (BehaviorTree.CPP's format)");
       return std::nullopt;
@@ -526,24 +299,53 @@ class XmlReader {
   }
 
   // <TreeNodesModel>: actions with pre and post, conditions with their literal, custom
-  // controls and decorators with their kind.
+  // controls and decorators with their kind. An entry without these (a Groot2 palette's, or
+  // one BehaviorTree.CPP writes, with ports and descriptions only) says nothing about the node.
   void read_models(Node models) {
     for (Node e = first_element(models); e; e = next_element(e)) {
       const char* id = attribute(e, "ID");
       if (!id) continue;  // Groot2 writes only entries with an ID; others say nothing about nodes
       const std::string_view what = e.name();
       if (what == "Action" && (attribute(e, "pre") || attribute(e, "post"))) {
-        if (!actions_.count(id)) action_order_.push_back(id);
-        actions_[id] = {literal_list(attribute(e, "pre") ? attribute(e, "pre") : ""),
-                        literal_list(attribute(e, "post") ? attribute(e, "post") : ""), place(e)};
+        ActionModel a{literal_list(attribute(e, "pre") ? attribute(e, "pre") : ""),
+                      literal_list(attribute(e, "post") ? attribute(e, "post") : ""), place(e)};
+        if (!agrees(e, id, "pre=\"" + joined(a.pre) + "\" post=\"" + joined(a.post) + "\"")) continue;
+        if (actions_.emplace(id, std::move(a)).second) action_order_.push_back(id);
+      } else if (what == "Condition" && attribute(e, "literal")) {
+        const std::string literal = attribute(e, "literal");
+        if (const std::optional<std::string> wrong = detail::literal_problem(literal)) {
+          refuse(e, "the literal of '" + std::string(id) + "': " + *wrong);
+        } else if (agrees(e, id, "literal=\"" + literal + "\"")) {
+          conditions_[id] = literal;
+        }
       } else if (what == "Condition") {
-        conditions_[id] = attribute(e, "literal") ? attribute(e, "literal") : id;
+        conditions_.try_emplace(id, id);
       } else if (what == "SubTree") {
-        tree_models_[id] = e;
+        tree_models_.try_emplace(id, e);
       } else if ((what == "Control" || what == "Decorator") && attribute(e, "kind")) {
-        declare(id, attribute(e, "kind"), [&](const std::string& message) { refuse(e, message); });
+        if (agrees(e, id, std::string("kind=\"") + attribute(e, "kind") + "\""))
+          declare(id, attribute(e, "kind"), [&](const std::string& message) { refuse(e, message); });
       }
     }
+  }
+
+  // Whether `meaning` agrees with what an earlier model entry said `id` means (the first one
+  // holds); when not, a 422 at `e` naming the other place.
+  bool agrees(Node e, const std::string& id, const std::string& meaning) {
+    const auto [it, first] = meanings_.try_emplace(id, meaning, place(e));
+    if (first || it->second.first == meaning) return true;
+    refuse(e, "a second model of '" + id + "' that says otherwise: " + meaning + " here, " + it->second.first + " at " +
+                  where(it->second.second));
+    return false;
+  }
+  static std::string where(const XmlPlace& p) {
+    return (p.file.empty() ? "" : p.file + ", ") + "line " + std::to_string(p.line) + ", column " +
+           std::to_string(p.column);
+  }
+  static std::string joined(const std::vector<std::string>& literals) {
+    std::string out;
+    for (const std::string& l : literals) out += (out.empty() ? "" : " ") + l;
+    return out;
   }
 
   // "node_kinds" of the JSON: ID -> a kind, or {"condition": literal}; they win over the XML's.
@@ -557,7 +359,7 @@ class XmlReader {
     for (const auto& [id, value] : kinds.items()) {
       const std::string at = pointer_join("/node_kinds", id);
       if (value.is_object() && value.size() == 1 && value.contains("condition") && value["condition"].is_string()) {
-        conditions_[id] = value["condition"].get<std::string>();
+        json_conditions_[id] = value["condition"].get<std::string>();
         kinds_.erase(id);
       } else if (value.is_string()) {
         declare(id, value.get<std::string>(), [&](const std::string& message) { invalid_.push_back({at, message}); });
@@ -599,12 +401,10 @@ class XmlReader {
 
   // Where an element's start tag begins ('<' is the byte before its name).
   XmlPlace place(Node e) const {
-    if (!e) return {1, 1, ""};
+    if (!e) return {1, 1, "", ""};
     const auto src = source_of_.find(e.root().internal_object());
-    const std::ptrdiff_t name_at = e.offset_debug();
-    if (src == source_of_.end() || name_at < 1) return {1, 1, e.name()};
-    const auto [line, column] = src->second->at(static_cast<std::size_t>(name_at - 1));
-    return {line, column, e.name()};
+    if (src == source_of_.end()) return {1, 1, e.name(), ""};
+    return src->second->place(e);
   }
   void invalid(Node e, std::string message) { invalid_.push_back({"", std::move(message), place(e)}); }
   void refuse(Node e, std::string message) { refused_.push_back({"", std::move(message), place(e)}); }
@@ -660,8 +460,14 @@ class XmlReader {
     doc_.end_array();
     doc_.end_object();
   }
-  // What stands for a node that is refused (the request is refused with it, so any node does).
-  void refused_node() {
+  // What stands for a node that is refused (the request is refused with it, so any node does):
+  // a sequence of the element's children, read on so that their errors are reported too.
+  void refused_node(const Step& s, std::vector<Step>& stack) {
+    if (!first_element(s.e)) return refused_leaf();
+    open_node("sequence", "");
+    children(s, first_element(s.e), stack);
+  }
+  void refused_leaf() {
     open_node("always_success", "");
     doc_.end_object();
   }
@@ -682,7 +488,7 @@ class XmlReader {
     const char* id_attr = explicit_form ? attribute(e, "ID") : e.name();
     if (!id_attr) {
       invalid(e, "<" + std::string(tag) + "> needs an ID attribute");
-      return refused_node();
+      return refused_node(s, stack);
     }
     const std::string id = id_attr;
     if (tag == "SubTree" || tag == "SubTreePlus") return subtree(s, id, stack);
@@ -695,12 +501,12 @@ class XmlReader {
             std::find_if(std::begin(kRefused), std::end(kRefused), [&](const auto& r) { return r.first == id; });
         refused != std::end(kRefused)) {
       refuse(e, id + " cannot be modelled exactly: " + std::string(refused->second));
-      return refused_node();
+      return refused_node(s, stack);
     }
     for (const Builtin& b : kBuiltins)
       if (b.id == id) return inner(s, id, b.kind, &b, name, stack);
     if (auto k = kinds_.find(id); k != kinds_.end()) return inner(s, id, k->second, nullptr, name, stack);
-    leaf(e, id, tag, name);
+    leaf(s, id, tag, name, stack);
   }
 
   // A <SubTree>: its tree's root stands in its place (the SubTree element is no node of its own).
@@ -708,14 +514,14 @@ class XmlReader {
     auto it = trees_.find(id);
     if (it == trees_.end()) {
       refuse(s.e, "no <BehaviorTree ID=\"" + id + "\"> for this <SubTree>");
-      return refused_node();
+      return refused_node(s, stack);
     }
     if (std::find(expanding_.begin(), expanding_.end(), id) != expanding_.end()) {
       std::string cycle;
       for (auto at = std::find(expanding_.begin(), expanding_.end(), id); at != expanding_.end(); ++at)
         cycle += *at + " -> ";
       refuse(s.e, "a cycle of subtrees: " + cycle + id);
-      return refused_node();
+      return refused_node(s, stack);
     }
     if (expanding_.size() >= limits_.max_depth)  // a chain of subtrees, each only the next one's SubTree
       throw LimitHit{located(
@@ -772,7 +578,7 @@ class XmlReader {
     const std::size_t kids = elements(e).size();
     if (std::optional<std::string> wrong = wrong_arity(k, id, kids)) {
       refuse(e, *wrong);
-      return refused_node();
+      return refused_node(s, stack);
     }
     open_node(to_string(k), name);
     if (k == Kind::repeat || k == Kind::retry) {  // a declared one is a pass: once
@@ -900,12 +706,14 @@ class XmlReader {
   }
 
   // An action or a condition, by its model; a leaf without one is listed (all of them at once).
-  void leaf(Node e, const std::string& id, std::string_view tag, const std::string& name) {
+  void leaf(const Step& s, const std::string& id, std::string_view tag, const std::string& name,
+            std::vector<Step>& stack) {
+    const Node e = s.e;
     if (first_element(e)) {
       refuse(e, "'" + id + "' has children but is no built-in node: declare what it means with <" +
                     (tag == "Decorator" ? "Decorator" : "Control") + " ID=\"" + id +
                     "\" kind=\"...\"/> in <TreeNodesModel> (or in \"node_kinds\"), kind one of " + declarable_list());
-      return refused_node();
+      return refused_node(s, stack);
     }
     auto emit = [&](std::string_view type, std::string_view field, std::string_view value) {
       open_node(type, name);
@@ -914,12 +722,14 @@ class XmlReader {
       doc_.end_object();
     };
     if (json_actions_.count(id)) return emit("action", "action", id);
-    if (auto c = conditions_.find(id); c != conditions_.end()) return emit("condition", "condition", c->second);
+    if (auto c = json_conditions_.find(id); c != json_conditions_.end())
+      return emit("condition", "condition", c->second);
     if (actions_.count(id)) return emit("action", "action", id);
+    if (auto c = conditions_.find(id); c != conditions_.end()) return emit("condition", "condition", c->second);
     if (tag == "Condition") return emit("condition", "condition", id);
     if (!unmodelled_.count(id)) unmodelled_order_.emplace_back(id, place(e));
     unmodelled_.insert(id);
-    refused_node();
+    refused_leaf();
   }
 
   void report_unmodelled() {
@@ -992,11 +802,11 @@ class XmlReader {
 
   // One error per element and message: a subtree expanded many times repeats its errors.
   static void dedupe(std::vector<ProblemError>& errors) {
-    std::set<std::tuple<int, int, std::string>> seen;
+    std::set<std::tuple<std::string, int, int, std::string>> seen;
     std::vector<ProblemError> out;
     for (ProblemError& e : errors) {
       const XmlPlace at = e.place.value_or(XmlPlace{});
-      if (seen.insert({at.line, at.column, e.detail}).second) out.push_back(std::move(e));
+      if (seen.insert({at.file, at.line, at.column, e.detail}).second) out.push_back(std::move(e));
     }
     errors = std::move(out);
   }
@@ -1059,10 +869,12 @@ class XmlReader {
   std::vector<std::string> loading_;  // the includes being loaded, outermost first
   std::size_t text_bytes_ = 0;        // the XML texts loaded so far, held to the body limit
   std::map<std::string, ActionModel> actions_;
-  std::vector<std::string> action_order_;          // as <TreeNodesModel> lists them
-  std::map<std::string, std::string> conditions_;  // condition ID -> the literal it tests
-  std::map<std::string, Kind> kinds_;              // declared custom controls and decorators
-  std::map<std::string, Node> tree_models_;        // <SubTree ID> entries of <TreeNodesModel>
+  std::vector<std::string> action_order_;                             // as <TreeNodesModel> lists them
+  std::map<std::string, std::string> conditions_;                     // condition ID -> the literal it tests
+  std::map<std::string, std::string> json_conditions_;                // those of "node_kinds", which win
+  std::map<std::string, std::pair<std::string, XmlPlace>> meanings_;  // ID -> its model, and where
+  std::map<std::string, Kind> kinds_;                                 // declared custom controls and decorators
+  std::map<std::string, Node> tree_models_;                           // <SubTree ID> entries of <TreeNodesModel>
   std::string main_id_;
   std::set<std::string> unmodelled_;
   std::vector<std::pair<std::string, XmlPlace>> unmodelled_order_;
@@ -1088,8 +900,8 @@ void relocate_detail(Problem& p) {
   if (p.errors.empty() || !p.errors[0].place) return;
   const ProblemError& first = p.errors[0];
   std::string count = std::to_string(p.errors.size()) + (p.errors.size() == 1 ? " error" : " errors");
-  p.detail = count + "; first at line " + std::to_string(first.place->line) + ", column " +
-             std::to_string(first.place->column) +
+  p.detail = count + "; first at " + (first.place->file.empty() ? "" : first.place->file + ", ") + "line " +
+             std::to_string(first.place->line) + ", column " + std::to_string(first.place->column) +
              (first.place->element.empty() ? "" : " (<" + first.place->element + ">)") + ": " + first.detail;
 }
 
@@ -1178,28 +990,44 @@ Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, co
                    const Overrides& overrides) {
   const std::string pointer = "/btcpp_xml";
   XmlRead d = read_btcpp(xml, extra, limits, time_budget(extra, limits, overrides));
-  if (d.problem) {
-    for (ProblemError& e : d.problem->errors)
-      if (e.place) e.pointer = pointer;
-    relocate_detail(*d.problem);
-    return {std::nullopt, std::move(*d.problem)};
-  }
   std::map<std::string, XmlPlace> places;  // the last place given a pointer: a subtree's node over its <SubTree>
   for (auto& [pointer_of, at] : d.places) places[pointer_of] = std::move(at);
-  Parsed p = detail::finish_request(std::move(*d.read), limits, overrides);
-  if (!p.request) {
-    for (ProblemError& e : p.problem.errors)
-      if (const XmlPlace* at = place_of(places, e.pointer)) {
+  auto locate = [&](std::vector<ProblemError>& errors) {
+    for (ProblemError& e : errors)
+      if (e.place) {
+        e.pointer = pointer;
+      } else if (const XmlPlace* at = place_of(places, e.pointer)) {
         e.place = *at;
         e.pointer = pointer;
       }
+  };
+  if (d.problem) {  // a 422 of the XML's carries the document's own errors too: all at once
+    if (d.read && d.problem->status == 422) {
+      std::vector<ProblemError> errors = std::move(d.problem->errors);
+      for (auto* more : {&d.read->schema, &d.read->model})
+        std::move(more->begin(), more->end(), std::back_inserter(errors));
+      d.problem = model_check_failed(std::move(errors));
+    }
+    locate(d.problem->errors);
+    relocate_detail(*d.problem);
+    return {std::nullopt, std::move(*d.problem)};
+  }
+  Parsed p = detail::finish_request(std::move(*d.read), limits, overrides);
+  if (!p.request) {
+    locate(p.problem.errors);
     relocate_detail(p.problem);
     return p;
   }
   const std::vector<std::string> pointers = node_pointers(p.request->model);
   p.request->node_lines.assign(pointers.size(), 0);
-  for (std::size_t id = 0; id < pointers.size(); ++id)
-    if (auto it = places.find(pointers[id]); it != places.end()) p.request->node_lines[id] = it->second.line;
+  for (std::size_t id = 0; id < pointers.size(); ++id) {
+    const auto it = places.find(pointers[id]);
+    if (it == places.end()) continue;
+    p.request->node_lines[id] = it->second.line;
+    if (it->second.file.empty()) continue;
+    p.request->node_files.resize(pointers.size());
+    p.request->node_files[id] = it->second.file;
+  }
   return p;
 }
 

@@ -929,6 +929,12 @@ std::string printable(std::string_view s) {
 
 }  // namespace
 
+std::optional<std::string> literal_problem(std::string_view text) {
+  std::vector<ProblemError> errors;
+  if (valid_name(signed_name(text).name, "", "condition", errors)) return std::nullopt;
+  return errors.front().detail;
+}
+
 Problem malformed_problem(std::string_view body, const MalformedAt& m) {
   std::size_t end = std::min(m.position, body.size());
   std::size_t line = 1, column = 0;

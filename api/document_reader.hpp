@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -99,6 +100,11 @@ void replace_assume(DocumentRead& read, const std::vector<std::vector<std::strin
 // The request a read describes, with the checks that need the whole model and the overrides
 // applied (api/request.cpp), or its problem.
 Parsed finish_request(DocumentRead read, const Limits& limits, const Overrides& overrides);
+
+// What is wrong with a literal's text ("Door" or "!Door"), in the reader's words, or nothing:
+// for literals the XML reader checks where no document field holds them (a model entry that
+// no node uses).
+std::optional<std::string> literal_problem(std::string_view text);
 
 // Reads `body`; throws LimitHit or MalformedAt. Errors are in document order, a node's own
 // errors before those of its children; unknown actions come after the other model errors.

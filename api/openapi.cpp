@@ -139,7 +139,7 @@ constexpr const char* kOpenApi = R"json({
       "content": {"application/problem+json": {"schema": {"$ref": "#/components/schemas/Problem"}}}}},
     "schemas": {
       "DrawnNode": {"type": "object", "description": "A node of the tree as the playground draws it", "required": ["pointer", "type"],
-        "properties": {"pointer": {"type": "string"}, "line": {"type": "integer", "description": "its XML element's line (XML input)"},
+        "properties": {"pointer": {"type": "string"}, "line": {"type": "integer", "description": "its XML element's line (XML input)"}, "file": {"type": "string", "description": "the included file that line is in (absent: the body)"},
           "name": {"type": "string"}, "type": {"type": "string"}, "action": {"type": "string"},
           "pre": {"type": "array", "items": {"type": "string"}}, "post": {"type": "array", "items": {"type": "string"}},
           "condition": {"type": "string"}, "count": {"type": "integer"}, "number_of_retries": {"type": "integer"},
@@ -224,7 +224,7 @@ constexpr const char* kOpenApi = R"json({
       "Problem": {"type": "object", "required": ["type", "title", "status", "detail"], "properties": {
         "type": {"type": "string"}, "title": {"type": "string"}, "status": {"type": "integer"}, "detail": {"type": "string"},
         "errors": {"type": "array", "items": {"type": "object", "properties": {"pointer": {"type": "string"}, "detail": {"type": "string"},
-          "line": {"type": "integer", "description": "XML input: the line of the element (from 1)"}, "column": {"type": "integer"}, "element": {"type": "string"}}}}}}
+          "line": {"type": "integer", "description": "XML input: the line of the element (from 1)"}, "column": {"type": "integer"}, "element": {"type": "string"}, "file": {"type": "string", "description": "XML input: the included file the line is in (absent: the body)"}}}}}}
     }
   }
 })json";

@@ -110,6 +110,7 @@ nlohmann::ordered_json to_json(const Problem& p) {
         error["line"] = e.place->line;
         error["column"] = e.place->column;
         error["element"] = e.place->element;
+        if (!e.place->file.empty()) error["file"] = e.place->file;
       }
       j["errors"].push_back(std::move(error));
     }

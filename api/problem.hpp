@@ -10,12 +10,13 @@
 
 namespace cbt::api {
 
-// Where in an XML body (BehaviorTree.CPP's format) an error is: line and column from 1, and
-// the element's name.
+// Where in an XML body (BehaviorTree.CPP's format) an error is: line and column from 1, the
+// element's name, and the included file it is in ("" for the body itself).
 struct XmlPlace {
   int line = 0;
   int column = 0;
   std::string element;
+  std::string file;
 };
 
 struct ProblemError {

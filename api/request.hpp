@@ -33,6 +33,8 @@ struct Request {
   std::optional<Cube> initial_state;    // "initial_state": the partial state to check
   std::size_t declared_conditions = 0;  // "conditions" declares CondIds 0..this-1, in its order
   std::vector<int> node_lines;          // by NodeId, the line of its XML element (XML input only)
+  std::vector<std::string> node_files;  // by NodeId, the included file of that line ("": the body),
+                                        // empty when every node is in the body
 };
 
 // Either a request that passed the schema and the model checks, or the problem.

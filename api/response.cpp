@@ -127,6 +127,7 @@ namespace {
 void name_node(nlohmann::ordered_json& j, NodeId id, const Request& req, const std::vector<std::string>& pointers) {
   j["pointer"] = pointers[id];
   if (!req.node_lines.empty() && req.node_lines[id] > 0) j["line"] = req.node_lines[id];
+  if (!req.node_files.empty() && !req.node_files[id].empty()) j["file"] = req.node_files[id];
   if (!req.node_names[id].empty()) j["name"] = req.node_names[id];
 }
 

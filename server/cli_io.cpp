@@ -129,7 +129,7 @@ int emit_findings(const Reply& r, const std::string& file, bool json) {
     std::cout << r.body;
   } else {
     for (const auto& f : r.document->at("diagnostics"))  // an XML node by its line, as compilers do
-      std::cout << file
+      std::cout << (f.contains("file") ? f["file"].get<std::string>() : file)
                 << (f.contains("line") ? ":" + std::to_string(f["line"].get<int>())
                                        : ": " + f["pointer"].get<std::string>())
                 << ": " << f["code"].get<std::string>() << ": " << f["reason"].get<std::string>() << "\n";

@@ -70,6 +70,7 @@ export function problemMarks(text, problem) {
   const ranges = text.trimStart().startsWith('<') ? null : jsonValueRanges(text);
   return errors.map((e) => {
     const message = `${problem.title || 'Error'}: ${e.detail || problem.detail || ''}`;
+    if (e.line && e.file) return { range: lineRange(text, 1, 1), message: `${placeText(e)}: ${message}` };
     if (e.line) return { range: lineRange(text, e.line, e.column), message };
     const at = /line (\d+), column (\d+)/.exec(problem.detail || '');
     if (problem.type && problem.type.endsWith(':malformed-json') && at) {
@@ -87,4 +88,10 @@ export function lineOf(text, offset) {
   let line = 1;
   for (let k = 0; k < offset && k < text.length; k++) if (text[k] === '\n') line++;
   return line;
+}
+
+// Where an XML error or node is, in words: "line 4", or "nav2_model.xml:14" in an included file
+// (which the editor does not hold).
+export function placeText(at) {
+  return at.file ? `${at.file}:${at.line}` : `line ${at.line}`;
 }

@@ -10,7 +10,7 @@ import { xml } from '@codemirror/lang-xml';
 import { setDiagnostics } from '@codemirror/lint';
 import './app.css';
 import { post, isXml } from './api.js';
-import { problemMarks, jsonValueRanges } from './locate.js';
+import { problemMarks, jsonValueRanges, placeText } from './locate.js';
 import { TreeView } from './tree.js';
 import { EXAMPLES } from './examples.js';
 import { shareLink, documentOfLink } from './share.js';
@@ -173,7 +173,7 @@ function showProblem(problem, doc, { keepTree = false } = {}) {
   const list = h('ul', {}, (problem.errors || []).map((e, k) =>
     h('li', {},
       h('a', { href: '#', class: 'pointer', onclick: (ev) => { ev.preventDefault(); goTo(marks[k]); } },
-        e.line ? `line ${e.line}` : e.pointer || '(document)'),
+        e.line ? placeText(e) : e.pointer || '(document)'),
       ' ', e.detail)));
   $('problem').replaceChildren(
     h('h2', {}, `${problem.status || ''} ${problem.title || 'Error'}`),
@@ -195,7 +195,7 @@ function goTo(mark) {
 function showInEditor(node) {
   const doc = text();
   let range = null;
-  if (isXml(doc) && node.line) {
+  if (isXml(doc) && node.line && !node.file) {
     const line = editor.state.doc.line(Math.min(node.line, editor.state.doc.lines));
     range = [line.from, line.to];
   } else if (!isXml(doc)) {
@@ -269,7 +269,7 @@ function renderFindings() {
     page.findings.set(f.pointer, m);
   }
   const items = list.map((f) => h('li', { 'data-code': f.code },
-    h('span', { class: 'code' }, f.code), ' ', h('span', { class: 'pointer' }, f.line ? `line ${f.line}` : f.pointer),
+    h('span', { class: 'code' }, f.code), ' ', h('span', { class: 'pointer' }, f.line ? placeText(f) : f.pointer),
     ' ', f.reason));
   $('diagnostics').replaceChildren(
     page.answer.diagnostics === undefined ? '' : h('h3', {}, list.length ? `diagnostics (${list.length})` : 'diagnostics: none'),

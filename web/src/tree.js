@@ -42,7 +42,7 @@ function labelOf(n) {
 
 function tooltipOf(n) {
   const lines = [`${n.type}${n.name ? ` "${n.name}"` : ''}`, n.pointer];
-  if (n.line) lines.push(`line ${n.line}`);
+  if (n.line) lines.push(n.file ? `${n.file}:${n.line}` : `line ${n.line}`);
   if (n.type === 'action') {
     lines.push(`pre: ${n.pre.length ? n.pre.join(', ') : '(none)'}`);
     lines.push(`post: ${n.post.length ? n.post.join(', ') : '(none)'}`);

@@ -1,0 +1,165 @@
+// The XML reader's models (api/btcpp_xml.hpp): entries merged across <TreeNodesModel>s and
+// includes, palettes that say nothing, contradictions and invalid entries at their lines, every
+// error of a file in one answer, and lines in included files named by file.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "api/btcpp_xml.hpp"
+#include "tests/support.hpp"
+
+namespace cbt {
+namespace {
+
+api::Parsed parse(const std::string& xml, const nlohmann::ordered_json& includes = nullptr) {
+  nlohmann::ordered_json doc = {{"btcpp_xml", xml}};
+  if (!includes.is_null()) doc["btcpp_includes"] = includes;
+  return api::parse_request(doc.dump(), {});
+}
+
+// The problem's errors as "line:column detail", file-prefixed where one is named.
+std::vector<std::string> errors_of(const api::Problem& p) {
+  std::vector<std::string> out;
+  for (const api::ProblemError& e : p.errors)
+    out.push_back((e.place && !e.place->file.empty() ? e.place->file + ":" : "") +
+                  (e.place ? std::to_string(e.place->line) + ":" + std::to_string(e.place->column) + " " : "") +
+                  e.detail);
+  return out;
+}
+
+bool has(const std::vector<std::string>& errors, const std::string& part) {
+  for (const std::string& e : errors)
+    if (e.find(part) != std::string::npos) return true;
+  return false;
+}
+
+TEST(BtcppModels, SeveralModelsAreMergedAndAPaletteSaysNothing) {
+  // a palette (ports, descriptions, no pre/post/literal/kind) beside the model: it neither
+  // resets the model's entries nor makes its actions conditions
+  const std::string xml = R"(<root BTCPP_format="4">
+  <BehaviorTree ID="Main"><Fallback><IsOpen/><Recover><Open/></Recover></Fallback></BehaviorTree>
+  <TreeNodesModel>
+    <Condition ID="IsOpen" literal="Open"/>
+    <Action ID="Open"><input_port name="force"/><description>opens it</description></Action>
+    <Decorator ID="Recover"/>
+  </TreeNodesModel>
+  <TreeNodesModel>
+    <Action ID="Open" pre="Unlocked" post="Open"/>
+    <Decorator ID="Recover" kind="pass"/>
+    <Condition ID="IsOpen"/>
+  </TreeNodesModel>
+</root>)";
+  const api::Parsed p = parse(xml);
+  ASSERT_TRUE(p.request) << api::to_body(p.problem);
+  EXPECT_EQ(p.request->model.actions.size(), 1u);
+  EXPECT_EQ(p.request->model.actions[0].name, "Open");
+  EXPECT_EQ(p.request->model.conditions, (std::vector<std::string>{"Unlocked", "Open"}));
+}
+
+TEST(BtcppModels, TwoDifferentModelsOfOneIdNameBothPlaces) {
+  const std::string xml = R"(<root BTCPP_format="4">
+  <include path="models.xml"/>
+  <BehaviorTree ID="Main"><Sequence><Go/><Here/><Loop><Go/></Loop></Sequence></BehaviorTree>
+  <TreeNodesModel>
+    <Action ID="Go" pre="a" post="b"/>
+    <Condition ID="Here" literal="b"/>
+    <Control ID="Loop" kind="sequence"/>
+  </TreeNodesModel>
+</root>)";
+  const nlohmann::ordered_json includes = {{"models.xml", R"(<root>
+<TreeNodesModel>
+  <Action ID="Go" pre="a" post="b"/>
+  <Action ID="Go" pre="a" post="c"/>
+  <Condition ID="Here" literal="!b"/>
+  <Control ID="Loop" kind="fallback"/>
+</TreeNodesModel>
+</root>)"}};
+  const api::Parsed p = parse(xml, includes);
+  ASSERT_FALSE(p.request);
+  EXPECT_EQ(p.problem.status, 422);
+  const auto errors = errors_of(p.problem);
+  // the include is read where it stands, before the body's own model: its entries come first,
+  // the same model again agrees, and every contradiction names the first place
+  EXPECT_TRUE(has(errors,
+                  "models.xml:4:3 a second model of 'Go' that says otherwise: pre=\"a\" post=\"c\" here, "
+                  "pre=\"a\" post=\"b\" at models.xml, line 3, column 3"))
+      << testing::PrintToString(errors);
+  EXPECT_TRUE(has(errors,
+                  "6:5 a second model of 'Here' that says otherwise: literal=\"b\" here, literal=\"!b\" at "
+                  "models.xml, line 5, column 3"))
+      << testing::PrintToString(errors);
+  EXPECT_TRUE(has(errors, "7:5 a second model of 'Loop' that says otherwise"));
+  EXPECT_EQ(errors.size(), 3u) << testing::PrintToString(errors);
+  const nlohmann::ordered_json body = api::to_json(p.problem);
+  EXPECT_EQ(body["errors"][0]["file"], "models.xml");
+  EXPECT_FALSE(body["errors"][1].contains("file"));
+  EXPECT_NE(p.problem.detail.find("first at models.xml, line 4"), std::string::npos) << p.problem.detail;
+}
+
+TEST(BtcppModels, AnInvalidEntryIsAnErrorAtItsLineEvenWhenUnused) {
+  const std::string xml = R"(<root BTCPP_format="4">
+  <BehaviorTree ID="Main"><Go/></BehaviorTree>
+  <TreeNodesModel>
+    <Action ID="Go" pre="" post="At"/>
+    <Action ID="Unused" pre="Has-Goal" post=""/>
+    <Condition ID="AlsoUnused" literal="Has-Goal"/>
+  </TreeNodesModel>
+</root>)";
+  const api::Parsed p = parse(xml);
+  ASSERT_FALSE(p.request);
+  const auto errors = errors_of(p.problem);
+  EXPECT_TRUE(has(errors, "5:5 'Has-Goal' is not a valid condition name")) << testing::PrintToString(errors);
+  EXPECT_TRUE(has(errors, "6:5 the literal of 'AlsoUnused': 'Has-Goal' is not a valid condition name"))
+      << testing::PrintToString(errors);
+}
+
+TEST(BtcppModels, EveryErrorOfAFileComesInOneAnswer) {
+  // an undeclared control, a refused decorator and a node with the wrong children no longer
+  // hide what is below them: every unmodelled leaf and refused node, each at its line
+  const std::string xml = R"(<root BTCPP_format="4">
+  <BehaviorTree ID="Main">
+    <PipelineSequence>
+      <Timeout msec="10">
+        <Compute/>
+      </Timeout>
+      <Inverter><Follow/><Spin/></Inverter>
+      <Goal/>
+    </PipelineSequence>
+  </BehaviorTree>
+</root>)";
+  const api::Parsed p = parse(xml);
+  ASSERT_FALSE(p.request);
+  const auto errors = errors_of(p.problem);
+  EXPECT_TRUE(has(errors, "3:5 'PipelineSequence' has children but is no built-in node"));
+  EXPECT_TRUE(has(errors, "4:7 Timeout cannot be modelled exactly"));
+  EXPECT_TRUE(has(errors, "7:7 Inverter takes exactly one child, not 2"));
+  for (const char* leaf : {"5:9 no model for the leaf 'Compute'", "7:17 no model for the leaf 'Follow'",
+                           "7:26 no model for the leaf 'Spin'", "8:7 no model for the leaf 'Goal'"})
+    EXPECT_TRUE(has(errors, leaf)) << leaf << "\n" << testing::PrintToString(errors);
+  EXPECT_EQ(errors.size(), 7u) << testing::PrintToString(errors);
+}
+
+TEST(BtcppModels, NodesOfAnIncludedFileNameItInAnswers) {
+  const std::string xml = R"(<root BTCPP_format="4" main_tree_to_execute="Main">
+  <include path="sub.xml"/>
+  <BehaviorTree ID="Main"><Sequence><SubTree ID="Sub"/><A/></Sequence></BehaviorTree>
+  <TreeNodesModel><Action ID="A" pre="x" post="y"/></TreeNodesModel>
+</root>)";
+  const nlohmann::ordered_json includes = {
+      {"sub.xml", "<root>\n<BehaviorTree ID=\"Sub\">\n  <A/>\n</BehaviorTree>\n</root>"}};
+  const api::Parsed p = parse(xml, includes);
+  ASSERT_TRUE(p.request) << api::to_body(p.problem);
+  // nodes: the sequence (body, line 3), Sub's A (sub.xml, line 3), the body's A (line 3)
+  EXPECT_EQ(p.request->node_lines, (std::vector<int>{3, 3, 3}));
+  EXPECT_EQ(p.request->node_files, (std::vector<std::string>{"", "sub.xml", ""}));
+  const api::Parsed unmodelled =
+      parse(xml, {{"sub.xml", "<root>\n<BehaviorTree ID=\"Sub\">\n  <B/>\n</BehaviorTree>\n</root>"}});
+  ASSERT_FALSE(unmodelled.request);
+  EXPECT_EQ(errors_of(unmodelled.problem),
+            (std::vector<std::string>{"sub.xml:3:3 no model for the leaf 'B': give it <Action ID=\"B\" "
+                                      "pre=\"...\" post=\"...\"/> or <Condition ID=\"B\" literal=\"...\"/> "
+                                      "in <TreeNodesModel> (or \"actions\" in JSON)"}));
+}
+
+}  // namespace
+}  // namespace cbt
