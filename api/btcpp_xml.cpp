@@ -189,6 +189,12 @@ class XmlReader {
       for (const auto& [path, text] : files->items()) include_texts_.emplace(path, &text);
     if (auto actions = extra_.find("actions"); actions != extra_.end() && actions->is_object())
       for (const auto& [id, model] : actions->items()) json_actions_.insert(id);
+    if (auto main = extra_.find("main_tree"); main != extra_.end()) {
+      if (main->is_string() && !main->get_ref<const std::string&>().empty())
+        picked_ = main->get<std::string>();
+      else
+        invalid_.push_back({"/main_tree", "must be the ID of a <BehaviorTree> (a non-empty string)"});
+    }
   }
 
   // The request the XML stands for, read into the document reader as the tree is expanded;
@@ -386,14 +392,19 @@ class XmlReader {
       invalid(root_, "no <BehaviorTree> in the document");
       return Node();
     }
-    if (main_name_.empty() && trees_.size() > 1) {
-      invalid(root_, "several <BehaviorTree>s and no main_tree_to_execute attribute on <root> to name one");
+    std::string ids;
+    for (const std::string& id : tree_order_) ids += (ids.empty() ? "" : ", ") + id;
+    if (picked_.empty() && main_name_.empty() && trees_.size() > 1) {
+      invalid(root_, "several <BehaviorTree>s (" + ids +
+                         ") and no main_tree_to_execute on <root>: pick one with --main-tree ID (\"main_tree\" in "
+                         "JSON, ?main_tree=ID over HTTP), as createTree(ID) does");
       return Node();
     }
-    const std::string& name = main_name_.empty() ? tree_order_[0] : main_name_;
+    const std::string& name = !picked_.empty() ? picked_ : main_name_.empty() ? tree_order_[0] : main_name_;
     auto it = trees_.find(name);
     if (it == trees_.end()) {
-      invalid(root_, "main_tree_to_execute names \"" + name + "\", but no <BehaviorTree> has that ID");
+      invalid(root_, std::string(picked_.empty() ? "main_tree_to_execute" : "main_tree") + " names \"" + name +
+                         "\", but no <BehaviorTree> has that ID (the trees: " + ids + ")");
       return Node();
     }
     return it->second;
@@ -750,7 +761,7 @@ class XmlReader {
     if (extra_.is_object())
       for (const auto& [key, value] : extra_.items())
         if (key != "btcpp_xml" && key != "btcpp_includes" && key != "node_kinds" && key != "actions" &&
-            key != "options") {
+            key != "options" && key != "main_tree") {
           doc_.key(key);
           doc_.value(value);
         }
@@ -862,8 +873,9 @@ class XmlReader {
   std::unordered_map<const void*, const Source*> source_of_;  // by document node
   std::map<std::string, Node> trees_;
   std::vector<std::string> tree_order_;
-  std::string main_name_;
-  Node root_;  // the body's <root>
+  std::string main_name_;  // main_tree_to_execute
+  std::string picked_;     // "main_tree", which wins over it
+  Node root_;              // the body's <root>
   bool v3_ = false;
   std::set<std::string> included_;    // the paths loaded so far
   std::vector<std::string> loading_;  // the includes being loaded, outermost first
@@ -958,8 +970,10 @@ std::optional<Parsed> parse_embedded_btcpp(std::string_view body, const Limits& 
   return parse_btcpp(xml->get_ref<const std::string&>(), d, limits, overrides);
 }
 
-BtcppBody btcpp_body(const std::string& xml, const std::string& file, const IncludeReader& read) {
+BtcppBody btcpp_body(const std::string& xml, const std::string& file, const IncludeReader& read,
+                     const std::string& main_tree) {
   nlohmann::ordered_json body = {{"btcpp_xml", xml}};
+  if (!main_tree.empty()) body["main_tree"] = main_tree;
   nlohmann::ordered_json files = nlohmann::ordered_json::object();
   std::vector<std::pair<std::string, std::string>> pending{{file, xml}};  // (file, its text)
   while (!pending.empty()) {

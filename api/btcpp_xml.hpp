@@ -46,13 +46,14 @@ Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, co
 
 // The JSON request that stands for the XML file `file`: {"btcpp_xml": text}, with
 // "btcpp_includes" holding every file its <include>s name (a relative path from the including
-// file's directory), read by `read`: the command line's way in. A problem when an include
-// cannot be read, or past 64 files.
+// file's directory), read by `read`, and "main_tree" when one is picked: the command line's way
+// in. A problem when an include cannot be read, or past 64 files.
 struct BtcppBody {
   std::string body;
   std::optional<Problem> problem;
 };
-BtcppBody btcpp_body(const std::string& xml, const std::string& file, const IncludeReader& read);
+BtcppBody btcpp_body(const std::string& xml, const std::string& file, const IncludeReader& read,
+                     const std::string& main_tree = "");
 
 // "assume" from text: clauses separated by ';' or newlines, the literals of one by '|'
 // ("!Open | !Locked; Key" -> [["!Open", "!Locked"], ["Key"]]).

@@ -30,6 +30,7 @@ constexpr const char* kSchema = R"json({
       "additionalProperties": {"oneOf": [{"type": "string"}, {"type": "object", "required": ["condition"], "properties": {"condition": {"$ref": "#/$defs/literal"}}, "additionalProperties": false}]}},
     "btcpp_includes": {"type": "object", "additionalProperties": {"type": "string"},
       "description": "with btcpp_xml: the text of each file an <include path> names, by that path (the service reads no files)"},
+    "main_tree": {"type": "string", "minLength": 1, "description": "with btcpp_xml: the ID of the <BehaviorTree> to read, as createTree(ID) picks it; wins over main_tree_to_execute"},
     "options": "from option_specs()"
   },
   "$defs": {
@@ -263,6 +264,11 @@ const std::string& openapi_document() {
                                       {"required", false},
                                       {"schema", schema},
                                       {"description", "overrides the document's options." + name}});
+      post["parameters"].push_back({{"name", "main_tree"},
+                                    {"in", "query"},
+                                    {"required", false},
+                                    {"schema", {{"type", "string"}}},
+                                    {"description", "XML bodies only: the <BehaviorTree> to read (main_tree)"}});
     }
     return j.dump(2) + "\n";
   }();

@@ -51,6 +51,9 @@ CLI::App* document_command(CLI::App& app, const char* name, const char* what, Do
   c->add_option("FILE", file.path, "the document (JSON, or BehaviorTree.CPP XML for a FILE.xml); - for standard input")
       ->required()
       ->type_name("");
+  c->add_option("--main-tree", file.main_tree,
+                "with an XML FILE: the <BehaviorTree> to read, as createTree(ID) picks it (over main_tree_to_execute)")
+      ->type_name("ID");
   return c;
 }
 

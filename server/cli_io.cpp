@@ -83,13 +83,22 @@ std::optional<std::string> load_document(const DocumentFile& file, const api::Li
     exit = give(*in.refused);
     return std::nullopt;
   }
+  if (!is_xml(file) && !file.main_tree.empty()) {
+    exit = usage_error("--main-tree picks a <BehaviorTree> of a BehaviorTree.CPP XML file, and " + file.path +
+                           " is read as JSON (a JSON document with \"btcpp_xml\" names it in \"main_tree\")",
+                       "");
+    return std::nullopt;
+  }
   if (!is_xml(file)) return std::move(in.body);
   const std::string name = file.path == "-" ? "./-" : file.path;
-  api::BtcppBody b = api::btcpp_body(in.body, name, [&](const std::string& path, std::string& error) {
-    Input included = read_input(path, limits.max_body_bytes, true);
-    error = included.refused ? "larger than the body limit" : included.error;
-    return error.empty() ? std::optional<std::string>(std::move(included.body)) : std::nullopt;
-  });
+  api::BtcppBody b = api::btcpp_body(
+      in.body, name,
+      [&](const std::string& path, std::string& error) {
+        Input included = read_input(path, limits.max_body_bytes, true);
+        error = included.refused ? "larger than the body limit" : included.error;
+        return error.empty() ? std::optional<std::string>(std::move(included.body)) : std::nullopt;
+      },
+      file.main_tree);
   if (b.problem) {
     exit = give(problem_reply(*b.problem));
     return std::nullopt;

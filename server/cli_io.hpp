@@ -22,6 +22,7 @@ int usage_error(const std::string& message, const std::string& command);
 struct DocumentFile {
   std::string path;
   std::string format;
+  std::string main_tree;  // --main-tree: the <BehaviorTree> of an XML file to read
 };
 
 // The document's text, the JSON the handlers read (an XML file with its includes becomes the

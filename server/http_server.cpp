@@ -148,9 +148,19 @@ Media media_of() {
 }
 
 // The query parameters as options (?semantics=execution&timeout_ms=500), checked as the
-// command line's flags are; a problem naming the first bad one.
-std::optional<api::Problem> query_options(const httplib::Request& req, const api::Limits& limits, Overrides& o) {
+// command line's flags are, and ?main_tree=ID, which picks an XML body's <BehaviorTree>; a
+// problem naming the first bad one.
+std::optional<api::Problem> query_options(const httplib::Request& req, const api::Limits& limits, Overrides& o,
+                                          std::optional<std::string>& main_tree) {
   for (const auto& [name, value] : req.params) {
+    if (name == "main_tree") {
+      if (media_of() != Media::xml)
+        return api::bad_request(
+            "the query parameter main_tree picks a <BehaviorTree> of an XML body; a JSON document with \"btcpp_xml\" "
+            "names it in its \"main_tree\" field");
+      main_tree = value;
+      continue;
+    }
     const api::OptionSpec* spec = api::find_option(name);
     if (!spec)
       return api::bad_request("unknown query parameter '" + name + "': the parameters are the document's options");
@@ -450,12 +460,16 @@ bool HttpServer::read_body(const httplib::Request& req, httplib::Response& res, 
     send_problem(res, api::shutting_down());
     return false;
   }
-  if (std::optional<api::Problem> bad = query_options(req, config_.limits, o)) {
+  std::optional<std::string> main_tree;
+  if (std::optional<api::Problem> bad = query_options(req, config_.limits, o, main_tree)) {
     send_problem(res, *bad);
     return false;
   }
-  if (media_of() == Media::xml)
-    body = nlohmann::json{{"btcpp_xml", body}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  if (media_of() == Media::xml) {
+    nlohmann::json wrapper{{"btcpp_xml", body}};
+    if (main_tree) wrapper["main_tree"] = *main_tree;
+    body = wrapper.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
   return true;
 }
 

@@ -161,5 +161,41 @@ TEST(BtcppModels, NodesOfAnIncludedFileNameItInAnswers) {
                                       "in <TreeNodesModel> (or \"actions\" in JSON)"}));
 }
 
+TEST(BtcppModels, MainTreePicksOneOfSeveralTrees) {
+  const std::string xml = R"(<root BTCPP_format="4">
+  <BehaviorTree ID="Dock"><Go/></BehaviorTree>
+  <BehaviorTree ID="Patrol"><Sequence><Go/><Scan/></Sequence></BehaviorTree>
+  <TreeNodesModel><Action ID="Go" pre="" post="Moved"/><Action ID="Scan" pre="Moved" post="Seen"/></TreeNodesModel>
+</root>)";
+  const api::Parsed none = parse(xml);
+  ASSERT_FALSE(none.request);
+  EXPECT_EQ(none.problem.status, 400);
+  EXPECT_EQ(errors_of(none.problem),
+            (std::vector<std::string>{"1:1 several <BehaviorTree>s (Dock, Patrol) and no main_tree_to_execute on "
+                                      "<root>: pick one with --main-tree ID (\"main_tree\" in JSON, ?main_tree=ID over "
+                                      "HTTP), as createTree(ID) does"}));
+  auto with_main = [&](const nlohmann::ordered_json& main, const std::string& text = "") {
+    nlohmann::ordered_json doc = {{"btcpp_xml", text.empty() ? xml : text}, {"main_tree", main}};
+    return api::parse_request(doc.dump(), {});
+  };
+  const api::Parsed patrol = with_main("Patrol");
+  ASSERT_TRUE(patrol.request) << api::to_body(patrol.problem);
+  EXPECT_EQ(patrol.request->model.nodes.size(), 3u);
+  // main_tree wins over main_tree_to_execute, as createTree(ID) does in code
+  std::string named = xml;
+  named.replace(named.find("BTCPP_format"), 0, "main_tree_to_execute=\"Patrol\" ");
+  const api::Parsed dock = with_main("Dock", named);
+  ASSERT_TRUE(dock.request) << api::to_body(dock.problem);
+  EXPECT_EQ(dock.request->model.nodes.size(), 1u);
+  const api::Parsed missing = with_main("Home");
+  ASSERT_FALSE(missing.request);
+  EXPECT_EQ(errors_of(missing.problem),
+            (std::vector<std::string>{"1:1 main_tree names \"Home\", but no "
+                                      "<BehaviorTree> has that ID (the trees: Dock, Patrol)"}));
+  const api::Parsed wrong = with_main(7);
+  ASSERT_FALSE(wrong.request);
+  EXPECT_EQ(wrong.problem.errors.at(0).pointer, "/main_tree");
+}
+
 }  // namespace
 }  // namespace cbt

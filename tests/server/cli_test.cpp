@@ -104,6 +104,16 @@ TEST(Cli, XmlFilesAreReadByExtensionOrFlagWithTheirIncludes) {
   r = run(kBin + " solve " + (dir / "main.xml").string());
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["requirements"]["formula"], "ObjectFunctioning");
+  // --main-tree picks another of the trees (an included one here), over main_tree_to_execute
+  r = run(kBin + " solve --main-tree Fetch " + (dir / "main.xml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["requirements"]["formula"], "true");
+  r = run(kBin + " validate --main-tree Nope " + (dir / "main.xml").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("main_tree names \\\"Nope\\\", but no <BehaviorTree> has that ID (the trees: Fetch, Main)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(run(kBin + " solve --main-tree Main " + (kExamples / "paper.json").string()).exit_code, 2);
   fs::remove(dir / "sub" / "models.xml");
   r = run(kBin + " solve " + (dir / "main.xml").string());
   EXPECT_EQ(r.exit_code, 2);

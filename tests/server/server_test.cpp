@@ -162,6 +162,19 @@ TEST(Server, XmlBodiesAndQueryParameterOptions) {
   EXPECT_NE(include["errors"][0]["detail"].get<std::string>().find("reads no files"), std::string::npos);
   EXPECT_EQ(problem_of(c.Post("/requirements", "<root", "application/xml"), 400)["type"],
             "urn:cbtreq:problem:malformed-xml");
+  // ?main_tree= picks an XML body's <BehaviorTree>; a JSON body names it in its own field
+  const std::string two = R"(<root><BehaviorTree ID="A"><AlwaysSuccess/></BehaviorTree>
+<BehaviorTree ID="B"><AlwaysFailure/></BehaviorTree></root>)";
+  EXPECT_NE(problem_of(c.Post("/requirements", two, "application/xml"), 400)["detail"].get<std::string>().find(
+                "several <BehaviorTree>s (A, B)"),
+            std::string::npos);
+  auto b = c.Post("/requirements?main_tree=B", two, "application/xml");
+  ASSERT_EQ(b->status, 200) << b->body;
+  EXPECT_EQ(json::parse(b->body)["requirements"]["formula"], "false");
+  EXPECT_NE(problem_of(c.Post("/requirements?main_tree=B", paper(), "application/json"), 400)["detail"]
+                .get<std::string>()
+                .find("names it in its \"main_tree\" field"),
+            std::string::npos);
 }
 
 TEST(Server, OpenApiListsExactlyTheServedRoutes) {
