@@ -16,6 +16,7 @@
 
 #include <pugixml.hpp>
 
+#include "api/btcpp_ports.hpp"
 #include "api/document_reader.hpp"
 #include "api/json_dom.hpp"
 #include "api/json_events.hpp"
@@ -229,6 +230,17 @@ class XmlReader {
   }
 
  private:
+  // An action's model: pre and post as the entry (or, for an instance of a parametric one, the
+  // instance) gives them, and where.
+  struct ActionModel {
+    std::vector<std::string> pre, post;
+    XmlPlace place;
+    bool parametric() const {
+      return std::any_of(pre.begin(), pre.end(), api::parametric) ||
+             std::any_of(post.begin(), post.end(), api::parametric);
+    }
+  };
+
   // Parses one text (the body, or an included file named `origin`) and takes its trees and
   // models; a problem when it is not well-formed XML.
   std::optional<Problem> load(std::string text, const std::string& origin) {
@@ -312,14 +324,16 @@ class XmlReader {
       const char* id = attribute(e, "ID");
       if (!id) continue;  // Groot2 writes only entries with an ID; others say nothing about nodes
       const std::string_view what = e.name();
+      read_port_defaults(e, id);
       if (what == "Action" && (attribute(e, "pre") || attribute(e, "post"))) {
         ActionModel a{literal_list(attribute(e, "pre") ? attribute(e, "pre") : ""),
                       literal_list(attribute(e, "post") ? attribute(e, "post") : ""), place(e)};
-        if (!agrees(e, id, "pre=\"" + joined(a.pre) + "\" post=\"" + joined(a.post) + "\"")) continue;
+        if (!agrees(e, id, "pre=\"" + joined(a.pre) + "\" post=\"" + joined(a.post) + "\"") || !templates_ok(e, id, a))
+          continue;
         if (actions_.emplace(id, std::move(a)).second) action_order_.push_back(id);
       } else if (what == "Condition" && attribute(e, "literal")) {
         const std::string literal = attribute(e, "literal");
-        if (const std::optional<std::string> wrong = detail::literal_problem(literal)) {
+        if (const std::optional<std::string> wrong = template_problem(literal)) {
           refuse(e, "the literal of '" + std::string(id) + "': " + *wrong);
         } else if (agrees(e, id, "literal=\"" + literal + "\"")) {
           conditions_[id] = literal;
@@ -333,6 +347,28 @@ class XmlReader {
           declare(id, attribute(e, "kind"), [&](const std::string& message) { refuse(e, message); });
       }
     }
+  }
+
+  // The defaults of an entry's <input_port name default>s: the value a parametric literal takes
+  // where an instance does not set the port (the first entry to give one holds).
+  void read_port_defaults(Node e, const std::string& id) {
+    for (Node port = first_element(e); port; port = next_element(port))
+      if (std::string_view(port.name()) == "input_port" && attribute(port, "name") && attribute(port, "default"))
+        port_defaults_[id].try_emplace(attribute(port, "name"), attribute(port, "default"));
+  }
+
+  // Whether the parametric literals of an action's model are well formed (the others are the
+  // document reader's to check, at the entry's line too); a 422 at the entry when not.
+  bool templates_ok(Node e, const std::string& id, const ActionModel& a) {
+    bool ok = true;
+    for (const auto* list : {&a.pre, &a.post})
+      for (const std::string& literal : *list)
+        if (literal.find_first_of("{}") != std::string::npos)
+          if (const std::optional<std::string> wrong = template_problem(literal)) {
+            refuse(e, "the model of '" + id + "': " + *wrong);
+            ok = false;
+          }
+    return ok;
   }
 
   // Whether `meaning` agrees with what an earlier model entry said `id` means (the first one
@@ -735,12 +771,54 @@ class XmlReader {
     if (json_actions_.count(id)) return emit("action", "action", id);
     if (auto c = json_conditions_.find(id); c != json_conditions_.end())
       return emit("condition", "condition", c->second);
-    if (actions_.count(id)) return emit("action", "action", id);
-    if (auto c = conditions_.find(id); c != conditions_.end()) return emit("condition", "condition", c->second);
+    if (auto a = actions_.find(id); a != actions_.end()) {
+      const std::optional<std::string> action = instance_of(e, id, a->second);
+      return action ? emit("action", "action", *action) : refused_leaf();
+    }
+    if (auto c = conditions_.find(id); c != conditions_.end())
+      return emit("condition", "condition", filled(e, id, {c->second}).literals[0]);
     if (tag == "Condition") return emit("condition", "condition", id);
     if (!unmodelled_.count(id)) unmodelled_order_.emplace_back(id, place(e));
     unmodelled_.insert(id);
     refused_leaf();
+  }
+
+  // An instance's literals with its ports filled in (its attribute, else the model's default);
+  // a 422 at the instance for a port without a value.
+  Filled filled(Node e, const std::string& id, const std::vector<std::string>& literals) {
+    const auto defaults = port_defaults_.find(id);
+    Filled f = fill(literals, [&](const std::string& port) -> std::optional<std::string> {
+      if (const char* given = attribute(e, port.c_str())) return port_value(given, port);
+      if (defaults != port_defaults_.end())
+        if (const auto d = defaults->second.find(port); d != defaults->second.end()) return port_value(d->second, port);
+      return std::nullopt;
+    });
+    if (!f.missing.empty())
+      refuse(e, "the model of '" + id + "' names the port {" + f.missing +
+                    "}, which this instance does not set and the model gives no default for (<input_port name=\"" +
+                    f.missing + "\" default=\"...\"/>)");
+    return f;
+  }
+
+  // The action an instance of a modelled action ID runs: the ID itself, or for a parametric model
+  // the ID with the instance's port values (`Navigate__pantry`), one action per distinct filling;
+  // nothing when the instance is refused.
+  std::optional<std::string> instance_of(Node e, const std::string& id, const ActionModel& a) {
+    if (!a.parametric()) return id;
+    std::vector<std::string> literals = a.pre;
+    literals.insert(literals.end(), a.post.begin(), a.post.end());
+    Filled f = filled(e, id, literals);
+    if (!f.missing.empty()) return std::nullopt;
+    std::string name = id;
+    for (const std::string& v : f.values) name += "__" + v;
+    if (actions_.count(name) || json_actions_.count(name)) {
+      refuse(e, "this instance of '" + id + "' would be the action '" + name + "', which is another action's ID");
+      return std::nullopt;
+    }
+    const auto pre_end = f.literals.begin() + static_cast<std::ptrdiff_t>(a.pre.size());
+    ActionModel instance{{f.literals.begin(), pre_end}, {pre_end, f.literals.end()}, place(e)};
+    if (instances_.emplace(name, std::move(instance)).second) instance_order_.push_back(name);
+    return name;
   }
 
   void report_unmodelled() {
@@ -765,10 +843,10 @@ class XmlReader {
           doc_.key(key);
           doc_.value(value);
         }
-    actions();
     doc_.key("tree");
     expanding_.push_back(main_id_);
     expand(first_element(main));
+    actions();  // after the tree: its instances of parametric models are actions too
     main_tree_model();
     doc_.key("options");
     const auto given = extra_.is_object() ? extra_.find("options") : extra_.end();
@@ -785,9 +863,7 @@ class XmlReader {
     if (json_actions != extra_.end() && !json_actions->is_object())
       return doc_.value(*json_actions);  // the document reader says what is wrong at /actions
     doc_.start_object();
-    for (const std::string& id : action_order_) {
-      if (json_actions_.count(id)) continue;  // the JSON's wins
-      const ActionModel& a = actions_.at(id);
+    auto xml_action = [&](const std::string& id, const ActionModel& a) {
       doc_.key(id);
       doc_.start_object();
       doc_.key("pre");
@@ -796,7 +872,10 @@ class XmlReader {
       literals(a.post);
       doc_.end_object();
       places_.emplace_back(pointer_join("/actions", id), a.place);
-    }
+    };
+    for (const std::string& id : action_order_)  // the JSON's wins; a parametric model is its instances
+      if (!json_actions_.count(id) && !actions_.at(id).parametric()) xml_action(id, actions_.at(id));
+    for (const std::string& id : instance_order_) xml_action(id, instances_.at(id));
     if (json_actions != extra_.end())
       for (const auto& [id, a] : json_actions->items()) {
         doc_.key(id);
@@ -857,11 +936,6 @@ class XmlReader {
     return p;
   }
 
-  struct ActionModel {
-    std::vector<std::string> pre, post;
-    XmlPlace place;
-  };
-
   const nlohmann::ordered_json& extra_;
   const Limits& limits_;
   detail::DocumentBuilder doc_;  // the document reader, fed as the tree is expanded
@@ -881,12 +955,15 @@ class XmlReader {
   std::vector<std::string> loading_;  // the includes being loaded, outermost first
   std::size_t text_bytes_ = 0;        // the XML texts loaded so far, held to the body limit
   std::map<std::string, ActionModel> actions_;
-  std::vector<std::string> action_order_;                             // as <TreeNodesModel> lists them
-  std::map<std::string, std::string> conditions_;                     // condition ID -> the literal it tests
-  std::map<std::string, std::string> json_conditions_;                // those of "node_kinds", which win
-  std::map<std::string, std::pair<std::string, XmlPlace>> meanings_;  // ID -> its model, and where
-  std::map<std::string, Kind> kinds_;                                 // declared custom controls and decorators
-  std::map<std::string, Node> tree_models_;                           // <SubTree ID> entries of <TreeNodesModel>
+  std::vector<std::string> action_order_;                                    // as <TreeNodesModel> lists them
+  std::map<std::string, ActionModel> instances_;                             // the parametric models' actions, by name
+  std::vector<std::string> instance_order_;                                  // as the tree first uses them
+  std::map<std::string, std::map<std::string, std::string>> port_defaults_;  // ID -> port -> default
+  std::map<std::string, std::string> conditions_;                            // condition ID -> the literal it tests
+  std::map<std::string, std::string> json_conditions_;                       // those of "node_kinds", which win
+  std::map<std::string, std::pair<std::string, XmlPlace>> meanings_;         // ID -> its model, and where
+  std::map<std::string, Kind> kinds_;                                        // declared custom controls and decorators
+  std::map<std::string, Node> tree_models_;                                  // <SubTree ID> entries of <TreeNodesModel>
   std::string main_id_;
   std::set<std::string> unmodelled_;
   std::vector<std::pair<std::string, XmlPlace>> unmodelled_order_;

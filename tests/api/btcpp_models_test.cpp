@@ -6,6 +6,8 @@
 #include <string>
 
 #include "api/btcpp_xml.hpp"
+#include "api/response.hpp"
+#include "core/core.hpp"
 #include "tests/support.hpp"
 
 namespace cbt {
@@ -25,6 +27,14 @@ std::vector<std::string> errors_of(const api::Problem& p) {
                   (e.place ? std::to_string(e.place->line) + ":" + std::to_string(e.place->column) + " " : "") +
                   e.detail);
   return out;
+}
+
+std::string formula_of(const api::Request& req) {
+  Options o = req.options;
+  o.timeout_ms = test::kTestBudget.count();
+  const Result r = solve(req.model, o);
+  EXPECT_EQ(r.status, Status::solved);
+  return api::render_formula(r.requirements.formula, req.model);
 }
 
 bool has(const std::vector<std::string>& errors, const std::string& part) {
@@ -195,6 +205,94 @@ TEST(BtcppModels, MainTreePicksOneOfSeveralTrees) {
   const api::Parsed wrong = with_main(7);
   ASSERT_FALSE(wrong.request);
   EXPECT_EQ(wrong.problem.errors.at(0).pointer, "/main_tree");
+}
+
+TEST(BtcppModels, AParametricModelGivesEachInstanceItsOwnLiterals) {
+  const std::string xml = R"(<root BTCPP_format="4">
+  <BehaviorTree ID="Main">
+    <Sequence>
+      <Navigate target="pantry"/>
+      <Navigate target="{goal}"/>
+      <Navigate/>
+      <Navigate target="pantry" name="again"/>
+      <IsAt target="pantry"/>
+      <ClearEntireCostmap service_name="global_costmap/clear_entirely_global_costmap"/>
+    </Sequence>
+  </BehaviorTree>
+  <TreeNodesModel>
+    <Action ID="Navigate" pre="!Stuck" post="At_{target} !Stuck"><input_port name="target" default="dock"/></Action>
+    <Condition ID="IsAt" literal="At_{target}"/>
+    <Action ID="ClearEntireCostmap" pre="" post="Cleared_{service_name}"/>
+  </TreeNodesModel>
+</root>)";
+  const api::Parsed p = parse(xml);
+  ASSERT_TRUE(p.request) << api::to_body(p.problem);
+  const Model& m = p.request->model;
+  std::vector<std::string> actions;
+  for (const Action& a : m.actions) actions.push_back(a.name);
+  // one action per distinct filling, in the order the tree first uses them
+  EXPECT_EQ(actions, (std::vector<std::string>{"Navigate__pantry", "Navigate__goal", "Navigate__dock",
+                                               "ClearEntireCostmap__global_costmap_clear_entirely_global_costmap"}));
+  auto post_of = [&](std::size_t a) {
+    std::vector<std::string> out;
+    for (const Lit& l : m.actions[a].post) out.push_back((l.positive ? "" : "!") + m.conditions[l.cond]);
+    return out;
+  };
+  EXPECT_EQ(post_of(0), (std::vector<std::string>{"At_pantry", "!Stuck"}));
+  EXPECT_EQ(post_of(1), (std::vector<std::string>{"At_goal", "!Stuck"}));
+  EXPECT_EQ(post_of(2), (std::vector<std::string>{"At_dock", "!Stuck"}));
+  EXPECT_EQ(post_of(3), (std::vector<std::string>{"Cleared_global_costmap_clear_entirely_global_costmap"}));
+}
+
+TEST(BtcppModels, ParametricInstancesAreSolvedAsDifferentEffects) {
+  // going to the kitchen does not put the robot in the pantry: R keeps At_pantry
+  auto requirements = [](const std::string& first) {
+    const std::string xml = R"(<root BTCPP_format="4"><BehaviorTree ID="Main"><Sequence>
+      <Navigate target=")" + first +
+                            R"("/><IsAt target="pantry"/></Sequence></BehaviorTree>
+      <TreeNodesModel><Action ID="Navigate" pre="" post="At_{target}"/><Condition ID="IsAt" literal="At_{target}"/>
+      </TreeNodesModel></root>)";
+    const api::Parsed p = parse(xml);
+    EXPECT_TRUE(p.request) << api::to_body(p.problem);
+    return p.request ? formula_of(*p.request) : std::string();
+  };
+  EXPECT_EQ(requirements("pantry"), "true");
+  EXPECT_EQ(requirements("kitchen"), "At_pantry");
+}
+
+TEST(BtcppModels, APortWithoutAValueOrABadTemplateIsAnErrorAtItsLine) {
+  const std::string xml = R"(<root BTCPP_format="4">
+  <BehaviorTree ID="Main">
+    <Sequence>
+      <Navigate/>
+      <IsAt/>
+      <Navigate__pantry/>
+      <Navigate target="pantry"/>
+    </Sequence>
+  </BehaviorTree>
+  <TreeNodesModel>
+    <Action ID="Navigate" pre="" post="At_{target}"/>
+    <Condition ID="IsAt" literal="At_{place}"/>
+    <Action ID="Navigate__pantry" pre="" post=""/>
+    <Action ID="Empty" pre="" post="At_{}"/>
+    <Action ID="Open" pre="" post="At_{x"/>
+    <Action ID="Digit" pre="" post="9{x}"/>
+    <Condition ID="Shut" literal="Is}"/>
+  </TreeNodesModel>
+</root>)";
+  const api::Parsed p = parse(xml);
+  ASSERT_FALSE(p.request);
+  const auto errors = errors_of(p.problem);
+  for (const char* e :
+       {"4:7 the model of 'Navigate' names the port {target}, which this instance does not set and the model gives no "
+        "default for (<input_port name=\"target\" default=\"...\"/>)",
+        "5:7 the model of 'IsAt' names the port {place}",
+        "7:7 this instance of 'Navigate' would be the action 'Navigate__pantry', which is another action's ID",
+        "14:5 the model of 'Empty': 'At_{}' names a port as {name}", "15:5 the model of 'Open': 'At_{x' names a port",
+        "16:5 the model of 'Digit': '9{x}' with its ports filled is no literal",
+        "17:5 the literal of 'Shut': 'Is}' has a '}'"})
+    EXPECT_TRUE(has(errors, e)) << e << "\n" << testing::PrintToString(errors);
+  EXPECT_EQ(errors.size(), 7u) << testing::PrintToString(errors);
 }
 
 }  // namespace
