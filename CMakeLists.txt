@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(cbtreq VERSION 0.14.0 LANGUAGES CXX)
+project(cbtreq VERSION 0.15.0 LANGUAGES CXX)
 
 # Every dependency is a Debian 12 package, found here; nothing is vendored or downloaded.
 set(CMAKE_CXX_STANDARD 20)
@@ -103,7 +103,7 @@ add_library(cbtapi STATIC
   api/openapi.cpp
   api/option_table.cpp
   api/problem.cpp
-  api/request.cpp api/document_reader.cpp api/json_dom.cpp api/btcpp_xml.cpp api/btcpp_ports.cpp api/xml_text.cpp api/btcpp_export.cpp api/render.cpp
+  api/request.cpp api/document_reader.cpp api/json_dom.cpp api/btcpp_xml.cpp api/btcpp_model.cpp api/btcpp_ports.cpp api/xml_text.cpp api/btcpp_export.cpp api/render.cpp
   api/response.cpp
   api/version.cpp)
 target_link_libraries(cbtapi PUBLIC cbtcore nlohmann_json::nlohmann_json PRIVATE PkgConfig::PUGIXML cbtreq_warnings)

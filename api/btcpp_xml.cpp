@@ -133,12 +133,6 @@ constexpr std::pair<std::string_view, Kind> kDeclarable[] = {
     {"round_robin", Kind::round_robin},
 };
 
-std::string declarable_list() {
-  std::string out;
-  for (const auto& [name, kind] : kDeclarable) out += (out.empty() ? "" : ", ") + std::string(name);
-  return out;
-}
-
 bool one_child(Kind k) { return is_decorator(k); }
 
 // Literals in an attribute, separated by spaces or commas.
@@ -203,8 +197,14 @@ class XmlReader {
   XmlRead read(std::string_view xml) {
     XmlRead out;
     try {
-      if (std::optional<Problem> p = load(std::string(xml), "")) {
-        out.problem = std::move(*p);
+      std::optional<Problem> bad;
+      if (const auto model = model_file(extra_, bad)) {
+        included_.insert(model->first);
+        bad = load(model->second, model->first);
+      }
+      if (!bad) bad = load(std::string(xml), "");
+      if (bad) {
+        out.problem = std::move(*bad);
         return out;
       }
       read_json_kinds();
@@ -326,20 +326,9 @@ class XmlReader {
       const std::string_view what = e.name();
       read_port_defaults(e, id);
       if (what == "Action" && (attribute(e, "pre") || attribute(e, "post"))) {
-        ActionModel a{literal_list(attribute(e, "pre") ? attribute(e, "pre") : ""),
-                      literal_list(attribute(e, "post") ? attribute(e, "post") : ""), place(e)};
-        if (!agrees(e, id, "pre=\"" + joined(a.pre) + "\" post=\"" + joined(a.post) + "\"") || !templates_ok(e, id, a))
-          continue;
-        if (actions_.emplace(id, std::move(a)).second) action_order_.push_back(id);
-      } else if (what == "Condition" && attribute(e, "literal")) {
-        const std::string literal = attribute(e, "literal");
-        if (const std::optional<std::string> wrong = template_problem(literal)) {
-          refuse(e, "the literal of '" + std::string(id) + "': " + *wrong);
-        } else if (agrees(e, id, "literal=\"" + literal + "\"")) {
-          conditions_[id] = literal;
-        }
+        read_action(e, id);
       } else if (what == "Condition") {
-        conditions_.try_emplace(id, id);
+        read_condition(e, id);
       } else if (what == "SubTree") {
         tree_models_.try_emplace(id, e);
       } else if ((what == "Control" || what == "Decorator") && attribute(e, "kind")) {
@@ -347,6 +336,28 @@ class XmlReader {
           declare(id, attribute(e, "kind"), [&](const std::string& message) { refuse(e, message); });
       }
     }
+  }
+
+  void read_action(Node e, const std::string& id) {
+    ActionModel a{literal_list(attribute(e, "pre") ? attribute(e, "pre") : ""),
+                  literal_list(attribute(e, "post") ? attribute(e, "post") : ""), place(e)};
+    if (!agrees(e, id, "pre=\"" + joined(a.pre) + "\" post=\"" + joined(a.post) + "\"") || !templates_ok(e, id, a))
+      return;
+    if (actions_.emplace(id, std::move(a)).second) action_order_.push_back(id);
+  }
+
+  // A condition's literal (without one, it tests its ID, unless another entry says what).
+  void read_condition(Node e, const std::string& id) {
+    const char* given = attribute(e, "literal");
+    if (!given) {
+      conditions_.try_emplace(id, id);
+      return;
+    }
+    const std::string literal = given;
+    if (const std::optional<std::string> wrong = template_problem(literal))
+      refuse(e, "the literal of '" + id + "': " + *wrong);
+    else if (agrees(e, id, "literal=\"" + literal + "\""))
+      conditions_[id] = literal;
   }
 
   // The defaults of an entry's <input_port name default>s: the value a parametric literal takes
@@ -406,7 +417,7 @@ class XmlReader {
       } else if (value.is_string()) {
         declare(id, value.get<std::string>(), [&](const std::string& message) { invalid_.push_back({at, message}); });
       } else {
-        invalid_.push_back({at, "must be a kind (" + declarable_list() + ") or {\"condition\": literal}"});
+        invalid_.push_back({at, "must be a kind (" + declarable_kinds() + ") or {\"condition\": literal}"});
       }
     }
   }
@@ -414,12 +425,14 @@ class XmlReader {
   template <class Report>
   void declare(const std::string& id, const std::string& kind, Report report) {
     kinds_.erase(id);
+    misdeclared_.erase(id);
     for (const auto& [name, k] : kDeclarable)
       if (name == kind) {
         kinds_[id] = k;
         return;
       }
-    report("unknown kind '" + kind + "' for '" + id + "': one of " + declarable_list());
+    misdeclared_.insert(id);
+    report("unknown kind '" + kind + "' for '" + id + "': one of " + declarable_kinds());
   }
 
   Node main_tree() {
@@ -756,10 +769,11 @@ class XmlReader {
   void leaf(const Step& s, const std::string& id, std::string_view tag, const std::string& name,
             std::vector<Step>& stack) {
     const Node e = s.e;
+    if (first_element(e) && misdeclared_.count(id)) return refused_node(s, stack);  // its declaration said so
     if (first_element(e)) {
       refuse(e, "'" + id + "' has children but is no built-in node: declare what it means with <" +
                     (tag == "Decorator" ? "Decorator" : "Control") + " ID=\"" + id +
-                    "\" kind=\"...\"/> in <TreeNodesModel> (or in \"node_kinds\"), kind one of " + declarable_list());
+                    "\" kind=\"...\"/> in <TreeNodesModel> (or in \"node_kinds\"), kind one of " + declarable_kinds());
       return refused_node(s, stack);
     }
     auto emit = [&](std::string_view type, std::string_view field, std::string_view value) {
@@ -839,7 +853,7 @@ class XmlReader {
     if (extra_.is_object())
       for (const auto& [key, value] : extra_.items())
         if (key != "btcpp_xml" && key != "btcpp_includes" && key != "node_kinds" && key != "actions" &&
-            key != "options" && key != "main_tree") {
+            key != "options" && key != "main_tree" && key != "btcpp_model") {
           doc_.key(key);
           doc_.value(value);
         }
@@ -962,8 +976,9 @@ class XmlReader {
   std::map<std::string, std::string> conditions_;                            // condition ID -> the literal it tests
   std::map<std::string, std::string> json_conditions_;                       // those of "node_kinds", which win
   std::map<std::string, std::pair<std::string, XmlPlace>> meanings_;         // ID -> its model, and where
-  std::map<std::string, Kind> kinds_;                                        // declared custom controls and decorators
-  std::map<std::string, Node> tree_models_;                                  // <SubTree ID> entries of <TreeNodesModel>
+  std::set<std::string> misdeclared_;        // IDs declared with an unknown kind (an error already)
+  std::map<std::string, Kind> kinds_;        // declared custom controls and decorators
+  std::map<std::string, Node> tree_models_;  // <SubTree ID> entries of <TreeNodesModel>
   std::string main_id_;
   std::set<std::string> unmodelled_;
   std::vector<std::pair<std::string, XmlPlace>> unmodelled_order_;
@@ -995,6 +1010,12 @@ void relocate_detail(Problem& p) {
 }
 
 }  // namespace
+
+std::string declarable_kinds() {
+  std::string out;
+  for (const auto& [name, kind] : kDeclarable) out += (out.empty() ? "" : ", ") + std::string(name);
+  return out;
+}
 
 std::vector<std::vector<std::string>> clauses_of_text(std::string_view text) {
   std::vector<std::vector<std::string>> out;
@@ -1048,10 +1069,17 @@ std::optional<Parsed> parse_embedded_btcpp(std::string_view body, const Limits& 
 }
 
 BtcppBody btcpp_body(const std::string& xml, const std::string& file, const IncludeReader& read,
-                     const std::string& main_tree) {
+                     const nlohmann::ordered_json& fields, const std::string& model) {
   nlohmann::ordered_json body = {{"btcpp_xml", xml}};
-  if (!main_tree.empty()) body["main_tree"] = main_tree;
+  for (const auto& [key, value] : fields.items()) body[key] = value;
   nlohmann::ordered_json files = nlohmann::ordered_json::object();
+  if (!model.empty()) {
+    std::string error;
+    std::optional<std::string> text = read(model, error);
+    if (!text) return {"", bad_request("cannot read the model file \"" + model + "\": " + error)};
+    files[model] = std::move(*text);
+    body["btcpp_model"] = model;
+  }
   std::vector<std::pair<std::string, std::string>> pending{{file, xml}};  // (file, its text)
   while (!pending.empty()) {
     const auto [from, text] = std::move(pending.back());
@@ -1075,6 +1103,22 @@ BtcppBody btcpp_body(const std::string& xml, const std::string& file, const Incl
   }
   if (!files.empty()) body["btcpp_includes"] = std::move(files);
   return {body.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace), std::nullopt};
+}
+
+std::optional<std::pair<std::string, std::string>> model_file(const nlohmann::ordered_json& doc,
+                                                              std::optional<Problem>& problem) {
+  const auto name = doc.is_object() ? doc.find("btcpp_model") : doc.end();
+  if (name == doc.end()) return std::nullopt;
+  const auto files = doc.find("btcpp_includes");
+  const nlohmann::ordered_json* text = nullptr;
+  if (name->is_string() && files != doc.end() && files->is_object())
+    if (const auto file = files->find(name->get_ref<const std::string&>()); file != files->end()) text = &*file;
+  if (!text || !text->is_string()) {
+    problem = invalid_document(
+        {{"/btcpp_model", "must name the model file among \"btcpp_includes\" (a path there, whose text is a file)"}});
+    return std::nullopt;
+  }
+  return std::pair<std::string, std::string>{name->get<std::string>(), text->get<std::string>()};
 }
 
 Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits,

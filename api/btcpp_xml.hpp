@@ -46,18 +46,29 @@ Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, co
 
 // The JSON request that stands for the XML file `file`: {"btcpp_xml": text}, with
 // "btcpp_includes" holding every file its <include>s name (a relative path from the including
-// file's directory), read by `read`, and "main_tree" when one is picked: the command line's way
-// in. A problem when an include cannot be read, or past 64 files.
+// file's directory), read by `read`, and the members of `fields` ("main_tree", "btcpp_model"):
+// the command line's way in. A problem when an include cannot be read, or past 64 files.
 struct BtcppBody {
   std::string body;
   std::optional<Problem> problem;
 };
+// With `model` (a path), that file is read too and named by "btcpp_model".
 BtcppBody btcpp_body(const std::string& xml, const std::string& file, const IncludeReader& read,
-                     const std::string& main_tree = "");
+                     const nlohmann::ordered_json& fields = nlohmann::ordered_json::object(),
+                     const std::string& model = "");
+
+// The model file a document names beside its XML ("btcpp_model": a path among
+// "btcpp_includes", read as if the XML included it first), as (path, text); nothing when it
+// names none, with `problem` set when the name is wrong.
+std::optional<std::pair<std::string, std::string>> model_file(const nlohmann::ordered_json& doc,
+                                                              std::optional<Problem>& problem);
 
 // "assume" from text: clauses separated by ';' or newlines, the literals of one by '|'
 // ("!Open | !Locked; Key" -> [["!Open", "!Locked"], ["Key"]]).
 std::vector<std::vector<std::string>> clauses_of_text(std::string_view text);
+
+// The kinds a custom control or decorator may be declared as, in words ("sequence, fallback, ...").
+std::string declarable_kinds();
 
 // Whether `id` is an element name the XML reader gives a meaning of its own (a built-in node,
 // a refused one, a structural tag), so that a leaf of that ID needs the explicit form.

@@ -121,6 +121,16 @@ constexpr const char* kOpenApi = R"json({
         "200": {"description": "SMT-LIB2 script", "content": {"text/plain": {"schema": {"type": "string"}}}},
         "400": {"$ref": "#/components/responses/Problem"}, "408": {"$ref": "#/components/responses/Problem"}, "411": {"$ref": "#/components/responses/Problem"}, "413": {"$ref": "#/components/responses/Problem"}, "415": {"$ref": "#/components/responses/Problem"}, "417": {"$ref": "#/components/responses/Problem"}, "422": {"$ref": "#/components/responses/Problem"},
         "431": {"$ref": "#/components/responses/Problem"}, "503": {"$ref": "#/components/responses/Problem"}, "504": {"$ref": "#/components/responses/Problem"}}}},
+    "/model": {"post": {"summary": "The <TreeNodesModel> skeleton of a BehaviorTree.CPP file: an entry for every node ID its trees use that has no model yet (docs/btcpp.md, \"From your tree to an answer\")",
+      "requestBody": {"required": true, "content": {
+        "application/xml": {"schema": {"type": "string", "description": "a BehaviorTree.CPP v3/v4 XML file"}},
+        "application/json": {"schema": {"type": "object", "required": ["btcpp_xml"], "properties": {
+          "btcpp_xml": {"type": "string"}, "btcpp_includes": {"type": "object", "additionalProperties": {"type": "string"}},
+          "btcpp_model": {"type": "string", "description": "a model file to extend: kept as it is, the new entries added at the end of its last <TreeNodesModel>"}}}}}},
+      "responses": {
+        "200": {"description": "The model file, BehaviorTree.CPP XML", "content": {"application/xml": {"schema": {"type": "string"}}}},
+        "400": {"$ref": "#/components/responses/Problem"}, "408": {"$ref": "#/components/responses/Problem"}, "411": {"$ref": "#/components/responses/Problem"}, "413": {"$ref": "#/components/responses/Problem"}, "415": {"$ref": "#/components/responses/Problem"}, "417": {"$ref": "#/components/responses/Problem"}, "422": {"$ref": "#/components/responses/Problem"},
+        "431": {"$ref": "#/components/responses/Problem"}, "503": {"$ref": "#/components/responses/Problem"}}}},
     "/livez": {"get": {"summary": "Liveness", "responses": {"200": {"description": "The process serves HTTP"}}}},
     "/readyz": {"get": {"summary": "Readiness", "responses": {"200": {"description": "Ready for work"}, "503": {"$ref": "#/components/responses/Problem"}}}},
     "/healthz": {"get": {"summary": "Alias of /readyz", "responses": {"200": {"description": "Ready for work"}, "503": {"$ref": "#/components/responses/Problem"}}}},

@@ -33,6 +33,13 @@ const char* attribute(Node e, const char* name) {
   return a ? a.value() : nullptr;
 }
 
+std::size_t tag_end(std::string_view text, std::size_t at) {
+  std::size_t end = at + 1;
+  for (char quote = 0; end < text.size() && (quote || text[end] != '>'); ++end)
+    if (quote ? text[end] == quote : (text[end] == '"' || text[end] == '\'')) quote = quote ? 0 : text[end];
+  return end;
+}
+
 namespace {
 
 // Where the comment, CDATA section, processing instruction or declaration (`<!DOCTYPE ...>`,
@@ -149,15 +156,6 @@ std::optional<std::pair<Node, std::string>> repeated_attribute(const pugi::xml_d
     if (n) n = n.next_sibling();
   }
   return std::nullopt;
-}
-
-// The offset of the '>' that ends the tag starting at `at` (quoted attribute values may hold
-// '>'), or text.size().
-std::size_t tag_end(std::string_view text, std::size_t at) {
-  std::size_t end = at + 1;
-  for (char quote = 0; end < text.size() && (quote || text[end] != '>'); ++end)
-    if (quote ? text[end] == quote : (text[end] == '"' || text[end] == '\'')) quote = quote ? 0 : text[end];
-  return end;
 }
 
 // The start tag of the element still open at `upto`, in a text well-formed before it, and its

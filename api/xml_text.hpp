@@ -26,6 +26,10 @@ std::vector<Node> elements(Node e);
 // An attribute's value, or nullptr when the element has none of that name.
 const char* attribute(Node e, const char* name);
 
+// The offset of the '>' that ends the tag starting at `at` (quoted attribute values may hold
+// '>'), or text.size().
+std::size_t tag_end(std::string_view text, std::size_t at);
+
 // One XML text (the body, or an included file named `origin`, "" for the body) as sent, its
 // parse (pugixml's copy of it), and where its lines start: pugixml keeps the offset of every
 // element, from which its line and column follow.

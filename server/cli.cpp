@@ -54,6 +54,9 @@ CLI::App* document_command(CLI::App& app, const char* name, const char* what, Do
   c->add_option("--main-tree", file.main_tree,
                 "with an XML FILE: the <BehaviorTree> to read, as createTree(ID) picks it (over main_tree_to_execute)")
       ->type_name("ID");
+  c->add_option("--model", file.model,
+                "with an XML FILE: a model file (<TreeNodesModel>s) read beside it, as if FILE included it first")
+      ->type_name("MODEL");
   return c;
 }
 
@@ -290,6 +293,34 @@ Command plain_command(CLI::App& app, const char* name, const char* what, const c
           }};
 }
 
+Command model_command(CLI::App& app) {
+  auto file = std::make_shared<DocumentFile>();
+  CLI::App* c = app.add_subcommand("model", "the <TreeNodesModel> skeleton of a BehaviorTree.CPP file, to fill in");
+  c->add_option("FILE", file->path,
+                "the BehaviorTree.CPP XML file (its <include>s read relative to it); - for standard input")
+      ->required()
+      ->type_name("");
+  c->add_option("MODEL", file->model, "a model file to extend: kept as it is, the missing entries added at its end")
+      ->type_name("");
+  c->footer(
+      "Prints a model file with an entry for every node ID the file's trees use that has no model\n"
+      "yet: each action with pre=\"\" post=\"\", each condition with literal=\"<ID>\", each custom control\n"
+      "or decorator with kind=\"\" (Nav2's RecoveryNode, PipelineSequence and RoundRobin with their\n"
+      "kinds), with its ports and a comment saying where it is used; with MODEL, that file with\n"
+      "the entries added. Fill them in and include the file, or give it to solve beside the tree\n"
+      "(docs/btcpp.md, \"From your tree to an answer\").\n\n"
+      "exit codes: 0 written, 1 internal error, 2 invalid input");
+  return {c, [=] {
+            int exit = 0;
+            const api::Limits limits;
+            DocumentFile input = *file;
+            input.format = "btcpp";
+            std::optional<std::string> body = load_document(input, limits, exit, true);
+            if (!body) return exit;
+            return emit_artifact(handle_model(*body, limits));
+          }};
+}
+
 Command serve_command(CLI::App& app) {
   auto config = std::make_shared<ServeConfig>();
   CLI::App* c = app.add_subcommand("serve", "run the HTTP service (serve --help lists its flags)");
@@ -394,6 +425,7 @@ int run_cli(int argc, char** argv) try {
                     [](const std::string& b, const api::Limits& l) { return handle_export(b, l); }));
   add(lint_command(app));
   add(render_command(app));
+  add(model_command(app));
   add(serve_command(app));
   add(probe_command(app));
   internal_commands(app, commands);

@@ -83,13 +83,17 @@ std::optional<std::string> load_document(const DocumentFile& file, const api::Li
     exit = give(*in.refused);
     return std::nullopt;
   }
-  if (!is_xml(file) && !file.main_tree.empty()) {
-    exit = usage_error("--main-tree picks a <BehaviorTree> of a BehaviorTree.CPP XML file, and " + file.path +
-                           " is read as JSON (a JSON document with \"btcpp_xml\" names it in \"main_tree\")",
+  if (!is_xml(file) && (!file.main_tree.empty() || !file.model.empty())) {
+    exit = usage_error(std::string(file.model.empty() ? "--main-tree picks a <BehaviorTree> of" : "--model models") +
+                           " a BehaviorTree.CPP XML file, and " + file.path +
+                           " is read as JSON (a JSON document with \"btcpp_xml\" says it in \"main_tree\" or "
+                           "\"btcpp_model\")",
                        "");
     return std::nullopt;
   }
   if (!is_xml(file)) return std::move(in.body);
+  nlohmann::ordered_json fields = nlohmann::ordered_json::object();
+  if (!file.main_tree.empty()) fields["main_tree"] = file.main_tree;
   const std::string name = file.path == "-" ? "./-" : file.path;
   api::BtcppBody b = api::btcpp_body(
       in.body, name,
@@ -98,7 +102,7 @@ std::optional<std::string> load_document(const DocumentFile& file, const api::Li
         error = included.refused ? "larger than the body limit" : included.error;
         return error.empty() ? std::optional<std::string>(std::move(included.body)) : std::nullopt;
       },
-      file.main_tree);
+      fields, file.model);
   if (b.problem) {
     exit = give(problem_reply(*b.problem));
     return std::nullopt;

@@ -23,6 +23,7 @@ struct DocumentFile {
   std::string path;
   std::string format;
   std::string main_tree;  // --main-tree: the <BehaviorTree> of an XML file to read
+  std::string model;      // cbtreq model's MODEL: a model file to extend
 };
 
 // The document's text, the JSON the handlers read (an XML file with its includes becomes the

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "api/btcpp_model.hpp"
 #include "api/btcpp_xml.hpp"
 #include "api/response.hpp"
 #include "core/model/deadline.hpp"
@@ -392,6 +393,19 @@ Reply handle_export(std::string_view body, const api::Limits& limits) try {
   api::Parsed parsed = api::parse_request(body, limits);
   if (!parsed.request) return problem_reply(parsed.problem);
   return bounded(text_reply("application/xml", api::to_btcpp(*parsed.request)), limits.max_reply_bytes);
+} catch (const std::exception& e) {
+  return problem_reply(api::internal_error(e.what()));
+}
+
+Reply handle_model(std::string_view body, const api::Limits& limits) try {
+  api::Skeleton s = api::model_skeleton(body, limits);
+  if (s.problem) return problem_reply(*s.problem);
+  Reply r = bounded(text_reply("application/xml", std::move(s.xml)), limits.max_reply_bytes);
+  if (r.status == 200)
+    r.summary = s.added == 0 ? "every node ID the trees use has a model"
+                             : std::to_string(s.added) + (s.added == 1 ? " entry" : " entries") +
+                                   " to fill in (pre, post, literal or kind)";
+  return r;
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));
 }

@@ -94,6 +94,10 @@ Reply handle_encode(std::string_view body, const api::Limits& limits, const Over
 // cbtreq export: the parsed request as BehaviorTree.CPP v4 XML (api::to_btcpp).
 Reply handle_export(std::string_view body, const api::Limits& limits);
 
+// cbtreq model, POST /model: the <TreeNodesModel> skeleton of a BehaviorTree.CPP file
+// (api::model_skeleton) as XML, its summary saying how many entries were added.
+Reply handle_model(std::string_view body, const api::Limits& limits);
+
 // POST /validate: parses and checks (answer set on error); validate() writes the tree, within
 // the reply limit (measured before the tree is built). The service gives the second step a
 // solver slot, as the reply of a large tree is work.

@@ -62,11 +62,11 @@ struct Route {
   bool work;
 };  // work: may need a solver
 constexpr Route kRoutes[] = {
-    {"/requirements", "POST", true}, {"/check", "POST", true},   {"/validate", "POST", true},
-    {"/encode", "POST", true},       {"/livez", "GET", false},   {"/readyz", "GET", false},
-    {"/healthz", "GET", false},      {"/version", "GET", false}, {"/metrics", "GET", false},
-    {"/openapi.json", "GET", false}, {"/", "GET", false},        {"/app.js", "GET", false},
-    {"/app.css", "GET", false},
+    {"/requirements", "POST", true}, {"/check", "POST", true},        {"/validate", "POST", true},
+    {"/encode", "POST", true},       {"/model", "POST", true},        {"/livez", "GET", false},
+    {"/readyz", "GET", false},       {"/healthz", "GET", false},      {"/version", "GET", false},
+    {"/metrics", "GET", false},      {"/openapi.json", "GET", false}, {"/", "GET", false},
+    {"/app.js", "GET", false},       {"/app.css", "GET", false},
 };
 
 const Route* find_route(const std::string& path) {
@@ -606,6 +606,14 @@ void HttpServer::post_validate(const httplib::Request& req, httplib::Response& r
   with_solver(res, [&](Workspace&) { return validate(p); });
 }
 
+void HttpServer::post_model(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
+  std::string body;
+  Overrides o;
+  if (!read_body(req, res, reader, body, o)) return;
+  if (!o.values.empty()) return send_problem(res, api::bad_request("POST /model takes no options: it solves nothing"));
+  with_solver(res, [&](Workspace&) { return handle_model(body, config_.limits); });
+}
+
 void HttpServer::get_ready(const httplib::Request&, httplib::Response& res) {
   if (http_->draining()) {
     res.set_header("Retry-After", "1");
@@ -628,6 +636,7 @@ void HttpServer::register_routes() {
   http_->Post("/check", std::bind(&HttpServer::post_check, this, _1, _2, _3));
   http_->Post("/encode", std::bind(&HttpServer::post_encode, this, _1, _2, _3));
   http_->Post("/validate", std::bind(&HttpServer::post_validate, this, _1, _2, _3));
+  http_->Post("/model", std::bind(&HttpServer::post_model, this, _1, _2, _3));
   http_->Get("/readyz", std::bind(&HttpServer::get_ready, this, _1, _2));
   http_->Get("/healthz", std::bind(&HttpServer::get_ready, this, _1, _2));
   http_->Get("/metrics", std::bind(&HttpServer::get_metrics, this, _1, _2));

@@ -114,6 +114,31 @@ TEST(Cli, XmlFilesAreReadByExtensionOrFlagWithTheirIncludes) {
             std::string::npos)
       << r.out;
   EXPECT_EQ(run(kBin + " solve --main-tree Main " + (kExamples / "paper.json").string()).exit_code, 2);
+  // from a tree to an answer: the model's skeleton, filled in, given beside the tree
+  std::ofstream(dir / "door.xml") << R"(<root BTCPP_format="4"><BehaviorTree ID="Main">
+<Sequence><Fallback><IsOpen/><Open/></Fallback><Enter/></Sequence></BehaviorTree></root>)";
+  r = run(kBin + " model " + (dir / "door.xml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("3 entries to fill in"), std::string::npos) << r.err;
+  std::string skeleton = r.out;
+  for (auto [from, to] :
+       {std::pair<std::string, std::string>{R"(ID="IsOpen" pre="" post="")", R"(ID="IsOpen" pre="Open" post="")"},
+        {R"(ID="Open" pre="" post="")", R"(ID="Open" pre="!Locked" post="Open")"},
+        {R"(ID="Enter" pre="" post="")", R"(ID="Enter" pre="Open" post="Inside")"}}) {
+    ASSERT_NE(skeleton.find(from), std::string::npos) << skeleton;
+    skeleton.replace(skeleton.find(from), from.size(), to);
+  }
+  std::ofstream(dir / "door_model.xml") << skeleton;
+  r = run(kBin + " solve --model " + (dir / "door_model.xml").string() + " " + (dir / "door.xml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["requirements"]["formula"], "Open | !Locked");
+  // run again with the model: nothing left to fill in, the file comes back as it was
+  r = run(kBin + " model " + (dir / "door.xml").string() + " " + (dir / "door_model.xml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, skeleton);
+  EXPECT_NE(r.err.find("every node ID the trees use has a model"), std::string::npos) << r.err;
+  EXPECT_EQ(
+      run(kBin + " solve --model " + (dir / "nowhere.xml").string() + " " + (dir / "door.xml").string()).exit_code, 2);
   fs::remove(dir / "sub" / "models.xml");
   r = run(kBin + " solve " + (dir / "main.xml").string());
   EXPECT_EQ(r.exit_code, 2);

@@ -162,6 +162,15 @@ TEST(Server, XmlBodiesAndQueryParameterOptions) {
   EXPECT_NE(include["errors"][0]["detail"].get<std::string>().find("reads no files"), std::string::npos);
   EXPECT_EQ(problem_of(c.Post("/requirements", "<root", "application/xml"), 400)["type"],
             "urn:cbtreq:problem:malformed-xml");
+  // POST /model: the skeleton of the model, as XML; no options
+  auto skeleton = c.Post("/model", "<root><BehaviorTree>\n<Go/></BehaviorTree></root>", "application/xml");
+  ASSERT_EQ(skeleton->status, 200) << skeleton->body;
+  EXPECT_EQ(skeleton->get_header_value("Content-Type"), "application/xml");
+  EXPECT_NE(skeleton->body.find("<!-- Go: used once, at line 2;"), std::string::npos) << skeleton->body;
+  EXPECT_NE(skeleton->body.find(R"(<Action ID="Go" pre="" post="" />)"), std::string::npos) << skeleton->body;
+  EXPECT_EQ(problem_of(c.Post("/model?semantics=plans", xml, "application/xml"), 400)["detail"],
+            "POST /model takes no options: it solves nothing");
+  EXPECT_EQ(problem_of(c.Post("/model", "<root>", "application/xml"), 400)["type"], "urn:cbtreq:problem:malformed-xml");
   // ?main_tree= picks an XML body's <BehaviorTree>; a JSON body names it in its own field
   const std::string two = R"(<root><BehaviorTree ID="A"><AlwaysSuccess/></BehaviorTree>
 <BehaviorTree ID="B"><AlwaysFailure/></BehaviorTree></root>)";

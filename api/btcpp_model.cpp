@@ -1,0 +1,360 @@
+#include "api/btcpp_model.hpp"
+
+#include <algorithm>
+#include <deque>
+#include <map>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include "api/btcpp_xml.hpp"
+#include "api/document_reader.hpp"
+#include "api/json_dom.hpp"
+#include "api/xml_text.hpp"
+
+namespace cbt::api {
+namespace {
+
+using Json = nlohmann::ordered_json;
+using xml::attribute;
+using xml::first_element;
+using xml::next_element;
+using xml::Node;
+using xml::Source;
+
+// Nav2's control nodes, whose kinds are exact (docs/btcpp.md, "Node mapping").
+constexpr std::pair<std::string_view, std::string_view> kNav2Kinds[] = {
+    {"RecoveryNode", "recovery"}, {"PipelineSequence", "pipeline_sequence"}, {"RoundRobin", "round_robin"}};
+
+constexpr std::size_t kMostIncludes = 64;  // as the reader (api/btcpp_xml.cpp)
+
+// What the files say about one node ID the trees use.
+struct NodeInfo {
+  std::string category;            // Action, Condition, Control or Decorator
+  bool guessed = true;             // the category comes from the compact form's children
+  std::vector<XmlPlace> uses;      // in the order met
+  std::vector<std::string> ports;  // the attributes the instances set, in first-seen order
+};
+
+// An entry of a <TreeNodesModel>: whether it models its ID, else the first one that does not
+// (a palette's), for its category, ports and description.
+struct Entry {
+  bool modelled = false;
+  Node palette;
+};
+
+bool explicit_tag(std::string_view tag) {
+  return tag == "Action" || tag == "Condition" || tag == "Control" || tag == "Decorator";
+}
+
+std::string places_text(const std::vector<XmlPlace>& uses) {
+  std::string out;
+  for (std::size_t i = 0; i < uses.size(); ++i) {
+    if (i > 0) out += i + 1 == uses.size() ? " and " : ", ";
+    out += (uses[i].file.empty() ? "" : uses[i].file + ":") + std::to_string(uses[i].line);
+  }
+  return out;
+}
+
+class SkeletonReader {
+ public:
+  SkeletonReader(const Json& doc, const Limits& limits) : doc_(doc), limits_(limits) {
+    for (const char* field : {"actions", "node_kinds"})
+      if (const auto f = doc_.find(field); f != doc_.end() && f->is_object())
+        for (const auto& [id, value] : f->items()) entries_[id].modelled = true;
+  }
+
+  // Parses one text and takes its trees and model entries; a problem when it cannot be read.
+  std::optional<Problem> load(std::string text, const std::string& origin) {
+    bytes_ += text.size();
+    if (bytes_ > limits_.max_body_bytes)
+      return payload_too_large("the XML and the files it includes have more than " +
+                               std::to_string(limits_.max_body_bytes) + " bytes (the limit)");
+    Source& src = sources_.emplace_back(std::move(text), origin);
+    if (std::optional<Problem> p = src.parse()) return p;
+    const Node root = first_element(src.doc);
+    if (std::string_view(root.name()) != "root")
+      return invalid_document(
+          {{"/btcpp_xml", "the document element must be <root> (BehaviorTree.CPP's format)", src.place(root)}});
+    for (Node e = first_element(root); e; e = next_element(e)) {
+      const std::string_view name = e.name();
+      if (name == "BehaviorTree") tree(src, e);
+      if (name == "TreeNodesModel") models(e);
+      if (name == "include")
+        if (std::optional<Problem> p = include(src, e)) return p;
+    }
+    return std::nullopt;
+  }
+
+  // The model file, read first as if the tree included it.
+  std::optional<Problem> load_model(const std::string& path, std::string text) {
+    included_.insert(path);
+    return load(std::move(text), path);
+  }
+
+  // The model file: the given one with its palette entries for the missing IDs completed in
+  // place and the other missing entries added at the end of its last <TreeNodesModel>, or a new
+  // file. The given text is kept byte for byte but for what is inserted.
+  Skeleton write(const std::optional<std::string>& model_file) const {
+    Skeleton s;
+    std::vector<std::string> missing;
+    for (const std::string& id : order_)
+      if (const auto entry = entries_.find(id); entry == entries_.end() || !entry->second.modelled)
+        missing.push_back(id);
+    s.added = missing.size();
+    std::string kept = model_file ? complete_in_place(sources_.front(), missing) : "";
+    pugi::xml_document out;
+    for (const std::string& id : missing) {
+      const auto entry = entries_.find(id);
+      const Node palette = entry == entries_.end() ? Node() : entry->second.palette;
+      Node e = out.append_child(palette ? palette.name() : infos_.at(id).category.c_str());
+      e.append_attribute("ID") = id.c_str();
+      if (palette)
+        for (Node c = palette.first_child(); c; c = c.next_sibling()) e.append_copy(c);
+      for (const auto& [name, value] : missing_attributes(e, id)) e.append_attribute(name.c_str()) = value.c_str();
+      for (const std::string& port : missing_ports(e, id))
+        e.append_child("input_port").append_attribute("name") = port.c_str();
+      out.insert_child_before(pugi::node_comment, e).set_value(note(e, id, palette).c_str());
+    }
+    std::ostringstream entries;
+    for (Node n = out.first_child(); n; n = n.next_sibling())
+      n.print(entries, "  ", pugi::format_indent, pugi::encoding_utf8, 2);
+    if (!model_file) {
+      s.xml = "<root BTCPP_format=\"4\">\n  <TreeNodesModel>\n" + entries.str() + "  </TreeNodesModel>\n</root>\n";
+      return s;
+    }
+    s.xml = std::move(kept);
+    if (entries.str().empty()) return s;
+    if (const std::size_t end = s.xml.rfind("</TreeNodesModel>"); end != std::string::npos) {
+      s.xml.insert(s.xml.rfind('\n', end) == std::string::npos ? end : s.xml.rfind('\n', end) + 1, entries.str());
+    } else {
+      const std::size_t root_end = s.xml.rfind("</root>");
+      s.xml.insert(root_end == std::string::npos ? s.xml.size() : root_end,
+                   "  <TreeNodesModel>\n" + entries.str() + "  </TreeNodesModel>\n");
+    }
+    return s;
+  }
+
+ private:
+  // Every element under a <BehaviorTree>, without recursion.
+  void tree(const Source& src, Node bt) {
+    std::vector<Node> stack{first_element(bt)};  // the next element to visit at each level
+    while (!stack.empty()) {
+      const Node e = stack.back();
+      if (!e) {
+        stack.pop_back();
+        continue;
+      }
+      stack.back() = next_element(e);
+      std::size_t children = 0;
+      for (Node c = first_element(e); c; c = next_element(c)) ++children;
+      use(src, e, children);
+      stack.push_back(first_element(e));
+    }
+  }
+
+  void use(const Source& src, Node e, std::size_t children) {
+    const std::string_view tag = e.name();
+    if (tag == "SubTree" || tag == "SubTreePlus") return;
+    const char* id = explicit_tag(tag) ? attribute(e, "ID") : e.name();
+    if (!id || builtin_id(id)) return;
+    auto [it, first] = infos_.try_emplace(id);
+    NodeInfo& info = it->second;
+    if (first) order_.push_back(id);
+    if (info.category.empty() || (info.guessed && explicit_tag(tag))) {
+      info.guessed = !explicit_tag(tag);
+      info.category = explicit_tag(tag) ? std::string(tag)
+                      : children >= 2   ? "Control"
+                      : children == 1   ? "Decorator"
+                                        : "Action";
+    }
+    info.uses.push_back(src.place(e));
+    for (const pugi::xml_attribute a : e.attributes()) {
+      const std::string_view name = a.name();
+      if (name == "name" || name == "ID" || name.front() == '_') continue;
+      if (std::find(info.ports.begin(), info.ports.end(), name) == info.ports.end()) info.ports.emplace_back(name);
+    }
+  }
+
+  void models(Node models) {
+    for (Node e = first_element(models); e; e = next_element(e)) {
+      const char* id = attribute(e, "ID");
+      const std::string_view what = e.name();
+      if (!id || !explicit_tag(what)) continue;
+      Entry& entry = entries_[id];
+      const bool models_it = (what == "Action" && (attribute(e, "pre") || attribute(e, "post"))) ||
+                             what == "Condition" || attribute(e, "kind");
+      entry.modelled = entry.modelled || models_it;
+      if (!models_it && !entry.palette) entry.palette = e;
+    }
+  }
+
+  std::optional<Problem> include(const Source& src, Node e) {
+    const char* path = attribute(e, "path");
+    if (!path || !included_.insert(path).second) return std::nullopt;
+    const auto files = doc_.find("btcpp_includes");
+    const auto file = files != doc_.end() && files->is_object() ? files->find(path) : doc_.end();
+    if (file == doc_.end() || !file->is_string())
+      return model_check_failed(
+          {{"/btcpp_xml",
+            std::string("<include path=\"") + path +
+                "\"> is not among the files sent (\"btcpp_includes\"; the service reads no files)",
+            src.place(e)}});
+    if (included_.size() > kMostIncludes)
+      return model_check_failed(
+          {{"/btcpp_xml", "more than " + std::to_string(kMostIncludes) + " files included", src.place(e)}});
+    return load(file->get<std::string>(), path);
+  }
+
+  // An insertion into a text: `erase` bytes at `at` replaced by `text`.
+  struct Insertion {
+    std::size_t at, erase;
+    std::string text;
+  };
+
+  // The model file's text with the first entry of each missing ID (a palette's) completed where
+  // it stands, by insertions into the text. Those IDs leave `missing`.
+  std::string complete_in_place(const Source& model, std::vector<std::string>& missing) const {
+    std::vector<Insertion> edits;
+    for (Node models = first_element(first_element(model.doc)); models; models = next_element(models)) {
+      if (std::string_view(models.name()) != "TreeNodesModel") continue;
+      for (Node e = first_element(models); e; e = next_element(e)) {
+        const char* id = attribute(e, "ID");
+        const auto at = id ? std::find(missing.begin(), missing.end(), id) : missing.end();
+        if (at == missing.end() || !explicit_tag(e.name()) || e.offset_debug() < 1) continue;
+        completion(model.text, e, *at, edits);
+        missing.erase(at);
+      }
+    }
+    std::string out = model.text;
+    for (auto edit = edits.rbegin(); edit != edits.rend(); ++edit) out.replace(edit->at, edit->erase, edit->text);
+    return out;
+  }
+
+  // The insertions that complete entry e of `text`: a comment before it, the attributes it
+  // lacks at the end of its start tag, the ports it lacks after it.
+  void completion(const std::string& text, Node e, const std::string& id, std::vector<Insertion>& edits) const {
+    const std::size_t open = static_cast<std::size_t>(e.offset_debug() - 1);
+    const std::size_t close = xml::tag_end(text, open);
+    const std::size_t line = text.rfind('\n', open);
+    const std::string indent = line == std::string::npos ? "" : text.substr(line + 1, open - line - 1);
+    const bool self_closing = close < text.size() && close > open && text[close - 1] == '/';
+    std::string attributes, ports;
+    for (const auto& [name, value] : missing_attributes(e, id)) attributes += " " + name + "=\"" + value + "\"";
+    for (const std::string& port : missing_ports(e, id))
+      ports += "\n" + indent + "  <input_port name=\"" + port + "\"/>";
+    edits.push_back({open, 0, "<!--" + note(e, id, e) + "-->\n" + indent});
+    if (!self_closing)
+      edits.push_back({close, 1, attributes + ">" + ports});
+    else if (ports.empty())
+      edits.push_back({close - 1, 2, attributes + "/>"});
+    else
+      edits.push_back({close - 1, 2, attributes + ">" + ports + "\n" + indent + "</" + e.name() + ">"});
+  }
+
+  // What an entry lacks to be a model: pre="" post="" (an action), literal (a condition), kind
+  // (a control or decorator: Nav2's nodes get theirs).
+  static std::vector<std::pair<std::string, std::string>> missing_attributes(Node e, const std::string& id) {
+    const std::string_view category = e.name();
+    std::vector<std::pair<std::string, std::string>> out;
+    auto want = [&](const char* name, std::string value) {
+      if (!e.attribute(name)) out.emplace_back(name, std::move(value));
+    };
+    if (category == "Action") {
+      want("pre", "");
+      want("post", "");
+    } else if (category == "Condition") {
+      want("literal", id);
+    } else {
+      want("kind", nav2_kind(id));
+    }
+    return out;
+  }
+
+  // The ports an instance sets that the entry does not list.
+  std::vector<std::string> missing_ports(Node e, const std::string& id) const {
+    std::set<std::string> listed;
+    for (Node c = first_element(e); c; c = next_element(c))
+      if (const char* port = attribute(c, "name")) listed.insert(port);
+    std::vector<std::string> out;
+    for (const std::string& port : infos_.at(id).ports)
+      if (!listed.count(port)) out.push_back(port);
+    return out;
+  }
+
+  static std::string nav2_kind(const std::string& id) {
+    const auto k =
+        std::find_if(std::begin(kNav2Kinds), std::end(kNav2Kinds), [&](const auto& n) { return n.first == id; });
+    return k == std::end(kNav2Kinds) ? "" : std::string(k->second);
+  }
+
+  // The comment before an entry: where the ID is used, and what to fill in.
+  std::string note(Node e, const std::string& id, Node palette) const {
+    const NodeInfo& info = infos_.at(id);
+    const std::string_view category = e.name();
+    std::string out = " " + id + ": used " +
+                      (info.uses.size() == 1 ? std::string("once") : std::to_string(info.uses.size()) + " times") +
+                      ", at line" + (info.uses.size() == 1 ? " " : "s ") + places_text(info.uses) + "; ";
+    if (category == "Action")
+      out += std::string("pre: the literals it needs, post: those it makes true") +
+             (info.guessed && !palette ? "; a condition instead: <Condition ID=\"" + id + "\" literal=\"...\"/>" : "");
+    else if (category == "Condition")
+      out += "literal: what it tests";
+    else if (!nav2_kind(id).empty())
+      out += "Nav2's node: exact as this kind";
+    else
+      out += "kind: one of " + declarable_kinds() + " (a node whose result depends on time or the blackboard has none)";
+    return out + " ";
+  }
+
+  const Json& doc_;
+  const Limits& limits_;
+  std::deque<Source> sources_;  // deque: the nodes point into the documents, which must not move
+  std::size_t bytes_ = 0;
+  std::set<std::string> included_;
+  std::map<std::string, NodeInfo> infos_;
+  std::vector<std::string> order_;  // the IDs as first used
+  std::map<std::string, Entry> entries_;
+};
+
+}  // namespace
+
+Skeleton model_skeleton(std::string_view body, const Limits& limits) {
+  Skeleton out;
+  detail::DomRead doc;
+  try {
+    doc = detail::read_dom(body, limits);
+  } catch (const detail::LimitHit& hit) {
+    out.problem = hit.problem;
+    return out;
+  } catch (const detail::MalformedAt& m) {
+    out.problem = detail::malformed_problem(body, m);
+    return out;
+  }
+  const Json& d = doc.value;
+  const auto xml = d.is_object() ? d.find("btcpp_xml") : d.end();
+  if (xml == d.end() || !xml->is_string()) {
+    out.problem = invalid_document({{"/btcpp_xml",
+                                     "the model skeleton is for BehaviorTree.CPP XML: \"btcpp_xml\" "
+                                     "must hold the file's text"}});
+    return out;
+  }
+  const std::optional<std::pair<std::string, std::string>> model = model_file(d, out.problem);
+  if (out.problem) return out;
+  SkeletonReader reader(d, limits);
+  std::optional<std::string> model_text;
+  if (model) {
+    model_text = model->second;
+    if (std::optional<Problem> p = reader.load_model(model->first, model->second)) {
+      out.problem = std::move(p);
+      return out;
+    }
+  }
+  if (std::optional<Problem> p = reader.load(xml->get<std::string>(), "")) {
+    out.problem = std::move(p);
+    return out;
+  }
+  return reader.write(model_text);
+}
+
+}  // namespace cbt::api
