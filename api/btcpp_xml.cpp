@@ -1153,6 +1153,8 @@ Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, co
     relocate_detail(p.problem);
     return p;
   }
+  for (auto& [pointer_of, at] : places)
+    if (!pointer_of.starts_with("/tree")) p.request->model_places.emplace(pointer_of, at);
   const std::vector<std::string> pointers = node_pointers(p.request->model);
   p.request->node_lines.assign(pointers.size(), 0);
   for (std::size_t id = 0; id < pointers.size(); ++id) {

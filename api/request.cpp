@@ -246,6 +246,10 @@ void append_node_names(std::string& out, const Request& req) {
     out += " " + std::to_string(id) + "=" + std::to_string(name.size()) + ":" + name + "@" + std::to_string(line);
     if (!file.empty()) out += "@" + std::to_string(file.size()) + ":" + file;
   }
+  out += "\nP";
+  for (const auto& [pointer, at] : req.model_places)
+    out += " " + std::to_string(pointer.size()) + ":" + pointer + "@" + std::to_string(at.line) + "@" +
+           std::to_string(at.file.size()) + ":" + at.file;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -35,6 +36,9 @@ struct Request {
   std::vector<int> node_lines;          // by NodeId, the line of its XML element (XML input only)
   std::vector<std::string> node_files;  // by NodeId, the included file of that line ("": the body),
                                         // empty when every node is in the body
+  // XML input: where the model's other parts came from, by pointer ("/actions/Go" -> its
+  // <TreeNodesModel> entry, "/conditions", "/goal", "/assume" -> the main tree's <SubTree> entry)
+  std::map<std::string, XmlPlace> model_places;
 };
 
 // Either a request that passed the schema and the model checks, or the problem.

@@ -208,6 +208,15 @@ std::string finding_pointer(const Request& req, const Finding& f) {
   }
 }
 
+// The XML place of a model pointer, or of the field it is in ("/conditions/2": "/conditions").
+const XmlPlace* model_place(const Request& req, std::string pointer) {
+  while (!pointer.empty()) {
+    if (const auto at = req.model_places.find(pointer); at != req.model_places.end()) return &at->second;
+    pointer.resize(pointer.rfind('/'));
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 nlohmann::ordered_json render_diagnostics(const Request& req, const std::vector<Finding>& findings) {
@@ -215,10 +224,15 @@ nlohmann::ordered_json render_diagnostics(const Request& req, const std::vector<
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (const Finding& f : findings) {
     nlohmann::ordered_json d;
-    if (f.node)
+    if (f.node) {
       name_node(d, *f.node, req, nodes);
-    else
+    } else {
       d["pointer"] = finding_pointer(req, f);
+      if (const XmlPlace* at = model_place(req, d["pointer"].get<std::string>())) {
+        d["line"] = at->line;
+        if (!at->file.empty()) d["file"] = at->file;
+      }
+    }
     d["code"] = std::string(to_string(f.code));
     d["reason"] = f.reason;
     out.push_back(std::move(d));

@@ -18,6 +18,7 @@
 #include <CLI/CLI.hpp>
 
 #include "api/btcpp_xml.hpp"
+#include "api/lint_report.hpp"
 #include "api/text.hpp"
 #include "api/version.hpp"
 #include "server/cli_io.hpp"
@@ -242,32 +243,57 @@ Command render_command(CLI::App& app) {
 
 Command lint_command(CLI::App& app) {
   auto file = std::make_shared<DocumentFile>();
-  auto json = std::make_shared<bool>(false);
+  auto report = std::make_shared<LintReport>();
+  auto ignore = std::make_shared<std::string>();
   CLI::App* c = document_command(app, "lint",
                                  "findings about the tree: dead and unreachable nodes, tests that test nothing", *file);
-  c->add_flag("--json", *json, "print {\"diagnostics\": [...]} instead of one line per finding");
+  c->add_flag_callback(
+      "--json", [report] { report->format = "json"; }, "the same as --format json");
+  c->add_option("--format", report->format,
+                "the output's format: text (one line per finding), json ({\"diagnostics\": [...]}) or sarif (SARIF "
+                "2.1.0, for code review tools); the input's is by the file's extension")
+      ->type_name("text|json|sarif")
+      ->check(one_of({"text", "json", "sarif"}));
+  c->add_option("--ignore", *ignore, "leave out these findings (codes separated by commas)")
+      ->type_name("CODE,...")
+      ->check(checked([](std::string& v) {
+        for (const std::string& code : api::pieces(v, ","))
+          if (std::none_of(api::finding_rules().begin(), api::finding_rules().end(),
+                           [&](const api::FindingRule& r) { return r.code == code; }))
+            return "no finding is called " + code;
+        return std::string();
+      }));
+  c->add_option("--fail-on", report->fail_on,
+                "exit 1 when a finding is at least this severe (errors: goal-unreachable, never-returns)")
+      ->type_name("error|warning|never")
+      ->check(one_of({"error", "warning", "never"}));
+  c->add_flag("--shared-model", report->shared_model,
+              "also report the entries of a model in another file (an include, --model) that the tree does not use");
   auto options = std::make_shared<OptionFlags>(
       *c, [](const api::OptionSpec& o) { return o.name == "timeout_ms" || o.name == "semantics"; });
   auto fields = std::make_shared<FieldFlags>();
   fields->add_assume(*c);
-  add_input_format(*c, *file);
   c->footer(
       "Prints one line per finding about the tree as it executes (the execution semantics,\n"
       "whatever the document says, unless --semantics plans asks about its plans;\n"
       "docs/input-format.md, \"Diagnostics\"):\n"
       "  FILE: POINTER: CODE: REASON\n"
-      "(FILE:LINE: CODE: REASON for a node of BehaviorTree.CPP XML) with CODE one of unused-action,\n"
-      "unused-condition, unreachable-child, dead-node, always-fails, always-succeeds (these three:\n"
-      "execution only), goal-unreachable, never-returns, round-robin-last-succeeds (execution).\n\n"
-      "exit codes: 0 no findings, 1 findings, 2 invalid input or usage, 3 time budget ran out,\n"
-      "4 internal error");
+      "(FILE:LINE: CODE: REASON for BehaviorTree.CPP XML, FILE the included file where the line is\n"
+      "in one) with CODE one of unused-action, unused-condition, unreachable-child, dead-node,\n"
+      "always-fails, always-succeeds (these three: execution only), goal-unreachable, never-returns,\n"
+      "round-robin-last-succeeds (execution). Unused entries of a model in another file are left\n"
+      "out unless --shared-model.\n\n"
+      "exit codes: 0 no finding as severe as --fail-on (warning: any), 1 some, 2 invalid input or\n"
+      "usage, 3 time budget ran out, 4 internal error");
   return {c, [=] {
             int exit = 0;
             const api::Limits limits;
             Overrides o = options->overrides();
             if (!fields->apply("lint", o, exit)) return exit;
+            LintReport asked = *report;
+            asked.ignore = api::pieces(*ignore, ",");
             const std::optional<std::string> body = load_document(*file, limits, exit);
-            return body ? emit_findings(handle_lint(*body, limits, o), file->path, *json) : exit;
+            return body ? emit_findings(handle_lint(*body, limits, o), file->path, asked) : exit;
           }};
 }
 

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <iostream>
@@ -11,6 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "api/btcpp_xml.hpp"
+#include "api/lint_report.hpp"
+#include "api/version.hpp"
 
 namespace cbt::server {
 namespace {
@@ -133,15 +136,44 @@ int emit_artifact(const Reply& r) {
   return exit_code(r);
 }
 
-int emit_findings(const Reply& r, const std::string& file, bool json) {
+namespace {
+
+// Whether lint reports a finding: not an ignored code, and not an unused entry of a model that
+// another file holds (a shared model is normal) unless asked.
+bool reported(const nlohmann::ordered_json& f, const LintReport& report) {
+  const std::string code = f["code"].get<std::string>();
+  if (std::find(report.ignore.begin(), report.ignore.end(), code) != report.ignore.end()) return false;
+  const bool unused_entry = code == "unused-action" || code == "unused-condition";
+  return report.shared_model || !unused_entry || !f.contains("file");
+}
+
+bool fails(const nlohmann::ordered_json& f, const LintReport& report) {
+  if (report.fail_on == "never") return false;
+  return report.fail_on == "warning" || api::severity_of(f["code"].get<std::string>()) == "error";
+}
+
+}  // namespace
+
+int emit_findings(const Reply& r, const std::string& file, const LintReport& report) {
   if (r.status != 200) {
     const int code = emit(r);
     return code == kExitInternal ? 4 : code;
   }
-  if (json) {
-    std::cout << r.body;
+  nlohmann::ordered_json kept = nlohmann::ordered_json::array();
+  bool failing = false;
+  for (const auto& f : r.document->at("diagnostics"))
+    if (reported(f, report)) {
+      failing = failing || fails(f, report);
+      kept.push_back(f);
+    }
+  if (report.format == "json") {
+    nlohmann::ordered_json shown = *r.document;
+    shown["diagnostics"] = kept;
+    std::cout << shown.dump(2) << "\n";
+  } else if (report.format == "sarif") {
+    std::cout << api::to_sarif(kept, file, api::version()).dump(2) << "\n";
   } else {
-    for (const auto& f : r.document->at("diagnostics"))  // an XML node by its line, as compilers do
+    for (const auto& f : kept)  // an XML node by its line, as compilers do
       std::cout << (f.contains("file") ? f["file"].get<std::string>() : file)
                 << (f.contains("line") ? ":" + std::to_string(f["line"].get<int>())
                                        : ": " + f["pointer"].get<std::string>())
@@ -149,7 +181,7 @@ int emit_findings(const Reply& r, const std::string& file, bool json) {
   }
   std::cout << std::flush;
   if (!std::cout) return write_failed(4);
-  return r.findings > 0 ? 1 : 0;
+  return failing ? 1 : 0;
 }
 
 }  // namespace cbt::server

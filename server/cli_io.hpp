@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "api/request.hpp"
 #include "server/handlers.hpp"
@@ -46,9 +47,17 @@ int emit(const Reply& r);
 // never holds a problem document.
 int emit_artifact(const Reply& r);
 
-// cbtreq lint's output: the findings one per line, FILE: POINTER (or FILE:LINE for a node of
-// XML): CODE: REASON, or the reply's JSON; a problem as emit() gives it. Exit 0 without
-// findings, 1 with some; a problem's code, 4 for an internal one.
-int emit_findings(const Reply& r, const std::string& file, bool json);
+// How `cbtreq lint` reports: which findings, in which format, and when it fails.
+struct LintReport {
+  std::string format = "text";      // text, json or sarif
+  std::vector<std::string> ignore;  // codes left out
+  std::string fail_on = "warning";  // error, warning or never: the least severity that exits 1
+  bool shared_model = false;        // also unused entries of a model in another file
+};
+// cbtreq lint's output: the findings reported, one per line, FILE: POINTER (or FILE:LINE for
+// XML, the included file's name where the line is in one): CODE: REASON, or the reply's JSON
+// with the findings reported, or a SARIF log; a problem as emit() gives it. Exit 1 when a finding reported is at least
+// as severe as fail_on, else 0; a problem's code, 4 for an internal one.
+int emit_findings(const Reply& r, const std::string& file, const LintReport& report);
 
 }  // namespace cbt::server

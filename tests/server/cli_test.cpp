@@ -455,7 +455,69 @@ TEST(Cli, LintPrintsOneLinePerFindingAndExitsOneWithFindings) {
   r = run(kBin + " lint --semantics compare " + dead);
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;  // a 501: asks for what is not built
   EXPECT_NE(r.err.find("not under \"compare\""), std::string::npos) << r.err;
-  EXPECT_NE(run(kBin + " lint --help").out.find("exit codes: 0 no findings, 1 findings"), std::string::npos);
+  EXPECT_NE(run(kBin + " lint --help").out.find("exit codes: 0 no finding as severe as --fail-on"), std::string::npos);
+}
+
+// lint in CI: --ignore, --fail-on, SARIF, and unused entries of a shared model left out
+TEST(Cli, LintForContinuousIntegration) {
+  const std::string door = (kExamples / "door.json").string();
+  Outcome r = run(kBin + " lint --ignore unused-action " + door);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.out, "");
+  r = run(kBin + " lint --fail-on error " + door);  // a warning is printed but does not fail
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("unused-action"), std::string::npos);
+  EXPECT_EQ(run(kBin + " lint --fail-on never " + door).exit_code, 0);
+  EXPECT_EQ(run(kBin + " lint --ignore no-such-code " + door).exit_code, 2);
+  EXPECT_EQ(run(kBin + " lint --format yaml " + door).exit_code, 2);
+  r = run(kBin + " lint --format sarif " + door);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const nlohmann::json sarif = nlohmann::json::parse(r.out);
+  EXPECT_EQ(sarif["version"], "2.1.0");
+  const nlohmann::json& run0 = sarif["runs"][0];
+  EXPECT_EQ(run0["tool"]["driver"]["name"], "cbtreq");
+  EXPECT_EQ(run0["tool"]["driver"]["rules"].size(), 9u);
+  ASSERT_EQ(run0["results"].size(), 1u);
+  const nlohmann::json& result = run0["results"][0];
+  EXPECT_EQ(result["ruleId"], "unused-action");
+  EXPECT_EQ(run0["tool"]["driver"]["rules"][result["ruleIndex"].get<int>()]["id"], "unused-action");
+  EXPECT_EQ(result["level"], "warning");
+  EXPECT_EQ(result["locations"][0]["physicalLocation"]["artifactLocation"]["uri"], door);
+  EXPECT_EQ(result["properties"]["pointer"], "/actions/SmashDoor");
+  // XML: a node's finding at its line in its file, an unused entry of a model file beside the
+  // tree left out unless --shared-model, the body's own unused entry reported at its line
+  const fs::path dir = fs::temp_directory_path() / ("cbtreq-lint-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "tree.xml") << R"(<root BTCPP_format="4"><BehaviorTree ID="Main">
+<Fallback><Go/><Go/></Fallback></BehaviorTree>
+<TreeNodesModel>
+<Action ID="Local" pre="" post="x"/></TreeNodesModel></root>)";
+  std::ofstream(dir / "model.xml") << R"(<root><TreeNodesModel>
+<Action ID="Go" pre="" post="At"/>
+<Action ID="Spare" pre="" post="y"/>
+</TreeNodesModel></root>)";
+  const std::string files = " --model " + (dir / "model.xml").string() + " " + (dir / "tree.xml").string();
+  r = run(kBin + " lint" + files);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const std::string tree = (dir / "tree.xml").string();
+  EXPECT_EQ(r.out, tree + ":4: unused-action: action 'Local' is defined but no node uses it\n" + tree +
+                       ":4: unused-condition: condition 'x' is mentioned by no node, no action a node uses, the goal "
+                       "nor the assumption\n" +
+                       tree +
+                       ":2: unreachable-child: never ticked: an earlier child of the fallback succeeds from every "
+                       "state that ticks it\n")
+      << r.out;
+  r = run(kBin + " lint --shared-model" + files);
+  EXPECT_NE(r.out.find((dir / "model.xml").string() + ":3: unused-action: action 'Spare'"), std::string::npos) << r.out;
+  r = run(kBin + " lint --format sarif --shared-model" + files);
+  const nlohmann::json xml_sarif = nlohmann::json::parse(r.out);
+  bool located = false;
+  for (const auto& res : xml_sarif["runs"][0]["results"])
+    located = located ||
+              (res["locations"][0]["physicalLocation"]["artifactLocation"]["uri"] == (dir / "model.xml").string() &&
+               res["locations"][0]["physicalLocation"]["region"]["startLine"] == 3);
+  EXPECT_TRUE(located) << r.out;
+  fs::remove_all(dir);
 }
 
 // A flag's semantics is the one the model checks see: decorators under --semantics plans are
