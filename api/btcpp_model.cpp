@@ -19,10 +19,10 @@ using Json = nlohmann::ordered_json;
 using xml::attribute;
 using xml::first_element;
 using xml::next_element;
-using xml::Node;
+using XmlNode = xml::Node;  // not `Node`: a unity build puts this file beside users of cbt::Node
 using xml::Source;
 
-// Nav2's control nodes, whose kinds are exact (docs/btcpp.md, "Node mapping").
+// Nav2's control nodes, whose kinds are exact (docs/btcpp.md, "XmlNode mapping").
 constexpr std::pair<std::string_view, std::string_view> kNav2Kinds[] = {
     {"RecoveryNode", "recovery"}, {"PipelineSequence", "pipeline_sequence"}, {"RoundRobin", "round_robin"}};
 
@@ -40,7 +40,7 @@ struct NodeInfo {
 // (a palette's), for its category, ports and description.
 struct Entry {
   bool modelled = false;
-  Node palette;
+  XmlNode palette;
 };
 
 bool explicit_tag(std::string_view tag) {
@@ -72,11 +72,11 @@ class SkeletonReader {
                                std::to_string(limits_.max_body_bytes) + " bytes (the limit)");
     Source& src = sources_.emplace_back(std::move(text), origin);
     if (std::optional<Problem> p = src.parse()) return p;
-    const Node root = first_element(src.doc);
+    const XmlNode root = first_element(src.doc);
     if (std::string_view(root.name()) != "root")
       return invalid_document(
           {{"/btcpp_xml", "the document element must be <root> (BehaviorTree.CPP's format)", src.place(root)}});
-    for (Node e = first_element(root); e; e = next_element(e)) {
+    for (XmlNode e = first_element(root); e; e = next_element(e)) {
       const std::string_view name = e.name();
       if (name == "BehaviorTree") tree(src, e);
       if (name == "TreeNodesModel") models(e);
@@ -106,18 +106,18 @@ class SkeletonReader {
     pugi::xml_document out;
     for (const std::string& id : missing) {
       const auto entry = entries_.find(id);
-      const Node palette = entry == entries_.end() ? Node() : entry->second.palette;
-      Node e = out.append_child(palette ? palette.name() : infos_.at(id).category.c_str());
+      const XmlNode palette = entry == entries_.end() ? XmlNode() : entry->second.palette;
+      XmlNode e = out.append_child(palette ? palette.name() : infos_.at(id).category.c_str());
       e.append_attribute("ID") = id.c_str();
       if (palette)
-        for (Node c = palette.first_child(); c; c = c.next_sibling()) e.append_copy(c);
+        for (XmlNode c = palette.first_child(); c; c = c.next_sibling()) e.append_copy(c);
       for (const auto& [name, value] : missing_attributes(e, id)) e.append_attribute(name.c_str()) = value.c_str();
       for (const std::string& port : missing_ports(e, id))
         e.append_child("input_port").append_attribute("name") = port.c_str();
       out.insert_child_before(pugi::node_comment, e).set_value(note(e, id, palette).c_str());
     }
     std::ostringstream entries;
-    for (Node n = out.first_child(); n; n = n.next_sibling())
+    for (XmlNode n = out.first_child(); n; n = n.next_sibling())
       n.print(entries, "  ", pugi::format_indent, pugi::encoding_utf8, 2);
     if (!model_file) {
       s.xml = "<root BTCPP_format=\"4\">\n  <TreeNodesModel>\n" + entries.str() + "  </TreeNodesModel>\n</root>\n";
@@ -137,23 +137,23 @@ class SkeletonReader {
 
  private:
   // Every element under a <BehaviorTree>, without recursion.
-  void tree(const Source& src, Node bt) {
-    std::vector<Node> stack{first_element(bt)};  // the next element to visit at each level
+  void tree(const Source& src, XmlNode bt) {
+    std::vector<XmlNode> stack{first_element(bt)};  // the next element to visit at each level
     while (!stack.empty()) {
-      const Node e = stack.back();
+      const XmlNode e = stack.back();
       if (!e) {
         stack.pop_back();
         continue;
       }
       stack.back() = next_element(e);
       std::size_t children = 0;
-      for (Node c = first_element(e); c; c = next_element(c)) ++children;
+      for (XmlNode c = first_element(e); c; c = next_element(c)) ++children;
       use(src, e, children);
       stack.push_back(first_element(e));
     }
   }
 
-  void use(const Source& src, Node e, std::size_t children) {
+  void use(const Source& src, XmlNode e, std::size_t children) {
     const std::string_view tag = e.name();
     if (tag == "SubTree" || tag == "SubTreePlus") return;
     const char* id = explicit_tag(tag) ? attribute(e, "ID") : e.name();
@@ -176,8 +176,8 @@ class SkeletonReader {
     }
   }
 
-  void models(Node models) {
-    for (Node e = first_element(models); e; e = next_element(e)) {
+  void models(XmlNode models) {
+    for (XmlNode e = first_element(models); e; e = next_element(e)) {
       const char* id = attribute(e, "ID");
       const std::string_view what = e.name();
       if (!id || !explicit_tag(what)) continue;
@@ -189,7 +189,7 @@ class SkeletonReader {
     }
   }
 
-  std::optional<Problem> include(const Source& src, Node e) {
+  std::optional<Problem> include(const Source& src, XmlNode e) {
     const char* path = attribute(e, "path");
     if (!path || !included_.insert(path).second) return std::nullopt;
     const auto files = doc_.find("btcpp_includes");
@@ -216,9 +216,9 @@ class SkeletonReader {
   // it stands, by insertions into the text. Those IDs leave `missing`.
   std::string complete_in_place(const Source& model, std::vector<std::string>& missing) const {
     std::vector<Insertion> edits;
-    for (Node models = first_element(first_element(model.doc)); models; models = next_element(models)) {
+    for (XmlNode models = first_element(first_element(model.doc)); models; models = next_element(models)) {
       if (std::string_view(models.name()) != "TreeNodesModel") continue;
-      for (Node e = first_element(models); e; e = next_element(e)) {
+      for (XmlNode e = first_element(models); e; e = next_element(e)) {
         const char* id = attribute(e, "ID");
         const auto at = id ? std::find(missing.begin(), missing.end(), id) : missing.end();
         if (at == missing.end() || !explicit_tag(e.name()) || e.offset_debug() < 1) continue;
@@ -233,7 +233,7 @@ class SkeletonReader {
 
   // The insertions that complete entry e of `text`: a comment before it, the attributes it
   // lacks at the end of its start tag, the ports it lacks after it.
-  void completion(const std::string& text, Node e, const std::string& id, std::vector<Insertion>& edits) const {
+  void completion(const std::string& text, XmlNode e, const std::string& id, std::vector<Insertion>& edits) const {
     const std::size_t open = static_cast<std::size_t>(e.offset_debug() - 1);
     const std::size_t close = xml::tag_end(text, open);
     const std::size_t line = text.rfind('\n', open);
@@ -254,7 +254,7 @@ class SkeletonReader {
 
   // What an entry lacks to be a model: pre="" post="" (an action), literal (a condition), kind
   // (a control or decorator: Nav2's nodes get theirs).
-  static std::vector<std::pair<std::string, std::string>> missing_attributes(Node e, const std::string& id) {
+  static std::vector<std::pair<std::string, std::string>> missing_attributes(XmlNode e, const std::string& id) {
     const std::string_view category = e.name();
     std::vector<std::pair<std::string, std::string>> out;
     auto want = [&](const char* name, std::string value) {
@@ -272,9 +272,9 @@ class SkeletonReader {
   }
 
   // The ports an instance sets that the entry does not list.
-  std::vector<std::string> missing_ports(Node e, const std::string& id) const {
+  std::vector<std::string> missing_ports(XmlNode e, const std::string& id) const {
     std::set<std::string> listed;
-    for (Node c = first_element(e); c; c = next_element(c))
+    for (XmlNode c = first_element(e); c; c = next_element(c))
       if (const char* port = attribute(c, "name")) listed.insert(port);
     std::vector<std::string> out;
     for (const std::string& port : infos_.at(id).ports)
@@ -289,7 +289,7 @@ class SkeletonReader {
   }
 
   // The comment before an entry: where the ID is used, and what to fill in.
-  std::string note(Node e, const std::string& id, Node palette) const {
+  std::string note(XmlNode e, const std::string& id, XmlNode palette) const {
     const NodeInfo& info = infos_.at(id);
     const std::string_view category = e.name();
     std::string out = " " + id + ": used " +
