@@ -60,14 +60,17 @@ set(CBTREQ_UNIT_TEST_SOURCES
   core/explain/plan_witness_test.cpp core/explain/state_check_test.cpp core/explain/diagnose_test.cpp
   core/explain/compare_test.cpp
   core/solve_test.cpp core/random_test.cpp core/budget_test.cpp
-  api/btcpp_xml_test.cpp api/btcpp_models_test.cpp api/btcpp_skeleton_test.cpp api/json_events_test.cpp api/lint_report_test.cpp api/option_table_test.cpp api/render_test.cpp api/request_test.cpp)
+  api/btcpp_xml_test.cpp api/btcpp_models_test.cpp api/btcpp_skeleton_test.cpp api/json_events_test.cpp api/lint_report_test.cpp api/option_table_test.cpp api/real_trees_test.cpp api/render_test.cpp api/request_test.cpp)
 if(CBTREQ_TSAN)
   set(CBTREQ_UNIT_TEST_SOURCES core/model/deadline_test.cpp core/budget_test.cpp)
 endif()
 add_executable(cbtreq_unit_tests ${CBTREQ_UNIT_TEST_SOURCES})
 target_link_libraries(cbtreq_unit_tests PRIVATE ${CBTREQ_TEST_LIBS})
+# The public trees real_trees_test reads (tools/test points it at ../shared/conformance/).
+set(CBTREQ_REAL_TREES "" CACHE PATH "../shared/conformance/real-trees: BehaviorTree.CPP files for real_trees_test")
 target_compile_definitions(cbtreq_unit_tests PRIVATE
-  CBTREQ_BIN="$<TARGET_FILE:cbtreq>" CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # render_test runs the binary
+  CBTREQ_BIN="$<TARGET_FILE:cbtreq>" CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}"  # render_test runs the binary
+  CBTREQ_REAL_TREES="${CBTREQ_REAL_TREES}")
 add_dependencies(cbtreq_unit_tests cbtreq)
 cbtreq_add_gtests(cbtreq_unit_tests unit 300)
 
