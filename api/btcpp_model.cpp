@@ -125,11 +125,12 @@ class SkeletonReader {
     }
     s.xml = std::move(kept);
     if (entries.str().empty()) return s;
-    if (const std::size_t end = s.xml.rfind("</TreeNodesModel>"); end != std::string::npos) {
-      s.xml.insert(s.xml.rfind('\n', end) == std::string::npos ? end : s.xml.rfind('\n', end) + 1, entries.str());
-    } else {
-      const std::size_t root_end = s.xml.rfind("</root>");
-      s.xml.insert(root_end == std::string::npos ? s.xml.size() : root_end,
+    if (const std::optional<std::size_t> end = xml::last_end_tag(s.xml, "TreeNodesModel")) {
+      const std::size_t line = s.xml.rfind('\n', *end);
+      const bool own_line = line != std::string::npos && s.xml.find_first_not_of(" \t", line + 1) == *end;
+      s.xml.insert(own_line ? line + 1 : *end, own_line ? entries.str() : "\n" + entries.str());
+    } else {  // the document element is <root>: load() said so
+      s.xml.insert(xml::last_end_tag(s.xml, "root").value_or(s.xml.size()),
                    "  <TreeNodesModel>\n" + entries.str() + "  </TreeNodesModel>\n");
     }
     return s;
@@ -240,10 +241,11 @@ class SkeletonReader {
     const std::string indent = line == std::string::npos ? "" : text.substr(line + 1, open - line - 1);
     const bool self_closing = close < text.size() && close > open && text[close - 1] == '/';
     std::string attributes, ports;
-    for (const auto& [name, value] : missing_attributes(e, id)) attributes += " " + name + "=\"" + value + "\"";
+    for (const auto& [name, value] : missing_attributes(e, id))
+      attributes += " " + name + "=\"" + xml::attribute_text(value) + "\"";
     for (const std::string& port : missing_ports(e, id))
       ports += "\n" + indent + "  <input_port name=\"" + port + "\"/>";
-    edits.push_back({open, 0, "<!--" + note(e, id, e) + "-->\n" + indent});
+    edits.push_back({open, 0, "<!--" + note(e, id, e) + "-->\n" + indent});  // note(): a comment's text
     if (!self_closing)
       edits.push_back({close, 1, attributes + ">" + ports});
     else if (ports.empty())
@@ -304,7 +306,7 @@ class SkeletonReader {
       out += "Nav2's node: exact as this kind";
     else
       out += "kind: one of " + declarable_kinds() + " (a node whose result depends on time or the blackboard has none)";
-    return out + " ";
+    return xml::comment_text(out + " ");
   }
 
   const Json& doc_;

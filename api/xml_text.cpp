@@ -207,6 +207,45 @@ ParseError parse_error(std::string_view text, const pugi::xml_parse_result& r,
 
 }  // namespace
 
+std::optional<std::size_t> last_end_tag(std::string_view text, std::string_view name) {
+  std::optional<std::size_t> last;
+  for (std::size_t at = text.find('<'); at < text.size(); at = text.find('<', at + 1)) {
+    if (const std::optional<std::size_t> skipped = markup_end(text, at)) {
+      at = *skipped;
+      continue;
+    }
+    if (text.substr(at + 1).starts_with("/") && text.substr(at + 2).starts_with(name)) {
+      const std::size_t after = text.find_first_not_of(" \t\r\n", at + 2 + name.size());
+      if (after < text.size() && text[after] == '>') last = at;
+    }
+  }
+  return last;
+}
+
+std::string attribute_text(std::string_view value) {
+  std::string out;
+  for (const char c : value) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string comment_text(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '-' && !out.empty() && out.back() == '-') out += ' ';
+    out += c;
+  }
+  if (!out.empty() && out.back() == '-') out += ' ';
+  return out;
+}
+
 Source::Source(std::string t, std::string from) : text(std::move(t)), origin(std::move(from)), line_starts{0} {
   for (std::size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 1))
     line_starts.push_back(at + 1);

@@ -30,6 +30,15 @@ const char* attribute(Node e, const char* name);
 // '>'), or text.size().
 std::size_t tag_end(std::string_view text, std::size_t at);
 
+// The offset of the last end tag </name> of a well-formed text that is markup (not inside a
+// comment, CDATA section or processing instruction), or nothing.
+std::optional<std::size_t> last_end_tag(std::string_view text, std::string_view name);
+
+// A text as an XML attribute value between double quotes (&, <, > and " escaped), and as the
+// text of a comment (no "--" and no final '-', which XML forbids there).
+std::string attribute_text(std::string_view value);
+std::string comment_text(std::string_view text);
+
 // One XML text (the body, or an included file named `origin`, "" for the body) as sent, its
 // parse (pugixml's copy of it), and where its lines start: pugixml keeps the offset of every
 // element, from which its line and column follow.

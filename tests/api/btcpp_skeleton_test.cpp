@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include <pugixml.hpp>
+
 #include "api/btcpp_model.hpp"
 #include "api/btcpp_xml.hpp"
 #include "tests/support.hpp"
@@ -118,6 +120,25 @@ TEST(BtcppSkeleton, AModelFileIsKeptAndOnlyCompleted) {
       <input_port name="number_of_retries"/>
     </Control>
 )" + kLastEntries);
+}
+
+TEST(BtcppSkeleton, WhatAnIdHoldsStaysXml) {
+  // an ID with "--" (no comment may hold it) and characters to escape, and a model file whose
+  // last "</TreeNodesModel>" is inside a comment
+  const std::string model =
+      "<root><TreeNodesModel>\n  <Action ID=\"Other\"/>\n</TreeNodesModel>\n"
+      "<!-- </TreeNodesModel> --></root>";
+  const api::Skeleton s = skeleton(R"(<root><BehaviorTree><Sequence><Action ID="a--b&amp;&quot;c-"/>
+    <Condition ID="x&lt;y"/></Sequence></BehaviorTree></root>)",
+                                   {{"btcpp_includes", {{"m.xml", model}}}, {"btcpp_model", "m.xml"}});
+  ASSERT_FALSE(s.problem) << api::to_body(*s.problem);
+  pugi::xml_document written;
+  ASSERT_TRUE(written.load_buffer(s.xml.data(), s.xml.size(), pugi::parse_default | pugi::parse_comments)) << s.xml;
+  const pugi::xml_node models = written.child("root").child("TreeNodesModel");
+  EXPECT_TRUE(models.find_child_by_attribute("Action", "ID", "a--b&\"c-")) << s.xml;
+  EXPECT_STREQ(models.find_child_by_attribute("Condition", "ID", "x<y").attribute("literal").value(), "x<y");
+  EXPECT_NE(s.xml.find("<!-- a- -b&\"c-: used once"), std::string::npos) << s.xml;
+  EXPECT_NE(s.xml.find("<!-- </TreeNodesModel> --></root>"), std::string::npos) << s.xml;  // the comment as it was
 }
 
 TEST(BtcppSkeleton, NothingMissingAndBadInput) {
