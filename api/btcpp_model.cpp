@@ -124,16 +124,20 @@ class SkeletonReader {
       return s;
     }
     s.xml = std::move(kept);
-    if (entries.str().empty()) return s;
-    if (const std::optional<std::size_t> end = xml::last_end_tag(s.xml, "TreeNodesModel")) {
-      const std::size_t line = s.xml.rfind('\n', *end);
-      const bool own_line = line != std::string::npos && s.xml.find_first_not_of(" \t", line + 1) == *end;
-      s.xml.insert(own_line ? line + 1 : *end, own_line ? entries.str() : "\n" + entries.str());
-    } else {  // the document element is <root>: load() said so
-      s.xml.insert(xml::last_end_tag(s.xml, "root").value_or(s.xml.size()),
-                   "  <TreeNodesModel>\n" + entries.str() + "  </TreeNodesModel>\n");
-    }
+    if (!entries.str().empty()) append_entries(s.xml, entries.str());
     return s;
+  }
+
+  // Entries added at the end of a model file's last <TreeNodesModel>, or in a new one.
+  static void append_entries(std::string& file, const std::string& entries) {
+    if (const std::optional<std::size_t> end = xml::last_end_tag(file, "TreeNodesModel")) {
+      const std::size_t line = file.rfind('\n', *end);
+      const bool own_line = line != std::string::npos && file.find_first_not_of(" \t", line + 1) == *end;
+      file.insert(own_line ? line + 1 : *end, own_line ? entries : "\n" + entries);
+    } else {  // the document element is <root>: load() said so
+      file.insert(xml::last_end_tag(file, "root").value_or(file.size()),
+                  "  <TreeNodesModel>\n" + entries + "  </TreeNodesModel>\n");
+    }
   }
 
  private:
