@@ -1157,10 +1157,12 @@ Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, co
     if (!pointer_of.starts_with("/tree")) p.request->model_places.emplace(pointer_of, at);
   const std::vector<std::string> pointers = node_pointers(p.request->model);
   p.request->node_lines.assign(pointers.size(), 0);
+  p.request->node_columns.assign(pointers.size(), 0);
   for (std::size_t id = 0; id < pointers.size(); ++id) {
     const auto it = places.find(pointers[id]);
     if (it == places.end()) continue;
     p.request->node_lines[id] = it->second.line;
+    p.request->node_columns[id] = it->second.column;
     if (it->second.file.empty()) continue;
     p.request->node_files.resize(pointers.size());
     p.request->node_files[id] = it->second.file;

@@ -168,6 +168,9 @@ constexpr const char* kOpenApi = R"json({
           "check": {"$ref": "#/components/schemas/Check"},
           "diagnostics": {"type": "array", "description": "with options.diagnose", "items": {"type": "object", "required": ["pointer", "code", "reason"], "properties": {
             "pointer": {"type": "string"}, "name": {"type": "string"},
+            "line": {"type": "integer", "description": "XML input: the line of the node's element or of the model entry"}, "file": {"type": "string", "description": "the included or model file of that line"},
+            "copies": {"type": "integer", "description": "XML input: how many nodes the element stands for (a subtree used more than once); without copy, the finding holds for every one and is given once"},
+            "copy": {"type": "integer", "description": "which of the copies (from 1, in the tree's preorder) the finding is about, when it is not about all of them"},
             "code": {"enum": ["unused-action", "unused-condition", "unreachable-child", "dead-node", "always-fails", "always-succeeds", "goal-unreachable", "never-returns", "round-robin-last-succeeds"]},
             "reason": {"type": "string"}}}}}},
       "Clauses": {"type": "array", "items": {"type": "array", "items": {"type": "string"}},

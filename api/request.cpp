@@ -241,9 +241,11 @@ void append_node_names(std::string& out, const Request& req) {
   for (std::size_t id = 0; id < req.model.nodes.size(); ++id) {
     const std::string& name = id < req.node_names.size() ? req.node_names[id] : std::string();
     const int line = id < req.node_lines.size() ? req.node_lines[id] : 0;
+    const int column = id < req.node_columns.size() ? req.node_columns[id] : 0;
     const std::string& file = id < req.node_files.size() ? req.node_files[id] : std::string();
     if (name.empty() && line <= 0) continue;
-    out += " " + std::to_string(id) + "=" + std::to_string(name.size()) + ":" + name + "@" + std::to_string(line);
+    out += " " + std::to_string(id) + "=" + std::to_string(name.size()) + ":" + name + "@" + std::to_string(line) +
+           "." + std::to_string(column);
     if (!file.empty()) out += "@" + std::to_string(file.size()) + ":" + file;
   }
   out += "\nP";

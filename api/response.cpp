@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
+#include <tuple>
 
 #include "api/json_pointer.hpp"
 
@@ -208,6 +211,29 @@ std::string finding_pointer(const Request& req, const Finding& f) {
   }
 }
 
+// The nodes that are copies of one XML element (a subtree used more than once): by NodeId, its
+// element (numbered from 0 in preorder of first copies) and which copy it is (from 0, in
+// preorder); by element, how many copies. Without XML, every node is its own element.
+struct Copies {
+  std::vector<std::size_t> element, index, count;
+  explicit Copies(const Request& req) {
+    const std::size_t n = req.model.nodes.size();
+    std::map<std::tuple<std::string, int, int>, std::size_t> of;
+    element.resize(n);
+    index.resize(n);
+    for (NodeId id = 0; id < n; ++id) {  // NodeIds are in preorder
+      const int line = id < req.node_lines.size() ? req.node_lines[id] : 0;
+      const int column = id < req.node_columns.size() ? req.node_columns[id] : 0;
+      const std::string file = id < req.node_files.size() ? req.node_files[id] : "";
+      const auto [at, fresh] = of.try_emplace(
+          line > 0 ? std::tuple{file, line, column} : std::tuple{std::string(), -1, int(id)}, count.size());
+      if (fresh) count.push_back(0);
+      element[id] = at->second;
+      index[id] = count[at->second]++;
+    }
+  }
+};
+
 // The XML place of a model pointer, or of the field it is in ("/conditions/2": "/conditions").
 const XmlPlace* model_place(const Request& req, std::string pointer) {
   while (!pointer.empty()) {
@@ -217,21 +243,39 @@ const XmlPlace* model_place(const Request& req, std::string pointer) {
   return nullptr;
 }
 
+// A finding about no node: where in the model it points, and the XML line of that part.
+void name_model_part(nlohmann::ordered_json& d, const Request& req, const Finding& f) {
+  d["pointer"] = finding_pointer(req, f);
+  if (const XmlPlace* at = model_place(req, d["pointer"].get<std::string>())) {
+    d["line"] = at->line;
+    if (!at->file.empty()) d["file"] = at->file;
+  }
+}
+
 }  // namespace
 
 nlohmann::ordered_json render_diagnostics(const Request& req, const std::vector<Finding>& findings) {
   const std::vector<std::string> nodes = node_pointers(req.model);
+  const Copies copies(req);
+  std::map<std::pair<Finding::Code, std::size_t>, std::size_t> found;  // (code, element) -> copies with it
+  for (const Finding& f : findings)
+    if (f.node) ++found[{f.code, copies.element[*f.node]}];
+  std::set<std::pair<Finding::Code, std::size_t>> said;  // those reported once for every copy
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (const Finding& f : findings) {
     nlohmann::ordered_json d;
     if (f.node) {
+      const std::size_t element = copies.element[*f.node];
+      const std::size_t n = copies.count[element];
+      const bool every = n > 1 && found[{f.code, element}] == n;
+      if (every && !said.insert({f.code, element}).second) continue;
       name_node(d, *f.node, req, nodes);
-    } else {
-      d["pointer"] = finding_pointer(req, f);
-      if (const XmlPlace* at = model_place(req, d["pointer"].get<std::string>())) {
-        d["line"] = at->line;
-        if (!at->file.empty()) d["file"] = at->file;
+      if (n > 1) {
+        if (!every) d["copy"] = copies.index[*f.node] + 1;
+        d["copies"] = n;
       }
+    } else {
+      name_model_part(d, req, f);
     }
     d["code"] = std::string(to_string(f.code));
     d["reason"] = f.reason;

@@ -147,6 +147,14 @@ bool reported(const nlohmann::ordered_json& f, const LintReport& report) {
   return report.shared_model || !unused_entry || !f.contains("file");
 }
 
+// Which copies of a subtree's element a finding holds for, when the subtree is used more than once.
+std::string copies_text(const nlohmann::ordered_json& f) {
+  if (!f.contains("copies")) return "";
+  const std::string n = std::to_string(f["copies"].get<int>());
+  return f.contains("copy") ? " (copy " + std::to_string(f["copy"].get<int>()) + " of " + n + " of a subtree)"
+                            : " (all " + n + " copies of a subtree)";
+}
+
 bool fails(const nlohmann::ordered_json& f, const LintReport& report) {
   if (report.fail_on == "never") return false;
   return report.fail_on == "warning" || api::severity_of(f["code"].get<std::string>()) == "error";
@@ -177,7 +185,8 @@ int emit_findings(const Reply& r, const std::string& file, const LintReport& rep
       std::cout << (f.contains("file") ? f["file"].get<std::string>() : file)
                 << (f.contains("line") ? ":" + std::to_string(f["line"].get<int>())
                                        : ": " + f["pointer"].get<std::string>())
-                << ": " << f["code"].get<std::string>() << ": " << f["reason"].get<std::string>() << "\n";
+                << ": " << f["code"].get<std::string>() << ": " << f["reason"].get<std::string>() << copies_text(f)
+                << "\n";
   }
   std::cout << std::flush;
   if (!std::cout) return write_failed(4);

@@ -507,6 +507,27 @@ TEST(Cli, LintForContinuousIntegration) {
                        ":2: unreachable-child: never ticked: an earlier child of the fallback succeeds from every "
                        "state that ticks it\n")
       << r.out;
+  // a subtree used twice: a finding of every copy once, one of some copies with which
+  std::ofstream(dir / "twice.xml") << R"(<root BTCPP_format="4" main_tree_to_execute="Main">
+<BehaviorTree ID="Main"><Sequence><SubTree ID="Step"/><SubTree ID="Step"/></Sequence></BehaviorTree>
+<BehaviorTree ID="Step"><Fallback><IsX/>
+<MakeX/><Never/>
+</Fallback></BehaviorTree>
+<TreeNodesModel><Condition ID="IsX" literal="x"/><Action ID="MakeX" pre="" post="x"/>
+<Action ID="Never" pre="" post=""/></TreeNodesModel></root>)";
+  const std::string twice = (dir / "twice.xml").string();
+  r = run(kBin + " lint " + twice);
+  // in preorder: Never (unreachable in both copies), then the second copy's IsX and MakeX
+  EXPECT_EQ(r.out, twice +
+                       ":4: unreachable-child: never ticked: an earlier child of the fallback succeeds from every "
+                       "state that ticks it (all 2 copies of a subtree)\n" +
+                       twice +
+                       ":3: always-succeeds: 'x' holds in every allowed state that ticks it: the test tests "
+                       "nothing (copy 2 of 2 of a subtree)\n" +
+                       twice +
+                       ":4: unreachable-child: never ticked: an earlier child of the fallback succeeds from every "
+                       "state that ticks it (copy 2 of 2 of a subtree)\n")
+      << r.out;
   r = run(kBin + " lint --shared-model" + files);
   EXPECT_NE(r.out.find((dir / "model.xml").string() + ":3: unused-action: action 'Spare'"), std::string::npos) << r.out;
   r = run(kBin + " lint --format sarif --shared-model" + files);
