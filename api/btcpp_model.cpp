@@ -198,8 +198,10 @@ class SkeletonReader {
     const char* path = attribute(e, "path");
     if (!path || !included_.insert(path).second) return std::nullopt;
     const auto files = doc_.find("btcpp_includes");
-    const auto file = files != doc_.end() && files->is_object() ? files->find(path) : doc_.end();
-    if (file == doc_.end() || !file->is_string())
+    const Json* file = nullptr;
+    if (files != doc_.end() && files->is_object())
+      if (const auto named = files->find(path); named != files->end()) file = &*named;
+    if (!file || !file->is_string())
       return model_check_failed(
           {{"/btcpp_xml",
             std::string("<include path=\"") + path +

@@ -154,6 +154,10 @@ TEST(BtcppSkeleton, NothingMissingAndBadInput) {
   const api::Skeleton no_file = skeleton(R"(<root><include path="m.xml"/><BehaviorTree><Go/></BehaviorTree></root>)");
   ASSERT_TRUE(no_file.problem);
   EXPECT_EQ(no_file.problem->status, 422);
+  const api::Skeleton other_file = skeleton(R"(<root><include path="m.xml"/><BehaviorTree><Go/></BehaviorTree></root>)",
+                                            {{"btcpp_includes", {{"n.xml", "<root/>"}}}});
+  ASSERT_TRUE(other_file.problem);
+  EXPECT_EQ(other_file.problem->status, 422);
   const api::Skeleton json = api::model_skeleton(R"({"tree": {"type": "always_success"}})", {});
   ASSERT_TRUE(json.problem);
   EXPECT_EQ(json.problem->errors.at(0).pointer, "/btcpp_xml");
