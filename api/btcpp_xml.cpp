@@ -1077,10 +1077,11 @@ BtcppBody btcpp_body(const std::string& xml, const std::string& file, const Incl
     std::string error;
     std::optional<std::string> text = read(model, error);
     if (!text) return {"", bad_request("cannot read the model file \"" + model + "\": " + error)};
-    files[model] = std::move(*text);
+    files[model] = *text;
     body["btcpp_model"] = model;
   }
-  std::vector<std::pair<std::string, std::string>> pending{{file, xml}};  // (file, its text)
+  std::vector<std::pair<std::string, std::string>> pending{{file, xml}};             // (file, its text)
+  if (!model.empty()) pending.emplace_back(model, files[model].get<std::string>());  // its includes too
   while (!pending.empty()) {
     const auto [from, text] = std::move(pending.back());
     pending.pop_back();

@@ -132,6 +132,11 @@ TEST(Cli, XmlFilesAreReadByExtensionOrFlagWithTheirIncludes) {
   r = run(kBin + " solve --model " + (dir / "door_model.xml").string() + " " + (dir / "door.xml").string());
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["requirements"]["formula"], "Open | !Locked");
+  // a model file that includes another (relative to it) is read with it
+  std::ofstream(dir / "sub" / "outer_model.xml") << R"(<root><include path="../door_model.xml"/></root>)";
+  r = run(kBin + " solve --model " + (dir / "sub" / "outer_model.xml").string() + " " + (dir / "door.xml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["requirements"]["formula"], "Open | !Locked");
   // run again with the model: nothing left to fill in, the file comes back as it was
   r = run(kBin + " model " + (dir / "door.xml").string() + " " + (dir / "door_model.xml").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
