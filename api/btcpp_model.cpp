@@ -78,7 +78,7 @@ class SkeletonReader {
           {{"/btcpp_xml", "the document element must be <root> (BehaviorTree.CPP's format)", src.place(root)}});
     for (XmlNode e = first_element(root); e; e = next_element(e)) {
       const std::string_view name = e.name();
-      if (name == "BehaviorTree") tree(src, e);
+      if (name == "BehaviorTree" && !reading_model_) tree(src, e);
       if (name == "TreeNodesModel") models(e);
       if (name == "include")
         if (std::optional<Problem> p = include(src, e)) return p;
@@ -89,7 +89,10 @@ class SkeletonReader {
   // The model file, read first as if the tree included it.
   std::optional<Problem> load_model(const std::string& path, std::string text) {
     included_.insert(path);
-    return load(std::move(text), path);
+    reading_model_ = true;  // its entries count, its trees (if any) are no uses
+    std::optional<Problem> p = load(std::move(text), path);
+    reading_model_ = false;
+    return p;
   }
 
   // The model file: the given one with its palette entries for the missing IDs completed in
@@ -320,6 +323,7 @@ class SkeletonReader {
   std::deque<Source> sources_;  // deque: the nodes point into the documents, which must not move
   std::size_t bytes_ = 0;
   std::set<std::string> included_;
+  bool reading_model_ = false;  // the model file (and what it includes) is being read
   std::map<std::string, NodeInfo> infos_;
   std::vector<std::string> order_;  // the IDs as first used
   std::map<std::string, Entry> entries_;

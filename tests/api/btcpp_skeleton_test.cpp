@@ -67,6 +67,12 @@ TEST(BtcppSkeleton, EveryIdWithoutAModelGetsAnEntryWithItsPortsAndLines) {
       <input_port name="speed" />
     </Action>
 )" + kLastEntries);
+  // the tree's own file as its model file: it gains a <TreeNodesModel>, and its trees are no
+  // second set of uses
+  const api::Skeleton self = skeleton(kTree, {{"btcpp_includes", {{"tree.xml", kTree}}}, {"btcpp_model", "tree.xml"}});
+  ASSERT_FALSE(self.problem) << api::to_body(*self.problem);
+  EXPECT_EQ(self.added, 6u);
+  EXPECT_NE(self.xml.find("<!-- Navigate: used 2 times, at lines 6 and 8;"), std::string::npos) << self.xml;
   // read back beside the tree: the empty kinds are the only errors left, and once filled in the
   // tree is read
   const nlohmann::ordered_json beside = {

@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 #include <pugixml.hpp>
 
+#include "api/btcpp_model.hpp"
 #include "api/btcpp_xml.hpp"
 #include "bench/generators.hpp"
 #include "core/core.hpp"
@@ -228,6 +229,37 @@ TEST(Conformance, EveryExampleRunsAsInBehaviorTreeCpp) {
     ++checked;
   }
   EXPECT_GT(checked, 10);
+}
+
+// The model skeleton (`cbtreq model`) is a file BehaviorTree.CPP's own check accepts: alone,
+// and written into the tree's file itself (the file as its own model file, which gains a
+// <TreeNodesModel>: BehaviorTree.CPP takes one per file), with every custom ID registered.
+TEST(Conformance, TheModelSkeletonPassesBehaviorTreeCppsCheck) {
+  const std::string tree = R"(<root BTCPP_format="4">
+  <BehaviorTree ID="Patrol">
+    <PipelineSequence>
+      <Condition ID="IsReady"/>
+      <RoundRobin>
+        <Navigate goal="{goal}" speed="1"/>
+        <Throttle hz="2"><Dock/></Throttle>
+      </RoundRobin>
+      <Either><Dock/><Spin name="a--b"/><Navigate goal="home"/></Either>
+    </PipelineSequence>
+  </BehaviorTree>
+</root>)";
+
+  for (const nlohmann::ordered_json& doc :
+       {nlohmann::ordered_json{{"btcpp_xml", tree}},
+        nlohmann::ordered_json{
+            {"btcpp_xml", tree}, {"btcpp_includes", {{"tree.xml", tree}}}, {"btcpp_model", "tree.xml"}}}) {
+    const api::Skeleton s = api::model_skeleton(doc.dump(), api::Limits{});
+    ASSERT_FALSE(s.problem) << api::to_body(*s.problem);
+    EXPECT_EQ(s.added, 8u);
+    EXPECT_EQ(btcpp_verdict(s.xml, {"IsReady", "Navigate", "Dock", "Spin"},
+                            {"PipelineSequence", "RoundRobin", "Throttle", "Either"}),
+              "")
+        << s.xml;
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "tests/conformance/runtime.hpp"
 
 #include <behaviortree_cpp/bt_factory.h>
+#include <behaviortree_cpp/xml_parsing.h>
 #ifdef CBTREQ_NAV2
 #include <nav2_behavior_tree/plugins/control/pipeline_sequence.hpp>
 #include <nav2_behavior_tree/plugins/control/recovery_node.hpp>
@@ -91,6 +92,21 @@ Runtime::Run Runtime::run(const std::vector<bool>& initial) {
     status = tree.tickExactlyOnce();
   }
   return {status == BT::NodeStatus::SUCCESS ? Ending::success : Ending::failure, impl_->world};
+}
+
+std::string btcpp_verdict(const std::string& xml, const std::vector<std::string>& actions,
+                          const std::vector<std::string>& controls) {
+  std::unordered_map<std::string, BT::NodeType> registered;
+  const BT::BehaviorTreeFactory factory;  // its built-in nodes
+  for (const auto& [id, manifest] : factory.manifests()) registered[id] = manifest.type;
+  for (const std::string& id : actions) registered[id] = BT::NodeType::ACTION;
+  for (const std::string& id : controls) registered[id] = BT::NodeType::CONTROL;
+  try {
+    BT::VerifyXML(xml, registered);
+    return "";
+  } catch (const std::exception& e) {
+    return e.what();
+  }
 }
 
 }  // namespace cbt::test

@@ -37,4 +37,10 @@ class Runtime {
   std::unique_ptr<Impl> impl_;
 };
 
+// What BehaviorTree.CPP's own check of an XML file (BT::VerifyXML) says of `xml` with its
+// built-in nodes, `actions` registered as actions and `controls` as controls: "" when it
+// accepts it.
+std::string btcpp_verdict(const std::string& xml, const std::vector<std::string>& actions,
+                          const std::vector<std::string>& controls);
+
 }  // namespace cbt::test
