@@ -17,6 +17,7 @@
 #include <pugixml.hpp>
 
 #include "api/btcpp_ports.hpp"
+#include "api/btcpp_script.hpp"
 #include "api/document_reader.hpp"
 #include "api/json_dom.hpp"
 #include "api/json_events.hpp"
@@ -77,9 +78,6 @@ constexpr std::pair<std::string_view, std::string_view> kRefused[] = {
     {"Sleep", "it returns RUNNING until a time has passed"},
     {"RunOnce", "it remembers across ticks whether its child ran"},
     {"KeepRunningUntilFailure", "it returns RUNNING until its child fails, across ticks"},
-    {"Script", "it runs a script over the blackboard"},
-    {"ScriptCondition", "it evaluates a script over the blackboard"},
-    {"Precondition", "it evaluates a script over the blackboard"},
     {"SetBlackboard", "it writes the blackboard"},
     {"UnsetBlackboard", "it writes the blackboard"},
     {"Switch2", "it picks a child by a blackboard value"},
@@ -105,14 +103,16 @@ bool builtin_id(std::string_view id) {
       "Action", "Condition", "Control", "Decorator", "SubTree", "BehaviorTree", "TreeNodesModel", "root", "include"};
   return std::any_of(std::begin(kBuiltins), std::end(kBuiltins), [&](const Builtin& b) { return b.id == id; }) ||
          std::any_of(std::begin(kRefused), std::end(kRefused), [&](const auto& r) { return r.first == id; }) ||
+         id == "Script" || id == "ScriptCondition" || id == "Precondition" ||
          std::find(std::begin(kStructural), std::end(kStructural), id) != std::end(kStructural);
 }
 
 namespace {
 
-// v4's scripting attributes: each changes a node's outcome through the blackboard.
-constexpr std::string_view kScripting[] = {"_skipIf",    "_while",     "_failureIf", "_successIf",
-                                           "_onSuccess", "_onFailure", "_post",      "_onHalted"};
+// v4's scripting attributes (tree_node.cpp): the pre-conditions, checked in this order before
+// the node's tick, and the post-conditions, run after it returned Success or Failure.
+constexpr const char* kPreConditions[] = {"_failureIf", "_successIf", "_skipIf", "_while"};
+constexpr const char* kPostConditions[] = {"_onSuccess", "_onFailure", "_post"};
 
 // The kinds a custom control or decorator may be declared as ("kind" in <TreeNodesModel>,
 // "node_kinds" in JSON); the last three are Nav2's, with their ports (nav2_ports()).
@@ -134,6 +134,12 @@ constexpr std::pair<std::string_view, Kind> kDeclarable[] = {
 };
 
 bool one_child(Kind k) { return is_decorator(k); }
+
+// The tags whose node is named by an ID attribute.
+bool explicit_form(std::string_view tag) {
+  return tag == "Action" || tag == "Condition" || tag == "Control" || tag == "Decorator" || tag == "SubTree" ||
+         tag == "SubTreePlus";
+}
 
 // Literals in an attribute, separated by spaces or commas.
 std::vector<std::string> literal_list(const char* text) { return pieces(text, " ,\t\r\n"); }
@@ -167,6 +173,7 @@ struct LimitHit {
 struct XmlRead {
   std::optional<detail::DocumentRead> read;
   std::vector<std::pair<std::string, XmlPlace>> places;
+  std::map<std::string, std::string> made_for;  // the nodes written for a script: pointer -> its attribute
   std::optional<Problem> problem;
 };
 
@@ -220,6 +227,7 @@ class XmlReader {
       }
       out.read = doc_.finish();
       out.places = std::move(places_);
+      out.made_for = std::move(made_for_);
       if (!refused_.empty()) out.problem = model_check_failed(std::move(refused_));
     } catch (const LimitHit& hit) {
       out.problem = hit.problem;
@@ -474,13 +482,17 @@ class XmlReader {
   // met one at a time (a Children step holds the next), so the stack grows with the depth of
   // the tree, not its width.
   struct Step {
-    enum class Kind { node, children, close_object, close_children, end_subtree };
+    enum class Kind { node, children, close_object, close_children, end_subtree, then };
     Kind kind = Kind::node;
-    Node e{};               // node: its element; children: the next child
-    std::string pointer{};  // node: where it stands; children: the parent's
-    std::size_t depth = 0;  // of the node (children: of the next child)
-    std::string name{};     // node: the name it takes when it has none of its own
-    long long index = 0;    // children: the next child's
+    Node e{};                              // node: its element; children: the next child
+    std::string pointer{};                 // node: where it stands; children: the parent's
+    std::size_t depth = 0;                 // of the node (children: of the next child)
+    std::string name{};                    // node: the name it takes when it has none of its own
+    long long index = 0;                   // children: the next child's
+    script::Under under{};                 // node: how its parent takes it (the root's by default)
+    NodeType parent = NodeType::sequence;  // children: the parent's kind
+    bool scripted = false;                 // node: its scripting attributes are written around it already
+    std::function<void()> then{};          // then: events to write
   };
 
   void expand(Node root) {
@@ -496,15 +508,27 @@ class XmlReader {
             close_children();
             break;
           }
-          stack.push_back({Step::Kind::children, next_element(s.e), s.pointer, s.depth, "", s.index + 1});
+          stack.push_back({Step::Kind::children, next_element(s.e), s.pointer, s.depth, "", s.index + 1, {}, s.parent});
           stack.push_back({Step::Kind::node, s.e,
-                           pointer_join(s.pointer + "/children", static_cast<std::size_t>(s.index)), s.depth});
+                           pointer_join(s.pointer + "/children", static_cast<std::size_t>(s.index)), s.depth, "", 0,
+                           script::under(s.parent, s.index, s.parent == Kind::if_then_else ? siblings(s.e) : 0)});
           break;
         case Step::Kind::close_object: doc_.end_object(); break;
         case Step::Kind::close_children: close_children(); break;
-        case Step::Kind::end_subtree: expanding_.pop_back(); break;
+        case Step::Kind::end_subtree:
+          expanding_.pop_back();
+          calls_.pop_back();
+          break;
+        case Step::Kind::then: s.then(); break;
       }
     }
+  }
+
+  // How many children the parent of a first child `e` has.
+  static std::size_t siblings(Node e) {
+    std::size_t n = 0;
+    for (; e; e = next_element(e)) ++n;
+    return n;
   }
 
   void open_node(std::string_view type, const std::string& name) {
@@ -525,17 +549,17 @@ class XmlReader {
   void refused_node(const Step& s, std::vector<Step>& stack) {
     if (!first_element(s.e)) return refused_leaf();
     open_node("sequence", "");
-    children(s, first_element(s.e), stack);
+    children(s, first_element(s.e), Kind::sequence, stack);
   }
   void refused_leaf() {
     open_node("always_success", "");
     doc_.end_object();
   }
-  // A node's children, the first one next.
-  void children(const Step& s, Node first, std::vector<Step>& stack) {
+  // A node's children, the first one next, under a parent of kind k.
+  void children(const Step& s, Node first, Kind k, std::vector<Step>& stack) {
     doc_.key("children");
     doc_.start_array();
-    stack.push_back({Step::Kind::children, first, s.pointer, s.depth + 1});
+    stack.push_back({Step::Kind::children, first, s.pointer, s.depth + 1, "", 0, {}, k});
   }
 
   // The node an element stands for.
@@ -543,20 +567,20 @@ class XmlReader {
     const Node e = s.e;
     admit(s.pointer, e, s.depth);
     const std::string_view tag = e.name();
-    const bool explicit_form = tag == "Action" || tag == "Condition" || tag == "Control" || tag == "Decorator" ||
-                               tag == "SubTree" || tag == "SubTreePlus";
-    const char* id_attr = explicit_form ? attribute(e, "ID") : e.name();
+    const char* id_attr = explicit_form(tag) ? attribute(e, "ID") : e.name();
     if (!id_attr) {
       invalid(e, "<" + std::string(tag) + "> needs an ID attribute");
       return refused_node(s, stack);
     }
     const std::string id = id_attr;
+    if (!s.scripted && scripted(e)) return scripts(s, id, stack);
     if (tag == "SubTree" || tag == "SubTreePlus") return subtree(s, id, stack);
-    for (std::string_view script : kScripting)
-      if (attribute(e, std::string(script).c_str()))
-        refuse(e,
-               "the scripting attribute " + std::string(script) + " changes the node's outcome through the blackboard");
+    if (attribute(e, "_onHalted"))
+      refuse(e, "_onHalted runs when a node is halted, which no run of one atomic tick does: cbtreq does not model it");
     const std::string name = attribute(e, "name") ? attribute(e, "name") : s.name;
+    if (id == "Script") return script(e, name);
+    if (id == "ScriptCondition") return script_condition(s, name);
+    if (id == "Precondition") return precondition(s, name, stack);
     if (auto refused =
             std::find_if(std::begin(kRefused), std::end(kRefused), [&](const auto& r) { return r.first == id; });
         refused != std::end(kRefused)) {
@@ -590,8 +614,9 @@ class XmlReader {
           s.e)};
     --nodes_;
     expanding_.push_back(id);
+    calls_.push_back(s.e);
     stack.push_back({Step::Kind::end_subtree});
-    stack.push_back({Step::Kind::node, first_element(it->second), s.pointer, s.depth, s.name});
+    stack.push_back({Step::Kind::node, first_element(it->second), s.pointer, s.depth, s.name, 0, s.under});
   }
 
   // How many children a node of kind k takes, in words for the error.
@@ -652,9 +677,11 @@ class XmlReader {
     if (one_child(k)) {
       doc_.key("child");
       stack.push_back({Step::Kind::close_object});
-      stack.push_back({Step::Kind::node, first_element(e), s.pointer + "/child", s.depth + 1});
+      stack.push_back(
+          {Step::Kind::node, first_element(e), s.pointer + "/child", s.depth + 1, "", 0, script::kDecorated});
     } else if (kids > 0) {
-      children(s, first_element(e), stack);
+      every_child_skips(e, k);
+      children(s, first_element(e), k, stack);
     } else {
       doc_.end_object();
     }
@@ -844,6 +871,385 @@ class XmlReader {
                           where});
   }
 
+  // BehaviorTree.CPP's scripts (docs/btcpp.md, "Scripts"), written as the nodes they amount to
+  // with keys as conditions: Script an action, ScriptCondition and Precondition conditions
+  // under a sequence or fallback, and the scripting attributes as nodes around the node,
+  // outermost first (tree_node.cpp's order: _failureIf, _successIf, _skipIf, _while before the
+  // tick; _onSuccess or _onFailure, then _post, after a Success or Failure, a pre-condition's
+  // too; nothing after a skip):
+  //   skip     Fallback(G, X) under a sequence, Sequence(!G, X) under a fallback or at the root,
+  //            G = !_failureIf && !_successIf && (_skipIf || !_while || !if of a Precondition
+  //            with else="SKIPPED")
+  //   failure  Fallback(X, Sequence(onFailure + post, AlwaysFailure))
+  //   success  Sequence(X, onSuccess + post)
+  //   pre      Sequence(!_failureIf, Fallback(_successIf, X))
+  // Each wrapper resumes at X when X returns RUNNING, as BehaviorTree.CPP checks no
+  // pre-condition of a RUNNING node; where a parent ticks a finished node again without
+  // resetting it (checking none then either), pre-conditions are refused.
+  using Term = script::Term;
+
+  static bool precondition_skips(Node e) {
+    const char* otherwise = attribute(e, "else");
+    return std::string_view(e.name()) == "Precondition" && otherwise && std::string_view(otherwise) == "SKIPPED";
+  }
+  static bool scripted(Node e) {
+    for (const char* a : kPreConditions)
+      if (attribute(e, a)) return true;
+    for (const char* a : kPostConditions)
+      if (attribute(e, a)) return true;
+    return precondition_skips(e);
+  }
+
+  // Whether a node may return SKIPPED: a pre-condition may skip it, or it is a <SubTree> whose
+  // root may.
+  bool may_skip(Node e) const {
+    for (std::size_t hops = 0; e && hops <= trees_.size(); ++hops) {
+      if (attribute(e, "_skipIf") || attribute(e, "_while") || precondition_skips(e)) return true;
+      const std::string_view tag = e.name();
+      const char* id = attribute(e, "ID");
+      const auto tree = id && (tag == "SubTree" || tag == "SubTreePlus") ? trees_.find(id) : trees_.end();
+      if (tree == trees_.end()) return false;
+      e = first_element(tree->second);
+    }
+    return false;
+  }
+
+  // A Sequence or Fallback whose children may all be skipped is skipped itself when they are.
+  void every_child_skips(Node e, Kind k) {
+    if (script::under(k, 0, 0).skip == script::Skip::unmodelled) return;
+    for (Node c = first_element(e); c; c = next_element(c))
+      if (!may_skip(c)) return;
+    refuse(e,
+           "every child of this node may be skipped (_skipIf, _while): BehaviorTree.CPP then skips the node itself, "
+           "which cbtreq does not model");
+  }
+
+  // Whether a node's subtree may return RUNNING (v4's pauses), so that a _while is checked again.
+  bool may_run(Node top) const {
+    if (v3_) return false;
+    std::vector<Node> todo{top};
+    std::set<std::string> seen;
+    while (!todo.empty()) {
+      const Node e = todo.back();
+      todo.pop_back();
+      const std::string_view tag = e.name();
+      const std::string id = explicit_form(tag) && attribute(e, "ID") ? attribute(e, "ID") : e.name();
+      const char* count = attribute(e, id == "Repeat" ? "num_cycles" : "num_attempts");
+      const auto kind = kinds_.find(id);
+      if (((id == "Repeat" || id.rfind("RetryUntilSucces", 0) == 0) && !(count && std::string_view(count) == "1")) ||
+          ((id == "SequenceWithMemory" || id == "SequenceStar") && elements(e).size() > 1) ||
+          (kind != kinds_.end() && kind->second != Kind::repeat && execution_only(kind->second) &&
+           kind->second != Kind::if_then_else))
+        return true;
+      if ((tag == "SubTree" || tag == "SubTreePlus") && seen.insert(id).second)
+        if (auto tree = trees_.find(id); tree != trees_.end()) todo.push_back(first_element(tree->second));
+      for (Node c = first_element(e); c; c = next_element(c)) todo.push_back(c);
+    }
+    return false;
+  }
+
+  static std::string script_error(const char* attr, std::string_view code, const script::Error& error) {
+    return std::string(attr) + "=\"" + std::string(code) + "\": " + error.message + " (column " +
+           std::to_string(error.offset + 1) + " of the script)";
+  }
+
+  // The condition a key names here: itself in the main tree, through each enclosing <SubTree>'s
+  // remapping (`key="{outer}"`, `{=}`, _autoremap, its model's port default) outwards; `@key` is
+  // the root blackboard's. A 422 at `e` when the key is local to a subtree or set to a constant.
+  bool resolved(Node e, const char* attr, std::string& key) {
+    for (std::size_t level = calls_.size(); key[0] != '@' && level-- > 0;) {
+      const Node call = calls_[level];
+      const bool autoremap = attribute(call, "_autoremap") && script::truth(attribute(call, "_autoremap"));
+      const char* given = remapping(call, key, autoremap);
+      if (given && std::string_view(given) == "{=}") continue;
+      if (given && blackboard_value(given)) {
+        key = std::string(given + 1, std::strlen(given) - 2);
+        continue;
+      }
+      if (!given && autoremap && key[0] != '_') continue;
+      refuse(e, std::string(attr) + ": the key '" + key + "' " +
+                    (given ? std::string("is set to the constant \"") + given + "\" by the <SubTree> at " +
+                                 where(place(call)) + ": cbtreq's keys are conditions the tree sets"
+                           : "is local to the blackboard of the <SubTree> at " + where(place(call)) +
+                                 ": remap it there (" + key + "=\"{" + key + "}\", or _autoremap=\"true\")"));
+      return false;
+    }
+    if (key[0] == '@') key.erase(0, 1);
+    return true;
+  }
+
+  // What a <SubTree> call gives a key of its tree: its attribute of that name, else (without
+  // _autoremap) the default of its model's port; nullptr when neither.
+  const char* remapping(Node call, const std::string& key, bool autoremap) const {
+    if (key == "ID" || key == "name" || key[0] == '_') return nullptr;  // no ports (IsAllowedPortName)
+    if (const char* given = attribute(call, key.c_str())) return given;
+    const char* id = attribute(call, "ID");
+    const auto defaults = port_defaults_.find(id ? id : "");
+    if (autoremap || defaults == port_defaults_.end()) return nullptr;
+    const auto port = defaults->second.find(key);
+    return port == defaults->second.end() ? nullptr : port->second.c_str();
+  }
+
+  // The expression of a condition's script in attribute `attr`, its keys resolved; nothing when
+  // there is none or it is refused (a 422 at e).
+  std::optional<Term> condition_of(Node e, const char* attr) {
+    const char* code = attribute(e, attr);
+    if (!code) return std::nullopt;
+    script::Condition c = script::parse_condition(code);
+    if (c.error) {
+      refuse(e, script_error(attr, code, *c.error));
+      return std::nullopt;
+    }
+    bool ok = true;
+    script::for_each_key(c.term, [&](std::string& key) { ok = resolved(e, attr, key) && ok; });
+    if (!ok) return std::nullopt;
+    return std::move(c.term);
+  }
+
+  // The assignments of the scripts in `attrs`, run in that order, keys resolved.
+  std::vector<script::Assignment> effects_of(Node e, std::initializer_list<const char*> attrs) {
+    std::vector<script::Assignment> out;
+    for (const char* attr : attrs)
+      if (const char* code = attribute(e, attr)) {
+        script::Effects f = script::parse_effects(code);
+        if (f.error) refuse(e, script_error(attr, code, *f.error));
+        for (script::Assignment& a : f.assignments)
+          if (resolved(e, attr, a.key)) out.push_back(std::move(a));
+      }
+    return out;
+  }
+
+  // The action that runs `effects` (each key's last value, in order of first assignment), named
+  // after `role` and the element's line: the same name for the same effects of one element (a
+  // subtree used twice), another otherwise.
+  std::string effect_action(Node e, const std::string& role, const std::vector<script::Assignment>& effects) {
+    std::vector<std::string> keys;
+    std::map<std::string, bool> value;
+    for (const script::Assignment& a : effects)
+      if (value.insert_or_assign(a.key, a.value).second) keys.push_back(a.key);
+    std::vector<std::string> post;
+    for (const std::string& k : keys) post.push_back(value[k] ? k : "!" + k);
+    const XmlPlace at = place(e);
+    std::string base;
+    for (const char c : role) base += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+    if (!std::isalpha(static_cast<unsigned char>(base[0]))) base = "Script_" + base;
+    base += "_L" + std::to_string(at.line);
+    for (int n = 1;; ++n) {
+      std::string name = n == 1 ? base : base + "_" + std::to_string(n);
+      if (actions_.count(name) || json_actions_.count(name) || instances_.count(name)) continue;
+      const auto [it, fresh] = script_actions_.try_emplace(name, ActionModel{{}, post, at});
+      if (fresh) script_order_.push_back(name);
+      const XmlPlace& had = it->second.place;
+      if (fresh || (it->second.post == post && had.line == at.line && had.column == at.column && had.file == at.file))
+        return name;
+    }
+  }
+
+  void action_node(const std::string& action, const std::string& name) {
+    open_node("action", name);
+    doc_.key("action");
+    doc_.string(action);
+    doc_.end_object();
+  }
+
+  // A term as nodes, its negation when !positive: a key a condition, a constant AlwaysSuccess or
+  // AlwaysFailure, && a sequence and || a fallback (or the other way round, negated), a == b
+  // (a && b) || (!a && !b). `admitted`: the node at `pointer` is counted already.
+  void term(const Term& t, bool positive, const std::string& pointer, std::size_t depth, const std::string& name,
+            Node e, bool admitted, const char* why) {
+    if (!admitted) admit(pointer, e, depth);
+    switch (t.op) {
+      case Term::Op::key:
+        open_node("condition", name);
+        doc_.key("condition");
+        doc_.string(positive ? t.key : "!" + t.key);
+        doc_.end_object();
+        return;
+      case Term::Op::constant:
+        made_for_[pointer] = why;
+        open_node(t.value == positive ? "always_success" : "always_failure", name);
+        doc_.end_object();
+        return;
+      case Term::Op::negation: return term(t.args[0], !positive, pointer, depth, name, e, true, why);
+      case Term::Op::equal: return term(script::expanded_equality(t), positive, pointer, depth, name, e, true, why);
+      default: {
+        open_node((t.op == Term::Op::conjunction) == positive ? "sequence" : "fallback", name);
+        doc_.key("children");
+        doc_.start_array();
+        for (std::size_t i = 0; i < t.args.size(); ++i)
+          term(t.args[i], positive, pointer_join(pointer + "/children", i), depth + 1, "", e, false, why);
+        close_children();
+      }
+    }
+  }
+
+  // One node written around the node of an element: a condition ticked first (when `first`),
+  // the node, then what `after` writes.
+  struct Layer {
+    std::string_view type;
+    std::string name;
+    std::optional<Term> first;
+    bool positive = true;
+    const char* why = "";  // the attribute `first` comes from
+    std::function<void(const std::string& pointer, std::size_t depth)> after;
+  };
+
+  void scripts(const Step& s, const std::string& id, std::vector<Step>& stack) {
+    const Node e = s.e;
+    const std::string label = attribute(e, "name") ? attribute(e, "name") : id;
+    std::optional<Term> failure_if = condition_of(e, "_failureIf"), success_if = condition_of(e, "_successIf");
+    const bool checked =
+        attribute(e, "_failureIf") || attribute(e, "_successIf") || attribute(e, "_skipIf") || attribute(e, "_while");
+    if (checked && s.under.reticked)
+      refuse(e,
+             "a pre-condition (_failureIf, _successIf, _skipIf, _while) on a child that its parent may tick again "
+             "without resetting it (a PipelineSequence's child, the first child of a WhileDoElse or of an "
+             "IfThenElse of two children): BehaviorTree.CPP then does not check it, which cbtreq does not model");
+    std::vector<Layer> layers;
+    if (std::optional<Term> skip = skip_of(s, id)) {
+      std::vector<Term> g;
+      if (failure_if) g.push_back(script::negation(*failure_if));
+      if (success_if) g.push_back(script::negation(*success_if));
+      g.push_back(std::move(*skip));
+      const bool as_success = s.under.skip == script::Skip::as_success;
+      layers.push_back({as_success ? "fallback" : "sequence",
+                        label + " (skipped)",
+                        script::conjunction(std::move(g)),
+                        as_success,
+                        "_skipIf/_while",
+                        {}});
+    }
+    post_layers(e, id, label, layers);
+    if (failure_if)
+      layers.push_back({"sequence", label + " (_failureIf)", std::move(failure_if), false, "_failureIf", {}});
+    if (success_if)
+      layers.push_back({"fallback", label + " (_successIf)", std::move(success_if), true, "_successIf", {}});
+    wrap(s, std::move(layers), stack);
+  }
+
+  // When the node is skipped, its _failureIf and _successIf aside: its _skipIf holds, its _while
+  // does not, or (a Precondition with else="SKIPPED") its if does not; where its parent takes a
+  // skip as cbtreq models it, and its _while is checked once.
+  std::optional<Term> skip_of(const Step& s, const std::string& id) {
+    const Node e = s.e;
+    std::vector<Term> ways;
+    if (std::optional<Term> t = condition_of(e, "_skipIf")) ways.push_back(std::move(*t));
+    if (std::optional<Term> t = condition_of(e, "_while")) ways.push_back(script::negation(std::move(*t)));
+    if (precondition_skips(e))
+      if (std::optional<Term> t = condition_of(e, "if")) ways.push_back(script::negation(std::move(*t)));
+    if (ways.empty()) return std::nullopt;
+    if (attribute(e, "_while") && may_run(e))
+      refuse(e, "_while on " + id +
+                    ", which may return RUNNING: BehaviorTree.CPP checks it again at each tick and halts the node "
+                    "when it fails, which cbtreq does not model");
+    if (s.under.skip == script::Skip::unmodelled) {
+      refuse(e,
+             "a node that may be skipped (_skipIf, _while, else=\"SKIPPED\") under a parent other than Sequence, "
+             "ReactiveSequence, Fallback, ReactiveFallback or the root: cbtreq does not model what BehaviorTree.CPP "
+             "does with its SKIPPED there");
+      return std::nullopt;
+    }
+    return script::disjunction(std::move(ways));
+  }
+
+  // _onFailure then _post after a Failure, _onSuccess then _post after a Success.
+  void post_layers(Node e, const std::string& id, const std::string& label, std::vector<Layer>& layers) {
+    const bool post = attribute(e, "_post");
+    if (attribute(e, "_onFailure") || post) {
+      const std::string action =
+          effect_action(e, id + (attribute(e, "_onFailure") ? "_onFailure" : "") + (post ? "_post" : ""),
+                        effects_of(e, {"_onFailure", "_post"}));
+      layers.push_back({"fallback", label + " (_onFailure)", std::nullopt, true, "",
+                        [this, e, action](const std::string& pointer, std::size_t depth) {
+                          admit(pointer, e, depth);
+                          open_node("sequence", "");
+                          doc_.key("children");
+                          doc_.start_array();
+                          admit(pointer_join(pointer + "/children", std::size_t{0}), e, depth + 1);
+                          action_node(action, "");
+                          const std::string failing = pointer_join(pointer + "/children", std::size_t{1});
+                          admit(failing, e, depth + 1);
+                          made_for_[failing] = "_onFailure/_post";
+                          open_node("always_failure", "");
+                          doc_.end_object();
+                          close_children();
+                        }});
+    }
+    if (attribute(e, "_onSuccess") || post) {
+      const std::string action =
+          effect_action(e, id + (attribute(e, "_onSuccess") ? "_onSuccess" : "") + (post ? "_post" : ""),
+                        effects_of(e, {"_onSuccess", "_post"}));
+      layers.push_back({"sequence", label + " (_onSuccess)", std::nullopt, true, "",
+                        [this, e, action](const std::string& pointer, std::size_t depth) {
+                          admit(pointer, e, depth);
+                          action_node(action, "");
+                        }});
+    }
+  }
+
+  // The layers written around the element's node, which comes next (its attributes read).
+  void wrap(const Step& s, std::vector<Layer> layers, std::vector<Step>& stack) {
+    std::string pointer = s.pointer;
+    std::size_t depth = s.depth;
+    if (layers.empty()) --nodes_;  // nothing around it: the node stands at s.pointer, counted again
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+      Layer& l = layers[i];
+      if (i > 0) admit(pointer, s.e, depth);  // the outermost was, by node()
+      open_node(l.type, l.name);
+      doc_.key("children");
+      doc_.start_array();
+      std::size_t inner = 0;
+      if (l.first)
+        term(*l.first, l.positive, pointer_join(pointer + "/children", inner++), depth + 1, "", s.e, false, l.why);
+      stack.push_back({Step::Kind::then});
+      stack.back().then = [this, after = std::move(l.after), pointer, inner, depth] {
+        if (after) after(pointer_join(pointer + "/children", inner + 1), depth + 1);
+        close_children();
+      };
+      pointer = pointer_join(pointer + "/children", inner);
+      ++depth;
+    }
+    stack.push_back({Step::Kind::node, s.e, pointer, depth, s.name, 0, script::kDecorated});
+    stack.back().scripted = true;
+  }
+
+  // Script: the action that makes its assignments (and succeeds).
+  void script(Node e, const std::string& name) {
+    if (!attribute(e, "code")) refuse(e, "Script needs code");
+    action_node(effect_action(e, "Script", effects_of(e, {"code"})), name);
+  }
+
+  // ScriptCondition: its code as conditions.
+  void script_condition(const Step& s, const std::string& name) {
+    if (!attribute(s.e, "code")) refuse(s.e, "ScriptCondition needs code");
+    std::optional<Term> t = condition_of(s.e, "code");
+    term(t ? *t : Term{}, true, s.pointer, s.depth, name, s.e, true, "code");
+  }
+
+  // Precondition: its child when `if` holds, else the status `else` names: Sequence(if, child)
+  // for FAILURE (and SKIPPED, whose skip is written around it), Fallback(!if, child) for SUCCESS.
+  void precondition(const Step& s, const std::string& name, std::vector<Step>& stack) {
+    const Node e = s.e;
+    if (std::optional<std::string> wrong = wrong_arity(Kind::inverter, "Precondition", elements(e).size())) {
+      refuse(e, *wrong);
+      return refused_node(s, stack);
+    }
+    if (!attribute(e, "if")) refuse(e, "Precondition needs if");
+    const std::string_view otherwise = attribute(e, "else") ? attribute(e, "else") : "FAILURE";
+    if (otherwise != "FAILURE" && otherwise != "SUCCESS" && otherwise != "SKIPPED")
+      refuse(e, "else=\"" + std::string(otherwise) + "\": cbtreq models FAILURE, SUCCESS and SKIPPED");
+    const bool success = otherwise == "SUCCESS";
+    std::optional<Term> t = condition_of(e, "if");
+    open_node(success ? "fallback" : "sequence", name);
+    doc_.key("children");
+    doc_.start_array();
+    term(t ? *t : Term{}, !success, pointer_join(s.pointer + "/children", std::size_t{0}), s.depth + 1, "", e, false,
+         "if");
+    stack.push_back({Step::Kind::close_children});
+    stack.push_back({Step::Kind::node, first_element(e), pointer_join(s.pointer + "/children", std::size_t{1}),
+                     s.depth + 1, "", 0, script::kDecorated});
+  }
+
   // The wire-format document, as the document reader's events: the JSON's own fields, the
   // actions (the XML's, then the JSON's, which win for one ID), the tree, the main tree's model
   // entry where the JSON says nothing, and the options (the execution semantics unless they
@@ -890,6 +1296,7 @@ class XmlReader {
     for (const std::string& id : action_order_)  // the JSON's wins; a parametric model is its instances
       if (!json_actions_.count(id) && !actions_.at(id).parametric()) xml_action(id, actions_.at(id));
     for (const std::string& id : instance_order_) xml_action(id, instances_.at(id));
+    for (const std::string& id : script_order_) xml_action(id, script_actions_.at(id));
     if (json_actions != extra_.end())
       for (const auto& [id, a] : json_actions->items()) {
         doc_.key(id);
@@ -982,12 +1389,23 @@ class XmlReader {
   std::string main_id_;
   std::set<std::string> unmodelled_;
   std::vector<std::pair<std::string, XmlPlace>> unmodelled_order_;
-  std::vector<std::string> expanding_;  // the subtrees being expanded, outermost first
+  std::vector<std::string> expanding_;                 // the subtrees being expanded, outermost first
+  std::vector<Node> calls_;                            // their <SubTree> elements
+  std::map<std::string, ActionModel> script_actions_;  // the actions scripts run, by name
+  std::vector<std::string> script_order_;
+  std::map<std::string, std::string> made_for_;  // pointer of a node a script needs -> its attribute
   std::size_t nodes_ = 0;
   std::uint64_t pointer_bytes_ = 0;  // of the nodes admitted so far, held to the reply limit
   std::vector<std::pair<std::string, XmlPlace>> places_;
   std::vector<ProblemError> invalid_, refused_;  // 400s and 422s
 };
+
+// The errors about nodes written for a script say so.
+void name_scripts(std::vector<ProblemError>& errors, const std::map<std::string, std::string>& made_for) {
+  for (ProblemError& e : errors)
+    if (const auto made = made_for.find(e.pointer); made != made_for.end())
+      e.detail = "the " + made->second + " script here is written with AlwaysSuccess or AlwaysFailure: " + e.detail;
+}
 
 // The place of the node whose pointer is the longest prefix of `pointer`, if any.
 const XmlPlace* place_of(const std::map<std::string, XmlPlace>& places, std::string pointer) {
@@ -1129,6 +1547,7 @@ Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, co
   std::map<std::string, XmlPlace> places;  // the last place given a pointer: a subtree's node over its <SubTree>
   for (auto& [pointer_of, at] : d.places) places[pointer_of] = std::move(at);
   auto locate = [&](std::vector<ProblemError>& errors) {
+    name_scripts(errors, d.made_for);
     for (ProblemError& e : errors)
       if (e.place) {
         e.pointer = pointer;

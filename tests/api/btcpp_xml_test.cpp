@@ -239,9 +239,10 @@ TEST(BtcppXml, EveryRefusalNamesItsLineAndElement) {
   for (const char* timed : {"Delay", "RunOnce", "KeepRunningUntilFailure"})
     expect_refused(file("<" + std::string(timed) + "><A/></" + timed + ">"), 422, 3, timed,
                    "cannot be modelled exactly");
-  for (const char* scripted : {"Script", "SetBlackboard", "ManualSelector"})
+  for (const char* scripted : {"SetBlackboard", "ManualSelector"})
     expect_refused(file("<" + std::string(scripted) + "/>"), 422, 3, scripted, "cannot be modelled exactly");
-  expect_refused(file("<Sequence>\n<A _skipIf=\"x > 1\"/></Sequence>"), 422, 4, "A", "_skipIf");
+  expect_refused(file("<Sequence>\n<A _skipIf=\"x > 1\"/><B/></Sequence>"), 422, 4, "A",
+                 "_skipIf=\"x > 1\": `>` compares");
   expect_refused(file(R"(<Repeat num_cycles="{n}"><A/></Repeat>)"), 422, 3, "Repeat", "from the blackboard");
   expect_refused(file(R"(<Repeat num_cycles="-1"><A/></Repeat>)"), 422, 3, "Repeat", "forever");
   expect_refused(file(R"(<Repeat><A/></Repeat>)"), 422, 3, "Repeat", "needs num_cycles");

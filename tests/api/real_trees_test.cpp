@@ -120,12 +120,13 @@ TEST(RealTrees, BehaviorTreeCppExamples) {
   ASSERT_FALSE(unnamed.request);
   EXPECT_NE(unnamed.problem.detail.find("several <BehaviorTree>s (MainTree, DoorClosed)"), std::string::npos);
   // The scripting examples write strings and numbers to the blackboard and compare them:
-  // refused at the first Script (its line), as cbtreq's conditions are Booleans.
+  // refused at the first Script that does (its line), as cbtreq's keys are Booleans.
   const std::string speaker = R"(<root><TreeNodesModel>
       <Action ID="SaySomething" pre="" post="Said_{message}"/><Action ID="MoveBase" pre="" post="At_{goal}"/>
     </TreeNodesModel></root>)";
-  expect_refused(read("btcpp/ex_t06_subtree_remapping.xml", speaker, "MainTree"), 5, "Script");
-  expect_refused(read("btcpp/ex_t09_scripting.xml", speaker), 4, "Script");
+  expect_refused(read("btcpp/ex_t06_subtree_remapping.xml", speaker, "MainTree"), 5,
+                 "code=\" move_goal='1;2;3' \": the string '1;2;3', which cbtreq does not model");
+  expect_refused(read("btcpp/ex_t09_scripting.xml", speaker), 4, "the string 'hello world'");
   // t18 loops over blackboard queues (LoopDouble built in, LoopPose a custom one): refused.
   expect_refused(read("btcpp/ex_t18_waypoints.xml", R"(<root><TreeNodesModel>
       <Action ID="PrintNumber" pre="" post=""/><Action ID="GenerateWaypoints" pre="" post=""/>
@@ -148,11 +149,11 @@ TEST(RealTrees, BehaviorTreeCppTests) {
     </TreeNodesModel></root>)"),
                       [](const Valuation& v) { return v("Ready"); });
   // gtest_preconditions and gtest_skipping compare integers of the blackboard (A:=1, A==B,
-  // _skipIf="A==1"): refused at their Script.
+  // _skipIf="A==1"): refused at their Script's first number.
   const std::string tests = R"(<root><TreeNodesModel><Action ID="TestA" pre="" post=""/>
       <Action ID="TestB" pre="" post=""/><Action ID="TestC" pre="" post=""/></TreeNodesModel></root>)";
-  expect_refused(read("btcpp/test_precondition.xml", tests), 4, "Script");
-  expect_refused(read("btcpp/test_skipping.xml", tests), 4, "Script");
+  expect_refused(read("btcpp/test_precondition.xml", tests), 4, "code=\"A:=1; B:=1; C:=3\": the number 1");
+  expect_refused(read("btcpp/test_skipping.xml", tests), 4, "code=\"A:=1\": the number 1");
 }
 
 // The model of Nav2's nodes these tests use, beside Nav2's own palette (ports, descriptions):

@@ -63,11 +63,16 @@ std::string rewritten(const std::string& xml, std::mt19937& rng) {
   return out.str();
 }
 
+void expect_runs_alike(const Model& m, const std::string& xml, const std::string& what);
+
 // `xml` ticked in BehaviorTree.CPP from every state, against cbtreq's reading of it.
 void expect_conforms(const std::string& xml, const std::string& what) {
   const api::Parsed parsed = api::parse_btcpp(xml, {{"options", {{"semantics", "execution"}}}}, api::Limits{}, {});
   ASSERT_TRUE(parsed.request) << what << ": " << api::to_body(parsed.problem) << "\n" << xml;
-  const Model& m = parsed.request->model;
+  expect_runs_alike(parsed.request->model, xml, what);
+}
+
+void expect_runs_alike(const Model& m, const std::string& xml, const std::string& what) {
   ASSERT_LE(m.conditions.size(), 10u) << what;
   std::optional<Runtime> made;
   try {
@@ -229,6 +234,130 @@ TEST(Conformance, EveryExampleRunsAsInBehaviorTreeCpp) {
     ++checked;
   }
   EXPECT_GT(checked, 10);
+}
+
+// A random expression of BehaviorTree.CPP's scripts over `names`: keys (at times through `@`,
+// the root blackboard), true and false, !, &&, ||, == and !=, with parentheses or without (both
+// parsers then decide the precedence).
+std::string expression(const std::vector<std::string>& names, std::mt19937& rng, int depth = 0) {
+  auto key = [&] { return (rng() % 6 == 0 ? "@" : "") + names[rng() % names.size()]; };
+  auto sub = [&] { return expression(names, rng, depth + 1); };
+  switch (rng() % (depth >= 2 ? 3 : 9)) {
+    case 0:
+    case 1: return key();
+    case 2: return rng() % 2 ? "true" : "false";
+    case 3: return "!" + (rng() % 2 ? key() : "(" + sub() + ")");
+    case 4: return sub() + " && " + sub();
+    case 5: return sub() + " || " + sub();
+    case 6: return sub() + " == " + sub();
+    case 7: return sub() + " != " + sub();
+    default: return "(" + sub() + ")";
+  }
+}
+
+// Assignments of true or false to one to three keys, separated by ';' or by nothing.
+std::string assignments(const std::vector<std::string>& names, std::mt19937& rng) {
+  std::string code;
+  for (std::uint64_t k = 0, n = 1 + rng() % 3; k < n; ++k)
+    code += (k == 0      ? ""
+             : rng() % 3 ? "; "
+                         : " ") +
+            names[rng() % names.size()] + (rng() % 2 ? " := " : " = ") + (rng() % 2 ? "true" : "false");
+  return code;
+}
+
+// The XML with scripts at random: conditions as ScriptConditions, actions as Scripts, nodes
+// with scripting attributes (skips where a skipped child is modelled) or under a Precondition,
+// then parts moved into subtrees (rewritten()), each <SubTree> passing the keys on by
+// _autoremap, by `key="{key}"` or by `key="{=}"`.
+std::string scripted(const std::string& xml, const std::vector<std::string>& names, std::mt19937& rng) {
+  pugi::xml_document doc;
+  doc.load_string(xml.c_str());
+  pugi::xml_node main = doc.child("root").child("BehaviorTree");
+  std::vector<pugi::xml_node> nodes;
+  for (std::vector<pugi::xml_node> todo{main.first_child()}; !todo.empty();) {
+    pugi::xml_node n = todo.back();
+    todo.pop_back();
+    nodes.push_back(n);
+    for (pugi::xml_node c : n.children()) todo.push_back(c);
+  }
+  auto chance = [&](int percent) { return static_cast<int>(rng() % 100) < percent; };
+  for (pugi::xml_node n : nodes) {
+    const std::string parent = n.parent().name();
+    const bool siblings = n.previous_sibling() || n.next_sibling();
+    const bool skips = parent == "BehaviorTree" || (siblings && (parent == "Sequence" || parent == "ReactiveSequence" ||
+                                                                 parent == "Fallback" || parent == "ReactiveFallback"));
+    if (std::string_view(n.name()) == "Condition" && chance(25)) {
+      n.set_name("ScriptCondition");
+      n.remove_attribute("ID");
+      n.append_attribute("code") = expression(names, rng).c_str();
+    } else if (std::string_view(n.name()) == "Action" && chance(20)) {
+      n.set_name("Script");
+      n.remove_attribute("ID");
+      n.append_attribute("code") = assignments(names, rng).c_str();
+    }
+    for (const char* attr : {"_failureIf", "_successIf"})
+      if (chance(10)) n.append_attribute(attr) = expression(names, rng).c_str();
+    for (const char* attr : {"_onSuccess", "_onFailure", "_post"})
+      if (chance(10)) n.append_attribute(attr) = assignments(names, rng).c_str();
+    if (skips && chance(12)) n.append_attribute("_skipIf") = expression(names, rng).c_str();
+    if (skips && chance(6)) n.append_attribute("_while") = expression(names, rng).c_str();
+    if (chance(10)) {
+      pugi::xml_node guard = n.parent().insert_child_before("Precondition", n);
+      guard.append_attribute("if") = expression(names, rng).c_str();
+      const int pick = static_cast<int>(rng() % (skips ? 4 : 3));
+      if (pick > 0) guard.append_attribute("else") = pick == 1 ? "FAILURE" : pick == 2 ? "SUCCESS" : "SKIPPED";
+      guard.append_move(n);
+    }
+  }
+  std::ostringstream out;
+  doc.save(out, "  ");
+  pugi::xml_document moved;
+  moved.load_string(rewritten(out.str(), rng).c_str());
+  for (pugi::xml_node tree : moved.child("root").children("BehaviorTree"))
+    for (std::vector<pugi::xml_node> todo{tree.first_child()}; !todo.empty();) {
+      pugi::xml_node n = todo.back();
+      todo.pop_back();
+      for (pugi::xml_node c : n.children()) todo.push_back(c);
+      if (std::string_view(n.name()) != "SubTree") continue;
+      n.remove_attribute("_autoremap");
+      const std::uint64_t how = rng() % 3;
+      if (how == 0) n.append_attribute("_autoremap") = "true";
+      for (const std::string& name : names)
+        if (how > 0) n.append_attribute(name.c_str()) = how == 1 ? ("{" + name + "}").c_str() : "{=}";
+    }
+  std::ostringstream final_text;
+  moved.save(final_text, "  ");
+  return final_text.str();
+}
+
+// Random trees with BehaviorTree.CPP's scripts in them, ticked in BehaviorTree.CPP: most are
+// read (cbtreq refuses what it does not model: a parent of skipped children only, a _while
+// over a node that may return RUNNING, a pre-condition that BehaviorTree.CPP would not check
+// again), and each read one runs alike from every state.
+TEST(Conformance, ScriptsRunAsInBehaviorTreeCpp) {
+  std::mt19937 rng(55);
+  const std::uint32_t trees = suite_trees();
+  std::uint32_t read = 0;
+  for (std::uint32_t i = 0; i < trees; ++i) {
+    api::Request req;
+    req.model = suite_tree(i);
+    req.node_names.resize(req.model.nodes.size());
+    const std::string xml = scripted(api::to_btcpp(req), req.model.conditions, rng);
+    const api::Parsed parsed = api::parse_btcpp(xml, {{"options", {{"semantics", "execution"}}}}, api::Limits{}, {});
+    if (!parsed.request) {
+      for (const api::ProblemError& e : parsed.problem.errors)
+        ASSERT_TRUE(e.detail.find("may be skipped") != std::string::npos || e.detail.rfind("_while on ", 0) == 0 ||
+                    e.detail.find("without resetting it") != std::string::npos)
+            << "tree " << i << ": " << api::to_body(parsed.problem) << "\n"
+            << xml;
+      continue;
+    }
+    ++read;
+    expect_runs_alike(parsed.request->model, xml, "scripted tree " + std::to_string(i));
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_GE(read, trees * 3 / 4);
 }
 
 // The model skeleton (`cbtreq model`) is a file BehaviorTree.CPP's own check accepts: alone,

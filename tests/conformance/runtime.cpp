@@ -36,7 +36,7 @@ void register_nav2(BT::BehaviorTreeFactory& factory, const std::string& id, cons
 
 struct Runtime::Impl {
   const Model& m;
-  std::vector<bool> world;
+  BT::Blackboard::Ptr world;  // the conditions, as bool entries of the root blackboard
   BT::BehaviorTreeFactory factory;
 
   std::vector<Lit> literals(const std::string& text) const {
@@ -51,29 +51,42 @@ struct Runtime::Impl {
     }
     return out;
   }
+  // Whether every condition an entry names is one of the model's.
+  bool known(pugi::xml_node e) const {
+    try {
+      literals(std::string(e.attribute("pre").value()) + " " + e.attribute("post").value() + " " +
+               e.attribute("literal").value());
+      return true;
+    } catch (const std::runtime_error&) {
+      return false;
+    }
+  }
+  bool holds(Lit l) const { return world->get<bool>(m.conditions[l.cond]) == l.positive; }
 };
 
-Runtime::Runtime(const Model& m, const std::string& xml)
-    : impl_(new Impl{m, std::vector<bool>(m.conditions.size()), {}}) {
+Runtime::Runtime(const Model& m, const std::string& xml) : impl_(new Impl{m, nullptr, {}}) {
   pugi::xml_document doc;
   if (!doc.load_string(xml.c_str())) throw std::runtime_error("the XML does not parse");
   Impl& r = *impl_;
   for (pugi::xml_node e : doc.child("root").child("TreeNodesModel").children()) {
     const std::string tag = e.name(), id = e.attribute("ID").value();
-    if (tag == "Action") {
+    if ((tag == "Action" || tag == "Condition") && !r.known(e)) {  // unused: the tree reads no such condition
+      r.factory.registerSimpleAction(id, [id](BT::TreeNode&) -> BT::NodeStatus {
+        throw std::logic_error(id + " names a condition that cbtreq did not read, yet it was ticked");
+      });
+    } else if (tag == "Action") {
       const std::vector<Lit> pre = r.literals(e.attribute("pre").value()),
                              post = r.literals(e.attribute("post").value());
       r.factory.registerSimpleAction(id, [&r, pre, post](BT::TreeNode&) {
         for (Lit l : pre)
-          if (r.world[l.cond] != l.positive) return BT::NodeStatus::FAILURE;
-        for (Lit l : post) r.world[l.cond] = l.positive;
+          if (!r.holds(l)) return BT::NodeStatus::FAILURE;
+        for (Lit l : post) r.world->set(r.m.conditions[l.cond], l.positive);
         return BT::NodeStatus::SUCCESS;
       });
     } else if (tag == "Condition") {
       const Lit l = r.literals(e.attribute("literal").value()).at(0);
-      r.factory.registerSimpleCondition(id, [&r, l](BT::TreeNode&) {
-        return r.world[l.cond] == l.positive ? BT::NodeStatus::SUCCESS : BT::NodeStatus::FAILURE;
-      });
+      r.factory.registerSimpleCondition(
+          id, [&r, l](BT::TreeNode&) { return r.holds(l) ? BT::NodeStatus::SUCCESS : BT::NodeStatus::FAILURE; });
     } else if (tag == "Control") {
       register_nav2(r.factory, id, e.attribute("kind").value());
     }
@@ -84,14 +97,18 @@ Runtime::Runtime(const Model& m, const std::string& xml)
 Runtime::~Runtime() = default;
 
 Runtime::Run Runtime::run(const std::vector<bool>& initial) {
-  impl_->world = initial;
-  BT::Tree tree = impl_->factory.createTree("Main");
+  Impl& r = *impl_;
+  r.world = BT::Blackboard::create();
+  for (std::size_t c = 0; c < initial.size(); ++c) r.world->set(r.m.conditions[c], static_cast<bool>(initial[c]));
+  BT::Tree tree = r.factory.createTree("Main", r.world);
   BT::NodeStatus status = tree.tickExactlyOnce();
   for (std::uint32_t ticks = 1; status == BT::NodeStatus::RUNNING; ++ticks) {
     if (ticks == kMostRootTicks) return {Ending::never, {}};
     status = tree.tickExactlyOnce();
   }
-  return {status == BT::NodeStatus::SUCCESS ? Ending::success : Ending::failure, impl_->world};
+  std::vector<bool> final_state(initial.size());
+  for (std::size_t c = 0; c < initial.size(); ++c) final_state[c] = r.world->get<bool>(r.m.conditions[c]);
+  return {status == BT::NodeStatus::SUCCESS ? Ending::success : Ending::failure, final_state};
 }
 
 std::string btcpp_verdict(const std::string& xml, const std::vector<std::string>& actions,

@@ -13,9 +13,10 @@
 namespace cbt::test {
 
 // The leaves of an XML document's <TreeNodesModel> (Action `pre`/`post`, Condition `literal`,
-// over the conditions of `m`) registered in a factory of their own over one world of
-// conditions, and the document's trees: an action succeeds and applies `post` when every
-// literal of `pre` holds, else fails; a condition succeeds iff its literal holds.
+// over the conditions of `m`) registered in a factory of their own, and the document's trees,
+// over one world: the root blackboard, each condition a bool entry of its name, which the
+// trees' scripts read and write too. An action succeeds and applies `post` when every literal
+// of `pre` holds, else fails; a condition succeeds iff its literal holds.
 class Runtime {
  public:
   Runtime(const Model& m, const std::string& xml);

@@ -1,0 +1,233 @@
+// BehaviorTree.CPP's scripts (api/btcpp_script.hpp) and what the XML reader writes for them:
+// the parser's precedence and errors, keys through subtrees, and the answers of trees that use
+// Script, ScriptCondition, Precondition and the scripting attributes. That each mapping runs as
+// BehaviorTree.CPP runs it is tests/conformance/'s (Conformance.ScriptsRunAsInBehaviorTreeCpp).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "api/btcpp_script.hpp"
+#include "api/btcpp_xml.hpp"
+#include "api/response.hpp"
+#include "core/core.hpp"
+#include "tests/support.hpp"
+
+namespace cbt {
+namespace {
+
+using api::script::Term;
+
+// A term in words: keys, 1/0, !t, (a & b), (a | b), (a = b).
+std::string text(const Term& t) {
+  switch (t.op) {
+    case Term::Op::key: return t.key;
+    case Term::Op::constant: return t.value ? "1" : "0";
+    case Term::Op::negation: return "!" + text(t.args[0]);
+    default: {
+      const char* op = t.op == Term::Op::conjunction ? " & " : t.op == Term::Op::disjunction ? " | " : " = ";
+      std::string out = "(";
+      for (std::size_t i = 0; i < t.args.size(); ++i) out += (i ? op : "") + text(t.args[i]);
+      return out + ")";
+    }
+  }
+}
+
+std::string parsed(const std::string& code) {
+  const api::script::Condition c = api::script::parse_condition(code);
+  if (c.error) return "error at " + std::to_string(c.error->offset) + ": " + c.error->message;
+  return text(c.term);
+}
+
+TEST(Scripts, TheParserBindsAsBehaviorTreeCpps) {
+  EXPECT_EQ(parsed("a || b && c"), "(a | (b & c))");
+  EXPECT_EQ(parsed("(a || b) && !c"), "((a | b) & !c)");
+  EXPECT_EQ(parsed("!a == b"), "(!a = b)");                  // ! binds tighter than ==
+  EXPECT_EQ(parsed("a == b != c"), "((a = b) & !(b = c))");  // a chain: each pair
+  EXPECT_EQ(parsed("a && b && c || d"), "((a & b & c) | d)");
+  EXPECT_EQ(parsed("door == true"), "(door = 1)");
+  EXPECT_EQ(parsed("@battery_ok"), "@battery_ok");
+  EXPECT_EQ(parsed("a; b"), "b");  // a condition is its last statement
+  EXPECT_EQ(parsed("  ( ( a ) ) "), "a");
+}
+
+TEST(Scripts, WhatTheLanguageLacksIsAnErrorAtItsByte) {
+  EXPECT_EQ(parsed("battery + 1"),
+            "error at 8: `+` is arithmetic, which cbtreq does not model (a key is a "
+            "condition: true or false)");
+  EXPECT_EQ(parsed("a > b").substr(0, 30), "error at 2: `>` compares by or");
+  EXPECT_EQ(parsed("a ? b : c").substr(0, 38), "error at 2: `?` is the ternary operato");
+  EXPECT_EQ(parsed("a & b").substr(0, 36), "error at 2: `&` is a bitwise operato");
+  EXPECT_EQ(parsed("speed == 1.5").substr(0, 30), "error at 9: the number 1.5, wh");
+  EXPECT_EQ(parsed("color == 'red'").substr(0, 30), "error at 9: the string 'red', ");
+  EXPECT_EQ(parsed("a && (b"), "error at 7: expected `)`");
+  EXPECT_EQ(parsed("a &&"), "error at 4: the script ends where an operand is expected");
+  EXPECT_EQ(parsed(""), "error at 0: the script is empty");
+  EXPECT_EQ(parsed("; a"), "error at 0: `;` where an operand is expected");
+  EXPECT_EQ(parsed("a # b"), "error at 2: `#` is no part of BehaviorTree.CPP's scripts");
+  EXPECT_EQ(parsed("x := true; x").substr(0, 30), "error at 0: `x` is assigned in");
+  EXPECT_EQ(parsed(std::string(70, '(') + "a" + std::string(70, ')')).substr(0, 48),
+            "error at 64: the expression is nested more than ");
+}
+
+TEST(Scripts, EffectsAreConstantsAssignedInOrder) {
+  const api::script::Effects e = api::script::parse_effects("a := true; b = false c := !true;;");
+  ASSERT_FALSE(e.error);
+  ASSERT_EQ(e.assignments.size(), 3u);
+  EXPECT_FALSE(e.assignments[2].value);  // !true
+  EXPECT_EQ(api::script::parse_effects("a := b").error->message,
+            "`a :=` assigns the value of an expression: cbtreq sets a key to true or false only");
+  EXPECT_EQ(api::script::parse_effects("a += 1").error->message,
+            "`+=` is a compound assignment, which cbtreq does not model (a key is a condition: true or false)");
+  EXPECT_EQ(api::script::parse_effects("a := b := true").error->message, "a chain of assignments");
+  EXPECT_EQ(api::script::parse_effects("!a := true").error->message, "the left of `:=` must be a key");
+  EXPECT_EQ(api::script::parse_effects("a := true; a = false").assignments.size(), 2u);
+}
+
+api::Parsed parse(const std::string& tree, const std::string& models = "", const std::string& semantics = "") {
+  nlohmann::ordered_json doc = {{"btcpp_xml", R"(<root BTCPP_format="4" main_tree_to_execute="Main">)" + tree +
+                                                  "<TreeNodesModel>" + models + "</TreeNodesModel></root>"}};
+  if (!semantics.empty()) doc["options"] = {{"semantics", semantics}};
+  return api::parse_request(doc.dump(), {});
+}
+
+std::string formula_of(const api::Parsed& p) {
+  if (!p.request) return api::to_body(p.problem);
+  Options o = p.request->options;
+  o.timeout_ms = test::kTestBudget.count();
+  const Result r = solve(p.request->model, o);
+  EXPECT_EQ(r.status, Status::solved);
+  return api::render_formula(r.requirements.formula, p.request->model);
+}
+
+// The errors as "line: detail".
+std::vector<std::string> errors_of(const api::Parsed& p) {
+  std::vector<std::string> out;
+  for (const api::ProblemError& e : p.problem.errors)
+    out.push_back((e.place ? std::to_string(e.place->line) : "?") + ": " + e.detail);
+  return out;
+}
+
+constexpr const char* kDoor = R"(<Action ID="Open" pre="!door_open" post="door_open"/>
+  <Action ID="Enter" pre="door_open" post="inside"/><SubTree ID="Main" goal="inside"/>)";
+
+TEST(Scripts, ScriptIsAnActionAndScriptConditionItsConditions) {
+  const api::Parsed p = parse(R"(<BehaviorTree ID="Main"><Sequence>
+      <ScriptCondition code="battery_ok &amp;&amp; !stuck"/>
+      <Script code="armed := false"/>
+      <Fallback><ScriptCondition code="door_open == true"/><Open/></Fallback>
+      <Enter _failureIf="armed"/>
+    </Sequence></BehaviorTree>)",
+                              kDoor);
+  ASSERT_TRUE(p.request) << api::to_body(p.problem);
+  EXPECT_EQ(formula_of(p), "battery_ok & !stuck");
+  const std::vector<Action>& actions = p.request->model.actions;
+  const auto script =
+      std::find_if(actions.begin(), actions.end(), [](const Action& a) { return a.name == "Script_L3"; });
+  ASSERT_NE(script, actions.end());
+  EXPECT_TRUE(script->pre.empty());
+  ASSERT_EQ(script->post.size(), 1u);
+  EXPECT_FALSE(script->post[0].positive);
+  EXPECT_EQ(p.request->model_places.at("/actions/Script_L3").line, 3);
+}
+
+TEST(Scripts, TheAttributesKeepBehaviorTreeCppsOrder) {
+  // _failureIf is checked before _successIf; a pre-condition's Failure runs _onFailure and _post.
+  EXPECT_EQ(formula_of(parse(R"(<BehaviorTree ID="Main"><Sequence>
+      <AlwaysFailure _failureIf="a" _successIf="b" _onFailure="x := true" _onSuccess="y := true" _post="z := true"/>
+    </Sequence></BehaviorTree>)",
+                             R"(<SubTree ID="Main" goal="y z !x"/>)")),
+            "!x & !a & b");
+  EXPECT_EQ(formula_of(parse(R"(<BehaviorTree ID="Main"><Fallback>
+      <AlwaysSuccess _failureIf="a" _onFailure="x := true" _post="z := true"/><AlwaysFailure/>
+    </Fallback></BehaviorTree>)",
+                             R"(<SubTree ID="Main" goal="x z"/>)")),
+            "x & !a");  // when _failureIf holds, the Fallback goes on to AlwaysFailure
+  EXPECT_EQ(formula_of(parse(R"(<BehaviorTree ID="Main"><Fallback>
+      <AlwaysSuccess _failureIf="a" _onFailure="x := true" _post="z := true"/><AlwaysSuccess/>
+    </Fallback></BehaviorTree>)",
+                             R"(<SubTree ID="Main" goal="x z"/>)")),
+            "x | a");
+}
+
+TEST(Scripts, ASkippedChildIsPassedOverAsItsParentDoes) {
+  // Under a Sequence a skipped child is a success that changed nothing; under a Fallback a
+  // failure; at the root no success.
+  const std::string model = std::string(kDoor);
+  EXPECT_EQ(formula_of(parse(R"(<BehaviorTree ID="Main"><Sequence>
+      <Open _skipIf="door_open"/><Enter/></Sequence></BehaviorTree>)",
+                             model)),
+            "true");
+  EXPECT_EQ(formula_of(parse(R"(<BehaviorTree ID="Main"><Fallback>
+      <Enter _skipIf="door_open"/><Sequence><Open/><Enter/></Sequence></Fallback></BehaviorTree>)",
+                             model)),
+            "!door_open");
+  EXPECT_EQ(formula_of(parse(R"(<BehaviorTree ID="Main"><Enter _while="!door_open"/></BehaviorTree>)", model)),
+            "false");
+  EXPECT_EQ(formula_of(parse(R"(<BehaviorTree ID="Main"><Sequence><Precondition if="!door_open" else="SKIPPED">
+      <Open/></Precondition><Enter/></Sequence></BehaviorTree>)",
+                             model)),
+            "true");
+  EXPECT_EQ(formula_of(parse(R"(<BehaviorTree ID="Main"><Sequence><Precondition if="door_open" else="SUCCESS">
+      <Enter/></Precondition></Sequence></BehaviorTree>)",
+                             R"(<Action ID="Enter" pre="door_open" post="inside"/>)")),
+            "true");
+}
+
+TEST(Scripts, KeysCrossSubtreesByTheirRemapping) {
+  const std::string models = R"(<Condition ID="IsInside" literal="inside"/>)";
+  const auto tree = [](const std::string& call, const std::string& key) {
+    return R"(<BehaviorTree ID="Main"><Sequence>)" + call + R"(<IsInside/></Sequence></BehaviorTree>
+      <BehaviorTree ID="Go"><Script code=")" +
+           key + R"( := true"/></BehaviorTree>)";
+  };
+  EXPECT_EQ(formula_of(parse(tree(R"(<SubTree ID="Go" here="{inside}"/>)", "here"), models)), "true");
+  EXPECT_EQ(formula_of(parse(tree(R"(<SubTree ID="Go" inside="{=}"/>)", "inside"), models)), "true");
+  EXPECT_EQ(formula_of(parse(tree(R"(<SubTree ID="Go" _autoremap="true"/>)", "inside"), models)), "true");
+  EXPECT_EQ(formula_of(parse(tree(R"(<SubTree ID="Go"/>)", "@inside"), models)), "true");
+  const api::Parsed local = parse(tree(R"(<SubTree ID="Go"/>)", "inside"), models);
+  ASSERT_FALSE(local.request);
+  EXPECT_EQ(errors_of(local),
+            std::vector<std::string>{"2: code: the key 'inside' is local to the blackboard of the <SubTree> at line 1, "
+                                     "column 86: remap it there (inside=\"{inside}\", or _autoremap=\"true\")"});
+  const api::Parsed constant = parse(tree(R"(<SubTree ID="Go" inside="true"/>)", "inside"), models);
+  ASSERT_FALSE(constant.request);
+  EXPECT_NE(errors_of(constant)[0].find("is set to the constant \"true\" by the <SubTree>"), std::string::npos);
+}
+
+TEST(Scripts, WhatIsNotModelledIsRefusedAtItsLine) {
+  const api::Parsed p = parse(R"(<BehaviorTree ID="Main"><Sequence>
+      <Inverter><AlwaysSuccess _skipIf="a"/></Inverter>
+      <Sequence><AlwaysSuccess _skipIf="a"/><AlwaysSuccess _while="b"/></Sequence>
+      <AlwaysSuccess _while="c"/>
+      <Repeat num_cycles="2" _while="c"><AlwaysSuccess/></Repeat>
+      <AlwaysSuccess _onHalted="c := true"/>
+      <Precondition if="a" else="RUNNING"><AlwaysSuccess/></Precondition>
+      <IfThenElse><AlwaysSuccess _successIf="a"/><AlwaysSuccess/></IfThenElse>
+      <ScriptCondition/>
+    </Sequence></BehaviorTree>)");
+  ASSERT_FALSE(p.request);
+  const std::vector<std::string> errors = errors_of(p);
+  ASSERT_EQ(errors.size(), 7u) << api::to_body(p.problem);
+  EXPECT_EQ(errors[0].substr(0, 40), "2: a node that may be skipped (_skipIf, ");
+  EXPECT_EQ(errors[1].substr(0, 46), "3: every child of this node may be skipped (_s");
+  EXPECT_EQ(errors[2].substr(0, 47), "5: _while on Repeat, which may return RUNNING: ");
+  EXPECT_EQ(errors[3].substr(0, 15), "6: _onHalted ru");
+  EXPECT_EQ(errors[4], "7: else=\"RUNNING\": cbtreq models FAILURE, SUCCESS and SKIPPED");
+  EXPECT_EQ(errors[5].substr(0, 56), "8: a pre-condition (_failureIf, _successIf, _skipIf, _wh");
+  EXPECT_EQ(errors[6], "9: ScriptCondition needs code");
+}
+
+TEST(Scripts, TheScriptsOfAnElementAreNamedWhenTheSemanticsRefusesThem) {
+  const api::Parsed p = parse(R"(<BehaviorTree ID="Main"><Sequence>
+      <Open _onFailure="x := true"/><Enter/></Sequence></BehaviorTree>)",
+                              kDoor, "plans");
+  ASSERT_FALSE(p.request);
+  ASSERT_EQ(errors_of(p).size(), 1u) << api::to_body(p.problem);
+  EXPECT_NE(errors_of(p).at(0).find("2: the _onFailure/_post script here is written with AlwaysSuccess or "
+                                    "AlwaysFailure: an always_failure needs"),
+            std::string::npos)
+      << api::to_body(p.problem);
+}
+
+}  // namespace
+}  // namespace cbt
