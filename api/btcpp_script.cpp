@@ -1,6 +1,9 @@
 #include "api/btcpp_script.hpp"
 
 #include <cctype>
+#include <charconv>
+#include <climits>
+#include <cstdint>
 #include <utility>
 
 namespace cbt::api::script {
@@ -107,7 +110,8 @@ std::string unmodelled(std::string_view op) {
   return quoted + " is arithmetic";
 }
 
-constexpr const char* kWhy = ", which cbtreq does not model (a key is a condition: true or false)";
+constexpr const char* kWhy =
+    ", which cbtreq does not model (a key is true or false, or one of the integers the tree names)";
 
 struct Failed {
   Error error;
@@ -122,7 +126,7 @@ Term made(Term::Op op, std::vector<Term> args) {
 
 class Parser {
  public:
-  explicit Parser(std::string_view code) : tokens_(tokens_of(code)) {}
+  Parser(std::string_view code, const Enums& enums) : tokens_(tokens_of(code)), enums_(enums) {}
 
   // The statements: each a term, or an assignment (`assigned` set, the term its value).
   struct Statement {
@@ -160,10 +164,14 @@ class Parser {
     const Token& value = peek();
     Term rhs = expression(kAssignmentBP + 1, 0);
     if (assignment(peek())) fail(peek(), "a chain of assignments");
-    if (rhs.op != Term::Op::constant)
+    if (rhs.op != Term::Op::constant && rhs.op != Term::Op::integer)
       fail(value, "`" + s.term.key + " " + std::string(op.text) +
-                      "` assigns the value of an expression: cbtreq sets a key to true or false only");
-    s.assigned = Assignment{s.term.key, rhs.value, first.offset};
+                      "` assigns the value of an expression: cbtreq sets a key to a constant only");
+    s.assigned = Assignment{s.term.key, rhs.value, std::nullopt, false, first.offset};
+    if (rhs.op == Term::Op::integer) {
+      s.assigned->number = rhs.number;
+      s.assigned->named = !rhs.key.empty();
+    }
     s.term = std::move(rhs);
     return s;
   }
@@ -226,6 +234,11 @@ class Parser {
         k.op = Term::Op::key;
         k.key = std::string(t.text);
         if (k.key == "@") fail(t, "`@` names no key");
+        if (const auto e = enums_.value.find(k.key); e != enums_.value.end()) {
+          Term v = integer(e->second);
+          v.key = k.key;
+          return v;
+        }
         return k;
       }
       case Token::Kind::boolean: {
@@ -241,14 +254,9 @@ class Parser {
         return inner;
       }
       case Token::Kind::op:
-        if (t.text == "!") {
-          Term operand = expression(kPrefixBP, depth + 1);
-          if (operand.op != Term::Op::constant) return made(Term::Op::negation, {std::move(operand)});
-          operand.value = !operand.value;  // `x := !true` assigns a constant too
-          return operand;
-        }
+        if (t.text == "!" || t.text == "-") return signed_operand(t, depth);
         fail(t, unmodelled(t.text) + kWhy);
-      case Token::Kind::number: fail(t, "the number " + std::string(t.text) + kWhy);
+      case Token::Kind::number: return integer(number(t));
       case Token::Kind::string: fail(t, "the string " + std::string(t.text) + kWhy);
       case Token::Kind::bad:
         fail(t, "`" + std::string(t.text.substr(0, 1)) + "` is no part of BehaviorTree.CPP's scripts");
@@ -258,16 +266,52 @@ class Parser {
     }
   }
 
+  // `!x` (of a constant, a constant: `x := !true`) and `-v` of an integer.
+  Term signed_operand(const Token& t, std::size_t depth) {
+    const Token& at = peek();
+    Term operand = expression(kPrefixBP, depth + 1);
+    if (t.text == "-") {
+      if (operand.op != Term::Op::integer || operand.number == INT64_MIN)
+        fail(at, "`-` is arithmetic" + std::string(kWhy));
+      operand.number = -operand.number;
+      return operand;
+    }
+    if (operand.op == Term::Op::integer) fail(t, "`!` of a number" + std::string(kWhy));
+    if (operand.op != Term::Op::constant) return made(Term::Op::negation, {std::move(operand)});
+    operand.value = !operand.value;
+    return operand;
+  }
+
+  static Term integer(std::int64_t v) {
+    Term t;
+    t.op = Term::Op::integer;
+    t.number = v;
+    return t;
+  }
+
+  // An integer token's value (decimal or 0x hex, as BehaviorTree.CPP reads it); a real is refused.
+  static std::int64_t number(const Token& t) {
+    const bool hex = t.text.size() > 2 && t.text[0] == '0' && (t.text[1] == 'x' || t.text[1] == 'X');
+    const std::string_view digits = hex ? t.text.substr(2) : t.text;
+    std::int64_t v = 0;
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v, hex ? 16 : 10);
+    if (ec == std::errc::result_out_of_range) fail(t, "the number " + std::string(t.text) + " is out of range");
+    if (ec != std::errc() || end != digits.data() + digits.size())
+      fail(t, "the number " + std::string(t.text) + " (not an integer)" + kWhy);
+    return v;
+  }
+
   std::vector<Token> tokens_;
   std::size_t at_ = 0;
+  const Enums& enums_;
 };
 
 }  // namespace
 
-Condition parse_condition(std::string_view code) {
+Condition parse_condition(std::string_view code, const Enums& enums) {
   Condition out;
   try {
-    Parser p(code);
+    Parser p(code, enums);
     std::vector<Parser::Statement> statements = p.statements();
     for (const Parser::Statement& s : statements)
       if (s.assigned)
@@ -282,10 +326,10 @@ Condition parse_condition(std::string_view code) {
   return out;
 }
 
-Effects parse_effects(std::string_view code) {
+Effects parse_effects(std::string_view code, const Enums& enums) {
   Effects out;
   try {
-    Parser p(code);
+    Parser p(code, enums);
     for (Parser::Statement& s : p.statements())
       if (s.assigned) out.assignments.push_back(std::move(*s.assigned));
   } catch (const Failed& f) {
@@ -313,6 +357,77 @@ Term expanded_equality(const Term& equal) {
 }
 
 bool truth(std::string_view text) { return text == "true" || text == "True" || text == "TRUE" || text == "1"; }
+
+void add_values(const Term& t, Domains& d) {
+  if (t.op == Term::Op::equal)
+    for (int side = 0; side < 2; ++side)
+      if (t.args[side].op == Term::Op::key && t.args[1 - side].op == Term::Op::integer) {
+        Domain& domain = d[t.args[side].key];
+        domain.values.insert(t.args[1 - side].number);
+        domain.named = domain.named || !t.args[1 - side].key.empty();
+      }
+  for (const Term& a : t.args) add_values(a, d);
+}
+
+std::string value_condition(const std::string& key, std::int64_t v, const Domains& d, const Enums& enums) {
+  const auto domain = d.find(key);
+  if (const auto name = enums.name.find(v); name != enums.name.end() && domain != d.end() && domain->second.named)
+    return key + "_is_" + name->second;
+  return key + "_is_" + (v < 0 ? "m" + std::to_string(-static_cast<std::uint64_t>(v)) : std::to_string(v));
+}
+
+namespace {
+
+Term key_term(std::string name) {
+  Term t;
+  t.op = Term::Op::key;
+  t.key = std::move(name);
+  return t;
+}
+
+// Whether a side of a comparison is a number: an integer, or a key of a domain.
+bool number_side(const Term& t, const Domains& d) {
+  return t.op == Term::Op::integer || (t.op == Term::Op::key && d.count(t.key));
+}
+
+// a == b of two numbers, as a term over the value conditions.
+Term numbers_equal(const Term& a, const Term& b, const Domains& d, const Enums& enums) {
+  if (a.op == Term::Op::integer && b.op == Term::Op::integer) {
+    Term c;
+    c.value = a.number == b.number;
+    return c;
+  }
+  if (b.op == Term::Op::integer) return key_term(value_condition(a.key, b.number, d, enums));
+  if (a.op == Term::Op::integer) return key_term(value_condition(b.key, a.number, d, enums));
+  std::vector<Term> common;
+  for (std::int64_t v : d.at(a.key).values)
+    if (d.at(b.key).values.count(v))
+      common.push_back(
+          conjunction({key_term(value_condition(a.key, v, d, enums)), key_term(value_condition(b.key, v, d, enums))}));
+  if (!common.empty()) return disjunction(std::move(common));
+  Term never;
+  never.value = false;
+  return never;
+}
+
+}  // namespace
+
+std::optional<std::string> numeric(Term& t, const Domains& d, const Enums& enums) {
+  if (t.op == Term::Op::integer) return "the number " + std::to_string(t.number) + " is used as a truth value";
+  if (t.op == Term::Op::key && d.count(t.key))
+    return "the key '" + t.key + "' holds a number (it is compared with or assigned one) and is used as a truth value";
+  if (t.op == Term::Op::equal) {
+    const bool a = number_side(t.args[0], d), b = number_side(t.args[1], d);
+    if (a != b) return "a number is compared with a truth value";
+    if (a) {
+      t = numbers_equal(t.args[0], t.args[1], d, enums);
+      return std::nullopt;
+    }
+  }
+  for (Term& arg : t.args)
+    if (std::optional<std::string> wrong = numeric(arg, d, enums)) return wrong;
+  return std::nullopt;
+}
 
 Under under(NodeType parent, long long index, std::size_t children) {
   switch (parent) {

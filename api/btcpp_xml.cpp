@@ -173,15 +173,19 @@ struct LimitHit {
 struct XmlRead {
   std::optional<detail::DocumentRead> read;
   std::vector<std::pair<std::string, XmlPlace>> places;
-  std::map<std::string, std::string> made_for;  // the nodes written for a script: pointer -> its attribute
+  script::Domains domains;                        // the finite domains the scripts name
+  std::map<std::string, XmlPlace> domain_places;  // where each key first met a number
+  std::map<std::string, std::string> made_for;    // the nodes written for a script: pointer -> its attribute
   std::optional<Problem> problem;
 };
 
 class XmlReader {
  public:
   // The JSON fields are looked up once here: an ordered_json finds a key by a linear scan.
-  XmlReader(const nlohmann::ordered_json& extra, const Limits& limits, std::uint64_t budget_ms)
-      : extra_(extra),
+  XmlReader(const nlohmann::ordered_json& extra, const Limits& limits, std::uint64_t budget_ms,
+            const script::Domains* known = nullptr)
+      : known_(known),
+        extra_(extra),
         limits_(limits),
         doc_(limits),
         budget_ms_(budget_ms),
@@ -221,6 +225,8 @@ class XmlReader {
       }
       report_unmodelled();
       dedupe(refused_);
+      out.domains = found_;
+      out.domain_places = domain_places_;
       if (!invalid_.empty()) {
         out.problem = invalid_document(std::move(invalid_));
         return out;
@@ -995,7 +1001,7 @@ class XmlReader {
   std::optional<Term> condition_of(Node e, const char* attr) {
     const char* code = attribute(e, attr);
     if (!code) return std::nullopt;
-    script::Condition c = script::parse_condition(code);
+    script::Condition c = script::parse_condition(code, enums_);
     if (c.error) {
       refuse(e, script_error(attr, code, *c.error));
       return std::nullopt;
@@ -1003,18 +1009,46 @@ class XmlReader {
     bool ok = true;
     script::for_each_key(c.term, [&](std::string& key) { ok = resolved(e, attr, key) && ok; });
     if (!ok) return std::nullopt;
+    script::add_values(c.term, found_);
+    note_domains(e);
+    if (std::optional<std::string> wrong = script::numeric(c.term, domains(), enums_)) {
+      refuse(e, std::string(attr) + "=\"" + code + "\": " + *wrong);
+      return std::nullopt;
+    }
     return std::move(c.term);
   }
+
+  // Where each key of a finite domain first met a number, and a 422 at a domain past kMaxValues.
+  void note_domains(Node e) {
+    for (const auto& [key, domain] : found_)
+      if (domain_places_.try_emplace(key, place(e)).second || domain.values.size() == script::kMaxValues + 1)
+        if (domain.values.size() > script::kMaxValues)
+          refuse(e, "the key '" + key + "' is compared with or assigned more than " +
+                        std::to_string(script::kMaxValues) + " integers");
+  }
+
+  // The finite domains: complete on the second read (read_btcpp()), those found so far on the first.
+  const script::Domains& domains() const { return known_ ? *known_ : found_; }
 
   // The assignments of the scripts in `attrs`, run in that order, keys resolved.
   std::vector<script::Assignment> effects_of(Node e, std::initializer_list<const char*> attrs) {
     std::vector<script::Assignment> out;
     for (const char* attr : attrs)
       if (const char* code = attribute(e, attr)) {
-        script::Effects f = script::parse_effects(code);
+        script::Effects f = script::parse_effects(code, enums_);
         if (f.error) refuse(e, script_error(attr, code, *f.error));
-        for (script::Assignment& a : f.assignments)
-          if (resolved(e, attr, a.key)) out.push_back(std::move(a));
+        for (script::Assignment& a : f.assignments) {
+          if (!resolved(e, attr, a.key)) continue;
+          if (a.number) {
+            found_[a.key].values.insert(*a.number);
+            found_[a.key].named = found_[a.key].named || a.named;
+          }
+          note_domains(e);
+          if (!a.number && domains().count(a.key))
+            refuse(e, std::string(attr) + "=\"" + code + "\": assigns a truth value to the key '" + a.key +
+                          "', which holds numbers elsewhere");
+          out.push_back(std::move(a));
+        }
       }
     return out;
   }
@@ -1022,13 +1056,29 @@ class XmlReader {
   // The action that runs `effects` (each key's last value, in order of first assignment), named
   // after `role` and the element's line: the same name for the same effects of one element (a
   // subtree used twice), another otherwise.
-  std::string effect_action(Node e, const std::string& role, const std::vector<script::Assignment>& effects) {
+  // The literals `effects` leave: each key's last value, in order of first assignment (a key of
+  // a finite domain: its value's condition, and not the others').
+  std::vector<std::string> effect_literals(const std::vector<script::Assignment>& effects) const {
     std::vector<std::string> keys;
-    std::map<std::string, bool> value;
+    std::map<std::string, const script::Assignment*> last;
     for (const script::Assignment& a : effects)
-      if (value.insert_or_assign(a.key, a.value).second) keys.push_back(a.key);
+      if (last.insert_or_assign(a.key, &a).second) keys.push_back(a.key);
     std::vector<std::string> post;
-    for (const std::string& k : keys) post.push_back(value[k] ? k : "!" + k);
+    for (const std::string& k : keys) {
+      const script::Assignment& a = *last[k];
+      const auto domain = domains().find(k);
+      if (!a.number) {
+        post.push_back(a.value ? k : "!" + k);
+      } else if (domain != domains().end()) {  // none on the first read, without the domains
+        for (const std::int64_t v : domain->second.values)
+          post.push_back((v == *a.number ? "" : "!") + script::value_condition(k, v, domains(), enums_));
+      }
+    }
+    return post;
+  }
+
+  std::string effect_action(Node e, const std::string& role, const std::vector<script::Assignment>& effects) {
+    const std::vector<std::string> post = effect_literals(effects);
     const XmlPlace at = place(e);
     std::string base;
     for (const char c : role) base += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
@@ -1256,18 +1306,24 @@ class XmlReader {
   // name one).
   void document(Node main) {
     doc_.start_object();
-    if (extra_.is_object())
-      for (const auto& [key, value] : extra_.items())
-        if (key != "btcpp_xml" && key != "btcpp_includes" && key != "node_kinds" && key != "actions" &&
-            key != "options" && key != "main_tree" && key != "btcpp_model") {
+    if (extra_.is_object()) {
+      for (const auto& [key, value] : extra_.items()) {
+        if (key == "assume") {
+          assume(value);
+        } else if (key != "btcpp_xml" && key != "btcpp_includes" && key != "node_kinds" && key != "actions" &&
+                   key != "options" && key != "main_tree" && key != "btcpp_model") {
           doc_.key(key);
           doc_.value(value);
         }
+      }
+    }
+    read_enums();
     doc_.key("tree");
     expanding_.push_back(main_id_);
     expand(first_element(main));
     actions();  // after the tree: its instances of parametric models are actions too
     main_tree_model();
+    if (!assumed_ && !domains().empty()) assume(Json::array());
     doc_.key("options");
     const auto given = extra_.is_object() ? extra_.find("options") : extra_.end();
     Json options = given != extra_.end() ? *given : Json::object();
@@ -1331,16 +1387,53 @@ class XmlReader {
     auto take = [&](const char* field) {
       const char* text = attribute(e, field);
       if (!text || (extra_.is_object() && extra_.contains(field))) return;
-      doc_.key(field);
-      if (std::string_view(field) == "assume")
-        doc_.value(nlohmann::ordered_json(clauses_of_text(text)));
-      else
+      if (std::string_view(field) == "assume") {
+        assume(Json(clauses_of_text(text)));
+      } else {
+        doc_.key(field);
         literals(literal_list(text));
+      }
       places_.emplace_back(std::string("/") + field, place(e));
     };
     take("conditions");
     take("goal");
     take("assume");
+  }
+
+  // "assume": the given clauses, and for each finite domain that its key holds exactly one
+  // of its values (a clause of them all, and one of two negations per pair).
+  void assume(Json clauses) {
+    assumed_ = true;
+    if (clauses.is_array())
+      for (const auto& [key, domain] : domains()) {
+        Json all = Json::array();
+        for (const std::int64_t v : domain.values) all.push_back(script::value_condition(key, v, domains(), enums_));
+        for (std::size_t i = 0; i < all.size(); ++i)
+          for (std::size_t j = i + 1; j < all.size(); ++j)
+            clauses.push_back(Json::array({"!" + all[i].get<std::string>(), "!" + all[j].get<std::string>()}));
+        clauses.push_back(std::move(all));
+      }
+    doc_.key("assume");
+    doc_.value(clauses);
+  }
+
+  // The enums of the main tree's model entry: enums="RED=0 GREEN=1 BLUE=2" (BehaviorTree.CPP's
+  // registerScriptingEnums(), which an XML file cannot say).
+  void read_enums() {
+    const auto entry = tree_models_.find(main_id_);
+    const char* text = entry == tree_models_.end() ? nullptr : attribute(entry->second, "enums");
+    for (const std::string& item : text ? literal_list(text) : std::vector<std::string>{}) {
+      const std::size_t eq = item.find('=');
+      const std::optional<long long> v = eq == std::string::npos ? std::nullopt : integer(item.substr(eq + 1).c_str());
+      const std::string name = item.substr(0, eq);
+      if (!v || name.empty() || !std::isalpha(static_cast<unsigned char>(name[0]))) {
+        refuse(entry->second, "enums: \"" + item + "\" is no NAME=INTEGER");
+        continue;
+      }
+      const std::int64_t value = v.value_or(0);
+      enums_.value[name] = value;
+      enums_.name.try_emplace(value, name);
+    }
   }
 
   // Reading the XML spends the request's time budget like its solve (a 504 past it).
@@ -1357,6 +1450,7 @@ class XmlReader {
     return p;
   }
 
+  const script::Domains* known_;  // the finite domains, all of them on the second read (domains())
   const nlohmann::ordered_json& extra_;
   const Limits& limits_;
   detail::DocumentBuilder doc_;  // the document reader, fed as the tree is expanded
@@ -1393,12 +1487,29 @@ class XmlReader {
   std::vector<Node> calls_;                            // their <SubTree> elements
   std::map<std::string, ActionModel> script_actions_;  // the actions scripts run, by name
   std::vector<std::string> script_order_;
+  script::Enums enums_;    // the main tree's model entry declares them
+  script::Domains found_;  // the finite domains read so far
+  std::map<std::string, XmlPlace> domain_places_;
+  bool assumed_ = false;                         // "assume" written
   std::map<std::string, std::string> made_for_;  // pointer of a node a script needs -> its attribute
   std::size_t nodes_ = 0;
   std::uint64_t pointer_bytes_ = 0;  // of the nodes admitted so far, held to the reply limit
   std::vector<std::pair<std::string, XmlPlace>> places_;
   std::vector<ProblemError> invalid_, refused_;  // 400s and 422s
 };
+
+// The keys of finite domains that are conditions of the model too (a key holds either).
+std::vector<ProblemError> numbers_as_conditions(const std::map<std::string, XmlPlace>& domains, const Model& m) {
+  std::vector<ProblemError> out;
+  for (const auto& [key, at] : domains)
+    if (std::find(m.conditions.begin(), m.conditions.end(), key) != m.conditions.end())
+      out.push_back({"/btcpp_xml",
+                     "the key '" + key +
+                         "' meets a number here (compared with or assigned an integer) and is a truth value "
+                         "elsewhere (a condition of the tree or of a model): a key holds either",
+                     at});
+  return out;
+}
 
 // The errors about nodes written for a script say so.
 void name_scripts(std::vector<ProblemError>& errors, const std::map<std::string, std::string>& made_for) {
@@ -1415,6 +1526,19 @@ const XmlPlace* place_of(const std::map<std::string, XmlPlace>& places, std::str
     if (slash == std::string::npos || slash == 0) return nullptr;
     pointer.resize(slash);
   }
+}
+
+// Errors placed in the XML: at their element's line, or at the node their pointer names.
+void located(std::vector<ProblemError>& errors, const std::map<std::string, XmlPlace>& places,
+             const std::map<std::string, std::string>& made_for) {
+  name_scripts(errors, made_for);
+  for (ProblemError& e : errors)
+    if (e.place) {
+      e.pointer = "/btcpp_xml";
+    } else if (const XmlPlace* at = place_of(places, e.pointer)) {
+      e.place = *at;
+      e.pointer = "/btcpp_xml";
+    }
 }
 
 // "N errors; first at line L, column C (<Element>): detail", or the detail as it was.
@@ -1442,9 +1566,17 @@ std::vector<std::vector<std::string>> clauses_of_text(std::string_view text) {
 }
 
 // The request an XML text stands for, read and expanded within `budget_ms`.
+// Read twice when the scripts name integers: the first read finds the finite domains, which
+// every assignment's effect and the assumption need whole from the start.
 XmlRead read_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, const Limits& limits,
                    std::uint64_t budget_ms) {
-  return XmlReader(extra, limits, budget_ms).read(xml);
+  const auto start = std::chrono::steady_clock::now();
+  XmlRead first = XmlReader(extra, limits, budget_ms).read(xml);
+  if (first.domains.empty() || (first.problem && !first.read)) return first;
+  const auto spent = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start);
+  const auto used = static_cast<std::uint64_t>(spent.count());
+  const script::Domains domains = std::move(first.domains);
+  return XmlReader(extra, limits, budget_ms > used ? budget_ms - used : 1, &domains).read(xml);
 }
 
 std::uint64_t time_budget(const nlohmann::ordered_json& extra, const Limits& limits, const Overrides& overrides) {
@@ -1546,16 +1678,7 @@ Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, co
   XmlRead d = read_btcpp(xml, extra, limits, time_budget(extra, limits, overrides));
   std::map<std::string, XmlPlace> places;  // the last place given a pointer: a subtree's node over its <SubTree>
   for (auto& [pointer_of, at] : d.places) places[pointer_of] = std::move(at);
-  auto locate = [&](std::vector<ProblemError>& errors) {
-    name_scripts(errors, d.made_for);
-    for (ProblemError& e : errors)
-      if (e.place) {
-        e.pointer = pointer;
-      } else if (const XmlPlace* at = place_of(places, e.pointer)) {
-        e.place = *at;
-        e.pointer = pointer;
-      }
-  };
+  auto locate = [&](std::vector<ProblemError>& errors) { located(errors, places, d.made_for); };
   if (d.problem) {  // a 422 of the XML's carries the document's own errors too: all at once
     if (d.read && d.problem->status == 422) {
       std::vector<ProblemError> errors = std::move(d.problem->errors);
@@ -1568,6 +1691,9 @@ Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, co
     return {std::nullopt, std::move(*d.problem)};
   }
   Parsed p = detail::finish_request(std::move(*d.read), limits, overrides);
+  if (p.request)
+    if (std::vector<ProblemError> both = numbers_as_conditions(d.domain_places, p.request->model); !both.empty())
+      return {std::nullopt, model_check_failed(std::move(both))};
   if (!p.request) {
     locate(p.problem.errors);
     relocate_detail(p.problem);

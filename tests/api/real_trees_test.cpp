@@ -60,6 +60,7 @@ void expect_requirements(const api::Parsed& p, const std::function<bool(const Va
   const Model& m = p.request->model;
   ASSERT_LE(m.conditions.size(), 16u);
   for (std::uint64_t s = 0; s < (std::uint64_t{1} << m.conditions.size()); ++s) {
+    if (!test::allowed(m, s)) continue;  // a don't-care (a finite domain's key holds one value)
     const Valuation v = [&](const std::string& name) {
       const auto at = std::find(m.conditions.begin(), m.conditions.end(), name);
       EXPECT_NE(at, m.conditions.end()) << name;
@@ -148,12 +149,22 @@ TEST(RealTrees, BehaviorTreeCppTests) {
       <Action ID="TestA" pre="Ready" post="DoneA"/><Action ID="TestB" pre="" post="DoneB"/>
     </TreeNodesModel></root>)"),
                       [](const Valuation& v) { return v("Ready"); });
-  // gtest_preconditions and gtest_skipping compare integers of the blackboard (A:=1, A==B,
-  // _skipIf="A==1"): refused at their Script's first number.
-  const std::string tests = R"(<root><TreeNodesModel><Action ID="TestA" pre="" post=""/>
-      <Action ID="TestB" pre="" post=""/><Action ID="TestC" pre="" post=""/></TreeNodesModel></root>)";
-  expect_refused(read("btcpp/test_precondition.xml", tests), 4, "code=\"A:=1; B:=1; C:=3\": the number 1");
-  expect_refused(read("btcpp/test_skipping.xml", tests), 4, "code=\"A:=1\": the number 1");
+  // gtest_preconditions and gtest_skipping compare integers of the blackboard, finite domains
+  // (each key the values the tree names for it). Preconditions: A := 1, B := 1, C := 3; A == B
+  // ticks TestA, A == C does not hold and its else is SUCCESS (TestB is not ticked), A != C
+  // ticks TestC: the goal DoneA DoneC !DoneB holds iff DoneB did not hold before.
+  const auto tests = [](const char* goal) {
+    return std::string(R"(<root><TreeNodesModel><Action ID="TestA" pre="" post="DoneA"/>
+      <Action ID="TestB" pre="" post="DoneB"/><Action ID="TestC" pre="" post="DoneC"/>
+      <SubTree ID="MainTree" goal=")") +
+           goal + R"("/></TreeNodesModel></root>)";
+  };
+  expect_requirements(read("btcpp/test_precondition.xml", tests("DoneA DoneC !DoneB")),
+                      [](const Valuation& v) { return !v("DoneB"); });
+  // Skipping: A := 1, so TestA's _successIf (A == 2) and _failureIf (A != 1) do not hold and its
+  // _skipIf (A == 1) does: the Sequence passes over it to TestB.
+  expect_requirements(read("btcpp/test_skipping.xml", tests("DoneB !DoneA")),
+                      [](const Valuation& v) { return !v("DoneA"); });
 }
 
 // The model of Nav2's nodes these tests use, beside Nav2's own palette (ports, descriptions):

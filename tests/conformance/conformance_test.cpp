@@ -92,6 +92,7 @@ void expect_runs_alike(const Model& m, const std::string& xml, const std::string
   for (std::uint64_t s = 0; s < (std::uint64_t(1) << m.conditions.size()); ++s) {
     const std::vector<bool> initial = state_of(s, m.conditions.size());
     const Runtime::Run real = runtime.run(initial);
+    if (!real.representable) continue;  // outside the domains' assumption
     const TickRun ours = tick_from(m, initial);
     const std::string at = what + " state " + std::to_string(s);
     ASSERT_EQ(static_cast<int>(ours.ending), static_cast<int>(real.ending)) << at << "\n" << xml;
@@ -236,14 +237,28 @@ TEST(Conformance, EveryExampleRunsAsInBehaviorTreeCpp) {
   EXPECT_GT(checked, 10);
 }
 
-// A random expression of BehaviorTree.CPP's scripts over `names`: keys (at times through `@`,
-// the root blackboard), true and false, !, &&, ||, == and !=, with parentheses or without (both
-// parsers then decide the precedence).
-std::string expression(const std::vector<std::string>& names, std::mt19937& rng, int depth = 0) {
+// The integer keys of the scripted trees (n of 0, 1, 2; k of 0, 1) and the enums they meet.
+constexpr const char* kEnums = "RED=0 GREEN=1 BLUE=2";
+std::string number_of(const std::string& key, std::mt19937& rng) {
+  static const char* const kValues[] = {"0", "1", "2", "RED", "GREEN", "BLUE", "0x1"};
+  return key == "k" ? (rng() % 2 ? "0" : "1") : kValues[rng() % 7];
+}
+
+// A random expression of BehaviorTree.CPP's scripts over `names` and the integer keys `numbers`:
+// keys (at times through `@`, the root blackboard), true and false, !, &&, ||, == and !=, an
+// integer key compared with an integer, an enum or the other integer key, with parentheses or
+// without (both parsers then decide the precedence).
+std::string expression(const std::vector<std::string>& names, const std::vector<std::string>& numbers,
+                       std::mt19937& rng, int depth = 0) {
   auto key = [&] { return (rng() % 6 == 0 ? "@" : "") + names[rng() % names.size()]; };
-  auto sub = [&] { return expression(names, rng, depth + 1); };
+  auto sub = [&] { return expression(names, numbers, rng, depth + 1); };
+  auto compared = [&] {
+    const std::string& n = numbers[rng() % numbers.size()];
+    const std::string other = rng() % 4 == 0 ? numbers[rng() % numbers.size()] : number_of(n, rng);
+    return "(" + n + (rng() % 2 ? " == " : " != ") + other + ")";  // a chain would compare a number with a truth value
+  };
   switch (rng() % (depth >= 2 ? 3 : 9)) {
-    case 0:
+    case 0: return numbers.empty() || rng() % 2 ? key() : compared();
     case 1: return key();
     case 2: return rng() % 2 ? "true" : "false";
     case 3: return "!" + (rng() % 2 ? key() : "(" + sub() + ")");
@@ -255,14 +270,22 @@ std::string expression(const std::vector<std::string>& names, std::mt19937& rng,
   }
 }
 
-// Assignments of true or false to one to three keys, separated by ';' or by nothing.
-std::string assignments(const std::vector<std::string>& names, std::mt19937& rng) {
+// Assignments of true or false (an integer to an integer key) to one to three keys, separated
+// by ';' or by nothing.
+std::string assignments(const std::vector<std::string>& names, const std::vector<std::string>& numbers,
+                        std::mt19937& rng) {
   std::string code;
-  for (std::uint64_t k = 0, n = 1 + rng() % 3; k < n; ++k)
+  for (std::uint64_t k = 0, n = 1 + rng() % 3; k < n; ++k) {
+    const bool number = !numbers.empty() && rng() % 3 == 0;
+    const std::string key = number ? numbers[rng() % numbers.size()] : names[rng() % names.size()];
     code += (k == 0      ? ""
              : rng() % 3 ? "; "
                          : " ") +
-            names[rng() % names.size()] + (rng() % 2 ? " := " : " = ") + (rng() % 2 ? "true" : "false");
+            key + (rng() % 2 ? " := " : " = ") +
+            (number      ? number_of(key, rng)
+             : rng() % 2 ? "true"
+                         : "false");
+  }
   return code;
 }
 
@@ -273,6 +296,14 @@ std::string assignments(const std::vector<std::string>& names, std::mt19937& rng
 std::string scripted(const std::string& xml, const std::vector<std::string>& names, std::mt19937& rng) {
   pugi::xml_document doc;
   doc.load_string(xml.c_str());
+  std::vector<std::string> numbers;
+  if (names.size() <= 4) numbers = rng() % 2 ? std::vector<std::string>{"n", "k"} : std::vector<std::string>{"n"};
+  if (!numbers.empty()) {
+    pugi::xml_node models = doc.child("root").child("TreeNodesModel");
+    pugi::xml_node main = models.find_child_by_attribute("SubTree", "ID", "Main");
+    if (!main) (main = models.prepend_child("SubTree")).append_attribute("ID") = "Main";
+    main.append_attribute("enums") = kEnums;
+  }
   pugi::xml_node main = doc.child("root").child("BehaviorTree");
   std::vector<pugi::xml_node> nodes;
   for (std::vector<pugi::xml_node> todo{main.first_child()}; !todo.empty();) {
@@ -290,21 +321,21 @@ std::string scripted(const std::string& xml, const std::vector<std::string>& nam
     if (std::string_view(n.name()) == "Condition" && chance(25)) {
       n.set_name("ScriptCondition");
       n.remove_attribute("ID");
-      n.append_attribute("code") = expression(names, rng).c_str();
+      n.append_attribute("code") = expression(names, numbers, rng).c_str();
     } else if (std::string_view(n.name()) == "Action" && chance(20)) {
       n.set_name("Script");
       n.remove_attribute("ID");
-      n.append_attribute("code") = assignments(names, rng).c_str();
+      n.append_attribute("code") = assignments(names, numbers, rng).c_str();
     }
     for (const char* attr : {"_failureIf", "_successIf"})
-      if (chance(10)) n.append_attribute(attr) = expression(names, rng).c_str();
+      if (chance(10)) n.append_attribute(attr) = expression(names, numbers, rng).c_str();
     for (const char* attr : {"_onSuccess", "_onFailure", "_post"})
-      if (chance(10)) n.append_attribute(attr) = assignments(names, rng).c_str();
-    if (skips && chance(12)) n.append_attribute("_skipIf") = expression(names, rng).c_str();
-    if (skips && chance(6)) n.append_attribute("_while") = expression(names, rng).c_str();
+      if (chance(10)) n.append_attribute(attr) = assignments(names, numbers, rng).c_str();
+    if (skips && chance(12)) n.append_attribute("_skipIf") = expression(names, numbers, rng).c_str();
+    if (skips && chance(6)) n.append_attribute("_while") = expression(names, numbers, rng).c_str();
     if (chance(10)) {
       pugi::xml_node guard = n.parent().insert_child_before("Precondition", n);
-      guard.append_attribute("if") = expression(names, rng).c_str();
+      guard.append_attribute("if") = expression(names, numbers, rng).c_str();
       const int pick = static_cast<int>(rng() % (skips ? 4 : 3));
       if (pick > 0) guard.append_attribute("else") = pick == 1 ? "FAILURE" : pick == 2 ? "SUCCESS" : "SKIPPED";
       guard.append_move(n);
@@ -323,8 +354,9 @@ std::string scripted(const std::string& xml, const std::vector<std::string>& nam
       n.remove_attribute("_autoremap");
       const std::uint64_t how = rng() % 3;
       if (how == 0) n.append_attribute("_autoremap") = "true";
-      for (const std::string& name : names)
-        if (how > 0) n.append_attribute(name.c_str()) = how == 1 ? ("{" + name + "}").c_str() : "{=}";
+      for (const std::vector<std::string>* keys : {&names, static_cast<const std::vector<std::string>*>(&numbers)})
+        for (const std::string& name : *keys)
+          if (how > 0) n.append_attribute(name.c_str()) = how == 1 ? ("{" + name + "}").c_str() : "{=}";
     }
   std::ostringstream final_text;
   moved.save(final_text, "  ");
@@ -334,7 +366,12 @@ std::string scripted(const std::string& xml, const std::vector<std::string>& nam
 // Random trees with BehaviorTree.CPP's scripts in them, ticked in BehaviorTree.CPP: most are
 // read (cbtreq refuses what it does not model: a parent of skipped children only, a _while
 // over a node that may return RUNNING, a pre-condition that BehaviorTree.CPP would not check
-// again), and each read one runs alike from every state.
+// again, a number met as a truth value), and each read one runs alike from every state.
+constexpr const char* kRefusals[] = {"may be skipped",        "_while on ",
+                                     "without resetting it",  "compared with a truth value",
+                                     "used as a truth value", "assigns a truth value to the key",
+                                     "a key holds either"};
+
 TEST(Conformance, ScriptsRunAsInBehaviorTreeCpp) {
   std::mt19937 rng(55);
   const std::uint32_t trees = suite_trees();
@@ -347,8 +384,8 @@ TEST(Conformance, ScriptsRunAsInBehaviorTreeCpp) {
     const api::Parsed parsed = api::parse_btcpp(xml, {{"options", {{"semantics", "execution"}}}}, api::Limits{}, {});
     if (!parsed.request) {
       for (const api::ProblemError& e : parsed.problem.errors)
-        ASSERT_TRUE(e.detail.find("may be skipped") != std::string::npos || e.detail.rfind("_while on ", 0) == 0 ||
-                    e.detail.find("without resetting it") != std::string::npos)
+        ASSERT_TRUE(std::any_of(std::begin(kRefusals), std::end(kRefusals),
+                                [&](const char* why) { return e.detail.find(why) != std::string::npos; }))
             << "tree " << i << ": " << api::to_body(parsed.problem) << "\n"
             << xml;
       continue;

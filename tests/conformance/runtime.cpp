@@ -9,6 +9,8 @@
 #endif
 
 #include <algorithm>
+#include <cctype>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -38,6 +40,30 @@ struct Runtime::Impl {
   const Model& m;
   BT::Blackboard::Ptr world;  // the conditions, as bool entries of the root blackboard
   BT::BehaviorTreeFactory factory;
+  // The conditions `key_is_value` of the scripts' finite domains: an integer entry `key` each.
+  struct Valued {
+    std::string key;
+    std::int64_t value;
+  };
+  std::map<CondId, Valued> valued;
+
+  // The finite domains of the model's conditions, by their names (api::script::value_condition()).
+  void find_domains(const std::map<std::string, std::int64_t>& enums) {
+    for (CondId c = 0; c < m.conditions.size(); ++c) {
+      const std::string& name = m.conditions[c];
+      const std::size_t at = name.rfind("_is_");
+      if (at == std::string::npos) continue;
+      const std::string v = name.substr(at + 4);
+      std::int64_t value = 0;
+      if (const auto e = enums.find(v); e != enums.end())
+        value = e->second;
+      else if (!v.empty() && std::all_of(v.begin() + (v[0] == 'm'), v.end(), ::isdigit) && v != "m")
+        value = v[0] == 'm' ? -std::stoll(v.substr(1)) : std::stoll(v);
+      else
+        continue;
+      valued[c] = {name.substr(0, at), value};
+    }
+  }
 
   std::vector<Lit> literals(const std::string& text) const {
     std::vector<Lit> out;
@@ -61,13 +87,29 @@ struct Runtime::Impl {
       return false;
     }
   }
-  bool holds(Lit l) const { return world->get<bool>(m.conditions[l.cond]) == l.positive; }
+  bool value_of(CondId c) const {
+    if (const auto v = valued.find(c); v != valued.end())
+      return world->getAnyLocked(v->second.key)->cast<double>() == static_cast<double>(v->second.value);
+    return world->get<bool>(m.conditions[c]);
+  }
+  bool holds(Lit l) const { return value_of(l.cond) == l.positive; }
 };
 
-Runtime::Runtime(const Model& m, const std::string& xml) : impl_(new Impl{m, nullptr, {}}) {
+Runtime::Runtime(const Model& m, const std::string& xml) : impl_(new Impl{m, nullptr, {}, {}}) {
   pugi::xml_document doc;
   if (!doc.load_string(xml.c_str())) throw std::runtime_error("the XML does not parse");
   Impl& r = *impl_;
+  std::map<std::string, std::int64_t> enums;
+  for (pugi::xml_node e : doc.child("root").child("TreeNodesModel").children("SubTree"))
+    for (std::istringstream items(e.attribute("enums").value()); !items.eof();) {
+      std::string item;
+      items >> item;
+      if (const std::size_t eq = item.find('='); eq != std::string::npos) {
+        enums[item.substr(0, eq)] = std::stoll(item.substr(eq + 1));
+        r.factory.registerScriptingEnum(item.substr(0, eq), std::stoi(item.substr(eq + 1)));
+      }
+    }
+  r.find_domains(enums);
   for (pugi::xml_node e : doc.child("root").child("TreeNodesModel").children()) {
     const std::string tag = e.name(), id = e.attribute("ID").value();
     if ((tag == "Action" || tag == "Condition") && !r.known(e)) {  // unused: the tree reads no such condition
@@ -99,7 +141,18 @@ Runtime::~Runtime() = default;
 Runtime::Run Runtime::run(const std::vector<bool>& initial) {
   Impl& r = *impl_;
   r.world = BT::Blackboard::create();
-  for (std::size_t c = 0; c < initial.size(); ++c) r.world->set(r.m.conditions[c], static_cast<bool>(initial[c]));
+  std::map<std::string, int> set;  // how many of a key's values the state gives it
+  for (std::size_t c = 0; c < initial.size(); ++c) {
+    const auto v = r.valued.find(static_cast<CondId>(c));
+    if (v == r.valued.end()) {
+      r.world->set(r.m.conditions[c], static_cast<bool>(initial[c]));
+      continue;
+    }
+    set[v->second.key] += initial[c] ? 1 : 0;
+    if (initial[c]) r.world->set(v->second.key, v->second.value);
+  }
+  for (const auto& [key, n] : set)
+    if (n != 1) return {Ending::failure, {}, false};  // no integer holds two values, or none
   BT::Tree tree = r.factory.createTree("Main", r.world);
   BT::NodeStatus status = tree.tickExactlyOnce();
   for (std::uint32_t ticks = 1; status == BT::NodeStatus::RUNNING; ++ticks) {
@@ -107,7 +160,7 @@ Runtime::Run Runtime::run(const std::vector<bool>& initial) {
     status = tree.tickExactlyOnce();
   }
   std::vector<bool> final_state(initial.size());
-  for (std::size_t c = 0; c < initial.size(); ++c) final_state[c] = r.world->get<bool>(r.m.conditions[c]);
+  for (std::size_t c = 0; c < initial.size(); ++c) final_state[c] = r.value_of(static_cast<CondId>(c));
   return {status == BT::NodeStatus::SUCCESS ? Ending::success : Ending::failure, final_state};
 }
 

@@ -14,9 +14,10 @@ namespace cbt::test {
 
 // The leaves of an XML document's <TreeNodesModel> (Action `pre`/`post`, Condition `literal`,
 // over the conditions of `m`) registered in a factory of their own, and the document's trees,
-// over one world: the root blackboard, each condition a bool entry of its name, which the
-// trees' scripts read and write too. An action succeeds and applies `post` when every literal
-// of `pre` holds, else fails; a condition succeeds iff its literal holds.
+// over one world: the root blackboard, each condition a bool entry of its name (a condition
+// `key_is_value` of a script's finite domain: the integer entry `key`, the enums of the main
+// tree's model entry registered), which the trees' scripts read and write too. An action succeeds and applies `post`
+// when every literal of `pre` holds, else fails; a condition succeeds iff its literal holds.
 class Runtime {
  public:
   Runtime(const Model& m, const std::string& xml);
@@ -25,9 +26,12 @@ class Runtime {
   // A fresh tree "Main" ticked from `initial` as tickWhileRunning() does (tickExactlyOnce()
   // while the root returns RUNNING, without the sleep), cut off as never returning after
   // kMostRootTicks ticks of the root.
+  // `representable` is false for a state that gives a key of a finite domain (a condition
+  // `key_is_value`) no value or two: no run.
   struct Run {
     Ending ending = Ending::failure;
     std::vector<bool> final_state;
+    bool representable = true;
   };
   Run run(const std::vector<bool>& initial);
 
