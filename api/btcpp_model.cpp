@@ -370,3 +370,190 @@ Skeleton model_skeleton(std::string_view body, const Limits& limits) {
 }
 
 }  // namespace cbt::api
+
+namespace cbt::api {
+namespace {
+
+bool entry_tag(std::string_view tag) { return explicit_tag(tag) || tag == "SubTree"; }
+
+// An entry's key among the entries: its ID, "SubTree ID" for a tree's.
+std::string entry_key(XmlNode e) {
+  const char* id = attribute(e, "ID");
+  return (std::string_view(e.name()) == "SubTree" ? "SubTree " : "") + std::string(id ? id : "");
+}
+
+// Whether an entry models its ID (an Action with pre or post, a Condition, a kind, the main
+// tree's goal, assumption or conditions), as the reader takes it.
+bool models_its_id(XmlNode e) {
+  const std::string_view tag = e.name();
+  if (tag == "SubTree") return attribute(e, "goal") || attribute(e, "assume") || attribute(e, "conditions");
+  return (tag == "Action" && (attribute(e, "pre") || attribute(e, "post"))) || tag == "Condition" ||
+         attribute(e, "kind");
+}
+
+// The entries of a file's <TreeNodesModel>s that model their ID.
+std::vector<XmlNode> modelling_entries(const Source& file) {
+  std::vector<XmlNode> out;
+  for (XmlNode m = first_element(first_element(file.doc)); m; m = next_element(m))
+    if (std::string_view(m.name()) == "TreeNodesModel")
+      for (XmlNode e = first_element(m); e; e = next_element(e))
+        if (entry_tag(e.name()) && attribute(e, "ID") && models_its_id(e)) out.push_back(e);
+  return out;
+}
+
+std::string joined(const Json& literals, const char* separator = " ") {
+  std::string out;
+  if (literals.is_array())
+    for (const Json& l : literals) out += (out.empty() ? "" : separator) + (l.is_string() ? l.get<std::string>() : "");
+  return out;
+}
+
+// The entries "actions" and "node_kinds" stand for.
+void json_nodes(const Json& d, pugi::xml_document& out) {
+  if (const auto a = d.find("actions"); a != d.end() && a->is_object())
+    for (const auto& [id, action] : a->items()) {
+      XmlNode e = out.append_child("Action");
+      e.append_attribute("ID") = id.c_str();
+      e.append_attribute("pre") = joined(action.value("pre", Json::array())).c_str();
+      e.append_attribute("post") = joined(action.value("post", Json::array())).c_str();
+    }
+  const auto k = d.find("node_kinds");
+  if (k == d.end() || !k->is_object()) return;
+  for (const auto& [id, kind] : k->items()) {
+    const std::string name = kind.is_string() ? kind.get<std::string>() : "";
+    const bool decorator = name == "pass" || name == "inverter" || name == "force_success" || name == "force_failure";
+    XmlNode e = out.append_child(kind.is_object() ? "Condition" : decorator ? "Decorator" : "Control");
+    e.append_attribute("ID") = id.c_str();
+    if (kind.is_object())
+      e.append_attribute("literal") = kind.value("condition", "").c_str();
+    else
+      e.append_attribute("kind") = name.c_str();
+  }
+}
+
+// The main tree's entry for the JSON's "conditions", "goal" and "assume".
+void json_tree(const Json& d, const std::string& main_id, pugi::xml_document& out) {
+  XmlNode tree;
+  for (const char* field : {"conditions", "goal", "assume"}) {
+    const auto f = d.find(field);
+    if (f == d.end() || !f->is_array()) continue;
+    if (!tree) (tree = out.append_child("SubTree")).append_attribute("ID") = main_id.c_str();
+    std::string text;
+    if (std::string_view(field) == "assume")
+      for (const Json& clause : *f) text += (text.empty() ? "" : "; ") + joined(clause, " | ");
+    else
+      text = joined(*f);
+    tree.append_attribute(field) = text.c_str();
+  }
+}
+
+// The main tree's ID: the one "main_tree" picks, else main_tree_to_execute, else the first.
+std::string main_tree_id(const Source& tree, const Json& d) {
+  if (const auto picked = d.find("main_tree"); picked != d.end() && picked->is_string()) return *picked;
+  const XmlNode root = first_element(tree.doc);
+  if (const char* main = attribute(root, "main_tree_to_execute")) return main;
+  for (XmlNode e = first_element(root); e; e = next_element(e))
+    if (std::string_view(e.name()) == "BehaviorTree" && attribute(e, "ID")) return attribute(e, "ID");
+  return "";
+}
+
+// Whether two reads of one tree give the same model: conditions, actions, nodes, goal, assumption.
+bool same_model(const Model& a, const Model& b) {
+  auto actions = [](const Model& m) {
+    std::map<std::string, std::pair<std::set<std::string>, std::set<std::string>>> out;
+    auto text = [&](const std::vector<Lit>& lits) {
+      std::set<std::string> s;
+      for (Lit l : lits) s.insert((l.positive ? "" : "!") + m.conditions[l.cond]);
+      return s;
+    };
+    for (const Action& x : m.actions) out[x.name] = {text(x.pre), text(x.post)};
+    return out;
+  };
+  auto types = [](const Model& m) {
+    std::vector<NodeType> out;
+    for (const Node& n : m.nodes) out.push_back(n.type);
+    return out;
+  };
+  return std::set<std::string>(a.conditions.begin(), a.conditions.end()) ==
+             std::set<std::string>(b.conditions.begin(), b.conditions.end()) &&
+         actions(a) == actions(b) && types(a) == types(b) && a.goal.size() == b.goal.size() &&
+         a.assume.size() == b.assume.size();
+}
+
+// The entries to write into the file: those the file does not model itself, each ID once, the
+// JSON's first (they win), a tree's fields merged.
+class EntryList {
+ public:
+  explicit EntryList(const Source& file) {
+    for (XmlNode e : modelling_entries(file)) own_.insert(entry_key(e));
+  }
+  void add(XmlNode e) {
+    const std::string key = entry_key(e);
+    if (own_.count(key)) return;
+    if (const auto had = written_.find(key); had != written_.end()) {
+      if (key.starts_with("SubTree "))  // a tree's fields the JSON does not give
+        for (const pugi::xml_attribute a : e.attributes())
+          if (!had->second.attribute(a.name())) had->second.append_copy(a);
+      return;
+    }
+    written_[key] = entries_.append_copy(e);
+  }
+  // The entries as text, and how many.
+  std::pair<std::string, std::size_t> text() const {
+    std::ostringstream out;
+    std::size_t n = 0;
+    for (XmlNode e = entries_.first_child(); e; e = e.next_sibling(), ++n)
+      e.print(out, "  ", pugi::format_indent, pugi::encoding_utf8, 2);
+    return {out.str(), n};
+  }
+
+ private:
+  std::set<std::string> own_;
+  std::map<std::string, XmlNode> written_;
+  pugi::xml_document entries_;
+};
+
+}  // namespace
+
+std::optional<Skeleton> model_written_in(std::string_view body, const Limits& limits) {
+  Skeleton out;
+  const Parsed before = parse_request(body, limits);
+  if (!before.request) {
+    out.problem = before.problem;
+    return out;
+  }
+  const Json d = detail::read_dom(body, limits).value;  // parse_request() read it
+  if (!d.is_object() || !d.contains("btcpp_xml")) return std::nullopt;
+  const std::optional<std::pair<std::string, std::string>> model = model_file(d, out.problem);
+  if (out.problem) return out;
+  Source tree(d["btcpp_xml"].get<std::string>(), "");
+  (void)tree.parse();  // parse_request() read it
+  EntryList entries(tree);
+  pugi::xml_document given;
+  json_nodes(d, given);
+  json_tree(d, main_tree_id(tree, d), given);
+  for (XmlNode e = given.first_child(); e; e = e.next_sibling()) entries.add(e);
+  if (model) {
+    Source file(model->second, model->first);
+    (void)file.parse();
+    for (XmlNode e : modelling_entries(file)) entries.add(e);
+  }
+  const auto [text, added] = entries.text();
+  out.xml = tree.text;
+  out.added = added;
+  if (added > 0) SkeletonReader::append_entries(out.xml, text);
+  // The file read alone (its includes beside it) is the same model, or the export says why not.
+  Json alone = {{"btcpp_xml", out.xml}};
+  for (const char* field : {"btcpp_includes", "main_tree", "options"})
+    if (const auto f = d.find(field); f != d.end()) alone[field] = *f;
+  const Parsed after = parse_request(alone.dump(), limits);
+  if (!after.request || !same_model(before.request->model, after.request->model))
+    out.problem =
+        model_check_failed({{"/btcpp_xml",
+                             "the file with the model written into it reads otherwise than the file with its model "
+                             "beside it (an entry of the file itself says otherwise than the model file or the JSON "
+                             "fields, which win): edit that entry, or export the document without XML"}});
+  return out;
+}
+
+}  // namespace cbt::api

@@ -30,4 +30,12 @@ struct Skeleton {
 // model count as modelled.
 Skeleton model_skeleton(std::string_view body, const Limits& limits);
 
+// `cbtreq export` of XML: the tree's file as it is (IDs, names, ports, custom nodes, includes),
+// with the entries of its model that live elsewhere (the model file, "actions", "node_kinds",
+// the main tree's "goal", "assume", "conditions") added to its last <TreeNodesModel>, so that
+// the file alone reads as the same model. A problem when the document is one, or when an
+// entry of the file itself says otherwise than what wins over it; nothing for a document
+// without "btcpp_xml".
+std::optional<Skeleton> model_written_in(std::string_view body, const Limits& limits);
+
 }  // namespace cbt::api

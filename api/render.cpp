@@ -1,5 +1,7 @@
 #include "api/render.hpp"
 
+#include "api/xml_text.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <map>
@@ -296,17 +298,11 @@ std::string xml_escaped(const std::string& s) {
       out += static_cast<char>(0xE0 | (picture >> 12));
       out += static_cast<char>(0x80 | ((picture >> 6) & 0x3F));
       out += static_cast<char>(0x80 | (picture & 0x3F));
-      continue;
-    }
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+    } else {
+      out += c;
     }
   }
-  return out;
+  return xml::attribute_text(out);
 }
 
 std::string dot_escaped(const std::string& s) {

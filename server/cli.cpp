@@ -447,7 +447,10 @@ int run_cli(int argc, char** argv) try {
                     "Prints the tree as BehaviorTree.CPP v4 XML: built-in nodes, explicit <Action>/<Condition>\n"
                     "leaves, and a <TreeNodesModel> carrying the model (pre, post, literal; the declared\n"
                     "conditions, goal and assumption on the main tree's <SubTree> entry), which cbtreq reads\n"
-                    "back to the same model.\n\nexit codes: 0 written, 1 internal error, 2 invalid input",
+                    "back to the same model. An XML FILE comes back as it is (its IDs, names, ports, custom\n"
+                    "nodes, subtrees and includes), with the model that lived beside it (--model, the JSON\n"
+                    "fields) written into its last <TreeNodesModel>.\n\n"
+                    "exit codes: 0 written, 1 internal error, 2 invalid input",
                     [](const std::string& b, const api::Limits& l) { return handle_export(b, l); }));
   add(lint_command(app));
   add(render_command(app));

@@ -390,6 +390,10 @@ Reply handle_encode(std::string_view body, const api::Limits& limits, const Over
 }
 
 Reply handle_export(std::string_view body, const api::Limits& limits) try {
+  if (std::optional<api::Skeleton> s = api::model_written_in(body, limits)) {  // XML: its file, with the model
+    if (s->problem) return problem_reply(*s->problem);
+    return bounded(text_reply("application/xml", std::move(s->xml)), limits.max_reply_bytes);
+  }
   api::Parsed parsed = api::parse_request(body, limits);
   if (!parsed.request) return problem_reply(parsed.problem);
   return bounded(text_reply("application/xml", api::to_btcpp(*parsed.request)), limits.max_reply_bytes);

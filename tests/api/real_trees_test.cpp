@@ -38,14 +38,17 @@ fs::path real_trees() { return CBTREQ_REAL_TREES; }
 
 // The request for `file` with `model` beside it (Nav2's palette included where the model names
 // it), `main_tree` picking one of several trees.
-api::Parsed read(const std::string& file, const std::string& model, const std::string& main_tree = "") {
+nlohmann::ordered_json body_of(const std::string& file, const std::string& model, const std::string& main_tree = "") {
   nlohmann::ordered_json doc = {{"btcpp_xml", text_of(real_trees() / file)}};
   nlohmann::ordered_json files = {{"model.xml", model}};
   files["nav2_tree_nodes.xml"] = text_of(real_trees() / "nav2" / "nav2_tree_nodes.xml");
   doc["btcpp_includes"] = files;
   doc["btcpp_model"] = "model.xml";
   if (!main_tree.empty()) doc["main_tree"] = main_tree;
-  return api::parse_request(doc.dump(), {});
+  return doc;
+}
+api::Parsed read(const std::string& file, const std::string& model, const std::string& main_tree = "") {
+  return api::parse_request(body_of(file, model, main_tree).dump(), {});
 }
 
 using Valuation = std::function<bool(const std::string&)>;
@@ -242,6 +245,32 @@ TEST(RealTrees, Nav2Navigators) {
                       [](const Valuation& v) { return !v(kObstacleLocal); });
   // Following a point keeps running until FollowPath fails: refused, with its line.
   expect_refused(read("nav2/follow_point.xml", kNav2Model), 18, "KeepRunningUntilFailure cannot be modelled exactly");
+}
+
+// `cbtreq export` of a navigator with its model beside it: Nav2's file as it was (its
+// RecoveryNodes, PipelineSequence and RoundRobin, names and ports unchanged) with the model
+// written in, which alone (the palette still included) reads as the same model and answer.
+TEST(RealTrees, ANav2NavigatorExportsWithItsModelWrittenIn) {
+  SKIP_WITHOUT_REAL_TREES();
+  for (const char* file :
+       {"nav2/navigate_w_replanning_time.xml", "nav2/navigate_through_poses_w_replanning_and_recovery.xml"}) {
+    SCOPED_TRACE(file);
+    const nlohmann::ordered_json doc = body_of(file, kNav2Model);
+    const std::optional<api::Skeleton> s = api::model_written_in(doc.dump(), {});
+    ASSERT_TRUE(s);
+    ASSERT_FALSE(s->problem) << api::to_body(*s->problem);
+    const std::string original = text_of(real_trees() / file);
+    const std::size_t end = original.rfind("</root>");
+    EXPECT_EQ(s->xml.substr(0, end), original.substr(0, end));  // the file up to its end, unchanged
+    nlohmann::ordered_json alone = {{"btcpp_xml", s->xml}};
+    alone["btcpp_includes"] = {{"nav2_tree_nodes.xml", doc["btcpp_includes"]["nav2_tree_nodes.xml"]}};
+    const api::Parsed before = api::parse_request(doc.dump(), {}), after = api::parse_request(alone.dump(), {});
+    ASSERT_TRUE(before.request && after.request) << api::to_body(after.problem);
+    Options o = before.request->options;
+    o.timeout_ms = test::kTestBudget.count();
+    EXPECT_EQ(api::render_formula(solve(after.request->model, o).requirements.formula, after.request->model),
+              api::render_formula(solve(before.request->model, o).requirements.formula, before.request->model));
+  }
 }
 
 TEST(RealTrees, Nav2NavigatorWithRecovery) {

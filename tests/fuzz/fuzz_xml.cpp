@@ -2,8 +2,9 @@
 // (and, from the same bytes, as a file that includes itself and one other file, and as the model
 // file beside a tree), must give a request whose answers serialise (the /validate document, the
 // drawn tree: names and lines from the XML, as UTF-8) or a problem document that is valid JSON;
-// the model skeleton of the bytes, and of a tree with the bytes as its model file, must be XML
-// that parses, or a problem; never a crash, a hang or an exception.
+// the model skeleton of the bytes, and of a tree with the bytes as its model file, and the
+// export of either with its model written in, must be XML that parses, or a problem; never a
+// crash, a hang or an exception.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -49,6 +50,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     pugi::xml_document written;
     if (!written.load_buffer(skeleton.xml.data(), skeleton.xml.size(), pugi::parse_default | pugi::parse_comments))
       __builtin_trap();  // a skeleton that is not XML
+    const std::optional<cbt::api::Skeleton> exported =
+        cbt::api::model_written_in(doc.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace), limits);
+    if (!exported) __builtin_trap();  // a document with "btcpp_xml" is exported as XML
+    if (exported->problem ? !nlohmann::json::accept(cbt::api::to_body(*exported->problem))
+                          : !written.load_buffer(exported->xml.data(), exported->xml.size()))
+      __builtin_trap();  // an export that is neither a problem document nor XML
   }
   return 0;
 }
