@@ -161,16 +161,14 @@ class Parser {
     const Token& op = advance();
     if (op.text != ":=" && op.text != "=") fail(op, unmodelled(op.text) + kWhy);
     if (s.term.op != Term::Op::key) fail(op, "the left of `" + std::string(op.text) + "` must be a key");
-    const Token& value = peek();
     Term rhs = expression(kAssignmentBP + 1, 0);
     if (assignment(peek())) fail(peek(), "a chain of assignments");
-    if (rhs.op != Term::Op::constant && rhs.op != Term::Op::integer)
-      fail(value, "`" + s.term.key + " " + std::string(op.text) +
-                      "` assigns the value of an expression: cbtreq sets a key to a constant only");
-    s.assigned = Assignment{s.term.key, rhs.value, std::nullopt, false, first.offset};
+    s.assigned = Assignment{s.term.key, rhs.value, std::nullopt, std::nullopt, false, first.offset};
     if (rhs.op == Term::Op::integer) {
       s.assigned->number = rhs.number;
       s.assigned->named = !rhs.key.empty();
+    } else if (rhs.op != Term::Op::constant) {
+      s.assigned->expression = rhs;
     }
     s.term = std::move(rhs);
     return s;

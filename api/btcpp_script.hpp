@@ -3,7 +3,7 @@
 // expression is keys, `true`, `false`, `!`, `&&`, `||`, `==`, `!=` and parentheses, with
 // BehaviorTree.CPP's binding powers (`||` < `&&` < `==`/`!=` < `!`) and its chained
 // comparisons (`a == b != c` is `a == b && b != c`); a script is statements separated by
-// optional `;`, each an expression or an assignment `key := constant` / `key = constant`.
+// optional `;`, each an expression or an assignment `key := value` / `key = value`.
 // Beyond truth values, integers (decimal, hex, negated) and the names of declared enums: a key
 // compared with (==, !=) or assigned only integers is a finite domain, the values the tree
 // names (numeric(), value_condition()). Anything else (reals, strings, arithmetic, ordering,
@@ -46,8 +46,9 @@ inline constexpr std::size_t kMaxDepth = 64;  // nesting of a script's expressio
 struct Assignment {
   std::string key;
   bool value = true;                   // a truth value, or
-  std::optional<std::int64_t> number;  // an integer
-  bool named = false;                  // written as an enum's name
+  std::optional<std::int64_t> number;  // an integer, or
+  std::optional<Term> expression;      // the value of a Boolean expression (`a := b && !c`)
+  bool named = false;                  // the integer written as an enum's name
   std::size_t offset = 0;              // of the key in the code
 };
 
@@ -65,8 +66,9 @@ struct Condition {
 };
 Condition parse_condition(std::string_view code, const Enums& enums);
 
-// An action's script (Script's code, _onSuccess, _onFailure, _post): its assignments in order
-// (a statement that assigns nothing changes nothing, but must be in the language too).
+// An action's script (Script's code, _onSuccess, _onFailure, _post): its assignments in order,
+// each of a constant or of a Boolean expression (a statement that assigns nothing changes
+// nothing, but must be in the language too).
 struct Effects {
   std::vector<Assignment> assignments;
   std::optional<Error> error;

@@ -584,7 +584,7 @@ class XmlReader {
     if (attribute(e, "_onHalted"))
       refuse(e, "_onHalted runs when a node is halted, which no run of one atomic tick does: cbtreq does not model it");
     const std::string name = attribute(e, "name") ? attribute(e, "name") : s.name;
-    if (id == "Script") return script(e, name);
+    if (id == "Script") return script(s, name);
     if (id == "ScriptCondition") return script_condition(s, name);
     if (id == "Precondition") return precondition(s, name, stack);
     if (auto refused =
@@ -1038,7 +1038,7 @@ class XmlReader {
         script::Effects f = script::parse_effects(code, enums_);
         if (f.error) refuse(e, script_error(attr, code, *f.error));
         for (script::Assignment& a : f.assignments) {
-          if (!resolved(e, attr, a.key)) continue;
+          if (!resolved(e, attr, a.key) || (a.expression && !value_resolved(e, attr, code, *a.expression))) continue;
           if (a.number) {
             found_[a.key].values.insert(*a.number);
             found_[a.key].named = found_[a.key].named || a.named;
@@ -1051,6 +1051,85 @@ class XmlReader {
         }
       }
     return out;
+  }
+
+  // An assigned expression with its keys resolved and its numbers written as conditions; a 422
+  // at e when it cannot be.
+  bool value_resolved(Node e, const char* attr, const char* code, Term& t) {
+    bool ok = true;
+    script::for_each_key(t, [&](std::string& key) { ok = resolved(e, attr, key) && ok; });
+    if (!ok) return false;
+    script::add_values(t, found_);
+    note_domains(e);
+    if (std::optional<std::string> wrong = script::numeric(t, domains(), enums_)) {
+      refuse(e, std::string(attr) + "=\"" + code + "\": " + *wrong);
+      return false;
+    }
+    return true;
+  }
+
+  // What a script's assignments run, in order: an action for each run of constants, and for
+  // `key := E` Fallback(Sequence(E, set key), unset key), E read in the state the statements
+  // before it left.
+  struct EffectStep {
+    std::string action;         // a run of constants: the action making them
+    std::optional<Term> value;  // key := value: the actions `set` and `unset`
+    std::string set, unset;
+  };
+  std::vector<EffectStep> effect_steps(Node e, const std::string& role,
+                                       const std::vector<script::Assignment>& effects) {
+    std::vector<EffectStep> out;
+    std::vector<script::Assignment> run;
+    auto flush = [&](bool always) {
+      if (!run.empty() || always) out.push_back({effect_action(e, role, run), std::nullopt, "", ""});
+      run.clear();
+    };
+    for (const script::Assignment& a : effects) {
+      if (!a.expression) {
+        run.push_back(a);
+        continue;
+      }
+      flush(false);
+      script::Assignment set{a.key, true, std::nullopt, std::nullopt, false, a.offset}, unset = set;
+      unset.value = false;
+      out.push_back({"", a.expression, effect_action(e, role, {set}), effect_action(e, role, {unset})});
+    }
+    flush(out.empty());
+    return out;
+  }
+
+  // The nodes of effect_steps() at `pointer` (`admitted`: that node counted already).
+  void effects_node(const std::vector<EffectStep>& steps, const std::string& pointer, std::size_t depth, Node e,
+                    const std::string& name, bool admitted) {
+    if (!admitted) admit(pointer, e, depth);
+    if (steps.size() == 1 && !steps[0].value) return action_node(steps[0].action, name);
+    open_node("sequence", name);
+    doc_.key("children");
+    doc_.start_array();
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const std::string at = pointer_join(pointer + "/children", i);
+      admit(at, e, depth + 1);
+      if (!steps[i].value) {
+        action_node(steps[i].action, "");
+        continue;
+      }
+      const std::string test = pointer_join(at + "/children", std::size_t{0});
+      open_node("fallback", "");
+      doc_.key("children");
+      doc_.start_array();
+      admit(test, e, depth + 2);
+      open_node("sequence", "");
+      doc_.key("children");
+      doc_.start_array();
+      term(*steps[i].value, true, pointer_join(test + "/children", std::size_t{0}), depth + 3, "", e, false, "code");
+      admit(pointer_join(test + "/children", std::size_t{1}), e, depth + 3);
+      action_node(steps[i].set, "");
+      close_children();
+      admit(pointer_join(at + "/children", std::size_t{1}), e, depth + 2);
+      action_node(steps[i].unset, "");
+      close_children();
+    }
+    close_children();
   }
 
   // The action that runs `effects` (each key's last value, in order of first assignment), named
@@ -1206,17 +1285,17 @@ class XmlReader {
   void post_layers(Node e, const std::string& id, const std::string& label, std::vector<Layer>& layers) {
     const bool post = attribute(e, "_post");
     if (attribute(e, "_onFailure") || post) {
-      const std::string action =
-          effect_action(e, id + (attribute(e, "_onFailure") ? "_onFailure" : "") + (post ? "_post" : ""),
-                        effects_of(e, {"_onFailure", "_post"}));
+      const std::vector<EffectStep> steps =
+          effect_steps(e, id + (attribute(e, "_onFailure") ? "_onFailure" : "") + (post ? "_post" : ""),
+                       effects_of(e, {"_onFailure", "_post"}));
       layers.push_back({"fallback", label + " (_onFailure)", std::nullopt, true, "",
-                        [this, e, action](const std::string& pointer, std::size_t depth) {
+                        [this, e, steps](const std::string& pointer, std::size_t depth) {
                           admit(pointer, e, depth);
                           open_node("sequence", "");
                           doc_.key("children");
                           doc_.start_array();
-                          admit(pointer_join(pointer + "/children", std::size_t{0}), e, depth + 1);
-                          action_node(action, "");
+                          effects_node(steps, pointer_join(pointer + "/children", std::size_t{0}), depth + 1, e, "",
+                                       false);
                           const std::string failing = pointer_join(pointer + "/children", std::size_t{1});
                           admit(failing, e, depth + 1);
                           made_for_[failing] = "_onFailure/_post";
@@ -1226,13 +1305,12 @@ class XmlReader {
                         }});
     }
     if (attribute(e, "_onSuccess") || post) {
-      const std::string action =
-          effect_action(e, id + (attribute(e, "_onSuccess") ? "_onSuccess" : "") + (post ? "_post" : ""),
-                        effects_of(e, {"_onSuccess", "_post"}));
+      const std::vector<EffectStep> steps =
+          effect_steps(e, id + (attribute(e, "_onSuccess") ? "_onSuccess" : "") + (post ? "_post" : ""),
+                       effects_of(e, {"_onSuccess", "_post"}));
       layers.push_back({"sequence", label + " (_onSuccess)", std::nullopt, true, "",
-                        [this, e, action](const std::string& pointer, std::size_t depth) {
-                          admit(pointer, e, depth);
-                          action_node(action, "");
+                        [this, e, steps](const std::string& pointer, std::size_t depth) {
+                          effects_node(steps, pointer, depth, e, "", false);
                         }});
     }
   }
@@ -1264,9 +1342,9 @@ class XmlReader {
   }
 
   // Script: the action that makes its assignments (and succeeds).
-  void script(Node e, const std::string& name) {
-    if (!attribute(e, "code")) refuse(e, "Script needs code");
-    action_node(effect_action(e, "Script", effects_of(e, {"code"})), name);
+  void script(const Step& s, const std::string& name) {
+    if (!attribute(s.e, "code")) refuse(s.e, "Script needs code");
+    effects_node(effect_steps(s.e, "Script", effects_of(s.e, {"code"})), s.pointer, s.depth, s.e, name, true);
   }
 
   // ScriptCondition: its code as conditions.

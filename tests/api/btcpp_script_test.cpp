@@ -82,8 +82,10 @@ TEST(Scripts, EffectsAreConstantsAssignedInOrder) {
   ASSERT_EQ(e.assignments.size(), 4u);
   EXPECT_FALSE(e.assignments[2].value);  // !true
   EXPECT_EQ(e.assignments[3].number, 2);
-  EXPECT_EQ(api::script::parse_effects("a := b", kEnums).error->message,
-            "`a :=` assigns the value of an expression: cbtreq sets a key to a constant only");
+  const api::script::Effects copy = api::script::parse_effects("a := b && !c", kEnums);
+  ASSERT_FALSE(copy.error);
+  ASSERT_TRUE(copy.assignments.at(0).expression);
+  EXPECT_EQ(term_text(*copy.assignments[0].expression), "(b & !c)");
   EXPECT_EQ(api::script::parse_effects("a += 1", kEnums).error->message,
             "`+=` is a compound assignment, which cbtreq does not model (a key is true or false, or one of the "
             "integers the tree names)");
@@ -201,6 +203,18 @@ TEST(Scripts, KeysCrossSubtreesByTheirRemapping) {
   const api::Parsed constant = read_tree(tree(R"(<SubTree ID="Go" inside="true"/>)", "inside"), models);
   ASSERT_FALSE(constant.request);
   EXPECT_NE(lines_of(constant)[0].find("is set to the constant \"true\" by the <SubTree>"), std::string::npos);
+}
+
+TEST(Scripts, AnAssignedExpressionIsReadWhereTheScriptStands) {
+  // ready := door_open && !armed reads the state the statements before it left.
+  const api::Parsed p = read_tree(R"xml(<BehaviorTree ID="Main"><Sequence>
+      <Script code="armed := false; ready := door_open &amp;&amp; !armed; door_open := false"/>
+      <ScriptCondition code="ready"/>
+      <AlwaysSuccess _post="copy := ready || (level == 2)"/>
+    </Sequence></BehaviorTree>)xml",
+                                  R"(<SubTree ID="Main" goal="copy"/>)");
+  ASSERT_TRUE(p.request) << api::to_body(p.problem);
+  EXPECT_EQ(answer_of(p), "door_open");
 }
 
 TEST(Scripts, AKeyComparedWithIntegersIsAFiniteDomain) {

@@ -53,5 +53,6 @@ set_source_files_properties(runtime.cpp PROPERTIES COMPILE_OPTIONS "${runtime_op
 target_link_libraries(cbtreq_conformance_tests PRIVATE ${CBTREQ_TEST_LIBS}
   ${btcpp_build}/libbehaviortree_cpp.a ${btcpp_build}/3rdparty/tinyxml2/libtinyxml2.a
   ${btcpp_build}/3rdparty/minitrace/libminitrace.a Threads::Threads ${CMAKE_DL_LIBS})
-target_compile_definitions(cbtreq_conformance_tests PRIVATE CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(cbtreq_conformance_tests PRIVATE CBTREQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  CBTREQ_REAL_TREES="${CBTREQ_REAL_TREES}")
 cbtreq_add_gtests(cbtreq_conformance_tests conformance 1200)

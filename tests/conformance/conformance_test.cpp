@@ -270,21 +270,22 @@ std::string expression(const std::vector<std::string>& names, const std::vector<
   }
 }
 
-// Assignments of true or false (an integer to an integer key) to one to three keys, separated
-// by ';' or by nothing.
+// Assignments of true, false or an expression (an integer to an integer key) to one to three
+// keys, separated by ';' or by nothing.
 std::string assignments(const std::vector<std::string>& names, const std::vector<std::string>& numbers,
                         std::mt19937& rng) {
   std::string code;
+  bool after_expression = false;  // then a ';' (the next statement could continue it)
   for (std::uint64_t k = 0, n = 1 + rng() % 3; k < n; ++k) {
     const bool number = !numbers.empty() && rng() % 3 == 0;
+    const bool expression_value = !number && rng() % 4 == 0;  // read where the statement stands
     const std::string key = number ? numbers[rng() % numbers.size()] : names[rng() % names.size()];
-    code += (k == 0      ? ""
-             : rng() % 3 ? "; "
-                         : " ") +
-            key + (rng() % 2 ? " := " : " = ") +
-            (number      ? number_of(key, rng)
-             : rng() % 2 ? "true"
-                         : "false");
+    const std::string value = number             ? number_of(key, rng)
+                              : expression_value ? expression(names, numbers, rng, 2)
+                              : rng() % 2        ? "true"
+                                                 : "false";
+    code += (k == 0 ? "" : after_expression || rng() % 3 ? "; " : " ") + key + (rng() % 2 ? " := " : " = ") + value;
+    after_expression = expression_value;
   }
   return code;
 }
@@ -395,6 +396,28 @@ TEST(Conformance, ScriptsRunAsInBehaviorTreeCpp) {
     if (HasFatalFailure()) return;
   }
   EXPECT_GE(read, trees * 3 / 4);
+}
+
+// BehaviorTree.CPP's own scripted test trees (../shared/conformance/real-trees/btcpp), with the
+// model of tests/api/real_trees_test.cpp written in (`cbtreq export --model`), ticked in
+// BehaviorTree.CPP from every state: its Script's integers, Preconditions and scripting
+// attributes run as cbtreq reads them.
+TEST(Conformance, BehaviorTreeCppsScriptedTestTreesRunAsCbtreqReadsThem) {
+  const std::string folder = CBTREQ_REAL_TREES;
+  if (folder.empty() || !std::filesystem::is_directory(folder))
+    GTEST_SKIP() << "no real-trees folder (-DCBTREQ_REAL_TREES=../shared/conformance/real-trees)";
+  const std::string model = R"(<root BTCPP_format="4"><TreeNodesModel><Action ID="TestA" pre="" post="DoneA"/>
+    <Action ID="TestB" pre="" post="DoneB"/><Action ID="TestC" pre="" post="DoneC"/>
+    <SubTree ID="MainTree" goal="DoneC"/></TreeNodesModel></root>)";
+  for (const char* file : {"test_precondition.xml", "test_skipping.xml"}) {
+    std::ifstream in(folder + "/btcpp/" + file);
+    const std::string tree((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const nlohmann::ordered_json doc = {
+        {"btcpp_xml", tree}, {"btcpp_includes", {{"model.xml", model}}}, {"btcpp_model", "model.xml"}};
+    const std::optional<api::Skeleton> with_model = api::model_written_in(doc.dump(), api::Limits{});
+    ASSERT_TRUE(with_model && !with_model->problem) << file;
+    expect_conforms(with_model->xml, file);
+  }
 }
 
 // The model skeleton (`cbtreq model`) is a file BehaviorTree.CPP's own check accepts: alone,

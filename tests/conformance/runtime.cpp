@@ -46,6 +46,7 @@ struct Runtime::Impl {
     std::int64_t value;
   };
   std::map<CondId, Valued> valued;
+  std::string main = "Main";  // the tree ticked: main_tree_to_execute, the only one, else "Main"
 
   // The finite domains of the model's conditions, by their names (api::script::value_condition()).
   void find_domains(const std::map<std::string, std::int64_t>& enums) {
@@ -99,6 +100,11 @@ Runtime::Runtime(const Model& m, const std::string& xml) : impl_(new Impl{m, nul
   pugi::xml_document doc;
   if (!doc.load_string(xml.c_str())) throw std::runtime_error("the XML does not parse");
   Impl& r = *impl_;
+  const pugi::xml_node root = doc.child("root");
+  if (const char* main = root.attribute("main_tree_to_execute").as_string(nullptr))
+    r.main = main;
+  else if (const pugi::xml_node only = root.child("BehaviorTree"); only && !only.next_sibling("BehaviorTree"))
+    r.main = only.attribute("ID").as_string("Main");
   std::map<std::string, std::int64_t> enums;
   for (pugi::xml_node e : doc.child("root").child("TreeNodesModel").children("SubTree"))
     for (std::istringstream items(e.attribute("enums").value()); !items.eof();) {
@@ -153,7 +159,7 @@ Runtime::Run Runtime::run(const std::vector<bool>& initial) {
   }
   for (const auto& [key, n] : set)
     if (n != 1) return {Ending::failure, {}, false};  // no integer holds two values, or none
-  BT::Tree tree = r.factory.createTree("Main", r.world);
+  BT::Tree tree = r.factory.createTree(r.main, r.world);
   BT::NodeStatus status = tree.tickExactlyOnce();
   for (std::uint32_t ticks = 1; status == BT::NodeStatus::RUNNING; ++ticks) {
     if (ticks == kMostRootTicks) return {Ending::never, {}};

@@ -23,7 +23,7 @@ class Runtime {
   Runtime(const Model& m, const std::string& xml);
   ~Runtime();
 
-  // A fresh tree "Main" ticked from `initial` as tickWhileRunning() does (tickExactlyOnce()
+  // A fresh tree (the one main_tree_to_execute names, the only one, else "Main") ticked from `initial` as tickWhileRunning() does (tickExactlyOnce()
   // while the root returns RUNNING, without the sleep), cut off as never returning after
   // kMostRootTicks ticks of the root.
   // `representable` is false for a state that gives a key of a finite domain (a condition
