@@ -546,6 +546,12 @@ class XmlReader {
       doc_.string(name);
     }
   }
+  // A control node whose children come next, closed by close_children().
+  void open_parent(std::string_view type, const std::string& name) {
+    open_node(type, name);
+    doc_.key("children");
+    doc_.start_array();
+  }
   void close_children() {
     doc_.end_array();
     doc_.end_object();
@@ -1103,9 +1109,7 @@ class XmlReader {
                     const std::string& name, bool admitted) {
     if (!admitted) admit(pointer, e, depth);
     if (steps.size() == 1 && !steps[0].value) return action_node(steps[0].action, name);
-    open_node("sequence", name);
-    doc_.key("children");
-    doc_.start_array();
+    open_parent("sequence", name);
     for (std::size_t i = 0; i < steps.size(); ++i) {
       const std::string at = pointer_join(pointer + "/children", i);
       admit(at, e, depth + 1);
@@ -1114,13 +1118,9 @@ class XmlReader {
         continue;
       }
       const std::string test = pointer_join(at + "/children", std::size_t{0});
-      open_node("fallback", "");
-      doc_.key("children");
-      doc_.start_array();
+      open_parent("fallback", "");
       admit(test, e, depth + 2);
-      open_node("sequence", "");
-      doc_.key("children");
-      doc_.start_array();
+      open_parent("sequence", "");
       term(*steps[i].value, true, pointer_join(test + "/children", std::size_t{0}), depth + 3, "", e, false, "code");
       admit(pointer_join(test + "/children", std::size_t{1}), e, depth + 3);
       action_node(steps[i].set, "");
@@ -1202,9 +1202,7 @@ class XmlReader {
       case Term::Op::negation: return term(t.args[0], !positive, pointer, depth, name, e, true, why);
       case Term::Op::equal: return term(script::expanded_equality(t), positive, pointer, depth, name, e, true, why);
       default: {
-        open_node((t.op == Term::Op::conjunction) == positive ? "sequence" : "fallback", name);
-        doc_.key("children");
-        doc_.start_array();
+        open_parent((t.op == Term::Op::conjunction) == positive ? "sequence" : "fallback", name);
         for (std::size_t i = 0; i < t.args.size(); ++i)
           term(t.args[i], positive, pointer_join(pointer + "/children", i), depth + 1, "", e, false, why);
         close_children();
@@ -1284,16 +1282,17 @@ class XmlReader {
   // _onFailure then _post after a Failure, _onSuccess then _post after a Success.
   void post_layers(Node e, const std::string& id, const std::string& label, std::vector<Layer>& layers) {
     const bool post = attribute(e, "_post");
+    // The script `first` (_onFailure or _onSuccess) then _post, as the steps of an action named by them.
+    auto steps_of = [&](const char* first) {
+      return effect_steps(e, id + (attribute(e, first) ? first : "") + (post ? "_post" : ""),
+                          effects_of(e, {first, "_post"}));
+    };
     if (attribute(e, "_onFailure") || post) {
-      const std::vector<EffectStep> steps =
-          effect_steps(e, id + (attribute(e, "_onFailure") ? "_onFailure" : "") + (post ? "_post" : ""),
-                       effects_of(e, {"_onFailure", "_post"}));
+      const std::vector<EffectStep> steps = steps_of("_onFailure");
       layers.push_back({"fallback", label + " (_onFailure)", std::nullopt, true, "",
                         [this, e, steps](const std::string& pointer, std::size_t depth) {
                           admit(pointer, e, depth);
-                          open_node("sequence", "");
-                          doc_.key("children");
-                          doc_.start_array();
+                          open_parent("sequence", "");
                           effects_node(steps, pointer_join(pointer + "/children", std::size_t{0}), depth + 1, e, "",
                                        false);
                           const std::string failing = pointer_join(pointer + "/children", std::size_t{1});
@@ -1305,9 +1304,7 @@ class XmlReader {
                         }});
     }
     if (attribute(e, "_onSuccess") || post) {
-      const std::vector<EffectStep> steps =
-          effect_steps(e, id + (attribute(e, "_onSuccess") ? "_onSuccess" : "") + (post ? "_post" : ""),
-                       effects_of(e, {"_onSuccess", "_post"}));
+      const std::vector<EffectStep> steps = steps_of("_onSuccess");
       layers.push_back({"sequence", label + " (_onSuccess)", std::nullopt, true, "",
                         [this, e, steps](const std::string& pointer, std::size_t depth) {
                           effects_node(steps, pointer, depth, e, "", false);
@@ -1323,9 +1320,7 @@ class XmlReader {
     for (std::size_t i = 0; i < layers.size(); ++i) {
       Layer& l = layers[i];
       if (i > 0) admit(pointer, s.e, depth);  // the outermost was, by node()
-      open_node(l.type, l.name);
-      doc_.key("children");
-      doc_.start_array();
+      open_parent(l.type, l.name);
       std::size_t inner = 0;
       if (l.first)
         term(*l.first, l.positive, pointer_join(pointer + "/children", inner++), depth + 1, "", s.e, false, l.why);
@@ -1368,9 +1363,7 @@ class XmlReader {
       refuse(e, "else=\"" + std::string(otherwise) + "\": cbtreq models FAILURE, SUCCESS and SKIPPED");
     const bool success = otherwise == "SUCCESS";
     std::optional<Term> t = condition_of(e, "if");
-    open_node(success ? "fallback" : "sequence", name);
-    doc_.key("children");
-    doc_.start_array();
+    open_parent(success ? "fallback" : "sequence", name);
     term(t ? *t : Term{}, !success, pointer_join(s.pointer + "/children", std::size_t{0}), s.depth + 1, "", e, false,
          "if");
     stack.push_back({Step::Kind::close_children});

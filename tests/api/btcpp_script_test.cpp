@@ -240,6 +240,19 @@ TEST(Scripts, AKeyComparedWithIntegersIsAFiniteDomain) {
   EXPECT_EQ(post, " !color_is_RED color_is_GREEN !color_is_BLUE");
 }
 
+TEST(Scripts, ADomainHoldsAtMost64Values) {
+  const auto compared = [](int values) {
+    std::string code = "A == 0";
+    for (int v = 1; v < values; ++v) code += " || A == " + std::to_string(v);
+    return read_tree(R"(<BehaviorTree ID="Main"><ScriptCondition code=")" + code + R"("/></BehaviorTree>)");
+  };
+  EXPECT_TRUE(compared(64).request);
+  const api::Parsed over = compared(65);
+  ASSERT_FALSE(over.request);
+  EXPECT_EQ(lines_of(over),
+            std::vector<std::string>{"1: the key 'A' is compared with or assigned more than 64 integers"});
+}
+
 TEST(Scripts, ANumberIsNoTruthValue) {
   const api::Parsed p = read_tree(R"(<BehaviorTree ID="Main"><Sequence>
       <ScriptCondition code="A == 1"/>
