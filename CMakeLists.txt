@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(cbtreq VERSION 0.16.0 LANGUAGES CXX)
+project(cbtreq VERSION 0.16.1 LANGUAGES CXX)
 
 # Every dependency is a Debian 12 package, found here; nothing is vendored or downloaded.
 set(CMAKE_CXX_STANDARD 20)

@@ -151,7 +151,7 @@ constexpr const char* kOpenApi = R"json({
     "schemas": {
       "DrawnNode": {"type": "object", "description": "A node of the tree as the playground draws it", "required": ["pointer", "type"],
         "properties": {"pointer": {"type": "string"}, "line": {"type": "integer", "description": "its XML element's line (XML input)"}, "file": {"type": "string", "description": "the included file that line is in (absent: the body)"},
-          "name": {"type": "string"}, "type": {"type": "string"}, "action": {"type": "string"},
+          "copy": {"type": "integer", "minimum": 1, "description": "XML input, a node of a subtree used more than once: which copy (from 1, in the tree's preorder)"}, "copies": {"type": "integer", "description": "how many copies of its element the tree has"}, "name": {"type": "string"}, "type": {"type": "string"}, "action": {"type": "string"},
           "pre": {"type": "array", "items": {"type": "string"}}, "post": {"type": "array", "items": {"type": "string"}},
           "condition": {"type": "string"}, "count": {"type": "integer"}, "number_of_retries": {"type": "integer"},
           "wrap_around": {"type": "boolean"}, "success_threshold": {"type": "integer"},
@@ -194,7 +194,7 @@ constexpr const char* kOpenApi = R"json({
       "Plan": {"type": "object", "required": ["states", "plan"], "properties": {
         "states": {"type": "array", "items": {"type": "string"}},
         "plan": {"type": "array", "items": {"type": "object", "properties": {"noop": {"const": true},
-          "nodes": {"type": "array", "items": {"type": "object", "properties": {"pointer": {"type": "string"}, "name": {"type": "string"},
+          "nodes": {"type": "array", "items": {"type": "object", "properties": {"pointer": {"type": "string"}, "line": {"type": "integer"}, "file": {"type": "string"}, "copy": {"type": "integer", "minimum": 1, "description": "XML input, a node of a subtree used more than once: which copy (from 1, in the tree's preorder)"}, "copies": {"type": "integer", "description": "how many copies of its element the tree has"}, "name": {"type": "string"},
             "type": {"type": "string"}, "action": {"type": "string"}, "condition": {"type": "string"}}}}}}}}},
       "StandaloneCheck": {"type": "object", "required": ["check", "conditions", "semantics", "stats"], "properties": {
         "check": {"$ref": "#/components/schemas/Check"},
@@ -208,8 +208,10 @@ constexpr const char* kOpenApi = R"json({
         "result": {"enum": ["success", "failure", "never_returns"], "description": "never_returns: the root returns RUNNING forever (BehaviorTree.CPP's tickWhileRunning() would not return)"},
         "false_goal": {"type": "string"},
         "trace": {"type": "array", "items": {"type": "object", "required": ["pointer", "type", "status"], "properties": {
-          "pointer": {"type": "string"}, "name": {"type": "string"}, "type": {"type": "string"}, "action": {"type": "string"},
+          "pointer": {"type": "string"}, "line": {"type": "integer"}, "file": {"type": "string"}, "copy": {"type": "integer", "minimum": 1, "description": "XML input, a node of a subtree used more than once: which copy (from 1, in the tree's preorder)"}, "copies": {"type": "integer", "description": "how many copies of its element the tree has"},
+          "name": {"type": "string"}, "type": {"type": "string"}, "action": {"type": "string"},
           "status": {"enum": ["success", "failure", "running"]}, "tick": {"type": "integer", "minimum": 1, "description": "the tick of the root this step belongs to (from 1), in a run whose root returned RUNNING and was ticked again"},
+          "retry": {"type": "integer", "minimum": 1, "description": "below a recovery (Nav2's RecoveryNode), the nearest one's retry this step belongs to: k after the k-th failure of its first child (its second child, then the first again); absent in the first attempt"},
           "false_literal": {"type": "string"}}}}}},
       "Comparison": {"type": "object", "required": ["plans", "execution", "only_plans", "only_execution", "conditions", "horizon", "engine", "semantics", "stats"],
         "properties": {

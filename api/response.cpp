@@ -126,26 +126,76 @@ nlohmann::ordered_json render_comparison(const Request& req, const Comparison& c
 
 namespace {
 
-// A node as answers name it: its pointer, its XML line (XML input), its name when it has one.
-void name_node(nlohmann::ordered_json& j, NodeId id, const Request& req, const std::vector<std::string>& pointers) {
-  j["pointer"] = pointers[id];
+// Where a node's element is in the XML: file, line and column; a place of its own for a node
+// without one (JSON input).
+std::tuple<std::string, int, int> place_of(const Request& req, NodeId id) {
+  const int line = id < req.node_lines.size() ? req.node_lines[id] : 0;
+  if (line <= 0) return {std::string(), -1, int(id)};
+  return {id < req.node_files.size() ? req.node_files[id] : "", line,
+          id < req.node_columns.size() ? req.node_columns[id] : 0};
+}
+
+// The nodes that are copies of one node of the XML (a subtree used more than once): by NodeId,
+// its element (numbered from 0 in preorder of first copies) and which copy it is (from 0, in
+// preorder); by element, how many copies. The nodes made for one element (a script's
+// conditions, the wrappers of its attributes) share its place and hang below the first of
+// them: they are one expansion, and the k-th node of an expansion is a copy of the k-th node
+// of another. Without XML, every node is its own element.
+struct Copies {
+  std::vector<std::size_t> element, index, count;
+  explicit Copies(const Request& req) {
+    const std::size_t n = req.model.nodes.size();
+    std::vector<NodeId> first(n);  // the first node of each node's expansion
+    std::vector<int> made(n, 0);   // by first node: the nodes of its expansion so far
+    std::map<std::pair<std::tuple<std::string, int, int>, int>, std::size_t> of;
+    element.resize(n);
+    index.resize(n);
+    for (NodeId id = 0; id < n; ++id) first[id] = id;
+    for (NodeId id = 0; id < n; ++id) {  // NodeIds are in preorder: a parent before its children
+      const auto place = place_of(req, id);
+      for (NodeId c : req.model.nodes[id].children)
+        if (place_of(req, c) == place) first[c] = first[id];
+      const auto [at, fresh] = of.try_emplace({place, made[first[id]]++}, count.size());
+      if (fresh) count.push_back(0);
+      element[id] = at->second;
+      index[id] = count[at->second]++;
+    }
+  }
+};
+
+// What answers name nodes by: their pointers, and which copy of its element each is.
+struct Names {
+  std::vector<std::string> pointers;
+  Copies copies;
+  explicit Names(const Request& req) : pointers(node_pointers(req.model)), copies(req) {}
+};
+
+// A node as answers name it: its pointer, its XML line (XML input), its name when it has one,
+// and, for a node of a subtree used more than once, which copy it is (from 1) of how many.
+void name_node(nlohmann::ordered_json& j, NodeId id, const Request& req, const Names& names) {
+  j["pointer"] = names.pointers[id];
   if (!req.node_lines.empty() && req.node_lines[id] > 0) j["line"] = req.node_lines[id];
   if (!req.node_files.empty() && !req.node_files[id].empty()) j["file"] = req.node_files[id];
   if (!req.node_names[id].empty()) j["name"] = req.node_names[id];
+  if (const std::size_t n = names.copies.count[names.copies.element[id]]; n > 1) {
+    j["copy"] = names.copies.index[id] + 1;
+    j["copies"] = n;
+  }
 }
 
 // A run: the states that take it, what it returned, and the nodes ticked in order.
-nlohmann::ordered_json run_object(const TracedRun& run, const Request& req, const std::vector<std::string>& pointers) {
+nlohmann::ordered_json run_object(const TracedRun& run, const Request& req, const Names& names) {
   const Model& m = req.model;
   nlohmann::ordered_json trace = nlohmann::ordered_json::array();
   const bool reticked = !run.trace.empty() && run.trace.back().root_tick > 0;
   for (const TickStep& step : run.trace) {
     nlohmann::ordered_json s;
-    name_node(s, step.node, req, pointers);
+    name_node(s, step.node, req, names);
     s["type"] = std::string(to_string(m.nodes[step.node].type));
     if (m.nodes[step.node].type == NodeType::action) s["action"] = m.actions[m.nodes[step.node].action].name;
     s["status"] = step.status == TickStatus::running ? "running" : step.success() ? "success" : "failure";
     if (reticked) s["tick"] = step.root_tick + 1;
+    if (step.retry > 0) s["retry"] = step.retry;
     if (step.false_literal) s["false_literal"] = render_literal(*step.false_literal, m);
     trace.push_back(std::move(s));
   }
@@ -177,15 +227,15 @@ nlohmann::ordered_json check_head(const Request& req, bool holds) {
 
 nlohmann::ordered_json render_check(const Request& req, const StateCheck& check) {
   const Model& m = req.model;
-  const std::vector<std::string> pointers = node_pointers(m);
+  const Names names(req);
   nlohmann::ordered_json out = check_head(req, check.holds);
   if (check.holds) {
     out["runs"] = nlohmann::ordered_json::array();
-    for (const TracedRun& run : check.runs) out["runs"].push_back(run_object(run, req, pointers));
+    for (const TracedRun& run : check.runs) out["runs"].push_back(run_object(run, req, names));
     out["more_runs"] = check.more_runs;
   } else {
     out["counterexample"] = state_object(check.counterexample, m);
-    out["run"] = run_object(*check.failing_run, req, pointers);
+    out["run"] = run_object(*check.failing_run, req, names);
   }
   return out;
 }
@@ -211,29 +261,6 @@ std::string finding_pointer(const Request& req, const Finding& f) {
   }
 }
 
-// The nodes that are copies of one XML element (a subtree used more than once): by NodeId, its
-// element (numbered from 0 in preorder of first copies) and which copy it is (from 0, in
-// preorder); by element, how many copies. Without XML, every node is its own element.
-struct Copies {
-  std::vector<std::size_t> element, index, count;
-  explicit Copies(const Request& req) {
-    const std::size_t n = req.model.nodes.size();
-    std::map<std::tuple<std::string, int, int>, std::size_t> of;
-    element.resize(n);
-    index.resize(n);
-    for (NodeId id = 0; id < n; ++id) {  // NodeIds are in preorder
-      const int line = id < req.node_lines.size() ? req.node_lines[id] : 0;
-      const int column = id < req.node_columns.size() ? req.node_columns[id] : 0;
-      const std::string file = id < req.node_files.size() ? req.node_files[id] : "";
-      const auto [at, fresh] = of.try_emplace(
-          line > 0 ? std::tuple{file, line, column} : std::tuple{std::string(), -1, int(id)}, count.size());
-      if (fresh) count.push_back(0);
-      element[id] = at->second;
-      index[id] = count[at->second]++;
-    }
-  }
-};
-
 // The XML place of a model pointer, or of the field it is in ("/conditions/2": "/conditions").
 const XmlPlace* model_place(const Request& req, std::string pointer) {
   while (!pointer.empty()) {
@@ -255,8 +282,8 @@ void name_model_part(nlohmann::ordered_json& d, const Request& req, const Findin
 }  // namespace
 
 nlohmann::ordered_json render_diagnostics(const Request& req, const std::vector<Finding>& findings) {
-  const std::vector<std::string> nodes = node_pointers(req.model);
-  const Copies copies(req);
+  const Names names(req);
+  const Copies& copies = names.copies;
   std::map<std::pair<Finding::Code, std::size_t>, std::size_t> found;  // (code, element) -> copies with it
   for (const Finding& f : findings)
     if (f.node) ++found[{f.code, copies.element[*f.node]}];
@@ -269,11 +296,8 @@ nlohmann::ordered_json render_diagnostics(const Request& req, const std::vector<
       const std::size_t n = copies.count[element];
       const bool every = n > 1 && found[{f.code, element}] == n;
       if (every && !said.insert({f.code, element}).second) continue;
-      name_node(d, *f.node, req, nodes);
-      if (n > 1) {
-        if (!every) d["copy"] = copies.index[*f.node] + 1;
-        d["copies"] = n;
-      }
+      name_node(d, *f.node, req, names);
+      if (every) d.erase("copy");
     } else {
       name_model_part(d, req, f);
     }
@@ -287,10 +311,10 @@ nlohmann::ordered_json render_diagnostics(const Request& req, const std::vector<
 namespace {
 
 // A leaf as a plan shows it: pointer, name, type, action or condition.
-nlohmann::ordered_json leaf_object(NodeId id, const Request& req, const std::vector<std::string>& pointers) {
+nlohmann::ordered_json leaf_object(NodeId id, const Request& req, const Names& names) {
   const Model& m = req.model;
   nlohmann::ordered_json n;
-  name_node(n, id, req, pointers);
+  name_node(n, id, req, names);
   const Node& node = m.nodes[id];
   n["type"] = std::string(to_string(node.type));
   if (node.type == NodeType::action)
@@ -301,7 +325,7 @@ nlohmann::ordered_json leaf_object(NodeId id, const Request& req, const std::vec
 }
 
 // A plan: its states and its steps, a NoOp or the leaves executed there.
-nlohmann::ordered_json plan_object(const PlanWitness& p, const Request& req, const std::vector<std::string>& pointers) {
+nlohmann::ordered_json plan_object(const PlanWitness& p, const Request& req, const Names& names) {
   nlohmann::ordered_json steps = nlohmann::ordered_json::array();
   for (const std::vector<NodeId>& step : p.steps) {
     if (step.empty()) {
@@ -309,7 +333,7 @@ nlohmann::ordered_json plan_object(const PlanWitness& p, const Request& req, con
       continue;
     }
     nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
-    for (NodeId id : step) nodes.push_back(leaf_object(id, req, pointers));
+    for (NodeId id : step) nodes.push_back(leaf_object(id, req, names));
     steps.push_back({{"nodes", std::move(nodes)}});
   }
   nlohmann::ordered_json states = nlohmann::ordered_json::array();
@@ -318,16 +342,15 @@ nlohmann::ordered_json plan_object(const PlanWitness& p, const Request& req, con
 }
 
 // How one top-level alternative fails from the counterexample.
-nlohmann::ordered_json failure_object(const PlanFailure& f, const Request& req,
-                                      const std::vector<std::string>& pointers) {
+nlohmann::ordered_json failure_object(const PlanFailure& f, const Request& req, const Names& names) {
   nlohmann::ordered_json out;
-  name_node(out, f.alternative, req, pointers);
+  name_node(out, f.alternative, req, names);
   if (!f.explained) {
     out["explained"] = false;  // its plans branch past what the search follows
   } else if (f.false_goal) {
     out["false_goal"] = render_literal(*f.false_goal, req.model);
   } else if (f.leaf) {
-    nlohmann::ordered_json at = leaf_object(*f.leaf, req, pointers);
+    nlohmann::ordered_json at = leaf_object(*f.leaf, req, names);
     at["step"] = f.step;
     at["false_literal"] = render_literal(*f.false_literal, req.model);
     out["fails_at"] = std::move(at);
@@ -338,11 +361,11 @@ nlohmann::ordered_json failure_object(const PlanFailure& f, const Request& req,
 // The witnesses of each cube, an array per cube, each witness as `render` gives it.
 template <typename Witness, typename Render>
 nlohmann::ordered_json per_cube(const std::vector<std::vector<Witness>>& lists, const Request& req, Render render) {
-  const std::vector<std::string> pointers = node_pointers(req.model);
+  const Names names(req);
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (const std::vector<Witness>& witnesses : lists) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const Witness& w : witnesses) list.push_back(render(w, req, pointers));
+    for (const Witness& w : witnesses) list.push_back(render(w, req, names));
     out.push_back(std::move(list));
   }
   return out;
@@ -356,17 +379,17 @@ nlohmann::ordered_json render_plan_witnesses(const Request& req, const PlanWitne
 
 nlohmann::ordered_json render_plan_check(const Request& req, const PlanCheck& check) {
   const Model& m = req.model;
-  const std::vector<std::string> pointers = node_pointers(m);
+  const Names names(req);
   nlohmann::ordered_json out = check_head(req, check.holds);
   if (check.holds) {
     out["plans"] = nlohmann::ordered_json::array();
-    for (const PlanWitness& p : check.plans) out["plans"].push_back(plan_object(p, req, pointers));
+    for (const PlanWitness& p : check.plans) out["plans"].push_back(plan_object(p, req, names));
     out["more_plans"] = check.more_plans;
     return out;
   }
   out["counterexample"] = state_object(check.counterexample, m);
   out["alternatives"] = nlohmann::ordered_json::array();
-  for (const PlanFailure& f : check.alternatives) out["alternatives"].push_back(failure_object(f, req, pointers));
+  for (const PlanFailure& f : check.alternatives) out["alternatives"].push_back(failure_object(f, req, names));
   return out;
 }
 
@@ -391,7 +414,7 @@ namespace {
 
 // What one step naming `node` costs at most beyond its node's pointer and name: the other
 // fields, their keys and the indentation of their lines (steps sit at a fixed depth).
-constexpr std::uint64_t kStepBytes = 160;
+constexpr std::uint64_t kStepBytes = 224;
 
 // By NodeId: the bytes of a step that names the node.
 std::vector<std::uint64_t> step_bytes(const Request& req) {
@@ -479,11 +502,11 @@ nlohmann::ordered_json literal_list(const std::vector<Lit>& lits, const Model& m
 
 // One node of the drawn tree: what it is, where it is (pointer, XML line), what an action
 // needs and does; without its children.
-nlohmann::ordered_json drawn_node(NodeId id, const Request& req, const std::vector<std::string>& pointers) {
+nlohmann::ordered_json drawn_node(NodeId id, const Request& req, const Names& names) {
   const Model& m = req.model;
   const Node& n = m.nodes[id];
   nlohmann::ordered_json j;
-  name_node(j, id, req, pointers);
+  name_node(j, id, req, names);
   j.update(node_fields(m, n));
   if (n.type == NodeType::action) {
     j["pre"] = literal_list(m.actions[n.action].pre, m);
@@ -509,13 +532,13 @@ nlohmann::ordered_json node_fields(const Model& m, const Node& n) {
 
 nlohmann::ordered_json drawn_tree(const Request& req) {
   const Model& m = req.model;
-  const std::vector<std::string> pointers = node_pointers(m);
+  const Names names(req);
   // Without recursion (a tree may be as deep as the depth limit): children have larger ids
   // than their parent, so building from the last node up finds every child complete.
   std::vector<nlohmann::ordered_json> built(m.nodes.size());
   for (std::size_t i = m.nodes.size(); i-- > 0;) {
     const auto id = static_cast<NodeId>(i);
-    built[i] = drawn_node(id, req, pointers);
+    built[i] = drawn_node(id, req, names);
     if (m.nodes[i].children.empty()) continue;
     nlohmann::ordered_json children = nlohmann::ordered_json::array();
     for (NodeId c : m.nodes[i].children) children.push_back(std::move(built[c]));

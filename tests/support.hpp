@@ -189,6 +189,7 @@ struct BruteStep {
   NodeId node;
   bool success;
   std::uint64_t before;
+  std::optional<std::uint32_t> retry;  // set by the nearest recovery above it (TickStep::retry)
 };
 
 inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::vector<BruteStep>* trace);
@@ -198,7 +199,7 @@ inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::ve
 // node's tick appended to `trace` in the order the ticks begin, when given.
 inline bool tick_brute(const Model& m, NodeId id, std::uint64_t& s, std::vector<BruteStep>* trace = nullptr) {
   const std::size_t at = trace ? trace->size() : 0;
-  if (trace) trace->push_back({id, false, s});
+  if (trace) trace->push_back({id, false, s, std::nullopt});
   const bool success = tick_brute_node(m, id, s, trace);
   if (trace) (*trace)[at].success = success;
   return success;
@@ -253,13 +254,22 @@ inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::ve
       return false;
     case NodeType::always_success: return true;
     case NodeType::always_failure: return false;
-    case NodeType::recovery:  // one tick of Nav2's RecoveryNode, children without memory
-      if (tick_brute(m, n.children[0], s, trace)) return true;
-      for (std::uint32_t i = 0; i < n.count; ++i) {
-        if (!tick_brute(m, n.children[1], s, trace)) return false;
-        if (tick_brute(m, n.children[0], s, trace)) return true;
+    case NodeType::recovery: {  // one tick of Nav2's RecoveryNode, children without memory
+      // child `c` ticked in retry `k`: the steps it adds that no nearer recovery claimed are k's
+      auto attempt = [&](std::size_t c, std::uint32_t k) {
+        const std::size_t from = trace ? trace->size() : 0;
+        const bool ok = tick_brute(m, n.children[c], s, trace);
+        for (std::size_t j = from; trace && j < trace->size(); ++j)
+          if (!(*trace)[j].retry) (*trace)[j].retry = k;
+        return ok;
+      };
+      if (attempt(0, 0)) return true;
+      for (std::uint32_t i = 1; i <= n.count; ++i) {
+        if (!attempt(1, i)) return false;
+        if (attempt(0, i)) return true;
       }
       return false;
+    }
     case NodeType::round_robin:  // its first tick: from the first child
       for (std::size_t i = 0; i < n.children.size(); ++i)
         if (tick_brute(m, n.children[i], s, trace)) return n.wrap_around || i + 1 < n.children.size();
@@ -370,6 +380,7 @@ inline void expect_replays(const Model& m, const TracedRun& run, std::uint64_t s
     for (std::size_t i = 0; i < own.trace.size(); ++i) {
       EXPECT_EQ(run.trace[i].node, own.trace[i].node) << where << " step " << i;
       EXPECT_EQ(run.trace[i].status, own.trace[i].status) << where << " step " << i;
+      EXPECT_EQ(run.trace[i].retry, own.trace[i].retry) << where << " step " << i;
       EXPECT_EQ(run.trace[i].false_literal, own.trace[i].false_literal) << where << " step " << i;
     }
     return;
@@ -387,6 +398,7 @@ inline void expect_replays(const Model& m, const TracedRun& run, std::uint64_t s
   for (std::size_t i = 0; i < trace.size(); ++i) {
     EXPECT_EQ(merged[i].node, trace[i].node) << where << " step " << i;
     EXPECT_EQ(merged[i].success(), trace[i].success) << where << " step " << i;
+    EXPECT_EQ(merged[i].retry, trace[i].retry.value_or(0)) << where << " step " << i;
     const Node& n = m.nodes[trace[i].node];
     const bool leaf = n.type == NodeType::action || n.type == NodeType::condition;
     ASSERT_EQ(merged[i].false_literal.has_value(), leaf && !trace[i].success) << where << " step " << i;

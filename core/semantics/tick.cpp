@@ -112,7 +112,7 @@ class Machine {
   TickStatus execute(NodeId id) {
     const std::size_t at = trace_ ? trace_->size() : 0;
     if (trace_) {
-      trace_->push_back({id, TickStatus::running, root_tick_, std::nullopt});
+      trace_->push_back({id, TickStatus::running, root_tick_, retry_, std::nullopt});
       false_literal_.reset();
     }
     const Node& n = m_.nodes[id];
@@ -331,8 +331,11 @@ class Machine {
   // made; the children are only reset between turns, so a child with memory resumes.
   TickStatus tick_recovery(NodeId id, const Node& n) {
     Memory& me = mem_[id];
+    const std::uint32_t outer = retry_;
     for (;;) {
+      retry_ = me.successes + me.at;
       const TickStatus s = execute(n.children[me.at]);
+      retry_ = outer;
       if (s == TickStatus::running) return s;
       const bool retry = me.at == 0 ? s == TickStatus::failure && me.successes < n.count : s == TickStatus::success;
       if (!retry) {
@@ -437,6 +440,7 @@ class Machine {
   std::vector<TickStep>* trace_;
   const Deadline* deadline_;
   std::uint32_t root_tick_ = 0;
+  std::uint32_t retry_ = 0;  // the retry of the recovery whose child is being ticked (TickStep::retry)
   std::optional<Configuration> saved_;
   std::uint64_t saved_every_ = 1, since_saved_ = 0;
   std::optional<Lit> false_literal_;  // the last literal read that was false

@@ -97,12 +97,15 @@ struct TickRun {
 TickRun tick_from(const Model& model, const std::vector<bool>& initial);
 
 // One node's tick in a traced run, in the order the ticks began: what it returned, in which
-// tick of the root (from 0), and, for a leaf that failed, the literal that was false (an
-// action's first precondition that fails).
+// tick of the root (from 0), in which retry of its nearest recovery ancestor (0: its first
+// attempt, or no recovery above; k: after the k-th failure of that recovery's first child, its
+// second child and then the first again), and, for a leaf that failed, the literal that was
+// false (an action's first precondition that fails).
 struct TickStep {
   NodeId node = 0;
   TickStatus status = TickStatus::failure;
   std::uint32_t root_tick = 0;
+  std::uint32_t retry = 0;
   std::optional<Lit> false_literal;
   bool success() const { return status == TickStatus::success; }
 };

@@ -727,5 +727,60 @@ TEST(BtcppXml, AnswersNameXmlNodesByLine) {
   EXPECT_EQ(answer["diagnostics"][0]["code"], "always-succeeds");
 }
 
+TEST(BtcppXml, RunsSayWhichRetryAndWhichCopyOfASubtreeAStepIs) {
+  const std::string xml = R"xml(<root BTCPP_format="4" main_tree_to_execute="Main">
+  <BehaviorTree ID="Main">
+    <Sequence>
+      <SubTree ID="Go"/>
+      <ScriptCondition code="AtGoal &amp;&amp; !Blocked"/>
+      <SubTree ID="Go"/>
+    </Sequence>
+  </BehaviorTree>
+  <BehaviorTree ID="Go">
+    <RecoveryNode number_of_retries="3">
+      <FollowPath/>
+      <RoundRobin wrap_around="true">
+        <ClearCostmap/>
+        <Spin/>
+        <BackUp/>
+      </RoundRobin>
+    </RecoveryNode>
+  </BehaviorTree>
+  <TreeNodesModel>
+    <Action ID="FollowPath" pre="MapClear !Blocked" post="AtGoal"/>
+    <Action ID="ClearCostmap" pre="" post="MapClear"/>
+    <Action ID="Spin" pre="" post=""/>
+    <Action ID="BackUp" pre="" post="!Blocked"/>
+    <Control ID="RecoveryNode" kind="recovery"/>
+    <Control ID="RoundRobin" kind="round_robin"/>
+  </TreeNodesModel>
+</root>)xml";
+  const nlohmann::ordered_json doc = {{"btcpp_xml", xml},
+                                      {"initial_state", {{"MapClear", true}, {"Blocked", true}, {"AtGoal", false}}}};
+  const server::Reply r = server::handle_requirements(doc.dump(), {});
+  ASSERT_EQ(r.status, 200) << r.body;
+  const nlohmann::json check = nlohmann::json::parse(r.body)["check"];
+  ASSERT_TRUE(check["holds"]) << check.dump(2);
+  // each step as line:copy:retry (0: the field is absent), the script's nodes no copies of one another
+  std::vector<std::string> steps;
+  for (const auto& step : check["runs"].at(0)["trace"]) {
+    EXPECT_EQ(step.contains("copy"), step.contains("copies")) << step;
+    if (step.contains("copies")) {
+      EXPECT_EQ(step["copies"], 2) << step;
+    }
+    steps.push_back(std::to_string(step["line"].get<int>()) + ":" + std::to_string(step.value("copy", 0)) + ":" +
+                    std::to_string(step.value("retry", 0)));
+  }
+  const std::vector<std::string> expected = {
+      "3:0:0",                       // Sequence
+      "10:1:0", "11:1:0",            // the first Go: FollowPath fails (Blocked)
+      "12:1:1", "13:1:1", "11:1:1",  // retry 1: ClearCostmap, FollowPath fails
+      "12:1:2", "14:1:2", "11:1:2",  // retry 2: Spin, FollowPath fails
+      "12:1:3", "15:1:3", "11:1:3",  // retry 3: BackUp, FollowPath succeeds
+      "5:0:0",  "5:0:0",  "5:0:0",   // AtGoal && !Blocked: a sequence of two conditions
+      "10:2:0", "11:2:0"};           // the second Go: FollowPath at once
+  EXPECT_EQ(steps, expected) << check.dump(2);
+}
+
 }  // namespace
 }  // namespace cbt

@@ -293,7 +293,8 @@ function describe(node) {
   const what = node.action || node.condition || node.name || node.type;
   const status = node.status ? ` → ${node.status}` : '';
   const lit = node.false_literal ? ` (${node.false_literal} is false)` : '';
-  return `${node.type} ${what}${status}${lit}`;
+  const retry = node.retry ? ` [retry ${node.retry}]` : '';
+  return `${node.type} ${what}${status}${lit}${retry}`;
 }
 
 function renderWitness() {

@@ -22,6 +22,7 @@ bench::RandomParams small_trees(std::uint32_t seed) {
   p.nodes = 5 + seed % 40;
   p.decorator_share = 0.3;
   p.btcpp_share = seed % 3 == 0 ? 0.25 : 0;  // if_then_else, always_success, always_failure
+  p.nav2_share = seed % 4 == 1 ? 0.2 : 0;    // recovery (whose retries the runs' steps name), and the others
   return p;
 }
 
