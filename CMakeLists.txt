@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(cbtreq VERSION 0.16.1 LANGUAGES CXX)
+project(cbtreq VERSION 0.17.0 LANGUAGES CXX)
 
 # Every dependency is a Debian 12 package, found here; nothing is vendored or downloaded.
 set(CMAKE_CXX_STANDARD 20)
@@ -93,6 +93,7 @@ add_library(cbtcore STATIC
   core/engines/enumerate.cpp core/engines/allsat_plans.cpp core/engines/allsat_execution.cpp core/engines/qe.cpp
   core/minimize/cube_matrix.cpp core/minimize/columns.cpp core/minimize/tautology.cpp core/minimize/expand.cpp
   core/minimize/irredundant.cpp core/minimize/minimize.cpp core/minimize/formula.cpp
+  core/minimize/complement.cpp
   core/explain/plan_witness.cpp core/explain/state_check.cpp core/explain/diagnose.cpp core/explain/compare.cpp
   core/solve.cpp)
 target_include_directories(cbtcore PUBLIC ${CMAKE_SOURCE_DIR})

@@ -159,6 +159,8 @@ class Exporter {
       e.append_attribute("ID") = a.name.c_str();
       e.append_attribute("pre") = literals(m_, a.pre).c_str();
       e.append_attribute("post") = literals(m_, a.post).c_str();
+      if (a.may_fail) e.append_attribute("may_fail") = "true";
+      if (!a.post_fail.empty()) e.append_attribute("post_fail") = literals(m_, a.post_fail).c_str();
     }
     for (const auto& [lit, id] : condition_ids_) {
       Element e = models.append_child("Condition");

@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 #include <vector>
 
 #include "api/btcpp_xml.hpp"
@@ -18,6 +19,7 @@ namespace {
 using Json = nlohmann::ordered_json;
 using xml::attribute;
 using xml::first_element;
+using xml::models_action;
 using xml::next_element;
 using XmlNode = xml::Node;  // not `Node`: a unity build puts this file beside users of cbt::Node
 using xml::Source;
@@ -190,8 +192,7 @@ class SkeletonReader {
       const std::string_view what = e.name();
       if (!id || !explicit_tag(what)) continue;
       Entry& entry = entries_[id];
-      const bool models_it = (what == "Action" && (attribute(e, "pre") || attribute(e, "post"))) ||
-                             what == "Condition" || attribute(e, "kind");
+      const bool models_it = models_action(e) || what == "Condition" || attribute(e, "kind");
       entry.modelled = entry.modelled || models_it;
       if (!models_it && !entry.palette) entry.palette = e;
     }
@@ -387,8 +388,7 @@ std::string entry_key(XmlNode e) {
 bool models_its_id(XmlNode e) {
   const std::string_view tag = e.name();
   if (tag == "SubTree") return attribute(e, "goal") || attribute(e, "assume") || attribute(e, "conditions");
-  return (tag == "Action" && (attribute(e, "pre") || attribute(e, "post"))) || tag == "Condition" ||
-         attribute(e, "kind");
+  return models_action(e) || tag == "Condition" || attribute(e, "kind");
 }
 
 // The entries of a file's <TreeNodesModel>s that model their ID.
@@ -416,6 +416,9 @@ void json_nodes(const Json& d, pugi::xml_document& out) {
       e.append_attribute("ID") = id.c_str();
       e.append_attribute("pre") = joined(action.value("pre", Json::array())).c_str();
       e.append_attribute("post") = joined(action.value("post", Json::array())).c_str();
+      if (action.value("may_fail", false) == true) e.append_attribute("may_fail") = "true";
+      if (const std::string fail = joined(action.value("post_fail", Json::array())); !fail.empty())
+        e.append_attribute("post_fail") = fail.c_str();
     }
   const auto k = d.find("node_kinds");
   if (k == d.end() || !k->is_object()) return;
@@ -460,13 +463,13 @@ std::string main_tree_id(const Source& tree, const Json& d) {
 // Whether two reads of one tree give the same model: conditions, actions, nodes, goal, assumption.
 bool same_model(const Model& a, const Model& b) {
   auto actions = [](const Model& m) {
-    std::map<std::string, std::pair<std::set<std::string>, std::set<std::string>>> out;
+    std::map<std::string, std::tuple<std::set<std::string>, std::set<std::string>, bool, std::set<std::string>>> out;
     auto text = [&](const std::vector<Lit>& lits) {
       std::set<std::string> s;
       for (Lit l : lits) s.insert((l.positive ? "" : "!") + m.conditions[l.cond]);
       return s;
     };
-    for (const Action& x : m.actions) out[x.name] = {text(x.pre), text(x.post)};
+    for (const Action& x : m.actions) out[x.name] = {text(x.pre), text(x.post), x.may_fail, text(x.post_fail)};
     return out;
   };
   auto types = [](const Model& m) {

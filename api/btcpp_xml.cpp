@@ -32,6 +32,7 @@ namespace {
 using xml::attribute;
 using xml::elements;
 using xml::first_element;
+using xml::models_action;
 using xml::next_element;
 using xml::Node;
 using xml::Source;
@@ -249,9 +250,12 @@ class XmlReader {
   struct ActionModel {
     std::vector<std::string> pre, post;
     XmlPlace place;
+    bool may_fail = false;
+    std::vector<std::string> post_fail = {};
     bool parametric() const {
       return std::any_of(pre.begin(), pre.end(), api::parametric) ||
-             std::any_of(post.begin(), post.end(), api::parametric);
+             std::any_of(post.begin(), post.end(), api::parametric) ||
+             std::any_of(post_fail.begin(), post_fail.end(), api::parametric);
     }
   };
 
@@ -339,7 +343,7 @@ class XmlReader {
       if (!id) continue;  // Groot2 writes only entries with an ID; others say nothing about nodes
       const std::string_view what = e.name();
       read_port_defaults(e, id);
-      if (what == "Action" && (attribute(e, "pre") || attribute(e, "post"))) {
+      if (models_action(e)) {
         read_action(e, id);
       } else if (what == "Condition") {
         read_condition(e, id);
@@ -353,10 +357,17 @@ class XmlReader {
   }
 
   void read_action(Node e, const std::string& id) {
-    ActionModel a{literal_list(attribute(e, "pre") ? attribute(e, "pre") : ""),
-                  literal_list(attribute(e, "post") ? attribute(e, "post") : ""), place(e)};
-    if (!agrees(e, id, "pre=\"" + joined(a.pre) + "\" post=\"" + joined(a.post) + "\"") || !templates_ok(e, id, a))
-      return;
+    auto list = [&](const char* name) { return literal_list(attribute(e, name) ? attribute(e, name) : ""); };
+    ActionModel a{list("pre"), list("post"), place(e), false, list("post_fail")};
+    if (const char* may_fail = attribute(e, "may_fail")) {
+      if (std::string_view(may_fail) != "true" && std::string_view(may_fail) != "false")
+        return refuse(e, "may_fail of '" + id + "' must be \"true\" or \"false\", not \"" + may_fail + "\"");
+      a.may_fail = std::string_view(may_fail) == "true";
+    }
+    std::string meaning = "pre=\"" + joined(a.pre) + "\" post=\"" + joined(a.post) + "\"";
+    if (a.may_fail) meaning += " may_fail=\"true\"";
+    if (!a.post_fail.empty()) meaning += " post_fail=\"" + joined(a.post_fail) + "\"";
+    if (!agrees(e, id, meaning) || !templates_ok(e, id, a)) return;
     if (actions_.emplace(id, std::move(a)).second) action_order_.push_back(id);
   }
 
@@ -386,7 +397,7 @@ class XmlReader {
   // document reader's to check, at the entry's line too); a 422 at the entry when not.
   bool templates_ok(Node e, const std::string& id, const ActionModel& a) {
     bool ok = true;
-    for (const auto* list : {&a.pre, &a.post})
+    for (const auto* list : {&a.pre, &a.post, &a.post_fail})
       for (const std::string& literal : *list)
         if (literal.find_first_of("{}") != std::string::npos)
           if (const std::optional<std::string> wrong = template_problem(literal)) {
@@ -860,6 +871,7 @@ class XmlReader {
     if (!a.parametric()) return id;
     std::vector<std::string> literals = a.pre;
     literals.insert(literals.end(), a.post.begin(), a.post.end());
+    literals.insert(literals.end(), a.post_fail.begin(), a.post_fail.end());
     Filled f = filled(e, id, literals);
     if (!f.missing.empty()) return std::nullopt;
     std::string name = id;
@@ -869,7 +881,9 @@ class XmlReader {
       return std::nullopt;
     }
     const auto pre_end = f.literals.begin() + static_cast<std::ptrdiff_t>(a.pre.size());
-    ActionModel instance{{f.literals.begin(), pre_end}, {pre_end, f.literals.end()}, place(e)};
+    const auto post_end = pre_end + static_cast<std::ptrdiff_t>(a.post.size());
+    ActionModel instance{
+        {f.literals.begin(), pre_end}, {pre_end, post_end}, place(e), a.may_fail, {post_end, f.literals.end()}};
     if (instances_.emplace(name, std::move(instance)).second) instance_order_.push_back(name);
     return name;
   }
@@ -1417,6 +1431,14 @@ class XmlReader {
       literals(a.pre);
       doc_.key("post");
       literals(a.post);
+      if (a.may_fail) {
+        doc_.key("may_fail");
+        doc_.boolean(true);
+      }
+      if (!a.post_fail.empty()) {
+        doc_.key("post_fail");
+        literals(a.post_fail);
+      }
       doc_.end_object();
       places_.emplace_back(pointer_join("/actions", id), a.place);
     };

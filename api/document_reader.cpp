@@ -119,9 +119,11 @@ constexpr std::string_view node_fields[] = {"type",
                                             "number_of_retries",
                                             "wrap_around"};
 
-// The literal lists: an action's pre or post, or the goal.
-enum ListPart : std::uint32_t { l_pre, l_post, l_goal };
-constexpr std::string_view action_fields[] = {"pre", "post"};
+// The literal lists: an action's pre, post or post_fail, or the goal; and an action's one other
+// field, may_fail (a boolean).
+enum ListPart : std::uint32_t { l_pre, l_post, l_post_fail, l_goal };
+constexpr std::uint32_t a_may_fail = l_goal;
+constexpr std::string_view action_fields[] = {"pre", "post", "post_fail", "may_fail"};
 
 constexpr std::uint32_t kSkip = std::numeric_limits<std::uint32_t>::max();
 
@@ -174,7 +176,8 @@ struct Pending {
 // Where a condition is first met when the document is read section by section; the final
 // CondIds follow this order.
 struct FirstUse {
-  std::uint32_t section, major, minor;
+  std::uint32_t section, major;
+  std::uint64_t minor;
   auto operator<=>(const FirstUse&) const = default;
 };
 
@@ -337,6 +340,7 @@ class Reader final {
   Opened node_field(const Level& top, Kind kind, const Scalar* value);
   Opened action_value(const Level& top, Kind kind);
   void option_value(const Level& top, const Scalar* value);
+  void bound_value(const OptionSpec& spec, const Scalar* value);
   void literal_item(const Level& top, Kind kind, const Scalar* value);
   void clause_item(Kind kind, const Scalar* value);
   void declare(Kind kind, const Scalar* value);
@@ -413,7 +417,10 @@ void Reader::close() {
   if (place == Place::literals) {  // one vector of the right size, where push_back grew it 1, 2, 4
     Model& m = read_.request.model;
     const Level& l = top();
-    (l.field == l_goal ? m.goal : l.field == l_pre ? m.actions[l.slot].pre : m.actions[l.slot].post) = literals_;
+    (l.field == l_goal   ? m.goal
+     : l.field == l_pre  ? m.actions[l.slot].pre
+     : l.field == l_post ? m.actions[l.slot].post
+                         : m.actions[l.slot].post_fail) = literals_;
     literals_.clear();
   }
   if (place == Place::node) {
@@ -440,6 +447,13 @@ Reader::Opened Reader::route(Kind kind, const Scalar* value) {
     case Place::actions: return action_value(top, kind);
     case Place::action:
       if (top.field == kSkip) return {};
+      if (top.field == a_may_fail) {
+        if (kind == Kind::boolean)
+          read_.request.model.actions[top.slot].may_fail = value->count != 0;
+        else
+          schema(std::string("must be true or false, not ") + kind_name(kind));
+        return {};
+      }
       if (kind == Kind::array) return {Place::literals, top.field, top.slot};
       schema(std::string("must be an array of literals, not ") + kind_name(kind));
       return {};
@@ -546,7 +560,9 @@ Reader::Opened Reader::node_field(const Level& top, Kind kind, const Scalar* val
 Reader::Opened Reader::action_value(const Level& top, Kind kind) {
   if (top.field == kSkip) return {};
   if (kind != Kind::object) {
-    schema(std::string("an action must be an object with optional \"pre\" and \"post\", not ") + kind_name(kind));
+    schema(std::string(
+               "an action must be an object with optional \"pre\", \"post\", \"may_fail\" and \"post_fail\", not ") +
+           kind_name(kind));
     return {};
   }
   ActionInfo& info = action_info_[top.slot];
@@ -567,12 +583,25 @@ void Reader::option_value(const Level& top, const Scalar* value) {
     if (!value || value->kind != Kind::boolean ||
         !spec.set_choice(read_.request.options, value->count ? "true" : "false"))
       schema(std::string(spec.name) + " must be " + spec.allowed());
+  } else if (spec.kind == OptionSpec::Kind::bound) {
+    bound_value(spec, value);
   } else if (value && value->is_count) {  // a choice of numbers (btcpp_version) taken as an integer
     if (!spec.set_choice(read_.request.options, std::to_string(value->count)))
       schema(std::string(spec.name) + " must be " + spec.allowed());
   } else if (!value || value->kind != Kind::string || !spec.set_choice(read_.request.options, value->text)) {
     schema(std::string(spec.name) + " must be " + spec.allowed());
   }
+}
+
+// A bound (max_failures): an integer from 0, or the string "unbounded".
+void Reader::bound_value(const OptionSpec& spec, const Scalar* value) {
+  std::string text = "-";
+  if (value && value->is_count)
+    text = std::to_string(value->count);
+  else if (value && value->kind == Kind::string)
+    text = value->text;
+  if (!set_option(spec, read_.request.options, text, limits_).empty())
+    schema(std::string(spec.name) + " must be " + spec.allowed());
 }
 
 void Reader::literal_item(const Level& top, Kind kind, const Scalar* value) {
@@ -583,7 +612,7 @@ void Reader::literal_item(const Level& top, Kind kind, const Scalar* value) {
   const bool goal = top.field == l_goal;
   const auto index = static_cast<std::uint32_t>(top.index);
   const FirstUse use =
-      goal ? FirstUse{3, index, 0} : FirstUse{1, action_info_[top.slot].order, top.field << 31 | index};
+      goal ? FirstUse{3, index, 0} : FirstUse{1, action_info_[top.slot].order, std::uint64_t{top.field} << 32 | index};
   if (std::optional<Lit> l = literal(value->text, use, here(), read_.schema)) literals_.push_back(*l);
 }
 
@@ -857,6 +886,7 @@ void Reader::number_conditions() {
   for (Action& a : m.actions) {
     renumber(a.pre);
     renumber(a.post);
+    renumber(a.post_fail);
   }
   for (Node& n : m.nodes)
     if (n.type == NodeType::condition) n.lit.cond = new_id[n.lit.cond];

@@ -22,6 +22,24 @@ bool set_flag(Options& o, std::string_view v) {
   return true;
 }
 
+bool set_outcomes(Options& o, std::string_view v) {
+  return set_enum<OutcomeMode, outcomes_from_string, &Options::outcomes>(o, v);
+}
+
+// A bound as text, into `into`: "unbounded", or an integer from 0 to 2^32 - 1; false for
+// anything else.
+bool set_bound(std::optional<std::uint32_t>& into, std::string_view text) {
+  if (text == "unbounded") {
+    into.reset();
+    return true;
+  }
+  std::uint32_t n = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size()) return false;
+  into = n;
+  return true;
+}
+
 bool set_version(Options& o, std::string_view v) {
   if (v != "3" && v != "4") return false;
   o.btcpp_version = v == "3" ? 3 : 4;
@@ -102,6 +120,33 @@ const std::vector<OptionSpec>& option_specs() {
        nullptr,
        nullptr,
        [](const Options& o) { return std::to_string(o.btcpp_version); }},
+      {"outcomes",
+       OptionSpec::Kind::choice,
+       "execution semantics: which outcomes of the may_fail actions R covers: nominal (none fails), robust (R: "
+       "the states from which every combination of outcomes succeeds), possible (some combination)",
+       {"nominal", "robust", "possible"},
+       set_outcomes,
+       nullptr,
+       nullptr,
+       [](const Options& o) { return std::string(to_string(o.outcomes)); }},
+      {"max_failures",
+       OptionSpec::Kind::bound,
+       "robust and possible: only combinations with at most this many failures of may_fail actions count "
+       "(each failed tick one)",
+       {},
+       nullptr,
+       nullptr,
+       nullptr,
+       [](const Options& o) { return o.max_failures ? std::to_string(*o.max_failures) : std::string("unbounded"); },
+       &Options::max_failures},
+      {"may_fail_all",
+       OptionSpec::Kind::flag,
+       "robust and possible: every action may fail (with its post_fail), as if the model said may_fail",
+       {"true", "false"},
+       set_flag<&Options::may_fail_all>,
+       nullptr,
+       nullptr,
+       [](const Options& o) { return std::string(o.may_fail_all ? "true" : "false"); }},
   };
   return table;
 }
@@ -120,6 +165,7 @@ std::string OptionSpec::flag() const {
 
 std::string OptionSpec::allowed() const {
   if (kind == Kind::positive) return "a positive integer";
+  if (kind == Kind::bound) return "an integer from 0 or \"unbounded\"";
   if (kind == Kind::flag) return "true or false";
   std::string out;
   for (std::size_t i = 0; i < choices.size(); ++i)
@@ -128,6 +174,9 @@ std::string OptionSpec::allowed() const {
 }
 
 std::string set_option(const OptionSpec& spec, Options& options, std::string_view text, const Limits& limits) {
+  if (spec.kind == OptionSpec::Kind::bound) {
+    return set_bound(options.*spec.bound, text) ? "" : std::string(spec.name) + " must be " + spec.allowed();
+  }
   if (spec.kind != OptionSpec::Kind::positive)
     return spec.set_choice(options, text) ? "" : std::string(spec.name) + " must be " + spec.allowed();
   std::uint64_t n = 0;
@@ -206,6 +255,9 @@ nlohmann::ordered_json options_schema() {
         if (std::all_of(c.begin(), c.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
           p["enum"].push_back(std::stoi(std::string(c)));
       p["default"] = s.show(defaults);
+    } else if (s.kind == OptionSpec::Kind::bound) {
+      p["oneOf"] = {{{"type", "integer"}, {"minimum", 0}, {"maximum", 4294967295u}}, {{"const", "unbounded"}}};
+      p["default"] = "unbounded";
     } else {
       p["type"] = "integer";
       p["minimum"] = 1;

@@ -18,7 +18,8 @@ namespace cbt::api {
 
 struct OptionSpec {
   // flag: a JSON boolean in documents, "true" or "false" on the command line (its choices).
-  enum class Kind { choice, positive, flag };
+  // bound: an integer from 0, or "unbounded" (the default).
+  enum class Kind { choice, positive, flag, bound };
   std::string_view name;  // the member of "options"
   Kind kind;
   std::string_view help;
@@ -27,6 +28,7 @@ struct OptionSpec {
   std::uint64_t Options::*number;                  // positive: the field
   std::uint64_t Limits::*ceiling;                  // positive: the server's cap; larger values are lowered to it
   std::string (*show)(const Options&);             // the value as text
+  std::optional<std::uint32_t> Options::*bound = nullptr;  // bound: the field
 
   std::string flag() const;     // the command line's flag: --timeout-ms for timeout_ms
   std::string allowed() const;  // "\"allsat\" or \"qe\"", or "a positive integer"

@@ -55,6 +55,7 @@ class Finisher {
     if (req.options.diagnose && req.options.semantics == Semantics::compare)
       return {std::nullopt, not_implemented("\"diagnose\" is answered under \"semantics\": \"plans\" or "
                                             "\"execution\", not under \"compare\"")};
+    if (std::optional<Problem> refused = outcomes_refused()) return {std::nullopt, std::move(*refused)};
     const std::vector<ValidationIssue> issues = validate(req.model, req.options.semantics);
     // An answer that names nodes (runs, findings, the issues below) holds their pointers: past
     // the reply limit, it could not be sent, and building them would take that much memory.
@@ -68,6 +69,28 @@ class Finisher {
   }
 
  private:
+  // Robust and possible outcomes: refused under the plans semantics (422) and, for what they
+  // do not answer yet, 501; else, with may_fail_all, every action may fail.
+  std::optional<Problem> outcomes_refused() {
+    Request& req = read_.request;
+    if (req.options.outcomes == OutcomeMode::nominal) return std::nullopt;
+    const std::string outcomes(to_string(req.options.outcomes));
+    if (req.options.semantics != Semantics::execution)
+      return model_check_failed({{"/options/outcomes", "\"" + outcomes +
+                                                           "\" needs \"semantics\": \"execution\": the plans "
+                                                           "semantics has no action that fails when its preconditions "
+                                                           "hold"}});
+    for (const auto& [asked, what] :
+         {std::pair{req.initial_state.has_value(), "\"initial_state\""}, std::pair{req.options.explain, "\"explain\""},
+          std::pair{req.options.diagnose, "\"diagnose\""}})
+      if (asked)
+        return not_implemented(std::string(what) + " is answered for the nominal outcomes only, not yet under " +
+                               "\"outcomes\": \"" + outcomes + "\"");
+    if (req.options.may_fail_all)
+      for (Action& a : req.model.actions) a.may_fail = true;
+    return std::nullopt;
+  }
+
   // The id of the condition `ref` names; a name the document does not know is a schema error
   // at its pointer.
   std::optional<CondId> resolve(const detail::DocumentRead::ConditionRef& ref) {
@@ -125,6 +148,8 @@ class Finisher {
         return pointer_join(pointer_join("/actions", m.actions[issue.id].name) + "/pre", issue.index);
       case ValidationIssue::Where::action_post:
         return pointer_join(pointer_join("/actions", m.actions[issue.id].name) + "/post", issue.index);
+      case ValidationIssue::Where::action_post_fail:
+        return pointer_join(pointer_join("/actions", m.actions[issue.id].name) + "/post_fail", issue.index);
       case ValidationIssue::Where::node_children: return nodes_[issue.id] + "/children";
       case ValidationIssue::Where::node_child: return pointer_join(nodes_[issue.id] + "/children", issue.index);
       case ValidationIssue::Where::goal: return pointer_join("/goal", issue.index);
@@ -258,7 +283,7 @@ void append_node_names(std::string& out, const Request& req) {
 
 std::string canonical_form(const Request& req) {
   const Model& m = req.model;
-  std::string out = "v2";
+  std::string out = "v3";
   // Every option of the table but the budget, by name: an option added to the table splits
   // entries from the start, never shares them by omission.
   for (const OptionSpec& spec : option_specs())
@@ -270,6 +295,8 @@ std::string canonical_form(const Request& req) {
     append_lits(out, a.pre);
     out += " :";
     append_lits(out, a.post);
+    out += a.may_fail ? " :F" : " :-";
+    append_lits(out, a.post_fail);
   }
   for (const Node& n : m.nodes) append_node(out, n);
   out += "\nG";

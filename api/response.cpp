@@ -102,7 +102,13 @@ nlohmann::ordered_json render_requirements(const Request& req, const Result& res
   out["horizon"] = res.horizon;
   out["engine"] = std::string(to_string(req.options.engine));
   out["semantics"] = std::string(to_string(req.options.semantics));
+  if (req.options.outcomes != OutcomeMode::nominal) {
+    out["outcomes"] = std::string(to_string(req.options.outcomes));
+    out["max_failures"] = req.options.max_failures ? nlohmann::ordered_json(*req.options.max_failures)
+                                                   : nlohmann::ordered_json("unbounded");
+  }
   out["stats"] = stats_object(res.stats);
+  if (req.options.outcomes != OutcomeMode::nominal) out["stats"]["most_failures"] = res.stats.most_failures;
   return out;
 }
 

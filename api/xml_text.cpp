@@ -33,6 +33,11 @@ const char* attribute(Node e, const char* name) {
   return a ? a.value() : nullptr;
 }
 
+bool models_action(Node e) {
+  return std::string_view(e.name()) == "Action" &&
+         (attribute(e, "pre") || attribute(e, "post") || attribute(e, "may_fail") || attribute(e, "post_fail"));
+}
+
 std::size_t tag_end(std::string_view text, std::size_t at) {
   std::size_t end = at + 1;
   for (char quote = 0; end < text.size() && (quote || text[end] != '>'); ++end)

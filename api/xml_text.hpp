@@ -26,6 +26,10 @@ std::vector<Node> elements(Node e);
 // An attribute's value, or nullptr when the element has none of that name.
 const char* attribute(Node e, const char* name);
 
+// Whether a <TreeNodesModel> entry <Action> models its ID: it has pre, post, may_fail or
+// post_fail (a palette's entry, with ports only, does not).
+bool models_action(Node e);
+
 // The offset of the '>' that ends the tag starting at `at` (quoted attribute values may hold
 // '>'), or text.size().
 std::size_t tag_end(std::string_view text, std::size_t at);

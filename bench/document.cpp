@@ -21,7 +21,11 @@ std::string request_document(const Model& m) {
   ordered_json doc;
   doc["conditions"] = m.conditions;
   doc["actions"] = ordered_json::object();
-  for (const Action& a : m.actions) doc["actions"][a.name] = {{"pre", literals(m, a.pre)}, {"post", literals(m, a.post)}};
+  for (const Action& a : m.actions) {
+    doc["actions"][a.name] = {{"pre", literals(m, a.pre)}, {"post", literals(m, a.post)}};
+    if (a.may_fail) doc["actions"][a.name]["may_fail"] = true;
+    if (!a.post_fail.empty()) doc["actions"][a.name]["post_fail"] = literals(m, a.post_fail);
+  }
   // Without recursion: the generators number children after their parents, so building from
   // the last node up finds every child complete.
   std::vector<ordered_json> node(m.nodes.size());

@@ -179,6 +179,12 @@ Model random_tree(std::uint32_t seed, const RandomParams& p) {
                          random_lits(r, p.conditions, r.pick(0, p.max_post))});
   TreeBuilder(m, r, p).build(p.nodes);
   if (p.maybe_goal && r.chance(0.25)) m.goal = random_lits(r, p.conditions, r.pick(1, 2));
+  if (p.may_fail_share > 0)
+    for (Action& a : m.actions)
+      if (r.chance(p.may_fail_share)) {
+        a.may_fail = true;
+        a.post_fail = random_lits(r, p.conditions, r.pick(0, p.max_post));
+      }
   return m;
 }
 

@@ -34,6 +34,9 @@ struct RandomParams {
   // With decorator_share > 0: this share of inner nodes are Nav2's recovery (0-2 retries),
   // pipeline_sequence or round_robin (wrap_around half the time). 0 draws the trees of before.
   double nav2_share = 0;
+  // This share of the actions may fail (Action::may_fail), each with a post_fail of up to
+  // max_post literals, drawn after the tree: 0 draws the trees of before.
+  double may_fail_share = 0;
 };
 
 // A random tree: actions with random pre/post, inner nodes of every kind.

@@ -123,4 +123,9 @@ Status guarded(const std::function<Status()>& work, const Deadline& deadline, st
 std::vector<Cube> minimize(std::vector<Cube> cubes, const std::vector<Cube>& dont_care, const Deadline& deadline,
                            Stats& stats);
 
+// complement.cpp: cubes whose disjunction is the negation of that of `cubes` (over the
+// variables they mention; {{}} for no cube, {} when one is empty). Throws TooLargeError past
+// max_cubes, TimeoutError past the deadline.
+std::vector<Cube> complement(const std::vector<Cube>& cubes, const Deadline& deadline, std::uint64_t max_cubes);
+
 }  // namespace cbt

@@ -32,6 +32,20 @@ std::string_view to_string(Semantics s) {
   }
   return "plans";
 }
+std::string_view to_string(OutcomeMode o) {
+  switch (o) {
+    case OutcomeMode::nominal: return "nominal";
+    case OutcomeMode::robust: return "robust";
+    case OutcomeMode::possible: return "possible";
+  }
+  return "nominal";
+}
+std::optional<OutcomeMode> outcomes_from_string(std::string_view s) {
+  if (s == "nominal") return OutcomeMode::nominal;
+  if (s == "robust") return OutcomeMode::robust;
+  if (s == "possible") return OutcomeMode::possible;
+  return std::nullopt;
+}
 std::optional<Engine> engine_from_string(std::string_view s) {
   if (s == "allsat") return Engine::allsat;
   if (s == "qe") return Engine::qe;
@@ -101,10 +115,11 @@ ReadConditions read_only(const Model& model) {
   for (Action& a : out.model.actions)
     for (Lit& l : a.pre) map(l);
   for (Lit& l : out.model.goal) map(l);
-  for (Action& a : out.model.actions) {
-    std::erase_if(a.post, [&](Lit l) { return to[l.cond] == kUnread; });
-    for (Lit& l : a.post) l.cond = to[l.cond];
-  }
+  for (Action& a : out.model.actions)
+    for (std::vector<Lit>* writes : {&a.post, &a.post_fail}) {
+      std::erase_if(*writes, [&](Lit l) { return to[l.cond] == kUnread; });
+      for (Lit& l : *writes) l.cond = to[l.cond];
+    }
   out.model.conditions.clear();
   for (CondId c : out.id) out.model.conditions.push_back(model.conditions[c]);
   return out;
@@ -179,6 +194,28 @@ std::vector<Cube> run_cubes(const Model& model, const Deadline& deadline, Stats&
   return cubes;
 }
 
+// R under the robust or possible outcomes, from the runs of every combination of outcomes
+// (for_each_run() choosing them): possible, the states of the runs that succeed; robust, the
+// complement of those of the runs that do not.
+std::vector<Cube> outcome_cubes(const Model& model, const Options& options, const Deadline& deadline, Stats& stats) {
+  stats.path = Path::runs;
+  const bool robust = options.outcomes == OutcomeMode::robust;
+  std::vector<Cube> cubes;
+  std::size_t runs = 0;
+  for_each_run(model, {}, deadline,
+               [&](TracedRun&& run) {
+                 if (++runs > kMostOutcomeRuns)
+                   throw TooLargeError("the tree's runs over the combinations of outcomes are more than " +
+                                       std::to_string(kMostOutcomeRuns) +
+                                       " (the limit of the runs path; max_failures lowers them)");
+                 stats.most_failures = std::max(stats.most_failures, run.failures);
+                 if (run.success != robust) cubes.push_back(std::move(run.states));
+                 return true;
+               },
+               false, {true, options.max_failures.value_or(~std::uint32_t(0))});
+  return robust ? complement(cubes, deadline, options.max_cubes) : cubes;
+}
+
 // R as cubes, by the engine the options name, of a tree whose runs are one tick each; a Z3
 // context only when a solver is needed.
 std::vector<Cube> one_tick_cubes(const Model& model, const Options& options, Workspace& workspace,
@@ -203,6 +240,7 @@ std::vector<Cube> one_tick_cubes(const Model& model, const Options& options, Wor
 std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspace& workspace, const Deadline& deadline,
                              Stats& stats) {
   if (options.semantics != Semantics::execution) return one_tick_cubes(model, options, workspace, deadline, stats);
+  if (options.outcomes != OutcomeMode::nominal) return outcome_cubes(model, options, deadline, stats);
   if (!one_tick_exact(model)) return run_cubes(model, deadline, stats);
   if (!has_one_tick_form(model)) return one_tick_cubes(model, options, workspace, deadline, stats);
   if (std::optional<Model> form = one_tick_form(model))

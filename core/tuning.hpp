@@ -49,6 +49,7 @@ inline constexpr std::uint64_t kCheckSteps = 1'000'000;  // trace steps of a sta
 
 // The runs path (solve.cpp)
 inline constexpr std::size_t kMostRunCubes = 1 << 18;  // successful runs kept before the answer is refused as too large
+inline constexpr std::size_t kMostOutcomeRuns = 1 << 20;  // runs over the combinations of outcomes (robust, possible)
 
 // The one-tick form of Nav2's RecoveryNode and RoundRobin (semantics/tick.cpp)
 inline constexpr std::size_t kMostOneTickNodes = 1 << 20;  // nodes of the form before the runs path answers instead

@@ -78,7 +78,9 @@ class OptionFlags {
     const api::Limits limits;
     for (const api::OptionSpec& o : api::option_specs()) {
       if (!takes(o)) continue;
-      std::string type = o.kind == api::OptionSpec::Kind::positive ? "N" : "";
+      std::string type = o.kind == api::OptionSpec::Kind::positive ? "N"
+                         : o.kind == api::OptionSpec::Kind::bound  ? "N|unbounded"
+                                                                   : "";
       for (std::string_view choice : o.choices) type += (type.empty() ? "" : "|") + std::string(choice);
       const std::string help = "options." + std::string(o.name) + ": " + std::string(o.help) + " (default " +
                                o.show(defaults) + (o.ceiling ? ", at most " + std::to_string(limits.*o.ceiling) : "") +

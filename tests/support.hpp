@@ -192,20 +192,44 @@ struct BruteStep {
   std::optional<std::uint32_t> retry;  // set by the nearest recovery above it (TickStep::retry)
 };
 
-inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::vector<BruteStep>* trace);
+// The outcomes of one combination, for the may_fail actions' ticks whose pre holds, in order:
+// `schedule` (true: Failure), until `most` have failed (the later ones succeed). A tick past the
+// schedule sets ran_out (the run is then unfinished: the schedule must be longer).
+struct BruteOutcomes {
+  std::vector<bool> schedule;
+  std::uint32_t most = ~std::uint32_t(0);
+  std::size_t used = 0;
+  std::uint32_t failures = 0;
+  bool ran_out = false;
+  bool fails() {
+    if (failures >= most) return false;
+    if (used == schedule.size()) {
+      ran_out = true;
+      return false;
+    }
+    failures += schedule[used] ? 1 : 0;
+    return schedule[used++];
+  }
+};
+
+inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::vector<BruteStep>* trace,
+                            BruteOutcomes* outcomes);
 
 // One tick from the state `s` (bit c is condition c), written from the rules of the issue that
 // defines the execution semantics and nothing of core/: Success or Failure, `s` updated; each
 // node's tick appended to `trace` in the order the ticks begin, when given.
-inline bool tick_brute(const Model& m, NodeId id, std::uint64_t& s, std::vector<BruteStep>* trace = nullptr) {
+// With `outcomes`, may_fail actions fail as it says.
+inline bool tick_brute(const Model& m, NodeId id, std::uint64_t& s, std::vector<BruteStep>* trace = nullptr,
+                       BruteOutcomes* outcomes = nullptr) {
   const std::size_t at = trace ? trace->size() : 0;
   if (trace) trace->push_back({id, false, s, std::nullopt});
-  const bool success = tick_brute_node(m, id, s, trace);
+  const bool success = tick_brute_node(m, id, s, trace, outcomes);
   if (trace) (*trace)[at].success = success;
   return success;
 }
 
-inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::vector<BruteStep>* trace) {
+inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::vector<BruteStep>* trace,
+                            BruteOutcomes* outcomes) {
   auto holds = [&](Lit l) { return bool((s >> l.cond) & 1) == l.positive; };
   const Node& n = m.nodes[id];
   switch (base_type(n.type)) {  // one tick without RUNNING (core/model/model.hpp)
@@ -213,17 +237,18 @@ inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::ve
       const Action& a = m.actions[n.action];
       for (Lit l : a.pre)
         if (!holds(l)) return false;
-      for (Lit l : a.post) s = l.positive ? (s | (1ull << l.cond)) : (s & ~(1ull << l.cond));
-      return true;
+      const bool failed = a.may_fail && outcomes && outcomes->fails();
+      for (Lit l : failed ? a.post_fail : a.post) s = l.positive ? (s | (1ull << l.cond)) : (s & ~(1ull << l.cond));
+      return !failed;
     }
     case NodeType::condition: return holds(n.lit);
     case NodeType::sequence:
       for (NodeId c : n.children)
-        if (!tick_brute(m, c, s, trace)) return false;
+        if (!tick_brute(m, c, s, trace, outcomes)) return false;
       return true;
     case NodeType::fallback:
       for (NodeId c : n.children)
-        if (tick_brute(m, c, s, trace)) return true;
+        if (tick_brute(m, c, s, trace, outcomes)) return true;
       return false;
     case NodeType::parallel: {
       const std::size_t k = n.children.size();
@@ -231,7 +256,7 @@ inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::ve
       const std::size_t fail = n.failure_threshold ? n.failure_threshold : k - need + 1;
       std::size_t won = 0, lost = 0;
       for (NodeId c : n.children) {
-        if (tick_brute(m, c, s, trace))
+        if (tick_brute(m, c, s, trace, outcomes))
           ++won;
         else
           ++lost;
@@ -241,16 +266,16 @@ inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::ve
       ADD_FAILURE() << "a parallel ran out of children undecided";
       return false;
     }
-    case NodeType::inverter: return !tick_brute(m, n.children[0], s, trace);
-    case NodeType::force_success: tick_brute(m, n.children[0], s, trace); return true;
-    case NodeType::force_failure: tick_brute(m, n.children[0], s, trace); return false;
+    case NodeType::inverter: return !tick_brute(m, n.children[0], s, trace, outcomes);
+    case NodeType::force_success: tick_brute(m, n.children[0], s, trace, outcomes); return true;
+    case NodeType::force_failure: tick_brute(m, n.children[0], s, trace, outcomes); return false;
     case NodeType::repeat:
       for (std::uint32_t i = 0; i < n.count; ++i)
-        if (!tick_brute(m, n.children[0], s, trace)) return false;
+        if (!tick_brute(m, n.children[0], s, trace, outcomes)) return false;
       return true;
     case NodeType::retry:
       for (std::uint32_t i = 0; i < n.count; ++i)
-        if (tick_brute(m, n.children[0], s, trace)) return true;
+        if (tick_brute(m, n.children[0], s, trace, outcomes)) return true;
       return false;
     case NodeType::always_success: return true;
     case NodeType::always_failure: return false;
@@ -258,7 +283,7 @@ inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::ve
       // child `c` ticked in retry `k`: the steps it adds that no nearer recovery claimed are k's
       auto attempt = [&](std::size_t c, std::uint32_t k) {
         const std::size_t from = trace ? trace->size() : 0;
-        const bool ok = tick_brute(m, n.children[c], s, trace);
+        const bool ok = tick_brute(m, n.children[c], s, trace, outcomes);
         for (std::size_t j = from; trace && j < trace->size(); ++j)
           if (!(*trace)[j].retry) (*trace)[j].retry = k;
         return ok;
@@ -272,14 +297,14 @@ inline bool tick_brute_node(const Model& m, NodeId id, std::uint64_t& s, std::ve
     }
     case NodeType::round_robin:  // its first tick: from the first child
       for (std::size_t i = 0; i < n.children.size(); ++i)
-        if (tick_brute(m, n.children[i], s, trace)) return n.wrap_around || i + 1 < n.children.size();
+        if (tick_brute(m, n.children[i], s, trace, outcomes)) return n.wrap_around || i + 1 < n.children.size();
       return false;
     case NodeType::if_then_else:
-      if (tick_brute(m, n.children[0], s, trace)) return tick_brute(m, n.children[1], s, trace);
-      return n.children.size() == 3 && tick_brute(m, n.children[2], s, trace);
+      if (tick_brute(m, n.children[0], s, trace, outcomes)) return tick_brute(m, n.children[1], s, trace, outcomes);
+      return n.children.size() == 3 && tick_brute(m, n.children[2], s, trace, outcomes);
     case NodeType::parallel_all: {
       std::uint32_t failed = 0;
-      for (NodeId c : n.children) failed += tick_brute(m, c, s, trace) ? 0 : 1;
+      for (NodeId c : n.children) failed += tick_brute(m, c, s, trace, outcomes) ? 0 : 1;
       return failed < (n.failure_threshold ? n.failure_threshold : 1);
     }
     default: break;  // base_type() gives none of the others
@@ -320,6 +345,37 @@ inline std::vector<bool> simulate_ticks(const Model& m) {
     bool ok = tick_brute(m, 0, s);
     for (Lit l : m.goal) ok = ok && bool((s >> l.cond) & 1) == l.positive;
     r[s0] = ok;
+  }
+  return r;
+}
+
+// R under `mode` as a truth table, by the brute-force tick of every initial state under every
+// combination of outcomes with at most `most` failures, depth-first (a combination cut short
+// by a tick past its schedule is taken again one outcome longer, each way). Requires:
+// one_tick_exact(m).
+inline std::vector<bool> simulate_outcomes(const Model& m, OutcomeMode mode, std::uint32_t most = ~std::uint32_t(0)) {
+  if (mode == OutcomeMode::nominal) return simulate_ticks(m);
+  std::vector<bool> r(std::size_t(1) << m.conditions.size(), false);
+  for (std::uint64_t s0 = 0; s0 < r.size(); ++s0) {
+    bool any = false, every = true;
+    std::vector<std::vector<bool>> todo = {{}};
+    while (!todo.empty()) {
+      BruteOutcomes o{std::move(todo.back()), most};
+      todo.pop_back();
+      std::uint64_t s = s0;
+      bool ok = tick_brute(m, 0, s, nullptr, &o);
+      if (o.ran_out) {
+        for (bool fail : {false, true}) {
+          todo.push_back(o.schedule);
+          todo.back().push_back(fail);
+        }
+        continue;
+      }
+      for (Lit l : m.goal) ok = ok && bool((s >> l.cond) & 1) == l.positive;
+      any = any || ok;
+      every = every && ok;
+    }
+    r[s0] = mode == OutcomeMode::robust ? every : any;
   }
   return r;
 }

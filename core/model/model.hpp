@@ -32,11 +32,16 @@ struct Lit {
 using Cube = std::vector<Lit>;    // a conjunction of literals, sorted by condition, at most one per condition
 using Clause = std::vector<Lit>;  // a disjunction of literals, sorted by condition, one per condition, not empty
 
-// An action with its preconditions and postconditions (section 2 of the paper).
+// An action with its preconditions and postconditions (section 2 of the paper). Under the
+// execution semantics with outcomes other than nominal (Options::outcomes), a `may_fail`
+// action whose pre holds has two outcomes: Success with post applied, or Failure with
+// post_fail applied (an error code); whose pre does not hold, Failure with the state unchanged.
 struct Action {
   std::string name;
   std::vector<Lit> pre;
   std::vector<Lit> post;
+  bool may_fail = false;
+  std::vector<Lit> post_fail = {};
 };
 
 // The BehaviorTree.CPP vocabulary. Lengths are the plans semantics' (section 3.3 of the paper);

@@ -17,10 +17,17 @@ enum class Engine { allsat, qe };
 // differ (core/explain/compare.hpp); solve() itself takes plans or execution only.
 enum class Semantics { plans, execution, compare };
 
+// Which combinations of the may_fail actions' outcomes a successful tick must cover, under the
+// execution semantics. nominal: none fails (may_fail is ignored). robust: R holds the states
+// from which every combination (of at most max_failures failures) succeeds; possible: some.
+enum class OutcomeMode { nominal, robust, possible };
+
 std::string_view to_string(Engine e);
 std::string_view to_string(Semantics s);
+std::string_view to_string(OutcomeMode o);
 std::optional<Engine> engine_from_string(std::string_view s);
 std::optional<Semantics> semantics_from_string(std::string_view s);
+std::optional<OutcomeMode> outcomes_from_string(std::string_view s);
 
 struct Options {
   Engine engine = Engine::allsat;  // allsat: fast; qe: Z3's quantifier elimination, the reference
@@ -35,6 +42,12 @@ struct Options {
   // document's XML says it by BTCPP_format unless the option is given; api/ copies it into the
   // model (Model::btcpp_version).
   std::uint8_t btcpp_version = 4;
+  // Execution semantics: the outcomes R covers (nominal by default), the most failures of
+  // may_fail actions a combination counts (absent: unbounded; each tick of such an action whose
+  // pre holds is one outcome), and every action read as may_fail (with its post_fail).
+  OutcomeMode outcomes = OutcomeMode::nominal;
+  std::optional<std::uint32_t> max_failures;
+  bool may_fail_all = false;
   // allsat only: per-node summaries (a node's own summary capped at 4,096 pairs, or this if
   // lower) and the backward walk are tried first, and given up for enumeration as soon as a
   // set of the walk holds more rows than this; 0 means enumeration alone. Not on the wire:

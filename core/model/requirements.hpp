@@ -49,6 +49,7 @@ struct Stats {
   std::uint64_t encoding_variables = 0;
   std::uint64_t encoding_assertions = 0;
   std::uint64_t summary_pairs = 0;  // most pairs one reduced set of the summaries held, kept or given up (0: not tried)
+  std::uint32_t most_failures = 0;  // robust, possible: the most failures of one combination the runs met
 };
 
 // unsatisfiable_assumption: no state satisfies Model::assume, so nothing is asked.

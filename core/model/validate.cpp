@@ -140,6 +140,9 @@ std::vector<ValidationIssue> validate(const Model& m, Semantics semantics) {
     check_consistent(m, m.actions[a].post, "post", first, [&](std::size_t i, std::string d) {
       out.push_back({ValidationIssue::Where::action_post, a, i, std::move(d)});
     });
+    check_consistent(m, m.actions[a].post_fail, "post_fail", first, [&](std::size_t i, std::string d) {
+      out.push_back({ValidationIssue::Where::action_post_fail, a, i, std::move(d)});
+    });
   }
   for (NodeId id = 0; id < m.nodes.size(); ++id) {
     check_shape(m, id, out);

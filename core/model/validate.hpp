@@ -13,13 +13,14 @@ namespace cbt {
 // Where a check failed, in model terms; api/ turns it into a JSON Pointer.
 struct ValidationIssue {
   enum class Where {
-    action_pre,     // actions[id].pre[index]
-    action_post,    // actions[id].post[index]
-    node_children,  // nodes[id].children (the array itself)
-    node_child,     // nodes[id].children[index]
-    goal,           // goal[index]
-    node,           // nodes[id] itself
-    node_field      // nodes[id]'s field `field` (count, success_threshold, ...)
+    action_pre,        // actions[id].pre[index]
+    action_post,       // actions[id].post[index]
+    action_post_fail,  // actions[id].post_fail[index]
+    node_children,     // nodes[id].children (the array itself)
+    node_child,        // nodes[id].children[index]
+    goal,              // goal[index]
+    node,              // nodes[id] itself
+    node_field         // nodes[id]'s field `field` (count, success_threshold, ...)
   };
   Where where;
   std::uint32_t id = 0;

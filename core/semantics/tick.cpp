@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <utility>
 
 #include "core/semantics/schedule.hpp"
 #include "core/tuning.hpp"
@@ -16,8 +17,10 @@ std::uint32_t saturated(std::uint64_t v) {
 // The run as BehaviorTree.CPP 4.10 makes it (tick.hpp), each node's memory as its source keeps
 // it, remembering which conditions of the initial state it read. A condition not `fixed` is
 // decided true where the run first reads it (for_each_run() takes the other value as another
-// run); a trace, when given, gets one step per node ticked. Recursion as deep as the tree,
-// which api/'s depth limit bounds.
+// run); a trace, when given, gets one step per node ticked. With outcomes, the ticks of may_fail
+// actions whose pre holds are choices too (OutcomeChoice): the first ones as `forced` says,
+// later ones Success and a decision of their own (kOutcome among the decided), while fewer than
+// the most failures have failed. Recursion as deep as the tree, which api/'s depth limit bounds.
 class Machine {
  public:
   Machine(const Model& m, std::vector<bool> initial, std::vector<bool> fixed, std::vector<TickStep>* trace = nullptr,
@@ -44,6 +47,14 @@ class Machine {
     }
   }
   std::uint32_t root_ticks() const { return root_tick_; }
+  std::uint32_t failures() const { return failures_; }
+
+  // The outcomes of the may_fail actions' ticks: the first as `forced` says (true: Failure),
+  // at most `most` failures. Without a call, every action succeeds when its pre holds.
+  void choose_outcomes(const std::vector<bool>* forced, std::uint32_t most) {
+    forced_ = forced;
+    most_failures_ = most;
+  }
 
   // The first literal of the goal that does not hold, if any.
   std::optional<Lit> false_goal() {
@@ -57,7 +68,9 @@ class Machine {
     return std::move(read_);
   }
   std::vector<bool> take_state() { return std::move(value_); }
-  const std::vector<CondId>& decided() const { return decided_; }  // in the order they were read
+  // in the order they were read; kOutcome: a may_fail action's tick that took Success
+  const std::vector<CondId>& decided() const { return decided_; }
+  static constexpr CondId kOutcome = ~CondId(0);
 
  private:
   // What BehaviorTree.CPP keeps of a node between its ticks: its status; `at`, the index of a
@@ -94,11 +107,32 @@ class Machine {
   }
   static TickStatus status_of(bool success) { return success ? TickStatus::success : TickStatus::failure; }
 
+  // Whether this tick of a may_fail action whose pre holds fails (choose_outcomes()). Once the
+  // forced outcomes are spent the run is again a function of its configuration: the cycle
+  // detection starts over.
+  bool fails_now() {
+    if (!forced_ || failures_ >= most_failures_) return false;
+    const std::size_t i = outcome_++;
+    if (i >= forced_->size()) {
+      decided_.push_back(kOutcome);
+      return false;
+    }
+    if (outcome_ == forced_->size()) {
+      saved_.reset();
+      saved_every_ = 1;
+      since_saved_ = 0;
+    }
+    failures_ += (*forced_)[i] ? 1 : 0;
+    return (*forced_)[i];
+  }
+
   // Whether the configuration after this root tick was seen before (Brent's cycle detection:
   // one saved configuration, replaced at powers of two). The run is deterministic, so one that
   // comes back never returns.
   bool came_back() {
     if (deadline_ && (root_tick_ & 1023) == 1023) deadline_->throw_if_expired();
+    if (forced_ && outcome_ < forced_->size())
+      return false;  // the forced outcomes make it no function of its configuration
     if (saved_ && saved_->value == value_ && saved_->known == known_ && saved_->mem == mem_) return true;
     if (++since_saved_ == saved_every_) {  // a copy only here, at powers of two
       saved_ = Configuration{value_, known_, mem_};
@@ -126,6 +160,7 @@ class Machine {
       (*trace_)[at].status = s;
       if (s == TickStatus::failure && (n.type == NodeType::action || n.type == NodeType::condition))
         (*trace_)[at].false_literal = false_literal_;
+      (*trace_)[at].chosen_failure = std::exchange(chosen_failure_, false);
     }
     return s;
   }
@@ -136,6 +171,11 @@ class Machine {
         const Action& a = m_.actions[n.action];
         for (Lit l : a.pre)
           if (!holds(l)) return TickStatus::failure;  // the first literal that fails is all the run reads
+        if (a.may_fail && fails_now()) {
+          for (Lit l : a.post_fail) write(l);
+          chosen_failure_ = true;
+          return TickStatus::failure;
+        }
         for (Lit l : a.post) write(l);
         return TickStatus::success;
       }
@@ -443,7 +483,11 @@ class Machine {
   std::uint32_t retry_ = 0;  // the retry of the recovery whose child is being ticked (TickStep::retry)
   std::optional<Configuration> saved_;
   std::uint64_t saved_every_ = 1, since_saved_ = 0;
-  std::optional<Lit> false_literal_;  // the last literal read that was false
+  std::optional<Lit> false_literal_;           // the last literal read that was false
+  const std::vector<bool>* forced_ = nullptr;  // choose_outcomes(); null: nominal outcomes
+  std::uint32_t most_failures_ = 0, failures_ = 0;
+  std::size_t outcome_ = 0;      // the ticks of may_fail actions whose pre held, while failures were left
+  bool chosen_failure_ = false;  // the action just ticked failed by its outcome
   std::vector<CondId> decided_;
   Cube read_;
 };
@@ -635,42 +679,63 @@ void ended(Machine& t, Ending ending, TracedRun& run) {
 
 }  // namespace
 
+namespace {
+
+// A run took `true` for each condition it decided and Success for each outcome; the states
+// with `false` at decision k, or the outcomes with Failure there (and the earlier decisions as
+// taken), are runs of their own: a Split, made into a cube and outcomes only when its turn
+// comes, since a visit that stops early never needs most of them (making them all at once cost
+// a copy of the run's cube per decision).
+struct Decisions {
+  Cube states;
+  std::vector<bool> forced;
+  std::vector<CondId> decided;
+};
+struct Split {
+  std::size_t of, k;
+};
+
+// The states and forced outcomes of split k of `d`.
+void split_of(const Decisions& d, std::size_t k, Cube& states, std::vector<bool>& forced) {
+  states = d.states;
+  forced = d.forced;
+  for (std::size_t i = 0; i <= k; ++i) {
+    const bool taken = i < k;
+    if (d.decided[i] == Machine::kOutcome)
+      forced.push_back(!taken);
+    else
+      states.push_back({d.decided[i], taken});
+  }
+  std::sort(states.begin(), states.end());
+}
+
+}  // namespace
+
 void for_each_run(const Model& m, const Cube& cube, const Deadline& deadline,
-                  const std::function<bool(TracedRun&&)>& visit, bool traced) {
-  // A run took `true` for each condition it decided; the states with `false` at decision k
-  // (and the earlier decisions as taken) are runs of their own: a Split, made into a cube only
-  // when its turn comes, since a visit that stops early never needs most of them (making them
-  // all at once cost a copy of the run's cube per decision).
-  struct Decisions {
-    Cube states;
-    std::vector<CondId> decided;
-  };
-  struct Split {
-    std::size_t of, k;
-  };
+                  const std::function<bool(TracedRun&&)>& visit, bool traced, OutcomeChoice outcomes) {
   std::vector<Decisions> runs;
   std::vector<Split> pending;
   Cube states = cube;
+  std::vector<bool> forced;
   for (bool first = true; first || !pending.empty(); first = false) {
     deadline.throw_if_expired();
     if (!first) {
       const Split split = pending.back();
       pending.pop_back();
-      Decisions& d = runs[split.of];
-      states = d.states;
-      for (std::size_t i = 0; i < split.k; ++i) states.push_back({d.decided[i], true});
-      states.push_back({d.decided[split.k], false});
-      std::sort(states.begin(), states.end());
-      if (split.k == 0) d = {};  // its last split
+      split_of(runs[split.of], split.k, states, forced);
+      if (split.k == 0) runs[split.of] = {};  // its last split
     }
     TracedRun run;
     Machine t = machine_on(m, states, traced ? &run.trace : nullptr, deadline);
+    if (outcomes.on) t.choose_outcomes(&forced, outcomes.most_failures);
     ended(t, t.run(), run);
+    run.failures = t.failures();
     const std::vector<CondId>& decided = t.decided();
     if (!decided.empty()) {
       for (std::size_t k = 0; k < decided.size(); ++k) pending.push_back({runs.size(), k});
-      runs.push_back({states, decided});
-      for (CondId c : decided) states.push_back({c, true});
+      runs.push_back({states, forced, decided});
+      for (CondId c : decided)
+        if (c != Machine::kOutcome) states.push_back({c, true});
       std::sort(states.begin(), states.end());
     }
     run.states = std::move(states);

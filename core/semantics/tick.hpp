@@ -100,13 +100,15 @@ TickRun tick_from(const Model& model, const std::vector<bool>& initial);
 // tick of the root (from 0), in which retry of its nearest recovery ancestor (0: its first
 // attempt, or no recovery above; k: after the k-th failure of that recovery's first child, its
 // second child and then the first again), and, for a leaf that failed, the literal that was
-// false (an action's first precondition that fails).
+// false (an action's first precondition that fails), or that a may_fail action whose pre held
+// failed by its outcome (chosen_failure).
 struct TickStep {
   NodeId node = 0;
   TickStatus status = TickStatus::failure;
   std::uint32_t root_tick = 0;
   std::uint32_t retry = 0;
   std::optional<Lit> false_literal;
+  bool chosen_failure = false;
   bool success() const { return status == TickStatus::success; }
 };
 
@@ -116,7 +118,16 @@ struct TracedRun {
   bool success = false;           // the root succeeded and the goal holds at the end
   bool never_returns = false;     // the root returns RUNNING forever
   std::optional<Lit> false_goal;  // the root succeeded, but this goal literal is false at the end
+  std::uint32_t failures = 0;     // ticks of may_fail actions that failed by their outcome
   std::vector<TickStep> trace;
+};
+
+// What for_each_run() chooses besides the conditions: with `on`, the outcome of each tick of a
+// may_fail action whose pre holds (Success first, then Failure as another run), until
+// `most_failures` have failed; the later ones succeed.
+struct OutcomeChoice {
+  bool on = false;
+  std::uint32_t most_failures = ~std::uint32_t(0);
 };
 
 // The runs of the tick from the states of `cube`, one after the other until visit() returns
@@ -124,8 +135,10 @@ struct TracedRun {
 // a run reads that neither `cube` fixes nor the run wrote before splits it in two: true is
 // this run's, false another's). Throws TimeoutError past the deadline, also within a run. Requires:
 // validate(model, Semantics::execution) is empty. Without `traced`, the runs' traces stay empty.
+// With outcomes.on, each run is also that of one combination of outcomes (its trace marks the
+// chosen failures), and the runs of one state are those of all combinations.
 void for_each_run(const Model& model, const Cube& cube, const Deadline& deadline,
-                  const std::function<bool(TracedRun&&)>& visit, bool traced = true);
+                  const std::function<bool(TracedRun&&)>& visit, bool traced = true, OutcomeChoice outcomes = {});
 
 // The failure threshold a parallel node actually has: its own, lowered to where its success
 // threshold is out of reach.

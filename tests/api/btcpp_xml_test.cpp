@@ -202,6 +202,7 @@ TEST(BtcppXml, ExportReadsBackToTheSameModelOn200RandomTrees) {
     p.nodes = 1 + (7 * i) % 40;
     p.decorator_share = i % 2 ? 0.3 : 0;
     p.btcpp_share = i % 4 == 1 ? 0.3 : 0;
+    p.may_fail_share = i % 5 == 2 ? 0.5 : 0;
     Model m = bench::random_tree(70000 + i, p);
     if (i % 3 == 0 && !m.conditions.empty())
       m.assume = {{Lit{static_cast<CondId>(rng() % m.conditions.size()), rng() % 2 == 0}}};
@@ -725,6 +726,52 @@ TEST(BtcppXml, AnswersNameXmlNodesByLine) {
   ASSERT_FALSE(answer["diagnostics"].empty()) << answer.dump(2);
   EXPECT_EQ(answer["diagnostics"][0]["line"], 7);  // the second IsOpen always holds after OpenDoor
   EXPECT_EQ(answer["diagnostics"][0]["code"], "always-succeeds");
+}
+
+// may_fail and post_fail on an <Action> entry, parametric too; a wrong value or a second entry
+// that says otherwise is refused at its line.
+TEST(BtcppXml, ActionsThatMayFailAreModelAttributes) {
+  const std::string tree = R"(<root BTCPP_format="4">
+  <BehaviorTree ID="Main">
+    <Fallback><Go target="dock"/><Go target="home"/></Fallback>
+  </BehaviorTree>
+  <TreeNodesModel>
+    <Action ID="Go" pre="Free_{target}" post="At_{target}" may_fail="true" post_fail="!Free_{target}"/>
+  </TreeNodesModel>
+</root>)";
+  expect_maps_to(tree, R"({"actions": {
+      "Go__dock": {"pre": ["Free_dock"], "post": ["At_dock"], "may_fail": true, "post_fail": ["!Free_dock"]},
+      "Go__home": {"pre": ["Free_home"], "post": ["At_home"], "may_fail": true, "post_fail": ["!Free_home"]}},
+    "tree": {"type": "fallback", "children": [{"type": "action", "action": "Go__dock"},
+                                              {"type": "action", "action": "Go__home"}]},
+    "options": {"semantics": "execution"}})");
+  // an entry with may_fail alone models its action (pre and post empty)
+  expect_maps_to(R"(<root BTCPP_format="4"><BehaviorTree ID="Main"><Spin/></BehaviorTree>
+<TreeNodesModel><Action ID="Spin" may_fail="true"/></TreeNodesModel></root>)",
+                 R"({"actions": {"Spin": {"may_fail": true}}, "tree": {"type": "action", "action": "Spin"},
+                     "options": {"semantics": "execution"}})");
+  expect_refused(R"(<root BTCPP_format="4"><BehaviorTree ID="Main"><Spin/></BehaviorTree>
+<TreeNodesModel>
+<Action ID="Spin" pre="" post="" may_fail="yes"/></TreeNodesModel></root>)",
+                 422, 3, "Action", "may_fail of 'Spin' must be \"true\" or \"false\"");
+  expect_refused(R"(<root BTCPP_format="4"><BehaviorTree ID="Main"><Spin/></BehaviorTree>
+<TreeNodesModel><Action ID="Spin" pre="" post=""/>
+<Action ID="Spin" pre="" post="" may_fail="true"/></TreeNodesModel></root>)",
+                 422, 3, "Action", "a second model of 'Spin' that says otherwise");
+  // robust over the XML: Go to the dock may fail and leave it blocked; home is the fallback
+  api::Overrides robust = unhurried();
+  robust.set("outcomes", "robust");
+  const api::Parsed parsed = api::parse_btcpp(tree, nlohmann::ordered_json(), {}, robust);
+  ASSERT_TRUE(parsed.request) << api::to_body(parsed.problem);
+  const Result res = solve(parsed.request->model, parsed.request->options);
+  ASSERT_EQ(res.status, Status::solved) << res.message;
+  EXPECT_EQ(api::render_formula(res.requirements.formula, parsed.request->model), "false");  // both may fail
+  robust.set("outcomes", "possible");
+  const api::Parsed possible = api::parse_btcpp(tree, nlohmann::ordered_json(), {}, robust);
+  ASSERT_TRUE(possible.request);
+  EXPECT_EQ(api::render_formula(solve(possible.request->model, possible.request->options).requirements.formula,
+                                possible.request->model),
+            "Free_dock | Free_home");
 }
 
 TEST(BtcppXml, RunsSayWhichRetryAndWhichCopyOfASubtreeAStepIs) {

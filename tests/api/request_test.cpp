@@ -292,6 +292,57 @@ TEST(Request, Options) {
   EXPECT_EQ(d.options.timeout_ms, 10'000u);
 }
 
+// Actions that may fail and the outcomes options (docs/input-format.md, "Outcomes").
+TEST(Request, FailingActionsAndTheOutcomesOptionsAreReadAndChecked) {
+  const std::string door = R"("actions": {"Unlock": {"pre": ["HasKey"], "post": ["!Locked"]}},
+    "tree": {"type": "fallback", "children": [{"type": "condition", "condition": "!Locked"},
+                                              {"type": "action", "action": "Unlock"}]})";
+  const std::string exec = R"("semantics": "execution")";
+  api::Request r = parse_ok(R"({"actions": {"U": {"pre": ["k"], "post": ["!l"], "may_fail": true, "post_fail": ["j"]}},
+    "tree": {"type": "action", "action": "U"}, "options": {"semantics": "execution", "outcomes": "robust",
+    "max_failures": 2}})");
+  ASSERT_EQ(r.model.actions.size(), 1u);
+  EXPECT_TRUE(r.model.actions[0].may_fail);
+  ASSERT_EQ(r.model.actions[0].post_fail.size(), 1u);
+  EXPECT_EQ(r.model.conditions[r.model.actions[0].post_fail[0].cond], "j");
+  EXPECT_EQ(r.options.outcomes, OutcomeMode::robust);
+  EXPECT_EQ(r.options.max_failures, std::optional<std::uint32_t>(2));
+  EXPECT_FALSE(parse_ok("{" + door + "}").options.max_failures);  // unbounded by default
+  EXPECT_FALSE(parse_ok("{" + door + R"(, "options": {"max_failures": "unbounded"}})").options.max_failures);
+  EXPECT_EQ(parse_ok("{" + door + R"(, "options": {"max_failures": 0}})").options.max_failures,
+            std::optional<std::uint32_t>(0));
+  // may_fail_all marks every action of the model under robust and possible
+  EXPECT_TRUE(parse_ok("{" + door + R"(, "options": {)" + exec + R"(, "outcomes": "possible", "may_fail_all": true}})")
+                  .model.actions[0]
+                  .may_fail);
+  EXPECT_FALSE(parse_ok("{" + door + R"(, "options": {"may_fail_all": true}})").model.actions[0].may_fail);
+
+  expect_error(R"({"actions": {"U": {"may_fail": "yes"}}, "tree": {"type": "action", "action": "U"}})", 400,
+               "/actions/U/may_fail", "must be true or false");
+  expect_error(R"({"actions": {"U": {"post_fail": "j"}}, "tree": {"type": "action", "action": "U"}})", 400,
+               "/actions/U/post_fail", "array of literals");
+  expect_error(R"({"actions": {"U": {"post_fail": ["j", "!j"]}}, "tree": {"type": "action", "action": "U"}})", 422,
+               "/actions/U/post_fail/1", "post_fail holds both 'j' and '!j'");
+  expect_error(R"({"actions": {"U": {"fails": true}}, "tree": {"type": "action", "action": "U"}})", 400,
+               "/actions/U/fails", "unknown field");
+  for (const char* bad : {"-1", "1.5", "\"some\"", "4294967296", "true"})
+    expect_error("{" + door + R"(, "options": {"max_failures": )" + bad + "}}", 400, "/options/max_failures",
+                 "an integer from 0 or \"unbounded\"");
+  expect_error("{" + door + R"(, "options": {"outcomes": "always"}})", 400, "/options/outcomes",
+               "\"nominal\", \"robust\" or \"possible\"");
+  // robust and possible need the execution semantics
+  for (const char* semantics : {"plans", "compare"})
+    expect_error("{" + door + R"(, "options": {"outcomes": "robust", "semantics": ")" + semantics + "\"}}", 422,
+                 "/options/outcomes", "needs \"semantics\": \"execution\"");
+  // not yet answered under robust or possible: said so, not answered for the nominal outcomes
+  for (const char* asked : {R"("explain": true)", R"("diagnose": true)"})
+    expect_error("{" + door + R"(, "options": {)" + exec + R"(, "outcomes": "robust", )" + asked + "}}", 501, "<none>",
+                 "not yet under \"outcomes\": \"robust\"");
+  expect_error(
+      "{" + door + R"(, "initial_state": {"Locked": true}, "options": {)" + exec + R"(, "outcomes": "possible"}})", 501,
+      "<none>", "\"initial_state\" is answered for the nominal outcomes only");
+}
+
 TEST(Request, AllSchemaErrorsAtOnce) {
   api::Problem p = parse_fail(R"({"bogus": 1, "actions": {"A": {"pre": [1]}}, "tree": {"type": "sequence",
       "children": [{"type": "nope"}, {"type": "action", "action": "Missing"}]}})");
@@ -423,8 +474,31 @@ TEST(Request, CanonicalFormIgnoresLayoutNamesAndTimeout) {
                                                {"type": "action", "action": "Open"}]}})",
            R"({"conditions": ["Light"], "actions": {"Open": {"pre": ["!Door"], "post": ["Door"]}},
     "tree": {"type": "fallback", "children": [{"type": "condition", "condition": "Door"},
+                                               {"type": "action", "action": "Open"}]}})",
+           R"({"actions": {"Open": {"pre": ["!Door"], "post": ["Door"], "may_fail": true}},
+    "tree": {"type": "fallback", "children": [{"type": "condition", "condition": "Door"},
+                                               {"type": "action", "action": "Open"}]}})",
+           R"({"actions": {"Open": {"pre": ["!Door"], "post": ["Door"], "post_fail": ["Jammed"]}},
+    "tree": {"type": "fallback", "children": [{"type": "condition", "condition": "Door"},
+                                               {"type": "action", "action": "Open"}]}})",
+           R"({"actions": {"Open": {"pre": ["!Door"], "post": ["Door"]}},
+    "options": {"semantics": "execution", "outcomes": "possible"},
+    "tree": {"type": "fallback", "children": [{"type": "condition", "condition": "Door"},
+                                               {"type": "action", "action": "Open"}]}})",
+           R"({"actions": {"Open": {"pre": ["!Door"], "post": ["Door"]}}, "options": {"max_failures": 0},
+    "tree": {"type": "fallback", "children": [{"type": "condition", "condition": "Door"},
+                                               {"type": "action", "action": "Open"}]}})",
+           R"({"actions": {"Open": {"pre": ["!Door"], "post": ["Door"]}}, "options": {"may_fail_all": true},
+    "tree": {"type": "fallback", "children": [{"type": "condition", "condition": "Door"},
                                                {"type": "action", "action": "Open"}]}})"})
     EXPECT_NE(api::canonical_form(parse_ok(other)), key) << other;
+  // the outcomes split entries too (the cache must not answer robust with nominal)
+  const std::string exec = R"({"actions": {"Open": {"pre": ["!Door"], "post": ["Door"], "may_fail": true}},
+    "tree": {"type": "action", "action": "Open"}, "options": {"semantics": "execution")";
+  EXPECT_NE(api::canonical_form(parse_ok(exec + "}}")),
+            api::canonical_form(parse_ok(exec + R"(, "outcomes": "robust"}})")));
+  EXPECT_NE(api::canonical_form(parse_ok(exec + R"(, "outcomes": "robust"}})")),
+            api::canonical_form(parse_ok(exec + R"(, "outcomes": "robust", "max_failures": 1}})")));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <thread>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -60,18 +61,24 @@ TEST(Cli, XmlExamplesAreTheExportOfTheJsonOnesAndGiveTheirExpectedAnswer) {
     twin.replace_extension(".json");
     expected.replace_extension(".expected.json");
     ASSERT_TRUE(fs::exists(expected)) << "XML example without expected answer: " << xml;
-    std::string semantics = "execution";
+    std::string semantics = "execution", outcomes;  // outcomes: the JSON's, as flags (XML holds no options)
     if (fs::exists(twin)) {
       Outcome exported = run(kBin + " export " + twin.string());
       ASSERT_EQ(exported.exit_code, 0) << twin << exported.err;
       EXPECT_EQ(exported.out, slurp(xml)) << xml << " is not what `cbtreq export " << twin << "` writes";
-      const nlohmann::json doc = nlohmann::json::parse(slurp(twin));
-      semantics = doc.value("options", nlohmann::json::object()).value("semantics", "plans");
+      const nlohmann::json options = nlohmann::json::parse(slurp(twin)).value("options", nlohmann::json::object());
+      semantics = options.value("semantics", "plans");
       if (semantics == "compare") continue;  // its answer has no one requirements document
+      for (const char* o : {"outcomes", "max_failures", "may_fail_all"})
+        if (options.contains(o)) {
+          std::string flag = std::string(" --") + o + " ";
+          std::replace(flag.begin(), flag.end(), '_', '-');
+          outcomes += flag + (options[o].is_string() ? options[o].get<std::string>() : options[o].dump());
+        }
     }
     const nlohmann::json want = nlohmann::json::parse(slurp(expected));
     for (const char* engine : {"allsat", "qe"}) {
-      Outcome r = run(kBin + " solve --engine " + engine + " --semantics " + semantics + " " + xml.string());
+      Outcome r = run(kBin + " solve --engine " + engine + " --semantics " + semantics + outcomes + " " + xml.string());
       ASSERT_EQ(r.exit_code, 0) << xml << "\n" << r.out << r.err;
       const nlohmann::json got = nlohmann::json::parse(r.out);
       EXPECT_EQ(got["requirements"], want["requirements"]) << xml << " " << engine;

@@ -1,0 +1,146 @@
+// The robust and possible outcomes (Action::may_fail, Options::outcomes) against the brute force
+// of tests/support.hpp (every initial state under every combination of outcomes), and the
+// relations between the three answers.
+#include "tests/exactness.hpp"
+
+namespace cbt::test {
+namespace {
+
+// The i-th of the random trees with may_fail actions: decorators, parallels with thresholds,
+// if_then_else, Nav2's nodes, goals; every fifth with an assumption of one clause. Under
+// BehaviorTree.CPP 3, so that most are one tick (the brute force's reach).
+Model fallible_tree(std::uint32_t i) {
+  bench::RandomParams p;
+  p.conditions = 1 + i % 7;
+  p.actions = 1 + i % 5;
+  p.nodes = 1 + (7 * i) % 16;
+  p.max_children = 3;
+  p.parallel_share = 0.2;
+  p.decorator_share = 0.25;
+  p.btcpp_share = i % 3 == 0 ? 0.2 : 0;
+  p.nav2_share = i % 4 == 1 ? 0.2 : 0;
+  p.may_fail_share = 0.5;
+  Model m = bench::random_tree(20261224 + i, p);
+  m.btcpp_version = 3;
+  if (i % 5 == 4 && m.conditions.size() >= 2)
+    m.assume = {{{0, i % 2 == 0}, {static_cast<CondId>(m.conditions.size() - 1), true}}};
+  return m;
+}
+
+// The states the model's assumption allows, as a truth table.
+std::vector<bool> allowed_states(const Model& m) {
+  std::vector<bool> out(std::size_t(1) << m.conditions.size(), true);
+  for (std::uint64_t s = 0; s < out.size(); ++s)
+    for (const Clause& c : m.assume)
+      out[s] = out[s] && std::any_of(c.begin(), c.end(), [&](Lit l) { return bool((s >> l.cond) & 1) == l.positive; });
+  return out;
+}
+
+std::string bound_text(std::optional<std::uint32_t> k) { return k ? std::to_string(*k) : "unbounded"; }
+
+// R of the request's model under `mode` and at most k failures, as a formula.
+std::string formula_under(const api::Request& req, OutcomeMode mode, std::optional<std::uint32_t> k) {
+  Options o = req.options;
+  o.outcomes = mode;
+  o.max_failures = k;
+  const Result res = solve(req.model, o);
+  EXPECT_EQ(res.status, Status::solved) << res.message;
+  return api::render_formula(res.requirements.formula, req.model);
+}
+
+TEST(Outcomes, RobustAndPossibleEqualTheBruteForceOnRandomTrees) {
+  const std::optional<std::uint32_t> bounds[] = {0u, 1u, 2u, 3u, std::nullopt};
+  int compared = 0, fragile = 0;
+  for (std::uint32_t i = 0; i < 300; ++i) {
+    const Model m = fallible_tree(i);
+    ASSERT_TRUE(validate(m, Semantics::execution).empty()) << "tree " << i;
+    if (!one_tick_exact(m)) continue;
+    const std::vector<bool> allowed = allowed_states(m);
+    const std::vector<bool> nominal = simulate_ticks(m);
+    for (OutcomeMode mode : {OutcomeMode::robust, OutcomeMode::possible})
+      for (std::optional<std::uint32_t> k : bounds) {
+        Options o;
+        o.semantics = Semantics::execution;
+        o.timeout_ms = kTestBudget.count();
+        o.outcomes = mode;
+        o.max_failures = k;
+        const Result res = solve(m, o);
+        const std::vector<bool> truth = simulate_outcomes(m, mode, k.value_or(~std::uint32_t(0)));
+        const std::string what =
+            "tree " + std::to_string(i) + " " + std::string(to_string(mode)) + " k " + bound_text(k);
+        expect_exact(m, res, truth, what, &allowed);
+        if (::testing::Test::HasFatalFailure()) return;
+        EXPECT_EQ(to_string(res.stats.path), "runs") << what;
+        if (k) {
+          EXPECT_LE(res.stats.most_failures, *k) << what;
+        }
+        for (std::uint64_t s = 0; s < truth.size(); ++s) {
+          // robust <= nominal <= possible, and with k = 0 both are nominal
+          if (mode == OutcomeMode::robust) {
+            EXPECT_TRUE(!truth[s] || nominal[s]) << what << " state " << s;
+            fragile += nominal[s] && !truth[s] ? 1 : 0;
+          } else {
+            EXPECT_TRUE(!nominal[s] || truth[s]) << what << " state " << s;
+          }
+          if (k == 0u) {
+            EXPECT_EQ(truth[s], nominal[s]) << what << " state " << s;
+          }
+        }
+        ++compared;
+      }
+  }
+  EXPECT_GT(compared, 2'000);
+  EXPECT_GT(fragile, 1'000);  // failures must matter on many trees, or the test tests little
+}
+
+// The door: Unlock may fail (jammed), with one retry, then Open needs !Locked. Nominal:
+// !Locked, or Locked & HasKey (Unlock succeeds). Robust with k = 1: the first Unlock may fail,
+// the retry succeeds: still !Locked | HasKey; with k = 2 both tries may fail: only !Locked.
+// Possible: as nominal (failure only loses here).
+TEST(Outcomes, TheDoorThatJamsOnce) {
+  const std::string doc = R"({"conditions": ["Locked", "HasKey"],
+    "actions": {"Unlock": {"pre": ["HasKey"], "post": ["!Locked"], "may_fail": true},
+                "Open": {"pre": ["!Locked"], "post": []}},
+    "tree": {"type": "sequence", "children": [
+      {"type": "fallback", "children": [
+        {"type": "condition", "condition": "!Locked"},
+        {"type": "retry", "count": 2, "child": {"type": "action", "action": "Unlock"}}]},
+      {"type": "action", "action": "Open"}]},
+    "options": {"semantics": "execution"}})";
+  const api::Request req = parse_ok(doc);
+  auto formula = [&](OutcomeMode mode, std::optional<std::uint32_t> k) { return formula_under(req, mode, k); };
+  EXPECT_EQ(formula(OutcomeMode::nominal, std::nullopt), "!Locked | HasKey");
+  EXPECT_EQ(formula(OutcomeMode::robust, 1), "!Locked | HasKey");
+  EXPECT_EQ(formula(OutcomeMode::robust, 2), "!Locked");
+  EXPECT_EQ(formula(OutcomeMode::robust, std::nullopt), "!Locked");
+  EXPECT_EQ(formula(OutcomeMode::possible, std::nullopt), "!Locked | HasKey");
+}
+
+// A failure's error code is what a recovery reads: FollowPath may fail with post_fail
+// PathBlocked; the fallback's second branch backs up (BackUp needs PathBlocked, sets HasPath and
+// clears it) and follows again. Nominal: HasPath & !PathBlocked follows at once, PathBlocked
+// backs up first: HasPath | PathBlocked. Robust, k = 1: from HasPath & !PathBlocked the first
+// FollowPath may fail (PathBlocked), BackUp clears it, the second cannot fail (the one failure is
+// spent); from PathBlocked the first fails by its pre, so the second may fail: R = HasPath &
+// !PathBlocked. k = 2: both may fail, R = false. Possible: as nominal.
+TEST(Outcomes, AnErrorCodeLeadsTheRecovery) {
+  const std::string doc = R"({"conditions": ["HasPath", "PathBlocked", "AtGoal"],
+    "actions": {"FollowPath": {"pre": ["HasPath", "!PathBlocked"], "post": ["AtGoal"],
+                               "may_fail": true, "post_fail": ["PathBlocked"]},
+                "BackUp": {"pre": ["PathBlocked"], "post": ["!PathBlocked", "HasPath"]}},
+    "tree": {"type": "fallback", "children": [
+      {"type": "action", "action": "FollowPath"},
+      {"type": "sequence", "children": [
+        {"type": "action", "action": "BackUp"}, {"type": "action", "action": "FollowPath"}]}]},
+    "goal": ["AtGoal"], "options": {"semantics": "execution"}})";
+  const api::Request req = parse_ok(doc);
+  auto formula = [&](OutcomeMode mode, std::optional<std::uint32_t> k) { return formula_under(req, mode, k); };
+  EXPECT_EQ(formula(OutcomeMode::nominal, std::nullopt), "HasPath | PathBlocked");
+  EXPECT_EQ(formula(OutcomeMode::robust, 1), "HasPath & !PathBlocked");
+  EXPECT_EQ(formula(OutcomeMode::robust, 2), "false");
+  EXPECT_EQ(formula(OutcomeMode::robust, std::nullopt), "false");
+  EXPECT_EQ(formula(OutcomeMode::possible, std::nullopt), "HasPath | PathBlocked");
+}
+
+}  // namespace
+}  // namespace cbt::test
