@@ -349,6 +349,16 @@ inline std::vector<bool> simulate_ticks(const Model& m) {
   return r;
 }
 
+// The states the model's assumption allows, as a truth table.
+inline std::vector<bool> allowed_states(const Model& m) {
+  std::vector<bool> out(std::size_t(1) << m.conditions.size());
+  for (std::uint64_t s = 0; s < out.size(); ++s)
+    out[s] = std::all_of(m.assume.begin(), m.assume.end(), [&](const Clause& c) {
+      return std::any_of(c.begin(), c.end(), [&](Lit l) { return bool((s >> l.cond) & 1) == l.positive; });
+    });
+  return out;
+}
+
 // R under `mode` as a truth table, by the brute-force tick of every initial state under every
 // combination of outcomes with at most `most` failures, depth-first (a combination cut short
 // by a tick past its schedule is taken again one outcome longer, each way). Requires:

@@ -27,15 +27,6 @@ Model fallible_tree(std::uint32_t i) {
   return m;
 }
 
-// The states the model's assumption allows, as a truth table.
-std::vector<bool> allowed_states(const Model& m) {
-  std::vector<bool> out(std::size_t(1) << m.conditions.size(), true);
-  for (std::uint64_t s = 0; s < out.size(); ++s)
-    for (const Clause& c : m.assume)
-      out[s] = out[s] && std::any_of(c.begin(), c.end(), [&](Lit l) { return bool((s >> l.cond) & 1) == l.positive; });
-  return out;
-}
-
 std::string bound_text(std::optional<std::uint32_t> k) { return k ? std::to_string(*k) : "unbounded"; }
 
 // R of the request's model under `mode` and at most k failures, as a formula.

@@ -36,16 +36,6 @@ std::vector<Clause> random_assumption(const Model& m, std::mt19937& rng) {
   return out;
 }
 
-// The states the model's assumption allows, as a truth table.
-std::vector<bool> allowed_states(const Model& m) {
-  std::vector<bool> out(std::size_t(1) << m.conditions.size());
-  for (std::uint64_t s = 0; s < out.size(); ++s)
-    out[s] = std::all_of(m.assume.begin(), m.assume.end(), [&](const Clause& c) {
-      return std::any_of(c.begin(), c.end(), [&](Lit l) { return bool((s >> l.cond) & 1) == l.positive; });
-    });
-  return out;
-}
-
 bench::RandomParams small_trees(std::uint32_t i, bool execution) {
   bench::RandomParams p;
   p.conditions = 2 + i % 7;
@@ -69,7 +59,7 @@ void answers_agree_with_r_where_allowed(Semantics semantics) {
     o.timeout_ms = test::kTestBudget.count();
     const Result free = solve(m, o);
     m.assume = random_assumption(m, rng);
-    const std::vector<bool> allowed = allowed_states(m);
+    const std::vector<bool> allowed = test::allowed_states(m);
     const bool any = std::find(allowed.begin(), allowed.end(), true) != allowed.end();
     for (const test::Method& method : test::every_method(o)) {
       if (method.name == "elimination" && i % 5 != 0) continue;  // the slowest: every fifth tree
@@ -131,7 +121,7 @@ TEST(Assumption, TheCheckOfAStateKeepsToAllowedStates) {
   for (std::uint32_t i = 0; i < 300; ++i) {
     Model m = bench::random_tree(7000 + i, small_trees(i, true));
     m.assume = random_assumption(m, rng);
-    const std::vector<bool> allowed = allowed_states(m);
+    const std::vector<bool> allowed = test::allowed_states(m);
     if (std::find(allowed.begin(), allowed.end(), true) == allowed.end()) continue;
     const std::vector<bool> r = test::simulate_ticks(m);
     const Result res = solve(m, o);
@@ -196,7 +186,7 @@ TEST(Assumption, WitnessesCoverTheAllowedStatesOfEachCube) {
   for (std::uint32_t i = 0; i < 300; ++i) {
     Model m = bench::random_tree(9000 + i, small_trees(i, true));
     m.assume = random_assumption(m, rng);
-    const std::vector<bool> allowed = allowed_states(m);
+    const std::vector<bool> allowed = test::allowed_states(m);
     const Result res = solve(m, o);
     if (res.status == Status::unsatisfiable_assumption) continue;
     ASSERT_EQ(res.status, Status::solved);
@@ -229,7 +219,7 @@ TEST(Assumption, ComparisonsDifferOnlyWhereAllowed) {
     bench::RandomParams p = small_trees(i, false);
     Model m = bench::random_tree(11000 + i, p);
     m.assume = random_assumption(m, rng);
-    const std::vector<bool> allowed = allowed_states(m);
+    const std::vector<bool> allowed = test::allowed_states(m);
     Workspace workspace;
     const Comparison c = compare(m, o, workspace);
     if (c.status == Status::unsatisfiable_assumption) continue;
