@@ -95,6 +95,7 @@ add_library(cbtcore STATIC
   core/minimize/irredundant.cpp core/minimize/minimize.cpp core/minimize/formula.cpp
   core/minimize/complement.cpp
   core/explain/plan_witness.cpp core/explain/state_check.cpp core/explain/diagnose.cpp core/explain/compare.cpp
+  core/explain/fragile.cpp
   core/solve.cpp)
 target_include_directories(cbtcore PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(cbtcore PUBLIC PkgConfig::Z3 Threads::Threads PRIVATE cbtreq_warnings)

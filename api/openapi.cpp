@@ -166,6 +166,10 @@ constexpr const char* kOpenApi = R"json({
           "conditions": {"type": "array", "items": {"type": "string"}}, "horizon": {"type": "integer"},
           "engine": {"enum": ["allsat", "qe"]}, "semantics": {"enum": ["plans", "execution"]},
           "outcomes": {"enum": ["robust", "possible"], "description": "present when options.outcomes is not nominal: the outcomes R covers"},
+          "fragile": {"description": "outcomes robust: the states of nominal R outside R, and for each cube a run under a combination of outcomes that fails from states of it",
+            "allOf": [{"$ref": "#/components/schemas/RequirementSet"}, {"type": "object", "properties": {
+              "schedules": {"type": "array", "items": {"$ref": "#/components/schemas/Run"}},
+              "schedules_left_out": {"type": "integer", "description": "cubes past max_witnesses, without a schedule"}}}]},
           "max_failures": {"oneOf": [{"type": "integer", "minimum": 0}, {"const": "unbounded"}], "description": "with outcomes: the bound R was computed under"},
           "stats": {"$ref": "#/components/schemas/Stats"},
           "assume": {"$ref": "#/components/schemas/Clauses"},
@@ -211,12 +215,16 @@ constexpr const char* kOpenApi = R"json({
         "states": {"type": "array", "items": {"type": "string"}},
         "result": {"enum": ["success", "failure", "never_returns"], "description": "never_returns: the root returns RUNNING forever (BehaviorTree.CPP's tickWhileRunning() would not return)"},
         "false_goal": {"type": "string"},
+        "failures": {"type": "array", "description": "a run under a combination of outcomes with failures: the ticks that failed by their outcome, in order",
+          "items": {"type": "object", "required": ["step", "pointer", "action"], "properties": {"step": {"type": "integer", "minimum": 1, "description": "into trace, from 1"},
+            "pointer": {"type": "string"}, "line": {"type": "integer"}, "file": {"type": "string"}, "name": {"type": "string"}, "action": {"type": "string"}}}},
         "trace": {"type": "array", "items": {"type": "object", "required": ["pointer", "type", "status"], "properties": {
           "pointer": {"type": "string"}, "line": {"type": "integer"}, "file": {"type": "string"}, "copy": {"type": "integer", "minimum": 1, "description": "XML input, a node of a subtree used more than once: which copy (from 1, in the tree's preorder)"}, "copies": {"type": "integer", "description": "how many copies of its element the tree has"},
           "name": {"type": "string"}, "type": {"type": "string"}, "action": {"type": "string"},
           "status": {"enum": ["success", "failure", "running"]}, "tick": {"type": "integer", "minimum": 1, "description": "the tick of the root this step belongs to (from 1), in a run whose root returned RUNNING and was ticked again"},
           "retry": {"type": "integer", "minimum": 1, "description": "below a recovery (Nav2's RecoveryNode), the nearest one's retry this step belongs to: k after the k-th failure of its first child (its second child, then the first again); absent in the first attempt"},
-          "false_literal": {"type": "string"}}}}}},
+          "false_literal": {"type": "string"},
+          "failed_by_outcome": {"const": true, "description": "a may_fail action whose pre held, failed by its outcome"}}}}}},
       "Comparison": {"type": "object", "required": ["plans", "execution", "only_plans", "only_execution", "conditions", "horizon", "engine", "semantics", "stats"],
         "properties": {
           "plans": {"$ref": "#/components/schemas/RequirementSet"}, "execution": {"$ref": "#/components/schemas/RequirementSet"},

@@ -189,6 +189,19 @@ void name_node(nlohmann::ordered_json& j, NodeId id, const Request& req, const N
   }
 }
 
+// A run's combination of outcomes: the ticks that failed by theirs, in order.
+nlohmann::ordered_json chosen_failures(const TracedRun& run, const Request& req, const Names& names) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < run.trace.size(); ++i)
+    if (run.trace[i].chosen_failure) {
+      nlohmann::ordered_json f = {{"step", i + 1}};
+      name_node(f, run.trace[i].node, req, names);
+      f["action"] = req.model.actions[req.model.nodes[run.trace[i].node].action].name;
+      out.push_back(std::move(f));
+    }
+  return out;
+}
+
 // A run: the states that take it, what it returned, and the nodes ticked in order.
 nlohmann::ordered_json run_object(const TracedRun& run, const Request& req, const Names& names) {
   const Model& m = req.model;
@@ -202,6 +215,7 @@ nlohmann::ordered_json run_object(const TracedRun& run, const Request& req, cons
     s["status"] = step.status == TickStatus::running ? "running" : step.success() ? "success" : "failure";
     if (reticked) s["tick"] = step.root_tick + 1;
     if (step.retry > 0) s["retry"] = step.retry;
+    if (step.chosen_failure) s["failed_by_outcome"] = true;
     if (step.false_literal) s["false_literal"] = render_literal(*step.false_literal, m);
     trace.push_back(std::move(s));
   }
@@ -211,6 +225,7 @@ nlohmann::ordered_json run_object(const TracedRun& run, const Request& req, cons
   out["states"] = std::move(states);
   out["result"] = run.success ? "success" : run.never_returns ? "never_returns" : "failure";
   if (run.false_goal) out["false_goal"] = render_literal(*run.false_goal, m);
+  if (run.failures > 0) out["failures"] = chosen_failures(run, req, names);
   out["trace"] = std::move(trace);
   return out;
 }
@@ -416,6 +431,16 @@ nlohmann::ordered_json render_witnesses(const Request& req, const Witnesses& w) 
   return per_cube(w.runs, req, run_object);
 }
 
+nlohmann::ordered_json render_fragile(const Request& req, const Requirements& fragile, const FailureSchedules& s) {
+  nlohmann::ordered_json out = requirements_object(fragile, req.model);
+  const Names names(req);
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  for (const TracedRun& run : s.runs) runs.push_back(run_object(run, req, names));
+  out["schedules"] = std::move(runs);
+  out["schedules_left_out"] = s.cubes_left_out;
+  return out;
+}
+
 namespace {
 
 // What one step naming `node` costs at most beyond its node's pointer and name: the other
@@ -484,6 +509,11 @@ std::uint64_t reply_bytes(const Request& req, const StateCheck& c) {
   const std::vector<std::uint64_t> step = step_bytes(req);
   auto run = [&](const TracedRun& r) { return run_bytes(r, req.model, step); };
   return total_of(c.runs, run) + (c.failing_run ? run(*c.failing_run) : 0);
+}
+
+std::uint64_t reply_bytes(const Request& req, const FailureSchedules& s) {
+  const std::vector<std::uint64_t> step = step_bytes(req);
+  return total_of(s.runs, [&](const TracedRun& r) { return 2 * run_bytes(r, req.model, step); });
 }
 
 std::uint64_t reply_bytes(const Request& req, const PlanCheck& c) {

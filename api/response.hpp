@@ -12,6 +12,7 @@
 #include "api/request.hpp"
 #include "core/explain/compare.hpp"
 #include "core/explain/diagnose.hpp"
+#include "core/explain/fragile.hpp"
 #include "core/explain/plan_witness.hpp"
 #include "core/explain/state_check.hpp"
 
@@ -72,6 +73,12 @@ nlohmann::ordered_json render_standalone_check(const Request& request, nlohmann:
 // i, for the cubes up to where max_witnesses ran out (the rest are "witnesses_left_out").
 nlohmann::ordered_json render_witnesses(const Request& request, const Witnesses& witnesses);
 
+// The "fragile" object of the robust outcomes: the states of nominal R outside R ("formula",
+// "dnf"), and for cube i "schedules"[i], a run that fails from states of it, up to where
+// max_witnesses ran out (the rest are "schedules_left_out").
+nlohmann::ordered_json render_fragile(const Request& request, const Requirements& fragile,
+                                      const FailureSchedules& schedules);
+
 // At least the bytes the runs or plans of a witness list or a check take in a reply, found in
 // one pass over their steps without rendering them: each step names its node (pointer, name,
 // XML line), so a long run over deep nodes with long names is large.
@@ -79,6 +86,7 @@ std::uint64_t reply_bytes(const Request& request, const Witnesses& witnesses);
 std::uint64_t reply_bytes(const Request& request, const PlanWitnesses& witnesses);
 std::uint64_t reply_bytes(const Request& request, const StateCheck& check);
 std::uint64_t reply_bytes(const Request& request, const PlanCheck& check);
+std::uint64_t reply_bytes(const Request& request, const FailureSchedules& schedules);
 
 // The problem document of a solve that stopped early (timeout: 504, too large: 422).
 Problem problem_for(const Result& result);

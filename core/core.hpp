@@ -42,6 +42,7 @@
 //     state_check.hpp    execution: a state against R, with its runs; the runs of each cube
 //     diagnose.hpp       what no run can use or tell apart (`cbtreq lint`)
 //     compare.hpp        plans against execution: where the two R differ
+//     fragile.hpp        robust outcomes: a combination of outcomes that breaks each fragile cube
 //   internal.hpp  the engines, summarize() and minimize() as solve.cpp calls them
 //   tuning.hpp    every constant that trades time or memory for completeness or speed
 #pragma once
@@ -50,6 +51,7 @@
 #include <string>
 #include <vector>
 
+#include "core/explain/fragile.hpp"
 #include "core/explain/state_check.hpp"
 #include "core/model/model.hpp"
 #include "core/model/options.hpp"

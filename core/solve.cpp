@@ -194,13 +194,25 @@ std::vector<Cube> run_cubes(const Model& model, const Deadline& deadline, Stats&
   return cubes;
 }
 
+// The states of both cubes, or nothing when they clash.
+std::optional<Cube> both(const Cube& a, const Cube& b) {
+  Cube out;
+  std::merge(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  for (std::size_t i = 1; i < out.size(); ++i)
+    if (out[i].cond == out[i - 1].cond) return std::nullopt;
+  return out;
+}
+
 // R under the robust or possible outcomes, from the runs of every combination of outcomes
 // (for_each_run() choosing them): possible, the states of the runs that succeed; robust, the
-// complement of those of the runs that do not.
-std::vector<Cube> outcome_cubes(const Model& model, const Options& options, const Deadline& deadline, Stats& stats) {
+// complement of those of the runs that do not, and in `fragile` the states of nominal R (the
+// runs without a failure that succeed) that some failing run reaches.
+std::vector<Cube> outcome_cubes(const Model& model, const Options& options, const Deadline& deadline, Stats& stats,
+                                std::vector<Cube>* fragile) {
   stats.path = Path::runs;
   const bool robust = options.outcomes == OutcomeMode::robust;
-  std::vector<Cube> cubes;
+  std::vector<Cube> cubes, nominal;
   std::size_t runs = 0;
   for_each_run(model, {}, deadline,
                [&](TracedRun&& run) {
@@ -209,11 +221,19 @@ std::vector<Cube> outcome_cubes(const Model& model, const Options& options, cons
                                        std::to_string(kMostOutcomeRuns) +
                                        " (the limit of the runs path; max_failures lowers them)");
                  stats.most_failures = std::max(stats.most_failures, run.failures);
+                 if (robust && run.success && run.failures == 0) nominal.push_back(run.states);
                  if (run.success != robust) cubes.push_back(std::move(run.states));
                  return true;
                },
                false, {true, options.max_failures.value_or(~std::uint32_t(0))});
-  return robust ? complement(cubes, deadline, options.max_cubes) : cubes;
+  if (!robust) return cubes;
+  for (const Cube& n : nominal)
+    for (const Cube& f : cubes)
+      if (std::optional<Cube> c = both(n, f)) {
+        if (fragile->size() >= options.max_cubes) throw too_many_cubes(options.max_cubes);
+        fragile->push_back(std::move(*c));
+      }
+  return complement(cubes, deadline, options.max_cubes);
 }
 
 // R as cubes, by the engine the options name, of a tree whose runs are one tick each; a Z3
@@ -238,14 +258,25 @@ std::vector<Cube> one_tick_cubes(const Model& model, const Options& options, Wor
 // R as cubes: by the runs where they are not one tick each, else by one_tick_cubes(), on the
 // one-tick form where the model has one.
 std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspace& workspace, const Deadline& deadline,
-                             Stats& stats) {
+                             Stats& stats, std::vector<Cube>* fragile) {
   if (options.semantics != Semantics::execution) return one_tick_cubes(model, options, workspace, deadline, stats);
-  if (options.outcomes != OutcomeMode::nominal) return outcome_cubes(model, options, deadline, stats);
+  if (options.outcomes != OutcomeMode::nominal) return outcome_cubes(model, options, deadline, stats, fragile);
   if (!one_tick_exact(model)) return run_cubes(model, deadline, stats);
   if (!has_one_tick_form(model)) return one_tick_cubes(model, options, workspace, deadline, stats);
   if (std::optional<Model> form = one_tick_form(model))
     return one_tick_cubes(*form, options, workspace, deadline, stats);
   return run_cubes(model, deadline, stats);
+}
+
+// The answer whose cubes are `cubes`, up to the don't-cares: prime, irredundant, factored.
+Requirements requirements_of(std::vector<Cube> cubes, const std::vector<Cube>& dont_care, const Deadline& deadline,
+                             Stats& stats) {
+  Requirements r;
+  r.dnf = minimize(std::move(cubes), dont_care, deadline, stats);
+  r.formula = factor(r.dnf, deadline);
+  r.satisfiable = !r.dnf.empty();
+  r.valid = r.dnf.size() == 1 && r.dnf[0].empty();
+  return r;
 }
 
 // The invariants of core/model/model.hpp: node 0 is the root, children come after their parent
@@ -309,19 +340,21 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
           res.message = kUnsatisfiableAssumption;
           return Status::unsatisfiable_assumption;
         }
-        std::vector<Cube> cubes = find_cubes(model, options, workspace, deadline, res.stats);
+        std::vector<Cube> fragile;
+        std::vector<Cube> cubes = find_cubes(model, options, workspace, deadline, res.stats, &fragile);
         if (cubes.size() > options.max_cubes) throw too_many_cubes(options.max_cubes);
         res.stats.cubes_found = cubes.size();
-        Requirements& r = res.requirements;
-        r.dnf = minimize(std::move(cubes), dont_care, deadline, res.stats);
-        r.formula = factor(r.dnf, deadline);
-        r.satisfiable = !r.dnf.empty();
-        r.valid = r.dnf.size() == 1 && r.dnf[0].empty();
-        res.stats.cubes_final = r.dnf.size();
+        res.requirements = requirements_of(std::move(cubes), dont_care, deadline, res.stats);
+        res.stats.cubes_final = res.requirements.dnf.size();
+        if (options.outcomes == OutcomeMode::robust)
+          res.fragile = requirements_of(std::move(fragile), dont_care, deadline, res.stats);
         return Status::solved;
       },
       deadline, options.timeout_ms, res.message);
-  if (res.status != Status::solved) res.requirements = {};
+  if (res.status != Status::solved) {
+    res.requirements = {};
+    res.fragile.reset();
+  }
   res.stats.time_ms = deadline.elapsed_ms();
   return res;
 }

@@ -118,6 +118,16 @@ class Explanations {
     return std::nullopt;
   }
 
+  // Under the robust outcomes: the fragile states, with a combination that breaks each cube.
+  std::optional<Reply> fragile(nlohmann::ordered_json& doc, const std::optional<Requirements>& fragile) const {
+    if (!fragile) return std::nullopt;
+    const FailureSchedules s =
+        failure_schedules(req_.model, fragile->dnf, req_.options, req_.options.max_witnesses, deadline_);
+    if (auto refused = too_large_to_show(api::reply_bytes(req_, s), max_reply_bytes_)) return refused;
+    doc["fragile"] = api::render_fragile(req_, *fragile, s);
+    return std::nullopt;
+  }
+
   std::optional<Reply> check(nlohmann::ordered_json& doc) const {
     if (!req_.initial_state) return std::nullopt;
     const Options& o = req_.options;
@@ -155,6 +165,8 @@ Reply solve_reply(const api::Request& req, Workspace& workspace, std::size_t max
   try {
     const Explanations explanations(req, res.requirements.dnf, deadline, workspace, max_reply_bytes);
     if (std::optional<Reply> refused = explanations.witnesses(doc)) return *refused;
+    deadline.throw_if_expired();
+    if (std::optional<Reply> refused = explanations.fragile(doc, res.fragile)) return *refused;
     deadline.throw_if_expired();
     if (std::optional<Reply> refused = explanations.check(doc)) return *refused;
     deadline.throw_if_expired();

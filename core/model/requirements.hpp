@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -58,6 +59,9 @@ enum class Status { solved, timeout, too_large, unsatisfiable_assumption };
 struct Result {
   Status status = Status::solved;
   Requirements requirements;  // meaningful only when solved
+  // Under the robust outcomes, when solved: the states of nominal R outside R (up to the
+  // don't-cares, as R), from which some combination of outcomes fails.
+  std::optional<Requirements> fragile;
   Stats stats;
   std::uint32_t horizon = 0;
   std::string message;  // why, when not solved

@@ -39,6 +39,59 @@ std::string formula_under(const api::Request& req, OutcomeMode mode, std::option
   return api::render_formula(res.requirements.formula, req.model);
 }
 
+// The outcomes a run's trace took, as the brute force consumes them: each tick of a may_fail
+// action whose pre held, while fewer than `most` had failed.
+std::vector<bool> schedule_of(const Model& m, const TracedRun& run, std::uint32_t most) {
+  std::vector<bool> out;
+  std::uint32_t failed = 0;
+  for (const TickStep& step : run.trace) {
+    const Node& n = m.nodes[step.node];
+    if (n.type != NodeType::action || !m.actions[n.action].may_fail || step.status == TickStatus::running) continue;
+    if (!step.success() && !step.chosen_failure) continue;  // its pre did not hold: no outcome
+    if (failed >= most) continue;
+    out.push_back(step.chosen_failure);
+    failed += step.chosen_failure ? 1 : 0;
+  }
+  return out;
+}
+
+// Robust's fragile states are nominal R less R, exactly (primes, irredundant, up to the
+// assumption); each cube's schedule fails, by the brute force, from every allowed state of the
+// run's states, which lie in the cube.
+void expect_fragile(const Model& m, const Options& o, const Result& res, const std::vector<bool>& nominal,
+                    const std::vector<bool>& robust, const std::vector<bool>& allowed, const std::string& what) {
+  ASSERT_TRUE(res.fragile) << what;
+  std::vector<bool> truth(robust.size());
+  for (std::size_t s = 0; s < truth.size(); ++s) truth[s] = nominal[s] && !robust[s];
+  Result fragile;
+  fragile.requirements = *res.fragile;
+  expect_exact(m, fragile, truth, what + " fragile", &allowed);
+  const Deadline deadline{kTestBudget};
+  const FailureSchedules schedules = failure_schedules(m, res.fragile->dnf, o, 1'000, deadline);
+  ASSERT_EQ(schedules.runs.size(), res.fragile->dnf.size()) << what;
+  const std::uint32_t most = o.max_failures.value_or(~std::uint32_t(0));
+  for (std::size_t i = 0; i < schedules.runs.size(); ++i) {
+    const TracedRun& run = schedules.runs[i];
+    EXPECT_FALSE(run.success) << what << " schedule " << i;
+    EXPECT_GT(run.failures, 0u) << what << " schedule " << i;
+    EXPECT_TRUE(
+        std::includes(run.states.begin(), run.states.end(), res.fragile->dnf[i].begin(), res.fragile->dnf[i].end()))
+        << what << " schedule " << i;
+    int replayed = 0;
+    for (std::uint64_t s = 0; s < truth.size(); ++s) {
+      if (!allowed[s] || !in(run.states, s)) continue;
+      BruteOutcomes outcomes{schedule_of(m, run, most), most};
+      std::uint64_t end = s;
+      bool ok = tick_brute(m, 0, end, nullptr, &outcomes);
+      for (Lit l : m.goal) ok = ok && bool((end >> l.cond) & 1) == l.positive;
+      EXPECT_FALSE(outcomes.ran_out) << what << " schedule " << i << " state " << s;
+      EXPECT_FALSE(ok) << what << " schedule " << i << " state " << s;
+      ++replayed;
+    }
+    EXPECT_GT(replayed, 0) << what << " schedule " << i;
+  }
+}
+
 TEST(Outcomes, RobustAndPossibleEqualTheBruteForceOnRandomTrees) {
   const std::optional<std::uint32_t> bounds[] = {0u, 1u, 2u, 3u, std::nullopt};
   int compared = 0, fragile = 0;
@@ -62,6 +115,7 @@ TEST(Outcomes, RobustAndPossibleEqualTheBruteForceOnRandomTrees) {
         expect_exact(m, res, truth, what, &allowed);
         if (::testing::Test::HasFatalFailure()) return;
         EXPECT_EQ(to_string(res.stats.path), "runs") << what;
+        if (mode == OutcomeMode::robust) expect_fragile(m, o, res, nominal, truth, allowed, what);
         if (k) {
           EXPECT_LE(res.stats.most_failures, *k) << what;
         }
