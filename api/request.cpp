@@ -81,8 +81,7 @@ class Finisher {
                                                            "semantics has no action that fails when its preconditions "
                                                            "hold"}});
     for (const auto& [asked, what] :
-         {std::pair{req.initial_state.has_value(), "\"initial_state\""}, std::pair{req.options.explain, "\"explain\""},
-          std::pair{req.options.diagnose, "\"diagnose\""}})
+         {std::pair{req.options.explain, "\"explain\""}, std::pair{req.options.diagnose, "\"diagnose\""}})
       if (asked)
         return not_implemented(std::string(what) + " is answered for the nominal outcomes only, not yet under " +
                                "\"outcomes\": \"" + outcomes + "\"");

@@ -139,7 +139,7 @@ class Explanations {
       doc["check"] = api::render_plan_check(req_, c);
       return std::nullopt;
     }
-    const StateCheck c = check_state(req_.model, *req_.initial_state, dnf_, o.max_witnesses, deadline_);
+    const StateCheck c = check_state(req_.model, *req_.initial_state, dnf_, o.max_witnesses, deadline_, o);
     if (c.ruled_out) return ruled_out_reply();
     if (auto refused = too_large_to_show(api::reply_bytes(req_, c), max_reply_bytes_)) return refused;
     doc["check"] = api::render_check(req_, c);

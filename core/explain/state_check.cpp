@@ -6,6 +6,7 @@
 #include "core/explain/state_check.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "core/core.hpp"
 #include "core/internal.hpp"
@@ -33,6 +34,49 @@ TracedRun run_from(const Model& m, const std::vector<bool>& values, const Deadli
     return false;
   });
   return out;
+}
+
+// The outcomes of `options` as for_each_run() chooses them.
+OutcomeChoice choice_of(const Options& options) { return {true, options.max_failures.value_or(~std::uint32_t(0))}; }
+
+// A run from the full state `values` under a combination of outcomes that fails. Requires:
+// there is one (the state is outside robust R).
+TracedRun breaking_run(const Model& m, const std::vector<bool>& values, const Options& options,
+                       const Deadline& deadline) {
+  Cube full;
+  for (CondId c = 0; c < m.conditions.size(); ++c) full.push_back({c, values[c]});
+  std::optional<TracedRun> out;
+  for_each_run(
+      m, full, deadline,
+      [&](TracedRun&& run) {
+        if (!run.success) out = std::move(run);
+        return !out;
+      },
+      true, choice_of(options));
+  if (!out) throw std::logic_error("a state outside robust R whose every combination of outcomes succeeds");
+  return std::move(*out);
+}
+
+// Under possible outcomes, for a state inside R: runs that succeed, each from states of the
+// state that the runs before it left uncovered, until they cover its allowed completions or
+// max_runs are listed (more_runs then).
+void covering_runs(const Model& m, const Cube& state, const std::vector<Cube>& dont_care, const Options& options,
+                   std::uint64_t max_runs, const Deadline& deadline, StateCheck& out) {
+  std::vector<Cube> covered = dont_care;
+  const std::size_t n = m.conditions.size();
+  for_each_run(
+      m, state, deadline,
+      [&](TracedRun&& run) {
+        if (!run.success || !uncovered_state(n, covered, {}, run.states, deadline)) return true;
+        if (out.runs.size() == max_runs) {
+          out.more_runs = true;
+          return false;
+        }
+        covered.push_back(run.states);
+        out.runs.push_back(std::move(run));
+        return uncovered_state(n, covered, {}, state, deadline).has_value();
+      },
+      true, choice_of(options));
 }
 
 // The check from the runs alone, or nullopt past kCheckSteps trace steps.
@@ -66,7 +110,7 @@ std::optional<StateCheck> check_by_runs(const Model& m, const Cube& state, const
 }  // namespace
 
 StateCheck check_state(const Model& m, const Cube& state, const std::vector<Cube>& dnf, std::uint64_t max_runs,
-                       const Deadline& deadline) {
+                       const Deadline& deadline, const Options& options) {
   StateCheck out;
   const std::vector<Cube> dont_care = ruled_out(m);
   if (!allowed_within(dont_care, state, deadline)) {
@@ -75,10 +119,15 @@ StateCheck check_state(const Model& m, const Cube& state, const std::vector<Cube
   }
   if (std::optional<std::vector<bool>> bad = uncovered_state(m.conditions.size(), dnf, dont_care, state, deadline)) {
     out.counterexample = std::move(*bad);
-    out.failing_run = run_from(m, out.counterexample, deadline);
+    out.failing_run = options.outcomes == OutcomeMode::robust ? breaking_run(m, out.counterexample, options, deadline)
+                                                              : run_from(m, out.counterexample, deadline);
     return out;
   }
   out.holds = true;
+  if (options.outcomes == OutcomeMode::possible) {
+    covering_runs(m, state, dont_care, options, max_runs, deadline, out);
+    return out;
+  }
   for_each_allowed_run(m, state, dont_care, deadline, [&](TracedRun&& run) {
     if (out.runs.size() == max_runs) {
       out.more_runs = true;
@@ -124,18 +173,19 @@ StandaloneCheck check_state_alone(const Model& m, const Cube& state, const Optio
           out.check.ruled_out = true;
           return Status::solved;
         }
-        if (std::optional<StateCheck> c =
-                check_by_runs(m, state, dont_care, options.max_witnesses, deadline, out.runs)) {
-          out.check = std::move(*c);
-          return Status::solved;
-        }
+        if (options.outcomes == OutcomeMode::nominal)  // the runs alone answer the nominal outcomes
+          if (std::optional<StateCheck> c =
+                  check_by_runs(m, state, dont_care, options.max_witnesses, deadline, out.runs)) {
+            out.check = std::move(*c);
+            return Status::solved;
+          }
         out.solved_r = true;
         Options rest = options;
         rest.timeout_ms = deadline.left_ms();
         Result r = solve(m, rest, workspace);
         out.message = std::move(r.message);
         if (r.status == Status::solved)
-          out.check = check_state(m, state, r.requirements.dnf, options.max_witnesses, deadline);
+          out.check = check_state(m, state, r.requirements.dnf, options.max_witnesses, deadline, options);
         return r.status;
       },
       deadline, options.timeout_ms, out.message);

@@ -10,6 +10,7 @@
 
 #include "core/model/deadline.hpp"
 #include "core/model/model.hpp"
+#include "core/model/options.hpp"
 #include "core/semantics/tick.hpp"
 
 namespace cbt {
@@ -27,10 +28,16 @@ struct StateCheck {
   std::optional<TracedRun> failing_run;
 };
 
-// Requires: `dnf` is R's DNF under the execution semantics (Requirements::dnf); `state` a cube;
-// validate(model, Semantics::execution) is empty. Throws TimeoutError past the deadline.
+// Requires: `dnf` is R's DNF under the execution semantics (Requirements::dnf) and the
+// outcomes of `options` (nominal when not given); `state` a cube; validate(model,
+// Semantics::execution) is empty. Throws TimeoutError past the deadline. Under robust outcomes
+// the failing run is one under a combination of outcomes that breaks the counterexample, and
+// the runs of a state that holds are those without a failure; under possible, the runs of a
+// state that holds succeed under some combination each, their states together covering the
+// state's allowed completions (not a partition), and the failing run is the nominal one (every
+// combination fails there).
 StateCheck check_state(const Model& model, const Cube& state, const std::vector<Cube>& dnf, std::uint64_t max_runs,
-                       const Deadline& deadline);
+                       const Deadline& deadline, const Options& options = {});
 
 // The runs that serve each cube of R (options.explain): for cube i, runs[i] lists the runs of
 // the tick from its states, their sub-cubes a partition of it (less those the assumption

@@ -338,9 +338,9 @@ TEST(Request, FailingActionsAndTheOutcomesOptionsAreReadAndChecked) {
   for (const char* asked : {R"("explain": true)", R"("diagnose": true)"})
     expect_error("{" + door + R"(, "options": {)" + exec + R"(, "outcomes": "robust", )" + asked + "}}", 501, "<none>",
                  "not yet under \"outcomes\": \"robust\"");
-  expect_error(
-      "{" + door + R"(, "initial_state": {"Locked": true}, "options": {)" + exec + R"(, "outcomes": "possible"}})", 501,
-      "<none>", "\"initial_state\" is answered for the nominal outcomes only");
+  EXPECT_TRUE(parse_ok("{" + door + R"(, "initial_state": {"Locked": true}, "options": {)" + exec +
+                       R"(, "outcomes": "possible"}})")
+                  .initial_state);
 }
 
 TEST(Request, AllSchemaErrorsAtOnce) {

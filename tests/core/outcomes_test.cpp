@@ -1,6 +1,8 @@
 // The robust and possible outcomes (Action::may_fail, Options::outcomes) against the brute force
 // of tests/support.hpp (every initial state under every combination of outcomes), and the
 // relations between the three answers.
+#include <random>
+
 #include "tests/exactness.hpp"
 
 namespace cbt::test {
@@ -136,6 +138,88 @@ TEST(Outcomes, RobustAndPossibleEqualTheBruteForceOnRandomTrees) {
   }
   EXPECT_GT(compared, 2'000);
   EXPECT_GT(fragile, 1'000);  // failures must matter on many trees, or the test tests little
+}
+
+// Whether the run's combination of outcomes, replayed by the brute force from state s, succeeds.
+bool replays_to_success(const Model& m, const TracedRun& run, std::uint64_t s, std::uint32_t most,
+                        const std::string& what) {
+  BruteOutcomes outcomes{schedule_of(m, run, most), most};
+  bool ok = tick_brute(m, 0, s, nullptr, &outcomes);
+  for (Lit l : m.goal) ok = ok && bool((s >> l.cond) & 1) == l.positive;
+  EXPECT_FALSE(outcomes.ran_out) << what;
+  return ok;
+}
+
+// The check of a state under robust and possible outcomes: holds as membership in R says; a
+// robust counterexample's run fails under its combination, a possible state's runs succeed
+// under theirs and cover its allowed completions; all replayed by the brute force.
+TEST(Outcomes, ChecksOfAStateAgreeWithTheBruteForce) {
+  std::mt19937 rng(35);
+  const Deadline deadline{kTestBudget};
+  int failing = 0, covering = 0;
+  for (std::uint32_t i = 0; i < 300; ++i) {
+    const Model m = fallible_tree(i);
+    if (!one_tick_exact(m)) continue;
+    const std::vector<bool> allowed = allowed_states(m);
+    for (OutcomeMode mode : {OutcomeMode::robust, OutcomeMode::possible}) {
+      Options o;
+      o.semantics = Semantics::execution;
+      o.outcomes = mode;
+      if (i % 3 == 1) o.max_failures = 1;
+      const std::uint32_t most = o.max_failures.value_or(~std::uint32_t(0));
+      const std::vector<bool> truth = simulate_outcomes(m, mode, most);
+      const Result res = solve(m, o);
+      ASSERT_EQ(res.status, Status::solved) << res.message;
+      for (int k = 0; k < 3; ++k) {  // three random states of the tree
+        Cube state;
+        for (CondId c = 0; c < m.conditions.size(); ++c)
+          if (rng() % 2 == 0) state.push_back({c, rng() % 2 == 0});
+        const std::string what = "tree " + std::to_string(i) + " " + std::string(to_string(mode));
+        const StateCheck check = check_state(m, state, res.requirements.dnf, 1'000, deadline, o);
+        bool every = true, any_allowed = false;
+        for (std::uint64_t s = 0; s < truth.size(); ++s)
+          if (allowed[s] && in(state, s)) {
+            any_allowed = true;
+            every = every && truth[s];
+          }
+        ASSERT_EQ(check.ruled_out, !any_allowed) << what;
+        if (check.ruled_out) continue;
+        ASSERT_EQ(check.holds, every) << what;
+        if (!check.holds) {
+          std::uint64_t ce = 0;
+          for (CondId c = 0; c < m.conditions.size(); ++c) ce |= std::uint64_t(check.counterexample[c]) << c;
+          EXPECT_TRUE(allowed[ce] && in(state, ce) && !truth[ce]) << what;
+          ASSERT_TRUE(check.failing_run) << what;
+          EXPECT_FALSE(check.failing_run->success) << what;
+          EXPECT_FALSE(replays_to_success(m, *check.failing_run, ce, most, what)) << what;
+          failing += check.failing_run->failures > 0 ? 1 : 0;
+          continue;
+        }
+        std::vector<bool> covered(truth.size(), false);
+        for (const TracedRun& run : check.runs) {
+          EXPECT_TRUE(run.success) << what;
+          if (mode == OutcomeMode::robust) {
+            EXPECT_EQ(run.failures, 0u) << what;
+          }
+          for (std::uint64_t s = 0; s < truth.size(); ++s)
+            if (allowed[s] && in(run.states, s)) {
+              EXPECT_TRUE(in(state, s)) << what;
+              EXPECT_TRUE(replays_to_success(m, run, s, most, what)) << what << " state " << s;
+              covered[s] = true;
+            }
+        }
+        if (check.more_runs) continue;
+        for (std::uint64_t s = 0; s < truth.size(); ++s)
+          if (allowed[s] && in(state, s)) {
+            EXPECT_TRUE(covered[s]) << what << " state " << s;
+          }
+        covering += mode == OutcomeMode::possible && std::any_of(check.runs.begin(), check.runs.end(),
+                                                                 [](const TracedRun& r) { return r.failures > 0; });
+      }
+    }
+  }
+  EXPECT_GT(failing, 20);  // robust counterexamples broken by a failure
+  EXPECT_GT(covering, 5);  // possible states served by a run with a failure
 }
 
 // The door: Unlock may fail (jammed), with one retry, then Open needs !Locked. Nominal:
