@@ -208,8 +208,8 @@ std::optional<Cube> both(const Cube& a, const Cube& b) {
 // (for_each_run() choosing them): possible, the states of the runs that succeed; robust, the
 // complement of those of the runs that do not, and in `fragile` the states of nominal R (the
 // runs without a failure that succeed) that some failing run reaches.
-std::vector<Cube> outcome_cubes(const Model& model, const Options& options, const Deadline& deadline, Stats& stats,
-                                std::vector<Cube>* fragile) {
+std::vector<Cube> outcome_cubes(const Model& model, const Options& options, const std::vector<Cube>& dont_care,
+                                const Deadline& deadline, Stats& stats, std::vector<Cube>* fragile) {
   stats.path = Path::runs;
   const bool robust = options.outcomes == OutcomeMode::robust;
   std::vector<Cube> cubes, nominal;
@@ -226,14 +226,17 @@ std::vector<Cube> outcome_cubes(const Model& model, const Options& options, cons
                  return true;
                },
                false, {true, options.max_failures.value_or(~std::uint32_t(0))});
-  if (!robust) return cubes;
-  for (const Cube& n : nominal)
-    for (const Cube& f : cubes)
+  // The runs are many cubes each (one per combination): their primes, up to the don't-cares
+  // as R's, are few; max_cubes bounds those, and the complement and intersection are of them.
+  if (!robust) return minimize(std::move(cubes), dont_care, deadline, stats);
+  const std::vector<Cube> failing = minimize(std::move(cubes), dont_care, deadline, stats);
+  for (const Cube& n : minimize(std::move(nominal), dont_care, deadline, stats))
+    for (const Cube& f : failing)
       if (std::optional<Cube> c = both(n, f)) {
         if (fragile->size() >= options.max_cubes) throw too_many_cubes(options.max_cubes);
         fragile->push_back(std::move(*c));
       }
-  return complement(cubes, deadline, options.max_cubes);
+  return complement(failing, deadline, options.max_cubes);
 }
 
 // R as cubes, by the engine the options name, of a tree whose runs are one tick each; a Z3
@@ -258,9 +261,9 @@ std::vector<Cube> one_tick_cubes(const Model& model, const Options& options, Wor
 // R as cubes: by the runs where they are not one tick each, else by one_tick_cubes(), on the
 // one-tick form where the model has one.
 std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspace& workspace, const Deadline& deadline,
-                             Stats& stats, std::vector<Cube>* fragile) {
+                             Stats& stats, const std::vector<Cube>& dont_care, std::vector<Cube>* fragile) {
   if (options.semantics != Semantics::execution) return one_tick_cubes(model, options, workspace, deadline, stats);
-  if (options.outcomes != OutcomeMode::nominal) return outcome_cubes(model, options, deadline, stats, fragile);
+  if (options.outcomes != OutcomeMode::nominal) return outcome_cubes(model, options, dont_care, deadline, stats, fragile);
   if (!one_tick_exact(model)) return run_cubes(model, deadline, stats);
   if (!has_one_tick_form(model)) return one_tick_cubes(model, options, workspace, deadline, stats);
   if (std::optional<Model> form = one_tick_form(model))
@@ -341,7 +344,7 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
           return Status::unsatisfiable_assumption;
         }
         std::vector<Cube> fragile;
-        std::vector<Cube> cubes = find_cubes(model, options, workspace, deadline, res.stats, &fragile);
+        std::vector<Cube> cubes = find_cubes(model, options, workspace, deadline, res.stats, dont_care, &fragile);
         if (cubes.size() > options.max_cubes) throw too_many_cubes(options.max_cubes);
         res.stats.cubes_found = cubes.size();
         res.requirements = requirements_of(std::move(cubes), dont_care, deadline, res.stats);
