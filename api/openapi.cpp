@@ -155,6 +155,7 @@ constexpr const char* kOpenApi = R"json({
         "properties": {"pointer": {"type": "string"}, "line": {"type": "integer", "description": "its XML element's line (XML input)"}, "file": {"type": "string", "description": "the included file that line is in (absent: the body)"},
           "copy": {"type": "integer", "minimum": 1, "description": "XML input, a node of a subtree used more than once: which copy (from 1, in the tree's preorder)"}, "copies": {"type": "integer", "description": "how many copies of its element the tree has"}, "name": {"type": "string"}, "type": {"type": "string"}, "action": {"type": "string"},
           "pre": {"type": "array", "items": {"type": "string"}}, "post": {"type": "array", "items": {"type": "string"}},
+          "may_fail": {"const": true}, "post_fail": {"type": "array", "items": {"type": "string"}},
           "condition": {"type": "string"}, "count": {"type": "integer"}, "number_of_retries": {"type": "integer"},
           "wrap_around": {"type": "boolean"}, "success_threshold": {"type": "integer"},
           "failure_threshold": {"type": "integer"}, "max_failures": {"type": "integer"},

@@ -545,8 +545,11 @@ nlohmann::ordered_json drawn_node(NodeId id, const Request& req, const Names& na
   name_node(j, id, req, names);
   j.update(node_fields(m, n));
   if (n.type == NodeType::action) {
-    j["pre"] = literal_list(m.actions[n.action].pre, m);
-    j["post"] = literal_list(m.actions[n.action].post, m);
+    const Action& a = m.actions[n.action];
+    j["pre"] = literal_list(a.pre, m);
+    j["post"] = literal_list(a.post, m);
+    if (a.may_fail) j["may_fail"] = true;
+    if (!a.post_fail.empty()) j["post_fail"] = literal_list(a.post_fail, m);
   }
   return j;
 }

@@ -1,5 +1,6 @@
 // The wire format: every parse error with its status and JSON Pointer, and every limit.
 #include "api/btcpp_xml.hpp"
+#include "api/response.hpp"
 #include "bench/document.hpp"
 #include "bench/generators.hpp"
 #include "tests/support.hpp"
@@ -307,6 +308,9 @@ TEST(Request, FailingActionsAndTheOutcomesOptionsAreReadAndChecked) {
   EXPECT_EQ(r.model.conditions[r.model.actions[0].post_fail[0].cond], "j");
   EXPECT_EQ(r.options.outcomes, OutcomeMode::robust);
   EXPECT_EQ(r.options.max_failures, std::optional<std::uint32_t>(2));
+  const nlohmann::ordered_json drawn = api::drawn_tree(r);  // the page marks the actions that may fail
+  EXPECT_EQ(drawn["may_fail"], true) << drawn;
+  EXPECT_EQ(drawn["post_fail"], nlohmann::ordered_json::array({"j"})) << drawn;
   EXPECT_FALSE(parse_ok("{" + door + "}").options.max_failures);  // unbounded by default
   EXPECT_FALSE(parse_ok("{" + door + R"(, "options": {"max_failures": "unbounded"}})").options.max_failures);
   EXPECT_EQ(parse_ok("{" + door + R"(, "options": {"max_failures": 0}})").options.max_failures,

@@ -35,7 +35,10 @@ function labelOf(n) {
   if (n.type in CONTROLS) return CONTROLS[n.type] + name;
   if (n.type === 'repeat' || n.type === 'retry') return `${n.type} ×${n.count}${name}`;
   if (n.type in DECORATORS) return DECORATORS[n.type] + name;
-  if (n.type === 'action') return n.name && n.name !== n.action ? `${n.name} (${n.action})` : n.action;
+  if (n.type === 'action') {  // ⚡: it may fail (outcomes robust and possible)
+    const label = n.name && n.name !== n.action ? `${n.name} (${n.action})` : n.action;
+    return n.may_fail ? `${label} ⚡` : label;
+  }
   if (n.type === 'condition') return n.name ? `${n.name} (${n.condition})` : n.condition;
   return n.type.replace('_', ' ') + name;
 }
@@ -46,6 +49,7 @@ function tooltipOf(n) {
   if (n.type === 'action') {
     lines.push(`pre: ${n.pre.length ? n.pre.join(', ') : '(none)'}`);
     lines.push(`post: ${n.post.length ? n.post.join(', ') : '(none)'}`);
+    if (n.may_fail) lines.push(`may fail, then: ${n.post_fail && n.post_fail.length ? n.post_fail.join(', ') : '(nothing)'}`);
   }
   if (n.type === 'condition') lines.push(`tests ${n.condition}`);
   if (n.success_threshold !== undefined) lines.push(`success threshold ${n.success_threshold}`);
