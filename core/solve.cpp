@@ -214,18 +214,19 @@ std::vector<Cube> outcome_cubes(const Model& model, const Options& options, cons
   const bool robust = options.outcomes == OutcomeMode::robust;
   std::vector<Cube> cubes, nominal;
   std::size_t runs = 0;
-  for_each_run(model, {}, deadline,
-               [&](TracedRun&& run) {
-                 if (++runs > kMostOutcomeRuns)
-                   throw TooLargeError("the tree's runs over the combinations of outcomes are more than " +
-                                       std::to_string(kMostOutcomeRuns) +
-                                       " (the limit of the runs path; max_failures lowers them)");
-                 stats.most_failures = std::max(stats.most_failures, run.failures);
-                 if (robust && run.success && run.failures == 0) nominal.push_back(run.states);
-                 if (run.success != robust) cubes.push_back(std::move(run.states));
-                 return true;
-               },
-               false, {true, options.max_failures.value_or(~std::uint32_t(0))});
+  for_each_run(
+      model, {}, deadline,
+      [&](TracedRun&& run) {
+        if (++runs > kMostOutcomeRuns)
+          throw TooLargeError("the tree's runs over the combinations of outcomes are more than " +
+                              std::to_string(kMostOutcomeRuns) +
+                              " (the limit of the runs path; max_failures lowers them)");
+        stats.most_failures = std::max(stats.most_failures, run.failures);
+        if (robust && run.success && run.failures == 0) nominal.push_back(run.states);
+        if (run.success != robust) cubes.push_back(std::move(run.states));
+        return true;
+      },
+      false, outcome_choice(options));
   // The runs are many cubes each (one per combination): their primes, up to the don't-cares
   // as R's, are few; max_cubes bounds those, and the complement and intersection are of them.
   if (!robust) return minimize(std::move(cubes), dont_care, deadline, stats);
@@ -263,7 +264,8 @@ std::vector<Cube> one_tick_cubes(const Model& model, const Options& options, Wor
 std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspace& workspace, const Deadline& deadline,
                              Stats& stats, const std::vector<Cube>& dont_care, std::vector<Cube>* fragile) {
   if (options.semantics != Semantics::execution) return one_tick_cubes(model, options, workspace, deadline, stats);
-  if (options.outcomes != OutcomeMode::nominal) return outcome_cubes(model, options, dont_care, deadline, stats, fragile);
+  if (options.outcomes != OutcomeMode::nominal)
+    return outcome_cubes(model, options, dont_care, deadline, stats, fragile);
   if (!one_tick_exact(model)) return run_cubes(model, deadline, stats);
   if (!has_one_tick_form(model)) return one_tick_cubes(model, options, workspace, deadline, stats);
   if (std::optional<Model> form = one_tick_form(model))

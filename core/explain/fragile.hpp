@@ -18,6 +18,12 @@ struct FailureSchedules {
   std::size_t cubes_left_out = 0;
 };
 
+// The first run of the tick from `cube`, under the outcomes of `options`, that fails from a
+// state the ruled-out cubes `dont_care` allow. Requires: there is one (the cube holds an allowed
+// state outside robust R). Throws TimeoutError past the deadline.
+TracedRun breaking_run(const Model& model, const Cube& cube, const std::vector<Cube>& dont_care, const Options& options,
+                       const Deadline& deadline);
+
 // For the first `max_runs` cubes (the rest counted in cubes_left_out), the first run of the
 // tick from the cube, under the outcomes of `options`, that fails from an allowed state.
 // Requires: every cube holds an allowed state from which some combination fails (the cubes of

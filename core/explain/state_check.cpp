@@ -24,37 +24,21 @@ void for_each_allowed_run(const Model& m, const Cube& cube, const std::vector<Cu
   });
 }
 
+// The full state `values` as a cube.
+Cube full_cube(const std::vector<bool>& values) {
+  Cube full;
+  for (CondId c = 0; c < values.size(); ++c) full.push_back({c, values[c]});
+  return full;
+}
+
 // The run from the full state `values`.
 TracedRun run_from(const Model& m, const std::vector<bool>& values, const Deadline& deadline) {
-  Cube full;
-  for (CondId c = 0; c < m.conditions.size(); ++c) full.push_back({c, values[c]});
   TracedRun out;
-  for_each_run(m, full, deadline, [&](TracedRun&& run) {
+  for_each_run(m, full_cube(values), deadline, [&](TracedRun&& run) {
     out = std::move(run);
     return false;
   });
   return out;
-}
-
-// The outcomes of `options` as for_each_run() chooses them.
-OutcomeChoice choice_of(const Options& options) { return {true, options.max_failures.value_or(~std::uint32_t(0))}; }
-
-// A run from the full state `values` under a combination of outcomes that fails. Requires:
-// there is one (the state is outside robust R).
-TracedRun breaking_run(const Model& m, const std::vector<bool>& values, const Options& options,
-                       const Deadline& deadline) {
-  Cube full;
-  for (CondId c = 0; c < m.conditions.size(); ++c) full.push_back({c, values[c]});
-  std::optional<TracedRun> out;
-  for_each_run(
-      m, full, deadline,
-      [&](TracedRun&& run) {
-        if (!run.success) out = std::move(run);
-        return !out;
-      },
-      true, choice_of(options));
-  if (!out) throw std::logic_error("a state outside robust R whose every combination of outcomes succeeds");
-  return std::move(*out);
 }
 
 // Under possible outcomes, for a state inside R: runs that succeed, each from states of the
@@ -76,7 +60,7 @@ void covering_runs(const Model& m, const Cube& state, const std::vector<Cube>& d
         out.runs.push_back(std::move(run));
         return uncovered_state(n, covered, {}, state, deadline).has_value();
       },
-      true, choice_of(options));
+      true, outcome_choice(options));
 }
 
 // The check from the runs alone, or nullopt past kCheckSteps trace steps.
@@ -119,8 +103,9 @@ StateCheck check_state(const Model& m, const Cube& state, const std::vector<Cube
   }
   if (std::optional<std::vector<bool>> bad = uncovered_state(m.conditions.size(), dnf, dont_care, state, deadline)) {
     out.counterexample = std::move(*bad);
-    out.failing_run = options.outcomes == OutcomeMode::robust ? breaking_run(m, out.counterexample, options, deadline)
-                                                              : run_from(m, out.counterexample, deadline);
+    out.failing_run = options.outcomes == OutcomeMode::robust
+                          ? breaking_run(m, full_cube(out.counterexample), dont_care, options, deadline)
+                          : run_from(m, out.counterexample, deadline);
     return out;
   }
   out.holds = true;

@@ -130,6 +130,12 @@ struct OutcomeChoice {
   std::uint32_t most_failures = ~std::uint32_t(0);
 };
 
+// The outcomes `options` asks for as for_each_run() chooses them (on whatever the mode: callers
+// ask for them only under robust or possible).
+inline OutcomeChoice outcome_choice(const Options& options) {
+  return {true, options.max_failures.value_or(~std::uint32_t(0))};
+}
+
 // The runs of the tick from the states of `cube`, one after the other until visit() returns
 // false: each is the run of a sub-cube of `cube`, and the sub-cubes partition it (a condition
 // a run reads that neither `cube` fixes nor the run wrote before splits it in two: true is
