@@ -85,6 +85,7 @@ add_custom_target(cbtreq_version
 add_library(cbtcore STATIC
   core/model/validate.cpp core/model/assumption.cpp core/model/deadline.cpp
   core/semantics/schedule.cpp core/semantics/tick.cpp core/semantics/ternary_tick.cpp
+  core/semantics/outcome_form.cpp
   core/encode/encoding.cpp core/encode/transition.cpp core/encode/plans.cpp core/encode/execution.cpp
   core/encode/smtlib.cpp
   core/summaries/word_buffer.cpp core/summaries/pair_set.cpp core/summaries/pair_algebra.cpp

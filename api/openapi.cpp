@@ -250,7 +250,7 @@ constexpr const char* kOpenApi = R"json({
         "cubes_before_minimization": {"type": "integer"}, "cubes_after_minimization": {"type": "integer"},
         "encoding_variables": {"type": "integer"}, "encoding_assertions": {"type": "integer"},
         "summary_pairs": {"type": "integer"},
-        "most_failures": {"type": "integer", "description": "with outcomes: the most failures of one combination the runs met; below max_failures, the bound changed nothing"}}},
+        "most_failures": {"type": "integer", "description": "with outcomes: the bound the solve used (max_failures, or less where one tick has fewer may_fail ticks or no run met more failures); below max_failures, the bound changed nothing"}}},
       "Problem": {"type": "object", "required": ["type", "title", "status", "detail"], "properties": {
         "type": {"type": "string"}, "title": {"type": "string"}, "status": {"type": "integer"}, "detail": {"type": "string"},
         "errors": {"type": "array", "items": {"type": "object", "properties": {"pointer": {"type": "string"}, "detail": {"type": "string"},

@@ -1,5 +1,6 @@
 // cbtreq_gen: prints a generated CBT as a request document, for load tests and experiments.
-//   cbtreq_gen random NODES CONDITIONS SEED | chain K | answers K | wide NODES CONDITIONS | deep DEPTH CONDITIONS
+//   cbtreq_gen random NODES CONDITIONS SEED [MAY_FAIL_PERCENT] | chain K | answers K | wide NODES CONDITIONS | deep
+//   DEPTH CONDITIONS
 //              | overwrites K M [actions|parallels|partial [action|sequence|fallback|parallel]]
 #include <iostream>
 #include <string>
@@ -14,7 +15,9 @@ int main(int argc, char** argv) {
   auto arg = [&](int i, std::size_t dflt) { return argc > i ? std::stoul(argv[i]) : dflt; };
   Model m;
   if (family == "random") {
-    m = cbt::bench::random_tree(static_cast<std::uint32_t>(arg(4, 1)), cbt::bench::load_params(arg(2, 300), arg(3, 16)));
+    cbt::bench::RandomParams p = cbt::bench::load_params(arg(2, 300), arg(3, 16));
+    p.may_fail_share = static_cast<double>(arg(5, 0)) / 100;  // drawn after the tree: R nominal is the same
+    m = cbt::bench::random_tree(static_cast<std::uint32_t>(arg(4, 1)), p);
   } else if (family == "chain") {
     m = cbt::bench::fallback_chain(arg(2, 8));
   } else if (family == "answers") {
@@ -35,7 +38,8 @@ int main(int argc, char** argv) {
   } else if (family == "deep") {
     m = cbt::bench::deep_tree(arg(2, 100), arg(3, 64));
   } else {
-    std::cerr << "usage: cbtreq_gen random NODES CONDITIONS SEED | chain K | answers K | wide NODES CONDITIONS | deep "
+    std::cerr << "usage: cbtreq_gen random NODES CONDITIONS SEED [MAY_FAIL_PERCENT] | chain K | answers K | wide NODES "
+                 "CONDITIONS | deep "
                  "DEPTH CONDITIONS | overwrites K M [actions|parallels|partial [action|sequence|fallback|parallel]]\n";
     return 2;
   }

@@ -1,26 +1,35 @@
 #!/usr/bin/env bash
-# bench/outcomes_sweep.sh NODES CONDITIONS SEED...: the time (wall, cbtreq solve) and the prime
-# cubes of R for each seed of `cbtreq_gen random NODES CONDITIONS SEED` under the execution
-# semantics, every action may_fail: nominal, robust and possible with max_failures 1, 2,
-# unbounded ("err": the problem type of the refusal). Run from the repository root after a build.
+# bench/outcomes_sweep.sh NODES CONDITIONS SHARE SEED...: for each seed of `cbtreq_gen random
+# NODES CONDITIONS SEED`, under the execution semantics, the solve time (stats.time_ms, ms),
+# method and prime cubes of R: nominal, then robust and possible with max_failures 1, 2 and
+# unbounded, and each one's time over nominal's. SHARE: the percentage of actions the generator
+# makes may_fail (with post_fail), or `all` (--may-fail-all). A refusal shows its problem type.
+# Run from the repository root after a build.
 set -u
-n=$1; c=$2; shift 2
+n=$1; c=$2; share=$3; shift 3
 doc=$(mktemp)
 trap 'rm -f "$doc"' EXIT
 for seed in "$@"; do
-  build/bench/cbtreq_gen random $n $c $seed > "$doc"
-  line="$n/$c seed $seed:"
-  for spec in "nominal -" "robust 1" "robust 2" "robust unbounded" "possible 1" "possible unbounded"; do
+  if [ "$share" = all ]; then
+    build/bench/cbtreq_gen random "$n" "$c" "$seed" > "$doc"; all="--may-fail-all true"
+  else
+    build/bench/cbtreq_gen random "$n" "$c" "$seed" "$share" > "$doc"; all=""
+  fi
+  line="$n/$c seed $seed:"; base=""
+  for spec in "nominal -" "robust 1" "robust 2" "robust unbounded" "possible 1" "possible 2" "possible unbounded"; do
     set -- $spec
     mf=""; [ "$2" != "-" ] && mf="--max-failures $2"
-    start=$(date +%s.%N)
-    out=$(timeout 30 build/cbtreq solve --semantics execution --outcomes $1 $mf --may-fail-all true --timeout-ms 20000 "$doc" 2>/dev/null)
-    end=$(date +%s.%N)
-    cubes=$(echo "$out" | python3 -c "import json,sys
+    out=$(timeout 60 build/cbtreq solve --semantics execution --outcomes "$1" $mf $all --timeout-ms 30000 "$doc" 2>/dev/null)
+    cell=$(echo "$out" | BASE="$base" python3 -c "import json,os,sys
 try:
-  d=json.load(sys.stdin); print(len(d['requirements']['dnf']) if 'requirements' in d else d.get('type','?').split(':')[-1])
-except Exception as e: print('err')")
-    line="$line $1/$2 $(printf '%.2f' $(echo "$end - $start" | bc))s($cubes)"
+  d=json.load(sys.stdin)
+except Exception: print('err'); sys.exit()
+if 'requirements' not in d: print(d.get('type','?').split(':')[-1]); sys.exit()
+t=d['stats']['time_ms']; b=os.environ['BASE']
+ratio='' if not b else ' %.1fx' % (t/max(float(b),0.01))
+print('%.1f %s %d%s' % (t, d['stats']['method'], len(d['requirements']['dnf']), ratio))")
+    [ -z "$base" ] && base=$(echo "$cell" | cut -d' ' -f1)
+    line="$line | $1/$2 $cell"
   done
   echo "$line"
 done

@@ -42,13 +42,13 @@ struct ImplicantTests {
 };
 
 // enumerate.cpp: a prime implicant of R inside `cube` (an implicant of it), where `s` holds
-// the negation of R under the assumption `refuted` (if given): the literals `inside` lets go
+// the negation of R under the assumptions `refuted` (if any): the literals `inside` lets go
 // of (from an unsat core first, for a cube of more than 64 literals); then, when the literals
 // `outside` shows needed are all or refute alone, those; else each literal left dropped while
 // the rest still refutes (a core of it where it does), unless `outside` shows it needed, after
 // a core of the whole cube unless `inside` already showed it is one. Throws std::logic_error when a check shows `cube`
 // is not an implicant.
-Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr* refuted,
+Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr_vector& refuted,
                      const Deadline& deadline, Stats& stats, const ImplicantTests& tests = {});
 
 // enumerate.cpp: the error of a result with more than max_cubes cubes (before minimization).
@@ -99,9 +99,11 @@ std::optional<std::vector<Cube>> summarize(const Model& model, Semantics semanti
 // quantifier-free result.
 std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& model, const Deadline& deadline, std::uint64_t max_cubes,
                                Stats& stats);
-// engines/qe.cpp: the same over the execution circuit, whose intermediate variables are bound.
+// engines/qe.cpp: the same over the execution circuit, whose intermediate variables are bound
+// by an existential, and with Model::choices its choices too, or by a universal with
+// `every_choice` (R then holds the states from which every combination succeeds).
 std::vector<Cube> eliminate_qe_execution(z3::context& ctx, const Model& model, const Deadline& deadline,
-                                         std::uint64_t max_cubes, Stats& stats);
+                                         std::uint64_t max_cubes, Stats& stats, bool every_choice = false);
 
 // solve.cpp: runs work() on the workspace's context under a Watchdog for the deadline. After an
 // interrupt or an exception the context is discarded (a pending interrupt or a failed pop could
@@ -122,6 +124,18 @@ Status guarded(const std::function<Status()>& work, const Deadline& deadline, st
 // sorted by size, then by literal.
 std::vector<Cube> minimize(std::vector<Cube> cubes, const std::vector<Cube>& dont_care, const Deadline& deadline,
                            Stats& stats);
+
+// solve.cpp: R under the robust or possible outcomes from the runs of every combination of
+// outcomes (for_each_run() choosing them), what solve() takes for trees whose runs are not one
+// tick each; under robust, `fragile` gets cubes of nominal R outside R. Throws TooLargeError past
+// kMostOutcomeRuns runs or max_cubes cubes, TimeoutError past the deadline.
+std::vector<Cube> outcome_run_cubes(const Model& model, const Options& options, const std::vector<Cube>& dont_care,
+                                    const Deadline& deadline, Stats& stats, std::vector<Cube>* fragile);
+
+// solve.cpp: the answer whose cubes are `cubes`, up to the don't-cares: prime, irredundant,
+// factored.
+Requirements requirements_of(std::vector<Cube> cubes, const std::vector<Cube>& dont_care, const Deadline& deadline,
+                             Stats& stats);
 
 // complement.cpp: cubes whose disjunction is the negation of that of `cubes` (over the
 // variables they mention; {{}} for no cube, {} when one is empty). Throws TooLargeError past

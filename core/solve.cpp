@@ -9,6 +9,7 @@
 #include "core/encode/execution.hpp"
 #include "core/internal.hpp"
 #include "core/model/assumption.hpp"
+#include "core/semantics/outcome_form.hpp"
 #include "core/semantics/tick.hpp"
 
 namespace cbt {
@@ -115,6 +116,11 @@ ReadConditions read_only(const Model& model) {
   for (Action& a : out.model.actions)
     for (Lit& l : a.pre) map(l);
   for (Lit& l : out.model.goal) map(l);
+  for (CondId& c : out.model.failure_counter) {
+    Lit l{c, true};
+    map(l);
+    c = l.cond;
+  }
   for (Action& a : out.model.actions)
     for (std::vector<Lit>* writes : {&a.post, &a.post_fail}) {
       std::erase_if(*writes, [&](Lit l) { return to[l.cond] == kUnread; });
@@ -134,16 +140,20 @@ std::vector<Cube> in_model(std::vector<Cube> cubes, const ReadConditions& read) 
   return cubes;
 }
 
-// R as cubes by a solver engine, on the conditions something reads.
+// R as cubes by a solver engine, on the conditions something reads; `every_choice`: qe's
+// universal over the choices (eliminate_qe_execution()).
 std::vector<Cube> solver_cubes(const Model& model, const Options& options, Workspace& workspace,
-                               const Deadline& deadline, Stats& stats) {
+                               const Deadline& deadline, Stats& stats, bool every_choice) {
   const bool execution = options.semantics == Semantics::execution;
   const ReadConditions m = read_only(model);
-  const auto engine = options.engine == Engine::qe ? (execution ? eliminate_qe_execution : eliminate_qe) : nullptr;
+  const std::uint64_t most = options.max_cubes;
+  if (options.engine == Engine::qe)
+    return in_model(execution
+                        ? eliminate_qe_execution(workspace.context(), m.model, deadline, most, stats, every_choice)
+                        : eliminate_qe(workspace.context(), m.model, deadline, most, stats),
+                    m);
   const auto enumerate = execution ? enumerate_allsat_execution : enumerate_allsat;
-  return in_model(engine ? engine(workspace.context(), m.model, deadline, options.max_cubes, stats)
-                         : enumerate(workspace.solver(), m.model, deadline, options.max_cubes, stats),
-                  m);
+  return in_model(enumerate(workspace.solver(), m.model, deadline, most, stats), m);
 }
 
 // R_exec by the walk and the enumeration in turns (summaries/summarize.cpp), from whichever completes first;
@@ -204,12 +214,29 @@ std::optional<Cube> both(const Cube& a, const Cube& b) {
   return out;
 }
 
+// Robust R from F (cubes of the states from which some combination of outcomes fails) and
+// nominal R: the complement of F, and in `fragile` nominal R & F. Both are minimized first.
+std::vector<Cube> robust_of(std::vector<Cube> failing, std::vector<Cube> nominal, const Options& options,
+                            const std::vector<Cube>& dont_care, const Deadline& deadline, Stats& stats,
+                            std::vector<Cube>& fragile) {
+  failing = minimize(std::move(failing), dont_care, deadline, stats);
+  for (const Cube& n : minimize(std::move(nominal), dont_care, deadline, stats))
+    for (const Cube& f : failing)
+      if (std::optional<Cube> c = both(n, f)) {
+        if (fragile.size() >= options.max_cubes) throw too_many_cubes(options.max_cubes);
+        fragile.push_back(std::move(*c));
+      }
+  return complement(failing, deadline, options.max_cubes);
+}
+
+}  // namespace
+
 // R under the robust or possible outcomes, from the runs of every combination of outcomes
 // (for_each_run() choosing them): possible, the states of the runs that succeed; robust, the
 // complement of those of the runs that do not, and in `fragile` the states of nominal R (the
 // runs without a failure that succeed) that some failing run reaches.
-std::vector<Cube> outcome_cubes(const Model& model, const Options& options, const std::vector<Cube>& dont_care,
-                                const Deadline& deadline, Stats& stats, std::vector<Cube>* fragile) {
+std::vector<Cube> outcome_run_cubes(const Model& model, const Options& options, const std::vector<Cube>& dont_care,
+                                    const Deadline& deadline, Stats& stats, std::vector<Cube>* fragile) {
   stats.path = Path::runs;
   const bool robust = options.outcomes == OutcomeMode::robust;
   std::vector<Cube> cubes, nominal;
@@ -230,20 +257,15 @@ std::vector<Cube> outcome_cubes(const Model& model, const Options& options, cons
   // The runs are many cubes each (one per combination): their primes, up to the don't-cares
   // as R's, are few; max_cubes bounds those, and the complement and intersection are of them.
   if (!robust) return minimize(std::move(cubes), dont_care, deadline, stats);
-  const std::vector<Cube> failing = minimize(std::move(cubes), dont_care, deadline, stats);
-  for (const Cube& n : minimize(std::move(nominal), dont_care, deadline, stats))
-    for (const Cube& f : failing)
-      if (std::optional<Cube> c = both(n, f)) {
-        if (fragile->size() >= options.max_cubes) throw too_many_cubes(options.max_cubes);
-        fragile->push_back(std::move(*c));
-      }
-  return complement(failing, deadline, options.max_cubes);
+  return robust_of(std::move(cubes), std::move(nominal), options, dont_care, deadline, stats, *fragile);
 }
+
+namespace {
 
 // R as cubes, by the engine the options name, of a tree whose runs are one tick each; a Z3
 // context only when a solver is needed.
 std::vector<Cube> one_tick_cubes(const Model& model, const Options& options, Workspace& workspace,
-                                 const Deadline& deadline, Stats& stats) {
+                                 const Deadline& deadline, Stats& stats, bool every_choice = false) {
   if (options.engine == Engine::allsat && options.summary_limit > 0) {
     if (options.semantics == Semantics::execution) return walked_or_enumerated(model, options, deadline, stats);
     stats.path = Path::summaries;
@@ -253,10 +275,34 @@ std::vector<Cube> one_tick_cubes(const Model& model, const Options& options, Wor
   stats.path = options.engine == Engine::qe ? Path::elimination : Path::enumeration;
   std::vector<Cube> cubes;
   watched(workspace, deadline, [&](z3::context&) {
-    cubes = solver_cubes(model, options, workspace, deadline, stats);
+    cubes = solver_cubes(model, options, workspace, deadline, stats, every_choice);
     return stats.encoding_variables;
   });
   return cubes;
+}
+
+// R under the robust or possible outcomes of a tree whose runs are one tick each, by the
+// engines of the nominal answer on its outcome forms (core/semantics/outcome_form.hpp):
+// possible, the form's R; robust, by qe its universal over the choices, else the complement
+// of F, the failing form's R, and `fragile` nominal R & F. A bound of 0 is the nominal answer,
+// and one of at least the may_fail ticks none: stats.most_failures says which bound was used.
+std::vector<Cube> outcome_one_tick_cubes(const Model& one_tick, const Options& options, Workspace& workspace,
+                                         const Deadline& deadline, Stats& stats, const std::vector<Cube>& dont_care,
+                                         std::vector<Cube>& fragile) {
+  const std::uint64_t ticks = may_fail_ticks(one_tick);
+  const auto most = static_cast<std::uint32_t>(std::min<std::uint64_t>(ticks, options.max_failures.value_or(~0u)));
+  stats.most_failures = most;
+  if (most == 0) return one_tick_cubes(one_tick, options, workspace, deadline, stats);
+  const std::optional<std::uint32_t> bound = most < ticks ? std::optional<std::uint32_t>(most) : std::nullopt;
+  const bool possible = options.outcomes == OutcomeMode::possible, by_qe = options.engine == Engine::qe;
+  const OutcomeForm form = outcome_form(one_tick, bound, !possible && !by_qe);
+  std::vector<Cube> cubes =
+      at_no_failures(one_tick_cubes(form.model, options, workspace, deadline, stats, by_qe && !possible), form);
+  if (possible) return cubes;
+  std::vector<Cube> nominal = one_tick_cubes(one_tick, options, workspace, deadline, stats);
+  if (by_qe)  // robust R itself: F is its complement
+    cubes = complement(minimize(std::move(cubes), dont_care, deadline, stats), deadline, options.max_cubes);
+  return robust_of(std::move(cubes), std::move(nominal), options, dont_care, deadline, stats, fragile);
 }
 
 // R as cubes: by the runs where they are not one tick each, else by one_tick_cubes(), on the
@@ -264,14 +310,18 @@ std::vector<Cube> one_tick_cubes(const Model& model, const Options& options, Wor
 std::vector<Cube> find_cubes(const Model& model, const Options& options, Workspace& workspace, const Deadline& deadline,
                              Stats& stats, const std::vector<Cube>& dont_care, std::vector<Cube>* fragile) {
   if (options.semantics != Semantics::execution) return one_tick_cubes(model, options, workspace, deadline, stats);
-  if (options.outcomes != OutcomeMode::nominal)
-    return outcome_cubes(model, options, dont_care, deadline, stats, fragile);
-  if (!one_tick_exact(model)) return run_cubes(model, deadline, stats);
-  if (!has_one_tick_form(model)) return one_tick_cubes(model, options, workspace, deadline, stats);
-  if (std::optional<Model> form = one_tick_form(model))
-    return one_tick_cubes(*form, options, workspace, deadline, stats);
-  return run_cubes(model, deadline, stats);
+  const bool outcomes = options.outcomes != OutcomeMode::nominal;
+  std::optional<Model> form;
+  if (one_tick_exact(model) && (!has_one_tick_form(model) || (form = one_tick_form(model)))) {
+    const Model& one_tick = form ? *form : model;
+    return outcomes ? outcome_one_tick_cubes(one_tick, options, workspace, deadline, stats, dont_care, *fragile)
+                    : one_tick_cubes(one_tick, options, workspace, deadline, stats);
+  }
+  return outcomes ? outcome_run_cubes(model, options, dont_care, deadline, stats, fragile)
+                  : run_cubes(model, deadline, stats);
 }
+
+}  // namespace
 
 // The answer whose cubes are `cubes`, up to the don't-cares: prime, irredundant, factored.
 Requirements requirements_of(std::vector<Cube> cubes, const std::vector<Cube>& dont_care, const Deadline& deadline,
@@ -283,6 +333,8 @@ Requirements requirements_of(std::vector<Cube> cubes, const std::vector<Cube>& d
   r.valid = r.dnf.size() == 1 && r.dnf[0].empty();
   return r;
 }
+
+namespace {
 
 // The invariants of core/model/model.hpp: node 0 is the root, children come after their parent
 // (pre-order ids), every id is in range.

@@ -6,7 +6,11 @@
 // needs to restore a state. Every compound term gets a variable of its own defined by an
 // equality, so the circuit stays linear in the ticks (repeat and retry unroll their count).
 // The tick is deterministic: for each initial state the definitions have exactly one model,
-// and R_exec is the projection of (definitions & target) onto the time-0 conditions.
+// and R_exec is the projection of (definitions & target) onto the time-0 conditions. With
+// Model::choices each tick of a may_fail action reads a choice variable of its own: it fails
+// when active, its pre holds, the choice says so and the failure counter (conditions too,
+// false at the start) is not full; then post_fail is written, and the counter's first false
+// condition set. The projection is then the possible outcomes' R (core/semantics/outcome_form.hpp).
 #include "core/encode/execution.hpp"
 
 #include <algorithm>
@@ -28,6 +32,7 @@ class Circuit {
       out_.initial.push_back(v);
       state_.push_back(v);
     }
+    for (CondId c : m.failure_counter) state_[c] = ctx.bool_val(false);
   }
 
   z3::expr holds(Lit l) const { return l.positive ? state_[l.cond] : !state_[l.cond]; }
@@ -88,10 +93,34 @@ class Circuit {
     z3::expr_vector pre(ctx_);
     for (Lit l : a.pre) pre.push_back(holds(l));
     const z3::expr ok = define(conjunction(ctx_, pre));
-    if (a.post.empty()) return ok;
-    const z3::expr fires = define(both(active, ok));
-    for (Lit l : a.post) state_[l.cond] = define(l.positive ? state_[l.cond] || fires : state_[l.cond] && !fires);
+    if (m_.choices && a.may_fail) return tick_choice(a, active, ok);
+    write(a.post, active, ok);
     return ok;
+  }
+
+  // The writes of `lits` where both `active` and `ok` hold.
+  void write(const std::vector<Lit>& lits, const z3::expr& active, const z3::expr& ok) {
+    if (lits.empty()) return;
+    const z3::expr fires = define(both(active, ok));
+    for (Lit l : lits) state_[l.cond] = define(l.positive ? state_[l.cond] || fires : state_[l.cond] && !fires);
+  }
+
+  // A may_fail action's tick with its outcome chosen: Failure when the choice says so and the
+  // counter has room, writing post_fail and counting it; else as under the nominal outcomes.
+  z3::expr tick_choice(const Action& a, const z3::expr& active, const z3::expr& ok) {
+    z3::expr choice = ctx_.bool_const(("o" + std::to_string(out_.choices.size())).c_str());
+    out_.choices.push_back(choice);
+    const std::vector<CondId>& counter = m_.failure_counter;
+    const z3::expr fails = define(counter.empty() ? choice : choice && !state_[counter.back()]);
+    const z3::expr succeeds = define(ok && !fails);
+    write(a.post, active, succeeds);
+    const z3::expr failed = define(both(active, ok && fails));
+    write(a.post_fail, failed, ctx_.bool_val(true));
+    for (std::size_t j = counter.size(); j-- > 0;) {
+      const z3::expr below = j == 0 ? failed : failed && state_[counter[j - 1]];
+      state_[counter[j]] = define(state_[counter[j]] || below);
+    }
+    return succeeds;
   }
 
   // A sequence (`all`: the first Failure ends it) or a fallback (the first Success does) of
@@ -191,7 +220,8 @@ std::uint64_t execution_size_estimate(const Model& m) {
     switch (base_type(n.type)) {
       case NodeType::action: {
         const Action& a = m.actions[n.action];
-        size[i] = 4 + a.pre.size() + 4 * a.post.size();
+        size[i] = 4 + a.pre.size() + 4 * (a.post.size() + a.post_fail.size());
+        if (m.choices && a.may_fail) size[i] += 12 + 4 * m.failure_counter.size();
         break;
       }
       case NodeType::condition: size[i] = 1; break;
@@ -228,13 +258,10 @@ ExecutionEncoding encode_execution(z3::context& ctx, const Model& model, bool re
   if (const std::uint64_t size = execution_size_estimate(model); size > kMaxPaperSize)
     throw TooLargeError("the tree's tick would be a circuit of about " + std::to_string(size) + " terms, more than " +
                         std::to_string(kMaxPaperSize) + " (the limit)");
-  ExecutionEncoding e{z3::expr_vector(ctx),
-                      z3::expr_vector(ctx),
-                      z3::expr_vector(ctx),
-                      ctx.bool_val(false),
-                      {},
-                      ctx.bool_val(false),
-                      {}};
+  ExecutionEncoding e{z3::expr_vector(ctx), z3::expr_vector(ctx),
+                      z3::expr_vector(ctx), ctx.bool_val(false),
+                      z3::expr_vector(ctx), {},
+                      ctx.bool_val(false),  {}};
   if (record_ticks) e.ticks.resize(model.nodes.size());
   Circuit circuit(ctx, model, e);
   const z3::expr ok = circuit.tick(0, ctx.bool_val(true));

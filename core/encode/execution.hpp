@@ -25,6 +25,10 @@ struct ExecutionEncoding {
   z3::expr_vector defined;      // every intermediate variable
   z3::expr_vector definitions;  // defined[i] == its term, one per intermediate variable
   z3::expr target;              // the root's success and the goal in the final state
+  // With Model::choices, one free variable per tick of a may_fail action (true: it fails if it
+  // may), in the order of the ticks; else empty. The definitions then have one model per
+  // initial state and choice.
+  z3::expr_vector choices;
   // Only with encode_execution(..., true): every tick of each node, by NodeId; the root's
   // result (else false); each goal literal in the final state.
   std::vector<std::vector<NodeTick>> ticks;

@@ -8,6 +8,11 @@
 // few primes; the cube is therefore shrunk to a prime implicant against !target first.
 // `goal` stands for the target: enumeration assumes it, the shrinking its negation. The
 // blocking clauses only remove states of R, so they never take part in a core against !goal.
+//
+// With Model::choices (the outcomes' forms, core/semantics/outcome_form.hpp) a model is a state
+// and a choice of outcomes: its state is shrunk with the choices held fixed, to a cube from
+// which those choices succeed, inside the projection (R, the possible outcomes'); the ticks of
+// the other tests choose no outcome, so the solver shrinks alone.
 #include <algorithm>
 #include <functional>
 #include <optional>
@@ -29,11 +34,11 @@ namespace {
 struct ExecutionCircuit {
   ExecutionCircuit(z3::solver& kept, const Model& m, Stats& stats)
       : encoding(encode_execution(kept.ctx(), m)),
-        solver(kept, m.conditions.size() + encoding.defined.size() + 1),
+        solver(kept, m.conditions.size() + encoding.defined.size() + encoding.choices.size() + 1),
         goal(kept.ctx().bool_const("target")),
         wanted(kept.ctx()) {
     wanted.push_back(goal);
-    stats.encoding_variables = m.conditions.size() + encoding.defined.size() + 1;
+    stats.encoding_variables = m.conditions.size() + encoding.defined.size() + encoding.choices.size() + 1;
     stats.encoding_assertions = encoding.definitions.size() + 1;
     const InlinedCircuit circuit = inlined(encoding);
     solver.get().add(circuit.definitions);
@@ -200,13 +205,18 @@ struct ExecutionEnumeration::Search {
         start(model.conditions.size()),
         fails(model, start),
         ternary(model),
-        failing(!circuit.goal),
+        failing(kept.ctx()),
         tests{std::ref(fails), [this](const Cube& c) { return ternary.surely_succeeds(c); },
               [this](const z3::model& outside) { fails.learn(outside, circuit.encoding.initial); }},
-        around(model, start, d, [this](const Cube& read) {
-          return prime_implicant(circuit.solver.get(), circuit.encoding.initial, read, &failing, deadline, stats,
-                                 tests);
-        }) {}
+        around(model, start, d,
+               [this](const Cube& read) {
+                 return prime_implicant(circuit.solver.get(), circuit.encoding.initial, read, failing, deadline, stats,
+                                        tests);
+               }),
+        counted(model.conditions.size(), false) {
+    failing.push_back(!circuit.goal);
+    for (CondId c : model.failure_counter) counted[c] = true;
+  }
 
   // Until R_exec is complete or `steps` more solver checks and primes have been taken.
   bool run(std::uint64_t steps) {
@@ -214,7 +224,7 @@ struct ExecutionEnumeration::Search {
     while (!complete) {
       if (taken() >= until) return false;
       deadline.throw_if_expired();
-      std::optional<Cube> prime = around.next();
+      std::optional<Cube> prime = choices() ? std::nullopt : around.next();
       if (!prime) {
         z3::solver& s = circuit.solver.get();
         ++stats.solver_checks;
@@ -225,7 +235,7 @@ struct ExecutionEnumeration::Search {
         const z3::model run = s.get_model();
         for (CondId c = 0; c < start.size(); ++c)
           start[c] = run.eval(circuit.encoding.initial[static_cast<int>(c)], true).is_true();
-        prime = around.first(start);
+        prime = choices() ? chosen_prime(run) : around.first(start);
       }
       keep(std::move(*prime));
     }
@@ -233,6 +243,24 @@ struct ExecutionEnumeration::Search {
   }
 
   std::uint64_t taken() const { return stats.solver_checks + cubes.size(); }
+
+  bool choices() const { return circuit.encoding.choices.size() > 0; }
+
+  // Under Model::choices: the start state of `run` (the counter left out: it starts at 0),
+  // shrunk against !goal with run's choices assumed.
+  Cube chosen_prime(const z3::model& run) {
+    Cube state;
+    for (CondId c = 0; c < start.size(); ++c)
+      if (!counted[c]) state.push_back({c, start[c]});
+    z3::expr_vector refuted(failing.ctx());  // a copy would share failing's vector
+    refuted.push_back(failing[0]);
+    const z3::expr_vector& o = circuit.encoding.choices;
+    for (unsigned i = 0; i < o.size(); ++i) {
+      const z3::expr choice = o[static_cast<int>(i)];
+      refuted.push_back(run.eval(choice, true).is_true() ? choice : !choice);
+    }
+    return prime_implicant(circuit.solver.get(), circuit.encoding.initial, state, refuted, deadline, stats);
+  }
 
   void keep(Cube prime) {
     if (prime.empty()) {  // R is true
@@ -252,9 +280,10 @@ struct ExecutionEnumeration::Search {
   std::vector<bool> start;
   FailingTickSearch fails;
   TernaryTick ternary;
-  const z3::expr failing;
+  z3::expr_vector failing;  // the assumption that the target fails
   const ImplicantTests tests;
   NeighbourRuns around;
+  std::vector<bool> counted;  // by CondId: a condition of the failure counter
   std::vector<Cube> cubes;
   bool complete = false;
 };

@@ -7,7 +7,7 @@ namespace {
 // The literals of `cube` in the unsat core of `s` under them and `refuted`, in cube order;
 // nullopt when that is satisfiable, after handing the model to `learn`. Skips cube[skip].
 std::optional<Cube> refuted_core(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, std::size_t skip,
-                                 const z3::expr* refuted, const Deadline& deadline, Stats& stats,
+                                 const z3::expr_vector& refuted, const Deadline& deadline, Stats& stats,
                                  const std::function<void(const z3::model&)>& learn = {}) {
   z3::expr_vector assumptions(s.ctx());
   std::vector<std::size_t> of;  // assumption -> index in cube
@@ -17,7 +17,7 @@ std::optional<Cube> refuted_core(z3::solver& s, const z3::expr_vector& initial, 
     assumptions.push_back(cube[i].positive ? v : !v);
     of.push_back(i);
   }
-  if (refuted) assumptions.push_back(*refuted);
+  for (unsigned k = 0; k < refuted.size(); ++k) assumptions.push_back(refuted[static_cast<int>(k)]);
   ++stats.solver_checks;
   if (checked(s.check(assumptions), s, deadline) != z3::unsat) {
     if (learn) learn(s.get_model());
@@ -60,7 +60,7 @@ Cube let_go(const Cube& cube, const std::function<bool(const Cube&)>& inside) {
 
 }  // namespace
 
-Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr* refuted,
+Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr_vector& refuted,
                      const Deadline& deadline, Stats& stats, const ImplicantTests& tests) {
   Cube start = cube, rest;
   auto without = [&](const Cube& c, std::size_t i) -> const Cube& {

@@ -43,13 +43,16 @@ z3::expr eliminate(z3::context& ctx, const z3::expr& formula, const Deadline& de
   }
 }
 
-// R = exists bound . body over `initial`, eliminated, then covered by cubes: a model of R,
-// shrunk to a prime implicant against !R, blocked.
-std::vector<Cube> eliminate_and_cover(z3::context& ctx, const z3::expr_vector& initial, const z3::expr_vector& bound,
-                                      const z3::expr& body, const Deadline& deadline, std::uint64_t max_cubes,
-                                      Stats& stats) {
-  z3::expr r = bound.empty() ? body : z3::exists(bound, body);
-  r = eliminate(ctx, r, deadline);
+// exists bound . body, or body when nothing is bound.
+z3::expr exists_over(const z3::expr_vector& bound, const z3::expr& body) {
+  return bound.empty() ? body : z3::exists(bound, body);
+}
+
+// R = `quantified` over `initial`, eliminated, then covered by cubes: a model of R, shrunk to a
+// prime implicant against !R, blocked.
+std::vector<Cube> eliminate_and_cover(z3::context& ctx, const z3::expr_vector& initial, const z3::expr& quantified,
+                                      const Deadline& deadline, std::uint64_t max_cubes, Stats& stats) {
+  const z3::expr r = eliminate(ctx, quantified, deadline);
   ++stats.solver_checks;
   z3::solver pos = boolean_solver(ctx), neg = boolean_solver(ctx);
   pos.add(r);
@@ -60,7 +63,7 @@ std::vector<Cube> eliminate_and_cover(z3::context& ctx, const z3::expr_vector& i
         Cube model;
         for (CondId c = 0; c < initial.size(); ++c)
           model.push_back({c, mdl.eval(initial[static_cast<int>(c)], true).is_true()});
-        return std::vector<Cube>{prime_implicant(neg, initial, model, nullptr, deadline, stats)};
+        return std::vector<Cube>{prime_implicant(neg, initial, model, z3::expr_vector(ctx), deadline, stats)};
       },
       deadline, max_cubes, stats);
 }
@@ -83,16 +86,25 @@ std::vector<Cube> eliminate_qe(z3::context& ctx, const Model& m, const Deadline&
     if (!initial_ids.count(v.id())) bound.push_back(v);
   for (const Family& f : e.families())
     for (unsigned k = 0; k < f.terms.size(); ++k) body.push_back(f.terms[static_cast<int>(k)]);
-  return eliminate_and_cover(ctx, initial, bound, z3::mk_and(body), deadline, max_cubes, stats);
+  return eliminate_and_cover(ctx, initial, exists_over(bound, z3::mk_and(body)), deadline, max_cubes, stats);
 }
 
 std::vector<Cube> eliminate_qe_execution(z3::context& ctx, const Model& m, const Deadline& deadline,
-                                         std::uint64_t max_cubes, Stats& stats) {
+                                         std::uint64_t max_cubes, Stats& stats, bool every_choice) {
   ExecutionEncoding e = encode_execution(ctx, m);
-  stats.encoding_variables = m.conditions.size() + e.defined.size();
+  stats.encoding_variables = m.conditions.size() + e.defined.size() + e.choices.size();
   stats.encoding_assertions = e.definitions.size() + 1;
-  return eliminate_and_cover(ctx, e.initial, e.defined, conjunction(ctx, e.definitions) && e.target, deadline,
-                             max_cubes, stats);
+  const z3::expr body = conjunction(ctx, e.definitions) && e.target;
+  z3::expr_vector bound(ctx);
+  for (const z3::expr_vector* v : {&e.defined, &e.choices})
+    for (unsigned i = 0; i < v->size(); ++i) bound.push_back((*v)[static_cast<int>(i)]);
+  // the definitions have one model for each state and choices, so "every choice succeeds" is
+  // one universal block: for all variables, the definitions imply the target
+  if (every_choice && !e.choices.empty())
+    return eliminate_and_cover(ctx, e.initial,
+                               z3::forall(bound, z3::implies(conjunction(ctx, e.definitions), e.target)), deadline,
+                               max_cubes, stats);
+  return eliminate_and_cover(ctx, e.initial, exists_over(bound, body), deadline, max_cubes, stats);
 }
 
 }  // namespace cbt

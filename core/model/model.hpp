@@ -161,6 +161,13 @@ struct Model {
   // semantics: 4 (Repeat, RetryUntilSuccessful and SequenceWithMemory return RUNNING between
   // iterations and the root is ticked again) or 3 (they loop within one tick).
   std::uint8_t btcpp_version = 4;
+  // Set by outcome_form() alone (core/semantics/outcome_form.hpp), never by a reader: with
+  // `choices`, the circuit, the summaries and the qe engine let each tick of a may_fail action
+  // whose pre holds fail, with post_fail applied, while the last condition of `failure_counter`
+  // is false (always, when it is empty), and that failure sets the first of them that is false.
+  // Without it those engines tick every action as under the nominal outcomes.
+  bool choices = false;
+  std::vector<CondId> failure_counter = {};
 };
 
 }  // namespace cbt

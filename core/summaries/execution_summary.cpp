@@ -61,6 +61,28 @@ std::optional<Outcomes> reduced(Outcomes o, PairAlgebra& algebra) {
   return o;
 }
 
+// Under Model::choices, the failures a may_fail action chooses with its pre true: one pair
+// (pre, post_fail) without a counter; with one of k conditions g1..gk, for each count j < k
+// the pair (pre & gj & !g(j+1), post_fail & g(j+1)) (g0 true): its failure sets the first
+// condition that is false, and none is chosen once gk is set.
+void chosen_failures(const Model& m, const Action& a, const SummaryVariables& vars, const Word* live,
+                     PairAlgebra& algebra, PairSet& failure) {
+  const std::vector<CondId>& counter = m.failure_counter;
+  const std::size_t w = vars.words();
+  for (std::size_t j = 0; j < std::max<std::size_t>(counter.size(), 1); ++j) {
+    Word* row = algebra.blank_row();
+    std::vector<Lit> r = a.pre, e = a.post_fail;
+    if (!counter.empty()) {
+      if (j > 0) r.push_back({counter[j - 1], true});
+      r.push_back({counter[j], false});
+      e.push_back({counter[j], true});
+    }
+    if (!vars.set(row, 0, r) || !vars.set(row, 2 * w, e)) continue;
+    algebra.normalize(row, live);
+    failure.insert(row);
+  }
+}
+
 // Never past the limit, as a plans leaf is not: one success pair, one failure pair for each
 // literal of the action's pre that can be false.
 Outcomes leaf_outcomes(const Model& m, const Node& node, const SummaryVariables& vars, const Word* live, Ends needed,
@@ -82,6 +104,8 @@ Outcomes leaf_outcomes(const Model& m, const Node& node, const SummaryVariables&
     vars.set(row, 0, std::span<const Lit>(&fails, 1));
     out.failure.insert(row);
   }
+  if (action && needed[0] && m.choices && m.actions[node.action].may_fail)
+    chosen_failures(m, m.actions[node.action], vars, live, algebra, out.failure);
   return out;
 }
 

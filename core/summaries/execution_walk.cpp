@@ -42,7 +42,11 @@ std::vector<std::array<bool, 2>> may_end(const Model& m) {
     const auto k = static_cast<std::uint32_t>(n.children.size());
     const std::uint32_t successes = count(true), failures = count(false);
     switch (base_type(n.type)) {
-      case NodeType::action: may[id] = {!m.actions[n.action].pre.empty(), true}; break;
+      case NodeType::action: {
+        const Action& a = m.actions[n.action];
+        may[id] = {!a.pre.empty() || (m.choices && a.may_fail), true};
+        break;
+      }
       case NodeType::condition: may[id] = {true, true}; break;
       case NodeType::sequence:
       case NodeType::repeat: may[id] = {failures > 0, successes == k}; break;

@@ -67,7 +67,8 @@ class RunWrites {
     if (node.type == NodeType::action) {
       const Action& a = m_.actions[node.action];
       for (Lit l : a.post) set_bit(by(id, true), vars_.bit(l.cond));
-      can_[0][id] = !a.pre.empty();  // a failing action writes nothing
+      // a failing action writes nothing, or post_fail where it chose to fail (not every failure)
+      can_[0][id] = !a.pre.empty() || (m_.choices && a.may_fail);
     }
     if (node.type == NodeType::always_success) can_[0][id] = 0;
     if (node.type == NodeType::always_failure) can_[1][id] = 0;
@@ -149,6 +150,8 @@ std::vector<Word> node_reads(const Model& m, const SummaryVariables& vars) {
     if (node.type == NodeType::condition) set_bit(into, vars.bit(node.lit.cond));
     if (node.type == NodeType::action)
       for (Lit l : m.actions[node.action].pre) set_bit(into, vars.bit(l.cond));
+    if (node.type == NodeType::action && m.choices && m.actions[node.action].may_fail)
+      for (CondId c : m.failure_counter) set_bit(into, vars.bit(c));
     for (NodeId c : node.children)
       for (std::size_t k = 0; k < w; ++k) into[k] |= reads[c * w + k];
   }

@@ -21,8 +21,11 @@ SummaryVariables::SummaryVariables(const Model& m) : bit_(m.conditions.size(), k
     if (n.type != NodeType::action) continue;
     for (Lit l : m.actions[n.action].pre) add(l);
     for (Lit l : m.actions[n.action].post) add(l);
+    if (m.choices)
+      for (Lit l : m.actions[n.action].post_fail) add(l);
   }
   for (Lit l : m.goal) add(l);
+  for (CondId c : m.failure_counter) add({c, true});
   w_ = std::max<std::size_t>(1, words_for(cond_.size()));
 }
 

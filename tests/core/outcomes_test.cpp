@@ -3,6 +3,7 @@
 // relations between the three answers.
 #include <random>
 
+#include "core/model/assumption.hpp"
 #include "tests/exactness.hpp"
 
 namespace cbt::test {
@@ -94,6 +95,44 @@ void expect_fragile(const Model& m, const Options& o, const Result& res, const s
   }
 }
 
+// The ways to R under outcomes held against the brute force: solve() as it goes (the summaries,
+// the enumeration where they give up), the enumeration alone, qe (its universal over the
+// choices under robust), and the runs path, which solve() takes only for trees that are not one
+// tick each (called directly here).
+enum class Way { solve, enumeration, qe, runs };
+constexpr Way kWays[] = {Way::solve, Way::enumeration, Way::qe, Way::runs};
+constexpr const char* kWayNames[] = {"solve", "enumeration", "qe", "runs"};
+
+Result outcomes_by(const Model& m, const Options& o, Way way) {
+  if (way != Way::runs) {
+    Options by = o;
+    if (way == Way::enumeration) by.summary_limit = 0;
+    if (way == Way::qe) by.engine = Engine::qe;
+    return solve(m, by);
+  }
+  Result res;
+  const Deadline deadline{kTestBudget};
+  const std::vector<Cube> dont_care = ruled_out(m);
+  std::vector<Cube> fragile;
+  res.requirements = requirements_of(outcome_run_cubes(m, o, dont_care, deadline, res.stats, &fragile), dont_care,
+                                     deadline, res.stats);
+  if (o.outcomes == OutcomeMode::robust)
+    res.fragile = requirements_of(std::move(fragile), dont_care, deadline, res.stats);
+  res.status = Status::solved;
+  return res;
+}
+
+// The path a way must have taken.
+bool took(Way way, Path path) {
+  switch (way) {
+    case Way::solve: return path == Path::summaries || path == Path::enumeration;
+    case Way::enumeration: return path == Path::enumeration;
+    case Way::qe: return path == Path::elimination;
+    case Way::runs: return path == Path::runs;
+  }
+  return false;
+}
+
 TEST(Outcomes, RobustAndPossibleEqualTheBruteForceOnRandomTrees) {
   const std::optional<std::uint32_t> bounds[] = {0u, 1u, 2u, 3u, std::nullopt};
   int compared = 0, fragile = 0;
@@ -110,17 +149,22 @@ TEST(Outcomes, RobustAndPossibleEqualTheBruteForceOnRandomTrees) {
         o.timeout_ms = kTestBudget.count();
         o.outcomes = mode;
         o.max_failures = k;
-        const Result res = solve(m, o);
         const std::vector<bool> truth = simulate_outcomes(m, mode, k.value_or(~std::uint32_t(0)));
+        for (Way way : kWays) {
+          if (way == Way::qe && i % 3 != 0) continue;  // the slowest by far: a third of the trees
+          const Result res = outcomes_by(m, o, way);
+          const std::string what = "tree " + std::to_string(i) + " " + std::string(to_string(mode)) + " k " +
+                                   bound_text(k) + " " + kWayNames[static_cast<int>(way)];
+          expect_exact(m, res, truth, what, &allowed);
+          if (::testing::Test::HasFatalFailure()) return;
+          EXPECT_TRUE(took(way, res.stats.path)) << what << ": " << to_string(res.stats.path);
+          if (mode == OutcomeMode::robust) expect_fragile(m, o, res, nominal, truth, allowed, what);
+          if (k) {
+            EXPECT_LE(res.stats.most_failures, *k) << what;
+          }
+        }
         const std::string what =
             "tree " + std::to_string(i) + " " + std::string(to_string(mode)) + " k " + bound_text(k);
-        expect_exact(m, res, truth, what, &allowed);
-        if (::testing::Test::HasFatalFailure()) return;
-        EXPECT_EQ(to_string(res.stats.path), "runs") << what;
-        if (mode == OutcomeMode::robust) expect_fragile(m, o, res, nominal, truth, allowed, what);
-        if (k) {
-          EXPECT_LE(res.stats.most_failures, *k) << what;
-        }
         for (std::uint64_t s = 0; s < truth.size(); ++s) {
           // robust <= nominal <= possible, and with k = 0 both are nominal
           if (mode == OutcomeMode::robust) {

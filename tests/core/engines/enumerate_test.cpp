@@ -39,10 +39,12 @@ Shrunk shrink(const ImplicantTests& tests) {
   for (int c = 0; c < 4; ++c) x.push_back(ctx.bool_const(("x" + std::to_string(c)).c_str()));
   const z3::expr not_r = ctx.bool_const("not_r");
   s.add(not_r == !(x[0] && (x[1] || x[2])));
+  z3::expr_vector refuted(ctx);
+  refuted.push_back(not_r);
   Deadline deadline{std::chrono::milliseconds(10'000)};
   Stats stats;
   const Cube cube = {{0, true}, {1, true}, {2, true}, {3, true}};
-  Cube prime = prime_implicant(s, x, cube, &not_r, deadline, stats, tests);
+  Cube prime = prime_implicant(s, x, cube, refuted, deadline, stats, tests);
   return {prime, stats.solver_checks};
 }
 
@@ -117,6 +119,8 @@ Asked shrink_all_of(CondId n) {
   }
   const z3::expr not_r = ctx.bool_const("not_r");
   s.add(not_r == !x[0]);
+  z3::expr_vector refuted(ctx);
+  refuted.push_back(not_r);
   auto has_x0 = [](const Cube& c) { return std::find(c.begin(), c.end(), Lit{0, true}) != c.end(); };
   int asked = 0;
   const ImplicantTests tests{[&](const Cube& rest, Lit dropped) {
@@ -129,7 +133,7 @@ Asked shrink_all_of(CondId n) {
                              nullptr};
   Deadline deadline{std::chrono::milliseconds(10'000)};
   Stats stats;
-  Cube prime = prime_implicant(s, x, cube, &not_r, deadline, stats, tests);
+  Cube prime = prime_implicant(s, x, cube, refuted, deadline, stats, tests);
   return {prime, asked, stats.solver_checks};
 }
 
