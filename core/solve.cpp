@@ -295,11 +295,13 @@ std::vector<Cube> outcome_one_tick_cubes(const Model& one_tick, const Options& o
   if (most == 0) return one_tick_cubes(one_tick, options, workspace, deadline, stats);
   const std::optional<std::uint32_t> bound = most < ticks ? std::optional<std::uint32_t>(most) : std::nullopt;
   const bool possible = options.outcomes == OutcomeMode::possible, by_qe = options.engine == Engine::qe;
+  // robust: nominal R first, so that the stats' path is the form's
+  std::vector<Cube> nominal =
+      possible ? std::vector<Cube>{} : one_tick_cubes(one_tick, options, workspace, deadline, stats);
   const OutcomeForm form = outcome_form(one_tick, bound, !possible && !by_qe);
   std::vector<Cube> cubes =
       at_no_failures(one_tick_cubes(form.model, options, workspace, deadline, stats, by_qe && !possible), form);
   if (possible) return cubes;
-  std::vector<Cube> nominal = one_tick_cubes(one_tick, options, workspace, deadline, stats);
   if (by_qe)  // robust R itself: F is its complement
     cubes = complement(minimize(std::move(cubes), dont_care, deadline, stats), deadline, options.max_cubes);
   return robust_of(std::move(cubes), std::move(nominal), options, dont_care, deadline, stats, fragile);

@@ -11,13 +11,16 @@
 //
 // With Model::choices (the outcomes' forms, core/semantics/outcome_form.hpp) a model is a state
 // and a choice of outcomes: its state is shrunk with the choices held fixed, to a cube from
-// which those choices succeed, inside the projection (R, the possible outcomes'); the ticks of
-// the other tests choose no outcome, so the solver shrinks alone.
+// which those choices succeed, inside the projection (R, the possible outcomes'). A tick takes
+// no choices, so the tests evaluate the circuit itself under them (core/encode/circuit_values.hpp):
+// ternary over the cube for inside, states near the model's and random ones for outside; no
+// neighbours are tried.
 #include <algorithm>
 #include <functional>
 #include <optional>
 #include <random>
 
+#include "core/encode/circuit_values.hpp"
 #include "core/encode/execution.hpp"
 #include "core/engines/solver_for.hpp"
 #include "core/internal.hpp"
@@ -216,6 +219,7 @@ struct ExecutionEnumeration::Search {
         counted(model.conditions.size(), false) {
     failing.push_back(!circuit.goal);
     for (CondId c : model.failure_counter) counted[c] = true;
+    if (choices()) values.emplace(circuit.encoding);
   }
 
   // Until R_exec is complete or `steps` more solver checks and primes have been taken.
@@ -247,7 +251,7 @@ struct ExecutionEnumeration::Search {
   bool choices() const { return circuit.encoding.choices.size() > 0; }
 
   // Under Model::choices: the start state of `run` (the counter left out: it starts at 0),
-  // shrunk against !goal with run's choices assumed.
+  // shrunk against !goal with run's choices assumed, the circuit's values answering the tests.
   Cube chosen_prime(const z3::model& run) {
     Cube state;
     for (CondId c = 0; c < start.size(); ++c)
@@ -255,11 +259,34 @@ struct ExecutionEnumeration::Search {
     z3::expr_vector refuted(failing.ctx());  // a copy would share failing's vector
     refuted.push_back(failing[0]);
     const z3::expr_vector& o = circuit.encoding.choices;
+    std::vector<bool> chosen(o.size());
     for (unsigned i = 0; i < o.size(); ++i) {
       const z3::expr choice = o[static_cast<int>(i)];
-      refuted.push_back(run.eval(choice, true).is_true() ? choice : !choice);
+      chosen[i] = run.eval(choice, true).is_true();
+      refuted.push_back(chosen[i] ? choice : !choice);
     }
-    return prime_implicant(circuit.solver.get(), circuit.encoding.initial, state, refuted, deadline, stats);
+    std::vector<Lanes> lanes(start.size());
+    const auto fix = [&](const Cube& cube) {
+      for (Lit l : cube) lanes[l.cond] = l.positive ? Lanes{~Word(0), 0} : Lanes{0, ~Word(0)};
+    };
+    const ImplicantTests under_choices{
+        [&](const Cube& rest, Lit dropped) {           // outside: a state of rest & !dropped that fails
+          for (CondId c = 0; c < lanes.size(); ++c) {  // lane 0 the model's state, the others random
+            const Word random = rng() & ~Word(1);
+            lanes[c] = start[c] ? Lanes{random | 1, ~random & ~Word(1)} : Lanes{random, ~random};
+          }
+          fix(rest);
+          fix({dropped.negated()});
+          return values->target(lanes, chosen).zero != 0;
+        },
+        [&](const Cube& cube) {  // inside: every state of the cube succeeds
+          std::fill(lanes.begin(), lanes.end(), Lanes{});
+          fix(cube);
+          return (values->target(lanes, chosen).one & 1) != 0;
+        },
+        {}};
+    return prime_implicant(circuit.solver.get(), circuit.encoding.initial, state, refuted, deadline, stats,
+                           under_choices);
   }
 
   void keep(Cube prime) {
@@ -283,7 +310,9 @@ struct ExecutionEnumeration::Search {
   z3::expr_vector failing;  // the assumption that the target fails
   const ImplicantTests tests;
   NeighbourRuns around;
-  std::vector<bool> counted;  // by CondId: a condition of the failure counter
+  std::vector<bool> counted;            // by CondId: a condition of the failure counter
+  std::optional<CircuitValues> values;  // under Model::choices
+  std::mt19937_64 rng{1};               // the same document gives the same answer
   std::vector<Cube> cubes;
   bool complete = false;
 };

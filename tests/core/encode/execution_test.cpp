@@ -1,12 +1,17 @@
 // The execution circuit: its definitions give every initial state exactly one value of every
-// intermediate variable, and the target's value is the tick's result.
+// intermediate variable, and the target's value is the tick's result; its values without a
+// solver are Z3's.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <random>
 #include <unordered_map>
 
 #include "bench/generators.hpp"
+#include "core/encode/circuit_values.hpp"
+#include "core/encode/encoding.hpp"
 #include "core/encode/execution.hpp"
+#include "core/semantics/outcome_form.hpp"
 #include "core/semantics/tick.hpp"
 #include "tests/support.hpp"
 
@@ -14,14 +19,15 @@ namespace cbt {
 namespace {
 
 // A random tree of 12 nodes over 4 conditions, with decorators, and on odd seeds if_then_else,
-// always_success and always_failure.
-Model small_tree(std::uint32_t seed) {
+// always_success and always_failure; `may_fail_share` of its actions may fail.
+Model small_tree(std::uint32_t seed, double may_fail_share = 0) {
   bench::RandomParams p;
   p.conditions = 4;
   p.actions = 4;
   p.nodes = 12;
   p.decorator_share = 0.3;
   p.btcpp_share = seed % 2 ? 0.3 : 0;
+  p.may_fail_share = may_fail_share;
   return bench::random_tree(seed, p);
 }
 
@@ -135,6 +141,71 @@ TEST(EncodeExecution, ACircuitPastTheLimitIsRefusedBeforeItIsBuilt) {
   EXPECT_GT(execution_size_estimate(m), kMaxPaperSize);
   z3::context ctx;
   EXPECT_THROW(encode_execution(ctx, m), TooLargeError);
+}
+
+// The circuit's values without a solver (core/encode/circuit_values.hpp) on the outcome forms
+// of random trees: every known lane is the value Z3 gives the circuit under that state and those
+// choices, and a lane of a cube with unknowns is known only where every state of the cube agrees.
+// The target by Z3 under the full state s and the choices.
+bool solved_target(z3::solver& s, const ExecutionEncoding& e, std::uint64_t state, const std::vector<bool>& choices) {
+  z3::expr_vector fixed(s.ctx());
+  for (unsigned c = 0; c < e.initial.size(); ++c)
+    fixed.push_back((state >> c) & 1 ? e.initial[static_cast<int>(c)] : !e.initial[static_cast<int>(c)]);
+  for (unsigned o = 0; o < e.choices.size(); ++o)
+    fixed.push_back(choices[o] ? e.choices[static_cast<int>(o)] : !e.choices[static_cast<int>(o)]);
+  EXPECT_EQ(s.check(fixed), z3::sat);
+  return s.get_model().eval(e.target, true).is_true();
+}
+
+TEST(CircuitValues, EqualZ3sValueOfTheCircuitAndTernaryLanesAreSound) {
+  std::mt19937 rng(37);
+  int trees = 0, unknown_known = 0;
+  for (std::uint32_t seed = 1; seed <= 40; ++seed) {
+    const Model m = small_tree(seed, 0.6);
+    if (!one_tick_exact(m) || has_one_tick_form(m)) continue;
+    const OutcomeForm form = outcome_form(m, seed % 2 ? std::optional<std::uint32_t>(1) : std::nullopt, seed % 3 == 0);
+    z3::context ctx;
+    const ExecutionEncoding e = encode_execution(ctx, form.model);
+    z3::solver s = boolean_solver(ctx);
+    s.add(e.definitions);
+    CircuitValues values(e);
+    const std::size_t n = form.model.conditions.size(), states = std::size_t(1) << n;
+    ASSERT_LE(states, 64u);
+    for (int round = 0; round < 4; ++round) {
+      std::vector<bool> choices(e.choices.size());
+      for (std::size_t o = 0; o < choices.size(); ++o) choices[o] = rng() % 2 == 0;
+      std::vector<bool> truth(states);
+      std::vector<Lanes> lanes(n);
+      for (std::uint64_t st = 0; st < states; ++st) {
+        truth[st] = solved_target(s, e, st, choices);
+        for (CondId c = 0; c < n; ++c) ((st >> c) & 1 ? lanes[c].one : lanes[c].zero) |= std::uint64_t(1) << st;
+      }
+      const Lanes all = values.target(lanes, choices);
+      for (std::uint64_t st = 0; st < states; ++st) {
+        EXPECT_EQ((all.one >> st) & 1, truth[st] ? 1u : 0u) << "seed " << seed << " state " << st;
+        EXPECT_EQ((all.zero >> st) & 1, truth[st] ? 0u : 1u) << "seed " << seed << " state " << st;
+      }
+      for (int k = 0; k < 8; ++k) {  // a random cube in lane 0
+        std::fill(lanes.begin(), lanes.end(), Lanes{});
+        Cube cube;
+        for (CondId c = 0; c < n; ++c)
+          if (rng() % 2 == 0) {
+            cube.push_back({c, rng() % 2 == 0});
+            (cube.back().positive ? lanes[c].one : lanes[c].zero) = 1;
+          }
+        const Lanes v = values.target(lanes, choices);
+        bool every = true, none = true;
+        for (std::uint64_t st = 0; st < states; ++st)
+          if (test::in(cube, st)) (truth[st] ? none : every) = false;
+        EXPECT_TRUE(!(v.one & 1) || every) << "seed " << seed;
+        EXPECT_TRUE(!(v.zero & 1) || none) << "seed " << seed;
+        unknown_known += (v.one | v.zero) & 1 ? 1 : 0;
+      }
+    }
+    ++trees;
+  }
+  EXPECT_GT(trees, 20);
+  EXPECT_GT(unknown_known, 50);  // the ternary lanes decide many cubes, or the test tests little
 }
 
 }  // namespace

@@ -1,0 +1,48 @@
+// The execution circuit (core/encode/execution.hpp) evaluated without a solver, over three
+// values: states and a choice of outcomes in, the target out. With every condition known the
+// value is the tick's under those choices; with some unknown, true says that every state of
+// the cube reaches the target under them (ternary simulation: unknown may be pessimistic,
+// never wrong). The enumeration of the outcomes' forms asks it for the tests a tick answers
+// under the nominal outcomes, since a tick takes no choices.
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "core/encode/execution.hpp"
+
+namespace cbt {
+
+// Values of 64 states at once, lane i of each word the i-th state's, in two rails: `one` the
+// lanes where a value is true, `zero` where it is false, neither where it is unknown.
+struct Lanes {
+  std::uint64_t one = 0, zero = 0;
+};
+
+class CircuitValues {
+ public:
+  // Throws std::logic_error on an operator the circuit does not build.
+  explicit CircuitValues(const ExecutionEncoding& e);
+  // The target's lanes from `state` (by CondId) under `choices` (by index of e.choices; the
+  // same in every lane).
+  Lanes target(const std::vector<Lanes>& state, const std::vector<bool>& choices);
+
+ private:
+  enum class Op : std::uint8_t { input, constant_false, constant_true, negation, conjunction, disjunction, ite };
+  struct Gate {
+    Op op;
+    std::uint32_t first = 0, count = 0;  // its arguments in args_
+  };
+  std::uint32_t gate_of(const z3::expr& term);
+  std::uint32_t add(Op op, const std::vector<std::uint32_t>& args = {});
+
+  std::vector<Gate> gates_;  // in the order of evaluation: arguments first
+  std::vector<std::uint32_t> args_;
+  std::vector<Lanes> values_;
+  std::vector<std::uint32_t> initial_, choices_;      // the input gate of each condition and choice
+  std::unordered_map<unsigned, std::uint32_t> gate_;  // by AST id: the inputs', the defined variables', each term's
+  std::uint32_t target_ = 0;
+};
+
+}  // namespace cbt
