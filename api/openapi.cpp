@@ -172,6 +172,12 @@ constexpr const char* kOpenApi = R"json({
               "schedules": {"type": "array", "items": {"$ref": "#/components/schemas/Run"}},
               "schedules_left_out": {"type": "integer", "description": "cubes past max_witnesses, without a schedule"}}}]},
           "max_failures": {"oneOf": [{"type": "integer", "minimum": 0}, {"const": "unbounded"}], "description": "with outcomes: the bound R was computed under"},
+          "k_profile": {"type": "object", "description": "with options.failure_profile: robust R's allowed states for max_failures 0, 1, ... until R is the unbounded one (settled) or k = 8",
+            "required": ["steps", "unbounded", "settled"], "properties": {
+              "steps": {"type": "array", "items": {"type": "object", "required": ["max_failures", "states", "fraction"], "properties": {
+                "max_failures": {"type": "integer", "minimum": 0}, "states": {"type": "number", "minimum": 0}, "fraction": {"type": "number", "minimum": 0, "maximum": 1}}}},
+              "unbounded": {"type": "object", "required": ["states", "fraction"], "properties": {"states": {"type": "number", "minimum": 0}, "fraction": {"type": "number", "minimum": 0, "maximum": 1}}},
+              "settled": {"type": "boolean", "description": "the last step's R is the unbounded answer (every larger k gives it too)"}}},
           "stats": {"$ref": "#/components/schemas/Stats"},
           "assume": {"$ref": "#/components/schemas/Clauses"},
           "check": {"$ref": "#/components/schemas/Check"},

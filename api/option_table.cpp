@@ -141,12 +141,22 @@ const std::vector<OptionSpec>& option_specs() {
        &Options::max_failures},
       {"may_fail_all",
        OptionSpec::Kind::flag,
-       "robust and possible: every action may fail (with its post_fail), as if the model said may_fail",
+       "robust, possible and failure_profile: every action may fail (with its post_fail), as if the model said "
+       "may_fail",
        {"true", "false"},
        set_flag<&Options::may_fail_all>,
        nullptr,
        nullptr,
        [](const Options& o) { return std::string(o.may_fail_all ? "true" : "false"); }},
+      {"failure_profile",
+       OptionSpec::Kind::flag,
+       "execution semantics: with the answer, k_profile: the share of the allowed states in robust R for "
+       "max_failures 0, 1, 2, ... until it is the unbounded answer (at most 8)",
+       {"true", "false"},
+       set_flag<&Options::failure_profile>,
+       nullptr,
+       nullptr,
+       [](const Options& o) { return std::string(o.failure_profile ? "true" : "false"); }},
   };
   return table;
 }

@@ -69,10 +69,17 @@ class Finisher {
   }
 
  private:
-  // Robust and possible outcomes: refused under the plans semantics (422) and, for what they
-  // do not answer yet, 501; else, with may_fail_all, every action may fail.
+  // Robust and possible outcomes, and the failure profile: refused under the plans semantics
+  // (422) and, for what they do not answer yet, 501; else, with may_fail_all, every action may
+  // fail.
   std::optional<Problem> outcomes_refused() {
     Request& req = read_.request;
+    if (req.options.failure_profile && req.options.semantics != Semantics::execution)
+      return model_check_failed({{"/options/failure_profile",
+                                  "needs \"semantics\": \"execution\": the plans semantics has no action that fails "
+                                  "when its preconditions hold"}});
+    if (req.options.may_fail_all && (req.options.outcomes != OutcomeMode::nominal || req.options.failure_profile))
+      for (Action& a : req.model.actions) a.may_fail = true;
     if (req.options.outcomes == OutcomeMode::nominal) return std::nullopt;
     const std::string outcomes(to_string(req.options.outcomes));
     if (req.options.semantics != Semantics::execution)
@@ -85,8 +92,6 @@ class Finisher {
       if (asked)
         return not_implemented(std::string(what) + " is answered for the nominal outcomes only, not yet under " +
                                "\"outcomes\": \"" + outcomes + "\"");
-    if (req.options.may_fail_all)
-      for (Action& a : req.model.actions) a.may_fail = true;
     return std::nullopt;
   }
 

@@ -302,6 +302,20 @@ void name_model_part(nlohmann::ordered_json& d, const Request& req, const Findin
 
 }  // namespace
 
+nlohmann::ordered_json render_failure_profile(const FailureProfile& profile) {
+  // a count is written as an integer where a double holds it exactly
+  const auto count = [](double states) {
+    return states < 9007199254740992.0 ? nlohmann::ordered_json(static_cast<std::uint64_t>(states))
+                                       : nlohmann::ordered_json(states);
+  };
+  nlohmann::ordered_json steps = nlohmann::ordered_json::array();
+  for (const ProfileStep& s : profile.steps)
+    steps.push_back({{"max_failures", s.max_failures}, {"states", count(s.states)}, {"fraction", s.fraction}});
+  return {{"steps", std::move(steps)},
+          {"unbounded", {{"states", count(profile.unbounded.states)}, {"fraction", profile.unbounded.fraction}}},
+          {"settled", profile.settled}};
+}
+
 nlohmann::ordered_json render_diagnostics(const Request& req, const std::vector<Finding>& findings) {
   const Names names(req);
   const Copies& copies = names.copies;

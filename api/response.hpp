@@ -12,6 +12,7 @@
 #include "api/request.hpp"
 #include "core/explain/compare.hpp"
 #include "core/explain/diagnose.hpp"
+#include "core/explain/failure_profile.hpp"
 #include "core/explain/fragile.hpp"
 #include "core/explain/plan_witness.hpp"
 #include "core/explain/state_check.hpp"
@@ -54,6 +55,11 @@ nlohmann::ordered_json render_check(const Request& request, const StateCheck& ch
 // The "diagnostics" array (docs/input-format.md, "Diagnostics"): each finding with its JSON pointer, the
 // node's name when it has one, its code and reason.
 nlohmann::ordered_json render_diagnostics(const Request& request, const std::vector<Finding>& findings);
+
+// The "k_profile" object of options.failure_profile (docs/input-format.md, "Outcomes: actions
+// that fail"): {"steps": [{"max_failures", "states", "fraction"}], "unbounded": {"states",
+// "fraction"}, "settled"}.
+nlohmann::ordered_json render_failure_profile(const FailureProfile& profile);
 
 // The "witnesses" array under the plans semantics: element i lists the plans of the DNF's cube
 // i, each {"states", "plan"}: its steps, a NoOp or the leaves executed there.

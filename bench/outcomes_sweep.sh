@@ -28,7 +28,7 @@ if 'requirements' not in d: print(d.get('type','?').split(':')[-1]); sys.exit()
 t=d['stats']['time_ms']; b=os.environ['BASE']
 ratio='' if not b else ' %.1fx' % (t/max(float(b),0.01))
 print('%.1f %s %d%s' % (t, d['stats']['method'], len(d['requirements']['dnf']), ratio))")
-    [ -z "$base" ] && base=$(echo "$cell" | cut -d' ' -f1)
+    [ "$1" = nominal ] && base=$(echo "$cell" | cut -d' ' -f1 | grep -E '^[0-9.]+$')
     line="$line | $1/$2 $cell"
   done
   echo "$line"

@@ -43,6 +43,7 @@
 //     diagnose.hpp       what no run can use or tell apart (`cbtreq lint`)
 //     compare.hpp        plans against execution: where the two R differ
 //     fragile.hpp        robust outcomes: a combination of outcomes that breaks each fragile cube
+//     failure_profile.hpp robust R's size for max_failures 0, 1, 2, ... (options.failure_profile)
 //   internal.hpp  the engines, summarize() and minimize() as solve.cpp calls them
 //   tuning.hpp    every constant that trades time or memory for completeness or speed
 #pragma once

@@ -180,6 +180,13 @@ Reply solve_reply(const api::Request& req, Workspace& workspace, std::size_t max
     if (d.status != Status::solved) return unsolved_reply(req, d.status, d.message);
     doc["diagnostics"] = api::render_diagnostics(req, d.findings);
   }
+  if (req.options.failure_profile) {
+    Options rest = req.options;
+    rest.timeout_ms = deadline.left_ms();
+    const FailureProfile p = failure_profile(req.model, rest, workspace);
+    if (p.status != Status::solved) return unsolved_reply(req, p.status, p.message);
+    doc["k_profile"] = api::render_failure_profile(p);
+  }
   Reply r = json_reply(std::move(doc), req, res.requirements.dnf.size(), keep);
   if (deadline.expired())
     return unsolved_reply(req, Status::timeout, "the answer was not written within the time budget");

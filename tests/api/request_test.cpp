@@ -345,6 +345,14 @@ TEST(Request, FailingActionsAndTheOutcomesOptionsAreReadAndChecked) {
   EXPECT_TRUE(parse_ok("{" + door + R"(, "initial_state": {"Locked": true}, "options": {)" + exec +
                        R"(, "outcomes": "possible"}})")
                   .initial_state);
+  // the failure profile: execution only; may_fail_all applies to it under nominal outcomes too
+  for (const char* semantics : {"plans", "compare"})
+    expect_error("{" + door + R"(, "options": {"failure_profile": true, "semantics": ")" + semantics + R"("}})", 422,
+                 "/options/failure_profile", "needs \"semantics\": \"execution\"");
+  const api::Request profiled =
+      parse_ok("{" + door + R"(, "options": {)" + exec + R"(, "failure_profile": true, "may_fail_all": true}})");
+  EXPECT_TRUE(profiled.options.failure_profile);
+  EXPECT_TRUE(profiled.model.actions[0].may_fail);
 }
 
 TEST(Request, AllSchemaErrorsAtOnce) {

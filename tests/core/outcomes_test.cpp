@@ -3,8 +3,10 @@
 // relations between the three answers.
 #include <random>
 
+#include "core/explain/failure_profile.hpp"
 #include "core/model/assumption.hpp"
 #include "tests/exactness.hpp"
+#include "tests/run_support.hpp"
 
 namespace cbt::test {
 namespace {
@@ -287,6 +289,128 @@ TEST(Outcomes, TheDoorThatJamsOnce) {
   EXPECT_EQ(formula(OutcomeMode::robust, 2), "!Locked");
   EXPECT_EQ(formula(OutcomeMode::robust, std::nullopt), "!Locked");
   EXPECT_EQ(formula(OutcomeMode::possible, std::nullopt), "!Locked | HasKey");
+}
+
+// examples/exec_outcomes_nav2.json, a navigator in the style of Nav2's: a RecoveryNode (one
+// retry, BackUp: !Blocked) around a PipelineSequence of the planner (ComputePathToPose, may
+// fail, in a RecoveryNode with ClearGlobalCostmap) and the controller (FollowPath: needs
+// HavePath & !Blocked, may fail with post_fail Blocked, in a RecoveryNode with
+// ClearLocalCostmap, which unblocks nothing). Worked by hand:
+// - k = 0: the planner always ends with MapClear & HavePath; FollowPath succeeds iff !Blocked,
+//   and from Blocked the navigation fails, BackUp unblocks, the second navigation succeeds:
+//   R = true.
+// - k = 1: a planner failure is recovered by its own RecoveryNode; a FollowPath failure in the
+//   first navigation (from !Blocked) blocks, its retry fails, BackUp unblocks, the second
+//   navigation has no failure left: success. From Blocked the first navigation fails anyway
+//   and the one failure may strike FollowPath in the second, with no retry left: R = !Blocked,
+//   fragile = Blocked.
+// - k = 2: FollowPath fails in both navigations: R = false, fragile = true.
+// Possible is nominal's true whatever k.
+TEST(Outcomes, TheNavigatorSurvivesOneFailureUnlessBlocked) {
+  const api::Request req = parse_ok(slurp(std::string(CBTREQ_SOURCE_DIR) + "/examples/exec_outcomes_nav2.json"));
+  auto formula = [&](OutcomeMode mode, std::optional<std::uint32_t> k) { return formula_under(req, mode, k); };
+  EXPECT_EQ(formula(OutcomeMode::nominal, std::nullopt), "true");
+  EXPECT_EQ(formula(OutcomeMode::robust, 0), "true");
+  EXPECT_EQ(formula(OutcomeMode::robust, 1), "!Blocked");
+  EXPECT_EQ(formula(OutcomeMode::robust, 2), "false");
+  EXPECT_EQ(formula(OutcomeMode::robust, std::nullopt), "false");
+  for (std::optional<std::uint32_t> k : {std::optional<std::uint32_t>(1), std::optional<std::uint32_t>(2)})
+    EXPECT_EQ(formula(OutcomeMode::possible, k), "true");
+  Options o = req.options;
+  o.max_failures = 1;
+  const Result res = solve(req.model, o);
+  ASSERT_TRUE(res.fragile);
+  EXPECT_EQ(api::render_formula(res.fragile->formula, req.model), "Blocked");
+}
+
+// The failure profile: each step's count of allowed states in robust R is the brute force's for
+// that k, the profile stops at the first k whose R is the unbounded one (or after 8), and the
+// shares of states of random cube sets are exact.
+TEST(Outcomes, TheFailureProfileCountsTheBruteForcesRobustStates) {
+  int steps = 0, longer = 0;
+  for (std::uint32_t i = 0; i < 300; ++i) {
+    const Model m = fallible_tree(i);
+    if (!one_tick_exact(m)) continue;
+    const std::vector<bool> allowed = allowed_states(m);
+    const auto count = [&](const std::vector<bool>& r) {
+      double n = 0;
+      for (std::size_t s = 0; s < r.size(); ++s) n += allowed[s] && r[s] ? 1 : 0;
+      return n;
+    };
+    const double all = count(std::vector<bool>(allowed.size(), true));
+    Options o;
+    o.semantics = Semantics::execution;
+    o.timeout_ms = kTestBudget.count();
+    Workspace workspace;
+    const FailureProfile p = failure_profile(m, o, workspace);
+    ASSERT_EQ(p.status, Status::solved) << "tree " << i << ": " << p.message;
+    const std::vector<bool> unbounded = simulate_outcomes(m, OutcomeMode::robust);
+    EXPECT_EQ(p.unbounded.states, count(unbounded)) << "tree " << i;
+    ASSERT_FALSE(p.steps.empty());
+    for (std::size_t k = 0; k < p.steps.size(); ++k) {
+      const std::vector<bool> truth = simulate_outcomes(m, OutcomeMode::robust, static_cast<std::uint32_t>(k));
+      const std::string what = "tree " + std::to_string(i) + " k " + std::to_string(k);
+      EXPECT_EQ(p.steps[k].max_failures, k) << what;
+      EXPECT_EQ(p.steps[k].states, count(truth)) << what;
+      EXPECT_DOUBLE_EQ(p.steps[k].fraction, all > 0 ? count(truth) / all : 0) << what;
+      bool same = true;  // as the unbounded R on the allowed states
+      for (std::size_t st = 0; st < truth.size(); ++st) same = same && (!allowed[st] || truth[st] == unbounded[st]);
+      EXPECT_EQ(same, k + 1 == p.steps.size() && p.settled) << what;
+      ++steps;
+    }
+    EXPECT_TRUE(p.settled || p.steps.size() == kMostProfiledFailures + 1) << "tree " << i;
+    longer += p.steps.size() > 2 ? 1 : 0;
+  }
+  EXPECT_GT(steps, 350);
+  EXPECT_GT(longer, 15);  // some trees survive one failure but not two, or the test tests little
+  std::mt19937 rng(8);
+  const Deadline deadline{kTestBudget};
+  for (int t = 0; t < 200; ++t) {
+    const std::size_t n = 1 + rng() % 8;
+    std::vector<Cube> cubes(rng() % 6);
+    for (Cube& c : cubes)
+      for (CondId v = 0; v < n; ++v)
+        if (rng() % 3 == 0) c.push_back({v, rng() % 2 == 0});
+    double in = 0;
+    for (std::uint64_t s = 0; s < (std::uint64_t(1) << n); ++s)
+      in += std::any_of(cubes.begin(), cubes.end(), [&](const Cube& c) { return test::in(c, s); }) ? 1 : 0;
+    EXPECT_DOUBLE_EQ(share_of_states(cubes, n, deadline), in / double(std::uint64_t(1) << n)) << t;
+  }
+}
+
+// The runs path ticks every combination: n may_fail ticks without pre are 2^n runs, and past
+// kMostOutcomeRuns (2^20) it refuses with the limit named; max_failures lowers the count. The
+// Repeat under the ReactiveSequence pauses (BehaviorTree.CPP 4), so the tree is not one tick
+// and only the runs answer it.
+std::string may_fail_ticks_doc(int n) {
+  std::string ticks;
+  for (int i = 0; i < n; ++i)
+    ticks += std::string(i ? "," : "") + R"({"type": "force_success", "child": {"type": "action", "action": "A"}})";
+  return R"({"conditions": ["p"], "actions": {"A": {"may_fail": true}},
+    "tree": {"type": "reactive_sequence", "children": [
+      {"type": "repeat", "count": 2, "child": {"type": "always_success"}},
+      {"type": "sequence", "children": [)" +
+         ticks + R"(]}]},
+    "options": {"semantics": "execution", "outcomes": "possible"}})";
+}
+
+TEST(Outcomes, TheRunsPathRefusesPastItsLimitOfRuns) {
+  static_assert(kMostOutcomeRuns == std::size_t(1) << 20);
+  api::Request below = parse_ok(may_fail_ticks_doc(19));
+  ASSERT_FALSE(one_tick_exact(below.model));
+  Result res = solve(below.model, below.options);
+  ASSERT_EQ(res.status, Status::solved) << res.message;
+  EXPECT_EQ(to_string(res.stats.path), "runs");
+  EXPECT_EQ(res.stats.most_failures, 19u);
+  api::Request above = parse_ok(may_fail_ticks_doc(21));
+  res = solve(above.model, above.options);
+  ASSERT_EQ(res.status, Status::too_large);
+  EXPECT_NE(res.message.find("more than 1048576"), std::string::npos) << res.message;
+  EXPECT_NE(res.message.find("max_failures"), std::string::npos) << res.message;
+  above.options.max_failures = 3;
+  res = solve(above.model, above.options);
+  ASSERT_EQ(res.status, Status::solved) << res.message;
+  EXPECT_EQ(res.stats.most_failures, 3u);
 }
 
 // A failure's error code is what a recovery reads: FollowPath may fail with post_fail

@@ -88,6 +88,23 @@ TEST(Cli, XmlExamplesAreTheExportOfTheJsonOnesAndGiveTheirExpectedAnswer) {
   EXPECT_GE(checked, 15);
 }
 
+// --failure-profile on the Nav2-style navigator (examples/README.md): all 16 states survive no
+// failure, the 8 unblocked ones one, none two, which is the unbounded answer.
+TEST(Cli, TheFailureProfileOfTheNavigator) {
+  Outcome r = run(kBin + " solve --failure-profile true " + (kExamples / "exec_outcomes_nav2.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json p = nlohmann::json::parse(r.out)["k_profile"];
+  ASSERT_EQ(p["steps"].size(), 3u) << p;
+  const int states[] = {16, 8, 0};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(p["steps"][k]["max_failures"], k);
+    EXPECT_EQ(p["steps"][k]["states"], states[k]) << p;
+  }
+  EXPECT_EQ(p["steps"][1]["fraction"], 0.5);
+  EXPECT_EQ(p["unbounded"]["states"], 0);
+  EXPECT_EQ(p["settled"], true);
+}
+
 TEST(Cli, XmlFilesAreReadByExtensionOrFlagWithTheirIncludes) {
   const std::string paper = (kExamples / "paper.xml").string();
   Outcome r = run(kBin + " solve " + paper);

@@ -1,0 +1,102 @@
+#include "core/explain/failure_profile.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/internal.hpp"
+#include "core/model/assumption.hpp"
+
+namespace cbt {
+namespace {
+
+// The cubes with `l` true: those that clash with it dropped, the others without it.
+std::vector<Cube> with(const std::vector<Cube>& cubes, Lit l) {
+  std::vector<Cube> out;
+  for (const Cube& c : cubes) {
+    if (std::find(c.begin(), c.end(), l.negated()) != c.end()) continue;
+    Cube rest;
+    std::copy_if(c.begin(), c.end(), std::back_inserter(rest), [&](Lit m) { return m != l; });
+    out.push_back(std::move(rest));
+  }
+  return out;
+}
+
+// `cubes` with the condition `gone` (fixed by with()) left out of the numbering.
+std::vector<Cube> renumbered(std::vector<Cube> cubes, CondId gone) {
+  for (Cube& c : cubes)
+    for (Lit& l : c) l.cond -= l.cond > gone ? 1 : 0;
+  return cubes;
+}
+
+// Whether every allowed state of `a` lies in `b` (both up to the ruled-out cubes).
+bool inside(const std::vector<Cube>& a, const std::vector<Cube>& b, const std::vector<Cube>& dont_care,
+            std::size_t conditions, const Deadline& deadline) {
+  return std::none_of(a.begin(), a.end(), [&](const Cube& q) {
+    return uncovered_state(conditions, b, dont_care, q, deadline).has_value();
+  });
+}
+
+// The allowed states of robust R (its cubes, up to the ruled-out ones): R | DC less DC.
+ProfileStep step_of(std::uint32_t k, std::vector<Cube> r, const std::vector<Cube>& dont_care, std::size_t n,
+                    const Deadline& deadline) {
+  r.insert(r.end(), dont_care.begin(), dont_care.end());
+  const double ruled = share_of_states(dont_care, n, deadline), allowed = 1 - ruled;
+  const double share = share_of_states(r, n, deadline) - ruled;
+  return {k, std::ldexp(share, static_cast<int>(n)), allowed > 0 ? share / allowed : 0};
+}
+
+}  // namespace
+
+double share_of_states(const std::vector<Cube>& cubes, std::size_t conditions, const Deadline& deadline) {
+  deadline.throw_if_expired();
+  if (cubes.empty()) return 0;
+  std::vector<std::size_t> uses(conditions, 0);
+  for (const Cube& c : cubes) {
+    if (c.empty()) return 1;
+    for (Lit l : c) ++uses[l.cond];
+  }
+  if (cubes.size() == 1) return std::ldexp(1.0, -static_cast<int>(cubes[0].size()));
+  const auto most = static_cast<CondId>(std::max_element(uses.begin(), uses.end()) - uses.begin());
+  return (share_of_states(renumbered(with(cubes, {most, true}), most), conditions - 1, deadline) +
+          share_of_states(renumbered(with(cubes, {most, false}), most), conditions - 1, deadline)) /
+         2;
+}
+
+FailureProfile failure_profile(const Model& model, const Options& options, Workspace& workspace) {
+  FailureProfile out;
+  const Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
+  const std::size_t n = model.conditions.size();
+  const std::vector<Cube> dont_care = ruled_out(model);
+  Options robust = options;
+  robust.outcomes = OutcomeMode::robust;
+  robust.explain = robust.diagnose = false;
+  // robust R for `k` failures at most (nullopt: unbounded), or nullopt when the solve stopped
+  const auto robust_r = [&](std::optional<std::uint32_t> k) -> std::optional<std::vector<Cube>> {
+    robust.max_failures = k;
+    robust.timeout_ms = std::max<std::uint64_t>(deadline.left_ms(), 1);
+    Result r = solve(model, robust, workspace);
+    out.status = r.status;
+    out.message = std::move(r.message);
+    if (r.status != Status::solved) return std::nullopt;
+    return std::move(r.requirements.dnf);
+  };
+  const Status status = guarded(
+      [&] {
+        const std::optional<std::vector<Cube>> unbounded = robust_r(std::nullopt);
+        if (!unbounded) return out.status;
+        out.unbounded = step_of(0, *unbounded, dont_care, n, deadline);
+        for (std::uint32_t k = 0; k <= kMostProfiledFailures && !out.settled; ++k) {
+          const std::optional<std::vector<Cube>> r = robust_r(k);
+          if (!r) return out.status;
+          out.steps.push_back(step_of(k, *r, dont_care, n, deadline));
+          out.settled = inside(*r, *unbounded, dont_care, n, deadline);
+        }
+        return Status::solved;
+      },
+      deadline, options.timeout_ms, out.message);
+  out.status = status;
+  if (out.status != Status::solved) out.steps.clear();
+  return out;
+}
+
+}  // namespace cbt
