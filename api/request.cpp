@@ -87,11 +87,9 @@ class Finisher {
                                                            "\" needs \"semantics\": \"execution\": the plans "
                                                            "semantics has no action that fails when its preconditions "
                                                            "hold"}});
-    for (const auto& [asked, what] :
-         {std::pair{req.options.explain, "\"explain\""}, std::pair{req.options.diagnose, "\"diagnose\""}})
-      if (asked)
-        return not_implemented(std::string(what) + " is answered for the nominal outcomes only, not yet under " +
-                               "\"outcomes\": \"" + outcomes + "\"");
+    if (req.options.diagnose)
+      return not_implemented("\"diagnose\" is answered for the nominal outcomes only, not yet under \"outcomes\": \"" +
+                             outcomes + "\"");
     return std::nullopt;
   }
 

@@ -111,7 +111,7 @@ class Explanations {
       doc["witnesses_left_out"] = w.cubes_left_out;
       return std::nullopt;
     }
-    const Witnesses w = cbt::witnesses(req_.model, dnf_, o.max_witnesses, deadline_);
+    const Witnesses w = cbt::witnesses(req_.model, dnf_, o.max_witnesses, deadline_, o);
     if (auto refused = too_large_to_show(api::reply_bytes(req_, w), max_reply_bytes_)) return refused;
     doc["witnesses"] = api::render_witnesses(req_, w);
     doc["witnesses_left_out"] = w.cubes_left_out;

@@ -63,6 +63,25 @@ void covering_runs(const Model& m, const Cube& state, const std::vector<Cube>& d
       true, outcome_choice(options));
 }
 
+// Under robust outcomes, for a cube of R: the first run from it with a failure chosen whose
+// states are allowed, or nullopt when no run has one (no may_fail tick with its pre true, or
+// max_failures 0). Every combination succeeds from the cube, so that run succeeds: the tree
+// recovers from its failures. The runs before it are those with no failure (Success is chosen
+// first), so the search costs what listing the cube's runs does.
+std::optional<TracedRun> recovering_run(const Model& m, const Cube& cube, const std::vector<Cube>& dont_care,
+                                        const Options& options, const Deadline& deadline) {
+  std::optional<TracedRun> out;
+  for_each_run(
+      m, cube, deadline,
+      [&](TracedRun&& run) {
+        if (run.failures > 0 && allowed_within(dont_care, run.states, deadline)) out = std::move(run);
+        return !out;
+      },
+      true, outcome_choice(options));
+  if (out && !out->success) throw std::logic_error("a cube of robust R with a failing run");
+  return out;
+}
+
 // The check from the runs alone, or nullopt past kCheckSteps trace steps.
 std::optional<StateCheck> check_by_runs(const Model& m, const Cube& state, const std::vector<Cube>& dont_care,
                                         std::uint64_t max_runs, const Deadline& deadline, std::uint64_t& ticked) {
@@ -124,18 +143,31 @@ StateCheck check_state(const Model& m, const Cube& state, const std::vector<Cube
   return out;
 }
 
-Witnesses witnesses(const Model& m, const std::vector<Cube>& dnf, std::uint64_t max_runs, const Deadline& deadline) {
+Witnesses witnesses(const Model& m, const std::vector<Cube>& dnf, std::uint64_t max_runs, const Deadline& deadline,
+                    const Options& options) {
   Witnesses out;
   const std::vector<Cube> dont_care = ruled_out(m);
   std::uint64_t listed = 0;
   for (const Cube& cube : dnf) {
     std::vector<TracedRun> runs;
     bool fits = true;
-    for_each_allowed_run(m, cube, dont_care, deadline, [&](TracedRun&& run) {
-      fits = listed + runs.size() < max_runs;
-      if (fits) runs.push_back(std::move(run));
-      return fits;
-    });
+    if (options.outcomes == OutcomeMode::possible) {
+      StateCheck c;
+      covering_runs(m, cube, dont_care, options, max_runs - listed, deadline, c);
+      fits = !c.more_runs;
+      runs = std::move(c.runs);
+    } else {
+      for_each_allowed_run(m, cube, dont_care, deadline, [&](TracedRun&& run) {
+        fits = listed + runs.size() < max_runs;
+        if (fits) runs.push_back(std::move(run));
+        return fits;
+      });
+      if (fits && options.outcomes == OutcomeMode::robust)
+        if (std::optional<TracedRun> r = recovering_run(m, cube, dont_care, options, deadline)) {
+          fits = listed + runs.size() < max_runs;
+          runs.push_back(std::move(*r));
+        }
+    }
     if (!fits) break;
     listed += runs.size();
     out.runs.push_back(std::move(runs));

@@ -49,8 +49,12 @@ struct Witnesses {
   std::size_t cubes_left_out = 0;
 };
 
-// Requires: `dnf` is R's DNF under the execution semantics; validate(model, Semantics::execution)
-// is empty. Throws TimeoutError past the deadline.
-Witnesses witnesses(const Model& model, const std::vector<Cube>& dnf, std::uint64_t max_runs, const Deadline& deadline);
+// Requires: `dnf` is R's DNF under the execution semantics and options.outcomes;
+// validate(model, Semantics::execution) is empty. Throws TimeoutError past the deadline. Under
+// robust outcomes, each cube's runs without a failure are followed by one with a failure that
+// the tree recovers from, where there is one; under possible, its runs are runs that succeed
+// under some combination each, covering the cube (a cover, not a partition).
+Witnesses witnesses(const Model& model, const std::vector<Cube>& dnf, std::uint64_t max_runs, const Deadline& deadline,
+                    const Options& options = {});
 
 }  // namespace cbt

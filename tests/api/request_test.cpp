@@ -339,9 +339,10 @@ TEST(Request, FailingActionsAndTheOutcomesOptionsAreReadAndChecked) {
     expect_error("{" + door + R"(, "options": {"outcomes": "robust", "semantics": ")" + semantics + "\"}}", 422,
                  "/options/outcomes", "needs \"semantics\": \"execution\"");
   // not yet answered under robust or possible: said so, not answered for the nominal outcomes
-  for (const char* asked : {R"("explain": true)", R"("diagnose": true)"})
-    expect_error("{" + door + R"(, "options": {)" + exec + R"(, "outcomes": "robust", )" + asked + "}}", 501, "<none>",
-                 "not yet under \"outcomes\": \"robust\"");
+  expect_error("{" + door + R"(, "options": {)" + exec + R"(, "outcomes": "robust", "diagnose": true}})", 501, "<none>",
+               "not yet under \"outcomes\": \"robust\"");
+  EXPECT_TRUE(parse_ok("{" + door + R"(, "options": {)" + exec + R"(, "outcomes": "robust", "explain": true}})")
+                  .options.explain);
   EXPECT_TRUE(parse_ok("{" + door + R"(, "initial_state": {"Locked": true}, "options": {)" + exec +
                        R"(, "outcomes": "possible"}})")
                   .initial_state);

@@ -323,6 +323,65 @@ TEST(Outcomes, TheNavigatorSurvivesOneFailureUnlessBlocked) {
   EXPECT_EQ(api::render_formula(res.fragile->formula, req.model), "Blocked");
 }
 
+// Witnesses under the outcomes. Robust: each cube's runs without a failure partition it as
+// nominal witnesses do, then one run with a failure follows, which succeeds (replayed by the
+// brute force) whenever a may_fail action's tick with its pre true occurs in those runs (that
+// tick failing is a combination, and every combination succeeds from R). Possible: each run
+// succeeds under its combination, and the runs cover the cube's allowed states.
+TEST(Outcomes, WitnessesShowARecoveryUnderRobustAndCoverUnderPossible) {
+  const Deadline deadline{kTestBudget};
+  int recoveries = 0, covered_cubes = 0;
+  for (std::uint32_t i = 0; i < 300; ++i) {
+    const Model m = fallible_tree(i);
+    if (!one_tick_exact(m)) continue;
+    const std::vector<bool> allowed = allowed_states(m);
+    for (OutcomeMode mode : {OutcomeMode::robust, OutcomeMode::possible}) {
+      Options o;
+      o.semantics = Semantics::execution;
+      o.outcomes = mode;
+      if (i % 2) o.max_failures = 1;
+      const std::uint32_t most = o.max_failures.value_or(~std::uint32_t(0));
+      const Result res = solve(m, o);
+      ASSERT_EQ(res.status, Status::solved) << res.message;
+      const Witnesses w = witnesses(m, res.requirements.dnf, 10'000, deadline, o);
+      ASSERT_EQ(w.cubes_left_out, 0u) << "tree " << i;
+      for (std::size_t c = 0; c < w.runs.size(); ++c) {
+        const std::string what =
+            "tree " + std::to_string(i) + " " + std::string(to_string(mode)) + " cube " + std::to_string(c);
+        const Cube& cube = res.requirements.dnf[c];
+        std::vector<bool> covered(allowed.size(), false);
+        bool may_recover = false;
+        for (const TracedRun& run : w.runs[c]) {
+          EXPECT_TRUE(run.success) << what;
+          EXPECT_TRUE(std::includes(run.states.begin(), run.states.end(), cube.begin(), cube.end())) << what;
+          for (std::uint64_t st = 0; st < allowed.size(); ++st)
+            if (allowed[st] && in(run.states, st)) {
+              EXPECT_TRUE(replays_to_success(m, run, st, most, what)) << what << " state " << st;
+              covered[st] = true;
+            }
+          if (run.failures > 0) continue;
+          for (const TickStep& step : run.trace) {
+            const Node& n = m.nodes[step.node];
+            may_recover = may_recover ||
+                          (most > 0 && n.type == NodeType::action && m.actions[n.action].may_fail && step.success());
+          }
+        }
+        for (std::uint64_t st = 0; st < allowed.size(); ++st)
+          EXPECT_TRUE(!allowed[st] || !in(cube, st) || covered[st]) << what << " state " << st;
+        ++covered_cubes;
+        if (mode != OutcomeMode::robust) continue;
+        const auto with_failure =
+            std::count_if(w.runs[c].begin(), w.runs[c].end(), [](const TracedRun& r) { return r.failures > 0; });
+        EXPECT_EQ(with_failure, may_recover ? 1 : 0) << what;
+        EXPECT_TRUE(w.runs[c].back().failures > 0 || !may_recover) << what;  // after the nominal runs
+        recoveries += static_cast<int>(with_failure);
+      }
+    }
+  }
+  EXPECT_GT(recoveries, 25);
+  EXPECT_GT(covered_cubes, 350);
+}
+
 // The failure profile: each step's count of allowed states in robust R is the brute force's for
 // that k, the profile stops at the first k whose R is the unbounded one (or after 8), and the
 // shares of states of random cube sets are exact.
