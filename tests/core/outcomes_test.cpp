@@ -32,6 +32,15 @@ Model fallible_tree(std::uint32_t i) {
   return m;
 }
 
+// The execution semantics under `mode` with at most k failures.
+Options outcome_options(OutcomeMode mode, std::optional<std::uint32_t> k) {
+  Options o;
+  o.semantics = Semantics::execution;
+  o.outcomes = mode;
+  o.max_failures = k;
+  return o;
+}
+
 std::string bound_text(std::optional<std::uint32_t> k) { return k ? std::to_string(*k) : "unbounded"; }
 
 // R of the request's model under `mode` and at most k failures, as a formula.
@@ -208,10 +217,7 @@ TEST(Outcomes, ChecksOfAStateAgreeWithTheBruteForce) {
     if (!one_tick_exact(m)) continue;
     const std::vector<bool> allowed = allowed_states(m);
     for (OutcomeMode mode : {OutcomeMode::robust, OutcomeMode::possible}) {
-      Options o;
-      o.semantics = Semantics::execution;
-      o.outcomes = mode;
-      if (i % 3 == 1) o.max_failures = 1;
+      const Options o = outcome_options(mode, i % 3 == 1 ? std::optional<std::uint32_t>(1) : std::nullopt);
       const std::uint32_t most = o.max_failures.value_or(~std::uint32_t(0));
       const std::vector<bool> truth = simulate_outcomes(m, mode, most);
       const Result res = solve(m, o);
@@ -336,10 +342,7 @@ TEST(Outcomes, WitnessesShowARecoveryUnderRobustAndCoverUnderPossible) {
     if (!one_tick_exact(m)) continue;
     const std::vector<bool> allowed = allowed_states(m);
     for (OutcomeMode mode : {OutcomeMode::robust, OutcomeMode::possible}) {
-      Options o;
-      o.semantics = Semantics::execution;
-      o.outcomes = mode;
-      if (i % 2) o.max_failures = 1;
+      const Options o = outcome_options(mode, i % 2 ? std::optional<std::uint32_t>(1) : std::nullopt);
       const std::uint32_t most = o.max_failures.value_or(~std::uint32_t(0));
       const Result res = solve(m, o);
       ASSERT_EQ(res.status, Status::solved) << res.message;
