@@ -9,9 +9,13 @@
 // application does (tickExactlyOnce() while the root returns RUNNING: tickWhileRunning()
 // without its sleep, so that a tree that never returns can be cut off), and the status, the
 // final state and whether the state is in R are compared with cbtreq's run (tick_from()) and
-// with the answer of every way to R (summaries, enumeration, elimination).
+// with the answer of every way to R (summaries, enumeration, elimination). Actions with
+// may_fail take their outcomes from a schedule in the runtime, and every schedule is ticked: the
+// robust and possible answers are compared with what every combination, and some, does.
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -164,6 +168,96 @@ TEST(Conformance, RandomTreesWithNav2NodesRunAsInNav2) {
 // reset); without wrap_around it fails when its last child succeeds; a SequenceWithMemory that
 // failed under a RecoveryNode resumes at the failed child on the retry; a PipelineSequence
 // ticks its earlier children again while a later one is RUNNING.
+// Whether BehaviorTree.CPP, ticking `xml` from `initial` under every combination of the
+// may_fail actions' outcomes with at most `most` failures (depth first over the schedules, as
+// the actions take them), succeeds and ends in the goal under some combination and under
+// every one; nullopt past kMostSchedules schedules.
+struct RealOutcomes {
+  bool any = false, every = true;
+};
+constexpr std::size_t kMostSchedules = 4'096;
+std::optional<RealOutcomes> real_outcomes(Runtime& runtime, const Model& m, const std::vector<bool>& initial,
+                                          std::uint32_t most) {
+  RealOutcomes out;
+  std::vector<std::vector<bool>> todo = {{}};
+  for (std::size_t runs = 0; !todo.empty(); ++runs) {
+    if (runs == kMostSchedules) return std::nullopt;
+    const std::vector<bool> schedule = std::move(todo.back());
+    todo.pop_back();
+    const Runtime::Run real = runtime.run(initial, schedule, most);
+    if (real.ran_out) {
+      for (const bool fail : {false, true}) {
+        todo.push_back(schedule);
+        todo.back().push_back(fail);
+      }
+      continue;
+    }
+    bool ok = real.ending == Ending::success;
+    for (Lit l : m.goal) ok = ok && real.final_state[l.cond] == l.positive;
+    out.any = out.any || ok;
+    out.every = out.every && ok;
+  }
+  return out;
+}
+
+// Random trees whose actions may fail, ticked in BehaviorTree.CPP (and Nav2's nodes where they
+// are compiled in) under every combination of outcomes: robust and possible R, by every
+// method, are the states where every combination, and some, succeeds.
+TEST(Conformance, RobustAndPossibleAreWhatBehaviorTreeCppDoesUnderEveryCombination) {
+  const std::uint32_t trees = suite_trees() / 4;
+  int compared = 0, differ = 0;
+  for (std::uint32_t i = 0; i < trees; ++i) {
+    api::Request req;
+    req.model = suite_tree(i, kNav2 && i % 2 == 1);
+    for (std::size_t a = 0; a < req.model.actions.size(); ++a)
+      if ((i + a) % 2 == 0) {
+        req.model.actions[a].may_fail = true;
+        req.model.actions[a].post_fail = {{static_cast<CondId>(a % req.model.conditions.size()), a % 3 == 0}};
+      }
+    req.node_names.resize(req.model.nodes.size());
+    const std::string xml = api::to_btcpp(req);
+    const api::Parsed parsed = api::parse_btcpp(xml, {{"options", {{"semantics", "execution"}}}}, api::Limits{}, {});
+    ASSERT_TRUE(parsed.request) << api::to_body(parsed.problem) << "\n" << xml;
+    const Model& m = parsed.request->model;
+    Runtime runtime(m, xml);
+    for (const std::optional<std::uint32_t> k : {std::optional<std::uint32_t>(1), std::optional<std::uint32_t>()}) {
+      const std::uint32_t most = k.value_or(~std::uint32_t(0));
+      std::vector<std::optional<RealOutcomes>> real;
+      bool reachable = true;
+      for (std::uint64_t s = 0; s < (std::uint64_t(1) << m.conditions.size()) && reachable; ++s) {
+        real.push_back(real_outcomes(runtime, m, state_of(s, m.conditions.size()), most));
+        reachable = real.back().has_value();
+      }
+      if (!reachable) continue;  // too many combinations to tick them all
+      for (const OutcomeMode mode : {OutcomeMode::robust, OutcomeMode::possible}) {
+        Options o;
+        o.timeout_ms = kTestBudget.count();
+        o.semantics = Semantics::execution;
+        o.outcomes = mode;
+        o.max_failures = k;
+        for (const Method& method : every_method(o)) {
+          const Result res = solve(m, method.options);
+          if (res.status == Status::too_large) continue;  // the runs path's limit
+          ASSERT_EQ(res.status, Status::solved) << "tree " << i << " " << method.name << ": " << res.message;
+          for (std::uint64_t s = 0; s < real.size(); ++s) {
+            if (!allowed(m, s)) continue;
+            const bool truth = mode == OutcomeMode::robust ? real[s]->every : real[s]->any;
+            ASSERT_EQ(evaluate(res.requirements.dnf, state_of(s, m.conditions.size())), truth)
+                << "tree " << i << " " << to_string(mode) << " k " << (k ? std::to_string(*k) : "unbounded") << " "
+                << method.name << " state " << s << "\n"
+                << xml;
+            differ += real[s]->any != real[s]->every ? 1 : 0;
+          }
+          ++compared;
+        }
+      }
+    }
+  }
+  std::cout << compared << " answers compared, " << differ << " states where outcomes differ\n";
+  EXPECT_GT(compared, static_cast<int>(trees));
+  EXPECT_GT(differ, 100);  // failures must matter, or the test tests little
+}
+
 TEST(Conformance, Nav2NodesKeepTheirMemoryAsTheirSourcesSay) {
   SKIP_WITHOUT_NAV2();
   const std::string model = R"(<TreeNodesModel><Control ID="RecoveryNode" kind="recovery"/>

@@ -47,6 +47,23 @@ struct Runtime::Impl {
   };
   std::map<CondId, Valued> valued;
   std::string main = "Main";  // the tree ticked: main_tree_to_execute, the only one, else "Main"
+  // The outcomes of this run's may_fail ticks (Runtime::run()).
+  std::vector<bool> schedule = {};
+  std::size_t next = 0;
+  std::uint32_t most = 0, failed = 0;
+  bool ran_out = false;
+
+  // Whether this tick of a may_fail action (its pre true) fails by its outcome.
+  bool fails_now() {
+    if (failed >= most) return false;
+    if (next == schedule.size()) {
+      ran_out = true;
+      return false;
+    }
+    if (!schedule[next++]) return false;
+    ++failed;
+    return true;
+  }
 
   // The finite domains of the model's conditions, by their names (api::script::value_condition()).
   void find_domains(const std::map<std::string, std::int64_t>& enums) {
@@ -82,7 +99,7 @@ struct Runtime::Impl {
   bool known(pugi::xml_node e) const {
     try {
       literals(std::string(e.attribute("pre").value()) + " " + e.attribute("post").value() + " " +
-               e.attribute("literal").value());
+               e.attribute("post_fail").value() + " " + e.attribute("literal").value());
       return true;
     } catch (const std::runtime_error&) {
       return false;
@@ -124,12 +141,15 @@ Runtime::Runtime(const Model& m, const std::string& xml) : impl_(new Impl{m, nul
       });
     } else if (tag == "Action") {
       const std::vector<Lit> pre = r.literals(e.attribute("pre").value()),
-                             post = r.literals(e.attribute("post").value());
-      r.factory.registerSimpleAction(id, [&r, pre, post](BT::TreeNode&) {
+                             post = r.literals(e.attribute("post").value()),
+                             post_fail = r.literals(e.attribute("post_fail").value());
+      const bool may_fail = std::string(e.attribute("may_fail").value()) == "true";
+      r.factory.registerSimpleAction(id, [&r, pre, post, post_fail, may_fail](BT::TreeNode&) {
         for (Lit l : pre)
           if (!r.holds(l)) return BT::NodeStatus::FAILURE;
-        for (Lit l : post) r.world->set(r.m.conditions[l.cond], l.positive);
-        return BT::NodeStatus::SUCCESS;
+        const bool fails = may_fail && r.fails_now();
+        for (Lit l : fails ? post_fail : post) r.world->set(r.m.conditions[l.cond], l.positive);
+        return fails ? BT::NodeStatus::FAILURE : BT::NodeStatus::SUCCESS;
       });
     } else if (tag == "Condition") {
       const Lit l = r.literals(e.attribute("literal").value()).at(0);
@@ -144,9 +164,14 @@ Runtime::Runtime(const Model& m, const std::string& xml) : impl_(new Impl{m, nul
 
 Runtime::~Runtime() = default;
 
-Runtime::Run Runtime::run(const std::vector<bool>& initial) {
+Runtime::Run Runtime::run(const std::vector<bool>& initial, const std::vector<bool>& schedule, std::uint32_t most) {
   Impl& r = *impl_;
   r.world = BT::Blackboard::create();
+  r.schedule = schedule;
+  r.next = 0;
+  r.most = most;
+  r.failed = 0;
+  r.ran_out = false;
   std::map<std::string, int> set;  // how many of a key's values the state gives it
   for (std::size_t c = 0; c < initial.size(); ++c) {
     const auto v = r.valued.find(static_cast<CondId>(c));
@@ -162,12 +187,12 @@ Runtime::Run Runtime::run(const std::vector<bool>& initial) {
   BT::Tree tree = r.factory.createTree(r.main, r.world);
   BT::NodeStatus status = tree.tickExactlyOnce();
   for (std::uint32_t ticks = 1; status == BT::NodeStatus::RUNNING; ++ticks) {
-    if (ticks == kMostRootTicks) return {Ending::never, {}};
+    if (ticks == kMostRootTicks) return {Ending::never, {}, true, r.ran_out};
     status = tree.tickExactlyOnce();
   }
   std::vector<bool> final_state(initial.size());
   for (std::size_t c = 0; c < initial.size(); ++c) final_state[c] = r.value_of(static_cast<CondId>(c));
-  return {status == BT::NodeStatus::SUCCESS ? Ending::success : Ending::failure, final_state};
+  return {status == BT::NodeStatus::SUCCESS ? Ending::success : Ending::failure, final_state, true, r.ran_out};
 }
 
 std::string btcpp_verdict(const std::string& xml, const std::vector<std::string>& actions,

@@ -23,17 +23,20 @@ class Runtime {
   Runtime(const Model& m, const std::string& xml);
   ~Runtime();
 
-  // A fresh tree (the one main_tree_to_execute names, the only one, else "Main") ticked from `initial` as tickWhileRunning() does (tickExactlyOnce()
-  // while the root returns RUNNING, without the sleep), cut off as never returning after
-  // kMostRootTicks ticks of the root.
-  // `representable` is false for a state that gives a key of a finite domain (a condition
-  // `key_is_value`) no value or two: no run.
+  // A fresh tree (the one main_tree_to_execute names, the only one, else "Main") ticked from `initial` as
+  // tickWhileRunning() does (tickExactlyOnce() while the root returns RUNNING, without the sleep), cut off as never
+  // returning after kMostRootTicks ticks of the root. `representable` is false for a state that gives a key of a finite
+  // domain (a condition `key_is_value`) no value or two: no run. An action with may_fail="true" (and post_fail) whose
+  // pre holds takes its outcome from `schedule`, in order, while fewer than `most` of them failed (true: Failure,
+  // post_fail applied); past the schedule's end it succeeds, and the run says `ran_out`.
   struct Run {
     Ending ending = Ending::failure;
     std::vector<bool> final_state;
     bool representable = true;
+    bool ran_out = false;
   };
-  Run run(const std::vector<bool>& initial);
+  Run run(const std::vector<bool>& initial, const std::vector<bool>& schedule = {},
+          std::uint32_t most = ~std::uint32_t(0));
 
   static constexpr std::uint32_t kMostRootTicks = 20'000;  // far more than any run of the suite that returns
 
