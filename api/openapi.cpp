@@ -114,6 +114,7 @@ constexpr const char* kOpenApi = R"json({
           "properties": {"valid": {"const": true}, "conditions": {"type": "array", "items": {"type": "string"}},
             "actions": {"type": "array", "items": {"type": "string"}}, "horizon": {"type": "integer"}, "nodes": {"type": "integer"},
             "semantics": {"enum": ["plans", "execution", "compare"]},
+            "outcomes": {"enum": ["nominal", "robust", "possible"], "description": "the outcomes a solve of the document would cover"},
             "tree": {"$ref": "#/components/schemas/DrawnNode"}}}}}},
         "400": {"$ref": "#/components/responses/Problem"}, "408": {"$ref": "#/components/responses/Problem"}, "411": {"$ref": "#/components/responses/Problem"}, "413": {"$ref": "#/components/responses/Problem"}, "415": {"$ref": "#/components/responses/Problem"}, "417": {"$ref": "#/components/responses/Problem"}, "422": {"$ref": "#/components/responses/Problem"},
         "431": {"$ref": "#/components/responses/Problem"}, "503": {"$ref": "#/components/responses/Problem"}}}},

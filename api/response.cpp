@@ -633,6 +633,7 @@ nlohmann::ordered_json validation_document(const Request& request) {
   out["horizon"] = horizon_of(m, request.options.semantics);
   out["nodes"] = m.nodes.size();
   out["semantics"] = std::string(to_string(request.options.semantics));
+  out["outcomes"] = std::string(to_string(request.options.outcomes));
   out["tree"] = drawn_tree(request);
   return out;
 }

@@ -245,6 +245,23 @@ function bigTree(count) {
     await shot('08-compare');
     await choose(page, '#semantics', '');
 
+    // 6b. actions that fail: the document's robust answer with its fragile states, then the menus
+    await choose(page, '#examples', { label: 'exec_outcomes_nav2.json — actions that fail' });
+    await page.waitForSelector('#fragile');
+    check((await page.textContent('#answer .requirements code.formula')) === '!Blocked', 'robust, one failure: R = !Blocked');
+    check((await page.textContent('#fragile code.formula')) === 'Blocked', 'fragile: Blocked, the states one failure breaks');
+    check(await page.$$eval('#tree .node', (gs) => gs.some((g) => g.textContent.includes('⚡'))), 'the actions that may fail are marked');
+    await shot('08b-outcomes');
+    await choose(page, '#max-failures', '2');
+    await waitUntil(page, () => document.querySelector('#answer h3').textContent.includes('at most 2'));
+    check((await page.textContent('#answer .requirements code.formula')) === 'false', 'robust, two failures: R = false');
+    await choose(page, '#outcomes', 'possible');
+    await waitUntil(page, () => document.querySelector('#answer h3').textContent.includes('possible'));
+    check((await page.textContent('#answer .requirements code.formula')) === 'true', 'possible: R = true');
+    check(!(await page.$('#fragile')), 'no fragile states under possible');
+    await choose(page, '#outcomes', '');
+    await choose(page, '#max-failures', '');
+
     // 7. a shared link opens the same document
     await choose(page, '#examples', { label: 'door_assume.json — domain assumptions' });
     await page.waitForSelector('code.formula');

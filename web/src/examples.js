@@ -12,6 +12,7 @@ import plansDeadBranch from '../../examples/plans_dead_branch.json';
 import execParallel from '../../examples/exec_parallel_subtrees.json';
 import execRetry from '../../examples/exec_retry.json';
 import nav2 from '../../examples/nav2_navigate.xml';
+import outcomesNav2 from '../../examples/exec_outcomes_nav2.json';
 
 export const EXAMPLES = [
   { name: 'paper.json — the paper’s example', text: paper },
@@ -26,4 +27,5 @@ export const EXAMPLES = [
   { name: 'exec_parallel_subtrees.json — parallel', text: execParallel },
   { name: 'exec_retry.json — decorators', text: execRetry },
   { name: 'nav2_navigate.xml — a Nav2 tree', text: nav2 },
+  { name: 'exec_outcomes_nav2.json — actions that fail', text: outcomesNav2 },
 ];

@@ -79,17 +79,27 @@ function chosenSemantics() {
   return $('semantics').value || undefined;
 }
 
+// The options of the header's menus, as query parameters (empty: as the document says).
+function chosenOptions() {
+  return {
+    semantics: chosenSemantics(),
+    outcomes: $('outcomes').value || undefined,
+    max_failures: $('max-failures').value || undefined,
+  };
+}
+
 async function solve() {
   const serial = ++page.serial;
   const doc = text();
   editor.dispatch({ effects: language.reconfigure(isXml(doc) ? xml() : json()) });
   status('solving…', 'busy');
   try {
-    const v = await post('/validate', doc, { semantics: chosenSemantics() });
+    const v = await post('/validate', doc, chosenOptions());
     if (serial !== page.serial) return;
     if (!v.ok) return showProblem(v.json, doc);
     clearProblem();
     page.semantics = v.json.semantics;
+    page.outcomes = v.json.outcomes;
     page.conditions = v.json.conditions;
     tree.show(v.json.tree);
     if (page.answer) {
@@ -98,8 +108,9 @@ async function solve() {
       $('witness').hidden = true;
     }
     const explain = page.semantics !== 'compare';
+    const diagnose = explain && page.outcomes === 'nominal';  // not yet answered under robust or possible
     const r = await post('/requirements', doc, {
-      semantics: chosenSemantics(), explain: explain || undefined, diagnose: explain || undefined,
+      ...chosenOptions(), explain: explain || undefined, diagnose: diagnose || undefined,
     });
     if (serial !== page.serial) return;
     if (!r.ok) return showProblem(r.json, doc, { keepTree: true });  // valid, but not solved (a limit, the time budget)
@@ -130,7 +141,7 @@ async function runCheck() {
     return;
   }
   const serial = page.serial;
-  const r = await post('/check', text(), { semantics: chosenSemantics() }, state);
+  const r = await post('/check', text(), chosenOptions(), state);
   if (serial !== page.serial) return;
   if (!r.ok) {
     renderVerdict(`${r.json.title}: ${r.json.detail}`);
@@ -250,8 +261,18 @@ function renderAnswer() {
         dnfTable(d.dnf, conditions, null, 'none: the two agree here')));
     }
   } else {
-    out.push(requirementsBlock(`initial requirements (${a.semantics})`, a.requirements, conditions,
+    const k = a.max_failures;
+    const under = !a.outcomes ? ''
+      : `, ${a.outcomes}, ${k === 'unbounded' ? 'any number of failures' : `at most ${k} failure${k === 1 ? '' : 's'}`}`;
+    out.push(requirementsBlock(`initial requirements (${a.semantics}${under})`, a.requirements, conditions,
       a.witnesses ? (k) => pickCube(k) : null));
+    if (a.fragile) {
+      const block = requirementsBlock('fragile: nominal R that a failure can break', a.fragile, conditions);
+      block.id = 'fragile';
+      block.append(h('p', { class: 'facts' }, `${a.fragile.schedules.length} failure schedule(s) in the answer` +
+        (a.fragile.schedules_left_out ? `, ${a.fragile.schedules_left_out} left out` : '')));
+      out.push(block);
+    }
   }
   out.push(h('details', { class: 'stats' }, h('summary', {}, 'stats'),
     h('pre', {}, JSON.stringify({ horizon: a.horizon, engine: a.engine, stats: a.stats }, null, 1))));
@@ -443,6 +464,8 @@ $('share').addEventListener('click', async () => {
   }
 });
 $('semantics').addEventListener('change', solve);
+$('outcomes').addEventListener('change', solve);
+$('max-failures').addEventListener('change', solve);
 $('solve').addEventListener('click', solve);
 $('fit').addEventListener('click', () => tree.fit());
 $('expand').addEventListener('click', () => { tree.expandAll(); repaint(); });
