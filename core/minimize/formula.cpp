@@ -32,7 +32,7 @@ Formula join(Formula::Kind kind, std::vector<Formula> parts) {
   return f;
 }
 
-Formula conjunction(const Cube& cube) {
+Formula cube_formula(const Cube& cube) {
   std::vector<Formula> parts;
   for (Lit l : cube) parts.push_back(literal(l));
   return parts.empty() ? constant(true) : join(Formula::Kind::conjunction, std::move(parts));
@@ -149,7 +149,7 @@ std::vector<Formula> joined_cofactors(std::vector<Formula> parts) {
 // under it (recursion as deep as the longest cube), the rest split again in a loop.
 Formula factor(const std::vector<Cube>& dnf, const Deadline& deadline) {
   if (dnf.empty()) return constant(false);
-  if (dnf.size() == 1) return conjunction(dnf[0]);
+  if (dnf.size() == 1) return cube_formula(dnf[0]);
   if (std::any_of(dnf.begin(), dnf.end(), [](const Cube& c) { return c.empty(); })) return constant(true);
   LiteralCounts counts(dnf);
   std::vector<Formula> parts;
@@ -163,7 +163,7 @@ Formula factor(const std::vector<Cube>& dnf, const Deadline& deadline) {
                         : join(Formula::Kind::conjunction, {literal(*pivot), std::move(inner)}));
   }
   for (std::size_t i = 0; i < dnf.size(); ++i)
-    if (!counts.gone(i)) parts.push_back(conjunction(dnf[i]));
+    if (!counts.gone(i)) parts.push_back(cube_formula(dnf[i]));
   return join(Formula::Kind::disjunction, joined_cofactors(std::move(parts)));
 }
 
