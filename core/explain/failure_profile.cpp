@@ -36,13 +36,13 @@ bool inside(const std::vector<Cube>& a, const std::vector<Cube>& b, const std::v
   });
 }
 
-// The allowed states of robust R (its cubes, up to the ruled-out ones): R | DC less DC.
-ProfileStep step_of(std::uint32_t k, std::vector<Cube> r, const std::vector<Cube>& dont_care, std::size_t n,
-                    const Deadline& deadline) {
+// The allowed states of robust R (its cubes, up to the ruled-out ones): R | DC less DC, where
+// `ruled` is DC's share of the states.
+ProfileStep step_of(std::uint32_t k, std::vector<Cube> r, const std::vector<Cube>& dont_care, double ruled,
+                    std::size_t n, const Deadline& deadline) {
   r.insert(r.end(), dont_care.begin(), dont_care.end());
-  const double ruled = share_of_states(dont_care, n, deadline), allowed = 1 - ruled;
   const double share = share_of_states(r, n, deadline) - ruled;
-  return {k, std::ldexp(share, static_cast<int>(n)), allowed > 0 ? share / allowed : 0};
+  return {k, std::ldexp(share, static_cast<int>(n)), ruled < 1 ? share / (1 - ruled) : 0};
 }
 
 }  // namespace
@@ -84,11 +84,12 @@ FailureProfile failure_profile(const Model& model, const Options& options, Works
       [&] {
         const std::optional<std::vector<Cube>> unbounded = robust_r(std::nullopt);
         if (!unbounded) return out.status;
-        out.unbounded = step_of(0, *unbounded, dont_care, n, deadline);
+        const double ruled = share_of_states(dont_care, n, deadline);
+        out.unbounded = step_of(0, *unbounded, dont_care, ruled, n, deadline);
         for (std::uint32_t k = 0; k <= kMostProfiledFailures && !out.settled; ++k) {
           const std::optional<std::vector<Cube>> r = robust_r(k);
           if (!r) return out.status;
-          out.steps.push_back(step_of(k, *r, dont_care, n, deadline));
+          out.steps.push_back(step_of(k, *r, dont_care, ruled, n, deadline));
           out.settled = inside(*r, *unbounded, dont_care, n, deadline);
         }
         return Status::solved;

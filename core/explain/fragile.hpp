@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <vector>
 
 #include "core/model/deadline.hpp"
@@ -17,6 +19,13 @@ struct FailureSchedules {
   std::vector<TracedRun> runs;  // runs[i] breaks cubes[i]: its states lie in it, some allowed
   std::size_t cubes_left_out = 0;
 };
+
+// The first run of the tick from `cube`, under the outcomes of `options`, that `wanted` accepts
+// and whose states the ruled-out cubes `dont_care` allow some of; nullopt when none is. Throws
+// TimeoutError past the deadline.
+std::optional<TracedRun> first_allowed_run(const Model& model, const Cube& cube, const std::vector<Cube>& dont_care,
+                                           const Options& options, const Deadline& deadline,
+                                           const std::function<bool(const TracedRun&)>& wanted);
 
 // The first run of the tick from `cube`, under the outcomes of `options`, that fails from a
 // state the ruled-out cubes `dont_care` allow. Requires: there is one (the cube holds an allowed

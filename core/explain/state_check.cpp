@@ -70,14 +70,8 @@ void covering_runs(const Model& m, const Cube& state, const std::vector<Cube>& d
 // first), so the search costs what listing the cube's runs does.
 std::optional<TracedRun> recovering_run(const Model& m, const Cube& cube, const std::vector<Cube>& dont_care,
                                         const Options& options, const Deadline& deadline) {
-  std::optional<TracedRun> out;
-  for_each_run(
-      m, cube, deadline,
-      [&](TracedRun&& run) {
-        if (run.failures > 0 && allowed_within(dont_care, run.states, deadline)) out = std::move(run);
-        return !out;
-      },
-      true, outcome_choice(options));
+  std::optional<TracedRun> out =
+      first_allowed_run(m, cube, dont_care, options, deadline, [](const TracedRun& r) { return r.failures > 0; });
   if (out && !out->success) throw std::logic_error("a cube of robust R with a failing run");
   return out;
 }
