@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(cbtreq VERSION 0.18.0 LANGUAGES CXX)
+project(cbtreq VERSION 0.19.0 LANGUAGES CXX)
 
 # Every dependency is a Debian 12 package, found here; nothing is vendored or downloaded.
 set(CMAKE_CXX_STANDARD 20)
@@ -96,7 +96,7 @@ add_library(cbtcore STATIC
   core/minimize/irredundant.cpp core/minimize/minimize.cpp core/minimize/formula.cpp
   core/minimize/complement.cpp
   core/explain/plan_witness.cpp core/explain/state_check.cpp core/explain/diagnose.cpp core/explain/compare.cpp
-  core/explain/fragile.cpp core/explain/failure_profile.cpp
+  core/explain/fragile.cpp core/explain/failure_profile.cpp core/explain/outcome_findings.cpp
   core/solve.cpp)
 target_include_directories(cbtcore PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(cbtcore PUBLIC PkgConfig::Z3 Threads::Threads PRIVATE cbtreq_warnings)

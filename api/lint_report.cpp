@@ -17,6 +17,8 @@ const std::vector<FindingRule>& finding_rules() {
       {"round-robin-last-succeeds",
        "a RoundRobin without wrap_around whose last child can succeed: Nav2 returns "
        "Failure then"},
+      {"recovery-never-helps", "a fallback or recovery branch whose removal leaves robust R unchanged"},
+      {"single-point-of-failure", "a may_fail action whose one failure breaks every state of nominal R"},
   };
   return rules;
 }

@@ -187,7 +187,7 @@ constexpr const char* kOpenApi = R"json({
             "line": {"type": "integer", "description": "XML input: the line of the node's element or of the model entry"}, "file": {"type": "string", "description": "the included or model file of that line"},
             "copies": {"type": "integer", "description": "XML input: how many nodes the element stands for (a subtree used more than once); without copy, the finding holds for every one and is given once"},
             "copy": {"type": "integer", "description": "which of the copies (from 1, in the tree's preorder) the finding is about, when it is not about all of them"},
-            "code": {"enum": ["unused-action", "unused-condition", "unreachable-child", "dead-node", "always-fails", "always-succeeds", "goal-unreachable", "never-returns", "round-robin-last-succeeds"]},
+            "code": {"enum": ["unused-action", "unused-condition", "unreachable-child", "dead-node", "always-fails", "always-succeeds", "goal-unreachable", "never-returns", "round-robin-last-succeeds", "recovery-never-helps", "single-point-of-failure"]},
             "reason": {"type": "string"}}}}}},
       "Clauses": {"type": "array", "items": {"type": "array", "items": {"type": "string"}},
         "description": "the document's assume as read (sorted, repeats and clauses true everywhere left out); present when not empty"},

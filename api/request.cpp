@@ -70,8 +70,7 @@ class Finisher {
 
  private:
   // Robust and possible outcomes, and the failure profile: refused under the plans semantics
-  // (422) and, for what they do not answer yet, 501; else, with may_fail_all, every action may
-  // fail.
+  // (422); else, with may_fail_all, every action may fail.
   std::optional<Problem> outcomes_refused() {
     Request& req = read_.request;
     if (req.options.failure_profile && req.options.semantics != Semantics::execution)
@@ -87,9 +86,6 @@ class Finisher {
                                                            "\" needs \"semantics\": \"execution\": the plans "
                                                            "semantics has no action that fails when its preconditions "
                                                            "hold"}});
-    if (req.options.diagnose)
-      return not_implemented("\"diagnose\" is answered for the nominal outcomes only, not yet under \"outcomes\": \"" +
-                             outcomes + "\"");
     return std::nullopt;
   }
 

@@ -268,7 +268,8 @@ namespace {
 std::string finding_pointer(const Request& req, const Finding& f) {
   const Model& m = req.model;
   switch (f.code) {
-    case Finding::Code::unused_action: return pointer_join("/actions", m.actions[f.item].name);
+    case Finding::Code::unused_action:
+    case Finding::Code::single_point_of_failure: return pointer_join("/actions", m.actions[f.item].name);
     case Finding::Code::unused_condition: {
       if (f.item < req.declared_conditions) return pointer_join("/conditions", f.item);
       auto mentions = [&](const std::vector<Lit>& lits) {

@@ -271,8 +271,10 @@ Command lint_command(CLI::App& app) {
       ->check(one_of({"error", "warning", "never"}));
   c->add_flag("--shared-model", report->shared_model,
               "also report the entries of a model in another file (an include, --model) that the tree does not use");
-  auto options = std::make_shared<OptionFlags>(
-      *c, [](const api::OptionSpec& o) { return o.name == "timeout_ms" || o.name == "semantics"; });
+  auto options = std::make_shared<OptionFlags>(*c, [](const api::OptionSpec& o) {
+    return o.name == "timeout_ms" || o.name == "semantics" || o.name == "outcomes" || o.name == "max_failures" ||
+           o.name == "may_fail_all";
+  });
   auto fields = std::make_shared<FieldFlags>();
   fields->add_assume(*c);
   c->footer(
@@ -283,8 +285,9 @@ Command lint_command(CLI::App& app) {
       "(FILE:LINE: CODE: REASON for BehaviorTree.CPP XML, FILE the included file where the line is\n"
       "in one) with CODE one of unused-action, unused-condition, unreachable-child, dead-node,\n"
       "always-fails, always-succeeds (these three: execution only), goal-unreachable, never-returns,\n"
-      "round-robin-last-succeeds (execution). Unused entries of a model in another file are left\n"
-      "out unless --shared-model.\n\n"
+      "round-robin-last-succeeds (execution); under --outcomes robust or possible, runs under every\n"
+      "combination of outcomes, and recovery-never-helps, single-point-of-failure. Unused entries\n"
+      "of a model in another file are left out unless --shared-model.\n\n"
       "exit codes: 0 no finding as severe as --fail-on (warning: any), 1 some, 2 invalid input or\n"
       "usage, 3 time budget ran out, 4 internal error");
   return {c, [=] {

@@ -359,32 +359,42 @@ inline std::vector<bool> allowed_states(const Model& m) {
   return out;
 }
 
+// The brute-force tick from the state s0 under every combination of outcomes with at most
+// `most` failures, depth-first (a combination cut short by a tick past its schedule is taken
+// again one outcome longer, each way): visit(trace, ok) for each, ok when it succeeded and
+// ended in the goal. Requires: one_tick_exact(m).
+template <class Visit>
+void for_each_brute_outcome(const Model& m, std::uint64_t s0, std::uint32_t most, Visit visit) {
+  std::vector<std::vector<bool>> todo = {{}};
+  while (!todo.empty()) {
+    BruteOutcomes o{std::move(todo.back()), most};
+    todo.pop_back();
+    std::uint64_t s = s0;
+    std::vector<BruteStep> trace;
+    bool ok = tick_brute(m, 0, s, &trace, &o);
+    if (o.ran_out) {
+      for (bool fail : {false, true}) {
+        todo.push_back(o.schedule);
+        todo.back().push_back(fail);
+      }
+      continue;
+    }
+    for (Lit l : m.goal) ok = ok && bool((s >> l.cond) & 1) == l.positive;
+    visit(trace, ok);
+  }
+}
+
 // R under `mode` as a truth table, by the brute-force tick of every initial state under every
-// combination of outcomes with at most `most` failures, depth-first (a combination cut short
-// by a tick past its schedule is taken again one outcome longer, each way). Requires:
-// one_tick_exact(m).
+// combination of outcomes with at most `most` failures. Requires: one_tick_exact(m).
 inline std::vector<bool> simulate_outcomes(const Model& m, OutcomeMode mode, std::uint32_t most = ~std::uint32_t(0)) {
   if (mode == OutcomeMode::nominal) return simulate_ticks(m);
   std::vector<bool> r(std::size_t(1) << m.conditions.size(), false);
   for (std::uint64_t s0 = 0; s0 < r.size(); ++s0) {
     bool any = false, every = true;
-    std::vector<std::vector<bool>> todo = {{}};
-    while (!todo.empty()) {
-      BruteOutcomes o{std::move(todo.back()), most};
-      todo.pop_back();
-      std::uint64_t s = s0;
-      bool ok = tick_brute(m, 0, s, nullptr, &o);
-      if (o.ran_out) {
-        for (bool fail : {false, true}) {
-          todo.push_back(o.schedule);
-          todo.back().push_back(fail);
-        }
-        continue;
-      }
-      for (Lit l : m.goal) ok = ok && bool((s >> l.cond) & 1) == l.positive;
+    for_each_brute_outcome(m, s0, most, [&](const std::vector<BruteStep>&, bool ok) {
       any = any || ok;
       every = every && ok;
-    }
+    });
     r[s0] = mode == OutcomeMode::robust ? every : any;
   }
   return r;

@@ -5,8 +5,10 @@
 
 #include "core/encode/encoding.hpp"
 #include "core/encode/execution.hpp"
+#include "core/explain/outcome_findings.hpp"
 #include "core/internal.hpp"
 #include "core/model/assumption.hpp"
+#include "core/semantics/outcome_form.hpp"
 
 namespace cbt {
 
@@ -21,6 +23,8 @@ std::string_view to_string(Finding::Code code) {
     case Finding::Code::goal_unreachable: return "goal-unreachable";
     case Finding::Code::never_returns: return "never-returns";
     case Finding::Code::round_robin_last_succeeds: return "round-robin-last-succeeds";
+    case Finding::Code::recovery_never_helps: return "recovery-never-helps";
+    case Finding::Code::single_point_of_failure: return "single-point-of-failure";
   }
   return "";
 }
@@ -201,7 +205,9 @@ void node_findings(const Model& m, const Deadline& deadline, const NodeQuestions
   });
 }
 
-// The questions about each node under the execution semantics, over the tick's circuit.
+// The questions about each node under the execution semantics, over the tick's circuit; with
+// Model::choices (an outcome form), each check asks for some combination of outcomes. A model
+// found is learnt from by its run with no failure, which is one of those combinations.
 class RunQuestions {
  public:
   RunQuestions(z3::context& ctx, const Model& m, const Deadline& deadline)
@@ -272,12 +278,13 @@ class RunQuestions {
 };
 
 // The same questions for a tree whose runs are not one tick, from all of its runs from allowed
-// states: exact, without a solver.
+// states (under every combination of `outcomes`): exact, without a solver.
 class RunsAlone {
  public:
-  RunsAlone(const Model& m, const Deadline& deadline)
+  RunsAlone(const Model& m, const Deadline& deadline, OutcomeChoice outcomes)
       : m_(m),
         deadline_(deadline),
+        outcomes_(outcomes),
         dont_care_(ruled_out(m)),
         ticked_(m.nodes.size()),
         in_success_(m.nodes.size()),
@@ -317,10 +324,13 @@ class RunsAlone {
  private:
   template <class Visit>
   void for_each_allowed(const Model& m, Visit visit) {
-    for_each_run(m, {}, deadline_, [&](TracedRun&& run) {
-      if (allowed_within(dont_care_, run.states, deadline_)) visit(std::move(run));
-      return true;
-    });
+    for_each_run(
+        m, {}, deadline_,
+        [&](TracedRun&& run) {
+          if (allowed_within(dont_care_, run.states, deadline_)) visit(std::move(run));
+          return true;
+        },
+        true, outcomes_);
   }
 
   // Whether some allowed run succeeds and ends with goal[i], the other goal literals aside.
@@ -334,6 +344,7 @@ class RunsAlone {
 
   const Model& m_;
   const Deadline& deadline_;
+  OutcomeChoice outcomes_;  // every combination of outcomes, under robust and possible
   std::vector<Cube> dont_care_;
   std::vector<bool> ticked_, in_success_, won_, lost_;
   bool reaches_ = false, succeeds_ = false;
@@ -398,6 +409,20 @@ class PlanQuestions {
   std::vector<z3::expr> final_goal_;
 };
 
+// The model whose circuit answers the node questions under the outcomes of `options`: the outcome
+// form of a one-tick tree (core/semantics/outcome_form.hpp), its counter false at the start;
+// the tree itself under nominal outcomes or when none of its ticks may fail.
+Model questioned(const Model& m, const Options& options) {
+  if (options.outcomes == OutcomeMode::nominal) return m;
+  const std::uint64_t ticks = may_fail_ticks(m);
+  const std::uint64_t most = std::min<std::uint64_t>(ticks, options.max_failures.value_or(~0u));
+  if (most == 0) return m;
+  OutcomeForm form = outcome_form(
+      m, most < ticks ? std::optional<std::uint32_t>(static_cast<std::uint32_t>(most)) : std::nullopt, false);
+  for (CondId c : form.model.failure_counter) form.model.assume.push_back({{c, false}});
+  return std::move(form.model);
+}
+
 // Asks the questions of `Questions` (RunQuestions, PlanQuestions) in one context.
 template <class Questions>
 void ask(Workspace& workspace, const Model& m, const Deadline& deadline, std::vector<Finding>& out) {
@@ -421,15 +446,16 @@ Diagnosis diagnose(const Model& m, const Options& options, Workspace& workspace)
           out.message = kUnsatisfiableAssumption;
           return Status::unsatisfiable_assumption;
         }
+        const bool outcomes = options.semantics == Semantics::execution && options.outcomes != OutcomeMode::nominal;
         if (options.semantics == Semantics::execution && (!one_tick_exact(m) || has_one_tick_form(m))) {
-          RunsAlone runs(m, deadline);
+          RunsAlone runs(m, deadline, outcomes ? outcome_choice(options) : OutcomeChoice{});
           runs.nodes(out.findings);
           runs.goal(out.findings);
         } else if (options.semantics == Semantics::execution)
-          ask<RunQuestions>(workspace, m, deadline, out.findings);
+          ask<RunQuestions>(workspace, questioned(m, options), deadline, out.findings);
         else
           ask<PlanQuestions>(workspace, m, deadline, out.findings);
-        return Status::solved;
+        return outcomes ? outcome_findings(m, options, workspace, deadline, out.findings, out.message) : Status::solved;
       },
       deadline, options.timeout_ms, out.message);
   if (out.status != Status::solved) out.findings.clear();

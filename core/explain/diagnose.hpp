@@ -18,6 +18,9 @@
 //    (round_robin_node.cpp), which reads as a success of the recovery it runs.
 //  - never-returns (execution): from some allowed states the root returns RUNNING forever
 //    (BehaviorTree.CPP's tickWhileRunning() would not return): those states are not in R.
+// Under the robust and possible outcomes (options.outcomes), "a run" above is a run under some
+// combination of outcomes with at most options.max_failures failures, and two findings more
+// (core/explain/outcome_findings.hpp): recovery-never-helps, single-point-of-failure.
 // Only the topmost node of an unreachable or dead subtree is named (its descendants are so
 // too), and a node is asked about only when none of its ancestors is flagged. Each question is
 // one satisfiability check with the assumption, over the tick's circuit
@@ -48,11 +51,13 @@ struct Finding {
     always_succeeds,
     goal_unreachable,
     never_returns,
-    round_robin_last_succeeds
+    round_robin_last_succeeds,
+    recovery_never_helps,
+    single_point_of_failure
   };
   Code code;
   std::optional<NodeId> node;  // the node it is about, for the codes about nodes
-  std::uint32_t item = 0;      // unused_action: the ActionId; unused_condition: the CondId
+  std::uint32_t item = 0;      // unused_action, single_point_of_failure: the ActionId; unused_condition: the CondId
   std::string reason;          // one line, with the model's names
 };
 
@@ -62,7 +67,9 @@ std::string_view to_string(Finding::Code code);
 struct Diagnosis {
   Status status = Status::solved;  // as solve() gives it: timeout, too_large, unsatisfiable_assumption
   std::string message;
-  std::vector<Finding> findings;  // unused actions, then conditions, then nodes in preorder, then the goal
+  // unused actions, then conditions, then nodes in preorder, then the goal; under outcomes then
+  // recovery-never-helps in preorder, then single-point-of-failure by action
+  std::vector<Finding> findings;
   double time_ms = 0;
 };
 

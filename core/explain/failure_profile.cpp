@@ -28,14 +28,6 @@ std::vector<Cube> renumbered(std::vector<Cube> cubes, CondId gone) {
   return cubes;
 }
 
-// Whether every allowed state of `a` lies in `b` (both up to the ruled-out cubes).
-bool inside(const std::vector<Cube>& a, const std::vector<Cube>& b, const std::vector<Cube>& dont_care,
-            std::size_t conditions, const Deadline& deadline) {
-  return std::none_of(a.begin(), a.end(), [&](const Cube& q) {
-    return uncovered_state(conditions, b, dont_care, q, deadline).has_value();
-  });
-}
-
 // The allowed states of robust R (its cubes, up to the ruled-out ones): R | DC less DC, where
 // `ruled` is DC's share of the states.
 ProfileStep step_of(std::uint32_t k, std::vector<Cube> r, const std::vector<Cube>& dont_care, double ruled,
@@ -90,7 +82,7 @@ FailureProfile failure_profile(const Model& model, const Options& options, Works
           const std::optional<std::vector<Cube>> r = robust_r(k);
           if (!r) return out.status;
           out.steps.push_back(step_of(k, *r, dont_care, ruled, n, deadline));
-          out.settled = inside(*r, *unbounded, dont_care, n, deadline);
+          out.settled = inside_allowed(*r, *unbounded, dont_care, n, deadline);
         }
         return Status::solved;
       },

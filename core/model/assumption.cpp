@@ -38,6 +38,12 @@ std::optional<std::vector<bool>> uncovered_state(std::size_t conditions, const s
   return values;
 }
 
+bool inside_allowed(const std::vector<Cube>& a, const std::vector<Cube>& b, const std::vector<Cube>& ruled,
+                    std::size_t conditions, const Deadline& deadline) {
+  return std::none_of(a.begin(), a.end(),
+                      [&](const Cube& q) { return uncovered_state(conditions, b, ruled, q, deadline).has_value(); });
+}
+
 bool allowed_within(const std::vector<Cube>& ruled, const Cube& within, const Deadline& deadline) {
   if (ruled.empty()) return true;
   const BitIndex index(ruled);

@@ -26,6 +26,11 @@ std::optional<std::vector<bool>> uncovered_state(std::size_t conditions, const s
                                                  const std::vector<Cube>& b, const Cube& within,
                                                  const Deadline& deadline);
 
+// Whether every state of the cubes `a` that the ruled-out cubes `ruled` allow lies in the cubes
+// `b`, over the conditions 0..conditions-1. Throws TimeoutError past the deadline.
+bool inside_allowed(const std::vector<Cube>& a, const std::vector<Cube>& b, const std::vector<Cube>& ruled,
+                    std::size_t conditions, const Deadline& deadline);
+
 // Whether some state of `within` is not ruled out (`ruled` as ruled_out() gives it); with
 // `within` empty, whether the assumption is satisfiable.
 bool allowed_within(const std::vector<Cube>& ruled, const Cube& within, const Deadline& deadline);

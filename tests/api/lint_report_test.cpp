@@ -13,7 +13,7 @@ TEST(LintReport, TheRulesAreTheFindingCodesInOrder) {
   for (auto code = Finding::Code::unused_action;; code = static_cast<Finding::Code>(static_cast<int>(code) + 1), ++i) {
     ASSERT_LT(i, rules.size());
     EXPECT_EQ(rules[i].code, to_string(code));
-    if (code == Finding::Code::round_robin_last_succeeds) break;  // the last code
+    if (code == Finding::Code::single_point_of_failure) break;  // the last code
   }
   EXPECT_EQ(rules.size(), i + 1);
   EXPECT_EQ(api::severity_of("goal-unreachable"), "error");

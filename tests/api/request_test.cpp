@@ -338,9 +338,8 @@ TEST(Request, FailingActionsAndTheOutcomesOptionsAreReadAndChecked) {
   for (const char* semantics : {"plans", "compare"})
     expect_error("{" + door + R"(, "options": {"outcomes": "robust", "semantics": ")" + semantics + "\"}}", 422,
                  "/options/outcomes", "needs \"semantics\": \"execution\"");
-  // not yet answered under robust or possible: said so, not answered for the nominal outcomes
-  expect_error("{" + door + R"(, "options": {)" + exec + R"(, "outcomes": "robust", "diagnose": true}})", 501, "<none>",
-               "not yet under \"outcomes\": \"robust\"");
+  EXPECT_TRUE(parse_ok("{" + door + R"(, "options": {)" + exec + R"(, "outcomes": "robust", "diagnose": true}})")
+                  .options.diagnose);
   EXPECT_TRUE(parse_ok("{" + door + R"(, "options": {)" + exec + R"(, "outcomes": "robust", "explain": true}})")
                   .options.explain);
   EXPECT_TRUE(parse_ok("{" + door + R"(, "initial_state": {"Locked": true}, "options": {)" + exec +

@@ -481,6 +481,13 @@ TEST(Cli, LintPrintsOneLinePerFindingAndExitsOneWithFindings) {
   EXPECT_EQ(r.out, dead +
                        ": /tree/children/0: dead-node: no plan that runs and reaches the goal is made with it "
                        "(nor with anything below it)\n");
+  const std::string nav = (kExamples / "exec_outcomes_nav2.json").string();  // docs/input-format.md's line
+  r = run(kBin + " lint " + nav);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_EQ(r.out, nav +
+                       ": /tree/children/0/children/1/children/1: recovery-never-helps: removing it leaves robust R "
+                       "unchanged for max_failures 0 to 1: it turns no failure into a success\n");
+  EXPECT_EQ(run(kBin + " lint --outcomes nominal " + nav).out, "");
   r = run(kBin + " lint --semantics compare " + dead);
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;  // a 501: asks for what is not built
   EXPECT_NE(r.err.find("not under \"compare\""), std::string::npos) << r.err;
@@ -505,7 +512,7 @@ TEST(Cli, LintForContinuousIntegration) {
   EXPECT_EQ(sarif["version"], "2.1.0");
   const nlohmann::json& run0 = sarif["runs"][0];
   EXPECT_EQ(run0["tool"]["driver"]["name"], "cbtreq");
-  EXPECT_EQ(run0["tool"]["driver"]["rules"].size(), 9u);
+  EXPECT_EQ(run0["tool"]["driver"]["rules"].size(), 11u);
   ASSERT_EQ(run0["results"].size(), 1u);
   const nlohmann::json& result = run0["results"][0];
   EXPECT_EQ(result["ruleId"], "unused-action");
