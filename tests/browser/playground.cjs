@@ -251,6 +251,18 @@ function bigTree(count) {
     check((await page.textContent('#answer .requirements code.formula')) === '!Blocked', 'robust, one failure: R = !Blocked');
     check((await page.textContent('#fragile code.formula')) === 'Blocked', 'fragile: Blocked, the states one failure breaks');
     check(await page.$$eval('#tree .node', (gs) => gs.some((g) => g.textContent.includes('⚡'))), 'the actions that may fail are marked');
+    const fractions = await page.$$eval('#k-profile tbody tr', (rs) => rs.map((r) => r.children[2].textContent).join(' '));
+    check(fractions === '100.0% 50.0% 0.0%', `the failure profile: all, half, none of the states survive 0, 1, 2 failures (${fractions})`);
+    check((await page.textContent('#diagnostics')).includes('recovery-never-helps'),
+      'the diagnostics under robust name the recovery that never helps');
+    await page.click('#fragile tr.pick');
+    await waitUntil(page, () => !document.querySelector('#witness').hidden);
+    check((await page.textContent('#witness h3')).startsWith('fragile cube 1: the failure schedule'),
+      'a fragile row shows the failure schedule that breaks it');
+    const scheduleSteps = Number((await page.textContent('#step-label')).split(' of ')[1]);
+    for (let i = 1; i < scheduleSteps && !(await page.$('#tree .node.failing')); i++) await page.click('#step-next');
+    check(!!(await page.$('#tree .node.failing')) && (await page.textContent('#witness li.current')).includes('⚡'),
+      'stepping through the schedule lights the failing tick on the tree');
     await shot('08b-outcomes');
     await choose(page, '#max-failures', '2');
     await waitUntil(page, () => document.querySelector('#answer h3').textContent.includes('at most 2'));

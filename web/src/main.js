@@ -108,9 +108,10 @@ async function solve() {
       $('witness').hidden = true;
     }
     const explain = page.semantics !== 'compare';
-    const diagnose = explain && page.outcomes === 'nominal';  // not yet answered under robust or possible
+    const profile = explain && page.outcomes !== 'nominal';  // how many failures the tree survives
     const r = await post('/requirements', doc, {
-      ...chosenOptions(), explain: explain || undefined, diagnose: diagnose || undefined,
+      ...chosenOptions(), explain: explain || undefined, diagnose: explain || undefined,
+      failure_profile: profile || undefined,
     });
     if (serial !== page.serial) return;
     if (!r.ok) return showProblem(r.json, doc, { keepTree: true });  // valid, but not solved (a limit, the time budget)
@@ -267,17 +268,37 @@ function renderAnswer() {
     out.push(requirementsBlock(`initial requirements (${a.semantics}${under})`, a.requirements, conditions,
       a.witnesses ? (k) => pickCube(k) : null));
     if (a.fragile) {
-      const block = requirementsBlock('fragile: nominal R that a failure can break', a.fragile, conditions);
+      const block = requirementsBlock('fragile: nominal R that a failure can break', a.fragile, conditions,
+        (k) => pickCube(k, 'fragile'));
       block.id = 'fragile';
       block.append(h('p', { class: 'facts' }, `${a.fragile.schedules.length} failure schedule(s) in the answer` +
-        (a.fragile.schedules_left_out ? `, ${a.fragile.schedules_left_out} left out` : '')));
+        (a.fragile.schedules_left_out ? `, ${a.fragile.schedules_left_out} left out` : '') +
+        ': click a row to see its schedule on the tree'));
       out.push(block);
     }
+    if (a.k_profile) out.push(profileBlock(a.k_profile));
   }
   out.push(h('details', { class: 'stats' }, h('summary', {}, 'stats'),
     h('pre', {}, JSON.stringify({ horizon: a.horizon, engine: a.engine, stats: a.stats }, null, 1))));
   $('answer').replaceChildren(...out);
   $('witness').hidden = true;
+}
+
+// How many allowed states robust R keeps for each number of failures, as rows with a bar.
+function profileBlock(p) {
+  const row = (label, step) => h('tr', {},
+    h('td', {}, label), h('td', {}, String(step.states)),
+    h('td', {}, `${(100 * step.fraction).toFixed(1)}%`),
+    h('td', { class: 'bar' }, h('span', { style: `width: ${(100 * step.fraction).toFixed(1)}%` })));
+  const rows = p.steps.map((st) => row(`at most ${st.max_failures}`, st));
+  if (!p.settled) rows.push(row('unbounded', p.unbounded));
+  return h('div', { class: 'profile', id: 'k-profile' },
+    h('h3', {}, 'failures survived: robust R by max_failures'),
+    h('table', { class: 'dnf' },
+      h('thead', {}, h('tr', {}, ['failures', 'states', 'of allowed', ''].map((t) => h('th', {}, t)))),
+      h('tbody', {}, rows)),
+    h('p', { class: 'facts' }, p.settled ? `from ${p.steps.length - 1} failures on, as for any number`
+      : 'still shrinking after 8 failures; the last row is any number'));
 }
 
 function renderFindings() {
@@ -303,8 +324,14 @@ function stepsOf(w) {
   return w.trace.map((t) => [t]);
 }
 
-function pickCube(k) {
-  page.witness = { cube: k, index: 0, step: 0 };
+// The runs a picked row shows: a cube's witnesses, or a fragile cube's failure schedule.
+function runsOf(wk) {
+  if (wk.source === 'fragile') return [page.answer.fragile.schedules[wk.cube]].filter(Boolean);
+  return (page.answer.witnesses || [])[wk.cube] || [];
+}
+
+function pickCube(k, source = 'cube') {
+  page.witness = { cube: k, index: 0, step: 0, source };
   page.focus = 'cube';
   renderWitness();
   repaint();
@@ -315,16 +342,21 @@ function describe(node) {
   const status = node.status ? ` → ${node.status}` : '';
   const lit = node.false_literal ? ` (${node.false_literal} is false)` : '';
   const retry = node.retry ? ` [retry ${node.retry}]` : '';
-  return `${node.type} ${what}${status}${lit}${retry}`;
+  const chosen = node.failed_by_outcome ? ' ⚡ fails by its outcome' : '';
+  return `${node.type} ${what}${status}${lit}${chosen}${retry}`;
 }
 
 function renderWitness() {
   const box = $('witness');
   const wk = page.witness;
-  const all = (page.answer.witnesses || [])[wk.cube] || [];
-  document.querySelectorAll('table.dnf tr.pick').forEach((r) => r.classList.toggle('selected', Number(r.dataset.cube) === wk.cube));
+  const all = runsOf(wk);
+  document.querySelectorAll('#answer .requirements').forEach((block) => {
+    const mine = (block.id === 'fragile') === (wk.source === 'fragile');
+    block.querySelectorAll('tr.pick').forEach((r) => r.classList.toggle('selected', mine && Number(r.dataset.cube) === wk.cube));
+  });
   if (!all.length) {
-    box.replaceChildren(h('p', {}, 'no witness was given for this cube (max_witnesses)'));
+    box.replaceChildren(h('p', {}, wk.source === 'fragile' ? 'no schedule was given for this cube (max_witnesses)'
+      : 'no witness was given for this cube (max_witnesses)'));
     box.hidden = false;
     return;
   }
@@ -332,8 +364,11 @@ function renderWitness() {
   const steps = stepsOf(w);
   const move = (d) => { wk.step = Math.min(Math.max(wk.step + d, 0), steps.length - 1); renderWitness(); repaint(); };
   const other = (d) => { wk.index = (wk.index + d + all.length) % all.length; wk.step = 0; renderWitness(); repaint(); };
+  const title = wk.source === 'fragile'
+    ? `fragile cube ${wk.cube + 1}: the failure schedule that breaks it (${(w.failures || []).length} failure(s))`
+    : `cube ${wk.cube + 1}: ${w.plan ? 'plan' : 'run'} ${wk.index + 1} of ${all.length}`;
   box.replaceChildren(
-    h('h3', {}, `cube ${wk.cube + 1}: ${w.plan ? 'plan' : 'run'} ${wk.index + 1} of ${all.length}`),
+    h('h3', {}, title),
     h('p', {}, 'from the states ', h('code', {}, w.states.join(' & ') || 'any'), w.result ? `, the tick returns ${w.result}` : ''),
     h('div', { class: 'stepper' },
       h('button', { type: 'button', id: 'step-prev', onclick: () => move(-1) }, '◀'),
@@ -416,11 +451,14 @@ function repaint() {
   const marks = new Map();
   for (const [p, f] of page.findings) marks.set(p, { classes: [...f.classes], badge: f.badge, note: f.note });
   if (page.focus === 'cube' && page.witness) {
-    const w = ((page.answer.witnesses || [])[page.witness.cube] || [])[page.witness.index];
+    const w = runsOf(page.witness)[page.witness.index];
     if (w) {
       const steps = stepsOf(w);
       steps.flat().forEach((n) => addMark(marks, n.pointer, 'in-witness'));
       if (w.trace) w.trace.forEach((t) => addMark(marks, t.pointer, t.status));
+      // the failures chosen so far: those of the steps up to the current one
+      steps.slice(0, page.witness.step + 1).flat().filter((n) => n.failed_by_outcome)
+        .forEach((n) => addMark(marks, n.pointer, 'failing', '⚡✗', 'fails by its outcome here'));
       steps[page.witness.step].forEach((n) => addMark(marks, n.pointer, 'current'));
     }
   } else if (page.focus === 'state' && page.check) {
