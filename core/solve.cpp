@@ -286,6 +286,22 @@ std::vector<Cube> one_tick_cubes(const Model& model, const Options& options, Wor
 // possible, the form's R; robust, by qe its universal over the choices, else the complement
 // of F, the failing form's R, and `fragile` nominal R & F. A bound of 0 is the nominal answer,
 // and one of at least the may_fail ticks none: stats.most_failures says which bound was used.
+// R under the outcomes of `options` with the failures bounded by `bound` (none: unbounded), by
+// the engines on the outcome form; `nominal` is nominal R's cubes, under robust.
+std::vector<Cube> outcome_form_cubes(const Model& one_tick, std::optional<std::uint32_t> bound, const Options& options,
+                                     Workspace& workspace, const Deadline& deadline, Stats& stats,
+                                     const std::vector<Cube>& dont_care, std::vector<Cube> nominal,
+                                     std::vector<Cube>& fragile) {
+  const bool possible = options.outcomes == OutcomeMode::possible, by_qe = options.engine == Engine::qe;
+  const OutcomeForm form = outcome_form(one_tick, bound, !possible && !by_qe);
+  std::vector<Cube> cubes =
+      at_no_failures(one_tick_cubes(form.model, options, workspace, deadline, stats, by_qe && !possible), form);
+  if (possible) return cubes;
+  if (by_qe)  // robust R itself: F is its complement
+    cubes = complement(minimize(std::move(cubes), dont_care, deadline, stats), deadline, options.max_cubes);
+  return robust_of(std::move(cubes), std::move(nominal), options, dont_care, deadline, stats, fragile);
+}
+
 std::vector<Cube> outcome_one_tick_cubes(const Model& one_tick, const Options& options, Workspace& workspace,
                                          const Deadline& deadline, Stats& stats, const std::vector<Cube>& dont_care,
                                          std::vector<Cube>& fragile) {
@@ -294,17 +310,23 @@ std::vector<Cube> outcome_one_tick_cubes(const Model& one_tick, const Options& o
   stats.most_failures = most;
   if (most == 0) return one_tick_cubes(one_tick, options, workspace, deadline, stats);
   const std::optional<std::uint32_t> bound = most < ticks ? std::optional<std::uint32_t>(most) : std::nullopt;
-  const bool possible = options.outcomes == OutcomeMode::possible, by_qe = options.engine == Engine::qe;
+  const bool possible = options.outcomes == OutcomeMode::possible;
   // robust: nominal R first, so that the stats' path is the form's
   std::vector<Cube> nominal =
       possible ? std::vector<Cube>{} : one_tick_cubes(one_tick, options, workspace, deadline, stats);
-  const OutcomeForm form = outcome_form(one_tick, bound, !possible && !by_qe);
-  std::vector<Cube> cubes =
-      at_no_failures(one_tick_cubes(form.model, options, workspace, deadline, stats, by_qe && !possible), form);
-  if (possible) return cubes;
-  if (by_qe)  // robust R itself: F is its complement
-    cubes = complement(minimize(std::move(cubes), dont_care, deadline, stats), deadline, options.max_cubes);
-  return robust_of(std::move(cubes), std::move(nominal), options, dont_care, deadline, stats, fragile);
+  if (!possible && nominal.empty()) return {};  // robust R lies within nominal R
+  if (bound) {
+    // The unbounded answer, without the counter, lies within robust R for k (and holds possible
+    // R for k): where it is nominal R (where it is false) the bounded one is too.
+    std::vector<Cube> unbounded_fragile;
+    const std::vector<Cube> unbounded = outcome_form_cubes(one_tick, std::nullopt, options, workspace, deadline, stats,
+                                                           dont_care, nominal, unbounded_fragile);
+    if (possible ? unbounded.empty()
+                 : inside_allowed(nominal, unbounded, dont_care, one_tick.conditions.size(), deadline))
+      return possible ? unbounded : nominal;
+  }
+  return outcome_form_cubes(one_tick, bound, options, workspace, deadline, stats, dont_care, std::move(nominal),
+                            fragile);
 }
 
 // R as cubes: by the runs where they are not one tick each, else by one_tick_cubes(), on the
