@@ -106,7 +106,7 @@ add_library(cbtapi STATIC
   api/openapi.cpp
   api/option_table.cpp
   api/problem.cpp
-  api/request.cpp api/document_reader.cpp api/json_dom.cpp api/btcpp_xml.cpp api/btcpp_model.cpp api/btcpp_ports.cpp api/btcpp_script.cpp api/xml_text.cpp api/lint_report.cpp api/btcpp_export.cpp api/render.cpp
+  api/request.cpp api/suggest.cpp api/document_reader.cpp api/json_dom.cpp api/btcpp_xml.cpp api/btcpp_model.cpp api/btcpp_ports.cpp api/btcpp_script.cpp api/xml_text.cpp api/lint_report.cpp api/btcpp_export.cpp api/render.cpp
   api/response.cpp
   api/version.cpp)
 target_link_libraries(cbtapi PUBLIC cbtcore nlohmann_json::nlohmann_json PRIVATE PkgConfig::PUGIXML cbtreq_warnings)

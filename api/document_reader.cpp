@@ -22,6 +22,7 @@
 #include "api/json_pointer.hpp"
 #include "api/name_table.hpp"
 #include "api/option_table.hpp"
+#include "api/suggest.hpp"
 
 namespace cbt::api::detail {
 namespace {
@@ -361,6 +362,10 @@ class Reader final {
 
   void number_conditions();
   void number_actions();
+  void warn(Warning w);
+  void condition_warnings();
+  void similar_names(const std::vector<std::pair<std::string_view, std::string>>& names, const char* what);
+  std::string nearest_action(std::string_view name) const;
 
   const Limits& limits_;
   const std::size_t max_levels_;
@@ -379,6 +384,7 @@ class Reader final {
   DocumentRead read_;
   NameTable conds_, actions_;  // provisional ids
   std::vector<FirstUse> cond_use_;
+  std::vector<std::string> cond_pointer_;  // by provisional id: where the name was first read
   std::vector<bool> declared_;
   std::vector<ActionInfo> action_info_;
   std::uint32_t actions_defined_ = 0;
@@ -851,15 +857,84 @@ std::optional<Lit> Reader::literal(std::string_view text, FirstUse use, At at, E
 
 CondId Reader::intern(std::string_view name, FirstUse use, At at) {
   if (const CondId id = conds_.find(name); id != NameTable::npos) {
-    cond_use_[id] = std::min(cond_use_[id], use);
+    if (use < cond_use_[id]) {  // the first use in the model's order, whatever the keys' order
+      cond_use_[id] = use;
+      cond_pointer_[id] = at.str();
+    }
     return id;
   }
   if (conds_.size() >= limits_.max_conditions)
     throw LimitHit{
         limit_exceeded("more than " + std::to_string(limits_.max_conditions) + " conditions (the limit)", at.str())};
   cond_use_.push_back(use);
+  cond_pointer_.push_back(at.str());
   declared_.push_back(false);
   return conds_.add(name);
+}
+
+void Reader::warn(Warning w) {
+  if (read_.request.warnings.size() == kMostWarnings)
+    ++read_.request.warnings_left_out;
+  else
+    read_.request.warnings.push_back(std::move(w));
+}
+
+// With "conditions" declared, each name used but not declared (a typo, most often); and every
+// two names that differ only in case or '_', of conditions (with a declaration, the declared
+// ones: the others are warned of already) and of defined actions.
+void Reader::condition_warnings() {
+  std::vector<CondId> order(cond_use_.size());
+  std::iota(order.begin(), order.end(), CondId{0});
+  std::stable_sort(order.begin(), order.end(), [&](CondId a, CondId b) { return cond_use_[a] < cond_use_[b]; });
+  const bool declaration = std::find(declared_.begin(), declared_.end(), true) != declared_.end();
+  std::vector<std::string_view> declared;
+  for (CondId c = 0; c < conds_.size(); ++c)
+    if (declared_[c]) declared.push_back(conds_.name(c));
+  std::vector<std::pair<std::string_view, std::string>> names;
+  for (CondId c : order) {
+    if (declared_[c] || !declaration) {
+      names.emplace_back(conds_.name(c), cond_pointer_[c]);
+      continue;
+    }
+    std::string near = read_.request.warnings.size() < kMostWarnings ? nearest_name(conds_.name(c), declared) : "";
+    warn({"undeclared-condition", cond_pointer_[c],
+          "condition " + in_quotes(conds_.name(c)) + " is not declared in \"conditions\"" +
+              (near.empty() ? "" : " (did you mean " + in_quotes(near) + "?)"),
+          std::move(near)});
+  }
+  similar_names(names, "conditions");
+  names.clear();
+  for (ActionId a = 0; a < action_info_.size(); ++a)
+    if (action_info_[a].defined) names.emplace_back(actions_.name(a), "/actions/" + std::string(actions_.name(a)));
+  similar_names(names, "actions");
+}
+
+// similar-names for each of `names` (name, pointer) whose folded() key an earlier one has: the
+// keys sorted (stable: the earliest of equal keys first), no map to allocate per name.
+void Reader::similar_names(const std::vector<std::pair<std::string_view, std::string>>& names, const char* what) {
+  std::vector<std::pair<std::string, std::size_t>> keys;
+  for (std::size_t i = 0; i < names.size(); ++i) keys.emplace_back(folded(names[i].first), i);
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::size_t> earlier(names.size(), names.size());  // by name: the first with its key
+  for (std::size_t k = 1; k < keys.size(); ++k)
+    if (keys[k].first == keys[k - 1].first)
+      earlier[keys[k].second] =
+          earlier[keys[k - 1].second] < names.size() ? earlier[keys[k - 1].second] : keys[k - 1].second;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (earlier[i] < names.size()) {
+      const std::string_view first = names[earlier[i]].first;
+      warn({"similar-names", names[i].second,
+            std::string(what) + " " + in_quotes(names[i].first) + " and " + in_quotes(first) +
+                " differ only in case or '_'",
+            std::string(first)});
+    }
+}
+
+std::string Reader::nearest_action(std::string_view name) const {
+  std::vector<std::string_view> defined;
+  for (ActionId a = 0; a < action_info_.size(); ++a)
+    if (action_info_[a].defined) defined.push_back(actions_.name(a));
+  return nearest_name(name, defined);
 }
 
 ActionId Reader::action_id(std::string_view name) {
@@ -925,14 +1000,19 @@ DocumentRead Reader::finish() {
       unknown.push_back(a);
   std::sort(unknown.begin(), unknown.end(),
             [&](ActionId a, ActionId b) { return action_info_[a].first_node < action_info_[b].first_node; });
-  for (ActionId a : unknown)
+  for (ActionId a : unknown) {
+    const std::string& name = read_.request.model.actions[a].name;
+    const std::string near = read_.model.size() < kMostWarnings ? nearest_action(name) : "";
     read_.model.push_back(
-        {action_info_[a].first_pointer, "unknown action " + in_quotes(read_.request.model.actions[a].name)});
+        {action_info_[a].first_pointer,
+         "unknown action " + in_quotes(name) + (near.empty() ? "" : " (did you mean " + in_quotes(near) + "?)")});
+  }
   read_.request.node_names.resize(read_.request.model.nodes.size());
   // With schema errors the request is refused, and its nodes may not be what their ids say:
   // the conditions keep their provisional ids, named for initial_state's and assume's names.
   read_.request.declared_conditions = static_cast<std::size_t>(std::count(declared_.begin(), declared_.end(), true));
   if (read_.schema.empty()) {
+    condition_warnings();
     number_conditions();
     number_actions();
   } else {

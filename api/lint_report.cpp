@@ -19,6 +19,9 @@ const std::vector<FindingRule>& finding_rules() {
        "Failure then"},
       {"recovery-never-helps", "a fallback or recovery branch whose removal leaves robust R unchanged"},
       {"single-point-of-failure", "a may_fail action whose one failure breaks every state of nominal R"},
+      // the document's warnings (api/request.hpp, Warning)
+      {"undeclared-condition", "a condition used but not declared in \"conditions\": a typo, most often"},
+      {"similar-names", "two names that differ only in case or '_'"},
   };
   return rules;
 }

@@ -14,7 +14,8 @@ namespace cbt::api {
 // never-returns), "warning" for the others.
 std::string_view severity_of(std::string_view code);
 
-// Every finding code, in the order of Finding::Code, with one line saying what it means.
+// Every finding code, in the order of Finding::Code, then the codes of the document's warnings
+// (which lint reports as findings), each with one line saying what it means.
 struct FindingRule {
   std::string_view code;
   std::string_view summary;

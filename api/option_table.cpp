@@ -157,6 +157,15 @@ const std::vector<OptionSpec>& option_specs() {
        nullptr,
        nullptr,
        [](const Options& o) { return std::string(o.failure_profile ? "true" : "false"); }},
+      {"strict",
+       OptionSpec::Kind::flag,
+       "the document's warnings (a condition used but not declared in \"conditions\", names that differ only in "
+       "case or '_') are errors: a 422 instead of an answer",
+       {"true", "false"},
+       set_flag<&Options::strict>,
+       nullptr,
+       nullptr,
+       [](const Options& o) { return std::string(o.strict ? "true" : "false"); }},
   };
   return table;
 }

@@ -56,6 +56,11 @@ class Finisher {
       return {std::nullopt, not_implemented("\"diagnose\" is answered under \"semantics\": \"plans\" or "
                                             "\"execution\", not under \"compare\"")};
     if (std::optional<Problem> refused = outcomes_refused()) return {std::nullopt, std::move(*refused)};
+    if (req.options.strict && !req.warnings.empty()) {
+      std::vector<ProblemError> errors;
+      for (const Warning& w : req.warnings) errors.push_back({w.pointer, w.detail + " (options.strict)"});
+      return {std::nullopt, model_check_failed(std::move(errors))};
+    }
     const std::vector<ValidationIssue> issues = validate(req.model, req.options.semantics);
     // An answer that names nodes (runs, findings, the issues below) holds their pointers: past
     // the reply limit, it could not be sent, and building them would take that much memory.
@@ -308,6 +313,7 @@ std::string canonical_form(const Request& req) {
   if (req.initial_state) append_lits(out, *req.initial_state);
   if (req.options.diagnose) out += "\nD " + std::to_string(req.declared_conditions);
   if (req.initial_state || req.options.explain || req.options.diagnose) append_node_names(out, req);
+  for (const Warning& w : req.warnings) out += "\nW " + w.code + ' ' + w.pointer + ' ' + w.detail;  // in the answer
   return out;
 }
 

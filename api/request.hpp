@@ -27,6 +27,15 @@ struct Limits {
   std::size_t max_reply_bytes = 32u << 20;  // bytes of a reply (422 above), and of the tree's node pointers
 };
 
+// A finding about the document that does not stop the answer (docs/input-format.md,
+// "Warnings"); options.strict makes each an error at its pointer.
+struct Warning {
+  std::string code;  // "undeclared-condition", "similar-names"
+  std::string pointer;
+  std::string detail;
+  std::string suggestion;  // the name most likely meant; "" when none is near
+};
+
 struct Request {
   Model model;
   Options options;
@@ -41,7 +50,13 @@ struct Request {
   // XML input: where the model's other parts came from, by pointer ("/actions/Go" -> its
   // <TreeNodesModel> entry, "/conditions", "/goal", "/assume" -> the main tree's <SubTree> entry)
   std::map<std::string, XmlPlace> model_places;
+  // At most kMostWarnings, in the order of the names' first use (section by section, as the
+  // conditions are numbered), each at that use.
+  std::vector<Warning> warnings;
+  std::size_t warnings_left_out = 0;
 };
+
+inline constexpr std::size_t kMostWarnings = 100;
 
 // Either a request that passed the schema and the model checks, or the problem.
 struct Parsed {

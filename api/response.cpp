@@ -109,6 +109,7 @@ nlohmann::ordered_json render_requirements(const Request& req, const Result& res
   }
   out["stats"] = stats_object(res.stats);
   if (req.options.outcomes != OutcomeMode::nominal) out["stats"]["most_failures"] = res.stats.most_failures;
+  add_warnings(req, out);
   return out;
 }
 
@@ -127,6 +128,7 @@ nlohmann::ordered_json render_comparison(const Request& req, const Comparison& c
   out["stats"] = {{"time_ms", std::round(c.time_ms * 1000) / 1000},
                   {"plans", stats_object(c.plans.stats)},
                   {"execution", stats_object(c.execution.stats)}};
+  add_warnings(req, out);
   return out;
 }
 
@@ -303,6 +305,24 @@ void name_model_part(nlohmann::ordered_json& d, const Request& req, const Findin
 
 }  // namespace
 
+nlohmann::ordered_json warning_object(const Request& req, const Warning& w, const char* text_key) {
+  nlohmann::ordered_json item = {{"code", w.code}, {"pointer", w.pointer}, {text_key, w.detail}};
+  if (!w.suggestion.empty()) item["suggestion"] = w.suggestion;
+  if (const XmlPlace* at = model_place(req, w.pointer)) {  // XML: the model entry's line
+    item["line"] = at->line;
+    if (!at->file.empty()) item["file"] = at->file;
+  }
+  return item;
+}
+
+void add_warnings(const Request& req, nlohmann::ordered_json& out) {
+  if (req.warnings.empty()) return;
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const Warning& w : req.warnings) list.push_back(warning_object(req, w));
+  out["warnings"] = std::move(list);
+  if (req.warnings_left_out) out["warnings_left_out"] = req.warnings_left_out;
+}
+
 nlohmann::ordered_json render_failure_profile(const FailureProfile& profile) {
   // a count is written as an integer where a double holds it exactly
   const auto count = [](double states) {
@@ -439,6 +459,7 @@ nlohmann::ordered_json render_standalone_check(const Request& req, nlohmann::ord
   out["semantics"] = std::string(to_string(req.options.semantics));
   out["stats"] = {{"method", std::string(method)}, {"time_ms", std::round(time_ms * 1000) / 1000}};
   if (runs_ticked) out["stats"]["runs_ticked"] = *runs_ticked;
+  add_warnings(req, out);
   return out;
 }
 
@@ -636,6 +657,7 @@ nlohmann::ordered_json validation_document(const Request& request) {
   out["semantics"] = std::string(to_string(request.options.semantics));
   out["outcomes"] = std::string(to_string(request.options.outcomes));
   out["tree"] = drawn_tree(request);
+  add_warnings(request, out);
   return out;
 }
 

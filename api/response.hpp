@@ -28,6 +28,11 @@ std::string render_literal(Lit l, const Model& model);
 // The response document of a solved request. Requires: result.status == Status::solved.
 nlohmann::ordered_json render_requirements(const Request& request, const Result& result);
 
+// "warnings" (and "warnings_left_out") into `out` when the request has some (Request::warnings).
+void add_warnings(const Request& request, nlohmann::ordered_json& out);
+// One warning as JSON: code, pointer, its text under `text_key`, suggestion, the XML line.
+nlohmann::ordered_json warning_object(const Request& request, const Warning& warning, const char* text_key = "detail");
+
 // The response document of a compared request ("semantics": "compare"): both requirement
 // objects, only_plans and only_execution (each a formula, a DNF and an example state or null),
 // both horizons and both solves' stats. Requires: comparison.status == Status::solved.

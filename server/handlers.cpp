@@ -355,13 +355,17 @@ Reply lint(Prepared& p, Workspace& workspace) try {
   if (d.status == Status::timeout) return timeout_reply(req);
   if (d.status != Status::solved) return unsolved_reply(req, d.status, d.message);
   nlohmann::ordered_json doc;
-  doc["diagnostics"] = api::render_diagnostics(req, d.findings);
+  // the document's warnings first, as findings of their own codes
+  doc["diagnostics"] = nlohmann::ordered_json::array();
+  for (const api::Warning& w : req.warnings) doc["diagnostics"].push_back(api::warning_object(req, w, "reason"));
+  for (auto& f : api::render_diagnostics(req, d.findings)) doc["diagnostics"].push_back(std::move(f));
   doc["semantics"] = std::string(to_string(req.options.semantics));
   doc["stats"] = {{"time_ms", std::round(d.time_ms * 1000) / 1000}};
+  if (req.warnings_left_out) doc["warnings_left_out"] = req.warnings_left_out;
   Reply r = json_reply(std::move(doc), req, 0, true);
   r.engine.clear();  // no solve ran
   r.cubes = -1;
-  r.findings = static_cast<std::int64_t>(d.findings.size());
+  r.findings = static_cast<std::int64_t>(d.findings.size() + req.warnings.size());
   return bounded(std::move(r), p.max_reply_bytes);
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));

@@ -51,6 +51,9 @@ struct Options {
   // Execution semantics: with the answer, robust R's size for max_failures 0, 1, 2, ... until it
   // is the unbounded one (core/explain/failure_profile.hpp).
   bool failure_profile = false;
+  // api/ only: a document's warnings (a condition used but not declared, names that differ only
+  // in case or '_') refused as errors, a 422, instead of answered with.
+  bool strict = false;
   // allsat only: per-node summaries (a node's own summary capped at 4,096 pairs, or this if
   // lower) and the backward walk are tried first, and given up for enumeration as soon as a
   // set of the walk holds more rows than this; 0 means enumeration alone. Not on the wire:

@@ -15,7 +15,9 @@ TEST(LintReport, TheRulesAreTheFindingCodesInOrder) {
     EXPECT_EQ(rules[i].code, to_string(code));
     if (code == Finding::Code::single_point_of_failure) break;  // the last code
   }
-  EXPECT_EQ(rules.size(), i + 1);
+  ASSERT_EQ(rules.size(), i + 3);  // and the two codes of the document's warnings
+  EXPECT_EQ(rules[i + 1].code, "undeclared-condition");
+  EXPECT_EQ(rules[i + 2].code, "similar-names");
   EXPECT_EQ(api::severity_of("goal-unreachable"), "error");
   EXPECT_EQ(api::severity_of("dead-node"), "warning");
 }

@@ -236,6 +236,14 @@ function bigTree(count) {
     check(codes.length > 0 && marked.length > 0, `diagnostics listed (${codes.join(', ')}) and marked on the tree (${marked.join(', ')})`);
     await shot('07-diagnostics');
 
+    // 5b. a typo in a declared condition: a warning listed and marked in the editor, the answer still given
+    await choose(page, '#examples', { label: 'typo.json — a typo the warnings catch' });
+    await page.waitForSelector('#warnings li');
+    check((await page.textContent('#warnings li')).includes("did you mean 'ObjectNear'"), 'the typo is a warning naming the condition meant');
+    await waitUntil(page, () => document.querySelectorAll('.cm-lintRange-warning').length > 0);
+    check((await page.textContent('.cm-lintRange-warning')).includes('ObjectNeer'), 'the editor marks the typo as a warning');
+    check((await page.textContent('#answer code.formula')).includes('ObjectNeer'), 'the answer is given, with the typo as a condition');
+
     // 6. compare shows the two difference sets
     await choose(page, '#examples', { label: 'exec_fallback_effects.json — plans vs execution' });
     await choose(page, '#semantics', 'compare');

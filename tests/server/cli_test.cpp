@@ -488,6 +488,19 @@ TEST(Cli, LintPrintsOneLinePerFindingAndExitsOneWithFindings) {
                        ": /tree/children/0/children/1/children/1: recovery-never-helps: removing it leaves robust R "
                        "unchanged for max_failures 0 to 1: it turns no failure into a success\n");
   EXPECT_EQ(run(kBin + " lint --outcomes nominal " + nav).out, "");
+  for (const char* typo : {"typo.json", "typo.xml"}) {  // the document's warnings, first, as findings
+    const std::string f = (kExamples / typo).string();
+    r = run(kBin + " lint " + f);
+    EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+    EXPECT_EQ(r.out,
+              f + (std::string(typo) == "typo.xml" ? ":13" : ": /actions/PassObject/pre/0") +
+                  ": undeclared-condition: condition 'ObjectNeer' is not declared in \"conditions\" (did you mean "
+                  "'ObjectNear'?)\n");
+    EXPECT_EQ(run(kBin + " lint --ignore undeclared-condition " + f).exit_code, 0);
+  }
+  r = run(kBin + " solve --strict true " + (kExamples / "typo.json").string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.err.find("(options.strict)"), std::string::npos) << r.err;
   r = run(kBin + " lint --semantics compare " + dead);
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;  // a 501: asks for what is not built
   EXPECT_NE(r.err.find("not under \"compare\""), std::string::npos) << r.err;
@@ -512,7 +525,7 @@ TEST(Cli, LintForContinuousIntegration) {
   EXPECT_EQ(sarif["version"], "2.1.0");
   const nlohmann::json& run0 = sarif["runs"][0];
   EXPECT_EQ(run0["tool"]["driver"]["name"], "cbtreq");
-  EXPECT_EQ(run0["tool"]["driver"]["rules"].size(), 11u);
+  EXPECT_EQ(run0["tool"]["driver"]["rules"].size(), 13u);
   ASSERT_EQ(run0["results"].size(), 1u);
   const nlohmann::json& result = run0["results"][0];
   EXPECT_EQ(result["ruleId"], "unused-action");

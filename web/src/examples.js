@@ -13,6 +13,7 @@ import execParallel from '../../examples/exec_parallel_subtrees.json';
 import execRetry from '../../examples/exec_retry.json';
 import nav2 from '../../examples/nav2_navigate.xml';
 import outcomesNav2 from '../../examples/exec_outcomes_nav2.json';
+import typo from '../../examples/typo.json';
 
 export const EXAMPLES = [
   { name: 'paper.json — the paper’s example', text: paper },
@@ -28,4 +29,5 @@ export const EXAMPLES = [
   { name: 'exec_retry.json — decorators', text: execRetry },
   { name: 'nav2_navigate.xml — a Nav2 tree', text: nav2 },
   { name: 'exec_outcomes_nav2.json — actions that fail', text: outcomesNav2 },
+  { name: 'typo.json — a typo the warnings catch', text: typo },
 ];

@@ -98,6 +98,7 @@ async function solve() {
     if (serial !== page.serial) return;
     if (!v.ok) return showProblem(v.json, doc);
     clearProblem();
+    showWarnings(v.json.warnings || [], doc);
     page.semantics = v.json.semantics;
     page.outcomes = v.json.outcomes;
     page.conditions = v.json.conditions;
@@ -176,6 +177,15 @@ function clearAnswer(keepTree) {
   $('witness').hidden = true;
   $('diagnostics').replaceChildren();
   $('state').replaceChildren();
+}
+
+// The document's warnings (a condition used but not declared, ...) marked in the editor, as
+// the linter's are: the answer is given, but may not be the one meant.
+function showWarnings(warnings, doc) {
+  const marks = problemMarks(doc, { title: 'Warning', errors: warnings });
+  editor.dispatch(setDiagnostics(editor.state, marks.map((m) => ({
+    from: m.range[0], to: m.range[1], severity: 'warning', message: m.message,
+  }))));
 }
 
 function showProblem(problem, doc, { keepTree = false } = {}) {
@@ -310,12 +320,15 @@ function renderFindings() {
     m.note += (m.note ? '\n' : '') + `${f.code}: ${f.reason}`;
     page.findings.set(f.pointer, m);
   }
-  const items = list.map((f) => h('li', { 'data-code': f.code },
+  const item = (f, text) => h('li', { 'data-code': f.code },
     h('span', { class: 'code' }, f.code), ' ', h('span', { class: 'pointer' }, f.line ? placeText(f) : f.pointer),
-    ' ', f.reason));
+    ' ', text);
+  const warnings = page.answer.warnings || [];
   $('diagnostics').replaceChildren(
+    warnings.length ? h('h3', {}, `warnings (${warnings.length})`) : '',
+    h('ul', { id: 'warnings' }, warnings.map((w) => item(w, w.detail))),
     page.answer.diagnostics === undefined ? '' : h('h3', {}, list.length ? `diagnostics (${list.length})` : 'diagnostics: none'),
-    h('ul', {}, items));
+    h('ul', {}, list.map((f) => item(f, f.reason))));
 }
 
 // ---- witnesses -----------------------------------------------------------------------------
