@@ -34,7 +34,7 @@ using xml::elements;
 using xml::first_element;
 using xml::models_action;
 using xml::next_element;
-using xml::Node;
+using XmlNode = xml::Node;  // not Node: cbt::Node is the model's (a unity batch sees both)
 using xml::Source;
 using Json = nlohmann::ordered_json;
 
@@ -220,7 +220,7 @@ class XmlReader {
         return out;
       }
       read_json_kinds();
-      if (const Node main = main_tree()) {
+      if (const XmlNode main = main_tree()) {
         main_id_ = attribute(main, "ID") ? attribute(main, "ID") : "";
         document(main);
       }
@@ -270,7 +270,7 @@ class XmlReader {
     Source& src = sources_.emplace_back(std::move(text), origin);
     if (std::optional<Problem> p = src.parse()) return p;
     source_of_[src.doc.internal_object()] = &src;
-    const Node root = first_element(src.doc);
+    const XmlNode root = first_element(src.doc);
     if (std::string_view(root.name()) != "root") {
       invalid(root, "the document element must be <root> (BehaviorTree.CPP's format)");
       return std::nullopt;
@@ -279,7 +279,7 @@ class XmlReader {
     if (origin.empty() && attribute(root, "main_tree_to_execute")) main_name_ = attribute(root, "main_tree_to_execute");
     if (origin.empty() && attribute(root, "BTCPP_format"))
       v3_ = std::string_view(attribute(root, "BTCPP_format")) == "3";
-    for (Node e = first_element(root); e; e = next_element(e)) {
+    for (XmlNode e = first_element(root); e; e = next_element(e)) {
       const std::string_view name = e.name();
       if (name == "BehaviorTree") {
         add_tree(e);
@@ -295,7 +295,7 @@ class XmlReader {
     return std::nullopt;
   }
 
-  std::optional<Problem> include(Node e) {
+  std::optional<Problem> include(XmlNode e) {
     const char* path = attribute(e, "path");
     if (!path) {
       invalid(e, "<include> needs a path attribute");
@@ -325,10 +325,10 @@ class XmlReader {
     return p;
   }
 
-  void add_tree(Node e) {
+  void add_tree(XmlNode e) {
     const std::string id = attribute(e, "ID") ? attribute(e, "ID") : "";
     if (trees_.count(id)) return invalid(e, "a second <BehaviorTree ID=\"" + id + "\">");
-    Node child = first_element(e);
+    XmlNode child = first_element(e);
     if (!child || next_element(child)) return invalid(e, "a <BehaviorTree> must hold exactly one node (its root)");
     trees_[id] = e;
     tree_order_.push_back(id);
@@ -337,8 +337,8 @@ class XmlReader {
   // <TreeNodesModel>: actions with pre and post, conditions with their literal, custom
   // controls and decorators with their kind. An entry without these (a Groot2 palette's, or
   // one BehaviorTree.CPP writes, with ports and descriptions only) says nothing about the node.
-  void read_models(Node models) {
-    for (Node e = first_element(models); e; e = next_element(e)) {
+  void read_models(XmlNode models) {
+    for (XmlNode e = first_element(models); e; e = next_element(e)) {
       const char* id = attribute(e, "ID");
       if (!id) continue;  // Groot2 writes only entries with an ID; others say nothing about nodes
       const std::string_view what = e.name();
@@ -356,7 +356,7 @@ class XmlReader {
     }
   }
 
-  void read_action(Node e, const std::string& id) {
+  void read_action(XmlNode e, const std::string& id) {
     auto list = [&](const char* name) { return literal_list(attribute(e, name) ? attribute(e, name) : ""); };
     ActionModel a{list("pre"), list("post"), place(e), false, list("post_fail")};
     if (const char* may_fail = attribute(e, "may_fail")) {
@@ -372,7 +372,7 @@ class XmlReader {
   }
 
   // A condition's literal (without one, it tests its ID, unless another entry says what).
-  void read_condition(Node e, const std::string& id) {
+  void read_condition(XmlNode e, const std::string& id) {
     const char* given = attribute(e, "literal");
     if (!given) {
       conditions_.try_emplace(id, id);
@@ -387,15 +387,15 @@ class XmlReader {
 
   // The defaults of an entry's <input_port name default>s: the value a parametric literal takes
   // where an instance does not set the port (the first entry to give one holds).
-  void read_port_defaults(Node e, const std::string& id) {
-    for (Node port = first_element(e); port; port = next_element(port))
+  void read_port_defaults(XmlNode e, const std::string& id) {
+    for (XmlNode port = first_element(e); port; port = next_element(port))
       if (std::string_view(port.name()) == "input_port" && attribute(port, "name") && attribute(port, "default"))
         port_defaults_[id].try_emplace(attribute(port, "name"), attribute(port, "default"));
   }
 
   // Whether the parametric literals of an action's model are well formed (the others are the
   // document reader's to check, at the entry's line too); a 422 at the entry when not.
-  bool templates_ok(Node e, const std::string& id, const ActionModel& a) {
+  bool templates_ok(XmlNode e, const std::string& id, const ActionModel& a) {
     bool ok = true;
     for (const auto* list : {&a.pre, &a.post, &a.post_fail})
       for (const std::string& literal : *list)
@@ -409,7 +409,7 @@ class XmlReader {
 
   // Whether `meaning` agrees with what an earlier model entry said `id` means (the first one
   // holds); when not, a 422 at `e` naming the other place.
-  bool agrees(Node e, const std::string& id, const std::string& meaning) {
+  bool agrees(XmlNode e, const std::string& id, const std::string& meaning) {
     const auto [it, first] = meanings_.try_emplace(id, meaning, place(e));
     if (first || it->second.first == meaning) return true;
     refuse(e, "a second model of '" + id + "' that says otherwise: " + meaning + " here, " + it->second.first + " at " +
@@ -460,11 +460,11 @@ class XmlReader {
     report("unknown kind '" + kind + "' for '" + id + "': one of " + declarable_kinds());
   }
 
-  Node main_tree() {
-    if (!invalid_.empty()) return Node();
+  XmlNode main_tree() {
+    if (!invalid_.empty()) return XmlNode();
     if (trees_.empty()) {
       invalid(root_, "no <BehaviorTree> in the document");
-      return Node();
+      return XmlNode();
     }
     std::string ids;
     for (const std::string& id : tree_order_) ids += (ids.empty() ? "" : ", ") + id;
@@ -472,27 +472,27 @@ class XmlReader {
       invalid(root_, "several <BehaviorTree>s (" + ids +
                          ") and no main_tree_to_execute on <root>: pick one with --main-tree ID (\"main_tree\" in "
                          "JSON, ?main_tree=ID over HTTP), as createTree(ID) does");
-      return Node();
+      return XmlNode();
     }
     const std::string& name = !picked_.empty() ? picked_ : main_name_.empty() ? tree_order_[0] : main_name_;
     auto it = trees_.find(name);
     if (it == trees_.end()) {
       invalid(root_, std::string(picked_.empty() ? "main_tree_to_execute" : "main_tree") + " names \"" + name +
                          "\", but no <BehaviorTree> has that ID (the trees: " + ids + ")");
-      return Node();
+      return XmlNode();
     }
     return it->second;
   }
 
   // Where an element's start tag begins ('<' is the byte before its name).
-  XmlPlace place(Node e) const {
+  XmlPlace place(XmlNode e) const {
     if (!e) return {1, 1, "", ""};
     const auto src = source_of_.find(e.root().internal_object());
     if (src == source_of_.end()) return {1, 1, e.name(), ""};
     return src->second->place(e);
   }
-  void invalid(Node e, std::string message) { invalid_.push_back({"", std::move(message), place(e)}); }
-  void refuse(Node e, std::string message) { refused_.push_back({"", std::move(message), place(e)}); }
+  void invalid(XmlNode e, std::string message) { invalid_.push_back({"", std::move(message), place(e)}); }
+  void refuse(XmlNode e, std::string message) { refused_.push_back({"", std::move(message), place(e)}); }
 
   // The expansion, without recursion: a stack of steps, each a node to read from an element or
   // events to write once everything above it in the stack is written. A node's children are
@@ -501,7 +501,7 @@ class XmlReader {
   struct Step {
     enum class Kind { node, children, close_object, close_children, end_subtree, then };
     Kind kind = Kind::node;
-    Node e{};                              // node: its element; children: the next child
+    XmlNode e{};                           // node: its element; children: the next child
     std::string pointer{};                 // node: where it stands; children: the parent's
     std::size_t depth = 0;                 // of the node (children: of the next child)
     std::string name{};                    // node: the name it takes when it has none of its own
@@ -512,7 +512,7 @@ class XmlReader {
     std::function<void()> then{};          // then: events to write
   };
 
-  void expand(Node root) {
+  void expand(XmlNode root) {
     std::vector<Step> stack;
     stack.push_back({Step::Kind::node, root, "/tree", 1});
     while (!stack.empty()) {
@@ -542,7 +542,7 @@ class XmlReader {
   }
 
   // How many children the parent of a first child `e` has.
-  static std::size_t siblings(Node e) {
+  static std::size_t siblings(XmlNode e) {
     std::size_t n = 0;
     for (; e; e = next_element(e)) ++n;
     return n;
@@ -579,7 +579,7 @@ class XmlReader {
     doc_.end_object();
   }
   // A node's children, the first one next, under a parent of kind k.
-  void children(const Step& s, Node first, Kind k, std::vector<Step>& stack) {
+  void children(const Step& s, XmlNode first, Kind k, std::vector<Step>& stack) {
     doc_.key("children");
     doc_.start_array();
     stack.push_back({Step::Kind::children, first, s.pointer, s.depth + 1, "", 0, {}, k});
@@ -587,7 +587,7 @@ class XmlReader {
 
   // The node an element stands for.
   void node(const Step& s, std::vector<Step>& stack) {
-    const Node e = s.e;
+    const XmlNode e = s.e;
     admit(s.pointer, e, s.depth);
     const std::string_view tag = e.name();
     const char* id_attr = explicit_form(tag) ? attribute(e, "ID") : e.name();
@@ -664,7 +664,7 @@ class XmlReader {
 
   // ParallelAll's max_failures, when given as a number: a count from 1 to the children, a
   // negative one counted from the end (k + 1 + v, as ParallelAllNode::setFailureThreshold()).
-  void max_failures(Node e, std::size_t kids) {
+  void max_failures(XmlNode e, std::size_t kids) {
     const char* given = attribute(e, "max_failures");
     if (!given || blackboard_value(given)) return;
     const std::optional<long long> v = integer(given);
@@ -681,7 +681,7 @@ class XmlReader {
   // A control or decorator node of kind k (`builtin` when it is one: its ports are checked).
   void inner(const Step& s, const std::string& id, Kind k, const Builtin* builtin, const std::string& name,
              std::vector<Step>& stack) {
-    const Node e = s.e;
+    const XmlNode e = s.e;
     if (builtin) check_ports(e, id, *builtin);
     const std::size_t kids = elements(e).size();
     if (std::optional<std::string> wrong = wrong_arity(k, id, kids)) {
@@ -712,7 +712,7 @@ class XmlReader {
 
   // The ports of Nav2's RecoveryNode (number_of_retries, an int, default 1) and RoundRobin
   // (wrap_around, a bool BehaviorTree.CPP reads as true/false/1/0, default false).
-  void nav2_ports(Node e, Kind k) {
+  void nav2_ports(XmlNode e, Kind k) {
     const char* port = k == Kind::recovery ? "number_of_retries" : k == Kind::round_robin ? "wrap_around" : nullptr;
     const char* text = port ? attribute(e, port) : nullptr;
     if (!text) return;
@@ -736,7 +736,7 @@ class XmlReader {
 
   // One more node of the document at `pointer`, `depth` levels down, made from element e:
   // within the limits, or the limit's problem.
-  void admit(const std::string& pointer, Node e, std::size_t depth) {
+  void admit(const std::string& pointer, XmlNode e, std::size_t depth) {
     if (nodes_ % kNodesPerLook == 0) look_at_the_clock();
     if (depth > limits_.max_depth)
       throw LimitHit{located(limit_exceeded("the tree is deeper than " + std::to_string(limits_.max_depth) +
@@ -757,7 +757,7 @@ class XmlReader {
 
   // A built-in's attributes: its ports, `name`, the `_`-attributes Groot2 keeps; a port must
   // hold a value, not a blackboard entry.
-  void check_ports(Node e, const std::string& id, const Builtin& b) {
+  void check_ports(XmlNode e, const std::string& id, const Builtin& b) {
     for (const pugi::xml_attribute a : e.attributes()) {
       const std::string_view name = a.name();
       if (name == "name" || name == "ID" || name.front() == '_') continue;
@@ -771,7 +771,7 @@ class XmlReader {
   }
 
   // num_cycles or num_attempts: an integer >= 1 (-1, forever, is no single tick).
-  long long count(Node e, const std::string& id, const char* port, long long stand_in) {
+  long long count(XmlNode e, const std::string& id, const char* port, long long stand_in) {
     const char* text = attribute(e, port);
     if (!text) {
       refuse(e, id + " needs " + port);
@@ -789,7 +789,7 @@ class XmlReader {
 
   // v4: success_count (default -1: all) and failure_count (default 1), negative ones counted
   // from the end (k + 1 + v); v3: threshold M, failing once M is out of reach.
-  void thresholds(Node e, std::size_t k) {
+  void thresholds(XmlNode e, std::size_t k) {
     const auto kids = static_cast<long long>(k);
     auto read = [&](const char* port, long long fallback) -> long long {
       const char* text = attribute(e, port);
@@ -818,7 +818,7 @@ class XmlReader {
   // An action or a condition, by its model; a leaf without one is listed (all of them at once).
   void leaf(const Step& s, const std::string& id, std::string_view tag, const std::string& name,
             std::vector<Step>& stack) {
-    const Node e = s.e;
+    const XmlNode e = s.e;
     if (first_element(e) && misdeclared_.count(id)) return refused_node(s, stack);  // its declaration said so
     if (first_element(e)) {
       refuse(e, "'" + id + "' has children but is no built-in node: declare what it means with <" +
@@ -849,7 +849,7 @@ class XmlReader {
 
   // An instance's literals with its ports filled in (its attribute, else the model's default);
   // a 422 at the instance for a port without a value.
-  Filled filled(Node e, const std::string& id, const std::vector<std::string>& literals) {
+  Filled filled(XmlNode e, const std::string& id, const std::vector<std::string>& literals) {
     const auto defaults = port_defaults_.find(id);
     Filled f = fill(literals, [&](const std::string& port) -> std::optional<std::string> {
       if (const char* given = attribute(e, port.c_str())) return port_value(given, port);
@@ -867,7 +867,7 @@ class XmlReader {
   // The action an instance of a modelled action ID runs: the ID itself, or for a parametric model
   // the ID with the instance's port values (`Navigate__pantry`), one action per distinct filling;
   // nothing when the instance is refused.
-  std::optional<std::string> instance_of(Node e, const std::string& id, const ActionModel& a) {
+  std::optional<std::string> instance_of(XmlNode e, const std::string& id, const ActionModel& a) {
     if (!a.parametric()) return id;
     std::vector<std::string> literals = a.pre;
     literals.insert(literals.end(), a.post.begin(), a.post.end());
@@ -914,11 +914,11 @@ class XmlReader {
   // resetting it (checking none then either), pre-conditions are refused.
   using Term = script::Term;
 
-  static bool precondition_skips(Node e) {
+  static bool precondition_skips(XmlNode e) {
     const char* otherwise = attribute(e, "else");
     return std::string_view(e.name()) == "Precondition" && otherwise && std::string_view(otherwise) == "SKIPPED";
   }
-  static bool scripted(Node e) {
+  static bool scripted(XmlNode e) {
     for (const char* a : kPreConditions)
       if (attribute(e, a)) return true;
     for (const char* a : kPostConditions)
@@ -928,7 +928,7 @@ class XmlReader {
 
   // Whether a node may return SKIPPED: a pre-condition may skip it, or it is a <SubTree> whose
   // root may.
-  bool may_skip(Node e) const {
+  bool may_skip(XmlNode e) const {
     for (std::size_t hops = 0; e && hops <= trees_.size(); ++hops) {
       if (attribute(e, "_skipIf") || attribute(e, "_while") || precondition_skips(e)) return true;
       const std::string_view tag = e.name();
@@ -941,9 +941,9 @@ class XmlReader {
   }
 
   // A Sequence or Fallback whose children may all be skipped is skipped itself when they are.
-  void every_child_skips(Node e, Kind k) {
+  void every_child_skips(XmlNode e, Kind k) {
     if (script::under(k, 0, 0).skip == script::Skip::unmodelled) return;
-    for (Node c = first_element(e); c; c = next_element(c))
+    for (XmlNode c = first_element(e); c; c = next_element(c))
       if (!may_skip(c)) return;
     refuse(e,
            "every child of this node may be skipped (_skipIf, _while): BehaviorTree.CPP then skips the node itself, "
@@ -951,12 +951,12 @@ class XmlReader {
   }
 
   // Whether a node's subtree may return RUNNING (v4's pauses), so that a _while is checked again.
-  bool may_run(Node top) const {
+  bool may_run(XmlNode top) const {
     if (v3_) return false;
-    std::vector<Node> todo{top};
+    std::vector<XmlNode> todo{top};
     std::set<std::string> seen;
     while (!todo.empty()) {
-      const Node e = todo.back();
+      const XmlNode e = todo.back();
       todo.pop_back();
       const std::string_view tag = e.name();
       const std::string id = explicit_form(tag) && attribute(e, "ID") ? attribute(e, "ID") : e.name();
@@ -969,7 +969,7 @@ class XmlReader {
         return true;
       if ((tag == "SubTree" || tag == "SubTreePlus") && seen.insert(id).second)
         if (auto tree = trees_.find(id); tree != trees_.end()) todo.push_back(first_element(tree->second));
-      for (Node c = first_element(e); c; c = next_element(c)) todo.push_back(c);
+      for (XmlNode c = first_element(e); c; c = next_element(c)) todo.push_back(c);
     }
     return false;
   }
@@ -982,9 +982,9 @@ class XmlReader {
   // The condition a key names here: itself in the main tree, through each enclosing <SubTree>'s
   // remapping (`key="{outer}"`, `{=}`, _autoremap, its model's port default) outwards; `@key` is
   // the root blackboard's. A 422 at `e` when the key is local to a subtree or set to a constant.
-  bool resolved(Node e, const char* attr, std::string& key) {
+  bool resolved(XmlNode e, const char* attr, std::string& key) {
     for (std::size_t level = calls_.size(); key[0] != '@' && level-- > 0;) {
-      const Node call = calls_[level];
+      const XmlNode call = calls_[level];
       const bool autoremap = attribute(call, "_autoremap") && script::truth(attribute(call, "_autoremap"));
       const char* given = remapping(call, key, autoremap);
       if (given && std::string_view(given) == "{=}") continue;
@@ -1006,7 +1006,7 @@ class XmlReader {
 
   // What a <SubTree> call gives a key of its tree: its attribute of that name, else (without
   // _autoremap) the default of its model's port; nullptr when neither.
-  const char* remapping(Node call, const std::string& key, bool autoremap) const {
+  const char* remapping(XmlNode call, const std::string& key, bool autoremap) const {
     if (key == "ID" || key == "name" || key[0] == '_') return nullptr;  // no ports (IsAllowedPortName)
     if (const char* given = attribute(call, key.c_str())) return given;
     const char* id = attribute(call, "ID");
@@ -1018,7 +1018,7 @@ class XmlReader {
 
   // The expression of a condition's script in attribute `attr`, its keys resolved; nothing when
   // there is none or it is refused (a 422 at e).
-  std::optional<Term> condition_of(Node e, const char* attr) {
+  std::optional<Term> condition_of(XmlNode e, const char* attr) {
     const char* code = attribute(e, attr);
     if (!code) return std::nullopt;
     script::Condition c = script::parse_condition(code, enums_);
@@ -1039,7 +1039,7 @@ class XmlReader {
   }
 
   // Where each key of a finite domain first met a number, and a 422 at a domain past kMaxValues.
-  void note_domains(Node e) {
+  void note_domains(XmlNode e) {
     for (const auto& [key, domain] : found_)
       if (domain_places_.try_emplace(key, place(e)).second || domain.values.size() == script::kMaxValues + 1)
         if (domain.values.size() > script::kMaxValues)
@@ -1051,7 +1051,7 @@ class XmlReader {
   const script::Domains& domains() const { return known_ ? *known_ : found_; }
 
   // The assignments of the scripts in `attrs`, run in that order, keys resolved.
-  std::vector<script::Assignment> effects_of(Node e, std::initializer_list<const char*> attrs) {
+  std::vector<script::Assignment> effects_of(XmlNode e, std::initializer_list<const char*> attrs) {
     std::vector<script::Assignment> out;
     for (const char* attr : attrs)
       if (const char* code = attribute(e, attr)) {
@@ -1075,7 +1075,7 @@ class XmlReader {
 
   // An assigned expression with its keys resolved and its numbers written as conditions; a 422
   // at e when it cannot be.
-  bool value_resolved(Node e, const char* attr, const char* code, Term& t) {
+  bool value_resolved(XmlNode e, const char* attr, const char* code, Term& t) {
     bool ok = true;
     script::for_each_key(t, [&](std::string& key) { ok = resolved(e, attr, key) && ok; });
     if (!ok) return false;
@@ -1096,7 +1096,7 @@ class XmlReader {
     std::optional<Term> value;  // key := value: the actions `set` and `unset`
     std::string set, unset;
   };
-  std::vector<EffectStep> effect_steps(Node e, const std::string& role,
+  std::vector<EffectStep> effect_steps(XmlNode e, const std::string& role,
                                        const std::vector<script::Assignment>& effects) {
     std::vector<EffectStep> out;
     std::vector<script::Assignment> run;
@@ -1119,7 +1119,7 @@ class XmlReader {
   }
 
   // The nodes of effect_steps() at `pointer` (`admitted`: that node counted already).
-  void effects_node(const std::vector<EffectStep>& steps, const std::string& pointer, std::size_t depth, Node e,
+  void effects_node(const std::vector<EffectStep>& steps, const std::string& pointer, std::size_t depth, XmlNode e,
                     const std::string& name, bool admitted) {
     if (!admitted) admit(pointer, e, depth);
     if (steps.size() == 1 && !steps[0].value) return action_node(steps[0].action, name);
@@ -1170,7 +1170,7 @@ class XmlReader {
     return post;
   }
 
-  std::string effect_action(Node e, const std::string& role, const std::vector<script::Assignment>& effects) {
+  std::string effect_action(XmlNode e, const std::string& role, const std::vector<script::Assignment>& effects) {
     const std::vector<std::string> post = effect_literals(effects);
     const XmlPlace at = place(e);
     std::string base;
@@ -1199,7 +1199,7 @@ class XmlReader {
   // AlwaysFailure, && a sequence and || a fallback (or the other way round, negated), a == b
   // (a && b) || (!a && !b). `admitted`: the node at `pointer` is counted already.
   void term(const Term& t, bool positive, const std::string& pointer, std::size_t depth, const std::string& name,
-            Node e, bool admitted, const char* why) {
+            XmlNode e, bool admitted, const char* why) {
     if (!admitted) admit(pointer, e, depth);
     switch (t.op) {
       case Term::Op::key:
@@ -1236,7 +1236,7 @@ class XmlReader {
   };
 
   void scripts(const Step& s, const std::string& id, std::vector<Step>& stack) {
-    const Node e = s.e;
+    const XmlNode e = s.e;
     const std::string label = attribute(e, "name") ? attribute(e, "name") : id;
     std::optional<Term> failure_if = condition_of(e, "_failureIf"), success_if = condition_of(e, "_successIf");
     const bool checked =
@@ -1272,7 +1272,7 @@ class XmlReader {
   // does not, or (a Precondition with else="SKIPPED") its if does not; where its parent takes a
   // skip as cbtreq models it, and its _while is checked once.
   std::optional<Term> skip_of(const Step& s, const std::string& id) {
-    const Node e = s.e;
+    const XmlNode e = s.e;
     std::vector<Term> ways;
     if (std::optional<Term> t = condition_of(e, "_skipIf")) ways.push_back(std::move(*t));
     if (std::optional<Term> t = condition_of(e, "_while")) ways.push_back(script::negation(std::move(*t)));
@@ -1294,7 +1294,7 @@ class XmlReader {
   }
 
   // _onFailure then _post after a Failure, _onSuccess then _post after a Success.
-  void post_layers(Node e, const std::string& id, const std::string& label, std::vector<Layer>& layers) {
+  void post_layers(XmlNode e, const std::string& id, const std::string& label, std::vector<Layer>& layers) {
     const bool post = attribute(e, "_post");
     // The script `first` (_onFailure or _onSuccess) then _post, as the steps of an action named by them.
     auto steps_of = [&](const char* first) {
@@ -1366,7 +1366,7 @@ class XmlReader {
   // Precondition: its child when `if` holds, else the status `else` names: Sequence(if, child)
   // for FAILURE (and SKIPPED, whose skip is written around it), Fallback(!if, child) for SUCCESS.
   void precondition(const Step& s, const std::string& name, std::vector<Step>& stack) {
-    const Node e = s.e;
+    const XmlNode e = s.e;
     if (std::optional<std::string> wrong = wrong_arity(Kind::inverter, "Precondition", elements(e).size())) {
       refuse(e, *wrong);
       return refused_node(s, stack);
@@ -1389,7 +1389,7 @@ class XmlReader {
   // actions (the XML's, then the JSON's, which win for one ID), the tree, the main tree's model
   // entry where the JSON says nothing, and the options (the execution semantics unless they
   // name one).
-  void document(Node main) {
+  void document(XmlNode main) {
     doc_.start_object();
     if (extra_.is_object()) {
       for (const auto& [key, value] : extra_.items()) {
@@ -1476,7 +1476,7 @@ class XmlReader {
   void main_tree_model() {
     auto it = tree_models_.find(main_id_);
     if (it == tree_models_.end()) return;
-    const Node e = it->second;
+    const XmlNode e = it->second;
     auto take = [&](const char* field) {
       const char* text = attribute(e, field);
       if (!text || (extra_.is_object() && extra_.contains(field))) return;
@@ -1535,7 +1535,7 @@ class XmlReader {
       throw LimitHit{timeout("the XML was not read within the time budget of " + std::to_string(budget_ms_) + " ms")};
   }
 
-  Problem located(Problem p, Node e) const {
+  Problem located(Problem p, XmlNode e) const {
     for (ProblemError& error : p.errors) {
       error.pointer = "";
       error.place = place(e);
@@ -1553,11 +1553,11 @@ class XmlReader {
   std::unordered_set<std::string> json_actions_;                // the IDs of "actions"
   std::deque<Source> sources_;  // deque: elements point into the documents, which must not move
   std::unordered_map<const void*, const Source*> source_of_;  // by document node
-  std::map<std::string, Node> trees_;
+  std::map<std::string, XmlNode> trees_;
   std::vector<std::string> tree_order_;
   std::string main_name_;  // main_tree_to_execute
   std::string picked_;     // "main_tree", which wins over it
-  Node root_;              // the body's <root>
+  XmlNode root_;           // the body's <root>
   bool v3_ = false;
   std::set<std::string> included_;    // the paths loaded so far
   std::vector<std::string> loading_;  // the includes being loaded, outermost first
@@ -1570,14 +1570,14 @@ class XmlReader {
   std::map<std::string, std::string> conditions_;                            // condition ID -> the literal it tests
   std::map<std::string, std::string> json_conditions_;                       // those of "node_kinds", which win
   std::map<std::string, std::pair<std::string, XmlPlace>> meanings_;         // ID -> its model, and where
-  std::set<std::string> misdeclared_;        // IDs declared with an unknown kind (an error already)
-  std::map<std::string, Kind> kinds_;        // declared custom controls and decorators
-  std::map<std::string, Node> tree_models_;  // <SubTree ID> entries of <TreeNodesModel>
+  std::set<std::string> misdeclared_;           // IDs declared with an unknown kind (an error already)
+  std::map<std::string, Kind> kinds_;           // declared custom controls and decorators
+  std::map<std::string, XmlNode> tree_models_;  // <SubTree ID> entries of <TreeNodesModel>
   std::string main_id_;
   std::set<std::string> unmodelled_;
   std::vector<std::pair<std::string, XmlPlace>> unmodelled_order_;
   std::vector<std::string> expanding_;                 // the subtrees being expanded, outermost first
-  std::vector<Node> calls_;                            // their <SubTree> elements
+  std::vector<XmlNode> calls_;                         // their <SubTree> elements
   std::map<std::string, ActionModel> script_actions_;  // the actions scripts run, by name
   std::vector<std::string> script_order_;
   script::Enums enums_;    // the main tree's model entry declares them
@@ -1730,7 +1730,7 @@ BtcppBody btcpp_body(const std::string& xml, const std::string& file, const Incl
     pending.pop_back();
     pugi::xml_document doc;
     if (!doc.load_buffer(text.data(), text.size(), pugi::parse_default, pugi::encoding_utf8)) continue;  // said later
-    for (Node e = first_element(doc).child("include"); e; e = e.next_sibling("include")) {
+    for (XmlNode e = first_element(doc).child("include"); e; e = e.next_sibling("include")) {
       const char* path = attribute(e, "path");
       if (!path || files.contains(path)) continue;
       if (files.size() >= static_cast<std::size_t>(kMaxIncludes))
