@@ -22,6 +22,7 @@
 #include "api/json_dom.hpp"
 #include "api/json_events.hpp"
 #include "api/json_pointer.hpp"
+#include "api/suggest.hpp"
 #include "api/text.hpp"
 #include "api/xml_text.hpp"
 #include "core/model/deadline.hpp"
@@ -888,13 +889,22 @@ class XmlReader {
     return name;
   }
 
+  // Each leaf without a model, with the modelled ID nearest to its own (a typo, most often).
   void report_unmodelled() {
-    for (const auto& [id, where] : unmodelled_order_)
+    std::vector<std::string_view> modelled(json_actions_.begin(), json_actions_.end());
+    for (const auto& entry : actions_) modelled.push_back(entry.first);
+    for (const auto* ids : {&conditions_, &json_conditions_})
+      for (const auto& entry : *ids) modelled.push_back(entry.first);
+    std::sort(modelled.begin(), modelled.end());  // the nearest of equals: the same whatever the hashes
+    for (const auto& [id, where] : unmodelled_order_) {
+      const std::string near = nearest_name(id, modelled);
       refused_.push_back({"",
-                          "no model for the leaf '" + id + "': give it <Action ID=\"" + id +
+                          "no model for the leaf '" + id + "'" +
+                              (near.empty() ? "" : " (did you mean '" + near + "'?)") + ": give it <Action ID=\"" + id +
                               "\" pre=\"...\" post=\"...\"/> or <Condition ID=\"" + id +
                               "\" literal=\"...\"/> in <TreeNodesModel> (or \"actions\" in JSON)",
                           where});
+    }
   }
 
   // BehaviorTree.CPP's scripts (docs/btcpp.md, "Scripts"), written as the nodes they amount to

@@ -261,6 +261,12 @@ TEST(BtcppXml, EveryRefusalNamesItsLineAndElement) {
                  "no model for the leaf 'Unknown1'");
   const api::Parsed both = parse_xml(file("<Sequence><A/>\n<Unknown1/><Unknown2/><Unknown1/></Sequence>"));
   EXPECT_EQ(both.problem.errors.size(), 2u) << api::to_body(both.problem);  // every ID once, all at once
+  const api::Parsed typo = parse_xml(R"(<root BTCPP_format="4"><BehaviorTree ID="Main">
+    <Sequence><OpenDoor/><OpneDoor/></Sequence></BehaviorTree>
+    <TreeNodesModel><Action ID="OpenDoor" post="Open"/></TreeNodesModel></root>)");
+  ASSERT_EQ(typo.problem.errors.size(), 1u) << api::to_body(typo.problem);  // a typo: the modelled ID meant
+  EXPECT_EQ(typo.problem.errors[0].detail.rfind("no model for the leaf 'OpneDoor' (did you mean 'OpenDoor'?): ", 0), 0u)
+      << typo.problem.errors[0].detail;
   const api::Parsed bad_literal = parse_xml(R"(<root><BehaviorTree>
     <Open/></BehaviorTree><TreeNodesModel>
     <Action ID="Open" pre="1bad"/></TreeNodesModel></root>)");
