@@ -18,6 +18,7 @@
 #include "api/document_reader.hpp"
 #include "api/json_pointer.hpp"
 #include "api/option_table.hpp"
+#include "api/suggest.hpp"
 #include "core/semantics/tick.hpp"
 
 namespace cbt::api {
@@ -101,8 +102,14 @@ class Finisher {
     if (ids_.empty())
       for (CondId c = 0; c < m.conditions.size(); ++c) ids_.emplace(m.conditions[c], c);
     if (auto it = ids_.find(ref.name); it != ids_.end()) return it->second;
+    std::string near;
+    if (read_.schema.size() < kMostWarnings) {  // the nearest known name, for the first ones
+      const std::vector<std::string_view> known(m.conditions.begin(), m.conditions.end());
+      near = nearest_name(ref.name, known);
+    }
     read_.schema.push_back({ref.pointer, "unknown condition '" + ref.name +
-                                             "' (not declared in \"conditions\" nor used by the document)"});
+                                             "' (not declared in \"conditions\" nor used by the document)" +
+                                             (near.empty() ? "" : "; did you mean '" + near + "'?")});
     return std::nullopt;
   }
 

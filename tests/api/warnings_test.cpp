@@ -95,6 +95,11 @@ TEST(Warnings, StrictRefusesThemAndAnUnknownActionNamesTheNearestDefinedOne) {
   EXPECT_TRUE(parse_ok(R"({"conditions": ["a"], "tree": {"type": "condition", "condition": "a"},
     "options": {"strict": true}})")
                   .warnings.empty());
+  const api::Problem state = parse_fail(std::string(kTypo) + R"(, "initial_state": {"ObjectFar": true}})");
+  ASSERT_EQ(state.errors.size(), 1u) << api::to_body(state);  // a state's unknown name: the one meant
+  EXPECT_EQ(state.errors[0].detail,
+            "unknown condition 'ObjectFar' (not declared in \"conditions\" nor used by the document); did you mean "
+            "'ObjectNear'?");
   const api::Problem unknown = parse_fail(R"({"actions": {"Unlock": {}},
     "tree": {"type": "action", "action": "Unlokc"}})");
   ASSERT_EQ(unknown.errors.size(), 1u);
