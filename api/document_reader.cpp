@@ -360,10 +360,11 @@ class Reader final {
   CondId intern(std::string_view name, FirstUse use, At at);
   ActionId action_id(std::string_view name);
 
-  void number_conditions();
+  std::vector<CondId> first_use_order() const;
+  void number_conditions(const std::vector<CondId>& order);
   void number_actions();
   void warn(Warning w);
-  void condition_warnings();
+  void condition_warnings(const std::vector<CondId>& order);
   void similar_names(const std::vector<std::pair<std::string_view, std::string>>& names, const char* what);
   std::string nearest_action(std::string_view name) const;
 
@@ -882,10 +883,7 @@ void Reader::warn(Warning w) {
 // With "conditions" declared, each name used but not declared (a typo, most often); and every
 // two names that differ only in case or '_', of conditions (with a declaration, the declared
 // ones: the others are warned of already) and of defined actions.
-void Reader::condition_warnings() {
-  std::vector<CondId> order(cond_use_.size());
-  std::iota(order.begin(), order.end(), CondId{0});
-  std::stable_sort(order.begin(), order.end(), [&](CondId a, CondId b) { return cond_use_[a] < cond_use_[b]; });
+void Reader::condition_warnings(const std::vector<CondId>& order) {
   const bool declaration = std::find(declared_.begin(), declared_.end(), true) != declared_.end();
   std::vector<std::string_view> declared;
   for (CondId c = 0; c < conds_.size(); ++c)
@@ -944,11 +942,16 @@ ActionId Reader::action_id(std::string_view name) {
   return actions_.add(name);
 }
 
-// Conditions in the order of their first use, section by section.
-void Reader::number_conditions() {
+// The provisional ids in the order of their first use, section by section.
+std::vector<CondId> Reader::first_use_order() const {
   std::vector<CondId> order(cond_use_.size());
   std::iota(order.begin(), order.end(), CondId{0});
   std::stable_sort(order.begin(), order.end(), [&](CondId a, CondId b) { return cond_use_[a] < cond_use_[b]; });
+  return order;
+}
+
+// Conditions in `order`.
+void Reader::number_conditions(const std::vector<CondId>& order) {
   Model& m = read_.request.model;
   m.conditions.resize(order.size());
   for (std::size_t i = 0; i < order.size(); ++i) m.conditions[i] = conds_.name(order[i]);
@@ -1012,8 +1015,9 @@ DocumentRead Reader::finish() {
   // the conditions keep their provisional ids, named for initial_state's and assume's names.
   read_.request.declared_conditions = static_cast<std::size_t>(std::count(declared_.begin(), declared_.end(), true));
   if (read_.schema.empty()) {
-    condition_warnings();
-    number_conditions();
+    const std::vector<CondId> order = first_use_order();
+    condition_warnings(order);
+    number_conditions(order);
     number_actions();
   } else {
     for (CondId c = 0; c < conds_.size(); ++c) read_.request.model.conditions.push_back(std::string(conds_.name(c)));

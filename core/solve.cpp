@@ -281,11 +281,6 @@ std::vector<Cube> one_tick_cubes(const Model& model, const Options& options, Wor
   return cubes;
 }
 
-// R under the robust or possible outcomes of a tree whose runs are one tick each, by the
-// engines of the nominal answer on its outcome forms (core/semantics/outcome_form.hpp):
-// possible, the form's R; robust, by qe its universal over the choices, else the complement
-// of F, the failing form's R, and `fragile` nominal R & F. A bound of 0 is the nominal answer,
-// and one of at least the may_fail ticks none: stats.most_failures says which bound was used.
 // R under the outcomes of `options` with the failures bounded by `bound` (none: unbounded), by
 // the engines on the outcome form; `nominal` is nominal R's cubes, under robust.
 std::vector<Cube> outcome_form_cubes(const Model& one_tick, std::optional<std::uint32_t> bound, const Options& options,
@@ -302,14 +297,17 @@ std::vector<Cube> outcome_form_cubes(const Model& one_tick, std::optional<std::u
   return robust_of(std::move(cubes), std::move(nominal), options, dont_care, deadline, stats, fragile);
 }
 
+// R under the robust or possible outcomes of a tree whose runs are one tick each, by the
+// engines of the nominal answer on its outcome forms (core/semantics/outcome_form.hpp):
+// possible, the form's R; robust, by qe its universal over the choices, else the complement
+// of F, the failing form's R, and `fragile` nominal R & F. A bound of 0 is the nominal answer,
+// and one of at least the may_fail ticks none: stats.most_failures says which bound was used.
 std::vector<Cube> outcome_one_tick_cubes(const Model& one_tick, const Options& options, Workspace& workspace,
                                          const Deadline& deadline, Stats& stats, const std::vector<Cube>& dont_care,
                                          std::vector<Cube>& fragile) {
-  const std::uint64_t ticks = may_fail_ticks(one_tick);
-  const auto most = static_cast<std::uint32_t>(std::min<std::uint64_t>(ticks, options.max_failures.value_or(~0u)));
+  const auto [most, bound] = failure_bound(one_tick, options.max_failures);
   stats.most_failures = most;
   if (most == 0) return one_tick_cubes(one_tick, options, workspace, deadline, stats);
-  const std::optional<std::uint32_t> bound = most < ticks ? std::optional<std::uint32_t>(most) : std::nullopt;
   const bool possible = options.outcomes == OutcomeMode::possible;
   // robust: nominal R first, so that the stats' path is the form's
   std::vector<Cube> nominal =

@@ -414,11 +414,9 @@ class PlanQuestions {
 // the tree itself under nominal outcomes or when none of its ticks may fail.
 Model questioned(const Model& m, const Options& options) {
   if (options.outcomes == OutcomeMode::nominal) return m;
-  const std::uint64_t ticks = may_fail_ticks(m);
-  const std::uint64_t most = std::min<std::uint64_t>(ticks, options.max_failures.value_or(~0u));
-  if (most == 0) return m;
-  OutcomeForm form = outcome_form(
-      m, most < ticks ? std::optional<std::uint32_t>(static_cast<std::uint32_t>(most)) : std::nullopt, false);
+  const FailureBound bound = failure_bound(m, options.max_failures);
+  if (bound.most == 0) return m;
+  OutcomeForm form = outcome_form(m, bound.counter, false);
   for (CondId c : form.model.failure_counter) form.model.assume.push_back({{c, false}});
   return std::move(form.model);
 }

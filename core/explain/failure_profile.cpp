@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/explain/deadline_solves.hpp"
 #include "core/internal.hpp"
 #include "core/model/assumption.hpp"
 
@@ -59,28 +60,25 @@ FailureProfile failure_profile(const Model& model, const Options& options, Works
   const Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
   const std::size_t n = model.conditions.size();
   const std::vector<Cube> dont_care = ruled_out(model);
-  Options robust = options;
-  robust.outcomes = OutcomeMode::robust;
-  robust.explain = robust.diagnose = false;
+  DeadlineSolves solves(options, workspace, deadline);
   // robust R for `k` failures at most (nullopt: unbounded), or nullopt when the solve stopped
   const auto robust_r = [&](std::optional<std::uint32_t> k) -> std::optional<std::vector<Cube>> {
-    robust.max_failures = k;
-    robust.timeout_ms = std::max<std::uint64_t>(deadline.left_ms(), 1);
-    Result r = solve(model, robust, workspace);
-    out.status = r.status;
-    out.message = std::move(r.message);
-    if (r.status != Status::solved) return std::nullopt;
-    return std::move(r.requirements.dnf);
+    std::optional<Result> r = solves(model, OutcomeMode::robust, k);
+    if (!r) {
+      out.message = solves.message;
+      return std::nullopt;
+    }
+    return std::move(r->requirements.dnf);
   };
   const Status status = guarded(
       [&] {
         const std::optional<std::vector<Cube>> unbounded = robust_r(std::nullopt);
-        if (!unbounded) return out.status;
+        if (!unbounded) return solves.status;
         const double ruled = share_of_states(dont_care, n, deadline);
         out.unbounded = step_of(0, *unbounded, dont_care, ruled, n, deadline);
         for (std::uint32_t k = 0; k <= kMostProfiledFailures && !out.settled; ++k) {
           const std::optional<std::vector<Cube>> r = robust_r(k);
-          if (!r) return out.status;
+          if (!r) return solves.status;
           out.steps.push_back(step_of(k, *r, dont_care, ruled, n, deadline));
           out.settled = inside_allowed(*r, *unbounded, dont_care, n, deadline);
         }

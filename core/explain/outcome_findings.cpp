@@ -3,6 +3,7 @@
 #include <functional>
 #include <optional>
 
+#include "core/explain/deadline_solves.hpp"
 #include "core/explain/failure_profile.hpp"
 #include "core/model/assumption.hpp"
 
@@ -46,37 +47,6 @@ Model without_branch(const Model& m, NodeId parent, NodeId child) {
     return kids;
   });
 }
-
-// The solves the findings make, robust R or nominal R within what is left of the deadline; the
-// first that does not answer is kept as the status.
-class Solves {
- public:
-  Solves(const Options& options, Workspace& workspace, const Deadline& deadline)
-      : options_(options), workspace_(workspace), deadline_(deadline) {
-    options_.explain = options_.diagnose = options_.failure_profile = false;
-    options_.semantics = Semantics::execution;
-  }
-
-  std::optional<Result> operator()(const Model& m, OutcomeMode mode, std::optional<std::uint32_t> k) {
-    deadline_.throw_if_expired();
-    options_.outcomes = mode;
-    options_.max_failures = k;
-    options_.timeout_ms = std::max<std::uint64_t>(deadline_.left_ms(), 1);
-    Result r = solve(m, options_, workspace_);
-    if (r.status == Status::solved) return r;
-    status = r.status;
-    message = std::move(r.message);
-    return std::nullopt;
-  }
-
-  Status status = Status::solved;
-  std::string message;
-
- private:
-  Options options_;
-  Workspace& workspace_;
-  const Deadline& deadline_;
-};
 
 // The bounds recovery-never-helps compares at: 0 .. min(asked, kMostProfiledFailures), then the
 // one asked when it is larger or none (unbounded).
@@ -192,7 +162,7 @@ class Findings {
   std::optional<std::uint32_t> asked_;
   std::vector<std::optional<std::uint32_t>> ks_;
   std::vector<Cube> dont_care_;
-  Solves solve_;
+  DeadlineSolves solve_;
   const Deadline& deadline_;
   std::vector<Result> originals_;
 };

@@ -47,6 +47,12 @@ OutcomeForm outcome_form(const Model& one_tick, std::optional<std::uint32_t> max
   return out;
 }
 
+FailureBound failure_bound(const Model& one_tick, std::optional<std::uint32_t> max_failures) {
+  const std::uint64_t ticks = may_fail_ticks(one_tick);
+  const auto most = static_cast<std::uint32_t>(std::min<std::uint64_t>(ticks, max_failures.value_or(~0u)));
+  return {most, most < ticks ? std::optional<std::uint32_t>(most) : std::nullopt};
+}
+
 std::uint64_t may_fail_ticks(const Model& m) {
   std::vector<std::uint64_t> ticks(m.nodes.size(), 0);
   for (std::size_t id = m.nodes.size(); id-- > 0;) {

@@ -33,6 +33,15 @@ OutcomeForm outcome_form(const Model& one_tick, std::optional<std::uint32_t> max
 // repeat and retry `count` times), saturating at UINT64_MAX.
 std::uint64_t may_fail_ticks(const Model& one_tick);
 
+// The failures a combination may have under `max_failures` (nullopt: unbounded): `most`, at most
+// may_fail_ticks() (0: the nominal answer), and the counter's length for outcome_form(): nullopt
+// where no combination could exceed the bound.
+struct FailureBound {
+  std::uint32_t most = 0;
+  std::optional<std::uint32_t> counter;
+};
+FailureBound failure_bound(const Model& one_tick, std::optional<std::uint32_t> max_failures);
+
 // Cubes over form.model's conditions as cubes over the given model's, the counter at 0.
 std::vector<Cube> at_no_failures(std::vector<Cube> cubes, const OutcomeForm& form);
 
