@@ -95,7 +95,7 @@ add_library(cbtcore STATIC
   core/minimize/cube_matrix.cpp core/minimize/columns.cpp core/minimize/tautology.cpp core/minimize/expand.cpp
   core/minimize/irredundant.cpp core/minimize/minimize.cpp core/minimize/formula.cpp
   core/minimize/complement.cpp
-  core/explain/plan_witness.cpp core/explain/state_check.cpp core/explain/diagnose.cpp core/explain/compare.cpp
+  core/explain/plan_witness.cpp core/explain/state_check.cpp core/explain/nearest_fixes.cpp core/explain/diagnose.cpp core/explain/compare.cpp
   core/explain/fragile.cpp core/explain/failure_profile.cpp core/explain/outcome_findings.cpp
   core/solve.cpp)
 target_include_directories(cbtcore PUBLIC ${CMAKE_SOURCE_DIR})

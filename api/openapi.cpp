@@ -213,7 +213,15 @@ constexpr const char* kOpenApi = R"json({
               "pointer": {"type": "string"}, "name": {"type": "string"}, "explained": {"const": false},
               "false_goal": {"type": "string"},
               "fails_at": {"type": "object", "properties": {"pointer": {"type": "string"}, "name": {"type": "string"}, "type": {"type": "string"},
-                "action": {"type": "string"}, "condition": {"type": "string"}, "step": {"type": "integer"}, "false_literal": {"type": "string"}}}}}}}},
+                "action": {"type": "string"}, "condition": {"type": "string"}, "step": {"type": "integer"}, "false_literal": {"type": "string"}}}}}},
+          "nearest_fixes": {"type": "array", "description": "when it does not hold: every fix of the fewest condition changes that puts the state inside R (at most max_witnesses)",
+            "items": {"type": "object", "required": ["changes", "state"], "properties": {
+              "changes": {"type": "array", "items": {"type": "string"}, "description": "the literals set: each flips one of the state's or fixes one it leaves free"},
+              "state": {"type": "object", "additionalProperties": {"type": "boolean"}, "description": "the state with the changes"},
+              "run": {"$ref": "#/components/schemas/Run"}, "plan": {"$ref": "#/components/schemas/Plan"}}}},
+          "more_fixes": {"type": "boolean", "description": "fixes of that size past max_witnesses"},
+          "fixes_search_stopped": {"type": "integer", "description": "the search stopped at its budget: no fix has fewer changes than this; others of this size may be missing"},
+          "nearest_fixes_missing": {"type": "string", "description": "POST /check: why no fixes are given (R, which they needed, did not come)"}}},
       "Plan": {"type": "object", "required": ["states", "plan"], "properties": {
         "states": {"type": "array", "items": {"type": "string"}},
         "plan": {"type": "array", "items": {"type": "object", "properties": {"noop": {"const": true},

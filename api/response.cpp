@@ -41,6 +41,37 @@ std::string render_formula(const Formula& f, const Model& m) {
 
 namespace {
 
+nlohmann::ordered_json literal_list(const std::vector<Lit>& lits, const Model& m) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (Lit l : lits) out.push_back(render_literal(l, m));
+  return out;
+}
+
+// A partial state: its conditions' values by name.
+nlohmann::ordered_json cube_object(const Cube& cube, const Model& m) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  for (Lit l : cube) out[m.conditions[l.cond]] = l.positive;
+  return out;
+}
+
+// A failing state's nearest fixes, each with what its state enables (under `key`: its run
+// or its plan, rendered by `render`).
+template <typename Witness, typename Render>
+void add_fixes(nlohmann::ordered_json& out, const Fixes& f, const std::vector<Witness>& enabled, const char* key,
+               const Model& m, Render render) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < f.fixes.size(); ++i) {
+    nlohmann::ordered_json fix;
+    fix["changes"] = literal_list(f.fixes[i].changes, m);
+    fix["state"] = cube_object(f.fixes[i].state, m);
+    fix[key] = render(enabled[i]);
+    list.push_back(std::move(fix));
+  }
+  out["nearest_fixes"] = std::move(list);
+  out["more_fixes"] = f.more;
+  if (f.stopped) out["fixes_search_stopped"] = f.size;
+}
+
 nlohmann::ordered_json state_object(const std::vector<bool>& state, const Model& m) {
   nlohmann::ordered_json out = nlohmann::ordered_json::object();
   for (CondId c = 0; c < m.conditions.size(); ++c) out[m.conditions[c]] = static_cast<bool>(state[c]);
@@ -259,6 +290,11 @@ nlohmann::ordered_json render_check(const Request& req, const StateCheck& check)
   } else {
     out["counterexample"] = state_object(check.counterexample, m);
     out["run"] = run_object(*check.failing_run, req, names);
+    if (!check.fixes_missing.empty())
+      out["nearest_fixes_missing"] = check.fixes_missing;
+    else
+      add_fixes(out, check.fixes, check.fix_runs, "run", m,
+                [&](const TracedRun& run) { return run_object(run, req, names); });
   }
   return out;
 }
@@ -446,6 +482,8 @@ nlohmann::ordered_json render_plan_check(const Request& req, const PlanCheck& ch
   out["counterexample"] = state_object(check.counterexample, m);
   out["alternatives"] = nlohmann::ordered_json::array();
   for (const PlanFailure& f : check.alternatives) out["alternatives"].push_back(failure_object(f, req, names));
+  add_fixes(out, check.fixes, check.fix_plans, "plan", m,
+            [&](const PlanWitness& p) { return plan_object(p, req, names); });
   return out;
 }
 
@@ -544,7 +582,7 @@ std::uint64_t reply_bytes(const Request& req, const PlanWitnesses& w) {
 std::uint64_t reply_bytes(const Request& req, const StateCheck& c) {
   const std::vector<std::uint64_t> step = step_bytes(req);
   auto run = [&](const TracedRun& r) { return run_bytes(r, req.model, step); };
-  return total_of(c.runs, run) + (c.failing_run ? run(*c.failing_run) : 0);
+  return total_of(c.runs, run) + (c.failing_run ? run(*c.failing_run) : 0) + total_of(c.fix_runs, run);
 }
 
 std::uint64_t reply_bytes(const Request& req, const FailureSchedules& s) {
@@ -554,7 +592,8 @@ std::uint64_t reply_bytes(const Request& req, const FailureSchedules& s) {
 
 std::uint64_t reply_bytes(const Request& req, const PlanCheck& c) {
   const std::vector<std::uint64_t> step = step_bytes(req);
-  return total_of(c.plans, [&](const PlanWitness& p) { return plan_bytes(p, req.model, step); }) +
+  auto plan = [&](const PlanWitness& p) { return plan_bytes(p, req.model, step); };
+  return total_of(c.plans, plan) + total_of(c.fix_plans, plan) +
          total_of(c.alternatives, [&](const PlanFailure& f) { return 2 * step[f.alternative]; });
 }
 
@@ -565,12 +604,6 @@ Problem problem_for(const Result& res) {
 }
 
 namespace {
-
-nlohmann::ordered_json literal_list(const std::vector<Lit>& lits, const Model& m) {
-  nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (Lit l : lits) out.push_back(render_literal(l, m));
-  return out;
-}
 
 // One node of the drawn tree: what it is, where it is (pointer, XML line), what an action
 // needs and does; without its children.

@@ -40,6 +40,7 @@
 //   explain/     why: the answers about an answer
 //     plan_witness.hpp   plans: the plans that serve each cube
 //     state_check.hpp    execution: a state against R, with its runs; the runs of each cube
+//     nearest_fixes.hpp  the fewest condition changes that put a state inside R
 //     diagnose.hpp       what no run can use or tell apart (`cbtreq lint`)
 //     compare.hpp        plans against execution: where the two R differ
 //     fragile.hpp        robust outcomes: a combination of outcomes that breaks each fragile cube
@@ -100,15 +101,17 @@ Result solve(const Model& model, const Options& options, Workspace& workspace);
 Result solve(const Model& model, const Options& options);  // with a workspace of its own
 
 // state_check.cpp: POST /check, the check of `state` (check_state()) without R when the runs
-// from it are few: they are ticked until one fails from an allowed state (a counterexample:
-// done) or all have succeeded (it holds). Past kCheckSteps trace steps R is solved for after
-// all, and the check reads it. Same budget and statuses as solve(). Requires:
+// from it are few: they are ticked until one fails from an allowed state or all have
+// succeeded (it holds: done). Past kCheckSteps trace steps, or for the nearest fixes of a state
+// that fails, R is solved for after all and the check reads it; when R does not come, a
+// failing state's check is the runs' without fixes (StateCheck::fixes_missing). Same budget
+// and statuses as solve(). Requires:
 // validate(model, Semantics::execution) is empty, options.semantics is execution.
 struct StandaloneCheck {
   Status status = Status::solved;
   std::string message;
   StateCheck check;        // meaningful only when solved
-  bool solved_r = false;   // the runs were too many, so R was computed
+  bool solved_r = false;   // R was computed (the runs were too many, or the state fails)
   std::uint64_t runs = 0;  // runs ticked
   double time_ms = 0;
 };

@@ -46,6 +46,8 @@ inline constexpr unsigned kInlineDepth = 32;          // levels of the execution
 inline constexpr std::size_t kSearchLeaves = 200'000;  // leaves a plan search visits before it gives up
 inline constexpr std::size_t kSearchStates = 256;      // states it keeps per leaf
 inline constexpr std::uint64_t kCheckSteps = 1'000'000;  // trace steps of a state check's runs before R is computed instead
+inline constexpr std::uint64_t kMostFixNodes = 100'000;  // points of the nearest fixes' search before it stops
+inline constexpr std::uint64_t kWidenRuns = 16;  // runs a failing cube's widening ticks per literal (the fixes by runs)
 
 // The runs path (solve.cpp)
 inline constexpr std::size_t kMostRunCubes = 1 << 18;  // successful runs kept before the answer is refused as too large

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -493,6 +494,23 @@ inline void expect_replays(const Model& m, const TracedRun& run, std::uint64_t s
       EXPECT_EQ(l, *first_false) << where << " step " << i;
     }
   }
+}
+
+// Some clauses of one to three literals over m's conditions (one to three of them).
+inline std::vector<Clause> random_assumption(const Model& m, std::mt19937& rng) {
+  std::vector<Clause> out;
+  const std::size_t clauses = 1 + rng() % 3;
+  for (std::size_t i = 0; i < clauses; ++i) {
+    Clause c;
+    const std::size_t size = 1 + rng() % 3;
+    for (std::size_t k = 0; k < size; ++k) {
+      const Lit l{static_cast<CondId>(rng() % m.conditions.size()), rng() % 2 == 0};
+      if (std::none_of(c.begin(), c.end(), [&](Lit o) { return o.cond == l.cond; })) c.push_back(l);
+    }
+    std::sort(c.begin(), c.end());
+    out.push_back(std::move(c));
+  }
+  return out;
 }
 
 // The i-th small random tree of a test's family (seeds from `first_seed`): 1..8 conditions,

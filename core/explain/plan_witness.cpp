@@ -323,6 +323,12 @@ PlanCheck check_state_plans(const Model& m, const Cube& state, const std::vector
     const std::vector<NodeId> alternatives =
         base_type(root.type) == NodeType::fallback ? root.children : std::vector<NodeId>{0};
     for (NodeId a : alternatives) out.alternatives.push_back(planner.search().failure(a, out.counterexample));
+    out.fixes = nearest_fixes(m.conditions.size(), state, dnf, planner.dont_care(), max_plans, deadline);
+    for (const Fix& f : out.fixes.fixes) {
+      std::vector<PlanWitness> plans;
+      planner.cover(f.state, 1, plans);
+      out.fix_plans.push_back(std::move(plans.at(0)));
+    }
     return out;
   }
   out.holds = true;

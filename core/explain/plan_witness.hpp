@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/core.hpp"
+#include "core/explain/nearest_fixes.hpp"
 
 namespace cbt {
 
@@ -52,6 +53,10 @@ struct PlanCheck {
   // each top-level alternative, in order, how its plans fail there.
   std::vector<bool> counterexample;
   std::vector<PlanFailure> alternatives;
+  // !holds: the nearest fixes (core/explain/nearest_fixes.hpp), at most max_plans, and for each
+  // a plan from its state.
+  Fixes fixes;
+  std::vector<PlanWitness> fix_plans;
 };
 
 // Requires: as plan_witnesses(); `state` a cube.

@@ -104,6 +104,82 @@ std::optional<StateCheck> check_by_runs(const Model& m, const Cube& state, const
   return out;
 }
 
+// Thrown by the runs' question to the nearest fixes past kCheckSteps trace steps: R answers.
+struct TooManySteps {};
+
+// The first run from `cube` whose states are not all ruled out.
+TracedRun first_allowed(const Model& m, const Cube& cube, const std::vector<Cube>& dont_care,
+                        const Deadline& deadline) {
+  std::optional<TracedRun> out;
+  for_each_allowed_run(m, cube, dont_care, deadline, [&](TracedRun&& run) {
+    out = std::move(run);
+    return false;
+  });
+  return std::move(out.value());
+}
+
+// The part of `cube` around its allowed state s as a cube without ruled-out states: s's
+// literals added while a ruled-out cube meets it, each one that the ruled-out cube contradicts.
+Cube narrowed(Cube cube, const std::vector<bool>& s, const std::vector<Cube>& dont_care) {
+  auto meets = [&](const Cube& d) {
+    return std::none_of(d.begin(), d.end(), [&](Lit l) {
+      return std::any_of(cube.begin(), cube.end(), [&](Lit c) { return c == l.negated(); });
+    });
+  };
+  for (auto d = std::find_if(dont_care.begin(), dont_care.end(), meets); d != dont_care.end();
+       d = std::find_if(dont_care.begin(), dont_care.end(), meets)) {
+    const Lit against = *std::find_if(d->begin(), d->end(), [&](Lit l) { return s[l.cond] != l.positive; });
+    cube.insert(std::lower_bound(cube.begin(), cube.end(), against.negated()), against.negated());
+  }
+  return cube;
+}
+
+// A failing state's nearest fixes from the runs alone (nominal outcomes): the cube of F that
+// meets q' is that of a failing run from q', widened (a literal dropped where every allowed run
+// from the cube fails, when they are at most kWidenRuns) and narrowed to allowed states.
+// Throws TooManySteps past kCheckSteps trace steps in all.
+void fixes_by_runs(const Model& m, const Cube& state, const std::vector<Cube>& dont_care, std::uint64_t max_fixes,
+                   const Deadline& deadline, std::uint64_t& ticked, StateCheck& out) {
+  std::uint64_t steps = 0;
+  const std::size_t n = m.conditions.size();
+  auto count = [&](const TracedRun& run) {
+    ++ticked;
+    steps += run.trace.size();
+    if (steps > kCheckSteps) throw TooManySteps{};
+  };
+  auto surely_fails = [&](const Cube& cube) {
+    bool fails = true;
+    std::uint64_t seen = 0;
+    for_each_allowed_run(m, cube, dont_care, deadline, [&](TracedRun&& run) {
+      count(run);
+      fails = !run.success && ++seen <= kWidenRuns;
+      return fails;
+    });
+    return fails;
+  };
+  const FailingCube failing = [&](const Cube& q) {
+    std::optional<Cube> f;
+    for_each_allowed_run(m, q, dont_care, deadline, [&](TracedRun&& run) {
+      count(run);
+      if (!run.success) f = std::move(run.states);
+      return !f;
+    });
+    if (!f) return f;
+    const std::vector<bool> s = *uncovered_state(n, dont_care, {}, *f, deadline);  // in q'
+    for (std::size_t i = 0; i < f->size();) {
+      Cube wider = *f;
+      wider.erase(wider.begin() + static_cast<std::ptrdiff_t>(i));
+      if (surely_fails(wider))
+        *f = std::move(wider);
+      else
+        ++i;
+    }
+    return std::optional<Cube>(narrowed(std::move(*f), s, dont_care));
+  };
+  out.fixes = nearest_fixes(n, state, failing, dont_care, max_fixes, deadline);
+  for (const Fix& f : out.fixes.fixes) out.fix_runs.push_back(first_allowed(m, f.state, dont_care, deadline));
+}
+
 }  // namespace
 
 StateCheck check_state(const Model& m, const Cube& state, const std::vector<Cube>& dnf, std::uint64_t max_runs,
@@ -119,6 +195,9 @@ StateCheck check_state(const Model& m, const Cube& state, const std::vector<Cube
     out.failing_run = options.outcomes == OutcomeMode::robust
                           ? breaking_run(m, full_cube(out.counterexample), dont_care, options, deadline)
                           : run_from(m, out.counterexample, deadline);
+    out.fixes = nearest_fixes(m.conditions.size(), state, dnf, dont_care, max_runs, deadline);
+    for (const Fix& f : out.fixes.fixes)
+      out.fix_runs.push_back(std::move(check_state(m, f.state, dnf, 1, deadline, options).runs.at(0)));
     return out;
   }
   out.holds = true;
@@ -184,16 +263,32 @@ StandaloneCheck check_state_alone(const Model& m, const Cube& state, const Optio
           out.check.ruled_out = true;
           return Status::solved;
         }
-        if (options.outcomes == OutcomeMode::nominal)  // the runs alone answer the nominal outcomes
-          if (std::optional<StateCheck> c =
-                  check_by_runs(m, state, dont_care, options.max_witnesses, deadline, out.runs)) {
-            out.check = std::move(*c);
+        // The runs alone answer the nominal outcomes, a failing state's fixes too while the
+        // runs they tick stay within kCheckSteps.
+        std::optional<StateCheck> by_runs;
+        if (options.outcomes == OutcomeMode::nominal)
+          by_runs = check_by_runs(m, state, dont_care, options.max_witnesses, deadline, out.runs);
+        if (by_runs && by_runs->holds) {
+          out.check = std::move(*by_runs);
+          return Status::solved;
+        }
+        if (by_runs) try {
+            fixes_by_runs(m, state, dont_care, options.max_witnesses, deadline, out.runs, *by_runs);
+            out.check = std::move(*by_runs);
             return Status::solved;
+          } catch (const TooManySteps&) {  // R answers; the verdict stays for when it does not come
+            by_runs->fixes = {};
+            by_runs->fix_runs.clear();
           }
-        out.solved_r = true;
         Options rest = options;
         rest.timeout_ms = deadline.left_ms();
         Result r = solve(m, rest, workspace);
+        if (r.status != Status::solved && by_runs) {
+          out.check = std::move(*by_runs);
+          out.check.fixes_missing = "no nearest fixes: R, which they need, did not come: " + r.message;
+          return Status::solved;
+        }
+        out.solved_r = true;
         out.message = std::move(r.message);
         if (r.status == Status::solved)
           out.check = check_state(m, state, r.requirements.dnf, options.max_witnesses, deadline, options);

@@ -6,8 +6,10 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
+#include "core/explain/nearest_fixes.hpp"
 #include "core/model/deadline.hpp"
 #include "core/model/model.hpp"
 #include "core/model/options.hpp"
@@ -26,6 +28,13 @@ struct StateCheck {
   // the counterexample does not need set false) and its run, which fails.
   std::vector<bool> counterexample;
   std::optional<TracedRun> failing_run;
+  // !holds: the nearest fixes (core/explain/nearest_fixes.hpp), at most max_runs, and for each
+  // the first run from its state (under robust outcomes, with no failure; under possible, one
+  // that succeeds); fixes_missing says why there are none when R was not found (the runs alone
+  // decided the check, and R did not come within the budget).
+  Fixes fixes;
+  std::vector<TracedRun> fix_runs;
+  std::string fixes_missing;
 };
 
 // Requires: `dnf` is R's DNF under the execution semantics (Requirements::dnf) and the

@@ -261,7 +261,12 @@ TEST(PlanCheck, TheAnswerSaysWhereEachAlternativeFails) {
     "state": {"ObjectFunctioning": false}, "holds": false,
     "counterexample": {"ObjectNear": false, "ObjectFunctioning": false},
     "alternatives": [{"pointer": "/tree", "fails_at": {"pointer": "/tree/children/1", "name": "use it",
-      "type": "action", "action": "UseObject", "step": 1, "false_literal": "ObjectFunctioning"}}]})"))
+      "type": "action", "action": "UseObject", "step": 1, "false_literal": "ObjectFunctioning"}}],
+    "nearest_fixes": [{"changes": ["ObjectFunctioning"], "state": {"ObjectFunctioning": true},
+      "plan": {"states": ["!ObjectNear", "ObjectFunctioning"], "plan": [
+        {"nodes": [{"pointer": "/tree/children/0/children/1", "type": "action", "action": "PassObject"}]},
+        {"nodes": [{"pointer": "/tree/children/1", "name": "use it", "type": "action", "action": "UseObject"}]}]}}],
+    "more_fixes": false})"))
       << r.body;
 }
 

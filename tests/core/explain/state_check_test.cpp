@@ -227,13 +227,27 @@ TEST(StandaloneCheck, TooManyRunsAreDecidedThroughR) {
   EXPECT_EQ(c.check.runs.size(), 7u);
   EXPECT_TRUE(c.check.more_runs);
   // With the first fallback's conditions false the tick fails at once: the first failing run
-  // ends the check long before the budget.
-  const Model bare = test::model_of(test::fallback_chain_document(16));
-  const StandaloneCheck fails = check_state_alone(bare, {}, options, workspace);
+  // decides the check, and the runs alone find its nearest fixes too: one condition of each of
+  // the 6 fallbacks set (2^6 fixes of 6 changes, 7 listed).
+  const StandaloneCheck fails =
+      check_state_alone(test::model_of(test::fallback_chain_document(6)), {}, options, workspace);
   ASSERT_EQ(fails.status, Status::solved);
   EXPECT_FALSE(fails.solved_r);
   EXPECT_FALSE(fails.check.holds);
-  EXPECT_LT(fails.runs, 100u);
+  EXPECT_EQ(fails.check.fixes.size, 6u);
+  EXPECT_EQ(fails.check.fixes.fixes.size(), 7u);
+  EXPECT_TRUE(fails.check.fixes.more);
+  EXPECT_EQ(fails.check.fix_runs.size(), 7u);
+  // Over 16 fallbacks the runs that would prove the fixes pass kCheckSteps, and R (2^16 cubes)
+  // is past max_cubes: the verdict of the runs stays, and says why there are no fixes.
+  options.max_cubes = 100;
+  const StandaloneCheck bare =
+      check_state_alone(test::model_of(test::fallback_chain_document(16)), {}, options, workspace);
+  ASSERT_EQ(bare.status, Status::solved);
+  EXPECT_FALSE(bare.check.holds);
+  EXPECT_TRUE(bare.check.failing_run);
+  EXPECT_TRUE(bare.check.fixes.fixes.empty());
+  EXPECT_NE(bare.check.fixes_missing.find("max_cubes"), std::string::npos) << bare.check.fixes_missing;
 }
 
 TEST(StandaloneCheck, PostCheckNeedsAStateAndAnswersBothSemantics) {

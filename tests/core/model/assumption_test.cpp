@@ -18,23 +18,7 @@ namespace cbt {
 namespace {
 
 using test::in;
-
-// Some clauses of one to three literals over m's conditions (one to three of them).
-std::vector<Clause> random_assumption(const Model& m, std::mt19937& rng) {
-  std::vector<Clause> out;
-  const std::size_t clauses = 1 + rng() % 3;
-  for (std::size_t i = 0; i < clauses; ++i) {
-    Clause c;
-    const std::size_t size = 1 + rng() % 3;
-    for (std::size_t k = 0; k < size; ++k) {
-      const Lit l{static_cast<CondId>(rng() % m.conditions.size()), rng() % 2 == 0};
-      if (std::none_of(c.begin(), c.end(), [&](Lit o) { return o.cond == l.cond; })) c.push_back(l);
-    }
-    std::sort(c.begin(), c.end());
-    out.push_back(std::move(c));
-  }
-  return out;
-}
+using test::random_assumption;
 
 bench::RandomParams small_trees(std::uint32_t i, bool execution) {
   bench::RandomParams p;
