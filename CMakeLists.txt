@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(cbtreq VERSION 0.19.0 LANGUAGES CXX)
+project(cbtreq VERSION 0.20.0 LANGUAGES CXX)
 
 # Every dependency is a Debian 12 package, found here; nothing is vendored or downloaded.
 set(CMAKE_CXX_STANDARD 20)
@@ -95,7 +95,7 @@ add_library(cbtcore STATIC
   core/minimize/cube_matrix.cpp core/minimize/columns.cpp core/minimize/tautology.cpp core/minimize/expand.cpp
   core/minimize/irredundant.cpp core/minimize/minimize.cpp core/minimize/formula.cpp
   core/minimize/complement.cpp
-  core/explain/plan_witness.cpp core/explain/state_check.cpp core/explain/nearest_fixes.cpp core/explain/diagnose.cpp core/explain/compare.cpp
+  core/explain/plan_witness.cpp core/explain/state_check.cpp core/explain/nearest_fixes.cpp core/explain/failure_reasons.cpp core/explain/diagnose.cpp core/explain/compare.cpp
   core/explain/fragile.cpp core/explain/failure_profile.cpp core/explain/outcome_findings.cpp
   core/solve.cpp)
 target_include_directories(cbtcore PUBLIC ${CMAKE_SOURCE_DIR})
@@ -107,7 +107,7 @@ add_library(cbtapi STATIC
   api/option_table.cpp
   api/problem.cpp
   api/request.cpp api/suggest.cpp api/document_reader.cpp api/json_dom.cpp api/btcpp_xml.cpp api/btcpp_model.cpp api/btcpp_ports.cpp api/btcpp_script.cpp api/xml_text.cpp api/lint_report.cpp api/btcpp_export.cpp api/render.cpp
-  api/response.cpp
+  api/response.cpp api/why.cpp
   api/version.cpp)
 target_link_libraries(cbtapi PUBLIC cbtcore nlohmann_json::nlohmann_json PRIVATE PkgConfig::PUGIXML cbtreq_warnings)
 target_include_directories(cbtapi PRIVATE ${CBTREQ_GENERATED})

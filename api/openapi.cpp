@@ -214,6 +214,12 @@ constexpr const char* kOpenApi = R"json({
               "false_goal": {"type": "string"},
               "fails_at": {"type": "object", "properties": {"pointer": {"type": "string"}, "name": {"type": "string"}, "type": {"type": "string"},
                 "action": {"type": "string"}, "condition": {"type": "string"}, "step": {"type": "integer"}, "false_literal": {"type": "string"}}}}}},
+          "why": {"type": "array", "description": "when it does not hold: why, node by node, from the root down to the deepest blockers (pre-order; a reason's causes follow it one depth deeper)",
+            "items": {"type": "object", "required": ["depth", "pointer", "text"], "properties": {
+              "depth": {"type": "integer", "minimum": 0}, "step": {"type": "integer", "minimum": 1, "description": "execution: the failing node's step in the run's trace, from 1"},
+              "pointer": {"type": "string"}, "line": {"type": "integer"}, "file": {"type": "string"}, "name": {"type": "string"},
+              "copy": {"type": "integer"}, "copies": {"type": "integer"},
+              "text": {"type": "string", "description": "the reason in words naming the node: 'fallback \"enter\" (line 4) at step 2: every child failed'"}}}},
           "nearest_fixes": {"type": "array", "description": "when it does not hold: every fix of the fewest condition changes that puts the state inside R (at most max_witnesses)",
             "items": {"type": "object", "required": ["changes", "state"], "properties": {
               "changes": {"type": "array", "items": {"type": "string"}, "description": "the literals set: each flips one of the state's or fixes one it leaves free"},

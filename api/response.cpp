@@ -1,4 +1,5 @@
 #include "api/response.hpp"
+#include "api/why.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -263,6 +264,19 @@ nlohmann::ordered_json run_object(const TracedRun& run, const Request& req, cons
   return out;
 }
 
+// Why a failing run fails, node by node (api/why.hpp): each reason with its depth, its step
+// (from 1), the node as answers name it, and the sentence.
+nlohmann::ordered_json why_array(const TracedRun& run, const Request& req, const Names& names) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const FailureReason& r : failure_reasons(req.model, run)) {
+    nlohmann::ordered_json j = {{"depth", r.depth}, {"step", r.step + 1}};
+    name_node(j, run.trace[r.step].node, req, names);
+    j["text"] = reason_text(r, run, req);
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
 }  // namespace
 
 namespace {
@@ -290,6 +304,7 @@ nlohmann::ordered_json render_check(const Request& req, const StateCheck& check)
   } else {
     out["counterexample"] = state_object(check.counterexample, m);
     out["run"] = run_object(*check.failing_run, req, names);
+    out["why"] = why_array(*check.failing_run, req, names);
     if (!check.fixes_missing.empty())
       out["nearest_fixes_missing"] = check.fixes_missing;
     else
@@ -481,7 +496,14 @@ nlohmann::ordered_json render_plan_check(const Request& req, const PlanCheck& ch
   }
   out["counterexample"] = state_object(check.counterexample, m);
   out["alternatives"] = nlohmann::ordered_json::array();
-  for (const PlanFailure& f : check.alternatives) out["alternatives"].push_back(failure_object(f, req, names));
+  out["why"] = nlohmann::ordered_json::array();
+  for (const PlanFailure& f : check.alternatives) {
+    out["alternatives"].push_back(failure_object(f, req, names));
+    nlohmann::ordered_json why = {{"depth", 0}};
+    name_node(why, f.alternative, req, names);
+    why["text"] = plan_failure_text(f, req);
+    out["why"].push_back(std::move(why));
+  }
   add_fixes(out, check.fixes, check.fix_plans, "plan", m,
             [&](const PlanWitness& p) { return plan_object(p, req, names); });
   return out;

@@ -181,10 +181,16 @@ function bigTree(count) {
     check((await classes('/tree/children/1')).includes('failing'), 'UseObject is marked as the failing node');
     const badge = await page.textContent('#tree .node.failing .badge');
     check(badge.includes('ObjectFunctioning'), `with its false literal (${badge})`);
+    const why = await page.$$eval('#verdict ul.why li', (ls) => ls.map((l) => l.textContent));
+    check(why.length === 1 && why[0].includes('action UseObject') && why[0].includes('needs ObjectFunctioning'),
+      `why it fails, in words (${why.join(' | ')})`);
+    const fixes = await page.$$eval('#verdict button.fix', (bs) => bs.map((b) => b.textContent));
+    check(JSON.stringify(fixes) === JSON.stringify(['flip ObjectFunctioning']), `the nearest fix is offered (${fixes.join(', ')})`);
     await shot('04-state-fails');
-    await page.click('.toggle3[data-condition="ObjectFunctioning"] button[data-value="true"]');
+    await page.click('#verdict button.fix');
     await page.waitForSelector('#verdict.holds');
-    check(true, 'ObjectFunctioning true: the verdict turns to "holds"');
+    check((await page.getAttribute('.toggle3[data-condition="ObjectFunctioning"] button[data-value="true"]', 'aria-pressed')) === 'true',
+      'the fix clicked: ObjectFunctioning true, and the verdict turns to "holds"');
 
     // the same under the execution semantics: a run, each ticked node coloured by its status
     await choose(page, '#semantics', 'execution');
@@ -197,6 +203,9 @@ function bigTree(count) {
     await page.waitForSelector('#verdict.fails');
     check((await classes('/tree/children/1')).includes('failing') && (await classes('/tree')).includes('failure'),
       'execution: the failing run marks UseObject and the root failed');
+    const whyRun = await page.$$eval('#verdict ul.why li', (ls) => ls.map((l) => l.textContent));
+    check(whyRun.length === 2 && whyRun[0].startsWith('sequence') && whyRun[1].includes('action UseObject at step'),
+      `execution: why, from the root down to the blocker (${whyRun.join(' | ')})`);
     await shot('04b-execution-state-fails');
     await page.click('.toggle3[data-condition="ObjectFunctioning"] button[data-value="free"]');
     await choose(page, '#semantics', '');

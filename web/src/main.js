@@ -435,16 +435,37 @@ function renderVerdict(message) {
   v.className = c.holds ? 'holds' : 'fails';
   const parts = [h('strong', {}, c.holds ? 'holds' : 'fails'),
     c.holds ? ': every allowed state that agrees with it is in R' : ': a state that agrees with it is outside R'];
-  if (c.counterexample) {
-    parts.push(h('br'), 'counterexample: ', h('code', {},
-      Object.entries(c.counterexample).map(([k, b]) => (b ? k : '!' + k)).join(' & ')));
+  if (c.counterexample) parts.push(h('br'), 'counterexample: ', h('code', {}, stateWords(c.counterexample)));
+  if (c.why && c.why.length) {
+    parts.push(h('ul', { class: 'why' }, c.why.map((w) => h('li', {
+      style: `margin-left: ${w.depth * 1.2}em`, 'data-pointer': w.pointer,
+      onclick: () => showInEditor(w), title: 'show it in the document',
+    }, w.text))));
   }
-  for (const a of c.alternatives || []) {
-    if (a.fails_at) parts.push(h('br'), `${a.pointer}: fails at ${describe(a.fails_at)} (step ${a.fails_at.step})`);
-    if (a.false_goal) parts.push(h('br'), `${a.pointer}: its plans end with the goal literal ${a.false_goal} false`);
+  if (c.nearest_fixes && c.nearest_fixes.length) {
+    parts.push(h('div', { class: 'fixes' }, 'to succeed: ', c.nearest_fixes.map((f) => h('button', {
+      type: 'button', class: 'fix', title: 'check ' + stateWords(f.state),
+      onclick: () => {
+        page.state = new Map(Object.entries(f.state));
+        renderStatePanel();
+        runCheck();
+      },
+    }, f.changes.map(changeWords).join(' and '))), c.more_fixes ? ' …' : ''));
+  } else if (c.nearest_fixes) {
+    parts.push(h('br'), 'no change of conditions makes it succeed: R has no allowed state');
   }
-  if (c.run && c.run.false_goal) parts.push(h('br'), `the run ends with the goal literal ${c.run.false_goal} false`);
   v.replaceChildren(...parts);
+}
+
+// A fix's change in words: a condition the state fixes is flipped, a free one set.
+function changeWords(literal) {
+  const name = literal.replace(/^!/, '');
+  const value = !literal.startsWith('!');
+  return page.state.has(name) ? `flip ${name}` : `set ${name} ${value}`;
+}
+
+function stateWords(state) {
+  return Object.entries(state).map(([k, b]) => (b ? k : '!' + k)).join(' & ');
 }
 
 // ---- what the tree shows -------------------------------------------------------------------

@@ -266,6 +266,8 @@ TEST(PlanCheck, TheAnswerSaysWhereEachAlternativeFails) {
       "plan": {"states": ["!ObjectNear", "ObjectFunctioning"], "plan": [
         {"nodes": [{"pointer": "/tree/children/0/children/1", "type": "action", "action": "PassObject"}]},
         {"nodes": [{"pointer": "/tree/children/1", "name": "use it", "type": "action", "action": "UseObject"}]}]}}],
+    "why": [{"depth": 0, "pointer": "/tree",
+      "text": "sequence: action UseObject \"use it\" at plan step 2: needs ObjectFunctioning"}],
     "more_fixes": false})"))
       << r.body;
 }
