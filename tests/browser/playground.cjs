@@ -2,9 +2,10 @@
 // (Debian's, driven by playwright-core) and does what a user does: the paper's example drawn
 // with its five nodes and their kinds, R = ObjectFunctioning, a cube clicked and its plan lit
 // step by step, ObjectFunctioning set to false and the failing node marked, broken documents
-// (JSON and XML) shown at their line, diagnostics on the tree, compare, a shared link, and a
-// 1,000-node tree drawn (the time is printed, not asserted). Screenshots of each step go to
-// the directory given.
+// (JSON and XML) shown at their line, diagnostics on the tree, compare, a shared link, a
+// 1,000-node tree drawn (the time is printed, not asserted), and the helpers: the document's
+// initial_state, "(edited)", Format, the legend, ← →, clickable diagnostics, a refused
+// semantics greyed out with the tree kept. Screenshots of each step go to the directory given.
 //   node playground.cjs CBTREQ_BINARY SCREENSHOT_DIR   (NODE_PATH: the build's web/node_modules)
 'use strict';
 const { spawn } = require('node:child_process');
@@ -16,6 +17,7 @@ const path = require('node:path');
 const { chromium } = require('playwright-core');
 
 const [binary, shots] = process.argv.slice(2);
+const fs_paperCheck = fs.readFileSync(path.join(__dirname, '../../examples/paper_check_fails.json'), 'utf8');
 const browserPath = process.env.CBTREQ_CHROMIUM || '/usr/bin/chromium';
 fs.mkdirSync(shots, { recursive: true });
 
@@ -312,6 +314,9 @@ function bigTree(count) {
     const wall = Date.now() - started;
     const first = await page.$$eval('#tree .node', (gs) => gs.length);
     check(first < 1000 && first > 100, `it opens with its deep subtrees collapsed (${first} nodes drawn)`);
+    await page.waitForSelector('#answer table.dnf', { timeout: 60000 });
+    const wideHead = await page.$$eval('#answer table.dnf thead th', (ths) => ths.map((t) => t.textContent));
+    check(JSON.stringify(wideHead) === '["#","cube"]', `over 12 conditions the DNF is written as literals, one column (${wideHead.join(', ')})`);
     await shot('09-big-tree');
     await page.click('#expand');
     await waitUntil(page, () => document.querySelectorAll('#tree .node').length === 1000);
@@ -328,6 +333,66 @@ function bigTree(count) {
     const zoomed = await page.$eval('#tree .layer', (g) => g.getAttribute('transform'));
     check(/scale\((?!0\.3\))/.test(zoomed), `the wheel zooms (${zoomed})`);
     await shot('11-big-tree-collapsed-zoomed');
+
+    // 9. the document's own state, the example menu, Format, the legend, keys, clickable findings
+    await choose(page, '#outcomes', 'robust');
+    await choose(page, '#examples', { label: 'paper_check_fails.json — a state outside R' });
+    check(await page.$eval('#outcomes', (s) => s.value) === '', 'picking an example resets the menus to "as the document says"');
+    await page.waitForSelector('#verdict.fails');
+    check((await page.getAttribute('.toggle3[data-condition="ObjectFunctioning"] button[data-value="false"]', 'aria-pressed')) === 'true',
+      'the state panel starts from the document\'s initial_state (ObjectFunctioning false), and checks it');
+    const menuLabel = () => page.$eval('#examples', (s) => s.options[s.selectedIndex].textContent);
+    check(!(await menuLabel()).includes('(edited)'), 'the example as loaded is not "(edited)"');
+    await page.evaluate(() => {
+      const e = window.cbtreqPlayground.editor;
+      e.dispatch({ changes: { from: 0, to: e.state.doc.length, insert: JSON.stringify(JSON.parse(e.state.doc.toString())) } });
+    });
+    check((await menuLabel()).endsWith('(edited)'), `once the document differs, the menu says so (${await menuLabel()})`);
+    await page.click('#format');
+    const pretty = await page.evaluate(() => window.cbtreqPlayground.editor.state.doc.toString());
+    check(pretty.split('\n').length > 20 && pretty.includes('\n  "conditions": [') && JSON.stringify(JSON.parse(pretty)) === JSON.stringify(JSON.parse(fs_paperCheck)),
+      'Format pretty-prints the JSON, the same document');
+    await upload('ugly.xml', fs.readFileSync(path.join(__dirname, '../../examples/paper.xml'), 'utf8').replace(/\n\s*/g, ''));
+    await page.waitForSelector('code.formula');
+    await page.click('#format');
+    await waitUntil(page, () => window.cbtreqPlayground.editor.state.doc.lines > 10);
+    await waitUntil(page, () => !document.querySelector('#status').classList.contains('busy') && !!document.querySelector('code.formula'));
+    const xmlPretty = await page.evaluate(() => window.cbtreqPlayground.editor.state.doc.toString());
+    check(/\n {4}<Sequence/.test(xmlPretty) && (await page.textContent('#answer code.formula')) === 'ObjectFunctioning',
+      'Format indents the XML one element per line, and the answer stays R = ObjectFunctioning');
+    await page.click('#legend summary');
+    check(await page.isVisible('#legend .legend-body') && (await page.textContent('#legend')).includes('fallback'),
+      'the legend explains the shapes and colours');
+    await page.click('#legend summary');
+    await choose(page, '#examples', { label: 'paper.json — the paper’s example' });
+    check(await page.$$eval('#pick-hint', (ps) => ps.length) === 1, '"click a row to see its plan" is said once');
+    await page.click('table.dnf tr[data-cube="0"]');
+    await page.waitForSelector('#witness:not([hidden])');
+    await page.keyboard.press('ArrowRight');
+    check((await page.textContent('#step-label')) === 'step 2 of 2', '→ steps the witness forward');
+    await page.keyboard.press('ArrowLeft');
+    check((await page.textContent('#step-label')) === 'step 1 of 2', '← steps it back');
+    await choose(page, '#examples', { label: 'plans_dead_branch.json — dead nodes' });
+    await page.waitForSelector('#diagnostics li.pick');
+    const finding = await page.$eval('#diagnostics li.pick', (l) => l.textContent);
+    await page.click('#diagnostics li.pick');
+    const inEditor = await page.evaluate(() => {
+      const e = window.cbtreqPlayground.editor;
+      const r = e.state.selection.main;
+      return e.state.sliceDoc(r.from, r.to);
+    });
+    check(inEditor.startsWith("{") && inEditor.includes("\"type\""), `a diagnostic clicked selects its node in the document (${finding.slice(0, 40)}: ${inEditor.slice(0, 40)})`);
+    await upload('refused.json', JSON.stringify({ actions: { A: { pre: [], post: [] } },
+      tree: { type: 'sequence', children: [{ type: 'repeat', count: 2, child: { type: 'action', action: 'A' } }] },
+      options: { semantics: 'plans' } }, null, 2));
+    await page.waitForSelector('#problem:not([hidden])');
+    await waitUntil(page, () => document.querySelectorAll('#tree .node').length === 3);
+    const refusing = await page.$$eval('#tree .node.failing', (gs) => gs.map((g) => g.dataset.pointer));
+    check(refusing.length === 1 && refusing[0] === '/tree/children/0', `a document plans refuses keeps its tree drawn, the refusing node marked (${refusing.join(', ')})`);
+    await waitUntil(page, () => document.querySelector('#semantics option[value="plans"]').disabled);
+    check((await page.getAttribute('#semantics option[value="plans"]', 'title')).includes('decorator'),
+      'the semantics menu greys out plans, saying why');
+    await shot('12-refused-semantics');
 
     check(foreign.length === 0, `no request leaves this server (${foreign.join(', ')})`);
     check(pageErrors.length === 0, `no script error, no Content-Security-Policy violation (${pageErrors.join('; ')})`);

@@ -14,6 +14,7 @@ import { problemMarks, jsonValueRanges, placeText } from './locate.js';
 import { TreeView } from './tree.js';
 import { EXAMPLES } from './examples.js';
 import { shareLink, documentOfLink } from './share.js';
+import { formatted } from './format.js';
 
 const $ = (id) => document.getElementById(id);
 const h = (tag, attrs = {}, ...children) => {
@@ -50,6 +51,7 @@ const editor = new EditorView({
     keymap.of([{ key: 'Mod-Enter', run: () => { solve(); return true; } }]),
     EditorView.updateListener.of((u) => {
       if (!u.docChanged) return;
+      markEdited();
       clearTimeout(timer);
       timer = setTimeout(solve, 700);
     }),
@@ -65,8 +67,29 @@ function load(content) {
     changes: { from: 0, to: editor.state.doc.length, insert: content },
     effects: language.reconfigure(isXml(content) ? xml() : json()),
   });
+  page.state = initialState(content);
   clearTimeout(timer);
   solve();
+}
+
+// The state panel's start: the document's initial_state (JSON), else nothing fixed.
+function initialState(content) {
+  if (isXml(content)) return new Map();
+  try {
+    const given = JSON.parse(content).initial_state;
+    return new Map(given && typeof given === 'object' ? Object.entries(given).filter(([, v]) => typeof v === 'boolean') : []);
+  } catch {
+    return new Map();
+  }
+}
+
+// The example menu says "(edited)" once the document differs from the example it shows.
+function markEdited() {
+  const menu = $('examples');
+  EXAMPLES.forEach((e, k) => {
+    const edited = k === Number(menu.value) && text() !== e.text;
+    menu.options[k].textContent = e.name + (edited ? ' (edited)' : '');
+  });
 }
 
 // ---- requests ------------------------------------------------------------------------------
@@ -96,7 +119,8 @@ async function solve() {
   try {
     const v = await post('/validate', doc, chosenOptions());
     if (serial !== page.serial) return;
-    if (!v.ok) return showProblem(v.json, doc);
+    greyRefusedSemantics(doc, serial).catch(() => {});
+    if (!v.ok) return showRefused(v.json, doc, serial);
     clearProblem();
     showWarnings(v.json.warnings || [], doc);
     page.semantics = v.json.semantics;
@@ -127,6 +151,34 @@ async function solve() {
     else repaint();
   } catch (e) {
     if (serial === page.serial) status(`no answer from cbtreq: ${e.message}`, 'error');
+  }
+}
+
+// A document the chosen semantics refuses (a decorator under plans): its tree still drawn
+// (as the execution semantics, which takes every node, reads it), the refusing nodes marked.
+async function showRefused(problem, doc, serial) {
+  const refusal = problem.status === 422 && (problem.errors || []).some((e) => /semantics/.test(e.detail || ''));
+  const drawn = refusal && chosenSemantics() !== 'execution' ? await post('/validate', doc, { ...chosenOptions(), semantics: 'execution' }) : null;
+  if (serial !== page.serial) return;
+  if (!drawn || !drawn.ok) return showProblem(problem, doc);
+  tree.show(drawn.json.tree);
+  showProblem(problem, doc, { keepTree: true });
+  const marks = new Map();
+  for (const e of problem.errors) {
+    if (e.pointer && e.pointer.startsWith('/tree')) marks.set(e.pointer, { classes: ['failing'], badge: '✗', note: e.detail });
+  }
+  tree.setMarks(marks);
+}
+
+// The semantics menu greys out what the document cannot take, the reason as the tooltip.
+async function greyRefusedSemantics(doc, serial) {
+  const v = await post('/validate', doc, { semantics: 'plans' });
+  if (serial !== page.serial) return;
+  const refused = !v.ok && v.json.status === 422 && (v.json.errors || []).some((e) => /semantics/.test(e.detail || ''));
+  for (const option of $('semantics').options) {
+    if (option.value !== 'plans' && option.value !== 'compare') continue;
+    option.disabled = refused && $('semantics').value !== option.value;
+    option.title = refused ? `the plans semantics refuses this document: ${v.json.errors[0].detail}` : '';
   }
 }
 
@@ -230,8 +282,14 @@ function showInEditor(node) {
 
 // ---- the answer ----------------------------------------------------------------------------
 function dnfTable(dnf, conditions, onPick, empty = 'no cube: R is false') {
-  const head = h('tr', {}, h('th', {}, '#'), conditions.map((c) => h('th', {}, c)));
+  // past 8 conditions a column each is too wide to read: the cubes as literals
+  const wide = conditions.length > 8;
+  const head = h('tr', {}, h('th', {}, '#'), wide ? h('th', {}, 'cube') : conditions.map((c) => h('th', {}, c)));
   const rows = dnf.map((cube, k) => {
+    if (wide) {
+      return h('tr', { 'data-cube': k, class: onPick ? 'pick' : '', onclick: onPick ? () => onPick(k) : undefined },
+        h('td', {}, String(k + 1)), h('td', { class: 'cube' }, cube.join(' & ') || 'true'));
+    }
     const value = new Map(cube.map((l) => (l.startsWith('!') ? [l.slice(1), false] : [l, true])));
     return h('tr', { 'data-cube': k, class: onPick ? 'pick' : '', onclick: onPick ? () => onPick(k) : undefined,
                      title: onPick ? 'show the witness of this cube on the tree' : undefined },
@@ -241,7 +299,7 @@ function dnfTable(dnf, conditions, onPick, empty = 'no cube: R is false') {
         return h('td', { class: v === undefined ? 'free' : v ? 'true' : 'false' }, v === undefined ? '–' : v ? 'true' : 'false');
       }));
   });
-  if (!dnf.length) rows.push(h('tr', {}, h('td', { colspan: conditions.length + 1 }, empty)));
+  if (!dnf.length) rows.push(h('tr', {}, h('td', { colspan: wide ? 2 : conditions.length + 1 }, empty)));
   return h('table', { class: 'dnf' }, h('thead', {}, head), h('tbody', {}, rows));
 }
 
@@ -275,8 +333,13 @@ function renderAnswer() {
     const k = a.max_failures;
     const under = !a.outcomes ? ''
       : `, ${a.outcomes}, ${k === 'unbounded' ? 'any number of failures' : `at most ${k} failure${k === 1 ? '' : 's'}`}`;
-    out.push(requirementsBlock(`initial requirements (${a.semantics}${under})`, a.requirements, conditions,
-      a.witnesses ? (k) => pickCube(k) : null));
+    const block = requirementsBlock(`initial requirements (${a.semantics}${under})`, a.requirements, conditions,
+      a.witnesses ? (k) => pickCube(k) : null);
+    if (a.witnesses && a.requirements.dnf.length) {
+      block.append(h('p', { class: 'facts', id: 'pick-hint' },
+        `click a row to see its ${a.semantics === 'plans' ? 'plan' : 'run'} on the tree (◀ ▶ or ← → to step)`));
+    }
+    out.push(block);
     if (a.fragile) {
       const block = requirementsBlock('fragile: nominal R that a failure can break', a.fragile, conditions,
         (k) => pickCube(k, 'fragile'));
@@ -320,7 +383,12 @@ function renderFindings() {
     m.note += (m.note ? '\n' : '') + `${f.code}: ${f.reason}`;
     page.findings.set(f.pointer, m);
   }
-  const item = (f, text) => h('li', { 'data-code': f.code },
+  // a finding clicked: its node shown on the tree and its place selected in the document
+  const pick = (f) => {
+    if (f.pointer.startsWith('/tree')) tree.reveal(f.pointer);
+    showInEditor(f);
+  };
+  const item = (f, text) => h('li', { 'data-code': f.code, class: 'pick', title: 'show it', onclick: () => pick(f) },
     h('span', { class: 'code' }, f.code), ' ', h('span', { class: 'pointer' }, f.line ? placeText(f) : f.pointer),
     ' ', text);
   const warnings = page.answer.warnings || [];
@@ -519,7 +587,28 @@ function repaint() {
 
 // ---- the page ------------------------------------------------------------------------------
 for (const [k, e] of EXAMPLES.entries()) $('examples').append(h('option', { value: k }, e.name));
-$('examples').addEventListener('change', () => load(EXAMPLES[Number($('examples').value)].text));
+$('examples').addEventListener('change', () => {
+  for (const menu of ['semantics', 'outcomes', 'max-failures']) $(menu).value = '';  // as the example says
+  load(EXAMPLES[Number($('examples').value)].text);
+});
+$('format').addEventListener('click', () => {
+  try {
+    const pretty = formatted(text());
+    if (pretty !== text()) editor.dispatch({ changes: { from: 0, to: editor.state.doc.length, insert: pretty } });
+  } catch (e) {
+    status(`cannot format: ${e.message}`, 'error');
+  }
+});
+// ← → step through the witness shown, unless the editor has the keys
+document.addEventListener('keydown', (e) => {
+  if (editor.hasFocus || $('witness').hidden || e.altKey || e.ctrlKey || e.metaKey) return;
+  if (['INPUT', 'SELECT', 'TEXTAREA'].includes(document.activeElement?.tagName)) return;
+  const button = { ArrowLeft: 'step-prev', ArrowRight: 'step-next' }[e.key];
+  if (button && $(button)) {
+    $(button).click();
+    e.preventDefault();
+  }
+});
 $('upload').addEventListener('change', async () => {
   const f = $('upload').files[0];
   if (f) load(await f.text());
