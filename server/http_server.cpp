@@ -66,7 +66,7 @@ constexpr Route kRoutes[] = {
     {"/encode", "POST", true},       {"/model", "POST", true},        {"/livez", "GET", false},
     {"/readyz", "GET", false},       {"/healthz", "GET", false},      {"/version", "GET", false},
     {"/metrics", "GET", false},      {"/openapi.json", "GET", false}, {"/", "GET", false},
-    {"/app.js", "GET", false},       {"/app.css", "GET", false},
+    {"/app.js", "GET", false},       {"/app.css", "GET", false},      {"/export", "POST", true},
 };
 
 const Route* find_route(const std::string& path) {
@@ -614,6 +614,15 @@ void HttpServer::post_model(const httplib::Request& req, httplib::Response& res,
   with_solver(res, [&](Workspace&) { return handle_model(body, config_.limits); });
 }
 
+void HttpServer::post_export(const httplib::Request& req, httplib::Response& res,
+                             const httplib::ContentReader& reader) {
+  std::string body;
+  Overrides o;
+  if (!read_body(req, res, reader, body, o)) return;
+  if (!o.values.empty()) return send_problem(res, api::bad_request("POST /export takes no options: it solves nothing"));
+  with_solver(res, [&](Workspace&) { return handle_export(body, config_.limits); });
+}
+
 void HttpServer::get_ready(const httplib::Request&, httplib::Response& res) {
   if (http_->draining()) {
     res.set_header("Retry-After", "1");
@@ -637,6 +646,7 @@ void HttpServer::register_routes() {
   http_->Post("/encode", std::bind(&HttpServer::post_encode, this, _1, _2, _3));
   http_->Post("/validate", std::bind(&HttpServer::post_validate, this, _1, _2, _3));
   http_->Post("/model", std::bind(&HttpServer::post_model, this, _1, _2, _3));
+  http_->Post("/export", std::bind(&HttpServer::post_export, this, _1, _2, _3));
   http_->Get("/readyz", std::bind(&HttpServer::get_ready, this, _1, _2));
   http_->Get("/healthz", std::bind(&HttpServer::get_ready, this, _1, _2));
   http_->Get("/metrics", std::bind(&HttpServer::get_metrics, this, _1, _2));

@@ -372,6 +372,22 @@ function bigTree(count) {
     check((await page.textContent('#step-label')) === 'step 2 of 2', '→ steps the witness forward');
     await page.keyboard.press('ArrowLeft');
     check((await page.textContent('#step-label')) === 'step 1 of 2', '← steps it back');
+    // export: the drawing as SVG (styles inlined) and PNG, the document as JSON and as BT.CPP XML
+    const saved = async (what) => {
+      const [file] = await Promise.all([page.waitForEvent('download'), page.selectOption('#export', what)]);
+      return { name: file.suggestedFilename(), bytes: fs.readFileSync(await file.path()) };
+    };
+    const svgFile = await saved('svg');
+    const svgText = svgFile.bytes.toString('utf8');
+    check(svgFile.name === 'tree.svg' && svgText.startsWith('<svg') && svgText.includes('UseObject') && /style="fill:/.test(svgText),
+      `the drawing exports as a standalone SVG (${svgFile.bytes.length} bytes)`);
+    const pngFile = await saved('png');
+    fs.writeFileSync(path.join(shots, '13-exported.png'), pngFile.bytes);
+    check(pngFile.name === 'tree.png' && pngFile.bytes.subarray(1, 4).toString() === 'PNG', `and as a PNG (${pngFile.bytes.length} bytes)`);
+    const jsonFile = await saved('json');
+    check(jsonFile.name === 'tree.json' && JSON.parse(jsonFile.bytes.toString()).tree.type === 'sequence', 'the document exports as JSON');
+    const xmlFile = await saved('xml');
+    check(xmlFile.name === 'tree.xml' && xmlFile.bytes.toString().includes('<BehaviorTree'), 'and as BT.CPP XML (POST /export)');
     await choose(page, '#examples', { label: 'plans_dead_branch.json — dead nodes' });
     await page.waitForSelector('#diagnostics li.pick');
     const finding = await page.$eval('#diagnostics li.pick', (l) => l.textContent);

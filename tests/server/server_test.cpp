@@ -171,6 +171,17 @@ TEST(Server, XmlBodiesAndQueryParameterOptions) {
   EXPECT_EQ(problem_of(c.Post("/model?semantics=plans", xml, "application/xml"), 400)["detail"],
             "POST /model takes no options: it solves nothing");
   EXPECT_EQ(problem_of(c.Post("/model", "<root>", "application/xml"), 400)["type"], "urn:cbtreq:problem:malformed-xml");
+  // POST /export: the document as BT.CPP XML, which reads back to the same answer; no options
+  auto exported = c.Post("/export", paper(), "application/json");
+  ASSERT_EQ(exported->status, 200) << exported->body;
+  EXPECT_EQ(exported->get_header_value("Content-Type"), "application/xml");
+  EXPECT_NE(exported->body.find("<BehaviorTree"), std::string::npos) << exported->body;
+  auto again = c.Post("/requirements?semantics=plans", exported->body, "application/xml");
+  ASSERT_EQ(again->status, 200) << again->body;
+  EXPECT_EQ(json::parse(again->body)["requirements"]["formula"], "ObjectFunctioning");
+  EXPECT_EQ(c.Post("/export", exported->body, "application/xml")->status, 200);
+  EXPECT_EQ(problem_of(c.Post("/export?semantics=plans", paper(), "application/json"), 400)["detail"],
+            "POST /export takes no options: it solves nothing");
   // ?main_tree= picks an XML body's <BehaviorTree>; a JSON body names it in its own field
   const std::string two = R"(<root><BehaviorTree ID="A"><AlwaysSuccess/></BehaviorTree>
 <BehaviorTree ID="B"><AlwaysFailure/></BehaviorTree></root>)";

@@ -120,6 +120,7 @@ async function solve() {
     const v = await post('/validate', doc, chosenOptions());
     if (serial !== page.serial) return;
     greyRefusedSemantics(doc, serial).catch(() => {});
+    updateExportMenu(doc);
     if (!v.ok) return showRefused(v.json, doc, serial);
     clearProblem();
     showWarnings(v.json.warnings || [], doc);
@@ -585,6 +586,52 @@ function repaint() {
   tree.setMarks(marks);
 }
 
+// ---- export --------------------------------------------------------------------------------
+function download(name, blob) {
+  const a = h('a', { href: URL.createObjectURL(blob), download: name });
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 10000);
+}
+
+// The drawing as a PNG: the standalone SVG drawn on a canvas at twice its size, on white.
+async function pngOf(svg) {
+  const image = new Image();
+  image.src = 'data:image/svg+xml;charset=utf-8,' + encodeURIComponent(svg);
+  await image.decode();
+  const canvas = h('canvas', { width: image.width * 2, height: image.height * 2 });
+  const g = canvas.getContext('2d');
+  g.fillStyle = '#fff';
+  g.fillRect(0, 0, canvas.width, canvas.height);
+  g.drawImage(image, 0, 0, canvas.width, canvas.height);
+  return new Promise((resolve) => canvas.toBlob(resolve, 'image/png'));
+}
+
+async function exportAs(what) {
+  const doc = text();
+  if (what === 'svg' || what === 'png') {
+    if (!tree.root) throw new Error('no tree is drawn');
+    const svg = tree.standalone();
+    if (what === 'svg') download('tree.svg', new Blob([svg], { type: 'image/svg+xml' }));
+    else download('tree.png', await pngOf(svg));
+  } else if (what === 'json') {
+    if (isXml(doc)) throw new Error('cbtreq reads BT.CPP XML but writes no JSON from it: the XML is the document');
+    download('tree.json', new Blob([formatted(doc)], { type: 'application/json' }));
+  } else if (what === 'xml') {
+    const r = await post('/export', doc);
+    if (!r.ok) throw new Error(`${r.json.title}: ${r.json.detail}`);
+    download('tree.xml', new Blob([r.json.detail], { type: 'application/xml' }));
+  }
+}
+
+// The JSON choice of the export menu is greyed out for an XML document.
+function updateExportMenu(doc) {
+  const option = $('export').querySelector('option[value="json"]');
+  option.disabled = isXml(doc);
+  option.title = option.disabled ? 'cbtreq reads BT.CPP XML but writes no JSON from it' : '';
+}
+
 // ---- the page ------------------------------------------------------------------------------
 for (const [k, e] of EXAMPLES.entries()) $('examples').append(h('option', { value: k }, e.name));
 $('examples').addEventListener('change', () => {
@@ -597,6 +644,15 @@ $('format').addEventListener('click', () => {
     if (pretty !== text()) editor.dispatch({ changes: { from: 0, to: editor.state.doc.length, insert: pretty } });
   } catch (e) {
     status(`cannot format: ${e.message}`, 'error');
+  }
+});
+$('export').addEventListener('change', async () => {
+  const what = $('export').value;
+  $('export').value = '';
+  try {
+    await exportAs(what);
+  } catch (e) {
+    status(`cannot export: ${e.message}`, 'error');
   }
 });
 // ← → step through the witness shown, unless the editor has the keys

@@ -265,6 +265,29 @@ export class TreeView {
     this.applyView();
   }
 
+  // The drawing as a standalone SVG document: the whole tree (not the view), with the marks it
+  // shows, each element's look inlined from the page's style sheet.
+  standalone() {
+    const PROPS = ['fill', 'stroke', 'stroke-width', 'stroke-dasharray', 'font-size', 'font-weight', 'font-family',
+      'text-anchor', 'dominant-baseline', 'opacity'];
+    const box = this.layer.getBBox();
+    const pad = 16;
+    const copy = this.layer.cloneNode(true);
+    const from = [this.layer, ...this.layer.querySelectorAll('*')];
+    const to = [copy, ...copy.querySelectorAll('*')];
+    from.forEach((e, k) => {
+      const style = getComputedStyle(e);
+      to[k].setAttribute('style', PROPS.map((p) => `${p}:${style.getPropertyValue(p)}`).join(';'));
+    });
+    copy.setAttribute('transform', `translate(${pad - box.x},${pad - box.y})`);
+    const out = document.createElementNS(NS, 'svg');
+    const width = Math.ceil(box.width + 2 * pad);
+    const height = Math.ceil(box.height + 2 * pad);
+    for (const [k, v] of Object.entries({ xmlns: NS, width, height, viewBox: `0 0 ${width} ${height}` })) out.setAttribute(k, v);
+    out.append(copy);
+    return new XMLSerializer().serializeToString(out);
+  }
+
   applyView() {
     const { x, y, k } = this.view;
     this.layer.setAttribute('transform', `translate(${x},${y}) scale(${k})`);
