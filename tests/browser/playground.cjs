@@ -47,9 +47,9 @@ function get(url, headers) {
 
 // Polls `predicate` in the page: playwright's waitForFunction evaluates a string, which the
 // page's Content-Security-Policy (no 'unsafe-eval') rightly refuses.
-async function waitUntil(page, predicate, timeout = 30000) {
+async function waitUntil(page, predicate, timeout = 30000, arg = undefined) {
   const end = Date.now() + timeout;
-  while (!(await page.evaluate(predicate))) {
+  while (!(await page.evaluate(predicate, arg))) {
     if (Date.now() > end) throw new Error(`timed out waiting for ${predicate}`);
     await new Promise((r) => setTimeout(r, 50));
   }
@@ -313,7 +313,8 @@ function bigTree(count) {
     await waitUntil(page, () => document.querySelector('#tree-info').textContent.startsWith('1000 nodes'), 60000);
     const wall = Date.now() - started;
     const first = await page.$$eval('#tree .node', (gs) => gs.length);
-    check(first < 1000 && first > 100, `it opens with its deep subtrees collapsed (${first} nodes drawn)`);
+    const scaleOf = () => page.$eval('#tree .layer', (g) => Number(/scale\(([^)]+)\)/.exec(g.getAttribute('transform'))[1]));
+    check(first < 1000 && (await scaleOf()) >= 0.55, `it opens folded to the levels that fit at a legible scale (${first} nodes drawn, scale ${(await scaleOf()).toFixed(2)})`);
     await page.waitForSelector('#answer table.dnf', { timeout: 60000 });
     const wideHead = await page.$$eval('#answer table.dnf thead th', (ths) => ths.map((t) => t.textContent));
     check(JSON.stringify(wideHead) === '["#","cube"]', `over 12 conditions the DNF is written as literals, one column (${wideHead.join(', ')})`);
@@ -333,6 +334,52 @@ function bigTree(count) {
     const zoomed = await page.$eval('#tree .layer', (g) => g.getAttribute('transform'));
     check(/scale\((?!0\.3\))/.test(zoomed), `the wheel zooms (${zoomed})`);
     await shot('11-big-tree-collapsed-zoomed');
+
+    // 8b. 300 and 900 nodes: legible, found, fitted, with a minimap while they do not fit
+    const inView = () => page.evaluate(() => {
+      const v = document.querySelector('#tree').getBoundingClientRect();
+      const t = document.querySelector('#tree .layer').getBoundingClientRect();
+      return t.left >= v.left - 1 && t.right <= v.right + 1 && t.top >= v.top - 1 && t.bottom <= v.bottom + 1;
+    });
+    for (const count of [300, 900]) {
+      await upload(`big-${count}.json`, bigTree(count));
+      await waitUntil(page, (n) => document.querySelector('#tree-info').textContent.startsWith(`${n} nodes`), 60000, count);
+      check((await scaleOf()) >= 0.55 && (await inView()), `${count} nodes: drawn at a legible scale (${(await scaleOf()).toFixed(2)}), folded to fit the view`);
+      await page.fill('#find', 'A7');
+      await waitUntil(page, () => /^1 of \d+$/.test(document.querySelector('#find-info').textContent));
+      const foundInView = () => page.evaluate(() => {
+        const g = document.querySelector('#tree .node.found');
+        if (!g) return false;
+        const v = document.querySelector('#tree').getBoundingClientRect();
+        const r = g.getBoundingClientRect();
+        return r.left >= v.left && r.right <= v.right && r.top >= v.top && r.bottom <= v.bottom;
+      });
+      check((await page.textContent('#tree .node.found text')) === 'A7' && (await foundInView()),
+        `${count} nodes: find by ID shows the first A7, unfolded, in the middle of the view (${await page.textContent('#find-info')})`);
+      await page.press('#find', 'Enter');
+      check((await page.textContent('#find-info')).startsWith('2 of '), `${count} nodes: Enter goes to the next match`);
+      const deep = '/tree/children/2/children/1/children/0/children/2';
+      await page.fill('#find', deep);
+      await waitUntil(page, () => !!document.querySelector('#tree .node.found'));
+      check((await page.getAttribute('#tree .node.found', 'data-pointer')) === deep && (await foundInView()),
+        `${count} nodes: find by pointer unfolds a deep node and shows it`);
+      const doc = bigTree(count);
+      const line = doc.slice(0, doc.indexOf('"action": "A5"', doc.indexOf('"tree"'))).split('\n').length;
+      await page.fill('#find', String(line));
+      await waitUntil(page, () => !!document.querySelector('#tree .node.found'));
+      check((await page.textContent('#tree .node.found text')) === 'A5',
+        `${count} nodes: find by line shows the node written there (line ${line}: ${await page.getAttribute('#tree .node.found', 'data-pointer')})`);
+      await page.fill('#find', '');
+      await page.click('#expand');
+      await waitUntil(page, (n) => document.querySelectorAll('#tree .node').length === n, 30000, count);
+      check(await page.isVisible('svg.minimap') && !!(await page.$('svg.minimap rect.frame')),
+        `${count} nodes: all drawn, past the view, the minimap shows where the view is`);
+      await page.click('svg.minimap', { position: { x: 5, y: 5 } });
+      await page.click('#fit');
+      check((await scaleOf()) >= 0.55 && (await inView()) && !(await page.isVisible('svg.minimap')),
+        `${count} nodes: Fit folds what does not fit at a legible scale and fits the rest (${await page.$$eval('#tree .node', (gs) => gs.length)} drawn)`);
+      await shot(`11b-tree-${count}`);
+    }
 
     // 9. the document's own state, the example menu, Format, the legend, keys, clickable findings
     await choose(page, '#outcomes', 'robust');

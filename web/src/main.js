@@ -38,6 +38,7 @@ const page = {
   state: new Map(),  // condition -> true | false (a free condition is absent)
   focus: 'none',     // what the tree shows besides the findings: 'cube' or 'state'
   serial: 0,
+  found: null,       // the node the find box shows: {pointer, index}
 };
 
 // ---- the editor --------------------------------------------------------------------------
@@ -128,6 +129,7 @@ async function solve() {
     page.outcomes = v.json.outcomes;
     page.conditions = v.json.conditions;
     tree.show(v.json.tree);
+    if ($('find').value.trim()) find(false);
     if (page.answer) {
       page.answer = null;
       $('answer').replaceChildren(document.createTextNode('solving…'));
@@ -553,6 +555,7 @@ function traceMarks(marks, trace) {
 function repaint() {
   const marks = new Map();
   for (const [p, f] of page.findings) marks.set(p, { classes: [...f.classes], badge: f.badge, note: f.note });
+  if (page.found) addMark(marks, page.found.pointer, 'found');
   if (page.focus === 'cube' && page.witness) {
     const w = runsOf(page.witness)[page.witness.index];
     if (w) {
@@ -584,6 +587,49 @@ function repaint() {
     }
   }
   tree.setMarks(marks);
+}
+
+// ---- find ----------------------------------------------------------------------------------
+// The drawn tree's nodes in pre-order.
+function treeNodes() {
+  const out = [];
+  const stack = tree.data ? [tree.data] : [];
+  while (stack.length) {
+    const n = stack.pop();
+    out.push(n);
+    for (const c of [...(n.children || [])].reverse()) stack.push(c);
+  }
+  return out;
+}
+
+// The nodes a query names: a number is a line of the document (an XML element's, or the
+// deepest JSON node whose value spans it); else a part of a name, action or condition ID, type
+// or pointer.
+function matches(query) {
+  const q = query.trim().toLowerCase();
+  if (!q) return [];
+  const nodes = treeNodes();
+  if (/^\d+$/.test(q)) {
+    const line = Number(q);
+    if (isXml(text())) return nodes.filter((n) => n.line === line && !n.file);
+    const ranges = jsonValueRanges(text());
+    const doc = editor.state.doc;
+    const spanning = nodes.filter((n) => {
+      const r = ranges.get(n.pointer);
+      return r && doc.lineAt(r[0]).number <= line && doc.lineAt(r[1]).number >= line;
+    });
+    return spanning.slice(-1);
+  }
+  return nodes.filter((n) => [n.name, n.action, n.condition, n.type, n.pointer].some((v) => v && String(v).toLowerCase().includes(q)));
+}
+
+function find(next) {
+  const list = matches($('find').value);
+  const at = next && page.found ? (page.found.index + 1) % Math.max(list.length, 1) : 0;
+  page.found = list.length ? { pointer: list[at].pointer, index: at } : null;
+  $('find-info').textContent = !$('find').value.trim() ? '' : list.length ? `${at + 1} of ${list.length}` : 'no match';
+  if (page.found) tree.focus(page.found.pointer);
+  repaint();
 }
 
 // ---- export --------------------------------------------------------------------------------
@@ -645,6 +691,10 @@ $('format').addEventListener('click', () => {
   } catch (e) {
     status(`cannot format: ${e.message}`, 'error');
   }
+});
+$('find').addEventListener('input', () => find(false));
+$('find').addEventListener('keydown', (e) => {
+  if (e.key === 'Enter') find(true);
 });
 $('export').addEventListener('change', async () => {
   const what = $('export').value;

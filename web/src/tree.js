@@ -10,7 +10,8 @@ const ROW = 74;
 const HEIGHT = 34;
 const GAP = 14;
 const MAX_SHOWN = 400;  // nodes drawn at first; the rest behind collapsed subtrees
-const MIN_FIT = 0.3;    // a wide tree is not shrunk below this to fit: it is panned instead
+const LEGIBLE = 0.55;   // the smallest scale at which a label is read: a tree is folded, never shrunk past it
+const MINIMAP = { width: 180, height: 110 };
 
 const CONTROLS = {
   sequence: '→', fallback: '?', parallel: '⇉', parallel_all: '⇉ all', if_then_else: 'if',
@@ -44,7 +45,8 @@ function labelOf(n) {
 }
 
 function tooltipOf(n) {
-  const lines = [`${n.type}${n.name ? ` "${n.name}"` : ''}`, n.pointer];
+  const label = labelOf(n);
+  const lines = [[...label].length > MAX_LABEL ? label : `${n.type}${n.name ? ` "${n.name}"` : ''}`, n.pointer];
   if (n.line) lines.push(n.file ? `${n.file}:${n.line}` : `line ${n.line}`);
   if (n.type === 'action') {
     lines.push(`pre: ${n.pre.length ? n.pre.join(', ') : '(none)'}`);
@@ -102,6 +104,9 @@ export class TreeView {
     this.groups = new Map();
     this.view = { x: 0, y: 0, k: 1 };
     this.layer = el('g', { class: 'layer' }, svg);
+    this.minimap = el('svg', { class: 'minimap', width: MINIMAP.width, height: MINIMAP.height });
+    svg.parentNode.appendChild(this.minimap);
+    this.minimap.addEventListener('click', (ev) => this.minimapClick(ev));
     this.listenPanZoom();
   }
 
@@ -130,11 +135,45 @@ export class TreeView {
     this.fit();
   }
 
+  // The drawn tree's extent in layout units.
+  extent() {
+    const xs = this.root.descendants();
+    return {
+      minX: Math.min(...xs.map((d) => d.x - d.width / 2)) - 20,
+      maxX: Math.max(...xs.map((d) => d.x + d.width / 2)) + 20,
+      maxY: Math.max(...xs.map((d) => d.y)) + HEIGHT + 30,
+    };
+  }
+
+  // Whether the drawn tree fits the view at a legible scale.
+  fitsLegibly() {
+    const { minX, maxX, maxY } = this.extent();
+    const box = this.svg.getBoundingClientRect();
+    return (maxX - minX) * LEGIBLE <= box.width && (maxY + 20) * LEGIBLE <= box.height;
+  }
+
+  // Folds the deepest drawn level of parents, again and again, until the rest fits the view at
+  // a legible scale or only the root's children are left.
+  foldToFit() {
+    let changed = false;
+    while (!this.fitsLegibly()) {
+      const drawn = this.root.descendants();
+      const deepest = Math.max(...drawn.map((d) => d.depth));
+      if (deepest <= 1) break;
+      for (const d of drawn) if (d.depth === deepest - 1 && d.children) this.collapsed.add(d.data.pointer);
+      this.draw();
+      changed = true;
+    }
+    return changed;
+  }
+
   clear() {
     this.data = null;
     this.layer.replaceChildren();
     this.groups.clear();
     this.info.textContent = '';
+    this.root = null;
+    this.drawMinimap();
   }
 
   expandAll() {
@@ -179,6 +218,75 @@ export class TreeView {
     this.svg.dataset.drawMs = (performance.now() - started).toFixed(1);  // layout and SVG, for the browser test
   }
 
+  // The minimap: every drawn node as a dot, the view as a frame; clicking it moves the view
+  // there. Shown when the tree does not fit the view.
+  drawMinimap() {
+    const m = this.minimap;
+    m.replaceChildren();
+    if (!this.root) {
+      m.style.display = 'none';
+      return;
+    }
+    const { minX, maxX, maxY } = this.extent();
+    const f = Math.min(MINIMAP.width / (maxX - minX), MINIMAP.height / (maxY + 20));
+    this.mini = { f, minX };
+    m.setAttribute('width', Math.max(Math.ceil((maxX - minX) * f), 40));
+    m.setAttribute('height', Math.max(Math.ceil((maxY + 20) * f), 24));
+    for (const d of this.root.descendants()) {
+      const cls = this.groups.get(d.data.pointer)?.getAttribute('class') || '';
+      el('rect', { x: (d.x - d.width / 2 - minX) * f, y: d.y * f, width: Math.max(d.width * f, 1.5), height: Math.max(HEIGHT * f, 1.5),
+                   class: cls.replace(/\bnode\b/, 'dot') }, m);
+    }
+    this.frame = el('rect', { class: 'frame' }, m);
+    this.updateMinimap();
+  }
+
+  updateMinimap() {
+    if (!this.root || !this.frame) return;
+    const box = this.svg.getBoundingClientRect();
+    const { x, y, k } = this.view;
+    const { f, minX } = this.mini;
+    const left = (-x / k - minX) * f;
+    const top = (-y / k) * f;
+    this.frame.setAttribute('x', left);
+    this.frame.setAttribute('y', top);
+    this.frame.setAttribute('width', (box.width / k) * f);
+    this.frame.setAttribute('height', (box.height / k) * f);
+    this.minimap.style.display = this.fitsInView() ? 'none' : '';
+  }
+
+  // Whether the whole drawn tree is inside the view as it is now.
+  fitsInView() {
+    const { minX, maxX, maxY } = this.extent();
+    const box = this.svg.getBoundingClientRect();
+    const { x, y, k } = this.view;
+    return minX * k + x >= -1 && maxX * k + x <= box.width + 1 && y >= -1 && maxY * k + y <= box.height + 1;
+  }
+
+  minimapClick(ev) {
+    const r = this.minimap.getBoundingClientRect();
+    const { f, minX } = this.mini;
+    this.centerOn((ev.clientX - r.left) / f + minX, (ev.clientY - r.top) / f);
+  }
+
+  // Moves the view so that the layout point (lx, ly) is at its centre, at the current scale.
+  centerOn(lx, ly) {
+    const box = this.svg.getBoundingClientRect();
+    const k = this.view.k;
+    this.view = { k, x: box.width / 2 - lx * k, y: box.height / 2 - ly * k };
+    this.applyView();
+  }
+
+  // Draws `pointer` (expanding what hides it) and brings it to the view's centre, at a legible
+  // scale at least.
+  focus(pointer) {
+    this.reveal(pointer);
+    const d = this.root.descendants().find((n) => n.data.pointer === pointer);
+    if (!d) return;
+    if (this.view.k < LEGIBLE) this.view.k = 1;
+    this.centerOn(d.x, d.y + HEIGHT / 2);
+  }
+
   nodeGroup(d) {
     const n = d.data;
     const shape = shapeOf(n.type);
@@ -217,7 +325,7 @@ export class TreeView {
 
   applyMarks() {
     for (const g of this.groups.values()) {
-      g.classList.remove('in-witness', 'current', 'success', 'failure', 'failing', 'finding', 'holds-mark');
+      g.classList.remove('in-witness', 'current', 'success', 'failure', 'failing', 'finding', 'holds-mark', 'found');
       g.querySelectorAll('.badge').forEach((b) => b.remove());
     }
     for (const [pointer, m] of this.marks) {
@@ -231,6 +339,7 @@ export class TreeView {
         if (m.note) el('title', {}, b).textContent = m.note;
       }
     }
+    this.drawMinimap();
   }
 
   // The group of `pointer`, or of its nearest drawn ancestor when a collapsed subtree hides it.
@@ -252,14 +361,14 @@ export class TreeView {
     if (changed) this.draw();
   }
 
+  // Fits the tree to the view: folded first where it would not fit at a legible scale (a
+  // root with more children than fit is panned instead).
   fit() {
     if (!this.root) return;
-    const xs = this.root.descendants();
-    const minX = Math.min(...xs.map((d) => d.x - d.width / 2)) - 20;
-    const maxX = Math.max(...xs.map((d) => d.x + d.width / 2)) + 20;
-    const maxY = Math.max(...xs.map((d) => d.y)) + HEIGHT + 30;
+    this.foldToFit();
+    const { minX, maxX, maxY } = this.extent();
     const box = this.svg.getBoundingClientRect();
-    const k = Math.max(Math.min(box.width / (maxX - minX), box.height / (maxY + 20), 1.6), MIN_FIT) || 1;
+    const k = Math.max(Math.min(box.width / (maxX - minX), box.height / (maxY + 20), 1.6), LEGIBLE) || 1;
     const wide = (maxX - minX) * k > box.width;
     this.view = { k, x: wide ? box.width / 2 - this.root.x * k : (box.width - (maxX - minX) * k) / 2 - minX * k, y: 20 };
     this.applyView();
@@ -291,6 +400,7 @@ export class TreeView {
   applyView() {
     const { x, y, k } = this.view;
     this.layer.setAttribute('transform', `translate(${x},${y}) scale(${k})`);
+    this.updateMinimap();
   }
 
   listenPanZoom() {
