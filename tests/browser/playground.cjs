@@ -261,6 +261,16 @@ function bigTree(count) {
     await page.waitForSelector('#only_plans');
     check((await page.textContent('#only_plans code.formula')) === 'p & !q & r', 'compare: only_plans reads p & !q & r');
     check((await page.textContent('#only_execution code.formula')) === 'false', 'compare: only_execution is false');
+    check((await page.textContent('#only_plans h3')).startsWith('States where a plan succeeds but the tick fails'), 'compare: headings in words');
+    await waitUntil(page, () => !!document.querySelector('#tree .node.failing'));
+    const parting = await page.$$eval('#tree .node.failing', (gs) => gs.map((g) => `${g.dataset.pointer} ${g.textContent}`));
+    check(parting.length > 0 && parting.every((p) => p.includes('≠')) && !(await page.isHidden('#witness')),
+      `compare: where plans and execution part is marked on the tree, for the first cube (${parting.join(', ')})`);
+    await page.click('#only_plans tr.pick');
+    await waitUntil(page, () => document.querySelector('#only_plans tr.pick.selected'));
+    check((await page.textContent('#witness h3')).startsWith('a plan succeeds, the tick fails') &&
+          (await page.$$eval('#tree .node.in-witness', (gs) => gs.length)) > 0,
+      'compare: a row of only_plans clicked shows its plan and the run that fails');
     await shot('08-compare');
     await choose(page, '#semantics', '');
 

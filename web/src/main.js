@@ -39,6 +39,7 @@ const page = {
   focus: 'none',     // what the tree shows besides the findings: 'cube' or 'state'
   serial: 0,
   found: null,       // the node the find box shows: {pointer, index}
+  difference: null,  // compare: the cube picked, {key, k, cube, plans, execution} (the two checks)
 };
 
 // ---- the editor --------------------------------------------------------------------------
@@ -149,6 +150,8 @@ async function solve() {
     renderAnswer();
     renderFindings();
     renderStatePanel();
+    const parting = r.json.semantics === 'compare' && ['only_plans', 'only_execution'].find((k) => r.json[k].dnf.length);
+    if (parting) await pickDifference(parting, 0);  // where the two part, on the tree from the start
     status(`solved in ${r.json.stats.time_ms} ms`, 'ok');
     if (page.state.size) await runCheck();
     else repaint();
@@ -322,15 +325,15 @@ function renderAnswer() {
   if (a.semantics === 'compare') {
     out.push(requirementsBlock('plans', a.plans, conditions));
     out.push(requirementsBlock('execution', a.execution, conditions));
-    for (const [key, what] of [['only_plans', 'plans promise success, the tick fails'],
-                                ['only_execution', 'the tick succeeds, no plan does']]) {
+    for (const [key, what] of [['only_plans', 'States where a plan succeeds but the tick fails'],
+                                ['only_execution', 'States where the tick succeeds but no plan does']]) {
       const d = a[key];
       out.push(h('div', { class: 'difference', id: key },
-        h('h3', {}, `${key}: ${what}`),
+        h('h3', {}, what, ' ', h('span', { class: 'key' }, `(${key})`)),
         h('p', {}, h('code', { class: 'formula' }, d.formula)),
-        d.example ? h('p', { class: 'facts' }, 'for example ', h('code', {},
-          Object.entries(d.example).map(([c, v]) => (v ? c : '!' + c)).join(' & '))) : null,
-        dnfTable(d.dnf, conditions, null, 'none: the two agree here')));
+        d.example ? h('p', { class: 'facts' }, 'for example ', h('code', {}, stateWords(d.example))) : null,
+        dnfTable(d.dnf, conditions, (k) => pickDifference(key, k), 'none: the two agree here'),
+        d.dnf.length ? h('p', { class: 'facts' }, 'click a row to see the plan and the run from it') : null));
     }
   } else {
     const k = a.max_failures;
@@ -567,11 +570,18 @@ function repaint() {
         .forEach((n) => addMark(marks, n.pointer, 'failing', '⚡✗', 'fails by its outcome here'));
       steps[page.witness.step].forEach((n) => addMark(marks, n.pointer, 'current'));
     }
+  } else if (page.focus === 'difference' && page.difference) {
+    const d = page.difference;
+    const plan = d.plans.plans && d.plans.plans[0];
+    if (plan) plan.plan.flatMap((st) => st.nodes || []).forEach((n) => addMark(marks, n.pointer, 'in-witness'));
+    const run = d.key === 'only_plans' ? d.execution.run : d.execution.runs && d.execution.runs[0];
+    if (run) for (const t of run.trace) addMark(marks, t.pointer, t.status);
+    for (const p of partingNodes(d)) addMark(marks, p, 'failing', '≠', 'here the two semantics part');
   } else if (page.focus === 'state' && page.check) {
     const c = page.check;
     if (c.holds) {
       if (c.runs && c.runs[0]) traceMarks(marks, c.runs[0].trace);
-      if (c.plans && c.plans[0]) c.plans[0].plan.flatMap((s) => s.nodes).forEach((n) => addMark(marks, n.pointer, 'in-witness'));
+      if (c.plans && c.plans[0]) c.plans[0].plan.flatMap((st) => st.nodes || []).forEach((n) => addMark(marks, n.pointer, 'in-witness'));
     } else {
       if (c.run) {
         traceMarks(marks, c.run.trace);
@@ -587,6 +597,49 @@ function repaint() {
     }
   }
   tree.setMarks(marks);
+}
+
+// ---- compare -------------------------------------------------------------------------------
+// A cube of only_plans or only_execution: the check of its states under both semantics, the
+// plan and the run lit on the tree, and where they part marked ≠.
+async function pickDifference(key, k) {
+  const cube = page.answer[key].dnf[k];
+  const state = Object.fromEntries(cube.map((l) => (l.startsWith('!') ? [l.slice(1), false] : [l, true])));
+  const serial = page.serial;
+  const [plans, execution] = await Promise.all(['plans', 'execution'].map((semantics) =>
+    post('/check', text(), { ...chosenOptions(), semantics }, state)));
+  if (serial !== page.serial) return;
+  if (!plans.ok || !execution.ok) return status(`cannot check the cube: ${(plans.ok ? execution : plans).json.detail}`, 'error');
+  page.difference = { key, k, cube, plans: plans.json.check, execution: execution.json.check };
+  page.focus = 'difference';
+  document.querySelectorAll('.difference tr.pick').forEach((r) =>
+    r.classList.toggle('selected', r.closest('.difference').id === key && Number(r.dataset.cube) === k));
+  renderDifference();
+  repaint();
+}
+
+// Where the two semantics part, for the cube picked: the nodes that make the failing side fail.
+// (the execution run's deepest reasons, or the leaf where each alternative's plans fail).
+function partingNodes(d) {
+  if (d.key === 'only_execution') return (d.plans.alternatives || []).map((a) => a.fails_at?.pointer || a.pointer);
+  const why = d.execution.why || [];
+  return why.filter((w, i) => !(why[i + 1] && why[i + 1].depth > w.depth)).map((w) => w.pointer);
+}
+
+function renderDifference() {
+  const d = page.difference;
+  const plan = d.plans.plans && d.plans.plans[0];
+  const run = d.key === 'only_plans' ? d.execution.run : d.execution.runs && d.execution.runs[0];
+  const box = $('witness');
+  box.replaceChildren(
+    h('h3', {}, `${d.key === 'only_plans' ? 'a plan succeeds, the tick fails' : 'the tick succeeds, no plan does'}: cube ${d.k + 1}`),
+    h('p', {}, 'from ', h('code', {}, d.cube.join(' & ') || 'any state')),
+    plan ? h('p', {}, 'the plan (blue): ', plan.plan.map((st) => (st.nodes || []).map((n) => n.action || n.condition).join(' ')).filter(Boolean).join(' → ')) : null,
+    run ? h('p', {}, `the run (green and red) returns ${run.result}`) : null,
+    h('p', {}, 'why the other side fails (≠ on the tree):'),
+    h('ul', { class: 'why' }, ((d.key === 'only_plans' ? d.execution : d.plans).why || []).map((w) =>
+      h('li', { style: `margin-left: ${w.depth * 1.2}em` }, w.text))));
+  box.hidden = false;
 }
 
 // ---- find ----------------------------------------------------------------------------------
