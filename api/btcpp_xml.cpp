@@ -178,6 +178,7 @@ struct XmlRead {
   script::Domains domains;                        // the finite domains the scripts name
   std::map<std::string, XmlPlace> domain_places;  // where each key first met a number
   std::map<std::string, std::string> made_for;    // the nodes written for a script: pointer -> its attribute
+  std::map<std::string, std::string> subtrees;    // a <SubTree>'s tree root: its pointer -> the SubTree's ID
   std::optional<Problem> problem;
 };
 
@@ -236,6 +237,7 @@ class XmlReader {
       out.read = doc_.finish();
       out.places = std::move(places_);
       out.made_for = std::move(made_for_);
+      out.subtrees = std::move(subtrees_);
       if (!refused_.empty()) out.problem = model_check_failed(std::move(refused_));
     } catch (const LimitHit& hit) {
       out.problem = hit.problem;
@@ -637,6 +639,7 @@ class XmlReader {
                          s.pointer),
           s.e)};
     --nodes_;
+    subtrees_.emplace(s.pointer, id);  // a SubTree whose tree is a SubTree: the outer one names it
     expanding_.push_back(id);
     calls_.push_back(s.e);
     stack.push_back({Step::Kind::end_subtree});
@@ -1598,6 +1601,7 @@ class XmlReader {
   std::size_t nodes_ = 0;
   std::uint64_t pointer_bytes_ = 0;  // of the nodes admitted so far, held to the reply limit
   std::vector<std::pair<std::string, XmlPlace>> places_;
+  std::map<std::string, std::string> subtrees_;
   std::vector<ProblemError> invalid_, refused_;  // 400s and 422s
 };
 
@@ -1816,6 +1820,11 @@ Parsed parse_btcpp(std::string_view xml, const nlohmann::ordered_json& extra, co
     p.request->node_files.resize(pointers.size());
     p.request->node_files[id] = it->second.file;
   }
+  for (std::size_t id = 0; id < pointers.size() && !d.subtrees.empty(); ++id)
+    if (const auto it = d.subtrees.find(pointers[id]); it != d.subtrees.end()) {
+      p.request->node_subtrees.resize(pointers.size());
+      p.request->node_subtrees[id] = it->second;
+    }
   return p;
 }
 

@@ -168,6 +168,7 @@ constexpr const char* kOpenApi = R"json({
           "condition": {"type": "string"}, "count": {"type": "integer"}, "number_of_retries": {"type": "integer"},
           "wrap_around": {"type": "boolean"}, "success_threshold": {"type": "integer"},
           "failure_threshold": {"type": "integer"}, "max_failures": {"type": "integer"},
+          "subtree": {"type": "string", "description": "XML input: this node is the root of a <SubTree>'s tree, of this ID"},
           "children": {"type": "array", "items": {"$ref": "#/components/schemas/DrawnNode"}}}},
       "Cbt": "CBT_SCHEMA",
       "Requirements": {"type": "object", "required": ["requirements", "conditions", "horizon", "engine", "semantics", "stats"],

@@ -39,14 +39,16 @@ struct Warning {
 struct Request {
   Model model;
   Options options;
-  std::vector<std::string> node_names;  // by NodeId; "" for a node without a name
-  std::optional<Cube> initial_state;    // "initial_state": the partial state to check
-  std::size_t declared_conditions = 0;  // "conditions" declares CondIds 0..this-1, in its order
-  std::vector<int> node_lines;          // by NodeId, the line of its XML element (XML input only)
-  std::vector<int> node_columns;        // by NodeId, its column: nodes of one element (a subtree
-                                        // used twice) share line, column and file
-  std::vector<std::string> node_files;  // by NodeId, the included file of that line ("": the body),
-                                        // empty when every node is in the body
+  std::vector<std::string> node_names;     // by NodeId; "" for a node without a name
+  std::optional<Cube> initial_state;       // "initial_state": the partial state to check
+  std::size_t declared_conditions = 0;     // "conditions" declares CondIds 0..this-1, in its order
+  std::vector<int> node_lines;             // by NodeId, the line of its XML element (XML input only)
+  std::vector<int> node_columns;           // by NodeId, its column: nodes of one element (a subtree
+                                           // used twice) share line, column and file
+  std::vector<std::string> node_files;     // by NodeId, the included file of that line ("": the body),
+                                           // empty when every node is in the body
+  std::vector<std::string> node_subtrees;  // by NodeId, XML: the ID of the <SubTree> whose tree it is
+                                           // the root of ("": none), empty when there is none
   // XML input: where the model's other parts came from, by pointer ("/actions/Go" -> its
   // <TreeNodesModel> entry, "/conditions", "/goal", "/assume" -> the main tree's <SubTree> entry)
   std::map<std::string, XmlPlace> model_places;

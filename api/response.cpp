@@ -635,6 +635,7 @@ nlohmann::ordered_json drawn_node(NodeId id, const Request& req, const Names& na
   nlohmann::ordered_json j;
   name_node(j, id, req, names);
   j.update(node_fields(m, n));
+  if (!req.node_subtrees.empty() && !req.node_subtrees[id].empty()) j["subtree"] = req.node_subtrees[id];
   if (n.type == NodeType::action) {
     const Action& a = m.actions[n.action];
     j["pre"] = literal_list(a.pre, m);
@@ -689,6 +690,8 @@ std::uint64_t validation_document_bytes(const Request& request) {
     // the members' lines (pointer, type and one more, each literal of pre and post) at an
     // indent of 4 + 4 x depth, and the two braces
     std::uint64_t lines = 3, text = 24 + (id < request.node_names.size() ? request.node_names[id].size() : 0);
+    if (id < request.node_subtrees.size() && !request.node_subtrees[id].empty())
+      text += request.node_subtrees[id].size() + 16;  // its "subtree" line
     if (n.type == NodeType::action) {
       const Action& a = m.actions[n.action];
       lines += 2 + a.pre.size() + a.post.size();

@@ -837,3 +837,40 @@ TEST(BtcppXml, RunsSayWhichRetryAndWhichCopyOfASubtreeAStepIs) {
 
 }  // namespace
 }  // namespace cbt
+
+namespace cbt {
+namespace {
+
+// The drawn tree (POST /validate) names the <SubTree> whose tree each subtree root is, so the
+// playground folds subtrees as units; a SubTree whose tree is a SubTree is named by the outer.
+TEST(BtcppXml, TheDrawnTreeNamesEachSubtreeRoot) {
+  const api::Parsed p = parse_xml(R"xml(<root BTCPP_format="4" main_tree_to_execute="Main">
+  <BehaviorTree ID="Main">
+    <Sequence>
+      <SubTree ID="Go"/>
+      <Action ID="Stop"/>
+      <SubTree ID="Outer"/>
+    </Sequence>
+  </BehaviorTree>
+  <BehaviorTree ID="Outer"><SubTree ID="Go"/></BehaviorTree>
+  <BehaviorTree ID="Go"><Fallback><Action ID="Move"/><Action ID="Stop"/></Fallback></BehaviorTree>
+  <TreeNodesModel>
+    <Action ID="Move" pre="" post="AtGoal"/>
+    <Action ID="Stop" pre="" post=""/>
+  </TreeNodesModel>
+</root>)xml");
+  ASSERT_TRUE(p.request) << api::to_body(p.problem);
+  const nlohmann::ordered_json tree = api::validation_document(*p.request)["tree"];
+  EXPECT_FALSE(tree.contains("subtree"));
+  EXPECT_EQ(tree["children"][0]["subtree"], "Go");
+  EXPECT_EQ(tree["children"][0]["type"], "fallback");
+  EXPECT_FALSE(tree["children"][0]["children"][0].contains("subtree"));
+  EXPECT_FALSE(tree["children"][1].contains("subtree"));
+  EXPECT_EQ(tree["children"][2]["subtree"], "Outer");
+  // a JSON document has none
+  EXPECT_TRUE(
+      test::parse_ok(R"({"actions": {"A": {}}, "tree": {"type": "action", "action": "A"}})").node_subtrees.empty());
+}
+
+}  // namespace
+}  // namespace cbt

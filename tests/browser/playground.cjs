@@ -391,6 +391,17 @@ function bigTree(count) {
       await shot(`11b-tree-${count}`);
     }
 
+    // 8c. <SubTree>s fold as units, named by their ID
+    const leg = '<Fallback><Action ID="Go"/><Action ID="Wait"/><Action ID="Stop"/></Fallback>';
+    await upload('subtrees.xml', `<root BTCPP_format="4" main_tree_to_execute="Main">
+  <BehaviorTree ID="Main"><Sequence>${'<SubTree ID="Leg"/>'.repeat(8)}</Sequence></BehaviorTree>
+  <BehaviorTree ID="Leg"><Sequence>${leg.repeat(3)}</Sequence></BehaviorTree>
+  <TreeNodesModel><Action ID="Go" pre="" post=""/><Action ID="Wait" pre="" post=""/><Action ID="Stop" pre="" post=""/></TreeNodesModel>
+</root>`);
+    await waitUntil(page, () => document.querySelector('#tree-info').textContent.startsWith('105 nodes'));
+    const folded = await page.$$eval('#tree .node.collapsed > text', (ts) => ts.map((t) => t.textContent));
+    check(folded.length === 8 && folded.every((t) => t.startsWith('⧉ Leg')), `the subtrees are folded as units with their ID (${folded.length}: ${folded[0]})`);
+
     // 9. the document's own state, the example menu, Format, the legend, keys, clickable findings
     await choose(page, '#outcomes', 'robust');
     await choose(page, '#examples', { label: 'paper_check_fails.json — a state outside R' });

@@ -31,6 +31,11 @@ function shapeOf(type) {
 }
 
 function labelOf(n) {
+  if (n.subtree) return `⧉ ${n.subtree}: ${ownLabel(n)}`;  // a <SubTree>'s root: folded as a unit
+  return ownLabel(n);
+}
+
+function ownLabel(n) {
   const name = n.name ? ` ${n.name}` : '';
   if (n.type === 'recovery') return `${CONTROLS.recovery} ×${n.number_of_retries}${name}`;
   if (n.type in CONTROLS) return CONTROLS[n.type] + name;
@@ -152,10 +157,16 @@ export class TreeView {
     return (maxX - minX) * LEGIBLE <= box.width && (maxY + 20) * LEGIBLE <= box.height;
   }
 
-  // Folds the deepest drawn level of parents, again and again, until the rest fits the view at
-  // a legible scale or only the root's children are left.
+  // Folds the <SubTree>s first, as units, then the deepest drawn level of parents, again and
+  // again, until the rest fits the view at a legible scale or only the root's children are left.
   foldToFit() {
     let changed = false;
+    const subtrees = this.root.descendants().filter((d) => d.depth > 0 && d.data.subtree && d.children);
+    if (subtrees.length && !this.fitsLegibly()) {
+      for (const d of subtrees) this.collapsed.add(d.data.pointer);
+      this.draw();
+      changed = true;
+    }
     while (!this.fitsLegibly()) {
       const drawn = this.root.descendants();
       const deepest = Math.max(...drawn.map((d) => d.depth));
