@@ -606,21 +606,16 @@ void HttpServer::post_validate(const httplib::Request& req, httplib::Response& r
   with_solver(res, [&](Workspace&) { return validate(p); });
 }
 
-void HttpServer::post_model(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
+// POST /model and /export: a document in, an artifact out, no options (it solves nothing).
+void HttpServer::post_artifact(const httplib::Request& req, httplib::Response& res,
+                               const httplib::ContentReader& reader,
+                               Reply (*handle)(std::string_view, const api::Limits&)) {
   std::string body;
   Overrides o;
   if (!read_body(req, res, reader, body, o)) return;
-  if (!o.values.empty()) return send_problem(res, api::bad_request("POST /model takes no options: it solves nothing"));
-  with_solver(res, [&](Workspace&) { return handle_model(body, config_.limits); });
-}
-
-void HttpServer::post_export(const httplib::Request& req, httplib::Response& res,
-                             const httplib::ContentReader& reader) {
-  std::string body;
-  Overrides o;
-  if (!read_body(req, res, reader, body, o)) return;
-  if (!o.values.empty()) return send_problem(res, api::bad_request("POST /export takes no options: it solves nothing"));
-  with_solver(res, [&](Workspace&) { return handle_export(body, config_.limits); });
+  if (!o.values.empty())
+    return send_problem(res, api::bad_request("POST " + req.path + " takes no options: it solves nothing"));
+  with_solver(res, [&](Workspace&) { return handle(body, config_.limits); });
 }
 
 void HttpServer::get_ready(const httplib::Request&, httplib::Response& res) {
@@ -645,8 +640,8 @@ void HttpServer::register_routes() {
   http_->Post("/check", std::bind(&HttpServer::post_check, this, _1, _2, _3));
   http_->Post("/encode", std::bind(&HttpServer::post_encode, this, _1, _2, _3));
   http_->Post("/validate", std::bind(&HttpServer::post_validate, this, _1, _2, _3));
-  http_->Post("/model", std::bind(&HttpServer::post_model, this, _1, _2, _3));
-  http_->Post("/export", std::bind(&HttpServer::post_export, this, _1, _2, _3));
+  http_->Post("/model", std::bind(&HttpServer::post_artifact, this, _1, _2, _3, &handle_model));
+  http_->Post("/export", std::bind(&HttpServer::post_artifact, this, _1, _2, _3, &handle_export));
   http_->Get("/readyz", std::bind(&HttpServer::get_ready, this, _1, _2));
   http_->Get("/healthz", std::bind(&HttpServer::get_ready, this, _1, _2));
   http_->Get("/metrics", std::bind(&HttpServer::get_metrics, this, _1, _2));
