@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(cbtreq VERSION 0.20.0 LANGUAGES CXX)
+project(cbtreq VERSION 0.21.0 LANGUAGES CXX)
 
 # Every dependency is a Debian 12 package, found here; nothing is vendored or downloaded.
 set(CMAKE_CXX_STANDARD 20)
@@ -106,7 +106,7 @@ add_library(cbtapi STATIC
   api/openapi.cpp
   api/option_table.cpp
   api/problem.cpp
-  api/request.cpp api/suggest.cpp api/document_reader.cpp api/json_dom.cpp api/btcpp_xml.cpp api/btcpp_model.cpp api/btcpp_ports.cpp api/btcpp_script.cpp api/xml_text.cpp api/lint_report.cpp api/btcpp_export.cpp api/render.cpp
+  api/request.cpp api/suggest.cpp api/document_reader.cpp api/json_dom.cpp api/btcpp_xml.cpp api/btcpp_model.cpp api/btcpp_ports.cpp api/btcpp_script.cpp api/xml_text.cpp api/lint_report.cpp api/btcpp_export.cpp api/document_writer.cpp api/render.cpp
   api/response.cpp api/why.cpp
   api/version.cpp)
 target_link_libraries(cbtapi PUBLIC cbtcore nlohmann_json::nlohmann_json PRIVATE PkgConfig::PUGIXML cbtreq_warnings)
@@ -134,8 +134,8 @@ install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cbtreq/examples
 install(FILES README.md LICENSE CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 enable_testing()
-add_library(cbtbench STATIC bench/generators.cpp bench/document.cpp)  # the CBT families, for tests and benchmarks
-target_link_libraries(cbtbench PUBLIC cbtcore PRIVATE cbtapi cbtreq_warnings nlohmann_json::nlohmann_json)
+add_library(cbtbench STATIC bench/generators.cpp)  # the CBT families, for tests and benchmarks
+target_link_libraries(cbtbench PUBLIC cbtcore PRIVATE cbtreq_warnings)
 if(CBTREQ_TESTS)
   add_subdirectory(tests)
 endif()

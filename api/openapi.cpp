@@ -124,12 +124,15 @@ constexpr const char* kOpenApi = R"json({
         "200": {"description": "SMT-LIB2 script", "content": {"text/plain": {"schema": {"type": "string"}}}},
         "400": {"$ref": "#/components/responses/Problem"}, "408": {"$ref": "#/components/responses/Problem"}, "411": {"$ref": "#/components/responses/Problem"}, "413": {"$ref": "#/components/responses/Problem"}, "415": {"$ref": "#/components/responses/Problem"}, "417": {"$ref": "#/components/responses/Problem"}, "422": {"$ref": "#/components/responses/Problem"},
         "431": {"$ref": "#/components/responses/Problem"}, "503": {"$ref": "#/components/responses/Problem"}, "504": {"$ref": "#/components/responses/Problem"}}}},
-    "/export": {"post": {"summary": "The document as BehaviorTree.CPP v4 XML (what `cbtreq export` prints): a JSON CBT written as XML with its model in <TreeNodesModel>; an XML file as it is, with the model that lived beside it written in",
+    "/export": {"post": {"summary": "The document as BehaviorTree.CPP v4 XML (what `cbtreq export` prints): a JSON CBT written as XML with its model in <TreeNodesModel>; an XML file as it is, with the model that lived beside it written in. With format=json, the JSON document it stands for (an XML file's subtrees expanded in place; its lines and ports left behind)",
+      "parameters": [
+        {"name": "format", "in": "query", "required": false, "schema": {"enum": ["btcpp", "json"], "default": "btcpp"}, "description": "the output's format: BehaviorTree.CPP v4 XML, or the JSON document, two-space indented, which reads back to the same model, options, initial_state and warnings"},
+        {"name": "main_tree", "in": "query", "required": false, "schema": {"type": "string"}, "description": "XML bodies only: the <BehaviorTree> to read (main_tree)"}],
       "requestBody": {"required": true, "content": {
         "application/json": {"schema": {"$ref": "#/components/schemas/Cbt"}},
         "application/xml": {"schema": {"type": "string", "description": "a BehaviorTree.CPP v3/v4 XML file"}}}},
       "responses": {
-        "200": {"description": "BehaviorTree.CPP v4 XML that cbtreq reads back to the same model", "content": {"application/xml": {"schema": {"type": "string"}}}},
+        "200": {"description": "BehaviorTree.CPP v4 XML that cbtreq reads back to the same model, or (format=json) the JSON document", "content": {"application/xml": {"schema": {"type": "string"}}, "application/json": {"schema": {"$ref": "#/components/schemas/Cbt"}}}},
         "400": {"$ref": "#/components/responses/Problem"}, "408": {"$ref": "#/components/responses/Problem"}, "411": {"$ref": "#/components/responses/Problem"}, "413": {"$ref": "#/components/responses/Problem"}, "415": {"$ref": "#/components/responses/Problem"}, "417": {"$ref": "#/components/responses/Problem"}, "422": {"$ref": "#/components/responses/Problem"},
         "431": {"$ref": "#/components/responses/Problem"}, "503": {"$ref": "#/components/responses/Problem"}}}},
     "/model": {"post": {"summary": "The <TreeNodesModel> skeleton of a BehaviorTree.CPP file: an entry for every node ID its trees use that has no model yet (docs/btcpp.md, \"From your tree to an answer\")",

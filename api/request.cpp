@@ -8,6 +8,7 @@
 #include "api/request.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <optional>
@@ -218,6 +219,34 @@ std::vector<std::string> node_pointers(const Model& model) {
       out[n.children[k]] = is_decorator(n.type) && k == 0 ? out[id] + "/child" : pointer_join(out[id] + "/children", k);
   }
   return out;
+}
+
+std::optional<NodeId> node_at(const Model& model, std::string_view pointer) {
+  if (model.nodes.empty() || !(pointer == "/tree" || pointer.starts_with("/tree/"))) return std::nullopt;
+  pointer.remove_prefix(5);
+  NodeId id = 0;
+  auto segment = [&] {  // the next segment, taken off `pointer`
+    pointer.remove_prefix(1);
+    const std::string_view s = pointer.substr(0, pointer.find('/'));
+    pointer.remove_prefix(s.size());
+    return s;
+  };
+  while (!pointer.empty()) {
+    const Node& n = model.nodes[id];
+    const std::string_view field = segment();
+    if (field == "child" && is_decorator(n.type) && !n.children.empty()) {
+      id = n.children[0];
+      continue;
+    }
+    if (field != "children" || pointer.empty()) break;
+    const std::string_view index = segment();
+    std::size_t k = 0;
+    const auto [end, error] = std::from_chars(index.data(), index.data() + index.size(), k);
+    const bool canonical = !index.empty() && (index.size() == 1 || index[0] != '0');  // RFC 6901: no leading 0
+    if (!canonical || error != std::errc() || end != index.data() + index.size() || k >= n.children.size()) break;
+    id = n.children[k];
+  }
+  return id;
 }
 
 std::string pointer_bytes_message(std::uint64_t bytes, std::size_t limit) {

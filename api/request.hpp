@@ -76,6 +76,9 @@ Parsed parse_request(std::string_view body, const Limits& limits);  // no overri
 // The JSON Pointer of every node of a parsed request's model, by NodeId ("/tree",
 // "/tree/children/0", "/tree/child", ...).
 std::vector<std::string> node_pointers(const Model& model);
+// The deepest node whose pointer is `pointer` or a prefix of it ("/tree/children/1/condition":
+// the second child of the root), nullopt for a pointer outside "/tree". Linear in its segments.
+std::optional<NodeId> node_at(const Model& model, std::string_view pointer);
 // The 422's words for a tree whose pointers pass the reply limit; pointers_too_large() says
 // them when the model's do, and is empty otherwise.
 std::string pointer_bytes_message(std::uint64_t bytes, std::size_t limit);

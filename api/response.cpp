@@ -40,13 +40,13 @@ std::string render_formula(const Formula& f, const Model& m) {
   return out;
 }
 
-namespace {
-
-nlohmann::ordered_json literal_list(const std::vector<Lit>& lits, const Model& m) {
+nlohmann::ordered_json literal_array(const std::vector<Lit>& lits, const Model& m) {
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (Lit l : lits) out.push_back(render_literal(l, m));
   return out;
 }
+
+namespace {
 
 // A partial state: its conditions' values by name.
 nlohmann::ordered_json cube_object(const Cube& cube, const Model& m) {
@@ -63,7 +63,7 @@ void add_fixes(nlohmann::ordered_json& out, const Fixes& f, const std::vector<Wi
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < f.fixes.size(); ++i) {
     nlohmann::ordered_json fix;
-    fix["changes"] = literal_list(f.fixes[i].changes, m);
+    fix["changes"] = literal_array(f.fixes[i].changes, m);
     fix["state"] = cube_object(f.fixes[i].state, m);
     fix[key] = render(enabled[i]);
     list.push_back(std::move(fix));
@@ -362,6 +362,10 @@ nlohmann::ordered_json warning_object(const Request& req, const Warning& w, cons
   if (const XmlPlace* at = model_place(req, w.pointer)) {  // XML: the model entry's line
     item["line"] = at->line;
     if (!at->file.empty()) item["file"] = at->file;
+  } else if (const std::optional<NodeId> id = node_at(req.model, w.pointer);
+             id && *id < req.node_lines.size() && req.node_lines[*id] > 0) {  // XML: the node's element
+    item["line"] = req.node_lines[*id];
+    if (*id < req.node_files.size() && !req.node_files[*id].empty()) item["file"] = req.node_files[*id];
   }
   return item;
 }
@@ -638,10 +642,10 @@ nlohmann::ordered_json drawn_node(NodeId id, const Request& req, const Names& na
   if (!req.node_subtrees.empty() && !req.node_subtrees[id].empty()) j["subtree"] = req.node_subtrees[id];
   if (n.type == NodeType::action) {
     const Action& a = m.actions[n.action];
-    j["pre"] = literal_list(a.pre, m);
-    j["post"] = literal_list(a.post, m);
+    j["pre"] = literal_array(a.pre, m);
+    j["post"] = literal_array(a.post, m);
     if (a.may_fail) j["may_fail"] = true;
-    if (!a.post_fail.empty()) j["post_fail"] = literal_list(a.post_fail, m);
+    if (!a.post_fail.empty()) j["post_fail"] = literal_array(a.post_fail, m);
   }
   return j;
 }

@@ -24,6 +24,7 @@ std::string render_formula(const Formula& f, const Model& model);
 
 // "Name" or "!Name".
 std::string render_literal(Lit l, const Model& model);
+nlohmann::ordered_json literal_array(const std::vector<Lit>& lits, const Model& model);  // ["A", "!B"]
 
 // The response document of a solved request. Requires: result.status == Status::solved.
 nlohmann::ordered_json render_requirements(const Request& request, const Result& result);

@@ -2,7 +2,7 @@ add_executable(cbtreq_bench bench_table.cpp)
 target_link_libraries(cbtreq_bench PRIVATE cbtbench cbtsubprocess cbtreq_warnings)
 
 add_executable(cbtreq_gen cbt_json.cpp)
-target_link_libraries(cbtreq_gen PRIVATE cbtbench cbtreq_warnings nlohmann_json::nlohmann_json)
+target_link_libraries(cbtreq_gen PRIVATE cbtapi cbtbench cbtreq_warnings)
 
 add_executable(cbtreq_echo echo_server.cpp)
 target_link_libraries(cbtreq_echo PRIVATE PkgConfig::HTTPLIB Threads::Threads cbtreq_warnings)

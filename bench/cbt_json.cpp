@@ -5,7 +5,7 @@
 #include <iostream>
 #include <string>
 
-#include "bench/document.hpp"
+#include "api/document_writer.hpp"
 #include "bench/generators.hpp"
 
 using cbt::Model;
@@ -43,5 +43,5 @@ int main(int argc, char** argv) {
                  "DEPTH CONDITIONS | overwrites K M [actions|parallels|partial [action|sequence|fallback|parallel]]\n";
     return 2;
   }
-  std::cout << cbt::bench::request_document(m) << "\n";
+  std::cout << cbt::api::to_document(m).dump() << "\n";
 }

@@ -10,12 +10,12 @@
 #include <sstream>
 #include <string>
 
-#include <nlohmann/json.hpp>
 #include <simdjson.h>
+#include <nlohmann/json.hpp>
 
+#include "api/document_writer.hpp"
 #include "api/json_events.hpp"
 #include "api/request.hpp"
-#include "bench/document.hpp"
 #include "bench/generators.hpp"
 
 namespace {
@@ -28,7 +28,7 @@ std::string paper_document() {
 }
 
 std::string random_document(std::size_t nodes, std::size_t conditions) {
-  return cbt::bench::request_document(cbt::bench::random_tree(1, cbt::bench::load_params(nodes, conditions)));
+  return cbt::api::to_document(cbt::bench::random_tree(1, cbt::bench::load_params(nodes, conditions))).dump();
 }
 
 const std::string& document(int which) {

@@ -302,25 +302,48 @@ Command lint_command(CLI::App& app) {
           }};
 }
 
-// validate, encode and export: a document in, one answer out, no options.
+// validate and encode: a document in, one answer out, no options.
 Command plain_command(CLI::App& app, const char* name, const char* what, const char* footer,
                       std::function<Reply(const std::string&, const api::Limits&)> handle) {
   auto file = std::make_shared<DocumentFile>();
   CLI::App* c = document_command(app, name, what, *file);
-  if (std::string(name) == "export")  // the output's format; the input's is by the extension
-    c->add_option("--format", file->format, "the output's format")->type_name("btcpp")->check(one_of({"btcpp"}));
-  else
-    add_input_format(*c, *file);
+  add_input_format(*c, *file);
   c->footer(footer);
   return {c, [=] {
             int exit = 0;
             const api::Limits limits;
-            DocumentFile input = *file;
-            if (input.format == "btcpp" && std::string(name) == "export") input.format.clear();
             const bool artifact = std::string(name) != "validate";
-            std::optional<std::string> body = load_document(input, limits, exit, artifact);
+            std::optional<std::string> body = load_document(*file, limits, exit, artifact);
             if (!body) return exit;
             return artifact ? emit_artifact(handle(*body, limits)) : emit(handle(*body, limits));
+          }};
+}
+
+Command export_command(CLI::App& app) {
+  auto file = std::make_shared<DocumentFile>();
+  auto format = std::make_shared<std::string>("btcpp");  // the output's; the input's is by the extension
+  CLI::App* c =
+      document_command(app, "export", "print a CBT as BehaviorTree.CPP v4 XML or as its JSON document", *file);
+  c->add_option("--format", *format, "the output's format: BehaviorTree.CPP v4 XML (btcpp) or the JSON document (json)")
+      ->type_name("btcpp|json")
+      ->check(one_of({"btcpp", "json"}));
+  c->footer(
+      "Prints the tree as BehaviorTree.CPP v4 XML: built-in nodes, explicit <Action>/<Condition>\n"
+      "leaves, and a <TreeNodesModel> carrying the model (pre, post, literal; the declared\n"
+      "conditions, goal and assumption on the main tree's <SubTree> entry), which cbtreq reads\n"
+      "back to the same model. An XML FILE comes back as it is (its IDs, names, ports, custom\n"
+      "nodes, subtrees and includes), with the model that lived beside it (--model, the JSON\n"
+      "fields) written into its last <TreeNodesModel>.\n\n"
+      "With --format json, the JSON document the FILE stands for (an XML FILE's subtrees expanded\n"
+      "in place, its lines and ports left behind), which reads back to the same model, options\n"
+      "and initial_state.\n\n"
+      "exit codes: 0 written, 1 internal error, 2 invalid input");
+  return {c, [=] {
+            int exit = 0;
+            const api::Limits limits;
+            std::optional<std::string> body = load_document(*file, limits, exit, true);
+            if (!body) return exit;
+            return emit_artifact(handle_export(*body, limits, *export_format(*format)));
           }};
 }
 
@@ -448,15 +471,7 @@ int run_cli(int argc, char** argv) try {
                     "an SMT-LIB2 script with named assertions, for re-checking with any solver.\n\n"
                     "exit codes: 0 encoded, 1 internal error, 2 invalid input or too large to encode",
                     [](const std::string& b, const api::Limits& l) { return handle_encode(b, l); }));
-  add(plain_command(app, "export", "print a CBT as BehaviorTree.CPP v4 XML (for Groot2 and BT.CPP)",
-                    "Prints the tree as BehaviorTree.CPP v4 XML: built-in nodes, explicit <Action>/<Condition>\n"
-                    "leaves, and a <TreeNodesModel> carrying the model (pre, post, literal; the declared\n"
-                    "conditions, goal and assumption on the main tree's <SubTree> entry), which cbtreq reads\n"
-                    "back to the same model. An XML FILE comes back as it is (its IDs, names, ports, custom\n"
-                    "nodes, subtrees and includes), with the model that lived beside it (--model, the JSON\n"
-                    "fields) written into its last <TreeNodesModel>.\n\n"
-                    "exit codes: 0 written, 1 internal error, 2 invalid input",
-                    [](const std::string& b, const api::Limits& l) { return handle_export(b, l); }));
+  add(export_command(app));
   add(lint_command(app));
   add(render_command(app));
   add(model_command(app));

@@ -5,6 +5,7 @@
 
 #include "api/btcpp_model.hpp"
 #include "api/btcpp_xml.hpp"
+#include "api/document_writer.hpp"
 #include "api/response.hpp"
 #include "core/model/deadline.hpp"
 #include "server/qe_child.hpp"
@@ -412,13 +413,26 @@ Reply handle_encode(std::string_view body, const api::Limits& limits, const Over
   return encode(p);
 }
 
-Reply handle_export(std::string_view body, const api::Limits& limits) try {
-  if (std::optional<api::Skeleton> s = api::model_written_in(body, limits)) {  // XML: its file, with the model
-    if (s->problem) return problem_reply(*s->problem);
-    return bounded(text_reply("application/xml", std::move(s->xml)), limits.max_reply_bytes);
-  }
+std::optional<ExportFormat> export_format(std::string_view name) {
+  if (name == "btcpp") return ExportFormat::btcpp;
+  if (name == "json") return ExportFormat::json;
+  return std::nullopt;
+}
+
+Reply handle_export(std::string_view body, const api::Limits& limits, ExportFormat format) try {
+  if (format == ExportFormat::btcpp)
+    if (std::optional<api::Skeleton> s = api::model_written_in(body, limits)) {  // XML: its file, with the model
+      if (s->problem) return problem_reply(*s->problem);
+      return bounded(text_reply("application/xml", std::move(s->xml)), limits.max_reply_bytes);
+    }
   api::Parsed parsed = api::parse_request(body, limits);
   if (!parsed.request) return problem_reply(parsed.problem);
+  if (format == ExportFormat::json) {
+    const nlohmann::ordered_json doc = api::to_document(*parsed.request);
+    if (const std::uint64_t bytes = api::indented_bytes(doc) + 1; bytes > limits.max_reply_bytes)
+      return problem_reply(api::result_too_large(api::reply_too_large_message(bytes, limits.max_reply_bytes)));
+    return text_reply("application/json", doc.dump(2) + "\n");
+  }
   return bounded(text_reply("application/xml", api::to_btcpp(*parsed.request)), limits.max_reply_bytes);
 } catch (const std::exception& e) {
   return problem_reply(api::internal_error(e.what()));

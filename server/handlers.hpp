@@ -91,8 +91,12 @@ Prepared prepare_encode(std::string_view body, const api::Limits& limits, const 
 Reply encode(const Prepared& p);
 Reply handle_encode(std::string_view body, const api::Limits& limits, const Overrides& o = {});
 
-// cbtreq export: the parsed request as BehaviorTree.CPP v4 XML (api::to_btcpp).
-Reply handle_export(std::string_view body, const api::Limits& limits);
+// cbtreq export, POST /export: the document as BehaviorTree.CPP v4 XML (an XML body: its file with
+// the model written in, api::model_written_in; JSON: api::to_btcpp), or as the JSON document it
+// stands for (api::to_document). The format's name is "btcpp" or "json".
+enum class ExportFormat { btcpp, json };
+std::optional<ExportFormat> export_format(std::string_view name);
+Reply handle_export(std::string_view body, const api::Limits& limits, ExportFormat format = ExportFormat::btcpp);
 
 // cbtreq model, POST /model: the <TreeNodesModel> skeleton of a BehaviorTree.CPP file
 // (api::model_skeleton) as XML, its summary saying how many entries were added.

@@ -161,6 +161,7 @@ std::optional<api::Problem> query_options(const httplib::Request& req, const api
       main_tree = value;
       continue;
     }
+    if (name == "format" && req.path == "/export") continue;  // the output's (post_export)
     const api::OptionSpec* spec = api::find_option(name);
     if (!spec)
       return api::bad_request("unknown query parameter '" + name + "': the parameters are the document's options");
@@ -609,13 +610,25 @@ void HttpServer::post_validate(const httplib::Request& req, httplib::Response& r
 // POST /model and /export: a document in, an artifact out, no options (it solves nothing).
 void HttpServer::post_artifact(const httplib::Request& req, httplib::Response& res,
                                const httplib::ContentReader& reader,
-                               Reply (*handle)(std::string_view, const api::Limits&)) {
+                               const std::function<Reply(std::string_view, const api::Limits&)>& handle) {
   std::string body;
   Overrides o;
   if (!read_body(req, res, reader, body, o)) return;
   if (!o.values.empty())
     return send_problem(res, api::bad_request("POST " + req.path + " takes no options: it solves nothing"));
   with_solver(res, [&](Workspace&) { return handle(body, config_.limits); });
+}
+
+// POST /export?format=btcpp|json: the output's format is the one query parameter it takes.
+void HttpServer::post_export(const httplib::Request& req, httplib::Response& res,
+                             const httplib::ContentReader& reader) {
+  const std::string name = req.has_param("format") ? req.get_param_value("format") : "btcpp";
+  const std::optional<ExportFormat> format = export_format(name);
+  post_artifact(req, res, reader, [&](std::string_view body, const api::Limits& limits) {
+    if (!format)
+      return problem_reply(api::bad_request("query parameter format: \"btcpp\" or \"json\", not '" + name + "'"));
+    return handle_export(body, limits, *format);
+  });
 }
 
 void HttpServer::get_ready(const httplib::Request&, httplib::Response& res) {
@@ -641,7 +654,7 @@ void HttpServer::register_routes() {
   http_->Post("/encode", std::bind(&HttpServer::post_encode, this, _1, _2, _3));
   http_->Post("/validate", std::bind(&HttpServer::post_validate, this, _1, _2, _3));
   http_->Post("/model", std::bind(&HttpServer::post_artifact, this, _1, _2, _3, &handle_model));
-  http_->Post("/export", std::bind(&HttpServer::post_artifact, this, _1, _2, _3, &handle_export));
+  http_->Post("/export", std::bind(&HttpServer::post_export, this, _1, _2, _3));
   http_->Get("/readyz", std::bind(&HttpServer::get_ready, this, _1, _2));
   http_->Get("/healthz", std::bind(&HttpServer::get_ready, this, _1, _2));
   http_->Get("/metrics", std::bind(&HttpServer::get_metrics, this, _1, _2));

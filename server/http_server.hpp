@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <future>
 #include <memory>
 #include <string>
@@ -65,7 +66,8 @@ class HttpServer {
   void post_encode(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader);
   void post_validate(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader);
   void post_artifact(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
-                     Reply (*handle)(std::string_view, const api::Limits&));
+                     const std::function<Reply(std::string_view, const api::Limits&)>& handle);
+  void post_export(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader);
   void get_ready(const httplib::Request& req, httplib::Response& res);
   void get_metrics(const httplib::Request& req, httplib::Response& res);
   // Reads a POST body within the limits, and the query parameters as options over the

@@ -9,8 +9,8 @@
 #include <random>
 
 #include "api/btcpp_xml.hpp"
+#include "api/document_writer.hpp"
 #include "api/response.hpp"
-#include "bench/document.hpp"
 #include "bench/generators.hpp"
 #include "server/handlers.hpp"
 #include "tests/support.hpp"
@@ -206,7 +206,7 @@ TEST(BtcppXml, ExportReadsBackToTheSameModelOn200RandomTrees) {
     Model m = bench::random_tree(70000 + i, p);
     if (i % 3 == 0 && !m.conditions.empty())
       m.assume = {{Lit{static_cast<CondId>(rng() % m.conditions.size()), rng() % 2 == 0}}};
-    nlohmann::ordered_json doc = nlohmann::ordered_json::parse(bench::request_document(m));
+    nlohmann::ordered_json doc = api::to_document(m);
     if (!m.assume.empty()) doc["assume"] = {{(m.assume[0][0].positive ? "" : "!") + m.conditions[m.assume[0][0].cond]}};
     doc["options"] = {{"semantics", i % 2 ? "execution" : "plans"}};
     const api::Request original = test::parse_ok(doc.dump());

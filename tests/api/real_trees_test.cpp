@@ -14,6 +14,7 @@
 #include <string>
 
 #include "api/btcpp_model.hpp"
+#include "api/document_writer.hpp"
 #include "api/response.hpp"
 #include "core/core.hpp"
 #include "tests/support.hpp"
@@ -249,7 +250,8 @@ TEST(RealTrees, Nav2Navigators) {
 
 // `cbtreq export` of a navigator with its model beside it: Nav2's file as it was (its
 // RecoveryNodes, PipelineSequence and RoundRobin, names and ports unchanged) with the model
-// written in, which alone (the palette still included) reads as the same model and answer.
+// written in, which alone (the palette still included) reads as the same model and answer;
+// and its JSON document, which does too.
 TEST(RealTrees, ANav2NavigatorExportsWithItsModelWrittenIn) {
   SKIP_WITHOUT_REAL_TREES();
   for (const char* file :
@@ -269,6 +271,13 @@ TEST(RealTrees, ANav2NavigatorExportsWithItsModelWrittenIn) {
     Options o = before.request->options;
     o.timeout_ms = test::kTestBudget.count();
     EXPECT_EQ(api::render_formula(solve(after.request->model, o).requirements.formula, after.request->model),
+              api::render_formula(solve(before.request->model, o).requirements.formula, before.request->model));
+    // and as JSON (cbtreq export --format json): the same conditions, in order, and answer
+    const api::Parsed json = api::parse_request(api::to_document(*before.request).dump(2), {});
+    ASSERT_TRUE(json.request) << api::to_body(json.problem);
+    EXPECT_EQ(json.request->model.conditions, before.request->model.conditions);
+    EXPECT_EQ(json.request->model.nodes.size(), before.request->model.nodes.size());
+    EXPECT_EQ(api::render_formula(solve(json.request->model, o).requirements.formula, json.request->model),
               api::render_formula(solve(before.request->model, o).requirements.formula, before.request->model));
   }
 }

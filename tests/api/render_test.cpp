@@ -11,9 +11,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "api/document_writer.hpp"
 #include "api/render.hpp"
 #include "api/response.hpp"
-#include "bench/document.hpp"
 #include "bench/generators.hpp"
 #include "tests/run_support.hpp"
 #include "tests/support.hpp"
@@ -158,7 +158,7 @@ TEST(Render, NodesOfALevelNeverOverlapAndParentsStandOverTheirChildren) {
   p.btcpp_share = 0.3;
   for (std::uint32_t seed = 1; seed <= 60; ++seed) {
     const Model m = bench::random_tree(seed, p);
-    nlohmann::json doc = nlohmann::json::parse(bench::request_document(m));
+    nlohmann::json doc = api::to_document(m);
     doc["options"] = {{"semantics", "execution"}};  // the random trees have decorators
     const api::Request req = parse_ok(doc.dump());
     const nlohmann::ordered_json answer = {

@@ -1,7 +1,7 @@
 // The wire format: every parse error with its status and JSON Pointer, and every limit.
 #include "api/btcpp_xml.hpp"
+#include "api/document_writer.hpp"
 #include "api/response.hpp"
-#include "bench/document.hpp"
 #include "bench/generators.hpp"
 #include "tests/support.hpp"
 
@@ -570,7 +570,7 @@ TEST(Request, GeneratedDocumentsReadBackAsTheirModel) {
     p.conditions = 3 + seed % 9;
     p.decorator_share = seed % 2 ? 0.3 : 0;
     const Model m = bench::random_tree(seed, p);
-    std::string doc = bench::request_document(m);
+    std::string doc = api::to_document(m).dump();
     doc.insert(doc.size() - 1, R"(,"options":{"semantics":"execution"})");
     const api::Request r = parse_ok(doc);
     EXPECT_EQ(r.model.conditions, m.conditions) << seed;

@@ -151,5 +151,51 @@ TEST(Warnings, EveryAnswerCarriesThem) {
   EXPECT_NE(api::canonical_form(declared), api::canonical_form(typo));
 }
 
+// Read from XML, a warning carries the line of what it is about: the model entry's for the
+// model's parts, the node's element for a literal of the tree (a condition's ID, a script).
+TEST(Warnings, FromXmlTheyNameTheLineOfTheEntryOrTheNode) {
+  const std::string xml = R"(<root BTCPP_format="4" main_tree_to_execute="Main">
+  <BehaviorTree ID="Main">
+    <Sequence>
+      <Fallback>
+        <Condition ID="IsObjectNear"/>
+        <Action ID="PassObject"/>
+      </Fallback>
+      <Action ID="UseObject" _skipIf="ObjectFunctionin"/>
+    </Sequence>
+  </BehaviorTree>
+  <TreeNodesModel>
+    <SubTree ID="Main" conditions="ObjectNear ObjectFunctioning"/>
+    <Action ID="PassObject" pre="!ObjectNeer" post="ObjectNear"/>
+    <Action ID="UseObject" pre="ObjectFunctioning ObjectNear" post=""/>
+    <Condition ID="IsObjectNear" literal="ObjectNaer"/>
+  </TreeNodesModel>
+</root>)";
+  const api::Request r = parse_ok(nlohmann::json{{"btcpp_xml", xml}}.dump());
+  std::vector<std::pair<std::string, int>> placed;
+  for (const api::Warning& w : r.warnings) {
+    const nlohmann::ordered_json item = api::warning_object(r, w);
+    placed.emplace_back(w.pointer, item.value("line", 0));
+  }
+  EXPECT_EQ(placed, (std::vector<std::pair<std::string, int>>{{"/actions/PassObject/pre/0", 13},
+                                                              {"/tree/children/0/children/0/condition", 5},
+                                                              {"/tree/children/1/children/0/condition", 8}}));
+}
+
+TEST(NodeAt, TheDeepestNodeAPointerIsIn) {
+  const api::Request r = parse_ok(R"({"tree": {"type": "sequence", "children": [
+    {"type": "inverter", "child": {"type": "condition", "condition": "A"}},
+    {"type": "condition", "condition": "B"}]}, "options": {"semantics": "execution"}})");
+  EXPECT_EQ(api::node_at(r.model, "/tree"), 0u);
+  EXPECT_EQ(api::node_at(r.model, "/tree/children/0/child/condition"), 2u);
+  EXPECT_EQ(api::node_at(r.model, "/tree/children/1"), 3u);
+  EXPECT_EQ(api::node_at(r.model, "/tree/children/2"), 0u);   // no such child: the node it is in
+  EXPECT_EQ(api::node_at(r.model, "/tree/children/01"), 0u);  // nor an index with a leading 0
+  EXPECT_EQ(api::node_at(r.model, "/tree/children/1x"), 0u);
+  EXPECT_EQ(api::node_at(r.model, "/tree/children"), 0u);
+  EXPECT_FALSE(api::node_at(r.model, "/treetop"));
+  EXPECT_FALSE(api::node_at(r.model, "/goal/0"));
+}
+
 }  // namespace
 }  // namespace cbt::test

@@ -456,6 +456,18 @@ function bigTree(count) {
     check(jsonFile.name === 'tree.json' && JSON.parse(jsonFile.bytes.toString()).tree.type === 'sequence', 'the document exports as JSON');
     const xmlFile = await saved('xml');
     check(xmlFile.name === 'tree.xml' && xmlFile.bytes.toString().includes('<BehaviorTree'), 'and as BT.CPP XML (POST /export)');
+    // an XML document exports as the JSON document it stands for, which answers the same
+    await choose(page, '#examples', { label: 'nav2_navigate.xml — a Nav2 tree' });
+    await waitUntil(page, () => !document.querySelector('#status').classList.contains('busy') && !!document.querySelector('code.formula'));
+    const xmlAnswer = await page.textContent('#answer code.formula');
+    const fromXml = await saved('json');
+    const exported = JSON.parse(fromXml.bytes.toString());
+    check(!!exported.tree && !!exported.actions && !('btcpp_xml' in exported), `an XML document exports as JSON (POST /export?format=json, ${fromXml.bytes.length} bytes)`);
+    await page.evaluate(() => { window.cbtreqPlayground.page.answer = null; });  // the XML's answer is in
+    await upload('exported.json', fromXml.bytes.toString());
+    await waitUntil(page, () => !!window.cbtreqPlayground.page.answer);
+    await waitUntil(page, () => !document.querySelector('#status').classList.contains('busy') && !!document.querySelector('code.formula'));
+    check((await page.textContent('#answer code.formula')) === xmlAnswer, `and the JSON answers as the XML did (${xmlAnswer.slice(0, 60)})`);
     await choose(page, '#examples', { label: 'plans_dead_branch.json — dead nodes' });
     await page.waitForSelector('#diagnostics li.pick');
     const finding = await page.$eval('#diagnostics li.pick', (l) => l.textContent);

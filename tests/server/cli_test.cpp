@@ -114,7 +114,16 @@ TEST(Cli, XmlFilesAreReadByExtensionOrFlagWithTheirIncludes) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["requirements"]["formula"], "ObjectFunctioning");
   EXPECT_EQ(run(kBin + " solve --format json - < " + paper).exit_code, 2);  // not JSON
-  EXPECT_EQ(run(kBin + " export --format json " + paper).exit_code, 2);
+  // export --format json: the JSON document the XML stands for, which solves the same
+  r = run(kBin + " export --format json " + paper);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path exported = fs::temp_directory_path() / ("cbtreq-export-" + std::to_string(::getpid()) + ".json");
+  std::ofstream(exported) << r.out;
+  r = run(kBin + " solve " + exported.string());
+  fs::remove(exported);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["requirements"]["formula"], "ObjectFunctioning");
+  EXPECT_EQ(run(kBin + " export --format yaml " + paper).exit_code, 2);
   // includes, relative to the including file, nested
   const fs::path dir = fs::temp_directory_path() / ("cbtreq-include-" + std::to_string(::getpid()));
   fs::create_directories(dir / "sub");

@@ -182,6 +182,21 @@ TEST(Server, XmlBodiesAndQueryParameterOptions) {
   EXPECT_EQ(c.Post("/export", exported->body, "application/xml")->status, 200);
   EXPECT_EQ(problem_of(c.Post("/export?semantics=plans", paper(), "application/json"), 400)["detail"],
             "POST /export takes no options: it solves nothing");
+  // ?format=json: an XML body as the JSON document it stands for, which answers the same
+  auto as_json = c.Post("/export?format=json", exported->body, "application/xml");
+  ASSERT_EQ(as_json->status, 200) << as_json->body;
+  EXPECT_EQ(as_json->get_header_value("Content-Type"), "application/json");
+  const json doc = json::parse(as_json->body);
+  EXPECT_EQ(doc["tree"]["type"], "sequence");
+  EXPECT_EQ(doc["options"], json::parse(R"({"semantics": "execution"})"));  // an XML document's default
+  auto from_json = c.Post("/requirements?semantics=plans", as_json->body, "application/json");
+  ASSERT_EQ(from_json->status, 200) << from_json->body;
+  EXPECT_EQ(json::parse(from_json->body)["requirements"]["formula"], "ObjectFunctioning");
+  EXPECT_EQ(c.Post("/export?format=btcpp", paper(), "application/json")->body, exported->body);
+  EXPECT_EQ(problem_of(c.Post("/export?format=yaml", paper(), "application/json"), 400)["detail"],
+            "query parameter format: \"btcpp\" or \"json\", not 'yaml'");
+  EXPECT_EQ(problem_of(c.Post("/requirements?format=json", paper(), "application/json"), 400)["detail"],
+            "unknown query parameter 'format': the parameters are the document's options");
   // ?main_tree= picks an XML body's <BehaviorTree>; a JSON body names it in its own field
   const std::string two = R"(<root><BehaviorTree ID="A"><AlwaysSuccess/></BehaviorTree>
 <BehaviorTree ID="B"><AlwaysFailure/></BehaviorTree></root>)";

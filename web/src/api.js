@@ -28,7 +28,7 @@ function body(text, initialState) {
 
 // POSTs the document to `route` with `options` as query parameters; resolves to
 // {ok, status, json} (a problem document when !ok), or rejects when the server is unreachable.
-export async function post(route, text, options = {}, initialState = null) {
+export async function post(route, text, options = {}, initialState = null, raw = false) {
   const query = new URLSearchParams();
   for (const [k, v] of Object.entries(options)) if (v !== undefined && v !== '') query.set(k, String(v));
   const b = body(text, initialState);
@@ -36,6 +36,7 @@ export async function post(route, text, options = {}, initialState = null) {
   const url = q ? `${route}?${q}` : route;
   const res = await fetch(url, { method: 'POST', headers: { 'Content-Type': b.type }, body: b.text });
   const type = res.headers.get('Content-Type') || '';
-  const json = type.includes('json') ? await res.json() : { detail: await res.text() };
+  // raw: a 200's body as text in `detail` (an exported document, its key order as written)
+  const json = type.includes('json') && !(raw && res.ok) ? await res.json() : { detail: await res.text() };
   return { ok: res.ok, status: res.status, json };
 }

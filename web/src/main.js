@@ -122,7 +122,6 @@ async function solve() {
     const v = await post('/validate', doc, chosenOptions());
     if (serial !== page.serial) return;
     greyRefusedSemantics(doc, serial).catch(() => {});
-    updateExportMenu(doc);
     if (!v.ok) return showRefused(v.json, doc, serial);
     clearProblem();
     showWarnings(v.json.warnings || [], doc);
@@ -715,20 +714,18 @@ async function exportAs(what) {
     if (what === 'svg') download('tree.svg', new Blob([svg], { type: 'image/svg+xml' }));
     else download('tree.png', await pngOf(svg));
   } else if (what === 'json') {
-    if (isXml(doc)) throw new Error('cbtreq reads BT.CPP XML but writes no JSON from it: the XML is the document');
-    download('tree.json', new Blob([formatted(doc)], { type: 'application/json' }));
+    let json = formatted(doc);
+    if (isXml(doc)) {  // the JSON document the XML stands for, its subtrees expanded
+      const r = await post('/export', doc, { format: 'json' }, null, true);
+      if (!r.ok) throw new Error(`${r.json.title}: ${r.json.detail}`);
+      json = r.json.detail;
+    }
+    download('tree.json', new Blob([json], { type: 'application/json' }));
   } else if (what === 'xml') {
     const r = await post('/export', doc);
     if (!r.ok) throw new Error(`${r.json.title}: ${r.json.detail}`);
     download('tree.xml', new Blob([r.json.detail], { type: 'application/xml' }));
   }
-}
-
-// The JSON choice of the export menu is greyed out for an XML document.
-function updateExportMenu(doc) {
-  const option = $('export').querySelector('option[value="json"]');
-  option.disabled = isXml(doc);
-  option.title = option.disabled ? 'cbtreq reads BT.CPP XML but writes no JSON from it' : '';
 }
 
 // ---- the page ------------------------------------------------------------------------------
