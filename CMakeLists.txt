@@ -72,6 +72,13 @@ find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)  # request bodies in gzip or deflate (server/content_coding.hpp)
 find_package(CLI11 2.1 CONFIG REQUIRED)  # the command line (server/cli.cpp), Debian's libcli11-dev
+# CaDiCaL: the execution enumeration's SAT solver (core/engines/circuit_sat.hpp); Debian's
+# libcadical-dev ships the header and a static library, no CMake or pkg-config file.
+find_path(CADICAL_INCLUDE_DIR cadical.hpp REQUIRED)
+find_library(CADICAL_LIBRARY NAMES libcadical.a cadical REQUIRED)
+add_library(cadical STATIC IMPORTED)
+set_target_properties(cadical PROPERTIES IMPORTED_LOCATION "${CADICAL_LIBRARY}" INTERFACE_INCLUDE_DIRECTORIES
+                                                                               "${CADICAL_INCLUDE_DIR}")
 
 # The version header, written at build time (each build looks at the commit again).
 set(CBTREQ_GENERATED ${CMAKE_BINARY_DIR}/generated)
@@ -91,7 +98,7 @@ add_library(cbtcore STATIC
   core/summaries/word_buffer.cpp core/summaries/pair_set.cpp core/summaries/pair_algebra.cpp
   core/summaries/liveness.cpp core/summaries/plans_summary.cpp core/summaries/plans_walk.cpp
   core/summaries/execution_summary.cpp core/summaries/execution_walk.cpp core/summaries/summarize.cpp
-  core/engines/enumerate.cpp core/engines/allsat_plans.cpp core/engines/allsat_execution.cpp core/engines/qe.cpp
+  core/engines/enumerate.cpp core/engines/circuit_sat.cpp core/engines/allsat_plans.cpp core/engines/allsat_execution.cpp core/engines/qe.cpp
   core/minimize/cube_matrix.cpp core/minimize/columns.cpp core/minimize/tautology.cpp core/minimize/expand.cpp
   core/minimize/irredundant.cpp core/minimize/minimize.cpp core/minimize/formula.cpp
   core/minimize/complement.cpp
@@ -99,7 +106,7 @@ add_library(cbtcore STATIC
   core/explain/fragile.cpp core/explain/failure_profile.cpp core/explain/outcome_findings.cpp
   core/solve.cpp)
 target_include_directories(cbtcore PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(cbtcore PUBLIC PkgConfig::Z3 Threads::Threads PRIVATE cbtreq_warnings)
+target_link_libraries(cbtcore PUBLIC PkgConfig::Z3 Threads::Threads PRIVATE cadical cbtreq_warnings)
 
 add_library(cbtapi STATIC
   api/json_pointer.cpp

@@ -16,3 +16,6 @@ target_link_libraries(cbtreq_parse_bench PRIVATE cbtapi cbtbench cbtreq_warnings
 
 add_executable(cbtreq_explain_bench explain_bench.cpp)
 target_link_libraries(cbtreq_explain_bench PRIVATE cbtcore cbtbench cbtreq_warnings benchmark::benchmark)
+
+add_executable(cbtreq_circuit_sat_bench circuit_sat_bench.cpp)
+target_link_libraries(cbtreq_circuit_sat_bench PRIVATE cbtcore cbtbench cbtreq_warnings)

@@ -31,6 +31,7 @@
 //   engines/     2. R with a solver, when the summaries gave up (internal.hpp declares them)
 //     (enumerate.cpp)    the blocking loop and the shrinking of cubes to primes, shared
 //     (allsat_plans.cpp, allsat_execution.cpp)  projected AllSAT, the default engine
+//     circuit_sat.hpp    the execution circuit as clauses in CaDiCaL, the execution AllSAT's solver
 //     (qe.cpp)           quantifier elimination, `"engine": "qe"`
 //     solver_for.hpp     the kept solver or one of its own
 //   minimize/    3. the cubes to an irredundant prime cover and a factored formula

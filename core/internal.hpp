@@ -33,23 +33,32 @@ void block(z3::solver& s, const z3::expr_vector& initial, const Cube& cube);
 
 // What prime_implicant() may learn without a solver check, each test optional; false says
 // nothing. outside(rest, l) true: it found a state of rest & !l that is not in R, so l stays.
-// inside(c) true: every state of the cube c is in R. learn(m) is told of each model m of the
-// negation a check finds (its initial state is outside R), so that outside can find it again.
+// inside(c) true: every state of the cube c is in R.
 struct ImplicantTests {
   std::function<bool(const Cube& rest, Lit dropped)> outside;
   std::function<bool(const Cube& cube)> inside;
-  std::function<void(const z3::model& outside)> learn;
 };
 
-// enumerate.cpp: a prime implicant of R inside `cube` (an implicant of it), where `s` holds
-// the negation of R under the assumptions `refuted` (if any): the literals `inside` lets go
-// of (from an unsat core first, for a cube of more than 64 literals); then, when the literals
-// `outside` shows needed are all or refute alone, those; else each literal left dropped while
-// the rest still refutes (a core of it where it does), unless `outside` shows it needed, after
-// a core of the whole cube unless `inside` already showed it is one. Throws std::logic_error when a check shows `cube`
-// is not an implicant.
-Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr_vector& refuted,
-                     const Deadline& deadline, Stats& stats, const ImplicantTests& tests = {});
+// A solver check of a cube against the negation of R: the literals of `cube` but cube[skip] (or
+// all, for skip >= cube.size()) in a refutation of them, in cube order; nullopt when some state
+// of them is outside R (a refuter may tell an outside test of that state). Counts its checks
+// in the stats, throws TimeoutError past the deadline.
+using Refuter = std::function<std::optional<Cube>(const Cube& cube, std::size_t skip)>;
+
+// enumerate.cpp: the refuter of `s`, which holds the negation of R under the assumptions
+// `refuted` (if any), its cubes over `initial`; `learn` (optional) is told of each model's
+// initial state (by CondId) outside R.
+Refuter z3_refuter(z3::solver& s, const z3::expr_vector& initial, const z3::expr_vector& refuted,
+                   const Deadline& deadline, Stats& stats,
+                   std::function<void(const std::vector<bool>& outside)> learn = {});
+
+// enumerate.cpp: a prime implicant of R inside `cube` (an implicant of it): the literals
+// `inside` lets go of (from a refutation first, for a cube of more than 64 literals); then,
+// when the literals `outside` shows needed are all or refute alone, those; else each literal
+// left dropped while the rest still refutes (a refutation of it where it does), unless
+// `outside` shows it needed, after a refutation of the whole cube unless `inside` already
+// showed it is one. Throws std::logic_error when a check shows `cube` is not an implicant.
+Cube prime_implicant(const Refuter& refute, const Cube& cube, const ImplicantTests& tests = {});
 
 // enumerate.cpp: the error of a result with more than max_cubes cubes (before minimization).
 TooLargeError too_many_cubes(std::uint64_t max_cubes);

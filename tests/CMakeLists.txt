@@ -52,7 +52,7 @@ set(CBTREQ_UNIT_TEST_SOURCES
   core/summaries/word_buffer_test.cpp core/summaries/pair_set_test.cpp core/summaries/pair_algebra_test.cpp
   core/summaries/liveness_test.cpp core/summaries/plans_summary_test.cpp core/summaries/plans_walk_test.cpp
   core/summaries/execution_summary_test.cpp core/summaries/execution_walk_test.cpp core/summaries/summarize_test.cpp
-  core/engines/enumerate_test.cpp core/engines/allsat_plans_test.cpp core/engines/allsat_execution_test.cpp
+  core/engines/enumerate_test.cpp core/engines/circuit_sat_test.cpp core/engines/allsat_plans_test.cpp core/engines/allsat_execution_test.cpp
   core/engines/qe_test.cpp
   core/minimize/cube_matrix_test.cpp core/minimize/columns_test.cpp core/minimize/tautology_test.cpp
   core/minimize/minimize_test.cpp core/minimize/expand_test.cpp core/minimize/irredundant_test.cpp

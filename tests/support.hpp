@@ -496,13 +496,15 @@ inline void expect_replays(const Model& m, const TracedRun& run, std::uint64_t s
   }
 }
 
-// Some clauses of one to three literals over m's conditions (one to three of them).
-inline std::vector<Clause> random_assumption(const Model& m, std::mt19937& rng) {
+// Some clauses (least_clauses to least_clauses + 2 of them) of one to most_literals literals
+// over m's conditions.
+inline std::vector<Clause> random_assumption(const Model& m, std::mt19937& rng, std::size_t least_clauses = 1,
+                                             std::size_t most_literals = 3) {
   std::vector<Clause> out;
-  const std::size_t clauses = 1 + rng() % 3;
+  const std::size_t clauses = least_clauses + rng() % 3;
   for (std::size_t i = 0; i < clauses; ++i) {
     Clause c;
-    const std::size_t size = 1 + rng() % 3;
+    const std::size_t size = 1 + rng() % most_literals;
     for (std::size_t k = 0; k < size; ++k) {
       const Lit l{static_cast<CondId>(rng() % m.conditions.size()), rng() % 2 == 0};
       if (std::none_of(c.begin(), c.end(), [&](Lit o) { return o.cond == l.cond; })) c.push_back(l);

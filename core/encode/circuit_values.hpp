@@ -14,6 +14,30 @@
 
 namespace cbt {
 
+// The circuit as gates in the order of evaluation (arguments first), read from the encoding's
+// terms: what CircuitValues evaluates and the SAT solver's clauses are written from
+// (core/engines/circuit_sat.hpp).
+struct CircuitGates {
+  enum class Op : std::uint8_t { input, constant_false, constant_true, negation, conjunction, disjunction, ite };
+  struct Gate {
+    Op op;
+    std::uint32_t first = 0, count = 0;  // its arguments in args
+  };
+  // Throws std::logic_error on an operator the circuit does not build.
+  explicit CircuitGates(const ExecutionEncoding& e);
+  const std::uint32_t* arguments(const Gate& g) const { return args.data() + g.first; }
+
+  std::vector<Gate> gates;
+  std::vector<std::uint32_t> args;
+  std::vector<std::uint32_t> initial, choices;  // the input gate of each condition and choice
+  std::uint32_t target = 0;
+
+ private:
+  std::uint32_t gate_of(const z3::expr& term);
+  std::uint32_t add(Op op, const std::vector<std::uint32_t>& arguments = {});
+  std::unordered_map<unsigned, std::uint32_t> gate_;  // by AST id: the inputs', the defined variables', each term's
+};
+
 // Values of 64 states at once, lane i of each word the i-th state's, in two rails: `one` the
 // lanes where a value is true, `zero` where it is false, neither where it is unknown.
 struct Lanes {
@@ -22,27 +46,14 @@ struct Lanes {
 
 class CircuitValues {
  public:
-  // Throws std::logic_error on an operator the circuit does not build.
-  explicit CircuitValues(const ExecutionEncoding& e);
+  explicit CircuitValues(const ExecutionEncoding& e) : circuit_(e), values_(circuit_.gates.size()) {}
   // The target's lanes from `state` (by CondId) under `choices` (by index of e.choices; the
   // same in every lane).
   Lanes target(const std::vector<Lanes>& state, const std::vector<bool>& choices);
 
  private:
-  enum class Op : std::uint8_t { input, constant_false, constant_true, negation, conjunction, disjunction, ite };
-  struct Gate {
-    Op op;
-    std::uint32_t first = 0, count = 0;  // its arguments in args_
-  };
-  std::uint32_t gate_of(const z3::expr& term);
-  std::uint32_t add(Op op, const std::vector<std::uint32_t>& args = {});
-
-  std::vector<Gate> gates_;  // in the order of evaluation: arguments first
-  std::vector<std::uint32_t> args_;
+  CircuitGates circuit_;
   std::vector<Lanes> values_;
-  std::vector<std::uint32_t> initial_, choices_;      // the input gate of each condition and choice
-  std::unordered_map<unsigned, std::uint32_t> gate_;  // by AST id: the inputs', the defined variables', each term's
-  std::uint32_t target_ = 0;
 };
 
 }  // namespace cbt

@@ -22,7 +22,7 @@
 
 #include "core/encode/circuit_values.hpp"
 #include "core/encode/execution.hpp"
-#include "core/engines/solver_for.hpp"
+#include "core/engines/circuit_sat.hpp"
 #include "core/internal.hpp"
 #include "core/semantics/ternary_tick.hpp"
 #include "core/semantics/tick.hpp"
@@ -31,27 +31,48 @@
 namespace cbt {
 namespace {
 
-// The execution circuit of a model in a solver, inlined (core/encode/execution.hpp), with
-// `goal` named for its target (a tick that succeeds and ends in the goal). The stats give the
-// size of the encoding with all its definitions, as the qe engine and `cbtreq encode` see it.
+// The execution circuit of a model (core/encode/execution.hpp) as clauses in CaDiCaL
+// (core/engines/circuit_sat.hpp), the target a tick that succeeds and ends in the goal. The
+// stats give the size of the encoding with all its definitions, as the qe engine and `cbtreq
+// encode` see it.
 struct ExecutionCircuit {
-  ExecutionCircuit(z3::solver& kept, const Model& m, Stats& stats)
-      : encoding(encode_execution(kept.ctx(), m)),
-        solver(kept, m.conditions.size() + encoding.defined.size() + encoding.choices.size() + 1),
-        goal(kept.ctx().bool_const("target")),
-        wanted(kept.ctx()) {
-    wanted.push_back(goal);
+  ExecutionCircuit(z3::context& ctx, const Model& m, Stats& stats)
+      : encoding(encode_execution(ctx, m)), gates(encoding), sat(gates) {
     stats.encoding_variables = m.conditions.size() + encoding.defined.size() + encoding.choices.size() + 1;
     stats.encoding_assertions = encoding.definitions.size() + 1;
-    const InlinedCircuit circuit = inlined(encoding);
-    solver.get().add(circuit.definitions);
-    solver.get().add(goal == circuit.target);
   }
   ExecutionEncoding encoding;
-  SolverFor solver;
-  z3::expr goal;
-  z3::expr_vector wanted;  // the assumption that the target holds
+  CircuitGates gates;
+  CircuitSat sat;
 };
+
+// The refuter of prime_implicant() on the circuit: the cube's literals and `refuted` (the
+// target's negation, and the choices of a run) assumed; `learn` is told of each state a check
+// finds outside R.
+Refuter circuit_refuter(CircuitSat& sat, const std::vector<int>& refuted, std::size_t conditions,
+                        const Deadline& deadline, Stats& stats,
+                        std::function<void(const std::vector<bool>& outside)> learn = {}) {
+  return [&sat, refuted, conditions, &deadline, &stats, learn = std::move(learn)](
+             const Cube& cube, std::size_t skip) -> std::optional<Cube> {
+    std::vector<int> assumptions;
+    for (std::size_t i = 0; i < cube.size(); ++i)
+      if (i != skip) assumptions.push_back(sat.literal(cube[i]));
+    assumptions.insert(assumptions.end(), refuted.begin(), refuted.end());
+    ++stats.solver_checks;
+    if (sat.solve(assumptions, deadline)) {
+      if (learn) {
+        std::vector<bool> state(conditions);
+        for (CondId c = 0; c < conditions; ++c) state[c] = sat.value(sat.literal({c, true}));
+        learn(state);
+      }
+      return std::nullopt;
+    }
+    Cube out;
+    for (std::size_t i = 0; i < cube.size(); ++i)
+      if (i != skip && sat.failed(sat.literal(cube[i]))) out.push_back(cube[i]);
+    return out;
+  };
+}
 
 // The outside test of prime_implicant() under the execution semantics: it looks for a state of
 // rest & !dropped from which the tick does not reach the target. A failing tick read only some
@@ -86,8 +107,8 @@ class FailingTickSearch {
   }
 
   // A state outside R a solver check found: its run's cube joins the failing ones.
-  void learn(const z3::model& outside, const z3::expr_vector& initial) {
-    for (CondId c = 0; c < state_.size(); ++c) state_[c] = outside.eval(initial[static_cast<int>(c)], true).is_true();
+  void learn(const std::vector<bool>& outside) {
+    state_ = outside;
     if (!keep_if_failing()) throw std::logic_error("a state outside R_exec whose tick succeeds");
   }
 
@@ -200,24 +221,19 @@ class NeighbourRuns {
 }  // namespace
 
 struct ExecutionEnumeration::Search {
-  Search(z3::solver& kept, const Model& model, const Deadline& d, std::uint64_t most, Stats& st)
+  Search(z3::context& ctx, const Model& model, const Deadline& d, std::uint64_t most, Stats& st)
       : deadline(d),
         max_cubes(most),
         stats(st),
-        circuit(kept, model, st),
+        circuit(ctx, model, st),
         start(model.conditions.size()),
         fails(model, start),
         ternary(model),
-        failing(kept.ctx()),
-        tests{std::ref(fails), [this](const Cube& c) { return ternary.surely_succeeds(c); },
-              [this](const z3::model& outside) { fails.learn(outside, circuit.encoding.initial); }},
-        around(model, start, d,
-               [this](const Cube& read) {
-                 return prime_implicant(circuit.solver.get(), circuit.encoding.initial, read, failing, deadline, stats,
-                                        tests);
-               }),
+        tests{std::ref(fails), [this](const Cube& c) { return ternary.surely_succeeds(c); }},
+        refute(circuit_refuter(circuit.sat, {-circuit.sat.target()}, model.conditions.size(), d, st,
+                               [this](const std::vector<bool>& outside) { fails.learn(outside); })),
+        around(model, start, d, [this](const Cube& read) { return prime_implicant(refute, read, tests); }),
         counted(model.conditions.size(), false) {
-    failing.push_back(!circuit.goal);
     for (CondId c : model.failure_counter) counted[c] = true;
     if (choices()) values.emplace(circuit.encoding);
   }
@@ -225,21 +241,19 @@ struct ExecutionEnumeration::Search {
   // Until R_exec is complete or `steps` more solver checks and primes have been taken.
   bool run(std::uint64_t steps) {
     const std::uint64_t until = taken() + std::min(steps, ~std::uint64_t(0) - taken());
+    CircuitSat& sat = circuit.sat;
     while (!complete) {
       if (taken() >= until) return false;
       deadline.throw_if_expired();
       std::optional<Cube> prime = choices() ? std::nullopt : around.next();
       if (!prime) {
-        z3::solver& s = circuit.solver.get();
         ++stats.solver_checks;
-        if (checked(s.check(circuit.wanted), s, deadline) == z3::unsat) {
+        if (!sat.solve({sat.target()}, deadline)) {
           complete = true;
           break;
         }
-        const z3::model run = s.get_model();
-        for (CondId c = 0; c < start.size(); ++c)
-          start[c] = run.eval(circuit.encoding.initial[static_cast<int>(c)], true).is_true();
-        prime = choices() ? chosen_prime(run) : around.first(start);
+        for (CondId c = 0; c < start.size(); ++c) start[c] = sat.value(sat.literal({c, true}));
+        prime = choices() ? chosen_prime() : around.first(start);
       }
       keep(std::move(*prime));
     }
@@ -250,20 +264,19 @@ struct ExecutionEnumeration::Search {
 
   bool choices() const { return circuit.encoding.choices.size() > 0; }
 
-  // Under Model::choices: the start state of `run` (the counter left out: it starts at 0),
-  // shrunk against !goal with run's choices assumed, the circuit's values answering the tests.
-  Cube chosen_prime(const z3::model& run) {
+  // Under Model::choices: the start state of the model found (the counter left out: it starts
+  // at 0), shrunk against !goal with its choices assumed, the circuit's values answering the
+  // tests.
+  Cube chosen_prime() {
+    CircuitSat& sat = circuit.sat;
     Cube state;
     for (CondId c = 0; c < start.size(); ++c)
       if (!counted[c]) state.push_back({c, start[c]});
-    z3::expr_vector refuted(failing.ctx());  // a copy would share failing's vector
-    refuted.push_back(failing[0]);
-    const z3::expr_vector& o = circuit.encoding.choices;
-    std::vector<bool> chosen(o.size());
-    for (unsigned i = 0; i < o.size(); ++i) {
-      const z3::expr choice = o[static_cast<int>(i)];
-      chosen[i] = run.eval(choice, true).is_true();
-      refuted.push_back(chosen[i] ? choice : !choice);
+    std::vector<int> refuted{-sat.target()};
+    std::vector<bool> chosen(circuit.encoding.choices.size());
+    for (std::size_t i = 0; i < chosen.size(); ++i) {
+      chosen[i] = sat.value(sat.choice(i));
+      refuted.push_back(chosen[i] ? sat.choice(i) : -sat.choice(i));
     }
     std::vector<Lanes> lanes(start.size());
     const auto fix = [&](const Cube& cube) {
@@ -283,10 +296,8 @@ struct ExecutionEnumeration::Search {
           std::fill(lanes.begin(), lanes.end(), Lanes{});
           fix(cube);
           return (values->target(lanes, chosen).one & 1) != 0;
-        },
-        {}};
-    return prime_implicant(circuit.solver.get(), circuit.encoding.initial, state, refuted, deadline, stats,
-                           under_choices);
+        }};
+    return prime_implicant(circuit_refuter(sat, refuted, start.size(), deadline, stats), state, under_choices);
   }
 
   void keep(Cube prime) {
@@ -296,7 +307,9 @@ struct ExecutionEnumeration::Search {
       return;
     }
     if (cubes.size() >= max_cubes) throw too_many_cubes(max_cubes);
-    block(circuit.solver.get(), circuit.encoding.initial, prime);
+    std::vector<int> blocking;
+    for (Lit l : prime) blocking.push_back(-circuit.sat.literal(l));
+    circuit.sat.add_clause(blocking);
     cubes.push_back(std::move(prime));
   }
 
@@ -307,8 +320,8 @@ struct ExecutionEnumeration::Search {
   std::vector<bool> start;
   FailingTickSearch fails;
   TernaryTick ternary;
-  z3::expr_vector failing;  // the assumption that the target fails
   const ImplicantTests tests;
+  const Refuter refute;  // against the target's negation
   NeighbourRuns around;
   std::vector<bool> counted;            // by CondId: a condition of the failure counter
   std::optional<CircuitValues> values;  // under Model::choices
@@ -319,7 +332,7 @@ struct ExecutionEnumeration::Search {
 
 ExecutionEnumeration::ExecutionEnumeration(z3::solver& s, const Model& model, const Deadline& deadline,
                                            std::uint64_t max_cubes, Stats& stats)
-    : search_(std::make_unique<Search>(s, model, deadline, max_cubes, stats)) {}
+    : search_(std::make_unique<Search>(s.ctx(), model, deadline, max_cubes, stats)) {}
 ExecutionEnumeration::~ExecutionEnumeration() = default;
 bool ExecutionEnumeration::run(std::uint64_t steps) { return search_->run(steps); }
 bool ExecutionEnumeration::complete() const { return search_->complete; }

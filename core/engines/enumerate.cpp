@@ -4,36 +4,6 @@
 namespace cbt {
 namespace {
 
-// The literals of `cube` in the unsat core of `s` under them and `refuted`, in cube order;
-// nullopt when that is satisfiable, after handing the model to `learn`. Skips cube[skip].
-std::optional<Cube> refuted_core(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, std::size_t skip,
-                                 const z3::expr_vector& refuted, const Deadline& deadline, Stats& stats,
-                                 const std::function<void(const z3::model&)>& learn = {}) {
-  z3::expr_vector assumptions(s.ctx());
-  std::vector<std::size_t> of;  // assumption -> index in cube
-  for (std::size_t i = 0; i < cube.size(); ++i) {
-    if (i == skip) continue;
-    const z3::expr v = initial[static_cast<int>(cube[i].cond)];
-    assumptions.push_back(cube[i].positive ? v : !v);
-    of.push_back(i);
-  }
-  for (unsigned k = 0; k < refuted.size(); ++k) assumptions.push_back(refuted[static_cast<int>(k)]);
-  ++stats.solver_checks;
-  if (checked(s.check(assumptions), s, deadline) != z3::unsat) {
-    if (learn) learn(s.get_model());
-    return std::nullopt;
-  }
-  const z3::expr_vector core = s.unsat_core();
-  std::vector<bool> in(cube.size(), false);
-  for (unsigned k = 0; k < core.size(); ++k)
-    for (unsigned a = 0; a < of.size(); ++a)
-      if (z3::eq(core[static_cast<int>(k)], assumptions[static_cast<int>(a)])) in[of[a]] = true;
-  Cube out;
-  for (std::size_t i = 0; i < cube.size(); ++i)
-    if (in[i]) out.push_back(cube[i]);
-  return out;
-}
-
 // `cube` without the literals `inside` lets go of, in order, in blocks that double while
 // they go and fall back to one literal when a block is refused, so a literal stays only where
 // `inside` refused it alone. A run's cube may hold hundreds of literals of which a few are
@@ -60,8 +30,56 @@ Cube let_go(const Cube& cube, const std::function<bool(const Cube&)>& inside) {
 
 }  // namespace
 
-Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& cube, const z3::expr_vector& refuted,
-                     const Deadline& deadline, Stats& stats, const ImplicantTests& tests) {
+namespace {
+
+// The literals of `cube` but cube[skip] in the unsat core of `s` under them and `refuted`, in
+// cube order; nullopt when they are satisfiable, after handing the model's initial state to
+// `learn`.
+std::optional<Cube> z3_core(z3::solver& s, const z3::expr_vector& initial, const z3::expr_vector& refuted,
+                            const Deadline& deadline, Stats& stats,
+                            const std::function<void(const std::vector<bool>&)>& learn, const Cube& cube,
+                            std::size_t skip) {
+  z3::expr_vector assumptions(s.ctx());
+  std::vector<std::size_t> of;  // assumption -> index in cube
+  for (std::size_t i = 0; i < cube.size(); ++i) {
+    if (i == skip) continue;
+    const z3::expr v = initial[static_cast<int>(cube[i].cond)];
+    assumptions.push_back(cube[i].positive ? v : !v);
+    of.push_back(i);
+  }
+  for (unsigned k = 0; k < refuted.size(); ++k) assumptions.push_back(refuted[static_cast<int>(k)]);
+  ++stats.solver_checks;
+  if (checked(s.check(assumptions), s, deadline) != z3::unsat) {
+    if (learn) {
+      const z3::model m = s.get_model();
+      std::vector<bool> state(initial.size());
+      for (CondId c = 0; c < state.size(); ++c) state[c] = m.eval(initial[static_cast<int>(c)], true).is_true();
+      learn(state);
+    }
+    return std::nullopt;
+  }
+  const z3::expr_vector core = s.unsat_core();
+  std::vector<bool> in(cube.size(), false);
+  for (unsigned k = 0; k < core.size(); ++k)
+    for (unsigned a = 0; a < of.size(); ++a)
+      if (z3::eq(core[static_cast<int>(k)], assumptions[static_cast<int>(a)])) in[of[a]] = true;
+  Cube out;
+  for (std::size_t i = 0; i < cube.size(); ++i)
+    if (in[i]) out.push_back(cube[i]);
+  return out;
+}
+
+}  // namespace
+
+Refuter z3_refuter(z3::solver& s, const z3::expr_vector& initial, const z3::expr_vector& refuted,
+                   const Deadline& deadline, Stats& stats,
+                   std::function<void(const std::vector<bool>& outside)> learn) {
+  return [&s, &initial, &refuted, &deadline, &stats, learn = std::move(learn)](const Cube& cube, std::size_t skip) {
+    return z3_core(s, initial, refuted, deadline, stats, learn, cube, skip);
+  };
+}
+
+Cube prime_implicant(const Refuter& refute, const Cube& cube, const ImplicantTests& tests) {
   Cube start = cube, rest;
   auto without = [&](const Cube& c, std::size_t i) -> const Cube& {
     rest = c;
@@ -70,7 +88,7 @@ Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& 
   };
   if (tests.inside) {
     if (cube.size() > kLetGoAtOnce) {
-      std::optional<Cube> core = refuted_core(s, initial, cube, cube.size(), refuted, deadline, stats);
+      std::optional<Cube> core = refute(cube, cube.size());
       if (!core) throw std::logic_error("a cube the engine found is not an implicant of R");
       start = std::move(*core);
     }
@@ -83,14 +101,11 @@ Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& 
     Cube needed;
     for (std::size_t i = 0; i < start.size(); ++i)
       if (tests.outside(without(start, i), start[i])) needed.push_back(start[i]);
-    if (needed.size() == start.size() ||
-        refuted_core(s, initial, needed, needed.size(), refuted, deadline, stats, tests.learn))
-      return needed;
+    if (needed.size() == start.size() || refute(needed, needed.size())) return needed;
   }
   // What inside left is an implicant, and its core would rarely be smaller (random 1000/64
   // seed 16: 16.4 of 16.5 literals): the check is spared.
-  std::optional<Cube> out = tests.inside ? std::optional<Cube>(start)
-                                         : refuted_core(s, initial, start, start.size(), refuted, deadline, stats);
+  std::optional<Cube> out = tests.inside ? std::optional<Cube>(start) : refute(start, start.size());
   if (!out) throw std::logic_error("a cube the engine found is not an implicant of R");
   // Each core keeps out[0..i) and drops out[i]: out[i] is the next literal to try.
   for (std::size_t i = 0; i < out->size();) {
@@ -98,7 +113,7 @@ Cube prime_implicant(z3::solver& s, const z3::expr_vector& initial, const Cube& 
       ++i;
       continue;
     }
-    std::optional<Cube> smaller = refuted_core(s, initial, *out, i, refuted, deadline, stats, tests.learn);
+    std::optional<Cube> smaller = refute(*out, i);
     if (smaller)
       out = std::move(smaller);
     else

@@ -57,13 +57,14 @@ std::vector<Cube> eliminate_and_cover(z3::context& ctx, const z3::expr_vector& i
   z3::solver pos = boolean_solver(ctx), neg = boolean_solver(ctx);
   pos.add(r);
   neg.add(!r);
+  const z3::expr_vector none(ctx);
   return enumerate_cubes(
       pos, initial,
       [&](const z3::model& mdl) {
         Cube model;
         for (CondId c = 0; c < initial.size(); ++c)
           model.push_back({c, mdl.eval(initial[static_cast<int>(c)], true).is_true()});
-        return std::vector<Cube>{prime_implicant(neg, initial, model, z3::expr_vector(ctx), deadline, stats)};
+        return std::vector<Cube>{prime_implicant(z3_refuter(neg, initial, none, deadline, stats), model)};
       },
       deadline, max_cubes, stats);
 }

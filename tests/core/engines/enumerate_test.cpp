@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 #include <vector>
 
 #include "core/internal.hpp"
@@ -32,7 +33,7 @@ struct Shrunk {
 };
 
 // x0 & x1 & x2 & x3 shrunk against a solver that holds !R under the assumption `not_r`.
-Shrunk shrink(const ImplicantTests& tests) {
+Shrunk shrink(const ImplicantTests& tests, std::function<void(const std::vector<bool>&)> learn = {}) {
   z3::context ctx;
   z3::solver s = boolean_solver(ctx);
   z3::expr_vector x(ctx);
@@ -44,7 +45,7 @@ Shrunk shrink(const ImplicantTests& tests) {
   Deadline deadline{std::chrono::milliseconds(10'000)};
   Stats stats;
   const Cube cube = {{0, true}, {1, true}, {2, true}, {3, true}};
-  Cube prime = prime_implicant(s, x, cube, refuted, deadline, stats, tests);
+  Cube prime = prime_implicant(z3_refuter(s, x, refuted, deadline, stats, std::move(learn)), cube, tests);
   return {prime, stats.solver_checks};
 }
 
@@ -73,7 +74,7 @@ TEST(PrimeImplicant, AnOutsideTestThatShowsTheNeededLiteralsSparesTheirChecks) {
                                   ++asked;
                                   return outside_exactly(rest, dropped);
                                 },
-                                nullptr, nullptr});
+                                nullptr});
   expect_prime(tested.prime);
   EXPECT_GT(asked, 0);
   EXPECT_LT(tested.checks, by_solver.checks);
@@ -82,7 +83,7 @@ TEST(PrimeImplicant, AnOutsideTestThatShowsTheNeededLiteralsSparesTheirChecks) {
 // x0 & x1 & x2 & x3: inside lets go of x1 (x0 & x2 & x3 is inside R), keeps x0 (x1 & x2 & x3
 // is not) and lets go of x3, leaving x0 & x2, whose two literals outside shows needed.
 TEST(PrimeImplicant, ExactInsideAndOutsideTestsNeedNoSolverCheck) {
-  const Shrunk tested = shrink({outside_exactly, inside_exactly, nullptr});
+  const Shrunk tested = shrink({outside_exactly, inside_exactly});
   EXPECT_EQ(tested.prime, (Cube{{0, true}, {2, true}}));
   EXPECT_EQ(tested.checks, 0u);
 }
@@ -90,12 +91,10 @@ TEST(PrimeImplicant, ExactInsideAndOutsideTestsNeedNoSolverCheck) {
 // Only the inside test: what it leaves is shrunk by the solver, and is prime.
 TEST(PrimeImplicant, AnInsideTestAloneLeavesTheRestToTheSolver) {
   int asked = 0;
-  const Shrunk tested = shrink({nullptr,
-                                [&](const Cube& c) {
+  const Shrunk tested = shrink({nullptr, [&](const Cube& c) {
                                   ++asked;
                                   return inside_exactly(c);
-                                },
-                                nullptr});
+                                }});
   expect_prime(tested.prime);
   EXPECT_GT(asked, 0);
   EXPECT_GT(tested.checks, 0u);
@@ -129,11 +128,10 @@ Asked shrink_all_of(CondId n) {
                              [&](const Cube& c) {
                                ++asked;
                                return has_x0(c);
-                             },
-                             nullptr};
+                             }};
   Deadline deadline{std::chrono::milliseconds(10'000)};
   Stats stats;
-  Cube prime = prime_implicant(s, x, cube, refuted, deadline, stats, tests);
+  Cube prime = prime_implicant(z3_refuter(s, x, refuted, deadline, stats), cube, tests);
   return {prime, asked, stats.solver_checks};
 }
 
@@ -155,7 +153,7 @@ TEST(PrimeImplicant, TheInsideTestLetsGoOfALongStretchInDoublingBlocks) {
 // literals outside found needed (none), which R = x0 & (x1 | x2) refutes not, then one per
 // literal of the cube at most (inside let go of none), since the cube is known to be inside.
 TEST(PrimeImplicant, TestsThatFindNothingLeaveAPrimeToTheSolver) {
-  const Shrunk tested = shrink({[](const Cube&, Lit) { return false; }, [](const Cube&) { return false; }, nullptr});
+  const Shrunk tested = shrink({[](const Cube&, Lit) { return false; }, [](const Cube&) { return false; }});
   expect_prime(tested.prime);
   EXPECT_LE(tested.checks, 5u);
 }
@@ -173,17 +171,14 @@ TEST(PrimeImplicant, ChecksThatFindAStateOutsideRTeachTheOutsideTest) {
     });
   };
   auto never_inside = [](const Cube&) { return false; };
-  auto learn = [&](const z3::model& m) {
-    std::vector<bool> s(4);
-    for (unsigned c = 0; c < 4; ++c)
-      s[c] = m.eval(m.ctx().bool_const(("x" + std::to_string(c)).c_str()), true).is_true();
+  auto learn = [&](const std::vector<bool>& s) {
     EXPECT_FALSE(in_r(s));
     learned.push_back(s);
   };
-  const Shrunk first = shrink({outside_learned, never_inside, learn});
+  const Shrunk first = shrink({outside_learned, never_inside}, learn);
   expect_prime(first.prime);
   EXPECT_FALSE(learned.empty());
-  const Shrunk second = shrink({outside_learned, never_inside, learn});
+  const Shrunk second = shrink({outside_learned, never_inside}, learn);
   expect_prime(second.prime);
   EXPECT_LT(second.checks, first.checks);
 }

@@ -123,20 +123,6 @@ std::vector<std::pair<Finding::Code, NodeId>> expected_node_findings(const Model
   return out;
 }
 
-std::vector<Clause> random_assumption(const Model& m, std::mt19937& rng) {
-  std::vector<Clause> out;
-  for (std::size_t i = rng() % 3; i > 0; --i) {
-    Clause c;
-    for (std::size_t k = 1 + rng() % 2; k > 0; --k) {
-      const Lit l{static_cast<CondId>(rng() % m.conditions.size()), rng() % 2 == 0};
-      if (std::none_of(c.begin(), c.end(), [&](Lit o) { return o.cond == l.cond; })) c.push_back(l);
-    }
-    std::sort(c.begin(), c.end());
-    out.push_back(std::move(c));
-  }
-  return out;
-}
-
 // The findings under the plans semantics, from brute force: a node is dead when no plan that
 // runs from an allowed state (and reaches the goal) executes a leaf below it.
 std::vector<std::pair<Finding::Code, NodeId>> expected_plan_findings(const Model& m) {
@@ -177,7 +163,7 @@ std::map<Finding::Code, int> expect_brute_force_findings(
   for (std::uint32_t i = 0; i < 400; ++i) {
     std::optional<Model> m = tree(i);
     if (!m) continue;
-    if (i % 2) m->assume = random_assumption(*m, rng);
+    if (i % 2) m->assume = test::random_assumption(*m, rng, 0, 2);  // none to two clauses of one or two literals
     const Diagnosis d = diagnose(*m, o, workspace);
     const std::string what = "tree " + std::to_string(i);
     if (d.status == Status::unsatisfiable_assumption) continue;
