@@ -67,17 +67,17 @@ TooLargeError too_many_cubes(std::uint64_t max_cubes);
 // `s` (a boolean_solver() of the context the terms are made in).
 std::vector<Cube> enumerate_allsat(z3::solver& s, const Model& model, const Deadline& deadline, std::uint64_t max_cubes,
                                    Stats& stats);
-// engines/allsat_execution.cpp: the same over the execution circuit (core/encode/execution.hpp).
-std::vector<Cube> enumerate_allsat_execution(z3::solver& s, const Model& model, const Deadline& deadline,
+// engines/allsat_execution.cpp: the same over the execution circuit (core/encode/execution.hpp),
+// its terms made in `ctx` and its checks in CaDiCaL (core/engines/circuit_sat.hpp).
+std::vector<Cube> enumerate_allsat_execution(z3::context& ctx, const Model& model, const Deadline& deadline,
                                              std::uint64_t max_cubes, Stats& stats);
 
 // engines/allsat_execution.cpp: that enumeration as work that stops and goes on, for the execution walk to
-// take turns with (solve.cpp). Its solver is `s`'s (inside a push/pop of it for a small circuit),
-// and its terms belong to s's context, which must outlive it. Throws TooLargeError past
-// max_cubes and TimeoutError past the deadline.
+// take turns with (solve.cpp). Its terms belong to `ctx`, which must outlive it; its solver is a
+// CaDiCaL of its own. Throws TooLargeError past max_cubes and TimeoutError past the deadline.
 class ExecutionEnumeration {
  public:
-  ExecutionEnumeration(z3::solver& s, const Model& model, const Deadline& deadline, std::uint64_t max_cubes,
+  ExecutionEnumeration(z3::context& ctx, const Model& model, const Deadline& deadline, std::uint64_t max_cubes,
                        Stats& stats);
   ~ExecutionEnumeration();
   ExecutionEnumeration(const ExecutionEnumeration&) = delete;

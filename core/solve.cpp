@@ -152,8 +152,9 @@ std::vector<Cube> solver_cubes(const Model& model, const Options& options, Works
                         ? eliminate_qe_execution(workspace.context(), m.model, deadline, most, stats, every_choice)
                         : eliminate_qe(workspace.context(), m.model, deadline, most, stats),
                     m);
-  const auto enumerate = execution ? enumerate_allsat_execution : enumerate_allsat;
-  return in_model(enumerate(workspace.solver(), m.model, deadline, most, stats), m);
+  return in_model(execution ? enumerate_allsat_execution(workspace.context(), m.model, deadline, most, stats)
+                            : enumerate_allsat(workspace.solver(), m.model, deadline, most, stats),
+                  m);
 }
 
 // R_exec by the walk and the enumeration in turns (summaries/summarize.cpp), from whichever completes first;
@@ -170,7 +171,7 @@ std::vector<Cube> walked_or_enumerated(const Model& model, const Options& option
     Watchdog watchdog(own.context(), deadline);
     if (!enumeration) {
       read = read_only(model);
-      enumeration.emplace(own.solver(), read->model, deadline, options.max_cubes, stats);
+      enumeration.emplace(own.context(), read->model, deadline, options.max_cubes, stats);
     }
     return enumeration->run(steps);
   };

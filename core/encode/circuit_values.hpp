@@ -46,13 +46,13 @@ struct Lanes {
 
 class CircuitValues {
  public:
-  explicit CircuitValues(const ExecutionEncoding& e) : circuit_(e), values_(circuit_.gates.size()) {}
-  // The target's lanes from `state` (by CondId) under `choices` (by index of e.choices; the
+  explicit CircuitValues(const CircuitGates& circuit) : circuit_(circuit), values_(circuit.gates.size()) {}
+  // The target's lanes from `state` (by CondId) under `choices` (by index of the circuit's choices; the
   // same in every lane).
   Lanes target(const std::vector<Lanes>& state, const std::vector<bool>& choices);
 
  private:
-  CircuitGates circuit_;
+  const CircuitGates& circuit_;  // outlives it
   std::vector<Lanes> values_;
 };
 

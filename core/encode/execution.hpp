@@ -45,7 +45,9 @@ ExecutionEncoding encode_execution(z3::context& ctx, const Model& model, bool re
 // term's readers read the variable. Z3's SAT solver checks such a circuit several times
 // faster than the definitions, with fewer intermediate variables in its models to rebuild;
 // but its simplifier revisits shared terms along every path, so an unbounded depth (a state
-// threaded through thousands of nodes) costs it seconds.
+// threaded through thousands of nodes) costs it seconds. The enumeration checks the circuit in
+// CaDiCaL instead (core/engines/circuit_sat.hpp); this is Z3's best form of it, the baseline
+// bench/circuit_sat_bench.cpp measures CaDiCaL against.
 struct InlinedCircuit {
   z3::expr_vector definitions;  // the variables kept, each == its (inlined) term
   z3::expr target;              // reads the time-0 variables and the variables kept

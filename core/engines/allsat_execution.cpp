@@ -235,7 +235,7 @@ struct ExecutionEnumeration::Search {
         around(model, start, d, [this](const Cube& read) { return prime_implicant(refute, read, tests); }),
         counted(model.conditions.size(), false) {
     for (CondId c : model.failure_counter) counted[c] = true;
-    if (choices()) values.emplace(circuit.encoding);
+    if (choices()) values.emplace(circuit.gates);
   }
 
   // Until R_exec is complete or `steps` more solver checks and primes have been taken.
@@ -330,17 +330,17 @@ struct ExecutionEnumeration::Search {
   bool complete = false;
 };
 
-ExecutionEnumeration::ExecutionEnumeration(z3::solver& s, const Model& model, const Deadline& deadline,
+ExecutionEnumeration::ExecutionEnumeration(z3::context& ctx, const Model& model, const Deadline& deadline,
                                            std::uint64_t max_cubes, Stats& stats)
-    : search_(std::make_unique<Search>(s.ctx(), model, deadline, max_cubes, stats)) {}
+    : search_(std::make_unique<Search>(ctx, model, deadline, max_cubes, stats)) {}
 ExecutionEnumeration::~ExecutionEnumeration() = default;
 bool ExecutionEnumeration::run(std::uint64_t steps) { return search_->run(steps); }
 bool ExecutionEnumeration::complete() const { return search_->complete; }
 std::vector<Cube> ExecutionEnumeration::take() { return std::move(search_->cubes); }
 
-std::vector<Cube> enumerate_allsat_execution(z3::solver& kept, const Model& m, const Deadline& deadline,
+std::vector<Cube> enumerate_allsat_execution(z3::context& ctx, const Model& m, const Deadline& deadline,
                                              std::uint64_t max_cubes, Stats& stats) {
-  ExecutionEnumeration enumeration(kept, m, deadline, max_cubes, stats);
+  ExecutionEnumeration enumeration(ctx, m, deadline, max_cubes, stats);
   enumeration.run(~std::uint64_t(0));
   return enumeration.take();
 }

@@ -168,7 +168,8 @@ TEST(CircuitValues, EqualZ3sValueOfTheCircuitAndTernaryLanesAreSound) {
     const ExecutionEncoding e = encode_execution(ctx, form.model);
     z3::solver s = boolean_solver(ctx);
     s.add(e.definitions);
-    CircuitValues values(e);
+    const CircuitGates gates(e);
+    CircuitValues values(gates);
     const std::size_t n = form.model.conditions.size(), states = std::size_t(1) << n;
     ASSERT_LE(states, 64u);
     for (int round = 0; round < 4; ++round) {

@@ -24,10 +24,9 @@ TEST(AllsatExecution, EveryCubeTheEnumerationBlocksIsAPrimeImplicant) {
       return false;
     };
     z3::context ctx;
-    z3::solver solver = boolean_solver(ctx);
     Deadline deadline{kTestBudget};
     Stats stats;
-    for (const Cube& q : enumerate_allsat_execution(solver, form, deadline, 10'000, stats)) {
+    for (const Cube& q : enumerate_allsat_execution(ctx, form, deadline, 10'000, stats)) {
       ++cubes;
       ASSERT_FALSE(leaves_r(q)) << "tree " << i << ": a cube holds a state that fails";
       for (std::size_t k = 0; k < q.size(); ++k) {
@@ -50,13 +49,11 @@ TEST(AllsatExecution, TheEnumerationInStepsIsTheEnumerationInOneGo) {
     const Model m = bench::random_tree(i, bench::load_params(300, 32));
     Deadline deadline{kTestBudget};
     z3::context whole_ctx;
-    z3::solver whole_solver = boolean_solver(whole_ctx);
     Stats whole_stats;
-    const std::vector<Cube> whole = enumerate_allsat_execution(whole_solver, m, deadline, 10'000, whole_stats);
+    const std::vector<Cube> whole = enumerate_allsat_execution(whole_ctx, m, deadline, 10'000, whole_stats);
     z3::context ctx;
-    z3::solver solver = boolean_solver(ctx);
     Stats stats;
-    ExecutionEnumeration steps(solver, m, deadline, 10'000, stats);
+    ExecutionEnumeration steps(ctx, m, deadline, 10'000, stats);
     while (!steps.run(1)) ++paused;
     ASSERT_TRUE(steps.complete());
     EXPECT_EQ(steps.take(), whole) << "tree " << i;
@@ -72,10 +69,9 @@ TEST(AllsatExecution, TheCubesTogetherAreRExec) {
     const Model form = circuit_form(m);
     const std::vector<bool> truth = simulate_ticks(m);
     z3::context ctx;
-    z3::solver solver = boolean_solver(ctx);
     Deadline deadline{kTestBudget};
     Stats stats;
-    const std::vector<Cube> cubes = enumerate_allsat_execution(solver, form, deadline, 10'000, stats);
+    const std::vector<Cube> cubes = enumerate_allsat_execution(ctx, form, deadline, 10'000, stats);
     for (std::uint64_t s = 0; s < truth.size(); ++s)
       ASSERT_EQ(evaluate(cubes, state_of(s, m.conditions.size())), truth[s]) << "tree " << i << ", state " << s;
   }
@@ -85,11 +81,10 @@ TEST(AllsatExecution, TheCubesTogetherAreRExec) {
 TEST(AllsatExecution, PastMaxCubesItStops) {
   const Model m = model_of(fallback_chain_document(6, R"({"semantics": "execution"})"));  // 64 primes
   z3::context ctx;
-  z3::solver solver = boolean_solver(ctx);
   Deadline deadline{kTestBudget};
   Stats stats;
-  EXPECT_THROW(enumerate_allsat_execution(solver, m, deadline, 10, stats), TooLargeError);
-  ExecutionEnumeration steps(solver, m, deadline, 10, stats);
+  EXPECT_THROW(enumerate_allsat_execution(ctx, m, deadline, 10, stats), TooLargeError);
+  ExecutionEnumeration steps(ctx, m, deadline, 10, stats);
   EXPECT_THROW(while (!steps.run(1)){}, TooLargeError);
 }
 

@@ -69,8 +69,9 @@ TEST(CircuitSat, UnderChoicesTheTargetIsTheCircuitsValue) {
     z3::context ctx;
     const ExecutionEncoding e = encode_execution(ctx, form.model);
     if (e.choices.size() == 0) continue;
-    CircuitSat sat{CircuitGates(e)};
-    CircuitValues values(e);
+    const CircuitGates gates(e);
+    CircuitSat sat(gates);
+    CircuitValues values(gates);
     const std::size_t n = form.model.conditions.size();
     for (int round = 0; round < 16; ++round) {
       std::vector<bool> state(n), choices(e.choices.size());
