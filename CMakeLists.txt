@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(cbtreq VERSION 0.21.0 LANGUAGES CXX)
+project(cbtreq VERSION 0.22.0 LANGUAGES CXX)
 
 # Every dependency is a Debian 12 package, found here; nothing is vendored or downloaded.
 set(CMAKE_CXX_STANDARD 20)
@@ -126,7 +126,7 @@ target_link_libraries(cbtsubprocess PRIVATE cbtreq_warnings)
 
 include(cmake/web.cmake)
 add_library(cbtserver STATIC server/admission.cpp server/cache.cpp server/cli.cpp server/cli_io.cpp server/config.cpp
-  server/connection.cpp server/content_coding.cpp server/framing.cpp server/handlers.cpp server/http_server.cpp server/log.cpp server/port_file.cpp server/qe_child.cpp
+  server/connection.cpp server/content_coding.cpp server/framing.cpp server/handlers.cpp server/http_server.cpp server/log.cpp server/port_file.cpp server/progress_line.cpp server/qe_child.cpp
   server/metrics.cpp ${CBTREQ_GENERATED}/web_assets.cpp)
 add_dependencies(cbtserver cbtreq_web_assets)
 target_link_libraries(cbtserver PUBLIC cbtapi cbtsubprocess spdlog::spdlog PkgConfig::HTTPLIB PRIVATE CLI11::CLI11 ZLIB::ZLIB cbtreq_warnings)

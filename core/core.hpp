@@ -77,7 +77,8 @@ namespace cbt {
 // thread. Each solve works inside push/pop. After a solve that was interrupted or failed both
 // are replaced (a pending interrupt could break the next call), and also after kRenewAfter
 // solves or kRenewVariables encoding variables: popped assertions leave solver-internal
-// variables behind, which slow the later solves of large trees.
+// variables behind, which slow the later solves of large trees. Its Progress is that of the
+// solve running on it, for other threads to read (solve() resets it).
 class Workspace {
  public:
   Workspace();
@@ -88,12 +89,14 @@ class Workspace {
   z3::solver& solver();                // a boolean_solver() of context(), created on first use
   void discard();                      // the next context() is a new one
   void used(std::uint64_t variables);  // counts a clean solve and its encoding's size
+  Progress& progress();
 
  private:
   std::unique_ptr<z3::solver> solver_;  // destroyed before the context it belongs to
   std::unique_ptr<z3::context> ctx_;
   unsigned uses_ = 0;
   std::uint64_t variables_ = 0;
+  Progress progress_;
 };
 
 // solve.cpp: the one entry point. Requires: validate(model) is empty.

@@ -67,6 +67,8 @@ z3::context& Workspace::context() {
   return *ctx_;
 }
 
+Progress& Workspace::progress() { return progress_; }
+
 z3::solver& Workspace::solver() {
   if (!solver_) solver_ = std::make_unique<z3::solver>(boolean_solver(context()));
   return *solver_;
@@ -176,12 +178,14 @@ std::vector<Cube> walked_or_enumerated(const Model& model, const Options& option
     return enumeration->run(steps);
   };
   const std::function<bool()> meanwhile = [&] { return turn(kTurnSteps); };
-  stats.path = Path::summaries;
+  take_path(stats, Path::summaries);
   if (std::optional<std::vector<Cube>> cubes =
           summarize(model, Semantics::execution, deadline, options.summary_limit, stats, meanwhile);
-      cubes && cubes->size() <= options.max_cubes)
+      cubes && cubes->size() <= options.max_cubes) {
+    found_cubes(stats, cubes->size());
     return std::move(*cubes);
-  stats.path = Path::enumeration;
+  }
+  take_path(stats, Path::enumeration);
   if (!enumeration || !enumeration->complete()) turn(~std::uint64_t(0));
   return in_model(enumeration->take(), *read);
 }
@@ -189,7 +193,7 @@ std::vector<Cube> walked_or_enumerated(const Model& model, const Options& option
 // R_exec from the runs themselves: each successful run's cube, the runs split where they read
 // a condition (for_each_run()), for a tree whose runs the circuit and the summaries do not follow.
 std::vector<Cube> run_cubes(const Model& model, const Deadline& deadline, Stats& stats) {
-  stats.path = Path::runs;
+  take_path(stats, Path::runs);
   std::vector<Cube> cubes;
   for_each_run(
       model, {}, deadline,
@@ -199,6 +203,7 @@ std::vector<Cube> run_cubes(const Model& model, const Deadline& deadline, Stats&
           throw TooLargeError("the tree's runs that succeed are more than " + std::to_string(kMostRunCubes) +
                               " (the limit of the runs path, which trees whose nodes return RUNNING take)");
         cubes.push_back(std::move(run.states));
+        found_cubes(stats, cubes.size());
         return true;
       },
       false);
@@ -238,7 +243,7 @@ std::vector<Cube> robust_of(std::vector<Cube> failing, std::vector<Cube> nominal
 // runs without a failure that succeed) that some failing run reaches.
 std::vector<Cube> outcome_run_cubes(const Model& model, const Options& options, const std::vector<Cube>& dont_care,
                                     const Deadline& deadline, Stats& stats, std::vector<Cube>* fragile) {
-  stats.path = Path::runs;
+  take_path(stats, Path::runs);
   const bool robust = options.outcomes == OutcomeMode::robust;
   std::vector<Cube> cubes, nominal;
   std::size_t runs = 0;
@@ -252,6 +257,7 @@ std::vector<Cube> outcome_run_cubes(const Model& model, const Options& options, 
         stats.most_failures = std::max(stats.most_failures, run.failures);
         if (robust && run.success && run.failures == 0) nominal.push_back(run.states);
         if (run.success != robust) cubes.push_back(std::move(run.states));
+        found_cubes(stats, cubes.size());
         return true;
       },
       false, outcome_choice(options));
@@ -269,11 +275,13 @@ std::vector<Cube> one_tick_cubes(const Model& model, const Options& options, Wor
                                  const Deadline& deadline, Stats& stats, bool every_choice = false) {
   if (options.engine == Engine::allsat && options.summary_limit > 0) {
     if (options.semantics == Semantics::execution) return walked_or_enumerated(model, options, deadline, stats);
-    stats.path = Path::summaries;
-    if (auto cubes = summarize(model, options.semantics, deadline, options.summary_limit, stats, nullptr))
+    take_path(stats, Path::summaries);
+    if (auto cubes = summarize(model, options.semantics, deadline, options.summary_limit, stats, nullptr)) {
+      found_cubes(stats, cubes->size());
       return std::move(*cubes);
+    }
   }
-  stats.path = options.engine == Engine::qe ? Path::elimination : Path::enumeration;
+  take_path(stats, options.engine == Engine::qe ? Path::elimination : Path::enumeration);
   std::vector<Cube> cubes;
   watched(workspace, deadline, [&](z3::context&) {
     cubes = solver_cubes(model, options, workspace, deadline, stats, every_choice);
@@ -412,6 +420,8 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
   assert(well_formed(model) && validate(model, options.semantics).empty() && options.semantics != Semantics::compare);
   Result res;
   Deadline deadline{std::chrono::milliseconds(options.timeout_ms)};
+  workspace.progress().reset();
+  res.stats.progress = &workspace.progress();
   res.horizon = horizon_of(model, options.semantics);
   res.status = guarded(
       [&] {
@@ -436,6 +446,7 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
     res.fragile.reset();
   }
   res.stats.time_ms = deadline.elapsed_ms();
+  res.stats.progress = nullptr;
   return res;
 }
 

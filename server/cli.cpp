@@ -4,6 +4,7 @@
 // out (lint: docs/cli.md).
 #include "server/cli.hpp"
 
+#include <unistd.h>
 #include <z3.h>
 
 #include <algorithm>
@@ -25,6 +26,7 @@
 #include "server/config.hpp"
 #include "server/http_server.hpp"
 #include "server/port_file.hpp"
+#include "server/progress_line.hpp"
 #include "server/qe_child.hpp"
 
 namespace cbt::server {
@@ -170,21 +172,25 @@ struct Command {
 
 // solve and check: the requirements document, or the check of initial_state alone.
 Command solve_command(CLI::App& app, const char* name) {
-  const bool check = std::string(name) == "check";
+  const bool checking = std::string(name) == "check";
   auto file = std::make_shared<DocumentFile>();
   CLI::App* c = document_command(app, name,
-                                 check ? "check the document's initial_state alone: what POST /check returns"
-                                       : "print the requirements document (JSON) of a CBT document",
+                                 checking ? "check the document's initial_state alone: what POST /check returns"
+                                          : "print the requirements document (JSON) of a CBT document",
                                  *file);
   auto options = std::make_shared<OptionFlags>(*c, [](const api::OptionSpec&) { return true; });
   auto fields = std::make_shared<FieldFlags>();
   fields->add_state(*c);
   fields->add_assume(*c);
   add_input_format(*c, *file);
+  auto quiet = std::make_shared<bool>(false);
+  c->add_flag("--quiet", *quiet,
+              "no progress line on standard error (one is shown while the solve works, when standard error is a "
+              "terminal)");
   c->footer(std::string("Reads a CBT document (docs/input-format.md) and prints ") +
-            (check ? "the check of its initial_state (docs/http.md, \"POST /check\"), decided from\n"
-                     "the runs of the tick from that state where they are few, without R,"
-                   : "the requirements document") +
+            (checking ? "the check of its initial_state (docs/http.md, \"POST /check\"), decided from\n"
+                        "the runs of the tick from that state where they are few, without R,"
+                      : "the requirements document") +
             " on standard output,\nor a problem document (RFC 9457) with one readable line on standard error. A "
             "flag\noverrides the document's option of that name; --explain alone means --explain true.\n\n"
             "exit codes: 0 solved, 1 internal error, 2 invalid input, 3 time budget ran out");
@@ -195,7 +201,16 @@ Command solve_command(CLI::App& app, const char* name) {
             if (!fields->apply(name, o, exit)) return exit;
             const std::optional<std::string> body = load_document(*file, limits, exit);
             if (!body) return exit;
-            return emit(check ? handle_check(*body, limits, o) : handle_requirements(*body, limits, o));
+            Prepared p = checking ? prepare_check(*body, limits, o) : prepare_requirements(*body, limits, o);
+            if (p.answer) return emit(*p.answer);
+            Workspace workspace;
+            std::optional<ProgressLine> line;
+            if (progress_wanted(*quiet))  // a check's solves are allsat's (server/handlers.hpp)
+              line.emplace(workspace.progress(), checking ? "allsat" : std::string(to_string(p.request.options.engine)),
+                           STDERR_FILENO);
+            Reply r = checking ? check(p, workspace) : solve_requirements(p, limits, workspace);
+            line.reset();
+            return emit(r);
           }};
 }
 

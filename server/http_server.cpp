@@ -291,7 +291,7 @@ HttpServer::HttpServer(ServeConfig config)
   // Enforced by httplib for bodies with Content-Length only; chunked bodies are capped while
   // read (read_body below).
   http_->set_payload_max_length(config_.limits.max_body_bytes);
-  for (unsigned s = 0; s < config_.solver_threads; ++s) workspaces_.push_back(std::make_unique<Workspace>());
+  for (unsigned s = 0; s < config_.solver_threads; ++s) slots_.push_back(std::make_unique<SolverSlot>());
   register_hooks();
   register_routes();
 }
@@ -536,7 +536,7 @@ bool HttpServer::receive_body(const httplib::Request& req, httplib::Response& re
 }
 
 template <class Work>
-bool HttpServer::with_solver(httplib::Response& res, Work&& work) {
+bool HttpServer::with_solver(httplib::Response& res, std::optional<Engine> engine, Work&& work) {
   auto slot = admission_->enter();
   if (!slot) {
     metrics_.rejection();
@@ -546,17 +546,24 @@ bool HttpServer::with_solver(httplib::Response& res, Work&& work) {
   }
   metrics_.in_flight(1);
   auto start = Clock::now();
-  Reply r;
-  try {
-    r = work(*workspaces_[*slot]);
-  } catch (...) {
+  SolverSlot& s = *slots_[*slot];
+  s.workspace.progress().reset();  // a qe solve, in a child, does not reset it
+  s.engine = engine ? static_cast<int>(*engine) : -1;
+  const auto leave = [&] {
+    s.engine = -1;
     metrics_.in_flight(-1);
     admission_->leave(*slot);
+  };
+  Reply r;
+  try {
+    r = work(s.workspace);
+  } catch (...) {
+    leave();
     throw;
   }
-  metrics_.in_flight(-1);
-  admission_->leave(*slot);
-  metrics_.solve_done(std::chrono::duration<double>(Clock::now() - start).count());
+  leave();
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  metrics_.solve_done(seconds);
   if (r.status == 504) metrics_.timeout();
   current.engine = r.engine;
   current.cubes = r.cubes;
@@ -575,7 +582,14 @@ void HttpServer::post_requirements(const httplib::Request& req, httplib::Respons
     current.cubes = p.answer->cubes;
     return send(res, *p.answer);
   }
-  with_solver(res, [&](Workspace& ws) { return solve_requirements(p, config_.limits, ws, cache_.get()); });
+  with_solver(res, p.request.options.engine, [&](Workspace& ws) {
+    const auto start = Clock::now();
+    Reply r = solve_requirements(p, config_.limits, ws, cache_.get());
+    if (r.status == 200 && r.cubes > 0)
+      metrics_.answered(std::chrono::duration<double>(Clock::now() - start).count(),
+                        static_cast<std::uint64_t>(r.cubes));
+    return r;
+  });
 }
 
 void HttpServer::post_check(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
@@ -584,7 +598,7 @@ void HttpServer::post_check(const httplib::Request& req, httplib::Response& res,
   if (!read_body(req, res, reader, body, o)) return;
   Prepared p = prepare_check(body, config_.limits, o, current.start);
   if (p.answer) return send(res, *p.answer);
-  with_solver(res, [&](Workspace& ws) { return check(p, ws); });
+  with_solver(res, Engine::allsat, [&](Workspace& ws) { return check(p, ws); });  // a check's solves: allsat
 }
 
 void HttpServer::post_encode(const httplib::Request& req, httplib::Response& res,
@@ -594,7 +608,7 @@ void HttpServer::post_encode(const httplib::Request& req, httplib::Response& res
   if (!read_body(req, res, reader, body, o)) return;
   Prepared p = prepare_encode(body, config_.limits, o, current.start);
   if (p.answer) return send(res, *p.answer);
-  with_solver(res, [&](Workspace&) { return encode(p); });
+  with_solver(res, std::nullopt, [&](Workspace&) { return encode(p); });
 }
 
 void HttpServer::post_validate(const httplib::Request& req, httplib::Response& res,
@@ -604,7 +618,7 @@ void HttpServer::post_validate(const httplib::Request& req, httplib::Response& r
   if (!read_body(req, res, reader, body, o)) return;
   Prepared p = prepare_validate(body, config_.limits, o, current.start);
   if (p.answer) return send(res, *p.answer);
-  with_solver(res, [&](Workspace&) { return validate(p); });
+  with_solver(res, std::nullopt, [&](Workspace&) { return validate(p); });
 }
 
 // POST /model and /export: a document in, an artifact out, no options (it solves nothing).
@@ -616,7 +630,7 @@ void HttpServer::post_artifact(const httplib::Request& req, httplib::Response& r
   if (!read_body(req, res, reader, body, o)) return;
   if (!o.values.empty())
     return send_problem(res, api::bad_request("POST " + req.path + " takes no options: it solves nothing"));
-  with_solver(res, [&](Workspace&) { return handle(body, config_.limits); });
+  with_solver(res, std::nullopt, [&](Workspace&) { return handle(body, config_.limits); });
 }
 
 // POST /export?format=btcpp|json: the output's format is the one query parameter it takes.
@@ -639,12 +653,20 @@ void HttpServer::get_ready(const httplib::Request&, httplib::Response& res) {
   res.set_content("{\"status\": \"ready\"}\n", "application/json");
 }
 
+Metrics::Solvers HttpServer::solvers() const {
+  Metrics::Solvers out{admission_->running(), admission_->waiting(), {}};
+  for (const auto& s : slots_)
+    if (const int engine = s->engine; engine >= 0)
+      out.solving.push_back(
+          {static_cast<Engine>(engine), s->workspace.progress().path.load(std::memory_order_relaxed)});
+  return out;
+}
+
 void HttpServer::get_metrics(const httplib::Request&, httplib::Response& res) {
   const ConnectionServer::Counts c = http_->counts();
-  res.set_content(
-      metrics_.render(cache_ ? std::optional(cache_->counts()) : std::nullopt, {c.open, c.idle, c.refused, c.evicted},
-                      {admission_->running(), admission_->waiting()}),
-      "text/plain; version=0.0.4; charset=utf-8");
+  res.set_content(metrics_.render(cache_ ? std::optional(cache_->counts()) : std::nullopt,
+                                  {c.open, c.idle, c.refused, c.evicted}, solvers()),
+                  "text/plain; version=0.0.4; charset=utf-8");
 }
 
 void HttpServer::register_routes() {

@@ -82,15 +82,25 @@ class HttpServer {
   void log_access(const std::string& method, const std::string& path, int status, std::size_t bytes_out);
   // The reply to a request httplib cannot answer (connection layer, set_unanswered_reply).
   std::string unanswered_reply(int status);
-  // Runs `work` on a solver slot and its workspace, or answers 503 when none is to be had.
+  // Runs `work` on a solver slot and its workspace, or answers 503 when none is to be had;
+  // `engine`: the solve's, for the metrics (none for the work of /encode, /validate, ...).
   template <class Work>
-  bool with_solver(httplib::Response& res, Work&& work);
+  bool with_solver(httplib::Response& res, std::optional<Engine> engine, Work&& work);
+
+  Metrics::Solvers solvers() const;  // admission's counts and the solves on the slots now
+
+  // A solver thread's workspace, and the engine of the solve on it now (-1: none), which
+  // /metrics reads with the workspace's Progress.
+  struct SolverSlot {
+    Workspace workspace;
+    std::atomic<int> engine{-1};
+  };
 
   ServeConfig config_;
   std::unique_ptr<ConnectionServer> http_;
   std::unique_ptr<Admission> admission_;
-  std::vector<std::unique_ptr<Workspace>> workspaces_;  // one per solver slot
-  std::unique_ptr<ResultCache> cache_;                  // null when --cache-bytes is 0
+  std::vector<std::unique_ptr<SolverSlot>> slots_;  // one per solver thread
+  std::unique_ptr<ResultCache> cache_;              // null when --cache-bytes is 0
   Metrics metrics_;
 };
 

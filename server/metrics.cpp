@@ -1,5 +1,6 @@
 #include "server/metrics.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace cbt::server {
@@ -20,8 +21,8 @@ void single(std::string& out, const char* name, const char* type, const char* he
 }  // namespace
 
 void Metrics::Histogram::observe(double v) {
-  for (std::size_t i = 0; i < kBuckets.size(); ++i)
-    if (v <= kBuckets[i]) ++counts[i];
+  for (std::size_t i = 0; i < bounds.size(); ++i)
+    if (v <= bounds[i]) ++counts[i];
   ++count;
   sum += v;
 }
@@ -38,11 +39,16 @@ void Metrics::solve_done(double seconds) {
   solve_.observe(seconds);
 }
 
+void Metrics::answered(double seconds, std::uint64_t cubes) {
+  std::lock_guard lock(mu_);
+  per_cube_.observe(seconds / static_cast<double>(cubes));
+}
+
 void Metrics::render_histogram(std::string& out, const std::string& name, const std::string& labels,
                                const Histogram& h) {
   std::string sep = labels.empty() ? "" : labels + ",";
-  for (std::size_t i = 0; i < kBuckets.size(); ++i)
-    out += name + "_bucket{" + sep + "le=\"" + number(kBuckets[i]) + "\"} " + std::to_string(h.counts[i]) + "\n";
+  for (std::size_t i = 0; i < h.bounds.size(); ++i)
+    out += name + "_bucket{" + sep + "le=\"" + number(h.bounds[i]) + "\"} " + std::to_string(h.counts[i]) + "\n";
   out += name + "_bucket{" + sep + "le=\"+Inf\"} " + std::to_string(h.count) + "\n";
   std::string braces = labels.empty() ? "" : "{" + labels + "}";
   out += name + "_sum" + braces + " " + number(h.sum) + "\n";
@@ -68,6 +74,22 @@ std::string Metrics::render(const std::optional<ResultCache::Counts>& cache, con
       "# HELP cbtreq_solve_duration_seconds Time spent on a solver slot (solve, check, encoding, /validate's tree).\n"
       "# TYPE cbtreq_solve_duration_seconds histogram\n";
   render_histogram(out, "cbtreq_solve_duration_seconds", "", solve_);
+  out +=
+      "# HELP cbtreq_solve_seconds_per_cube Solve time of a solved /requirements answer over its cubes (the "
+      "primes found per second, inverted).\n"
+      "# TYPE cbtreq_solve_seconds_per_cube histogram\n";
+  render_histogram(out, "cbtreq_solve_seconds_per_cube", "", per_cube_);
+  out +=
+      "# HELP cbtreq_solves_in_flight Solves of /requirements and /check on a solver thread now, by engine and "
+      "the path each is on (a qe solve runs in a child process: path none).\n"
+      "# TYPE cbtreq_solves_in_flight gauge\n";
+  for (Engine engine : {Engine::allsat, Engine::qe})
+    for (Path path : {Path::none, Path::summaries, Path::enumeration, Path::elimination, Path::runs}) {
+      const auto n = std::count_if(solvers.solving.begin(), solvers.solving.end(),
+                                   [&](const Solving& s) { return s.engine == engine && s.path == path; });
+      out += "cbtreq_solves_in_flight{engine=\"" + std::string(to_string(engine)) + "\",path=\"" +
+             std::string(to_string(path)) + "\"} " + std::to_string(n) + "\n";
+    }
   single(out, "cbtreq_in_flight_requests", "gauge", "Requests being handled now.",
          static_cast<std::uint64_t>(in_flight_.load()));
   single(out, "cbtreq_solves_running", "gauge", "Solves holding a solver thread now.", solvers.running);

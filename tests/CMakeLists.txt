@@ -77,7 +77,7 @@ cbtreq_add_gtests(cbtreq_unit_tests unit 300)
 add_executable(cbtreq_tests
   server/admission_test.cpp server/cache_test.cpp server/cli_test.cpp server/framing_test.cpp
   server/httplib_test.cpp server/server_test.cpp server/subprocess_test.cpp server/hostile_test.cpp
-  server/page_test.cpp
+  server/page_test.cpp server/progress_line_test.cpp
   readme_test.cpp)
 target_link_libraries(cbtreq_tests PRIVATE ${CBTREQ_TEST_LIBS})
 target_compile_definitions(cbtreq_tests PRIVATE

@@ -311,6 +311,7 @@ struct ExecutionEnumeration::Search {
     for (Lit l : prime) blocking.push_back(-circuit.sat.literal(l));
     circuit.sat.add_clause(blocking);
     cubes.push_back(std::move(prime));
+    found_cubes(stats, cubes.size());
   }
 
   const Deadline& deadline;

@@ -149,6 +149,7 @@ std::vector<Cube> enumerate_cubes(z3::solver& s, const z3::expr_vector& initial,
       if (cubes.size() >= max_cubes) throw too_many_cubes(max_cubes);
       block(s, initial, cube);
       cubes.push_back(std::move(cube));
+      found_cubes(stats, cubes.size());
     }
   }
 }

@@ -2,6 +2,7 @@
 // formula, plus statistics. Plain values; api/ renders them with the model's names.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -39,9 +40,22 @@ struct Requirements {
 enum class Path { none, summaries, enumeration, elimination, runs };
 std::string_view to_string(Path p);
 
+// What a running solve has done so far, for another thread to read while it works: the command
+// line's progress line and the service's metrics (a Workspace holds one). The solve writes it
+// through Stats::progress; each field is read on its own, so a reader may see a path with the
+// previous path's cubes for a moment.
+struct Progress {
+  std::atomic<Path> path{Path::none};
+  std::atomic<std::uint64_t> cubes{0};  // cubes the engine running now has found (primes, from an enumeration)
+  void reset() {
+    path.store(Path::none, std::memory_order_relaxed);
+    cubes.store(0, std::memory_order_relaxed);
+  }
+};
+
 // Counters of one solve, sent as "stats" and reused by bench/.
 struct Stats {
-  Path path = Path::none;  // sent as "method"
+  Path path = Path::none;  // sent as "method"; set by take_path()
   double time_ms = 0;
   std::uint64_t solver_checks = 0;  // Z3 check-sat calls and tactic applications of the engine
   std::uint64_t cover_checks = 0;   // "is this cube covered?" questions of the minimizer
@@ -51,7 +65,19 @@ struct Stats {
   std::uint64_t encoding_assertions = 0;
   std::uint64_t summary_pairs = 0;  // most pairs one reduced set of the summaries held, kept or given up (0: not tried)
   std::uint32_t most_failures = 0;  // robust, possible: the most failures of one combination the runs met
+  Progress* progress = nullptr;     // where path and cubes are published while the solve runs; null: nobody asks
 };
+
+// The solve goes on by path `p` (published).
+inline void take_path(Stats& s, Path p) {
+  s.path = p;
+  if (s.progress) s.progress->path.store(p, std::memory_order_relaxed);
+}
+// The engine running now has found `n` cubes (published; not a field of Stats, which counts the
+// solve's cubes once, in cubes_found).
+inline void found_cubes(Stats& s, std::uint64_t n) {
+  if (s.progress) s.progress->cubes.store(n, std::memory_order_relaxed);
+}
 
 // unsatisfiable_assumption: no state satisfies Model::assume, so nothing is asked.
 enum class Status { solved, timeout, too_large, unsatisfiable_assumption };

@@ -1,5 +1,6 @@
 // The cbtreq binary as a user runs it: examples/*.json against their *.expected.json, the exit
 // codes, and the SMT-LIB encoding re-checked by the z3 command-line tool.
+#include <pty.h>
 #include <signal.h>
 #include <sys/wait.h>
 
@@ -15,6 +16,7 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "api/document_writer.hpp"
 #include "api/option_table.hpp"
 #include "api/version.hpp"
 #include "tests/run_support.hpp"
@@ -249,6 +251,55 @@ TEST(Cli, TimeBudgetExitsThree) {
   auto problem = nlohmann::json::parse(r.out);
   EXPECT_EQ(problem["status"], 504);
   EXPECT_EQ(problem["type"], "urn:cbtreq:problem:timeout");
+  fs::remove(f);
+}
+
+// Runs a shell command line with its standard error on a pseudo-terminal (its standard output
+// is the command line's business): the exit code and what the terminal received.
+Outcome run_on_terminal(const std::string& command_line) {
+  int master = -1;
+  const pid_t child = ::forkpty(&master, nullptr, nullptr, nullptr);
+  if (child == 0) {
+    ::execl("/bin/sh", "sh", "-c", command_line.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  EXPECT_GT(child, 0);
+  std::string terminal;
+  char buf[4096];
+  for (ssize_t n; (n = ::read(master, buf, sizeof buf)) > 0;) terminal.append(buf, static_cast<std::size_t>(n));
+  ::close(master);  // read() ends with EIO once the child and its children have closed the terminal
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, "", terminal};
+}
+
+// A solve of random 1000/64 seed 16 under the execution semantics (thousands of primes: seconds
+// of work) stopped by a budget of 700 ms: the progress line is written while it works, in
+// place, and erased before the problem's line; --quiet and a standard error that is no
+// terminal get none.
+TEST(Cli, SolveShowsItsProgressOnATerminal) {
+  api::Request req;
+  req.model = bench::random_tree(16, bench::load_params(1000, 64));
+  req.options.semantics = Semantics::execution;
+  req.options.timeout_ms = 700;
+  const fs::path f = fs::temp_directory_path() / ("cbtreq-cli-progress-" + std::to_string(::getpid()) + ".json");
+  std::ofstream(f) << api::to_document(req).dump();
+  const std::string solve = kBin + " solve " + f.string() + " >/dev/null";
+  const Outcome shown = run_on_terminal(solve);
+  EXPECT_EQ(shown.exit_code, 3) << shown.err;
+  EXPECT_NE(shown.err.find("\rcbtreq: allsat, "), std::string::npos) << shown.err;
+  EXPECT_NE(shown.err.find(" s\x1b[K"), std::string::npos) << shown.err;
+  const std::size_t problem = shown.err.find("cbtreq: Time budget exceeded");
+  ASSERT_NE(problem, std::string::npos) << shown.err;
+  EXPECT_EQ(shown.err.substr(0, problem).substr(problem - 4), "\r\x1b[K") << shown.err;  // erased first
+  EXPECT_EQ(shown.err.find("\x1b", problem), std::string::npos);                         // nothing after it
+
+  const Outcome quiet = run_on_terminal(kBin + " solve --quiet " + f.string() + " >/dev/null");
+  EXPECT_EQ(quiet.exit_code, 3);
+  EXPECT_EQ(quiet.err.find("\x1b"), std::string::npos) << quiet.err;
+  const Outcome piped = run(kBin + " solve " + f.string());
+  EXPECT_EQ(piped.exit_code, 3);
+  EXPECT_EQ(piped.err, "cbtreq: Time budget exceeded: no answer within the time budget of 700 ms\n");
   fs::remove(f);
 }
 

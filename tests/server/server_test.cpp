@@ -317,6 +317,46 @@ TEST(Server, SlowRequestTimesOutWhileAQuickOneIsAnswered) {
   EXPECT_LT(slow_took, std::chrono::seconds(10));  // the budget, not the whole enumeration
 }
 
+// The gauge of the solves in flight names each one's engine and the path its Progress says;
+// every solved answer adds its solve time per cube to the histogram.
+TEST(Server, MetricsShowTheSolvesInFlightAndTheTimePerCube) {
+  Running s;
+  const auto in_flight = [&](const std::string& engine, const std::string& path) {
+    const std::string m = s.client().Get("/metrics")->body,
+                      key = "cbtreq_solves_in_flight{engine=\"" + engine + "\",path=\"" + path + "\"} ";
+    const std::size_t at = m.find(key);
+    EXPECT_NE(at, std::string::npos) << m;
+    return at == std::string::npos ? -1 : std::stoi(m.substr(at + key.size()));
+  };
+  for (const char* engine : {"allsat", "qe"}) {
+    json doc = json::parse(chain(16, 1500));
+    doc["options"]["engine"] = engine;
+    auto slow = std::async(std::launch::async,
+                           [&] { return s.client().Post("/requirements", doc.dump(), "application/json")->status; });
+    s.wait_for_solves(1);
+    // allsat: the path it is on (the summaries first, then the enumeration); qe runs in a child
+    bool seen = false;
+    for (int i = 0; i < 300 && !seen; ++i) {
+      seen = std::string(engine) == "qe" ? in_flight("qe", "none") == 1
+                                         : in_flight("allsat", "summaries") + in_flight("allsat", "enumeration") == 1;
+      if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    EXPECT_TRUE(seen) << engine;
+    EXPECT_EQ(in_flight("allsat", "none") + in_flight("allsat", "runs") + in_flight("allsat", "elimination"), 0);
+    slow.get();
+  }
+  for (const char* path : {"none", "summaries", "enumeration", "elimination", "runs"}) {
+    EXPECT_EQ(in_flight("allsat", path), 0) << path;
+    EXPECT_EQ(in_flight("qe", path), 0) << path;
+  }
+  const std::string before = s.client().Get("/metrics")->body;
+  EXPECT_NE(before.find("\ncbtreq_solve_seconds_per_cube_count 0\n"), std::string::npos) << before;
+  ASSERT_EQ(s.client().Post("/requirements", paper(), "application/json")->status, 200);
+  const std::string after = s.client().Get("/metrics")->body;
+  EXPECT_NE(after.find("\ncbtreq_solve_seconds_per_cube_count 1\n"), std::string::npos) << after;
+  EXPECT_NE(after.find("cbtreq_solve_seconds_per_cube_bucket{le=\"1\"} 1\n"), std::string::npos) << after;
+}
+
 TEST(Server, AdmissionRefusesWhenSolversAndQueueAreFull) {
   server::ServeConfig config;
   config.solver_threads = 1;
