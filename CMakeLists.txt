@@ -94,7 +94,7 @@ add_library(cbtcore STATIC
   core/semantics/schedule.cpp core/semantics/tick.cpp core/semantics/ternary_tick.cpp
   core/semantics/outcome_form.cpp
   core/encode/encoding.cpp core/encode/transition.cpp core/encode/plans.cpp core/encode/execution.cpp
-  core/encode/smtlib.cpp core/encode/circuit_values.cpp
+  core/encode/smtlib.cpp core/encode/circuit_values.cpp core/encode/answer_circuit.cpp
   core/summaries/word_buffer.cpp core/summaries/pair_set.cpp core/summaries/pair_algebra.cpp
   core/summaries/liveness.cpp core/summaries/plans_summary.cpp core/summaries/plans_walk.cpp
   core/summaries/execution_summary.cpp core/summaries/execution_walk.cpp core/summaries/summarize.cpp

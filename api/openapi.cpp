@@ -278,6 +278,13 @@ constexpr const char* kOpenApi = R"json({
             "plans": {"$ref": "#/components/schemas/Stats"}, "execution": {"$ref": "#/components/schemas/Stats"}}}}},
       "RequirementSet": {"type": "object", "properties": {"formula": {"type": "string"},
         "dnf": {"type": "array", "items": {"type": "array", "items": {"type": "string"}}},
+        "circuit": {"type": "object", "description": "execution semantics, nominal outcomes: R itself when its DNF needs more than max_cubes cubes (dnf is then absent)",
+          "properties": {"nodes": {"type": "array", "items": {"type": "object", "required": ["op"], "properties": {
+            "op": {"enum": ["var", "true", "false", "not", "and", "or"]}, "name": {"type": "string"},
+            "args": {"type": "array", "items": {"type": "integer"}, "description": "indices of earlier nodes"}}},
+            "description": "a shared DAG over the conditions, the root last"},
+            "smtlib": {"type": "string", "description": "the same as one SMT-LIB2 term, its inner nodes bound by let"}}},
+        "dnf_complete": {"const": false, "description": "present with circuit: the DNF is not given"},
         "satisfiable": {"type": "boolean"}, "valid": {"type": "boolean"}}},
       "Difference": {"type": "object", "description": "states where one semantics promises success and the other does not",
         "properties": {"formula": {"type": "string"},

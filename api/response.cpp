@@ -30,6 +30,18 @@ void render(const Formula& f, const Model& m, bool inside_conjunction, std::stri
   }
 }
 
+const char* circuit_op(Circuit::Op op) {
+  switch (op) {
+    case Circuit::Op::var: return "var";
+    case Circuit::Op::constant_false: return "false";
+    case Circuit::Op::constant_true: return "true";
+    case Circuit::Op::negation: return "not";
+    case Circuit::Op::conjunction: return "and";
+    case Circuit::Op::disjunction: return "or";
+  }
+  return "false";
+}
+
 }  // namespace
 
 std::string render_literal(Lit l, const Model& m) { return (l.positive ? "" : "!") + m.conditions[l.cond]; }
@@ -44,6 +56,51 @@ nlohmann::ordered_json literal_array(const std::vector<Lit>& lits, const Model& 
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (Lit l : lits) out.push_back(render_literal(l, m));
   return out;
+}
+
+std::string circuit_smtlib(const Circuit& c, const Model& m) {
+  // A node's term: a leaf in place, an inner node by its let-bound name $i (no condition
+  // name holds a '$'); the inner nodes bound a level at a time, a node's level one past its
+  // arguments' highest.
+  const auto term = [&](std::uint32_t i) -> std::string {
+    const Circuit::Node& n = c.nodes[i];
+    if (n.op == Circuit::Op::var) return "|" + m.conditions[n.var] + "|";
+    if (n.op == Circuit::Op::constant_false || n.op == Circuit::Op::constant_true) return circuit_op(n.op);
+    return "$" + std::to_string(i);
+  };
+  std::vector<std::size_t> level(c.nodes.size(), 0);
+  std::vector<std::vector<std::uint32_t>> at;
+  for (std::uint32_t i = 0; i < c.nodes.size(); ++i) {
+    if (c.nodes[i].args.empty()) continue;
+    for (std::uint32_t a : c.nodes[i].args) level[i] = std::max(level[i], level[a] + 1);
+    if (at.size() < level[i]) at.resize(level[i]);
+    at[level[i] - 1].push_back(i);
+  }
+  std::string out;
+  for (const std::vector<std::uint32_t>& nodes : at) {
+    out += "(let (";
+    for (std::uint32_t i : nodes) {
+      out += "(" + term(i) + " (" + circuit_op(c.nodes[i].op);
+      for (std::uint32_t a : c.nodes[i].args) out += " " + term(a);
+      out += ")) ";
+    }
+    out.back() = ')';
+    out += " ";
+  }
+  out += term(static_cast<std::uint32_t>(c.nodes.size() - 1));
+  out.append(at.size(), ')');
+  return out;
+}
+
+nlohmann::ordered_json circuit_object(const Circuit& c, const Model& m) {
+  nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
+  for (const Circuit::Node& n : c.nodes) {
+    nlohmann::ordered_json node = {{"op", circuit_op(n.op)}};
+    if (n.op == Circuit::Op::var) node["name"] = m.conditions[n.var];
+    if (!n.args.empty()) node["args"] = n.args;
+    nodes.push_back(std::move(node));
+  }
+  return {{"nodes", std::move(nodes)}, {"smtlib", circuit_smtlib(c, m)}};
 }
 
 namespace {
@@ -91,8 +148,15 @@ nlohmann::ordered_json dnf_array(const std::vector<Cube>& dnf, const Model& m) {
 }
 
 nlohmann::ordered_json requirements_object(const Requirements& r, const Model& m) {
-  return {{"formula", render_formula(r.formula, m)},
-          {"dnf", dnf_array(r.dnf, m)},
+  if (!r.circuit)
+    return {{"formula", render_formula(r.formula, m)},
+            {"dnf", dnf_array(r.dnf, m)},
+            {"satisfiable", r.satisfiable},
+            {"valid", r.valid}};
+  return {{"formula", "R is requirements.circuit (" + std::to_string(r.circuit->nodes.size()) +
+                          " nodes): its DNF needs more cubes than max_cubes"},
+          {"circuit", circuit_object(*r.circuit, m)},
+          {"dnf_complete", false},
           {"satisfiable", r.satisfiable},
           {"valid", r.valid}};
 }

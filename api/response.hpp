@@ -26,6 +26,12 @@ std::string render_formula(const Formula& f, const Model& model);
 std::string render_literal(Lit l, const Model& model);
 nlohmann::ordered_json literal_array(const std::vector<Lit>& lits, const Model& model);  // ["A", "!B"]
 
+// R's circuit (Requirements::circuit) as {"nodes": [{"op": "var", "name"} | {"op": "true"} |
+// {"op": "false"} | {"op": "not"|"and"|"or", "args": [earlier nodes]}, ...], the root last,
+// "smtlib": the same as one SMT-LIB2 term, its inner nodes bound by let a level at a time}.
+nlohmann::ordered_json circuit_object(const Circuit& circuit, const Model& model);
+std::string circuit_smtlib(const Circuit& circuit, const Model& model);
+
 // The response document of a solved request. Requires: result.status == Status::solved.
 nlohmann::ordered_json render_requirements(const Request& request, const Result& result);
 

@@ -61,7 +61,7 @@ Refuter z3_refuter(z3::solver& s, const z3::expr_vector& initial, const z3::expr
 Cube prime_implicant(const Refuter& refute, const Cube& cube, const ImplicantTests& tests = {});
 
 // enumerate.cpp: the error of a result with more than max_cubes cubes (before minimization).
-TooLargeError too_many_cubes(std::uint64_t max_cubes);
+TooManyCubesError too_many_cubes(std::uint64_t max_cubes);
 
 // engines/allsat_plans.cpp: projected model enumeration over the compact form, inside a push/pop of
 // `s` (a boolean_solver() of the context the terms are made in).

@@ -5,8 +5,10 @@
 #include <cassert>
 
 #include "core/core.hpp"
+#include "core/encode/answer_circuit.hpp"
 #include "core/encode/encoding.hpp"
 #include "core/encode/execution.hpp"
+#include "core/engines/circuit_sat.hpp"
 #include "core/internal.hpp"
 #include "core/model/assumption.hpp"
 #include "core/semantics/outcome_form.hpp"
@@ -367,6 +369,31 @@ Requirements requirements_of(std::vector<Cube> cubes, const std::vector<Cube>& d
 
 namespace {
 
+// R as its circuit (Requirements::circuit), for an answer whose DNF passes max_cubes: under
+// the execution semantics and the nominal outcomes, of a tree whose runs are one tick (the
+// circuit of its one-tick form); none for the others, which stay too large.
+std::optional<Requirements> circuit_requirements(const Model& model, const Options& options,
+                                                 const std::vector<Cube>& dont_care, Workspace& workspace,
+                                                 const Deadline& deadline) {
+  if (options.semantics != Semantics::execution || options.outcomes != OutcomeMode::nominal || !one_tick_exact(model))
+    return std::nullopt;
+  const std::optional<Model> form = has_one_tick_form(model) ? one_tick_form(model) : model;
+  if (!form) return std::nullopt;
+  Requirements r;
+  watched(workspace, deadline, [&](z3::context& ctx) {
+    const ExecutionEncoding e = encode_execution(ctx, *form);
+    const CircuitGates gates(e);
+    if (gates.choices.empty()) r.circuit = answer_circuit(gates);
+    return form->conditions.size() + e.defined.size();
+  });
+  if (!r.circuit) return std::nullopt;
+  CircuitSat sat(gates_of(*r.circuit, model.conditions.size()));
+  for (const Cube& d : dont_care) sat.rule_out(d);
+  r.satisfiable = sat.solve({sat.target()}, deadline);
+  r.valid = !sat.solve({-sat.target()}, deadline);
+  return r;
+}
+
 // The invariants of core/model/model.hpp: node 0 is the root, children come after their parent
 // (pre-order ids), every id is in range.
 [[maybe_unused]] bool well_formed(const Model& m) {
@@ -430,9 +457,16 @@ Result solve(const Model& model, const Options& options, Workspace& workspace) {
           res.message = kUnsatisfiableAssumption;
           return Status::unsatisfiable_assumption;
         }
-        std::vector<Cube> fragile;
-        std::vector<Cube> cubes = find_cubes(model, options, workspace, deadline, res.stats, dont_care, &fragile);
-        if (cubes.size() > options.max_cubes) throw too_many_cubes(options.max_cubes);
+        std::vector<Cube> fragile, cubes;
+        try {
+          cubes = find_cubes(model, options, workspace, deadline, res.stats, dont_care, &fragile);
+          if (cubes.size() > options.max_cubes) throw too_many_cubes(options.max_cubes);
+        } catch (const TooManyCubesError&) {
+          std::optional<Requirements> r = circuit_requirements(model, options, dont_care, workspace, deadline);
+          if (!r) throw;
+          res.requirements = std::move(*r);
+          return Status::solved;
+        }
         res.stats.cubes_found = cubes.size();
         res.requirements = requirements_of(std::move(cubes), dont_care, deadline, res.stats);
         res.stats.cubes_final = res.requirements.dnf.size();

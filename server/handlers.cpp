@@ -98,13 +98,17 @@ Reply compare_reply(const api::Request& req, Workspace& workspace, bool keep) {
 // TimeoutError). A refusal (too large, the state ruled out) instead, if any.
 class Explanations {
  public:
-  Explanations(const api::Request& req, const std::vector<Cube>& dnf, const Deadline& deadline, Workspace& workspace,
+  Explanations(const api::Request& req, const Requirements& r, const Deadline& deadline, Workspace& workspace,
                std::size_t max_reply_bytes)
-      : req_(req), dnf_(dnf), deadline_(deadline), workspace_(workspace), max_reply_bytes_(max_reply_bytes) {}
+      : req_(req), r_(r), dnf_(r.dnf), deadline_(deadline), workspace_(workspace), max_reply_bytes_(max_reply_bytes) {}
 
   std::optional<Reply> witnesses(nlohmann::ordered_json& doc) const {
     const Options& o = req_.options;
     if (!o.explain) return std::nullopt;
+    if (r_.circuit) {
+      doc["witnesses_missing"] = "R is a circuit, without the cubes whose runs explain would list";
+      return std::nullopt;
+    }
     if (o.semantics == Semantics::plans) {
       const PlanWitnesses w = plan_witnesses(req_.model, dnf_, o.max_witnesses, deadline_, workspace_);
       if (auto refused = too_large_to_show(api::reply_bytes(req_, w), max_reply_bytes_)) return refused;
@@ -140,7 +144,7 @@ class Explanations {
       doc["check"] = api::render_plan_check(req_, c);
       return std::nullopt;
     }
-    const StateCheck c = check_state(req_.model, *req_.initial_state, dnf_, o.max_witnesses, deadline_, o);
+    const StateCheck c = check_state(req_.model, *req_.initial_state, r_, o.max_witnesses, deadline_, o);
     if (c.ruled_out) return ruled_out_reply();
     if (auto refused = too_large_to_show(api::reply_bytes(req_, c), max_reply_bytes_)) return refused;
     doc["check"] = api::render_check(req_, c);
@@ -149,6 +153,7 @@ class Explanations {
 
  private:
   const api::Request& req_;
+  const Requirements& r_;
   const std::vector<Cube>& dnf_;
   const Deadline& deadline_;
   Workspace& workspace_;
@@ -164,7 +169,7 @@ Reply solve_reply(const api::Request& req, Workspace& workspace, std::size_t max
   const auto left = static_cast<std::int64_t>(req.options.timeout_ms) - static_cast<std::int64_t>(res.stats.time_ms);
   const Deadline deadline{std::chrono::milliseconds(std::max<std::int64_t>(left, 1))};
   try {
-    const Explanations explanations(req, res.requirements.dnf, deadline, workspace, max_reply_bytes);
+    const Explanations explanations(req, res.requirements, deadline, workspace, max_reply_bytes);
     if (std::optional<Reply> refused = explanations.witnesses(doc)) return *refused;
     deadline.throw_if_expired();
     if (std::optional<Reply> refused = explanations.fragile(doc, res.fragile)) return *refused;

@@ -59,7 +59,7 @@ set(CBTREQ_UNIT_TEST_SOURCES
   core/minimize/formula_test.cpp
   core/explain/plan_witness_test.cpp core/explain/state_check_test.cpp core/explain/nearest_fixes_test.cpp core/explain/failure_reasons_test.cpp core/explain/diagnose_test.cpp
   core/explain/compare_test.cpp
-  core/solve_test.cpp core/random_test.cpp core/budget_test.cpp core/outcomes_test.cpp
+  core/encode/answer_circuit_test.cpp core/solve_test.cpp core/random_test.cpp core/budget_test.cpp core/outcomes_test.cpp
   api/btcpp_xml_test.cpp api/btcpp_models_test.cpp api/btcpp_skeleton_test.cpp api/btcpp_script_test.cpp api/btcpp_export_test.cpp api/json_events_test.cpp api/lint_report_test.cpp api/option_table_test.cpp api/real_trees_test.cpp api/render_test.cpp api/request_test.cpp api/warnings_test.cpp api/document_writer_test.cpp)
 if(CBTREQ_TSAN)
   set(CBTREQ_UNIT_TEST_SOURCES core/model/deadline_test.cpp core/budget_test.cpp)

@@ -25,6 +25,7 @@ struct CircuitGates {
   };
   // Throws std::logic_error on an operator the circuit does not build.
   explicit CircuitGates(const ExecutionEncoding& e);
+  CircuitGates() = default;  // no gates: for a circuit built otherwise (core/encode/answer_circuit.hpp)
   const std::uint32_t* arguments(const Gate& g) const { return args.data() + g.first; }
 
   std::vector<Gate> gates;

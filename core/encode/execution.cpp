@@ -24,9 +24,9 @@
 namespace cbt {
 namespace {
 
-class Circuit {
+class TickCircuit {
  public:
-  Circuit(z3::context& ctx, const Model& m, ExecutionEncoding& out) : ctx_(ctx), m_(m), out_(out) {
+  TickCircuit(z3::context& ctx, const Model& m, ExecutionEncoding& out) : ctx_(ctx), m_(m), out_(out) {
     for (CondId c = 0; c < m.conditions.size(); ++c) {
       z3::expr v = ctx.bool_const(("c:" + m.conditions[c] + "@0").c_str());
       out_.initial.push_back(v);
@@ -208,7 +208,7 @@ std::uint64_t times(std::uint64_t a, std::uint64_t b) { return b != 0 && a > UIN
 
 }  // namespace
 
-// Per node, the definitions Circuit makes, with room: an action's ok, fires and one per write
+// Per node, the definitions TickCircuit makes, with room: an action's ok, fires and one per write
 // (each up to |pre| + 2 literals); per child of a control node a guard and a result; per child of
 // a parallel its counters; repeat and retry their child's cost `count` times.
 std::uint64_t execution_size_estimate(const Model& m) {
@@ -263,9 +263,9 @@ ExecutionEncoding encode_execution(z3::context& ctx, const Model& model, bool re
                       z3::expr_vector(ctx), {},
                       ctx.bool_val(false),  {}};
   if (record_ticks) e.ticks.resize(model.nodes.size());
-  Circuit circuit(ctx, model, e);
+  TickCircuit circuit(ctx, model, e);
   const z3::expr ok = circuit.tick(0, ctx.bool_val(true));
-  e.target = Circuit::both(ok, circuit.final_holds(model.goal));
+  e.target = TickCircuit::both(ok, circuit.final_holds(model.goal));
   if (record_ticks) {
     e.root = ok;
     for (Lit l : model.goal) e.final_goal.push_back(circuit.final_holds({l}));

@@ -72,6 +72,12 @@ CircuitSat::CircuitSat(const CircuitGates& c) : solver_(std::make_unique<CaDiCaL
 
 CircuitSat::~CircuitSat() = default;
 
+void CircuitSat::rule_out(const Cube& cube) {
+  std::vector<int> clause;
+  for (Lit l : cube) clause.push_back(-literal(l));
+  add_clause(clause);
+}
+
 void CircuitSat::add_clause(const std::vector<int>& literals) {
   for (int l : literals) solver_->add(l);
   solver_->add(0);

@@ -30,6 +30,7 @@ class CircuitSat {
   int target() const { return target_; }
 
   void add_clause(const std::vector<int>& literals);
+  void rule_out(const Cube& cube);  // the clause that no state of the cube (at time 0) satisfies
   // Whether the clauses have a model under `assumptions` (each holds in it); throws TimeoutError
   // once the deadline passes, during the search too.
   bool solve(const std::vector<int>& assumptions, const Deadline& deadline);

@@ -122,8 +122,8 @@ Cube prime_implicant(const Refuter& refute, const Cube& cube, const ImplicantTes
   return std::move(*out);
 }
 
-TooLargeError too_many_cubes(std::uint64_t max_cubes) {
-  return TooLargeError("the requirements need more than " + std::to_string(max_cubes) + " cubes (max_cubes)");
+TooManyCubesError too_many_cubes(std::uint64_t max_cubes) {
+  return TooManyCubesError("the requirements need more than " + std::to_string(max_cubes) + " cubes (max_cubes)");
 }
 
 void block(z3::solver& s, const z3::expr_vector& initial, const Cube& cube) {

@@ -6,9 +6,12 @@
 #include "core/explain/state_check.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <stdexcept>
 
 #include "core/core.hpp"
+#include "core/encode/answer_circuit.hpp"
+#include "core/engines/circuit_sat.hpp"
 #include "core/internal.hpp"
 #include "core/model/assumption.hpp"
 
@@ -182,22 +185,30 @@ void fixes_by_runs(const Model& m, const Cube& state, const std::vector<Cube>& d
 
 }  // namespace
 
-StateCheck check_state(const Model& m, const Cube& state, const std::vector<Cube>& dnf, std::uint64_t max_runs,
-                       const Deadline& deadline, const Options& options) {
+namespace {
+
+// What a check asks of R: an allowed completion of a cube outside it (nullopt: none), the
+// nearest fixes of a state outside it, and the run to show from a fix's state.
+struct Questions {
+  std::function<std::optional<std::vector<bool>>(const Cube&)> outside;
+  std::function<Fixes(const Cube&)> fixes;
+  std::function<TracedRun(const Cube&)> fix_run;
+};
+
+StateCheck check_against(const Model& m, const Cube& state, const Questions& r, const std::vector<Cube>& dont_care,
+                         std::uint64_t max_runs, const Deadline& deadline, const Options& options) {
   StateCheck out;
-  const std::vector<Cube> dont_care = ruled_out(m);
   if (!allowed_within(dont_care, state, deadline)) {
     out.ruled_out = true;
     return out;
   }
-  if (std::optional<std::vector<bool>> bad = uncovered_state(m.conditions.size(), dnf, dont_care, state, deadline)) {
+  if (std::optional<std::vector<bool>> bad = r.outside(state)) {
     out.counterexample = std::move(*bad);
     out.failing_run = options.outcomes == OutcomeMode::robust
                           ? breaking_run(m, full_cube(out.counterexample), dont_care, options, deadline)
                           : run_from(m, out.counterexample, deadline);
-    out.fixes = nearest_fixes(m.conditions.size(), state, dnf, dont_care, max_runs, deadline);
-    for (const Fix& f : out.fixes.fixes)
-      out.fix_runs.push_back(std::move(check_state(m, f.state, dnf, 1, deadline, options).runs.at(0)));
+    out.fixes = r.fixes(state);
+    for (const Fix& f : out.fixes.fixes) out.fix_runs.push_back(r.fix_run(f.state));
     return out;
   }
   out.holds = true;
@@ -214,6 +225,88 @@ StateCheck check_state(const Model& m, const Cube& state, const std::vector<Cube
     return true;
   });
   return out;
+}
+
+// R's circuit as the check's questions, in CaDiCaL with the assumption's clauses: a state
+// outside R is a model of the cube and !R; the cube of F around it that the fixes' search
+// needs is the state's literals in the refutation of the state and R (the unsat core; every
+// allowed state of it is outside R), shrunk to a prime of that and narrowed to allowed states.
+class CircuitQuestions {
+ public:
+  CircuitQuestions(const Circuit& circuit, std::size_t conditions, const std::vector<Cube>& dont_care,
+                   const Deadline& deadline)
+      : gates_(gates_of(circuit, conditions)), sat_(gates_), dont_care_(dont_care), deadline_(deadline) {
+    for (const Cube& d : dont_care) sat_.rule_out(d);
+  }
+
+  std::optional<std::vector<bool>> outside(const Cube& cube) {
+    if (!solve(cube, -sat_.target())) return std::nullopt;
+    std::vector<bool> s(gates_.initial.size());
+    for (CondId c = 0; c < s.size(); ++c) s[c] = sat_.value(sat_.literal({c, true}));
+    return s;
+  }
+
+  std::optional<Cube> failing(const Cube& q) {
+    const std::optional<std::vector<bool>> s = outside(q);
+    if (!s) return std::nullopt;
+    const Cube full = full_cube(*s);
+    if (solve(full, sat_.target())) throw std::logic_error("a state outside R's circuit is inside it");
+    Cube core;
+    for (Lit l : full)
+      if (sat_.failed(sat_.literal(l))) core.push_back(l);
+    // a literal dropped while the rest still refutes R: a prime of !R among the allowed states
+    for (std::size_t i = 0; i < core.size();) {
+      Cube rest = core;
+      rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
+      if (solve(rest, sat_.target()))
+        ++i;
+      else
+        core = std::move(rest);
+    }
+    return narrowed(std::move(core), *s, dont_care_);
+  }
+
+  bool any_allowed() { return solve({}, sat_.target()); }
+
+ private:
+  bool solve(const Cube& cube, int also) {
+    std::vector<int> assumptions{also};
+    for (Lit l : cube) assumptions.push_back(sat_.literal(l));
+    return sat_.solve(assumptions, deadline_);
+  }
+
+  CircuitGates gates_;
+  CircuitSat sat_;
+  const std::vector<Cube>& dont_care_;
+  const Deadline& deadline_;
+};
+
+}  // namespace
+
+StateCheck check_state(const Model& m, const Cube& state, const std::vector<Cube>& dnf, std::uint64_t max_runs,
+                       const Deadline& deadline, const Options& options) {
+  const std::vector<Cube> dont_care = ruled_out(m);
+  const std::size_t n = m.conditions.size();
+  const Questions r{[&](const Cube& q) { return uncovered_state(n, dnf, dont_care, q, deadline); },
+                    [&](const Cube& q) { return nearest_fixes(n, q, dnf, dont_care, max_runs, deadline); },
+                    [&](const Cube& f) { return std::move(check_state(m, f, dnf, 1, deadline, options).runs.at(0)); }};
+  return check_against(m, state, r, dont_care, max_runs, deadline, options);
+}
+
+StateCheck check_state(const Model& m, const Cube& state, const Requirements& req, std::uint64_t max_runs,
+                       const Deadline& deadline, const Options& options) {
+  if (!req.circuit) return check_state(m, state, req.dnf, max_runs, deadline, options);
+  const std::vector<Cube> dont_care = ruled_out(m);
+  CircuitQuestions circuit(*req.circuit, m.conditions.size(), dont_care, deadline);
+  const Questions r{[&](const Cube& q) { return circuit.outside(q); },
+                    [&](const Cube& q) {
+                      if (!circuit.any_allowed()) return Fixes{};
+                      return nearest_fixes(
+                          m.conditions.size(), q, [&](const Cube& c) { return circuit.failing(c); }, dont_care,
+                          max_runs, deadline);
+                    },
+                    [&](const Cube& f) { return first_allowed(m, f, dont_care, deadline); }};
+  return check_against(m, state, r, dont_care, max_runs, deadline, options);
 }
 
 Witnesses witnesses(const Model& m, const std::vector<Cube>& dnf, std::uint64_t max_runs, const Deadline& deadline,
@@ -291,7 +384,7 @@ StandaloneCheck check_state_alone(const Model& m, const Cube& state, const Optio
         out.solved_r = true;
         out.message = std::move(r.message);
         if (r.status == Status::solved)
-          out.check = check_state(m, state, r.requirements.dnf, options.max_witnesses, deadline, options);
+          out.check = check_state(m, state, r.requirements, options.max_witnesses, deadline, options);
         return r.status;
       },
       deadline, options.timeout_ms, out.message);

@@ -13,6 +13,7 @@
 #include "core/model/deadline.hpp"
 #include "core/model/model.hpp"
 #include "core/model/options.hpp"
+#include "core/model/requirements.hpp"
 #include "core/semantics/tick.hpp"
 
 namespace cbt {
@@ -46,6 +47,10 @@ struct StateCheck {
 // state's allowed completions (not a partition), and the failing run is the nominal one (every
 // combination fails there).
 StateCheck check_state(const Model& model, const Cube& state, const std::vector<Cube>& dnf, std::uint64_t max_runs,
+                       const Deadline& deadline, const Options& options = {});
+// The same against R as solve() gave it: its DNF, or its circuit (Requirements::circuit, under
+// the nominal outcomes) when it has one, which CaDiCaL answers.
+StateCheck check_state(const Model& model, const Cube& state, const Requirements& r, std::uint64_t max_runs,
                        const Deadline& deadline, const Options& options = {});
 
 // The runs that serve each cube of R (options.explain): for cube i, runs[i] lists the runs of

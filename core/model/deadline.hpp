@@ -39,9 +39,15 @@ struct TimeoutError : std::runtime_error {
   TimeoutError() : std::runtime_error("time budget exhausted") {}
 };
 
-// Thrown when the result would exceed max_cubes; solve() turns it into Status::too_large.
+// Thrown when the result would exceed a limit; solve() turns it into Status::too_large.
 struct TooLargeError : std::runtime_error {
   using std::runtime_error::runtime_error;
+};
+
+// The TooLargeError of cubes past max_cubes (too_many_cubes()): where R has a circuit, solve()
+// answers with it instead.
+struct TooManyCubesError : TooLargeError {
+  using TooLargeError::TooLargeError;
 };
 
 // Interrupts `ctx` when the deadline passes, unless stopped before. One timer thread of the

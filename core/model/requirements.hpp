@@ -24,13 +24,29 @@ struct Formula {
   friend bool operator==(const Formula&, const Formula&) = default;
 };
 
+// R as a shared DAG over the conditions: the answer's form when its DNF would pass max_cubes
+// (core/encode/answer_circuit.hpp). Each node's arguments come before it; the last is R.
+struct Circuit {
+  enum class Op : std::uint8_t { var, constant_false, constant_true, negation, conjunction, disjunction };
+  struct Node {
+    Op op = Op::constant_false;
+    CondId var = 0;                   // for var
+    std::vector<std::uint32_t> args;  // for negation (one), conjunction and disjunction (at least two)
+    friend bool operator==(const Node&, const Node&) = default;
+  };
+  std::vector<Node> nodes;
+};
+
 // R up to the model's assumption: where it holds, the answer is R; elsewhere (don't-cares) it
-// is whatever makes the cover simplest. Without an assumption, R itself.
+// is whatever makes the cover simplest. Without an assumption, R itself. When R's DNF would
+// pass max_cubes and R has a circuit (solve.cpp), `circuit` is R exactly and dnf and formula
+// are empty.
 struct Requirements {
   std::vector<Cube> dnf;     // prime implicants of R | DC, none covered by the others and DC; {} is false, {{}} true
   Formula formula;           // equivalent to dnf
   bool satisfiable = false;  // some allowed state is in R
   bool valid = false;        // every allowed state is
+  std::optional<Circuit> circuit;  // R itself, in place of the DNF that would pass max_cubes
 };
 
 // The path a solve took to R (the engine is what was asked; this is what ran): the per-node

@@ -235,6 +235,10 @@ function bigTree(count) {
     await shot('06-malformed-xml');
     const tooLarge = JSON.parse(fs.readFileSync(path.join(__dirname, '../../examples/exec_explain.json'), 'utf8'));
     tooLarge.options = { ...tooLarge.options, max_cubes: 1 };
+    await upload('circuit.json', JSON.stringify(tooLarge, null, 2));
+    await waitUntil(page, () => document.querySelector('#answer').textContent.includes('the answer is its circuit'));
+    check((await page.textContent('#answer')).includes('7 nodes'), 'past max_cubes an execution answer is its circuit, 7 nodes');
+    tooLarge.options = { ...tooLarge.options, semantics: 'plans' };
     await upload('too-large.json', JSON.stringify(tooLarge, null, 2));
     await waitUntil(page, () => document.querySelector('#problem').textContent.includes('Result too large'));
     check(await page.$$eval('#tree .node', (gs) => gs.length) > 0, 'a valid tree whose R is over max_cubes stays drawn beside its problem');

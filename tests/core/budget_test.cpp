@@ -33,14 +33,18 @@ std::string wide_answer(int k, std::uint64_t timeout_ms) {
 }
 
 // R of a chain of 4 fallbacks has 16 primes: every engine and path of both semantics stops
-// with the size error at max_cubes 3, none keeps going until the time budget.
+// at max_cubes 3, none keeps going until the time budget: with the size error under plans,
+// with R's circuit under execution.
 TEST(Budget, EveryPathStopsAtMaxCubes) {
   for (const char* semantics : {"plans", "execution"}) {
     const api::Request r = parse_ok(fallback_chain_document(
         4, std::string(R"({"max_cubes": 3, "timeout_ms": 60000, "semantics": ")") + semantics + "\"}"));
+    const bool execution = std::string(semantics) == "execution";
     for (const Method& method : every_method(r.options)) {
       const Result res = solve(r.model, method.options);
-      EXPECT_EQ(res.status, Status::too_large) << semantics << " " << method.name << ": " << res.message;
+      EXPECT_EQ(res.status, execution ? Status::solved : Status::too_large)
+          << semantics << " " << method.name << ": " << res.message;
+      EXPECT_EQ(res.requirements.circuit.has_value(), execution) << method.name;
     }
   }
 }

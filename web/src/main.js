@@ -314,7 +314,10 @@ function requirementsBlock(title, req, conditions, onPick) {
     h('p', {}, 'R = ', h('code', { class: 'formula' }, req.formula)),
     req.satisfiable === undefined ? null
       : h('p', { class: 'facts' }, req.valid ? 'valid: every initial state works' : req.satisfiable ? 'satisfiable, not valid' : 'unsatisfiable: no initial state works'),
-    dnfTable(req.dnf, conditions, onPick));
+    req.circuit
+      ? h('p', { class: 'facts' }, `R's DNF needs more cubes than max_cubes: the answer is its circuit, `
+        + `${req.circuit.nodes.length} nodes (requirements.circuit in the JSON; state checks work on it)`)
+      : dnfTable(req.dnf, conditions, onPick));
 }
 
 function renderAnswer() {
@@ -340,7 +343,7 @@ function renderAnswer() {
       : `, ${a.outcomes}, ${k === 'unbounded' ? 'any number of failures' : `at most ${k} failure${k === 1 ? '' : 's'}`}`;
     const block = requirementsBlock(`initial requirements (${a.semantics}${under})`, a.requirements, conditions,
       a.witnesses ? (k) => pickCube(k) : null);
-    if (a.witnesses && a.requirements.dnf.length) {
+    if (a.witnesses && a.requirements.dnf && a.requirements.dnf.length) {
       block.append(h('p', { class: 'facts', id: 'pick-hint' },
         `click a row to see its ${a.semantics === 'plans' ? 'plan' : 'run'} on the tree (◀ ▶ or ← → to step)`));
     }

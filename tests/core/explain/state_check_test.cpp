@@ -239,15 +239,19 @@ TEST(StandaloneCheck, TooManyRunsAreDecidedThroughR) {
   EXPECT_TRUE(fails.check.fixes.more);
   EXPECT_EQ(fails.check.fix_runs.size(), 7u);
   // Over 16 fallbacks the runs that would prove the fixes pass kCheckSteps, and R (2^16 cubes)
-  // is past max_cubes: the verdict of the runs stays, and says why there are no fixes.
+  // is past max_cubes: R comes as its circuit, and the search for fixes asks it; the fixes
+  // have 16 changes (2^16 of them), past the search's budget: it stops, saying so.
   options.max_cubes = 100;
-  const StandaloneCheck bare =
+  const StandaloneCheck circuit =
       check_state_alone(test::model_of(test::fallback_chain_document(16)), {}, options, workspace);
-  ASSERT_EQ(bare.status, Status::solved);
-  EXPECT_FALSE(bare.check.holds);
-  EXPECT_TRUE(bare.check.failing_run);
-  EXPECT_TRUE(bare.check.fixes.fixes.empty());
-  EXPECT_NE(bare.check.fixes_missing.find("max_cubes"), std::string::npos) << bare.check.fixes_missing;
+  ASSERT_EQ(circuit.status, Status::solved);
+  EXPECT_TRUE(circuit.solved_r);
+  EXPECT_FALSE(circuit.check.holds);
+  EXPECT_TRUE(circuit.check.failing_run);
+  EXPECT_TRUE(circuit.check.fixes.stopped);
+  EXPECT_GE(circuit.check.fixes.size, 8u);
+  EXPECT_LE(circuit.check.fixes.size, 16u);
+  EXPECT_TRUE(circuit.check.fixes_missing.empty());
 }
 
 TEST(StandaloneCheck, PostCheckNeedsAStateAndAnswersBothSemantics) {

@@ -147,8 +147,11 @@ TEST(ExecutionWalk, AWalkPastMaxCubesLeavesTheAnswerToTheEnumeration) {
   EXPECT_EQ(res.stats.path, Path::enumeration);
   EXPECT_EQ(res.stats.cubes_found, 2u);
   EXPECT_EQ(res.requirements.dnf, walked.requirements.dnf);
-  o.max_cubes = 1;
-  EXPECT_EQ(solve(m, o, workspace).status, Status::too_large);
+  o.max_cubes = 1;  // past it, R's circuit
+  const Result circuit = solve(m, o, workspace);
+  ASSERT_EQ(circuit.status, Status::solved);
+  EXPECT_TRUE(circuit.requirements.circuit);
+  EXPECT_TRUE(circuit.requirements.dnf.empty());
 }
 
 }  // namespace
