@@ -21,7 +21,7 @@ std::string grouped(std::uint64_t n) {
 }
 
 // The whole of `text` to `fd`; a terminal that went away is not the solve's problem.
-void write_all(int fd, const std::string& text) {
+void to_terminal(int fd, const std::string& text) {
   for (std::size_t done = 0; done < text.size();) {
     const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
     if (n <= 0) return;
@@ -63,13 +63,13 @@ void ProgressLine::run() {
   while (!stop_.wait_for(lock, kInterval, [this] { return stopping_; })) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     // \r and "erase to the end of the line" (ECMA-48 EL): the line is rewritten in place
-    write_all(fd_, "\r" +
-                       progress_text(engine_, progress_.path.load(std::memory_order_relaxed),
-                                     progress_.cubes.load(std::memory_order_relaxed), elapsed) +
-                       "\x1b[K");
+    to_terminal(fd_, "\r" +
+                         progress_text(engine_, progress_.path.load(std::memory_order_relaxed),
+                                       progress_.cubes.load(std::memory_order_relaxed), elapsed) +
+                         "\x1b[K");
     written = true;
   }
-  if (written) write_all(fd_, "\r\x1b[K");
+  if (written) to_terminal(fd_, "\r\x1b[K");
 }
 
 }  // namespace cbt::server

@@ -74,6 +74,10 @@ Comparison compare(const Model& model, const Options& options, Workspace& worksp
   o.semantics = Semantics::execution;
   o.timeout_ms = deadline.left_ms();
   if (out.plans.status == Status::solved) out.execution = solve(model, o, workspace);
+  if (out.execution.requirements.circuit) {  // the differences are of DNFs
+    out.execution.status = Status::too_large;
+    out.execution.message = too_many_cubes(options.max_cubes).what();
+  }
   for (const Result* r : {&out.plans, &out.execution})
     if (r->status != Status::solved) {
       out.status = r->status;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/core.hpp"
+#include "core/internal.hpp"
 
 namespace cbt {
 
@@ -22,13 +23,18 @@ class DeadlineSolves {
   }
 
   // R of `m` under `mode` with at most k failures (nullopt: unbounded), or nullopt when that
-  // solve did not answer (status and message say why). Throws TimeoutError past the deadline.
+  // solve did not answer (status and message say why) or answered with R's circuit (too
+  // large: the explanations count and compare DNFs). Throws TimeoutError past the deadline.
   std::optional<Result> operator()(const Model& m, OutcomeMode mode, std::optional<std::uint32_t> k) {
     deadline_.throw_if_expired();
     options_.outcomes = mode;
     options_.max_failures = k;
     options_.timeout_ms = std::max<std::uint64_t>(deadline_.left_ms(), 1);
     Result r = solve(m, options_, workspace_);
+    if (r.requirements.circuit) {
+      r.status = Status::too_large;
+      r.message = too_many_cubes(options_.max_cubes).what();
+    }
     if (r.status == Status::solved) return r;
     status = r.status;
     message = std::move(r.message);

@@ -12,6 +12,8 @@
 #include "bench/generators.hpp"
 #include "core/core.hpp"
 #include "core/encode/answer_circuit.hpp"
+#include "core/explain/compare.hpp"
+#include "core/explain/failure_profile.hpp"
 #include "core/encode/execution.hpp"
 #include "core/model/assumption.hpp"
 #include "tests/support.hpp"
@@ -175,6 +177,65 @@ TEST(AnswerCircuit, AStateCheckOnItIsTheDnfsCheck) {
   }
   EXPECT_GE(checked, 120);
   EXPECT_GE(failing, 200);
+}
+
+// On random 1000/64 trees (64 conditions: no truth table) the circuit solve() answers with
+// past max_cubes is the brute-force tick on random states.
+TEST(AnswerCircuit, OnLargeTreesItIsTheTickOnRandomStates) {
+  std::mt19937_64 rng(43);
+  int circuits = 0;
+  for (std::uint32_t seed = 1; seed <= 40 && circuits < 8; ++seed) {
+    const Model m = bench::random_tree(seed, bench::load_params(1000, 64));
+    if (!one_tick_exact(m)) continue;
+    Options o;
+    o.semantics = Semantics::execution;
+    o.timeout_ms = test::kTestBudget.count();
+    o.max_cubes = 1;
+    const Result r = solve(m, o);
+    ASSERT_EQ(r.status, Status::solved) << seed << r.message;
+    if (!r.requirements.circuit) continue;
+    int inside = 0;
+    for (int k = 0; k < 400; ++k) {
+      const std::uint64_t s0 = rng();
+      std::uint64_t s = s0;
+      bool ok = test::tick_brute(m, 0, s);
+      for (Lit l : m.goal) ok = ok && bool((s >> l.cond) & 1) == l.positive;
+      ASSERT_EQ(evaluate(*r.requirements.circuit, state_of(s0, m.conditions.size())), ok) << seed << " " << s0;
+      inside += ok;
+    }
+    EXPECT_EQ(r.requirements.satisfiable, true) << seed;  // every seed's R has a state (their DNFs)
+    ++circuits;
+  }
+  EXPECT_GE(circuits, 6);
+}
+
+// The explanations made of DNFs (the failure profile, compare's differences) refuse an R that
+// came as a circuit, as too large, rather than read its empty DNF.
+TEST(AnswerCircuit, WhatNeedsTheDnfRefusesIt) {
+  const api::Request chain = test::parse_ok(test::fallback_chain_document(
+      4, R"({"max_cubes": 3, "semantics": "execution", "may_fail_all": true, "failure_profile": true})"));
+  Workspace workspace;
+  const FailureProfile p = failure_profile(chain.model, chain.options, workspace);
+  EXPECT_EQ(p.status, Status::too_large) << p.message;
+  EXPECT_NE(p.message.find("max_cubes"), std::string::npos);
+  int compared = 0;
+  for (std::uint32_t i = 0; i < 2000 && compared < 3; ++i) {
+    const Model m = test::small_random_tree(900, i, 24);
+    if (!validate(m, Semantics::compare).empty()) continue;
+    Options o;
+    o.timeout_ms = test::kTestBudget.count();
+    o.semantics = Semantics::plans;
+    const Result plans = solve(m, o);
+    o.semantics = Semantics::execution;
+    const Result execution = solve(m, o);
+    // past max_cubes under execution only: the plans answer comes, the execution one is a circuit
+    if (execution.requirements.dnf.size() <= plans.stats.cubes_found || !one_tick_exact(m)) continue;
+    o.max_cubes = plans.stats.cubes_found;
+    const Comparison c = compare(m, o, workspace);
+    EXPECT_EQ(c.status, Status::too_large) << i << c.message;
+    ++compared;
+  }
+  EXPECT_GE(compared, 1);
 }
 
 // The SMT-LIB2 term read back by Z3 is the circuit's function.
