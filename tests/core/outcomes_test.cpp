@@ -459,12 +459,14 @@ std::string may_fail_ticks_doc(int n) {
 TEST(Outcomes, TheRunsPathRefusesPastItsLimitOfRuns) {
   static_assert(kMostOutcomeRuns == std::size_t(1) << 20);
   api::Request below = parse_ok(may_fail_ticks_doc(19));
+  below.options.timeout_ms = kTestBudget.count();
   ASSERT_FALSE(one_tick_exact(below.model));
   Result res = solve(below.model, below.options);
   ASSERT_EQ(res.status, Status::solved) << res.message;
   EXPECT_EQ(to_string(res.stats.path), "runs");
   EXPECT_EQ(res.stats.most_failures, 19u);
   api::Request above = parse_ok(may_fail_ticks_doc(21));
+  above.options.timeout_ms = kTestBudget.count();  // 2^20 runs before the refusal: long under a sanitizer
   res = solve(above.model, above.options);
   ASSERT_EQ(res.status, Status::too_large);
   EXPECT_NE(res.message.find("more than 1048576"), std::string::npos) << res.message;
