@@ -252,6 +252,23 @@ TEST(StandaloneCheck, TooManyRunsAreDecidedThroughR) {
   EXPECT_GE(circuit.check.fixes.size, 8u);
   EXPECT_LE(circuit.check.fixes.size, 16u);
   EXPECT_TRUE(circuit.check.fixes_missing.empty());
+  // A tree whose runs are not one tick (the chain in a repeat, which pauses between its
+  // iterations, under a reactive sequence that ticks it again) has no circuit: past max_cubes
+  // R does not come, and the verdict of the runs stays, saying why there are no fixes.
+  nlohmann::json paused = nlohmann::json::parse(test::fallback_chain_document(16, R"({"semantics": "execution"})"));
+  paused["tree"] = {
+      {"type", "reactive_sequence"},
+      {"children",
+       {{{"type", "condition"}, {"condition", "go"}}, {{"type", "repeat"}, {"count", 2}, {"child", paused["tree"]}}}}};
+  const Model runs = test::model_of(paused.dump());
+  ASSERT_FALSE(one_tick_exact(runs));
+  const StandaloneCheck bare = check_state_alone(runs, {}, options, workspace);
+  ASSERT_EQ(bare.status, Status::solved);
+  EXPECT_FALSE(bare.check.holds);
+  EXPECT_TRUE(bare.check.failing_run);
+  EXPECT_TRUE(bare.check.fixes.fixes.empty());
+  EXPECT_NE(bare.check.fixes_missing.find("did not come"), std::string::npos) << bare.check.fixes_missing;
+  EXPECT_NE(bare.check.fixes_missing.find("max_cubes"), std::string::npos) << bare.check.fixes_missing;
 }
 
 TEST(StandaloneCheck, PostCheckNeedsAStateAndAnswersBothSemantics) {
