@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cstdio>
 
+#include "server/subprocess.hpp"
+
 namespace cbt::server {
 namespace {
 
@@ -18,15 +20,6 @@ std::string grouped(std::uint64_t n) {
     out += digits[i];
   }
   return out;
-}
-
-// The whole of `text` to `fd`; a terminal that went away is not the solve's problem.
-void to_terminal(int fd, const std::string& text) {
-  for (std::size_t done = 0; done < text.size();) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n <= 0) return;
-    done += static_cast<std::size_t>(n);
-  }
 }
 
 }  // namespace
@@ -63,13 +56,13 @@ void ProgressLine::run() {
   while (!stop_.wait_for(lock, kInterval, [this] { return stopping_; })) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     // \r and "erase to the end of the line" (ECMA-48 EL): the line is rewritten in place
-    to_terminal(fd_, "\r" +
-                         progress_text(engine_, progress_.path.load(std::memory_order_relaxed),
-                                       progress_.cubes.load(std::memory_order_relaxed), elapsed) +
-                         "\x1b[K");
+    write_all(fd_, "\r" +
+                       progress_text(engine_, progress_.path.load(std::memory_order_relaxed),
+                                     progress_.cubes.load(std::memory_order_relaxed), elapsed) +
+                       "\x1b[K");
     written = true;
   }
-  if (written) to_terminal(fd_, "\r\x1b[K");
+  if (written) write_all(fd_, "\r\x1b[K");
 }
 
 }  // namespace cbt::server

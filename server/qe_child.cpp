@@ -4,7 +4,6 @@
 #include <sys/prctl.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <iostream>
@@ -52,16 +51,6 @@ bool limits_from(const std::string& text, api::Limits& l) {
                   &v[5], &v[6], &v[7], &v[8]) != 9)
     return false;
   l = {v[0], v[1], v[2], v[3], static_cast<std::uint32_t>(v[4]), v[5], v[6], v[7], v[8]};
-  return true;
-}
-
-bool write_all(int fd, std::string_view data) {
-  while (!data.empty()) {
-    ssize_t n = ::write(fd, data.data(), data.size());
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    data.remove_prefix(static_cast<std::size_t>(n));
-  }
   return true;
 }
 

@@ -153,4 +153,14 @@ void Subprocess::kill_all() {
   for (pid_t pid : children) ::kill(-pid, SIGKILL);
 }
 
+bool write_all(int fd, std::string_view data) {
+  while (!data.empty()) {
+    ssize_t n = ::write(fd, data.data(), data.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    data.remove_prefix(static_cast<std::size_t>(n));
+  }
+  return true;
+}
+
 }  // namespace cbt::server

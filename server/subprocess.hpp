@@ -55,4 +55,7 @@ class Subprocess {
   int in_ = -1, out_ = -1;
 };
 
+// The whole of `data` to `fd`, through interrupted writes; false when a write fails.
+bool write_all(int fd, std::string_view data);
+
 }  // namespace cbt::server

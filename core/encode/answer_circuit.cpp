@@ -121,12 +121,7 @@ Circuit answer_circuit(const CircuitGates& gates) {
 CircuitGates gates_of(const Circuit& circuit, std::size_t conditions) {
   using GateOp = CircuitGates::Op;
   CircuitGates out;
-  const auto add = [&](GateOp op, const std::vector<std::uint32_t>& args) {
-    out.gates.push_back({op, static_cast<std::uint32_t>(out.args.size()), static_cast<std::uint32_t>(args.size())});
-    out.args.insert(out.args.end(), args.begin(), args.end());
-    return static_cast<std::uint32_t>(out.gates.size() - 1);
-  };
-  for (std::size_t c = 0; c < conditions; ++c) out.initial.push_back(add(GateOp::input, {}));
+  for (std::size_t c = 0; c < conditions; ++c) out.initial.push_back(out.add(GateOp::input, {}));
   std::vector<std::uint32_t> gate(circuit.nodes.size());
   for (std::size_t i = 0; i < circuit.nodes.size(); ++i) {
     const Circuit::Node& n = circuit.nodes[i];
@@ -134,11 +129,11 @@ CircuitGates gates_of(const Circuit& circuit, std::size_t conditions) {
     for (std::uint32_t a : n.args) args.push_back(gate[a]);
     switch (n.op) {
       case NodeOp::var: gate[i] = out.initial[n.var]; break;
-      case NodeOp::constant_false: gate[i] = add(GateOp::constant_false, {}); break;
-      case NodeOp::constant_true: gate[i] = add(GateOp::constant_true, {}); break;
-      case NodeOp::negation: gate[i] = add(GateOp::negation, args); break;
-      case NodeOp::conjunction: gate[i] = add(GateOp::conjunction, args); break;
-      case NodeOp::disjunction: gate[i] = add(GateOp::disjunction, args); break;
+      case NodeOp::constant_false: gate[i] = out.add(GateOp::constant_false, {}); break;
+      case NodeOp::constant_true: gate[i] = out.add(GateOp::constant_true, {}); break;
+      case NodeOp::negation: gate[i] = out.add(GateOp::negation, args); break;
+      case NodeOp::conjunction: gate[i] = out.add(GateOp::conjunction, args); break;
+      case NodeOp::disjunction: gate[i] = out.add(GateOp::disjunction, args); break;
     }
   }
   out.target = gate.back();

@@ -27,6 +27,7 @@ struct CircuitGates {
   explicit CircuitGates(const ExecutionEncoding& e);
   CircuitGates() = default;  // no gates: for a circuit built otherwise (core/encode/answer_circuit.hpp)
   const std::uint32_t* arguments(const Gate& g) const { return args.data() + g.first; }
+  std::uint32_t add(Op op, const std::vector<std::uint32_t>& arguments = {});  // a gate at the end
 
   std::vector<Gate> gates;
   std::vector<std::uint32_t> args;
@@ -35,7 +36,6 @@ struct CircuitGates {
 
  private:
   std::uint32_t gate_of(const z3::expr& term);
-  std::uint32_t add(Op op, const std::vector<std::uint32_t>& arguments = {});
   std::unordered_map<unsigned, std::uint32_t> gate_;  // by AST id: the inputs', the defined variables', each term's
 };
 
